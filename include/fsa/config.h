@@ -1,0 +1,36 @@
+/**
+ * @file config.h
+ * @brief Compile-time bounds of the fsa core.
+ *
+ * Every array the core touches is bounded by one of these macros. Override
+ * any of them with -D on the compiler command line (the whole library and its
+ * users must agree). Sizes in bytes of each struct are printed by fsa-bench.
+ */
+#ifndef FSA_CONFIG_H
+#define FSA_CONFIG_H
+
+/** Largest number of columns or rows a heightmap may have. Storage is the
+ *  caller's (see fsa_terrain_init); this bounds indices and validation. */
+#ifndef FSA_TERRAIN_MAX_DIM
+#define FSA_TERRAIN_MAX_DIM 8192
+#endif
+
+/** Vertices of the largest convex polygon the core builds. The per-point FSA
+ *  is cut from a 4-sided box by at most 4 + 4 + 16 half-planes (MODEL.md
+ *  "From forces to half-planes"), so 32 is never reached. */
+#ifndef FSA_POLY_MAX_VERTS
+#define FSA_POLY_MAX_VERTS 32
+#endif
+
+/** Half-planes one plane may produce: Fourier-Motzkin over 8 friction rows
+ *  gives at most 4 x 4 = 16 pairs (yaw), plus rows with h = 0. */
+#ifndef FSA_PLANE_MAX_HP
+#define FSA_PLANE_MAX_HP 20
+#endif
+
+/** Iteration bound of the three-contact pose solve (MODEL.md "Vehicle"). */
+#ifndef FSA_POSE_MAX_ITER
+#define FSA_POSE_MAX_ITER 50
+#endif
+
+#endif /* FSA_CONFIG_H */

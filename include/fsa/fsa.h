@@ -1,0 +1,84 @@
+/**
+ * @file fsa.h
+ * @brief Per-point Feasible Speeds and Accelerations and stability margins
+ *        (MODEL.md "From forces to half-planes", paper section VII).
+ *
+ * For one path point: the half-planes of each plane, each plane's FSA
+ * polygon (cut from the box 0 <= sd^2 <= v_max^2, |sdd| <= sdd_box), the
+ * total FSA (their intersection), and
+ *   DSM = sqrt(max sd^2 over the FSA), 0 if empty          (paper eq. 46)
+ *   SSM = min(|sdd_min|, sdd_max) at sd = 0 if sdd_max > 0 > sdd_min, else 0
+ *                                                             (paper eq. 47)
+ *   v_const = sqrt(max sd^2 on the slice sdd = 0), the constant-speed limit.
+ * A per-plane SSM bound only by the sdd box is reported as INFINITY.
+ * A degenerate plane (rank-deficient E, vanishing projected normal) makes
+ * its FSA, and so the total, empty with status FSA_E_DEGENERATE: the core
+ * never vouches for motion it cannot analyse.
+ *
+ * Cost: about 30 clips of <= 32-vertex polygons; sizeof(fsa_point_result)
+ * is a few KiB (printed by fsa-bench); stack < 4 KiB.
+ */
+#ifndef FSA_FSA_H
+#define FSA_FSA_H
+
+#include "fsa/planes.h"
+#include "fsa/path.h"
+#include "fsa/polygon.h"
+#include "fsa/status.h"
+#include "fsa/vehicle.h"
+#include "fsa/version.h"
+
+/** Default |sdd| bound of the FSA box, m/s^2 (MODEL.md: 2 g0). */
+#define FSA_SDD_BOX_DEFAULT (2.0 * FSA_G0)
+
+/** Which plane limits a margin (FSA_PLANE_*), or none / the box. */
+#define FSA_LIMIT_NONE (-1)
+
+typedef struct fsa_margins {
+    double dsm_mps;      /**< dynamic stability margin, m/s */
+    double ssm_mps2;     /**< static stability margin, m/s^2 (INFINITY allowed per plane) */
+    double v_const_mps;  /**< highest speed on the slice sdd = 0, m/s */
+    int empty;           /**< 1 if the FSA is empty */
+} fsa_margins;
+
+typedef struct fsa_plane_result {
+    fsa_status status;                 /**< FSA_OK or FSA_E_DEGENERATE */
+    int n_hp;
+    fsa_halfplane hp[FSA_PLANE_MAX_HP];/**< the plane's half-planes */
+    fsa_polygon poly;                  /**< the plane's FSA */
+    fsa_margins m;
+} fsa_plane_result;
+
+typedef struct fsa_point_result {
+    fsa_status status;           /**< FSA_OK, or the first plane's error */
+    fsa_plane_result plane[FSA_PLANES];
+    fsa_polygon total;           /**< intersection of the three */
+    fsa_margins m;               /**< margins of the total FSA */
+    int dsm_plane;               /**< plane active at the DSM vertex, or FSA_LIMIT_NONE */
+    int ssm_plane;               /**< plane active at the SSM end, or FSA_LIMIT_NONE */
+} fsa_point_result;
+
+/** Evaluation options. */
+typedef struct fsa_options {
+    double sdd_box_mps2;  /**< |sdd| bound of the FSA box, > 0 */
+} fsa_options;
+
+/** The defaults: sdd_box = 2 g0. */
+fsa_options fsa_options_default(void);
+
+/**
+ * Evaluate one path point (pt->status must be FSA_OK).
+ * @return FSA_OK (the FSA may still be empty: check out->m.empty);
+ *         FSA_E_DEGENERATE (out filled, FSA empty); FSA_E_ARG for null,
+ *         invalid vehicle or a point without valid geometry.
+ */
+fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt,
+                          const fsa_options *opt, fsa_point_result *out);
+
+/**
+ * Margins of a polygon (the rules above). sdd_box bounds the box edges so
+ * that a box-bound SSM is reported as INFINITY when box_is_inf is 1.
+ */
+fsa_margins fsa_margins_of(const fsa_polygon *p, double sdd_box, int box_is_inf);
+
+#endif /* FSA_FSA_H */

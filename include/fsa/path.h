@@ -1,0 +1,83 @@
+/**
+ * @file path.h
+ * @brief Path geometry: spline through the ground track, resampling, poses,
+ *        and the differential geometry the planes need (MODEL.md "Path and
+ *        grid conventions").
+ *
+ * 1. fsa_spline_fit: natural C2 cubic spline x(u), y(u) through the polyline
+ *    vertices, u = cumulative chord length. Knot storage is the caller's.
+ * 2. fsa_path_sample: points every step_m of *horizontal* arc length (the
+ *    spline's, integrated by 5-point Gauss-Legendre per span), heading =
+ *    the spline's horizontal tangent.
+ * 3. fsa_path_solve_poses: the three-contact pose at every point.
+ * 4. fsa_path_differentiate: s = 3-D arc length of the CG polyline; then,
+ *    with three-point finite differences on the non-uniform s grid (central
+ *    inside, one-sided second order at the ends; O(ds^2) error for smooth
+ *    paths): t = dc/ds (renormalised), k = d2c/ds2, W_s = vee(R^T dR/ds)
+ *    (skew part, MODEL.md eq. 5), W_ss = dW_s/ds. A point whose stencil
+ *    touches a point without a pose gets FSA_E_NO_NEIGHBOUR (its pose stays
+ *    valid, its derivatives do not).
+ * Cost: O(n) in points, O(n_vertices) for the fit. Stack < 2 KiB.
+ */
+#ifndef FSA_PATH_H
+#define FSA_PATH_H
+
+#include "fsa/pose.h"
+
+/** One span of the spline: x(u) = x[0] + x[1] du + x[2] du^2 + x[3] du^3. */
+typedef struct fsa_spline_knot {
+    double u;        /**< chord-length parameter at the span start, m */
+    double s0_m;     /**< horizontal arc length at the span start, m */
+    double x[4], y[4];
+    double len_m;    /**< horizontal arc length of the span, m */
+} fsa_spline_knot;
+
+typedef struct fsa_spline {
+    fsa_spline_knot *knots; /**< caller storage, >= number of vertices */
+    int capacity;
+    int n;                  /**< vertices fitted (spans = n - 1) */
+    double length_m;        /**< total horizontal arc length, m */
+} fsa_spline;
+
+/** Geometry of one path point: everything the planes need. */
+typedef struct fsa_path_point {
+    double x_m, y_m, psi_rad; /**< ground track and heading */
+    double s_m;               /**< 3-D arc length of the CG path from point 0 */
+    fsa_pose pose;
+    fsa_vec3 t;               /**< unit tangent dc/ds, world */
+    fsa_vec3 k;               /**< curvature vector d2c/ds2, world, 1/m */
+    fsa_vec3 w_s;             /**< body angular rate per unit s, body, rad/m */
+    fsa_vec3 w_ss;            /**< dW_s/ds, body, rad/m^2 */
+    fsa_status status;        /**< FSA_OK when all of the above is valid */
+} fsa_path_point;
+
+/**
+ * Fit the spline through n >= 2 vertices xy[2*i], xy[2*i+1] (m). Consecutive
+ * duplicate vertices are an error (FSA_E_ARG); knots must hold n entries
+ * (FSA_E_CAPACITY). Workspace for the tridiagonal solve lives in the knots.
+ */
+fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
+                          const double *xy, int n);
+
+/** Position and unit horizontal tangent at horizontal arc length s_h_m. */
+fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
+                           double *y, double *psi_rad);
+
+/**
+ * Sample the spline every step_m (> 0) of horizontal arc length, starting at
+ * 0 and including the end point. Fills x_m, y_m, psi_rad; status is set to
+ * FSA_E_ARG until poses are solved. @return FSA_E_CAPACITY if more than
+ * capacity points would be needed (none are written past capacity).
+ */
+fsa_status fsa_path_sample(const fsa_spline *sp, double step_m,
+                           fsa_path_point *pts, int capacity, int *n_out);
+
+/** Solve the pose of every point (status per point). Returns FSA_OK even if
+ *  some points fail; *n_ok counts the successes (may be NULL). */
+fsa_status fsa_path_solve_poses(const fsa_terrain *t, const fsa_vehicle *v,
+                                fsa_path_point *pts, int n, int *n_ok);
+
+/** Arc length and derivatives (see file comment). n >= 3. */
+fsa_status fsa_path_differentiate(fsa_path_point *pts, int n);
+
+#endif /* FSA_PATH_H */

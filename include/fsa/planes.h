@@ -1,0 +1,93 @@
+/**
+ * @file planes.h
+ * @brief The three planar projections (pitch, roll, yaw) and the exact
+ *        reduction of their contact-force limits to half-planes in
+ *        (sdd, sd^2) (MODEL.md "Planar projections", "From forces to
+ *        half-planes"; paper sections III-VI).
+ *
+ * A planar problem has two contacts with 2-D forces f_i = B_i phi_i, where
+ * B_i = [d1_i d2_i] is the contact's force basis in plane coordinates and
+ * phi_i its force coordinates. The equations of motion (paper eqs. 17-20,
+ * 24-25):
+ *     f_1 + f_2 + m g      = m (t sdd + k sd^2)
+ *     r_1 x f_1 + r_2 x f_2 = I (w_s sdd + w_ss sd^2)
+ * i.e. E phi = U sdd + V sd^2 + Q with E 3x4. Friction sets:
+ *  - FSA_FRICTION_CONE: d1 = unit normal, d2 = unit tangent;
+ *    phi_1 >= 0, |phi_2| <= mu2 phi_1 (paper eqs. 13-16, 27-30).
+ *  - FSA_FRICTION_BOX: d1 = rolling, d2 = lateral direction;
+ *    |phi_1| <= mu1 N, |phi_2| <= mu2 N (paper eqs. 21-23, 35-42).
+ * Reduction: phi = phi_p(sdd, sd^2) + lambda v with v the null vector of E
+ * (signed 3x3 minors); each friction row A_j phi <= b_j becomes
+ * alpha_j sdd + beta_j sd^2 + gamma_j + lambda h_j <= 0 and lambda is
+ * eliminated exactly by Fourier-Motzkin. A rank-deficient E (relative
+ * volume of its rows below FSA_RANK_TOL) is FSA_E_DEGENERATE: the caller
+ * must treat the plane as unable to vouch for any motion.
+ */
+#ifndef FSA_PLANES_H
+#define FSA_PLANES_H
+
+#include "fsa/path.h"
+#include "fsa/polygon.h"
+
+/** Relative volume |v| / (|E_0||E_1||E_2|) below which E counts as rank 2. */
+#define FSA_RANK_TOL 1e-9
+
+typedef enum fsa_plane_id {
+    FSA_PLANE_PITCH = 0, FSA_PLANE_ROLL = 1, FSA_PLANE_YAW = 2, FSA_PLANES = 3
+} fsa_plane_id;
+
+typedef enum fsa_friction { FSA_FRICTION_CONE = 0, FSA_FRICTION_BOX = 1 } fsa_friction;
+
+typedef struct fsa_plane_contact {
+    fsa_vec2 r;      /**< offset from the CG, plane coords, m */
+    fsa_vec2 d1, d2; /**< force basis (unit vectors, plane coords) */
+    double mu1, mu2; /**< cone: mu2 only; box: along d1 and d2 */
+    double load_n;   /**< box: normal load N, newton; unused for a cone */
+} fsa_plane_contact;
+
+typedef struct fsa_plane_problem {
+    double mass_kg;
+    double inertia_kgm2;     /**< about the plane's rotation axis */
+    fsa_vec2 t;              /**< projected unit tangent */
+    fsa_vec2 k;              /**< projected curvature vector, 1/m */
+    fsa_vec2 g;              /**< projected gravity, m/s^2 */
+    double w_s, w_ss;        /**< rate about the axis per s (rad/m), rad/m^2 */
+    fsa_friction friction;
+    fsa_plane_contact contact[2];
+} fsa_plane_problem;
+
+/** Plane name ("pitch", "roll", "yaw"). */
+const char *fsa_plane_name(fsa_plane_id id);
+
+/**
+ * Project the vehicle at one path point onto plane id (MODEL.md table).
+ * Pitch: axes (e_z, e_x), contacts F and the rear-axle midpoint with the
+ * normalised mean rear normal, cone mu_x. Roll: axes (e_y, e_z), RL and RR,
+ * cone mu_y. Yaw: axes (e_x, e_y), F steered by beta = atan(L W_s.z) and the
+ * rear midpoint, box with N = m g_k / 2, g_k = g0 e_z.z.
+ * @return FSA_E_DEGENERATE if a projected normal vanishes (the terrain normal
+ *         lies along the plane's axis); FSA_E_ARG for null input.
+ */
+fsa_status fsa_plane_build(const fsa_vehicle *v, const fsa_path_point *pt,
+                           fsa_plane_id id, fsa_plane_problem *out);
+
+/**
+ * Half-planes a sdd + b sd^2 + c <= 0 of one planar problem, labelled with
+ * `label`. At most FSA_PLANE_MAX_HP. Half-planes with (a, b) = 0 are not
+ * emitted: if such a row is violated (c > 0), *infeasible is set to 1.
+ * @return FSA_OK, FSA_E_DEGENERATE (rank-deficient E), FSA_E_ARG.
+ * Cost: O(1): at most 8 rows, 16 pairs.
+ */
+fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label,
+                                fsa_halfplane *hp, int *n_hp, int *infeasible);
+
+/**
+ * Direct feasibility test of one point (sdd, x = sd^2) of a planar problem,
+ * with tolerance tol_n (newton) on the friction rows: solves for the
+ * one-parameter family of forces and intersects the lambda intervals.
+ * Used by tests as a second route; 1 feasible, 0 not, negative on error.
+ */
+int fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd,
+                             double x, double tol_n);
+
+#endif /* FSA_PLANES_H */

@@ -1,0 +1,73 @@
+/**
+ * @file polygon.h
+ * @brief Convex polygons in the FSA plane (u, x) = (sdd m/s^2, sd^2 m^2/s^2),
+ *        cut from a box by half-planes.
+ *
+ * A half-plane is a*u + b*x + c <= 0. Intersection is successive
+ * Sutherland-Hodgman clipping of a convex polygon, O(vertices) per
+ * half-plane: parallel, duplicate and redundant half-planes need no special
+ * case (a redundant one clips nothing). A vertex within eps of a line counts
+ * as on it, so near-coincident vertices are merged; a polygon may end up as a
+ * segment or a single point (still non-empty) or with no vertex (empty).
+ * Every edge carries the label of the half-plane that made it, so a caller
+ * can tell which constraint is active at a vertex.
+ * Stack: < 2 KiB per call.
+ */
+#ifndef FSA_POLYGON_H
+#define FSA_POLYGON_H
+
+#include "fsa/config.h"
+#include "fsa/status.h"
+
+typedef struct fsa_halfplane {
+    double a, b, c;  /**< a*u + b*x + c <= 0, (a, b) of unit length */
+    int label;       /**< caller's tag (the core uses the plane id) */
+} fsa_halfplane;
+
+typedef struct fsa_polygon {
+    int n;                          /**< vertices, 0 = empty */
+    double u[FSA_POLY_MAX_VERTS];   /**< sdd, m/s^2, counter-clockwise */
+    double x[FSA_POLY_MAX_VERTS];   /**< sd^2, m^2/s^2 */
+    int label[FSA_POLY_MAX_VERTS];  /**< label of edge from vertex i to i+1 */
+} fsa_polygon;
+
+/** Label of the bounding box edges. */
+#define FSA_LABEL_BOX (-1)
+
+/** Normalise (a, b, c) so that |(a, b)| = 1. @return FSA_E_DEGENERATE if
+ *  (a, b) is (near) zero: the constraint is then c <= 0, always or never. */
+fsa_status fsa_halfplane_make(double a, double b, double c, int label,
+                              fsa_halfplane *out);
+
+/** The box u_min <= u <= u_max, x_min <= x <= x_max (counter-clockwise). */
+fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
+                           double x_min, double x_max);
+
+/** Clip p in place by one half-plane; eps is the on-line tolerance in the
+ *  half-plane's (normalised) units. */
+fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps);
+
+/** Largest x over the polygon; returns 0 for an empty one (*found = 0). */
+double fsa_polygon_max_x(const fsa_polygon *p, int *found, int *vertex);
+
+/**
+ * The u-range of the polygon on the horizontal line x = x0.
+ * @return 1 and [*u_lo, *u_hi] if the line meets the polygon, else 0.
+ */
+int fsa_polygon_u_range_at(const fsa_polygon *p, double x0, double eps,
+                           double *u_lo, double *u_hi);
+
+/**
+ * The x-range of the polygon on the vertical line u = u0.
+ * @return 1 and [*x_lo, *x_hi] if the line meets the polygon, else 0.
+ */
+int fsa_polygon_x_range_at(const fsa_polygon *p, double u0, double eps,
+                           double *x_lo, double *x_hi);
+
+/** 1 if (u, x) is inside p or within eps of its boundary. */
+int fsa_polygon_contains(const fsa_polygon *p, double u, double x, double eps);
+
+/** Signed area (> 0 for counter-clockwise), (m/s^2)(m^2/s^2). */
+double fsa_polygon_area(const fsa_polygon *p);
+
+#endif /* FSA_POLYGON_H */

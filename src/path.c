@@ -1,0 +1,317 @@
+/* Path geometry: spline, resampling, poses and finite differences
+ * (see fsa/path.h; MODEL.md "Path and grid conventions"). */
+#include "fsa/path.h"
+
+#include <math.h>
+#include <stddef.h>
+
+/* ---- Natural cubic spline through the vertices ------------------------ */
+
+/* Solve the natural-spline tridiagonal system for the second derivatives
+ * of x(u) and y(u) (Thomas algorithm). Scratch: len_m holds c', x[1]/y[1]
+ * hold d'; the result goes to x[2]/y[2]. */
+static void second_derivatives(fsa_spline_knot *k, int n)
+{
+    int i;
+    k[0].len_m = 0.0;
+    k[0].x[1] = k[0].y[1] = 0.0;
+    for (i = 1; i < n - 1; ++i) {
+        double h0 = k[i].u - k[i - 1].u, h1 = k[i + 1].u - k[i].u;
+        double den = 2.0 * (h0 + h1) - h0 * k[i - 1].len_m;
+        double rx = 6.0 * ((k[i + 1].x[0] - k[i].x[0]) / h1 - (k[i].x[0] - k[i - 1].x[0]) / h0);
+        double ry = 6.0 * ((k[i + 1].y[0] - k[i].y[0]) / h1 - (k[i].y[0] - k[i - 1].y[0]) / h0);
+        k[i].len_m = h1 / den;
+        k[i].x[1] = (rx - h0 * k[i - 1].x[1]) / den;
+        k[i].y[1] = (ry - h0 * k[i - 1].y[1]) / den;
+    }
+    k[n - 1].x[2] = k[n - 1].y[2] = 0.0;
+    for (i = n - 2; i >= 1; --i) {
+        k[i].x[2] = k[i].x[1] - k[i].len_m * k[i + 1].x[2];
+        k[i].y[2] = k[i].y[1] - k[i].len_m * k[i + 1].y[2];
+    }
+    k[0].x[2] = k[0].y[2] = 0.0;
+}
+
+/* Speed |d(x,y)/du| of span k at local parameter du. */
+static double span_speed(const fsa_spline_knot *k, double du)
+{
+    double dx = k->x[1] + du * (2.0 * k->x[2] + 3.0 * du * k->x[3]);
+    double dy = k->y[1] + du * (2.0 * k->y[2] + 3.0 * du * k->y[3]);
+    return sqrt(dx * dx + dy * dy);
+}
+
+/* Horizontal arc length of span k from 0 to du: 5-point Gauss-Legendre. */
+static double span_length(const fsa_spline_knot *k, double du)
+{
+    static const double xg[5] = {0.0, -0.5384693101056831, 0.5384693101056831,
+                                 -0.9061798459386640, 0.9061798459386640};
+    static const double wg[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
+                                 0.2369268850561891, 0.2369268850561891};
+    double s = 0.0;
+    int i;
+    for (i = 0; i < 5; ++i) {
+        s += wg[i] * span_speed(k, 0.5 * du * (xg[i] + 1.0));
+    }
+    return 0.5 * du * s;
+}
+
+fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
+                          const double *xy, int n)
+{
+    int i;
+    double s0 = 0.0;
+    if (sp == NULL || knots == NULL || xy == NULL || n < 2) {
+        return FSA_E_ARG;
+    }
+    if (n > capacity) {
+        return FSA_E_CAPACITY;
+    }
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(xy[2 * i]) || !isfinite(xy[2 * i + 1])) {
+            return FSA_E_ARG;
+        }
+        knots[i].x[0] = xy[2 * i];
+        knots[i].y[0] = xy[2 * i + 1];
+        knots[i].u = i == 0 ? 0.0
+                            : knots[i - 1].u + hypot(xy[2 * i] - xy[2 * i - 2],
+                                                     xy[2 * i + 1] - xy[2 * i - 1]);
+        if (i > 0 && !(knots[i].u > knots[i - 1].u)) {
+            return FSA_E_ARG; /* duplicate consecutive vertex */
+        }
+    }
+    second_derivatives(knots, n);
+    /* Span coefficients from the second derivatives M: c = M_i / 2,
+     * d = (M_i+1 - M_i) / 6h, b = slope - h (2 M_i + M_i+1) / 6. */
+    for (i = 0; i < n - 1; ++i) {
+        double h = knots[i + 1].u - knots[i].u;
+        double mx0 = knots[i].x[2], mx1 = knots[i + 1].x[2];
+        double my0 = knots[i].y[2], my1 = knots[i + 1].y[2];
+        knots[i].x[1] = (knots[i + 1].x[0] - knots[i].x[0]) / h - h * (2.0 * mx0 + mx1) / 6.0;
+        knots[i].y[1] = (knots[i + 1].y[0] - knots[i].y[0]) / h - h * (2.0 * my0 + my1) / 6.0;
+        knots[i].x[2] = 0.5 * mx0;
+        knots[i].y[2] = 0.5 * my0;
+        knots[i].x[3] = (mx1 - mx0) / (6.0 * h);
+        knots[i].y[3] = (my1 - my0) / (6.0 * h);
+        knots[i].s0_m = s0;
+        knots[i].len_m = span_length(&knots[i], h);
+        s0 += knots[i].len_m;
+    }
+    knots[n - 1].s0_m = s0;
+    knots[n - 1].len_m = 0.0;
+    sp->knots = knots;
+    sp->capacity = capacity;
+    sp->n = n;
+    sp->length_m = s0;
+    return FSA_OK;
+}
+
+/* Span containing horizontal arc length s (binary search on s0_m). */
+static int find_span(const fsa_spline *sp, double s)
+{
+    int lo = 0, hi = sp->n - 2;
+    while (lo < hi) {
+        int mid = (lo + hi + 1) / 2;
+        if (sp->knots[mid].s0_m <= s) {
+            lo = mid;
+        } else {
+            hi = mid - 1;
+        }
+    }
+    return lo;
+}
+
+/* Local parameter du in span k with arc length `target` from its start:
+ * Newton on the Gauss-Legendre length, kept inside [0, h] by bisection. */
+static double invert_length(const fsa_spline_knot *k, double h, double target)
+{
+    double lo = 0.0, hi = h, du = k->len_m > 0.0 ? h * target / k->len_m : 0.0;
+    int it;
+    for (it = 0; it < 30; ++it) {
+        double f = span_length(k, du) - target, sp = span_speed(k, du), next;
+        if (fabs(f) < 1e-12 * (1.0 + h)) {
+            break;
+        }
+        if (f > 0.0) {
+            hi = du;
+        } else {
+            lo = du;
+        }
+        next = sp > 0.0 ? du - f / sp : 0.5 * (lo + hi);
+        du = (next > lo && next < hi) ? next : 0.5 * (lo + hi);
+    }
+    return du;
+}
+
+fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x, double *y, double *psi)
+{
+    const fsa_spline_knot *k;
+    double du, dx, dy;
+    int i;
+    if (sp == NULL || sp->n < 2 || !isfinite(s_h_m) || x == NULL || y == NULL || psi == NULL) {
+        return FSA_E_ARG;
+    }
+    s_h_m = s_h_m < 0.0 ? 0.0 : (s_h_m > sp->length_m ? sp->length_m : s_h_m);
+    i = find_span(sp, s_h_m);
+    k = &sp->knots[i];
+    du = invert_length(k, sp->knots[i + 1].u - k->u, s_h_m - k->s0_m);
+    *x = k->x[0] + du * (k->x[1] + du * (k->x[2] + du * k->x[3]));
+    *y = k->y[0] + du * (k->y[1] + du * (k->y[2] + du * k->y[3]));
+    dx = k->x[1] + du * (2.0 * k->x[2] + 3.0 * du * k->x[3]);
+    dy = k->y[1] + du * (2.0 * k->y[2] + 3.0 * du * k->y[3]);
+    *psi = atan2(dy, dx);
+    return FSA_OK;
+}
+
+fsa_status fsa_path_sample(const fsa_spline *sp, double step_m, fsa_path_point *pts,
+                           int capacity, int *n_out)
+{
+    int n, i;
+    if (sp == NULL || pts == NULL || n_out == NULL || !(step_m > 0.0) || !isfinite(step_m)) {
+        return FSA_E_ARG;
+    }
+    /* Samples at 0, step, 2 step, ... and the end point (unless the last
+     * regular sample already sits on it). */
+    n = (int)floor(sp->length_m / step_m + 1e-9) + 1;
+    if ((double)(n - 1) * step_m < sp->length_m - 1e-9 * (1.0 + sp->length_m)) {
+        n++;
+    }
+    *n_out = 0;
+    if (n > capacity) {
+        return FSA_E_CAPACITY;
+    }
+    for (i = 0; i < n; ++i) {
+        double s = i == n - 1 ? sp->length_m : (double)i * step_m;
+        fsa_status st = fsa_spline_eval(sp, s, &pts[i].x_m, &pts[i].y_m, &pts[i].psi_rad);
+        if (st != FSA_OK) {
+            return st;
+        }
+        pts[i].status = FSA_E_ARG;
+        pts[i].s_m = s;
+    }
+    *n_out = n;
+    return FSA_OK;
+}
+
+fsa_status fsa_path_solve_poses(const fsa_terrain *t, const fsa_vehicle *v, fsa_path_point *pts,
+                                int n, int *n_ok)
+{
+    int i, ok = 0;
+    if (t == NULL || v == NULL || pts == NULL || n < 0) {
+        return FSA_E_ARG;
+    }
+    for (i = 0; i < n; ++i) {
+        pts[i].status = fsa_pose_solve(t, v, pts[i].x_m, pts[i].y_m, pts[i].psi_rad, 1e-10,
+                                       &pts[i].pose);
+        ok += pts[i].status == FSA_OK;
+    }
+    if (n_ok != NULL) {
+        *n_ok = ok;
+    }
+    return FSA_OK;
+}
+
+/* ---- Finite differences on the non-uniform s grid --------------------- */
+
+/* First and second derivative weights at abscissa `at` of the quadratic
+ * through (s[0], s[1], s[2]) (Lagrange): exact for quadratics, O(h^2) for
+ * the first derivative at the centre, O(h) at the ends. */
+static void lagrange3(const double s[3], double at, double w1[3], double w2[3])
+{
+    int i;
+    for (i = 0; i < 3; ++i) {
+        int j = (i + 1) % 3, k = (i + 2) % 3;
+        double den = (s[i] - s[j]) * (s[i] - s[k]);
+        w1[i] = ((at - s[j]) + (at - s[k])) / den;
+        w2[i] = 2.0 / den;
+    }
+}
+
+static fsa_vec3 vee_skew(const fsa_mat3 *r, const fsa_mat3 *d)
+{
+    /* vee of the skew part of S = R^T D (MODEL.md eq. 5 / paper eq. 5). */
+    double s[3][3];
+    int i, j, k;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            s[i][j] = 0.0;
+            for (k = 0; k < 3; ++k) {
+                s[i][j] += r->m[k][i] * d->m[k][j];
+            }
+        }
+    }
+    return fsa_v3(0.5 * (s[2][1] - s[1][2]), 0.5 * (s[0][2] - s[2][0]), 0.5 * (s[1][0] - s[0][1]));
+}
+
+/* Derivatives at point `at` (one of idx[0..2]) from the 3-point stencil. */
+static void differentiate_at(fsa_path_point *pts, const int idx[3], int at)
+{
+    double s[3], w1[3], w2[3];
+    fsa_mat3 d1, d2;
+    fsa_vec3 t = fsa_v3(0, 0, 0), k = fsa_v3(0, 0, 0);
+    int i, r, c;
+    for (i = 0; i < 3; ++i) {
+        s[i] = pts[idx[i]].s_m;
+    }
+    lagrange3(s, pts[at].s_m, w1, w2);
+    for (r = 0; r < 3; ++r) {
+        for (c = 0; c < 3; ++c) {
+            d1.m[r][c] = d2.m[r][c] = 0.0;
+            for (i = 0; i < 3; ++i) {
+                d1.m[r][c] += w1[i] * pts[idx[i]].pose.R.m[r][c];
+                d2.m[r][c] += w2[i] * pts[idx[i]].pose.R.m[r][c];
+            }
+        }
+    }
+    for (i = 0; i < 3; ++i) {
+        t = fsa_v3_add(t, fsa_v3_scale(pts[idx[i]].pose.c, w1[i]));
+        k = fsa_v3_add(k, fsa_v3_scale(pts[idx[i]].pose.c, w2[i]));
+    }
+    pts[at].t = fsa_v3_unit(t);
+    pts[at].k = k;
+    /* S(W_s) = R^T R'; d/ds gives S(W_ss) = skew(R^T R'') because R'^T R'
+     * is symmetric: one stencil gives both rates. */
+    pts[at].w_s = vee_skew(&pts[at].pose.R, &d1);
+    pts[at].w_ss = vee_skew(&pts[at].pose.R, &d2);
+}
+
+/* A point keeps its pose when only its finite-difference stencil failed. */
+static int has_pose(fsa_status st)
+{
+    return st == FSA_OK || st == FSA_E_NO_NEIGHBOUR;
+}
+
+fsa_status fsa_path_differentiate(fsa_path_point *pts, int n)
+{
+    int i;
+    if (pts == NULL || n < 3) {
+        return FSA_E_ARG;
+    }
+    /* s: 3-D chord length of the CG polyline; across a point without a pose
+     * the horizontal step stands in (its derivatives are invalid anyway). */
+    pts[0].s_m = 0.0;
+    for (i = 1; i < n; ++i) {
+        int both = has_pose(pts[i].status) && has_pose(pts[i - 1].status);
+        double ds = both ? fsa_v3_norm(fsa_v3_sub(pts[i].pose.c, pts[i - 1].pose.c))
+                         : hypot(pts[i].x_m - pts[i - 1].x_m, pts[i].y_m - pts[i - 1].y_m);
+        pts[i].s_m = pts[i - 1].s_m + ds;
+    }
+    for (i = 0; i < n; ++i) {
+        /* Central stencil inside, one-sided at the ends. */
+        int base = i == 0 ? 0 : (i == n - 1 ? n - 3 : i - 1);
+        int idx[3];
+        idx[0] = base;
+        idx[1] = base + 1;
+        idx[2] = base + 2;
+        if (!has_pose(pts[i].status)) {
+            continue;
+        }
+        if (!has_pose(pts[idx[0]].status) || !has_pose(pts[idx[1]].status) ||
+            !has_pose(pts[idx[2]].status)) {
+            pts[i].status = FSA_E_NO_NEIGHBOUR;
+            continue;
+        }
+        pts[i].status = FSA_OK;
+        differentiate_at(pts, idx, i);
+    }
+    return FSA_OK;
+}

@@ -1,0 +1,63 @@
+/* Vehicle parameters (see fsa/vehicle.h, MODEL.md "Vehicle"). */
+#include "fsa/vehicle.h"
+
+#include <math.h>
+#include <stddef.h>
+
+fsa_vehicle fsa_vehicle_default(void)
+{
+    fsa_vehicle v;
+    v.mass_kg = 300.0;
+    v.wheelbase_m = 1.6;
+    v.track_m = 1.2;
+    v.cg_behind_front_m = 0.8;
+    v.cg_height_m = 0.6;
+    v.ixx_kgm2 = 50.0;
+    v.iyy_kgm2 = 80.0;
+    v.izz_kgm2 = 90.0;
+    v.mu_x = 0.8;
+    v.mu_y = 0.7;
+    v.v_max_mps = 10.0;
+    return v;
+}
+
+static int positive(double x) { return isfinite(x) && x > 0.0; }
+static int non_negative(double x) { return isfinite(x) && x >= 0.0; }
+
+fsa_status fsa_vehicle_validate(const fsa_vehicle *v)
+{
+    if (v == NULL) {
+        return FSA_E_ARG;
+    }
+    if (!positive(v->mass_kg)) {
+        return FSA_E_VEH_MASS;
+    }
+    if (!positive(v->wheelbase_m) || !positive(v->track_m) || !positive(v->cg_height_m)) {
+        return FSA_E_VEH_GEOMETRY;
+    }
+    if (!(isfinite(v->cg_behind_front_m) && v->cg_behind_front_m > 0.0 &&
+          v->cg_behind_front_m < v->wheelbase_m)) {
+        return FSA_E_VEH_CG;
+    }
+    if (!non_negative(v->ixx_kgm2) || !non_negative(v->iyy_kgm2) || !non_negative(v->izz_kgm2)) {
+        return FSA_E_VEH_INERTIA;
+    }
+    if (!non_negative(v->mu_x) || !non_negative(v->mu_y)) {
+        return FSA_E_VEH_FRICTION;
+    }
+    if (!positive(v->v_max_mps)) {
+        return FSA_E_VEH_SPEED;
+    }
+    return FSA_OK;
+}
+
+fsa_vec3 fsa_vehicle_contact_body(const fsa_vehicle *v, int w)
+{
+    double a = v->cg_behind_front_m, b = v->wheelbase_m - a;
+    double h = v->cg_height_m, half_t = 0.5 * v->track_m;
+    switch (w) {
+    case FSA_WHEEL_F: return fsa_v3(a, 0.0, -h);
+    case FSA_WHEEL_RL: return fsa_v3(-b, half_t, -h);
+    default: return fsa_v3(-b, -half_t, -h);
+    }
+}
