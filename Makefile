@@ -42,7 +42,7 @@ FILE_SRC = $(wildcard ports/file/*.c)
 FILE_OBJ = $(FILE_SRC:ports/file/%.c=$(B)/ports/file/%.o)
 FILE_LIB = $(B)/libfsa_file.a
 
-TOOLS    = $(B)/fsa-analyze
+TOOLS    = $(B)/fsa-analyze $(B)/fsa-scene
 TEST_C   = $(wildcard tests/test_*.c)
 TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
@@ -73,6 +73,9 @@ $(FILE_LIB): $(FILE_OBJ)
 
 $(B)/fsa-analyze: tools/fsa_analyze.c $(FILE_LIB) $(LIB) | $(B)/tools
 	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(FILE_LIB) $(LIB) $(LDFLAGS) -linih -lm -o $@
+
+$(B)/fsa-scene: tools/fsa_scene.c include/fsa/config.h | $(B)/tools
+	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LDFLAGS) -lm -o $@
 
 $(B)/tests/%: tests/%.c tests/support.h $(FILE_LIB) $(LIB) | $(B)/tests
 	$(CC) $(CPPFLAGS) -Itests $(CFLAGS) $< $(FILE_LIB) $(LIB) $(LDFLAGS) $(TEST_LIBS) -o $@

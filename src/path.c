@@ -242,36 +242,47 @@ static fsa_vec3 vee_skew(const fsa_mat3 *r, const fsa_mat3 *d)
     return fsa_v3(0.5 * (s[2][1] - s[1][2]), 0.5 * (s[0][2] - s[2][0]), 0.5 * (s[1][0] - s[0][1]));
 }
 
-/* Derivatives at point `at` (one of idx[0..2]) from the 3-point stencil. */
-static void differentiate_at(fsa_path_point *pts, const int idx[3], int at)
+fsa_status fsa_path_differentiate_at(const fsa_path_point *p0, const fsa_path_point *p1,
+                                     const fsa_path_point *p2, fsa_path_point *at)
 {
+    const fsa_path_point *st[3];
     double s[3], w1[3], w2[3];
     fsa_mat3 d1, d2;
     fsa_vec3 t = fsa_v3(0, 0, 0), k = fsa_v3(0, 0, 0);
     int i, r, c;
-    for (i = 0; i < 3; ++i) {
-        s[i] = pts[idx[i]].s_m;
+    if (p0 == NULL || p1 == NULL || p2 == NULL || at == NULL) {
+        return FSA_E_ARG;
     }
-    lagrange3(s, pts[at].s_m, w1, w2);
+    st[0] = p0;
+    st[1] = p1;
+    st[2] = p2;
+    for (i = 0; i < 3; ++i) {
+        s[i] = st[i]->s_m;
+    }
+    if (!(s[1] > s[0]) || !(s[2] > s[1])) {
+        return FSA_E_DEGENERATE;
+    }
+    lagrange3(s, at->s_m, w1, w2);
     for (r = 0; r < 3; ++r) {
         for (c = 0; c < 3; ++c) {
             d1.m[r][c] = d2.m[r][c] = 0.0;
             for (i = 0; i < 3; ++i) {
-                d1.m[r][c] += w1[i] * pts[idx[i]].pose.R.m[r][c];
-                d2.m[r][c] += w2[i] * pts[idx[i]].pose.R.m[r][c];
+                d1.m[r][c] += w1[i] * st[i]->pose.R.m[r][c];
+                d2.m[r][c] += w2[i] * st[i]->pose.R.m[r][c];
             }
         }
     }
     for (i = 0; i < 3; ++i) {
-        t = fsa_v3_add(t, fsa_v3_scale(pts[idx[i]].pose.c, w1[i]));
-        k = fsa_v3_add(k, fsa_v3_scale(pts[idx[i]].pose.c, w2[i]));
+        t = fsa_v3_add(t, fsa_v3_scale(st[i]->pose.c, w1[i]));
+        k = fsa_v3_add(k, fsa_v3_scale(st[i]->pose.c, w2[i]));
     }
-    pts[at].t = fsa_v3_unit(t);
-    pts[at].k = k;
+    at->t = fsa_v3_unit(t);
+    at->k = k;
     /* S(W_s) = R^T R'; d/ds gives S(W_ss) = skew(R^T R'') because R'^T R'
      * is symmetric: one stencil gives both rates. */
-    pts[at].w_s = vee_skew(&pts[at].pose.R, &d1);
-    pts[at].w_ss = vee_skew(&pts[at].pose.R, &d2);
+    at->w_s = vee_skew(&at->pose.R, &d1);
+    at->w_ss = vee_skew(&at->pose.R, &d2);
+    return FSA_OK;
 }
 
 /* A point keeps its pose when only its finite-difference stencil failed. */
@@ -310,8 +321,7 @@ fsa_status fsa_path_differentiate(fsa_path_point *pts, int n)
             pts[i].status = FSA_E_NO_NEIGHBOUR;
             continue;
         }
-        pts[i].status = FSA_OK;
-        differentiate_at(pts, idx, i);
+        pts[i].status = fsa_path_differentiate_at(&pts[idx[0]], &pts[idx[1]], &pts[idx[2]], &pts[i]);
     }
     return FSA_OK;
 }

@@ -220,3 +220,38 @@ double fsa_polygon_area(const fsa_polygon *p)
     }
     return 0.5 * s;
 }
+
+/* Area of the triangle a vertex cuts off with its neighbours. */
+static double ear_area(const fsa_polygon *p, int i)
+{
+    int a = (i + p->n - 1) % p->n, b = (i + 1) % p->n;
+    return 0.5 * fabs((p->u[i] - p->u[a]) * (p->x[b] - p->x[a]) -
+                      (p->u[b] - p->u[a]) * (p->x[i] - p->x[a]));
+}
+
+void fsa_polygon_reduce(fsa_polygon *p, int max_verts)
+{
+    if (p == NULL || max_verts < 3) {
+        return;
+    }
+    while (p->n > max_verts) {
+        int i, best = 0;
+        double best_a = ear_area(p, 0);
+        for (i = 1; i < p->n; ++i) {
+            double a = ear_area(p, i);
+            if (a < best_a) {
+                best_a = a;
+                best = i;
+            }
+        }
+        /* The new edge from the previous vertex to the next one is a
+         * chord, not any half-plane's edge. */
+        p->label[(best + p->n - 1) % p->n] = FSA_LABEL_BOX;
+        for (i = best; i < p->n - 1; ++i) {
+            p->u[i] = p->u[i + 1];
+            p->x[i] = p->x[i + 1];
+            p->label[i] = p->label[i + 1];
+        }
+        p->n--;
+    }
+}

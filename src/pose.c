@@ -22,10 +22,11 @@ fsa_status fsa_pose_on_plane(const fsa_vehicle *v, fsa_vec3 p0, fsa_vec3 n, doub
     if (!(n.z > MIN_NORMAL_Z)) {
         return FSA_E_DEGENERATE;
     }
-    /* e_x: the heading direction projected onto the contact plane, so that
-     * the horizontal tangent keeps the heading (paper eq. 10). */
+    /* e_x: in the contact plane and in the vertical plane of the heading,
+     * so that its horizontal projection points along psi (paper eq. 10). */
     heading = fsa_v3(cos(psi_rad), sin(psi_rad), 0.0);
-    ex = fsa_v3_unit(fsa_v3_sub(heading, fsa_v3_scale(n, fsa_v3_dot(heading, n))));
+    heading.z = -(heading.x * n.x + heading.y * n.y) / n.z;
+    ex = fsa_v3_unit(heading);
     ey = fsa_v3_cross(n, ex);
     out->R = fsa_m3_from_cols(ex, ey, n);
     /* CG at height h above the plane, straight above the ground track. */

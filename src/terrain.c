@@ -5,6 +5,31 @@
 #include <math.h>
 #include <stddef.h>
 
+/* ---- Cell encoding: float, or int16 millimetres (-DFSA_CELL_INT16) ---- */
+
+#ifdef FSA_CELL_INT16
+#define CELL_UNKNOWN INT16_MIN
+static double decode(const fsa_terrain *t, fsa_cell c)
+{
+    return c == CELL_UNKNOWN ? NAN : t->z_ref_m + (double)c * FSA_CELL_QUANTUM_M;
+}
+static fsa_cell encode(const fsa_terrain *t, double z)
+{
+    double q = (z - t->z_ref_m) / FSA_CELL_QUANTUM_M;
+    /* Out of range is unknown, never clipped to a wrong height. */
+    return (isfinite(q) && q > (double)INT16_MIN + 0.5 && q < (double)INT16_MAX + 0.5)
+               ? (fsa_cell)lround(q) : (fsa_cell)CELL_UNKNOWN;
+}
+#else
+#define CELL_UNKNOWN ((fsa_cell)NAN)
+static double decode(const fsa_terrain *t, fsa_cell c) { return t->z_ref_m + (double)c; }
+static fsa_cell encode(const fsa_terrain *t, double z)
+{
+    double d = z - t->z_ref_m;
+    return (isfinite(d) && fabs(d) < 3e38) ? (fsa_cell)d : CELL_UNKNOWN;
+}
+#endif
+
 fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
                             int32_t nx, int32_t ny, double cell_m,
                             double x0_m, double y0_m)
@@ -25,11 +50,17 @@ fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
     t->cell_m = cell_m;
     t->x0_m = x0_m;
     t->y0_m = y0_m;
+    t->z_ref_m = 0.0;
     t->ox = 0;
     t->oy = 0;
-    t->stamp_us = 0;
+    t->gx0 = 0;
+    t->gy0 = 0;
+    t->stamp_us = FSA_STAMP_NEVER;
+    t->stamps = NULL;
+    t->nbx = 0;
+    t->nby = 0;
     for (i = 0; i < nx * ny; ++i) {
-        t->cells[i] = (fsa_cell)NAN;
+        t->cells[i] = CELL_UNKNOWN;
     }
     return FSA_OK;
 }
@@ -47,12 +78,13 @@ static int32_t storage_index(const fsa_terrain *t, int32_t i, int32_t j)
     return si + t->nx * sj;
 }
 
-fsa_cell *fsa_terrain_cell(fsa_terrain *t, int32_t i, int32_t j)
+fsa_status fsa_terrain_set(fsa_terrain *t, int32_t i, int32_t j, double z_m)
 {
     if (t == NULL || i < 0 || j < 0 || i >= t->nx || j >= t->ny) {
-        return NULL;
+        return FSA_E_ARG;
     }
-    return &t->cells[storage_index(t, i, j)];
+    t->cells[storage_index(t, i, j)] = encode(t, z_m);
+    return FSA_OK;
 }
 
 double fsa_terrain_sample(const fsa_terrain *t, int32_t i, int32_t j)
@@ -60,7 +92,7 @@ double fsa_terrain_sample(const fsa_terrain *t, int32_t i, int32_t j)
     if (t == NULL || i < 0 || j < 0 || i >= t->nx || j >= t->ny) {
         return NAN;
     }
-    return (double)t->cells[storage_index(t, i, j)];
+    return decode(t, t->cells[storage_index(t, i, j)]);
 }
 
 /* Catmull-Rom weights w[0..3] for samples at -1, 0, 1, 2 and their
@@ -113,7 +145,7 @@ fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
     catmull_rom(fy, wy, dwy);
     for (b = 0; b < 4; ++b) {
         for (a = 0; a < 4; ++a) {
-            double s = (double)t->cells[storage_index(t, i0 - 1 + a, j0 - 1 + b)];
+            double s = decode(t, t->cells[storage_index(t, i0 - 1 + a, j0 - 1 + b)]);
             if (isnan(s)) {
                 return FSA_E_UNKNOWN_TERRAIN;
             }
@@ -142,4 +174,227 @@ fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y, fsa_vec3
         *n = fsa_v3_unit(fsa_v3(-gx, -gy, 1.0));
     }
     return st;
+}
+
+/* ---- Rolling: block stamps, recentering, tiles ------------------------ */
+
+/* Floor division and non-negative modulo for lattice indices. */
+static int32_t floor_div(int32_t a, int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+static int32_t pos_mod(int32_t a, int32_t b) { int32_t r = a % b; return r < 0 ? r + b : r; }
+
+static int64_t *stamp_slot(const fsa_terrain *t, int32_t bx, int32_t by)
+{
+    return &t->stamps[pos_mod(bx, t->nbx) + t->nbx * pos_mod(by, t->nby)];
+}
+
+fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, int64_t *stamps, int32_t capacity)
+{
+    int32_t i;
+    if (t == NULL || stamps == NULL) {
+        return FSA_E_ARG;
+    }
+    if (capacity < FSA_TERRAIN_STAMP_SLOTS(t->nx, t->ny)) {
+        return FSA_E_CAPACITY;
+    }
+    t->stamps = stamps;
+    t->nbx = (t->nx + FSA_STAMP_BLOCK - 1) / FSA_STAMP_BLOCK + 1;
+    t->nby = (t->ny + FSA_STAMP_BLOCK - 1) / FSA_STAMP_BLOCK + 1;
+    for (i = 0; i < t->nbx * t->nby; ++i) {
+        t->stamps[i] = FSA_STAMP_NEVER;
+    }
+    return FSA_OK;
+}
+
+/* Forget the stamps of lattice blocks [b_lo, b_hi] along one axis (all
+ * blocks of the other axis): they enter the map with no known cell. */
+static void forget_blocks(fsa_terrain *t, int axis, int32_t b_lo, int32_t b_hi)
+{
+    int32_t b, o, n_other = axis == 0 ? t->nby : t->nbx;
+    if (t->stamps == NULL) {
+        return;
+    }
+    for (b = b_lo; b <= b_hi && b - b_lo < (axis == 0 ? t->nbx : t->nby); ++b) {
+        for (o = 0; o < n_other; ++o) {
+            *(axis == 0 ? stamp_slot(t, b, o) : stamp_slot(t, o, b)) = FSA_STAMP_NEVER;
+        }
+    }
+}
+
+/* Shift the map by d whole cells along one axis (0 = x, 1 = y). */
+static void shift_axis(fsa_terrain *t, int axis, int32_t d)
+{
+    int32_t n = axis == 0 ? t->nx : t->ny, m = axis == 0 ? t->ny : t->nx;
+    int32_t g_old = axis == 0 ? t->gx0 : t->gy0, g_new = g_old + d, k, o, lo, hi;
+    int32_t ad = d < 0 ? -d : d;
+    if (ad > n) {
+        ad = n;
+    }
+    if (axis == 0) {
+        t->ox = pos_mod(t->ox + pos_mod(d, n), n);
+        t->x0_m += d * t->cell_m;
+        t->gx0 = g_new;
+    } else {
+        t->oy = pos_mod(t->oy + pos_mod(d, n), n);
+        t->y0_m += d * t->cell_m;
+        t->gy0 = g_new;
+    }
+    /* Logical cells [lo, hi] along the axis are new. */
+    lo = d > 0 ? n - ad : 0;
+    hi = d > 0 ? n - 1 : ad - 1;
+    for (k = lo; k <= hi; ++k) {
+        for (o = 0; o < m; ++o) {
+            int32_t i = axis == 0 ? k : o, j = axis == 0 ? o : k;
+            t->cells[storage_index(t, i, j)] = CELL_UNKNOWN;
+        }
+    }
+    /* Blocks holding only new cells may alias slots of blocks that left. */
+    {
+        int32_t b_lo = floor_div(g_new + lo, FSA_STAMP_BLOCK), b_hi = floor_div(g_new + hi, FSA_STAMP_BLOCK);
+        int32_t old_lo = floor_div(g_old, FSA_STAMP_BLOCK), old_hi = floor_div(g_old + n - 1, FSA_STAMP_BLOCK);
+        if (b_lo <= old_hi && b_lo >= old_lo) {
+            b_lo = old_hi + 1; /* the block shared with the old map keeps its age */
+        }
+        if (b_hi >= old_lo && b_hi <= old_hi) {
+            b_hi = old_lo - 1;
+        }
+        forget_blocks(t, axis, b_lo, b_hi);
+    }
+}
+
+fsa_status fsa_terrain_recenter(fsa_terrain *t, double x_m, double y_m)
+{
+    double cx, cy;
+    int32_t dx, dy;
+    if (t == NULL || !isfinite(x_m) || !isfinite(y_m)) {
+        return FSA_E_ARG;
+    }
+    cx = t->x0_m + 0.5 * (t->nx - 1) * t->cell_m;
+    cy = t->y0_m + 0.5 * (t->ny - 1) * t->cell_m;
+    if (fabs(x_m - cx) > 1e9 * t->cell_m || fabs(y_m - cy) > 1e9 * t->cell_m) {
+        return FSA_E_ARG; /* would overflow the lattice index */
+    }
+    dx = (int32_t)lround((x_m - cx) / t->cell_m);
+    dy = (int32_t)lround((y_m - cy) / t->cell_m);
+    if (dx != 0) {
+        shift_axis(t, 0, dx);
+    }
+    if (dy != 0) {
+        shift_axis(t, 1, dy);
+    }
+    return FSA_OK;
+}
+
+/* Lattice offset of a tile origin from the map's logical (0,0), or 0 if
+ * the tile is not on the lattice. */
+static int tile_offset(const fsa_terrain *t, const fsa_tile *tile, int32_t *di, int32_t *dj)
+{
+    double fi = (tile->x0_m - t->x0_m) / t->cell_m, fj = (tile->y0_m - t->y0_m) / t->cell_m;
+    if (!isfinite(fi) || !isfinite(fj) || fabs(fi) > 1e9 || fabs(fj) > 1e9 ||
+        fabs(fi - floor(fi + 0.5)) > 1e-6 || fabs(fj - floor(fj + 0.5)) > 1e-6) {
+        return 0;
+    }
+    *di = (int32_t)floor(fi + 0.5);
+    *dj = (int32_t)floor(fj + 0.5);
+    return 1;
+}
+
+/* 1 if the tile has a finite height for every logical cell in the range. */
+static int tile_covers(const fsa_tile *tile, int32_t di, int32_t dj, int32_t i_lo, int32_t i_hi,
+                       int32_t j_lo, int32_t j_hi)
+{
+    int32_t i, j;
+    if (i_lo < di || j_lo < dj || i_hi >= di + tile->nx || j_hi >= dj + tile->ny) {
+        return 0;
+    }
+    for (j = j_lo; j <= j_hi; ++j) {
+        for (i = i_lo; i <= i_hi; ++i) {
+            if (!isfinite(tile->h[(i - di) + tile->nx * (j - dj)])) {
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
+/* Renew the stamps of blocks the tile covers entirely within the map. */
+static void renew_stamps(fsa_terrain *t, const fsa_tile *tile, int32_t di, int32_t dj)
+{
+    int32_t bx, by, B = FSA_STAMP_BLOCK;
+    int32_t i0 = di < 0 ? 0 : di, j0 = dj < 0 ? 0 : dj;
+    int32_t i1 = di + tile->nx - 1 >= t->nx ? t->nx - 1 : di + tile->nx - 1;
+    int32_t j1 = dj + tile->ny - 1 >= t->ny ? t->ny - 1 : dj + tile->ny - 1;
+    if (t->stamps == NULL || i0 > i1 || j0 > j1) {
+        return;
+    }
+    for (by = floor_div(t->gy0 + j0, B); by <= floor_div(t->gy0 + j1, B); ++by) {
+        for (bx = floor_div(t->gx0 + i0, B); bx <= floor_div(t->gx0 + i1, B); ++bx) {
+            /* The block's in-map cells, logical. */
+            int32_t bi_lo = bx * B - t->gx0, bi_hi = bi_lo + B - 1;
+            int32_t bj_lo = by * B - t->gy0, bj_hi = bj_lo + B - 1;
+            int64_t *slot = stamp_slot(t, bx, by);
+            bi_lo = bi_lo < 0 ? 0 : bi_lo;
+            bj_lo = bj_lo < 0 ? 0 : bj_lo;
+            bi_hi = bi_hi >= t->nx ? t->nx - 1 : bi_hi;
+            bj_hi = bj_hi >= t->ny ? t->ny - 1 : bj_hi;
+            if (tile_covers(tile, di, dj, bi_lo, bi_hi, bj_lo, bj_hi) && tile->stamp_us > *slot) {
+                *slot = tile->stamp_us;
+            }
+        }
+    }
+}
+
+fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *written)
+{
+    int32_t di, dj, i, j, n = 0;
+    if (written != NULL) {
+        *written = 0;
+    }
+    if (t == NULL || tile == NULL || tile->h == NULL || tile->nx < 1 || tile->ny < 1 ||
+        tile->nx > FSA_TERRAIN_MAX_DIM || tile->ny > FSA_TERRAIN_MAX_DIM ||
+        !(fabs(tile->cell_m - t->cell_m) <= 1e-9 * t->cell_m) || !tile_offset(t, tile, &di, &dj)) {
+        return FSA_E_ARG;
+    }
+    for (j = dj < 0 ? -dj : 0; j < tile->ny && dj + j < t->ny; ++j) {
+        for (i = di < 0 ? -di : 0; i < tile->nx && di + i < t->nx; ++i) {
+            float h = tile->h[i + tile->nx * j];
+            if (isfinite(h)) {
+                t->cells[storage_index(t, di + i, dj + j)] = encode(t, (double)h);
+                n++;
+            }
+        }
+    }
+    renew_stamps(t, tile, di, dj);
+    if (n > 0 && tile->stamp_us > t->stamp_us) {
+        t->stamp_us = tile->stamp_us;
+    }
+    if (written != NULL) {
+        *written = n;
+    }
+    return FSA_OK;
+}
+
+fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int64_t *stamp_us)
+{
+    int32_t i0, j0, bx, by;
+    double fx, fy;
+    int64_t oldest = INT64_MAX;
+    if (t == NULL || stamp_us == NULL || !isfinite(x_m) || !isfinite(y_m)) {
+        return FSA_E_ARG;
+    }
+    if (!locate((x_m - t->x0_m) / t->cell_m, t->nx, &i0, &fx) ||
+        !locate((y_m - t->y0_m) / t->cell_m, t->ny, &j0, &fy)) {
+        return FSA_E_UNKNOWN_TERRAIN;
+    }
+    if (t->stamps == NULL) {
+        *stamp_us = t->stamp_us;
+        return FSA_OK;
+    }
+    for (by = floor_div(t->gy0 + j0 - 1, FSA_STAMP_BLOCK); by <= floor_div(t->gy0 + j0 + 2, FSA_STAMP_BLOCK); ++by) {
+        for (bx = floor_div(t->gx0 + i0 - 1, FSA_STAMP_BLOCK); bx <= floor_div(t->gx0 + i0 + 2, FSA_STAMP_BLOCK); ++bx) {
+            int64_t s = *stamp_slot(t, bx, by);
+            oldest = s < oldest ? s : oldest;
+        }
+    }
+    *stamp_us = oldest;
+    return FSA_OK;
 }

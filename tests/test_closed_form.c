@@ -212,7 +212,7 @@ static void fill_terrain(fsa_terrain *t, double x0, double y0, double x1, double
     assert_int_equal(fsa_terrain_init(t, g_cells, MAX_CELLS, nx, ny, CELL, x0, y0), FSA_OK);
     for (j = 0; j < ny; ++j) {
         for (i = 0; i < nx; ++i) {
-            *fsa_terrain_cell(t, i, j) = (fsa_cell)f(x0 + i * CELL, y0 + j * CELL, p);
+            fsa_terrain_set(t, i, j, f(x0 + i * CELL, y0 + j * CELL, p));
         }
     }
 }

@@ -15,6 +15,16 @@
 #define FSA_TERRAIN_MAX_DIM 8192
 #endif
 
+/** Side, in cells, of the square blocks whose age the terrain tracks. */
+#ifndef FSA_STAMP_BLOCK
+#define FSA_STAMP_BLOCK 8
+#endif
+
+/** Height quantum of the int16 cell build (-DFSA_CELL_INT16), m. */
+#ifndef FSA_CELL_QUANTUM_M
+#define FSA_CELL_QUANTUM_M 0.001
+#endif
+
 /** Vertices of the largest convex polygon the core builds. The per-point FSA
  *  is cut from a 4-sided box by at most 4 + 4 + 16 half-planes (MODEL.md
  *  "From forces to half-planes"), so 32 is never reached. */

@@ -77,6 +77,15 @@ fsa_status fsa_path_sample(const fsa_spline *sp, double step_m,
 fsa_status fsa_path_solve_poses(const fsa_terrain *t, const fsa_vehicle *v,
                                 fsa_path_point *pts, int n, int *n_ok);
 
+/**
+ * Derivatives of point `at` (which must be p0, p1 or p2, with its s_m
+ * set) from the three-point stencil p0, p1, p2 of increasing s_m: the
+ * building block of fsa_path_differentiate, for callers that stream points.
+ * @return FSA_E_DEGENERATE if the s_m are not strictly increasing.
+ */
+fsa_status fsa_path_differentiate_at(const fsa_path_point *p0, const fsa_path_point *p1,
+                                     const fsa_path_point *p2, fsa_path_point *at);
+
 /** Arc length and derivatives (see file comment). n >= 3. */
 fsa_status fsa_path_differentiate(fsa_path_point *pts, int n);
 

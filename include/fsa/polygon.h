@@ -67,6 +67,13 @@ int fsa_polygon_x_range_at(const fsa_polygon *p, double u0, double eps,
 /** 1 if (u, x) is inside p or within eps of its boundary. */
 int fsa_polygon_contains(const fsa_polygon *p, double u, double x, double eps);
 
+/**
+ * Reduce p to at most max_verts (>= 3) vertices by repeatedly dropping the
+ * vertex whose removal loses the least area: the result is a convex subset
+ * of p (an inner, hence conservative, approximation). O(n^2).
+ */
+void fsa_polygon_reduce(fsa_polygon *p, int max_verts);
+
 /** Signed area (> 0 for counter-clockwise), (m/s^2)(m^2/s^2). */
 double fsa_polygon_area(const fsa_polygon *p);
 

@@ -29,7 +29,16 @@
 #include "fsa/status.h"
 #include "fsa/vecmath.h"
 
-typedef float fsa_cell;  /**< one height sample, metres; NaN = unknown */
+#ifdef FSA_CELL_INT16
+/** One height sample: int16 in FSA_CELL_QUANTUM_M steps above z_ref_m;
+ *  INT16_MIN = unknown. Heights out of range are stored as unknown. */
+typedef int16_t fsa_cell;
+#else
+typedef float fsa_cell;  /**< one height sample, m above z_ref_m; NaN = unknown */
+#endif
+
+/** Stamp of terrain never written (older than anything). */
+#define FSA_STAMP_NEVER INT64_MIN
 
 typedef struct fsa_terrain {
     fsa_cell *cells;   /**< caller-owned storage, capacity >= nx*ny */
@@ -37,9 +46,22 @@ typedef struct fsa_terrain {
     int32_t nx, ny;    /**< columns (x) and rows (y), 4..FSA_TERRAIN_MAX_DIM */
     double cell_m;     /**< grid spacing, m, > 0 */
     double x0_m, y0_m; /**< world position of logical cell (0,0) centre, m */
+    double z_ref_m;    /**< heights are stored relative to this, m (0 at init) */
     int32_t ox, oy;    /**< circular storage offset of logical (0,0) */
+    int32_t gx0, gy0;  /**< lattice index of logical (0,0) (0 at init) */
     int64_t stamp_us;  /**< time of the newest terrain data, us (caller's clock) */
+    int64_t *stamps;   /**< optional per-block ages (fsa_terrain_attach_stamps) */
+    int32_t nbx, nby;  /**< stamp blocks per axis (circular, lattice-aligned) */
 } fsa_terrain;
+
+/** A tile: a rectangular patch of heights on the terrain's lattice. */
+typedef struct fsa_tile {
+    int32_t nx, ny;        /**< columns, rows (>= 1) */
+    double cell_m;         /**< must equal the terrain's (relative 1e-9) */
+    double x0_m, y0_m;     /**< centre of tile cell (0,0), on the lattice (1e-6 cell) */
+    int64_t stamp_us;      /**< when it was measured, us */
+    const float *h;        /**< heights, m, h[i + nx*j], j northward; NaN = not measured */
+} fsa_tile;
 
 /**
  * Set up a terrain of nx x ny cells over caller storage, every cell unknown.
@@ -51,8 +73,10 @@ fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
                             int32_t nx, int32_t ny, double cell_m,
                             double x0_m, double y0_m);
 
-/** Pointer to the storage of logical cell (i, j), or NULL if out of range. */
-fsa_cell *fsa_terrain_cell(fsa_terrain *t, int32_t i, int32_t j);
+/** Set logical cell (i, j) to height z_m (NaN = unknown). A height the
+ *  cell type cannot hold (int16 build) is stored as unknown.
+ *  @return FSA_E_ARG if (i, j) is out of range. O(1). */
+fsa_status fsa_terrain_set(fsa_terrain *t, int32_t i, int32_t j, double z_m);
 /** Height of logical cell (i, j), NaN if out of range or unknown. */
 double fsa_terrain_sample(const fsa_terrain *t, int32_t i, int32_t j);
 
@@ -69,5 +93,46 @@ fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
  *  fsa_terrain_height. */
 fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y,
                               fsa_vec3 *n);
+
+/**
+ * Track terrain age per block of FSA_STAMP_BLOCK x FSA_STAMP_BLOCK cells,
+ * aligned to the lattice, in caller storage of at least
+ * (ceil(nx/B)+1) * (ceil(ny/B)+1) entries (FSA_TERRAIN_STAMP_SLOTS). A
+ * block's stamp never exceeds the age of any known cell in it: a tile
+ * renews it only if it covers every in-map cell of the block with a finite
+ * height. All blocks start at FSA_STAMP_NEVER.
+ * @return FSA_E_CAPACITY if the buffer is too small.
+ */
+fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, int64_t *stamps, int32_t capacity);
+
+/** Stamp slots needed for an nx x ny terrain. */
+#define FSA_TERRAIN_STAMP_SLOTS(nx, ny)                                             \
+    ((((nx) + FSA_STAMP_BLOCK - 1) / FSA_STAMP_BLOCK + 1) *                          \
+     (((ny) + FSA_STAMP_BLOCK - 1) / FSA_STAMP_BLOCK + 1))
+
+/**
+ * Roll the map so that world (x_m, y_m) is as near its centre as whole
+ * cells allow. Cells are not moved: the circular offset changes, and the
+ * cells newly exposed become unknown (their blocks' stamps FSA_STAMP_NEVER).
+ * @return FSA_E_ARG for non-finite input. O(cells exposed).
+ */
+fsa_status fsa_terrain_recenter(fsa_terrain *t, double x_m, double y_m);
+
+/**
+ * Write a tile's overlap with the map; cells outside the map are dropped;
+ * NaN tile values leave the map cell as it was. Updates stamp_us and the
+ * block stamps (see fsa_terrain_attach_stamps).
+ * @param written  cells written (may be NULL)
+ * @return FSA_E_ARG for a null or malformed tile, a different cell size or
+ *         an origin off the lattice. O(tile cells).
+ */
+fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *written);
+
+/**
+ * Oldest stamp of the terrain a height query at (x, y) reads (its 4x4
+ * stencil's blocks); the map's stamp_us when no block stamps are attached.
+ * @return FSA_E_UNKNOWN_TERRAIN off the map. O(1).
+ */
+fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int64_t *stamp_us);
 
 #endif /* FSA_TERRAIN_H */

@@ -1,0 +1,153 @@
+/**
+ * @file governor.h
+ * @brief The onboard speed governor: from the vehicle state and a rolling
+ *        local heightmap, the FSA over a look-ahead window and a speed cap
+ *        the vehicle can always honour (MODEL.md "The governor").
+ *
+ * One caller-owned struct holds everything (map cells, block ages, plan,
+ * window); no heap, no globals. Per control cycle:
+ *   fsa_governor_ingest()  for each new terrain tile,
+ *   fsa_governor_set_plan() when a planned path arrives (optional),
+ *   fsa_governor_update()  with the newest vehicle state -> the cap.
+ * The update recentres the map on the vehicle, builds the window (plan or
+ * current arc), solves the pose and the FSA at each point, ends the window
+ * at the first point whose terrain is unknown or stale or whose FSA is
+ * empty, runs the controllable-set backward pass (terminal sd^2 x_end at
+ * the horizon, 0 wherever the window ends early), and reports the cap, the
+ * accelerations allowed now and the binding constraint.
+ *
+ * Safety rule: whatever the governor cannot vouch for -- a stale or
+ * invalid vehicle state, unknown terrain under the vehicle, an empty FSA
+ * where it stands -- gives cap 0 with FSA_GOV_F_STOP and a reason. No
+ * output field is ever NaN.
+ *
+ * Cost: O(points) pose solves and FSA evaluations per update (fsa-bench
+ * prints the figures). sizeof(fsa_governor) is set by FSA_GOV_MAP_DIM and
+ * FSA_WINDOW_MAX_POINTS (fsa-bench prints it).
+ */
+#ifndef FSA_GOVERNOR_H
+#define FSA_GOVERNOR_H
+
+#include <stdint.h>
+#include "fsa/fsa.h"
+#include "fsa/reach.h"
+#include "fsa/terrain.h"
+#include "fsa/window.h"
+
+/** Largest map side, cells (storage inside fsa_governor). */
+#ifndef FSA_GOV_MAP_DIM
+#define FSA_GOV_MAP_DIM 256
+#endif
+/** Most vertices of a planned path. */
+#ifndef FSA_GOV_PLAN_MAX_VERTICES
+#define FSA_GOV_PLAN_MAX_VERTICES 64
+#endif
+/** Vertices kept of each window point's FSA (inner approximation beyond). */
+#ifndef FSA_GOV_POLY_VERTS
+#define FSA_GOV_POLY_VERTS 16
+#endif
+
+/** Why the cap is what it is. */
+typedef enum fsa_reason {
+    FSA_REASON_NONE = 0,        /**< nothing binds below v_max */
+    FSA_REASON_DSM = 1,         /**< a point's FSA ahead (binding_plane says which plane) */
+    FSA_REASON_HORIZON = 2,     /**< stopping (or x_end) by the end of the window */
+    FSA_REASON_PLAN_END = 3,    /**< stopping by the end of the planned path */
+    FSA_REASON_UNKNOWN_TERRAIN = 4, /**< unknown terrain ahead (or under the vehicle) */
+    FSA_REASON_STALE_TERRAIN = 5,   /**< terrain older than its limit */
+    FSA_REASON_EMPTY_FSA = 6,   /**< a point where the vehicle cannot even stand */
+    FSA_REASON_IMPASSABLE = 7,  /**< a point no speed profile can pass */
+    FSA_REASON_STALE_POSE = 8,  /**< vehicle state older than its limit, or from the future */
+    FSA_REASON_INVALID_POSE = 9,/**< vehicle state not finite */
+    FSA_REASON_POSE_SOLVE = 10  /**< the pose on terrain did not converge or degenerated */
+} fsa_reason;
+
+/** Status flags of an update (bit mask). */
+enum {
+    FSA_GOV_F_STOP = 1u << 0,      /**< cap forced to 0: cannot vouch */
+    FSA_GOV_F_OVERSPEED = 1u << 1, /**< current speed above the cap: brake */
+    FSA_GOV_F_TRUNCATED = 1u << 2, /**< window ended before the horizon */
+    FSA_GOV_F_UNKNOWN_AHEAD = 1u << 3,
+    FSA_GOV_F_STALE_TERRAIN = 1u << 4,
+    FSA_GOV_F_EMPTY_AHEAD = 1u << 5,
+    FSA_GOV_F_STALE_POSE = 1u << 6,
+    FSA_GOV_F_PLAN = 1u << 7,      /**< a planned path was followed */
+    FSA_GOV_F_REDUCED = 1u << 8    /**< some FSA was reduced to FSA_GOV_POLY_VERTS */
+};
+
+typedef struct fsa_governor_config {
+    fsa_vehicle vehicle;
+    fsa_options options;
+    double step_m;            /**< window spacing (horizontal), m; default 0.25 */
+    double horizon_m;         /**< look-ahead, m; default 30 */
+    int32_t max_points;       /**< <= FSA_WINDOW_MAX_POINTS; default 256 */
+    double x_end_m2ps2;       /**< sd^2 allowed at the horizon; default 0 */
+    int64_t pose_max_age_us;  /**< default 200 000 */
+    int64_t terrain_max_age_us; /**< default 2 000 000 */
+    int32_t map_nx, map_ny;   /**< <= FSA_GOV_MAP_DIM; default 256 x 256 */
+    double cell_m;            /**< map resolution, m; default 0.2 */
+} fsa_governor_config;
+
+/** What the governor keeps per window point. */
+typedef struct fsa_window_point {
+    double s_m;               /**< 3-D arc length from the vehicle, m */
+    float x_m, y_m;           /**< ground track, m */
+    float dsm_mps;            /**< DSM of the point's FSA, m/s */
+    int8_t n;                 /**< vertices of the kept FSA */
+    int8_t dsm_plane;         /**< plane limiting the DSM, or FSA_LIMIT_NONE */
+    float u[FSA_GOV_POLY_VERTS], x[FSA_GOV_POLY_VERTS]; /**< the FSA, (sdd, sd^2) */
+} fsa_window_point;
+
+typedef struct fsa_governor_output {
+    double cap_mps;           /**< speed cap now, m/s, in [0, v_max] */
+    double sdd_min_mps2, sdd_max_mps2; /**< accelerations allowed now */
+    double binding_s_m;       /**< distance to the binding constraint, m */
+    int binding_plane;        /**< FSA_PLANE_* or FSA_LIMIT_NONE */
+    fsa_reason reason;
+    uint32_t flags;           /**< FSA_GOV_F_* */
+    int32_t n_points;         /**< window points in the profile */
+    double window_end_s_m;    /**< where the window ends, m */
+} fsa_governor_output;
+
+typedef struct fsa_governor {
+    fsa_governor_config cfg;
+    fsa_terrain map;
+    fsa_cell cells[FSA_GOV_MAP_DIM * FSA_GOV_MAP_DIM];
+    int64_t stamps[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)];
+    fsa_spline plan;
+    fsa_spline_knot knots[FSA_GOV_PLAN_MAX_VERTICES];
+    int has_plan;
+    int32_t n;                /**< points of the last window */
+    fsa_window_point win[FSA_WINDOW_MAX_POINTS];
+    fsa_interval K[FSA_WINDOW_MAX_POINTS]; /**< controllable sets, sd^2 */
+} fsa_governor;
+
+/** Defaults (above) with the MODEL.md default vehicle. */
+fsa_governor_config fsa_governor_config_default(void);
+
+/**
+ * Validate cfg and set up g (map centred on (x0_m, y0_m), all unknown).
+ * @return FSA_E_ARG / FSA_E_VEH_* / FSA_E_CAPACITY for a bad config. O(map).
+ */
+fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, double x0_m,
+                             double y0_m);
+
+/** Ingest a terrain tile (see fsa_terrain_ingest). */
+fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *written);
+
+/** Set the planned path (n >= 2 vertices, <= FSA_GOV_PLAN_MAX_VERTICES), or
+ *  clear it with n = 0. On error the previous plan is cleared. */
+fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n);
+
+/**
+ * One control cycle at time now_us. Always fills out (cap 0 + reason on
+ * any problem); returns FSA_OK unless an argument is NULL (FSA_E_ARG).
+ */
+fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int64_t now_us,
+                               fsa_governor_output *out);
+
+/** Cap profile: sqrt(K_k.hi) at window point k of the last update, m/s
+ *  (0 outside the window). */
+double fsa_governor_profile_cap(const fsa_governor *g, int k);
+
+#endif /* FSA_GOVERNOR_H */

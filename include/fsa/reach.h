@@ -1,0 +1,63 @@
+/**
+ * @file reach.h
+ * @brief Controllable sets along a look-ahead window: the backward pass of
+ *        MODEL.md "The governor" (TOPP-RA style, Pham & Pham 2018).
+ *
+ * Grid s_0 < s_1 < ... < s_{N-1}, FSA polygons Omega_k in (u, x) =
+ * (sdd, sd^2), segment dynamics x_{k+1} = x_k + 2 (s_{k+1} - s_k) u_k.
+ *   K_{N-1} = [0, x_end] cut by the x-extent of Omega_{N-1};
+ *   K_k     = x-extent of { (u, x) in Omega_k : x + 2 D_k u in K_{k+1} },
+ * one polygon clip by the band between two parallel lines per point: no
+ * LP. Each K_k is an interval [lo, hi] of sd^2 (m^2/s^2).
+ * Cost: O(N * vertices). Stack < 2 KiB.
+ */
+#ifndef FSA_REACH_H
+#define FSA_REACH_H
+
+#include "fsa/polygon.h"
+
+/** One interval of sd^2; empty when lo > hi. */
+typedef struct fsa_interval {
+    double lo, hi;
+} fsa_interval;
+
+/** The window as the pass sees it: callbacks into the caller's storage. */
+typedef struct fsa_reach_input {
+    const void *ctx;
+    /** FSA polygon Omega_k of point k. */
+    void (*polygon)(const void *ctx, int k, fsa_polygon *out);
+    /** Arc length s_k of point k, m (strictly increasing in k). */
+    double (*s)(const void *ctx, int k);
+} fsa_reach_input;
+
+/**
+ * Backward pass over points 0..n-1 and terminal sd^2 bound x_end (>= 0).
+ * Writes K[0..n-1].
+ * @param first_empty  the largest k whose K_k came out empty (the pass
+ *        stops there: K is then valid only above it), or -1 if none.
+ * @return FSA_E_ARG for bad input (including s not increasing).
+ */
+fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,
+                              int *first_empty);
+
+/**
+ * Controllable sets where every point's window runs to the next impassable
+ * point: the backward pass, restarted with x_end = 0 just before each point
+ * whose K comes out empty (MODEL.md: "point k is impassable ... end the
+ * window at k-1"). Impassable points get an empty K (lo > hi).
+ * *n_kept (may be NULL): points before the first impassable one, i.e. the
+ * window the vehicle at point 0 sees.
+ * Cost: O(n * vertices) per restart; restarts <= number of impassable points.
+ */
+fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,
+                             int *n_kept);
+
+/**
+ * The sdd range at point k for current sd^2 x0 that keeps x_{k+1} inside
+ * K_next: { u : (u, x0) in Omega_k, x0 + 2 ds u in K_next }.
+ * @return 1 and [*u_lo, *u_hi] if non-empty, else 0.
+ */
+int fsa_reach_accel_range(const fsa_polygon *omega, double x0, double ds, fsa_interval k_next,
+                          double *u_lo, double *u_hi);
+
+#endif /* FSA_REACH_H */

@@ -1,0 +1,66 @@
+/**
+ * @file window.h
+ * @brief The look-ahead window's ground track: points at a fixed step ahead
+ *        of the vehicle, along a planned path or the current arc.
+ *
+ * With a planned path (a spline, see path.h) the window starts at the
+ * path point nearest the vehicle and follows the spline; it ends at the
+ * horizon or the path's end, whichever comes first. Without one it
+ * extrapolates the current arc: curvature = yaw rate / speed, clamped to
+ * |curvature| <= FSA_WINDOW_MAX_CURVATURE, and straight when the speed is
+ * below FSA_WINDOW_MIN_ARC_SPEED (yaw rate / speed means nothing there).
+ * Cost: O(points) (+ O(spline spans) for the nearest-point search).
+ */
+#ifndef FSA_WINDOW_H
+#define FSA_WINDOW_H
+
+#include <stdint.h>
+#include "fsa/path.h"
+
+/** Most window points (compile-time bound of every window buffer). */
+#ifndef FSA_WINDOW_MAX_POINTS
+#define FSA_WINDOW_MAX_POINTS 1024
+#endif
+/** Tightest arc followed without a plan, 1/m (a 2 m radius). */
+#define FSA_WINDOW_MAX_CURVATURE 0.5
+/** Below this speed (m/s) the arc is taken straight. */
+#define FSA_WINDOW_MIN_ARC_SPEED 0.5
+
+/** The vehicle's state as the governor sees it (world frame, SI). */
+typedef struct fsa_vehicle_state {
+    int64_t stamp_us;     /**< time of the measurement, us */
+    double x_m, y_m;      /**< CG ground track, m */
+    double psi_rad;       /**< heading, rad (x axis = 0, counter-clockwise) */
+    double speed_mps;     /**< path speed, m/s, >= 0 */
+    double yaw_rate_rps;  /**< rad/s, counter-clockwise positive */
+} fsa_vehicle_state;
+
+/** Where window point k lies: set up once per update, then queried per k
+ *  (streamed, so no per-point buffer is needed). */
+typedef struct fsa_track {
+    const fsa_spline *plan; /**< NULL: follow the arc */
+    double s0_m;            /**< plan: arc length of the start point */
+    double x0_m, y0_m, psi0_rad, curvature; /**< arc: start and curvature, 1/m */
+    double step_m;          /**< horizontal spacing, m */
+    int n;                  /**< points in the window */
+} fsa_track;
+
+/**
+ * Set up the track from the vehicle state: n = floor(horizon/step) + 1
+ * points (fewer if the plan ends first, then the last is the plan's end),
+ * at most max_points (<= FSA_WINDOW_MAX_POINTS). plan may be NULL.
+ * @return FSA_E_ARG for non-finite state, step or horizon <= 0,
+ *         max_points < 2.
+ */
+fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_spline *plan,
+                          double step_m, double horizon_m, int max_points);
+
+/** Ground track and heading of point k (0 <= k < n) and its horizontal
+ *  distance from the start, m. */
+fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m, double *psi_rad,
+                           double *dist_m);
+
+/** Horizontal arc length of the plan point nearest (x, y), m. O(spans). */
+double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m);
+
+#endif /* FSA_WINDOW_H */

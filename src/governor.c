@@ -1,0 +1,402 @@
+/* The onboard speed governor (see fsa/governor.h; MODEL.md "The
+ * governor"). */
+#include "fsa/governor.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+/* Pose solve tolerance, m: far below the map's own accuracy. */
+#define POSE_TOL_M 1e-7
+/* A state stamped later than now by more than this is from the future. */
+#define FUTURE_TOL_US 50000
+
+fsa_governor_config fsa_governor_config_default(void)
+{
+    fsa_governor_config c;
+    c.vehicle = fsa_vehicle_default();
+    c.options = fsa_options_default();
+    c.step_m = 0.25;
+    c.horizon_m = 30.0;
+    c.max_points = 256;
+    c.x_end_m2ps2 = 0.0;
+    c.pose_max_age_us = 200000;
+    c.terrain_max_age_us = 2000000;
+    c.map_nx = 256;
+    c.map_ny = 256;
+    c.cell_m = 0.2;
+    return c;
+}
+
+static fsa_status check_config(const fsa_governor_config *c)
+{
+    fsa_status st = fsa_vehicle_validate(&c->vehicle);
+    if (st != FSA_OK) {
+        return st;
+    }
+    if (!(c->step_m > 0.0) || !isfinite(c->step_m) || !(c->horizon_m >= 2.0 * c->step_m) ||
+        !isfinite(c->horizon_m) || c->max_points < 3 || c->max_points > FSA_WINDOW_MAX_POINTS ||
+        !(c->x_end_m2ps2 >= 0.0) || !isfinite(c->x_end_m2ps2) || c->pose_max_age_us <= 0 ||
+        c->terrain_max_age_us <= 0 || !(c->options.sdd_box_mps2 > 0.0) ||
+        !isfinite(c->options.sdd_box_mps2)) {
+        return FSA_E_ARG;
+    }
+    if (c->map_nx > FSA_GOV_MAP_DIM || c->map_ny > FSA_GOV_MAP_DIM) {
+        return FSA_E_CAPACITY;
+    }
+    return FSA_OK;
+}
+
+fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, double x0_m,
+                             double y0_m)
+{
+    fsa_status st;
+    if (g == NULL || cfg == NULL || !isfinite(x0_m) || !isfinite(y0_m)) {
+        return FSA_E_ARG;
+    }
+    st = check_config(cfg);
+    if (st != FSA_OK) {
+        return st;
+    }
+    g->cfg = *cfg;
+    st = fsa_terrain_init(&g->map, g->cells, FSA_GOV_MAP_DIM * FSA_GOV_MAP_DIM, cfg->map_nx,
+                          cfg->map_ny, cfg->cell_m, x0_m - 0.5 * (cfg->map_nx - 1) * cfg->cell_m,
+                          y0_m - 0.5 * (cfg->map_ny - 1) * cfg->cell_m);
+    if (st == FSA_OK) {
+        st = fsa_terrain_attach_stamps(&g->map, g->stamps,
+                                       (int32_t)(sizeof g->stamps / sizeof g->stamps[0]));
+    }
+    g->has_plan = 0;
+    g->n = 0;
+    return st;
+}
+
+fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *written)
+{
+    if (g == NULL) {
+        return FSA_E_ARG;
+    }
+    return fsa_terrain_ingest(&g->map, tile, written);
+}
+
+fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n)
+{
+    fsa_status st;
+    if (g == NULL) {
+        return FSA_E_ARG;
+    }
+    g->has_plan = 0;
+    if (n == 0) {
+        return FSA_OK;
+    }
+    st = fsa_spline_fit(&g->plan, g->knots, FSA_GOV_PLAN_MAX_VERTICES, xy, n);
+    g->has_plan = st == FSA_OK;
+    return st;
+}
+
+double fsa_governor_profile_cap(const fsa_governor *g, int k)
+{
+    if (g == NULL || k < 0 || k >= g->n || !(g->K[k].hi >= g->K[k].lo)) {
+        return 0.0;
+    }
+    return sqrt(g->K[k].hi > 0.0 ? g->K[k].hi : 0.0);
+}
+
+/* ---- Output helpers ---------------------------------------------------- */
+
+static void stop(fsa_governor_output *out, fsa_reason why, uint32_t flags, double at_s)
+{
+    out->cap_mps = 0.0;
+    out->sdd_min_mps2 = 0.0;
+    out->sdd_max_mps2 = 0.0;
+    out->binding_s_m = at_s;
+    out->binding_plane = FSA_LIMIT_NONE;
+    out->reason = why;
+    out->flags |= FSA_GOV_F_STOP | flags;
+}
+
+static fsa_reason reason_of(fsa_status st)
+{
+    switch (st) {
+    case FSA_E_UNKNOWN_TERRAIN: return FSA_REASON_UNKNOWN_TERRAIN;
+    case FSA_E_NO_CONVERGENCE:
+    case FSA_E_DEGENERATE: return FSA_REASON_POSE_SOLVE;
+    default: return FSA_REASON_UNKNOWN_TERRAIN;
+    }
+}
+
+static uint32_t flag_of(fsa_reason r)
+{
+    switch (r) {
+    case FSA_REASON_UNKNOWN_TERRAIN: return FSA_GOV_F_UNKNOWN_AHEAD;
+    case FSA_REASON_STALE_TERRAIN: return FSA_GOV_F_STALE_TERRAIN;
+    case FSA_REASON_EMPTY_FSA:
+    case FSA_REASON_IMPASSABLE: return FSA_GOV_F_EMPTY_AHEAD;
+    default: return 0u;
+    }
+}
+
+/* ---- The window sweep -------------------------------------------------- */
+
+/* Streaming state: the last four points' geometry (ring buffer). */
+typedef struct sweep {
+    fsa_governor *g;
+    int64_t now_us;
+    fsa_track track;
+    fsa_path_point ring[4];
+    int n_posed;          /* points with a valid pose */
+    fsa_reason end_reason;/* why posing stopped (HORIZON if it did not) */
+    int n_eval;           /* points evaluated into g->win */
+    uint32_t flags;
+} sweep;
+
+/* Pose of window point k into the ring; the reason it fails, or NONE. */
+static fsa_reason pose_point(sweep *w, int k)
+{
+    fsa_path_point *p = &w->ring[k % 4];
+    double dist;
+    int c;
+    fsa_status st = fsa_track_point(&w->track, k, &p->x_m, &p->y_m, &p->psi_rad, &dist);
+    if (st == FSA_OK) {
+        st = fsa_pose_solve(&w->g->map, &w->g->cfg.vehicle, p->x_m, p->y_m, p->psi_rad,
+                            POSE_TOL_M, &p->pose);
+    }
+    p->status = st;
+    if (st != FSA_OK) {
+        return reason_of(st);
+    }
+    for (c = 0; c < FSA_WHEELS; ++c) {
+        int64_t stamp;
+        if (fsa_terrain_oldest(&w->g->map, p->pose.contact[c].x, p->pose.contact[c].y, &stamp) !=
+                FSA_OK ||
+            stamp < w->now_us - w->g->cfg.terrain_max_age_us) {
+            p->status = FSA_E_ARG;
+            return FSA_REASON_STALE_TERRAIN;
+        }
+    }
+    p->s_m = k == 0 ? 0.0
+                    : w->ring[(k - 1) % 4].s_m +
+                          fsa_v3_norm(fsa_v3_sub(p->pose.c, w->ring[(k - 1) % 4].pose.c));
+    return FSA_REASON_NONE;
+}
+
+/* Keep the point's total FSA (reduced to FSA_GOV_POLY_VERTS). */
+static void keep_point(sweep *w, int k, const fsa_path_point *p, const fsa_point_result *r)
+{
+    fsa_window_point *wp = &w->g->win[k];
+    fsa_polygon q = r->total;
+    int i;
+    if (q.n > FSA_GOV_POLY_VERTS) {
+        fsa_polygon_reduce(&q, FSA_GOV_POLY_VERTS);
+        w->flags |= FSA_GOV_F_REDUCED;
+    }
+    wp->s_m = p->s_m;
+    wp->x_m = (float)p->x_m;
+    wp->y_m = (float)p->y_m;
+    wp->dsm_mps = (float)r->m.dsm_mps;
+    wp->dsm_plane = (int8_t)r->dsm_plane;
+    wp->n = (int8_t)q.n;
+    for (i = 0; i < q.n; ++i) {
+        wp->u[i] = (float)q.u[i];
+        wp->x[i] = (float)q.x[i];
+    }
+}
+
+/* Differentiate and evaluate window point k from the stencil (a, b, c).
+ * Returns 0 when its FSA is empty (the window ends before it). */
+static int eval_point(sweep *w, int k, int a, int b, int c)
+{
+    fsa_path_point *p = &w->ring[k % 4];
+    fsa_point_result r;
+    if (fsa_path_differentiate_at(&w->ring[a % 4], &w->ring[b % 4], &w->ring[c % 4], p) != FSA_OK) {
+        w->end_reason = FSA_REASON_POSE_SOLVE;
+        return 0;
+    }
+    p->status = FSA_OK;
+    (void)fsa_eval_point(&w->g->cfg.vehicle, p, &w->g->cfg.options, &r);
+    if (r.total.n == 0) {
+        w->end_reason = FSA_REASON_EMPTY_FSA;
+        return 0;
+    }
+    keep_point(w, k, p, &r);
+    w->n_eval = k + 1;
+    return 1;
+}
+
+/* Pose every point up to the first failure, evaluating each as soon as its
+ * stencil is complete; stops at the first empty FSA. */
+static void run_sweep(sweep *w)
+{
+    int k, n = w->track.n;
+    w->end_reason = FSA_REASON_NONE;
+    w->n_eval = 0;
+    for (k = 0; k < n; ++k) {
+        fsa_reason why = pose_point(w, k);
+        if (why != FSA_REASON_NONE) {
+            w->end_reason = why;
+            break;
+        }
+        w->n_posed = k + 1;
+        if (k == 2 && !eval_point(w, 0, 0, 1, 2)) {
+            return;
+        }
+        if (k >= 2 && !eval_point(w, k - 1, k - 2, k - 1, k)) {
+            return;
+        }
+    }
+    /* The last posed point, one-sided. */
+    if (w->n_posed >= 3) {
+        int e = w->n_posed - 1;
+        (void)eval_point(w, e, e - 2, e - 1, e);
+    }
+}
+
+/* ---- The backward pass and the cap ------------------------------------- */
+
+static void window_polygon(const void *ctx, int k, fsa_polygon *out)
+{
+    const fsa_window_point *wp = &((const fsa_governor *)ctx)->win[k];
+    int i;
+    out->n = wp->n;
+    for (i = 0; i < wp->n; ++i) {
+        out->u[i] = wp->u[i];
+        out->x[i] = wp->x[i];
+        out->label[i] = FSA_LABEL_BOX;
+    }
+}
+
+static double window_s(const void *ctx, int k)
+{
+    return ((const fsa_governor *)ctx)->win[k].s_m;
+}
+
+/* Backward pass over g->win[0..n-1] into g->K; returns the points kept
+ * (an impassable point ends the window before it). */
+static int backward(fsa_governor *g, int n, double x_end, int *impassable)
+{
+    fsa_reach_input in;
+    int kept = 0;
+    in.ctx = g;
+    in.polygon = window_polygon;
+    in.s = window_s;
+    *impassable = 0;
+    if (n < 1 || fsa_reach_profile(&in, n, x_end, g->K, &kept) != FSA_OK) {
+        return 0;
+    }
+    *impassable = kept < n;
+    return kept;
+}
+
+/* Walk forward while each K_k is held below the point's own FSA top by the
+ * need to reach K_k+1: the first point whose own FSA binds is the binding
+ * constraint; if none, the window's end binds. */
+static void binding(const fsa_governor *g, int n, fsa_reason end_reason, fsa_governor_output *out)
+{
+    int k;
+    double v2 = g->cfg.vehicle.v_max_mps * g->cfg.vehicle.v_max_mps;
+    for (k = 0; k < n; ++k) {
+        double top = (double)g->win[k].dsm_mps * (double)g->win[k].dsm_mps;
+        if (g->K[k].hi >= top * (1.0 - 1e-5) - 1e-9) {
+            out->binding_s_m = g->win[k].s_m;
+            out->binding_plane = g->win[k].dsm_plane;
+            out->reason = top >= v2 * (1.0 - 1e-6) ? FSA_REASON_NONE : FSA_REASON_DSM;
+            return;
+        }
+    }
+    out->binding_s_m = out->window_end_s_m;
+    out->binding_plane = FSA_LIMIT_NONE;
+    out->reason = end_reason;
+}
+
+/* The accelerations allowed now, and the overspeed case. */
+static void accel_now(const fsa_governor *g, int n, double v_now, fsa_governor_output *out)
+{
+    fsa_polygon om;
+    fsa_interval next;
+    double x0 = v_now * v_now, lo, hi, top;
+    window_polygon(g, 0, &om);
+    next = g->K[1 < n ? 1 : 0];
+    if (x0 <= g->K[0].hi && n > 1 &&
+        fsa_reach_accel_range(&om, x0, g->win[1].s_m - g->win[0].s_m, next, &lo, &hi)) {
+        out->sdd_min_mps2 = lo;
+        out->sdd_max_mps2 = hi;
+        return;
+    }
+    /* Faster than the cap (or no room): brake as hard as the FSA allows at
+     * the current speed, or at its top if the speed is beyond it. */
+    out->flags |= FSA_GOV_F_OVERSPEED;
+    top = fsa_polygon_max_x(&om, NULL, NULL);
+    if (!fsa_polygon_u_range_at(&om, x0 < top ? x0 : top, 1e-9 * (1.0 + x0), &lo, &hi)) {
+        lo = hi = 0.0;
+    }
+    out->sdd_min_mps2 = lo;
+    out->sdd_max_mps2 = hi < 0.0 ? hi : 0.0;
+}
+
+static int state_valid(const fsa_vehicle_state *st)
+{
+    return isfinite(st->x_m) && isfinite(st->y_m) && isfinite(st->psi_rad) &&
+           isfinite(st->speed_mps) && isfinite(st->yaw_rate_rps) && st->speed_mps >= 0.0;
+}
+
+fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int64_t now_us,
+                               fsa_governor_output *out)
+{
+    static const fsa_reason horizon = FSA_REASON_HORIZON;
+    sweep w;
+    int n, impassable, full;
+    if (g == NULL || st == NULL || out == NULL) {
+        return FSA_E_ARG;
+    }
+    memset(out, 0, sizeof *out);
+    out->binding_plane = FSA_LIMIT_NONE;
+    g->n = 0;
+    if (!state_valid(st)) {
+        stop(out, FSA_REASON_INVALID_POSE, 0u, 0.0);
+        return FSA_OK;
+    }
+    if (now_us - st->stamp_us > g->cfg.pose_max_age_us || st->stamp_us - now_us > FUTURE_TOL_US) {
+        stop(out, FSA_REASON_STALE_POSE, FSA_GOV_F_STALE_POSE, 0.0);
+        return FSA_OK;
+    }
+    (void)fsa_terrain_recenter(&g->map, st->x_m, st->y_m);
+    w.g = g;
+    w.now_us = now_us;
+    w.flags = g->has_plan ? FSA_GOV_F_PLAN : 0u;
+    w.n_posed = 0;
+    if (fsa_track_init(&w.track, st, g->has_plan ? &g->plan : NULL, g->cfg.step_m,
+                       g->cfg.horizon_m, g->cfg.max_points) != FSA_OK) {
+        stop(out, FSA_REASON_INVALID_POSE, 0u, 0.0);
+        return FSA_OK;
+    }
+    run_sweep(&w);
+    out->flags |= w.flags;
+    if (w.end_reason == FSA_REASON_NONE) {
+        w.end_reason = g->has_plan && w.track.n < g->cfg.max_points &&
+                               (double)(w.track.n - 1) * g->cfg.step_m < g->cfg.horizon_m - 1e-9
+                           ? FSA_REASON_PLAN_END : horizon;
+    }
+    full = w.end_reason == horizon && w.n_eval == w.track.n;
+    n = backward(g, w.n_eval, full ? g->cfg.x_end_m2ps2 : 0.0, &impassable);
+    if (impassable) {
+        w.end_reason = FSA_REASON_IMPASSABLE;
+    }
+    if (n < w.track.n) {
+        out->flags |= FSA_GOV_F_TRUNCATED | flag_of(w.end_reason);
+    }
+    g->n = n;
+    out->n_points = n;
+    out->window_end_s_m = n > 0 ? g->win[n - 1].s_m : 0.0;
+    if (n < 2) {
+        /* Nothing ahead can be vouched for: the vehicle's own point failed. */
+        stop(out, w.end_reason, flag_of(w.end_reason), 0.0);
+        return FSA_OK;
+    }
+    out->cap_mps = sqrt(g->K[0].hi > 0.0 ? g->K[0].hi : 0.0);
+    if (out->cap_mps > g->cfg.vehicle.v_max_mps) {
+        out->cap_mps = g->cfg.vehicle.v_max_mps;
+    }
+    binding(g, n, w.end_reason, out);
+    accel_now(g, n, st->speed_mps, out);
+    return FSA_OK;
+}

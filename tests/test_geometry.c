@@ -1,0 +1,275 @@
+/* Polygon edge cases, degenerate planes, vehicle validation, pose solve. */
+#include "support.h"
+
+#include <string.h>
+
+#include "fsa/fsa.h"
+
+static fsa_halfplane hp(double a, double b, double c)
+{
+    fsa_halfplane h;
+    assert_int_equal(fsa_halfplane_make(a, b, c, 7, &h), FSA_OK);
+    return h;
+}
+
+static void test_polygon_parallel_duplicate_redundant(void **state)
+{
+    fsa_polygon p;
+    fsa_halfplane h;
+    double lo, hi;
+    int k;
+    (void)state;
+    assert_int_equal(fsa_polygon_box(&p, -10, 10, 0, 100), FSA_OK);
+    h = hp(1, 0, -3); /* u <= 3 */
+    for (k = 0; k < 5; ++k) { /* duplicates change nothing */
+        assert_int_equal(fsa_polygon_clip(&p, &h, 1e-9), FSA_OK);
+    }
+    assert_int_equal(p.n, 4);
+    h = hp(1, 0, -5); /* parallel and redundant */
+    assert_int_equal(fsa_polygon_clip(&p, &h, 1e-9), FSA_OK);
+    assert_int_equal(p.n, 4);
+    h = hp(-1, 0, -2); /* u >= -2, parallel opposite */
+    assert_int_equal(fsa_polygon_clip(&p, &h, 1e-9), FSA_OK);
+    assert_true(fsa_polygon_u_range_at(&p, 50, 1e-9, &lo, &hi));
+    assert_close_abs(lo, -2, 1e-12);
+    assert_close_abs(hi, 3, 1e-12);
+    assert_close_abs(fsa_polygon_area(&p), 5 * 100, 1e-9);
+    /* A half-plane through a vertex exactly; then a corner cut. */
+    h = hp(1, 1, -103); /* u + x <= 103 passes through (3, 100) */
+    assert_int_equal(fsa_polygon_clip(&p, &h, 1e-9), FSA_OK);
+    assert_int_equal(p.n, 4);
+    h = hp(1, 1, -101); /* cuts the corner (3, 100): (1, 100) - (3, 98) */
+    assert_int_equal(fsa_polygon_clip(&p, &h, 1e-9), FSA_OK);
+    assert_int_equal(p.n, 5);
+    assert_true(fsa_polygon_x_range_at(&p, 3.0, 1e-9, &lo, &hi));
+    assert_close_abs(hi, 98, 1e-12);
+    assert_true(fsa_polygon_contains(&p, 0, 99.5, 1e-9));
+    assert_false(fsa_polygon_contains(&p, 2, 99.5, 1e-9));
+    /* Parallel lines leaving nothing: empty. */
+    h = hp(0, 1, -20); /* x <= 20 */
+    assert_int_equal(fsa_polygon_clip(&p, &h, 1e-9), FSA_OK);
+    h = hp(0, -1, 30); /* x >= 30 */
+    assert_int_equal(fsa_polygon_clip(&p, &h, 1e-9), FSA_OK);
+    assert_int_equal(p.n, 0);
+    assert_false(fsa_polygon_contains(&p, 0, 25, 1));
+    assert_int_equal(fsa_polygon_clip(&p, &h, 1e-9), FSA_OK); /* clipping empty stays empty */
+    assert_int_equal(p.n, 0);
+}
+
+/* Opposite half-planes meeting on a line leave a segment, still non-empty. */
+static void test_polygon_degenerate_segment(void **state)
+{
+    fsa_polygon p;
+    fsa_halfplane h;
+    double lo, hi;
+    (void)state;
+    assert_int_equal(fsa_polygon_box(&p, -10, 10, 0, 100), FSA_OK);
+    h = hp(0, 1, -40);
+    assert_int_equal(fsa_polygon_clip(&p, &h, 1e-9), FSA_OK);
+    h = hp(0, -1, 40);
+    assert_int_equal(fsa_polygon_clip(&p, &h, 1e-9), FSA_OK);
+    assert_true(p.n >= 1 && p.n <= 2);
+    assert_close_abs(fsa_polygon_max_x(&p, NULL, NULL), 40, 1e-9);
+    assert_true(fsa_polygon_u_range_at(&p, 40, 1e-9, &lo, &hi));
+    assert_close_abs(lo, -10, 1e-9);
+    assert_close_abs(hi, 10, 1e-9);
+    assert_true(fsa_polygon_contains(&p, 3, 40, 1e-9));
+    assert_false(fsa_polygon_contains(&p, 3, 41, 1e-9));
+    assert_int_equal(fsa_halfplane_make(0, 0, 1, 0, &h), FSA_E_DEGENERATE);
+    assert_int_equal(fsa_halfplane_make(NAN, 0, 1, 0, &h), FSA_E_ARG);
+}
+
+/* Reduction keeps a convex subset (inner approximation). */
+static void test_polygon_reduce_inner(void **state)
+{
+    fsa_polygon p, q;
+    int k, i;
+    (void)state;
+    assert_int_equal(fsa_polygon_box(&p, -10, 10, 0, 100), FSA_OK);
+    for (k = 0; k < 24; ++k) { /* a near-circle of 28 vertices */
+        double a = 2.0 * M_PI * (k + 0.5) / 24.0;
+        fsa_halfplane h = hp(cos(a) / 9.0, sin(a) / 45.0, -1.0 - 0.05 / 9.0 * cos(a) * 0.0 - sin(a) * 50.0 / 45.0);
+        assert_int_equal(fsa_polygon_clip(&p, &h, 1e-12), FSA_OK);
+    }
+    q = p;
+    fsa_polygon_reduce(&q, 8);
+    assert_int_equal(q.n, 8);
+    assert_true(fsa_polygon_area(&q) <= fsa_polygon_area(&p) + 1e-9);
+    assert_true(fsa_polygon_area(&q) > 0.5 * fsa_polygon_area(&p));
+    for (i = 0; i < q.n; ++i) {
+        assert_true(fsa_polygon_contains(&p, q.u[i], q.x[i], 1e-9));
+    }
+}
+
+static void test_vehicle_validation(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default(), b;
+    (void)state;
+    assert_int_equal(fsa_vehicle_validate(&v), FSA_OK);
+    assert_int_equal(fsa_vehicle_validate(NULL), FSA_E_ARG);
+#define BAD(field, value, code) b = v; b.field = value; assert_int_equal(fsa_vehicle_validate(&b), code)
+    BAD(mass_kg, 0.0, FSA_E_VEH_MASS);
+    BAD(mass_kg, -1.0, FSA_E_VEH_MASS);
+    BAD(mass_kg, NAN, FSA_E_VEH_MASS);
+    BAD(wheelbase_m, 0.0, FSA_E_VEH_GEOMETRY);
+    BAD(track_m, -1.2, FSA_E_VEH_GEOMETRY);
+    BAD(cg_height_m, 0.0, FSA_E_VEH_GEOMETRY);
+    BAD(cg_behind_front_m, 0.0, FSA_E_VEH_CG);
+    BAD(cg_behind_front_m, 1.6, FSA_E_VEH_CG);
+    BAD(cg_behind_front_m, 2.0, FSA_E_VEH_CG);
+    BAD(ixx_kgm2, -1.0, FSA_E_VEH_INERTIA);
+    BAD(izz_kgm2, INFINITY, FSA_E_VEH_INERTIA);
+    BAD(mu_x, -0.1, FSA_E_VEH_FRICTION);
+    BAD(mu_y, NAN, FSA_E_VEH_FRICTION);
+    BAD(v_max_mps, 0.0, FSA_E_VEH_SPEED);
+#undef BAD
+    b = v;
+    b.ixx_kgm2 = 0.0; /* zero inertia is physical (a point mass limit) */
+    assert_int_equal(fsa_vehicle_validate(&b), FSA_OK);
+    assert_string_equal(fsa_status_str(FSA_E_VEH_CG), "CG must lie strictly between the front and rear axles");
+}
+
+/* A point on flat ground, for plane tests. */
+static fsa_path_point flat_point(const fsa_vehicle *v)
+{
+    fsa_path_point pt;
+    memset(&pt, 0, sizeof pt);
+    assert_int_equal(fsa_pose_on_plane(v, fsa_v3(0, 0, 0), fsa_v3(0, 0, 1), 0, 0, 0, &pt.pose), FSA_OK);
+    pt.t = fsa_v3(1, 0, 0);
+    pt.status = FSA_OK;
+    return pt;
+}
+
+/* Rank deficiency: contacts that coincide in a plane's projection, or a
+ * normal along the plane's axis, give FSA_E_DEGENERATE and an empty FSA. */
+static void test_degenerate_planes(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    fsa_path_point pt = flat_point(&v);
+    fsa_plane_problem pp;
+    fsa_halfplane h[FSA_PLANE_MAX_HP];
+    fsa_point_result r;
+    int n, inf;
+    (void)state;
+    /* Roll plane with RL and RR on top of each other. */
+    assert_int_equal(fsa_plane_build(&v, &pt, FSA_PLANE_ROLL, &pp), FSA_OK);
+    pp.contact[1].r = pp.contact[0].r;
+    assert_int_equal(fsa_plane_halfplanes(&pp, 0, h, &n, &inf), FSA_E_DEGENERATE);
+    /* Parallel force bases at coincident points: still rank-deficient. */
+    pp.contact[1] = pp.contact[0];
+    assert_int_equal(fsa_plane_halfplanes(&pp, 0, h, &n, &inf), FSA_E_DEGENERATE);
+    /* A front normal along e_y: the pitch plane cannot carry that contact. */
+    pt.pose.normal[FSA_WHEEL_F] = fsa_v3(0, 1, 0);
+    assert_int_equal(fsa_plane_build(&v, &pt, FSA_PLANE_PITCH, &pp), FSA_E_DEGENERATE);
+    assert_int_equal(fsa_eval_point(&v, &pt, NULL, &r), FSA_E_DEGENERATE);
+    assert_int_equal(r.plane[FSA_PLANE_PITCH].status, FSA_E_DEGENERATE);
+    assert_int_equal(r.plane[FSA_PLANE_PITCH].poly.n, 0);
+    assert_true(r.m.empty);
+    assert_close_abs(r.m.dsm_mps, 0.0, 0.0);
+    assert_close_abs(r.m.ssm_mps2, 0.0, 0.0);
+}
+
+/* A row with no (sdd, sd^2) part that is violated makes the plane
+ * infeasible: a yaw box with negative normal load (vehicle upside down). */
+static void test_infeasible_row(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    fsa_path_point pt = flat_point(&v);
+    fsa_plane_problem pp;
+    fsa_halfplane h[FSA_PLANE_MAX_HP];
+    fsa_point_result r;
+    int n, inf;
+    (void)state;
+    assert_int_equal(fsa_plane_build(&v, &pt, FSA_PLANE_YAW, &pp), FSA_OK);
+    pp.contact[0].load_n = pp.contact[1].load_n = -100.0;
+    assert_int_equal(fsa_plane_halfplanes(&pp, 0, h, &n, &inf), FSA_OK);
+    assert_int_equal(inf, 1);
+    /* The same through the evaluation: a vehicle on its roof (e_z down). */
+    pt.pose.R = fsa_m3_from_euler_zyx(M_PI, 0, 0);
+    pt.pose.normal[0] = pt.pose.normal[1] = pt.pose.normal[2] = fsa_v3(0, 0, 1);
+    assert_int_equal(fsa_eval_point(&v, &pt, NULL, &r), FSA_OK);
+    assert_int_equal(r.plane[FSA_PLANE_YAW].poly.n, 0);
+    assert_true(r.m.empty);
+}
+
+static void test_eval_rejects_bad_input(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    fsa_path_point pt = flat_point(&v);
+    fsa_point_result r;
+    fsa_options o = fsa_options_default();
+    (void)state;
+    assert_int_equal(fsa_eval_point(NULL, &pt, &o, &r), FSA_E_ARG);
+    pt.status = FSA_E_UNKNOWN_TERRAIN;
+    assert_int_equal(fsa_eval_point(&v, &pt, &o, &r), FSA_E_ARG);
+    pt.status = FSA_OK;
+    o.sdd_box_mps2 = -1;
+    assert_int_equal(fsa_eval_point(&v, &pt, &o, &r), FSA_E_ARG);
+    v.mass_kg = -3;
+    o = fsa_options_default();
+    assert_int_equal(fsa_eval_point(&v, &pt, &o, &r), FSA_E_ARG);
+}
+
+/* Pose on a tilted plane heightmap: contacts on the terrain, R orthonormal,
+ * CG h above the contact plane, heading kept; unknown terrain reported. */
+static fsa_cell cells[60 * 60];
+static void test_pose_solve(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    fsa_terrain t;
+    fsa_pose p;
+    int32_t i, j, w;
+    double z;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells, 60 * 60, 60, 60, 0.1, 0, 0), FSA_OK);
+    for (j = 0; j < 60; ++j) {
+        for (i = 0; i < 60; ++i) {
+            double x = i * 0.1, y = j * 0.1;
+            fsa_terrain_set(&t, i, j, 0.3 * x - 0.2 * y + 0.05 * sin(2.0 * x) * cos(1.5 * y));
+        }
+    }
+    assert_int_equal(fsa_pose_solve(&t, &v, 3.0, 3.0, 0.7, 1e-10, &p), FSA_OK);
+    assert_true(p.iterations >= 2 && p.iterations < FSA_POSE_MAX_ITER);
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        assert_int_equal(fsa_terrain_height(&t, p.contact[w].x, p.contact[w].y, &z, NULL, NULL), FSA_OK);
+        assert_close_abs(p.contact[w].z, z, 1e-8);
+        assert_close_abs(fsa_v3_norm(p.normal[w]), 1.0, 1e-12);
+    }
+    {
+        fsa_vec3 ex = fsa_m3_col(&p.R, 0), ey = fsa_m3_col(&p.R, 1), ez = fsa_m3_col(&p.R, 2);
+        assert_close_abs(fsa_v3_dot(ex, ey), 0, 1e-12);
+        assert_close_abs(fsa_v3_dot(ex, ez), 0, 1e-12);
+        assert_close_abs(fsa_v3_norm(ex), 1, 1e-12);
+        assert_close_abs(atan2(ex.y, ex.x), 0.7, 1e-12); /* heading kept */
+        assert_close_abs(fsa_v3_dot(fsa_v3_sub(p.c, p.contact[0]), ez), v.cg_height_m, 1e-9);
+        assert_close_abs(p.c.x, 3.0, 1e-12);
+    }
+    assert_int_equal(fsa_pose_solve(&t, &v, 0.3, 3.0, 0.0, 1e-10, &p), FSA_E_UNKNOWN_TERRAIN);
+    assert_int_equal(fsa_pose_solve(&t, &v, 3.0, 3.0, NAN, 1e-10, &p), FSA_E_ARG);
+}
+
+/* Too steep to stand: the contact plane is near vertical. */
+static void test_pose_vertical(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    fsa_pose p;
+    (void)state;
+    assert_int_equal(fsa_pose_on_plane(&v, fsa_v3(0, 0, 0), fsa_v3(1, 0, 0), 0, 0, 0, &p), FSA_E_DEGENERATE);
+    assert_int_equal(fsa_pose_on_plane(&v, fsa_v3(0, 0, 0), fsa_v3(0, 0, -1), 0, 0, 0, &p), FSA_E_DEGENERATE);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_polygon_parallel_duplicate_redundant),
+        cmocka_unit_test(test_polygon_degenerate_segment),
+        cmocka_unit_test(test_polygon_reduce_inner),
+        cmocka_unit_test(test_vehicle_validation),
+        cmocka_unit_test(test_degenerate_planes),
+        cmocka_unit_test(test_infeasible_row),
+        cmocka_unit_test(test_eval_rejects_bad_input),
+        cmocka_unit_test(test_pose_solve),
+        cmocka_unit_test(test_pose_vertical),
+    };
+    return cmocka_run_group_tests_name("geometry", tests, NULL, NULL);
+}

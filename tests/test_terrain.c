@@ -1,0 +1,274 @@
+/* Heightmap: interpolation, unknown cells, rolling, tiles, ages. */
+#include "support.h"
+
+#include <string.h>
+
+#include "fsa/terrain.h"
+
+#define N 40
+static fsa_cell cells_a[N * N], cells_b[N * N];
+static int64_t stamps_a[FSA_TERRAIN_STAMP_SLOTS(N, N)];
+
+static double quad(double x, double y) { return 0.3 * x * x - 0.2 * x * y + 0.1 * y * y + 0.5 * x - y + 2.0; }
+static double smooth(double x, double y) { return sin(0.7 * x) * cos(0.4 * y) + 0.05 * x; }
+
+static void fill(fsa_terrain *t, double (*f)(double, double))
+{
+    int32_t i, j;
+    for (j = 0; j < t->ny; ++j) {
+        for (i = 0; i < t->nx; ++i) {
+            assert_int_equal(fsa_terrain_set(t, i, j, f(t->x0_m + i * t->cell_m, t->y0_m + j * t->cell_m)), FSA_OK);
+        }
+    }
+}
+
+/* Catmull-Rom reproduces quadratics exactly, heights and gradients. */
+static void test_quadratic_exact(void **state)
+{
+    fsa_terrain t;
+    double x, y;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, 0.25, -5.0, -5.0), FSA_OK);
+    fill(&t, quad);
+    for (x = -4.7; x < 4.5; x += 0.37) {
+        for (y = -4.6; y < 4.5; y += 0.41) {
+            double z, gx, gy;
+            assert_int_equal(fsa_terrain_height(&t, x, y, &z, &gx, &gy), FSA_OK);
+            assert_close_abs(z, quad(x, y), 2e-5); /* float cells */
+            assert_close_abs(gx, 0.6 * x - 0.2 * y + 0.5, 1e-4);
+            assert_close_abs(gy, -0.2 * x + 0.2 * y - 1.0, 1e-4);
+        }
+    }
+}
+
+/* C1: value and gradient continuous across a cell boundary. */
+static void test_c1_across_cells(void **state)
+{
+    fsa_terrain t;
+    double e = 1e-7, z0, z1, g0x, g1x, g0y, g1y, xb;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, 0.25, 0.0, 0.0), FSA_OK);
+    fill(&t, smooth);
+    xb = 10 * 0.25; /* a sample line */
+    assert_int_equal(fsa_terrain_height(&t, xb - e, 3.1, &z0, &g0x, &g0y), FSA_OK);
+    assert_int_equal(fsa_terrain_height(&t, xb + e, 3.1, &z1, &g1x, &g1y), FSA_OK);
+    assert_close_abs(z0, z1, 1e-6);
+    assert_close_abs(g0x, g1x, 1e-5);
+    assert_close_abs(g0y, g1y, 1e-5);
+}
+
+/* Off the map, the stencil's edge band and any unknown cell in the stencil
+ * are reported unknown, never invented. */
+static void test_unknown(void **state)
+{
+    fsa_terrain t;
+    double z;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, 1.0, 0.0, 0.0), FSA_OK);
+    assert_int_equal(fsa_terrain_height(&t, 10, 10, &z, NULL, NULL), FSA_E_UNKNOWN_TERRAIN);
+    fill(&t, smooth);
+    assert_int_equal(fsa_terrain_height(&t, 10, 10, &z, NULL, NULL), FSA_OK);
+    assert_int_equal(fsa_terrain_height(&t, 0.5, 10, &z, NULL, NULL), FSA_E_UNKNOWN_TERRAIN);
+    assert_int_equal(fsa_terrain_height(&t, 1.0, 10, &z, NULL, NULL), FSA_OK);
+    assert_int_equal(fsa_terrain_height(&t, N - 2.0, 10, &z, NULL, NULL), FSA_OK);
+    assert_int_equal(fsa_terrain_height(&t, N - 1.5, 10, &z, NULL, NULL), FSA_E_UNKNOWN_TERRAIN);
+    assert_int_equal(fsa_terrain_height(&t, -100, 10, &z, NULL, NULL), FSA_E_UNKNOWN_TERRAIN);
+    assert_int_equal(fsa_terrain_height(&t, NAN, 10, &z, NULL, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_set(&t, 20, 20, NAN), FSA_OK);
+    /* Every query whose 4x4 stencil holds (20, 20), i.e. x, y in [18, 22),
+     * is unknown; just outside it is known. */
+    assert_int_equal(fsa_terrain_height(&t, 18.0, 18.0, &z, NULL, NULL), FSA_E_UNKNOWN_TERRAIN);
+    assert_int_equal(fsa_terrain_height(&t, 21.99, 21.99, &z, NULL, NULL), FSA_E_UNKNOWN_TERRAIN);
+    assert_int_equal(fsa_terrain_height(&t, 17.99, 20, &z, NULL, NULL), FSA_OK);
+    assert_int_equal(fsa_terrain_height(&t, 22.0, 20, &z, NULL, NULL), FSA_OK);
+    assert_true(isnan(fsa_terrain_sample(&t, 20, 20)));
+    assert_true(isnan(fsa_terrain_sample(&t, -1, 0)));
+    assert_int_equal(fsa_terrain_set(&t, N, 0, 1.0), FSA_E_ARG);
+}
+
+static void test_init_errors(void **state)
+{
+    fsa_terrain t;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, 3, N, 1.0, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, 0.0, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, NAN, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N - 1, N, N, 1.0, 0, 0), FSA_E_CAPACITY);
+    assert_int_equal(fsa_terrain_init(&t, NULL, N * N, N, N, 1.0, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, 1.0, INFINITY, 0), FSA_E_ARG);
+}
+
+/* Fill t from the world function where its cells are, the way a sensor
+ * would: one tile covering the whole map. */
+static void ingest_world(fsa_terrain *t, double (*f)(double, double), int64_t stamp)
+{
+    static float h[N * N];
+    fsa_tile tile;
+    int32_t i, j, w;
+    for (j = 0; j < t->ny; ++j) {
+        for (i = 0; i < t->nx; ++i) {
+            h[i + t->nx * j] = (float)f(t->x0_m + i * t->cell_m, t->y0_m + j * t->cell_m);
+        }
+    }
+    tile.nx = t->nx;
+    tile.ny = t->ny;
+    tile.cell_m = t->cell_m;
+    tile.x0_m = t->x0_m;
+    tile.y0_m = t->y0_m;
+    tile.stamp_us = stamp;
+    tile.h = h;
+    assert_int_equal(fsa_terrain_ingest(t, &tile, &w), FSA_OK);
+    assert_int_equal(w, t->nx * t->ny);
+}
+
+/* Rolling across many wraps answers every query exactly as a map built
+ * afresh at the same place; cells exposed by a move are unknown. */
+static void test_recenter_many_wraps(void **state)
+{
+    fsa_terrain roll, fresh;
+    double cx = 0.0, cy = 0.0;
+    int step, q;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&roll, cells_a, N * N, N, N, 0.5, -9.75, -9.75), FSA_OK);
+    ingest_world(&roll, smooth, 1);
+    for (step = 0; step < 300; ++step) {
+        /* Drive a wandering course: 300 steps of ~0.37 m wrap the 40-cell
+         * ring several times in x and y. */
+        cx += 0.37 * cos(0.05 * step);
+        cy += 0.37 * sin(0.03 * step) + 0.1;
+        assert_int_equal(fsa_terrain_recenter(&roll, cx, cy), FSA_OK);
+        ingest_world(&roll, smooth, step + 2);
+    }
+    assert_true(roll.ox != 0 || roll.oy != 0);
+    assert_true(fabs(roll.x0_m + 9.75) > 10.0 * N * 0.5 || fabs(roll.y0_m + 9.75) > 2.0 * N * 0.5);
+    assert_int_equal(fsa_terrain_init(&fresh, cells_b, N * N, N, N, 0.5, roll.x0_m, roll.y0_m), FSA_OK);
+    ingest_world(&fresh, smooth, 1);
+    for (q = 0; q < 2000; ++q) {
+        double x = roll.x0_m + 0.5 + fmod(q * 0.7368, (N - 3) * 0.5);
+        double y = roll.y0_m + 0.5 + fmod(q * 0.3131, (N - 3) * 0.5);
+        double z1, z2, g1, g2, h1, h2;
+        assert_int_equal(fsa_terrain_height(&roll, x, y, &z1, &g1, &h1), FSA_OK);
+        assert_int_equal(fsa_terrain_height(&fresh, x, y, &z2, &g2, &h2), FSA_OK);
+        assert_true(z1 == z2 && g1 == g2 && h1 == h2); /* same cells, same arithmetic */
+    }
+    /* A move exposes unknown cells only on the leading side. */
+    assert_int_equal(fsa_terrain_recenter(&roll, cx + 2.0, cy), FSA_OK);
+    assert_true(isnan(fsa_terrain_sample(&roll, N - 1, N / 2)));
+    assert_true(isnan(fsa_terrain_sample(&roll, N - 4, N / 2)));
+    assert_false(isnan(fsa_terrain_sample(&roll, N - 5, N / 2)));
+    assert_false(isnan(fsa_terrain_sample(&roll, 0, N / 2)));
+    /* A jump farther than the map forgets everything. */
+    assert_int_equal(fsa_terrain_recenter(&roll, cx + 1000.0, cy - 1000.0), FSA_OK);
+    for (q = 0; q < N * N; ++q) {
+        assert_true(isnan(fsa_terrain_sample(&roll, q % N, q / N)));
+    }
+}
+
+/* Tiles at and beyond the edges write only their overlap; NaN keeps the
+ * old value; a tile off the lattice or of another resolution is refused. */
+static void test_tiles_at_edges(void **state)
+{
+    fsa_terrain t;
+    float h[10 * 6];
+    fsa_tile tile;
+    int32_t w, i, j;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, 1.0, 0.0, 0.0), FSA_OK);
+    for (i = 0; i < 60; ++i) {
+        h[i] = (float)(100 + i);
+    }
+    tile.nx = 10;
+    tile.ny = 6;
+    tile.cell_m = 1.0;
+    tile.stamp_us = 5;
+    tile.h = h;
+    tile.x0_m = -4.0; /* hangs 4 columns off the west edge, 2 rows off the north */
+    tile.y0_m = N - 4.0;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
+    assert_int_equal(w, 6 * 4);
+    for (j = 0; j < 4; ++j) {
+        for (i = 0; i < 6; ++i) {
+            assert_close_abs(fsa_terrain_sample(&t, i, N - 4 + j), 100 + (i + 4) + 10 * j, 0);
+        }
+    }
+    tile.x0_m = N + 1.0; /* entirely beyond the east edge */
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
+    assert_int_equal(w, 0);
+    h[4 + 10 * 0] = NAN; /* NaN: cell (0, N-4) keeps its value */
+    tile.x0_m = -4.0;
+    h[5] = 7.0f;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
+    assert_int_equal(w, 6 * 4 - 1);
+    assert_close_abs(fsa_terrain_sample(&t, 0, N - 4), 104, 0);
+    assert_close_abs(fsa_terrain_sample(&t, 1, N - 4), 7, 0);
+    tile.x0_m = 0.5; /* half a cell off the lattice */
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_E_ARG);
+    tile.x0_m = 0.0;
+    tile.cell_m = 0.5;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_E_ARG);
+    tile.cell_m = 1.0;
+    tile.nx = 0;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_E_ARG);
+}
+
+/* Ages: a block is renewed only by a tile that covers all of it; rolling
+ * forgets blocks that enter the map; the oldest block of a stencil rules. */
+static void test_block_ages(void **state)
+{
+    fsa_terrain t;
+    static float h[N * N];
+    fsa_tile tile;
+    int64_t s;
+    int32_t w, i;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, 1.0, 0.0, 0.0), FSA_OK);
+    assert_int_equal(fsa_terrain_attach_stamps(&t, stamps_a, 3), FSA_E_CAPACITY);
+    assert_int_equal(fsa_terrain_attach_stamps(&t, stamps_a, FSA_TERRAIN_STAMP_SLOTS(N, N)), FSA_OK);
+    for (i = 0; i < N * N; ++i) {
+        h[i] = 1.0f;
+    }
+    tile.nx = N;
+    tile.ny = N;
+    tile.cell_m = 1.0;
+    tile.x0_m = 0.0;
+    tile.y0_m = 0.0;
+    tile.h = h;
+    tile.stamp_us = 1000;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
+    assert_int_equal(fsa_terrain_oldest(&t, 20.0, 20.0, &s), FSA_OK);
+    assert_true(s == 1000);
+    /* A newer tile over x 16..23, y 16..23 (one whole block) renews it. */
+    tile.nx = tile.ny = 8;
+    tile.x0_m = tile.y0_m = 16.0;
+    tile.stamp_us = 2000;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
+    assert_int_equal(fsa_terrain_oldest(&t, 19.5, 19.5, &s), FSA_OK);
+    assert_true(s == 2000);
+    assert_int_equal(fsa_terrain_oldest(&t, 16.5, 19.5, &s), FSA_OK); /* stencil reaches x 15 */
+    assert_true(s == 1000);
+    /* A newer tile covering part of a block leaves its stamp (oldest rules). */
+    tile.nx = tile.ny = 4;
+    tile.x0_m = tile.y0_m = 24.0;
+    tile.stamp_us = 3000;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
+    assert_int_equal(fsa_terrain_oldest(&t, 27.5, 27.5, &s), FSA_OK);
+    assert_true(s == 1000);
+    assert_true(t.stamp_us == 3000);
+    /* Roll east by 20 cells: the new eastern blocks are never-seen. */
+    assert_int_equal(fsa_terrain_recenter(&t, 19.5 + 20.0, 19.5), FSA_OK);
+    assert_int_equal(fsa_terrain_oldest(&t, 20.5 + 20.0 + 10.0, 20.0, &s), FSA_OK);
+    assert_true(s == FSA_STAMP_NEVER);
+    assert_int_equal(fsa_terrain_oldest(&t, 25.5, 20.0, &s), FSA_OK);
+    assert_true(s == 1000);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_quadratic_exact),   cmocka_unit_test(test_c1_across_cells),
+        cmocka_unit_test(test_unknown),           cmocka_unit_test(test_init_errors),
+        cmocka_unit_test(test_recenter_many_wraps), cmocka_unit_test(test_tiles_at_edges),
+        cmocka_unit_test(test_block_ages),
+    };
+    return cmocka_run_group_tests_name("terrain", tests, NULL, NULL);
+}
