@@ -109,7 +109,12 @@ int fsa_reach_accel_range(const fsa_polygon *omega, double x0, double ds, fsa_in
         hi = (k_next.hi - x0) / (2.0 * ds);
     }
     if (lo > hi) {
-        return 0;
+        /* At the top of K_k the range is one point, where the edge slope
+         * can amplify rounding of x; 1e-7 m/s^2 is physically nothing. */
+        if (lo > hi + 1e-7 * (1.0 + fabs(hi))) {
+            return 0;
+        }
+        lo = hi = 0.5 * (lo + hi);
     }
     *u_lo = lo;
     *u_hi = hi;

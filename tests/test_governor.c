@@ -1,0 +1,366 @@
+/* The governor: the MODEL.md closed form, truncation by unknown, stale
+ * terrain and empty FSA, honourability of the cap, unvouched input. */
+#include "support.h"
+
+#include <string.h>
+
+#include "fsa/governor.h"
+
+#define G0 FSA_G0
+
+/* ---- Closed form of MODEL.md on the backward pass alone --------------- */
+
+typedef struct box_window {
+    double D, A, V, vb, sb, ds;
+} box_window;
+
+static void box_polygon(const void *ctx, int k, fsa_polygon *out)
+{
+    const box_window *w = ctx;
+    double s = k * w->ds, v = s >= w->sb - 1e-12 ? w->vb : w->V;
+    assert_int_equal(fsa_polygon_box(out, -w->D, w->A, 0.0, v * v), FSA_OK);
+}
+
+static double box_s(const void *ctx, int k) { return k * ((const box_window *)ctx)->ds; }
+
+static void check_closed_form(double D, double A, double V, double vb, double sb, double S)
+{
+    static fsa_interval K[4001];
+    box_window w;
+    fsa_reach_input in;
+    int first_empty, n;
+    double want = V;
+    w.D = D; w.A = A; w.V = V; w.vb = vb; w.sb = sb; w.ds = 0.05;
+    in.ctx = &w;
+    in.polygon = box_polygon;
+    in.s = box_s;
+    n = (int)lround(S / w.ds) + 1;
+    assert_true(n <= 4001);
+    assert_int_equal(fsa_reach_backward(&in, n, 0.0, K, &first_empty), FSA_OK);
+    assert_int_equal(first_empty, -1);
+    if (sqrt(vb * vb + 2 * D * sb) < want) {
+        want = sqrt(vb * vb + 2 * D * sb);
+    }
+    if (sqrt(2 * D * S) < want) {
+        want = sqrt(2 * D * S);
+    }
+    assert_close_rel(sqrt(K[0].hi), want, 1e-9, 1.0);
+    assert_close_abs(K[n - 1].hi, 0.0, 1e-12);
+}
+
+static void test_closed_form_cap(void **state)
+{
+    (void)state;
+    check_closed_form(5.0, 3.0, 10.0, 2.0, 8.0, 100.0);   /* slow zone binds */
+    check_closed_form(5.0, 3.0, 6.0, 2.0, 80.0, 100.0);   /* V binds */
+    check_closed_form(7.845, 3.0, 10.0, 8.0, 150.0, 3.0); /* window end binds */
+    check_closed_form(2.0, 1.0, 10.0, 0.0, 10.0, 200.0);  /* stop zone ahead */
+}
+
+/* ---- Governor on a synthetic world ------------------------------------ */
+
+static fsa_governor g;
+static float tile_h[256 * 256];
+
+typedef double (*world_fn)(double x, double y);
+
+static double w_flat(double x, double y) { (void)x; (void)y; return 0.0; }
+static double w_hills(double x, double y)
+{
+    return 1.2 * exp(-((x - 12) * (x - 12) + (y - 1) * (y - 1)) / 18.0) + 0.15 * sin(0.8 * x) * cos(0.6 * y);
+}
+/* Flat, then from x = 12 a side slope far too steep to stand on. */
+static double w_cliff(double x, double y)
+{
+    double f = 0.5 * (1.0 + tanh((x - 12.0) / 0.5));
+    return f * 1.2 * y;
+}
+
+/* Ingest the world over the map cells with x <= x_max (a sensor's reach). */
+static void sense(world_fn f, double x_max, int64_t stamp)
+{
+    fsa_tile t;
+    int32_t i, j, w;
+    memset(&t, 0, sizeof t);
+    t.nx = g.map.nx;
+    t.ny = g.map.ny;
+    t.cell_m = g.map.cell_m;
+    t.x0_m = g.map.x0_m;
+    t.y0_m = g.map.y0_m;
+    t.stamp_us = stamp;
+    t.h = tile_h;
+    for (j = 0; j < t.ny; ++j) {
+        for (i = 0; i < t.nx; ++i) {
+            double x = t.x0_m + i * t.cell_m, y = t.y0_m + j * t.cell_m;
+            tile_h[i + t.nx * j] = x <= x_max ? (float)f(x, y) : NAN;
+        }
+    }
+    assert_int_equal(fsa_governor_ingest(&g, &t, &w), FSA_OK);
+}
+
+static fsa_vehicle_state state_at(double x, double y, double psi, double v, double yaw_rate, int64_t t)
+{
+    fsa_vehicle_state s;
+    s.stamp_us = t;
+    s.x_m = x;
+    s.y_m = y;
+    s.psi_rad = psi;
+    s.speed_mps = v;
+    s.yaw_rate_rps = yaw_rate;
+    return s;
+}
+
+static void setup(double horizon)
+{
+    fsa_governor_config c = fsa_governor_config_default();
+    c.horizon_m = horizon;
+    c.step_m = 0.2;
+    c.max_points = 512;
+    c.vehicle.v_max_mps = 20.0; /* so that the stopping distances bind */
+    assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+}
+
+static fsa_polygon window_poly(int k)
+{
+    fsa_polygon p;
+    int i;
+    p.n = g.win[k].n;
+    for (i = 0; i < p.n; ++i) {
+        p.u[i] = g.win[k].u[i];
+        p.x[i] = g.win[k].x[i];
+        p.label[i] = 0;
+    }
+    return p;
+}
+
+static void test_flat_window_end(void **state)
+{
+    fsa_governor_output o;
+    fsa_vehicle_state s = state_at(0, 0, 0, 2.0, 0.0, 1000);
+    (void)state;
+    setup(5.0);
+    sense(w_flat, 1e9, 1000);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    /* Stop within the 5 m window at mu_x g0: sqrt(2 D S). */
+    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * 5.0), 1e-6, 1.0);
+    assert_int_equal(o.reason, FSA_REASON_HORIZON);
+    assert_int_equal(o.flags & FSA_GOV_F_STOP, 0);
+    assert_int_equal(o.n_points, 26);
+    assert_close_rel(o.sdd_min_mps2, -0.8 * G0, 1e-6, 1.0);
+    assert_close_rel(o.sdd_max_mps2, 0.8 * G0, 1e-6, 1.0);
+    assert_close_abs(fsa_governor_profile_cap(&g, o.n_points - 1), 0.0, 1e-6);
+}
+
+/* Unknown terrain beyond x = 8: the window ends before it and the vehicle
+ * can stop within the known part. */
+static void test_unknown_truncates(void **state)
+{
+    fsa_governor_output o;
+    fsa_vehicle_state s = state_at(0, 0, 0, 2.0, 0.0, 1000);
+    (void)state;
+    setup(30.0);
+    sense(w_flat, 8.0, 1000);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_int_equal(o.reason, FSA_REASON_UNKNOWN_TERRAIN);
+    assert_true(o.flags & FSA_GOV_F_TRUNCATED);
+    assert_true(o.flags & FSA_GOV_F_UNKNOWN_AHEAD);
+    /* The front wheel (0.8 m ahead) and the 4x4 stencil reach 0.2-0.4 m
+     * beyond the CG: the window ends 6.6..7.2 m ahead. */
+    assert_true(o.window_end_s_m > 6.6 && o.window_end_s_m < 7.2);
+    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * o.window_end_s_m), 1e-6, 1.0);
+}
+
+/* Terrain older than its limit ahead truncates the window the same way. */
+static void test_stale_truncates(void **state)
+{
+    fsa_governor_output o;
+    int64_t now = 10 * 1000000;
+    fsa_vehicle_state s = state_at(0, 0, 0, 2.0, 0.0, now);
+    (void)state;
+    setup(30.0);
+    sense(w_flat, 1e9, now - 5 * 1000000); /* all old ... */
+    sense(w_flat, 10.0, now - 100000);      /* ... but x <= 10 fresh */
+    assert_int_equal(fsa_governor_update(&g, &s, now, &o), FSA_OK);
+    assert_int_equal(o.reason, FSA_REASON_STALE_TERRAIN);
+    assert_true(o.flags & FSA_GOV_F_STALE_TERRAIN);
+    assert_true(o.window_end_s_m > 7.0 && o.window_end_s_m < 10.0);
+    assert_true(o.cap_mps <= sqrt(2.0 * 0.8 * G0 * 10.0));
+    /* Everything stale, under the vehicle too: stop. */
+    s.stamp_us = now + 4 * 1000000;
+    assert_int_equal(fsa_governor_update(&g, &s, now + 4 * 1000000, &o), FSA_OK);
+    assert_close_abs(o.cap_mps, 0.0, 0.0);
+    assert_true(o.flags & FSA_GOV_F_STOP);
+    assert_int_equal(o.reason, FSA_REASON_STALE_TERRAIN);
+}
+
+static void drive_profile(int brake);
+
+/* A point whose FSA is empty stops the vehicle before it. */
+static void test_empty_fsa_stops(void **state)
+{
+    fsa_governor_output o;
+    fsa_vehicle_state s = state_at(0, 0, 0, 1.0, 0.0, 1000);
+    (void)state;
+    setup(30.0);
+    sense(w_cliff, 1e9, 1000);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_int_equal(o.reason, FSA_REASON_EMPTY_FSA);
+    assert_true(o.flags & FSA_GOV_F_EMPTY_AHEAD);
+    /* tan(side slope) passes mu_y = 0.7 at x = 12.08; the rear wheels are
+     * 0.8 m behind the CG. */
+    assert_true(o.window_end_s_m < 13.0 && o.window_end_s_m > 11.0);
+    /* About what braking at mu_x g0 allows (the banking CG path adds
+     * normal load); exactly honourable: */
+    assert_true(o.cap_mps <= sqrt(2.0 * 0.8 * G0 * o.window_end_s_m) * 1.05);
+    drive_profile(1);
+    drive_profile(0);
+    /* Standing on it: cap 0. */
+    s = state_at(13.0, 0, 0, 0.0, 0.0, 1000);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_close_abs(o.cap_mps, 0.0, 0.0);
+    assert_true(o.flags & FSA_GOV_F_STOP);
+    assert_int_equal(o.reason, FSA_REASON_EMPTY_FSA);
+}
+
+/* Honourable: from the cap, braking at the allowed deceleration (or
+ * accelerating at the allowed maximum) keeps every point inside its FSA
+ * and reaches the end of the window at the terminal speed; the profile
+ * never exceeds a DSM ahead. */
+static void drive_profile(int brake)
+{
+    double x = g.K[0].hi;
+    int k;
+    for (k = 0; k + 1 < g.n; ++k) {
+        fsa_polygon om = window_poly(k);
+        double ds = g.win[k + 1].s_m - g.win[k].s_m, lo, hi, u;
+        assert_true(fsa_reach_accel_range(&om, x, ds, g.K[k + 1], &lo, &hi));
+        u = brake ? lo : hi;
+        assert_true(fsa_polygon_contains(&om, u, x, 1e-6 * (1.0 + x)));
+        x += 2.0 * ds * u;
+        x = x < 0.0 ? 0.0 : x;
+        assert_true(x <= g.K[k + 1].hi * (1.0 + 1e-9) + 1e-9);
+        /* Riding the very top of K, rounding accumulates: project back, as
+         * any controller tracking the cap would. */
+        x = x > g.K[k + 1].hi ? g.K[k + 1].hi : x;
+        assert_true(sqrt(x) <= g.win[k + 1].dsm_mps * (1.0 + 1e-6) + 1e-6);
+    }
+    assert_true(x <= 1e-6);
+}
+
+static void test_cap_honourable(void **state)
+{
+    fsa_governor_output o;
+    double yaw;
+    int k, cases = 0;
+    (void)state;
+    for (yaw = -0.6; yaw <= 0.61; yaw += 0.3) {
+        fsa_vehicle_state s = state_at(0, 0, 0.1, 4.0, yaw, 1000);
+        setup(25.0);
+        sense(w_hills, 1e9, 1000);
+        assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+        assert_true(o.n_points > 50);
+        assert_true(o.cap_mps > 0.5);
+        for (k = 0; k < g.n; ++k) {
+            assert_true(fsa_governor_profile_cap(&g, k) <= g.win[k].dsm_mps * (1.0 + 1e-6) + 1e-6);
+        }
+        assert_true(o.cap_mps <= g.win[0].dsm_mps * (1.0 + 1e-6));
+        drive_profile(1);
+        drive_profile(0);
+        cases++;
+    }
+    assert_int_equal(cases, 5);
+}
+
+/* Anything the governor cannot vouch for caps the speed to 0 with a reason. */
+static void test_unvouched_input(void **state)
+{
+    fsa_governor_output o;
+    fsa_vehicle_state s = state_at(0, 0, 0, 2.0, 0.0, 1000);
+    (void)state;
+    setup(10.0);
+    sense(w_flat, 1e9, 1000);
+    s.x_m = NAN;
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_true(o.cap_mps == 0.0 && (o.flags & FSA_GOV_F_STOP) && o.reason == FSA_REASON_INVALID_POSE);
+    s = state_at(0, 0, 0, -1.0, 0.0, 1000); /* negative speed */
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_true(o.cap_mps == 0.0 && o.reason == FSA_REASON_INVALID_POSE);
+    s = state_at(0, 0, 0, 2.0, 0.0, 1000);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000 + 300000, &o), FSA_OK); /* 0.3 s old */
+    assert_true(o.cap_mps == 0.0 && (o.flags & FSA_GOV_F_STALE_POSE) && o.reason == FSA_REASON_STALE_POSE);
+    s.stamp_us = 1000 + 1000000; /* from the future */
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_true(o.cap_mps == 0.0 && o.reason == FSA_REASON_STALE_POSE);
+    s = state_at(500, 0, 0, 2.0, 0.0, 1000); /* off the map */
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_true(o.cap_mps == 0.0 && o.reason == FSA_REASON_UNKNOWN_TERRAIN);
+    assert_true(isfinite(o.sdd_min_mps2) && isfinite(o.sdd_max_mps2) && isfinite(o.binding_s_m));
+    assert_int_equal(fsa_governor_update(NULL, &s, 1000, &o), FSA_E_ARG);
+}
+
+/* Already faster than the cap: flagged, with the strongest deceleration
+ * the FSA allows at the current speed. */
+static void test_overspeed(void **state)
+{
+    fsa_governor_output o;
+    fsa_vehicle_state s = state_at(0, 0, 0, 9.0, 0.0, 1000);
+    (void)state;
+    setup(30.0);
+    sense(w_flat, 4.0, 1000); /* terrain just appeared: only 4 m known */
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_true(o.cap_mps < 9.0);
+    assert_true(o.flags & FSA_GOV_F_OVERSPEED);
+    assert_close_rel(o.sdd_min_mps2, -0.8 * G0, 1e-6, 1.0);
+    assert_true(o.sdd_max_mps2 <= 0.0);
+}
+
+/* A planned path is followed, and the window ends with it. */
+static void test_plan(void **state)
+{
+    fsa_governor_output o;
+    const double plan[6] = {-1.0, 0.0, 3.0, 0.0, 6.0, 0.0};
+    fsa_vehicle_state s = state_at(0.0, 0.1, 0, 2.0, 0.0, 1000);
+    (void)state;
+    setup(30.0);
+    sense(w_flat, 1e9, 1000);
+    assert_int_equal(fsa_governor_set_plan(&g, plan, 3), FSA_OK);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_true(o.flags & FSA_GOV_F_PLAN);
+    assert_int_equal(o.reason, FSA_REASON_PLAN_END);
+    assert_close_abs(g.win[g.n - 1].x_m, 6.0, 1e-4);
+    assert_close_abs(g.win[g.n - 1].y_m, 0.0, 1e-4);
+    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * g.win[g.n - 1].s_m), 1e-6, 1.0);
+    assert_close_abs(g.win[0].x_m, 0.0, 1e-3);
+    assert_int_equal(fsa_governor_set_plan(&g, plan, 0), FSA_OK);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_int_equal(o.flags & FSA_GOV_F_PLAN, 0);
+}
+
+static void test_config_rejected(void **state)
+{
+    fsa_governor_config c = fsa_governor_config_default();
+    (void)state;
+    c.map_nx = FSA_GOV_MAP_DIM + 1;
+    assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_CAPACITY);
+    c = fsa_governor_config_default();
+    c.max_points = FSA_WINDOW_MAX_POINTS + 1;
+    assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_ARG);
+    c = fsa_governor_config_default();
+    c.vehicle.mass_kg = 0;
+    assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_VEH_MASS);
+    c = fsa_governor_config_default();
+    c.step_m = NAN;
+    assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_ARG);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_closed_form_cap),   cmocka_unit_test(test_flat_window_end),
+        cmocka_unit_test(test_unknown_truncates), cmocka_unit_test(test_stale_truncates),
+        cmocka_unit_test(test_empty_fsa_stops),   cmocka_unit_test(test_cap_honourable),
+        cmocka_unit_test(test_unvouched_input),   cmocka_unit_test(test_overspeed),
+        cmocka_unit_test(test_plan),              cmocka_unit_test(test_config_rejected),
+    };
+    return cmocka_run_group_tests_name("governor", tests, NULL, NULL);
+}
