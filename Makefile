@@ -82,6 +82,9 @@ $(B)/tests/%: tests/%.c tests/support.h $(FILE_LIB) $(LIB) | $(B)/tests
 $(B)/tests/%: tests/%.cpp $(LIB) | $(B)/tests
 	$(CXX) $(CPPFLAGS) -Itests $(EIGEN_CFLAGS) $(CXXFLAGS) $< $(LIB) $(LDFLAGS) -lcmocka -lm -o $@
 
+# test_analyze runs the tool.
+$(B)/tests/test_analyze: $(B)/fsa-analyze
+
 # The core must not reference an allocator or stdio: checked on the objects.
 check-core: $(LIB)
 	@scripts/check-core-symbols.sh $(LIB)

@@ -2,7 +2,7 @@
 # Install the Debian packages the build and tests need, only those missing.
 # Runs apt-get as root (or through sudo). Safe to call on every make.
 set -euo pipefail
-PKGS=(gcc g++ make libc6-dev pkg-config libcmocka-dev libeigen3-dev libinih-dev)
+PKGS=(gcc g++ make libc6-dev pkg-config libcmocka-dev libeigen3-dev libinih-dev libglpk-dev)
 if [ -n "${FSA_EXTRA_PKGS:-}" ]; then read -r -a extra <<<"$FSA_EXTRA_PKGS"; PKGS+=("${extra[@]}"); fi
 missing=()
 for p in "${PKGS[@]}"; do

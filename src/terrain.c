@@ -80,11 +80,14 @@ static int32_t storage_index(const fsa_terrain *t, int32_t i, int32_t j)
 
 fsa_status fsa_terrain_set(fsa_terrain *t, int32_t i, int32_t j, double z_m)
 {
+    fsa_cell c;
     if (t == NULL || i < 0 || j < 0 || i >= t->nx || j >= t->ny) {
         return FSA_E_ARG;
     }
-    t->cells[storage_index(t, i, j)] = encode(t, z_m);
-    return FSA_OK;
+    c = encode(t, z_m);
+    t->cells[storage_index(t, i, j)] = c;
+    /* A finite height the cell type cannot hold is stored unknown: say so. */
+    return (!isnan(z_m) && isnan(decode(t, c))) ? FSA_E_CAPACITY : FSA_OK;
 }
 
 double fsa_terrain_sample(const fsa_terrain *t, int32_t i, int32_t j)

@@ -74,7 +74,9 @@ fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
                             double x0_m, double y0_m);
 
 /** Set logical cell (i, j) to height z_m (NaN = unknown). A height the
- *  cell type cannot hold (int16 build) is stored as unknown.
+ *  cell type cannot hold (int16 build: beyond +-32.767 m of z_ref_m; float:
+ *  infinite) is stored as unknown and reported with FSA_E_CAPACITY.
+ *  Callers set z_ref_m (before filling) to the middle of their heights.
  *  @return FSA_E_ARG if (i, j) is out of range. O(1). */
 fsa_status fsa_terrain_set(fsa_terrain *t, int32_t i, int32_t j, double z_m);
 /** Height of logical cell (i, j), NaN if out of range or unknown. */

@@ -1,0 +1,99 @@
+/**
+ * @file fsa_files.h
+ * @brief File port of fsa: readers for an ESRI ASCII grid (terrain), a path
+ *        CSV and a vehicle INI file.
+ *
+ * This is a port, not the core: it uses stdio and malloc. Every reader
+ * stops at the first problem and describes it in an fsa_file_error (file
+ * name, 1-based line or 0 when the problem is not tied to one line, and an
+ * English message), so a tool can print "FILE:LINE: MSG". Nothing is
+ * printed here. On failure no output is left allocated.
+ *
+ * Units are SI throughout: metres, kilograms, seconds.
+ */
+#ifndef FSA_FILES_H
+#define FSA_FILES_H
+
+#include "fsa/terrain.h"
+#include "fsa/vehicle.h"
+
+/** Where and what a reader found wrong. */
+typedef struct fsa_file_error {
+    char file[256]; /**< file name as given (truncated to fit) */
+    int line;       /**< 1-based line, 0 if not line-specific */
+    char msg[256];  /**< the problem, e.g. "missing key 'mass' in [vehicle]" */
+} fsa_file_error;
+
+/** Result of a reader. */
+typedef enum fsa_file_status {
+    FSA_FILE_OK = 0,
+    FSA_FILE_E_INPUT = -1, /**< cannot open/read, or malformed content: see err */
+    FSA_FILE_E_NOMEM = -2  /**< an allocation failed (err says so) */
+} fsa_file_status;
+
+/**
+ * Read an ESRI ASCII grid into a terrain.
+ *
+ * Header: lines "key value", keys case-insensitive in any order: ncols,
+ * nrows (integers, 4..FSA_TERRAIN_MAX_DIM), xllcorner or xllcenter,
+ * yllcorner or yllcenter, cellsize (m, > 0), optional NODATA_value. Each
+ * key at most once; unknown keys are errors. The header ends at the first
+ * line not starting with a letter. Then exactly nrows data lines of exactly
+ * ncols numbers each (one grid row per line, as ESRI and GDAL write them;
+ * blank lines are ignored), the first line northernmost.
+ *
+ * Values are heights (m) sampled at cell centres: the south-west centre is
+ * (xllcorner + cellsize/2, yllcorner + cellsize/2), or (xllcenter,
+ * yllcenter). Logical cell (i, j) of the terrain is column i (east) and row
+ * j counted from the south, so data line r fills j = nrows - 1 - r. Values
+ * equal to NODATA_value become NaN (unknown); any other value must be a
+ * finite number within float range.
+ *
+ * @param path   file to read
+ * @param t      terrain set up by fsa_terrain_init over *cells
+ * @param cells  receives the malloc'ed cell buffer (ncols*nrows cells);
+ *               the caller frees it after the last use of t. NULL on error.
+ * @param err    filled on error (must not be NULL)
+ * @return FSA_FILE_OK, FSA_FILE_E_INPUT, FSA_FILE_E_NOMEM.
+ */
+fsa_file_status fsa_read_asc(const char *path, fsa_terrain *t, fsa_cell **cells,
+                             fsa_file_error *err);
+
+/**
+ * Read a path polyline from CSV.
+ *
+ * First line exactly "x,y" (trailing spaces or CR allowed); then one vertex
+ * per line: two finite numbers (world x east, y north, m) separated by one
+ * comma, spaces around them allowed. Blank lines are ignored. At least 2
+ * vertices; a vertex equal to the previous one is an error (the spline
+ * through the vertices needs distinct consecutive points).
+ *
+ * @param xy   receives a malloc'ed array x0, y0, x1, y1, ... (caller frees);
+ *             NULL on error
+ * @param n    receives the number of vertices
+ * @return FSA_FILE_OK, FSA_FILE_E_INPUT, FSA_FILE_E_NOMEM.
+ */
+fsa_file_status fsa_read_path_csv(const char *path, double **xy, int *n,
+                                  fsa_file_error *err);
+
+/**
+ * Read vehicle parameters from an INI file (parsed by libinih).
+ *
+ * One section [vehicle] with every one of these keys, SI units, each once:
+ *   mass (kg), wheelbase (m), track (m), cg_behind_front (m), cg_height (m),
+ *   ixx, iyy, izz (kg m^2), mu_x, mu_y (-), v_max (m/s).
+ * Keys and the section name are lower case, as written here. Values are
+ * finite numbers. Unknown keys, keys outside [vehicle], other sections
+ * (even empty ones), duplicate and missing keys are errors; so is a
+ * parameter set that fsa_vehicle_validate rejects (the message is its
+ * fsa_status_str, the line that of the offending key). Comments: lines
+ * starting with ';' or '#', and ' ;' after a value. Lines are limited to
+ * libinih's 200-byte buffer (longer ones are an error, not split).
+ *
+ * @param v    receives the parameters (only written on success)
+ * @return FSA_FILE_OK, FSA_FILE_E_INPUT, FSA_FILE_E_NOMEM.
+ */
+fsa_file_status fsa_read_vehicle_ini(const char *path, fsa_vehicle *v,
+                                     fsa_file_error *err);
+
+#endif /* FSA_FILES_H */

@@ -1,0 +1,490 @@
+/* fsa-analyze end to end, run as a subprocess ($FSA_BUILD/fsa-analyze):
+ * usage and malformed input give exit 2 and FILE:LINE on stderr; a flat,
+ * level, straight scene reproduces MODEL.md closed-form case 1; a path
+ * leaving the map gets non-ok rows with empty margins. */
+#define _POSIX_C_SOURCE 200809L /* fork, execv, waitpid, mkdtemp */
+
+#include <fcntl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "support.h"
+
+#define G0 9.80665
+#define V_MAX 10.0
+#define MU_X 0.8
+#define A_M 0.8  /* cg_behind_front */
+#define B_M 0.8  /* wheelbase - a */
+#define H_M 0.6  /* cg_height */
+#define GROUND_M 2.5
+#define MAX_FIELDS 32
+
+static const char header[] =
+    "s,x,y,z,roll,pitch,yaw,dsm_pitch,dsm_roll,dsm_yaw,dsm,ssm_pitch,ssm_roll,"
+    "ssm_yaw,ssm,v_cap,status";
+enum { F_S, F_X, F_Y, F_Z, F_ROLL, F_PITCH, F_YAW, F_DSM_PITCH, F_DSM = 10, F_SSM_PITCH,
+       F_SSM = 14, F_VCAP, F_STATUS, F_COUNT };
+
+static const char vehicle_ini[] =
+    "[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
+    "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\nv_max = 10\n";
+
+/* ------------------------------------------------------------------ */
+/* Scratch directory and subprocess                                    */
+
+/* The tests run inside a scratch directory, so file names are relative
+ * and appear in messages as given. */
+static char dir[64];
+static char home[1024]; /* working directory before the tests */
+static char exe[1100];  /* absolute path of fsa-analyze */
+
+static void write_file(const char *name, const char *text)
+{
+    FILE *f = fopen(name, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* Whole file into a malloc'ed string (caller frees). */
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    char *s;
+    long n;
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    s = malloc((size_t)n + 1);
+    assert_non_null(s);
+    assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
+    s[n] = '\0';
+    fclose(f);
+    return s;
+}
+
+typedef struct run_result {
+    int status;  /* exit status, or -1 if not exited normally */
+    char *out;   /* stdout */
+    char *err;   /* stderr */
+} run_result;
+
+static void redirect(const char *path, int fd)
+{
+    int f = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (f < 0 || dup2(f, fd) < 0) {
+        _exit(127);
+    }
+    close(f);
+}
+
+/* Run fsa-analyze with args (NULL-terminated), capturing its output. */
+static run_result run_tool(const char *const *args)
+{
+    char *argv[32];
+    run_result r;
+    pid_t pid;
+    int k, ws;
+    argv[0] = exe;
+    for (k = 0; args[k] != NULL && k < 30; ++k) {
+        argv[k + 1] = (char *)args[k];
+    }
+    argv[k + 1] = NULL;
+    pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        redirect("stdout.txt", STDOUT_FILENO);
+        redirect("stderr.txt", STDERR_FILENO);
+        execv(exe, argv);
+        _exit(127);
+    }
+    assert_int_equal(waitpid(pid, &ws, 0), pid);
+    r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
+    r.out = slurp("stdout.txt");
+    r.err = slurp("stderr.txt");
+    return r;
+}
+
+static void run_free(run_result *r)
+{
+    free(r->out);
+    free(r->err);
+}
+
+static void assert_mentions(const char *text, const char *needle)
+{
+    if (strstr(text, needle) == NULL) {
+        print_error("\"%s\" does not mention \"%s\"\n", text, needle);
+        fail();
+    }
+}
+
+/* ------------------------------------------------------------------ */
+/* Scenes                                                              */
+
+/* Flat ground at GROUND_M, n x n cells of 1 m, south-west corner (0, 0). */
+static void write_flat_asc(const char *name, int n)
+{
+    char *text = malloc((size_t)n * (size_t)n * 5 + 256), *p = text;
+    int r, c;
+    assert_non_null(text);
+    p += sprintf(p, "ncols %d\nnrows %d\nxllcorner 0\nyllcorner 0\ncellsize 1\n"
+                    "NODATA_value -9999\n", n, n);
+    for (r = 0; r < n; ++r) {
+        for (c = 0; c < n; ++c) {
+            p += sprintf(p, c + 1 < n ? "%.1f " : "%.1f\n", GROUND_M);
+        }
+    }
+    write_file(name, text);
+    free(text);
+}
+
+/* Locate the tool ($FSA_BUILD, relative to the starting directory),
+ * then move into a fresh scratch directory holding the scenes. */
+static int setup(void **state)
+{
+    const char *build = getenv("FSA_BUILD");
+    (void)state;
+    if (build == NULL) {
+        fprintf(stderr, "FSA_BUILD is not set (scripts/run-tests.sh sets it)\n");
+        return -1;
+    }
+    if (getcwd(home, sizeof home) == NULL) {
+        return -1;
+    }
+    if (build[0] == '/') {
+        snprintf(exe, sizeof exe, "%s/fsa-analyze", build);
+    } else {
+        snprintf(exe, sizeof exe, "%s/%s/fsa-analyze", home, build);
+    }
+    strcpy(dir, "/tmp/fsa_test_analyze_XXXXXX");
+    if (mkdtemp(dir) == NULL || chdir(dir) != 0) {
+        return -1;
+    }
+    write_flat_asc("flat.asc", 20);
+    write_file("veh.ini", vehicle_ini);
+    write_file("straight.csv", "x,y\n5,10\n15,10\n"); /* 10 m east, inside the map */
+    write_file("offmap.csv", "x,y\n5,10\n30,10\n");   /* leaves the map at x ~ 18 */
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    static const char *const names[] = {
+        "flat.asc", "veh.ini", "straight.csv", "offmap.csv", "bad.asc", "bad.csv",
+        "bad.ini", "out.csv", "fsa.csv", "stdout.txt", "stderr.txt"};
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
+        unlink(names[k]);
+    }
+    return chdir(home) == 0 ? rmdir(dir) : -1;
+}
+
+/* ------------------------------------------------------------------ */
+/* CSV parsing                                                         */
+
+/* Split line (modified) at commas, keeping empty fields. */
+static int split(char *line, char **field, int max)
+{
+    int n = 0;
+    for (;;) {
+        char *comma = strchr(line, ',');
+        assert_true(n < max);
+        field[n++] = line;
+        if (comma == NULL) {
+            return n;
+        }
+        *comma = '\0';
+        line = comma + 1;
+    }
+}
+
+/* Next line of *text (modified), or NULL at the end. */
+static char *next_line(char **text)
+{
+    char *s = *text, *nl;
+    if (*s == '\0') {
+        return NULL;
+    }
+    nl = strchr(s, '\n');
+    assert_non_null(nl); /* every line is terminated */
+    *nl = '\0';
+    *text = nl + 1;
+    return s;
+}
+
+static double num(const char *field)
+{
+    char *end;
+    double v = strtod(field, &end);
+    if (*field == '\0' || *end != '\0') {
+        print_error("field \"%s\" is not a number\n", field);
+        fail();
+    }
+    return v;
+}
+
+/* The margins CSV as rows of fields; checks the header. Returns rows. */
+static int parse_margins(char *text, char *rows[][F_COUNT], int max_rows)
+{
+    char *line = next_line(&text);
+    int n = 0;
+    assert_non_null(line);
+    assert_string_equal(line, header);
+    while ((line = next_line(&text)) != NULL) {
+        assert_true(n < max_rows);
+        assert_int_equal(split(line, rows[n], F_COUNT), F_COUNT);
+        ++n;
+    }
+    return n;
+}
+
+/* ------------------------------------------------------------------ */
+/* Usage and malformed input                                           */
+
+static void help_documents_every_option(void **state)
+{
+    static const char *const opts[] = {"--terrain", "--path", "--vehicle", "--step", "--out",
+                                       "--fsa-at", "--fsa-out", "--help", "ncols",
+                                       "x,y", "[vehicle]", "polygon,vertex,sdd,sd2", header};
+    const char *args[] = {"--help", NULL};
+    run_result r = run_tool(args);
+    size_t k;
+    (void)state;
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    for (k = 0; k < sizeof opts / sizeof opts[0]; ++k) {
+        assert_mentions(r.out, opts[k]);
+    }
+    run_free(&r);
+}
+
+static void usage_errors_exit_2(void **state)
+{
+    const char *none[] = {NULL};
+    const char *unknown[] = {"--terrain", "flat.asc", "--bogus", NULL};
+    const char *step[] = {"--terrain", "flat.asc", "--path", "straight.csv",
+                          "--vehicle", "veh.ini", "--step", "-1", NULL};
+    const char *pair[] = {"--terrain", "flat.asc", "--path", "straight.csv",
+                          "--vehicle", "veh.ini", "--fsa-at", "3", NULL};
+    const char *const *cases[4];
+    const char *needles[] = {"--terrain", "unknown argument '--bogus'", "--step", "--fsa-out"};
+    int k;
+    (void)state;
+    cases[0] = none;
+    cases[1] = unknown;
+    cases[2] = step;
+    cases[3] = pair;
+    for (k = 0; k < 4; ++k) {
+        run_result r = run_tool(cases[k]);
+        assert_int_equal(r.status, 2);
+        assert_string_equal(r.out, "");
+        assert_mentions(r.err, needles[k]);
+        run_free(&r);
+    }
+}
+
+/* Run on (terrain, path, vehicle) where one is malformed; expect exit 2
+ * and "FILE:LINE: ..." (or "FILE: ..." when line is 0) naming problem. */
+static void expect_input_error(const char *terrain, const char *path, const char *vehicle,
+                               const char *bad, int line, const char *problem)
+{
+    const char *args[] = {"--terrain", terrain, "--path", path,
+                          "--vehicle", vehicle, NULL};
+    char where[256];
+    run_result r = run_tool(args);
+    if (line > 0) {
+        snprintf(where, sizeof where, "fsa-analyze: %s:%d: ", bad, line);
+    } else {
+        snprintf(where, sizeof where, "fsa-analyze: %s: ", bad);
+    }
+    assert_int_equal(r.status, 2);
+    assert_string_equal(r.out, "");
+    assert_mentions(r.err, where);
+    assert_mentions(r.err, problem);
+    run_free(&r);
+}
+
+static void malformed_inputs_exit_2(void **state)
+{
+    (void)state;
+    write_file("bad.asc", "ncols 4\nnrows 4\nxllcorner 0\nyllcorner 0\ncellsize 1\n"
+                          "1 2 3 4\n1 2 3 4\n1 2 three 4\n1 2 3 4\n");
+    expect_input_error("bad.asc", "straight.csv", "veh.ini", "bad.asc", 8,
+                       "'three' is not a finite number");
+    write_file("bad.csv", "x,y\n5,10\n6;10\n");
+    expect_input_error("flat.asc", "bad.csv", "veh.ini", "bad.csv", 3, "expected 2 columns");
+    write_file("bad.ini", "[vehicle]\nmass = -1\n");
+    expect_input_error("flat.asc", "straight.csv", "bad.ini", "bad.ini", 0,
+                       "missing key 'wheelbase'");
+    {
+        char text[512];
+        snprintf(text, sizeof text, "%scolour = red\n", vehicle_ini);
+        write_file("bad.ini", text);
+    }
+    expect_input_error("flat.asc", "straight.csv", "bad.ini", "bad.ini", 13,
+                       "unknown key 'colour'");
+    expect_input_error("flat.asc", "missing.csv", "veh.ini", "missing.csv", 0, "cannot open");
+}
+
+/* ------------------------------------------------------------------ */
+/* Flat scene: MODEL.md closed-form case 1                             */
+
+static void flat_level_straight_matches_closed_form(void **state)
+{
+    const char *args[] = {"--terrain", "flat.asc", "--path", "straight.csv",
+                          "--vehicle", "veh.ini", "--step", "0.5", NULL};
+    /* level and straight: no speed limit but v_max; SSM limited by
+     * friction or tip-over, whichever is smaller */
+    const double ssm = G0 * fmin(MU_X, fmin(A_M / H_M, B_M / H_M));
+    char *rows[64][F_COUNT];
+    run_result r = run_tool(args);
+    int n, i;
+    (void)state;
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    n = parse_margins(r.out, rows, 64);
+    assert_int_equal(n, 21); /* 10 m at 0.5 m, both ends included */
+    for (i = 1; i + 1 < n; ++i) {
+        assert_string_equal(rows[i][F_STATUS], "ok");
+        assert_close_rel(num(rows[i][F_DSM]), V_MAX, 1e-6, 1.0);
+        assert_close_rel(num(rows[i][F_SSM]), ssm, 1e-6, 1.0);
+        assert_close_rel(num(rows[i][F_SSM_PITCH]), ssm, 1e-6, 1.0);
+        /* CG h above level ground, body level, heading east */
+        assert_close_abs(num(rows[i][F_Z]), GROUND_M + H_M, 1e-9);
+        assert_close_abs(num(rows[i][F_ROLL]), 0.0, 1e-9);
+        assert_close_abs(num(rows[i][F_PITCH]), 0.0, 1e-9);
+        assert_close_abs(num(rows[i][F_YAW]), 0.0, 1e-9);
+        assert_close_abs(num(rows[i][F_Y]), 10.0, 1e-9);
+        assert_close_abs(num(rows[i][F_S]), 0.5 * i, 1e-9);
+        assert_string_equal(rows[i][F_VCAP], "");
+    }
+    run_free(&r);
+}
+
+static void out_option_writes_the_file(void **state)
+{
+    const char *args[] = {"--terrain", "flat.asc", "--path", "straight.csv",
+                          "--vehicle", "veh.ini", "--out", "out.csv", NULL};
+    run_result r = run_tool(args);
+    char *text, *line, *cur;
+    (void)state;
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.out, "");
+    assert_string_equal(r.err, "");
+    cur = text = slurp("out.csv");
+    line = next_line(&cur);
+    assert_string_equal(line, header);
+    free(text);
+    run_free(&r);
+}
+
+/* The FSA polygons at s = 5 m: every plane and the total are present, and
+ * the total is the box of case 1: sd^2 up to v_max^2, sdd within the
+ * friction / tip-over bound on either side. */
+static void fsa_out_gives_the_closed_form_polygon(void **state)
+{
+    const char *args[] = {"--terrain", "flat.asc", "--path", "straight.csv",
+                          "--vehicle", "veh.ini", "--step", "0.5", "--fsa-at", "5",
+                          "--fsa-out", "fsa.csv", "--out", "out.csv", NULL};
+    const double brake = G0 * fmin(MU_X, A_M / H_M), accel = G0 * fmin(MU_X, B_M / H_M);
+    run_result r = run_tool(args);
+    char *text, *cur, *line;
+    double u_min = INFINITY, u_max = -INFINITY, x_max = -INFINITY;
+    int seen[4] = {0, 0, 0, 0};
+    (void)state;
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    cur = text = slurp("fsa.csv");
+    assert_string_equal(next_line(&cur), "polygon,vertex,sdd,sd2");
+    while ((line = next_line(&cur)) != NULL) {
+        static const char *const names[4] = {"pitch", "roll", "yaw", "total"};
+        char *f[8];
+        int k;
+        assert_int_equal(split(line, f, 8), 4);
+        for (k = 0; k < 4 && strcmp(f[0], names[k]) != 0; ++k) {
+        }
+        assert_true(k < 4);
+        seen[k] = 1;
+        if (k == 3) {
+            u_min = fmin(u_min, num(f[2]));
+            u_max = fmax(u_max, num(f[2]));
+            x_max = fmax(x_max, num(f[3]));
+        }
+    }
+    assert_true(seen[0] && seen[1] && seen[2] && seen[3]);
+    assert_close_rel(x_max, V_MAX * V_MAX, 1e-6, 1.0);
+    assert_close_rel(u_min, -brake, 1e-6, 1.0);
+    assert_close_rel(u_max, accel, 1e-6, 1.0);
+    free(text);
+    run_free(&r);
+}
+
+/* ------------------------------------------------------------------ */
+/* Off the map                                                         */
+
+static int is_failure_word(const char *s)
+{
+    static const char *const words[] = {"unknown_terrain", "no_convergence", "no_neighbour",
+                                        "degenerate"};
+    size_t k;
+    for (k = 0; k < sizeof words / sizeof words[0]; ++k) {
+        if (strcmp(s, words[k]) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static void path_off_the_map_has_empty_margins(void **state)
+{
+    const char *args[] = {"--terrain", "flat.asc", "--path", "offmap.csv",
+                          "--vehicle", "veh.ini", "--step", "0.5", NULL};
+    char *rows[64][F_COUNT];
+    run_result r = run_tool(args);
+    int n, i, k, failed = 0;
+    (void)state;
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    n = parse_margins(r.out, rows, 64);
+    assert_int_equal(n, 51);
+    assert_string_equal(rows[0][F_STATUS], "ok");
+    for (i = 0; i < n; ++i) {
+        if (strcmp(rows[i][F_STATUS], "ok") == 0) {
+            continue;
+        }
+        ++failed;
+        assert_true(is_failure_word(rows[i][F_STATUS]));
+        for (k = F_DSM_PITCH; k <= F_VCAP; ++k) {
+            assert_string_equal(rows[i][k], "");
+        }
+        /* the ground track is known even where the terrain is not */
+        assert_close_abs(num(rows[i][F_Y]), 10.0, 1e-9);
+        if (strcmp(rows[i][F_STATUS], "unknown_terrain") == 0) {
+            assert_string_equal(rows[i][F_Z], ""); /* no pose, no height */
+        }
+    }
+    /* the map's queryable edge is x = 18.5; the front wheel leads the CG
+     * by 0.8 m, so every sample from x = 18 on is off the map */
+    assert_true(failed >= 25);
+    assert_string_equal(rows[n - 1][F_STATUS], "unknown_terrain");
+    run_free(&r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(help_documents_every_option),
+        cmocka_unit_test(usage_errors_exit_2),
+        cmocka_unit_test(malformed_inputs_exit_2),
+        cmocka_unit_test(flat_level_straight_matches_closed_form),
+        cmocka_unit_test(out_option_writes_the_file),
+        cmocka_unit_test(fsa_out_gives_the_closed_form_polygon),
+        cmocka_unit_test(path_off_the_map_has_empty_margins),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}

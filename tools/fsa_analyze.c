@@ -1,0 +1,529 @@
+/* fsa-analyze: stability margins along a path over a heightmap.
+ *
+ * Reads a terrain (.asc), a path (CSV) and a vehicle (INI), runs the core
+ * pipeline (spline fit, resampling, poses, differentiation, per-point FSA)
+ * and writes one CSV row per path point; optionally the FSA polygons at one
+ * point. Exit 0 on success (nothing on stderr), 2 on bad input or usage,
+ * 1 on internal failure. See usage_text for the formats. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fsa/fsa.h"
+#include "fsa_files.h"
+
+#define PROG "fsa-analyze"
+#define EXIT_INTERNAL 1
+#define EXIT_INPUT 2
+#define ARGS_HELP (-1)
+/* Resampling guard: ~400 bytes a point, so at most about 4 GB. */
+#define MAX_POINTS 10000000.0
+
+static const char usage_text[] =
+    "Usage: " PROG " --terrain FILE --path FILE --vehicle FILE [options]\n"
+    "\n"
+    "Dynamic and static stability margins (Mann & Shiller quasi-3D FSA) at\n"
+    "every sample of a path driven over a heightmap.\n"
+    "\n"
+    "Options:\n"
+    "  --terrain FILE   heightmap, ESRI ASCII grid (.asc): header keys ncols,\n"
+    "                   nrows (4..8192), xllcorner|xllcenter, yllcorner|yllcenter,\n"
+    "                   cellsize (m), optional NODATA_value (cells become unknown);\n"
+    "                   then nrows lines of ncols heights (m), northernmost first;\n"
+    "                   values are samples at cell centres\n"
+    "  --path FILE      path CSV: header line 'x,y', then one vertex per line,\n"
+    "                   world x east, y north (m); >= 2 vertices, no vertex equal\n"
+    "                   to the previous one; the CG ground track follows a C2\n"
+    "                   cubic spline through them\n"
+    "  --vehicle FILE   vehicle INI: section [vehicle] with all of mass (kg),\n"
+    "                   wheelbase, track, cg_behind_front, cg_height (m),\n"
+    "                   ixx, iyy, izz (kg m^2), mu_x, mu_y, v_max (m/s)\n"
+    "  --step M         resampling step along the path, horizontal metres\n"
+    "                   (default 0.1)\n"
+    "  --out FILE       margins CSV (default: standard output)\n"
+    "  --fsa-at S       also write the FSA polygons at the point nearest arc\n"
+    "                   length S (m) ...\n"
+    "  --fsa-out FILE   ... to FILE (both options or neither)\n"
+    "  --help           this text\n"
+    "\n"
+    "Margins CSV, one row per sample, header:\n"
+    "s,x,y,z,roll,pitch,yaw,dsm_pitch,dsm_roll,dsm_yaw,dsm,ssm_pitch,ssm_roll,ssm_yaw,ssm,v_cap,status\n"
+    "  s          3-D arc length of the CG path (m); across samples without a\n"
+    "             pose the horizontal step stands in\n"
+    "  x,y,z      CG position (m); where the pose failed, x,y are the path's\n"
+    "             ground-track point and z is empty\n"
+    "  roll,pitch,yaw  ZYX Euler angles of the body (rad)\n"
+    "  dsm_*      dynamic stability margin of each plane and of the vehicle:\n"
+    "             highest feasible speed (m/s)\n"
+    "  ssm_*      static stability margin, the smaller of the largest braking\n"
+    "             and accelerating path accelerations at rest (m/s^2); 'inf'\n"
+    "             for a plane that does not bound it\n"
+    "  v_cap      reserved (empty)\n"
+    "  status     ok | empty_fsa (the vehicle cannot even stand there) |\n"
+    "             unknown_terrain (off the map or unknown cells) |\n"
+    "             no_convergence (pose solve) | no_neighbour (pose known but a\n"
+    "             neighbour's, needed for the derivatives, is not) |\n"
+    "             degenerate | invalid | error; fields that could not be\n"
+    "             computed are left empty, never guessed\n"
+    "\n"
+    "FSA CSV (--fsa-out): polygon,vertex,sdd,sd2 with polygon one of pitch,\n"
+    "roll, yaw, total; vertices counter-clockwise in (sdd m/s^2, sd^2 m^2/s^2);\n"
+    "no rows for an empty polygon.\n"
+    "\n"
+    "Exit status: 0 success, 2 bad input or usage (message FILE:LINE: problem\n"
+    "on stderr), 1 internal failure.\n";
+
+typedef struct options {
+    const char *terrain, *path, *vehicle, *out, *fsa_out;
+    const char *step_arg, *fsa_at_arg;
+    double step_m, fsa_at_m;
+} options;
+
+typedef struct scene {
+    fsa_terrain terrain;
+    fsa_cell *cells;
+    fsa_vehicle vehicle;
+    double *xy;
+    int n_xy;
+} scene;
+
+typedef struct track {
+    fsa_spline_knot *knots;
+    fsa_spline spline;
+    fsa_path_point *pts;
+    fsa_status *pose_st; /* pose status per point: fsa_path_differentiate
+                            rewrites pts[].status with its own verdict */
+    int n;
+} track;
+
+/* Columns before v_cap and status, in header order. */
+enum { C_S, C_X, C_Y, C_Z, C_ROLL, C_PITCH, C_YAW, C_DSM,
+       C_SSM = C_DSM + FSA_PLANES + 1, C_NUM = C_SSM + FSA_PLANES + 1 }; /* planes, then total */
+
+static const char csv_header[] =
+    "s,x,y,z,roll,pitch,yaw,dsm_pitch,dsm_roll,dsm_yaw,dsm,ssm_pitch,ssm_roll,"
+    "ssm_yaw,ssm,v_cap,status\n";
+
+/* ------------------------------------------------------------------ */
+/* Arguments                                                           */
+
+static int usage_error(const char *fmt, const char *arg)
+{
+    fprintf(stderr, PROG ": ");
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, "\nTry '" PROG " --help'.\n");
+    return EXIT_INPUT;
+}
+
+/* The field of o that option name sets, or NULL if name is unknown. */
+static const char **option_slot(options *o, const char *name)
+{
+    static const char *const names[] = {"--terrain", "--path", "--vehicle", "--out",
+                                        "--fsa-out", "--step", "--fsa-at"};
+    const char **slots[7];
+    size_t k;
+    slots[0] = &o->terrain;
+    slots[1] = &o->path;
+    slots[2] = &o->vehicle;
+    slots[3] = &o->out;
+    slots[4] = &o->fsa_out;
+    slots[5] = &o->step_arg;
+    slots[6] = &o->fsa_at_arg;
+    for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
+        if (strcmp(name, names[k]) == 0) {
+            return slots[k];
+        }
+    }
+    return NULL;
+}
+
+/* Whole-string finite number. */
+static int parse_number(const char *s, double *out)
+{
+    char *end;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || !isfinite(v)) {
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+/* Cross-option checks and numeric values. */
+static int check_options(options *o)
+{
+    if (o->terrain == NULL || o->path == NULL || o->vehicle == NULL) {
+        return usage_error("%s", "--terrain, --path and --vehicle are required");
+    }
+    o->step_m = 0.1;
+    if (o->step_arg != NULL && (!parse_number(o->step_arg, &o->step_m) || !(o->step_m > 0.0))) {
+        return usage_error("--step: '%s' is not a positive number of metres", o->step_arg);
+    }
+    if ((o->fsa_at_arg == NULL) != (o->fsa_out == NULL)) {
+        return usage_error("%s", "--fsa-at and --fsa-out go together");
+    }
+    if (o->fsa_at_arg != NULL && !parse_number(o->fsa_at_arg, &o->fsa_at_m)) {
+        return usage_error("--fsa-at: '%s' is not a number of metres", o->fsa_at_arg);
+    }
+    return 0;
+}
+
+/* 0, ARGS_HELP, or EXIT_INPUT after printing the problem. */
+static int parse_args(int argc, char **argv, options *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    for (i = 1; i < argc; ++i) {
+        const char **slot;
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            return ARGS_HELP;
+        }
+        slot = option_slot(o, argv[i]);
+        if (slot == NULL) {
+            return usage_error("unknown argument '%s'", argv[i]);
+        }
+        if (i + 1 >= argc) {
+            return usage_error("%s needs a value", argv[i]);
+        }
+        if (*slot != NULL) {
+            return usage_error("%s given twice", argv[i]);
+        }
+        *slot = argv[++i];
+    }
+    return check_options(o);
+}
+
+/* ------------------------------------------------------------------ */
+/* Input                                                               */
+
+static int file_error(const fsa_file_error *e, fsa_file_status st)
+{
+    if (e->line > 0) {
+        fprintf(stderr, PROG ": %s:%d: %s\n", e->file, e->line, e->msg);
+    } else {
+        fprintf(stderr, PROG ": %s: %s\n", e->file, e->msg);
+    }
+    return st == FSA_FILE_E_NOMEM ? EXIT_INTERNAL : EXIT_INPUT;
+}
+
+static int load_scene(const options *o, scene *sc)
+{
+    fsa_file_error e;
+    fsa_file_status st;
+    if ((st = fsa_read_asc(o->terrain, &sc->terrain, &sc->cells, &e)) != FSA_FILE_OK ||
+        (st = fsa_read_path_csv(o->path, &sc->xy, &sc->n_xy, &e)) != FSA_FILE_OK ||
+        (st = fsa_read_vehicle_ini(o->vehicle, &sc->vehicle, &e)) != FSA_FILE_OK) {
+        return file_error(&e, st);
+    }
+    return 0;
+}
+
+static int internal(const char *what, fsa_status st)
+{
+    fprintf(stderr, PROG ": internal error: %s: %s\n", what, fsa_status_str(st));
+    return EXIT_INTERNAL;
+}
+
+static int out_of_memory(void)
+{
+    fprintf(stderr, PROG ": out of memory\n");
+    return EXIT_INTERNAL;
+}
+
+/* Spline and resampled points with their poses and derivatives. */
+static int build_track(const options *o, const scene *sc, track *tr)
+{
+    double count;
+    fsa_status st;
+    int i;
+    tr->knots = malloc((size_t)sc->n_xy * sizeof *tr->knots);
+    if (tr->knots == NULL) {
+        return out_of_memory();
+    }
+    st = fsa_spline_fit(&tr->spline, tr->knots, sc->n_xy, sc->xy, sc->n_xy);
+    if (st != FSA_OK) {
+        fprintf(stderr, PROG ": %s: spline fit failed: %s\n", o->path, fsa_status_str(st));
+        return EXIT_INPUT;
+    }
+    count = floor(tr->spline.length_m / o->step_m) + 2.0;
+    if (!(count <= MAX_POINTS)) {
+        fprintf(stderr, PROG ": --step %g over a %g m path gives more than %.0f points\n",
+                o->step_m, tr->spline.length_m, MAX_POINTS);
+        return EXIT_INPUT;
+    }
+    tr->pts = malloc((size_t)count * sizeof *tr->pts);
+    tr->pose_st = malloc((size_t)count * sizeof *tr->pose_st);
+    if (tr->pts == NULL || tr->pose_st == NULL) {
+        return out_of_memory();
+    }
+    st = fsa_path_sample(&tr->spline, o->step_m, tr->pts, (int)count, &tr->n);
+    if (st != FSA_OK) {
+        return internal("fsa_path_sample", st);
+    }
+    if (tr->n < 3) {
+        /* the derivatives need a three-point stencil */
+        fprintf(stderr, PROG ": %s: path (%g m) too short for --step %g: needs 3 samples\n",
+                o->path, tr->spline.length_m, o->step_m);
+        return EXIT_INPUT;
+    }
+    st = fsa_path_solve_poses(&sc->terrain, &sc->vehicle, tr->pts, tr->n, NULL);
+    if (st != FSA_OK) {
+        return internal("fsa_path_solve_poses", st);
+    }
+    for (i = 0; i < tr->n; ++i) {
+        tr->pose_st[i] = tr->pts[i].status;
+    }
+    st = fsa_path_differentiate(tr->pts, tr->n);
+    return st == FSA_OK ? 0 : internal("fsa_path_differentiate", st);
+}
+
+/* ------------------------------------------------------------------ */
+/* Output                                                              */
+
+static const char *status_word(fsa_status st)
+{
+    switch (st) {
+    case FSA_OK: return "ok";
+    case FSA_E_UNKNOWN_TERRAIN: return "unknown_terrain";
+    case FSA_E_NO_CONVERGENCE: return "no_convergence";
+    case FSA_E_NO_NEIGHBOUR: return "no_neighbour";
+    case FSA_E_DEGENERATE: return "degenerate";
+    case FSA_E_ARG: return "invalid";
+    default: return "error";
+    }
+}
+
+/* A number, "inf"/"-inf", or nothing for NaN (= not computed). */
+static void put_num(FILE *f, double v)
+{
+    if (isnan(v)) {
+        return;
+    }
+    if (isinf(v)) {
+        fputs(v > 0.0 ? "inf" : "-inf", f);
+        return;
+    }
+    fprintf(f, "%.9g", v + 0.0); /* + 0.0 turns -0 into 0 */
+}
+
+/* One sample's row: values (NaN = empty) and its status word. */
+typedef struct row {
+    double v[C_NUM];
+    const char *status;
+} row;
+
+static void row_geometry(const fsa_path_point *pt, int pose_ok, row *r)
+{
+    r->v[C_S] = pt->s_m;
+    r->v[C_X] = pose_ok ? pt->pose.c.x : pt->x_m;
+    r->v[C_Y] = pose_ok ? pt->pose.c.y : pt->y_m;
+    if (pose_ok) {
+        r->v[C_Z] = pt->pose.c.z;
+        fsa_m3_euler_zyx(&pt->pose.R, &r->v[C_ROLL], &r->v[C_PITCH], &r->v[C_YAW]);
+    }
+}
+
+/* Margins of the planes the core could analyse, and of the total. */
+static void row_margins(const fsa_point_result *res, row *r)
+{
+    int p;
+    for (p = 0; p < FSA_PLANES; ++p) {
+        if (res->plane[p].status == FSA_OK) {
+            r->v[C_DSM + p] = res->plane[p].m.dsm_mps;
+            r->v[C_SSM + p] = res->plane[p].m.ssm_mps2;
+        }
+    }
+    r->v[C_DSM + FSA_PLANES] = res->m.dsm_mps;
+    r->v[C_SSM + FSA_PLANES] = res->m.ssm_mps2;
+}
+
+/* Evaluate sample i into r (and res). Returns the core's status;
+ * *evaluated is 1 when res holds a result. */
+static fsa_status eval_sample(const scene *sc, const track *tr, int i,
+                              fsa_point_result *res, row *r, int *evaluated)
+{
+    const fsa_path_point *pt = &tr->pts[i];
+    fsa_status st = tr->pose_st[i] != FSA_OK ? tr->pose_st[i] : pt->status;
+    fsa_options opt = fsa_options_default();
+    int k;
+    for (k = 0; k < C_NUM; ++k) {
+        r->v[k] = NAN;
+    }
+    row_geometry(pt, tr->pose_st[i] == FSA_OK, r);
+    *evaluated = 0;
+    if (st == FSA_OK) {
+        st = fsa_eval_point(&sc->vehicle, pt, &opt, res);
+        /* a degenerate point still has its (empty) FSA and valid planes */
+        *evaluated = st == FSA_OK || st == FSA_E_DEGENERATE;
+    }
+    if (*evaluated) {
+        row_margins(res, r);
+    }
+    r->status = st != FSA_OK ? status_word(st) : res->m.empty ? "empty_fsa" : "ok";
+    return st;
+}
+
+static void write_row(FILE *f, const row *r)
+{
+    int k;
+    for (k = 0; k < C_NUM; ++k) {
+        if (k > 0) {
+            fputc(',', f);
+        }
+        put_num(f, r->v[k]);
+    }
+    fprintf(f, ",,%s\n", r->status); /* v_cap: not computed yet */
+}
+
+/* Index of the sample whose s is nearest s_m, -1 if none has an s. */
+static int nearest_sample(const track *tr, double s_m)
+{
+    int i, best = -1;
+    for (i = 0; i < tr->n; ++i) {
+        double d = fabs(tr->pts[i].s_m - s_m);
+        if (isfinite(d) && (best < 0 || d < fabs(tr->pts[best].s_m - s_m))) {
+            best = i;
+        }
+    }
+    return best;
+}
+
+static FILE *open_output(const char *file)
+{
+    FILE *f = file == NULL ? stdout : fopen(file, "w");
+    if (f == NULL) {
+        fprintf(stderr, PROG ": %s: cannot open for writing: %s\n", file, strerror(errno));
+    }
+    return f;
+}
+
+/* Flush and close (not stdout's stream itself); 0 or EXIT_INTERNAL. */
+static int close_output(FILE *f, const char *file)
+{
+    int bad = fflush(f) != 0 || ferror(f);
+    if (f != stdout) {
+        bad = fclose(f) != 0 || bad;
+    }
+    if (bad) {
+        fprintf(stderr, PROG ": %s: write error\n", file == NULL ? "stdout" : file);
+        return EXIT_INTERNAL;
+    }
+    return 0;
+}
+
+static void write_polygon(FILE *f, const char *name, const fsa_polygon *p)
+{
+    int k;
+    for (k = 0; k < p->n; ++k) {
+        fprintf(f, "%s,%d,", name, k);
+        put_num(f, p->u[k]);
+        fputc(',', f);
+        put_num(f, p->x[k]);
+        fputc('\n', f);
+    }
+}
+
+static int write_fsa(const char *file, const fsa_point_result *res)
+{
+    FILE *f = open_output(file);
+    int p;
+    if (f == NULL) {
+        return EXIT_INPUT;
+    }
+    fputs("polygon,vertex,sdd,sd2\n", f);
+    for (p = 0; p < FSA_PLANES; ++p) {
+        write_polygon(f, fsa_plane_name((fsa_plane_id)p), &res->plane[p].poly);
+    }
+    write_polygon(f, "total", &res->total);
+    return close_output(f, file);
+}
+
+/* Margins CSV for every sample into f; *at_res receives the result at
+ * sample at. Returns the row status at that sample when it has no FSA. */
+static const char *write_rows(FILE *f, const scene *sc, const track *tr, int at,
+                              fsa_point_result *res, fsa_point_result *at_res, int *failures)
+{
+    const char *at_word = "no sample has an arc length";
+    int i;
+    fputs(csv_header, f);
+    for (i = 0; i < tr->n; ++i) {
+        row r;
+        int evaluated;
+        fsa_status st = eval_sample(sc, tr, i, res, &r, &evaluated);
+        *failures += st == FSA_E_ARG; /* the core refused a point it made */
+        if (i == at) {
+            at_word = evaluated ? NULL : r.status;
+            *at_res = *res;
+        }
+        write_row(f, &r);
+    }
+    return at_word;
+}
+
+/* Margins CSV, then the FSA at --fsa-at. */
+static int analyze(const options *o, const scene *sc, const track *tr)
+{
+    /* On the heap, not static: a few KiB each, and GCC 12 -O2 has been
+     * seen to place such a static, written only through a pointer, in
+     * .rodata (ipa-cp; cf. GCC PR 107769). */
+    fsa_point_result *res = malloc(2 * sizeof *res);
+    int at = o->fsa_out != NULL ? nearest_sample(tr, o->fsa_at_m) : -1;
+    int failures = 0, rc;
+    const char *at_word;
+    FILE *f;
+    if (res == NULL) {
+        return out_of_memory();
+    }
+    if ((f = open_output(o->out)) == NULL) {
+        free(res);
+        return EXIT_INPUT;
+    }
+    at_word = write_rows(f, sc, tr, at, &res[0], &res[1], &failures);
+    rc = close_output(f, o->out);
+    if (rc == 0 && failures > 0) {
+        fprintf(stderr, PROG ": internal error: fsa_eval_point rejected %d point(s)\n", failures);
+        rc = EXIT_INTERNAL;
+    }
+    if (rc == 0 && o->fsa_out != NULL && at_word != NULL) {
+        fprintf(stderr, PROG ": --fsa-at %g: no FSA at the nearest sample (%s)\n", o->fsa_at_m,
+                at_word);
+        rc = EXIT_INPUT;
+    }
+    if (rc == 0 && o->fsa_out != NULL) {
+        rc = write_fsa(o->fsa_out, &res[1]);
+    }
+    free(res);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    options o;
+    scene sc;
+    track tr;
+    int rc = parse_args(argc, argv, &o);
+    if (rc == ARGS_HELP) {
+        fputs(usage_text, stdout);
+        return 0;
+    }
+    if (rc != 0) {
+        return rc;
+    }
+    memset(&sc, 0, sizeof sc);
+    memset(&tr, 0, sizeof tr);
+    rc = load_scene(&o, &sc);
+    if (rc == 0) {
+        rc = build_track(&o, &sc, &tr);
+    }
+    if (rc == 0) {
+        rc = analyze(&o, &sc, &tr);
+    }
+    free(tr.knots);
+    free(tr.pts);
+    free(tr.pose_st);
+    free(sc.cells);
+    free(sc.xy);
+    return rc;
+}
