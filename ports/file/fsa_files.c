@@ -603,36 +603,20 @@ fsa_file_status fsa_read_path_csv(const char *path, double **xy, int *n,
 /* ------------------------------------------------------------------ */
 /* Vehicle INI                                                         */
 
-static const struct veh_key {
-    const char *name;
-    size_t offset; /* of the double in fsa_vehicle */
-} veh_keys[] = {
-    {"mass", offsetof(fsa_vehicle, mass_kg)},
-    {"wheelbase", offsetof(fsa_vehicle, wheelbase_m)},
-    {"track", offsetof(fsa_vehicle, track_m)},
-    {"cg_behind_front", offsetof(fsa_vehicle, cg_behind_front_m)},
-    {"cg_height", offsetof(fsa_vehicle, cg_height_m)},
-    {"ixx", offsetof(fsa_vehicle, ixx_kgm2)},
-    {"iyy", offsetof(fsa_vehicle, iyy_kgm2)},
-    {"izz", offsetof(fsa_vehicle, izz_kgm2)},
-    {"mu_x", offsetof(fsa_vehicle, mu_x)},
-    {"mu_y", offsetof(fsa_vehicle, mu_y)},
-    {"v_max", offsetof(fsa_vehicle, v_max_mps)},
-};
-#define VEH_KEYS ((int)(sizeof veh_keys / sizeof veh_keys[0]))
+/* A table-driven INI reader (libinih underneath): every key of the table
+ * belongs to one section; unknown sections and keys, duplicates, values
+ * that do not parse and missing required keys are errors with the line. */
 
-static double *veh_field(fsa_vehicle *v, int k)
-{
-    return (double *)(void *)((char *)v + veh_keys[k].offset);
-}
+#define INI_MAX_KEYS 64
 
 typedef struct ini_ctx {
     FILE *f;
-    int line;               /* lines handed to inih so far */
-    int key_line[VEH_KEYS]; /* 0 = key not given */
-    fsa_vehicle v;
+    int line;                   /* lines handed to inih so far */
+    const fsa_ini_key *keys;
+    int n_keys;
+    int key_line[INI_MAX_KEYS]; /* 0 = key not given */
     fsa_file_error *err;
-    int failed;             /* the first error is kept */
+    int failed;                 /* the first error is kept */
 } ini_ctx;
 
 /* Record an error at the current line unless one is already recorded.
@@ -649,8 +633,19 @@ static int ini_fail(ini_ctx *c, const char *fmt, ...)
     return 0;
 }
 
-/* A "[name]" line other than [vehicle] is an error. Checked on the raw
- * line because inih reports sections only through their keys. */
+static int ini_known_section(const ini_ctx *c, const char *s, size_t len)
+{
+    int k;
+    for (k = 0; k < c->n_keys; ++k) {
+        if (strlen(c->keys[k].section) == len && strncmp(c->keys[k].section, s, len) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* A "[name]" line naming no section of the table is an error. Checked on
+ * the raw line because inih reports sections only through their keys. */
 static void ini_check_section(ini_ctx *c, const char *s)
 {
     const char *end;
@@ -660,9 +655,8 @@ static void ini_check_section(ini_ctx *c, const char *s)
     if (*s != '[' || (end = strchr(s, ']')) == NULL) {
         return; /* not a section; inih reports a malformed one */
     }
-    if (end - s - 1 != 7 || strncmp(s + 1, "vehicle", 7) != 0) {
-        ini_fail(c, "unknown section [%.*s] (expected [vehicle])",
-                 (int)(end - s - 1 > 40 ? 40 : end - s - 1), s + 1);
+    if (!ini_known_section(c, s + 1, (size_t)(end - s - 1))) {
+        ini_fail(c, "unknown section [%.*s]", (int)(end - s - 1 > 40 ? 40 : end - s - 1), s + 1);
     }
 }
 
@@ -687,37 +681,152 @@ static char *ini_read(char *str, int num, void *stream)
     return str;
 }
 
-static int veh_key_index(const char *name)
+static int ini_key_index(const ini_ctx *c, const char *section, const char *name)
 {
     int k;
-    for (k = 0; k < VEH_KEYS; ++k) {
-        if (strcmp(name, veh_keys[k].name) == 0) {
+    for (k = 0; k < c->n_keys; ++k) {
+        if (strcmp(section, c->keys[k].section) == 0 && strcmp(name, c->keys[k].name) == 0) {
             return k;
         }
     }
     return -1;
 }
 
+/* Store one value by the key's type; 0 if it does not parse. */
+static int ini_store(const fsa_ini_key *key, const char *value)
+{
+    double x;
+    switch (key->type) {
+    case FSA_INI_DOUBLE:
+        if (!parse_finite(value, &x)) {
+            return 0;
+        }
+        *(double *)key->dst = x;
+        return 1;
+    case FSA_INI_INT:
+        if (!parse_finite(value, &x) || x != floor(x) || fabs(x) > 2147483647.0) {
+            return 0;
+        }
+        *(int *)key->dst = (int)x;
+        return 1;
+    default:
+        if (strlen(value) >= key->dst_size) {
+            return 0;
+        }
+        memcpy(key->dst, value, strlen(value) + 1);
+        return 1;
+    }
+}
+
+static const char *ini_type_name(fsa_ini_type t)
+{
+    return t == FSA_INI_DOUBLE ? "a finite number" : t == FSA_INI_INT ? "an integer" : "a short string";
+}
+
 static int ini_on_key(void *user, const char *section, const char *name, const char *value)
 {
     ini_ctx *c = user;
-    int k = veh_key_index(name);
-    double x;
-    if (strcmp(section, "vehicle") != 0) {
-        return ini_fail(c, "key '%.40s' outside section [vehicle]", name);
+    int k = ini_key_index(c, section, name);
+    if (!ini_known_section(c, section, strlen(section))) {
+        for (k = 0; k < c->n_keys; ++k) { /* name the section it belongs in */
+            if (strcmp(name, c->keys[k].name) == 0) {
+                return ini_fail(c, "key '%.40s' outside section [%s]", name, c->keys[k].section);
+            }
+        }
+        return ini_fail(c, "key '%.40s' outside a known section", name);
     }
     if (k < 0) {
-        return ini_fail(c, "unknown key '%.40s' in [vehicle]", name);
+        return ini_fail(c, "unknown key '%.40s' in [%.40s]", name, section);
     }
     if (c->key_line[k] != 0) {
         return ini_fail(c, "duplicate key '%s' (first on line %d)", name, c->key_line[k]);
     }
-    if (!parse_finite(value, &x)) {
-        return ini_fail(c, "%s: '%.40s' is not a finite number", name, value);
+    if (!ini_store(&c->keys[k], value)) {
+        return ini_fail(c, "%s: '%.40s' is not %s", name, value, ini_type_name(c->keys[k].type));
     }
-    *veh_field(&c->v, k) = x;
     c->key_line[k] = c->line;
     return 1;
+}
+
+fsa_file_status fsa_read_ini(const char *path, const fsa_ini_key *keys, int n_keys,
+                             int *key_line, fsa_file_error *err)
+{
+    ini_ctx c;
+    fsa_file_status st;
+    int r, k;
+    err_begin(err, path);
+    memset(&c, 0, sizeof c);
+    if (n_keys < 1 || n_keys > INI_MAX_KEYS) {
+        return bad(err, 0, "internal: %d keys in the INI table", n_keys);
+    }
+    c.err = err;
+    c.keys = keys;
+    c.n_keys = n_keys;
+    if ((st = open_input(path, &c.f, err)) != FSA_FILE_OK) {
+        return st;
+    }
+    r = ini_parse_stream(ini_read, &c, ini_on_key, &c);
+    if (ferror(c.f) && !c.failed) {
+        st = bad(err, c.line, "read error: %s", strerror(errno));
+    } else if (c.failed) {
+        st = FSA_FILE_E_INPUT;
+    } else if (r > 0) {
+        st = bad(err, r, "syntax error: expected 'key = value' or '[section]'");
+    } else if (r < 0) {
+        st = nomem(err); /* inih's only other failure: its line buffer */
+    }
+    fclose(c.f);
+    for (k = 0; st == FSA_FILE_OK && k < n_keys; ++k) {
+        if (keys[k].required && c.key_line[k] == 0) {
+            st = bad(err, 0, "missing key '%s' in [%s]", keys[k].name, keys[k].section);
+        }
+    }
+    if (key_line != NULL) {
+        memcpy(key_line, c.key_line, sizeof(int) * (size_t)n_keys);
+    }
+    return st;
+}
+
+/* ---- The vehicle section -------------------------------------------- */
+
+static const struct veh_key {
+    const char *name;
+    size_t offset; /* of the double in fsa_vehicle */
+} veh_keys[] = {
+    {"mass", offsetof(fsa_vehicle, mass_kg)},
+    {"wheelbase", offsetof(fsa_vehicle, wheelbase_m)},
+    {"track", offsetof(fsa_vehicle, track_m)},
+    {"cg_behind_front", offsetof(fsa_vehicle, cg_behind_front_m)},
+    {"cg_height", offsetof(fsa_vehicle, cg_height_m)},
+    {"ixx", offsetof(fsa_vehicle, ixx_kgm2)},
+    {"iyy", offsetof(fsa_vehicle, iyy_kgm2)},
+    {"izz", offsetof(fsa_vehicle, izz_kgm2)},
+    {"mu_x", offsetof(fsa_vehicle, mu_x)},
+    {"mu_y", offsetof(fsa_vehicle, mu_y)},
+    {"v_max", offsetof(fsa_vehicle, v_max_mps)},
+};
+#define VEH_KEYS ((int)(sizeof veh_keys / sizeof veh_keys[0]))
+
+static double *veh_field(fsa_vehicle *v, int k)
+{
+    return (double *)(void *)((char *)v + veh_keys[k].offset);
+}
+
+int fsa_ini_vehicle_keys(fsa_vehicle *v, fsa_ini_key *keys, int capacity)
+{
+    int k;
+    if (capacity < VEH_KEYS) {
+        return -1;
+    }
+    for (k = 0; k < VEH_KEYS; ++k) {
+        keys[k].section = "vehicle";
+        keys[k].name = veh_keys[k].name;
+        keys[k].type = FSA_INI_DOUBLE;
+        keys[k].dst = veh_field(v, k);
+        keys[k].dst_size = sizeof(double);
+        keys[k].required = 1;
+    }
+    return VEH_KEYS;
 }
 
 /* The key whose value breaks the first failing rule of
@@ -738,55 +847,37 @@ static int veh_culprit(const fsa_vehicle *v, fsa_status st)
     return -1;
 }
 
-/* After parsing: every key present, then the physics. */
-static fsa_file_status ini_check(ini_ctx *c, fsa_file_error *err)
+fsa_file_status fsa_ini_check_vehicle(const fsa_vehicle *v, const int *key_line,
+                                      fsa_file_error *err)
 {
-    fsa_status st;
+    fsa_status st = fsa_vehicle_validate(v);
     int k;
-    for (k = 0; k < VEH_KEYS; ++k) {
-        if (c->key_line[k] == 0) {
-            return bad(err, 0, "missing key '%s' in [vehicle]", veh_keys[k].name);
-        }
-    }
-    st = fsa_vehicle_validate(&c->v);
     if (st == FSA_OK) {
         return FSA_FILE_OK;
     }
-    k = veh_culprit(&c->v, st);
+    k = veh_culprit(v, st);
     if (k < 0) {
         return bad(err, 0, "invalid vehicle: %s", fsa_status_str(st));
     }
-    return bad(err, c->key_line[k], "invalid vehicle: %s (%s = %g)", fsa_status_str(st),
-               veh_keys[k].name, *veh_field(&c->v, k));
+    return bad(err, key_line[k], "invalid vehicle: %s (%s = %g)", fsa_status_str(st),
+               veh_keys[k].name, *veh_field((fsa_vehicle *)(void *)v, k));
 }
 
 fsa_file_status fsa_read_vehicle_ini(const char *path, fsa_vehicle *v,
                                      fsa_file_error *err)
 {
-    ini_ctx c;
+    fsa_ini_key keys[VEH_KEYS];
+    int lines[VEH_KEYS];
+    fsa_vehicle tmp;
     fsa_file_status st;
-    int r;
-    err_begin(err, path);
-    memset(&c, 0, sizeof c);
-    c.err = err;
-    if ((st = open_input(path, &c.f, err)) != FSA_FILE_OK) {
-        return st;
-    }
-    r = ini_parse_stream(ini_read, &c, ini_on_key, &c);
-    if (ferror(c.f) && !c.failed) {
-        st = bad(err, c.line, "read error: %s", strerror(errno));
-    } else if (c.failed) {
-        st = FSA_FILE_E_INPUT;
-    } else if (r > 0) {
-        st = bad(err, r, "syntax error: expected 'key = value' or '[section]'");
-    } else if (r < 0) {
-        st = nomem(err); /* inih's only other failure: its line buffer */
-    } else {
-        st = ini_check(&c, err);
-    }
-    fclose(c.f);
+    memset(&tmp, 0, sizeof tmp);
+    (void)fsa_ini_vehicle_keys(&tmp, keys, VEH_KEYS);
+    st = fsa_read_ini(path, keys, VEH_KEYS, lines, err);
     if (st == FSA_FILE_OK) {
-        *v = c.v;
+        st = fsa_ini_check_vehicle(&tmp, lines, err);
+    }
+    if (st == FSA_FILE_OK) {
+        *v = tmp;
     }
     return st;
 }

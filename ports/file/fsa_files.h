@@ -14,6 +14,8 @@
 #ifndef FSA_FILES_H
 #define FSA_FILES_H
 
+#include <stddef.h>
+
 #include "fsa/terrain.h"
 #include "fsa/vehicle.h"
 
@@ -95,5 +97,39 @@ fsa_file_status fsa_read_path_csv(const char *path, double **xy, int *n,
  */
 fsa_file_status fsa_read_vehicle_ini(const char *path, fsa_vehicle *v,
                                      fsa_file_error *err);
+
+/** Value types of a table-driven INI file. */
+typedef enum fsa_ini_type { FSA_INI_DOUBLE, FSA_INI_INT, FSA_INI_STRING } fsa_ini_type;
+
+/** One key of a table-driven INI file. */
+typedef struct fsa_ini_key {
+    const char *section;   /**< section name, lower case */
+    const char *name;      /**< key name */
+    fsa_ini_type type;     /**< DOUBLE: finite number; INT: integer; STRING */
+    void *dst;             /**< double*, int* or char[dst_size] */
+    size_t dst_size;       /**< bytes at dst (strings: including the NUL) */
+    int required;          /**< missing required keys are errors */
+} fsa_ini_key;
+
+/**
+ * Read an INI file against a table of at most 64 keys: sections are the
+ * tables' section names; unknown sections and keys, duplicates, values
+ * that do not parse as their type, over-long lines and missing required
+ * keys are errors naming the line. Values of keys not given are left as
+ * they were (so the caller pre-fills defaults).
+ * @param key_line  receives, per key, the line it was on (0 = not given);
+ *                  may be NULL
+ */
+fsa_file_status fsa_read_ini(const char *path, const fsa_ini_key *keys, int n_keys,
+                             int *key_line, fsa_file_error *err);
+
+/** Fill keys[0..10] with the [vehicle] section's keys writing into *v
+ *  (all required). @return the number of keys, or -1 if capacity < 11. */
+int fsa_ini_vehicle_keys(fsa_vehicle *v, fsa_ini_key *keys, int capacity);
+
+/** fsa_vehicle_validate with an error naming the offending key's line;
+ *  key_line as filled by fsa_read_ini for the fsa_ini_vehicle_keys part. */
+fsa_file_status fsa_ini_check_vehicle(const fsa_vehicle *v, const int *key_line,
+                                      fsa_file_error *err);
 
 #endif /* FSA_FILES_H */
