@@ -28,9 +28,13 @@ fsa_governor_config fsa_governor_config_default(void)
     return c;
 }
 
-static fsa_status check_config(const fsa_governor_config *c)
+fsa_status fsa_governor_config_check(const fsa_governor_config *c)
 {
-    fsa_status st = fsa_vehicle_validate(&c->vehicle);
+    fsa_status st;
+    if (c == NULL) {
+        return FSA_E_ARG;
+    }
+    st = fsa_vehicle_validate(&c->vehicle);
     if (st != FSA_OK) {
         return st;
     }
@@ -44,6 +48,9 @@ static fsa_status check_config(const fsa_governor_config *c)
     if (c->map_nx > FSA_GOV_MAP_DIM || c->map_ny > FSA_GOV_MAP_DIM) {
         return FSA_E_CAPACITY;
     }
+    if (c->map_nx < 4 || c->map_ny < 4 || !(c->cell_m > 0.0) || !isfinite(c->cell_m)) {
+        return FSA_E_ARG;
+    }
     return FSA_OK;
 }
 
@@ -54,7 +61,7 @@ fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, do
     if (g == NULL || cfg == NULL || !isfinite(x0_m) || !isfinite(y0_m)) {
         return FSA_E_ARG;
     }
-    st = check_config(cfg);
+    st = fsa_governor_config_check(cfg);
     if (st != FSA_OK) {
         return st;
     }
@@ -63,8 +70,8 @@ fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, do
                           cfg->map_ny, cfg->cell_m, x0_m - 0.5 * (cfg->map_nx - 1) * cfg->cell_m,
                           y0_m - 0.5 * (cfg->map_ny - 1) * cfg->cell_m);
     if (st == FSA_OK) {
-        st = fsa_terrain_attach_stamps(&g->map, g->stamps,
-                                       (int32_t)(sizeof g->stamps / sizeof g->stamps[0]));
+        st = fsa_terrain_attach_stamps(&g->map, g->blocks,
+                                       (int32_t)(sizeof g->blocks / sizeof g->blocks[0]));
     }
     g->has_plan = 0;
     g->n = 0;

@@ -53,10 +53,12 @@ fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
     t->z_ref_m = 0.0;
     t->ox = 0;
     t->oy = 0;
-    t->gx0 = 0;
-    t->gy0 = 0;
+    /* Lattice index of cell (0,0): blocks align with world multiples of
+     * FSA_STAMP_BLOCK cells, as tiles cut on the lattice usually do. */
+    t->gx0 = fabs(x0_m / cell_m) < 1e9 ? (int32_t)lround(x0_m / cell_m) : 0;
+    t->gy0 = fabs(y0_m / cell_m) < 1e9 ? (int32_t)lround(y0_m / cell_m) : 0;
     t->stamp_us = FSA_STAMP_NEVER;
-    t->stamps = NULL;
+    t->blocks = NULL;
     t->nbx = 0;
     t->nby = 0;
     for (i = 0; i < nx * ny; ++i) {
@@ -185,25 +187,36 @@ fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y, fsa_vec3
 static int32_t floor_div(int32_t a, int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 static int32_t pos_mod(int32_t a, int32_t b) { int32_t r = a % b; return r < 0 ? r + b : r; }
 
-static int64_t *stamp_slot(const fsa_terrain *t, int32_t bx, int32_t by)
+#if FSA_STAMP_BLOCK < 1 || FSA_STAMP_BLOCK > 8
+#error "FSA_STAMP_BLOCK must be 1..8 (one mask bit per cell)"
+#endif
+
+static fsa_terrain_block *block_slot(const fsa_terrain *t, int32_t bx, int32_t by)
 {
-    return &t->stamps[pos_mod(bx, t->nbx) + t->nbx * pos_mod(by, t->nby)];
+    return &t->blocks[pos_mod(bx, t->nbx) + t->nbx * pos_mod(by, t->nby)];
 }
 
-fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, int64_t *stamps, int32_t capacity)
+static void block_forget(fsa_terrain_block *b)
+{
+    b->stamp = FSA_STAMP_NEVER;
+    b->pending = INT64_MAX;
+    b->mask = 0;
+}
+
+fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, fsa_terrain_block *blocks, int32_t capacity)
 {
     int32_t i;
-    if (t == NULL || stamps == NULL) {
+    if (t == NULL || blocks == NULL) {
         return FSA_E_ARG;
     }
     if (capacity < FSA_TERRAIN_STAMP_SLOTS(t->nx, t->ny)) {
         return FSA_E_CAPACITY;
     }
-    t->stamps = stamps;
+    t->blocks = blocks;
     t->nbx = (t->nx + FSA_STAMP_BLOCK - 1) / FSA_STAMP_BLOCK + 1;
     t->nby = (t->ny + FSA_STAMP_BLOCK - 1) / FSA_STAMP_BLOCK + 1;
     for (i = 0; i < t->nbx * t->nby; ++i) {
-        t->stamps[i] = FSA_STAMP_NEVER;
+        block_forget(&t->blocks[i]);
     }
     return FSA_OK;
 }
@@ -213,12 +226,12 @@ fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, int64_t *stamps, int32_t ca
 static void forget_blocks(fsa_terrain *t, int axis, int32_t b_lo, int32_t b_hi)
 {
     int32_t b, o, n_other = axis == 0 ? t->nby : t->nbx;
-    if (t->stamps == NULL) {
+    if (t->blocks == NULL) {
         return;
     }
     for (b = b_lo; b <= b_hi && b - b_lo < (axis == 0 ? t->nbx : t->nby); ++b) {
         for (o = 0; o < n_other; ++o) {
-            *(axis == 0 ? stamp_slot(t, b, o) : stamp_slot(t, o, b)) = FSA_STAMP_NEVER;
+            block_forget(axis == 0 ? block_slot(t, b, o) : block_slot(t, o, b));
         }
     }
 }
@@ -301,46 +314,68 @@ static int tile_offset(const fsa_terrain *t, const fsa_tile *tile, int32_t *di, 
     return 1;
 }
 
-/* 1 if the tile has a finite height for every logical cell in the range. */
-static int tile_covers(const fsa_tile *tile, int32_t di, int32_t dj, int32_t i_lo, int32_t i_hi,
-                       int32_t j_lo, int32_t j_hi)
+/* Mask bits of the block's cells in logical ranges [i_lo, i_hi] x
+ * [j_lo, j_hi]; (bi0, bj0) is the block's first logical cell. */
+static uint64_t range_bits(int32_t bi0, int32_t bj0, int32_t i_lo, int32_t i_hi, int32_t j_lo,
+                           int32_t j_hi)
 {
+    uint64_t m = 0;
     int32_t i, j;
-    if (i_lo < di || j_lo < dj || i_hi >= di + tile->nx || j_hi >= dj + tile->ny) {
-        return 0;
-    }
     for (j = j_lo; j <= j_hi; ++j) {
         for (i = i_lo; i <= i_hi; ++i) {
-            if (!isfinite(tile->h[(i - di) + tile->nx * (j - dj)])) {
-                return 0;
+            m |= (uint64_t)1 << ((i - bi0) + FSA_STAMP_BLOCK * (j - bj0));
+        }
+    }
+    return m;
+}
+
+/* Mask bits of the block's cells the tile wrote (finite heights). */
+static uint64_t written_bits(const fsa_tile *tile, int32_t di, int32_t dj, int32_t bi0, int32_t bj0,
+                             int32_t i_lo, int32_t i_hi, int32_t j_lo, int32_t j_hi)
+{
+    uint64_t m = 0;
+    int32_t i, j;
+    for (j = j_lo; j <= j_hi; ++j) {
+        for (i = i_lo; i <= i_hi; ++i) {
+            if (isfinite(tile->h[(i - di) + tile->nx * (j - dj)])) {
+                m |= (uint64_t)1 << ((i - bi0) + FSA_STAMP_BLOCK * (j - bj0));
             }
         }
     }
-    return 1;
+    return m;
 }
 
-/* Renew the stamps of blocks the tile covers entirely within the map. */
+static int32_t imax(int32_t a, int32_t b) { return a > b ? a : b; }
+static int32_t imin(int32_t a, int32_t b) { return a < b ? a : b; }
+
+/* Collect the tile's writes in the blocks' masks; a block whose in-map
+ * cells have all been written since its mask last completed advances its
+ * stamp to the oldest of those writes. */
 static void renew_stamps(fsa_terrain *t, const fsa_tile *tile, int32_t di, int32_t dj)
 {
     int32_t bx, by, B = FSA_STAMP_BLOCK;
-    int32_t i0 = di < 0 ? 0 : di, j0 = dj < 0 ? 0 : dj;
-    int32_t i1 = di + tile->nx - 1 >= t->nx ? t->nx - 1 : di + tile->nx - 1;
-    int32_t j1 = dj + tile->ny - 1 >= t->ny ? t->ny - 1 : dj + tile->ny - 1;
-    if (t->stamps == NULL || i0 > i1 || j0 > j1) {
+    int32_t i0 = imax(di, 0), j0 = imax(dj, 0);
+    int32_t i1 = imin(di + tile->nx - 1, t->nx - 1), j1 = imin(dj + tile->ny - 1, t->ny - 1);
+    if (t->blocks == NULL || i0 > i1 || j0 > j1) {
         return;
     }
     for (by = floor_div(t->gy0 + j0, B); by <= floor_div(t->gy0 + j1, B); ++by) {
         for (bx = floor_div(t->gx0 + i0, B); bx <= floor_div(t->gx0 + i1, B); ++bx) {
-            /* The block's in-map cells, logical. */
-            int32_t bi_lo = bx * B - t->gx0, bi_hi = bi_lo + B - 1;
-            int32_t bj_lo = by * B - t->gy0, bj_hi = bj_lo + B - 1;
-            int64_t *slot = stamp_slot(t, bx, by);
-            bi_lo = bi_lo < 0 ? 0 : bi_lo;
-            bj_lo = bj_lo < 0 ? 0 : bj_lo;
-            bi_hi = bi_hi >= t->nx ? t->nx - 1 : bi_hi;
-            bj_hi = bj_hi >= t->ny ? t->ny - 1 : bj_hi;
-            if (tile_covers(tile, di, dj, bi_lo, bi_hi, bj_lo, bj_hi) && tile->stamp_us > *slot) {
-                *slot = tile->stamp_us;
+            int32_t bi0 = bx * B - t->gx0, bj0 = by * B - t->gy0;
+            fsa_terrain_block *b = block_slot(t, bx, by);
+            uint64_t in_map = range_bits(bi0, bj0, imax(bi0, 0), imin(bi0 + B - 1, t->nx - 1),
+                                         imax(bj0, 0), imin(bj0 + B - 1, t->ny - 1));
+            uint64_t w = written_bits(tile, di, dj, bi0, bj0, imax(bi0, i0), imin(bi0 + B - 1, i1),
+                                      imax(bj0, j0), imin(bj0 + B - 1, j1));
+            if (w == 0) {
+                continue;
+            }
+            b->mask |= w;
+            b->pending = tile->stamp_us < b->pending ? tile->stamp_us : b->pending;
+            if ((b->mask & in_map) == in_map) {
+                b->stamp = b->pending > b->stamp ? b->pending : b->stamp;
+                b->mask = 0;
+                b->pending = INT64_MAX;
             }
         }
     }
@@ -388,13 +423,13 @@ fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int6
         !locate((y_m - t->y0_m) / t->cell_m, t->ny, &j0, &fy)) {
         return FSA_E_UNKNOWN_TERRAIN;
     }
-    if (t->stamps == NULL) {
+    if (t->blocks == NULL) {
         *stamp_us = t->stamp_us;
         return FSA_OK;
     }
     for (by = floor_div(t->gy0 + j0 - 1, FSA_STAMP_BLOCK); by <= floor_div(t->gy0 + j0 + 2, FSA_STAMP_BLOCK); ++by) {
         for (bx = floor_div(t->gx0 + i0 - 1, FSA_STAMP_BLOCK); bx <= floor_div(t->gx0 + i0 + 2, FSA_STAMP_BLOCK); ++bx) {
-            int64_t s = *stamp_slot(t, bx, by);
+            int64_t s = block_slot(t, bx, by)->stamp;
             oldest = s < oldest ? s : oldest;
         }
     }

@@ -7,7 +7,7 @@
 
 #define N 40
 static fsa_cell cells_a[N * N], cells_b[N * N];
-static int64_t stamps_a[FSA_TERRAIN_STAMP_SLOTS(N, N)];
+static fsa_terrain_block stamps_a[FSA_TERRAIN_STAMP_SLOTS(N, N)];
 
 static double quad(double x, double y) { return 0.3 * x * x - 0.2 * x * y + 0.1 * y * y + 0.5 * x - y + 2.0; }
 static double smooth(double x, double y) { return sin(0.7 * x) * cos(0.4 * y) + 0.05 * x; }
@@ -246,7 +246,9 @@ static void test_block_ages(void **state)
     assert_true(s == 2000);
     assert_int_equal(fsa_terrain_oldest(&t, 16.5, 19.5, &s), FSA_OK); /* stencil reaches x 15 */
     assert_true(s == 1000);
-    /* A newer tile covering part of a block leaves its stamp (oldest rules). */
+    /* A newer tile covering part of a block leaves its stamp (oldest rules)
+     * ... until other tiles have written the rest; then the oldest of
+     * those writes. */
     tile.nx = tile.ny = 4;
     tile.x0_m = tile.y0_m = 24.0;
     tile.stamp_us = 3000;
@@ -254,12 +256,31 @@ static void test_block_ages(void **state)
     assert_int_equal(fsa_terrain_oldest(&t, 27.5, 27.5, &s), FSA_OK);
     assert_true(s == 1000);
     assert_true(t.stamp_us == 3000);
+    tile.nx = 8;
+    tile.ny = 4;
+    tile.x0_m = 24.0;
+    tile.y0_m = 28.0;
+    tile.stamp_us = 4000;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK); /* rows 28..31 */
+    assert_int_equal(fsa_terrain_oldest(&t, 27.5, 27.5, &s), FSA_OK);
+    assert_true(s == 1000); /* cells 28..31 x 24..27 still missing */
+    tile.nx = 4;
+    tile.x0_m = 28.0;
+    tile.y0_m = 24.0;
+    tile.stamp_us = 3500;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
+    /* block x 24..31, y 24..31 complete: the oldest write, 3000 */
+    assert_int_equal(fsa_terrain_oldest(&t, 27.5, 27.5, &s), FSA_OK);
+    assert_true(s == 3000);
+    /* The stencil of x = 24.5 reaches block x 16..23, y 24..31: still 1000. */
+    assert_int_equal(fsa_terrain_oldest(&t, 24.5, 27.5, &s), FSA_OK);
+    assert_true(s == 1000);
     /* Roll east by 20 cells: the new eastern blocks are never-seen. */
     assert_int_equal(fsa_terrain_recenter(&t, 19.5 + 20.0, 19.5), FSA_OK);
     assert_int_equal(fsa_terrain_oldest(&t, 20.5 + 20.0 + 10.0, 20.0, &s), FSA_OK);
     assert_true(s == FSA_STAMP_NEVER);
-    assert_int_equal(fsa_terrain_oldest(&t, 25.5, 20.0, &s), FSA_OK);
-    assert_true(s == 1000);
+    assert_int_equal(fsa_terrain_oldest(&t, 28.5, 28.5, &s), FSA_OK);
+    assert_true(s == 3000);
 }
 
 int main(void)

@@ -15,7 +15,8 @@
 #define FSA_TERRAIN_MAX_DIM 8192
 #endif
 
-/** Side, in cells, of the square blocks whose age the terrain tracks. */
+/** Side, in cells, of the square blocks whose age the terrain tracks
+ *  (1..8: one mask bit per cell in 64 bits). */
 #ifndef FSA_STAMP_BLOCK
 #define FSA_STAMP_BLOCK 8
 #endif

@@ -113,7 +113,7 @@ typedef struct fsa_governor {
     fsa_governor_config cfg;
     fsa_terrain map;
     fsa_cell cells[FSA_GOV_MAP_DIM * FSA_GOV_MAP_DIM];
-    int64_t stamps[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)];
+    fsa_terrain_block blocks[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)];
     fsa_spline plan;
     fsa_spline_knot knots[FSA_GOV_PLAN_MAX_VERTICES];
     int has_plan;
@@ -124,6 +124,10 @@ typedef struct fsa_governor {
 
 /** Defaults (above) with the MODEL.md default vehicle. */
 fsa_governor_config fsa_governor_config_default(void);
+
+/** Check a configuration without touching a governor: FSA_OK, FSA_E_ARG,
+ *  FSA_E_CAPACITY (map larger than FSA_GOV_MAP_DIM) or FSA_E_VEH_*. */
+fsa_status fsa_governor_config_check(const fsa_governor_config *cfg);
 
 /**
  * Validate cfg and set up g (map centred on (x0_m, y0_m), all unknown).

@@ -40,6 +40,14 @@ typedef float fsa_cell;  /**< one height sample, m above z_ref_m; NaN = unknown 
 /** Stamp of terrain never written (older than anything). */
 #define FSA_STAMP_NEVER INT64_MIN
 
+/** Age bookkeeping of one FSA_STAMP_BLOCK^2 block of cells (B <= 8, so a
+ *  64-bit mask holds one bit per cell). */
+typedef struct fsa_terrain_block {
+    int64_t stamp;    /**< every known cell was written at or after this, us */
+    int64_t pending;  /**< oldest write since the mask was last complete, us */
+    uint64_t mask;    /**< cells written since then (bit i + B*j) */
+} fsa_terrain_block;
+
 typedef struct fsa_terrain {
     fsa_cell *cells;   /**< caller-owned storage, capacity >= nx*ny */
     int32_t capacity;  /**< cells in the buffer */
@@ -50,7 +58,7 @@ typedef struct fsa_terrain {
     int32_t ox, oy;    /**< circular storage offset of logical (0,0) */
     int32_t gx0, gy0;  /**< lattice index of logical (0,0) (0 at init) */
     int64_t stamp_us;  /**< time of the newest terrain data, us (caller's clock) */
-    int64_t *stamps;   /**< optional per-block ages (fsa_terrain_attach_stamps) */
+    fsa_terrain_block *blocks; /**< optional per-block ages (fsa_terrain_attach_stamps) */
     int32_t nbx, nby;  /**< stamp blocks per axis (circular, lattice-aligned) */
 } fsa_terrain;
 
@@ -98,14 +106,16 @@ fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y,
 
 /**
  * Track terrain age per block of FSA_STAMP_BLOCK x FSA_STAMP_BLOCK cells,
- * aligned to the lattice, in caller storage of at least
- * (ceil(nx/B)+1) * (ceil(ny/B)+1) entries (FSA_TERRAIN_STAMP_SLOTS). A
- * block's stamp never exceeds the age of any known cell in it: a tile
- * renews it only if it covers every in-map cell of the block with a finite
- * height. All blocks start at FSA_STAMP_NEVER.
+ * aligned to the world lattice (cell centres at multiples of cell_m), in
+ * caller storage of at least (ceil(nx/B)+1) * (ceil(ny/B)+1) blocks
+ * (FSA_TERRAIN_STAMP_SLOTS). A block's stamp never exceeds the time of the
+ * last write of any of its known cells: writes (by any number of tiles)
+ * are collected in a per-cell mask, and once every in-map cell of the
+ * block has been written, the stamp advances to the oldest of those
+ * writes. All blocks start at FSA_STAMP_NEVER.
  * @return FSA_E_CAPACITY if the buffer is too small.
  */
-fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, int64_t *stamps, int32_t capacity);
+fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, fsa_terrain_block *blocks, int32_t capacity);
 
 /** Stamp slots needed for an nx x ny terrain. */
 #define FSA_TERRAIN_STAMP_SLOTS(nx, ny)                                             \
@@ -115,7 +125,7 @@ fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, int64_t *stamps, int32_t ca
 /**
  * Roll the map so that world (x_m, y_m) is as near its centre as whole
  * cells allow. Cells are not moved: the circular offset changes, and the
- * cells newly exposed become unknown (their blocks' stamps FSA_STAMP_NEVER).
+ * cells newly exposed become unknown (blocks with no old cell are forgotten).
  * @return FSA_E_ARG for non-finite input. O(cells exposed).
  */
 fsa_status fsa_terrain_recenter(fsa_terrain *t, double x_m, double y_m);
