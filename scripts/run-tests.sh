@@ -5,7 +5,7 @@
 set -uo pipefail
 bdir="$1"; shift
 pass=0; fail=0; failed=()
-export FSA_TEST_DATA="$PWD/tests/data" FSA_BUILD="$PWD/$bdir"
+export FSA_REPO="$PWD" FSA_BUILD="$PWD/$bdir"
 log=$(mktemp); trap 'rm -f "$log"' EXIT
 for t in "$@"; do
   echo "== $t"

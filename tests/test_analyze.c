@@ -1,7 +1,9 @@
 /* fsa-analyze end to end, run as a subprocess ($FSA_BUILD/fsa-analyze):
  * usage and malformed input give exit 2 and FILE:LINE on stderr; a flat,
  * level, straight scene reproduces MODEL.md closed-form case 1; a path
- * leaving the map gets non-ok rows with empty margins. */
+ * leaving the map gets non-ok rows with empty margins; --v-const appends
+ * the constant-speed limits, and on a level circle the yaw plane's is
+ * sqrt(mu_y g0 rho) (MODEL.md closed-form case 2). */
 #define _POSIX_C_SOURCE 200809L /* fork, execv, waitpid, mkdtemp */
 
 #include <fcntl.h>
@@ -15,6 +17,7 @@
 #define G0 9.80665
 #define V_MAX 10.0
 #define MU_X 0.8
+#define MU_Y 0.7
 #define A_M 0.8  /* cg_behind_front */
 #define B_M 0.8  /* wheelbase - a */
 #define H_M 0.6  /* cg_height */
@@ -26,6 +29,9 @@ static const char header[] =
     "ssm_yaw,ssm,v_cap,status";
 enum { F_S, F_X, F_Y, F_Z, F_ROLL, F_PITCH, F_YAW, F_DSM_PITCH, F_DSM = 10, F_SSM_PITCH,
        F_SSM = 14, F_VCAP, F_STATUS, F_COUNT };
+/* With --v-const: the same columns, then these four. */
+static const char vc_columns[] = ",v_const_pitch,v_const_roll,v_const_yaw,v_const";
+enum { F_VC_PITCH = F_COUNT, F_VC_ROLL, F_VC_YAW, F_VC, F_VC_COUNT };
 
 static const char vehicle_ini[] =
     "[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
@@ -174,7 +180,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     static const char *const names[] = {
-        "flat.asc", "veh.ini", "straight.csv", "offmap.csv", "bad.asc", "bad.csv",
+        "flat.asc", "veh.ini", "straight.csv", "offmap.csv", "circle.csv", "bad.asc", "bad.csv",
         "bad.ini", "out.csv", "fsa.csv", "stdout.txt", "stderr.txt"};
     size_t k;
     (void)state;
@@ -249,7 +255,8 @@ static int parse_margins(char *text, char *rows[][F_COUNT], int max_rows)
 static void help_documents_every_option(void **state)
 {
     static const char *const opts[] = {"--terrain", "--path", "--vehicle", "--step", "--out",
-                                       "--fsa-at", "--fsa-out", "--help", "ncols",
+                                       "--fsa-at", "--fsa-out", "--v-const", "--help", "ncols",
+                                       "v_const_pitch,v_const_roll,v_const_yaw,v_const",
                                        "x,y", "[vehicle]", "polygon,vertex,sdd,sd2", header};
     const char *args[] = {"--help", NULL};
     run_result r = run_tool(args);
@@ -361,8 +368,14 @@ static void flat_level_straight_matches_closed_form(void **state)
         assert_close_abs(num(rows[i][F_YAW]), 0.0, 1e-9);
         assert_close_abs(num(rows[i][F_Y]), 10.0, 1e-9);
         assert_close_abs(num(rows[i][F_S]), 0.5 * i, 1e-9);
-        assert_string_equal(rows[i][F_VCAP], "");
+        /* v_cap: the window is the rest of the path, so the cap is what
+         * lets the vehicle stop by its end at the braking limit
+         * g0 min(mu_x, a/h) (MODEL.md "The governor" closed form). */
+        assert_close_rel(num(rows[i][F_VCAP]),
+                         fmin(V_MAX, sqrt(2.0 * G0 * fmin(MU_X, A_M / H_M) * (10.0 - 0.5 * i))),
+                         1e-6, 1.0);
     }
+    assert_close_abs(num(rows[n - 1][F_VCAP]), 0.0, 1e-9);
     run_free(&r);
 }
 
@@ -475,6 +488,96 @@ static void path_off_the_map_has_empty_margins(void **state)
     run_free(&r);
 }
 
+/* ------------------------------------------------------------------ */
+/* --v-const                                                           */
+
+/* Level circle of CG radius RHO about (10, 10) on the flat map, a vertex
+ * every 2 degrees, counter-clockwise from the south point. */
+#define RHO_M 6.0
+static void write_circle_csv(const char *name)
+{
+    char text[16384], *p = text;
+    int k;
+    p += sprintf(p, "x,y\n");
+    for (k = 0; k <= 180; ++k) {
+        double a = 2.0 * k * M_PI / 180.0 - 0.5 * M_PI;
+        p += sprintf(p, "%.9f,%.9f\n", 10.0 + RHO_M * cos(a), 10.0 + RHO_M * sin(a));
+    }
+    write_file(name, text);
+}
+
+/* Margins CSV with the v_const columns as rows of fields. */
+static int parse_margins_vc(char *text, char *rows[][F_VC_COUNT], int max_rows)
+{
+    char want[512], *line = next_line(&text);
+    int n = 0;
+    snprintf(want, sizeof want, "%s%s", header, vc_columns);
+    assert_non_null(line);
+    assert_string_equal(line, want);
+    while ((line = next_line(&text)) != NULL) {
+        assert_true(n < max_rows);
+        assert_int_equal(split(line, rows[n], F_VC_COUNT), F_VC_COUNT);
+        ++n;
+    }
+    return n;
+}
+
+/* Level, straight: v_const is v_max in every plane, like the DSM; the
+ * columns before the new ones are those of the default output. */
+static void v_const_columns_on_the_straight(void **state)
+{
+    const char *args[] = {"--terrain", "flat.asc", "--path", "straight.csv",
+                          "--vehicle", "veh.ini", "--step", "0.5", "--v-const", NULL};
+    static char *rows[64][F_VC_COUNT];
+    run_result r = run_tool(args);
+    int n, i, k;
+    (void)state;
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    n = parse_margins_vc(r.out, rows, 64);
+    assert_int_equal(n, 21);
+    for (i = 1; i + 1 < n; ++i) {
+        assert_string_equal(rows[i][F_STATUS], "ok");
+        for (k = F_VC_PITCH; k <= F_VC; ++k) {
+            assert_close_rel(num(rows[i][k]), V_MAX, 1e-6, 1.0);
+        }
+    }
+    run_free(&r);
+}
+
+/* MODEL.md case 2: on a level circle the yaw plane's speed limit on the
+ * slice sdd = 0 is sqrt(mu_y g0 rho) (friction-limited: mu_y < T/(2h));
+ * the yaw DSM lies above it (Izz > 0), and the total v_const is not above
+ * the yaw plane's. The spline's natural end conditions distort the
+ * curvature near the ends: only the middle 80 % is checked. */
+static void v_const_yaw_on_a_level_circle(void **state)
+{
+    const char *args[] = {"--terrain", "flat.asc", "--path", "circle.csv",
+                          "--vehicle", "veh.ini", "--step", "0.25", "--v-const", NULL};
+    const double want = sqrt(MU_Y * G0 * RHO_M);
+    static char *rows[256][F_VC_COUNT];
+    run_result r;
+    int n, i, checked = 0;
+    (void)state;
+    write_circle_csv("circle.csv");
+    r = run_tool(args);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    n = parse_margins_vc(r.out, rows, 256);
+    assert_true(n > 140); /* 2 pi 6 m at 0.25 m */
+    for (i = n / 10; i < n - n / 10; ++i) {
+        double vc_yaw = num(rows[i][F_VC_YAW]);
+        assert_string_equal(rows[i][F_STATUS], "ok");
+        assert_close_rel(vc_yaw, want, 0.01, 1.0);
+        assert_true(num(rows[i][F_DSM_PITCH + 2]) >= vc_yaw); /* dsm_yaw */
+        assert_true(num(rows[i][F_VC]) <= vc_yaw * (1.0 + 1e-9));
+        assert_true(num(rows[i][F_VC]) <= num(rows[i][F_DSM]) * (1.0 + 1e-9));
+        ++checked;
+    }
+    assert_true(checked > 100);
+    run_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -485,6 +588,8 @@ int main(void)
         cmocka_unit_test(out_option_writes_the_file),
         cmocka_unit_test(fsa_out_gives_the_closed_form_polygon),
         cmocka_unit_test(path_off_the_map_has_empty_margins),
+        cmocka_unit_test(v_const_columns_on_the_straight),
+        cmocka_unit_test(v_const_yaw_on_a_level_circle),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

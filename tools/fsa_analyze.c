@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "fsa/fsa.h"
+#include "fsa/reach.h"
 #include "fsa_files.h"
 
 #define PROG "fsa-analyze"
@@ -46,6 +47,10 @@ static const char usage_text[] =
     "  --fsa-at S       also write the FSA polygons at the point nearest arc\n"
     "                   length S (m) ...\n"
     "  --fsa-out FILE   ... to FILE (both options or neither)\n"
+    "  --v-const        append the columns\n"
+    "                   v_const_pitch,v_const_roll,v_const_yaw,v_const after\n"
+    "                   status (see below); without it the header is exactly\n"
+    "                   the one shown below\n"
     "  --help           this text\n"
     "\n"
     "Margins CSV, one row per sample, header:\n"
@@ -60,13 +65,21 @@ static const char usage_text[] =
     "  ssm_*      static stability margin, the smaller of the largest braking\n"
     "             and accelerating path accelerations at rest (m/s^2); 'inf'\n"
     "             for a plane that does not bound it\n"
-    "  v_cap      reserved (empty)\n"
+    "  v_cap      speed cap of the governor (m/s): the highest speed from which\n"
+    "             the vehicle can still follow the rest of the path and stop\n"
+    "             by its end (or before the next point without a valid FSA)\n"
+    "             without leaving any point's FSA (MODEL.md \"The governor\";\n"
+    "             window = the rest of the path); 0 where the FSA is empty,\n"
+    "             empty where the point has no valid geometry\n"
     "  status     ok | empty_fsa (the vehicle cannot even stand there) |\n"
     "             unknown_terrain (off the map or unknown cells) |\n"
     "             no_convergence (pose solve) | no_neighbour (pose known but a\n"
     "             neighbour's, needed for the derivatives, is not) |\n"
     "             degenerate | invalid | error; fields that could not be\n"
     "             computed are left empty, never guessed\n"
+    "  v_const_*  (--v-const only) constant-speed limit of each plane and of\n"
+    "             the vehicle: the highest speed on the slice sdd = 0 of the\n"
+    "             FSA (m/s), 0 where sdd = 0 is infeasible; at most the DSM\n"
     "\n"
     "FSA CSV (--fsa-out): polygon,vertex,sdd,sd2 with polygon one of pitch,\n"
     "roll, yaw, total; vertices counter-clockwise in (sdd m/s^2, sd^2 m^2/s^2);\n"
@@ -79,6 +92,7 @@ typedef struct options {
     const char *terrain, *path, *vehicle, *out, *fsa_out;
     const char *step_arg, *fsa_at_arg;
     double step_m, fsa_at_m;
+    int v_const; /* --v-const: append the v_const columns */
 } options;
 
 typedef struct scene {
@@ -98,13 +112,16 @@ typedef struct track {
     int n;
 } track;
 
-/* Columns before v_cap and status, in header order. */
+/* Columns before v_cap and status, in header order; then (--v-const)
+ * the v_const columns after status, from C_VC on. */
 enum { C_S, C_X, C_Y, C_Z, C_ROLL, C_PITCH, C_YAW, C_DSM,
-       C_SSM = C_DSM + FSA_PLANES + 1, C_NUM = C_SSM + FSA_PLANES + 1 }; /* planes, then total */
+       C_SSM = C_DSM + FSA_PLANES + 1, C_NUM = C_SSM + FSA_PLANES + 1, /* planes, then total */
+       C_VC = C_NUM, C_ALL = C_VC + FSA_PLANES + 1 };
 
 static const char csv_header[] =
     "s,x,y,z,roll,pitch,yaw,dsm_pitch,dsm_roll,dsm_yaw,dsm,ssm_pitch,ssm_roll,"
     "ssm_yaw,ssm,v_cap,status\n";
+static const char csv_header_v_const[] = ",v_const_pitch,v_const_roll,v_const_yaw,v_const";
 
 /* ------------------------------------------------------------------ */
 /* Arguments                                                           */
@@ -179,6 +196,13 @@ static int parse_args(int argc, char **argv, options *o)
         const char **slot;
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             return ARGS_HELP;
+        }
+        if (strcmp(argv[i], "--v-const") == 0) {
+            if (o->v_const) {
+                return usage_error("%s given twice", argv[i]);
+            }
+            o->v_const = 1;
+            continue;
         }
         slot = option_slot(o, argv[i]);
         if (slot == NULL) {
@@ -308,9 +332,10 @@ static void put_num(FILE *f, double v)
     fprintf(f, "%.9g", v + 0.0); /* + 0.0 turns -0 into 0 */
 }
 
-/* One sample's row: values (NaN = empty) and its status word. */
+/* One sample's row: values (NaN = empty), v_cap and its status word. */
 typedef struct row {
-    double v[C_NUM];
+    double v[C_ALL];
+    double v_cap;
     const char *status;
 } row;
 
@@ -333,10 +358,12 @@ static void row_margins(const fsa_point_result *res, row *r)
         if (res->plane[p].status == FSA_OK) {
             r->v[C_DSM + p] = res->plane[p].m.dsm_mps;
             r->v[C_SSM + p] = res->plane[p].m.ssm_mps2;
+            r->v[C_VC + p] = res->plane[p].m.v_const_mps;
         }
     }
     r->v[C_DSM + FSA_PLANES] = res->m.dsm_mps;
     r->v[C_SSM + FSA_PLANES] = res->m.ssm_mps2;
+    r->v[C_VC + FSA_PLANES] = res->m.v_const_mps;
 }
 
 /* Evaluate sample i into r (and res). Returns the core's status;
@@ -348,7 +375,7 @@ static fsa_status eval_sample(const scene *sc, const track *tr, int i,
     fsa_status st = tr->pose_st[i] != FSA_OK ? tr->pose_st[i] : pt->status;
     fsa_options opt = fsa_options_default();
     int k;
-    for (k = 0; k < C_NUM; ++k) {
+    for (k = 0; k < C_ALL; ++k) {
         r->v[k] = NAN;
     }
     row_geometry(pt, tr->pose_st[i] == FSA_OK, r);
@@ -365,7 +392,7 @@ static fsa_status eval_sample(const scene *sc, const track *tr, int i,
     return st;
 }
 
-static void write_row(FILE *f, const row *r)
+static void write_row(FILE *f, const row *r, int v_const)
 {
     int k;
     for (k = 0; k < C_NUM; ++k) {
@@ -374,7 +401,14 @@ static void write_row(FILE *f, const row *r)
         }
         put_num(f, r->v[k]);
     }
-    fprintf(f, ",,%s\n", r->status); /* v_cap: not computed yet */
+    fputc(',', f);
+    put_num(f, r->v_cap);
+    fprintf(f, ",%s", r->status);
+    for (k = C_VC; v_const && k < C_ALL; ++k) {
+        fputc(',', f);
+        put_num(f, r->v[k]);
+    }
+    fputc('\n', f);
 }
 
 /* Index of the sample whose s is nearest s_m, -1 if none has an s. */
@@ -440,26 +474,101 @@ static int write_fsa(const char *file, const fsa_point_result *res)
     return close_output(f, file);
 }
 
-/* Margins CSV for every sample into f; *at_res receives the result at
- * sample at. Returns the row status at that sample when it has no FSA. */
-static const char *write_rows(FILE *f, const scene *sc, const track *tr, int at,
-                              fsa_point_result *res, fsa_point_result *at_res, int *failures)
+/* The governor's backward pass over runs of samples with a non-empty FSA
+ * (fsa_reach_profile): each run is a window that ends with a stop before
+ * the next sample the governor could not vouch for. */
+typedef struct cap_ctx {
+    const fsa_polygon *poly;
+    const fsa_path_point *pts;
+} cap_ctx;
+
+static void cap_polygon(const void *ctx, int k, fsa_polygon *out)
+{
+    *out = ((const cap_ctx *)ctx)->poly[k];
+}
+
+static double cap_s(const void *ctx, int k)
+{
+    return ((const cap_ctx *)ctx)->pts[k].s_m;
+}
+
+static int caps_for_runs(const track *tr, const fsa_polygon *poly, const unsigned char *ok, row *rows)
+{
+    fsa_interval *K = malloc(sizeof *K * (size_t)(tr->n > 0 ? tr->n : 1));
+    int a = 0, b, k;
+    if (K == NULL) {
+        return -1;
+    }
+    while (a < tr->n) {
+        cap_ctx c;
+        fsa_reach_input in;
+        if (!ok[a]) {
+            a++;
+            continue;
+        }
+        for (b = a; b < tr->n && ok[b]; ++b) {
+        }
+        c.poly = poly + a;
+        c.pts = tr->pts + a;
+        in.ctx = &c;
+        in.polygon = cap_polygon;
+        in.s = cap_s;
+        if (fsa_reach_profile(&in, b - a, 0.0, K + a, NULL) != FSA_OK) {
+            free(K);
+            return -1;
+        }
+        for (k = a; k < b; ++k) {
+            rows[k].v_cap = K[k].hi >= K[k].lo && K[k].hi > 0.0 ? sqrt(K[k].hi) : 0.0;
+        }
+        a = b;
+    }
+    free(K);
+    return 0;
+}
+
+/* Evaluate every sample (rows, total polygons), then the caps. *at_res
+ * receives the result at sample at. Returns the row status at that sample
+ * when it has no FSA. */
+static const char *eval_rows(const scene *sc, const track *tr, int at, row *rows,
+                             fsa_polygon *poly, unsigned char *ok, fsa_point_result *res,
+                             fsa_point_result *at_res, int *failures)
 {
     const char *at_word = "no sample has an arc length";
     int i;
-    fputs(csv_header, f);
     for (i = 0; i < tr->n; ++i) {
-        row r;
         int evaluated;
-        fsa_status st = eval_sample(sc, tr, i, res, &r, &evaluated);
+        fsa_status st = eval_sample(sc, tr, i, res, &rows[i], &evaluated);
         *failures += st == FSA_E_ARG; /* the core refused a point it made */
         if (i == at) {
-            at_word = evaluated ? NULL : r.status;
+            at_word = evaluated ? NULL : rows[i].status;
             *at_res = *res;
         }
-        write_row(f, &r);
+        ok[i] = evaluated && st == FSA_OK && !res->m.empty;
+        rows[i].v_cap = evaluated ? 0.0 : NAN; /* empty FSA: 0 */
+        if (ok[i]) {
+            poly[i] = res->total;
+        }
+    }
+    if (caps_for_runs(tr, poly, ok, rows) != 0) {
+        (*failures)++;
     }
     return at_word;
+}
+
+static void write_rows(FILE *f, const row *rows, int n, int v_const)
+{
+    int i;
+    if (v_const) {
+        /* the same header with the v_const columns before its newline */
+        fwrite(csv_header, 1, sizeof csv_header - 2, f);
+        fputs(csv_header_v_const, f);
+        fputc('\n', f);
+    } else {
+        fputs(csv_header, f);
+    }
+    for (i = 0; i < n; ++i) {
+        write_row(f, &rows[i], v_const);
+    }
 }
 
 /* Margins CSV, then the FSA at --fsa-at. */
@@ -469,18 +578,33 @@ static int analyze(const options *o, const scene *sc, const track *tr)
      * seen to place such a static, written only through a pointer, in
      * .rodata (ipa-cp; cf. GCC PR 107769). */
     fsa_point_result *res = malloc(2 * sizeof *res);
+    size_t n = (size_t)(tr->n > 0 ? tr->n : 1);
+    row *rows = malloc(n * sizeof *rows);
+    fsa_polygon *poly = malloc(n * sizeof *poly);
+    unsigned char *ok = malloc(n);
     int at = o->fsa_out != NULL ? nearest_sample(tr, o->fsa_at_m) : -1;
     int failures = 0, rc;
     const char *at_word;
-    FILE *f;
-    if (res == NULL) {
+    FILE *f = NULL;
+    if (res == NULL || rows == NULL || poly == NULL || ok == NULL) {
+        free(res);
+        free(rows);
+        free(poly);
+        free(ok);
         return out_of_memory();
     }
+    at_word = eval_rows(sc, tr, at, rows, poly, ok, &res[0], &res[1], &failures);
     if ((f = open_output(o->out)) == NULL) {
         free(res);
+        free(rows);
+        free(poly);
+        free(ok);
         return EXIT_INPUT;
     }
-    at_word = write_rows(f, sc, tr, at, &res[0], &res[1], &failures);
+    write_rows(f, rows, tr->n, o->v_const);
+    free(rows);
+    free(poly);
+    free(ok);
     rc = close_output(f, o->out);
     if (rc == 0 && failures > 0) {
         fprintf(stderr, PROG ": internal error: fsa_eval_point rejected %d point(s)\n", failures);

@@ -1,0 +1,141 @@
+/**
+ * @file capframe.h
+ * @brief The speed-cap CAN frame: encoder and decoder of the governor's
+ *        output as one classic CAN frame (DLC 8), protected in the style of
+ *        AUTOSAR E2E Profile 1 (CRC-8 over a data ID and the payload, 4-bit
+ *        alive counter).
+ *
+ * Pure C99: no I/O, no heap, no globals. The SocketCAN port
+ * (ports/can/fsa_can.h) sends these frames; ports/can/fsa_cap.dbc describes
+ * the same layout for CAN tools.
+ *
+ * Layout (CAN ID configurable, default 0x3A0; multi-byte fields little
+ * endian, i.e. Intel / DBC "@1"; bit n = bit (n % 8) of byte n / 8):
+ *
+ * | bits  | byte(s)        | field    | type     | scale          | range                 |
+ * | ----- | -------------- | -------- | -------- | -------------- | --------------------- |
+ * | 0-7   | 0              | CRC      | uint8    | -              | CRC-8 SAE J1850       |
+ * | 8-11  | 1 low nibble   | counter  | uint4    | 1              | 0..14 (15 never sent) |
+ * | 12-15 | 1 high nibble  | reason   | uint4    | 1              | fsa_reason 0..10, 15 = invalid input |
+ * | 16-31 | 2 (LSB), 3     | cap      | uint16   | 0.001 m/s      | 0 .. 65.535 m/s       |
+ * | 32-43 | 4, 5 low nib.  | sdd_min  | int12    | 0.01 m/s^2     | -20.48 .. 20.47 m/s^2 |
+ * | 44-55 | 5 high nib., 6 | sdd_max  | int12    | 0.01 m/s^2     | -20.48 .. 20.47 m/s^2 |
+ * | 56-63 | 7              | flags    | 8 bits   | FSA_GOV_F_* bits 0..7 | STOP, OVERSPEED, TRUNCATED, UNKNOWN_AHEAD, STALE_TERRAIN, EMPTY_AHEAD, STALE_POSE, PLAN |
+ *
+ * The int12 fields are two's complement: sdd_min = byte4 | (byte5 & 0x0F) << 8,
+ * sdd_max = byte5 >> 4 | byte6 << 4, each sign-extended from bit 11.
+ * Only FSA_GOV_F_* bits 0..7 travel; higher bits (FSA_GOV_F_REDUCED, which
+ * is informational) are dropped.
+ *
+ * CRC: CRC-8 SAE J1850 (polynomial 0x1D, start value 0xFF, final XOR 0xFF,
+ * not reflected; check value of "123456789" = 0x4B) over the 16-bit data
+ * ID, low byte then high byte (E2E Profile 1 "both bytes" mode), followed
+ * by payload bytes 1..7. The data ID is not transmitted: a receiver
+ * configured with another data ID sees a CRC error, so a frame sent on the
+ * right CAN ID by the wrong producer is rejected.
+ *
+ * Alive counter: the sender increments it by 1 modulo 15 for each frame it
+ * hands to the bus (0, 1, ..., 14, 0, ...); 15 is never sent and decodes as
+ * an error. Continuity checking (repeat, jump) is the receiver's job; the
+ * decoder only checks one frame.
+ *
+ * Rounding and limits: the encoded values never promise the controller more
+ * than the governor allowed. The cap rounds DOWN to the 0.001 m/s grid and
+ * saturates at 65.535 m/s. The allowed acceleration interval
+ * [sdd_min, sdd_max] is rounded INWARDS: sdd_max down, sdd_min up, each to
+ * the 0.01 m/s^2 grid; sdd_max above 20.47 saturates to 20.47 and sdd_min
+ * below -20.48 to -20.48 (both inwards). Guaranteed (in doubles):
+ * decode(encode(m)).cap <= m.cap, .sdd_max <= m.sdd_max, .sdd_min >= m.sdd_min.
+ * When that cannot be honoured -- a NaN or infinite cap or acceleration, a
+ * negative cap, sdd_min > sdd_max, an interval lying outside the range
+ * (sdd_max < -20.48 or sdd_min > 20.47), an interval too narrow to hold a
+ * grid point, or a reason > 14 -- encode() writes a STOP frame instead
+ * (cap 0, sdd_min = sdd_max = 0, flags = the input's | FSA_GOV_F_STOP,
+ * reason FSA_CAPFRAME_REASON_INVALID) and returns FSA_CAPFRAME_STOPPED. A
+ * non-finite value is never encoded as a number. Input flags with
+ * FSA_GOV_F_STOP set always encode cap 0.
+ */
+#ifndef FSA_CAPFRAME_H
+#define FSA_CAPFRAME_H
+
+#include <stdint.h>
+
+/** Default CAN identifier of the cap frame (11-bit), 0x3A0 = 928. */
+#define FSA_CAPFRAME_DEFAULT_CAN_ID 0x3A0u
+/** Default E2E data ID mixed into the CRC. */
+#define FSA_CAPFRAME_DEFAULT_DATA_ID 0x0FA5u
+/** Frame length, bytes (classic CAN, DLC 8). */
+#define FSA_CAPFRAME_DLC 8
+/** Counter values 0..FSA_CAPFRAME_COUNTER_MAX; the counter wraps after it. */
+#define FSA_CAPFRAME_COUNTER_MAX 14u
+/** Reason code on the wire for input the encoder could not represent. */
+#define FSA_CAPFRAME_REASON_INVALID 15u
+/** Scales: physical = raw * scale. */
+#define FSA_CAPFRAME_CAP_SCALE 0.001
+#define FSA_CAPFRAME_SDD_SCALE 0.01
+/** Largest cap on the wire, m/s. */
+#define FSA_CAPFRAME_CAP_MAX_MPS 65.535
+/** Acceleration range on the wire, m/s^2. */
+#define FSA_CAPFRAME_SDD_MIN_MPS2 (-20.48)
+#define FSA_CAPFRAME_SDD_MAX_MPS2 20.47
+/** FSA_GOV_F_* bits that travel in byte 7. */
+#define FSA_CAPFRAME_FLAGS_MASK 0xFFu
+
+/** One cap message (the fields of fsa_governor_output the controller needs). */
+typedef struct fsa_cap_msg {
+    double cap_mps;                    /**< speed cap, m/s */
+    double sdd_min_mps2, sdd_max_mps2; /**< accelerations allowed now, m/s^2 */
+    uint32_t flags;                    /**< FSA_GOV_F_* of governor.h */
+    uint8_t reason;                    /**< fsa_reason, or FSA_CAPFRAME_REASON_INVALID */
+} fsa_cap_msg;
+
+/** Results of the codec: >= 0 a frame was written / decoded, < 0 an error. */
+typedef enum fsa_capframe_result {
+    FSA_CAPFRAME_OK = 0,        /**< encoded / decoded exactly as documented */
+    FSA_CAPFRAME_SATURATED = 1, /**< encode: a value was clamped (inwards) to its range */
+    FSA_CAPFRAME_STOPPED = 2,   /**< encode: input not representable, STOP frame written */
+    FSA_CAPFRAME_E_ARG = -1,    /**< NULL pointer, or encode counter > 14 (nothing written) */
+    FSA_CAPFRAME_E_CRC = -2,    /**< decode: CRC mismatch (corruption or wrong data ID) */
+    FSA_CAPFRAME_E_COUNTER = -3,/**< decode: counter 15, never sent */
+    FSA_CAPFRAME_E_CONTENT = -4 /**< decode: CRC good but contents inconsistent (a STOP
+                                     frame with cap > 0, or sdd_min > sdd_max) */
+} fsa_capframe_result;
+
+/**
+ * CRC-8 SAE J1850 (poly 0x1D, init 0xFF, xorout 0xFF) of n bytes,
+ * continuing from a previous call's raw register when chained: pass
+ * crc = 0xFF to start; the result is already XORed with 0xFF (to chain,
+ * XOR it with 0xFF again). fsa_capframe_crc8((const uint8_t *)"123456789",
+ * 9, 0xFF) == 0x4B.
+ */
+uint8_t fsa_capframe_crc8(const uint8_t *p, int n, uint8_t crc);
+
+/** The frame CRC: over data_id (low byte, high byte) then data[1..7]. */
+uint8_t fsa_capframe_crc(const uint8_t data[8], uint16_t data_id);
+
+/**
+ * Encode m with alive counter counter (0..14) into data[8].
+ * @return FSA_CAPFRAME_OK, _SATURATED (clamped inwards), _STOPPED (a STOP
+ *         frame was written instead, see above), or _E_ARG (NULL, counter
+ *         > 14; data untouched).
+ */
+fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, uint16_t data_id,
+                                        uint8_t data[8]);
+
+/**
+ * Decode data[8] checked against data_id. On success fills *out and
+ * *counter (both required). The decoded values are raw * scale exactly
+ * (raw / 1000.0, raw / 100.0); flags holds bits 0..7 only.
+ * @return FSA_CAPFRAME_OK, or _E_ARG (NULL), _E_CRC, _E_COUNTER, _E_CONTENT;
+ *         on an error *out and *counter are left untouched.
+ */
+fsa_capframe_result fsa_capframe_decode(const uint8_t data[8], uint16_t data_id, fsa_cap_msg *out,
+                                        uint8_t *counter);
+
+/** Next alive counter after c: (c + 1) mod 15. */
+uint8_t fsa_capframe_next_counter(uint8_t c);
+
+/** Short English name of a result ("ok", "crc mismatch", ...). Never NULL. */
+const char *fsa_capframe_result_str(fsa_capframe_result r);
+
+#endif /* FSA_CAPFRAME_H */

@@ -1,0 +1,139 @@
+/* The daemon's INI configuration (see fsa_daemon_config.h). */
+#include "fsa_daemon_config.h"
+
+#include <stdio.h>
+#include <string.h>
+
+fsa_daemon_config fsa_daemon_config_default(void)
+{
+    fsa_daemon_config c;
+    memset(&c, 0, sizeof c);
+    c.node = fsa_lcm_node_config_default();
+    c.rate_hz = 50.0;
+    strcpy(c.pose_channel, "FSA_POSE");
+    strcpy(c.tile_channel, "FSA_TILE");
+    strcpy(c.path_channel, "FSA_PATH");
+    strcpy(c.status_channel, "FSA_STATUS");
+    c.can_id = 0x3A0;
+    c.can_data_id = 0x0FA5;
+    c.can_period_ms = 20.0;
+    return c;
+}
+
+/* Millisecond keys are read as doubles and converted after parsing. */
+typedef struct ms_fields {
+    double pose_age, terrain_age, future;
+} ms_fields;
+
+#define KEY(sec, nm, ty, ptr, sz) {sec, nm, ty, ptr, sz, 0}
+#define DKEY(sec, nm, ptr) KEY(sec, nm, FSA_INI_DOUBLE, ptr, sizeof(double))
+#define IKEY(sec, nm, ptr) KEY(sec, nm, FSA_INI_INT, ptr, sizeof(int))
+#define SKEY(sec, nm, arr) KEY(sec, nm, FSA_INI_STRING, arr, sizeof(arr))
+
+static int config_keys(fsa_daemon_config *c, ms_fields *ms, int *nx, int *ny, int *pts,
+                       fsa_ini_key *k, int cap)
+{
+    fsa_governor_config *g = &c->node.gov;
+    int n = fsa_ini_vehicle_keys(&g->vehicle, k, cap);
+    const fsa_ini_key rest[] = {
+        IKEY("map", "nx", nx), IKEY("map", "ny", ny), DKEY("map", "cell_m", &g->cell_m),
+        DKEY("window", "step_m", &g->step_m), DKEY("window", "horizon_m", &g->horizon_m),
+        IKEY("window", "max_points", pts), DKEY("window", "x_end_m2ps2", &g->x_end_m2ps2),
+        DKEY("limits", "pose_max_age_ms", &ms->pose_age),
+        DKEY("limits", "terrain_max_age_ms", &ms->terrain_age),
+        DKEY("limits", "future_tolerance_ms", &ms->future),
+        DKEY("limits", "max_jump_m", &c->node.max_jump_m),
+        DKEY("limits", "quat_tol", &c->node.quat_tol), DKEY("control", "rate_hz", &c->rate_hz),
+        SKEY("lcm", "url", c->lcm_url), SKEY("lcm", "pose_channel", c->pose_channel),
+        SKEY("lcm", "tile_channel", c->tile_channel), SKEY("lcm", "path_channel", c->path_channel),
+        SKEY("lcm", "status_channel", c->status_channel),
+        SKEY("can", "interface", c->can_interface), IKEY("can", "id", &c->can_id),
+        IKEY("can", "data_id", &c->can_data_id), DKEY("can", "period_ms", &c->can_period_ms),
+        SKEY("can", "candump", c->candump_path),
+    };
+    int i, m = (int)(sizeof rest / sizeof rest[0]);
+    if (n < 0 || n + m > cap) {
+        return -1;
+    }
+    for (i = 0; i < m; ++i) {
+        k[n + i] = rest[i];
+    }
+    return n + m;
+}
+
+static fsa_file_status range_error(fsa_file_error *err, const char *what)
+{
+    err->line = 0;
+    snprintf(err->msg, sizeof err->msg, "%s", what);
+    return FSA_FILE_E_INPUT;
+}
+
+fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
+                                       fsa_file_error *err)
+{
+    fsa_daemon_config c = fsa_daemon_config_default();
+    fsa_governor_config *g = &c.node.gov;
+    ms_fields ms;
+    fsa_ini_key keys[64];
+    int lines[64], nx = g->map_nx, ny = g->map_ny, pts = g->max_points, n;
+    fsa_file_status st;
+    ms.pose_age = (double)g->pose_max_age_us / 1000.0;
+    ms.terrain_age = (double)g->terrain_max_age_us / 1000.0;
+    ms.future = (double)c.node.future_tol_us / 1000.0;
+    n = config_keys(&c, &ms, &nx, &ny, &pts, keys, 64);
+    st = fsa_read_ini(path, keys, n, lines, err);
+    if (st == FSA_FILE_OK) {
+        st = fsa_ini_check_vehicle(&g->vehicle, lines, err);
+    }
+    if (st != FSA_FILE_OK) {
+        return st;
+    }
+    g->map_nx = nx;
+    g->map_ny = ny;
+    g->max_points = pts;
+    g->pose_max_age_us = (int64_t)(ms.pose_age * 1000.0);
+    g->terrain_max_age_us = (int64_t)(ms.terrain_age * 1000.0);
+    c.node.future_tol_us = (int64_t)(ms.future * 1000.0);
+    if (!(c.rate_hz >= 1.0 && c.rate_hz <= 1000.0)) {
+        return range_error(err, "[control] rate_hz must be in 1..1000");
+    }
+    if (c.can_id < 0 || c.can_id > 0x7FF || c.can_data_id < 0 || c.can_data_id > 0xFFFF ||
+        !(c.can_period_ms >= 1.0 && c.can_period_ms <= 10000.0)) {
+        return range_error(err, "[can] id must be 0..0x7FF, data_id 0..0xFFFF, period_ms 1..10000");
+    }
+    {
+        /* The governor's own checks decide the rest (one place for them). */
+        fsa_status gs = fsa_governor_config_check(g);
+        if (gs != FSA_OK) {
+            err->line = 0;
+            snprintf(err->msg, sizeof err->msg, "invalid [map]/[window]/[limits] values: %s",
+                     fsa_status_str(gs));
+            return FSA_FILE_E_INPUT;
+        }
+    }
+    *cfg = c;
+    return FSA_FILE_OK;
+}
+
+void fsa_daemon_config_help(void)
+{
+    fsa_daemon_config c = fsa_daemon_config_default();
+    const fsa_governor_config *g = &c.node.gov;
+    printf("Config file (INI; every section but [vehicle] optional):\n"
+           "  [vehicle]  mass wheelbase track cg_behind_front cg_height ixx iyy izz mu_x mu_y v_max\n"
+           "             (SI units, all required; as the fsa-analyze vehicle file)\n"
+           "  [map]      nx = %d, ny = %d (cells, <= %d), cell_m = %g\n"
+           "  [window]   step_m = %g, horizon_m = %g, max_points = %d (<= %d), x_end_m2ps2 = %g\n"
+           "  [limits]   pose_max_age_ms = %g, terrain_max_age_ms = %g, future_tolerance_ms = %g,\n"
+           "             max_jump_m = %g, quat_tol = %g\n"
+           "  [control]  rate_hz = %g\n"
+           "  [lcm]      url = (LCM default), pose_channel = %s, tile_channel = %s,\n"
+           "             path_channel = %s, status_channel = %s\n"
+           "  [can]      interface = (none), id = 0x%X, data_id = 0x%04X, period_ms = %g,\n"
+           "             candump = (none: path of a candump-format log of the frames)\n",
+           g->map_nx, g->map_ny, FSA_GOV_MAP_DIM, g->cell_m, g->step_m, g->horizon_m,
+           g->max_points, FSA_WINDOW_MAX_POINTS, g->x_end_m2ps2, g->pose_max_age_us / 1000.0,
+           g->terrain_max_age_us / 1000.0, c.node.future_tol_us / 1000.0, c.node.max_jump_m,
+           c.node.quat_tol, c.rate_hz, c.pose_channel, c.tile_channel, c.path_channel,
+           c.status_channel, (unsigned)c.can_id, (unsigned)c.can_data_id, c.can_period_ms);
+}

@@ -1,0 +1,291 @@
+/* LCM message validation and the control tick (see fsa_lcm_node.h). */
+#include "fsa_lcm_node.h"
+
+#include <math.h>
+#include <string.h>
+
+#define TILE_MAX 32
+
+static const char *const reject_names[FSA_REJ_COUNT] = {
+    "decode", "nonfinite", "quaternion", "future", "too_old", "out_of_order",
+    "jump", "speed", "tile_size", "resolution", "lattice", "path"};
+
+const char *fsa_lcm_reject_name(int r)
+{
+    return r >= 0 && r < FSA_REJ_COUNT ? reject_names[r] : "?";
+}
+
+fsa_lcm_node_config fsa_lcm_node_config_default(void)
+{
+    fsa_lcm_node_config c;
+    c.gov = fsa_governor_config_default();
+    c.future_tol_us = 50000;
+    c.quat_tol = 1e-3;
+    c.max_jump_m = 2.0;
+    return c;
+}
+
+fsa_status fsa_lcm_node_init(fsa_lcm_node *n, const fsa_lcm_node_config *cfg)
+{
+    fsa_status st;
+    if (n == NULL || cfg == NULL || cfg->future_tol_us < 0 || !(cfg->quat_tol > 0.0) ||
+        !(cfg->max_jump_m >= 0.0) || !isfinite(cfg->max_jump_m)) {
+        return FSA_E_ARG;
+    }
+    memset(n, 0, sizeof *n);
+    n->cfg = *cfg;
+    /* Validate the governor config now (the map is placed later). */
+    st = fsa_governor_init(&n->gov, &cfg->gov, 0.0, 0.0);
+    return st;
+}
+
+/* Place the map on the world lattice (cell centres at multiples of the
+ * cell size) centred as near (x, y) as the lattice allows. */
+static void place_map(fsa_lcm_node *n, double x, double y)
+{
+    const fsa_governor_config *c = &n->cfg.gov;
+    double cell = c->cell_m;
+    double x0 = floor((x - 0.5 * (c->map_nx - 1) * cell) / cell + 0.5) * cell;
+    double y0 = floor((y - 0.5 * (c->map_ny - 1) * cell) / cell + 0.5) * cell;
+    (void)fsa_governor_init(&n->gov, c, x0 + 0.5 * (c->map_nx - 1) * cell,
+                            y0 + 0.5 * (c->map_ny - 1) * cell);
+    n->map_ready = 1;
+}
+
+static int reject(fsa_lcm_node *n, fsa_lcm_reject why)
+{
+    n->rejected[why]++;
+    return -1;
+}
+
+static int all_finite(const double *v, int k)
+{
+    int i;
+    for (i = 0; i < k; ++i) {
+        if (!isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Timestamp rule shared by every message: not from the future, not older
+ * than max_age. Returns the reason or -1 if fine. */
+static int stamp_rule(const fsa_lcm_node *n, int64_t utime, int64_t now_us, int64_t max_age)
+{
+    if (utime > now_us + n->cfg.future_tol_us) {
+        return FSA_REJ_FUTURE;
+    }
+    if (now_us - utime > max_age) {
+        return FSA_REJ_TOO_OLD;
+    }
+    return -1;
+}
+
+static int pose_rules(const fsa_lcm_node *n, const fsa_lcm_pose_t *p, int64_t now_us)
+{
+    const double *q = p->orientation;
+    double qn, scalars[2];
+    int r;
+    scalars[0] = p->speed;
+    scalars[1] = p->yaw_rate;
+    if (!all_finite(p->position, 3) || !all_finite(q, 4) || !all_finite(scalars, 2)) {
+        return FSA_REJ_NONFINITE;
+    }
+    qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (fabs(qn - 1.0) > n->cfg.quat_tol) {
+        return FSA_REJ_QUATERNION;
+    }
+    if (p->speed < 0.0 || p->speed > 1.5 * n->cfg.gov.vehicle.v_max_mps) {
+        return FSA_REJ_SPEED;
+    }
+    if ((r = stamp_rule(n, p->utime, now_us, n->cfg.gov.pose_max_age_us)) >= 0) {
+        return r;
+    }
+    if (n->have_pose && now_us - n->state.stamp_us <= n->cfg.gov.pose_max_age_us) {
+        /* Against a fresh previous pose: in order, and no teleporting. */
+        double dt = (double)(p->utime - n->state.stamp_us) * 1e-6;
+        double d = hypot(p->position[0] - n->state.x_m, p->position[1] - n->state.y_m);
+        if (p->utime < n->state.stamp_us) {
+            return FSA_REJ_OUT_OF_ORDER;
+        }
+        if (d > n->cfg.gov.vehicle.v_max_mps * 1.5 * dt + n->cfg.max_jump_m) {
+            return FSA_REJ_JUMP;
+        }
+    }
+    return -1;
+}
+
+static int handle_pose(fsa_lcm_node *n, const void *data, int len, int64_t now_us)
+{
+    fsa_lcm_pose_t p;
+    const double *q;
+    int r;
+    if (fsa_lcm_pose_t_decode(data, 0, len, &p) != len) {
+        return reject(n, FSA_REJ_DECODE);
+    }
+    if ((r = pose_rules(n, &p, now_us)) >= 0) {
+        return reject(n, (fsa_lcm_reject)r);
+    }
+    if (!n->map_ready) {
+        place_map(n, p.position[0], p.position[1]);
+    }
+    q = p.orientation; /* (w, x, y, z): yaw of the ZYX decomposition */
+    n->state.stamp_us = p.utime;
+    n->state.x_m = p.position[0];
+    n->state.y_m = p.position[1];
+    n->state.psi_rad = atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+    n->state.speed_mps = p.speed;
+    n->state.yaw_rate_rps = p.yaw_rate;
+    n->have_pose = 1;
+    n->accepted[0]++;
+    return 0;
+}
+
+static int tile_rules(const fsa_lcm_node *n, const fsa_lcm_heightmap_tile_t *t, int64_t now_us)
+{
+    int i, j, r;
+    if (t->nx < 1 || t->ny < 1 || t->nx > TILE_MAX || t->ny > TILE_MAX) {
+        return FSA_REJ_TILE_SIZE;
+    }
+    if (!isfinite(t->resolution) || !all_finite(t->origin, 2)) {
+        return FSA_REJ_NONFINITE;
+    }
+    if (!(fabs(t->resolution - n->cfg.gov.cell_m) <= 1e-9 * n->cfg.gov.cell_m)) {
+        return FSA_REJ_RESOLUTION;
+    }
+    for (j = 0; j < t->ny; ++j) {
+        for (i = 0; i < t->nx; ++i) {
+            float h = t->heights[i + TILE_MAX * j];
+            if (isinf(h)) {
+                return FSA_REJ_NONFINITE; /* NaN is "unknown"; infinity is an error */
+            }
+        }
+    }
+    if ((r = stamp_rule(n, t->utime, now_us, n->cfg.gov.terrain_max_age_us)) >= 0) {
+        return r;
+    }
+    return -1;
+}
+
+static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_us)
+{
+    fsa_tile tile;
+    float packed[TILE_MAX * TILE_MAX];
+    int i, j, r;
+    if (fsa_lcm_heightmap_tile_t_decode(data, 0, len, &n->tile) != len) {
+        return reject(n, FSA_REJ_DECODE);
+    }
+    if ((r = tile_rules(n, &n->tile, now_us)) >= 0) {
+        return reject(n, (fsa_lcm_reject)r);
+    }
+    if (!n->map_ready) {
+        place_map(n, n->tile.origin[0], n->tile.origin[1]);
+    }
+    /* The message's rows are 32 wide; the core's tile is nx wide. */
+    for (j = 0; j < n->tile.ny; ++j) {
+        for (i = 0; i < n->tile.nx; ++i) {
+            packed[i + n->tile.nx * j] = n->tile.heights[i + TILE_MAX * j];
+        }
+    }
+    tile.nx = n->tile.nx;
+    tile.ny = n->tile.ny;
+    tile.cell_m = n->tile.resolution;
+    tile.x0_m = n->tile.origin[0];
+    tile.y0_m = n->tile.origin[1];
+    tile.stamp_us = n->tile.utime;
+    tile.h = packed;
+    if (fsa_governor_ingest(&n->gov, &tile, NULL) != FSA_OK) {
+        return reject(n, FSA_REJ_LATTICE);
+    }
+    if (n->tile.utime > n->terrain_utime) {
+        n->terrain_utime = n->tile.utime;
+    }
+    n->accepted[1]++;
+    return 0;
+}
+
+static int handle_path(fsa_lcm_node *n, const void *data, int len, int64_t now_us)
+{
+    double xy[2 * 64];
+    int i, r;
+    const fsa_lcm_planned_path_t *p = &n->path;
+    if (fsa_lcm_planned_path_t_decode(data, 0, len, &n->path) != len) {
+        return reject(n, FSA_REJ_DECODE);
+    }
+    if (p->n < 0 || p->n == 1 || p->n > 64) {
+        return reject(n, FSA_REJ_PATH);
+    }
+    if (!all_finite(p->x, p->n) || !all_finite(p->y, p->n)) {
+        return reject(n, FSA_REJ_NONFINITE);
+    }
+    if ((r = stamp_rule(n, p->utime, now_us, INT64_MAX / 2)) >= 0) {
+        return reject(n, (fsa_lcm_reject)r);
+    }
+    for (i = 0; i < p->n; ++i) {
+        xy[2 * i] = p->x[i];
+        xy[2 * i + 1] = p->y[i];
+    }
+    if (fsa_governor_set_plan(&n->gov, xy, p->n) != FSA_OK) {
+        return reject(n, FSA_REJ_PATH); /* repeated vertices; the plan is cleared */
+    }
+    n->accepted[2]++;
+    return 0;
+}
+
+int fsa_lcm_node_handle(fsa_lcm_node *n, fsa_lcm_kind kind, const void *data, int len,
+                        int64_t now_us)
+{
+    if (n == NULL || data == NULL || len < 0) {
+        return -1;
+    }
+    switch (kind) {
+    case FSA_LCM_POSE: return handle_pose(n, data, len, now_us);
+    case FSA_LCM_TILE: return handle_tile(n, data, len, now_us);
+    default: return handle_path(n, data, len, now_us);
+    }
+}
+
+void fsa_lcm_node_tick(fsa_lcm_node *n, int64_t now_us, fsa_governor_output *out)
+{
+    if (!n->have_pose || !n->map_ready) {
+        memset(out, 0, sizeof *out);
+        out->binding_plane = FSA_LIMIT_NONE;
+        out->reason = FSA_REASON_STALE_POSE; /* no pose yet */
+        out->flags = FSA_GOV_F_STOP | FSA_GOV_F_STALE_POSE;
+        n->gov.n = 0;
+        return;
+    }
+    (void)fsa_governor_update(&n->gov, &n->state, now_us, out);
+}
+
+void fsa_lcm_node_status(const fsa_lcm_node *n, const fsa_governor_output *out, int64_t now_us,
+                         fsa_lcm_governor_status_t *msg)
+{
+    int k, m;
+    memset(msg, 0, sizeof *msg);
+    msg->utime = now_us;
+    msg->cap = out->cap_mps;
+    msg->sdd_min = out->sdd_min_mps2;
+    msg->sdd_max = out->sdd_max_mps2;
+    msg->binding_s = out->binding_s_m;
+    msg->binding_plane = (int8_t)out->binding_plane;
+    msg->reason = (int8_t)out->reason;
+    msg->flags = (int32_t)out->flags;
+    msg->pose_utime = n->have_pose ? n->state.stamp_us : 0;
+    msg->terrain_utime = n->terrain_utime;
+    for (k = 0; k < FSA_REJ_COUNT; ++k) {
+        msg->rejected[k] = (int32_t)n->rejected[k];
+    }
+    for (k = 0; k < 3; ++k) {
+        msg->accepted[k] = (int32_t)n->accepted[k];
+    }
+    /* The cap profile, subsampled evenly to at most 128 points. */
+    m = n->gov.n;
+    msg->n_profile = (int16_t)(m < 128 ? m : 128);
+    for (k = 0; k < msg->n_profile; ++k) {
+        int src = m <= 128 ? k : (int)((long)k * (m - 1) / 127);
+        msg->profile_s[k] = (float)n->gov.win[src].s_m;
+        msg->profile_cap[k] = (float)fsa_governor_profile_cap(&n->gov, src);
+    }
+}

@@ -1,0 +1,99 @@
+/**
+ * @file fsa_lcm_node.h
+ * @brief The governor's LCM side: validate every message before it
+ *        touches the core, count rejections per reason, feed the governor,
+ *        and run one control tick. Shared by the daemon (fsa-governor) and
+ *        the replay (fsa-replay): only the event source and the clock
+ *        differ between them.
+ *
+ * Guarantees for untrusted input (every field of every message):
+ *  - a message that does not decode, or whose fields fail a rule below, is
+ *    dropped, counted under its reason, and changes no state;
+ *  - nothing non-finite reaches the core (NaN heights are "unknown");
+ *  - no allocation on the message path: decoding uses fixed-size arrays in
+ *    this struct.
+ * Rules: pose — finite; unit quaternion within quat_tol; speed in
+ * [0, 1.5 v_max]; stamp not later than now + future_tol, not older than
+ * pose_max_age, not older than the last accepted pose; position jump
+ * within v_max * dt + max_jump_m of the last accepted pose (unless that one
+ * is itself stale). Tile — nx, ny in 1..32; resolution equal to the map's
+ * (1e-9 relative); origin on the map's lattice; heights finite or NaN;
+ * stamp not from the future and not older than terrain_max_age. Path —
+ * n = 0 or 2..64 finite vertices, no repeated consecutive vertex.
+ */
+#ifndef FSA_LCM_NODE_H
+#define FSA_LCM_NODE_H
+
+#include <stdint.h>
+
+#include "fsa/governor.h"
+#include "fsa_lcm_governor_status_t.h"
+#include "fsa_lcm_heightmap_tile_t.h"
+#include "fsa_lcm_planned_path_t.h"
+#include "fsa_lcm_pose_t.h"
+
+/** Why a message was rejected (index into fsa_lcm_node.rejected). */
+typedef enum fsa_lcm_reject {
+    FSA_REJ_DECODE = 0,     /**< does not decode as its type */
+    FSA_REJ_NONFINITE,      /**< a NaN or infinity where a number is needed */
+    FSA_REJ_QUATERNION,     /**< orientation not a unit quaternion */
+    FSA_REJ_FUTURE,         /**< stamped later than now + future_tol */
+    FSA_REJ_TOO_OLD,        /**< older than its age limit */
+    FSA_REJ_OUT_OF_ORDER,   /**< older than the last accepted pose */
+    FSA_REJ_JUMP,           /**< implausible jump in position */
+    FSA_REJ_SPEED,          /**< negative or implausibly high speed */
+    FSA_REJ_TILE_SIZE,      /**< nx or ny out of 1..32 */
+    FSA_REJ_RESOLUTION,     /**< tile resolution differs from the map's */
+    FSA_REJ_LATTICE,        /**< tile origin off the map's lattice */
+    FSA_REJ_PATH,           /**< path vertex count or repeated vertices */
+    FSA_REJ_COUNT
+} fsa_lcm_reject;
+
+/** Short name of a rejection reason ("decode", "nonfinite", ...). */
+const char *fsa_lcm_reject_name(int r);
+
+typedef struct fsa_lcm_node_config {
+    fsa_governor_config gov;
+    int64_t future_tol_us;  /**< default 50 000 */
+    double quat_tol;        /**< | |q| - 1 | allowed; default 1e-3 */
+    double max_jump_m;      /**< beyond v_max * dt; default 2.0 */
+} fsa_lcm_node_config;
+
+typedef struct fsa_lcm_node {
+    fsa_lcm_node_config cfg;
+    int map_ready;                 /**< map set up (on the first valid message) */
+    int have_pose;
+    fsa_vehicle_state state;       /**< last accepted pose */
+    int64_t terrain_utime;         /**< newest accepted tile */
+    uint32_t rejected[FSA_REJ_COUNT];
+    uint32_t accepted[3];          /**< poses, tiles, paths */
+    fsa_lcm_heightmap_tile_t tile; /**< decode buffer (no allocation) */
+    fsa_lcm_planned_path_t path;   /**< decode buffer */
+    fsa_governor gov;
+} fsa_lcm_node;
+
+/** Which message a channel carries. */
+typedef enum fsa_lcm_kind { FSA_LCM_POSE, FSA_LCM_TILE, FSA_LCM_PATH } fsa_lcm_kind;
+
+/** Defaults: fsa_governor_config_default() and the values above. */
+fsa_lcm_node_config fsa_lcm_node_config_default(void);
+
+/** Set up; the map is placed on the first valid pose or tile. */
+fsa_status fsa_lcm_node_init(fsa_lcm_node *n, const fsa_lcm_node_config *cfg);
+
+/**
+ * Validate and apply one encoded message of the given kind at time now_us.
+ * @return -1 if rejected (the reason counted), 0 if accepted.
+ */
+int fsa_lcm_node_handle(fsa_lcm_node *n, fsa_lcm_kind kind, const void *data, int len,
+                        int64_t now_us);
+
+/** One control cycle at now_us: the governor's verdict (cap 0 with a
+ *  reason if there is no valid pose yet). */
+void fsa_lcm_node_tick(fsa_lcm_node *n, int64_t now_us, fsa_governor_output *out);
+
+/** Fill the status message of a tick. */
+void fsa_lcm_node_status(const fsa_lcm_node *n, const fsa_governor_output *out, int64_t now_us,
+                         fsa_lcm_governor_status_t *msg);
+
+#endif /* FSA_LCM_NODE_H */

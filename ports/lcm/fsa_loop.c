@@ -1,0 +1,66 @@
+/* The fixed-rate control loop (see fsa_loop.h). */
+#include "fsa_loop.h"
+
+#include <math.h>
+#include <string.h>
+
+void fsa_loop_init(fsa_loop *l, const fsa_daemon_config *cfg, fsa_lcm_node *node, int64_t t0_us)
+{
+    memset(l, 0, sizeof *l);
+    l->cfg = cfg;
+    l->node = node;
+    l->period_us = (int64_t)llround(1e6 / cfg->rate_hz);
+    l->can_period_us = (int64_t)llround(cfg->can_period_ms * 1000.0);
+    l->next_tick_us = t0_us;
+    l->next_can_us = t0_us;
+}
+
+void fsa_loop_cap_msg(const fsa_governor_output *g, fsa_cap_msg *m)
+{
+    m->cap_mps = g->cap_mps;
+    m->sdd_min_mps2 = g->sdd_min_mps2;
+    m->sdd_max_mps2 = g->sdd_max_mps2;
+    m->flags = g->flags;
+    m->reason = (uint8_t)g->reason;
+}
+
+void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out)
+{
+    int64_t t = l->next_tick_us;
+    fsa_cap_msg m;
+    memset(out, 0, sizeof *out);
+    out->t_us = t;
+    fsa_lcm_node_tick(l->node, t, &out->gov);
+    fsa_lcm_node_status(l->node, &out->gov, t, &out->status);
+    l->ticks++;
+    l->next_tick_us += l->period_us;
+    if (now_us - l->next_tick_us >= l->period_us) {
+        l->next_tick_us = now_us + l->period_us; /* late: skip, never burst */
+    }
+    if (t >= l->next_can_us) {
+        fsa_loop_cap_msg(&out->gov, &m);
+        /* A non-finite value is encoded as a stop frame by the codec. */
+        (void)fsa_capframe_encode(&m, l->counter, (uint16_t)l->cfg->can_data_id, out->frame);
+        out->frame_due = 1;
+        l->counter = (uint8_t)((l->counter + 1) % 15);
+        l->frames++;
+        l->next_can_us += l->can_period_us;
+        if (t - l->next_can_us >= l->can_period_us) {
+            l->next_can_us = t + l->can_period_us;
+        }
+    }
+}
+
+int64_t fsa_loop_peek_utime(const void *data, int len)
+{
+    const unsigned char *b = data;
+    uint64_t v = 0;
+    int i;
+    if (data == NULL || len < 16) {
+        return -1;
+    }
+    for (i = 8; i < 16; ++i) {
+        v = (v << 8) | b[i];
+    }
+    return (int64_t)v;
+}

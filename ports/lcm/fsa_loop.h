@@ -1,0 +1,56 @@
+/**
+ * @file fsa_loop.h
+ * @brief The fixed-rate control loop shared by fsa-governor (wall or log
+ *        clock, live LCM) and fsa-replay (log time, eventlog): when ticks
+ *        fall due, what each tick produces (governor verdict, status
+ *        message, and the CAN speed-cap frame when its period is due).
+ *
+ * Deterministic: given the same messages at the same times, the same
+ * ticks produce byte-identical outputs.
+ */
+#ifndef FSA_LOOP_H
+#define FSA_LOOP_H
+
+#include <stdint.h>
+
+#include "fsa/capframe.h"
+#include "fsa_daemon_config.h"
+#include "fsa_lcm_node.h"
+
+typedef struct fsa_loop {
+    const fsa_daemon_config *cfg;
+    fsa_lcm_node *node;
+    int64_t period_us;      /**< control period */
+    int64_t can_period_us;  /**< CAN frame period */
+    int64_t next_tick_us;   /**< when the next tick is due */
+    int64_t next_can_us;    /**< when the next frame is due */
+    uint8_t counter;        /**< E2E alive counter of the next frame, 0..14 */
+    uint64_t ticks, frames; /**< done so far */
+} fsa_loop;
+
+typedef struct fsa_loop_tick_out {
+    int64_t t_us;                   /**< the tick's time */
+    fsa_governor_output gov;        /**< the governor's verdict */
+    fsa_lcm_governor_status_t status; /**< the status message */
+    int frame_due;                  /**< 1 if a CAN frame goes out this tick */
+    uint8_t frame[8];               /**< its payload (classic CAN, DLC 8) */
+} fsa_loop_tick_out;
+
+/** Start the loop with the first tick at t0_us. */
+void fsa_loop_init(fsa_loop *l, const fsa_daemon_config *cfg, fsa_lcm_node *node, int64_t t0_us);
+
+/**
+ * Run the tick due at l->next_tick_us (call when now >= it) and schedule
+ * the next one; a tick more than one period late skips the missed ones
+ * (the loop never bursts). The frame is the cap of this tick's verdict.
+ */
+void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out);
+
+/** The fields of a verdict the CAN frame carries. */
+void fsa_loop_cap_msg(const fsa_governor_output *g, fsa_cap_msg *m);
+
+/** Big-endian utime of an LCM message of ours (it follows the 8-byte
+ *  fingerprint), or -1 if too short. */
+int64_t fsa_loop_peek_utime(const void *data, int len);
+
+#endif /* FSA_LOOP_H */

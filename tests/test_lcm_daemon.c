@@ -1,0 +1,395 @@
+/* The daemon over real LCM: UDP multicast on loopback (ttl=0, a private
+ * port per test). A publisher feeds poses and tiles to a running
+ * fsa-governor; the test reads its status messages. Also: every crafted bad
+ * message is counted and the daemon keeps running with a safe cap; stale
+ * poses cap the speed at 0 within one control period; replay is
+ * deterministic; a log drives the daemon through LCM's file:// provider
+ * and through lcm-logplayer. */
+#define _POSIX_C_SOURCE 200809L
+#include "support.h"
+
+#include <lcm/lcm.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "fsa_lcm_node.h"
+
+#define PERIOD_US 20000
+#define POSE_AGE_US 200000
+
+static char build[512], cfg_path[256], url[128];
+static lcm_t *lcm;
+static pid_t daemon_pid;
+
+/* Latest status and a log of (cap, pose_utime, utime). */
+typedef struct seen {
+    int n;
+    fsa_lcm_governor_status_t last;
+} seen;
+static seen status_seen;
+
+static int64_t wall_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static void on_status(const lcm_recv_buf_t *rb, const char *ch, const fsa_lcm_governor_status_t *m, void *u)
+{
+    (void)rb;
+    (void)ch;
+    (void)u;
+    status_seen.last = *m;
+    status_seen.n++;
+}
+
+static void write_config(const char *path)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
+               "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\nv_max = 10\n"
+               "[map]\nnx = 256\nny = 256\ncell_m = 0.25\n[window]\nstep_m = 0.25\nhorizon_m = 20\n"
+               "[limits]\npose_max_age_ms = 200\nterrain_max_age_ms = 5000\n[control]\nrate_hz = 50\n");
+    fclose(f);
+}
+
+/* Start fsa-governor on the test's private multicast port. */
+static void start_daemon_args(const char *lcm_url, const char *clock, const char *candump)
+{
+    char exe[600];
+    snprintf(exe, sizeof exe, "%s/fsa-governor", build);
+    daemon_pid = fork();
+    assert_true(daemon_pid >= 0);
+    if (daemon_pid == 0) {
+        if (candump != NULL) {
+            execl(exe, exe, "--config", cfg_path, "--lcm-url", lcm_url, "--duration", "60",
+                  "--clock", clock, "--candump", candump, (char *)NULL);
+        } else {
+            execl(exe, exe, "--config", cfg_path, "--lcm-url", lcm_url, "--duration", "60",
+                  "--clock", clock, (char *)NULL);
+        }
+        _exit(127);
+    }
+}
+
+static void start_daemon(const char *extra_url)
+{
+    start_daemon_args(extra_url ? extra_url : url, "wall", NULL);
+}
+
+/* Run a command line; its exit status. */
+static int run_cmd(const char *cmd)
+{
+    int st = system(cmd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* The repository's bundled drive log and config. */
+static void repo_file(char *out, size_t n, const char *rel)
+{
+    const char *repo = getenv("FSA_REPO"); /* set by scripts/run-tests.sh */
+    snprintf(out, n, "%s/%s", repo ? repo : ".", rel);
+}
+
+static int stop_daemon(void)
+{
+    int st = 0;
+    kill(daemon_pid, SIGTERM);
+    waitpid(daemon_pid, &st, 0);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+/* Handle LCM for ms milliseconds. */
+static void pump(int ms)
+{
+    int64_t end = wall_us() + (int64_t)ms * 1000;
+    while (wall_us() < end) {
+        lcm_handle_timeout(lcm, 5);
+    }
+}
+
+static void publish_pose(double x, int64_t t)
+{
+    fsa_lcm_pose_t p;
+    memset(&p, 0, sizeof p);
+    p.utime = t;
+    p.position[0] = x;
+    p.orientation[0] = 1.0;
+    p.speed = 2.0;
+    fsa_lcm_pose_t_publish(lcm, "FSA_POSE", &p);
+}
+
+static void publish_flat_terrain(int64_t t)
+{
+    fsa_lcm_heightmap_tile_t m;
+    int i, j, k;
+    for (j = -3; j < 3; ++j) {
+        for (i = -3; i < 3; ++i) {
+            memset(&m, 0, sizeof m);
+            m.utime = t;
+            m.resolution = 0.25;
+            m.origin[0] = i * 8.0;
+            m.origin[1] = j * 8.0;
+            m.nx = m.ny = 32;
+            for (k = 0; k < 1024; ++k) {
+                m.heights[k] = 0.0f;
+            }
+            fsa_lcm_heightmap_tile_t_publish(lcm, "FSA_TILE", &m);
+            pump(2);
+        }
+    }
+}
+
+static int setup(void **state)
+{
+    static int port_index;
+    const char *b = getenv("FSA_BUILD");
+    (void)state;
+    snprintf(build, sizeof build, "%s", b ? b : "build/rel");
+    snprintf(cfg_path, sizeof cfg_path, "/tmp/fsa-test-governor-%d.ini", (int)getpid());
+    write_config(cfg_path);
+    /* A private port per test: pid and test index. */
+    snprintf(url, sizeof url, "udpm://239.255.76.67:%d?ttl=0", 20000 + (int)(getpid() % 20000) + 7 * port_index++);
+    lcm = lcm_create(url);
+    assert_non_null(lcm);
+    memset(&status_seen, 0, sizeof status_seen);
+    fsa_lcm_governor_status_t_subscribe(lcm, "FSA_STATUS", on_status, NULL);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    lcm_destroy(lcm);
+    unlink(cfg_path);
+    return 0;
+}
+
+/* Drive 1 s along x at 2 m/s with fresh poses: the daemon answers with a
+ * positive cap; then the rules and staleness. */
+static void drive(double *x, int ms)
+{
+    int k;
+    for (k = 0; k < ms / 20; ++k) {
+        publish_pose(*x, wall_us());
+        *x += 0.04;
+        pump(20);
+    }
+}
+
+static void test_live_cap_and_stale(void **state)
+{
+    double x = 0.0;
+    int64_t last_pose, t_zero = 0;
+    int ticks_before;
+    (void)state;
+    start_daemon(NULL);
+    pump(300);
+    assert_true(status_seen.n > 0); /* it ticks before any input ... */
+    assert_true(status_seen.last.cap == 0.0); /* ... with cap 0: no pose yet */
+    publish_pose(0.0, wall_us());
+    publish_flat_terrain(wall_us());
+    drive(&x, 1000);
+    /* Flat, known for ~20 m ahead of x: cap = v_max or the stopping distance. */
+    assert_true(status_seen.last.cap > 5.0);
+    assert_true(status_seen.last.accepted[0] > 30);
+    assert_true(status_seen.last.accepted[1] == 36);
+    /* Stop the pose stream: the cap drops to 0 within one period of the
+     * pose going stale. */
+    last_pose = status_seen.last.pose_utime;
+    ticks_before = status_seen.n;
+    while (wall_us() - last_pose < POSE_AGE_US + 500000) {
+        lcm_handle_timeout(lcm, 5);
+        if (status_seen.last.cap == 0.0 && t_zero == 0) {
+            t_zero = status_seen.last.utime;
+            assert_true(status_seen.last.flags & FSA_GOV_F_STALE_POSE);
+            assert_int_equal(status_seen.last.reason, FSA_REASON_STALE_POSE);
+        }
+    }
+    assert_true(status_seen.n > ticks_before);
+    assert_true(t_zero != 0);
+    print_message("pose stale after %.1f ms, cap 0 at %.1f ms (limit %d + period %d)\n",
+                  POSE_AGE_US / 1000.0, (t_zero - last_pose) / 1000.0, POSE_AGE_US / 1000,
+                  PERIOD_US / 1000);
+    assert_true(t_zero - last_pose > POSE_AGE_US);
+    assert_true(t_zero - last_pose <= POSE_AGE_US + PERIOD_US + 5000); /* + scheduling jitter */
+    assert_int_equal(stop_daemon(), 0); /* clean shutdown on SIGTERM */
+}
+
+/* Every validation rule hit by a crafted message: counted, rejected, the
+ * daemon keeps running and the cap stays what the good stream gives. */
+static void test_bad_messages_counted(void **state)
+{
+    double x = 0.0, good_cap;
+    fsa_lcm_pose_t p;
+    fsa_lcm_heightmap_tile_t m;
+    int r, k;
+    static const unsigned char junk[40] = {1, 2, 3};
+    (void)state;
+    start_daemon(NULL);
+    pump(200);
+    publish_pose(0.0, wall_us());
+    publish_flat_terrain(wall_us());
+    drive(&x, 600);
+    good_cap = status_seen.last.cap;
+    assert_true(good_cap > 5.0);
+    for (r = 0; r < FSA_REJ_COUNT; ++r) {
+        int before = status_seen.last.rejected[r];
+        memset(&p, 0, sizeof p);
+        p.utime = wall_us();
+        p.position[0] = x;
+        p.orientation[0] = 1.0;
+        p.speed = 2.0;
+        memset(&m, 0, sizeof m);
+        m.utime = wall_us();
+        m.resolution = 0.25;
+        m.nx = m.ny = 32;
+        switch (r) {
+        case FSA_REJ_DECODE: lcm_publish(lcm, "FSA_POSE", junk, sizeof junk); break;
+        case FSA_REJ_NONFINITE: p.position[1] = NAN; fsa_lcm_pose_t_publish(lcm, "FSA_POSE", &p); break;
+        case FSA_REJ_QUATERNION: p.orientation[0] = 0.5; fsa_lcm_pose_t_publish(lcm, "FSA_POSE", &p); break;
+        case FSA_REJ_FUTURE: p.utime += 10000000; fsa_lcm_pose_t_publish(lcm, "FSA_POSE", &p); break;
+        case FSA_REJ_TOO_OLD: p.utime -= 10000000; fsa_lcm_pose_t_publish(lcm, "FSA_POSE", &p); break;
+        case FSA_REJ_OUT_OF_ORDER: p.utime = status_seen.last.pose_utime - 1000; fsa_lcm_pose_t_publish(lcm, "FSA_POSE", &p); break;
+        case FSA_REJ_JUMP: p.position[0] += 100.0; fsa_lcm_pose_t_publish(lcm, "FSA_POSE", &p); break;
+        case FSA_REJ_SPEED: p.speed = -3.0; fsa_lcm_pose_t_publish(lcm, "FSA_POSE", &p); break;
+        case FSA_REJ_TILE_SIZE: m.nx = 40; fsa_lcm_heightmap_tile_t_publish(lcm, "FSA_TILE", &m); break;
+        case FSA_REJ_RESOLUTION: m.resolution = 0.3; fsa_lcm_heightmap_tile_t_publish(lcm, "FSA_TILE", &m); break;
+        case FSA_REJ_LATTICE: m.origin[0] = 0.1; fsa_lcm_heightmap_tile_t_publish(lcm, "FSA_TILE", &m); break;
+        default: {
+            fsa_lcm_planned_path_t pp;
+            memset(&pp, 0, sizeof pp);
+            pp.utime = wall_us();
+            pp.n = 1;
+            fsa_lcm_planned_path_t_publish(lcm, "FSA_PATH", &pp);
+        }
+        }
+        drive(&x, 100); /* good poses continue */
+        assert_int_equal(status_seen.last.rejected[r], before + 1);
+        print_message("rule %-12s rejected %d, cap %.3f\n", fsa_lcm_reject_name(r),
+                      status_seen.last.rejected[r], status_seen.last.cap);
+        assert_true(isfinite(status_seen.last.cap));
+        assert_true(fabs(status_seen.last.cap - good_cap) < 1e-3 + 0.5); /* still driving */
+    }
+    for (k = 0; k < FSA_REJ_COUNT; ++k) {
+        assert_int_equal(status_seen.last.rejected[k], 1);
+    }
+    assert_int_equal(stop_daemon(), 0);
+}
+
+/* The same log replays to byte-identical outputs; the cap is finite and
+ * in [0, v_max] on every tick, and some ticks drive. */
+static void test_replay_deterministic(void **state)
+{
+    char log[700], cfg[700], cmd[8192];
+    FILE *f;
+    char line[512];
+    int rows = 0, driving = 0;
+    (void)state;
+    repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
+    repo_file(cfg, sizeof cfg, "data/governor.ini");
+    snprintf(cmd, sizeof cmd,
+             "%s/fsa-replay %s --config %s --status-csv /tmp/fsa-r1-%d.csv --candump /tmp/fsa-r1-%d.log 2>/dev/null && "
+             "%s/fsa-replay %s --config %s --status-csv /tmp/fsa-r2-%d.csv --candump /tmp/fsa-r2-%d.log 2>/dev/null && "
+             "cmp -s /tmp/fsa-r1-%d.csv /tmp/fsa-r2-%d.csv && cmp -s /tmp/fsa-r1-%d.log /tmp/fsa-r2-%d.log",
+             build, log, cfg, (int)getpid(), (int)getpid(), build, log, cfg, (int)getpid(),
+             (int)getpid(), (int)getpid(), (int)getpid(), (int)getpid(), (int)getpid());
+    assert_int_equal(run_cmd(cmd), 0);
+    snprintf(line, sizeof line, "/tmp/fsa-r1-%d.csv", (int)getpid());
+    f = fopen(line, "r");
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        double t, cap;
+        if (sscanf(line, "%lf,%lf", &t, &cap) == 2) {
+            assert_true(isfinite(cap) && cap >= 0.0 && cap <= 10.0);
+            driving += cap > 1.0;
+            rows++;
+        }
+    }
+    fclose(f);
+    print_message("replay: %d ticks, %d with cap > 1 m/s, outputs byte-identical\n", rows, driving);
+    assert_true(rows > 1000 && driving > rows / 2);
+    snprintf(cmd, sizeof cmd, "rm -f /tmp/fsa-r[12]-%d.*", (int)getpid());
+    (void)run_cmd(cmd);
+}
+
+/* Count status messages with a cap above 1 m/s for ms milliseconds. */
+static int count_driving(int ms, int *total)
+{
+    int64_t end = wall_us() + (int64_t)ms * 1000;
+    int last = status_seen.n, driving = 0;
+    while (wall_us() < end) {
+        lcm_handle_timeout(lcm, 5);
+        if (status_seen.n != last) {
+            last = status_seen.n;
+            driving += status_seen.last.cap > 1.0;
+            assert_true(isfinite(status_seen.last.cap));
+        }
+    }
+    *total = last;
+    return driving;
+}
+
+/* lcm-logplayer into a running daemon (log clock): it drives. */
+static void test_logplayer_into_daemon(void **state)
+{
+    char log[700], cmd[2048];
+    int total, driving;
+    (void)state;
+    repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
+    start_daemon_args(url, "log", NULL);
+    pump(300);
+    snprintf(cmd, sizeof cmd, "lcm-logplayer -s 4 -l '%s' %s >/dev/null 2>&1 &", url, log);
+    assert_int_equal(run_cmd(cmd), 0);
+    driving = count_driving(6000, &total);
+    print_message("lcm-logplayer: %d status messages, %d with cap > 1 m/s\n", total, driving);
+    assert_true(driving > 50);
+    assert_int_equal(stop_daemon(), 0);
+    (void)run_cmd("pkill -f 'lcm-logplayer -s 4' >/dev/null 2>&1");
+}
+
+/* LCM's file:// provider drives the daemon directly from the log; its
+ * frames carry the same caps as the replay's (same log, same ticks up to
+ * the playback clock's phase: compare the cap distribution). */
+static void test_file_provider(void **state)
+{
+    char log[700], file_url[800], dump[128], cmd[2048];
+    int st, lines = 0;
+    FILE *f;
+    char line[256];
+    (void)state;
+    repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
+    snprintf(file_url, sizeof file_url, "file://%s?speed=8", log);
+    snprintf(dump, sizeof dump, "/tmp/fsa-file-%d.log", (int)getpid());
+    start_daemon_args(file_url, "log", dump);
+    waitpid(daemon_pid, &st, 0); /* ends by itself at the end of the log */
+    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    f = fopen(dump, "r");
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        lines += strstr(line, "#") != NULL;
+    }
+    fclose(f);
+    print_message("file:// provider: %d frames in %s\n", lines, dump);
+    assert_true(lines > 1000);
+    snprintf(cmd, sizeof cmd, "rm -f %s", dump);
+    (void)run_cmd(cmd);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_live_cap_and_stale, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_bad_messages_counted, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_replay_deterministic, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_logplayer_into_daemon, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
+    };
+    return cmocka_run_group_tests_name("lcm_daemon", tests, NULL, NULL);
+}

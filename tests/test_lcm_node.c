@@ -1,0 +1,217 @@
+/* LCM message validation: every rule hit by a crafted bad message, which is
+ * counted under its reason and changes nothing; the cap stays safe. */
+#include "support.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "fsa_lcm_node.h"
+
+#define T0 1700000000000000LL
+
+static fsa_lcm_node *node;
+static unsigned char buf[8192];
+
+static fsa_lcm_pose_t pose_at(double x, double y, int64_t t)
+{
+    fsa_lcm_pose_t p;
+    memset(&p, 0, sizeof p);
+    p.utime = t;
+    p.position[0] = x;
+    p.position[1] = y;
+    p.orientation[0] = 1.0;
+    p.speed = 2.0;
+    return p;
+}
+
+static int send_pose(const fsa_lcm_pose_t *p, int64_t now)
+{
+    int len = fsa_lcm_pose_t_encode(buf, 0, sizeof buf, p);
+    return fsa_lcm_node_handle(node, FSA_LCM_POSE, buf, len, now);
+}
+
+/* A flat 32 x 32 tile with its south-west cell centre at (x0, y0). */
+static fsa_lcm_heightmap_tile_t flat_tile(double x0, double y0, int64_t t)
+{
+    fsa_lcm_heightmap_tile_t m;
+    int i;
+    memset(&m, 0, sizeof m);
+    m.utime = t;
+    m.resolution = 0.2;
+    m.origin[0] = x0;
+    m.origin[1] = y0;
+    m.nx = m.ny = 32;
+    for (i = 0; i < 1024; ++i) {
+        m.heights[i] = 0.0f;
+    }
+    return m;
+}
+
+static int send_tile(const fsa_lcm_heightmap_tile_t *m, int64_t now)
+{
+    int len = fsa_lcm_heightmap_tile_t_encode(buf, 0, sizeof buf, m);
+    return fsa_lcm_node_handle(node, FSA_LCM_TILE, buf, len, now);
+}
+
+static int setup(void **state)
+{
+    fsa_lcm_node_config c = fsa_lcm_node_config_default();
+    (void)state;
+    node = malloc(sizeof *node);
+    assert_non_null(node);
+    assert_int_equal(fsa_lcm_node_init(node, &c), FSA_OK);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    free(node);
+    return 0;
+}
+
+/* Expect one more rejection for `why` and nothing else to change. */
+#define EXPECT_REJECT(call, why)                                                  \
+    do {                                                                          \
+        uint32_t before_ = node->rejected[why], acc_[3];                          \
+        fsa_vehicle_state st_ = node->state;                                      \
+        memcpy(acc_, node->accepted, sizeof acc_);                                \
+        assert_int_equal((call), -1);                                             \
+        assert_int_equal(node->rejected[why], before_ + 1);                       \
+        assert_memory_equal(acc_, node->accepted, sizeof acc_);                   \
+        assert_memory_equal(&st_, &node->state, sizeof st_);                      \
+    } while (0)
+
+static void test_pose_rules(void **state)
+{
+    fsa_lcm_pose_t p = pose_at(0, 0, T0);
+    fsa_governor_output o;
+    (void)state;
+    /* No pose yet: stop. */
+    fsa_lcm_node_tick(node, T0, &o);
+    assert_true(o.cap_mps == 0.0 && (o.flags & FSA_GOV_F_STOP));
+    assert_int_equal(send_pose(&p, T0), 0);
+    p.utime = T0 + 20000;
+    p.position[0] = NAN;
+    EXPECT_REJECT(send_pose(&p, T0 + 20000), FSA_REJ_NONFINITE);
+    p = pose_at(0.05, 0, T0 + 20000);
+    p.yaw_rate = INFINITY;
+    EXPECT_REJECT(send_pose(&p, T0 + 20000), FSA_REJ_NONFINITE);
+    p = pose_at(0.05, 0, T0 + 20000);
+    p.orientation[0] = 0.9; /* |q| = 0.9 */
+    EXPECT_REJECT(send_pose(&p, T0 + 20000), FSA_REJ_QUATERNION);
+    p = pose_at(0.05, 0, T0 + 20000);
+    p.speed = -0.5;
+    EXPECT_REJECT(send_pose(&p, T0 + 20000), FSA_REJ_SPEED);
+    p.speed = 1000.0;
+    EXPECT_REJECT(send_pose(&p, T0 + 20000), FSA_REJ_SPEED);
+    p = pose_at(0.05, 0, T0 + 1000000); /* 1 s ahead of now */
+    EXPECT_REJECT(send_pose(&p, T0 + 20000), FSA_REJ_FUTURE);
+    p = pose_at(0.05, 0, T0 - 500000); /* older than 200 ms */
+    EXPECT_REJECT(send_pose(&p, T0 + 20000), FSA_REJ_TOO_OLD);
+    p = pose_at(0.05, 0, T0 - 10000); /* older than the last accepted */
+    EXPECT_REJECT(send_pose(&p, T0 + 20000), FSA_REJ_OUT_OF_ORDER);
+    p = pose_at(30.0, 0, T0 + 20000); /* 30 m in 20 ms */
+    EXPECT_REJECT(send_pose(&p, T0 + 20000), FSA_REJ_JUMP);
+    EXPECT_REJECT(fsa_lcm_node_handle(node, FSA_LCM_POSE, buf, 10, T0 + 20000), FSA_REJ_DECODE);
+    memset(buf, 0xA5, 64); /* wrong fingerprint */
+    EXPECT_REJECT(fsa_lcm_node_handle(node, FSA_LCM_POSE, buf, 64, T0 + 20000), FSA_REJ_DECODE);
+    /* A good one still gets through. */
+    p = pose_at(0.05, 0, T0 + 20000);
+    assert_int_equal(send_pose(&p, T0 + 20000), 0);
+    assert_int_equal(node->accepted[0], 2);
+    /* After the last pose went stale, a big jump is a relocalisation. */
+    p = pose_at(30.0, 0, T0 + 1000000);
+    assert_int_equal(send_pose(&p, T0 + 1000000), 0);
+}
+
+static void test_tile_rules(void **state)
+{
+    fsa_lcm_heightmap_tile_t m = flat_tile(0.0, 0.0, T0);
+    fsa_lcm_pose_t p = pose_at(0, 0, T0);
+    (void)state;
+    assert_int_equal(send_pose(&p, T0), 0);
+    assert_int_equal(send_tile(&m, T0), 0);
+    m.nx = 0;
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_TILE_SIZE);
+    m.nx = 33;
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_TILE_SIZE);
+    m = flat_tile(0.0, 0.0, T0);
+    m.resolution = 0.25;
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_RESOLUTION);
+    m = flat_tile(0.1, 0.0, T0); /* half a cell off the lattice */
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_LATTICE);
+    m = flat_tile(0.0, 0.0, T0);
+    m.origin[1] = NAN;
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_NONFINITE);
+    m = flat_tile(0.0, 0.0, T0);
+    m.heights[77] = INFINITY;
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_NONFINITE);
+    m = flat_tile(0.0, 0.0, T0 + 5000000);
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_FUTURE);
+    m = flat_tile(0.0, 0.0, T0 - 10000000);
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_TOO_OLD);
+    EXPECT_REJECT(fsa_lcm_node_handle(node, FSA_LCM_TILE, buf, 100, T0), FSA_REJ_DECODE);
+    /* NaN heights are unknown, not an error. */
+    m = flat_tile(6.4, 0.0, T0);
+    m.heights[5] = NAN;
+    assert_int_equal(send_tile(&m, T0), 0);
+    assert_int_equal(node->accepted[1], 2);
+}
+
+static void test_path_rules(void **state)
+{
+    fsa_lcm_planned_path_t m;
+    int len;
+    (void)state;
+    memset(&m, 0, sizeof m);
+    m.utime = T0;
+    m.n = 1;
+    len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
+    EXPECT_REJECT(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), FSA_REJ_PATH);
+    m.n = 3;
+    m.x[1] = 1.0;
+    m.x[2] = 1.0; /* repeated vertex */
+    len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
+    EXPECT_REJECT(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), FSA_REJ_PATH);
+    m.x[2] = NAN;
+    len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
+    EXPECT_REJECT(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), FSA_REJ_NONFINITE);
+    m.x[2] = 2.0;
+    len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
+    assert_int_equal(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), 0);
+    assert_true(node->gov.has_plan);
+}
+
+/* With terrain and a pose, a cap > 0; a pose gone stale stops the vehicle
+ * at the very next tick. */
+static void test_stale_pose_stops(void **state)
+{
+    fsa_governor_output o;
+    fsa_lcm_pose_t p = pose_at(0, 0, T0);
+    int i, j;
+    (void)state;
+    assert_int_equal(send_pose(&p, T0), 0);
+    for (j = -3; j < 3; ++j) {
+        for (i = -3; i < 3; ++i) {
+            fsa_lcm_heightmap_tile_t m = flat_tile(i * 6.4, j * 6.4, T0);
+            assert_int_equal(send_tile(&m, T0), 0);
+        }
+    }
+    fsa_lcm_node_tick(node, T0 + 20000, &o);
+    assert_true(o.cap_mps > 5.0);
+    fsa_lcm_node_tick(node, T0 + 200000 + 1, &o);
+    assert_true(o.cap_mps == 0.0 && (o.flags & FSA_GOV_F_STALE_POSE));
+    assert_int_equal(o.reason, FSA_REASON_STALE_POSE);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_pose_rules, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_tile_rules, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_path_rules, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_stale_pose_stops, setup, teardown),
+    };
+    return cmocka_run_group_tests_name("lcm_node", tests, NULL, NULL);
+}

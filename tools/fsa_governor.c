@@ -1,0 +1,321 @@
+/* fsa-governor: the onboard speed governor daemon.
+ *
+ * Subscribes to poses, terrain tiles and (optionally) a planned path on
+ * LCM, runs the governor at a fixed rate around lcm_handle_timeout,
+ * publishes its status on LCM and sends each speed cap as a CAN frame
+ * (SocketCAN) and/or to a candump-format log. See --help. */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <lcm/lcm.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "fsa_can.h"
+#include "fsa_candump.h"
+#include "fsa_daemon_config.h"
+#include "fsa_loop.h"
+
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
+
+typedef enum clock_mode { CLOCK_WALL, CLOCK_LOG } clock_mode;
+
+typedef struct daemon {
+    fsa_daemon_config cfg;
+    fsa_lcm_node *node;
+    fsa_loop loop;
+    lcm_t *lcm;
+    clock_mode clock;
+    int64_t log_utime;  /* log clock: newest pose utime ... */
+    int64_t log_mono;   /* ... and the monotonic time it arrived */
+    FILE *candump;
+    fsa_can_port can;
+    int can_open;
+    int verbose;
+} daemon;
+
+typedef struct sub_ctx {
+    daemon *d;
+    fsa_lcm_kind kind;
+} sub_ctx;
+
+static int64_t clock_us(clockid_t id)
+{
+    struct timespec ts;
+    clock_gettime(id, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+/* Wall clock, or the log clock: the newest pose's own utime advanced by
+ * the monotonic time since it arrived (LCM's file:// provider gives
+ * recv_utime in its playback clock, so the message's own time is used). */
+static int64_t now_us(const daemon *d)
+{
+    if (d->clock == CLOCK_WALL) {
+        return clock_us(CLOCK_REALTIME);
+    }
+    return d->log_utime + (clock_us(CLOCK_MONOTONIC) - d->log_mono);
+}
+
+static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    sub_ctx *s = user;
+    daemon *d = s->d;
+    (void)channel;
+    if (d->clock == CLOCK_LOG && s->kind == FSA_LCM_POSE) {
+        int64_t t = fsa_loop_peek_utime(rbuf->data, (int)rbuf->data_size);
+        if (t > d->log_utime) {
+            d->log_utime = t;
+            d->log_mono = clock_us(CLOCK_MONOTONIC);
+        }
+    }
+    (void)fsa_lcm_node_handle(d->node, s->kind, rbuf->data, (int)rbuf->data_size, now_us(d));
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: fsa-governor --config FILE [options]\n"
+            "\n"
+            "The onboard speed governor: poses, terrain tiles and a planned path in on\n"
+            "LCM; the governor's status out on LCM; the speed cap out on CAN.\n"
+            "\n"
+            "Options:\n"
+            "  --config FILE     daemon configuration (INI, described below); required\n"
+            "  --lcm-url URL     LCM provider, overrides [lcm] url; e.g.\n"
+            "                    udpm://239.255.76.67:7667?ttl=0, or file:///path/log.lcm\n"
+            "                    (a log drives the daemon directly; implies --clock log)\n"
+            "  --clock wall|log  time base: wall clock (default), or the newest pose's own\n"
+            "                    timestamp (for logs and lcm-logplayer; trusts the log)\n"
+            "  --can-if NAME     CAN interface, overrides [can] interface\n"
+            "  --candump FILE    also write every frame to a candump-format log\n"
+            "  --duration S      exit after S seconds (default: run until SIGINT/SIGTERM)\n"
+            "  -v, --verbose     print each status line to stdout\n"
+            "  --help            this text\n"
+            "\n"
+            "Exit status: 0 on a clean stop, 2 on bad usage or configuration, 1 on\n"
+            "a runtime failure (LCM cannot be created).\n\n");
+    fsa_daemon_config_help();
+}
+
+typedef struct args {
+    const char *config, *url, *clock, *can_if, *candump;
+    double duration_s;
+    int verbose;
+} args;
+
+static int parse_args(int argc, char **argv, args *a)
+{
+    int i;
+    memset(a, 0, sizeof *a);
+    a->duration_s = -1.0;
+    for (i = 1; i < argc; ++i) {
+        const char *o = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(o, "--help") == 0) {
+            usage(stdout);
+            exit(0);
+        } else if (strcmp(o, "-v") == 0 || strcmp(o, "--verbose") == 0) {
+            a->verbose = 1;
+            continue;
+        }
+        if (v == NULL) {
+            fprintf(stderr, "fsa-governor: %s needs a value (or unknown option)\n", o);
+            return -1;
+        }
+        if (strcmp(o, "--config") == 0) {
+            a->config = v;
+        } else if (strcmp(o, "--lcm-url") == 0) {
+            a->url = v;
+        } else if (strcmp(o, "--clock") == 0) {
+            a->clock = v;
+        } else if (strcmp(o, "--can-if") == 0) {
+            a->can_if = v;
+        } else if (strcmp(o, "--candump") == 0) {
+            a->candump = v;
+        } else if (strcmp(o, "--duration") == 0) {
+            char *end;
+            a->duration_s = strtod(v, &end);
+            if (*end != '\0' || !(a->duration_s > 0.0)) {
+                fprintf(stderr, "fsa-governor: --duration takes seconds > 0\n");
+                return -1;
+            }
+        } else {
+            fprintf(stderr, "fsa-governor: unknown option %s (see --help)\n", o);
+            return -1;
+        }
+        ++i;
+    }
+    if (a->config == NULL) {
+        fprintf(stderr, "fsa-governor: --config FILE is required (see --help)\n");
+        return -1;
+    }
+    if (a->clock != NULL && strcmp(a->clock, "wall") != 0 && strcmp(a->clock, "log") != 0) {
+        fprintf(stderr, "fsa-governor: --clock takes wall or log\n");
+        return -1;
+    }
+    return 0;
+}
+
+static int apply_args(daemon *d, const args *a)
+{
+    fsa_file_error err;
+    if (fsa_daemon_config_read(a->config, &d->cfg, &err) != FSA_FILE_OK) {
+        if (err.line > 0) {
+            fprintf(stderr, "fsa-governor: %s:%d: %s\n", err.file, err.line, err.msg);
+        } else {
+            fprintf(stderr, "fsa-governor: %s: %s\n", err.file, err.msg);
+        }
+        return -1;
+    }
+    if (a->url != NULL) {
+        snprintf(d->cfg.lcm_url, sizeof d->cfg.lcm_url, "%s", a->url);
+    }
+    if (a->can_if != NULL) {
+        snprintf(d->cfg.can_interface, sizeof d->cfg.can_interface, "%s", a->can_if);
+    }
+    if (a->candump != NULL) {
+        snprintf(d->cfg.candump_path, sizeof d->cfg.candump_path, "%s", a->candump);
+    }
+    d->clock = strncmp(d->cfg.lcm_url, "file://", 7) == 0 ? CLOCK_LOG : CLOCK_WALL;
+    if (a->clock != NULL) {
+        d->clock = strcmp(a->clock, "log") == 0 ? CLOCK_LOG : CLOCK_WALL;
+    }
+    d->verbose = a->verbose;
+    return 0;
+}
+
+static void emit(daemon *d, const fsa_loop_tick_out *o)
+{
+    const char *ifname = d->cfg.can_interface[0] ? d->cfg.can_interface : "can0";
+    fsa_lcm_governor_status_t_publish(d->lcm, d->cfg.status_channel, &o->status);
+    if (o->frame_due && d->can_open) {
+        /* The port encodes with its own alive counter, which advances only
+         * for frames the kernel accepted; never blocks (see fsa_can.h). */
+        fsa_cap_msg m;
+        fsa_loop_cap_msg(&o->gov, &m);
+        (void)fsa_can_port_send(&d->can, &m, clock_us(CLOCK_MONOTONIC));
+    }
+    if (o->frame_due && d->candump != NULL) {
+        char line[128];
+        fsa_candump_format(line, sizeof line, o->t_us, ifname, (uint32_t)d->cfg.can_id, o->frame, 8);
+        fputs(line, d->candump); /* the line ends with its newline */
+        fflush(d->candump);
+    }
+    if (d->verbose) {
+        printf("%.6f cap=%.3f sdd=[%.3f,%.3f] reason=%d flags=0x%x n=%d\n", o->t_us * 1e-6,
+               o->gov.cap_mps, o->gov.sdd_min_mps2, o->gov.sdd_max_mps2, (int)o->gov.reason,
+               (unsigned)o->gov.flags, (int)o->gov.n_points);
+        fflush(stdout);
+    }
+}
+
+static int subscribe_all(daemon *d, sub_ctx subs[3])
+{
+    const char *ch[3];
+    int k;
+    ch[0] = d->cfg.pose_channel;
+    ch[1] = d->cfg.tile_channel;
+    ch[2] = d->cfg.path_channel;
+    for (k = 0; k < 3; ++k) {
+        subs[k].d = d;
+        subs[k].kind = (fsa_lcm_kind)k;
+        if (lcm_subscribe(d->lcm, ch[k], on_message, &subs[k]) == NULL) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* The loop: handle LCM until the next tick is due, tick, repeat. */
+static int run(daemon *d, double duration_s)
+{
+    int64_t start = clock_us(CLOCK_MONOTONIC);
+    fsa_loop_tick_out out;
+    int started = d->clock == CLOCK_WALL;
+    fsa_loop_init(&d->loop, &d->cfg, d->node, now_us(d));
+    while (!stop_requested) {
+        int64_t now = now_us(d), wait_ms;
+        int rc;
+        if (duration_s > 0 && (double)(clock_us(CLOCK_MONOTONIC) - start) * 1e-6 >= duration_s) {
+            break;
+        }
+        if (!started && d->log_utime > 0) {
+            /* The log clock starts with the first pose. */
+            fsa_loop_init(&d->loop, &d->cfg, d->node, now);
+            started = 1;
+        }
+        if (started && now >= d->loop.next_tick_us) {
+            fsa_loop_tick(&d->loop, now, &out);
+            emit(d, &out);
+            continue;
+        }
+        wait_ms = started ? (d->loop.next_tick_us - now + 999) / 1000 : 100;
+        rc = lcm_handle_timeout(d->lcm, (int)(wait_ms > 1000 ? 1000 : wait_ms));
+        if (rc < 0) {
+            /* The end of a file:// log (or an LCM failure): stop cleanly. */
+            if (!stop_requested) {
+                fprintf(stderr, "fsa-governor: lcm_handle_timeout: end of input\n");
+            }
+            break;
+        }
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    daemon d;
+    args a;
+    sub_ctx subs[3];
+    struct sigaction sa;
+    memset(&d, 0, sizeof d);
+    if (parse_args(argc, argv, &a) != 0 || apply_args(&d, &a) != 0) {
+        return 2;
+    }
+    d.node = malloc(sizeof *d.node); /* start-up only: nothing allocates later */
+    if (d.node == NULL || fsa_lcm_node_init(d.node, &d.cfg.node) != FSA_OK) {
+        fprintf(stderr, "fsa-governor: cannot set up the governor\n");
+        return 1;
+    }
+    d.lcm = lcm_create(d.cfg.lcm_url[0] ? d.cfg.lcm_url : NULL);
+    if (d.lcm == NULL || subscribe_all(&d, subs) != 0) {
+        fprintf(stderr, "fsa-governor: cannot create LCM for '%s'\n", d.cfg.lcm_url);
+        return 1;
+    }
+    if (d.cfg.candump_path[0] && (d.candump = fopen(d.cfg.candump_path, "w")) == NULL) {
+        fprintf(stderr, "fsa-governor: %s: %s\n", d.cfg.candump_path, strerror(errno));
+        return 2;
+    }
+    if (d.cfg.can_interface[0]) {
+        /* A missing or down interface is retried by the port; not fatal. */
+        (void)fsa_can_port_open(&d.can, d.cfg.can_interface, (uint32_t)d.cfg.can_id,
+                                (uint16_t)d.cfg.can_data_id);
+        d.can_open = 1;
+    }
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    run(&d, a.duration_s);
+    if (d.can_open) {
+        fsa_can_port_close(&d.can);
+    }
+    if (d.candump != NULL) {
+        fclose(d.candump);
+    }
+    fprintf(stderr, "fsa-governor: stopped after %llu ticks, %llu frames\n",
+            (unsigned long long)d.loop.ticks, (unsigned long long)d.loop.frames);
+    lcm_destroy(d.lcm);
+    free(d.node);
+    return 0;
+}
