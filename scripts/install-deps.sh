@@ -1,8 +1,16 @@
 #!/usr/bin/env bash
-# Install the Debian packages the build and tests need, only those missing.
-# Runs apt-get as root (or through sudo). Safe to call on every make.
+# Install the Debian packages the build (and, with "test", the tests) need,
+# only those missing. Runs apt-get as root (or through sudo). Safe to call
+# on every make: it does nothing when everything is there.
+#   scripts/install-deps.sh         the build: libraries and tools
+#   scripts/install-deps.sh test    + cmocka, and the hardware-in-loop VM
+#                                   (QEMU, Debian's kernel, busybox, can-utils)
 set -euo pipefail
-PKGS=(gcc g++ make libc6-dev pkg-config libcmocka-dev libeigen3-dev libinih-dev libglpk-dev)
+PKGS=(gcc g++ make libc6-dev pkg-config libeigen3-dev libinih-dev libglpk-dev libode-dev
+      liblcm-dev liblcm-bin)
+if [ "${1:-}" = test ]; then
+  PKGS+=(libcmocka-dev can-utils iproute2 kmod cpio busybox-static qemu-system-x86 linux-image-amd64)
+fi
 if [ -n "${FSA_EXTRA_PKGS:-}" ]; then read -r -a extra <<<"$FSA_EXTRA_PKGS"; PKGS+=("${extra[@]}"); fi
 missing=()
 for p in "${PKGS[@]}"; do

@@ -1,0 +1,105 @@
+// Rigid-tricycle road-bump simulation with ODE (the paper's Fig. 16
+// experiment without suspension): the validation of the FSA's
+// constant-speed limit. Independent of the fsa core: its own vehicle
+// reader, its own analytic terrain, its own dynamics (ODE).
+//
+// Model (docs/results.md, "Rigid-body validation"):
+//  - one rigid body: mass m and principal inertias Ixx, Iyy, Izz at the CG,
+//    body axes x forward, y left, z up (MODEL.md);
+//  - three wheels of zero radius, body-fixed points h below the CG: front
+//    a ahead of the CG on the centre line, rear left/right b = L - a behind
+//    it at +-T/2 (the FSA's contact model: "r_w ignored");
+//  - the terrain is the analytic cosine bump of fsa-scene road-bump,
+//    z = H/2 (1 + cos(2 pi x / W)) for |x| < W/2, else 0, uniform across
+//    the path; each wheel's contact is generated every step from the
+//    analytic height and normal under it (no heightfield, no facets);
+//  - contacts are ODE contact joints: unilateral normal row, stiff
+//    (ERP, CFM ~ rigid), with a signed Baumgarte term through
+//    dContactMotionN so a pressed wheel that drifts a hair above the
+//    curved surface is pulled back while a wheel that wants to leave the
+//    ground does; no longitudinal friction row (wheels roll freely), a
+//    lateral one bounded by mu_y N;
+//  - the speed is held by a PI controller on the tractive force; the force
+//    is applied at the three contacts along the surface tangent, shared in
+//    proportion to the wheels' normal loads (so an unloaded wheel carries
+//    no traction: friction at the contacts, as in the FSA), or (ablation)
+//    at the CG along the velocity;
+//  - the held speed is the CG's 3-D speed, the FSA's sd (ablation: the
+//    horizontal speed).
+#ifndef FSA_TOOLS_BUMPSIM_H
+#define FSA_TOOLS_BUMPSIM_H
+
+#include <string>
+#include <vector>
+
+namespace bumpsim {
+
+enum { FRONT = 0, REAR_LEFT = 1, REAR_RIGHT = 2, WHEELS = 3 };
+
+struct Vehicle {
+    double mass = 300.0;            // kg
+    double wheelbase = 1.6;         // L, front contact to rear axle, m
+    double track = 1.2;             // T, m
+    double cg_behind_front = 0.8;   // a, m
+    double cg_height = 0.6;         // h above the contact plane, m
+    double ixx = 50.0, iyy = 80.0, izz = 90.0;  // kg m^2
+    double mu_x = 0.8, mu_y = 0.7;
+    double v_max = 10.0;            // m/s (read, unused)
+};
+
+struct Bump {
+    double height = 0.1;  // H, m
+    double width = 0.5;   // W, m
+    double z(double x) const;    // surface height, m
+    double dzdx(double x) const; // slope
+};
+
+enum class Drive { Contacts, Cg };
+enum class Hold { Path, Horizontal };
+
+struct Options {
+    double dt = 1e-4;        // s
+    double erp = 0.2;        // per-step correction of the contact gap
+    double cfm = 1e-9;       // ODE constraint force mixing (stiff)
+    double gap = 2e-3;       // a contact exists while the gap is < gap, m
+    double tau = 2e-3;       // speed loop time constant, s
+    Drive drive = Drive::Contacts;
+    Hold hold = Hold::Path;
+    double lift_tol = 1e-3;  // lift-off: normal force <= lift_tol * static
+};
+
+// One pass over the bump at a constant target speed.
+struct Result {
+    double v = 0.0;                 // target speed, m/s
+    double n_min[WHEELS] = {0, 0, 0};     // min normal force / static value
+    double x_at_min[WHEELS] = {0, 0, 0};  // x of that wheel's contact there, m
+    bool lifted[WHEELS] = {false, false, false};  // n_min <= lift_tol
+    double speed_dev = 0.0;         // max |held speed - v| / v before any lift-off
+    double accel_dev = 0.0;         // max |d(held speed)/dt| (1 ms mean) before any lift-off, m/s^2
+    double friction_use = 0.0;      // max |traction| / sum N (needs <= mu_x) before any lift-off
+    long steps = 0;
+};
+
+// Static normal forces on level ground, N.
+double static_normal(const Vehicle &v, int wheel);
+
+// Simulate from the front wheel 0.3 m before the bump until the rear
+// wheels are 0.1 m past it (front_only: until the front wheel is, or a
+// wheel lifts off). Trace, if not null, gets one row every `every` steps:
+// t, x_cg, z_cg, pitch, speed, n_front, n_rl, n_rr (normalised), traction.
+Result run(const Vehicle &veh, const Bump &bump, double v, const Options &opt,
+           bool front_only, std::vector<std::vector<double>> *trace = nullptr,
+           int every = 10);
+
+// Lowest speed in [lo, hi] at which `wheel` (FRONT, or REAR_LEFT for the
+// rear axle) lifts off, by bisection to rel_tol; hi if it never does.
+double liftoff_speed(const Vehicle &veh, const Bump &bump, int wheel, const Options &opt,
+                     double lo, double hi, double rel_tol = 1e-4);
+
+// Read the [vehicle] section (keys as data/vehicle.ini). Returns false and
+// sets err ("FILE:LINE: problem" or "FILE: problem") on failure.
+bool read_vehicle(const char *path, Vehicle *out, std::string *err);
+
+}  // namespace bumpsim
+
+#endif
