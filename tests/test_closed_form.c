@@ -17,6 +17,16 @@
 
 static double dmin(double a, double b) { return a < b ? a : b; }
 
+/* Assert got ~ want (relative tol, floor 1) and print a row of the
+ * closed-form table: case, route, quantity, expected, computed, rel. error. */
+#define CF(case_, route, what, got, want, tol)                                         \
+    do {                                                                              \
+        double g__ = (got), w__ = (want);                                             \
+        print_message("CF | %-28s | %-5s | %-22s | %12.6f | %12.6f | %.1e |\n", case_,   \
+                      route, what, w__, g__, fabs(g__ - w__) / (fabs(w__) > 1 ? fabs(w__) : 1)); \
+        assert_close_rel(g__, w__, tol, 1.0);                                         \
+    } while (0)
+
 /* ---- Exact planar inputs -------------------------------------------- */
 
 /* A point standing on the plane through the origin with normal n, ground
@@ -56,10 +66,10 @@ static void check_level_straight(const fsa_vehicle *v)
     fsa_path_point pt = exact_point(v, UP, 0, 0, 0, fsa_v3(1, 0, 0), ZERO, ZERO, ZERO);
     fsa_point_result r = eval(v, &pt);
     assert_true(fsa_polygon_u_range_at(&r.plane[FSA_PLANE_PITCH].poly, 0.0, 1e-9, &lo, &hi));
-    assert_close_rel(lo, -G0 * dmin(v->mu_x, a / h), EXACT, 1.0);
-    assert_close_rel(hi, G0 * dmin(v->mu_x, b / h), EXACT, 1.0);
-    assert_close_rel(r.m.dsm_mps, v->v_max_mps, EXACT, 1.0);
-    assert_close_rel(r.m.ssm_mps2, G0 * dmin(v->mu_x, dmin(a / h, b / h)), EXACT, 1.0);
+    CF("1 level straight", "exact", "pitch sdd_min", lo, -G0 * dmin(v->mu_x, a / h), EXACT);
+    CF("1 level straight", "exact", "pitch sdd_max", hi, G0 * dmin(v->mu_x, b / h), EXACT);
+    CF("1 level straight", "exact", "DSM", r.m.dsm_mps, v->v_max_mps, EXACT);
+    CF("1 level straight", "exact", "SSM", r.m.ssm_mps2, G0 * dmin(v->mu_x, dmin(a / h, b / h)), EXACT);
     assert_true(isinf(r.plane[FSA_PLANE_ROLL].m.ssm_mps2)); /* a strip in sdd */
     assert_int_equal(r.dsm_plane, FSA_LIMIT_NONE);
 }
@@ -90,9 +100,9 @@ static void test_case2_level_circle_exact(void **state)
     fsa_path_point pt = circle_point(&v, rho);
     fsa_point_result r = eval(&v, &pt);
     (void)state;
-    assert_close_rel(r.plane[FSA_PLANE_ROLL].m.dsm_mps, sqrt(G0 * rho * dmin(v.mu_y, t2h)), EXACT, 1.0);
-    assert_close_rel(r.plane[FSA_PLANE_PITCH].m.dsm_mps, v.v_max_mps, EXACT, 1.0);
-    assert_close_rel(r.plane[FSA_PLANE_YAW].m.v_const_mps, sqrt(v.mu_y * G0 * rho), EXACT, 1.0);
+    CF("2 circle rho 8", "exact", "roll DSM", r.plane[FSA_PLANE_ROLL].m.dsm_mps, sqrt(G0 * rho * dmin(v.mu_y, t2h)), EXACT);
+    CF("2 circle rho 8", "exact", "pitch DSM", r.plane[FSA_PLANE_PITCH].m.dsm_mps, v.v_max_mps, EXACT);
+    CF("2 circle rho 8", "exact", "yaw speed at sdd=0", r.plane[FSA_PLANE_YAW].m.v_const_mps, sqrt(v.mu_y * G0 * rho), EXACT);
     /* Izz > 0: the highest yaw speed lies at sdd > 0, a little higher. */
     assert_true(r.plane[FSA_PLANE_YAW].m.dsm_mps > r.plane[FSA_PLANE_YAW].m.v_const_mps * 1.001);
     assert_true(r.plane[FSA_PLANE_YAW].m.dsm_mps < r.plane[FSA_PLANE_YAW].m.v_const_mps * 1.05);
@@ -102,14 +112,14 @@ static void test_case2_level_circle_exact(void **state)
     /* Izz = 0: the yaw DSM is the sdd = 0 limit. */
     v.izz_kgm2 = 0.0;
     r = eval(&v, &pt);
-    assert_close_rel(r.plane[FSA_PLANE_YAW].m.dsm_mps, sqrt(v.mu_y * G0 * rho), EXACT, 1.0);
+    CF("2 circle rho 8, Izz 0", "exact", "yaw DSM", r.plane[FSA_PLANE_YAW].m.dsm_mps, sqrt(v.mu_y * G0 * rho), EXACT);
     /* Tip-limited roll: a high CG makes T/(2h) < mu_y. */
     v = fsa_vehicle_default();
     v.cg_height_m = 1.0;
     v.mu_y = 0.9;
     pt = circle_point(&v, rho);
     r = eval(&v, &pt);
-    assert_close_rel(r.plane[FSA_PLANE_ROLL].m.dsm_mps, sqrt(G0 * rho * v.track_m / 2.0), EXACT, 1.0);
+    CF("2 circle rho 8, h 1, mu_y .9", "exact", "roll DSM (tip)", r.plane[FSA_PLANE_ROLL].m.dsm_mps, sqrt(G0 * rho * v.track_m / 2.0), EXACT);
 }
 
 /* A plane rising at slope alpha towards +x, driven up (psi 0) or down (pi). */
@@ -134,7 +144,9 @@ static void test_case3_fall_line_exact(void **state)
         for (down = 0; down <= 1; ++down) {
             fsa_path_point pt = slope_point(&v, al, down);
             fsa_point_result r = eval(&v, &pt);
-            assert_close_abs(r.m.ssm_mps2, want, EXACT * G0);
+            char name[40];
+            snprintf(name, sizeof name, "3 fall line %.0f deg %s", deg[i], down ? "down" : "up");
+            CF(name, "exact", "SSM", r.m.ssm_mps2, want, EXACT);
         }
     }
 }
@@ -149,6 +161,8 @@ static fsa_path_point side_point(const fsa_vehicle *v, double gamma)
 static void check_side_slope(const fsa_vehicle *v)
 {
     double lim = dmin(v->mu_y, v->track_m / (2.0 * v->cg_height_m));
+    print_message("CF | 4 side slope (mu_y %.2f, T/2h %.2f) | exact | FSA non-empty iff tan <= %.4f: checked at 0.5 .. 1.5 x |\n",
+                  v->mu_y, v->track_m / (2.0 * v->cg_height_m), lim);
     double f[] = {0.5, 0.9, 0.999, 1.001, 1.1, 1.5};
     size_t i;
     for (i = 0; i < sizeof f / sizeof f[0]; ++i) {
@@ -187,10 +201,10 @@ static void test_case5_crest_exact(void **state)
     pt.pose.normal[FSA_WHEEL_F] = fsa_v3(sin(th), 0, cos(th));
     pt.pose.normal[FSA_WHEEL_RL] = pt.pose.normal[FSA_WHEEL_RR] = fsa_v3(-sin(th), 0, cos(th));
     r = eval(&v, &pt);
-    assert_close_rel(r.plane[FSA_PLANE_PITCH].m.dsm_mps, sqrt(G0 * rc), EXACT, 1.0);
-    assert_close_rel(r.plane[FSA_PLANE_ROLL].m.dsm_mps, sqrt(G0 * rc), EXACT, 1.0);
-    assert_close_rel(r.plane[FSA_PLANE_YAW].m.dsm_mps, v.v_max_mps, EXACT, 1.0);
-    assert_close_rel(r.m.dsm_mps, sqrt(G0 * rc), EXACT, 1.0);
+    CF("5 crest R 5", "exact", "pitch DSM", r.plane[FSA_PLANE_PITCH].m.dsm_mps, sqrt(G0 * rc), EXACT);
+    CF("5 crest R 5", "exact", "roll DSM", r.plane[FSA_PLANE_ROLL].m.dsm_mps, sqrt(G0 * rc), EXACT);
+    CF("5 crest R 5", "exact", "yaw DSM", r.plane[FSA_PLANE_YAW].m.dsm_mps, v.v_max_mps, EXACT);
+    CF("5 crest R 5", "exact", "DSM", r.m.dsm_mps, sqrt(G0 * rc), EXACT);
 }
 
 /* ---- End to end: heightmap at 0.05 m, spline, poses, differences ----- */
@@ -246,6 +260,10 @@ static void test_case1_level_straight_e2e(void **state)
         fsa_point_result r = eval(&v, &g_pts[i]);
         assert_close_rel(r.m.dsm_mps, v.v_max_mps, E2E, 1.0);
         assert_close_rel(r.m.ssm_mps2, G0 * dmin(v.mu_x, dmin(a / h, b / h)), E2E, 1.0);
+        if (i == n / 2) {
+            CF("1 level straight", "e2e", "DSM", r.m.dsm_mps, v.v_max_mps, E2E);
+            CF("1 level straight", "e2e", "SSM", r.m.ssm_mps2, G0 * dmin(v.mu_x, dmin(a / h, b / h)), E2E);
+        }
     }
 }
 
@@ -274,6 +292,10 @@ static void test_case2_level_circle_e2e(void **state)
         assert_close_rel(r.plane[FSA_PLANE_ROLL].m.dsm_mps, sqrt(G0 * rho * v.mu_y), E2E, 1.0);
         assert_close_rel(r.plane[FSA_PLANE_YAW].m.v_const_mps, sqrt(v.mu_y * G0 * rho), E2E, 1.0);
         assert_close_rel(r.plane[FSA_PLANE_PITCH].m.dsm_mps, v.v_max_mps, E2E, 1.0);
+        if (checked == 12) {
+            CF("2 circle rho 8", "e2e", "roll DSM", r.plane[FSA_PLANE_ROLL].m.dsm_mps, sqrt(G0 * rho * v.mu_y), E2E);
+            CF("2 circle rho 8", "e2e", "yaw speed at sdd=0", r.plane[FSA_PLANE_YAW].m.v_const_mps, sqrt(v.mu_y * G0 * rho), E2E);
+        }
         checked++;
     }
     assert_true(checked > 10);
@@ -297,6 +319,13 @@ static void test_case3_fall_line_e2e(void **state)
         n = run_path(&t, &v, up, 2, 0.1);
         for (i = 0; i < n; i += 5) {
             assert_close_abs(eval(&v, &g_pts[i]).m.ssm_mps2, want, E2E * G0 * v.mu_x);
+        }
+        {
+            char name[40];
+            snprintf(name, sizeof name, "3 fall line %.0f deg up", deg[k]);
+            print_message("CF | %-28s | %-5s | %-22s | %12.6f | %12.6f | %.1e |\n", name, "e2e", "SSM",
+                          want, eval(&v, &g_pts[n / 2]).m.ssm_mps2,
+                          fabs(eval(&v, &g_pts[n / 2]).m.ssm_mps2 - want) / (want > 1 ? want : 1));
         }
         n = run_path(&t, &v, down, 2, 0.1);
         for (i = 0; i < n; i += 5) {
@@ -346,11 +375,13 @@ static void test_case5_crest_e2e(void **state)
         top = n / 2; /* x = 0 */
         assert_close_abs(g_pts[top].x_m, 0.0, 1e-9);
         r = eval(&v, &g_pts[top]);
-        assert_close_rel(r.plane[FSA_PLANE_PITCH].m.dsm_mps, want, E2E, 1.0);
-        assert_close_rel(r.plane[FSA_PLANE_ROLL].m.dsm_mps, want, E2E, 1.0);
-        assert_close_rel(r.plane[FSA_PLANE_YAW].m.dsm_mps, v.v_max_mps, E2E, 1.0);
-        print_message("crest R=%.1f: pitch DSM %.5f, closed form %.5f\n", radius[k],
-                      r.plane[FSA_PLANE_PITCH].m.dsm_mps, want);
+        {
+            char name[40];
+            snprintf(name, sizeof name, "5 crest R %.0f", radius[k]);
+            CF(name, "e2e", "pitch DSM", r.plane[FSA_PLANE_PITCH].m.dsm_mps, want, E2E);
+            CF(name, "e2e", "roll DSM", r.plane[FSA_PLANE_ROLL].m.dsm_mps, want, E2E);
+            CF(name, "e2e", "yaw DSM", r.plane[FSA_PLANE_YAW].m.dsm_mps, v.v_max_mps, E2E);
+        }
     }
 }
 
