@@ -77,7 +77,7 @@ TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil
+.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check
 
 all: lib tools
 
@@ -167,6 +167,9 @@ $(B)/tests/test_can: tests/test_can.c tests/support.h $(CAN_LIB) $(LIB) $(B)/fsa
 # kernel has no CAN): tests/hil/run.sh. Never skips: fails if it cannot run.
 hil: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 	@tests/hil/run.sh $(B)
+# ports/can/fsa_cap.dbc checked against the codec with cantools (pip, in a venv).
+dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
+	@scripts/check-dbc.sh $(B)
 
 # test_analyze runs the tool.
 $(B)/tests/test_analyze: $(B)/fsa-analyze
@@ -193,7 +196,7 @@ test: test-deps
 	$(MAKE) --no-print-directory all tests
 	$(MAKE) --no-print-directory check-core
 	@scripts/run-tests.sh $(B) $(TEST_BIN)
-	$(MAKE) --no-print-directory hil
+	$(MAKE) --no-print-directory dbc-check hil
 
 demo: deps
 	$(MAKE) --no-print-directory all

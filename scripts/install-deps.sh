@@ -9,7 +9,8 @@ set -euo pipefail
 PKGS=(gcc g++ make libc6-dev pkg-config libeigen3-dev libinih-dev libglpk-dev libode-dev
       liblcm-dev liblcm-bin)
 if [ "${1:-}" = test ]; then
-  PKGS+=(libcmocka-dev can-utils iproute2 kmod cpio busybox-static qemu-system-x86 linux-image-amd64)
+  PKGS+=(libcmocka-dev can-utils iproute2 kmod cpio busybox-static qemu-system-x86 linux-image-amd64
+         python3-venv)
 fi
 if [ -n "${FSA_EXTRA_PKGS:-}" ]; then read -r -a extra <<<"$FSA_EXTRA_PKGS"; PKGS+=("${extra[@]}"); fi
 missing=()

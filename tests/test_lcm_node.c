@@ -57,6 +57,7 @@ static int setup(void **state)
 {
     fsa_lcm_node_config c = fsa_lcm_node_config_default();
     (void)state;
+    c.gov.cell_m = 0.2; /* the tiles below are on a 0.2 m lattice */
     node = malloc(sizeof *node);
     assert_non_null(node);
     assert_int_equal(fsa_lcm_node_init(node, &c), FSA_OK);

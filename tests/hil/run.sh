@@ -1,0 +1,159 @@
+#!/usr/bin/env bash
+# Hardware-in-loop harness: run tests/hil/hil-tests.sh against SocketCAN on
+# vcan0.
+#
+#   tests/hil/run.sh BUILD_DIR        (make hil; make test runs it)
+#
+# If this host can create vcan0 (root, CAN + vcan in its kernel), the tests
+# run here. Otherwise (this project's machines: the kernel has no CAN at
+# all) a small Linux VM is booted with QEMU (TCG; KVM is not used) from
+# Debian's linux-image-amd64 kernel, an initramfs of busybox-static and that
+# kernel's virtio/9p/vcan/can-raw modules, and the host's root shared
+# read-only over 9p: inside, tests/hil/vm-init.sh chroots into the host tree
+# and runs the same hil-tests.sh with the host's binaries and can-utils.
+# The exit status comes back through a writable 9p share
+# ($BUILD/hil/results/rc), with the console line FSA-HIL-RC=<n> as a second
+# channel.
+#
+# Never skips: anything missing (not root, no kernel, no QEMU, the VM not
+# reporting within FSA_HIL_VM_TIMEOUT s, default 170) is a failure.
+# FSA_HIL_FORCE_VM=1 uses the VM even when the host has vcan.
+set -euo pipefail
+
+die() {
+    echo "hil: FAIL: $*" >&2
+    echo "hil: 0 passed, 1 failed"
+    exit 1
+}
+
+[ $# -eq 1 ] || die "usage: tests/hil/run.sh BUILD_DIR"
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+[ -d "$1" ] || die "build directory $1 does not exist"
+build=$(cd "$1" && pwd)
+for exe in "$build/fsa-can-monitor" "$build/hil/fsa-cap-sender"; do
+    [ -x "$exe" ] || die "$exe not built (make hil builds it)"
+done
+[ "$(id -u)" -eq 0 ] || die "must run as root (vcan0, ip link, tc; or the VM's 9p root share)"
+out="$build/hil"
+results="$out/results"
+mkdir -p "$results"
+rm -f "$results"/*
+
+# ---- on the host, if it has vcan --------------------------------------
+host_vcan() {
+    [ "${FSA_HIL_FORCE_VM:-0}" = 1 ] && return 1
+    modprobe -q vcan 2>/dev/null || true
+    modprobe -q can_raw 2>/dev/null || true
+    if ip link show vcan0 >/dev/null 2>&1; then
+        [ "$(cat /sys/class/net/vcan0/type 2>/dev/null)" = 280 ] || return 1 # ARPHRD_CAN
+        return 0
+    fi
+    ip link add dev vcan0 type vcan 2>/dev/null || return 1
+    created_vcan=1
+    return 0
+}
+created_vcan=0
+if host_vcan; then
+    echo "hil: host kernel $(uname -r) has vcan: running on the host"
+    trap '[ $created_vcan = 1 ] && ip link del dev vcan0 2>/dev/null; true' EXIT
+    ip link set up vcan0
+    set +e
+    FSA_HIL_MODE=host FSA_HIL_RESULTS="$results" "$here/hil-tests.sh" "$build"
+    rc=$?
+    exit $rc
+fi
+
+# ---- in a VM -----------------------------------------------------------
+echo "hil: host kernel $(uname -r) has no vcan: booting a VM"
+qemu=$(command -v qemu-system-x86_64) || die "qemu-system-x86_64 missing (package qemu-system-x86)"
+busybox=/bin/busybox
+[ -x "$busybox" ] || die "$busybox missing (package busybox-static)"
+if readelf -l "$busybox" 2>/dev/null | grep -q 'program interpreter'; then
+    die "$busybox is dynamically linked: install busybox-static"
+fi
+command -v cpio >/dev/null || die "cpio missing"
+command -v modprobe >/dev/null || die "modprobe missing (package kmod)"
+
+case "$build/" in
+/tmp/* | /run/* | /dev/* | /proc/* | /sys/*)
+    die "the VM mounts fresh /tmp, /run, /dev, /proc, /sys: build directory $build is hidden there" ;;
+esac
+
+# The newest Debian kernel with both an image and its modules.
+kver=""
+for d in $(ls -1 /lib/modules 2>/dev/null | sort -V -r); do
+    if [ -r "/boot/vmlinuz-$d" ] && [ -d "/lib/modules/$d/kernel/net/can" ]; then
+        kver=$d
+        break
+    fi
+done
+[ -n "$kver" ] || die "no /boot/vmlinuz-<v> with CAN modules in /lib/modules/<v> (package linux-image-amd64)"
+kernel="/boot/vmlinuz-$kver"
+
+# initramfs: busybox, the modules in dependency order, /init, /hil.conf.
+ird="$out/initramfs"
+rm -rf "$ird"
+mkdir -p "$ird/bin" "$ird/mods"
+cp "$busybox" "$ird/bin/busybox"
+: >"$ird/mods/order"
+mods="virtio_pci 9pnet_virtio 9p vcan can_raw sch_plug"
+: >"$out/modules.deps"
+for m in $mods; do
+    modprobe -S "$kver" --show-depends "$m" >>"$out/modules.deps" ||
+        die "modprobe -S $kver --show-depends $m failed"
+done
+awk '$1 == "insmod" && !seen[$2]++ { print $2 }' "$out/modules.deps" >"$out/modules.list"
+while read -r f; do
+    b=$(basename "$f")
+    case "$b" in
+    *.ko) cp "$f" "$ird/mods/$b" ;;
+    *.ko.xz) b=${b%.xz}; xz -dc "$f" >"$ird/mods/$b" ;;
+    *.ko.zst) b=${b%.zst}; zstd -qdc "$f" >"$ird/mods/$b" ;;
+    *.ko.gz) b=${b%.gz}; gzip -dc "$f" >"$ird/mods/$b" ;;
+    *) die "unexpected module file $f" ;;
+    esac
+    echo "$b" >>"$ird/mods/order"
+done <"$out/modules.list"
+cp "$here/vm-init.sh" "$ird/init"
+chmod 755 "$ird/init"
+printf "ROOT='%s'\nBUILD='%s'\nRESULTS='%s'\n" "$root" "$build" "$results" >"$ird/hil.conf"
+(cd "$ird" && find . | cpio -o -H newc --quiet | gzip -1) >"$out/initramfs.cpio.gz"
+
+timeout_s=${FSA_HIL_VM_TIMEOUT:-170}
+console="$out/console.log"
+echo "hil: kernel $kernel, $(wc -l <"$ird/mods/order") modules, TCG, timeout ${timeout_s} s"
+echo "hil: ---- VM console ----"
+t0=$(date +%s.%N)
+set +e
+# -smp 2: multi-threaded TCG, so sender, monitor and candump run concurrently.
+timeout -k 5 "$timeout_s" "$qemu" -accel tcg -smp 2 -m 512 -nodefaults -no-user-config \
+    -display none -serial stdio -net none -no-reboot \
+    -kernel "$kernel" -initrd "$out/initramfs.cpio.gz" \
+    -append "console=ttyS0 quiet panic=-1" \
+    -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on,multidevs=remap \
+    -virtfs "local,path=$results,mount_tag=results,security_model=none" \
+    </dev/null 2>&1 | tr -d '\r' | tee "$console"
+qrc=${PIPESTATUS[0]}
+set -e
+t1=$(date +%s.%N)
+echo "hil: ---- end of VM console ----"
+echo "hil: VM ran $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }') s (qemu exit $qrc)"
+[ "$qrc" -ne 124 ] && [ "$qrc" -ne 137 ] || die "VM timed out after ${timeout_s} s"
+rc=""
+if [ -s "$results/rc" ]; then
+    rc=$(tr -dc '0-9' <"$results/rc")
+fi
+if [ -z "$rc" ]; then
+    rc=$(sed -n 's/^FSA-HIL-RC=\([0-9]*\)$/\1/p' "$console" | tail -1)
+fi
+[ -n "$rc" ] || die "the VM reported no result (see $console)"
+counts=$(grep -E '^hil: [0-9]+ passed, [0-9]+ failed$' "$console" | tail -1 || true)
+if [ "$rc" -ne 0 ]; then
+    echo "hil: FAIL: hil-tests.sh exited $rc in the VM"
+    echo "${counts:-hil: 0 passed, 1 failed}"
+    exit 1
+fi
+[ -n "$counts" ] || die "hil-tests.sh passed but printed no counts"
+echo "hil: VM tests passed"
+echo "$counts"
