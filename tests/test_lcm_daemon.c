@@ -21,7 +21,7 @@
 #define PERIOD_US 20000
 #define POSE_AGE_US 200000
 
-static char build[512], cfg_path[256], url[128];
+static char build[512], cfg_path[1024], url[128];
 static lcm_t *lcm;
 static pid_t daemon_pid;
 
@@ -165,9 +165,11 @@ static int setup(void **state)
 
 static int teardown(void **state)
 {
+    char tmp[300];
     (void)state;
     lcm_destroy(lcm);
-    unlink(cfg_path);
+    snprintf(tmp, sizeof tmp, "/tmp/fsa-test-governor-%d.ini", (int)getpid());
+    unlink(tmp);
     return 0;
 }
 
@@ -354,31 +356,29 @@ static void test_logplayer_into_daemon(void **state)
     (void)run_cmd("pkill -f 'lcm-logplayer -s 4' >/dev/null 2>&1");
 }
 
-/* LCM's file:// provider drives the daemon directly from the log; its
- * frames carry the same caps as the replay's (same log, same ticks up to
- * the playback clock's phase: compare the cap distribution). */
+/* LCM's file:// provider drives the daemon directly from the log; on the
+ * log clock its frames are byte-identical to fsa-replay's. */
 static void test_file_provider(void **state)
 {
-    char log[700], file_url[800], dump[128], cmd[2048];
-    int st, lines = 0;
-    FILE *f;
-    char line[256];
+    char log[700], cfg[700], file_url[800], dump[128], rdump[128], cmd[4096];
+    int st;
     (void)state;
     repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
+    repo_file(cfg, sizeof cfg, "data/governor.ini");
     snprintf(file_url, sizeof file_url, "file://%s?speed=8", log);
     snprintf(dump, sizeof dump, "/tmp/fsa-file-%d.log", (int)getpid());
+    snprintf(rdump, sizeof rdump, "/tmp/fsa-file-replay-%d.log", (int)getpid());
+    snprintf(cfg_path, sizeof cfg_path, "%s", cfg); /* the bundled config */
     start_daemon_args(file_url, "log", dump);
     waitpid(daemon_pid, &st, 0); /* ends by itself at the end of the log */
     assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
-    f = fopen(dump, "r");
-    assert_non_null(f);
-    while (fgets(line, sizeof line, f) != NULL) {
-        lines += strstr(line, "#") != NULL;
-    }
-    fclose(f);
-    print_message("file:// provider: %d frames in %s\n", lines, dump);
-    assert_true(lines > 1000);
-    snprintf(cmd, sizeof cmd, "rm -f %s", dump);
+    snprintf(cmd, sizeof cmd, "%s/fsa-replay %s --config %s --status-csv /dev/null --candump %s 2>/dev/null",
+             build, log, cfg, rdump);
+    assert_int_equal(run_cmd(cmd), 0);
+    snprintf(cmd, sizeof cmd, "cmp -s %s %s", dump, rdump);
+    assert_int_equal(run_cmd(cmd), 0);
+    print_message("file:// provider: the daemon's frames are byte-identical to fsa-replay's\n");
+    snprintf(cmd, sizeof cmd, "rm -f %s %s", dump, rdump);
     (void)run_cmd(cmd);
 }
 

@@ -41,6 +41,7 @@ typedef struct daemon {
     fsa_can_port can;
     int can_open;
     int verbose;
+    int started;        /* the loop's clock has started */
 } daemon;
 
 typedef struct sub_ctx {
@@ -55,7 +56,7 @@ static int64_t clock_us(clockid_t id)
     return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
 }
 
-/* Wall clock, or the log clock: the newest pose's own utime advanced by
+/* Wall clock, or the log clock: the newest message's own utime advanced by
  * the monotonic time since it arrived (LCM's file:// provider gives
  * recv_utime in its playback clock, so the message's own time is used). */
 static int64_t now_us(const daemon *d)
@@ -66,17 +67,39 @@ static int64_t now_us(const daemon *d)
     return d->log_utime + (clock_us(CLOCK_MONOTONIC) - d->log_mono);
 }
 
+static void emit(daemon *d, const fsa_loop_tick_out *o);
+
+/* Log clock: the messages' own times drive the ticks, exactly as in
+ * fsa-replay (every tick due before a message runs before it is handled),
+ * so a log through file:// or lcm-logplayer gives the replay's frames. */
+static void log_clock_advance(daemon *d, const lcm_recv_buf_t *rbuf)
+{
+    fsa_loop_tick_out out;
+    int64_t t = fsa_loop_peek_utime(rbuf->data, (int)rbuf->data_size);
+    if (t > d->log_utime) {
+        d->log_utime = t;
+        d->log_mono = clock_us(CLOCK_MONOTONIC);
+    }
+    if (d->log_utime <= 0) {
+        return;
+    }
+    if (!d->started) {
+        fsa_loop_init(&d->loop, &d->cfg, d->node, d->log_utime);
+        d->started = 1;
+    }
+    while (d->loop.next_tick_us <= d->log_utime) {
+        fsa_loop_tick(&d->loop, d->loop.next_tick_us, &out);
+        emit(d, &out);
+    }
+}
+
 static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     sub_ctx *s = user;
     daemon *d = s->d;
     (void)channel;
-    if (d->clock == CLOCK_LOG && s->kind == FSA_LCM_POSE) {
-        int64_t t = fsa_loop_peek_utime(rbuf->data, (int)rbuf->data_size);
-        if (t > d->log_utime) {
-            d->log_utime = t;
-            d->log_mono = clock_us(CLOCK_MONOTONIC);
-        }
+    if (d->clock == CLOCK_LOG) {
+        log_clock_advance(d, rbuf);
     }
     (void)fsa_lcm_node_handle(d->node, s->kind, rbuf->data, (int)rbuf->data_size, now_us(d));
 }
@@ -236,30 +259,29 @@ static int subscribe_all(daemon *d, sub_ctx subs[3])
     return 0;
 }
 
-/* The loop: handle LCM until the next tick is due, tick, repeat. */
+/* The loop: handle LCM until the next tick is due, tick, repeat. On the
+ * log clock, messages drive the ticks (log_clock_advance); the timer only
+ * fires once the stream has paused for a whole period, so that a cut
+ * stream still reaches its staleness limits. */
 static int run(daemon *d, double duration_s)
 {
     int64_t start = clock_us(CLOCK_MONOTONIC);
     fsa_loop_tick_out out;
-    int started = d->clock == CLOCK_WALL;
+    d->started = d->clock == CLOCK_WALL;
     fsa_loop_init(&d->loop, &d->cfg, d->node, now_us(d));
     while (!stop_requested) {
         int64_t now = now_us(d), wait_ms;
+        int64_t due = d->loop.next_tick_us + (d->clock == CLOCK_LOG ? d->loop.period_us : 0);
         int rc;
         if (duration_s > 0 && (double)(clock_us(CLOCK_MONOTONIC) - start) * 1e-6 >= duration_s) {
             break;
         }
-        if (!started && d->log_utime > 0) {
-            /* The log clock starts with the first pose. */
-            fsa_loop_init(&d->loop, &d->cfg, d->node, now);
-            started = 1;
-        }
-        if (started && now >= d->loop.next_tick_us) {
+        if (d->started && now >= due) {
             fsa_loop_tick(&d->loop, now, &out);
             emit(d, &out);
             continue;
         }
-        wait_ms = started ? (d->loop.next_tick_us - now + 999) / 1000 : 100;
+        wait_ms = d->started ? (due - now + 999) / 1000 : 100;
         rc = lcm_handle_timeout(d->lcm, (int)(wait_ms > 1000 ? 1000 : wait_ms));
         if (rc < 0) {
             /* The end of a file:// log (or an LCM failure): stop cleanly. */

@@ -20,7 +20,8 @@ static void usage(FILE *f)
             "usage: fsa-replay LOG --config FILE [--status-csv F] [--candump F] [--can-if NAME]\n"
             "\n"
             "Replays LOG (an LCM log, e.g. from lcm-logger or fsa-scene-log) through the\n"
-            "governor's control loop on log time (the events' timestamps).\n"
+            "governor's control loop on log time: each message's own utime (as\n"
+            "fsa-governor --clock log), for other channels the event timestamp.\n"
             "  --config FILE    the daemon configuration (see fsa-governor --help)\n"
             "  --status-csv F   one row per control tick (default: stdout); columns\n"
             "                   t_us,cap,sdd_min,sdd_max,binding_s,binding_plane,reason,\n"
@@ -96,15 +97,20 @@ static int replay(lcm_eventlog_t *log, fsa_daemon_config *cfg, fsa_lcm_node *nod
                       "poses,tiles,paths,rejected\n");
     while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
         int kind = channel_kind(cfg, ev->channel);
+        /* Log time: a message's own utime (as fsa-governor --clock log sees
+         * it), else the event's timestamp; never backwards. */
+        int64_t t = kind >= 0 ? fsa_loop_peek_utime(ev->data, ev->datalen) : -1;
+        t = t > 0 ? t : ev->timestamp;
+        t = t > last ? t : last;
         if (!started) {
-            fsa_loop_init(&loop, cfg, node, ev->timestamp);
+            fsa_loop_init(&loop, cfg, node, t);
             started = 1;
         }
-        ticks_until(&loop, ev->timestamp, out);
+        ticks_until(&loop, t, out);
         if (kind >= 0) {
-            (void)fsa_lcm_node_handle(node, (fsa_lcm_kind)kind, ev->data, ev->datalen, ev->timestamp);
+            (void)fsa_lcm_node_handle(node, (fsa_lcm_kind)kind, ev->data, ev->datalen, t);
         }
-        last = ev->timestamp > last ? ev->timestamp : last;
+        last = t;
         lcm_eventlog_free_event(ev);
     }
     if (started) {

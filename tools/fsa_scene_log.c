@@ -20,7 +20,7 @@
 
 typedef struct opts {
     const char *terrain, *path, *vehicle, *out;
-    double speed, accel, rate, sensor_rate, range, cell;
+    double speed, accel, rate, sensor_rate, range, cell, pose_cut;
     long long t0;
 } opts;
 
@@ -40,6 +40,7 @@ static void usage(FILE *f)
             "  --range M         sensor range (default 12)\n"
             "  --cell M          tile resolution; must match the daemon's [map] cell_m (default 0.25)\n"
             "  --t0 US           utime of the first pose (default 1700000000000000)\n"
+            "  --pose-cut S      no poses after S seconds (tiles go on): a cut pose stream\n"
             "Exit status: 0 done, 2 bad input.\n");
 }
 
@@ -54,6 +55,7 @@ static int parse(int argc, char **argv, opts *o)
     o->range = 12.0;
     o->cell = 0.25;
     o->t0 = 1700000000000000LL;
+    o->pose_cut = 1e30;
     for (i = 1; i < argc; ++i) {
         const char *k = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         double *num = NULL;
@@ -75,6 +77,7 @@ static int parse(int argc, char **argv, opts *o)
         else if (strcmp(k, "--sensor-rate") == 0) num = &o->sensor_rate;
         else if (strcmp(k, "--range") == 0) num = &o->range;
         else if (strcmp(k, "--cell") == 0) num = &o->cell;
+        else if (strcmp(k, "--pose-cut") == 0) num = &o->pose_cut;
         else if (strcmp(k, "--t0") == 0) o->t0 = atoll(v);
         else {
             fprintf(stderr, "fsa-scene-log: unknown option %s (see --help)\n", k);
@@ -207,7 +210,7 @@ static int drive(const opts *o, const fsa_terrain *t, const fsa_vehicle *veh, co
             tiles += sweep(log, o, t, x, y, psi, utime, &tile, buf, (int)sizeof buf);
             next_sweep += 1.0 / o->sensor_rate;
         }
-        if (fsa_pose_solve(t, veh, x, y, psi, 1e-9, &pose) == FSA_OK) {
+        if (time < o->pose_cut && fsa_pose_solve(t, veh, x, y, psi, 1e-9, &pose) == FSA_OK) {
             memset(&p, 0, sizeof p);
             p.utime = utime;
             p.position[0] = pose.c.x;
