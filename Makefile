@@ -45,8 +45,11 @@ FILE_SRC = $(wildcard ports/file/*.c)
 FILE_OBJ = $(FILE_SRC:ports/file/%.c=$(B)/ports/file/%.o)
 FILE_LIB = $(B)/libfsa_file.a
 
-# The small configuration (64 KiB target): the core compiled again.
-SMALL_DEFS = -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16
+# The small configuration (64 KiB target: sizeof(fsa_governor) plus the worst
+# stack of fsa_governor_update, see make cross): the core compiled again.
+# Window FSAs keep 10 vertices (an inner approximation beyond: conservative;
+# the governor's totals have about 5), which makes room for the stack.
+SMALL_DEFS = -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10
 SMALL_OBJ  = $(CORE_SRC:src/%.c=$(B)/small/src/%.o)
 SMALL_LIB  = $(B)/small/libfsa.a
 

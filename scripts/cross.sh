@@ -10,9 +10,6 @@
 # Exits non-zero if any compilation fails. Products go to build/cross/.
 #
 # Usage: scripts/cross.sh            (make cross installs the toolchain first)
-#        FSA_CROSS_CFLAGS="..." scripts/cross.sh   appends flags (e.g. to get
-#        the figures past a diagnostic while it is being fixed: the default,
-#        without it, is the strict set below)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,8 +19,8 @@ for t in arm-none-eabi-gcc arm-none-eabi-ar arm-none-eabi-size arm-none-eabi-nm;
 done
 ARCH="-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb"
 FLAGS="$ARCH -std=c99 -Wall -Wextra -Werror -pedantic -O2 -ffunction-sections -fdata-sections -fstack-usage -Iinclude"
-FLAGS="$FLAGS${FSA_CROSS_CFLAGS:+ $FSA_CROSS_CFLAGS}"
-SMALL_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16"
+# As SMALL_DEFS in the Makefile (fsa-bench-small): keep the two the same.
+SMALL_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10"
 OUT=build/cross
 
 # Indirect calls: the only function pointers in the core are the callbacks of

@@ -84,12 +84,14 @@ static void eval_plane(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane
     r->m = fsa_margins_of(&r->poly, sdd_box, 1);
 }
 
-/* The total FSA: the box cut by every plane's half-planes. */
-static void eval_total(const fsa_vehicle *v, double sdd_box, fsa_point_result *out)
+/* The total FSA: the box cut by every plane's half-planes, plane by plane
+ * in order. Its first stage, the box cut by plane 0's, is plane 0's own
+ * polygon (the same clips in the same order): start from that. */
+static void eval_total(double sdd_box, fsa_point_result *out)
 {
     int p, i;
-    (void)fsa_polygon_box(&out->total, -sdd_box, sdd_box, 0.0, v->v_max_mps * v->v_max_mps);
-    for (p = 0; p < FSA_PLANES; ++p) {
+    out->total = out->plane[0].poly;
+    for (p = 1; p < FSA_PLANES; ++p) {
         if (out->plane[p].poly.n == 0) {
             out->total.n = 0;
         }
@@ -102,17 +104,23 @@ static void eval_total(const fsa_vehicle *v, double sdd_box, fsa_point_result *o
     out->m = fsa_margins_of(&out->total, sdd_box, 1);
 }
 
+/* Arguments common to both evaluations; the sdd box in *sdd_box. */
+static fsa_status check_point(const fsa_vehicle *v, const fsa_path_point *pt,
+                              const fsa_options *opt, double *sdd_box)
+{
+    if (v == NULL || pt == NULL || fsa_vehicle_validate(v) != FSA_OK || pt->status != FSA_OK) {
+        return FSA_E_ARG;
+    }
+    *sdd_box = opt != NULL ? opt->sdd_box_mps2 : FSA_SDD_BOX_DEFAULT;
+    return isfinite(*sdd_box) && *sdd_box > 0.0 ? FSA_OK : FSA_E_ARG;
+}
+
 fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt, const fsa_options *opt,
                           fsa_point_result *out)
 {
     double sdd_box;
     int p;
-    if (v == NULL || pt == NULL || out == NULL || fsa_vehicle_validate(v) != FSA_OK ||
-        pt->status != FSA_OK) {
-        return FSA_E_ARG;
-    }
-    sdd_box = opt != NULL ? opt->sdd_box_mps2 : FSA_SDD_BOX_DEFAULT;
-    if (!isfinite(sdd_box) || !(sdd_box > 0.0)) {
+    if (out == NULL || check_point(v, pt, opt, &sdd_box) != FSA_OK) {
         return FSA_E_ARG;
     }
     out->status = FSA_OK;
@@ -130,7 +138,37 @@ fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt, const 
             out->ssm_plane = p;
         }
     }
-    eval_total(v, sdd_box, out);
+    eval_total(sdd_box, out);
     out->dsm_plane = dsm_label(&out->total, v->v_max_mps * v->v_max_mps);
     return out->status;
+}
+
+fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
+                                const fsa_options *opt, fsa_polygon *total, int *dsm_plane)
+{
+    double sdd_box, v2;
+    fsa_status st = FSA_OK;
+    int p;
+    if (total == NULL || check_point(v, pt, opt, &sdd_box) != FSA_OK) {
+        return FSA_E_ARG;
+    }
+    v2 = v->v_max_mps * v->v_max_mps;
+    (void)fsa_polygon_box(total, -sdd_box, sdd_box, 0.0, v2);
+    /* Plane by plane in fsa_eval_point's order, so the totals agree; once
+     * the FSA is empty the remaining planes cannot change it. */
+    for (p = 0; p < FSA_PLANES && total->n > 0; ++p) {
+        fsa_plane_problem pp;
+        fsa_status sp = fsa_plane_build(v, pt, (fsa_plane_id)p, &pp);
+        if (sp == FSA_OK) {
+            sp = fsa_plane_clip(&pp, p, CLIP_EPS, total);
+        }
+        if (sp != FSA_OK) {
+            total->n = 0;
+            st = sp;
+        }
+    }
+    if (dsm_plane != NULL) {
+        *dsm_plane = dsm_label(total, v2);
+    }
+    return st;
 }

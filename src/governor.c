@@ -6,10 +6,16 @@
 #include <stddef.h>
 #include <string.h>
 
-/* Pose solve tolerance, m: far below the map's own accuracy. */
-#define POSE_TOL_M 1e-7
+/* Pose solve tolerance, m: far below the map's own accuracy (cells are
+ * stored to 1 mm in the int16 build). */
+#define POSE_TOL_M 1e-6
 /* A state stamped later than now by more than this is from the future. */
 #define FUTURE_TOL_US 50000
+
+/* Defaults of governor.h, clamped to this build's bounds so that the
+ * default configuration is valid in any build. */
+#define DEFAULT_POINTS 256
+#define DEFAULT_MAP_CELLS 256
 
 fsa_governor_config fsa_governor_config_default(void)
 {
@@ -18,13 +24,13 @@ fsa_governor_config fsa_governor_config_default(void)
     c.options = fsa_options_default();
     c.step_m = 0.25;
     c.horizon_m = 30.0;
-    c.max_points = 256;
+    c.max_points = DEFAULT_POINTS < FSA_WINDOW_MAX_POINTS ? DEFAULT_POINTS : FSA_WINDOW_MAX_POINTS;
     c.x_end_m2ps2 = 0.0;
     c.pose_max_age_us = 200000;
     c.terrain_max_age_us = 2000000;
-    c.map_nx = 256;
-    c.map_ny = 256;
-    c.cell_m = 0.2;
+    c.map_nx = DEFAULT_MAP_CELLS < FSA_GOV_MAP_DIM ? DEFAULT_MAP_CELLS : FSA_GOV_MAP_DIM;
+    c.map_ny = c.map_nx;
+    c.cell_m = 0.25;
     return c;
 }
 
@@ -157,16 +163,34 @@ typedef struct sweep {
     uint32_t flags;
 } sweep;
 
+/* The start of point k's pose solve: the contact plane extrapolated from
+ * the up to three points before it (into k's own slot, free until solved:
+ * the ring holds four), level ground at k = 0. */
+static const fsa_pose *pose_guess(sweep *w, int k)
+{
+    const fsa_pose *prev[3];
+    int n = k < 3 ? k : 3, i;
+    if (n == 0) {
+        return NULL;
+    }
+    for (i = 0; i < n; ++i) {
+        prev[i] = &w->ring[(k - n + i) % 4].pose;
+    }
+    fsa_pose_extrapolate(prev, n, &w->ring[k % 4].pose);
+    return &w->ring[k % 4].pose;
+}
+
 /* Pose of window point k into the ring; the reason it fails, or NONE. */
 static fsa_reason pose_point(sweep *w, int k)
 {
     fsa_path_point *p = &w->ring[k % 4];
+    const fsa_pose *guess = pose_guess(w, k);
     double dist;
     int c;
     fsa_status st = fsa_track_point(&w->track, k, &p->x_m, &p->y_m, &p->psi_rad, &dist);
     if (st == FSA_OK) {
-        st = fsa_pose_solve(&w->g->map, &w->g->cfg.vehicle, p->x_m, p->y_m, p->psi_rad,
-                            POSE_TOL_M, &p->pose);
+        st = fsa_pose_solve_from(&w->g->map, &w->g->cfg.vehicle, p->x_m, p->y_m, p->psi_rad,
+                                 POSE_TOL_M, guess, &p->pose);
     }
     p->status = st;
     if (st != FSA_OK) {
@@ -187,45 +211,49 @@ static fsa_reason pose_point(sweep *w, int k)
     return FSA_REASON_NONE;
 }
 
-/* Keep the point's total FSA (reduced to FSA_GOV_POLY_VERTS). */
-static void keep_point(sweep *w, int k, const fsa_path_point *p, const fsa_point_result *r)
+/* Keep the point's total FSA, reduced in place to FSA_GOV_POLY_VERTS. The
+ * DSM is the unreduced FSA's (the reduction is an inner approximation). */
+static void keep_point(sweep *w, int k, const fsa_path_point *p, fsa_polygon *q, int dsm_plane)
 {
     fsa_window_point *wp = &w->g->win[k];
-    fsa_polygon q = r->total;
+    double top = fsa_polygon_max_x(q, NULL, NULL);
     int i;
-    if (q.n > FSA_GOV_POLY_VERTS) {
-        fsa_polygon_reduce(&q, FSA_GOV_POLY_VERTS);
+    if (q->n > FSA_GOV_POLY_VERTS) {
+        fsa_polygon_reduce(q, FSA_GOV_POLY_VERTS);
         w->flags |= FSA_GOV_F_REDUCED;
     }
     wp->s_m = p->s_m;
     wp->x_m = (float)p->x_m;
     wp->y_m = (float)p->y_m;
-    wp->dsm_mps = (float)r->m.dsm_mps;
-    wp->dsm_plane = (int8_t)r->dsm_plane;
-    wp->n = (int8_t)q.n;
-    for (i = 0; i < q.n; ++i) {
-        wp->u[i] = (float)q.u[i];
-        wp->x[i] = (float)q.x[i];
+    wp->dsm_mps = (float)(top > 0.0 ? sqrt(top) : 0.0);
+    wp->dsm_plane = (int8_t)dsm_plane;
+    wp->n = (int8_t)q->n;
+    for (i = 0; i < q->n; ++i) {
+        wp->u[i] = (float)q->u[i];
+        wp->x[i] = (float)q->x[i];
     }
 }
 
-/* Differentiate and evaluate window point k from the stencil (a, b, c).
- * Returns 0 when its FSA is empty (the window ends before it). */
+/* Differentiate and evaluate window point k from the stencil (a, b, c):
+ * the total FSA alone (fsa_eval_point_total), the only part the governor
+ * uses. Returns 0 when its FSA is empty (the window ends before it). */
 static int eval_point(sweep *w, int k, int a, int b, int c)
 {
     fsa_path_point *p = &w->ring[k % 4];
-    fsa_point_result r;
+    fsa_polygon total;
+    int dsm_plane;
     if (fsa_path_differentiate_at(&w->ring[a % 4], &w->ring[b % 4], &w->ring[c % 4], p) != FSA_OK) {
         w->end_reason = FSA_REASON_POSE_SOLVE;
         return 0;
     }
     p->status = FSA_OK;
-    (void)fsa_eval_point(&w->g->cfg.vehicle, p, &w->g->cfg.options, &r);
-    if (r.total.n == 0) {
+    if (fsa_eval_point_total(&w->g->cfg.vehicle, p, &w->g->cfg.options, &total, &dsm_plane) !=
+            FSA_OK ||
+        total.n == 0) {
         w->end_reason = FSA_REASON_EMPTY_FSA;
         return 0;
     }
-    keep_point(w, k, p, &r);
+    keep_point(w, k, p, &total, dsm_plane);
     w->n_eval = k + 1;
     return 1;
 }
@@ -346,11 +374,46 @@ static int state_valid(const fsa_vehicle_state *st)
            isfinite(st->speed_mps) && isfinite(st->yaw_rate_rps) && st->speed_mps >= 0.0;
 }
 
+/* What the sweep leaves for the rest of the update: a few numbers, so the
+ * sweep's ring of path points is out of scope (its stack reused) by the
+ * time the backward pass and the polygon of accel_now need theirs. */
+typedef struct sweep_result {
+    int n_track;          /* window points asked */
+    int n_eval;           /* points evaluated into g->win */
+    fsa_reason end_reason;/* why the window ends (HORIZON if it does not) */
+    uint32_t flags;
+} sweep_result;
+
+/* Pose and evaluate the window of state st; 0 if no track can be made. */
+static int sweep_window(fsa_governor *g, const fsa_vehicle_state *st, int64_t now_us,
+                        sweep_result *res)
+{
+    sweep w;
+    w.g = g;
+    w.now_us = now_us;
+    w.flags = g->has_plan ? FSA_GOV_F_PLAN : 0u;
+    w.n_posed = 0;
+    if (fsa_track_init(&w.track, st, g->has_plan ? &g->plan : NULL, g->cfg.step_m,
+                       g->cfg.horizon_m, g->cfg.max_points) != FSA_OK) {
+        return 0;
+    }
+    run_sweep(&w);
+    if (w.end_reason == FSA_REASON_NONE) {
+        w.end_reason = g->has_plan && w.track.n < g->cfg.max_points &&
+                               (double)(w.track.n - 1) * g->cfg.step_m < g->cfg.horizon_m - 1e-9
+                           ? FSA_REASON_PLAN_END : FSA_REASON_HORIZON;
+    }
+    res->n_track = w.track.n;
+    res->n_eval = w.n_eval;
+    res->end_reason = w.end_reason;
+    res->flags = w.flags;
+    return 1;
+}
+
 fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int64_t now_us,
                                fsa_governor_output *out)
 {
-    static const fsa_reason horizon = FSA_REASON_HORIZON;
-    sweep w;
+    sweep_result w;
     int n, impassable, full;
     if (g == NULL || st == NULL || out == NULL) {
         return FSA_E_ARG;
@@ -367,28 +430,17 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
         return FSA_OK;
     }
     (void)fsa_terrain_recenter(&g->map, st->x_m, st->y_m);
-    w.g = g;
-    w.now_us = now_us;
-    w.flags = g->has_plan ? FSA_GOV_F_PLAN : 0u;
-    w.n_posed = 0;
-    if (fsa_track_init(&w.track, st, g->has_plan ? &g->plan : NULL, g->cfg.step_m,
-                       g->cfg.horizon_m, g->cfg.max_points) != FSA_OK) {
+    if (!sweep_window(g, st, now_us, &w)) {
         stop(out, FSA_REASON_INVALID_POSE, 0u, 0.0);
         return FSA_OK;
     }
-    run_sweep(&w);
     out->flags |= w.flags;
-    if (w.end_reason == FSA_REASON_NONE) {
-        w.end_reason = g->has_plan && w.track.n < g->cfg.max_points &&
-                               (double)(w.track.n - 1) * g->cfg.step_m < g->cfg.horizon_m - 1e-9
-                           ? FSA_REASON_PLAN_END : horizon;
-    }
-    full = w.end_reason == horizon && w.n_eval == w.track.n;
+    full = w.end_reason == FSA_REASON_HORIZON && w.n_eval == w.n_track;
     n = backward(g, w.n_eval, full ? g->cfg.x_end_m2ps2 : 0.0, &impassable);
     if (impassable) {
         w.end_reason = FSA_REASON_IMPASSABLE;
     }
-    if (n < w.track.n) {
+    if (n < w.n_track) {
         out->flags |= FSA_GOV_F_TRUNCATED | flag_of(w.end_reason);
     }
     g->n = n;

@@ -5,6 +5,10 @@
 #include <math.h>
 #include <stddef.h>
 
+/* Pose tolerance of fsa_path_solve_poses, m: far below anything the
+ * finite differences resolve, so closed forms hold to 1e-9. */
+#define POSE_TOL_M 1e-10
+
 /* ---- Natural cubic spline through the vertices ------------------------ */
 
 /* Solve the natural-spline tridiagonal system for the second derivatives
@@ -192,6 +196,26 @@ fsa_status fsa_path_sample(const fsa_spline *sp, double step_m, fsa_path_point *
     return FSA_OK;
 }
 
+/* Warm start of point i's pose solve (fewer iterations; the tolerance, not
+ * the start, sets the accuracy): extrapolated from the up to three solved
+ * points right before it, into point i's own pose (free until solved). */
+static const fsa_pose *path_guess(fsa_path_point *pts, int i)
+{
+    const fsa_pose *prev[3];
+    int n = 0, k;
+    while (n < 3 && i - n - 1 >= 0 && pts[i - n - 1].status == FSA_OK) {
+        n++;
+    }
+    if (n == 0) {
+        return NULL;
+    }
+    for (k = 0; k < n; ++k) {
+        prev[k] = &pts[i - n + k].pose;
+    }
+    fsa_pose_extrapolate(prev, n, &pts[i].pose);
+    return &pts[i].pose;
+}
+
 fsa_status fsa_path_solve_poses(const fsa_terrain *t, const fsa_vehicle *v, fsa_path_point *pts,
                                 int n, int *n_ok)
 {
@@ -200,8 +224,8 @@ fsa_status fsa_path_solve_poses(const fsa_terrain *t, const fsa_vehicle *v, fsa_
         return FSA_E_ARG;
     }
     for (i = 0; i < n; ++i) {
-        pts[i].status = fsa_pose_solve(t, v, pts[i].x_m, pts[i].y_m, pts[i].psi_rad, 1e-10,
-                                       &pts[i].pose);
+        pts[i].status = fsa_pose_solve_from(t, v, pts[i].x_m, pts[i].y_m, pts[i].psi_rad,
+                                            POSE_TOL_M, path_guess(pts, i), &pts[i].pose);
         ok += pts[i].status == FSA_OK;
     }
     if (n_ok != NULL) {
@@ -228,18 +252,13 @@ static void lagrange3(const double s[3], double at, double w1[3], double w2[3])
 
 static fsa_vec3 vee_skew(const fsa_mat3 *r, const fsa_mat3 *d)
 {
-    /* vee of the skew part of S = R^T D (MODEL.md eq. 5 / paper eq. 5). */
-    double s[3][3];
-    int i, j, k;
-    for (i = 0; i < 3; ++i) {
-        for (j = 0; j < 3; ++j) {
-            s[i][j] = 0.0;
-            for (k = 0; k < 3; ++k) {
-                s[i][j] += r->m[k][i] * d->m[k][j];
-            }
-        }
-    }
-    return fsa_v3(0.5 * (s[2][1] - s[1][2]), 0.5 * (s[0][2] - s[2][0]), 0.5 * (s[1][0] - s[0][1]));
+    /* vee of the skew part of S = R^T D (MODEL.md eq. 5 / paper eq. 5):
+     * S_ij = r_i . d_j over the columns, only the off-diagonal pairs. */
+    fsa_vec3 r0 = fsa_m3_col(r, 0), r1 = fsa_m3_col(r, 1), r2 = fsa_m3_col(r, 2);
+    fsa_vec3 d0 = fsa_m3_col(d, 0), d1 = fsa_m3_col(d, 1), d2 = fsa_m3_col(d, 2);
+    return fsa_v3(0.5 * (fsa_v3_dot(r2, d1) - fsa_v3_dot(r1, d2)),
+                  0.5 * (fsa_v3_dot(r0, d2) - fsa_v3_dot(r2, d0)),
+                  0.5 * (fsa_v3_dot(r1, d0) - fsa_v3_dot(r0, d1)));
 }
 
 fsa_status fsa_path_differentiate_at(const fsa_path_point *p0, const fsa_path_point *p1,

@@ -77,13 +77,13 @@ static int cone_contact(const frame2 *f, fsa_vec3 c, fsa_vec3 p, fsa_vec3 n, dou
     return 1;
 }
 
-/* A box contact with rolling direction at angle beta from e_a. */
-static void box_contact(const frame2 *f, fsa_vec3 c, fsa_vec3 p, double beta,
+/* A box contact with rolling direction (cos beta, sin beta) from e_a. */
+static void box_contact(const frame2 *f, fsa_vec3 c, fsa_vec3 p, double cos_beta, double sin_beta,
                         const fsa_vehicle *v, double load_n, fsa_plane_contact *out)
 {
     out->r = project(f, fsa_v3_sub(p, c));
-    out->d1 = v2(cos(beta), sin(beta));
-    out->d2 = v2(-sin(beta), cos(beta));
+    out->d1 = v2(cos_beta, sin_beta);
+    out->d2 = v2(-sin_beta, cos_beta);
     out->mu1 = v->mu_x;
     out->mu2 = v->mu_y;
     out->load_n = load_n;
@@ -102,39 +102,40 @@ static void plane_axes(const fsa_mat3 *r, fsa_plane_id id, frame2 *f)
 static fsa_status build_contacts(const fsa_vehicle *v, const fsa_pose *ps, fsa_plane_id id,
                                  const frame2 *f, double w_s_z, fsa_plane_problem *out)
 {
-    fsa_vec3 rear = fsa_v3_scale(fsa_v3_add(ps->contact[FSA_WHEEL_RL], ps->contact[FSA_WHEEL_RR]), 0.5);
-    fsa_vec3 rear_n = fsa_v3_unit(fsa_v3_add(ps->normal[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RR]));
     fsa_plane_contact *c0 = &out->contact[0], *c1 = &out->contact[1];
+    fsa_vec3 rear;
+    if (id == FSA_PLANE_ROLL) {
+        out->friction = FSA_FRICTION_CONE;
+        return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RL], v->mu_y, c0) &&
+                       cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RR], ps->normal[FSA_WHEEL_RR], v->mu_y, c1)
+                   ? FSA_OK : FSA_E_DEGENERATE;
+    }
+    rear = fsa_v3_scale(fsa_v3_add(ps->contact[FSA_WHEEL_RL], ps->contact[FSA_WHEEL_RR]), 0.5);
     if (id == FSA_PLANE_YAW) {
         /* Normal load m g_k / 2 per wheel, g_k = -g . e_z (paper eq. 21);
-         * the front wheel steered by the kinematic bicycle's beta. */
-        double g_k = FSA_G0 * ps->R.m[2][2];
-        double beta = atan(v->wheelbase_m * w_s_z);
-        box_contact(f, ps->c, ps->contact[FSA_WHEEL_F], beta, v, 0.5 * v->mass_kg * g_k, c0);
-        box_contact(f, ps->c, rear, 0.0, v, 0.5 * v->mass_kg * g_k, c1);
+         * the front wheel steered by the kinematic bicycle's beta,
+         * tan(beta) = L W_s.z: cos and sin of atan(t) without trigonometry. */
+        double g_k = FSA_G0 * ps->R.m[2][2], t = v->wheelbase_m * w_s_z;
+        double cos_beta = 1.0 / sqrt(1.0 + t * t);
+        box_contact(f, ps->c, ps->contact[FSA_WHEEL_F], cos_beta, t * cos_beta, v,
+                    0.5 * v->mass_kg * g_k, c0);
+        box_contact(f, ps->c, rear, 1.0, 0.0, v, 0.5 * v->mass_kg * g_k, c1);
         out->friction = FSA_FRICTION_BOX;
         return FSA_OK;
     }
     out->friction = FSA_FRICTION_CONE;
-    if (id == FSA_PLANE_PITCH) {
-        if (!cone_contact(f, ps->c, ps->contact[FSA_WHEEL_F], ps->normal[FSA_WHEEL_F], v->mu_x, c0) ||
-            !cone_contact(f, ps->c, rear, rear_n, v->mu_x, c1)) {
-            return FSA_E_DEGENERATE;
-        }
-        return FSA_OK;
-    }
-    if (!cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RL], v->mu_y, c0) ||
-        !cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RR], ps->normal[FSA_WHEEL_RR], v->mu_y, c1)) {
-        return FSA_E_DEGENERATE;
-    }
-    return FSA_OK;
+    return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_F], ps->normal[FSA_WHEEL_F], v->mu_x, c0) &&
+                   cone_contact(f, ps->c, rear,
+                                fsa_v3_unit(fsa_v3_add(ps->normal[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RR])),
+                                v->mu_x, c1)
+               ? FSA_OK : FSA_E_DEGENERATE;
 }
 
 fsa_status fsa_plane_build(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane_id id,
                            fsa_plane_problem *out)
 {
     frame2 f;
-    if (v == NULL || pt == NULL || out == NULL || (int)id < 0 || id >= FSA_PLANES) {
+    if (v == NULL || pt == NULL || out == NULL || (unsigned)id >= (unsigned)FSA_PLANES) {
         return FSA_E_ARG;
     }
     plane_axes(&pt->pose.R, id, &f);
@@ -152,174 +153,144 @@ fsa_status fsa_plane_build(const fsa_vehicle *v, const fsa_path_point *pt, fsa_p
 
 /* ---- Reduction to half-planes (MODEL.md "From forces to half-planes") - */
 
-/* E (3x4): columns are contact force-basis vectors with their moments
+/* E (3x4) by columns: each contact force-basis vector with its moment
  * r x d (2-D cross, the moment about the plane's axis). */
-static void build_e(const fsa_plane_problem *pp, double e[3][4])
+static void build_e(const fsa_plane_problem *pp, fsa_vec3 col[4])
 {
     int i;
     for (i = 0; i < 2; ++i) {
         const fsa_plane_contact *c = &pp->contact[i];
-        e[0][2 * i] = c->d1.a;
-        e[1][2 * i] = c->d1.b;
-        e[2][2 * i] = fsa_v2_cross(c->r, c->d1);
-        e[0][2 * i + 1] = c->d2.a;
-        e[1][2 * i + 1] = c->d2.b;
-        e[2][2 * i + 1] = fsa_v2_cross(c->r, c->d2);
+        col[2 * i] = fsa_v3(c->d1.a, c->d1.b, fsa_v2_cross(c->r, c->d1));
+        col[2 * i + 1] = fsa_v3(c->d2.a, c->d2.b, fsa_v2_cross(c->r, c->d2));
     }
-}
-
-static double det3(double a00, double a01, double a02, double a10, double a11, double a12,
-                   double a20, double a21, double a22)
-{
-    return a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20) +
-           a02 * (a10 * a21 - a11 * a20);
 }
 
 /* Null vector of E from its signed 3x3 minors (the generalised cross
- * product of the three rows): E v = 0 exactly in exact arithmetic. */
-static void null_vector(double e[3][4], double v[4])
+ * product of the three rows): v_j = (-1)^j det(E without column j), so
+ * E v = 0 exactly in exact arithmetic. Two column cross products give all
+ * four determinants. */
+static void null_vector(const fsa_vec3 col[4], double v[4])
 {
-    int j;
-    for (j = 0; j < 4; ++j) {
-        int c[3], k, n = 0;
-        for (k = 0; k < 4; ++k) {
-            if (k != j) {
-                c[n++] = k;
-            }
-        }
-        v[j] = ((j % 2) ? -1.0 : 1.0) *
-               det3(e[0][c[0]], e[0][c[1]], e[0][c[2]], e[1][c[0]], e[1][c[1]], e[1][c[2]],
-                    e[2][c[0]], e[2][c[1]], e[2][c[2]]);
-    }
+    fsa_vec3 x23 = fsa_v3_cross(col[2], col[3]), x01 = fsa_v3_cross(col[0], col[1]);
+    v[0] = fsa_v3_dot(col[1], x23);
+    v[1] = -fsa_v3_dot(col[0], x23);
+    v[2] = fsa_v3_dot(x01, col[3]);
+    v[3] = -fsa_v3_dot(x01, col[2]);
 }
 
-/* Pseudo-inverse M = E^T (E E^T)^-1 (4x3), valid when E has rank 3. */
-static int pseudo_inverse(double e[3][4], double m[4][3])
+/* Relative volume test of MODEL.md: |v| > FSA_RANK_TOL |E_0||E_1||E_2|
+ * over E's rows, compared squared. */
+static int full_rank(const fsa_vec3 col[4], double vn2)
 {
-    double g[3][3], inv[3][3], det;
-    int r, c, k;
-    for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 3; ++c) {
-            g[r][c] = 0.0;
-            for (k = 0; k < 4; ++k) {
-                g[r][c] += e[r][k] * e[c][k];
-            }
-        }
+    double r0 = 0.0, r1 = 0.0, r2 = 0.0;
+    int k;
+    for (k = 0; k < 4; ++k) {
+        r0 += col[k].x * col[k].x;
+        r1 += col[k].y * col[k].y;
+        r2 += col[k].z * col[k].z;
     }
-    det = det3(g[0][0], g[0][1], g[0][2], g[1][0], g[1][1], g[1][2], g[2][0], g[2][1], g[2][2]);
-    if (!(fabs(det) > 0.0) || !isfinite(det)) {
-        return 0;
-    }
-    for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 3; ++c) {
-            /* inverse = adjugate / det; cofactor of (c, r) */
-            int r0 = (c + 1) % 3, r1 = (c + 2) % 3, c0 = (r + 1) % 3, c1 = (r + 2) % 3;
-            inv[r][c] = (g[r0][c0] * g[r1][c1] - g[r0][c1] * g[r1][c0]) / det;
-        }
+    return vn2 > FSA_RANK_TOL * FSA_RANK_TOL * (r0 * r1 * r2) && isfinite(vn2);
+}
+
+/* a p + b q, each of alpha, beta, gamma and h, with c taken off gamma:
+ * friction rows from force coordinates, and Fourier-Motzkin pairs. */
+static inline row combine(const row *p, double a, const row *q, double b, double c)
+{
+    row r;
+    r.alpha = a * p->alpha + b * q->alpha;
+    r.beta = a * p->beta + b * q->beta;
+    r.gamma = a * p->gamma + b * q->gamma - c;
+    r.h = a * p->h + b * q->h;
+    return r;
+}
+
+/* Each force coordinate phi_k reduced as a row: phi_k = alpha sdd +
+ * beta x + gamma + lambda h, from one particular solution of E phi = U sdd
+ * + V x + Q (alpha, beta, gamma) and the unit null vector (h).
+ * The particular solution has phi_j = 0 for the column j of largest |v_j|,
+ * whose complement S = (s1 s2 s3) has det S = (-1)^j v_j (already known,
+ * and the best conditioned of the four); S^-1 has the rows s2 x s3,
+ * s3 x s1, s1 x s2 over det S. Any particular solution serves: the
+ * half-planes do not depend on which (the difference is a multiple of v,
+ * absorbed by each row's lambda h term and cancelled by Fourier-Motzkin),
+ * so no pseudo-inverse is needed. */
+static void reduce_coordinates(const fsa_plane_problem *pp, const fsa_vec3 col[4],
+                               const double v[4], double inv_vn, row red[4])
+{
+    fsa_vec3 w[3], u, vv, q;
+    int c[3], j = 0, k, n = 0;
+    double inv_det;
+    for (k = 1; k < 4; ++k) {
+        j = fabs(v[k]) > fabs(v[j]) ? k : j;
     }
     for (k = 0; k < 4; ++k) {
-        for (c = 0; c < 3; ++c) {
-            m[k][c] = e[0][k] * inv[0][c] + e[1][k] * inv[1][c] + e[2][k] * inv[2][c];
+        red[k].h = v[k] * inv_vn;
+        if (k != j) {
+            c[n++] = k;
         }
     }
-    return 1;
-}
-
-static double row_norm(const double *r, int n)
-{
-    double s = 0.0;
-    int i;
-    for (i = 0; i < n; ++i) {
-        s += r[i] * r[i];
+    inv_det = (j % 2 ? -1.0 : 1.0) / v[j];
+    w[0] = fsa_v3_cross(col[c[1]], col[c[2]]);
+    w[1] = fsa_v3_cross(col[c[2]], col[c[0]]);
+    w[2] = fsa_v3_cross(col[c[0]], col[c[1]]);
+    /* E phi = U sdd + V x + Q (MODEL.md "Planar projections"). */
+    u = fsa_v3(pp->mass_kg * pp->t.a, pp->mass_kg * pp->t.b, pp->inertia_kgm2 * pp->w_s);
+    vv = fsa_v3(pp->mass_kg * pp->k.a, pp->mass_kg * pp->k.b, pp->inertia_kgm2 * pp->w_ss);
+    q = fsa_v3(-pp->mass_kg * pp->g.a, -pp->mass_kg * pp->g.b, 0.0);
+    red[j].alpha = red[j].beta = red[j].gamma = 0.0;
+    for (k = 0; k < 3; ++k) {
+        red[c[k]].alpha = fsa_v3_dot(w[k], u) * inv_det;
+        red[c[k]].beta = fsa_v3_dot(w[k], vv) * inv_det;
+        red[c[k]].gamma = fsa_v3_dot(w[k], q) * inv_det;
     }
-    return sqrt(s);
 }
 
-/* Friction rows A phi <= b of the problem; returns their number. */
-static int friction_rows(const fsa_plane_problem *pp, double a[MAX_ROWS][4], double b[MAX_ROWS])
+/* Friction rows A phi <= b of the problem reduced (MODEL.md): each row
+ * has one or two non-zeros, so it is a combination of two reduced force
+ * coordinates, scaled to |A| = 1 so that values are newtons. Returns their
+ * number. */
+static int friction_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
 {
-    int i, n = 0, k;
+    int i, n = 0;
     for (i = 0; i < 2; ++i) {
         const fsa_plane_contact *c = &pp->contact[i];
-        int p1 = 2 * i, p2 = 2 * i + 1;
-        double sgn;
+        const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
+        /* |A| of a cone edge row; box rows are unit already. */
+        double sgn, an = pp->friction == FSA_FRICTION_CONE ? sqrt(1.0 + c->mu2 * c->mu2) : 1.0;
         for (sgn = -1.0; sgn <= 1.0; sgn += 2.0) {
-            for (k = 0; k < 4; ++k) {
-                a[n][k] = 0.0;
-            }
             if (pp->friction == FSA_FRICTION_CONE) {
                 /* +-phi_t - mu phi_n <= 0: the two edges of the cone. */
-                a[n][p2] = sgn;
-                a[n][p1] = -c->mu2;
-                b[n] = 0.0;
+                rows[n++] = combine(p2, sgn / an, p1, -c->mu2 / an, 0.0);
             } else {
-                a[n][p1] = sgn; /* |phi_1| <= mu1 N */
-                b[n] = c->mu1 * c->load_n;
-            }
-            n++;
-            if (pp->friction == FSA_FRICTION_BOX) {
-                for (k = 0; k < 4; ++k) {
-                    a[n][k] = 0.0;
-                }
-                a[n][p2] = sgn; /* |phi_2| <= mu2 N */
-                b[n] = c->mu2 * c->load_n;
-                n++;
+                rows[n++] = combine(p1, sgn, p1, 0.0, c->mu1 * c->load_n); /* |phi_1| <= mu1 N */
+                rows[n++] = combine(p2, sgn, p2, 0.0, c->mu2 * c->load_n); /* |phi_2| <= mu2 N */
             }
         }
         if (pp->friction == FSA_FRICTION_CONE && !(c->mu2 > 0.0)) {
             /* Without friction the edges only pin phi_t = 0: keep the
              * no-lift-off row phi_n >= 0 explicitly. */
-            for (k = 0; k < 4; ++k) {
-                a[n][k] = 0.0;
-            }
-            a[n][p1] = -1.0;
-            b[n] = 0.0;
-            n++;
+            rows[n++] = combine(p1, -1.0, p1, 0.0, 0.0);
         }
     }
     return n;
 }
 
 /* Reduce every friction row to alpha sdd + beta x + gamma + lambda h <= 0,
- * each row scaled to |A| = 1 and v to |v| = 1 so that values are newtons.
+ * each row of unit |A| and v of unit length so that values are newtons.
  * Returns the row count, or -1 if E is rank-deficient. */
 static int reduce_rows(const fsa_plane_problem *pp, row rows[MAX_ROWS])
 {
-    double e[3][4], v[4], m[4][3], a[MAX_ROWS][4], b[MAX_ROWS];
-    double u3[3], v3[3], q3[3], pu[4], pv[4], pq[4], vn, vol;
-    int n, j, k;
-    build_e(pp, e);
-    null_vector(e, v);
-    vn = row_norm(v, 4);
-    vol = row_norm(e[0], 4) * row_norm(e[1], 4) * row_norm(e[2], 4);
-    if (!(vn > FSA_RANK_TOL * vol) || !pseudo_inverse(e, m)) {
+    fsa_vec3 col[4];
+    double v[4], vn2;
+    row red[4];
+    build_e(pp, col);
+    null_vector(col, v);
+    vn2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3];
+    if (!full_rank(col, vn2)) {
         return -1;
     }
-    /* E phi = U sdd + V x + Q (MODEL.md "Planar projections"). */
-    u3[0] = pp->mass_kg * pp->t.a; u3[1] = pp->mass_kg * pp->t.b; u3[2] = pp->inertia_kgm2 * pp->w_s;
-    v3[0] = pp->mass_kg * pp->k.a; v3[1] = pp->mass_kg * pp->k.b; v3[2] = pp->inertia_kgm2 * pp->w_ss;
-    q3[0] = -pp->mass_kg * pp->g.a; q3[1] = -pp->mass_kg * pp->g.b; q3[2] = 0.0;
-    for (k = 0; k < 4; ++k) {
-        pu[k] = m[k][0] * u3[0] + m[k][1] * u3[1] + m[k][2] * u3[2];
-        pv[k] = m[k][0] * v3[0] + m[k][1] * v3[1] + m[k][2] * v3[2];
-        pq[k] = m[k][0] * q3[0] + m[k][1] * q3[1] + m[k][2] * q3[2];
-        v[k] /= vn;
-    }
-    n = friction_rows(pp, a, b);
-    for (j = 0; j < n; ++j) {
-        double an = row_norm(a[j], 4);
-        row *r = &rows[j];
-        r->alpha = r->beta = r->gamma = r->h = 0.0;
-        for (k = 0; k < 4; ++k) {
-            r->alpha += a[j][k] * pu[k];
-            r->beta += a[j][k] * pv[k];
-            r->gamma += a[j][k] * pq[k];
-            r->h += a[j][k] * v[k];
-        }
-        r->gamma -= b[j];
-        r->alpha /= an; r->beta /= an; r->gamma /= an; r->h /= an;
-    }
-    return n;
+    reduce_coordinates(pp, col, v, 1.0 / sqrt(vn2), red);
+    return friction_rows(pp, red, rows);
 }
 
 /* |h| below this (rows and v are unit) counts as h = 0. */
@@ -330,57 +301,111 @@ static int h_sign(double h)
     return h > H_ZERO_TOL ? 1 : (h < -H_ZERO_TOL ? -1 : 0);
 }
 
+/* Where the half-planes go: stored (fsa_plane_halfplanes) or, when poly is
+ * set, clipped into it at once (fsa_plane_clip: no array on the stack). */
+typedef struct hp_sink {
+    fsa_halfplane *hp;   /* storage of FSA_PLANE_MAX_HP, or NULL */
+    int n_hp;
+    fsa_polygon *poly;   /* polygon to clip, or NULL */
+    double eps;          /* its on-line tolerance */
+    int label;
+    double force_scale;  /* newtons below which a (0, 0, c) row is rounding */
+    int infeasible;      /* a row with (a, b) = 0 and c > 0 was seen */
+    int full;            /* capacity: hp full, or the polygon would overflow */
+} hp_sink;
+
 /* Emit one half-plane, or flag infeasibility when it has no (a, b) part.
- * Returns 0, or -1 when hp is full (never silently drop a constraint). */
-static int emit(double a, double b, double c, int label, double force_scale,
-                fsa_halfplane *hp, int *n_hp, int *infeasible)
+ * Never silently drops a constraint: a full sink is reported. */
+static void emit(hp_sink *s, double a, double b, double c)
 {
     fsa_halfplane h;
-    if (fsa_halfplane_make(a, b, c, label, &h) == FSA_OK) {
-        if (*n_hp >= FSA_PLANE_MAX_HP) {
-            return -1;
-        }
-        hp[(*n_hp)++] = h;
-    } else if (c > 1e-9 * force_scale) {
-        *infeasible = 1;
+    /* Most half-planes cut nothing off the polygon (about 70 % in the
+     * governor): skip normalising those. Every raw side <= 0 keeps the
+     * normalised ones within rounding of 0, far inside eps. */
+    if (s->poly != NULL && fsa_polygon_inside(s->poly, a, b, c)) {
+        return;
     }
-    return 0;
+    if (fsa_halfplane_make(a, b, c, s->label, &h) != FSA_OK) {
+        s->infeasible |= c > 1e-9 * s->force_scale;
+    } else if (s->poly != NULL) {
+        if (s->poly->n > 0 && fsa_polygon_clip(s->poly, &h, s->eps) != FSA_OK) {
+            s->full = 1;
+        }
+    } else if (s->n_hp < FSA_PLANE_MAX_HP) {
+        s->hp[s->n_hp++] = h;
+    } else {
+        s->full = 1;
+    }
+}
+
+/* Reduce the problem and emit its half-planes (Fourier-Motzkin) to s. */
+static fsa_status emit_halfplanes(const fsa_plane_problem *pp, hp_sink *s)
+{
+    row rows[MAX_ROWS];
+    int n, j, k;
+    n = reduce_rows(pp, rows);
+    if (n < 0) {
+        return FSA_E_DEGENERATE;
+    }
+    s->force_scale = pp->mass_kg * FSA_G0;
+    for (j = 0; j < n; ++j) {
+        const row *rj = &rows[j];
+        int sj = h_sign(rj->h);
+        if (sj == 0) {
+            emit(s, rj->alpha, rj->beta, rj->gamma);
+        }
+        for (k = 0; sj > 0 && k < n; ++k) {
+            /* Fourier-Motzkin: (-h_k) row_j + h_j row_k <= 0 eliminates lambda. */
+            const row *rk = &rows[k];
+            if (h_sign(rk->h) < 0) {
+                row c = combine(rj, -rk->h, rk, rj->h, 0.0);
+                emit(s, c.alpha, c.beta, c.gamma);
+            }
+        }
+    }
+    return s->full ? FSA_E_CAPACITY : FSA_OK;
+}
+
+static void sink_init(hp_sink *s, int label, fsa_halfplane *hp, fsa_polygon *poly, double eps)
+{
+    s->hp = hp;
+    s->n_hp = 0;
+    s->poly = poly;
+    s->eps = eps;
+    s->label = label;
+    s->force_scale = 0.0;
+    s->infeasible = 0;
+    s->full = 0;
 }
 
 fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label, fsa_halfplane *hp,
                                 int *n_hp, int *infeasible)
 {
-    row rows[MAX_ROWS];
-    int n, j, k, full = 0;
-    double force_scale;
+    hp_sink s;
+    fsa_status st;
     if (pp == NULL || hp == NULL || n_hp == NULL || infeasible == NULL) {
         return FSA_E_ARG;
     }
-    *n_hp = 0;
-    *infeasible = 0;
-    n = reduce_rows(pp, rows);
-    if (n < 0) {
-        return FSA_E_DEGENERATE;
+    sink_init(&s, label, hp, NULL, 0.0);
+    st = emit_halfplanes(pp, &s);
+    *n_hp = st == FSA_E_DEGENERATE ? 0 : s.n_hp;
+    *infeasible = s.infeasible;
+    return st;
+}
+
+fsa_status fsa_plane_clip(const fsa_plane_problem *pp, int label, double eps, fsa_polygon *p)
+{
+    hp_sink s;
+    fsa_status st;
+    if (pp == NULL || p == NULL) {
+        return FSA_E_ARG;
     }
-    force_scale = pp->mass_kg * FSA_G0;
-    for (j = 0; j < n; ++j) {
-        int sj = h_sign(rows[j].h);
-        if (sj == 0) {
-            full |= emit(rows[j].alpha, rows[j].beta, rows[j].gamma, label, force_scale, hp,
-                         n_hp, infeasible);
-        }
-        for (k = 0; sj > 0 && k < n; ++k) {
-            /* Fourier-Motzkin: (-h_k) row_j + h_j row_k <= 0 eliminates lambda. */
-            double wj = -rows[k].h, wk = rows[j].h;
-            if (h_sign(rows[k].h) >= 0) {
-                continue;
-            }
-            full |= emit(wj * rows[j].alpha + wk * rows[k].alpha, wj * rows[j].beta + wk * rows[k].beta,
-                         wj * rows[j].gamma + wk * rows[k].gamma, label, force_scale, hp,
-                         n_hp, infeasible);
-        }
+    sink_init(&s, label, NULL, p, eps);
+    st = emit_halfplanes(pp, &s);
+    if (st != FSA_OK || s.infeasible) {
+        p->n = 0;
     }
-    return full ? FSA_E_CAPACITY : FSA_OK;
+    return st;
 }
 
 int fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd, double x, double tol_n)

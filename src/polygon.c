@@ -15,9 +15,10 @@ fsa_status fsa_halfplane_make(double a, double b, double c, int label, fsa_halfp
     if (n <= 1e-12 * (1.0 + fabs(c))) {
         return FSA_E_DEGENERATE;
     }
-    out->a = a / n;
-    out->b = b / n;
-    out->c = c / n;
+    n = 1.0 / n;
+    out->a = a * n;
+    out->b = b * n;
+    out->c = c * n;
     out->label = label;
     return FSA_OK;
 }
@@ -44,67 +45,180 @@ static int same_point(double u0, double x0, double u1, double x1)
     return fabs(u0 - u1) <= 1e-12 * scale && fabs(x0 - x1) <= 1e-12 * scale;
 }
 
-/* Append a vertex, merging it with the previous one if they coincide: the
- * merged vertex keeps the label of the edge that leaves it. */
-static void push_vertex(fsa_polygon *q, double u, double x, int label)
+/* Signed distance of vertex i from h's line (> 0 outside). */
+static double side(const fsa_polygon *p, const fsa_halfplane *h, int i)
 {
-    if (q->n > 0 && same_point(q->u[q->n - 1], q->x[q->n - 1], u, x)) {
-        q->label[q->n - 1] = label;
-        return;
-    }
-    q->u[q->n] = u;
-    q->x[q->n] = x;
-    q->label[q->n] = label;
-    q->n++;
+    return h->a * p->u[i] + h->b * p->x[i] + h->c;
 }
 
-/* Close the ring: drop a last vertex that coincides with the first. */
-static void close_ring(fsa_polygon *q)
+/* A vertex on the line, where the edge from vertex i to vertex j (one
+ * inside, one outside; di, dj their sides) crosses it. */
+typedef struct crossing {
+    double u, x;
+    int label;
+} crossing;
+
+static crossing cross_edge(const fsa_polygon *p, int i, int j, double di, double dj, int label)
 {
-    if (q->n > 1 && same_point(q->u[0], q->x[0], q->u[q->n - 1], q->x[q->n - 1])) {
-        q->n--;
+    crossing c;
+    double den = di - dj;
+    double f = den != 0.0 ? di / den : 0.0;
+    f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
+    c.u = p->u[i] + f * (p->u[j] - p->u[i]);
+    c.x = p->x[i] + f * (p->x[j] - p->x[i]);
+    c.label = label;
+    return c;
+}
+
+static void put(fsa_polygon *p, int i, const crossing *c)
+{
+    p->u[i] = c->u;
+    p->x[i] = c->x;
+    p->label[i] = c->label;
+}
+
+/* Move vertices [from, from + count) to start at `to` (ranges may overlap:
+ * copied in the safe direction). A loop, not memmove: a few vertices. */
+static void move_vertices(fsa_polygon *p, int from, int to, int count)
+{
+    int i, step = to < from ? 1 : -1, first = to < from ? 0 : count - 1;
+    for (i = first; i >= 0 && i < count; i += step) {
+        p->u[to + i] = p->u[from + i];
+        p->x[to + i] = p->x[from + i];
+        p->label[to + i] = p->label[from + i];
     }
 }
 
+/* Merge coincident neighbours from vertex i on, as a scan that keeps a
+ * vertex only if it is not within 1e-12 (relative) of the last one kept
+ * (which then takes the label of the edge that leaves it): up to `last`
+ * (the clip's new vertices and the old ones beside them; older neighbours
+ * were merged when they were made), and on while the last step merged.
+ * Returns the new vertex count. */
+static int merge_run(fsa_polygon *p, int n, int i, int last)
+{
+    int merged = 0;
+    while ((i < last || merged) && i + 1 < n) {
+        merged = same_point(p->u[i], p->x[i], p->u[i + 1], p->x[i + 1]);
+        if (merged) {
+            p->label[i] = p->label[i + 1];
+            move_vertices(p, i + 2, i + 1, n - i - 2);
+            n--;
+            last--;
+        } else {
+            i++;
+        }
+    }
+    return n;
+}
+
+static int prev_index(int i, int n) { return i == 0 ? n - 1 : i - 1; }
+static int next_index(int i, int n) { return i == n - 1 ? 0 : i + 1; }
+
+/* The run of vertices outside a clip line: r0..r1 (cyclic), with the sides
+ * at its ends and at the inside vertices just beyond them. */
+typedef struct out_run {
+    int r0, r1, n_out;
+    double d_r0, d_r1, d_in0, d_in1;
+} out_run;
+
+/* The outside run around the deepest vertex (d > eps); 0 if none. For a
+ * convex p it is the only one; were p not convex, only that run would be
+ * cut (for the core's polygons any other lies within rounding of the
+ * line). */
+static int find_run(const fsa_polygon *p, const fsa_halfplane *h, double eps, out_run *r)
+{
+    int i, k = -1, n = p->n;
+    r->d_r0 = eps;
+    for (i = 0; i < n; ++i) {
+        double d = side(p, h, i);
+        if (d > r->d_r0) {
+            r->d_r0 = d;
+            k = i;
+        }
+    }
+    if (k < 0) {
+        return 0;
+    }
+    r->d_r1 = r->d_r0;
+    r->n_out = 1;
+    r->d_in0 = r->d_in1 = 0.0;
+    for (r->r0 = k; r->n_out < n && (r->d_in0 = side(p, h, prev_index(r->r0, n))) > eps; ++r->n_out) {
+        r->r0 = prev_index(r->r0, n);
+        r->d_r0 = r->d_in0;
+    }
+    for (r->r1 = k; r->n_out < n && (r->d_in1 = side(p, h, next_index(r->r1, n))) > eps; ++r->n_out) {
+        r->r1 = next_index(r->r1, n);
+        r->d_r1 = r->d_in1;
+    }
+    return 1;
+}
+
+/* Replace the run by the two crossings, in place, in the vertex order a
+ * scan from vertex 0 produces (so the result matches a copying clip
+ * exactly): with vertex 0 inside, v0..v(r0-1), X_exit, X_entry, v(r1+1)..;
+ * with it outside, X_entry, v(r1+1)..v(r0-1), X_exit. Returns the count. */
+static int splice(fsa_polygon *p, const out_run *r, const crossing *x_exit,
+                  const crossing *x_entry)
+{
+    int n = p->n, m = n - r->n_out + 2;
+    if (r->r0 > 0 && r->r0 <= r->r1) {
+        /* Vertex 0 inside: the run does not wrap. */
+        move_vertices(p, r->r1 + 1, r->r0 + 2, n - 1 - r->r1);
+        put(p, r->r0, x_exit);
+        put(p, r->r0 + 1, x_entry);
+        return merge_run(p, m, r->r0 - 1, r->r0 + 2 < m ? r->r0 + 2 : m - 1);
+    }
+    move_vertices(p, r->r1 + 1, 1, n - r->n_out);
+    put(p, 0, x_entry);
+    put(p, m - 1, x_exit);
+    m = merge_run(p, m, 0, 1);
+    return merge_run(p, m, m > 1 ? m - 2 : 0, m - 1);
+}
+
+/* Sutherland-Hodgman for a convex polygon, in place: the vertices outside
+ * (d > eps) form one cyclic run, replaced by the crossings of the edges
+ * leaving and entering it. */
 fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps)
 {
-    fsa_polygon q;
-    double d[FSA_POLY_MAX_VERTS];
-    int i, n_out = 0;
+    crossing x_exit, x_entry;
+    out_run r;
+    int m;
     if (p == NULL || h == NULL || p->n < 0 || p->n > FSA_POLY_MAX_VERTS) {
         return FSA_E_ARG;
     }
-    for (i = 0; i < p->n; ++i) {
-        d[i] = h->a * p->u[i] + h->b * p->x[i] + h->c;
-        n_out += d[i] > eps;
+    if (!find_run(p, h, eps, &r)) {
+        return FSA_OK; /* nothing outside: p is untouched */
     }
-    if (n_out == 0) {
+    if (r.n_out == p->n) {
+        p->n = 0;
         return FSA_OK;
     }
-    if (p->n + 1 > FSA_POLY_MAX_VERTS) {
-        return FSA_E_CAPACITY;
+    if (p->n - r.n_out + 2 > FSA_POLY_MAX_VERTS) {
+        return FSA_E_CAPACITY; /* only a clip that adds a vertex can overflow */
     }
-    q.n = 0;
-    for (i = 0; i < p->n; ++i) {
-        int j = (i + 1) % p->n;
-        int in_i = d[i] <= eps, in_j = d[j] <= eps;
-        if (in_i) {
-            push_vertex(&q, p->u[i], p->x[i], p->label[i]);
-        }
-        if (in_i != in_j) {
-            /* The edge crosses the line: the crossing starts the clip edge
-             * when leaving, or continues the old edge when entering. */
-            double den = d[i] - d[j];
-            double f = den != 0.0 ? d[i] / den : 0.0;
-            f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
-            push_vertex(&q, p->u[i] + f * (p->u[j] - p->u[i]),
-                        p->x[i] + f * (p->x[j] - p->x[i]),
-                        in_i ? h->label : p->label[i]);
-        }
+    /* Crossings first: they read vertices the moves overwrite. Leaving, the
+     * new edge is the clip line's; entering, it continues the old edge. */
+    x_exit = cross_edge(p, prev_index(r.r0, p->n), r.r0, r.d_in0, r.d_r0, h->label);
+    x_entry = cross_edge(p, r.r1, next_index(r.r1, p->n), r.d_r1, r.d_in1, p->label[r.r1]);
+    m = splice(p, &r, &x_exit, &x_entry);
+    /* Close the ring: a last vertex on the first is dropped. */
+    if (m > 1 && same_point(p->u[0], p->x[0], p->u[m - 1], p->x[m - 1])) {
+        m--;
     }
-    close_ring(&q);
-    *p = q;
+    p->n = m;
     return FSA_OK;
+}
+
+int fsa_polygon_inside(const fsa_polygon *p, double a, double b, double c)
+{
+    int i;
+    for (i = 0; p != NULL && i < p->n; ++i) {
+        if (a * p->u[i] + b * p->x[i] + c > 0.0) {
+            return 0;
+        }
+    }
+    return 1;
 }
 
 double fsa_polygon_max_x(const fsa_polygon *p, int *found, int *vertex)

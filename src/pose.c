@@ -9,43 +9,76 @@
  * for our purposes (the vehicle cannot stand on it and R is ill-defined). */
 #define MIN_NORMAL_Z 1e-2
 
-fsa_status fsa_pose_on_plane(const fsa_vehicle *v, fsa_vec3 p0, fsa_vec3 n, double x_m,
-                             double y_m, double psi_rad, fsa_pose *out)
+/* What one solve keeps fixed: the heading and the body contact offsets
+ * (computed once, not per iteration). */
+typedef struct stance {
+    double x_m, y_m, cos_psi, sin_psi;
+    fsa_vec3 body[FSA_WHEELS];
+} stance;
+
+static void stance_init(const fsa_vehicle *v, double x_m, double y_m, double psi_rad, stance *s)
 {
-    fsa_vec3 heading, ex, ey;
-    double zc;
     int w;
-    if (v == NULL || out == NULL || !isfinite(x_m) || !isfinite(y_m) || !isfinite(psi_rad)) {
-        return FSA_E_ARG;
+    s->x_m = x_m;
+    s->y_m = y_m;
+    s->cos_psi = cos(psi_rad);
+    s->sin_psi = sin(psi_rad);
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        s->body[w] = fsa_vehicle_contact_body(v, w);
     }
-    n = fsa_v3_unit(n);
-    if (!(n.z > MIN_NORMAL_Z)) {
+}
+
+/* The vehicle standing on the plane through p0 with upward normal n (any
+ * length). The heading's slope and the CG height use n unnormalised, so
+ * the square roots and divisions overlap instead of chaining. */
+static fsa_status place(const fsa_vehicle *v, const stance *s, fsa_vec3 p0, fsa_vec3 n,
+                        fsa_pose *out)
+{
+    double len = fsa_v3_norm(n), inv_nz = 1.0 / n.z;
+    fsa_vec3 ex, ey;
+    int w;
+    if (!(n.z > MIN_NORMAL_Z * len) || !isfinite(len)) {
         return FSA_E_DEGENERATE;
     }
     /* e_x: in the contact plane and in the vertical plane of the heading,
      * so that its horizontal projection points along psi (paper eq. 10). */
-    heading = fsa_v3(cos(psi_rad), sin(psi_rad), 0.0);
-    heading.z = -(heading.x * n.x + heading.y * n.y) / n.z;
-    ex = fsa_v3_unit(heading);
+    ex = fsa_v3_unit(fsa_v3(s->cos_psi, s->sin_psi, -(s->cos_psi * n.x + s->sin_psi * n.y) * inv_nz));
+    /* CG at height h above the plane, straight above the ground track. */
+    out->c = fsa_v3(s->x_m, s->y_m,
+                    p0.z + (v->cg_height_m * len - (s->x_m - p0.x) * n.x - (s->y_m - p0.y) * n.y) * inv_nz);
+    n = fsa_v3_scale(n, 1.0 / len);
     ey = fsa_v3_cross(n, ex);
     out->R = fsa_m3_from_cols(ex, ey, n);
-    /* CG at height h above the plane, straight above the ground track. */
-    zc = p0.z + (v->cg_height_m - (x_m - p0.x) * n.x - (y_m - p0.y) * n.y) / n.z;
-    out->c = fsa_v3(x_m, y_m, zc);
     for (w = 0; w < FSA_WHEELS; ++w) {
-        out->contact[w] = fsa_v3_add(out->c, fsa_m3_mul_v(&out->R, fsa_vehicle_contact_body(v, w)));
+        out->contact[w] = fsa_v3_add(out->c, fsa_m3_mul_v(&out->R, s->body[w]));
         out->normal[w] = n;
     }
     return FSA_OK;
 }
 
-/* Terrain point under each contact's horizontal position. */
-static fsa_status ground_points(const fsa_terrain *t, const fsa_pose *p, fsa_vec3 g[FSA_WHEELS])
+fsa_status fsa_pose_on_plane(const fsa_vehicle *v, fsa_vec3 p0, fsa_vec3 n, double x_m,
+                             double y_m, double psi_rad, fsa_pose *out)
+{
+    stance s;
+    if (v == NULL || out == NULL || !isfinite(x_m) || !isfinite(y_m) || !isfinite(psi_rad)) {
+        return FSA_E_ARG;
+    }
+    stance_init(v, x_m, y_m, psi_rad, &s);
+    return place(v, &s, p0, n, out);
+}
+
+/* Terrain point under each contact's horizontal position; with nrm, the
+ * terrain normals there too (the gradient costs a third more per query,
+ * so only the iteration expected to be the last asks for it). */
+static fsa_status ground_points(const fsa_terrain *t, const fsa_pose *p, fsa_vec3 g[FSA_WHEELS],
+                                fsa_vec3 *nrm)
 {
     int w;
     for (w = 0; w < FSA_WHEELS; ++w) {
         double z;
-        fsa_status st = fsa_terrain_height(t, p->contact[w].x, p->contact[w].y, &z, NULL, NULL);
+        fsa_status st = nrm != NULL
+                            ? fsa_terrain_height_normal(t, p->contact[w].x, p->contact[w].y, &z, &nrm[w])
+                            : fsa_terrain_height(t, p->contact[w].x, p->contact[w].y, &z, NULL, NULL);
         if (st != FSA_OK) {
             return st;
         }
@@ -54,55 +87,140 @@ static fsa_status ground_points(const fsa_terrain *t, const fsa_pose *p, fsa_vec
     return FSA_OK;
 }
 
-static double max_move(const fsa_pose *a, const fsa_pose *b)
+/* Largest squared distance any contact moved. */
+static double max_move2(const fsa_vec3 a[FSA_WHEELS], const fsa_vec3 b[FSA_WHEELS])
 {
     double m = 0.0;
     int w;
     for (w = 0; w < FSA_WHEELS; ++w) {
-        double d = fsa_v3_norm(fsa_v3_sub(a->contact[w], b->contact[w]));
-        m = d > m ? d : m;
+        fsa_vec3 d = fsa_v3_sub(a[w], b[w]);
+        double d2 = fsa_v3_dot(d, d);
+        m = d2 > m ? d2 : m;
     }
     return m;
+}
+
+/* The first iterate: the guess's contact plane (through its front contact,
+ * normal its e_z) carried to the new ground track, or, without a usable
+ * guess, level ground at the terrain height under the CG. */
+static fsa_status first_iterate(const fsa_terrain *t, const fsa_vehicle *v, const stance *s,
+                                const fsa_pose *guess, fsa_pose *out)
+{
+    double z0;
+    fsa_status st;
+    if (guess != NULL) {
+        fsa_vec3 p0 = guess->contact[FSA_WHEEL_F], n = fsa_m3_col(&guess->R, 2);
+        if (isfinite(p0.x + p0.y + p0.z + n.x + n.y + n.z) && place(v, s, p0, n, out) == FSA_OK) {
+            return FSA_OK;
+        }
+    }
+    st = fsa_terrain_height(t, s->x_m, s->y_m, &z0, NULL, NULL);
+    if (st != FSA_OK) {
+        return st;
+    }
+    return place(v, s, fsa_v3(s->x_m, s->y_m, z0), fsa_v3(0.0, 0.0, 1.0), out);
+}
+
+/* Whether the next iteration is expected to end the solve: in a
+ * contracting fixed point successive moves shrink by a steady ratio, so
+ * the next squared move is about m2 * (m2 / prev_m2). A wrong guess costs
+ * time only: gradients not needed, or three normal queries after all. */
+static int next_is_last(double m2, double prev_m2, double tol2)
+{
+    /* Squared ratio assumed before two moves are known: the contraction is
+     * about (slope x CG height / wheelbase), 0.1 for a 0.3 slope. */
+    const double prior = 0.01;
+    double ratio = prev_m2 > 0.0 ? m2 / prev_m2 : prior;
+    return ratio < 1.0 && m2 * ratio < tol2;
+}
+
+/* Normals at the converged contacts: those of the last height query when
+ * it had them (its points lie within tol of the final contacts), else
+ * three normal queries. */
+static fsa_status final_normals(const fsa_terrain *t, const fsa_vec3 *nrm, fsa_pose *out)
+{
+    fsa_status st = FSA_OK;
+    int w;
+    for (w = 0; w < FSA_WHEELS && st == FSA_OK; ++w) {
+        if (nrm != NULL) {
+            out->normal[w] = nrm[w];
+        } else {
+            st = fsa_terrain_normal(t, out->contact[w].x, out->contact[w].y, &out->normal[w]);
+        }
+    }
+    return st;
+}
+
+fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, double x_m,
+                               double y_m, double psi_rad, double tol_m, const fsa_pose *guess,
+                               fsa_pose *out)
+{
+    stance s;
+    fsa_vec3 g[FSA_WHEELS], prev[FSA_WHEELS], nrm[FSA_WHEELS];
+    double tol2 = tol_m * tol_m, m2 = 0.0;
+    fsa_status st;
+    int it, w, grad = 0;
+    if (t == NULL || v == NULL || out == NULL || !(tol_m > 0.0) || !isfinite(x_m) ||
+        !isfinite(y_m) || !isfinite(psi_rad)) {
+        return FSA_E_ARG;
+    }
+    stance_init(v, x_m, y_m, psi_rad, &s);
+    st = first_iterate(t, v, &s, guess, out); /* reads guess before out is written */
+    out->iterations = 0;
+    for (it = 1; st == FSA_OK && it <= FSA_POSE_MAX_ITER; ++it) {
+        double prev_m2;
+        st = ground_points(t, out, g, grad ? nrm : NULL);
+        if (st != FSA_OK) {
+            break;
+        }
+        for (w = 0; w < FSA_WHEELS; ++w) {
+            prev[w] = out->contact[w];
+        }
+        /* Plane through F, RL, RR: (RL - F) x (RR - F) points up. On
+         * failure out keeps the last iterate. */
+        st = place(v, &s, g[FSA_WHEEL_F],
+                   fsa_v3_cross(fsa_v3_sub(g[FSA_WHEEL_RL], g[FSA_WHEEL_F]),
+                                fsa_v3_sub(g[FSA_WHEEL_RR], g[FSA_WHEEL_F])),
+                   out);
+        if (st != FSA_OK) {
+            break;
+        }
+        out->iterations = it;
+        prev_m2 = m2;
+        m2 = max_move2(prev, out->contact);
+        if (m2 < tol2) {
+            return final_normals(t, grad ? nrm : NULL, out);
+        }
+        grad = next_is_last(m2, prev_m2, tol2);
+    }
+    return st != FSA_OK ? st : FSA_E_NO_CONVERGENCE;
+}
+
+void fsa_pose_extrapolate(const fsa_pose *const prev[], int n, fsa_pose *out)
+{
+    /* Weights of the polynomial through n equally spaced values, evaluated
+     * one step on (oldest first). */
+    static const double weights[3][3] = {{1.0, 0.0, 0.0}, {-1.0, 2.0, 0.0}, {1.0, -3.0, 3.0}};
+    fsa_vec3 p0 = fsa_v3(0.0, 0.0, 0.0), nz = p0;
+    int i;
+    if (prev == NULL || out == NULL || n < 1) {
+        return;
+    }
+    n = n > 3 ? 3 : n;
+    /* Only the contact plane is read from a guess: its front contact and
+     * normal e_z. */
+    for (i = 0; i < n; ++i) {
+        p0 = fsa_v3_add(p0, fsa_v3_scale(prev[i]->contact[FSA_WHEEL_F], weights[n - 1][i]));
+        nz = fsa_v3_add(nz, fsa_v3_scale(fsa_m3_col(&prev[i]->R, 2), weights[n - 1][i]));
+    }
+    out->contact[FSA_WHEEL_F] = p0;
+    out->R.m[0][2] = nz.x;
+    out->R.m[1][2] = nz.y;
+    out->R.m[2][2] = nz.z;
 }
 
 fsa_status fsa_pose_solve(const fsa_terrain *t, const fsa_vehicle *v, double x_m, double y_m,
                           double psi_rad, double tol_m, fsa_pose *out)
 {
-    fsa_pose next;
-    fsa_vec3 g[FSA_WHEELS];
-    fsa_status st;
-    double z0;
-    int it, w;
-    if (t == NULL || v == NULL || out == NULL || !(tol_m > 0.0)) {
-        return FSA_E_ARG;
-    }
-    st = fsa_terrain_height(t, x_m, y_m, &z0, NULL, NULL);
-    if (st != FSA_OK) {
-        return st;
-    }
-    st = fsa_pose_on_plane(v, fsa_v3(x_m, y_m, z0), fsa_v3(0.0, 0.0, 1.0), x_m, y_m, psi_rad, out);
-    for (it = 1; st == FSA_OK && it <= FSA_POSE_MAX_ITER; ++it) {
-        st = ground_points(t, out, g);
-        if (st != FSA_OK) {
-            break;
-        }
-        /* Plane through F, RL, RR: (RL - F) x (RR - F) points up. */
-        st = fsa_pose_on_plane(v, g[FSA_WHEEL_F],
-                               fsa_v3_cross(fsa_v3_sub(g[FSA_WHEEL_RL], g[FSA_WHEEL_F]),
-                                            fsa_v3_sub(g[FSA_WHEEL_RR], g[FSA_WHEEL_F])),
-                               x_m, y_m, psi_rad, &next);
-        if (st != FSA_OK) {
-            break;
-        }
-        next.iterations = it;
-        if (max_move(out, &next) < tol_m) {
-            *out = next;
-            for (w = 0; w < FSA_WHEELS && st == FSA_OK; ++w) {
-                st = fsa_terrain_normal(t, out->contact[w].x, out->contact[w].y, &out->normal[w]);
-            }
-            return st;
-        }
-        *out = next;
-    }
-    return st != FSA_OK ? st : FSA_E_NO_CONVERGENCE;
+    return fsa_pose_solve_from(t, v, x_m, y_m, psi_rad, tol_m, NULL, out);
 }

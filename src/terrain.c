@@ -9,9 +9,13 @@
 
 #ifdef FSA_CELL_INT16
 #define CELL_UNKNOWN INT16_MIN
-static double decode(const fsa_terrain *t, fsa_cell c)
+#define CELL_STEP_M FSA_CELL_QUANTUM_M /* metres per stored unit */
+static int known(fsa_cell c) { return c != CELL_UNKNOWN; }
+/* A stored value for a weighted sum; an unknown one is flagged. */
+static double stored(fsa_cell c, int *unknown)
 {
-    return c == CELL_UNKNOWN ? NAN : t->z_ref_m + (double)c * FSA_CELL_QUANTUM_M;
+    *unknown |= c == CELL_UNKNOWN;
+    return (double)c;
 }
 static fsa_cell encode(const fsa_terrain *t, double z)
 {
@@ -22,13 +26,27 @@ static fsa_cell encode(const fsa_terrain *t, double z)
 }
 #else
 #define CELL_UNKNOWN ((fsa_cell)NAN)
-static double decode(const fsa_terrain *t, fsa_cell c) { return t->z_ref_m + (double)c; }
+#define CELL_STEP_M 1.0
+static int known(fsa_cell c) { return !isnan(c); }
+/* A stored value for a weighted sum: an unknown one is NaN, and NaN
+ * carries through the sum (checked once there, not per cell). */
+static double stored(fsa_cell c, int *unknown)
+{
+    (void)unknown;
+    return (double)c;
+}
 static fsa_cell encode(const fsa_terrain *t, double z)
 {
     double d = z - t->z_ref_m;
     return (isfinite(d) && fabs(d) < 3e38) ? (fsa_cell)d : CELL_UNKNOWN;
 }
 #endif
+
+/* Height of a stored cell, m; NaN if unknown. */
+static double decode(const fsa_terrain *t, fsa_cell c)
+{
+    return known(c) ? t->z_ref_m + (double)c * CELL_STEP_M : NAN;
+}
 
 fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
                             int32_t nx, int32_t ny, double cell_m,
@@ -67,17 +85,17 @@ fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
     return FSA_OK;
 }
 
+/* Storage coordinate of logical index k (0 <= k < n) under offset o. */
+static int32_t wrap(int32_t k, int32_t o, int32_t n)
+{
+    int32_t s = k + o;
+    return s >= n ? s - n : s;
+}
+
 /* Storage index of logical (i, j); both already range-checked. */
 static int32_t storage_index(const fsa_terrain *t, int32_t i, int32_t j)
 {
-    int32_t si = i + t->ox, sj = j + t->oy;
-    if (si >= t->nx) {
-        si -= t->nx;
-    }
-    if (sj >= t->ny) {
-        sj -= t->ny;
-    }
-    return si + t->nx * sj;
+    return wrap(i, t->ox, t->nx) + t->nx * wrap(j, t->oy, t->ny);
 }
 
 fsa_status fsa_terrain_set(fsa_terrain *t, int32_t i, int32_t j, double z_m)
@@ -100,19 +118,21 @@ double fsa_terrain_sample(const fsa_terrain *t, int32_t i, int32_t j)
     return decode(t, t->cells[storage_index(t, i, j)]);
 }
 
-/* Catmull-Rom weights w[0..3] for samples at -1, 0, 1, 2 and their
- * derivatives dw with respect to the fraction f in [0, 1]. */
-static void catmull_rom(double f, double w[4], double dw[4])
+/* Catmull-Rom weights w[0..3] for samples at -1, 0, 1, 2 and, unless dw
+ * is NULL, their derivatives dw with respect to the fraction f in [0, 1]. */
+static inline void catmull_rom(double f, double w[4], double *dw)
 {
     double f2 = f * f, f3 = f2 * f;
     w[0] = 0.5 * (-f3 + 2.0 * f2 - f);
     w[1] = 0.5 * (3.0 * f3 - 5.0 * f2 + 2.0);
     w[2] = 0.5 * (-3.0 * f3 + 4.0 * f2 + f);
     w[3] = 0.5 * (f3 - f2);
-    dw[0] = 0.5 * (-3.0 * f2 + 4.0 * f - 1.0);
-    dw[1] = 0.5 * (9.0 * f2 - 10.0 * f);
-    dw[2] = 0.5 * (-9.0 * f2 + 8.0 * f + 1.0);
-    dw[3] = 0.5 * (3.0 * f2 - 2.0 * f);
+    if (dw != NULL) {
+        dw[0] = 0.5 * (-3.0 * f2 + 4.0 * f - 1.0);
+        dw[1] = 0.5 * (9.0 * f2 - 10.0 * f);
+        dw[2] = 0.5 * (-9.0 * f2 + 8.0 * f + 1.0);
+        dw[3] = 0.5 * (3.0 * f2 - 2.0 * f);
+    }
 }
 
 /* Split grid coordinate g into the stencil base i0 (so that i0-1..i0+2 is
@@ -123,8 +143,9 @@ static int locate(double g, int32_t n, int32_t *i0, double *f)
     if (!(g >= 1.0) || !(g <= (double)(n - 2))) {
         return 0;
     }
-    fl = floor(g);
-    *i0 = (int32_t)fl;
+    /* g >= 1: truncation is floor, without a libm call. */
+    *i0 = (int32_t)g;
+    fl = (double)*i0;
     *f = g - fl;
     if (*i0 == n - 2) { /* exactly on the last queryable sample */
         *i0 = n - 3;
@@ -133,52 +154,83 @@ static int locate(double g, int32_t n, int32_t *i0, double *f)
     return 1;
 }
 
+/* w . s, summed pairwise (two short dependency chains, not one long). */
+static inline double dot4(const double w[4], const double s[4])
+{
+    return (w[0] * s[0] + w[1] * s[1]) + (w[2] * s[2] + w[3] * s[3]);
+}
+
+/* The 4x4 stencil sums of one query, of stored values (the weights sum to
+ * 1, the derivative weights to 0, so z_ref and the cell step apply once):
+ * the separable Catmull-Rom sum h = sum_b wy_b sum_a wx_a s_ab and, with
+ * grad, its derivatives in grid units. The storage row is wrapped once per
+ * stencil row, the columns once per query. Returns 0 if a cell is unknown. */
+static int stencil(const fsa_terrain *t, int32_t i0, int32_t j0, double fx, double fy, int grad,
+                   double out[3])
+{
+    double wx[4], dwx[4], wy[4], dwy[4], r[4], rx[4];
+    int32_t col[4];
+    int a, b, unknown = 0;
+    catmull_rom(fx, wx, grad ? dwx : NULL);
+    catmull_rom(fy, wy, grad ? dwy : NULL);
+    for (a = 0; a < 4; ++a) {
+        col[a] = wrap(i0 - 1 + a, t->ox, t->nx);
+    }
+    for (b = 0; b < 4; ++b) {
+        const fsa_cell *row = t->cells + t->nx * wrap(j0 - 1 + b, t->oy, t->ny);
+        double s[4];
+        for (a = 0; a < 4; ++a) {
+            s[a] = stored(row[col[a]], &unknown);
+        }
+        r[b] = dot4(wx, s);
+        rx[b] = grad ? dot4(dwx, s) : 0.0;
+    }
+    out[0] = t->z_ref_m + dot4(wy, r) * CELL_STEP_M;
+    out[1] = grad ? dot4(wy, rx) * CELL_STEP_M : 0.0;
+    out[2] = grad ? dot4(dwy, r) * CELL_STEP_M : 0.0;
+    /* Every cell reaches out[0] (no Catmull-Rom weight is NaN). */
+    return !unknown && !isnan(out[0]);
+}
+
 fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
                               double *z, double *dzdx, double *dzdy)
 {
-    int32_t i0, j0, a, b;
-    double fx, fy, wx[4], dwx[4], wy[4], dwy[4];
-    double h = 0.0, hx = 0.0, hy = 0.0;
+    int32_t i0, j0;
+    double fx, fy, sum[3];
     if (t == NULL || !isfinite(x) || !isfinite(y)) {
         return FSA_E_ARG;
     }
     if (!locate((x - t->x0_m) / t->cell_m, t->nx, &i0, &fx) ||
-        !locate((y - t->y0_m) / t->cell_m, t->ny, &j0, &fy)) {
+        !locate((y - t->y0_m) / t->cell_m, t->ny, &j0, &fy) ||
+        !stencil(t, i0, j0, fx, fy, dzdx != NULL || dzdy != NULL, sum)) {
         return FSA_E_UNKNOWN_TERRAIN;
     }
-    catmull_rom(fx, wx, dwx);
-    catmull_rom(fy, wy, dwy);
-    for (b = 0; b < 4; ++b) {
-        for (a = 0; a < 4; ++a) {
-            double s = decode(t, t->cells[storage_index(t, i0 - 1 + a, j0 - 1 + b)]);
-            if (isnan(s)) {
-                return FSA_E_UNKNOWN_TERRAIN;
-            }
-            h += wx[a] * wy[b] * s;
-            hx += dwx[a] * wy[b] * s;
-            hy += wx[a] * dwy[b] * s;
-        }
-    }
     if (z != NULL) {
-        *z = h;
+        *z = sum[0];
     }
     if (dzdx != NULL) {
-        *dzdx = hx / t->cell_m;
+        *dzdx = sum[1] / t->cell_m;
     }
     if (dzdy != NULL) {
-        *dzdy = hy / t->cell_m;
+        *dzdy = sum[2] / t->cell_m;
     }
     return FSA_OK;
 }
 
-fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y, fsa_vec3 *n)
+fsa_status fsa_terrain_height_normal(const fsa_terrain *t, double x, double y, double *z,
+                                     fsa_vec3 *n)
 {
     double gx, gy;
-    fsa_status st = fsa_terrain_height(t, x, y, NULL, &gx, &gy);
+    fsa_status st = fsa_terrain_height(t, x, y, z, &gx, &gy);
     if (st == FSA_OK && n != NULL) {
         *n = fsa_v3_unit(fsa_v3(-gx, -gy, 1.0));
     }
     return st;
+}
+
+fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y, fsa_vec3 *n)
+{
+    return fsa_terrain_height_normal(t, x, y, NULL, n);
 }
 
 /* ---- Rolling: block stamps, recentering, tiles ------------------------ */
@@ -345,12 +397,29 @@ static uint64_t written_bits(const fsa_tile *tile, int32_t di, int32_t dj, int32
     return m;
 }
 
+/* Mask bits of the block's in-map cells that are unknown. */
+static uint64_t unknown_bits(const fsa_terrain *t, int32_t bi0, int32_t bj0, int32_t i_lo,
+                             int32_t i_hi, int32_t j_lo, int32_t j_hi)
+{
+    uint64_t m = 0;
+    int32_t i, j;
+    for (j = j_lo; j <= j_hi; ++j) {
+        for (i = i_lo; i <= i_hi; ++i) {
+            if (isnan(decode(t, t->cells[storage_index(t, i, j)]))) {
+                m |= (uint64_t)1 << ((i - bi0) + FSA_STAMP_BLOCK * (j - bj0));
+            }
+        }
+    }
+    return m;
+}
+
 static int32_t imax(int32_t a, int32_t b) { return a > b ? a : b; }
 static int32_t imin(int32_t a, int32_t b) { return a < b ? a : b; }
 
-/* Collect the tile's writes in the blocks' masks; a block whose in-map
- * cells have all been written since its mask last completed advances its
- * stamp to the oldest of those writes. */
+/* Collect the tile's writes in the blocks' masks; a block whose known
+ * in-map cells have all been written since its mask last completed
+ * advances its stamp to the oldest of those writes. Unknown cells do not
+ * hold a block back: no query can use them. */
 static void renew_stamps(fsa_terrain *t, const fsa_tile *tile, int32_t di, int32_t dj)
 {
     int32_t bx, by, B = FSA_STAMP_BLOCK;
@@ -363,8 +432,9 @@ static void renew_stamps(fsa_terrain *t, const fsa_tile *tile, int32_t di, int32
         for (bx = floor_div(t->gx0 + i0, B); bx <= floor_div(t->gx0 + i1, B); ++bx) {
             int32_t bi0 = bx * B - t->gx0, bj0 = by * B - t->gy0;
             fsa_terrain_block *b = block_slot(t, bx, by);
-            uint64_t in_map = range_bits(bi0, bj0, imax(bi0, 0), imin(bi0 + B - 1, t->nx - 1),
-                                         imax(bj0, 0), imin(bj0 + B - 1, t->ny - 1));
+            int32_t ci0 = imax(bi0, 0), ci1 = imin(bi0 + B - 1, t->nx - 1);
+            int32_t cj0 = imax(bj0, 0), cj1 = imin(bj0 + B - 1, t->ny - 1);
+            uint64_t in_map = range_bits(bi0, bj0, ci0, ci1, cj0, cj1);
             uint64_t w = written_bits(tile, di, dj, bi0, bj0, imax(bi0, i0), imin(bi0 + B - 1, i1),
                                       imax(bj0, j0), imin(bj0 + B - 1, j1));
             if (w == 0) {
@@ -372,7 +442,7 @@ static void renew_stamps(fsa_terrain *t, const fsa_tile *tile, int32_t di, int32
             }
             b->mask |= w;
             b->pending = tile->stamp_us < b->pending ? tile->stamp_us : b->pending;
-            if ((b->mask & in_map) == in_map) {
+            if (((b->mask | unknown_bits(t, bi0, bj0, ci0, ci1, cj0, cj1)) & in_map) == in_map) {
                 b->stamp = b->pending > b->stamp ? b->pending : b->stamp;
                 b->mask = 0;
                 b->pending = INT64_MAX;
@@ -413,7 +483,7 @@ fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *wri
 
 fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int64_t *stamp_us)
 {
-    int32_t i0, j0, bx, by;
+    int32_t i0, j0;
     double fx, fy;
     int64_t oldest = INT64_MAX;
     if (t == NULL || stamp_us == NULL || !isfinite(x_m) || !isfinite(y_m)) {
@@ -427,10 +497,18 @@ fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int6
         *stamp_us = t->stamp_us;
         return FSA_OK;
     }
-    for (by = floor_div(t->gy0 + j0 - 1, FSA_STAMP_BLOCK); by <= floor_div(t->gy0 + j0 + 2, FSA_STAMP_BLOCK); ++by) {
-        for (bx = floor_div(t->gx0 + i0 - 1, FSA_STAMP_BLOCK); bx <= floor_div(t->gx0 + i0 + 2, FSA_STAMP_BLOCK); ++bx) {
-            int64_t s = block_slot(t, bx, by)->stamp;
-            oldest = s < oldest ? s : oldest;
+    {
+        /* The stencil's lattice blocks; their slots are circular, so one
+         * modulo per axis and then a step with wrap (not one per block). */
+        int32_t bx0 = floor_div(t->gx0 + i0 - 1, FSA_STAMP_BLOCK), bx1 = floor_div(t->gx0 + i0 + 2, FSA_STAMP_BLOCK);
+        int32_t by0 = floor_div(t->gy0 + j0 - 1, FSA_STAMP_BLOCK), by1 = floor_div(t->gy0 + j0 + 2, FSA_STAMP_BLOCK);
+        int32_t sx0 = pos_mod(bx0, t->nbx), sy = pos_mod(by0, t->nby), bx, by;
+        for (by = by0; by <= by1; ++by, sy = sy + 1 == t->nby ? 0 : sy + 1) {
+            int32_t sx = sx0;
+            for (bx = bx0; bx <= bx1; ++bx, sx = sx + 1 == t->nbx ? 0 : sx + 1) {
+                int64_t s = t->blocks[sx + t->nbx * sy].stamp;
+                oldest = s < oldest ? s : oldest;
+            }
         }
     }
     *stamp_us = oldest;

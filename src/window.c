@@ -80,6 +80,8 @@ fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_
     tr->x0_m = st->x_m;
     tr->y0_m = st->y_m;
     tr->psi0_rad = st->psi_rad;
+    tr->cos0 = cos(st->psi_rad);
+    tr->sin0 = sin(st->psi_rad);
     tr->curvature = 0.0;
     tr->s0_m = 0.0;
     avail = horizon_m;
@@ -123,12 +125,12 @@ fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m,
     }
     *psi_rad = tr->psi0_rad + tr->curvature * d;
     if (fabs(tr->curvature * d) < 1e-9) {
-        *x_m = tr->x0_m + d * cos(tr->psi0_rad);
-        *y_m = tr->y0_m + d * sin(tr->psi0_rad);
+        *x_m = tr->x0_m + d * tr->cos0;
+        *y_m = tr->y0_m + d * tr->sin0;
     } else {
         /* Circular arc of radius 1/curvature. */
-        *x_m = tr->x0_m + (sin(*psi_rad) - sin(tr->psi0_rad)) / tr->curvature;
-        *y_m = tr->y0_m - (cos(*psi_rad) - cos(tr->psi0_rad)) / tr->curvature;
+        *x_m = tr->x0_m + (sin(*psi_rad) - tr->sin0) / tr->curvature;
+        *y_m = tr->y0_m - (cos(*psi_rad) - tr->cos0) / tr->curvature;
     }
     return FSA_OK;
 }

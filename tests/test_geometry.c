@@ -101,6 +101,39 @@ static void test_polygon_reduce_inner(void **state)
     }
 }
 
+/* A full polygon (FSA_POLY_MAX_VERTS vertices) may still be clipped when
+ * the clip does not add a vertex; one that would add one is refused and
+ * leaves it as it was. */
+static void test_polygon_clip_full(void **state)
+{
+    fsa_polygon p, q;
+    double lo, hi;
+    int k;
+    (void)state;
+    p.n = FSA_POLY_MAX_VERTS;
+    for (k = 0; k < p.n; ++k) { /* a regular polygon of radius 1 about (0, 10) */
+        double a = 2.0 * M_PI * k / p.n;
+        p.u[k] = cos(a);
+        p.x[k] = 10.0 + sin(a);
+        p.label[k] = FSA_LABEL_BOX;
+    }
+    q = p;
+    /* u <= 0.999 cuts one vertex: two crossings, one vertex more. */
+    assert_int_equal(fsa_polygon_clip(&q, &(fsa_halfplane){1, 0, -0.999, 3}, 1e-9), FSA_E_CAPACITY);
+    assert_int_equal(q.n, p.n);
+    assert_true(memcmp(&q, &p, sizeof p) == 0);
+    /* u <= 0.95 cuts the three vertices around u = 1 (cos 11.25 deg =
+     * 0.98): one vertex fewer. */
+    assert_int_equal(fsa_polygon_clip(&q, &(fsa_halfplane){1, 0, -0.95, 3}, 1e-9), FSA_OK);
+    assert_int_equal(q.n, FSA_POLY_MAX_VERTS - 1);
+    assert_true(fsa_polygon_u_range_at(&q, 10.0, 1e-9, &lo, &hi));
+    assert_close_abs(hi, 0.95, 1e-12);
+    assert_close_abs(lo, -1.0, 1e-12);
+    /* A half-plane every vertex satisfies already cuts nothing. */
+    assert_true(fsa_polygon_inside(&q, 1, 0, -0.95 - 1e-9));
+    assert_false(fsa_polygon_inside(&q, 1, 0, -0.5));
+}
+
 static void test_vehicle_validation(void **state)
 {
     fsa_vehicle v = fsa_vehicle_default(), b;
@@ -192,6 +225,44 @@ static void test_infeasible_row(void **state)
     assert_true(r.m.empty);
 }
 
+/* fsa_eval_point_total is fsa_eval_point's total, vertex for vertex, with
+ * the same DSM plane, on tilted and curved points. */
+static void test_eval_total_only(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    int i;
+    (void)state;
+    for (i = 0; i < 24; ++i) {
+        fsa_path_point pt = flat_point(&v);
+        fsa_point_result r;
+        fsa_polygon total;
+        int dsm_plane = 99;
+        double roll = 0.02 * (i % 7) - 0.06, pitch = 0.03 * (i % 5) - 0.06;
+        pt.pose.R = fsa_m3_from_euler_zyx(roll, pitch, 0.1 * i);
+        pt.pose.normal[0] = pt.pose.normal[1] = pt.pose.normal[2] = fsa_m3_col(&pt.pose.R, 2);
+        pt.t = fsa_m3_col(&pt.pose.R, 0);
+        pt.k = fsa_v3_scale(fsa_m3_col(&pt.pose.R, 1), 0.02 * i); /* turning, radius >= 2 m */
+        pt.w_s = fsa_v3(0.0, 0.0, 0.02 * i);
+        assert_int_equal(fsa_eval_point(&v, &pt, NULL, &r), FSA_OK);
+        assert_int_equal(fsa_eval_point_total(&v, &pt, NULL, &total, &dsm_plane), FSA_OK);
+        assert_int_equal(total.n, r.total.n);
+        assert_true(memcmp(total.u, r.total.u, (size_t)total.n * sizeof total.u[0]) == 0);
+        assert_true(memcmp(total.x, r.total.x, (size_t)total.n * sizeof total.x[0]) == 0);
+        assert_int_equal(dsm_plane, r.dsm_plane);
+    }
+    {
+        fsa_path_point pt = flat_point(&v);
+        fsa_polygon total;
+        assert_int_equal(fsa_eval_point_total(&v, &pt, NULL, NULL, NULL), FSA_E_ARG);
+        pt.status = FSA_E_UNKNOWN_TERRAIN;
+        assert_int_equal(fsa_eval_point_total(&v, &pt, NULL, &total, NULL), FSA_E_ARG);
+        pt = flat_point(&v);
+        pt.pose.normal[FSA_WHEEL_F] = fsa_v3(0, 1, 0); /* pitch degenerate */
+        assert_int_equal(fsa_eval_point_total(&v, &pt, NULL, &total, NULL), FSA_E_DEGENERATE);
+        assert_int_equal(total.n, 0);
+    }
+}
+
 static void test_eval_rejects_bad_input(void **state)
 {
     fsa_vehicle v = fsa_vehicle_default();
@@ -213,21 +284,28 @@ static void test_eval_rejects_bad_input(void **state)
 /* Pose on a tilted plane heightmap: contacts on the terrain, R orthonormal,
  * CG h above the contact plane, heading kept; unknown terrain reported. */
 static fsa_cell cells[60 * 60];
+
+/* A 6 m square tilted plane (slopes 0.3, -0.2) with a small ripple. */
+static void tilted_terrain(fsa_terrain *t)
+{
+    int32_t i, j;
+    assert_int_equal(fsa_terrain_init(t, cells, 60 * 60, 60, 60, 0.1, 0, 0), FSA_OK);
+    for (j = 0; j < 60; ++j) {
+        for (i = 0; i < 60; ++i) {
+            double x = i * 0.1, y = j * 0.1;
+            fsa_terrain_set(t, i, j, 0.3 * x - 0.2 * y + 0.05 * sin(2.0 * x) * cos(1.5 * y));
+        }
+    }
+}
 static void test_pose_solve(void **state)
 {
     fsa_vehicle v = fsa_vehicle_default();
     fsa_terrain t;
     fsa_pose p;
-    int32_t i, j, w;
+    int32_t w;
     double z;
     (void)state;
-    assert_int_equal(fsa_terrain_init(&t, cells, 60 * 60, 60, 60, 0.1, 0, 0), FSA_OK);
-    for (j = 0; j < 60; ++j) {
-        for (i = 0; i < 60; ++i) {
-            double x = i * 0.1, y = j * 0.1;
-            fsa_terrain_set(&t, i, j, 0.3 * x - 0.2 * y + 0.05 * sin(2.0 * x) * cos(1.5 * y));
-        }
-    }
+    tilted_terrain(&t);
     assert_int_equal(fsa_pose_solve(&t, &v, 3.0, 3.0, 0.7, 1e-10, &p), FSA_OK);
     assert_true(p.iterations >= 2 && p.iterations < FSA_POSE_MAX_ITER);
     for (w = 0; w < FSA_WHEELS; ++w) {
@@ -248,6 +326,49 @@ static void test_pose_solve(void **state)
     assert_int_equal(fsa_pose_solve(&t, &v, 3.0, 3.0, NAN, 1e-10, &p), FSA_E_ARG);
 }
 
+/* Warm starts: from the pose itself, from an extrapolated guess, and with
+ * the guess as the output, the solve lands on the same pose (to the
+ * tolerance) in fewer iterations than from level ground. */
+static void test_pose_warm_start(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    fsa_terrain t;
+    fsa_pose level, cold, warm, prev[3];
+    const fsa_pose *pp[3];
+    int32_t w, k;
+    (void)state;
+    tilted_terrain(&t);
+    assert_int_equal(fsa_pose_solve(&t, &v, 3.0, 3.0, 0.7, 1e-10, &level), FSA_OK);
+    assert_int_equal(fsa_pose_solve_from(&t, &v, 3.0, 3.0, 0.7, 1e-10, &level, &warm), FSA_OK);
+    assert_true(warm.iterations < level.iterations);
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        assert_close_abs(fsa_v3_norm(fsa_v3_sub(warm.contact[w], level.contact[w])), 0, 1e-9);
+        assert_close_abs(fsa_v3_norm(fsa_v3_sub(warm.normal[w], level.normal[w])), 0, 1e-8);
+    }
+    /* Three poses 0.1 m apart along the heading, extrapolated to a fourth. */
+    for (k = 0; k < 3; ++k) {
+        assert_int_equal(fsa_pose_solve(&t, &v, 3.0 + 0.1 * k * cos(0.7), 3.0 + 0.1 * k * sin(0.7),
+                                        0.7, 1e-10, &prev[k]), FSA_OK);
+        pp[k] = &prev[k];
+    }
+    assert_int_equal(fsa_pose_solve(&t, &v, 3.0 + 0.3 * cos(0.7), 3.0 + 0.3 * sin(0.7), 0.7, 1e-10,
+                                    &cold), FSA_OK);
+    warm = prev[0]; /* only the contact plane is written */
+    fsa_pose_extrapolate(pp, 3, &warm);
+    assert_int_equal(fsa_pose_solve_from(&t, &v, 3.0 + 0.3 * cos(0.7), 3.0 + 0.3 * sin(0.7), 0.7,
+                                         1e-10, &warm, &warm), FSA_OK);
+    assert_true(warm.iterations < cold.iterations);
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        assert_close_abs(fsa_v3_norm(fsa_v3_sub(warm.contact[w], cold.contact[w])), 0, 1e-9);
+    }
+    /* A useless guess (a vertical plane) is ignored: the level start. */
+    warm.R.m[0][2] = 1.0;
+    warm.R.m[1][2] = warm.R.m[2][2] = 0.0;
+    assert_int_equal(fsa_pose_solve_from(&t, &v, 3.0, 3.0, 0.7, 1e-10, &warm, &warm), FSA_OK);
+    assert_int_equal(warm.iterations, level.iterations);
+    assert_close_abs(fsa_v3_norm(fsa_v3_sub(warm.c, level.c)), 0, 1e-12);
+}
+
 /* Too steep to stand: the contact plane is near vertical. */
 static void test_pose_vertical(void **state)
 {
@@ -264,11 +385,14 @@ int main(void)
         cmocka_unit_test(test_polygon_parallel_duplicate_redundant),
         cmocka_unit_test(test_polygon_degenerate_segment),
         cmocka_unit_test(test_polygon_reduce_inner),
+        cmocka_unit_test(test_polygon_clip_full),
         cmocka_unit_test(test_vehicle_validation),
         cmocka_unit_test(test_degenerate_planes),
         cmocka_unit_test(test_infeasible_row),
+        cmocka_unit_test(test_eval_total_only),
         cmocka_unit_test(test_eval_rejects_bad_input),
         cmocka_unit_test(test_pose_solve),
+        cmocka_unit_test(test_pose_warm_start),
         cmocka_unit_test(test_pose_vertical),
     };
     return cmocka_run_group_tests_name("geometry", tests, NULL, NULL);

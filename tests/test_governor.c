@@ -340,6 +340,13 @@ static void test_config_rejected(void **state)
 {
     fsa_governor_config c = fsa_governor_config_default();
     (void)state;
+    /* The default is valid in any build, and its map holds its horizon. */
+    assert_int_equal(fsa_governor_config_check(&c), FSA_OK);
+    assert_true(c.max_points <= FSA_WINDOW_MAX_POINTS && c.map_nx <= FSA_GOV_MAP_DIM);
+    assert_close_abs(c.cell_m, 0.25, 0.0);
+    if (c.map_nx == 256) {
+        assert_true(0.5 * c.map_nx * c.cell_m > c.horizon_m);
+    }
     c.map_nx = FSA_GOV_MAP_DIM + 1;
     assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_CAPACITY);
     c = fsa_governor_config_default();

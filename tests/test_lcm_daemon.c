@@ -23,6 +23,7 @@
 
 static char build[512], cfg_path[1024], url[128];
 static lcm_t *lcm;
+static fsa_lcm_governor_status_t_subscription_t *status_sub;
 static pid_t daemon_pid;
 
 /* Latest status and a log of (cap, pose_utime, utime). */
@@ -159,7 +160,7 @@ static int setup(void **state)
     lcm = lcm_create(url);
     assert_non_null(lcm);
     memset(&status_seen, 0, sizeof status_seen);
-    fsa_lcm_governor_status_t_subscribe(lcm, "FSA_STATUS", on_status, NULL);
+    status_sub = fsa_lcm_governor_status_t_subscribe(lcm, "FSA_STATUS", on_status, NULL);
     return 0;
 }
 
@@ -167,6 +168,7 @@ static int teardown(void **state)
 {
     char tmp[300];
     (void)state;
+    fsa_lcm_governor_status_t_unsubscribe(lcm, status_sub);
     lcm_destroy(lcm);
     snprintf(tmp, sizeof tmp, "/tmp/fsa-test-governor-%d.ini", (int)getpid());
     unlink(tmp);

@@ -32,11 +32,20 @@ static void test_quadratic_exact(void **state)
     fill(&t, quad);
     for (x = -4.7; x < 4.5; x += 0.37) {
         for (y = -4.6; y < 4.5; y += 0.41) {
-            double z, gx, gy;
+            double z, gx, gy, z_only, z_n;
+            fsa_vec3 n, n_only;
             assert_int_equal(fsa_terrain_height(&t, x, y, &z, &gx, &gy), FSA_OK);
             assert_close_abs(z, quad(x, y), 2e-5); /* float cells */
             assert_close_abs(gx, 0.6 * x - 0.2 * y + 0.5, 1e-4);
             assert_close_abs(gy, -0.2 * x + 0.2 * y - 1.0, 1e-4);
+            /* Without gradient outputs (no derivative sums), and the height
+             * with the normal: the same numbers. */
+            assert_int_equal(fsa_terrain_height(&t, x, y, &z_only, NULL, NULL), FSA_OK);
+            assert_true(z_only == z);
+            assert_int_equal(fsa_terrain_height_normal(&t, x, y, &z_n, &n), FSA_OK);
+            assert_int_equal(fsa_terrain_normal(&t, x, y, &n_only), FSA_OK);
+            assert_true(z_n == z && n.x == n_only.x && n.y == n_only.y && n.z == n_only.z);
+            assert_close_abs(n.x * n.z + gx * n.z * n.z, 0.0, 1e-12); /* n ~ (-gx, -gy, 1) */
         }
     }
 }

@@ -13,7 +13,7 @@
  *
  * Built a second time as fsa-bench-small (-DFSA_BENCH_SMALL with the small
  * configuration -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128
- * -DFSA_CELL_INT16, no GLPK): it prints that configuration's sizes and
+ * -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10, no GLPK): it prints that configuration's sizes and
  * governor timings; fsa-bench runs it from its own directory.
  *
  * Every figure is the median over repeated runs (CLOCK_MONOTONIC); results
@@ -912,29 +912,15 @@ static int build_planes(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plan
     return 0;
 }
 
-/* The total FSA from the public pieces only (plane half-planes clipping one
- * polygon), without the per-plane polygons fsa_eval_point also builds: what
- * a total-only entry point would cost. Same clip order as fsa.c. */
-static fsa_margins total_only(const fsa_vehicle *v, const fsa_path_point *pt, double box)
+/* The total FSA alone, as the governor computes it: fsa_eval_point_total
+ * (no per-plane polygons or margins). */
+static fsa_margins total_only(const fsa_vehicle *v, const fsa_path_point *pt, const fsa_options *opt)
 {
     fsa_polygon poly;
-    fsa_halfplane hp[FSA_PLANE_MAX_HP];
-    int p, i;
-    (void)fsa_polygon_box(&poly, -box, box, 0.0, v->v_max_mps * v->v_max_mps);
-    for (p = 0; p < FSA_PLANES && poly.n > 0; ++p) {
-        fsa_plane_problem pp;
-        int n = 0, inf = 0;
-        if (fsa_plane_build(v, pt, (fsa_plane_id)p, &pp) != FSA_OK ||
-            fsa_plane_halfplanes(&pp, p, hp, &n, &inf) != FSA_OK || inf) {
-            poly.n = 0;
-        }
-        for (i = 0; i < n && poly.n > 0; ++i) {
-            if (fsa_polygon_clip(&poly, &hp[i], 1e-9) != FSA_OK) {
-                poly.n = 0;
-            }
-        }
+    if (fsa_eval_point_total(v, pt, opt, &poly, NULL) != FSA_OK) {
+        poly.n = 0;
     }
-    return fsa_margins_of(&poly, box, 1);
+    return fsa_margins_of(&poly, opt->sdd_box_mps2, 1);
 }
 
 static double rel_dev(double a, double b)
@@ -1025,7 +1011,7 @@ static int bench_points(int reps, point_figs *f)
     for (r = 0; r < reps; ++r) {
         double t0 = now_ns(), acc = 0.0;
         for (i = 0; i < n; ++i) {
-            fsa_margins m = total_only(&v, &pts[i], box);
+            fsa_margins m = total_only(&v, &pts[i], &opt);
             acc += m.dsm_mps + m.ssm_mps2;
             dsm[i] = m.dsm_mps;
             ssm[i] = m.ssm_mps2;
@@ -1263,6 +1249,9 @@ int main(int argc, char **argv)
         double fsa = pf.fsa_ns.med;
         double ratio = pf.lp_ns[LP_TOTAL].med / fsa, ratio_reuse = pf.lp_ns[LP_REUSE].med / fsa;
         double ratio_full = pf.lp_ns[LP_FULL].med / fsa;
+        /* Like for like: the 3 total LPs against the total alone. */
+        double ratio_total = pf.lp_ns[LP_TOTAL].med / pf.total_only_ns.med;
+        int like_ok = ratio_total >= 50.0 && ratio_full >= 50.0;
         int agree = pf.lp_errors == 0 && pf.dev_dsm <= 1e-6 && pf.dev_ssm <= 1e-6 &&
                     pf.dev_plane_dsm <= 1e-6 && pf.dev_plane_ssm <= 1e-6;
         int w256 = -1, k;
@@ -1289,6 +1278,7 @@ int main(int argc, char **argv)
                    ratio_reuse);
             printf("\"lp_full_per_point_ns\": %.6g, \"lp_full_ratio\": %.6g, \"lp_full_lps_per_point\": 12, ",
                    pf.lp_ns[LP_FULL].med, ratio_full);
+            printf("\"lp_total_only_ratio\": %.6g, ", ratio_total);
             printf("\"lp_max_rel_dev\": {\"dsm\": %.3g, \"ssm\": %.3g, \"plane_dsm\": %.3g, "
                    "\"plane_ssm\": %.3g}, \"lp_errors\": %d, \"lp_agree\": %s, ",
                    pf.dev_dsm, pf.dev_ssm, pf.dev_plane_dsm, pf.dev_plane_ssm, pf.lp_errors,
@@ -1300,9 +1290,10 @@ int main(int argc, char **argv)
                    cell, step);
             print_sizes_json();
             printf(", \"small\": %s", small_ok ? small_out : "null");
-            printf(", \"targets\": {\"window_256_le_200us\": %s, \"lp_ratio_ge_50\": %s}}\n",
+            printf(", \"targets\": {\"window_256_le_200us\": %s, \"lp_ratio_ge_50\": %s, "
+                   "\"lp_like_for_like_ge_50\": %s}}\n",
                    w256 >= 0 && wf[w256].us.med <= 200.0 ? "true" : "false",
-                   ratio >= 50.0 ? "true" : "false");
+                   ratio >= 50.0 ? "true" : "false", like_ok ? "true" : "false");
             return 0;
         }
         printf("fsa-bench %s   machine: nproc=%ld, cpu=%s, gcc %s\n", FSA_VERSION_STRING, n_cpus(),
@@ -1318,7 +1309,7 @@ int main(int argc, char **argv)
         printf("  %-24s %10s %10s %10s\n", "figure", "median_ns", "min_ns", "p90_ns");
         printf("  %-24s %10.0f %10.0f %10.0f   fsa_eval_point (3 planes + total)\n", "per_point_ns",
                fsa, pf.fsa_ns.min, pf.fsa_ns.p90);
-        printf("  %-24s %10.0f %10.0f %10.0f   total FSA only, from public pieces (dev %.1g)\n",
+        printf("  %-24s %10.0f %10.0f %10.0f   fsa_eval_point_total + its margins (dev %.1g)\n",
                "per_point_total_only_ns", pf.total_only_ns.med, pf.total_only_ns.min,
                pf.total_only_ns.p90, pf.dev_total_only);
         printf("  %-24s %10.0f %10.0f %10.0f   GLPK, 3 LPs, problem re-created per point\n",
@@ -1336,8 +1327,11 @@ int main(int argc, char **argv)
                "      SSM %.2g; %d LP errors: %s\n",
                pf.dev_dsm, pf.dev_ssm, pf.dev_plane_dsm, pf.dev_plane_ssm, pf.lp_errors,
                agree ? "AGREE (<= 1e-6)" : "DISAGREE");
-        printf("  lp_ratio = %.1f   (reused problem %.1f; 12-LP like-for-like %.1f)   target >= 50: %s\n\n",
+        printf("  lp_ratio = %.1f   (reused problem %.1f; 12-LP like-for-like %.1f)   target >= 50: %s\n",
                ratio, ratio_reuse, ratio_full, ratio >= 50.0 ? "PASS" : "FAIL");
+        printf("  like for like: 3 LPs / fsa_eval_point_total %.1f, 12 LPs / fsa_eval_point %.1f"
+               "   target >= 50: %s\n\n",
+               ratio_total, ratio_full, like_ok ? "PASS" : "FAIL");
         printf("governor update, fsa_governor_update (pose -> window -> FSA -> cap)\n");
         print_window_text(wf, nwf, step, cell, map_dim);
         print_default_text(&wdef);

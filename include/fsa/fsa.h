@@ -15,8 +15,13 @@
  * its FSA, and so the total, empty with status FSA_E_DEGENERATE: the core
  * never vouches for motion it cannot analyse.
  *
- * Cost: about 30 clips of <= 32-vertex polygons; sizeof(fsa_point_result)
- * is a few KiB (printed by fsa-bench); stack < 4 KiB.
+ * Cost of fsa_eval_point: 3 plane reductions and about 28 clips of small
+ * polygons (16 for the per-plane FSAs, 12 more for the total: the total
+ * starts from the pitch plane's); sizeof(fsa_point_result) is a few KiB
+ * (printed by fsa-bench); stack about 1.2 KiB (make cross prints the
+ * figures). fsa_eval_point_total, for callers that need only the total
+ * (the governor): the same 16 half-planes, most of them rejected by a
+ * vertex test without a clip, and a polygon instead of the whole result.
  */
 #ifndef FSA_FSA_H
 #define FSA_FSA_H
@@ -74,6 +79,26 @@ fsa_options fsa_options_default(void);
  */
 fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt,
                           const fsa_options *opt, fsa_point_result *out);
+
+/**
+ * The total FSA of one path point alone, without per-plane polygons,
+ * half-planes or margins: the box 0 <= sd^2 <= v_max^2, |sdd| <= sdd_box
+ * (opt NULL: the default) clipped plane by plane by the same half-planes,
+ * in the same order, as fsa_eval_point's total (their polygons agree).
+ * total: (u, x) = (sdd m/s^2, sd^2 m^2/s^2), n = 0 if empty; DSM =
+ * sqrt(max x). *dsm_plane (may be NULL): the plane active at the highest
+ * vertex, or FSA_LIMIT_NONE (as fsa_point_result.dsm_plane).
+ * @return FSA_OK (the FSA may be empty); FSA_E_DEGENERATE or
+ *         FSA_E_CAPACITY from the first plane that fails before the FSA is
+ *         known to be empty (total emptied: never vouch for such a point);
+ *         FSA_E_ARG for null, invalid vehicle or a point without valid
+ *         geometry.
+ * Cost: 3 plane reductions and at most 16 clips (about 6 that cut
+ * anything), roughly 60 % of fsa_eval_point; stack about 1.1 KiB and no
+ * fsa_point_result.
+ */
+fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
+                                const fsa_options *opt, fsa_polygon *total, int *dsm_plane);
 
 /**
  * Margins of a polygon (the rules above). sdd_box bounds the box edges so

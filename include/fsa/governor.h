@@ -80,12 +80,12 @@ typedef struct fsa_governor_config {
     fsa_options options;
     double step_m;            /**< window spacing (horizontal), m; default 0.25 */
     double horizon_m;         /**< look-ahead, m; default 30 */
-    int32_t max_points;       /**< <= FSA_WINDOW_MAX_POINTS; default 256 */
+    int32_t max_points;       /**< <= FSA_WINDOW_MAX_POINTS; default 256 (fewer if the build's bound is) */
     double x_end_m2ps2;       /**< sd^2 allowed at the horizon; default 0 */
     int64_t pose_max_age_us;  /**< default 200 000 */
     int64_t terrain_max_age_us; /**< default 2 000 000 */
-    int32_t map_nx, map_ny;   /**< <= FSA_GOV_MAP_DIM; default 256 x 256 */
-    double cell_m;            /**< map resolution, m; default 0.2 */
+    int32_t map_nx, map_ny;   /**< <= FSA_GOV_MAP_DIM; default 256 x 256 (fewer if the build's bound is) */
+    double cell_m;            /**< map resolution, m; default 0.25 */
 } fsa_governor_config;
 
 /** What the governor keeps per window point. */
@@ -122,7 +122,16 @@ typedef struct fsa_governor {
     fsa_interval K[FSA_WINDOW_MAX_POINTS]; /**< controllable sets, sd^2 */
 } fsa_governor;
 
-/** Defaults (above) with the MODEL.md default vehicle. */
+/**
+ * Defaults (above) with the MODEL.md default vehicle, valid in any build:
+ * max_points is clamped to FSA_WINDOW_MAX_POINTS and the map side to
+ * FSA_GOV_MAP_DIM. The default map, 256 cells of 0.25 m, spans 64 m, i.e.
+ * +-32 m around the vehicle, so the default 30 m horizon fits in it. A
+ * build with a smaller map (the small configuration, 128 cells: +-16 m)
+ * keeps the 30 m horizon: the window then ends where the known terrain
+ * does (FSA_REASON_UNKNOWN_TERRAIN, conservative) unless the caller sets
+ * a shorter horizon or a coarser cell.
+ */
 fsa_governor_config fsa_governor_config_default(void);
 
 /** Check a configuration without touching a governor: FSA_OK, FSA_E_ARG,

@@ -9,7 +9,8 @@
  * 2. fsa_path_sample: points every step_m of *horizontal* arc length (the
  *    spline's, integrated by 5-point Gauss-Legendre per span), heading =
  *    the spline's horizontal tangent.
- * 3. fsa_path_solve_poses: the three-contact pose at every point.
+ * 3. fsa_path_solve_poses: the three-contact pose at every point (warm
+ *    started from its predecessor).
  * 4. fsa_path_differentiate: s = 3-D arc length of the CG polyline; then,
  *    with three-point finite differences on the non-uniform s grid (central
  *    inside, one-sided second order at the ends; O(ds^2) error for smooth
@@ -72,8 +73,10 @@ fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
 fsa_status fsa_path_sample(const fsa_spline *sp, double step_m,
                            fsa_path_point *pts, int capacity, int *n_out);
 
-/** Solve the pose of every point (status per point). Returns FSA_OK even if
- *  some points fail; *n_ok counts the successes (may be NULL). */
+/** Solve the pose of every point (status per point) to 1e-10 m, each
+ *  started from the previous point's pose when that one succeeded
+ *  (fsa_pose_solve_from). Returns FSA_OK even if some points fail; *n_ok
+ *  counts the successes (may be NULL). */
 fsa_status fsa_path_solve_poses(const fsa_terrain *t, const fsa_vehicle *v,
                                 fsa_path_point *pts, int n, int *n_ok);
 

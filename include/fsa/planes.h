@@ -82,6 +82,21 @@ fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label,
                                 fsa_halfplane *hp, int *n_hp, int *infeasible);
 
 /**
+ * Clip p by the half-planes of one planar problem, in the order
+ * fsa_plane_halfplanes gives them, without storing them: the route of a
+ * total-only FSA (fsa_eval_point_total). eps: on-line tolerance of the
+ * clips (fsa_polygon_clip). A degenerate or infeasible plane (a violated
+ * row with (a, b) = 0) empties p.
+ * @return FSA_OK; FSA_E_DEGENERATE (rank-deficient E, p emptied);
+ *         FSA_E_CAPACITY (a clip would exceed FSA_POLY_MAX_VERTS, p
+ *         emptied); FSA_E_ARG for null input.
+ * Cost: as fsa_plane_halfplanes plus one clip per half-plane that cuts
+ * anything (the others are rejected by fsa_polygon_inside before they are
+ * normalised); stack about 0.8 KiB (no half-plane array).
+ */
+fsa_status fsa_plane_clip(const fsa_plane_problem *pp, int label, double eps, fsa_polygon *p);
+
+/**
  * Direct feasibility test of one point (sdd, x = sd^2) of a planar problem,
  * with tolerance tol_n (newton) on the friction rows: solves for the
  * one-parameter family of forces and intersects the lambda intervals.

@@ -11,7 +11,7 @@
  * segment or a single point (still non-empty) or with no vertex (empty).
  * Every edge carries the label of the half-plane that made it, so a caller
  * can tell which constraint is active at a vertex.
- * Stack: < 2 KiB per call.
+ * Stack: a few hundred bytes per call.
  */
 #ifndef FSA_POLYGON_H
 #define FSA_POLYGON_H
@@ -43,9 +43,21 @@ fsa_status fsa_halfplane_make(double a, double b, double c, int label,
 fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
                            double x_min, double x_max);
 
-/** Clip p in place by one half-plane; eps is the on-line tolerance in the
- *  half-plane's (normalised) units. */
+/**
+ * Clip convex p in place by one half-plane; eps is the on-line tolerance in
+ * the half-plane's (normalised) units. Nothing is written when no vertex
+ * lies outside; otherwise only the vertices that move are.
+ * @return FSA_OK; FSA_E_CAPACITY (p unchanged) only if the result would
+ *         exceed FSA_POLY_MAX_VERTS, i.e. a full polygon losing one vertex
+ *         and gaining two; FSA_E_ARG for null input or a bad vertex count.
+ * Cost: O(n); stack about 100 bytes.
+ */
 fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps);
+
+/** 1 if every vertex of p satisfies a*u + b*x + c <= 0 (any scale of
+ *  (a, b, c); vacuously for an empty p): a clip by it would cut nothing,
+ *  tested without normalising it. */
+int fsa_polygon_inside(const fsa_polygon *p, double a, double b, double c);
 
 /** Largest x over the polygon; returns 0 for an empty one (*found = 0). */
 double fsa_polygon_max_x(const fsa_polygon *p, int *found, int *vertex);

@@ -8,8 +8,12 @@
  * fit the plane through the three contacts, rebuild R from that plane and
  * psi (e_x = heading projected on the plane), put c at h above the plane,
  * repeat until no contact moves more than tol_m. Bounded by
- * FSA_POSE_MAX_ITER; non-convergence is reported, not hidden.
- * Cost: 3 terrain queries per iteration; stack < 1 KiB.
+ * FSA_POSE_MAX_ITER; non-convergence is reported, not hidden. The contact
+ * normals are the terrain's at the points of the last height query, within
+ * tol_m of the final contacts (that query computes them when the solve
+ * expects it to be the last; otherwise three normal queries follow).
+ * Cost: 3 height queries per iteration (with gradients only in the one
+ * expected to be the last); stack < 1 KiB.
  */
 #ifndef FSA_POSE_H
 #define FSA_POSE_H
@@ -36,6 +40,32 @@ typedef struct fsa_pose {
 fsa_status fsa_pose_solve(const fsa_terrain *t, const fsa_vehicle *v,
                           double x_m, double y_m, double psi_rad, double tol_m,
                           fsa_pose *out);
+
+/**
+ * fsa_pose_solve started from a guess: the first iterate is the vehicle
+ * standing on guess's contact plane (through its front contact, normal its
+ * e_z) at the new ground track, instead of level ground. On a path the
+ * previous point's pose is a good guess (a step of 0.05-0.25 m apart), so
+ * the fixed point needs fewer iterations and no height query under the CG.
+ * guess may be NULL (fsa_pose_solve) or out itself; a guess whose plane is
+ * not finite or too steep (the vertical case) is ignored. Returns and
+ * errors as fsa_pose_solve. Stack < 1 KiB.
+ */
+fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, double x_m,
+                               double y_m, double psi_rad, double tol_m, const fsa_pose *guess,
+                               fsa_pose *out);
+
+/**
+ * A guess for the next pose along a path of equal steps from the n (1..3)
+ * poses before it, prev[0] the oldest: their contact planes extrapolated
+ * by the polynomial through them (constant, linear, quadratic), written
+ * into out's contact plane (front contact and e_z, all that
+ * fsa_pose_solve_from reads of a guess; the rest of out is left as it
+ * was). The error falls as step^n along a smooth path, so each pose before
+ * saves about one fixed-point iteration. out may be the pose about to be
+ * solved (pass it as both guess and out), not one of prev.
+ */
+void fsa_pose_extrapolate(const fsa_pose *const prev[], int n, fsa_pose *out);
 
 /**
  * The pose of a vehicle standing on the plane through point p0 with upward

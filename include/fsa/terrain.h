@@ -19,7 +19,8 @@
  * FSA_E_UNKNOWN_TERRAIN: terrain is never invented. Heights are therefore
  * queryable from 1 to (n-2) cells in from the edges.
  *
- * Cost: one query reads 16 cells, O(1), about 200 bytes of stack.
+ * Cost: one query reads 16 cells, O(1), about 320 bytes of stack; a query
+ * without gradient outputs skips the derivative sums.
  */
 #ifndef FSA_TERRAIN_H
 #define FSA_TERRAIN_H
@@ -104,15 +105,21 @@ fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
 fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y,
                               fsa_vec3 *n);
 
+/** Height (z may be NULL) and upward unit normal at (x, y) from one query
+ *  (the normal of fsa_terrain_normal). Errors as fsa_terrain_height. */
+fsa_status fsa_terrain_height_normal(const fsa_terrain *t, double x, double y, double *z,
+                                     fsa_vec3 *n);
+
 /**
  * Track terrain age per block of FSA_STAMP_BLOCK x FSA_STAMP_BLOCK cells,
  * aligned to the world lattice (cell centres at multiples of cell_m), in
  * caller storage of at least (ceil(nx/B)+1) * (ceil(ny/B)+1) blocks
  * (FSA_TERRAIN_STAMP_SLOTS). A block's stamp never exceeds the time of the
  * last write of any of its known cells: writes (by any number of tiles)
- * are collected in a per-cell mask, and once every in-map cell of the
- * block has been written, the stamp advances to the oldest of those
- * writes. All blocks start at FSA_STAMP_NEVER.
+ * are collected in a per-cell mask, and once every known in-map cell of
+ * the block has been written, the stamp advances to the oldest of those
+ * writes (unknown cells cannot be read, so they do not hold it back). All
+ * blocks start at FSA_STAMP_NEVER.
  * @return FSA_E_CAPACITY if the buffer is too small.
  */
 fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, fsa_terrain_block *blocks, int32_t capacity);

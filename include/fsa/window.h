@@ -41,6 +41,7 @@ typedef struct fsa_track {
     const fsa_spline *plan; /**< NULL: follow the arc */
     double s0_m;            /**< plan: arc length of the start point */
     double x0_m, y0_m, psi0_rad, curvature; /**< arc: start and curvature, 1/m */
+    double cos0, sin0;      /**< arc: cos and sin of psi0_rad (once, not per point) */
     double step_m;          /**< horizontal spacing, m */
     int n;                  /**< points in the window */
 } fsa_track;
