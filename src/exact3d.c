@@ -1,0 +1,499 @@
+/* The exact 3-D FSA (see fsa/exact3d.h): the problem in the body frame,
+ * the LP of its contact forces (friction pyramids by their edge rays), and
+ * its projection onto (sdd, sd^2) by iterative projection (Bretl & Lall
+ * 2008, section IV: inner and outer polygons, refine the edge with the
+ * largest gap). */
+#include "fsa/exact3d.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#define PI 3.14159265358979323846
+#define MIN_L 1e-6          /* |l_i| below this: the normal lies along body x */
+#define PARALLEL 1e-12      /* cross product of unit normals counted as zero */
+#define BOX_EPS 1e-9        /* a vertex this close to a box side is on it (relative) */
+
+enum { U = 0, X = 1, LAMBDA0 = 2, ROWS = 6 };
+
+fsa_x3_options fsa_x3_options_default(void)
+{
+    fsa_x3_options o;
+    o.sides = 8;
+    o.pyramid = FSA_X3_INSCRIBED;
+    o.gyroscopic = 0;
+    o.sdd_box_mps2 = FSA_SDD_BOX_DEFAULT;
+    o.tol = 1e-6;
+    o.max_lp = 4 + 2 * FSA_X3_MAX_VERTS;
+    return o;
+}
+
+static int finite3(fsa_vec3 p) { return isfinite(p.x) && isfinite(p.y) && isfinite(p.z); }
+
+/* ---- The problem in the body frame ------------------------------------ */
+
+fsa_status fsa_x3_build(const fsa_vehicle *v, const fsa_path_point *pt, int n_contacts,
+                        const fsa_vec3 *contact_w, const fsa_vec3 *normal_w, fsa_x3_problem *out)
+{
+    const fsa_mat3 *R;
+    int i;
+    if (v == NULL || pt == NULL || contact_w == NULL || normal_w == NULL || out == NULL ||
+        fsa_vehicle_validate(v) != FSA_OK || pt->status != FSA_OK || n_contacts < 1 ||
+        n_contacts > FSA_X3_MAX_CONTACTS) {
+        return FSA_E_ARG;
+    }
+    R = &pt->pose.R;
+    out->mass_kg = v->mass_kg;
+    out->inertia_kgm2 = fsa_v3(v->ixx_kgm2, v->iyy_kgm2, v->izz_kgm2);
+    out->mu_x = v->mu_x;
+    out->mu_y = v->mu_y;
+    out->v_max_mps = v->v_max_mps;
+    out->t = fsa_m3_tmul_v(R, pt->t);
+    out->k = fsa_m3_tmul_v(R, pt->k);
+    out->g = fsa_m3_tmul_v(R, fsa_v3(0.0, 0.0, -FSA_G0));
+    out->w_s = pt->w_s;
+    out->w_ss = pt->w_ss;
+    out->n_contacts = n_contacts;
+    for (i = 0; i < n_contacts; ++i) {
+        out->contact[i].r = fsa_m3_tmul_v(R, fsa_v3_sub(contact_w[i], pt->pose.c));
+        out->contact[i].n = fsa_m3_tmul_v(R, normal_w[i]);
+        if (!finite3(out->contact[i].r) || !finite3(out->contact[i].n)) {
+            return FSA_E_ARG;
+        }
+    }
+    return finite3(out->t) && finite3(out->k) && finite3(out->w_s) && finite3(out->w_ss)
+               ? FSA_OK
+               : FSA_E_ARG;
+}
+
+fsa_status fsa_x3_build_tricycle(const fsa_vehicle *v, const fsa_path_point *pt,
+                                 fsa_x3_problem *out)
+{
+    if (pt == NULL) {
+        return FSA_E_ARG;
+    }
+    return fsa_x3_build(v, pt, FSA_WHEELS, pt->pose.contact, pt->pose.normal, out);
+}
+
+fsa_status fsa_x3_wheels4(const fsa_vehicle *v, const fsa_pose *pose, const fsa_terrain *terrain,
+                          fsa_vec3 contact_w[FSA_X3_WHEELS4], fsa_vec3 normal_w[FSA_X3_WHEELS4])
+{
+    int w;
+    if (v == NULL || pose == NULL || contact_w == NULL || normal_w == NULL) {
+        return FSA_E_ARG;
+    }
+    for (w = 0; w < FSA_X3_WHEELS4; ++w) {
+        double a = v->cg_behind_front_m, b = v->wheelbase_m - a, half_t = 0.5 * v->track_m;
+        fsa_vec3 body = fsa_v3(w < FSA_X3_RL ? a : -b, (w % 2) == 0 ? half_t : -half_t,
+                               -v->cg_height_m);
+        contact_w[w] = fsa_v3_add(pose->c, fsa_m3_mul_v(&pose->R, body));
+        normal_w[w] = fsa_m3_col(&pose->R, 2);
+        if (terrain != NULL) {
+            fsa_status st = fsa_terrain_height(terrain, contact_w[w].x, contact_w[w].y,
+                                               &contact_w[w].z, NULL, NULL);
+            if (st == FSA_OK) {
+                st = fsa_terrain_normal(terrain, contact_w[w].x, contact_w[w].y, &normal_w[w]);
+            }
+            if (st != FSA_OK) {
+                return st;
+            }
+        }
+    }
+    return FSA_OK;
+}
+
+fsa_status fsa_x3_build_four(const fsa_vehicle *v, const fsa_path_point *pt,
+                             const fsa_terrain *terrain, fsa_x3_problem *out)
+{
+    fsa_vec3 c[FSA_X3_WHEELS4], n[FSA_X3_WHEELS4];
+    fsa_status st;
+    if (pt == NULL) {
+        return FSA_E_ARG;
+    }
+    st = fsa_x3_wheels4(v, &pt->pose, terrain, c, n);
+    return st == FSA_OK ? fsa_x3_build(v, pt, FSA_X3_WHEELS4, c, n, out) : st;
+}
+
+/* ---- The LP ------------------------------------------------------------ */
+
+static int nonneg(double x) { return isfinite(x) && x >= 0.0; }
+
+static int problem_ok(const fsa_x3_problem *p)
+{
+    int i;
+    if (!(isfinite(p->mass_kg) && p->mass_kg > 0.0) || !finite3(p->inertia_kgm2) ||
+        !nonneg(p->inertia_kgm2.x) || !nonneg(p->inertia_kgm2.y) || !nonneg(p->inertia_kgm2.z) ||
+        !nonneg(p->mu_x) || !nonneg(p->mu_y) ||
+        !(isfinite(p->v_max_mps) && p->v_max_mps > 0.0) || !finite3(p->t) || !finite3(p->k) ||
+        !finite3(p->g) || !finite3(p->w_s) || !finite3(p->w_ss) || p->n_contacts < 1 ||
+        p->n_contacts > FSA_X3_MAX_CONTACTS) {
+        return 0;
+    }
+    for (i = 0; i < p->n_contacts; ++i) {
+        if (!finite3(p->contact[i].r) || !finite3(p->contact[i].n)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static int options_ok(const fsa_x3_options *o)
+{
+    return o->sides >= 3 && o->sides <= FSA_X3_MAX_SIDES &&
+           (o->pyramid == FSA_X3_CIRCUMSCRIBED || o->pyramid == FSA_X3_INSCRIBED) &&
+           isfinite(o->sdd_box_mps2) && o->sdd_box_mps2 > 0.0 && isfinite(o->tol) &&
+           o->tol > 0.0 && o->max_lp >= 4;
+}
+
+/* Column j of the six rows: force part f, moment part m. */
+static void put_column(fsa_lp *lp, int j, fsa_vec3 f, fsa_vec3 m)
+{
+    lp->a[0][j] = f.x;
+    lp->a[1][j] = f.y;
+    lp->a[2][j] = f.z;
+    lp->a[3][j] = m.x;
+    lp->a[4][j] = m.y;
+    lp->a[5][j] = m.z;
+}
+
+static fsa_vec3 times_inertia(const fsa_x3_problem *p, fsa_vec3 w)
+{
+    return fsa_v3(p->inertia_kgm2.x * w.x, p->inertia_kgm2.y * w.y, p->inertia_kgm2.z * w.z);
+}
+
+/* The u and x columns and the right-hand side: the motion terms of the
+ * Newton-Euler equations moved to the left, divided by m. */
+static void put_motion(const fsa_x3_problem *p, int gyroscopic, fsa_lp *lp)
+{
+    double inv_m = 1.0 / p->mass_kg;
+    fsa_vec3 mx = times_inertia(p, p->w_ss);
+    if (gyroscopic) { /* w x I w with w = W_s sd: (W_s x I W_s) x */
+        mx = fsa_v3_add(mx, fsa_v3_cross(p->w_s, times_inertia(p, p->w_s)));
+    }
+    put_column(lp, U, fsa_v3_scale(p->t, -1.0), fsa_v3_scale(times_inertia(p, p->w_s), -inv_m));
+    put_column(lp, X, fsa_v3_scale(p->k, -1.0), fsa_v3_scale(mx, -inv_m));
+    lp->b[0] = -p->g.x;
+    lp->b[1] = -p->g.y;
+    lp->b[2] = -p->g.z;
+    lp->b[3] = lp->b[4] = lp->b[5] = 0.0;
+}
+
+/* The edge rays of contact i's pyramid (exact3d.h): sides columns. */
+static fsa_status put_contact(const fsa_x3_problem *p, const fsa_x3_options *o, int i,
+                              fsa_lp *lp)
+{
+    fsa_vec3 n = fsa_v3_unit(p->contact[i].n), l, w, r = p->contact[i].r;
+    double half = PI / o->sides, rho = 1.0, c, s, cs = cos(2.0 * half), sn = sin(2.0 * half);
+    int k;
+    l = fsa_v3_sub(fsa_v3(1.0, 0.0, 0.0), fsa_v3_scale(n, n.x));
+    if (fsa_v3_norm(n) == 0.0 || fsa_v3_norm(l) < MIN_L) {
+        return FSA_E_DEGENERATE;
+    }
+    l = fsa_v3_unit(l);
+    w = fsa_v3_cross(n, l);
+    c = 1.0;
+    s = 0.0;
+    if (o->pyramid == FSA_X3_CIRCUMSCRIBED) { /* vertices between the faces */
+        rho = 1.0 / cos(half);
+        c = cos(half);
+        s = sin(half);
+    }
+    for (k = 0; k < o->sides; ++k) {
+        fsa_vec3 g = fsa_v3_add(n, fsa_v3_add(fsa_v3_scale(l, rho * p->mu_x * c),
+                                              fsa_v3_scale(w, rho * p->mu_y * s)));
+        double c2 = c * cs - s * sn;
+        put_column(lp, LAMBDA0 + i * o->sides + k, g, fsa_v3_cross(r, g));
+        s = s * cs + c * sn; /* rotate (c, s) by 2 pi / sides */
+        c = c2;
+    }
+    return FSA_OK;
+}
+
+fsa_status fsa_x3_lp_setup(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_lp *lp)
+{
+    int i, n;
+    if (p == NULL || opt == NULL || lp == NULL || !problem_ok(p) || !options_ok(opt)) {
+        return FSA_E_ARG;
+    }
+    n = LAMBDA0 + p->n_contacts * opt->sides;
+    if (fsa_lp_setup(lp, n, ROWS, 0) != FSA_LP_OPTIMAL) {
+        return FSA_E_CAPACITY;
+    }
+    put_motion(p, opt->gyroscopic, lp);
+    for (i = 0; i < p->n_contacts; ++i) {
+        fsa_status st = put_contact(p, opt, i, lp);
+        if (st != FSA_OK) {
+            return st;
+        }
+    }
+    lp->lo[U] = -opt->sdd_box_mps2;
+    lp->hi[U] = opt->sdd_box_mps2;
+    lp->lo[X] = 0.0;
+    lp->hi[X] = p->v_max_mps * p->v_max_mps;
+    return FSA_OK;
+}
+
+/* ---- Iterative projection ---------------------------------------------- */
+
+/* A support point with the arc of directions its LP basis is optimal
+ * for (fsa_lp_objective_arc): every direction on it is supported there. */
+typedef struct support_pt {
+    fsa_vec2 p, cw, ccw;
+} support_pt;
+
+/* The support point in direction d: the first LP solves from scratch,
+ * later ones start from the previous basis. */
+static fsa_lp_status support(fsa_x3_work *w, fsa_vec2 d, int first, fsa_x3_result *out,
+                             support_pt *sp)
+{
+    double d0[2];
+    fsa_lp_status st;
+    w->lp.c[U] = d0[0] = d.a;
+    w->lp.c[X] = d0[1] = d.b;
+    st = first ? fsa_lp_solve(&w->lp) : fsa_lp_reoptimize(&w->lp, NULL);
+    ++out->n_lp;
+    out->pivots += w->lp.iterations;
+    if (st == FSA_LP_OPTIMAL) {
+        double cw[2], ccw[2];
+        (void)fsa_lp_objective_arc(&w->lp, U, X, d0, cw, ccw);
+        sp->p = (fsa_vec2){w->lp.z[U], w->lp.z[X]};
+        sp->cw = (fsa_vec2){cw[0], cw[1]};
+        sp->ccw = (fsa_vec2){ccw[0], ccw[1]};
+    }
+    return st;
+}
+
+/* Insert support point sp as vertex at. */
+static void insert_vertex(fsa_x3_work *w, int at, const support_pt *sp)
+{
+    int i;
+    for (i = w->n; i > at; --i) {
+        w->u[i] = w->u[i - 1];
+        w->x[i] = w->x[i - 1];
+        w->n_lo[i] = w->n_lo[i - 1];
+        w->n_hi[i] = w->n_hi[i - 1];
+        w->done[i] = w->done[i - 1];
+    }
+    w->u[at] = sp->p.a;
+    w->x[at] = sp->p.b;
+    w->n_lo[at] = sp->cw;
+    w->n_hi[at] = sp->ccw;
+    w->done[at] = 0;
+    if (at > 0) {
+        w->done[at - 1] = 0;
+    }
+    ++w->n;
+}
+
+/* Counter-clockwise angle from a to b, in [0, 2 pi). */
+static double ccw_angle(fsa_vec2 a, fsa_vec2 b)
+{
+    double t = atan2(fsa_v2_cross(a, b), fsa_v2_dot(a, b));
+    return t < 0.0 ? t + 2.0 * PI : t;
+}
+
+/* Is d on the arc of vertex i (from n_lo to n_hi, counter-clockwise)? */
+static int on_arc(const fsa_x3_work *w, int i, fsa_vec2 d)
+{
+    return ccw_angle(w->n_lo[i], d) <= ccw_angle(w->n_lo[i], w->n_hi[i]) + 1e-12;
+}
+
+/* Append the support point of the next initial direction, merging it
+ * with the last vertex when they coincide (a corner supports a range of
+ * directions: the arcs join). */
+static void append_initial(fsa_x3_work *w, const support_pt *sp, double tol)
+{
+    int last = w->n - 1;
+    if (w->n > 0 && fabs(sp->p.a - w->u[last]) <= tol && fabs(sp->p.b - w->x[last]) <= tol) {
+        w->n_hi[last] = sp->ccw;
+        return;
+    }
+    insert_vertex(w, w->n, sp);
+}
+
+/* The four axis directions, counter-clockwise, each skipped when the last
+ * vertex's arc already covers it; the first LP is phase 1 too, and its
+ * infeasibility is the empty FSA. */
+static fsa_status initial_polygon(fsa_x3_work *w, const fsa_x3_options *o, fsa_x3_result *out)
+{
+    static const fsa_vec2 dir[4] = {{1.0, 0.0}, {0.0, 1.0}, {-1.0, 0.0}, {0.0, -1.0}};
+    int k;
+    w->n = 0;
+    for (k = 0; k < 4; ++k) {
+        support_pt sp;
+        fsa_vec2 d = dir[k];
+        fsa_lp_status st;
+        if (w->n > 0 && (on_arc(w, w->n - 1, d) || on_arc(w, 0, d))) {
+            continue;
+        }
+        st = support(w, d, k == 0, out, &sp);
+        if (st == FSA_LP_INFEASIBLE) {
+            return FSA_OK; /* empty: w->n = 0 */
+        }
+        if (st != FSA_LP_OPTIMAL) {
+            return FSA_E_NO_CONVERGENCE; /* keeps the vertices found so far */
+        }
+        append_initial(w, &sp, o->tol);
+    }
+    if (w->n > 1 && fabs(w->u[0] - w->u[w->n - 1]) <= o->tol &&
+        fabs(w->x[0] - w->x[w->n - 1]) <= o->tol) {
+        w->n_lo[0] = w->n_lo[w->n - 1];
+        --w->n;
+    }
+    return FSA_OK;
+}
+
+/* Gap of edge i (vertex i to i+1): how far beyond the edge the outer
+ * polygon reaches, i.e. the distance from the edge to the intersection of
+ * the supporting lines at its ends; *e: the edge's outward unit normal. */
+static double edge_gap(const fsa_x3_work *w, int i, fsa_vec2 *e)
+{
+    int j = (i + 1) % w->n;
+    fsa_vec2 n1 = w->n_hi[i], n2 = w->n_lo[j], edge = {w->u[j] - w->u[i], w->x[j] - w->x[i]};
+    double len = fsa_v2_norm(edge), den = fsa_v2_cross(n1, n2), h1, h2, qa, qb, gap;
+    if (!(len > 0.0)) {
+        *e = n1;
+        return 0.0;
+    }
+    *e = (fsa_vec2){edge.b / len, -edge.a / len};
+    if (w->done[i]) {
+        return 0.0;
+    }
+    if (den <= PARALLEL) { /* supporting lines parallel: one line, or open outward */
+        return fsa_v2_dot(n1, n2) > 0.0 ? 0.0 : INFINITY;
+    }
+    h1 = n1.a * w->u[i] + n1.b * w->x[i];
+    h2 = n2.a * w->u[j] + n2.b * w->x[j];
+    qa = (h1 * n2.b - n1.b * h2) / den;
+    qb = (n1.a * h2 - n2.a * h1) / den;
+    gap = e->a * (qa - w->u[i]) + e->b * (qb - w->x[i]);
+    return gap > 0.0 ? gap : 0.0;
+}
+
+/* The edge with the largest gap (its index, *gap and *e). */
+static int widest_edge(const fsa_x3_work *w, double *gap, fsa_vec2 *e)
+{
+    int i, best = -1;
+    *gap = 0.0;
+    for (i = 0; i < w->n && w->n > 1; ++i) {
+        fsa_vec2 ei;
+        double g = edge_gap(w, i, &ei);
+        if (best < 0 || g > *gap) {
+            best = i;
+            *gap = g;
+            *e = ei;
+        }
+    }
+    return best;
+}
+
+/* One refinement of edge i: the support point in its outward normal e is
+ * either on the edge (it is an edge of the FSA) or a new vertex. */
+static fsa_status refine(fsa_x3_work *w, int i, fsa_vec2 e, const fsa_x3_options *o,
+                         fsa_x3_result *out)
+{
+    int j = (i + 1) % w->n;
+    support_pt sp;
+    if (support(w, e, 0, out, &sp) != FSA_LP_OPTIMAL) {
+        return FSA_E_NO_CONVERGENCE;
+    }
+    if (e.a * (sp.p.a - w->u[i]) + e.b * (sp.p.b - w->x[i]) <= o->tol) {
+        w->n_hi[i] = e;
+        w->n_lo[j] = e;
+        w->done[i] = 1;
+        return FSA_OK;
+    }
+    if (w->n >= FSA_X3_MAX_VERTS) {
+        return FSA_E_CAPACITY;
+    }
+    insert_vertex(w, i + 1, &sp);
+    return FSA_OK;
+}
+
+/* Refine until every gap is within tol (converged), or the LP budget or
+ * the vertex capacity stops it: the inner polygon is then still inside the
+ * FSA, within out->gap of it (not an error). An LP that fails is one. */
+static fsa_status project(fsa_x3_work *w, const fsa_x3_options *o, fsa_x3_result *out)
+{
+    fsa_status st = initial_polygon(w, o, out);
+    while (st == FSA_OK) {
+        fsa_vec2 e = {0.0, 0.0};
+        int i = widest_edge(w, &out->gap, &e);
+        if (i < 0 || out->gap <= o->tol) {
+            out->converged = 1;
+            return FSA_OK;
+        }
+        if (out->n_lp >= o->max_lp) {
+            return FSA_OK;
+        }
+        st = refine(w, i, e, o, out);
+    }
+    if (w->n > 0) { /* stopped early: what is left to find */
+        fsa_vec2 e;
+        (void)widest_edge(w, &out->gap, &e);
+    }
+    return st == FSA_E_CAPACITY ? FSA_OK : st;
+}
+
+/* Which box side, if any, a vertex lies on: bit mask. */
+static int box_sides(double u, double x, double box, double x_max)
+{
+    double eu = BOX_EPS * box, ex = BOX_EPS * (x_max > 1.0 ? x_max : 1.0);
+    return (u >= box - eu ? 1 : 0) | (u <= -box + eu ? 2 : 0) | (x <= ex ? 4 : 0) |
+           (x >= x_max - ex ? 8 : 0);
+}
+
+/* Does vertex i lie on the segment between its neighbours (within tol)?
+ * Such a vertex (an LP's answer in the middle of an edge) adds nothing. */
+static int between_neighbours(const fsa_x3_work *w, int i, double tol)
+{
+    int p = (i + w->n - 1) % w->n, q = (i + 1) % w->n;
+    fsa_vec2 chord = {w->u[q] - w->u[p], w->x[q] - w->x[p]};
+    fsa_vec2 off = {w->u[i] - w->u[p], w->x[i] - w->x[p]};
+    double len2 = fsa_v2_dot(chord, chord), along = fsa_v2_dot(off, chord);
+    return w->n > 2 && len2 > 0.0 && along > 0.0 && along < len2 &&
+           fabs(fsa_v2_cross(chord, off)) <= tol * sqrt(len2);
+}
+
+/* The inner polygon as an fsa_polygon: box edges labelled FSA_LABEL_BOX,
+ * the others FSA_X3_LABEL. */
+static void output_polygon(const fsa_x3_work *w, const fsa_x3_problem *p,
+                           const fsa_x3_options *o, fsa_polygon *poly)
+{
+    double x_max = p->v_max_mps * p->v_max_mps;
+    int i, n = 0;
+    for (i = 0; i < w->n; ++i) {
+        if (!between_neighbours(w, i, o->tol)) {
+            poly->u[n] = w->u[i];
+            poly->x[n] = w->x[i];
+            ++n;
+        }
+    }
+    poly->n = n;
+    for (i = 0; i < n; ++i) {
+        int j = (i + 1) % n;
+        int common = box_sides(poly->u[i], poly->x[i], o->sdd_box_mps2, x_max) &
+                     box_sides(poly->u[j], poly->x[j], o->sdd_box_mps2, x_max);
+        poly->label[i] = common != 0 && n > 1 ? FSA_LABEL_BOX : FSA_X3_LABEL;
+    }
+}
+
+fsa_status fsa_x3_eval(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_x3_work *w,
+                       fsa_x3_result *out)
+{
+    fsa_x3_options o = opt != NULL ? *opt : fsa_x3_options_default();
+    if (out == NULL) {
+        return FSA_E_ARG;
+    }
+    out->poly.n = 0;
+    out->gap = 0.0;
+    out->converged = 0;
+    out->n_lp = 0;
+    out->pivots = 0;
+    out->status = w == NULL ? FSA_E_ARG : fsa_x3_lp_setup(p, &o, &w->lp);
+    if (out->status == FSA_OK) {
+        out->status = project(w, &o, out);
+        output_polygon(w, p, &o, &out->poly);
+    }
+    out->m = fsa_margins_of(&out->poly, o.sdd_box_mps2, 1);
+    return out->status;
+}
