@@ -6,6 +6,9 @@
 #   make demo       fsa-analyze on the bundled scene, with a summary
 #   make install PREFIX=/usr/local DESTDIR=
 #   make lint       cppcheck and clang-tidy over src/, ports/, tools/
+#   make fuzz       libFuzzer targets (clang-14, ASan + UBSan), FUZZ_SECONDS each
+#   make fuzz-smoke the same, about 10 s each (CI)
+#   make coverage   line and branch coverage of src/ from the cmocka suite (gcovr)
 #   make bench      fsa-bench (and fsa-bench-small): timing and size figures
 #   make cross      Cortex-M7 build of src/: section sizes, worst stack depths
 #   make figures    docs/figures/*.png (gnuplot; installs gnuplot-nox)
@@ -80,7 +83,8 @@ TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check
+.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check \
+        fuzz fuzz-smoke fuzz-build coverage
 
 all: lib tools
 
@@ -190,6 +194,50 @@ figures:
 	@FSA_EXTRA_PKGS="gnuplot-nox" scripts/install-deps.sh
 	$(MAKE) --no-print-directory $(B)/fsa-analyze $(B)/fsa-scene $(B)/fsa-bumpsim
 	@scripts/figures.sh $(B)
+
+# ---- Fuzzing (libFuzzer, tests/fuzz/) ----------------------------------
+# Every object built again by clang-14 with ASan + UBSan and libFuzzer's
+# coverage into build/fuzz/; one binary per target; seeds in
+# tests/fuzz/<target>/ (scripts/fuzz.sh works on a copy in build/fuzz/).
+# src/exact3d.c and src/lp.c are not used by any target: left out.
+FUZZ_CC      ?= clang-14
+FUZZ_SECONDS ?= 60
+FZ           = build/fuzz
+FUZZ_FL      = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all \
+               -fno-omit-frame-pointer -g -O1
+FUZZ_TARGETS = asc csv ini lcm capframe eval governor
+FUZZ_BIN     = $(FUZZ_TARGETS:%=$(FZ)/fuzz_%)
+FUZZ_CORE    = $(filter-out src/exact3d.c src/lp.c,$(CORE_SRC))
+FUZZ_OBJ     = $(FUZZ_CORE:src/%.c=$(FZ)/src/%.o) $(FILE_SRC:ports/file/%.c=$(FZ)/ports/file/%.o) \
+               $(FZ)/ports/lcm/fsa_lcm_node.o $(FZ)/ports/lcm/fsa_daemon_config.o \
+               $(LCM_TYPES:ports/lcm/types/%.lcm=$(FZ)/lcmgen/fsa_lcm_%.o)
+$(FZ)/src/%.o: src/%.c $(wildcard include/fsa/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(CPPFLAGS) $(CSTD) $(WARN) $(FUZZ_FL) -c $< -o $@
+$(FZ)/ports/file/%.o: ports/file/%.c $(wildcard include/fsa/*.h ports/file/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(CPPFLAGS) $(CSTD) $(WARN) $(FUZZ_FL) -c $< -o $@
+$(FZ)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(wildcard include/fsa/*.h ports/lcm/*.h ports/file/*.h)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) $(CPPFLAGS) $(LCM_CFLAGS) $(CSTD) $(WARN) $(FUZZ_FL) -c $< -o $@
+$(FZ)/lcmgen/%.o: $(LCMGEN)/%.c $(LCMGEN)/.stamp
+	@mkdir -p $(@D)
+	$(FUZZ_CC) -std=gnu99 -Wall -Wextra -Werror -Wno-unused-parameter $(FUZZ_FL) -I$(LCMGEN) -c $< -o $@
+$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(FUZZ_OBJ)
+	$(FUZZ_CC) $(CPPFLAGS) $(LCM_CFLAGS) -Itests/fuzz $(CSTD) $(WARN) \
+	    $(FUZZ_FL) -fsanitize=fuzzer $< $(FUZZ_OBJ) -llcm -linih -lm -o $@
+fuzz-build:
+	@FSA_EXTRA_PKGS="clang-14 libclang-rt-14-dev" scripts/install-deps.sh
+	$(MAKE) --no-print-directory $(FUZZ_BIN)
+fuzz: fuzz-build
+	@scripts/fuzz.sh $(FZ) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+fuzz-smoke: fuzz-build
+	@scripts/fuzz.sh $(FZ) 10 $(FUZZ_TARGETS)
+
+# Coverage of src/ from the cmocka suite (docs/coverage.md).
+coverage: test-deps
+	@FSA_EXTRA_PKGS="gcovr" scripts/install-deps.sh
+	@scripts/coverage.sh
 
 # The core must not reference an allocator or stdio: checked on the objects.
 check-core: $(LIB)

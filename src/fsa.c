@@ -48,7 +48,7 @@ static int dsm_label(const fsa_polygon *p, double v_max2)
 {
     int v, prev;
     double x = fsa_polygon_max_x(p, NULL, &v);
-    if (v < 0 || x >= v_max2 * (1.0 - 1e-12)) {
+    if (v < 0 || p->n <= 0 || x >= v_max2 * (1.0 - 1e-12)) {
         return FSA_LIMIT_NONE;
     }
     prev = (v + p->n - 1) % p->n;
@@ -112,7 +112,7 @@ static fsa_status check_point(const fsa_vehicle *v, const fsa_path_point *pt,
         return FSA_E_ARG;
     }
     *sdd_box = opt != NULL ? opt->sdd_box_mps2 : FSA_SDD_BOX_DEFAULT;
-    return isfinite(*sdd_box) && *sdd_box > 0.0 ? FSA_OK : FSA_E_ARG;
+    return *sdd_box > 0.0 && *sdd_box <= FSA_SDD_BOX_MAX ? FSA_OK : FSA_E_ARG;
 }
 
 fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt, const fsa_options *opt,

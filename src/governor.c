@@ -28,7 +28,8 @@ fsa_governor_config fsa_governor_config_default(void)
     c.x_end_m2ps2 = 0.0;
     c.pose_max_age_us = 200000;
     c.terrain_max_age_us = 2000000;
-    c.map_nx = DEFAULT_MAP_CELLS < FSA_GOV_MAP_DIM ? DEFAULT_MAP_CELLS : FSA_GOV_MAP_DIM;
+    /* The branches differ in the small build (FSA_GOV_MAP_DIM 128). */
+    c.map_nx = DEFAULT_MAP_CELLS < FSA_GOV_MAP_DIM ? DEFAULT_MAP_CELLS : FSA_GOV_MAP_DIM; // NOLINT(bugprone-branch-clone)
     c.map_ny = c.map_nx;
     c.cell_m = 0.25;
     return c;
@@ -48,7 +49,7 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
         !isfinite(c->horizon_m) || c->max_points < 3 || c->max_points > FSA_WINDOW_MAX_POINTS ||
         !(c->x_end_m2ps2 >= 0.0) || !isfinite(c->x_end_m2ps2) || c->pose_max_age_us <= 0 ||
         c->terrain_max_age_us <= 0 || !(c->options.sdd_box_mps2 > 0.0) ||
-        !isfinite(c->options.sdd_box_mps2)) {
+        !(c->options.sdd_box_mps2 <= FSA_SDD_BOX_MAX)) {
         return FSA_E_ARG;
     }
     if (c->map_nx > FSA_GOV_MAP_DIM || c->map_ny > FSA_GOV_MAP_DIM) {
@@ -113,6 +114,14 @@ double fsa_governor_profile_cap(const fsa_governor *g, int k)
         return 0.0;
     }
     return sqrt(g->K[k].hi > 0.0 ? g->K[k].hi : 0.0);
+}
+
+/* now - stamp > max_age (max_age >= 0), without the overflow of the
+ * subtraction for stamps far from now (any int64 may arrive, and
+ * FSA_STAMP_NEVER is INT64_MIN). */
+static int older_than(int64_t now, int64_t stamp, int64_t max_age)
+{
+    return stamp < now && (uint64_t)now - (uint64_t)stamp > (uint64_t)max_age;
 }
 
 /* ---- Output helpers ---------------------------------------------------- */
@@ -200,7 +209,7 @@ static fsa_reason pose_point(sweep *w, int k)
         int64_t stamp;
         if (fsa_terrain_oldest(&w->g->map, p->pose.contact[c].x, p->pose.contact[c].y, &stamp) !=
                 FSA_OK ||
-            stamp < w->now_us - w->g->cfg.terrain_max_age_us) {
+            older_than(w->now_us, stamp, w->g->cfg.terrain_max_age_us)) {
             p->status = FSA_E_ARG;
             return FSA_REASON_STALE_TERRAIN;
         }
@@ -425,7 +434,8 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
         stop(out, FSA_REASON_INVALID_POSE, 0u, 0.0);
         return FSA_OK;
     }
-    if (now_us - st->stamp_us > g->cfg.pose_max_age_us || st->stamp_us - now_us > FUTURE_TOL_US) {
+    if (older_than(now_us, st->stamp_us, g->cfg.pose_max_age_us) ||
+        older_than(st->stamp_us, now_us, FUTURE_TOL_US)) {
         stop(out, FSA_REASON_STALE_POSE, FSA_GOV_F_STALE_POSE, 0.0);
         return FSA_OK;
     }

@@ -256,8 +256,10 @@ static int friction_rows(const fsa_plane_problem *pp, const row red[4], row rows
         const fsa_plane_contact *c = &pp->contact[i];
         const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
         /* |A| of a cone edge row; box rows are unit already. */
-        double sgn, an = pp->friction == FSA_FRICTION_CONE ? sqrt(1.0 + c->mu2 * c->mu2) : 1.0;
-        for (sgn = -1.0; sgn <= 1.0; sgn += 2.0) {
+        double an = pp->friction == FSA_FRICTION_CONE ? sqrt(1.0 + c->mu2 * c->mu2) : 1.0;
+        int side;
+        for (side = 0; side < 2; ++side) {
+            double sgn = side ? 1.0 : -1.0;
             if (pp->friction == FSA_FRICTION_CONE) {
                 /* +-phi_t - mu phi_n <= 0: the two edges of the cone. */
                 rows[n++] = combine(p2, sgn / an, p1, -c->mu2 / an, 0.0);
@@ -319,16 +321,25 @@ typedef struct hp_sink {
 static void emit(hp_sink *s, double a, double b, double c)
 {
     fsa_halfplane h;
-    /* Most half-planes cut nothing off the polygon (about 70 % in the
-     * governor): skip normalising those. Every raw side <= 0 keeps the
-     * normalised ones within rounding of 0, far inside eps. */
-    if (s->poly != NULL && fsa_polygon_inside(s->poly, a, b, c)) {
+    /* A non-finite row (non-finite or overflowing geometry) cannot be
+     * analysed: never vouch for it. Checked first, as a NaN row would pass
+     * a vertex test (every comparison with NaN is false) and be dropped as
+     * degenerate (c > scale is false for NaN). */
+    if (!isfinite(a) || !isfinite(b) || !isfinite(c)) {
+        s->infeasible = 1;
         return;
     }
+    /* Whether the row is degenerate is decided first, the same way for
+     * the stored half-planes and the direct clip (fuzz_eval found the
+     * vertex test below skipping a row fsa_halfplane_make calls
+     * degenerate and infeasible, so the two evaluations disagreed). */
     if (fsa_halfplane_make(a, b, c, s->label, &h) != FSA_OK) {
         s->infeasible |= c > 1e-9 * s->force_scale;
     } else if (s->poly != NULL) {
-        if (s->poly->n > 0 && fsa_polygon_clip(s->poly, &h, s->eps) != FSA_OK) {
+        /* Most half-planes cut nothing off the polygon (about 70 % in the
+         * governor): the raw vertex test skips their clip. */
+        if (s->poly->n > 0 && !fsa_polygon_inside(s->poly, a, b, c) &&
+            fsa_polygon_clip(s->poly, &h, s->eps) != FSA_OK) {
             s->full = 1;
         }
     } else if (s->n_hp < FSA_PLANE_MAX_HP) {

@@ -338,7 +338,8 @@ double fsa_polygon_area(const fsa_polygon *p)
 /* Area of the triangle a vertex cuts off with its neighbours. */
 static double ear_area(const fsa_polygon *p, int i)
 {
-    int a = (i + p->n - 1) % p->n, b = (i + 1) % p->n;
+    /* Called for a vertex i < p->n, so p->n > 0. */
+    int a = (i + p->n - 1) % p->n, b = (i + 1) % p->n; // NOLINT(clang-analyzer-core.DivideZero)
     return 0.5 * fabs((p->u[i] - p->u[a]) * (p->x[b] - p->x[a]) -
                       (p->u[b] - p->u[a]) * (p->x[i] - p->x[a]));
 }

@@ -169,6 +169,8 @@ fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, doubl
     out->iterations = 0;
     for (it = 1; st == FSA_OK && it <= FSA_POSE_MAX_ITER; ++it) {
         double prev_m2;
+        /* nrm is written, not read, by ground_points. */
+        // cppcheck-suppress legacyUninitvar
         st = ground_points(t, out, g, grad ? nrm : NULL);
         if (st != FSA_OK) {
             break;

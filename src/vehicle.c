@@ -21,8 +21,8 @@ fsa_vehicle fsa_vehicle_default(void)
     return v;
 }
 
-static int positive(double x) { return isfinite(x) && x > 0.0; }
-static int non_negative(double x) { return isfinite(x) && x >= 0.0; }
+static int positive(double x) { return x >= FSA_VEH_PARAM_MIN && x <= FSA_VEH_PARAM_MAX; }
+static int non_negative(double x) { return x >= 0.0 && x <= FSA_VEH_PARAM_MAX; }
 
 fsa_status fsa_vehicle_validate(const fsa_vehicle *v)
 {

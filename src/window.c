@@ -67,7 +67,7 @@ double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
 fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_spline *plan,
                           double step_m, double horizon_m, int max_points)
 {
-    double avail;
+    double avail, nd;
     int n;
     if (tr == NULL || st == NULL || !isfinite(st->x_m) || !isfinite(st->y_m) ||
         !isfinite(st->psi_rad) || !isfinite(st->speed_mps) || !isfinite(st->yaw_rate_rps) ||
@@ -93,14 +93,22 @@ fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_
         tr->curvature = c > FSA_WINDOW_MAX_CURVATURE ? FSA_WINDOW_MAX_CURVATURE
                         : (c < -FSA_WINDOW_MAX_CURVATURE ? -FSA_WINDOW_MAX_CURVATURE : c);
     }
-    n = (int)floor(avail / step_m + 1e-9) + 1;
+    /* In doubles first: avail / step_m may exceed int's range (a tiny step
+     * over a long horizon) and converting such a value is undefined. */
+    nd = floor(avail / step_m + 1e-9) + 1.0;
+    if (!(nd <= (double)max_points)) {
+        tr->n = max_points;
+        return FSA_OK;
+    }
+    if (nd < 1.0) {
+        tr->n = 1;
+        return FSA_OK;
+    }
+    n = (int)nd;
     if (plan != NULL && (double)(n - 1) * step_m < avail - 1e-9 * (1.0 + avail)) {
         n++; /* end exactly on the plan's end */
     }
-    tr->n = n > max_points ? max_points : n;
-    if (tr->n < 1) {
-        tr->n = 1;
-    }
+    tr->n = n > max_points ? max_points : n; /* >= 1: nd >= 1 above */
     return FSA_OK;
 }
 

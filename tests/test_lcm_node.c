@@ -1,10 +1,14 @@
 /* LCM message validation: every rule hit by a crafted bad message, which is
  * counted under its reason and changes nothing; the cap stays safe. */
+#define _POSIX_C_SOURCE 200809L /* mkstemp, unlink */
 #include "support.h"
 
+#include <stdio.h>
 #include <stdlib.h>
+#include <unistd.h>
 #include <string.h>
 
+#include "fsa_daemon_config.h"
 #include "fsa_lcm_node.h"
 
 #define T0 1700000000000000LL
@@ -206,6 +210,103 @@ static void test_stale_pose_stops(void **state)
     assert_int_equal(o.reason, FSA_REASON_STALE_POSE);
 }
 
+/* Found by fuzz_lcm: the first message an off-lattice tile placed the map
+ * (map_ready, the governor re-initialised around it) before the ingest
+ * rejected it; a rejected message must change nothing. */
+static void test_first_tile_off_lattice_changes_nothing(void **state)
+{
+    fsa_lcm_heightmap_tile_t m = flat_tile(0.1, 0.0, T0); /* half a cell off */
+    fsa_governor *fresh = malloc(sizeof *fresh);
+    (void)state;
+    assert_non_null(fresh);
+    memcpy(fresh, &node->gov, sizeof *fresh);
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_LATTICE);
+    assert_int_equal(node->map_ready, 0);
+    assert_memory_equal(fresh, &node->gov, sizeof *fresh);
+    free(fresh);
+    /* The next good tile places the map as usual. */
+    m = flat_tile(0.2, 0.0, T0);
+    assert_int_equal(send_tile(&m, T0), 0);
+    assert_int_equal(node->map_ready, 1);
+}
+
+/* Found by fuzz_lcm: a path rejected for repeated vertices cleared the
+ * plan in force (fsa_governor_set_plan clears on error). It is now fitted
+ * on the side first: the old plan stays. */
+static void test_rejected_path_keeps_plan(void **state)
+{
+    fsa_lcm_planned_path_t m;
+    int len;
+    (void)state;
+    memset(&m, 0, sizeof m);
+    m.utime = T0;
+    m.n = 3;
+    m.x[1] = 1.0;
+    m.x[2] = 2.0;
+    len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
+    assert_int_equal(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), 0);
+    assert_true(node->gov.has_plan);
+    m.x[2] = 1.0; /* repeated vertex */
+    len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
+    EXPECT_REJECT(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), FSA_REJ_PATH);
+    assert_true(node->gov.has_plan);
+    assert_close_abs(node->gov.plan.knots[1].x[0], 1.0, 1e-12);
+}
+
+/* Stamps anywhere in int64 (now - utime overflowed for utime near
+ * INT64_MIN: undefined, an abort under UBSan). */
+static void test_extreme_stamps(void **state)
+{
+    fsa_lcm_pose_t p = pose_at(0, 0, INT64_MIN);
+    fsa_lcm_heightmap_tile_t m = flat_tile(0.0, 0.0, INT64_MIN + 5);
+    (void)state;
+    EXPECT_REJECT(send_pose(&p, T0), FSA_REJ_TOO_OLD);
+    p.utime = INT64_MAX;
+    EXPECT_REJECT(send_pose(&p, T0), FSA_REJ_FUTURE);
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_TOO_OLD);
+    m.utime = INT64_MAX;
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_FUTURE);
+    assert_int_equal(node->map_ready, 0);
+}
+
+/* Found by fuzz_ini: [limits] ages beyond int64 microseconds (1e300 ms)
+ * were converted to int64_t (undefined); quat_tol = 0 or a negative
+ * max_jump_m passed the file check and failed later in
+ * fsa_lcm_node_init. All are now errors of the config file. */
+static void test_daemon_config_ranges(void **state)
+{
+    static const char *const bad[] = {
+        "[limits]\npose_max_age_ms = 1e300\n", "[limits]\nterrain_max_age_ms = -1\n",
+        "[limits]\nfuture_tolerance_ms = 1e30\n", "[limits]\nquat_tol = 0\n",
+        "[limits]\nmax_jump_m = -1\n"};
+    char path[] = "/tmp/fsa-test-cfg-XXXXXX";
+    fsa_daemon_config c;
+    fsa_file_error err;
+    size_t i;
+    int fd = mkstemp(path);
+    (void)state;
+    assert_true(fd >= 0);
+    close(fd);
+    for (i = 0; i <= sizeof bad / sizeof bad[0]; ++i) {
+        FILE *f = fopen(path, "w");
+        assert_non_null(f);
+        fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
+              "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
+              "v_max = 10\n", f);
+        if (i < sizeof bad / sizeof bad[0]) {
+            fputs(bad[i], f);
+        }
+        fclose(f);
+        if (i < sizeof bad / sizeof bad[0]) {
+            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_E_INPUT);
+            assert_non_null(strstr(err.msg, "[limits]"));
+        } else {
+            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
+        }
+    }
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -213,6 +314,10 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_tile_rules, setup, teardown),
         cmocka_unit_test_setup_teardown(test_path_rules, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_pose_stops, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_first_tile_off_lattice_changes_nothing, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_rejected_path_keeps_plan, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_extreme_stamps, setup, teardown),
+        cmocka_unit_test(test_daemon_config_ranges),
     };
     return cmocka_run_group_tests_name("lcm_node", tests, NULL, NULL);
 }

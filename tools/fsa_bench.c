@@ -68,7 +68,7 @@ static int cmp_double(const void *a, const void *b)
 /* Median, minimum and 90th percentile (nearest rank) of n samples. */
 static stats stats_of(const double *v, int n)
 {
-    double s[MAX_REPS];
+    double s[MAX_REPS] = {0};
     stats r;
     int i, k90;
     for (i = 0; i < n; ++i) {
@@ -1103,7 +1103,8 @@ static int run_small(int json, int reps, char *buf, size_t len)
         return -1;
     }
     snprintf(cmd, sizeof cmd, "'%s' %s --reps %d 2>&1", self, json ? "--json" : "", reps);
-    p = popen(cmd, "r");
+    /* Runs our own sibling binary, the path quoted above. */
+    p = popen(cmd, "r"); // NOLINT(cert-env33-c)
     if (p == NULL) {
         return -1;
     }

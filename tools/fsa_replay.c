@@ -176,6 +176,7 @@ int main(int argc, char **argv)
     if (out.csv == NULL || (candump && out.candump == NULL) || node == NULL ||
         fsa_lcm_node_init(node, &cfg.node) != FSA_OK) {
         fprintf(stderr, "fsa-replay: cannot open the outputs or set up the governor\n");
+        free(node);
         return 2;
     }
     rc = replay(log, &cfg, node, &out);

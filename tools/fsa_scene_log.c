@@ -78,7 +78,7 @@ static int parse(int argc, char **argv, opts *o)
         else if (strcmp(k, "--range") == 0) num = &o->range;
         else if (strcmp(k, "--cell") == 0) num = &o->cell;
         else if (strcmp(k, "--pose-cut") == 0) num = &o->pose_cut;
-        else if (strcmp(k, "--t0") == 0) o->t0 = atoll(v);
+        else if (strcmp(k, "--t0") == 0) o->t0 = strtoll(v, NULL, 10);
         else {
             fprintf(stderr, "fsa-scene-log: unknown option %s (see --help)\n", k);
             return -1;

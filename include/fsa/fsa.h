@@ -63,9 +63,13 @@ typedef struct fsa_point_result {
     int ssm_plane;               /**< plane active at the SSM end, or FSA_LIMIT_NONE */
 } fsa_point_result;
 
+/** Largest |sdd| box accepted, m/s^2: beyond it clipping the box can
+ *  overflow to inf - inf = NaN vertices (found by fuzz_eval with 1e308). */
+#define FSA_SDD_BOX_MAX 1e6
+
 /** Evaluation options. */
 typedef struct fsa_options {
-    double sdd_box_mps2;  /**< |sdd| bound of the FSA box, > 0 */
+    double sdd_box_mps2;  /**< |sdd| bound of the FSA box, in (0, FSA_SDD_BOX_MAX] */
 } fsa_options;
 
 /** The defaults: sdd_box = 2 g0. */

@@ -29,8 +29,18 @@ enum { FSA_WHEEL_F = 0, FSA_WHEEL_RL = 1, FSA_WHEEL_RR = 2, FSA_WHEELS = 3 };
 /** The default vehicle of MODEL.md (300 kg, L 1.6, T 1.2, a 0.8, h 0.6, ...). */
 fsa_vehicle fsa_vehicle_default(void);
 
+/** Bounds of every parameter (SI): positive ones lie in
+ *  [FSA_VEH_PARAM_MIN, FSA_VEH_PARAM_MAX], non-negative ones (inertias,
+ *  friction) in [0, FSA_VEH_PARAM_MAX]. Far beyond any vehicle, and tight
+ *  enough that squares, products and quotients of parameters (v_max^2,
+ *  m g h, 1/h) stay finite in double: fuzz_eval found v_max = 1e200 giving
+ *  an infinite FSA box. */
+#define FSA_VEH_PARAM_MIN 1e-9
+#define FSA_VEH_PARAM_MAX 1e9
+
 /**
- * Check that every parameter is finite and physically meaningful.
+ * Check that every parameter is finite, within the bounds above, and
+ * physically meaningful.
  * @return FSA_OK or the first failing FSA_E_VEH_* code (FSA_E_ARG for NULL).
  */
 fsa_status fsa_vehicle_validate(const fsa_vehicle *v);

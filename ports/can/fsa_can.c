@@ -125,7 +125,8 @@ int fsa_can_port_open(fsa_can_port *p, const char *ifname, uint32_t can_id, uint
     memset(p, 0, sizeof *p);
     p->fd = -1;
     n = ifname != NULL ? strlen(ifname) : 0;
-    if (n == 0 || n >= FSA_CAN_IFNAME_MAX || n >= IFNAMSIZ || can_id > CAN_EFF_MASK) {
+    /* Both bounds: equal on Linux today, but FSA_CAN_IFNAME_MAX is ours. */
+    if (n == 0 || n >= FSA_CAN_IFNAME_MAX || n >= IFNAMSIZ || can_id > CAN_EFF_MASK) { // NOLINT(misc-redundant-expression)
         return -EINVAL;
     }
     memcpy(p->ifname, ifname, n + 1);

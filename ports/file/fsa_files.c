@@ -441,7 +441,9 @@ static fsa_file_status asc_build(fsa_terrain *t, fsa_cell **cells, const asc_gri
     if (*cells == NULL) {
         return nomem(err);
     }
-    ts = fsa_terrain_init(t, *cells, g->nx * g->ny, g->nx, g->ny, g->cell, g->x0, g->y0);
+    /* g is complete: asc_header_check returned FSA_FILE_OK (the analyzer
+     * does not follow that contract). */
+    ts = fsa_terrain_init(t, *cells, g->nx * g->ny, g->nx, g->ny, g->cell, g->x0, g->y0); // NOLINT(clang-analyzer-core.CallAndMessage)
     if (ts != FSA_OK) {
         return bad(err, 0, "terrain rejected: %s", fsa_status_str(ts));
     }
@@ -476,7 +478,8 @@ fsa_file_status fsa_read_asc(const char *path, fsa_terrain *t, fsa_cell **cells,
     pending = asc_read_header(&lr, &h, err);
     st = pending < 0 ? (fsa_file_status)pending : asc_header_check(&h, &g, err);
     if (st == FSA_FILE_OK) {
-        vals.v = malloc((size_t)g.nx * (size_t)g.ny * sizeof *vals.v);
+        /* g set: asc_header_check returned FSA_FILE_OK. */
+        vals.v = malloc((size_t)g.nx * (size_t)g.ny * sizeof *vals.v); // NOLINT(clang-analyzer-core.UndefinedBinaryOperatorResult)
         st = vals.v == NULL ? nomem(err) : asc_read_data(&lr, &g, &h, pending, &vals, err);
     }
     if (st == FSA_FILE_OK) {
@@ -515,8 +518,9 @@ static int point_push(point_list *pl, const double p[2])
         pl->xy = q;
         pl->cap = cap;
     }
-    pl->xy[2 * pl->n] = p[0];
-    pl->xy[2 * pl->n + 1] = p[1];
+    /* p[] set: the caller's csv_row returned FSA_FILE_OK. */
+    pl->xy[2 * pl->n] = p[0];     // NOLINT(clang-analyzer-core.uninitialized.Assign)
+    pl->xy[2 * pl->n + 1] = p[1]; // NOLINT(clang-analyzer-core.uninitialized.Assign)
     pl->n++;
     return 1;
 }
@@ -560,7 +564,8 @@ static fsa_file_status csv_read(line_reader *lr, point_list *pl, fsa_file_error 
         if (st != FSA_FILE_OK) {
             return st;
         }
-        if (pl->n > 0 && p[0] == pl->xy[2 * pl->n - 2] && p[1] == pl->xy[2 * pl->n - 1]) {
+        /* p[] set: csv_row returned FSA_FILE_OK just above. */
+        if (pl->n > 0 && p[0] == pl->xy[2 * pl->n - 2] && p[1] == pl->xy[2 * pl->n - 1]) { // NOLINT(clang-analyzer-core.UndefinedBinaryOperatorResult)
             return bad(err, lr->line, "point (%g, %g) repeats the previous point", p[0], p[1]);
         }
         if (!point_push(pl, p)) {

@@ -1,6 +1,7 @@
 /* The daemon's INI configuration (see fsa_daemon_config.h). */
 #include "fsa_daemon_config.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -87,6 +88,15 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     }
     if (st != FSA_FILE_OK) {
         return st;
+    }
+    /* In range before the conversion to int64_t us (undefined beyond). */
+    if (!(ms.pose_age > 0.0 && ms.pose_age <= 1e9) ||
+        !(ms.terrain_age > 0.0 && ms.terrain_age <= 1e9) ||
+        !(ms.future >= 0.0 && ms.future <= 1e9)) {
+        return range_error(err, "[limits] ages must be in (0, 1e9] ms, future_tolerance_ms in [0, 1e9]");
+    }
+    if (!(c.node.quat_tol > 0.0) || !(c.node.max_jump_m >= 0.0) || !isfinite(c.node.max_jump_m)) {
+        return range_error(err, "[limits] quat_tol must be > 0 and max_jump_m finite, >= 0");
     }
     g->map_nx = nx;
     g->map_ny = ny;

@@ -73,10 +73,12 @@ static int all_finite(const double *v, int k)
  * than max_age. Returns the reason or -1 if fine. */
 static int stamp_rule(const fsa_lcm_node *n, int64_t utime, int64_t now_us, int64_t max_age)
 {
-    if (utime > now_us + n->cfg.future_tol_us) {
+    /* Differences in uint64_t: a stamp may be any int64, and now - utime
+     * would overflow for one far in the past (or now + tol near the end). */
+    if (utime > now_us && (uint64_t)utime - (uint64_t)now_us > (uint64_t)n->cfg.future_tol_us) {
         return FSA_REJ_FUTURE;
     }
-    if (now_us - utime > max_age) {
+    if (utime < now_us && (uint64_t)now_us - (uint64_t)utime > (uint64_t)max_age) {
         return FSA_REJ_TOO_OLD;
     }
     return -1;
@@ -172,14 +174,15 @@ static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_u
 {
     fsa_tile tile;
     float packed[TILE_MAX * TILE_MAX];
-    int i, j, r;
+    int i, j, r, placed;
     if (fsa_lcm_heightmap_tile_t_decode(data, 0, len, &n->tile) != len) {
         return reject(n, FSA_REJ_DECODE);
     }
     if ((r = tile_rules(n, &n->tile, now_us)) >= 0) {
         return reject(n, (fsa_lcm_reject)r);
     }
-    if (!n->map_ready) {
+    placed = !n->map_ready;
+    if (placed) {
         place_map(n, n->tile.origin[0], n->tile.origin[1]);
     }
     /* The message's rows are 32 wide; the core's tile is nx wide. */
@@ -196,6 +199,12 @@ static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     tile.stamp_us = n->tile.utime;
     tile.h = packed;
     if (fsa_governor_ingest(&n->gov, &tile, NULL) != FSA_OK) {
+        if (placed) {
+            /* Undo the placement: a rejected message changes nothing (the
+             * governor as fsa_lcm_node_init left it). */
+            (void)fsa_governor_init(&n->gov, &n->cfg.gov, 0.0, 0.0);
+            n->map_ready = 0;
+        }
         return reject(n, FSA_REJ_LATTICE);
     }
     if (n->tile.utime > n->terrain_utime) {
@@ -226,8 +235,17 @@ static int handle_path(fsa_lcm_node *n, const void *data, int len, int64_t now_u
         xy[2 * i] = p->x[i];
         xy[2 * i + 1] = p->y[i];
     }
+    if (p->n > 0) {
+        /* Fit on the side first: fsa_governor_set_plan clears the plan on
+         * error, and a rejected message must change nothing. */
+        fsa_spline sp;
+        fsa_spline_knot knots[64];
+        if (fsa_spline_fit(&sp, knots, 64, xy, p->n) != FSA_OK) {
+            return reject(n, FSA_REJ_PATH); /* repeated vertices */
+        }
+    }
     if (fsa_governor_set_plan(&n->gov, xy, p->n) != FSA_OK) {
-        return reject(n, FSA_REJ_PATH); /* repeated vertices; the plan is cleared */
+        return reject(n, FSA_REJ_PATH); /* not reached: the same fit succeeded */
     }
     n->accepted[2]++;
     return 0;
