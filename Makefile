@@ -172,7 +172,7 @@ $(B)/tests/test_can: tests/test_can.c tests/support.h $(CAN_LIB) $(LIB) $(B)/fsa
 
 # Hardware-in-loop: SocketCAN on vcan0 (host, or a small VM when the host
 # kernel has no CAN): tests/hil/run.sh. Never skips: fails if it cannot run.
-hil: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
+hil: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
 	@tests/hil/run.sh $(B)
 # ports/can/fsa_cap.dbc checked against the codec with cantools (pip, in a venv).
 dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
@@ -246,8 +246,7 @@ check-core: $(LIB)
 test: test-deps
 	$(MAKE) --no-print-directory all tests
 	$(MAKE) --no-print-directory check-core
-	@scripts/run-tests.sh $(B) $(TEST_BIN)
-	$(MAKE) --no-print-directory dbc-check hil
+	@scripts/test-all.sh $(B) "$(MAKE)" $(TEST_BIN)
 
 demo: deps
 	$(MAKE) --no-print-directory all

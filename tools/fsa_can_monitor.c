@@ -44,7 +44,7 @@ typedef struct opts {
     uint16_t data_id;
     double period_ms, timeout_ms;
     const char *log, *out;
-    double duration_s;
+    double duration_s, stop_idle_ms;
     long frames;
     int quiet;
 } opts;
@@ -54,6 +54,8 @@ typedef struct stats {
     long crc, counter15, content, dlc, repeats, jumps, lost, timeouts;
     int have_t, have_c;
     int64_t first_t, last_t;
+    int64_t last_mono;      /* monotonic time of the last frame (listening) */
+    int idle_stop;          /* listening ended by --stop-idle-ms */
     uint8_t last_c;
     double *dt;
     size_t ndt, cap;
@@ -78,6 +80,8 @@ static void usage(FILE *f)
             "                       sdd_min_mps2,sdd_max_mps2,flags,reason,status\n"
             "      --duration-s S   stop after S seconds (listening)\n"
             "      --frames N       stop after N frames with the ID\n"
+            "      --stop-idle-ms T stop once T ms pass without a frame after the first one\n"
+            "                       (listening): the end of the stream, not a timeout\n"
             "  -q, --quiet          no per-violation messages\n"
             "  -h, --help           this text\n"
             "Runs until --duration-s, --frames, end of log, or SIGINT/SIGTERM.\n"
@@ -125,6 +129,7 @@ static int parse_args(int argc, char **argv, opts *o)
     o->timeout_ms = -1.0;
     o->frames = -1;
     o->duration_s = -1.0;
+    o->stop_idle_ms = -1.0;
     for (i = 1; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         unsigned long u;
@@ -137,7 +142,8 @@ static int parse_args(int argc, char **argv, opts *o)
         }
         if (strcmp(a, "-i") && strcmp(a, "--iface") && strcmp(a, "--log") && strcmp(a, "--out") &&
             strcmp(a, "--id") && strcmp(a, "--data-id") && strcmp(a, "--period-ms") &&
-            strcmp(a, "--timeout-ms") && strcmp(a, "--duration-s") && strcmp(a, "--frames")) {
+            strcmp(a, "--timeout-ms") && strcmp(a, "--duration-s") && strcmp(a, "--frames") &&
+            strcmp(a, "--stop-idle-ms")) {
             fprintf(stderr, PROG ": unknown option '%s' (see --help)\n", a);
             return 0;
         }
@@ -173,6 +179,11 @@ static int parse_args(int argc, char **argv, opts *o)
         } else if (!strcmp(a, "--timeout-ms")) {
             if (!parse_num(v, 0.1, 1e7, &o->timeout_ms)) {
                 fprintf(stderr, PROG ": --timeout-ms: '%s' is not in [0.1, 1e7]\n", v);
+                return 0;
+            }
+        } else if (!strcmp(a, "--stop-idle-ms")) {
+            if (!parse_num(v, 1.0, 1e7, &o->stop_idle_ms)) {
+                fprintf(stderr, PROG ": --stop-idle-ms: '%s' is not in [1, 1e7]\n", v);
                 return 0;
             }
         } else if (!strcmp(a, "--duration-s")) {
@@ -390,6 +401,11 @@ static int run_live(stats *s)
         if (now >= end) {
             break;
         }
+        if (s->o->stop_idle_ms > 0.0 && s->have_t &&
+            (double)(now - s->last_mono) >= s->o->stop_idle_ms * 1000.0) {
+            s->idle_stop = 1;
+            break;
+        }
         if (fd < 0 && now - last_try >= 100000) {
             last_try = now;
             fd = fsa_can_rx_open(s->o->iface, s->o->id);
@@ -441,14 +457,18 @@ static int run_live(stats *s)
                 return 1;
             }
             down_reported = 0;
+            s->last_mono = now_mono_us();
             on_frame(s, t, d, dlc);
         }
     }
     if (fd >= 0) {
         close(fd);
     }
-    /* Silence after the last frame is a timeout too (the sender stopped). */
-    if (s->have_t && !(s->o->frames > 0 && s->frames >= s->o->frames)) {
+    /* Silence after the last frame is a timeout too (the sender stopped),
+     * unless it is the end of the stream --stop-idle-ms waited for. */
+    if (s->idle_stop) {
+        note(s, "idle: stopped (--stop-idle-ms)");
+    } else if (s->have_t && !(s->o->frames > 0 && s->frames >= s->o->frames)) {
         int64_t t = now_real_us();
         double gap_ms = (double)(t - s->last_t) / 1000.0;
         if (gap_ms > s->o->timeout_ms) {

@@ -22,9 +22,22 @@
 #   tx_full       a transmit queue that cannot drain (plug qdisc): ENOBUFS
 #                 counted as tx_full, frames dropped, never blocking; after
 #                 release the monitor sees continuous counters
-#   daemon        run_daemon_checks (below), when BUILD_DIR/fsa-governor exists
+#   daemon_*      when BUILD_DIR/fsa-governor exists (run_daemon_checks;
+#                 inputs from tests/hil/fixtures.sh), fsa-governor driven by
+#                 LCM logs (file://, speed=1) onto the bus, with a witness
+#                 sender on ID 0x3A1 to tell whole-VM stalls apart:
+#     daemon_replay       the recorded drive: every frame on the bus valid,
+#                         continuous, in time (monitor, candump -L), the
+#                         daemon's own frames, and fsa-replay's (aligned)
+#     daemon_jitter       the frame period of that run within its bounds
+#     daemon_pose_cut     poses cut at 10 s: cap 0 + STOP + STALE_POSE
+#                         within pose_max_age + a period (+ allowance)
+#     daemon_link_bounce  ip link down 1 s / up during a run: the daemon
+#                         lives on (exit 0), frames resume, only the
+#                         outage's frames missing
 # The last line is "hil: N passed, N failed"; exit 0 only if none failed.
 set -uo pipefail
+export LC_ALL=C # "." in $EPOCHREALTIME and in the tools' numbers
 
 B=${1:?usage: hil-tests.sh BUILD_DIR}
 B=$(cd "$B" && pwd)
@@ -57,9 +70,66 @@ bad() {
     echo "  FAIL: $*"
     cur_ok=0
 }
-# Few processes: under TCG every fork+exec over 9p costs tens of ms.
+# Few processes: under TCG every fork+exec over 9p costs 0.1-0.5 s (more
+# while a daemon runs on the other vCPU), so the helpers below, and every
+# poll loop, use bash builtins only.
 now() { echo "$EPOCHREALTIME"; }
-elapsed() { awk -v a="$1" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.2f", b - a }'; }
+# to_micro X: decimal X (e.g. -12.5, 1797299784.685809) as an integer in
+# millionths, in REPLY; fails if X is not a plain decimal.
+to_micro() {
+    local f
+    [[ $1 =~ ^(-?)([0-9]*)(\.([0-9]*))?$ ]] || return 1
+    [ -n "${BASH_REMATCH[2]}${BASH_REMATCH[4]}" ] || return 1
+    f=${BASH_REMATCH[4]}000000
+    REPLY=$((10#${BASH_REMATCH[2]:-0} * 1000000 + 10#${f:0:6}))
+    [ -z "${BASH_REMATCH[1]}" ] || REPLY=$((-REPLY))
+}
+# fmt_micro N DIGITS: N millionths as a decimal with DIGITS (1..6) digits
+# (truncated), in REPLY.
+fmt_micro() {
+    local n=$1 s="" f
+    [ "$n" -ge 0 ] || { s=-; n=$((-n)); }
+    printf -v f '%06d' $((n % 1000000))
+    REPLY=$s$((n / 1000000)).${f:0:$2}
+}
+# ms_between T0 T1: T1 - T0 (epoch seconds) in ms with 1 digit, in stdout.
+ms_between() {
+    local a
+    to_micro "$1" && a=$REPLY && to_micro "$2" || { echo ""; return; }
+    fmt_micro $(((REPLY - a) * 1000)) 1
+    echo "$REPLY"
+}
+elapsed() {
+    local a
+    to_micro "$1"
+    a=$REPLY
+    to_micro "$EPOCHREALTIME"
+    fmt_micro $((REPLY - a)) 2
+    echo "$REPLY"
+}
+# nap S: sleep S seconds without a process (read -t on a FIFO nobody writes).
+mkfifo "$T/nap"
+exec {NAPFD}<>"$T/nap"
+nap() { read -r -t "$1" -u "$NAPFD" _; return 0; }
+# has FILE TEXT: FILE has a line containing TEXT.
+has() {
+    local l
+    [ -f "$1" ] || return 1
+    while IFS= read -r l || [ -n "$l" ]; do
+        [[ $l == *"$2"* ]] && return 0
+    done <"$1"
+    return 1
+}
+# indent FILE [SKIP_PREFIX]: FILE's lines, indented (those starting with
+# SKIP_PREFIX left out).
+indent() {
+    local l
+    [ -f "$1" ] || return 0
+    while IFS= read -r l || [ -n "$l" ]; do
+        [ -n "${2:-}" ] && [[ $l == "$2"* ]] && continue
+        printf '    %s\n' "$l"
+    done <"$1"
+}
 
 # load FILE PREFIX ARRAY: the key=value pairs of the last "PREFIX: ..." line
 # of FILE (the monitor's "summary:", the sender's "sender:") into ARRAY
@@ -86,13 +156,15 @@ snd() { load "$T/$1.snd" sender S; }
 
 # expect DESC ACTUAL OP EXPECTED   (numeric; OP one of == != < <= > >=)
 expect() {
-    local desc=$1 a=$2 op=$3 e=$4 ok
+    local desc=$1 a=$2 op=$3 e=$4 ok a6
     if [ -z "$a" ]; then
         bad "$desc: no value (expected $op $e)"
         return
     fi
     if [[ $a =~ ^-?[0-9]+$ && $e =~ ^-?[0-9]+$ ]]; then
         ok=$((a $op e))
+    elif to_micro "$a" && a6=$REPLY && to_micro "$e"; then
+        ok=$((a6 $op REPLY))
     else
         ok=$(awk -v a="$a" -v e="$e" "BEGIN { print (a $op e) ? 1 : 0 }")
     fi
@@ -103,14 +175,14 @@ expect() {
     fi
 }
 
-# wait_until TIMEOUT_S CMD...: poll every 0.1 s until CMD succeeds.
+# wait_until TIMEOUT_S CMD...: poll every 0.1 s until CMD succeeds, for at
+# most TIMEOUT_S seconds (an integer).
 wait_until() {
-    local n=$(($1 * 10))
+    local end=$((${EPOCHREALTIME//[!0-9]/} + $1 * 1000000))
     shift
     while ! "$@"; do
-        n=$((n - 1))
-        [ $n -gt 0 ] || return 1
-        sleep 0.1
+        [ "${EPOCHREALTIME//[!0-9]/}" -lt $end ] || return 1
+        nap 0.1
     done
     return 0
 }
@@ -123,7 +195,7 @@ start_monitor() {
     "$MON" -i "$IF" --period-ms "$PERIOD_MS" --out "$T/$name.csv" "$@" >"$T/$name.mon" 2>&1 &
     mon_pid=$!
     bg_pids+=("$mon_pid")
-    wait_until 20 grep -q "listening" "$T/$name.mon" || bad "monitor $name did not start listening"
+    wait_until 20 has "$T/$name.mon" "listening" || bad "monitor $name did not start listening"
 }
 
 # Wait for a background process, give its exit status.
@@ -134,15 +206,32 @@ finish() {
     return $rc
 }
 
-# Rows of a monitor CSV with status ok after time T (epoch seconds).
-rows_after() { awk -F, -v t="$2" 'NR > 1 && $1 > t && $8 == "ok" { n++ } END { print n + 0 }' "$1"; }
-rows_ge() { [ "$(rows_after "$1" "$2")" -ge "$3" ]; }
+# count_rows CSV T: rows of a monitor CSV with status ok after time T (epoch
+# seconds, the CSV's format; 0 = all), in ROWS; complete lines only.
+count_rows() {
+    local -a L
+    local l n=0
+    ROWS=0
+    [ -f "$1" ] || return 0
+    mapfile -t -s 1 L <"$1"
+    for l in "${L[@]}"; do
+        [[ $l == *,ok && ( $2 == 0 || ${l%%,*} > $2 ) ]] && n=$((n + 1))
+    done
+    ROWS=$n
+}
+rows_after() { count_rows "$1" "$2"; echo $ROWS; }
+rows_ge() { count_rows "$1" "$2"; [ $ROWS -ge "$3" ]; }
 # Rows of a monitor CSV, any status.
-all_rows_ge() { [ $(($(wc -l <"$1") - 1)) -ge "$2" ]; }
+all_rows_ge() {
+    local -a L
+    [ -f "$1" ] || return 1
+    mapfile -t -s 1 L <"$1"
+    [ ${#L[@]} -ge "$2" ]
+}
 
 show_monitor() { # NAME
     log "monitor ($1):"
-    grep -v "^summary:" "$T/$1.mon" | sed 's/^/    /'
+    indent "$T/$1.mon" "summary:"
     cp "$T/$1.mon" "$RES/$1.mon" 2>/dev/null
     [ -f "$T/$1.csv" ] && cp "$T/$1.csv" "$RES/$1.csv" 2>/dev/null
 }
@@ -156,8 +245,14 @@ reset_bus() {
     ip link set up "$IF"
 }
 
-check() { # NAME: runs t_NAME
+ONLY=${FSA_HIL_CHECKS:-}
+skipped=0
+check() { # NAME: runs t_NAME (unless FSA_HIL_CHECKS leaves it out)
     local name=$1 t0
+    if [ -n "$ONLY" ] && [[ " $ONLY " != *" $name "* ]]; then
+        skipped=$((skipped + 1))
+        return
+    fi
     echo "== hil: $name"
     cur_ok=1
     t0=$(now)
@@ -414,17 +509,582 @@ t_tx_full() {
     expect "monitor counter errors" "${M[counter_errors]:-}" "<=" 1
 }
 
-# ---- daemon checks (to be filled in by the fsa-governor work) ------------
-# Called only when $B/fsa-governor exists. Intended: replay a scene log
-# through fsa-governor with fsa-can-monitor checking that the caps on vcan0
-# match the replay (monitor --out CSV vs the replay's caps), and cut the
-# pose stream (caps must go to STOP with reason STALE_POSE within the pose
-# age limit). Add each as a function t_NAME and register it with
-# `check NAME` here; helpers above: start_monitor, finish, expect, mon/snd
-# (load a summary into M / S), rows_after, wait_until, show_monitor,
-# $T (scratch), $RES (kept results).
+# ---- daemon checks -------------------------------------------------------
+# fsa-governor on $IF, fed LCM logs through LCM's file:// provider at
+# speed=1. The daemon runs on the log clock: each message's own utime
+# drives its ticks (as in fsa-replay), so its frames follow the log's
+# pacing and carry fsa-replay's values for the same log, as long as the
+# daemon keeps real time. The references (fsa-replay's frames, decoded by
+# the monitor's --log mode) and the cut scene log come from
+# tests/hil/fixtures.sh: made on the host by run.sh before the VM boots
+# (FSA_HIL_FIXTURES), else here in $T.
+#
+# What is compared, frame by frame, for each daemon run:
+#   bus = daemon  the frames on $IF (candump -L, the monitor's CSV) are the
+#                 frames the daemon says it sent (its own --candump log):
+#                 same count, same payload bytes 2-7, in order (bytes 0-1,
+#                 CRC and alive counter, may differ: the port encodes with
+#                 its own counter). Exact; only (d) leaves out the frames
+#                 of the outage, as one block.
+#   bus ~ replay  the monitor's decoded frames (cap, sdd_min, sdd_max,
+#                 flags, reason) against fsa-replay's, aligned by
+#                 tests/hil/align.awk: equal, in order, except around a
+#                 stall (a period > STALL_MS on the bus, or a burst: one <
+#                 half a period), where a late
+#                 real-time loop may skip ticks (fsa_loop_tick: "late:
+#                 skip, never burst") or send a stale verdict (a tick run
+#                 before messages that arrived late: the previous frame's
+#                 values or an earlier replay frame's, nothing else). Each
+#                 such frame is listed; at most EXCUSE_PCT % of the frames.
+#                 Without a stall (the rel build so far) it is exact, and
+#                 the daemon's --candump log is fsa-replay's byte for byte.
+#
+# A witness: during every daemon run fsa-cap-sender sends its own 20 ms
+# frames on ID $WITNESS_ID, and candump -L records both. A gap in the
+# daemon's frames that the witness's frames show too (the witness silent for
+# all but 2 periods of it) is a stall of the whole VM (TCG, or the host's
+# other work): it is reported, and left out of the timeout and jitter
+# assertions; any other gap counts.
+#
+# Bounds, on the kernel receive timestamps; the ASan build
+# (build/san, detected by its __asan_init) runs ~3x slower under TCG, its
+# first full look-ahead tick alone takes 70-80 ms, so it gets its own:
+#                      rel    ASan
+#   DTIMEOUT_MS         60     100  the controller's timeout: 3 periods
+#                                   (the monitor's default); 5 for ASan
+#   JITTER_MS           35      80  max |period - 20 ms| over the drive
+#                                   (whole-VM stalls left out): every
+#                                   period <= 55 ms, 5 ms inside the
+#                                   timeout (ASan: <= the timeout)
+#   P99_MS              35      40  99th percentile period (the same set)
+#   STD_MS               6       8  standard deviation of the period
+#   MEAN_TOL_MS        0.5     0.5  |mean period - 20 ms|: the log's
+#                                   pacing is kept, no drift
+#   STOP_ALLOW_MS       60      60  pose cut: allowance over pose_max_age +
+#                                   one period; 20 ms of it because on the
+#                                   log clock a paused stream's ticks run
+#                                   off the daemon's timer one period late
+#                                   (by design: the timer fires once the
+#                                   stream has paused a whole period), 40 ms
+#                                   of scheduling under TCG
+#   STALL_MS            30      30  1.5 periods: opens an alignment window
+GOV=$B/fsa-governor
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+CFG=$ROOT/data/governor.ini
+DRIVE=$ROOT/data/hill-crater/drive.lcmlog
+ALIGN=$ROOT/tests/hil/align.awk
+FIX=${FSA_HIL_FIXTURES:-}
+STALL_MS=30
+EXCUSE_PCT=10
+MEAN_TOL_MS=0.5
+STOP_ALLOW_MS=60
+STOP_IDLE_MS=1500 # the monitor ends a run 1.5 s after the daemon's last frame
+WITNESS_ID=3A1
+set_bounds() {
+    if grep -qa __asan_init "$GOV"; then
+        BUILD_KIND=ASan
+        DTIMEOUT_MS=100 JITTER_MS=80 P99_MS=40 STD_MS=8
+    else
+        BUILD_KIND=rel
+        DTIMEOUT_MS=60 JITTER_MS=35 P99_MS=35 STD_MS=6
+    fi
+}
+
+# ini_key KEY: the value of KEY in $CFG (first occurrence).
+ini_key() { awk -F= -v k="$1" '{ gsub(/[ \t\r]/, "") } $1 == k { print $2; exit }' "$CFG"; }
+
+# same_vals WHAT A.csv B.csv [N]: the decoded values (cap, sdd_min, sdd_max,
+# flags, reason: columns 3-7; not the time, not the counter) of the monitor
+# CSVs A and B are equal frame by frame, and so are their frame counts (or,
+# with N, their first N frames, both having N). One process.
+same_vals() {
+    local r na nb nd
+    r=$(awk -F, -v n="${4:-0}" '
+        FNR == 1 { f++; next }
+        n > 0 && FNR - 1 > n { next }
+        { v = $3 "," $4 "," $5 "," $6 "," $7 }
+        f == 1 { a[FNR - 1] = v; na = FNR - 1; next }
+        { nb = FNR - 1; if (v != a[nb]) { d++; if (d <= 3) w = w sprintf(" frame %d: %s vs %s;", nb, a[nb], v) } }
+        END { printf "%d %d %d%s\n", na, nb, d, w }' "$2" "$3")
+    read -r na nb nd _ <<<"$r"
+    if [ "$na" -gt 0 ] && [ "$na" = "$nb" ] && [ "$nd" = 0 ] && { [ "${4:-0}" = 0 ] || [ "$na" = "$4" ]; }; then
+        log "ok: $1: $na frames, the same values frame by frame (cap, sdd_min, sdd_max, flags, reason)"
+        return 0
+    fi
+    bad "$1: $na vs $nb frames, $nd differing (cap,sdd_min,sdd_max,flags,reason):${r#* * * }"
+    return 1
+}
+
+# cmp_bytes A B: two candump logs of cap frames, line for line: prints the
+# number of frames whose payload bytes 2-7 differ (+ 1000000 if the frame
+# counts differ), of those whose bytes 0-1 (CRC; counter in byte 1's low
+# nibble, reason in its high one) differ, and the first frame differing in
+# bytes 2-7 (0: none).
+cmp_bytes() {
+    awk -F'#' 'NR == FNR { r[FNR] = $2; nr = FNR; next }
+        { if (substr($2, 5) != substr(r[FNR], 5)) { n++; if (!f) f = FNR }
+          if (substr($2, 1, 4) != substr(r[FNR], 1, 4)) d++ }
+        END { if (FNR != nr) n += 1000000; print n + 0, d + 0, f + 0 }' "$2" "$1"
+}
+
+# align WHAT REF OBS [awk -v ...]: tests/hil/align.awk REF OBS; the result's
+# key=value pairs into the array A; logs it.
+declare -A A
+align() {
+    local what=$1 ref=$2 obs=$3 line w
+    shift 3
+    line=$(awk -v thr_ms=$STALL_MS -v period_ms=$PERIOD_MS "$@" -f "$ALIGN" "$ref" "$obs")
+    A=()
+    for w in $line; do
+        A[${w%%=*}]=${w#*=}
+    done
+    log "$what: $line"
+}
+
+# check_aligned WHAT [EXPECTED_SKIPS]: the usual assertions on an align
+# result (A): every frame aligned; skipped (beyond EXPECTED_SKIPS, e.g. a
+# link outage's) + stale frames at most EXCUSE_PCT % of the frames.
+check_aligned() {
+    local ex=$((${A[skipped]:-0} - ${2:-0} + ${A[stale]:-0}))
+    expect "$1: frames that could not be aligned (first)" "${A[fail]:-}" == 0
+    expect "$1: replay frames skipped${2:+ (beyond the outage: $2)} + stale frames (<= $EXCUSE_PCT % of ${A[obs]:-0})" \
+        "$ex" "<=" $((${A[obs]:-0} * EXCUSE_PCT / 100))
+}
+
+# csv_t CSV K: the receive time (s) of frame K (1-based) of a monitor CSV.
+csv_t() {
+    local -a L
+    mapfile -t -s "$2" -n 1 L <"$1"
+    echo "${L[0]%%,*}"
+}
+
+# The daemon's last stderr line: "fsa-governor: stopped after N ticks, M frames".
+gov_frames() {
+    local l f=""
+    while IFS= read -r l; do
+        [[ $l =~ stopped\ after\ [0-9]+\ ticks,\ ([0-9]+)\ frames ]] && f=${BASH_REMATCH[1]}
+    done <"$1"
+    echo "$f"
+}
+
+# start_candump NAME: candump -D -L $IF (-D: survive the interface going
+# down) into $T/NAME.candump, waits until it records; pid in cd_pid.
+start_candump() {
+    local f=$T/$1.candump
+    candump -D -L "$IF" >"$f" 2>"$T/$1.candump.err" &
+    cd_pid=$!
+    bg_pids+=("$cd_pid")
+    wait_until 20 probe_file "$f" || bad "candump did not start"
+}
+probe_file() { cansend "$IF" 7FF#02 && nap 0.1 && has "$1" ' 7FF#02'; }
+stop_candump() { # NAME: stop it, keep only the cap frames in $T/NAME.cap
+    nap 0.2
+    kill -INT "$cd_pid" 2>/dev/null
+    wait "$cd_pid" 2>/dev/null
+    grep " $ID#" "$T/$1.candump" >"$T/$1.cap"
+    cp "$T/$1.cap" "$RES/$1.candump.log" 2>/dev/null
+}
+
+# The witness sender (see above), until stop_witness.
+start_witness() { # NAME
+    "$SND" --iface "$IF" --id 0x$WITNESS_ID --period-ms $PERIOD_MS --duration-s 100 --retry-ms 100 \
+        >"$T/$1.wit" 2>&1 &
+    wit_pid=$!
+    bg_pids+=("$wit_pid")
+}
+stop_witness() {
+    kill -TERM "$wit_pid" 2>/dev/null
+    wait "$wit_pid" 2>/dev/null
+}
+
+# stalls NAME [MAX [T_DOWN T_UP]]: the daemon's periods in candump's
+# capture $T/NAME.candump (its first MAX frames, if MAX > 0: those the
+# monitor saw) against the witness's (see above). Sets V[...]: periods,
+# gaps (periods > the timeout), outage (of those, the one spanning a link
+# outage from T_DOWN to T_UP: the witness loses its frames then too),
+# vm_gaps (whole-VM stalls), own_gaps (the others),
+# vm_periods (periods in a whole-VM stall, any length), and over the
+# periods outside whole-VM stalls: max_dev (max |period - 20|), p99, std,
+# mean, max; list: the gaps, "t:ms:witness_ms:vm|own".
+declare -A V
+stalls() {
+    local line w
+    line=$(awk -v id="$ID" -v wid="$WITNESS_ID" -v to="$DTIMEOUT_MS" -v per="$PERIOD_MS" -v max="${2:-0}" \
+        -v down="${3:-0}" -v up="${4:-0}" '
+        { t = substr($1, 2, length($1) - 2) + 0; split($3, a, "#") }
+        a[1] == id { if (max > 0 && dn >= max) exit; dn++; dt[dn] = t }
+        a[1] == wid { wn++; wt[wn] = t }
+        END {
+            for (k = 2; k <= wn; k++) if ((wt[k] - wt[k - 1]) * 1000 > 1.5 * per) { gn++; ga[gn] = wt[k - 1]; gb[gn] = wt[k] }
+            for (k = 2; k <= dn; k++) {
+                p = (dt[k] - dt[k - 1]) * 1000; ov = 0
+                for (g = 1; g <= gn; g++) {
+                    lo = ga[g] > dt[k - 1] ? ga[g] : dt[k - 1]; hi = gb[g] < dt[k] ? gb[g] : dt[k]
+                    if ((hi - lo) * 1000 > ov) ov = (hi - lo) * 1000
+                }
+                vm = (p > 1.5 * per) && (ov >= p - 2 * per)
+                outage = up > 0 && dt[k - 1] <= up && dt[k] >= down
+                if (p > to) { gaps++; if (outage) out++; else if (vm) vg++; else og++
+                    l = l sprintf("%s%.3f:%.1f:%.1f:%s", l == "" ? "" : ",", dt[k], p, ov, outage ? "outage" : vm ? "vm" : "own") }
+                if (vm || outage) { vp++; continue }
+                n++; q[n] = p; sum += p; d = p - per; if (d < 0) d = -d; if (d > md) md = d; if (p > mx) mx = p
+            }
+            # p99 as the monitor computes it: sorted[(n - 1) * 0.99]
+            for (i = 2; i <= n; i++) { v = q[i]; for (j = i - 1; j >= 1 && q[j] > v; j--) q[j + 1] = q[j]; q[j + 1] = v }
+            mean = n ? sum / n : 0
+            for (i = 1; i <= n; i++) ss += (q[i] - mean) * (q[i] - mean)
+            printf "periods=%d gaps=%d outage=%d vm_gaps=%d own_gaps=%d vm_periods=%d max_dev=%.3f p99=%.3f std=%.3f mean=%.3f max=%.3f witness=%d list=%s\n",
+                dn - 1, gaps, out, vg, og, vp, md, (n ? q[int((n - 1) * 0.99) + 1] : 0), (n > 1 ? sqrt(ss / (n - 1)) : 0),
+                mean, mx, wn, (l == "" ? "-" : l)
+        }' "$T/$1.candump")
+    V=()
+    for w in $line; do
+        V[${w%%=*}]=${w#*=}
+    done
+    log "timing on $IF (candump, witness ID $WITNESS_ID): $line"
+}
+
+# check_timeouts WHAT MONITOR_RC [OUTAGES]: the monitor found no violation
+# but timeouts, each a gap > the timeout in candump's capture (stalls), and
+# every such gap is a whole-VM stall or, with OUTAGES (default 0), one of
+# that many link outages.
+check_timeouts() {
+    local outages=${3:-0}
+    expect "$1: crc_errors + counter15 + content + dlc errors" \
+        "$((${M[crc_errors]:-1} + ${M[counter15]:-1} + ${M[content_errors]:-1} + ${M[dlc_errors]:-1}))" == 0
+    expect "$1: monitor timeouts (gap > $DTIMEOUT_MS ms) = such gaps in candump's capture" "${M[timeouts]:-}" == "${V[gaps]:-x}"
+    expect "$1: gaps > $DTIMEOUT_MS ms that are neither whole-VM stalls nor the outage" "${V[own_gaps]:-}" == 0
+    [ "$outages" = 0 ] || expect "$1: gaps > $DTIMEOUT_MS ms at the link outage" "${V[outage]:-}" == "$outages"
+    if [ "${V[gaps]:-0}" -gt 0 ]; then
+        [ "${V[vm_gaps]:-0}" -gt 0 ] && log "$1: ${V[vm_gaps]} gap(s) > $DTIMEOUT_MS ms were whole-VM stalls (the witness stalled too)"
+        expect "$1: monitor exit status (3: only those timeouts)" "$2" == 3
+    else
+        expect "$1: monitor exit status (no violation)" "$2" == 0
+    fi
+}
+
+# (a) The recorded drive through the daemon onto the bus: the monitor must
+# see every frame valid, continuous and in time, candump -L sees them on
+# the bus, and they are fsa-replay's (see "What is compared").
+t_daemon_replay() {
+    local n rc grc gf t0 k nk nb nd01 first
+    n=$(($(wc -l <"$FIX/drive.ref.csv") - 1))
+    log "$BUILD_KIND build: timeout ${DTIMEOUT_MS} ms, stall ${STALL_MS} ms; reference: fsa-replay drive.lcmlog" \
+        "--config data/governor.ini: $n frames, monitor --log: $(sed -n 's/^summary: \(frames=[0-9]* valid=[0-9]*\).*violations=\([0-9]*\)/\1 violations=\2/p' "$FIX/drive.ref.mon")"
+    # The log through the VM's page cache (9p, cache=loose): no host round
+    # trips in the daemon's reads (a harness artefact, not the daemon's).
+    cat "$DRIVE" >/dev/null
+    start_candump daemon
+    start_witness daemon
+    start_monitor daemon --duration-s 90 --stop-idle-ms $STOP_IDLE_MS --timeout-ms $DTIMEOUT_MS
+    t0=$(now)
+    timeout -k 5 80 "$GOV" --config "$CFG" --lcm-url "file://$DRIVE?speed=1" --can-if "$IF" \
+        --candump "$T/daemon.own" >"$T/daemon.gov" 2>&1
+    grc=$?
+    log "fsa-governor --config data/governor.ini --lcm-url 'file://$DRIVE?speed=1' --can-if $IF" \
+        "--candump F: ran $(elapsed "$t0") s, exit $grc"
+    indent "$T/daemon.gov"
+    finish "$mon_pid" # ends $STOP_IDLE_MS after the last frame
+    rc=$?
+    stop_witness
+    stop_candump daemon
+    show_monitor daemon
+    mon daemon
+    stalls daemon
+    cp "$T/daemon.gov" "$RES/daemon.gov" 2>/dev/null
+    cp "$T/daemon.own" "$RES/daemon.own.candump" 2>/dev/null
+    gf=$(gov_frames "$T/daemon.gov")
+    expect "fsa-governor exit status" "$grc" == 0
+    expect "fsa-governor frames (fsa-replay: $n)" "$gf" "<=" "$n"
+    expect "monitor frames (= the daemon's)" "${M[frames]:-}" == "$gf"
+    expect "monitor valid frames" "${M[valid]:-}" == "$gf"
+    expect "counter_errors (repeats + jumps)" "${M[counter_errors]:-}" == 0
+    check_timeouts "monitor" "$rc"
+    mapfile -t k <"$T/daemon.cap"
+    nk=${#k[@]}
+    log "candump -L $IF during the run, first 10 of $nk frames with ID $ID:"
+    printf '    %s\n' "${k[@]:0:10}"
+    expect "candump -L frames with ID $ID (= the daemon's)" "$nk" == "$gf"
+    # bus = daemon
+    read -r nb nd01 first < <(cmp_bytes "$T/daemon.cap" "$T/daemon.own")
+    [ "${first:-0}" = 0 ] && first="" || first=" (first: frame $first)"
+    expect "frames on the bus whose bytes 2-7 differ from the daemon's own log$first" "$nb" == 0
+    log "frames on the bus whose bytes 0-1 (CRC, counter) differ from the daemon's own log: $nd01 (allowed)"
+    # bus ~ replay
+    align "monitor's frames on $IF vs fsa-replay's" "$FIX/drive.ref.csv" "$T/daemon.csv"
+    check_aligned "bus vs replay"
+    expect "bus vs replay: replay frames after the daemon's last" "${A[trailing_ref]:-}" == 0
+    expect "bus vs replay: frames beyond the replay's" "${A[trailing_obs]:-}" == 0
+    if [ "${A[skipped]:-1}" = 0 ] && [ "${A[stale]:-1}" = 0 ]; then
+        log "ok: no stall made a difference: $gf frames = fsa-replay's $n, value for value"
+        if cmp -s "$T/daemon.own" "$FIX/drive.ref.candump"; then
+            log "ok: the daemon's --candump log = fsa-replay's --candump log, byte for byte (times, counters, CRCs)"
+        else
+            bad "the daemon's --candump log differs from fsa-replay's (daemon < > replay):"
+            diff "$T/daemon.own" "$FIX/drive.ref.candump" | head -9 | sed 's/^/    /'
+        fi
+    else
+        log "the daemon fell behind real time: ${A[skipped]} replay frames skipped, ${A[stale]} stale" \
+            "(events: ${A[events]}); its --candump log differs from fsa-replay's there"
+    fi
+    "$MON" --log "$T/daemon.cap" --period-ms $PERIOD_MS --timeout-ms $DTIMEOUT_MS >"$T/daemon_log.mon" 2>&1
+    rc=$?
+    mon daemon_log
+    log "monitor --log on candump's capture (kernel timestamps):"
+    indent "$T/daemon_log.mon" "summary:"
+    expect "monitor --log on candump's capture: frames" "${M[frames]:-}" == "$gf"
+    expect "monitor --log on candump's capture: counter_errors" "${M[counter_errors]:-}" == 0
+    check_timeouts "monitor --log on candump's capture" "$rc"
+}
+
+# (b) The frame period on the bus during (a): the ticks follow the log's
+# pacing (LCM's file:// provider at speed=1), so the period is the log's
+# 20 ms plus the scheduling of provider, daemon and kernel. Asserted over
+# candump's kernel timestamps, whole-VM stalls (the witness's) left out;
+# the monitor's own figures (all periods) are printed beside them.
+t_daemon_jitter() {
+    if [ ! -s "$T/daemon.candump" ] || [ ! -s "$T/daemon.mon" ]; then
+        bad "no capture from daemon_replay"
+        return
+    fi
+    mon daemon
+    stalls daemon
+    local tol lo hi
+    to_micro "$MEAN_TOL_MS"
+    tol=$REPLY
+    fmt_micro $((PERIOD_MS * 1000000 - tol)) 3
+    lo=$REPLY
+    fmt_micro $((PERIOD_MS * 1000000 + tol)) 3
+    hi=$REPLY
+    log "period on $IF, monitor ($BUILD_KIND build; ms, 20 nominal; all ${M[frames]:-} frames): min ${M[period_min_ms]:-}" \
+        "max ${M[period_max_ms]:-} mean ${M[period_mean_ms]:-} std ${M[period_std_ms]:-} p99 ${M[period_p99_ms]:-}" \
+        "jitter max ${M[jitter_max_ms]:-}"
+    log "period on $IF, candump, ${V[vm_periods]:-?} period(s) in whole-VM stalls left out: max ${V[max]:-}" \
+        "mean ${V[mean]:-} std ${V[std]:-} p99 ${V[p99]:-} jitter max ${V[max_dev]:-}"
+    expect "jitter: max |period - 20 ms| (ms)" "${V[max_dev]:-}" "<=" $JITTER_MS
+    expect "p99 period (ms)" "${V[p99]:-}" "<=" $P99_MS
+    expect "std of the period (ms)" "${V[std]:-}" "<=" $STD_MS
+    # (the mean over all frames: leaving the stalls out biases it low)
+    expect "mean period, all frames (ms)" "${M[period_mean_ms]:-}" ">=" "$lo"
+    expect "mean period, all frames (ms)" "${M[period_mean_ms]:-}" "<=" "$hi"
+    {
+        echo "daemon_replay ($BUILD_KIND) monitor $(grep '^summary:' "$T/daemon.mon")"
+        echo "daemon_replay ($BUILD_KIND) candump periods=${V[periods]} vm_periods=${V[vm_periods]} max=${V[max]} mean=${V[mean]} std=${V[std]} p99=${V[p99]} max_dev=${V[max_dev]} gaps=${V[list]}"
+    } >>"$RES/jitter.txt" 2>/dev/null
+}
+
+# (c) Poses stop at 10 s (tiles go on): once the last pose is older than
+# pose_max_age_ms, the bus must carry cap 0 with STOP and STALE_POSE, within
+# pose_max_age + one period (+ STOP_ALLOW_MS) of the last pose, and keep it.
+t_daemon_pose_cut() {
+    local age period kp tp ks ts need gpid grc rc lat_ref lat_pose lat_cap t_kp t_ks t_kc
+    local bkp bks mks nstop own_t own_lat line
+    age=$(ini_key pose_max_age_ms)
+    period=$(awk -v r="$(ini_key rate_hz)" 'BEGIN { printf "%.0f", 1000 / r }')
+    log "data/governor.ini: pose_max_age_ms=$age, control period ${period} ms; $(cat "$FIX/cut.scene.txt")"
+    # Reference: kp = the tick at the last pose's time (the last tick before
+    # the replay counts it; its frame goes out as that pose arrives), ks =
+    # the first STOP + STALE_POSE frame after it.
+    read -r kp tp < <(awk -F, 'NR > 1 { p[NR - 1] = $10; t[NR - 1] = $1; n = NR - 1 }
+        END { for (k = n; k >= 1; k--) if (p[k] < p[n]) { print k, t[k]; exit } }' "$FIX/cut.ref.status")
+    read -r ks ts < <(awk -F, -v kp="${kp:-0}" 'NR > 1 && NR - 1 > kp && $3 == 0 && $6 % 2 == 1 &&
+        int($6 / 64) % 2 == 1 && $7 == 8 { print NR - 1, $1; exit }' "$FIX/cut.ref.csv")
+    if [ -z "${kp:-}" ] || [ -z "${ks:-}" ]; then
+        bad "reference: no last pose ($kp) or no STALE_POSE stop ($ks) in fsa-replay of cut.lcmlog"
+        return
+    fi
+    lat_ref=$(awk -v a="$tp" -v b="$ts" 'BEGIN { printf "%.0f", (b * 1e6 - a) / 1000 }')
+    log "reference (fsa-replay, log time): last pose at tick $kp (t=$tp us), first STALE_POSE stop: frame $ks" \
+        "(t=$ts s), ${lat_ref} ms later"
+    expect "reference: stop after the last pose (ms, log time)" "$lat_ref" ">" "$age"
+    expect "reference: stop after the last pose (ms, log time)" "$lat_ref" "<=" $((age + period))
+    need=$((ks + 50)) # and 1 s of stop frames, past the tile sweeps at 10.5 and 11 s
+    cp "$FIX/cut.lcmlog" "$T/cut.lcmlog" # tmpfs, not the results share over 9p
+    # The monitor stops at frame $need (no trailing timeout) and the script
+    # waits without polling (no process competes with the daemon); then the
+    # daemon is stopped (SIGTERM: a clean stop, exit 0).
+    start_candump cut
+    start_witness cut
+    start_monitor cut --frames $need --duration-s 45 --timeout-ms $DTIMEOUT_MS
+    "$GOV" --config "$CFG" --lcm-url "file://$T/cut.lcmlog?speed=1" --can-if "$IF" --candump "$T/cut.own" \
+        >"$T/cut.gov" 2>&1 &
+    gpid=$!
+    bg_pids+=("$gpid")
+    finish "$mon_pid"
+    rc=$?
+    if kill -0 "$gpid" 2>/dev/null; then
+        kill -TERM "$gpid"
+    else
+        bad "fsa-governor ended before it was stopped"
+    fi
+    wait "$gpid"
+    grc=$?
+    stop_witness
+    stop_candump cut
+    indent "$T/cut.gov"
+    show_monitor cut
+    mon cut
+    stalls cut $need
+    expect "fsa-governor exit status (SIGTERM)" "$grc" == 0
+    expect "monitor frames" "${M[frames]:-}" == $need
+    expect "counter_errors" "${M[counter_errors]:-}" == 0
+    check_timeouts "monitor" "$rc"
+    # bus = daemon (the monitor's frames: the first $need of the daemon's)
+    "$MON" --log "$T/cut.own" --period-ms $PERIOD_MS --timeout-ms 1e7 --out "$T/cut.own.csv" >/dev/null 2>&1
+    same_vals "the monitor's frames vs the daemon's own log (first $need)" "$T/cut.own.csv" "$T/cut.csv" $need
+    # bus ~ replay, and where the stop is in it
+    align "monitor's frames on $IF vs fsa-replay's of cut.lcmlog" "$FIX/cut.ref.csv" "$T/cut.csv" -v map="$T/cut.map"
+    check_aligned "bus vs replay"
+    # bkp: the bus frame aligned with tick kp (or the first after it);
+    # bks: the first STOP + STALE_POSE frame after it, and mks its replay
+    # frame; nstop: frames after bks that are not stop frames.
+    read -r bkp bks mks nstop < <(awk -F, -v kp="$kp" 'NR == FNR { split($0, x, " "); m[x[1]] = x[2]; next }
+        FNR == 1 { next }
+        { k = FNR - 1; st = ($3 == 0 && $6 % 2 == 1 && int($6 / 64) % 2 == 1 && $7 == 8)
+          if (!bkp && m[k] >= kp) bkp = k
+          if (bkp && !bks && st) bks = k
+          else if (bks && !st) n++ }
+        END { print bkp + 0, bks + 0, m[bks] + 0, n + 0 }' "$T/cut.map" "$T/cut.csv")
+    if [ "${bkp:-0}" = 0 ] || [ "${bks:-0}" = 0 ]; then
+        bad "on $IF: no frame at the last pose ($bkp) or no STOP + STALE_POSE frame after it ($bks)"
+        return
+    fi
+    expect "the stop frame's place in the replay (frame $ks: not earlier)" "$mks" ">=" "$ks"
+    # In log time, from the daemon's own log: its stop frame's tick.
+    line=$(sed -n "${bks}p" "$T/cut.own")
+    own_t=${line#(}
+    own_t=${own_t%%)*}
+    to_micro "$own_t"
+    own_lat=$(((REPLY - tp) / 1000))
+    log "the daemon's stop frame $bks: tick t=$own_t s (its own log), ${own_lat} ms after the last pose (log time)"
+    expect "the daemon's stop after the last pose (ms, log time)" "$own_lat" ">" "$age"
+    expect "the daemon's stop after the last pose (ms, log time; + a period if it skipped a tick)" \
+        "$own_lat" "<=" $((age + 2 * period))
+    t_kp=$(csv_t "$T/cut.csv" "$bkp")
+    t_kc=$(csv_t "$T/cut.csv" $((bks - 1)))
+    t_ks=$(csv_t "$T/cut.csv" "$bks")
+    lat_pose=$(ms_between "$t_kp" "$t_ks")
+    lat_cap=$(ms_between "$t_kc" "$t_ks")
+    log "on $IF: frame $bkp (sent as the last pose arrived) at $t_kp, last cap > 0 (frame $((bks - 1))) at $t_kc," \
+        "first STOP+STALE_POSE (frame $bks) at $t_ks"
+    log "stop latency: ${lat_pose} ms after the last pose, ${lat_cap} ms after the last frame with cap > 0" \
+        "(bound $age + $period + $STOP_ALLOW_MS = $((age + period + STOP_ALLOW_MS)) ms)"
+    expect "stop latency from the last pose (ms)" "$lat_pose" "<=" $((age + period + STOP_ALLOW_MS))
+    expect "stop latency from the last pose (ms; not before pose_max_age)" "$lat_pose" ">=" "$age"
+    expect "stop latency from the last frame with cap > 0 (ms)" "$lat_cap" "<=" $((period + STOP_ALLOW_MS))
+    expect "frames after the stop that are not cap 0 + STOP + STALE_POSE" "$nstop" == 0
+    log "frames $bks..$need on $IF: $(sed -n "$((bks + 1))p" "$T/cut.csv")" \
+        "(t,counter,cap,sdd_min,sdd_max,flags,reason,status)"
+}
+
+# (d) $IF down for 1 s and up again during a daemon run: the daemon keeps
+# running and ends cleanly (exit 0 after --duration); frames resume on the
+# bus; the only frames missing are those of the outage (one block), and
+# the rest are fsa-replay's.
+t_daemon_link_bounce() {
+    local gpid grc rc t_down t_up i gap others resume tr gf nbus blocks
+    cat "$DRIVE" >/dev/null
+    start_candump dbounce
+    start_witness dbounce
+    start_monitor dbounce --duration-s 60 --timeout-ms $DTIMEOUT_MS
+    "$GOV" --config "$CFG" --lcm-url "file://$DRIVE?speed=1" --can-if "$IF" --candump "$T/dbounce.own" \
+        --duration 8 >"$T/dbounce.gov" 2>&1 &
+    gpid=$!
+    bg_pids+=("$gpid")
+    wait_until 20 rows_ge "$T/dbounce.csv" 0 50 || bad "no 50 frames before the link change"
+    t_down=$(now)
+    ip link set "$IF" down || bad "ip link set $IF down failed"
+    nap 1 # sleep 1, without a process
+    ip link set "$IF" up || bad "ip link set $IF up failed"
+    t_up=$(now)
+    log "link down at $t_down, up again at $t_up (ip link set $IF down; sleep 1; ip link set $IF up)"
+    kill -0 "$gpid" 2>/dev/null || bad "fsa-governor died during the bounce"
+    wait_until 10 rows_ge "$T/dbounce.csv" "$t_up" 50 || bad "fewer than 50 frames after the link came back"
+    kill -TERM "$mon_pid"
+    finish "$mon_pid"
+    rc=$?
+    kill -0 "$gpid" 2>/dev/null || bad "fsa-governor ended before its --duration 8 (before the monitor was stopped)"
+    wait_until 15 has "$T/dbounce.gov" "stopped after" || kill -TERM "$gpid"
+    wait "$gpid"
+    grc=$?
+    stop_witness
+    stop_candump dbounce
+    indent "$T/dbounce.gov"
+    show_monitor dbounce
+    mon dbounce
+    gf=$(gov_frames "$T/dbounce.gov")
+    nbus=$(wc -l <"$T/dbounce.cap")
+    expect "fsa-governor exit status (after --duration 8)" "$grc" == 0
+    expect "frames after the link came back" "$(rows_after "$T/dbounce.csv" "$t_up")" ">=" 50
+    expect "crc_errors" "${M[crc_errors]:-}" == 0
+    expect "counter repeats" "${M[repeats]:-}" == 0
+    # The port's counter advances only for frames the kernel accepted: the
+    # outage itself leaves no counter gap, but a frame accepted in the
+    # instant of the transition may be lost in the kernel (one jump).
+    expect "counter jumps (at the transition)" "${M[jumps]:-}" "<=" 1
+    stalls dbounce "${M[frames]:-0}" "$t_down" "$t_up"
+    check_timeouts "monitor" "$rc" 1
+    # The outage row i: the one timeout, any jump on it too; nothing else.
+    read -r i gap others resume tr < <(awk -F, -v tup="$t_up" 'NR == 1 { next }
+        { k = NR - 1; t[k] = $1
+          if ($8 != "ok") ev = ev sprintf("%s%d:%s", ev == "" ? "" : ",", k, $8)
+          if ($8 ~ /timeout/ && !i) i = k; else if ($8 != "ok") o++ }
+        END { if (!i) { print 0, 0, o + 0, 0, "-"; exit }
+              printf "%d %.1f %d %.1f %s\n", i, (t[i] - t[i - 1]) * 1000, o + 0, (t[i] - tup) * 1000, ev }' "$T/dbounce.csv")
+    log "monitor events (frame:status): $tr"
+    if [ "${i:-0}" = 0 ]; then
+        bad "no outage seen by the monitor"
+        return
+    fi
+    expect "frames with an event other than at the outage" "$others" == 0
+    log "outage on $IF: ${gap} ms between frames $((i - 1)) and $i; first frame ${resume} ms after 'ip link set up' returned"
+    # The port re-opens at most FSA_CAN_DEFAULT_RETRY_US = 500 ms after its
+    # previous attempt: frames resume within 500 ms + a period of the link
+    # coming up, + 200 ms for TCG.
+    expect "frames resume after the link came up (ms)" "$resume" "<=" 720
+    # bus = daemon, but for the outage: candump's capture (the whole run)
+    # against the daemon's own log, exactly, one block left out.
+    align "candump's frames vs the daemon's own log" "$T/dbounce.own" "$T/dbounce.cap" -v thr_ms=500 -v short_ms=0 -v subst=0
+    expect "bus vs daemon: frames that could not be aligned" "${A[fail]:-}" == 0
+    expect "bus vs daemon: stale frames" "${A[stale]:-}" == 0
+    blocks=${A[events]:-}
+    blocks=${blocks//[!@]/}
+    expect "bus vs daemon: blocks of frames missing (the outage)" "${#blocks}" == 1
+    expect "bus vs daemon: frames missing = daemon frames - frames on the bus" "${A[skipped]:-}" == $((gf - nbus))
+    expect "bus vs daemon: frames missing (>= 1 s of frames while down)" "${A[skipped]:-}" ">=" $((1000 / PERIOD_MS - 2))
+    expect "bus vs daemon: daemon frames after the last on the bus" "${A[trailing_ref]:-}" == 0
+    # bus ~ replay (the outage is a stall: its frames are skipped)
+    local drops=${A[skipped]:-0}
+    align "monitor's frames on $IF vs fsa-replay's" "$FIX/drive.ref.csv" "$T/dbounce.csv"
+    check_aligned "bus vs replay" "$drops"
+}
+
 run_daemon_checks() {
-    echo "hil: $B/fsa-governor found; run_daemon_checks has no checks yet"
+    local exe
+    for exe in "$B/fsa-replay" "$B/fsa-scene-log"; do
+        if [ ! -x "$exe" ]; then
+            echo "== hil: daemon: FAILED: $exe not built (make all)"
+            fail=$((fail + 1))
+            failed+=(daemon)
+            return
+        fi
+    done
+    if [ -z "$FIX" ] || [ ! -s "$FIX/fixtures.ok" ]; then
+        FIX=$T/fixtures
+        echo "hil: making the daemon checks' fixtures in $FIX"
+        if ! "$ROOT/tests/hil/fixtures.sh" "$B" "$FIX" "$IF"; then
+            echo "== hil: daemon: FAILED: tests/hil/fixtures.sh"
+            fail=$((fail + 1))
+            failed+=(daemon)
+            return
+        fi
+    fi
+    set_bounds
+    echo "hil: daemon fixtures in $FIX: $(cat "$FIX/fixtures.ok")"
+    check daemon_replay
+    check daemon_jitter
+    check daemon_pose_cut
+    check daemon_link_bounce
 }
 
 # ---- main ---------------------------------------------------------------
@@ -450,6 +1110,11 @@ else
     echo "hil: $B/fsa-governor not built: no daemon checks registered"
 fi
 echo "hil: all checks took $(elapsed "$t_start") s"
+if [ $skipped -gt 0 ]; then # a partial run never passes
+    echo "hil: partial run: FSA_HIL_CHECKS='$ONLY' left out $skipped checks"
+    fail=$((fail + 1))
+    failed+=(partial-run)
+fi
 [ ${#failed[@]} -eq 0 ] || echo "hil: failed checks: ${failed[*]}"
 echo "hil: $pass passed, $fail failed"
 [ $fail -eq 0 ]

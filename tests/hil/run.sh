@@ -16,8 +16,11 @@
 # channel.
 #
 # Never skips: anything missing (not root, no kernel, no QEMU, the VM not
-# reporting within FSA_HIL_VM_TIMEOUT s, default 170) is a failure.
-# FSA_HIL_FORCE_VM=1 uses the VM even when the host has vcan.
+# reporting within FSA_HIL_VM_TIMEOUT s, default 240: a run takes 80-125 s)
+# is a failure.
+# FSA_HIL_FORCE_VM=1 uses the VM even when the host has vcan;
+# FSA_HIL_CHECKS="NAME ..." runs only those checks (for development: a
+# partial run is reported as such and fails).
 set -euo pipefail
 
 die() {
@@ -31,6 +34,24 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 [ -d "$1" ] || die "build directory $1 does not exist"
 build=$(cd "$1" && pwd)
+
+# The VM mounts fresh /tmp, /run, /dev, /proc and /sys over the host tree,
+# hiding a checkout that lives there (a CI clone in /tmp, say): run from a
+# copy under /var/tmp instead, and hand the results back.
+case "$root/" in
+/tmp/* | /run/* | /dev/* | /proc/* | /sys/*)
+    if [ -z "${FSA_HIL_RELOCATED:-}" ]; then
+        case "$build/" in "$root"/*) ;; *) die "build directory $build is outside the checkout $root" ;; esac
+        copy=$(mktemp -d /var/tmp/fsa-hil.XXXXXX)
+        echo "hil: $root is hidden inside the VM: running from a copy in $copy"
+        (cd "$root" && tar --exclude=./.git -cf - .) | (cd "$copy" && tar -xf -)
+        set +e
+        FSA_HIL_RELOCATED=1 "$copy/tests/hil/run.sh" "$copy/${build#"$root"/}"
+        rc=$?
+        rm -rf "$copy"
+        exit $rc
+    fi ;;
+esac
 for exe in "$build/fsa-can-monitor" "$build/hil/fsa-cap-sender"; do
     [ -x "$exe" ] || die "$exe not built (make hil builds it)"
 done
@@ -39,6 +60,14 @@ out="$build/hil"
 results="$out/results"
 mkdir -p "$results"
 rm -f "$results"/*
+# The daemon checks' inputs and references (a scene log with a cut pose
+# stream, fsa-replay's frames): made here, on the host, since the VM's root
+# is read-only and TCG is slow; hil-tests.sh finds them via FSA_HIL_FIXTURES.
+fixtures=""
+if [ -x "$build/fsa-governor" ]; then
+    "$here/fixtures.sh" "$build" "$results" "${FSA_HIL_IF:-vcan0}" || die "tests/hil/fixtures.sh failed"
+    fixtures=$results
+fi
 
 # ---- on the host, if it has vcan --------------------------------------
 host_vcan() {
@@ -59,7 +88,7 @@ if host_vcan; then
     trap '[ $created_vcan = 1 ] && ip link del dev vcan0 2>/dev/null; true' EXIT
     ip link set up vcan0
     set +e
-    FSA_HIL_MODE=host FSA_HIL_RESULTS="$results" "$here/hil-tests.sh" "$build"
+    FSA_HIL_MODE=host FSA_HIL_RESULTS="$results" FSA_HIL_FIXTURES="$fixtures" "$here/hil-tests.sh" "$build"
     rc=$?
     exit $rc
 fi
@@ -117,17 +146,20 @@ while read -r f; do
 done <"$out/modules.list"
 cp "$here/vm-init.sh" "$ird/init"
 chmod 755 "$ird/init"
-printf "ROOT='%s'\nBUILD='%s'\nRESULTS='%s'\n" "$root" "$build" "$results" >"$ird/hil.conf"
+printf "ROOT='%s'\nBUILD='%s'\nRESULTS='%s'\nFIXTURES='%s'\nCHECKS='%s'\n" "$root" "$build" "$results" "$fixtures" \
+    "${FSA_HIL_CHECKS:-}" >"$ird/hil.conf"
 (cd "$ird" && find . | cpio -o -H newc --quiet | gzip -1) >"$out/initramfs.cpio.gz"
 
-timeout_s=${FSA_HIL_VM_TIMEOUT:-170}
+timeout_s=${FSA_HIL_VM_TIMEOUT:-240}
 console="$out/console.log"
 echo "hil: kernel $kernel, $(wc -l <"$ird/mods/order") modules, TCG, timeout ${timeout_s} s"
 echo "hil: ---- VM console ----"
 t0=$(date +%s.%N)
 set +e
 # -smp 2: multi-threaded TCG, so sender, monitor and candump run concurrently.
-timeout -k 5 "$timeout_s" "$qemu" -accel tcg -smp 2 -m 512 -nodefaults -no-user-config \
+# nice -n -10: the VM's timing checks (20 ms frames, a 60 ms timeout) should
+# not see the host's other work (parallel builds) as stalls of the VM.
+timeout -k 5 "$timeout_s" nice -n -10 "$qemu" -accel tcg -smp 2 -m 512 -nodefaults -no-user-config \
     -display none -serial stdio -net none -no-reboot \
     -kernel "$kernel" -initrd "$out/initramfs.cpio.gz" \
     -append "console=ttyS0 quiet panic=-1" \

@@ -11,7 +11,7 @@
 mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
-. /hil.conf # ROOT, BUILD, RESULTS: absolute host paths
+. /hil.conf # ROOT, BUILD, RESULTS, FIXTURES: absolute host paths; CHECKS
 
 die() {
     echo "FSA-HIL: VM setup failed: $*"
@@ -41,7 +41,8 @@ mount -t 9p -o "$O" results "/host$RESULTS" || die "mount 9p results at $RESULTS
 echo "FSA-HIL: VM up after $(cut -d' ' -f1 /proc/uptime) s (kernel $(uname -r))"
 
 chroot /host /usr/bin/env -i PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-    HOME=/root TMPDIR=/tmp LANG=C.UTF-8 FSA_HIL_MODE=vm FSA_HIL_RESULTS="$RESULTS" \
+    HOME=/root TMPDIR=/tmp LANG=C.UTF-8 FSA_HIL_MODE=vm FSA_HIL_RESULTS="$RESULTS" FSA_HIL_FIXTURES="$FIXTURES" \
+    FSA_HIL_CHECKS="$CHECKS" \
     /bin/bash -c "cd '$ROOT' && exec tests/hil/hil-tests.sh '$BUILD'"
 rc=$?
 echo "$rc" >"/host$RESULTS/rc"
