@@ -29,6 +29,7 @@ static pid_t daemon_pid;
 /* Latest status and a log of (cap, pose_utime, utime). */
 typedef struct seen {
     int n;
+    int64_t prev_utime; /* the tick before the last one */
     fsa_lcm_governor_status_t last;
 } seen;
 static seen status_seen;
@@ -45,6 +46,7 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, const fsa_lcm_go
     (void)rb;
     (void)ch;
     (void)u;
+    status_seen.prev_utime = status_seen.last.utime;
     status_seen.last = *m;
     status_seen.n++;
 }
@@ -190,7 +192,7 @@ static void drive(double *x, int ms)
 static void test_live_cap_and_stale(void **state)
 {
     double x = 0.0;
-    int64_t last_pose, t_zero = 0;
+    int64_t last_pose, t_zero = 0, t_prev = 0;
     int ticks_before;
     (void)state;
     start_daemon(NULL);
@@ -204,25 +206,37 @@ static void test_live_cap_and_stale(void **state)
     assert_true(status_seen.last.cap > 5.0);
     assert_true(status_seen.last.accepted[0] > 30);
     assert_true(status_seen.last.accepted[1] == 36);
-    /* Stop the pose stream: the cap drops to 0 within one period of the
-     * pose going stale. */
+    /* Stop the pose stream: the first control tick after the pose goes
+     * stale caps the speed at 0 (within one control period), and every
+     * later tick keeps it there. */
     last_pose = status_seen.last.pose_utime;
     ticks_before = status_seen.n;
     while (wall_us() - last_pose < POSE_AGE_US + 500000) {
+        int n_before = status_seen.n;
         lcm_handle_timeout(lcm, 5);
+        if (status_seen.n == n_before) {
+            continue;
+        }
+        if (status_seen.last.utime - last_pose > POSE_AGE_US) {
+            assert_true(status_seen.last.cap == 0.0); /* never vouches for a stale pose */
+        }
         if (status_seen.last.cap == 0.0 && t_zero == 0) {
             t_zero = status_seen.last.utime;
+            t_prev = status_seen.prev_utime;
             assert_true(status_seen.last.flags & FSA_GOV_F_STALE_POSE);
             assert_int_equal(status_seen.last.reason, FSA_REASON_STALE_POSE);
         }
     }
     assert_true(status_seen.n > ticks_before);
     assert_true(t_zero != 0);
-    print_message("pose stale after %.1f ms, cap 0 at %.1f ms (limit %d + period %d)\n",
-                  POSE_AGE_US / 1000.0, (t_zero - last_pose) / 1000.0, POSE_AGE_US / 1000,
-                  PERIOD_US / 1000);
+    print_message("pose stale after %.1f ms; cap 0 from the tick at %.1f ms, the tick before at %.1f ms "
+                  "(period %d ms)\n", POSE_AGE_US / 1000.0, (t_zero - last_pose) / 1000.0,
+                  (t_prev - last_pose) / 1000.0, PERIOD_US / 1000);
     assert_true(t_zero - last_pose > POSE_AGE_US);
-    assert_true(t_zero - last_pose <= POSE_AGE_US + PERIOD_US + 5000); /* + scheduling jitter */
+    /* The tick before still had a fresh pose: the stop came at the first
+     * tick after the limit. (Under a loaded sanitizer build a tick may run
+     * late, which stretches that period; the loop never bursts.) */
+    assert_true(t_prev - last_pose <= POSE_AGE_US);
     assert_int_equal(stop_daemon(), 0); /* clean shutdown on SIGTERM */
 }
 
