@@ -2,14 +2,14 @@
 # Line and branch coverage of the core (src/) from the cmocka suite (not
 # the hardware-in-loop tests): everything built again with gcc --coverage
 # into build/cov, the test binaries run, gcovr summarises src/.
-#   scripts/coverage.sh            report + gate (>= 95 % lines, >= 82 % branches)
+#   scripts/coverage.sh            report + gate (>= 95 % lines, >= 85 % branches)
 # src/exact3d.c and src/lp.c are work in progress elsewhere: reported
 # separately, outside the gate (docs/coverage.md).
 set -euo pipefail
 LINE_MIN=${COV_LINE_MIN:-95}
 # Target 85 % branches (docs/coverage.md says what is missing); the gate
 # holds the level reached so it cannot slip back meanwhile.
-BRANCH_MIN=${COV_BRANCH_MIN:-82}
+BRANCH_MIN=${COV_BRANCH_MIN:-85}
 B=build/cov
 rm -rf "$B"
 find . -name '*.gcda' -not -path './build/*' -delete
@@ -31,5 +31,5 @@ sed -n '1,40p' "$B/report/core.txt"
 gcovr "${gate[@]}" --branches --txt "$B/report/core-branches.txt" >/dev/null
 echo "== outside the gate: src/exact3d.c, src/lp.c"
 gcovr -r . --object-directory "$B" -f 'src/exact3d\.c' -f 'src/lp\.c' --print-summary \
-      --txt /dev/null || true
+      --txt "$B/report/wip.txt" || true
 echo "HTML: $B/report/index.html"

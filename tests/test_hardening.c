@@ -8,6 +8,10 @@
 
 #include "fsa/fsa.h"
 #include "fsa/governor.h"
+#include "fsa/path.h"
+#include "fsa/pose.h"
+#include "fsa/reach.h"
+#include "fsa/terrain.h"
 #include "fsa/window.h"
 
 #define T0 1700000000000000LL
@@ -220,6 +224,462 @@ static void test_argument_rules(void **state)
     }
 }
 
+/* Polygons of a reach window: point 2 admits only sd^2 in [1, 4] (a minimum
+ * speed), point 3 forces stopping (x_end = 0), the rest are plain boxes. */
+static void rp_polygon(const void *ctx, int k, fsa_polygon *out)
+{
+    (void)ctx;
+    assert_int_equal(fsa_polygon_box(out, -1.0, 1.0, k == 2 ? 1.0 : 0.0, 4.0), FSA_OK);
+}
+
+static double rp_s(const void *ctx, int k)
+{
+    (void)ctx;
+    return 0.1 * (double)k;
+}
+
+static double rp_s_flat(const void *ctx, int k)
+{
+    (void)ctx;
+    (void)k;
+    return 1.0;
+}
+
+static void rp_box(const void *ctx, int k, fsa_polygon *out)
+{
+    (void)ctx;
+    (void)k;
+    assert_int_equal(fsa_polygon_box(out, -1.0, 1.0, 0.0, 4.0), FSA_OK);
+}
+
+/* fsa_reach_profile restarts the pass before an impassable point: point 2
+ * cannot slow from sd^2 >= 1 to the stop at point 3 within 0.1 m, so its K
+ * is empty and the window the vehicle at point 0 sees ends at point 1. */
+static void test_reach_profile_restart(void **state)
+{
+    fsa_reach_input in;
+    fsa_interval K[4];
+    int first_empty = 7, n_kept = -1;
+    (void)state;
+    in.ctx = NULL;
+    in.polygon = rp_polygon;
+    in.s = rp_s;
+    assert_int_equal(fsa_reach_backward(&in, 4, 0.0, K, &first_empty), FSA_OK);
+    assert_int_equal(first_empty, 2);
+    assert_true(K[2].lo > K[2].hi);
+    assert_int_equal(fsa_reach_profile(&in, 4, 0.0, K, &n_kept), FSA_OK);
+    assert_int_equal(n_kept, 2);
+    assert_true(K[2].lo > K[2].hi);  /* impassable */
+    assert_true(K[3].lo <= K[3].hi); /* the stop itself is fine */
+    assert_true(K[3].hi <= 1e-12);
+    /* Restarted with x_end = 0 before point 2: point 1 must come to rest. */
+    assert_true(K[1].lo <= K[1].hi);
+    assert_true(K[1].lo <= 1e-12);
+    assert_true(K[1].hi <= 2.0 * 0.1 * 1.0 + 1e-9);
+    assert_true(K[0].lo <= K[0].hi);
+    /* n_kept may be NULL. */
+    assert_int_equal(fsa_reach_profile(&in, 4, 0.0, K, NULL), FSA_OK);
+    /* Errors of the pass come through. */
+    assert_int_equal(fsa_reach_profile(NULL, 4, 0.0, K, &n_kept), FSA_E_ARG);
+}
+
+/* fsa_reach_*: one bad argument at a time. */
+static void test_reach_argument_rules(void **state)
+{
+    fsa_reach_input in, b;
+    fsa_interval K[4], kn = {0.0, 4.0};
+    fsa_polygon om;
+    double lo, hi;
+    int fe;
+    (void)state;
+    in.ctx = NULL;
+    in.polygon = rp_box;
+    in.s = rp_s;
+    assert_int_equal(fsa_reach_backward(&in, 4, 1.0, K, &fe), FSA_OK);
+    assert_int_equal(fe, -1);
+    assert_int_equal(fsa_reach_backward(NULL, 4, 1.0, K, &fe), FSA_E_ARG);
+    b = in;
+    b.polygon = NULL;
+    assert_int_equal(fsa_reach_backward(&b, 4, 1.0, K, &fe), FSA_E_ARG);
+    b = in;
+    b.s = NULL;
+    assert_int_equal(fsa_reach_backward(&b, 4, 1.0, K, &fe), FSA_E_ARG);
+    assert_int_equal(fsa_reach_backward(&in, 4, 1.0, NULL, &fe), FSA_E_ARG);
+    assert_int_equal(fsa_reach_backward(&in, 4, 1.0, K, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_backward(&in, 0, 1.0, K, &fe), FSA_E_ARG);
+    assert_int_equal(fsa_reach_backward(&in, 4, -1.0, K, &fe), FSA_E_ARG);
+    assert_int_equal(fsa_reach_backward(&in, 4, NAN, K, &fe), FSA_E_ARG);
+    assert_int_equal(fsa_reach_backward(&in, 4, INFINITY, K, &fe), FSA_E_ARG);
+    b = in;
+    b.s = rp_s_flat; /* s not increasing */
+    assert_int_equal(fsa_reach_backward(&b, 4, 1.0, K, &fe), FSA_E_ARG);
+
+    assert_int_equal(fsa_polygon_box(&om, -1.0, 1.0, 0.0, 4.0), FSA_OK);
+    assert_true(fsa_reach_accel_range(&om, 1.0, 0.1, kn, &lo, &hi));
+    assert_false(fsa_reach_accel_range(NULL, 1.0, 0.1, kn, &lo, &hi));
+    assert_false(fsa_reach_accel_range(&om, 1.0, 0.1, kn, NULL, &hi));
+    assert_false(fsa_reach_accel_range(&om, 1.0, 0.1, kn, &lo, NULL));
+    assert_false(fsa_reach_accel_range(&om, 1.0, 0.0, kn, &lo, &hi));
+    assert_false(fsa_reach_accel_range(&om, 1.0, NAN, kn, &lo, &hi));
+    assert_false(fsa_reach_accel_range(&om, 9.0, 0.1, kn, &lo, &hi)); /* x0 outside */
+}
+
+static fsa_spline_knot g_knots[8];
+
+/* fsa_spline_* and fsa_path_*: one bad argument at a time. */
+static void test_path_argument_rules(void **state)
+{
+    const double xy[] = {0.0, 0.0, 1.0, 0.0, 2.0, 0.5};
+    double bad[6];
+    fsa_spline sp, empty;
+    fsa_path_point pts[16], a, c, d;
+    fsa_vehicle v = fsa_vehicle_default();
+    fsa_terrain t;
+    double x, y, psi;
+    int n, i;
+    (void)state;
+    memset(&empty, 0, sizeof empty);
+    memset(&t, 0, sizeof t);
+    assert_int_equal(fsa_spline_fit(NULL, g_knots, 8, xy, 3), FSA_E_ARG);
+    assert_int_equal(fsa_spline_fit(&sp, NULL, 8, xy, 3), FSA_E_ARG);
+    assert_int_equal(fsa_spline_fit(&sp, g_knots, 8, NULL, 3), FSA_E_ARG);
+    assert_int_equal(fsa_spline_fit(&sp, g_knots, 8, xy, 1), FSA_E_ARG);
+    assert_int_equal(fsa_spline_fit(&sp, g_knots, 2, xy, 3), FSA_E_CAPACITY);
+    for (i = 0; i < 2; ++i) {
+        memcpy(bad, xy, sizeof bad);
+        bad[2 + i] = NAN;
+        assert_int_equal(fsa_spline_fit(&sp, g_knots, 8, bad, 3), FSA_E_ARG);
+    }
+    assert_int_equal(fsa_spline_fit(&sp, g_knots, 8, xy, 3), FSA_OK);
+
+    assert_int_equal(fsa_spline_eval(NULL, 0.5, &x, &y, &psi), FSA_E_ARG);
+    assert_int_equal(fsa_spline_eval(&empty, 0.5, &x, &y, &psi), FSA_E_ARG);
+    assert_int_equal(fsa_spline_eval(&sp, NAN, &x, &y, &psi), FSA_E_ARG);
+    assert_int_equal(fsa_spline_eval(&sp, 0.5, NULL, &y, &psi), FSA_E_ARG);
+    assert_int_equal(fsa_spline_eval(&sp, 0.5, &x, NULL, &psi), FSA_E_ARG);
+    assert_int_equal(fsa_spline_eval(&sp, 0.5, &x, &y, NULL), FSA_E_ARG);
+    /* Clamped to the ends. */
+    assert_int_equal(fsa_spline_eval(&sp, -5.0, &x, &y, &psi), FSA_OK);
+    assert_true(fabs(x) < 1e-12 && fabs(y) < 1e-12);
+    assert_int_equal(fsa_spline_eval(&sp, 1e6, &x, &y, &psi), FSA_OK);
+    assert_true(fabs(x - 2.0) < 1e-9 && fabs(y - 0.5) < 1e-9);
+
+    assert_int_equal(fsa_path_sample(NULL, 0.5, pts, 16, &n), FSA_E_ARG);
+    assert_int_equal(fsa_path_sample(&sp, 0.5, NULL, 16, &n), FSA_E_ARG);
+    assert_int_equal(fsa_path_sample(&sp, 0.5, pts, 16, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_path_sample(&sp, 0.0, pts, 16, &n), FSA_E_ARG);
+    assert_int_equal(fsa_path_sample(&sp, NAN, pts, 16, &n), FSA_E_ARG);
+    assert_int_equal(fsa_path_sample(&sp, INFINITY, pts, 16, &n), FSA_E_ARG);
+    assert_int_equal(fsa_path_sample(&sp, 0.5, pts, 2, &n), FSA_E_CAPACITY);
+    assert_int_equal(n, 0);
+
+    assert_int_equal(fsa_path_solve_poses(NULL, &v, pts, 1, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_path_solve_poses(&t, NULL, pts, 1, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_path_solve_poses(&t, &v, NULL, 1, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_path_solve_poses(&t, &v, pts, -1, NULL), FSA_E_ARG);
+
+    a = flat_point(&v);
+    c = a;
+    d = a;
+    a.s_m = 0.0;
+    c.s_m = 0.1;
+    d.s_m = 0.2;
+    assert_int_equal(fsa_path_differentiate_at(NULL, &c, &d, &a), FSA_E_ARG);
+    assert_int_equal(fsa_path_differentiate_at(&a, NULL, &d, &a), FSA_E_ARG);
+    assert_int_equal(fsa_path_differentiate_at(&a, &c, NULL, &a), FSA_E_ARG);
+    assert_int_equal(fsa_path_differentiate_at(&a, &c, &d, NULL), FSA_E_ARG);
+    c.s_m = 0.0; /* s_1 == s_0 */
+    assert_int_equal(fsa_path_differentiate_at(&a, &c, &d, &a), FSA_E_DEGENERATE);
+    c.s_m = 0.3; /* s_2 < s_1 */
+    assert_int_equal(fsa_path_differentiate_at(&a, &c, &d, &a), FSA_E_DEGENERATE);
+    c.s_m = NAN;
+    assert_int_equal(fsa_path_differentiate_at(&a, &c, &d, &a), FSA_E_DEGENERATE);
+
+    assert_int_equal(fsa_path_differentiate(NULL, 3), FSA_E_ARG);
+    assert_int_equal(fsa_path_differentiate(pts, 2), FSA_E_ARG);
+}
+
+/* fsa_pose_*: one bad argument at a time. */
+static void test_pose_argument_rules(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    fsa_terrain t;
+    fsa_cell cells[16 * 16];
+    fsa_pose p, g;
+    const fsa_pose *prev[1];
+    fsa_vec3 o = fsa_v3(0, 0, 0), up = fsa_v3(0, 0, 1);
+    int i, j;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells, 16 * 16, 16, 16, 0.5, -4.0, -4.0), FSA_OK);
+    for (j = 0; j < 16; ++j) {
+        for (i = 0; i < 16; ++i) {
+            assert_int_equal(fsa_terrain_set(&t, i, j, 0.0), FSA_OK);
+        }
+    }
+    assert_int_equal(fsa_pose_on_plane(NULL, o, up, 0, 0, 0, &p), FSA_E_ARG);
+    assert_int_equal(fsa_pose_on_plane(&v, o, up, 0, 0, 0, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_pose_on_plane(&v, o, up, NAN, 0, 0, &p), FSA_E_ARG);
+    assert_int_equal(fsa_pose_on_plane(&v, o, up, 0, NAN, 0, &p), FSA_E_ARG);
+    assert_int_equal(fsa_pose_on_plane(&v, o, up, 0, 0, INFINITY, &p), FSA_E_ARG);
+    /* A vertical plane, and a non-finite normal. */
+    assert_int_equal(fsa_pose_on_plane(&v, o, fsa_v3(1, 0, 0), 0, 0, 0, &p), FSA_E_DEGENERATE);
+    assert_int_equal(fsa_pose_on_plane(&v, o, fsa_v3(NAN, 0, 1), 0, 0, 0, &p), FSA_E_DEGENERATE);
+    assert_int_equal(fsa_pose_on_plane(&v, o, fsa_v3(INFINITY, 0, 1), 0, 0, 0, &p),
+                     FSA_E_DEGENERATE);
+
+    assert_int_equal(fsa_pose_solve(NULL, &v, 0, 0, 0, 1e-9, &p), FSA_E_ARG);
+    assert_int_equal(fsa_pose_solve(&t, NULL, 0, 0, 0, 1e-9, &p), FSA_E_ARG);
+    assert_int_equal(fsa_pose_solve(&t, &v, 0, 0, 0, 1e-9, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_pose_solve(&t, &v, 0, 0, 0, 0.0, &p), FSA_E_ARG);
+    assert_int_equal(fsa_pose_solve(&t, &v, 0, 0, 0, NAN, &p), FSA_E_ARG);
+    assert_int_equal(fsa_pose_solve(&t, &v, NAN, 0, 0, 1e-9, &p), FSA_E_ARG);
+    assert_int_equal(fsa_pose_solve(&t, &v, 0, INFINITY, 0, 1e-9, &p), FSA_E_ARG);
+    assert_int_equal(fsa_pose_solve(&t, &v, 0, 0, NAN, 1e-9, &p), FSA_E_ARG);
+    assert_int_equal(fsa_pose_solve(&t, &v, 0, 0, 0, 1e-9, &p), FSA_OK);
+    /* A non-finite guess is ignored. */
+    g = p;
+    g.contact[FSA_WHEEL_F].x = NAN;
+    assert_int_equal(fsa_pose_solve_from(&t, &v, 0.05, 0, 0, 1e-9, &g, &p), FSA_OK);
+    /* A guess standing on a vertical plane is ignored too. */
+    g = p;
+    memset(&g.R, 0, sizeof g.R);
+    g.R.m[0][2] = 1.0;
+    assert_int_equal(fsa_pose_solve_from(&t, &v, 0.05, 0, 0, 1e-9, &g, &p), FSA_OK);
+
+    /* fsa_pose_extrapolate ignores bad arguments and leaves out alone. */
+    g = p;
+    prev[0] = &p;
+    fsa_pose_extrapolate(NULL, 1, &g);
+    fsa_pose_extrapolate(prev, 0, &g);
+    fsa_pose_extrapolate(prev, 1, NULL);
+    assert_memory_equal(&g, &p, sizeof g);
+}
+
+/* fsa_terrain_*: one bad argument at a time. */
+static void test_terrain_argument_rules(void **state)
+{
+    fsa_terrain t;
+    fsa_cell cells[8 * 8];
+    fsa_terrain_block blk[4];
+    float h[4] = {0, 0, 0, 0};
+    fsa_tile tile, b;
+    double z, gx, gy;
+    int64_t stamp;
+    int32_t written;
+    int k;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(NULL, cells, 64, 8, 8, 0.5, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, NULL, 64, 8, 8, 0.5, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, 3, 8, 0.5, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, 8, 3, 0.5, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, FSA_TERRAIN_MAX_DIM + 1, 8, 0.5, 0, 0),
+                     FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, 8, FSA_TERRAIN_MAX_DIM + 1, 0.5, 0, 0),
+                     FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, 8, 8, INFINITY, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, 8, 8, 0.0, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, 8, 8, NAN, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, 8, 8, 0.5, NAN, 0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, 8, 8, 0.5, 0, INFINITY), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_init(&t, cells, 63, 8, 8, 0.5, 0, 0), FSA_E_CAPACITY);
+    /* An origin too far out for the lattice index still initialises. */
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, 8, 8, 0.5, 1e12, -1e12), FSA_OK);
+    assert_int_equal(fsa_terrain_init(&t, cells, 64, 8, 8, 0.5, 0, 0), FSA_OK);
+
+    assert_int_equal(fsa_terrain_set(NULL, 0, 0, 0.0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_set(&t, -1, 0, 0.0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_set(&t, 0, -1, 0.0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_set(&t, 8, 0, 0.0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_set(&t, 0, 8, 0.0), FSA_E_ARG);
+    assert_true(isnan(fsa_terrain_sample(NULL, 0, 0)));
+    assert_true(isnan(fsa_terrain_sample(&t, -1, 0)));
+    assert_true(isnan(fsa_terrain_sample(&t, 0, -1)));
+    assert_true(isnan(fsa_terrain_sample(&t, 8, 0)));
+    assert_true(isnan(fsa_terrain_sample(&t, 0, 8)));
+
+    assert_int_equal(fsa_terrain_height(NULL, 1, 1, &z, &gx, &gy), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_height(&t, NAN, 1, &z, &gx, &gy), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_height(&t, 1, INFINITY, &z, &gx, &gy), FSA_E_ARG);
+
+    assert_int_equal(fsa_terrain_recenter(NULL, 1, 1), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_recenter(&t, NAN, 1), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_recenter(&t, 1, INFINITY), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_recenter(&t, 1e12, 1), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_recenter(&t, 1, -1e12), FSA_E_ARG);
+
+    /* Without block stamps: the whole map's stamp; off the map: unknown. */
+    t.stamp_us = 1234;
+    assert_int_equal(fsa_terrain_oldest(&t, 1.0, 1.0, &stamp), FSA_OK);
+    assert_true(stamp == 1234);
+    assert_int_equal(fsa_terrain_oldest(&t, -100.0, 1.0, &stamp), FSA_E_UNKNOWN_TERRAIN);
+    assert_int_equal(fsa_terrain_oldest(&t, 1.0, 100.0, &stamp), FSA_E_UNKNOWN_TERRAIN);
+    assert_int_equal(fsa_terrain_oldest(NULL, 1.0, 1.0, &stamp), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_oldest(&t, 1.0, 1.0, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_oldest(&t, NAN, 1.0, &stamp), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_oldest(&t, 1.0, INFINITY, &stamp), FSA_E_ARG);
+
+    assert_int_equal(fsa_terrain_attach_stamps(NULL, blk, 4), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_attach_stamps(&t, NULL, 4), FSA_E_ARG);
+
+    memset(&tile, 0, sizeof tile);
+    tile.nx = 2;
+    tile.ny = 2;
+    tile.cell_m = 0.5;
+    tile.x0_m = 1.0;
+    tile.y0_m = 1.0;
+    tile.stamp_us = 10;
+    tile.h = h;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &written), FSA_OK);
+    assert_int_equal(written, 4);
+    assert_int_equal(fsa_terrain_ingest(NULL, &tile, &written), FSA_E_ARG);
+    assert_int_equal(written, 0);
+    assert_int_equal(fsa_terrain_ingest(&t, NULL, NULL), FSA_E_ARG);
+    for (k = 0; k < 13; ++k) {
+        b = tile;
+        switch (k) {
+        case 0: b.h = NULL; break;
+        case 1: b.nx = 0; break;
+        case 2: b.ny = 0; break;
+        case 3: b.nx = FSA_TERRAIN_MAX_DIM + 1; break;
+        case 4: b.ny = FSA_TERRAIN_MAX_DIM + 1; break;
+        case 5: b.cell_m = 0.25; break;
+        case 6: b.cell_m = NAN; break;
+        case 7: b.x0_m = NAN; break;
+        case 8: b.y0_m = INFINITY; break;
+        case 9: b.x0_m = 1e12; break;
+        case 10: b.y0_m = -1e12; break;
+        case 11: b.x0_m = 1.1; break; /* off the lattice */
+        default: b.y0_m = 0.9; break;
+        }
+        assert_int_equal(fsa_terrain_ingest(&t, &b, &written), FSA_E_ARG);
+    }
+}
+
+/* fsa_track_point: one bad argument at a time. */
+static void test_track_point_argument_rules(void **state)
+{
+    fsa_vehicle_state st;
+    fsa_track tr;
+    double x, y, psi;
+    (void)state;
+    memset(&st, 0, sizeof st);
+    assert_int_equal(fsa_track_init(&tr, &st, NULL, 0.25, 10.0, 40), FSA_OK);
+    assert_int_equal(fsa_track_point(&tr, 0, &x, &y, &psi, NULL), FSA_OK);
+    assert_int_equal(fsa_track_point(NULL, 0, &x, &y, &psi, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_track_point(&tr, -1, &x, &y, &psi, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_track_point(&tr, tr.n, &x, &y, &psi, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_track_point(&tr, 0, NULL, &y, &psi, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_track_point(&tr, 0, &x, NULL, &psi, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_track_point(&tr, 0, &x, &y, NULL, NULL), FSA_E_ARG);
+}
+
+/* ---- Reasons only a particular terrain produces ------------------------ */
+
+static fsa_governor g_world;
+static float g_tile[256 * 256];
+
+typedef double (*world_fn)(double x, double y);
+
+/* A step 5 m high across the path at x = 12: no pose stands on it. */
+static double w_wall(double x, double y)
+{
+    (void)y;
+    return x >= 12.0 ? 5.0 : 0.0;
+}
+
+/* Flat to x = 10, then a concave bend up into a ramp (z = 0.8 (x - 10)^2)
+ * with a side slope of 0.8 phased in: past mu_y = 0.7 sideways, so the
+ * points up there hold only with the extra normal load that speed over the
+ * concave bend brings (their FSA is empty at sd^2 = 0, non-empty above). */
+static double w_ramp(double x, double y)
+{
+    double f = 0.5 * (1.0 + tanh((x - 10.0) / 0.5)), d = x > 10.0 ? x - 10.0 : 0.0;
+    return f * 0.8 * y + 0.8 * d * d;
+}
+
+/* A fresh governor (0.2 m steps, 30 m horizon) that has seen f at x <= x_max. */
+static void world_setup(world_fn f, double x_max)
+{
+    fsa_governor_config c = fsa_governor_config_default();
+    fsa_tile t;
+    int32_t i, j, w;
+    c.horizon_m = 30.0;
+    c.step_m = 0.2;
+    c.max_points = 512;
+    c.vehicle.v_max_mps = 20.0;
+    assert_int_equal(fsa_governor_init(&g_world, &c, 0.0, 0.0), FSA_OK);
+    memset(&t, 0, sizeof t);
+    t.nx = g_world.map.nx;
+    t.ny = g_world.map.ny;
+    t.cell_m = g_world.map.cell_m;
+    t.x0_m = g_world.map.x0_m;
+    t.y0_m = g_world.map.y0_m;
+    t.stamp_us = 1000;
+    t.h = g_tile;
+    assert_true(t.nx * t.ny <= (int32_t)(sizeof g_tile / sizeof g_tile[0]));
+    for (j = 0; j < t.ny; ++j) {
+        for (i = 0; i < t.nx; ++i) {
+            double x = t.x0_m + i * t.cell_m, y = t.y0_m + j * t.cell_m;
+            g_tile[i + t.nx * j] = x <= x_max ? (float)f(x, y) : NAN;
+        }
+    }
+    assert_int_equal(fsa_governor_ingest(&g_world, &t, &w), FSA_OK);
+}
+
+static fsa_governor_output world_update(double x, double v)
+{
+    fsa_governor_output o;
+    fsa_vehicle_state s;
+    memset(&s, 0, sizeof s);
+    s.stamp_us = 1000;
+    s.x_m = x;
+    s.speed_mps = v;
+    assert_int_equal(fsa_governor_update(&g_world, &s, 1000, &o), FSA_OK);
+    return o;
+}
+
+/* The pose solve fails where the front wheel meets the step: the window
+ * ends there with FSA_REASON_POSE_SOLVE (no UNKNOWN / EMPTY flag: the
+ * terrain is known and the failure is the solve's). */
+static void test_pose_solve_reason(void **state)
+{
+    fsa_governor_output o;
+    (void)state;
+    world_setup(w_wall, 1e9);
+    o = world_update(0.0, 1.0);
+    assert_int_equal(o.reason, FSA_REASON_POSE_SOLVE);
+    assert_true(o.flags & FSA_GOV_F_TRUNCATED);
+    assert_false(o.flags & (FSA_GOV_F_STOP | FSA_GOV_F_UNKNOWN_AHEAD | FSA_GOV_F_EMPTY_AHEAD));
+    assert_true(o.n_points >= 2);
+    /* The front wheel is ahead of the CG: the window ends before x = 12. */
+    assert_true(o.window_end_s_m > 9.0 && o.window_end_s_m < 12.0);
+    assert_true(o.cap_mps > 0.0);
+    assert_true(o.cap_mps <= sqrt(2.0 * 0.8 * 9.80665 * o.window_end_s_m) * 1.05);
+}
+
+/* Impassable: the ramp is seen only to x = 13, so the window must stop by
+ * there, but the ramp's points need speed to hold on: no profile passes
+ * them, their K comes out empty although their FSA is not, and the window
+ * ends before the ramp with FSA_REASON_IMPASSABLE. */
+static void test_impassable_reason(void **state)
+{
+    fsa_governor_output o;
+    (void)state;
+    world_setup(w_ramp, 13.0);
+    o = world_update(0.0, 1.0);
+    assert_int_equal(o.reason, FSA_REASON_IMPASSABLE);
+    assert_true(o.flags & FSA_GOV_F_TRUNCATED);
+    assert_true(o.flags & FSA_GOV_F_EMPTY_AHEAD);
+    assert_false(o.flags & FSA_GOV_F_STOP);
+    assert_true(o.n_points >= 2);
+    assert_true(o.window_end_s_m > 9.0 && o.window_end_s_m < 13.0);
+    assert_true(o.cap_mps > 0.0);
+    /* The vehicle's own point on the ramp: nothing to vouch for. */
+    o = world_update(12.0, 1.0);
+    assert_true(o.flags & FSA_GOV_F_STOP);
+    assert_close_abs(o.cap_mps, 0.0, 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -229,6 +689,14 @@ int main(void)
         cmocka_unit_test(test_vehicle_bounds),
         cmocka_unit_test(test_argument_rules),
         cmocka_unit_test(test_sdd_box_bound),
+        cmocka_unit_test(test_reach_profile_restart),
+        cmocka_unit_test(test_reach_argument_rules),
+        cmocka_unit_test(test_path_argument_rules),
+        cmocka_unit_test(test_pose_argument_rules),
+        cmocka_unit_test(test_terrain_argument_rules),
+        cmocka_unit_test(test_track_point_argument_rules),
+        cmocka_unit_test(test_pose_solve_reason),
+        cmocka_unit_test(test_impassable_reason),
     };
     return cmocka_run_group_tests_name("hardening", tests, NULL, NULL);
 }
