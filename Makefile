@@ -148,7 +148,7 @@ $(B)/fsa-bench-small: tools/fsa_bench.c $(SMALL_LIB) | $(B)/tools
 
 $(B)/tests/test_lcm_%: tests/test_lcm_%.c tests/support.h $(LCM_LIB) $(FILE_LIB) $(LIB) | $(B)/tests
 	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) -Itests $(CFLAGS) $< $(LCM_LIB) $(FILE_LIB) $(LIB) $(LDFLAGS) $(LCM_LIBS) $(TEST_LIBS) -o $@
-$(B)/tests/%: tests/%.c tests/support.h $(FILE_LIB) $(LIB) | $(B)/tests
+$(B)/tests/%: tests/%.c $(wildcard tests/*.h) $(FILE_LIB) $(LIB) | $(B)/tests
 	$(CC) $(CPPFLAGS) -Itests $(CFLAGS) $< $(FILE_LIB) $(LIB) $(LDFLAGS) $(TEST_LIBS) -o $@
 $(B)/tests/%: tests/%.cpp $(LIB) | $(B)/tests
 	$(CXX) $(CPPFLAGS) -Itests $(EIGEN_CFLAGS) $(CXXFLAGS) $< $(LIB) $(LDFLAGS) -lcmocka -lm -o $@

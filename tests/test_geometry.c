@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "fsa/fsa.h"
+#include "points.h"
 
 static fsa_halfplane hp(double a, double b, double c)
 {
@@ -160,17 +161,6 @@ static void test_vehicle_validation(void **state)
     b.ixx_kgm2 = 0.0; /* zero inertia is physical (a point mass limit) */
     assert_int_equal(fsa_vehicle_validate(&b), FSA_OK);
     assert_string_equal(fsa_status_str(FSA_E_VEH_CG), "CG must lie strictly between the front and rear axles");
-}
-
-/* A point on flat ground, for plane tests. */
-static fsa_path_point flat_point(const fsa_vehicle *v)
-{
-    fsa_path_point pt;
-    memset(&pt, 0, sizeof pt);
-    assert_int_equal(fsa_pose_on_plane(v, fsa_v3(0, 0, 0), fsa_v3(0, 0, 1), 0, 0, 0, &pt.pose), FSA_OK);
-    pt.t = fsa_v3(1, 0, 0);
-    pt.status = FSA_OK;
-    return pt;
 }
 
 /* Rank deficiency: contacts that coincide in a plane's projection, or a

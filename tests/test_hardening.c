@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "fsa/fsa.h"
+#include "points.h"
 #include "fsa/governor.h"
 #include "fsa/path.h"
 #include "fsa/pose.h"
@@ -15,16 +16,6 @@
 #include "fsa/window.h"
 
 #define T0 1700000000000000LL
-
-static fsa_path_point flat_point(const fsa_vehicle *v)
-{
-    fsa_path_point pt;
-    memset(&pt, 0, sizeof pt);
-    assert_int_equal(fsa_pose_on_plane(v, fsa_v3(0, 0, 0), fsa_v3(0, 0, 1), 0, 0, 0, &pt.pose), FSA_OK);
-    pt.t = fsa_v3(1, 0, 0);
-    pt.status = FSA_OK;
-    return pt;
-}
 
 /* fuzz_eval: a NaN (or an overflow to infinity) in the point's geometry
  * made NaN half-plane rows, which both evaluations dropped as satisfied
