@@ -29,7 +29,8 @@ static pid_t daemon_pid;
 /* Latest status and a log of (cap, pose_utime, utime). */
 typedef struct seen {
     int n;
-    int64_t prev_utime; /* the tick before the last one */
+    int64_t prev_utime;      /* the tick before the last one */
+    int64_t prev_pose_utime; /* the pose that tick used */
     fsa_lcm_governor_status_t last;
 } seen;
 static seen status_seen;
@@ -47,6 +48,7 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, const fsa_lcm_go
     (void)ch;
     (void)u;
     status_seen.prev_utime = status_seen.last.utime;
+    status_seen.prev_pose_utime = status_seen.last.pose_utime;
     status_seen.last = *m;
     status_seen.n++;
 }
@@ -177,13 +179,17 @@ static int teardown(void **state)
     return 0;
 }
 
+/* The stamp of the last pose the test published (us). */
+static int64_t last_published_pose;
+
 /* Drive 1 s along x at 2 m/s with fresh poses: the daemon answers with a
  * positive cap; then the rules and staleness. */
 static void drive(double *x, int ms)
 {
     int k;
     for (k = 0; k < ms / 20; ++k) {
-        publish_pose(*x, wall_us());
+        last_published_pose = wall_us();
+        publish_pose(*x, last_published_pose);
         *x += 0.04;
         pump(20);
     }
@@ -192,7 +198,7 @@ static void drive(double *x, int ms)
 static void test_live_cap_and_stale(void **state)
 {
     double x = 0.0;
-    int64_t last_pose, t_zero = 0, t_prev = 0;
+    int64_t last_pose, t_zero = 0, t_prev = 0, used_pose = 0, prev_pose = 0;
     int ticks_before;
     (void)state;
     start_daemon(NULL);
@@ -208,8 +214,10 @@ static void test_live_cap_and_stale(void **state)
     assert_true(status_seen.last.accepted[1] == 36);
     /* Stop the pose stream: the first control tick after the pose goes
      * stale caps the speed at 0 (within one control period), and every
-     * later tick keeps it there. */
-    last_pose = status_seen.last.pose_utime;
+     * later tick keeps it there. Ages are taken against the pose each
+     * status says it used: the last pose published may still be in flight
+     * when a status goes out (a loaded sanitizer build lags by a tick). */
+    last_pose = last_published_pose;
     ticks_before = status_seen.n;
     while (wall_us() - last_pose < POSE_AGE_US + 500000) {
         int n_before = status_seen.n;
@@ -217,12 +225,15 @@ static void test_live_cap_and_stale(void **state)
         if (status_seen.n == n_before) {
             continue;
         }
-        if (status_seen.last.utime - last_pose > POSE_AGE_US) {
+        assert_true(status_seen.last.pose_utime <= last_pose);
+        if (status_seen.last.utime - status_seen.last.pose_utime > POSE_AGE_US) {
             assert_true(status_seen.last.cap == 0.0); /* never vouches for a stale pose */
         }
         if (status_seen.last.cap == 0.0 && t_zero == 0) {
             t_zero = status_seen.last.utime;
             t_prev = status_seen.prev_utime;
+            used_pose = status_seen.last.pose_utime;
+            prev_pose = status_seen.prev_pose_utime;
             assert_true(status_seen.last.flags & FSA_GOV_F_STALE_POSE);
             assert_int_equal(status_seen.last.reason, FSA_REASON_STALE_POSE);
         }
@@ -230,13 +241,13 @@ static void test_live_cap_and_stale(void **state)
     assert_true(status_seen.n > ticks_before);
     assert_true(t_zero != 0);
     print_message("pose stale after %.1f ms; cap 0 from the tick at %.1f ms, the tick before at %.1f ms "
-                  "(period %d ms)\n", POSE_AGE_US / 1000.0, (t_zero - last_pose) / 1000.0,
-                  (t_prev - last_pose) / 1000.0, PERIOD_US / 1000);
-    assert_true(t_zero - last_pose > POSE_AGE_US);
+                  "(period %d ms)\n", POSE_AGE_US / 1000.0, (t_zero - used_pose) / 1000.0,
+                  (t_prev - prev_pose) / 1000.0, PERIOD_US / 1000);
+    assert_true(t_zero - used_pose > POSE_AGE_US);
     /* The tick before still had a fresh pose: the stop came at the first
      * tick after the limit. (Under a loaded sanitizer build a tick may run
      * late, which stretches that period; the loop never bursts.) */
-    assert_true(t_prev - last_pose <= POSE_AGE_US);
+    assert_true(t_prev - prev_pose <= POSE_AGE_US);
     assert_int_equal(stop_daemon(), 0); /* clean shutdown on SIGTERM */
 }
 
