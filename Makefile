@@ -51,8 +51,10 @@ FILE_LIB = $(B)/libfsa_file.a
 # The small configuration (64 KiB target: sizeof(fsa_governor) plus the worst
 # stack of fsa_governor_update, see make cross): the core compiled again.
 # Window FSAs keep 10 vertices (an inner approximation beyond: conservative;
-# the governor's totals have about 5), which makes room for the stack.
-SMALL_DEFS = -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10
+# the governor's totals have about 5), which makes room for the stack; and
+# no exact 3-D model (its 8.9 KiB workspace would not fit: governor.h).
+SMALL_DEFS = -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 \
+             -DFSA_GOV_EXACT3D=0
 SMALL_OBJ  = $(CORE_SRC:src/%.c=$(B)/small/src/%.o)
 SMALL_LIB  = $(B)/small/libfsa.a
 
@@ -199,7 +201,6 @@ figures:
 # Every object built again by clang-14 with ASan + UBSan and libFuzzer's
 # coverage into build/fuzz/; one binary per target; seeds in
 # tests/fuzz/<target>/ (scripts/fuzz.sh works on a copy in build/fuzz/).
-# src/exact3d.c and src/lp.c are not used by any target: left out.
 FUZZ_CC      ?= clang-14
 FUZZ_SECONDS ?= 60
 FZ           = build/fuzz
@@ -207,8 +208,7 @@ FUZZ_FL      = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover
                -fno-omit-frame-pointer -g -O1
 FUZZ_TARGETS = asc csv ini lcm capframe eval governor
 FUZZ_BIN     = $(FUZZ_TARGETS:%=$(FZ)/fuzz_%)
-FUZZ_CORE    = $(filter-out src/exact3d.c src/lp.c,$(CORE_SRC))
-FUZZ_OBJ     = $(FUZZ_CORE:src/%.c=$(FZ)/src/%.o) $(FILE_SRC:ports/file/%.c=$(FZ)/ports/file/%.o) \
+FUZZ_OBJ     = $(CORE_SRC:src/%.c=$(FZ)/src/%.o) $(FILE_SRC:ports/file/%.c=$(FZ)/ports/file/%.o) \
                $(FZ)/ports/lcm/fsa_lcm_node.o $(FZ)/ports/lcm/fsa_daemon_config.o \
                $(LCM_TYPES:ports/lcm/types/%.lcm=$(FZ)/lcmgen/fsa_lcm_%.o)
 $(FZ)/src/%.o: src/%.c $(wildcard include/fsa/*.h)

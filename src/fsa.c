@@ -43,8 +43,7 @@ fsa_margins fsa_margins_of(const fsa_polygon *p, double sdd_box, int box_is_inf)
     return m;
 }
 
-/* Which half-plane label is active at the polygon's highest vertex. */
-static int dsm_label(const fsa_polygon *p, double v_max2)
+int fsa_dsm_label(const fsa_polygon *p, double v_max2)
 {
     int v, prev;
     double x = fsa_polygon_max_x(p, NULL, &v);
@@ -139,7 +138,7 @@ fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt, const 
         }
     }
     eval_total(sdd_box, out);
-    out->dsm_plane = dsm_label(&out->total, v->v_max_mps * v->v_max_mps);
+    out->dsm_plane = fsa_dsm_label(&out->total, v->v_max_mps * v->v_max_mps);
     return out->status;
 }
 
@@ -168,7 +167,7 @@ fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
         }
     }
     if (dsm_plane != NULL) {
-        *dsm_plane = dsm_label(total, v2);
+        *dsm_plane = fsa_dsm_label(total, v2);
     }
     return st;
 }

@@ -52,7 +52,8 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
         !(c->options.sdd_box_mps2 <= FSA_SDD_BOX_MAX)) {
         return FSA_E_ARG;
     }
-    if (c->map_nx > FSA_GOV_MAP_DIM || c->map_ny > FSA_GOV_MAP_DIM) {
+    if (c->map_nx > FSA_GOV_MAP_DIM || c->map_ny > FSA_GOV_MAP_DIM ||
+        (c->vehicle.model.kind == FSA_MODEL_EXACT3D && !FSA_GOV_EXACT3D)) {
         return FSA_E_CAPACITY;
     }
     if (c->map_nx < 4 || c->map_ny < 4 || !(c->cell_m > 0.0) || !isfinite(c->cell_m)) {
@@ -243,24 +244,54 @@ static void keep_point(sweep *w, int k, const fsa_path_point *p, fsa_polygon *q,
     }
 }
 
+/* The exact model's workspace, or NULL in a build without it (the config
+ * check refuses EXACT3D there). */
+static fsa_x3_work *x3_work(fsa_governor *g)
+{
+#if FSA_GOV_EXACT3D
+    return &g->x3;
+#else
+    (void)g;
+    return NULL;
+#endif
+}
+
+/* Why the window ends at a point whose FSA evaluation failed: the exact
+ * model's LP limit is its own reason; a wheel of the four-wheeler on
+ * unknown terrain is unknown terrain; the rest (degenerate planes or
+ * contacts) an empty FSA, as in fsa_eval_point. */
+static fsa_reason eval_failure(fsa_status st)
+{
+    switch (st) {
+    case FSA_E_NO_CONVERGENCE: return FSA_REASON_MODEL;
+    case FSA_E_UNKNOWN_TERRAIN: return FSA_REASON_UNKNOWN_TERRAIN;
+    default: return FSA_REASON_EMPTY_FSA;
+    }
+}
+
 /* Differentiate and evaluate window point k from the stencil (a, b, c):
- * the total FSA alone (fsa_eval_point_total), the only part the governor
- * uses. Returns 0 when its FSA is empty (the window ends before it). */
+ * the total FSA alone under the vehicle's model (fsa_model_eval_total),
+ * the only part the governor uses. Returns 0 when its FSA is empty or
+ * unknown (the window ends before it). */
 static int eval_point(sweep *w, int k, int a, int b, int c)
 {
     fsa_path_point *p = &w->ring[k % 4];
     fsa_polygon total;
-    int dsm_plane;
+    int dsm_plane, exact;
+    fsa_status st;
     if (fsa_path_differentiate_at(&w->ring[a % 4], &w->ring[b % 4], &w->ring[c % 4], p) != FSA_OK) {
         w->end_reason = FSA_REASON_POSE_SOLVE;
         return 0;
     }
     p->status = FSA_OK;
-    if (fsa_eval_point_total(&w->g->cfg.vehicle, p, &w->g->cfg.options, &total, &dsm_plane) !=
-            FSA_OK ||
-        total.n == 0) {
-        w->end_reason = FSA_REASON_EMPTY_FSA;
+    st = fsa_model_eval_total(&w->g->cfg.vehicle, p, &w->g->map, &w->g->cfg.options,
+                              x3_work(w->g), &total, &dsm_plane, &exact);
+    if (st != FSA_OK || total.n == 0) {
+        w->end_reason = st != FSA_OK ? eval_failure(st) : FSA_REASON_EMPTY_FSA;
         return 0;
+    }
+    if (!exact) {
+        w->flags |= FSA_GOV_F_INEXACT; /* inner polygon: inside the FSA */
     }
     keep_point(w, k, p, &total, dsm_plane);
     w->n_eval = k + 1;
@@ -331,16 +362,30 @@ static int backward(fsa_governor *g, int n, double x_end, int *impassable)
     return kept;
 }
 
-/* Walk forward while each K_k is held below the point's own FSA top by the
- * need to reach K_k+1: the first point whose own FSA binds is the binding
- * constraint; if none, the window's end binds. */
+/* The sd^2 at which point k's own FSA binds the cap profile: its top
+ * (the DSM^2, top) or, if lower, its highest sd^2 at sdd = 0 (the
+ * constant-speed limit): a profile that reaches either is held there by the
+ * point itself, not by what lies beyond. On a curve of constant curvature
+ * the profile runs along the constant-speed limit, below a top reached only
+ * while braking or accelerating. */
+static double limit_x(const fsa_governor *g, int k, double top)
+{
+    fsa_polygon p;
+    double lo, hi;
+    window_polygon(g, k, &p);
+    return fsa_polygon_x_range_at(&p, 0.0, 1e-9, &lo, &hi) && hi < top ? hi : top;
+}
+
+/* Walk forward while each K_k is held below the limits of the point's own
+ * FSA (limit_x) by the need to reach K_k+1: the first point whose own FSA
+ * binds is the binding constraint; if none, the window's end binds. */
 static void binding(const fsa_governor *g, int n, fsa_reason end_reason, fsa_governor_output *out)
 {
     int k;
     double v2 = g->cfg.vehicle.v_max_mps * g->cfg.vehicle.v_max_mps;
     for (k = 0; k < n; ++k) {
         double top = (double)g->win[k].dsm_mps * (double)g->win[k].dsm_mps;
-        if (g->K[k].hi >= top * (1.0 - 1e-5) - 1e-9) {
+        if (g->K[k].hi >= limit_x(g, k, top) * (1.0 - 1e-5) - 1e-9) {
             out->binding_s_m = g->win[k].s_m;
             out->binding_plane = g->win[k].dsm_plane;
             out->reason = top >= v2 * (1.0 - 1e-6) ? FSA_REASON_NONE : FSA_REASON_DSM;

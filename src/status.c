@@ -17,6 +17,8 @@ const char *fsa_status_str(fsa_status st)
     case FSA_E_VEH_INERTIA: return "inertias must be finite and >= 0";
     case FSA_E_VEH_FRICTION: return "friction coefficients must be finite and >= 0";
     case FSA_E_VEH_SPEED: return "v_max must be finite and > 0";
+    case FSA_E_VEH_MODEL:
+        return "model must be quasi3d (tricycle contacts) or exact3d with 3..8 friction sides";
     }
     return "unknown status";
 }

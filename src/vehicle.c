@@ -18,11 +18,30 @@ fsa_vehicle fsa_vehicle_default(void)
     v.mu_x = 0.8;
     v.mu_y = 0.7;
     v.v_max_mps = 10.0;
+    v.model.kind = FSA_MODEL_QUASI3D;
+    v.model.contacts = FSA_CONTACTS_TRICYCLE;
+    v.model.friction = FSA_X3_INSCRIBED;
+    v.model.friction_sides = 8;
+    v.model.gyroscopic = 0;
     return v;
 }
 
 static int positive(double x) { return x >= FSA_VEH_PARAM_MIN && x <= FSA_VEH_PARAM_MAX; }
 static int non_negative(double x) { return x >= 0.0 && x <= FSA_VEH_PARAM_MAX; }
+
+/* The quasi-3D model is the tricycle's (MODEL.md "Vehicle"); the exact
+ * model's fields are checked only when it is chosen. */
+static int model_valid(const fsa_vehicle_model *m)
+{
+    if (m->kind == FSA_MODEL_QUASI3D) {
+        return m->contacts == FSA_CONTACTS_TRICYCLE;
+    }
+    return m->kind == FSA_MODEL_EXACT3D &&
+           (m->contacts == FSA_CONTACTS_TRICYCLE || m->contacts == FSA_CONTACTS_FOUR) &&
+           (m->friction == FSA_X3_CIRCUMSCRIBED || m->friction == FSA_X3_INSCRIBED) &&
+           m->friction_sides >= 3 && m->friction_sides <= FSA_X3_MAX_SIDES &&
+           (m->gyroscopic == 0 || m->gyroscopic == 1);
+}
 
 fsa_status fsa_vehicle_validate(const fsa_vehicle *v)
 {
@@ -48,7 +67,7 @@ fsa_status fsa_vehicle_validate(const fsa_vehicle *v)
     if (!positive(v->v_max_mps)) {
         return FSA_E_VEH_SPEED;
     }
-    return FSA_OK;
+    return model_valid(&v->model) ? FSA_OK : FSA_E_VEH_MODEL;
 }
 
 fsa_vec3 fsa_vehicle_contact_body(const fsa_vehicle *v, int w)

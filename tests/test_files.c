@@ -394,6 +394,23 @@ static void expect_vehicle_error(int line, const char *repl, const char *extra, 
     assert_input_error(r.st, &r.e, r.path, err_line, needle);
 }
 
+/* Field by field (a struct's padding bytes are unspecified). */
+static void assert_vehicle_equal(const fsa_vehicle *a, const fsa_vehicle *b)
+{
+    const double fa[] = {a->mass_kg, a->wheelbase_m, a->track_m, a->cg_behind_front_m,
+                         a->cg_height_m, a->ixx_kgm2, a->iyy_kgm2, a->izz_kgm2, a->mu_x, a->mu_y,
+                         a->v_max_mps};
+    const double fb[] = {b->mass_kg, b->wheelbase_m, b->track_m, b->cg_behind_front_m,
+                         b->cg_height_m, b->ixx_kgm2, b->iyy_kgm2, b->izz_kgm2, b->mu_x, b->mu_y,
+                         b->v_max_mps};
+    assert_memory_equal(fa, fb, sizeof fa);
+    assert_int_equal(a->model.kind, b->model.kind);
+    assert_int_equal(a->model.contacts, b->model.contacts);
+    assert_int_equal(a->model.friction, b->model.friction);
+    assert_int_equal(a->model.friction_sides, b->model.friction_sides);
+    assert_int_equal(a->model.gyroscopic, b->model.gyroscopic);
+}
+
 static void ini_valid(void **state)
 {
     veh_read r;
@@ -401,7 +418,7 @@ static void ini_valid(void **state)
     (void)state;
     read_vehicle(0, "", "; a comment\n# another\n", &r);
     assert_int_equal(r.st, FSA_FILE_OK);
-    assert_memory_equal(&r.v, &d, sizeof d);
+    assert_vehicle_equal(&r.v, &d);
 }
 
 static void ini_missing_key(void **state)
@@ -444,6 +461,48 @@ static void ini_invalid_physics(void **state)
     expect_vehicle_error(12, "v_max = 0", "", 12, fsa_status_str(FSA_E_VEH_SPEED));
 }
 
+/* The model keys: every choice lands in v.model; exact3d-only keys with
+ * quasi3d, unknown words and ranges are errors at their line. */
+static void ini_model_keys(void **state)
+{
+    veh_read r;
+    (void)state;
+    read_vehicle(0, "", "model = exact3d\ncontacts = four\nfriction = circumscribed\n"
+                        "friction_sides = 4\ngyroscopic = 1\n", &r);
+    assert_int_equal(r.st, FSA_FILE_OK);
+    assert_int_equal(r.v.model.kind, FSA_MODEL_EXACT3D);
+    assert_int_equal(r.v.model.contacts, FSA_CONTACTS_FOUR);
+    assert_int_equal(r.v.model.friction, FSA_X3_CIRCUMSCRIBED);
+    assert_int_equal(r.v.model.friction_sides, 4);
+    assert_int_equal(r.v.model.gyroscopic, 1);
+    read_vehicle(0, "", "model = exact3d\n", &r); /* the exact model's defaults */
+    assert_int_equal(r.st, FSA_FILE_OK);
+    assert_int_equal(r.v.model.kind, FSA_MODEL_EXACT3D);
+    assert_int_equal(r.v.model.contacts, FSA_CONTACTS_TRICYCLE);
+    assert_int_equal(r.v.model.friction, FSA_X3_INSCRIBED);
+    assert_int_equal(r.v.model.friction_sides, 8);
+    assert_int_equal(r.v.model.gyroscopic, 0);
+    read_vehicle(0, "", "model = quasi3d\n", &r);
+    assert_int_equal(r.st, FSA_FILE_OK);
+    assert_int_equal(r.v.model.kind, FSA_MODEL_QUASI3D);
+    expect_vehicle_error(0, "", "model = exact\n", 13, "model must be quasi3d or exact3d, not 'exact'");
+    expect_vehicle_error(0, "", "friction = inscribed\n", 13,
+                         "'friction' applies to model = exact3d only");
+    expect_vehicle_error(0, "", "model = quasi3d\ncontacts = four\n", 14,
+                         "'contacts' applies to model = exact3d only");
+    expect_vehicle_error(0, "", "model = exact3d\ncontacts = six\n", 14,
+                         "contacts must be tricycle or four, not 'six'");
+    expect_vehicle_error(0, "", "model = exact3d\nfriction = cone\n", 14,
+                         "friction must be inscribed or circumscribed, not 'cone'");
+    expect_vehicle_error(0, "", "model = exact3d\nfriction_sides = 9\n", 14,
+                         "friction_sides must be 3 .. 8, not 9");
+    expect_vehicle_error(0, "", "model = exact3d\nfriction_sides = 2\n", 14,
+                         "friction_sides must be 3 .. 8, not 2");
+    expect_vehicle_error(0, "", "model = exact3d\ngyroscopic = 2\n", 14,
+                         "gyroscopic must be 0 or 1, not 2");
+    expect_vehicle_error(0, "", "model = exact3d\nmodel = exact3d\n", 14, "duplicate key 'model'");
+}
+
 static void ini_long_line_is_an_error(void **state)
 {
     char repl[400];
@@ -477,6 +536,7 @@ int main(void)
         cmocka_unit_test(ini_unknown_key_and_section),
         cmocka_unit_test(ini_bad_syntax_and_values),
         cmocka_unit_test(ini_invalid_physics),
+        cmocka_unit_test(ini_model_keys),
         cmocka_unit_test(ini_long_line_is_an_error),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

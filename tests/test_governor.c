@@ -336,6 +336,68 @@ static void test_plan(void **state)
     assert_int_equal(o.flags & FSA_GOV_F_PLAN, 0);
 }
 
+/* Update on flat ground driving a level circle of radius rho (left turn,
+ * the current arc from the yaw rate) with the given model; the
+ * constant-speed limit v_const of every window point's kept FSA in vc. */
+static fsa_governor_output circle_update(fsa_model_kind kind, double rho, double *vc_min,
+                                         double *vc_max)
+{
+    fsa_governor_config c = fsa_governor_config_default();
+    fsa_governor_output o;
+    fsa_vehicle_state s = state_at(0, 0, 0, 5.0, 5.0 / rho, 1000);
+    int k;
+    c.horizon_m = 28.0;
+    c.step_m = 0.2;
+    c.vehicle.v_max_mps = 20.0;
+    c.vehicle.model.kind = kind;
+    c.vehicle.model.friction = FSA_X3_CIRCUMSCRIBED; /* the paper's pyramid */
+    c.vehicle.model.friction_sides = 4;
+    assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+    sense(w_flat, 1e9, 1000);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    *vc_min = INFINITY;
+    *vc_max = 0.0;
+    for (k = 0; k < o.n_points; ++k) {
+        fsa_polygon p = window_poly(k);
+        double lo, hi;
+        assert_true(fsa_polygon_x_range_at(&p, 0.0, 1e-9, &lo, &hi));
+        *vc_min = fmin(*vc_min, sqrt(hi));
+        *vc_max = fmax(*vc_max, sqrt(hi));
+    }
+    return o;
+}
+
+/* The exact model in the governor, on a level 8 m circle: the tricycle
+ * tips about the edge from the front wheel to the outer rear wheel, so
+ * its constant-speed limit is sqrt(rho g0 a T / (2 h L)) (geometry,
+ * tests/test_exact3d.c); the cap stays below it, the binding constraint
+ * is the exact model's; the quasi-3D governor on the same circle allows
+ * more (the paper's optimism, issue #7). */
+static void test_exact_model_circle(void **state)
+{
+    const double rho = 8.0, a = 0.8, T = 1.2, h = 0.6, L = 1.6;
+    double v_tip = sqrt(rho * G0 * a * T / (2.0 * h * L)), lo, hi, lo_q, hi_q;
+    fsa_governor_output o, q;
+    (void)state;
+    o = circle_update(FSA_MODEL_EXACT3D, rho, &lo, &hi);
+    print_message("exact3d: cap %.4f m/s, v_const %.4f..%.4f (closed form %.4f), %d points, "
+                  "reason %d at %.2f m\n", o.cap_mps, lo, hi, v_tip, o.n_points, (int)o.reason,
+                  o.binding_s_m);
+    assert_int_equal(o.n_points, 141);
+    assert_close_rel(lo, v_tip, 0.01, 1.0);
+    assert_close_rel(hi, v_tip, 0.01, 1.0);
+    assert_true(o.cap_mps <= hi * (1.0 + 1e-6));
+    assert_true(o.cap_mps > 0.9 * v_tip);
+    assert_int_equal(o.flags & (FSA_GOV_F_STOP | FSA_GOV_F_INEXACT), 0);
+    assert_int_equal(o.reason, FSA_REASON_DSM);
+    assert_int_equal(o.binding_plane, FSA_LIMIT_EXACT3D);
+    q = circle_update(FSA_MODEL_QUASI3D, rho, &lo_q, &hi_q);
+    print_message("quasi3d: cap %.4f m/s, v_const %.4f..%.4f: %.1f %% above the exact model\n",
+                  q.cap_mps, lo_q, hi_q, 100.0 * (q.cap_mps / o.cap_mps - 1.0));
+    assert_true(lo_q > 1.1 * hi);
+    assert_true(q.cap_mps > 1.1 * o.cap_mps);
+}
+
 static void test_config_rejected(void **state)
 {
     fsa_governor_config c = fsa_governor_config_default();
@@ -358,6 +420,15 @@ static void test_config_rejected(void **state)
     c = fsa_governor_config_default();
     c.step_m = NAN;
     assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_ARG);
+    /* The model choice: the exact model where the build carries it. */
+    c = fsa_governor_config_default();
+    c.vehicle.model.kind = FSA_MODEL_EXACT3D;
+    assert_int_equal(fsa_governor_config_check(&c), FSA_GOV_EXACT3D ? FSA_OK : FSA_E_CAPACITY);
+    c.vehicle.model.friction_sides = 2;
+    assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_VEH_MODEL);
+    c = fsa_governor_config_default();
+    c.vehicle.model.contacts = FSA_CONTACTS_FOUR; /* quasi-3D is the tricycle's */
+    assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_VEH_MODEL);
 }
 
 int main(void)
@@ -367,7 +438,8 @@ int main(void)
         cmocka_unit_test(test_unknown_truncates), cmocka_unit_test(test_stale_truncates),
         cmocka_unit_test(test_empty_fsa_stops),   cmocka_unit_test(test_cap_honourable),
         cmocka_unit_test(test_unvouched_input),   cmocka_unit_test(test_overspeed),
-        cmocka_unit_test(test_plan),              cmocka_unit_test(test_config_rejected),
+        cmocka_unit_test(test_plan),              cmocka_unit_test(test_exact_model_circle),
+        cmocka_unit_test(test_config_rejected),
     };
     return cmocka_run_group_tests_name("governor", tests, NULL, NULL);
 }

@@ -92,8 +92,6 @@
 
 /** Most contacts (the tricycle has 3, the four-wheeler 4). */
 #define FSA_X3_MAX_CONTACTS 4
-/** Most sides of a friction pyramid. */
-#define FSA_X3_MAX_SIDES 8
 /** Edge label of the exact model in the FSA polygon (a plane id would be
  *  0..2; box edges keep FSA_LABEL_BOX). */
 #define FSA_X3_LABEL FSA_PLANES
@@ -107,10 +105,7 @@
 /** Four-wheel contact order (fsa_x3_wheels4). */
 enum { FSA_X3_FL = 0, FSA_X3_FR = 1, FSA_X3_RL = 2, FSA_X3_RR = 3, FSA_X3_WHEELS4 = 4 };
 
-typedef enum fsa_x3_pyramid {
-    FSA_X3_CIRCUMSCRIBED = 0, /**< contains the cone (the paper's for sides = 4) */
-    FSA_X3_INSCRIBED = 1      /**< inside the cone: conservative */
-} fsa_x3_pyramid;
+/* fsa_x3_pyramid and FSA_X3_MAX_SIDES: vehicle.h (a vehicle's model choice). */
 
 typedef struct fsa_x3_contact {
     fsa_vec3 r;  /**< contact - CG, body frame, m */

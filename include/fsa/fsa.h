@@ -105,6 +105,15 @@ fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
                                 const fsa_options *opt, fsa_polygon *total, int *dsm_plane);
 
 /**
+ * The edge label active at the highest vertex of an FSA polygon p (a plane
+ * id FSA_PLANE_*, or FSA_X3_LABEL for the exact model): the label of the
+ * edge leaving that vertex, else of the edge entering it, skipping box
+ * edges; FSA_LIMIT_NONE when p is empty, only box edges meet there, or the
+ * vertex is at sd^2 = v_max2 (m^2/s^2: the speed limit binds). O(p->n).
+ */
+int fsa_dsm_label(const fsa_polygon *p, double v_max2);
+
+/**
  * Margins of a polygon (the rules above). sdd_box bounds the box edges so
  * that a box-bound SSM is reported as INFINITY when box_is_inf is 1.
  */

@@ -30,6 +30,7 @@
 
 #include <stdint.h>
 #include "fsa/fsa.h"
+#include "fsa/model.h"
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
 #include "fsa/window.h"
@@ -46,6 +47,12 @@
 #ifndef FSA_GOV_POLY_VERTS
 #define FSA_GOV_POLY_VERTS 16
 #endif
+/** 1: the governor carries the exact model's workspace (fsa_x3_work, about
+ *  8.9 KiB) and accepts vehicles with model EXACT3D; 0 (the small build):
+ *  such a configuration is refused with FSA_E_CAPACITY. */
+#ifndef FSA_GOV_EXACT3D
+#define FSA_GOV_EXACT3D 1
+#endif
 
 /** Why the cap is what it is. */
 typedef enum fsa_reason {
@@ -59,7 +66,10 @@ typedef enum fsa_reason {
     FSA_REASON_IMPASSABLE = 7,  /**< a point no speed profile can pass */
     FSA_REASON_STALE_POSE = 8,  /**< vehicle state older than its limit, or from the future */
     FSA_REASON_INVALID_POSE = 9,/**< vehicle state not finite */
-    FSA_REASON_POSE_SOLVE = 10  /**< the pose on terrain did not converge or degenerated */
+    FSA_REASON_POSE_SOLVE = 10, /**< the pose on terrain did not converge or degenerated */
+    FSA_REASON_MODEL = 11,      /**< the exact model could not compute a point's FSA (an LP
+                                     hit its step limit): the window ends before it */
+    FSA_REASON_LAST = FSA_REASON_MODEL /**< the largest reason */
 } fsa_reason;
 
 /** Status flags of an update (bit mask). */
@@ -72,11 +82,13 @@ enum {
     FSA_GOV_F_EMPTY_AHEAD = 1u << 5,
     FSA_GOV_F_STALE_POSE = 1u << 6,
     FSA_GOV_F_PLAN = 1u << 7,      /**< a planned path was followed */
-    FSA_GOV_F_REDUCED = 1u << 8    /**< some FSA was reduced to FSA_GOV_POLY_VERTS */
+    FSA_GOV_F_REDUCED = 1u << 8,   /**< some FSA was reduced to FSA_GOV_POLY_VERTS */
+    FSA_GOV_F_INEXACT = 1u << 9    /**< the exact model stopped short of convergence at some
+                                        point: its inner polygon (conservative) was used */
 };
 
 typedef struct fsa_governor_config {
-    fsa_vehicle vehicle;
+    fsa_vehicle vehicle;      /**< with its model choice (vehicle.h, model.h) */
     fsa_options options;
     double step_m;            /**< window spacing (horizontal), m; default 0.25 */
     double horizon_m;         /**< look-ahead, m; default 30 */
@@ -94,7 +106,7 @@ typedef struct fsa_window_point {
     float x_m, y_m;           /**< ground track, m */
     float dsm_mps;            /**< DSM of the point's FSA, m/s */
     int8_t n;                 /**< vertices of the kept FSA */
-    int8_t dsm_plane;         /**< plane limiting the DSM, or FSA_LIMIT_NONE */
+    int8_t dsm_plane;         /**< plane limiting the DSM, FSA_LIMIT_EXACT3D, or FSA_LIMIT_NONE */
     float u[FSA_GOV_POLY_VERTS], x[FSA_GOV_POLY_VERTS]; /**< the FSA, (sdd, sd^2) */
 } fsa_window_point;
 
@@ -102,7 +114,7 @@ typedef struct fsa_governor_output {
     double cap_mps;           /**< speed cap now, m/s, in [0, v_max] */
     double sdd_min_mps2, sdd_max_mps2; /**< accelerations allowed now */
     double binding_s_m;       /**< distance to the binding constraint, m */
-    int binding_plane;        /**< FSA_PLANE_* or FSA_LIMIT_NONE */
+    int binding_plane;        /**< FSA_PLANE_*, FSA_LIMIT_EXACT3D or FSA_LIMIT_NONE */
     fsa_reason reason;
     uint32_t flags;           /**< FSA_GOV_F_* */
     int32_t n_points;         /**< window points in the profile */
@@ -120,6 +132,9 @@ typedef struct fsa_governor {
     int32_t n;                /**< points of the last window */
     fsa_window_point win[FSA_WINDOW_MAX_POINTS];
     fsa_interval K[FSA_WINDOW_MAX_POINTS]; /**< controllable sets, sd^2 */
+#if FSA_GOV_EXACT3D
+    fsa_x3_work x3;           /**< the exact model's LP and projection (scratch) */
+#endif
 } fsa_governor;
 
 /**
@@ -135,7 +150,8 @@ typedef struct fsa_governor {
 fsa_governor_config fsa_governor_config_default(void);
 
 /** Check a configuration without touching a governor: FSA_OK, FSA_E_ARG,
- *  FSA_E_CAPACITY (map larger than FSA_GOV_MAP_DIM) or FSA_E_VEH_*. */
+ *  FSA_E_CAPACITY (map larger than FSA_GOV_MAP_DIM, or model EXACT3D in a
+ *  build without FSA_GOV_EXACT3D) or FSA_E_VEH_*. */
 fsa_status fsa_governor_config_check(const fsa_governor_config *cfg);
 
 /**

@@ -22,7 +22,8 @@ typedef enum fsa_status {
     FSA_E_VEH_CG = -12,      /**< CG not strictly between front and rear axles */
     FSA_E_VEH_INERTIA = -13, /**< an inertia negative or not finite */
     FSA_E_VEH_FRICTION = -14,/**< a friction coefficient negative or not finite */
-    FSA_E_VEH_SPEED = -15    /**< v_max not finite and > 0 */
+    FSA_E_VEH_SPEED = -15,   /**< v_max not finite and > 0 */
+    FSA_E_VEH_MODEL = -16    /**< model choice unknown or out of range (vehicle.h) */
 } fsa_status;
 
 /** Short English name of a status ("ok", "unknown terrain", ...). Never NULL. */

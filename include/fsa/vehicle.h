@@ -12,6 +12,37 @@
 #include "fsa/status.h"
 #include "fsa/vecmath.h"
 
+/** Which FSA model the vehicle is analysed with. */
+typedef enum fsa_model_kind {
+    FSA_MODEL_QUASI3D = 0, /**< the paper's three planes (fsa.h) */
+    FSA_MODEL_EXACT3D = 1  /**< the six Newton-Euler equations with every contact (exact3d.h) */
+} fsa_model_kind;
+
+/** Contact sets of the exact model. */
+typedef enum fsa_contact_set {
+    FSA_CONTACTS_TRICYCLE = 0, /**< F, RL, RR (the quasi-3D model's only set) */
+    FSA_CONTACTS_FOUR = 1      /**< four wheels, the front pair at +-T/2 (exact3d.h) */
+} fsa_contact_set;
+
+/** Friction linearisation of the exact model (exact3d.h). */
+typedef enum fsa_x3_pyramid {
+    FSA_X3_CIRCUMSCRIBED = 0, /**< contains the cone (the paper's for sides = 4) */
+    FSA_X3_INSCRIBED = 1      /**< inside the cone: conservative */
+} fsa_x3_pyramid;
+
+/** Most sides of a friction pyramid. */
+#define FSA_X3_MAX_SIDES 8
+
+/** The model choice of a vehicle. A zeroed struct is the quasi-3D model;
+ *  the other fields matter to FSA_MODEL_EXACT3D only. */
+typedef struct fsa_vehicle_model {
+    fsa_model_kind kind;
+    fsa_contact_set contacts;  /**< EXACT3D; QUASI3D needs TRICYCLE */
+    fsa_x3_pyramid friction;   /**< EXACT3D: pyramid circumscribed or inscribed */
+    int friction_sides;        /**< EXACT3D: 3 .. FSA_X3_MAX_SIDES (4 or 8 usual) */
+    int gyroscopic;            /**< EXACT3D: 1 adds w x I w (exact3d.h), else 0 */
+} fsa_vehicle_model;
+
 typedef struct fsa_vehicle {
     double mass_kg;          /**< m > 0 */
     double wheelbase_m;      /**< L > 0 */
@@ -21,12 +52,15 @@ typedef struct fsa_vehicle {
     double ixx_kgm2, iyy_kgm2, izz_kgm2; /**< principal inertias >= 0 */
     double mu_x, mu_y;       /**< friction, longitudinal / lateral, >= 0 */
     double v_max_mps;        /**< top speed > 0 */
+    fsa_vehicle_model model; /**< the FSA model (zeroed: quasi-3D) */
 } fsa_vehicle;
 
 /** Contact indices. */
 enum { FSA_WHEEL_F = 0, FSA_WHEEL_RL = 1, FSA_WHEEL_RR = 2, FSA_WHEELS = 3 };
 
-/** The default vehicle of MODEL.md (300 kg, L 1.6, T 1.2, a 0.8, h 0.6, ...). */
+/** The default vehicle of MODEL.md (300 kg, L 1.6, T 1.2, a 0.8, h 0.6, ...),
+ *  quasi-3D model; its exact-model fields hold that model's defaults
+ *  (tricycle, inscribed 8-sided pyramids, no gyroscopic term). */
 fsa_vehicle fsa_vehicle_default(void);
 
 /** Bounds of every parameter (SI): positive ones lie in
@@ -40,7 +74,9 @@ fsa_vehicle fsa_vehicle_default(void);
 
 /**
  * Check that every parameter is finite, within the bounds above, and
- * physically meaningful.
+ * physically meaningful, and that the model choice is one the core has
+ * (FSA_E_VEH_MODEL: an unknown kind, QUASI3D with four contacts, or an
+ * EXACT3D field out of range).
  * @return FSA_OK or the first failing FSA_E_VEH_* code (FSA_E_ARG for NULL).
  */
 fsa_status fsa_vehicle_validate(const fsa_vehicle *v);

@@ -83,7 +83,15 @@ fsa_file_status fsa_read_path_csv(const char *path, double **xy, int *n,
  *
  * One section [vehicle] with every one of these keys, SI units, each once:
  *   mass (kg), wheelbase (m), track (m), cg_behind_front (m), cg_height (m),
- *   ixx, iyy, izz (kg m^2), mu_x, mu_y (-), v_max (m/s).
+ *   ixx, iyy, izz (kg m^2), mu_x, mu_y (-), v_max (m/s);
+ * and, optionally, the model choice (vehicle.h fsa_vehicle_model, model.h):
+ *   model = quasi3d | exact3d          (default quasi3d: the paper's planes)
+ *   contacts = tricycle | four         (exact3d; default tricycle)
+ *   friction = inscribed | circumscribed (exact3d; default inscribed:
+ *                                        conservative)
+ *   friction_sides = 3 .. 8            (exact3d; default 8)
+ *   gyroscopic = 0 | 1                 (exact3d; default 0)
+ * The four exact3d keys with model quasi3d (or no model key) are errors.
  * Keys and the section name are lower case, as written here. Values are
  * finite numbers. Unknown keys, keys outside [vehicle], other sections
  * (even empty ones), duplicate and missing keys are errors; so is a
@@ -92,7 +100,7 @@ fsa_file_status fsa_read_path_csv(const char *path, double **xy, int *n,
  * starting with ';' or '#', and ' ;' after a value. Lines are limited to
  * libinih's 200-byte buffer (longer ones are an error, not split).
  *
- * @param v    receives the parameters (only written on success)
+ * @param v    receives the parameters and model (only written on success)
  * @return FSA_FILE_OK, FSA_FILE_E_INPUT, FSA_FILE_E_NOMEM.
  */
 fsa_file_status fsa_read_vehicle_ini(const char *path, fsa_vehicle *v,
@@ -123,13 +131,25 @@ typedef struct fsa_ini_key {
 fsa_file_status fsa_read_ini(const char *path, const fsa_ini_key *keys, int n_keys,
                              int *key_line, fsa_file_error *err);
 
-/** Fill keys[0..10] with the [vehicle] section's keys writing into *v
- *  (all required). @return the number of keys, or -1 if capacity < 11. */
-int fsa_ini_vehicle_keys(fsa_vehicle *v, fsa_ini_key *keys, int capacity);
+/** Keys of the [vehicle] section: 11 numbers, then the 5 model keys. */
+#define FSA_INI_VEHICLE_KEYS 16
 
-/** fsa_vehicle_validate with an error naming the offending key's line;
- *  key_line as filled by fsa_read_ini for the fsa_ini_vehicle_keys part. */
-fsa_file_status fsa_ini_check_vehicle(const fsa_vehicle *v, const int *key_line,
-                                      fsa_file_error *err);
+/** What the [vehicle] keys are read into (fsa_ini_vehicle_keys). */
+typedef struct fsa_ini_vehicle {
+    fsa_vehicle vehicle;   /**< the numbers */
+    char model[16], contacts[16], friction[16]; /**< "" when not given */
+    int friction_sides, gyroscopic;
+} fsa_ini_vehicle;
+
+/** Reset *iv and fill keys[0 .. FSA_INI_VEHICLE_KEYS-1] with the [vehicle]
+ *  section's keys writing into it (the numbers required, the model keys
+ *  optional). @return FSA_INI_VEHICLE_KEYS, or -1 if capacity is less. */
+int fsa_ini_vehicle_keys(fsa_ini_vehicle *iv, fsa_ini_key *keys, int capacity);
+
+/** The model keys parsed and fsa_vehicle_validate run, with an error naming
+ *  the offending key's line; key_line as filled by fsa_read_ini for the
+ *  fsa_ini_vehicle_keys part. *v is written on success only. */
+fsa_file_status fsa_ini_check_vehicle(const fsa_ini_vehicle *iv, const int *key_line,
+                                      fsa_vehicle *v, fsa_file_error *err);
 
 #endif /* FSA_FILES_H */

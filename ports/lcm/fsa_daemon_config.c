@@ -31,11 +31,11 @@ typedef struct ms_fields {
 #define IKEY(sec, nm, ptr) KEY(sec, nm, FSA_INI_INT, ptr, sizeof(int))
 #define SKEY(sec, nm, arr) KEY(sec, nm, FSA_INI_STRING, arr, sizeof(arr))
 
-static int config_keys(fsa_daemon_config *c, ms_fields *ms, int *nx, int *ny, int *pts,
-                       fsa_ini_key *k, int cap)
+static int config_keys(fsa_daemon_config *c, fsa_ini_vehicle *iv, ms_fields *ms, int *nx,
+                       int *ny, int *pts, fsa_ini_key *k, int cap)
 {
     fsa_governor_config *g = &c->node.gov;
-    int n = fsa_ini_vehicle_keys(&g->vehicle, k, cap);
+    int n = fsa_ini_vehicle_keys(iv, k, cap);
     const fsa_ini_key rest[] = {
         IKEY("map", "nx", nx), IKEY("map", "ny", ny), DKEY("map", "cell_m", &g->cell_m),
         DKEY("window", "step_m", &g->step_m), DKEY("window", "horizon_m", &g->horizon_m),
@@ -75,16 +75,17 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     fsa_daemon_config c = fsa_daemon_config_default();
     fsa_governor_config *g = &c.node.gov;
     ms_fields ms;
+    fsa_ini_vehicle iv;
     fsa_ini_key keys[64];
     int lines[64], nx = g->map_nx, ny = g->map_ny, pts = g->max_points, n;
     fsa_file_status st;
     ms.pose_age = (double)g->pose_max_age_us / 1000.0;
     ms.terrain_age = (double)g->terrain_max_age_us / 1000.0;
     ms.future = (double)c.node.future_tol_us / 1000.0;
-    n = config_keys(&c, &ms, &nx, &ny, &pts, keys, 64);
+    n = config_keys(&c, &iv, &ms, &nx, &ny, &pts, keys, 64);
     st = fsa_read_ini(path, keys, n, lines, err);
     if (st == FSA_FILE_OK) {
-        st = fsa_ini_check_vehicle(&g->vehicle, lines, err);
+        st = fsa_ini_check_vehicle(&iv, lines, &g->vehicle, err);
     }
     if (st != FSA_FILE_OK) {
         return st;

@@ -1,0 +1,92 @@
+/* The total FSA under a vehicle's model choice (see fsa/model.h). */
+#include "fsa/model.h"
+
+#include <stddef.h>
+
+const char *fsa_model_name(fsa_model_kind kind)
+{
+    switch (kind) {
+    case FSA_MODEL_QUASI3D: return "quasi3d";
+    case FSA_MODEL_EXACT3D: return "exact3d";
+    }
+    return NULL;
+}
+
+fsa_x3_options fsa_model_x3_options(const fsa_vehicle *v, const fsa_options *opt)
+{
+    fsa_x3_options o = fsa_x3_options_default();
+    o.sides = v->model.friction_sides;
+    o.pyramid = v->model.friction;
+    o.gyroscopic = v->model.gyroscopic;
+    if (opt != NULL) {
+        o.sdd_box_mps2 = opt->sdd_box_mps2;
+    }
+    return o;
+}
+
+fsa_status fsa_model_x3_problem(const fsa_vehicle *v, const fsa_path_point *pt,
+                                const fsa_terrain *terrain, fsa_x3_problem *out)
+{
+    if (v == NULL) {
+        return FSA_E_ARG;
+    }
+    return v->model.contacts == FSA_CONTACTS_FOUR ? fsa_x3_build_four(v, pt, terrain, out)
+                                                  : fsa_x3_build_tricycle(v, pt, out);
+}
+
+/* The exact model's FSA into total; its status. */
+static fsa_status eval_exact(const fsa_vehicle *v, const fsa_path_point *pt,
+                             const fsa_terrain *terrain, const fsa_options *opt, fsa_x3_work *work,
+                             fsa_polygon *total, int *exact)
+{
+    fsa_x3_problem prob;
+    fsa_x3_result res;
+    fsa_x3_options o;
+    fsa_status st;
+    if (work == NULL) {
+        return FSA_E_ARG;
+    }
+    st = fsa_model_x3_problem(v, pt, terrain, &prob);
+    if (st != FSA_OK) {
+        return st;
+    }
+    o = fsa_model_x3_options(v, opt);
+    st = fsa_x3_eval(&prob, &o, work, &res);
+    if (st == FSA_OK) {
+        *total = res.poly;
+        *exact = res.converged;
+    }
+    return st;
+}
+
+fsa_status fsa_model_eval_total(const fsa_vehicle *v, const fsa_path_point *pt,
+                                const fsa_terrain *terrain, const fsa_options *opt,
+                                fsa_x3_work *work, fsa_polygon *total, int *limit, int *exact)
+{
+    int lim = FSA_LIMIT_NONE, conv = 1;
+    fsa_status st;
+    if (v == NULL || total == NULL) {
+        return FSA_E_ARG;
+    }
+    total->n = 0;
+    if (v->model.kind == FSA_MODEL_EXACT3D) {
+        st = fsa_vehicle_validate(v) == FSA_OK ? eval_exact(v, pt, terrain, opt, work, total, &conv)
+                                               : FSA_E_ARG;
+        if (st == FSA_OK) {
+            lim = fsa_dsm_label(total, v->v_max_mps * v->v_max_mps);
+        }
+    } else {
+        st = fsa_eval_point_total(v, pt, opt, total, &lim);
+    }
+    if (st != FSA_OK) {
+        total->n = 0;
+        lim = FSA_LIMIT_NONE;
+    }
+    if (limit != NULL) {
+        *limit = lim;
+    }
+    if (exact != NULL) {
+        *exact = conv;
+    }
+    return st;
+}
