@@ -307,6 +307,48 @@ static void test_daemon_config_ranges(void **state)
     unlink(path);
 }
 
+/* The model keys of the daemon config reach the governor and its LCM
+ * status: the exact four-wheel model on flat ground gives a positive cap
+ * bound by the exact model or by nothing (v_max), and status.model = 1. */
+static void test_daemon_config_model(void **state)
+{
+    char path[] = "/tmp/fsa-test-cfg-XXXXXX";
+    fsa_daemon_config c;
+    fsa_file_error err;
+    fsa_governor_output o;
+    fsa_lcm_governor_status_t msg;
+    fsa_lcm_pose_t p = pose_at(0, 0, T0);
+    int i, j, fd = mkstemp(path);
+    FILE *f;
+    (void)state;
+    assert_true(fd >= 0);
+    close(fd);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
+          "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
+          "v_max = 10\nmodel = exact3d\ncontacts = four\nfriction = inscribed\n"
+          "friction_sides = 8\n[map]\ncell_m = 0.2\n", f);
+    fclose(f);
+    assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
+    unlink(path);
+    assert_int_equal(c.node.gov.vehicle.model.kind, FSA_MODEL_EXACT3D);
+    assert_int_equal(c.node.gov.vehicle.model.contacts, FSA_CONTACTS_FOUR);
+    assert_int_equal(fsa_lcm_node_init(node, &c.node), FSA_OK);
+    assert_int_equal(send_pose(&p, T0), 0);
+    for (j = -3; j < 3; ++j) {
+        for (i = -3; i < 3; ++i) {
+            fsa_lcm_heightmap_tile_t m = flat_tile(i * 6.4, j * 6.4, T0);
+            assert_int_equal(send_tile(&m, T0), 0);
+        }
+    }
+    fsa_lcm_node_tick(node, T0 + 20000, &o);
+    assert_true(o.cap_mps > 5.0);
+    fsa_lcm_node_status(node, &o, T0 + 20000, &msg);
+    assert_int_equal(msg.model, FSA_MODEL_EXACT3D);
+    assert_true(msg.binding_plane == FSA_LIMIT_EXACT3D || msg.binding_plane == FSA_LIMIT_NONE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -318,6 +360,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_rejected_path_keeps_plan, setup, teardown),
         cmocka_unit_test_setup_teardown(test_extreme_stamps, setup, teardown),
         cmocka_unit_test(test_daemon_config_ranges),
+        cmocka_unit_test_setup_teardown(test_daemon_config_model, setup, teardown),
     };
     return cmocka_run_group_tests_name("lcm_node", tests, NULL, NULL);
 }

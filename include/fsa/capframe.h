@@ -16,7 +16,7 @@
  * | ----- | -------------- | -------- | -------- | -------------- | --------------------- |
  * | 0-7   | 0              | CRC      | uint8    | -              | CRC-8 SAE J1850       |
  * | 8-11  | 1 low nibble   | counter  | uint4    | 1              | 0..14 (15 never sent) |
- * | 12-15 | 1 high nibble  | reason   | uint4    | 1              | fsa_reason 0..10, 15 = invalid input |
+ * | 12-15 | 1 high nibble  | reason   | uint4    | 1              | fsa_reason 0..11, 15 = invalid input |
  * | 16-31 | 2 (LSB), 3     | cap      | uint16   | 0.001 m/s      | 0 .. 65.535 m/s       |
  * | 32-43 | 4, 5 low nib.  | sdd_min  | int12    | 0.01 m/s^2     | -20.48 .. 20.47 m/s^2 |
  * | 44-55 | 5 high nib., 6 | sdd_max  | int12    | 0.01 m/s^2     | -20.48 .. 20.47 m/s^2 |

@@ -6,7 +6,8 @@
  * Sections and keys (units in the names; all but [vehicle] optional, with
  * the defaults shown by `fsa-governor --help`):
  *   [vehicle]  mass wheelbase track cg_behind_front cg_height ixx iyy izz
- *              mu_x mu_y v_max                  (as the vehicle INI)
+ *              mu_x mu_y v_max, and optionally model contacts friction
+ *              friction_sides gyroscopic        (as the vehicle INI)
  *   [map]      nx ny cell_m
  *   [window]   step_m horizon_m max_points x_end_m2ps2
  *   [limits]   pose_max_age_ms terrain_max_age_ms future_tolerance_ms

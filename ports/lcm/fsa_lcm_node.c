@@ -288,6 +288,7 @@ void fsa_lcm_node_status(const fsa_lcm_node *n, const fsa_governor_output *out, 
     msg->sdd_max = out->sdd_max_mps2;
     msg->binding_s = out->binding_s_m;
     msg->binding_plane = (int8_t)out->binding_plane;
+    msg->model = (int8_t)n->gov.cfg.vehicle.model.kind;
     msg->reason = (int8_t)out->reason;
     msg->flags = (int32_t)out->flags;
     msg->pose_utime = n->have_pose ? n->state.stamp_us : 0;

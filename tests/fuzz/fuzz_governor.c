@@ -70,7 +70,7 @@ static void check(const fsa_vehicle_state *st, int64_t now, const fsa_governor_o
     FUZZ_CHECK(out->sdd_min_mps2 <= out->sdd_max_mps2);
     FUZZ_CHECK(isfinite(out->binding_s_m) && isfinite(out->window_end_s_m));
     FUZZ_CHECK(!(out->flags & FSA_GOV_F_STOP) || out->cap_mps == 0.0);
-    FUZZ_CHECK(out->reason >= FSA_REASON_NONE && out->reason <= FSA_REASON_POSE_SOLVE);
+    FUZZ_CHECK(out->reason >= FSA_REASON_NONE && out->reason <= FSA_REASON_LAST);
     FUZZ_CHECK(out->binding_plane >= FSA_LIMIT_NONE && out->binding_plane < FSA_PLANES);
     FUZZ_CHECK(out->n_points >= 0 && out->n_points <= g.cfg.max_points);
     if (!isfinite(st->x_m) || !isfinite(st->y_m) || !isfinite(st->psi_rad) ||

@@ -161,7 +161,7 @@ static void check_tick(int64_t now)
     FUZZ_CHECK(out.sdd_min_mps2 <= out.sdd_max_mps2);
     FUZZ_CHECK(isfinite(out.binding_s_m) && isfinite(out.window_end_s_m));
     FUZZ_CHECK(!(out.flags & FSA_GOV_F_STOP) || out.cap_mps == 0.0);
-    FUZZ_CHECK(out.reason >= FSA_REASON_NONE && out.reason <= FSA_REASON_POSE_SOLVE);
+    FUZZ_CHECK(out.reason >= FSA_REASON_NONE && out.reason <= FSA_REASON_LAST);
     FUZZ_CHECK(out.binding_plane >= FSA_LIMIT_NONE && out.binding_plane < FSA_PLANES);
     fsa_lcm_node_status(&node, &out, now, &msg);
     FUZZ_CHECK(msg.n_profile >= 0 && msg.n_profile <= 128);
