@@ -181,7 +181,7 @@ static int teardown(void **state)
 {
     static const char *const names[] = {
         "flat.asc", "veh.ini", "straight.csv", "offmap.csv", "circle.csv", "bad.asc", "bad.csv",
-        "bad.ini", "out.csv", "fsa.csv", "stdout.txt", "stderr.txt"};
+        "bad.ini", "out.csv", "fsa.csv", "stdout.txt", "stderr.txt", "veh_x3.ini", "veh_bad.ini"};
     size_t k;
     (void)state;
     for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
@@ -255,7 +255,8 @@ static int parse_margins(char *text, char *rows[][F_COUNT], int max_rows)
 static void help_documents_every_option(void **state)
 {
     static const char *const opts[] = {"--terrain", "--path", "--vehicle", "--step", "--out",
-                                       "--fsa-at", "--fsa-out", "--v-const", "--help", "ncols",
+                                       "--fsa-at", "--fsa-out", "--v-const", "--model",
+                                       "--help", "ncols", "status_exact3d",
                                        "v_const_pitch,v_const_roll,v_const_yaw,v_const",
                                        "x,y", "[vehicle]", "polygon,vertex,sdd,sd2", header};
     const char *args[] = {"--help", NULL};
@@ -578,6 +579,107 @@ static void v_const_yaw_on_a_level_circle(void **state)
     run_free(&r);
 }
 
+/* ------------------------------------------------------------------ */
+/* --model                                                             */
+
+/* With --model both and --v-const: the quasi-3D columns, the v_const
+ * columns, then these five. */
+static const char x3_columns[] =
+    ",dsm_exact3d,ssm_exact3d,v_const_exact3d,v_cap_exact3d,status_exact3d";
+enum { F_X3_DSM = F_VC_COUNT, F_X3_SSM, F_X3_VC, F_X3_VCAP, F_X3_STATUS, F_X3_COUNT };
+
+static int parse_rows(char *text, const char *want_header, char *rows[][F_X3_COUNT], int fields,
+                      int max_rows)
+{
+    char *line = next_line(&text);
+    int n = 0;
+    assert_non_null(line);
+    assert_string_equal(line, want_header);
+    while ((line = next_line(&text)) != NULL) {
+        assert_true(n < max_rows);
+        assert_int_equal(split(line, rows[n], F_X3_COUNT), fields);
+        ++n;
+    }
+    return n;
+}
+
+/* The exact model on the level circle (issue #7): the tricycle tips about
+ * the edge from the front wheel to the outer rear wheel at
+ * v = sqrt(rho g0 a T / (2 h L)) (geometry: the moment of m g and the
+ * centripetal force about that edge), below the friction limit of the
+ * inscribed 8-sided pyramid, sqrt(cos(pi/8) mu_y g0 rho); the quasi-3D
+ * v_const is the yaw plane's friction limit sqrt(mu_y g0 rho) (case 2),
+ * optimistic. --model exact3d writes the exact values in the vehicle's
+ * columns and nothing per plane; a vehicle file naming exact3d selects it
+ * without --model. */
+static void both_models_on_a_level_circle(void **state)
+{
+    const char *both[] = {"--terrain", "flat.asc", "--path", "circle.csv", "--vehicle",
+                          "veh_x3.ini", "--step", "0.25", "--v-const", "--model", "both", NULL};
+    const char *exact[] = {"--terrain", "flat.asc", "--path", "circle.csv", "--vehicle",
+                           "veh_x3.ini", "--step", "0.25", "--v-const", NULL};
+    const double T = 1.2, L = 1.6, tip = sqrt(RHO_M * G0 * A_M * T / (2.0 * H_M * L));
+    static char *rows[256][F_X3_COUNT], *xrows[256][F_X3_COUNT];
+    char want[768], ini[512];
+    run_result r, x;
+    int n, i, checked = 0;
+    (void)state;
+    assert_true(tip < sqrt(cos(M_PI / 8.0) * MU_Y * G0 * RHO_M)); /* tipping binds */
+    snprintf(ini, sizeof ini, "%smodel = exact3d\n", vehicle_ini);
+    write_file("veh_x3.ini", ini);
+    write_circle_csv("circle.csv");
+    r = run_tool(both);
+    x = run_tool(exact);
+    assert_int_equal(r.status, 0);
+    assert_int_equal(x.status, 0);
+    assert_string_equal(r.err, "");
+    snprintf(want, sizeof want, "%s%s%s", header, vc_columns, x3_columns);
+    n = parse_rows(r.out, want, rows, F_X3_COUNT, 256);
+    snprintf(want, sizeof want, "%s%s", header, vc_columns);
+    assert_int_equal(parse_rows(x.out, want, xrows, F_VC_COUNT, 256), n);
+    for (i = 0; i < n; ++i) {
+        /* the exact run's vehicle columns are the both run's exact ones */
+        assert_string_equal(xrows[i][F_DSM], rows[i][F_X3_DSM]);
+        assert_string_equal(xrows[i][F_SSM], rows[i][F_X3_SSM]);
+        assert_string_equal(xrows[i][F_VC], rows[i][F_X3_VC]);
+        assert_string_equal(xrows[i][F_VCAP], rows[i][F_X3_VCAP]);
+        assert_string_equal(xrows[i][F_STATUS], rows[i][F_X3_STATUS]);
+        assert_string_equal(xrows[i][F_DSM_PITCH], "");
+        assert_string_equal(xrows[i][F_VC_ROLL], "");
+    }
+    for (i = n / 10; i < n - n / 10; ++i) {
+        assert_string_equal(rows[i][F_X3_STATUS], "ok");
+        assert_close_rel(num(rows[i][F_X3_VC]), tip, 0.01, 1.0);
+        assert_close_rel(num(rows[i][F_VC]), sqrt(MU_Y * G0 * RHO_M), 0.01, 1.0);
+        assert_true(num(rows[i][F_X3_VCAP]) <= num(rows[i][F_X3_DSM]) * (1.0 + 1e-9));
+        assert_true(num(rows[i][F_X3_VCAP]) < num(rows[i][F_VCAP]));
+        ++checked;
+    }
+    assert_true(checked > 100);
+    run_free(&r);
+    run_free(&x);
+}
+
+static void model_option_errors(void **state)
+{
+    const char *bad[] = {"--terrain", "flat.asc", "--path", "straight.csv", "--vehicle",
+                         "veh.ini", "--model", "exact", NULL};
+    run_result r = run_tool(bad);
+    (void)state;
+    assert_int_equal(r.status, 2);
+    assert_mentions(r.err, "--model: 'exact' is not quasi3d, exact3d or both");
+    run_free(&r);
+    write_file("veh_bad.ini", "[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\n"
+                              "cg_behind_front = 0.8\ncg_height = 0.6\nixx = 50\niyy = 80\n"
+                              "izz = 90\nmu_x = 0.8\nmu_y = 0.7\nv_max = 10\ncontacts = four\n");
+    bad[5] = "veh_bad.ini";
+    bad[7] = "both";
+    r = run_tool(bad);
+    assert_int_equal(r.status, 2);
+    assert_mentions(r.err, "veh_bad.ini:13: 'contacts' applies to model = exact3d only");
+    run_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -590,6 +692,8 @@ int main(void)
         cmocka_unit_test(path_off_the_map_has_empty_margins),
         cmocka_unit_test(v_const_columns_on_the_straight),
         cmocka_unit_test(v_const_yaw_on_a_level_circle),
+        cmocka_unit_test(both_models_on_a_level_circle),
+        cmocka_unit_test(model_option_errors),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

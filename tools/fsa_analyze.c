@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "fsa/fsa.h"
+#include "fsa/model.h"
 #include "fsa/reach.h"
 #include "fsa_files.h"
 
@@ -40,19 +41,33 @@ static const char usage_text[] =
     "                   cubic spline through them\n"
     "  --vehicle FILE   vehicle INI: section [vehicle] with all of mass (kg),\n"
     "                   wheelbase, track, cg_behind_front, cg_height (m),\n"
-    "                   ixx, iyy, izz (kg m^2), mu_x, mu_y, v_max (m/s)\n"
+    "                   ixx, iyy, izz (kg m^2), mu_x, mu_y, v_max (m/s); optional\n"
+    "                   model = quasi3d | exact3d, and for exact3d contacts =\n"
+    "                   tricycle | four, friction = inscribed | circumscribed,\n"
+    "                   friction_sides = 3..8, gyroscopic = 0 | 1\n"
     "  --step M         resampling step along the path, horizontal metres\n"
     "                   (default 0.1)\n"
     "  --out FILE       margins CSV (default: standard output)\n"
     "  --fsa-at S       also write the FSA polygons at the point nearest arc\n"
     "                   length S (m) ...\n"
     "  --fsa-out FILE   ... to FILE (both options or neither)\n"
+    "  --model M        quasi3d | exact3d | both (default: the vehicle file's\n"
+    "                   model, quasi3d when it names none). quasi3d: the paper's\n"
+    "                   three planes; exact3d: the exact 3-D rigid-body FSA\n"
+    "                   (contacts, friction pyramid, sides, gyroscopic term from\n"
+    "                   the vehicle file): dsm, ssm, v_cap, status and v_const\n"
+    "                   are its own and the per-plane columns stay empty; both:\n"
+    "                   the quasi3d columns, then dsm_exact3d,ssm_exact3d,\n"
+    "                   v_const_exact3d,v_cap_exact3d,status_exact3d last\n"
     "  --v-const        append the columns\n"
     "                   v_const_pitch,v_const_roll,v_const_yaw,v_const after\n"
     "                   status (see below); without it the header is exactly\n"
     "                   the one shown below\n"
     "  --help           this text\n"
-    "\n"
+    "\n";
+
+/* The formats (a second string: C99 limits a literal to 4095 bytes). */
+static const char usage_formats[] =
     "Margins CSV, one row per sample, header:\n"
     "s,x,y,z,roll,pitch,yaw,dsm_pitch,dsm_roll,dsm_yaw,dsm,ssm_pitch,ssm_roll,ssm_yaw,ssm,v_cap,status\n"
     "  s          3-D arc length of the CG path (m); across samples without a\n"
@@ -75,24 +90,30 @@ static const char usage_text[] =
     "             unknown_terrain (off the map or unknown cells) |\n"
     "             no_convergence (pose solve) | no_neighbour (pose known but a\n"
     "             neighbour's, needed for the derivatives, is not) |\n"
-    "             degenerate | invalid | error; fields that could not be\n"
+    "             degenerate | invalid | error; exact3d also inexact (its LP\n"
+    "             budget ran out: the values are those of an inner polygon,\n"
+    "             conservative); fields that could not be\n"
     "             computed are left empty, never guessed\n"
     "  v_const_*  (--v-const only) constant-speed limit of each plane and of\n"
     "             the vehicle: the highest speed on the slice sdd = 0 of the\n"
     "             FSA (m/s), 0 where sdd = 0 is infeasible; at most the DSM\n"
     "\n"
     "FSA CSV (--fsa-out): polygon,vertex,sdd,sd2 with polygon one of pitch,\n"
-    "roll, yaw, total; vertices counter-clockwise in (sdd m/s^2, sd^2 m^2/s^2);\n"
+    "roll, yaw, total (quasi3d), exact3d; vertices counter-clockwise in (sdd m/s^2, sd^2 m^2/s^2);\n"
     "no rows for an empty polygon.\n"
     "\n"
     "Exit status: 0 success, 2 bad input or usage (message FILE:LINE: problem\n"
     "on stderr), 1 internal failure.\n";
 
+/* Which models the run evaluates (--model). */
+enum { RUN_QUASI = 1, RUN_EXACT = 2, RUN_BOTH = RUN_QUASI | RUN_EXACT };
+
 typedef struct options {
     const char *terrain, *path, *vehicle, *out, *fsa_out;
-    const char *step_arg, *fsa_at_arg;
+    const char *step_arg, *fsa_at_arg, *model_arg;
     double step_m, fsa_at_m;
     int v_const; /* --v-const: append the v_const columns */
+    int run;     /* RUN_*; 0 until the vehicle's model decides it */
 } options;
 
 typedef struct scene {
@@ -122,6 +143,8 @@ static const char csv_header[] =
     "s,x,y,z,roll,pitch,yaw,dsm_pitch,dsm_roll,dsm_yaw,dsm,ssm_pitch,ssm_roll,"
     "ssm_yaw,ssm,v_cap,status\n";
 static const char csv_header_v_const[] = ",v_const_pitch,v_const_roll,v_const_yaw,v_const";
+static const char csv_header_exact[] =
+    ",dsm_exact3d,ssm_exact3d,v_const_exact3d,v_cap_exact3d,status_exact3d";
 
 /* ------------------------------------------------------------------ */
 /* Arguments                                                           */
@@ -138,8 +161,8 @@ static int usage_error(const char *fmt, const char *arg)
 static const char **option_slot(options *o, const char *name)
 {
     static const char *const names[] = {"--terrain", "--path", "--vehicle", "--out",
-                                        "--fsa-out", "--step", "--fsa-at"};
-    const char **slots[7];
+                                        "--fsa-out", "--step", "--fsa-at", "--model"};
+    const char **slots[8];
     size_t k;
     slots[0] = &o->terrain;
     slots[1] = &o->path;
@@ -148,6 +171,7 @@ static const char **option_slot(options *o, const char *name)
     slots[4] = &o->fsa_out;
     slots[5] = &o->step_arg;
     slots[6] = &o->fsa_at_arg;
+    slots[7] = &o->model_arg;
     for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
         if (strcmp(name, names[k]) == 0) {
             return slots[k];
@@ -183,6 +207,15 @@ static int check_options(options *o)
     }
     if (o->fsa_at_arg != NULL && !parse_number(o->fsa_at_arg, &o->fsa_at_m)) {
         return usage_error("--fsa-at: '%s' is not a number of metres", o->fsa_at_arg);
+    }
+    if (o->model_arg != NULL) {
+        o->run = strcmp(o->model_arg, "quasi3d") == 0   ? RUN_QUASI
+                 : strcmp(o->model_arg, "exact3d") == 0 ? RUN_EXACT
+                 : strcmp(o->model_arg, "both") == 0    ? RUN_BOTH
+                                                        : 0;
+        if (o->run == 0) {
+            return usage_error("--model: '%s' is not quasi3d, exact3d or both", o->model_arg);
+        }
     }
     return 0;
 }
@@ -333,10 +366,15 @@ static void put_num(FILE *f, double v)
 }
 
 /* One sample's row: values (NaN = empty), v_cap and its status word. */
+/* The exact model's columns (--model both). */
+enum { X_DSM, X_SSM, X_VC, X_CAP, X_ALL };
+
 typedef struct row {
     double v[C_ALL];
     double v_cap;
     const char *status;
+    double x3[X_ALL];        /* the exact model's (RUN_EXACT) */
+    const char *x3_status;
 } row;
 
 static void row_geometry(const fsa_path_point *pt, int pose_ok, row *r)
@@ -374,11 +412,6 @@ static fsa_status eval_sample(const scene *sc, const track *tr, int i,
     const fsa_path_point *pt = &tr->pts[i];
     fsa_status st = tr->pose_st[i] != FSA_OK ? tr->pose_st[i] : pt->status;
     fsa_options opt = fsa_options_default();
-    int k;
-    for (k = 0; k < C_ALL; ++k) {
-        r->v[k] = NAN;
-    }
-    row_geometry(pt, tr->pose_st[i] == FSA_OK, r);
     *evaluated = 0;
     if (st == FSA_OK) {
         st = fsa_eval_point(&sc->vehicle, pt, &opt, res);
@@ -392,7 +425,64 @@ static fsa_status eval_sample(const scene *sc, const track *tr, int i,
     return st;
 }
 
-static void write_row(FILE *f, const row *r, int v_const)
+/* The exact model at sample i: its columns in r, its FSA in *total;
+ * *usable is 1 when that FSA is non-empty (a window of the caps). */
+static fsa_status eval_exact_sample(const scene *sc, const track *tr, int i, fsa_x3_work *work,
+                                    fsa_polygon *total, row *r, int *usable)
+{
+    const fsa_path_point *pt = &tr->pts[i];
+    fsa_status st = tr->pose_st[i] != FSA_OK ? tr->pose_st[i] : pt->status;
+    fsa_options opt = fsa_options_default();
+    fsa_vehicle vx = sc->vehicle;
+    int exact = 1;
+    *usable = 0;
+    total->n = 0;
+    r->x3_status = NULL;
+    if (st == FSA_OK) {
+        vx.model.kind = FSA_MODEL_EXACT3D; /* the file's contacts and friction */
+        st = fsa_model_eval_total(&vx, pt, &sc->terrain, &opt, work, total, NULL, &exact);
+    }
+    if (st == FSA_OK) {
+        fsa_margins m = fsa_margins_of(total, opt.sdd_box_mps2, 1);
+        r->x3[X_DSM] = m.dsm_mps;
+        r->x3[X_SSM] = m.ssm_mps2;
+        r->x3[X_VC] = m.v_const_mps;
+        r->x3[X_CAP] = 0.0; /* the caps fill it where the FSA is not empty */
+        *usable = !m.empty;
+        r->x3_status = m.empty ? "empty_fsa" : exact ? "ok" : "inexact";
+    }
+    if (r->x3_status == NULL) {
+        r->x3_status = status_word(st);
+    }
+    return st;
+}
+
+/* An empty row: every value NaN (empty), the geometry of sample i. */
+static void row_start(const track *tr, int i, row *r)
+{
+    int k;
+    for (k = 0; k < C_ALL; ++k) {
+        r->v[k] = NAN;
+    }
+    for (k = 0; k < X_ALL; ++k) {
+        r->x3[k] = NAN;
+    }
+    r->v_cap = NAN;
+    r->status = r->x3_status = "";
+    row_geometry(&tr->pts[i], tr->pose_st[i] == FSA_OK, r);
+}
+
+/* --model exact3d: the exact model's values in the vehicle's columns. */
+static void row_exact_main(row *r)
+{
+    r->v[C_DSM + FSA_PLANES] = r->x3[X_DSM];
+    r->v[C_SSM + FSA_PLANES] = r->x3[X_SSM];
+    r->v[C_VC + FSA_PLANES] = r->x3[X_VC];
+    r->v_cap = r->x3[X_CAP];
+    r->status = r->x3_status;
+}
+
+static void write_row(FILE *f, const row *r, int v_const, int exact_cols)
 {
     int k;
     for (k = 0; k < C_NUM; ++k) {
@@ -407,6 +497,13 @@ static void write_row(FILE *f, const row *r, int v_const)
     for (k = C_VC; v_const && k < C_ALL; ++k) {
         fputc(',', f);
         put_num(f, r->v[k]);
+    }
+    for (k = 0; exact_cols && k < X_ALL; ++k) {
+        fputc(',', f);
+        put_num(f, r->x3[k]);
+    }
+    if (exact_cols) {
+        fprintf(f, ",%s", r->x3_status);
     }
     fputc('\n', f);
 }
@@ -459,7 +556,9 @@ static void write_polygon(FILE *f, const char *name, const fsa_polygon *p)
     }
 }
 
-static int write_fsa(const char *file, const fsa_point_result *res)
+/* The polygons at --fsa-at: the quasi-3D planes and total (res, when run)
+ * and the exact model's (x3, when run). */
+static int write_fsa(const char *file, const fsa_point_result *res, const fsa_polygon *x3)
 {
     FILE *f = open_output(file);
     int p;
@@ -467,10 +566,15 @@ static int write_fsa(const char *file, const fsa_point_result *res)
         return EXIT_INPUT;
     }
     fputs("polygon,vertex,sdd,sd2\n", f);
-    for (p = 0; p < FSA_PLANES; ++p) {
+    for (p = 0; res != NULL && p < FSA_PLANES; ++p) {
         write_polygon(f, fsa_plane_name((fsa_plane_id)p), &res->plane[p].poly);
     }
-    write_polygon(f, "total", &res->total);
+    if (res != NULL) {
+        write_polygon(f, "total", &res->total);
+    }
+    if (x3 != NULL) {
+        write_polygon(f, "exact3d", x3);
+    }
     return close_output(f, file);
 }
 
@@ -492,7 +596,9 @@ static double cap_s(const void *ctx, int k)
     return ((const cap_ctx *)ctx)->pts[k].s_m;
 }
 
-static int caps_for_runs(const track *tr, const fsa_polygon *poly, const unsigned char *ok, row *rows)
+/* cap[k] = the cap at every usable sample (ok[k]); others untouched. */
+static int caps_for_runs(const track *tr, const fsa_polygon *poly, const unsigned char *ok,
+                         double *cap)
 {
     fsa_interval *K = malloc(sizeof *K * (size_t)(tr->n > 0 ? tr->n : 1));
     int a = 0, b, k;
@@ -518,7 +624,7 @@ static int caps_for_runs(const track *tr, const fsa_polygon *poly, const unsigne
             return -1;
         }
         for (k = a; k < b; ++k) {
-            rows[k].v_cap = K[k].hi >= K[k].lo && K[k].hi > 0.0 ? sqrt(K[k].hi) : 0.0;
+            cap[k] = K[k].hi >= K[k].lo && K[k].hi > 0.0 ? sqrt(K[k].hi) : 0.0;
         }
         a = b;
     }
@@ -526,49 +632,128 @@ static int caps_for_runs(const track *tr, const fsa_polygon *poly, const unsigne
     return 0;
 }
 
-/* Evaluate every sample (rows, total polygons), then the caps. *at_res
- * receives the result at sample at. Returns the row status at that sample
- * when it has no FSA. */
-static const char *eval_rows(const scene *sc, const track *tr, int at, row *rows,
-                             fsa_polygon *poly, unsigned char *ok, fsa_point_result *res,
-                             fsa_point_result *at_res, int *failures)
+/* Per-model buffers of a run: each sample's total FSA, whether it is
+ * usable, and its cap. */
+typedef struct model_run {
+    fsa_polygon *poly;
+    unsigned char *ok;
+    double *cap;
+} model_run;
+
+static int run_alloc(model_run *m, size_t n)
 {
-    const char *at_word = "no sample has an arc length";
-    int i;
-    for (i = 0; i < tr->n; ++i) {
-        int evaluated;
-        fsa_status st = eval_sample(sc, tr, i, res, &rows[i], &evaluated);
-        *failures += st == FSA_E_ARG; /* the core refused a point it made */
-        if (i == at) {
-            at_word = evaluated ? NULL : rows[i].status;
-            *at_res = *res;
-        }
-        ok[i] = evaluated && st == FSA_OK && !res->m.empty;
-        rows[i].v_cap = evaluated ? 0.0 : NAN; /* empty FSA: 0 */
-        if (ok[i]) {
-            poly[i] = res->total;
-        }
-    }
-    if (caps_for_runs(tr, poly, ok, rows) != 0) {
-        (*failures)++;
-    }
-    return at_word;
+    m->poly = malloc(n * sizeof *m->poly);
+    m->ok = calloc(n, 1);
+    m->cap = malloc(n * sizeof *m->cap);
+    return m->poly != NULL && m->ok != NULL && m->cap != NULL;
 }
 
-static void write_rows(FILE *f, const row *rows, int n, int v_const)
+static void run_free(model_run *m)
+{
+    free(m->poly);
+    free(m->ok);
+    free(m->cap);
+}
+
+/* What one pass over the samples produces besides the rows. */
+typedef struct eval_out {
+    fsa_point_result res, at_res; /* scratch; the quasi-3D result at --fsa-at */
+    fsa_x3_work x3;               /* the exact model's workspace */
+    const char *at_word;          /* why --fsa-at has no FSA, or NULL */
+    int failures;                 /* points the core refused (internal errors) */
+} eval_out;
+
+/* The quasi-3D model at sample i into rows[i] and q. */
+static void eval_quasi(const scene *sc, const track *tr, int i, int at, row *rows, model_run *q,
+                       eval_out *e)
+{
+    int evaluated;
+    fsa_status st = eval_sample(sc, tr, i, &e->res, &rows[i], &evaluated);
+    e->failures += st == FSA_E_ARG; /* the core refused a point it made */
+    if (i == at) {
+        e->at_word = evaluated ? NULL : rows[i].status;
+        e->at_res = e->res;
+    }
+    q->ok[i] = evaluated && st == FSA_OK && !e->res.m.empty;
+    q->cap[i] = evaluated ? 0.0 : NAN; /* empty FSA: 0 */
+    if (q->ok[i]) {
+        q->poly[i] = e->res.total;
+    }
+}
+
+/* The exact model at sample i into rows[i] and x. */
+static void eval_exact(const scene *sc, const track *tr, int i, int at, row *rows, model_run *x,
+                       eval_out *e)
+{
+    int usable;
+    fsa_status st = eval_exact_sample(sc, tr, i, &e->x3, &x->poly[i], &rows[i], &usable);
+    e->failures += st == FSA_E_ARG;
+    x->ok[i] = usable;
+    x->cap[i] = rows[i].x3[X_CAP];
+    if (i == at && x->poly[i].n == 0 && e->at_word == NULL) {
+        e->at_word = rows[i].x3_status;
+    }
+}
+
+/* Evaluate every sample under the models of o->run (rows, FSAs), then the
+ * caps of each. */
+static void eval_rows(const options *o, const scene *sc, const track *tr, int at, row *rows,
+                      model_run *q, model_run *x, eval_out *e)
 {
     int i;
+    e->at_word = at < 0 ? "no sample has an arc length" : NULL;
+    for (i = 0; i < tr->n; ++i) {
+        row_start(tr, i, &rows[i]);
+        if (o->run & RUN_QUASI) {
+            eval_quasi(sc, tr, i, at, rows, q, e);
+        }
+        if (o->run & RUN_EXACT) {
+            eval_exact(sc, tr, i, at, rows, x, e);
+        }
+    }
+    if (((o->run & RUN_QUASI) && caps_for_runs(tr, q->poly, q->ok, q->cap) != 0) ||
+        ((o->run & RUN_EXACT) && caps_for_runs(tr, x->poly, x->ok, x->cap) != 0)) {
+        e->failures++;
+    }
+    for (i = 0; i < tr->n; ++i) {
+        if (o->run & RUN_QUASI) {
+            rows[i].v_cap = q->cap[i];
+        }
+        if (o->run & RUN_EXACT) {
+            rows[i].x3[X_CAP] = x->cap[i];
+        }
+        if (o->run == RUN_EXACT) {
+            row_exact_main(&rows[i]);
+        }
+    }
+}
+
+static void write_rows(FILE *f, const row *rows, int n, int v_const, int exact_cols)
+{
+    int i;
+    /* the header with the optional columns before its newline */
+    fwrite(csv_header, 1, sizeof csv_header - 2, f);
     if (v_const) {
-        /* the same header with the v_const columns before its newline */
-        fwrite(csv_header, 1, sizeof csv_header - 2, f);
         fputs(csv_header_v_const, f);
-        fputc('\n', f);
-    } else {
-        fputs(csv_header, f);
     }
+    if (exact_cols) {
+        fputs(csv_header_exact, f);
+    }
+    fputc('\n', f);
     for (i = 0; i < n; ++i) {
-        write_row(f, &rows[i], v_const);
+        write_row(f, &rows[i], v_const, exact_cols);
     }
+}
+
+/* The margins CSV; 0 or an exit status. */
+static int write_margins(const options *o, const row *rows, int n)
+{
+    FILE *f = open_output(o->out);
+    if (f == NULL) {
+        return EXIT_INPUT;
+    }
+    write_rows(f, rows, n, o->v_const, o->run == RUN_BOTH);
+    return close_output(f, o->out);
 }
 
 /* Margins CSV, then the FSA at --fsa-at. */
@@ -577,48 +762,36 @@ static int analyze(const options *o, const scene *sc, const track *tr)
     /* On the heap, not static: a few KiB each, and GCC 12 -O2 has been
      * seen to place such a static, written only through a pointer, in
      * .rodata (ipa-cp; cf. GCC PR 107769). */
-    fsa_point_result *res = malloc(2 * sizeof *res);
+    eval_out *e = malloc(sizeof *e);
     size_t n = (size_t)(tr->n > 0 ? tr->n : 1);
     row *rows = malloc(n * sizeof *rows);
-    fsa_polygon *poly = malloc(n * sizeof *poly);
-    unsigned char *ok = malloc(n);
+    model_run q, x;
     int at = o->fsa_out != NULL ? nearest_sample(tr, o->fsa_at_m) : -1;
-    int failures = 0, rc;
-    const char *at_word;
-    FILE *f = NULL;
-    if (res == NULL || rows == NULL || poly == NULL || ok == NULL) {
-        free(res);
-        free(rows);
-        free(poly);
-        free(ok);
-        return out_of_memory();
+    int rc = EXIT_INTERNAL, ok = run_alloc(&q, n) & run_alloc(&x, n);
+    if (e == NULL || rows == NULL || !ok) {
+        rc = out_of_memory();
+    } else {
+        e->failures = 0;
+        eval_rows(o, sc, tr, at, rows, &q, &x, e);
+        rc = write_margins(o, rows, tr->n);
     }
-    at_word = eval_rows(sc, tr, at, rows, poly, ok, &res[0], &res[1], &failures);
-    if ((f = open_output(o->out)) == NULL) {
-        free(res);
-        free(rows);
-        free(poly);
-        free(ok);
-        return EXIT_INPUT;
-    }
-    write_rows(f, rows, tr->n, o->v_const);
-    free(rows);
-    free(poly);
-    free(ok);
-    rc = close_output(f, o->out);
-    if (rc == 0 && failures > 0) {
-        fprintf(stderr, PROG ": internal error: fsa_eval_point rejected %d point(s)\n", failures);
+    if (rc == 0 && e->failures > 0) {
+        fprintf(stderr, PROG ": internal error: the core rejected %d point(s)\n", e->failures);
         rc = EXIT_INTERNAL;
     }
-    if (rc == 0 && o->fsa_out != NULL && at_word != NULL) {
+    if (rc == 0 && o->fsa_out != NULL && e->at_word != NULL) {
         fprintf(stderr, PROG ": --fsa-at %g: no FSA at the nearest sample (%s)\n", o->fsa_at_m,
-                at_word);
+                e->at_word);
         rc = EXIT_INPUT;
     }
     if (rc == 0 && o->fsa_out != NULL) {
-        rc = write_fsa(o->fsa_out, &res[1]);
+        rc = write_fsa(o->fsa_out, (o->run & RUN_QUASI) ? &e->at_res : NULL,
+                       (o->run & RUN_EXACT) ? &x.poly[at] : NULL);
     }
-    free(res);
+    run_free(&q);
+    run_free(&x);
+    free(rows);
+    free(e);
     return rc;
 }
 
@@ -630,6 +803,7 @@ int main(int argc, char **argv)
     int rc = parse_args(argc, argv, &o);
     if (rc == ARGS_HELP) {
         fputs(usage_text, stdout);
+        fputs(usage_formats, stdout);
         return 0;
     }
     if (rc != 0) {
@@ -638,6 +812,9 @@ int main(int argc, char **argv)
     memset(&sc, 0, sizeof sc);
     memset(&tr, 0, sizeof tr);
     rc = load_scene(&o, &sc);
+    if (rc == 0 && o.run == 0) {
+        o.run = sc.vehicle.model.kind == FSA_MODEL_EXACT3D ? RUN_EXACT : RUN_QUASI;
+    }
     if (rc == 0) {
         rc = build_track(&o, &sc, &tr);
     }
