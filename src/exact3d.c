@@ -12,6 +12,12 @@
 #define MIN_L 1e-6          /* |l_i| below this: the normal lies along body x */
 #define PARALLEL 1e-12      /* cross product of unit normals counted as zero */
 #define BOX_EPS 1e-9        /* a vertex this close to a box side is on it (relative) */
+/* From this many vertices on, the widest edge is refined first (project):
+ * rough-terrain FSAs have 10 to 17 vertices, and from 12 on the order
+ * saves no more pivots there, while the rare FSA beyond the capacity ends
+ * with a gap of 1e-2 (widest first throughout: 7e-3; counter-clockwise
+ * throughout: 2.4e-2; tests/test_exact3d_brute, ordering_random). */
+#define WIDEST_FROM 12
 
 enum { U = 0, X = 1, LAMBDA0 = 2, ROWS = 6 };
 
@@ -409,23 +415,48 @@ static fsa_status refine(fsa_x3_work *w, int i, fsa_vec2 e, const fsa_x3_options
     return FSA_OK;
 }
 
+/* The first edge from cur on, counter-clockwise, whose gap exceeds tol
+ * (its index and outward normal *e), or -1: every gap is within tol. */
+static int next_edge(const fsa_x3_work *w, int cur, double tol, fsa_vec2 *e)
+{
+    int k;
+    for (k = 0; k < w->n && w->n > 1; ++k) {
+        int i = (cur + k) % w->n;
+        if (edge_gap(w, i, e) > tol) {
+            return i;
+        }
+    }
+    return -1;
+}
+
 /* Refine until every gap is within tol (converged), or the LP budget or
  * the vertex capacity stops it: the inner polygon is then still inside the
- * FSA, within out->gap of it (not an error). An LP that fails is one. */
+ * FSA, within out->gap of it (not an error). An LP that fails is one.
+ * Order: counter-clockwise round the polygon, an edge at a time (a new
+ * vertex's first edge next), not Bretl & Lall's widest edge first: each LP
+ * then starts from the basis of the vertex it ended at, an end of the edge
+ * it refines, a pivot or two from the answer (30 % fewer pivots on rough
+ * terrain, the same polygon). From WIDEST_FROM vertices on, the widest
+ * edge first (Bretl & Lall): an FSA of more vertices than the capacity
+ * then ends with its largest gaps closed, not its first edges. */
 static fsa_status project(fsa_x3_work *w, const fsa_x3_options *o, fsa_x3_result *out)
 {
     fsa_status st = initial_polygon(w, o, out);
+    int cur = 0;
     while (st == FSA_OK) {
         fsa_vec2 e = {0.0, 0.0};
-        int i = widest_edge(w, &out->gap, &e);
-        if (i < 0 || out->gap <= o->tol) {
+        int i = w->n < WIDEST_FROM ? next_edge(w, cur, o->tol, &e) : widest_edge(w, &out->gap, &e),
+            n_before = w->n;
+        if (i < 0 || (w->n >= WIDEST_FROM && out->gap <= o->tol)) {
+            (void)widest_edge(w, &out->gap, &e); /* <= tol */
             out->converged = 1;
             return FSA_OK;
         }
         if (out->n_lp >= o->max_lp) {
-            return FSA_OK;
+            break;
         }
         st = refine(w, i, e, o, out);
+        cur = w->n > n_before ? i : i + 1; /* a new vertex: its first edge */
     }
     if (w->n > 0) { /* stopped early: what is left to find */
         fsa_vec2 e;

@@ -30,6 +30,7 @@
 
 #include "fsa/fsa.h"
 #include "fsa/governor.h"
+#include "fsa/model.h"
 #include "fsa/path.h"
 #include "fsa/planes.h"
 #include "fsa/polygon.h"
@@ -247,7 +248,8 @@ typedef struct window_fig {
 
 static fsa_governor gov; /* ~450 KiB (default build): static, never on the stack */
 
-static int bench_window(int n, double step, double cell, int map_dim, int reps, window_fig *f)
+static int bench_window_model(int n, double step, double cell, int map_dim, int reps,
+                              const fsa_vehicle_model *model, window_fig *f)
 {
     fsa_governor_config cfg = fsa_governor_config_default();
     fsa_vehicle_state st;
@@ -264,6 +266,9 @@ static int bench_window(int n, double step, double cell, int map_dim, int reps, 
     } else {
         n = (int)floor(cfg.horizon_m / cfg.step_m + 1e-9) + 1;
         n = n > cfg.max_points ? cfg.max_points : n;
+    }
+    if (model != NULL) {
+        cfg.vehicle.model = *model;
     }
     f->init_status = fsa_governor_init(&gov, &cfg, 0.0, 0.0);
     f->max_points = cfg.max_points;
@@ -306,6 +311,12 @@ static int bench_window(int n, double step, double cell, int map_dim, int reps, 
     f->reason = (int)out.reason;
     f->flags = out.flags;
     return 0;
+}
+
+/* The governor with the vehicle's default (quasi-3D) model. */
+static int bench_window(int n, double step, double cell, int map_dim, int reps, window_fig *f)
+{
+    return bench_window_model(n, step, cell, map_dim, reps, NULL, f);
 }
 
 static void print_window_text(const window_fig *f, int nf, double step, double cell, int map_dim)
@@ -652,6 +663,7 @@ static int run_constraints(const char *file, const char *profile, int json, int 
 #define MAX_PTS 1024
 
 static fsa_cell sc_cells[SC_N * SC_N];
+static fsa_terrain sc_terrain; /* the per-point scene's heightmap */
 static fsa_path_point pts[MAX_PTS];
 
 /* A Gaussian hill (1.2 m, sigma 2.5 m) with a faint ripple. */
@@ -684,15 +696,15 @@ static int add_path(const fsa_terrain *t, const fsa_vehicle *v, const double *xy
  * circle of radius 4 m around its shoulder. */
 static int build_scene(const fsa_vehicle *v, int *n)
 {
-    static fsa_terrain t;
+    fsa_terrain *t = &sc_terrain;
     double line[2 * 9], circ[2 * 16];
     int i, j;
-    if (fsa_terrain_init(&t, sc_cells, SC_N * SC_N, SC_N, SC_N, SC_CELL, SC_X0, SC_X0) != FSA_OK) {
+    if (fsa_terrain_init(t, sc_cells, SC_N * SC_N, SC_N, SC_N, SC_CELL, SC_X0, SC_X0) != FSA_OK) {
         return -1;
     }
     for (j = 0; j < SC_N; ++j) {
         for (i = 0; i < SC_N; ++i) {
-            (void)fsa_terrain_set(&t, i, j, hill(SC_X0 + i * SC_CELL, SC_X0 + j * SC_CELL));
+            (void)fsa_terrain_set(t, i, j, hill(SC_X0 + i * SC_CELL, SC_X0 + j * SC_CELL));
         }
     }
     for (i = 0; i < 9; ++i) {
@@ -705,7 +717,7 @@ static int build_scene(const fsa_vehicle *v, int *n)
         circ[2 * i + 1] = 4.0 * sin(th);
     }
     *n = 0;
-    if (add_path(&t, v, line, 9, n) != 0 || add_path(&t, v, circ, 16, n) != 0) {
+    if (add_path(t, v, line, 9, n) != 0 || add_path(t, v, circ, 16, n) != 0) {
         return -1;
     }
     return 0;
@@ -1076,6 +1088,127 @@ static int bench_points(int reps, point_figs *f)
     return 0;
 }
 
+/* ---- The exact 3-D model per point (issue #7) ---------------------------- */
+
+#define X3_CONFIGS 4
+
+typedef struct exact_figs {
+    const char *name[X3_CONFIGS];
+    stats ns[X3_CONFIGS];      /* fsa_model_eval_total, exact, per point */
+    stats quasi_ns;            /* fsa_model_eval_total, quasi-3D (the baseline) */
+    int inexact[X3_CONFIGS];   /* points where it stopped short of convergence */
+    int failed[X3_CONFIGS];    /* points with a non-OK status */
+    double mean_lp[X3_CONFIGS], mean_pivots[X3_CONFIGS];
+} exact_figs;
+
+static fsa_vehicle exact_vehicle(int c)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    v.model.kind = (c < 0) ? FSA_MODEL_QUASI3D : FSA_MODEL_EXACT3D;
+    v.model.contacts = c >= 2 ? FSA_CONTACTS_FOUR : FSA_CONTACTS_TRICYCLE;
+    v.model.friction = (c % 2) == 0 ? FSA_X3_CIRCUMSCRIBED : FSA_X3_INSCRIBED;
+    v.model.friction_sides = (c % 2) == 0 ? 4 : 8;
+    return v;
+}
+
+static fsa_x3_work x3_work;
+
+/* Time fsa_model_eval_total over the per-point scene for vehicle v. */
+static stats time_model(const fsa_vehicle *v, int n, int reps)
+{
+    fsa_options opt = fsa_options_default();
+    double t[MAX_REPS];
+    int r, i;
+    for (r = 0; r < reps; ++r) {
+        double t0 = now_ns(), acc = 0.0;
+        for (i = 0; i < n; ++i) {
+            fsa_polygon poly;
+            (void)fsa_model_eval_total(v, &pts[i], &sc_terrain, &opt, &x3_work, &poly, NULL, NULL);
+            acc += poly.n;
+        }
+        t[r] = (now_ns() - t0) / n;
+        sink += acc;
+    }
+    return stats_of(t, reps);
+}
+
+/* LPs and pivots per point and the points that did not converge. */
+static void count_exact(const fsa_vehicle *v, int n, int c, exact_figs *f)
+{
+    fsa_options opt = fsa_options_default();
+    fsa_x3_options o = fsa_model_x3_options(v, &opt);
+    int i;
+    for (i = 0; i < n; ++i) {
+        fsa_x3_problem prob;
+        fsa_x3_result res;
+        if (fsa_model_x3_problem(v, &pts[i], &sc_terrain, &prob) != FSA_OK ||
+            fsa_x3_eval(&prob, &o, &x3_work, &res) != FSA_OK) {
+            f->failed[c]++;
+            continue;
+        }
+        f->inexact[c] += !res.converged;
+        f->mean_lp[c] += (double)res.n_lp / n;
+        f->mean_pivots[c] += (double)res.pivots / n;
+    }
+}
+
+/* After bench_points (the scene is built). */
+static void bench_exact(int n, int reps, exact_figs *f)
+{
+    static const char *const names[X3_CONFIGS] = {"tricycle circumscribed-4",
+                                                  "tricycle inscribed-8",
+                                                  "four wheels circumscribed-4",
+                                                  "four wheels inscribed-8"};
+    fsa_vehicle q = exact_vehicle(-1);
+    int c;
+    memset(f, 0, sizeof *f);
+    f->quasi_ns = time_model(&q, n, reps);
+    for (c = 0; c < X3_CONFIGS; ++c) {
+        fsa_vehicle v = exact_vehicle(c);
+        f->name[c] = names[c];
+        f->ns[c] = time_model(&v, n, reps);
+        count_exact(&v, n, c, f);
+    }
+}
+
+static void print_exact_text(const exact_figs *f, int n, const window_fig *w)
+{
+    double worst = 0.0;
+    int c;
+    printf("exact 3-D model per point (fsa_model_eval_total, same %d points; baseline: the\n"
+           "  quasi-3D total through the same call, %.0f ns median)\n", n, f->quasi_ns.med);
+    printf("  %-28s %10s %10s %10s %7s %7s %8s %s\n", "contacts, friction", "median_ns", "min_ns",
+           "p90_ns", "ratio", "LPs", "pivots", "inexact/failed");
+    for (c = 0; c < X3_CONFIGS; ++c) {
+        printf("  %-28s %10.0f %10.0f %10.0f %7.1f %7.2f %8.1f %d/%d\n", f->name[c], f->ns[c].med,
+               f->ns[c].min, f->ns[c].p90, f->ns[c].med / f->quasi_ns.med, f->mean_lp[c],
+               f->mean_pivots[c], f->inexact[c], f->failed[c]);
+        worst = fmax(worst, f->ns[c].med);
+    }
+    printf("  target <= 20 us per point (worst configuration %.1f us): %s\n", worst * 1e-3,
+           worst <= 20000.0 ? "PASS" : "FAIL");
+    if (w->init_status == FSA_OK) {
+        printf("  governor, exact tricycle inscribed-8, %d-point window: median %.1f us (%d kept,\n"
+               "    cap %.3f m/s, reason %d, flags 0x%x), target <= 5 ms: %s\n\n", w->n, w->us.med,
+               w->got, w->cap_mps, w->reason, w->flags, w->us.med <= 5000.0 ? "PASS" : "FAIL");
+    }
+}
+
+static void print_exact_json(const exact_figs *f, const window_fig *w)
+{
+    int c;
+    printf("\"exact3d\": {\"quasi_per_point_ns\": %.6g, \"configs\": [", f->quasi_ns.med);
+    for (c = 0; c < X3_CONFIGS; ++c) {
+        printf("%s{\"name\": ", c ? ", " : "");
+        json_str(f->name[c]);
+        printf(", \"per_point_ns\": %.6g, \"ratio_to_quasi\": %.6g, \"lps\": %.4g, "
+               "\"pivots\": %.4g, \"inexact\": %d, \"failed\": %d}",
+               f->ns[c].med, f->ns[c].med / f->quasi_ns.med, f->mean_lp[c], f->mean_pivots[c],
+               f->inexact[c], f->failed[c]);
+    }
+    printf("], \"window_256_us\": %.6g}", w->init_status == FSA_OK ? w->us.med : -1.0);
+}
+
 #endif /* !FSA_BENCH_SMALL */
 
 /* ---- The small configuration's figures (fsa-bench-small) ---------------- */
@@ -1177,6 +1310,9 @@ int main(int argc, char **argv)
     const double step = 0.05, cell = 0.5;
     const int map_dim = 256;
     point_figs pf;
+    exact_figs xf;
+    window_fig wx;
+    fsa_vehicle_model x3_model = exact_vehicle(1).model;
     static char small_out[16384];
     int small_ok;
 #endif
@@ -1245,6 +1381,10 @@ int main(int argc, char **argv)
     if (bench_points(reps, &pf) != 0) {
         return 1;
     }
+    bench_exact(pf.n_pts, reps, &xf);
+    if (bench_window_model(256, step, cell, map_dim, reps, &x3_model, &wx) != 0) {
+        return 1;
+    }
     small_ok = run_small(json, reps, small_out, sizeof small_out) == 0;
     {
         double fsa = pf.fsa_ns.med;
@@ -1290,6 +1430,8 @@ int main(int argc, char **argv)
             printf(", \"window_setup\": {\"map_cells\": %d, \"cell_m\": %g, \"step_m\": %g}, ", map_dim,
                    cell, step);
             print_sizes_json();
+            printf(", ");
+            print_exact_json(&xf, &wx);
             printf(", \"small\": %s", small_ok ? small_out : "null");
             printf(", \"targets\": {\"window_256_le_200us\": %s, \"lp_ratio_ge_50\": %s, "
                    "\"lp_like_for_like_ge_50\": %s}}\n",
@@ -1333,6 +1475,7 @@ int main(int argc, char **argv)
         printf("  like for like: 3 LPs / fsa_eval_point_total %.1f, 12 LPs / fsa_eval_point %.1f"
                "   target >= 50: %s\n\n",
                ratio_total, ratio_full, like_ok ? "PASS" : "FAIL");
+        print_exact_text(&xf, pf.n_pts, &wx);
         printf("governor update, fsa_governor_update (pose -> window -> FSA -> cap)\n");
         print_window_text(wf, nwf, step, cell, map_dim);
         print_default_text(&wdef);
