@@ -14,6 +14,8 @@
 #   fig15_bump_dsm.png   DSM and v_const along the road-bump path
 #   fig16_bump_sim.png   simulated minimum normal forces vs speed, with the
 #                        FSA's v_const and DSM
+#   fig20_models.png     total DSM and SSM along the hill-crater path, the
+#                        quasi-3D model against the exact 3-D one
 # It also prints the numbers quoted in docs/results.md.
 set -euo pipefail
 B="${1:?usage: scripts/figures.sh BUILD_DIR}"
@@ -55,6 +57,34 @@ awk 'NR <= 6 { h[$1] = $2; next }
 # the ground track under the CG, with the total DSM
 awk -F, 'NR > 1 && $17 == "ok" { print $2, $3, $11 }' "$W/hc.csv" > "$W/hc_track.dat"
 awk -F, 'NR > 1 && $17 == "ok" && $15 == 0 { print $2, $3 }' "$W/hc.csv" > "$W/hc_ssm0.dat"
+
+# the quasi-3D and exact 3-D models side by side (--model both), v_max 40 m/s
+# so that the margins show where the speed limit would hide them; the exact
+# model with the paper's friction (circumscribed, 4 sides) and with the
+# conservative one (inscribed, 8 sides)
+for fr in "c4 circumscribed 4" "i8 inscribed 8"; do
+  read -r tag kind sides <<<"$fr"
+  { cat "$W/vehicle_vmax40.ini"; printf 'model = exact3d\nfriction = %s\nfriction_sides = %s\n' "$kind" "$sides"; } \
+    > "$W/vehicle_x3_$tag.ini"
+  "$B/fsa-analyze" --terrain data/hill-crater/terrain.asc --path data/hill-crater/path.csv \
+    --vehicle "$W/vehicle_x3_$tag.ini" --model both --out "$W/models_$tag.csv"
+done
+# per friction set: points compared; points where quasi-3D is above the
+# exact model by more than 1 % (optimistic) and below it by more than 1 %
+# (pessimistic), DSM then SSM; the largest excess (%) and where
+model_stats() {
+  awk -F, 'NR == 1 { for (k = 1; k <= NF; ++k) c[$k] = k; next }
+    $c["status"] == "ok" && $c["status_exact3d"] == "ok" {
+      n++; q = $c["dsm"]; x = $c["dsm_exact3d"]; qs = $c["ssm"]; xs = $c["ssm_exact3d"]
+      if (q > 1.01 * x) od++
+      if (q < 0.99 * x) pd++
+      if (qs > 1.01 * xs) os++
+      if (qs < 0.99 * xs) ps++
+      if (x > 0 && (q / x - 1) > md) { md = q / x - 1; sd = $1 }
+      if (xs > 0 && (qs / xs - 1) > ms) { ms = qs / xs - 1; ss = $1 }
+    }
+    END { printf "%d %d %d %d %d %.1f %.2f %.1f %.2f\n", n, od, pd, os, ps, 100 * md, sd, 100 * ms, ss }' "$1"
+}
 
 # ---------------------------------------------------------------- road bumps
 # default bump 0.1 m x 0.5 m and the smoother 0.1 m x 1.5 m
@@ -100,10 +130,17 @@ plot fig11_fsa_hilltop "s_top=$S"
 plot fig13_margins "s_end=$SEND; s_top=$S; s_turn0=$T0; s_turn1=$T1; s_bank0=$K0; s_bank1=$K1"
 plot fig15_bump_dsm "lift_d=$LIFT_D; lift_s=$LIFT_S"
 plot fig16_bump_sim "vc_d=$VC_D; dsm_d=$DSM_D; vc_s=$VC_S; dsm_s=$DSM_S; lift_d=$LIFT_D; lift_s=$LIFT_S"
+plot fig20_models "s_end=$SEND"
 
 echo "figures: hilltop at s = $S m; crater U-turn s = $T0 .. $T1 m; SSM = 0 for s = $K0 .. $K1 m"
 echo "figures: default bump 0.1 x 0.5 m: sim front lift-off $LIFT_D m/s; FSA v_const $VC_D m/s (CG x $XV_D), DSM $DSM_D m/s (CG x $XD_D)"
 echo "figures: smooth bump 0.1 x 1.5 m: sim front lift-off $LIFT_S m/s; FSA v_const $VC_S m/s (CG x $XV_S), DSM $DSM_S m/s (CG x $XD_S)"
+for tag in c4 i8; do
+  read -r N OD PD OS PS MD SD MS SS <<<"$(model_stats "$W/models_$tag.csv")"
+  echo "figures: models ($tag): $N points; quasi-3D optimistic (> 1 % above exact 3-D): DSM at $OD," \
+       "SSM at $OS; pessimistic (> 1 % below): DSM at $PD, SSM at $PS; largest excess DSM $MD % (s = $SD m)," \
+       "SSM $MS % (s = $SS m)"
+done
 echo "figures: ablations (drive,hold,height,width,liftoff_front,liftoff_rear):"
 sed 's/^/  /' "$W/sim_ablations.csv"
 echo "figures: wrote $(ls "$OUT"/*.png | tr '\n' ' ')"
