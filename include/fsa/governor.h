@@ -161,11 +161,15 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *cfg);
 fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, double x0_m,
                              double y0_m);
 
-/** Ingest a terrain tile (see fsa_terrain_ingest). */
+/** Ingest a terrain tile (see fsa_terrain_ingest).
+ *  @return FSA_OK; FSA_E_ARG for a NULL g or as fsa_terrain_ingest. */
 fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *written);
 
 /** Set the planned path (n >= 2 vertices, <= FSA_GOV_PLAN_MAX_VERTICES), or
- *  clear it with n = 0. On error the previous plan is cleared. */
+ *  clear it with n = 0. On error the previous plan is cleared.
+ *  @return FSA_OK; FSA_E_ARG for a NULL g or as fsa_spline_fit (NULL xy,
+ *          n = 1, non-finite or repeated vertices); FSA_E_CAPACITY for more
+ *          than FSA_GOV_PLAN_MAX_VERTICES vertices. O(n). */
 fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n);
 
 /**

@@ -60,7 +60,10 @@ typedef struct fsa_path_point {
 fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
                           const double *xy, int n);
 
-/** Position and unit horizontal tangent at horizontal arc length s_h_m. */
+/** Position (m) and heading of the horizontal tangent (*psi, rad) at
+ *  horizontal arc length s_h_m, clamped to [0, length].
+ *  @return FSA_OK; FSA_E_ARG for NULL arguments, an unfitted spline or a
+ *          non-finite s_h_m. O(log knots). */
 fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
                            double *y, double *psi_rad);
 
@@ -89,7 +92,11 @@ fsa_status fsa_path_solve_poses(const fsa_terrain *t, const fsa_vehicle *v,
 fsa_status fsa_path_differentiate_at(const fsa_path_point *p0, const fsa_path_point *p1,
                                      const fsa_path_point *p2, fsa_path_point *at);
 
-/** Arc length and derivatives (see file comment). n >= 3. */
+/** Arc length and derivatives (see file comment). n >= 3. Points without a
+ *  pose keep their status; a point whose stencil lacks a pose gets
+ *  FSA_E_NO_NEIGHBOUR in its status.
+ *  @return FSA_OK (per-point verdicts in pts[].status); FSA_E_ARG for a NULL
+ *          pts or n < 3. O(n). */
 fsa_status fsa_path_differentiate(fsa_path_point *pts, int n);
 
 #endif /* FSA_PATH_H */

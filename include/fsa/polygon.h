@@ -39,7 +39,9 @@ typedef struct fsa_polygon {
 fsa_status fsa_halfplane_make(double a, double b, double c, int label,
                               fsa_halfplane *out);
 
-/** The box u_min <= u <= u_max, x_min <= x <= x_max (counter-clockwise). */
+/** The box u_min <= u <= u_max, x_min <= x <= x_max (counter-clockwise,
+ *  every edge FSA_LABEL_BOX). @return FSA_OK; FSA_E_ARG for a NULL p,
+ *  non-finite bounds or a minimum above its maximum. */
 fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
                            double x_min, double x_max);
 

@@ -71,6 +71,9 @@ void fsa_pose_extrapolate(const fsa_pose *const prev[], int n, fsa_pose *out);
  * The pose of a vehicle standing on the plane through point p0 with upward
  * unit normal n, CG ground track (x, y), heading psi: a closed form used for
  * exact-input tests and by the solve itself.
+ * @return FSA_OK; FSA_E_ARG for NULL or non-finite input; FSA_E_DEGENERATE
+ *         for a normal not finite or within 0.01 rad of horizontal
+ *         (n.z <= 0.01 |n|: no stance on that plane).
  */
 fsa_status fsa_pose_on_plane(const fsa_vehicle *v, fsa_vec3 p0, fsa_vec3 n,
                              double x_m, double y_m, double psi_rad,

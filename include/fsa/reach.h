@@ -47,6 +47,7 @@ fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fs
  * window at k-1"). Impassable points get an empty K (lo > hi).
  * *n_kept (may be NULL): points before the first impassable one, i.e. the
  * window the vehicle at point 0 sees.
+ * @return FSA_OK; otherwise the first error of fsa_reach_backward.
  * Cost: O(n * vertices) per restart; restarts <= number of impassable points.
  */
 fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,

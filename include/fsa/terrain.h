@@ -133,7 +133,9 @@ fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, fsa_terrain_block *blocks, 
  * Roll the map so that world (x_m, y_m) is as near its centre as whole
  * cells allow. Cells are not moved: the circular offset changes, and the
  * cells newly exposed become unknown (blocks with no old cell are forgotten).
- * @return FSA_E_ARG for non-finite input. O(cells exposed).
+ * @return FSA_OK; FSA_E_ARG for a NULL t, non-finite input, or a centre more
+ *         than 1e9 cells from the current one (the lattice index would
+ *         overflow; the map is left as it was). O(cells exposed).
  */
 fsa_status fsa_terrain_recenter(fsa_terrain *t, double x_m, double y_m);
 
@@ -150,7 +152,8 @@ fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *wri
 /**
  * Oldest stamp of the terrain a height query at (x, y) reads (its 4x4
  * stencil's blocks); the map's stamp_us when no block stamps are attached.
- * @return FSA_E_UNKNOWN_TERRAIN off the map. O(1).
+ * @return FSA_OK; FSA_E_ARG for NULL t or stamp_us, or non-finite (x, y);
+ *         FSA_E_UNKNOWN_TERRAIN off the map. O(1).
  */
 fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int64_t *stamp_us);
 

@@ -56,8 +56,11 @@ typedef struct fsa_track {
 fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_spline *plan,
                           double step_m, double horizon_m, int max_points);
 
-/** Ground track and heading of point k (0 <= k < n) and its horizontal
- *  distance from the start, m. */
+/** Ground track (m) and heading (rad) of point k (0 <= k < n) and its
+ *  horizontal distance from the start, m (dist_m may be NULL).
+ *  @return FSA_OK; FSA_E_ARG for a NULL tr or output, k outside 0 .. n-1,
+ *          or a plan the spline cannot evaluate (fsa_spline_eval). O(log
+ *          knots) with a plan, O(1) on the arc. */
 fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m, double *psi_rad,
                            double *dist_m);
 
