@@ -31,19 +31,33 @@ void ensure_ode()
     (void)lib;
 }
 
-struct Vec {
-    double x, y, z;
-};
+Vec3 operator+(const Vec3 &p, const Vec3 &q) { return {p.x + q.x, p.y + q.y, p.z + q.z}; }
+Vec3 operator*(double s, const Vec3 &p) { return {s * p.x, s * p.y, s * p.z}; }
+double dot(const Vec3 &p, const Vec3 &q) { return p.x * q.x + p.y * q.y + p.z * q.z; }
+Vec3 cross(const Vec3 &p, const Vec3 &q)
+{
+    return {p.y * q.z - p.z * q.y, p.z * q.x - p.x * q.z, p.x * q.y - p.y * q.x};
+}
+Vec3 unit(const Vec3 &p) { return (1.0 / std::sqrt(dot(p, p))) * p; }
+// p without its component along the unit vector n, normalised.
+Vec3 tangent(const Vec3 &p, const Vec3 &n) { return unit(p + (-dot(p, n)) * n); }
 
-Vec body_point(dBodyID b, const Vec &r)
+Vec3 body_point(dBodyID b, const Vec3 &r)
 {
     dVector3 p;
     dBodyGetRelPointPos(b, r.x, r.y, r.z, p);
     return {p[0], p[1], p[2]};
 }
 
+// Body axis k (0 x, 1 y, 2 z) in world coordinates.
+Vec3 body_axis(dBodyID b, int k)
+{
+    const dReal *R = dBodyGetRotation(b);  // row-major 3x4
+    return {R[k], R[4 + k], R[8 + k]};
+}
+
 // Body-frame offsets of the wheels from the CG.
-void wheel_offsets(const Vehicle &v, Vec r[WHEELS])
+void wheel_offsets(const Vehicle &v, Vec3 r[WHEELS])
 {
     const double a = v.cg_behind_front, b = v.wheelbase - v.cg_behind_front;
     r[FRONT] = {a, 0.0, -v.cg_height};
@@ -56,6 +70,217 @@ double body_pitch(dBodyID b)
 {
     const dReal *R = dBodyGetRotation(b);  // row-major 3x4
     return std::atan2(-R[8], std::sqrt(R[0] * R[0] + R[4] * R[4]));
+}
+
+// PI on the tractive force, critically damped for an effective mass m
+// with time constant tau: the speed hold of every scene.
+class SpeedHold {
+public:
+    SpeedHold(double mass, double tau) : kp_(mass / tau), ki_(mass / (4.0 * tau * tau)) {}
+    // The force (N) for the next step from the speed error e (m/s).
+    double update(double e, double dt)
+    {
+        integ_ += e * dt;
+        return kp_ * e + ki_ * integ_;
+    }
+
+private:
+    double kp_, ki_, integ_ = 0.0;
+};
+
+// One ODE world holding the rigid tricycle on the analytic ground (the
+// model of bumpsim.h). Each step makes the wheels' contact joints from
+// the ground under them and applies the speed-holding or braking force.
+class Sim {
+public:
+    Sim(const Vehicle &veh, const Ground &ground, const Options &opt);
+    ~Sim();
+    Sim(const Sim &) = delete;
+    Sim &operator=(const Sim &) = delete;
+
+    // Stand on the ground at (x, y) with heading psi (rad from +x), the
+    // contact plane on the ground there; CG velocity vel and angular
+    // velocity omega (world, SI).
+    void place(double x, double y, double psi, const Vec3 &vel, const Vec3 &omega);
+    // One time step. force (N, + forward) acts along the wheels' rolling
+    // directions, the front one steered by steer (rad, + left), shared by
+    // the normal loads of the step before (Drive::Contacts: an unloaded
+    // wheel carries none, friction at the contacts as in the FSA), or at
+    // the CG along the velocity (Drive::Cg).
+    void step(double force, double steer);
+
+    dBodyID body() const { return body_; }
+    double normal(int i) const { return n_now_[i]; }  // last step, N (may be < 0 by a hair)
+    bool touching(int i) const { return touching_[i]; }
+    Vec3 contact(int i) const { return p_[i]; }       // wheel point at the last step
+    double load_sum() const { return n_sum_; }        // loads that shared the force, N
+    double lateral_slip(int i) const;                 // contact velocity along w_i, m/s
+    double speed() const;                             // the held speed (Options::hold), m/s
+
+private:
+    void make_contact(int i, double steer, dJointFeedback *fb);
+    void apply(double force);
+
+    const Vehicle &veh_;
+    const Ground &ground_;
+    const Options &opt_;
+    dWorldID world_;
+    dBodyID body_;
+    dJointGroupID group_;
+    Vec3 r_[WHEELS];                  // wheel offsets, body frame
+    Vec3 p_[WHEELS], n_[WHEELS];      // wheel point and ground normal, world
+    Vec3 l_[WHEELS];                  // rolling direction on the ground, world
+    bool touching_[WHEELS] = {false, false, false};
+    double n_prev_[WHEELS], n_now_[WHEELS] = {0, 0, 0}, n_sum_ = 0.0;
+};
+
+Sim::Sim(const Vehicle &veh, const Ground &ground, const Options &opt)
+    : veh_(veh), ground_(ground), opt_(opt)
+{
+    ensure_ode();
+    wheel_offsets(veh, r_);
+    for (int i = 0; i < WHEELS; ++i) {
+        n_prev_[i] = static_normal(veh, i);
+    }
+    world_ = dWorldCreate();
+    dWorldSetGravity(world_, 0.0, 0.0, -kG0);
+    dWorldSetERP(world_, opt.erp);
+    dWorldSetCFM(world_, opt.cfm);
+    dWorldSetContactSurfaceLayer(world_, 0.0);
+    dWorldSetContactMaxCorrectingVel(world_, dInfinity);
+    body_ = dBodyCreate(world_);
+    dMass mass;
+    dMassSetParameters(&mass, veh.mass, 0, 0, 0, veh.ixx, veh.iyy, veh.izz, 0, 0, 0);
+    dBodySetMass(body_, &mass);
+    dBodySetGyroscopicMode(body_, 1);
+    group_ = dJointGroupCreate(0);
+}
+
+Sim::~Sim()
+{
+    dJointGroupDestroy(group_);
+    dBodyDestroy(body_);
+    dWorldDestroy(world_);
+}
+
+void Sim::place(double x, double y, double psi, const Vec3 &vel, const Vec3 &omega)
+{
+    const Vec3 n = ground_.normal(x, y);
+    const Vec3 ex = tangent({std::cos(psi), std::sin(psi), 0.0}, n), ey = cross(n, ex);
+    dMatrix3 R = {ex.x, ey.x, n.x, 0.0, ex.y, ey.y, n.y, 0.0, ex.z, ey.z, n.z, 0.0};
+    const Vec3 c = Vec3{x, y, ground_.z(x, y)} + veh_.cg_height * n;
+    dBodySetRotation(body_, R);
+    dBodySetPosition(body_, c.x, c.y, c.z);
+    dBodySetLinearVel(body_, vel.x, vel.y, vel.z);
+    dBodySetAngularVel(body_, omega.x, omega.y, omega.z);
+}
+
+// Wheel i's contact joint from the analytic ground under it, if the gap
+// is below opt.gap.
+void Sim::make_contact(int i, double steer, dJointFeedback *fb)
+{
+    p_[i] = body_point(body_, r_[i]);
+    n_[i] = ground_.normal(p_[i].x, p_[i].y);
+    const double st = i == FRONT ? steer : 0.0;
+    l_[i] = tangent(std::cos(st) * body_axis(body_, 0) + std::sin(st) * body_axis(body_, 1), n_[i]);
+    // gap along the normal, first order (exact on a plane; on the bump the
+    // curvature term is ~kappa*gap^2, below 1e-9 m)
+    const double depth = (ground_.z(p_[i].x, p_[i].y) - p_[i].z) * n_[i].z;
+    touching_[i] = depth > -opt_.gap;
+    if (!touching_[i]) {
+        return;
+    }
+    dContact c;
+    std::memset(&c, 0, sizeof c);
+    c.surface.mode = dContactMu2 | dContactFDir1 | dContactApprox1 | dContactMotionN;
+    c.surface.mu = 0.0;  // free rolling: no longitudinal friction row
+    c.surface.mu2 = veh_.mu_y;  // lateral row, |F_w| <= mu_y N (Approx1: this step's N)
+    c.surface.motionN = opt_.erp / opt_.dt * depth;  // signed Baumgarte term
+    const Vec3 at = p_[i] + depth * n_[i];
+    c.geom.pos[0] = at.x;
+    c.geom.pos[1] = at.y;
+    c.geom.pos[2] = at.z;
+    c.geom.normal[0] = n_[i].x;
+    c.geom.normal[1] = n_[i].y;
+    c.geom.normal[2] = n_[i].z;
+    c.geom.depth = 0.0;  // all of the correction is in motionN
+    c.fdir1[0] = l_[i].x;
+    c.fdir1[1] = l_[i].y;
+    c.fdir1[2] = l_[i].z;
+    dJointID j = dJointCreateContact(world_, group_, &c);
+    dJointAttach(j, body_, nullptr);
+    dJointSetFeedback(j, fb);
+}
+
+void Sim::apply(double force)
+{
+    n_sum_ = 0.0;
+    for (int i = 0; i < WHEELS; ++i) {
+        n_sum_ += touching_[i] ? n_prev_[i] : 0.0;
+    }
+    if (opt_.drive == Drive::Contacts) {
+        for (int i = 0; i < WHEELS && n_sum_ > 0.0; ++i) {
+            if (touching_[i] && n_prev_[i] > 0.0) {
+                const Vec3 f = (force * n_prev_[i] / n_sum_) * l_[i];
+                dBodyAddForceAtPos(body_, f.x, f.y, f.z, p_[i].x, p_[i].y, p_[i].z);
+            }
+        }
+        return;
+    }
+    const dReal *lv = dBodyGetLinearVel(body_);
+    const double sp = std::sqrt(lv[0] * lv[0] + lv[1] * lv[1] + lv[2] * lv[2]);
+    if (sp > 0.0) {
+        dBodyAddForce(body_, force * lv[0] / sp, force * lv[1] / sp, force * lv[2] / sp);
+    }
+}
+
+void Sim::step(double force, double steer)
+{
+    dJointFeedback fb[WHEELS];
+    for (int i = 0; i < WHEELS; ++i) {
+        make_contact(i, steer, &fb[i]);
+    }
+    apply(force);
+    dWorldStep(world_, opt_.dt);
+    for (int i = 0; i < WHEELS; ++i) {
+        n_now_[i] = touching_[i] ? fb[i].f1[0] * n_[i].x + fb[i].f1[1] * n_[i].y +
+                                       fb[i].f1[2] * n_[i].z
+                                 : 0.0;
+        n_prev_[i] = n_now_[i] > 0.0 ? n_now_[i] : 0.0;
+    }
+    dJointGroupEmpty(group_);
+}
+
+double Sim::lateral_slip(int i) const
+{
+    dVector3 v;
+    dBodyGetRelPointVel(body_, r_[i].x, r_[i].y, r_[i].z, v);
+    return dot({v[0], v[1], v[2]}, cross(n_[i], l_[i]));
+}
+
+double Sim::speed() const
+{
+    const dReal *lv = dBodyGetLinearVel(body_);
+    return opt_.hold == Hold::Path ? std::sqrt(lv[0] * lv[0] + lv[1] * lv[1] + lv[2] * lv[2])
+                                   : lv[0];
+}
+
+// Lowest x in [lo, hi] at which fails(x) (taken monotone), by bisection
+// to rel_tol: lo if it fails there, hi if it does not fail at hi.
+template <class Fails>
+double bisect(const Fails &fails, double lo, double hi, double rel_tol)
+{
+    if (fails(lo)) {
+        return lo;
+    }
+    if (!fails(hi)) {
+        return hi;
+    }
+    while (hi - lo > rel_tol * hi) {
+        const double mid = 0.5 * (lo + hi);
+        (fails(mid) ? hi : lo) = mid;
+    }
+    return 0.5 * (lo + hi);
 }
 
 }  // namespace
@@ -73,6 +298,14 @@ double Bump::dzdx(double x) const
                : 0.0;
 }
 
+double Ground::z(double x, double y) const { return bump.z(x) + y * std::tan(side_slope); }
+
+Vec3 Ground::normal(double x, double y) const
+{
+    (void)y;  // uniform in y
+    return unit({-bump.dzdx(x), -std::tan(side_slope), 1.0});
+}
+
 double static_normal(const Vehicle &v, int wheel)
 {
     const double w = v.mass * kG0, L = v.wheelbase, a = v.cg_behind_front;
@@ -82,40 +315,21 @@ double static_normal(const Vehicle &v, int wheel)
 Result run(const Vehicle &veh, const Bump &bump, double v, const Options &opt, bool front_only,
            std::vector<std::vector<double>> *trace, int every)
 {
-    ensure_ode();
     Result res;
     res.v = v;
     for (int i = 0; i < WHEELS; ++i) {
         res.n_min[i] = INFINITY;
     }
-    Vec r[WHEELS];
+    Ground ground;
+    ground.bump = bump;
+    Sim sim(veh, ground, opt);
+    sim.place(-0.5 * bump.width - kLeadIn - veh.cg_behind_front, 0.0, 0.0, {v, 0.0, 0.0},
+              {0.0, 0.0, 0.0});
+    Vec3 r[WHEELS];
     wheel_offsets(veh, r);
-    double n_static[WHEELS];
-    for (int i = 0; i < WHEELS; ++i) {
-        n_static[i] = static_normal(veh, i);
-    }
 
-    dWorldID world = dWorldCreate();
-    dWorldSetGravity(world, 0.0, 0.0, -kG0);
-    dWorldSetERP(world, opt.erp);
-    dWorldSetCFM(world, opt.cfm);
-    dWorldSetContactSurfaceLayer(world, 0.0);
-    dWorldSetContactMaxCorrectingVel(world, dInfinity);
-    dBodyID body = dBodyCreate(world);
-    dMass mass;
-    dMassSetParameters(&mass, veh.mass, 0, 0, 0, veh.ixx, veh.iyy, veh.izz, 0, 0, 0);
-    dBodySetMass(body, &mass);
-    dBodySetGyroscopicMode(body, 1);
-    const double x0 = -0.5 * bump.width - kLeadIn - veh.cg_behind_front;
-    dBodySetPosition(body, x0, 0.0, veh.cg_height);
-    dBodySetLinearVel(body, v, 0.0, 0.0);
-    dJointGroupID group = dJointGroupCreate(0);
-
-    // Speed loop: PI on the tractive force, critically damped for an
-    // effective mass m with time constant tau.
-    const double kp = veh.mass / opt.tau, ki = veh.mass / (4.0 * opt.tau * opt.tau);
-    double integ = 0.0, force = 0.0;
-    double n_prev[WHEELS] = {n_static[0], n_static[1], n_static[2]};
+    SpeedHold hold(veh.mass, opt.tau);
+    double force = 0.0;
     const double dist = bump.width + kLeadIn + kRunOut + (front_only ? 0.0 : veh.wheelbase);
     const long max_steps = (long)(10.0 * dist / (v * opt.dt)) + 10000;
     const int avg = 10;  // steps in the accel_dev mean
@@ -124,94 +338,22 @@ Result run(const Vehicle &veh, const Bump &bump, double v, const Options &opt, b
     double t = 0.0;
 
     for (long k = 0; k < max_steps; ++k) {
-        dJointFeedback fb[WHEELS];
-        bool touching[WHEELS] = {false, false, false};
-        Vec p[WHEELS], n[WHEELS], tan[WHEELS];
-        for (int i = 0; i < WHEELS; ++i) {
-            p[i] = body_point(body, r[i]);
-            const double s = bump.dzdx(p[i].x), nz = 1.0 / std::sqrt(1.0 + s * s);
-            n[i] = {-s * nz, 0.0, nz};
-            tan[i] = {nz, 0.0, s * nz};
-            // gap along the normal, first order (exact on the flat; the
-            // curvature term is ~kappa*gap^2, below 1e-9 m here)
-            const double depth = (bump.z(p[i].x) - p[i].z) * nz;
-            if (depth <= -opt.gap) {
-                continue;
-            }
-            dContact c;
-            std::memset(&c, 0, sizeof c);
-            c.surface.mode = dContactMu2 | dContactFDir1 | dContactApprox1 | dContactMotionN;
-            c.surface.mu = 0.0;  // free rolling: no longitudinal friction row
-            c.surface.mu2 = veh.mu_y;
-            c.surface.motionN = opt.erp / opt.dt * depth;  // signed Baumgarte term
-            c.geom.pos[0] = p[i].x + depth * n[i].x;
-            c.geom.pos[1] = p[i].y;
-            c.geom.pos[2] = p[i].z + depth * n[i].z;
-            c.geom.normal[0] = n[i].x;
-            c.geom.normal[1] = n[i].y;
-            c.geom.normal[2] = n[i].z;
-            c.geom.depth = 0.0;  // all of the correction is in motionN
-            c.fdir1[0] = tan[i].x;
-            c.fdir1[1] = tan[i].y;
-            c.fdir1[2] = tan[i].z;
-            dJointID j = dJointCreateContact(world, group, &c);
-            dJointAttach(j, body, nullptr);
-            dJointSetFeedback(j, &fb[i]);
-            touching[i] = true;
-        }
-        // Traction.
-        double n_sum = 0.0;
-        for (int i = 0; i < WHEELS; ++i) {
-            n_sum += touching[i] ? n_prev[i] : 0.0;
-        }
-        if (opt.drive == Drive::Contacts) {
-            for (int i = 0; i < WHEELS && n_sum > 0.0; ++i) {
-                if (touching[i] && n_prev[i] > 0.0) {
-                    const double fi = force * n_prev[i] / n_sum;
-                    dBodyAddForceAtPos(body, fi * tan[i].x, fi * tan[i].y, fi * tan[i].z, p[i].x,
-                                       p[i].y, p[i].z);
-                }
-            }
-        } else {
-            const dReal *lv = dBodyGetLinearVel(body);
-            const double sp = std::sqrt(lv[0] * lv[0] + lv[1] * lv[1] + lv[2] * lv[2]);
-            if (sp > 0.0) {
-                dBodyAddForce(body, force * lv[0] / sp, force * lv[1] / sp, force * lv[2] / sp);
-            }
-        }
-
-        dWorldStep(world, opt.dt);
+        sim.step(force, 0.0);
         t += opt.dt;
         res.steps = k + 1;
-
-        double n_now[WHEELS];
-        for (int i = 0; i < WHEELS; ++i) {
-            n_now[i] = 0.0;
-            if (touching[i]) {
-                n_now[i] = fb[i].f1[0] * n[i].x + fb[i].f1[1] * n[i].y + fb[i].f1[2] * n[i].z;
-            }
-            n_prev[i] = n_now[i] > 0.0 ? n_now[i] : 0.0;
-        }
-        dJointGroupEmpty(group);
-
-        const dReal *lv = dBodyGetLinearVel(body);
-        const double speed = opt.hold == Hold::Path
-                                 ? std::sqrt(lv[0] * lv[0] + lv[1] * lv[1] + lv[2] * lv[2])
-                                 : lv[0];
-        const double e = v - speed;
-        integ += e * opt.dt;
-        force = kp * e + ki * integ;
+        const double speed = sim.speed(), e = v - speed;
+        force = hold.update(e, opt.dt);
         hist.erase(hist.begin());
         hist.push_back(speed);
 
-        const Vec pf = body_point(body, r[FRONT]), pr = body_point(body, r[REAR_LEFT]);
+        const Vec3 pf = body_point(sim.body(), r[FRONT]), pr = body_point(sim.body(), r[REAR_LEFT]);
         const bool recording = pf.x >= -0.5 * bump.width - kSettle;
         if (recording) {
             for (int i = 0; i < WHEELS; ++i) {
-                const double q = n_now[i] / n_static[i];
+                const double q = sim.normal(i) / static_normal(veh, i);
                 if (q < res.n_min[i]) {
                     res.n_min[i] = q;
-                    res.x_at_min[i] = p[i].x;
+                    res.x_at_min[i] = sim.contact(i).x;
                 }
                 if (q <= opt.lift_tol) {
                     res.lifted[i] = true;
@@ -222,24 +364,24 @@ Result run(const Vehicle &veh, const Bump &bump, double v, const Options &opt, b
                 res.speed_dev = std::fmax(res.speed_dev, std::fabs(e) / v);
                 res.accel_dev =
                     std::fmax(res.accel_dev, std::fabs(hist[avg] - hist[0]) / (avg * opt.dt));
-                if (n_sum > 0.0) {
-                    res.friction_use = std::fmax(res.friction_use, std::fabs(force) / n_sum);
+                if (sim.load_sum() > 0.0) {
+                    res.friction_use = std::fmax(res.friction_use,
+                                                 std::fabs(force) / sim.load_sum());
                 }
             }
         }
         if (trace != nullptr && k % every == 0) {
-            const dReal *pos = dBodyGetPosition(body);
-            trace->push_back({t, pos[0], pos[2], body_pitch(body), speed, n_now[0] / n_static[0],
-                              n_now[1] / n_static[1], n_now[2] / n_static[2], force});
+            const dReal *pos = dBodyGetPosition(sim.body());
+            trace->push_back({t, pos[0], pos[2], body_pitch(sim.body()), speed,
+                              sim.normal(0) / static_normal(veh, 0),
+                              sim.normal(1) / static_normal(veh, 1),
+                              sim.normal(2) / static_normal(veh, 2), force});
         }
         if (front_only ? (pf.x > 0.5 * bump.width + kRunOut || res.lifted[FRONT])
                        : pr.x > 0.5 * bump.width + kRunOut) {
             break;
         }
     }
-    dJointGroupDestroy(group);
-    dBodyDestroy(body);
-    dWorldDestroy(world);
     return res;
 }
 
@@ -248,17 +390,153 @@ double liftoff_speed(const Vehicle &veh, const Bump &bump, int wheel, const Opti
 {
     const bool front = wheel == FRONT;
     auto lifts = [&](double v) { return run(veh, bump, v, opt, front).lifted[wheel]; };
-    if (lifts(lo)) {
-        return lo;
+    return bisect(lifts, lo, hi, rel_tol);
+}
+
+// ------------------------------------------------------------------
+// Tip and slide scenes
+
+bool Outcome::failed() const
+{
+    return lifted[FRONT] || lifted[REAR_LEFT] || lifted[REAR_RIGHT] || slid_lateral || slid_long;
+}
+
+const char *Limit::event() const
+{
+    const bool tip = at.lifted[FRONT] || at.lifted[REAR_LEFT] || at.lifted[REAR_RIGHT];
+    return tip ? "tip" : at.slid_lateral || at.slid_long ? "slide" : "none";
+}
+
+int Limit::wheel() const
+{
+    int lift = -1, slip = -1;
+    for (int i = 0; i < WHEELS; ++i) {
+        if (at.lifted[i] && (lift < 0 || at.n_min[i] < at.n_min[lift])) {
+            lift = i;
+        }
+        if (slip < 0 || at.slip_max[i] > at.slip_max[slip]) {
+            slip = i;
+        }
     }
-    if (!lifts(hi)) {
-        return hi;
+    return lift >= 0 ? lift : at.slid_lateral ? slip : at.slid_long ? WHEELS : -1;
+}
+
+namespace {
+
+// Fold the state after one step into out: loads and lift first, then
+// (while all three wheels carry load: a slide is judged on the whole
+// support) the lateral slip of each wheel and the friction the applied
+// force needs (its share of wheel i is force N_i / sum N, so |F_l| / N_i
+// is the same for every wheel).
+void observe(const Sim &sim, const Vehicle &veh, const Options &opt, double force, Outcome *out)
+{
+    bool lifted = false;
+    for (int i = 0; i < WHEELS; ++i) {
+        const double q = sim.normal(i) / static_normal(veh, i);
+        out->n_min[i] = std::fmin(out->n_min[i], q);
+        out->lifted[i] = out->lifted[i] || q <= opt.lift_tol;
+        lifted = lifted || out->lifted[i];
     }
-    while (hi - lo > rel_tol * hi) {
-        const double mid = 0.5 * (lo + hi);
-        (lifts(mid) ? hi : lo) = mid;
+    if (lifted) {
+        return;
     }
-    return 0.5 * (lo + hi);
+    for (int i = 0; i < WHEELS; ++i) {
+        out->slip_max[i] = std::fmax(out->slip_max[i], std::fabs(sim.lateral_slip(i)));
+        out->slid_lateral = out->slid_lateral || out->slip_max[i] > opt.slip_tol;
+    }
+    if (sim.load_sum() > 0.0) {
+        out->friction_use = std::fmax(out->friction_use, std::fabs(force) / sim.load_sum());
+        out->slid_long = out->slid_long || out->friction_use > veh.mu_x;
+    }
+}
+
+Outcome fresh_outcome()
+{
+    Outcome o;
+    for (int i = 0; i < WHEELS; ++i) {
+        o.n_min[i] = INFINITY;
+    }
+    return o;
+}
+
+// The scene's limit by bisection; `at` keeps the last failing run (the
+// final hi), or the run at hi when none fails.
+template <class RunAt>
+Limit limit_of(const RunAt &run_at, double lo, double hi, double rel_tol)
+{
+    Limit lim;
+    auto fails = [&](double x) {
+        const Outcome o = run_at(x);
+        if (o.failed() || x == hi) {
+            lim.at = o;
+        }
+        return o.failed();
+    };
+    lim.value = bisect(fails, lo, hi, rel_tol);
+    return lim;
+}
+
+}  // namespace
+
+Outcome circle_run(const Vehicle &veh, double rho, double v, const Options &opt, double settle_s,
+                   double duration_s)
+{
+    // Kinematic tricycle about the centre (0, 0): the instantaneous centre
+    // lies on the rear axle line, R_r from its midpoint; the CG at (rho, 0)
+    // moves north, the body heading is delta to the right of that.
+    const double L = veh.wheelbase, b = L - veh.cg_behind_front;
+    const double r_rear = std::sqrt(rho * rho - b * b), steer = std::atan(L / r_rear);
+    const double delta = std::asin(b / rho);
+    Ground level;
+    level.bump.height = 0.0;
+    Sim sim(veh, level, opt);
+    sim.place(rho, 0.0, 0.5 * kPi - delta, {0.0, v, 0.0}, {0.0, 0.0, v / rho});
+    SpeedHold hold(veh.mass, opt.tau);
+    Outcome out = fresh_outcome();
+    double force = 0.0;
+    const long steps = (long)std::ceil((settle_s + duration_s) / opt.dt);
+    for (long k = 0; k < steps && !out.failed(); ++k) {
+        sim.step(force, steer);
+        const double e = v - sim.speed();
+        if ((k + 1) * opt.dt >= settle_s) {
+            observe(sim, veh, opt, force, &out);
+            out.speed_dev = std::fmax(out.speed_dev, std::fabs(e) / v);
+        }
+        force = hold.update(e, opt.dt);
+    }
+    return out;
+}
+
+Outcome slope_run(const Vehicle &veh, double slope, double v0, double sdd, const Options &opt,
+                  double ramp_s)
+{
+    Ground side;
+    side.bump.height = 0.0;
+    side.side_slope = slope;
+    Sim sim(veh, side, opt);
+    sim.place(0.0, 0.0, 0.0, {v0, 0.0, 0.0}, {0.0, 0.0, 0.0});  // +x is level: the contour
+    Outcome out = fresh_outcome();
+    const double t_end = ramp_s + (-sdd > 1.5 * v0 ? 0.75 * v0 / -sdd : 0.5);
+    for (long k = 0; (k + 1) * opt.dt <= t_end && !out.failed(); ++k) {
+        const double force = veh.mass * sdd * std::fmin(1.0, k * opt.dt / ramp_s);
+        sim.step(force, 0.0);
+        observe(sim, veh, opt, force, &out);
+    }
+    return out;
+}
+
+Limit circle_limit(const Vehicle &veh, double rho, const Options &opt, double lo, double hi,
+                   double rel_tol)
+{
+    return limit_of([&](double v) { return circle_run(veh, rho, v, opt); }, lo, hi, rel_tol);
+}
+
+Limit slope_limit(const Vehicle &veh, double slope, double v0, bool braking, const Options &opt,
+                  double lo, double hi, double rel_tol)
+{
+    const double sign = braking ? -1.0 : 1.0;
+    return limit_of([&](double a) { return slope_run(veh, slope, v0, sign * a, opt); }, lo, hi,
+                    rel_tol);
 }
 
 // ------------------------------------------------------------------

@@ -26,6 +26,28 @@
 //    at the CG along the velocity;
 //  - the held speed is the CG's 3-D speed, the FSA's sd (ablation: the
 //    horizontal speed).
+//
+// Scenes for the exact 3-D model (include/fsa/exact3d.h; docs/results.md,
+// "Exact 3-D vs quasi-3D: ODE validation"), on the same machinery:
+//  - the ground generalises to the bump on a plane tilted by a side slope
+//    (Ground; slope 0 and bump height 0: level ground);
+//  - circle: a kinematic tricycle (front wheel steered, rear wheels fixed)
+//    on a level circle of CG radius rho at constant speed; the front
+//    wheel's rolling direction is steered by beta = atan(L / R_r), R_r =
+//    sqrt(rho^2 - b^2) the rear axle's radius, so the body heading is not
+//    the CG's tangent: the CG slips sideways by delta = asin(b / rho);
+//  - slope: straight along the contour of a side slope, braking at a
+//    constant deceleration D, the braking force shared by normal load;
+//  - friction is a box per wheel in its own (rolling, lateral) axes: the
+//    lateral ODE row |F_w| <= mu_y N, the applied traction or braking
+//    share |F_l| <= mu_x N (checked, not enforced): the circumscribed
+//    4-pyramid of the FSA models (exact3d.h FSA_X3_CIRCUMSCRIBED, 4
+//    sides), with the front wheel's axes steered;
+//  - a wheel lifts when its normal force falls to lift_tol of its static
+//    value on level ground; the vehicle slides when a touching wheel's
+//    contact point moves sideways faster than slip_tol, or when the
+//    traction or braking share exceeds mu_x N (then every wheel does, the
+//    share being proportional to N).
 #ifndef FSA_TOOLS_BUMPSIM_H
 #define FSA_TOOLS_BUMPSIM_H
 
@@ -47,11 +69,24 @@ struct Vehicle {
     double v_max = 10.0;            // m/s (read, unused)
 };
 
+struct Vec3 {
+    double x, y, z;
+};
+
 struct Bump {
     double height = 0.1;  // H, m
     double width = 0.5;   // W, m
     double z(double x) const;    // surface height, m
     double dzdx(double x) const; // slope
+};
+
+// The analytic ground: the bump (uniform across y) on a plane rising
+// towards +y at the side slope angle: z = bump.z(x) + y tan(side_slope).
+struct Ground {
+    Bump bump;
+    double side_slope = 0.0;     // rad, in (-pi/2, pi/2)
+    double z(double x, double y) const;       // m
+    Vec3 normal(double x, double y) const;    // upward unit normal
 };
 
 enum class Drive { Contacts, Cg };
@@ -66,6 +101,7 @@ struct Options {
     Drive drive = Drive::Contacts;
     Hold hold = Hold::Path;
     double lift_tol = 1e-3;  // lift-off: normal force <= lift_tol * static
+    double slip_tol = 1e-3;  // slide: lateral contact velocity > slip_tol, m/s
 };
 
 // One pass over the bump at a constant target speed.
@@ -95,6 +131,56 @@ Result run(const Vehicle &veh, const Bump &bump, double v, const Options &opt,
 // rear axle) lifts off, by bisection to rel_tol; hi if it never does.
 double liftoff_speed(const Vehicle &veh, const Bump &bump, int wheel, const Options &opt,
                      double lo, double hi, double rel_tol = 1e-4);
+
+// ------------------------------------------------------------------
+// Tip and slide scenes (circle, side slope braking).
+
+// What one run of a scene did (observed from settle_s on; a run stops at
+// its first lift or slide).
+struct Outcome {
+    double n_min[WHEELS] = {0, 0, 0};      // min normal force / static on level ground
+    bool lifted[WHEELS] = {false, false, false};
+    // Judged only while no wheel has lifted (a tip comes first):
+    double slip_max[WHEELS] = {0, 0, 0};   // max |lateral contact velocity|, m/s
+    bool slid_lateral = false;             // some slip_max > slip_tol
+    bool slid_long = false;                // traction or braking share > mu_x N
+    double friction_use = 0.0;             // max |traction or braking| / sum N
+    double speed_dev = 0.0;                // circle: max |speed - v| / v
+    bool failed() const;                   // lifted or slid
+};
+
+// Level circle of CG radius rho (m, > b), turning left, at constant CG
+// speed v (m/s) for duration_s, observed after settle_s. (The first
+// step carries only the static loads: ODE's friction rows hold the
+// contacts' lateral velocity at zero along the step's old directions, so
+// the turn's lateral force, and the load transfer with it, starts on the
+// second step; from then on the rigid contacts carry the steady loads.)
+Outcome circle_run(const Vehicle &veh, double rho, double v, const Options &opt,
+                   double settle_s = 0.01, double duration_s = 0.5);
+
+// Along the contour of a side slope (rad; the ground rises to the
+// vehicle's left), starting at v0 m/s, at a constant path acceleration
+// sdd m/s^2 (< 0: braking), the force m sdd ramped up in ramp_s, then
+// held for 0.5 s or until braking has brought the speed to v0 / 4.
+Outcome slope_run(const Vehicle &veh, double slope, double v0, double sdd, const Options &opt,
+                  double ramp_s = 0.05);
+
+// A scene's limit: the lowest value in [lo, hi] (speed or deceleration) at
+// which the run fails, by bisection to rel_tol; hi (and failed() false in
+// `at`) if it never does in range. `at` is the first failing run above it.
+struct Limit {
+    double value = 0.0;
+    Outcome at;
+    const char *event() const;   // "tip", "slide" or "none"
+    // The wheel that lifted (lowest n_min) or slid sideways (largest
+    // slip_max), WHEELS for a longitudinal slide (every wheel), -1 none.
+    int wheel() const;
+};
+Limit circle_limit(const Vehicle &veh, double rho, const Options &opt, double lo, double hi,
+                   double rel_tol = 1e-4);
+// braking: the limit of -sdd (slope_run with sdd = -value), else of sdd.
+Limit slope_limit(const Vehicle &veh, double slope, double v0, bool braking, const Options &opt,
+                  double lo, double hi, double rel_tol = 1e-4);
 
 // Read the [vehicle] section (keys as data/vehicle.ini). Returns false and
 // sets err ("FILE:LINE: problem" or "FILE: problem") on failure.
