@@ -183,11 +183,16 @@ $(B)/tests/test_analyze: $(B)/fsa-analyze
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@
-$(B)/fsa-bumpsim: tools/fsa_bumpsim.cpp tools/bumpsim.h $(BUMPSIM_OBJ) | $(B)/tools
-	$(CXX) $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(LDFLAGS) -lode -linih -lm -o $@
-# test_bumpsim links the simulator and runs fsa-scene and fsa-analyze.
-$(B)/tests/test_bumpsim: tests/test_bumpsim.cpp tools/bumpsim.h $(BUMPSIM_OBJ) $(B)/fsa-scene $(B)/fsa-analyze | $(B)/tests
-	$(CXX) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(LDFLAGS) -lcmocka -lode -linih -lm -o $@
+# The two FSA models' predictions for the simulator's tip and slide scenes
+# (the simulator itself stays independent of the core).
+SCENE_MODELS_OBJ = $(B)/tools/scene_models.o
+$(SCENE_MODELS_OBJ): tools/scene_models.cpp tools/scene_models.h $(wildcard include/fsa/*.h) | $(B)/tools
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
+$(B)/fsa-bumpsim: tools/fsa_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) | $(B)/tools
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lode -linih -lm -o $@
+# test_bumpsim links the simulator and the models, and runs fsa-scene and fsa-analyze.
+$(B)/tests/test_bumpsim: tests/test_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(B)/fsa-scene $(B)/fsa-analyze | $(B)/tests
+	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lcmocka -lode -linih -lm -o $@
 
 # The paper's figures and the simulation plots (docs/results.md).
 figures:
