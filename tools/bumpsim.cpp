@@ -88,12 +88,24 @@ private:
     double kp_, ki_, integ_ = 0.0;
 };
 
+// How the lateral row |F_w| <= mu_y N gets its N.
+//  - OdeApprox1 (the bump): dContactApprox1, mu2 scaled by the normal
+//    force ODE has when the friction row enters its LCP, before the
+//    lateral forces' own load transfer. Right where no lateral force
+//    moves load (the bump's are zero by symmetry), robust at impacts.
+//  - PreviousLoad (circle, slope): mu2 a force limit, mu_y times the
+//    step before's N. Needed where the lateral forces move load: with
+//    OdeApprox1 the inner rear wheel on a circle kept 1.9 mu_y N
+//    sideways. The lag of one step is harmless for these slowly varying
+//    loads; at the bump's impacts it made ODE's LCP fail.
+enum class Lateral { OdeApprox1, PreviousLoad };
+
 // One ODE world holding the rigid tricycle on the analytic ground (the
 // model of bumpsim.h). Each step makes the wheels' contact joints from
 // the ground under them and applies the speed-holding or braking force.
 class Sim {
 public:
-    Sim(const Vehicle &veh, const Ground &ground, const Options &opt);
+    Sim(const Vehicle &veh, const Ground &ground, const Options &opt, Lateral lateral);
     ~Sim();
     Sim(const Sim &) = delete;
     Sim &operator=(const Sim &) = delete;
@@ -124,6 +136,7 @@ private:
     const Vehicle &veh_;
     const Ground &ground_;
     const Options &opt_;
+    const Lateral lateral_;
     dWorldID world_;
     dBodyID body_;
     dJointGroupID group_;
@@ -134,8 +147,8 @@ private:
     double n_prev_[WHEELS], n_now_[WHEELS] = {0, 0, 0}, n_sum_ = 0.0;
 };
 
-Sim::Sim(const Vehicle &veh, const Ground &ground, const Options &opt)
-    : veh_(veh), ground_(ground), opt_(opt)
+Sim::Sim(const Vehicle &veh, const Ground &ground, const Options &opt, Lateral lateral)
+    : veh_(veh), ground_(ground), opt_(opt), lateral_(lateral)
 {
     ensure_ode();
     wheel_offsets(veh, r_);
@@ -192,9 +205,14 @@ void Sim::make_contact(int i, double steer, dJointFeedback *fb)
     }
     dContact c;
     std::memset(&c, 0, sizeof c);
-    c.surface.mode = dContactMu2 | dContactFDir1 | dContactApprox1 | dContactMotionN;
+    c.surface.mode = dContactMu2 | dContactFDir1 | dContactMotionN;
     c.surface.mu = 0.0;  // free rolling: no longitudinal friction row
-    c.surface.mu2 = veh_.mu_y;  // lateral row, |F_w| <= mu_y N (Approx1: this step's N)
+    if (lateral_ == Lateral::PreviousLoad) {
+        c.surface.mu2 = veh_.mu_y * n_prev_[i];  // N; no load, no lateral row
+    } else {
+        c.surface.mode |= dContactApprox1;
+        c.surface.mu2 = veh_.mu_y;
+    }
     c.surface.motionN = opt_.erp / opt_.dt * depth;  // signed Baumgarte term
     const Vec3 at = p_[i] + depth * n_[i];
     c.geom.pos[0] = at.x;
@@ -322,7 +340,7 @@ Result run(const Vehicle &veh, const Bump &bump, double v, const Options &opt, b
     }
     Ground ground;
     ground.bump = bump;
-    Sim sim(veh, ground, opt);
+    Sim sim(veh, ground, opt, Lateral::OdeApprox1);
     sim.place(-0.5 * bump.width - kLeadIn - veh.cg_behind_front, 0.0, 0.0, {v, 0.0, 0.0},
               {0.0, 0.0, 0.0});
     Vec3 r[WHEELS];
@@ -489,7 +507,7 @@ Outcome circle_run(const Vehicle &veh, double rho, double v, const Options &opt,
     const double delta = std::asin(b / rho);
     Ground level;
     level.bump.height = 0.0;
-    Sim sim(veh, level, opt);
+    Sim sim(veh, level, opt, Lateral::PreviousLoad);
     sim.place(rho, 0.0, 0.5 * kPi - delta, {0.0, v, 0.0}, {0.0, 0.0, v / rho});
     SpeedHold hold(veh.mass, opt.tau);
     Outcome out = fresh_outcome();
@@ -513,7 +531,7 @@ Outcome slope_run(const Vehicle &veh, double slope, double v0, double sdd, const
     Ground side;
     side.bump.height = 0.0;
     side.side_slope = slope;
-    Sim sim(veh, side, opt);
+    Sim sim(veh, side, opt, Lateral::PreviousLoad);
     sim.place(0.0, 0.0, 0.0, {v0, 0.0, 0.0}, {0.0, 0.0, 0.0});  // +x is level: the contour
     Outcome out = fresh_outcome();
     const double t_end = ramp_s + (-sdd > 1.5 * v0 ? 0.75 * v0 / -sdd : 0.5);

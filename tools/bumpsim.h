@@ -39,10 +39,12 @@
 //  - slope: straight along the contour of a side slope, braking at a
 //    constant deceleration D, the braking force shared by normal load;
 //  - friction is a box per wheel in its own (rolling, lateral) axes: the
-//    lateral ODE row |F_w| <= mu_y N, the applied traction or braking
-//    share |F_l| <= mu_x N (checked, not enforced): the circumscribed
-//    4-pyramid of the FSA models (exact3d.h FSA_X3_CIRCUMSCRIBED, 4
-//    sides), with the front wheel's axes steered;
+//    lateral ODE row |F_w| <= mu_y N (here a force limit from the step
+//    before's N, so that it follows the load transfer; bumpsim.cpp
+//    "Lateral"), the applied traction or braking share |F_l| <= mu_x N
+//    (checked, not enforced): the circumscribed 4-pyramid of the FSA
+//    models (exact3d.h FSA_X3_CIRCUMSCRIBED, 4 sides), with the front
+//    wheel's axes steered;
 //  - a wheel lifts when its normal force falls to lift_tol of its static
 //    value on level ground; the vehicle slides when a touching wheel's
 //    contact point moves sideways faster than slip_tol, or when the
