@@ -186,7 +186,7 @@ $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 # The two FSA models' predictions for the simulator's tip and slide scenes
 # (the simulator itself stays independent of the core).
 SCENE_MODELS_OBJ = $(B)/tools/scene_models.o
-$(SCENE_MODELS_OBJ): tools/scene_models.cpp tools/scene_models.h $(wildcard include/fsa/*.h) | $(B)/tools
+$(SCENE_MODELS_OBJ): tools/scene_models.cpp tools/scene_models.h tools/bumpsim.h $(wildcard include/fsa/*.h) | $(B)/tools
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
 $(B)/fsa-bumpsim: tools/fsa_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) | $(B)/tools
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lode -linih -lm -o $@

@@ -171,24 +171,6 @@ struct SceneArgs {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The same vehicle for the core (its reader is not the simulator's).
-fsa_vehicle core_vehicle(const bumpsim::Vehicle &v)
-{
-    fsa_vehicle c = fsa_vehicle_default();
-    c.mass_kg = v.mass;
-    c.wheelbase_m = v.wheelbase;
-    c.track_m = v.track;
-    c.cg_behind_front_m = v.cg_behind_front;
-    c.cg_height_m = v.cg_height;
-    c.ixx_kgm2 = v.ixx;
-    c.iyy_kgm2 = v.iyy;
-    c.izz_kgm2 = v.izz;
-    c.mu_x = v.mu_x;
-    c.mu_y = v.mu_y;
-    c.v_max_mps = v.v_max;
-    return c;
-}
-
 const char *wheel_name(int w)
 {
     static const char *const kNames[] = {"front", "rear_left", "rear_right", "all"};
@@ -213,7 +195,7 @@ void put_limit(FILE *f, const char *scene, const char *quantity, const char *uni
 int scene_limit(FILE *f, const bumpsim::Vehicle &veh, const bumpsim::Options &opt,
                 const SceneArgs &sa, const double range[2])
 {
-    const fsa_vehicle cv = core_vehicle(veh);
+    const fsa_vehicle cv = scene_models::core_vehicle(veh);
     std::fputs("scene,quantity,unit,sim,event,wheel,quasi3d,exact3d,exact3d_sim_pose,"
                "quasi3d_optimism_pct,sim_vs_exact3d_pct\n",
                f);

@@ -76,6 +76,23 @@ bool slope_point(const fsa_vehicle &v, double slope_rad, fsa_path_point *pt)
 
 }  // namespace
 
+fsa_vehicle core_vehicle(const bumpsim::Vehicle &v)
+{
+    fsa_vehicle c = fsa_vehicle_default();
+    c.mass_kg = v.mass;
+    c.wheelbase_m = v.wheelbase;
+    c.track_m = v.track;
+    c.cg_behind_front_m = v.cg_behind_front;
+    c.cg_height_m = v.cg_height;
+    c.ixx_kgm2 = v.ixx;
+    c.iyy_kgm2 = v.iyy;
+    c.izz_kgm2 = v.izz;
+    c.mu_x = v.mu_x;
+    c.mu_y = v.mu_y;
+    c.v_max_mps = v.v_max;
+    return c;
+}
+
 Prediction circle_v_const(const fsa_vehicle &v, double rho_m, double heading_offset_rad)
 {
     // At (rho, 0) heading north around the origin: t north, k towards the

@@ -8,11 +8,17 @@
 #ifndef FSA_TOOLS_SCENE_MODELS_H
 #define FSA_TOOLS_SCENE_MODELS_H
 
+#include "bumpsim.h"
+
 extern "C" {
 #include "fsa/vehicle.h"
 }
 
 namespace scene_models {
+
+// The simulator's vehicle for the core (each reads data/vehicle.ini its
+// own way; the parameters are the same).
+fsa_vehicle core_vehicle(const bumpsim::Vehicle &v);
 
 struct Prediction {
     double quasi3d = 0.0;    // quasi-3D model
