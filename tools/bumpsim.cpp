@@ -18,6 +18,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kLeadIn = 0.3;   // front wheel starts this far before the bump, m
 constexpr double kSettle = 0.1;   // ... and is recorded from this far before it, m
 constexpr double kRunOut = 0.1;   // stop this far past the bump, m
+constexpr double kLateralCfm = 1e-9;  // CFM of the lateral rows in Lateral::PreviousLoad
 
 // dInitODE2 once for the process; dCloseODE at exit.
 struct OdeLibrary {
@@ -209,6 +210,12 @@ void Sim::make_contact(int i, double steer, dJointFeedback *fb)
     c.surface.mu = 0.0;  // free rolling: no longitudinal friction row
     if (lateral_ == Lateral::PreviousLoad) {
         c.surface.mu2 = veh_.mu_y * n_prev_[i];  // N; no load, no lateral row
+        // The row's own CFM, rigid whatever --cfm says: a friction row's
+        // CFM lets the contact creep sideways at CFM/dt m/s per N of
+        // impulse (at 1e-5, 5 mm/s under the circle's 500 N, which the
+        // slide test would take for sliding).
+        c.surface.mode |= dContactSlip2;
+        c.surface.slip2 = kLateralCfm;
     } else {
         c.surface.mode |= dContactApprox1;
         c.surface.mu2 = veh_.mu_y;
@@ -526,7 +533,7 @@ Outcome circle_run(const Vehicle &veh, double rho, double v, const Options &opt,
 }
 
 Outcome slope_run(const Vehicle &veh, double slope, double v0, double sdd, const Options &opt,
-                  double ramp_s)
+                  double settle_s, double ramp_s)
 {
     Ground side;
     side.bump.height = 0.0;
@@ -534,11 +541,14 @@ Outcome slope_run(const Vehicle &veh, double slope, double v0, double sdd, const
     Sim sim(veh, side, opt, Lateral::PreviousLoad);
     sim.place(0.0, 0.0, 0.0, {v0, 0.0, 0.0}, {0.0, 0.0, 0.0});  // +x is level: the contour
     Outcome out = fresh_outcome();
-    const double t_end = ramp_s + (-sdd > 1.5 * v0 ? 0.75 * v0 / -sdd : 0.5);
+    const double t_end = settle_s + ramp_s + (-sdd > 1.5 * v0 ? 0.75 * v0 / -sdd : 0.5);
     for (long k = 0; (k + 1) * opt.dt <= t_end && !out.failed(); ++k) {
-        const double force = veh.mass * sdd * std::fmin(1.0, k * opt.dt / ramp_s);
+        const double t = k * opt.dt;
+        const double force = veh.mass * sdd * std::fmin(1.0, std::fmax(0.0, t - settle_s) / ramp_s);
         sim.step(force, 0.0);
-        observe(sim, veh, opt, force, &out);
+        if (t + opt.dt >= settle_s) {
+            observe(sim, veh, opt, force, &out);
+        }
     }
     return out;
 }

@@ -152,20 +152,22 @@ struct Outcome {
 };
 
 // Level circle of CG radius rho (m, > b), turning left, at constant CG
-// speed v (m/s) for duration_s, observed after settle_s. (The first
-// step carries only the static loads: ODE's friction rows hold the
-// contacts' lateral velocity at zero along the step's old directions, so
-// the turn's lateral force, and the load transfer with it, starts on the
-// second step; from then on the rigid contacts carry the steady loads.)
+// speed v (m/s) for duration_s, observed after settle_s. (Settling: the
+// first step carries only the static loads, as ODE's friction rows hold
+// the contacts' lateral velocity at zero along the step's old
+// directions, so the turn's lateral force and its load transfer start on
+// the second; and softer contacts than the default CFM ring at the
+// start, placed on the ground without load.)
 Outcome circle_run(const Vehicle &veh, double rho, double v, const Options &opt,
-                   double settle_s = 0.01, double duration_s = 0.5);
+                   double settle_s = 0.05, double duration_s = 0.5);
 
 // Along the contour of a side slope (rad; the ground rises to the
-// vehicle's left), starting at v0 m/s, at a constant path acceleration
-// sdd m/s^2 (< 0: braking), the force m sdd ramped up in ramp_s, then
-// held for 0.5 s or until braking has brought the speed to v0 / 4.
+// vehicle's left), starting at v0 m/s and rolling freely for settle_s,
+// then at a constant path acceleration sdd m/s^2 (< 0: braking): the
+// force m sdd ramped up in ramp_s, then held for 0.5 s or until braking
+// has brought the speed to v0 / 4. Observed after settle_s.
 Outcome slope_run(const Vehicle &veh, double slope, double v0, double sdd, const Options &opt,
-                  double ramp_s = 0.05);
+                  double settle_s = 0.05, double ramp_s = 0.05);
 
 // A scene's limit: the lowest value in [lo, hi] (speed or deceleration) at
 // which the run fails, by bisection to rel_tol; hi (and failed() false in
