@@ -142,8 +142,8 @@ private:
     dBodyID body_;
     dJointGroupID group_;
     Vec3 r_[WHEELS];                  // wheel offsets, body frame
-    Vec3 p_[WHEELS], n_[WHEELS];      // wheel point and ground normal, world
-    Vec3 l_[WHEELS];                  // rolling direction on the ground, world
+    Vec3 p_[WHEELS] = {}, n_[WHEELS] = {};  // wheel point and ground normal, world
+    Vec3 l_[WHEELS] = {};                   // rolling direction on the ground, world
     bool touching_[WHEELS] = {false, false, false};
     double n_prev_[WHEELS], n_now_[WHEELS] = {0, 0, 0}, n_sum_ = 0.0;
 };
