@@ -14,6 +14,7 @@
 #   fig15_bump_dsm.png   DSM and v_const along the road-bump path
 #   fig16_bump_sim.png   simulated minimum normal forces vs speed, with the
 #                        FSA's v_const and DSM
+# and fsa-bumpsim --scene circle|slope: the exact 3-D vs quasi-3D limits.
 # It also prints the numbers quoted in docs/results.md.
 set -euo pipefail
 B="${1:?usage: scripts/figures.sh BUILD_DIR}"
@@ -77,6 +78,17 @@ for d in contacts cg; do
     "$B/fsa-bumpsim" --vehicle "$veh" --liftoff --drive "$d" --hold "$h" | tail -1
   done
 done > "$W/sim_ablations.csv"
+# exact 3-D vs quasi-3D (docs/results.md §6): simulated tip/slide limits and both models
+sed 's/^mu_y *=.*/mu_y = 0.4/' "$veh" > "$W/vehicle_mu_y04.ini"
+sed 's/^v_max *=.*/v_max = 20/' "$veh" > "$W/vehicle_vmax20.ini"
+{
+  "$B/fsa-bumpsim" --vehicle "$veh" --scene circle
+  "$B/fsa-bumpsim" --vehicle "$veh" --scene circle --radius 5 | tail -1
+  "$B/fsa-bumpsim" --vehicle "$W/vehicle_vmax20.ini" --scene circle --radius 20 | tail -1
+  "$B/fsa-bumpsim" --vehicle "$W/vehicle_mu_y04.ini" --scene circle | tail -1
+  for g in 20 10 30; do "$B/fsa-bumpsim" --vehicle "$veh" --scene slope --slope "$g" | tail -3; done
+} > "$W/x3_limits.csv"
+"$B/fsa-bumpsim" --vehicle "$veh" --scene slope --slope 30 --sweep 0.001:0.001:1 --out "$W/x3_slope30_coast.csv"
 
 # min v_const and DSM along a margins CSV (columns by name)
 minima() {
@@ -106,4 +118,7 @@ echo "figures: default bump 0.1 x 0.5 m: sim front lift-off $LIFT_D m/s; FSA v_c
 echo "figures: smooth bump 0.1 x 1.5 m: sim front lift-off $LIFT_S m/s; FSA v_const $VC_S m/s (CG x $XV_S), DSM $DSM_S m/s (CG x $XD_S)"
 echo "figures: ablations (drive,hold,height,width,liftoff_front,liftoff_rear):"
 sed 's/^/  /' "$W/sim_ablations.csv"
+echo "figures: exact 3-D vs quasi-3D, circles 8, 5, 20 m, circle 8 m mu_y 0.4, slopes 20, 10, 30 deg"
+echo "  (a slope at 30 deg fails at the range's bottom: it tips while coasting, $W/x3_slope30_coast.csv):"
+sed 's/^/  /' "$W/x3_limits.csv"
 echo "figures: wrote $(ls "$OUT"/*.png | tr '\n' ' ')"
