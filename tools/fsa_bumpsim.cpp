@@ -108,7 +108,8 @@ const char kUsage[] =
     "                    load fraction left), 0.4 % at 1e-3 on the slope)\n"
     "  --slip-tol S      slide: lateral contact speed > S m/s (default 1e-3)\n"
     "\n"
-    "Exit status: 0 success, 2 usage or input error, 1 output error.\n";
+    "Exit status: 0 success, 2 usage or input error, 1 output error or an FSA\n"
+    "model that failed to evaluate (--scene circle|slope --limit).\n";
 
 int usage(const std::string &msg)
 {
