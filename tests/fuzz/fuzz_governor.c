@@ -2,11 +2,14 @@
  * after ingesting fuzzed terrain tiles (on and off the lattice, any size,
  * heights plausible, cliffs, holes, specials; stamps near now or anything),
  * an optional fuzzed plan, and a fuzzed vehicle state (any stamp, any
- * numbers incl. non-finite), twice (the second update recentres the map).
+ * numbers incl. non-finite), twice (the second update recentres the map);
+ * with the quasi-3D or the exact 3-D model (tricycle or four wheels,
+ * inscribed 8-sided or circumscribed 4-sided pyramids).
  *
  * Properties: no crash; every output number finite; 0 <= cap <= v_max;
  * sdd_min <= sdd_max; cap 0 whenever FSA_GOV_F_STOP is set; a non-finite
- * or stale state always stops; a known reason and binding plane; the cap
+ * or stale state always stops; a known reason and binding plane (the
+ * exact model's label only under the exact model); the cap
  * profile finite, in [0, v_max], 0 outside the window. */
 #include "fuzz_util.h"
 
@@ -71,7 +74,11 @@ static void check(const fsa_vehicle_state *st, int64_t now, const fsa_governor_o
     FUZZ_CHECK(isfinite(out->binding_s_m) && isfinite(out->window_end_s_m));
     FUZZ_CHECK(!(out->flags & FSA_GOV_F_STOP) || out->cap_mps == 0.0);
     FUZZ_CHECK(out->reason >= FSA_REASON_NONE && out->reason <= FSA_REASON_LAST);
-    FUZZ_CHECK(out->binding_plane >= FSA_LIMIT_NONE && out->binding_plane < FSA_PLANES);
+    if (g.cfg.vehicle.model.kind == FSA_MODEL_EXACT3D) {
+        FUZZ_CHECK(out->binding_plane == FSA_LIMIT_NONE || out->binding_plane == FSA_LIMIT_EXACT3D);
+    } else {
+        FUZZ_CHECK(out->binding_plane >= FSA_LIMIT_NONE && out->binding_plane < FSA_PLANES);
+    }
     FUZZ_CHECK(out->n_points >= 0 && out->n_points <= g.cfg.max_points);
     if (!isfinite(st->x_m) || !isfinite(st->y_m) || !isfinite(st->psi_rad) ||
         !isfinite(st->speed_mps) || !isfinite(st->yaw_rate_rps) || st->speed_mps < 0.0 ||
@@ -112,6 +119,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (sel & 8) {
         cfg.x_end_m2ps2 = fuzz_double(&f, 4.0, 4.0);
         cfg.step_m = fuzz_double(&f, 0.3, 0.2);
+    }
+    if (sel & 32) { /* the exact model: contacts and friction from sel too */
+        cfg.vehicle.model.kind = FSA_MODEL_EXACT3D;
+        cfg.vehicle.model.contacts = (sel & 64) ? FSA_CONTACTS_FOUR : FSA_CONTACTS_TRICYCLE;
+        cfg.vehicle.model.friction = (sel & 128) ? FSA_X3_CIRCUMSCRIBED : FSA_X3_INSCRIBED;
+        cfg.vehicle.model.friction_sides = (sel & 128) ? 4 : 8;
     }
     if (fsa_governor_init(&g, &cfg, 0.0, 0.0) != FSA_OK) {
         return 0; /* a fuzzed config the check rejected */
