@@ -2,10 +2,18 @@
  * test: nothing here fails the build; targets are printed as PASS/FAIL).
  *
  *   fsa-bench [--json] [--reps N]
- *       per_point_ns      fsa_eval_point on real path points (hill, crest,
- *                         circle built with the spline/pose/difference code)
+ *       per_point_ns      the total FSA's DSM and SSM (fsa_eval_point_total +
+ *                         margins, the governor's evaluation) on real path
+ *                         points (hill, crest, circle built with the
+ *                         spline/pose/difference code); per_point_full_ns:
+ *                         fsa_eval_point (3 planes + total, 4 margins)
  *       lp_per_point_ns   the same total DSM and SSM by GLPK simplex
- *                         (3 LPs per point), checked against fsa
+ *                         (3 LPs per point), checked against fsa;
+ *                         lp_ratio = lp_per_point_ns / per_point_ns; the
+ *                         12 LPs of every plane's and the total's margins
+ *                         against per_point_full_ns: lp_full_ratio
+ *       exact3d           the exact 3-D model per point, 4 contact and
+ *                         friction sets, and its 256-point governor window
  *       window_us         fsa_governor_update for 64, 256, 1024 points
  *       sizeof            every state struct; 512 KiB / 64 KiB budgets
  *   fsa-bench --constraints FILE [--profile F] [--json] [--reps N]
@@ -1271,11 +1279,14 @@ static void usage(FILE *f)
             "       fsa-bench --constraints FILE [--profile F] [--json] [--reps N]\n"
             "       fsa-bench --help\n"
             "\n"
-            "Without --constraints: per-point FSA time (fsa_eval_point) against a GLPK\n"
-            "simplex baseline computing the same DSM and SSM (3 LPs per point, results\n"
-            "checked to agree within 1e-6 relative), governor update time for windows of\n"
-            "64, 256 and 1024 points, and the size of every state struct (default\n"
-            "configuration <= 512 KiB; the small one, from fsa-bench-small, <= 64 KiB).\n"
+            "Without --constraints: per-point time of the total FSA's DSM and SSM\n"
+            "(fsa_eval_point_total + margins) against a GLPK simplex baseline computing\n"
+            "the same DSM and SSM (3 LPs per point, results checked to agree within 1e-6\n"
+            "relative), and of the full evaluation (fsa_eval_point: every plane and the\n"
+            "total) against 12 LPs; the exact 3-D model per point; governor update time\n"
+            "for windows of 64, 256 and 1024 points (and 256 with the exact model); the\n"
+            "size of every state struct (default configuration <= 512 KiB; the small one,\n"
+            "from fsa-bench-small, <= 64 KiB).\n"
             "Every figure is a median over N runs (default %d).\n"
             "\n"
             "--constraints FILE  run the backward pass (fsa_reach_profile, x_end = 0) alone\n"
@@ -1387,12 +1398,16 @@ int main(int argc, char **argv)
     }
     small_ok = run_small(json, reps, small_out, sizeof small_out) == 0;
     {
-        double fsa = pf.fsa_ns.med;
+        /* Like for like. per_point_ns: the evaluation that yields what the 3
+         * LPs of the baseline yield, the total FSA's DSM and SSM
+         * (fsa_eval_point_total + fsa_margins_of: the governor's); the full
+         * evaluation (fsa_eval_point: 3 planes and the total, 4 sets of
+         * margins) against the 12 LPs that yield all of that. The third
+         * ratio, 3 LPs over the full evaluation, is printed as well. */
+        double fsa = pf.total_only_ns.med, full = pf.fsa_ns.med;
         double ratio = pf.lp_ns[LP_TOTAL].med / fsa, ratio_reuse = pf.lp_ns[LP_REUSE].med / fsa;
-        double ratio_full = pf.lp_ns[LP_FULL].med / fsa;
-        /* Like for like: the 3 total LPs against the total alone. */
-        double ratio_total = pf.lp_ns[LP_TOTAL].med / pf.total_only_ns.med;
-        int like_ok = ratio_total >= 50.0 && ratio_full >= 50.0;
+        double ratio_full = pf.lp_ns[LP_FULL].med / full;
+        double ratio_mixed = pf.lp_ns[LP_TOTAL].med / full;
         int agree = pf.lp_errors == 0 && pf.dev_dsm <= 1e-6 && pf.dev_ssm <= 1e-6 &&
                     pf.dev_plane_dsm <= 1e-6 && pf.dev_plane_ssm <= 1e-6;
         int w256 = -1, k;
@@ -1408,8 +1423,10 @@ int main(int argc, char **argv)
             json_str(__VERSION__);
             printf("}, \"reps\": %d, ", reps);
             printf("\"points\": %d, \"per_point_ns\": %.6g, ", pf.n_pts, fsa);
-            json_stats("per_point_ns_stats", pf.fsa_ns, 1.0);
-            printf(", \"per_point_total_only_ns\": %.6g, ", pf.total_only_ns.med);
+            json_stats("per_point_ns_stats", pf.total_only_ns, 1.0);
+            printf(", \"per_point_full_ns\": %.6g, ", full);
+            json_stats("per_point_full_ns_stats", pf.fsa_ns, 1.0);
+            printf(", ");
             printf("\"lp_per_point_ns\": %.6g, ", pf.lp_ns[LP_TOTAL].med);
             json_stats("lp_per_point_ns_stats", pf.lp_ns[LP_TOTAL], 1.0);
             printf(", \"lp_ratio\": %.6g, \"lp_lps_per_point\": 3, "
@@ -1419,7 +1436,7 @@ int main(int argc, char **argv)
                    ratio_reuse);
             printf("\"lp_full_per_point_ns\": %.6g, \"lp_full_ratio\": %.6g, \"lp_full_lps_per_point\": 12, ",
                    pf.lp_ns[LP_FULL].med, ratio_full);
-            printf("\"lp_total_only_ratio\": %.6g, ", ratio_total);
+            printf("\"lp_3_over_full_eval_ratio\": %.6g, ", ratio_mixed);
             printf("\"lp_max_rel_dev\": {\"dsm\": %.3g, \"ssm\": %.3g, \"plane_dsm\": %.3g, "
                    "\"plane_ssm\": %.3g}, \"lp_errors\": %d, \"lp_agree\": %s, ",
                    pf.dev_dsm, pf.dev_ssm, pf.dev_plane_dsm, pf.dev_plane_ssm, pf.lp_errors,
@@ -1434,9 +1451,9 @@ int main(int argc, char **argv)
             print_exact_json(&xf, &wx);
             printf(", \"small\": %s", small_ok ? small_out : "null");
             printf(", \"targets\": {\"window_256_le_200us\": %s, \"lp_ratio_ge_50\": %s, "
-                   "\"lp_like_for_like_ge_50\": %s}}\n",
+                   "\"lp_full_ratio_ge_50\": %s}}\n",
                    w256 >= 0 && wf[w256].us.med <= 200.0 ? "true" : "false",
-                   ratio >= 50.0 ? "true" : "false", like_ok ? "true" : "false");
+                   ratio >= 50.0 ? "true" : "false", ratio_full >= 50.0 ? "true" : "false");
             return 0;
         }
         printf("fsa-bench %s   machine: nproc=%ld, cpu=%s, gcc %s\n", FSA_VERSION_STRING, n_cpus(),
@@ -1450,11 +1467,12 @@ int main(int argc, char **argv)
         printf("  half-planes per point (mean): pitch %.1f, roll %.1f, yaw %.1f; total FSA %.1f vertices\n",
                pf.mean_hp[0], pf.mean_hp[1], pf.mean_hp[2], pf.mean_verts);
         printf("  %-24s %10s %10s %10s\n", "figure", "median_ns", "min_ns", "p90_ns");
-        printf("  %-24s %10.0f %10.0f %10.0f   fsa_eval_point (3 planes + total)\n", "per_point_ns",
-               fsa, pf.fsa_ns.min, pf.fsa_ns.p90);
-        printf("  %-24s %10.0f %10.0f %10.0f   fsa_eval_point_total + its margins (dev %.1g)\n",
-               "per_point_total_only_ns", pf.total_only_ns.med, pf.total_only_ns.min,
-               pf.total_only_ns.p90, pf.dev_total_only);
+        printf("  %-24s %10.0f %10.0f %10.0f   fsa_eval_point_total + its margins: the total's\n"
+               "  %-24s %10s %10s %10s   DSM and SSM, as the 3 LPs (dev from full %.1g)\n",
+               "per_point_ns", fsa, pf.total_only_ns.min, pf.total_only_ns.p90, "", "", "", "",
+               pf.dev_total_only);
+        printf("  %-24s %10.0f %10.0f %10.0f   fsa_eval_point (3 planes + total, 4 margins)\n",
+               "per_point_full_ns", full, pf.fsa_ns.min, pf.fsa_ns.p90);
         printf("  %-24s %10.0f %10.0f %10.0f   GLPK, 3 LPs, problem re-created per point\n",
                "lp_per_point_ns", pf.lp_ns[LP_TOTAL].med, pf.lp_ns[LP_TOTAL].min, pf.lp_ns[LP_TOTAL].p90);
         printf("  %-24s %10.0f %10.0f %10.0f   GLPK, 3 LPs, one problem reused (warm basis)\n",
@@ -1470,11 +1488,11 @@ int main(int argc, char **argv)
                "      SSM %.2g; %d LP errors: %s\n",
                pf.dev_dsm, pf.dev_ssm, pf.dev_plane_dsm, pf.dev_plane_ssm, pf.lp_errors,
                agree ? "AGREE (<= 1e-6)" : "DISAGREE");
-        printf("  lp_ratio = %.1f   (reused problem %.1f; 12-LP like-for-like %.1f)   target >= 50: %s\n",
-               ratio, ratio_reuse, ratio_full, ratio >= 50.0 ? "PASS" : "FAIL");
-        printf("  like for like: 3 LPs / fsa_eval_point_total %.1f, 12 LPs / fsa_eval_point %.1f"
-               "   target >= 50: %s\n\n",
-               ratio_total, ratio_full, like_ok ? "PASS" : "FAIL");
+        printf("  lp_ratio = %.1f (3 LPs / per_point_ns; reused problem %.1f)   target >= 50: %s\n",
+               ratio, ratio_reuse, ratio >= 50.0 ? "PASS" : "FAIL");
+        printf("  lp_full_ratio = %.1f (12 LPs / per_point_full_ns)   target >= 50: %s\n", ratio_full,
+               ratio_full >= 50.0 ? "PASS" : "FAIL");
+        printf("  (3 LPs / per_point_full_ns, outputs not alike: %.1f)\n\n", ratio_mixed);
         print_exact_text(&xf, pf.n_pts, &wx);
         printf("governor update, fsa_governor_update (pose -> window -> FSA -> cap)\n");
         print_window_text(wf, nwf, step, cell, map_dim);
