@@ -3,15 +3,6 @@
 
 #include <stddef.h>
 
-const char *fsa_model_name(fsa_model_kind kind)
-{
-    switch (kind) {
-    case FSA_MODEL_QUASI3D: return "quasi3d";
-    case FSA_MODEL_EXACT3D: return "exact3d";
-    }
-    return NULL;
-}
-
 fsa_x3_options fsa_model_x3_options(const fsa_vehicle *v, const fsa_options *opt)
 {
     fsa_x3_options o = fsa_x3_options_default();

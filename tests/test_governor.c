@@ -398,6 +398,60 @@ static void test_exact_model_circle(void **state)
     assert_true(q.cap_mps > 1.1 * o.cap_mps);
 }
 
+/* The four-wheel exact model places its front wheels at +-T/2 (exact3d.h):
+ * with the terrain unknown for x > 6 m, y > 0.55 m, the left front wheel
+ * reaches it when the CG is at 6 - a, while the tricycle's contacts (front
+ * on the centre line, rear at -b) are still on known ground. The window
+ * ends there for unknown terrain, not for a pose or an empty FSA; the
+ * tricycle's window runs on. */
+static void test_exact_four_wheels_unknown_terrain(void **state)
+{
+    const double a = 0.8, x_unknown = 6.0;
+    fsa_governor_config c = fsa_governor_config_default();
+    fsa_governor_output o;
+    fsa_vehicle_state s = state_at(0, 0, 0, 2.0, 0.0, 1000);
+    fsa_tile t;
+    int32_t i, j, w;
+    (void)state;
+    c.horizon_m = 10.0;
+    c.step_m = 0.2;
+    c.vehicle.model.kind = FSA_MODEL_EXACT3D;
+    c.vehicle.model.contacts = FSA_CONTACTS_FOUR;
+    assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+    memset(&t, 0, sizeof t);
+    t.nx = g.map.nx;
+    t.ny = g.map.ny;
+    t.cell_m = g.map.cell_m;
+    t.x0_m = g.map.x0_m;
+    t.y0_m = g.map.y0_m;
+    t.stamp_us = 1000;
+    t.h = tile_h;
+    for (j = 0; j < t.ny; ++j) {
+        for (i = 0; i < t.nx; ++i) {
+            double x = t.x0_m + i * t.cell_m, y = t.y0_m + j * t.cell_m;
+            tile_h[i + t.nx * j] = x > x_unknown && y > 0.55 ? NAN : 0.0f;
+        }
+    }
+    assert_int_equal(fsa_governor_ingest(&g, &t, &w), FSA_OK);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    print_message("four wheels: window ends at s = %.2f m (reason %d), unknown from x = %.2f m\n",
+                  o.window_end_s_m, (int)o.reason, x_unknown - a);
+    assert_int_equal(o.reason, FSA_REASON_UNKNOWN_TERRAIN);
+    assert_true(o.flags & FSA_GOV_F_TRUNCATED);
+    assert_true(o.flags & FSA_GOV_F_UNKNOWN_AHEAD);
+    /* the last point kept has its wheels within a bicubic stencil (2 cells)
+     * of the unknown cells */
+    assert_true(o.window_end_s_m < x_unknown - a);
+    assert_true(o.window_end_s_m > x_unknown - a - 3.0 * g.map.cell_m - c.step_m);
+    assert_true(o.cap_mps > 0.0);
+    c.vehicle.model.contacts = FSA_CONTACTS_TRICYCLE;
+    assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+    assert_int_equal(fsa_governor_ingest(&g, &t, &w), FSA_OK);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    print_message("tricycle: window ends at s = %.2f m\n", o.window_end_s_m);
+    assert_true(o.window_end_s_m > x_unknown - a + 0.5);
+}
+
 static void test_config_rejected(void **state)
 {
     fsa_governor_config c = fsa_governor_config_default();
@@ -439,6 +493,7 @@ int main(void)
         cmocka_unit_test(test_empty_fsa_stops),   cmocka_unit_test(test_cap_honourable),
         cmocka_unit_test(test_unvouched_input),   cmocka_unit_test(test_overspeed),
         cmocka_unit_test(test_plan),              cmocka_unit_test(test_exact_model_circle),
+        cmocka_unit_test(test_exact_four_wheels_unknown_terrain),
         cmocka_unit_test(test_config_rejected),
     };
     return cmocka_run_group_tests_name("governor", tests, NULL, NULL);

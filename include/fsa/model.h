@@ -31,9 +31,6 @@
  *  id FSA_PLANE_* means the quasi-3D plane. */
 #define FSA_LIMIT_EXACT3D FSA_X3_LABEL
 
-/** "quasi3d" or "exact3d" (NULL for an unknown kind). */
-const char *fsa_model_name(fsa_model_kind kind);
-
 /** The exact model's options for vehicle v (the rules above); opt NULL:
  *  the default sdd box. v must be valid. */
 fsa_x3_options fsa_model_x3_options(const fsa_vehicle *v, const fsa_options *opt);
