@@ -244,15 +244,19 @@ static void keep_point(sweep *w, int k, const fsa_path_point *p, fsa_polygon *q,
     }
 }
 
-/* The exact model's workspace, or NULL in a build without it (the config
- * check refuses EXACT3D there). */
-static fsa_x3_work *x3_work(fsa_governor *g)
+/* The total FSA of point p under the vehicle's model. A build without the
+ * exact model (the config check refuses EXACT3D there) calls the quasi-3D
+ * evaluation directly, so that neither the exact model's code nor its
+ * stack is on its call graph (the small build's 64 KiB, make cross). */
+static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, fsa_polygon *total,
+                             int *dsm_plane, int *exact)
 {
 #if FSA_GOV_EXACT3D
-    return &g->x3;
+    return fsa_model_eval_total(&g->cfg.vehicle, p, &g->map, &g->cfg.options, &g->x3, total,
+                                dsm_plane, exact);
 #else
-    (void)g;
-    return NULL;
+    *exact = 1;
+    return fsa_eval_point_total(&g->cfg.vehicle, p, &g->cfg.options, total, dsm_plane);
 #endif
 }
 
@@ -284,8 +288,7 @@ static int eval_point(sweep *w, int k, int a, int b, int c)
         return 0;
     }
     p->status = FSA_OK;
-    st = fsa_model_eval_total(&w->g->cfg.vehicle, p, &w->g->map, &w->g->cfg.options,
-                              x3_work(w->g), &total, &dsm_plane, &exact);
+    st = eval_total(w->g, p, &total, &dsm_plane, &exact);
     if (st != FSA_OK || total.n == 0) {
         w->end_reason = st != FSA_OK ? eval_failure(st) : FSA_REASON_EMPTY_FSA;
         return 0;
