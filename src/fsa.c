@@ -86,7 +86,9 @@ static void eval_plane(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane
 
 /* The total FSA: the box cut by every plane's half-planes, plane by plane
  * in order. Its first stage, the box cut by plane 0's, is plane 0's own
- * polygon (the same clips in the same order): start from that. */
+ * polygon (the same clips in the same order): start from that. A plane
+ * whose own FSA is empty empties the total (the rule the fast path applies
+ * in apply_plane_rule). */
 static void eval_total(double sdd_box, fsa_point_result *out)
 {
     int p, i;
@@ -143,20 +145,16 @@ fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt, const 
     return out->status;
 }
 
-fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
-                                const fsa_options *opt, fsa_polygon *total, int *dsm_plane)
+/* The box clipped by the half-planes of planes first..last in order, as
+ * fsa_eval_point's total is (the same clips, so the same polygon). */
+static fsa_status clip_planes(const fsa_vehicle *v, const fsa_path_point *pt, double sdd_box,
+                              int first, int last, fsa_polygon *total)
 {
-    double sdd_box, v2;
     fsa_status st = FSA_OK;
     int p;
-    if (total == NULL || check_point(v, pt, opt, &sdd_box) != FSA_OK) {
-        return FSA_E_ARG;
-    }
-    v2 = v->v_max_mps * v->v_max_mps;
-    (void)fsa_polygon_box(total, -sdd_box, sdd_box, 0.0, v2);
-    /* Plane by plane in fsa_eval_point's order, so the totals agree; once
-     * the FSA is empty the remaining planes cannot change it. */
-    for (p = 0; p < FSA_PLANES && total->n > 0; ++p) {
+    (void)fsa_polygon_box(total, -sdd_box, sdd_box, 0.0, v->v_max_mps * v->v_max_mps);
+    /* Once the FSA is empty the remaining planes cannot change it. */
+    for (p = first; p <= last && total->n > 0; ++p) {
         fsa_plane_problem pp;
         fsa_status sp = fsa_plane_build(v, pt, (fsa_plane_id)p, &pp);
         if (sp == FSA_OK) {
@@ -167,8 +165,80 @@ fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
             st = sp;
         }
     }
+    return st;
+}
+
+/* Whether convex p may be thinner than w (its width: the least distance
+ * between two parallel lines around it). width >= area / diameter >= area /
+ * (bounding-box diagonal), so p is not when area > w * diagonal (compared
+ * squared); a segment or a point may be. Areas from vertex 0, so that the
+ * terms are of the polygon's size, not its coordinates'. */
+static int may_be_thin(const fsa_polygon *p, double w)
+{
+    double u_lo = p->u[0], u_hi = u_lo, x_lo = p->x[0], x_hi = x_lo, a2 = 0.0;
+    int i;
+    for (i = 1; i < p->n; ++i) {
+        int j = i + 1 < p->n ? i + 1 : 0;
+        a2 += (p->u[i] - p->u[0]) * (p->x[j] - p->x[0]) - (p->u[j] - p->u[0]) * (p->x[i] - p->x[0]);
+        u_lo = p->u[i] < u_lo ? p->u[i] : u_lo;
+        u_hi = p->u[i] > u_hi ? p->u[i] : u_hi;
+        x_lo = p->x[i] < x_lo ? p->x[i] : x_lo;
+        x_hi = p->x[i] > x_hi ? p->x[i] : x_hi;
+    }
+    /* a2 is twice the area. */
+    return !(0.25 * a2 * a2 > w * w * ((u_hi - u_lo) * (u_hi - u_lo) + (x_hi - x_lo) * (x_hi - x_lo)));
+}
+
+/* The rule of fsa_eval_point (eval_total) for the fast path: a plane whose
+ * own FSA (the box cut by its half-planes alone) is empty empties the
+ * total, even where clipping it into the other planes' polygon leaves a
+ * sliver inside the clip tolerance. That can happen only to a thin total:
+ * if plane p's own clips leave nothing, no point of the box meets all of
+ * its half-planes, yet every point of the total meets them within
+ * CLIP_EPS; the set of such points lies between two antiparallel of those
+ * lines (width <= 2 CLIP_EPS) or inside a triangle of three (inradius
+ * <= CLIP_EPS, width <= 3 CLIP_EPS). SLIVER_REL, relative to the box,
+ * covers that and the rounding of coordinates up to the box's size many
+ * times over; only a total that may be that thin pays for the planes' own
+ * polygons. They are made in *total itself (no second polygon on the
+ * stack); if none is empty the total is made again, the same clips in the
+ * same order giving the same polygon. */
+#define SLIVER_REL 1e-6
+
+static fsa_status apply_plane_rule(const fsa_vehicle *v, const fsa_path_point *pt, double sdd_box,
+                                   fsa_polygon *total)
+{
+    double v2 = v->v_max_mps * v->v_max_mps;
+    int p;
+    if (total->n == 0 || !may_be_thin(total, SLIVER_REL * (1.0 + sdd_box + v2))) {
+        return FSA_OK;
+    }
+    /* Plane 0's own FSA is the total's first stage: not empty here. */
+    for (p = 1; p < FSA_PLANES; ++p) {
+        fsa_status st = clip_planes(v, pt, sdd_box, p, p, total);
+        if (st != FSA_OK || total->n == 0) {
+            total->n = 0;
+            return st;
+        }
+    }
+    return clip_planes(v, pt, sdd_box, 0, FSA_PLANES - 1, total);
+}
+
+fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
+                                const fsa_options *opt, fsa_polygon *total, int *dsm_plane)
+{
+    double sdd_box;
+    fsa_status st;
+    if (total == NULL || check_point(v, pt, opt, &sdd_box) != FSA_OK) {
+        return FSA_E_ARG;
+    }
+    /* Plane by plane in fsa_eval_point's order, so the totals agree. */
+    st = clip_planes(v, pt, sdd_box, 0, FSA_PLANES - 1, total);
+    if (st == FSA_OK) {
+        st = apply_plane_rule(v, pt, sdd_box, total);
+    }
     if (dsm_plane != NULL) {
-        *dsm_plane = dsm_label(total, v2);
+        *dsm_plane = dsm_label(total, v->v_max_mps * v->v_max_mps);
     }
     return st;
 }

@@ -336,10 +336,11 @@ static void emit(hp_sink *s, double a, double b, double c)
     if (fsa_halfplane_make(a, b, c, s->label, &h) != FSA_OK) {
         s->infeasible |= c > 1e-9 * s->force_scale;
     } else if (s->poly != NULL) {
-        /* Most half-planes cut nothing off the polygon (about 70 % in the
-         * governor): the raw vertex test skips their clip. */
-        if (s->poly->n > 0 && !fsa_polygon_inside(s->poly, a, b, c) &&
-            fsa_polygon_clip(s->poly, &h, s->eps) != FSA_OK) {
+        /* The normalised half-plane, as stored ones are clipped: the same
+         * arithmetic, so both evaluations make the same polygon (a raw
+         * vertex test before it disagreed with the clip's on huge
+         * coordinates). The clip returns at once when it cuts nothing. */
+        if (s->poly->n > 0 && fsa_polygon_clip(s->poly, &h, s->eps) != FSA_OK) {
             s->full = 1;
         }
     } else if (s->n_hp < FSA_PLANE_MAX_HP) {

@@ -46,6 +46,69 @@ static void test_nonfinite_geometry_empty(void **state)
     }
 }
 
+/* fuzz_eval (tests/fuzz/eval/sliver-x-ci, decoded): the yaw plane's own
+ * FSA is empty, so fsa_eval_point empties the total, but the fast path
+ * clipped that plane into the pitch and roll planes' polygon and kept a
+ * sliver (two vertices, 1e-3 m^2/s^2 long, within the 1e-9 clip
+ * tolerance of the yaw half-planes). Now both apply one rule (src/fsa.c apply_plane_rule): the
+ * FSA is empty in both. The point's numbers in fuzz_eval's field order:
+ * x, y, psi, s; R by rows; c; per wheel the contact and normal; t, k, w_s,
+ * w_ss. */
+static void test_sliver_total_agrees(void **state)
+{
+    static const double f[46] = {
+        -0x1.fda375a375a37p+4, -0x1.7c846c846c846p+5, -0x1.1f22b8bc5255fp+1, 0x1.9443944394438p+1,
+        -0x1.641b05db5fb23p-1, -0x1.1bd941aa0c03dp-1, 0x1.d40768340939cp-2, 0x1.4d2a740c268afp-5,
+        -0x1.54b9b5871b888p-1, -0x1.7d98f0a1d2854p-1, 0x1.6f494c2bffecdp-1, -0x1.ffc81c7e042c5p-2,
+        0x1.f10cc29d5074ep-2, -0x1.caf46af46af46p+4, -0x1.7c846c846c846p+5, -0x1.3aee7aee7aee8p+2,
+        -0x1.d83ec34730a23p+4, -0x1.79b7ce68bf26dp+5, 0x0.07a0000003fp-1022, 0x1.34e22b1cd6701p-1,
+        -0x1.d4ac607105b2p+34, 0x1.3555432a60ddep-1, -0x1.cc6ad5abf5877p+4, -0x1.7c075ae35faa8p+5,
+        -0x1.88327d9f00cdbp+2, 0x1.5defb294e8cbfp-1, -0x1.4f7fb9f3d4591p-1, 0x1.496afc3a3c3f5p-2,
+        -0x1.c1bc132bc50a5p+4, -0x1.7632acd7a481fp+5, -0x1.5e68de7af0496p+2, 0x1.55f0ca74dd8e6p-1,
+        -0x1.2857d94672fffp-1, 0x1.df2bf0b0d492cp-2, -0x1.641b05db5fb23p-1, -0x1.dadadadadadadp+27,
+        0x1.6f494c2bffecdp-1, -0x1.f00f8a80e612ep-300, 0x1.f12079bec2842p+34, -0x1.1f8931c4f3ecep-3,
+        -0x1.37fed1986b32p-3, -0x1.3333333333333p-2, -0x1.3333333333333p-2, 0x1.a7e80e4e74b33p-8,
+        0x1.ba18207e86e5p-5, -0x1.293e5c718fa4cp-2};
+    fsa_vehicle v = fsa_vehicle_default();
+    fsa_options o = fsa_options_default();
+    fsa_path_point pt;
+    fsa_point_result r;
+    fsa_polygon total;
+    double *dst[46];
+    int i, w, n = 0, dsm_plane;
+    (void)state;
+    memset(&pt, 0, sizeof pt);
+    o.sdd_box_mps2 = 0x1.0ee9afe2b95p-3;
+    dst[n++] = &pt.x_m, dst[n++] = &pt.y_m, dst[n++] = &pt.psi_rad, dst[n++] = &pt.s_m;
+    for (i = 0; i < 9; ++i) {
+        dst[n++] = &pt.pose.R.m[i / 3][i % 3];
+    }
+    dst[n++] = &pt.pose.c.x, dst[n++] = &pt.pose.c.y, dst[n++] = &pt.pose.c.z;
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        dst[n++] = &pt.pose.contact[w].x, dst[n++] = &pt.pose.contact[w].y;
+        dst[n++] = &pt.pose.contact[w].z, dst[n++] = &pt.pose.normal[w].x;
+        dst[n++] = &pt.pose.normal[w].y, dst[n++] = &pt.pose.normal[w].z;
+    }
+    dst[n++] = &pt.t.x, dst[n++] = &pt.t.y, dst[n++] = &pt.t.z;
+    dst[n++] = &pt.k.x, dst[n++] = &pt.k.y, dst[n++] = &pt.k.z;
+    dst[n++] = &pt.w_s.x, dst[n++] = &pt.w_s.y, dst[n++] = &pt.w_s.z;
+    dst[n++] = &pt.w_ss.x, dst[n++] = &pt.w_ss.y, dst[n++] = &pt.w_ss.z;
+    assert_int_equal(n, 46);
+    for (i = 0; i < n; ++i) {
+        *dst[i] = f[i];
+    }
+    pt.pose.iterations = 3;
+    pt.status = FSA_OK;
+    assert_int_equal(fsa_eval_point(&v, &pt, &o, &r), FSA_OK);
+    assert_int_equal(fsa_eval_point_total(&v, &pt, &o, &total, &dsm_plane), FSA_OK);
+    /* The yaw plane's own FSA is empty: so is the total, in both. */
+    assert_int_equal(r.plane[FSA_PLANE_YAW].poly.n, 0);
+    assert_true(r.m.empty);
+    assert_int_equal(r.total.n, 0);
+    assert_int_equal(total.n, 0);
+    assert_int_equal(dsm_plane, r.dsm_plane);
+}
+
 /* fuzz_governor: a vehicle state stamped near INT64_MIN overflowed
  * now - stamp (undefined; under UBSan an abort). Any stamp far from now is
  * stale: cap 0, STOP, STALE_POSE. */
@@ -675,6 +738,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_nonfinite_geometry_empty),
+        cmocka_unit_test(test_sliver_total_agrees),
         cmocka_unit_test(test_governor_extreme_stamps),
         cmocka_unit_test(test_tiny_step_window),
         cmocka_unit_test(test_vehicle_bounds),

@@ -88,7 +88,12 @@ fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt,
  * The total FSA of one path point alone, without per-plane polygons,
  * half-planes or margins: the box 0 <= sd^2 <= v_max^2, |sdd| <= sdd_box
  * (opt NULL: the default) clipped plane by plane by the same half-planes,
- * in the same order, as fsa_eval_point's total (their polygons agree).
+ * in the same order, as fsa_eval_point's total, and emptied by the same
+ * rule: a plane whose own FSA is empty empties the total, also where
+ * clipping that plane into the others' polygon would leave a sliver within
+ * the clip tolerance (checked only for a total that may be that thin, so
+ * the planes' own polygons are rarely made). Emptiness and polygon agree
+ * with fsa_eval_point's exactly.
  * total: (u, x) = (sdd m/s^2, sd^2 m^2/s^2), n = 0 if empty; DSM =
  * sqrt(max x). *dsm_plane (may be NULL): the plane active at the highest
  * vertex, or FSA_LIMIT_NONE (as fsa_point_result.dsm_plane).

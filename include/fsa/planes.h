@@ -90,9 +90,11 @@ fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label,
  * @return FSA_OK; FSA_E_DEGENERATE (rank-deficient E, p emptied);
  *         FSA_E_CAPACITY (a clip would exceed FSA_POLY_MAX_VERTS, p
  *         emptied); FSA_E_ARG for null input.
- * Cost: as fsa_plane_halfplanes plus one clip per half-plane that cuts
- * anything (the others are rejected by fsa_polygon_inside before they are
- * normalised); stack about 0.8 KiB (no half-plane array).
+ * Each half-plane is normalised and clipped exactly as a stored one would
+ * be (fsa_polygon_clip returns at once when it cuts nothing), so the
+ * polygon is the one clipping fsa_plane_halfplanes' output gives.
+ * Cost: as fsa_plane_halfplanes plus one clip per half-plane; stack about
+ * 0.8 KiB (no half-plane array).
  */
 fsa_status fsa_plane_clip(const fsa_plane_problem *pp, int label, double eps, fsa_polygon *p);
 

@@ -11,8 +11,8 @@
  * otherwise DSM, v_const finite and in [0, v_max]; SSM never NaN and >= 0
  * (+inf where only the sdd box bounds it, by design); an empty FSA is reported
  * empty with DSM 0 (and FSA_E_DEGENERATE always empties); every polygon
- * vertex finite; the total of fsa_eval_point_total agrees with the full
- * evaluation's. */
+ * vertex finite; the total of fsa_eval_point_total is the full
+ * evaluation's: the same emptiness, vertices and margins (to 1e-9). */
 static void report(void);
 #define FUZZ_REPORT() report()
 #include "fuzz_util.h"
@@ -66,6 +66,12 @@ static void check_poly(const fsa_polygon *p, double vmax, double box)
         FUZZ_CHECK(p->x[i] >= -1e-6 && p->x[i] <= vmax * vmax * (1.0 + 1e-9) + 1e-6);
         FUZZ_CHECK(fabs(p->u[i]) <= box * (1.0 + 1e-9) + 1e-6);
     }
+}
+
+/* Two margins the same to 1e-9 (relative; equal infinities too). */
+static int same(double a, double b)
+{
+    return a == b || fabs(a - b) <= 1e-9 * (1.0 + fabs(a) + fabs(b));
 }
 
 static void rot(fsa_mat3 *R, double yaw, double pitch, double roll)
@@ -222,30 +228,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     FUZZ_CHECK(res.dsm_plane >= FSA_LIMIT_NONE && res.dsm_plane < FSA_PLANES);
     FUZZ_CHECK(res.ssm_plane >= FSA_LIMIT_NONE && res.ssm_plane < FSA_PLANES);
-    /* The governor's fast path agrees with the full evaluation about
-     * emptiness and the DSM (same half-planes, same order). */
+    /* The governor's fast path and the full evaluation decide emptiness by
+     * one rule (a plane whose own FSA is empty empties the total, src/fsa.c)
+     * and make the same polygon (the same half-planes clipped in the same
+     * order): no tolerance for slivers (docs/reliability.md). */
     if (st == FSA_OK && st2 == FSA_OK) {
-        double d2 = total.n > 0 ? sqrt(fsa_polygon_max_x(&total, NULL, NULL)) : 0.0;
-        if ((total.n == 0) != (res.total.n == 0)) {
-            /* Known open issue (docs/reliability.md, fuzz_eval): the two
-             * may disagree on an FSA thinner than the clip tolerance (a
-             * sliver 1e-8 m/s^2 wide), where fsa_eval_point empties the
-             * total because one plane's own polygon is empty. The sliver
-             * may be thin in sdd or in sd^2 (CI met one 1e-3 m^2/s^2
-             * thick, 1e-5 of v_max^2); anything thicker in both is a
-             * real disagreement. */
-            const fsa_polygon *p = total.n > 0 ? &total : &res.total;
-            double lo = p->u[0], hi = p->u[0], xlo = p->x[0], xhi = p->x[0];
-            for (i = 1; i < p->n; ++i) {
-                lo = p->u[i] < lo ? p->u[i] : lo;
-                hi = p->u[i] > hi ? p->u[i] : hi;
-                xlo = p->x[i] < xlo ? p->x[i] : xlo;
-                xhi = p->x[i] > xhi ? p->x[i] : xhi;
+        FUZZ_CHECK((total.n == 0) == (res.total.n == 0));
+        if (total.n > 0) {
+            fsa_margins m2 = fsa_margins_of(&total, opt.sdd_box_mps2, 1);
+            double scale = 1.0 + opt.sdd_box_mps2 + v.v_max_mps * v.v_max_mps;
+            FUZZ_CHECK(total.n == res.total.n && dsm_plane == res.dsm_plane);
+            FUZZ_CHECK(same(m2.dsm_mps, res.m.dsm_mps) && same(m2.ssm_mps2, res.m.ssm_mps2) &&
+                       same(m2.v_const_mps, res.m.v_const_mps));
+            for (i = 0; i < total.n; ++i) {
+                FUZZ_CHECK(fabs(total.u[i] - res.total.u[i]) <= 1e-9 * scale &&
+                           fabs(total.x[i] - res.total.x[i]) <= 1e-9 * scale);
             }
-            FUZZ_CHECK(hi - lo <= 1e-6 * (1.0 + opt.sdd_box_mps2) ||
-                       xhi - xlo <= 1e-4 * (1.0 + v.v_max_mps * v.v_max_mps));
-        } else if (total.n > 0) {
-            FUZZ_CHECK(fabs(d2 - res.m.dsm_mps) <= 1e-6 * (1.0 + v.v_max_mps));
         }
     }
     return 0;
