@@ -250,6 +250,22 @@ static void lagrange3(const double s[3], double at, double w1[3], double w2[3])
     }
 }
 
+/* w[0] R_0 + w[1] R_1 + w[2] R_2 over the stencil's attitudes: a finite
+ * difference of R, entry by entry (one expression each, no accumulator
+ * in memory). */
+static fsa_mat3 weighted_sum(const fsa_path_point *const st[3], const double w[3])
+{
+    fsa_mat3 d;
+    int r, c;
+    for (r = 0; r < 3; ++r) {
+        for (c = 0; c < 3; ++c) {
+            d.m[r][c] = w[0] * st[0]->pose.R.m[r][c] + w[1] * st[1]->pose.R.m[r][c] +
+                        w[2] * st[2]->pose.R.m[r][c];
+        }
+    }
+    return d;
+}
+
 static fsa_vec3 vee_skew(const fsa_mat3 *r, const fsa_mat3 *d)
 {
     /* vee of the skew part of S = R^T D (MODEL.md eq. 5 / paper eq. 5):
@@ -268,7 +284,7 @@ fsa_status fsa_path_differentiate_at(const fsa_path_point *p0, const fsa_path_po
     double s[3], w1[3], w2[3];
     fsa_mat3 d1, d2;
     fsa_vec3 t = fsa_v3(0, 0, 0), k = fsa_v3(0, 0, 0);
-    int i, r, c;
+    int i;
     if (p0 == NULL || p1 == NULL || p2 == NULL || at == NULL) {
         return FSA_E_ARG;
     }
@@ -282,15 +298,8 @@ fsa_status fsa_path_differentiate_at(const fsa_path_point *p0, const fsa_path_po
         return FSA_E_DEGENERATE;
     }
     lagrange3(s, at->s_m, w1, w2);
-    for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 3; ++c) {
-            d1.m[r][c] = d2.m[r][c] = 0.0;
-            for (i = 0; i < 3; ++i) {
-                d1.m[r][c] += w1[i] * st[i]->pose.R.m[r][c];
-                d2.m[r][c] += w2[i] * st[i]->pose.R.m[r][c];
-            }
-        }
-    }
+    d1 = weighted_sum(st, w1);
+    d2 = weighted_sum(st, w2);
     for (i = 0; i < 3; ++i) {
         t = fsa_v3_add(t, fsa_v3_scale(st[i]->pose.c, w1[i]));
         k = fsa_v3_add(k, fsa_v3_scale(st[i]->pose.c, w2[i]));

@@ -316,31 +316,41 @@ typedef struct hp_sink {
     int full;            /* capacity: hp full, or the polygon would overflow */
 } hp_sink;
 
+/* A row fsa_halfplane_make did not normalise: non-finite, overflowing or
+ * with (a, b) = 0. A non-finite row (non-finite or overflowing geometry)
+ * cannot be analysed: never vouch for it (a NaN row would pass a vertex
+ * test, every comparison with NaN being false, and be dropped as
+ * degenerate, c > scale being false for NaN). A degenerate one is the
+ * constraint c <= 0, decided the same way for the stored half-planes and
+ * the direct clip (fuzz_eval found a vertex test skipping a row
+ * fsa_halfplane_make calls degenerate and infeasible, so the two
+ * evaluations disagreed). */
+static void emit_unnormalised(hp_sink *s, double a, double b, double c)
+{
+    if (!isfinite(a) || !isfinite(b) || !isfinite(c)) {
+        s->infeasible = 1;
+    } else {
+        s->infeasible |= c > 1e-9 * s->force_scale;
+    }
+}
+
 /* Emit one half-plane, or flag infeasibility when it has no (a, b) part.
- * Never silently drops a constraint: a full sink is reported. */
+ * Never silently drops a constraint: a full sink is reported. A row that
+ * normalises is finite (|(a, b)| and c are), so the checks of
+ * emit_unnormalised are needed only for the others. */
 static void emit(hp_sink *s, double a, double b, double c)
 {
     fsa_halfplane h;
-    /* A non-finite row (non-finite or overflowing geometry) cannot be
-     * analysed: never vouch for it. Checked first, as a NaN row would pass
-     * a vertex test (every comparison with NaN is false) and be dropped as
-     * degenerate (c > scale is false for NaN). */
-    if (!isfinite(a) || !isfinite(b) || !isfinite(c)) {
-        s->infeasible = 1;
-        return;
-    }
-    /* Whether the row is degenerate is decided first, the same way for
-     * the stored half-planes and the direct clip (fuzz_eval found the
-     * vertex test below skipping a row fsa_halfplane_make calls
-     * degenerate and infeasible, so the two evaluations disagreed). */
     if (fsa_halfplane_make(a, b, c, s->label, &h) != FSA_OK) {
-        s->infeasible |= c > 1e-9 * s->force_scale;
+        emit_unnormalised(s, a, b, c);
     } else if (s->poly != NULL) {
         /* The normalised half-plane, as stored ones are clipped: the same
          * arithmetic, so both evaluations make the same polygon (a raw
          * vertex test before it disagreed with the clip's on huge
-         * coordinates). The clip returns at once when it cuts nothing. */
-        if (s->poly->n > 0 && fsa_polygon_clip(s->poly, &h, s->eps) != FSA_OK) {
+         * coordinates). Most cut nothing (about 80 % in the governor):
+         * the clip's own vertex test, inline, skips their call. */
+        if (fsa_polygon_cuts(s->poly, &h, s->eps) &&
+            fsa_polygon_clip(s->poly, &h, s->eps) != FSA_OK) {
             s->full = 1;
         }
     } else if (s->n_hp < FSA_PLANE_MAX_HP) {
@@ -354,22 +364,24 @@ static void emit(hp_sink *s, double a, double b, double c)
 static fsa_status emit_halfplanes(const fsa_plane_problem *pp, hp_sink *s)
 {
     row rows[MAX_ROWS];
-    int n, j, k;
+    int sign[MAX_ROWS], n, j, k;
     n = reduce_rows(pp, rows);
     if (n < 0) {
         return FSA_E_DEGENERATE;
     }
     s->force_scale = pp->mass_kg * FSA_G0;
     for (j = 0; j < n; ++j) {
+        sign[j] = h_sign(rows[j].h);
+    }
+    for (j = 0; j < n; ++j) {
         const row *rj = &rows[j];
-        int sj = h_sign(rj->h);
-        if (sj == 0) {
+        if (sign[j] == 0) {
             emit(s, rj->alpha, rj->beta, rj->gamma);
         }
-        for (k = 0; sj > 0 && k < n; ++k) {
+        for (k = 0; sign[j] > 0 && k < n; ++k) {
             /* Fourier-Motzkin: (-h_k) row_j + h_j row_k <= 0 eliminates lambda. */
             const row *rk = &rows[k];
-            if (h_sign(rk->h) < 0) {
+            if (sign[k] < 0) {
                 row c = combine(rj, -rk->h, rk, rj->h, 0.0);
                 emit(s, c.alpha, c.beta, c.gamma);
             }

@@ -4,24 +4,10 @@
 #include <math.h>
 #include <stddef.h>
 
-fsa_status fsa_halfplane_make(double a, double b, double c, int label, fsa_halfplane *out)
-{
-    double n = sqrt(a * a + b * b);
-    if (out == NULL || !isfinite(n) || !isfinite(c)) {
-        return FSA_E_ARG;
-    }
-    /* Below this the row says nothing about (u, x) that rounding could not
-     * flip; the caller decides from c alone. */
-    if (n <= 1e-12 * (1.0 + fabs(c))) {
-        return FSA_E_DEGENERATE;
-    }
-    n = 1.0 / n;
-    out->a = a * n;
-    out->b = b * n;
-    out->c = c * n;
-    out->label = label;
-    return FSA_OK;
-}
+/* External definitions of the inline helpers of polygon.h (C99 6.7.4). */
+extern fsa_status fsa_halfplane_make(double a, double b, double c, int label, fsa_halfplane *out);
+extern double fsa_halfplane_side(const fsa_halfplane *h, double u, double x);
+extern int fsa_polygon_cuts(const fsa_polygon *p, const fsa_halfplane *h, double eps);
 
 fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
                            double x_min, double x_max)
@@ -48,7 +34,7 @@ static int same_point(double u0, double x0, double u1, double x1)
 /* Signed distance of vertex i from h's line (> 0 outside). */
 static double side(const fsa_polygon *p, const fsa_halfplane *h, int i)
 {
-    return h->a * p->u[i] + h->b * p->x[i] + h->c;
+    return fsa_halfplane_side(h, p->u[i], p->x[i]);
 }
 
 /* A vertex on the line, where the edge from vertex i to vertex j (one

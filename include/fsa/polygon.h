@@ -16,6 +16,9 @@
 #ifndef FSA_POLYGON_H
 #define FSA_POLYGON_H
 
+#include <math.h>
+#include <stddef.h>
+
 #include "fsa/config.h"
 #include "fsa/status.h"
 
@@ -34,10 +37,38 @@ typedef struct fsa_polygon {
 /** Label of the bounding box edges. */
 #define FSA_LABEL_BOX (-1)
 
+/* The small helpers below are C99 inline definitions, as in vecmath.h:
+ * the plane reduction calls them for every half-plane (about 20 per path
+ * point), where a call costs more than the arithmetic; polygon.c holds
+ * their external definitions. */
+
 /** Normalise (a, b, c) so that |(a, b)| = 1. @return FSA_E_DEGENERATE if
  *  (a, b) is (near) zero: the constraint is then c <= 0, always or never. */
-fsa_status fsa_halfplane_make(double a, double b, double c, int label,
-                              fsa_halfplane *out);
+inline fsa_status fsa_halfplane_make(double a, double b, double c, int label,
+                                     fsa_halfplane *out)
+{
+    double n = sqrt(a * a + b * b);
+    if (out == NULL || !isfinite(n) || !isfinite(c)) {
+        return FSA_E_ARG;
+    }
+    /* Below this the row says nothing about (u, x) that rounding could not
+     * flip; the caller decides from c alone. */
+    if (n <= 1e-12 * (1.0 + fabs(c))) {
+        return FSA_E_DEGENERATE;
+    }
+    n = 1.0 / n;
+    out->a = a * n;
+    out->b = b * n;
+    out->c = c * n;
+    out->label = label;
+    return FSA_OK;
+}
+
+/** Signed distance of (u, x) from h's line (> 0 outside), in h's units. */
+inline double fsa_halfplane_side(const fsa_halfplane *h, double u, double x)
+{
+    return h->a * u + h->b * x + h->c;
+}
 
 /** The box u_min <= u <= u_max, x_min <= x <= x_max (counter-clockwise). */
 fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
@@ -53,6 +84,19 @@ fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
  * Cost: O(n); stack about 100 bytes.
  */
 fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps);
+
+/** 1 if some vertex of p lies more than eps outside h: exactly when
+ *  fsa_polygon_clip(p, h, eps) would cut anything (the same test). */
+inline int fsa_polygon_cuts(const fsa_polygon *p, const fsa_halfplane *h, double eps)
+{
+    int i;
+    for (i = 0; i < p->n; ++i) {
+        if (fsa_halfplane_side(h, p->u[i], p->x[i]) > eps) {
+            return 1;
+        }
+    }
+    return 0;
+}
 
 /** 1 if every vertex of p satisfies a*u + b*x + c <= 0 (any scale of
  *  (a, b, c); vacuously for an empty p): a clip by it would cut nothing,
