@@ -166,6 +166,7 @@ typedef struct sweep {
     int64_t now_us;
     fsa_track track;
     fsa_path_point ring[4];
+    fsa_terrain_memo memo[FSA_WHEELS]; /* each wheel's terrain reads (the map is fixed during a sweep) */
     int n_posed;          /* points with a valid pose */
     fsa_reason end_reason;/* why posing stopped (HORIZON if it did not) */
     int n_eval;           /* points evaluated into g->win */
@@ -198,8 +199,8 @@ static fsa_reason pose_point(sweep *w, int k)
     int c;
     fsa_status st = fsa_track_point(&w->track, k, &p->x_m, &p->y_m, &p->psi_rad, &dist);
     if (st == FSA_OK) {
-        st = fsa_pose_solve_from(&w->g->map, &w->g->cfg.vehicle, p->x_m, p->y_m, p->psi_rad,
-                                 POSE_TOL_M, guess, &p->pose);
+        st = fsa_pose_solve_memo(&w->g->map, w->memo, &w->g->cfg.vehicle, p->x_m, p->y_m,
+                                 p->psi_rad, POSE_TOL_M, guess, &p->pose);
     }
     p->status = st;
     if (st != FSA_OK) {
@@ -207,7 +208,8 @@ static fsa_reason pose_point(sweep *w, int k)
     }
     for (c = 0; c < FSA_WHEELS; ++c) {
         int64_t stamp;
-        if (fsa_terrain_oldest(&w->g->map, p->pose.contact[c].x, p->pose.contact[c].y, &stamp) !=
+        if (fsa_terrain_oldest_memo(&w->g->map, &w->memo[c], p->pose.contact[c].x,
+                                    p->pose.contact[c].y, &stamp) !=
                 FSA_OK ||
             older_than(w->now_us, stamp, w->g->cfg.terrain_max_age_us)) {
             p->status = FSA_E_ARG;
@@ -398,10 +400,14 @@ static int sweep_window(fsa_governor *g, const fsa_vehicle_state *st, int64_t no
                         sweep_result *res)
 {
     sweep w;
+    int c;
     w.g = g;
     w.now_us = now_us;
     w.flags = g->has_plan ? FSA_GOV_F_PLAN : 0u;
     w.n_posed = 0;
+    for (c = 0; c < FSA_WHEELS; ++c) {
+        fsa_terrain_memo_reset(&w.memo[c]);
+    }
     if (fsa_track_init(&w.track, st, g->has_plan ? &g->plan : NULL, g->cfg.step_m,
                        g->cfg.horizon_m, g->cfg.max_points) != FSA_OK) {
         return 0;

@@ -70,15 +70,15 @@ fsa_status fsa_pose_on_plane(const fsa_vehicle *v, fsa_vec3 p0, fsa_vec3 n, doub
 /* Terrain point under each contact's horizontal position; with nrm, the
  * terrain normals there too (the gradient costs a third more per query,
  * so only the iteration expected to be the last asks for it). */
-static fsa_status ground_points(const fsa_terrain *t, const fsa_pose *p, fsa_vec3 g[FSA_WHEELS],
-                                fsa_vec3 *nrm)
+static fsa_status ground_points(const fsa_terrain *t, fsa_terrain_memo *memo, const fsa_pose *p,
+                                fsa_vec3 g[FSA_WHEELS], fsa_vec3 *nrm)
 {
     int w;
     for (w = 0; w < FSA_WHEELS; ++w) {
-        double z;
-        fsa_status st = nrm != NULL
-                            ? fsa_terrain_height_normal(t, p->contact[w].x, p->contact[w].y, &z, &nrm[w])
-                            : fsa_terrain_height(t, p->contact[w].x, p->contact[w].y, &z, NULL, NULL);
+        double z, x = p->contact[w].x, y = p->contact[w].y;
+        fsa_terrain_memo *m = memo != NULL ? &memo[w] : NULL;
+        fsa_status st = nrm != NULL ? fsa_terrain_height_normal_memo(t, m, x, y, &z, &nrm[w])
+                                    : fsa_terrain_height_memo(t, m, x, y, &z, NULL, NULL);
         if (st != FSA_OK) {
             return st;
         }
@@ -137,7 +137,8 @@ static int next_is_last(double m2, double prev_m2, double tol2)
 /* Normals at the converged contacts: those of the last height query when
  * it had them (its points lie within tol of the final contacts), else
  * three normal queries. */
-static fsa_status final_normals(const fsa_terrain *t, const fsa_vec3 *nrm, fsa_pose *out)
+static fsa_status final_normals(const fsa_terrain *t, fsa_terrain_memo *memo, const fsa_vec3 *nrm,
+                                fsa_pose *out)
 {
     fsa_status st = FSA_OK;
     int w;
@@ -145,7 +146,8 @@ static fsa_status final_normals(const fsa_terrain *t, const fsa_vec3 *nrm, fsa_p
         if (nrm != NULL) {
             out->normal[w] = nrm[w];
         } else {
-            st = fsa_terrain_normal(t, out->contact[w].x, out->contact[w].y, &out->normal[w]);
+            st = fsa_terrain_height_normal_memo(t, memo != NULL ? &memo[w] : NULL, out->contact[w].x,
+                                                out->contact[w].y, NULL, &out->normal[w]);
         }
     }
     return st;
@@ -154,6 +156,13 @@ static fsa_status final_normals(const fsa_terrain *t, const fsa_vec3 *nrm, fsa_p
 fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, double x_m,
                                double y_m, double psi_rad, double tol_m, const fsa_pose *guess,
                                fsa_pose *out)
+{
+    return fsa_pose_solve_memo(t, NULL, v, x_m, y_m, psi_rad, tol_m, guess, out);
+}
+
+fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_WHEELS],
+                               const fsa_vehicle *v, double x_m, double y_m, double psi_rad,
+                               double tol_m, const fsa_pose *guess, fsa_pose *out)
 {
     stance s;
     fsa_vec3 g[FSA_WHEELS], prev[FSA_WHEELS], nrm[FSA_WHEELS];
@@ -171,7 +180,7 @@ fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, doubl
         double prev_m2;
         /* nrm is written, not read, by ground_points. */
         // cppcheck-suppress legacyUninitvar
-        st = ground_points(t, out, g, grad ? nrm : NULL);
+        st = ground_points(t, memo, out, g, grad ? nrm : NULL);
         if (st != FSA_OK) {
             break;
         }
@@ -191,7 +200,7 @@ fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, doubl
         prev_m2 = m2;
         m2 = max_move2(prev, out->contact);
         if (m2 < tol2) {
-            return final_normals(t, grad ? nrm : NULL, out);
+            return final_normals(t, memo, grad ? nrm : NULL, out);
         }
         grad = next_is_last(m2, prev_m2, tol2);
     }

@@ -160,27 +160,41 @@ static inline double dot4(const double w[4], const double s[4])
     return (w[0] * s[0] + w[1] * s[1]) + (w[2] * s[2] + w[3] * s[3]);
 }
 
-/* The 4x4 stencil sums of one query, of stored values (the weights sum to
- * 1, the derivative weights to 0, so z_ref and the cell step apply once):
- * the separable Catmull-Rom sum h = sum_b wy_b sum_a wx_a s_ab and, with
- * grad, its derivatives in grid units. The storage row is wrapped once per
- * stencil row, the columns once per query. Returns 0 if a cell is unknown. */
-static int stencil(const fsa_terrain *t, int32_t i0, int32_t j0, double fx, double fy, int grad,
-                   double out[3])
+/* The 4x4 stencil cells of base (i0, j0), row by row as stored (the
+ * storage row wrapped once per stencil row, the columns once per query);
+ * *unknown set if one is unknown (int16 build; in the float build an
+ * unknown cell is NaN and shows in the sum). */
+static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, fsa_cell cells[16], int *unknown)
 {
-    double wx[4], dwx[4], wy[4], dwy[4], r[4], rx[4];
     int32_t col[4];
-    int a, b, unknown = 0;
-    catmull_rom(fx, wx, grad ? dwx : NULL);
-    catmull_rom(fy, wy, grad ? dwy : NULL);
+    int a, b;
     for (a = 0; a < 4; ++a) {
         col[a] = wrap(i0 - 1 + a, t->ox, t->nx);
     }
     for (b = 0; b < 4; ++b) {
         const fsa_cell *row = t->cells + t->nx * wrap(j0 - 1 + b, t->oy, t->ny);
+        for (a = 0; a < 4; ++a) {
+            cells[4 * b + a] = row[col[a]];
+            (void)stored(cells[4 * b + a], unknown);
+        }
+    }
+}
+
+/* The stencil sums of one query, of stored values (the weights sum to 1,
+ * the derivative weights to 0, so z_ref and the cell step apply once):
+ * the separable Catmull-Rom sum h = sum_b wy_b sum_a wx_a s_ab and, with
+ * grad, its derivatives in grid units. Returns 0 if a cell is unknown. */
+static int stencil_sums(const fsa_terrain *t, const fsa_cell cells[16], int unknown, double fx,
+                        double fy, int grad, double out[3])
+{
+    double wx[4], dwx[4], wy[4], dwy[4], r[4], rx[4];
+    int a, b;
+    catmull_rom(fx, wx, grad ? dwx : NULL);
+    catmull_rom(fy, wy, grad ? dwy : NULL);
+    for (b = 0; b < 4; ++b) {
         double s[4];
         for (a = 0; a < 4; ++a) {
-            s[a] = stored(row[col[a]], &unknown);
+            s[a] = stored(cells[4 * b + a], &unknown);
         }
         r[b] = dot4(wx, s);
         rx[b] = grad ? dot4(dwx, s) : 0.0;
@@ -192,19 +206,18 @@ static int stencil(const fsa_terrain *t, int32_t i0, int32_t j0, double fx, doub
     return !unknown && !isnan(out[0]);
 }
 
-fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
-                              double *z, double *dzdx, double *dzdy)
+/* The query's stencil base and fractions; 0 off the map. */
+static int locate_xy(const fsa_terrain *t, double x, double y, int32_t *i0, int32_t *j0, double *fx,
+                     double *fy)
 {
-    int32_t i0, j0;
-    double fx, fy, sum[3];
-    if (t == NULL || !isfinite(x) || !isfinite(y)) {
-        return FSA_E_ARG;
-    }
-    if (!locate((x - t->x0_m) / t->cell_m, t->nx, &i0, &fx) ||
-        !locate((y - t->y0_m) / t->cell_m, t->ny, &j0, &fy) ||
-        !stencil(t, i0, j0, fx, fy, dzdx != NULL || dzdy != NULL, sum)) {
-        return FSA_E_UNKNOWN_TERRAIN;
-    }
+    return locate((x - t->x0_m) / t->cell_m, t->nx, i0, fx) &&
+           locate((y - t->y0_m) / t->cell_m, t->ny, j0, fy);
+}
+
+/* The outputs of a height query from its sums. */
+static void put_height(const fsa_terrain *t, const double sum[3], double *z, double *dzdx,
+                       double *dzdy)
+{
     if (z != NULL) {
         *z = sum[0];
     }
@@ -214,18 +227,89 @@ fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
     if (dzdy != NULL) {
         *dzdy = sum[2] / t->cell_m;
     }
+}
+
+fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
+                              double *z, double *dzdx, double *dzdy)
+{
+    fsa_cell cells[16];
+    int32_t i0, j0;
+    int unknown = 0;
+    double fx, fy, sum[3];
+    if (t == NULL || !isfinite(x) || !isfinite(y)) {
+        return FSA_E_ARG;
+    }
+    if (!locate_xy(t, x, y, &i0, &j0, &fx, &fy)) {
+        return FSA_E_UNKNOWN_TERRAIN;
+    }
+    fetch(t, i0, j0, cells, &unknown);
+    if (!stencil_sums(t, cells, unknown, fx, fy, dzdx != NULL || dzdy != NULL, sum)) {
+        return FSA_E_UNKNOWN_TERRAIN;
+    }
+    put_height(t, sum, z, dzdx, dzdy);
     return FSA_OK;
+}
+
+void fsa_terrain_memo_reset(fsa_terrain_memo *m)
+{
+    if (m != NULL) {
+        m->i0 = m->j0 = INT32_MIN;
+        m->unknown = 0;
+        m->has_oldest = 0;
+        m->oldest = FSA_STAMP_NEVER;
+    }
+}
+
+/* Point the memo at stencil base (i0, j0), reading its cells if it held
+ * another's. */
+static void memo_load(const fsa_terrain *t, fsa_terrain_memo *m, int32_t i0, int32_t j0)
+{
+    if (m->i0 != i0 || m->j0 != j0) {
+        m->i0 = i0;
+        m->j0 = j0;
+        m->unknown = 0;
+        m->has_oldest = 0;
+        fetch(t, i0, j0, m->cells, &m->unknown);
+    }
+}
+
+fsa_status fsa_terrain_height_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x, double y,
+                                   double *z, double *dzdx, double *dzdy)
+{
+    int32_t i0, j0;
+    double fx, fy, sum[3];
+    if (m == NULL) {
+        return fsa_terrain_height(t, x, y, z, dzdx, dzdy);
+    }
+    if (t == NULL || !isfinite(x) || !isfinite(y)) {
+        return FSA_E_ARG;
+    }
+    if (!locate_xy(t, x, y, &i0, &j0, &fx, &fy)) {
+        return FSA_E_UNKNOWN_TERRAIN;
+    }
+    memo_load(t, m, i0, j0);
+    if (!stencil_sums(t, m->cells, m->unknown, fx, fy, dzdx != NULL || dzdy != NULL, sum)) {
+        return FSA_E_UNKNOWN_TERRAIN;
+    }
+    put_height(t, sum, z, dzdx, dzdy);
+    return FSA_OK;
+}
+
+fsa_status fsa_terrain_height_normal_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x,
+                                          double y, double *z, fsa_vec3 *n)
+{
+    double gx, gy;
+    fsa_status st = fsa_terrain_height_memo(t, m, x, y, z, &gx, &gy);
+    if (st == FSA_OK && n != NULL) {
+        *n = fsa_v3_unit(fsa_v3(-gx, -gy, 1.0));
+    }
+    return st;
 }
 
 fsa_status fsa_terrain_height_normal(const fsa_terrain *t, double x, double y, double *z,
                                      fsa_vec3 *n)
 {
-    double gx, gy;
-    fsa_status st = fsa_terrain_height(t, x, y, z, &gx, &gy);
-    if (st == FSA_OK && n != NULL) {
-        *n = fsa_v3_unit(fsa_v3(-gx, -gy, 1.0));
-    }
-    return st;
+    return fsa_terrain_height_normal_memo(t, NULL, x, y, z, n);
 }
 
 fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y, fsa_vec3 *n)
@@ -481,36 +565,55 @@ fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *wri
     return FSA_OK;
 }
 
+/* Oldest stamp of the blocks the stencil of base (i0, j0) reads. */
+static int64_t stencil_oldest(const fsa_terrain *t, int32_t i0, int32_t j0)
+{
+    /* The stencil's lattice blocks; their slots are circular, so one
+     * modulo per axis and then a step with wrap (not one per block). */
+    int32_t bx0 = floor_div(t->gx0 + i0 - 1, FSA_STAMP_BLOCK), bx1 = floor_div(t->gx0 + i0 + 2, FSA_STAMP_BLOCK);
+    int32_t by0 = floor_div(t->gy0 + j0 - 1, FSA_STAMP_BLOCK), by1 = floor_div(t->gy0 + j0 + 2, FSA_STAMP_BLOCK);
+    int32_t sx0, sy, bx, by;
+    int64_t oldest = INT64_MAX;
+    if (t->blocks == NULL) {
+        return t->stamp_us; /* and no slots: nbx = nby = 0 */
+    }
+    sx0 = pos_mod(bx0, t->nbx);
+    sy = pos_mod(by0, t->nby);
+    for (by = by0; by <= by1; ++by, sy = sy + 1 == t->nby ? 0 : sy + 1) {
+        int32_t sx = sx0;
+        for (bx = bx0; bx <= bx1; ++bx, sx = sx + 1 == t->nbx ? 0 : sx + 1) {
+            int64_t s = t->blocks[sx + t->nbx * sy].stamp;
+            oldest = s < oldest ? s : oldest;
+        }
+    }
+    return oldest;
+}
+
 fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int64_t *stamp_us)
+{
+    return fsa_terrain_oldest_memo(t, NULL, x_m, y_m, stamp_us);
+}
+
+fsa_status fsa_terrain_oldest_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x_m,
+                                   double y_m, int64_t *stamp_us)
 {
     int32_t i0, j0;
     double fx, fy;
-    int64_t oldest = INT64_MAX;
     if (t == NULL || stamp_us == NULL || !isfinite(x_m) || !isfinite(y_m)) {
         return FSA_E_ARG;
     }
-    if (!locate((x_m - t->x0_m) / t->cell_m, t->nx, &i0, &fx) ||
-        !locate((y_m - t->y0_m) / t->cell_m, t->ny, &j0, &fy)) {
+    if (!locate_xy(t, x_m, y_m, &i0, &j0, &fx, &fy)) {
         return FSA_E_UNKNOWN_TERRAIN;
     }
-    if (t->blocks == NULL) {
-        *stamp_us = t->stamp_us;
+    if (m == NULL) {
+        *stamp_us = stencil_oldest(t, i0, j0);
         return FSA_OK;
     }
-    {
-        /* The stencil's lattice blocks; their slots are circular, so one
-         * modulo per axis and then a step with wrap (not one per block). */
-        int32_t bx0 = floor_div(t->gx0 + i0 - 1, FSA_STAMP_BLOCK), bx1 = floor_div(t->gx0 + i0 + 2, FSA_STAMP_BLOCK);
-        int32_t by0 = floor_div(t->gy0 + j0 - 1, FSA_STAMP_BLOCK), by1 = floor_div(t->gy0 + j0 + 2, FSA_STAMP_BLOCK);
-        int32_t sx0 = pos_mod(bx0, t->nbx), sy = pos_mod(by0, t->nby), bx, by;
-        for (by = by0; by <= by1; ++by, sy = sy + 1 == t->nby ? 0 : sy + 1) {
-            int32_t sx = sx0;
-            for (bx = bx0; bx <= bx1; ++bx, sx = sx + 1 == t->nbx ? 0 : sx + 1) {
-                int64_t s = t->blocks[sx + t->nbx * sy].stamp;
-                oldest = s < oldest ? s : oldest;
-            }
-        }
+    memo_load(t, m, i0, j0);
+    if (!m->has_oldest) {
+        m->oldest = stencil_oldest(t, i0, j0);
+        m->has_oldest = 1;
     }
-    *stamp_us = oldest;
+    *stamp_us = m->oldest;
     return FSA_OK;
 }

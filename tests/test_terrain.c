@@ -292,13 +292,75 @@ static void test_block_ages(void **state)
     assert_true(s == 3000);
 }
 
+/* Queries through a memo (fsa_terrain_memo) give the plain queries'
+ * numbers bit for bit, heights, gradients, normals, unknown cells and ages,
+ * on a rolled map (across the storage wrap), for a walk that stays in a
+ * cell, crosses cells and leaves the map; a reset memo sees a change. */
+static void test_memo_same_as_plain(void **state)
+{
+    fsa_terrain t;
+    fsa_terrain_memo m;
+    static float h[N * N];
+    fsa_tile tile;
+    int k, i;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, 0.5, -9.75, -9.75), FSA_OK);
+    assert_int_equal(fsa_terrain_attach_stamps(&t, stamps_a, FSA_TERRAIN_STAMP_SLOTS(N, N)), FSA_OK);
+    fill(&t, smooth);
+    assert_int_equal(fsa_terrain_recenter(&t, 3.3, -2.1), FSA_OK);
+    fill(&t, smooth);
+    for (i = 0; i < 16; ++i) {
+        h[i] = 1.0f;
+    }
+    tile.nx = tile.ny = 4;
+    tile.cell_m = 0.5;
+    tile.x0_m = t.x0_m + 8.0;
+    tile.y0_m = t.y0_m + 8.0;
+    tile.stamp_us = 77;
+    tile.h = h;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, NULL), FSA_OK);
+    assert_int_equal(fsa_terrain_set(&t, 30, 30, NAN), FSA_OK);
+    fsa_terrain_memo_reset(&m);
+    for (k = 0; k < 400; ++k) {
+        /* Small steps along a slanted line, then jumps (k % 7 == 0). */
+        double x = t.x0_m + 0.3 + 0.0371 * k + (k % 7 == 0 ? 0.9 * (k % 3) : 0.0);
+        double y = t.y0_m + 0.2 + 0.0413 * k;
+        /* Outputs start equal: a failing query leaves them. */
+        double z0 = 0, gx0 = 0, gy0 = 0, z1 = 0, gx1 = 0, gy1 = 0;
+        fsa_vec3 n0 = {0, 0, 0}, n1 = {0, 0, 0};
+        int64_t s0 = 0, s1 = 0;
+        assert_int_equal(fsa_terrain_height(&t, x, y, &z0, &gx0, &gy0),
+                         fsa_terrain_height_memo(&t, &m, x, y, &z1, &gx1, &gy1));
+        assert_true(memcmp(&z0, &z1, sizeof z0) == 0 && memcmp(&gx0, &gx1, sizeof gx0) == 0 &&
+                    memcmp(&gy0, &gy1, sizeof gy0) == 0);
+        assert_int_equal(fsa_terrain_height_normal(&t, x, y, NULL, &n0),
+                         fsa_terrain_height_normal_memo(&t, &m, x, y, NULL, &n1));
+        assert_true(memcmp(&n0, &n1, sizeof n0) == 0);
+        assert_int_equal(fsa_terrain_oldest(&t, x, y, &s0), fsa_terrain_oldest_memo(&t, &m, x, y, &s1));
+        assert_true(s0 == s1);
+    }
+    /* A change the memo cannot see until it is reset. */
+    assert_int_equal(fsa_terrain_height_memo(&t, &m, 0.0, 0.0, &tile.x0_m, NULL, NULL), FSA_OK);
+    assert_int_equal(fsa_terrain_set(&t, 19, 19, 100.0), FSA_OK);
+    fsa_terrain_memo_reset(&m);
+    {
+        double z0 = 0, z1 = 1;
+        assert_int_equal(fsa_terrain_height(&t, 0.0, 0.0, &z0, NULL, NULL), FSA_OK);
+        assert_int_equal(fsa_terrain_height_memo(&t, &m, 0.0, 0.0, &z1, NULL, NULL), FSA_OK);
+        assert_true(z0 == z1);
+    }
+    assert_int_equal(fsa_terrain_height_memo(&t, &m, NAN, 0.0, NULL, NULL, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_oldest_memo(NULL, &m, 0.0, 0.0, &tile.stamp_us), FSA_E_ARG);
+    fsa_terrain_memo_reset(NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_quadratic_exact),   cmocka_unit_test(test_c1_across_cells),
         cmocka_unit_test(test_unknown),           cmocka_unit_test(test_init_errors),
         cmocka_unit_test(test_recenter_many_wraps), cmocka_unit_test(test_tiles_at_edges),
-        cmocka_unit_test(test_block_ages),
+        cmocka_unit_test(test_block_ages),        cmocka_unit_test(test_memo_same_as_plain),
     };
     return cmocka_run_group_tests_name("terrain", tests, NULL, NULL);
 }

@@ -56,6 +56,17 @@ fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, doubl
                                fsa_pose *out);
 
 /**
+ * fsa_pose_solve_from with each wheel's terrain reads through memo[w]
+ * (fsa_terrain_memo; NULL: none): a caller posing points along a path
+ * keeps one memo per wheel from point to point, so a contact that stays
+ * in its cell reads no cells again. The pose is fsa_pose_solve_from's, bit
+ * for bit. The memos must be reset whenever the terrain changes.
+ */
+fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_WHEELS],
+                               const fsa_vehicle *v, double x_m, double y_m, double psi_rad,
+                               double tol_m, const fsa_pose *guess, fsa_pose *out);
+
+/**
  * A guess for the next pose along a path of equal steps from the n (1..3)
  * poses before it, prev[0] the oldest: their contact planes extrapolated
  * by the polynomial through them (constant, linear, quadratic), written

@@ -111,6 +111,34 @@ fsa_status fsa_terrain_height_normal(const fsa_terrain *t, double x, double y, d
                                      fsa_vec3 *n);
 
 /**
+ * A memo of one run of nearby queries (a wheel's contact from one pose
+ * iteration, or path point, to the next: mostly the same cell): the 4x4
+ * stencil cells of the last query and the oldest stamp of their blocks.
+ * Queries through it give what the plain ones give, bit for bit; they read
+ * the map only when the stencil moves. Valid while the terrain does not
+ * change: fsa_terrain_memo_reset it after any ingest, set or recenter (or
+ * before each run). Caller-owned, about 64 bytes (float cells).
+ */
+typedef struct fsa_terrain_memo {
+    int32_t i0, j0;      /**< stencil base of cells[], INT32_MIN for none */
+    int unknown;         /**< one of cells[] is unknown (int16 build) */
+    int has_oldest;      /**< oldest is known for this stencil */
+    int64_t oldest;      /**< oldest block stamp the stencil reads, us */
+    fsa_cell cells[16];  /**< the stencil's stored cells, row by row */
+} fsa_terrain_memo;
+
+/** Forget what the memo holds (m may be NULL). */
+void fsa_terrain_memo_reset(fsa_terrain_memo *m);
+
+/** fsa_terrain_height through a memo (NULL: the plain query). */
+fsa_status fsa_terrain_height_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x,
+                                   double y, double *z, double *dzdx, double *dzdy);
+
+/** fsa_terrain_height_normal through a memo (NULL: the plain query). */
+fsa_status fsa_terrain_height_normal_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x,
+                                          double y, double *z, fsa_vec3 *n);
+
+/**
  * Track terrain age per block of FSA_STAMP_BLOCK x FSA_STAMP_BLOCK cells,
  * aligned to the world lattice (cell centres at multiples of cell_m), in
  * caller storage of at least (ceil(nx/B)+1) * (ceil(ny/B)+1) blocks
@@ -153,5 +181,10 @@ fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *wri
  * @return FSA_E_UNKNOWN_TERRAIN off the map. O(1).
  */
 fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int64_t *stamp_us);
+
+/** fsa_terrain_oldest through a memo (NULL: the plain query): the blocks
+ *  are read once per stencil. */
+fsa_status fsa_terrain_oldest_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x_m,
+                                   double y_m, int64_t *stamp_us);
 
 #endif /* FSA_TERRAIN_H */
