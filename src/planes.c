@@ -257,12 +257,15 @@ static int friction_rows(const fsa_plane_problem *pp, const row red[4], row rows
         const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
         /* |A| of a cone edge row; box rows are unit already. */
         double an = pp->friction == FSA_FRICTION_CONE ? sqrt(1.0 + c->mu2 * c->mu2) : 1.0;
+        /* Both sides' weights from two divisions: (+-1) * (1 / an) is
+         * +-1 / an exactly (rounding is symmetric). */
+        double inv_an = 1.0 / an, mu_an = -c->mu2 / an;
         int side;
         for (side = 0; side < 2; ++side) {
             double sgn = side ? 1.0 : -1.0;
             if (pp->friction == FSA_FRICTION_CONE) {
                 /* +-phi_t - mu phi_n <= 0: the two edges of the cone. */
-                rows[n++] = combine(p2, sgn / an, p1, -c->mu2 / an, 0.0);
+                rows[n++] = combine(p2, sgn * inv_an, p1, mu_an, 0.0);
             } else {
                 rows[n++] = combine(p1, sgn, p1, 0.0, c->mu1 * c->load_n); /* |phi_1| <= mu1 N */
                 rows[n++] = combine(p2, sgn, p2, 0.0, c->mu2 * c->load_n); /* |phi_2| <= mu2 N */
@@ -364,27 +367,29 @@ static void emit(hp_sink *s, double a, double b, double c)
 static fsa_status emit_halfplanes(const fsa_plane_problem *pp, hp_sink *s)
 {
     row rows[MAX_ROWS];
-    int sign[MAX_ROWS], n, j, k;
+    int neg[MAX_ROWS], sign[MAX_ROWS], n, n_neg = 0, j, k;
     n = reduce_rows(pp, rows);
     if (n < 0) {
         return FSA_E_DEGENERATE;
     }
     s->force_scale = pp->mass_kg * FSA_G0;
+    /* The rows with h < 0, in order: the partners of each h > 0 row. */
     for (j = 0; j < n; ++j) {
         sign[j] = h_sign(rows[j].h);
+        if (sign[j] < 0) {
+            neg[n_neg++] = j;
+        }
     }
     for (j = 0; j < n; ++j) {
         const row *rj = &rows[j];
         if (sign[j] == 0) {
             emit(s, rj->alpha, rj->beta, rj->gamma);
         }
-        for (k = 0; sign[j] > 0 && k < n; ++k) {
+        for (k = 0; sign[j] > 0 && k < n_neg; ++k) {
             /* Fourier-Motzkin: (-h_k) row_j + h_j row_k <= 0 eliminates lambda. */
-            const row *rk = &rows[k];
-            if (sign[k] < 0) {
-                row c = combine(rj, -rk->h, rk, rj->h, 0.0);
-                emit(s, c.alpha, c.beta, c.gamma);
-            }
+            const row *rk = &rows[neg[k]];
+            row c = combine(rj, -rk->h, rk, rj->h, 0.0);
+            emit(s, c.alpha, c.beta, c.gamma);
         }
     }
     return s->full ? FSA_E_CAPACITY : FSA_OK;

@@ -65,13 +65,24 @@ static void put(fsa_polygon *p, int i, const crossing *c)
 
 /* Move vertices [from, from + count) to start at `to` (ranges may overlap:
  * copied in the safe direction). A loop, not memmove: a few vertices. */
+static void move_vertex(fsa_polygon *p, int from, int to)
+{
+    p->u[to] = p->u[from];
+    p->x[to] = p->x[from];
+    p->label[to] = p->label[from];
+}
+
 static void move_vertices(fsa_polygon *p, int from, int to, int count)
 {
-    int i, step = to < from ? 1 : -1, first = to < from ? 0 : count - 1;
-    for (i = first; i >= 0 && i < count; i += step) {
-        p->u[to + i] = p->u[from + i];
-        p->x[to + i] = p->x[from + i];
-        p->label[to + i] = p->label[from + i];
+    int i;
+    if (to < from) {
+        for (i = 0; i < count; ++i) {
+            move_vertex(p, from + i, to + i);
+        }
+    } else {
+        for (i = count - 1; i >= 0; --i) {
+            move_vertex(p, from + i, to + i);
+        }
     }
 }
 

@@ -160,11 +160,11 @@ static inline double dot4(const double w[4], const double s[4])
     return (w[0] * s[0] + w[1] * s[1]) + (w[2] * s[2] + w[3] * s[3]);
 }
 
-/* The 4x4 stencil cells of base (i0, j0), row by row as stored (the
+/* The 4x4 stencil's stored values of base (i0, j0), row by row (the
  * storage row wrapped once per stencil row, the columns once per query);
  * *unknown set if one is unknown (int16 build; in the float build an
  * unknown cell is NaN and shows in the sum). */
-static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, fsa_cell cells[16], int *unknown)
+static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, double cells[16], int *unknown)
 {
     int32_t col[4];
     int a, b;
@@ -174,8 +174,7 @@ static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, fsa_cell cells[1
     for (b = 0; b < 4; ++b) {
         const fsa_cell *row = t->cells + t->nx * wrap(j0 - 1 + b, t->oy, t->ny);
         for (a = 0; a < 4; ++a) {
-            cells[4 * b + a] = row[col[a]];
-            (void)stored(cells[4 * b + a], unknown);
+            cells[4 * b + a] = stored(row[col[a]], unknown);
         }
     }
 }
@@ -184,18 +183,15 @@ static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, fsa_cell cells[1
  * the derivative weights to 0, so z_ref and the cell step apply once):
  * the separable Catmull-Rom sum h = sum_b wy_b sum_a wx_a s_ab and, with
  * grad, its derivatives in grid units. Returns 0 if a cell is unknown. */
-static int stencil_sums(const fsa_terrain *t, const fsa_cell cells[16], int unknown, double fx,
+static int stencil_sums(const fsa_terrain *t, const double cells[16], int unknown, double fx,
                         double fy, int grad, double out[3])
 {
     double wx[4], dwx[4], wy[4], dwy[4], r[4], rx[4];
-    int a, b;
+    int b;
     catmull_rom(fx, wx, grad ? dwx : NULL);
     catmull_rom(fy, wy, grad ? dwy : NULL);
     for (b = 0; b < 4; ++b) {
-        double s[4];
-        for (a = 0; a < 4; ++a) {
-            s[a] = stored(cells[4 * b + a], &unknown);
-        }
+        const double *s = cells + 4 * b;
         r[b] = dot4(wx, s);
         rx[b] = grad ? dot4(dwx, s) : 0.0;
     }
@@ -232,7 +228,7 @@ static void put_height(const fsa_terrain *t, const double sum[3], double *z, dou
 fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
                               double *z, double *dzdx, double *dzdy)
 {
-    fsa_cell cells[16];
+    double cells[16];
     int32_t i0, j0;
     int unknown = 0;
     double fx, fy, sum[3];

@@ -90,12 +90,14 @@ fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps);
 inline int fsa_polygon_cuts(const fsa_polygon *p, const fsa_halfplane *h, double eps)
 {
     int i;
-    for (i = 0; i < p->n; ++i) {
-        if (fsa_halfplane_side(h, p->u[i], p->x[i]) > eps) {
+    /* Two vertices a step: most calls scan every vertex (nothing cut). */
+    for (i = 0; i + 1 < p->n; i += 2) {
+        if (fsa_halfplane_side(h, p->u[i], p->x[i]) > eps ||
+            fsa_halfplane_side(h, p->u[i + 1], p->x[i + 1]) > eps) {
             return 1;
         }
     }
-    return 0;
+    return i < p->n && fsa_halfplane_side(h, p->u[i], p->x[i]) > eps;
 }
 
 /** 1 if every vertex of p satisfies a*u + b*x + c <= 0 (any scale of

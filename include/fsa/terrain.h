@@ -117,14 +117,14 @@ fsa_status fsa_terrain_height_normal(const fsa_terrain *t, double x, double y, d
  * Queries through it give what the plain ones give, bit for bit; they read
  * the map only when the stencil moves. Valid while the terrain does not
  * change: fsa_terrain_memo_reset it after any ingest, set or recenter (or
- * before each run). Caller-owned, about 64 bytes (float cells).
+ * before each run). Caller-owned, 152 bytes.
  */
 typedef struct fsa_terrain_memo {
     int32_t i0, j0;      /**< stencil base of cells[], INT32_MIN for none */
     int unknown;         /**< one of cells[] is unknown (int16 build) */
     int has_oldest;      /**< oldest is known for this stencil */
     int64_t oldest;      /**< oldest block stamp the stencil reads, us */
-    fsa_cell cells[16];  /**< the stencil's stored cells, row by row */
+    double cells[16];    /**< the stencil's stored values, row by row */
 } fsa_terrain_memo;
 
 /** Forget what the memo holds (m may be NULL). */
