@@ -247,37 +247,51 @@ static void reduce_coordinates(const fsa_plane_problem *pp, const fsa_vec3 col[4
 
 /* Friction rows A phi <= b of the problem reduced (MODEL.md): each row
  * has one or two non-zeros, so it is a combination of two reduced force
- * coordinates, scaled to |A| = 1 so that values are newtons. Returns their
- * number. */
-static int friction_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
+ * coordinates, scaled to |A| = 1 so that values are newtons. Cone: per
+ * contact the two edges, then (frictionless) the no-lift-off row. */
+static int cone_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
 {
     int i, n = 0;
     for (i = 0; i < 2; ++i) {
         const fsa_plane_contact *c = &pp->contact[i];
         const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
-        /* |A| of a cone edge row; box rows are unit already. */
-        double an = pp->friction == FSA_FRICTION_CONE ? sqrt(1.0 + c->mu2 * c->mu2) : 1.0;
-        /* Both sides' weights from two divisions: (+-1) * (1 / an) is
-         * +-1 / an exactly (rounding is symmetric). */
+        /* |A| of a cone edge row; both edges' weights from two divisions:
+         * (+-1) * (1 / an) is +-1 / an exactly (rounding is symmetric). */
+        double an = sqrt(1.0 + c->mu2 * c->mu2);
         double inv_an = 1.0 / an, mu_an = -c->mu2 / an;
-        int side;
-        for (side = 0; side < 2; ++side) {
-            double sgn = side ? 1.0 : -1.0;
-            if (pp->friction == FSA_FRICTION_CONE) {
-                /* +-phi_t - mu phi_n <= 0: the two edges of the cone. */
-                rows[n++] = combine(p2, sgn * inv_an, p1, mu_an, 0.0);
-            } else {
-                rows[n++] = combine(p1, sgn, p1, 0.0, c->mu1 * c->load_n); /* |phi_1| <= mu1 N */
-                rows[n++] = combine(p2, sgn, p2, 0.0, c->mu2 * c->load_n); /* |phi_2| <= mu2 N */
-            }
-        }
-        if (pp->friction == FSA_FRICTION_CONE && !(c->mu2 > 0.0)) {
+        /* +-phi_t - mu phi_n <= 0: the two edges of the cone. */
+        rows[n++] = combine(p2, -1.0 * inv_an, p1, mu_an, 0.0);
+        rows[n++] = combine(p2, 1.0 * inv_an, p1, mu_an, 0.0);
+        if (!(c->mu2 > 0.0)) {
             /* Without friction the edges only pin phi_t = 0: keep the
              * no-lift-off row phi_n >= 0 explicitly. */
             rows[n++] = combine(p1, -1.0, p1, 0.0, 0.0);
         }
     }
     return n;
+}
+
+/* Box: per contact and side, |phi_1| <= mu1 N and |phi_2| <= mu2 N (unit
+ * rows already). */
+static int box_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
+{
+    int i, side, n = 0;
+    for (i = 0; i < 2; ++i) {
+        const fsa_plane_contact *c = &pp->contact[i];
+        const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
+        for (side = 0; side < 2; ++side) {
+            double sgn = side ? 1.0 : -1.0;
+            rows[n++] = combine(p1, sgn, p1, 0.0, c->mu1 * c->load_n); /* |phi_1| <= mu1 N */
+            rows[n++] = combine(p2, sgn, p2, 0.0, c->mu2 * c->load_n); /* |phi_2| <= mu2 N */
+        }
+    }
+    return n;
+}
+
+/* The friction rows of either kind; returns their number. */
+static int friction_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
+{
+    return pp->friction == FSA_FRICTION_CONE ? cone_rows(pp, red, rows) : box_rows(pp, red, rows);
 }
 
 /* Reduce every friction row to alpha sdd + beta x + gamma + lambda h <= 0,
@@ -341,7 +355,7 @@ static void emit_unnormalised(hp_sink *s, double a, double b, double c)
  * Never silently drops a constraint: a full sink is reported. A row that
  * normalises is finite (|(a, b)| and c are), so the checks of
  * emit_unnormalised are needed only for the others. */
-static void emit(hp_sink *s, double a, double b, double c)
+static inline void emit(hp_sink *s, double a, double b, double c)
 {
     fsa_halfplane h;
     if (fsa_halfplane_make(a, b, c, s->label, &h) != FSA_OK) {

@@ -118,21 +118,24 @@ double fsa_terrain_sample(const fsa_terrain *t, int32_t i, int32_t j)
     return decode(t, t->cells[storage_index(t, i, j)]);
 }
 
-/* Catmull-Rom weights w[0..3] for samples at -1, 0, 1, 2 and, unless dw
- * is NULL, their derivatives dw with respect to the fraction f in [0, 1]. */
-static inline void catmull_rom(double f, double w[4], double *dw)
+/* Catmull-Rom weights w[0..3] for samples at -1, 0, 1, 2 at the fraction
+ * f in [0, 1], and (catmull_rom_d) their derivatives with respect to f. */
+static inline void catmull_rom(double f, double w[4])
 {
     double f2 = f * f, f3 = f2 * f;
     w[0] = 0.5 * (-f3 + 2.0 * f2 - f);
     w[1] = 0.5 * (3.0 * f3 - 5.0 * f2 + 2.0);
     w[2] = 0.5 * (-3.0 * f3 + 4.0 * f2 + f);
     w[3] = 0.5 * (f3 - f2);
-    if (dw != NULL) {
-        dw[0] = 0.5 * (-3.0 * f2 + 4.0 * f - 1.0);
-        dw[1] = 0.5 * (9.0 * f2 - 10.0 * f);
-        dw[2] = 0.5 * (-9.0 * f2 + 8.0 * f + 1.0);
-        dw[3] = 0.5 * (3.0 * f2 - 2.0 * f);
-    }
+}
+
+static inline void catmull_rom_d(double f, double dw[4])
+{
+    double f2 = f * f;
+    dw[0] = 0.5 * (-3.0 * f2 + 4.0 * f - 1.0);
+    dw[1] = 0.5 * (9.0 * f2 - 10.0 * f);
+    dw[2] = 0.5 * (-9.0 * f2 + 8.0 * f + 1.0);
+    dw[3] = 0.5 * (3.0 * f2 - 2.0 * f);
 }
 
 /* Split grid coordinate g into the stencil base i0 (so that i0-1..i0+2 is
@@ -186,18 +189,27 @@ static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, double cells[16]
 static int stencil_sums(const fsa_terrain *t, const double cells[16], int unknown, double fx,
                         double fy, int grad, double out[3])
 {
-    double wx[4], dwx[4], wy[4], dwy[4], r[4], rx[4];
+    double wx[4], wy[4], r[4];
     int b;
-    catmull_rom(fx, wx, grad ? dwx : NULL);
-    catmull_rom(fy, wy, grad ? dwy : NULL);
+    catmull_rom(fx, wx);
+    catmull_rom(fy, wy);
     for (b = 0; b < 4; ++b) {
-        const double *s = cells + 4 * b;
-        r[b] = dot4(wx, s);
-        rx[b] = grad ? dot4(dwx, s) : 0.0;
+        r[b] = dot4(wx, cells + 4 * b);
     }
     out[0] = t->z_ref_m + dot4(wy, r) * CELL_STEP_M;
-    out[1] = grad ? dot4(wy, rx) * CELL_STEP_M : 0.0;
-    out[2] = grad ? dot4(dwy, r) * CELL_STEP_M : 0.0;
+    out[1] = out[2] = 0.0;
+    if (grad) {
+        /* d/dfx: the rows with the derivative weights; d/dfy: the row
+         * sums with them. */
+        double dwx[4], dwy[4], rx[4];
+        catmull_rom_d(fx, dwx);
+        catmull_rom_d(fy, dwy);
+        for (b = 0; b < 4; ++b) {
+            rx[b] = dot4(dwx, cells + 4 * b);
+        }
+        out[1] = dot4(wy, rx) * CELL_STEP_M;
+        out[2] = dot4(dwy, r) * CELL_STEP_M;
+    }
     /* Every cell reaches out[0] (no Catmull-Rom weight is NaN). */
     return !unknown && !isnan(out[0]);
 }
