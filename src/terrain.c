@@ -24,6 +24,16 @@ static fsa_cell encode(const fsa_terrain *t, double z)
     return (isfinite(q) && q > (double)INT16_MIN + 0.5 && q < (double)INT16_MAX + 0.5)
                ? (fsa_cell)lround(q) : (fsa_cell)CELL_UNKNOWN;
 }
+/* A stencil's memo values as doubles: converted into buf (the memo keeps
+ * the 2-byte cells, for the small build's stack). */
+static const double *memo_doubles(const fsa_memo_value v[16], double buf[16])
+{
+    int k;
+    for (k = 0; k < 16; ++k) {
+        buf[k] = (double)v[k];
+    }
+    return buf;
+}
 #else
 #define CELL_UNKNOWN ((fsa_cell)NAN)
 #define CELL_STEP_M 1.0
@@ -39,6 +49,12 @@ static fsa_cell encode(const fsa_terrain *t, double z)
 {
     double d = z - t->z_ref_m;
     return (isfinite(d) && fabs(d) < 3e38) ? (fsa_cell)d : CELL_UNKNOWN;
+}
+/* A stencil's memo values as doubles: they are (converted at fetch). */
+static const double *memo_doubles(const fsa_memo_value v[16], double buf[16])
+{
+    (void)buf;
+    return v;
 }
 #endif
 
@@ -167,7 +183,8 @@ static inline double dot4(const double w[4], const double s[4])
  * storage row wrapped once per stencil row, the columns once per query);
  * *unknown set if one is unknown (int16 build; in the float build an
  * unknown cell is NaN and shows in the sum). */
-static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, double cells[16], int *unknown)
+static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, fsa_memo_value cells[16],
+                  int *unknown)
 {
     int32_t col[4];
     int a, b;
@@ -177,7 +194,7 @@ static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, double cells[16]
     for (b = 0; b < 4; ++b) {
         const fsa_cell *row = t->cells + t->nx * wrap(j0 - 1 + b, t->oy, t->ny);
         for (a = 0; a < 4; ++a) {
-            cells[4 * b + a] = stored(row[col[a]], unknown);
+            cells[4 * b + a] = (fsa_memo_value)stored(row[col[a]], unknown);
         }
     }
 }
@@ -186,10 +203,11 @@ static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, double cells[16]
  * the derivative weights to 0, so z_ref and the cell step apply once):
  * the separable Catmull-Rom sum h = sum_b wy_b sum_a wx_a s_ab and, with
  * grad, its derivatives in grid units. Returns 0 if a cell is unknown. */
-static int stencil_sums(const fsa_terrain *t, const double cells[16], int unknown, double fx,
-                        double fy, int grad, double out[3])
+static int stencil_sums(const fsa_terrain *t, const fsa_memo_value values[16], int unknown,
+                        double fx, double fy, int grad, double out[3])
 {
-    double wx[4], wy[4], r[4];
+    double wx[4], wy[4], r[4], buf[16];
+    const double *cells = memo_doubles(values, buf);
     int b;
     catmull_rom(fx, wx);
     catmull_rom(fy, wy);
@@ -240,7 +258,7 @@ static void put_height(const fsa_terrain *t, const double sum[3], double *z, dou
 fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
                               double *z, double *dzdx, double *dzdy)
 {
-    double cells[16];
+    fsa_memo_value cells[16];
     int32_t i0, j0;
     int unknown = 0;
     double fx, fy, sum[3];

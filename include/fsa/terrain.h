@@ -110,6 +110,16 @@ fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y,
 fsa_status fsa_terrain_height_normal(const fsa_terrain *t, double x, double y, double *z,
                                      fsa_vec3 *n);
 
+#ifdef FSA_CELL_INT16
+/** A memo's stencil value: the stored cell itself (2 B: the small build's
+ *  stack), converted per query. */
+typedef fsa_cell fsa_memo_value;
+#else
+/** A memo's stencil value: the stored height as a double, converted once
+ *  per stencil. */
+typedef double fsa_memo_value;
+#endif
+
 /**
  * A memo of one run of nearby queries (a wheel's contact from one pose
  * iteration, or path point, to the next: mostly the same cell): the 4x4
@@ -117,14 +127,14 @@ fsa_status fsa_terrain_height_normal(const fsa_terrain *t, double x, double y, d
  * Queries through it give what the plain ones give, bit for bit; they read
  * the map only when the stencil moves. Valid while the terrain does not
  * change: fsa_terrain_memo_reset it after any ingest, set or recenter (or
- * before each run). Caller-owned, 152 bytes.
+ * before each run). Caller-owned: 152 bytes (56 in the int16 build).
  */
 typedef struct fsa_terrain_memo {
     int32_t i0, j0;      /**< stencil base of cells[], INT32_MIN for none */
     int unknown;         /**< one of cells[] is unknown (int16 build) */
     int has_oldest;      /**< oldest is known for this stencil */
     int64_t oldest;      /**< oldest block stamp the stencil reads, us */
-    double cells[16];    /**< the stencil's stored values, row by row */
+    fsa_memo_value cells[16]; /**< the stencil's stored values, row by row */
 } fsa_terrain_memo;
 
 /** Forget what the memo holds (m may be NULL). */
