@@ -247,34 +247,51 @@ static void reduce_coordinates(const fsa_plane_problem *pp, const fsa_vec3 col[4
 
 /* Friction rows A phi <= b of the problem reduced (MODEL.md): each row
  * has one or two non-zeros, so it is a combination of two reduced force
- * coordinates, scaled to |A| = 1 so that values are newtons. Returns their
- * number. */
-static int friction_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
+ * coordinates, scaled to |A| = 1 so that values are newtons. Cone: per
+ * contact the two edges, then (frictionless) the no-lift-off row. */
+static int cone_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
 {
     int i, n = 0;
     for (i = 0; i < 2; ++i) {
         const fsa_plane_contact *c = &pp->contact[i];
         const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
-        /* |A| of a cone edge row; box rows are unit already. */
-        double an = pp->friction == FSA_FRICTION_CONE ? sqrt(1.0 + c->mu2 * c->mu2) : 1.0;
-        int side;
-        for (side = 0; side < 2; ++side) {
-            double sgn = side ? 1.0 : -1.0;
-            if (pp->friction == FSA_FRICTION_CONE) {
-                /* +-phi_t - mu phi_n <= 0: the two edges of the cone. */
-                rows[n++] = combine(p2, sgn / an, p1, -c->mu2 / an, 0.0);
-            } else {
-                rows[n++] = combine(p1, sgn, p1, 0.0, c->mu1 * c->load_n); /* |phi_1| <= mu1 N */
-                rows[n++] = combine(p2, sgn, p2, 0.0, c->mu2 * c->load_n); /* |phi_2| <= mu2 N */
-            }
-        }
-        if (pp->friction == FSA_FRICTION_CONE && !(c->mu2 > 0.0)) {
+        /* |A| of a cone edge row; both edges' weights from two divisions:
+         * (+-1) * (1 / an) is +-1 / an exactly (rounding is symmetric). */
+        double an = sqrt(1.0 + c->mu2 * c->mu2);
+        double inv_an = 1.0 / an, mu_an = -c->mu2 / an;
+        /* +-phi_t - mu phi_n <= 0: the two edges of the cone. */
+        rows[n++] = combine(p2, -1.0 * inv_an, p1, mu_an, 0.0);
+        rows[n++] = combine(p2, 1.0 * inv_an, p1, mu_an, 0.0);
+        if (!(c->mu2 > 0.0)) {
             /* Without friction the edges only pin phi_t = 0: keep the
              * no-lift-off row phi_n >= 0 explicitly. */
             rows[n++] = combine(p1, -1.0, p1, 0.0, 0.0);
         }
     }
     return n;
+}
+
+/* Box: per contact and side, |phi_1| <= mu1 N and |phi_2| <= mu2 N (unit
+ * rows already). */
+static int box_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
+{
+    int i, side, n = 0;
+    for (i = 0; i < 2; ++i) {
+        const fsa_plane_contact *c = &pp->contact[i];
+        const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
+        for (side = 0; side < 2; ++side) {
+            double sgn = side ? 1.0 : -1.0;
+            rows[n++] = combine(p1, sgn, p1, 0.0, c->mu1 * c->load_n); /* |phi_1| <= mu1 N */
+            rows[n++] = combine(p2, sgn, p2, 0.0, c->mu2 * c->load_n); /* |phi_2| <= mu2 N */
+        }
+    }
+    return n;
+}
+
+/* The friction rows of either kind; returns their number. */
+static int friction_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
+{
+    return pp->friction == FSA_FRICTION_CONE ? cone_rows(pp, red, rows) : box_rows(pp, red, rows);
 }
 
 /* Reduce every friction row to alpha sdd + beta x + gamma + lambda h <= 0,
@@ -316,29 +333,40 @@ typedef struct hp_sink {
     int full;            /* capacity: hp full, or the polygon would overflow */
 } hp_sink;
 
-/* Emit one half-plane, or flag infeasibility when it has no (a, b) part.
- * Never silently drops a constraint: a full sink is reported. */
-static void emit(hp_sink *s, double a, double b, double c)
+/* A row fsa_halfplane_make did not normalise: non-finite, overflowing or
+ * with (a, b) = 0. A non-finite row (non-finite or overflowing geometry)
+ * cannot be analysed: never vouch for it (a NaN row would pass a vertex
+ * test, every comparison with NaN being false, and be dropped as
+ * degenerate, c > scale being false for NaN). A degenerate one is the
+ * constraint c <= 0, decided the same way for the stored half-planes and
+ * the direct clip (fuzz_eval found a vertex test skipping a row
+ * fsa_halfplane_make calls degenerate and infeasible, so the two
+ * evaluations disagreed). */
+static void emit_unnormalised(hp_sink *s, double a, double b, double c)
 {
-    fsa_halfplane h;
-    /* A non-finite row (non-finite or overflowing geometry) cannot be
-     * analysed: never vouch for it. Checked first, as a NaN row would pass
-     * a vertex test (every comparison with NaN is false) and be dropped as
-     * degenerate (c > scale is false for NaN). */
     if (!isfinite(a) || !isfinite(b) || !isfinite(c)) {
         s->infeasible = 1;
-        return;
-    }
-    /* Whether the row is degenerate is decided first, the same way for
-     * the stored half-planes and the direct clip (fuzz_eval found the
-     * vertex test below skipping a row fsa_halfplane_make calls
-     * degenerate and infeasible, so the two evaluations disagreed). */
-    if (fsa_halfplane_make(a, b, c, s->label, &h) != FSA_OK) {
+    } else {
         s->infeasible |= c > 1e-9 * s->force_scale;
+    }
+}
+
+/* Emit one half-plane, or flag infeasibility when it has no (a, b) part.
+ * Never silently drops a constraint: a full sink is reported. A row that
+ * normalises is finite (|(a, b)| and c are), so the checks of
+ * emit_unnormalised are needed only for the others. */
+static inline void emit(hp_sink *s, double a, double b, double c)
+{
+    fsa_halfplane h;
+    if (fsa_halfplane_make(a, b, c, s->label, &h) != FSA_OK) {
+        emit_unnormalised(s, a, b, c);
     } else if (s->poly != NULL) {
-        /* Most half-planes cut nothing off the polygon (about 70 % in the
-         * governor): the raw vertex test skips their clip. */
-        if (s->poly->n > 0 && !fsa_polygon_inside(s->poly, a, b, c) &&
+        /* The normalised half-plane, as stored ones are clipped: the same
+         * arithmetic, so both evaluations make the same polygon (a raw
+         * vertex test before it disagreed with the clip's on huge
+         * coordinates). Most cut nothing (about 80 % in the governor):
+         * the clip's own vertex test, inline, skips their call. */
+        if (fsa_polygon_cuts(s->poly, &h, s->eps) &&
             fsa_polygon_clip(s->poly, &h, s->eps) != FSA_OK) {
             s->full = 1;
         }
@@ -353,25 +381,29 @@ static void emit(hp_sink *s, double a, double b, double c)
 static fsa_status emit_halfplanes(const fsa_plane_problem *pp, hp_sink *s)
 {
     row rows[MAX_ROWS];
-    int n, j, k;
+    int neg[MAX_ROWS], sign[MAX_ROWS], n, n_neg = 0, j, k;
     n = reduce_rows(pp, rows);
     if (n < 0) {
         return FSA_E_DEGENERATE;
     }
     s->force_scale = pp->mass_kg * FSA_G0;
+    /* The rows with h < 0, in order: the partners of each h > 0 row. */
+    for (j = 0; j < n; ++j) {
+        sign[j] = h_sign(rows[j].h);
+        if (sign[j] < 0) {
+            neg[n_neg++] = j;
+        }
+    }
     for (j = 0; j < n; ++j) {
         const row *rj = &rows[j];
-        int sj = h_sign(rj->h);
-        if (sj == 0) {
+        if (sign[j] == 0) {
             emit(s, rj->alpha, rj->beta, rj->gamma);
         }
-        for (k = 0; sj > 0 && k < n; ++k) {
+        for (k = 0; sign[j] > 0 && k < n_neg; ++k) {
             /* Fourier-Motzkin: (-h_k) row_j + h_j row_k <= 0 eliminates lambda. */
-            const row *rk = &rows[k];
-            if (h_sign(rk->h) < 0) {
-                row c = combine(rj, -rk->h, rk, rj->h, 0.0);
-                emit(s, c.alpha, c.beta, c.gamma);
-            }
+            const row *rk = &rows[neg[k]];
+            row c = combine(rj, -rk->h, rk, rj->h, 0.0);
+            emit(s, c.alpha, c.beta, c.gamma);
         }
     }
     return s->full ? FSA_E_CAPACITY : FSA_OK;

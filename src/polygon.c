@@ -4,24 +4,10 @@
 #include <math.h>
 #include <stddef.h>
 
-fsa_status fsa_halfplane_make(double a, double b, double c, int label, fsa_halfplane *out)
-{
-    double n = sqrt(a * a + b * b);
-    if (out == NULL || !isfinite(n) || !isfinite(c)) {
-        return FSA_E_ARG;
-    }
-    /* Below this the row says nothing about (u, x) that rounding could not
-     * flip; the caller decides from c alone. */
-    if (n <= 1e-12 * (1.0 + fabs(c))) {
-        return FSA_E_DEGENERATE;
-    }
-    n = 1.0 / n;
-    out->a = a * n;
-    out->b = b * n;
-    out->c = c * n;
-    out->label = label;
-    return FSA_OK;
-}
+/* External definitions of the inline helpers of polygon.h (C99 6.7.4). */
+extern fsa_status fsa_halfplane_make(double a, double b, double c, int label, fsa_halfplane *out);
+extern double fsa_halfplane_side(const fsa_halfplane *h, double u, double x);
+extern int fsa_polygon_cuts(const fsa_polygon *p, const fsa_halfplane *h, double eps);
 
 fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
                            double x_min, double x_max)
@@ -48,7 +34,7 @@ static int same_point(double u0, double x0, double u1, double x1)
 /* Signed distance of vertex i from h's line (> 0 outside). */
 static double side(const fsa_polygon *p, const fsa_halfplane *h, int i)
 {
-    return h->a * p->u[i] + h->b * p->x[i] + h->c;
+    return fsa_halfplane_side(h, p->u[i], p->x[i]);
 }
 
 /* A vertex on the line, where the edge from vertex i to vertex j (one
@@ -79,13 +65,24 @@ static void put(fsa_polygon *p, int i, const crossing *c)
 
 /* Move vertices [from, from + count) to start at `to` (ranges may overlap:
  * copied in the safe direction). A loop, not memmove: a few vertices. */
+static void move_vertex(fsa_polygon *p, int from, int to)
+{
+    p->u[to] = p->u[from];
+    p->x[to] = p->x[from];
+    p->label[to] = p->label[from];
+}
+
 static void move_vertices(fsa_polygon *p, int from, int to, int count)
 {
-    int i, step = to < from ? 1 : -1, first = to < from ? 0 : count - 1;
-    for (i = first; i >= 0 && i < count; i += step) {
-        p->u[to + i] = p->u[from + i];
-        p->x[to + i] = p->x[from + i];
-        p->label[to + i] = p->label[from + i];
+    int i;
+    if (to < from) {
+        for (i = 0; i < count; ++i) {
+            move_vertex(p, from + i, to + i);
+        }
+    } else {
+        for (i = count - 1; i >= 0; --i) {
+            move_vertex(p, from + i, to + i);
+        }
     }
 }
 

@@ -24,6 +24,16 @@ static fsa_cell encode(const fsa_terrain *t, double z)
     return (isfinite(q) && q > (double)INT16_MIN + 0.5 && q < (double)INT16_MAX + 0.5)
                ? (fsa_cell)lround(q) : (fsa_cell)CELL_UNKNOWN;
 }
+/* A stencil's memo values as doubles: converted into buf (the memo keeps
+ * the 2-byte cells, for the small build's stack). */
+static const double *memo_doubles(const fsa_memo_value v[16], double buf[16])
+{
+    int k;
+    for (k = 0; k < 16; ++k) {
+        buf[k] = (double)v[k];
+    }
+    return buf;
+}
 #else
 #define CELL_UNKNOWN ((fsa_cell)NAN)
 #define CELL_STEP_M 1.0
@@ -39,6 +49,12 @@ static fsa_cell encode(const fsa_terrain *t, double z)
 {
     double d = z - t->z_ref_m;
     return (isfinite(d) && fabs(d) < 3e38) ? (fsa_cell)d : CELL_UNKNOWN;
+}
+/* A stencil's memo values as doubles: they are (converted at fetch). */
+static const double *memo_doubles(const fsa_memo_value v[16], double buf[16])
+{
+    (void)buf;
+    return v;
 }
 #endif
 
@@ -118,21 +134,24 @@ double fsa_terrain_sample(const fsa_terrain *t, int32_t i, int32_t j)
     return decode(t, t->cells[storage_index(t, i, j)]);
 }
 
-/* Catmull-Rom weights w[0..3] for samples at -1, 0, 1, 2 and, unless dw
- * is NULL, their derivatives dw with respect to the fraction f in [0, 1]. */
-static inline void catmull_rom(double f, double w[4], double *dw)
+/* Catmull-Rom weights w[0..3] for samples at -1, 0, 1, 2 at the fraction
+ * f in [0, 1], and (catmull_rom_d) their derivatives with respect to f. */
+static inline void catmull_rom(double f, double w[4])
 {
     double f2 = f * f, f3 = f2 * f;
     w[0] = 0.5 * (-f3 + 2.0 * f2 - f);
     w[1] = 0.5 * (3.0 * f3 - 5.0 * f2 + 2.0);
     w[2] = 0.5 * (-3.0 * f3 + 4.0 * f2 + f);
     w[3] = 0.5 * (f3 - f2);
-    if (dw != NULL) {
-        dw[0] = 0.5 * (-3.0 * f2 + 4.0 * f - 1.0);
-        dw[1] = 0.5 * (9.0 * f2 - 10.0 * f);
-        dw[2] = 0.5 * (-9.0 * f2 + 8.0 * f + 1.0);
-        dw[3] = 0.5 * (3.0 * f2 - 2.0 * f);
-    }
+}
+
+static inline void catmull_rom_d(double f, double dw[4])
+{
+    double f2 = f * f;
+    dw[0] = 0.5 * (-3.0 * f2 + 4.0 * f - 1.0);
+    dw[1] = 0.5 * (9.0 * f2 - 10.0 * f);
+    dw[2] = 0.5 * (-9.0 * f2 + 8.0 * f + 1.0);
+    dw[3] = 0.5 * (3.0 * f2 - 2.0 * f);
 }
 
 /* Split grid coordinate g into the stencil base i0 (so that i0-1..i0+2 is
@@ -160,51 +179,71 @@ static inline double dot4(const double w[4], const double s[4])
     return (w[0] * s[0] + w[1] * s[1]) + (w[2] * s[2] + w[3] * s[3]);
 }
 
-/* The 4x4 stencil sums of one query, of stored values (the weights sum to
- * 1, the derivative weights to 0, so z_ref and the cell step apply once):
- * the separable Catmull-Rom sum h = sum_b wy_b sum_a wx_a s_ab and, with
- * grad, its derivatives in grid units. The storage row is wrapped once per
- * stencil row, the columns once per query. Returns 0 if a cell is unknown. */
-static int stencil(const fsa_terrain *t, int32_t i0, int32_t j0, double fx, double fy, int grad,
-                   double out[3])
+/* The 4x4 stencil's stored values of base (i0, j0), row by row (the
+ * storage row wrapped once per stencil row, the columns once per query);
+ * *unknown set if one is unknown (int16 build; in the float build an
+ * unknown cell is NaN and shows in the sum). */
+static void fetch(const fsa_terrain *t, int32_t i0, int32_t j0, fsa_memo_value cells[16],
+                  int *unknown)
 {
-    double wx[4], dwx[4], wy[4], dwy[4], r[4], rx[4];
     int32_t col[4];
-    int a, b, unknown = 0;
-    catmull_rom(fx, wx, grad ? dwx : NULL);
-    catmull_rom(fy, wy, grad ? dwy : NULL);
+    int a, b;
     for (a = 0; a < 4; ++a) {
         col[a] = wrap(i0 - 1 + a, t->ox, t->nx);
     }
     for (b = 0; b < 4; ++b) {
         const fsa_cell *row = t->cells + t->nx * wrap(j0 - 1 + b, t->oy, t->ny);
-        double s[4];
         for (a = 0; a < 4; ++a) {
-            s[a] = stored(row[col[a]], &unknown);
+            cells[4 * b + a] = (fsa_memo_value)stored(row[col[a]], unknown);
         }
-        r[b] = dot4(wx, s);
-        rx[b] = grad ? dot4(dwx, s) : 0.0;
+    }
+}
+
+/* The stencil sums of one query, of stored values (the weights sum to 1,
+ * the derivative weights to 0, so z_ref and the cell step apply once):
+ * the separable Catmull-Rom sum h = sum_b wy_b sum_a wx_a s_ab and, with
+ * grad, its derivatives in grid units. Returns 0 if a cell is unknown. */
+static int stencil_sums(const fsa_terrain *t, const fsa_memo_value values[16], int unknown,
+                        double fx, double fy, int grad, double out[3])
+{
+    double wx[4], wy[4], r[4], buf[16];
+    const double *cells = memo_doubles(values, buf);
+    int b;
+    catmull_rom(fx, wx);
+    catmull_rom(fy, wy);
+    for (b = 0; b < 4; ++b) {
+        r[b] = dot4(wx, cells + 4 * b);
     }
     out[0] = t->z_ref_m + dot4(wy, r) * CELL_STEP_M;
-    out[1] = grad ? dot4(wy, rx) * CELL_STEP_M : 0.0;
-    out[2] = grad ? dot4(dwy, r) * CELL_STEP_M : 0.0;
+    out[1] = out[2] = 0.0;
+    if (grad) {
+        /* d/dfx: the rows with the derivative weights; d/dfy: the row
+         * sums with them. */
+        double dwx[4], dwy[4], rx[4];
+        catmull_rom_d(fx, dwx);
+        catmull_rom_d(fy, dwy);
+        for (b = 0; b < 4; ++b) {
+            rx[b] = dot4(dwx, cells + 4 * b);
+        }
+        out[1] = dot4(wy, rx) * CELL_STEP_M;
+        out[2] = dot4(dwy, r) * CELL_STEP_M;
+    }
     /* Every cell reaches out[0] (no Catmull-Rom weight is NaN). */
     return !unknown && !isnan(out[0]);
 }
 
-fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
-                              double *z, double *dzdx, double *dzdy)
+/* The query's stencil base and fractions; 0 off the map. */
+static int locate_xy(const fsa_terrain *t, double x, double y, int32_t *i0, int32_t *j0, double *fx,
+                     double *fy)
 {
-    int32_t i0, j0;
-    double fx, fy, sum[3];
-    if (t == NULL || !isfinite(x) || !isfinite(y)) {
-        return FSA_E_ARG;
-    }
-    if (!locate((x - t->x0_m) / t->cell_m, t->nx, &i0, &fx) ||
-        !locate((y - t->y0_m) / t->cell_m, t->ny, &j0, &fy) ||
-        !stencil(t, i0, j0, fx, fy, dzdx != NULL || dzdy != NULL, sum)) {
-        return FSA_E_UNKNOWN_TERRAIN;
-    }
+    return locate((x - t->x0_m) / t->cell_m, t->nx, i0, fx) &&
+           locate((y - t->y0_m) / t->cell_m, t->ny, j0, fy);
+}
+
+/* The outputs of a height query from its sums. */
+static void put_height(const fsa_terrain *t, const double sum[3], double *z, double *dzdx,
+                       double *dzdy)
+{
     if (z != NULL) {
         *z = sum[0];
     }
@@ -214,18 +253,89 @@ fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
     if (dzdy != NULL) {
         *dzdy = sum[2] / t->cell_m;
     }
+}
+
+fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
+                              double *z, double *dzdx, double *dzdy)
+{
+    fsa_memo_value cells[16];
+    int32_t i0, j0;
+    int unknown = 0;
+    double fx, fy, sum[3];
+    if (t == NULL || !isfinite(x) || !isfinite(y)) {
+        return FSA_E_ARG;
+    }
+    if (!locate_xy(t, x, y, &i0, &j0, &fx, &fy)) {
+        return FSA_E_UNKNOWN_TERRAIN;
+    }
+    fetch(t, i0, j0, cells, &unknown);
+    if (!stencil_sums(t, cells, unknown, fx, fy, dzdx != NULL || dzdy != NULL, sum)) {
+        return FSA_E_UNKNOWN_TERRAIN;
+    }
+    put_height(t, sum, z, dzdx, dzdy);
     return FSA_OK;
+}
+
+void fsa_terrain_memo_reset(fsa_terrain_memo *m)
+{
+    if (m != NULL) {
+        m->i0 = m->j0 = INT32_MIN;
+        m->unknown = 0;
+        m->has_oldest = 0;
+        m->oldest = FSA_STAMP_NEVER;
+    }
+}
+
+/* Point the memo at stencil base (i0, j0), reading its cells if it held
+ * another's. */
+static void memo_load(const fsa_terrain *t, fsa_terrain_memo *m, int32_t i0, int32_t j0)
+{
+    if (m->i0 != i0 || m->j0 != j0) {
+        m->i0 = i0;
+        m->j0 = j0;
+        m->unknown = 0;
+        m->has_oldest = 0;
+        fetch(t, i0, j0, m->cells, &m->unknown);
+    }
+}
+
+fsa_status fsa_terrain_height_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x, double y,
+                                   double *z, double *dzdx, double *dzdy)
+{
+    int32_t i0, j0;
+    double fx, fy, sum[3];
+    if (m == NULL) {
+        return fsa_terrain_height(t, x, y, z, dzdx, dzdy);
+    }
+    if (t == NULL || !isfinite(x) || !isfinite(y)) {
+        return FSA_E_ARG;
+    }
+    if (!locate_xy(t, x, y, &i0, &j0, &fx, &fy)) {
+        return FSA_E_UNKNOWN_TERRAIN;
+    }
+    memo_load(t, m, i0, j0);
+    if (!stencil_sums(t, m->cells, m->unknown, fx, fy, dzdx != NULL || dzdy != NULL, sum)) {
+        return FSA_E_UNKNOWN_TERRAIN;
+    }
+    put_height(t, sum, z, dzdx, dzdy);
+    return FSA_OK;
+}
+
+fsa_status fsa_terrain_height_normal_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x,
+                                          double y, double *z, fsa_vec3 *n)
+{
+    double gx, gy;
+    fsa_status st = fsa_terrain_height_memo(t, m, x, y, z, &gx, &gy);
+    if (st == FSA_OK && n != NULL) {
+        *n = fsa_v3_unit(fsa_v3(-gx, -gy, 1.0));
+    }
+    return st;
 }
 
 fsa_status fsa_terrain_height_normal(const fsa_terrain *t, double x, double y, double *z,
                                      fsa_vec3 *n)
 {
-    double gx, gy;
-    fsa_status st = fsa_terrain_height(t, x, y, z, &gx, &gy);
-    if (st == FSA_OK && n != NULL) {
-        *n = fsa_v3_unit(fsa_v3(-gx, -gy, 1.0));
-    }
-    return st;
+    return fsa_terrain_height_normal_memo(t, NULL, x, y, z, n);
 }
 
 fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y, fsa_vec3 *n)
@@ -481,36 +591,55 @@ fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *wri
     return FSA_OK;
 }
 
+/* Oldest stamp of the blocks the stencil of base (i0, j0) reads. */
+static int64_t stencil_oldest(const fsa_terrain *t, int32_t i0, int32_t j0)
+{
+    /* The stencil's lattice blocks; their slots are circular, so one
+     * modulo per axis and then a step with wrap (not one per block). */
+    int32_t bx0 = floor_div(t->gx0 + i0 - 1, FSA_STAMP_BLOCK), bx1 = floor_div(t->gx0 + i0 + 2, FSA_STAMP_BLOCK);
+    int32_t by0 = floor_div(t->gy0 + j0 - 1, FSA_STAMP_BLOCK), by1 = floor_div(t->gy0 + j0 + 2, FSA_STAMP_BLOCK);
+    int32_t sx0, sy, bx, by;
+    int64_t oldest = INT64_MAX;
+    if (t->blocks == NULL) {
+        return t->stamp_us; /* and no slots: nbx = nby = 0 */
+    }
+    sx0 = pos_mod(bx0, t->nbx);
+    sy = pos_mod(by0, t->nby);
+    for (by = by0; by <= by1; ++by, sy = sy + 1 == t->nby ? 0 : sy + 1) {
+        int32_t sx = sx0;
+        for (bx = bx0; bx <= bx1; ++bx, sx = sx + 1 == t->nbx ? 0 : sx + 1) {
+            int64_t s = t->blocks[sx + t->nbx * sy].stamp;
+            oldest = s < oldest ? s : oldest;
+        }
+    }
+    return oldest;
+}
+
 fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int64_t *stamp_us)
+{
+    return fsa_terrain_oldest_memo(t, NULL, x_m, y_m, stamp_us);
+}
+
+fsa_status fsa_terrain_oldest_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x_m,
+                                   double y_m, int64_t *stamp_us)
 {
     int32_t i0, j0;
     double fx, fy;
-    int64_t oldest = INT64_MAX;
     if (t == NULL || stamp_us == NULL || !isfinite(x_m) || !isfinite(y_m)) {
         return FSA_E_ARG;
     }
-    if (!locate((x_m - t->x0_m) / t->cell_m, t->nx, &i0, &fx) ||
-        !locate((y_m - t->y0_m) / t->cell_m, t->ny, &j0, &fy)) {
+    if (!locate_xy(t, x_m, y_m, &i0, &j0, &fx, &fy)) {
         return FSA_E_UNKNOWN_TERRAIN;
     }
-    if (t->blocks == NULL) {
-        *stamp_us = t->stamp_us;
+    if (m == NULL) {
+        *stamp_us = stencil_oldest(t, i0, j0);
         return FSA_OK;
     }
-    {
-        /* The stencil's lattice blocks; their slots are circular, so one
-         * modulo per axis and then a step with wrap (not one per block). */
-        int32_t bx0 = floor_div(t->gx0 + i0 - 1, FSA_STAMP_BLOCK), bx1 = floor_div(t->gx0 + i0 + 2, FSA_STAMP_BLOCK);
-        int32_t by0 = floor_div(t->gy0 + j0 - 1, FSA_STAMP_BLOCK), by1 = floor_div(t->gy0 + j0 + 2, FSA_STAMP_BLOCK);
-        int32_t sx0 = pos_mod(bx0, t->nbx), sy = pos_mod(by0, t->nby), bx, by;
-        for (by = by0; by <= by1; ++by, sy = sy + 1 == t->nby ? 0 : sy + 1) {
-            int32_t sx = sx0;
-            for (bx = bx0; bx <= bx1; ++bx, sx = sx + 1 == t->nbx ? 0 : sx + 1) {
-                int64_t s = t->blocks[sx + t->nbx * sy].stamp;
-                oldest = s < oldest ? s : oldest;
-            }
-        }
+    memo_load(t, m, i0, j0);
+    if (!m->has_oldest) {
+        m->oldest = stencil_oldest(t, i0, j0);
+        m->has_oldest = 1;
     }
-    *stamp_us = oldest;
+    *stamp_us = m->oldest;
     return FSA_OK;
 }
