@@ -417,14 +417,18 @@ static void accel_now(const fsa_governor *g, int n, double v_now, fsa_governor_o
         return;
     }
     /* Faster than the cap (or no room): brake as hard as the FSA allows at
-     * the current speed, or at its top if the speed is beyond it. */
+     * the current speed, or at its top if the speed is beyond it; never
+     * accelerate more than needed. Where the FSA allows no braking at all
+     * (its whole slice is sdd > 0: a downhill steeper than the friction
+     * angle, found by fuzz_lcm) the least acceleration it allows is both
+     * ends: an inverted interval would promise nothing. */
     out->flags |= FSA_GOV_F_OVERSPEED;
     top = fsa_polygon_max_x(&om, NULL, NULL);
     if (!fsa_polygon_u_range_at(&om, x0 < top ? x0 : top, 1e-9 * (1.0 + x0), &lo, &hi)) {
         lo = hi = 0.0;
     }
     out->sdd_min_mps2 = lo;
-    out->sdd_max_mps2 = hi < 0.0 ? hi : 0.0;
+    out->sdd_max_mps2 = hi < 0.0 ? hi : (lo > 0.0 ? lo : 0.0);
 }
 
 static int state_valid(const fsa_vehicle_state *st)

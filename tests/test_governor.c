@@ -314,6 +314,50 @@ static void test_overspeed(void **state)
     assert_true(o.sdd_max_mps2 <= 0.0);
 }
 
+/* Overspeed where the FSA allows no braking: a 40 deg downhill, steeper
+ * than the friction angle atan(mu_x), so that even full braking leaves
+ * sdd >= g0 (sin 40 - mu_x cos 40) = 0.294 m/s^2 > 0 at every speed (no
+ * curvature: the slice does not depend on sd). The vehicle at 12 m/s is
+ * above v_max and the cap: the allowed accelerations are that least one at
+ * both ends, not an inverted interval (fuzz_lcm found sdd_min 6.2 >
+ * sdd_max 0). x_end is large so that the window is not impassable. */
+static void test_overspeed_cannot_brake(void **state)
+{
+    const double th = 40.0 * M_PI / 180.0, lo = G0 * (sin(th) - 0.8 * cos(th));
+    fsa_governor_config c = fsa_governor_config_default();
+    fsa_governor_output o;
+    fsa_vehicle_state s = state_at(0, 0, 0, 12.0, 0.0, 1000);
+    fsa_tile t;
+    int32_t i, j, w;
+    (void)state;
+    c.horizon_m = 10.0;
+    c.step_m = 0.2;
+    c.x_end_m2ps2 = 1e4;
+    assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+    memset(&t, 0, sizeof t);
+    t.nx = g.map.nx;
+    t.ny = g.map.ny;
+    t.cell_m = g.map.cell_m;
+    t.x0_m = g.map.x0_m;
+    t.y0_m = g.map.y0_m;
+    t.stamp_us = 1000;
+    t.h = tile_h;
+    for (j = 0; j < t.ny; ++j) {
+        for (i = 0; i < t.nx; ++i) {
+            tile_h[i + t.nx * j] = (float)(-tan(th) * (t.x0_m + i * t.cell_m));
+        }
+    }
+    assert_int_equal(fsa_governor_ingest(&g, &t, &w), FSA_OK);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    print_message("downhill 40 deg at 12 m/s: cap %.3f, sdd [%.4f, %.4f], least braking %.4f\n",
+                  o.cap_mps, o.sdd_min_mps2, o.sdd_max_mps2, lo);
+    assert_true(o.flags & FSA_GOV_F_OVERSPEED);
+    assert_true(o.cap_mps < 12.0);
+    assert_true(o.sdd_min_mps2 <= o.sdd_max_mps2);
+    assert_close_rel(o.sdd_min_mps2, lo, 1e-3, 1.0);
+    assert_close_rel(o.sdd_max_mps2, lo, 1e-3, 1.0);
+}
+
 /* A planned path is followed, and the window ends with it. */
 static void test_plan(void **state)
 {
@@ -494,6 +538,7 @@ int main(void)
         cmocka_unit_test(test_unvouched_input),   cmocka_unit_test(test_overspeed),
         cmocka_unit_test(test_plan),              cmocka_unit_test(test_exact_model_circle),
         cmocka_unit_test(test_exact_four_wheels_unknown_terrain),
+        cmocka_unit_test(test_overspeed_cannot_brake),
         cmocka_unit_test(test_config_rejected),
     };
     return cmocka_run_group_tests_name("governor", tests, NULL, NULL);
