@@ -3,8 +3,7 @@
 # the hardware-in-loop tests): everything built again with gcc --coverage
 # into build/cov, the test binaries run, gcovr summarises src/.
 #   scripts/coverage.sh            report + gate (>= 95 % lines, >= 85 % branches)
-# src/exact3d.c and src/lp.c are work in progress elsewhere: reported
-# separately, outside the gate (docs/coverage.md).
+# Every file of src/ is in the gate, the exact 3-D model and its LP too.
 set -euo pipefail
 LINE_MIN=${COV_LINE_MIN:-95}
 # Target 85 % branches (docs/coverage.md says what is missing); the gate
@@ -17,19 +16,14 @@ mk=(make --no-print-directory CFG=cov OPT="-O1 -g --coverage" LDFLAGS="--coverag
 # The tools the tests run (not fsa-bench: timing, and not -O1 clean).
 "${mk[@]}" -j"$(nproc)" "$B/libfsa.a" tests \
     "$B"/fsa-{governor,replay,scene-log,analyze,scene,bumpsim,can-monitor}
-# test_exact3d*: the work in progress's own tests (slow), with it.
-mapfile -t bins < <(ls "$B"/tests/test_* | grep -v '\.gc' | grep -v 'test_exact3d')
+mapfile -t bins < <(ls "$B"/tests/test_* | grep -v '\.gc')
 scripts/run-tests.sh "$B" "${bins[@]}"
 mkdir -p "$B/report"
-gate=(-r . --object-directory "$B" -f 'src/' -e 'src/exact3d\.c' -e 'src/lp\.c'
-      --exclude-unreachable-branches)
+gate=(-r . --object-directory "$B" -f 'src/' --exclude-unreachable-branches)
 echo
-echo "== core coverage (src/, without exact3d.c and lp.c)"
+echo "== core coverage (src/)"
 gcovr "${gate[@]}" --txt "$B/report/core.txt" --html-details "$B/report/index.html" \
       --fail-under-line "$LINE_MIN" --fail-under-branch "$BRANCH_MIN" --print-summary
 sed -n '1,40p' "$B/report/core.txt"
 gcovr "${gate[@]}" --branches --txt "$B/report/core-branches.txt" >/dev/null
-echo "== outside the gate: src/exact3d.c, src/lp.c"
-gcovr -r . --object-directory "$B" -f 'src/exact3d\.c' -f 'src/lp\.c' --print-summary \
-      --txt "$B/report/wip.txt" || true
 echo "HTML: $B/report/index.html"
