@@ -321,33 +321,25 @@ static void test_overspeed(void **state)
  * above v_max and the cap: the allowed accelerations are that least one at
  * both ends, not an inverted interval (fuzz_lcm found sdd_min 6.2 >
  * sdd_max 0). x_end is large so that the window is not impassable. */
+/* 40 deg downhill along +x. */
+static double w_downhill_40(double x, double y)
+{
+    (void)y;
+    return -tan(40.0 * M_PI / 180.0) * x;
+}
+
 static void test_overspeed_cannot_brake(void **state)
 {
     const double th = 40.0 * M_PI / 180.0, lo = G0 * (sin(th) - 0.8 * cos(th));
     fsa_governor_config c = fsa_governor_config_default();
     fsa_governor_output o;
     fsa_vehicle_state s = state_at(0, 0, 0, 12.0, 0.0, 1000);
-    fsa_tile t;
-    int32_t i, j, w;
     (void)state;
     c.horizon_m = 10.0;
     c.step_m = 0.2;
     c.x_end_m2ps2 = 1e4;
     assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
-    memset(&t, 0, sizeof t);
-    t.nx = g.map.nx;
-    t.ny = g.map.ny;
-    t.cell_m = g.map.cell_m;
-    t.x0_m = g.map.x0_m;
-    t.y0_m = g.map.y0_m;
-    t.stamp_us = 1000;
-    t.h = tile_h;
-    for (j = 0; j < t.ny; ++j) {
-        for (i = 0; i < t.nx; ++i) {
-            tile_h[i + t.nx * j] = (float)(-tan(th) * (t.x0_m + i * t.cell_m));
-        }
-    }
-    assert_int_equal(fsa_governor_ingest(&g, &t, &w), FSA_OK);
+    sense(w_downhill_40, 1e9, 1000);
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
     print_message("downhill 40 deg at 12 m/s: cap %.3f, sdd [%.4f, %.4f], least braking %.4f\n",
                   o.cap_mps, o.sdd_min_mps2, o.sdd_max_mps2, lo);
@@ -448,35 +440,25 @@ static void test_exact_model_circle(void **state)
  * on the centre line, rear at -b) are still on known ground. The window
  * ends there for unknown terrain, not for a pose or an empty FSA; the
  * tricycle's window runs on. */
+/* Flat, unknown for x > 6 m on the left (y > 0.55 m). */
+static double w_unknown_left(double x, double y)
+{
+    return x > 6.0 && y > 0.55 ? NAN : 0.0;
+}
+
 static void test_exact_four_wheels_unknown_terrain(void **state)
 {
     const double a = 0.8, x_unknown = 6.0;
     fsa_governor_config c = fsa_governor_config_default();
     fsa_governor_output o;
     fsa_vehicle_state s = state_at(0, 0, 0, 2.0, 0.0, 1000);
-    fsa_tile t;
-    int32_t i, j, w;
     (void)state;
     c.horizon_m = 10.0;
     c.step_m = 0.2;
     c.vehicle.model.kind = FSA_MODEL_EXACT3D;
     c.vehicle.model.contacts = FSA_CONTACTS_FOUR;
     assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
-    memset(&t, 0, sizeof t);
-    t.nx = g.map.nx;
-    t.ny = g.map.ny;
-    t.cell_m = g.map.cell_m;
-    t.x0_m = g.map.x0_m;
-    t.y0_m = g.map.y0_m;
-    t.stamp_us = 1000;
-    t.h = tile_h;
-    for (j = 0; j < t.ny; ++j) {
-        for (i = 0; i < t.nx; ++i) {
-            double x = t.x0_m + i * t.cell_m, y = t.y0_m + j * t.cell_m;
-            tile_h[i + t.nx * j] = x > x_unknown && y > 0.55 ? NAN : 0.0f;
-        }
-    }
-    assert_int_equal(fsa_governor_ingest(&g, &t, &w), FSA_OK);
+    sense(w_unknown_left, 1e9, 1000);
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
     print_message("four wheels: window ends at s = %.2f m (reason %d), unknown from x = %.2f m\n",
                   o.window_end_s_m, (int)o.reason, x_unknown - a);
@@ -490,7 +472,7 @@ static void test_exact_four_wheels_unknown_terrain(void **state)
     assert_true(o.cap_mps > 0.0);
     c.vehicle.model.contacts = FSA_CONTACTS_TRICYCLE;
     assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
-    assert_int_equal(fsa_governor_ingest(&g, &t, &w), FSA_OK);
+    sense(w_unknown_left, 1e9, 1000);
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
     print_message("tricycle: window ends at s = %.2f m\n", o.window_end_s_m);
     assert_true(o.window_end_s_m > x_unknown - a + 0.5);

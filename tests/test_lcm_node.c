@@ -190,12 +190,12 @@ static void test_path_rules(void **state)
 
 /* With terrain and a pose, a cap > 0; a pose gone stale stops the vehicle
  * at the very next tick. */
-static void test_stale_pose_stops(void **state)
+/* A pose at the origin and flat tiles around it, all stamped T0, then a
+ * tick 20 ms later. */
+static void feed_flat_and_tick(fsa_governor_output *o)
 {
-    fsa_governor_output o;
     fsa_lcm_pose_t p = pose_at(0, 0, T0);
     int i, j;
-    (void)state;
     assert_int_equal(send_pose(&p, T0), 0);
     for (j = -3; j < 3; ++j) {
         for (i = -3; i < 3; ++i) {
@@ -203,7 +203,14 @@ static void test_stale_pose_stops(void **state)
             assert_int_equal(send_tile(&m, T0), 0);
         }
     }
-    fsa_lcm_node_tick(node, T0 + 20000, &o);
+    fsa_lcm_node_tick(node, T0 + 20000, o);
+}
+
+static void test_stale_pose_stops(void **state)
+{
+    fsa_governor_output o;
+    (void)state;
+    feed_flat_and_tick(&o);
     assert_true(o.cap_mps > 5.0);
     fsa_lcm_node_tick(node, T0 + 200000 + 1, &o);
     assert_true(o.cap_mps == 0.0 && (o.flags & FSA_GOV_F_STALE_POSE));
@@ -317,8 +324,7 @@ static void test_daemon_config_model(void **state)
     fsa_file_error err;
     fsa_governor_output o;
     fsa_lcm_governor_status_t msg;
-    fsa_lcm_pose_t p = pose_at(0, 0, T0);
-    int i, j, fd = mkstemp(path);
+    int fd = mkstemp(path);
     FILE *f;
     (void)state;
     assert_true(fd >= 0);
@@ -335,14 +341,7 @@ static void test_daemon_config_model(void **state)
     assert_int_equal(c.node.gov.vehicle.model.kind, FSA_MODEL_EXACT3D);
     assert_int_equal(c.node.gov.vehicle.model.contacts, FSA_CONTACTS_FOUR);
     assert_int_equal(fsa_lcm_node_init(node, &c.node), FSA_OK);
-    assert_int_equal(send_pose(&p, T0), 0);
-    for (j = -3; j < 3; ++j) {
-        for (i = -3; i < 3; ++i) {
-            fsa_lcm_heightmap_tile_t m = flat_tile(i * 6.4, j * 6.4, T0);
-            assert_int_equal(send_tile(&m, T0), 0);
-        }
-    }
-    fsa_lcm_node_tick(node, T0 + 20000, &o);
+    feed_flat_and_tick(&o);
     assert_true(o.cap_mps > 5.0);
     fsa_lcm_node_status(node, &o, T0 + 20000, &msg);
     assert_int_equal(msg.model, FSA_MODEL_EXACT3D);
