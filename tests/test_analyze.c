@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "support.h"
+#include "scratch.h"
 
 #define G0 9.80665
 #define V_MAX 10.0
@@ -152,22 +153,9 @@ static void write_flat_asc(const char *name, int n)
  * then move into a fresh scratch directory holding the scenes. */
 static int setup(void **state)
 {
-    const char *build = getenv("FSA_BUILD");
     (void)state;
-    if (build == NULL) {
-        fprintf(stderr, "FSA_BUILD is not set (scripts/run-tests.sh sets it)\n");
-        return -1;
-    }
-    if (getcwd(home, sizeof home) == NULL) {
-        return -1;
-    }
-    if (build[0] == '/') {
-        snprintf(exe, sizeof exe, "%s/fsa-analyze", build);
-    } else {
-        snprintf(exe, sizeof exe, "%s/%s/fsa-analyze", home, build);
-    }
     strcpy(dir, "/tmp/fsa_test_analyze_XXXXXX");
-    if (mkdtemp(dir) == NULL || chdir(dir) != 0) {
+    if (enter_scratch("fsa-analyze", exe, sizeof exe, home, sizeof home, dir) != 0) {
         return -1;
     }
     write_flat_asc("flat.asc", 20);

@@ -17,6 +17,7 @@
 #include "fsa/capframe.h"
 #include "fsa_can.h"
 #include "fsa_candump.h"
+#include "scratch.h"
 
 static void test_candump_format(void **state)
 {
@@ -246,22 +247,9 @@ static char mon[1200], dir[64], home[1024];
 
 static int mon_setup(void **state)
 {
-    const char *build = getenv("FSA_BUILD");
     (void)state;
-    if (build == NULL) {
-        fprintf(stderr, "FSA_BUILD is not set (scripts/run-tests.sh sets it)\n");
-        return -1;
-    }
-    if (getcwd(home, sizeof home) == NULL) {
-        return -1;
-    }
-    if (build[0] == '/') {
-        snprintf(mon, sizeof mon, "%s/fsa-can-monitor", build);
-    } else {
-        snprintf(mon, sizeof mon, "%s/%s/fsa-can-monitor", home, build);
-    }
     strcpy(dir, "/tmp/fsa_test_can_XXXXXX");
-    return mkdtemp(dir) != NULL && chdir(dir) == 0 ? 0 : -1;
+    return enter_scratch("fsa-can-monitor", mon, sizeof mon, home, sizeof home, dir);
 }
 
 static int mon_teardown(void **state)
