@@ -640,12 +640,13 @@ typedef struct model_run {
     double *cap;
 } model_run;
 
-static int run_alloc(model_run *m, size_t n)
+/* Buffers for n samples when the model is run (used), none otherwise. */
+static int run_alloc(model_run *m, size_t n, int used)
 {
-    m->poly = malloc(n * sizeof *m->poly);
-    m->ok = calloc(n, 1);
-    m->cap = malloc(n * sizeof *m->cap);
-    return m->poly != NULL && m->ok != NULL && m->cap != NULL;
+    m->poly = used ? malloc(n * sizeof *m->poly) : NULL;
+    m->ok = used ? calloc(n, 1) : NULL;
+    m->cap = used ? malloc(n * sizeof *m->cap) : NULL;
+    return !used || (m->poly != NULL && m->ok != NULL && m->cap != NULL);
 }
 
 static void run_free(model_run *m)
@@ -767,7 +768,8 @@ static int analyze(const options *o, const scene *sc, const track *tr)
     row *rows = malloc(n * sizeof *rows);
     model_run q, x;
     int at = o->fsa_out != NULL ? nearest_sample(tr, o->fsa_at_m) : -1;
-    int rc = EXIT_INTERNAL, ok = run_alloc(&q, n) & run_alloc(&x, n);
+    int rc = EXIT_INTERNAL, ok = run_alloc(&q, n, o->run & RUN_QUASI) &
+                                  run_alloc(&x, n, o->run & RUN_EXACT);
     if (e == NULL || rows == NULL || !ok) {
         rc = out_of_memory();
     } else {

@@ -1109,10 +1109,12 @@ typedef struct exact_figs {
     double mean_lp[X3_CONFIGS], mean_pivots[X3_CONFIGS];
 } exact_figs;
 
+/* Exact-model configuration c (0 .. X3_CONFIGS-1, the order of names in
+ * bench_exact). */
 static fsa_vehicle exact_vehicle(int c)
 {
     fsa_vehicle v = fsa_vehicle_default();
-    v.model.kind = (c < 0) ? FSA_MODEL_QUASI3D : FSA_MODEL_EXACT3D;
+    v.model.kind = FSA_MODEL_EXACT3D;
     v.model.contacts = c >= 2 ? FSA_CONTACTS_FOUR : FSA_CONTACTS_TRICYCLE;
     v.model.friction = (c % 2) == 0 ? FSA_X3_CIRCUMSCRIBED : FSA_X3_INSCRIBED;
     v.model.friction_sides = (c % 2) == 0 ? 4 : 8;
@@ -1167,7 +1169,7 @@ static void bench_exact(int n, int reps, exact_figs *f)
                                                   "tricycle inscribed-8",
                                                   "four wheels circumscribed-4",
                                                   "four wheels inscribed-8"};
-    fsa_vehicle q = exact_vehicle(-1);
+    fsa_vehicle q = fsa_vehicle_default(); /* the quasi-3D model */
     int c;
     memset(f, 0, sizeof *f);
     f->quasi_ns = time_model(&q, n, reps);
