@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "fsa/governor.h"
+#include "world.h"
 
 #define G0 FSA_G0
 
@@ -62,8 +63,6 @@ static void test_closed_form_cap(void **state)
 static fsa_governor g;
 static float tile_h[256 * 256];
 
-typedef double (*world_fn)(double x, double y);
-
 static double w_flat(double x, double y) { (void)x; (void)y; return 0.0; }
 static double w_hills(double x, double y)
 {
@@ -79,23 +78,7 @@ static double w_cliff(double x, double y)
 /* Ingest the world over the map cells with x <= x_max (a sensor's reach). */
 static void sense(world_fn f, double x_max, int64_t stamp)
 {
-    fsa_tile t;
-    int32_t i, j, w;
-    memset(&t, 0, sizeof t);
-    t.nx = g.map.nx;
-    t.ny = g.map.ny;
-    t.cell_m = g.map.cell_m;
-    t.x0_m = g.map.x0_m;
-    t.y0_m = g.map.y0_m;
-    t.stamp_us = stamp;
-    t.h = tile_h;
-    for (j = 0; j < t.ny; ++j) {
-        for (i = 0; i < t.nx; ++i) {
-            double x = t.x0_m + i * t.cell_m, y = t.y0_m + j * t.cell_m;
-            tile_h[i + t.nx * j] = x <= x_max ? (float)f(x, y) : NAN;
-        }
-    }
-    assert_int_equal(fsa_governor_ingest(&g, &t, &w), FSA_OK);
+    world_sense(&g, f, x_max, stamp, tile_h, sizeof tile_h / sizeof tile_h[0]);
 }
 
 static fsa_vehicle_state state_at(double x, double y, double psi, double v, double yaw_rate, int64_t t)

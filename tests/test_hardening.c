@@ -14,6 +14,7 @@
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
 #include "fsa/window.h"
+#include "world.h"
 
 #define T0 1700000000000000LL
 
@@ -633,8 +634,6 @@ static void test_track_point_argument_rules(void **state)
 static fsa_governor g_world;
 static float g_tile[256 * 256];
 
-typedef double (*world_fn)(double x, double y);
-
 /* A step 5 m high across the path at x = 12: no pose stands on it. */
 static double w_wall(double x, double y)
 {
@@ -656,29 +655,12 @@ static double w_ramp(double x, double y)
 static void world_setup(world_fn f, double x_max)
 {
     fsa_governor_config c = fsa_governor_config_default();
-    fsa_tile t;
-    int32_t i, j, w;
     c.horizon_m = 30.0;
     c.step_m = 0.2;
     c.max_points = 512;
     c.vehicle.v_max_mps = 20.0;
     assert_int_equal(fsa_governor_init(&g_world, &c, 0.0, 0.0), FSA_OK);
-    memset(&t, 0, sizeof t);
-    t.nx = g_world.map.nx;
-    t.ny = g_world.map.ny;
-    t.cell_m = g_world.map.cell_m;
-    t.x0_m = g_world.map.x0_m;
-    t.y0_m = g_world.map.y0_m;
-    t.stamp_us = 1000;
-    t.h = g_tile;
-    assert_true(t.nx * t.ny <= (int32_t)(sizeof g_tile / sizeof g_tile[0]));
-    for (j = 0; j < t.ny; ++j) {
-        for (i = 0; i < t.nx; ++i) {
-            double x = t.x0_m + i * t.cell_m, y = t.y0_m + j * t.cell_m;
-            g_tile[i + t.nx * j] = x <= x_max ? (float)f(x, y) : NAN;
-        }
-    }
-    assert_int_equal(fsa_governor_ingest(&g_world, &t, &w), FSA_OK);
+    world_sense(&g_world, f, x_max, 1000, g_tile, sizeof g_tile / sizeof g_tile[0]);
 }
 
 static fsa_governor_output world_update(double x, double v)
