@@ -7,26 +7,47 @@
 
 #define EPS 1e-9
 
-/* x-extent of Omega clipped by lo <= x + 2 ds u <= hi. */
-static int band_extent(fsa_polygon *p, double ds, fsa_interval next, fsa_interval *out)
+/* Widen [*lo, *hi] to take x in. */
+static void take(double x, double *lo, double *hi)
 {
-    fsa_halfplane h;
+    *lo = x < *lo ? x : *lo;
+    *hi = x > *hi ? x : *hi;
+}
+
+/* The x where the edge from (x_i, l_i) to (x_j, l_j) crosses the line l =
+ * c, taken in when it crosses strictly (an end on the line is a vertex of
+ * the cut polygon already taken in as one). l = x + 2 ds u along the edge
+ * is linear, so the crossing's fraction is (c - l_i) / (l_j - l_i). */
+static void take_crossing(double x_i, double l_i, double x_j, double l_j, double c, double *lo,
+                          double *hi)
+{
+    if ((l_i < c && l_j > c) || (l_i > c && l_j < c)) {
+        take(x_i + (c - l_i) / (l_j - l_i) * (x_j - x_i), lo, hi);
+    }
+}
+
+/* x-extent of convex Omega cut by the band lo <= x + 2 ds u <= hi. The
+ * extremes of x over the cut polygon lie at its vertices: Omega's vertices
+ * inside the band and the crossings of Omega's edges with the band's two
+ * (parallel) lines, so no clip is needed (one pass over the edges). A
+ * vertex within EPS of a line, measured along the band's unit normal,
+ * counts as inside: the on-line tolerance of a clip. */
+static int band_extent(const fsa_polygon *p, double ds, fsa_interval next, fsa_interval *out)
+{
+    double slope = 2.0 * ds, tol = EPS * sqrt(1.0 + slope * slope);
+    double lo = INFINITY, hi = -INFINITY;
     int i;
-    /* x + 2 ds u - hi <= 0  and  -(x + 2 ds u) + lo <= 0. */
-    if (fsa_halfplane_make(2.0 * ds, 1.0, -next.hi, FSA_LABEL_BOX, &h) != FSA_OK ||
-        fsa_polygon_clip(p, &h, EPS) != FSA_OK) {
-        return 0;
+    for (i = 0; i < p->n; ++i) {
+        int j = i + 1 < p->n ? i + 1 : 0;
+        double l_i = p->x[i] + slope * p->u[i], l_j = p->x[j] + slope * p->u[j];
+        if (l_i >= next.lo - tol && l_i <= next.hi + tol) {
+            take(p->x[i], &lo, &hi);
+        }
+        take_crossing(p->x[i], l_i, p->x[j], l_j, next.lo, &lo, &hi);
+        take_crossing(p->x[i], l_i, p->x[j], l_j, next.hi, &lo, &hi);
     }
-    if (fsa_halfplane_make(-2.0 * ds, -1.0, next.lo, FSA_LABEL_BOX, &h) != FSA_OK ||
-        fsa_polygon_clip(p, &h, EPS) != FSA_OK || p->n == 0) {
-        return 0;
-    }
-    out->lo = out->hi = p->x[0];
-    for (i = 1; i < p->n; ++i) {
-        out->lo = p->x[i] < out->lo ? p->x[i] : out->lo;
-        out->hi = p->x[i] > out->hi ? p->x[i] : out->hi;
-    }
-    out->lo = out->lo < 0.0 ? 0.0 : out->lo;
+    out->lo = lo < 0.0 ? 0.0 : lo;
+    out->hi = hi;
     return out->lo <= out->hi;
 }
 

@@ -10,8 +10,18 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <cmocka.h>
+
+/* Deterministic generator (xorshift64*), uniform in [0, 1); *s != 0. */
+static inline double test_uniform(uint64_t *s)
+{
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    return (double)((*s * 2685821657736338717ull) >> 11) / 9007199254740992.0;
+}
 
 /* Fail unless |got - want| <= rel * max(|want|, floor). */
 #define assert_close_rel(got, want, rel, floor_)                                  \

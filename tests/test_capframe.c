@@ -22,14 +22,6 @@ static fsa_cap_msg msg(double cap, double lo, double hi, uint32_t flags, uint8_t
     return m;
 }
 
-/* Deterministic generator (xorshift64*), uniform in [0, 1). */
-static double rnd(uint64_t *s)
-{
-    *s ^= *s >> 12;
-    *s ^= *s << 25;
-    *s ^= *s >> 27;
-    return (double)((*s * 2685821657736338717ull) >> 11) / 9007199254740992.0;
-}
 
 static void test_crc_check_values(void **state)
 {
@@ -121,7 +113,7 @@ static void test_rounding_direction(void **state)
     fsa_cap_msg m, d;
     (void)state;
     for (i = 0; i < 200000; ++i) {
-        double cap = rnd(&s) * 70.0, lo = -20.0 * rnd(&s), hi = lo + 0.02 + 19.0 * rnd(&s);
+        double cap = test_uniform(&s) * 70.0, lo = -20.0 * test_uniform(&s), hi = lo + 0.02 + 19.0 * test_uniform(&s);
         fsa_capframe_result r;
         if (i % 7 == 0) {
             hi = fabs(hi) + 0.02; /* symmetric */
@@ -264,7 +256,7 @@ static void make_frames(uint8_t frames[][8], int n)
     int i;
     uint64_t s = 12345;
     for (i = 0; i < n; ++i) {
-        fsa_cap_msg m = msg(rnd(&s) * 12.0, -6.0 * rnd(&s), 3.0 * rnd(&s), (uint32_t)(i * 37) & 0x7Eu,
+        fsa_cap_msg m = msg(test_uniform(&s) * 12.0, -6.0 * test_uniform(&s), 3.0 * test_uniform(&s), (uint32_t)(i * 37) & 0x7Eu,
                             (uint8_t)(i % 11));
         assert_int_equal(fsa_capframe_encode(&m, (uint8_t)(i % 15), DID, frames[i]),
                          FSA_CAPFRAME_OK);

@@ -58,6 +58,99 @@ static void test_closed_form_cap(void **state)
     check_closed_form(2.0, 1.0, 10.0, 0.0, 10.0, 200.0);  /* stop zone ahead */
 }
 
+/* ---- The band cut of the backward pass against clipping ------------- */
+
+typedef struct two_points {
+    fsa_polygon omega0;
+    double lo, hi, ds;
+} two_points;
+
+static void two_polygon(const void *ctx, int k, fsa_polygon *out)
+{
+    const two_points *w = ctx;
+    if (k == 0) {
+        *out = w->omega0;
+    } else {
+        assert_int_equal(fsa_polygon_box(out, -50.0, 50.0, w->lo, w->hi), FSA_OK);
+    }
+}
+
+static double two_s(const void *ctx, int k) { return k * ((const two_points *)ctx)->ds; }
+
+/* A random convex polygon: the box cut by three random half-planes (may
+ * come out empty). */
+static void random_polygon(fsa_polygon *p, uint64_t *seed)
+{
+    int i;
+    assert_int_equal(fsa_polygon_box(p, -20.0, 20.0, 0.0, 100.0), FSA_OK);
+    for (i = 0; i < 3 && p->n > 0; ++i) {
+        fsa_halfplane h;
+        double th = 6.283185307179586 * test_uniform(seed);
+        double u = 40.0 * test_uniform(seed) - 20.0, x = 100.0 * test_uniform(seed);
+        /* Through (u, x), normal (cos, 5 sin): the x axis spans 5 times more. */
+        assert_int_equal(fsa_halfplane_make(cos(th), 0.2 * sin(th), -(cos(th) * u + 0.2 * sin(th) * x), 0, &h),
+                         FSA_OK);
+        assert_int_equal(fsa_polygon_clip(p, &h, 1e-9), FSA_OK);
+    }
+}
+
+/* K_0 of a two-point window is the x-extent of Omega_0 cut by the band
+ * lo <= x + 2 ds u <= hi with [lo, hi] = K_1, which fsa_reach_backward
+ * cuts without clipping: against the same cut made by two polygon clips,
+ * for 4,000 random convex polygons and bands (one in five a single line),
+ * both ends to 1e-9 relative, and the same emptiness wherever the band
+ * misses or meets the polygon by more than 1e-6. */
+static void test_band_cut_matches_clip(void **state)
+{
+    two_points w;
+    fsa_reach_input in;
+    fsa_interval K[2];
+    uint64_t seed = 777u;
+    int trial, both = 0;
+    (void)state;
+    in.ctx = &w;
+    in.polygon = two_polygon;
+    in.s = two_s;
+    for (trial = 0; trial < 4000; ++trial) {
+        fsa_polygon ref;
+        fsa_halfplane h;
+        int i, first_empty;
+        double rlo = INFINITY, rhi = -INFINITY;
+        random_polygon(&w.omega0, &seed);
+        if (w.omega0.n == 0) {
+            continue;
+        }
+        w.ds = 0.01 + 2.0 * test_uniform(&seed);
+        w.lo = 100.0 * test_uniform(&seed);
+        w.hi = w.lo + (trial % 5 == 0 ? 0.0 : 30.0 * test_uniform(&seed));
+        assert_int_equal(fsa_reach_backward(&in, 2, 1e6, K, &first_empty), FSA_OK);
+        /* The reference: Omega_0 clipped by the band's two lines. */
+        ref = w.omega0;
+        assert_int_equal(fsa_halfplane_make(2.0 * w.ds, 1.0, -w.hi, 0, &h), FSA_OK);
+        assert_int_equal(fsa_polygon_clip(&ref, &h, 1e-9), FSA_OK);
+        assert_int_equal(fsa_halfplane_make(-2.0 * w.ds, -1.0, w.lo, 0, &h), FSA_OK);
+        assert_int_equal(fsa_polygon_clip(&ref, &h, 1e-9), FSA_OK);
+        for (i = 0; i < ref.n; ++i) {
+            rlo = fmin(rlo, ref.x[i]);
+            rhi = fmax(rhi, ref.x[i]);
+        }
+        if (ref.n > 0 && first_empty < 0) {
+            assert_close_rel(K[0].lo, rlo < 0.0 ? 0.0 : rlo, 1e-9, 1.0);
+            assert_close_rel(K[0].hi, rhi, 1e-9, 1.0);
+            both++;
+        } else if ((ref.n > 0) != (first_empty < 0)) {
+            /* Only where the band grazes the polygon. */
+            double gap = INFINITY;
+            for (i = 0; i < w.omega0.n; ++i) {
+                double l = w.omega0.x[i] + 2.0 * w.ds * w.omega0.u[i];
+                gap = fmin(gap, fmax(w.lo - l, l - w.hi));
+            }
+            assert_true(fabs(gap) <= 1e-6);
+        }
+    }
+    assert_true(both > 1000); /* 1,625 */
+}
+
 /* ---- Governor on a synthetic world ------------------------------------ */
 
 static fsa_governor g;
@@ -498,6 +591,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_closed_form_cap),   cmocka_unit_test(test_flat_window_end),
+        cmocka_unit_test(test_band_cut_matches_clip),
         cmocka_unit_test(test_unknown_truncates), cmocka_unit_test(test_stale_truncates),
         cmocka_unit_test(test_empty_fsa_stops),   cmocka_unit_test(test_cap_honourable),
         cmocka_unit_test(test_unvouched_input),   cmocka_unit_test(test_overspeed),

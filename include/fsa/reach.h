@@ -7,8 +7,9 @@
  * (sdd, sd^2), segment dynamics x_{k+1} = x_k + 2 (s_{k+1} - s_k) u_k.
  *   K_{N-1} = [0, x_end] cut by the x-extent of Omega_{N-1};
  *   K_k     = x-extent of { (u, x) in Omega_k : x + 2 D_k u in K_{k+1} },
- * one polygon clip by the band between two parallel lines per point: no
- * LP. Each K_k is an interval [lo, hi] of sd^2 (m^2/s^2).
+ * each the x-extent of a polygon cut by the band between two parallel
+ * lines: one pass over its edges per point (no LP, no clip). Each K_k is
+ * an interval [lo, hi] of sd^2 (m^2/s^2).
  * Cost: O(N * vertices). Stack < 2 KiB.
  */
 #ifndef FSA_REACH_H
