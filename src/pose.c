@@ -41,8 +41,10 @@ static fsa_status place(const fsa_vehicle *v, const stance *s, fsa_vec3 p0, fsa_
         return FSA_E_DEGENERATE;
     }
     /* e_x: in the contact plane and in the vertical plane of the heading,
-     * so that its horizontal projection points along psi (paper eq. 10). */
-    ex = fsa_v3_unit(fsa_v3(s->cos_psi, s->sin_psi, -(s->cos_psi * n.x + s->sin_psi * n.y) * inv_nz));
+     * so that its horizontal projection points along psi (paper eq. 10):
+     * (cos, sin, -(cos n_x + sin n_y) / n_z) scaled by n_z > 0, so that
+     * no division precedes its normalisation. */
+    ex = fsa_v3_unit(fsa_v3(s->cos_psi * n.z, s->sin_psi * n.z, -(s->cos_psi * n.x + s->sin_psi * n.y)));
     /* CG at height h above the plane, straight above the ground track. */
     out->c = fsa_v3(s->x_m, s->y_m,
                     p0.z + (v->cg_height_m * len - (s->x_m - p0.x) * n.x - (s->y_m - p0.y) * n.y) * inv_nz);
@@ -68,23 +70,75 @@ fsa_status fsa_pose_on_plane(const fsa_vehicle *v, fsa_vec3 p0, fsa_vec3 n, doub
 }
 
 /* Terrain point under each contact's horizontal position; with nrm, the
- * terrain normals there too (the gradient costs a third more per query,
- * so only the iteration expected to be the last asks for it). */
+ * terrain normals there too and, in slope, the gradients (dz/dx, dz/dy, 0)
+ * they come from (the gradient costs a third more per query, so only an
+ * iteration expected to be the last, or to allow a first-order step, asks
+ * for it). The normals are fsa_terrain_height_normal_memo's. */
 static fsa_status ground_points(const fsa_terrain *t, fsa_terrain_memo *memo, const fsa_pose *p,
-                                fsa_vec3 g[FSA_WHEELS], fsa_vec3 *nrm)
+                                fsa_vec3 g[FSA_WHEELS], fsa_vec3 *nrm, fsa_vec3 *slope)
 {
     int w;
     for (w = 0; w < FSA_WHEELS; ++w) {
-        double z, x = p->contact[w].x, y = p->contact[w].y;
+        double z, gx, gy, x = p->contact[w].x, y = p->contact[w].y;
         fsa_terrain_memo *m = memo != NULL ? &memo[w] : NULL;
-        fsa_status st = nrm != NULL ? fsa_terrain_height_normal_memo(t, m, x, y, &z, &nrm[w])
+        fsa_status st = nrm != NULL ? fsa_terrain_height_memo(t, m, x, y, &z, &gx, &gy)
                                     : fsa_terrain_height_memo(t, m, x, y, &z, NULL, NULL);
         if (st != FSA_OK) {
             return st;
         }
         g[w] = fsa_v3(p->contact[w].x, p->contact[w].y, z);
+        if (nrm != NULL) {
+            nrm[w] = fsa_v3_unit(fsa_v3(-gx, -gy, 1.0));
+            slope[w] = fsa_v3(gx, gy, 0.0);
+        }
     }
     return FSA_OK;
+}
+
+/* The plane through the three ground points (F, RL, RR): (RL - F) x
+ * (RR - F) points up. On failure out keeps the last iterate. */
+static fsa_status place_on(const fsa_vehicle *v, const stance *s, const fsa_vec3 g[FSA_WHEELS],
+                           fsa_pose *out)
+{
+    return place(v, s, g[FSA_WHEEL_F],
+                 fsa_v3_cross(fsa_v3_sub(g[FSA_WHEEL_RL], g[FSA_WHEEL_F]),
+                              fsa_v3_sub(g[FSA_WHEEL_RR], g[FSA_WHEEL_F])),
+                 out);
+}
+
+/* How far (m) a first-order step may carry a contact from the point of the
+ * last query: its normal, taken there, then stands for the normal at
+ * most this far (plus tol) from the final contact. */
+static double nrm_reach(double tol_m)
+{
+    return 10.0 * tol_m;
+}
+
+/* The ground points under out's contacts to first order from the last
+ * query's: g[w].z + slope . (contact - g[w]), where each contact moved at
+ * most reach_m horizontally and that is provably within tol / 100 of the
+ * interpolated height (fsa_terrain_memo_taylor: same bicubic piece,
+ * Taylor's remainder bounded by the stencil's height range). Returns 0 if
+ * any wheel's is not (then the terrain is queried). */
+static int first_order_ground(const fsa_terrain_memo *memo, const fsa_pose *out,
+                              const fsa_vec3 slope[FSA_WHEELS], double reach_m, double tol_m,
+                              fsa_vec3 g[FSA_WHEELS])
+{
+    fsa_vec3 g1[FSA_WHEELS];
+    int w;
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        double err, x = out->contact[w].x, y = out->contact[w].y;
+        double dx = x - g[w].x, dy = y - g[w].y;
+        if (!(dx * dx + dy * dy <= reach_m * reach_m) ||
+            !fsa_terrain_memo_taylor(&memo[w], dx, dy, &err) || !(err <= 0.01 * tol_m)) {
+            return 0;
+        }
+        g1[w] = fsa_v3(x, y, g[w].z + slope[w].x * (x - g[w].x) + slope[w].y * (y - g[w].y));
+    }
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        g[w] = g1[w];
+    }
+    return 1;
 }
 
 /* Largest squared distance any contact moved. */
@@ -165,10 +219,17 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
                                double tol_m, const fsa_pose *guess, fsa_pose *out)
 {
     stance s;
-    fsa_vec3 g[FSA_WHEELS], prev[FSA_WHEELS], nrm[FSA_WHEELS];
+    fsa_vec3 g[FSA_WHEELS], prev[FSA_WHEELS], nrm[FSA_WHEELS], slope[FSA_WHEELS];
     double tol2 = tol_m * tol_m, m2 = 0.0;
     fsa_status st;
-    int it, w, grad = 0;
+    /* grad: the next query asks for gradients. With a memo and a guess the
+     * first does: a warm start mostly moves the contacts so little that
+     * the second iteration can take its heights to first order from them.
+     * have_nrm: nrm holds the normals of the last query; first_order: g
+     * and slope hold that query's ground points and gradients, not yet
+     * used for a first-order step. */
+    int warm = memo != NULL && guess != NULL;
+    int it, w, grad = warm, have_nrm = 0, first_order = 0;
     if (t == NULL || v == NULL || out == NULL || !(tol_m > 0.0) || !isfinite(x_m) ||
         !isfinite(y_m) || !isfinite(psi_rad)) {
         return FSA_E_ARG;
@@ -178,21 +239,22 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
     out->iterations = 0;
     for (it = 1; st == FSA_OK && it <= FSA_POSE_MAX_ITER; ++it) {
         double prev_m2;
-        /* nrm is written, not read, by ground_points. */
-        // cppcheck-suppress legacyUninitvar
-        st = ground_points(t, memo, out, g, grad ? nrm : NULL);
-        if (st != FSA_OK) {
-            break;
+        if (first_order && first_order_ground(memo, out, slope, nrm_reach(tol_m), tol_m, g)) {
+            first_order = 0; /* once: the next iteration queries */
+        } else {
+            /* nrm and slope are written, not read, by ground_points. */
+            // cppcheck-suppress legacyUninitvar
+            st = ground_points(t, memo, out, g, grad ? nrm : NULL, slope);
+            if (st != FSA_OK) {
+                break;
+            }
+            have_nrm = grad;
+            first_order = grad && warm;
         }
         for (w = 0; w < FSA_WHEELS; ++w) {
             prev[w] = out->contact[w];
         }
-        /* Plane through F, RL, RR: (RL - F) x (RR - F) points up. On
-         * failure out keeps the last iterate. */
-        st = place(v, &s, g[FSA_WHEEL_F],
-                   fsa_v3_cross(fsa_v3_sub(g[FSA_WHEEL_RL], g[FSA_WHEEL_F]),
-                                fsa_v3_sub(g[FSA_WHEEL_RR], g[FSA_WHEEL_F])),
-                   out);
+        st = place_on(v, &s, g, out);
         if (st != FSA_OK) {
             break;
         }
@@ -200,7 +262,7 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
         prev_m2 = m2;
         m2 = max_move2(prev, out->contact);
         if (m2 < tol2) {
-            return final_normals(t, memo, grad ? nrm : NULL, out);
+            return final_normals(t, memo, have_nrm ? nrm : NULL, out);
         }
         grad = next_is_last(m2, prev_m2, tol2);
     }

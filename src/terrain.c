@@ -283,11 +283,28 @@ void fsa_terrain_memo_reset(fsa_terrain_memo *m)
         m->unknown = 0;
         m->has_oldest = 0;
         m->oldest = FSA_STAMP_NEVER;
+        m->range_m = m->fx = m->fy = NAN;
+        m->inv_cell = 0.0;
     }
 }
 
+/* max - min of a stencil's stored values, m; NaN if one is unknown (a NaN
+ * cell of the float build shows in the sum). */
+static double stencil_range(const fsa_memo_value cells[16], int unknown)
+{
+    double lo = (double)cells[0], hi = lo, sum = 0.0;
+    int k;
+    for (k = 0; k < 16; ++k) {
+        double c = (double)cells[k];
+        lo = c < lo ? c : lo;
+        hi = c > hi ? c : hi;
+        sum += c;
+    }
+    return unknown || isnan(sum) ? NAN : (hi - lo) * CELL_STEP_M;
+}
+
 /* Point the memo at stencil base (i0, j0), reading its cells if it held
- * another's. */
+ * another's (which forgets the last height query's place). */
 static void memo_load(const fsa_terrain *t, fsa_terrain_memo *m, int32_t i0, int32_t j0)
 {
     if (m->i0 != i0 || m->j0 != j0) {
@@ -296,7 +313,26 @@ static void memo_load(const fsa_terrain *t, fsa_terrain_memo *m, int32_t i0, int
         m->unknown = 0;
         m->has_oldest = 0;
         fetch(t, i0, j0, m->cells, &m->unknown);
+        m->range_m = stencil_range(m->cells, m->unknown);
+        m->inv_cell = 1.0 / t->cell_m;
+        m->fx = m->fy = NAN;
     }
+}
+
+int fsa_terrain_memo_taylor(const fsa_terrain_memo *m, double dx_m, double dy_m, double *err_m)
+{
+    double fx, fy;
+    if (m == NULL || err_m == NULL) {
+        return 0;
+    }
+    /* NaN (no query, no stencil, unknown cells) fails every test below. */
+    fx = m->fx + dx_m * m->inv_cell;
+    fy = m->fy + dy_m * m->inv_cell;
+    if (!(fx >= 0.0 && fx <= 1.0 && fy >= 0.0 && fy <= 1.0 && m->range_m >= 0.0)) {
+        return 0;
+    }
+    *err_m = 6.0 * m->range_m * (dx_m * dx_m + dy_m * dy_m) * (m->inv_cell * m->inv_cell);
+    return isfinite(*err_m);
 }
 
 fsa_status fsa_terrain_height_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x, double y,
@@ -314,6 +350,8 @@ fsa_status fsa_terrain_height_memo(const fsa_terrain *t, fsa_terrain_memo *m, do
         return FSA_E_UNKNOWN_TERRAIN;
     }
     memo_load(t, m, i0, j0);
+    m->fx = fx;
+    m->fy = fy;
     if (!stencil_sums(t, m->cells, m->unknown, fx, fy, dzdx != NULL || dzdy != NULL, sum)) {
         return FSA_E_UNKNOWN_TERRAIN;
     }

@@ -359,6 +359,55 @@ static void test_pose_warm_start(void **state)
     assert_close_abs(fsa_v3_norm(fsa_v3_sub(warm.c, level.c)), 0, 1e-12);
 }
 
+/* A governor-style walk (0.05 m steps, each pose warm-started from the
+ * three before it, tolerance 1e-6, one memo per wheel) with the memo's
+ * first-order steps (fsa_pose_solve_memo) against the same walk without a
+ * memo and a cold solve to 1e-12: both within the tolerance of the fixed
+ * point, the normals within 1e-5 of the exact ones; and the first-order
+ * step is taken (the memo walk differs from the plain one, bit-wise, at
+ * some points, while needing no more iterations). */
+static void test_pose_memo_first_order(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    fsa_terrain t;
+    fsa_terrain_memo memo[FSA_WHEELS];
+    fsa_pose ring_m[4], ring_p[4], ref;
+    int k, w, differ = 0;
+    (void)state;
+    tilted_terrain(&t);
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        fsa_terrain_memo_reset(&memo[w]);
+    }
+    for (k = 0; k < 40; ++k) {
+        double x = 2.0 + 0.05 * k * cos(0.7), y = 2.0 + 0.05 * k * sin(0.7);
+        fsa_pose *pm = &ring_m[k % 4], *pp = &ring_p[k % 4];
+        const fsa_pose *gm = NULL, *gp = NULL;
+        if (k >= 3) {
+            const fsa_pose *prev_m[3], *prev_p[3];
+            int i;
+            for (i = 0; i < 3; ++i) {
+                prev_m[i] = &ring_m[(k - 3 + i) % 4];
+                prev_p[i] = &ring_p[(k - 3 + i) % 4];
+            }
+            fsa_pose_extrapolate(prev_m, 3, pm);
+            fsa_pose_extrapolate(prev_p, 3, pp);
+            gm = pm;
+            gp = pp;
+        }
+        assert_int_equal(fsa_pose_solve_memo(&t, memo, &v, x, y, 0.7, 1e-6, gm, pm), FSA_OK);
+        assert_int_equal(fsa_pose_solve_from(&t, &v, x, y, 0.7, 1e-6, gp, pp), FSA_OK);
+        assert_int_equal(fsa_pose_solve(&t, &v, x, y, 0.7, 1e-12, &ref), FSA_OK);
+        assert_true(pm->iterations <= pp->iterations);
+        differ += memcmp(pm->contact, pp->contact, sizeof pm->contact) != 0;
+        for (w = 0; w < FSA_WHEELS; ++w) {
+            assert_true(fsa_v3_norm(fsa_v3_sub(pm->contact[w], ref.contact[w])) < 1e-6);
+            assert_true(fsa_v3_norm(fsa_v3_sub(pp->contact[w], ref.contact[w])) < 1e-6);
+            assert_true(fsa_v3_norm(fsa_v3_sub(pm->normal[w], ref.normal[w])) < 1e-5);
+        }
+    }
+    assert_true(differ > 5); /* 11 of the 37 warm starts here (0.1 m cells) */
+}
+
 /* Too steep to stand: the contact plane is near vertical. */
 static void test_pose_vertical(void **state)
 {
@@ -383,6 +432,7 @@ int main(void)
         cmocka_unit_test(test_eval_rejects_bad_input),
         cmocka_unit_test(test_pose_solve),
         cmocka_unit_test(test_pose_warm_start),
+        cmocka_unit_test(test_pose_memo_first_order),
         cmocka_unit_test(test_pose_vertical),
     };
     return cmocka_run_group_tests_name("geometry", tests, NULL, NULL);

@@ -354,6 +354,62 @@ static void test_memo_same_as_plain(void **state)
     fsa_terrain_memo_reset(NULL);
 }
 
+/* A rough surface for the first-order bound: steep, short waves. */
+static double rough(double x, double y) { return 0.4 * sin(3.1 * x + 1.0) * cos(2.3 * y) + 0.3 * sin(1.7 * (x + y)); }
+
+/* fsa_terrain_memo_taylor: within the last query's cell the first-order
+ * height z0 + grad . d is off the interpolated height by at most the bound
+ * it returns (checked against real queries on a rough map at 2,000 random
+ * points and displacements up to a fifth of a cell, the bound used in
+ * full at least once within a factor of 20, so it is no vacuous one); it
+ * refuses a displacement that leaves the cell, a memo with no height query
+ * (a staleness query on another stencil forgets it), and unknown cells. */
+static void test_memo_first_order_bound(void **state)
+{
+    fsa_terrain t;
+    fsa_terrain_memo m;
+    uint64_t seed = 12345u;
+    double worst_ratio = 0.0, err;
+    int k, checked = 0;
+    int64_t stamp;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, 0.25, -4.875, -4.875), FSA_OK);
+    fill(&t, rough);
+    for (k = 0; k < 2000; ++k) {
+        double x = -3.5 + 7.0 * test_uniform(&seed), y = -3.5 + 7.0 * test_uniform(&seed);
+        double dx = 0.05 * (2.0 * test_uniform(&seed) - 1.0), dy = 0.05 * (2.0 * test_uniform(&seed) - 1.0);
+        double z0, gx, gy, z1;
+        fsa_terrain_memo_reset(&m);
+        assert_int_equal(fsa_terrain_height_memo(&t, &m, x, y, &z0, &gx, &gy), FSA_OK);
+        if (!fsa_terrain_memo_taylor(&m, dx, dy, &err)) {
+            continue; /* left the cell */
+        }
+        assert_int_equal(fsa_terrain_height(&t, x + dx, y + dy, &z1, NULL, NULL), FSA_OK);
+        assert_true(fabs(z0 + gx * dx + gy * dy - z1) <= err * (1.0 + 1e-9) + 1e-15);
+        worst_ratio = fmax(worst_ratio, fabs(z0 + gx * dx + gy * dy - z1) / err);
+        checked++;
+    }
+    assert_true(checked > 500);
+    assert_true(worst_ratio > 0.05);
+    /* Leaving the cell, no query, a query forgotten, unknown cells. */
+    fsa_terrain_memo_reset(&m);
+    assert_false(fsa_terrain_memo_taylor(&m, 0.0, 0.0, &err));
+    assert_int_equal(fsa_terrain_height_memo(&t, &m, 0.01, 0.01, NULL, NULL, NULL), FSA_OK);
+    assert_true(fsa_terrain_memo_taylor(&m, 0.0, 0.0, &err) && err == 0.0);
+    assert_false(fsa_terrain_memo_taylor(&m, 0.3, 0.0, &err));
+    assert_false(fsa_terrain_memo_taylor(&m, 0.0, -0.3, &err));
+    assert_false(fsa_terrain_memo_taylor(NULL, 0.0, 0.0, &err));
+    assert_int_equal(fsa_terrain_oldest_memo(&t, &m, 2.01, 2.01, &stamp), FSA_OK);
+    assert_false(fsa_terrain_memo_taylor(&m, 0.0, 0.0, &err));
+    assert_int_equal(fsa_terrain_set(&t, 20, 20, NAN), FSA_OK);
+    fsa_terrain_memo_reset(&m);
+    /* Cell (20, 20) is in the stencil of the query below (cell 19..20). */
+    assert_int_not_equal(fsa_terrain_height_memo(&t, &m, t.x0_m + 19.5 * 0.25, t.y0_m + 19.5 * 0.25, NULL,
+                                                 NULL, NULL),
+                         FSA_OK);
+    assert_false(fsa_terrain_memo_taylor(&m, 0.0, 0.0, &err));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -361,6 +417,7 @@ int main(void)
         cmocka_unit_test(test_unknown),           cmocka_unit_test(test_init_errors),
         cmocka_unit_test(test_recenter_many_wraps), cmocka_unit_test(test_tiles_at_edges),
         cmocka_unit_test(test_block_ages),        cmocka_unit_test(test_memo_same_as_plain),
+        cmocka_unit_test(test_memo_first_order_bound),
     };
     return cmocka_run_group_tests_name("terrain", tests, NULL, NULL);
 }

@@ -11,7 +11,8 @@
  * FSA_POSE_MAX_ITER; non-convergence is reported, not hidden. The contact
  * normals are the terrain's at the points of the last height query, within
  * tol_m of the final contacts (that query computes them when the solve
- * expects it to be the last; otherwise three normal queries follow).
+ * expects it to be the last; otherwise three normal queries follow), or
+ * within 11 tol_m after a first-order step (fsa_pose_solve_memo).
  * Cost: 3 height queries per iteration (with gradients only in the one
  * expected to be the last); stack < 1 KiB.
  */
@@ -59,8 +60,18 @@ fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, doubl
  * fsa_pose_solve_from with each wheel's terrain reads through memo[w]
  * (fsa_terrain_memo; NULL: none): a caller posing points along a path
  * keeps one memo per wheel from point to point, so a contact that stays
- * in its cell reads no cells again. The pose is fsa_pose_solve_from's, bit
- * for bit. The memos must be reset whenever the terrain changes.
+ * in its cell reads no cells again. The memos must be reset whenever the
+ * terrain changes.
+ * With a memo and a guess, the first iteration also reads the gradients,
+ * and where the next one moves no contact more than 10 tol_m, within its
+ * cell, the next takes its heights to first order from them instead of
+ * querying (fsa_terrain_memo_taylor), when that is provably within
+ * tol_m / 100 of the interpolated terrain: a warm start along a path then
+ * converges on three height queries instead of six. The stopping rule is
+ * unchanged, so the pose is within about tol_m of the fixed point, as
+ * fsa_pose_solve_from's is; the normals come from the first iteration's
+ * query, within 11 tol_m of the final contacts. Without a guess the
+ * solve is fsa_pose_solve_from's, bit for bit.
  */
 fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_WHEELS],
                                const fsa_vehicle *v, double x_m, double y_m, double psi_rad,

@@ -127,13 +127,16 @@ typedef double fsa_memo_value;
  * Queries through it give what the plain ones give, bit for bit; they read
  * the map only when the stencil moves. Valid while the terrain does not
  * change: fsa_terrain_memo_reset it after any ingest, set or recenter (or
- * before each run). Caller-owned: 152 bytes (56 in the int16 build).
+ * before each run). Caller-owned: 184 bytes (88 in the int16 build).
  */
 typedef struct fsa_terrain_memo {
     int32_t i0, j0;      /**< stencil base of cells[], INT32_MIN for none */
     int unknown;         /**< one of cells[] is unknown (int16 build) */
     int has_oldest;      /**< oldest is known for this stencil */
     int64_t oldest;      /**< oldest block stamp the stencil reads, us */
+    double range_m;      /**< max - min of the stencil's heights, m (NaN if one is unknown) */
+    double inv_cell;     /**< 1 / cell size of the map, 1/m */
+    double fx, fy;       /**< last height query's place in its cell, 0..1 (NaN: none) */
     fsa_memo_value cells[16]; /**< the stencil's stored values, row by row */
 } fsa_terrain_memo;
 
@@ -147,6 +150,28 @@ fsa_status fsa_terrain_height_memo(const fsa_terrain *t, fsa_terrain_memo *m, do
 /** fsa_terrain_height_normal through a memo (NULL: the plain query). */
 fsa_status fsa_terrain_height_normal_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x,
                                           double y, double *z, fsa_vec3 *n);
+
+/**
+ * Whether the height a displacement (dx_m, dy_m) away from the point of
+ * m's last height query (fsa_terrain_height_memo or _height_normal_memo;
+ * a staleness query that moves m to another stencil forgets it) may be
+ * taken to first order from that query, z + dz/dx dx + dz/dy dy, and how
+ * far off that can be. Only within the query's bicubic piece (its cell);
+ * there the error is at most
+ *   *err_m = 6 R (dx^2 + dy^2) / cell^2,
+ * R the stencil's height range (m->range_m): Catmull-Rom's weights sum to
+ * at most 1.25 in absolute value, their first derivatives to 3 and their
+ * second derivatives to 12 (per cell; each derivative's weights sum to 0,
+ * so a sum of them over the stencil is at most their absolute sum times
+ * R / 2), so a second derivative along any direction is at most
+ * 12 R / cell^2, and Taylor's remainder is half that times the squared
+ * distance.
+ * @return 1 with *err_m; 0 if the point leaves the cell, m holds no height
+ *         query, or one of its cells is unknown.
+ * Cost: O(1), no division: what the pose solve's last iteration uses
+ * instead of three queries (fsa/pose.h).
+ */
+int fsa_terrain_memo_taylor(const fsa_terrain_memo *m, double dx_m, double dy_m, double *err_m);
 
 /**
  * Track terrain age per block of FSA_STAMP_BLOCK x FSA_STAMP_BLOCK cells,
