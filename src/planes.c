@@ -320,6 +320,9 @@ static int h_sign(double h)
     return h > H_ZERO_TOL ? 1 : (h < -H_ZERO_TOL ? -1 : 0);
 }
 
+/* Rows normalised together (see hp_sink). */
+#define SINK_BATCH 8
+
 /* Where the half-planes go: stored (fsa_plane_halfplanes) or, when poly is
  * set, clipped into it at once (fsa_plane_clip: no array on the stack). */
 typedef struct hp_sink {
@@ -331,6 +334,11 @@ typedef struct hp_sink {
     double force_scale;  /* newtons below which a (0, 0, c) row is rounding */
     int infeasible;      /* a row with (a, b) = 0 and c > 0 was seen */
     int full;            /* capacity: hp full, or the polygon would overflow */
+    /* Rows waiting to be normalised, in emission order: a few at a time,
+     * so that their square roots and divisions overlap (one after another
+     * they are the critical path of the emission). */
+    int n_wait;
+    double wa[SINK_BATCH], wb[SINK_BATCH], wc[SINK_BATCH];
 } hp_sink;
 
 /* A row fsa_halfplane_make did not normalise: non-finite, overflowing or
@@ -351,29 +359,64 @@ static void emit_unnormalised(hp_sink *s, double a, double b, double c)
     }
 }
 
-/* Emit one half-plane, or flag infeasibility when it has no (a, b) part.
- * Never silently drops a constraint: a full sink is reported. A row that
- * normalises is finite (|(a, b)| and c are), so the checks of
- * emit_unnormalised are needed only for the others. */
-static inline void emit(hp_sink *s, double a, double b, double c)
+/* Take one normalised half-plane: clip it into the polygon, or store it.
+ * Never silently drops a constraint: a full sink is reported. */
+static void take_halfplane(hp_sink *s, const fsa_halfplane *h)
 {
-    fsa_halfplane h;
-    if (fsa_halfplane_make(a, b, c, s->label, &h) != FSA_OK) {
-        emit_unnormalised(s, a, b, c);
-    } else if (s->poly != NULL) {
+    if (s->poly != NULL) {
         /* The normalised half-plane, as stored ones are clipped: the same
          * arithmetic, so both evaluations make the same polygon (a raw
          * vertex test before it disagreed with the clip's on huge
          * coordinates). Most cut nothing (about 80 % in the governor):
          * the clip's own vertex test, inline, skips their call. */
-        if (fsa_polygon_cuts(s->poly, &h, s->eps) &&
-            fsa_polygon_clip(s->poly, &h, s->eps) != FSA_OK) {
+        if (fsa_polygon_cuts(s->poly, h, s->eps) &&
+            fsa_polygon_clip(s->poly, h, s->eps) != FSA_OK) {
             s->full = 1;
         }
     } else if (s->n_hp < FSA_PLANE_MAX_HP) {
-        s->hp[s->n_hp++] = h;
+        s->hp[s->n_hp++] = *h;
     } else {
         s->full = 1;
+    }
+}
+
+/* Normalise the waiting rows and take each in order, or flag infeasibility
+ * for one with no (a, b) part: fsa_halfplane_make's arithmetic and
+ * decisions, its square roots and divisions first, all together. A row
+ * that normalises is finite (|(a, b)| and c are), so the checks of
+ * emit_unnormalised are needed only for the others. */
+static void flush(hp_sink *s)
+{
+    double n[SINK_BATCH], inv[SINK_BATCH];
+    int i;
+    for (i = 0; i < s->n_wait; ++i) {
+        n[i] = sqrt(s->wa[i] * s->wa[i] + s->wb[i] * s->wb[i]);
+        inv[i] = 1.0 / n[i];
+    }
+    for (i = 0; i < s->n_wait; ++i) {
+        double a = s->wa[i], b = s->wb[i], c = s->wc[i];
+        if (!isfinite(n[i]) || !isfinite(c) || n[i] <= 1e-12 * (1.0 + fabs(c))) {
+            emit_unnormalised(s, a, b, c);
+        } else {
+            fsa_halfplane h;
+            h.a = a * inv[i];
+            h.b = b * inv[i];
+            h.c = c * inv[i];
+            h.label = s->label;
+            take_halfplane(s, &h);
+        }
+    }
+    s->n_wait = 0;
+}
+
+/* Emit one row a sdd + b sd^2 + c <= 0 (in order; see flush). */
+static inline void emit(hp_sink *s, double a, double b, double c)
+{
+    s->wa[s->n_wait] = a;
+    s->wb[s->n_wait] = b;
+    s->wc[s->n_wait] = c;
+    if (++s->n_wait == SINK_BATCH) {
+        flush(s);
     }
 }
 
@@ -406,6 +449,7 @@ static fsa_status emit_halfplanes(const fsa_plane_problem *pp, hp_sink *s)
             emit(s, c.alpha, c.beta, c.gamma);
         }
     }
+    flush(s);
     return s->full ? FSA_E_CAPACITY : FSA_OK;
 }
 
@@ -419,6 +463,7 @@ static void sink_init(hp_sink *s, int label, fsa_halfplane *hp, fsa_polygon *pol
     s->force_scale = 0.0;
     s->infeasible = 0;
     s->full = 0;
+    s->n_wait = 0;
 }
 
 fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label, fsa_halfplane *hp,

@@ -112,41 +112,37 @@ static int merge_run(fsa_polygon *p, int n, int i, int last)
 static int prev_index(int i, int n) { return i == 0 ? n - 1 : i - 1; }
 static int next_index(int i, int n) { return i == n - 1 ? 0 : i + 1; }
 
-/* The run of vertices outside a clip line: r0..r1 (cyclic), with the sides
- * at its ends and at the inside vertices just beyond them. */
+/* The run of vertices outside a clip line: r0..r1 (cyclic), n_out long. */
 typedef struct out_run {
     int r0, r1, n_out;
-    double d_r0, d_r1, d_in0, d_in1;
 } out_run;
 
-/* The outside run around the deepest vertex (d > eps); 0 if none. For a
- * convex p it is the only one; were p not convex, only that run would be
- * cut (for the core's polygons any other lies within rounding of the
- * line). */
-static int find_run(const fsa_polygon *p, const fsa_halfplane *h, double eps, out_run *r)
+/* Each vertex's side d[i] of h, and the outside run around the deepest
+ * vertex (d > eps); 0 if none. For a convex p it is the only one; were p
+ * not convex, only that run would be cut (for the core's polygons any
+ * other lies within rounding of the line). The sides are computed once
+ * (the crossings reuse them). */
+static int find_run(const fsa_polygon *p, const fsa_halfplane *h, double eps, double d[],
+                    out_run *r)
 {
     int i, k = -1, n = p->n;
-    r->d_r0 = eps;
+    double deepest = eps;
     for (i = 0; i < n; ++i) {
-        double d = side(p, h, i);
-        if (d > r->d_r0) {
-            r->d_r0 = d;
+        d[i] = side(p, h, i);
+        if (d[i] > deepest) {
+            deepest = d[i];
             k = i;
         }
     }
     if (k < 0) {
         return 0;
     }
-    r->d_r1 = r->d_r0;
     r->n_out = 1;
-    r->d_in0 = r->d_in1 = 0.0;
-    for (r->r0 = k; r->n_out < n && (r->d_in0 = side(p, h, prev_index(r->r0, n))) > eps; ++r->n_out) {
+    for (r->r0 = k; r->n_out < n && d[prev_index(r->r0, n)] > eps; ++r->n_out) {
         r->r0 = prev_index(r->r0, n);
-        r->d_r0 = r->d_in0;
     }
-    for (r->r1 = k; r->n_out < n && (r->d_in1 = side(p, h, next_index(r->r1, n))) > eps; ++r->n_out) {
+    for (r->r1 = k; r->n_out < n && d[next_index(r->r1, n)] > eps; ++r->n_out) {
         r->r1 = next_index(r->r1, n);
-        r->d_r1 = r->d_in1;
     }
     return 1;
 }
@@ -180,11 +176,12 @@ fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps)
 {
     crossing x_exit, x_entry;
     out_run r;
-    int m;
+    double d[FSA_POLY_MAX_VERTS];
+    int m, in0, in1;
     if (p == NULL || h == NULL || p->n < 0 || p->n > FSA_POLY_MAX_VERTS) {
         return FSA_E_ARG;
     }
-    if (!find_run(p, h, eps, &r)) {
+    if (!find_run(p, h, eps, d, &r)) {
         return FSA_OK; /* nothing outside: p is untouched */
     }
     if (r.n_out == p->n) {
@@ -196,8 +193,10 @@ fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps)
     }
     /* Crossings first: they read vertices the moves overwrite. Leaving, the
      * new edge is the clip line's; entering, it continues the old edge. */
-    x_exit = cross_edge(p, prev_index(r.r0, p->n), r.r0, r.d_in0, r.d_r0, h->label);
-    x_entry = cross_edge(p, r.r1, next_index(r.r1, p->n), r.d_r1, r.d_in1, p->label[r.r1]);
+    in0 = prev_index(r.r0, p->n);
+    in1 = next_index(r.r1, p->n);
+    x_exit = cross_edge(p, in0, r.r0, d[in0], d[r.r0], h->label);
+    x_entry = cross_edge(p, r.r1, in1, d[r.r1], d[in1], p->label[r.r1]);
     m = splice(p, &r, &x_exit, &x_entry);
     /* Close the ring: a last vertex on the first is dropped. */
     if (m > 1 && same_point(p->u[0], p->x[0], p->u[m - 1], p->x[m - 1])) {
