@@ -26,6 +26,11 @@ WARN     = -Wall -Wextra -Werror -pedantic
 CSTD     = -std=c99
 CXXSTD   = -std=c++17
 OPT      = -O2 -g
+# The core alone: -O3 (the governor update about 5 % faster, fsa-bench) and
+# no errno from libm (the core never reads errno; sqrt is one instruction).
+# Neither changes a result: ISO C99 mode contracts no a*b+c, and -O3
+# reassociates no floating point.
+CORE_OPT = -O3 -g -fno-math-errno
 ifeq ($(SANITIZE),1)
   CFG    = san
   SANFL  = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -36,6 +41,7 @@ endif
 B        = build/$(CFG)
 CPPFLAGS = -Iinclude -Iports/file
 CFLAGS   = $(CSTD) $(WARN) $(OPT) $(SANFL)
+CORE_CFLAGS = $(CSTD) $(WARN) $(CORE_OPT) $(SANFL)
 CXXFLAGS = $(CXXSTD) $(WARN) $(OPT) $(SANFL)
 LDFLAGS  = $(SANFL)
 EIGEN_CFLAGS = -I/usr/include/eigen3
@@ -100,11 +106,11 @@ test-deps:
 	@scripts/install-deps.sh test
 
 $(B)/src/%.o: src/%.c $(wildcard include/fsa/*.h) | $(B)/src
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(CORE_CFLAGS) -c $< -o $@
 $(B)/ports/file/%.o: ports/file/%.c $(wildcard include/fsa/*.h ports/file/*.h) | $(B)/ports/file
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 $(B)/small/src/%.o: src/%.c $(wildcard include/fsa/*.h) | $(B)/small/src
-	$(CC) $(CPPFLAGS) $(SMALL_DEFS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(SMALL_DEFS) $(CORE_CFLAGS) -c $< -o $@
 $(B)/src $(B)/ports/file $(B)/tools $(B)/tests $(B)/small/src:
 	mkdir -p $@
 

@@ -12,7 +12,7 @@ BRANCH_MIN=${COV_BRANCH_MIN:-85}
 B=build/cov
 rm -rf "$B"
 find . -name '*.gcda' -not -path './build/*' -delete
-mk=(make --no-print-directory CFG=cov OPT="-O1 -g --coverage" LDFLAGS="--coverage")
+mk=(make --no-print-directory CFG=cov OPT="-O1 -g --coverage" CORE_OPT="-O1 -g --coverage" LDFLAGS="--coverage")
 # The tools the tests run (not fsa-bench: timing, and not -O1 clean).
 "${mk[@]}" -j"$(nproc)" "$B/libfsa.a" tests \
     "$B"/fsa-{governor,replay,scene-log,analyze,scene,bumpsim,can-monitor}
