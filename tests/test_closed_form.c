@@ -1,6 +1,7 @@
 /* The five closed-form cases of MODEL.md, each by two routes:
  *  - exact planar inputs: pose, t, k, W_s, W_ss written down analytically,
- *    agreement within 1e-9 relative;
+ *    agreement within 1e-9 relative (case 4's emptiness boundary within
+ *    1e-8: SIDE_EXACT);
  *  - end to end: a heightmap sampled at 0.05 m, the spline path, the pose
  *    solve and the finite differences, agreement within 1 % relative.
  * Expected values come from the formulas of MODEL.md, never from the code. */
@@ -158,18 +159,41 @@ static fsa_path_point side_point(const fsa_vehicle *v, double gamma)
                        ZERO, ZERO);
 }
 
+/* On a side slope the roll plane's limit is a row without (sdd, sd^2)
+ * terms; the reduction calls it infeasible only beyond 1e-9 of its force
+ * scale (src/planes.c, emit_unnormalised), which keeps the FSA non-empty
+ * about 3e-9 (relative) beyond the closed-form limit: the boundary is
+ * checked to SIDE_EXACT. */
+#define SIDE_EXACT 1e-8
+
+static int side_empty(const fsa_vehicle *v, double tan_gamma)
+{
+    fsa_path_point pt = side_point(v, atan(tan_gamma));
+    return eval(v, &pt).m.empty;
+}
+
 static void check_side_slope(const fsa_vehicle *v)
 {
-    double lim = dmin(v->mu_y, v->track_m / (2.0 * v->cg_height_m));
-    print_message("CF | 4 side slope (mu_y %.2f, T/2h %.2f) | exact | FSA non-empty iff tan <= %.4f: checked at 0.5 .. 1.5 x |\n",
-                  v->mu_y, v->track_m / (2.0 * v->cg_height_m), lim);
-    double f[] = {0.5, 0.9, 0.999, 1.001, 1.1, 1.5};
+    double lim = dmin(v->mu_y, v->track_m / (2.0 * v->cg_height_m)), lo, hi;
+    const double f[] = {0.5, 0.9, 1.0 - SIDE_EXACT, 1.0 + SIDE_EXACT, 1.1, 1.5};
+    char name[40];
     size_t i;
     for (i = 0; i < sizeof f / sizeof f[0]; ++i) {
-        fsa_path_point pt = side_point(v, atan(lim * f[i]));
-        fsa_point_result r = eval(v, &pt);
-        assert_int_equal(r.m.empty, f[i] > 1.0);
+        assert_int_equal(side_empty(v, lim * f[i]), f[i] > 1.0);
     }
+    /* the boundary itself, by bisection on tan(gamma) */
+    lo = 0.8 * lim;
+    hi = 1.1 * lim;
+    for (i = 0; i < 80; ++i) {
+        double mid = 0.5 * (lo + hi);
+        if (side_empty(v, mid)) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    snprintf(name, sizeof name, "4 side slope %s", v->mu_y < v->track_m / (2.0 * v->cg_height_m) ? "(slide)" : "(tip)");
+    CF(name, "exact", "max tan(gamma), FSA", lo, lim, SIDE_EXACT);
 }
 
 static void test_case4_side_slope_exact(void **state)
@@ -246,25 +270,39 @@ static int run_path(const fsa_terrain *t, const fsa_vehicle *v, const double *xy
 
 static double h_plane(double x, double y, const double *p) { return p[0] * x + p[1] * y; }
 
+static void check_level_straight_e2e(const fsa_vehicle *v)
+{
+    fsa_terrain t;
+    const double p[2] = {0.0, 0.0}, xy[4] = {1.5, 2.0, 8.5, 2.0};
+    double a = v->cg_behind_front_m, b = v->wheelbase_m - a, h = v->cg_height_m, lo, hi;
+    int n, i;
+    fill_terrain(&t, 0, 0, 10, 4, h_plane, p);
+    n = run_path(&t, v, xy, 2, 0.1);
+    for (i = 0; i < n; ++i) {
+        fsa_point_result r = eval(v, &g_pts[i]);
+        assert_true(fsa_polygon_u_range_at(&r.plane[FSA_PLANE_PITCH].poly, 0.0, 1e-9, &lo, &hi));
+        assert_close_rel(lo, -G0 * dmin(v->mu_x, a / h), E2E, 1.0);
+        assert_close_rel(hi, G0 * dmin(v->mu_x, b / h), E2E, 1.0);
+        assert_close_rel(r.m.dsm_mps, v->v_max_mps, E2E, 1.0);
+        assert_close_rel(r.m.ssm_mps2, G0 * dmin(v->mu_x, dmin(a / h, b / h)), E2E, 1.0);
+        if (i == n / 2) {
+            CF("1 level straight", "e2e", "pitch sdd_min", lo, -G0 * dmin(v->mu_x, a / h), E2E);
+            CF("1 level straight", "e2e", "pitch sdd_max", hi, G0 * dmin(v->mu_x, b / h), E2E);
+            CF("1 level straight", "e2e", "DSM", r.m.dsm_mps, v->v_max_mps, E2E);
+            CF("1 level straight", "e2e", "SSM", r.m.ssm_mps2, G0 * dmin(v->mu_x, dmin(a / h, b / h)), E2E);
+        }
+    }
+}
+
 static void test_case1_level_straight_e2e(void **state)
 {
     fsa_vehicle v = fsa_vehicle_default();
-    fsa_terrain t;
-    const double p[2] = {0.0, 0.0}, xy[4] = {1.5, 2.0, 8.5, 2.0};
-    double a = v.cg_behind_front_m, b = v.wheelbase_m - a, h = v.cg_height_m;
-    int n, i;
     (void)state;
-    fill_terrain(&t, 0, 0, 10, 4, h_plane, p);
-    n = run_path(&t, &v, xy, 2, 0.1);
-    for (i = 0; i < n; ++i) {
-        fsa_point_result r = eval(&v, &g_pts[i]);
-        assert_close_rel(r.m.dsm_mps, v.v_max_mps, E2E, 1.0);
-        assert_close_rel(r.m.ssm_mps2, G0 * dmin(v.mu_x, dmin(a / h, b / h)), E2E, 1.0);
-        if (i == n / 2) {
-            CF("1 level straight", "e2e", "DSM", r.m.dsm_mps, v.v_max_mps, E2E);
-            CF("1 level straight", "e2e", "SSM", r.m.ssm_mps2, G0 * dmin(v.mu_x, dmin(a / h, b / h)), E2E);
-        }
-    }
+    check_level_straight_e2e(&v);    /* the three vehicles of the exact route */
+    v.cg_height_m = 1.2;
+    check_level_straight_e2e(&v);
+    v.cg_behind_front_m = 0.5;
+    check_level_straight_e2e(&v);
 }
 
 static double h_flat(double x, double y, const double *p)
@@ -273,32 +311,41 @@ static double h_flat(double x, double y, const double *p)
     return 0.0;
 }
 
-static void test_case2_level_circle_e2e(void **state)
+static void check_level_circle_e2e(const fsa_vehicle *v, const char *name)
 {
-    fsa_vehicle v = fsa_vehicle_default();
     fsa_terrain t;
     const double rho = 8.0;
-    double xy[2 * 181];
+    double xy[2 * 181], roll = sqrt(G0 * rho * dmin(v->mu_y, v->track_m / (2.0 * v->cg_height_m)));
     int n, i, checked = 0;
-    (void)state;
     fill_terrain(&t, -10.5, -10.5, 10.5, 10.5, h_flat, NULL);
     for (i = 0; i <= 180; ++i) { /* a half circle, counter-clockwise, every 1 deg */
         xy[2 * i] = rho * cos(i * M_PI / 180.0);
         xy[2 * i + 1] = rho * sin(i * M_PI / 180.0);
     }
-    n = run_path(&t, &v, xy, 181, 0.1);
+    n = run_path(&t, v, xy, 181, 0.1);
     for (i = n / 4; i < 3 * n / 4; i += 10) { /* away from the natural ends */
-        fsa_point_result r = eval(&v, &g_pts[i]);
-        assert_close_rel(r.plane[FSA_PLANE_ROLL].m.dsm_mps, sqrt(G0 * rho * v.mu_y), E2E, 1.0);
-        assert_close_rel(r.plane[FSA_PLANE_YAW].m.v_const_mps, sqrt(v.mu_y * G0 * rho), E2E, 1.0);
-        assert_close_rel(r.plane[FSA_PLANE_PITCH].m.dsm_mps, v.v_max_mps, E2E, 1.0);
+        fsa_point_result r = eval(v, &g_pts[i]);
+        assert_close_rel(r.plane[FSA_PLANE_ROLL].m.dsm_mps, roll, E2E, 1.0);
+        assert_close_rel(r.plane[FSA_PLANE_YAW].m.v_const_mps, sqrt(v->mu_y * G0 * rho), E2E, 1.0);
+        assert_close_rel(r.plane[FSA_PLANE_PITCH].m.dsm_mps, v->v_max_mps, E2E, 1.0);
         if (checked == 12) {
-            CF("2 circle rho 8", "e2e", "roll DSM", r.plane[FSA_PLANE_ROLL].m.dsm_mps, sqrt(G0 * rho * v.mu_y), E2E);
-            CF("2 circle rho 8", "e2e", "yaw speed at sdd=0", r.plane[FSA_PLANE_YAW].m.v_const_mps, sqrt(v.mu_y * G0 * rho), E2E);
+            CF(name, "e2e", "roll DSM", r.plane[FSA_PLANE_ROLL].m.dsm_mps, roll, E2E);
+            CF(name, "e2e", "pitch DSM", r.plane[FSA_PLANE_PITCH].m.dsm_mps, v->v_max_mps, E2E);
+            CF(name, "e2e", "yaw speed at sdd=0", r.plane[FSA_PLANE_YAW].m.v_const_mps, sqrt(v->mu_y * G0 * rho), E2E);
         }
         checked++;
     }
     assert_true(checked > 10);
+}
+
+static void test_case2_level_circle_e2e(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    (void)state;
+    check_level_circle_e2e(&v, "2 circle rho 8");
+    v.cg_height_m = 1.0; /* tip-limited roll: T/(2h) 0.6 < mu_y 0.9 */
+    v.mu_y = 0.9;
+    check_level_circle_e2e(&v, "2 circle rho 8, h 1, mu_y .9");
 }
 
 static void test_case3_fall_line_e2e(void **state)
@@ -318,7 +365,7 @@ static void test_case3_fall_line_e2e(void **state)
         fill_terrain(&t, 0, 0, 8, 3, h_plane, p);
         n = run_path(&t, &v, up, 2, 0.1);
         for (i = 0; i < n; i += 5) {
-            assert_close_abs(eval(&v, &g_pts[i]).m.ssm_mps2, want, E2E * G0 * v.mu_x);
+            assert_close_rel(eval(&v, &g_pts[i]).m.ssm_mps2, want, E2E, 1.0);
         }
         {
             char name[40];
@@ -329,27 +376,63 @@ static void test_case3_fall_line_e2e(void **state)
         }
         n = run_path(&t, &v, down, 2, 0.1);
         for (i = 0; i < n; i += 5) {
-            assert_close_abs(eval(&v, &g_pts[i]).m.ssm_mps2, want, E2E * G0 * v.mu_x);
+            assert_close_rel(eval(&v, &g_pts[i]).m.ssm_mps2, want, E2E, 1.0);
+        }
+        {
+            char name[40];
+            snprintf(name, sizeof name, "3 fall line %.0f deg down", deg[k]);
+            CF(name, "e2e", "SSM", eval(&v, &g_pts[n / 2]).m.ssm_mps2, want, E2E);
         }
     }
 }
 
-static void test_case4_side_slope_e2e(void **state)
+/* Side slope of tangent tan_gamma rising to the left (+y), driven east
+ * along the contour: 1 if the FSA is empty at every 5th point, 0 if it is
+ * non-empty at all of them (fails on a mix). */
+static int side_empty_e2e(const fsa_vehicle *v, double tan_gamma)
 {
-    fsa_vehicle v = fsa_vehicle_default();
-    const double f[] = {0.9, 0.99, 1.01, 1.1};
+    const double p[2] = {0.0, tan_gamma}, xy[4] = {1.5, 1.5, 6.5, 1.5};
     fsa_terrain t;
+    int n, i, empty = -1;
+    fill_terrain(&t, 0, 0, 8, 3, h_plane, p);
+    n = run_path(&t, v, xy, 2, 0.1);
+    for (i = 0; i < n; i += 5) {
+        int e = eval(v, &g_pts[i]).m.empty;
+        if (empty < 0) {
+            empty = e;
+        }
+        assert_int_equal(e, empty);
+    }
+    return empty;
+}
+
+static void check_side_slope_e2e(const fsa_vehicle *v, const char *name)
+{
+    const double f[] = {0.9, 0.99, 1.01, 1.1};
+    double lim = dmin(v->mu_y, v->track_m / (2.0 * v->cg_height_m)), lo = 0.8 * lim, hi = 1.1 * lim;
     size_t k;
-    (void)state;
     for (k = 0; k < sizeof f / sizeof f[0]; ++k) {
-        const double p[2] = {0.0, v.mu_y * f[k]}, xy[4] = {1.5, 1.5, 6.5, 1.5};
-        int n = 0, i;
-        fill_terrain(&t, 0, 0, 8, 3, h_plane, p);
-        n = run_path(&t, &v, xy, 2, 0.1);
-        for (i = 0; i < n; i += 5) {
-            assert_int_equal(eval(&v, &g_pts[i]).m.empty, f[k] > 1.0);
+        assert_int_equal(side_empty_e2e(v, lim * f[k]), f[k] > 1.0);
+    }
+    for (k = 0; k < 24; ++k) { /* the boundary on the heightmap, to 2e-8 */
+        double mid = 0.5 * (lo + hi);
+        if (side_empty_e2e(v, mid)) {
+            hi = mid;
+        } else {
+            lo = mid;
         }
     }
+    CF(name, "e2e", "max tan(gamma), FSA", lo, lim, E2E);
+}
+
+static void test_case4_side_slope_e2e(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default(); /* friction: mu_y 0.7 < T/2h 1.0 */
+    (void)state;
+    check_side_slope_e2e(&v, "4 side slope (slide)");
+    v.cg_height_m = 0.8; /* tip: T/2h 0.75 < mu_y 0.9 */
+    v.mu_y = 0.9;
+    check_side_slope_e2e(&v, "4 side slope (tip)");
 }
 
 static double h_crest(double x, double y, const double *p)
@@ -381,6 +464,7 @@ static void test_case5_crest_e2e(void **state)
             CF(name, "e2e", "pitch DSM", r.plane[FSA_PLANE_PITCH].m.dsm_mps, want, E2E);
             CF(name, "e2e", "roll DSM", r.plane[FSA_PLANE_ROLL].m.dsm_mps, want, E2E);
             CF(name, "e2e", "yaw DSM", r.plane[FSA_PLANE_YAW].m.dsm_mps, v.v_max_mps, E2E);
+            CF(name, "e2e", "DSM", r.m.dsm_mps, want, E2E);
         }
     }
 }
