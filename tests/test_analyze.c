@@ -1,7 +1,8 @@
 /* fsa-analyze end to end, run as a subprocess ($FSA_BUILD/fsa-analyze):
  * usage and malformed input give exit 2 and FILE:LINE on stderr; a flat,
  * level, straight scene reproduces MODEL.md closed-form case 1; a path
- * leaving the map gets non-ok rows with empty margins; --v-const appends
+ * leaving the map or crossing NODATA cells gets non-ok rows with empty
+ * margins; --v-const appends
  * the constant-speed limits, and on a level circle the yaw plane's is
  * sqrt(mu_y g0 rho) (MODEL.md closed-form case 2). */
 #define _POSIX_C_SOURCE 200809L /* fork, execv, waitpid, mkdtemp */
@@ -169,7 +170,8 @@ static int teardown(void **state)
 {
     static const char *const names[] = {
         "flat.asc", "veh.ini", "straight.csv", "offmap.csv", "circle.csv", "bad.asc", "bad.csv",
-        "bad.ini", "out.csv", "fsa.csv", "stdout.txt", "stderr.txt", "veh_x3.ini", "veh_bad.ini"};
+        "bad.ini", "out.csv", "fsa.csv", "stdout.txt", "stderr.txt", "veh_x3.ini", "veh_bad.ini",
+        "hole.asc"};
     size_t k;
     (void)state;
     for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
@@ -477,6 +479,78 @@ static void path_off_the_map_has_empty_margins(void **state)
     run_free(&r);
 }
 
+/* The flat map with NODATA cells across the straight path: centres
+ * x = 9.5, 10.5 and y = 8.5 .. 11.5 (columns 9, 10; rows 8 .. 11 from the
+ * north). */
+static void write_hole_asc(const char *name)
+{
+    char text[4096], *p = text;
+    int r, c;
+    p += sprintf(p, "ncols 20\nnrows 20\nxllcorner 0\nyllcorner 0\ncellsize 1\n"
+                    "NODATA_value -9999\n");
+    for (r = 0; r < 20; ++r) {
+        for (c = 0; c < 20; ++c) {
+            p += sprintf(p, "%s%s", r >= 8 && r <= 11 && c >= 9 && c <= 10 ? "-9999" : "2.5",
+                         c + 1 < 20 ? " " : "\n");
+        }
+    }
+    write_file(name, text);
+}
+
+static void path_over_unknown_cells_has_empty_margins(void **state)
+{
+    const char *args[] = {"--terrain", "hole.asc", "--path", "straight.csv",
+                          "--vehicle", "veh.ini", "--step", "0.5", NULL};
+    char *rows[64][F_COUNT];
+    run_result r;
+    int n, i, k, last_ok = -1, unknown = 0;
+    (void)state;
+    write_hole_asc("hole.asc");
+    r = run_tool(args);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    n = parse_margins(r.out, rows, 64);
+    assert_int_equal(n, 21); /* x = 5 .. 15 */
+    for (i = 0; i < n; ++i) {
+        double x = num(rows[i][F_X]);
+        assert_close_abs(num(rows[i][F_Y]), 10.0, 1e-9);
+        if (strcmp(rows[i][F_STATUS], "ok") == 0) {
+            /* the wheels (CG x -+ 0.8) and their bicubic stencils clear
+             * of the unknown cells */
+            assert_true(x < 7.0 || x > 13.0);
+            assert_close_rel(num(rows[i][F_DSM]), V_MAX, 1e-6, 1.0);
+            if (x < 10.0) {
+                last_ok = i;
+            }
+            continue;
+        }
+        assert_true(is_failure_word(rows[i][F_STATUS]));
+        for (k = F_DSM_PITCH; k <= F_VCAP; ++k) {
+            assert_string_equal(rows[i][k], "");
+        }
+        if (strcmp(rows[i][F_STATUS], "unknown_terrain") == 0) {
+            assert_string_equal(rows[i][F_Z], ""); /* no pose, no height */
+            ++unknown;
+        }
+        if (x >= 7.0 && x <= 13.0) { /* a wheel's stencil on an unknown cell */
+            assert_string_equal(rows[i][F_STATUS], "unknown_terrain");
+        }
+    }
+    assert_true(unknown >= 13);
+    /* ok on both sides; before the gap the cap lets the vehicle stop in
+     * front of it (MODEL.md "The governor": unknown terrain ends the
+     * window), at the last ok point itself at 0 */
+    assert_string_equal(rows[0][F_STATUS], "ok");
+    assert_string_equal(rows[n - 1][F_STATUS], "ok");
+    assert_true(last_ok >= 1);
+    assert_close_abs(num(rows[last_ok][F_VCAP]), 0.0, 1e-9);
+    for (i = 0; i < last_ok; ++i) {
+        assert_true(num(rows[i][F_VCAP]) > 0.0);
+        assert_true(num(rows[i][F_VCAP]) <= sqrt(2.0 * G0 * MU_X * 0.5 * (last_ok - i)) * (1.0 + 1e-8));
+    }
+    run_free(&r);
+}
+
 /* ------------------------------------------------------------------ */
 /* --v-const                                                           */
 
@@ -678,6 +752,7 @@ int main(void)
         cmocka_unit_test(out_option_writes_the_file),
         cmocka_unit_test(fsa_out_gives_the_closed_form_polygon),
         cmocka_unit_test(path_off_the_map_has_empty_margins),
+        cmocka_unit_test(path_over_unknown_cells_has_empty_margins),
         cmocka_unit_test(v_const_columns_on_the_straight),
         cmocka_unit_test(v_const_yaw_on_a_level_circle),
         cmocka_unit_test(both_models_on_a_level_circle),
