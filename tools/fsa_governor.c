@@ -19,6 +19,9 @@
 #include "fsa_daemon_config.h"
 #include "fsa_loop.h"
 
+/* Room for one encoded governor_status_t (checked at start-up). */
+#define STATUS_BUF_MAX 4096
+
 static volatile sig_atomic_t stop_requested;
 
 static void on_signal(int sig)
@@ -42,6 +45,10 @@ typedef struct daemon {
     int can_open;
     int verbose;
     int started;        /* the loop's clock has started */
+    /* The status message is encoded here and handed to lcm_publish: the
+     * generated fsa_lcm_governor_status_t_publish() mallocs a buffer on
+     * every call, and this is the per-tick path. */
+    unsigned char status_buf[STATUS_BUF_MAX];
 } daemon;
 
 typedef struct sub_ctx {
@@ -220,7 +227,10 @@ static int apply_args(daemon *d, const args *a)
 static void emit(daemon *d, const fsa_loop_tick_out *o)
 {
     const char *ifname = d->cfg.can_interface[0] ? d->cfg.can_interface : "can0";
-    fsa_lcm_governor_status_t_publish(d->lcm, d->cfg.status_channel, &o->status);
+    int len = fsa_lcm_governor_status_t_encode(d->status_buf, 0, (int)sizeof d->status_buf, &o->status);
+    if (len > 0) {
+        lcm_publish(d->lcm, d->cfg.status_channel, d->status_buf, len);
+    }
     if (o->frame_due && d->can_open) {
         /* The port encodes with its own alive counter, which advances only
          * for frames the kernel accepted; never blocks (see fsa_can.h). */
@@ -308,6 +318,15 @@ int main(int argc, char **argv)
     if (d.node == NULL || fsa_lcm_node_init(d.node, &d.cfg.node) != FSA_OK) {
         fprintf(stderr, "fsa-governor: cannot set up the governor\n");
         return 1;
+    }
+    {
+        /* Fixed-size arrays only: every status encodes to the same size. */
+        fsa_lcm_governor_status_t probe;
+        memset(&probe, 0, sizeof probe);
+        if (fsa_lcm_governor_status_t_encoded_size(&probe) > (int)sizeof d.status_buf) {
+            fprintf(stderr, "fsa-governor: the status message exceeds %d bytes\n", STATUS_BUF_MAX);
+            return 1;
+        }
     }
     d.lcm = lcm_create(d.cfg.lcm_url[0] ? d.cfg.lcm_url : NULL);
     if (d.lcm == NULL || subscribe_all(&d, subs) != 0) {
