@@ -4,7 +4,8 @@
  * message is counted and the daemon keeps running with a safe cap; stale
  * poses cap the speed at 0 within one control period; replay is
  * deterministic; a log drives the daemon through LCM's file:// provider
- * and through lcm-logplayer. */
+ * and through lcm-logplayer; a missing CAN interface is retried and
+ * reported in the status while the loop runs on. */
 #define _POSIX_C_SOURCE 200809L
 #include "support.h"
 
@@ -53,15 +54,23 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, const fsa_lcm_go
     status_seen.n++;
 }
 
-static void write_config(const char *path)
+/* The test config: terrain_age_ms the terrain staleness limit, extra
+ * appended (more sections, e.g. [can]). */
+static void write_config_with(const char *path, int terrain_age_ms, const char *extra)
 {
     FILE *f = fopen(path, "w");
     assert_non_null(f);
     fprintf(f, "[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
                "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\nv_max = 10\n"
                "[map]\nnx = 256\nny = 256\ncell_m = 0.25\n[window]\nstep_m = 0.25\nhorizon_m = 20\n"
-               "[limits]\npose_max_age_ms = 200\nterrain_max_age_ms = 5000\n[control]\nrate_hz = 50\n");
+               "[limits]\npose_max_age_ms = 200\nterrain_max_age_ms = %d\n[control]\nrate_hz = 50\n%s",
+            terrain_age_ms, extra);
     fclose(f);
+}
+
+static void write_config(const char *path)
+{
+    write_config_with(path, 5000, "");
 }
 
 /* Start fsa-governor on the test's private multicast port. */
@@ -212,6 +221,7 @@ static void test_live_cap_and_stale(void **state)
     assert_true(status_seen.last.cap > 5.0);
     assert_true(status_seen.last.accepted[0] > 30);
     assert_true(status_seen.last.accepted[1] == 36);
+    assert_int_equal(status_seen.last.can_state, 0); /* no [can] interface: no port */
     /* Stop the pose stream: the first control tick after the pose goes
      * stale caps the speed at 0 (within one control period), and every
      * later tick keeps it there. Ages are taken against the pose each
@@ -409,6 +419,44 @@ static void test_file_provider(void **state)
     (void)run_cmd(cmd);
 }
 
+/* A CAN interface that does not exist: the daemon starts anyway, keeps
+ * ticking and driving, retries the port (at most every 500 ms) and reports
+ * it in its status (can_state 2, the errno, the counters). On this project's
+ * machines the kernel has no CAN at all (EAFNOSUPPORT); elsewhere ENODEV. */
+static void test_can_missing_reported(void **state)
+{
+    double x = 0.0;
+    const fsa_lcm_governor_status_t *st = &status_seen.last;
+    int64_t t_start;
+    long most;
+    (void)state;
+    write_config_with(cfg_path, 5000, "[can]\ninterface = fsanosuch0\n");
+    t_start = wall_us();
+    start_daemon(NULL);
+    pump(300);
+    assert_true(status_seen.n > 0);
+    assert_int_equal(st->can_state, 2);
+    assert_true(st->can_errno != 0);
+    assert_int_equal(st->can_counters[4], 1); /* down_events: the failed first open */
+    publish_pose(0.0, wall_us());
+    publish_flat_terrain(wall_us());
+    drive(&x, 1500);
+    print_message("CAN fsanosuch0: can_state %d, errno %d (%s); sent %lld, dropped_down %lld, "
+                  "down_events %lld, reopen_attempts %lld, reopens %lld; cap %.3f\n",
+                  st->can_state, st->can_errno, strerror(st->can_errno), (long long)st->can_counters[0],
+                  (long long)st->can_counters[3], (long long)st->can_counters[4],
+                  (long long)st->can_counters[5], (long long)st->can_counters[6], st->cap);
+    assert_true(st->cap > 5.0); /* the loop runs on */
+    assert_int_equal(st->can_state, 2);
+    assert_int_equal(st->can_counters[0], 0);                     /* sent */
+    assert_true(st->can_counters[3] > 50);                         /* dropped_down: every frame */
+    assert_int_equal(st->can_counters[4], 1);                     /* one down period */
+    most = (long)((st->utime - t_start) / 500000) + 2; /* one attempt per 500 ms of the run, + 2 */
+    assert_true(st->can_counters[5] >= 2 && st->can_counters[5] <= most); /* retried, throttled */
+    assert_int_equal(st->can_counters[6], 0);                     /* reopens */
+    assert_int_equal(stop_daemon(), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -417,6 +465,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_replay_deterministic, setup, teardown),
         cmocka_unit_test_setup_teardown(test_logplayer_into_daemon, setup, teardown),
         cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_can_missing_reported, setup, teardown),
     };
     return cmocka_run_group_tests_name("lcm_daemon", tests, NULL, NULL);
 }

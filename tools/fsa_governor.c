@@ -43,6 +43,7 @@ typedef struct daemon {
     FILE *candump;
     fsa_can_port can;
     int can_open;
+    int can_reported_down; /* the port's state last reported on stderr */
     int verbose;
     int started;        /* the loop's clock has started */
     /* The status message is encoded here and handed to lcm_publish: the
@@ -74,7 +75,7 @@ static int64_t now_us(const daemon *d)
     return d->log_utime + (clock_us(CLOCK_MONOTONIC) - d->log_mono);
 }
 
-static void emit(daemon *d, const fsa_loop_tick_out *o);
+static void emit(daemon *d, fsa_loop_tick_out *o);
 
 /* Log clock: the messages' own times drive the ticks, exactly as in
  * fsa-replay (every tick due before a message runs before it is handled),
@@ -126,11 +127,19 @@ static void usage(FILE *f)
             "                    (a log drives the daemon directly; implies --clock log)\n"
             "  --clock wall|log  time base: wall clock (default), or the newest pose's own\n"
             "                    timestamp (for logs and lcm-logplayer; trusts the log)\n"
-            "  --can-if NAME     CAN interface, overrides [can] interface\n"
+            "  --can-if NAME     CAN interface, overrides [can] interface; one that is down\n"
+            "                    or missing is retried every 500 ms while the loop runs on,\n"
+            "                    reported on stderr and in the status (can_state 2)\n"
             "  --candump FILE    also write every frame to a candump-format log\n"
             "  --duration S      exit after S seconds (default: run until SIGINT/SIGTERM)\n"
             "  -v, --verbose     print each status line to stdout\n"
             "  --help            this text\n"
+            "\n"
+            "Status (fsa_lcm.governor_status_t on [lcm] status_channel, every tick): the\n"
+            "governor's verdict, the rejection counters, the cap profile, and the CAN\n"
+            "port: can_state (0 none, 1 up, 2 down or missing), can_errno, can_counters\n"
+            "(sent, tx_full: ENOBUFS/EAGAIN, tx_errors, dropped_down, down_events,\n"
+            "reopen_attempts, reopens, stop_frames); the counters again on stderr at exit.\n"
             "\n"
             "Exit status: 0 on a clean stop, 2 on bad usage or configuration, 1 on\n"
             "a runtime failure (LCM cannot be created).\n\n");
@@ -224,19 +233,59 @@ static int apply_args(daemon *d, const args *a)
     return 0;
 }
 
-static void emit(daemon *d, const fsa_loop_tick_out *o)
+/* The CAN port's state and counters, into the status message. */
+static void can_status(const daemon *d, fsa_lcm_governor_status_t *st)
+{
+    const fsa_can_counters *c = &d->can.c;
+    if (!d->can_open) {
+        return; /* no CAN port: all 0 (as fsa-replay) */
+    }
+    st->can_state = (int8_t)(fsa_can_port_is_up(&d->can) ? 1 : 2);
+    st->can_errno = (int32_t)c->last_errno;
+    st->can_counters[0] = (int64_t)c->sent;
+    st->can_counters[1] = (int64_t)c->tx_full;
+    st->can_counters[2] = (int64_t)c->tx_errors;
+    st->can_counters[3] = (int64_t)c->dropped_down;
+    st->can_counters[4] = (int64_t)c->down_events;
+    st->can_counters[5] = (int64_t)c->reopen_attempts;
+    st->can_counters[6] = (int64_t)c->reopens;
+    st->can_counters[7] = (int64_t)c->stop_frames;
+}
+
+/* One line on stderr when the port goes down or comes back (not per frame). */
+static void can_report(daemon *d)
+{
+    int down = !fsa_can_port_is_up(&d->can);
+    if (down == d->can_reported_down) {
+        return;
+    }
+    d->can_reported_down = down;
+    if (down) {
+        fprintf(stderr, "fsa-governor: CAN %s down (%s): frames dropped, re-open every %lld ms\n",
+                d->can.ifname, strerror(d->can.c.last_errno), (long long)(d->can.retry_us / 1000));
+    } else {
+        fprintf(stderr, "fsa-governor: CAN %s up again (re-open attempts so far: %llu)\n",
+                d->can.ifname, (unsigned long long)d->can.c.reopen_attempts);
+    }
+}
+
+static void emit(daemon *d, fsa_loop_tick_out *o)
 {
     const char *ifname = d->cfg.can_interface[0] ? d->cfg.can_interface : "can0";
-    int len = fsa_lcm_governor_status_t_encode(d->status_buf, 0, (int)sizeof d->status_buf, &o->status);
-    if (len > 0) {
-        lcm_publish(d->lcm, d->cfg.status_channel, d->status_buf, len);
-    }
+    int len;
     if (o->frame_due && d->can_open) {
         /* The port encodes with its own alive counter, which advances only
          * for frames the kernel accepted; never blocks (see fsa_can.h). */
         fsa_cap_msg m;
         fsa_loop_cap_msg(&o->gov, &m);
         (void)fsa_can_port_send(&d->can, &m, clock_us(CLOCK_MONOTONIC));
+        can_report(d);
+    }
+    /* The status after this tick's send: the port's state in it is current. */
+    can_status(d, &o->status);
+    len = fsa_lcm_governor_status_t_encode(d->status_buf, 0, (int)sizeof d->status_buf, &o->status);
+    if (len > 0) {
+        lcm_publish(d->lcm, d->cfg.status_channel, d->status_buf, len);
     }
     if (o->frame_due && d->candump != NULL) {
         char line[128];
@@ -245,9 +294,9 @@ static void emit(daemon *d, const fsa_loop_tick_out *o)
         fflush(d->candump);
     }
     if (d->verbose) {
-        printf("%.6f cap=%.3f sdd=[%.3f,%.3f] reason=%d flags=0x%x n=%d\n", o->t_us * 1e-6,
+        printf("%.6f cap=%.3f sdd=[%.3f,%.3f] reason=%d flags=0x%x n=%d can=%d\n", o->t_us * 1e-6,
                o->gov.cap_mps, o->gov.sdd_min_mps2, o->gov.sdd_max_mps2, (int)o->gov.reason,
-               (unsigned)o->gov.flags, (int)o->gov.n_points);
+               (unsigned)o->gov.flags, (int)o->gov.n_points, (int)o->status.can_state);
         fflush(stdout);
     }
 }
@@ -341,7 +390,13 @@ int main(int argc, char **argv)
         /* A missing or down interface is retried by the port; not fatal. */
         (void)fsa_can_port_open(&d.can, d.cfg.can_interface, (uint32_t)d.cfg.can_id,
                                 (uint16_t)d.cfg.can_data_id);
+        if (!d.can.valid) {
+            fprintf(stderr, "fsa-governor: [can] interface '%s' is not a valid interface name\n",
+                    d.cfg.can_interface);
+            return 2;
+        }
         d.can_open = 1;
+        can_report(&d); /* down at start: said once, then retried */
     }
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
@@ -349,7 +404,15 @@ int main(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
     run(&d, a.duration_s);
     if (d.can_open) {
+        const fsa_can_counters *c = &d.can.c;
         fsa_can_port_close(&d.can);
+        fprintf(stderr,
+                "fsa-governor: CAN %s: sent=%llu tx_full=%llu tx_errors=%llu dropped_down=%llu "
+                "down_events=%llu reopen_attempts=%llu reopens=%llu stop_frames=%llu down=%d\n",
+                d.can.ifname, (unsigned long long)c->sent, (unsigned long long)c->tx_full,
+                (unsigned long long)c->tx_errors, (unsigned long long)c->dropped_down,
+                (unsigned long long)c->down_events, (unsigned long long)c->reopen_attempts,
+                (unsigned long long)c->reopens, (unsigned long long)c->stop_frames, c->down);
     }
     if (d.candump != NULL) {
         fclose(d.candump);

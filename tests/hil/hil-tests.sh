@@ -33,7 +33,8 @@
 #     daemon_pose_cut     poses cut at 10 s: cap 0 + STOP + STALE_POSE
 #                         within pose_max_age + a period (+ allowance)
 #     daemon_link_bounce  ip link down 1 s / up during a run: the daemon
-#                         lives on (exit 0), frames resume, only the
+#                         lives on (exit 0), reports the outage (stderr,
+#                         port counters), frames resume, only the
 #                         outage's frames missing
 # The last line is "hil: N passed, N failed"; exit 0 only if none failed.
 set -uo pipefail
@@ -153,6 +154,9 @@ load() {
 }
 mon() { load "$T/$1.mon" summary M; }
 snd() { load "$T/$1.snd" sender S; }
+# gov NAME: the daemon's CAN port counters at exit ("fsa-governor: CAN IF: sent=...").
+declare -A G
+gov() { load "$T/$1.gov" "fsa-governor: CAN $IF" G; }
 
 # expect DESC ACTUAL OP EXPECTED   (numeric; OP one of == != < <= > >=)
 expect() {
@@ -794,8 +798,13 @@ t_daemon_replay() {
     cp "$T/daemon.gov" "$RES/daemon.gov" 2>/dev/null
     cp "$T/daemon.own" "$RES/daemon.own.candump" 2>/dev/null
     gf=$(gov_frames "$T/daemon.gov")
+    gov daemon
     expect "fsa-governor exit status" "$grc" == 0
     expect "fsa-governor frames (fsa-replay: $n)" "$gf" "<=" "$n"
+    expect "fsa-governor CAN port: sent (= its frames)" "${G[sent]:-}" == "$gf"
+    expect "fsa-governor CAN port: tx_full + tx_errors + dropped_down" \
+        "$((${G[tx_full]:-1} + ${G[tx_errors]:-1} + ${G[dropped_down]:-1}))" == 0
+    expect "fsa-governor CAN port: down at the end" "${G[down]:-}" == 0
     expect "monitor frames (= the daemon's)" "${M[frames]:-}" == "$gf"
     expect "monitor valid frames" "${M[valid]:-}" == "$gf"
     expect "counter_errors (repeats + jumps)" "${M[counter_errors]:-}" == 0
@@ -1014,7 +1023,24 @@ t_daemon_link_bounce() {
     mon dbounce
     gf=$(gov_frames "$T/dbounce.gov")
     nbus=$(wc -l <"$T/dbounce.cap")
+    gov dbounce
     expect "fsa-governor exit status (after --duration 8)" "$grc" == 0
+    # Reported: one stderr line each way (the status on LCM carries the
+    # same state: can_state, test_lcm_daemon.c:test_can_missing_reported),
+    # and the port's counters at exit.
+    if has "$T/dbounce.gov" "CAN $IF down (" && has "$T/dbounce.gov" "CAN $IF up again"; then
+        log "ok: the daemon reported the link going down and coming back (stderr)"
+    else
+        bad "the daemon did not report the link going down and coming back on stderr"
+    fi
+    expect "fsa-governor CAN port: down_events" "${G[down_events]:-}" ">=" 1
+    expect "fsa-governor CAN port: reopens" "${G[reopens]:-}" ">=" 1
+    expect "fsa-governor CAN port: dropped_down" "${G[dropped_down]:-}" ">=" 1
+    expect "fsa-governor CAN port: down at the end" "${G[down]:-}" == 0
+    expect "fsa-governor CAN port: tx_errors" "${G[tx_errors]:-}" == 0
+    expect "fsa-governor CAN port: sent - frames on the bus (lost in the kernel at the transition)" \
+        "$((${G[sent]:-0} - nbus))" "<=" 2
+    expect "fsa-governor CAN port: sent - frames on the bus" "$((${G[sent]:-0} - nbus))" ">=" 0
     expect "frames after the link came back" "$(rows_after "$T/dbounce.csv" "$t_up")" ">=" 50
     expect "crc_errors" "${M[crc_errors]:-}" == 0
     expect "counter repeats" "${M[repeats]:-}" == 0
