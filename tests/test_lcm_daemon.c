@@ -4,8 +4,9 @@
  * message is counted and the daemon keeps running with a safe cap; stale
  * poses cap the speed at 0 within one control period; replay is
  * deterministic; a log drives the daemon through LCM's file:// provider
- * and through lcm-logplayer; a missing CAN interface is retried and
- * reported in the status while the loop runs on. */
+ * and through lcm-logplayer; stale terrain caps the speed at 0 within one
+ * control period; a missing CAN interface is retried and reported in the
+ * status while the loop runs on. */
 #define _POSIX_C_SOURCE 200809L
 #include "support.h"
 
@@ -419,6 +420,60 @@ static void test_file_provider(void **state)
     (void)run_cmd(cmd);
 }
 
+/* Terrain goes stale while fresh poses keep coming: the first control tick
+ * after terrain_max_age caps the speed at 0 with STALE_TERRAIN (within one
+ * control period), and every later tick keeps it there. */
+static void test_stale_terrain_stops(void **state)
+{
+    double x = 0.0;
+    int64_t t_terrain, t_zero = 0, t_prev = 0, end;
+    const int64_t age_us = 1000000;
+    (void)state;
+    write_config_with(cfg_path, (int)(age_us / 1000), "");
+    start_daemon(NULL);
+    pump(200);
+    publish_pose(0.0, wall_us());
+    t_terrain = wall_us();
+    publish_flat_terrain(t_terrain); /* once: it ages from here */
+    drive(&x, 400);
+    assert_true(status_seen.last.cap > 5.0);
+    assert_true(status_seen.last.terrain_utime == t_terrain);
+    end = t_terrain + age_us + 500000;
+    while (wall_us() < end) {
+        last_published_pose = wall_us();
+        publish_pose(x, last_published_pose); /* poses stay fresh */
+        x += 0.04;
+        while (wall_us() - last_published_pose < 20000) {
+            int n_before = status_seen.n;
+            lcm_handle_timeout(lcm, 5); /* one message per call: every status is seen */
+            if (status_seen.n == n_before) {
+                continue;
+            }
+            if (status_seen.last.utime - status_seen.last.terrain_utime > age_us) {
+                assert_true(status_seen.last.cap == 0.0); /* never vouches for stale terrain */
+                if (t_zero == 0) {
+                    t_zero = status_seen.last.utime;
+                    t_prev = status_seen.prev_utime;
+                    assert_true(status_seen.last.flags & FSA_GOV_F_STOP);
+                    assert_true(status_seen.last.flags & FSA_GOV_F_STALE_TERRAIN);
+                    assert_int_equal(status_seen.last.reason, FSA_REASON_STALE_TERRAIN);
+                }
+            } else {
+                assert_true(status_seen.last.cap > 1.0); /* fresh terrain and pose: it drives */
+            }
+        }
+    }
+    assert_true(t_zero != 0);
+    print_message("terrain stale after %.1f ms; cap 0 from the tick at %.1f ms, the tick before at %.1f ms "
+                  "(period %d ms)\n", age_us / 1000.0, (t_zero - t_terrain) / 1000.0,
+                  (t_prev - t_terrain) / 1000.0, PERIOD_US / 1000);
+    /* The tick before still had fresh terrain: the stop came at the first
+     * tick after the limit. (A late tick stretches that period; the loop
+     * never bursts.) */
+    assert_true(t_prev - t_terrain <= age_us);
+    assert_int_equal(stop_daemon(), 0);
+}
+
 /* A CAN interface that does not exist: the daemon starts anyway, keeps
  * ticking and driving, retries the port (at most every 500 ms) and reports
  * it in its status (can_state 2, the errno, the counters). On this project's
@@ -465,6 +520,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_replay_deterministic, setup, teardown),
         cmocka_unit_test_setup_teardown(test_logplayer_into_daemon, setup, teardown),
         cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_stale_terrain_stops, setup, teardown),
         cmocka_unit_test_setup_teardown(test_can_missing_reported, setup, teardown),
     };
     return cmocka_run_group_tests_name("lcm_daemon", tests, NULL, NULL);
