@@ -379,19 +379,29 @@ static int count_driving(int ms, int *total)
 /* lcm-logplayer into a running daemon (log clock): it drives. */
 static void test_logplayer_into_daemon(void **state)
 {
-    char log[700], cmd[2048];
+    char log[700];
     int total, driving;
+    pid_t player;
     (void)state;
     repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
     start_daemon_args(url, "log", NULL);
     pump(300);
-    snprintf(cmd, sizeof cmd, "lcm-logplayer -s 4 -l '%s' %s >/dev/null 2>&1 &", url, log);
-    assert_int_equal(run_cmd(cmd), 0);
+    player = fork();
+    assert_true(player >= 0);
+    if (player == 0) {
+        /* stdout and stderr to /dev/null; stopped below by its own pid */
+        if (freopen("/dev/null", "w", stdout) == NULL || freopen("/dev/null", "w", stderr) == NULL) {
+            _exit(126);
+        }
+        execlp("lcm-logplayer", "lcm-logplayer", "-s", "4", "-l", url, log, (char *)NULL);
+        _exit(127);
+    }
     driving = count_driving(6000, &total);
     print_message("lcm-logplayer: %d status messages, %d with cap > 1 m/s\n", total, driving);
+    kill(player, SIGTERM);
+    waitpid(player, NULL, 0);
     assert_true(driving > 50);
     assert_int_equal(stop_daemon(), 0);
-    (void)run_cmd("pkill -f 'lcm-logplayer -s 4' >/dev/null 2>&1");
 }
 
 /* LCM's file:// provider drives the daemon directly from the log; on the
