@@ -36,6 +36,8 @@
 #                         lives on (exit 0), reports the outage (stderr,
 #                         port counters), frames resume, only the
 #                         outage's frames missing
+#     daemon_inject       cansend injects corrupted frames (CRC, DLC)
+#                         into a daemon run: the stand-in catches each
 # The last line is "hil: N passed, N failed"; exit 0 only if none failed.
 set -uo pipefail
 export LC_ALL=C # "." in $EPOCHREALTIME and in the tools' numbers
@@ -1085,6 +1087,47 @@ t_daemon_link_bounce() {
     check_aligned "bus vs replay" "$drops"
 }
 
+# (e) Corrupted frames injected with cansend into a daemon run: the
+# stand-in catches each one (two with a flipped bit: CRC; one of DLC 2),
+# and the daemon's own frames stay valid and continuous around them.
+t_daemon_inject() {
+    local gpid grc rc f d bad1 x gf
+    cat "$DRIVE" >/dev/null
+    start_monitor dinject --duration-s 60 --stop-idle-ms $STOP_IDLE_MS --timeout-ms $DTIMEOUT_MS
+    "$GOV" --config "$CFG" --lcm-url "file://$DRIVE?speed=1" --can-if "$IF" --duration 6 \
+        >"$T/dinject.gov" 2>&1 &
+    gpid=$!
+    bg_pids+=("$gpid")
+    wait_until 20 rows_ge "$T/dinject.csv" 0 50 || bad "no 50 frames from the daemon"
+    # A frame of this drive (fsa-replay's frame 100) with bit 4 of byte 3
+    # flipped, and a frame of DLC 2, between the daemon's frames.
+    mapfile -t -s 100 -n 1 f <"$FIX/drive.ref.candump"
+    d=${f[0]##*#}
+    bad1="$ID#${d:0:6}$(printf '%02X' $((0x${d:6:2} ^ 0x10)))${d:8}"
+    log "injected with cansend during the run: $bad1 (frame 100, one bit flipped), $ID#0011, $bad1"
+    for x in "$bad1" "$ID#0011" "$bad1"; do
+        cansend "$IF" "$x" || bad "cansend $x"
+        nap 0.1
+    done
+    wait "$gpid"
+    grc=$?
+    finish "$mon_pid" # ends $STOP_IDLE_MS after the last frame
+    rc=$?
+    indent "$T/dinject.gov"
+    show_monitor dinject
+    mon dinject
+    gf=$(gov_frames "$T/dinject.gov")
+    expect "fsa-governor exit status (after --duration 6)" "$grc" == 0
+    expect "monitor exit status (violations)" "$rc" == 3
+    expect "monitor frames (the daemon's + 3 injected)" "${M[frames]:-}" == $((${gf:-0} + 3))
+    expect "monitor valid frames (= the daemon's)" "${M[valid]:-}" == "${gf:-x}"
+    expect "crc_errors (the two bit flips)" "${M[crc_errors]:-}" == 2
+    expect "dlc_errors" "${M[dlc_errors]:-}" == 1
+    expect "counter_errors (the daemon's counter runs on)" "${M[counter_errors]:-}" == 0
+    expect "content_errors + counter15" "$((${M[content_errors]:-1} + ${M[counter15]:-1}))" == 0
+    log "timeouts (a whole-VM stall would show here; not asserted): ${M[timeouts]:-}"
+}
+
 run_daemon_checks() {
     local exe
     for exe in "$B/fsa-replay" "$B/fsa-scene-log"; do
@@ -1111,6 +1154,7 @@ run_daemon_checks() {
     check daemon_jitter
     check daemon_pose_cut
     check daemon_link_bounce
+    check daemon_inject
 }
 
 # ---- main ---------------------------------------------------------------
