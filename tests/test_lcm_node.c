@@ -314,6 +314,49 @@ static void test_daemon_config_ranges(void **state)
     unlink(path);
 }
 
+/* CAN frames go out on control ticks: [can] period_ms must be a whole
+ * multiple of the control period (10 ms at 50 Hz was sent every 20 ms,
+ * 30 ms alternated 20 and 40 ms). */
+static void test_daemon_config_can_period(void **state)
+{
+    static const struct {
+        const char *text;
+        int ok;
+    } cases[] = {
+        {"[can]\nperiod_ms = 10\n", 0},
+        {"[can]\nperiod_ms = 30\n", 0},
+        {"[can]\nperiod_ms = 20.5\n", 0},
+        {"[can]\nperiod_ms = 20\n", 1},
+        {"[can]\nperiod_ms = 40\n", 1},
+        {"[control]\nrate_hz = 100\n[can]\nperiod_ms = 10\n", 1},
+        {"[control]\nrate_hz = 3\n[can]\nperiod_ms = 1000\n", 1}, /* 333 333 us ticks */
+    };
+    char path[] = "/tmp/fsa-test-cfg-XXXXXX";
+    fsa_daemon_config c;
+    fsa_file_error err;
+    size_t i;
+    int fd = mkstemp(path);
+    (void)state;
+    assert_true(fd >= 0);
+    close(fd);
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        FILE *f = fopen(path, "w");
+        assert_non_null(f);
+        fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
+              "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
+              "v_max = 10\n", f);
+        fputs(cases[i].text, f);
+        fclose(f);
+        if (cases[i].ok) {
+            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
+        } else {
+            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_E_INPUT);
+            assert_non_null(strstr(err.msg, "[can] period_ms"));
+        }
+    }
+    unlink(path);
+}
+
 /* The model keys of the daemon config reach the governor and its LCM
  * status: the exact four-wheel model on flat ground gives a positive cap
  * bound by the exact model or by nothing (v_max), and status.model = 1. */
@@ -359,6 +402,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_rejected_path_keeps_plan, setup, teardown),
         cmocka_unit_test_setup_teardown(test_extreme_stamps, setup, teardown),
         cmocka_unit_test(test_daemon_config_ranges),
+        cmocka_unit_test(test_daemon_config_can_period),
         cmocka_unit_test_setup_teardown(test_daemon_config_model, setup, teardown),
     };
     return cmocka_run_group_tests_name("lcm_node", tests, NULL, NULL);

@@ -113,6 +113,21 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
         return range_error(err, "[can] id must be 0..0x7FF, data_id 0..0xFFFF, period_ms 1..10000");
     }
     {
+        /* Frames go out on control ticks (fsa_loop_tick): a period that is
+         * not a whole number of ticks would be stretched (10 ms at 50 Hz
+         * gives 20 ms) or alternate (30 ms gives 20, 40, 20, ...). Within
+         * 1 us, as fsa_loop rounds both to whole microseconds. */
+        double tick_us = (double)llround(1e6 / c.rate_hz);
+        double k = (double)llround(c.can_period_ms * 1000.0) / tick_us;
+        if (!(k >= 1.0 - 1e-9) || fabs(k - floor(k + 0.5)) * tick_us > 1.0) {
+            snprintf(err->msg, sizeof err->msg,
+                     "[can] period_ms = %g is not a whole multiple of the control period (%g ms at "
+                     "[control] rate_hz = %g)", c.can_period_ms, tick_us / 1000.0, c.rate_hz);
+            err->line = 0;
+            return FSA_FILE_E_INPUT;
+        }
+    }
+    {
         /* The governor's own checks decide the rest (one place for them). */
         fsa_status gs = fsa_governor_config_check(g);
         if (gs != FSA_OK) {
@@ -150,7 +165,8 @@ void fsa_daemon_config_help(void)
            "  [lcm]      url = (LCM default), pose_channel = %s, tile_channel = %s,\n"
            "             path_channel = %s, status_channel = %s\n"
            "  [can]      interface = (none: no CAN socket), id = 0x%X (11-bit, 0..0x7FF),\n"
-           "             data_id = 0x%04X (E2E data ID in the CRC), period_ms = %g (frame period),\n"
+           "             data_id = 0x%04X (E2E data ID in the CRC), period_ms = %g (frame period:\n"
+           "             a whole multiple of the control period, 1000 / rate_hz ms),\n"
            "             candump = (none: path of a candump-format log of the frames)\n",
            g->map_nx, g->map_ny, FSA_GOV_MAP_DIM, g->cell_m, g->step_m, g->horizon_m,
            g->max_points, FSA_WINDOW_MAX_POINTS, g->x_end_m2ps2, g->pose_max_age_us / 1000.0,
