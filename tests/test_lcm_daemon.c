@@ -4,7 +4,9 @@
  * message is counted and the daemon keeps running with a safe cap; stale
  * poses cap the speed at 0 within one control period; replay is
  * deterministic; a log drives the daemon through LCM's file:// provider
- * and through lcm-logplayer. */
+ * and through lcm-logplayer; stale terrain caps the speed at 0 within one
+ * control period; a missing CAN interface is retried and reported in the
+ * status while the loop runs on. */
 #define _POSIX_C_SOURCE 200809L
 #include "support.h"
 
@@ -53,15 +55,23 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, const fsa_lcm_go
     status_seen.n++;
 }
 
-static void write_config(const char *path)
+/* The test config: terrain_age_ms the terrain staleness limit, extra
+ * appended (more sections, e.g. [can]). */
+static void write_config_with(const char *path, int terrain_age_ms, const char *extra)
 {
     FILE *f = fopen(path, "w");
     assert_non_null(f);
     fprintf(f, "[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
                "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\nv_max = 10\n"
                "[map]\nnx = 256\nny = 256\ncell_m = 0.25\n[window]\nstep_m = 0.25\nhorizon_m = 20\n"
-               "[limits]\npose_max_age_ms = 200\nterrain_max_age_ms = 5000\n[control]\nrate_hz = 50\n");
+               "[limits]\npose_max_age_ms = 200\nterrain_max_age_ms = %d\n[control]\nrate_hz = 50\n%s",
+            terrain_age_ms, extra);
     fclose(f);
+}
+
+static void write_config(const char *path)
+{
+    write_config_with(path, 5000, "");
 }
 
 /* Start fsa-governor on the test's private multicast port. */
@@ -212,6 +222,7 @@ static void test_live_cap_and_stale(void **state)
     assert_true(status_seen.last.cap > 5.0);
     assert_true(status_seen.last.accepted[0] > 30);
     assert_true(status_seen.last.accepted[1] == 36);
+    assert_int_equal(status_seen.last.can_state, 0); /* no [can] interface: no port */
     /* Stop the pose stream: the first control tick after the pose goes
      * stale caps the speed at 0 (within one control period), and every
      * later tick keeps it there. Ages are taken against the pose each
@@ -368,19 +379,29 @@ static int count_driving(int ms, int *total)
 /* lcm-logplayer into a running daemon (log clock): it drives. */
 static void test_logplayer_into_daemon(void **state)
 {
-    char log[700], cmd[2048];
+    char log[700];
     int total, driving;
+    pid_t player;
     (void)state;
     repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
     start_daemon_args(url, "log", NULL);
     pump(300);
-    snprintf(cmd, sizeof cmd, "lcm-logplayer -s 4 -l '%s' %s >/dev/null 2>&1 &", url, log);
-    assert_int_equal(run_cmd(cmd), 0);
+    player = fork();
+    assert_true(player >= 0);
+    if (player == 0) {
+        /* stdout and stderr to /dev/null; stopped below by its own pid */
+        if (freopen("/dev/null", "w", stdout) == NULL || freopen("/dev/null", "w", stderr) == NULL) {
+            _exit(126);
+        }
+        execlp("lcm-logplayer", "lcm-logplayer", "-s", "4", "-l", url, log, (char *)NULL);
+        _exit(127);
+    }
     driving = count_driving(6000, &total);
     print_message("lcm-logplayer: %d status messages, %d with cap > 1 m/s\n", total, driving);
+    kill(player, SIGTERM);
+    waitpid(player, NULL, 0);
     assert_true(driving > 50);
     assert_int_equal(stop_daemon(), 0);
-    (void)run_cmd("pkill -f 'lcm-logplayer -s 4' >/dev/null 2>&1");
 }
 
 /* LCM's file:// provider drives the daemon directly from the log; on the
@@ -409,6 +430,98 @@ static void test_file_provider(void **state)
     (void)run_cmd(cmd);
 }
 
+/* Terrain goes stale while fresh poses keep coming: the first control tick
+ * after terrain_max_age caps the speed at 0 with STALE_TERRAIN (within one
+ * control period), and every later tick keeps it there. */
+static void test_stale_terrain_stops(void **state)
+{
+    double x = 0.0;
+    int64_t t_terrain, t_zero = 0, t_prev = 0, end;
+    const int64_t age_us = 1000000;
+    (void)state;
+    write_config_with(cfg_path, (int)(age_us / 1000), "");
+    start_daemon(NULL);
+    pump(200);
+    publish_pose(0.0, wall_us());
+    t_terrain = wall_us();
+    publish_flat_terrain(t_terrain); /* once: it ages from here */
+    drive(&x, 400);
+    assert_true(status_seen.last.cap > 5.0);
+    assert_true(status_seen.last.terrain_utime == t_terrain);
+    end = t_terrain + age_us + 500000;
+    while (wall_us() < end) {
+        last_published_pose = wall_us();
+        publish_pose(x, last_published_pose); /* poses stay fresh */
+        x += 0.04;
+        while (wall_us() - last_published_pose < 20000) {
+            int n_before = status_seen.n;
+            lcm_handle_timeout(lcm, 5); /* one message per call: every status is seen */
+            if (status_seen.n == n_before) {
+                continue;
+            }
+            if (status_seen.last.utime - status_seen.last.terrain_utime > age_us) {
+                assert_true(status_seen.last.cap == 0.0); /* never vouches for stale terrain */
+                if (t_zero == 0) {
+                    t_zero = status_seen.last.utime;
+                    t_prev = status_seen.prev_utime;
+                    assert_true(status_seen.last.flags & FSA_GOV_F_STOP);
+                    assert_true(status_seen.last.flags & FSA_GOV_F_STALE_TERRAIN);
+                    assert_int_equal(status_seen.last.reason, FSA_REASON_STALE_TERRAIN);
+                }
+            } else {
+                assert_true(status_seen.last.cap > 1.0); /* fresh terrain and pose: it drives */
+            }
+        }
+    }
+    assert_true(t_zero != 0);
+    print_message("terrain stale after %.1f ms; cap 0 from the tick at %.1f ms, the tick before at %.1f ms "
+                  "(period %d ms)\n", age_us / 1000.0, (t_zero - t_terrain) / 1000.0,
+                  (t_prev - t_terrain) / 1000.0, PERIOD_US / 1000);
+    /* The tick before still had fresh terrain: the stop came at the first
+     * tick after the limit. (A late tick stretches that period; the loop
+     * never bursts.) */
+    assert_true(t_prev - t_terrain <= age_us);
+    assert_int_equal(stop_daemon(), 0);
+}
+
+/* A CAN interface that does not exist: the daemon starts anyway, keeps
+ * ticking and driving, retries the port (at most every 500 ms) and reports
+ * it in its status (can_state 2, the errno, the counters). On this project's
+ * machines the kernel has no CAN at all (EAFNOSUPPORT); elsewhere ENODEV. */
+static void test_can_missing_reported(void **state)
+{
+    double x = 0.0;
+    const fsa_lcm_governor_status_t *st = &status_seen.last;
+    int64_t t_start;
+    long most;
+    (void)state;
+    write_config_with(cfg_path, 5000, "[can]\ninterface = fsanosuch0\n");
+    t_start = wall_us();
+    start_daemon(NULL);
+    pump(300);
+    assert_true(status_seen.n > 0);
+    assert_int_equal(st->can_state, 2);
+    assert_true(st->can_errno != 0);
+    assert_int_equal(st->can_counters[4], 1); /* down_events: the failed first open */
+    publish_pose(0.0, wall_us());
+    publish_flat_terrain(wall_us());
+    drive(&x, 1500);
+    print_message("CAN fsanosuch0: can_state %d, errno %d (%s); sent %lld, dropped_down %lld, "
+                  "down_events %lld, reopen_attempts %lld, reopens %lld; cap %.3f\n",
+                  st->can_state, st->can_errno, strerror(st->can_errno), (long long)st->can_counters[0],
+                  (long long)st->can_counters[3], (long long)st->can_counters[4],
+                  (long long)st->can_counters[5], (long long)st->can_counters[6], st->cap);
+    assert_true(st->cap > 5.0); /* the loop runs on */
+    assert_int_equal(st->can_state, 2);
+    assert_int_equal(st->can_counters[0], 0);                     /* sent */
+    assert_true(st->can_counters[3] > 50);                         /* dropped_down: every frame */
+    assert_int_equal(st->can_counters[4], 1);                     /* one down period */
+    most = (long)((st->utime - t_start) / 500000) + 2; /* one attempt per 500 ms of the run, + 2 */
+    assert_true(st->can_counters[5] >= 2 && st->can_counters[5] <= most); /* retried, throttled */
+    assert_int_equal(st->can_counters[6], 0);                     /* reopens */
+    assert_int_equal(stop_daemon(), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -417,6 +530,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_replay_deterministic, setup, teardown),
         cmocka_unit_test_setup_teardown(test_logplayer_into_daemon, setup, teardown),
         cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_stale_terrain_stops, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_can_missing_reported, setup, teardown),
     };
     return cmocka_run_group_tests_name("lcm_daemon", tests, NULL, NULL);
 }

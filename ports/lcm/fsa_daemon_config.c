@@ -113,6 +113,21 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
         return range_error(err, "[can] id must be 0..0x7FF, data_id 0..0xFFFF, period_ms 1..10000");
     }
     {
+        /* Frames go out on control ticks (fsa_loop_tick): a period that is
+         * not a whole number of ticks would be stretched (10 ms at 50 Hz
+         * gives 20 ms) or alternate (30 ms gives 20, 40, 20, ...). Within
+         * 1 us, as fsa_loop rounds both to whole microseconds. */
+        double tick_us = (double)llround(1e6 / c.rate_hz);
+        double k = (double)llround(c.can_period_ms * 1000.0) / tick_us;
+        if (!(k >= 1.0 - 1e-9) || fabs(k - floor(k + 0.5)) * tick_us > 1.0) {
+            snprintf(err->msg, sizeof err->msg,
+                     "[can] period_ms = %g is not a whole multiple of the control period (%g ms at "
+                     "[control] rate_hz = %g)", c.can_period_ms, tick_us / 1000.0, c.rate_hz);
+            err->line = 0;
+            return FSA_FILE_E_INPUT;
+        }
+    }
+    {
         /* The governor's own checks decide the rest (one place for them). */
         fsa_status gs = fsa_governor_config_check(g);
         if (gs != FSA_OK) {
@@ -136,14 +151,22 @@ void fsa_daemon_config_help(void)
            "             and the model: model = quasi3d (default) | exact3d; with exact3d\n"
            "             contacts = tricycle | four, friction = inscribed | circumscribed,\n"
            "             friction_sides = 3..8 (default 8), gyroscopic = 0 | 1 (default 0)\n"
-           "  [map]      nx = %d, ny = %d (cells, <= %d), cell_m = %g\n"
-           "  [window]   step_m = %g, horizon_m = %g, max_points = %d (<= %d), x_end_m2ps2 = %g\n"
-           "  [limits]   pose_max_age_ms = %g, terrain_max_age_ms = %g, future_tolerance_ms = %g,\n"
-           "             max_jump_m = %g, quat_tol = %g\n"
-           "  [control]  rate_hz = %g\n"
+           "  [map]      nx = %d, ny = %d (cells, <= %d), cell_m = %g: the rolling local\n"
+           "             heightmap; tiles must have cell_m as their resolution\n"
+           "  [window]   step_m = %g, horizon_m = %g, max_points = %d (<= %d), x_end_m2ps2 = %g:\n"
+           "             look-ahead spacing and length, its point budget, and the sd^2 allowed\n"
+           "             at its end (0: able to stop within the horizon)\n"
+           "  [limits]   pose_max_age_ms = %g, terrain_max_age_ms = %g (older is not trusted:\n"
+           "             a stale pose, or stale terrain under the vehicle, caps at 0 with the\n"
+           "             reason), future_tolerance_ms = %g (stamps later than now + this are\n"
+           "             rejected), max_jump_m = %g (a pose may move 1.5 v_max dt + this),\n"
+           "             quat_tol = %g (| |q| - 1 | allowed)\n"
+           "  [control]  rate_hz = %g: the control loop (one governor update and status per tick)\n"
            "  [lcm]      url = (LCM default), pose_channel = %s, tile_channel = %s,\n"
            "             path_channel = %s, status_channel = %s\n"
-           "  [can]      interface = (none), id = 0x%X, data_id = 0x%04X, period_ms = %g,\n"
+           "  [can]      interface = (none: no CAN socket), id = 0x%X (11-bit, 0..0x7FF),\n"
+           "             data_id = 0x%04X (E2E data ID in the CRC), period_ms = %g (frame period:\n"
+           "             a whole multiple of the control period, 1000 / rate_hz ms),\n"
            "             candump = (none: path of a candump-format log of the frames)\n",
            g->map_nx, g->map_ny, FSA_GOV_MAP_DIM, g->cell_m, g->step_m, g->horizon_m,
            g->max_points, FSA_WINDOW_MAX_POINTS, g->x_end_m2ps2, g->pose_max_age_us / 1000.0,

@@ -33,8 +33,11 @@
 #     daemon_pose_cut     poses cut at 10 s: cap 0 + STOP + STALE_POSE
 #                         within pose_max_age + a period (+ allowance)
 #     daemon_link_bounce  ip link down 1 s / up during a run: the daemon
-#                         lives on (exit 0), frames resume, only the
+#                         lives on (exit 0), reports the outage (stderr,
+#                         port counters), frames resume, only the
 #                         outage's frames missing
+#     daemon_inject       cansend injects corrupted frames (CRC, DLC)
+#                         into a daemon run: the stand-in catches each
 # The last line is "hil: N passed, N failed"; exit 0 only if none failed.
 set -uo pipefail
 export LC_ALL=C # "." in $EPOCHREALTIME and in the tools' numbers
@@ -153,6 +156,9 @@ load() {
 }
 mon() { load "$T/$1.mon" summary M; }
 snd() { load "$T/$1.snd" sender S; }
+# gov NAME: the daemon's CAN port counters at exit ("fsa-governor: CAN IF: sent=...").
+declare -A G
+gov() { load "$T/$1.gov" "fsa-governor: CAN $IF" G; }
 
 # expect DESC ACTUAL OP EXPECTED   (numeric; OP one of == != < <= > >=)
 expect() {
@@ -794,8 +800,13 @@ t_daemon_replay() {
     cp "$T/daemon.gov" "$RES/daemon.gov" 2>/dev/null
     cp "$T/daemon.own" "$RES/daemon.own.candump" 2>/dev/null
     gf=$(gov_frames "$T/daemon.gov")
+    gov daemon
     expect "fsa-governor exit status" "$grc" == 0
     expect "fsa-governor frames (fsa-replay: $n)" "$gf" "<=" "$n"
+    expect "fsa-governor CAN port: sent (= its frames)" "${G[sent]:-}" == "$gf"
+    expect "fsa-governor CAN port: tx_full + tx_errors + dropped_down" \
+        "$((${G[tx_full]:-1} + ${G[tx_errors]:-1} + ${G[dropped_down]:-1}))" == 0
+    expect "fsa-governor CAN port: down at the end" "${G[down]:-}" == 0
     expect "monitor frames (= the daemon's)" "${M[frames]:-}" == "$gf"
     expect "monitor valid frames" "${M[valid]:-}" == "$gf"
     expect "counter_errors (repeats + jumps)" "${M[counter_errors]:-}" == 0
@@ -1014,7 +1025,24 @@ t_daemon_link_bounce() {
     mon dbounce
     gf=$(gov_frames "$T/dbounce.gov")
     nbus=$(wc -l <"$T/dbounce.cap")
+    gov dbounce
     expect "fsa-governor exit status (after --duration 8)" "$grc" == 0
+    # Reported: one stderr line each way (the status on LCM carries the
+    # same state: can_state, test_lcm_daemon.c:test_can_missing_reported),
+    # and the port's counters at exit.
+    if has "$T/dbounce.gov" "CAN $IF down (" && has "$T/dbounce.gov" "CAN $IF up again"; then
+        log "ok: the daemon reported the link going down and coming back (stderr)"
+    else
+        bad "the daemon did not report the link going down and coming back on stderr"
+    fi
+    expect "fsa-governor CAN port: down_events" "${G[down_events]:-}" ">=" 1
+    expect "fsa-governor CAN port: reopens" "${G[reopens]:-}" ">=" 1
+    expect "fsa-governor CAN port: dropped_down" "${G[dropped_down]:-}" ">=" 1
+    expect "fsa-governor CAN port: down at the end" "${G[down]:-}" == 0
+    expect "fsa-governor CAN port: tx_errors" "${G[tx_errors]:-}" == 0
+    expect "fsa-governor CAN port: sent - frames on the bus (lost in the kernel at the transition)" \
+        "$((${G[sent]:-0} - nbus))" "<=" 2
+    expect "fsa-governor CAN port: sent - frames on the bus" "$((${G[sent]:-0} - nbus))" ">=" 0
     expect "frames after the link came back" "$(rows_after "$T/dbounce.csv" "$t_up")" ">=" 50
     expect "crc_errors" "${M[crc_errors]:-}" == 0
     expect "counter repeats" "${M[repeats]:-}" == 0
@@ -1059,6 +1087,47 @@ t_daemon_link_bounce() {
     check_aligned "bus vs replay" "$drops"
 }
 
+# (e) Corrupted frames injected with cansend into a daemon run: the
+# stand-in catches each one (two with a flipped bit: CRC; one of DLC 2),
+# and the daemon's own frames stay valid and continuous around them.
+t_daemon_inject() {
+    local gpid grc rc f d bad1 x gf
+    cat "$DRIVE" >/dev/null
+    start_monitor dinject --duration-s 60 --stop-idle-ms $STOP_IDLE_MS --timeout-ms $DTIMEOUT_MS
+    "$GOV" --config "$CFG" --lcm-url "file://$DRIVE?speed=1" --can-if "$IF" --duration 6 \
+        >"$T/dinject.gov" 2>&1 &
+    gpid=$!
+    bg_pids+=("$gpid")
+    wait_until 20 rows_ge "$T/dinject.csv" 0 50 || bad "no 50 frames from the daemon"
+    # A frame of this drive (fsa-replay's frame 100) with bit 4 of byte 3
+    # flipped, and a frame of DLC 2, between the daemon's frames.
+    mapfile -t -s 100 -n 1 f <"$FIX/drive.ref.candump"
+    d=${f[0]##*#}
+    bad1="$ID#${d:0:6}$(printf '%02X' $((0x${d:6:2} ^ 0x10)))${d:8}"
+    log "injected with cansend during the run: $bad1 (frame 100, one bit flipped), $ID#0011, $bad1"
+    for x in "$bad1" "$ID#0011" "$bad1"; do
+        cansend "$IF" "$x" || bad "cansend $x"
+        nap 0.1
+    done
+    wait "$gpid"
+    grc=$?
+    finish "$mon_pid" # ends $STOP_IDLE_MS after the last frame
+    rc=$?
+    indent "$T/dinject.gov"
+    show_monitor dinject
+    mon dinject
+    gf=$(gov_frames "$T/dinject.gov")
+    expect "fsa-governor exit status (after --duration 6)" "$grc" == 0
+    expect "monitor exit status (violations)" "$rc" == 3
+    expect "monitor frames (the daemon's + 3 injected)" "${M[frames]:-}" == $((${gf:-0} + 3))
+    expect "monitor valid frames (= the daemon's)" "${M[valid]:-}" == "${gf:-x}"
+    expect "crc_errors (the two bit flips)" "${M[crc_errors]:-}" == 2
+    expect "dlc_errors" "${M[dlc_errors]:-}" == 1
+    expect "counter_errors (the daemon's counter runs on)" "${M[counter_errors]:-}" == 0
+    expect "content_errors + counter15" "$((${M[content_errors]:-1} + ${M[counter15]:-1}))" == 0
+    log "timeouts (a whole-VM stall would show here; not asserted): ${M[timeouts]:-}"
+}
+
 run_daemon_checks() {
     local exe
     for exe in "$B/fsa-replay" "$B/fsa-scene-log"; do
@@ -1085,6 +1154,7 @@ run_daemon_checks() {
     check daemon_jitter
     check daemon_pose_cut
     check daemon_link_bounce
+    check daemon_inject
 }
 
 # ---- main ---------------------------------------------------------------
