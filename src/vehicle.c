@@ -58,7 +58,7 @@ fsa_status fsa_vehicle_validate(const fsa_vehicle *v)
           v->cg_behind_front_m < v->wheelbase_m)) {
         return FSA_E_VEH_CG;
     }
-    if (!non_negative(v->ixx_kgm2) || !non_negative(v->iyy_kgm2) || !non_negative(v->izz_kgm2)) {
+    if (!positive(v->ixx_kgm2) || !positive(v->iyy_kgm2) || !positive(v->izz_kgm2)) {
         return FSA_E_VEH_INERTIA;
     }
     if (!non_negative(v->mu_x) || !non_negative(v->mu_y)) {

@@ -156,9 +156,10 @@ static void test_vehicle_validation(void **state)
     BAD(mu_x, -0.1, FSA_E_VEH_FRICTION);
     BAD(mu_y, NAN, FSA_E_VEH_FRICTION);
     BAD(v_max_mps, 0.0, FSA_E_VEH_SPEED);
+    BAD(iyy_kgm2, 0.0, FSA_E_VEH_INERTIA); /* no body has none (issue #2) */
 #undef BAD
     b = v;
-    b.ixx_kgm2 = 0.0; /* zero inertia is physical (a point mass limit) */
+    b.ixx_kgm2 = FSA_VEH_PARAM_MIN; /* the point-mass limit, as near as allowed */
     assert_int_equal(fsa_vehicle_validate(&b), FSA_OK);
     assert_string_equal(fsa_status_str(FSA_E_VEH_CG), "CG must lie strictly between the front and rear axles");
 }

@@ -179,7 +179,7 @@ static void test_vehicle_bounds(void **state)
     v.izz_kgm2 = 1e10;
     assert_int_equal(fsa_vehicle_validate(&v), FSA_E_VEH_INERTIA);
     v = fsa_vehicle_default();
-    v.ixx_kgm2 = 0.0;
+    v.ixx_kgm2 = FSA_VEH_PARAM_MIN; /* the point-mass limit */
     v.mu_y = 0.0;
     v.v_max_mps = 1e9;
     assert_int_equal(fsa_vehicle_validate(&v), FSA_OK);

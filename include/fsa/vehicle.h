@@ -49,7 +49,7 @@ typedef struct fsa_vehicle {
     double track_m;          /**< rear track T > 0 */
     double cg_behind_front_m;/**< a, 0 < a < L */
     double cg_height_m;      /**< h > 0, above the contact plane */
-    double ixx_kgm2, iyy_kgm2, izz_kgm2; /**< principal inertias >= 0 */
+    double ixx_kgm2, iyy_kgm2, izz_kgm2; /**< principal inertias > 0 */
     double mu_x, mu_y;       /**< friction, longitudinal / lateral, >= 0 */
     double v_max_mps;        /**< top speed > 0 */
     fsa_vehicle_model model; /**< the FSA model (zeroed: quasi-3D) */
@@ -63,9 +63,10 @@ enum { FSA_WHEEL_F = 0, FSA_WHEEL_RL = 1, FSA_WHEEL_RR = 2, FSA_WHEELS = 3 };
  *  (tricycle, inscribed 8-sided pyramids, no gyroscopic term). */
 fsa_vehicle fsa_vehicle_default(void);
 
-/** Bounds of every parameter (SI): positive ones lie in
- *  [FSA_VEH_PARAM_MIN, FSA_VEH_PARAM_MAX], non-negative ones (inertias,
- *  friction) in [0, FSA_VEH_PARAM_MAX]. Far beyond any vehicle, and tight
+/** Bounds of every parameter (SI): positive ones (mass, geometry,
+ *  inertias, v_max) lie in [FSA_VEH_PARAM_MIN, FSA_VEH_PARAM_MAX] (a point
+ *  mass, MODEL.md's Izz = 0, is the inertia FSA_VEH_PARAM_MIN), the
+ *  friction coefficients in [0, FSA_VEH_PARAM_MAX]. Far beyond any vehicle, and tight
  *  enough that squares, products and quotients of parameters (v_max^2,
  *  m g h, 1/h) stay finite in double: fuzz_eval found v_max = 1e200 giving
  *  an infinite FSA box. */
