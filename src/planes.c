@@ -331,7 +331,7 @@ typedef struct hp_sink {
     fsa_polygon *poly;   /* polygon to clip, or NULL */
     double eps;          /* its on-line tolerance */
     int label;
-    double force_scale;  /* newtons below which a (0, 0, c) row is rounding */
+    double force_scale;  /* m g0, N: a (0, 0, c) row with c below 1e-12 of it is rounding */
     int infeasible;      /* a row with (a, b) = 0 and c > 0 was seen */
     int full;            /* capacity: hp full, or the polygon would overflow */
     /* Rows waiting to be normalised, in emission order: a few at a time,
@@ -355,7 +355,7 @@ static void emit_unnormalised(hp_sink *s, double a, double b, double c)
     if (!isfinite(a) || !isfinite(b) || !isfinite(c)) {
         s->infeasible = 1;
     } else {
-        s->infeasible |= c > 1e-9 * s->force_scale;
+        s->infeasible |= c > 1e-12 * s->force_scale;
     }
 }
 

@@ -1,7 +1,7 @@
 /* The five closed-form cases of MODEL.md, each by two routes:
  *  - exact planar inputs: pose, t, k, W_s, W_ss written down analytically,
- *    agreement within 1e-9 relative (case 4's emptiness boundary within
- *    1e-8: SIDE_EXACT);
+ *    agreement within 1e-9 relative (case 4's emptiness boundary too:
+ *    SIDE_EXACT);
  *  - end to end: a heightmap sampled at 0.05 m, the spline path, the pose
  *    solve and the finite differences, agreement within 1 % relative.
  * Expected values come from the formulas of MODEL.md, never from the code. */
@@ -110,10 +110,11 @@ static void test_case2_level_circle_exact(void **state)
     print_message("circle rho=%.1f: yaw DSM %.6f vs sdd=0 limit %.6f (+%.2f %%)\n", rho,
                   r.plane[FSA_PLANE_YAW].m.dsm_mps, r.plane[FSA_PLANE_YAW].m.v_const_mps,
                   100.0 * (r.plane[FSA_PLANE_YAW].m.dsm_mps / r.plane[FSA_PLANE_YAW].m.v_const_mps - 1.0));
-    /* Izz = 0: the yaw DSM is the sdd = 0 limit. */
-    v.izz_kgm2 = 0.0;
+    /* Izz -> 0 (MODEL.md's Izz = 0; validation wants > 0, so the least
+     * inertia it takes, 1e-9 kg m^2): the yaw DSM is the sdd = 0 limit. */
+    v.izz_kgm2 = FSA_VEH_PARAM_MIN;
     r = eval(&v, &pt);
-    CF("2 circle rho 8, Izz 0", "exact", "yaw DSM", r.plane[FSA_PLANE_YAW].m.dsm_mps, sqrt(v.mu_y * G0 * rho), EXACT);
+    CF("2 circle rho 8, Izz -> 0", "exact", "yaw DSM", r.plane[FSA_PLANE_YAW].m.dsm_mps, sqrt(v.mu_y * G0 * rho), EXACT);
     /* Tip-limited roll: a high CG makes T/(2h) < mu_y. */
     v = fsa_vehicle_default();
     v.cg_height_m = 1.0;
@@ -160,11 +161,11 @@ static fsa_path_point side_point(const fsa_vehicle *v, double gamma)
 }
 
 /* On a side slope the roll plane's limit is a row without (sdd, sd^2)
- * terms; the reduction calls it infeasible only beyond 1e-9 of its force
- * scale (src/planes.c, emit_unnormalised), which keeps the FSA non-empty
- * about 3e-9 (relative) beyond the closed-form limit: the boundary is
- * checked to SIDE_EXACT. */
-#define SIDE_EXACT 1e-8
+ * terms; the reduction calls it infeasible only beyond 1e-12 of its force
+ * scale (src/planes.c, emit_unnormalised: rounding, not a constraint),
+ * which keeps the FSA non-empty about 3e-12 (relative) beyond the
+ * closed-form limit (with 1e-9 there it was 3e-9). */
+#define SIDE_EXACT 1e-9
 
 static int side_empty(const fsa_vehicle *v, double tan_gamma)
 {
