@@ -204,6 +204,18 @@ static inline row combine(const row *p, double a, const row *q, double b, double
     return r;
 }
 
+/* sgn p - c: a force coordinate's row with a sign and a bound (a box side,
+ * or no lift-off). */
+static inline row signed_row(const row *p, double sgn, double c)
+{
+    row r;
+    r.alpha = sgn * p->alpha;
+    r.beta = sgn * p->beta;
+    r.gamma = sgn * p->gamma - c;
+    r.h = sgn * p->h;
+    return r;
+}
+
 /* Each force coordinate phi_k reduced as a row: phi_k = alpha sdd +
  * beta x + gamma + lambda h, from one particular solution of E phi = U sdd
  * + V x + Q (alpha, beta, gamma) and the unit null vector (h).
@@ -265,7 +277,7 @@ static int cone_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX
         if (!(c->mu2 > 0.0)) {
             /* Without friction the edges only pin phi_t = 0: keep the
              * no-lift-off row phi_n >= 0 explicitly. */
-            rows[n++] = combine(p1, -1.0, p1, 0.0, 0.0);
+            rows[n++] = signed_row(p1, -1.0, 0.0);
         }
     }
     return n;
@@ -281,8 +293,8 @@ static int box_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_
         const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
         for (side = 0; side < 2; ++side) {
             double sgn = side ? 1.0 : -1.0;
-            rows[n++] = combine(p1, sgn, p1, 0.0, c->mu1 * c->load_n); /* |phi_1| <= mu1 N */
-            rows[n++] = combine(p2, sgn, p2, 0.0, c->mu2 * c->load_n); /* |phi_2| <= mu2 N */
+            rows[n++] = signed_row(p1, sgn, c->mu1 * c->load_n); /* |phi_1| <= mu1 N */
+            rows[n++] = signed_row(p2, sgn, c->mu2 * c->load_n); /* |phi_2| <= mu2 N */
         }
     }
     return n;

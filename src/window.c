@@ -115,7 +115,7 @@ fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_
 fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m, double *psi_rad,
                            double *dist_m)
 {
-    double d;
+    double d, psi;
     if (tr == NULL || k < 0 || k >= tr->n || x_m == NULL || y_m == NULL || psi_rad == NULL) {
         return FSA_E_ARG;
     }
@@ -131,14 +131,16 @@ fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m,
     if (dist_m != NULL) {
         *dist_m = d;
     }
-    *psi_rad = tr->psi0_rad + tr->curvature * d;
+    psi = tr->psi0_rad + tr->curvature * d;
     if (fabs(tr->curvature * d) < 1e-9) {
         *x_m = tr->x0_m + d * tr->cos0;
         *y_m = tr->y0_m + d * tr->sin0;
     } else {
-        /* Circular arc of radius 1/curvature. */
-        *x_m = tr->x0_m + (sin(*psi_rad) - tr->sin0) / tr->curvature;
-        *y_m = tr->y0_m - (cos(*psi_rad) - tr->cos0) / tr->curvature;
+        /* Circular arc of radius 1/curvature (psi in a local, not through
+         * psi_rad, which x_m may alias: one sincos, not a sin and a cos). */
+        *x_m = tr->x0_m + (sin(psi) - tr->sin0) / tr->curvature;
+        *y_m = tr->y0_m - (cos(psi) - tr->cos0) / tr->curvature;
     }
+    *psi_rad = psi;
     return FSA_OK;
 }
