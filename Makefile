@@ -182,7 +182,8 @@ $(B)/tests/test_can: tests/test_can.c tests/support.h $(CAN_LIB) $(LIB) $(B)/fsa
 # kernel has no CAN): tests/hil/run.sh. Never skips: fails if it cannot run.
 hil: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
 	@tests/hil/run.sh $(B)
-# ports/can/fsa_cap.dbc checked against the codec with cantools (pip, in a venv).
+# ports/can/fsa_cap.dbc checked against the codec with canmatrix (Debian's
+# python3-canmatrix, installed by make test-deps).
 dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 	@scripts/check-dbc.sh $(B)
 

@@ -10,7 +10,7 @@ PKGS=(gcc g++ make libc6-dev pkg-config libeigen3-dev libinih-dev libglpk-dev li
       liblcm-dev liblcm-bin)
 if [ "${1:-}" = test ]; then
   PKGS+=(libcmocka-dev can-utils iproute2 kmod cpio busybox-static qemu-system-x86 linux-image-amd64
-         python3-venv)
+         python3-canmatrix)
 fi
 if [ -n "${FSA_EXTRA_PKGS:-}" ]; then read -r -a extra <<<"$FSA_EXTRA_PKGS"; PKGS+=("${extra[@]}"); fi
 missing=()

@@ -1,26 +1,40 @@
-#!/usr/bin/env python3
-"""ports/can/fsa_cap.dbc against the C codec, with cantools.
+#!/usr/bin/python3
+"""ports/can/fsa_cap.dbc against the C codec, with canmatrix.
 
-    check_dbc.py BUILD_DIR     (scripts/check-dbc.sh runs it in a venv)
+    check_dbc.py BUILD_DIR     (scripts/check-dbc.sh runs it with Debian's
+                                python3 and python3-canmatrix)
 
 Frames come from the C encoder (BUILD_DIR/hil/fsa-cap-sender --emit, a
 varying sequence and edge messages: range limits, saturation, STOP frames,
 every flag); the C decoder's view comes from fsa-can-monitor --log --out.
-For every frame, cantools' decoding through the DBC must give the same
-counter, cap, accelerations, flags and reason, and cantools' encoding of
-those values must give the same 8 bytes back. The last line is
+The DBC itself: the frame's ID, size, cycle time and signal set, and its
+signals covering the 64 payload bits exactly once. For every frame:
+canmatrix's decoding through the DBC must give the same counter, cap,
+accelerations, flags and reason as the C decoder (exactly: the C side's
+printed decimals against canmatrix's Decimal scaling); the DBC's CRC
+signal must be CRC-8 SAE J1850 over the data ID and bytes 1..7; each
+physical value must lie in its signal's DBC range and convert back to the
+same raw value (phys2raw); and canmatrix's encoding of those raw values
+must give the same 8 bytes back. The last line is
 "dbc: N passed, N failed".
 """
 import csv
+import decimal
+import logging
 import os
 import subprocess
 import sys
 import tempfile
 
-import cantools
+# canmatrix warns on import about the formats whose optional modules
+# (ldf, xls, xlsx) Debian does not pull in; only the DBC reader is used.
+logging.getLogger("canmatrix").setLevel(logging.ERROR)
+import canmatrix  # noqa: E402
+import canmatrix.formats  # noqa: E402
 
 FLAGS = ["Stop", "Overspeed", "Truncated", "UnknownAhead", "StaleTerrain",
          "EmptyAhead", "StalePose", "Plan"]
+DATA_ID = 0x0FA5  # the E2E data ID the sender uses (FSA_CAPFRAME_DEFAULT_DATA_ID)
 
 passed = 0
 failed = 0
@@ -35,17 +49,51 @@ def check(ok, what):
         print("dbc: FAIL:", what)
 
 
+def crc8_j1850(data):
+    """CRC-8 SAE J1850 as the DBC comment states it: poly 0x1D, start
+    value 0xFF, final XOR 0xFF; written from the definition, not from
+    src/capframe.c, so that it checks the C code."""
+    crc = 0xFF
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc ^ 0xFF
+
+
+def bit_owners(frame):
+    """For each of the frame's payload bits, the signals that cover it
+    (through canmatrix's own packing: each signal alone set to all ones)."""
+    owners = [[] for _ in range(8 * frame.size)]
+    for s in frame.signals:
+        ones = -1 if s.is_signed else (1 << s.size) - 1
+        word = int.from_bytes(bytes(frame.encode({s.name: ones})), "little")
+        for k in range(8 * frame.size):
+            if word >> k & 1:
+                owners[k].append(s.name)
+    return owners
+
+
 def main():
     build = sys.argv[1]
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    db = cantools.database.load_file(os.path.join(root, "ports/can/fsa_cap.dbc"), strict=True)
-    msg = db.get_message_by_name("FSA_CAP")
-    check(msg.frame_id == 0x3A0 and msg.length == 8 and not msg.is_extended_frame,
+    db = canmatrix.formats.loadp_flat(os.path.join(root, "ports/can/fsa_cap.dbc"))
+    msg = db.frame_by_name("FSA_CAP")
+    check(msg is not None and len(db.frames) == 1, "one frame, FSA_CAP")
+    if msg is None:
+        print("dbc: %d passed, %d failed" % (passed, failed))
+        return 1
+    check(msg.arbitration_id.id == 0x3A0 and msg.size == 8 and not msg.arbitration_id.extended,
           "FSA_CAP: ID 0x3A0, 8 bytes, standard")
-    check(msg.cycle_time == 20, "cycle time 20 ms")
+    check(msg.cycle_time == 20, "cycle time 20 ms (GenMsgCycleTime)")
     check(sorted(s.name for s in msg.signals) ==
           sorted(["CRC", "AliveCounter", "Reason", "Cap", "SddMin", "SddMax"] + FLAGS),
           "signal set")
+    owners = bit_owners(msg)
+    check(all(len(o) == 1 for o in owners),
+          "every payload bit in exactly one signal: %s" %
+          [(k, o) for k, o in enumerate(owners) if len(o) != 1])
+    check(crc8_j1850(b"123456789") == 0x4B, "CRC-8 SAE J1850 check value 0x4B")
     sender = os.path.join(build, "hil", "fsa-cap-sender")
     monitor = os.path.join(build, "fsa-can-monitor")
     frames = subprocess.run([sender, "--emit", "120"], check=True, capture_output=True,
@@ -68,25 +116,37 @@ def main():
             rows = list(csv.DictReader(f))
     check(len(rows) == len(frames), "monitor decoded every frame")
     for fr, row in zip(frames, rows):
-        data = bytes.fromhex(fr.split("#")[1])
-        d = msg.decode(data, decode_choices=False)
+        can_id, data_hex = fr.split("#")
+        data = bytes.fromhex(data_hex)
+        check(int(can_id, 16) == msg.arbitration_id.id and len(data) == msg.size,
+              "%s: the DBC's ID and size" % fr)
         check(row["counter"] != "", "%s: C decoder accepted it" % fr)
-        if row["counter"] == "":
+        if row["counter"] == "" or len(data) != msg.size:
             continue
-        flags = sum(int(d[n]) << k for k, n in enumerate(FLAGS))
-        same = (d["AliveCounter"] == int(row["counter"]) and
-                abs(d["Cap"] - float(row["cap_mps"])) < 1e-9 and
-                abs(d["SddMin"] - float(row["sdd_min_mps2"])) < 1e-9 and
-                abs(d["SddMax"] - float(row["sdd_max_mps2"])) < 1e-9 and
-                flags == int(row["flags"]) and d["Reason"] == int(row["reason"]))
-        check(same, "%s: cantools %s vs C %s" % (fr, d, row))
-        try:
-            again = msg.encode(d, strict=True)
-        except cantools.database.errors.EncodeError as e:
-            again = str(e)
-        check(again == data, "%s: cantools re-encodes the same bytes (%s)" % (fr, again))
-    print("dbc: %d frames (%d edge messages) compared, cantools %s" %
-          (len(frames), len(edges), cantools.__version__))
+        d = msg.decode(data)
+        raw = {n: v.raw_value for n, v in d.items()}
+        phys = {n: v.phys_value for n, v in d.items()}
+        c = {"AliveCounter": decimal.Decimal(row["counter"]),
+             "Cap": decimal.Decimal(row["cap_mps"]),
+             "SddMin": decimal.Decimal(row["sdd_min_mps2"]),
+             "SddMax": decimal.Decimal(row["sdd_max_mps2"]),
+             "Reason": decimal.Decimal(row["reason"])}
+        for k, n in enumerate(FLAGS):
+            c[n] = decimal.Decimal(int(row["flags"]) >> k & 1)
+        c["CRC"] = decimal.Decimal(crc8_j1850(bytes([DATA_ID & 0xFF, DATA_ID >> 8]) + data[1:]))
+        differ = ["%s: DBC %s, C %s" % (n, phys.get(n), c[n])
+                  for n in sorted(c) if phys.get(n) != c[n]]
+        check(sorted(phys) == sorted(c) and not differ,
+              "%s: canmatrix vs C decoder (CRC: vs J1850): %s" % (fr, differ))
+        bad = ["%s = %s not in [%s, %s] or raw %s -> %s" %
+               (s.name, phys[s.name], s.min, s.max, raw[s.name], s.phys2raw(phys[s.name]))
+               for s in msg.signals
+               if not (s.min <= phys[s.name] <= s.max) or s.phys2raw(phys[s.name]) != raw[s.name]]
+        check(not bad, "%s: in the DBC ranges, phys2raw gives the raw values back: %s" % (fr, bad))
+        again = bytes(msg.encode({s.name: s.phys2raw(phys[s.name]) for s in msg.signals}))
+        check(again == data, "%s: canmatrix re-encodes the same bytes (%s)" % (fr, again.hex()))
+    print("dbc: %d frames (%d edge messages) compared, canmatrix %s" %
+          (len(frames), len(edges), os.environ.get("CANMATRIX_VERSION", canmatrix.__version__)))
     print("dbc: %d passed, %d failed" % (passed, failed))
     return 0 if failed == 0 and passed > 0 else 1
 
