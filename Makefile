@@ -187,8 +187,11 @@ hil: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender $(B)/fsa-governor $(B)/fsa-rep
 dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 	@scripts/check-dbc.sh $(B)
 
-# test_analyze runs the tool.
+# Tests that run tools: test_analyze runs fsa-analyze, test_scene fsa-scene and
+# fsa-analyze, test_lcm_daemon the daemon and the replay.
 $(B)/tests/test_analyze: $(B)/fsa-analyze
+$(B)/tests/test_scene: $(B)/fsa-scene $(B)/fsa-analyze
+$(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@
