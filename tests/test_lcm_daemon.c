@@ -6,7 +6,8 @@
  * deterministic; a log drives the daemon through LCM's file:// provider
  * and through lcm-logplayer; stale terrain caps the speed at 0 within one
  * control period; a missing CAN interface is retried and reported in the
- * status while the loop runs on. */
+ * status while the loop runs on; a planned path that is not renewed is
+ * dropped for the extrapolated arc once older than plan_max_age. */
 #define _POSIX_C_SOURCE 200809L
 #include "support.h"
 
@@ -484,6 +485,77 @@ static void test_stale_terrain_stops(void **state)
     assert_int_equal(stop_daemon(), 0);
 }
 
+/* A planned path that is not renewed: the running daemon follows it (flag
+ * PLAN, plan_utime its stamp) while it is at most plan_max_age old, and from
+ * the first tick after that it drops it and drives on the extrapolated arc
+ * (flag PLAN off, plan_utime 0, plans_expired 1); poses and terrain stay
+ * fresh, so it never stops. */
+static void test_stale_plan_dropped(void **state)
+{
+    double x = 0.0;
+    fsa_lcm_planned_path_t pp;
+    int64_t t_plan, t_first = 0, t_arc = 0, t_prev = 0, end;
+    const int64_t age_us = 500000;
+    int k, with_plan = 0, on_arc = 0;
+    (void)state;
+    write_config_with(cfg_path, 5000, "[limits]\nplan_max_age_ms = 500\n");
+    start_daemon(NULL);
+    pump(200);
+    publish_pose(0.0, wall_us());
+    publish_flat_terrain(wall_us());
+    drive(&x, 400);
+    assert_true(status_seen.last.cap > 5.0);
+    assert_false(status_seen.last.flags & FSA_GOV_F_PLAN);
+    memset(&pp, 0, sizeof pp);
+    pp.n = 4;
+    for (k = 0; k < 4; ++k) {
+        pp.x[k] = x + 2.0 * k; /* 6 m straight ahead */
+    }
+    t_plan = pp.utime = wall_us();
+    fsa_lcm_planned_path_t_publish(lcm, "FSA_PATH", &pp); /* once: it ages from here */
+    end = t_plan + age_us + 500000;
+    while (wall_us() < end) {
+        last_published_pose = wall_us();
+        publish_pose(x, last_published_pose);
+        x += 0.04;
+        while (wall_us() - last_published_pose < 20000) {
+            const fsa_lcm_governor_status_t *st = &status_seen.last;
+            int n_before = status_seen.n;
+            lcm_handle_timeout(lcm, 5);
+            if (status_seen.n == n_before) {
+                continue;
+            }
+            assert_true(st->cap > 1.0 && !(st->flags & FSA_GOV_F_STOP)); /* drives throughout */
+            if (st->flags & FSA_GOV_F_PLAN) {
+                assert_true(st->utime - t_plan <= age_us); /* never a stale plan */
+                assert_true(st->plan_utime == t_plan);
+                assert_int_equal(st->plans_expired, 0);
+                if (t_first == 0) {
+                    t_first = st->utime;
+                }
+                with_plan++;
+            } else if (t_first != 0) {
+                assert_true(st->utime - t_plan > age_us); /* kept until the limit */
+                assert_true(st->plan_utime == 0);
+                assert_int_equal(st->plans_expired, 1);
+                if (t_arc == 0) {
+                    t_arc = st->utime;
+                    t_prev = status_seen.prev_utime;
+                }
+                on_arc++;
+            }
+        }
+    }
+    print_message("plan stamped at 0: followed from %.1f ms (%d ticks), the arc from the tick at "
+                  "%.1f ms (%d ticks), the tick before at %.1f ms (plan_max_age %.0f ms)\n",
+                  (t_first - t_plan) / 1000.0, with_plan, (t_arc - t_plan) / 1000.0, on_arc,
+                  (t_prev - t_plan) / 1000.0, age_us / 1000.0);
+    assert_true(with_plan > 10 && on_arc > 10);
+    assert_true(t_prev - t_plan <= age_us); /* dropped at the first tick after the limit */
+    assert_int_equal(status_seen.last.accepted[2], 1);
+    assert_int_equal(stop_daemon(), 0);
+}
+
 /* A CAN interface that does not exist: the daemon starts anyway, keeps
  * ticking and driving, retries the port (at most every 500 ms) and reports
  * it in its status (can_state 2, the errno, the counters). On this project's
@@ -532,6 +604,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_terrain_stops, setup, teardown),
         cmocka_unit_test_setup_teardown(test_can_missing_reported, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_stale_plan_dropped, setup, teardown),
     };
     return cmocka_run_group_tests_name("lcm_daemon", tests, NULL, NULL);
 }

@@ -183,9 +183,79 @@ static void test_path_rules(void **state)
     len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
     EXPECT_REJECT(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), FSA_REJ_NONFINITE);
     m.x[2] = 2.0;
+    m.utime = T0 - 1000001; /* older than plan_max_age (1 s) */
+    len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
+    EXPECT_REJECT(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), FSA_REJ_TOO_OLD);
+    m.utime = T0 + 50001; /* beyond future_tol */
+    len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
+    EXPECT_REJECT(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), FSA_REJ_FUTURE);
+    assert_false(node->gov.has_plan);
+    m.utime = T0 - 1000000; /* exactly the limit: still accepted */
     len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
     assert_int_equal(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), 0);
     assert_true(node->gov.has_plan);
+    assert_int_equal(node->accepted[2], 1);
+}
+
+/* A planned path 3 m long, straight ahead of a vehicle at the origin,
+ * stamped T0: the governor follows it and the cap lets the vehicle stop by
+ * its end (PLAN_END). No newer plan comes; poses and terrain stay fresh.
+ * Every tick up to plan_max_age (1 s) still uses the plan; the first tick
+ * after it drops the plan and uses the extrapolated arc (flag PLAN off, the
+ * full look-ahead over flat ground: a higher cap), and counts it. */
+static void test_stale_plan_dropped(void **state)
+{
+    fsa_lcm_planned_path_t m;
+    fsa_lcm_governor_status_t msg;
+    fsa_governor_output o;
+    int64_t t, last_plan_tick = 0, first_arc_tick = 0;
+    double plan_cap = 0.0;
+    int len, i, j;
+    (void)state;
+    for (j = -3; j < 3; ++j) {
+        for (i = -3; i < 3; ++i) {
+            fsa_lcm_heightmap_tile_t tile = flat_tile(i * 6.4, j * 6.4, T0);
+            assert_int_equal(send_tile(&tile, T0), 0);
+        }
+    }
+    memset(&m, 0, sizeof m);
+    m.utime = T0;
+    m.n = 4;
+    for (i = 0; i < 4; ++i) {
+        m.x[i] = 1.0 * i;
+    }
+    len = fsa_lcm_planned_path_t_encode(buf, 0, sizeof buf, &m);
+    assert_int_equal(fsa_lcm_node_handle(node, FSA_LCM_PATH, buf, len, T0), 0);
+    for (t = T0; t <= T0 + 1200000; t += 20000) {
+        fsa_lcm_pose_t p = pose_at(0, 0, t);
+        assert_int_equal(send_pose(&p, t), 0);
+        fsa_lcm_node_tick(node, t, &o);
+        fsa_lcm_node_status(node, &o, t, &msg);
+        assert_true(o.cap_mps > 1.0 && !(o.flags & FSA_GOV_F_STOP)); /* drives throughout */
+        if (t - T0 <= 1000000) {
+            assert_true(o.flags & FSA_GOV_F_PLAN);
+            assert_int_equal(o.reason, FSA_REASON_PLAN_END);
+            assert_true(msg.plan_utime == T0);
+            assert_int_equal(msg.plans_expired, 0);
+            plan_cap = o.cap_mps;
+            last_plan_tick = t;
+        } else {
+            assert_false(o.flags & FSA_GOV_F_PLAN);
+            assert_false(node->gov.has_plan);
+            assert_true(o.reason != FSA_REASON_PLAN_END);
+            assert_true(o.cap_mps > plan_cap + 1.0);
+            assert_true(msg.plan_utime == 0);
+            assert_int_equal(msg.plans_expired, 1); /* once, not per tick */
+            if (first_arc_tick == 0) {
+                first_arc_tick = t;
+            }
+        }
+    }
+    print_message("plan (3 m, stamped T0): cap %.3f m/s with it, last used at +%.0f ms; the arc "
+                  "from +%.0f ms: cap %.3f m/s\n", plan_cap, (last_plan_tick - T0) / 1000.0,
+                  (first_arc_tick - T0) / 1000.0, o.cap_mps);
+    assert_true(first_arc_tick == T0 + 1020000);
+    assert_int_equal(node->rejected[FSA_REJ_TOO_OLD], 0); /* expiry is not a rejection */
 }
 
 /* With terrain and a pose, a cap > 0; a pose gone stale stops the vehicle
@@ -285,7 +355,8 @@ static void test_daemon_config_ranges(void **state)
     static const char *const bad[] = {
         "[limits]\npose_max_age_ms = 1e300\n", "[limits]\nterrain_max_age_ms = -1\n",
         "[limits]\nfuture_tolerance_ms = 1e30\n", "[limits]\nquat_tol = 0\n",
-        "[limits]\nmax_jump_m = -1\n"};
+        "[limits]\nmax_jump_m = -1\n", "[limits]\nplan_max_age_ms = 0\n",
+        "[limits]\nplan_max_age_ms = 1e300\n"};
     char path[] = "/tmp/fsa-test-cfg-XXXXXX";
     fsa_daemon_config c;
     fsa_file_error err;
@@ -309,7 +380,19 @@ static void test_daemon_config_ranges(void **state)
             assert_non_null(strstr(err.msg, "[limits]"));
         } else {
             assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
+            assert_true(c.node.plan_max_age_us == 1000000); /* the documented default */
         }
+    }
+    /* The key reaches the node's config. */
+    {
+        FILE *f = fopen(path, "w");
+        assert_non_null(f);
+        fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
+              "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
+              "v_max = 10\n[limits]\nplan_max_age_ms = 250\n", f);
+        fclose(f);
+        assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
+        assert_true(c.node.plan_max_age_us == 250000);
     }
     unlink(path);
 }
@@ -398,6 +481,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_tile_rules, setup, teardown),
         cmocka_unit_test_setup_teardown(test_path_rules, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_pose_stops, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_stale_plan_dropped, setup, teardown),
         cmocka_unit_test_setup_teardown(test_first_tile_off_lattice_changes_nothing, setup, teardown),
         cmocka_unit_test_setup_teardown(test_rejected_path_keeps_plan, setup, teardown),
         cmocka_unit_test_setup_teardown(test_extreme_stamps, setup, teardown),

@@ -23,7 +23,7 @@ fsa_daemon_config fsa_daemon_config_default(void)
 
 /* Millisecond keys are read as doubles and converted after parsing. */
 typedef struct ms_fields {
-    double pose_age, terrain_age, future;
+    double pose_age, terrain_age, plan_age, future;
 } ms_fields;
 
 #define KEY(sec, nm, ty, ptr, sz) {sec, nm, ty, ptr, sz, 0}
@@ -42,6 +42,7 @@ static int config_keys(fsa_daemon_config *c, fsa_ini_vehicle *iv, ms_fields *ms,
         IKEY("window", "max_points", pts), DKEY("window", "x_end_m2ps2", &g->x_end_m2ps2),
         DKEY("limits", "pose_max_age_ms", &ms->pose_age),
         DKEY("limits", "terrain_max_age_ms", &ms->terrain_age),
+        DKEY("limits", "plan_max_age_ms", &ms->plan_age),
         DKEY("limits", "future_tolerance_ms", &ms->future),
         DKEY("limits", "max_jump_m", &c->node.max_jump_m),
         DKEY("limits", "quat_tol", &c->node.quat_tol), DKEY("control", "rate_hz", &c->rate_hz),
@@ -81,6 +82,7 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     fsa_file_status st;
     ms.pose_age = (double)g->pose_max_age_us / 1000.0;
     ms.terrain_age = (double)g->terrain_max_age_us / 1000.0;
+    ms.plan_age = (double)c.node.plan_max_age_us / 1000.0;
     ms.future = (double)c.node.future_tol_us / 1000.0;
     n = config_keys(&c, &iv, &ms, &nx, &ny, &pts, keys, 64);
     st = fsa_read_ini(path, keys, n, lines, err);
@@ -93,6 +95,7 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     /* In range before the conversion to int64_t us (undefined beyond). */
     if (!(ms.pose_age > 0.0 && ms.pose_age <= 1e9) ||
         !(ms.terrain_age > 0.0 && ms.terrain_age <= 1e9) ||
+        !(ms.plan_age > 0.0 && ms.plan_age <= 1e9) ||
         !(ms.future >= 0.0 && ms.future <= 1e9)) {
         return range_error(err, "[limits] ages must be in (0, 1e9] ms, future_tolerance_ms in [0, 1e9]");
     }
@@ -104,6 +107,7 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     g->max_points = pts;
     g->pose_max_age_us = (int64_t)(ms.pose_age * 1000.0);
     g->terrain_max_age_us = (int64_t)(ms.terrain_age * 1000.0);
+    c.node.plan_max_age_us = (int64_t)(ms.plan_age * 1000.0);
     c.node.future_tol_us = (int64_t)(ms.future * 1000.0);
     if (!(c.rate_hz >= 1.0 && c.rate_hz <= 1000.0)) {
         return range_error(err, "[control] rate_hz must be in 1..1000");
@@ -158,7 +162,10 @@ void fsa_daemon_config_help(void)
            "             at its end (0: able to stop within the horizon)\n"
            "  [limits]   pose_max_age_ms = %g, terrain_max_age_ms = %g (older is not trusted:\n"
            "             a stale pose, or stale terrain under the vehicle, caps at 0 with the\n"
-           "             reason), future_tolerance_ms = %g (stamps later than now + this are\n"
+           "             reason), plan_max_age_ms = %g (an older planned path is rejected, and\n"
+           "             the plan in force is dropped once this old: the look-ahead follows\n"
+           "             the extrapolated arc again, flag PLAN off, status plans_expired),\n"
+           "             future_tolerance_ms = %g (stamps later than now + this are\n"
            "             rejected), max_jump_m = %g (a pose may move 1.5 v_max dt + this),\n"
            "             quat_tol = %g (| |q| - 1 | allowed)\n"
            "  [control]  rate_hz = %g: the control loop (one governor update and status per tick)\n"
@@ -170,7 +177,8 @@ void fsa_daemon_config_help(void)
            "             candump = (none: path of a candump-format log of the frames)\n",
            g->map_nx, g->map_ny, FSA_GOV_MAP_DIM, g->cell_m, g->step_m, g->horizon_m,
            g->max_points, FSA_WINDOW_MAX_POINTS, g->x_end_m2ps2, g->pose_max_age_us / 1000.0,
-           g->terrain_max_age_us / 1000.0, c.node.future_tol_us / 1000.0, c.node.max_jump_m,
+           g->terrain_max_age_us / 1000.0, c.node.plan_max_age_us / 1000.0,
+           c.node.future_tol_us / 1000.0, c.node.max_jump_m,
            c.node.quat_tol, c.rate_hz, c.pose_channel, c.tile_channel, c.path_channel,
            c.status_channel, (unsigned)c.can_id, (unsigned)c.can_data_id, c.can_period_ms);
 }

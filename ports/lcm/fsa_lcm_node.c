@@ -20,6 +20,7 @@ fsa_lcm_node_config fsa_lcm_node_config_default(void)
     fsa_lcm_node_config c;
     c.gov = fsa_governor_config_default();
     c.future_tol_us = 50000;
+    c.plan_max_age_us = 1000000;
     c.quat_tol = 1e-3;
     c.max_jump_m = 2.0;
     return c;
@@ -28,7 +29,8 @@ fsa_lcm_node_config fsa_lcm_node_config_default(void)
 fsa_status fsa_lcm_node_init(fsa_lcm_node *n, const fsa_lcm_node_config *cfg)
 {
     fsa_status st;
-    if (n == NULL || cfg == NULL || cfg->future_tol_us < 0 || !(cfg->quat_tol > 0.0) ||
+    if (n == NULL || cfg == NULL || cfg->future_tol_us < 0 || cfg->plan_max_age_us < 0 ||
+        !(cfg->quat_tol > 0.0) ||
         !(cfg->max_jump_m >= 0.0) || !isfinite(cfg->max_jump_m)) {
         return FSA_E_ARG;
     }
@@ -69,16 +71,22 @@ static int all_finite(const double *v, int k)
     return 1;
 }
 
+/* now - utime > max_age (max_age >= 0). Differences in uint64_t: a stamp
+ * may be any int64, and now - utime would overflow for one far in the past
+ * (or now + tol near the end). */
+static int older_than(int64_t utime, int64_t now_us, int64_t max_age)
+{
+    return utime < now_us && (uint64_t)now_us - (uint64_t)utime > (uint64_t)max_age;
+}
+
 /* Timestamp rule shared by every message: not from the future, not older
  * than max_age. Returns the reason or -1 if fine. */
 static int stamp_rule(const fsa_lcm_node *n, int64_t utime, int64_t now_us, int64_t max_age)
 {
-    /* Differences in uint64_t: a stamp may be any int64, and now - utime
-     * would overflow for one far in the past (or now + tol near the end). */
     if (utime > now_us && (uint64_t)utime - (uint64_t)now_us > (uint64_t)n->cfg.future_tol_us) {
         return FSA_REJ_FUTURE;
     }
-    if (utime < now_us && (uint64_t)now_us - (uint64_t)utime > (uint64_t)max_age) {
+    if (older_than(utime, now_us, max_age)) {
         return FSA_REJ_TOO_OLD;
     }
     return -1;
@@ -228,7 +236,7 @@ static int handle_path(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     if (!all_finite(p->x, p->n) || !all_finite(p->y, p->n)) {
         return reject(n, FSA_REJ_NONFINITE);
     }
-    if ((r = stamp_rule(n, p->utime, now_us, INT64_MAX / 2)) >= 0) {
+    if ((r = stamp_rule(n, p->utime, now_us, n->cfg.plan_max_age_us)) >= 0) {
         return reject(n, (fsa_lcm_reject)r);
     }
     for (i = 0; i < p->n; ++i) {
@@ -247,6 +255,7 @@ static int handle_path(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     if (fsa_governor_set_plan(&n->gov, xy, p->n) != FSA_OK) {
         return reject(n, FSA_REJ_PATH); /* not reached: the same fit succeeded */
     }
+    n->plan_utime = p->n > 0 ? p->utime : 0;
     n->accepted[2]++;
     return 0;
 }
@@ -266,6 +275,12 @@ int fsa_lcm_node_handle(fsa_lcm_node *n, fsa_lcm_kind kind, const void *data, in
 
 void fsa_lcm_node_tick(fsa_lcm_node *n, int64_t now_us, fsa_governor_output *out)
 {
+    if (n->gov.has_plan && older_than(n->plan_utime, now_us, n->cfg.plan_max_age_us)) {
+        /* The planner went quiet: its last path no longer says where the
+         * vehicle goes. Back to the extrapolated arc (n = 0 clears). */
+        (void)fsa_governor_set_plan(&n->gov, NULL, 0);
+        n->plans_expired++;
+    }
     if (!n->have_pose || !n->map_ready) {
         memset(out, 0, sizeof *out);
         out->binding_plane = FSA_LIMIT_NONE;
@@ -293,6 +308,8 @@ void fsa_lcm_node_status(const fsa_lcm_node *n, const fsa_governor_output *out, 
     msg->flags = (int32_t)out->flags;
     msg->pose_utime = n->have_pose ? n->state.stamp_us : 0;
     msg->terrain_utime = n->terrain_utime;
+    msg->plan_utime = n->gov.has_plan ? n->plan_utime : 0;
+    msg->plans_expired = (int32_t)n->plans_expired;
     for (k = 0; k < FSA_REJ_COUNT; ++k) {
         msg->rejected[k] = (int32_t)n->rejected[k];
     }

@@ -19,7 +19,12 @@
  * is itself stale). Tile — nx, ny in 1..32; resolution equal to the map's
  * (1e-9 relative); origin on the map's lattice; heights finite or NaN;
  * stamp not from the future and not older than terrain_max_age. Path —
- * n = 0 or 2..64 finite vertices, no repeated consecutive vertex.
+ * n = 0 or 2..64 finite vertices, no repeated consecutive vertex; stamp not
+ * from the future and not older than plan_max_age. A plan in force is
+ * dropped by the first tick at which it is older than plan_max_age: a
+ * planner that stopped publishing must not steer the look-ahead, so the
+ * window follows the extrapolated arc again (FSA_GOV_F_PLAN clears;
+ * plans_expired counts it).
  */
 #ifndef FSA_LCM_NODE_H
 #define FSA_LCM_NODE_H
@@ -38,7 +43,7 @@ typedef enum fsa_lcm_reject {
     FSA_REJ_NONFINITE,      /**< a NaN or infinity where a number is needed */
     FSA_REJ_QUATERNION,     /**< orientation not a unit quaternion */
     FSA_REJ_FUTURE,         /**< stamped later than now + future_tol */
-    FSA_REJ_TOO_OLD,        /**< older than its age limit */
+    FSA_REJ_TOO_OLD,        /**< older than its age limit (pose, terrain, plan) */
     FSA_REJ_OUT_OF_ORDER,   /**< older than the last accepted pose */
     FSA_REJ_JUMP,           /**< implausible jump in position */
     FSA_REJ_SPEED,          /**< negative or implausibly high speed */
@@ -55,6 +60,7 @@ const char *fsa_lcm_reject_name(int r);
 typedef struct fsa_lcm_node_config {
     fsa_governor_config gov;
     int64_t future_tol_us;  /**< default 50 000 */
+    int64_t plan_max_age_us; /**< a planned path older than this is not used; default 1 000 000 */
     double quat_tol;        /**< | |q| - 1 | allowed; default 1e-3 */
     double max_jump_m;      /**< beyond v_max * dt; default 2.0 */
 } fsa_lcm_node_config;
@@ -65,6 +71,8 @@ typedef struct fsa_lcm_node {
     int have_pose;
     fsa_vehicle_state state;       /**< last accepted pose */
     int64_t terrain_utime;         /**< newest accepted tile */
+    int64_t plan_utime;            /**< stamp of the plan in force (if gov.has_plan) */
+    uint32_t plans_expired;        /**< plans dropped at a tick for age */
     uint32_t rejected[FSA_REJ_COUNT];
     uint32_t accepted[3];          /**< poses, tiles, paths */
     fsa_lcm_heightmap_tile_t tile; /**< decode buffer (no allocation) */

@@ -10,12 +10,13 @@
  *
  * Properties (abort on violation):
  *  - a rejected message changes nothing the core or the governor sees
- *    (node config, map_ready, pose state, terrain stamp, accepted counts,
- *    the whole governor struct) and increments exactly one rejection
+ *    (node config, map_ready, pose state, terrain and plan stamps, accepted
+ *    counts, the whole governor struct) and increments exactly one rejection
  *    counter by one; an accepted one increments exactly one accepted count;
  *  - the tick's output is finite, 0 <= cap <= v_max, sdd_min <= sdd_max,
  *    cap 0 whenever FSA_GOV_F_STOP is set, a known reason, and so is the
- *    status message (every profile value finite, in [0, v_max]). */
+ *    status message (every profile value finite, in [0, v_max]);
+ *  - no tick follows a plan older than plan_max_age. */
 static int last_reason = -1, last_kind = -1;
 #define FUZZ_REPORT() fprintf(stderr, "message kind %d, rejected as %d\n", last_kind, last_reason)
 #include "fuzz_util.h"
@@ -156,6 +157,8 @@ static void check_tick(int64_t now)
     double vmax = node.cfg.gov.vehicle.v_max_mps;
     int k;
     fsa_lcm_node_tick(&node, now, &out);
+    FUZZ_CHECK(!(out.flags & FSA_GOV_F_PLAN) ||
+               (node.gov.has_plan && now - node.plan_utime <= node.cfg.plan_max_age_us));
     FUZZ_CHECK(isfinite(out.cap_mps) && out.cap_mps >= 0.0 && out.cap_mps <= vmax);
     FUZZ_CHECK(isfinite(out.sdd_min_mps2) && isfinite(out.sdd_max_mps2));
     FUZZ_CHECK(out.sdd_min_mps2 <= out.sdd_max_mps2);
@@ -233,6 +236,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FUZZ_CHECK(node.map_ready == before.map_ready && node.have_pose == before.have_pose);
             FUZZ_CHECK(memcmp(&node.state, &before.state, sizeof node.state) == 0);
             FUZZ_CHECK(node.terrain_utime == before.terrain_utime);
+            FUZZ_CHECK(node.plan_utime == before.plan_utime);
             FUZZ_CHECK(memcmp(&node.gov, &before.gov, sizeof node.gov) == 0);
         } else {
             FUZZ_CHECK(sum(node.rejected, FSA_REJ_COUNT) == rej);
