@@ -188,10 +188,10 @@ dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 	@scripts/check-dbc.sh $(B)
 
 # Tests that run tools: test_analyze runs fsa-analyze, test_scene fsa-scene and
-# fsa-analyze, test_lcm_daemon the daemon and the replay.
+# fsa-analyze, test_lcm_daemon the daemon, the replay and fsa-scene-log.
 $(B)/tests/test_analyze: $(B)/fsa-analyze
 $(B)/tests/test_scene: $(B)/fsa-scene $(B)/fsa-analyze
-$(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay
+$(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@

@@ -3,7 +3,8 @@
  * fsa-governor; the test reads its status messages. Also: every crafted bad
  * message is counted and the daemon keeps running with a safe cap; stale
  * poses cap the speed at 0 within one control period; replay is
- * deterministic; a log drives the daemon through LCM's file:// provider
+ * deterministic, and the bundled log is what data/README.md's command
+ * writes; a log drives the daemon through LCM's file:// provider
  * and through lcm-logplayer; stale terrain caps the speed at 0 within one
  * control period; a missing CAN interface is retried and reported in the
  * status while the loop runs on; a planned path that is not renewed is
@@ -360,6 +361,34 @@ static void test_replay_deterministic(void **state)
     (void)run_cmd(cmd);
 }
 
+/* data/README.md's regenerate command rewrites the bundled log byte for
+ * byte. The log carries the core's pose solve and terrain interpolation
+ * to the last bit, so a core change that moves those bits must come with
+ * the regenerated log (it drifted twice unnoticed: 9e4fa14, 0ce9db6). */
+static void test_bundled_log_regenerates(void **state)
+{
+    char log[700], terrain[700], path[700], vehicle[700], out[128], cmd[4096];
+    (void)state;
+    repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
+    repo_file(terrain, sizeof terrain, "data/hill-crater/terrain.asc");
+    repo_file(path, sizeof path, "data/hill-crater/path.csv");
+    repo_file(vehicle, sizeof vehicle, "data/vehicle.ini");
+    snprintf(out, sizeof out, "/tmp/fsa-drive-%d.lcmlog", (int)getpid());
+    snprintf(cmd, sizeof cmd, "%s/fsa-scene-log --terrain %s --path %s --vehicle %s --out %s >/dev/null",
+             build, terrain, path, vehicle, out);
+    assert_int_equal(run_cmd(cmd), 0);
+    snprintf(cmd, sizeof cmd, "cmp %s %s", log, out);
+    if (run_cmd(cmd) != 0) {
+        print_error("data/hill-crater/drive.lcmlog is not what fsa-scene-log writes now: regenerate "
+                    "it with data/README.md's command\n");
+        unlink(out);
+        fail();
+    }
+    print_message("fsa-scene-log with data/README.md's command = data/hill-crater/drive.lcmlog, "
+                  "byte for byte\n");
+    unlink(out);
+}
+
 /* Count status messages with a cap above 1 m/s for ms milliseconds. */
 static int count_driving(int ms, int *total)
 {
@@ -600,6 +629,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_live_cap_and_stale, setup, teardown),
         cmocka_unit_test_setup_teardown(test_bad_messages_counted, setup, teardown),
         cmocka_unit_test_setup_teardown(test_replay_deterministic, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_bundled_log_regenerates, setup, teardown),
         cmocka_unit_test_setup_teardown(test_logplayer_into_daemon, setup, teardown),
         cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_terrain_stops, setup, teardown),
