@@ -16,6 +16,8 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -585,6 +587,54 @@ static void test_stale_plan_dropped(void **state)
     assert_int_equal(stop_daemon(), 0);
 }
 
+/* SIGTERM or SIGINT during start-up: the daemon is held in its start-up by
+ * a candump FIFO nobody reads yet (fopen blocks, after LCM is up and before
+ * the CAN port and the loop). The signal arrives there; once the FIFO is
+ * opened it finishes start-up, runs no tick and exits 0 through the usual
+ * shutdown. (With the handlers installed after start-up, the default action
+ * killed it.) */
+static void test_signal_during_startup(void **state)
+{
+    static const int sigs[2] = {SIGTERM, SIGINT};
+    char fifo[128];
+    int k;
+    (void)state;
+    snprintf(fifo, sizeof fifo, "/tmp/fsa-test-fifo-%d", (int)getpid());
+    for (k = 0; k < 2; ++k) {
+        int st = 0, fd, n, total = 0;
+        char b[256];
+        int64_t end;
+        unlink(fifo);
+        assert_int_equal(mkfifo(fifo, 0600), 0);
+        start_daemon_args(url, "wall", fifo);
+        pump(300);
+        assert_int_equal(status_seen.n, 0); /* still starting: no tick yet */
+        assert_int_equal(kill(daemon_pid, sigs[k]), 0);
+        pump(100);
+        /* Non-blocking: opening never waits, even if the daemon is gone. */
+        fd = open(fifo, O_RDONLY | O_NONBLOCK);
+        assert_true(fd >= 0);
+        end = wall_us() + 5000000;
+        while (wall_us() < end) { /* until the daemon closes its end */
+            n = (int)read(fd, b, sizeof b);
+            if (n == 0 && waitpid(daemon_pid, &st, WNOHANG) == daemon_pid) {
+                break;
+            }
+            total += n > 0 ? n : 0;
+            lcm_handle_timeout(lcm, 5);
+        }
+        close(fd);
+        unlink(fifo);
+        print_message("%s during start-up: %s %d, %d candump bytes, %d status messages\n",
+                      k == 0 ? "SIGTERM" : "SIGINT", WIFEXITED(st) ? "exit" : "killed by signal",
+                      WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), total, status_seen.n);
+        assert_true(WIFEXITED(st));
+        assert_int_equal(WEXITSTATUS(st), 0);
+        assert_int_equal(total, 0);          /* no frame */
+        assert_int_equal(status_seen.n, 0);  /* no tick */
+    }
+}
+
 /* A CAN interface that does not exist: the daemon starts anyway, keeps
  * ticking and driving, retries the port (at most every 500 ms) and reports
  * it in its status (can_state 2, the errno, the counters). On this project's
@@ -635,6 +685,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_stale_terrain_stops, setup, teardown),
         cmocka_unit_test_setup_teardown(test_can_missing_reported, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_plan_dropped, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_signal_during_startup, setup, teardown),
     };
     return cmocka_run_group_tests_name("lcm_daemon", tests, NULL, NULL);
 }

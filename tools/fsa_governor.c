@@ -141,6 +141,9 @@ static void usage(FILE *f)
             "(sent, tx_full: ENOBUFS/EAGAIN, tx_errors, dropped_down, down_events,\n"
             "reopen_attempts, reopens, stop_frames); the counters again on stderr at exit.\n"
             "\n"
+            "SIGINT or SIGTERM stops it cleanly (the candump log complete, the CAN\n"
+            "counters printed), also during start-up: then before the first tick.\n"
+            "\n"
             "Exit status: 0 on a clean stop, 2 on bad usage or configuration, 1 on\n"
             "a runtime failure (LCM cannot be created).\n\n");
     fsa_daemon_config_help();
@@ -359,6 +362,19 @@ int main(int argc, char **argv)
     args a;
     sub_ctx subs[3];
     struct sigaction sa;
+    /* The handlers first: a SIGINT or SIGTERM during start-up (LCM's
+     * sockets, a candump FIFO, the CAN port) only sets the flag, start-up
+     * finishes its step and the daemon stops before its first tick, through
+     * the same shutdown as later (exit 0). SA_RESTART: a start-up call the
+     * signal interrupts resumes instead of failing with EINTR. The loop's
+     * lcm_handle_timeout waits in select(), which the kernel never restarts,
+     * so a stop still ends the wait at once. */
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESTART;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     memset(&d, 0, sizeof d);
     if (parse_args(argc, argv, &a) != 0 || apply_args(&d, &a) != 0) {
         return 2;
@@ -386,7 +402,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "fsa-governor: %s: %s\n", d.cfg.candump_path, strerror(errno));
         return 2;
     }
-    if (d.cfg.can_interface[0]) {
+    if (d.cfg.can_interface[0] && !stop_requested) {
         /* A missing or down interface is retried by the port; not fatal. */
         (void)fsa_can_port_open(&d.can, d.cfg.can_interface, (uint32_t)d.cfg.can_id,
                                 (uint16_t)d.cfg.can_data_id);
@@ -398,10 +414,9 @@ int main(int argc, char **argv)
         d.can_open = 1;
         can_report(&d); /* down at start: said once, then retried */
     }
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    if (stop_requested) {
+        fprintf(stderr, "fsa-governor: stop requested during start-up\n");
+    }
     run(&d, a.duration_s);
     if (d.can_open) {
         const fsa_can_counters *c = &d.can.c;
