@@ -360,6 +360,72 @@ static void test_monitor_clean_log(void **state)
     assert_true(summary_value("frames") == 10);
 }
 
+/* Lines of a file that start with prefix. */
+static int count_lines(const char *path, const char *prefix)
+{
+    char line[1024];
+    int n = 0;
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        n += strncmp(line, prefix, strlen(prefix)) == 0;
+    }
+    fclose(f);
+    return n;
+}
+
+/* Issue #5: the stand-in logs the decoded caps. Without --out they go to
+ * stdout, one CSV line per frame (header first, the summary after them);
+ * --out F moves them to F; --summary-only leaves them out. A rejected
+ * frame has a line with empty fields and its violation. */
+static void test_monitor_logs_caps_by_default(void **state)
+{
+    logw w = open_log();
+    uint8_t d[8];
+    char line[256];
+    FILE *f;
+    int k;
+    (void)state;
+    for (k = 0; k < 3; ++k) {
+        frame_k(k, d);
+        put(&w, "vcan0", 0x3A0, d, 8, 20000);
+    }
+    frame_k(3, d);
+    d[3] ^= 0x10; /* a CRC error */
+    put(&w, "vcan0", 0x3A0, d, 8, 20000);
+    fclose(w.f);
+    assert_int_equal(run_mon("--log a.log -q"), 3);
+    f = fopen("out.txt", "r");
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "t_s,counter,cap_mps,sdd_min_mps2,sdd_max_mps2,flags,reason,status\n");
+    for (k = 0; k < 3; ++k) {
+        char want[128];
+        assert_non_null(fgets(line, sizeof line, f));
+        snprintf(want, sizeof want, "1700000000.%06d,%d,%.3f,-2.00,1.00,0,0,ok\n", 20000 * (k + 1), k,
+                 2.0 + 0.01 * k);
+        assert_string_equal(line, want);
+    }
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "1700000000.080000,,,,,,,crc\n");
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, "fsa-can-monitor: log a.log")); /* then the summary */
+    fclose(f);
+    assert_true(summary_value("frames") == 4);
+    assert_true(summary_value("crc_errors") == 1);
+    /* --out F: the lines in F, none on stdout */
+    assert_int_equal(run_mon("--log a.log -q --out out.csv"), 3);
+    assert_int_equal(count_lines("out.txt", "1700000000."), 0);
+    assert_int_equal(count_lines("out.csv", "1700000000."), 4);
+    /* --out - is stdout; --summary-only: no line anywhere */
+    assert_int_equal(run_mon("--log a.log -q --out -"), 3);
+    assert_int_equal(count_lines("out.txt", "1700000000."), 4);
+    assert_int_equal(run_mon("--log a.log -q --summary-only"), 3);
+    assert_int_equal(count_lines("out.txt", "1700000000."), 0);
+    assert_int_equal(count_lines("out.txt", "t_s,"), 0);
+    assert_true(summary_value("frames") == 4);
+}
+
 static void test_monitor_violations_log(void **state)
 {
     logw w = open_log();
@@ -446,7 +512,8 @@ int main(void)
         cmocka_unit_test(test_candump_format),   cmocka_unit_test(test_candump_parse),
         cmocka_unit_test(test_candump_roundtrip), cmocka_unit_test(test_port_args),
         cmocka_unit_test(test_port_down_throttle), cmocka_unit_test(test_port_due),
-        cmocka_unit_test(test_monitor_clean_log), cmocka_unit_test(test_monitor_violations_log),
+        cmocka_unit_test(test_monitor_clean_log), cmocka_unit_test(test_monitor_logs_caps_by_default),
+        cmocka_unit_test(test_monitor_violations_log),
         cmocka_unit_test(test_monitor_errors),
     };
     return cmocka_run_group_tests(tests, mon_setup, mon_teardown);

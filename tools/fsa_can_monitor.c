@@ -4,8 +4,9 @@
  * checks every frame (DLC, CRC with the data ID, counter 0..14, contents),
  * the alive-counter continuity (each counter = previous + 1 mod 15; a
  * repeat and a jump are both violations) and the timeout (gap between two
- * frames > --timeout-ms, also after the last frame when listening), logs one
- * CSV line per frame, and prints a summary with the period statistics.
+ * frames > --timeout-ms, also after the last frame when listening), logs the
+ * decoded caps, one CSV line per frame (on stdout unless --out names a file
+ * or --summary-only), and prints a summary with the period statistics.
  * Exit: 0 no violation, 3 any violation (or no frame at all), 2 usage,
  * 1 I/O error. */
 #define _DEFAULT_SOURCE
@@ -46,7 +47,7 @@ typedef struct opts {
     const char *log, *out;
     double duration_s, stop_idle_ms;
     long frames;
-    int quiet;
+    int quiet, summary_only;
 } opts;
 
 typedef struct stats {
@@ -76,8 +77,11 @@ static void usage(FILE *f)
             "      --data-id N      E2E data ID in the CRC (default 0x0FA5)\n"
             "      --period-ms P    nominal period, for jitter (default 20)\n"
             "      --timeout-ms T   largest allowed gap between frames (default 3 x period)\n"
-            "      --out F          CSV, one line per frame: t_s,counter,cap_mps,\n"
-            "                       sdd_min_mps2,sdd_max_mps2,flags,reason,status\n"
+            "      --out F          where the decoded caps go, one CSV line per frame (with a\n"
+            "                       header): t_s,counter,cap_mps,sdd_min_mps2,sdd_max_mps2,\n"
+            "                       flags,reason,status (empty fields for a rejected frame);\n"
+            "                       default - : stdout, as the frames come, before the summary\n"
+            "      --summary-only   no per-frame lines: the summary only\n"
             "      --duration-s S   stop after S seconds (listening)\n"
             "      --frames N       stop after N frames with the ID\n"
             "      --stop-idle-ms T stop once T ms pass without a frame after the first one\n"
@@ -138,6 +142,9 @@ static int parse_args(int argc, char **argv, opts *o)
             exit(0);
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
             o->quiet = 1;
+            continue;
+        } else if (!strcmp(a, "--summary-only")) {
+            o->summary_only = 1;
             continue;
         }
         if (strcmp(a, "-i") && strcmp(a, "--iface") && strcmp(a, "--log") && strcmp(a, "--out") &&
@@ -558,9 +565,14 @@ int main(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    if (o.out != NULL) {
-        s.csv = fopen(o.out, "w");
-        if (s.csv == NULL) {
+    if (!o.summary_only) {
+        /* The decoded caps are the controller's view: logged by default
+         * (issue #5), line-buffered so that each frame's line is out as it
+         * is decoded, also into a pipe. */
+        if (o.out == NULL || !strcmp(o.out, "-")) {
+            o.out = "stdout";
+            s.csv = stdout;
+        } else if ((s.csv = fopen(o.out, "w")) == NULL) {
             fprintf(stderr, PROG ": %s: %s\n", o.out, strerror(errno));
             return 1;
         }
@@ -568,7 +580,7 @@ int main(int argc, char **argv)
         fprintf(s.csv, "t_s,counter,cap_mps,sdd_min_mps2,sdd_max_mps2,flags,reason,status\n");
     }
     rc = o.log != NULL ? run_log(&s) : run_live(&s);
-    if (s.csv != NULL && fclose(s.csv) != 0) {
+    if (s.csv != NULL && (s.csv == stdout ? fflush(s.csv) : fclose(s.csv)) != 0) {
         fprintf(stderr, PROG ": %s: %s\n", o.out, strerror(errno));
         rc = 1;
     }

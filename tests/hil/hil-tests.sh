@@ -323,7 +323,7 @@ t_clean_bus() {
         diff "$T/a.txt" "$T/b.txt" | head -5
     fi
     # The monitor on candump's own log (kernel receive timestamps).
-    "$MON" --log "$T/candump.log" --period-ms $PERIOD_MS >"$T/clean_log.mon" 2>&1
+    "$MON" --log "$T/candump.log" --period-ms $PERIOD_MS --summary-only >"$T/clean_log.mon" 2>&1
     rc=$?
     mon clean_log
     log "monitor --log on candump's log: ${M[frames]:-} frames, ${M[violations]:-} violations"
@@ -838,7 +838,7 @@ t_daemon_replay() {
         log "the daemon fell behind real time: ${A[skipped]} replay frames skipped, ${A[stale]} stale" \
             "(events: ${A[events]}); its --candump log differs from fsa-replay's there"
     fi
-    "$MON" --log "$T/daemon.cap" --period-ms $PERIOD_MS --timeout-ms $DTIMEOUT_MS >"$T/daemon_log.mon" 2>&1
+    "$MON" --log "$T/daemon.cap" --period-ms $PERIOD_MS --timeout-ms $DTIMEOUT_MS --summary-only >"$T/daemon_log.mon" 2>&1
     rc=$?
     mon daemon_log
     log "monitor --log on candump's capture (kernel timestamps):"
