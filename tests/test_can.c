@@ -14,6 +14,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <linux/can.h> /* CAN_EFF_FLAG, CAN_RTR_FLAG */
+
 #include "fsa/capframe.h"
 #include "fsa_can.h"
 #include "fsa_candump.h"
@@ -175,6 +177,40 @@ static void test_port_args(void **state)
     fsa_can_port_close(NULL);
     assert_int_equal(fsa_can_rx_open(NULL, 0x3A0), -EINVAL);
     assert_int_equal(fsa_can_rx_open("vcan0", 0x20000000u), -EINVAL);
+}
+
+/* Extended IDs (> 0x7FF) go out with CAN_EFF_FLAG, standard ones without;
+ * the receive filter takes exactly its ID in its own format. Matched as the
+ * kernel's CAN_RAW does: (frame & mask) == (filter & mask). A port opened
+ * with an extended ID keeps it (no socket needed: down here). */
+static int filter_passes(uint32_t filter_of, uint32_t wire)
+{
+    uint32_t fid, fmask;
+    fsa_can_rx_filter(filter_of, &fid, &fmask);
+    return (wire & fmask) == (fid & fmask);
+}
+
+static void test_wire_id_and_filter(void **state)
+{
+    const uint32_t ext = 0x18FEF1A0u, std = 0x1A0u; /* the same low 11 bits */
+    fsa_can_port p;
+    (void)state;
+    assert_int_equal(fsa_can_wire_id(0x3A0u), 0x3A0u);
+    assert_int_equal(fsa_can_wire_id(0x7FFu), 0x7FFu);
+    assert_int_equal(fsa_can_wire_id(0x800u), 0x800u | CAN_EFF_FLAG);
+    assert_int_equal(fsa_can_wire_id(ext), ext | CAN_EFF_FLAG);
+    assert_int_equal(fsa_can_wire_id(0x1FFFFFFFu), 0x1FFFFFFFu | CAN_EFF_FLAG);
+    assert_true(filter_passes(ext, fsa_can_wire_id(ext)));
+    assert_true(filter_passes(std, fsa_can_wire_id(std)));
+    assert_false(filter_passes(std, fsa_can_wire_id(ext))); /* the format is part of the ID */
+    assert_false(filter_passes(ext, std));
+    assert_false(filter_passes(ext, fsa_can_wire_id(ext ^ 0x00010000u)));
+    assert_false(filter_passes(ext, fsa_can_wire_id(ext) | CAN_RTR_FLAG)); /* data frames only */
+    assert_false(filter_passes(std, std | CAN_RTR_FLAG));
+    assert_true(fsa_can_port_open(&p, "fsanone9", ext, FSA_CAPFRAME_DEFAULT_DATA_ID) != -EINVAL);
+    assert_true(p.valid);
+    assert_int_equal(p.can_id, ext);
+    fsa_can_port_close(&p);
 }
 
 /* No such interface (or no CAN at all): down from the start, re-open
@@ -512,6 +548,7 @@ int main(void)
         cmocka_unit_test(test_candump_format),   cmocka_unit_test(test_candump_parse),
         cmocka_unit_test(test_candump_roundtrip), cmocka_unit_test(test_port_args),
         cmocka_unit_test(test_port_down_throttle), cmocka_unit_test(test_port_due),
+        cmocka_unit_test(test_wire_id_and_filter),
         cmocka_unit_test(test_monitor_clean_log), cmocka_unit_test(test_monitor_logs_caps_by_default),
         cmocka_unit_test(test_monitor_violations_log),
         cmocka_unit_test(test_monitor_errors),

@@ -8,7 +8,8 @@
  * and through lcm-logplayer; stale terrain caps the speed at 0 within one
  * control period; a missing CAN interface is retried and reported in the
  * status while the loop runs on; a planned path that is not renewed is
- * dropped for the extrapolated arc once older than plan_max_age. */
+ * dropped for the extrapolated arc once older than plan_max_age; an
+ * extended [can] id reaches the frames. */
 #define _POSIX_C_SOURCE 200809L
 #include "support.h"
 
@@ -391,6 +392,56 @@ static void test_bundled_log_regenerates(void **state)
     unlink(out);
 }
 
+/* [can] id above 0x7FF: a 29-bit extended ID through to the frames. The
+ * replay of the bundled drive with id = 0x18FEF1A0 writes every frame with
+ * that ID in candump's extended form (8 hex digits), and the payloads are
+ * those of the same replay with the standard 0x3A0, frame for frame. (On
+ * the bus, CAN_EFF_FLAG and the receive filter: HIL daemon_ext_id.) */
+static void test_extended_can_id(void **state)
+{
+    char log[700], a[128], b[128], cmd[4096], line[256];
+    static const char *const ids[2] = {"0x18FEF1A0", "0x3A0"};
+    const char *out[2];
+    FILE *f[2];
+    int k, frames = 0;
+    (void)state;
+    repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
+    snprintf(a, sizeof a, "/tmp/fsa-ext-%d.log", (int)getpid());
+    snprintf(b, sizeof b, "/tmp/fsa-std-%d.log", (int)getpid());
+    out[0] = a;
+    out[1] = b;
+    for (k = 0; k < 2; ++k) {
+        char extra[64];
+        snprintf(extra, sizeof extra, "[can]\nid = %s\n", ids[k]);
+        write_config_with(cfg_path, 5000, extra);
+        snprintf(cmd, sizeof cmd, "%s/fsa-replay %s --config %s --status-csv /dev/null --candump %s 2>/dev/null",
+                 build, log, cfg_path, out[k]);
+        assert_int_equal(run_cmd(cmd), 0);
+        f[k] = fopen(out[k], "r");
+        assert_non_null(f[k]);
+    }
+    while (fgets(line, sizeof line, f[0]) != NULL) {
+        char other[256];
+        const char *p = strchr(line, '#'), *q;
+        assert_non_null(fgets(other, sizeof other, f[1]));
+        q = strchr(other, '#');
+        assert_non_null(p);
+        assert_non_null(q);
+        assert_true(p - line >= 9 && strncmp(p - 9, " 18FEF1A0#", 10) == 0);
+        assert_true(q - other >= 4 && strncmp(q - 4, " 3A0#", 5) == 0);
+        assert_string_equal(p, q); /* the same payload */
+        frames++;
+    }
+    assert_null(fgets(line, sizeof line, f[1]));
+    fclose(f[0]);
+    fclose(f[1]);
+    unlink(a);
+    unlink(b);
+    print_message("[can] id = 0x18FEF1A0: %d frames written as 18FEF1A0#..., payloads = those with "
+                  "id = 0x3A0\n", frames);
+    assert_true(frames > 1000);
+}
+
 /* Count status messages with a cap above 1 m/s for ms milliseconds. */
 static int count_driving(int ms, int *total)
 {
@@ -680,6 +731,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_bad_messages_counted, setup, teardown),
         cmocka_unit_test_setup_teardown(test_replay_deterministic, setup, teardown),
         cmocka_unit_test_setup_teardown(test_bundled_log_regenerates, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_extended_can_id, setup, teardown),
         cmocka_unit_test_setup_teardown(test_logplayer_into_daemon, setup, teardown),
         cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_terrain_stops, setup, teardown),

@@ -440,6 +440,50 @@ static void test_daemon_config_can_period(void **state)
     unlink(path);
 }
 
+/* [can] id: 0..0x7FF standard, 0x800..0x1FFFFFFF a 29-bit extended ID (as
+ * the CAN port and fsa-can-monitor --id take it); beyond, or negative, an
+ * error naming the key. */
+static void test_daemon_config_can_id(void **state)
+{
+    static const struct {
+        const char *text;
+        int ok, id;
+    } cases[] = {
+        {"[can]\nid = 0x3A0\n", 1, 0x3A0},
+        {"[can]\nid = 0x7FF\n", 1, 0x7FF},
+        {"[can]\nid = 0x800\n", 1, 0x800},
+        {"[can]\nid = 0x18FEF1A0\n", 1, 0x18FEF1A0},
+        {"[can]\nid = 0x1FFFFFFF\n", 1, 0x1FFFFFFF},
+        {"[can]\nid = 0x20000000\n", 0, 0},
+        {"[can]\nid = -1\n", 0, 0},
+    };
+    char path[] = "/tmp/fsa-test-cfg-XXXXXX";
+    fsa_daemon_config c;
+    fsa_file_error err;
+    size_t i;
+    int fd = mkstemp(path);
+    (void)state;
+    assert_true(fd >= 0);
+    close(fd);
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        FILE *f = fopen(path, "w");
+        assert_non_null(f);
+        fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
+              "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
+              "v_max = 10\n", f);
+        fputs(cases[i].text, f);
+        fclose(f);
+        if (cases[i].ok) {
+            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
+            assert_int_equal(c.can_id, cases[i].id);
+        } else {
+            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_E_INPUT);
+            assert_non_null(strstr(err.msg, "[can] id"));
+        }
+    }
+    unlink(path);
+}
+
 /* The model keys of the daemon config reach the governor and its LCM
  * status: the exact four-wheel model on flat ground gives a positive cap
  * bound by the exact model or by nothing (v_max), and status.model = 1. */
@@ -487,6 +531,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_extreme_stamps, setup, teardown),
         cmocka_unit_test(test_daemon_config_ranges),
         cmocka_unit_test(test_daemon_config_can_period),
+        cmocka_unit_test(test_daemon_config_can_id),
         cmocka_unit_test_setup_teardown(test_daemon_config_model, setup, teardown),
     };
     return cmocka_run_group_tests_name("lcm_node", tests, NULL, NULL);

@@ -20,6 +20,17 @@ static int is_ext(uint32_t can_id)
     return can_id > CAN_SFF_MASK;
 }
 
+uint32_t fsa_can_wire_id(uint32_t can_id)
+{
+    return is_ext(can_id) ? (can_id | CAN_EFF_FLAG) : can_id;
+}
+
+void fsa_can_rx_filter(uint32_t can_id, uint32_t *filter_id, uint32_t *filter_mask)
+{
+    *filter_id = fsa_can_wire_id(can_id);
+    *filter_mask = (is_ext(can_id) ? CAN_EFF_MASK : CAN_SFF_MASK) | CAN_EFF_FLAG | CAN_RTR_FLAG;
+}
+
 static int set_nonblock_cloexec(int fd)
 {
     int fl = fcntl(fd, F_GETFL);
@@ -181,7 +192,7 @@ int fsa_can_port_send(fsa_can_port *p, const fsa_cap_msg *m, int64_t now_us)
         p->c.down = 0;
     }
     memset(&fr, 0, sizeof fr);
-    fr.can_id = is_ext(p->can_id) ? (p->can_id | CAN_EFF_FLAG) : p->can_id;
+    fr.can_id = fsa_can_wire_id(p->can_id);
     fr.can_dlc = FSA_CAPFRAME_DLC;
     r = fsa_capframe_encode(m, p->counter, p->data_id, fr.data);
     if (r < 0) {
@@ -273,13 +284,7 @@ int fsa_can_rx_open(const char *ifname, uint32_t can_id)
     if (rc != 0) {
         return rc;
     }
-    if (is_ext(can_id)) {
-        f.can_id = can_id | CAN_EFF_FLAG;
-        f.can_mask = CAN_EFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
-    } else {
-        f.can_id = can_id;
-        f.can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
-    }
+    fsa_can_rx_filter(can_id, &f.can_id, &f.can_mask);
     if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &f, sizeof f) < 0 ||
         setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &one, sizeof one) < 0) {
         rc = -errno;

@@ -121,6 +121,21 @@ int fsa_can_port_is_up(const fsa_can_port *p);
 void fsa_can_port_close(fsa_can_port *p);
 
 /**
+ * The identifier word of a frame with can_id, as struct can_frame.can_id
+ * carries it: an extended ID (> 0x7FF) with CAN_EFF_FLAG set, a standard
+ * one as is (what fsa_can_port_send() writes).
+ */
+uint32_t fsa_can_wire_id(uint32_t can_id);
+
+/**
+ * The receive filter of fsa_can_rx_open() for can_id (struct can_filter's
+ * can_id and can_mask): exactly that identifier, of its own format (the
+ * mask includes CAN_EFF_FLAG, so a standard 0x1A0 does not receive the
+ * extended 0x18FEF1A0, nor the reverse), data frames only (CAN_RTR_FLAG).
+ */
+void fsa_can_rx_filter(uint32_t can_id, uint32_t *filter_id, uint32_t *filter_mask);
+
+/**
  * Receive socket for can_id on ifname: raw CAN, filter = that ID only
  * (standard or extended as in fsa_can_port_open, data frames only; RTR and
  * error frames are not received), kernel receive timestamps (SO_TIMESTAMP),

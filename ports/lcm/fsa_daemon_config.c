@@ -112,9 +112,12 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     if (!(c.rate_hz >= 1.0 && c.rate_hz <= 1000.0)) {
         return range_error(err, "[control] rate_hz must be in 1..1000");
     }
-    if (c.can_id < 0 || c.can_id > 0x7FF || c.can_data_id < 0 || c.can_data_id > 0xFFFF ||
+    /* An id above 0x7FF is a 29-bit extended identifier, as in the CAN port
+     * (fsa_can_port_open) and fsa-can-monitor --id. */
+    if (c.can_id < 0 || c.can_id > 0x1FFFFFFF || c.can_data_id < 0 || c.can_data_id > 0xFFFF ||
         !(c.can_period_ms >= 1.0 && c.can_period_ms <= 10000.0)) {
-        return range_error(err, "[can] id must be 0..0x7FF, data_id 0..0xFFFF, period_ms 1..10000");
+        return range_error(err, "[can] id must be 0..0x1FFFFFFF (above 0x7FF: 29-bit extended), "
+                                "data_id 0..0xFFFF, period_ms 1..10000");
     }
     {
         /* Frames go out on control ticks (fsa_loop_tick): a period that is
@@ -171,7 +174,8 @@ void fsa_daemon_config_help(void)
            "  [control]  rate_hz = %g: the control loop (one governor update and status per tick)\n"
            "  [lcm]      url = (LCM default), pose_channel = %s, tile_channel = %s,\n"
            "             path_channel = %s, status_channel = %s\n"
-           "  [can]      interface = (none: no CAN socket), id = 0x%X (11-bit, 0..0x7FF),\n"
+           "  [can]      interface = (none: no CAN socket), id = 0x%X (0..0x7FF: an 11-bit\n"
+           "             standard ID; 0x800..0x1FFFFFFF: a 29-bit extended ID, CAN_EFF_FLAG),\n"
            "             data_id = 0x%04X (E2E data ID in the CRC), period_ms = %g (frame period:\n"
            "             a whole multiple of the control period, 1000 / rate_hz ms),\n"
            "             candump = (none: path of a candump-format log of the frames)\n",

@@ -28,7 +28,8 @@ typedef struct fsa_daemon_config {
     char lcm_url[256];         /**< "" = LCM's default */
     char pose_channel[64], tile_channel[64], path_channel[64], status_channel[64];
     char can_interface[32];    /**< "" = no CAN socket */
-    int can_id;                /**< 11-bit identifier (default 0x3A0) */
+    int can_id;                /**< <= 0x7FF: 11-bit standard; 0x800..0x1FFFFFFF: 29-bit
+                                    extended (default 0x3A0) */
     int can_data_id;           /**< E2E data ID (default 0x0FA5) */
     double can_period_ms;      /**< frame period (default 20) */
     char candump_path[256];    /**< "" = no candump log */

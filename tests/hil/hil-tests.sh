@@ -38,6 +38,9 @@
 #                         outage's frames missing
 #     daemon_inject       cansend injects corrupted frames (CRC, DLC)
 #                         into a daemon run: the stand-in catches each
+#     daemon_ext_id       [can] id = 0x18FEF1A0: 29-bit extended frames on
+#                         the bus (candump), each valid for the stand-in on
+#                         that ID; one on the standard 0x1A0 receives none
 # The last line is "hil: N passed, N failed"; exit 0 only if none failed.
 set -uo pipefail
 export LC_ALL=C # "." in $EPOCHREALTIME and in the tools' numbers
@@ -1128,6 +1131,65 @@ t_daemon_inject() {
     log "timeouts (a whole-VM stall would show here; not asserted): ${M[timeouts]:-}"
 }
 
+# [can] id above 0x7FF: the daemon sends 29-bit extended frames
+# (CAN_EFF_FLAG). candump shows the 8-digit ID; the stand-in listening on
+# that ID receives every frame and finds each valid and continuous; one
+# listening on the standard ID with the same low 11 bits (0x1A0) receives
+# none (the receive filter includes the format). A short run (3 s).
+EXT_ID=18FEF1A0
+t_daemon_ext_id() {
+    local grc rc std_pid rc_std gf k nk nstd nown nb nd01 first
+    sed "s/^id = .*/id = 0x$EXT_ID/" "$CFG" >"$T/ext.ini"
+    log "config: data/governor.ini with $(grep '^id = ' "$T/ext.ini")"
+    cat "$DRIVE" >/dev/null
+    start_candump ext
+    start_monitor ext_std --id 0x${EXT_ID:5} --duration-s 60
+    std_pid=$mon_pid
+    start_monitor ext --id 0x$EXT_ID --duration-s 60 --stop-idle-ms $STOP_IDLE_MS --timeout-ms $DTIMEOUT_MS
+    "$GOV" --config "$T/ext.ini" --lcm-url "file://$DRIVE?speed=1" --can-if "$IF" --duration 3 \
+        --candump "$T/ext.own" >"$T/ext.gov" 2>&1
+    grc=$?
+    indent "$T/ext.gov"
+    finish "$mon_pid" # ends $STOP_IDLE_MS after the last frame
+    rc=$?
+    kill -TERM "$std_pid"
+    finish "$std_pid"
+    rc_std=$?
+    nap 0.2
+    kill -INT "$cd_pid" 2>/dev/null
+    wait "$cd_pid" 2>/dev/null
+    grep " $EXT_ID#" "$T/ext.candump" >"$T/ext.cap"
+    cp "$T/ext.cap" "$RES/ext.candump.log" 2>/dev/null
+    show_monitor ext
+    show_monitor ext_std
+    gf=$(gov_frames "$T/ext.gov")
+    gov ext
+    mapfile -t k <"$T/ext.cap"
+    nk=${#k[@]}
+    log "candump -L $IF, first 3 of $nk frames with ID $EXT_ID:"
+    printf '    %s\n' "${k[@]:0:3}"
+    nstd=$(grep -c " ${EXT_ID:5}#" "$T/ext.candump")
+    nown=$(grep -c " $EXT_ID#" "$T/ext.own")
+    expect "fsa-governor exit status (after --duration 3)" "$grc" == 0
+    expect "fsa-governor frames" "${gf:-0}" ">" 50
+    expect "fsa-governor CAN port: sent (= its frames)" "${G[sent]:-}" == "${gf:-x}"
+    expect "its --candump log: frames with the extended ID $EXT_ID" "$nown" == "${gf:-x}"
+    expect "candump -L frames with the extended ID $EXT_ID (= the daemon's)" "$nk" == "${gf:-x}"
+    expect "candump -L frames with the standard ID ${EXT_ID:5}" "$nstd" == 0
+    read -r nb nd01 first < <(cmp_bytes "$T/ext.cap" "$T/ext.own")
+    expect "frames on the bus whose bytes 2-7 differ from the daemon's own log" "$nb" == 0
+    mon ext
+    expect "monitor --id 0x$EXT_ID: frames (= the daemon's)" "${M[frames]:-}" == "${gf:-x}"
+    expect "monitor --id 0x$EXT_ID: valid frames" "${M[valid]:-}" == "${gf:-x}"
+    expect "monitor --id 0x$EXT_ID: counter_errors" "${M[counter_errors]:-}" == 0
+    expect "monitor --id 0x$EXT_ID: crc + dlc + content errors" \
+        "$((${M[crc_errors]:-1} + ${M[dlc_errors]:-1} + ${M[content_errors]:-1}))" == 0
+    log "monitor --id 0x$EXT_ID: exit $rc, timeouts ${M[timeouts]:-} (a whole-VM stall would show here; not asserted)"
+    mon ext_std
+    expect "monitor --id 0x${EXT_ID:5} (standard): frames" "${M[frames]:-}" == 0
+    expect "monitor --id 0x${EXT_ID:5} exit status (3: no frame with the ID)" "$rc_std" == 3
+}
+
 run_daemon_checks() {
     local exe
     for exe in "$B/fsa-replay" "$B/fsa-scene-log"; do
@@ -1155,6 +1217,7 @@ run_daemon_checks() {
     check daemon_pose_cut
     check daemon_link_bounce
     check daemon_inject
+    check daemon_ext_id
 }
 
 # ---- main ---------------------------------------------------------------
