@@ -182,12 +182,16 @@ $(B)/tests/test_can: tests/test_can.c tests/support.h $(CAN_LIB) $(LIB) $(B)/fsa
 # kernel has no CAN): tests/hil/run.sh. Never skips: fails if it cannot run.
 hil: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
 	@tests/hil/run.sh $(B)
-# ports/can/fsa_cap.dbc checked against the codec with cantools (pip, in a venv).
+# ports/can/fsa_cap.dbc checked against the codec with canmatrix (Debian's
+# python3-canmatrix, installed by make test-deps).
 dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 	@scripts/check-dbc.sh $(B)
 
-# test_analyze runs the tool.
+# Tests that run tools: test_analyze runs fsa-analyze, test_scene fsa-scene and
+# fsa-analyze, test_lcm_daemon the daemon, the replay and fsa-scene-log.
 $(B)/tests/test_analyze: $(B)/fsa-analyze
+$(B)/tests/test_scene: $(B)/fsa-scene $(B)/fsa-analyze
+$(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@

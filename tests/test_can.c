@@ -14,6 +14,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <linux/can.h> /* CAN_EFF_FLAG, CAN_RTR_FLAG */
+
 #include "fsa/capframe.h"
 #include "fsa_can.h"
 #include "fsa_candump.h"
@@ -175,6 +177,40 @@ static void test_port_args(void **state)
     fsa_can_port_close(NULL);
     assert_int_equal(fsa_can_rx_open(NULL, 0x3A0), -EINVAL);
     assert_int_equal(fsa_can_rx_open("vcan0", 0x20000000u), -EINVAL);
+}
+
+/* Extended IDs (> 0x7FF) go out with CAN_EFF_FLAG, standard ones without;
+ * the receive filter takes exactly its ID in its own format. Matched as the
+ * kernel's CAN_RAW does: (frame & mask) == (filter & mask). A port opened
+ * with an extended ID keeps it (no socket needed: down here). */
+static int filter_passes(uint32_t filter_of, uint32_t wire)
+{
+    uint32_t fid, fmask;
+    fsa_can_rx_filter(filter_of, &fid, &fmask);
+    return (wire & fmask) == (fid & fmask);
+}
+
+static void test_wire_id_and_filter(void **state)
+{
+    const uint32_t ext = 0x18FEF1A0u, std = 0x1A0u; /* the same low 11 bits */
+    fsa_can_port p;
+    (void)state;
+    assert_int_equal(fsa_can_wire_id(0x3A0u), 0x3A0u);
+    assert_int_equal(fsa_can_wire_id(0x7FFu), 0x7FFu);
+    assert_int_equal(fsa_can_wire_id(0x800u), 0x800u | CAN_EFF_FLAG);
+    assert_int_equal(fsa_can_wire_id(ext), ext | CAN_EFF_FLAG);
+    assert_int_equal(fsa_can_wire_id(0x1FFFFFFFu), 0x1FFFFFFFu | CAN_EFF_FLAG);
+    assert_true(filter_passes(ext, fsa_can_wire_id(ext)));
+    assert_true(filter_passes(std, fsa_can_wire_id(std)));
+    assert_false(filter_passes(std, fsa_can_wire_id(ext))); /* the format is part of the ID */
+    assert_false(filter_passes(ext, std));
+    assert_false(filter_passes(ext, fsa_can_wire_id(ext ^ 0x00010000u)));
+    assert_false(filter_passes(ext, fsa_can_wire_id(ext) | CAN_RTR_FLAG)); /* data frames only */
+    assert_false(filter_passes(std, std | CAN_RTR_FLAG));
+    assert_true(fsa_can_port_open(&p, "fsanone9", ext, FSA_CAPFRAME_DEFAULT_DATA_ID) != -EINVAL);
+    assert_true(p.valid);
+    assert_int_equal(p.can_id, ext);
+    fsa_can_port_close(&p);
 }
 
 /* No such interface (or no CAN at all): down from the start, re-open
@@ -360,6 +396,72 @@ static void test_monitor_clean_log(void **state)
     assert_true(summary_value("frames") == 10);
 }
 
+/* Lines of a file that start with prefix. */
+static int count_lines(const char *path, const char *prefix)
+{
+    char line[1024];
+    int n = 0;
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        n += strncmp(line, prefix, strlen(prefix)) == 0;
+    }
+    fclose(f);
+    return n;
+}
+
+/* Issue #5: the stand-in logs the decoded caps. Without --out they go to
+ * stdout, one CSV line per frame (header first, the summary after them);
+ * --out F moves them to F; --summary-only leaves them out. A rejected
+ * frame has a line with empty fields and its violation. */
+static void test_monitor_logs_caps_by_default(void **state)
+{
+    logw w = open_log();
+    uint8_t d[8];
+    char line[256];
+    FILE *f;
+    int k;
+    (void)state;
+    for (k = 0; k < 3; ++k) {
+        frame_k(k, d);
+        put(&w, "vcan0", 0x3A0, d, 8, 20000);
+    }
+    frame_k(3, d);
+    d[3] ^= 0x10; /* a CRC error */
+    put(&w, "vcan0", 0x3A0, d, 8, 20000);
+    fclose(w.f);
+    assert_int_equal(run_mon("--log a.log -q"), 3);
+    f = fopen("out.txt", "r");
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "t_s,counter,cap_mps,sdd_min_mps2,sdd_max_mps2,flags,reason,status\n");
+    for (k = 0; k < 3; ++k) {
+        char want[128];
+        assert_non_null(fgets(line, sizeof line, f));
+        snprintf(want, sizeof want, "1700000000.%06d,%d,%.3f,-2.00,1.00,0,0,ok\n", 20000 * (k + 1), k,
+                 2.0 + 0.01 * k);
+        assert_string_equal(line, want);
+    }
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "1700000000.080000,,,,,,,crc\n");
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, "fsa-can-monitor: log a.log")); /* then the summary */
+    fclose(f);
+    assert_true(summary_value("frames") == 4);
+    assert_true(summary_value("crc_errors") == 1);
+    /* --out F: the lines in F, none on stdout */
+    assert_int_equal(run_mon("--log a.log -q --out out.csv"), 3);
+    assert_int_equal(count_lines("out.txt", "1700000000."), 0);
+    assert_int_equal(count_lines("out.csv", "1700000000."), 4);
+    /* --out - is stdout; --summary-only: no line anywhere */
+    assert_int_equal(run_mon("--log a.log -q --out -"), 3);
+    assert_int_equal(count_lines("out.txt", "1700000000."), 4);
+    assert_int_equal(run_mon("--log a.log -q --summary-only"), 3);
+    assert_int_equal(count_lines("out.txt", "1700000000."), 0);
+    assert_int_equal(count_lines("out.txt", "t_s,"), 0);
+    assert_true(summary_value("frames") == 4);
+}
+
 static void test_monitor_violations_log(void **state)
 {
     logw w = open_log();
@@ -446,7 +548,9 @@ int main(void)
         cmocka_unit_test(test_candump_format),   cmocka_unit_test(test_candump_parse),
         cmocka_unit_test(test_candump_roundtrip), cmocka_unit_test(test_port_args),
         cmocka_unit_test(test_port_down_throttle), cmocka_unit_test(test_port_due),
-        cmocka_unit_test(test_monitor_clean_log), cmocka_unit_test(test_monitor_violations_log),
+        cmocka_unit_test(test_wire_id_and_filter),
+        cmocka_unit_test(test_monitor_clean_log), cmocka_unit_test(test_monitor_logs_caps_by_default),
+        cmocka_unit_test(test_monitor_violations_log),
         cmocka_unit_test(test_monitor_errors),
     };
     return cmocka_run_group_tests(tests, mon_setup, mon_teardown);

@@ -3,10 +3,13 @@
  * fsa-governor; the test reads its status messages. Also: every crafted bad
  * message is counted and the daemon keeps running with a safe cap; stale
  * poses cap the speed at 0 within one control period; replay is
- * deterministic; a log drives the daemon through LCM's file:// provider
+ * deterministic, and the bundled log is what data/README.md's command
+ * writes; a log drives the daemon through LCM's file:// provider
  * and through lcm-logplayer; stale terrain caps the speed at 0 within one
  * control period; a missing CAN interface is retried and reported in the
- * status while the loop runs on. */
+ * status while the loop runs on; a planned path that is not renewed is
+ * dropped for the extrapolated arc once older than plan_max_age; an
+ * extended [can] id reaches the frames. */
 #define _POSIX_C_SOURCE 200809L
 #include "support.h"
 
@@ -14,6 +17,8 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -359,6 +364,84 @@ static void test_replay_deterministic(void **state)
     (void)run_cmd(cmd);
 }
 
+/* data/README.md's regenerate command rewrites the bundled log byte for
+ * byte. The log carries the core's pose solve and terrain interpolation
+ * to the last bit, so a core change that moves those bits must come with
+ * the regenerated log (it drifted twice unnoticed: 9e4fa14, 0ce9db6). */
+static void test_bundled_log_regenerates(void **state)
+{
+    char log[700], terrain[700], path[700], vehicle[700], out[128], cmd[4096];
+    (void)state;
+    repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
+    repo_file(terrain, sizeof terrain, "data/hill-crater/terrain.asc");
+    repo_file(path, sizeof path, "data/hill-crater/path.csv");
+    repo_file(vehicle, sizeof vehicle, "data/vehicle.ini");
+    snprintf(out, sizeof out, "/tmp/fsa-drive-%d.lcmlog", (int)getpid());
+    snprintf(cmd, sizeof cmd, "%s/fsa-scene-log --terrain %s --path %s --vehicle %s --out %s >/dev/null",
+             build, terrain, path, vehicle, out);
+    assert_int_equal(run_cmd(cmd), 0);
+    snprintf(cmd, sizeof cmd, "cmp %s %s", log, out);
+    if (run_cmd(cmd) != 0) {
+        print_error("data/hill-crater/drive.lcmlog is not what fsa-scene-log writes now: regenerate "
+                    "it with data/README.md's command\n");
+        unlink(out);
+        fail();
+    }
+    print_message("fsa-scene-log with data/README.md's command = data/hill-crater/drive.lcmlog, "
+                  "byte for byte\n");
+    unlink(out);
+}
+
+/* [can] id above 0x7FF: a 29-bit extended ID through to the frames. The
+ * replay of the bundled drive with id = 0x18FEF1A0 writes every frame with
+ * that ID in candump's extended form (8 hex digits), and the payloads are
+ * those of the same replay with the standard 0x3A0, frame for frame. (On
+ * the bus, CAN_EFF_FLAG and the receive filter: HIL daemon_ext_id.) */
+static void test_extended_can_id(void **state)
+{
+    char log[700], a[128], b[128], cmd[4096], line[256];
+    static const char *const ids[2] = {"0x18FEF1A0", "0x3A0"};
+    const char *out[2];
+    FILE *f[2];
+    int k, frames = 0;
+    (void)state;
+    repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
+    snprintf(a, sizeof a, "/tmp/fsa-ext-%d.log", (int)getpid());
+    snprintf(b, sizeof b, "/tmp/fsa-std-%d.log", (int)getpid());
+    out[0] = a;
+    out[1] = b;
+    for (k = 0; k < 2; ++k) {
+        char extra[64];
+        snprintf(extra, sizeof extra, "[can]\nid = %s\n", ids[k]);
+        write_config_with(cfg_path, 5000, extra);
+        snprintf(cmd, sizeof cmd, "%s/fsa-replay %s --config %s --status-csv /dev/null --candump %s 2>/dev/null",
+                 build, log, cfg_path, out[k]);
+        assert_int_equal(run_cmd(cmd), 0);
+        f[k] = fopen(out[k], "r");
+        assert_non_null(f[k]);
+    }
+    while (fgets(line, sizeof line, f[0]) != NULL) {
+        char other[256];
+        const char *p = strchr(line, '#'), *q;
+        assert_non_null(fgets(other, sizeof other, f[1]));
+        q = strchr(other, '#');
+        assert_non_null(p);
+        assert_non_null(q);
+        assert_true(p - line >= 9 && strncmp(p - 9, " 18FEF1A0#", 10) == 0);
+        assert_true(q - other >= 4 && strncmp(q - 4, " 3A0#", 5) == 0);
+        assert_string_equal(p, q); /* the same payload */
+        frames++;
+    }
+    assert_null(fgets(line, sizeof line, f[1]));
+    fclose(f[0]);
+    fclose(f[1]);
+    unlink(a);
+    unlink(b);
+    print_message("[can] id = 0x18FEF1A0: %d frames written as 18FEF1A0#..., payloads = those with "
+                  "id = 0x3A0\n", frames);
+    assert_true(frames > 1000);
+}
+
 /* Count status messages with a cap above 1 m/s for ms milliseconds. */
 static int count_driving(int ms, int *total)
 {
@@ -484,6 +567,125 @@ static void test_stale_terrain_stops(void **state)
     assert_int_equal(stop_daemon(), 0);
 }
 
+/* A planned path that is not renewed: the running daemon follows it (flag
+ * PLAN, plan_utime its stamp) while it is at most plan_max_age old, and from
+ * the first tick after that it drops it and drives on the extrapolated arc
+ * (flag PLAN off, plan_utime 0, plans_expired 1); poses and terrain stay
+ * fresh, so it never stops. */
+static void test_stale_plan_dropped(void **state)
+{
+    double x = 0.0;
+    fsa_lcm_planned_path_t pp;
+    int64_t t_plan, t_first = 0, t_arc = 0, t_prev = 0, end;
+    const int64_t age_us = 500000;
+    int k, with_plan = 0, on_arc = 0;
+    (void)state;
+    write_config_with(cfg_path, 5000, "[limits]\nplan_max_age_ms = 500\n");
+    start_daemon(NULL);
+    pump(200);
+    publish_pose(0.0, wall_us());
+    publish_flat_terrain(wall_us());
+    drive(&x, 400);
+    assert_true(status_seen.last.cap > 5.0);
+    assert_false(status_seen.last.flags & FSA_GOV_F_PLAN);
+    memset(&pp, 0, sizeof pp);
+    pp.n = 4;
+    for (k = 0; k < 4; ++k) {
+        pp.x[k] = x + 2.0 * k; /* 6 m straight ahead */
+    }
+    t_plan = pp.utime = wall_us();
+    fsa_lcm_planned_path_t_publish(lcm, "FSA_PATH", &pp); /* once: it ages from here */
+    end = t_plan + age_us + 500000;
+    while (wall_us() < end) {
+        last_published_pose = wall_us();
+        publish_pose(x, last_published_pose);
+        x += 0.04;
+        while (wall_us() - last_published_pose < 20000) {
+            const fsa_lcm_governor_status_t *st = &status_seen.last;
+            int n_before = status_seen.n;
+            lcm_handle_timeout(lcm, 5);
+            if (status_seen.n == n_before) {
+                continue;
+            }
+            assert_true(st->cap > 1.0 && !(st->flags & FSA_GOV_F_STOP)); /* drives throughout */
+            if (st->flags & FSA_GOV_F_PLAN) {
+                assert_true(st->utime - t_plan <= age_us); /* never a stale plan */
+                assert_true(st->plan_utime == t_plan);
+                assert_int_equal(st->plans_expired, 0);
+                if (t_first == 0) {
+                    t_first = st->utime;
+                }
+                with_plan++;
+            } else if (t_first != 0) {
+                assert_true(st->utime - t_plan > age_us); /* kept until the limit */
+                assert_true(st->plan_utime == 0);
+                assert_int_equal(st->plans_expired, 1);
+                if (t_arc == 0) {
+                    t_arc = st->utime;
+                    t_prev = status_seen.prev_utime;
+                }
+                on_arc++;
+            }
+        }
+    }
+    print_message("plan stamped at 0: followed from %.1f ms (%d ticks), the arc from the tick at "
+                  "%.1f ms (%d ticks), the tick before at %.1f ms (plan_max_age %.0f ms)\n",
+                  (t_first - t_plan) / 1000.0, with_plan, (t_arc - t_plan) / 1000.0, on_arc,
+                  (t_prev - t_plan) / 1000.0, age_us / 1000.0);
+    assert_true(with_plan > 10 && on_arc > 10);
+    assert_true(t_prev - t_plan <= age_us); /* dropped at the first tick after the limit */
+    assert_int_equal(status_seen.last.accepted[2], 1);
+    assert_int_equal(stop_daemon(), 0);
+}
+
+/* SIGTERM or SIGINT during start-up: the daemon is held in its start-up by
+ * a candump FIFO nobody reads yet (fopen blocks, after LCM is up and before
+ * the CAN port and the loop). The signal arrives there; once the FIFO is
+ * opened it finishes start-up, runs no tick and exits 0 through the usual
+ * shutdown. (With the handlers installed after start-up, the default action
+ * killed it.) */
+static void test_signal_during_startup(void **state)
+{
+    static const int sigs[2] = {SIGTERM, SIGINT};
+    char fifo[128];
+    int k;
+    (void)state;
+    snprintf(fifo, sizeof fifo, "/tmp/fsa-test-fifo-%d", (int)getpid());
+    for (k = 0; k < 2; ++k) {
+        int st = 0, fd, n, total = 0;
+        char b[256];
+        int64_t end;
+        unlink(fifo);
+        assert_int_equal(mkfifo(fifo, 0600), 0);
+        start_daemon_args(url, "wall", fifo);
+        pump(300);
+        assert_int_equal(status_seen.n, 0); /* still starting: no tick yet */
+        assert_int_equal(kill(daemon_pid, sigs[k]), 0);
+        pump(100);
+        /* Non-blocking: opening never waits, even if the daemon is gone. */
+        fd = open(fifo, O_RDONLY | O_NONBLOCK);
+        assert_true(fd >= 0);
+        end = wall_us() + 5000000;
+        while (wall_us() < end) { /* until the daemon closes its end */
+            n = (int)read(fd, b, sizeof b);
+            if (n == 0 && waitpid(daemon_pid, &st, WNOHANG) == daemon_pid) {
+                break;
+            }
+            total += n > 0 ? n : 0;
+            lcm_handle_timeout(lcm, 5);
+        }
+        close(fd);
+        unlink(fifo);
+        print_message("%s during start-up: %s %d, %d candump bytes, %d status messages\n",
+                      k == 0 ? "SIGTERM" : "SIGINT", WIFEXITED(st) ? "exit" : "killed by signal",
+                      WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), total, status_seen.n);
+        assert_true(WIFEXITED(st));
+        assert_int_equal(WEXITSTATUS(st), 0);
+        assert_int_equal(total, 0);          /* no frame */
+        assert_int_equal(status_seen.n, 0);  /* no tick */
+    }
+}
+
 /* A CAN interface that does not exist: the daemon starts anyway, keeps
  * ticking and driving, retries the port (at most every 500 ms) and reports
  * it in its status (can_state 2, the errno, the counters). On this project's
@@ -528,10 +730,14 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_live_cap_and_stale, setup, teardown),
         cmocka_unit_test_setup_teardown(test_bad_messages_counted, setup, teardown),
         cmocka_unit_test_setup_teardown(test_replay_deterministic, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_bundled_log_regenerates, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_extended_can_id, setup, teardown),
         cmocka_unit_test_setup_teardown(test_logplayer_into_daemon, setup, teardown),
         cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_terrain_stops, setup, teardown),
         cmocka_unit_test_setup_teardown(test_can_missing_reported, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_stale_plan_dropped, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_signal_during_startup, setup, teardown),
     };
     return cmocka_run_group_tests_name("lcm_daemon", tests, NULL, NULL);
 }

@@ -10,8 +10,8 @@
  *              friction_sides gyroscopic        (as the vehicle INI)
  *   [map]      nx ny cell_m
  *   [window]   step_m horizon_m max_points x_end_m2ps2
- *   [limits]   pose_max_age_ms terrain_max_age_ms future_tolerance_ms
- *              max_jump_m quat_tol
+ *   [limits]   pose_max_age_ms terrain_max_age_ms plan_max_age_ms
+ *              future_tolerance_ms max_jump_m quat_tol
  *   [control]  rate_hz
  *   [lcm]      url pose_channel tile_channel path_channel status_channel
  *   [can]      interface id data_id period_ms candump
@@ -28,7 +28,8 @@ typedef struct fsa_daemon_config {
     char lcm_url[256];         /**< "" = LCM's default */
     char pose_channel[64], tile_channel[64], path_channel[64], status_channel[64];
     char can_interface[32];    /**< "" = no CAN socket */
-    int can_id;                /**< 11-bit identifier (default 0x3A0) */
+    int can_id;                /**< <= 0x7FF: 11-bit standard; 0x800..0x1FFFFFFF: 29-bit
+                                    extended (default 0x3A0) */
     int can_data_id;           /**< E2E data ID (default 0x0FA5) */
     double can_period_ms;      /**< frame period (default 20) */
     char candump_path[256];    /**< "" = no candump log */
