@@ -115,7 +115,7 @@ $(B)/src $(B)/ports/file $(B)/tools $(B)/tests $(B)/small/src:
 	mkdir -p $@
 
 $(LCMGEN)/.stamp: $(LCM_TYPES)
-	rm -rf $(LCMGEN) && mkdir -p $(LCMGEN)
+	mkdir -p $(LCMGEN) && rm -f $(LCMGEN)/*.[ch]
 	lcm-gen -c --c-cpath $(LCMGEN) --c-hpath $(LCMGEN) $(LCM_TYPES)
 	touch $@
 $(LCMGEN_SRC): $(LCMGEN)/.stamp
