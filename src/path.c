@@ -244,9 +244,9 @@ static void lagrange3(const double s[3], double at, double w1[3], double w2[3])
     int i;
     for (i = 0; i < 3; ++i) {
         int j = (i + 1) % 3, k = (i + 2) % 3;
-        double den = (s[i] - s[j]) * (s[i] - s[k]);
-        w1[i] = ((at - s[j]) + (at - s[k])) / den;
-        w2[i] = 2.0 / den;
+        double inv = 1.0 / ((s[i] - s[j]) * (s[i] - s[k]));
+        w1[i] = ((at - s[j]) + (at - s[k])) * inv;
+        w2[i] = 2.0 * inv;
     }
 }
 

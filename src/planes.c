@@ -56,7 +56,8 @@ static int project_normal(const frame2 *f, fsa_vec3 n, fsa_vec2 *out)
     if (!(len > 1e-6)) {
         return 0;
     }
-    *out = v2(p.a / len, p.b / len);
+    len = 1.0 / len;
+    *out = v2(p.a * len, p.b * len);
     return 1;
 }
 
@@ -264,13 +265,17 @@ static void reduce_coordinates(const fsa_plane_problem *pp, const fsa_vec3 col[4
 static int cone_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
 {
     int i, n = 0;
+    double inv_an = 0.0, mu_an = 0.0;
     for (i = 0; i < 2; ++i) {
         const fsa_plane_contact *c = &pp->contact[i];
         const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
-        /* |A| of a cone edge row; both edges' weights from two divisions:
-         * (+-1) * (1 / an) is +-1 / an exactly (rounding is symmetric). */
-        double an = sqrt(1.0 + c->mu2 * c->mu2);
-        double inv_an = 1.0 / an, mu_an = -c->mu2 / an;
+        /* 1 / |A| of a cone edge row, |A| = sqrt(1 + mu^2): one division
+         * for both edges ((+-1) * inv_an is exact), and one per plane when
+         * both contacts have the same mu (as the pitch and roll planes do). */
+        if (i == 0 || c->mu2 != pp->contact[0].mu2) {
+            inv_an = 1.0 / sqrt(1.0 + c->mu2 * c->mu2);
+            mu_an = -c->mu2 * inv_an;
+        }
         /* +-phi_t - mu phi_n <= 0: the two edges of the cone. */
         rows[n++] = combine(p2, -1.0 * inv_an, p1, mu_an, 0.0);
         rows[n++] = combine(p2, 1.0 * inv_an, p1, mu_an, 0.0);

@@ -82,6 +82,7 @@ fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
     t->nx = nx;
     t->ny = ny;
     t->cell_m = cell_m;
+    t->inv_cell = 1.0 / cell_m;
     t->x0_m = x0_m;
     t->y0_m = y0_m;
     t->z_ref_m = 0.0;
@@ -236,8 +237,8 @@ static int stencil_sums(const fsa_terrain *t, const fsa_memo_value values[16], i
 static int locate_xy(const fsa_terrain *t, double x, double y, int32_t *i0, int32_t *j0, double *fx,
                      double *fy)
 {
-    return locate((x - t->x0_m) / t->cell_m, t->nx, i0, fx) &&
-           locate((y - t->y0_m) / t->cell_m, t->ny, j0, fy);
+    return locate((x - t->x0_m) * t->inv_cell, t->nx, i0, fx) &&
+           locate((y - t->y0_m) * t->inv_cell, t->ny, j0, fy);
 }
 
 /* The outputs of a height query from its sums. */
@@ -248,10 +249,10 @@ static void put_height(const fsa_terrain *t, const double sum[3], double *z, dou
         *z = sum[0];
     }
     if (dzdx != NULL) {
-        *dzdx = sum[1] / t->cell_m;
+        *dzdx = sum[1] * t->inv_cell;
     }
     if (dzdy != NULL) {
-        *dzdy = sum[2] / t->cell_m;
+        *dzdy = sum[2] * t->inv_cell;
     }
 }
 
@@ -314,7 +315,7 @@ static void memo_load(const fsa_terrain *t, fsa_terrain_memo *m, int32_t i0, int
         m->has_oldest = 0;
         fetch(t, i0, j0, m->cells, &m->unknown);
         m->range_m = stencil_range(m->cells, m->unknown);
-        m->inv_cell = 1.0 / t->cell_m;
+        m->inv_cell = t->inv_cell;
         m->fx = m->fy = NAN;
     }
 }

@@ -138,8 +138,9 @@ fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m,
     } else {
         /* Circular arc of radius 1/curvature (psi in a local, not through
          * psi_rad, which x_m may alias: one sincos, not a sin and a cos). */
-        *x_m = tr->x0_m + (sin(psi) - tr->sin0) / tr->curvature;
-        *y_m = tr->y0_m - (cos(psi) - tr->cos0) / tr->curvature;
+        double r = 1.0 / tr->curvature;
+        *x_m = tr->x0_m + (sin(psi) - tr->sin0) * r;
+        *y_m = tr->y0_m - (cos(psi) - tr->cos0) * r;
     }
     *psi_rad = psi;
     return FSA_OK;

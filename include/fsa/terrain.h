@@ -54,6 +54,7 @@ typedef struct fsa_terrain {
     int32_t capacity;  /**< cells in the buffer */
     int32_t nx, ny;    /**< columns (x) and rows (y), 4..FSA_TERRAIN_MAX_DIM */
     double cell_m;     /**< grid spacing, m, > 0 */
+    double inv_cell;   /**< 1 / cell_m, 1/m (fsa_terrain_init: queries multiply by it) */
     double x0_m, y0_m; /**< world position of logical cell (0,0) centre, m */
     double z_ref_m;    /**< heights are stored relative to this, m (0 at init) */
     int32_t ox, oy;    /**< circular storage offset of logical (0,0) */
