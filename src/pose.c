@@ -175,6 +175,24 @@ static fsa_status first_iterate(const fsa_terrain *t, const fsa_vehicle *v, cons
     return place(v, s, fsa_v3(s->x_m, s->y_m, z0), fsa_v3(0.0, 0.0, 1.0), out);
 }
 
+/* The first iterate of a warm memo solve: guess's three contacts as they
+ * are (fsa_pose_extrapolate's, along a path), so no placement is needed
+ * for it; 0 (out untouched) if one is not finite. guess may be out. */
+static int guess_contacts(const fsa_pose *guess, fsa_pose *out)
+{
+    int w;
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        fsa_vec3 c = guess->contact[w];
+        if (!isfinite(c.x + c.y + c.z)) {
+            return 0;
+        }
+    }
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        out->contact[w] = guess->contact[w];
+    }
+    return 1;
+}
+
 /* Whether the next iteration is expected to end the solve: in a
  * contracting fixed point successive moves shrink by a steady ratio, so
  * the next squared move is about m2 * (m2 / prev_m2). A wrong guess costs
@@ -235,7 +253,11 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
         return FSA_E_ARG;
     }
     stance_init(v, x_m, y_m, psi_rad, &s);
-    st = first_iterate(t, v, &s, guess, out); /* reads guess before out is written */
+    if (warm && guess_contacts(guess, out)) {
+        st = FSA_OK; /* the first iterate: guess's contacts as they are */
+    } else {
+        st = first_iterate(t, v, &s, guess, out); /* reads guess before out is written */
+    }
     out->iterations = 0;
     for (it = 1; st == FSA_OK && it <= FSA_POSE_MAX_ITER; ++it) {
         double prev_m2;
@@ -274,19 +296,27 @@ void fsa_pose_extrapolate(const fsa_pose *const prev[], int n, fsa_pose *out)
     /* Weights of the polynomial through n equally spaced values, evaluated
      * one step on (oldest first). */
     static const double weights[3][3] = {{1.0, 0.0, 0.0}, {-1.0, 2.0, 0.0}, {1.0, -3.0, 3.0}};
-    fsa_vec3 p0 = fsa_v3(0.0, 0.0, 0.0), nz = p0;
-    int i;
+    fsa_vec3 p[FSA_WHEELS], nz = fsa_v3(0.0, 0.0, 0.0);
+    int i, w;
     if (prev == NULL || out == NULL || n < 1) {
         return;
     }
     n = n > 3 ? 3 : n;
-    /* Only the contact plane is read from a guess: its front contact and
-     * normal e_z. */
-    for (i = 0; i < n; ++i) {
-        p0 = fsa_v3_add(p0, fsa_v3_scale(prev[i]->contact[FSA_WHEEL_F], weights[n - 1][i]));
-        nz = fsa_v3_add(nz, fsa_v3_scale(fsa_m3_col(&prev[i]->R, 2), weights[n - 1][i]));
+    /* What a guess is read for: its contact plane (front contact and
+     * normal e_z: fsa_pose_solve_from) and its contacts (the memo solve). */
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        p[w] = nz;
     }
-    out->contact[FSA_WHEEL_F] = p0;
+    for (i = 0; i < n; ++i) {
+        double k = weights[n - 1][i];
+        for (w = 0; w < FSA_WHEELS; ++w) {
+            p[w] = fsa_v3_add(p[w], fsa_v3_scale(prev[i]->contact[w], k));
+        }
+        nz = fsa_v3_add(nz, fsa_v3_scale(fsa_m3_col(&prev[i]->R, 2), k));
+    }
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        out->contact[w] = p[w];
+    }
     out->R.m[0][2] = nz.x;
     out->R.m[1][2] = nz.y;
     out->R.m[2][2] = nz.z;

@@ -62,9 +62,11 @@ fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, doubl
  * keeps one memo per wheel from point to point, so a contact that stays
  * in its cell reads no cells again. The memos must be reset whenever the
  * terrain changes.
- * With a memo and a guess, the first iteration also reads the gradients,
- * and where the next one moves no contact more than 10 tol_m, within its
- * cell, the next takes its heights to first order from them instead of
+ * With a memo and a guess, the first iterate is guess's three contacts as
+ * they are (fsa_pose_extrapolate's along a path: no placement on the
+ * guess's plane; a guess with a non-finite contact falls back to it), and
+ * the first iteration also reads the gradients; where it moves no contact
+ * more than 10 tol_m, within its cell, the next takes its heights to first order from them instead of
  * querying (fsa_terrain_memo_taylor), when that is provably within
  * tol_m / 100 of the interpolated terrain: a warm start along a path then
  * converges on three height queries instead of six. The stopping rule is
@@ -79,11 +81,11 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
 
 /**
  * A guess for the next pose along a path of equal steps from the n (1..3)
- * poses before it, prev[0] the oldest: their contact planes extrapolated
- * by the polynomial through them (constant, linear, quadratic), written
- * into out's contact plane (front contact and e_z, all that
- * fsa_pose_solve_from reads of a guess; the rest of out is left as it
- * was). The error falls as step^n along a smooth path, so each pose before
+ * poses before it, prev[0] the oldest: their contact planes and contacts
+ * extrapolated by the polynomial through them (constant, linear,
+ * quadratic), written into out's contact plane (front contact and e_z, all
+ * that fsa_pose_solve_from reads of a guess) and its three contacts (what
+ * fsa_pose_solve_memo starts from); the rest of out is left as it was. The error falls as step^n along a smooth path, so each pose before
  * saves about one fixed-point iteration. out may be the pose about to be
  * solved (pass it as both guess and out), not one of prev.
  */
