@@ -320,21 +320,9 @@ static void memo_load(const fsa_terrain *t, fsa_terrain_memo *m, int32_t i0, int
     }
 }
 
-int fsa_terrain_memo_taylor(const fsa_terrain_memo *m, double dx_m, double dy_m, double *err_m)
-{
-    double fx, fy;
-    if (m == NULL || err_m == NULL) {
-        return 0;
-    }
-    /* NaN (no query, no stencil, unknown cells) fails every test below. */
-    fx = m->fx + dx_m * m->inv_cell;
-    fy = m->fy + dy_m * m->inv_cell;
-    if (!(fx >= 0.0 && fx <= 1.0 && fy >= 0.0 && fy <= 1.0 && m->range_m >= 0.0)) {
-        return 0;
-    }
-    *err_m = 6.0 * m->range_m * (dx_m * dx_m + dy_m * dy_m) * (m->inv_cell * m->inv_cell);
-    return isfinite(*err_m);
-}
+/* External definition of the inline fsa_terrain_memo_taylor (C99 6.7.4). */
+extern int fsa_terrain_memo_taylor(const fsa_terrain_memo *m, double dx_m, double dy_m,
+                                   double *err_m);
 
 fsa_status fsa_terrain_height_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x, double y,
                                    double *z, double *dzdx, double *dzdy)

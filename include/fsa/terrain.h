@@ -25,6 +25,8 @@
 #ifndef FSA_TERRAIN_H
 #define FSA_TERRAIN_H
 
+#include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include "fsa/config.h"
 #include "fsa/status.h"
@@ -170,9 +172,26 @@ fsa_status fsa_terrain_height_normal_memo(const fsa_terrain *t, fsa_terrain_memo
  * @return 1 with *err_m; 0 if the point leaves the cell, m holds no height
  *         query, or one of its cells is unknown.
  * Cost: O(1), no division: what the pose solve's last iteration uses
- * instead of three queries (fsa/pose.h).
+ * instead of three queries (fsa/pose.h). A C99 inline definition (as in
+ * vecmath.h: called per wheel and iteration); terrain.c has the external
+ * one.
  */
-int fsa_terrain_memo_taylor(const fsa_terrain_memo *m, double dx_m, double dy_m, double *err_m);
+inline int fsa_terrain_memo_taylor(const fsa_terrain_memo *m, double dx_m, double dy_m,
+                                   double *err_m)
+{
+    double fx, fy;
+    if (m == NULL || err_m == NULL) {
+        return 0;
+    }
+    /* NaN (no query, no stencil, unknown cells) fails every test below. */
+    fx = m->fx + dx_m * m->inv_cell;
+    fy = m->fy + dy_m * m->inv_cell;
+    if (!(fx >= 0.0 && fx <= 1.0 && fy >= 0.0 && fy <= 1.0 && m->range_m >= 0.0)) {
+        return 0;
+    }
+    *err_m = 6.0 * m->range_m * (dx_m * dx_m + dy_m * dy_m) * (m->inv_cell * m->inv_cell);
+    return isfinite(*err_m);
+}
 
 /**
  * Track terrain age per block of FSA_STAMP_BLOCK x FSA_STAMP_BLOCK cells,
