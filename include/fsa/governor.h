@@ -22,9 +22,9 @@
  * output field is ever NaN.
  *
  * Cost: O(points) pose solves and FSA evaluations per update (fsa-bench
- * prints the figures: about 1 us a point with the quasi-3D model, 10 to 20
- * us with the exact one, fsa_vehicle.model). sizeof(fsa_governor) is set by FSA_GOV_MAP_DIM and
- * FSA_WINDOW_MAX_POINTS (fsa-bench prints it).
+ * prints the figures: about 0.75 us a point with the quasi-3D model, 5 to
+ * 17 us with the exact one, fsa_vehicle.model). sizeof(fsa_governor) is
+ * set by FSA_GOV_MAP_DIM and FSA_WINDOW_MAX_POINTS (fsa-bench prints it).
  */
 #ifndef FSA_GOVERNOR_H
 #define FSA_GOVERNOR_H
