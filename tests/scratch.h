@@ -6,6 +6,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 /* exe = $FSA_BUILD/tool (FSA_BUILD relative to the starting directory,
@@ -28,6 +29,35 @@ static int enter_scratch(const char *tool, char *exe, size_t exe_size, char *hom
         snprintf(exe, exe_size, "%s/%s/%s", home, build, tool);
     }
     return mkdtemp(dir_template) != NULL && chdir(dir_template) == 0 ? 0 : -1;
+}
+
+/* Leave the scratch directory: unlink the n files a test may have made
+ * there, chdir back home and remove it. 0, or -1. */
+static inline int leave_scratch(const char *const names[], size_t n, const char *home,
+                                const char *dir)
+{
+    size_t k;
+    for (k = 0; k < n; ++k) {
+        unlink(names[k]);
+    }
+    return chdir(home) == 0 ? rmdir(dir) : -1;
+}
+
+/* Split a CSV line (modified) at its commas, keeping empty fields: the
+ * number of fields (at most max, checked). Needs cmocka (support.h). */
+static inline int csv_split(char *line, char **field, int max)
+{
+    int n = 0;
+    for (;;) {
+        char *comma = strchr(line, ',');
+        assert_true(n < max);
+        field[n++] = line;
+        if (comma == NULL) {
+            return n;
+        }
+        *comma = '\0';
+        line = comma + 1;
+    }
 }
 
 #endif

@@ -172,32 +172,12 @@ static int teardown(void **state)
         "flat.asc", "veh.ini", "straight.csv", "offmap.csv", "circle.csv", "bad.asc", "bad.csv",
         "bad.ini", "out.csv", "fsa.csv", "stdout.txt", "stderr.txt", "veh_x3.ini", "veh_bad.ini",
         "hole.asc"};
-    size_t k;
     (void)state;
-    for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
-        unlink(names[k]);
-    }
-    return chdir(home) == 0 ? rmdir(dir) : -1;
+    return leave_scratch(names, sizeof names / sizeof names[0], home, dir);
 }
 
 /* ------------------------------------------------------------------ */
 /* CSV parsing                                                         */
-
-/* Split line (modified) at commas, keeping empty fields. */
-static int split(char *line, char **field, int max)
-{
-    int n = 0;
-    for (;;) {
-        char *comma = strchr(line, ',');
-        assert_true(n < max);
-        field[n++] = line;
-        if (comma == NULL) {
-            return n;
-        }
-        *comma = '\0';
-        line = comma + 1;
-    }
-}
 
 /* Next line of *text (modified), or NULL at the end. */
 static char *next_line(char **text)
@@ -233,7 +213,7 @@ static int parse_margins(char *text, char *rows[][F_COUNT], int max_rows)
     assert_string_equal(line, header);
     while ((line = next_line(&text)) != NULL) {
         assert_true(n < max_rows);
-        assert_int_equal(split(line, rows[n], F_COUNT), F_COUNT);
+        assert_int_equal(csv_split(line, rows[n], F_COUNT), F_COUNT);
         ++n;
     }
     return n;
@@ -409,7 +389,7 @@ static void fsa_out_gives_the_closed_form_polygon(void **state)
         static const char *const names[4] = {"pitch", "roll", "yaw", "total"};
         char *f[8];
         int k;
-        assert_int_equal(split(line, f, 8), 4);
+        assert_int_equal(csv_split(line, f, 8), 4);
         for (k = 0; k < 4 && strcmp(f[0], names[k]) != 0; ++k) {
         }
         assert_true(k < 4);
@@ -579,7 +559,7 @@ static int parse_margins_vc(char *text, char *rows[][F_VC_COUNT], int max_rows)
     assert_string_equal(line, want);
     while ((line = next_line(&text)) != NULL) {
         assert_true(n < max_rows);
-        assert_int_equal(split(line, rows[n], F_VC_COUNT), F_VC_COUNT);
+        assert_int_equal(csv_split(line, rows[n], F_VC_COUNT), F_VC_COUNT);
         ++n;
     }
     return n;
@@ -659,7 +639,7 @@ static int parse_rows(char *text, const char *want_header, char *rows[][F_X3_COU
     assert_string_equal(line, want_header);
     while ((line = next_line(&text)) != NULL) {
         assert_true(n < max_rows);
-        assert_int_equal(split(line, rows[n], F_X3_COUNT), fields);
+        assert_int_equal(csv_split(line, rows[n], F_X3_COUNT), fields);
         ++n;
     }
     return n;

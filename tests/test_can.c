@@ -291,12 +291,8 @@ static int mon_setup(void **state)
 static int mon_teardown(void **state)
 {
     static const char *const names[] = {"a.log", "out.txt", "err.txt", "out.csv"};
-    size_t k;
     (void)state;
-    for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
-        unlink(names[k]);
-    }
-    return chdir(home) == 0 ? rmdir(dir) : -1;
+    return leave_scratch(names, sizeof names / sizeof names[0], home, dir);
 }
 
 /* Log writer: frame k of a clean 20 ms sequence, then edits. */

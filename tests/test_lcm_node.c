@@ -346,6 +346,28 @@ static void test_extreme_stamps(void **state)
     assert_int_equal(node->map_ready, 0);
 }
 
+/* A daemon config of the default vehicle (its [vehicle] section, open, so
+ * that extra may add keys to it) and extra, read from a scratch file: the
+ * reader's status. */
+static fsa_file_status read_config(const char *extra, fsa_daemon_config *c, fsa_file_error *err)
+{
+    char path[] = "/tmp/fsa-test-cfg-XXXXXX";
+    int fd = mkstemp(path);
+    FILE *f;
+    fsa_file_status st;
+    assert_true(fd >= 0);
+    f = fdopen(fd, "w");
+    assert_non_null(f);
+    fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
+          "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
+          "v_max = 10\n", f);
+    fputs(extra, f);
+    fclose(f);
+    st = fsa_daemon_config_read(path, c, err);
+    unlink(path);
+    return st;
+}
+
 /* Found by fuzz_ini: [limits] ages beyond int64 microseconds (1e300 ms)
  * were converted to int64_t (undefined); quat_tol = 0 or a negative
  * max_jump_m passed the file check and failed later in
@@ -357,131 +379,64 @@ static void test_daemon_config_ranges(void **state)
         "[limits]\nfuture_tolerance_ms = 1e30\n", "[limits]\nquat_tol = 0\n",
         "[limits]\nmax_jump_m = -1\n", "[limits]\nplan_max_age_ms = 0\n",
         "[limits]\nplan_max_age_ms = 1e300\n"};
-    char path[] = "/tmp/fsa-test-cfg-XXXXXX";
     fsa_daemon_config c;
     fsa_file_error err;
     size_t i;
-    int fd = mkstemp(path);
     (void)state;
-    assert_true(fd >= 0);
-    close(fd);
-    for (i = 0; i <= sizeof bad / sizeof bad[0]; ++i) {
-        FILE *f = fopen(path, "w");
-        assert_non_null(f);
-        fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
-              "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
-              "v_max = 10\n", f);
-        if (i < sizeof bad / sizeof bad[0]) {
-            fputs(bad[i], f);
-        }
-        fclose(f);
-        if (i < sizeof bad / sizeof bad[0]) {
-            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_E_INPUT);
-            assert_non_null(strstr(err.msg, "[limits]"));
-        } else {
-            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
-            assert_true(c.node.plan_max_age_us == 1000000); /* the documented default */
-        }
+    for (i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        assert_int_equal(read_config(bad[i], &c, &err), FSA_FILE_E_INPUT);
+        assert_non_null(strstr(err.msg, "[limits]"));
     }
+    assert_int_equal(read_config("", &c, &err), FSA_FILE_OK);
+    assert_true(c.node.plan_max_age_us == 1000000); /* the documented default */
     /* The key reaches the node's config. */
-    {
-        FILE *f = fopen(path, "w");
-        assert_non_null(f);
-        fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
-              "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
-              "v_max = 10\n[limits]\nplan_max_age_ms = 250\n", f);
-        fclose(f);
-        assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
-        assert_true(c.node.plan_max_age_us == 250000);
-    }
-    unlink(path);
+    assert_int_equal(read_config("[limits]\nplan_max_age_ms = 250\n", &c, &err), FSA_FILE_OK);
+    assert_true(c.node.plan_max_age_us == 250000);
 }
 
-/* CAN frames go out on control ticks: [can] period_ms must be a whole
- * multiple of the control period (10 ms at 50 Hz was sent every 20 ms,
- * 30 ms alternated 20 and 40 ms). */
-static void test_daemon_config_can_period(void **state)
+/* The [can] keys, one table: period_ms must be a whole multiple of the
+ * control period (frames go out on control ticks: 10 ms at 50 Hz was sent
+ * every 20 ms, 30 ms alternated 20 and 40 ms); id 0..0x7FF is standard,
+ * 0x800..0x1FFFFFFF a 29-bit extended ID (as the CAN port and
+ * fsa-can-monitor --id take it). A bad value is an error naming its key. */
+static void test_daemon_config_can_keys(void **state)
 {
     static const struct {
         const char *text;
         int ok;
+        const char *key; /* named by the error */
+        int id;          /* can_id read, or -1: not checked */
     } cases[] = {
-        {"[can]\nperiod_ms = 10\n", 0},
-        {"[can]\nperiod_ms = 30\n", 0},
-        {"[can]\nperiod_ms = 20.5\n", 0},
-        {"[can]\nperiod_ms = 20\n", 1},
-        {"[can]\nperiod_ms = 40\n", 1},
-        {"[control]\nrate_hz = 100\n[can]\nperiod_ms = 10\n", 1},
-        {"[control]\nrate_hz = 3\n[can]\nperiod_ms = 1000\n", 1}, /* 333 333 us ticks */
+        {"[can]\nperiod_ms = 10\n", 0, "[can] period_ms", -1},
+        {"[can]\nperiod_ms = 30\n", 0, "[can] period_ms", -1},
+        {"[can]\nperiod_ms = 20.5\n", 0, "[can] period_ms", -1},
+        {"[can]\nperiod_ms = 20\n", 1, "", -1},
+        {"[can]\nperiod_ms = 40\n", 1, "", -1},
+        {"[control]\nrate_hz = 100\n[can]\nperiod_ms = 10\n", 1, "", -1},
+        {"[control]\nrate_hz = 3\n[can]\nperiod_ms = 1000\n", 1, "", -1}, /* 333 333 us ticks */
+        {"[can]\nid = 0x3A0\n", 1, "", 0x3A0},
+        {"[can]\nid = 0x7FF\n", 1, "", 0x7FF},
+        {"[can]\nid = 0x800\n", 1, "", 0x800},
+        {"[can]\nid = 0x18FEF1A0\n", 1, "", 0x18FEF1A0},
+        {"[can]\nid = 0x1FFFFFFF\n", 1, "", 0x1FFFFFFF},
+        {"[can]\nid = 0x20000000\n", 0, "[can] id", -1},
+        {"[can]\nid = -1\n", 0, "[can] id", -1},
     };
-    char path[] = "/tmp/fsa-test-cfg-XXXXXX";
     fsa_daemon_config c;
     fsa_file_error err;
     size_t i;
-    int fd = mkstemp(path);
     (void)state;
-    assert_true(fd >= 0);
-    close(fd);
     for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
-        FILE *f = fopen(path, "w");
-        assert_non_null(f);
-        fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
-              "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
-              "v_max = 10\n", f);
-        fputs(cases[i].text, f);
-        fclose(f);
         if (cases[i].ok) {
-            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
+            assert_int_equal(read_config(cases[i].text, &c, &err), FSA_FILE_OK);
+            if (cases[i].id >= 0) {
+                assert_int_equal(c.can_id, cases[i].id);
+            }
         } else {
-            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_E_INPUT);
-            assert_non_null(strstr(err.msg, "[can] period_ms"));
+            assert_int_equal(read_config(cases[i].text, &c, &err), FSA_FILE_E_INPUT);
+            assert_non_null(strstr(err.msg, cases[i].key));
         }
     }
-    unlink(path);
-}
-
-/* [can] id: 0..0x7FF standard, 0x800..0x1FFFFFFF a 29-bit extended ID (as
- * the CAN port and fsa-can-monitor --id take it); beyond, or negative, an
- * error naming the key. */
-static void test_daemon_config_can_id(void **state)
-{
-    static const struct {
-        const char *text;
-        int ok, id;
-    } cases[] = {
-        {"[can]\nid = 0x3A0\n", 1, 0x3A0},
-        {"[can]\nid = 0x7FF\n", 1, 0x7FF},
-        {"[can]\nid = 0x800\n", 1, 0x800},
-        {"[can]\nid = 0x18FEF1A0\n", 1, 0x18FEF1A0},
-        {"[can]\nid = 0x1FFFFFFF\n", 1, 0x1FFFFFFF},
-        {"[can]\nid = 0x20000000\n", 0, 0},
-        {"[can]\nid = -1\n", 0, 0},
-    };
-    char path[] = "/tmp/fsa-test-cfg-XXXXXX";
-    fsa_daemon_config c;
-    fsa_file_error err;
-    size_t i;
-    int fd = mkstemp(path);
-    (void)state;
-    assert_true(fd >= 0);
-    close(fd);
-    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
-        FILE *f = fopen(path, "w");
-        assert_non_null(f);
-        fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
-              "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
-              "v_max = 10\n", f);
-        fputs(cases[i].text, f);
-        fclose(f);
-        if (cases[i].ok) {
-            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
-            assert_int_equal(c.can_id, cases[i].id);
-        } else {
-            assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_E_INPUT);
-            assert_non_null(strstr(err.msg, "[can] id"));
-        }
-    }
-    unlink(path);
 }
 
 /* The model keys of the daemon config reach the governor and its LCM
@@ -489,25 +444,16 @@ static void test_daemon_config_can_id(void **state)
  * bound by the exact model or by nothing (v_max), and status.model = 1. */
 static void test_daemon_config_model(void **state)
 {
-    char path[] = "/tmp/fsa-test-cfg-XXXXXX";
     fsa_daemon_config c;
     fsa_file_error err;
     fsa_governor_output o;
     fsa_lcm_governor_status_t msg;
-    int fd = mkstemp(path);
-    FILE *f;
     (void)state;
-    assert_true(fd >= 0);
-    close(fd);
-    f = fopen(path, "w");
-    assert_non_null(f);
-    fputs("[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
-          "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
-          "v_max = 10\nmodel = exact3d\ncontacts = four\nfriction = inscribed\n"
-          "friction_sides = 8\n[map]\ncell_m = 0.2\n", f);
-    fclose(f);
-    assert_int_equal(fsa_daemon_config_read(path, &c, &err), FSA_FILE_OK);
-    unlink(path);
+    /* More [vehicle] keys after the default vehicle's. */
+    assert_int_equal(read_config("model = exact3d\ncontacts = four\nfriction = inscribed\n"
+                                 "friction_sides = 8\n[map]\ncell_m = 0.2\n",
+                                 &c, &err),
+                     FSA_FILE_OK);
     assert_int_equal(c.node.gov.vehicle.model.kind, FSA_MODEL_EXACT3D);
     assert_int_equal(c.node.gov.vehicle.model.contacts, FSA_CONTACTS_FOUR);
     assert_int_equal(fsa_lcm_node_init(node, &c.node), FSA_OK);
@@ -530,8 +476,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_rejected_path_keeps_plan, setup, teardown),
         cmocka_unit_test_setup_teardown(test_extreme_stamps, setup, teardown),
         cmocka_unit_test(test_daemon_config_ranges),
-        cmocka_unit_test(test_daemon_config_can_period),
-        cmocka_unit_test(test_daemon_config_can_id),
+        cmocka_unit_test(test_daemon_config_can_keys),
         cmocka_unit_test_setup_teardown(test_daemon_config_model, setup, teardown),
     };
     return cmocka_run_group_tests_name("lcm_node", tests, NULL, NULL);

@@ -71,28 +71,8 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     static const char *const names[] = {"veh.ini", "scene.asc", "scene.csv", "out.csv"};
-    size_t k;
     (void)state;
-    for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
-        unlink(names[k]);
-    }
-    return chdir(home) == 0 ? rmdir(dir) : -1;
-}
-
-/* Split line (modified) at commas; returns the number of fields. */
-static int split(char *line, char **field, int max)
-{
-    int n = 0;
-    for (;;) {
-        char *comma = strchr(line, ',');
-        assert_true(n < max);
-        field[n++] = line;
-        if (comma == NULL) {
-            return n;
-        }
-        *comma = '\0';
-        line = comma + 1;
-    }
+    return leave_scratch(names, sizeof names / sizeof names[0], home, dir);
 }
 
 /* fsa-scene NAME OPTS, then fsa-analyze --v-const on it into g_m. */
@@ -111,7 +91,7 @@ static void run_scene(const char *name, const char *opts)
     assert_non_null(in);
     assert_non_null(fgets(line, sizeof line, in));
     line[strcspn(line, "\r\n")] = '\0';
-    nf = split(line, f, MAX_COLS);
+    nf = csv_split(line, f, MAX_COLS);
     for (k = 0; k < C_USED; ++k) {
         col[k] = -1;
         for (j = 0; j < nf; ++j) {
@@ -124,7 +104,7 @@ static void run_scene(const char *name, const char *opts)
     g_m.n = 0;
     while (fgets(line, sizeof line, in) != NULL) {
         line[strcspn(line, "\r\n")] = '\0';
-        assert_int_equal(split(line, f, MAX_COLS), nf);
+        assert_int_equal(csv_split(line, f, MAX_COLS), nf);
         assert_true(g_m.n < MAX_ROWS);
         for (k = 0; k < C_STATUS; ++k) {
             /* empty fields (rows without geometry) read as NaN */
