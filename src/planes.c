@@ -398,10 +398,10 @@ static void take_halfplane(hp_sink *s, const fsa_halfplane *h)
 }
 
 /* Normalise the waiting rows and take each in order, or flag infeasibility
- * for one with no (a, b) part: fsa_halfplane_make's arithmetic and
- * decisions, its square roots and divisions first, all together. A row
- * that normalises is finite (|(a, b)| and c are), so the checks of
- * emit_unnormalised are needed only for the others. */
+ * for one with no (a, b) part: fsa_halfplane_make, its square roots and
+ * divisions first, all together. A row that normalises is finite (|(a, b)|
+ * and c are), so the checks of emit_unnormalised are needed only for the
+ * others. */
 static void flush(hp_sink *s)
 {
     double n[SINK_BATCH], inv[SINK_BATCH];
@@ -411,16 +411,12 @@ static void flush(hp_sink *s)
         inv[i] = 1.0 / n[i];
     }
     for (i = 0; i < s->n_wait; ++i) {
-        double a = s->wa[i], b = s->wb[i], c = s->wc[i];
-        if (!isfinite(n[i]) || !isfinite(c) || n[i] <= 1e-12 * (1.0 + fabs(c))) {
-            emit_unnormalised(s, a, b, c);
-        } else {
-            fsa_halfplane h;
-            h.a = a * inv[i];
-            h.b = b * inv[i];
-            h.c = c * inv[i];
-            h.label = s->label;
+        fsa_halfplane h;
+        if (fsa_halfplane_make_normed(s->wa[i], s->wb[i], s->wc[i], n[i], inv[i], s->label, &h) ==
+            FSA_OK) {
             take_halfplane(s, &h);
+        } else {
+            emit_unnormalised(s, s->wa[i], s->wb[i], s->wc[i]);
         }
     }
     s->n_wait = 0;

@@ -5,6 +5,8 @@
 #include <stddef.h>
 
 /* External definitions of the inline helpers of polygon.h (C99 6.7.4). */
+extern fsa_status fsa_halfplane_make_normed(double a, double b, double c, double n, double inv,
+                                            int label, fsa_halfplane *out);
 extern fsa_status fsa_halfplane_make(double a, double b, double c, int label, fsa_halfplane *out);
 extern double fsa_halfplane_side(const fsa_halfplane *h, double u, double x);
 extern int fsa_polygon_cuts(const fsa_polygon *p, const fsa_halfplane *h, double eps);

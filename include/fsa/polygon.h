@@ -42,12 +42,13 @@ typedef struct fsa_polygon {
  * point), where a call costs more than the arithmetic; polygon.c holds
  * their external definitions. */
 
-/** Normalise (a, b, c) so that |(a, b)| = 1. @return FSA_E_DEGENERATE if
- *  (a, b) is (near) zero: the constraint is then c <= 0, always or never. */
-inline fsa_status fsa_halfplane_make(double a, double b, double c, int label,
-                                     fsa_halfplane *out)
+/** fsa_halfplane_make with the norm n = sqrt(a^2 + b^2) and its reciprocal
+ *  inv = 1 / n already computed by the caller (several rows at once, so
+ *  that their square roots and divisions overlap): the same decisions and
+ *  the same numbers. */
+inline fsa_status fsa_halfplane_make_normed(double a, double b, double c, double n, double inv,
+                                            int label, fsa_halfplane *out)
 {
-    double n = sqrt(a * a + b * b);
     if (out == NULL || !isfinite(n) || !isfinite(c)) {
         return FSA_E_ARG;
     }
@@ -56,12 +57,21 @@ inline fsa_status fsa_halfplane_make(double a, double b, double c, int label,
     if (n <= 1e-12 * (1.0 + fabs(c))) {
         return FSA_E_DEGENERATE;
     }
-    n = 1.0 / n;
-    out->a = a * n;
-    out->b = b * n;
-    out->c = c * n;
+    out->a = a * inv;
+    out->b = b * inv;
+    out->c = c * inv;
     out->label = label;
     return FSA_OK;
+}
+
+/** Normalise (a, b, c) so that |(a, b)| = 1. @return FSA_E_DEGENERATE if
+ *  (a, b) is (near) zero: the constraint is then c <= 0, always or never;
+ *  FSA_E_ARG for a NULL out or a non-finite row. */
+inline fsa_status fsa_halfplane_make(double a, double b, double c, int label,
+                                     fsa_halfplane *out)
+{
+    double n = sqrt(a * a + b * b);
+    return fsa_halfplane_make_normed(a, b, c, n, 1.0 / n, label, out);
 }
 
 /** Signed distance of (u, x) from h's line (> 0 outside), in h's units. */
