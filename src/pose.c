@@ -44,7 +44,8 @@ static fsa_status place(const fsa_vehicle *v, const stance *s, fsa_vec3 p0, fsa_
      * so that its horizontal projection points along psi (paper eq. 10):
      * (cos, sin, -(cos n_x + sin n_y) / n_z) scaled by n_z > 0, so that
      * no division precedes its normalisation. */
-    ex = fsa_v3_unit(fsa_v3(s->cos_psi * n.z, s->sin_psi * n.z, -(s->cos_psi * n.x + s->sin_psi * n.y)));
+    ex = fsa_v3_unit(
+        fsa_v3(s->cos_psi * n.z, s->sin_psi * n.z, -(s->cos_psi * n.x + s->sin_psi * n.y)));
     /* CG at height h above the plane, straight above the ground track. */
     out->c = fsa_v3(s->x_m, s->y_m,
                     p0.z + (v->cg_height_m * len - (s->x_m - p0.x) * n.x - (s->y_m - p0.y) * n.y) * inv_nz);
@@ -81,8 +82,8 @@ static fsa_status ground_points(const fsa_terrain *t, fsa_terrain_memo *memo, co
     for (w = 0; w < FSA_WHEELS; ++w) {
         double z, gx, gy, x = p->contact[w].x, y = p->contact[w].y;
         fsa_terrain_memo *m = memo != NULL ? &memo[w] : NULL;
-        fsa_status st = nrm != NULL ? fsa_terrain_height_memo(t, m, x, y, &z, &gx, &gy)
-                                    : fsa_terrain_height_memo(t, m, x, y, &z, NULL, NULL);
+        fsa_status st = fsa_terrain_height_memo(t, m, x, y, &z, nrm != NULL ? &gx : NULL,
+                                                nrm != NULL ? &gy : NULL);
         if (st != FSA_OK) {
             return st;
         }
@@ -120,9 +121,9 @@ static double nrm_reach(double tol_m)
  * interpolated height (fsa_terrain_memo_taylor: same bicubic piece,
  * Taylor's remainder bounded by the stencil's height range). Returns 0 if
  * any wheel's is not (then the terrain is queried). */
-static int first_order_ground(const fsa_terrain_memo *memo, const fsa_pose *out,
-                              const fsa_vec3 slope[FSA_WHEELS], double reach_m, double tol_m,
-                              fsa_vec3 g[FSA_WHEELS])
+static int first_order_ground(const fsa_terrain *t, const fsa_terrain_memo *memo,
+                              const fsa_pose *out, const fsa_vec3 slope[FSA_WHEELS],
+                              double reach_m, double tol_m, fsa_vec3 g[FSA_WHEELS])
 {
     fsa_vec3 g1[FSA_WHEELS];
     int w;
@@ -130,10 +131,10 @@ static int first_order_ground(const fsa_terrain_memo *memo, const fsa_pose *out,
         double err, x = out->contact[w].x, y = out->contact[w].y;
         double dx = x - g[w].x, dy = y - g[w].y;
         if (!(dx * dx + dy * dy <= reach_m * reach_m) ||
-            !fsa_terrain_memo_taylor(&memo[w], dx, dy, &err) || !(err <= 0.01 * tol_m)) {
+            !fsa_terrain_memo_taylor(t, &memo[w], dx, dy, &err) || !(err <= 0.01 * tol_m)) {
             return 0;
         }
-        g1[w] = fsa_v3(x, y, g[w].z + slope[w].x * (x - g[w].x) + slope[w].y * (y - g[w].y));
+        g1[w] = fsa_v3(x, y, g[w].z + slope[w].x * dx + slope[w].y * dy);
     }
     for (w = 0; w < FSA_WHEELS; ++w) {
         g[w] = g1[w];
@@ -261,7 +262,7 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
     out->iterations = 0;
     for (it = 1; st == FSA_OK && it <= FSA_POSE_MAX_ITER; ++it) {
         double prev_m2;
-        if (first_order && first_order_ground(memo, out, slope, nrm_reach(tol_m), tol_m, g)) {
+        if (first_order && first_order_ground(t, memo, out, slope, nrm_reach(tol_m), tol_m, g)) {
             first_order = 0; /* once: the next iteration queries */
         } else {
             /* nrm and slope are written, not read, by ground_points. */

@@ -285,7 +285,6 @@ void fsa_terrain_memo_reset(fsa_terrain_memo *m)
         m->has_oldest = 0;
         m->oldest = FSA_STAMP_NEVER;
         m->range_m = m->fx = m->fy = NAN;
-        m->inv_cell = 0.0;
     }
 }
 
@@ -315,14 +314,13 @@ static void memo_load(const fsa_terrain *t, fsa_terrain_memo *m, int32_t i0, int
         m->has_oldest = 0;
         fetch(t, i0, j0, m->cells, &m->unknown);
         m->range_m = stencil_range(m->cells, m->unknown);
-        m->inv_cell = t->inv_cell;
         m->fx = m->fy = NAN;
     }
 }
 
 /* External definition of the inline fsa_terrain_memo_taylor (C99 6.7.4). */
-extern int fsa_terrain_memo_taylor(const fsa_terrain_memo *m, double dx_m, double dy_m,
-                                   double *err_m);
+extern int fsa_terrain_memo_taylor(const fsa_terrain *t, const fsa_terrain_memo *m, double dx_m,
+                                   double dy_m, double *err_m);
 
 fsa_status fsa_terrain_height_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x, double y,
                                    double *z, double *dzdx, double *dzdy)

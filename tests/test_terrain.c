@@ -381,7 +381,7 @@ static void test_memo_first_order_bound(void **state)
         double z0, gx, gy, z1;
         fsa_terrain_memo_reset(&m);
         assert_int_equal(fsa_terrain_height_memo(&t, &m, x, y, &z0, &gx, &gy), FSA_OK);
-        if (!fsa_terrain_memo_taylor(&m, dx, dy, &err)) {
+        if (!fsa_terrain_memo_taylor(&t, &m, dx, dy, &err)) {
             continue; /* left the cell */
         }
         assert_int_equal(fsa_terrain_height(&t, x + dx, y + dy, &z1, NULL, NULL), FSA_OK);
@@ -393,21 +393,22 @@ static void test_memo_first_order_bound(void **state)
     assert_true(worst_ratio > 0.05);
     /* Leaving the cell, no query, a query forgotten, unknown cells. */
     fsa_terrain_memo_reset(&m);
-    assert_false(fsa_terrain_memo_taylor(&m, 0.0, 0.0, &err));
+    assert_false(fsa_terrain_memo_taylor(&t, &m, 0.0, 0.0, &err));
     assert_int_equal(fsa_terrain_height_memo(&t, &m, 0.01, 0.01, NULL, NULL, NULL), FSA_OK);
-    assert_true(fsa_terrain_memo_taylor(&m, 0.0, 0.0, &err) && err == 0.0);
-    assert_false(fsa_terrain_memo_taylor(&m, 0.3, 0.0, &err));
-    assert_false(fsa_terrain_memo_taylor(&m, 0.0, -0.3, &err));
-    assert_false(fsa_terrain_memo_taylor(NULL, 0.0, 0.0, &err));
+    assert_true(fsa_terrain_memo_taylor(&t, &m, 0.0, 0.0, &err) && err == 0.0);
+    assert_false(fsa_terrain_memo_taylor(&t, &m, 0.3, 0.0, &err));
+    assert_false(fsa_terrain_memo_taylor(&t, &m, 0.0, -0.3, &err));
+    assert_false(fsa_terrain_memo_taylor(&t, NULL, 0.0, 0.0, &err));
+    assert_false(fsa_terrain_memo_taylor(NULL, &m, 0.0, 0.0, &err));
     assert_int_equal(fsa_terrain_oldest_memo(&t, &m, 2.01, 2.01, &stamp), FSA_OK);
-    assert_false(fsa_terrain_memo_taylor(&m, 0.0, 0.0, &err));
+    assert_false(fsa_terrain_memo_taylor(&t, &m, 0.0, 0.0, &err));
     assert_int_equal(fsa_terrain_set(&t, 20, 20, NAN), FSA_OK);
     fsa_terrain_memo_reset(&m);
     /* Cell (20, 20) is in the stencil of the query below (cell 19..20). */
     assert_int_not_equal(fsa_terrain_height_memo(&t, &m, t.x0_m + 19.5 * 0.25, t.y0_m + 19.5 * 0.25, NULL,
                                                  NULL, NULL),
                          FSA_OK);
-    assert_false(fsa_terrain_memo_taylor(&m, 0.0, 0.0, &err));
+    assert_false(fsa_terrain_memo_taylor(&t, &m, 0.0, 0.0, &err));
 }
 
 int main(void)

@@ -130,7 +130,7 @@ typedef double fsa_memo_value;
  * Queries through it give what the plain ones give, bit for bit; they read
  * the map only when the stencil moves. Valid while the terrain does not
  * change: fsa_terrain_memo_reset it after any ingest, set or recenter (or
- * before each run). Caller-owned: 184 bytes (88 in the int16 build).
+ * before each run). Caller-owned: 176 bytes (80 in the int16 build).
  */
 typedef struct fsa_terrain_memo {
     int32_t i0, j0;      /**< stencil base of cells[], INT32_MIN for none */
@@ -138,7 +138,6 @@ typedef struct fsa_terrain_memo {
     int has_oldest;      /**< oldest is known for this stencil */
     int64_t oldest;      /**< oldest block stamp the stencil reads, us */
     double range_m;      /**< max - min of the stencil's heights, m (NaN if one is unknown) */
-    double inv_cell;     /**< 1 / cell size of the map, 1/m */
     double fx, fy;       /**< last height query's place in its cell, 0..1 (NaN: none) */
     fsa_memo_value cells[16]; /**< the stencil's stored values, row by row */
 } fsa_terrain_memo;
@@ -156,7 +155,7 @@ fsa_status fsa_terrain_height_normal_memo(const fsa_terrain *t, fsa_terrain_memo
 
 /**
  * Whether the height a displacement (dx_m, dy_m) away from the point of
- * m's last height query (fsa_terrain_height_memo or _height_normal_memo;
+ * m's last height query on t (fsa_terrain_height_memo or _height_normal_memo;
  * a staleness query that moves m to another stencil forgets it) may be
  * taken to first order from that query, z + dz/dx dx + dz/dy dy, and how
  * far off that can be. Only within the query's bicubic piece (its cell);
@@ -176,20 +175,20 @@ fsa_status fsa_terrain_height_normal_memo(const fsa_terrain *t, fsa_terrain_memo
  * vecmath.h: called per wheel and iteration); terrain.c has the external
  * one.
  */
-inline int fsa_terrain_memo_taylor(const fsa_terrain_memo *m, double dx_m, double dy_m,
-                                   double *err_m)
+inline int fsa_terrain_memo_taylor(const fsa_terrain *t, const fsa_terrain_memo *m, double dx_m,
+                                   double dy_m, double *err_m)
 {
     double fx, fy;
-    if (m == NULL || err_m == NULL) {
+    if (t == NULL || m == NULL || err_m == NULL) {
         return 0;
     }
     /* NaN (no query, no stencil, unknown cells) fails every test below. */
-    fx = m->fx + dx_m * m->inv_cell;
-    fy = m->fy + dy_m * m->inv_cell;
+    fx = m->fx + dx_m * t->inv_cell;
+    fy = m->fy + dy_m * t->inv_cell;
     if (!(fx >= 0.0 && fx <= 1.0 && fy >= 0.0 && fy <= 1.0 && m->range_m >= 0.0)) {
         return 0;
     }
-    *err_m = 6.0 * m->range_m * (dx_m * dx_m + dy_m * dy_m) * (m->inv_cell * m->inv_cell);
+    *err_m = 6.0 * m->range_m * (dx_m * dx_m + dy_m * dy_m) * (t->inv_cell * t->inv_cell);
     return isfinite(*err_m);
 }
 
