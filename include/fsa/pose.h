@@ -66,14 +66,15 @@ fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, doubl
  * they are (fsa_pose_extrapolate's along a path: no placement on the
  * guess's plane; a guess with a non-finite contact falls back to it), and
  * the first iteration also reads the gradients; where it moves no contact
- * more than 10 tol_m, within its cell, the next takes its heights to first order from them instead of
- * querying (fsa_terrain_memo_taylor), when that is provably within
- * tol_m / 100 of the interpolated terrain: a warm start along a path then
- * converges on three height queries instead of six. The stopping rule is
- * unchanged, so the pose is within about tol_m of the fixed point, as
- * fsa_pose_solve_from's is; the normals come from the first iteration's
- * query, within 11 tol_m of the final contacts. Without a guess the
- * solve is fsa_pose_solve_from's, bit for bit.
+ * more than 10 tol_m, within its cell, the next takes its heights to
+ * first order from them instead of querying (fsa_terrain_memo_taylor),
+ * when that is provably within tol_m / 100 of the interpolated terrain: a
+ * warm start along a path then converges on three height queries instead
+ * of six. The stopping rule is unchanged, so the pose is within about
+ * tol_m of the fixed point, as fsa_pose_solve_from's is; the normals come
+ * from the first iteration's query, within 11 tol_m of the final
+ * contacts. Without a guess the solve is fsa_pose_solve_from's, bit for
+ * bit.
  */
 fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_WHEELS],
                                const fsa_vehicle *v, double x_m, double y_m, double psi_rad,
@@ -85,7 +86,8 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
  * extrapolated by the polynomial through them (constant, linear,
  * quadratic), written into out's contact plane (front contact and e_z, all
  * that fsa_pose_solve_from reads of a guess) and its three contacts (what
- * fsa_pose_solve_memo starts from); the rest of out is left as it was. The error falls as step^n along a smooth path, so each pose before
+ * fsa_pose_solve_memo starts from); the rest of out is left as it was.
+ * The error falls as step^n along a smooth path, so each pose before
  * saves about one fixed-point iteration. out may be the pose about to be
  * solved (pass it as both guess and out), not one of prev.
  */

@@ -66,10 +66,10 @@ fsa_vehicle fsa_vehicle_default(void);
 /** Bounds of every parameter (SI): positive ones (mass, geometry,
  *  inertias, v_max) lie in [FSA_VEH_PARAM_MIN, FSA_VEH_PARAM_MAX] (a point
  *  mass, MODEL.md's Izz = 0, is the inertia FSA_VEH_PARAM_MIN), the
- *  friction coefficients in [0, FSA_VEH_PARAM_MAX]. Far beyond any vehicle, and tight
- *  enough that squares, products and quotients of parameters (v_max^2,
- *  m g h, 1/h) stay finite in double: fuzz_eval found v_max = 1e200 giving
- *  an infinite FSA box. */
+ *  friction coefficients in [0, FSA_VEH_PARAM_MAX]. Far beyond any
+ *  vehicle, and tight enough that squares, products and quotients of
+ *  parameters (v_max^2, m g h, 1/h) stay finite in double: fuzz_eval found
+ *  v_max = 1e200 giving an infinite FSA box. */
 #define FSA_VEH_PARAM_MIN 1e-9
 #define FSA_VEH_PARAM_MAX 1e9
 
