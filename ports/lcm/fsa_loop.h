@@ -26,6 +26,7 @@ typedef struct fsa_loop {
     int64_t next_can_us;    /**< when the next frame is due */
     uint8_t counter;        /**< E2E alive counter of the next frame, 0..14 */
     uint64_t ticks, frames; /**< done so far */
+    uint64_t skipped;       /**< ticks skipped because the loop ran late */
 } fsa_loop;
 
 typedef struct fsa_loop_tick_out {
@@ -40,9 +41,15 @@ typedef struct fsa_loop_tick_out {
 void fsa_loop_init(fsa_loop *l, const fsa_daemon_config *cfg, fsa_lcm_node *node, int64_t t0_us);
 
 /**
- * Run the tick due at l->next_tick_us (call when now >= it) and schedule
- * the next one; a tick more than one period late skips the missed ones
- * (the loop never bursts). The frame is the cap of this tick's verdict.
+ * Run the tick due at l->next_tick_us (call when now_us >= it) and schedule
+ * the next one, a period later. Called a period or more late (now_us -
+ * next_tick_us >= period), it skips the missed ticks (counted in skipped)
+ * and runs the latest one due instead, at the grid time in
+ * (now_us - period, now_us]: the loop never bursts, and every tick time is
+ * t0 + k * period, whatever the lateness, so a late loop's ticks stay at the
+ * times of an on-time one (fsa-replay's). The frame is the cap of this
+ * tick's verdict; frames go out at t0 + k * can_period (the first tick at or
+ * after each). O(1); no allocation.
  */
 void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out);
 
