@@ -32,6 +32,7 @@ static char build[512], cfg_path[1024], url[128];
 static lcm_t *lcm;
 static fsa_lcm_governor_status_t_subscription_t *status_sub;
 static pid_t daemon_pid;
+static char daemon_stderr[128]; /* if set, the daemon's stderr goes there */
 
 /* Latest status and a log of (cap, pose_utime, utime). */
 typedef struct seen {
@@ -47,6 +48,15 @@ static int64_t wall_us(void)
     struct timespec ts;
     clock_gettime(CLOCK_REALTIME, &ts);
     return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static void nap_ms(int ms)
+{
+    struct timespec ts;
+    ts.tv_sec = ms / 1000;
+    ts.tv_nsec = (long)(ms % 1000) * 1000000L;
+    while (nanosleep(&ts, &ts) != 0) {
+    }
 }
 
 static void on_status(const lcm_recv_buf_t *rb, const char *ch, const fsa_lcm_governor_status_t *m, void *u)
@@ -87,6 +97,9 @@ static void start_daemon_args(const char *lcm_url, const char *clock, const char
     daemon_pid = fork();
     assert_true(daemon_pid >= 0);
     if (daemon_pid == 0) {
+        if (daemon_stderr[0] != '\0' && freopen(daemon_stderr, "w", stderr) == NULL) {
+            _exit(126);
+        }
         if (candump != NULL) {
             execl(exe, exe, "--config", cfg_path, "--lcm-url", lcm_url, "--duration", "60",
                   "--clock", clock, "--candump", candump, (char *)NULL);
@@ -179,6 +192,7 @@ static int setup(void **state)
     lcm = lcm_create(url);
     assert_non_null(lcm);
     memset(&status_seen, 0, sizeof status_seen);
+    daemon_stderr[0] = '\0';
     status_sub = fsa_lcm_governor_status_t_subscribe(lcm, "FSA_STATUS", on_status, NULL);
     return 0;
 }
@@ -459,6 +473,22 @@ static int count_driving(int ms, int *total)
     return driving;
 }
 
+/* Start lcm-logplayer at speed (a factor, as text) on the test's URL,
+ * stdout and stderr to /dev/null; its pid (the test stops it by it). */
+static pid_t start_logplayer(const char *log, const char *speed)
+{
+    pid_t p = fork();
+    assert_true(p >= 0);
+    if (p == 0) {
+        if (freopen("/dev/null", "w", stdout) == NULL || freopen("/dev/null", "w", stderr) == NULL) {
+            _exit(126);
+        }
+        execlp("lcm-logplayer", "lcm-logplayer", "-s", speed, "-l", url, log, (char *)NULL);
+        _exit(127);
+    }
+    return p;
+}
+
 /* lcm-logplayer into a running daemon (log clock): it drives. */
 static void test_logplayer_into_daemon(void **state)
 {
@@ -469,16 +499,7 @@ static void test_logplayer_into_daemon(void **state)
     repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
     start_daemon_args(url, "log", NULL);
     pump(300);
-    player = fork();
-    assert_true(player >= 0);
-    if (player == 0) {
-        /* stdout and stderr to /dev/null; stopped below by its own pid */
-        if (freopen("/dev/null", "w", stdout) == NULL || freopen("/dev/null", "w", stderr) == NULL) {
-            _exit(126);
-        }
-        execlp("lcm-logplayer", "lcm-logplayer", "-s", "4", "-l", url, log, (char *)NULL);
-        _exit(127);
-    }
+    player = start_logplayer(log, "4");
     driving = count_driving(6000, &total);
     print_message("lcm-logplayer: %d status messages, %d with cap > 1 m/s\n", total, driving);
     kill(player, SIGTERM);
@@ -510,6 +531,154 @@ static void test_file_provider(void **state)
     assert_int_equal(run_cmd(cmd), 0);
     print_message("file:// provider: the daemon's frames are byte-identical to fsa-replay's\n");
     snprintf(cmd, sizeof cmd, "rm -f %s %s", dump, rdump);
+    (void)run_cmd(cmd);
+}
+
+/* A candump log of cap frames: times (us) and payloads (16 hex digits). */
+#define MAX_FRAMES 4096
+typedef struct frames {
+    int n;
+    int64_t t[MAX_FRAMES];
+    char data[MAX_FRAMES][17];
+} frames;
+
+static void read_frames(const char *path, frames *f)
+{
+    FILE *in = fopen(path, "r");
+    char line[256];
+    long long sec, usec;
+    assert_non_null(in);
+    f->n = 0;
+    while (fgets(line, sizeof line, in) != NULL && f->n < MAX_FRAMES) {
+        char *hash = strchr(line, '#');
+        if (sscanf(line, "(%lld.%6lld)", &sec, &usec) == 2 && hash != NULL && strlen(hash) >= 17) {
+            f->t[f->n] = (int64_t)sec * 1000000 + usec;
+            memcpy(f->data[f->n], hash + 1, 16);
+            f->data[f->n][16] = '\0';
+            f->n++;
+        }
+    }
+    fclose(in);
+}
+
+/* The index of the frame of ref at time t_us (binary search), or -1. */
+static int frame_at(const frames *ref, int64_t t_us)
+{
+    int lo = 0, hi = ref->n - 1;
+    while (lo <= hi) {
+        int mid = (lo + hi) / 2;
+        if (ref->t[mid] == t_us) {
+            return mid;
+        }
+        if (ref->t[mid] < t_us) {
+            lo = mid + 1;
+        } else {
+            hi = mid - 1;
+        }
+    }
+    return -1;
+}
+
+/* "... N ticks skipped (late)" of the daemon's last stderr line, or -1. */
+static long stop_line_skipped(const char *err_path)
+{
+    FILE *f = fopen(err_path, "r");
+    char line[512];
+    unsigned long long ticks, frames_sent, skipped;
+    long n = -1;
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        if (sscanf(line, "fsa-governor: stopped after %llu ticks, %llu frames, %llu ticks skipped", &ticks,
+                   &frames_sent, &skipped) == 3) {
+            n = (long)skipped;
+        }
+    }
+    fclose(f);
+    return n;
+}
+
+/* The daemon falls behind: lcm-logplayer plays the drive into it (log
+ * clock) and is stopped for 0.6 s 1.5 s in; while the stream is paused
+ * the daemon itself is stopped for 200 ms (SIGSTOP), so that its next
+ * tick is ten periods late. It skips whole periods only: every frame it
+ * sends is at the time of one of fsa-replay's frames, and once the stream
+ * is back its frames are fsa-replay's again, value for value (bytes 2-7;
+ * the alive counter runs on from the frames sent). (The HIL daemon_replay
+ * failed on this once: a late tick rescheduled the loop a period after
+ * the late call, off the grid, and every later frame differed from the
+ * replay's.) */
+static void test_late_daemon_stays_on_grid(void **state)
+{
+    static frames own, ref;
+    char log[700], cfg[700], dump[128], rdump[128], cmd[4096];
+    int k, off_grid = 0, differ = 0, after = 0, after_differ = 0, runs = 0;
+    long missing = 0;
+    long skipped;
+    pid_t player;
+    (void)state;
+    repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
+    repo_file(cfg, sizeof cfg, "data/governor.ini");
+    snprintf(dump, sizeof dump, "/tmp/fsa-late-%d.log", (int)getpid());
+    snprintf(rdump, sizeof rdump, "/tmp/fsa-late-replay-%d.log", (int)getpid());
+    snprintf(daemon_stderr, sizeof daemon_stderr, "/tmp/fsa-late-%d.err", (int)getpid());
+    snprintf(cfg_path, sizeof cfg_path, "%s", cfg); /* the bundled config */
+    start_daemon_args(url, "log", dump);
+    nap_ms(300); /* subscribed */
+    player = start_logplayer(log, "1");
+    nap_ms(1500);
+    assert_int_equal(kill(player, SIGSTOP), 0);
+    nap_ms(300); /* the stream paused: the daemon ticks on its timer */
+    assert_int_equal(kill(daemon_pid, SIGSTOP), 0);
+    nap_ms(200);
+    assert_int_equal(kill(daemon_pid, SIGCONT), 0);
+    nap_ms(100);
+    assert_int_equal(kill(player, SIGCONT), 0); /* the stream resumes ~2.1 s in */
+    pump(3000);
+    assert_int_equal(stop_daemon(), 0); /* on a live stream, then the player */
+    kill(player, SIGTERM);
+    waitpid(player, NULL, 0);
+    snprintf(cmd, sizeof cmd, "%s/fsa-replay %s --config %s --status-csv /dev/null --candump %s 2>/dev/null",
+             build, log, cfg, rdump);
+    assert_int_equal(run_cmd(cmd), 0);
+    read_frames(dump, &own);
+    read_frames(rdump, &ref);
+    skipped = stop_line_skipped(daemon_stderr);
+    assert_true(own.n > 150);
+    for (k = 0; k < own.n; ++k) {
+        int j = frame_at(&ref, own.t[k]), same;
+        if (j < 0 || (k > 0 && own.t[k] <= own.t[k - 1])) {
+            off_grid++;
+            continue;
+        }
+        if (k > 0 && own.t[k] - own.t[k - 1] > PERIOD_US) { /* ticks missing before this one */
+            runs++;
+            missing += (long)((own.t[k] - own.t[k - 1]) / PERIOD_US - 1);
+        }
+        same = strcmp(own.data[k] + 4, ref.data[j] + 4) == 0;
+        differ += !same;
+        if (own.t[k] >= own.t[0] + 3000000) { /* 0.9 s after the stream resumed */
+            after++;
+            after_differ += !same;
+        }
+    }
+    print_message("late daemon: %d frames, %ld ticks skipped (%ld missing from its log, in %d run(s)), "
+                  "%d off fsa-replay's times, %d differing in value; of the %d frames from 3 s on, %d differ\n",
+                  own.n, skipped, missing, runs, off_grid, differ, after, after_differ);
+    assert_int_equal(off_grid, 0); /* every frame on the grid */
+    assert_true(skipped >= 5);     /* it did fall ten periods behind */
+    assert_true(missing == skipped);
+    assert_true(status_seen.n > 100 && status_seen.last.ticks_skipped == skipped); /* and in the status */
+    /* The skipped ticks are those of the stop (and of at most one more
+     * delay of a loaded machine): the paused stream alone skips none, for
+     * the timer's wait for a message is grace, not lateness. */
+    assert_true(runs <= 2);
+    /* Stale verdicts while the stream paused (0.6 s: 30 ticks) and around
+     * the stop; once it is back, fsa-replay's frames (a tick the loaded
+     * test machine delays past a whole period may differ: 10 %). */
+    assert_true(differ <= 60);
+    assert_true(after >= 50);
+    assert_true(after_differ * 10 <= after);
+    snprintf(cmd, sizeof cmd, "rm -f %s %s %s", dump, rdump, daemon_stderr);
     (void)run_cmd(cmd);
 }
 
@@ -734,6 +903,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_extended_can_id, setup, teardown),
         cmocka_unit_test_setup_teardown(test_logplayer_into_daemon, setup, teardown),
         cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_late_daemon_stays_on_grid, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_terrain_stops, setup, teardown),
         cmocka_unit_test_setup_teardown(test_can_missing_reported, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_plan_dropped, setup, teardown),

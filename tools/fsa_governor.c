@@ -139,7 +139,10 @@ static void usage(FILE *f)
             "governor's verdict, the rejection counters, the cap profile, and the CAN\n"
             "port: can_state (0 none, 1 up, 2 down or missing), can_errno, can_counters\n"
             "(sent, tx_full: ENOBUFS/EAGAIN, tx_errors, dropped_down, down_events,\n"
-            "reopen_attempts, reopens, stop_frames); the counters again on stderr at exit.\n"
+            "reopen_attempts, reopens, stop_frames), and ticks_skipped: control ticks\n"
+            "skipped because the loop ran a period or more late (it then runs the latest\n"
+            "tick due, on the same 1/rate_hz grid). At exit, on stderr: the CAN counters,\n"
+            "the messages accepted and rejected (by reason), the ticks, frames and skips.\n"
             "\n"
             "SIGINT or SIGTERM stops it cleanly (the candump log complete, the CAN\n"
             "counters printed), also during start-up: then before the first tick.\n"
@@ -304,6 +307,20 @@ static void emit(daemon *d, fsa_loop_tick_out *o)
     }
 }
 
+/* At the stop: the messages accepted, and those rejected by reason. */
+static void report_messages(const fsa_lcm_node *n)
+{
+    int r;
+    fprintf(stderr, "fsa-governor: accepted poses=%lu tiles=%lu paths=%lu; rejected:", (unsigned long)n->accepted[0],
+            (unsigned long)n->accepted[1], (unsigned long)n->accepted[2]);
+    for (r = 0; r < FSA_REJ_COUNT; ++r) {
+        if (n->rejected[r] != 0) {
+            fprintf(stderr, " %s=%lu", fsa_lcm_reject_name(r), (unsigned long)n->rejected[r]);
+        }
+    }
+    fprintf(stderr, "\n");
+}
+
 static int subscribe_all(daemon *d, sub_ctx subs[3])
 {
     const char *ch[3];
@@ -333,13 +350,18 @@ static int run(daemon *d, double duration_s)
     fsa_loop_init(&d->loop, &d->cfg, d->node, now_us(d));
     while (!stop_requested) {
         int64_t now = now_us(d), wait_ms;
-        int64_t due = d->loop.next_tick_us + (d->clock == CLOCK_LOG ? d->loop.period_us : 0);
+        /* On the log clock a tick waits a period (grace) for the message
+         * that would drive it; that wait is not lateness, so the loop is
+         * told the time less the grace: it skips ticks only when the daemon
+         * itself ran late (fsa_loop_tick). */
+        int64_t grace = d->clock == CLOCK_LOG ? d->loop.period_us : 0;
+        int64_t due = d->loop.next_tick_us + grace;
         int rc;
         if (duration_s > 0 && (double)(clock_us(CLOCK_MONOTONIC) - start) * 1e-6 >= duration_s) {
             break;
         }
         if (d->started && now >= due) {
-            fsa_loop_tick(&d->loop, now, &out);
+            fsa_loop_tick(&d->loop, now - grace, &out);
             emit(d, &out);
             continue;
         }
@@ -432,8 +454,10 @@ int main(int argc, char **argv)
     if (d.candump != NULL) {
         fclose(d.candump);
     }
-    fprintf(stderr, "fsa-governor: stopped after %llu ticks, %llu frames\n",
-            (unsigned long long)d.loop.ticks, (unsigned long long)d.loop.frames);
+    report_messages(d.node);
+    fprintf(stderr, "fsa-governor: stopped after %llu ticks, %llu frames, %llu ticks skipped (late)\n",
+            (unsigned long long)d.loop.ticks, (unsigned long long)d.loop.frames,
+            (unsigned long long)d.loop.skipped);
     lcm_destroy(d.lcm);
     free(d.node);
     return 0;

@@ -660,6 +660,14 @@ check_aligned() {
         "$ex" "<=" $((${A[obs]:-0} * EXCUSE_PCT / 100))
 }
 
+# off_grid REF OBS: the number of frames of candump log OBS whose time is
+# not that of a frame of candump log REF, or not later than OBS's previous.
+off_grid() {
+    awk 'NR == FNR { r[substr($1, 2, length($1) - 2)] = 1; next }
+        { t = substr($1, 2, length($1) - 2); if (!(t in r) || (FNR > 1 && t + 0 <= p)) n++; p = t + 0 }
+        END { print n + 0 }' "$1" "$2"
+}
+
 # csv_t CSV K: the receive time (s) of frame K (1-based) of a monitor CSV.
 csv_t() {
     local -a L
@@ -667,7 +675,8 @@ csv_t() {
     echo "${L[0]%%,*}"
 }
 
-# The daemon's last stderr line: "fsa-governor: stopped after N ticks, M frames".
+# The daemon's last stderr line: "fsa-governor: stopped after N ticks, M
+# frames, K ticks skipped (late)".
 gov_frames() {
     local l f=""
     while IFS= read -r l; do
@@ -824,6 +833,10 @@ t_daemon_replay() {
     [ "${first:-0}" = 0 ] && first="" || first=" (first: frame $first)"
     expect "frames on the bus whose bytes 2-7 differ from the daemon's own log$first" "$nb" == 0
     log "frames on the bus whose bytes 0-1 (CRC, counter) differ from the daemon's own log: $nd01 (allowed)"
+    # Late ticks skip whole periods: every tick of the daemon's, hence every
+    # frame's time in its own log, is one of fsa-replay's.
+    expect "frames in the daemon's own log at a time that is not one of fsa-replay's (off the tick grid)" \
+        "$(off_grid "$FIX/drive.ref.candump" "$T/daemon.own")" == 0
     # bus ~ replay
     align "monitor's frames on $IF vs fsa-replay's" "$FIX/drive.ref.csv" "$T/daemon.csv"
     check_aligned "bus vs replay"
