@@ -464,6 +464,11 @@ static int run_live(stats *s)
                 return 1;
             }
             down_reported = 0;
+            if (id != s->o->id) {
+                /* Not ours: the socket's filter (set before bind) passes
+                 * only o->id, so this never happens; never decode it. */
+                continue;
+            }
             s->last_mono = now_mono_us();
             on_frame(s, t, d, dlc);
         }

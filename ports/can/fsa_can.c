@@ -57,17 +57,27 @@ static int iface_up(int fd, const char *ifname)
     return (ifr.ifr_flags & IFF_UP) != 0;
 }
 
-/* A raw CAN socket bound to ifname (looked up by name now). */
-static int bind_socket(const char *ifname, int *out_fd)
+/* A raw CAN socket bound to ifname (looked up by name now), with its
+ * receive filter (n filters at f; n = 0: receive nothing) and, if ts, kernel
+ * receive timestamps. Both are set before bind(): a socket bound first
+ * receives every identifier on the bus until its filter is set, and reads
+ * them later as its own (the HIL daemon_replay once failed on this: the
+ * monitor took the witness sender's 0x3A1 frame for a cap frame). */
+static int bind_socket(const char *ifname, const struct can_filter *f, int n, int ts, int *out_fd)
 {
     struct ifreq ifr;
     struct sockaddr_can addr;
-    int fd, rc;
+    int fd, rc, one = 1;
     fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd < 0) {
         return -errno;
     }
     rc = set_nonblock_cloexec(fd);
+    if (rc == 0 && (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, n > 0 ? f : NULL,
+                               (socklen_t)((size_t)n * sizeof *f)) < 0 ||
+                    (ts && setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &one, sizeof one) < 0))) {
+        rc = -errno;
+    }
     if (rc == 0) {
         set_ifr(&ifr, ifname);
         if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) {
@@ -90,13 +100,10 @@ static int bind_socket(const char *ifname, int *out_fd)
     return 0;
 }
 
-/* Create, filter, bind; up only if the interface reports IFF_UP. */
+/* Create (receiving nothing), bind; up only if the interface reports IFF_UP. */
 static int open_tx(fsa_can_port *p)
 {
-    int fd = -1, rc = bind_socket(p->ifname, &fd);
-    if (rc == 0 && setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, NULL, 0) < 0) {
-        rc = -errno;
-    }
+    int fd = -1, rc = bind_socket(p->ifname, NULL, 0, 0, &fd);
     if (rc == 0) {
         int up = iface_up(fd, p->ifname);
         rc = up == 1 ? 0 : up == 0 ? -ENETDOWN : up;
@@ -275,23 +282,14 @@ void fsa_can_port_close(fsa_can_port *p)
 int fsa_can_rx_open(const char *ifname, uint32_t can_id)
 {
     struct can_filter f;
-    int fd = -1, rc, one = 1;
+    int fd = -1, rc;
     if (ifname == NULL || ifname[0] == '\0' || strlen(ifname) >= IFNAMSIZ ||
         can_id > CAN_EFF_MASK) {
         return -EINVAL;
     }
-    rc = bind_socket(ifname, &fd);
-    if (rc != 0) {
-        return rc;
-    }
     fsa_can_rx_filter(can_id, &f.can_id, &f.can_mask);
-    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &f, sizeof f) < 0 ||
-        setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &one, sizeof one) < 0) {
-        rc = -errno;
-        close(fd);
-        return rc;
-    }
-    return fd;
+    rc = bind_socket(ifname, &f, 1, 1, &fd);
+    return rc != 0 ? rc : fd;
 }
 
 int fsa_can_rx_read(int fd, uint32_t *id, uint8_t data[8], int *dlc, int64_t *t_us)

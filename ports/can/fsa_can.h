@@ -139,7 +139,9 @@ void fsa_can_rx_filter(uint32_t can_id, uint32_t *filter_id, uint32_t *filter_ma
  * Receive socket for can_id on ifname: raw CAN, filter = that ID only
  * (standard or extended as in fsa_can_port_open, data frames only; RTR and
  * error frames are not received), kernel receive timestamps (SO_TIMESTAMP),
- * non-blocking. @return the fd, or a negative errno.
+ * non-blocking. The filter is set before bind(), so the socket never holds
+ * a frame of another ID, not even in its first moment. @return the fd, or a
+ * negative errno.
  */
 int fsa_can_rx_open(const char *ifname, uint32_t can_id);
 

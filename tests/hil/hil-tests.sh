@@ -22,6 +22,9 @@
 #   tx_full       a transmit queue that cannot drain (plug qdisc): ENOBUFS
 #                 counted as tx_full, frames dropped, never blocking; after
 #                 release the monitor sees continuous counters
+#   rx_filter     the monitor started 10 times on ID 0x3A0 while a sender
+#                 floods the bus with 0x3A1: none receives a frame (the
+#                 socket's filter is set before bind)
 #   daemon_*      when BUILD_DIR/fsa-governor exists (run_daemon_checks;
 #                 inputs from tests/hil/fixtures.sh), fsa-governor driven by
 #                 LCM logs (file://, speed=1) onto the bus, with a witness
@@ -1203,6 +1206,32 @@ t_daemon_ext_id() {
     expect "monitor --id 0x${EXT_ID:5} exit status (3: no frame with the ID)" "$rc_std" == 3
 }
 
+# A receive socket gets only its own ID, from its first moment: its filter
+# is set before bind() (bound first, it would take every ID until then).
+# The flood: back-to-back frames of the witness ID 0x3A1 (tx_full counted
+# when the queue is full; the CAN core loops each accepted one back to the
+# local sockets at once). Ten monitor start-ups on 0x3A0 meanwhile.
+t_rx_filter() {
+    local k spid frames=0 runs=0
+    "$SND" --iface "$IF" --id 0x$WITNESS_ID --burst 1000000000 >"$T/flood.snd" 2>&1 &
+    spid=$!
+    bg_pids+=("$spid")
+    nap 0.3
+    for k in 1 2 3 4 5 6 7 8 9 10; do
+        "$MON" -i "$IF" --period-ms $PERIOD_MS --duration-s 0.2 --summary-only >"$T/flt.mon" 2>&1
+        mon flt
+        frames=$((frames + ${M[frames]:-1}))
+        runs=$((runs + 1))
+    done
+    kill -INT "$spid" 2>/dev/null
+    wait "$spid"
+    snd flood
+    log "flood of ID $WITNESS_ID during $runs monitor start-ups on ID $ID: sender sent=${S[sent]:-?} tx_full=${S[tx_full]:-?}"
+    expect "flood: frames the sender got onto the bus" "${S[sent]:-0}" ">" 1000
+    expect "monitor start-ups on ID $ID" "$runs" == 10
+    expect "frames they received (all of ID $WITNESS_ID)" "$frames" == 0
+}
+
 run_daemon_checks() {
     local exe
     for exe in "$B/fsa-replay" "$B/fsa-scene-log"; do
@@ -1250,6 +1279,7 @@ check inject
 check link_bounce
 check link_recreate
 check tx_full
+check rx_filter
 if [ -x "$B/fsa-governor" ]; then
     run_daemon_checks
 else
