@@ -154,8 +154,9 @@ $(B)/fsa-bench: tools/fsa_bench.c $(LIB) | $(B)/tools
 $(B)/fsa-bench-small: tools/fsa_bench.c $(SMALL_LIB) | $(B)/tools
 	$(CC) $(CPPFLAGS) $(SMALL_DEFS) -DFSA_BENCH_SMALL $(CFLAGS) $< $(SMALL_LIB) $(LDFLAGS) -lm -o $@
 
-$(B)/tests/test_lcm_%: tests/test_lcm_%.c tests/support.h $(LCM_LIB) $(FILE_LIB) $(LIB) | $(B)/tests
-	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) -Itests $(CFLAGS) $< $(LCM_LIB) $(FILE_LIB) $(LIB) $(LDFLAGS) $(LCM_LIBS) $(TEST_LIBS) -o $@
+# (with the CAN port: test_lcm_daemon reads the daemon's candump logs)
+$(B)/tests/test_lcm_%: tests/test_lcm_%.c tests/support.h $(LCM_LIB) $(CAN_LIB) $(FILE_LIB) $(LIB) | $(B)/tests
+	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) -Iports/can -Itests $(CFLAGS) $< $(LCM_LIB) $(CAN_LIB) $(FILE_LIB) $(LIB) $(LDFLAGS) $(LCM_LIBS) $(TEST_LIBS) -o $@
 $(B)/tests/%: tests/%.c $(wildcard tests/*.h) $(FILE_LIB) $(LIB) | $(B)/tests
 	$(CC) $(CPPFLAGS) -Itests $(CFLAGS) $< $(FILE_LIB) $(LIB) $(LDFLAGS) $(TEST_LIBS) -o $@
 $(B)/tests/%: tests/%.cpp $(LIB) | $(B)/tests

@@ -9,7 +9,8 @@
  * control period; a missing CAN interface is retried and reported in the
  * status while the loop runs on; a planned path that is not renewed is
  * dropped for the extrapolated arc once older than plan_max_age; an
- * extended [can] id reaches the frames. */
+ * extended [can] id reaches the frames; a daemon stopped for ten periods
+ * skips whole periods only, and its frames stay at fsa-replay's times. */
 #define _POSIX_C_SOURCE 200809L
 #include "support.h"
 
@@ -23,6 +24,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "fsa_candump.h"
 #include "fsa_lcm_node.h"
 
 #define PERIOD_US 20000
@@ -534,29 +536,27 @@ static void test_file_provider(void **state)
     (void)run_cmd(cmd);
 }
 
-/* A candump log of cap frames: times (us) and payloads (16 hex digits). */
+/* A candump log of cap frames (fsa_candump_parse): times (us), payloads. */
 #define MAX_FRAMES 4096
 typedef struct frames {
     int n;
     int64_t t[MAX_FRAMES];
-    char data[MAX_FRAMES][17];
+    uint8_t data[MAX_FRAMES][8];
 } frames;
 
 static void read_frames(const char *path, frames *f)
 {
     FILE *in = fopen(path, "r");
-    char line[256];
-    long long sec, usec;
+    char line[256], ifname[16];
+    uint32_t id;
+    int dlc;
     assert_non_null(in);
     f->n = 0;
     while (fgets(line, sizeof line, in) != NULL && f->n < MAX_FRAMES) {
-        char *hash = strchr(line, '#');
-        if (sscanf(line, "(%lld.%6lld)", &sec, &usec) == 2 && hash != NULL && strlen(hash) >= 17) {
-            f->t[f->n] = (int64_t)sec * 1000000 + usec;
-            memcpy(f->data[f->n], hash + 1, 16);
-            f->data[f->n][16] = '\0';
-            f->n++;
-        }
+        int r = fsa_candump_parse(line, &f->t[f->n], ifname, sizeof ifname, &id, f->data[f->n], &dlc);
+        assert_int_equal(r, FSA_CANDUMP_FRAME);
+        assert_int_equal(dlc, 8);
+        f->n++;
     }
     fclose(in);
 }
@@ -654,7 +654,7 @@ static void test_late_daemon_stays_on_grid(void **state)
             runs++;
             missing += (long)((own.t[k] - own.t[k - 1]) / PERIOD_US - 1);
         }
-        same = strcmp(own.data[k] + 4, ref.data[j] + 4) == 0;
+        same = memcmp(own.data[k] + 2, ref.data[j] + 2, 6) == 0; /* bytes 2-7 */
         differ += !same;
         if (own.t[k] >= own.t[0] + 3000000) { /* 0.9 s after the stream resumed */
             after++;

@@ -24,16 +24,6 @@ void fsa_loop_cap_msg(const fsa_governor_output *g, fsa_cap_msg *m)
     m->reason = (uint8_t)g->reason;
 }
 
-/* The first time of the grid due + k*step (k >= 0) that is later than
- * after_us; due itself if after_us is earlier. */
-static int64_t grid_after(int64_t due_us, int64_t step_us, int64_t after_us)
-{
-    if (after_us < due_us) {
-        return due_us;
-    }
-    return due_us + ((after_us - due_us) / step_us + 1) * step_us;
-}
-
 void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out)
 {
     int64_t t;
@@ -45,9 +35,9 @@ void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out)
      * stall a late daemon's ticks fall at fsa-replay's times again (an
      * off-grid tick would see every later message at another phase). */
     if (now_us - l->next_tick_us >= l->period_us) {
-        int64_t late = grid_after(l->next_tick_us, l->period_us, now_us) - l->period_us;
-        l->skipped += (uint64_t)((late - l->next_tick_us) / l->period_us);
-        l->next_tick_us = late;
+        int64_t missed = (now_us - l->next_tick_us) / l->period_us;
+        l->skipped += (uint64_t)missed;
+        l->next_tick_us += missed * l->period_us;
     }
     t = l->next_tick_us;
     memset(out, 0, sizeof *out);
@@ -64,9 +54,10 @@ void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out)
         out->frame_due = 1;
         l->counter = (uint8_t)((l->counter + 1) % 15);
         l->frames++;
-        /* The next frame on the frame grid t0 + k * can_period, after this
-         * one: skipped ticks never bunch the frames nor shift their phase. */
-        l->next_can_us = grid_after(l->next_can_us, l->can_period_us, t);
+        /* The next frame: the first time of the frame grid t0 + k *
+         * can_period after this tick (t >= next_can_us here), so skipped
+         * ticks never bunch the frames nor shift their phase. */
+        l->next_can_us += ((t - l->next_can_us) / l->can_period_us + 1) * l->can_period_us;
     }
 }
 
