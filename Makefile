@@ -39,9 +39,20 @@ else
   SANFL  =
 endif
 B        = build/$(CFG)
-CPPFLAGS = -Iinclude -Iports/file
+# The build's knobs (include/fsa/config.h), e.g.
+#   make FSA_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128"
+# Everything here is built with them, and make install writes them into
+# fsa.pc's Cflags, so that a program built against the installed library
+# agrees with it (fsa_governor_init refuses one that does not: FSA_E_ABI).
+FSA_DEFS ?=
+BASE_CPPFLAGS = -Iinclude -Iports/file
+CPPFLAGS = $(BASE_CPPFLAGS) $(FSA_DEFS)
 CFLAGS   = $(CSTD) $(WARN) $(OPT) $(SANFL)
-CORE_CFLAGS = $(CSTD) $(WARN) $(CORE_OPT) $(SANFL)
+# The core also gets the warnings of implicit conversions, shadowing and
+# functions without a prototype (as the embedded toolchains' MISRA checks).
+CORE_WARN = -Wconversion -Wsign-conversion -Wshadow -Wmissing-prototypes
+CORE_CFLAGS = $(CSTD) $(WARN) $(CORE_WARN) $(CORE_OPT) $(SANFL)
+CORE_HDR = $(wildcard include/fsa/*.h include/fsa/internal/*.h)
 CXXFLAGS = $(CXXSTD) $(WARN) $(OPT) $(SANFL)
 LDFLAGS  = $(SANFL)
 EIGEN_CFLAGS = -I/usr/include/eigen3
@@ -105,12 +116,12 @@ deps:
 test-deps:
 	@scripts/install-deps.sh test
 
-$(B)/src/%.o: src/%.c $(wildcard include/fsa/*.h) | $(B)/src
+$(B)/src/%.o: src/%.c $(CORE_HDR) | $(B)/src
 	$(CC) $(CPPFLAGS) $(CORE_CFLAGS) -c $< -o $@
-$(B)/ports/file/%.o: ports/file/%.c $(wildcard include/fsa/*.h ports/file/*.h) | $(B)/ports/file
+$(B)/ports/file/%.o: ports/file/%.c $(CORE_HDR) $(wildcard ports/file/*.h) | $(B)/ports/file
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
-$(B)/small/src/%.o: src/%.c $(wildcard include/fsa/*.h) | $(B)/small/src
-	$(CC) $(CPPFLAGS) $(SMALL_DEFS) $(CORE_CFLAGS) -c $< -o $@
+$(B)/small/src/%.o: src/%.c $(CORE_HDR) | $(B)/small/src
+	$(CC) $(BASE_CPPFLAGS) $(SMALL_DEFS) $(CORE_CFLAGS) -c $< -o $@
 $(B)/src $(B)/ports/file $(B)/tools $(B)/tests $(B)/small/src:
 	mkdir -p $@
 
@@ -121,14 +132,14 @@ $(LCMGEN)/.stamp: $(LCM_TYPES)
 $(LCMGEN_SRC): $(LCMGEN)/.stamp
 $(LCMGEN)/%.o: $(LCMGEN)/%.c
 	$(CC) -std=gnu99 -Wall -Wextra -Werror -Wno-unused-parameter $(OPT) $(SANFL) -I$(LCMGEN) -c $< -o $@
-$(B)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(wildcard include/fsa/*.h ports/lcm/*.h ports/file/*.h) | $(B)/ports/lcm
+$(B)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(CORE_HDR) $(wildcard ports/lcm/*.h ports/file/*.h) | $(B)/ports/lcm
 	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) $(CFLAGS) -c $< -o $@
 $(B)/ports/lcm:
 	mkdir -p $@
 $(LCM_LIB): $(LCM_OBJ) $(LCMGEN_OBJ)
 	rm -f $@; ar rcs $@ $^
 
-$(B)/ports/can/%.o: ports/can/%.c $(wildcard include/fsa/*.h ports/can/*.h) | $(B)/ports/can
+$(B)/ports/can/%.o: ports/can/%.c $(CORE_HDR) $(wildcard ports/can/*.h) | $(B)/ports/can
 	$(CC) $(CPPFLAGS) -Iports/can $(CFLAGS) -c $< -o $@
 $(B)/ports/can $(B)/hil:
 	mkdir -p $@
@@ -152,7 +163,7 @@ $(B)/fsa-bench: tools/fsa_bench.c $(LIB) | $(B)/tools
 	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LIB) $(LDFLAGS) -lglpk -lm -o $@
 
 $(B)/fsa-bench-small: tools/fsa_bench.c $(SMALL_LIB) | $(B)/tools
-	$(CC) $(CPPFLAGS) $(SMALL_DEFS) -DFSA_BENCH_SMALL $(CFLAGS) $< $(SMALL_LIB) $(LDFLAGS) -lm -o $@
+	$(CC) $(BASE_CPPFLAGS) $(SMALL_DEFS) -DFSA_BENCH_SMALL $(CFLAGS) $< $(SMALL_LIB) $(LDFLAGS) -lm -o $@
 
 # (with the CAN port: test_lcm_daemon reads the daemon's candump logs)
 $(B)/tests/test_lcm_%: tests/test_lcm_%.c tests/support.h $(LCM_LIB) $(CAN_LIB) $(FILE_LIB) $(LIB) | $(B)/tests
@@ -199,7 +210,7 @@ $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 # The two FSA models' predictions for the simulator's tip and slide scenes
 # (the simulator itself stays independent of the core).
 SCENE_MODELS_OBJ = $(B)/tools/scene_models.o
-$(SCENE_MODELS_OBJ): tools/scene_models.cpp tools/scene_models.h tools/bumpsim.h $(wildcard include/fsa/*.h) | $(B)/tools
+$(SCENE_MODELS_OBJ): tools/scene_models.cpp tools/scene_models.h tools/bumpsim.h $(CORE_HDR) | $(B)/tools
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
 $(B)/fsa-bumpsim: tools/fsa_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) | $(B)/tools
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lode -linih -lm -o $@
@@ -227,13 +238,13 @@ FUZZ_BIN     = $(FUZZ_TARGETS:%=$(FZ)/fuzz_%)
 FUZZ_OBJ     = $(CORE_SRC:src/%.c=$(FZ)/src/%.o) $(FILE_SRC:ports/file/%.c=$(FZ)/ports/file/%.o) \
                $(FZ)/ports/lcm/fsa_lcm_node.o $(FZ)/ports/lcm/fsa_daemon_config.o \
                $(LCM_TYPES:ports/lcm/types/%.lcm=$(FZ)/lcmgen/fsa_lcm_%.o)
-$(FZ)/src/%.o: src/%.c $(wildcard include/fsa/*.h)
+$(FZ)/src/%.o: src/%.c $(CORE_HDR)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(CPPFLAGS) $(CSTD) $(WARN) $(FUZZ_FL) -c $< -o $@
-$(FZ)/ports/file/%.o: ports/file/%.c $(wildcard include/fsa/*.h ports/file/*.h)
+$(FZ)/ports/file/%.o: ports/file/%.c $(CORE_HDR) $(wildcard ports/file/*.h)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(CPPFLAGS) $(CSTD) $(WARN) $(FUZZ_FL) -c $< -o $@
-$(FZ)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(wildcard include/fsa/*.h ports/lcm/*.h ports/file/*.h)
+$(FZ)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(CORE_HDR) $(wildcard ports/lcm/*.h ports/file/*.h)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(CPPFLAGS) $(LCM_CFLAGS) $(CSTD) $(WARN) $(FUZZ_FL) -c $< -o $@
 $(FZ)/lcmgen/%.o: $(LCMGEN)/%.c $(LCMGEN)/.stamp
@@ -280,12 +291,25 @@ cross:
 lint: deps
 	@scripts/lint.sh
 
-install: $(LIB)
-	install -d $(DESTDIR)$(PREFIX)/include/fsa $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 644 include/fsa/*.h $(DESTDIR)$(PREFIX)/include/fsa/
-	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(shell sed -n 's/.*FSA_VERSION_STRING "\(.*\)"/\1/p' include/fsa/version.h)|' \
-	    fsa.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/fsa.pc
+# The public headers (include/fsa/internal/ is not installed), the core and
+# the ports' libraries with pkg-config files (fsa.pc's Cflags carry
+# FSA_DEFS), the ports' headers (and lcm-gen's) in include/fsa/ports, the
+# tools in bin/, the LCM types and the CAN DBC in share/fsa/.
+# tests/test_install.c stages it and builds outside C and C++ programs.
+PORT_HDR  = $(wildcard ports/*/*.h)
+PC_SED    = -e 's|@PREFIX@|$(PREFIX)|' -e 's|@FSA_DEFS@|$(strip $(FSA_DEFS))|' \
+            -e 's|@VERSION@|$(shell sed -n 's/.*FSA_VERSION_STRING "\(.*\)"/\1/p' include/fsa/version.h)|'
+INST      = $(DESTDIR)$(PREFIX)
+install: all $(FILE_LIB) $(CAN_LIB) $(LCM_LIB)
+	install -d $(INST)/include/fsa/ports $(INST)/lib/pkgconfig $(INST)/bin $(INST)/share/fsa/lcm
+	install -m 644 include/fsa/*.h $(INST)/include/fsa/
+	install -m 644 $(PORT_HDR) $(LCMGEN)/*.h $(INST)/include/fsa/ports/
+	install -m 644 $(LIB) $(FILE_LIB) $(CAN_LIB) $(LCM_LIB) $(INST)/lib/
+	install -m 755 $(TOOLS) $(INST)/bin/
+	install -m 644 $(LCM_TYPES) $(INST)/share/fsa/lcm/
+	install -m 644 ports/can/fsa_cap.dbc $(INST)/share/fsa/
+	sed $(PC_SED) fsa.pc.in > $(INST)/lib/pkgconfig/fsa.pc
+	for p in file can lcm; do sed $(PC_SED) ports/$$p/fsa-$$p.pc.in > $(INST)/lib/pkgconfig/fsa-$$p.pc; done
 
 clean:
 	rm -rf build

@@ -1,6 +1,7 @@
 /* The onboard speed governor (see fsa/governor.h; MODEL.md "The
  * governor"). */
 #include "fsa/governor.h"
+#include "fsa/internal/window.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -62,10 +63,27 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
     return FSA_OK;
 }
 
-fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, double x0_m,
-                             double y0_m)
+/* The world lattice point (a multiple of cell_m) nearest the first cell of
+ * n cells centred on c, m (the grid rule of fsa_governor_init); 0 if it is
+ * more than 1e9 cells away (the lattice index would overflow). */
+static int lattice_origin(double c, int32_t n, double cell_m, double *origin)
+{
+    double k = (c - 0.5 * (n - 1) * cell_m) / cell_m;
+    if (!(fabs(k) <= 1e9)) {
+        return 0;
+    }
+    *origin = floor(k + 0.5) * cell_m;
+    return 1;
+}
+
+fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signature,
+                                 const fsa_governor_config *cfg, double x0_m, double y0_m)
 {
     fsa_status st;
+    double ox, oy;
+    if (size != sizeof(fsa_governor) || fsa_build_check(signature) != FSA_OK) {
+        return FSA_E_ABI; /* g is not this library's struct: do not touch it */
+    }
     if (g == NULL || cfg == NULL || !isfinite(x0_m) || !isfinite(y0_m)) {
         return FSA_E_ARG;
     }
@@ -73,10 +91,13 @@ fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, do
     if (st != FSA_OK) {
         return st;
     }
+    if (!lattice_origin(x0_m, cfg->map_nx, cfg->cell_m, &ox) ||
+        !lattice_origin(y0_m, cfg->map_ny, cfg->cell_m, &oy)) {
+        return FSA_E_ARG;
+    }
     g->cfg = *cfg;
     st = fsa_terrain_init(&g->map, g->cells, FSA_GOV_MAP_DIM * FSA_GOV_MAP_DIM, cfg->map_nx,
-                          cfg->map_ny, cfg->cell_m, x0_m - 0.5 * (cfg->map_nx - 1) * cfg->cell_m,
-                          y0_m - 0.5 * (cfg->map_ny - 1) * cfg->cell_m);
+                          cfg->map_ny, cfg->cell_m, ox, oy);
     if (st == FSA_OK) {
         st = fsa_terrain_attach_stamps(&g->map, g->blocks,
                                        (int32_t)(sizeof g->blocks / sizeof g->blocks[0]));

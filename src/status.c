@@ -11,6 +11,8 @@ const char *fsa_status_str(fsa_status st)
     case FSA_E_NO_CONVERGENCE: return "pose solve did not converge";
     case FSA_E_DEGENERATE: return "degenerate geometry";
     case FSA_E_NO_NEIGHBOUR: return "neighbour point without pose";
+    case FSA_E_ABI: return "caller built with other FSA_* sizes than the library (config.h)";
+    case FSA_E_LATTICE: return "tile off the map's lattice";
     case FSA_E_VEH_MASS: return "mass must be finite and > 0";
     case FSA_E_VEH_GEOMETRY: return "wheelbase, track and CG height must be finite and > 0";
     case FSA_E_VEH_CG: return "CG must lie strictly between the front and rear axles";

@@ -64,11 +64,14 @@ static double decode(const fsa_terrain *t, fsa_cell c)
     return known(c) ? t->z_ref_m + (double)c * CELL_STEP_M : NAN;
 }
 
-fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
-                            int32_t nx, int32_t ny, double cell_m,
-                            double x0_m, double y0_m)
+fsa_status fsa_terrain_init_abi(fsa_terrain *t, size_t cell_size, uint32_t signature,
+                                fsa_cell *cells, int32_t capacity, int32_t nx, int32_t ny,
+                                double cell_m, double x0_m, double y0_m)
 {
     int32_t i;
+    if (cell_size != sizeof(fsa_cell) || fsa_build_check(signature) != FSA_OK) {
+        return FSA_E_ABI;
+    }
     if (t == NULL || cells == NULL || nx < 4 || ny < 4 || nx > FSA_TERRAIN_MAX_DIM ||
         ny > FSA_TERRAIN_MAX_DIM || !isfinite(cell_m) || !(cell_m > 0.0) ||
         !isfinite(x0_m) || !isfinite(y0_m)) {
@@ -374,10 +377,6 @@ fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y, fsa_vec3
 static int32_t floor_div(int32_t a, int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 static int32_t pos_mod(int32_t a, int32_t b) { int32_t r = a % b; return r < 0 ? r + b : r; }
 
-#if FSA_STAMP_BLOCK < 1 || FSA_STAMP_BLOCK > 8
-#error "FSA_STAMP_BLOCK must be 1..8 (one mask bit per cell)"
-#endif
-
 static fsa_terrain_block *block_slot(const fsa_terrain *t, int32_t bx, int32_t by)
 {
     return &t->blocks[pos_mod(bx, t->nbx) + t->nbx * pos_mod(by, t->nby)];
@@ -487,18 +486,21 @@ fsa_status fsa_terrain_recenter(fsa_terrain *t, double x_m, double y_m)
     return FSA_OK;
 }
 
-/* Lattice offset of a tile origin from the map's logical (0,0), or 0 if
- * the tile is not on the lattice. */
-static int tile_offset(const fsa_terrain *t, const fsa_tile *tile, int32_t *di, int32_t *dj)
+/* Lattice offset of a tile origin from the map's logical (0,0):
+ * FSA_E_ARG for a non-finite origin or one 1e9 cells away or more,
+ * FSA_E_LATTICE for one off the lattice by more than 1e-6 cell. */
+static fsa_status tile_offset(const fsa_terrain *t, const fsa_tile *tile, int32_t *di, int32_t *dj)
 {
     double fi = (tile->x0_m - t->x0_m) / t->cell_m, fj = (tile->y0_m - t->y0_m) / t->cell_m;
-    if (!isfinite(fi) || !isfinite(fj) || fabs(fi) > 1e9 || fabs(fj) > 1e9 ||
-        fabs(fi - floor(fi + 0.5)) > 1e-6 || fabs(fj - floor(fj + 0.5)) > 1e-6) {
-        return 0;
+    if (!isfinite(fi) || !isfinite(fj) || fabs(fi) > 1e9 || fabs(fj) > 1e9) {
+        return FSA_E_ARG;
+    }
+    if (fabs(fi - floor(fi + 0.5)) > 1e-6 || fabs(fj - floor(fj + 0.5)) > 1e-6) {
+        return FSA_E_LATTICE;
     }
     *di = (int32_t)floor(fi + 0.5);
     *dj = (int32_t)floor(fj + 0.5);
-    return 1;
+    return FSA_OK;
 }
 
 /* Mask bits of the block's cells in logical ranges [i_lo, i_hi] x
@@ -589,13 +591,21 @@ static void renew_stamps(fsa_terrain *t, const fsa_tile *tile, int32_t di, int32
 fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *written)
 {
     int32_t di, dj, i, j, n = 0;
+    fsa_status st;
     if (written != NULL) {
         *written = 0;
     }
     if (t == NULL || tile == NULL || tile->h == NULL || tile->nx < 1 || tile->ny < 1 ||
         tile->nx > FSA_TERRAIN_MAX_DIM || tile->ny > FSA_TERRAIN_MAX_DIM ||
-        !(fabs(tile->cell_m - t->cell_m) <= 1e-9 * t->cell_m) || !tile_offset(t, tile, &di, &dj)) {
+        !(tile->cell_m > 0.0) || !isfinite(tile->cell_m)) {
         return FSA_E_ARG;
+    }
+    if (!(fabs(tile->cell_m - t->cell_m) <= 1e-9 * t->cell_m)) {
+        return FSA_E_LATTICE; /* another resolution: another lattice */
+    }
+    st = tile_offset(t, tile, &di, &dj);
+    if (st != FSA_OK) {
+        return st;
     }
     for (j = dj < 0 ? -dj : 0; j < tile->ny && dj + j < t->ny; ++j) {
         for (i = di < 0 ? -di : 0; i < tile->nx && di + i < t->nx; ++i) {

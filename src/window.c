@@ -1,5 +1,5 @@
 /* Look-ahead ground track: plan or arc (see fsa/window.h). */
-#include "fsa/window.h"
+#include "fsa/internal/window.h"
 
 #include <math.h>
 #include <stddef.h>

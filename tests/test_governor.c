@@ -587,6 +587,89 @@ static void test_config_rejected(void **state)
     assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_VEH_MODEL);
 }
 
+/* The grid rule of fsa_governor_init: the map's cells lie on the world
+ * lattice (multiples of cell_m) wherever the map is centred, so a tile cut
+ * on that lattice is taken, and one half a cell off is refused with its own
+ * status and changes nothing. */
+static void test_map_on_world_lattice(void **state)
+{
+    fsa_governor_config c = fsa_governor_config_default();
+    static const double centres[][2] = {{0.0, 0.0}, {0.1, -0.1}, {1234.567, -89.01}};
+    float h[16];
+    fsa_tile tile;
+    int32_t written, i, k;
+    double z;
+    (void)state;
+    for (i = 0; i < 16; ++i) {
+        h[i] = 0.5f;
+    }
+    for (k = 0; k < 3; ++k) {
+        double fi, fj, cx = centres[k][0], cy = centres[k][1];
+        assert_int_equal(fsa_governor_init(&g, &c, cx, cy), FSA_OK);
+        /* Cell (0,0) on the lattice, and the map's centre within half a
+         * cell of the requested one. */
+        fi = g.map.x0_m / c.cell_m;
+        fj = g.map.y0_m / c.cell_m;
+        assert_close_abs(fi, floor(fi + 0.5), 1e-9);
+        assert_close_abs(fj, floor(fj + 0.5), 1e-9);
+        assert_true(fabs(g.map.x0_m + 0.5 * (c.map_nx - 1) * c.cell_m - cx) <= 0.5 * c.cell_m + 1e-9);
+        assert_true(fabs(g.map.y0_m + 0.5 * (c.map_ny - 1) * c.cell_m - cy) <= 0.5 * c.cell_m + 1e-9);
+        memset(&tile, 0, sizeof tile);
+        tile.nx = 4;
+        tile.ny = 4;
+        tile.cell_m = c.cell_m;
+        tile.x0_m = floor(cx / c.cell_m) * c.cell_m; /* a lattice point near the centre */
+        tile.y0_m = floor(cy / c.cell_m) * c.cell_m;
+        tile.stamp_us = 1;
+        tile.h = h;
+        assert_int_equal(fsa_governor_ingest(&g, &tile, &written), FSA_OK);
+        assert_int_equal(written, 16);
+        assert_int_equal(fsa_terrain_height(&g.map, tile.x0_m + 1.5 * c.cell_m,
+                                            tile.y0_m + 1.5 * c.cell_m, &z, NULL, NULL),
+                         FSA_OK);
+        assert_close_abs(z, 0.5, 1e-6);
+        tile.x0_m += 0.5 * c.cell_m;
+        assert_int_equal(fsa_governor_ingest(&g, &tile, &written), FSA_E_LATTICE);
+        assert_int_equal(written, 0);
+        tile.x0_m -= 0.5 * c.cell_m;
+        tile.cell_m = 2.0 * c.cell_m;
+        assert_int_equal(fsa_governor_ingest(&g, &tile, &written), FSA_E_LATTICE);
+    }
+    /* A centre too far for the lattice index: refused, not wrapped. */
+    assert_int_equal(fsa_governor_init(&g, &c, 1e9 * c.cell_m * 2.0, 0.0), FSA_E_ARG);
+}
+
+/* The build check: a caller whose struct size or knobs differ from the
+ * library's is refused before the library writes to its struct (the
+ * outside program of test_install does it with real other knobs). */
+static void test_abi_refused(void **state)
+{
+    fsa_governor_config c = fsa_governor_config_default();
+    static unsigned char fence[64];
+    (void)state;
+    assert_int_equal(fsa_build_signature(), FSA_BUILD_SIGNATURE);
+    assert_int_equal(fsa_build_check(FSA_BUILD_SIGNATURE), FSA_OK);
+    assert_int_equal(fsa_build_check(FSA_BUILD_SIGNATURE ^ 1u), FSA_E_ABI);
+    /* A struct one byte smaller than the library's, or another signature:
+     * nothing written (a 64-byte buffer would not survive a real init). */
+    memset(fence, 0xA5, sizeof fence);
+    assert_int_equal(fsa_governor_init_abi((fsa_governor *)(void *)fence, sizeof(fsa_governor) - 1,
+                                           FSA_BUILD_SIGNATURE, &c, 0.0, 0.0),
+                     FSA_E_ABI);
+    assert_int_equal(fsa_governor_init_abi((fsa_governor *)(void *)fence, sizeof(fsa_governor),
+                                           FSA_BUILD_SIGNATURE + 1u, &c, 0.0, 0.0),
+                     FSA_E_ABI);
+    assert_int_equal(fence[0], 0xA5);
+    assert_int_equal(fence[63], 0xA5);
+    assert_int_equal(fsa_terrain_init_abi(&g.map, sizeof(fsa_cell) + 1, FSA_BUILD_SIGNATURE,
+                                          g.cells, 16, 4, 4, 1.0, 0.0, 0.0),
+                     FSA_E_ABI);
+    assert_string_equal(fsa_status_str(FSA_E_ABI),
+                        "caller built with other FSA_* sizes than the library (config.h)");
+    /* The macro passes the caller's own size and signature: accepted. */
+    assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -599,6 +682,7 @@ int main(void)
         cmocka_unit_test(test_exact_four_wheels_unknown_terrain),
         cmocka_unit_test(test_overspeed_cannot_brake),
         cmocka_unit_test(test_config_rejected),
+        cmocka_unit_test(test_map_on_world_lattice), cmocka_unit_test(test_abi_refused),
     };
     return cmocka_run_group_tests_name("governor", tests, NULL, NULL);
 }

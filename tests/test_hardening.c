@@ -13,7 +13,7 @@
 #include "fsa/pose.h"
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
-#include "fsa/window.h"
+#include "fsa/internal/window.h"
 #include "world.h"
 
 #define T0 1700000000000000LL
@@ -607,7 +607,9 @@ static void test_terrain_argument_rules(void **state)
         case 11: b.x0_m = 1.1; break; /* off the lattice */
         default: b.y0_m = 0.9; break;
         }
-        assert_int_equal(fsa_terrain_ingest(&t, &b, &written), FSA_E_ARG);
+        /* another cell size or an origin off the lattice: FSA_E_LATTICE */
+        assert_int_equal(fsa_terrain_ingest(&t, &b, &written),
+                         k == 5 || k >= 11 ? FSA_E_LATTICE : FSA_E_ARG);
     }
 }
 

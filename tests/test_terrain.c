@@ -210,11 +210,11 @@ static void test_tiles_at_edges(void **state)
     assert_int_equal(w, 6 * 4 - 1);
     assert_close_abs(fsa_terrain_sample(&t, 0, N - 4), 104, 0);
     assert_close_abs(fsa_terrain_sample(&t, 1, N - 4), 7, 0);
-    tile.x0_m = 0.5; /* half a cell off the lattice */
-    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_E_ARG);
+    tile.x0_m = 0.5; /* half a cell off the lattice: its own status */
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_E_LATTICE);
     tile.x0_m = 0.0;
-    tile.cell_m = 0.5;
-    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_E_ARG);
+    tile.cell_m = 0.5; /* another resolution is another lattice */
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_E_LATTICE);
     tile.cell_m = 1.0;
     tile.nx = 0;
     assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_E_ARG);

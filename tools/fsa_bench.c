@@ -44,7 +44,7 @@
 #include "fsa/polygon.h"
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
-#include "fsa/window.h"
+#include "fsa/internal/window.h"
 
 #ifndef FSA_BENCH_SMALL
 #include <glpk.h>

@@ -60,6 +60,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Default CAN identifier of the cap frame (11-bit), 0x3A0 = 928. */
 #define FSA_CAPFRAME_DEFAULT_CAN_ID 0x3A0u
 /** Default E2E data ID mixed into the CRC. */
@@ -137,5 +141,9 @@ uint8_t fsa_capframe_next_counter(uint8_t c);
 
 /** Short English name of a result ("ok", "crc mismatch", ...). Never NULL. */
 const char *fsa_capframe_result_str(fsa_capframe_result r);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_CAPFRAME_H */

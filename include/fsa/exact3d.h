@@ -96,6 +96,10 @@
 #include "fsa/terrain.h"
 #include "fsa/vehicle.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Most contacts (the tricycle has 3, the four-wheeler 4). */
 #define FSA_X3_MAX_CONTACTS 4
 /** Edge label of the exact model in the FSA polygon (a plane id would be
@@ -228,5 +232,9 @@ fsa_status fsa_x3_lp_setup(const fsa_x3_problem *p, const fsa_x3_options *opt, f
  */
 fsa_status fsa_x3_eval(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_x3_work *w,
                        fsa_x3_result *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_EXACT3D_H */

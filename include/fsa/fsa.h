@@ -33,6 +33,10 @@
 #include "fsa/vehicle.h"
 #include "fsa/version.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Default |sdd| bound of the FSA box, m/s^2 (MODEL.md: 2 g0). */
 #define FSA_SDD_BOX_DEFAULT (2.0 * FSA_G0)
 
@@ -123,5 +127,9 @@ int fsa_dsm_label(const fsa_polygon *p, double v_max2);
  * that a box-bound SSM is reported as INFINITY when box_is_inf is 1.
  */
 fsa_margins fsa_margins_of(const fsa_polygon *p, double sdd_box, int box_is_inf);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_FSA_H */

@@ -29,31 +29,20 @@
 #ifndef FSA_GOVERNOR_H
 #define FSA_GOVERNOR_H
 
+#include <stddef.h>
 #include <stdint.h>
+#include "fsa/config.h"
 #include "fsa/fsa.h"
 #include "fsa/model.h"
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
-#include "fsa/window.h"
 
-/** Largest map side, cells (storage inside fsa_governor). */
-#ifndef FSA_GOV_MAP_DIM
-#define FSA_GOV_MAP_DIM 256
+#ifdef __cplusplus
+extern "C" {
 #endif
-/** Most vertices of a planned path. */
-#ifndef FSA_GOV_PLAN_MAX_VERTICES
-#define FSA_GOV_PLAN_MAX_VERTICES 64
-#endif
-/** Vertices kept of each window point's FSA (inner approximation beyond). */
-#ifndef FSA_GOV_POLY_VERTS
-#define FSA_GOV_POLY_VERTS 16
-#endif
-/** 1: the governor carries the exact model's workspace (fsa_x3_work, about
- *  8.9 KiB) and accepts vehicles with model EXACT3D; 0 (the small build):
- *  such a configuration is refused with FSA_E_CAPACITY. */
-#ifndef FSA_GOV_EXACT3D
-#define FSA_GOV_EXACT3D 1
-#endif
+
+/* FSA_GOV_MAP_DIM, FSA_GOV_PLAN_MAX_VERTICES, FSA_GOV_POLY_VERTS and
+ * FSA_GOV_EXACT3D: config.h. */
 
 /** Why the cap is what it is. */
 typedef enum fsa_reason {
@@ -156,14 +145,36 @@ fsa_governor_config fsa_governor_config_default(void);
 fsa_status fsa_governor_config_check(const fsa_governor_config *cfg);
 
 /**
- * Validate cfg and set up g (map centred on (x0_m, y0_m), all unknown).
- * @return FSA_E_ARG / FSA_E_VEH_* / FSA_E_CAPACITY for a bad config. O(map).
+ * Validate cfg and set up g: map_nx x map_ny cells, all unknown, centred as
+ * near (x0_m, y0_m), m, as the world lattice allows.
+ *
+ * The grid rule: map cell centres lie on the world lattice, at integer
+ * multiples of cell_m in x and y (so cell (0,0) of the map is at
+ * round((x0_m - (map_nx - 1) cell_m / 2) / cell_m) cell_m, likewise in y,
+ * and an even-sized map centred at (0, 0) is half a cell off centre). A tile
+ * must have the map's cell_m and its origin (the centre of its cell (0,0))
+ * on that lattice, within 1e-6 cell; otherwise fsa_governor_ingest refuses
+ * it with FSA_E_LATTICE. Recentring moves the map by whole cells, so the
+ * rule holds for the governor's life.
+ *
+ * fsa_governor_init is a macro: it passes the caller's sizeof(fsa_governor)
+ * and FSA_BUILD_SIGNATURE to fsa_governor_init_abi, which refuses a caller
+ * built with other FSA_* knobs (config.h) with FSA_E_ABI, before writing to g.
+ *
+ * @return FSA_OK; FSA_E_ABI as above; FSA_E_ARG for a NULL g or cfg or a
+ *         non-finite or too distant (1e9 cells) centre; FSA_E_ARG /
+ *         FSA_E_VEH_* / FSA_E_CAPACITY for a bad config
+ *         (fsa_governor_config_check). O(map).
  */
-fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, double x0_m,
-                             double y0_m);
+#define fsa_governor_init(g, cfg, x0_m, y0_m)                                                  \
+    fsa_governor_init_abi((g), sizeof(fsa_governor), FSA_BUILD_SIGNATURE, (cfg), (x0_m), (y0_m))
+/** fsa_governor_init with the caller's struct size, bytes, and signature. */
+fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signature,
+                                 const fsa_governor_config *cfg, double x0_m, double y0_m);
 
 /** Ingest a terrain tile (see fsa_terrain_ingest).
- *  @return FSA_OK; FSA_E_ARG for a NULL g or as fsa_terrain_ingest. */
+ *  @return FSA_OK; FSA_E_ARG for a NULL g or as fsa_terrain_ingest;
+ *          FSA_E_LATTICE for a tile off the map's lattice (fsa_governor_init). */
 fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *written);
 
 /** Set the planned path (n >= 2 vertices, <= FSA_GOV_PLAN_MAX_VERTICES), or
@@ -183,5 +194,9 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
 /** Cap profile: sqrt(K_k.hi) at window point k of the last update, m/s
  *  (0 outside the window). */
 double fsa_governor_profile_cap(const fsa_governor *g, int k);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_GOVERNOR_H */

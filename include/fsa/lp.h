@@ -56,15 +56,14 @@
 #ifndef FSA_LP_H
 #define FSA_LP_H
 
-/** Most rows (equalities + inequalities). */
-#ifndef FSA_LP_MAX_ROWS
-#define FSA_LP_MAX_ROWS 12
+#include "fsa/config.h"
+
+#ifdef __cplusplus
+extern "C" {
 #endif
-/** Most structural variables. The exact 3-D FSA needs 2 + 4 contacts x 8
- *  pyramid edges = 34. */
-#ifndef FSA_LP_MAX_VARS
-#define FSA_LP_MAX_VARS 40
-#endif
+
+/* FSA_LP_MAX_ROWS (most rows: equalities + inequalities) and
+ * FSA_LP_MAX_VARS (most structural variables): config.h. */
 /** Columns of the tableau: the structural variables and one slack a row,
  *  rounded up to a multiple of 4 (the pivot updates rows in blocks of 4). */
 #define FSA_LP_MAX_COLS ((FSA_LP_MAX_VARS + FSA_LP_MAX_ROWS + 3) / 4 * 4)
@@ -147,5 +146,9 @@ fsa_lp_status fsa_lp_reoptimize(fsa_lp *lp, const double *c);
  */
 fsa_lp_status fsa_lp_objective_arc(const fsa_lp *lp, int j0, int j1, const double d0[2],
                                    double cw[2], double ccw[2]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_LP_H */

@@ -26,6 +26,10 @@
 #include "fsa/fsa.h"
 #include "fsa/terrain.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Limit label of the exact model: what dsm_limit (and the governor's
  *  binding_plane, the LCM status) say when the exact model binds; a plane
  *  id FSA_PLANE_* means the quasi-3D plane. */
@@ -69,5 +73,9 @@ fsa_status fsa_model_x3_problem(const fsa_vehicle *v, const fsa_path_point *pt,
 fsa_status fsa_model_eval_total(const fsa_vehicle *v, const fsa_path_point *pt,
                                 const fsa_terrain *terrain, const fsa_options *opt,
                                 fsa_x3_work *work, fsa_polygon *total, int *limit, int *exact);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_MODEL_H */

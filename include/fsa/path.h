@@ -25,6 +25,10 @@
 
 #include "fsa/pose.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** One span of the spline: x(u) = x[0] + x[1] du + x[2] du^2 + x[3] du^3. */
 typedef struct fsa_spline_knot {
     double u;        /**< chord-length parameter at the span start, m */
@@ -98,5 +102,9 @@ fsa_status fsa_path_differentiate_at(const fsa_path_point *p0, const fsa_path_po
  *  @return FSA_OK (per-point verdicts in pts[].status); FSA_E_ARG for a NULL
  *          pts or n < 3. O(n). */
 fsa_status fsa_path_differentiate(fsa_path_point *pts, int n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_PATH_H */

@@ -29,6 +29,10 @@
 #include "fsa/path.h"
 #include "fsa/polygon.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Relative volume |v| / (|E_0||E_1||E_2|) below which E counts as rank 2. */
 #define FSA_RANK_TOL 1e-9
 
@@ -106,5 +110,9 @@ fsa_status fsa_plane_clip(const fsa_plane_problem *pp, int label, double eps, fs
  */
 int fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd,
                              double x, double tol_n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_PLANES_H */

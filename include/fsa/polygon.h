@@ -22,6 +22,10 @@
 #include "fsa/config.h"
 #include "fsa/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct fsa_halfplane {
     double a, b, c;  /**< a*u + b*x + c <= 0, (a, b) of unit length */
     int label;       /**< caller's tag (the core uses the plane id) */
@@ -146,5 +150,9 @@ void fsa_polygon_reduce(fsa_polygon *p, int max_verts);
 
 /** Signed area (> 0 for counter-clockwise), (m/s^2)(m^2/s^2). */
 double fsa_polygon_area(const fsa_polygon *p);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_POLYGON_H */

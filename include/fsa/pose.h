@@ -22,6 +22,10 @@
 #include "fsa/terrain.h"
 #include "fsa/vehicle.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct fsa_pose {
     fsa_mat3 R;                  /**< body -> world; columns e_x, e_y, e_z */
     fsa_vec3 c;                  /**< CG, world, m */
@@ -104,5 +108,9 @@ void fsa_pose_extrapolate(const fsa_pose *const prev[], int n, fsa_pose *out);
 fsa_status fsa_pose_on_plane(const fsa_vehicle *v, fsa_vec3 p0, fsa_vec3 n,
                              double x_m, double y_m, double psi_rad,
                              fsa_pose *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_POSE_H */

@@ -17,6 +17,10 @@
 
 #include "fsa/polygon.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** One interval of sd^2; empty when lo > hi. */
 typedef struct fsa_interval {
     double lo, hi;
@@ -61,5 +65,9 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
  */
 int fsa_reach_accel_range(const fsa_polygon *omega, double x0, double ds, fsa_interval k_next,
                           double *u_lo, double *u_hi);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_REACH_H */

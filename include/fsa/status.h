@@ -8,6 +8,10 @@
 #ifndef FSA_STATUS_H
 #define FSA_STATUS_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum fsa_status {
     FSA_OK = 0,
     FSA_E_ARG = -1,          /**< null pointer, bad count, non-finite input */
@@ -17,6 +21,10 @@ typedef enum fsa_status {
     FSA_E_DEGENERATE = -5,   /**< rank-deficient plane or degenerate geometry */
     FSA_E_NO_NEIGHBOUR = -6, /**< a path point's pose is known but a neighbour's,
                                   needed for its finite differences, is not */
+    FSA_E_ABI = -7,          /**< the caller was built with other FSA_* knobs or struct
+                                  sizes than the library (config.h): nothing was touched */
+    FSA_E_LATTICE = -8,      /**< a tile's origin or cell size is not on the map's lattice
+                                  (fsa_terrain_ingest, fsa_governor_init) */
     FSA_E_VEH_MASS = -10,    /**< mass not finite and > 0 */
     FSA_E_VEH_GEOMETRY = -11,/**< wheelbase, track or CG height not finite and > 0 */
     FSA_E_VEH_CG = -12,      /**< CG not strictly between front and rear axles */
@@ -28,5 +36,9 @@ typedef enum fsa_status {
 
 /** Short English name of a status ("ok", "unknown terrain", ...). Never NULL. */
 const char *fsa_status_str(fsa_status st);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_STATUS_H */

@@ -32,6 +32,10 @@
 #include "fsa/status.h"
 #include "fsa/vecmath.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #ifdef FSA_CELL_INT16
 /** One height sample: int16 in FSA_CELL_QUANTUM_M steps above z_ref_m;
  *  INT16_MIN = unknown. Heights out of range are stored as unknown. */
@@ -77,13 +81,20 @@ typedef struct fsa_tile {
 
 /**
  * Set up a terrain of nx x ny cells over caller storage, every cell unknown.
- * @return FSA_E_ARG for a null pointer, nx or ny outside 4..FSA_TERRAIN_MAX_DIM,
- *         a non-positive or non-finite cell size or origin; FSA_E_CAPACITY when
- *         capacity < nx*ny. O(nx*ny).
+ * A macro: it passes the caller's sizeof(fsa_cell) and FSA_BUILD_SIGNATURE to
+ * fsa_terrain_init_abi (config.h).
+ * @return FSA_E_ABI for a caller built with other FSA_* knobs (its cells
+ *         would not be the library's); FSA_E_ARG for a null pointer, nx or ny
+ *         outside 4..FSA_TERRAIN_MAX_DIM, a non-positive or non-finite cell
+ *         size or origin; FSA_E_CAPACITY when capacity < nx*ny. O(nx*ny).
  */
-fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
-                            int32_t nx, int32_t ny, double cell_m,
-                            double x0_m, double y0_m);
+#define fsa_terrain_init(t, cells, capacity, nx, ny, cell_m, x0_m, y0_m)                        \
+    fsa_terrain_init_abi((t), sizeof(fsa_cell), FSA_BUILD_SIGNATURE, (cells), (capacity), (nx),  \
+                         (ny), (cell_m), (x0_m), (y0_m))
+/** fsa_terrain_init with the caller's cell size, bytes, and signature. */
+fsa_status fsa_terrain_init_abi(fsa_terrain *t, size_t cell_size, uint32_t signature,
+                                fsa_cell *cells, int32_t capacity, int32_t nx, int32_t ny,
+                                double cell_m, double x0_m, double y0_m);
 
 /** Set logical cell (i, j) to height z_m (NaN = unknown). A height the
  *  cell type cannot hold (int16 build: beyond +-32.767 m of z_ref_m; float:
@@ -226,8 +237,11 @@ fsa_status fsa_terrain_recenter(fsa_terrain *t, double x_m, double y_m);
  * NaN tile values leave the map cell as it was. Updates stamp_us and the
  * block stamps (see fsa_terrain_attach_stamps).
  * @param written  cells written (may be NULL)
- * @return FSA_E_ARG for a null or malformed tile, a different cell size or
- *         an origin off the lattice. O(tile cells).
+ * @return FSA_E_ARG for a null or malformed tile (counts, a non-finite or
+ *         non-positive cell size, a non-finite origin or one 1e9 cells away);
+ *         FSA_E_LATTICE for a cell size other than the map's (1e-9 relative)
+ *         or an origin off the map's lattice (x0_m + i cell_m within 1e-6
+ *         cell). O(tile cells).
  */
 fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *written);
 
@@ -243,5 +257,9 @@ fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int6
  *  are read once per stencil. */
 fsa_status fsa_terrain_oldest_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x_m,
                                    double y_m, int64_t *stamp_us);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_TERRAIN_H */

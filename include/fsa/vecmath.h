@@ -15,6 +15,10 @@
 
 #include <math.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct fsa_vec2 { double a, b; } fsa_vec2;
 typedef struct fsa_vec3 { double x, y, z; } fsa_vec3;
 typedef struct fsa_mat3 { double m[3][3]; } fsa_mat3;
@@ -93,5 +97,9 @@ fsa_mat3 fsa_m3_from_euler_zyx(double roll, double pitch, double yaw);
 inline double fsa_v2_cross(fsa_vec2 p, fsa_vec2 q) { return p.a * q.b - p.b * q.a; } /**< p.a q.b - p.b q.a */
 inline double fsa_v2_dot(fsa_vec2 p, fsa_vec2 q) { return p.a * q.a + p.b * q.b; }
 inline double fsa_v2_norm(fsa_vec2 p) { return sqrt(fsa_v2_dot(p, p)); }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_VECMATH_H */

@@ -9,8 +9,13 @@
 #ifndef FSA_VEHICLE_H
 #define FSA_VEHICLE_H
 
+#include <stdint.h>
 #include "fsa/status.h"
 #include "fsa/vecmath.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /** Which FSA model the vehicle is analysed with. */
 typedef enum fsa_model_kind {
@@ -29,6 +34,15 @@ typedef enum fsa_x3_pyramid {
     FSA_X3_CIRCUMSCRIBED = 0, /**< contains the cone (the paper's for sides = 4) */
     FSA_X3_INSCRIBED = 1      /**< inside the cone: conservative */
 } fsa_x3_pyramid;
+
+/** The vehicle's state as the governor sees it (world frame, SI). */
+typedef struct fsa_vehicle_state {
+    int64_t stamp_us;     /**< time of the measurement, us */
+    double x_m, y_m;      /**< CG ground track, m */
+    double psi_rad;       /**< heading, rad (x axis = 0, counter-clockwise) */
+    double speed_mps;     /**< path speed, m/s, >= 0 */
+    double yaw_rate_rps;  /**< rad/s, counter-clockwise positive */
+} fsa_vehicle_state;
 
 /** Most sides of a friction pyramid. */
 #define FSA_X3_MAX_SIDES 8
@@ -84,5 +98,9 @@ fsa_status fsa_vehicle_validate(const fsa_vehicle *v);
 
 /** Body-frame offset of contact w (FSA_WHEEL_*) from the CG, m. */
 fsa_vec3 fsa_vehicle_contact_body(const fsa_vehicle *v, int w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_VEHICLE_H */

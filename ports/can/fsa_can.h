@@ -45,6 +45,10 @@
 
 #include "fsa/capframe.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Longest interface name kept, including the NUL (IFNAMSIZ on Linux). */
 #define FSA_CAN_IFNAME_MAX 16
 /** Default wait between re-open attempts while the port is down, us. */
@@ -153,5 +157,9 @@ int fsa_can_rx_open(const char *ifname, uint32_t can_id);
  *         went down: the socket stays bound and receives again once it is up).
  */
 int fsa_can_rx_read(int fd, uint32_t *id, uint8_t data[8], int *dlc, int64_t *t_us);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_CAN_H */

@@ -19,6 +19,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Enough for any line this module writes (with the newline and NUL). */
 #define FSA_CANDUMP_LINE_MAX 96
 /** Flag in *id from fsa_candump_parse(): the identifier was written as an
@@ -54,5 +58,9 @@ enum {
  */
 int fsa_candump_parse(const char *line, int64_t *t_us, char *ifname, size_t ifn, uint32_t *id,
                       uint8_t data[8], int *dlc);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_CANDUMP_H */

@@ -19,6 +19,10 @@
 #include "fsa/terrain.h"
 #include "fsa/vehicle.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Where and what a reader found wrong. */
 typedef struct fsa_file_error {
     char file[256]; /**< file name as given (truncated to fit) */
@@ -151,5 +155,9 @@ int fsa_ini_vehicle_keys(fsa_ini_vehicle *iv, fsa_ini_key *keys, int capacity);
  *  fsa_ini_vehicle_keys part. *v is written on success only. */
 fsa_file_status fsa_ini_check_vehicle(const fsa_ini_vehicle *iv, const int *key_line,
                                       fsa_vehicle *v, fsa_file_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_FILES_H */

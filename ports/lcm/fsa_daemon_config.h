@@ -22,6 +22,10 @@
 #include "fsa_files.h"
 #include "fsa_lcm_node.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct fsa_daemon_config {
     fsa_lcm_node_config node;
     double rate_hz;            /**< control rate, Hz (default 50) */
@@ -44,5 +48,9 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
 
 /** Print the keys, their units and defaults (for --help). */
 void fsa_daemon_config_help(void);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_DAEMON_CONFIG_H */

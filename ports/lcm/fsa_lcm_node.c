@@ -41,17 +41,11 @@ fsa_status fsa_lcm_node_init(fsa_lcm_node *n, const fsa_lcm_node_config *cfg)
     return st;
 }
 
-/* Place the map on the world lattice (cell centres at multiples of the
- * cell size) centred as near (x, y) as the lattice allows. */
+/* Place the map centred as near (x, y) as the world lattice allows (the
+ * grid rule of fsa_governor_init). */
 static void place_map(fsa_lcm_node *n, double x, double y)
 {
-    const fsa_governor_config *c = &n->cfg.gov;
-    double cell = c->cell_m;
-    double x0 = floor((x - 0.5 * (c->map_nx - 1) * cell) / cell + 0.5) * cell;
-    double y0 = floor((y - 0.5 * (c->map_ny - 1) * cell) / cell + 0.5) * cell;
-    (void)fsa_governor_init(&n->gov, c, x0 + 0.5 * (c->map_nx - 1) * cell,
-                            y0 + 0.5 * (c->map_ny - 1) * cell);
-    n->map_ready = 1;
+    n->map_ready = fsa_governor_init(&n->gov, &n->cfg.gov, x, y) == FSA_OK;
 }
 
 static int reject(fsa_lcm_node *n, fsa_lcm_reject why)

@@ -37,6 +37,10 @@
 #include "fsa_lcm_planned_path_t.h"
 #include "fsa_lcm_pose_t.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Why a message was rejected (index into fsa_lcm_node.rejected). */
 typedef enum fsa_lcm_reject {
     FSA_REJ_DECODE = 0,     /**< does not decode as its type */
@@ -103,5 +107,9 @@ void fsa_lcm_node_tick(fsa_lcm_node *n, int64_t now_us, fsa_governor_output *out
 /** Fill the status message of a tick. */
 void fsa_lcm_node_status(const fsa_lcm_node *n, const fsa_governor_output *out, int64_t now_us,
                          fsa_lcm_governor_status_t *msg);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_LCM_NODE_H */

@@ -17,6 +17,10 @@
 #include "fsa_daemon_config.h"
 #include "fsa_lcm_node.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct fsa_loop {
     const fsa_daemon_config *cfg;
     fsa_lcm_node *node;
@@ -59,5 +63,9 @@ void fsa_loop_cap_msg(const fsa_governor_output *g, fsa_cap_msg *m);
 /** Big-endian utime of an LCM message of ours (it follows the 8-byte
  *  fingerprint), or -1 if too short. */
 int64_t fsa_loop_peek_utime(const void *data, int len);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_LOOP_H */

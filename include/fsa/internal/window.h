@@ -15,25 +15,20 @@
 #define FSA_WINDOW_H
 
 #include <stdint.h>
+#include "fsa/config.h"
 #include "fsa/path.h"
 
-/** Most window points (compile-time bound of every window buffer). */
-#ifndef FSA_WINDOW_MAX_POINTS
-#define FSA_WINDOW_MAX_POINTS 1024
+#ifdef __cplusplus
+extern "C" {
 #endif
+
+/* FSA_WINDOW_MAX_POINTS (the bound of every window buffer): config.h. */
 /** Tightest arc followed without a plan, 1/m (a 2 m radius). */
 #define FSA_WINDOW_MAX_CURVATURE 0.5
 /** Below this speed (m/s) the arc is taken straight. */
 #define FSA_WINDOW_MIN_ARC_SPEED 0.5
 
-/** The vehicle's state as the governor sees it (world frame, SI). */
-typedef struct fsa_vehicle_state {
-    int64_t stamp_us;     /**< time of the measurement, us */
-    double x_m, y_m;      /**< CG ground track, m */
-    double psi_rad;       /**< heading, rad (x axis = 0, counter-clockwise) */
-    double speed_mps;     /**< path speed, m/s, >= 0 */
-    double yaw_rate_rps;  /**< rad/s, counter-clockwise positive */
-} fsa_vehicle_state;
+/* fsa_vehicle_state: vehicle.h. */
 
 /** Where window point k lies: set up once per update, then queried per k
  *  (streamed, so no per-point buffer is needed). */
@@ -66,5 +61,9 @@ fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m,
 
 /** Horizontal arc length of the plan point nearest (x, y), m. O(spans). */
 double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_WINDOW_H */
