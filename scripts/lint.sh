@@ -3,18 +3,15 @@
 # clang-tidy with the checked-in .clang-tidy (warnings are errors). Fails
 # on any finding; false positives are suppressed inline with a comment
 # saying why. The LCM code lcm-gen writes into build/ is not analysed (its
-# headers are included from there, so they are generated first).
-# src/exact3d.c and src/lp.c are work in progress in another branch of
-# work: left out until they land (FSA_LINT_ALL=1 includes them).
+# headers are included from there, so they are generated first). Every
+# core file is analysed (src/*.c), and the tests' outside programs.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 FSA_EXTRA_PKGS="cppcheck clang-tidy" scripts/install-deps.sh
 make --no-print-directory build/rel/lcmgen/.stamp >/dev/null
 jobs=$(nproc)
-wip='src/(exact3d|lp)\.c$'
-[ "${FSA_LINT_ALL:-0}" = 1 ] && wip='^$'
-mapfile -t c_files < <(ls src/*.c ports/*/*.c tools/*.c | grep -Ev "$wip")
-mapfile -t cxx_files < <(ls tools/*.cpp)
+mapfile -t c_files < <(ls src/*.c ports/*/*.c tools/*.c tests/install/*.c)
+mapfile -t cxx_files < <(ls tools/*.cpp tests/install/*.cpp)
 inc=(-Iinclude -Iports/file -Iports/lcm -Iports/can -Ibuild/rel/lcmgen -Itools)
 fail=0
 

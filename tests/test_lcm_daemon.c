@@ -864,11 +864,14 @@ static void test_can_missing_reported(void **state)
     double x = 0.0;
     const fsa_lcm_governor_status_t *st = &status_seen.last;
     int64_t t_start;
-    long most;
+    long most, log_bytes;
+    char log_path[64];
+    FILE *f;
     (void)state;
     write_config_with(cfg_path, 5000, "[can]\ninterface = fsanosuch0\n");
+    snprintf(log_path, sizeof log_path, "/tmp/fsa-nocan-%d.log", (int)getpid());
     t_start = wall_us();
-    start_daemon(NULL);
+    start_daemon_args(url, "wall", log_path);
     pump(300);
     assert_true(status_seen.n > 0);
     assert_int_equal(st->can_state, 2);
@@ -891,6 +894,16 @@ static void test_can_missing_reported(void **state)
     assert_true(st->can_counters[5] >= 2 && st->can_counters[5] <= most); /* retried, throttled */
     assert_int_equal(st->can_counters[6], 0);                     /* reopens */
     assert_int_equal(stop_daemon(), 0);
+    /* One frame encoding: the candump log holds the frames sent, and none
+     * was (it used to hold every frame due, none of which was on a bus). */
+    f = fopen(log_path, "r");
+    assert_non_null(f);
+    assert_int_equal(fseek(f, 0, SEEK_END), 0);
+    log_bytes = ftell(f);
+    fclose(f);
+    remove(log_path);
+    print_message("candump log of the run without a bus: %ld bytes\n", log_bytes);
+    assert_int_equal(log_bytes, 0);
 }
 
 int main(void)

@@ -134,6 +134,80 @@ static void test_frames_keep_their_grid(void **state)
     assert_true(loop.frames == 5 && loop.skipped == 3);
 }
 
+/* The bus of test_dropped_sends: what a send hook let through. Sends k
+ * with k % 3 == 1 fail (a full queue, ENOBUFS), and 10 .. 17 too (a link
+ * down for 8 frames). */
+typedef struct bus {
+    uint8_t frame[64][8];
+    int n, calls;
+} bus;
+
+static int flaky_send(void *ctx, const uint8_t frame[8], fsa_capframe_result r)
+{
+    bus *b = ctx;
+    int k = b->calls++;
+    assert_true(r >= 0); /* the tick's encoding wrote a frame */
+    if (k % 3 == 1 || (k >= 10 && k < 18)) {
+        return -105; /* ENOBUFS on Linux; any non-zero is a drop */
+    }
+    assert_true(b->n < 64);
+    memcpy(b->frame[b->n++], frame, 8);
+    return 0;
+}
+
+/* One frame encoding (fsa_loop_deliver): with sends dropped, the frames
+ * logged (those it says went out) are the frames on the bus, byte for byte,
+ * and their alive counter is continuous there (a drop gives its counter to
+ * the next frame); without a bus every frame goes out, counters 0, 1, ... */
+static void test_dropped_sends(void **state)
+{
+    static bus b;
+    uint8_t log[64][8], c;
+    fsa_cap_msg m;
+    fsa_loop_tick_out o;
+    int k, n_log = 0, drops = 0;
+    (void)state;
+    memset(&b, 0, sizeof b);
+    fsa_loop_init(&loop, &cfg, node, T0);
+    for (k = 0; k < 40; ++k) {
+        fsa_loop_tick(&loop, T0 + k * PERIOD_US, &o);
+        assert_true(o.frame_due); /* can_period = period */
+        if (fsa_loop_deliver(&loop, &o, flaky_send, &b)) {
+            memcpy(log[n_log++], o.frame, 8);
+        } else {
+            drops++;
+        }
+    }
+    print_message("40 frames due, %d sends dropped, %d on the bus, %d logged\n", drops, b.n, n_log);
+    assert_int_equal(b.calls, 40);
+    assert_true(drops >= 8 + 8);
+    assert_int_equal((int)loop.frames_dropped, drops);
+    assert_int_equal(b.n, 40 - drops);
+    assert_int_equal(n_log, b.n);
+    for (k = 0; k < b.n; ++k) {
+        assert_memory_equal(log[k], b.frame[k], 8);
+        assert_int_equal(fsa_capframe_decode(b.frame[k], (uint16_t)cfg.can_data_id, &m, &c),
+                         FSA_CAPFRAME_OK);
+        assert_int_equal(c, k % 15);
+    }
+    /* No bus (fsa-replay, a log-only daemon): every frame, no gap. */
+    fsa_loop_init(&loop, &cfg, node, T0);
+    for (k = 0; k < 20; ++k) {
+        fsa_loop_tick(&loop, T0 + k * PERIOD_US, &o);
+        assert_int_equal(o.counter, k % 15);
+        assert_int_equal(fsa_loop_deliver(&loop, &o, NULL, NULL), 1);
+        assert_int_equal(fsa_capframe_decode(o.frame, (uint16_t)cfg.can_data_id, &m, &c),
+                         FSA_CAPFRAME_OK);
+        assert_int_equal(c, k % 15);
+    }
+    assert_int_equal((int)loop.frames_dropped, 0);
+    /* No frame due: nothing delivered, nothing sent. */
+    o.frame_due = 0;
+    b.calls = 0;
+    assert_int_equal(fsa_loop_deliver(&loop, &o, flaky_send, &b), 0);
+    assert_int_equal(b.calls, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -141,6 +215,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_late_skips_whole_periods, setup, teardown),
         cmocka_unit_test_setup_teardown(test_random_lateness_stays_on_grid, setup, teardown),
         cmocka_unit_test_setup_teardown(test_frames_keep_their_grid, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_dropped_sends, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

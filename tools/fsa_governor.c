@@ -130,7 +130,8 @@ static void usage(FILE *f)
             "  --can-if NAME     CAN interface, overrides [can] interface; one that is down\n"
             "                    or missing is retried every 500 ms while the loop runs on,\n"
             "                    reported on stderr and in the status (can_state 2)\n"
-            "  --candump FILE    also write every frame to a candump-format log\n"
+            "  --candump FILE    also write every frame sent to a candump-format log (with\n"
+            "                    --can-if: the frames the kernel accepted, byte for byte)\n"
             "  --duration S      exit after S seconds (default: run until SIGINT/SIGTERM)\n"
             "  -v, --verbose     print each status line to stdout\n"
             "  --help            this text\n"
@@ -275,17 +276,24 @@ static void can_report(daemon *d)
     }
 }
 
+/* fsa_loop_send_fn of the CAN port: the loop's payload as it is; never
+ * blocks (see fsa_can.h). */
+static int send_on_can(void *ctx, const uint8_t frame[8], fsa_capframe_result r)
+{
+    return fsa_can_port_send_frame(ctx, frame, r, clock_us(CLOCK_MONOTONIC));
+}
+
 static void emit(daemon *d, fsa_loop_tick_out *o)
 {
     const char *ifname = d->cfg.can_interface[0] ? d->cfg.can_interface : "can0";
-    int len;
-    if (o->frame_due && d->can_open) {
-        /* The port encodes with its own alive counter, which advances only
-         * for frames the kernel accepted; never blocks (see fsa_can.h). */
-        fsa_cap_msg m;
-        fsa_loop_cap_msg(&o->gov, &m);
-        (void)fsa_can_port_send(&d->can, &m, clock_us(CLOCK_MONOTONIC));
-        can_report(d);
+    int len, delivered = 0;
+    if (o->frame_due) {
+        /* One encoding, one alive counter (the loop's): the frame sent is
+         * the frame logged, and a dropped one is in neither. */
+        delivered = fsa_loop_deliver(&d->loop, o, d->can_open ? send_on_can : NULL, &d->can);
+        if (d->can_open) {
+            can_report(d);
+        }
     }
     /* The status after this tick's send: the port's state in it is current. */
     can_status(d, &o->status);
@@ -293,7 +301,7 @@ static void emit(daemon *d, fsa_loop_tick_out *o)
     if (len > 0) {
         lcm_publish(d->lcm, d->cfg.status_channel, d->status_buf, len);
     }
-    if (o->frame_due && d->candump != NULL) {
+    if (delivered && d->candump != NULL) {
         char line[128];
         fsa_candump_format(line, sizeof line, o->t_us, ifname, (uint32_t)d->cfg.can_id, o->frame, 8);
         fputs(line, d->candump); /* the line ends with its newline */

@@ -175,10 +175,31 @@ static int write_frame(int fd, const struct can_frame *fr)
 
 int fsa_can_port_send(fsa_can_port *p, const fsa_cap_msg *m, int64_t now_us)
 {
-    struct can_frame fr;
+    uint8_t data[FSA_CAPFRAME_DLC];
     fsa_capframe_result r;
-    int rc, e;
+    int rc;
     if (p == NULL || m == NULL || !p->valid) {
+        return -EINVAL;
+    }
+    r = fsa_capframe_encode(m, p->counter, p->data_id, data);
+    if (r < 0) {
+        p->c.tx_errors++;
+        p->c.last_errno = EINVAL;
+        return -EINVAL;
+    }
+    rc = fsa_can_port_send_frame(p, data, r, now_us);
+    if (rc == 0) {
+        p->counter = fsa_capframe_next_counter(p->counter);
+    }
+    return rc;
+}
+
+int fsa_can_port_send_frame(fsa_can_port *p, const uint8_t data[FSA_CAPFRAME_DLC],
+                            fsa_capframe_result r, int64_t now_us)
+{
+    struct can_frame fr;
+    int rc, e;
+    if (p == NULL || data == NULL || !p->valid) {
         return -EINVAL;
     }
     if (p->fd < 0) {
@@ -201,12 +222,7 @@ int fsa_can_port_send(fsa_can_port *p, const fsa_cap_msg *m, int64_t now_us)
     memset(&fr, 0, sizeof fr);
     fr.can_id = fsa_can_wire_id(p->can_id);
     fr.can_dlc = FSA_CAPFRAME_DLC;
-    r = fsa_capframe_encode(m, p->counter, p->data_id, fr.data);
-    if (r < 0) {
-        p->c.tx_errors++;
-        p->c.last_errno = EINVAL;
-        return -EINVAL;
-    }
+    memcpy(fr.data, data, FSA_CAPFRAME_DLC);
     if (r == FSA_CAPFRAME_STOPPED) {
         p->c.stop_frames++;
     } else if (r == FSA_CAPFRAME_SATURATED) {
@@ -220,7 +236,6 @@ int fsa_can_port_send(fsa_can_port *p, const fsa_cap_msg *m, int64_t now_us)
     }
     if (rc == 0) {
         p->c.sent++;
-        p->counter = fsa_capframe_next_counter(p->counter);
         return 0;
     }
     e = -rc;

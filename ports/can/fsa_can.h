@@ -107,6 +107,18 @@ int fsa_can_port_open(fsa_can_port *p, const char *ifname, uint32_t can_id, uint
 int fsa_can_port_send(fsa_can_port *p, const fsa_cap_msg *m, int64_t now_us);
 
 /**
+ * Send a payload encoded elsewhere (fsa_capframe_encode, with the caller's
+ * alive counter: the port's is neither used nor advanced), now, without
+ * blocking, with the same error handling as fsa_can_port_send(). r is its
+ * encode result (counted in stop_frames / saturated). The daemon sends the
+ * loop's frame this way, so that the frame in its candump log is the frame
+ * on the bus (fsa_loop_deliver).
+ * @return as fsa_can_port_send() (-EINVAL: p or data NULL, p not opened).
+ */
+int fsa_can_port_send_frame(fsa_can_port *p, const uint8_t data[FSA_CAPFRAME_DLC],
+                            fsa_capframe_result r, int64_t now_us);
+
+/**
  * Send schedule: returns 1 when a frame is due at now_us (the first call
  * is always due) and then advances the schedule by period_us; 0 otherwise.
  * The k-th due time is t0 + k * period_us (no drift); if the caller has

@@ -50,15 +50,29 @@ void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out)
     if (t >= l->next_can_us) {
         fsa_loop_cap_msg(&out->gov, &m);
         /* A non-finite value is encoded as a stop frame by the codec. */
-        (void)fsa_capframe_encode(&m, l->counter, (uint16_t)l->cfg->can_data_id, out->frame);
+        out->frame_result = fsa_capframe_encode(&m, l->counter, (uint16_t)l->cfg->can_data_id, out->frame);
+        out->counter = l->counter;
         out->frame_due = 1;
-        l->counter = (uint8_t)((l->counter + 1) % 15);
+        l->counter = fsa_capframe_next_counter(l->counter);
         l->frames++;
         /* The next frame: the first time of the frame grid t0 + k *
          * can_period after this tick (t >= next_can_us here), so skipped
          * ticks never bunch the frames nor shift their phase. */
         l->next_can_us += ((t - l->next_can_us) / l->can_period_us + 1) * l->can_period_us;
     }
+}
+
+int fsa_loop_deliver(fsa_loop *l, const fsa_loop_tick_out *o, fsa_loop_send_fn send, void *ctx)
+{
+    if (l == NULL || o == NULL || !o->frame_due) {
+        return 0;
+    }
+    if (send != NULL && send(ctx, o->frame, o->frame_result) != 0) {
+        l->frames_dropped++;
+        l->counter = o->counter; /* the next frame takes the dropped one's counter */
+        return 0;
+    }
+    return 1;
 }
 
 int64_t fsa_loop_peek_utime(const void *data, int len)

@@ -534,10 +534,12 @@ t_tx_full() {
 # What is compared, frame by frame, for each daemon run:
 #   bus = daemon  the frames on $IF (candump -L, the monitor's CSV) are the
 #                 frames the daemon says it sent (its own --candump log):
-#                 same count, same payload bytes 2-7, in order (bytes 0-1,
-#                 CRC and alive counter, may differ: the port encodes with
-#                 its own counter). Exact; only (d) leaves out the frames
-#                 of the outage, as one block.
+#                 same count, same payload bytes 0-7 (one encoding, one
+#                 alive counter: fsa_loop_deliver), in order. Exact; in (d)
+#                 the daemon's log has no frame of the outage either (a
+#                 dropped frame is neither sent nor logged), and at most 2
+#                 frames the kernel accepted at the transition may be
+#                 missing on the bus.
 #   bus ~ replay  the monitor's decoded frames (cap, sdd_min, sdd_max,
 #                 flags, reason) against fsa-replay's, aligned by
 #                 tests/hil/align.awk: equal, in order, except around a
@@ -835,7 +837,8 @@ t_daemon_replay() {
     read -r nb nd01 first < <(cmp_bytes "$T/daemon.cap" "$T/daemon.own")
     [ "${first:-0}" = 0 ] && first="" || first=" (first: frame $first)"
     expect "frames on the bus whose bytes 2-7 differ from the daemon's own log$first" "$nb" == 0
-    log "frames on the bus whose bytes 0-1 (CRC, counter) differ from the daemon's own log: $nd01 (allowed)"
+    # One encoding (fsa_loop_deliver): the CRC and the counter too.
+    expect "frames on the bus whose bytes 0-1 (CRC, counter) differ from the daemon's own log" "$nd01" == 0
     # Late ticks skip whole periods: every tick of the daemon's, hence every
     # frame's time in its own log, is one of fsa-replay's.
     expect "frames in the daemon's own log at a time that is not one of fsa-replay's (off the tick grid)" \
@@ -1089,19 +1092,22 @@ t_daemon_link_bounce() {
     # previous attempt: frames resume within 500 ms + a period of the link
     # coming up, + 200 ms for TCG.
     expect "frames resume after the link came up (ms)" "$resume" "<=" 720
-    # bus = daemon, but for the outage: candump's capture (the whole run)
-    # against the daemon's own log, exactly, one block left out.
+    # bus = daemon: the daemon's own log holds the frames it sent (one
+    # encoding, one counter: fsa_loop_deliver), none of the outage's;
+    # candump's capture (the whole run) against it, exactly, but for at
+    # most the frames the kernel accepted at the transition and lost.
+    expect "daemon frames dropped while down (>= 1 s of frames)" "$((gf - ${G[sent]:-0}))" ">=" $((1000 / PERIOD_MS - 2))
+    expect "daemon's own log: frames (= sent)" "$(wc -l <"$T/dbounce.own")" == "${G[sent]:-}"
     align "candump's frames vs the daemon's own log" "$T/dbounce.own" "$T/dbounce.cap" -v thr_ms=500 -v short_ms=0 -v subst=0
     expect "bus vs daemon: frames that could not be aligned" "${A[fail]:-}" == 0
     expect "bus vs daemon: stale frames" "${A[stale]:-}" == 0
     blocks=${A[events]:-}
     blocks=${blocks//[!@]/}
-    expect "bus vs daemon: blocks of frames missing (the outage)" "${#blocks}" == 1
-    expect "bus vs daemon: frames missing = daemon frames - frames on the bus" "${A[skipped]:-}" == $((gf - nbus))
-    expect "bus vs daemon: frames missing (>= 1 s of frames while down)" "${A[skipped]:-}" ">=" $((1000 / PERIOD_MS - 2))
+    expect "bus vs daemon: blocks of frames missing (lost in the kernel at the transition)" "${#blocks}" "<=" 1
+    expect "bus vs daemon: frames missing = frames sent - frames on the bus" "${A[skipped]:-}" == $((${G[sent]:-0} - nbus))
     expect "bus vs daemon: daemon frames after the last on the bus" "${A[trailing_ref]:-}" == 0
     # bus ~ replay (the outage is a stall: its frames are skipped)
-    local drops=${A[skipped]:-0}
+    local drops=$((gf - nbus))
     align "monitor's frames on $IF vs fsa-replay's" "$FIX/drive.ref.csv" "$T/dbounce.csv"
     check_aligned "bus vs replay" "$drops"
 }
