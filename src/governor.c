@@ -159,13 +159,23 @@ static void stop(fsa_governor_output *out, fsa_reason why, uint32_t flags, doubl
     out->flags |= FSA_GOV_F_STOP | flags;
 }
 
-static fsa_reason reason_of(fsa_status st)
+/* The reason for a status of the core inside the update. In the pose
+ * stage (track point, pose solve, terrain ages, differences) the solve's
+ * failures are POSE_SOLVE; in the evaluation stage the exact model's step
+ * limit is MODEL and degenerate planes or contacts an empty FSA (as in
+ * fsa_eval_point). Unknown terrain is that in both; a bound of the build
+ * too small is CAPACITY; anything else (FSA_E_ARG: no input should cause
+ * it) is INTERNAL, never passed off as terrain. */
+static fsa_reason reason_of(fsa_status st, int eval_stage)
 {
     switch (st) {
+    case FSA_OK: return FSA_REASON_NONE;
     case FSA_E_UNKNOWN_TERRAIN: return FSA_REASON_UNKNOWN_TERRAIN;
-    case FSA_E_NO_CONVERGENCE:
-    case FSA_E_DEGENERATE: return FSA_REASON_POSE_SOLVE;
-    default: return FSA_REASON_UNKNOWN_TERRAIN;
+    case FSA_E_NO_CONVERGENCE: return eval_stage ? FSA_REASON_MODEL : FSA_REASON_POSE_SOLVE;
+    case FSA_E_DEGENERATE: return eval_stage ? FSA_REASON_EMPTY_FSA : FSA_REASON_POSE_SOLVE;
+    case FSA_E_NO_NEIGHBOUR: return FSA_REASON_POSE_SOLVE;
+    case FSA_E_CAPACITY: return FSA_REASON_CAPACITY;
+    default: return FSA_REASON_INTERNAL;
     }
 }
 
@@ -226,15 +236,18 @@ static fsa_reason pose_point(sweep *w, int k)
     }
     p->status = st;
     if (st != FSA_OK) {
-        return reason_of(st);
+        return reason_of(st, 0);
     }
     for (c = 0; c < FSA_WHEELS; ++c) {
         int64_t stamp;
-        if (fsa_terrain_oldest_memo(&w->g->map, &w->memo[c], p->pose.contact[c].x,
-                                    p->pose.contact[c].y, &stamp) !=
-                FSA_OK ||
-            older_than(w->now_us, stamp, w->g->cfg.terrain_max_age_us)) {
-            p->status = FSA_E_ARG;
+        st = fsa_terrain_oldest_memo(&w->g->map, &w->memo[c], p->pose.contact[c].x,
+                                     p->pose.contact[c].y, &stamp);
+        if (st != FSA_OK) {
+            p->status = st;
+            return reason_of(st, 0);
+        }
+        if (older_than(w->now_us, stamp, w->g->cfg.terrain_max_age_us)) {
+            p->status = FSA_E_UNKNOWN_TERRAIN; /* too old to count as known */
             return FSA_REASON_STALE_TERRAIN;
         }
     }
@@ -283,19 +296,6 @@ static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, fsa_polyg
 #endif
 }
 
-/* Why the window ends at a point whose FSA evaluation failed: the exact
- * model's LP limit is its own reason; a wheel of the four-wheeler on
- * unknown terrain is unknown terrain; the rest (degenerate planes or
- * contacts) an empty FSA, as in fsa_eval_point. */
-static fsa_reason eval_failure(fsa_status st)
-{
-    switch (st) {
-    case FSA_E_NO_CONVERGENCE: return FSA_REASON_MODEL;
-    case FSA_E_UNKNOWN_TERRAIN: return FSA_REASON_UNKNOWN_TERRAIN;
-    default: return FSA_REASON_EMPTY_FSA;
-    }
-}
-
 /* Differentiate and evaluate window point k from the stencil (a, b, c):
  * the total FSA alone under the vehicle's model (fsa_model_eval_total),
  * the only part the governor uses. Returns 0 when its FSA is empty or
@@ -306,14 +306,15 @@ static int eval_point(sweep *w, int k, int a, int b, int c)
     fsa_polygon total;
     int dsm_plane, exact;
     fsa_status st;
-    if (fsa_path_differentiate_at(&w->ring[a % 4], &w->ring[b % 4], &w->ring[c % 4], p) != FSA_OK) {
-        w->end_reason = FSA_REASON_POSE_SOLVE;
+    st = fsa_path_differentiate_at(&w->ring[a % 4], &w->ring[b % 4], &w->ring[c % 4], p);
+    if (st != FSA_OK) {
+        w->end_reason = reason_of(st, 0);
         return 0;
     }
     p->status = FSA_OK;
     st = eval_total(w->g, p, &total, &dsm_plane, &exact);
     if (st != FSA_OK || total.n == 0) {
-        w->end_reason = st != FSA_OK ? eval_failure(st) : FSA_REASON_EMPTY_FSA;
+        w->end_reason = st != FSA_OK ? reason_of(st, 1) : FSA_REASON_EMPTY_FSA;
         return 0;
     }
     if (!exact) {

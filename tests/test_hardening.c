@@ -271,7 +271,7 @@ static void test_argument_rules(void **state)
                                   FSA_E_NO_CONVERGENCE, FSA_E_DEGENERATE, FSA_E_NO_NEIGHBOUR,
                                   FSA_E_VEH_MASS, FSA_E_VEH_GEOMETRY, FSA_E_VEH_CG,
                                   FSA_E_VEH_INERTIA, FSA_E_VEH_FRICTION, FSA_E_VEH_SPEED,
-                                  FSA_E_VEH_MODEL};
+                                  FSA_E_VEH_MODEL, FSA_E_ABI, FSA_E_LATTICE};
         size_t i;
         for (i = 0; i < sizeof all / sizeof all[0]; ++i) {
             assert_string_not_equal(fsa_status_str(all[i]), "unknown status");

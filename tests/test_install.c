@@ -11,7 +11,10 @@
  *   - a knob out of range (FSA_GOV_POLY_VERTS=2) does not compile;
  *   - a ports program links with pkg-config fsa-lcm (fsa-can, fsa-file);
  *   - the stage holds the ports' libraries, the tools, the LCM types and
- *     the DBC, and no internal header. */
+ *     the DBC, and no internal header;
+ *   - the core built from its sources with a polygon bound too small
+ *     (FSA_POLY_MAX_VERTS=4) stops with FSA_REASON_CAPACITY, its precise
+ *     reason (it used to be reported as another one). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
@@ -218,6 +221,22 @@ static void test_ports_and_contents(void **state)
     assert_string_equal(out, "rate 50 can_id 0x3A0 data_id 0xFA5 period 20\n");
 }
 
+static void test_capacity_reason(void **state)
+{
+    char cmd[8192], out[8192], want[64];
+    (void)state;
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && cc -std=c99 -O1 -Wall -Wextra -Werror -pedantic -Iinclude "
+             "-DFSA_POLY_MAX_VERTS=4 -DFSA_GOV_POLY_VERTS=4 src/*.c tests/install/capacity.c -lm "
+             "-o '%s/capacity' 2>&1 && '%s/capacity' 2>&1",
+             repo, stage, stage);
+    assert_int_equal(run(cmd, out, sizeof out), 0);
+    printf("FSA_POLY_MAX_VERTS=4: %s", out);
+    snprintf(want, sizeof want, "cap 0 reason %d flags %u\n", (int)FSA_REASON_CAPACITY,
+             (unsigned)(FSA_GOV_F_STOP | FSA_GOV_F_TRUNCATED));
+    assert_string_equal(out, want);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -225,6 +244,7 @@ int main(void)
         cmocka_unit_test(test_other_sizes_refused),
         cmocka_unit_test(test_out_of_range_does_not_compile),
         cmocka_unit_test(test_ports_and_contents),
+        cmocka_unit_test(test_capacity_reason),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

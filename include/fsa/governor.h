@@ -59,7 +59,13 @@ typedef enum fsa_reason {
     FSA_REASON_POSE_SOLVE = 10, /**< the pose on terrain did not converge or degenerated */
     FSA_REASON_MODEL = 11,      /**< the exact model could not compute a point's FSA (an LP
                                      hit its step limit): the window ends before it */
-    FSA_REASON_LAST = FSA_REASON_MODEL /**< the largest reason */
+    FSA_REASON_CAPACITY = 12,   /**< a compile-time bound of the build (config.h: polygon
+                                     vertices, half-planes, LP size) was too small for a
+                                     point: the window ends before it */
+    FSA_REASON_INTERNAL = 13,   /**< a step failed with a status no input should cause
+                                     (FSA_E_ARG inside the update: a defect): the window
+                                     ends before the point */
+    FSA_REASON_LAST = FSA_REASON_INTERNAL /**< the largest reason */
 } fsa_reason;
 
 /** Status flags of an update (bit mask). */

@@ -37,6 +37,9 @@
  *
  * The receive helpers (fsa_can_rx_*) open a separate socket filtered to
  * one CAN ID with kernel receive timestamps, for the monitor and tests.
+ *
+ * Return values: README "Error conventions" (the ports' conventions in
+ * one place).
  */
 #ifndef FSA_CAN_H
 #define FSA_CAN_H

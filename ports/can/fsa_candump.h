@@ -12,6 +12,9 @@
  * identifier as 3 upper-case hex digits, an extended one (29-bit) as 8;
  * data as 2 upper-case hex digits per byte, nothing for DLC 0. Pure C99
  * (no allocation, no I/O).
+ *
+ * Return values: README "Error conventions" (the ports' conventions in
+ * one place).
  */
 #ifndef FSA_CANDUMP_H
 #define FSA_CANDUMP_H

@@ -10,6 +10,9 @@
  * printed here. On failure no output is left allocated.
  *
  * Units are SI throughout: metres, kilograms, seconds.
+ *
+ * Return values: README "Error conventions" (the ports' conventions in
+ * one place).
  */
 #ifndef FSA_FILES_H
 #define FSA_FILES_H

@@ -15,6 +15,9 @@
  *   [control]  rate_hz
  *   [lcm]      url pose_channel tile_channel path_channel status_channel
  *   [can]      interface id data_id period_ms candump
+ *
+ * Return values: README "Error conventions" (the ports' conventions in
+ * one place).
  */
 #ifndef FSA_DAEMON_CONFIG_H
 #define FSA_DAEMON_CONFIG_H

@@ -25,6 +25,9 @@
  * planner that stopped publishing must not steer the look-ahead, so the
  * window follows the extrapolated arc again (FSA_GOV_F_PLAN clears;
  * plans_expired counts it).
+ *
+ * Return values: README "Error conventions" (the ports' conventions in
+ * one place).
  */
 #ifndef FSA_LCM_NODE_H
 #define FSA_LCM_NODE_H

@@ -7,6 +7,9 @@
  *
  * Deterministic: given the same messages at the same times, the same
  * ticks produce byte-identical outputs.
+ *
+ * Return values: README "Error conventions" (the ports' conventions in
+ * one place).
  */
 #ifndef FSA_LOOP_H
 #define FSA_LOOP_H

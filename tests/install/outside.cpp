@@ -4,7 +4,6 @@
 // the library's symbols link), built with pkg-config --cflags --libs fsa.
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -20,8 +19,7 @@ int main()
         return 3;
     }
     std::vector<float> heights(static_cast<std::size_t>(cfg.map_nx) * static_cast<std::size_t>(cfg.map_ny), 0.0f);
-    fsa_tile tile;
-    std::memset(&tile, 0, sizeof tile);
+    fsa_tile tile{};
     tile.nx = cfg.map_nx;
     tile.ny = cfg.map_ny;
     tile.cell_m = cfg.cell_m;
