@@ -18,7 +18,7 @@ for t in arm-none-eabi-gcc arm-none-eabi-ar arm-none-eabi-size arm-none-eabi-nm;
   command -v "$t" >/dev/null || { echo "cross: $t not found (make cross installs gcc-arm-none-eabi)" >&2; exit 1; }
 done
 ARCH="-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb"
-FLAGS="$ARCH -std=c99 -Wall -Wextra -Werror -pedantic -O2 -ffunction-sections -fdata-sections -fstack-usage -Iinclude"
+FLAGS="$ARCH -std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -Wsign-conversion -Wshadow -Wmissing-prototypes -O2 -ffunction-sections -fdata-sections -fstack-usage -Iinclude"
 # As SMALL_DEFS in the Makefile (fsa-bench-small): keep the two the same.
 SMALL_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_GOV_EXACT3D=0"
 OUT=build/cross
@@ -29,8 +29,10 @@ OUT=build/cross
 # frames to the figures below.
 INDIRECT_TARGETS="src/governor.c:window_polygon src/governor.c:window_s"
 
-# Public functions: every fsa_* name declared with a parameter list in the headers.
-PUBLIC=$(grep -oh 'fsa_[a-z0-9_]*[[:space:]]*(' include/fsa/*.h | tr -d ' (' | sort -u | tr '\n' ' ')
+# Public functions: every fsa_* name declared with a parameter list in the
+# headers (not the function-like macros: fsa_governor_init is one, over
+# fsa_governor_init_abi).
+PUBLIC=$(grep -hv '^#define' include/fsa/*.h | grep -o 'fsa_[a-z0-9_]*[[:space:]]*(' | tr -d ' (' | sort -u | tr '\n' ' ')
 
 # Struct sizes on the target, read back as symbol sizes.
 STRUCTS="fsa_terrain fsa_vehicle fsa_pose fsa_path_point fsa_spline_knot fsa_polygon
@@ -153,6 +155,7 @@ build_cfg() { # name, extra defines
   {
     echo '#include "fsa/fsa.h"'
     echo '#include "fsa/governor.h"'
+    echo '#include "fsa/internal/window.h"'
     for s in $STRUCTS; do echo "char fsa_sizeof__$s[sizeof($s)];"; done
   } > "$dir/sizeof.c"
   # shellcheck disable=SC2086
