@@ -38,13 +38,19 @@ else
   CFG    = rel
   SANFL  =
 endif
-B        = build/$(CFG)
 # The build's knobs (include/fsa/config.h), e.g.
 #   make FSA_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128"
-# Everything here is built with them, and make install writes them into
-# fsa.pc's Cflags, so that a program built against the installed library
-# agrees with it (fsa_governor_init refuses one that does not: FSA_E_ABI).
+# Everything here is built with them, into a directory of their own
+# (build/<cfg>-<hash of the flags>: objects of other knobs are never mixed),
+# and make install writes them into fsa.pc's Cflags, so that a program built
+# against the installed library agrees with it (fsa_governor_init refuses
+# one that does not: FSA_E_ABI).
 FSA_DEFS ?=
+ifeq ($(strip $(FSA_DEFS)),)
+  B      = build/$(CFG)
+else
+  B      = build/$(CFG)-$(shell printf '%s' '$(strip $(FSA_DEFS))' | md5sum | cut -c1-8)
+endif
 BASE_CPPFLAGS = -Iinclude -Iports/file
 CPPFLAGS = $(BASE_CPPFLAGS) $(FSA_DEFS)
 CFLAGS   = $(CSTD) $(WARN) $(OPT) $(SANFL)
@@ -102,7 +108,7 @@ TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check \
+.PHONY: all lib tools tests test demo install install-core deps test-deps lint clean check-core bench cross figures hil dbc-check \
         fuzz fuzz-smoke fuzz-build coverage
 
 all: lib tools
@@ -300,15 +306,20 @@ PORT_HDR  = $(wildcard ports/*/*.h)
 PC_SED    = -e 's|@PREFIX@|$(PREFIX)|' -e 's|@FSA_DEFS@|$(strip $(FSA_DEFS))|' \
             -e 's|@VERSION@|$(shell sed -n 's/.*FSA_VERSION_STRING "\(.*\)"/\1/p' include/fsa/version.h)|'
 INST      = $(DESTDIR)$(PREFIX)
-install: all $(FILE_LIB) $(CAN_LIB) $(LCM_LIB)
-	install -d $(INST)/include/fsa/ports $(INST)/lib/pkgconfig $(INST)/bin $(INST)/share/fsa/lcm
+# install-core: the core alone (public headers, libfsa.a, fsa.pc), for a
+# target without the ports.
+install-core: $(LIB)
+	install -d $(INST)/include/fsa $(INST)/lib/pkgconfig
 	install -m 644 include/fsa/*.h $(INST)/include/fsa/
+	install -m 644 $(LIB) $(INST)/lib/
+	sed $(PC_SED) fsa.pc.in > $(INST)/lib/pkgconfig/fsa.pc
+install: install-core all $(FILE_LIB) $(CAN_LIB) $(LCM_LIB)
+	install -d $(INST)/include/fsa/ports $(INST)/bin $(INST)/share/fsa/lcm
 	install -m 644 $(PORT_HDR) $(LCMGEN)/*.h $(INST)/include/fsa/ports/
-	install -m 644 $(LIB) $(FILE_LIB) $(CAN_LIB) $(LCM_LIB) $(INST)/lib/
+	install -m 644 $(FILE_LIB) $(CAN_LIB) $(LCM_LIB) $(INST)/lib/
 	install -m 755 $(TOOLS) $(INST)/bin/
 	install -m 644 $(LCM_TYPES) $(INST)/share/fsa/lcm/
 	install -m 644 ports/can/fsa_cap.dbc $(INST)/share/fsa/
-	sed $(PC_SED) fsa.pc.in > $(INST)/lib/pkgconfig/fsa.pc
 	for p in file can lcm; do sed $(PC_SED) ports/$$p/fsa-$$p.pc.in > $(INST)/lib/pkgconfig/fsa-$$p.pc; done
 
 clean:

@@ -8,6 +8,9 @@
  *   - the same C program built with other FSA_* sizes (-D, or a user config
  *     header) against the default libfsa.a is refused with FSA_E_ABI by
  *     fsa_governor_init (it used to write past its struct and crash);
+ *   - a library built with other knobs (make install-core FSA_DEFS=...)
+ *     carries them in fsa.pc: the same outside program, built with nothing
+ *     but pkg-config, agrees with it and runs;
  *   - a knob out of range (FSA_GOV_POLY_VERTS=2) does not compile;
  *   - a ports program links with pkg-config fsa-lcm (fsa-can, fsa-file);
  *   - the stage holds the ports' libraries, the tools, the LCM types and
@@ -177,6 +180,44 @@ static void test_other_sizes_refused(void **state)
     assert_non_null(strstr(out, "(-7)"));
 }
 
+static void test_configured_install(void **state)
+{
+    static const char defs[] = "-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128";
+    char cmd[8192], out[8192], main_stage[sizeof stage], main_pkg[sizeof pkg];
+    int rc = -1;
+    (void)state;
+    memcpy(main_stage, stage, sizeof stage);
+    memcpy(main_pkg, pkg, sizeof pkg);
+    /* A stage of its own for the configured core (this test only). */
+    assert_true(snprintf(stage, sizeof stage, "%s-small", main_stage) < (int)sizeof stage);
+    snprintf(pkg, sizeof pkg,
+             "PKG_CONFIG_SYSROOT_DIR='%s' PKG_CONFIG_PATH='%s/usr/lib/pkgconfig' "
+             "PKG_CONFIG_LIBDIR='%s/usr/lib/pkgconfig'",
+             stage, stage, stage);
+    snprintf(cmd, sizeof cmd,
+             "rm -rf '%s' && make -C '%s' --no-print-directory install-core FSA_DEFS='%s' "
+             "DESTDIR='%s' PREFIX=/usr >'%s.log' 2>&1",
+             stage, repo, defs, stage, stage);
+    rc = run(cmd, out, sizeof out);
+    if (rc == 0) {
+        snprintf(cmd, sizeof cmd, "%s pkg-config --cflags fsa", pkg);
+        rc = run(cmd, out, sizeof out);
+        printf("configured install: pkg-config --cflags fsa: %s", out);
+    }
+    if (rc == 0 && strstr(out, defs) != NULL) {
+        int run_rc = -1;
+        rc = build_run("cc", "outside.c", "", "fsa", "outside-c", out, sizeof out, &run_rc);
+        rc = rc != 0 ? -2 : run_rc;
+    } else {
+        rc = -3;
+    }
+    memcpy(stage, main_stage, sizeof stage);
+    memcpy(pkg, main_pkg, sizeof pkg);
+    assert_int_equal(rc, 0);
+    /* 128 x 128 cells written, and the update ran. */
+    assert_true(strncmp(out, "written 16384 cap ", 18) == 0);
+}
+
 static void test_out_of_range_does_not_compile(void **state)
 {
     char out[8192];
@@ -242,6 +283,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_outside_c_and_cxx),
         cmocka_unit_test(test_other_sizes_refused),
+        cmocka_unit_test(test_configured_install),
         cmocka_unit_test(test_out_of_range_does_not_compile),
         cmocka_unit_test(test_ports_and_contents),
         cmocka_unit_test(test_capacity_reason),
