@@ -372,6 +372,23 @@ static fsa_file_status read_config(const char *extra, fsa_daemon_config *c, fsa_
  * were converted to int64_t (undefined); quat_tol = 0 or a negative
  * max_jump_m passed the file check and failed later in
  * fsa_lcm_node_init. All are now errors of the config file. */
+/* The node holds a governor: a caller built with other knobs is refused
+ * before the node is written (a smaller struct than the library's would be
+ * overrun by the library's memset and map). */
+static void test_node_abi_refused(void **state)
+{
+    fsa_lcm_node_config c = fsa_lcm_node_config_default();
+    (void)state;
+    node->map_ready = 7; /* a marker the refused calls must not touch */
+    assert_int_equal(fsa_lcm_node_init_abi(node, sizeof *node - 8, FSA_BUILD_SIGNATURE, &c),
+                     FSA_E_ABI);
+    assert_int_equal(fsa_lcm_node_init_abi(node, sizeof *node, FSA_BUILD_SIGNATURE ^ 4u, &c),
+                     FSA_E_ABI);
+    assert_int_equal(node->map_ready, 7);
+    assert_int_equal(fsa_lcm_node_init(node, &c), FSA_OK);
+    assert_int_equal(node->map_ready, 0);
+}
+
 static void test_daemon_config_ranges(void **state)
 {
     static const char *const bad[] = {
@@ -475,6 +492,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_first_tile_off_lattice_changes_nothing, setup, teardown),
         cmocka_unit_test_setup_teardown(test_rejected_path_keeps_plan, setup, teardown),
         cmocka_unit_test_setup_teardown(test_extreme_stamps, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_node_abi_refused, setup, teardown),
         cmocka_unit_test(test_daemon_config_ranges),
         cmocka_unit_test(test_daemon_config_can_keys),
         cmocka_unit_test_setup_teardown(test_daemon_config_model, setup, teardown),

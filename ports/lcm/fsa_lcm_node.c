@@ -26,9 +26,13 @@ fsa_lcm_node_config fsa_lcm_node_config_default(void)
     return c;
 }
 
-fsa_status fsa_lcm_node_init(fsa_lcm_node *n, const fsa_lcm_node_config *cfg)
+fsa_status fsa_lcm_node_init_abi(fsa_lcm_node *n, size_t size, uint32_t signature,
+                                 const fsa_lcm_node_config *cfg)
 {
     fsa_status st;
+    if (size != sizeof(fsa_lcm_node) || fsa_build_check(signature) != FSA_OK) {
+        return FSA_E_ABI;
+    }
     if (n == NULL || cfg == NULL || cfg->future_tol_us < 0 || cfg->plan_max_age_us < 0 ||
         !(cfg->quat_tol > 0.0) ||
         !(cfg->max_jump_m >= 0.0) || !isfinite(cfg->max_jump_m)) {

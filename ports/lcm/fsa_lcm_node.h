@@ -93,8 +93,15 @@ typedef enum fsa_lcm_kind { FSA_LCM_POSE, FSA_LCM_TILE, FSA_LCM_PATH } fsa_lcm_k
 /** Defaults: fsa_governor_config_default() and the values above. */
 fsa_lcm_node_config fsa_lcm_node_config_default(void);
 
-/** Set up; the map is placed on the first valid pose or tile. */
-fsa_status fsa_lcm_node_init(fsa_lcm_node *n, const fsa_lcm_node_config *cfg);
+/** Set up; the map is placed on the first valid pose or tile. A macro, as
+ *  fsa_governor_init (the node holds a governor): FSA_E_ABI, before writing
+ *  to n, for a caller built with other FSA_* knobs than the port library;
+ *  FSA_E_ARG or the governor's config errors otherwise. */
+#define fsa_lcm_node_init(n, cfg)                                                             \
+    fsa_lcm_node_init_abi((n), sizeof(fsa_lcm_node), FSA_BUILD_SIGNATURE, (cfg))
+/** fsa_lcm_node_init with the caller's struct size, bytes, and signature. */
+fsa_status fsa_lcm_node_init_abi(fsa_lcm_node *n, size_t size, uint32_t signature,
+                                 const fsa_lcm_node_config *cfg);
 
 /**
  * Validate and apply one encoded message of the given kind at time now_us.
