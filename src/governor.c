@@ -64,16 +64,12 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
 }
 
 /* The world lattice point (a multiple of cell_m) nearest the first cell of
- * n cells centred on c, m (the grid rule of fsa_governor_init); 0 if it is
- * more than 1e9 cells away (the lattice index would overflow). */
-static int lattice_origin(double c, int32_t n, double cell_m, double *origin)
+ * n cells centred on c, m (the grid rule of fsa_governor_init). Exact in
+ * double wherever a map can be (an overflow to infinity is refused by
+ * fsa_terrain_init). */
+static double lattice_origin(double c, int32_t n, double cell_m)
 {
-    double k = (c - 0.5 * (n - 1) * cell_m) / cell_m;
-    if (!(fabs(k) <= 1e9)) {
-        return 0;
-    }
-    *origin = floor(k + 0.5) * cell_m;
-    return 1;
+    return floor((c - 0.5 * (n - 1) * cell_m) / cell_m + 0.5) * cell_m;
 }
 
 fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signature,
@@ -91,10 +87,8 @@ fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signatur
     if (st != FSA_OK) {
         return st;
     }
-    if (!lattice_origin(x0_m, cfg->map_nx, cfg->cell_m, &ox) ||
-        !lattice_origin(y0_m, cfg->map_ny, cfg->cell_m, &oy)) {
-        return FSA_E_ARG;
-    }
+    ox = lattice_origin(x0_m, cfg->map_nx, cfg->cell_m);
+    oy = lattice_origin(y0_m, cfg->map_ny, cfg->cell_m);
     g->cfg = *cfg;
     st = fsa_terrain_init(&g->map, g->cells, FSA_GOV_MAP_DIM * FSA_GOV_MAP_DIM, cfg->map_nx,
                           cfg->map_ny, cfg->cell_m, ox, oy);

@@ -635,8 +635,12 @@ static void test_map_on_world_lattice(void **state)
         tile.cell_m = 2.0 * c.cell_m;
         assert_int_equal(fsa_governor_ingest(&g, &tile, &written), FSA_E_LATTICE);
     }
-    /* A centre too far for the lattice index: refused, not wrapped. */
-    assert_int_equal(fsa_governor_init(&g, &c, 1e9 * c.cell_m * 2.0, 0.0), FSA_E_ARG);
+    /* Far from the world origin (2e9 cells, beyond the terrain's int32
+     * lattice index): still on the lattice; an infinite centre refused. */
+    assert_int_equal(fsa_governor_init(&g, &c, 2e9 * c.cell_m, -2e9 * c.cell_m), FSA_OK);
+    assert_close_abs(g.map.x0_m / c.cell_m, floor(g.map.x0_m / c.cell_m), 0.0);
+    assert_close_abs(g.map.y0_m / c.cell_m, floor(g.map.y0_m / c.cell_m), 0.0);
+    assert_int_equal(fsa_governor_init(&g, &c, INFINITY, 0.0), FSA_E_ARG);
 }
 
 /* The build check: a caller whose struct size or knobs differ from the

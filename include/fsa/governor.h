@@ -168,7 +168,7 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *cfg);
  * built with other FSA_* knobs (config.h) with FSA_E_ABI, before writing to g.
  *
  * @return FSA_OK; FSA_E_ABI as above; FSA_E_ARG for a NULL g or cfg or a
- *         non-finite or too distant (1e9 cells) centre; FSA_E_ARG /
+ *         non-finite centre (or one whose map origin overflows); FSA_E_ARG /
  *         FSA_E_VEH_* / FSA_E_CAPACITY for a bad config
  *         (fsa_governor_config_check). O(map).
  */

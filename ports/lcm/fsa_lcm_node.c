@@ -46,10 +46,13 @@ fsa_status fsa_lcm_node_init_abi(fsa_lcm_node *n, size_t size, uint32_t signatur
 }
 
 /* Place the map centred as near (x, y) as the world lattice allows (the
- * grid rule of fsa_governor_init). */
+ * grid rule of fsa_governor_init). A position so far out that the map's
+ * origin overflows (beyond 1e307 m) keeps the map fsa_lcm_node_init made:
+ * its terrain stays unknown there, so the governor stops. */
 static void place_map(fsa_lcm_node *n, double x, double y)
 {
-    n->map_ready = fsa_governor_init(&n->gov, &n->cfg.gov, x, y) == FSA_OK;
+    (void)fsa_governor_init(&n->gov, &n->cfg.gov, x, y);
+    n->map_ready = 1;
 }
 
 static int reject(fsa_lcm_node *n, fsa_lcm_reject why)

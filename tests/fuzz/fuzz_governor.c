@@ -60,7 +60,7 @@ static void ingest(fuzz_in *f, int64_t now)
     }
     t.h = hbuf;
     st = fsa_governor_ingest(&g, &t, &written);
-    FUZZ_CHECK(st == FSA_OK || st == FSA_E_ARG);
+    FUZZ_CHECK(st == FSA_OK || st == FSA_E_ARG || st == FSA_E_LATTICE);
     FUZZ_CHECK(written >= 0 && written <= t.nx * t.ny);
 }
 
