@@ -1,5 +1,5 @@
 /* Per-point FSA and stability margins (see fsa/fsa.h; paper section VII,
- * MODEL.md "From forces to half-planes"). */
+ * docs/model.md §Half-planes). */
 #include "fsa/fsa.h"
 
 #include <math.h>
@@ -34,7 +34,7 @@ fsa_margins fsa_margins_of(const fsa_polygon *p, double sdd_box, int box_is_inf)
         double side = hi_limits ? hi : -lo;
         m.ssm_mps2 = side;
         if (box_is_inf && side >= sdd_box * (1.0 - 1e-12)) {
-            m.ssm_mps2 = INFINITY; /* only the sdd box bounds it (MODEL.md) */
+            m.ssm_mps2 = INFINITY; /* only the sdd box bounds it (docs/model.md §Margins) */
         }
     }
     if (fsa_polygon_x_range_at(p, 0.0, CLIP_EPS, &lo, &hi) && hi > 0.0) {

@@ -1,5 +1,5 @@
-/* The onboard speed governor (see fsa/governor.h; MODEL.md "The
- * governor"). */
+/* The onboard speed governor (see fsa/governor.h; docs/model.md
+ * §Governor). */
 #include "fsa/governor.h"
 
 #include <math.h>

@@ -1,5 +1,5 @@
 /* Path geometry: spline, resampling, poses and finite differences
- * (see fsa/path.h; MODEL.md "Path and grid conventions"). */
+ * (see fsa/path.h; docs/model.md §Path, §Conventions). */
 #include "fsa/path.h"
 
 #include <math.h>
@@ -268,7 +268,7 @@ static fsa_mat3 weighted_sum(const fsa_path_point *const st[3], const double w[3
 
 static fsa_vec3 vee_skew(const fsa_mat3 *r, const fsa_mat3 *d)
 {
-    /* vee of the skew part of S = R^T D (MODEL.md eq. 5 / paper eq. 5):
+    /* vee of the skew part of S = R^T D (docs/model.md §Frames / paper eq. 5):
      * S_ij = r_i . d_j over the columns, only the off-diagonal pairs. */
     fsa_vec3 r0 = fsa_m3_col(r, 0), r1 = fsa_m3_col(r, 1), r2 = fsa_m3_col(r, 2);
     fsa_vec3 d0 = fsa_m3_col(d, 0), d1 = fsa_m3_col(d, 1), d2 = fsa_m3_col(d, 2);

@@ -1,4 +1,4 @@
-/* Pose on terrain: the three-contact fixed point of MODEL.md "Vehicle"
+/* Pose on terrain: the three-contact fixed point of docs/model.md §Pose
  * (the paper's inverse kinematics, eqs. 6-10, without wheel radius). */
 #include "fsa/pose.h"
 

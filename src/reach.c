@@ -1,5 +1,5 @@
-/* Controllable sets, backward pass (see fsa/reach.h; MODEL.md "The
- * governor"). */
+/* Controllable sets, backward pass (see fsa/reach.h; docs/model.md
+ * §Governor). */
 #include "fsa/reach.h"
 
 #include <math.h>

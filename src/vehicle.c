@@ -1,4 +1,4 @@
-/* Vehicle parameters (see fsa/vehicle.h, MODEL.md "Vehicle"). */
+/* Vehicle parameters (see fsa/vehicle.h, docs/model.md §Vehicle). */
 #include "fsa/vehicle.h"
 
 #include <math.h>
@@ -29,7 +29,7 @@ fsa_vehicle fsa_vehicle_default(void)
 static int positive(double x) { return x >= FSA_VEH_PARAM_MIN && x <= FSA_VEH_PARAM_MAX; }
 static int non_negative(double x) { return x >= 0.0 && x <= FSA_VEH_PARAM_MAX; }
 
-/* The quasi-3D model is the tricycle's (MODEL.md "Vehicle"); the exact
+/* The quasi-3D model is the tricycle's (docs/model.md §Vehicle); the exact
  * model's fields are checked only when it is chosen. */
 static int model_valid(const fsa_vehicle_model *m)
 {

@@ -1,10 +1,10 @@
 /* fsa-analyze end to end, run as a subprocess ($FSA_BUILD/fsa-analyze):
  * usage and malformed input give exit 2 and FILE:LINE on stderr; a flat,
- * level, straight scene reproduces MODEL.md closed-form case 1; a path
+ * level, straight scene reproduces docs/model.md §Closed forms, case 1; a path
  * leaving the map or crossing NODATA cells gets non-ok rows with empty
  * margins; --v-const appends
  * the constant-speed limits, and on a level circle the yaw plane's is
- * sqrt(mu_y g0 rho) (MODEL.md closed-form case 2). */
+ * sqrt(mu_y g0 rho) (docs/model.md §Closed forms, case 2). */
 #define _POSIX_C_SOURCE 200809L /* fork, execv, waitpid, mkdtemp */
 
 #include <fcntl.h>
@@ -310,7 +310,7 @@ static void malformed_inputs_exit_2(void **state)
 }
 
 /* ------------------------------------------------------------------ */
-/* Flat scene: MODEL.md closed-form case 1                             */
+/* Flat scene: docs/model.md §Closed forms, case 1                    */
 
 static void flat_level_straight_matches_closed_form(void **state)
 {
@@ -341,7 +341,7 @@ static void flat_level_straight_matches_closed_form(void **state)
         assert_close_abs(num(rows[i][F_S]), 0.5 * i, 1e-9);
         /* v_cap: the window is the rest of the path, so the cap is what
          * lets the vehicle stop by its end at the braking limit
-         * g0 min(mu_x, a/h) (MODEL.md "The governor" closed form). */
+         * g0 min(mu_x, a/h) (docs/model.md §Governor closed form). */
         assert_close_rel(num(rows[i][F_VCAP]),
                          fmin(V_MAX, sqrt(2.0 * G0 * fmin(MU_X, A_M / H_M) * (10.0 - 0.5 * i))),
                          1e-6, 1.0);
@@ -518,7 +518,7 @@ static void path_over_unknown_cells_has_empty_margins(void **state)
     }
     assert_true(unknown >= 13);
     /* ok on both sides; before the gap the cap lets the vehicle stop in
-     * front of it (MODEL.md "The governor": unknown terrain ends the
+     * front of it (docs/model.md §Governor: unknown terrain ends the
      * window), at the last ok point itself at 0 */
     assert_string_equal(rows[0][F_STATUS], "ok");
     assert_string_equal(rows[n - 1][F_STATUS], "ok");
@@ -588,7 +588,7 @@ static void v_const_columns_on_the_straight(void **state)
     run_free(&r);
 }
 
-/* MODEL.md case 2: on a level circle the yaw plane's speed limit on the
+/* docs/model.md §Closed forms, case 2: on a level circle the yaw plane's speed limit on the
  * slice sdd = 0 is sqrt(mu_y g0 rho) (friction-limited: mu_y < T/(2h));
  * the yaw DSM lies above it (Izz > 0), and the total v_const is not above
  * the yaw plane's. The spline's natural end conditions distort the

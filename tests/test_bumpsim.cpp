@@ -263,7 +263,7 @@ const double kV0 = 3.0;                     // slope: initial speed, m/s
  * (g0 cos gamma), Y = -h tan gamma; on F-RR at D = g0 cos(gamma) (a - 2 L
  * h tan(gamma) / T) / h (test_exact3d.c, 3.34 m/s^2). Accelerating is
  * friction bound, mu_x g0 cos(gamma) (the traction shared by load).
- * Quasi-3D: v_const = sqrt(g0 rho min(mu_y, T / (2 h))) (MODEL.md case 2,
+ * Quasi-3D: v_const = sqrt(g0 rho min(mu_y, T / (2 h))) (docs/model.md §Closed forms, case 2,
  * roll and yaw planes), braking = SSM = mu_x g0 cos(gamma) (the pitch
  * plane's friction with mu_x < a/h). */
 double tip_circle_fsa_pose(const bumpsim::Vehicle &v, double rho)

@@ -1,10 +1,10 @@
-/* The five closed-form cases of MODEL.md, each by two routes:
+/* The five closed-form cases of docs/model.md §Closed forms, each by two routes:
  *  - exact planar inputs: pose, t, k, W_s, W_ss written down analytically,
  *    agreement within 1e-9 relative (case 4's emptiness boundary too:
  *    SIDE_EXACT);
  *  - end to end: a heightmap sampled at 0.05 m, the spline path, the pose
  *    solve and the finite differences, agreement within 1 % relative.
- * Expected values come from the formulas of MODEL.md, never from the code. */
+ * Expected values come from the formulas of docs/model.md, never from the code. */
 #include "support.h"
 
 #include <stdlib.h>
@@ -110,7 +110,7 @@ static void test_case2_level_circle_exact(void **state)
     print_message("circle rho=%.1f: yaw DSM %.6f vs sdd=0 limit %.6f (+%.2f %%)\n", rho,
                   r.plane[FSA_PLANE_YAW].m.dsm_mps, r.plane[FSA_PLANE_YAW].m.v_const_mps,
                   100.0 * (r.plane[FSA_PLANE_YAW].m.dsm_mps / r.plane[FSA_PLANE_YAW].m.v_const_mps - 1.0));
-    /* Izz -> 0 (MODEL.md's Izz = 0; validation wants > 0, so the least
+    /* Izz -> 0 (docs/model.md's Izz = 0; validation wants > 0, so the least
      * inertia it takes, 1e-9 kg m^2): the yaw DSM is the sdd = 0 limit. */
     v.izz_kgm2 = FSA_VEH_PARAM_MIN;
     r = eval(&v, &pt);
@@ -207,7 +207,7 @@ static void test_case4_side_slope_exact(void **state)
     check_side_slope(&v);
 }
 
-/* CG path radius over a cylindrical crest of radius r (MODEL.md case 5). */
+/* CG path radius over a cylindrical crest of radius r (docs/model.md §Closed forms, case 5). */
 static double crest_rc(const fsa_vehicle *v, double r)
 {
     return sqrt(r * r - v->wheelbase_m * v->wheelbase_m / 4.0) + v->cg_height_m;

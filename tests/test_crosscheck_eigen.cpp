@@ -1,6 +1,6 @@
 /*
  * Independent cross-check of the core's planar FSA against a direct
- * force-space feasibility test written with Eigen (MODEL.md "Planar
+ * force-space feasibility test written with Eigen (docs/model.md §Planes,
  * projections", "From forces to half-planes"; include/fsa/planes.h).
  *
  * The core reduces the contact-force limits of a planar problem to
@@ -14,7 +14,7 @@
  * the null-space coordinate lambda: feasible iff it is non-empty.
  *
  * Tests:
- *  - flat_level_pitch: MODEL.md closed-form case 1 (and two asymmetric
+ *  - flat_level_pitch: docs/model.md §Closed forms, case 1 (and two asymmetric
  *    variants), u-range at x = 0 and x = vmax^2/2 to 1e-9, and the Eigen
  *    checker itself against the same closed form.
  *  - degenerate_detected: r_1 = r_2 (+ tiny offsets) is FSA_E_DEGENERATE,
@@ -730,7 +730,7 @@ void core_point_test_vs_eigen(void **state)
     assert_int_equal(mismatch, 0);
 }
 
-/* MODEL.md case 1 in the pitch plane, axes (e_z, e_x). */
+/* docs/model.md §Closed forms, case 1 in the pitch plane, axes (e_z, e_x). */
 fsa_plane_problem flat_pitch(double m, double Iyy, double a, double b, double h, double mu)
 {
     fsa_plane_problem pp;

@@ -10,7 +10,7 @@
  *        at rho = 8 m; quasi-3D 7.41);
  *      four wheels, mu = 2, level circle: the rear-track roll limit
  *        sqrt(g0 rho T / (2 h)), equal to the quasi-3D roll DSM;
- *      flat straight ground: MODEL.md case 1, sdd in
+ *      flat straight ground: docs/model.md §Closed forms, case 1, sdd in
  *        [-g0 min(mu_x, a/h), g0 min(mu_x, b/h)];
  *      side slope gamma along the contour: braking tips about F-RR,
  *        SSM = g0 cos(gamma) (a - 2 L h tan(gamma) / T) / h (3.34 m/s^2 at
@@ -303,7 +303,7 @@ static void test_four_wheel_roll_limit(void **state)
     }
 }
 
-/* MODEL.md case 1 for one vehicle and pyramid: no lateral load, so the
+/* docs/model.md §Closed forms, case 1 for one vehicle and pyramid: no lateral load, so the
  * longitudinal friction limit is mu_x for every pyramid here (a vertex or
  * a face normal lies on the l axis), and the support triangle's front
  * vertex F and rear edge give a/h and b/h. */

@@ -345,7 +345,7 @@ static void csv_malformed(void **state)
 /* ------------------------------------------------------------------ */
 /* Vehicle INI                                                         */
 
-/* The default vehicle of MODEL.md, one key per line 2..12. */
+/* The default vehicle of docs/model.md §Vehicle, one key per line 2..12. */
 static const char *const ini_lines[] = {
     "[vehicle]", "mass = 300", "wheelbase = 1.6", "track = 1.2", "cg_behind_front = 0.8",
     "cg_height = 0.6", "ixx = 50", "iyy = 80", "izz = 90", "mu_x = 0.8", "mu_y = 0.7",

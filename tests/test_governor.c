@@ -1,4 +1,4 @@
-/* The governor: the MODEL.md closed form, truncation by unknown, stale
+/* The governor: the closed form of docs/model.md §Closed forms, truncation by unknown, stale
  * terrain and empty FSA, honourability of the cap, unvouched input. */
 #include "support.h"
 
@@ -9,7 +9,7 @@
 
 #define G0 FSA_G0
 
-/* ---- Closed form of MODEL.md on the backward pass alone --------------- */
+/* ---- Closed form of docs/model.md §Closed forms on the backward pass -- */
 
 typedef struct box_window {
     double D, A, V, vb, sb, ds;

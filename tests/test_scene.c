@@ -1,7 +1,7 @@
 /* fsa-scene end to end, run as a subprocess ($FSA_BUILD/fsa-scene, then
  * $FSA_BUILD/fsa-analyze on what it wrote): each of the five closed-form
- * scenes, with its documented defaults and the default vehicle of MODEL.md,
- * reproduces its closed form (MODEL.md "Closed-form cases") within 1 %
+ * scenes, with its documented defaults and the default vehicle of docs/model.md §Vehicle,
+ * reproduces its closed form (docs/model.md §Closed forms) within 1 %
  * relative; the side slope's FSA is empty just beyond min(mu_y, T/(2h)) and
  * not just below it; hill-crater with its defaults rewrites the bundled
  * data/hill-crater/ files byte for byte (data/README.md "Regenerating"). */
@@ -18,7 +18,7 @@
 #define MAX_ROWS 2048
 #define MAX_COLS 24
 
-/* The default vehicle of MODEL.md ("Vehicle"). */
+/* The default vehicle of docs/model.md §Vehicle. */
 #define V_MAX 10.0
 #define MU_X 0.8
 #define MU_Y 0.7

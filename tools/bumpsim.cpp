@@ -13,7 +13,7 @@ namespace bumpsim {
 
 namespace {
 
-constexpr double kG0 = 9.80665;  // MODEL.md
+constexpr double kG0 = 9.80665;  // docs/model.md §Frames
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLeadIn = 0.3;   // front wheel starts this far before the bump, m
 constexpr double kSettle = 0.1;   // ... and is recorded from this far before it, m

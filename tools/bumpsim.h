@@ -5,7 +5,7 @@
 //
 // Model (docs/results.md, "Rigid-body validation"):
 //  - one rigid body: mass m and principal inertias Ixx, Iyy, Izz at the CG,
-//    body axes x forward, y left, z up (MODEL.md);
+//    body axes x forward, y left, z up (docs/model.md §Frames);
 //  - three wheels of zero radius, body-fixed points h below the CG: front
 //    a ahead of the CG on the centre line, rear left/right b = L - a behind
 //    it at +-T/2 (the FSA's contact model: "r_w ignored");

@@ -83,7 +83,7 @@ static const char usage_formats[] =
     "  v_cap      speed cap of the governor (m/s): the highest speed from which\n"
     "             the vehicle can still follow the rest of the path and stop\n"
     "             by its end (or before the next point without a valid FSA)\n"
-    "             without leaving any point's FSA (MODEL.md \"The governor\";\n"
+    "             without leaving any point's FSA (docs/model.md §Governor;\n"
     "             window = the rest of the path); 0 where the FSA is empty,\n"
     "             empty where the point has no valid geometry\n"
     "  status     ok | empty_fsa (the vehicle cannot even stand there) |\n"

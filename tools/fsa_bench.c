@@ -391,7 +391,7 @@ static void print_default_json(const window_fig *d)
 
 /* ---- --constraints: the backward pass alone ----------------------------- */
 
-/* The box every point's polygon is cut from (MODEL.md's sdd_box plays no
+/* The box every point's polygon is cut from (docs/model.md §FSA: sdd_box plays no
  * role here: the file's half-planes are all there is). */
 #define CSV_BOX_U 1e3   /* |sdd| <= 1000 m/s^2 */
 #define CSV_BOX_X 1e4   /* sd^2 <= 10000 m^2/s^2 (sd <= 100 m/s) */
@@ -866,7 +866,7 @@ static int lp_solve(glp_prob *lp, const glp_smcp *parm, double *val)
 }
 
 /* The 3 LPs: DSM^2 = max x; SSM from min and max sdd with x fixed to 0
- * (MODEL.md eqs. 46-47; box-bound SSM reported as INFINITY, as fsa does). */
+ * (docs/model.md §Margins, eqs. 46-47; box-bound SSM reported as INFINITY, as fsa does). */
 static int lp_margins(glp_prob *lp, const glp_smcp *parm, double box, double *dsm, double *ssm)
 {
     double xmax = 0.0, lo = 0.0, hi = 0.0;

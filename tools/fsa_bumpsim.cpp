@@ -54,7 +54,7 @@ const char kUsage[] =
     "\n"
     "Options:\n"
     "  --vehicle FILE    vehicle INI, section [vehicle] (keys of\n"
-    "                    data/vehicle.ini); default: the MODEL.md vehicle\n"
+    "                    data/vehicle.ini); default: the docs/model.md §Vehicle default\n"
     "  --height H        bump height, m (default 0.1)\n"
     "  --width W         bump length along the path, m (default 0.5)\n"
     "  --dt S            time step, s (default 1e-4)\n"

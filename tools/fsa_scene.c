@@ -19,7 +19,7 @@
  *   .csv  header "x,y", then the CG ground track (m, world frame: x east,
  *         y north) as polyline vertices, printed with "%.15g" after rounding
  *         to 1e-9 m. The consumer fits a C2 cubic spline through them
- *         (MODEL.md); vertices are 0.25 m apart on hill-crater, 0.5 m on the
+ *         (docs/model.md §Path); vertices are 0.25 m apart on hill-crater, 0.5 m on the
  *         straight scenes, 2 degrees on flat-circle.
  *
  * Every terrain is an analytic function evaluated at cell centres, C1 or

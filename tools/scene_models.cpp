@@ -20,7 +20,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // A point standing on the plane through the origin with upward normal n,
 // CG ground track (x, y), heading psi, path derivatives t, k (world) and
-// W_s (body), W_ss = 0 (MODEL.md "Frames and symbols").
+// W_s (body), W_ss = 0 (docs/model.md §Frames).
 bool plane_point(const fsa_vehicle &v, const fsa_vec3 &n, double x, double y, double psi,
                  const fsa_vec3 &t, const fsa_vec3 &k, const fsa_vec3 &w_s, fsa_path_point *pt)
 {

@@ -27,8 +27,8 @@
 #endif
 
 /** Vertices of the largest convex polygon the core builds. The per-point FSA
- *  is cut from a 4-sided box by at most 4 + 4 + 16 half-planes (MODEL.md
- *  "From forces to half-planes"), so 32 is never reached. */
+ *  is cut from a 4-sided box by at most 4 + 4 + 16 half-planes (docs/model.md
+ *  §Half-planes), so 32 is never reached. */
 #ifndef FSA_POLY_MAX_VERTS
 #define FSA_POLY_MAX_VERTS 32
 #endif
@@ -39,7 +39,7 @@
 #define FSA_PLANE_MAX_HP 20
 #endif
 
-/** Iteration bound of the three-contact pose solve (MODEL.md "Vehicle"). */
+/** Iteration bound of the three-contact pose solve (docs/model.md §Pose). */
 #ifndef FSA_POSE_MAX_ITER
 #define FSA_POSE_MAX_ITER 50
 #endif

@@ -11,7 +11,7 @@
  * about the rear track, and its 4-sided friction pyramid contains the
  * elliptic cone. This model keeps the three (or four) contacts together.
  *
- * Model (body frame, MODEL.md "Frames and symbols"; every vector below is
+ * Model (body frame, docs/model.md §Frames; every vector below is
  * in body coordinates, origin at the CG). Unknowns: u = sdd, x = sd^2 and
  * the force f_i of every contact i:
  *     sum_i f_i + m g            = m (t u + k x)                       (3)
@@ -19,7 +19,7 @@
  * with t = R^T dc/ds, k = R^T d2c/ds2, g = R^T (0, 0, -g0), r_i = R^T
  * (p_i - c), I = diag(Ixx, Iyy, Izz), W_s, W_ss as in fsa_path_point. The
  * bracket is the gyroscopic term w x I w with w = W_s sd (Euler's
- * equations; MODEL.md and the paper neglect it): linear in x, included
+ * equations; docs/model.md and the paper neglect it): linear in x, included
  * when fsa_x3_options.gyroscopic is 1.
  *
  * Friction at contact i: l_i = the body x axis projected on the contact's

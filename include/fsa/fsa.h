@@ -1,7 +1,7 @@
 /**
  * @file fsa.h
  * @brief Per-point Feasible Speeds and Accelerations and stability margins
- *        (MODEL.md "From forces to half-planes", paper section VII).
+ *        (docs/model.md §Half-planes, paper section VII).
  *
  * For one path point: the half-planes of each plane, each plane's FSA
  * polygon (cut from the box 0 <= sd^2 <= v_max^2, |sdd| <= sdd_box), the
@@ -33,7 +33,7 @@
 #include "fsa/vehicle.h"
 #include "fsa/version.h"
 
-/** Default |sdd| bound of the FSA box, m/s^2 (MODEL.md: 2 g0). */
+/** Default |sdd| bound of the FSA box, m/s^2 (docs/model.md §FSA: 2 g0). */
 #define FSA_SDD_BOX_DEFAULT (2.0 * FSA_G0)
 
 /** Which plane limits a margin (FSA_PLANE_*), or none / the box. */

@@ -2,7 +2,7 @@
  * @file governor.h
  * @brief The onboard speed governor: from the vehicle state and a rolling
  *        local heightmap, the FSA over a look-ahead window and a speed cap
- *        the vehicle can always honour (MODEL.md "The governor").
+ *        the vehicle can always honour (docs/model.md §Governor).
  *
  * One caller-owned struct holds everything (map cells, block ages, plan,
  * window); no heap, no globals. Per control cycle:
@@ -139,7 +139,7 @@ typedef struct fsa_governor {
 } fsa_governor;
 
 /**
- * Defaults (above) with the MODEL.md default vehicle, valid in any build:
+ * Defaults (above) with the docs/model.md §Vehicle default vehicle, valid in any build:
  * max_points is clamped to FSA_WINDOW_MAX_POINTS and the map side to
  * FSA_GOV_MAP_DIM. The default map, 256 cells of 0.25 m, spans 64 m, i.e.
  * +-32 m around the vehicle, so the default 30 m horizon fits in it. A

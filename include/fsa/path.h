@@ -1,8 +1,7 @@
 /**
  * @file path.h
  * @brief Path geometry: spline through the ground track, resampling, poses,
- *        and the differential geometry the planes need (MODEL.md "Path and
- *        grid conventions").
+ *        and the differential geometry the planes need (docs/model.md §Path).
  *
  * 1. fsa_spline_fit: natural C2 cubic spline x(u), y(u) through the polyline
  *    vertices, u = cumulative chord length. Knot storage is the caller's.
@@ -15,7 +14,7 @@
  *    with three-point finite differences on the non-uniform s grid (central
  *    inside, one-sided second order at the ends; O(ds^2) error for smooth
  *    paths): t = dc/ds (renormalised), k = d2c/ds2, W_s = vee(R^T dR/ds)
- *    (skew part, MODEL.md eq. 5), W_ss = dW_s/ds. A point whose stencil
+ *    (skew part, docs/model.md §Frames), W_ss = dW_s/ds. A point whose stencil
  *    touches a point without a pose gets FSA_E_NO_NEIGHBOUR (its pose stays
  *    valid, its derivatives do not).
  * Cost: O(n) in points, O(n_vertices) for the fit. Stack < 2 KiB.

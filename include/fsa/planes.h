@@ -2,8 +2,7 @@
  * @file planes.h
  * @brief The three planar projections (pitch, roll, yaw) and the exact
  *        reduction of their contact-force limits to half-planes in
- *        (sdd, sd^2) (MODEL.md "Planar projections", "From forces to
- *        half-planes"; paper sections III-VI).
+ *        (sdd, sd^2) (docs/model.md §Planes, §Half-planes; paper sections III-VI).
  *
  * A planar problem has two contacts with 2-D forces f_i = B_i phi_i, where
  * B_i = [d1_i d2_i] is the contact's force basis in plane coordinates and
@@ -60,7 +59,7 @@ typedef struct fsa_plane_problem {
 const char *fsa_plane_name(fsa_plane_id id);
 
 /**
- * Project the vehicle at one path point onto plane id (MODEL.md table).
+ * Project the vehicle at one path point onto plane id (docs/model.md §Planes).
  * Pitch: axes (e_z, e_x), contacts F and the rear-axle midpoint with the
  * normalised mean rear normal, cone mu_x. Roll: axes (e_y, e_z), RL and RR,
  * cone mu_y. Yaw: axes (e_x, e_y), F steered by beta = atan(L W_s.z) and the

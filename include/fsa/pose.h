@@ -1,6 +1,6 @@
 /**
  * @file pose.h
- * @brief Pose on terrain: the three-contact solve of MODEL.md "Vehicle".
+ * @brief Pose on terrain: the three-contact solve of docs/model.md §Pose.
  *
  * Given the CG ground-track point (x, y) and heading psi, find R (body to
  * world) and the CG c so that all three contacts touch the terrain. Fixed

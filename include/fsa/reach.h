@@ -1,7 +1,7 @@
 /**
  * @file reach.h
  * @brief Controllable sets along a look-ahead window: the backward pass of
- *        MODEL.md "The governor" (TOPP-RA style, Pham & Pham 2018).
+ *        docs/model.md §Governor (TOPP-RA style, Pham & Pham 2018).
  *
  * Grid s_0 < s_1 < ... < s_{N-1}, FSA polygons Omega_k in (u, x) =
  * (sdd, sd^2), segment dynamics x_{k+1} = x_k + 2 (s_{k+1} - s_k) u_k.
@@ -44,7 +44,7 @@ fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fs
 /**
  * Controllable sets where every point's window runs to the next impassable
  * point: the backward pass, restarted with x_end = 0 just before each point
- * whose K comes out empty (MODEL.md: "point k is impassable ... end the
+ * whose K comes out empty (docs/model.md §Governor: "point k is impassable ... end the
  * window at k-1"). Impassable points get an empty K (lo > hi).
  * *n_kept (may be NULL): points before the first impassable one, i.e. the
  * window the vehicle at point 0 sees.

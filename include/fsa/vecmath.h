@@ -19,7 +19,7 @@ typedef struct fsa_vec2 { double a, b; } fsa_vec2;
 typedef struct fsa_vec3 { double x, y, z; } fsa_vec3;
 typedef struct fsa_mat3 { double m[3][3]; } fsa_mat3;
 
-/** Standard gravity, m/s^2 (MODEL.md "Frames and symbols"). */
+/** Standard gravity, m/s^2 (docs/model.md §Frames). */
 #define FSA_G0 9.80665
 
 inline fsa_vec3 fsa_v3(double x, double y, double z)

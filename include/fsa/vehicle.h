@@ -1,6 +1,6 @@
 /**
  * @file vehicle.h
- * @brief Rigid tricycle vehicle parameters (MODEL.md "Vehicle").
+ * @brief Rigid tricycle vehicle parameters (docs/model.md §Vehicle).
  *
  * Body frame REP-103 (x forward, y left, z up), origin at the CG. Contacts
  * in body frame: front F = (a, 0, -h), rear-left RL = (-b, T/2, -h),
@@ -58,14 +58,14 @@ typedef struct fsa_vehicle {
 /** Contact indices. */
 enum { FSA_WHEEL_F = 0, FSA_WHEEL_RL = 1, FSA_WHEEL_RR = 2, FSA_WHEELS = 3 };
 
-/** The default vehicle of MODEL.md (300 kg, L 1.6, T 1.2, a 0.8, h 0.6, ...),
+/** The default vehicle of docs/model.md §Vehicle (300 kg, L 1.6, T 1.2, a 0.8, h 0.6, ...),
  *  quasi-3D model; its exact-model fields hold that model's defaults
  *  (tricycle, inscribed 8-sided pyramids, no gyroscopic term). */
 fsa_vehicle fsa_vehicle_default(void);
 
 /** Bounds of every parameter (SI): positive ones (mass, geometry,
  *  inertias, v_max) lie in [FSA_VEH_PARAM_MIN, FSA_VEH_PARAM_MAX] (a point
- *  mass, MODEL.md's Izz = 0, is the inertia FSA_VEH_PARAM_MIN), the
+ *  mass, docs/model.md's Izz = 0, is the inertia FSA_VEH_PARAM_MIN), the
  *  friction coefficients in [0, FSA_VEH_PARAM_MAX]. Far beyond any
  *  vehicle, and tight enough that squares, products and quotients of
  *  parameters (v_max^2, m g h, 1/h) stay finite in double: fuzz_eval found

@@ -35,7 +35,8 @@ typedef struct fsa_daemon_config {
     char candump_path[256];    /**< "" = no candump log */
 } fsa_daemon_config;
 
-/** Defaults for every key but [vehicle] (which gets the MODEL.md default). */
+/** Defaults for every key but [vehicle] (which gets the default vehicle,
+ *  docs/model.md §Vehicle). */
 fsa_daemon_config fsa_daemon_config_default(void);
 
 /** Read and check a config file; errors name file, line and problem. */
