@@ -193,6 +193,9 @@ dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 $(B)/tests/test_analyze: $(B)/fsa-analyze
 $(B)/tests/test_scene: $(B)/fsa-scene $(B)/fsa-analyze
 $(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
+# test_version runs make install B=$(B) into a scratch DESTDIR (the library as
+# built) and compares its fsa.pc, version.h and CHANGELOG.md's newest release.
+$(B)/tests/test_version: include/fsa/version.h
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@
