@@ -106,11 +106,13 @@ typedef enum fsa_capframe_result {
  * continuing from a previous call's raw register when chained: pass
  * crc = 0xFF to start; the result is already XORed with 0xFF (to chain,
  * XOR it with 0xFF again). fsa_capframe_crc8((const uint8_t *)"123456789",
- * 9, 0xFF) == 0x4B.
+ * 9, 0xFF) == 0x4B. p is not checked (valid for n bytes); n <= 0 gives
+ * crc ^ 0xFF. No errors; O(n), eight shift steps a byte, integer only.
  */
 uint8_t fsa_capframe_crc8(const uint8_t *p, int n, uint8_t crc);
 
-/** The frame CRC: over data_id (low byte, high byte) then data[1..7]. */
+/** The frame CRC: over data_id (low byte, high byte) then data[1..7]. data
+ *  is not checked (8 bytes). No errors; O(1): nine bytes, integer only. */
 uint8_t fsa_capframe_crc(const uint8_t data[8], uint16_t data_id);
 
 /**
@@ -118,6 +120,8 @@ uint8_t fsa_capframe_crc(const uint8_t data[8], uint16_t data_id);
  * @return FSA_CAPFRAME_OK, _SATURATED (clamped inwards), _STOPPED (a STOP
  *         frame was written instead, see above), or _E_ARG (NULL, counter
  *         > 14; data untouched).
+ * Cost: O(1): a few double operations and the CRC; callable from an
+ * interrupt with the FPU context saved (docs/threads.md).
  */
 fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, uint16_t data_id,
                                         uint8_t data[8]);
@@ -128,14 +132,17 @@ fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, u
  * (raw / 1000.0, raw / 100.0); flags holds bits 0..7 only.
  * @return FSA_CAPFRAME_OK, or _E_ARG (NULL), _E_CRC, _E_COUNTER, _E_CONTENT;
  *         on an error *out and *counter are left untouched.
+ * Cost: O(1): the CRC and a few conversions (as fsa_capframe_encode).
  */
 fsa_capframe_result fsa_capframe_decode(const uint8_t data[8], uint16_t data_id, fsa_cap_msg *out,
                                         uint8_t *counter);
 
-/** Next alive counter after c: (c + 1) mod 15. */
+/** Next alive counter after c: (c + 1) mod 15; any c >= 14 gives 0. No
+ *  errors; O(1). */
 uint8_t fsa_capframe_next_counter(uint8_t c);
 
-/** Short English name of a result ("ok", "crc mismatch", ...). Never NULL. */
+/** Short English name of a result ("ok", "crc mismatch", ...). Never NULL:
+ *  a value outside the enum gives "unknown result". O(1). */
 const char *fsa_capframe_result_str(fsa_capframe_result r);
 
 #endif /* FSA_CAPFRAME_H */

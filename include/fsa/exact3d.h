@@ -161,7 +161,8 @@ typedef struct fsa_x3_result {
 } fsa_x3_result;
 
 /** Defaults: INSCRIBED, 8 sides (conservative), no gyroscopic term,
- *  sdd_box 2 g0, tol 1e-6, max_lp 4 + 2 FSA_X3_MAX_VERTS. */
+ *  sdd_box 2 g0, tol 1e-6, max_lp 4 + 2 FSA_X3_MAX_VERTS. No errors;
+ *  O(1). */
 fsa_x3_options fsa_x3_options_default(void);
 
 /**
@@ -171,13 +172,15 @@ fsa_x3_options fsa_x3_options_default(void);
  * pt->pose supplies R and c, pt the path derivatives (pt->status FSA_OK).
  * @return FSA_OK; FSA_E_ARG for NULL, an invalid vehicle or point,
  *         n_contacts outside 1..FSA_X3_MAX_CONTACTS or non-finite input.
+ *         O(contacts).
  */
 fsa_status fsa_x3_build(const fsa_vehicle *v, const fsa_path_point *pt, int n_contacts,
                         const fsa_vec3 *contact_w, const fsa_vec3 *normal_w,
                         fsa_x3_problem *out);
 
 /** The tricycle: the three contacts F, RL, RR and normals of pt->pose
- *  (fsa_pose_solve). Errors as fsa_x3_build. */
+ *  (fsa_pose_solve). Errors as fsa_x3_build (FSA_E_ARG also for a NULL
+ *  pt). O(1). */
 fsa_status fsa_x3_build_tricycle(const fsa_vehicle *v, const fsa_path_point *pt,
                                  fsa_x3_problem *out);
 
@@ -190,14 +193,16 @@ fsa_status fsa_x3_build_tricycle(const fsa_vehicle *v, const fsa_path_point *pt,
  * the rigid body cannot touch uneven ground with four wheels, and the
  * suspension is taken to absorb the difference.
  * @return FSA_OK; FSA_E_ARG for NULL; the terrain's errors
- *         (FSA_E_UNKNOWN_TERRAIN).
+ *         (FSA_E_UNKNOWN_TERRAIN). O(1): four height-and-normal queries
+ *         on terrain, none without.
  */
 fsa_status fsa_x3_wheels4(const fsa_vehicle *v, const fsa_pose *pose, const fsa_terrain *terrain,
                           fsa_vec3 contact_w[FSA_X3_WHEELS4], fsa_vec3 normal_w[FSA_X3_WHEELS4]);
 
 /** fsa_x3_wheels4 then fsa_x3_build: the four-wheeler at pt.
  *  @return FSA_OK; FSA_E_ARG (NULL, as fsa_x3_build); FSA_E_UNKNOWN_TERRAIN
- *          when a wheel stands on unknown terrain. */
+ *          when a wheel stands on unknown terrain. O(1), as
+ *          fsa_x3_wheels4. */
 fsa_status fsa_x3_build_four(const fsa_vehicle *v, const fsa_path_point *pt,
                              const fsa_terrain *terrain, fsa_x3_problem *out);
 
@@ -208,7 +213,10 @@ fsa_status fsa_x3_build_four(const fsa_vehicle *v, const fsa_path_point *pt,
  * directions (fsa_lp_solve, then fsa_lp_reoptimize).
  * @return FSA_OK; FSA_E_ARG for bad problem or options; FSA_E_DEGENERATE
  *         when a normal vanishes or lies along the body x axis (l_i
- *         undefined).
+ *         undefined); FSA_E_CAPACITY if the LP would exceed FSA_LP_MAX_*
+ *         (excluded at compile time by the #error above).
+ * Cost: O(6 x (2 + contacts x sides)) entries written, one sin/cos pair
+ * per contact.
  */
 fsa_status fsa_x3_lp_setup(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_lp *lp);
 
@@ -224,7 +232,11 @@ fsa_status fsa_x3_lp_setup(const fsa_x3_problem *p, const fsa_x3_options *opt, f
  *         (out: empty FSA); FSA_E_NO_CONVERGENCE when an LP hits its step
  *         limit (out->poly: the vertices found before it, still inside
  *         the FSA; empty if it was the first LP).
- * Cost: see the file comment; stack under 1 KiB.
+ * Cost: see the file comment; measured through fsa_model_eval_total
+ * (fsa-bench medians, README "Figures and sizes"): tricycle
+ * circumscribed-4 / inscribed-8 4.7 / 8.9 us, four wheels 7.4 / 16.5 us;
+ * at most max_lp LPs of at most FSA_LP_DEFAULT_MAX_ITER steps each;
+ * stack under 1 KiB.
  */
 fsa_status fsa_x3_eval(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_x3_work *w,
                        fsa_x3_result *out);

@@ -72,14 +72,20 @@ typedef struct fsa_options {
     double sdd_box_mps2;  /**< |sdd| bound of the FSA box, in (0, FSA_SDD_BOX_MAX] */
 } fsa_options;
 
-/** The defaults: sdd_box = 2 g0. */
+/** The defaults: sdd_box = 2 g0 (m/s^2). No errors; O(1). */
 fsa_options fsa_options_default(void);
 
 /**
- * Evaluate one path point (pt->status must be FSA_OK).
+ * Evaluate one path point (pt->status must be FSA_OK); opt NULL: the
+ * defaults (sdd_box in (0, FSA_SDD_BOX_MAX], m/s^2).
  * @return FSA_OK (the FSA may still be empty: check out->m.empty);
- *         FSA_E_DEGENERATE (out filled, FSA empty); FSA_E_ARG for null,
- *         invalid vehicle or a point without valid geometry.
+ *         FSA_E_DEGENERATE (out filled, FSA empty): the first failing
+ *         plane's status, as out->status (each plane's is in
+ *         out->plane[i].status; a failing plane's FSA is empty, and so is
+ *         the total); FSA_E_ARG for null, invalid vehicle, a point without
+ *         valid geometry or an sdd box out of range (out not written).
+ * Cost: 0.88 us per point (fsa-bench median, README "Figures and sizes");
+ * 3 plane reductions and about 28 clips (file comment).
  */
 fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt,
                           const fsa_options *opt, fsa_point_result *out);
@@ -103,8 +109,9 @@ fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt,
  *         FSA_E_ARG for null, invalid vehicle or a point without valid
  *         geometry.
  * Cost: 3 plane reductions and at most 16 clips (about 6 that cut
- * anything), roughly 60 % of fsa_eval_point; stack about 1.1 KiB and no
- * fsa_point_result.
+ * anything): 0.53 us per point with the margins (fsa-bench median, README
+ * "Figures and sizes"), 60 % of fsa_eval_point; stack about 1.1 KiB and
+ * no fsa_point_result.
  */
 fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
                                 const fsa_options *opt, fsa_polygon *total, int *dsm_plane);
@@ -114,13 +121,16 @@ fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
  * id FSA_PLANE_*, or FSA_X3_LABEL for the exact model): the label of the
  * edge leaving that vertex, else of the edge entering it, skipping box
  * edges; FSA_LIMIT_NONE when p is empty, only box edges meet there, or the
- * vertex is at sd^2 = v_max2 (m^2/s^2: the speed limit binds). O(p->n).
+ * vertex is at sd^2 = v_max2 (m^2/s^2: the speed limit binds), and for a
+ * NULL p. No errors; O(p->n).
  */
 int fsa_dsm_label(const fsa_polygon *p, double v_max2);
 
 /**
- * Margins of a polygon (the rules above). sdd_box bounds the box edges so
- * that a box-bound SSM is reported as INFINITY when box_is_inf is 1.
+ * Margins of a polygon (the rules above; docs/model.md §Margins). sdd_box
+ * (m/s^2) bounds the box edges so that a box-bound SSM is reported as
+ * INFINITY when box_is_inf is 1. No errors: a NULL or empty p gives
+ * empty = 1 and zero margins. O(p->n).
  */
 fsa_margins fsa_margins_of(const fsa_polygon *p, double sdd_box, int box_is_inf);
 

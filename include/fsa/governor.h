@@ -22,9 +22,10 @@
  * output field is ever NaN.
  *
  * Cost: O(points) pose solves and FSA evaluations per update (fsa-bench
- * prints the figures: about 0.75 us a point with the quasi-3D model, 5 to
+ * prints the figures: about 0.74 us a point with the quasi-3D model, 5 to
  * 17 us with the exact one, fsa_vehicle.model). sizeof(fsa_governor) is
  * set by FSA_GOV_MAP_DIM and FSA_WINDOW_MAX_POINTS (fsa-bench prints it).
+ * Threads: one owner per governor (docs/threads.md).
  */
 #ifndef FSA_GOVERNOR_H
 #define FSA_GOVERNOR_H
@@ -146,24 +147,33 @@ typedef struct fsa_governor {
  * build with a smaller map (the small configuration, 128 cells: +-16 m)
  * keeps the 30 m horizon: the window then ends where the known terrain
  * does (FSA_REASON_UNKNOWN_TERRAIN, conservative) unless the caller sets
- * a shorter horizon or a coarser cell.
+ * a shorter horizon or a coarser cell. No errors; O(1).
  */
 fsa_governor_config fsa_governor_config_default(void);
 
-/** Check a configuration without touching a governor: FSA_OK, FSA_E_ARG,
- *  FSA_E_CAPACITY (map larger than FSA_GOV_MAP_DIM, or model EXACT3D in a
- *  build without FSA_GOV_EXACT3D) or FSA_E_VEH_*. */
+/** Check a configuration without touching a governor: FSA_OK, FSA_E_ARG
+ *  (NULL, step_m not > 0, horizon_m < 2 step_m, max_points outside
+ *  3..FSA_WINDOW_MAX_POINTS, a negative x_end, a non-positive age limit,
+ *  an sdd box outside (0, FSA_SDD_BOX_MAX], a map side below 4 or a cell
+ *  not > 0), FSA_E_CAPACITY (map larger than FSA_GOV_MAP_DIM, or model
+ *  EXACT3D in a build without FSA_GOV_EXACT3D) or FSA_E_VEH_*
+ *  (fsa_vehicle_validate). O(1). */
 fsa_status fsa_governor_config_check(const fsa_governor_config *cfg);
 
 /**
- * Validate cfg and set up g (map centred on (x0_m, y0_m), all unknown).
- * @return FSA_E_ARG / FSA_E_VEH_* / FSA_E_CAPACITY for a bad config. O(map).
+ * Validate cfg and set up g (map centred on (x0_m, y0_m), world m, all
+ * unknown; the map's cells then lie on the lattice through
+ * x0_m - (map_nx - 1) / 2 cell_m: docs/model.md §Conventions).
+ * @return FSA_OK; FSA_E_ARG for a NULL g or cfg or a non-finite centre;
+ *         FSA_E_ARG / FSA_E_VEH_* / FSA_E_CAPACITY for a bad config
+ *         (fsa_governor_config_check; g not set up). O(map cells).
  */
 fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, double x0_m,
                              double y0_m);
 
 /** Ingest a terrain tile (see fsa_terrain_ingest).
- *  @return FSA_OK; FSA_E_ARG for a NULL g or as fsa_terrain_ingest. */
+ *  @return FSA_OK; FSA_E_ARG for a NULL g or as fsa_terrain_ingest (the
+ *          map unchanged). O(tile cells). */
 fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *written);
 
 /** Set the planned path (n >= 2 vertices, <= FSA_GOV_PLAN_MAX_VERTICES), or
@@ -174,14 +184,20 @@ fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *w
 fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n);
 
 /**
- * One control cycle at time now_us. Always fills out (cap 0 + reason on
- * any problem); returns FSA_OK unless an argument is NULL (FSA_E_ARG).
+ * One control cycle at time now_us (the caller's clock, the one of the
+ * stamps, us). Always fills out (cap 0 + reason on any problem); returns
+ * FSA_OK unless an argument is NULL (FSA_E_ARG, out untouched).
+ * Cost (fsa-bench medians, README "Figures and sizes", quasi-3D, 0.05 m
+ * step): 49.5 / 189 / 791 us for 64 / 256 / 1024 points, 118 us for the
+ * default config (121 points); 3.6 ms for 256 points with the exact model
+ * (tricycle, inscribed-8). Worst stack 5,192 B on Cortex-M7 (4,384 B in
+ * the small build; make cross).
  */
 fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int64_t now_us,
                                fsa_governor_output *out);
 
 /** Cap profile: sqrt(K_k.hi) at window point k of the last update, m/s
- *  (0 outside the window). */
+ *  (0 outside the window, for an empty K_k and for a NULL g). O(1). */
 double fsa_governor_profile_cap(const fsa_governor *g, int k);
 
 #endif /* FSA_GOVERNOR_H */

@@ -112,14 +112,18 @@ typedef struct fsa_lp {
  * Start a problem: sizes, A = 0, b = 0, c = 0, bounds 0 <= z < +inf,
  * max_iter and tolerances at their defaults.
  * @return FSA_LP_OPTIMAL (0) on success, FSA_LP_E_ARG for NULL, n < 1,
- *         m_eq or m_in < 0, or sizes beyond FSA_LP_MAX_VARS / FSA_LP_MAX_ROWS.
+ *         m_eq or m_in < 0, or sizes beyond FSA_LP_MAX_VARS / FSA_LP_MAX_ROWS
+ *         (lp untouched). O(m x FSA_LP_MAX_COLS) writes.
  */
 fsa_lp_status fsa_lp_setup(fsa_lp *lp, int n, int m_eq, int m_in);
 
 /**
  * Solve from scratch (two phases). Consumes a and b (see the file comment).
  * @return FSA_LP_OPTIMAL (z, obj set), FSA_LP_INFEASIBLE, FSA_LP_UNBOUNDED,
- *         FSA_LP_ITER_LIMIT, FSA_LP_E_ARG.
+ *         FSA_LP_ITER_LIMIT, FSA_LP_E_ARG (NULL, lo > hi, non-finite
+ *         data; nothing consumed).
+ * Cost: at most max_iter steps of O(m (n + m_in)) flops each, about
+ * 0.15 us a step for 6 rows and 26 columns (file comment).
  */
 fsa_lp_status fsa_lp_solve(fsa_lp *lp);
 

@@ -32,14 +32,17 @@
 #define FSA_LIMIT_EXACT3D FSA_X3_LABEL
 
 /** The exact model's options for vehicle v (the rules above); opt NULL:
- *  the default sdd box. v must be valid. */
+ *  the default sdd box. v must be valid and is not checked (NULL is the
+ *  caller's bug). No errors; O(1). */
 fsa_x3_options fsa_model_x3_options(const fsa_vehicle *v, const fsa_options *opt);
 
 /**
  * The exact problem of pt for v's contact set: the tricycle
  * (fsa_x3_build_tricycle) or four wheels on terrain (fsa_x3_build_four;
  * terrain NULL: on the pose's plane).
- * @return as those functions: FSA_OK, FSA_E_ARG, FSA_E_UNKNOWN_TERRAIN.
+ * @return as those functions: FSA_OK, FSA_E_ARG (also for a NULL v),
+ *         FSA_E_UNKNOWN_TERRAIN. O(1) (four height queries for the
+ *         four-wheeler on terrain).
  */
 fsa_status fsa_model_x3_problem(const fsa_vehicle *v, const fsa_path_point *pt,
                                 const fsa_terrain *terrain, fsa_x3_problem *out);
@@ -63,8 +66,10 @@ fsa_status fsa_model_x3_problem(const fsa_vehicle *v, const fsa_path_point *pt,
  *         of the four-wheeler is on unknown terrain; FSA_E_ARG also for a
  *         NULL work with EXACT3D. On any error total is emptied: never
  *         vouch for such a point.
- * Cost: QUASI3D about 0.5 us; EXACT3D 3 to 16 us (exact3d.h); stack about
- * 1.1 KiB (QUASI3D) / 1.7 KiB (EXACT3D, with its fsa_x3_result).
+ * Cost (fsa-bench medians, README "Figures and sizes"): QUASI3D 0.53 us;
+ * EXACT3D tricycle circumscribed-4 / inscribed-8 4.7 / 8.9 us, four wheels
+ * 7.4 / 16.5 us (5.9 - 12.3 LPs); stack about 1.1 KiB (QUASI3D) / 1.7 KiB
+ * (EXACT3D, with its fsa_x3_result).
  */
 fsa_status fsa_model_eval_total(const fsa_vehicle *v, const fsa_path_point *pt,
                                 const fsa_terrain *terrain, const fsa_options *opt,

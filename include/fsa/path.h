@@ -52,9 +52,14 @@ typedef struct fsa_path_point {
 } fsa_path_point;
 
 /**
- * Fit the spline through n >= 2 vertices xy[2*i], xy[2*i+1] (m). Consecutive
- * duplicate vertices are an error (FSA_E_ARG); knots must hold n entries
- * (FSA_E_CAPACITY). Workspace for the tridiagonal solve lives in the knots.
+ * Fit the spline through n >= 2 vertices xy[2*i], xy[2*i+1] (world, m).
+ * Workspace for the tridiagonal solve lives in the knots.
+ * @return FSA_OK; FSA_E_ARG for NULL sp, knots or xy, n < 2, a non-finite
+ *         vertex or consecutive duplicate vertices; FSA_E_CAPACITY when
+ *         n > capacity (knots must hold n entries). On an error sp is not
+ *         a usable spline.
+ * Cost: O(n): one tridiagonal solve per coordinate and a 5-point
+ * Gauss-Legendre length per span.
  */
 fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
                           const double *xy, int n);
@@ -69,16 +74,22 @@ fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
 /**
  * Sample the spline every step_m (> 0) of horizontal arc length, starting at
  * 0 and including the end point. Fills x_m, y_m, psi_rad; status is set to
- * FSA_E_ARG until poses are solved. @return FSA_E_CAPACITY if more than
- * capacity points would be needed (none are written past capacity).
+ * FSA_E_ARG until poses are solved.
+ * @return FSA_OK; FSA_E_ARG for NULL sp, pts or n_out, or step_m not
+ *         finite and > 0; FSA_E_CAPACITY if more than capacity points would
+ *         be needed (none are written past capacity).
+ * Cost: O(points), each point one arc-length inversion on its span (a few
+ * Newton steps on the Gauss-Legendre length) and one fsa_spline_eval.
  */
 fsa_status fsa_path_sample(const fsa_spline *sp, double step_m,
                            fsa_path_point *pts, int capacity, int *n_out);
 
 /** Solve the pose of every point (status per point) to 1e-10 m, each
  *  started from the previous point's pose when that one succeeded
- *  (fsa_pose_solve_from). Returns FSA_OK even if some points fail; *n_ok
- *  counts the successes (may be NULL). */
+ *  (fsa_pose_solve_from). Returns FSA_OK even if some points fail (each
+ *  point's status says why: fsa_pose_solve's codes); *n_ok counts the
+ *  successes (may be NULL); FSA_E_ARG for a NULL t, v or pts, or n < 0.
+ *  Cost: n pose solves, each warm started. */
 fsa_status fsa_path_solve_poses(const fsa_terrain *t, const fsa_vehicle *v,
                                 fsa_path_point *pts, int n, int *n_ok);
 
@@ -86,7 +97,8 @@ fsa_status fsa_path_solve_poses(const fsa_terrain *t, const fsa_vehicle *v,
  * Derivatives of point `at` (which must be p0, p1 or p2, with its s_m
  * set) from the three-point stencil p0, p1, p2 of increasing s_m: the
  * building block of fsa_path_differentiate, for callers that stream points.
- * @return FSA_E_DEGENERATE if the s_m are not strictly increasing.
+ * @return FSA_OK (at->t, k, w_s, w_ss set); FSA_E_ARG for a NULL pointer;
+ *         FSA_E_DEGENERATE if the s_m are not strictly increasing. O(1).
  */
 fsa_status fsa_path_differentiate_at(const fsa_path_point *p0, const fsa_path_point *p1,
                                      const fsa_path_point *p2, fsa_path_point *at);

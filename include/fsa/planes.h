@@ -55,7 +55,8 @@ typedef struct fsa_plane_problem {
     fsa_plane_contact contact[2];
 } fsa_plane_problem;
 
-/** Plane name ("pitch", "roll", "yaw"). */
+/** Plane name ("pitch", "roll", "yaw"); "none" for any other id, never
+ *  NULL. O(1). */
 const char *fsa_plane_name(fsa_plane_id id);
 
 /**
@@ -64,8 +65,11 @@ const char *fsa_plane_name(fsa_plane_id id);
  * normalised mean rear normal, cone mu_x. Roll: axes (e_y, e_z), RL and RR,
  * cone mu_y. Yaw: axes (e_x, e_y), F steered by beta = atan(L W_s.z) and the
  * rear midpoint, box with N = m g_k / 2, g_k = g0 e_z.z.
- * @return FSA_E_DEGENERATE if a projected normal vanishes (the terrain normal
- *         lies along the plane's axis); FSA_E_ARG for null input.
+ * pt's pose and derivatives must be set (pt->status FSA_OK); units as in
+ * fsa_path_point, out in SI (forces N, lever arms m).
+ * @return FSA_OK; FSA_E_DEGENERATE if a projected normal vanishes (the
+ *         terrain normal lies along the plane's axis); FSA_E_ARG for null
+ *         input or an id outside 0..FSA_PLANES-1. O(1).
  */
 fsa_status fsa_plane_build(const fsa_vehicle *v, const fsa_path_point *pt,
                            fsa_plane_id id, fsa_plane_problem *out);
@@ -101,7 +105,8 @@ fsa_status fsa_plane_clip(const fsa_plane_problem *pp, int label, double eps, fs
  * Direct feasibility test of one point (sdd, x = sd^2) of a planar problem,
  * with tolerance tol_n (newton) on the friction rows: solves for the
  * one-parameter family of forces and intersects the lambda intervals.
- * Used by tests as a second route; 1 feasible, 0 not, negative on error.
+ * Used by tests as a second route; 1 feasible, 0 not, -1 for a NULL pp or
+ * a rank-deficient E. O(1): at most 8 rows.
  */
 int fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd,
                              double x, double tol_n);

@@ -31,12 +31,17 @@ typedef struct fsa_pose {
 } fsa_pose;
 
 /**
- * Solve the pose at ground-track point (x_m, y_m) with heading psi_rad.
+ * Solve the pose at ground-track point (x_m, y_m) (world, m) with heading
+ * psi_rad (rad, from the x axis, counter-clockwise).
  * tol_m: contact movement (m) that ends the iteration, > 0 (1e-9 is typical).
  * @return FSA_OK; FSA_E_UNKNOWN_TERRAIN if any contact's terrain is unknown;
  *         FSA_E_NO_CONVERGENCE after FSA_POSE_MAX_ITER (pose holds the last
  *         iterate); FSA_E_DEGENERATE if the contact plane is vertical;
- *         FSA_E_ARG for null or non-finite input.
+ *         FSA_E_ARG for null or non-finite input or tol_m <= 0.
+ * Cost: at most FSA_POSE_MAX_ITER iterations of 3 height queries (and one
+ * under the CG to start on level ground); a few on smooth terrain. Not timed
+ * alone: a warm, memo-backed solve is part of the governor's 0.74 us per
+ * point (governor.h).
  */
 fsa_status fsa_pose_solve(const fsa_terrain *t, const fsa_vehicle *v,
                           double x_m, double y_m, double psi_rad, double tol_m,
@@ -50,7 +55,9 @@ fsa_status fsa_pose_solve(const fsa_terrain *t, const fsa_vehicle *v,
  * the fixed point needs fewer iterations and no height query under the CG.
  * guess may be NULL (fsa_pose_solve) or out itself; a guess whose plane is
  * not finite or too steep (the vertical case) is ignored. Returns and
- * errors as fsa_pose_solve. Stack < 1 KiB.
+ * errors as fsa_pose_solve. Cost: as fsa_pose_solve, minus the iterations
+ * the guess saves (about one per pose it was extrapolated from,
+ * fsa_pose_extrapolate); stack < 1 KiB.
  */
 fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, double x_m,
                                double y_m, double psi_rad, double tol_m, const fsa_pose *guess,
@@ -75,6 +82,9 @@ fsa_status fsa_pose_solve_from(const fsa_terrain *t, const fsa_vehicle *v, doubl
  * from the first iteration's query, within 11 tol_m of the final
  * contacts. Without a guess the solve is fsa_pose_solve_from's, bit for
  * bit.
+ * Returns and errors as fsa_pose_solve; the memos keep what the queries
+ * read, whatever the result. Cost: as fsa_pose_solve_from; three height
+ * queries for a warm start along a path; stack < 1 KiB.
  */
 fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_WHEELS],
                                const fsa_vehicle *v, double x_m, double y_m, double psi_rad,
@@ -90,6 +100,9 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
  * The error falls as step^n along a smooth path, so each pose before
  * saves about one fixed-point iteration. out may be the pose about to be
  * solved (pass it as both guess and out), not one of prev.
+ * No status: a NULL prev or out, or n < 1, leaves out as it was; n > 3 is
+ * taken as 3 (the three newest poses are not chosen: prev[0..2] are used).
+ * The poses in prev are not checked. O(1).
  */
 void fsa_pose_extrapolate(const fsa_pose *const prev[], int n, fsa_pose *out);
 
@@ -99,7 +112,7 @@ void fsa_pose_extrapolate(const fsa_pose *const prev[], int n, fsa_pose *out);
  * exact-input tests and by the solve itself.
  * @return FSA_OK; FSA_E_ARG for NULL or non-finite input; FSA_E_DEGENERATE
  *         for a normal not finite or within 0.01 rad of horizontal
- *         (n.z <= 0.01 |n|: no stance on that plane).
+ *         (n.z <= 0.01 |n|: no stance on that plane). O(1), no terrain read.
  */
 fsa_status fsa_pose_on_plane(const fsa_vehicle *v, fsa_vec3 p0, fsa_vec3 n,
                              double x_m, double y_m, double psi_rad,

@@ -36,7 +36,11 @@ typedef struct fsa_reach_input {
  * Writes K[0..n-1].
  * @param first_empty  the largest k whose K_k came out empty (the pass
  *        stops there: K is then valid only above it), or -1 if none.
- * @return FSA_E_ARG for bad input (including s not increasing).
+ * @return FSA_OK (an empty K_k is a result, not an error); FSA_E_ARG for a
+ *         NULL in, callback, K or first_empty, n < 1, x_end not finite
+ *         and >= 0, or s not strictly increasing (K[k..] written so far).
+ * Cost: O(n * vertices): one pass over each polygon's edges, no clip;
+ * K_k in m^2/s^2, s in m.
  */
 fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,
                               int *first_empty);
@@ -56,8 +60,11 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
 
 /**
  * The sdd range at point k for current sd^2 x0 that keeps x_{k+1} inside
- * K_next: { u : (u, x0) in Omega_k, x0 + 2 ds u in K_next }.
- * @return 1 and [*u_lo, *u_hi] if non-empty, else 0.
+ * K_next: { u : (u, x0) in Omega_k, x0 + 2 ds u in K_next }. x0 and K_next
+ * in m^2/s^2, ds = s_{k+1} - s_k in m (> 0), u in m/s^2.
+ * @return 1 and [*u_lo, *u_hi] if non-empty, else 0 (also for a NULL
+ *         omega or output, or ds not > 0; outputs then untouched).
+ *         O(vertices).
  */
 int fsa_reach_accel_range(const fsa_polygon *omega, double x0, double ds, fsa_interval k_next,
                           double *u_lo, double *u_hi);

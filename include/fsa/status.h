@@ -4,6 +4,16 @@
  *
  * Every fallible function returns an fsa_status: FSA_OK (0) or a negative
  * code saying what was wrong. Nothing in the core aborts or prints.
+ *
+ * How the headers document a function: its arguments' units and ranges;
+ * its errors (the codes it returns, or for a function without a status
+ * what it returns on bad input, and what it leaves in its outputs); and
+ * its cost: the time complexity and, where one was measured, the median
+ * from fsa-bench on the machine of README "Figures and sizes" (x86-64
+ * Xeon, gcc 12.2, core at -O3 -fno-math-errno; medians of 31 runs).
+ * Stack depths per function on Cortex-M7: make cross. A pointer argument
+ * documented as "not checked" must be valid: passing NULL there is the
+ * caller's bug (the pure value helpers of vecmath.h, the codec's data).
  */
 #ifndef FSA_STATUS_H
 #define FSA_STATUS_H
@@ -26,7 +36,8 @@ typedef enum fsa_status {
     FSA_E_VEH_MODEL = -16    /**< model choice unknown or out of range (vehicle.h) */
 } fsa_status;
 
-/** Short English name of a status ("ok", "unknown terrain", ...). Never NULL. */
+/** Short English name of a status ("ok", "unknown terrain", ...). Never
+ *  NULL: a value outside the enum gives "unknown status". O(1). */
 const char *fsa_status_str(fsa_status st);
 
 #endif /* FSA_STATUS_H */

@@ -77,9 +77,12 @@ typedef struct fsa_tile {
 
 /**
  * Set up a terrain of nx x ny cells over caller storage, every cell unknown.
- * @return FSA_E_ARG for a null pointer, nx or ny outside 4..FSA_TERRAIN_MAX_DIM,
- *         a non-positive or non-finite cell size or origin; FSA_E_CAPACITY when
- *         capacity < nx*ny. O(nx*ny).
+ * cell_m: spacing, m, > 0; (x0_m, y0_m): world position of the centre of
+ * logical cell (0, 0), m (docs/model.md §Conventions: cell centres).
+ * @return FSA_OK; FSA_E_ARG for a null pointer, nx or ny outside
+ *         4..FSA_TERRAIN_MAX_DIM, a non-positive or non-finite cell size
+ *         or origin; FSA_E_CAPACITY when capacity < nx*ny (t untouched on
+ *         either). Cost: O(nx*ny), one write per cell.
  */
 fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
                             int32_t nx, int32_t ny, double cell_m,
@@ -91,25 +94,32 @@ fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
  *  Callers set z_ref_m (before filling) to the middle of their heights.
  *  @return FSA_E_ARG if (i, j) is out of range. O(1). */
 fsa_status fsa_terrain_set(fsa_terrain *t, int32_t i, int32_t j, double z_m);
-/** Height of logical cell (i, j), NaN if out of range or unknown. */
+/** Height of logical cell (i, j), m: NaN if t is NULL, (i, j) is outside
+ *  0..nx-1 x 0..ny-1, or the cell is unknown. O(1). */
 double fsa_terrain_sample(const fsa_terrain *t, int32_t i, int32_t j);
 
 /**
  * Interpolated height z (m) and gradient (dz/dx, dz/dy) at world (x, y).
  * Any output pointer may be NULL.
  * @return FSA_OK, FSA_E_UNKNOWN_TERRAIN (off the map or an unknown cell in the
- *         stencil), FSA_E_ARG (null t, non-finite x or y).
+ *         stencil), FSA_E_ARG (null t, non-finite x or y); outputs are
+ *         written only on FSA_OK.
+ * Cost: O(1): 16 cells read (see the file comment); not timed alone (the
+ * governor's whole per-point cost, three such queries included, is about
+ * 0.74 us: governor.h).
  */
 fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
                               double *z, double *dzdx, double *dzdy);
 
 /** Upward unit normal at (x, y): normalise(-dz/dx, -dz/dy, 1). Errors as
- *  fsa_terrain_height. */
+ *  fsa_terrain_height (n may be NULL). O(1): one query with gradients and
+ *  one normalisation. */
 fsa_status fsa_terrain_normal(const fsa_terrain *t, double x, double y,
                               fsa_vec3 *n);
 
 /** Height (z may be NULL) and upward unit normal at (x, y) from one query
- *  (the normal of fsa_terrain_normal). Errors as fsa_terrain_height. */
+ *  (the normal of fsa_terrain_normal). Errors as fsa_terrain_height. O(1),
+ *  as fsa_terrain_normal. */
 fsa_status fsa_terrain_height_normal(const fsa_terrain *t, double x, double y, double *z,
                                      fsa_vec3 *n);
 
@@ -142,14 +152,18 @@ typedef struct fsa_terrain_memo {
     fsa_memo_value cells[16]; /**< the stencil's stored values, row by row */
 } fsa_terrain_memo;
 
-/** Forget what the memo holds (m may be NULL). */
+/** Forget what the memo holds (m may be NULL: nothing happens). No errors;
+ *  O(1). */
 void fsa_terrain_memo_reset(fsa_terrain_memo *m);
 
-/** fsa_terrain_height through a memo (NULL: the plain query). */
+/** fsa_terrain_height through a memo (NULL: the plain query). Returns,
+ *  errors and outputs as fsa_terrain_height. Cost: O(1); the 16 cells are
+ *  read only when the stencil moves (otherwise the weights alone). */
 fsa_status fsa_terrain_height_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x,
                                    double y, double *z, double *dzdx, double *dzdy);
 
-/** fsa_terrain_height_normal through a memo (NULL: the plain query). */
+/** fsa_terrain_height_normal through a memo (NULL: the plain query).
+ *  Errors as fsa_terrain_height; cost as fsa_terrain_height_memo. */
 fsa_status fsa_terrain_height_normal_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x,
                                           double y, double *z, fsa_vec3 *n);
 
@@ -202,7 +216,8 @@ inline int fsa_terrain_memo_taylor(const fsa_terrain *t, const fsa_terrain_memo 
  * the block has been written, the stamp advances to the oldest of those
  * writes (unknown cells cannot be read, so they do not hold it back). All
  * blocks start at FSA_STAMP_NEVER.
- * @return FSA_E_CAPACITY if the buffer is too small.
+ * @return FSA_OK; FSA_E_ARG for a NULL t or blocks; FSA_E_CAPACITY if the
+ *         buffer is too small (t untouched on either). O(blocks).
  */
 fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, fsa_terrain_block *blocks, int32_t capacity);
 
@@ -224,10 +239,15 @@ fsa_status fsa_terrain_recenter(fsa_terrain *t, double x_m, double y_m);
 /**
  * Write a tile's overlap with the map; cells outside the map are dropped;
  * NaN tile values leave the map cell as it was. Updates stamp_us and the
- * block stamps (see fsa_terrain_attach_stamps).
- * @param written  cells written (may be NULL)
- * @return FSA_E_ARG for a null or malformed tile, a different cell size or
- *         an origin off the lattice. O(tile cells).
+ * block stamps (see fsa_terrain_attach_stamps). The tile's origin must lie
+ * a whole number of cells from the map's logical (0, 0) (docs/model.md
+ * §Conventions, the map lattice rule).
+ * @param written  cells written (may be NULL; 0 on error)
+ * @return FSA_OK (also when no cell overlaps); FSA_E_ARG for a null or
+ *         malformed tile (nx, ny outside 1..FSA_TERRAIN_MAX_DIM, NULL h),
+ *         a different cell size (relative 1e-9) or an origin off the
+ *         lattice (1e-6 cell); the map is unchanged on an error.
+ *         Cost: O(tile cells) plus O(blocks the tile touches).
  */
 fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *written);
 
@@ -240,7 +260,8 @@ fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *wri
 fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int64_t *stamp_us);
 
 /** fsa_terrain_oldest through a memo (NULL: the plain query): the blocks
- *  are read once per stencil. */
+ *  are read once per stencil. Returns and errors as fsa_terrain_oldest;
+ *  O(1). */
 fsa_status fsa_terrain_oldest_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x_m,
                                    double y_m, int64_t *stamp_us);
 

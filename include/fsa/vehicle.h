@@ -60,7 +60,8 @@ enum { FSA_WHEEL_F = 0, FSA_WHEEL_RL = 1, FSA_WHEEL_RR = 2, FSA_WHEELS = 3 };
 
 /** The default vehicle of docs/model.md §Vehicle (300 kg, L 1.6, T 1.2, a 0.8, h 0.6, ...),
  *  quasi-3D model; its exact-model fields hold that model's defaults
- *  (tricycle, inscribed 8-sided pyramids, no gyroscopic term). */
+ *  (tricycle, inscribed 8-sided pyramids, no gyroscopic term). Valid
+ *  (fsa_vehicle_validate); no errors; O(1). */
 fsa_vehicle fsa_vehicle_default(void);
 
 /** Bounds of every parameter (SI): positive ones (mass, geometry,
@@ -79,10 +80,14 @@ fsa_vehicle fsa_vehicle_default(void);
  * (FSA_E_VEH_MODEL: an unknown kind, QUASI3D with four contacts, or an
  * EXACT3D field out of range).
  * @return FSA_OK or the first failing FSA_E_VEH_* code (FSA_E_ARG for NULL).
+ * Cost: O(1), a few dozen comparisons; every evaluation that takes a
+ * vehicle calls it.
  */
 fsa_status fsa_vehicle_validate(const fsa_vehicle *v);
 
-/** Body-frame offset of contact w (FSA_WHEEL_*) from the CG, m. */
+/** Body-frame offset of contact w (FSA_WHEEL_*) from the CG, m (vehicle.h's
+ *  contact positions). v is not checked (must be valid); a w other than F
+ *  or RL gives RR's offset. No errors; O(1). */
 fsa_vec3 fsa_vehicle_contact_body(const fsa_vehicle *v, int w);
 
 #endif /* FSA_VEHICLE_H */

@@ -49,9 +49,12 @@ typedef struct fsa_track {
 /**
  * Set up the track from the vehicle state: n = floor(horizon/step) + 1
  * points (fewer if the plan ends first, then the last is the plan's end),
- * at most max_points (<= FSA_WINDOW_MAX_POINTS). plan may be NULL.
- * @return FSA_E_ARG for non-finite state, step or horizon <= 0,
- *         max_points < 2.
+ * at most max_points (<= FSA_WINDOW_MAX_POINTS). plan may be NULL. step_m
+ * and horizon_m: horizontal arc length, m.
+ * @return FSA_OK; FSA_E_ARG for a NULL tr or st, non-finite state, step or
+ *         horizon not finite and > 0, max_points outside
+ *         2..FSA_WINDOW_MAX_POINTS.
+ * Cost: O(1) on the arc; with a plan, fsa_spline_nearest (O(spans)).
  */
 fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_spline *plan,
                           double step_m, double horizon_m, int max_points);
@@ -64,7 +67,9 @@ fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_
 fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m, double *psi_rad,
                            double *dist_m);
 
-/** Horizontal arc length of the plan point nearest (x, y), m. O(spans). */
+/** Horizontal arc length of the plan point nearest (x, y), m; 0 for a NULL
+ *  or unfitted spline. O(spans): per span 9 samples and 40 golden-section
+ *  steps of fsa_spline_eval. */
 double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m);
 
 #endif /* FSA_WINDOW_H */
