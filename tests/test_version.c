@@ -6,7 +6,9 @@
  * the standard subsections only).
  * Runs `make install` from $FSA_REPO with B=$FSA_BUILD (the library the
  * suite was built with), so nothing is rebuilt and the build's own install
- * rule is the one checked. */
+ * rule is the one checked; where the Makefile splits the core's part of
+ * the install (headers, libfsa.a, fsa.pc) into `install-core`, that part
+ * alone, so that a build without every tool (make coverage's) can run it. */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp, popen */
 
 #include <stdlib.h>
@@ -168,10 +170,31 @@ static int read_field(const char *path, const char *prefix, char *out, size_t si
     return found;
 }
 
+/* The install target that writes fsa.pc: install-core if the Makefile
+ * has one, else install. */
+static const char *install_target(void)
+{
+    char path[1024], line[LINE_MAX_LEN];
+    const char *target = "install";
+    FILE *f;
+    snprintf(path, sizeof path, "%s/Makefile", repo());
+    f = fopen(path, "r");
+    if (f == NULL) {
+        fail_msg("cannot open %s", path);
+    }
+    while (fgets(line, sizeof line, f) != NULL) {
+        if (strncmp(line, "install-core:", 13) == 0) {
+            target = "install-core";
+        }
+    }
+    fclose(f);
+    return target;
+}
+
 static void test_installed_pc_and_header(void **state)
 {
     char dir[] = "/tmp/fsa_test_version_XXXXXX", cmd[4096], pc[1200], hdr[1200], got[64];
-    const char *build = getenv("FSA_BUILD");
+    const char *build = getenv("FSA_BUILD"), *target = install_target();
     int rc;
     (void)state;
     if (build == NULL) {
@@ -182,14 +205,15 @@ static void test_installed_pc_and_header(void **state)
      * jobserver is not ours); the build's library as it is. */
     snprintf(cmd, sizeof cmd,
              "env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make --no-print-directory -s -C '%s' "
-             "B='%s' PREFIX=/usr/local DESTDIR='%s' install >'%s/install.log' 2>&1",
-             repo(), build, dir, dir);
+             "B='%s' PREFIX=/usr/local DESTDIR='%s' %s >'%s/install.log' 2>&1",
+             repo(), build, dir, target, dir);
     rc = system(cmd);
     if (rc != 0) {
         snprintf(cmd, sizeof cmd, "cat '%s/install.log' >&2", dir);
         rc = system(cmd) == 0 ? rc : rc; /* the log is evidence only */
-        fail_msg("make install into %s failed (%d)", dir, rc);
+        fail_msg("make %s into %s failed (%d)", target, dir, rc);
     }
+    print_message("make %s into a DESTDIR\n", target);
     snprintf(pc, sizeof pc, "%s/usr/local/lib/pkgconfig/fsa.pc", dir);
     snprintf(hdr, sizeof hdr, "%s/usr/local/include/fsa/version.h", dir);
     assert_true(read_field(pc, "Version:", got, sizeof got));
