@@ -144,7 +144,7 @@ static void test_no_out_of_tree_note(void **state)
     assert_non_null(p);
     while (fgets(line, sizeof line, p) != NULL) {
         n++;
-        print_error("cites the out-of-tree note, not docs/model.md: %s", line);
+        print_error("cites the out-of-tree note, not docs/model.md (scripts/cite-model.py rewrites it): %s", line);
     }
     assert_int_equal(pclose(p) >> 8 <= 1, 1);
     assert_int_equal(n, 0);
