@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
-"""Rewrite citations of the old out-of-tree design note (docs/model.md, before
-docs/model.md was in the repository) into citations of docs/model.md's
-sections, in place:  docs/model.md §Governor  ->  docs/model.md §Governor.
+"""Rewrite citations of the old out-of-tree design note (MODEL.md, kept
+beside the paper before docs/model.md was in the repository) into
+citations of docs/model.md's sections, in place:
+    MODEL.md "The governor"  ->  docs/model.md §Governor
 
     scripts/cite-model.py [PATH...]     (default: the whole tree)
 
 A section title may be wrapped over comment lines (' * ', '//'); a bare
-docs/model.md becomes docs/model.md. Prints every file it changed. tests/test_docs
-fails on any citation left or any §Name the note does not have."""
+MODEL.md becomes docs/model.md. Prints every file it changed; leaves
+CHANGELOG.md (history) and itself alone. tests/test_docs fails on any
+citation left or any §Name the note does not have."""
 import os
 import re
 import sys
@@ -28,6 +30,7 @@ SECTIONS = [
     ("The governor: a speed cap that can always be honoured", "Governor"),
     ("The governor", "Governor"),
 ]
+SELF = os.path.abspath(__file__)
 GAP = r"(?:[ \t]*\n[ \t]*(?:\*|//|#|;)?[ \t]*|[ \t]+)"  # a space, or a wrapped comment line
 
 
@@ -41,7 +44,7 @@ def rewrite(text):
     for title, name in SECTIONS:
         t = q + title_re(title) + q
         sec = "docs/model.md \u00a7" + name
-        # docs/model.md "T", docs/model.md ("T"), docs/model.md, "T"; then a second title
+        # MODEL.md "T", MODEL.md ("T"), MODEL.md, "T"; then a second title
         # in the same citation: ..., "T2" -> ..., §N2
         text = re.sub(old + GAP + r"\(" + t + r"\)", sec, text)
         text = re.sub(old + r",?" + GAP + t, sec, text)
@@ -70,8 +73,8 @@ def files(paths):
 
 def main(argv):
     for path in files(argv[1:] or ["."]):
-        if os.path.basename(path) == "CHANGELOG.md":
-            continue  # history: says what the old note was
+        if os.path.basename(path) == "CHANGELOG.md" or os.path.abspath(path) == SELF:
+            continue  # history: says what the old note was; this file names it
         try:
             with open(path, "rb") as f:
                 raw = f.read()

@@ -137,7 +137,7 @@ static void test_no_out_of_tree_note(void **state)
     (void)state;
     /* The old note's name, spelt so that this file does not match itself. */
     snprintf(cmd, sizeof cmd,
-             "grep -rIn --exclude-dir=.git --exclude-dir=build --exclude=CHANGELOG.md "
+             "grep -rIn --exclude-dir=.git --exclude-dir=build --exclude=CHANGELOG.md --exclude=cite-model.py "
              "'[M]ODEL\\.md' '%s'",
              repo());
     p = popen(cmd, "r");
