@@ -62,8 +62,8 @@ extern "C" {
 
 /** Vertices of the largest convex polygon the core builds, 4 .. 4096. The
  *  per-point FSA is cut from a 4-sided box by at most 4 + 4 + 16 half-planes
- *  (MODEL.md "From forces to half-planes"), so 32 is never reached; fewer
- *  give FSA_E_CAPACITY where a clip would exceed them. */
+ *  (docs/model.md §Half-planes), so 32 is never reached; fewer give
+ *  FSA_E_CAPACITY where a clip would exceed them. */
 #ifndef FSA_POLY_MAX_VERTS
 #define FSA_POLY_MAX_VERTS 32
 #endif
@@ -74,7 +74,7 @@ extern "C" {
 #define FSA_PLANE_MAX_HP 20
 #endif
 
-/** Iteration bound of the three-contact pose solve (MODEL.md "Vehicle"),
+/** Iteration bound of the three-contact pose solve (docs/model.md §Pose),
  *  1 .. 10000. */
 #ifndef FSA_POSE_MAX_ITER
 #define FSA_POSE_MAX_ITER 50
