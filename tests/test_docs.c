@@ -98,7 +98,10 @@ static void test_every_citation_resolves(void **state)
     int cites = 0, bad = 0;
     (void)state;
     snprintf(cmd, sizeof cmd,
-             "grep -rIn --exclude-dir=.git --exclude-dir=build -F 'docs/model.md' '%s'", repo());
+             /* from inside the tree: grep skips a command-line directory whose
+              * name matches --exclude-dir (a clone named build) */
+             "cd '%s' && grep -rIn --exclude-dir=.git --exclude-dir=build -F 'docs/model.md' .",
+             repo());
     p = popen(cmd, "r");
     assert_non_null(p);
     while (fgets(line, sizeof line, p) != NULL) {
@@ -137,8 +140,8 @@ static void test_no_out_of_tree_note(void **state)
     (void)state;
     /* The old note's name, spelt so that this file does not match itself. */
     snprintf(cmd, sizeof cmd,
-             "grep -rIn --exclude-dir=.git --exclude-dir=build --exclude=CHANGELOG.md --exclude=cite-model.py "
-             "'[M]ODEL\\.md' '%s'",
+             "cd '%s' && grep -rIn --exclude-dir=.git --exclude-dir=build --exclude=CHANGELOG.md "
+             "--exclude=cite-model.py '[M]ODEL\\.md' .",
              repo());
     p = popen(cmd, "r");
     assert_non_null(p);
