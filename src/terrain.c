@@ -96,6 +96,8 @@ fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
     t->blocks = NULL;
     t->nbx = 0;
     t->nby = 0;
+    t->var = NULL;
+    t->fit = NULL;
     for (i = 0; i < nx * ny; ++i) {
         t->cells[i] = CELL_UNKNOWN;
     }
@@ -448,6 +450,9 @@ static void shift_axis(fsa_terrain *t, int axis, int32_t d)
         for (o = 0; o < m; ++o) {
             int32_t i = axis == 0 ? k : o, j = axis == 0 ? o : k;
             t->cells[storage_index(t, i, j)] = CELL_UNKNOWN;
+            if (t->var != NULL) {
+                t->var[storage_index(t, i, j)] = NAN;
+            }
         }
     }
     /* Blocks holding only new cells may alias slots of blocks that left. */
@@ -586,6 +591,54 @@ static void renew_stamps(fsa_terrain *t, const fsa_tile *tile, int32_t di, int32
     }
 }
 
+/* A tile's variances, where it has heights, are NaN (unknown) or finite
+ * and >= 0 (a negative or infinite one is a broken source: reject it). */
+static int tile_variance_ok(const fsa_tile *tile)
+{
+    int32_t k;
+    for (k = 0; tile->var != NULL && k < tile->nx * tile->ny; ++k) {
+        float v = tile->var[k];
+        if (isfinite(tile->h[k]) && !isnan(v) && !(v >= 0.0f && isfinite(v))) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+fsa_status fsa_terrain_attach_variance(fsa_terrain *t, float *var, int32_t capacity)
+{
+    int32_t k;
+    if (t == NULL || var == NULL) {
+        return FSA_E_ARG;
+    }
+    if ((int64_t)t->nx * t->ny > capacity) {
+        return FSA_E_CAPACITY;
+    }
+    t->var = var;
+    for (k = 0; k < t->nx * t->ny; ++k) {
+        var[k] = NAN;
+    }
+    return FSA_OK;
+}
+
+double fsa_terrain_variance(const fsa_terrain *t, int32_t i, int32_t j)
+{
+    if (t == NULL || t->var == NULL || i < 0 || j < 0 || i >= t->nx || j >= t->ny) {
+        return NAN;
+    }
+    return (double)t->var[storage_index(t, i, j)];
+}
+
+fsa_status fsa_terrain_set_variance(fsa_terrain *t, int32_t i, int32_t j, double var_m2)
+{
+    if (t == NULL || t->var == NULL || i < 0 || j < 0 || i >= t->nx || j >= t->ny ||
+        (!isnan(var_m2) && !(var_m2 >= 0.0 && var_m2 < 3e38))) {
+        return FSA_E_ARG;
+    }
+    t->var[storage_index(t, i, j)] = (float)var_m2;
+    return FSA_OK;
+}
+
 fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *written)
 {
     int32_t di, dj, i, j, n = 0;
@@ -597,11 +650,18 @@ fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *wri
         !(fabs(tile->cell_m - t->cell_m) <= 1e-9 * t->cell_m) || !tile_offset(t, tile, &di, &dj)) {
         return FSA_E_ARG;
     }
+    if (!tile_variance_ok(tile)) {
+        return FSA_E_ARG;
+    }
     for (j = dj < 0 ? -dj : 0; j < tile->ny && dj + j < t->ny; ++j) {
         for (i = di < 0 ? -di : 0; i < tile->nx && di + i < t->nx; ++i) {
             float h = tile->h[i + tile->nx * j];
             if (isfinite(h)) {
-                t->cells[storage_index(t, di + i, dj + j)] = encode(t, (double)h);
+                int32_t k = storage_index(t, di + i, dj + j);
+                t->cells[k] = encode(t, (double)h);
+                if (t->var != NULL) {
+                    t->var[k] = tile->var != NULL ? tile->var[i + tile->nx * j] : NAN;
+                }
                 n++;
             }
         }

@@ -585,6 +585,7 @@ static void test_terrain_argument_rules(void **state)
     tile.y0_m = 1.0;
     tile.stamp_us = 10;
     tile.h = h;
+    tile.var = NULL;
     assert_int_equal(fsa_terrain_ingest(&t, &tile, &written), FSA_OK);
     assert_int_equal(written, 4);
     assert_int_equal(fsa_terrain_ingest(NULL, &tile, &written), FSA_E_ARG);

@@ -323,6 +323,7 @@ static void test_bad_messages_counted(void **state)
         case FSA_REJ_TILE_SIZE: m.nx = 40; fsa_lcm_heightmap_tile_t_publish(lcm, "FSA_TILE", &m); break;
         case FSA_REJ_RESOLUTION: m.resolution = 0.3; fsa_lcm_heightmap_tile_t_publish(lcm, "FSA_TILE", &m); break;
         case FSA_REJ_LATTICE: m.origin[0] = 0.1; fsa_lcm_heightmap_tile_t_publish(lcm, "FSA_TILE", &m); break;
+        case FSA_REJ_VARIANCE: m.variance[33] = -1e-4f; fsa_lcm_heightmap_tile_t_publish(lcm, "FSA_TILE", &m); break;
         default: {
             fsa_lcm_planned_path_t pp;
             memset(&pp, 0, sizeof pp);

@@ -14,7 +14,7 @@
 #define T0 1700000000000000LL
 
 static fsa_lcm_node *node;
-static unsigned char buf[8192];
+static unsigned char buf[16384]; /* a tile message is 8.2 KiB */
 
 static fsa_lcm_pose_t pose_at(double x, double y, int64_t t)
 {
@@ -152,6 +152,11 @@ static void test_tile_rules(void **state)
     m = flat_tile(0.0, 0.0, T0);
     m.heights[77] = INFINITY;
     EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_NONFINITE);
+    m = flat_tile(0.0, 0.0, T0);
+    m.variance[40] = -1e-6f; /* a variance is >= 0 */
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_VARIANCE);
+    m.variance[40] = INFINITY;
+    EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_VARIANCE);
     m = flat_tile(0.0, 0.0, T0 + 5000000);
     EXPECT_REJECT(send_tile(&m, T0), FSA_REJ_FUTURE);
     m = flat_tile(0.0, 0.0, T0 - 10000000);
@@ -160,6 +165,7 @@ static void test_tile_rules(void **state)
     /* NaN heights are unknown, not an error. */
     m = flat_tile(6.4, 0.0, T0);
     m.heights[5] = NAN;
+    m.variance[6] = NAN; /* an unknown variance is not an error either */
     assert_int_equal(send_tile(&m, T0), 0);
     assert_int_equal(node->accepted[1], 2);
 }

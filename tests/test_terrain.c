@@ -126,6 +126,7 @@ static void ingest_world(fsa_terrain *t, double (*f)(double, double), int64_t st
     tile.y0_m = t->y0_m;
     tile.stamp_us = stamp;
     tile.h = h;
+    tile.var = NULL;
     assert_int_equal(fsa_terrain_ingest(t, &tile, &w), FSA_OK);
     assert_int_equal(w, t->nx * t->ny);
 }
@@ -191,6 +192,7 @@ static void test_tiles_at_edges(void **state)
     tile.cell_m = 1.0;
     tile.stamp_us = 5;
     tile.h = h;
+    tile.var = NULL;
     tile.x0_m = -4.0; /* hangs 4 columns off the west edge, 2 rows off the north */
     tile.y0_m = N - 4.0;
     assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
@@ -242,6 +244,7 @@ static void test_block_ages(void **state)
     tile.x0_m = 0.0;
     tile.y0_m = 0.0;
     tile.h = h;
+    tile.var = NULL;
     tile.stamp_us = 1000;
     assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
     assert_int_equal(fsa_terrain_oldest(&t, 20.0, 20.0, &s), FSA_OK);
@@ -318,6 +321,7 @@ static void test_memo_same_as_plain(void **state)
     tile.y0_m = t.y0_m + 8.0;
     tile.stamp_us = 77;
     tile.h = h;
+    tile.var = NULL;
     assert_int_equal(fsa_terrain_ingest(&t, &tile, NULL), FSA_OK);
     assert_int_equal(fsa_terrain_set(&t, 30, 30, NAN), FSA_OK);
     fsa_terrain_memo_reset(&m);
@@ -411,6 +415,59 @@ static void test_memo_first_order_bound(void **state)
     assert_false(fsa_terrain_memo_taylor(&t, &m, 0.0, 0.0, &err));
 }
 
+/* The variance layer rides with the cells: a tile's variances land where
+ * its heights do (NaN without a var array), a broken variance refuses the
+ * whole tile, and a move exposes NaN (not declared) with the unknown cells. */
+static void test_variance_layer(void **state)
+{
+    static float var_buf[N * N], h[16], v[16];
+    fsa_terrain t;
+    fsa_tile tile;
+    int32_t k, w;
+    (void)state;
+    assert_int_equal(fsa_terrain_init(&t, cells_a, N * N, N, N, 0.5, 0.0, 0.0), FSA_OK);
+    assert_true(isnan(fsa_terrain_variance(&t, 3, 3))); /* none attached */
+    assert_int_equal(fsa_terrain_set_variance(&t, 3, 3, 1.0), FSA_E_ARG);
+    assert_int_equal(fsa_terrain_attach_variance(&t, var_buf, N * N - 1), FSA_E_CAPACITY);
+    assert_int_equal(fsa_terrain_attach_variance(&t, var_buf, N * N), FSA_OK);
+    for (k = 0; k < 16; ++k) {
+        h[k] = 0.1f * (float)k;
+        v[k] = 1e-4f * (float)k;
+    }
+    h[5] = NAN; /* not measured: its cell and variance stay as they were */
+    tile.nx = tile.ny = 4;
+    tile.cell_m = 0.5;
+    tile.x0_m = 2.0;
+    tile.y0_m = 1.0;
+    tile.stamp_us = 7;
+    tile.h = h;
+    tile.var = v;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
+    assert_int_equal(w, 15);
+    /* tile (i, j) is map cell (4 + i, 2 + j) */
+    assert_true(fsa_terrain_variance(&t, 4 + 2, 2 + 3) == (double)v[2 + 4 * 3]);
+    assert_true(isnan(fsa_terrain_variance(&t, 4 + 1, 2 + 1))); /* h[5] unmeasured */
+    assert_true(isnan(fsa_terrain_variance(&t, 0, 0)));
+    v[9] = -1e-6f;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_E_ARG);
+    v[9] = INFINITY;
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_E_ARG);
+    v[9] = NAN; /* unknown is fine */
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
+    assert_true(isnan(fsa_terrain_variance(&t, 4 + 1, 2 + 2)));
+    tile.var = NULL; /* a source without variances: NaN where it writes */
+    assert_int_equal(fsa_terrain_ingest(&t, &tile, &w), FSA_OK);
+    assert_true(isnan(fsa_terrain_variance(&t, 4 + 2, 2 + 3)));
+    assert_int_equal(fsa_terrain_set_variance(&t, 6, 5, 4e-4), FSA_OK);
+    assert_true(fsa_terrain_variance(&t, 6, 5) == (double)(float)4e-4);
+    assert_int_equal(fsa_terrain_set_variance(&t, 6, 5, -1.0), FSA_E_ARG);
+    /* Rolling: the cell keeps its variance while in the map; exposed ones are NaN. */
+    assert_int_equal(fsa_terrain_recenter(&t, t.x0_m + 0.5 * (N - 1) * 0.5 + 1.0,
+                                          t.y0_m + 0.5 * (N - 1) * 0.5), FSA_OK);
+    assert_true(fsa_terrain_variance(&t, 4, 5) == (double)(float)4e-4);
+    assert_true(isnan(fsa_terrain_variance(&t, N - 1, 5)));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -418,7 +475,7 @@ int main(void)
         cmocka_unit_test(test_unknown),           cmocka_unit_test(test_init_errors),
         cmocka_unit_test(test_recenter_many_wraps), cmocka_unit_test(test_tiles_at_edges),
         cmocka_unit_test(test_block_ages),        cmocka_unit_test(test_memo_same_as_plain),
-        cmocka_unit_test(test_memo_first_order_bound),
+        cmocka_unit_test(test_memo_first_order_bound), cmocka_unit_test(test_variance_layer),
     };
     return cmocka_run_group_tests_name("terrain", tests, NULL, NULL);
 }

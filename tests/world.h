@@ -25,6 +25,7 @@ static void world_sense(fsa_governor *g, world_fn f, double x_max, int64_t stamp
     t.y0_m = g->map.y0_m;
     t.stamp_us = stamp_us;
     t.h = buf;
+    t.var = NULL;
     assert_true((size_t)t.nx * (size_t)t.ny <= buf_cells);
     for (j = 0; j < t.ny; ++j) {
         for (i = 0; i < t.nx; ++i) {

@@ -227,6 +227,7 @@ static int fill_map(fsa_governor *g, int64_t stamp)
             t.y0_m = g->map.y0_m + tj * cell;
             t.stamp_us = stamp;
             t.h = tile_h;
+            t.var = NULL;
             for (j = 0; j < TILE; ++j) {
                 for (i = 0; i < TILE; ++i) {
                     tile_h[i + TILE * j] = (float)rolling(t.x0_m + i * cell, t.y0_m + j * cell);

@@ -3,7 +3,15 @@
  * path (CSV) for a named scene.
  *
  *   fsa-scene NAME --asc FILE --path FILE [--res M] [--size-x M] [--size-y M]
- *             [--height M] [--width M] [--radius M] [--angle DEG] [--help]
+ *             [--height M] [--width M] [--radius M] [--angle DEG]
+ *             [--noise SIGMA --seed N --variance FILE] [--help]
+ *
+ * --noise SIGMA (m, default 0) adds seeded Gaussian height noise of standard
+ * deviation SIGMA to every cell (tools/noise.h: the same world cell gets the
+ * same deviate under the same --seed N, default 1, in every tool), and
+ * --variance FILE writes the variance used (SIGMA^2 per cell, m^2) as an
+ * .asc grid of the same shape (what fsa-analyze --terrain-variance reads).
+ * Without --noise the output is unchanged to the byte.
  *
  * Options also accept the form --opt=VALUE. FILE "-" writes to stdout.
  *
@@ -113,6 +121,7 @@
 #include <string.h>
 
 #include "fsa/config.h" /* FSA_TERRAIN_MAX_DIM only; no library link */
+#include "noise.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -169,7 +178,12 @@ static void usage(FILE *f)
     fputs(
 "usage: fsa-scene NAME --asc FILE --path FILE [--res M] [--size-x M]\n"
 "                 [--size-y M] [--height M] [--width M] [--radius M]\n"
-"                 [--angle DEG] [--help]\n"
+"                 [--angle DEG] [--noise SIGMA [--seed N] [--variance FILE]]\n"
+"                 [--help]\n"
+"\n"
+"--noise SIGMA adds seeded Gaussian height noise (m) to every cell, --seed N\n"
+"(default 1) picks it, --variance FILE writes the variance used (SIGMA^2,\n"
+"m^2, per cell) as an .asc grid for fsa-analyze --terrain-variance.\n"
 "\n"
 "Writes a terrain (ESRI ASCII grid, cell-centre samples, first row north)\n"
 "and the CG ground track (CSV \"x,y\", metres, x east, y north). FILE \"-\"\n"
@@ -204,8 +218,10 @@ static void usage(FILE *f)
 
 typedef struct params {
     const scene_def *scene;
-    const char *asc_path, *csv_path;
+    const char *asc_path, *csv_path, *var_path;
     double res, size_x, size_y, height, width, radius, angle_deg;
+    double noise;       /* --noise: height noise sigma, m (0: none) */
+    unsigned long seed; /* --seed */
     unsigned given; /* O_* bits given on the command line */
     int size_x_given, size_y_given;
 } params;
@@ -234,6 +250,7 @@ static int parse_args(int argc, char **argv, params *p, int *done)
     int i;
 
     memset(p, 0, sizeof *p);
+    p->seed = 1;
     *done = 0;
     for (i = 1; i < argc; ++i) {
         const char *arg = argv[i];
@@ -277,7 +294,8 @@ static int parse_args(int argc, char **argv, params *p, int *done)
             strcmp(opt, "--res") && strcmp(opt, "--size-x") &&
             strcmp(opt, "--size-y") && strcmp(opt, "--height") &&
             strcmp(opt, "--width") && strcmp(opt, "--radius") &&
-            strcmp(opt, "--angle")) {
+            strcmp(opt, "--angle") && strcmp(opt, "--noise") &&
+            strcmp(opt, "--seed") && strcmp(opt, "--variance")) {
             fprintf(stderr, "fsa-scene: unknown option '%s' (try --help)\n",
                     opt);
             return 2;
@@ -292,6 +310,24 @@ static int parse_args(int argc, char **argv, params *p, int *done)
         }
         if (strcmp(opt, "--asc") == 0) { p->asc_path = val; continue; }
         if (strcmp(opt, "--path") == 0) { p->csv_path = val; continue; }
+        if (strcmp(opt, "--variance") == 0) { p->var_path = val; continue; }
+        if (strcmp(opt, "--noise") == 0) {
+            if (!parse_num(opt, val, &p->noise) || !(p->noise >= 0.0 && p->noise < 10.0)) {
+                fprintf(stderr, "fsa-scene: --noise: '%s' is not a sigma in 0..10 m\n", val);
+                return 2;
+            }
+            continue;
+        }
+        if (strcmp(opt, "--seed") == 0) {
+            char *end;
+            errno = 0;
+            p->seed = strtoul(val, &end, 10);
+            if (end == val || *end != '\0' || errno != 0) {
+                fprintf(stderr, "fsa-scene: --seed: '%s' is not a whole number\n", val);
+                return 2;
+            }
+            continue;
+        }
         if (strcmp(opt, "--res") == 0) {
             if (!parse_num(opt, val, &res)) return 2;
             have_res = 1;
@@ -796,11 +832,28 @@ int main(int argc, char **argv)
         double y = yll + res * (j + 0.5);
         for (i = 0; i < (int)nc; ++i) {
             double x = xll + res * (i + 0.5);
-            fprintf(f, i ? " %.9g" : "%.9g", round9(z_scene(&p, &hc, x, y)));
+            double z = z_scene(&p, &hc, x, y);
+            if (p.noise > 0.0) {
+                z += p.noise * fsa_noise_gauss(p.seed, fsa_noise_index(x, res),
+                                               fsa_noise_index(y, res));
+            }
+            fprintf(f, i ? " %.9g" : "%.9g", round9(z));
         }
         fputc('\n', f);
     }
     if (!close_out(f, p.asc_path)) { free(pa.xy); return 1; }
+    if (p.var_path != NULL) {
+        f = open_out(p.var_path);
+        if (f == NULL) { free(pa.xy); return 1; }
+        fprintf(f, "ncols %ld\nnrows %ld\nxllcorner %.15g\nyllcorner %.15g\n"
+                "cellsize %.15g\nNODATA_value -9999\n", nc, nr, xll, yll, res);
+        for (j = (int)nr - 1; j >= 0; --j) {
+            for (i = 0; i < (int)nc; ++i)
+                fprintf(f, i ? " %.9g" : "%.9g", p.noise * p.noise);
+            fputc('\n', f);
+        }
+        if (!close_out(f, p.var_path)) { free(pa.xy); return 1; }
+    }
 
     f = open_out(p.csv_path);
     if (f == NULL) { free(pa.xy); return 1; }

@@ -15,12 +15,15 @@
 #include "fsa_files.h"
 #include "fsa_lcm_heightmap_tile_t.h"
 #include "fsa_lcm_pose_t.h"
+#include "noise.h"
 
 #define TILE 32
 
 typedef struct opts {
     const char *terrain, *path, *vehicle, *out;
     double speed, accel, rate, sensor_rate, range, cell, pose_cut;
+    double noise; /* --noise: tile height noise sigma, m (0: none) */
+    unsigned long long seed;
     long long t0;
 } opts;
 
@@ -41,6 +44,11 @@ static void usage(FILE *f)
             "  --cell M          tile resolution; must match the daemon's [map] cell_m (default 0.25)\n"
             "  --t0 US           utime of the first pose (default 1700000000000000)\n"
             "  --pose-cut S      no poses after S seconds (tiles go on): a cut pose stream\n"
+            "  --noise SIGMA     add seeded Gaussian noise of SIGMA m to every tile height\n"
+            "                    (the same deviate for a world cell in every sweep, as a\n"
+            "                    fused map's error) and write variance SIGMA^2 per cell;\n"
+            "                    without it (default 0) the tiles' variance is NaN (unknown)\n"
+            "  --seed N          the noise's seed (default 1)\n"
             "Exit status: 0 done, 2 bad input.\n");
 }
 
@@ -56,6 +64,7 @@ static int parse(int argc, char **argv, opts *o)
     o->cell = 0.25;
     o->t0 = 1700000000000000LL;
     o->pose_cut = 1e30;
+    o->seed = 1;
     for (i = 1; i < argc; ++i) {
         const char *k = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         double *num = NULL;
@@ -79,6 +88,15 @@ static int parse(int argc, char **argv, opts *o)
         else if (strcmp(k, "--cell") == 0) num = &o->cell;
         else if (strcmp(k, "--pose-cut") == 0) num = &o->pose_cut;
         else if (strcmp(k, "--t0") == 0) o->t0 = strtoll(v, NULL, 10);
+        else if (strcmp(k, "--seed") == 0) o->seed = strtoull(v, NULL, 10);
+        else if (strcmp(k, "--noise") == 0) {
+            char *end;
+            o->noise = strtod(v, &end);
+            if (*end != '\0' || !(o->noise >= 0.0 && o->noise < 10.0)) {
+                fprintf(stderr, "fsa-scene-log: --noise takes a sigma in 0..10 m\n");
+                return -1;
+            }
+        }
         else {
             fprintf(stderr, "fsa-scene-log: unknown option %s (see --help)\n", k);
             return -1;
@@ -168,7 +186,13 @@ static int sweep(lcm_eventlog_t *log, const opts *o, const fsa_terrain *t, doubl
                     double dx = cx - x, dy = cy - y;
                     int seen = hypot(dx, dy) <= o->range && dx * cos(psi) + dy * sin(psi) >= -1.0 &&
                                fsa_terrain_height(t, cx, cy, &z, NULL, NULL) == FSA_OK;
+                    if (seen && o->noise > 0.0) {
+                        z += o->noise * fsa_noise_gauss(o->seed, fsa_noise_index(cx, o->cell),
+                                                        fsa_noise_index(cy, o->cell));
+                    }
                     msg->heights[i + TILE * j] = seen ? (float)z : NAN;
+                    msg->variance[i + TILE * j] =
+                        seen && o->noise > 0.0 ? (float)(o->noise * o->noise) : NAN;
                     known += seen;
                 }
             }
@@ -197,7 +221,7 @@ static int drive(const opts *o, const fsa_terrain *t, const fsa_vehicle *veh, co
                  lcm_eventlog_t *log)
 {
     static fsa_lcm_heightmap_tile_t tile;
-    static unsigned char buf[8192];
+    static unsigned char buf[16384];
     double dt = 1.0 / o->rate, s = 0.0, psi_prev = 0.0, next_sweep = 0.0, time = 0.0;
     int k = 0, tiles = 0, poses = 0;
     while (s <= sp->length_m) {

@@ -64,6 +64,12 @@ typedef struct fsa_terrain {
     int64_t stamp_us;  /**< time of the newest terrain data, us (caller's clock) */
     fsa_terrain_block *blocks; /**< optional per-block ages (fsa_terrain_attach_stamps) */
     int32_t nbx, nby;  /**< stamp blocks per axis (circular, lattice-aligned) */
+    float *var;        /**< optional per-cell height variance, m^2, NaN = not
+                            declared (fsa_terrain_attach_variance); same
+                            circular indexing as cells */
+    const struct fsa_surface_node *fit; /**< optional per-cell surface estimate
+                            (fsa/surface.h): when set, height queries answer
+                            from it instead of the bicubic of the cells */
 } fsa_terrain;
 
 /** A tile: a rectangular patch of heights on the terrain's lattice. */
@@ -73,6 +79,8 @@ typedef struct fsa_tile {
     double x0_m, y0_m;     /**< centre of tile cell (0,0), on the lattice (1e-6 cell) */
     int64_t stamp_us;      /**< when it was measured, us */
     const float *h;        /**< heights, m, h[i + nx*j], j northward; NaN = not measured */
+    const float *var;      /**< per-cell height variance, m^2, same layout (NULL: none
+                                declared); NaN = unknown, else finite and >= 0 */
 } fsa_tile;
 
 /**
@@ -212,6 +220,27 @@ fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, fsa_terrain_block *blocks, 
      (((ny) + FSA_STAMP_BLOCK - 1) / FSA_STAMP_BLOCK + 1))
 
 /**
+ * Keep a per-cell height variance (m^2) beside the heights, in caller
+ * storage of at least nx*ny floats, indexed as the cells (so it rolls with
+ * them). Every entry starts NaN (not declared); fsa_terrain_ingest copies a
+ * tile's var where it writes a height (NaN where the tile has none), and
+ * cells exposed by fsa_terrain_recenter become NaN again. Nothing here reads
+ * it: the surface estimate (fsa/surface.h) does. NaN follows the convention
+ * of elevation_mapping / grid_map's "variance" layer (unknown).
+ * @return FSA_E_ARG for NULL; FSA_E_CAPACITY if capacity < nx*ny. O(nx*ny).
+ */
+fsa_status fsa_terrain_attach_variance(fsa_terrain *t, float *var, int32_t capacity);
+
+/** Variance of logical cell (i, j), m^2; NaN if none is attached or declared,
+ *  or (i, j) is out of range. O(1). */
+double fsa_terrain_variance(const fsa_terrain *t, int32_t i, int32_t j);
+
+/** Set the variance of logical cell (i, j), m^2 (NaN = not declared).
+ *  @return FSA_E_ARG if no variance is attached, (i, j) is out of range or
+ *          var_m2 is negative or infinite. O(1). */
+fsa_status fsa_terrain_set_variance(fsa_terrain *t, int32_t i, int32_t j, double var_m2);
+
+/**
  * Roll the map so that world (x_m, y_m) is as near its centre as whole
  * cells allow. Cells are not moved: the circular offset changes, and the
  * cells newly exposed become unknown (blocks with no old cell are forgotten).
@@ -224,9 +253,11 @@ fsa_status fsa_terrain_recenter(fsa_terrain *t, double x_m, double y_m);
 /**
  * Write a tile's overlap with the map; cells outside the map are dropped;
  * NaN tile values leave the map cell as it was. Updates stamp_us and the
- * block stamps (see fsa_terrain_attach_stamps).
+ * block stamps (see fsa_terrain_attach_stamps). With a variance attached,
+ * each written cell takes the tile's variance (NaN without tile->var).
  * @param written  cells written (may be NULL)
- * @return FSA_E_ARG for a null or malformed tile, a different cell size or
+ * @return FSA_E_ARG for a null or malformed tile (a variance negative or
+ *         infinite where a height is written, too), a different cell size or
  *         an origin off the lattice. O(tile cells).
  */
 fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *written);

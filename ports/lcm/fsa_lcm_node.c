@@ -8,7 +8,7 @@
 
 static const char *const reject_names[FSA_REJ_COUNT] = {
     "decode", "nonfinite", "quaternion", "future", "too_old", "out_of_order",
-    "jump", "speed", "tile_size", "resolution", "lattice", "path"};
+    "jump", "speed", "tile_size", "resolution", "lattice", "path", "variance"};
 
 const char *fsa_lcm_reject_name(int r)
 {
@@ -166,9 +166,12 @@ static int tile_rules(const fsa_lcm_node *n, const fsa_lcm_heightmap_tile_t *t, 
     }
     for (j = 0; j < t->ny; ++j) {
         for (i = 0; i < t->nx; ++i) {
-            float h = t->heights[i + TILE_MAX * j];
+            float h = t->heights[i + TILE_MAX * j], v = t->variance[i + TILE_MAX * j];
             if (isinf(h)) {
                 return FSA_REJ_NONFINITE; /* NaN is "unknown"; infinity is an error */
+            }
+            if (!isnan(v) && !(v >= 0.0f && isfinite(v))) {
+                return FSA_REJ_VARIANCE; /* NaN is "unknown"; < 0 or inf is an error */
             }
         }
     }
@@ -181,7 +184,7 @@ static int tile_rules(const fsa_lcm_node *n, const fsa_lcm_heightmap_tile_t *t, 
 static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_us)
 {
     fsa_tile tile;
-    float packed[TILE_MAX * TILE_MAX];
+    float packed[TILE_MAX * TILE_MAX], packed_var[TILE_MAX * TILE_MAX];
     int i, j, r, placed;
     if (fsa_lcm_heightmap_tile_t_decode(data, 0, len, &n->tile) != len) {
         return reject(n, FSA_REJ_DECODE);
@@ -197,6 +200,7 @@ static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     for (j = 0; j < n->tile.ny; ++j) {
         for (i = 0; i < n->tile.nx; ++i) {
             packed[i + n->tile.nx * j] = n->tile.heights[i + TILE_MAX * j];
+            packed_var[i + n->tile.nx * j] = n->tile.variance[i + TILE_MAX * j];
         }
     }
     tile.nx = n->tile.nx;
@@ -206,6 +210,7 @@ static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     tile.y0_m = n->tile.origin[1];
     tile.stamp_us = n->tile.utime;
     tile.h = packed;
+    tile.var = packed_var;
     if (fsa_governor_ingest(&n->gov, &tile, NULL) != FSA_OK) {
         if (placed) {
             /* Undo the placement: a rejected message changes nothing (the

@@ -51,6 +51,7 @@ typedef enum fsa_lcm_reject {
     FSA_REJ_RESOLUTION,     /**< tile resolution differs from the map's */
     FSA_REJ_LATTICE,        /**< tile origin off the map's lattice */
     FSA_REJ_PATH,           /**< path vertex count or repeated vertices */
+    FSA_REJ_VARIANCE,       /**< a tile cell's variance negative or infinite */
     FSA_REJ_COUNT
 } fsa_lcm_reject;
 

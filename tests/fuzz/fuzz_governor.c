@@ -59,6 +59,7 @@ static void ingest(fuzz_in *f, int64_t now)
         hbuf[i] = (float)h;
     }
     t.h = hbuf;
+    t.var = NULL;
     st = fsa_governor_ingest(&g, &t, &written);
     FUZZ_CHECK(st == FSA_OK || st == FSA_E_ARG);
     FUZZ_CHECK(written >= 0 && written <= t.nx * t.ny);
