@@ -13,7 +13,38 @@ fsa_options fsa_options_default(void)
 {
     fsa_options o;
     o.sdd_box_mps2 = FSA_SDD_BOX_DEFAULT;
+    o.bounds.k_m1 = 0.0;
+    o.bounds.w_ss[0] = o.bounds.w_ss[1] = o.bounds.w_ss[2] = 0.0;
+    o.bounds.tilt_rad = 0.0;
     return o;
+}
+
+/* The options' geometry box, or NULL when it is empty (exact inputs: the
+ * unbounded route, bit for bit) or not given. */
+static const fsa_geom_bounds *geom_bounds(const fsa_options *opt)
+{
+    const fsa_geom_bounds *g = opt != NULL ? &opt->bounds : NULL;
+    return g != NULL && (g->k_m1 > 0.0 || g->w_ss[0] > 0.0 || g->w_ss[1] > 0.0 || g->w_ss[2] > 0.0 ||
+                         g->tilt_rad > 0.0)
+               ? g : NULL;
+}
+
+/* The plane's box on V and Q from the geometry's (docs/results.md "Noisy maps"):
+ * a projected curvature component moves by at most |dk| (unit axes), the
+ * rotation acceleration about the plane's axis by its bound, a projected
+ * gravity component by at most g0 sin(tilt) <= g0 tilt. */
+static const fsa_plane_bounds *plane_bounds(const fsa_geom_bounds *g, const fsa_plane_problem *pp,
+                                            fsa_plane_id id, fsa_plane_bounds *b)
+{
+    int axis = id == FSA_PLANE_PITCH ? 1 : id == FSA_PLANE_ROLL ? 0 : 2;
+    if (g == NULL) {
+        return NULL;
+    }
+    b->dv[0] = b->dv[1] = pp->mass_kg * g->k_m1;
+    b->dv[2] = pp->inertia_kgm2 * g->w_ss[axis];
+    b->dq[0] = b->dq[1] = pp->mass_kg * FSA_G0 * g->tilt_rad;
+    b->dq[2] = 0.0;
+    return b;
 }
 
 fsa_margins fsa_margins_of(const fsa_polygon *p, double sdd_box, int box_is_inf)
@@ -59,16 +90,18 @@ int fsa_dsm_label(const fsa_polygon *p, double v_max2)
 
 /* One plane: build, reduce, clip its box. Errors leave an empty FSA. */
 static void eval_plane(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane_id id,
-                       double sdd_box, fsa_plane_result *r)
+                       double sdd_box, const fsa_geom_bounds *g, fsa_plane_result *r)
 {
     fsa_plane_problem pp;
+    fsa_plane_bounds pb;
     int infeasible = 0, i;
     double v2 = v->v_max_mps * v->v_max_mps;
     r->n_hp = 0;
     (void)fsa_polygon_box(&r->poly, -sdd_box, sdd_box, 0.0, v2);
     r->status = fsa_plane_build(v, pt, id, &pp);
     if (r->status == FSA_OK) {
-        r->status = fsa_plane_halfplanes(&pp, (int)id, r->hp, &r->n_hp, &infeasible);
+        r->status = fsa_plane_halfplanes_bounded(&pp, plane_bounds(g, &pp, id, &pb), (int)id, r->hp,
+                                                 &r->n_hp, &infeasible);
     }
     if (r->status != FSA_OK || infeasible) {
         r->poly.n = 0;
@@ -127,7 +160,7 @@ fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt, const 
     out->status = FSA_OK;
     out->ssm_plane = FSA_LIMIT_NONE;
     for (p = 0; p < FSA_PLANES; ++p) {
-        eval_plane(v, pt, (fsa_plane_id)p, sdd_box, &out->plane[p]);
+        eval_plane(v, pt, (fsa_plane_id)p, sdd_box, geom_bounds(opt), &out->plane[p]);
         if (out->status == FSA_OK) {
             out->status = out->plane[p].status;
         }
@@ -147,7 +180,7 @@ fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt, const 
 /* The box clipped by the half-planes of planes first..last in order, as
  * fsa_eval_point's total is (the same clips, so the same polygon). */
 static fsa_status clip_planes(const fsa_vehicle *v, const fsa_path_point *pt, double sdd_box,
-                              int first, int last, fsa_polygon *total)
+                              const fsa_geom_bounds *g, int first, int last, fsa_polygon *total)
 {
     fsa_status st = FSA_OK;
     int p;
@@ -155,9 +188,11 @@ static fsa_status clip_planes(const fsa_vehicle *v, const fsa_path_point *pt, do
     /* Once the FSA is empty the remaining planes cannot change it. */
     for (p = first; p <= last && total->n > 0; ++p) {
         fsa_plane_problem pp;
+        fsa_plane_bounds pb;
         fsa_status sp = fsa_plane_build(v, pt, (fsa_plane_id)p, &pp);
         if (sp == FSA_OK) {
-            sp = fsa_plane_clip(&pp, p, CLIP_EPS, total);
+            sp = fsa_plane_clip_bounded(&pp, plane_bounds(g, &pp, (fsa_plane_id)p, &pb), p, CLIP_EPS,
+                                        total);
         }
         if (sp != FSA_OK) {
             total->n = 0;
@@ -205,7 +240,7 @@ static int may_be_thin(const fsa_polygon *p, double w)
 #define SLIVER_REL 1e-6
 
 static fsa_status apply_plane_rule(const fsa_vehicle *v, const fsa_path_point *pt, double sdd_box,
-                                   fsa_polygon *total)
+                                   const fsa_geom_bounds *g, fsa_polygon *total)
 {
     double v2 = v->v_max_mps * v->v_max_mps;
     int p;
@@ -214,13 +249,13 @@ static fsa_status apply_plane_rule(const fsa_vehicle *v, const fsa_path_point *p
     }
     /* Plane 0's own FSA is the total's first stage: not empty here. */
     for (p = 1; p < FSA_PLANES; ++p) {
-        fsa_status st = clip_planes(v, pt, sdd_box, p, p, total);
+        fsa_status st = clip_planes(v, pt, sdd_box, g, p, p, total);
         if (st != FSA_OK || total->n == 0) {
             total->n = 0;
             return st;
         }
     }
-    return clip_planes(v, pt, sdd_box, 0, FSA_PLANES - 1, total);
+    return clip_planes(v, pt, sdd_box, g, 0, FSA_PLANES - 1, total);
 }
 
 fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
@@ -232,9 +267,9 @@ fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
         return FSA_E_ARG;
     }
     /* Plane by plane in fsa_eval_point's order, so the totals agree. */
-    st = clip_planes(v, pt, sdd_box, 0, FSA_PLANES - 1, total);
+    st = clip_planes(v, pt, sdd_box, geom_bounds(opt), 0, FSA_PLANES - 1, total);
     if (st == FSA_OK) {
-        st = apply_plane_rule(v, pt, sdd_box, total);
+        st = apply_plane_rule(v, pt, sdd_box, geom_bounds(opt), total);
     }
     if (dsm_plane != NULL) {
         *dsm_plane = fsa_dsm_label(total, v->v_max_mps * v->v_max_mps);

@@ -11,8 +11,12 @@
 
 /* One friction row A phi <= b reduced to
  * alpha sdd + beta sd^2 + gamma + lambda h <= 0 (MODEL.md). */
+/* A row alpha sdd + beta x + gamma + lambda h (<= 0), and a: the weights
+ * of the equations of motion in it, alpha = a . U, beta = a . V, gamma =
+ * a . Q + constants (what a box on U, V, Q moves it by: fsa_plane_bounds). */
 typedef struct row {
     double alpha, beta, gamma, h;
+    double a[3];
 } row;
 
 const char *fsa_plane_name(fsa_plane_id id)
@@ -202,6 +206,9 @@ static inline row combine(const row *p, double a, const row *q, double b, double
     r.beta = a * p->beta + b * q->beta;
     r.gamma = a * p->gamma + b * q->gamma - c;
     r.h = a * p->h + b * q->h;
+    r.a[0] = a * p->a[0] + b * q->a[0];
+    r.a[1] = a * p->a[1] + b * q->a[1];
+    r.a[2] = a * p->a[2] + b * q->a[2];
     return r;
 }
 
@@ -214,6 +221,9 @@ static inline row signed_row(const row *p, double sgn, double c)
     r.beta = sgn * p->beta;
     r.gamma = sgn * p->gamma - c;
     r.h = sgn * p->h;
+    r.a[0] = sgn * p->a[0];
+    r.a[1] = sgn * p->a[1];
+    r.a[2] = sgn * p->a[2];
     return r;
 }
 
@@ -251,7 +261,11 @@ static void reduce_coordinates(const fsa_plane_problem *pp, const fsa_vec3 col[4
     vv = fsa_v3(pp->mass_kg * pp->k.a, pp->mass_kg * pp->k.b, pp->inertia_kgm2 * pp->w_ss);
     q = fsa_v3(-pp->mass_kg * pp->g.a, -pp->mass_kg * pp->g.b, 0.0);
     red[j].alpha = red[j].beta = red[j].gamma = 0.0;
+    red[j].a[0] = red[j].a[1] = red[j].a[2] = 0.0;
     for (k = 0; k < 3; ++k) {
+        red[c[k]].a[0] = w[k].x * inv_det;
+        red[c[k]].a[1] = w[k].y * inv_det;
+        red[c[k]].a[2] = w[k].z * inv_det;
         red[c[k]].alpha = fsa_v3_dot(w[k], u) * inv_det;
         red[c[k]].beta = fsa_v3_dot(w[k], vv) * inv_det;
         red[c[k]].gamma = fsa_v3_dot(w[k], q) * inv_det;
@@ -356,6 +370,7 @@ typedef struct hp_sink {
      * they are the critical path of the emission). */
     int n_wait;
     double wa[SINK_BATCH], wb[SINK_BATCH], wc[SINK_BATCH];
+    const fsa_plane_bounds *bounds; /* interval box of V and Q, or NULL */
 } hp_sink;
 
 /* A row fsa_halfplane_make did not normalise: non-finite, overflowing or
@@ -433,6 +448,24 @@ static inline void emit(hp_sink *s, double a, double b, double c)
     }
 }
 
+/* Emit a final row; with bounds, its worst case over the box
+ * |dV_i| <= dv_i, |dQ_i| <= dq_i (docs/results.md "Noisy maps"): beta + sum |a_i|
+ * dv_i (x = sd^2 >= 0) and gamma + sum |a_i| dq_i. E, and so v, h and the
+ * Fourier-Motzkin multipliers (-h_k, h_j >= 0), do not depend on V and Q,
+ * so the rows of the box's worst cases cut exactly the set of (sdd, sd^2)
+ * feasible for every V, Q in the box: robust, not merely conservative. */
+static void emit_row(hp_sink *s, const row *r)
+{
+    const fsa_plane_bounds *b = s->bounds;
+    if (b == NULL) {
+        emit(s, r->alpha, r->beta, r->gamma);
+        return;
+    }
+    emit(s, r->alpha,
+         r->beta + fabs(r->a[0]) * b->dv[0] + fabs(r->a[1]) * b->dv[1] + fabs(r->a[2]) * b->dv[2],
+         r->gamma + fabs(r->a[0]) * b->dq[0] + fabs(r->a[1]) * b->dq[1] + fabs(r->a[2]) * b->dq[2]);
+}
+
 /* Reduce the problem and emit its half-planes (Fourier-Motzkin) to s. */
 static fsa_status emit_halfplanes(const fsa_plane_problem *pp, hp_sink *s)
 {
@@ -453,13 +486,13 @@ static fsa_status emit_halfplanes(const fsa_plane_problem *pp, hp_sink *s)
     for (j = 0; j < n; ++j) {
         const row *rj = &rows[j];
         if (sign[j] == 0) {
-            emit(s, rj->alpha, rj->beta, rj->gamma);
+            emit_row(s, rj);
         }
         for (k = 0; sign[j] > 0 && k < n_neg; ++k) {
             /* Fourier-Motzkin: (-h_k) row_j + h_j row_k <= 0 eliminates lambda. */
             const row *rk = &rows[neg[k]];
             row c = combine(rj, -rk->h, rk, rj->h, 0.0);
-            emit(s, c.alpha, c.beta, c.gamma);
+            emit_row(s, &c);
         }
     }
     flush(s);
@@ -477,10 +510,17 @@ static void sink_init(hp_sink *s, int label, fsa_halfplane *hp, fsa_polygon *pol
     s->infeasible = 0;
     s->full = 0;
     s->n_wait = 0;
+    s->bounds = NULL;
 }
 
 fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label, fsa_halfplane *hp,
                                 int *n_hp, int *infeasible)
+{
+    return fsa_plane_halfplanes_bounded(pp, NULL, label, hp, n_hp, infeasible);
+}
+
+fsa_status fsa_plane_halfplanes_bounded(const fsa_plane_problem *pp, const fsa_plane_bounds *b,
+                                        int label, fsa_halfplane *hp, int *n_hp, int *infeasible)
 {
     hp_sink s;
     fsa_status st;
@@ -488,6 +528,7 @@ fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label, fsa_half
         return FSA_E_ARG;
     }
     sink_init(&s, label, hp, NULL, 0.0);
+    s.bounds = b;
     st = emit_halfplanes(pp, &s);
     *n_hp = st == FSA_E_DEGENERATE ? 0 : s.n_hp;
     *infeasible = s.infeasible;
@@ -496,12 +537,19 @@ fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label, fsa_half
 
 fsa_status fsa_plane_clip(const fsa_plane_problem *pp, int label, double eps, fsa_polygon *p)
 {
+    return fsa_plane_clip_bounded(pp, NULL, label, eps, p);
+}
+
+fsa_status fsa_plane_clip_bounded(const fsa_plane_problem *pp, const fsa_plane_bounds *b, int label,
+                                  double eps, fsa_polygon *p)
+{
     hp_sink s;
     fsa_status st;
     if (pp == NULL || p == NULL) {
         return FSA_E_ARG;
     }
     sink_init(&s, label, NULL, p, eps);
+    s.bounds = b;
     st = emit_halfplanes(pp, &s);
     if (st != FSA_OK || s.infeasible) {
         p->n = 0;

@@ -1,6 +1,7 @@
 /* Heightmap with circular storage and Catmull-Rom bicubic queries
  * (see fsa/terrain.h). */
 #include "fsa/terrain.h"
+#include "fsa/surface.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -115,6 +116,11 @@ static int32_t wrap(int32_t k, int32_t o, int32_t n)
 static int32_t storage_index(const fsa_terrain *t, int32_t i, int32_t j)
 {
     return wrap(i, t->ox, t->nx) + t->nx * wrap(j, t->oy, t->ny);
+}
+
+int32_t fsa_terrain_index(const fsa_terrain *t, int32_t i, int32_t j)
+{
+    return storage_index(t, i, j);
 }
 
 fsa_status fsa_terrain_set(fsa_terrain *t, int32_t i, int32_t j, double z_m)
@@ -268,6 +274,9 @@ fsa_status fsa_terrain_height(const fsa_terrain *t, double x, double y,
     if (t == NULL || !isfinite(x) || !isfinite(y)) {
         return FSA_E_ARG;
     }
+    if (t->fit != NULL) {
+        return fsa_surface_height(t, x, y, z, dzdx, dzdy); /* the estimate, fsa/surface.h */
+    }
     if (!locate_xy(t, x, y, &i0, &j0, &fx, &fy)) {
         return FSA_E_UNKNOWN_TERRAIN;
     }
@@ -334,6 +343,10 @@ fsa_status fsa_terrain_height_memo(const fsa_terrain *t, fsa_terrain_memo *m, do
     }
     if (t == NULL || !isfinite(x) || !isfinite(y)) {
         return FSA_E_ARG;
+    }
+    if (t->fit != NULL) {
+        m->fx = m->fy = NAN; /* no first-order step from the cells' bicubic */
+        return fsa_surface_height(t, x, y, z, dzdx, dzdy);
     }
     if (!locate_xy(t, x, y, &i0, &j0, &fx, &fy)) {
         return FSA_E_UNKNOWN_TERRAIN;

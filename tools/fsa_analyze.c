@@ -14,6 +14,7 @@
 #include "fsa/fsa.h"
 #include "fsa/model.h"
 #include "fsa/reach.h"
+#include "fsa/surface.h"
 #include "fsa_files.h"
 
 #define PROG "fsa-analyze"
@@ -63,6 +64,19 @@ static const char usage_text[] =
     "                   v_const_pitch,v_const_roll,v_const_yaw,v_const after\n"
     "                   status (see below); without it the header is exactly\n"
     "                   the one shown below\n"
+    "  --terrain-sigma S   the heights are measurements with noise of standard\n"
+    "                   deviation S (m, >= 0) per cell: the surface is estimated\n"
+    "                   with its standard errors (fsa/surface.h: local quadratic\n"
+    "                   fits, ICI scale choice) and the FSA holds for any terrain\n"
+    "                   within --terrain-confidence standard errors; appends the\n"
+    "                   columns unc_k,unc_w_ss_roll,unc_w_ss_pitch,unc_tilt (the\n"
+    "                   interval half-widths used: 1/m, rad/m^2, rad/m^2, rad)\n"
+    "  --terrain-variance FILE  per-cell height variance (m^2), an .asc grid of\n"
+    "                   the terrain's shape; NODATA cells take --terrain-sigma^2\n"
+    "                   (0 without it); implies the noisy-map analysis\n"
+    "  --terrain-confidence K  the multiple of the standard error the caps hold\n"
+    "                   for (default 2, >= 0); only with one of the two above\n"
+    "                   (the exact3d columns use the estimate, not the box)\n"
     "  --help           this text\n"
     "\n";
 
@@ -111,7 +125,10 @@ enum { RUN_QUASI = 1, RUN_EXACT = 2, RUN_BOTH = RUN_QUASI | RUN_EXACT };
 typedef struct options {
     const char *terrain, *path, *vehicle, *out, *fsa_out;
     const char *step_arg, *fsa_at_arg, *model_arg;
+    const char *sigma_arg, *variance, *confidence_arg;
     double step_m, fsa_at_m;
+    double sigma_m, k_conf; /* --terrain-sigma, --terrain-confidence */
+    int noisy;              /* a noise level was declared */
     int v_const; /* --v-const: append the v_const columns */
     int run;     /* RUN_*; 0 until the vehicle's model decides it */
 } options;
@@ -119,6 +136,9 @@ typedef struct options {
 typedef struct scene {
     fsa_terrain terrain;
     fsa_cell *cells;
+    float *var;              /* --terrain-variance, per cell */
+    fsa_surface_node *nodes; /* the estimate (noisy maps) */
+    double k_conf;           /* confidence multiple, 0 for exact maps */
     fsa_vehicle vehicle;
     double *xy;
     int n_xy;
@@ -161,8 +181,10 @@ static int usage_error(const char *fmt, const char *arg)
 static const char **option_slot(options *o, const char *name)
 {
     static const char *const names[] = {"--terrain", "--path", "--vehicle", "--out",
-                                        "--fsa-out", "--step", "--fsa-at", "--model"};
-    const char **slots[8];
+                                        "--fsa-out", "--step", "--fsa-at", "--model",
+                                        "--terrain-sigma", "--terrain-variance",
+                                        "--terrain-confidence"};
+    const char **slots[11];
     size_t k;
     slots[0] = &o->terrain;
     slots[1] = &o->path;
@@ -172,6 +194,9 @@ static const char **option_slot(options *o, const char *name)
     slots[5] = &o->step_arg;
     slots[6] = &o->fsa_at_arg;
     slots[7] = &o->model_arg;
+    slots[8] = &o->sigma_arg;
+    slots[9] = &o->variance;
+    slots[10] = &o->confidence_arg;
     for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
         if (strcmp(name, names[k]) == 0) {
             return slots[k];
@@ -207,6 +232,18 @@ static int check_options(options *o)
     }
     if (o->fsa_at_arg != NULL && !parse_number(o->fsa_at_arg, &o->fsa_at_m)) {
         return usage_error("--fsa-at: '%s' is not a number of metres", o->fsa_at_arg);
+    }
+    o->noisy = o->sigma_arg != NULL || o->variance != NULL;
+    if (o->sigma_arg != NULL && (!parse_number(o->sigma_arg, &o->sigma_m) || !(o->sigma_m >= 0.0))) {
+        return usage_error("--terrain-sigma: '%s' is not a standard deviation >= 0 m", o->sigma_arg);
+    }
+    o->k_conf = 2.0;
+    if (o->confidence_arg != NULL && !o->noisy) {
+        return usage_error("%s", "--terrain-confidence needs --terrain-sigma or --terrain-variance");
+    }
+    if (o->confidence_arg != NULL &&
+        (!parse_number(o->confidence_arg, &o->k_conf) || !(o->k_conf >= 0.0))) {
+        return usage_error("--terrain-confidence: '%s' is not a number >= 0", o->confidence_arg);
     }
     if (o->model_arg != NULL) {
         o->run = strcmp(o->model_arg, "quasi3d") == 0   ? RUN_QUASI
@@ -265,16 +302,89 @@ static int file_error(const fsa_file_error *e, fsa_file_status st)
     return st == FSA_FILE_E_NOMEM ? EXIT_INTERNAL : EXIT_INPUT;
 }
 
+static int out_of_memory(void);
+static int internal(const char *what, fsa_status st);
+
+/* --terrain-variance: the grid must be the terrain's, cell for cell. */
+static int load_variance(const options *o, scene *sc)
+{
+    fsa_terrain vt;
+    fsa_cell *vc = NULL;
+    fsa_file_error e;
+    fsa_file_status st = fsa_read_asc(o->variance, &vt, &vc, &e);
+    const fsa_terrain *t = &sc->terrain;
+    int32_t i, j;
+    if (st != FSA_FILE_OK) {
+        return file_error(&e, st);
+    }
+    if (vt.nx != t->nx || vt.ny != t->ny || fabs(vt.cell_m - t->cell_m) > 1e-9 * t->cell_m ||
+        fabs(vt.x0_m - t->x0_m) > 1e-6 * t->cell_m || fabs(vt.y0_m - t->y0_m) > 1e-6 * t->cell_m) {
+        fprintf(stderr, PROG ": %s: not the grid of %s (size, cell or origin differ)\n", o->variance,
+                o->terrain);
+        free(vc);
+        return EXIT_INPUT;
+    }
+    sc->var = malloc((size_t)t->nx * (size_t)t->ny * sizeof *sc->var);
+    if (sc->var == NULL || fsa_terrain_attach_variance(&sc->terrain, sc->var, t->nx * t->ny) != FSA_OK) {
+        free(vc);
+        return out_of_memory();
+    }
+    for (j = 0; j < t->ny; ++j) {
+        for (i = 0; i < t->nx; ++i) {
+            if (fsa_terrain_set_variance(&sc->terrain, i, j, fsa_terrain_sample(&vt, i, j)) != FSA_OK) {
+                fprintf(stderr, PROG ": %s: cell (%d, %d): a variance is >= 0 m^2\n", o->variance,
+                        (int)i, (int)j);
+                free(vc);
+                return EXIT_INPUT;
+            }
+        }
+    }
+    free(vc);
+    return 0;
+}
+
+/* A noisy map: the surface estimate, attached to the terrain so that the
+ * poses and their derivatives come from it (fsa/surface.h). */
+static int estimate_surface(const options *o, scene *sc)
+{
+    fsa_surface_bank *bank = malloc(sizeof *bank);
+    const fsa_terrain *t = &sc->terrain;
+    size_t nwork = FSA_SURFACE_WORK_DOUBLES(t->nx, 64);
+    double *work = malloc(nwork * sizeof *work);
+    fsa_status st = FSA_E_ARG;
+    sc->nodes = malloc((size_t)t->nx * (size_t)t->ny * sizeof *sc->nodes);
+    if (bank != NULL && work != NULL && sc->nodes != NULL &&
+        (st = fsa_surface_bank_init(bank, t->cell_m, FSA_SURFACE_GAMMA_DEFAULT)) == FSA_OK) {
+        st = fsa_surface_estimate(t, bank, o->sigma_m, 0, t->nx - 1, 0, t->ny - 1, sc->nodes, work,
+                                  nwork);
+    }
+    free(bank);
+    free(work);
+    if (sc->nodes == NULL || st != FSA_OK) {
+        return sc->nodes == NULL ? out_of_memory() : internal("fsa_surface_estimate", st);
+    }
+    fsa_surface_attach(&sc->terrain, sc->nodes);
+    sc->k_conf = o->k_conf;
+    return 0;
+}
+
 static int load_scene(const options *o, scene *sc)
 {
     fsa_file_error e;
     fsa_file_status st;
+    int rc = 0;
     if ((st = fsa_read_asc(o->terrain, &sc->terrain, &sc->cells, &e)) != FSA_FILE_OK ||
         (st = fsa_read_path_csv(o->path, &sc->xy, &sc->n_xy, &e)) != FSA_FILE_OK ||
         (st = fsa_read_vehicle_ini(o->vehicle, &sc->vehicle, &e)) != FSA_FILE_OK) {
         return file_error(&e, st);
     }
-    return 0;
+    if (o->variance != NULL) {
+        rc = load_variance(o, sc);
+    }
+    if (rc == 0 && o->noisy) {
+        rc = estimate_surface(o, sc);
+    }
+    return rc;
 }
 
 static int internal(const char *what, fsa_status st)
@@ -375,6 +485,7 @@ typedef struct row {
     const char *status;
     double x3[X_ALL];        /* the exact model's (RUN_EXACT) */
     const char *x3_status;
+    fsa_geom_bounds unc;     /* the interval box used (noisy maps) */
 } row;
 
 static void row_geometry(const fsa_path_point *pt, int pose_ok, row *r)
@@ -413,6 +524,11 @@ static fsa_status eval_sample(const scene *sc, const track *tr, int i,
     fsa_status st = tr->pose_st[i] != FSA_OK ? tr->pose_st[i] : pt->status;
     fsa_options opt = fsa_options_default();
     *evaluated = 0;
+    if (st == FSA_OK && sc->nodes != NULL) {
+        /* the map is a measurement: hold for the box of k standard errors */
+        st = fsa_surface_bounds(&sc->terrain, &sc->vehicle, pt, sc->k_conf, &opt.bounds);
+        r->unc = opt.bounds;
+    }
     if (st == FSA_OK) {
         st = fsa_eval_point(&sc->vehicle, pt, &opt, res);
         /* a degenerate point still has its (empty) FSA and valid planes */
@@ -469,6 +585,7 @@ static void row_start(const track *tr, int i, row *r)
     }
     r->v_cap = NAN;
     r->status = r->x3_status = "";
+    r->unc.k_m1 = r->unc.w_ss[0] = r->unc.w_ss[1] = r->unc.w_ss[2] = r->unc.tilt_rad = NAN;
     row_geometry(&tr->pts[i], tr->pose_st[i] == FSA_OK, r);
 }
 
@@ -482,7 +599,7 @@ static void row_exact_main(row *r)
     r->status = r->x3_status;
 }
 
-static void write_row(FILE *f, const row *r, int v_const, int exact_cols)
+static void write_row(FILE *f, const row *r, int v_const, int exact_cols, int unc_cols)
 {
     int k;
     for (k = 0; k < C_NUM; ++k) {
@@ -504,6 +621,13 @@ static void write_row(FILE *f, const row *r, int v_const, int exact_cols)
     }
     if (exact_cols) {
         fprintf(f, ",%s", r->x3_status);
+    }
+    if (unc_cols) {
+        const double u[4] = {r->unc.k_m1, r->unc.w_ss[0], r->unc.w_ss[1], r->unc.tilt_rad};
+        for (k = 0; k < 4; ++k) {
+            fputc(',', f);
+            put_num(f, u[k]);
+        }
     }
     fputc('\n', f);
 }
@@ -729,7 +853,7 @@ static void eval_rows(const options *o, const scene *sc, const track *tr, int at
     }
 }
 
-static void write_rows(FILE *f, const row *rows, int n, int v_const, int exact_cols)
+static void write_rows(FILE *f, const row *rows, int n, int v_const, int exact_cols, int unc_cols)
 {
     int i;
     /* the header with the optional columns before its newline */
@@ -740,9 +864,12 @@ static void write_rows(FILE *f, const row *rows, int n, int v_const, int exact_c
     if (exact_cols) {
         fputs(csv_header_exact, f);
     }
+    if (unc_cols) {
+        fputs(",unc_k,unc_w_ss_roll,unc_w_ss_pitch,unc_tilt", f);
+    }
     fputc('\n', f);
     for (i = 0; i < n; ++i) {
-        write_row(f, &rows[i], v_const, exact_cols);
+        write_row(f, &rows[i], v_const, exact_cols, unc_cols);
     }
 }
 
@@ -753,7 +880,7 @@ static int write_margins(const options *o, const row *rows, int n)
     if (f == NULL) {
         return EXIT_INPUT;
     }
-    write_rows(f, rows, n, o->v_const, o->run == RUN_BOTH);
+    write_rows(f, rows, n, o->v_const, o->run == RUN_BOTH, o->noisy);
     return close_output(f, o->out);
 }
 
@@ -827,6 +954,8 @@ int main(int argc, char **argv)
     free(tr.pts);
     free(tr.pose_st);
     free(sc.cells);
+    free(sc.var);
+    free(sc.nodes);
     free(sc.xy);
     return rc;
 }

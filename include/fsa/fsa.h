@@ -67,12 +67,29 @@ typedef struct fsa_point_result {
  *  overflow to inf - inf = NaN vertices (found by fuzz_eval with 1e308). */
 #define FSA_SDD_BOX_MAX 1e6
 
+/**
+ * Half-widths of an interval box on one point's geometry, for a map known
+ * only within k standard errors (docs/results.md "Noisy maps";
+ * fsa_surface_bounds fills it): the FSA then holds for every curvature,
+ * rotation acceleration and tilt in the box (fsa_plane_bounds: exact for
+ * that box). All zero (the default) is the exact geometry, bit for bit.
+ * The first derivatives (t, W_s) and the contact normals are taken as
+ * given: their errors are an order of the grid smaller than the second
+ * derivatives'.
+ */
+typedef struct fsa_geom_bounds {
+    double k_m1;     /**< |dk| of each projected curvature component, 1/m, >= 0 */
+    double w_ss[3];  /**< |dW_ss| about body x (roll), y (pitch), z (yaw), rad/m^2, >= 0 */
+    double tilt_rad; /**< tilt error of the contact plane, rad, >= 0 */
+} fsa_geom_bounds;
+
 /** Evaluation options. */
 typedef struct fsa_options {
     double sdd_box_mps2;  /**< |sdd| bound of the FSA box, in (0, FSA_SDD_BOX_MAX] */
+    fsa_geom_bounds bounds; /**< the geometry's interval box (zero: exact) */
 } fsa_options;
 
-/** The defaults: sdd_box = 2 g0. */
+/** The defaults: sdd_box = 2 g0, exact geometry. */
 fsa_options fsa_options_default(void);
 
 /**

@@ -56,6 +56,17 @@ typedef struct fsa_plane_problem {
     fsa_plane_contact contact[2];
 } fsa_plane_problem;
 
+/**
+ * An interval box on the right-hand side of E phi = U sdd + V sd^2 + Q:
+ * |dV_i| <= dv[i], |dQ_i| <= dq[i] (newton; newton metre for i = 2), the
+ * map's uncertainty in curvature, rotation rate and tilt (MODEL.md "Noisy
+ * maps"). All zero is the exact problem.
+ */
+typedef struct fsa_plane_bounds {
+    double dv[3]; /**< on V: m dk_a, m dk_b, I dW_ss */
+    double dq[3]; /**< on Q: m dg_a, m dg_b, 0 */
+} fsa_plane_bounds;
+
 /** Plane name ("pitch", "roll", "yaw"). */
 const char *fsa_plane_name(fsa_plane_id id);
 
@@ -97,6 +108,16 @@ fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label,
  * 0.8 KiB (no half-plane array).
  */
 fsa_status fsa_plane_clip(const fsa_plane_problem *pp, int label, double eps, fsa_polygon *p);
+
+/** fsa_plane_halfplanes and fsa_plane_clip holding for every V, Q in the
+ *  box b (NULL: exactly those): each row moves by its worst case over the
+ *  box (b, c grow by sum |a_i| dv_i, sum |a_i| dq_i, a_i its weights of
+ *  the equations of motion), exact because the Fourier-Motzkin multipliers
+ *  depend on E alone. Same errors and cost (plus 12 products a row). */
+fsa_status fsa_plane_halfplanes_bounded(const fsa_plane_problem *pp, const fsa_plane_bounds *b,
+                                        int label, fsa_halfplane *hp, int *n_hp, int *infeasible);
+fsa_status fsa_plane_clip_bounded(const fsa_plane_problem *pp, const fsa_plane_bounds *b, int label,
+                                  double eps, fsa_polygon *p);
 
 /**
  * Direct feasibility test of one point (sdd, x = sd^2) of a planar problem,

@@ -99,6 +99,10 @@ fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
  *  Callers set z_ref_m (before filling) to the middle of their heights.
  *  @return FSA_E_ARG if (i, j) is out of range. O(1). */
 fsa_status fsa_terrain_set(fsa_terrain *t, int32_t i, int32_t j, double z_m);
+/** Storage index of logical cell (i, j) (0 <= i < nx, 0 <= j < ny, not
+ *  checked): where its cell, variance and surface node live. O(1). */
+int32_t fsa_terrain_index(const fsa_terrain *t, int32_t i, int32_t j);
+
 /** Height of logical cell (i, j), NaN if out of range or unknown. */
 double fsa_terrain_sample(const fsa_terrain *t, int32_t i, int32_t j);
 
