@@ -314,12 +314,12 @@ static double curvature_crit(const double se[FSA_SF_N])
 static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_t i, int32_t j,
                        fsa_surface_node *best)
 {
-    double lo[FSA_SF_N], hi[FSA_SF_N], prev[FSA_SF_N];
-    int n, p;
+    double lo[FSA_SF_N], hi[FSA_SF_N];
+    double prev_b[FSA_SURFACE_FAMILY_MAX][FSA_SF_N], prev_se[FSA_SURFACE_FAMILY_MAX][FSA_SF_N];
+    int n, p, m;
     for (p = 0; p < FSA_SF_N; ++p) {
         lo[p] = -INFINITY;
         hi[p] = INFINITY;
-        prev[p] = 0.0;
     }
     for (n = 0; n < FSA_SURFACE_FAMILY_MAX && b->family[f][n] >= 0; ++n) {
         int k = b->family[f][n];
@@ -340,18 +340,27 @@ static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_
         crit = curvature_crit(se);
         if (best->kernel < 0 || crit < (double)best->crit) {
             for (p = 0; p < FSA_SF_N; ++p) {
+                /* Bias allowance (Lepski's comparison of scales): the most
+                 * this window's estimate lies outside the gamma SE band of
+                 * a smaller survivor's, which is nearly unbiased. Noise
+                 * alone leaves the band with P < 1e-4 per comparison (the
+                 * ICI argument); a smoothed-away crest does leave it. */
+                double bias = 0.0;
+                for (m = 0; m < n; ++m) {
+                    double e = fabs(beta[p] - prev_b[m][p]) - b->gamma * prev_se[m][p];
+                    bias = e > bias ? e : bias;
+                }
                 best->p[p] = (float)beta[p];
                 best->se[p] = (float)se[p];
-                /* Lepski's bias proxy: how far this window moved the
-                 * estimate from the next smaller survivor (0 for the first) */
-                best->bias[p] = n > 0 ? (float)fabs(beta[p] - prev[p]) : 0.0f;
+                best->bias[p] = (float)bias;
             }
             best->crit = (float)crit;
             best->kernel = (int8_t)k;
             best->reach = (int8_t)((b->k[k].rx < b->k[k].ry ? b->k[k].rx : b->k[k].ry) / 2);
         }
         for (p = 0; p < FSA_SF_N; ++p) {
-            prev[p] = beta[p];
+            prev_b[n][p] = beta[p];
+            prev_se[n][p] = se[p];
         }
     }
 }

@@ -77,6 +77,9 @@ static const char usage_text[] =
     "  --terrain-confidence K  the multiple of the standard error the caps hold\n"
     "                   for (default 2, >= 0); only with one of the two above\n"
     "                   (the exact3d columns use the estimate, not the box)\n"
+    "  --terrain-ici-gamma G  the ICI threshold of the estimate's scale choice\n"
+    "                   (default 3; larger smooths more: fewer early stops on\n"
+    "                   smooth ground, sharp features smoothed away)\n"
     "  --help           this text\n"
     "\n";
 
@@ -125,9 +128,10 @@ enum { RUN_QUASI = 1, RUN_EXACT = 2, RUN_BOTH = RUN_QUASI | RUN_EXACT };
 typedef struct options {
     const char *terrain, *path, *vehicle, *out, *fsa_out;
     const char *step_arg, *fsa_at_arg, *model_arg;
-    const char *sigma_arg, *variance, *confidence_arg;
+    const char *sigma_arg, *variance, *confidence_arg, *gamma_arg;
     double step_m, fsa_at_m;
     double sigma_m, k_conf; /* --terrain-sigma, --terrain-confidence */
+    double gamma;           /* --terrain-ici-gamma */
     int noisy;              /* a noise level was declared */
     int v_const; /* --v-const: append the v_const columns */
     int run;     /* RUN_*; 0 until the vehicle's model decides it */
@@ -183,8 +187,8 @@ static const char **option_slot(options *o, const char *name)
     static const char *const names[] = {"--terrain", "--path", "--vehicle", "--out",
                                         "--fsa-out", "--step", "--fsa-at", "--model",
                                         "--terrain-sigma", "--terrain-variance",
-                                        "--terrain-confidence"};
-    const char **slots[11];
+                                        "--terrain-confidence", "--terrain-ici-gamma"};
+    const char **slots[12];
     size_t k;
     slots[0] = &o->terrain;
     slots[1] = &o->path;
@@ -197,6 +201,7 @@ static const char **option_slot(options *o, const char *name)
     slots[8] = &o->sigma_arg;
     slots[9] = &o->variance;
     slots[10] = &o->confidence_arg;
+    slots[11] = &o->gamma_arg;
     for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
         if (strcmp(name, names[k]) == 0) {
             return slots[k];
@@ -244,6 +249,13 @@ static int check_options(options *o)
     if (o->confidence_arg != NULL &&
         (!parse_number(o->confidence_arg, &o->k_conf) || !(o->k_conf >= 0.0))) {
         return usage_error("--terrain-confidence: '%s' is not a number >= 0", o->confidence_arg);
+    }
+    o->gamma = FSA_SURFACE_GAMMA_DEFAULT;
+    if (o->gamma_arg != NULL && !o->noisy) {
+        return usage_error("%s", "--terrain-ici-gamma needs --terrain-sigma or --terrain-variance");
+    }
+    if (o->gamma_arg != NULL && (!parse_number(o->gamma_arg, &o->gamma) || !(o->gamma > 0.0))) {
+        return usage_error("--terrain-ici-gamma: '%s' is not a number > 0", o->gamma_arg);
     }
     if (o->model_arg != NULL) {
         o->run = strcmp(o->model_arg, "quasi3d") == 0   ? RUN_QUASI
@@ -354,7 +366,7 @@ static int estimate_surface(const options *o, scene *sc)
     fsa_status st = FSA_E_ARG;
     sc->nodes = malloc((size_t)t->nx * (size_t)t->ny * sizeof *sc->nodes);
     if (bank != NULL && work != NULL && sc->nodes != NULL &&
-        (st = fsa_surface_bank_init(bank, t->cell_m, FSA_SURFACE_GAMMA_DEFAULT)) == FSA_OK) {
+        (st = fsa_surface_bank_init(bank, t->cell_m, o->gamma)) == FSA_OK) {
         st = fsa_surface_estimate(t, bank, o->sigma_m, 0, t->nx - 1, 0, t->ny - 1, sc->nodes, work,
                                   nwork);
     }

@@ -107,14 +107,17 @@ typedef struct fsa_surface_bank {
 } fsa_surface_bank;
 
 /** The ICI threshold used unless told otherwise. Katkovnik (1999) uses
- *  1..3 for images, where a false stop only leaves a little more noise;
- *  here it makes a node's curvature SE (and so the cap's interval) up to
- *  10x larger. With 9 scales and 3 parameters a node makes about 100
- *  interval comparisons: at gamma = 3 (a pair of independent estimates
- *  parts by chance with P < 0.3 %) about a tenth of the nodes of flat
- *  noisy ground stopped early (measured, fsa-noise-study), at 4 (P < 6e-5)
- *  under 1 %. */
-#define FSA_SURFACE_GAMMA_DEFAULT 4.0
+ *  1..3 for images. The choice is a trade, measured (scripts/noise-study.py,
+ *  0.05 m cells, sigma 2 cm): at gamma 4 a node of flat noisy ground rarely
+ *  stops early (with 9 scales and 3 parameters it makes about 100 interval
+ *  comparisons; a pair of independent estimates parts by chance with
+ *  P < 6e-5) and smooth hill-crater keeps a median cap ratio of 0.97, but
+ *  a 5 cm bump of 0.23 m sigma is smoothed away (its DSM 20..48 %
+ *  optimistic, test_surface); at 3 (P < 0.3 %) every random bump scene
+ *  stays within 5 % of the noise-free minimum, at the price of the early
+ *  stops on smooth ground (hill-crater median ratio about 0.72). Never
+ *  optimistic comes first: 3. */
+#define FSA_SURFACE_GAMMA_DEFAULT 3.0
 
 /**
  * Build the kernels for cells of cell_m (m): square half-sizes 1, 2, 3, 5,
