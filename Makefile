@@ -12,6 +12,8 @@
 #   make bench      fsa-bench (and fsa-bench-small): timing and size figures
 #   make cross      Cortex-M7 build of src/: section sizes, worst stack depths
 #   make figures    docs/figures/*.png (gnuplot; installs gnuplot-nox)
+#   make noise-study  the FSA on noisy heightmaps, raw vs conditioned
+#                   (docs/results.md "Noisy maps"; NOISE_SEEDS, default 5)
 #
 # Build products go to build/rel or build/san (SANITIZE=1), so both can
 # coexist. The core (src/) is C99 with no heap, no globals, no I/O.
@@ -91,7 +93,7 @@ TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check \
+.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check noise-study \
         fuzz fuzz-smoke fuzz-build coverage
 
 all: lib tools
@@ -206,6 +208,13 @@ $(B)/fsa-bumpsim: tools/fsa_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(B
 # test_bumpsim links the simulator and the models, and runs fsa-scene and fsa-analyze.
 $(B)/tests/test_bumpsim: tests/test_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(B)/fsa-scene $(B)/fsa-analyze | $(B)/tests
 	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lcmocka -lode -linih -lm -o $@
+
+# The noisy-map study (docs/results.md "Noisy maps"): tables on stdout,
+# docs/figures/noise_study.png.
+NOISE_SEEDS ?= 5
+noise-study: $(B)/fsa-analyze $(B)/fsa-scene $(B)/fsa-scene-log $(B)/fsa-replay
+	@FSA_EXTRA_PKGS="gnuplot-nox" scripts/install-deps.sh
+	python3 scripts/noise-study.py $(B) --seeds $(NOISE_SEEDS)
 
 # The paper's figures and the simulation plots (docs/results.md).
 figures:
