@@ -171,7 +171,7 @@ static int teardown(void **state)
     static const char *const names[] = {
         "flat.asc", "veh.ini", "straight.csv", "offmap.csv", "circle.csv", "bad.asc", "bad.csv",
         "bad.ini", "out.csv", "fsa.csv", "stdout.txt", "stderr.txt", "veh_x3.ini", "veh_bad.ini",
-        "hole.asc"};
+        "hole.asc", "hill.asc", "zero.asc", "neg.asc", "line.csv"};
     (void)state;
     return leave_scratch(names, sizeof names / sizeof names[0], home, dir);
 }
@@ -226,7 +226,9 @@ static void help_documents_every_option(void **state)
 {
     static const char *const opts[] = {"--terrain", "--path", "--vehicle", "--step", "--out",
                                        "--fsa-at", "--fsa-out", "--v-const", "--model",
-                                       "--help", "ncols", "status_exact3d",
+                                       "--terrain-sigma", "--terrain-variance",
+                                       "--terrain-confidence", "--terrain-ici-gamma",
+                                       "unc_k,unc_w_ss_roll,unc_w_ss_pitch,unc_tilt", "--help", "ncols", "status_exact3d",
                                        "v_const_pitch,v_const_roll,v_const_yaw,v_const",
                                        "x,y", "[vehicle]", "polygon,vertex,sdd,sd2", header};
     const char *args[] = {"--help", NULL};
@@ -722,6 +724,94 @@ static void model_option_errors(void **state)
     run_free(&r);
 }
 
+/* A smooth 30 x 30 m hill of 1 m cells (value v per cell if v >= 0: a
+ * variance grid of the same shape). */
+static void write_hill_asc(const char *name, double v)
+{
+    char *text = malloc(30 * 30 * 16 + 256), *p = text;
+    int r, c;
+    assert_non_null(text);
+    p += sprintf(p, "ncols 30\nnrows 30\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n");
+    for (r = 0; r < 30; ++r) {
+        for (c = 0; c < 30; ++c) {
+            double x = c + 0.5, y = 29.5 - r;
+            double z = v >= 0.0 ? v : 0.8 * exp(-((x - 15) * (x - 15) + (y - 14) * (y - 14)) / 18.0);
+            p += sprintf(p, c + 1 < 30 ? "%.6f " : "%.6f\n", z);
+        }
+    }
+    write_file(name, text);
+    free(text);
+}
+
+/* No noise declared, sigma 0, or a variance grid of zeros: the same rows
+ * to the byte (the exact map's analysis), the zero box in the unc columns;
+ * a positive sigma makes the estimate and a box that only lowers caps. */
+static void zero_noise_is_the_exact_analysis(void **state)
+{
+    const char *plain[] = {"--terrain", "hill.asc", "--path", "line.csv", "--vehicle", "veh.ini", NULL};
+    const char *zero[] = {"--terrain", "hill.asc", "--path", "line.csv", "--vehicle", "veh.ini",
+                          "--terrain-sigma", "0", NULL};
+    const char *zvar[] = {"--terrain", "hill.asc", "--path", "line.csv", "--vehicle", "veh.ini",
+                          "--terrain-variance", "zero.asc", "--terrain-confidence", "3", NULL};
+    const char *noisy[] = {"--terrain", "hill.asc", "--path", "line.csv", "--vehicle", "veh.ini",
+                           "--terrain-sigma", "0.02", NULL};
+    const char *bad[] = {"--terrain", "hill.asc", "--path", "line.csv", "--vehicle", "veh.ini",
+                         "--terrain-variance", "neg.asc", NULL};
+    run_result a, b, c, d, e;
+    char *pa, *pb, *pc, *la, *lb, *lc;
+    int rows = 0;
+    (void)state;
+    write_hill_asc("hill.asc", -1.0);
+    write_hill_asc("zero.asc", 0.0);
+    {
+        /* one negative variance: refused with its cell named */
+        char *z = slurp("zero.asc"), *first = strstr(z, "\n0.000000");
+        assert_non_null(first);
+        memcpy(first + 1, "-0.0001 ", 8);
+        write_file("neg.asc", z);
+        free(z);
+    }
+    write_file("line.csv", "x,y\n5,14\n25,14\n");
+    a = run_tool(plain);
+    b = run_tool(zero);
+    c = run_tool(zvar);
+    d = run_tool(noisy);
+    e = run_tool(bad);
+    assert_int_equal(a.status, 0);
+    assert_int_equal(b.status, 0);
+    assert_int_equal(c.status, 0);
+    assert_int_equal(d.status, 0);
+    assert_int_equal(e.status, 2);
+    assert_mentions(e.err, "a variance is >= 0");
+    pa = a.out;
+    pb = b.out;
+    pc = c.out;
+    while ((la = next_line(&pa)) != NULL) {
+        lb = next_line(&pb);
+        lc = next_line(&pc);
+        assert_non_null(lb);
+        assert_non_null(lc);
+        if (rows == 0) {
+            assert_string_equal(la, header);
+            assert_int_equal(strncmp(lb, la, strlen(la)), 0);
+            assert_string_equal(lb + strlen(la), ",unc_k,unc_w_ss_roll,unc_w_ss_pitch,unc_tilt");
+        } else {
+            assert_int_equal(strncmp(lb, la, strlen(la)), 0); /* the same bytes */
+            assert_string_equal(lb + strlen(la), ",0,0,0,0");
+            assert_string_equal(lb, lc);
+        }
+        rows++;
+    }
+    assert_true(rows > 100);
+    assert_mentions(d.out, "unc_tilt");
+    assert_true(strcmp(d.out, b.out) != 0);
+    run_free(&a);
+    run_free(&b);
+    run_free(&c);
+    run_free(&d);
+    run_free(&e);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -737,6 +827,7 @@ int main(void)
         cmocka_unit_test(v_const_yaw_on_a_level_circle),
         cmocka_unit_test(both_models_on_a_level_circle),
         cmocka_unit_test(model_option_errors),
+        cmocka_unit_test(zero_noise_is_the_exact_analysis),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -65,7 +65,9 @@ static const char usage_text[] =
     "                   status (see below); without it the header is exactly\n"
     "                   the one shown below\n"
     "  --terrain-sigma S   the heights are measurements with noise of standard\n"
-    "                   deviation S (m, >= 0) per cell: the surface is estimated\n"
+    "                   deviation S (m, >= 0; 0 with no positive variance is an\n"
+    "                   exact map: today's rows, unc_* all 0) per cell: the\n"
+    "                   surface is estimated\n"
     "                   with its standard errors (fsa/surface.h: local quadratic\n"
     "                   fits, ICI scale choice) and the FSA holds for any terrain\n"
     "                   within --terrain-confidence standard errors; appends the\n"
@@ -355,6 +357,20 @@ static int load_variance(const options *o, scene *sc)
     return 0;
 }
 
+/* Whether a declared variance is positive somewhere. */
+static int any_variance(const fsa_terrain *t)
+{
+    int32_t i, j;
+    for (j = 0; t->var != NULL && j < t->ny; ++j) {
+        for (i = 0; i < t->nx; ++i) {
+            if (fsa_terrain_variance(t, i, j) > 0.0) {
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
 /* A noisy map: the surface estimate, attached to the terrain so that the
  * poses and their derivatives come from it (fsa/surface.h). */
 static int estimate_surface(const options *o, scene *sc)
@@ -393,7 +409,9 @@ static int load_scene(const options *o, scene *sc)
     if (o->variance != NULL) {
         rc = load_variance(o, sc);
     }
-    if (rc == 0 && o->noisy) {
+    /* Noise of zero (sigma 0 and no positive variance) is an exact map:
+     * today's analysis, bit for bit, with a zero box in the unc columns. */
+    if (rc == 0 && o->noisy && (o->sigma_m > 0.0 || any_variance(&sc->terrain))) {
         rc = estimate_surface(o, sc);
     }
     return rc;
@@ -539,7 +557,9 @@ static fsa_status eval_sample(const scene *sc, const track *tr, int i,
     if (st == FSA_OK && sc->nodes != NULL) {
         /* the map is a measurement: hold for the box of k standard errors */
         st = fsa_surface_bounds(&sc->terrain, &sc->vehicle, pt, sc->k_conf, &opt.bounds);
-        r->unc = opt.bounds;
+    }
+    if (st == FSA_OK) {
+        r->unc = opt.bounds; /* zero for an exact map */
     }
     if (st == FSA_OK) {
         st = fsa_eval_point(&sc->vehicle, pt, &opt, res);
