@@ -70,7 +70,8 @@ static int setup(void **state)
 
 static int teardown(void **state)
 {
-    static const char *const names[] = {"veh.ini", "scene.asc", "scene.csv", "out.csv"};
+    static const char *const names[] = {"veh.ini", "scene.asc", "scene.csv", "out.csv",
+                                        "clean.asc", "noisy.asc", "var.asc", "noisy2.asc"};
     (void)state;
     return leave_scratch(names, sizeof names / sizeof names[0], home, dir);
 }
@@ -213,6 +214,63 @@ static void hill_crater_defaults_are_the_bundled_scene(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* The values of an .asc (after its 6 header lines) into v; their count. */
+static int asc_values(const char *name, double *v, int max)
+{
+    FILE *f = fopen(name, "r");
+    char word[64];
+    int n = 0, k;
+    assert_non_null(f);
+    for (k = 0; k < 12; ++k) { /* 6 keys, 6 values */
+        assert_int_equal(fscanf(f, "%63s", word), 1);
+    }
+    while (n < max && fscanf(f, "%lf", &v[n]) == 1) {
+        n++;
+    }
+    fclose(f);
+    return n;
+}
+
+/* --noise 0 changes nothing; --noise 0.02 adds noise of that standard
+ * deviation (sample SD over 28 800 cells within 2 %: 4.8 of its SDs; mean
+ * within 4 SE),
+ * seeded (the same seed twice: the same file; another seed: another),
+ * and --variance writes sigma^2 in every cell. */
+static void noise_option_adds_declared_noise(void **state)
+{
+    static double a[70000], b[70000];
+    char cmd[4096];
+    double sum = 0.0, sum2 = 0.0, mean, sd;
+    int n, k;
+    (void)state;
+    snprintf(cmd, sizeof cmd, "'%s' road-bump --res 0.05 --asc clean.asc --path scene.csv && "
+             "'%s' road-bump --res 0.05 --noise 0 --asc scene.asc --path scene.csv && cmp -s clean.asc scene.asc",
+             scene, scene);
+    assert_int_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd, "'%s' road-bump --res 0.05 --noise 0.02 --seed 7 --variance var.asc "
+             "--asc noisy.asc --path scene.csv && '%s' road-bump --res 0.05 --noise 0.02 --seed 7 "
+             "--asc noisy2.asc --path scene.csv && cmp -s noisy.asc noisy2.asc && '%s' road-bump --res 0.05 "
+             "--noise 0.02 --seed 8 --asc noisy2.asc --path scene.csv && ! cmp -s noisy.asc noisy2.asc",
+             scene, scene, scene);
+    assert_int_equal(system(cmd), 0);
+    n = asc_values("clean.asc", a, 70000);
+    assert_int_equal(asc_values("noisy.asc", b, 70000), n);
+    assert_true(n > 25000);
+    for (k = 0; k < n; ++k) {
+        sum += b[k] - a[k];
+        sum2 += (b[k] - a[k]) * (b[k] - a[k]);
+    }
+    mean = sum / n;
+    sd = sqrt(sum2 / n - mean * mean);
+    print_message("noise over %d cells: mean %.2e m, SD %.5f m\n", n, mean, sd);
+    assert_true(fabs(sd - 0.02) <= 0.02 * 0.02);
+    assert_true(fabs(mean) <= 4.0 * 0.02 / sqrt((double)n));
+    assert_int_equal(asc_values("var.asc", b, 70000), n);
+    for (k = 0; k < n; ++k) {
+        assert_true(fabs(b[k] - 4e-4) < 1e-12);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -222,6 +280,7 @@ int main(void)
         cmocka_unit_test(side_slope_is_case_4),
         cmocka_unit_test(crest_is_case_5),
         cmocka_unit_test(hill_crater_defaults_are_the_bundled_scene),
+        cmocka_unit_test(noise_option_adds_declared_noise),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
