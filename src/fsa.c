@@ -13,9 +13,11 @@ fsa_options fsa_options_default(void)
 {
     fsa_options o;
     o.sdd_box_mps2 = FSA_SDD_BOX_DEFAULT;
+#if FSA_PLANE_BOUNDS
     o.bounds.k_m1 = 0.0;
     o.bounds.w_ss[0] = o.bounds.w_ss[1] = o.bounds.w_ss[2] = 0.0;
     o.bounds.tilt_rad = 0.0;
+#endif
     return o;
 }
 
@@ -23,10 +25,15 @@ fsa_options fsa_options_default(void)
  * unbounded route, bit for bit) or not given. */
 static const fsa_geom_bounds *geom_bounds(const fsa_options *opt)
 {
+#if FSA_PLANE_BOUNDS
     const fsa_geom_bounds *g = opt != NULL ? &opt->bounds : NULL;
     return g != NULL && (g->k_m1 > 0.0 || g->w_ss[0] > 0.0 || g->w_ss[1] > 0.0 || g->w_ss[2] > 0.0 ||
                          g->tilt_rad > 0.0)
                ? g : NULL;
+#else
+    (void)opt; /* no box in this build (fsa/config.h) */
+    return NULL;
+#endif
 }
 
 /* The plane's box on V and Q from the geometry's (docs/results.md "Noisy maps"):

@@ -16,8 +16,17 @@
  * a . Q + constants (what a box on U, V, Q moves it by: fsa_plane_bounds). */
 typedef struct row {
     double alpha, beta, gamma, h;
+#if FSA_PLANE_BOUNDS
     double a[3];
+#endif
 } row;
+
+/* Each row's weights a, where the build keeps them (FSA_PLANE_BOUNDS). */
+#if FSA_PLANE_BOUNDS
+#define ROW_A(stmt) stmt
+#else
+#define ROW_A(stmt)
+#endif
 
 const char *fsa_plane_name(fsa_plane_id id)
 {
@@ -206,9 +215,9 @@ static inline row combine(const row *p, double a, const row *q, double b, double
     r.beta = a * p->beta + b * q->beta;
     r.gamma = a * p->gamma + b * q->gamma - c;
     r.h = a * p->h + b * q->h;
-    r.a[0] = a * p->a[0] + b * q->a[0];
-    r.a[1] = a * p->a[1] + b * q->a[1];
-    r.a[2] = a * p->a[2] + b * q->a[2];
+    ROW_A(r.a[0] = a * p->a[0] + b * q->a[0]);
+    ROW_A(r.a[1] = a * p->a[1] + b * q->a[1]);
+    ROW_A(r.a[2] = a * p->a[2] + b * q->a[2]);
     return r;
 }
 
@@ -221,9 +230,9 @@ static inline row signed_row(const row *p, double sgn, double c)
     r.beta = sgn * p->beta;
     r.gamma = sgn * p->gamma - c;
     r.h = sgn * p->h;
-    r.a[0] = sgn * p->a[0];
-    r.a[1] = sgn * p->a[1];
-    r.a[2] = sgn * p->a[2];
+    ROW_A(r.a[0] = sgn * p->a[0]);
+    ROW_A(r.a[1] = sgn * p->a[1]);
+    ROW_A(r.a[2] = sgn * p->a[2]);
     return r;
 }
 
@@ -261,11 +270,11 @@ static void reduce_coordinates(const fsa_plane_problem *pp, const fsa_vec3 col[4
     vv = fsa_v3(pp->mass_kg * pp->k.a, pp->mass_kg * pp->k.b, pp->inertia_kgm2 * pp->w_ss);
     q = fsa_v3(-pp->mass_kg * pp->g.a, -pp->mass_kg * pp->g.b, 0.0);
     red[j].alpha = red[j].beta = red[j].gamma = 0.0;
-    red[j].a[0] = red[j].a[1] = red[j].a[2] = 0.0;
+    ROW_A(red[j].a[0] = red[j].a[1] = red[j].a[2] = 0.0);
     for (k = 0; k < 3; ++k) {
-        red[c[k]].a[0] = w[k].x * inv_det;
-        red[c[k]].a[1] = w[k].y * inv_det;
-        red[c[k]].a[2] = w[k].z * inv_det;
+        ROW_A(red[c[k]].a[0] = w[k].x * inv_det);
+        ROW_A(red[c[k]].a[1] = w[k].y * inv_det);
+        ROW_A(red[c[k]].a[2] = w[k].z * inv_det);
         red[c[k]].alpha = fsa_v3_dot(w[k], u) * inv_det;
         red[c[k]].beta = fsa_v3_dot(w[k], vv) * inv_det;
         red[c[k]].gamma = fsa_v3_dot(w[k], q) * inv_det;
@@ -456,14 +465,29 @@ static inline void emit(hp_sink *s, double a, double b, double c)
  * feasible for every V, Q in the box: robust, not merely conservative. */
 static void emit_row(hp_sink *s, const row *r)
 {
+#if FSA_PLANE_BOUNDS
     const fsa_plane_bounds *b = s->bounds;
-    if (b == NULL) {
-        emit(s, r->alpha, r->beta, r->gamma);
+    if (b != NULL) {
+        emit(s, r->alpha,
+             r->beta + fabs(r->a[0]) * b->dv[0] + fabs(r->a[1]) * b->dv[1] + fabs(r->a[2]) * b->dv[2],
+             r->gamma + fabs(r->a[0]) * b->dq[0] + fabs(r->a[1]) * b->dq[1] + fabs(r->a[2]) * b->dq[2]);
         return;
     }
-    emit(s, r->alpha,
-         r->beta + fabs(r->a[0]) * b->dv[0] + fabs(r->a[1]) * b->dv[1] + fabs(r->a[2]) * b->dv[2],
-         r->gamma + fabs(r->a[0]) * b->dq[0] + fabs(r->a[1]) * b->dq[1] + fabs(r->a[2]) * b->dq[2]);
+#endif
+    emit(s, r->alpha, r->beta, r->gamma);
+}
+
+/* A box this build cannot hold (FSA_PLANE_BOUNDS 0) and that is not
+ * empty: refused, never ignored. */
+static int bounds_refused(const fsa_plane_bounds *b)
+{
+#if FSA_PLANE_BOUNDS
+    (void)b;
+    return 0;
+#else
+    return b != NULL && (b->dv[0] != 0.0 || b->dv[1] != 0.0 || b->dv[2] != 0.0 ||
+                         b->dq[0] != 0.0 || b->dq[1] != 0.0 || b->dq[2] != 0.0);
+#endif
 }
 
 /* Reduce the problem and emit its half-planes (Fourier-Motzkin) to s. */
@@ -527,6 +551,11 @@ fsa_status fsa_plane_halfplanes_bounded(const fsa_plane_problem *pp, const fsa_p
     if (pp == NULL || hp == NULL || n_hp == NULL || infeasible == NULL) {
         return FSA_E_ARG;
     }
+    if (bounds_refused(b)) {
+        *n_hp = 0;
+        *infeasible = 1;
+        return FSA_E_CAPACITY;
+    }
     sink_init(&s, label, hp, NULL, 0.0);
     s.bounds = b;
     st = emit_halfplanes(pp, &s);
@@ -547,6 +576,10 @@ fsa_status fsa_plane_clip_bounded(const fsa_plane_problem *pp, const fsa_plane_b
     fsa_status st;
     if (pp == NULL || p == NULL) {
         return FSA_E_ARG;
+    }
+    if (bounds_refused(b)) {
+        p->n = 0;
+        return FSA_E_CAPACITY;
     }
     sink_init(&s, label, NULL, p, eps);
     s.bounds = b;

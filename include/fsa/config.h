@@ -39,6 +39,15 @@
 #define FSA_PLANE_MAX_HP 20
 #endif
 
+/** 1: the plane reduction tracks each row's weights of the equations of
+ *  motion (3 doubles a row) so that it can hold for an interval box of the
+ *  geometry (fsa_plane_bounds, noisy maps); 0 (the small build, for its
+ *  64 KiB: 168 B of stack): a non-empty box is refused with
+ *  FSA_E_CAPACITY, never ignored. */
+#ifndef FSA_PLANE_BOUNDS
+#define FSA_PLANE_BOUNDS 1
+#endif
+
 /** Iteration bound of the three-contact pose solve (MODEL.md "Vehicle"). */
 #ifndef FSA_POSE_MAX_ITER
 #define FSA_POSE_MAX_ITER 50

@@ -86,7 +86,10 @@ typedef struct fsa_geom_bounds {
 /** Evaluation options. */
 typedef struct fsa_options {
     double sdd_box_mps2;  /**< |sdd| bound of the FSA box, in (0, FSA_SDD_BOX_MAX] */
-    fsa_geom_bounds bounds; /**< the geometry's interval box (zero: exact) */
+#if FSA_PLANE_BOUNDS
+    fsa_geom_bounds bounds; /**< the geometry's interval box (zero: exact); absent
+                                 in a build with FSA_PLANE_BOUNDS 0 (fsa/config.h) */
+#endif
 } fsa_options;
 
 /** The defaults: sdd_box = 2 g0, exact geometry. */

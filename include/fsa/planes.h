@@ -113,7 +113,9 @@ fsa_status fsa_plane_clip(const fsa_plane_problem *pp, int label, double eps, fs
  *  box b (NULL: exactly those): each row moves by its worst case over the
  *  box (b, c grow by sum |a_i| dv_i, sum |a_i| dq_i, a_i its weights of
  *  the equations of motion), exact because the Fourier-Motzkin multipliers
- *  depend on E alone. Same errors and cost (plus 12 products a row). */
+ *  depend on E alone. Same errors and cost (plus 12 products a row); in a
+ *  build with FSA_PLANE_BOUNDS 0 a non-empty box gives FSA_E_CAPACITY
+ *  (FSA emptied: never vouched for). */
 fsa_status fsa_plane_halfplanes_bounded(const fsa_plane_problem *pp, const fsa_plane_bounds *b,
                                         int label, fsa_halfplane *hp, int *n_hp, int *infeasible);
 fsa_status fsa_plane_clip_bounded(const fsa_plane_problem *pp, const fsa_plane_bounds *b, int label,
