@@ -39,7 +39,7 @@
  * Cost: kernels are products w(dx) w(dy) of Epanechnikov weights, so the
  * six weighted moments of a kernel come from one pass along x and one along
  * y: O((2 Rx + 1) * 3 + (2 Ry + 1) * 6) per node and kernel, 17 kernels
- * (about 4 s for the 0.96 M nodes of hill-crater at 0.05 m). Done when
+ * (about 7 s for the 0.96 M nodes of hill-crater at 0.05 m). Done when
  * terrain arrives, over a rectangle of nodes, not per query; a query
  * blends the nodes within its reach (up to 17 x 17).
  *
