@@ -2,8 +2,7 @@
  * @file planes.h
  * @brief The three planar projections (pitch, roll, yaw) and the exact
  *        reduction of their contact-force limits to half-planes in
- *        (sdd, sd^2) (MODEL.md "Planar projections", "From forces to
- *        half-planes"; paper sections III-VI).
+ *        (sdd, sd^2) (docs/model.md §Planes, §Half-planes; paper sections III-VI).
  *
  * A planar problem has two contacts with 2-D forces f_i = B_i phi_i, where
  * B_i = [d1_i d2_i] is the contact's force basis in plane coordinates and
@@ -59,25 +58,29 @@ typedef struct fsa_plane_problem {
 /**
  * An interval box on the right-hand side of E phi = U sdd + V sd^2 + Q:
  * |dV_i| <= dv[i], |dQ_i| <= dq[i] (newton; newton metre for i = 2), the
- * map's uncertainty in curvature, rotation rate and tilt (MODEL.md "Noisy
- * maps"). All zero is the exact problem.
+ * map's uncertainty in curvature, rotation rate and tilt (docs/results.md
+ * "Noisy maps"). All zero is the exact problem.
  */
 typedef struct fsa_plane_bounds {
     double dv[3]; /**< on V: m dk_a, m dk_b, I dW_ss */
     double dq[3]; /**< on Q: m dg_a, m dg_b, 0 */
 } fsa_plane_bounds;
 
-/** Plane name ("pitch", "roll", "yaw"). */
+/** Plane name ("pitch", "roll", "yaw"); "none" for any other id, never
+ *  NULL. O(1). */
 const char *fsa_plane_name(fsa_plane_id id);
 
 /**
- * Project the vehicle at one path point onto plane id (MODEL.md table).
+ * Project the vehicle at one path point onto plane id (docs/model.md §Planes).
  * Pitch: axes (e_z, e_x), contacts F and the rear-axle midpoint with the
  * normalised mean rear normal, cone mu_x. Roll: axes (e_y, e_z), RL and RR,
  * cone mu_y. Yaw: axes (e_x, e_y), F steered by beta = atan(L W_s.z) and the
  * rear midpoint, box with N = m g_k / 2, g_k = g0 e_z.z.
- * @return FSA_E_DEGENERATE if a projected normal vanishes (the terrain normal
- *         lies along the plane's axis); FSA_E_ARG for null input.
+ * pt's pose and derivatives must be set (pt->status FSA_OK); units as in
+ * fsa_path_point, out in SI (forces N, lever arms m).
+ * @return FSA_OK; FSA_E_DEGENERATE if a projected normal vanishes (the
+ *         terrain normal lies along the plane's axis); FSA_E_ARG for null
+ *         input or an id outside 0..FSA_PLANES-1. O(1).
  */
 fsa_status fsa_plane_build(const fsa_vehicle *v, const fsa_path_point *pt,
                            fsa_plane_id id, fsa_plane_problem *out);
@@ -125,7 +128,8 @@ fsa_status fsa_plane_clip_bounded(const fsa_plane_problem *pp, const fsa_plane_b
  * Direct feasibility test of one point (sdd, x = sd^2) of a planar problem,
  * with tolerance tol_n (newton) on the friction rows: solves for the
  * one-parameter family of forces and intersects the lambda intervals.
- * Used by tests as a second route; 1 feasible, 0 not, negative on error.
+ * Used by tests as a second route; 1 feasible, 0 not, -1 for a NULL pp or
+ * a rank-deficient E. O(1): at most 8 rows.
  */
 int fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd,
                              double x, double tol_n);
