@@ -74,10 +74,27 @@ extern "C" {
 #define FSA_PLANE_MAX_HP 20
 #endif
 
+/** 1: the plane reduction tracks each row's weights of the equations of
+ *  motion (3 doubles a row) so that it can hold for an interval box of the
+ *  geometry (fsa_plane_bounds, noisy maps); 0 (the small build, for its
+ *  64 KiB: 168 B of stack): a non-empty box is refused with
+ *  FSA_E_CAPACITY, never ignored. */
+#ifndef FSA_PLANE_BOUNDS
+#define FSA_PLANE_BOUNDS 1
+#endif
+
 /** Iteration bound of the three-contact pose solve (docs/model.md §Pose),
  *  1 .. 10000. */
 #ifndef FSA_POSE_MAX_ITER
 #define FSA_POSE_MAX_ITER 50
+#endif
+
+/* ---- Surface estimation (surface.h) ------------------------------------- */
+
+/** Largest kernel half-size of the surface fit, cells (window 2R+1),
+ *  32 .. 256 (the kernel bank's largest is 32). */
+#ifndef FSA_SURFACE_MAX_RADIUS
+#define FSA_SURFACE_MAX_RADIUS 32
 #endif
 
 /* ---- The exact model's LP (lp.h) ----------------------------------------- */
@@ -136,8 +153,14 @@ extern "C" {
 #if FSA_PLANE_MAX_HP < 1 || FSA_PLANE_MAX_HP > 4096
 #error "FSA_PLANE_MAX_HP must be 1 .. 4096"
 #endif
+#if FSA_PLANE_BOUNDS != 0 && FSA_PLANE_BOUNDS != 1
+#error "FSA_PLANE_BOUNDS must be 0 or 1"
+#endif
 #if FSA_POSE_MAX_ITER < 1 || FSA_POSE_MAX_ITER > 10000
 #error "FSA_POSE_MAX_ITER must be 1 .. 10000"
+#endif
+#if FSA_SURFACE_MAX_RADIUS < 32 || FSA_SURFACE_MAX_RADIUS > 256
+#error "FSA_SURFACE_MAX_RADIUS must be 32 .. 256 (the bank's largest kernel: surface.c)"
 #endif
 #if FSA_LP_MAX_ROWS < 1 || FSA_LP_MAX_ROWS > 64
 #error "FSA_LP_MAX_ROWS must be 1 .. 64"
@@ -193,7 +216,9 @@ extern "C" {
 #define FSA_SIG_15_ FSA_SIG_MIX_(FSA_SIG_14_, FSA_GOV_PLAN_MAX_VERTICES)
 #define FSA_SIG_16_ FSA_SIG_MIX_(FSA_SIG_15_, FSA_GOV_POLY_VERTS)
 #define FSA_SIG_17_ FSA_SIG_MIX_(FSA_SIG_16_, FSA_GOV_EXACT3D)
-#define FSA_BUILD_SIGNATURE FSA_SIG_17_
+#define FSA_SIG_18_ FSA_SIG_MIX_(FSA_SIG_17_, FSA_PLANE_BOUNDS)
+#define FSA_SIG_19_ FSA_SIG_MIX_(FSA_SIG_18_, FSA_SURFACE_MAX_RADIUS)
+#define FSA_BUILD_SIGNATURE FSA_SIG_19_
 
 /** The library's own FSA_BUILD_SIGNATURE (as it was compiled). O(1). */
 uint32_t fsa_build_signature(void);
