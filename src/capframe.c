@@ -3,33 +3,19 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
-#include "fsa/governor.h"
+#include "fsa/e2e.h"
+#include "fsa/reason.h"
 
 #define CAP_RAW_MAX 65535
 #define SDD_RAW_MIN (-2048)
 #define SDD_RAW_MAX 2047
 
-uint8_t fsa_capframe_crc8(const uint8_t *p, int n, uint8_t crc)
-{
-    int i, b;
-    for (i = 0; i < n; ++i) {
-        crc = (uint8_t)(crc ^ p[i]);
-        for (b = 0; b < 8; ++b) {
-            crc = (uint8_t)((crc & 0x80u) ? (unsigned)(crc << 1) ^ 0x1Du : (unsigned)(crc << 1));
-        }
-    }
-    return (uint8_t)(crc ^ 0xFFu);
-}
-
 uint8_t fsa_capframe_crc(const uint8_t data[8], uint16_t data_id)
 {
-    uint8_t id[2];
-    uint8_t crc;
-    id[0] = (uint8_t)(data_id & 0xFFu);
-    id[1] = (uint8_t)(data_id >> 8);
-    crc = fsa_capframe_crc8(id, 2, 0xFFu);
-    return fsa_capframe_crc8(data + 1, 7, (uint8_t)(crc ^ 0xFFu));
+    fsa_e2e_p01_config e2e = fsa_e2e_p01_config_default(data_id);
+    return fsa_e2e_p01_crc(&e2e, data);
 }
 
 uint8_t fsa_capframe_next_counter(uint8_t c)
@@ -120,7 +106,7 @@ static void pack(uint8_t data[8], uint8_t counter, uint8_t reason, int32_t cap, 
     data[5] = (uint8_t)((umin >> 8) | (umax & 0x0Fu) << 4);
     data[6] = (uint8_t)(umax >> 4);
     data[7] = (uint8_t)(flags & FSA_CAPFRAME_FLAGS_MASK);
-    data[0] = fsa_capframe_crc(data, data_id);
+    data[0] = fsa_capframe_crc(data, data_id); /* E2E P01 (counter already in data[1]) */
 }
 
 fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, uint16_t data_id,
@@ -188,6 +174,72 @@ fsa_capframe_result fsa_capframe_decode(const uint8_t data[8], uint16_t data_id,
     return FSA_CAPFRAME_OK;
 }
 
+fsa_status fsa_capframe_rx_init(fsa_capframe_rx *rx, uint16_t data_id, int64_t timeout_us)
+{
+    if (rx == NULL || timeout_us <= 0) {
+        return FSA_E_ARG;
+    }
+    rx->e2e = fsa_e2e_p01_config_default(data_id);
+    fsa_e2e_p01_check_init(&rx->state);
+    rx->timeout_us = timeout_us;
+    rx->last_t_us = 0;
+    rx->have_t = 0;
+    return FSA_OK;
+}
+
+static void rx_gap(fsa_capframe_rx *rx, int64_t t_us, fsa_capframe_rx_result *res)
+{
+    res->gap_us = rx->have_t ? t_us - rx->last_t_us : -1;
+    res->timeout = rx->have_t && res->gap_us > rx->timeout_us;
+}
+
+fsa_status fsa_capframe_rx_frame(fsa_capframe_rx *rx, int64_t t_us, const uint8_t *data, int dlc,
+                                 fsa_capframe_rx_result *res)
+{
+    fsa_status st;
+    if (rx == NULL || res == NULL || (data == NULL && dlc > 0)) {
+        return FSA_E_ARG;
+    }
+    memset(res, 0, sizeof *res);
+    rx_gap(rx, t_us, res);
+    rx->have_t = 1;
+    rx->last_t_us = t_us;
+    res->e2e = FSA_E2E_P01_NONEWDATA;
+    if (dlc != FSA_CAPFRAME_DLC) {
+        res->decode = FSA_CAPFRAME_E_DLC; /* not a cap frame: no E2E check */
+        return FSA_OK;
+    }
+    st = fsa_e2e_p01_check(&rx->e2e, &rx->state, data);
+    if (st != FSA_OK) {
+        res->decode = FSA_CAPFRAME_E_COUNTER; /* counter 15: P01 refuses the input */
+        return FSA_OK;
+    }
+    res->e2e = rx->state.status;
+    res->counter = (uint8_t)(data[1] & 0x0Fu);
+    res->delta = rx->state.delta;
+    res->decode = fsa_capframe_decode(data, rx->e2e.data_id, &res->msg, &res->counter);
+    return FSA_OK;
+}
+
+fsa_status fsa_capframe_rx_none(fsa_capframe_rx *rx, int64_t t_us, fsa_capframe_rx_result *res)
+{
+    if (rx == NULL || res == NULL) {
+        return FSA_E_ARG;
+    }
+    memset(res, 0, sizeof *res);
+    rx_gap(rx, t_us, res);
+    (void)fsa_e2e_p01_check(&rx->e2e, &rx->state, NULL);
+    res->e2e = rx->state.status;
+    res->decode = FSA_CAPFRAME_OK;
+    return FSA_OK;
+}
+
+int fsa_capframe_rx_usable(const fsa_capframe_rx_result *res)
+{
+    return res != NULL && !res->timeout && res->decode == FSA_CAPFRAME_OK &&
+           (res->e2e == FSA_E2E_P01_OK || res->e2e == FSA_E2E_P01_OKSOMELOST);
+}
+
 const char *fsa_capframe_result_str(fsa_capframe_result r)
 {
     switch (r) {
@@ -198,6 +250,7 @@ const char *fsa_capframe_result_str(fsa_capframe_result r)
     case FSA_CAPFRAME_E_CRC: return "crc mismatch";
     case FSA_CAPFRAME_E_COUNTER: return "counter 15 (never sent)";
     case FSA_CAPFRAME_E_CONTENT: return "inconsistent contents";
+    case FSA_CAPFRAME_E_DLC: return "DLC is not 8";
     }
     return "unknown result";
 }

@@ -12,7 +12,8 @@ signals covering the 64 payload bits exactly once. For every frame:
 canmatrix's decoding through the DBC must give the same counter, cap,
 accelerations, flags and reason as the C decoder (exactly: the C side's
 printed decimals against canmatrix's Decimal scaling); the DBC's CRC
-signal must be CRC-8 SAE J1850 over the data ID and bytes 1..7; each
+signal must be AUTOSAR E2E Profile 1's CRC (CRC-8 poly 0x1D, start and
+XOR 0x00) over the data ID and bytes 1..7; each
 physical value must lie in its signal's DBC range and convert back to the
 same raw value (phys2raw); and canmatrix's encoding of those raw values
 must give the same 8 bytes back. The last line is
@@ -49,16 +50,17 @@ def check(ok, what):
         print("dbc: FAIL:", what)
 
 
-def crc8_j1850(data):
-    """CRC-8 SAE J1850 as the DBC comment states it: poly 0x1D, start
-    value 0xFF, final XOR 0xFF; written from the definition, not from
-    src/capframe.c, so that it checks the C code."""
-    crc = 0xFF
+def crc8_p01(data):
+    """AUTOSAR E2E Profile 1's CRC as the DBC comment states it: CRC-8
+    SAE J1850 polynomial 0x1D, MSB first, start value 0x00 and final XOR
+    0x00 (SWS_E2E_00083); written from the definition, not from
+    src/e2e.c, so that it checks the C code."""
+    crc = 0x00
     for b in data:
         crc ^= b
         for _ in range(8):
             crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc ^ 0xFF
+    return crc
 
 
 def bit_owners(frame):
@@ -93,7 +95,10 @@ def main():
     check(all(len(o) == 1 for o in owners),
           "every payload bit in exactly one signal: %s" %
           [(k, o) for k, o in enumerate(owners) if len(o) != 1])
-    check(crc8_j1850(b"123456789") == 0x4B, "CRC-8 SAE J1850 check value 0x4B")
+    check(crc8_p01(b"123456789") == 0x37, "CRC-8 poly 0x1D, start 0, XOR 0: check value 0x37")
+    dbc_text = open(os.path.join(root, "ports/can/fsa_cap.dbc")).read()
+    check("AUTOSAR E2E Profile 1" in dbc_text and "start value 0x00 and final XOR 0x00" in dbc_text,
+          "the DBC names the profile and its CRC settings")
     sender = os.path.join(build, "hil", "fsa-cap-sender")
     monitor = os.path.join(build, "fsa-can-monitor")
     frames = subprocess.run([sender, "--emit", "120"], check=True, capture_output=True,
@@ -133,11 +138,11 @@ def main():
              "Reason": decimal.Decimal(row["reason"])}
         for k, n in enumerate(FLAGS):
             c[n] = decimal.Decimal(int(row["flags"]) >> k & 1)
-        c["CRC"] = decimal.Decimal(crc8_j1850(bytes([DATA_ID & 0xFF, DATA_ID >> 8]) + data[1:]))
+        c["CRC"] = decimal.Decimal(crc8_p01(bytes([DATA_ID & 0xFF, DATA_ID >> 8]) + data[1:]))
         differ = ["%s: DBC %s, C %s" % (n, phys.get(n), c[n])
                   for n in sorted(c) if phys.get(n) != c[n]]
         check(sorted(phys) == sorted(c) and not differ,
-              "%s: canmatrix vs C decoder (CRC: vs J1850): %s" % (fr, differ))
+              "%s: canmatrix vs C decoder (CRC: vs E2E P01): %s" % (fr, differ))
         bad = ["%s = %s not in [%s, %s] or raw %s -> %s" %
                (s.name, phys[s.name], s.min, s.max, raw[s.name], s.phys2raw(phys[s.name]))
                for s in msg.signals

@@ -538,6 +538,24 @@ static void test_monitor_errors(void **state)
     assert_int_equal(run_mon("--help"), 0);
 }
 
+/* Without a bus (an interface that does not exist) the monitor fails with
+ * status 1 and points at --log, the way to check recorded frames. */
+static void test_monitor_no_bus_points_at_log(void **state)
+{
+    char line[1024];
+    int hint = 0;
+    FILE *f;
+    (void)state;
+    assert_int_equal(run_mon("-i fsanobus0 --summary-only"), 1);
+    f = fopen("err.txt", "r");
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        hint += strstr(line, "fsanobus0") != NULL && strstr(line, "--log F") != NULL;
+    }
+    fclose(f);
+    assert_int_equal(hint, 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -548,6 +566,7 @@ int main(void)
         cmocka_unit_test(test_monitor_clean_log), cmocka_unit_test(test_monitor_logs_caps_by_default),
         cmocka_unit_test(test_monitor_violations_log),
         cmocka_unit_test(test_monitor_errors),
+        cmocka_unit_test(test_monitor_no_bus_points_at_log),
     };
     return cmocka_run_group_tests(tests, mon_setup, mon_teardown);
 }

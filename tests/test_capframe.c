@@ -1,5 +1,5 @@
-/* The speed-cap CAN frame codec (fsa/capframe.h): CRC against the SAE J1850
- * / AUTOSAR check values, exact layout, round trips, rounding direction,
+/* The speed-cap CAN frame codec (fsa/capframe.h): CRC against its definition
+ * (AUTOSAR E2E P01) and the AUTOSAR CRC library check values, exact layout, round trips, rounding direction,
  * saturation, stop frames for unrepresentable input, error detection. */
 #include "support.h"
 
@@ -7,7 +7,8 @@
 #include <string.h>
 
 #include "fsa/capframe.h"
-#include "fsa/governor.h"
+#include "fsa/e2e.h"
+#include "fsa/reason.h"
 
 #define DID FSA_CAPFRAME_DEFAULT_DATA_ID
 
@@ -23,10 +24,62 @@ static fsa_cap_msg msg(double cap, double lo, double hi, uint32_t flags, uint8_t
 }
 
 
+/* The CRC's definition, written apart from src/e2e.c: the remainder of
+ * M(x) x^8 divided by G(x) = x^8 + x^4 + x^3 + x^2 + 1 (0x1D), by long
+ * division over the message's bits (MSB first), which is the CRC with start
+ * value 0x00 and final XOR 0x00 -- AUTOSAR E2E Profile 1's (SWS_E2E_00083). */
+static uint8_t ref_remainder(const uint8_t *m, int n)
+{
+    uint8_t bits[8 * 40 + 8];
+    int nb = 8 * n, i, j;
+    unsigned r = 0;
+    for (i = 0; i < nb; ++i) {
+        bits[i] = (uint8_t)(m[i / 8] >> (7 - i % 8) & 1);
+    }
+    for (i = 0; i < 8; ++i) {
+        bits[nb + i] = 0;
+    }
+    for (i = 0; i < nb; ++i) {
+        if (bits[i]) {
+            static const uint8_t g[9] = {1, 0, 0, 0, 1, 1, 1, 0, 1};
+            for (j = 0; j < 9; ++j) {
+                bits[i + j] ^= g[j];
+            }
+        }
+    }
+    for (i = 0; i < 8; ++i) {
+        r = r << 1 | bits[nb + i];
+    }
+    return (uint8_t)r;
+}
+
+/* The P01 CRC of a frame by the definition: over the data ID's low byte,
+ * its high byte, then bytes 1..7. */
+static uint8_t ref_p01(const uint8_t f[8], uint16_t did)
+{
+    uint8_t m[9];
+    m[0] = (uint8_t)(did & 0xFF);
+    m[1] = (uint8_t)(did >> 8);
+    memcpy(m + 2, f + 1, 7);
+    return ref_remainder(m, 9);
+}
+
+static int hex_bytes(const char *hex, uint8_t *buf)
+{
+    int n = (int)strlen(hex) / 2, k;
+    for (k = 0; k < n; ++k) {
+        unsigned b;
+        assert_int_equal(sscanf(hex + 2 * k, "%2x", &b), 1);
+        buf[k] = (uint8_t)b;
+    }
+    return n;
+}
+
 static void test_crc_check_values(void **state)
 {
-    /* CRC-8 SAE J1850 check value, and the AUTOSAR SWS CRC Library
-     * examples for Crc_CalculateCRC8. */
+    /* The register with start 0xFF and XOR 0xFF is the SAE J1850 standard
+     * (check value 0x4B) and AUTOSAR's Crc_CalculateCRC8, whose SWS CRC
+     * Library examples these are. */
     static const struct {
         const char *hex;
         uint8_t crc;
@@ -36,20 +89,61 @@ static void test_crc_check_values(void **state)
     size_t i;
     int k;
     (void)state;
-    assert_int_equal(fsa_capframe_crc8((const uint8_t *)"123456789", 9, 0xFF), 0x4B);
+    assert_int_equal(fsa_e2e_crc8(0xFF, (const uint8_t *)"123456789", 9) ^ 0xFF, 0x4B);
+    /* P01's start 0x00, XOR 0x00: check value 0x37 (CRC-8/SAE-J1850 with
+     * zero start and XOR); one byte 0x01 gives the polynomial itself. */
+    assert_int_equal(fsa_e2e_crc8(0x00, (const uint8_t *)"123456789", 9), 0x37);
+    assert_int_equal(ref_remainder((const uint8_t *)"123456789", 9), 0x37);
+    buf[0] = 0x01;
+    assert_int_equal(fsa_e2e_crc8(0x00, buf, 1), 0x1D);
     for (i = 0; i < sizeof v / sizeof v[0]; ++i) {
-        int n = (int)strlen(v[i].hex) / 2;
-        for (k = 0; k < n; ++k) {
-            unsigned b;
-            assert_int_equal(sscanf(v[i].hex + 2 * k, "%2x", &b), 1);
-            buf[k] = (uint8_t)b;
-        }
-        assert_int_equal(fsa_capframe_crc8(buf, n, 0xFF), v[i].crc);
-        /* Chaining: split anywhere, XOR the intermediate result back. */
+        int n = hex_bytes(v[i].hex, buf);
+        assert_int_equal(fsa_e2e_crc8(0xFF, buf, n) ^ 0xFF, v[i].crc);
+        assert_int_equal(fsa_e2e_crc8(0x00, buf, n), ref_remainder(buf, n));
+        /* Chaining: split anywhere and continue with the register. */
         for (k = 0; k <= n; ++k) {
-            uint8_t c = fsa_capframe_crc8(buf, k, 0xFF);
-            assert_int_equal(fsa_capframe_crc8(buf + k, n - k, (uint8_t)(c ^ 0xFF)), v[i].crc);
+            assert_int_equal(fsa_e2e_crc8(fsa_e2e_crc8(0xFF, buf, k), buf + k, n - k) ^ 0xFF,
+                             v[i].crc);
         }
+    }
+}
+
+/* The frame's CRC is P01's: equal to the definition on many frames; linear
+ * (start 0x00, XOR 0x00: CRC(a ^ b) = CRC(a) ^ CRC(b), which the standard
+ * J1850 start and XOR would break); 0 for data ID 0 and an all-zero frame. */
+static void test_p01_crc_definition(void **state)
+{
+    uint64_t seed = 0x9E3779B97F4A7C15ull;
+    uint8_t a[8], b[8], x[8];
+    int n, k;
+    (void)state;
+    memset(a, 0, sizeof a);
+    assert_int_equal(fsa_capframe_crc(a, 0x0000), 0x00);
+    for (n = 0; n < 2000; ++n) {
+        uint16_t da = (uint16_t)(test_uniform(&seed) * 65536.0);
+        uint16_t db = (uint16_t)(test_uniform(&seed) * 65536.0);
+        for (k = 0; k < 8; ++k) {
+            a[k] = (uint8_t)(test_uniform(&seed) * 256.0);
+            b[k] = (uint8_t)(test_uniform(&seed) * 256.0);
+            x[k] = (uint8_t)(a[k] ^ b[k]);
+        }
+        assert_int_equal(fsa_capframe_crc(a, da), ref_p01(a, da));
+        assert_int_equal(fsa_capframe_crc(x, (uint16_t)(da ^ db)),
+                         fsa_capframe_crc(a, da) ^ fsa_capframe_crc(b, db));
+    }
+    /* The E2E library's protect step writes what the codec writes. */
+    {
+        fsa_e2e_p01_config c = fsa_e2e_p01_config_default(FSA_CAPFRAME_DEFAULT_DATA_ID);
+        fsa_cap_msg m = msg(3.25, -2.0, 1.0, FSA_GOV_F_PLAN, 1);
+        uint8_t ctr = 9;
+        assert_int_equal(fsa_capframe_encode(&m, 9, FSA_CAPFRAME_DEFAULT_DATA_ID, a), FSA_CAPFRAME_OK);
+        memcpy(b, a, 8);
+        b[0] = 0;
+        b[1] &= 0xF0;
+        assert_int_equal(fsa_e2e_p01_protect(&c, &ctr, b), FSA_OK);
+        assert_memory_equal(a, b, 8);
+        assert_int_equal(ctr, 10);
+        assert_int_equal(a[0], ref_p01(a, FSA_CAPFRAME_DEFAULT_DATA_ID));
     }
 }
 
@@ -57,8 +151,10 @@ static void test_layout_golden(void **state)
 {
     /* cap 5 m/s = 5000 = 0x1388; sdd_min -3 = -300 = 0xED4 (12-bit);
      * sdd_max 1.5 = 150 = 0x096; flags TRUNCATED|PLAN = 0x84; reason 2;
-     * counter 7. CRC over A5 0F 27 88 13 D4 6E 09 84 = 0xD2. */
-    static const uint8_t want[8] = {0xD2, 0x27, 0x88, 0x13, 0xD4, 0x6E, 0x09, 0x84};
+     * counter 7. P01 CRC over A5 0F 27 88 13 D4 6E 09 84 (data ID low,
+     * high, bytes 1..7) = 0xAE (polynomial long division, worked out in
+     * Python apart from this code). */
+    static const uint8_t want[8] = {0xAE, 0x27, 0x88, 0x13, 0xD4, 0x6E, 0x09, 0x84};
     fsa_cap_msg m = msg(5.0, -3.0, 1.5, FSA_GOV_F_TRUNCATED | FSA_GOV_F_PLAN, 2), d;
     uint8_t f[8], c = 99;
     (void)state;
@@ -380,6 +476,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_crc_check_values),
+        cmocka_unit_test(test_p01_crc_definition),
         cmocka_unit_test(test_layout_golden),
         cmocka_unit_test(test_roundtrip_grid),
         cmocka_unit_test(test_rounding_direction),

@@ -53,11 +53,11 @@ typedef struct opts {
 typedef struct stats {
     long frames, valid;
     long crc, counter15, content, dlc, repeats, jumps, lost, timeouts;
-    int have_t, have_c;
+    int have_t;
+    fsa_capframe_rx rx;     /* the receiver: P01 check, decode, timeout */
     int64_t first_t, last_t;
     int64_t last_mono;      /* monotonic time of the last frame (listening) */
     int idle_stop;          /* listening ended by --stop-idle-ms */
-    uint8_t last_c;
     double *dt;
     size_t ndt, cap;
     long reports;
@@ -250,72 +250,74 @@ static void add_ev(char *ev, const char *tag)
     snprintf(ev + n, EV_SIZE - n, "+%s", tag);
 }
 
+/* One frame through the library's receiver (fsa_capframe_rx: AUTOSAR
+ * E2E P01's check, the decode, the timeout); the monitor counts and
+ * reports. A repeat (P01 REPEATED) and a jump (OKSOMELOST or
+ * WRONGSEQUENCE) are both violations; SYNC (the frame after a
+ * resynchronisation) is not. */
 static void on_frame(stats *s, int64_t t_us, const uint8_t data[8], int dlc)
 {
     char ev[EV_SIZE] = "";
-    fsa_cap_msg m;
-    uint8_t c = 0;
+    fsa_capframe_rx_result r;
     int ok = 0;
-    fsa_capframe_result r;
-    memset(&m, 0, sizeof m);
     s->frames++;
-    if (s->have_t) {
-        double dt_ms = (double)(t_us - s->last_t) / 1000.0;
-        add_dt(s, dt_ms);
-        if (dt_ms > s->o->timeout_ms) {
-            char msg[64];
-            s->timeouts++;
-            sprintf(msg, "%.3f ms", dt_ms);
-            report(s, t_us, "timeout: gap %s", msg);
-            add_ev(ev, "timeout");
-        }
+    (void)fsa_capframe_rx_frame(&s->rx, t_us, data, dlc, &r);
+    if (r.gap_us >= 0) {
+        add_dt(s, (double)r.gap_us / 1000.0);
     } else {
         s->first_t = t_us;
     }
+    if (r.timeout) {
+        char msg[64];
+        s->timeouts++;
+        sprintf(msg, "%.3f ms", (double)r.gap_us / 1000.0);
+        report(s, t_us, "timeout: gap %s", msg);
+        add_ev(ev, "timeout");
+    }
     s->have_t = 1;
     s->last_t = t_us;
-    if (dlc != FSA_CAPFRAME_DLC) {
+    if (r.decode == FSA_CAPFRAME_E_DLC) {
         s->dlc++;
         report(s, t_us, "%s", "DLC is not 8");
         add_ev(ev, "dlc");
-    } else if ((r = fsa_capframe_decode(data, s->o->data_id, &m, &c)) != FSA_CAPFRAME_OK) {
-        if (r == FSA_CAPFRAME_E_CRC) {
-            s->crc++;
-            add_ev(ev, "crc");
-        } else if (r == FSA_CAPFRAME_E_COUNTER) {
-            s->counter15++;
-            add_ev(ev, "counter15");
+    } else if (r.decode == FSA_CAPFRAME_E_COUNTER) {
+        s->counter15++;
+        add_ev(ev, "counter15");
+        report(s, t_us, "%s", fsa_capframe_result_str(r.decode));
+    } else if (r.e2e == FSA_E2E_P01_WRONGCRC) {
+        s->crc++;
+        add_ev(ev, "crc");
+        report(s, t_us, "%s", fsa_capframe_result_str(FSA_CAPFRAME_E_CRC));
+    } else {
+        if (r.e2e == FSA_E2E_P01_REPEATED) {
+            s->repeats++;
+            report(s, t_us, "counter repeated (%s)", "same as the previous frame");
+            add_ev(ev, "repeat");
+        } else if (r.e2e == FSA_E2E_P01_OKSOMELOST || r.e2e == FSA_E2E_P01_WRONGSEQUENCE) {
+            char msg[96];
+            int skipped = (int)r.delta - 1;
+            s->jumps++;
+            s->lost += skipped;
+            sprintf(msg, "-> %u, %d missing (%s)", (unsigned)r.counter, skipped,
+                    fsa_e2e_p01_status_str(r.e2e));
+            report(s, t_us, "counter jump %s", msg);
+            add_ev(ev, "jump");
+        }
+        if (r.decode == FSA_CAPFRAME_OK) {
+            ok = 1;
+            s->valid++;
         } else {
             s->content++;
             add_ev(ev, "content");
+            report(s, t_us, "%s", fsa_capframe_result_str(r.decode));
         }
-        report(s, t_us, "%s", fsa_capframe_result_str(r));
-    } else {
-        ok = 1;
-        s->valid++;
-        if (s->have_c) {
-            if (c == s->last_c) {
-                s->repeats++;
-                report(s, t_us, "counter repeated (%s)", "same as the previous frame");
-                add_ev(ev, "repeat");
-            } else if (c != fsa_capframe_next_counter(s->last_c)) {
-                char msg[64];
-                int skipped = (c + 15 - s->last_c - 1) % 15;
-                s->jumps++;
-                s->lost += skipped;
-                sprintf(msg, "%u -> %u, %d missing", (unsigned)s->last_c, (unsigned)c, skipped);
-                report(s, t_us, "counter jump %s", msg);
-                add_ev(ev, "jump");
-            }
-        }
-        s->have_c = 1;
-        s->last_c = c;
     }
     if (s->csv != NULL) {
         fprintf(s->csv, "%lld.%06lld,", (long long)(t_us / 1000000), (long long)(t_us % 1000000));
         if (ok) {
-            fprintf(s->csv, "%u,%.3f,%.2f,%.2f,%lu,%u,", (unsigned)c, m.cap_mps, m.sdd_min_mps2,
-                    m.sdd_max_mps2, (unsigned long)m.flags, (unsigned)m.reason);
+            fprintf(s->csv, "%u,%.3f,%.2f,%.2f,%lu,%u,", (unsigned)r.counter, r.msg.cap_mps,
+                    r.msg.sdd_min_mps2, r.msg.sdd_max_mps2, (unsigned long)r.msg.flags,
+                    (unsigned)r.msg.reason);
         } else {
             fprintf(s->csv, ",,,,,,");
         }
@@ -398,6 +400,12 @@ static int run_live(stats *s)
     int64_t end = s->o->duration_s >= 0.0 ? t0 + (int64_t)(s->o->duration_s * 1e6) : INT64_MAX;
     if (fd < 0) {
         fprintf(stderr, PROG ": %s: %s\n", s->o->iface, strerror(-fd));
+        fprintf(stderr,
+                PROG ": no CAN interface %s to listen on: to check recorded frames, read a "
+                "candump log with --log F (e.g. fsa-replay's --candump output); to listen, "
+                "name the bus with -i IF (a virtual one: ip link add dev vcan0 type vcan; "
+                "ip link set up vcan0)\n",
+                s->o->iface);
         return 1;
     }
     note(s, "listening");
@@ -482,11 +490,12 @@ static int run_live(stats *s)
         note(s, "idle: stopped (--stop-idle-ms)");
     } else if (s->have_t && !(s->o->frames > 0 && s->frames >= s->o->frames)) {
         int64_t t = now_real_us();
-        double gap_ms = (double)(t - s->last_t) / 1000.0;
-        if (gap_ms > s->o->timeout_ms) {
+        fsa_capframe_rx_result r;
+        (void)fsa_capframe_rx_none(&s->rx, t, &r); /* the receiver's timeout */
+        if (r.timeout) {
             char msg[64];
             s->timeouts++;
-            sprintf(msg, "%.3f ms", gap_ms);
+            sprintf(msg, "%.3f ms", (double)r.gap_us / 1000.0);
             report(s, t, "timeout: no frame for the last %s", msg);
         }
     }
@@ -565,6 +574,7 @@ int main(int argc, char **argv)
     }
     memset(&s, 0, sizeof s);
     s.o = &o;
+    (void)fsa_capframe_rx_init(&s.rx, o.data_id, (int64_t)floor(o.timeout_ms * 1000.0));
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);

@@ -1,9 +1,9 @@
 /**
  * @file capframe.h
  * @brief The speed-cap CAN frame: encoder and decoder of the governor's
- *        output as one classic CAN frame (DLC 8), protected in the style of
- *        AUTOSAR E2E Profile 1 (CRC-8 over a data ID and the payload, 4-bit
- *        alive counter).
+ *        output as one classic CAN frame (DLC 8), protected by AUTOSAR E2E
+ *        Profile 1 (CRC-8 over a data ID and the payload, 4-bit alive
+ *        counter), and the receiver's check (P01 states, timeout).
  *
  * Pure C99: no I/O, no heap, no globals. The SocketCAN port
  * (ports/can/fsa_can.h) sends these frames; ports/can/fsa_cap.dbc describes
@@ -27,17 +27,21 @@
  * Only FSA_GOV_F_* bits 0..7 travel; higher bits (FSA_GOV_F_REDUCED, which
  * is informational) are dropped.
  *
- * CRC: CRC-8 SAE J1850 (polynomial 0x1D, start value 0xFF, final XOR 0xFF,
- * not reflected; check value of "123456789" = 0x4B) over the 16-bit data
- * ID, low byte then high byte (E2E Profile 1 "both bytes" mode), followed
- * by payload bytes 1..7. The data ID is not transmitted: a receiver
- * configured with another data ID sees a CRC error, so a frame sent on the
- * right CAN ID by the wrong producer is rejected.
+ * Protection: AUTOSAR E2E Profile 1 exactly (fsa/e2e.h): CRC-8 SAE J1850
+ * polynomial 0x1D with P01's start value 0x00 and final XOR 0x00 (not the
+ * J1850 standard's 0xFF / 0xFF), over the 16-bit data ID, low byte then
+ * high byte (data ID mode BOTH), then payload bytes 1..7; CRC offset 0,
+ * counter offset 8 (low nibble of byte 1). The data ID is not transmitted:
+ * a receiver configured with another data ID sees a CRC error, so a frame
+ * sent on the right CAN ID by the wrong producer is rejected. A stock
+ * AUTOSAR E2E library configured with E2E_P01_DATAID_BOTH, CRCOffset 0,
+ * CounterOffset 8, DataLength 64 and this data ID accepts the frames.
  *
  * Alive counter: the sender increments it by 1 modulo 15 for each frame it
  * hands to the bus (0, 1, ..., 14, 0, ...); 15 is never sent and decodes as
- * an error. Continuity checking (repeat, jump) is the receiver's job; the
- * decoder only checks one frame.
+ * an error. fsa_capframe_decode() checks one frame; the receiver
+ * (fsa_capframe_rx_*) adds P01's continuity check (repeat, loss, sequence)
+ * and the timeout.
  *
  * Rounding and limits: the encoded values never promise the controller more
  * than the governor allowed. The cap rounds DOWN to the 0.001 m/s grid and
@@ -59,6 +63,9 @@
 #define FSA_CAPFRAME_H
 
 #include <stdint.h>
+
+#include "fsa/e2e.h"
+#include "fsa/status.h"
 
 /** Default CAN identifier of the cap frame (11-bit), 0x3A0 = 928. */
 #define FSA_CAPFRAME_DEFAULT_CAN_ID 0x3A0u
@@ -85,8 +92,8 @@
 typedef struct fsa_cap_msg {
     double cap_mps;                    /**< speed cap, m/s */
     double sdd_min_mps2, sdd_max_mps2; /**< accelerations allowed now, m/s^2 */
-    uint32_t flags;                    /**< FSA_GOV_F_* of governor.h */
-    uint8_t reason;                    /**< fsa_reason, or FSA_CAPFRAME_REASON_INVALID */
+    uint32_t flags;                    /**< FSA_GOV_F_* of reason.h */
+    uint8_t reason;                    /**< fsa_reason (reason.h), or FSA_CAPFRAME_REASON_INVALID */
 } fsa_cap_msg;
 
 /** Results of the codec: >= 0 a frame was written / decoded, < 0 an error. */
@@ -97,20 +104,13 @@ typedef enum fsa_capframe_result {
     FSA_CAPFRAME_E_ARG = -1,    /**< NULL pointer, or encode counter > 14 (nothing written) */
     FSA_CAPFRAME_E_CRC = -2,    /**< decode: CRC mismatch (corruption or wrong data ID) */
     FSA_CAPFRAME_E_COUNTER = -3,/**< decode: counter 15, never sent */
-    FSA_CAPFRAME_E_CONTENT = -4 /**< decode: CRC good but contents inconsistent (a STOP
+    FSA_CAPFRAME_E_CONTENT = -4,/**< decode: CRC good but contents inconsistent (a STOP
                                      frame with cap > 0, or sdd_min > sdd_max) */
+    FSA_CAPFRAME_E_DLC = -5     /**< receiver: the frame's length is not 8 */
 } fsa_capframe_result;
 
-/**
- * CRC-8 SAE J1850 (poly 0x1D, init 0xFF, xorout 0xFF) of n bytes,
- * continuing from a previous call's raw register when chained: pass
- * crc = 0xFF to start; the result is already XORed with 0xFF (to chain,
- * XOR it with 0xFF again). fsa_capframe_crc8((const uint8_t *)"123456789",
- * 9, 0xFF) == 0x4B.
- */
-uint8_t fsa_capframe_crc8(const uint8_t *p, int n, uint8_t crc);
-
-/** The frame CRC: over data_id (low byte, high byte) then data[1..7]. */
+/** The frame CRC, AUTOSAR E2E P01 (see above): over data_id (low byte,
+ *  high byte) then data[1..7], start 0x00, XOR 0x00. */
 uint8_t fsa_capframe_crc(const uint8_t data[8], uint16_t data_id);
 
 /**
@@ -134,6 +134,56 @@ fsa_capframe_result fsa_capframe_decode(const uint8_t data[8], uint16_t data_id,
 
 /** Next alive counter after c: (c + 1) mod 15. */
 uint8_t fsa_capframe_next_counter(uint8_t c);
+
+/**
+ * The receiver (a controller's side, fsa-can-monitor's): AUTOSAR E2E P01's
+ * check (fsa_e2e_p01_config_default: a counter step of 1, 1 sync check)
+ * plus the frame's decode and a timeout on the gap between frames.
+ * Caller-owned; no heap.
+ */
+typedef struct fsa_capframe_rx {
+    fsa_e2e_p01_config e2e;
+    fsa_e2e_p01_check_state state;
+    int64_t timeout_us;     /**< largest gap between two frames, us */
+    int64_t last_t_us;      /**< time of the last frame (any) */
+    int have_t;
+} fsa_capframe_rx;
+
+/** One frame's (or one empty cycle's) verdict. */
+typedef struct fsa_capframe_rx_result {
+    fsa_e2e_p01_status e2e;     /**< P01's state: OK, INITIAL, SYNC, REPEATED, OKSOMELOST,
+                                     WRONGSEQUENCE, WRONGCRC, or NONEWDATA (no E2E check:
+                                     a DLC or counter-15 error, or an empty cycle) */
+    fsa_capframe_result decode; /**< FSA_CAPFRAME_OK (msg valid), _E_CRC, _E_COUNTER
+                                     (15), _E_CONTENT, _E_DLC */
+    int timeout;                /**< 1: more than timeout_us since the previous frame */
+    int64_t gap_us;             /**< since the previous frame, us; -1 before the first */
+    uint8_t counter;            /**< the frame's counter (with a valid E2E check) */
+    uint8_t delta;              /**< its step from the last valid counter (P01's) */
+    fsa_cap_msg msg;            /**< the decoded cap, if decode == FSA_CAPFRAME_OK */
+} fsa_capframe_rx_result;
+
+/** Start a receiver for data_id with a timeout (> 0 us).
+ *  @return FSA_OK or FSA_E_ARG (NULL, timeout <= 0). */
+fsa_status fsa_capframe_rx_init(fsa_capframe_rx *rx, uint16_t data_id, int64_t timeout_us);
+
+/**
+ * A frame of dlc bytes received at t_us: the gap and timeout, then (DLC 8
+ * only) the P01 check, then the decode; *res filled. Cost: two CRCs.
+ * @return FSA_OK, or FSA_E_ARG (NULL rx or res, or data NULL with dlc > 0).
+ */
+fsa_status fsa_capframe_rx_frame(fsa_capframe_rx *rx, int64_t t_us, const uint8_t *data, int dlc,
+                                 fsa_capframe_rx_result *res);
+
+/** A receive cycle at t_us without a frame: P01's NONEWDATA, and the
+ *  timeout if the last frame is older than timeout_us.
+ *  @return FSA_OK or FSA_E_ARG (NULL). */
+fsa_status fsa_capframe_rx_none(fsa_capframe_rx *rx, int64_t t_us, fsa_capframe_rx_result *res);
+
+/** 1 if the result's cap may be used: decoded, no timeout, and P01 OK or
+ *  OKSOMELOST (new data in sequence; not the first frame, a repeat, a
+ *  resynchronisation or a wrong sequence). */
+int fsa_capframe_rx_usable(const fsa_capframe_rx_result *res);
 
 /** Short English name of a result ("ok", "crc mismatch", ...). Never NULL. */
 const char *fsa_capframe_result_str(fsa_capframe_result r);
