@@ -50,6 +50,10 @@ typedef struct daemon {
      * generated fsa_lcm_governor_status_t_publish() mallocs a buffer on
      * every call, and this is the per-tick path. */
     unsigned char status_buf[STATUS_BUF_MAX];
+    /* Loud failures: each channel's counts at the last check (once a
+     * second), to say when a channel has had every message rejected. */
+    int64_t watch_mono;
+    uint32_t watch_acc[3], watch_rej[3];
 } daemon;
 
 typedef struct sub_ctx {
@@ -141,7 +145,10 @@ static void usage(FILE *f)
             "(sent, tx_full: ENOBUFS/EAGAIN, tx_errors, dropped_down, down_events,\n"
             "reopen_attempts, reopens, stop_frames), and ticks_skipped: control ticks\n"
             "skipped because the loop ran a period or more late (it then runs the latest\n"
-            "tick due, on the same 1/rate_hz grid). At exit, on stderr: the CAN counters,\n"
+            "tick due, on the same 1/rate_hz grid). At most once a second, on stderr: each\n"
+            "channel whose every message was rejected, with the last reason and its\n"
+            "likely cause (e.g. too_old: a log replayed on the wall clock, use --clock log;\n"
+            "resolution or lattice: [map] cell_m). At exit, on stderr: the CAN counters,\n"
             "the messages accepted and rejected (by reason), the ticks, frames and skips.\n"
             "\n"
             "SIGINT or SIGTERM stops it cleanly (the candump log complete, the CAN\n"
@@ -246,16 +253,16 @@ static void can_status(const daemon *d, fsa_lcm_governor_status_t *st)
     if (!d->can_open) {
         return; /* no CAN port: all 0 (as fsa-replay) */
     }
-    st->can_state = (int8_t)(fsa_can_port_is_up(&d->can) ? 1 : 2);
+    st->can_state = (int8_t)(fsa_can_port_is_up(&d->can) ? FSA_LCM_STATUS_(CAN_UP) : FSA_LCM_STATUS_(CAN_DOWN));
     st->can_errno = (int32_t)c->last_errno;
-    st->can_counters[0] = (int64_t)c->sent;
-    st->can_counters[1] = (int64_t)c->tx_full;
-    st->can_counters[2] = (int64_t)c->tx_errors;
-    st->can_counters[3] = (int64_t)c->dropped_down;
-    st->can_counters[4] = (int64_t)c->down_events;
-    st->can_counters[5] = (int64_t)c->reopen_attempts;
-    st->can_counters[6] = (int64_t)c->reopens;
-    st->can_counters[7] = (int64_t)c->stop_frames;
+    st->can_counters[FSA_LCM_STATUS_(CANC_SENT)] = (int64_t)c->sent;
+    st->can_counters[FSA_LCM_STATUS_(CANC_TX_FULL)] = (int64_t)c->tx_full;
+    st->can_counters[FSA_LCM_STATUS_(CANC_TX_ERRORS)] = (int64_t)c->tx_errors;
+    st->can_counters[FSA_LCM_STATUS_(CANC_DROPPED_DOWN)] = (int64_t)c->dropped_down;
+    st->can_counters[FSA_LCM_STATUS_(CANC_DOWN_EVENTS)] = (int64_t)c->down_events;
+    st->can_counters[FSA_LCM_STATUS_(CANC_REOPEN_ATTEMPTS)] = (int64_t)c->reopen_attempts;
+    st->can_counters[FSA_LCM_STATUS_(CANC_REOPENS)] = (int64_t)c->reopens;
+    st->can_counters[FSA_LCM_STATUS_(CANC_STOP_FRAMES)] = (int64_t)c->stop_frames;
 }
 
 /* One line on stderr when the port goes down or comes back (not per frame). */
@@ -321,6 +328,50 @@ static void report_messages(const fsa_lcm_node *n)
     fprintf(stderr, "\n");
 }
 
+/* At most once a second: for each channel whose every message since the
+ * last check was rejected, one line on stderr with the count, the last
+ * reason and its likely cause (fsa_lcm_reject_hint: --clock log for a
+ * clock mismatch, the config key for a resolution or lattice mismatch). A
+ * governor rejecting everything caps at 0, which alone looks like a
+ * cautious governor, not a misconfigured one. */
+static void watch_channels(daemon *d)
+{
+    const fsa_lcm_node *n = d->node;
+    int64_t now = clock_us(CLOCK_MONOTONIC);
+    char line[256], why[768];
+    size_t len = 0, wlen = 0;
+    int k, hinted[FSA_REJ_COUNT] = {0};
+    if (now - d->watch_mono < 1000000) {
+        return;
+    }
+    for (k = 0; k < 3; ++k) {
+        uint32_t rej = n->rejected_kind[k] - d->watch_rej[k];
+        if (rej > 0 && n->accepted[k] == d->watch_acc[k] && len < sizeof line) {
+            len += (size_t)snprintf(line + len, sizeof line - len, "%s%s: %lu, last %s",
+                                    len ? "; " : "", fsa_lcm_kind_name((fsa_lcm_kind)k),
+                                    (unsigned long)rej, fsa_lcm_reject_name(n->last_reject[k]));
+        }
+    }
+    for (k = 0; k < 3 && len > 0; ++k) { /* each likely cause once */
+        int r = n->last_reject[k];
+        if (n->rejected_kind[k] != d->watch_rej[k] && n->accepted[k] == d->watch_acc[k] &&
+            !hinted[r] && wlen < sizeof why) {
+            hinted[r] = 1;
+            wlen += (size_t)snprintf(why + wlen, sizeof why - wlen, "%s%s", wlen ? "; " : "",
+                                     fsa_lcm_reject_hint(r));
+        }
+    }
+    if (len > 0) {
+        fprintf(stderr, "fsa-governor: every message rejected in the last %.1f s (%s): %s\n",
+                (double)(now - d->watch_mono) * 1e-6, line, why);
+    }
+    for (k = 0; k < 3; ++k) {
+        d->watch_rej[k] = n->rejected_kind[k];
+        d->watch_acc[k] = n->accepted[k];
+    }
+    d->watch_mono = now;
+}
+
 static int subscribe_all(daemon *d, sub_ctx subs[3])
 {
     const char *ch[3];
@@ -348,6 +399,7 @@ static int run(daemon *d, double duration_s)
     fsa_loop_tick_out out;
     d->started = d->clock == CLOCK_WALL;
     fsa_loop_init(&d->loop, &d->cfg, d->node, now_us(d));
+    d->watch_mono = start;
     while (!stop_requested) {
         int64_t now = now_us(d), wait_ms;
         /* On the log clock a tick waits a period (grace) for the message
@@ -360,6 +412,7 @@ static int run(daemon *d, double duration_s)
         if (duration_s > 0 && (double)(clock_us(CLOCK_MONOTONIC) - start) * 1e-6 >= duration_s) {
             break;
         }
+        watch_channels(d);
         if (d->started && now >= due) {
             fsa_loop_tick(&d->loop, now - grace, &out);
             emit(d, &out);

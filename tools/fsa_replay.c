@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "fsa_candump.h"
 #include "fsa_daemon_config.h"
@@ -25,16 +26,36 @@ static void usage(FILE *f)
             "  --config FILE    the daemon configuration (see fsa-governor --help)\n"
             "  --status-csv F   one row per control tick (default: stdout); columns\n"
             "                   t_us,cap,sdd_min,sdd_max,binding_s,binding_plane,reason,\n"
-            "                   flags,n_points,poses,tiles,paths,rejected (binding_plane: 0 pitch,\n"
-            "                   1 roll, 2 yaw of the quasi3d model, 3 the exact3d model, -1 none;\n"
-            "                   the model is the config's [vehicle] model)\n"
+            "                   flags,n_points,poses,tiles,paths,rejected,model, then the\n"
+            "                   rejections so far by reason: rej_decode, rej_nonfinite, ...,\n"
+            "                   rej_path (binding_plane: 0 pitch, 1 roll, 2 yaw of the quasi3d\n"
+            "                   model, 3 the exact3d model, -1 none; model: 0 quasi3d, 1\n"
+            "                   exact3d; the values of governor_status_t.lcm's constants).\n"
+            "                   Numbers round-trip: %%.17g (the CAN frame's values are these\n"
+            "                   rounded as fsa/capframe.h says: the cap down to 1 mm/s)\n"
             "  --candump F      the CAN frames, candump -l format\n"
             "  --can-if NAME    interface name written in the candump log (default: the\n"
             "                   config's [can] interface, else can0)\n"
             "  --help           this text\n"
-            "Exit status: 0 done, 2 bad usage/config/log.\n");
+            "At the end, on stderr: ticks and frames, the messages accepted and rejected\n"
+            "by reason, for a channel whose every message was rejected the likely cause\n"
+            "(e.g. resolution: [map] cell_m), and a warning if the log is truncated.\n"
+            "Exit status: 0 done, 2 bad usage/config/log, 3 no pose or no tile accepted\n"
+            "(the cap was 0 throughout: see the causes printed).\n");
 }
 
+static void write_header(FILE *f)
+{
+    int r;
+    fprintf(f, "t_us,cap,sdd_min,sdd_max,binding_s,binding_plane,reason,flags,n_points,"
+               "poses,tiles,paths,rejected,model");
+    for (r = 0; r < FSA_REJ_COUNT; ++r) {
+        fprintf(f, ",rej_%s", fsa_lcm_reject_name(r));
+    }
+    fputc('\n', f);
+}
+
+/* %.17g: every double round-trips (the frame's rounding can be redone). */
 static void write_row(FILE *f, const fsa_loop_tick_out *o)
 {
     const fsa_lcm_governor_status_t *s = &o->status;
@@ -43,9 +64,14 @@ static void write_row(FILE *f, const fsa_loop_tick_out *o)
     for (k = 0; k < 16; ++k) {
         rej += s->rejected[k];
     }
-    fprintf(f, "%lld,%.6f,%.6f,%.6f,%.4f,%d,%d,%d,%d,%d,%d,%d,%ld\n", (long long)o->t_us, s->cap,
-            s->sdd_min, s->sdd_max, s->binding_s, s->binding_plane, s->reason, s->flags,
-            (int)o->gov.n_points, s->accepted[0], s->accepted[1], s->accepted[2], rej);
+    fprintf(f, "%lld,%.17g,%.17g,%.17g,%.17g,%d,%d,%d,%d,%d,%d,%d,%ld,%d", (long long)o->t_us,
+            s->cap, s->sdd_min, s->sdd_max, s->binding_s, s->binding_plane, s->reason, s->flags,
+            (int)o->gov.n_points, s->accepted[FSA_ACC_POSES], s->accepted[FSA_ACC_TILES],
+            s->accepted[FSA_ACC_PATHS], rej, s->model);
+    for (k = 0; k < FSA_REJ_COUNT; ++k) {
+        fprintf(f, ",%d", s->rejected[k]);
+    }
+    fputc('\n', f);
 }
 
 typedef struct outputs {
@@ -89,16 +115,17 @@ static void ticks_until(fsa_loop *l, int64_t t, const outputs *out)
 }
 
 static int replay(lcm_eventlog_t *log, fsa_daemon_config *cfg, fsa_lcm_node *node,
-                  const outputs *out)
+                  const outputs *out, long *end_of_events)
 {
     fsa_loop loop;
     lcm_eventlog_event_t *ev;
     int started = 0;
     int64_t last = 0;
-    fprintf(out->csv, "t_us,cap,sdd_min,sdd_max,binding_s,binding_plane,reason,flags,n_points,"
-                      "poses,tiles,paths,rejected\n");
+    write_header(out->csv);
+    *end_of_events = 0;
     while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
         int kind = channel_kind(cfg, ev->channel);
+        *end_of_events = ftell(log->f);
         /* Log time: a message's own utime (as fsa-governor --clock log sees
          * it), else the event's timestamp; never backwards. */
         int64_t t = kind >= 0 ? fsa_loop_peek_utime(ev->data, ev->datalen) : -1;
@@ -123,6 +150,49 @@ static int replay(lcm_eventlog_t *log, fsa_daemon_config *cfg, fsa_lcm_node *nod
     return started ? 0 : -1;
 }
 
+/* After the last whole event: bytes left mean a log cut short (a logger
+ * killed mid-write, a partial copy); LCM's reader stops there silently. */
+static void check_truncated(lcm_eventlog_t *log, const char *path, long pos)
+{
+    struct stat sb;
+    if (pos >= 0 && fstat(fileno(log->f), &sb) == 0 && (long long)sb.st_size > (long long)pos) {
+        fprintf(stderr,
+                "fsa-replay: warning: %s is truncated or damaged: %lld bytes after the last "
+                "whole event (at byte %ld) were not replayed\n",
+                path, (long long)sb.st_size - (long long)pos, pos);
+    }
+}
+
+/* The messages accepted and rejected by reason; for a channel with none
+ * accepted, the likely cause. 1 if no pose or no tile was accepted. */
+static int report_messages(const fsa_lcm_node *n)
+{
+    int r, k;
+    fprintf(stderr, "fsa-replay: accepted poses=%lu tiles=%lu paths=%lu; rejected:",
+            (unsigned long)n->accepted[FSA_ACC_POSES], (unsigned long)n->accepted[FSA_ACC_TILES],
+            (unsigned long)n->accepted[FSA_ACC_PATHS]);
+    for (r = 0; r < FSA_REJ_COUNT; ++r) {
+        if (n->rejected[r] != 0) {
+            fprintf(stderr, " %s=%lu", fsa_lcm_reject_name(r), (unsigned long)n->rejected[r]);
+        }
+    }
+    fprintf(stderr, "%s\n", n->rejected_kind[0] + n->rejected_kind[1] + n->rejected_kind[2] ? "" : " none");
+    for (k = 0; k < 3; ++k) {
+        if (n->accepted[k] == 0 && n->rejected_kind[k] > 0) {
+            fprintf(stderr, "fsa-replay: every %s message rejected (%lu, last: %s): %s\n",
+                    fsa_lcm_kind_name((fsa_lcm_kind)k), (unsigned long)n->rejected_kind[k],
+                    fsa_lcm_reject_name(n->last_reject[k]), fsa_lcm_reject_hint(n->last_reject[k]));
+        }
+    }
+    for (k = 0; k < 2; ++k) { /* poses and tiles: without either the cap is 0 */
+        if (n->accepted[k] == 0) {
+            fprintf(stderr, "fsa-replay: no %s accepted: the cap was 0 throughout\n",
+                    fsa_lcm_kind_name((fsa_lcm_kind)k));
+        }
+    }
+    return n->accepted[FSA_ACC_POSES] == 0 || n->accepted[FSA_ACC_TILES] == 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *log_path = NULL, *config = NULL, *csv = NULL, *candump = NULL, *ifname = NULL;
@@ -132,6 +202,7 @@ int main(int argc, char **argv)
     lcm_eventlog_t *log;
     outputs out;
     int i, rc;
+    long end_of_events;
     for (i = 1; i < argc; ++i) {
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(argv[i], "--help") == 0) {
@@ -181,7 +252,8 @@ int main(int argc, char **argv)
         free(node);
         return 2;
     }
-    rc = replay(log, &cfg, node, &out);
+    rc = replay(log, &cfg, node, &out, &end_of_events);
+    check_truncated(log, log_path, end_of_events);
     lcm_eventlog_destroy(log);
     if (out.csv != stdout) {
         fclose(out.csv);
@@ -189,10 +261,12 @@ int main(int argc, char **argv)
     if (out.candump) {
         fclose(out.candump);
     }
-    free(node);
     if (rc != 0) {
+        free(node);
         fprintf(stderr, "fsa-replay: %s: no events\n", log_path);
         return 2;
     }
-    return 0;
+    rc = report_messages(node);
+    free(node);
+    return rc ? 3 : 0;
 }

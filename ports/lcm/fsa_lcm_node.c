@@ -6,6 +6,43 @@
 
 #define TILE_MAX 32
 
+/* The status message describes its enumerated fields itself (constants in
+ * governor_status_t.lcm, for Python, Java and lcm-spy users); the core's
+ * enums must keep those values. A mismatch fails the build (C99: an array
+ * of negative size). */
+#define TIE(c_value, lcm_name) typedef char tie_##lcm_name[(c_value) == FSA_LCM_STATUS_(lcm_name) ? 1 : -1]
+TIE(FSA_REASON_NONE, REASON_NONE);
+TIE(FSA_REASON_DSM, REASON_DSM);
+TIE(FSA_REASON_HORIZON, REASON_HORIZON);
+TIE(FSA_REASON_PLAN_END, REASON_PLAN_END);
+TIE(FSA_REASON_UNKNOWN_TERRAIN, REASON_UNKNOWN_TERRAIN);
+TIE(FSA_REASON_STALE_TERRAIN, REASON_STALE_TERRAIN);
+TIE(FSA_REASON_EMPTY_FSA, REASON_EMPTY_FSA);
+TIE(FSA_REASON_IMPASSABLE, REASON_IMPASSABLE);
+TIE(FSA_REASON_STALE_POSE, REASON_STALE_POSE);
+TIE(FSA_REASON_INVALID_POSE, REASON_INVALID_POSE);
+TIE(FSA_REASON_POSE_SOLVE, REASON_POSE_SOLVE);
+TIE(FSA_REASON_MODEL, REASON_MODEL);
+typedef char last_reason_has_its_constant[FSA_REASON_LAST == FSA_LCM_STATUS_(REASON_MODEL) ? 1 : -1];
+TIE(FSA_GOV_F_STOP, FLAG_STOP);
+TIE(FSA_GOV_F_OVERSPEED, FLAG_OVERSPEED);
+TIE(FSA_GOV_F_TRUNCATED, FLAG_TRUNCATED);
+TIE(FSA_GOV_F_UNKNOWN_AHEAD, FLAG_UNKNOWN_AHEAD);
+TIE(FSA_GOV_F_STALE_TERRAIN, FLAG_STALE_TERRAIN);
+TIE(FSA_GOV_F_EMPTY_AHEAD, FLAG_EMPTY_AHEAD);
+TIE(FSA_GOV_F_STALE_POSE, FLAG_STALE_POSE);
+TIE(FSA_GOV_F_PLAN, FLAG_PLAN);
+TIE(FSA_GOV_F_REDUCED, FLAG_REDUCED);
+TIE(FSA_GOV_F_INEXACT, FLAG_INEXACT);
+TIE(FSA_LIMIT_NONE, PLANE_NONE);
+TIE(FSA_PLANE_PITCH, PLANE_PITCH);
+TIE(FSA_PLANE_ROLL, PLANE_ROLL);
+TIE(FSA_PLANE_YAW, PLANE_YAW);
+TIE(FSA_LIMIT_EXACT3D, PLANE_EXACT3D);
+TIE(FSA_MODEL_QUASI3D, MODEL_QUASI3D);
+TIE(FSA_MODEL_EXACT3D, MODEL_EXACT3D);
+typedef char rejections_fit_the_status[FSA_REJ_COUNT <= 16 ? 1 : -1];
+
 static const char *const reject_names[FSA_REJ_COUNT] = {
     "decode", "nonfinite", "quaternion", "future", "too_old", "out_of_order",
     "jump", "speed", "tile_size", "resolution", "lattice", "path"};
@@ -13,6 +50,37 @@ static const char *const reject_names[FSA_REJ_COUNT] = {
 const char *fsa_lcm_reject_name(int r)
 {
     return r >= 0 && r < FSA_REJ_COUNT ? reject_names[r] : "?";
+}
+
+/* What a user should look at first when a channel's messages are all
+ * rejected for this reason (the daemon's and the replay's diagnostics). */
+static const char *const reject_hints[FSA_REJ_COUNT] = {
+    "not this message type: check [lcm] pose_channel/tile_channel/path_channel and the "
+    "publisher's LCM types (package fsa_lcm)",
+    "the publisher sends NaN or infinity",
+    "orientation is not a unit (w, x, y, z) quaternion ([limits] quat_tol)",
+    "clock mismatch: stamps ahead of this clock; replaying a log (lcm-logplayer), run "
+    "fsa-governor --clock log ([limits] future_tolerance_ms)",
+    "clock mismatch: stamps older than the age limits by this clock; replaying a log "
+    "(lcm-logplayer), run fsa-governor --clock log ([limits] pose_max_age_ms, "
+    "terrain_max_age_ms, plan_max_age_ms)",
+    "poses arrive out of order (two publishers on the channel?)",
+    "the position jumps more than 1.5 v_max dt + [limits] max_jump_m",
+    "speed negative or above 1.5 [vehicle] v_max",
+    "tile nx, ny must be 1..32",
+    "resolution mismatch: the tiles' resolution is not [map] cell_m; set [map] cell_m to it",
+    "lattice mismatch: tile origins are not on the map's lattice (multiples of [map] cell_m); "
+    "set [map] cell_m to the tiles' grid",
+    "path: n = 0 or 2..64 vertices, none repeated"};
+
+const char *fsa_lcm_reject_hint(int r)
+{
+    return r >= 0 && r < FSA_REJ_COUNT ? reject_hints[r] : "?";
+}
+
+const char *fsa_lcm_kind_name(fsa_lcm_kind k)
+{
+    return k == FSA_LCM_POSE ? "pose" : k == FSA_LCM_TILE ? "tile" : "path";
 }
 
 fsa_lcm_node_config fsa_lcm_node_config_default(void)
@@ -54,9 +122,11 @@ static void place_map(fsa_lcm_node *n, double x, double y)
     n->map_ready = 1;
 }
 
-static int reject(fsa_lcm_node *n, fsa_lcm_reject why)
+static int reject(fsa_lcm_node *n, fsa_lcm_kind kind, fsa_lcm_reject why)
 {
     n->rejected[why]++;
+    n->rejected_kind[kind]++;
+    n->last_reject[kind] = why;
     return -1;
 }
 
@@ -132,10 +202,10 @@ static int handle_pose(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     const double *q;
     int r;
     if (fsa_lcm_pose_t_decode(data, 0, len, &p) != len) {
-        return reject(n, FSA_REJ_DECODE);
+        return reject(n, FSA_LCM_POSE, FSA_REJ_DECODE);
     }
     if ((r = pose_rules(n, &p, now_us)) >= 0) {
-        return reject(n, (fsa_lcm_reject)r);
+        return reject(n, FSA_LCM_POSE, (fsa_lcm_reject)r);
     }
     if (!n->map_ready) {
         place_map(n, p.position[0], p.position[1]);
@@ -148,7 +218,7 @@ static int handle_pose(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     n->state.speed_mps = p.speed;
     n->state.yaw_rate_rps = p.yaw_rate;
     n->have_pose = 1;
-    n->accepted[0]++;
+    n->accepted[FSA_ACC_POSES]++;
     return 0;
 }
 
@@ -184,10 +254,10 @@ static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     float packed[TILE_MAX * TILE_MAX];
     int i, j, r, placed;
     if (fsa_lcm_heightmap_tile_t_decode(data, 0, len, &n->tile) != len) {
-        return reject(n, FSA_REJ_DECODE);
+        return reject(n, FSA_LCM_TILE, FSA_REJ_DECODE);
     }
     if ((r = tile_rules(n, &n->tile, now_us)) >= 0) {
-        return reject(n, (fsa_lcm_reject)r);
+        return reject(n, FSA_LCM_TILE, (fsa_lcm_reject)r);
     }
     placed = !n->map_ready;
     if (placed) {
@@ -213,12 +283,12 @@ static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_u
             (void)fsa_governor_init(&n->gov, &n->cfg.gov, 0.0, 0.0);
             n->map_ready = 0;
         }
-        return reject(n, FSA_REJ_LATTICE);
+        return reject(n, FSA_LCM_TILE, FSA_REJ_LATTICE);
     }
     if (n->tile.utime > n->terrain_utime) {
         n->terrain_utime = n->tile.utime;
     }
-    n->accepted[1]++;
+    n->accepted[FSA_ACC_TILES]++;
     return 0;
 }
 
@@ -228,16 +298,16 @@ static int handle_path(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     int i, r;
     const fsa_lcm_planned_path_t *p = &n->path;
     if (fsa_lcm_planned_path_t_decode(data, 0, len, &n->path) != len) {
-        return reject(n, FSA_REJ_DECODE);
+        return reject(n, FSA_LCM_PATH, FSA_REJ_DECODE);
     }
     if (p->n < 0 || p->n == 1 || p->n > 64) {
-        return reject(n, FSA_REJ_PATH);
+        return reject(n, FSA_LCM_PATH, FSA_REJ_PATH);
     }
     if (!all_finite(p->x, p->n) || !all_finite(p->y, p->n)) {
-        return reject(n, FSA_REJ_NONFINITE);
+        return reject(n, FSA_LCM_PATH, FSA_REJ_NONFINITE);
     }
     if ((r = stamp_rule(n, p->utime, now_us, n->cfg.plan_max_age_us)) >= 0) {
-        return reject(n, (fsa_lcm_reject)r);
+        return reject(n, FSA_LCM_PATH, (fsa_lcm_reject)r);
     }
     for (i = 0; i < p->n; ++i) {
         xy[2 * i] = p->x[i];
@@ -249,14 +319,14 @@ static int handle_path(fsa_lcm_node *n, const void *data, int len, int64_t now_u
         fsa_spline sp;
         fsa_spline_knot knots[64];
         if (fsa_spline_fit(&sp, knots, 64, xy, p->n) != FSA_OK) {
-            return reject(n, FSA_REJ_PATH); /* repeated vertices */
+            return reject(n, FSA_LCM_PATH, FSA_REJ_PATH); /* repeated vertices */
         }
     }
     if (fsa_governor_set_plan(&n->gov, xy, p->n) != FSA_OK) {
-        return reject(n, FSA_REJ_PATH); /* not reached: the same fit succeeded */
+        return reject(n, FSA_LCM_PATH, FSA_REJ_PATH); /* not reached: the same fit succeeded */
     }
     n->plan_utime = p->n > 0 ? p->utime : 0;
-    n->accepted[2]++;
+    n->accepted[FSA_ACC_PATHS]++;
     return 0;
 }
 

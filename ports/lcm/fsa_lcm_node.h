@@ -37,25 +37,39 @@
 #include "fsa_lcm_planned_path_t.h"
 #include "fsa_lcm_pose_t.h"
 
-/** Why a message was rejected (index into fsa_lcm_node.rejected). */
+#define FSA_LCM_STATUS_(name) FSA_LCM_GOVERNOR_STATUS_T_##name
+
+/** Why a message was rejected (index into fsa_lcm_node.rejected and the
+ *  status's rejected[]): the values are governor_status_t's REJ_*. */
 typedef enum fsa_lcm_reject {
-    FSA_REJ_DECODE = 0,     /**< does not decode as its type */
-    FSA_REJ_NONFINITE,      /**< a NaN or infinity where a number is needed */
-    FSA_REJ_QUATERNION,     /**< orientation not a unit quaternion */
-    FSA_REJ_FUTURE,         /**< stamped later than now + future_tol */
-    FSA_REJ_TOO_OLD,        /**< older than its age limit (pose, terrain, plan) */
-    FSA_REJ_OUT_OF_ORDER,   /**< older than the last accepted pose */
-    FSA_REJ_JUMP,           /**< implausible jump in position */
-    FSA_REJ_SPEED,          /**< negative or implausibly high speed */
-    FSA_REJ_TILE_SIZE,      /**< nx or ny out of 1..32 */
-    FSA_REJ_RESOLUTION,     /**< tile resolution differs from the map's */
-    FSA_REJ_LATTICE,        /**< tile origin off the map's lattice */
-    FSA_REJ_PATH,           /**< path vertex count or repeated vertices */
-    FSA_REJ_COUNT
+    FSA_REJ_DECODE = FSA_LCM_STATUS_(REJ_DECODE),         /**< does not decode as its type */
+    FSA_REJ_NONFINITE = FSA_LCM_STATUS_(REJ_NONFINITE),   /**< a NaN or infinity where a number is needed */
+    FSA_REJ_QUATERNION = FSA_LCM_STATUS_(REJ_QUATERNION), /**< orientation not a unit quaternion */
+    FSA_REJ_FUTURE = FSA_LCM_STATUS_(REJ_FUTURE),         /**< stamped later than now + future_tol */
+    FSA_REJ_TOO_OLD = FSA_LCM_STATUS_(REJ_TOO_OLD),       /**< older than its age limit (pose, terrain, plan) */
+    FSA_REJ_OUT_OF_ORDER = FSA_LCM_STATUS_(REJ_OUT_OF_ORDER), /**< older than the last accepted pose */
+    FSA_REJ_JUMP = FSA_LCM_STATUS_(REJ_JUMP),             /**< implausible jump in position */
+    FSA_REJ_SPEED = FSA_LCM_STATUS_(REJ_SPEED),           /**< negative or implausibly high speed */
+    FSA_REJ_TILE_SIZE = FSA_LCM_STATUS_(REJ_TILE_SIZE),   /**< nx or ny out of 1..32 */
+    FSA_REJ_RESOLUTION = FSA_LCM_STATUS_(REJ_RESOLUTION), /**< tile resolution differs from the map's */
+    FSA_REJ_LATTICE = FSA_LCM_STATUS_(REJ_LATTICE),       /**< tile origin off the map's lattice */
+    FSA_REJ_PATH = FSA_LCM_STATUS_(REJ_PATH),             /**< path vertex count or repeated vertices */
+    FSA_REJ_COUNT = FSA_LCM_STATUS_(REJ_COUNT)
 } fsa_lcm_reject;
+
+/** Indices of fsa_lcm_node.accepted and the status's accepted[]. */
+enum {
+    FSA_ACC_POSES = FSA_LCM_STATUS_(ACC_POSES),
+    FSA_ACC_TILES = FSA_LCM_STATUS_(ACC_TILES),
+    FSA_ACC_PATHS = FSA_LCM_STATUS_(ACC_PATHS)
+};
 
 /** Short name of a rejection reason ("decode", "nonfinite", ...). */
 const char *fsa_lcm_reject_name(int r);
+
+/** The likely cause of rejections for reason r and what to change (the
+ *  option or config key), one English sentence. Never NULL. */
+const char *fsa_lcm_reject_hint(int r);
 
 typedef struct fsa_lcm_node_config {
     fsa_governor_config gov;
@@ -74,14 +88,19 @@ typedef struct fsa_lcm_node {
     int64_t plan_utime;            /**< stamp of the plan in force (if gov.has_plan) */
     uint32_t plans_expired;        /**< plans dropped at a tick for age */
     uint32_t rejected[FSA_REJ_COUNT];
-    uint32_t accepted[3];          /**< poses, tiles, paths */
+    uint32_t accepted[3];          /**< index FSA_ACC_*: poses, tiles, paths */
+    uint32_t rejected_kind[3];     /**< rejected messages per fsa_lcm_kind */
+    uint8_t last_reject[3];        /**< per fsa_lcm_kind: reason of its last rejection */
     fsa_lcm_heightmap_tile_t tile; /**< decode buffer (no allocation) */
     fsa_lcm_planned_path_t path;   /**< decode buffer */
     fsa_governor gov;
 } fsa_lcm_node;
 
-/** Which message a channel carries. */
+/** Which message a channel carries (also the index of accepted[]). */
 typedef enum fsa_lcm_kind { FSA_LCM_POSE, FSA_LCM_TILE, FSA_LCM_PATH } fsa_lcm_kind;
+
+/** "pose", "tile" or "path". */
+const char *fsa_lcm_kind_name(fsa_lcm_kind k);
 
 /** Defaults: fsa_governor_config_default() and the values above. */
 fsa_lcm_node_config fsa_lcm_node_config_default(void);
