@@ -12,6 +12,7 @@
 #   make bench      fsa-bench (and fsa-bench-small): timing and size figures
 #   make cross      Cortex-M7 build of src/: section sizes, worst stack depths
 #   make figures    docs/figures/*.png (gnuplot; installs gnuplot-nox)
+#   make spy        lcm-spy with the fsa LCM types (builds build/<cfg>/fsa_lcm.jar)
 #
 # Build products go to build/rel or build/san (SANITIZE=1), so both can
 # coexist. The core (src/) is C99 with no heap, no globals, no I/O.
@@ -76,6 +77,16 @@ LCM_LIB    = $(B)/libfsa_lcm.a
 LCM_CFLAGS = -I$(LCMGEN) -Iports/lcm
 LCM_LIBS   = -llcm
 
+# The same types for Python and Java users: lcm-gen --python (decoding
+# needs only struct) and --java, compiled into fsa_lcm.jar against Debian's
+# liblcm-java (for lcm-spy: make spy; a test decodes a status with both).
+LCMPY      = $(B)/lcmpy
+LCMJAVA    = $(B)/lcmjava
+LCM_JAR    = /usr/share/java/lcm.jar
+JCHART_JAR = /usr/share/java/jchart2d.jar
+SPY_JAR    = $(B)/fsa_lcm.jar
+JAVAC      = javac -nowarn -encoding UTF-8
+
 # SocketCAN port (Linux): the cap frame sender, candump lines, receive helpers.
 CAN_SRC  = $(wildcard ports/can/*.c)
 CAN_OBJ  = $(CAN_SRC:ports/can/%.c=$(B)/ports/can/%.o)
@@ -91,7 +102,7 @@ TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check \
+.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check spy \
         fuzz fuzz-smoke fuzz-build coverage
 
 all: lib tools
@@ -119,6 +130,18 @@ $(LCMGEN)/.stamp: $(LCM_TYPES)
 	lcm-gen -c --c-cpath $(LCMGEN) --c-hpath $(LCMGEN) $(LCM_TYPES)
 	touch $@
 $(LCMGEN_SRC): $(LCMGEN)/.stamp
+$(LCMPY)/.stamp: $(LCM_TYPES)
+	rm -rf $(LCMPY) && mkdir -p $(LCMPY)
+	lcm-gen --python --ppath $(LCMPY) $(LCM_TYPES)
+	touch $@
+$(SPY_JAR): $(LCM_TYPES)
+	rm -rf $(LCMJAVA) && mkdir -p $(LCMJAVA)/src $(LCMJAVA)/classes
+	lcm-gen --java --jpath $(LCMJAVA)/src $(LCM_TYPES)
+	$(JAVAC) -cp $(LCM_JAR) -d $(LCMJAVA)/classes $$(find $(LCMJAVA)/src -name '*.java')
+	jar cf $@ -C $(LCMJAVA)/classes .
+$(B)/tests/java/DecodeStatus.class: tests/java/DecodeStatus.java $(SPY_JAR) | $(B)/tests
+	mkdir -p $(B)/tests/java
+	$(JAVAC) -cp $(SPY_JAR):$(LCM_JAR) -d $(B)/tests/java $<
 $(LCMGEN)/%.o: $(LCMGEN)/%.c
 	$(CC) -std=gnu99 -Wall -Wextra -Werror -Wno-unused-parameter $(OPT) $(SANFL) -I$(LCMGEN) -c $< -o $@
 $(B)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(wildcard include/fsa/*.h ports/lcm/*.h ports/file/*.h) | $(B)/ports/lcm
@@ -193,6 +216,10 @@ dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 $(B)/tests/test_analyze: $(B)/fsa-analyze
 $(B)/tests/test_scene: $(B)/fsa-scene $(B)/fsa-analyze
 $(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
+# test_lcm_interop: third-party clients (an E2E P01 checker, the Python and
+# Java LCM types) against the daemon's and the replay's outputs.
+$(B)/tests/test_lcm_interop: $(B)/fsa-governor $(B)/fsa-replay $(LCMPY)/.stamp \
+    $(B)/tests/java/DecodeStatus.class tests/check_e2e_p01.py tests/decode_status.py
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@
@@ -206,6 +233,17 @@ $(B)/fsa-bumpsim: tools/fsa_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(B
 # test_bumpsim links the simulator and the models, and runs fsa-scene and fsa-analyze.
 $(B)/tests/test_bumpsim: tests/test_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(B)/fsa-scene $(B)/fsa-analyze | $(B)/tests
 	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lcmocka -lode -linih -lm -o $@
+
+# lcm-spy with the fsa types: Debian's wrapper passes -Xincgc, which
+# OpenJDK 17 refuses, so java is started here with the class path (the
+# types' jar, lcm.jar, jchart2d.jar). SPY_URL: the LCM URL to watch
+# (default LCM's; e.g. udpm://239.255.76.67:7667?ttl=0).
+SPY_URL ?=
+spy:
+	@FSA_EXTRA_PKGS="liblcm-java libjchart2d-java default-jdk-headless default-jre" scripts/install-deps.sh
+	$(MAKE) --no-print-directory $(SPY_JAR)
+	java -Djava.net.preferIPv4Stack=true -Xmx256m -cp $(SPY_JAR):$(LCM_JAR):$(JCHART_JAR) lcm.spy.Spy \
+	    $(if $(SPY_URL),--lcm-url=$(SPY_URL))
 
 # The paper's figures and the simulation plots (docs/results.md).
 figures:

@@ -9,14 +9,18 @@ length 64 bits (AUTOSAR SWS E2E Library / PRS E2E protocol):
   CRC   CRC-8, polynomial x^8 + x^4 + x^3 + x^2 + 1 (0x1D), start value
         0x00, final XOR 0x00 (SWS_E2E_00083), over the data ID's low byte,
         its high byte, then bytes 1..7; compared with byte 0.
-  count the low nibble of byte 1, 0..14; each frame's counter is the
-        previous valid frame's + 1 (mod 15): the receiver called once per
-        received frame, MaxDeltaCounterInit 1, so in-order data is OK,
-        the first frame INITIAL, anything else a rejection.
+  count the low nibble of byte 1, 0..14 (15: refused); the receiver's
+        E2E_P01Check called once per received frame with
+        MaxDeltaCounterInit 1: each call first widens MaxDeltaCounter by 1
+        (up to 14); after a good CRC the first frame is INITIAL; then the
+        step from the last valid counter (mod 15) is 0: REPEATED, 1: OK,
+        up to MaxDeltaCounter: OKSOMELOST (frames lost), beyond:
+        WRONGSEQUENCE (resynchronising on it, as with SyncCounterInit 1).
+Rejected: WRONGCRC, counter 15, REPEATED, WRONGSEQUENCE, a DLC other than 8.
 The CRC here is table-driven, the table built by polynomial long division
 (C uses a bitwise shift register). Prints each rejection (at most 20) and
 the line "p01: N frames, R rejected (crc C, counter15 F, repeated P,
-sequence S)"; exit 0 if R == 0 and N > 0, else 1.
+sequence S, dlc D), L OKSOMELOST"; exit 0 if R == 0, L == 0 and N > 0.
 """
 import re
 import sys
@@ -57,7 +61,9 @@ def main(argv):
     assert p01_crc(0, b"") == 0 and TABLE[1] == 0x1D
     n = 0
     bad = {"crc": 0, "counter15": 0, "repeated": 0, "sequence": 0, "dlc": 0}
-    last = None
+    last = None      # LastValidCounter, None while waiting for first data
+    max_delta = 0    # MaxDeltaCounter
+    lost = 0
     shown = 0
     with open(path) as f:
         for ln, line in enumerate(f, 1):
@@ -69,26 +75,35 @@ def main(argv):
             why = None
             if len(data) != 8:
                 why = "dlc"
-            elif p01_crc(data_id, data[1:]) != data[0]:
-                why = "crc"
-            elif data[1] & 0x0F == 15:
-                why = "counter15"
             else:
+                max_delta = min(max_delta + 1, 14)
                 c = data[1] & 0x0F
-                if last is not None and c == last:
-                    why = "repeated"
-                elif last is not None and c != (last + 1) % 15:
-                    why = "sequence"
-                last = c
+                if c == 15:
+                    why = "counter15"
+                elif p01_crc(data_id, data[1:]) != data[0]:
+                    why = "crc"
+                elif last is None:
+                    last, max_delta = c, 1          # INITIAL
+                else:
+                    step = (c - last) % 15
+                    if step == 0:
+                        why = "repeated"
+                    elif step <= max_delta:
+                        lost += step > 1            # OK or OKSOMELOST
+                        last, max_delta = c, 1
+                    else:
+                        why = "sequence"
+                        last, max_delta = c, 1
             if why:
                 bad[why] += 1
                 if shown < 20:
                     print("p01: %s:%d: %s: %s" % (path, ln, why, line.strip()))
                 shown += 1
     r = sum(bad.values())
-    print("p01: %d frames, %d rejected (crc %d, counter15 %d, repeated %d, sequence %d, dlc %d)" %
-          (n, r, bad["crc"], bad["counter15"], bad["repeated"], bad["sequence"], bad["dlc"]))
-    return 0 if r == 0 and n > 0 else 1
+    print("p01: %d frames, %d rejected (crc %d, counter15 %d, repeated %d, sequence %d, dlc %d), "
+          "%d OKSOMELOST" % (n, r, bad["crc"], bad["counter15"], bad["repeated"], bad["sequence"],
+                             bad["dlc"], lost))
+    return 0 if r == 0 and lost == 0 and n > 0 else 1
 
 
 if __name__ == "__main__":
