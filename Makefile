@@ -3,7 +3,8 @@
 #   make            core library build/<cfg>/libfsa.a and the tools
 #   make test       install missing packages, build, run every test
 #   make test SANITIZE=1   the same under AddressSanitizer + UBSan
-#   make demo       fsa-analyze on the bundled scene, with a summary
+#   make demo       fsa-analyze and fsa-replay on the bundled scene: a summary and
+#                   one picture, build/<cfg>/demo/demo.png
 #   make install PREFIX=/usr/local DESTDIR=
 #   make lint       cppcheck and clang-tidy over src/, ports/, tools/
 #   make fuzz       libFuzzer targets (clang-14, ASan + UBSan), FUZZ_SECONDS each
@@ -303,7 +304,8 @@ test: test-deps
 	@scripts/test-all.sh $(B) "$(MAKE)" $(TEST_BIN)
 
 demo: deps
-	$(MAKE) --no-print-directory all
+	@FSA_EXTRA_PKGS="gnuplot-nox" scripts/install-deps.sh
+	$(MAKE) --no-print-directory all $(LCMPY)/.stamp
 	@scripts/demo.sh $(B)
 
 bench: deps

@@ -4,6 +4,9 @@
 #     and which plane limits there.
 #  2. fsa-replay of the bundled LCM log (a drive recorded by fsa-scene-log):
 #     the governor's speed cap over time, and the CAN frames it sends.
+#  3. One picture, BUILD_DIR/demo/demo.png (gnuplot): the terrain with the
+#     track coloured by the replayed cap, and the cap over time with its
+#     reasons (the poses read with the lcm-gen --python types).
 set -euo pipefail
 B="$1"
 D=data/hill-crater
@@ -31,9 +34,19 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
   }' "$OUT/analysis.csv"
 
 LOG="$D/drive.lcmlog"
-"$B/fsa-replay" "$LOG" --config data/governor.ini --status-csv "$OUT/status.csv" --candump "$OUT/frames.log" 2>/dev/null
+"$B/fsa-replay" "$LOG" --config data/governor.ini --status-csv "$OUT/status.csv" --candump "$OUT/frames.log" 2>"$OUT/replay.err"
 echo "== fsa-replay: $LOG -> $OUT/status.csv, CAN frames -> $OUT/frames.log ($(wc -l < "$OUT/frames.log") frames)"
 echo "   t [s]   cap [m/s]  sdd allowed [m/s^2]   binding at [m]  reason"
 awk -F, 'BEGIN { split("none dsm horizon plan_end unknown_terrain stale_terrain empty_fsa impassable stale_pose invalid_pose pose_solve", R, " ") }
   NR == 2 { t0 = $1 }
   NR > 1 && ($1 - t0) >= next_t { printf "   %5.1f   %6.2f    [%6.2f, %5.2f]        %6.1f       %s\n", ($1 - t0) / 1e6, $2, $3, $4, $5, R[$7 + 1]; next_t += 1000000 }' "$OUT/status.csv"
+
+# The picture: the terrain (every other cell), the track and the cap.
+awk 'NR <= 6 { h[$1] = $2; next }
+     { r = NR - 7; if (r % 2) next
+       y = h["yllcorner"] + (h["nrows"] - 1 - r + 0.5) * h["cellsize"]
+       for (c = 1; c <= NF; c += 2) print h["xllcorner"] + (c - 0.5) * h["cellsize"], y, $c
+       print "" }' "$D/terrain.asc" > "$OUT/hc_terrain.dat"
+/usr/bin/python3 scripts/plots/demo_track.py "$B/lcmpy" "$LOG" "$OUT/status.csv" "$OUT/demo_track.dat" "$OUT/demo_vars.gp"
+gnuplot -e "dir='$OUT'; png='$OUT/demo.png'" scripts/plots/demo.gp
+echo "== picture: $OUT/demo.png (terrain with the track coloured by the cap; the cap over time with its reasons)"
