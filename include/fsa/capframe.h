@@ -33,9 +33,11 @@
  * high byte (data ID mode BOTH), then payload bytes 1..7; CRC offset 0,
  * counter offset 8 (low nibble of byte 1). The data ID is not transmitted:
  * a receiver configured with another data ID sees a CRC error, so a frame
- * sent on the right CAN ID by the wrong producer is rejected. A stock
- * AUTOSAR E2E library configured with E2E_P01_DATAID_BOTH, CRCOffset 0,
- * CounterOffset 8, DataLength 64 and this data ID accepts the frames.
+ * sent on the right CAN ID by the wrong producer is rejected. The settings
+ * of a stock AUTOSAR E2E library's receiver: E2E_P01_DATAID_BOTH,
+ * CRCOffset 0, CounterOffset 8, DataLength 64 and this data ID (checked
+ * against tests/check_e2e_p01.py, a P01 receiver written apart from this
+ * code; no vendor library was run).
  *
  * Alive counter: the sender increments it by 1 modulo 15 for each frame it
  * hands to the bus (0, 1, ..., 14, 0, ...); 15 is never sent and decodes as
