@@ -5,11 +5,13 @@
  * sdd_min <= sdd_max, counter <= 14, cap 0 if STOP; encode of anything
  * non-finite (or negative cap) is a STOP frame (decodes with cap 0 and the
  * STOP flag), never a number; a frame the encoder wrote always decodes and
- * never promises more than the input (cap down, interval inwards). */
+ * never promises more than the input (cap down, interval inwards). The
+ * receiver (fsa_capframe_rx_*, AUTOSAR E2E P01): any frame sequence gives
+ * one of P01's states, a usable cap only when decoded and in sequence. */
 #include "fuzz_util.h"
 
 #include "fsa/capframe.h"
-#include "fsa/governor.h"
+#include "fsa/reason.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -33,6 +35,31 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_CHECK(!(d.flags & FSA_GOV_F_STOP) || d.cap_mps == 0.0);
     } else {
         FUZZ_CHECK(r < 0 && counter == 0xAA); /* untouched on error */
+    }
+
+    /* The receiver over up to 4 more frames of the input, at fuzzed gaps. */
+    {
+        fsa_capframe_rx rx;
+        fsa_capframe_rx_result res;
+        int64_t t = 0;
+        int k;
+        FUZZ_CHECK(fsa_capframe_rx_init(&rx, id, 60000) == FSA_OK);
+        for (k = 0; k < 4; ++k) {
+            int dlc = (fuzz_u8(&f) & 7) == 0 ? 4 : 8;
+            fsa_e2e_p01_status e;
+            fuzz_bytes(&f, frame, sizeof frame);
+            t += (int64_t)fuzz_u8(&f) * 1000;
+            FUZZ_CHECK(fsa_capframe_rx_frame(&rx, t, frame, dlc, &res) == FSA_OK);
+            e = res.e2e;
+            FUZZ_CHECK(e == FSA_E2E_P01_OK || e == FSA_E2E_P01_NONEWDATA || e == FSA_E2E_P01_WRONGCRC ||
+                       e == FSA_E2E_P01_SYNC || e == FSA_E2E_P01_INITIAL || e == FSA_E2E_P01_REPEATED ||
+                       e == FSA_E2E_P01_OKSOMELOST || e == FSA_E2E_P01_WRONGSEQUENCE);
+            FUZZ_CHECK(res.delta <= FSA_CAPFRAME_COUNTER_MAX && res.counter <= 15);
+            FUZZ_CHECK(!fsa_capframe_rx_usable(&res) ||
+                       (res.decode == FSA_CAPFRAME_OK && !res.timeout &&
+                        (e == FSA_E2E_P01_OK || e == FSA_E2E_P01_OKSOMELOST)));
+            FUZZ_CHECK(res.timeout == (k > 0 && res.gap_us > 60000));
+        }
     }
 
     /* Encode: either raw doubles or plausible ones with specials mixed in. */
