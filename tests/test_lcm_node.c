@@ -130,6 +130,34 @@ static void test_pose_rules(void **state)
     assert_int_equal(send_pose(&p, T0 + 1000000), 0);
 }
 
+/* Rejections are also counted per channel, with the last reason, so the
+ * tools can say which channel gets nothing through and why (the hints name
+ * the cure: --clock log, the config key). */
+static void test_rejections_by_channel(void **state)
+{
+    fsa_lcm_heightmap_tile_t m = flat_tile(0.0, 0.0, T0);
+    fsa_lcm_pose_t p = pose_at(0, 0, T0);
+    (void)state;
+    assert_int_equal(send_pose(&p, T0), 0);
+    m.resolution = 0.25;
+    assert_int_equal(send_tile(&m, T0), -1);
+    assert_int_equal(send_tile(&m, T0), -1);
+    assert_int_equal(node->rejected_kind[FSA_LCM_TILE], 2);
+    assert_int_equal(node->last_reject[FSA_LCM_TILE], FSA_REJ_RESOLUTION);
+    assert_int_equal(node->rejected_kind[FSA_LCM_POSE], 0);
+    p.utime = T0 - 10000000; /* 10 s old */
+    assert_int_equal(send_pose(&p, T0), -1);
+    assert_int_equal(node->rejected_kind[FSA_LCM_POSE], 1);
+    assert_int_equal(node->last_reject[FSA_LCM_POSE], FSA_REJ_TOO_OLD);
+    assert_int_equal(node->rejected_kind[FSA_LCM_TILE], 2);
+    assert_non_null(strstr(fsa_lcm_reject_hint(FSA_REJ_RESOLUTION), "[map] cell_m"));
+    assert_non_null(strstr(fsa_lcm_reject_hint(FSA_REJ_LATTICE), "[map] cell_m"));
+    assert_non_null(strstr(fsa_lcm_reject_hint(FSA_REJ_TOO_OLD), "--clock log"));
+    assert_non_null(strstr(fsa_lcm_reject_hint(FSA_REJ_FUTURE), "--clock log"));
+    assert_string_equal(fsa_lcm_reject_hint(FSA_REJ_COUNT), "?");
+    assert_string_equal(fsa_lcm_kind_name(FSA_LCM_TILE), "tile");
+}
+
 static void test_tile_rules(void **state)
 {
     fsa_lcm_heightmap_tile_t m = flat_tile(0.0, 0.0, T0);
@@ -469,6 +497,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_pose_rules, setup, teardown),
         cmocka_unit_test_setup_teardown(test_tile_rules, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_rejections_by_channel, setup, teardown),
         cmocka_unit_test_setup_teardown(test_path_rules, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_pose_stops, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_plan_dropped, setup, teardown),
