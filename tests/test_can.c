@@ -504,6 +504,12 @@ static void test_monitor_violations_log(void **state)
     assert_true(summary_value("dlc_errors") == 1);
     assert_true(summary_value("timeouts") == 1);
     assert_true(summary_value("violations") == 6);
+    /* the same frames in AUTOSAR E2E P01's states (worked out by hand: the
+     * check widens MaxDeltaCounter per call, so 5 -> 8 after the repeat is
+     * OKSOMELOST; the DLC-4 and counter-15 frames get no E2E check) */
+    assert_int_equal(count_lines("out.txt", "  AUTOSAR E2E P01 states (receiver called once per frame): "
+                                            "OK 8, INITIAL 1, SYNC 0, OKSOMELOST 1, REPEATED 1, "
+                                            "WRONGSEQUENCE 0, WRONGCRC 1, NONEWDATA 2"), 1);
     /* without --iface the vcan1 frame counts (a CRC error) */
     assert_int_equal(run_mon("--log a.log -q"), 3);
     assert_true(summary_value("frames") == 15);

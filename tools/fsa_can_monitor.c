@@ -1,7 +1,8 @@
 /* fsa-can-monitor: the vehicle controller's side of the speed-cap frame.
  *
  * Listens on a CAN interface (or reads a candump log) for the cap frame,
- * checks every frame (DLC, CRC with the data ID, counter 0..14, contents),
+ * checks every frame through the library's receiver (fsa_capframe_rx_*:
+ * AUTOSAR E2E Profile 1's check, then DLC, counter 0..14, contents),
  * the alive-counter continuity (each counter = previous + 1 mod 15; a
  * repeat and a jump are both violations) and the timeout (gap between two
  * frames > --timeout-ms, also after the last frame when listening), logs the
@@ -53,6 +54,7 @@ typedef struct opts {
 typedef struct stats {
     long frames, valid;
     long crc, counter15, content, dlc, repeats, jumps, lost, timeouts;
+    long p01[8]; /* frames per AUTOSAR E2E P01 state (index: p01_index) */
     int have_t;
     fsa_capframe_rx rx;     /* the receiver: P01 check, decode, timeout */
     int64_t first_t, last_t;
@@ -69,7 +71,10 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: " PROG " [options]\n"
-            "Check the fsa speed-cap CAN frame as the vehicle controller sees it.\n"
+            "Check the fsa speed-cap CAN frame as the vehicle controller sees it: AUTOSAR\n"
+            "E2E Profile 1 (CRC-8 0x1D, start and XOR 0x00, data ID both bytes; the\n"
+            "counter), the contents, the timeout. The summary counts the frames per P01\n"
+            "state (OK, INITIAL, SYNC, OKSOMELOST, REPEATED, WRONGSEQUENCE, WRONGCRC).\n"
             "  -i, --iface IF       CAN interface to listen on (default vcan0); with --log,\n"
             "                       only that interface's lines (default: any)\n"
             "      --log F          read a candump log (candump -l/-L format) instead\n"
@@ -255,6 +260,19 @@ static void add_ev(char *ev, const char *tag)
  * reports. A repeat (P01 REPEATED) and a jump (OKSOMELOST or
  * WRONGSEQUENCE) are both violations; SYNC (the frame after a
  * resynchronisation) is not. */
+/* The P01 states in the summary's order. */
+static const fsa_e2e_p01_status p01_states[8] = {
+    FSA_E2E_P01_OK,        FSA_E2E_P01_INITIAL,    FSA_E2E_P01_SYNC,          FSA_E2E_P01_OKSOMELOST,
+    FSA_E2E_P01_REPEATED,  FSA_E2E_P01_WRONGSEQUENCE, FSA_E2E_P01_WRONGCRC, FSA_E2E_P01_NONEWDATA};
+
+static int p01_index(fsa_e2e_p01_status e)
+{
+    int k;
+    for (k = 0; k < 7 && p01_states[k] != e; ++k) {
+    }
+    return k;
+}
+
 static void on_frame(stats *s, int64_t t_us, const uint8_t data[8], int dlc)
 {
     char ev[EV_SIZE] = "";
@@ -262,6 +280,7 @@ static void on_frame(stats *s, int64_t t_us, const uint8_t data[8], int dlc)
     int ok = 0;
     s->frames++;
     (void)fsa_capframe_rx_frame(&s->rx, t_us, data, dlc, &r);
+    s->p01[p01_index(r.e2e)]++;
     if (r.gap_us >= 0) {
         add_dt(s, (double)r.gap_us / 1000.0);
     } else {
@@ -542,6 +561,14 @@ static void summary(stats *s)
            "counter 15 %ld, contents %ld, dlc %ld, timeouts %ld\n",
            s->crc, s->repeats + s->jumps, s->repeats, s->jumps, s->lost, s->counter15,
            s->content, s->dlc, s->timeouts);
+    printf("  AUTOSAR E2E P01 states (receiver called once per frame):");
+    {
+        int k;
+        for (k = 0; k < 8; ++k) {
+            printf("%s %s %ld", k ? "," : "", fsa_e2e_p01_status_str(p01_states[k]) + sizeof "E2E_P01STATUS_" - 1, s->p01[k]);
+        }
+    }
+    printf(" (NONEWDATA: DLC or counter-15 frames, no E2E check)\n");
     if (s->ndt > 0) {
         printf("  period ms: min %.3f max %.3f mean %.3f std %.3f p50 %.3f p99 %.3f; "
                "jitter (max |period - %.3f|) %.3f ms\n",
