@@ -95,7 +95,7 @@ typedef struct fsa_cap_msg {
     double cap_mps;                    /**< speed cap, m/s */
     double sdd_min_mps2, sdd_max_mps2; /**< accelerations allowed now, m/s^2 */
     uint32_t flags;                    /**< FSA_GOV_F_* of reason.h */
-    uint8_t reason;                    /**< fsa_reason (reason.h), or FSA_CAPFRAME_REASON_INVALID */
+    uint8_t reason;                    /**< fsa_reason of reason.h, or FSA_CAPFRAME_REASON_INVALID */
 } fsa_cap_msg;
 
 /** Results of the codec: >= 0 a frame was written / decoded, < 0 an error. */
