@@ -99,14 +99,17 @@ static void pack(uint8_t data[8], uint8_t counter, uint8_t reason, int32_t cap, 
                  int32_t kmax, uint32_t flags, uint16_t data_id)
 {
     uint32_t umin = (uint32_t)kmin & 0xFFFu, umax = (uint32_t)kmax & 0xFFFu;
-    data[1] = (uint8_t)((counter & 0x0Fu) | (unsigned)(reason & 0x0Fu) << 4);
+    fsa_e2e_p01_config e2e = fsa_e2e_p01_config_default(data_id);
+    data[1] = (uint8_t)((unsigned)(reason & 0x0Fu) << 4);
     data[2] = (uint8_t)((uint32_t)cap & 0xFFu);
     data[3] = (uint8_t)(((uint32_t)cap >> 8) & 0xFFu);
     data[4] = (uint8_t)(umin & 0xFFu);
     data[5] = (uint8_t)((umin >> 8) | (umax & 0x0Fu) << 4);
     data[6] = (uint8_t)(umax >> 4);
     data[7] = (uint8_t)(flags & FSA_CAPFRAME_FLAGS_MASK);
-    data[0] = fsa_capframe_crc(data, data_id); /* E2E P01 (counter already in data[1]) */
+    /* AUTOSAR E2E P01's protect step: the counter (<= 14, checked by the
+     * caller) into the low nibble of byte 1, the CRC into byte 0. */
+    (void)fsa_e2e_p01_protect(&e2e, &counter, data);
 }
 
 fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, uint16_t data_id,
