@@ -221,6 +221,9 @@ $(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
 # Java LCM types) against the daemon's and the replay's outputs.
 $(B)/tests/test_lcm_interop: $(B)/fsa-governor $(B)/fsa-replay $(LCMPY)/.stamp \
     $(B)/tests/java/DecodeStatus.class tests/check_e2e_p01.py tests/decode_status.py
+# test_version runs make install B=$(B) into a scratch DESTDIR (the library as
+# built) and compares its fsa.pc, version.h and CHANGELOG.md's newest release.
+$(B)/tests/test_version: include/fsa/version.h
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@

@@ -112,7 +112,8 @@ typedef enum fsa_capframe_result {
 } fsa_capframe_result;
 
 /** The frame CRC, AUTOSAR E2E P01 (see above): over data_id (low byte,
- *  high byte) then data[1..7], start 0x00, XOR 0x00. */
+ *  high byte) then data[1..7], start 0x00, XOR 0x00 (fsa_e2e_p01_crc). data
+ *  is not checked (8 bytes). No errors; O(1): nine bytes, integer only. */
 uint8_t fsa_capframe_crc(const uint8_t data[8], uint16_t data_id);
 
 /**
@@ -120,6 +121,8 @@ uint8_t fsa_capframe_crc(const uint8_t data[8], uint16_t data_id);
  * @return FSA_CAPFRAME_OK, _SATURATED (clamped inwards), _STOPPED (a STOP
  *         frame was written instead, see above), or _E_ARG (NULL, counter
  *         > 14; data untouched).
+ * Cost: O(1): a few double operations and the CRC; callable from an
+ * interrupt with the FPU context saved (docs/threads.md).
  */
 fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, uint16_t data_id,
                                         uint8_t data[8]);
@@ -130,11 +133,13 @@ fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, u
  * (raw / 1000.0, raw / 100.0); flags holds bits 0..7 only.
  * @return FSA_CAPFRAME_OK, or _E_ARG (NULL), _E_CRC, _E_COUNTER, _E_CONTENT;
  *         on an error *out and *counter are left untouched.
+ * Cost: O(1): the CRC and a few conversions (as fsa_capframe_encode).
  */
 fsa_capframe_result fsa_capframe_decode(const uint8_t data[8], uint16_t data_id, fsa_cap_msg *out,
                                         uint8_t *counter);
 
-/** Next alive counter after c: (c + 1) mod 15. */
+/** Next alive counter after c: (c + 1) mod 15; any c >= 14 gives 0. No
+ *  errors; O(1). */
 uint8_t fsa_capframe_next_counter(uint8_t c);
 
 /**
@@ -166,28 +171,30 @@ typedef struct fsa_capframe_rx_result {
 } fsa_capframe_rx_result;
 
 /** Start a receiver for data_id with a timeout (> 0 us).
- *  @return FSA_OK or FSA_E_ARG (NULL, timeout <= 0). */
+ *  @return FSA_OK or FSA_E_ARG (NULL, timeout <= 0; *rx untouched). O(1). */
 fsa_status fsa_capframe_rx_init(fsa_capframe_rx *rx, uint16_t data_id, int64_t timeout_us);
 
 /**
  * A frame of dlc bytes received at t_us: the gap and timeout, then (DLC 8
  * only) the P01 check, then the decode; *res filled. Cost: two CRCs.
- * @return FSA_OK, or FSA_E_ARG (NULL rx or res, or data NULL with dlc > 0).
+ * @return FSA_OK, or FSA_E_ARG (NULL rx or res, or data NULL with dlc > 0:
+ *         nothing changed).
  */
 fsa_status fsa_capframe_rx_frame(fsa_capframe_rx *rx, int64_t t_us, const uint8_t *data, int dlc,
                                  fsa_capframe_rx_result *res);
 
 /** A receive cycle at t_us without a frame: P01's NONEWDATA, and the
  *  timeout if the last frame is older than timeout_us.
- *  @return FSA_OK or FSA_E_ARG (NULL). */
+ *  @return FSA_OK or FSA_E_ARG (NULL: nothing changed). O(1). */
 fsa_status fsa_capframe_rx_none(fsa_capframe_rx *rx, int64_t t_us, fsa_capframe_rx_result *res);
 
 /** 1 if the result's cap may be used: decoded, no timeout, and P01 OK or
  *  OKSOMELOST (new data in sequence; not the first frame, a repeat, a
- *  resynchronisation or a wrong sequence). */
+ *  resynchronisation or a wrong sequence); 0 otherwise and for NULL. O(1). */
 int fsa_capframe_rx_usable(const fsa_capframe_rx_result *res);
 
-/** Short English name of a result ("ok", "crc mismatch", ...). Never NULL. */
+/** Short English name of a result ("ok", "crc mismatch", ...). Never NULL:
+ *  a value outside the enum gives "unknown result". O(1). */
 const char *fsa_capframe_result_str(fsa_capframe_result r);
 
 #endif /* FSA_CAPFRAME_H */

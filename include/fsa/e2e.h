@@ -39,7 +39,8 @@
  * bytes of p starting from register reg, without any final XOR. P01 is
  * fsa_e2e_crc8(0x00, ...) (start 0x00, XOR 0x00); the SAE J1850 standard
  * CRC is fsa_e2e_crc8(0xFF, ...) ^ 0xFF. Chaining is continuing with the
- * returned register. Cost: 8 n shift steps. p may be NULL when n == 0.
+ * returned register. No errors: p is not checked (valid for n bytes; may be
+ * NULL when n <= 0, which returns reg). Cost: O(n), 8 shift steps a byte.
  */
 uint8_t fsa_e2e_crc8(uint8_t reg, const uint8_t *p, int n);
 
@@ -78,7 +79,8 @@ typedef struct fsa_e2e_p01_check_state {
 } fsa_e2e_p01_check_state;
 
 /** Settings of the fsa cap frame: data ID data_id, 8 bytes, a step of 1
- *  (any loss is OKSOMELOST at best), 14 no-new/repeated, 1 sync check. */
+ *  (any loss is OKSOMELOST at best), 14 no-new/repeated, 1 sync check.
+ *  No errors; O(1). */
 fsa_e2e_p01_config fsa_e2e_p01_config_default(uint16_t data_id);
 
 /** The P01 CRC of data (cfg->data_length bytes; byte 0, the CRC, skipped).
@@ -91,13 +93,16 @@ uint8_t fsa_e2e_p01_crc(const fsa_e2e_p01_config *cfg, const uint8_t *data);
  * (mod 15).
  * @return FSA_OK, or FSA_E_ARG (NULL, a bad config (fsa_e2e_p01_config_ok),
  *         *counter > 14): nothing written.
+ * Cost: one fsa_e2e_p01_crc.
  */
 fsa_status fsa_e2e_p01_protect(const fsa_e2e_p01_config *cfg, uint8_t *counter, uint8_t *data);
 
-/** 1 if cfg is usable (lengths and counts in their ranges), else 0. */
+/** 1 if cfg is usable (lengths and counts in their ranges), else 0 (also
+ *  for NULL). O(1). */
 int fsa_e2e_p01_config_ok(const fsa_e2e_p01_config *cfg);
 
-/** Receiver state at start-up (E2E_P01CheckInit): waiting for first data. */
+/** Receiver state at start-up (E2E_P01CheckInit): waiting for first data.
+ *  NULL is ignored. O(1). */
 void fsa_e2e_p01_check_init(fsa_e2e_p01_check_state *st);
 
 /**
@@ -111,7 +116,8 @@ void fsa_e2e_p01_check_init(fsa_e2e_p01_check_state *st);
 fsa_status fsa_e2e_p01_check(const fsa_e2e_p01_config *cfg, fsa_e2e_p01_check_state *st,
                              const uint8_t *data);
 
-/** AUTOSAR's name of a state ("E2E_P01STATUS_OK", ...). Never NULL. */
+/** AUTOSAR's name of a state ("E2E_P01STATUS_OK", ...). Never NULL: a
+ *  value outside the enum gives "unknown E2E P01 status". O(1). */
 const char *fsa_e2e_p01_status_str(fsa_e2e_p01_status s);
 
 #endif /* FSA_E2E_H */
