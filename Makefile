@@ -14,6 +14,8 @@
 #   make cross      Cortex-M7 build of src/: section sizes, worst stack depths
 #   make figures    docs/figures/*.png (gnuplot; installs gnuplot-nox)
 #   make spy        lcm-spy with the fsa LCM types (builds build/<cfg>/fsa_lcm.jar)
+#   make noise-study  the FSA on noisy heightmaps, raw vs conditioned
+#                   (docs/results.md "Noisy maps"; NOISE_SEEDS, default 5)
 #
 # Build products go to build/rel or build/san (SANITIZE=1), so both can
 # coexist. The core (src/) is C99 with no heap, no globals, no I/O.
@@ -61,7 +63,7 @@ FILE_LIB = $(B)/libfsa_file.a
 # Window FSAs keep 10 vertices (an inner approximation beyond: conservative;
 # the governor's totals have about 5), which makes room for the stack; and
 # no exact 3-D model (its 8.9 KiB workspace would not fit: governor.h).
-SMALL_DEFS = -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 \
+SMALL_DEFS = -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_PLANE_BOUNDS=0 \
              -DFSA_GOV_EXACT3D=0
 SMALL_OBJ  = $(CORE_SRC:src/%.c=$(B)/small/src/%.o)
 SMALL_LIB  = $(B)/small/libfsa.a
@@ -103,7 +105,7 @@ TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check spy \
+.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check spy noise-study \
         fuzz fuzz-smoke fuzz-build coverage
 
 all: lib tools
@@ -248,6 +250,12 @@ spy:
 	$(MAKE) --no-print-directory $(SPY_JAR)
 	java -Djava.net.preferIPv4Stack=true -Xmx256m -cp $(SPY_JAR):$(LCM_JAR):$(JCHART_JAR) lcm.spy.Spy \
 	    $(if $(SPY_URL),--lcm-url=$(SPY_URL))
+# The noisy-map study (docs/results.md "Noisy maps"): tables on stdout,
+# docs/figures/noise_study.png.
+NOISE_SEEDS ?= 5
+noise-study: $(B)/fsa-analyze $(B)/fsa-scene $(B)/fsa-scene-log $(B)/fsa-replay
+	@FSA_EXTRA_PKGS="gnuplot-nox" scripts/install-deps.sh
+	python3 scripts/noise-study.py $(B) --seeds $(NOISE_SEEDS)
 
 # The paper's figures and the simulation plots (docs/results.md).
 figures:

@@ -178,7 +178,7 @@ static const char *const plane_names[] = {"PLANE_NONE", "PLANE_PITCH", "PLANE_RO
 static const char *const rej_names[] = {
     "REJ_DECODE", "REJ_NONFINITE", "REJ_QUATERNION", "REJ_FUTURE", "REJ_TOO_OLD",
     "REJ_OUT_OF_ORDER", "REJ_JUMP", "REJ_SPEED", "REJ_TILE_SIZE", "REJ_RESOLUTION",
-    "REJ_LATTICE", "REJ_PATH"};
+    "REJ_LATTICE", "REJ_PATH", "REJ_VARIANCE"};
 
 /* One status as the Python and Java decoders print it; numbers compared
  * as doubles (each side prints round-trip digits its own way). */
@@ -223,7 +223,7 @@ static void c_line(const fsa_lcm_governor_status_t *m, status_line *l)
     for (k = 0; k < 16; ++k) {
         if (m->rejected[k] != 0) {
             n += (size_t)snprintf(l->rej + n, sizeof l->rej - n, "%s%s=%d", n ? "," : "",
-                                  k < 12 ? rej_names[k] : "?", m->rejected[k]);
+                                  k < 13 ? rej_names[k] : "?", m->rejected[k]);
         }
     }
     if (n == 0) {
@@ -420,11 +420,11 @@ static void test_status_csv_exact(void **state)
     assert_string_equal(line, "t_us,cap,sdd_min,sdd_max,binding_s,binding_plane,reason,flags,n_points,"
                               "poses,tiles,paths,rejected,model,rej_decode,rej_nonfinite,"
                               "rej_quaternion,rej_future,rej_too_old,rej_out_of_order,rej_jump,"
-                              "rej_speed,rej_tile_size,rej_resolution,rej_lattice,rej_path\n");
+                              "rej_speed,rej_tile_size,rej_resolution,rej_lattice,rej_path,rej_variance\n");
     while (fgets(line, sizeof line, fc) != NULL) {
         long long t;
         double cap;
-        int flags, total, model, r[12], k, sum = 0;
+        int flags, total, model, r[13], k, sum = 0;
         char *p = line;
         char dl[256];
         t = strtoll(p, &p, 10);
@@ -438,7 +438,7 @@ static void test_status_csv_exact(void **state)
         }
         total = (int)strtol(p + 1, &p, 10);
         model = (int)strtol(p + 1, &p, 10);
-        for (k = 0; k < 12; ++k) {
+        for (k = 0; k < 13; ++k) {
             r[k] = (int)strtol(p + 1, &p, 10);
             sum += r[k];
         }

@@ -45,7 +45,7 @@ typedef char rejections_fit_the_status[FSA_REJ_COUNT <= 16 ? 1 : -1];
 
 static const char *const reject_names[FSA_REJ_COUNT] = {
     "decode", "nonfinite", "quaternion", "future", "too_old", "out_of_order",
-    "jump", "speed", "tile_size", "resolution", "lattice", "path"};
+    "jump", "speed", "tile_size", "resolution", "lattice", "path", "variance"};
 
 const char *fsa_lcm_reject_name(int r)
 {
@@ -54,7 +54,7 @@ const char *fsa_lcm_reject_name(int r)
 
 /* What a user should look at first when a channel's messages are all
  * rejected for this reason (the daemon's and the replay's diagnostics). */
-static const char *const reject_hints[FSA_REJ_COUNT] = {
+static const char *const reject_hints[] = {
     "not this message type: check [lcm] pose_channel/tile_channel/path_channel and the "
     "publisher's LCM types (package fsa_lcm)",
     "the publisher sends NaN or infinity",
@@ -71,7 +71,11 @@ static const char *const reject_hints[FSA_REJ_COUNT] = {
     "resolution mismatch: the tiles' resolution is not [map] cell_m; set [map] cell_m to it",
     "lattice mismatch: tile origins are not on the map's lattice (multiples of [map] cell_m); "
     "set [map] cell_m to the tiles' grid",
-    "path: n = 0 or 2..64 vertices, none repeated"};
+    "path: n = 0 or 2..64 vertices, none repeated",
+    "tile variance: each cell's variance must be >= 0 and finite (NaN: unknown)"};
+/* one hint per reason: a new reason without its hint fails the build */
+typedef char every_reason_has_a_hint[sizeof reject_hints / sizeof reject_hints[0] ==
+                                             (size_t)FSA_REJ_COUNT ? 1 : -1];
 
 const char *fsa_lcm_reject_hint(int r)
 {
@@ -236,9 +240,12 @@ static int tile_rules(const fsa_lcm_node *n, const fsa_lcm_heightmap_tile_t *t, 
     }
     for (j = 0; j < t->ny; ++j) {
         for (i = 0; i < t->nx; ++i) {
-            float h = t->heights[i + TILE_MAX * j];
+            float h = t->heights[i + TILE_MAX * j], v = t->variance[i + TILE_MAX * j];
             if (isinf(h)) {
                 return FSA_REJ_NONFINITE; /* NaN is "unknown"; infinity is an error */
+            }
+            if (!isnan(v) && !(v >= 0.0f && isfinite(v))) {
+                return FSA_REJ_VARIANCE; /* NaN is "unknown"; < 0 or inf is an error */
             }
         }
     }
@@ -251,7 +258,7 @@ static int tile_rules(const fsa_lcm_node *n, const fsa_lcm_heightmap_tile_t *t, 
 static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_us)
 {
     fsa_tile tile;
-    float packed[TILE_MAX * TILE_MAX];
+    float packed[TILE_MAX * TILE_MAX], packed_var[TILE_MAX * TILE_MAX];
     int i, j, r, placed;
     if (fsa_lcm_heightmap_tile_t_decode(data, 0, len, &n->tile) != len) {
         return reject(n, FSA_LCM_TILE, FSA_REJ_DECODE);
@@ -267,6 +274,7 @@ static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     for (j = 0; j < n->tile.ny; ++j) {
         for (i = 0; i < n->tile.nx; ++i) {
             packed[i + n->tile.nx * j] = n->tile.heights[i + TILE_MAX * j];
+            packed_var[i + n->tile.nx * j] = n->tile.variance[i + TILE_MAX * j];
         }
     }
     tile.nx = n->tile.nx;
@@ -276,6 +284,7 @@ static int handle_tile(fsa_lcm_node *n, const void *data, int len, int64_t now_u
     tile.y0_m = n->tile.origin[1];
     tile.stamp_us = n->tile.utime;
     tile.h = packed;
+    tile.var = packed_var;
     if (fsa_governor_ingest(&n->gov, &tile, NULL) != FSA_OK) {
         if (placed) {
             /* Undo the placement: a rejected message changes nothing (the

@@ -54,6 +54,7 @@ typedef enum fsa_lcm_reject {
     FSA_REJ_RESOLUTION = FSA_LCM_STATUS_(REJ_RESOLUTION), /**< tile resolution differs from the map's */
     FSA_REJ_LATTICE = FSA_LCM_STATUS_(REJ_LATTICE),       /**< tile origin off the map's lattice */
     FSA_REJ_PATH = FSA_LCM_STATUS_(REJ_PATH),             /**< path vertex count or repeated vertices */
+    FSA_REJ_VARIANCE = FSA_LCM_STATUS_(REJ_VARIANCE),     /**< a tile cell's variance negative or infinite */
     FSA_REJ_COUNT = FSA_LCM_STATUS_(REJ_COUNT)
 } fsa_lcm_reject;
 
