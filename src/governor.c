@@ -83,6 +83,9 @@ fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, do
     }
     g->has_plan = 0;
     g->n = 0;
+    g->j1 = 1;
+    g->n_evaluated = 0;
+    fsa_governor_invalidate(g);
     return st;
 }
 
@@ -94,13 +97,33 @@ fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *w
     return fsa_terrain_ingest(&g->map, tile, written);
 }
 
+/* Whether the plan was fitted through exactly these vertices (the fit is
+ * deterministic, so the same vertices give the same spline, bit for bit). */
+static int same_vertices(const fsa_spline *sp, const double *xy, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (memcmp(&sp->knots[i].x[0], &xy[2 * i], sizeof xy[0]) != 0 ||
+            memcmp(&sp->knots[i].y[0], &xy[2 * i + 1], sizeof xy[0]) != 0) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n)
 {
     fsa_status st;
     if (g == NULL) {
         return FSA_E_ARG;
     }
+    /* The same vertices again (a planner republishing its path) keep the
+     * lattice and so every kept node; any other plan moves the nodes. */
+    if (g->has_plan && xy != NULL && n == g->plan.n && same_vertices(&g->plan, xy, n)) {
+        return FSA_OK;
+    }
     g->has_plan = 0;
+    fsa_governor_invalidate(g);
     if (n == 0) {
         return FSA_OK;
     }
@@ -161,80 +184,165 @@ static uint32_t flag_of(fsa_reason r)
 
 /* ---- The window sweep -------------------------------------------------- */
 
-/* Streaming state: the last four points' geometry (ring buffer). */
+/* Window point k's storage: the vehicle's own point in win[0], lattice
+ * node j in win[1 + j mod FSA_GOV_NODES] (a ring: the window slides along
+ * the plan's lattice without moving what it keeps). */
+static int node_slot(int32_t j)
+{
+    return 1 + (int)(j % FSA_GOV_NODES);
+}
+
+static const fsa_window_point *win_at(const fsa_governor *g, int k)
+{
+    return &g->win[k == 0 ? 0 : node_slot(g->j1 + k - 1)];
+}
+
+const fsa_window_point *fsa_governor_point(const fsa_governor *g, int k)
+{
+    if (g == NULL || k < 0 || k >= g->n) {
+        return NULL;
+    }
+    return win_at(g, k);
+}
+
+void fsa_governor_invalidate(fsa_governor *g)
+{
+#if FSA_GOV_INCREMENTAL
+    int i;
+    for (i = 0; g != NULL && i < FSA_GOV_NODES; ++i) {
+        g->node[i].j = INT32_MIN;
+    }
+#else
+    (void)g;
+#endif
+}
+
+/* One posed lattice node (or the vehicle's point) of the sweep. */
+typedef struct posed {
+    int32_t j;            /* lattice index (INT32_MIN: none) */
+    fsa_reason why;       /* NONE, or why its pose failed */
+    int32_t box[4];       /* blocks its solve read: bx0, by0, bx1, by1 (empty: bx0 > bx1) */
+    fsa_path_point p;
+} posed;
+
+/* Streaming state: the last four posed nodes (ring by lattice index). */
 typedef struct sweep {
     fsa_governor *g;
     int64_t now_us;
     fsa_track track;
-    fsa_path_point ring[4];
-    fsa_terrain_memo memo[FSA_WHEELS]; /* each wheel's terrain reads (the map is fixed during a sweep) */
-    int n_posed;          /* points with a valid pose */
-    fsa_reason end_reason;/* why posing stopped (HORIZON if it did not) */
-    int n_eval;           /* points evaluated into g->win */
+    int32_t j_end;        /* the lattice's last node */
+    posed ring[4];
+    fsa_terrain_memo memo[FSA_WHEELS];
+    fsa_reason end_reason;/* why the window ends (NONE while it does not) */
+    int n_eval;           /* window points evaluated, in order */
     uint32_t flags;
 } sweep;
 
-/* The start of point k's pose solve: the contact plane extrapolated from
- * the up to three points before it (into k's own slot, free until solved:
- * the ring holds four), level ground at k = 0. */
-static const fsa_pose *pose_guess(sweep *w, int k)
+static int32_t floor_block(int32_t cell)
 {
-    const fsa_pose *prev[3];
-    int n = k < 3 ? k : 3, i;
-    if (n == 0) {
-        return NULL;
-    }
-    for (i = 0; i < n; ++i) {
-        prev[i] = &w->ring[(k - n + i) % 4].pose;
-    }
-    fsa_pose_extrapolate(prev, n, &w->ring[k % 4].pose);
-    return &w->ring[k % 4].pose;
+    return cell >= 0 ? cell / FSA_STAMP_BLOCK : -((-cell + FSA_STAMP_BLOCK - 1) / FSA_STAMP_BLOCK);
 }
 
-/* Pose of window point k into the ring; the reason it fails, or NONE. */
-static fsa_reason pose_point(sweep *w, int k)
+/* The blocks the memos read since their reset (the pose solve's queries:
+ * every stencil it loaded). */
+static void read_box(const sweep *w, int32_t box[4])
 {
-    fsa_path_point *p = &w->ring[k % 4];
-    const fsa_pose *guess = pose_guess(w, k);
-    double dist;
-    int c;
-    fsa_status st = fsa_track_point(&w->track, k, &p->x_m, &p->y_m, &p->psi_rad, &dist);
-    if (st == FSA_OK) {
-        st = fsa_pose_solve_memo(&w->g->map, w->memo, &w->g->cfg.vehicle, p->x_m, p->y_m,
-                                 p->psi_rad, POSE_TOL_M, guess, &p->pose);
-    }
-    p->status = st;
-    if (st != FSA_OK) {
-        return reason_of(st);
-    }
+    int32_t lo[2] = {INT32_MAX, INT32_MAX}, hi[2] = {INT32_MIN, INT32_MIN};
+    int c, a;
     for (c = 0; c < FSA_WHEELS; ++c) {
-        int64_t stamp;
-        if (fsa_terrain_oldest_memo(&w->g->map, &w->memo[c], p->pose.contact[c].x,
-                                    p->pose.contact[c].y, &stamp) !=
-                FSA_OK ||
-            older_than(w->now_us, stamp, w->g->cfg.terrain_max_age_us)) {
-            p->status = FSA_E_ARG;
-            return FSA_REASON_STALE_TERRAIN;
+        for (a = 0; a < 2; ++a) {
+            lo[a] = w->memo[c].read_lo[a] < lo[a] ? w->memo[c].read_lo[a] : lo[a];
+            hi[a] = w->memo[c].read_hi[a] > hi[a] ? w->memo[c].read_hi[a] : hi[a];
         }
     }
-    p->s_m = k == 0 ? 0.0
-                    : w->ring[(k - 1) % 4].s_m +
-                          fsa_v3_norm(fsa_v3_sub(p->pose.c, w->ring[(k - 1) % 4].pose.c));
-    return FSA_REASON_NONE;
+    if (lo[0] > hi[0] || lo[1] > hi[1]) {
+        box[0] = box[1] = 0;
+        box[2] = box[3] = -1;
+        return;
+    }
+    box[0] = floor_block(lo[0]);
+    box[1] = floor_block(lo[1]);
+    box[2] = floor_block(hi[0]);
+    box[3] = floor_block(hi[1]);
+}
+
+static void box_union(int32_t acc[4], const int32_t b[4])
+{
+    if (b[0] > b[2]) {
+        return;
+    }
+    if (acc[0] > acc[2]) {
+        acc[0] = b[0]; acc[1] = b[1]; acc[2] = b[2]; acc[3] = b[3];
+        return;
+    }
+    acc[0] = b[0] < acc[0] ? b[0] : acc[0];
+    acc[1] = b[1] < acc[1] ? b[1] : acc[1];
+    acc[2] = b[2] > acc[2] ? b[2] : acc[2];
+    acc[3] = b[3] > acc[3] ? b[3] : acc[3];
+}
+
+/* Pose at (x, y, psi) into q: a cold solve (level ground under the CG),
+ * memos reset first, so that the result and the blocks it read are a
+ * function of the place and the terrain alone, whatever was posed before
+ * (what lets a kept node equal a fresh one, bit for bit). */
+static void pose_at(sweep *w, posed *q, double x, double y, double psi)
+{
+    int c;
+    int64_t stamp;
+    fsa_status st;
+    for (c = 0; c < FSA_WHEELS; ++c) {
+        fsa_terrain_memo_reset(&w->memo[c]);
+    }
+    q->p.x_m = x;
+    q->p.y_m = y;
+    q->p.psi_rad = psi;
+    /* The cold solve's first query, at the CG, does not go through a memo:
+     * load its stencil into one, so that the box holds it too. */
+    (void)fsa_terrain_oldest_memo(&w->g->map, &w->memo[0], x, y, &stamp);
+    st = fsa_pose_solve_memo(&w->g->map, w->memo, &w->g->cfg.vehicle, x, y, psi, POSE_TOL_M, NULL,
+                             &q->p.pose);
+    q->p.status = st;
+    q->why = st == FSA_OK ? FSA_REASON_NONE : reason_of(st);
+    read_box(w, q->box);
+}
+
+/* Lattice node j posed (from the ring, or solved into it). */
+static posed *pose_node(sweep *w, int32_t j)
+{
+    posed *q = &w->ring[j & 3];
+    double x, y, psi, s;
+    if (q->j == j) {
+        return q;
+    }
+    q->j = j;
+    if (j < 0 || j > w->j_end || fsa_track_node(&w->track, j, &x, &y, &psi, &s) != FSA_OK) {
+        q->why = FSA_REASON_POSE_SOLVE;
+        q->box[0] = q->box[1] = 0;
+        q->box[2] = q->box[3] = -1;
+        return q;
+    }
+    pose_at(w, q, x, y, psi);
+    return q;
+}
+
+static double cg_distance(const posed *a, const posed *b)
+{
+    return fsa_v3_norm(fsa_v3_sub(b->p.pose.c, a->p.pose.c));
 }
 
 /* Keep the point's total FSA, reduced in place to FSA_GOV_POLY_VERTS. The
- * DSM is the unreduced FSA's (the reduction is an inner approximation). */
-static void keep_point(sweep *w, int k, const fsa_path_point *p, fsa_polygon *q, int dsm_plane)
+ * DSM is the unreduced FSA's (the reduction is an inner approximation).
+ * Returns the flags it raises. */
+static uint32_t keep_point(fsa_window_point *wp, const fsa_path_point *p, fsa_polygon *q,
+                           int dsm_plane)
 {
-    fsa_window_point *wp = &w->g->win[k];
     double top = fsa_polygon_max_x(q, NULL, NULL);
+    uint32_t flags = 0u;
     int i;
     if (q->n > FSA_GOV_POLY_VERTS) {
         fsa_polygon_reduce(q, FSA_GOV_POLY_VERTS);
-        w->flags |= FSA_GOV_F_REDUCED;
+        flags |= FSA_GOV_F_REDUCED;
     }
-    wp->s_m = p->s_m;
     wp->x_m = (float)p->x_m;
     wp->y_m = (float)p->y_m;
     wp->dsm_mps = (float)(top > 0.0 ? sqrt(top) : 0.0);
@@ -244,6 +352,7 @@ static void keep_point(sweep *w, int k, const fsa_path_point *p, fsa_polygon *q,
         wp->u[i] = (float)q->u[i];
         wp->x[i] = (float)q->x[i];
     }
+    return flags;
 }
 
 /* The total FSA of point p under the vehicle's model. A build without the
@@ -275,59 +384,175 @@ static fsa_reason eval_failure(fsa_status st)
     }
 }
 
-/* Differentiate and evaluate window point k from the stencil (a, b, c):
- * the total FSA alone under the vehicle's model (fsa_model_eval_total),
- * the only part the governor uses. Returns 0 when its FSA is empty or
- * unknown (the window ends before it). */
-static int eval_point(sweep *w, int k, int a, int b, int c)
+/* Differentiate the stencil (a, b, c) at point `at` (one of them) with
+ * arc lengths local to it -- s_a, s_b, s_c from the CG distances, at's 0
+ * -- so the result does not depend on where the window starts; then
+ * evaluate its total FSA into wp. The reason it fails, or NONE. */
+static fsa_reason eval_stencil(sweep *w, posed *a, posed *b, posed *c, posed *at,
+                               fsa_window_point *wp, uint32_t *flags)
 {
-    fsa_path_point *p = &w->ring[k % 4];
     fsa_polygon total;
     int dsm_plane, exact;
     fsa_status st;
-    if (fsa_path_differentiate_at(&w->ring[a % 4], &w->ring[b % 4], &w->ring[c % 4], p) != FSA_OK) {
-        w->end_reason = FSA_REASON_POSE_SOLVE;
-        return 0;
+    double dab = cg_distance(a, b), dbc = cg_distance(b, c);
+    if (a->why != FSA_REASON_NONE || b->why != FSA_REASON_NONE || c->why != FSA_REASON_NONE) {
+        return a->why != FSA_REASON_NONE ? a->why : (b->why != FSA_REASON_NONE ? b->why : c->why);
     }
-    p->status = FSA_OK;
-    st = eval_total(w->g, p, &total, &dsm_plane, &exact);
+    a->p.s_m = at == a ? 0.0 : (at == b ? -dab : -dbc - dab);
+    b->p.s_m = at == a ? dab : (at == b ? 0.0 : -dbc);
+    c->p.s_m = at == a ? dab + dbc : (at == b ? dbc : 0.0);
+    if (fsa_path_differentiate_at(&a->p, &b->p, &c->p, &at->p) != FSA_OK) {
+        return FSA_REASON_POSE_SOLVE;
+    }
+    at->p.status = FSA_OK;
+    w->g->n_evaluated++;
+    st = eval_total(w->g, &at->p, &total, &dsm_plane, &exact);
     if (st != FSA_OK || total.n == 0) {
-        w->end_reason = st != FSA_OK ? eval_failure(st) : FSA_REASON_EMPTY_FSA;
-        return 0;
+        return st != FSA_OK ? eval_failure(st) : FSA_REASON_EMPTY_FSA;
     }
-    if (!exact) {
-        w->flags |= FSA_GOV_F_INEXACT; /* inner polygon: inside the FSA */
-    }
-    keep_point(w, k, p, &total, dsm_plane);
-    w->n_eval = k + 1;
-    return 1;
+    *flags = keep_point(wp, &at->p, &total, dsm_plane) | (exact ? 0u : FSA_GOV_F_INEXACT);
+    return FSA_REASON_NONE;
 }
 
-/* Pose every point up to the first failure, evaluating each as soon as its
- * stencil is complete; stops at the first empty FSA. */
-static void run_sweep(sweep *w)
+/* Evaluate lattice node j into its slot: central stencil (j-1, j, j+1),
+ * one-sided (j-2, j-1, j) at the plan's end. *seg = CG distance from node
+ * j-1, *box = the blocks the three solves read. */
+static fsa_reason eval_node(sweep *w, int32_t j, double *seg, int32_t box[4], uint32_t *flags)
 {
-    int k, n = w->track.n;
+    int last = j == w->j_end;
+    posed *a = pose_node(w, last ? j - 2 : j - 1);
+    posed *b = pose_node(w, last ? j - 1 : j);
+    posed *c = pose_node(w, last ? j : j + 1);
+    fsa_reason why;
+    box[0] = box[1] = 0;
+    box[2] = box[3] = -1;
+    box_union(box, a->box);
+    box_union(box, b->box);
+    box_union(box, c->box);
+    *flags = 0u;
+    why = eval_stencil(w, a, b, c, last ? c : b, &w->g->win[node_slot(j)], flags);
+    *seg = last ? cg_distance(b, c) : cg_distance(a, b);
+    return why;
+}
+
+/* Node j of the window: kept (incremental build, terrain unchanged) or
+ * evaluated; then its terrain's age. The reason it ends the window, or
+ * NONE; *seg as eval_node. */
+static fsa_reason window_node(sweep *w, int32_t j, double *seg)
+{
+    fsa_governor *g = w->g;
+    int32_t box[4];
+    uint32_t flags;
+    int64_t oldest;
+    fsa_reason why;
+#if FSA_GOV_INCREMENTAL
+    fsa_gov_node *nd = &g->node[node_slot(j) - 1];
+    if (nd->j == j && fsa_terrain_blocks_unchanged(&g->map, nd->bx0, nd->by0, nd->bx1, nd->by1,
+                                                   nd->seq, &oldest)) {
+        *seg = nd->seg_m;
+        w->flags |= nd->flags;
+        return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
+                                                                        : FSA_REASON_NONE;
+    }
+    nd->j = INT32_MIN;
+#endif
+    why = eval_node(w, j, seg, box, &flags);
+    if (why != FSA_REASON_NONE) {
+        return why;
+    }
+    w->flags |= flags;
+    if (!fsa_terrain_blocks_unchanged(&g->map, box[0], box[1], box[2], box[3], g->map.seq,
+                                      &oldest)) {
+        return FSA_REASON_UNKNOWN_TERRAIN; /* no stamps: cannot vouch */
+    }
+#if FSA_GOV_INCREMENTAL
+    /* Kept unless the model reads the map itself (the exact model's
+     * fourth wheel): those reads are not in the box. */
+    if (g->cfg.vehicle.model.kind != FSA_MODEL_EXACT3D ||
+        g->cfg.vehicle.model.contacts != FSA_CONTACTS_FOUR) {
+        nd->j = j;
+        nd->bx0 = box[0];
+        nd->by0 = box[1];
+        nd->bx1 = box[2];
+        nd->by1 = box[3];
+        nd->flags = flags;
+        nd->seq = g->map.seq;
+        nd->seg_m = *seg;
+    }
+#endif
+    return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
+                                                                    : FSA_REASON_NONE;
+}
+
+/* The vehicle's own point, window point 0, stencil (vehicle, j1, j1 + 1);
+ * *d1 = its CG distance to node j1. Posed into the ring slot of node
+ * j1 - 1, which node j1's evaluation (after it) overwrites. */
+static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
+{
+    posed *v = &w->ring[(j1 - 1) & 3], *a, *b;
+    double x, y, psi;
+    uint32_t flags = 0u;
+    int64_t oldest;
+    fsa_reason why;
+    if (fsa_track_point(&w->track, 0, &x, &y, &psi, NULL) != FSA_OK) {
+        return FSA_REASON_INVALID_POSE;
+    }
+    v->j = INT32_MIN;
+    pose_at(w, v, x, y, psi);
+    if (v->why != FSA_REASON_NONE) {
+        return v->why;
+    }
+    if (!fsa_terrain_blocks_unchanged(&w->g->map, v->box[0], v->box[1], v->box[2], v->box[3],
+                                      w->g->map.seq, &oldest)) {
+        return FSA_REASON_UNKNOWN_TERRAIN;
+    }
+    if (older_than(w->now_us, oldest, w->g->cfg.terrain_max_age_us)) {
+        return FSA_REASON_STALE_TERRAIN;
+    }
+    if (j1 + 1 > w->j_end) {
+        return FSA_REASON_PLAN_END; /* too little plan left for a stencil */
+    }
+    a = pose_node(w, j1);
+    b = pose_node(w, j1 + 1);
+    why = eval_stencil(w, v, a, b, v, &w->g->win[0], &flags);
+    w->flags |= flags;
+    *d1 = cg_distance(v, a);
+    return why;
+}
+
+/* Evaluate the window in order, up to the first point that ends it; the
+ * arc lengths from the vehicle summed from the kept distances (the same
+ * additions whether a node was kept or evaluated). */
+static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
+{
+    fsa_governor *g = w->g;
+    double s, seg;
+    int32_t j;
+    int i;
+    for (i = 0; i < 4; ++i) {
+        w->ring[i].j = INT32_MIN;
+    }
     w->end_reason = FSA_REASON_NONE;
     w->n_eval = 0;
-    for (k = 0; k < n; ++k) {
-        fsa_reason why = pose_point(w, k);
+    g->j1 = j1;
+    g->n_evaluated = 0;
+    w->end_reason = vehicle_point(w, j1, &s);
+    if (w->end_reason != FSA_REASON_NONE) {
+        return;
+    }
+    g->win[0].s_m = 0.0;
+    w->n_eval = 1;
+    for (j = j1; j <= j_last; ++j) {
+        fsa_reason why = window_node(w, j, &seg);
         if (why != FSA_REASON_NONE) {
             w->end_reason = why;
-            break;
-        }
-        w->n_posed = k + 1;
-        if (k == 2 && !eval_point(w, 0, 0, 1, 2)) {
             return;
         }
-        if (k >= 2 && !eval_point(w, k - 1, k - 2, k - 1, k)) {
-            return;
+        if (j > j1) {
+            s += seg;
         }
-    }
-    /* The last posed point, one-sided. */
-    if (w->n_posed >= 3) {
-        int e = w->n_posed - 1;
-        (void)eval_point(w, e, e - 2, e - 1, e);
+        g->win[node_slot(j)].s_m = s;
+        w->n_eval++;
     }
 }
 
@@ -335,7 +560,7 @@ static void run_sweep(sweep *w)
 
 static void window_polygon(const void *ctx, int k, fsa_polygon *out)
 {
-    const fsa_window_point *wp = &((const fsa_governor *)ctx)->win[k];
+    const fsa_window_point *wp = win_at((const fsa_governor *)ctx, k);
     int i;
     out->n = wp->n;
     for (i = 0; i < wp->n; ++i) {
@@ -347,10 +572,10 @@ static void window_polygon(const void *ctx, int k, fsa_polygon *out)
 
 static double window_s(const void *ctx, int k)
 {
-    return ((const fsa_governor *)ctx)->win[k].s_m;
+    return win_at((const fsa_governor *)ctx, k)->s_m;
 }
 
-/* Backward pass over g->win[0..n-1] into g->K; returns the points kept
+/* Backward pass over win_at(g, 0..n-1)-> into g->K; returns the points kept
  * (an impassable point ends the window before it). */
 static int backward(fsa_governor *g, int n, double x_end, int *impassable)
 {
@@ -389,10 +614,10 @@ static void binding(const fsa_governor *g, int n, fsa_reason end_reason, fsa_gov
     int k;
     double v2 = g->cfg.vehicle.v_max_mps * g->cfg.vehicle.v_max_mps;
     for (k = 0; k < n; ++k) {
-        double top = (double)g->win[k].dsm_mps * (double)g->win[k].dsm_mps;
+        double top = (double)win_at(g, k)->dsm_mps * (double)win_at(g, k)->dsm_mps;
         if (g->K[k].hi >= limit_x(g, k, top) * (1.0 - 1e-5) - 1e-9) {
-            out->binding_s_m = g->win[k].s_m;
-            out->binding_plane = g->win[k].dsm_plane;
+            out->binding_s_m = win_at(g, k)->s_m;
+            out->binding_plane = win_at(g, k)->dsm_plane;
             out->reason = top >= v2 * (1.0 - 1e-6) ? FSA_REASON_NONE : FSA_REASON_DSM;
             return;
         }
@@ -411,7 +636,7 @@ static void accel_now(const fsa_governor *g, int n, double v_now, fsa_governor_o
     window_polygon(g, 0, &om);
     next = g->K[1 < n ? 1 : 0];
     if (x0 <= g->K[0].hi && n > 1 &&
-        fsa_reach_accel_range(&om, x0, g->win[1].s_m - g->win[0].s_m, next, &lo, &hi)) {
+        fsa_reach_accel_range(&om, x0, win_at(g, 1)->s_m - win_at(g, 0)->s_m, next, &lo, &hi)) {
         out->sdd_min_mps2 = lo;
         out->sdd_max_mps2 = hi;
         return;
@@ -452,25 +677,28 @@ static int sweep_window(fsa_governor *g, const fsa_vehicle_state *st, int64_t no
                         sweep_result *res)
 {
     sweep w;
-    int c;
+    int32_t j1, j_last;
     w.g = g;
     w.now_us = now_us;
     w.flags = g->has_plan ? FSA_GOV_F_PLAN : 0u;
-    w.n_posed = 0;
-    for (c = 0; c < FSA_WHEELS; ++c) {
-        fsa_terrain_memo_reset(&w.memo[c]);
-    }
     if (fsa_track_init(&w.track, st, g->has_plan ? &g->plan : NULL, g->cfg.step_m,
-                       g->cfg.horizon_m, g->cfg.max_points) != FSA_OK) {
+                       g->cfg.horizon_m, g->cfg.max_points) != FSA_OK ||
+        fsa_track_nodes(&w.track, g->cfg.horizon_m, g->cfg.max_points, &j1, &j_last,
+                        &w.j_end) != FSA_OK) {
         return 0;
     }
-    run_sweep(&w);
+    if (!g->has_plan) {
+        /* The arc starts at the vehicle: every node moves with it, so none
+         * is kept from one update to the next. */
+        fsa_governor_invalidate(g);
+    }
+    run_sweep(&w, j1, j_last);
+    res->n_track = 1 + (j_last >= j1 ? j_last - j1 + 1 : 0);
     if (w.end_reason == FSA_REASON_NONE) {
-        w.end_reason = g->has_plan && w.track.n < g->cfg.max_points &&
-                               (double)(w.track.n - 1) * g->cfg.step_m < g->cfg.horizon_m - 1e-9
+        w.end_reason = g->has_plan && j_last == w.j_end &&
+                               g->plan.length_m - w.track.s0_m < g->cfg.horizon_m - 1e-9
                            ? FSA_REASON_PLAN_END : FSA_REASON_HORIZON;
     }
-    res->n_track = w.track.n;
     res->n_eval = w.n_eval;
     res->end_reason = w.end_reason;
     res->flags = w.flags;
@@ -488,6 +716,7 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
     memset(out, 0, sizeof *out);
     out->binding_plane = FSA_LIMIT_NONE;
     g->n = 0;
+    g->n_evaluated = 0;
     if (!state_valid(st)) {
         stop(out, FSA_REASON_INVALID_POSE, 0u, 0.0);
         return FSA_OK;
@@ -513,7 +742,7 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
     }
     g->n = n;
     out->n_points = n;
-    out->window_end_s_m = n > 0 ? g->win[n - 1].s_m : 0.0;
+    out->window_end_s_m = n > 0 ? win_at(g, n - 1)->s_m : 0.0;
     if (n < 2) {
         /* Nothing ahead can be vouched for: the vehicle's own point failed. */
         stop(out, w.end_reason, flag_of(w.end_reason), 0.0);

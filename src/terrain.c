@@ -3,6 +3,7 @@
 #include "fsa/terrain.h"
 
 #include <math.h>
+#include <string.h>
 #include <stddef.h>
 
 /* ---- Cell encoding: float, or int16 millimetres (-DFSA_CELL_INT16) ---- */
@@ -92,7 +93,12 @@ fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
      * FSA_STAMP_BLOCK cells, as tiles cut on the lattice usually do. */
     t->gx0 = fabs(x0_m / cell_m) < 1e9 ? (int32_t)lround(x0_m / cell_m) : 0;
     t->gy0 = fabs(y0_m / cell_m) < 1e9 ? (int32_t)lround(y0_m / cell_m) : 0;
+    t->lx0_m = x0_m;
+    t->ly0_m = y0_m;
+    t->gx_init = t->gx0;
+    t->gy_init = t->gy0;
     t->stamp_us = FSA_STAMP_NEVER;
+    t->seq = 0;
     t->blocks = NULL;
     t->nbx = 0;
     t->nby = 0;
@@ -115,6 +121,8 @@ static int32_t storage_index(const fsa_terrain *t, int32_t i, int32_t j)
     return wrap(i, t->ox, t->nx) + t->nx * wrap(j, t->oy, t->ny);
 }
 
+static void mark_cell(fsa_terrain *t, int32_t i, int32_t j);
+
 fsa_status fsa_terrain_set(fsa_terrain *t, int32_t i, int32_t j, double z_m)
 {
     fsa_cell c;
@@ -123,6 +131,8 @@ fsa_status fsa_terrain_set(fsa_terrain *t, int32_t i, int32_t j, double z_m)
     }
     c = encode(t, z_m);
     t->cells[storage_index(t, i, j)] = c;
+    t->seq++;
+    mark_cell(t, i, j);
     /* A finite height the cell type cannot hold is stored unknown: say so. */
     return (!isnan(z_m) && isnan(decode(t, c))) ? FSA_E_CAPACITY : FSA_OK;
 }
@@ -155,17 +165,20 @@ static inline void catmull_rom_d(double f, double dw[4])
     dw[3] = 0.5 * (3.0 * f2 - 2.0 * f);
 }
 
-/* Split grid coordinate g into the stencil base i0 (so that i0-1..i0+2 is
- * the stencil) and fraction f. Returns 0 if the stencil leaves 0..n-1. */
-static int locate(double g, int32_t n, int32_t *i0, double *f)
+/* Split grid coordinate g (from the init origin; the map's logical cell 0
+ * is there at shift d = gx0 - gx_init) into the logical stencil base i0
+ * (so that i0-1..i0+2 is the stencil) and fraction f. Returns 0 if the
+ * stencil leaves 0..n-1. Where the map has not rolled (d = 0) this is the
+ * plain split of g; elsewhere the same point gives the same f, bit for
+ * bit (d is a whole number of cells, subtracted from the integer part). */
+static int locate(double g, int32_t d, int32_t n, int32_t *i0, double *f)
 {
     double fl;
-    if (!(g >= 1.0) || !(g <= (double)(n - 2))) {
+    if (!(g >= 1.0 + (double)d) || !(g <= (double)(n - 2) + (double)d)) {
         return 0;
     }
-    /* g >= 1: truncation is floor, without a libm call. */
-    *i0 = (int32_t)g;
-    fl = (double)*i0;
+    fl = d == 0 ? (double)(int32_t)g : floor(g); /* g >= 1: truncation is floor */
+    *i0 = (int32_t)fl - d;
     *f = g - fl;
     if (*i0 == n - 2) { /* exactly on the last queryable sample */
         *i0 = n - 3;
@@ -174,7 +187,6 @@ static int locate(double g, int32_t n, int32_t *i0, double *f)
     return 1;
 }
 
-/* w . s, summed pairwise (two short dependency chains, not one long). */
 static inline double dot4(const double w[4], const double s[4])
 {
     return (w[0] * s[0] + w[1] * s[1]) + (w[2] * s[2] + w[3] * s[3]);
@@ -237,8 +249,8 @@ static int stencil_sums(const fsa_terrain *t, const fsa_memo_value values[16], i
 static int locate_xy(const fsa_terrain *t, double x, double y, int32_t *i0, int32_t *j0, double *fx,
                      double *fy)
 {
-    return locate((x - t->x0_m) * t->inv_cell, t->nx, i0, fx) &&
-           locate((y - t->y0_m) * t->inv_cell, t->ny, j0, fy);
+    return locate((x - t->lx0_m) * t->inv_cell, t->gx0 - t->gx_init, t->nx, i0, fx) &&
+           locate((y - t->ly0_m) * t->inv_cell, t->gy0 - t->gy_init, t->ny, j0, fy);
 }
 
 /* The outputs of a height query from its sums. */
@@ -285,6 +297,8 @@ void fsa_terrain_memo_reset(fsa_terrain_memo *m)
         m->has_oldest = 0;
         m->oldest = FSA_STAMP_NEVER;
         m->range_m = m->fx = m->fy = NAN;
+        m->read_lo[0] = m->read_lo[1] = INT32_MAX;
+        m->read_hi[0] = m->read_hi[1] = INT32_MIN;
     }
 }
 
@@ -308,6 +322,12 @@ static double stencil_range(const fsa_memo_value cells[16], int unknown)
 static void memo_load(const fsa_terrain *t, fsa_terrain_memo *m, int32_t i0, int32_t j0)
 {
     if (m->i0 != i0 || m->j0 != j0) {
+        /* The stencil's lattice cells, i0 - 1 .. i0 + 2 (fetch). */
+        int32_t gi = t->gx0 + i0, gj = t->gy0 + j0;
+        m->read_lo[0] = gi - 1 < m->read_lo[0] ? gi - 1 : m->read_lo[0];
+        m->read_hi[0] = gi + 2 > m->read_hi[0] ? gi + 2 : m->read_hi[0];
+        m->read_lo[1] = gj - 1 < m->read_lo[1] ? gj - 1 : m->read_lo[1];
+        m->read_hi[1] = gj + 2 > m->read_hi[1] ? gj + 2 : m->read_hi[1];
         m->i0 = i0;
         m->j0 = j0;
         m->unknown = 0;
@@ -383,6 +403,22 @@ static fsa_terrain_block *block_slot(const fsa_terrain *t, int32_t bx, int32_t b
     return &t->blocks[pos_mod(bx, t->nbx) + t->nbx * pos_mod(by, t->nby)];
 }
 
+/* Note that logical cell (i, j) changed in the call numbered t->seq. */
+static void mark_cell(fsa_terrain *t, int32_t i, int32_t j)
+{
+    if (t->blocks != NULL) {
+        block_slot(t, floor_div(t->gx0 + i, FSA_STAMP_BLOCK), floor_div(t->gy0 + j, FSA_STAMP_BLOCK))
+            ->changed = t->seq;
+    }
+}
+
+/* Whether two stored cells are the same bits (a float -0 is not a +0: the
+ * cache of fsa_terrain_blocks_unchanged promises bit-identical results). */
+static int same_cell(fsa_cell a, fsa_cell b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
 static void block_forget(fsa_terrain_block *b)
 {
     b->stamp = FSA_STAMP_NEVER;
@@ -404,6 +440,7 @@ fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, fsa_terrain_block *blocks, 
     t->nby = (t->ny + FSA_STAMP_BLOCK - 1) / FSA_STAMP_BLOCK + 1;
     for (i = 0; i < t->nbx * t->nby; ++i) {
         block_forget(&t->blocks[i]);
+        t->blocks[i].changed = 0;
     }
     return FSA_OK;
 }
@@ -419,6 +456,21 @@ static void forget_blocks(fsa_terrain *t, int axis, int32_t b_lo, int32_t b_hi)
     for (b = b_lo; b <= b_hi && b - b_lo < (axis == 0 ? t->nbx : t->nby); ++b) {
         for (o = 0; o < n_other; ++o) {
             block_forget(axis == 0 ? block_slot(t, b, o) : block_slot(t, o, b));
+        }
+    }
+}
+
+/* Mark lattice blocks [b_lo, b_hi] along one axis (all blocks of the other
+ * axis) changed: cells of them left or entered the map. */
+static void mark_blocks(fsa_terrain *t, int axis, int32_t b_lo, int32_t b_hi)
+{
+    int32_t b, o, n_other = axis == 0 ? t->nby : t->nbx;
+    if (t->blocks == NULL) {
+        return;
+    }
+    for (b = b_lo; b <= b_hi && b - b_lo < (axis == 0 ? t->nbx : t->nby); ++b) {
+        for (o = 0; o < n_other; ++o) {
+            (axis == 0 ? block_slot(t, b, o) : block_slot(t, o, b))->changed = t->seq;
         }
     }
 }
@@ -441,9 +493,14 @@ static void shift_axis(fsa_terrain *t, int axis, int32_t d)
         t->y0_m += d * t->cell_m;
         t->gy0 = g_new;
     }
-    /* Logical cells [lo, hi] along the axis are new. */
+    /* Logical cells [lo, hi] along the axis are new; the old map's cells
+     * [g_old + n - ad, g_old + n - 1] (d < 0) or [g_old, g_old + ad - 1]
+     * left: their blocks and the new cells' changed. */
     lo = d > 0 ? n - ad : 0;
     hi = d > 0 ? n - 1 : ad - 1;
+    mark_blocks(t, axis, floor_div(g_new + lo, FSA_STAMP_BLOCK), floor_div(g_new + hi, FSA_STAMP_BLOCK));
+    mark_blocks(t, axis, floor_div(d > 0 ? g_old : g_old + n - ad, FSA_STAMP_BLOCK),
+                floor_div(d > 0 ? g_old + ad - 1 : g_old + n - 1, FSA_STAMP_BLOCK));
     for (k = lo; k <= hi; ++k) {
         for (o = 0; o < m; ++o) {
             int32_t i = axis == 0 ? k : o, j = axis == 0 ? o : k;
@@ -478,6 +535,9 @@ fsa_status fsa_terrain_recenter(fsa_terrain *t, double x_m, double y_m)
     }
     dx = (int32_t)lround((x_m - cx) / t->cell_m);
     dy = (int32_t)lround((y_m - cy) / t->cell_m);
+    if (dx != 0 || dy != 0) {
+        t->seq++;
+    }
     if (dx != 0) {
         shift_axis(t, 0, dx);
     }
@@ -597,11 +657,16 @@ fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *wri
         !(fabs(tile->cell_m - t->cell_m) <= 1e-9 * t->cell_m) || !tile_offset(t, tile, &di, &dj)) {
         return FSA_E_ARG;
     }
+    t->seq++;
     for (j = dj < 0 ? -dj : 0; j < tile->ny && dj + j < t->ny; ++j) {
         for (i = di < 0 ? -di : 0; i < tile->nx && di + i < t->nx; ++i) {
             float h = tile->h[i + tile->nx * j];
             if (isfinite(h)) {
-                t->cells[storage_index(t, di + i, dj + j)] = encode(t, (double)h);
+                fsa_cell *c = &t->cells[storage_index(t, di + i, dj + j)], v = encode(t, (double)h);
+                if (!same_cell(*c, v)) {
+                    *c = v;
+                    mark_cell(t, di + i, dj + j);
+                }
                 n++;
             }
         }
@@ -667,4 +732,27 @@ fsa_status fsa_terrain_oldest_memo(const fsa_terrain *t, fsa_terrain_memo *m, do
     }
     *stamp_us = m->oldest;
     return FSA_OK;
+}
+
+int fsa_terrain_blocks_unchanged(const fsa_terrain *t, int32_t bx0, int32_t by0, int32_t bx1,
+                                 int32_t by1, uint64_t seq, int64_t *oldest_us)
+{
+    int32_t bx, by, B = FSA_STAMP_BLOCK;
+    int64_t oldest = INT64_MAX;
+    if (t == NULL || oldest_us == NULL || t->blocks == NULL || bx0 > bx1 || by0 > by1 ||
+        bx0 < floor_div(t->gx0, B) || bx1 > floor_div(t->gx0 + t->nx - 1, B) ||
+        by0 < floor_div(t->gy0, B) || by1 > floor_div(t->gy0 + t->ny - 1, B)) {
+        return 0;
+    }
+    for (by = by0; by <= by1; ++by) {
+        for (bx = bx0; bx <= bx1; ++bx) {
+            const fsa_terrain_block *b = block_slot(t, bx, by);
+            if (b->changed > seq) {
+                return 0;
+            }
+            oldest = b->stamp < oldest ? b->stamp : oldest;
+        }
+    }
+    *oldest_us = oldest;
+    return 1;
 }

@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 
 /* Nearest point of span k to (x, y): sample the span, then refine by
  * golden-section on the distance (smooth and unimodal near the minimum). */
@@ -112,10 +113,27 @@ fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_
     return FSA_OK;
 }
 
+/* The arc's point d (m) from its start. */
+static void arc_at(const fsa_track *tr, double d, double *x_m, double *y_m, double *psi_rad)
+{
+    double psi = tr->psi0_rad + tr->curvature * d;
+    if (fabs(tr->curvature * d) < 1e-9) {
+        *x_m = tr->x0_m + d * tr->cos0;
+        *y_m = tr->y0_m + d * tr->sin0;
+    } else {
+        /* Circular arc of radius 1/curvature (psi in a local, not through
+         * psi_rad, which x_m may alias: one sincos, not a sin and a cos). */
+        double r = 1.0 / tr->curvature;
+        *x_m = tr->x0_m + (sin(psi) - tr->sin0) * r;
+        *y_m = tr->y0_m - (cos(psi) - tr->cos0) * r;
+    }
+    *psi_rad = psi;
+}
+
 fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m, double *psi_rad,
                            double *dist_m)
 {
-    double d, psi;
+    double d;
     if (tr == NULL || k < 0 || k >= tr->n || x_m == NULL || y_m == NULL || psi_rad == NULL) {
         return FSA_E_ARG;
     }
@@ -131,17 +149,75 @@ fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m,
     if (dist_m != NULL) {
         *dist_m = d;
     }
-    psi = tr->psi0_rad + tr->curvature * d;
-    if (fabs(tr->curvature * d) < 1e-9) {
-        *x_m = tr->x0_m + d * tr->cos0;
-        *y_m = tr->y0_m + d * tr->sin0;
-    } else {
-        /* Circular arc of radius 1/curvature (psi in a local, not through
-         * psi_rad, which x_m may alias: one sincos, not a sin and a cos). */
-        double r = 1.0 / tr->curvature;
-        *x_m = tr->x0_m + (sin(psi) - tr->sin0) * r;
-        *y_m = tr->y0_m - (cos(psi) - tr->cos0) * r;
+    arc_at(tr, d, x_m, y_m, psi_rad);
+    return FSA_OK;
+}
+
+/* The plan's last node: the first whose lattice place j * step is within
+ * the gap of the plan's end (or past it). */
+static int32_t plan_end_node(const fsa_track *tr)
+{
+    double nd = ceil((tr->plan->length_m - FSA_LATTICE_GAP * tr->step_m) / tr->step_m - 1e-9);
+    if (!(nd >= 1.0)) {
+        return 1;
     }
-    *psi_rad = psi;
+    return nd > (double)(INT32_MAX / 2) ? INT32_MAX / 2 : (int32_t)nd;
+}
+
+fsa_status fsa_track_nodes(const fsa_track *tr, double horizon_m, int max_points, int32_t *j1,
+                           int32_t *j_last, int32_t *j_end)
+{
+    double first, last;
+    if (tr == NULL || j1 == NULL || j_last == NULL || j_end == NULL || !(horizon_m > 0.0) ||
+        max_points < 2) {
+        return FSA_E_ARG;
+    }
+    if (tr->plan == NULL) {
+        double nd = floor(horizon_m / tr->step_m + 1e-9);
+        *j_end = INT32_MAX / 2;
+        *j1 = 1;
+        *j_last = nd < (double)(max_points - 1) ? (int32_t)nd : max_points - 1;
+        return FSA_OK;
+    }
+    *j_end = plan_end_node(tr);
+    /* In doubles first (a tiny step over a long plan). */
+    first = floor((tr->s0_m + FSA_LATTICE_GAP * tr->step_m) / tr->step_m) + 1.0;
+    last = floor((tr->s0_m + horizon_m) / tr->step_m + 1e-9);
+    first = first < 1.0 ? 1.0 : first;
+    if (first > (double)*j_end) {
+        *j1 = *j_end + 1;
+        *j_last = *j_end;
+        return FSA_OK;
+    }
+    *j1 = (int32_t)first;
+    if (last >= (double)*j_end ||
+        tr->plan->length_m - tr->s0_m <= horizon_m * (1.0 + 1e-12) + 1e-9) {
+        last = (double)*j_end;
+    }
+    if (last > first + (double)(max_points - 2)) {
+        last = first + (double)(max_points - 2);
+    }
+    *j_last = last < first ? *j1 - 1 : (int32_t)last;
+    return FSA_OK;
+}
+
+fsa_status fsa_track_node(const fsa_track *tr, int32_t j, double *x_m, double *y_m,
+                          double *psi_rad, double *s_m)
+{
+    double d;
+    if (tr == NULL || j < 0 || x_m == NULL || y_m == NULL || psi_rad == NULL || s_m == NULL) {
+        return FSA_E_ARG;
+    }
+    d = (double)j * tr->step_m;
+    if (tr->plan != NULL) {
+        int32_t e = plan_end_node(tr);
+        if (j > e) {
+            return FSA_E_ARG;
+        }
+        *s_m = j == e ? tr->plan->length_m : d;
+        return fsa_spline_eval(tr->plan, *s_m, x_m, y_m, psi_rad);
+    }
+    *s_m = d;
+    arc_at(tr, d, x_m, y_m, psi_rad);
     return FSA_OK;
 }

@@ -200,10 +200,10 @@ static fsa_polygon window_poly(int k)
 {
     fsa_polygon p;
     int i;
-    p.n = g.win[k].n;
+    p.n = fsa_governor_point(&g, k)->n;
     for (i = 0; i < p.n; ++i) {
-        p.u[i] = g.win[k].u[i];
-        p.x[i] = g.win[k].x[i];
+        p.u[i] = fsa_governor_point(&g, k)->u[i];
+        p.x[i] = fsa_governor_point(&g, k)->x[i];
         p.label[i] = 0;
     }
     return p;
@@ -308,7 +308,7 @@ static void drive_profile(int brake)
     int k;
     for (k = 0; k + 1 < g.n; ++k) {
         fsa_polygon om = window_poly(k);
-        double ds = g.win[k + 1].s_m - g.win[k].s_m, lo, hi, u;
+        double ds = fsa_governor_point(&g, k + 1)->s_m - fsa_governor_point(&g, k)->s_m, lo, hi, u;
         assert_true(fsa_reach_accel_range(&om, x, ds, g.K[k + 1], &lo, &hi));
         u = brake ? lo : hi;
         assert_true(fsa_polygon_contains(&om, u, x, 1e-6 * (1.0 + x)));
@@ -318,7 +318,7 @@ static void drive_profile(int brake)
         /* Riding the very top of K, rounding accumulates: project back, as
          * any controller tracking the cap would. */
         x = x > g.K[k + 1].hi ? g.K[k + 1].hi : x;
-        assert_true(sqrt(x) <= g.win[k + 1].dsm_mps * (1.0 + 1e-6) + 1e-6);
+        assert_true(sqrt(x) <= fsa_governor_point(&g, k + 1)->dsm_mps * (1.0 + 1e-6) + 1e-6);
     }
     assert_true(x <= 1e-6);
 }
@@ -337,9 +337,9 @@ static void test_cap_honourable(void **state)
         assert_true(o.n_points > 50);
         assert_true(o.cap_mps > 0.5);
         for (k = 0; k < g.n; ++k) {
-            assert_true(fsa_governor_profile_cap(&g, k) <= g.win[k].dsm_mps * (1.0 + 1e-6) + 1e-6);
+            assert_true(fsa_governor_profile_cap(&g, k) <= fsa_governor_point(&g, k)->dsm_mps * (1.0 + 1e-6) + 1e-6);
         }
-        assert_true(o.cap_mps <= g.win[0].dsm_mps * (1.0 + 1e-6));
+        assert_true(o.cap_mps <= fsa_governor_point(&g, 0)->dsm_mps * (1.0 + 1e-6));
         drive_profile(1);
         drive_profile(0);
         cases++;
@@ -439,10 +439,10 @@ static void test_plan(void **state)
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
     assert_true(o.flags & FSA_GOV_F_PLAN);
     assert_int_equal(o.reason, FSA_REASON_PLAN_END);
-    assert_close_abs(g.win[g.n - 1].x_m, 6.0, 1e-4);
-    assert_close_abs(g.win[g.n - 1].y_m, 0.0, 1e-4);
-    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * g.win[g.n - 1].s_m), 1e-6, 1.0);
-    assert_close_abs(g.win[0].x_m, 0.0, 1e-3);
+    assert_close_abs(fsa_governor_point(&g, g.n - 1)->x_m, 6.0, 1e-4);
+    assert_close_abs(fsa_governor_point(&g, g.n - 1)->y_m, 0.0, 1e-4);
+    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * fsa_governor_point(&g, g.n - 1)->s_m), 1e-6, 1.0);
+    assert_close_abs(fsa_governor_point(&g, 0)->x_m, 0.0, 1e-3);
     assert_int_equal(fsa_governor_set_plan(&g, plan, 0), FSA_OK);
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
     assert_int_equal(o.flags & FSA_GOV_F_PLAN, 0);

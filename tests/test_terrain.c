@@ -6,7 +6,7 @@
 #include "fsa/terrain.h"
 
 #define N 40
-static fsa_cell cells_a[N * N], cells_b[N * N];
+static fsa_cell cells_a[N * N], cells_b[N * N], cells_c[N * N];
 static fsa_terrain_block stamps_a[FSA_TERRAIN_STAMP_SLOTS(N, N)];
 
 static double quad(double x, double y) { return 0.3 * x * x - 0.2 * x * y + 0.1 * y * y + 0.5 * x - y + 2.0; }
@@ -143,13 +143,43 @@ static void test_recenter_many_wraps(void **state)
     for (step = 0; step < 300; ++step) {
         /* Drive a wandering course: 300 steps of ~0.37 m wrap the 40-cell
          * ring several times in x and y. */
+        double px = cx + 1.3 * sin(1.7 * step), py = cy - 0.9 * cos(2.3 * step);
+        double zb, gxb, gyb, za, gxa, gya;
+        /* A point the map holds before and after the roll: its height is
+         * the same, bit for bit (queries place a point from the map's
+         * initial origin, so a cache of results derived from heights --
+         * the governor's -- stays valid while the map rolls). */
+        assert_int_equal(fsa_terrain_height(&roll, px, py, &zb, &gxb, &gyb), FSA_OK);
         cx += 0.37 * cos(0.05 * step);
         cy += 0.37 * sin(0.03 * step) + 0.1;
         assert_int_equal(fsa_terrain_recenter(&roll, cx, cy), FSA_OK);
+        assert_int_equal(fsa_terrain_height(&roll, px, py, &za, &gxa, &gya), FSA_OK);
+        assert_true(memcmp(&za, &zb, sizeof za) == 0 && memcmp(&gxa, &gxb, sizeof za) == 0 &&
+                    memcmp(&gya, &gyb, sizeof za) == 0);
         ingest_world(&roll, smooth, step + 2);
     }
     assert_true(roll.ox != 0 || roll.oy != 0);
     assert_true(fabs(roll.x0_m + 9.75) > 10.0 * N * 0.5 || fabs(roll.y0_m + 9.75) > 2.0 * N * 0.5);
+    /* The same with a cell and an origin no binary fraction holds, where
+     * an origin moved by whole cells is rounded. */
+    {
+        fsa_terrain r2;
+        double px = 0.0, py = 0.0;
+        assert_int_equal(fsa_terrain_init(&r2, cells_c, N * N, N, N, 0.1, -1.9333, -2.0777), FSA_OK);
+        ingest_world(&r2, smooth, 1);
+        for (step = 0; step < 200; ++step) {
+            double zb, gxb, gyb, za, gxa, gya;
+            px += 0.0237 + 0.01 * sin(0.1 * step);
+            py += 0.0111 * cos(0.07 * step);
+            assert_int_equal(fsa_terrain_recenter(&r2, px, py), FSA_OK);
+            ingest_world(&r2, smooth, step + 2);
+            assert_int_equal(fsa_terrain_height(&r2, px + 0.3, py - 0.2, &zb, &gxb, &gyb), FSA_OK);
+            assert_int_equal(fsa_terrain_recenter(&r2, px + 0.05, py + 0.04), FSA_OK);
+            assert_int_equal(fsa_terrain_height(&r2, px + 0.3, py - 0.2, &za, &gxa, &gya), FSA_OK);
+            assert_true(memcmp(&za, &zb, sizeof za) == 0 && memcmp(&gxa, &gxb, sizeof za) == 0 &&
+                        memcmp(&gya, &gyb, sizeof za) == 0);
+        }
+    }
     assert_int_equal(fsa_terrain_init(&fresh, cells_b, N * N, N, N, 0.5, roll.x0_m, roll.y0_m), FSA_OK);
     ingest_world(&fresh, smooth, 1);
     for (q = 0; q < 2000; ++q) {
@@ -158,7 +188,11 @@ static void test_recenter_many_wraps(void **state)
         double z1, z2, g1, g2, h1, h2;
         assert_int_equal(fsa_terrain_height(&roll, x, y, &z1, &g1, &h1), FSA_OK);
         assert_int_equal(fsa_terrain_height(&fresh, x, y, &z2, &g2, &h2), FSA_OK);
-        assert_true(z1 == z2 && g1 == g2 && h1 == h2); /* same cells, same arithmetic */
+        /* The same cells; the place in the cell from another origin, so
+         * equal to rounding (cells of 0.5 m: 1e-12 is far below it). */
+        assert_close_abs(z1, z2, 1e-12);
+        assert_close_abs(g1, g2, 1e-11);
+        assert_close_abs(h1, h2, 1e-11);
     }
     /* A move exposes unknown cells only on the leading side. */
     assert_int_equal(fsa_terrain_recenter(&roll, cx + 2.0, cy), FSA_OK);

@@ -55,6 +55,18 @@
 #define FSA_GOV_EXACT3D 1
 #endif
 
+/** 1: the governor keeps each lattice node's FSA with the terrain blocks
+ *  its poses read and, with a planned path, evaluates per update only the
+ *  nodes new to the window or whose terrain changed (the results are those
+ *  of a full evaluation, bit for bit: fsa_governor_invalidate); 0 (the
+ *  small build, for its 64 KiB): every update evaluates every point. */
+#ifndef FSA_GOV_INCREMENTAL
+#define FSA_GOV_INCREMENTAL 1
+#endif
+
+/** Lattice nodes the window holds (its points after the vehicle's own). */
+#define FSA_GOV_NODES (FSA_WINDOW_MAX_POINTS - 1)
+
 /** Why the cap is what it is. */
 typedef enum fsa_reason {
     FSA_REASON_NONE = 0,        /**< nothing binds below v_max */
@@ -122,6 +134,15 @@ typedef struct fsa_governor_output {
     double window_end_s_m;    /**< where the window ends, m */
 } fsa_governor_output;
 
+/** What the incremental governor keeps of a lattice node beside its FSA. */
+typedef struct fsa_gov_node {
+    int32_t j;                /**< lattice index held (INT32_MIN: none) */
+    int32_t bx0, by0, bx1, by1; /**< terrain blocks the poses of nodes j-1..j+1 read */
+    uint32_t flags;           /**< FSA_GOV_F_REDUCED / _INEXACT of its evaluation */
+    uint64_t seq;             /**< the map's seq when it was evaluated */
+    double seg_m;             /**< 3-D distance from node j-1's reference point, m */
+} fsa_gov_node;
+
 typedef struct fsa_governor {
     fsa_governor_config cfg;
     fsa_terrain map;
@@ -131,8 +152,15 @@ typedef struct fsa_governor {
     fsa_spline_knot knots[FSA_GOV_PLAN_MAX_VERTICES];
     int has_plan;
     int32_t n;                /**< points of the last window */
+    int32_t j1;               /**< lattice node of window point 1 */
+    int32_t n_evaluated;      /**< FSAs the last update computed (the rest were kept) */
+    /** win[0]: the vehicle's own point; node j in win[1 + j mod FSA_GOV_NODES]
+     *  (window point k: fsa_governor_point). */
     fsa_window_point win[FSA_WINDOW_MAX_POINTS];
     fsa_interval K[FSA_WINDOW_MAX_POINTS]; /**< controllable sets, sd^2 */
+#if FSA_GOV_INCREMENTAL
+    fsa_gov_node node[FSA_GOV_NODES]; /**< beside win[1 + j mod FSA_GOV_NODES] */
+#endif
 #if FSA_GOV_EXACT3D
     fsa_x3_work x3;           /**< the exact model's LP and projection (scratch) */
 #endif
@@ -179,6 +207,13 @@ fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n);
  */
 fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int64_t now_us,
                                fsa_governor_output *out);
+
+/** Window point k (0 .. n-1) of the last update, NULL outside. O(1). */
+const fsa_window_point *fsa_governor_point(const fsa_governor *g, int k);
+
+/** Forget the kept node FSAs: the next update evaluates every point (what
+ *  the incremental one must equal, bit for bit). O(window). */
+void fsa_governor_invalidate(fsa_governor *g);
 
 /** Cap profile: sqrt(K_k.hi) at window point k of the last update, m/s
  *  (0 outside the window). */

@@ -49,6 +49,8 @@ typedef struct fsa_terrain_block {
     int64_t stamp;    /**< every known cell was written at or after this, us */
     int64_t pending;  /**< oldest write since the mask was last complete, us */
     uint64_t mask;    /**< cells written since then (bit i + B*j) */
+    uint64_t changed; /**< fsa_terrain.seq of the last call that changed one of its cells'
+                           values (or made them unknown), 0 for none since attach */
 } fsa_terrain_block;
 
 typedef struct fsa_terrain {
@@ -61,9 +63,15 @@ typedef struct fsa_terrain {
     double z_ref_m;    /**< heights are stored relative to this, m (0 at init) */
     int32_t ox, oy;    /**< circular storage offset of logical (0,0) */
     int32_t gx0, gy0;  /**< lattice index of logical (0,0) (0 at init) */
+    double lx0_m, ly0_m; /**< x0_m, y0_m at init, m: queries place a point on the lattice
+                              from these (and gx0 - gx_init), so a height at a world point
+                              is the same, bit for bit, wherever the map has rolled */
+    int32_t gx_init, gy_init; /**< gx0, gy0 at init */
     int64_t stamp_us;  /**< time of the newest terrain data, us (caller's clock) */
     fsa_terrain_block *blocks; /**< optional per-block ages (fsa_terrain_attach_stamps) */
     int32_t nbx, nby;  /**< stamp blocks per axis (circular, lattice-aligned) */
+    uint64_t seq;      /**< count of the calls that changed the map (ingest, set, recenter):
+                            what a cache of results derived from cells compares with */
 } fsa_terrain;
 
 /** A tile: a rectangular patch of heights on the terrain's lattice. */
@@ -130,7 +138,7 @@ typedef double fsa_memo_value;
  * Queries through it give what the plain ones give, bit for bit; they read
  * the map only when the stencil moves. Valid while the terrain does not
  * change: fsa_terrain_memo_reset it after any ingest, set or recenter (or
- * before each run). Caller-owned: 176 bytes (80 in the int16 build).
+ * before each run). Caller-owned: 192 bytes (96 in the int16 build).
  */
 typedef struct fsa_terrain_memo {
     int32_t i0, j0;      /**< stencil base of cells[], INT32_MIN for none */
@@ -139,6 +147,9 @@ typedef struct fsa_terrain_memo {
     int64_t oldest;      /**< oldest block stamp the stencil reads, us */
     double range_m;      /**< max - min of the stencil's heights, m (NaN if one is unknown) */
     double fx, fy;       /**< last height query's place in its cell, 0..1 (NaN: none) */
+    int32_t read_lo[2], read_hi[2]; /**< lattice cell ranges (x, y) of every stencil loaded
+                                         since the reset (lo > hi: none): what a cache of
+                                         results derived from those queries depends on */
     fsa_memo_value cells[16]; /**< the stencil's stored values, row by row */
 } fsa_terrain_memo;
 
@@ -243,5 +254,18 @@ fsa_status fsa_terrain_oldest(const fsa_terrain *t, double x_m, double y_m, int6
  *  are read once per stencil. */
 fsa_status fsa_terrain_oldest_memo(const fsa_terrain *t, fsa_terrain_memo *m, double x_m,
                                    double y_m, int64_t *stamp_us);
+
+/**
+ * Whether the cells of lattice blocks [bx0, bx1] x [by0, by1] (block
+ * coordinates: lattice cell index / FSA_STAMP_BLOCK, floored) are all in
+ * the map and none changed value since the map's seq was `seq`; then
+ * *oldest_us = the oldest of their stamps. What a cache of results
+ * computed from those cells at seq checks before reusing them
+ * (fsa_terrain_memo.read_lo/hi give the range a run of queries read).
+ * @return 1 (unchanged) or 0 (changed, partly off the map, no stamps
+ *         attached, or a NULL argument). O(blocks in the range).
+ */
+int fsa_terrain_blocks_unchanged(const fsa_terrain *t, int32_t bx0, int32_t by0, int32_t bx1,
+                                 int32_t by1, uint64_t seq, int64_t *oldest_us);
 
 #endif /* FSA_TERRAIN_H */

@@ -64,6 +64,33 @@ fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_
 fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m, double *psi_rad,
                            double *dist_m);
 
+/**
+ * The track's lattice: node j at horizontal arc length j * step_m from the
+ * plan's start (the last node, j_end, at the plan's end, where the lattice
+ * would put a node within FSA_LATTICE_GAP * step_m of it or past it), or
+ * from the vehicle along the arc. Nodes of a plan stay where they are
+ * from one update to the next (what lets the governor keep their FSAs).
+ * Window: the vehicle's own point (fsa_track_point k = 0), then nodes
+ * *j1 .. *j_last: *j1 the first more than FSA_LATTICE_GAP * step_m ahead
+ * of the vehicle, *j_last the last within horizon_m of it, at most
+ * max_points - 1 of them (none when *j1 > *j_last).
+ * @return FSA_OK; FSA_E_ARG for a NULL argument, horizon_m <= 0 or
+ *         max_points < 2. O(1).
+ */
+fsa_status fsa_track_nodes(const fsa_track *tr, double horizon_m, int max_points, int32_t *j1,
+                           int32_t *j_last, int32_t *j_end);
+
+/** Spacing kept between the vehicle's point and the first node, and
+ *  between the plan's end and the node before it, in steps. */
+#define FSA_LATTICE_GAP 0.1
+
+/** Ground track (m), heading (rad) and horizontal arc length from the
+ *  lattice origin (m) of lattice node j (0 <= j, <= j_end with a plan).
+ *  @return FSA_OK; FSA_E_ARG for a NULL argument or j out of range; as
+ *          fsa_spline_eval. O(log knots) with a plan, O(1) on the arc. */
+fsa_status fsa_track_node(const fsa_track *tr, int32_t j, double *x_m, double *y_m,
+                          double *psi_rad, double *s_m);
+
 /** Horizontal arc length of the plan point nearest (x, y), m. O(spans). */
 double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m);
 

@@ -321,7 +321,7 @@ void fsa_lcm_node_status(const fsa_lcm_node *n, const fsa_governor_output *out, 
     msg->n_profile = (int16_t)(m < 128 ? m : 128);
     for (k = 0; k < msg->n_profile; ++k) {
         int src = m <= 128 ? k : (int)((long)k * (m - 1) / 127);
-        msg->profile_s[k] = (float)n->gov.win[src].s_m;
+        msg->profile_s[k] = (float)fsa_governor_point(&n->gov, src)->s_m;
         msg->profile_cap[k] = (float)fsa_governor_profile_cap(&n->gov, src);
     }
 }
