@@ -62,7 +62,7 @@ static void eval_plane(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane
                        double sdd_box, fsa_plane_result *r)
 {
     fsa_plane_problem pp;
-    int infeasible = 0, i;
+    int infeasible = 0;
     double v2 = v->v_max_mps * v->v_max_mps;
     r->n_hp = 0;
     (void)fsa_polygon_box(&r->poly, -sdd_box, sdd_box, 0.0, v2);
@@ -74,11 +74,9 @@ static void eval_plane(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane
         r->poly.n = 0;
         r->n_hp = 0;
     }
-    for (i = 0; i < r->n_hp && r->poly.n > 0; ++i) {
-        if (fsa_polygon_clip(&r->poly, &r->hp[i], CLIP_EPS) != FSA_OK) {
-            r->poly.n = 0; /* cannot happen within FSA_POLY_MAX_VERTS; stay safe */
-            r->status = FSA_E_CAPACITY;
-        }
+    if (r->poly.n > 0 && fsa_polygon_clip_all(&r->poly, r->hp, r->n_hp, CLIP_EPS) != FSA_OK) {
+        r->poly.n = 0; /* cannot happen within FSA_POLY_MAX_VERTS; stay safe */
+        r->status = FSA_E_CAPACITY;
     }
     r->m = fsa_margins_of(&r->poly, sdd_box, 1);
 }
@@ -90,16 +88,15 @@ static void eval_plane(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane
  * in apply_plane_rule). */
 static void eval_total(double sdd_box, fsa_point_result *out)
 {
-    int p, i;
+    int p;
     out->total = out->plane[0].poly;
     for (p = 1; p < FSA_PLANES; ++p) {
         if (out->plane[p].poly.n == 0) {
             out->total.n = 0;
         }
-        for (i = 0; i < out->plane[p].n_hp && out->total.n > 0; ++i) {
-            if (fsa_polygon_clip(&out->total, &out->plane[p].hp[i], CLIP_EPS) != FSA_OK) {
-                out->total.n = 0;
-            }
+        if (out->total.n > 0 && fsa_polygon_clip_all(&out->total, out->plane[p].hp,
+                                                     out->plane[p].n_hp, CLIP_EPS) != FSA_OK) {
+            out->total.n = 0;
         }
     }
     out->m = fsa_margins_of(&out->total, sdd_box, 1);

@@ -356,6 +356,8 @@ typedef struct hp_sink {
      * they are the critical path of the emission). */
     int n_wait;
     double wa[SINK_BATCH], wb[SINK_BATCH], wc[SINK_BATCH];
+    int bb_valid;        /* bb holds poly's bounding box */
+    double bb[4];
 } hp_sink;
 
 /* A row fsa_halfplane_make did not normalise: non-finite, overflowing or
@@ -386,8 +388,15 @@ static void take_halfplane(hp_sink *s, const fsa_halfplane *h)
          * vertex test before it disagreed with the clip's on huge
          * coordinates). Most cut nothing (about 80 % in the governor):
          * the clip's own vertex test, inline, skips their call. */
-        if (fsa_polygon_cuts(s->poly, h, s->eps) &&
-            fsa_polygon_clip(s->poly, h, s->eps) != FSA_OK) {
+        if (!s->bb_valid) {
+            fsa_polygon_bounds(s->poly, s->bb);
+            s->bb_valid = 1;
+        }
+        if (fsa_halfplane_misses_bounds(h, s->bb, s->eps) || !fsa_polygon_cuts(s->poly, h, s->eps)) {
+            return; /* redundant: the box test (one), else every vertex */
+        }
+        s->bb_valid = 0;
+        if (fsa_polygon_clip(s->poly, h, s->eps) != FSA_OK) {
             s->full = 1;
         }
     } else if (s->n_hp < FSA_PLANE_MAX_HP) {
@@ -477,6 +486,7 @@ static void sink_init(hp_sink *s, int label, fsa_halfplane *hp, fsa_polygon *pol
     s->infeasible = 0;
     s->full = 0;
     s->n_wait = 0;
+    s->bb_valid = 0;
 }
 
 fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label, fsa_halfplane *hp,

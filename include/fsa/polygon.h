@@ -97,6 +97,35 @@ fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
  */
 fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps);
 
+/** p's bounding box: bb = u_min, u_max, x_min, x_max (all 0 for an empty
+ *  p). O(vertices). */
+void fsa_polygon_bounds(const fsa_polygon *p, double bb[4]);
+
+/** 1 if no point of the box bb (fsa_polygon_bounds) lies more than eps
+ *  outside h, tested at its corner farthest along (a, b). Its side bounds
+ *  every vertex's side in floating point too (each product and sum rounds
+ *  monotonically, and a vertex's u and x lie within the box), so 1 means
+ *  fsa_polygon_cuts(p, h, eps) is 0: a clip by h would change nothing. */
+inline int fsa_halfplane_misses_bounds(const fsa_halfplane *h, const double bb[4], double eps)
+{
+    double su = h->a >= 0.0 ? h->a * bb[1] : h->a * bb[0];
+    double sx = h->b >= 0.0 ? h->b * bb[3] : h->b * bb[2];
+    return su + sx + h->c <= eps;
+}
+
+/**
+ * Clip p in place by hp[0 .. n_hp-1] in order: the polygon fsa_polygon_clip
+ * called on each would leave, bit for bit, faster: a half-plane whose
+ * line the polygon's bounding box does not cross (its farthest corner
+ * within eps: redundant, the common case) costs one test, not a pass over
+ * the vertices; the box is renewed after each clip that cuts.
+ * @return FSA_OK; FSA_E_ARG for a NULL p (or hp with n_hp > 0), n_hp < 0 or
+ *         a bad vertex count; the first error of fsa_polygon_clip (p as
+ *         that clip left it).
+ * Cost: O(1) per redundant half-plane, O(vertices) per cutting one.
+ */
+fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int n_hp, double eps);
+
 /** 1 if some vertex of p lies more than eps outside h: exactly when
  *  fsa_polygon_clip(p, h, eps) would cut anything (the same test). */
 inline int fsa_polygon_cuts(const fsa_polygon *p, const fsa_halfplane *h, double eps)
