@@ -146,18 +146,39 @@ static double invert_length(const fsa_spline_knot *k, double h, double target)
     return du;
 }
 
+/* The span and local parameter of arc length s (clamped to the spline). */
+static const fsa_spline_knot *locate_s(const fsa_spline *sp, double s_h_m, double *du)
+{
+    const fsa_spline_knot *k;
+    int i;
+    s_h_m = s_h_m < 0.0 ? 0.0 : (s_h_m > sp->length_m ? sp->length_m : s_h_m);
+    i = find_span(sp, s_h_m);
+    k = &sp->knots[i];
+    *du = invert_length(k, sp->knots[i + 1].u - k->u, s_h_m - k->s0_m);
+    return k;
+}
+
+fsa_status fsa_spline_eval_xy(const fsa_spline *sp, double s_h_m, double *x, double *y)
+{
+    const fsa_spline_knot *k;
+    double du;
+    if (sp == NULL || sp->n < 2 || !isfinite(s_h_m) || x == NULL || y == NULL) {
+        return FSA_E_ARG;
+    }
+    k = locate_s(sp, s_h_m, &du);
+    *x = k->x[0] + du * (k->x[1] + du * (k->x[2] + du * k->x[3]));
+    *y = k->y[0] + du * (k->y[1] + du * (k->y[2] + du * k->y[3]));
+    return FSA_OK;
+}
+
 fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x, double *y, double *psi)
 {
     const fsa_spline_knot *k;
     double du, dx, dy;
-    int i;
     if (sp == NULL || sp->n < 2 || !isfinite(s_h_m) || x == NULL || y == NULL || psi == NULL) {
         return FSA_E_ARG;
     }
-    s_h_m = s_h_m < 0.0 ? 0.0 : (s_h_m > sp->length_m ? sp->length_m : s_h_m);
-    i = find_span(sp, s_h_m);
-    k = &sp->knots[i];
-    du = invert_length(k, sp->knots[i + 1].u - k->u, s_h_m - k->s0_m);
+    k = locate_s(sp, s_h_m, &du);
     *x = k->x[0] + du * (k->x[1] + du * (k->x[2] + du * k->x[3]));
     *y = k->y[0] + du * (k->y[1] + du * (k->y[2] + du * k->y[3]));
     dx = k->x[1] + du * (2.0 * k->x[2] + 3.0 * du * k->x[3]);

@@ -126,7 +126,6 @@ typedef uint32_t vmask;
 #if defined(__GNUC__)
 static int low_bit(vmask m) { return __builtin_ctz(m); }
 static int high_bit(vmask m) { return 31 - __builtin_clz(m); }
-static int bit_count(vmask m) { return __builtin_popcount(m); }
 #else
 static int low_bit(vmask m)
 {
@@ -145,14 +144,6 @@ static int high_bit(vmask m)
         ++i;
     }
     return i;
-}
-static int bit_count(vmask m)
-{
-    int c = 0;
-    for (; m != 0u; m &= m - 1u) {
-        ++c;
-    }
-    return c;
 }
 #endif
 
@@ -208,8 +199,8 @@ static int find_run(const fsa_polygon *p, const fsa_halfplane *h, double eps, do
         return 0;
     }
     all = bit_range(0, n - 1);
-    r->n_out = bit_count(out);
     if (out == all) {
+        r->n_out = n;
         r->r0 = 0;
         r->r1 = n - 1;
         return 1;
@@ -218,6 +209,7 @@ static int find_run(const fsa_polygon *p, const fsa_halfplane *h, double eps, do
         lo = low_bit(out); /* the run does not wrap */
         hi = high_bit(out);
         if (out == bit_range(lo, hi)) {
+            r->n_out = hi - lo + 1;
             r->r0 = lo;
             r->r1 = hi;
             return 1;
@@ -227,6 +219,7 @@ static int find_run(const fsa_polygon *p, const fsa_halfplane *h, double eps, do
         lo = low_bit(in);
         hi = high_bit(in);
         if (in == bit_range(lo, hi)) {
+            r->n_out = n - (hi - lo + 1);
             r->r0 = hi + 1;
             r->r1 = lo - 1;
             return 1;

@@ -5,32 +5,43 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Nearest point of span k to (x, y): sample the span, then refine by
- * golden-section on the distance (smooth and unimodal near the minimum). */
-static double span_nearest(const fsa_spline *sp, int k, double x, double y, double *best_d2)
+/* Span k's 9 samples (s_lo + len * i / 8): the best one's arc length and
+ * squared distance from (x, y). */
+static double span_samples(const fsa_spline *sp, int k, double x, double y, double *best_d2)
 {
     const fsa_spline_knot *kn = &sp->knots[k];
-    double s_lo = kn->s0_m, len = kn->len_m, best_s = s_lo, a, b;
-    int i, it;
+    double s_lo = kn->s0_m, len = kn->len_m, best_s = s_lo;
+    int i;
     *best_d2 = INFINITY;
     for (i = 0; i <= 8; ++i) {
-        double s = s_lo + len * i / 8.0, px, py, psi, d2;
-        (void)fsa_spline_eval(sp, s, &px, &py, &psi);
+        double s = s_lo + len * i / 8.0, px, py, d2;
+        (void)fsa_spline_eval_xy(sp, s, &px, &py);
         d2 = (px - x) * (px - x) + (py - y) * (py - y);
         if (d2 < *best_d2) {
             *best_d2 = d2;
             best_s = s;
         }
     }
+    return best_s;
+}
+
+/* Nearest point of span k to (x, y): from its best sample, refine by
+ * golden-section on the distance (smooth and unimodal near the minimum). */
+static double span_refine(const fsa_spline *sp, int k, double best_s, double x, double y,
+                          double *best_d2)
+{
+    const fsa_spline_knot *kn = &sp->knots[k];
+    double s_lo = kn->s0_m, len = kn->len_m, a, b;
+    int it;
     a = best_s - len / 8.0;
     b = best_s + len / 8.0;
     a = a < s_lo ? s_lo : a;
     b = b > s_lo + len ? s_lo + len : b;
     for (it = 0; it < 40; ++it) {
         double m1 = b - 0.618033988749895 * (b - a), m2 = a + 0.618033988749895 * (b - a);
-        double x1, y1, x2, y2, psi;
-        (void)fsa_spline_eval(sp, m1, &x1, &y1, &psi);
-        (void)fsa_spline_eval(sp, m2, &x2, &y2, &psi);
+        double x1, y1, x2, y2;
+        (void)fsa_spline_eval_xy(sp, m1, &x1, &y1);
+        (void)fsa_spline_eval_xy(sp, m2, &x2, &y2);
         if ((x1 - x) * (x1 - x) + (y1 - y) * (y1 - y) < (x2 - x) * (x2 - x) + (y2 - y) * (y2 - y)) {
             b = m2;
         } else {
@@ -38,8 +49,8 @@ static double span_nearest(const fsa_spline *sp, int k, double x, double y, doub
         }
     }
     {
-        double px, py, psi, s = 0.5 * (a + b);
-        (void)fsa_spline_eval(sp, s, &px, &py, &psi);
+        double px, py, s = 0.5 * (a + b);
+        (void)fsa_spline_eval_xy(sp, s, &px, &py);
         if ((px - x) * (px - x) + (py - y) * (py - y) < *best_d2) {
             *best_d2 = (px - x) * (px - x) + (py - y) * (py - y);
             best_s = s;
@@ -48,15 +59,65 @@ static double span_nearest(const fsa_spline *sp, int k, double x, double y, doub
     return best_s;
 }
 
+/* Most spans a plan has (FSA_GOV_PLAN_MAX_VERTICES is the governor's; a
+ * longer spline is searched span by span without the pruning). */
+#define NEAREST_MAX_SPANS 256
+
 double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
 {
-    double best = 0.0, best_d2 = INFINITY;
-    int k;
+    double best = 0.0, best_d2 = INFINITY, cut = INFINITY, ub = INFINITY;
+    double s_at[NEAREST_MAX_SPANS], d2_at[NEAREST_MAX_SPANS];
+    int k, spans;
     if (sp == NULL || sp->n < 2) {
         return 0.0;
     }
-    for (k = 0; k < sp->n - 1; ++k) {
-        double d2, s = span_nearest(sp, k, x_m, y_m, &d2);
+    spans = sp->n - 1;
+    if (spans > NEAREST_MAX_SPANS) {
+        for (k = 0; k < spans; ++k) {
+            double d2, s = span_samples(sp, k, x_m, y_m, &d2);
+            s = span_refine(sp, k, s, x_m, y_m, &d2);
+            if (d2 < best_d2) {
+                best_d2 = d2;
+                best = s;
+            }
+        }
+        return best;
+    }
+    /* Samples first; then refine only the spans that can still win. A
+     * span's nearest point lies within len/16 of arc length of one of its
+     * samples, and the distance to (x, y) changes by at most the
+     * horizontal arc length moved, so a span whose best sample is farther
+     * than the best sample of all by more than len/16 refines to a
+     * strictly larger distance than that span's refinement: the result is
+     * the one refining every span would give, bit for bit (the margin of
+     * 1e-9 only ever refines more). */
+    /* Before sampling, the knots: each is a point of the spline, so the
+     * nearest knot's distance ub bounds the result; every point of span k
+     * is within len_k (arc length) of knot k, so a span with |q - knot_k|
+     * - len_k > ub cannot hold a point as near as that knot, whose span's
+     * sample (the knot itself) its refinement only improves on: skipped
+     * unsampled, strictly worse than the result. */
+    for (k = 0; k <= spans; ++k) {
+        double dx = sp->knots[k].x[0] - x_m, dy = sp->knots[k].y[0] - y_m;
+        ub = dx * dx + dy * dy < ub ? dx * dx + dy * dy : ub;
+    }
+    ub = sqrt(ub);
+    for (k = 0; k < spans; ++k) {
+        double dx = sp->knots[k].x[0] - x_m, dy = sp->knots[k].y[0] - y_m;
+        if (sqrt(dx * dx + dy * dy) - sp->knots[k].len_m > ub * (1.0 + 1e-9) + 1e-9) {
+            d2_at[k] = INFINITY;
+            continue;
+        }
+        s_at[k] = span_samples(sp, k, x_m, y_m, &d2_at[k]);
+        cut = d2_at[k] < cut ? d2_at[k] : cut;
+    }
+    cut = sqrt(cut);
+    for (k = 0; k < spans; ++k) {
+        double d2 = d2_at[k], s;
+        if (!(sqrt(d2) - sp->knots[k].len_m / 16.0 <= cut * (1.0 + 1e-9) + 1e-9)) {
+            continue;
+        }
+        s = span_refine(sp, k, s_at[k], x_m, y_m, &d2);
         if (d2 < best_d2) {
             best_d2 = d2;
             best = s;

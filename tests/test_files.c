@@ -13,6 +13,7 @@
 #include "fsa/terrain.h"
 #include "fsa/vehicle.h"
 #include "fsa_files.h"
+#include "fsa_constraints_csv.h"
 
 /* ------------------------------------------------------------------ */
 /* Helpers                                                             */
@@ -513,9 +514,72 @@ static void ini_long_line_is_an_error(void **state)
     expect_vehicle_error(2, repl, "", 2, "line longer than");
 }
 
+/* ------------------------------------------------------------------ */
+/* Raw half-plane files (fsa_constraints_csv.h)                        */
+
+/* Rows grouped by point, as written; comments and blank lines skipped. */
+static void constraints_rows_by_point(void **state)
+{
+    char path[64];
+    fsa_constraints c;
+    fsa_file_error e;
+    (void)state;
+    write_temp("# a comment\n k , s , a , b , c \n0,0,1,0,-1.5\n0,0,-1,0,-2\n\n1,0.5,0,1,-64\n"
+               "2,1.25,0,0,0.5\n",
+               path);
+    assert_int_equal(fsa_read_constraints_csv(path, &c, &e), FSA_FILE_OK);
+    assert_int_equal(c.n_points, 3);
+    assert_int_equal(c.n_rows, 4);
+    assert_int_equal(c.first[0], 0);
+    assert_int_equal(c.first[1], 2);
+    assert_int_equal(c.first[2], 3);
+    assert_int_equal(c.first[3], 4);
+    assert_true(c.s[1] == 0.5 && c.s[2] == 1.25);
+    assert_true(c.abc[3] == -1.0 && c.abc[8] == -64.0 && c.abc[11] == 0.5); /* (0, 0, c) kept */
+    fsa_constraints_free(&c);
+    unlink(path);
+}
+
+/* Every malformed file: its line and the problem. */
+static void constraints_errors_name_line(void **state)
+{
+    static const struct {
+        const char *text;
+        int line;
+        const char *needle;
+    } cases[] = {
+        {"x,y\n0,0,1,0,1\n", 1, "header"},
+        {"k,s,a,b,c\n1,0,1,0,1\n", 2, "first point"},
+        {"k,s,a,b,c\n0,0,1,0,1\n2,1,1,0,1\n", 3, "grow by 1"},
+        {"k,s,a,b,c\n0,0,1,0,1\n1,0,1,0,1\n", 3, "increase strictly"},
+        {"k,s,a,b,c\n0,0,1,0,1\n0,0.5,1,0,1\n", 3, "differs"},
+        {"k,s,a,b,c\n0,0,1,nan,1\n", 2, "finite"},
+        {"k,s,a,b,c\n0,0,1,0\n", 2, "5 fields"},
+        {"k,s,a,b,c\n-1,0,1,0,1\n", 2, "non-negative"},
+        {"k,s,a,b,c\n0,0,1e200,1e200,1\n", 2, "invalid half-plane"},
+        {"k,s,a,b,c\n", 1, "no half-planes"},
+        {"# only a comment\n", 1, "no header"},
+    };
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        char path[64];
+        fsa_constraints c;
+        fsa_file_error e;
+        fsa_file_status st;
+        write_temp(cases[i].text, path);
+        st = fsa_read_constraints_csv(path, &c, &e);
+        assert_input_error(st, &e, path, cases[i].line, cases[i].needle);
+        assert_null(c.s);
+        unlink(path);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(constraints_rows_by_point),
+        cmocka_unit_test(constraints_errors_name_line),
         cmocka_unit_test(asc_first_row_is_northernmost),
         cmocka_unit_test(asc_center_and_corner_agree),
         cmocka_unit_test(asc_keys_any_case_any_order),

@@ -587,10 +587,109 @@ static void test_config_rejected(void **state)
     assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_VEH_MODEL);
 }
 
+/* ---- fsa_spline_nearest: the pruned search = every span refined ------- */
+
+/* The search before the pruning (every span sampled and refined), kept
+ * as the reference. */
+static double ref_span_nearest(const fsa_spline *sp, int k, double x, double y, double *best_d2)
+{
+    const fsa_spline_knot *kn = &sp->knots[k];
+    double s_lo = kn->s0_m, len = kn->len_m, best_s = s_lo, a, b;
+    int i, it;
+    *best_d2 = INFINITY;
+    for (i = 0; i <= 8; ++i) {
+        double s = s_lo + len * i / 8.0, px, py, psi, d2;
+        (void)fsa_spline_eval(sp, s, &px, &py, &psi);
+        d2 = (px - x) * (px - x) + (py - y) * (py - y);
+        if (d2 < *best_d2) {
+            *best_d2 = d2;
+            best_s = s;
+        }
+    }
+    a = best_s - len / 8.0;
+    b = best_s + len / 8.0;
+    a = a < s_lo ? s_lo : a;
+    b = b > s_lo + len ? s_lo + len : b;
+    for (it = 0; it < 40; ++it) {
+        double m1 = b - 0.618033988749895 * (b - a), m2 = a + 0.618033988749895 * (b - a);
+        double x1, y1, x2, y2, psi;
+        (void)fsa_spline_eval(sp, m1, &x1, &y1, &psi);
+        (void)fsa_spline_eval(sp, m2, &x2, &y2, &psi);
+        if ((x1 - x) * (x1 - x) + (y1 - y) * (y1 - y) < (x2 - x) * (x2 - x) + (y2 - y) * (y2 - y)) {
+            b = m2;
+        } else {
+            a = m1;
+        }
+    }
+    {
+        double px, py, psi, s = 0.5 * (a + b);
+        (void)fsa_spline_eval(sp, s, &px, &py, &psi);
+        if ((px - x) * (px - x) + (py - y) * (py - y) < *best_d2) {
+            *best_d2 = (px - x) * (px - x) + (py - y) * (py - y);
+            best_s = s;
+        }
+    }
+    return best_s;
+}
+
+static double ref_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
+{
+    double best = 0.0, best_d2 = INFINITY;
+    int k;
+    if (sp == NULL || sp->n < 2) {
+        return 0.0;
+    }
+    for (k = 0; k < sp->n - 1; ++k) {
+        double d2, s = ref_span_nearest(sp, k, x_m, y_m, &d2);
+        if (d2 < best_d2) {
+            best_d2 = d2;
+            best = s;
+        }
+    }
+    return best;
+}
+
+/* Random plans (serpentines, hairpins where two spans pass near the same
+ * point, U-turns) and points near and far: the pruned search returns what
+ * refining every span returns, bit for bit. */
+static void test_nearest_matches_full_search(void **state)
+{
+    uint64_t rng = 0x1234567887654321ull;
+    fsa_spline sp;
+    fsa_spline_knot knots[64];
+    int trial, q;
+    long pruned_equal = 0;
+    (void)state;
+    for (trial = 0; trial < 200; ++trial) {
+        double xy[2 * 64];
+        int n = 2 + (int)(test_uniform(&rng) * 62.0), i;
+        double step = 0.3 + 3.0 * test_uniform(&rng), turn = 0.8 * test_uniform(&rng), psi = 0.0;
+        xy[0] = xy[1] = 0.0;
+        for (i = 1; i < n; ++i) {
+            psi += turn * sin(0.3 * i + trial) + (test_uniform(&rng) - 0.5) * 0.3;
+            xy[2 * i] = xy[2 * i - 2] + step * cos(psi);
+            xy[2 * i + 1] = xy[2 * i - 1] + step * sin(psi);
+        }
+        if (fsa_spline_fit(&sp, knots, 64, xy, n) != FSA_OK) {
+            continue;
+        }
+        for (q = 0; q < 50; ++q) {
+            int v = (int)(test_uniform(&rng) * n);
+            double x = xy[2 * v] + (test_uniform(&rng) - 0.5) * 4.0 * step;
+            double y = xy[2 * v + 1] + (test_uniform(&rng) - 0.5) * 4.0 * step;
+            double a = fsa_spline_nearest(&sp, x, y), b = ref_spline_nearest(&sp, x, y);
+            assert_memory_equal(&a, &b, sizeof a);
+            pruned_equal++;
+        }
+    }
+    assert_true(pruned_equal > 5000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_closed_form_cap),   cmocka_unit_test(test_flat_window_end),
+        cmocka_unit_test(test_nearest_matches_full_search),
         cmocka_unit_test(test_band_cut_matches_clip),
         cmocka_unit_test(test_unknown_truncates), cmocka_unit_test(test_stale_truncates),
         cmocka_unit_test(test_empty_fsa_stops),   cmocka_unit_test(test_cap_honourable),

@@ -45,9 +45,12 @@
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
 #include "fsa/window.h"
+#include "fsa_constraints_csv.h"
+#include "clip_baseline.h"
 
 #ifndef FSA_BENCH_SMALL
-#include <glpk.h>
+#include "bench_glpk.h"
+#include "drive_replay.h"
 #endif
 
 #define DEFAULT_REPS 31
@@ -65,8 +68,11 @@ static double now_ns(void)
 }
 
 typedef struct stats {
-    double med, min, p90;
+    double med, min, p90, p99, max;
 } stats;
+
+/* Most samples a figure takes (the drive's steps). */
+#define MAX_SAMPLES 4096
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -74,27 +80,51 @@ static int cmp_double(const void *a, const void *b)
     return x < y ? -1 : (x > y ? 1 : 0);
 }
 
-/* Median, minimum and 90th percentile (nearest rank) of n samples. */
+/* Nearest-rank percentile q (0..1) of n sorted samples. */
+static double rank(const double *s, int n, double q)
+{
+    int k = (int)ceil(q * n) - 1;
+    return s[k < 0 ? 0 : k];
+}
+
+/* Median, minimum, 90th and 99th percentiles (nearest rank) and maximum
+ * of n samples (at most MAX_SAMPLES). */
 static stats stats_of(const double *v, int n)
 {
-    double s[MAX_REPS] = {0};
+    static double s[MAX_SAMPLES];
     stats r;
-    int i, k90;
+    int i;
+    n = n > MAX_SAMPLES ? MAX_SAMPLES : n;
+    if (n < 1) {
+        memset(&r, 0, sizeof r);
+        return r;
+    }
     for (i = 0; i < n; ++i) {
         s[i] = v[i];
     }
     qsort(s, (size_t)n, sizeof s[0], cmp_double);
     r.min = s[0];
     r.med = n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
-    k90 = (int)ceil(0.9 * n) - 1;
-    r.p90 = s[k90 < 0 ? 0 : k90];
+    r.p90 = rank(s, n, 0.9);
+    r.p99 = rank(s, n, 0.99);
+    r.max = s[n - 1];
     return r;
+}
+
+static stats stats_scaled(stats s, double k)
+{
+    s.med *= k;
+    s.min *= k;
+    s.p90 *= k;
+    s.p99 *= k;
+    s.max *= k;
+    return s;
 }
 
 static void json_stats(const char *key, stats s, double scale)
 {
-    printf("\"%s\": {\"median\": %.6g, \"min\": %.6g, \"p90\": %.6g}", key, s.med * scale,
-           s.min * scale, s.p90 * scale);
+    printf("\"%s\": {\"median\": %.6g, \"min\": %.6g, \"p90\": %.6g, \"p99\": %.6g, \"max\": %.6g}",
+           key, s.med * scale, s.min * scale, s.p90 * scale, s.p99 * scale, s.max * scale);
 }
 
 /* A JSON string literal. */
@@ -311,10 +341,7 @@ static int bench_window_model(int n, double step, double cell, int map_dim, int 
     f->got = out.n_points;
     f->horizon_m = cfg.horizon_m;
     f->end_m = out.window_end_s_m;
-    f->us = stats_of(t, reps);
-    f->us.med *= 1e-3;
-    f->us.min *= 1e-3;
-    f->us.p90 *= 1e-3;
+    f->us = stats_scaled(stats_of(t, reps), 1e-3);
     f->cap_mps = out.cap_mps;
     f->reason = (int)out.reason;
     f->flags = out.flags;
@@ -389,265 +416,235 @@ static void print_default_json(const window_fig *d)
     printf("}");
 }
 
-/* ---- --constraints: the backward pass alone ----------------------------- */
+/* ---- --constraints: half-planes -> controllable sets -------------------- */
 
 /* The box every point's polygon is cut from (MODEL.md's sdd_box plays no
  * role here: the file's half-planes are all there is). */
 #define CSV_BOX_U 1e3   /* |sdd| <= 1000 m/s^2 */
 #define CSV_BOX_X 1e4   /* sd^2 <= 10000 m^2/s^2 (sd <= 100 m/s) */
+#define CSV_EPS 1e-9    /* the clips' on-line tolerance */
 
 typedef struct csv_window {
-    int n;                /* points */
-    double *s;            /* s_k */
+    const fsa_constraints *c;
     fsa_polygon *poly;    /* Omega_k */
-    int n_hp;             /* half-planes read */
 } csv_window;
 
+/* Omega_k's vertices (what the pass reads; not the 648-byte struct). */
 static void csv_polygon(const void *ctx, int k, fsa_polygon *out)
 {
-    *out = ((const csv_window *)ctx)->poly[k];
+    const fsa_polygon *p = &((const csv_window *)ctx)->poly[k];
+    int i;
+    out->n = p->n;
+    for (i = 0; i < p->n; ++i) {
+        out->u[i] = p->u[i];
+        out->x[i] = p->x[i];
+        out->label[i] = p->label[i];
+    }
 }
 
 static double csv_s(const void *ctx, int k)
 {
-    return ((const csv_window *)ctx)->s[k];
+    return ((const csv_window *)ctx)->c->s[k];
 }
 
-static char *trim(char *p)
-{
-    char *e;
-    while (*p == ' ' || *p == '\t') {
-        ++p;
-    }
-    e = p + strlen(p);
-    while (e > p && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r' || e[-1] == '\n')) {
-        *--e = '\0';
-    }
-    return p;
-}
+/* Half-planes normalised at a time (fsa_polygon_clip_all's batch). */
+#define CSV_CHUNK 64
 
-static int parse_double(const char *f, double *out)
+/* Omega_k of every point: the box cut by the point's rows in order, by
+ * the core's batch clip (baseline 0) or the old clip one row at a time
+ * (baseline 1, tools/clip_baseline.h). A row with (a, b) = 0 is c <= 0:
+ * with c > 0 nothing is feasible. Returns -1 - k if point k's polygon
+ * would exceed FSA_POLY_MAX_VERTS, else 0. */
+static int csv_build(const fsa_constraints *c, fsa_polygon *poly, int baseline)
 {
-    char *end;
-    errno = 0;
-    *out = strtod(f, &end);
-    return *f != '\0' && *end == '\0' && errno == 0 && isfinite(*out);
-}
-
-static int csv_fail(const char *file, long line, const char *msg)
-{
-    fprintf(stderr, "fsa-bench: %s:%ld: %s\n", file, line, msg);
-    return 2;
-}
-
-/* Read FILE into w (see the help text for the format). Returns 0, or 2
- * after printing "FILE:LINE: message". */
-static int csv_read(const char *file, csv_window *w)
-{
-    FILE *f = fopen(file, "r");
-    char buf[4096];
-    long line = 0;
-    int cap = 0, have_header = 0, rc = 2;
-    w->n = 0;
-    w->n_hp = 0;
-    w->s = NULL;
-    w->poly = NULL;
-    if (f == NULL) {
-        fprintf(stderr, "fsa-bench: %s: %s\n", file, strerror(errno));
-        return 2;
-    }
-    while (fgets(buf, sizeof buf, f) != NULL) {
-        char *p, *fld[6];
-        int nf = 0;
-        long k;
-        double s, a, b, c;
-        char *end;
-        fsa_halfplane h;
-        fsa_status st;
-        ++line;
-        if (strchr(buf, '\n') == NULL && !feof(f)) {
-            rc = csv_fail(file, line, "line longer than 4095 characters");
-            goto fail;
-        }
-        p = trim(buf);
-        if (*p == '\0' || *p == '#') {
-            continue;
-        }
-        if (!have_header) {
-            char hdr[64];
-            size_t i, j = 0;
-            for (i = 0; p[i] != '\0' && j + 1 < sizeof hdr; ++i) {
-                if (p[i] != ' ' && p[i] != '\t') {
-                    hdr[j++] = p[i];
+    int k;
+    for (k = 0; k < c->n_points; ++k) {
+        fsa_halfplane hp[CSV_CHUNK];
+        fsa_polygon *p = &poly[k];
+        int r, m = 0;
+        fsa_status st = FSA_OK;
+        (void)fsa_polygon_box(p, -CSV_BOX_U, CSV_BOX_U, 0.0, CSV_BOX_X);
+        for (r = c->first[k]; r <= c->first[k + 1] && st == FSA_OK; ++r) {
+            if (r < c->first[k + 1]) {
+                const double *row = &c->abc[3 * r];
+                fsa_status mk = fsa_halfplane_make(row[0], row[1], row[2], 0, &hp[m]);
+                if (mk == FSA_OK) {
+                    m++;
+                } else if (row[2] > 0.0) {
+                    p->n = 0; /* 0 a + 0 b + c <= 0 with c > 0 */
                 }
             }
-            hdr[j] = '\0';
-            if (strcmp(hdr, "k,s,a,b,c") != 0) {
-                rc = csv_fail(file, line, "expected the header \"k,s,a,b,c\"");
-                goto fail;
-            }
-            have_header = 1;
-            continue;
-        }
-        fld[nf++] = p;
-        for (; *p != '\0'; ++p) {
-            if (*p == ',') {
-                *p = '\0';
-                if (nf == 6) {
-                    break;
-                }
-                fld[nf++] = p + 1;
+            if (m == CSV_CHUNK || (r == c->first[k + 1] && m > 0)) {
+                st = baseline ? base_polygon_clip_all(p, hp, m, CSV_EPS)
+                              : fsa_polygon_clip_all(p, hp, m, CSV_EPS);
+                m = 0;
             }
         }
-        if (nf != 5) {
-            rc = csv_fail(file, line, "expected 5 fields k,s,a,b,c");
-            goto fail;
+        if (st != FSA_OK) {
+            return -1 - k;
         }
-        errno = 0;
-        k = strtol(trim(fld[0]), &end, 10);
-        if (*trim(fld[0]) == '\0' || *end != '\0' || errno != 0 || k < 0 || k > 10000000) {
-            rc = csv_fail(file, line, "k is not a non-negative integer");
-            goto fail;
-        }
-        if (!parse_double(trim(fld[1]), &s) || !parse_double(trim(fld[2]), &a) ||
-            !parse_double(trim(fld[3]), &b) || !parse_double(trim(fld[4]), &c)) {
-            rc = csv_fail(file, line, "s, a, b, c must be finite numbers");
-            goto fail;
-        }
-        if (k != w->n - 1 && k != w->n) {
-            rc = csv_fail(file, line,
-                          w->n == 0 ? "the first point must be k = 0"
-                                    : "k must stay the same or grow by 1 (points in order, none missing)");
-            goto fail;
-        }
-        if (k == w->n) {
-            /* A new point. */
-            if (w->n > 0 && !(s > w->s[w->n - 1])) {
-                rc = csv_fail(file, line, "s must increase strictly from one point to the next");
-                goto fail;
-            }
-            if (w->n == cap) {
-                int nc = cap ? 2 * cap : 256;
-                double *ns = realloc(w->s, (size_t)nc * sizeof *ns);
-                fsa_polygon *np;
-                if (ns == NULL) {
-                    rc = csv_fail(file, line, "out of memory");
-                    goto fail;
-                }
-                w->s = ns;
-                np = realloc(w->poly, (size_t)nc * sizeof *np);
-                if (np == NULL) {
-                    rc = csv_fail(file, line, "out of memory");
-                    goto fail;
-                }
-                w->poly = np;
-                cap = nc;
-            }
-            w->s[w->n] = s;
-            (void)fsa_polygon_box(&w->poly[w->n], -CSV_BOX_U, CSV_BOX_U, 0.0, CSV_BOX_X);
-            w->n++;
-        } else if (s != w->s[k]) {
-            rc = csv_fail(file, line, "s differs from the earlier lines of the same k");
-            goto fail;
-        }
-        st = fsa_halfplane_make(a, b, c, 0, &h);
-        if (st == FSA_E_DEGENERATE) {
-            if (c > 0.0) {
-                w->poly[k].n = 0; /* 0 a + 0 b + c <= 0 with c > 0: nothing feasible */
-            }
-        } else if (st != FSA_OK) {
-            rc = csv_fail(file, line, "invalid half-plane");
-            goto fail;
-        } else if (fsa_polygon_clip(&w->poly[k], &h, 1e-9) != FSA_OK) {
-            rc = csv_fail(file, line, "the polygon would exceed FSA_POLY_MAX_VERTS vertices");
-            goto fail;
-        }
-        w->n_hp++;
-    }
-    if (ferror(f)) {
-        rc = csv_fail(file, line, "read error");
-        goto fail;
-    }
-    fclose(f);
-    if (!have_header) {
-        return csv_fail(file, line > 0 ? line : 1, "no header \"k,s,a,b,c\"");
-    }
-    if (w->n == 0) {
-        return csv_fail(file, line, "no half-planes");
     }
     return 0;
-fail:
-    fclose(f);
-    return rc;
+}
+
+/* Whether two polygon sets are the same, bit for bit. */
+static int same_polygons(const fsa_polygon *a, const fsa_polygon *b, int n)
+{
+    int k, i;
+    for (k = 0; k < n; ++k) {
+        if (a[k].n != b[k].n) {
+            return 0;
+        }
+        for (i = 0; i < a[k].n; ++i) {
+            if (memcmp(&a[k].u[i], &b[k].u[i], sizeof a[k].u[i]) != 0 ||
+                memcmp(&a[k].x[i], &b[k].x[i], sizeof a[k].x[i]) != 0) {
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
+/* The figures of one half-plane problem. */
+typedef struct csv_figs {
+    stats pass;           /* the backward pass alone (fsa_reach_profile), ns */
+    stats clip_pass;      /* half-planes -> polygons (batch clip) -> pass, ns */
+    stats clip_pass_base; /* the same with the baseline clip, ns */
+    stats clip, clip_base;/* the clips alone, ns */
+    int agree;            /* both clips gave the same polygons, bit for bit */
+    int kept;
+    double cap;           /* sqrt(K_0.hi) */
+} csv_figs;
+
+/* Time the problem c (polygons into poly, sets into K). 0, or -1 - k when
+ * point k's polygon overflows. */
+static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_polygon *poly_base,
+                    fsa_interval *K, int reps, csv_figs *f)
+{
+    static double t[5][MAX_REPS];
+    csv_window w;
+    fsa_reach_input in;
+    int r, rc;
+    w.c = c;
+    w.poly = poly;
+    in.ctx = &w;
+    in.polygon = csv_polygon;
+    in.s = csv_s;
+    rc = csv_build(c, poly, 0);
+    if (rc != 0 || csv_build(c, poly_base, 1) != 0) {
+        return rc != 0 ? rc : -1;
+    }
+    f->agree = same_polygons(poly, poly_base, c->n_points);
+    for (r = 0; r < reps; ++r) {
+        double t0 = now_ns(), t1, t2, t3, t4, t5;
+        (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
+        t1 = now_ns();
+        (void)csv_build(c, poly, 0);
+        t2 = now_ns();
+        (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
+        t3 = now_ns();
+        (void)csv_build(c, poly_base, 1);
+        t4 = now_ns();
+        w.poly = poly_base;
+        (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
+        w.poly = poly;
+        t5 = now_ns();
+        t[0][r] = t1 - t0;
+        t[1][r] = t3 - t1;
+        t[2][r] = t5 - t3;
+        t[3][r] = t2 - t1;
+        t[4][r] = t4 - t3;
+        sink += K[0].hi;
+    }
+    (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
+    f->pass = stats_of(t[0], reps);
+    f->clip_pass = stats_of(t[1], reps);
+    f->clip_pass_base = stats_of(t[2], reps);
+    f->clip = stats_of(t[3], reps);
+    f->clip_base = stats_of(t[4], reps);
+    f->cap = K[0].lo <= K[0].hi && K[0].hi > 0.0 ? sqrt(K[0].hi) : 0.0;
+    return 0;
 }
 
 static int run_constraints(const char *file, const char *profile, int json, int reps)
 {
-    csv_window w;
-    fsa_reach_input in;
+    fsa_constraints c;
+    fsa_file_error err;
+    fsa_polygon *poly, *poly_base;
     fsa_interval *K;
-    double t[MAX_REPS], cap;
-    int kept = 0, r, k, rc = csv_read(file, &w);
-    stats ts;
-    if (rc != 0) {
-        free(w.s);
-        free(w.poly);
-        return rc;
+    csv_figs f;
+    int k, rc;
+    fsa_file_status fs = fsa_read_constraints_csv(file, &c, &err);
+    if (fs != FSA_FILE_OK) {
+        if (err.line > 0) {
+            fprintf(stderr, "fsa-bench: %s:%d: %s\n", err.file, err.line, err.msg);
+        } else {
+            fprintf(stderr, "fsa-bench: %s: %s\n", err.file, err.msg);
+        }
+        return 2;
     }
-    K = malloc((size_t)w.n * sizeof *K);
-    if (K == NULL) {
+    poly = malloc((size_t)c.n_points * sizeof *poly);
+    poly_base = malloc((size_t)c.n_points * sizeof *poly_base);
+    K = malloc((size_t)c.n_points * sizeof *K);
+    if (poly == NULL || poly_base == NULL || K == NULL) {
         fprintf(stderr, "fsa-bench: out of memory\n");
         return 1;
     }
-    in.ctx = &w;
-    in.polygon = csv_polygon;
-    in.s = csv_s;
-    for (r = 0; r < reps; ++r) {
-        double t0 = now_ns();
-        fsa_status st = fsa_reach_profile(&in, w.n, 0.0, K, &kept);
-        t[r] = now_ns() - t0;
-        if (st != FSA_OK) {
-            fprintf(stderr, "fsa-bench: fsa_reach_profile: %s\n", fsa_status_str(st));
-            return 1;
-        }
-        sink += K[0].hi;
+    rc = csv_time(&c, poly, poly_base, K, reps, &f);
+    if (rc != 0) {
+        fprintf(stderr, "fsa-bench: %s: point k = %d: the polygon would exceed FSA_POLY_MAX_VERTS "
+                        "vertices\n", file, -1 - rc);
+        return 2;
     }
-    ts = stats_of(t, reps);
-    cap = K[0].lo <= K[0].hi && K[0].hi > 0.0 ? sqrt(K[0].hi) : 0.0;
     if (json) {
         printf("{\"file\": ");
         json_str(file);
         printf(", \"points\": %d, \"halfplanes\": %d, \"box\": {\"sdd_abs_max\": %g, "
                "\"x_max\": %g}, \"x_end\": 0, \"cap_mps\": %.12g, \"kept\": %d, ",
-               w.n, w.n_hp, CSV_BOX_U, CSV_BOX_X, cap, kept);
-        json_stats("pass_us", ts, 1e-3);
-        printf("}\n");
+               c.n_points, c.n_rows, CSV_BOX_U, CSV_BOX_X, f.cap, f.kept);
+        json_stats("pass_us", f.pass, 1e-3);
+        printf(", ");
+        json_stats("clip_pass_us", f.clip_pass, 1e-3);
+        printf(", ");
+        json_stats("clip_pass_baseline_us", f.clip_pass_base, 1e-3);
+        printf(", \"clip_ns_per_halfplane\": %.6g, \"clip_baseline_ns_per_halfplane\": %.6g, "
+               "\"clip_speedup\": %.6g, \"clip_agree\": %s}\n",
+               f.clip.med / c.n_rows, f.clip_base.med / c.n_rows, f.clip_base.med / f.clip.med,
+               f.agree ? "true" : "false");
     } else {
-        printf("constraints: %s: %d points (s %.6g .. %.6g m), %d half-planes\n", file, w.n, w.s[0],
-               w.s[w.n - 1], w.n_hp);
+        printf("constraints: %s: %d points (s %.6g .. %.6g m), %d half-planes\n", file, c.n_points,
+               c.s[0], c.s[c.n_points - 1], c.n_rows);
         printf("  each Omega_k = box |sdd| <= %g, 0 <= sd^2 <= %g clipped by its half-planes; x_end = 0\n",
                CSV_BOX_U, CSV_BOX_X);
-        printf("  cap at s=0: %.9f m/s   (K_0 = [%.9g, %.9g])%s\n", cap, K[0].lo, K[0].hi,
-               cap >= sqrt(CSV_BOX_X) * (1.0 - 1e-9) ? "  (only the box bounds it)" : "");
-        if (kept < w.n) {
-            printf("  impassable at k = %d (s = %.6g m): window kept %d points\n", kept, w.s[kept], kept);
+        printf("  cap at s=0: %.9f m/s   (K_0 = [%.9g, %.9g])%s\n", f.cap, K[0].lo, K[0].hi,
+               f.cap >= sqrt(CSV_BOX_X) * (1.0 - 1e-9) ? "  (only the box bounds it)" : "");
+        if (f.kept < c.n_points) {
+            printf("  impassable at k = %d (s = %.6g m): window kept %d points\n", f.kept, c.s[f.kept],
+                   f.kept);
         }
-        printf("  backward pass (fsa_reach_profile): median %.2f us, min %.2f, p90 %.2f over %d runs "
-               "(%.1f ns/point)\n",
-               ts.med * 1e-3, ts.min * 1e-3, ts.p90 * 1e-3, reps, ts.med / w.n);
+        printf("  over %d runs, us         median      p99      max\n", reps);
+        printf("  clip + backward pass   %9.2f %8.2f %8.2f   (half-planes -> controllable sets)\n",
+               f.clip_pass.med * 1e-3, f.clip_pass.p99 * 1e-3, f.clip_pass.max * 1e-3);
+        printf("  backward pass alone    %9.2f %8.2f %8.2f   (fsa_reach_profile, %.1f ns/point)\n",
+               f.pass.med * 1e-3, f.pass.p99 * 1e-3, f.pass.max * 1e-3, f.pass.med / c.n_points);
+        printf("  clip + pass, baseline  %9.2f %8.2f %8.2f   (the old clip, tools/clip_baseline.h)\n",
+               f.clip_pass_base.med * 1e-3, f.clip_pass_base.p99 * 1e-3, f.clip_pass_base.max * 1e-3);
+        printf("  clip: %.1f ns per half-plane (baseline %.1f: %.2fx); polygons %s\n",
+               f.clip.med / c.n_rows, f.clip_base.med / c.n_rows, f.clip_base.med / f.clip.med,
+               f.agree ? "bit-identical" : "DIFFER");
     }
     if (profile != NULL) {
-        FILE *f = fopen(profile, "w");
-        if (f == NULL) {
+        FILE *pf = fopen(profile, "w");
+        if (pf == NULL) {
             fprintf(stderr, "fsa-bench: %s: %s\n", profile, strerror(errno));
             return 1;
         }
-        fprintf(f, "k,s,cap\n");
-        for (k = 0; k < w.n; ++k) {
-            double c = K[k].lo <= K[k].hi && K[k].hi > 0.0 ? sqrt(K[k].hi) : 0.0;
-            fprintf(f, "%d,%.9g,%.9g\n", k, w.s[k], c);
+        fprintf(pf, "k,s,cap\n");
+        for (k = 0; k < c.n_points; ++k) {
+            double cap = K[k].lo <= K[k].hi && K[k].hi > 0.0 ? sqrt(K[k].hi) : 0.0;
+            fprintf(pf, "%d,%.9g,%.9g\n", k, c.s[k], cap);
         }
-        if (fclose(f) != 0) {
+        if (fclose(pf) != 0) {
             fprintf(stderr, "fsa-bench: %s: write error\n", profile);
             return 1;
         }
@@ -656,8 +653,9 @@ static int run_constraints(const char *file, const char *profile, int json, int 
         }
     }
     free(K);
-    free(w.s);
-    free(w.poly);
+    free(poly);
+    free(poly_base);
+    fsa_constraints_free(&c);
     return 0;
 }
 
@@ -727,207 +725,6 @@ static int build_scene(const fsa_vehicle *v, int *n)
     *n = 0;
     if (add_path(t, v, line, 9, n) != 0 || add_path(t, v, circ, 16, n) != 0) {
         return -1;
-    }
-    return 0;
-}
-
-/* The LP of a set of planes (mask: bit p = plane p). Unknowns: sdd,
- * x = sd^2, then 4 force coordinates phi per plane (contact 0 d1, d2,
- * contact 1 d1, d2); GLPK indices are 1-based. Rows: the plane's 3
- * equations of motion E phi - U sdd - V x = Q, and for a cone plane the 4
- * rows +-phi_t - mu phi_n <= 0; phi_n >= 0 and the yaw box |phi| <= mu N are
- * column bounds. The total (all three planes): 14 columns, 17 rows. Built
- * from the fsa_plane_build output as planes.h defines it, not from planes.c. */
-#define COL_SDD 1
-#define COL_X 2
-#define LP_MAX_COLS 14
-#define LP_MAX_ROWS 17
-#define LP_MAX_NZ 80
-#define MASK_ALL 7u
-
-typedef struct lp_data {
-    int n_rows, n_cols, ne;
-    int ia[1 + LP_MAX_NZ], ja[1 + LP_MAX_NZ];
-    double ar[1 + LP_MAX_NZ];
-    int row_type[1 + LP_MAX_ROWS];
-    double row_lo[1 + LP_MAX_ROWS], row_hi[1 + LP_MAX_ROWS];
-    int col_type[1 + LP_MAX_COLS];
-    double col_lo[1 + LP_MAX_COLS], col_hi[1 + LP_MAX_COLS];
-} lp_data;
-
-static void lp_put(lp_data *d, int r, int c, double v)
-{
-    if (v != 0.0) {
-        d->ne++;
-        d->ia[d->ne] = r;
-        d->ja[d->ne] = c;
-        d->ar[d->ne] = v;
-    }
-}
-
-static void lp_col(lp_data *d, int c, double lo, double hi)
-{
-    d->col_type[c] = lo == hi ? GLP_FX : (isinf(lo) && isinf(hi) ? GLP_FR : (isinf(hi) ? GLP_LO : GLP_DB));
-    d->col_lo[c] = isinf(lo) ? 0.0 : lo;
-    d->col_hi[c] = isinf(hi) ? 0.0 : hi;
-}
-
-static void lp_build(const fsa_vehicle *v, const fsa_plane_problem pp[FSA_PLANES], double box,
-                     unsigned mask, lp_data *d)
-{
-    int p, row = 0, col = COL_X, i;
-    d->ne = 0;
-    lp_col(d, COL_SDD, -box, box);
-    lp_col(d, COL_X, 0.0, v->v_max_mps * v->v_max_mps);
-    for (p = 0; p < FSA_PLANES; ++p) {
-        const fsa_plane_problem *q = &pp[p];
-        double u[3], vv[3], g[3];
-        int r, c0 = col + 1;
-        if (!(mask & (1u << p))) {
-            continue;
-        }
-        col += 4;
-        u[0] = q->mass_kg * q->t.a; u[1] = q->mass_kg * q->t.b; u[2] = q->inertia_kgm2 * q->w_s;
-        vv[0] = q->mass_kg * q->k.a; vv[1] = q->mass_kg * q->k.b; vv[2] = q->inertia_kgm2 * q->w_ss;
-        g[0] = -q->mass_kg * q->g.a; g[1] = -q->mass_kg * q->g.b; g[2] = 0.0;
-        for (r = 0; r < 3; ++r) {
-            ++row;
-            for (i = 0; i < 2; ++i) {
-                const fsa_plane_contact *c = &q->contact[i];
-                const fsa_vec2 *dd[2];
-                int j;
-                dd[0] = &c->d1;
-                dd[1] = &c->d2;
-                for (j = 0; j < 2; ++j) {
-                    double e = r == 0 ? dd[j]->a : (r == 1 ? dd[j]->b : fsa_v2_cross(c->r, *dd[j]));
-                    lp_put(d, row, c0 + 2 * i + j, e);
-                }
-            }
-            lp_put(d, row, COL_SDD, -u[r]);
-            lp_put(d, row, COL_X, -vv[r]);
-            d->row_type[row] = GLP_FX;
-            d->row_lo[row] = d->row_hi[row] = g[r];
-        }
-        for (i = 0; i < 2; ++i) {
-            const fsa_plane_contact *c = &q->contact[i];
-            int n1 = c0 + 2 * i, n2 = c0 + 2 * i + 1;
-            if (q->friction == FSA_FRICTION_BOX) {
-                lp_col(d, n1, -c->mu1 * c->load_n, c->mu1 * c->load_n);
-                lp_col(d, n2, -c->mu2 * c->load_n, c->mu2 * c->load_n);
-            } else {
-                int sg;
-                lp_col(d, n1, 0.0, INFINITY);
-                lp_col(d, n2, -INFINITY, INFINITY);
-                for (sg = -1; sg <= 1; sg += 2) {
-                    ++row;
-                    lp_put(d, row, n2, (double)sg);
-                    lp_put(d, row, n1, -c->mu2);
-                    d->row_type[row] = GLP_UP;
-                    d->row_lo[row] = 0.0;
-                    d->row_hi[row] = 0.0;
-                }
-            }
-        }
-    }
-    d->n_rows = row;
-    d->n_cols = col;
-}
-
-static void lp_load(glp_prob *lp, const lp_data *d)
-{
-    int i;
-    for (i = 1; i <= d->n_rows; ++i) {
-        glp_set_row_bnds(lp, i, d->row_type[i], d->row_lo[i], d->row_hi[i]);
-    }
-    for (i = 1; i <= d->n_cols; ++i) {
-        glp_set_col_bnds(lp, i, d->col_type[i], d->col_lo[i], d->col_hi[i]);
-    }
-    glp_load_matrix(lp, d->ne, d->ia, d->ja, d->ar);
-}
-
-/* One simplex solve; retries from the standard basis if the warm basis
- * is unusable. Returns 1 optimal (value in *val), 0 infeasible, -1 error. */
-static int lp_solve(glp_prob *lp, const glp_smcp *parm, double *val)
-{
-    int ret = glp_simplex(lp, parm), st;
-    if (ret != 0) {
-        glp_std_basis(lp);
-        ret = glp_simplex(lp, parm);
-    }
-    if (ret != 0) {
-        return -1;
-    }
-    st = glp_get_status(lp);
-    if (st == GLP_OPT) {
-        *val = glp_get_obj_val(lp);
-        return 1;
-    }
-    return st == GLP_NOFEAS ? 0 : -1;
-}
-
-/* The 3 LPs: DSM^2 = max x; SSM from min and max sdd with x fixed to 0
- * (MODEL.md eqs. 46-47; box-bound SSM reported as INFINITY, as fsa does). */
-static int lp_margins(glp_prob *lp, const glp_smcp *parm, double box, double *dsm, double *ssm)
-{
-    double xmax = 0.0, lo = 0.0, hi = 0.0;
-    int r;
-    glp_set_obj_coef(lp, COL_SDD, 0.0);
-    glp_set_obj_coef(lp, COL_X, 1.0);
-    glp_set_obj_dir(lp, GLP_MAX);
-    r = lp_solve(lp, parm, &xmax);
-    *dsm = 0.0;
-    *ssm = 0.0;
-    if (r <= 0) {
-        return r; /* 0: empty FSA */
-    }
-    *dsm = xmax > 0.0 ? sqrt(xmax) : 0.0;
-    glp_set_col_bnds(lp, COL_X, GLP_FX, 0.0, 0.0);
-    glp_set_obj_coef(lp, COL_X, 0.0);
-    glp_set_obj_coef(lp, COL_SDD, 1.0);
-    glp_set_obj_dir(lp, GLP_MIN);
-    r = lp_solve(lp, parm, &lo);
-    if (r < 0) {
-        return -1;
-    }
-    if (r == 1) {
-        glp_set_obj_dir(lp, GLP_MAX);
-        if (lp_solve(lp, parm, &hi) != 1) {
-            return -1;
-        }
-        if (hi > 0.0 && lo < 0.0) {
-            *ssm = hi <= -lo ? hi : -lo;
-            if (*ssm >= box * (1.0 - 1e-12)) {
-                *ssm = INFINITY;
-            }
-        }
-    }
-    return 1;
-}
-
-/* Fresh problem: create, load, 3 solves (warm between them), delete. */
-static int lp_fresh(const fsa_vehicle *v, const fsa_plane_problem pp[FSA_PLANES], double box,
-                    unsigned mask, const glp_smcp *parm, double *dsm, double *ssm)
-{
-    lp_data d;
-    glp_prob *lp;
-    int r;
-    lp_build(v, pp, box, mask, &d);
-    lp = glp_create_prob();
-    glp_add_rows(lp, d.n_rows);
-    glp_add_cols(lp, d.n_cols);
-    lp_load(lp, &d);
-    r = lp_margins(lp, parm, box, dsm, ssm);
-    glp_delete_prob(lp);
-    return r;
-}
-
-static int build_planes(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane_problem pp[FSA_PLANES])
-{
-    int p;
-    for (p = 0; p < FSA_PLANES; ++p) {
-        if (fsa_plane_build(v, pt, (fsa_plane_id)p, &pp[p]) != FSA_OK) {
-            return -1;
-        }
     }
     return 0;
 }
@@ -1094,6 +891,261 @@ static int bench_points(int reps, point_figs *f)
     }
     glp_delete_prob(shared);
     return 0;
+}
+
+/* ---- Half-planes -> controllable sets, against TOPP-RA ------------------ */
+
+/* TOPP-RA's C++ library (Seidel LPs), its backward pass on the same kind
+ * of raw half-plane problems on this machine, as issue 13 measured it: us
+ * for 64, 256, 1024 points at 3 and at 24 half-planes a point. A figure of
+ * another process (TOPP-RA is not built here), so a ratio of sessions, not
+ * of one run. */
+static const int TOPPRA_POINTS[3] = {64, 256, 1024};
+static const int TOPPRA_HP[2] = {3, 24};
+static const double TOPPRA_US[2][3] = {{9.4, 39.0, 162.0}, {31.0, 241.0, 1040.0}};
+
+typedef struct toppra_fig {
+    int points, hp_per_point;
+    csv_figs f;
+    double ratio;         /* TOPP-RA us / clip + pass median */
+    double ratio_base;    /* the same with the baseline clip */
+} toppra_fig;
+
+/* Problem of n points at h half-planes a point, grid 0.1 m. h = 24: the
+ * governor's own rows -- the three planes' half-planes of the per-point
+ * scene's path points (fsa_plane_halfplanes), the next points' taken on
+ * where one has fewer than 24; h = 3: sdd <= A, -sdd <= D, sd^2 <= V(s)^2
+ * with a slow zone (the closed form of tools/bench/constraints-example.csv).
+ * Returns 0 or -1. */
+static int toppra_problem(int n, int h, int n_pts, fsa_constraints *c)
+{
+    const fsa_vehicle v = fsa_vehicle_default();
+    int k, q = 0;
+    c->n_points = n;
+    c->n_rows = n * h;
+    c->s = malloc((size_t)n * sizeof *c->s);
+    c->first = malloc((size_t)(n + 1) * sizeof *c->first);
+    c->abc = malloc((size_t)n * (size_t)h * 3 * sizeof *c->abc);
+    if (c->s == NULL || c->first == NULL || c->abc == NULL) {
+        return -1;
+    }
+    for (k = 0; k < n; ++k) {
+        double *row = &c->abc[3 * h * k];
+        int m = 0;
+        c->s[k] = 0.1 * k;
+        c->first[k] = h * k;
+        if (h == 3) {
+            double s = c->s[k], vb = s > 0.4 * n * 0.1 && s < 0.6 * n * 0.1 ? 3.0 : 8.0;
+            row[0] = 1.0; row[1] = 0.0; row[2] = -1.5;
+            row[3] = -1.0; row[4] = 0.0; row[5] = -2.0;
+            row[6] = 0.0; row[7] = 1.0; row[8] = -vb * vb;
+            continue;
+        }
+        while (m < h) {
+            const fsa_path_point *pt = &pts[q++ % n_pts];
+            int p;
+            for (p = 0; p < FSA_PLANES && m < h; ++p) {
+                fsa_plane_problem pp;
+                fsa_halfplane hp[FSA_PLANE_MAX_HP];
+                int nh = 0, inf = 0, i;
+                if (fsa_plane_build(&v, pt, (fsa_plane_id)p, &pp) != FSA_OK ||
+                    fsa_plane_halfplanes(&pp, p, hp, &nh, &inf) != FSA_OK) {
+                    continue;
+                }
+                for (i = 0; i < nh && m < h; ++i, ++m) {
+                    row[3 * m] = hp[i].a;
+                    row[3 * m + 1] = hp[i].b;
+                    row[3 * m + 2] = hp[i].c;
+                }
+            }
+        }
+    }
+    c->first[n] = n * h;
+    return 0;
+}
+
+/* All six cases; 0 or -1. */
+static int bench_toppra(int n_pts, int reps, toppra_fig out[6])
+{
+    int a, b;
+    for (a = 0; a < 2; ++a) {
+        for (b = 0; b < 3; ++b) {
+            toppra_fig *t = &out[3 * a + b];
+            fsa_constraints c;
+            fsa_polygon *poly = malloc((size_t)TOPPRA_POINTS[b] * sizeof *poly);
+            fsa_polygon *base = malloc((size_t)TOPPRA_POINTS[b] * sizeof *base);
+            fsa_interval *K = malloc((size_t)TOPPRA_POINTS[b] * sizeof *K);
+            int rc;
+            memset(&c, 0, sizeof c);
+            rc = poly != NULL && base != NULL && K != NULL &&
+                         toppra_problem(TOPPRA_POINTS[b], TOPPRA_HP[a], n_pts, &c) == 0
+                     ? csv_time(&c, poly, base, K, reps, &t->f)
+                     : -1;
+            t->points = TOPPRA_POINTS[b];
+            t->hp_per_point = TOPPRA_HP[a];
+            t->ratio = TOPPRA_US[a][b] / (t->f.clip_pass.med * 1e-3);
+            t->ratio_base = TOPPRA_US[a][b] / (t->f.clip_pass_base.med * 1e-3);
+            free(poly);
+            free(base);
+            free(K);
+            fsa_constraints_free(&c);
+            if (rc != 0) {
+                fprintf(stderr, "fsa-bench: the TOPP-RA comparison problems failed\n");
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
+/* Whether every case is at least twice as fast as TOPP-RA's. */
+static int toppra_all(const toppra_fig t[6])
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (!(t[i].ratio >= 2.0)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static void print_toppra_text(const toppra_fig t[6])
+{
+    int i;
+    printf("half-planes -> controllable sets (clip + backward pass), against TOPP-RA's C++\n"
+           "  backward pass (Seidel LPs; issue 13's figures on this machine, another process)\n");
+    printf("  %6s %4s %9s %8s %8s %9s %9s %8s %8s %7s %6s\n", "points", "hp", "clip+pass", "p99",
+           "max", "pass", "baseline", "TOPP-RA", "ratio", "base_r", "clip_x");
+    for (i = 0; i < 6; ++i) {
+        const csv_figs *f = &t[i].f;
+        printf("  %6d %4d %9.2f %8.2f %8.2f %9.2f %9.2f %8.1f %7.2fx %6.2fx %5.2fx%s\n", t[i].points,
+               t[i].hp_per_point, f->clip_pass.med * 1e-3, f->clip_pass.p99 * 1e-3,
+               f->clip_pass.max * 1e-3, f->pass.med * 1e-3, f->clip_pass_base.med * 1e-3,
+               TOPPRA_US[i / 3][i % 3], t[i].ratio, t[i].ratio_base, f->clip_base.med / f->clip.med,
+               f->agree ? "" : "  POLYGONS DIFFER");
+    }
+    printf("  (us; ratio = TOPP-RA / clip+pass, base_r the same with the old clip; clip_x = old\n"
+           "   clip time / new, the clips alone)\n\n");
+}
+
+static void print_toppra_json(const toppra_fig t[6])
+{
+    int i;
+    printf("\"constraints_vs_toppra\": [");
+    for (i = 0; i < 6; ++i) {
+        const csv_figs *f = &t[i].f;
+        printf("%s{\"points\": %d, \"halfplanes_per_point\": %d, ", i ? ", " : "", t[i].points,
+               t[i].hp_per_point);
+        json_stats("clip_pass_us", f->clip_pass, 1e-3);
+        printf(", ");
+        json_stats("pass_us", f->pass, 1e-3);
+        printf(", ");
+        json_stats("clip_pass_baseline_us", f->clip_pass_base, 1e-3);
+        printf(", \"clip_ns_per_halfplane\": %.6g, \"clip_baseline_ns_per_halfplane\": %.6g, "
+               "\"clip_speedup\": %.6g, \"toppra_us\": %.6g, \"ratio_vs_toppra\": %.6g, "
+               "\"baseline_ratio_vs_toppra\": %.6g, \"clip_agree\": %s}",
+               f->clip.med / (t[i].points * t[i].hp_per_point),
+               f->clip_base.med / (t[i].points * t[i].hp_per_point), f->clip_base.med / f->clip.med,
+               TOPPRA_US[i / 3][i % 3], t[i].ratio, t[i].ratio_base, f->agree ? "true" : "false");
+    }
+    printf("]");
+}
+
+/* ---- The incremental update on the bundled drive ------------------------ */
+
+typedef struct drive_fig {
+    int ok;
+    int steps, long_steps;  /* updates; those with a window of >= 100 points */
+    stats inc, full;        /* us per update, every step: kept / recomputed */
+    stats inc_long, full_long; /* the same over the long windows */
+    double eval_median;     /* FSAs evaluated per kept update (median) */
+} drive_fig;
+
+/* Replay the drive twice in step: the kept governor and one recomputed in
+ * full (fsa_governor_invalidate) each update; time both. */
+static void bench_drive(int exact, drive_fig *f)
+{
+    static drive_replay a, b;
+    static double ti[MAX_SAMPLES], tf[MAX_SAMPLES], til[MAX_SAMPLES], tfl[MAX_SAMPLES], ev[MAX_SAMPLES];
+    const char *repo = getenv("FSA_REPO");
+    int64_t ta, tb;
+    int n = 0, nl = 0;
+    memset(f, 0, sizeof *f);
+    if (drive_open(&a, repo ? repo : ".", 1, exact) != 0 ||
+        drive_open(&b, repo ? repo : ".", 1, exact) != 0) {
+        return;
+    }
+    while (n < MAX_SAMPLES && drive_step(&a, &ta) && drive_step(&b, &tb)) {
+        fsa_governor_output oa, ob;
+        double t0 = now_ns(), t1, t2;
+        (void)fsa_governor_update(&a.node->gov, &a.node->state, ta, &oa);
+        t1 = now_ns();
+        fsa_governor_invalidate(&b.node->gov);
+        (void)fsa_governor_update(&b.node->gov, &b.node->state, tb, &ob);
+        t2 = now_ns();
+        ti[n] = t1 - t0;
+        tf[n] = t2 - t1;
+        ev[n] = a.node->gov.n_evaluated;
+        if (oa.n_points >= 100) {
+            til[nl] = ti[n];
+            tfl[nl++] = tf[n];
+        }
+        sink += oa.cap_mps + ob.cap_mps;
+        n++;
+    }
+    drive_close(&a);
+    drive_close(&b);
+    f->ok = n > 0;
+    f->steps = n;
+    f->long_steps = nl;
+    f->inc = stats_scaled(stats_of(ti, n), 1e-3);
+    f->full = stats_scaled(stats_of(tf, n), 1e-3);
+    f->inc_long = stats_scaled(stats_of(til, nl), 1e-3);
+    f->full_long = stats_scaled(stats_of(tfl, nl), 1e-3);
+    f->eval_median = stats_of(ev, n).med;
+}
+
+static void print_drive_text(const drive_fig d[2])
+{
+    int i;
+    printf("the governor on the bundled drive with its plan (data/hill-crater: drive.lcmlog, plan\n"
+           "  path.csv every 6th vertex), one update per pose (50 Hz): kept FSAs vs a full recompute\n");
+    printf("  %-28s %6s %9s %8s %8s %9s %8s %8s %6s\n", "model", "steps", "kept_med", "p99", "max",
+           "full_med", "p99", "max", "evals");
+    for (i = 0; i < 2; ++i) {
+        if (!d[i].ok) {
+            printf("  %-28s (the drive could not be read: FSA_REPO?)\n", i ? "exact" : "quasi3d");
+            continue;
+        }
+        printf("  %-28s %6d %9.2f %8.2f %8.2f %9.2f %8.2f %8.2f %6.0f\n",
+               i ? "exact, inscribed-8 tricycle" : "quasi-3D", d[i].steps, d[i].inc.med, d[i].inc.p99,
+               d[i].inc.max, d[i].full.med, d[i].full.p99, d[i].full.max, d[i].eval_median);
+        printf("  %-28s %6d %9.2f %8.2f %8.2f %9.2f %8.2f %8.2f\n", "  windows >= 100 points",
+               d[i].long_steps, d[i].inc_long.med, d[i].inc_long.p99, d[i].inc_long.max,
+               d[i].full_long.med, d[i].full_long.p99, d[i].full_long.max);
+    }
+    printf("  (us per update; evals: FSAs a kept update computes, median)\n\n");
+}
+
+static void print_drive_json(const drive_fig d[2])
+{
+    int i;
+    printf("\"incremental_drive\": {");
+    for (i = 0; i < 2; ++i) {
+        printf("%s\"%s\": {\"steps\": %d, \"long_window_steps\": %d, \"evaluated_median\": %.6g, ",
+               i ? ", " : "", i ? "exact_tricycle_inscribed8" : "quasi3d", d[i].steps,
+               d[i].long_steps, d[i].eval_median);
+        json_stats("incremental_us", d[i].inc, 1.0);
+        printf(", ");
+        json_stats("full_us", d[i].full, 1.0);
+        printf(", ");
+        json_stats("incremental_long_us", d[i].inc_long, 1.0);
+        printf(", ");
+        json_stats("full_long_us", d[i].full_long, 1.0);
+        printf("}");
+    }
+    printf("}");
 }
 
 /* ---- The exact 3-D model per point (issue #7) ---------------------------- */
@@ -1325,6 +1377,8 @@ int main(int argc, char **argv)
     point_figs pf;
     exact_figs xf;
     window_fig wx;
+    toppra_fig tp[6];
+    drive_fig dv[2];
     fsa_vehicle_model x3_model = exact_vehicle(1).model;
     static char small_out[16384];
     int small_ok;
@@ -1398,6 +1452,11 @@ int main(int argc, char **argv)
     if (bench_window_model(256, step, cell, map_dim, reps, &x3_model, &wx) != 0) {
         return 1;
     }
+    if (bench_toppra(pf.n_pts, reps, tp) != 0) {
+        return 1;
+    }
+    bench_drive(0, &dv[0]);
+    bench_drive(1, &dv[1]);
     small_ok = run_small(json, reps, small_out, sizeof small_out) == 0;
     {
         /* Like for like. per_point_ns: the evaluation that yields what the 3
@@ -1451,11 +1510,25 @@ int main(int argc, char **argv)
             print_sizes_json();
             printf(", ");
             print_exact_json(&xf, &wx);
+            printf(", ");
+            if (w256 >= 0) {
+                json_stats("full_update_256_us", wf[w256].us, 1.0);
+                printf(", ");
+            }
+            print_drive_json(dv);
+            printf(", ");
+            print_toppra_json(tp);
             printf(", \"small\": %s", small_ok ? small_out : "null");
-            printf(", \"targets\": {\"window_256_le_200us\": %s, \"lp_ratio_ge_50\": %s, "
+            printf(", \"targets\": {\"window_256_le_200us\": %s, \"full_256_le_100us\": %s, "
+                   "\"incremental_quasi3d_le_10us\": %s, \"incremental_exact_le_60us\": %s, "
+                   "\"toppra_ge_2x_every_case\": %s, \"lp_ratio_ge_50\": %s, "
                    "\"lp_full_ratio_ge_50\": %s}}\n",
                    w256 >= 0 && wf[w256].us.med <= 200.0 ? "true" : "false",
-                   ratio >= 50.0 ? "true" : "false", ratio_full >= 50.0 ? "true" : "false");
+                   w256 >= 0 && wf[w256].us.med <= 100.0 ? "true" : "false",
+                   dv[0].ok && dv[0].inc.med <= 10.0 ? "true" : "false",
+                   dv[1].ok && dv[1].inc.med <= 60.0 ? "true" : "false",
+                   toppra_all(tp) ? "true" : "false", ratio >= 50.0 ? "true" : "false",
+                   ratio_full >= 50.0 ? "true" : "false");
             return 0;
         }
         printf("fsa-bench %s   machine: nproc=%ld, cpu=%s, gcc %s\n", FSA_VERSION_STRING, n_cpus(),
@@ -1496,12 +1569,20 @@ int main(int argc, char **argv)
                ratio_full >= 50.0 ? "PASS" : "FAIL");
         printf("  (3 LPs / per_point_full_ns, outputs not alike: %.1f)\n\n", ratio_mixed);
         print_exact_text(&xf, pf.n_pts, &wx);
+        print_drive_text(dv);
+        print_toppra_text(tp);
+        printf("  targets: incremental quasi-3D <= 10 us %s, exact <= 60 us %s; >= 2x TOPP-RA on "
+               "every case %s\n\n",
+               dv[0].ok && dv[0].inc.med <= 10.0 ? "PASS" : "FAIL",
+               dv[1].ok && dv[1].inc.med <= 60.0 ? "PASS" : "FAIL", toppra_all(tp) ? "PASS" : "FAIL");
         printf("governor update, fsa_governor_update (pose -> window -> FSA -> cap)\n");
         print_window_text(wf, nwf, step, cell, map_dim);
         print_default_text(&wdef);
         if (w256 >= 0) {
-            printf("  256-point update median %.1f us (%.2f us/point), target <= 200 us: %s\n",
-                   wf[w256].us.med, wf[w256].us.med / 256.0, wf[w256].us.med <= 200.0 ? "PASS" : "FAIL");
+            printf("  256-point update median %.1f us (p99 %.1f, max %.1f; %.2f us/point), target <= 200 us: "
+                   "%s, <= 100 us: %s\n",
+                   wf[w256].us.med, wf[w256].us.p99, wf[w256].us.max, wf[w256].us.med / 256.0,
+                   wf[w256].us.med <= 200.0 ? "PASS" : "FAIL", wf[w256].us.med <= 100.0 ? "PASS" : "FAIL");
         }
         printf("\nsizes, default configuration\n");
         print_sizes_text();

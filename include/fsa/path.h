@@ -67,6 +67,10 @@ fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
 fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
                            double *y, double *psi_rad);
 
+/** The point of fsa_spline_eval alone (no heading: no atan2), the same
+ *  bits. Errors as fsa_spline_eval. O(log knots). */
+fsa_status fsa_spline_eval_xy(const fsa_spline *sp, double s_h_m, double *x, double *y);
+
 /**
  * Sample the spline every step_m (> 0) of horizontal arc length, starting at
  * 0 and including the end point. Fills x_m, y_m, psi_rad; status is set to
