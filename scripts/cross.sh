@@ -20,7 +20,7 @@ done
 ARCH="-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb"
 FLAGS="$ARCH -std=c99 -Wall -Wextra -Werror -pedantic -O2 -ffunction-sections -fdata-sections -fstack-usage -Iinclude"
 # As SMALL_DEFS in the Makefile (fsa-bench-small): keep the two the same.
-SMALL_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_GOV_EXACT3D=0 -DFSA_GOV_INCREMENTAL=0"
+SMALL_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_GOV_EXACT3D=0 -DFSA_GOV_INCREMENTAL=0 -DFSA_TERRAIN_CHANGES=0"
 OUT=build/cross
 
 # Indirect calls: the only function pointers in the core are the callbacks of

@@ -225,13 +225,15 @@ typedef struct posed {
     fsa_path_point p;
 } posed;
 
-/* Streaming state: the last four posed nodes (ring by lattice index). */
+/* Streaming state: the last three posed nodes (ring by lattice index:
+ * node j's stencil is j-1, j, j+1 -- or j-2, j-1, j at the plan's end --
+ * three consecutive nodes, distinct mod 3). */
 typedef struct sweep {
     fsa_governor *g;
     int64_t now_us;
     fsa_track track;
     int32_t j_end;        /* the lattice's last node */
-    posed ring[4];
+    posed ring[3];
     fsa_terrain_memo memo[FSA_WHEELS];
     fsa_reason end_reason;/* why the window ends (NONE while it does not) */
     int n_eval;           /* window points evaluated, in order */
@@ -307,9 +309,14 @@ static void pose_at(sweep *w, posed *q, double x, double y, double psi)
 }
 
 /* Lattice node j posed (from the ring, or solved into it). */
+static int ring_slot(int32_t j)
+{
+    return (int)(((j % 3) + 3) % 3);
+}
+
 static posed *pose_node(sweep *w, int32_t j)
 {
-    posed *q = &w->ring[j & 3];
+    posed *q = &w->ring[ring_slot(j)];
     double x, y, psi, s;
     if (q->j == j) {
         return q;
@@ -447,10 +454,10 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     fsa_reason why;
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node *nd = &g->node[node_slot(j) - 1];
-    if (nd->j == j && fsa_terrain_blocks_unchanged(&g->map, nd->bx0, nd->by0, nd->bx1, nd->by1,
-                                                   nd->seq, &oldest)) {
+    if (nd->j == j && fsa_terrain_blocks_unchanged(&g->map, nd->bx0, nd->by0, nd->bx0 + nd->wx,
+                                                   nd->by0 + nd->wy, nd->seq, &oldest)) {
         *seg = nd->seg_m;
-        w->flags |= nd->flags;
+        w->flags |= (uint32_t)nd->flags << 8;
         return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
                                                                         : FSA_REASON_NONE;
     }
@@ -468,14 +475,15 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
 #if FSA_GOV_INCREMENTAL
     /* Kept unless the model reads the map itself (the exact model's
      * fourth wheel): those reads are not in the box. */
-    if (g->cfg.vehicle.model.kind != FSA_MODEL_EXACT3D ||
-        g->cfg.vehicle.model.contacts != FSA_CONTACTS_FOUR) {
+    if ((g->cfg.vehicle.model.kind != FSA_MODEL_EXACT3D ||
+         g->cfg.vehicle.model.contacts != FSA_CONTACTS_FOUR) &&
+        box[2] - box[0] <= UINT8_MAX && box[3] - box[1] <= UINT8_MAX) {
         nd->j = j;
         nd->bx0 = box[0];
         nd->by0 = box[1];
-        nd->bx1 = box[2];
-        nd->by1 = box[3];
-        nd->flags = flags;
+        nd->wx = (uint8_t)(box[2] - box[0]);
+        nd->wy = (uint8_t)(box[3] - box[1]);
+        nd->flags = (uint8_t)(flags >> 8); /* REDUCED and INEXACT are bits 8, 9 */
         nd->seq = g->map.seq;
         nd->seg_m = *seg;
     }
@@ -489,7 +497,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
  * j1 - 1, which node j1's evaluation (after it) overwrites. */
 static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
 {
-    posed *v = &w->ring[(j1 - 1) & 3], *a, *b;
+    posed *v = &w->ring[ring_slot(j1 - 1)], *a, *b;
     double x, y, psi;
     uint32_t flags = 0u;
     int64_t oldest;
@@ -529,7 +537,7 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
     double s, seg;
     int32_t j;
     int i;
-    for (i = 0; i < 4; ++i) {
+    for (i = 0; i < 3; ++i) {
         w->ring[i].j = INT32_MIN;
     }
     w->end_reason = FSA_REASON_NONE;

@@ -146,6 +146,14 @@ static double invert_length(const fsa_spline_knot *k, double h, double target)
     return du;
 }
 
+double fsa_spline_span_length(const fsa_spline *sp, int k, double du)
+{
+    if (sp == NULL || k < 0 || k >= sp->n - 1) {
+        return 0.0;
+    }
+    return span_length(&sp->knots[k], du);
+}
+
 /* The span and local parameter of arc length s (clamped to the spline). */
 static const fsa_spline_knot *locate_s(const fsa_spline *sp, double s_h_m, double *du)
 {

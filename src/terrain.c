@@ -406,10 +406,16 @@ static fsa_terrain_block *block_slot(const fsa_terrain *t, int32_t bx, int32_t b
 /* Note that logical cell (i, j) changed in the call numbered t->seq. */
 static void mark_cell(fsa_terrain *t, int32_t i, int32_t j)
 {
+#if FSA_TERRAIN_CHANGES
     if (t->blocks != NULL) {
         block_slot(t, floor_div(t->gx0 + i, FSA_STAMP_BLOCK), floor_div(t->gy0 + j, FSA_STAMP_BLOCK))
             ->changed = t->seq;
     }
+#else
+    (void)t;
+    (void)i;
+    (void)j;
+#endif
 }
 
 /* Whether two stored cells are the same bits (a float -0 is not a +0: the
@@ -440,7 +446,9 @@ fsa_status fsa_terrain_attach_stamps(fsa_terrain *t, fsa_terrain_block *blocks, 
     t->nby = (t->ny + FSA_STAMP_BLOCK - 1) / FSA_STAMP_BLOCK + 1;
     for (i = 0; i < t->nbx * t->nby; ++i) {
         block_forget(&t->blocks[i]);
+#if FSA_TERRAIN_CHANGES
         t->blocks[i].changed = 0;
+#endif
     }
     return FSA_OK;
 }
@@ -465,12 +473,14 @@ static void forget_blocks(fsa_terrain *t, int axis, int32_t b_lo, int32_t b_hi)
 static void mark_blocks(fsa_terrain *t, int axis, int32_t b_lo, int32_t b_hi)
 {
     int32_t b, o, n_other = axis == 0 ? t->nby : t->nbx;
-    if (t->blocks == NULL) {
+    if (t->blocks == NULL || !FSA_TERRAIN_CHANGES) {
         return;
     }
     for (b = b_lo; b <= b_hi && b - b_lo < (axis == 0 ? t->nbx : t->nby); ++b) {
         for (o = 0; o < n_other; ++o) {
+#if FSA_TERRAIN_CHANGES
             (axis == 0 ? block_slot(t, b, o) : block_slot(t, o, b))->changed = t->seq;
+#endif
         }
     }
 }
@@ -747,9 +757,15 @@ int fsa_terrain_blocks_unchanged(const fsa_terrain *t, int32_t bx0, int32_t by0,
     for (by = by0; by <= by1; ++by) {
         for (bx = bx0; bx <= bx1; ++bx) {
             const fsa_terrain_block *b = block_slot(t, bx, by);
+#if FSA_TERRAIN_CHANGES
             if (b->changed > seq) {
                 return 0;
             }
+#else
+            if (seq != t->seq) {
+                return 0;
+            }
+#endif
             oldest = b->stamp < oldest ? b->stamp : oldest;
         }
     }

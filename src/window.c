@@ -5,125 +5,137 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Span k's 9 samples (s_lo + len * i / 8): the best one's arc length and
- * squared distance from (x, y). */
-static double span_samples(const fsa_spline *sp, int k, double x, double y, double *best_d2)
+/* Span k's cubic at local parameter du, and its squared distance from
+ * (x, y): no arc-length inversion (the search runs in du). */
+static double span_d2(const fsa_spline_knot *kn, double du, double x, double y)
 {
-    const fsa_spline_knot *kn = &sp->knots[k];
-    double s_lo = kn->s0_m, len = kn->len_m, best_s = s_lo;
-    int i;
-    *best_d2 = INFINITY;
-    for (i = 0; i <= 8; ++i) {
-        double s = s_lo + len * i / 8.0, px, py, d2;
-        (void)fsa_spline_eval_xy(sp, s, &px, &py);
-        d2 = (px - x) * (px - x) + (py - y) * (py - y);
-        if (d2 < *best_d2) {
-            *best_d2 = d2;
-            best_s = s;
-        }
-    }
-    return best_s;
+    double px = kn->x[0] + du * (kn->x[1] + du * (kn->x[2] + du * kn->x[3]));
+    double py = kn->y[0] + du * (kn->y[1] + du * (kn->y[2] + du * kn->y[3]));
+    return (px - x) * (px - x) + (py - y) * (py - y);
 }
 
-/* Nearest point of span k to (x, y): from its best sample, refine by
- * golden-section on the distance (smooth and unimodal near the minimum). */
-static double span_refine(const fsa_spline *sp, int k, double best_s, double x, double y,
+/* Span k's 9 samples du = h i / 8: the best one's du and squared
+ * distance, and the largest arc length between two neighbouring samples
+ * (every point of the span lies within half of it of a sample). */
+static double span_samples(const fsa_spline *sp, int k, double x, double y, double *best_d2,
+                           double *gap)
+{
+    const fsa_spline_knot *kn = &sp->knots[k];
+    double h = sp->knots[k + 1].u - kn->u, best_u = 0.0, prev = 0.0;
+    int i;
+    *best_d2 = INFINITY;
+    *gap = 0.0;
+    for (i = 0; i <= 8; ++i) {
+        double du = h * i / 8.0, d2 = span_d2(kn, du, x, y);
+        if (i > 0) {
+            double len = fsa_spline_span_length(sp, k, du);
+            *gap = len - prev > *gap ? len - prev : *gap;
+            prev = len;
+        }
+        if (d2 < *best_d2) {
+            *best_d2 = d2;
+            best_u = du;
+        }
+    }
+    return best_u;
+}
+
+/* Nearest point of span k to (x, y) from its best sample: golden-section
+ * on the distance in du (smooth and unimodal near the minimum); returns
+ * its du, *best_d2 its squared distance. */
+static double span_refine(const fsa_spline *sp, int k, double best_u, double x, double y,
                           double *best_d2)
 {
     const fsa_spline_knot *kn = &sp->knots[k];
-    double s_lo = kn->s0_m, len = kn->len_m, a, b;
+    double h = sp->knots[k + 1].u - kn->u, a = best_u - h / 8.0, b = best_u + h / 8.0, u, d2;
     int it;
-    a = best_s - len / 8.0;
-    b = best_s + len / 8.0;
-    a = a < s_lo ? s_lo : a;
-    b = b > s_lo + len ? s_lo + len : b;
+    a = a < 0.0 ? 0.0 : a;
+    b = b > h ? h : b;
     for (it = 0; it < 40; ++it) {
         double m1 = b - 0.618033988749895 * (b - a), m2 = a + 0.618033988749895 * (b - a);
-        double x1, y1, x2, y2;
-        (void)fsa_spline_eval_xy(sp, m1, &x1, &y1);
-        (void)fsa_spline_eval_xy(sp, m2, &x2, &y2);
-        if ((x1 - x) * (x1 - x) + (y1 - y) * (y1 - y) < (x2 - x) * (x2 - x) + (y2 - y) * (y2 - y)) {
+        if (span_d2(kn, m1, x, y) < span_d2(kn, m2, x, y)) {
             b = m2;
         } else {
             a = m1;
         }
     }
-    {
-        double px, py, s = 0.5 * (a + b);
-        (void)fsa_spline_eval_xy(sp, s, &px, &py);
-        if ((px - x) * (px - x) + (py - y) * (py - y) < *best_d2) {
-            *best_d2 = (px - x) * (px - x) + (py - y) * (py - y);
-            best_s = s;
-        }
+    u = 0.5 * (a + b);
+    d2 = span_d2(kn, u, x, y);
+    if (d2 < *best_d2) {
+        *best_d2 = d2;
+        best_u = u;
     }
-    return best_s;
+    return best_u;
 }
 
-/* Most spans a plan has (FSA_GOV_PLAN_MAX_VERTICES is the governor's; a
- * longer spline is searched span by span without the pruning). */
-#define NEAREST_MAX_SPANS 256
+/* Most spans searched with pruning (FSA_GOV_PLAN_MAX_VERTICES is the
+ * governor's; a longer spline is searched span by span). */
+#define NEAREST_MAX_SPANS 64
 
 double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
 {
     double best = 0.0, best_d2 = INFINITY, cut = INFINITY, ub = INFINITY;
-    double s_at[NEAREST_MAX_SPANS], d2_at[NEAREST_MAX_SPANS];
-    int k, spans;
+    double u_at[NEAREST_MAX_SPANS], d2_at[NEAREST_MAX_SPANS], gap_at[NEAREST_MAX_SPANS];
+    int k, spans, best_k = -1;
     if (sp == NULL || sp->n < 2) {
         return 0.0;
     }
     spans = sp->n - 1;
-    if (spans > NEAREST_MAX_SPANS) {
-        for (k = 0; k < spans; ++k) {
-            double d2, s = span_samples(sp, k, x_m, y_m, &d2);
-            s = span_refine(sp, k, s, x_m, y_m, &d2);
-            if (d2 < best_d2) {
-                best_d2 = d2;
-                best = s;
-            }
-        }
-        return best;
-    }
-    /* Samples first; then refine only the spans that can still win. A
-     * span's nearest point lies within len/16 of arc length of one of its
-     * samples, and the distance to (x, y) changes by at most the
-     * horizontal arc length moved, so a span whose best sample is farther
-     * than the best sample of all by more than len/16 refines to a
-     * strictly larger distance than that span's refinement: the result is
-     * the one refining every span would give, bit for bit (the margin of
-     * 1e-9 only ever refines more). */
-    /* Before sampling, the knots: each is a point of the spline, so the
-     * nearest knot's distance ub bounds the result; every point of span k
-     * is within len_k (arc length) of knot k, so a span with |q - knot_k|
-     * - len_k > ub cannot hold a point as near as that knot, whose span's
-     * sample (the knot itself) its refinement only improves on: skipped
-     * unsampled, strictly worse than the result. */
+    /* The knots first: each is a point of the spline, so the nearest
+     * knot's distance ub bounds the result, and every point of span k is
+     * within len_k (arc length) of knot k: a span with |q - knot_k| -
+     * len_k > ub is not sampled. Then a span whose best sample is farther
+     * than the best sample of all by more than half its sample gap is not
+     * refined: neither can hold the nearest point (the distance changes by
+     * at most the horizontal arc length moved). Margins of 1e-9 only ever
+     * search more. */
     for (k = 0; k <= spans; ++k) {
         double dx = sp->knots[k].x[0] - x_m, dy = sp->knots[k].y[0] - y_m;
         ub = dx * dx + dy * dy < ub ? dx * dx + dy * dy : ub;
     }
     ub = sqrt(ub);
     for (k = 0; k < spans; ++k) {
-        double dx = sp->knots[k].x[0] - x_m, dy = sp->knots[k].y[0] - y_m;
-        if (sqrt(dx * dx + dy * dy) - sp->knots[k].len_m > ub * (1.0 + 1e-9) + 1e-9) {
-            d2_at[k] = INFINITY;
+        double dx = sp->knots[k].x[0] - x_m, dy = sp->knots[k].y[0] - y_m, d2, g, u;
+        if (!(sqrt(dx * dx + dy * dy) - sp->knots[k].len_m <= ub * (1.0 + 1e-9) + 1e-9)) {
+            if (k < NEAREST_MAX_SPANS) {
+                d2_at[k] = INFINITY;
+            }
             continue;
         }
-        s_at[k] = span_samples(sp, k, x_m, y_m, &d2_at[k]);
-        cut = d2_at[k] < cut ? d2_at[k] : cut;
+        u = span_samples(sp, k, x_m, y_m, &d2, &g);
+        cut = d2 < cut ? d2 : cut;
+        if (k < NEAREST_MAX_SPANS) {
+            u_at[k] = u;
+            d2_at[k] = d2;
+            gap_at[k] = g;
+        } else {
+            /* Beyond the arrays: refined at once (no sample pruning). */
+            u = span_refine(sp, k, u, x_m, y_m, &d2);
+            if (d2 < best_d2) {
+                best_d2 = d2;
+                best = u;
+                best_k = k;
+            }
+        }
     }
     cut = sqrt(cut);
-    for (k = 0; k < spans; ++k) {
-        double d2 = d2_at[k], s;
-        if (!(sqrt(d2) - sp->knots[k].len_m / 16.0 <= cut * (1.0 + 1e-9) + 1e-9)) {
+    for (k = 0; k < spans && k < NEAREST_MAX_SPANS; ++k) {
+        double d2 = d2_at[k], u;
+        if (!(sqrt(d2) - 0.5 * gap_at[k] <= cut * (1.0 + 1e-9) + 1e-9)) {
             continue;
         }
-        s = span_refine(sp, k, s_at[k], x_m, y_m, &d2);
+        u = span_refine(sp, k, u_at[k], x_m, y_m, &d2);
         if (d2 < best_d2) {
             best_d2 = d2;
-            best = s;
+            best = u;
+            best_k = k;
         }
     }
-    return best;
+    if (best_k < 0) {
+        return 0.0;
+    }
+    best = sp->knots[best_k].s0_m + fsa_spline_span_length(sp, best_k, best);
+    return best > sp->length_m ? sp->length_m : best;
 }
 
 fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_spline *plan,

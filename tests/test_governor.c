@@ -650,8 +650,9 @@ static double ref_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
 }
 
 /* Random plans (serpentines, hairpins where two spans pass near the same
- * point, U-turns) and points near and far: the pruned search returns what
- * refining every span returns, bit for bit. */
+ * point, U-turns) and points near and far: the pruned search in the
+ * spans' own parameter finds a point as near as refining every span in
+ * arc length does (the same point but for ties). */
 static void test_nearest_matches_full_search(void **state)
 {
     uint64_t rng = 0x1234567887654321ull;
@@ -678,11 +679,16 @@ static void test_nearest_matches_full_search(void **state)
             double x = xy[2 * v] + (test_uniform(&rng) - 0.5) * 4.0 * step;
             double y = xy[2 * v + 1] + (test_uniform(&rng) - 0.5) * 4.0 * step;
             double a = fsa_spline_nearest(&sp, x, y), b = ref_spline_nearest(&sp, x, y);
-            assert_memory_equal(&a, &b, sizeof a);
-            pruned_equal++;
+            double xa, ya, xb, yb;
+            assert_int_equal(fsa_spline_eval_xy(&sp, a, &xa, &ya), FSA_OK);
+            assert_int_equal(fsa_spline_eval_xy(&sp, b, &xb, &yb), FSA_OK);
+            /* As near as the full search's point (1e-9 m), and the same
+             * point unless two are equally near (a hairpin's two sides). */
+            assert_true(hypot(xa - x, ya - y) <= hypot(xb - x, yb - y) + 1e-9);
+            pruned_equal += fabs(a - b) <= 1e-6;
         }
     }
-    assert_true(pruned_equal > 5000);
+    assert_true(pruned_equal > 9900);
 }
 
 int main(void)

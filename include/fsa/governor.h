@@ -64,6 +64,10 @@
 #define FSA_GOV_INCREMENTAL 1
 #endif
 
+#if FSA_GOV_INCREMENTAL && !FSA_TERRAIN_CHANGES
+#error "FSA_GOV_INCREMENTAL needs FSA_TERRAIN_CHANGES (the map's record of changed blocks)"
+#endif
+
 /** Lattice nodes the window holds (its points after the vehicle's own). */
 #define FSA_GOV_NODES (FSA_WINDOW_MAX_POINTS - 1)
 
@@ -137,8 +141,9 @@ typedef struct fsa_governor_output {
 /** What the incremental governor keeps of a lattice node beside its FSA. */
 typedef struct fsa_gov_node {
     int32_t j;                /**< lattice index held (INT32_MIN: none) */
-    int32_t bx0, by0, bx1, by1; /**< terrain blocks the poses of nodes j-1..j+1 read */
-    uint32_t flags;           /**< FSA_GOV_F_REDUCED / _INEXACT of its evaluation */
+    int32_t bx0, by0;         /**< first terrain block the poses of nodes j-1..j+1 read */
+    uint8_t wx, wy;           /**< blocks beyond it read, per axis (a wider box is not kept) */
+    uint8_t flags;            /**< FSA_GOV_F_REDUCED / _INEXACT (>> 8) of its evaluation */
     uint64_t seq;             /**< the map's seq when it was evaluated */
     double seg_m;             /**< 3-D distance from node j-1's reference point, m */
 } fsa_gov_node;

@@ -71,6 +71,12 @@ fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
  *  bits. Errors as fsa_spline_eval. O(log knots). */
 fsa_status fsa_spline_eval_xy(const fsa_spline *sp, double s_h_m, double *x, double *y);
 
+/** Horizontal arc length (m) of span k (0 .. n-2) from its start to local
+ *  parameter du (0 .. the span's chord parameter): the Gauss-Legendre
+ *  length the fit measures spans with; 0 for a bad k. O(1). The position
+ *  at du is the knot's cubic: x[0] + du (x[1] + du (x[2] + du x[3])). */
+double fsa_spline_span_length(const fsa_spline *sp, int k, double du);
+
 /**
  * Sample the spline every step_m (> 0) of horizontal arc length, starting at
  * 0 and including the end point. Fills x_m, y_m, psi_rad; status is set to

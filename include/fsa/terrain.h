@@ -40,6 +40,15 @@ typedef int16_t fsa_cell;
 typedef float fsa_cell;  /**< one height sample, m above z_ref_m; NaN = unknown */
 #endif
 
+/** 1: each stamp block also records the last call that changed one of its
+ *  cells (fsa_terrain_blocks_unchanged can then tell a cache its cells are
+ *  the same); 0 (the small build, whose governor keeps no cache): 8 bytes
+ *  less per block, and fsa_terrain_blocks_unchanged answers for the stamps
+ *  only, as if seq were the map's. */
+#ifndef FSA_TERRAIN_CHANGES
+#define FSA_TERRAIN_CHANGES 1
+#endif
+
 /** Stamp of terrain never written (older than anything). */
 #define FSA_STAMP_NEVER INT64_MIN
 
@@ -49,8 +58,10 @@ typedef struct fsa_terrain_block {
     int64_t stamp;    /**< every known cell was written at or after this, us */
     int64_t pending;  /**< oldest write since the mask was last complete, us */
     uint64_t mask;    /**< cells written since then (bit i + B*j) */
+#if FSA_TERRAIN_CHANGES
     uint64_t changed; /**< fsa_terrain.seq of the last call that changed one of its cells'
                            values (or made them unknown), 0 for none since attach */
+#endif
 } fsa_terrain_block;
 
 typedef struct fsa_terrain {
@@ -260,7 +271,8 @@ fsa_status fsa_terrain_oldest_memo(const fsa_terrain *t, fsa_terrain_memo *m, do
  * coordinates: lattice cell index / FSA_STAMP_BLOCK, floored) are all in
  * the map and none changed value since the map's seq was `seq`; then
  * *oldest_us = the oldest of their stamps. What a cache of results
- * computed from those cells at seq checks before reusing them
+ * computed from those cells at seq checks before reusing them (without
+ * FSA_TERRAIN_CHANGES only seq = t->seq answers 1)
  * (fsa_terrain_memo.read_lo/hi give the range a run of queries read).
  * @return 1 (unchanged) or 0 (changed, partly off the map, no stamps
  *         attached, or a NULL argument). O(blocks in the range).
