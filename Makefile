@@ -152,11 +152,11 @@ $(B)/fsa-scene: tools/fsa_scene.c include/fsa/config.h | $(B)/tools
 # fsa-bench: the GLPK baseline in its own file; the bundled drive through the
 # LCM and file ports (tools/drive_replay.h: the incremental update's figures).
 $(B)/fsa-bench: tools/fsa_bench.c tools/bench_glpk.c tools/bench_glpk.h tools/drive_replay.h \
-                tools/clip_baseline.h $(LCM_LIB) $(FILE_LIB) $(LIB) | $(B)/tools
+                $(LCM_LIB) $(FILE_LIB) $(LIB) | $(B)/tools
 	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) $(CFLAGS) tools/fsa_bench.c tools/bench_glpk.c $(LCM_LIB) \
 	    $(FILE_LIB) $(LIB) $(LDFLAGS) $(LCM_LIBS) -lglpk -linih -lm -o $@
 
-$(B)/fsa-bench-small: tools/fsa_bench.c tools/clip_baseline.h $(FILE_LIB) $(SMALL_LIB) | $(B)/tools
+$(B)/fsa-bench-small: tools/fsa_bench.c $(FILE_LIB) $(SMALL_LIB) | $(B)/tools
 	$(CC) $(CPPFLAGS) $(SMALL_DEFS) -DFSA_BENCH_SMALL $(CFLAGS) $< $(FILE_LIB) $(SMALL_LIB) $(LDFLAGS) -linih -lm -o $@
 
 # (with the CAN port: test_lcm_daemon reads the daemon's candump logs)

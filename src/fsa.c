@@ -1,5 +1,5 @@
 /* Per-point FSA and stability margins (see fsa/fsa.h; paper section VII,
- * MODEL.md "From forces to half-planes"). */
+ * docs/model.md §Half-planes). */
 #include "fsa/fsa.h"
 
 #include <math.h>
@@ -34,7 +34,7 @@ fsa_margins fsa_margins_of(const fsa_polygon *p, double sdd_box, int box_is_inf)
         double side = hi_limits ? hi : -lo;
         m.ssm_mps2 = side;
         if (box_is_inf && side >= sdd_box * (1.0 - 1e-12)) {
-            m.ssm_mps2 = INFINITY; /* only the sdd box bounds it (MODEL.md) */
+            m.ssm_mps2 = INFINITY; /* only the sdd box bounds it (docs/model.md §Margins) */
         }
     }
     if (fsa_polygon_x_range_at(p, 0.0, CLIP_EPS, &lo, &hi) && hi > 0.0) {
@@ -62,7 +62,7 @@ static void eval_plane(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane
                        double sdd_box, fsa_plane_result *r)
 {
     fsa_plane_problem pp;
-    int infeasible = 0;
+    int infeasible = 0, i;
     double v2 = v->v_max_mps * v->v_max_mps;
     r->n_hp = 0;
     (void)fsa_polygon_box(&r->poly, -sdd_box, sdd_box, 0.0, v2);
@@ -74,9 +74,11 @@ static void eval_plane(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane
         r->poly.n = 0;
         r->n_hp = 0;
     }
-    if (r->poly.n > 0 && fsa_polygon_clip_all(&r->poly, r->hp, r->n_hp, CLIP_EPS) != FSA_OK) {
-        r->poly.n = 0; /* cannot happen within FSA_POLY_MAX_VERTS; stay safe */
-        r->status = FSA_E_CAPACITY;
+    for (i = 0; i < r->n_hp && r->poly.n > 0; ++i) {
+        if (fsa_polygon_clip(&r->poly, &r->hp[i], CLIP_EPS) != FSA_OK) {
+            r->poly.n = 0; /* cannot happen within FSA_POLY_MAX_VERTS; stay safe */
+            r->status = FSA_E_CAPACITY;
+        }
     }
     r->m = fsa_margins_of(&r->poly, sdd_box, 1);
 }
@@ -88,15 +90,16 @@ static void eval_plane(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane
  * in apply_plane_rule). */
 static void eval_total(double sdd_box, fsa_point_result *out)
 {
-    int p;
+    int p, i;
     out->total = out->plane[0].poly;
     for (p = 1; p < FSA_PLANES; ++p) {
         if (out->plane[p].poly.n == 0) {
             out->total.n = 0;
         }
-        if (out->total.n > 0 && fsa_polygon_clip_all(&out->total, out->plane[p].hp,
-                                                     out->plane[p].n_hp, CLIP_EPS) != FSA_OK) {
-            out->total.n = 0;
+        for (i = 0; i < out->plane[p].n_hp && out->total.n > 0; ++i) {
+            if (fsa_polygon_clip(&out->total, &out->plane[p].hp[i], CLIP_EPS) != FSA_OK) {
+                out->total.n = 0;
+            }
         }
     }
     out->m = fsa_margins_of(&out->total, sdd_box, 1);

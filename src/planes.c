@@ -1,6 +1,6 @@
 /* The three planar projections and the exact reduction of contact-force
- * limits to half-planes in (sdd, sd^2) (see fsa/planes.h; MODEL.md
- * "Planar projections" and "From forces to half-planes"). */
+ * limits to half-planes in (sdd, sd^2) (see fsa/planes.h; docs/model.md
+ * §Planes and §Half-planes). */
 #include "fsa/planes.h"
 
 #include <math.h>
@@ -10,7 +10,7 @@
 #define MAX_ROWS 8
 
 /* One friction row A phi <= b reduced to
- * alpha sdd + beta sd^2 + gamma + lambda h <= 0 (MODEL.md). */
+ * alpha sdd + beta sd^2 + gamma + lambda h <= 0 (docs/model.md §Half-planes). */
 typedef struct row {
     double alpha, beta, gamma, h;
 } row;
@@ -25,7 +25,7 @@ const char *fsa_plane_name(fsa_plane_id id)
     }
 }
 
-/* ---- Projection onto a plane (MODEL.md table) ------------------------- */
+/* ---- Projection onto a plane (docs/model.md §Planes) ------------------ */
 
 typedef struct frame2 {
     fsa_vec3 ea, eb; /* plane axes in world coords; ea x eb = rotation axis */
@@ -152,7 +152,7 @@ fsa_status fsa_plane_build(const fsa_vehicle *v, const fsa_path_point *pt, fsa_p
     return build_contacts(v, &pt->pose, id, &f, pt->w_s.z, out);
 }
 
-/* ---- Reduction to half-planes (MODEL.md "From forces to half-planes") - */
+/* ---- Reduction to half-planes (docs/model.md §Half-planes) ----------- */
 
 /* E (3x4) by columns: each contact force-basis vector with its moment
  * r x d (2-D cross, the moment about the plane's axis). */
@@ -179,7 +179,7 @@ static void null_vector(const fsa_vec3 col[4], double v[4])
     v[3] = -fsa_v3_dot(x01, col[2]);
 }
 
-/* Relative volume test of MODEL.md: |v| > FSA_RANK_TOL |E_0||E_1||E_2|
+/* Relative volume test of docs/model.md §Half-planes: |v| > FSA_RANK_TOL |E_0||E_1||E_2|
  * over E's rows, compared squared. */
 static int full_rank(const fsa_vec3 col[4], double vn2)
 {
@@ -246,7 +246,7 @@ static void reduce_coordinates(const fsa_plane_problem *pp, const fsa_vec3 col[4
     w[0] = fsa_v3_cross(col[c[1]], col[c[2]]);
     w[1] = fsa_v3_cross(col[c[2]], col[c[0]]);
     w[2] = fsa_v3_cross(col[c[0]], col[c[1]]);
-    /* E phi = U sdd + V x + Q (MODEL.md "Planar projections"). */
+    /* E phi = U sdd + V x + Q (docs/model.md §Planes). */
     u = fsa_v3(pp->mass_kg * pp->t.a, pp->mass_kg * pp->t.b, pp->inertia_kgm2 * pp->w_s);
     vv = fsa_v3(pp->mass_kg * pp->k.a, pp->mass_kg * pp->k.b, pp->inertia_kgm2 * pp->w_ss);
     q = fsa_v3(-pp->mass_kg * pp->g.a, -pp->mass_kg * pp->g.b, 0.0);
@@ -258,7 +258,8 @@ static void reduce_coordinates(const fsa_plane_problem *pp, const fsa_vec3 col[4
     }
 }
 
-/* Friction rows A phi <= b of the problem reduced (MODEL.md): each row
+/* Friction rows A phi <= b of the problem reduced (docs/model.md
+ * §Half-planes): each row
  * has one or two non-zeros, so it is a combination of two reduced force
  * coordinates, scaled to |A| = 1 so that values are newtons. Cone: per
  * contact the two edges, then (frictionless) the no-lift-off row. */
@@ -356,8 +357,6 @@ typedef struct hp_sink {
      * they are the critical path of the emission). */
     int n_wait;
     double wa[SINK_BATCH], wb[SINK_BATCH], wc[SINK_BATCH];
-    int bb_valid;        /* bb holds poly's bounding box */
-    double bb[4];
 } hp_sink;
 
 /* A row fsa_halfplane_make did not normalise: non-finite, overflowing or
@@ -388,15 +387,8 @@ static void take_halfplane(hp_sink *s, const fsa_halfplane *h)
          * vertex test before it disagreed with the clip's on huge
          * coordinates). Most cut nothing (about 80 % in the governor):
          * the clip's own vertex test, inline, skips their call. */
-        if (!s->bb_valid) {
-            fsa_polygon_bounds(s->poly, s->bb);
-            s->bb_valid = 1;
-        }
-        if (fsa_halfplane_misses_bounds(h, s->bb, s->eps) || !fsa_polygon_cuts(s->poly, h, s->eps)) {
-            return; /* redundant: the box test (one), else every vertex */
-        }
-        s->bb_valid = 0;
-        if (fsa_polygon_clip(s->poly, h, s->eps) != FSA_OK) {
+        if (fsa_polygon_cuts(s->poly, h, s->eps) &&
+            fsa_polygon_clip(s->poly, h, s->eps) != FSA_OK) {
             s->full = 1;
         }
     } else if (s->n_hp < FSA_PLANE_MAX_HP) {
@@ -486,7 +478,6 @@ static void sink_init(hp_sink *s, int label, fsa_halfplane *hp, fsa_polygon *pol
     s->infeasible = 0;
     s->full = 0;
     s->n_wait = 0;
-    s->bb_valid = 0;
 }
 
 fsa_status fsa_plane_halfplanes(const fsa_plane_problem *pp, int label, fsa_halfplane *hp,

@@ -3,7 +3,6 @@
 
 #include <math.h>
 #include <stddef.h>
-#include <stdint.h>
 
 /* External definitions of the inline helpers of polygon.h (C99 6.7.4). */
 extern fsa_status fsa_halfplane_make_normed(double a, double b, double c, double n, double inv,
@@ -11,7 +10,6 @@ extern fsa_status fsa_halfplane_make_normed(double a, double b, double c, double
 extern fsa_status fsa_halfplane_make(double a, double b, double c, int label, fsa_halfplane *out);
 extern double fsa_halfplane_side(const fsa_halfplane *h, double u, double x);
 extern int fsa_polygon_cuts(const fsa_polygon *p, const fsa_halfplane *h, double eps);
-extern int fsa_halfplane_misses_bounds(const fsa_halfplane *h, const double bb[4], double eps);
 
 fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
                            double x_min, double x_max)
@@ -33,6 +31,12 @@ static int same_point(double u0, double x0, double u1, double x1)
 {
     double scale = 1.0 + fabs(u0) + fabs(x0);
     return fabs(u0 - u1) <= 1e-12 * scale && fabs(x0 - x1) <= 1e-12 * scale;
+}
+
+/* Signed distance of vertex i from h's line (> 0 outside). */
+static double side(const fsa_polygon *p, const fsa_halfplane *h, int i)
+{
+    return fsa_halfplane_side(h, p->u[i], p->x[i]);
 }
 
 /* A vertex on the line, where the edge from vertex i to vertex j (one
@@ -115,53 +119,18 @@ typedef struct out_run {
     int r0, r1, n_out;
 } out_run;
 
-/* One bit per vertex (FSA_POLY_MAX_VERTS <= 32, config.h). */
-typedef uint32_t vmask;
-
-#if FSA_POLY_MAX_VERTS > 32
-#error "polygon.c: FSA_POLY_MAX_VERTS must be <= 32 (one mask bit per vertex)"
-#endif
-
-/* Lowest and highest set bit of m != 0. */
-#if defined(__GNUC__)
-static int low_bit(vmask m) { return __builtin_ctz(m); }
-static int high_bit(vmask m) { return 31 - __builtin_clz(m); }
-#else
-static int low_bit(vmask m)
+/* Each vertex's side d[i] of h, and the outside run around the deepest
+ * vertex (d > eps); 0 if none. For a convex p it is the only one; were p
+ * not convex, only that run would be cut (for the core's polygons any
+ * other lies within rounding of the line). The sides are computed once
+ * (the crossings reuse them). */
+static int find_run(const fsa_polygon *p, const fsa_halfplane *h, double eps, double d[],
+                    out_run *r)
 {
-    int i = 0;
-    while (!(m & 1u)) {
-        m >>= 1;
-        ++i;
-    }
-    return i;
-}
-static int high_bit(vmask m)
-{
-    int i = -1;
-    while (m != 0u) {
-        m >>= 1;
-        ++i;
-    }
-    return i;
-}
-#endif
-
-/* Bits lo..hi (0 <= lo <= hi < 32). */
-static vmask bit_range(int lo, int hi)
-{
-    return ((vmask)2u << hi) - ((vmask)1u << lo);
-}
-
-/* The outside run around the deepest vertex (d > eps) by scanning, as the
- * general case needs: 0 if none. For a convex p it is the only one; were
- * p not convex, only that run would be cut (for the core's polygons any
- * other lies within rounding of the line). */
-static int scan_run(int n, const double d[], double eps, out_run *r)
-{
-    int i, k = -1;
+    int i, k = -1, n = p->n;
     double deepest = eps;
     for (i = 0; i < n; ++i) {
+        d[i] = side(p, h, i);
         if (d[i] > deepest) {
             deepest = d[i];
             k = i;
@@ -178,54 +147,6 @@ static int scan_run(int n, const double d[], double eps, out_run *r)
         r->r1 = next_index(r->r1, n);
     }
     return 1;
-}
-
-/* Each vertex's side d[i] of h (computed once: the crossings reuse them)
- * and the outside run (d > eps); 0 if none. The sides and the outside
- * mask are one branch-free pass; a mask that is one cyclic run of bits --
- * every convex case -- gives the run by bit arithmetic, the very run the
- * scan would find (the deepest vertex lies in it). Only a mask of several
- * runs (a polygon not convex by rounding) takes the scan. */
-static int find_run(const fsa_polygon *p, const fsa_halfplane *h, double eps, double d[],
-                    out_run *r)
-{
-    int i, n = p->n, lo, hi;
-    vmask out = 0u, all, in;
-    for (i = 0; i < n; ++i) {
-        d[i] = fsa_halfplane_side(h, p->u[i], p->x[i]);
-        out |= (vmask)(d[i] > eps) << i;
-    }
-    if (out == 0u) {
-        return 0;
-    }
-    all = bit_range(0, n - 1);
-    if (out == all) {
-        r->n_out = n;
-        r->r0 = 0;
-        r->r1 = n - 1;
-        return 1;
-    }
-    if (!(out & 1u) || !(out >> (n - 1) & 1u)) {
-        lo = low_bit(out); /* the run does not wrap */
-        hi = high_bit(out);
-        if (out == bit_range(lo, hi)) {
-            r->n_out = hi - lo + 1;
-            r->r0 = lo;
-            r->r1 = hi;
-            return 1;
-        }
-    } else {
-        in = all & ~out; /* the run wraps: the inside does not */
-        lo = low_bit(in);
-        hi = high_bit(in);
-        if (in == bit_range(lo, hi)) {
-            r->n_out = n - (hi - lo + 1);
-            r->r0 = hi + 1;
-            r->r1 = lo - 1;
-            return 1;
-        }
-    }
-    return scan_run(n, d, eps, r);
 }
 
 /* Replace the run by the two crossings, in place, in the vertex order a
@@ -284,42 +205,6 @@ fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps)
         m--;
     }
     p->n = m;
-    return FSA_OK;
-}
-
-void fsa_polygon_bounds(const fsa_polygon *p, double bb[4])
-{
-    int i;
-    bb[0] = bb[1] = p->n > 0 ? p->u[0] : 0.0;
-    bb[2] = bb[3] = p->n > 0 ? p->x[0] : 0.0;
-    for (i = 1; i < p->n; ++i) {
-        bb[0] = p->u[i] < bb[0] ? p->u[i] : bb[0];
-        bb[1] = p->u[i] > bb[1] ? p->u[i] : bb[1];
-        bb[2] = p->x[i] < bb[2] ? p->x[i] : bb[2];
-        bb[3] = p->x[i] > bb[3] ? p->x[i] : bb[3];
-    }
-}
-
-fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int n_hp, double eps)
-{
-    double bb[4];
-    int k;
-    if (p == NULL || (hp == NULL && n_hp > 0) || n_hp < 0 || p->n < 0 ||
-        p->n > FSA_POLY_MAX_VERTS) {
-        return FSA_E_ARG;
-    }
-    fsa_polygon_bounds(p, bb);
-    for (k = 0; k < n_hp && p->n > 0; ++k) {
-        fsa_status st;
-        if (fsa_halfplane_misses_bounds(&hp[k], bb, eps)) {
-            continue; /* one test instead of one per vertex */
-        }
-        st = fsa_polygon_clip(p, &hp[k], eps);
-        if (st != FSA_OK) {
-            return st;
-        }
-        fsa_polygon_bounds(p, bb); /* the cut moved vertices (or none: a scan's worth) */
-    }
     return FSA_OK;
 }
 

@@ -5,7 +5,6 @@
 
 #include "fsa/fsa.h"
 #include "points.h"
-#include "../tools/clip_baseline.h"
 
 static fsa_halfplane hp(double a, double b, double c)
 {
@@ -134,127 +133,6 @@ static void test_polygon_clip_full(void **state)
     /* A half-plane every vertex satisfies already cuts nothing. */
     assert_true(fsa_polygon_inside(&q, 1, 0, -0.95 - 1e-9));
     assert_false(fsa_polygon_inside(&q, 1, 0, -0.5));
-}
-
-/* Same polygon, bit for bit: count, vertices and edge labels. */
-static int same_polygon(const fsa_polygon *a, const fsa_polygon *b)
-{
-    int i;
-    if (a->n != b->n) {
-        return 0;
-    }
-    for (i = 0; i < a->n; ++i) {
-        if (memcmp(&a->u[i], &b->u[i], sizeof a->u[i]) != 0 ||
-            memcmp(&a->x[i], &b->x[i], sizeof a->x[i]) != 0 || a->label[i] != b->label[i]) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
-/* A random half-plane for the polygon p: a direction, and an offset that
- * cuts it, misses it, grazes a vertex (within eps), or repeats / parallels
- * the one before. */
-static fsa_halfplane random_halfplane(const fsa_polygon *p, const fsa_halfplane *prev, int label,
-                                      uint64_t *rng)
-{
-    fsa_halfplane h;
-    double r = test_uniform(rng), t = 2.0 * M_PI * test_uniform(rng), lo = INFINITY, hi = -INFINITY;
-    int i;
-    if (r < 0.05 && prev != NULL) {
-        h = *prev; /* a duplicate */
-        h.label = label;
-        return h;
-    }
-    if (fsa_halfplane_make(cos(t), sin(t) * (r < 0.5 ? 1.0 : 0.01), 0.0, label, &h) != FSA_OK) {
-        h.a = 1.0;
-        h.b = 0.0;
-        h.label = label;
-    }
-    if (r < 0.1 && prev != NULL) {
-        h.a = prev->a; /* a parallel */
-        h.b = prev->b;
-    }
-    for (i = 0; i < p->n; ++i) {
-        double v = h.a * p->u[i] + h.b * p->x[i];
-        lo = v < lo ? v : lo;
-        hi = v > hi ? v : hi;
-    }
-    if (p->n == 0) {
-        lo = hi = 0.0;
-    }
-    r = test_uniform(rng);
-    if (r < 0.15 && p->n > 0) {
-        /* Through a vertex, off by less than the tolerance. */
-        int k = (int)(test_uniform(rng) * p->n);
-        h.c = -(h.a * p->u[k] + h.b * p->x[k]) + (test_uniform(rng) - 0.5) * 2e-9;
-    } else if (r < 0.45) {
-        h.c = -(hi + (hi - lo) * test_uniform(rng)); /* misses: redundant */
-    } else {
-        h.c = -(lo + (hi - lo) * test_uniform(rng)); /* cuts */
-    }
-    return h;
-}
-
-/* The fast clip (one half-plane, and the batch with its bounding-box
- * test) against the old one kept in tools/clip_baseline.h: the same
- * polygons, bit for bit, over many random polygons and half-plane
- * sequences -- scales from 1e-6 to 1e6, grazing and duplicate and
- * parallel lines, vertices moved off convexity by rounding-sized steps
- * (several outside runs: the scan's path). */
-static void test_clip_matches_baseline(void **state)
-{
-    uint64_t rng = 0x2545f4914f6cdd1dull;
-    long clips = 0, cuts = 0, multi = 0;
-    int trial;
-    (void)state;
-    for (trial = 0; trial < 4000; ++trial) {
-        fsa_polygon fast, base, batch;
-        fsa_halfplane hp[40];
-        double scale = pow(10.0, -6.0 + 12.0 * test_uniform(&rng));
-        double eps = test_uniform(&rng) < 0.5 ? 1e-9 : 1e-9 * scale;
-        int n_hp = 1 + (int)(test_uniform(&rng) * 39.0), k;
-        assert_int_equal(fsa_polygon_box(&fast, -scale, scale * (0.5 + test_uniform(&rng)), 0.0,
-                                         scale * (0.1 + 10.0 * test_uniform(&rng))),
-                         FSA_OK);
-        base = fast;
-        batch = fast;
-        for (k = 0; k < n_hp; ++k) {
-            fsa_status s1, s2;
-            int n0 = fast.n;
-            hp[k] = random_halfplane(&fast, k > 0 ? &hp[k - 1] : NULL, k, &rng);
-            if (trial % 7 == 0 && fast.n > 3 && test_uniform(&rng) < 0.3) {
-                /* Not quite convex: one vertex moved by a few ulps-sized
-                 * steps of the tolerance, in both copies alike. */
-                int v = (int)(test_uniform(&rng) * fast.n);
-                fast.u[v] += (test_uniform(&rng) - 0.5) * 4e-9 * scale;
-                base.u[v] = fast.u[v];
-                multi++;
-            }
-            s1 = fsa_polygon_clip(&fast, &hp[k], eps);
-            s2 = base_polygon_clip(&base, &hp[k], eps);
-            assert_int_equal(s1, s2);
-            if (!same_polygon(&fast, &base)) {
-                print_error("trial %d, half-plane %d: the fast clip differs from the baseline\n",
-                            trial, k);
-                fail();
-            }
-            clips++;
-            cuts += fast.n != n0;
-        }
-        if (trial % 7 != 0) {
-            /* The batch: the same half-planes from the same box. */
-            fsa_polygon ref = batch;
-            assert_int_equal(fsa_polygon_clip_all(&batch, hp, n_hp, eps),
-                             base_polygon_clip_all(&ref, hp, n_hp, eps));
-            assert_true(same_polygon(&batch, &ref));
-            assert_true(same_polygon(&batch, &fast));
-        }
-    }
-    print_message("fast clip = baseline on %ld clips (%ld changed the vertex count, %ld off-convex "
-                  "steps)\n",
-                  clips, cuts, multi);
-    assert_true(cuts > clips / 5 && cuts < clips);
 }
 
 static void test_vehicle_validation(void **state)
@@ -554,7 +432,6 @@ int main(void)
         cmocka_unit_test(test_polygon_degenerate_segment),
         cmocka_unit_test(test_polygon_reduce_inner),
         cmocka_unit_test(test_polygon_clip_full),
-        cmocka_unit_test(test_clip_matches_baseline),
         cmocka_unit_test(test_vehicle_validation),
         cmocka_unit_test(test_degenerate_planes),
         cmocka_unit_test(test_infeasible_row),

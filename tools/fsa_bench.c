@@ -46,7 +46,6 @@
 #include "fsa/terrain.h"
 #include "fsa/window.h"
 #include "fsa_constraints_csv.h"
-#include "clip_baseline.h"
 
 #ifndef FSA_BENCH_SMALL
 #include "bench_glpk.h"
@@ -450,12 +449,24 @@ static double csv_s(const void *ctx, int k)
 /* Half-planes normalised at a time (fsa_polygon_clip_all's batch). */
 #define CSV_CHUNK 64
 
-/* Omega_k of every point: the box cut by the point's rows in order, by
- * the core's batch clip (baseline 0) or the old clip one row at a time
- * (baseline 1, tools/clip_baseline.h). A row with (a, b) = 0 is c <= 0:
- * with c > 0 nothing is feasible. Returns -1 - k if point k's polygon
- * would exceed FSA_POLY_MAX_VERTS, else 0. */
-static int csv_build(const fsa_constraints *c, fsa_polygon *poly, int baseline)
+/* The core's clip, row by row in order, stopping at the first error. */
+static fsa_status core_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m)
+{
+    int i;
+    for (i = 0; i < m; ++i) {
+        fsa_status st = fsa_polygon_clip(p, &hp[i], CSV_EPS);
+        if (st != FSA_OK) {
+            return st;
+        }
+    }
+    return FSA_OK;
+}
+
+/* Omega_k of every point: the box cut by the point's rows in order (each
+ * row normalised by fsa_halfplane_make, clipped a chunk at a time). A row
+ * with (a, b) = 0 is c <= 0: with c > 0 nothing is feasible. Returns -1 - k
+ * if point k's polygon would exceed FSA_POLY_MAX_VERTS, else 0. */
+static int csv_build(const fsa_constraints *c, fsa_polygon *poly)
 {
     int k;
     for (k = 0; k < c->n_points; ++k) {
@@ -475,8 +486,7 @@ static int csv_build(const fsa_constraints *c, fsa_polygon *poly, int baseline)
                 }
             }
             if (m == CSV_CHUNK || (r == c->first[k + 1] && m > 0)) {
-                st = baseline ? base_polygon_clip_all(p, hp, m, CSV_EPS)
-                              : fsa_polygon_clip_all(p, hp, m, CSV_EPS);
+                st = core_clip_all(p, hp, m);
                 m = 0;
             }
         }
@@ -487,41 +497,21 @@ static int csv_build(const fsa_constraints *c, fsa_polygon *poly, int baseline)
     return 0;
 }
 
-/* Whether two polygon sets are the same, bit for bit. */
-static int same_polygons(const fsa_polygon *a, const fsa_polygon *b, int n)
-{
-    int k, i;
-    for (k = 0; k < n; ++k) {
-        if (a[k].n != b[k].n) {
-            return 0;
-        }
-        for (i = 0; i < a[k].n; ++i) {
-            if (memcmp(&a[k].u[i], &b[k].u[i], sizeof a[k].u[i]) != 0 ||
-                memcmp(&a[k].x[i], &b[k].x[i], sizeof a[k].x[i]) != 0) {
-                return 0;
-            }
-        }
-    }
-    return 1;
-}
-
 /* The figures of one half-plane problem. */
 typedef struct csv_figs {
     stats pass;           /* the backward pass alone (fsa_reach_profile), ns */
-    stats clip_pass;      /* half-planes -> polygons (batch clip) -> pass, ns */
-    stats clip_pass_base; /* the same with the baseline clip, ns */
-    stats clip, clip_base;/* the clips alone, ns */
-    int agree;            /* both clips gave the same polygons, bit for bit */
+    stats clip_pass;      /* half-planes -> polygons (clips) -> pass, ns */
+    stats clip;           /* the clips alone (with the rows' normalisation), ns */
     int kept;
     double cap;           /* sqrt(K_0.hi) */
 } csv_figs;
 
 /* Time the problem c (polygons into poly, sets into K). 0, or -1 - k when
  * point k's polygon overflows. */
-static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_polygon *poly_base,
-                    fsa_interval *K, int reps, csv_figs *f)
+static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K, int reps,
+                    csv_figs *f)
 {
-    static double t[5][MAX_REPS];
+    static double t[3][MAX_REPS];
     csv_window w;
     fsa_reach_input in;
     int r, rc;
@@ -530,38 +520,26 @@ static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_polygon *po
     in.ctx = &w;
     in.polygon = csv_polygon;
     in.s = csv_s;
-    rc = csv_build(c, poly, 0);
-    if (rc != 0 || csv_build(c, poly_base, 1) != 0) {
-        return rc != 0 ? rc : -1;
+    rc = csv_build(c, poly);
+    if (rc != 0) {
+        return rc;
     }
-    f->agree = same_polygons(poly, poly_base, c->n_points);
     for (r = 0; r < reps; ++r) {
-        double t0 = now_ns(), t1, t2, t3, t4, t5;
+        double t0 = now_ns(), t1, t2, t3;
         (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
         t1 = now_ns();
-        (void)csv_build(c, poly, 0);
+        (void)csv_build(c, poly);
         t2 = now_ns();
         (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
         t3 = now_ns();
-        (void)csv_build(c, poly_base, 1);
-        t4 = now_ns();
-        w.poly = poly_base;
-        (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
-        w.poly = poly;
-        t5 = now_ns();
         t[0][r] = t1 - t0;
         t[1][r] = t3 - t1;
-        t[2][r] = t5 - t3;
-        t[3][r] = t2 - t1;
-        t[4][r] = t4 - t3;
+        t[2][r] = t2 - t1;
         sink += K[0].hi;
     }
-    (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
     f->pass = stats_of(t[0], reps);
     f->clip_pass = stats_of(t[1], reps);
-    f->clip_pass_base = stats_of(t[2], reps);
-    f->clip = stats_of(t[3], reps);
-    f->clip_base = stats_of(t[4], reps);
+    f->clip = stats_of(t[2], reps);
     f->cap = K[0].lo <= K[0].hi && K[0].hi > 0.0 ? sqrt(K[0].hi) : 0.0;
     return 0;
 }
@@ -570,7 +548,7 @@ static int run_constraints(const char *file, const char *profile, int json, int 
 {
     fsa_constraints c;
     fsa_file_error err;
-    fsa_polygon *poly, *poly_base;
+    fsa_polygon *poly;
     fsa_interval *K;
     csv_figs f;
     int k, rc;
@@ -584,13 +562,12 @@ static int run_constraints(const char *file, const char *profile, int json, int 
         return 2;
     }
     poly = malloc((size_t)c.n_points * sizeof *poly);
-    poly_base = malloc((size_t)c.n_points * sizeof *poly_base);
     K = malloc((size_t)c.n_points * sizeof *K);
-    if (poly == NULL || poly_base == NULL || K == NULL) {
+    if (poly == NULL || K == NULL) {
         fprintf(stderr, "fsa-bench: out of memory\n");
         return 1;
     }
-    rc = csv_time(&c, poly, poly_base, K, reps, &f);
+    rc = csv_time(&c, poly, K, reps, &f);
     if (rc != 0) {
         fprintf(stderr, "fsa-bench: %s: point k = %d: the polygon would exceed FSA_POLY_MAX_VERTS "
                         "vertices\n", file, -1 - rc);
@@ -605,12 +582,7 @@ static int run_constraints(const char *file, const char *profile, int json, int 
         json_stats("pass_us", f.pass, 1e-3);
         printf(", ");
         json_stats("clip_pass_us", f.clip_pass, 1e-3);
-        printf(", ");
-        json_stats("clip_pass_baseline_us", f.clip_pass_base, 1e-3);
-        printf(", \"clip_ns_per_halfplane\": %.6g, \"clip_baseline_ns_per_halfplane\": %.6g, "
-               "\"clip_speedup\": %.6g, \"clip_agree\": %s}\n",
-               f.clip.med / c.n_rows, f.clip_base.med / c.n_rows, f.clip_base.med / f.clip.med,
-               f.agree ? "true" : "false");
+        printf(", \"clip_ns_per_halfplane\": %.6g}\n", f.clip.med / c.n_rows);
     } else {
         printf("constraints: %s: %d points (s %.6g .. %.6g m), %d half-planes\n", file, c.n_points,
                c.s[0], c.s[c.n_points - 1], c.n_rows);
@@ -627,11 +599,8 @@ static int run_constraints(const char *file, const char *profile, int json, int 
                f.clip_pass.med * 1e-3, f.clip_pass.p99 * 1e-3, f.clip_pass.max * 1e-3);
         printf("  backward pass alone    %9.2f %8.2f %8.2f   (fsa_reach_profile, %.1f ns/point)\n",
                f.pass.med * 1e-3, f.pass.p99 * 1e-3, f.pass.max * 1e-3, f.pass.med / c.n_points);
-        printf("  clip + pass, baseline  %9.2f %8.2f %8.2f   (the old clip, tools/clip_baseline.h)\n",
-               f.clip_pass_base.med * 1e-3, f.clip_pass_base.p99 * 1e-3, f.clip_pass_base.max * 1e-3);
-        printf("  clip: %.1f ns per half-plane (baseline %.1f: %.2fx); polygons %s\n",
-               f.clip.med / c.n_rows, f.clip_base.med / c.n_rows, f.clip_base.med / f.clip.med,
-               f.agree ? "bit-identical" : "DIFFER");
+        printf("  clip: %.1f ns per half-plane (fsa_halfplane_make + fsa_polygon_clip)\n",
+               f.clip.med / c.n_rows);
     }
     if (profile != NULL) {
         FILE *pf = fopen(profile, "w");
@@ -654,7 +623,6 @@ static int run_constraints(const char *file, const char *profile, int json, int 
     }
     free(K);
     free(poly);
-    free(poly_base);
     fsa_constraints_free(&c);
     return 0;
 }
@@ -908,7 +876,6 @@ typedef struct toppra_fig {
     int points, hp_per_point;
     csv_figs f;
     double ratio;         /* TOPP-RA us / clip + pass median */
-    double ratio_base;    /* the same with the baseline clip */
 } toppra_fig;
 
 /* Problem of n points at h half-planes a point, grid 0.1 m. h = 24: the
@@ -973,20 +940,17 @@ static int bench_toppra(int n_pts, int reps, toppra_fig out[6])
             toppra_fig *t = &out[3 * a + b];
             fsa_constraints c;
             fsa_polygon *poly = malloc((size_t)TOPPRA_POINTS[b] * sizeof *poly);
-            fsa_polygon *base = malloc((size_t)TOPPRA_POINTS[b] * sizeof *base);
             fsa_interval *K = malloc((size_t)TOPPRA_POINTS[b] * sizeof *K);
             int rc;
             memset(&c, 0, sizeof c);
-            rc = poly != NULL && base != NULL && K != NULL &&
+            rc = poly != NULL && K != NULL &&
                          toppra_problem(TOPPRA_POINTS[b], TOPPRA_HP[a], n_pts, &c) == 0
-                     ? csv_time(&c, poly, base, K, reps, &t->f)
+                     ? csv_time(&c, poly, K, reps, &t->f)
                      : -1;
             t->points = TOPPRA_POINTS[b];
             t->hp_per_point = TOPPRA_HP[a];
             t->ratio = TOPPRA_US[a][b] / (t->f.clip_pass.med * 1e-3);
-            t->ratio_base = TOPPRA_US[a][b] / (t->f.clip_pass_base.med * 1e-3);
             free(poly);
-            free(base);
             free(K);
             fsa_constraints_free(&c);
             if (rc != 0) {
@@ -1015,18 +979,16 @@ static void print_toppra_text(const toppra_fig t[6])
     int i;
     printf("half-planes -> controllable sets (clip + backward pass), against TOPP-RA's C++\n"
            "  backward pass (Seidel LPs; issue 13's figures on this machine, another process)\n");
-    printf("  %6s %4s %9s %8s %8s %9s %9s %8s %8s %7s %6s\n", "points", "hp", "clip+pass", "p99",
-           "max", "pass", "baseline", "TOPP-RA", "ratio", "base_r", "clip_x");
+    printf("  %6s %4s %9s %8s %8s %9s %9s %8s %8s\n", "points", "hp", "clip+pass", "p99", "max",
+           "pass", "clip_ns", "TOPP-RA", "ratio");
     for (i = 0; i < 6; ++i) {
         const csv_figs *f = &t[i].f;
-        printf("  %6d %4d %9.2f %8.2f %8.2f %9.2f %9.2f %8.1f %7.2fx %6.2fx %5.2fx%s\n", t[i].points,
+        printf("  %6d %4d %9.2f %8.2f %8.2f %9.2f %9.1f %8.1f %7.2fx\n", t[i].points,
                t[i].hp_per_point, f->clip_pass.med * 1e-3, f->clip_pass.p99 * 1e-3,
-               f->clip_pass.max * 1e-3, f->pass.med * 1e-3, f->clip_pass_base.med * 1e-3,
-               TOPPRA_US[i / 3][i % 3], t[i].ratio, t[i].ratio_base, f->clip_base.med / f->clip.med,
-               f->agree ? "" : "  POLYGONS DIFFER");
+               f->clip_pass.max * 1e-3, f->pass.med * 1e-3,
+               f->clip.med / (t[i].points * t[i].hp_per_point), TOPPRA_US[i / 3][i % 3], t[i].ratio);
     }
-    printf("  (us; ratio = TOPP-RA / clip+pass, base_r the same with the old clip; clip_x = old\n"
-           "   clip time / new, the clips alone)\n\n");
+    printf("  (us; clip_ns per half-plane; ratio = TOPP-RA / clip+pass)\n\n");
 }
 
 static void print_toppra_json(const toppra_fig t[6])
@@ -1040,14 +1002,8 @@ static void print_toppra_json(const toppra_fig t[6])
         json_stats("clip_pass_us", f->clip_pass, 1e-3);
         printf(", ");
         json_stats("pass_us", f->pass, 1e-3);
-        printf(", ");
-        json_stats("clip_pass_baseline_us", f->clip_pass_base, 1e-3);
-        printf(", \"clip_ns_per_halfplane\": %.6g, \"clip_baseline_ns_per_halfplane\": %.6g, "
-               "\"clip_speedup\": %.6g, \"toppra_us\": %.6g, \"ratio_vs_toppra\": %.6g, "
-               "\"baseline_ratio_vs_toppra\": %.6g, \"clip_agree\": %s}",
-               f->clip.med / (t[i].points * t[i].hp_per_point),
-               f->clip_base.med / (t[i].points * t[i].hp_per_point), f->clip_base.med / f->clip.med,
-               TOPPRA_US[i / 3][i % 3], t[i].ratio, t[i].ratio_base, f->agree ? "true" : "false");
+        printf(", \"clip_ns_per_halfplane\": %.6g, \"toppra_us\": %.6g, \"ratio_vs_toppra\": %.6g}",
+               f->clip.med / (t[i].points * t[i].hp_per_point), TOPPRA_US[i / 3][i % 3], t[i].ratio);
     }
     printf("]");
 }

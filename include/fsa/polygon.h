@@ -45,7 +45,7 @@ typedef struct fsa_polygon {
 /** fsa_halfplane_make with the norm n = sqrt(a^2 + b^2) and its reciprocal
  *  inv = 1 / n already computed by the caller (several rows at once, so
  *  that their square roots and divisions overlap): the same decisions and
- *  the same numbers. */
+ *  the same numbers, returns and errors. O(1), no division. */
 inline fsa_status fsa_halfplane_make_normed(double a, double b, double c, double n, double inv,
                                             int label, fsa_halfplane *out)
 {
@@ -66,7 +66,8 @@ inline fsa_status fsa_halfplane_make_normed(double a, double b, double c, double
 
 /** Normalise (a, b, c) so that |(a, b)| = 1. @return FSA_E_DEGENERATE if
  *  (a, b) is (near) zero: the constraint is then c <= 0, always or never;
- *  FSA_E_ARG for a NULL out or a non-finite row. */
+ *  FSA_E_ARG for a NULL out or a non-finite row; out is written only on
+ *  FSA_OK. O(1): one sqrt, one division. */
 inline fsa_status fsa_halfplane_make(double a, double b, double c, int label,
                                      fsa_halfplane *out)
 {
@@ -74,15 +75,17 @@ inline fsa_status fsa_halfplane_make(double a, double b, double c, int label,
     return fsa_halfplane_make_normed(a, b, c, n, 1.0 / n, label, out);
 }
 
-/** Signed distance of (u, x) from h's line (> 0 outside), in h's units. */
+/** Signed distance of (u, x) from h's line (> 0 outside), in h's units
+ *  (m/s^2 for a normalised h). h is not checked. No errors; O(1). */
 inline double fsa_halfplane_side(const fsa_halfplane *h, double u, double x)
 {
     return h->a * u + h->b * x + h->c;
 }
 
 /** The box u_min <= u <= u_max, x_min <= x <= x_max (counter-clockwise,
- *  every edge FSA_LABEL_BOX). @return FSA_OK; FSA_E_ARG for a NULL p,
- *  non-finite bounds or a minimum above its maximum. */
+ *  every edge FSA_LABEL_BOX); u in m/s^2, x in m^2/s^2. @return FSA_OK;
+ *  FSA_E_ARG for a NULL p, non-finite bounds or a minimum above its
+ *  maximum (p untouched). O(1). */
 fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
                            double x_min, double x_max);
 
@@ -97,37 +100,9 @@ fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
  */
 fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps);
 
-/** p's bounding box: bb = u_min, u_max, x_min, x_max (all 0 for an empty
- *  p). O(vertices). */
-void fsa_polygon_bounds(const fsa_polygon *p, double bb[4]);
-
-/** 1 if no point of the box bb (fsa_polygon_bounds) lies more than eps
- *  outside h, tested at its corner farthest along (a, b). Its side bounds
- *  every vertex's side in floating point too (each product and sum rounds
- *  monotonically, and a vertex's u and x lie within the box), so 1 means
- *  fsa_polygon_cuts(p, h, eps) is 0: a clip by h would change nothing. */
-inline int fsa_halfplane_misses_bounds(const fsa_halfplane *h, const double bb[4], double eps)
-{
-    double su = h->a >= 0.0 ? h->a * bb[1] : h->a * bb[0];
-    double sx = h->b >= 0.0 ? h->b * bb[3] : h->b * bb[2];
-    return su + sx + h->c <= eps;
-}
-
-/**
- * Clip p in place by hp[0 .. n_hp-1] in order: the polygon fsa_polygon_clip
- * called on each would leave, bit for bit, faster: a half-plane whose
- * line the polygon's bounding box does not cross (its farthest corner
- * within eps: redundant, the common case) costs one test, not a pass over
- * the vertices; the box is renewed after each clip that cuts.
- * @return FSA_OK; FSA_E_ARG for a NULL p (or hp with n_hp > 0), n_hp < 0 or
- *         a bad vertex count; the first error of fsa_polygon_clip (p as
- *         that clip left it).
- * Cost: O(1) per redundant half-plane, O(vertices) per cutting one.
- */
-fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int n_hp, double eps);
-
 /** 1 if some vertex of p lies more than eps outside h: exactly when
- *  fsa_polygon_clip(p, h, eps) would cut anything (the same test). */
+ *  fsa_polygon_clip(p, h, eps) would cut anything (the same test). p and h
+ *  are not checked. No errors; O(vertices). */
 inline int fsa_polygon_cuts(const fsa_polygon *p, const fsa_halfplane *h, double eps)
 {
     int i;
@@ -143,37 +118,49 @@ inline int fsa_polygon_cuts(const fsa_polygon *p, const fsa_halfplane *h, double
 
 /** 1 if every vertex of p satisfies a*u + b*x + c <= 0 (any scale of
  *  (a, b, c); vacuously for an empty p): a clip by it would cut nothing,
- *  tested without normalising it. */
+ *  tested without normalising it. A NULL p counts as empty. No errors;
+ *  O(vertices). */
 int fsa_polygon_inside(const fsa_polygon *p, double a, double b, double c);
 
-/** Largest x over the polygon; returns 0 for an empty one (*found = 0). */
+/** Largest x over the polygon (m^2/s^2); returns 0 for an empty or NULL one
+ *  (*found = 0, *vertex = -1). found and vertex may be NULL. O(vertices). */
 double fsa_polygon_max_x(const fsa_polygon *p, int *found, int *vertex);
 
 /**
- * The u-range of the polygon on the horizontal line x = x0.
- * @return 1 and [*u_lo, *u_hi] if the line meets the polygon, else 0.
+ * The u-range of the polygon on the horizontal line x = x0; eps: on-line
+ * tolerance, in x units.
+ * @return 1 and [*u_lo, *u_hi] if the line meets the polygon, else 0 (also
+ *         for a NULL or empty p or a NULL output; outputs then untouched).
+ *         O(vertices).
  */
 int fsa_polygon_u_range_at(const fsa_polygon *p, double x0, double eps,
                            double *u_lo, double *u_hi);
 
 /**
- * The x-range of the polygon on the vertical line u = u0.
- * @return 1 and [*x_lo, *x_hi] if the line meets the polygon, else 0.
+ * The x-range of the polygon on the vertical line u = u0; eps: on-line
+ * tolerance, in u units.
+ * @return 1 and [*x_lo, *x_hi] if the line meets the polygon, else 0 (also
+ *         for a NULL or empty p or a NULL output; outputs then untouched).
+ *         O(vertices).
  */
 int fsa_polygon_x_range_at(const fsa_polygon *p, double u0, double eps,
                            double *x_lo, double *x_hi);
 
-/** 1 if (u, x) is inside p or within eps of its boundary. */
+/** 1 if (u, x) is inside p or within eps of its boundary; 0 otherwise and
+ *  for a NULL or empty p. O(vertices). */
 int fsa_polygon_contains(const fsa_polygon *p, double u, double x, double eps);
 
 /**
  * Reduce p to at most max_verts (>= 3) vertices by repeatedly dropping the
  * vertex whose removal loses the least area: the result is a convex subset
- * of p (an inner, hence conservative, approximation). O(n^2).
+ * of p (an inner, hence conservative, approximation). A NULL p or
+ * max_verts < 3 does nothing. No errors. O(n^2) for n vertices (n <=
+ * FSA_POLY_MAX_VERTS).
  */
 void fsa_polygon_reduce(fsa_polygon *p, int max_verts);
 
-/** Signed area (> 0 for counter-clockwise), (m/s^2)(m^2/s^2). */
+/** Signed area (> 0 for counter-clockwise), (m/s^2)(m^2/s^2); 0 for a NULL
+ *  or empty p. O(vertices). */
 double fsa_polygon_area(const fsa_polygon *p);
 
 #endif /* FSA_POLYGON_H */
