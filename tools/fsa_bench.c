@@ -15,9 +15,13 @@
  *       exact3d           the exact 3-D model per point, 4 contact and
  *                         friction sets, and its 256-point governor window
  *       window_us         fsa_governor_update for 64, 256, 1024 points
+ *       incremental_drive the bundled drive with its plan (FSA_REPO: the
+ *                         repository root): kept vs full-recompute update
+ *       constraints_vs_toppra  half-planes -> controllable sets, 64/256/1024
+ *                         points x 3/24 half-planes, against TOPP-RA's C++
  *       sizeof            every state struct; 512 KiB / 64 KiB budgets
  *   fsa-bench --constraints FILE [--profile F] [--json] [--reps N]
- *       the backward pass alone on half-planes read from a CSV
+ *       clips + backward pass, and the pass alone, on half-planes from a CSV
  *
  * Built a second time as fsa-bench-small (-DFSA_BENCH_SMALL with the small
  * configuration -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128
@@ -1299,13 +1303,16 @@ static void usage(FILE *f)
             "from fsa-bench-small, <= 64 KiB).\n"
             "Every figure is a median over N runs (default %d).\n"
             "\n"
-            "--constraints FILE  run the backward pass (fsa_reach_profile, x_end = 0) alone\n"
-            "    on half-planes a*sdd + b*sd^2 + c <= 0 read from a CSV with the header\n"
+            "--constraints FILE  half-planes -> controllable sets: time the clips and the\n"
+            "    backward pass (fsa_reach_profile, x_end = 0) together (TOPP-RA's work) and\n"
+            "    the pass alone, on half-planes a*sdd + b*sd^2 + c <= 0 read from a CSV with the header\n"
             "    k,s,a,b,c: one half-plane a line, at grid point k (0, 1, 2, ... in order,\n"
             "    none missing) of arc length s (m, strictly increasing in k). sd^2 >= 0 is\n"
             "    implied; each point's polygon is the box |sdd| <= %g, 0 <= sd^2 <= %g\n"
             "    clipped by its half-planes. Blank lines and lines starting with # are\n"
-            "    skipped. Prints the cap at s = 0, sqrt(max K_0), and the pass's time.\n"
+            "    skipped. Prints the cap at s = 0, sqrt(max K_0), both times (median, p99,\n"
+            "    max) and the clip's ns per half-plane (JSON: pass_us, clip_pass_us,\n"
+            "    clip_ns_per_halfplane).\n"
             "    A malformed file: FILE:LINE: message, exit status 2.\n"
             "--profile F  with --constraints: write the CSV k,s,cap of sqrt(max K_k).\n"
             "--json       one JSON object instead of the tables.\n"

@@ -21,9 +21,14 @@
  * where it stands -- gives cap 0 with FSA_GOV_F_STOP and a reason. No
  * output field is ever NaN.
  *
- * Cost: O(points) pose solves and FSA evaluations per update (fsa-bench
- * prints the figures: about 0.75 us a point with the quasi-3D model, 5 to
- * 17 us with the exact one, fsa_vehicle.model). sizeof(fsa_governor) is
+ * Cost: O(points) pose solves and FSA evaluations for a full update
+ * (fsa-bench prints the figures: about 0.75 us a point with the quasi-3D
+ * model, 5 to 17 us with the exact one, fsa_vehicle.model). With a plan and
+ * FSA_GOV_INCREMENTAL, the window's nodes are kept (README "The
+ * incremental window"): an update then poses the vehicle's point and two
+ * nodes, evaluates one FSA and those of nodes new or on changed terrain,
+ * checks O(points) block records and runs the O(points) backward pass;
+ * the results equal a full update's bit for bit. sizeof(fsa_governor) is
  * set by FSA_GOV_MAP_DIM and FSA_WINDOW_MAX_POINTS (fsa-bench prints it).
  */
 #ifndef FSA_GOVERNOR_H
