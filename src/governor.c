@@ -103,8 +103,9 @@ static int same_vertices(const fsa_spline *sp, const double *xy, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
-        if (memcmp(&sp->knots[i].x[0], &xy[2 * i], sizeof xy[0]) != 0 ||
-            memcmp(&sp->knots[i].y[0], &xy[2 * i + 1], sizeof xy[0]) != 0) {
+        /* The bits, not the values: a -0 vertex fits other bits than a +0. */
+        if (memcmp(&sp->knots[i].x[0], &xy[2 * i], sizeof xy[0]) != 0 || // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+            memcmp(&sp->knots[i].y[0], &xy[2 * i + 1], sizeof xy[0]) != 0) { // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
             return 0;
         }
     }
@@ -533,6 +534,9 @@ static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
  * additions whether a node was kept or evaluated). */
 static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
 {
+    /* The caller set g, now_us, track, j_end and flags; the rest is written
+     * here before it is read. */
+    // cppcheck-suppress ctuuninitvar
     fsa_governor *g = w->g;
     double s, seg;
     int32_t j;

@@ -422,7 +422,7 @@ static void mark_cell(fsa_terrain *t, int32_t i, int32_t j)
  * cache of fsa_terrain_blocks_unchanged promises bit-identical results). */
 static int same_cell(fsa_cell a, fsa_cell b)
 {
-    return memcmp(&a, &b, sizeof a) == 0;
+    return memcmp(&a, &b, sizeof a) == 0; // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c): the bits are the point
 }
 
 static void block_forget(fsa_terrain_block *b)

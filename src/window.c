@@ -99,6 +99,8 @@ double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
         if (!(sqrt(dx * dx + dy * dy) - sp->knots[k].len_m <= ub * (1.0 + 1e-9) + 1e-9)) {
             if (k < NEAREST_MAX_SPANS) {
                 d2_at[k] = INFINITY;
+                gap_at[k] = 0.0;
+                u_at[k] = 0.0;
             }
             continue;
         }
@@ -121,7 +123,7 @@ double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
     cut = sqrt(cut);
     for (k = 0; k < spans && k < NEAREST_MAX_SPANS; ++k) {
         double d2 = d2_at[k], u;
-        if (!(sqrt(d2) - 0.5 * gap_at[k] <= cut * (1.0 + 1e-9) + 1e-9)) {
+        if (d2 == INFINITY || !(sqrt(d2) - 0.5 * gap_at[k] <= cut * (1.0 + 1e-9) + 1e-9)) {
             continue;
         }
         u = span_refine(sp, k, u_at[k], x_m, y_m, &d2);

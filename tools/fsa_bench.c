@@ -556,7 +556,9 @@ static int run_constraints(const char *file, const char *profile, int json, int 
     fsa_interval *K;
     csv_figs f;
     int k, rc;
-    fsa_file_status fs = fsa_read_constraints_csv(file, &c, &err);
+    fsa_file_status fs;
+    memset(&err, 0, sizeof err);
+    fs = fsa_read_constraints_csv(file, &c, &err);
     if (fs != FSA_FILE_OK) {
         if (err.line > 0) {
             fprintf(stderr, "fsa-bench: %s:%d: %s\n", err.file, err.line, err.msg);
@@ -569,12 +571,18 @@ static int run_constraints(const char *file, const char *profile, int json, int 
     K = malloc((size_t)c.n_points * sizeof *K);
     if (poly == NULL || K == NULL) {
         fprintf(stderr, "fsa-bench: out of memory\n");
+        free(poly);
+        free(K);
+        fsa_constraints_free(&c);
         return 1;
     }
     rc = csv_time(&c, poly, K, reps, &f);
     if (rc != 0) {
         fprintf(stderr, "fsa-bench: %s: point k = %d: the polygon would exceed FSA_POLY_MAX_VERTS "
                         "vertices\n", file, -1 - rc);
+        free(poly);
+        free(K);
+        fsa_constraints_free(&c);
         return 2;
     }
     if (json) {
@@ -947,6 +955,7 @@ static int bench_toppra(int n_pts, int reps, toppra_fig out[6])
             fsa_interval *K = malloc((size_t)TOPPRA_POINTS[b] * sizeof *K);
             int rc;
             memset(&c, 0, sizeof c);
+            memset(&t->f, 0, sizeof t->f);
             rc = poly != NULL && K != NULL &&
                          toppra_problem(TOPPRA_POINTS[b], TOPPRA_HP[a], n_pts, &c) == 0
                      ? csv_time(&c, poly, K, reps, &t->f)
