@@ -107,12 +107,13 @@ static void drive_pair(int model_exact, long max_steps, int max_median_evaluated
     drive_close(&a);
     drive_close(&b);
     assert_true(compared > 100);
-    assert_true(full_windows > 50); /* the drive gives long windows */
+    assert_true(ne > 0);
     qsort(evaluated, (size_t)ne, sizeof evaluated[0], cmp_int);
     print_message("drive (%s): %ld updates equal bit for bit; over %ld windows of > 50 points the "
                   "kept governor evaluated a median of %d FSAs per update (max %d)\n",
                   model_exact ? "exact inscribed-8 tricycle" : "quasi-3D", compared, full_windows,
                   evaluated[ne / 2], evaluated[ne - 1]);
+    assert_true(full_windows > 50); /* the drive gives long windows */
     assert_true(evaluated[ne / 2] <= max_median_evaluated);
 }
 

@@ -122,7 +122,7 @@ static int lp_solve(glp_prob *lp, const glp_smcp *parm, double *val)
 }
 
 /* The 3 LPs: DSM^2 = max x; SSM from min and max sdd with x fixed to 0
- * (MODEL.md eqs. 46-47; box-bound SSM reported as INFINITY, as fsa does). */
+ * (docs/model.md §Margins, eqs. 46-47; box-bound SSM reported as INFINITY, as fsa does). */
 int lp_margins(glp_prob *lp, const glp_smcp *parm, double box, double *dsm, double *ssm)
 {
     double xmax = 0.0, lo = 0.0, hi = 0.0;

@@ -1,6 +1,6 @@
 /* fsa-bench's GLPK baseline: the total FSA's (and each plane's) DSM and
  * SSM as linear programs over the plane problems of planes.h, solved by
- * GLPK's simplex (MODEL.md eqs. 46-47), the same-process peer fsa-bench
+ * GLPK's simplex (docs/model.md §Margins, eqs. 46-47), the same-process peer fsa-bench
  * times the fsa core against (lp_ratio). Built from fsa_plane_build's
  * output as planes.h defines it, not from planes.c. Tool code: GLPK,
  * no core rules. */

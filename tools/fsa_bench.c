@@ -260,6 +260,7 @@ static int fill_map(fsa_governor *g, int64_t stamp)
             t.y0_m = g->map.y0_m + tj * cell;
             t.stamp_us = stamp;
             t.h = tile_h;
+            t.var = NULL;
             for (j = 0; j < TILE; ++j) {
                 for (i = 0; i < TILE; ++i) {
                     tile_h[i + TILE * j] = (float)rolling(t.x0_m + i * cell, t.y0_m + j * cell);
@@ -421,7 +422,7 @@ static void print_default_json(const window_fig *d)
 
 /* ---- --constraints: half-planes -> controllable sets -------------------- */
 
-/* The box every point's polygon is cut from (MODEL.md's sdd_box plays no
+/* The box every point's polygon is cut from (docs/model.md §FSA: sdd_box plays no
  * role here: the file's half-planes are all there is). */
 #define CSV_BOX_U 1e3   /* |sdd| <= 1000 m/s^2 */
 #define CSV_BOX_X 1e4   /* sd^2 <= 10000 m^2/s^2 (sd <= 100 m/s) */

@@ -1,7 +1,7 @@
 /**
  * @file reach.h
  * @brief Controllable sets along a look-ahead window: the backward pass of
- *        MODEL.md "The governor" (TOPP-RA style, Pham & Pham 2018).
+ *        docs/model.md §Governor (TOPP-RA style, Pham & Pham 2018).
  *
  * Grid s_0 < s_1 < ... < s_{N-1}, FSA polygons Omega_k in (u, x) =
  * (sdd, sd^2), segment dynamics x_{k+1} = x_k + 2 (s_{k+1} - s_k) u_k.
@@ -36,7 +36,11 @@ typedef struct fsa_reach_input {
  * Writes K[0..n-1].
  * @param first_empty  the largest k whose K_k came out empty (the pass
  *        stops there: K is then valid only above it), or -1 if none.
- * @return FSA_E_ARG for bad input (including s not increasing).
+ * @return FSA_OK (an empty K_k is a result, not an error); FSA_E_ARG for a
+ *         NULL in, callback, K or first_empty, n < 1, x_end not finite
+ *         and >= 0, or s not strictly increasing (K[k..] written so far).
+ * Cost: O(n * vertices): one pass over each polygon's edges, no clip;
+ * K_k in m^2/s^2, s in m.
  */
 fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,
                               int *first_empty);
@@ -44,7 +48,7 @@ fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fs
 /**
  * Controllable sets where every point's window runs to the next impassable
  * point: the backward pass, restarted with x_end = 0 just before each point
- * whose K comes out empty (MODEL.md: "point k is impassable ... end the
+ * whose K comes out empty (docs/model.md §Governor: "point k is impassable ... end the
  * window at k-1"). Impassable points get an empty K (lo > hi).
  * *n_kept (may be NULL): points before the first impassable one, i.e. the
  * window the vehicle at point 0 sees.
@@ -56,8 +60,11 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
 
 /**
  * The sdd range at point k for current sd^2 x0 that keeps x_{k+1} inside
- * K_next: { u : (u, x0) in Omega_k, x0 + 2 ds u in K_next }.
- * @return 1 and [*u_lo, *u_hi] if non-empty, else 0.
+ * K_next: { u : (u, x0) in Omega_k, x0 + 2 ds u in K_next }. x0 and K_next
+ * in m^2/s^2, ds = s_{k+1} - s_k in m (> 0), u in m/s^2.
+ * @return 1 and [*u_lo, *u_hi] if non-empty, else 0 (also for a NULL
+ *         omega or output, or ds not > 0; outputs then untouched).
+ *         O(vertices).
  */
 int fsa_reach_accel_range(const fsa_polygon *omega, double x0, double ds, fsa_interval k_next,
                           double *u_lo, double *u_hi);
