@@ -1,6 +1,7 @@
 /* The onboard speed governor (see fsa/governor.h; docs/model.md
  * §Governor). */
 #include "fsa/governor.h"
+#include "fsa/internal/window.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -62,10 +63,23 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
     return FSA_OK;
 }
 
-fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, double x0_m,
-                             double y0_m)
+/* The world lattice point (a multiple of cell_m) nearest the first cell of
+ * n cells centred on c, m (the grid rule of fsa_governor_init). Exact in
+ * double wherever a map can be (an overflow to infinity is refused by
+ * fsa_terrain_init). */
+static double lattice_origin(double c, int32_t n, double cell_m)
+{
+    return floor((c - 0.5 * (n - 1) * cell_m) / cell_m + 0.5) * cell_m;
+}
+
+fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signature,
+                                 const fsa_governor_config *cfg, double x0_m, double y0_m)
 {
     fsa_status st;
+    double ox, oy;
+    if (size != sizeof(fsa_governor) || fsa_build_check(signature) != FSA_OK) {
+        return FSA_E_ABI; /* g is not this library's struct: do not touch it */
+    }
     if (g == NULL || cfg == NULL || !isfinite(x0_m) || !isfinite(y0_m)) {
         return FSA_E_ARG;
     }
@@ -73,10 +87,11 @@ fsa_status fsa_governor_init(fsa_governor *g, const fsa_governor_config *cfg, do
     if (st != FSA_OK) {
         return st;
     }
+    ox = lattice_origin(x0_m, cfg->map_nx, cfg->cell_m);
+    oy = lattice_origin(y0_m, cfg->map_ny, cfg->cell_m);
     g->cfg = *cfg;
     st = fsa_terrain_init(&g->map, g->cells, FSA_GOV_MAP_DIM * FSA_GOV_MAP_DIM, cfg->map_nx,
-                          cfg->map_ny, cfg->cell_m, x0_m - 0.5 * (cfg->map_nx - 1) * cfg->cell_m,
-                          y0_m - 0.5 * (cfg->map_ny - 1) * cfg->cell_m);
+                          cfg->map_ny, cfg->cell_m, ox, oy);
     if (st == FSA_OK) {
         st = fsa_terrain_attach_stamps(&g->map, g->blocks,
                                        (int32_t)(sizeof g->blocks / sizeof g->blocks[0]));
@@ -162,13 +177,23 @@ static void stop(fsa_governor_output *out, fsa_reason why, uint32_t flags, doubl
     out->flags |= FSA_GOV_F_STOP | flags;
 }
 
-static fsa_reason reason_of(fsa_status st)
+/* The reason for a status of the core inside the update. In the pose
+ * stage (track point, pose solve, terrain ages, differences) the solve's
+ * failures are POSE_SOLVE; in the evaluation stage the exact model's step
+ * limit is MODEL and degenerate planes or contacts an empty FSA (as in
+ * fsa_eval_point). Unknown terrain is that in both; a bound of the build
+ * too small is CAPACITY; anything else (FSA_E_ARG: no input should cause
+ * it) is INTERNAL, never passed off as terrain. */
+static fsa_reason reason_of(fsa_status st, int eval_stage)
 {
     switch (st) {
+    case FSA_OK: return FSA_REASON_NONE;
     case FSA_E_UNKNOWN_TERRAIN: return FSA_REASON_UNKNOWN_TERRAIN;
-    case FSA_E_NO_CONVERGENCE:
-    case FSA_E_DEGENERATE: return FSA_REASON_POSE_SOLVE;
-    default: return FSA_REASON_UNKNOWN_TERRAIN;
+    case FSA_E_NO_CONVERGENCE: return eval_stage ? FSA_REASON_MODEL : FSA_REASON_POSE_SOLVE;
+    case FSA_E_DEGENERATE: return eval_stage ? FSA_REASON_EMPTY_FSA : FSA_REASON_POSE_SOLVE;
+    case FSA_E_NO_NEIGHBOUR: return FSA_REASON_POSE_SOLVE;
+    case FSA_E_CAPACITY: return FSA_REASON_CAPACITY;
+    default: return FSA_REASON_INTERNAL;
     }
 }
 
@@ -305,7 +330,7 @@ static void pose_at(sweep *w, posed *q, double x, double y, double psi)
     st = fsa_pose_solve_memo(&w->g->map, w->memo, &w->g->cfg.vehicle, x, y, psi, POSE_TOL_M, NULL,
                              &q->p.pose);
     q->p.status = st;
-    q->why = st == FSA_OK ? FSA_REASON_NONE : reason_of(st);
+    q->why = reason_of(st, 0);
     read_box(w, q->box);
 }
 
@@ -379,19 +404,6 @@ static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, fsa_polyg
 #endif
 }
 
-/* Why the window ends at a point whose FSA evaluation failed: the exact
- * model's LP limit is its own reason; a wheel of the four-wheeler on
- * unknown terrain is unknown terrain; the rest (degenerate planes or
- * contacts) an empty FSA, as in fsa_eval_point. */
-static fsa_reason eval_failure(fsa_status st)
-{
-    switch (st) {
-    case FSA_E_NO_CONVERGENCE: return FSA_REASON_MODEL;
-    case FSA_E_UNKNOWN_TERRAIN: return FSA_REASON_UNKNOWN_TERRAIN;
-    default: return FSA_REASON_EMPTY_FSA;
-    }
-}
-
 /* Differentiate the stencil (a, b, c) at point `at` (one of them) with
  * arc lengths local to it -- s_a, s_b, s_c from the CG distances, at's 0
  * -- so the result does not depend on where the window starts; then
@@ -416,7 +428,7 @@ static fsa_reason eval_stencil(sweep *w, posed *a, posed *b, posed *c, posed *at
     w->g->n_evaluated++;
     st = eval_total(w->g, &at->p, &total, &dsm_plane, &exact);
     if (st != FSA_OK || total.n == 0) {
-        return st != FSA_OK ? eval_failure(st) : FSA_REASON_EMPTY_FSA;
+        return st != FSA_OK ? reason_of(st, 1) : FSA_REASON_EMPTY_FSA;
     }
     *flags = keep_point(wp, &at->p, &total, dsm_plane) | (exact ? 0u : FSA_GOV_F_INEXACT);
     return FSA_REASON_NONE;

@@ -48,7 +48,7 @@
 #include "fsa/polygon.h"
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
-#include "fsa/window.h"
+#include "fsa/internal/window.h"
 #include "fsa_constraints_csv.h"
 
 #ifndef FSA_BENCH_SMALL

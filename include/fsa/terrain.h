@@ -32,6 +32,10 @@
 #include "fsa/status.h"
 #include "fsa/vecmath.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #ifdef FSA_CELL_INT16
 /** One height sample: int16 in FSA_CELL_QUANTUM_M steps above z_ref_m;
  *  INT16_MIN = unknown. Heights out of range are stored as unknown. */
@@ -106,14 +110,22 @@ typedef struct fsa_tile {
  * Set up a terrain of nx x ny cells over caller storage, every cell unknown.
  * cell_m: spacing, m, > 0; (x0_m, y0_m): world position of the centre of
  * logical cell (0, 0), m (docs/model.md §Conventions: cell centres).
- * @return FSA_OK; FSA_E_ARG for a null pointer, nx or ny outside
- *         4..FSA_TERRAIN_MAX_DIM, a non-positive or non-finite cell size
- *         or origin; FSA_E_CAPACITY when capacity < nx*ny (t untouched on
- *         either). Cost: O(nx*ny), one write per cell.
+ * A macro: it passes the caller's sizeof(fsa_cell) and FSA_BUILD_SIGNATURE to
+ * fsa_terrain_init_abi (config.h).
+ * @return FSA_OK; FSA_E_ABI for a caller built with other FSA_* knobs (its
+ *         cells would not be the library's); FSA_E_ARG for a null pointer,
+ *         nx or ny outside 4..FSA_TERRAIN_MAX_DIM, a non-positive or
+ *         non-finite cell size or origin; FSA_E_CAPACITY when capacity <
+ *         nx*ny (t untouched on any error). Cost: O(nx*ny), one write per
+ *         cell.
  */
-fsa_status fsa_terrain_init(fsa_terrain *t, fsa_cell *cells, int32_t capacity,
-                            int32_t nx, int32_t ny, double cell_m,
-                            double x0_m, double y0_m);
+#define fsa_terrain_init(t, cells, capacity, nx, ny, cell_m, x0_m, y0_m)                        \
+    fsa_terrain_init_abi((t), sizeof(fsa_cell), FSA_BUILD_SIGNATURE, (cells), (capacity), (nx),  \
+                         (ny), (cell_m), (x0_m), (y0_m))
+/** fsa_terrain_init with the caller's cell size, bytes, and signature. */
+fsa_status fsa_terrain_init_abi(fsa_terrain *t, size_t cell_size, uint32_t signature,
+                                fsa_cell *cells, int32_t capacity, int32_t nx, int32_t ny,
+                                double cell_m, double x0_m, double y0_m);
 
 /** Set logical cell (i, j) to height z_m (NaN = unknown). A height the
  *  cell type cannot hold (int16 build: beyond +-32.767 m of z_ref_m; float:
@@ -301,10 +313,12 @@ fsa_status fsa_terrain_recenter(fsa_terrain *t, double x_m, double y_m);
  * §Conventions, the map lattice rule).
  * @param written  cells written (may be NULL; 0 on error)
  * @return FSA_OK (also when no cell overlaps); FSA_E_ARG for a null or
- *         malformed tile (nx, ny outside 1..FSA_TERRAIN_MAX_DIM, NULL h,
- *         a variance negative or infinite where a height is written),
- *         a different cell size (relative 1e-9) or an origin off the
- *         lattice (1e-6 cell); the map is unchanged on an error.
+ *         malformed tile (nx, ny outside 1..FSA_TERRAIN_MAX_DIM, NULL h, a
+ *         variance negative or infinite where a height is written, a
+ *         non-finite or non-positive cell size, a non-finite origin or one
+ *         1e9 cells away or more); FSA_E_LATTICE for a cell size other than
+ *         the map's (relative 1e-9) or an origin off the lattice (1e-6
+ *         cell); the map is unchanged on an error.
  *         Cost: O(tile cells) plus O(blocks the tile touches).
  */
 fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *written);
@@ -336,5 +350,8 @@ fsa_status fsa_terrain_oldest_memo(const fsa_terrain *t, fsa_terrain_memo *m, do
  */
 int fsa_terrain_blocks_unchanged(const fsa_terrain *t, int32_t bx0, int32_t by0, int32_t bx1,
                                  int32_t by1, uint64_t seq, int64_t *oldest_us);
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_TERRAIN_H */

@@ -37,6 +37,9 @@
  *
  * The receive helpers (fsa_can_rx_*) open a separate socket filtered to
  * one CAN ID with kernel receive timestamps, for the monitor and tests.
+ *
+ * Return values: README "Error conventions" (the ports' conventions in
+ * one place).
  */
 #ifndef FSA_CAN_H
 #define FSA_CAN_H
@@ -44,6 +47,10 @@
 #include <stdint.h>
 
 #include "fsa/capframe.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /** Longest interface name kept, including the NUL (IFNAMSIZ on Linux). */
 #define FSA_CAN_IFNAME_MAX 16
@@ -103,6 +110,18 @@ int fsa_can_port_open(fsa_can_port *p, const char *ifname, uint32_t can_id, uint
 int fsa_can_port_send(fsa_can_port *p, const fsa_cap_msg *m, int64_t now_us);
 
 /**
+ * Send a payload encoded elsewhere (fsa_capframe_encode, with the caller's
+ * alive counter: the port's is neither used nor advanced), now, without
+ * blocking, with the same error handling as fsa_can_port_send(). r is its
+ * encode result (counted in stop_frames / saturated). The daemon sends the
+ * loop's frame this way, so that the frame in its candump log is the frame
+ * on the bus (fsa_loop_deliver).
+ * @return as fsa_can_port_send() (-EINVAL: p or data NULL, p not opened).
+ */
+int fsa_can_port_send_frame(fsa_can_port *p, const uint8_t data[FSA_CAPFRAME_DLC],
+                            fsa_capframe_result r, int64_t now_us);
+
+/**
  * Send schedule: returns 1 when a frame is due at now_us (the first call
  * is always due) and then advances the schedule by period_us; 0 otherwise.
  * The k-th due time is t0 + k * period_us (no drift); if the caller has
@@ -153,5 +172,9 @@ int fsa_can_rx_open(const char *ifname, uint32_t can_id);
  *         went down: the socket stays bound and receives again once it is up).
  */
 int fsa_can_rx_read(int fd, uint32_t *id, uint8_t data[8], int *dlc, int64_t *t_us);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_CAN_H */
