@@ -79,9 +79,10 @@ FILE_LIB = $(B)/libfsa_file.a
 # stack of fsa_governor_update, see make cross): the core compiled again.
 # Window FSAs keep 10 vertices (an inner approximation beyond: conservative;
 # the governor's totals have about 5), which makes room for the stack; and
-# no exact 3-D model (its 8.9 KiB workspace would not fit: governor.h).
+# no exact 3-D model (its 8.9 KiB workspace would not fit: governor.h), nor the
+# incremental window's node records (5 KiB: every update evaluates every point).
 SMALL_DEFS = -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_PLANE_BOUNDS=0 \
-             -DFSA_GOV_EXACT3D=0
+             -DFSA_GOV_EXACT3D=0 -DFSA_GOV_INCREMENTAL=0 -DFSA_TERRAIN_CHANGES=0
 SMALL_OBJ  = $(CORE_SRC:src/%.c=$(B)/small/src/%.o)
 SMALL_LIB  = $(B)/small/libfsa.a
 
@@ -191,11 +192,15 @@ $(B)/fsa-analyze: tools/fsa_analyze.c $(FILE_LIB) $(LIB) | $(B)/tools
 $(B)/fsa-scene: tools/fsa_scene.c include/fsa/config.h | $(B)/tools
 	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LDFLAGS) -lm -o $@
 
-$(B)/fsa-bench: tools/fsa_bench.c $(LIB) | $(B)/tools
-	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LIB) $(LDFLAGS) -lglpk -lm -o $@
+# fsa-bench: the GLPK baseline in its own file; the bundled drive through the
+# LCM and file ports (tools/drive_replay.h: the incremental update's figures).
+$(B)/fsa-bench: tools/fsa_bench.c tools/bench_glpk.c tools/bench_glpk.h tools/drive_replay.h \
+                $(LCM_LIB) $(FILE_LIB) $(LIB) | $(B)/tools
+	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) $(CFLAGS) tools/fsa_bench.c tools/bench_glpk.c $(LCM_LIB) \
+	    $(FILE_LIB) $(LIB) $(LDFLAGS) $(LCM_LIBS) -lglpk -linih -lm -o $@
 
-$(B)/fsa-bench-small: tools/fsa_bench.c $(SMALL_LIB) | $(B)/tools
-	$(CC) $(BASE_CPPFLAGS) $(SMALL_DEFS) -DFSA_BENCH_SMALL $(CFLAGS) $< $(SMALL_LIB) $(LDFLAGS) -lm -o $@
+$(B)/fsa-bench-small: tools/fsa_bench.c $(FILE_LIB) $(SMALL_LIB) | $(B)/tools
+	$(CC) $(BASE_CPPFLAGS) $(SMALL_DEFS) -DFSA_BENCH_SMALL $(CFLAGS) $< $(FILE_LIB) $(SMALL_LIB) $(LDFLAGS) -linih -lm -o $@
 
 # (with the CAN port: test_lcm_daemon reads the daemon's candump logs)
 $(B)/tests/test_lcm_%: tests/test_lcm_%.c tests/support.h $(LCM_LIB) $(CAN_LIB) $(FILE_LIB) $(LIB) | $(B)/tests

@@ -3,65 +3,141 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 
-/* Nearest point of span k to (x, y): sample the span, then refine by
- * golden-section on the distance (smooth and unimodal near the minimum). */
-static double span_nearest(const fsa_spline *sp, int k, double x, double y, double *best_d2)
+/* Span k's cubic at local parameter du, and its squared distance from
+ * (x, y): no arc-length inversion (the search runs in du). */
+static double span_d2(const fsa_spline_knot *kn, double du, double x, double y)
+{
+    double px = kn->x[0] + du * (kn->x[1] + du * (kn->x[2] + du * kn->x[3]));
+    double py = kn->y[0] + du * (kn->y[1] + du * (kn->y[2] + du * kn->y[3]));
+    return (px - x) * (px - x) + (py - y) * (py - y);
+}
+
+/* Span k's 9 samples du = h i / 8: the best one's du and squared
+ * distance, and the largest arc length between two neighbouring samples
+ * (every point of the span lies within half of it of a sample). */
+static double span_samples(const fsa_spline *sp, int k, double x, double y, double *best_d2,
+                           double *gap)
 {
     const fsa_spline_knot *kn = &sp->knots[k];
-    double s_lo = kn->s0_m, len = kn->len_m, best_s = s_lo, a, b;
-    int i, it;
+    double h = sp->knots[k + 1].u - kn->u, best_u = 0.0, prev = 0.0;
+    int i;
     *best_d2 = INFINITY;
+    *gap = 0.0;
     for (i = 0; i <= 8; ++i) {
-        double s = s_lo + len * i / 8.0, px, py, psi, d2;
-        (void)fsa_spline_eval(sp, s, &px, &py, &psi);
-        d2 = (px - x) * (px - x) + (py - y) * (py - y);
+        double du = h * i / 8.0, d2 = span_d2(kn, du, x, y);
+        if (i > 0) {
+            double len = fsa_spline_span_length(sp, k, du);
+            *gap = len - prev > *gap ? len - prev : *gap;
+            prev = len;
+        }
         if (d2 < *best_d2) {
             *best_d2 = d2;
-            best_s = s;
+            best_u = du;
         }
     }
-    a = best_s - len / 8.0;
-    b = best_s + len / 8.0;
-    a = a < s_lo ? s_lo : a;
-    b = b > s_lo + len ? s_lo + len : b;
+    return best_u;
+}
+
+/* Nearest point of span k to (x, y) from its best sample: golden-section
+ * on the distance in du (smooth and unimodal near the minimum); returns
+ * its du, *best_d2 its squared distance. */
+static double span_refine(const fsa_spline *sp, int k, double best_u, double x, double y,
+                          double *best_d2)
+{
+    const fsa_spline_knot *kn = &sp->knots[k];
+    double h = sp->knots[k + 1].u - kn->u, a = best_u - h / 8.0, b = best_u + h / 8.0, u, d2;
+    int it;
+    a = a < 0.0 ? 0.0 : a;
+    b = b > h ? h : b;
     for (it = 0; it < 40; ++it) {
         double m1 = b - 0.618033988749895 * (b - a), m2 = a + 0.618033988749895 * (b - a);
-        double x1, y1, x2, y2, psi;
-        (void)fsa_spline_eval(sp, m1, &x1, &y1, &psi);
-        (void)fsa_spline_eval(sp, m2, &x2, &y2, &psi);
-        if ((x1 - x) * (x1 - x) + (y1 - y) * (y1 - y) < (x2 - x) * (x2 - x) + (y2 - y) * (y2 - y)) {
+        if (span_d2(kn, m1, x, y) < span_d2(kn, m2, x, y)) {
             b = m2;
         } else {
             a = m1;
         }
     }
-    {
-        double px, py, psi, s = 0.5 * (a + b);
-        (void)fsa_spline_eval(sp, s, &px, &py, &psi);
-        if ((px - x) * (px - x) + (py - y) * (py - y) < *best_d2) {
-            *best_d2 = (px - x) * (px - x) + (py - y) * (py - y);
-            best_s = s;
-        }
+    u = 0.5 * (a + b);
+    d2 = span_d2(kn, u, x, y);
+    if (d2 < *best_d2) {
+        *best_d2 = d2;
+        best_u = u;
     }
-    return best_s;
+    return best_u;
 }
+
+/* Most spans searched with pruning (FSA_GOV_PLAN_MAX_VERTICES is the
+ * governor's; a longer spline is searched span by span). */
+#define NEAREST_MAX_SPANS 64
 
 double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
 {
-    double best = 0.0, best_d2 = INFINITY;
-    int k;
+    double best = 0.0, best_d2 = INFINITY, cut = INFINITY, ub = INFINITY;
+    double u_at[NEAREST_MAX_SPANS], d2_at[NEAREST_MAX_SPANS], gap_at[NEAREST_MAX_SPANS];
+    int k, spans, best_k = -1;
     if (sp == NULL || sp->n < 2) {
         return 0.0;
     }
-    for (k = 0; k < sp->n - 1; ++k) {
-        double d2, s = span_nearest(sp, k, x_m, y_m, &d2);
-        if (d2 < best_d2) {
-            best_d2 = d2;
-            best = s;
+    spans = sp->n - 1;
+    /* The knots first: each is a point of the spline, so the nearest
+     * knot's distance ub bounds the result, and every point of span k is
+     * within len_k (arc length) of knot k: a span with |q - knot_k| -
+     * len_k > ub is not sampled. Then a span whose best sample is farther
+     * than the best sample of all by more than half its sample gap is not
+     * refined: neither can hold the nearest point (the distance changes by
+     * at most the horizontal arc length moved). Margins of 1e-9 only ever
+     * search more. */
+    for (k = 0; k <= spans; ++k) {
+        double dx = sp->knots[k].x[0] - x_m, dy = sp->knots[k].y[0] - y_m;
+        ub = dx * dx + dy * dy < ub ? dx * dx + dy * dy : ub;
+    }
+    ub = sqrt(ub);
+    for (k = 0; k < spans; ++k) {
+        double dx = sp->knots[k].x[0] - x_m, dy = sp->knots[k].y[0] - y_m, d2, g, u;
+        if (!(sqrt(dx * dx + dy * dy) - sp->knots[k].len_m <= ub * (1.0 + 1e-9) + 1e-9)) {
+            if (k < NEAREST_MAX_SPANS) {
+                d2_at[k] = INFINITY;
+                gap_at[k] = 0.0;
+                u_at[k] = 0.0;
+            }
+            continue;
+        }
+        u = span_samples(sp, k, x_m, y_m, &d2, &g);
+        cut = d2 < cut ? d2 : cut;
+        if (k < NEAREST_MAX_SPANS) {
+            u_at[k] = u;
+            d2_at[k] = d2;
+            gap_at[k] = g;
+        } else {
+            /* Beyond the arrays: refined at once (no sample pruning). */
+            u = span_refine(sp, k, u, x_m, y_m, &d2);
+            if (d2 < best_d2) {
+                best_d2 = d2;
+                best = u;
+                best_k = k;
+            }
         }
     }
-    return best;
+    cut = sqrt(cut);
+    for (k = 0; k < spans && k < NEAREST_MAX_SPANS; ++k) {
+        double d2 = d2_at[k], u;
+        if (d2 == INFINITY || !(sqrt(d2) - 0.5 * gap_at[k] <= cut * (1.0 + 1e-9) + 1e-9)) {
+            continue;
+        }
+        u = span_refine(sp, k, u_at[k], x_m, y_m, &d2);
+        if (d2 < best_d2) {
+            best_d2 = d2;
+            best = u;
+            best_k = k;
+        }
+    }
+    if (best_k < 0) {
+        return 0.0;
+    }
+    best = sp->knots[best_k].s0_m + fsa_spline_span_length(sp, best_k, best);
+    return best > sp->length_m ? sp->length_m : best;
 }
 
 fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_spline *plan,
@@ -112,10 +188,27 @@ fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_
     return FSA_OK;
 }
 
+/* The arc's point d (m) from its start. */
+static void arc_at(const fsa_track *tr, double d, double *x_m, double *y_m, double *psi_rad)
+{
+    double psi = tr->psi0_rad + tr->curvature * d;
+    if (fabs(tr->curvature * d) < 1e-9) {
+        *x_m = tr->x0_m + d * tr->cos0;
+        *y_m = tr->y0_m + d * tr->sin0;
+    } else {
+        /* Circular arc of radius 1/curvature (psi in a local, not through
+         * psi_rad, which x_m may alias: one sincos, not a sin and a cos). */
+        double r = 1.0 / tr->curvature;
+        *x_m = tr->x0_m + (sin(psi) - tr->sin0) * r;
+        *y_m = tr->y0_m - (cos(psi) - tr->cos0) * r;
+    }
+    *psi_rad = psi;
+}
+
 fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m, double *psi_rad,
                            double *dist_m)
 {
-    double d, psi;
+    double d;
     if (tr == NULL || k < 0 || k >= tr->n || x_m == NULL || y_m == NULL || psi_rad == NULL) {
         return FSA_E_ARG;
     }
@@ -131,17 +224,75 @@ fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m,
     if (dist_m != NULL) {
         *dist_m = d;
     }
-    psi = tr->psi0_rad + tr->curvature * d;
-    if (fabs(tr->curvature * d) < 1e-9) {
-        *x_m = tr->x0_m + d * tr->cos0;
-        *y_m = tr->y0_m + d * tr->sin0;
-    } else {
-        /* Circular arc of radius 1/curvature (psi in a local, not through
-         * psi_rad, which x_m may alias: one sincos, not a sin and a cos). */
-        double r = 1.0 / tr->curvature;
-        *x_m = tr->x0_m + (sin(psi) - tr->sin0) * r;
-        *y_m = tr->y0_m - (cos(psi) - tr->cos0) * r;
+    arc_at(tr, d, x_m, y_m, psi_rad);
+    return FSA_OK;
+}
+
+/* The plan's last node: the first whose lattice place j * step is within
+ * the gap of the plan's end (or past it). */
+static int32_t plan_end_node(const fsa_track *tr)
+{
+    double nd = ceil((tr->plan->length_m - FSA_LATTICE_GAP * tr->step_m) / tr->step_m - 1e-9);
+    if (!(nd >= 1.0)) {
+        return 1;
     }
-    *psi_rad = psi;
+    return nd > (double)(INT32_MAX / 2) ? INT32_MAX / 2 : (int32_t)nd;
+}
+
+fsa_status fsa_track_nodes(const fsa_track *tr, double horizon_m, int max_points, int32_t *j1,
+                           int32_t *j_last, int32_t *j_end)
+{
+    double first, last;
+    if (tr == NULL || j1 == NULL || j_last == NULL || j_end == NULL || !(horizon_m > 0.0) ||
+        max_points < 2) {
+        return FSA_E_ARG;
+    }
+    if (tr->plan == NULL) {
+        double nd = floor(horizon_m / tr->step_m + 1e-9);
+        *j_end = INT32_MAX / 2;
+        *j1 = 1;
+        *j_last = nd < (double)(max_points - 1) ? (int32_t)nd : max_points - 1;
+        return FSA_OK;
+    }
+    *j_end = plan_end_node(tr);
+    /* In doubles first (a tiny step over a long plan). */
+    first = floor((tr->s0_m + FSA_LATTICE_GAP * tr->step_m) / tr->step_m) + 1.0;
+    last = floor((tr->s0_m + horizon_m) / tr->step_m + 1e-9);
+    first = first < 1.0 ? 1.0 : first;
+    if (first > (double)*j_end) {
+        *j1 = *j_end + 1;
+        *j_last = *j_end;
+        return FSA_OK;
+    }
+    *j1 = (int32_t)first;
+    if (last >= (double)*j_end ||
+        tr->plan->length_m - tr->s0_m <= horizon_m * (1.0 + 1e-12) + 1e-9) {
+        last = (double)*j_end;
+    }
+    if (last > first + (double)(max_points - 2)) {
+        last = first + (double)(max_points - 2);
+    }
+    *j_last = last < first ? *j1 - 1 : (int32_t)last;
+    return FSA_OK;
+}
+
+fsa_status fsa_track_node(const fsa_track *tr, int32_t j, double *x_m, double *y_m,
+                          double *psi_rad, double *s_m)
+{
+    double d;
+    if (tr == NULL || j < 0 || x_m == NULL || y_m == NULL || psi_rad == NULL || s_m == NULL) {
+        return FSA_E_ARG;
+    }
+    d = (double)j * tr->step_m;
+    if (tr->plan != NULL) {
+        int32_t e = plan_end_node(tr);
+        if (j > e) {
+            return FSA_E_ARG;
+        }
+        *s_m = j == e ? tr->plan->length_m : d;
+        return fsa_spline_eval(tr->plan, *s_m, x_m, y_m, psi_rad);
+    }
+    *s_m = d;
+    arc_at(tr, d, x_m, y_m, psi_rad);
     return FSA_OK;
 }

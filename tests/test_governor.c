@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "fsa/governor.h"
+#include "fsa/internal/window.h"
 #include "world.h"
 
 #define G0 FSA_G0
@@ -200,10 +201,10 @@ static fsa_polygon window_poly(int k)
 {
     fsa_polygon p;
     int i;
-    p.n = g.win[k].n;
+    p.n = fsa_governor_point(&g, k)->n;
     for (i = 0; i < p.n; ++i) {
-        p.u[i] = g.win[k].u[i];
-        p.x[i] = g.win[k].x[i];
+        p.u[i] = fsa_governor_point(&g, k)->u[i];
+        p.x[i] = fsa_governor_point(&g, k)->x[i];
         p.label[i] = 0;
     }
     return p;
@@ -308,7 +309,7 @@ static void drive_profile(int brake)
     int k;
     for (k = 0; k + 1 < g.n; ++k) {
         fsa_polygon om = window_poly(k);
-        double ds = g.win[k + 1].s_m - g.win[k].s_m, lo, hi, u;
+        double ds = fsa_governor_point(&g, k + 1)->s_m - fsa_governor_point(&g, k)->s_m, lo, hi, u;
         assert_true(fsa_reach_accel_range(&om, x, ds, g.K[k + 1], &lo, &hi));
         u = brake ? lo : hi;
         assert_true(fsa_polygon_contains(&om, u, x, 1e-6 * (1.0 + x)));
@@ -318,7 +319,7 @@ static void drive_profile(int brake)
         /* Riding the very top of K, rounding accumulates: project back, as
          * any controller tracking the cap would. */
         x = x > g.K[k + 1].hi ? g.K[k + 1].hi : x;
-        assert_true(sqrt(x) <= g.win[k + 1].dsm_mps * (1.0 + 1e-6) + 1e-6);
+        assert_true(sqrt(x) <= fsa_governor_point(&g, k + 1)->dsm_mps * (1.0 + 1e-6) + 1e-6);
     }
     assert_true(x <= 1e-6);
 }
@@ -337,9 +338,9 @@ static void test_cap_honourable(void **state)
         assert_true(o.n_points > 50);
         assert_true(o.cap_mps > 0.5);
         for (k = 0; k < g.n; ++k) {
-            assert_true(fsa_governor_profile_cap(&g, k) <= g.win[k].dsm_mps * (1.0 + 1e-6) + 1e-6);
+            assert_true(fsa_governor_profile_cap(&g, k) <= fsa_governor_point(&g, k)->dsm_mps * (1.0 + 1e-6) + 1e-6);
         }
-        assert_true(o.cap_mps <= g.win[0].dsm_mps * (1.0 + 1e-6));
+        assert_true(o.cap_mps <= fsa_governor_point(&g, 0)->dsm_mps * (1.0 + 1e-6));
         drive_profile(1);
         drive_profile(0);
         cases++;
@@ -439,10 +440,10 @@ static void test_plan(void **state)
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
     assert_true(o.flags & FSA_GOV_F_PLAN);
     assert_int_equal(o.reason, FSA_REASON_PLAN_END);
-    assert_close_abs(g.win[g.n - 1].x_m, 6.0, 1e-4);
-    assert_close_abs(g.win[g.n - 1].y_m, 0.0, 1e-4);
-    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * g.win[g.n - 1].s_m), 1e-6, 1.0);
-    assert_close_abs(g.win[0].x_m, 0.0, 1e-3);
+    assert_close_abs(fsa_governor_point(&g, g.n - 1)->x_m, 6.0, 1e-4);
+    assert_close_abs(fsa_governor_point(&g, g.n - 1)->y_m, 0.0, 1e-4);
+    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * fsa_governor_point(&g, g.n - 1)->s_m), 1e-6, 1.0);
+    assert_close_abs(fsa_governor_point(&g, 0)->x_m, 0.0, 1e-3);
     assert_int_equal(fsa_governor_set_plan(&g, plan, 0), FSA_OK);
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
     assert_int_equal(o.flags & FSA_GOV_F_PLAN, 0);
@@ -587,6 +588,110 @@ static void test_config_rejected(void **state)
     assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_VEH_MODEL);
 }
 
+/* ---- fsa_spline_nearest: the pruned search = every span refined ------- */
+
+/* The search before the pruning (every span sampled and refined), kept
+ * as the reference. */
+static double ref_span_nearest(const fsa_spline *sp, int k, double x, double y, double *best_d2)
+{
+    const fsa_spline_knot *kn = &sp->knots[k];
+    double s_lo = kn->s0_m, len = kn->len_m, best_s = s_lo, a, b;
+    int i, it;
+    *best_d2 = INFINITY;
+    for (i = 0; i <= 8; ++i) {
+        double s = s_lo + len * i / 8.0, px, py, psi, d2;
+        (void)fsa_spline_eval(sp, s, &px, &py, &psi);
+        d2 = (px - x) * (px - x) + (py - y) * (py - y);
+        if (d2 < *best_d2) {
+            *best_d2 = d2;
+            best_s = s;
+        }
+    }
+    a = best_s - len / 8.0;
+    b = best_s + len / 8.0;
+    a = a < s_lo ? s_lo : a;
+    b = b > s_lo + len ? s_lo + len : b;
+    for (it = 0; it < 40; ++it) {
+        double m1 = b - 0.618033988749895 * (b - a), m2 = a + 0.618033988749895 * (b - a);
+        double x1, y1, x2, y2, psi;
+        (void)fsa_spline_eval(sp, m1, &x1, &y1, &psi);
+        (void)fsa_spline_eval(sp, m2, &x2, &y2, &psi);
+        if ((x1 - x) * (x1 - x) + (y1 - y) * (y1 - y) < (x2 - x) * (x2 - x) + (y2 - y) * (y2 - y)) {
+            b = m2;
+        } else {
+            a = m1;
+        }
+    }
+    {
+        double px, py, psi, s = 0.5 * (a + b);
+        (void)fsa_spline_eval(sp, s, &px, &py, &psi);
+        if ((px - x) * (px - x) + (py - y) * (py - y) < *best_d2) {
+            *best_d2 = (px - x) * (px - x) + (py - y) * (py - y);
+            best_s = s;
+        }
+    }
+    return best_s;
+}
+
+static double ref_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
+{
+    double best = 0.0, best_d2 = INFINITY;
+    int k;
+    if (sp == NULL || sp->n < 2) {
+        return 0.0;
+    }
+    for (k = 0; k < sp->n - 1; ++k) {
+        double d2, s = ref_span_nearest(sp, k, x_m, y_m, &d2);
+        if (d2 < best_d2) {
+            best_d2 = d2;
+            best = s;
+        }
+    }
+    return best;
+}
+
+/* Random plans (serpentines, hairpins where two spans pass near the same
+ * point, U-turns) and points near and far: the pruned search in the
+ * spans' own parameter finds a point as near as refining every span in
+ * arc length does (the same point but for ties). */
+static void test_nearest_matches_full_search(void **state)
+{
+    uint64_t rng = 0x1234567887654321ull;
+    fsa_spline sp;
+    fsa_spline_knot knots[64];
+    int trial, q;
+    long pruned_equal = 0;
+    (void)state;
+    for (trial = 0; trial < 200; ++trial) {
+        double xy[2 * 64];
+        int n = 2 + (int)(test_uniform(&rng) * 62.0), i;
+        double step = 0.3 + 3.0 * test_uniform(&rng), turn = 0.8 * test_uniform(&rng), psi = 0.0;
+        xy[0] = xy[1] = 0.0;
+        for (i = 1; i < n; ++i) {
+            psi += turn * sin(0.3 * i + trial) + (test_uniform(&rng) - 0.5) * 0.3;
+            xy[2 * i] = xy[2 * i - 2] + step * cos(psi);
+            xy[2 * i + 1] = xy[2 * i - 1] + step * sin(psi);
+        }
+        if (fsa_spline_fit(&sp, knots, 64, xy, n) != FSA_OK) {
+            continue;
+        }
+        for (q = 0; q < 50; ++q) {
+            int v = (int)(test_uniform(&rng) * n);
+            double x = xy[2 * v] + (test_uniform(&rng) - 0.5) * 4.0 * step;
+            double y = xy[2 * v + 1] + (test_uniform(&rng) - 0.5) * 4.0 * step;
+            double a = fsa_spline_nearest(&sp, x, y), b = ref_spline_nearest(&sp, x, y);
+            double xa, ya, xb, yb;
+            assert_int_equal(fsa_spline_eval_xy(&sp, a, &xa, &ya), FSA_OK);
+            assert_int_equal(fsa_spline_eval_xy(&sp, b, &xb, &yb), FSA_OK);
+            /* As near as the full search's point (1e-9 m), and the same
+             * point unless two are equally near (a hairpin's two sides). */
+            assert_true(hypot(xa - x, ya - y) <= hypot(xb - x, yb - y) + 1e-9);
+            pruned_equal += fabs(a - b) <= 1e-6;
+        }
+    }
+    assert_true(pruned_equal > 9900);
+}
+
 /* The grid rule of fsa_governor_init: the map's cells lie on the world
  * lattice (multiples of cell_m) wherever the map is centred, so a tile cut
  * on that lattice is taken, and one half a cell off is refused with its own
@@ -678,6 +783,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_closed_form_cap),   cmocka_unit_test(test_flat_window_end),
+        cmocka_unit_test(test_nearest_matches_full_search),
         cmocka_unit_test(test_band_cut_matches_clip),
         cmocka_unit_test(test_unknown_truncates), cmocka_unit_test(test_stale_truncates),
         cmocka_unit_test(test_empty_fsa_stops),   cmocka_unit_test(test_cap_honourable),

@@ -138,6 +138,22 @@ extern "C" {
 #ifndef FSA_GOV_EXACT3D
 #define FSA_GOV_EXACT3D 1
 #endif
+/** 1: each stamp block also records the last call that changed one of its
+ *  cells (fsa_terrain_blocks_unchanged can then tell a cache its cells are
+ *  the same); 0 (the small build, whose governor keeps no cache): 8 bytes
+ *  less per block, and fsa_terrain_blocks_unchanged answers for the stamps
+ *  only, as if seq were the map's. */
+#ifndef FSA_TERRAIN_CHANGES
+#define FSA_TERRAIN_CHANGES 1
+#endif
+/** 1: the governor keeps each lattice node's FSA with the terrain blocks
+ *  its poses read and, with a planned path, evaluates per update only the
+ *  nodes new to the window or whose terrain changed (the results are those
+ *  of a full evaluation, bit for bit: fsa_governor_invalidate); 0 (the
+ *  small build, for its 64 KiB): every update evaluates every point. */
+#ifndef FSA_GOV_INCREMENTAL
+#define FSA_GOV_INCREMENTAL 1
+#endif
 
 /* ---- Range checks ------------------------------------------------------- */
 
@@ -183,6 +199,15 @@ extern "C" {
 #if FSA_GOV_EXACT3D != 0 && FSA_GOV_EXACT3D != 1
 #error "FSA_GOV_EXACT3D must be 0 or 1"
 #endif
+#if FSA_TERRAIN_CHANGES != 0 && FSA_TERRAIN_CHANGES != 1
+#error "FSA_TERRAIN_CHANGES must be 0 or 1"
+#endif
+#if FSA_GOV_INCREMENTAL != 0 && FSA_GOV_INCREMENTAL != 1
+#error "FSA_GOV_INCREMENTAL must be 0 or 1"
+#endif
+#if FSA_GOV_INCREMENTAL && !FSA_TERRAIN_CHANGES
+#error "FSA_GOV_INCREMENTAL needs FSA_TERRAIN_CHANGES (the map's record of changed blocks)"
+#endif
 
 /* ---- Build signature ---------------------------------------------------- */
 
@@ -218,7 +243,9 @@ extern "C" {
 #define FSA_SIG_17_ FSA_SIG_MIX_(FSA_SIG_16_, FSA_GOV_EXACT3D)
 #define FSA_SIG_18_ FSA_SIG_MIX_(FSA_SIG_17_, FSA_PLANE_BOUNDS)
 #define FSA_SIG_19_ FSA_SIG_MIX_(FSA_SIG_18_, FSA_SURFACE_MAX_RADIUS)
-#define FSA_BUILD_SIGNATURE FSA_SIG_19_
+#define FSA_SIG_20_ FSA_SIG_MIX_(FSA_SIG_19_, FSA_TERRAIN_CHANGES)
+#define FSA_SIG_21_ FSA_SIG_MIX_(FSA_SIG_20_, FSA_GOV_INCREMENTAL)
+#define FSA_BUILD_SIGNATURE FSA_SIG_21_
 
 /** The library's own FSA_BUILD_SIGNATURE (as it was compiled). O(1). */
 uint32_t fsa_build_signature(void);

@@ -21,9 +21,14 @@
  * where it stands -- gives cap 0 with FSA_GOV_F_STOP and a reason. No
  * output field is ever NaN.
  *
- * Cost: O(points) pose solves and FSA evaluations per update (fsa-bench
- * prints the figures: about 0.74 us a point with the quasi-3D model, 5 to
- * 17 us with the exact one, fsa_vehicle.model). sizeof(fsa_governor) is
+ * Cost: O(points) pose solves and FSA evaluations for a full update
+ * (fsa-bench prints the figures: about 0.74 us a point with the quasi-3D
+ * model, 5 to 17 us with the exact one, fsa_vehicle.model). With a plan and
+ * FSA_GOV_INCREMENTAL, the window's nodes are kept (README "The
+ * incremental window"): an update then poses the vehicle's point and two
+ * nodes, evaluates one FSA and those of nodes new or on changed terrain,
+ * checks O(points) block records and runs the O(points) backward pass;
+ * the results equal a full update's bit for bit. sizeof(fsa_governor) is
  * set by FSA_GOV_MAP_DIM and FSA_WINDOW_MAX_POINTS (fsa-bench prints it).
  * Threads: one owner per governor (docs/threads.md).
  */
@@ -45,6 +50,11 @@ extern "C" {
 
 /* FSA_GOV_MAP_DIM, FSA_GOV_PLAN_MAX_VERTICES, FSA_GOV_POLY_VERTS and
  * FSA_GOV_EXACT3D: config.h. */
+
+/* FSA_GOV_INCREMENTAL and FSA_TERRAIN_CHANGES: config.h. */
+
+/** Lattice nodes the window holds (its points after the vehicle's own). */
+#define FSA_GOV_NODES (FSA_WINDOW_MAX_POINTS - 1)
 
 /* fsa_reason and the FSA_GOV_F_* flags: fsa/reason.h. */
 
@@ -82,6 +92,16 @@ typedef struct fsa_governor_output {
     double window_end_s_m;    /**< where the window ends, m */
 } fsa_governor_output;
 
+/** What the incremental governor keeps of a lattice node beside its FSA. */
+typedef struct fsa_gov_node {
+    int32_t j;                /**< lattice index held (INT32_MIN: none) */
+    int32_t bx0, by0;         /**< first terrain block the poses of nodes j-1..j+1 read */
+    uint8_t wx, wy;           /**< blocks beyond it read, per axis (a wider box is not kept) */
+    uint8_t flags;            /**< FSA_GOV_F_REDUCED / _INEXACT (>> 8) of its evaluation */
+    uint64_t seq;             /**< the map's seq when it was evaluated */
+    double seg_m;             /**< 3-D distance from node j-1's reference point, m */
+} fsa_gov_node;
+
 typedef struct fsa_governor {
     fsa_governor_config cfg;
     fsa_terrain map;
@@ -91,8 +111,15 @@ typedef struct fsa_governor {
     fsa_spline_knot knots[FSA_GOV_PLAN_MAX_VERTICES];
     int has_plan;
     int32_t n;                /**< points of the last window */
+    int32_t j1;               /**< lattice node of window point 1 */
+    int32_t n_evaluated;      /**< FSAs the last update computed (the rest were kept) */
+    /** win[0]: the vehicle's own point; node j in win[1 + j mod FSA_GOV_NODES]
+     *  (window point k: fsa_governor_point). */
     fsa_window_point win[FSA_WINDOW_MAX_POINTS];
     fsa_interval K[FSA_WINDOW_MAX_POINTS]; /**< controllable sets, sd^2 */
+#if FSA_GOV_INCREMENTAL
+    fsa_gov_node node[FSA_GOV_NODES]; /**< beside win[1 + j mod FSA_GOV_NODES] */
+#endif
 #if FSA_GOV_EXACT3D
     fsa_x3_work x3;           /**< the exact model's LP and projection (scratch) */
 #endif
@@ -172,6 +199,13 @@ fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n);
  */
 fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int64_t now_us,
                                fsa_governor_output *out);
+
+/** Window point k (0 .. n-1) of the last update, NULL outside. O(1). */
+const fsa_window_point *fsa_governor_point(const fsa_governor *g, int k);
+
+/** Forget the kept node FSAs: the next update evaluates every point (what
+ *  the incremental one must equal, bit for bit). O(window). */
+void fsa_governor_invalidate(fsa_governor *g);
 
 /** Cap profile: sqrt(K_k.hi) at window point k of the last update, m/s
  *  (0 outside the window, for an empty K_k and for a NULL g). O(1). */
