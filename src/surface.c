@@ -129,6 +129,15 @@ static int kernel_init(fsa_surface_kernel *k, int32_t rx, int32_t ry, double cel
         }
         k->se_unit[p] = sqrt(v > 0.0 ? v : 0.0);
     }
+    {
+        double c = 0.0, d = k->se_unit[FSA_SF_HXX] * k->se_unit[FSA_SF_HYY];
+        for (q = 0; q < FSA_SF_N; ++q) {
+            for (r = 0; r < FSA_SF_N; ++r) {
+                c += k->minv[FSA_SF_HXX][q] * m2[q][r] * k->minv[r][FSA_SF_HYY];
+            }
+        }
+        k->rho_hh = d > 0.0 ? c / d : 0.0;
+    }
     return 1;
 }
 
@@ -354,6 +363,7 @@ static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_
                 best->se[p] = (float)se[p];
                 best->bias[p] = (float)bias;
             }
+            best->rho_hh = (float)b->k[k].rho_hh;
             best->crit = (float)crit;
             best->kernel = (int8_t)k;
             best->reach = (int8_t)((b->k[k].rx < b->k[k].ry ? b->k[k].rx : b->k[k].ry) / 2);
@@ -371,6 +381,7 @@ static void node_unknown(fsa_surface_node *nd)
     for (p = 0; p < FSA_SF_N; ++p) {
         nd->p[p] = nd->se[p] = nd->bias[p] = NAN;
     }
+    nd->rho_hh = 0.0f;
     nd->crit = NAN;
     nd->kernel = -1;
     nd->reach = 0;
@@ -477,6 +488,17 @@ typedef struct blend_sums {
     double bz, bh;                           /* sum w bias (height, curvature) */
 } blend_sums;
 
+/* The exact SE of a node's curvature along unit (ux, uy): the variance of
+ * ux^2 hxx + 2 ux uy hxy + uy^2 hyy, hxy uncorrelated with hxx and hyy
+ * (the separable kernel is even in x and in y). */
+static double curvature_se(const fsa_surface_node *n, double ux, double uy)
+{
+    double a = ux * ux * n->se[FSA_SF_HXX], b = uy * uy * n->se[FSA_SF_HYY];
+    double c = 2.0 * ux * uy * n->se[FSA_SF_HXY];
+    double v = a * a + b * b + 2.0 * (double)n->rho_hh * a * b + c * c;
+    return sqrt(v > 0.0 ? v : 0.0);
+}
+
 static int blend(const fsa_terrain *t, double x, double y, double ux, double uy, blend_sums *bs)
 {
     double gx = (x - t->x0_m) * t->inv_cell, gy = (y - t->y0_m) * t->inv_cell;
@@ -524,8 +546,7 @@ static int blend(const fsa_terrain *t, double x, double y, double ux, double uy,
             bs->gw[1] += dwy * t->inv_cell;
             bs->sz += w * s[FSA_SF_Z];
             bs->sg += w * (fabs(ux) * s[FSA_SF_GX] + fabs(uy) * s[FSA_SF_GY]);
-            bs->sh += w * (ux * ux * s[FSA_SF_HXX] + 2.0 * fabs(ux * uy) * s[FSA_SF_HXY] +
-                           uy * uy * s[FSA_SF_HYY]);
+            bs->sh += w * curvature_se(n, ux, uy);
             bs->bz += w * n->bias[FSA_SF_Z];
             bs->bh += w * (ux * ux * n->bias[FSA_SF_HXX] + 2.0 * fabs(ux * uy) * n->bias[FSA_SF_HXY] +
                            uy * uy * n->bias[FSA_SF_HYY]);

@@ -106,6 +106,37 @@ static void test_quadratic_coverage(void **state)
     assert_true(se_hxx / seeds < 0.05 * QA);
 }
 
+/* The curvature along a diagonal heading, 0.5 (hxx + 2 hxy + hyy): over
+ * 400 seeds the centre node's estimate lies within +-2 of fsa_surface_se's
+ * standard error at about the nominal 95.4 % (accepted 91..99 %), so the SE
+ * is the estimate's own and not a loose bound (the triangle bound
+ * 0.5 s_xx + s_xy + 0.5 s_yy, 1.7 x larger for these kernels, would cover
+ * at about 99.9 %). */
+static void test_diagonal_curvature_coverage(void **state)
+{
+    const int seeds = 400;
+    const double u = sqrt(0.5), truth = 0.5 * (QA + 2.0 * QB + QC);
+    int s, cover = 0;
+    (void)state;
+    for (s = 0; s < seeds; ++s) {
+        fsa_terrain t;
+        const fsa_surface_node *nd;
+        double se_c;
+        fill_noisy(&t, quad, 0.02, 3000u + (uint64_t)s);
+        assert_int_equal(fsa_surface_estimate(&t, &bank, 0.02, N / 2 - 9, N / 2 + 9, N / 2 - 9,
+                                              N / 2 + 9, nodes, work, sizeof work / sizeof work[0]),
+                         FSA_OK);
+        fsa_surface_attach(&t, nodes);
+        nd = &nodes[fsa_terrain_index(&t, N / 2, N / 2)];
+        assert_int_equal(fsa_surface_se(&t, 0.0, 0.0, u, u, NULL, NULL, &se_c, NULL, NULL), FSA_OK);
+        cover += fabs(0.5 * (nd->p[FSA_SF_HXX] + 2.0 * nd->p[FSA_SF_HXY] + nd->p[FSA_SF_HYY]) - truth) <=
+                 2.0 * se_c;
+        fsa_surface_attach(&t, NULL);
+    }
+    print_message("diagonal curvature: +-2 SE covers %d of %d\n", cover, seeds);
+    assert_true(cover >= 0.91 * seeds && cover <= 0.99 * seeds);
+}
+
 /* Without noise the blended surface reproduces a quadratic: heights and
  * slopes between nodes (every fit is the quadratic itself). */
 static void test_blend_exact_on_quadratic(void **state)
@@ -371,7 +402,8 @@ static void test_noisy_scenes_not_optimistic(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_quadratic_coverage),   cmocka_unit_test(test_blend_exact_on_quadratic),
+        cmocka_unit_test(test_quadratic_coverage),   cmocka_unit_test(test_diagonal_curvature_coverage),
+        cmocka_unit_test(test_blend_exact_on_quadratic),
         cmocka_unit_test(test_variance_sets_se),     cmocka_unit_test(test_zero_box_is_exact),
         cmocka_unit_test(test_box_holds_inside),     cmocka_unit_test(test_noisy_scenes_not_optimistic),
     };

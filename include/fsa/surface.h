@@ -85,6 +85,8 @@ typedef struct fsa_surface_node {
     float se[FSA_SF_N]; /**< their standard errors, same units */
     float bias[FSA_SF_N]; /**< bias allowance: |change| from the next smaller window that
                                survived ICI in the same family (Lepski), same units */
+    float rho_hh;       /**< correlation of the d2z/dx2 and d2z/dy2 estimates (the kernel's;
+                             d2z/dxdy is uncorrelated with both, the kernel being even) */
     float crit;         /**< selection criterion of the kernel used (1/m) */
     int8_t kernel;      /**< bank index of the kernel used, -1 none */
     int8_t reach;       /**< the kernel's smaller half-size, cells (its blend reach) */
@@ -95,6 +97,7 @@ typedef struct fsa_surface_kernel {
     int32_t rx, ry;               /**< half-sizes, cells, 1..FSA_SURFACE_MAX_RADIUS */
     double minv[FSA_SF_N][FSA_SF_N]; /**< inverse of sum w x x^T (x = 1, dx, dy, dx^2/2, dx dy, dy^2/2) */
     double se_unit[FSA_SF_N];     /**< each parameter's standard error for unit noise (sigma = 1 m) */
+    double rho_hh;                /**< correlation of the d2z/dx2 and d2z/dy2 estimates */
 } fsa_surface_kernel;
 
 /** The kernels and the families they form (caller-owned, built once per
@@ -166,11 +169,15 @@ fsa_status fsa_surface_height(const fsa_terrain *t, double x, double y, double *
                               double *dzdx, double *dzdy);
 
 /** Standard errors at (x, y) along unit horizontal direction (ux, uy): the
- *  four nodes' height SE, slope SE |ux| se_gx + |uy| se_gy and curvature SE
- *  ux^2 se_hxx + 2 |ux uy| se_hxy + uy^2 se_hyy (each a bound on the SE of
- *  the directional derivative, whatever the correlations), blended with the
- *  weights of fsa_surface_height (the SE of a weighted sum is at most the
- *  weighted sum of the SEs). @return as fsa_surface_height. */
+ *  nodes' height SE, slope SE |ux| se_gx + |uy| se_gy (a bound) and the
+ *  exact SE of the directional curvature ux^2 hxx + 2 ux uy hxy + uy^2 hyy,
+ *  sqrt(ux^4 s_xx^2 + uy^4 s_yy^2 + 2 ux^2 uy^2 (rho s_xx s_yy + 2 s_xy^2))
+ *  (the kernel is even in x and in y, so hxy is uncorrelated with hxx and
+ *  hyy; rho is the kernel's hxx-hyy correlation: about 0.6 of the
+ *  triangle bound ux^2 s_xx + 2|ux uy| s_xy + uy^2 s_yy on a diagonal
+ *  heading, equal to it along a grid axis), blended with the weights of
+ *  fsa_surface_height (the SE of a weighted sum is at most the weighted sum
+ *  of the SEs). @return as fsa_surface_height. */
 fsa_status fsa_surface_se(const fsa_terrain *t, double x, double y, double ux, double uy,
                           double *se_z_m, double *se_slope, double *se_curv_m1, double *bias_z_m,
                           double *bias_curv_m1);
