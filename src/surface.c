@@ -352,8 +352,12 @@ static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_
                 /* Bias allowance (Lepski's comparison of scales): the most
                  * this window's estimate lies outside the gamma SE band of
                  * a smaller survivor's, which is nearly unbiased. Noise
-                 * alone leaves the band with P < 1e-4 per comparison (the
-                 * ICI argument); a smoothed-away crest does leave it. */
+                 * alone leaves a 3 SE band with P about 0.3 % per
+                 * comparison, and a node makes about 70 (measured: on
+                 * noisy hill-crater this allowance is half the curvature
+                 * box, on the noise-free map zero; docs/results.md "Why
+                 * smooth ground loses"); a smoothed-away crest does leave
+                 * it. */
                 double bias = 0.0;
                 for (m = 0; m < n; ++m) {
                     double e = fabs(beta[p] - prev_b[m][p]) - b->gamma * prev_se[m][p];
