@@ -15,12 +15,19 @@
  *   [control]  rate_hz
  *   [lcm]      url pose_channel tile_channel path_channel status_channel
  *   [can]      interface id data_id period_ms candump
+ *
+ * Return values: README "Error conventions" (the ports' conventions in
+ * one place).
  */
 #ifndef FSA_DAEMON_CONFIG_H
 #define FSA_DAEMON_CONFIG_H
 
 #include "fsa_files.h"
 #include "fsa_lcm_node.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef struct fsa_daemon_config {
     fsa_lcm_node_config node;
@@ -45,5 +52,9 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
 
 /** Print the keys, their units and defaults (for --help). */
 void fsa_daemon_config_help(void);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_DAEMON_CONFIG_H */

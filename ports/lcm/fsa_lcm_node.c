@@ -26,9 +26,13 @@ fsa_lcm_node_config fsa_lcm_node_config_default(void)
     return c;
 }
 
-fsa_status fsa_lcm_node_init(fsa_lcm_node *n, const fsa_lcm_node_config *cfg)
+fsa_status fsa_lcm_node_init_abi(fsa_lcm_node *n, size_t size, uint32_t signature,
+                                 const fsa_lcm_node_config *cfg)
 {
     fsa_status st;
+    if (size != sizeof(fsa_lcm_node) || fsa_build_check(signature) != FSA_OK) {
+        return FSA_E_ABI;
+    }
     if (n == NULL || cfg == NULL || cfg->future_tol_us < 0 || cfg->plan_max_age_us < 0 ||
         !(cfg->quat_tol > 0.0) ||
         !(cfg->max_jump_m >= 0.0) || !isfinite(cfg->max_jump_m)) {
@@ -41,16 +45,13 @@ fsa_status fsa_lcm_node_init(fsa_lcm_node *n, const fsa_lcm_node_config *cfg)
     return st;
 }
 
-/* Place the map on the world lattice (cell centres at multiples of the
- * cell size) centred as near (x, y) as the lattice allows. */
+/* Place the map centred as near (x, y) as the world lattice allows (the
+ * grid rule of fsa_governor_init). A position so far out that the map's
+ * origin overflows (beyond 1e307 m) keeps the map fsa_lcm_node_init made:
+ * its terrain stays unknown there, so the governor stops. */
 static void place_map(fsa_lcm_node *n, double x, double y)
 {
-    const fsa_governor_config *c = &n->cfg.gov;
-    double cell = c->cell_m;
-    double x0 = floor((x - 0.5 * (c->map_nx - 1) * cell) / cell + 0.5) * cell;
-    double y0 = floor((y - 0.5 * (c->map_ny - 1) * cell) / cell + 0.5) * cell;
-    (void)fsa_governor_init(&n->gov, c, x0 + 0.5 * (c->map_nx - 1) * cell,
-                            y0 + 0.5 * (c->map_ny - 1) * cell);
+    (void)fsa_governor_init(&n->gov, &n->cfg.gov, x, y);
     n->map_ready = 1;
 }
 
