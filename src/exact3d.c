@@ -4,6 +4,7 @@
  * 2008, section IV: inner and outer polygons, refine the edge with the
  * largest gap). */
 #include "fsa/exact3d.h"
+#include "fsa/wheel.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -80,22 +81,52 @@ fsa_status fsa_x3_build_tricycle(const fsa_vehicle *v, const fsa_path_point *pt,
     return fsa_x3_build(v, pt, FSA_WHEELS, pt->pose.contact, pt->pose.normal, out);
 }
 
+/* A ball wheel of radius r centred at centre: its contact and normal on
+ * the terrain's centre locus under the centre's ground track, or, without
+ * a terrain, on the body's plane (centre - r e_z, as given). */
+static fsa_status wheel4(const fsa_terrain *terrain, double r, fsa_vec3 centre, fsa_vec3 *contact,
+                         fsa_vec3 *normal)
+{
+    fsa_wheel_contact wc;
+    fsa_status st;
+    if (terrain == NULL) {
+        return FSA_OK;
+    }
+    st = fsa_wheel_locus(terrain, r, centre.x, centre.y, 0, &wc);
+    if (st == FSA_OK) {
+        *contact = wc.contact;
+        *normal = wc.normal;
+    }
+    return st;
+}
+
 fsa_status fsa_x3_wheels4(const fsa_vehicle *v, const fsa_pose *pose, const fsa_terrain *terrain,
                           fsa_vec3 contact_w[FSA_X3_WHEELS4], fsa_vec3 normal_w[FSA_X3_WHEELS4])
 {
+    fsa_status st;
     int w;
     if (v == NULL || pose == NULL || contact_w == NULL || normal_w == NULL) {
         return FSA_E_ARG;
     }
     for (w = 0; w < FSA_X3_WHEELS4; ++w) {
         double a = v->cg_behind_front_m, b = v->wheelbase_m - a, half_t = 0.5 * v->track_m;
+        double r = v->wheel_radius_m;
         fsa_vec3 body = fsa_v3(w < FSA_X3_RL ? a : -b, (w % 2) == 0 ? half_t : -half_t,
                                -v->cg_height_m);
         contact_w[w] = fsa_v3_add(pose->c, fsa_m3_mul_v(&pose->R, body));
         normal_w[w] = fsa_m3_col(&pose->R, 2);
-        if (terrain != NULL) {
-            fsa_status st = fsa_terrain_height(terrain, contact_w[w].x, contact_w[w].y,
-                                               &contact_w[w].z, NULL, NULL);
+        if (r > 0.0) {
+            /* A ball wheel (fsa/wheel.h): its centre r above the body's
+             * contact point, contact and normal from the centre locus, as
+             * the pose's three (pose.h). */
+            st = wheel4(terrain, r, fsa_v3_add(contact_w[w], fsa_v3_scale(normal_w[w], r)),
+                        &contact_w[w], &normal_w[w]);
+            if (st != FSA_OK) {
+                return st;
+            }
+        } else if (terrain != NULL) {
+            st = fsa_terrain_height(terrain, contact_w[w].x, contact_w[w].y,
+                                    &contact_w[w].z, NULL, NULL);
             if (st == FSA_OK) {
                 st = fsa_terrain_normal(terrain, contact_w[w].x, contact_w[w].y, &normal_w[w]);
             }

@@ -1,6 +1,10 @@
 /* Pose on terrain: the three-contact fixed point of MODEL.md "Vehicle"
- * (the paper's inverse kinematics, eqs. 6-10, without wheel radius). */
+ * (the paper's inverse kinematics, eqs. 6-10). With a wheel radius r > 0
+ * (MODEL.md "Finite wheels") the same fixed point runs on the wheel
+ * centres over the centre locus (fsa/wheel.h), the CG h - r above their
+ * plane; the contacts written are the true ones, centre - r n. */
 #include "fsa/pose.h"
+#include "fsa/wheel.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -9,10 +13,11 @@
  * for our purposes (the vehicle cannot stand on it and R is ill-defined). */
 #define MIN_NORMAL_Z 1e-2
 
-/* What one solve keeps fixed: the heading and the body contact offsets
- * (computed once, not per iteration). */
+/* What one solve keeps fixed: the heading, the body offsets of the wheel
+ * centres (the contacts for r = 0), the wheel radius r and the CG's height
+ * h - r above the centres' plane (computed once, not per iteration). */
 typedef struct stance {
-    double x_m, y_m, cos_psi, sin_psi;
+    double x_m, y_m, cos_psi, sin_psi, r_m, lift_m;
     fsa_vec3 body[FSA_WHEELS];
 } stance;
 
@@ -23,16 +28,18 @@ static void stance_init(const fsa_vehicle *v, double x_m, double y_m, double psi
     s->y_m = y_m;
     s->cos_psi = cos(psi_rad);
     s->sin_psi = sin(psi_rad);
+    s->r_m = v->wheel_radius_m;
+    s->lift_m = v->cg_height_m - v->wheel_radius_m; /* h exactly for r = 0 */
     for (w = 0; w < FSA_WHEELS; ++w) {
-        s->body[w] = fsa_vehicle_contact_body(v, w);
+        s->body[w] = fsa_vehicle_centre_body(v, w);
     }
 }
 
-/* The vehicle standing on the plane through p0 with upward normal n (any
- * length). The heading's slope and the CG height use n unnormalised, so
- * the square roots and divisions overlap instead of chaining. */
-static fsa_status place(const fsa_vehicle *v, const stance *s, fsa_vec3 p0, fsa_vec3 n,
-                        fsa_pose *out)
+/* The vehicle with its wheel centres on the plane through p0 with upward
+ * normal n (any length): for r = 0 its contacts. The heading's slope and
+ * the CG height use n unnormalised, so the square roots and divisions
+ * overlap instead of chaining. */
+static fsa_status place(const stance *s, fsa_vec3 p0, fsa_vec3 n, fsa_pose *out)
 {
     double len = fsa_v3_norm(n), inv_nz = 1.0 / n.z;
     fsa_vec3 ex, ey;
@@ -46,9 +53,9 @@ static fsa_status place(const fsa_vehicle *v, const stance *s, fsa_vec3 p0, fsa_
      * no division precedes its normalisation. */
     ex = fsa_v3_unit(
         fsa_v3(s->cos_psi * n.z, s->sin_psi * n.z, -(s->cos_psi * n.x + s->sin_psi * n.y)));
-    /* CG at height h above the plane, straight above the ground track. */
+    /* CG at height h - r above the plane, straight above the ground track. */
     out->c = fsa_v3(s->x_m, s->y_m,
-                    p0.z + (v->cg_height_m * len - (s->x_m - p0.x) * n.x - (s->y_m - p0.y) * n.y) * inv_nz);
+                    p0.z + (s->lift_m * len - (s->x_m - p0.x) * n.x - (s->y_m - p0.y) * n.y) * inv_nz);
     n = fsa_v3_scale(n, 1.0 / len);
     ey = fsa_v3_cross(n, ex);
     out->R = fsa_m3_from_cols(ex, ey, n);
@@ -56,18 +63,38 @@ static fsa_status place(const fsa_vehicle *v, const stance *s, fsa_vec3 p0, fsa_
         out->contact[w] = fsa_v3_add(out->c, fsa_m3_mul_v(&out->R, s->body[w]));
         out->normal[w] = n;
     }
+    out->kinks = 0;
     return FSA_OK;
+}
+
+/* The wheel centres (out->contact) become the true contacts, centre - r n
+ * (MODEL.md "Finite wheels"); for r = 0 nothing changes. */
+static void centres_to_contacts(const stance *s, fsa_pose *out)
+{
+    int w;
+    for (w = 0; w < FSA_WHEELS && s->r_m > 0.0; ++w) {
+        out->contact[w] = fsa_v3_sub(out->contact[w], fsa_v3_scale(out->normal[w], s->r_m));
+    }
 }
 
 fsa_status fsa_pose_on_plane(const fsa_vehicle *v, fsa_vec3 p0, fsa_vec3 n, double x_m,
                              double y_m, double psi_rad, fsa_pose *out)
 {
     stance s;
+    fsa_status st;
     if (v == NULL || out == NULL || !isfinite(x_m) || !isfinite(y_m) || !isfinite(psi_rad)) {
         return FSA_E_ARG;
     }
     stance_init(v, x_m, y_m, psi_rad, &s);
-    return place(v, &s, p0, n, out);
+    if (s.r_m > 0.0) {
+        /* The centres' plane: the ground's, raised by r along its normal. */
+        p0 = fsa_v3_add(p0, fsa_v3_scale(fsa_v3_unit(n), s.r_m));
+    }
+    st = place(&s, p0, n, out);
+    if (st == FSA_OK) {
+        centres_to_contacts(&s, out);
+    }
+    return st;
 }
 
 /* Terrain point under each contact's horizontal position; with nrm, the
@@ -96,12 +123,44 @@ static fsa_status ground_points(const fsa_terrain *t, fsa_terrain_memo *memo, co
     return FSA_OK;
 }
 
+/* The centre locus under each wheel centre's horizontal position
+ * (fsa_wheel_locus, r > 0): g the centres on it, nrm its normals (always:
+ * the ascent has the gradient anyway); with kinks (not NULL), the kink
+ * search too: bit w set where wheel w is within fsa_wheel_kink_reach of
+ * a kink. */
+static fsa_status centre_points(const fsa_terrain *t, const stance *s, const fsa_pose *p,
+                                fsa_vec3 g[FSA_WHEELS], fsa_vec3 nrm[FSA_WHEELS], int *kinks)
+{
+    int w;
+    for (w = 0; w < FSA_WHEELS; ++w) {
+        fsa_wheel_contact wc;
+        fsa_status st = fsa_wheel_locus(t, s->r_m, p->contact[w].x, p->contact[w].y,
+                                        kinks != NULL, &wc);
+        if (st != FSA_OK) {
+            return st;
+        }
+        g[w] = fsa_v3(p->contact[w].x, p->contact[w].y, wc.z_m);
+        nrm[w] = wc.normal;
+        if (kinks != NULL && isfinite(wc.kink_m)) {
+            *kinks |= 1 << w;
+        }
+    }
+    return FSA_OK;
+}
+
+/* The kinks at the converged centres (out->contact), into out->kinks. */
+static fsa_status find_kinks(const fsa_terrain *t, const stance *s, fsa_pose *out)
+{
+    fsa_vec3 g[FSA_WHEELS], nrm[FSA_WHEELS];
+    out->kinks = 0;
+    return centre_points(t, s, out, g, nrm, &out->kinks);
+}
+
 /* The plane through the three ground points (F, RL, RR): (RL - F) x
  * (RR - F) points up. On failure out keeps the last iterate. */
-static fsa_status place_on(const fsa_vehicle *v, const stance *s, const fsa_vec3 g[FSA_WHEELS],
-                           fsa_pose *out)
+static fsa_status place_on(const stance *s, const fsa_vec3 g[FSA_WHEELS], fsa_pose *out)
 {
-    return place(v, s, g[FSA_WHEEL_F],
+    return place(s, g[FSA_WHEEL_F],
                  fsa_v3_cross(fsa_v3_sub(g[FSA_WHEEL_RL], g[FSA_WHEEL_F]),
                               fsa_v3_sub(g[FSA_WHEEL_RR], g[FSA_WHEEL_F])),
                  out);
@@ -158,14 +217,17 @@ static double max_move2(const fsa_vec3 a[FSA_WHEELS], const fsa_vec3 b[FSA_WHEEL
 /* The first iterate: the guess's contact plane (through its front contact,
  * normal its e_z) carried to the new ground track, or, without a usable
  * guess, level ground at the terrain height under the CG. */
-static fsa_status first_iterate(const fsa_terrain *t, const fsa_vehicle *v, const stance *s,
-                                const fsa_pose *guess, fsa_pose *out)
+static fsa_status first_iterate(const fsa_terrain *t, const stance *s, const fsa_pose *guess,
+                                fsa_pose *out)
 {
     double z0;
     fsa_status st;
     if (guess != NULL) {
         fsa_vec3 p0 = guess->contact[FSA_WHEEL_F], n = fsa_m3_col(&guess->R, 2);
-        if (isfinite(p0.x + p0.y + p0.z + n.x + n.y + n.z) && place(v, s, p0, n, out) == FSA_OK) {
+        if (s->r_m > 0.0) {
+            p0 = fsa_v3_add(p0, fsa_v3_scale(n, s->r_m)); /* about the centres' plane */
+        }
+        if (isfinite(p0.x + p0.y + p0.z + n.x + n.y + n.z) && place(s, p0, n, out) == FSA_OK) {
             return FSA_OK;
         }
     }
@@ -173,7 +235,8 @@ static fsa_status first_iterate(const fsa_terrain *t, const fsa_vehicle *v, cons
     if (st != FSA_OK) {
         return st;
     }
-    return place(v, s, fsa_v3(s->x_m, s->y_m, z0), fsa_v3(0.0, 0.0, 1.0), out);
+    return place(s, fsa_v3(s->x_m, s->y_m, s->r_m > 0.0 ? z0 + s->r_m : z0),
+                 fsa_v3(0.0, 0.0, 1.0), out);
 }
 
 /* The first iterate of a warm memo solve: guess's three contacts as they
@@ -246,8 +309,11 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
      * the second iteration can take its heights to first order from them.
      * have_nrm: nrm holds the normals of the last query; first_order: g
      * and slope hold that query's ground points and gradients, not yet
-     * used for a first-order step. */
-    int warm = memo != NULL && guess != NULL;
+     * used for a first-order step. With wheels of radius r > 0 the
+     * memos and first-order steps are not used (a locus query reads the
+     * cells within r, not one stencil), and every query has gradients;
+     * the kinks are searched once, at the converged centres. */
+    int warm = memo != NULL && guess != NULL && v != NULL && !(v->wheel_radius_m > 0.0);
     int it, w, grad = warm, have_nrm = 0, first_order = 0;
     if (t == NULL || v == NULL || out == NULL || !(tol_m > 0.0) || !isfinite(x_m) ||
         !isfinite(y_m) || !isfinite(psi_rad)) {
@@ -257,12 +323,19 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
     if (warm && guess_contacts(guess, out)) {
         st = FSA_OK; /* the first iterate: guess's contacts as they are */
     } else {
-        st = first_iterate(t, v, &s, guess, out); /* reads guess before out is written */
+        st = first_iterate(t, &s, guess, out); /* reads guess before out is written */
     }
     out->iterations = 0;
     for (it = 1; st == FSA_OK && it <= FSA_POSE_MAX_ITER; ++it) {
         double prev_m2;
-        if (first_order && first_order_ground(t, memo, out, slope, nrm_reach(tol_m), tol_m, g)) {
+        if (s.r_m > 0.0) {
+            st = centre_points(t, &s, out, g, nrm, NULL);
+            if (st != FSA_OK) {
+                break;
+            }
+            have_nrm = 1;
+        } else if (first_order &&
+                   first_order_ground(t, memo, out, slope, nrm_reach(tol_m), tol_m, g)) {
             first_order = 0; /* once: the next iteration queries */
         } else {
             /* nrm and slope are written, not read, by ground_points. */
@@ -277,7 +350,7 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
         for (w = 0; w < FSA_WHEELS; ++w) {
             prev[w] = out->contact[w];
         }
-        st = place_on(v, &s, g, out);
+        st = place_on(&s, g, out);
         if (st != FSA_OK) {
             break;
         }
@@ -285,7 +358,12 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
         prev_m2 = m2;
         m2 = max_move2(prev, out->contact);
         if (m2 < tol2) {
-            return final_normals(t, memo, have_nrm ? nrm : NULL, out);
+            st = final_normals(t, memo, have_nrm ? nrm : NULL, out);
+            if (st == FSA_OK && s.r_m > 0.0) {
+                st = find_kinks(t, &s, out);
+                centres_to_contacts(&s, out);
+            }
+            return st;
         }
         grad = next_is_last(m2, prev_m2, tol2);
     }

@@ -12,7 +12,8 @@ const char *fsa_status_str(fsa_status st)
     case FSA_E_DEGENERATE: return "degenerate geometry";
     case FSA_E_NO_NEIGHBOUR: return "neighbour point without pose";
     case FSA_E_VEH_MASS: return "mass must be finite and > 0";
-    case FSA_E_VEH_GEOMETRY: return "wheelbase, track and CG height must be finite and > 0";
+    case FSA_E_VEH_GEOMETRY:
+        return "wheelbase, track and CG height must be finite and > 0, wheel radius in [0, CG height)";
     case FSA_E_VEH_CG: return "CG must lie strictly between the front and rear axles";
     case FSA_E_VEH_INERTIA: return "inertias must be finite and > 0";
     case FSA_E_VEH_FRICTION: return "friction coefficients must be finite and >= 0";

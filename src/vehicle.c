@@ -18,6 +18,7 @@ fsa_vehicle fsa_vehicle_default(void)
     v.mu_x = 0.8;
     v.mu_y = 0.7;
     v.v_max_mps = 10.0;
+    v.wheel_radius_m = 0.0;
     v.model.kind = FSA_MODEL_QUASI3D;
     v.model.contacts = FSA_CONTACTS_TRICYCLE;
     v.model.friction = FSA_X3_INSCRIBED;
@@ -54,6 +55,11 @@ fsa_status fsa_vehicle_validate(const fsa_vehicle *v)
     if (!positive(v->wheelbase_m) || !positive(v->track_m) || !positive(v->cg_height_m)) {
         return FSA_E_VEH_GEOMETRY;
     }
+    /* r < h: the wheel centres below the CG, so h - r > 0 (the CG above
+     * the centres' plane, as every closed form assumes). */
+    if (!(v->wheel_radius_m >= 0.0 && v->wheel_radius_m < v->cg_height_m)) {
+        return FSA_E_VEH_GEOMETRY;
+    }
     if (!(isfinite(v->cg_behind_front_m) && v->cg_behind_front_m > 0.0 &&
           v->cg_behind_front_m < v->wheelbase_m)) {
         return FSA_E_VEH_CG;
@@ -79,4 +85,11 @@ fsa_vec3 fsa_vehicle_contact_body(const fsa_vehicle *v, int w)
     case FSA_WHEEL_RL: return fsa_v3(-b, half_t, -h);
     default: return fsa_v3(-b, -half_t, -h);
     }
+}
+
+fsa_vec3 fsa_vehicle_centre_body(const fsa_vehicle *v, int w)
+{
+    fsa_vec3 p = fsa_vehicle_contact_body(v, w);
+    p.z += v->wheel_radius_m;
+    return p;
 }

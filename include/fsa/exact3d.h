@@ -188,9 +188,12 @@ fsa_status fsa_x3_build_tricycle(const fsa_vehicle *v, const fsa_path_point *pt,
  * vehicle on the plane of the pose). Otherwise each contact is the terrain
  * point under the rigid position's (x, y), with the terrain normal there:
  * the rigid body cannot touch uneven ground with four wheels, and the
- * suspension is taken to absorb the difference.
+ * suspension is taken to absorb the difference. With a wheel radius r > 0
+ * each wheel is a ball centred r above that rigid position along e_z: the
+ * contact and normal come from the centre locus under the centre
+ * (fsa_wheel_locus; the pose's own three use the same, pose.h).
  * @return FSA_OK; FSA_E_ARG for NULL; the terrain's errors
- *         (FSA_E_UNKNOWN_TERRAIN).
+ *         (FSA_E_UNKNOWN_TERRAIN) and fsa_wheel_locus's.
  */
 fsa_status fsa_x3_wheels4(const fsa_vehicle *v, const fsa_pose *pose, const fsa_terrain *terrain,
                           fsa_vec3 contact_w[FSA_X3_WHEELS4], fsa_vec3 normal_w[FSA_X3_WHEELS4]);

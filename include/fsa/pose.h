@@ -15,6 +15,17 @@
  * within 11 tol_m after a first-order step (fsa_pose_solve_memo).
  * Cost: 3 height queries per iteration (with gradients only in the one
  * expected to be the last); stack < 1 KiB.
+ *
+ * Finite wheels (vehicle wheel_radius r > 0; MODEL.md "Finite wheels"):
+ * the same fixed point places the wheel centres (body offsets raised by
+ * r) on the centre locus of fsa/wheel.h, with the CG h - r above their
+ * plane; normals are the locus normals (the terrain's at the true
+ * contacts) and contact[] holds the true contacts, centre - r normal, so
+ * every model reading a pose (planes.c, exact3d.c) uses that geometry.
+ * Normal forces are radial and so pass through the centre: their moments
+ * are the same taken at the contact; friction acts at the contact. Cost:
+ * 3 locus queries per iteration (fsa_wheel_locus, with kinks), no memo
+ * and no first-order steps; r = 0 is the point-contact solve, bit for bit.
  */
 #ifndef FSA_POSE_H
 #define FSA_POSE_H
@@ -28,6 +39,10 @@ typedef struct fsa_pose {
     fsa_vec3 contact[FSA_WHEELS];/**< contact points, world, m */
     fsa_vec3 normal[FSA_WHEELS]; /**< terrain unit normals at the contacts */
     int iterations;              /**< fixed-point iterations used */
+    /** Bit w (1 << FSA_WHEEL_*) set: wheel w's centre lies within
+     *  fsa_wheel_kink_reach of a kink of the centre locus (r > 0 only;
+     *  fsa/wheel.h): the rigid wheel meets a second face there. */
+    int kinks;
 } fsa_pose;
 
 /**
@@ -100,6 +115,8 @@ void fsa_pose_extrapolate(const fsa_pose *const prev[], int n, fsa_pose *out);
  * @return FSA_OK; FSA_E_ARG for NULL or non-finite input; FSA_E_DEGENERATE
  *         for a normal not finite or within 0.01 rad of horizontal
  *         (n.z <= 0.01 |n|: no stance on that plane).
+ * With a wheel radius r > 0 the wheels are balls on that plane: centres r
+ * above it along n, contacts on it (the pose of r = 0 to rounding).
  */
 fsa_status fsa_pose_on_plane(const fsa_vehicle *v, fsa_vec3 p0, fsa_vec3 n,
                              double x_m, double y_m, double psi_rad,

@@ -18,7 +18,8 @@ typedef enum fsa_status {
     FSA_E_NO_NEIGHBOUR = -6, /**< a path point's pose is known but a neighbour's,
                                   needed for its finite differences, is not */
     FSA_E_VEH_MASS = -10,    /**< mass not finite and > 0 */
-    FSA_E_VEH_GEOMETRY = -11,/**< wheelbase, track or CG height not finite and > 0 */
+    FSA_E_VEH_GEOMETRY = -11,/**< wheelbase, track or CG height not finite and > 0,
+                                  or wheel radius not in [0, CG height) */
     FSA_E_VEH_CG = -12,      /**< CG not strictly between front and rear axles */
     FSA_E_VEH_INERTIA = -13, /**< an inertia negative or not finite */
     FSA_E_VEH_FRICTION = -14,/**< a friction coefficient negative or not finite */

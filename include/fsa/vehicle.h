@@ -4,7 +4,8 @@
  *
  * Body frame REP-103 (x forward, y left, z up), origin at the CG. Contacts
  * in body frame: front F = (a, 0, -h), rear-left RL = (-b, T/2, -h),
- * rear-right RR = (-b, -T/2, -h), with b = L - a.
+ * rear-right RR = (-b, -T/2, -h), with b = L - a. With a wheel radius
+ * r > 0 these are the wheel centres raised by r: (., ., -(h - r)).
  */
 #ifndef FSA_VEHICLE_H
 #define FSA_VEHICLE_H
@@ -52,6 +53,13 @@ typedef struct fsa_vehicle {
     double ixx_kgm2, iyy_kgm2, izz_kgm2; /**< principal inertias > 0 */
     double mu_x, mu_y;       /**< friction, longitudinal / lateral, >= 0 */
     double v_max_mps;        /**< top speed > 0 */
+    /** Wheel radius r, m, 0 <= r < h (0: point contacts, the paper's
+     *  model). Each wheel is a ball of radius r whose centre follows the
+     *  terrain dilated by it (fsa/wheel.h; MODEL.md "Finite wheels"); the
+     *  body offsets of the wheel centres are those of the contacts raised
+     *  by r, so the CG is h - r above the centres' plane (h above level
+     *  ground, as for r = 0). */
+    double wheel_radius_m;
     fsa_vehicle_model model; /**< the FSA model (zeroed: quasi-3D) */
 } fsa_vehicle;
 
@@ -75,14 +83,21 @@ fsa_vehicle fsa_vehicle_default(void);
 
 /**
  * Check that every parameter is finite, within the bounds above, and
- * physically meaningful, and that the model choice is one the core has
+ * physically meaningful (the wheel radius: 0 <= r < h, else
+ * FSA_E_VEH_GEOMETRY), and that the model choice is one the core has
  * (FSA_E_VEH_MODEL: an unknown kind, QUASI3D with four contacts, or an
  * EXACT3D field out of range).
  * @return FSA_OK or the first failing FSA_E_VEH_* code (FSA_E_ARG for NULL).
  */
 fsa_status fsa_vehicle_validate(const fsa_vehicle *v);
 
-/** Body-frame offset of contact w (FSA_WHEEL_*) from the CG, m. */
+/** Body-frame offset of contact w (FSA_WHEEL_*) from the CG on level
+ *  ground, m: (., ., -h), whatever the wheel radius. */
 fsa_vec3 fsa_vehicle_contact_body(const fsa_vehicle *v, int w);
+
+/** Body-frame offset of wheel w's centre from the CG, m: the contact's
+ *  raised by the wheel radius, (., ., -(h - r)) (for r = 0 the contact's,
+ *  bit for bit). */
+fsa_vec3 fsa_vehicle_centre_body(const fsa_vehicle *v, int w);
 
 #endif /* FSA_VEHICLE_H */

@@ -809,8 +809,11 @@ static const struct veh_key {
     {"mu_x", offsetof(fsa_vehicle, mu_x)},
     {"mu_y", offsetof(fsa_vehicle, mu_y)},
     {"v_max", offsetof(fsa_vehicle, v_max_mps)},
+    {"wheel_radius", offsetof(fsa_vehicle, wheel_radius_m)}, /* optional, default 0 */
 };
 #define VEH_KEYS ((int)(sizeof veh_keys / sizeof veh_keys[0]))
+/* The first VEH_REQUIRED numbers are required; the rest default to 0. */
+#define VEH_REQUIRED 11
 
 /* The model keys (optional), after the VEH_KEYS numbers in the table. */
 enum { MK_MODEL, MK_CONTACTS, MK_FRICTION, MK_SIDES, MK_GYRO, MODEL_KEYS };
@@ -845,7 +848,7 @@ int fsa_ini_vehicle_keys(fsa_ini_vehicle *iv, fsa_ini_key *keys, int capacity)
     iv->friction_sides = 8; /* the exact model's defaults (fsa_vehicle_default) */
     for (k = 0; k < VEH_KEYS; ++k) {
         keys[k] = ini_key(veh_keys[k].name, FSA_INI_DOUBLE, veh_field(&iv->vehicle, k),
-                          sizeof(double), 1);
+                          sizeof(double), k < VEH_REQUIRED);
     }
     keys[VEH_KEYS + MK_MODEL] =
         ini_key(model_keys[MK_MODEL], FSA_INI_STRING, iv->model, sizeof iv->model, 0);

@@ -84,6 +84,8 @@ fsa_file_status fsa_read_path_csv(const char *path, double **xy, int *n,
  * One section [vehicle] with every one of these keys, SI units, each once:
  *   mass (kg), wheelbase (m), track (m), cg_behind_front (m), cg_height (m),
  *   ixx, iyy, izz (kg m^2), mu_x, mu_y (-), v_max (m/s);
+ * optionally wheel_radius (m, 0 <= r < cg_height; default 0: point
+ * contacts, fsa/wheel.h);
  * and, optionally, the model choice (vehicle.h fsa_vehicle_model, model.h):
  *   model = quasi3d | exact3d          (default quasi3d: the paper's planes)
  *   contacts = tricycle | four         (exact3d; default tricycle)
@@ -131,8 +133,9 @@ typedef struct fsa_ini_key {
 fsa_file_status fsa_read_ini(const char *path, const fsa_ini_key *keys, int n_keys,
                              int *key_line, fsa_file_error *err);
 
-/** Keys of the [vehicle] section: 11 numbers, then the 5 model keys. */
-#define FSA_INI_VEHICLE_KEYS 16
+/** Keys of the [vehicle] section: 12 numbers (11 required, wheel_radius
+ *  optional), then the 5 model keys. */
+#define FSA_INI_VEHICLE_KEYS 17
 
 /** What the [vehicle] keys are read into (fsa_ini_vehicle_keys). */
 typedef struct fsa_ini_vehicle {
@@ -142,8 +145,8 @@ typedef struct fsa_ini_vehicle {
 } fsa_ini_vehicle;
 
 /** Reset *iv and fill keys[0 .. FSA_INI_VEHICLE_KEYS-1] with the [vehicle]
- *  section's keys writing into it (the numbers required, the model keys
- *  optional). @return FSA_INI_VEHICLE_KEYS, or -1 if capacity is less. */
+ *  section's keys writing into it (the numbers but wheel_radius required, the
+ *  model keys optional). @return FSA_INI_VEHICLE_KEYS, or -1 if capacity is less. */
 int fsa_ini_vehicle_keys(fsa_ini_vehicle *iv, fsa_ini_key *keys, int capacity);
 
 /** The model keys parsed and fsa_vehicle_validate run, with an error naming
