@@ -67,8 +67,15 @@ static fsa_status direction(const ball *b, const probe *p, double *ux, double *u
         *ux = -(hyy * fx - hxy * fy) / det;
         *uy = -(hxx * fy - hxy * fx) / det;
     } else {
-        *ux = fx * p->s;
-        *uy = fy * p->s;
+        /* Not concave here: along the gradient f, to the maximum of the
+         * quadratic model on that line where it curves down; where it
+         * curves up (a concave toe tighter than the ball: the maximum lies
+         * on the next face), as far as the ball reaches (ascend trims the
+         * step to half the room left and halves it until phi rises). */
+        double ff = fx * fx + fy * fy, fhf = fx * (hxx * fx + hxy * fy) + fy * (hxy * fx + hyy * fy);
+        double k = fhf < 0.0 ? -ff / fhf : ff > 0.0 ? b->r / sqrt(ff) : 0.0;
+        *ux = fx * k;
+        *uy = fy * k;
     }
     return FSA_OK;
 }
@@ -351,5 +358,6 @@ fsa_status fsa_wheel_locus(const fsa_terrain *t, double r_m, double x_m, double 
 
 double fsa_wheel_kink_reach(const fsa_terrain *t, double r_m)
 {
-    return t != NULL && t->cell_m > r_m ? t->cell_m : r_m;
+    (void)r_m;
+    return t != NULL ? t->cell_m : 0.0;
 }

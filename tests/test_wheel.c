@@ -221,16 +221,18 @@ static void test_locus_on_cylinders(void **state)
  * meets the step's edge with its centre about sqrt(2 r H - H^2) before it
  * (the grid rounds the edge: where exactly, the brute-force dilation
  * says), a kink of the locus. kink_m is the distance to it within reach
- * (r here), to 1 mm; beyond reach, no kink; the locus is the brute-force
+ * (a cell), to 5 mm; beyond reach, no kink; the locus is the brute-force
  * one on both sides. */
 static void test_locus_kink_at_a_step(void **state)
 {
     const double p[2] = {0.1, 0.004}, r = 0.2, d = sqrt(2 * r * p[0] - p[0] * p[0]);
     fsa_terrain t;
-    double xk;
+    double xk, reach;
     int i, near = 0;
     (void)state;
     fill_terrain(&t, -1.5, 0, 1.5, 1.0, h_step, p);
+    reach = fsa_wheel_kink_reach(&t, r);
+    assert_close_abs(reach, CELL, 1e-12); /* one cell */
     xk = brute_kink(&t, r, -0.5, 0.2, 0.5);
     print_message("step H 0.1, r 0.2: kink at x = %.4f (sharp step: %.4f)\n", xk, -d);
     assert_true(fabs(xk + d) < 2 * CELL);
@@ -243,9 +245,12 @@ static void test_locus_kink_at_a_step(void **state)
          * of H) between nodes, a ripple the node search may miss: within
          * 2 % of H (wheel.h). */
         assert_close_abs(wc.z_m, brute_locus(&t, r, x, 0.5, &arg), x < xk - 0.01 ? 1e-6 : 0.02 * p[0]);
-        if (e > r + 0.002) {
-            assert_true(isinf(wc.kink_m)); /* one face within reach */
-        } else if (e < r - 0.005) {
+        if (e > reach + 0.002 && x < xk) {
+            /* One face within reach on the floor. (On the top, past the
+             * edge, the interpolant's overshoot and the flat beyond it
+             * make a small kink of their own.) */
+            assert_true(isinf(wc.kink_m));
+        } else if (e < reach - 0.005) {
             /* Within a tenth of a cell: the node search can take the lower
              * face for a few mm past the tie (wheel.h). */
             assert_close_abs(wc.kink_m, e, 0.005);
@@ -253,6 +258,7 @@ static void test_locus_kink_at_a_step(void **state)
         }
     }
     assert_true(near >= 8);
+    (void)d;
 }
 
 static void test_locus_errors(void **state)
@@ -432,8 +438,8 @@ static void test_pose_flags_the_kink(void **state)
         double xf = g_pts[i].pose.contact[FSA_WHEEL_F].x + r * g_pts[i].pose.normal[FSA_WHEEL_F].x;
         double dist = fabs(xf - xk);
         int f = (g_pts[i].pose.kinks >> FSA_WHEEL_F) & 1;
-        if (dist > reach + 0.06) {
-            assert_int_equal(f, 0);
+        if (dist > reach + 0.06 && xf < xk) {
+            assert_int_equal(f, 0); /* on the floor (the top: see above) */
         }
         if (dist < 0.5 * reach) {
             assert_int_equal(f, 1);

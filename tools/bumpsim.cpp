@@ -57,13 +57,14 @@ Vec3 body_axis(dBodyID b, int k)
     return {R[k], R[4 + k], R[8 + k]};
 }
 
-// Body-frame offsets of the wheels from the CG.
+// Body-frame offsets of the wheels (their centres) from the CG.
 void wheel_offsets(const Vehicle &v, Vec3 r[WHEELS])
 {
     const double a = v.cg_behind_front, b = v.wheelbase - v.cg_behind_front;
-    r[FRONT] = {a, 0.0, -v.cg_height};
-    r[REAR_LEFT] = {-b, 0.5 * v.track, -v.cg_height};
-    r[REAR_RIGHT] = {-b, -0.5 * v.track, -v.cg_height};
+    const double z = -(v.cg_height - v.wheel_radius);
+    r[FRONT] = {a, 0.0, z};
+    r[REAR_LEFT] = {-b, 0.5 * v.track, z};
+    r[REAR_RIGHT] = {-b, -0.5 * v.track, z};
 }
 
 // ZYX Euler pitch of the body (nose up negative, as fsa-analyze).
@@ -125,13 +126,16 @@ public:
     dBodyID body() const { return body_; }
     double normal(int i) const { return n_now_[i]; }  // last step, N (may be < 0 by a hair)
     bool touching(int i) const { return touching_[i]; }
-    Vec3 contact(int i) const { return p_[i]; }       // wheel point at the last step
+    // The wheel's contact point at the last step (r = 0: its body point).
+    Vec3 contact(int i) const { return veh_.wheel_radius > 0.0 ? q_[i] : p_[i]; }
     double load_sum() const { return n_sum_; }        // loads that shared the force, N
     double lateral_slip(int i) const;                 // contact velocity along w_i, m/s
     double speed() const;                             // the held speed (Options::hold), m/s
 
 private:
     void make_contact(int i, double steer, dJointFeedback *fb);
+    void ball_contact(int i, double steer, dJointFeedback *fb);
+    void joint(int i, double depth, const Vec3 &at, dJointFeedback *fb);
     void apply(double force);
 
     const Vehicle &veh_;
@@ -142,7 +146,8 @@ private:
     dBodyID body_;
     dJointGroupID group_;
     Vec3 r_[WHEELS];                  // wheel offsets, body frame
-    Vec3 p_[WHEELS] = {}, n_[WHEELS] = {};  // wheel point and ground normal, world
+    Vec3 p_[WHEELS] = {}, n_[WHEELS] = {};  // wheel point (centre) and ground normal, world
+    Vec3 q_[WHEELS] = {};                   // ball wheels: the contact point, world
     Vec3 l_[WHEELS] = {};                   // rolling direction on the ground, world
     bool touching_[WHEELS] = {false, false, false};
     double n_prev_[WHEELS], n_now_[WHEELS] = {0, 0, 0}, n_sum_ = 0.0;
@@ -194,12 +199,75 @@ void Sim::place(double x, double y, double psi, const Vec3 &vel, const Vec3 &ome
 void Sim::make_contact(int i, double steer, dJointFeedback *fb)
 {
     p_[i] = body_point(body_, r_[i]);
+    if (veh_.wheel_radius > 0.0) {
+        ball_contact(i, steer, fb);
+        return;
+    }
     n_[i] = ground_.normal(p_[i].x, p_[i].y);
     const double st = i == FRONT ? steer : 0.0;
     l_[i] = tangent(std::cos(st) * body_axis(body_, 0) + std::sin(st) * body_axis(body_, 1), n_[i]);
     // gap along the normal, first order (exact on a plane; on the bump the
     // curvature term is ~kappa*gap^2, below 1e-9 m)
     const double depth = (ground_.z(p_[i].x, p_[i].y) - p_[i].z) * n_[i].z;
+    joint(i, depth, p_[i] + depth * n_[i], fb);
+}
+
+// The ball wheel i (centre p_[i]) on the ground: its contact q maximises
+// phi = z(q) + sqrt(r^2 - |q - centre|^2). On z = f(x) + y tan(s) the best
+// lateral offset for a given dx is dy = t rho / k (rho = sqrt(r^2 - dx^2),
+// t = tan(s), k = sqrt(1 + t^2)), leaving a 1-D search over dx:
+// f(x + dx) + k rho. Global: 401 samples; then Newton on the analytic
+// derivatives from the best one. The gap is C - centre.z along n (first
+// order, as the point wheel's).
+void Sim::ball_contact(int i, double steer, dJointFeedback *fb)
+{
+    const double r = veh_.wheel_radius, t = std::tan(ground_.side_slope);
+    const double k = std::sqrt(1.0 + t * t);
+    const Vec3 c = p_[i];
+    const Bump &bp = ground_.bump;
+    auto phi = [&](double dx) { return bp.z(c.x + dx) + k * std::sqrt(r * r - dx * dx); };
+    const int n = 400;
+    double best = -INFINITY, dx = 0.0;
+    for (int j = 1; j < n; ++j) {
+        const double d = r * (2.0 * j / n - 1.0), f = phi(d);
+        if (f > best) {
+            best = f;
+            dx = d;
+        }
+    }
+    for (int it = 0; it < 30; ++it) {  // Newton on phi'(dx) = 0
+        const double rho = std::sqrt(r * r - dx * dx), x = c.x + dx, h = 1e-6;
+        const double g = bp.dzdx(x) - k * dx / rho;
+        const double gg = (bp.dzdx(x + h) - bp.dzdx(x - h)) / (2.0 * h) - k * r * r / (rho * rho * rho);
+        if (!(gg < 0.0)) {
+            break;
+        }
+        double step = -g / gg, nx = dx + step;
+        if (std::fabs(nx) >= r) {
+            nx = 0.5 * (dx + (nx > 0 ? r : -r));
+        }
+        if (phi(nx) < phi(dx) - 1e-15) {
+            break;
+        }
+        dx = nx;
+        if (std::fabs(step) < 1e-13) {
+            break;
+        }
+    }
+    const double rho = std::sqrt(r * r - dx * dx), dy = t * rho / k;
+    const Vec3 q = {c.x + dx, c.y + dy, ground_.z(c.x + dx, c.y + dy)};
+    n_[i] = ground_.normal(q.x, q.y);
+    const double st = i == FRONT ? steer : 0.0;
+    l_[i] = tangent(std::cos(st) * body_axis(body_, 0) + std::sin(st) * body_axis(body_, 1), n_[i]);
+    const double depth = (phi(dx) + c.y * t - c.z) * n_[i].z;
+    q_[i] = q;
+    joint(i, depth, q, fb);
+}
+
+// The contact joint of wheel i at world point at (on the ground), gap
+// -depth along n_[i]: none beyond opt.gap.
+void Sim::joint(int i, double depth, const Vec3 &at, dJointFeedback *fb)
+{
     touching_[i] = depth > -opt_.gap;
     if (!touching_[i]) {
         return;
@@ -221,7 +289,6 @@ void Sim::make_contact(int i, double steer, dJointFeedback *fb)
         c.surface.mu2 = veh_.mu_y;
     }
     c.surface.motionN = opt_.erp / opt_.dt * depth;  // signed Baumgarte term
-    const Vec3 at = p_[i] + depth * n_[i];
     c.geom.pos[0] = at.x;
     c.geom.pos[1] = at.y;
     c.geom.pos[2] = at.z;
@@ -247,7 +314,8 @@ void Sim::apply(double force)
         for (int i = 0; i < WHEELS && n_sum_ > 0.0; ++i) {
             if (touching_[i] && n_prev_[i] > 0.0) {
                 const Vec3 f = (force * n_prev_[i] / n_sum_) * l_[i];
-                dBodyAddForceAtPos(body_, f.x, f.y, f.z, p_[i].x, p_[i].y, p_[i].z);
+                const Vec3 at = contact(i);  // friction acts at the contact
+                dBodyAddForceAtPos(body_, f.x, f.y, f.z, at.x, at.y, at.z);
             }
         }
         return;
@@ -279,7 +347,11 @@ void Sim::step(double force, double steer)
 double Sim::lateral_slip(int i) const
 {
     dVector3 v;
-    dBodyGetRelPointVel(body_, r_[i].x, r_[i].y, r_[i].z, v);
+    if (veh_.wheel_radius > 0.0) {
+        dBodyGetPointVel(body_, q_[i].x, q_[i].y, q_[i].z, v);
+    } else {
+        dBodyGetRelPointVel(body_, r_[i].x, r_[i].y, r_[i].z, v);
+    }
     return dot({v[0], v[1], v[2]}, cross(n_[i], l_[i]));
 }
 
@@ -376,6 +448,9 @@ Result run(const Vehicle &veh, const Bump &bump, double v, const Options &opt, b
         if (recording) {
             for (int i = 0; i < WHEELS; ++i) {
                 const double q = sim.normal(i) / static_normal(veh, i);
+                if (!(std::fabs(sim.contact(i).x) <= opt.lift_zone)) {
+                    continue;  // outside the watched zone
+                }
                 if (q < res.n_min[i]) {
                     res.n_min[i] = q;
                     res.x_at_min[i] = sim.contact(i).x;
@@ -590,8 +665,10 @@ const Key kKeys[] = {
     {"iyy", &Vehicle::iyy},         {"izz", &Vehicle::izz},
     {"mu_x", &Vehicle::mu_x},       {"mu_y", &Vehicle::mu_y},
     {"v_max", &Vehicle::v_max},
+    {"wheel_radius", &Vehicle::wheel_radius},  // optional (the last)
 };
 constexpr unsigned kNumKeys = sizeof kKeys / sizeof kKeys[0];
+constexpr unsigned kRequiredKeys = kNumKeys - 1;
 
 int on_entry(void *user, const char *section, const char *name, const char *value)
 {
@@ -631,7 +708,7 @@ bool read_vehicle(const char *path, Vehicle *out, std::string *err)
                (st.err.empty() ? std::string("syntax error") : st.err);
         return false;
     }
-    for (unsigned k = 0; k < kNumKeys; ++k) {
+    for (unsigned k = 0; k < kRequiredKeys; ++k) {
         if (!(st.seen & (1u << k))) {
             *err = std::string(path) + ": missing key '" + kKeys[k].name + "'";
             return false;
@@ -640,8 +717,10 @@ bool read_vehicle(const char *path, Vehicle *out, std::string *err)
     const Vehicle &v = st.v;
     if (!(v.mass > 0 && v.wheelbase > 0 && v.track > 0 && v.cg_behind_front > 0 &&
           v.cg_behind_front < v.wheelbase && v.cg_height > 0 && v.ixx > 0 && v.iyy > 0 &&
-          v.izz > 0 && v.mu_x > 0 && v.mu_y > 0)) {
-        *err = std::string(path) + ": values out of range (all positive, 0 < a < L)";
+          v.izz > 0 && v.mu_x > 0 && v.mu_y > 0 && v.wheel_radius >= 0 &&
+          v.wheel_radius < v.cg_height)) {
+        *err = std::string(path) +
+               ": values out of range (all positive, 0 < a < L, 0 <= wheel_radius < cg_height)";
         return false;
     }
     *out = v;

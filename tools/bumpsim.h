@@ -8,7 +8,16 @@
 //    body axes x forward, y left, z up (MODEL.md);
 //  - three wheels of zero radius, body-fixed points h below the CG: front
 //    a ahead of the CG on the centre line, rear left/right b = L - a behind
-//    it at +-T/2 (the FSA's contact model: "r_w ignored");
+//    it at +-T/2 (the FSA's contact model: "r_w ignored"); or, with
+//    wheel_radius r > 0, three rigid balls of radius r centred h - r below
+//    the CG at those places (MODEL.md "Finite wheels"), each touching the
+//    analytic ground where the ball meets it: the contact found every step
+//    by maximising z(q) + sqrt(r^2 - |q - centre|^2) over the ball's reach
+//    (a dense 1-D search across the bump profile, then Newton on the
+//    analytic derivatives; a side slope folds in exactly), the normal the
+//    ground's there, the contact row and the lateral friction row at that
+//    point. The balls do not spin (no longitudinal friction: a free wheel
+//    whose normal force passes through its centre);
 //  - the terrain is the analytic cosine bump of fsa-scene road-bump,
 //    z = H/2 (1 + cos(2 pi x / W)) for |x| < W/2, else 0, uniform across
 //    the path; each wheel's contact is generated every step from the
@@ -53,6 +62,7 @@
 #ifndef FSA_TOOLS_BUMPSIM_H
 #define FSA_TOOLS_BUMPSIM_H
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -69,6 +79,7 @@ struct Vehicle {
     double ixx = 50.0, iyy = 80.0, izz = 90.0;  // kg m^2
     double mu_x = 0.8, mu_y = 0.7;
     double v_max = 10.0;            // m/s (read, unused)
+    double wheel_radius = 0.0;      // r, m (optional key; 0: point wheels)
 };
 
 struct Vec3 {
@@ -103,6 +114,11 @@ struct Options {
     Drive drive = Drive::Contacts;
     Hold hold = Hold::Path;
     double lift_tol = 1e-3;  // lift-off: normal force <= lift_tol * static
+    // Bump runs: only a wheel whose contact lies within |x| <= lift_zone
+    // (m) is watched for lift-off (n_min too): W/4 keeps to the convex
+    // crest, leaving out the impacts of ball wheels at the kinks of the
+    // bump's concave toes (MODEL.md "Finite wheels"). Default: everywhere.
+    double lift_zone = INFINITY;
     double slip_tol = 1e-3;  // slide: lateral contact velocity > slip_tol, m/s
 };
 

@@ -44,7 +44,9 @@ static const char usage_text[] =
     "                   ixx, iyy, izz (kg m^2), mu_x, mu_y, v_max (m/s); optional\n"
     "                   model = quasi3d | exact3d, and for exact3d contacts =\n"
     "                   tricycle | four, friction = inscribed | circumscribed,\n"
-    "                   friction_sides = 3..8, gyroscopic = 0 | 1\n"
+    "                   friction_sides = 3..8, gyroscopic = 0 | 1; optional\n"
+    "                   wheel_radius (m, default 0: point contacts; each wheel\n"
+    "                   then a ball of that radius, and a kink column)\n"
     "  --step M         resampling step along the path, horizontal metres\n"
     "                   (default 0.1)\n"
     "  --out FILE       margins CSV (default: standard output)\n"
@@ -97,6 +99,13 @@ static const char usage_formats[] =
     "  v_const_*  (--v-const only) constant-speed limit of each plane and of\n"
     "             the vehicle: the highest speed on the slice sdd = 0 of the\n"
     "             FSA (m/s), 0 where sdd = 0 is infeasible; at most the DSM\n"
+    "  kink       (last; only with a vehicle wheel_radius > 0) the wheels\n"
+    "             (1 front, 2 rear left, 4 rear right, summed) within reach\n"
+    "             of a kink of their centre locus (a rigid wheel meeting a\n"
+    "             second face: an impact at any speed) at this sample or at\n"
+    "             one whose pose enters its derivatives; 0 none, empty\n"
+    "             without a pose. The quasi-static margins and v_cap say\n"
+    "             nothing about the impact there (README, Finite wheels)\n"
     "\n"
     "FSA CSV (--fsa-out): polygon,vertex,sdd,sd2 with polygon one of pitch,\n"
     "roll, yaw, total (quasi3d), exact3d; vertices counter-clockwise in (sdd m/s^2, sd^2 m^2/s^2);\n"
@@ -375,6 +384,7 @@ typedef struct row {
     const char *status;
     double x3[X_ALL];        /* the exact model's (RUN_EXACT) */
     const char *x3_status;
+    int kink;                /* wheel radius > 0: the kink column (-1: empty) */
 } row;
 
 static void row_geometry(const fsa_path_point *pt, int pose_ok, row *r)
@@ -458,6 +468,24 @@ static fsa_status eval_exact_sample(const scene *sc, const track *tr, int i, fsa
 }
 
 /* An empty row: every value NaN (empty), the geometry of sample i. */
+/* The kink column of sample i: the wheels (bits 1 << FSA_WHEEL_*) within
+ * reach of a kink of the centre locus at i or at a neighbour of its
+ * finite differences (whose poses enter its derivatives); -1 when i has
+ * no pose. */
+static int row_kink(const track *tr, int i)
+{
+    int k = 0, j;
+    if (tr->pose_st[i] != FSA_OK) {
+        return -1;
+    }
+    for (j = i - 1; j <= i + 1; ++j) {
+        if (j >= 0 && j < tr->n && tr->pose_st[j] == FSA_OK) {
+            k |= tr->pts[j].pose.kinks;
+        }
+    }
+    return k;
+}
+
 static void row_start(const track *tr, int i, row *r)
 {
     int k;
@@ -470,6 +498,7 @@ static void row_start(const track *tr, int i, row *r)
     r->v_cap = NAN;
     r->status = r->x3_status = "";
     row_geometry(&tr->pts[i], tr->pose_st[i] == FSA_OK, r);
+    r->kink = row_kink(tr, i);
 }
 
 /* --model exact3d: the exact model's values in the vehicle's columns. */
@@ -482,7 +511,7 @@ static void row_exact_main(row *r)
     r->status = r->x3_status;
 }
 
-static void write_row(FILE *f, const row *r, int v_const, int exact_cols)
+static void write_row(FILE *f, const row *r, int v_const, int exact_cols, int kink_col)
 {
     int k;
     for (k = 0; k < C_NUM; ++k) {
@@ -504,6 +533,11 @@ static void write_row(FILE *f, const row *r, int v_const, int exact_cols)
     }
     if (exact_cols) {
         fprintf(f, ",%s", r->x3_status);
+    }
+    if (kink_col && r->kink >= 0) {
+        fprintf(f, ",%d", r->kink);
+    } else if (kink_col) {
+        fputc(',', f);
     }
     fputc('\n', f);
 }
@@ -729,7 +763,8 @@ static void eval_rows(const options *o, const scene *sc, const track *tr, int at
     }
 }
 
-static void write_rows(FILE *f, const row *rows, int n, int v_const, int exact_cols)
+static void write_rows(FILE *f, const row *rows, int n, int v_const, int exact_cols,
+                       int kink_col)
 {
     int i;
     /* the header with the optional columns before its newline */
@@ -740,20 +775,23 @@ static void write_rows(FILE *f, const row *rows, int n, int v_const, int exact_c
     if (exact_cols) {
         fputs(csv_header_exact, f);
     }
+    if (kink_col) {
+        fputs(",kink", f);
+    }
     fputc('\n', f);
     for (i = 0; i < n; ++i) {
-        write_row(f, &rows[i], v_const, exact_cols);
+        write_row(f, &rows[i], v_const, exact_cols, kink_col);
     }
 }
 
 /* The margins CSV; 0 or an exit status. */
-static int write_margins(const options *o, const row *rows, int n)
+static int write_margins(const options *o, const scene *sc, const row *rows, int n)
 {
     FILE *f = open_output(o->out);
     if (f == NULL) {
         return EXIT_INPUT;
     }
-    write_rows(f, rows, n, o->v_const, o->run == RUN_BOTH);
+    write_rows(f, rows, n, o->v_const, o->run == RUN_BOTH, sc->vehicle.wheel_radius_m > 0.0);
     return close_output(f, o->out);
 }
 
@@ -775,7 +813,7 @@ static int analyze(const options *o, const scene *sc, const track *tr)
     } else {
         e->failures = 0;
         eval_rows(o, sc, tr, at, rows, &q, &x, e);
-        rc = write_margins(o, rows, tr->n);
+        rc = write_margins(o, sc, rows, tr->n);
     }
     if (rc == 0 && e->failures > 0) {
         fprintf(stderr, PROG ": internal error: the core rejected %d point(s)\n", e->failures);

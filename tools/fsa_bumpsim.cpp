@@ -25,7 +25,9 @@ const char kUsage[] =
     "       fsa-bumpsim --scene circle|slope [--limit | --sweep A0:A1:DA] [options]\n"
     "\n"
     "A rigid tricycle (no suspension, zero-radius wheels: the FSA's contact\n"
-    "model) driven at constant speed over the cosine bump of\n"
+    "model; or rigid balls of the vehicle file's wheel_radius, centred\n"
+    "cg_height - wheel_radius below the CG) driven at constant speed over the\n"
+    "cosine bump of\n"
     "'fsa-scene road-bump', z = H/2 (1 + cos(2 pi x/W)) for |x| < W/2, simulated\n"
     "with ODE (dWorldStep, stiff unilateral point contacts on the analytic\n"
     "surface). The speed held is the CG's 3-D speed (the FSA's sd); the\n"
@@ -54,7 +56,8 @@ const char kUsage[] =
     "\n"
     "Options:\n"
     "  --vehicle FILE    vehicle INI, section [vehicle] (keys of\n"
-    "                    data/vehicle.ini); default: the MODEL.md vehicle\n"
+    "                    data/vehicle.ini, and optionally wheel_radius, m);\n"
+    "                    default: the MODEL.md vehicle, point wheels\n"
     "  --height H        bump height, m (default 0.1)\n"
     "  --width W         bump length along the path, m (default 0.5)\n"
     "  --dt S            time step, s (default 1e-4)\n"
@@ -66,6 +69,10 @@ const char kUsage[] =
     "                    contacts; cg: at the CG along the velocity)\n"
     "  --hold path|horizontal  which speed is held (default path: the CG's\n"
     "                    3-D speed; horizontal: its x velocity)\n"
+    "  --lift-zone X     watch for lift-off only wheels whose contact is within\n"
+    "                    |x| <= X (m) of the crest (W/4: the convex part, so\n"
+    "                    that ball wheels' impacts at the concave toes' kinks\n"
+    "                    do not count; default: everywhere)\n"
     "  --out FILE        output file (default: standard output)\n"
     "  --help            this text\n"
     "\n"
@@ -286,7 +293,7 @@ int main(int argc, char **argv)
             "--sweep", "--trace",  "--range", "--vehicle", "--height", "--width",
             "--dt",    "--erp",    "--cfm",   "--tau",     "--drive",  "--hold",
             "--out",   "--scene",  "--radius", "--slope",  "--speed",  "--lift-tol",
-            "--slip-tol"};
+            "--slip-tol", "--lift-zone"};
         bool known = false;
         for (const char *k : kValued) {
             known = known || a == k;
@@ -338,6 +345,11 @@ int main(int argc, char **argv)
              : a == "--erp"   ? opt.erp
              : a == "--cfm"   ? opt.cfm
                               : opt.tau) = x;
+        } else if (a == "--lift-zone") {
+            if (!number(val, &x) || !(x > 0)) {
+                return usage(a + ": '" + val + "' is not a positive number");
+            }
+            opt.lift_zone = x;
         } else if (a == "--radius" || a == "--speed" || a == "--lift-tol" ||
                    a == "--slip-tol") {
             if (!number(val, &x) || !(x > 0)) {

@@ -99,9 +99,11 @@ fsa_status fsa_wheel_locus(const fsa_terrain *t, double r_m, double x_m, double 
                            int want_kink, fsa_wheel_contact *out);
 
 /** How far (m) from a wheel centre the kink search looks (and so the pose
- *  flags a kink, fsa_pose.kinks): one grid cell or one wheel radius,
- *  whichever is more, so that a path sampled at steps up to twice that
- *  flags every kink it crosses at one point at least. */
+ *  flags a kink, fsa_pose.kinks): one grid cell, the map's resolution, so
+ *  that a path sampled at steps up to two cells flags every kink it
+ *  crosses at one point at least, and the points whose finite differences
+ *  straddle it at steps up to one cell (r_m is for a future rule; the
+ *  result does not depend on it now). */
 double fsa_wheel_kink_reach(const fsa_terrain *t, double r_m);
 
 #endif /* FSA_WHEEL_H */
