@@ -217,6 +217,9 @@ static fsa_reason pose_point(sweep *w, int k)
             return FSA_REASON_STALE_TERRAIN;
         }
     }
+    if (p->pose.kinks != 0) {
+        w->flags |= FSA_GOV_F_KINK; /* an impact the FSA does not bound */
+    }
     p->s_m = k == 0 ? 0.0
                     : w->ring[(k - 1) % 4].s_m +
                           fsa_v3_norm(fsa_v3_sub(p->pose.c, w->ring[(k - 1) % 4].pose.c));

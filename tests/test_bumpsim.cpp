@@ -18,6 +18,10 @@
  *    agrees to well under 1 % today), and below the DSM, which lies higher
  *    (braking moves load onto the front wheel).
  *  - smooth_bump_liftoff_matches_v_const: the same for 0.1 m x 1.5 m.
+ *  - ball_wheels_sharp_bump, ball_wheels_smooth_bump: rigid ball wheels of
+ *    radius 0.1 m (0.1 x 0.5 m bump) and 0.2 m (0.1 x 1.5 m): the simulated
+ *    lift-off on the convex crest within 3 % of the FSA's v_const away from
+ *    kinks, which lies above the point-wheel v_const by more than 3 %.
  *  - speeds_around_liftoff: at 0.9 x the lift-off speed no wheel leaves the
  *    ground, at 1.1 x the front wheel does; before lift-off the held speed
  *    is within 0.5 % and the traction needs less friction than mu_x.
@@ -80,8 +84,11 @@ void fail_with(const std::string &msg)
     fail();
 }
 
-// Run fsa-scene road-bump and fsa-analyze --v-const; min v_const and DSM.
-Fsa fsa_limits(double height, double width)
+// Run fsa-scene road-bump and fsa-analyze --v-const with the vehicle file
+// veh (in g_dir); min v_const and DSM over the rows without a kink (the
+// kink column of a vehicle with a wheel radius: there the quasi-static
+// limits do not hold, fsa/wheel.h).
+Fsa fsa_limits(double height, double width, const char *veh = "veh.ini")
 {
     const std::string asc = g_dir + "/bump.asc", path = g_dir + "/bump.csv",
                       out = g_dir + "/margins.csv";
@@ -89,7 +96,7 @@ Fsa fsa_limits(double height, double width)
     cmd << "'" << g_build << "/fsa-scene' road-bump --height " << height << " --width " << width
         << " --asc '" << asc << "' --path '" << path << "' && '" << g_build
         << "/fsa-analyze' --terrain '" << asc << "' --path '" << path << "' --vehicle '"
-        << g_dir << "/veh.ini' --step 0.01 --v-const --out '" << out << "'";
+        << g_dir << "/" << veh << "' --step 0.01 --v-const --out '" << out << "'";
     if (std::system(cmd.str().c_str()) != 0) {
         fail_with("failed: " + cmd.str());
     }
@@ -104,8 +111,9 @@ Fsa fsa_limits(double height, double width)
             head.push_back(h);
         }
     }
-    int c_vc = -1, c_dsm = -1, c_st = -1;
+    int c_vc = -1, c_dsm = -1, c_st = -1, c_kink = -1;
     for (size_t k = 0; k < head.size(); ++k) {
+        c_kink = head[k] == "kink" ? (int)k : c_kink;
         c_vc = head[k] == "v_const" ? (int)k : c_vc;
         c_dsm = head[k] == "dsm" ? (int)k : c_dsm;
         c_st = head[k] == "status" ? (int)k : c_st;
@@ -120,9 +128,15 @@ Fsa fsa_limits(double height, double width)
         while (std::getline(ss, c, ',')) {
             cell.push_back(c);
         }
+        if (c_kink >= 0 && cell.size() + 1 == head.size()) {
+            cell.push_back("");  // getline drops an empty last field
+        }
         assert_int_equal(cell.size(), head.size());
         if (cell[c_st] != "ok") {
             fail_with("non-ok row on the road-bump scene: " + line);
+        }
+        if (c_kink >= 0 && atoi(cell[c_kink].c_str()) != 0) {
+            continue;
         }
         r.v_const = fmin(r.v_const, atof(cell[c_vc].c_str()));
         r.dsm = fmin(r.dsm, atof(cell[c_dsm].c_str()));
@@ -175,7 +189,7 @@ int setup(void **state)
 int teardown(void **state)
 {
     (void)state;
-    for (const char *name : {"veh.ini", "bump.asc", "bump.csv", "margins.csv"}) {
+    for (const char *name : {"veh.ini", "veh_r.ini", "bump.asc", "bump.csv", "margins.csv"}) {
         unlink((g_dir + "/" + name).c_str());
     }
     return rmdir(g_dir.c_str());
@@ -208,6 +222,54 @@ void smooth_bump_liftoff_matches_v_const(void **state)
 {
     (void)state;
     compare(0.1, 1.5);
+}
+
+// Ball wheels of radius r (MODEL.md "Finite wheels"): the simulated lift-off
+// on the bump's convex crest (--lift-zone W/4: not the impacts at the
+// concave toes' kinks) within 3 % of the FSA's v_const away from kinks,
+// and well above the point-wheel answer (the wheel radius matters).
+void wheel_liftoff(double height, double width, double r)
+{
+    std::ofstream(g_dir + "/veh_r.ini")
+        << "[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\n"
+           "cg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\n"
+           "v_max = 10\nwheel_radius = "
+        << r << "\n";
+    bumpsim::Vehicle veh;
+    std::string err;
+    assert_true(bumpsim::read_vehicle((g_dir + "/veh_r.ini").c_str(), &veh, &err));
+    assert_true(veh.wheel_radius == r);
+    const Fsa fsa = fsa_limits(height, width, "veh_r.ini");
+    const Fsa point = fsa_limits(height, width);
+    bumpsim::Bump bump;
+    bump.height = height;
+    bump.width = width;
+    bumpsim::Options opt;
+    opt.lift_zone = 0.25 * width;
+    // A bracket of +-10 % about the prediction, to 0.1 %: 8 passes.
+    const double lo = 0.9 * fsa.v_const, hi = 1.1 * fsa.v_const;
+    const double lift = bumpsim::liftoff_speed(veh, bump, bumpsim::FRONT, opt, lo, hi, 1e-3);
+    print_message("bump %g x %g m, wheel radius %g m: sim crest lift-off %.4f m/s, FSA v_const "
+                  "%.4f m/s (%+.2f %%); point wheels %.4f m/s\n",
+                  height, width, r, lift, fsa.v_const, 100.0 * (fsa.v_const / lift - 1.0),
+                  point.v_const);
+    assert_true(lift > lo && lift < hi);  // found inside the bracket
+    if (!(fabs(lift - fsa.v_const) <= 0.03 * lift)) {
+        fail_with("crest lift-off and v_const disagree by more than 3 %");
+    }
+    assert_true(fsa.v_const > point.v_const + 0.03 * lift);
+}
+
+void ball_wheels_sharp_bump(void **state)
+{
+    (void)state;
+    wheel_liftoff(0.1, 0.5, 0.1);
+}
+
+void ball_wheels_smooth_bump(void **state)
+{
+    (void)state;
+    wheel_liftoff(0.1, 1.5, 0.2);
 }
 
 void speeds_around_liftoff(void **state)
@@ -418,6 +480,8 @@ int main(void)
         cmocka_unit_test(default_bump_liftoff_matches_v_const),
         cmocka_unit_test(smooth_bump_liftoff_matches_v_const),
         cmocka_unit_test(speeds_around_liftoff),
+        cmocka_unit_test(ball_wheels_sharp_bump),
+        cmocka_unit_test(ball_wheels_smooth_bump),
         cmocka_unit_test(circle_tips_as_exact3d_predicts),
         cmocka_unit_test(slope_braking_tips_as_exact3d_predicts),
         cmocka_unit_test(low_friction_circle_slides),

@@ -427,6 +427,54 @@ static void test_overspeed_cannot_brake(void **state)
 }
 
 /* A planned path is followed, and the window ends with it. */
+/* A step 0.2 m high across the path at x = 4 (over about one 0.25 m cell). */
+static double w_step(double x, double y)
+{
+    (void)y;
+    return 0.1 * (1.0 + tanh((x - 4.0) / 0.02));
+}
+
+/* Ball wheels (wheel_radius 0.3 m) on level ground: the cap of point
+ * wheels (stop within the window at mu_x g0: sqrt(2 D S)), no kink. */
+static void test_wheels_on_flat(void **state)
+{
+    fsa_governor_config c = fsa_governor_config_default();
+    fsa_governor_output o;
+    fsa_vehicle_state s = state_at(0, 0, 0, 2.0, 0.0, 1000);
+    (void)state;
+    c.horizon_m = 5.0;
+    c.step_m = 0.2;
+    c.vehicle.v_max_mps = 20.0;
+    c.vehicle.wheel_radius_m = 0.3;
+    assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+    sense(w_flat, 1e9, 1000);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * 5.0), 1e-6, 1.0);
+    assert_int_equal(o.flags & (FSA_GOV_F_STOP | FSA_GOV_F_KINK), 0);
+}
+
+/* Ball wheels before a step higher than a fraction of their radius: the
+ * wheel meets the step's edge and the floor at once (a kink of the centre
+ * locus), so FSA_GOV_F_KINK; point wheels over the same map do not. */
+static void test_wheels_kink_flag(void **state)
+{
+    fsa_governor_config c = fsa_governor_config_default();
+    fsa_governor_output o;
+    fsa_vehicle_state s = state_at(0, 0, 0, 1.0, 0.0, 1000);
+    int r;
+    (void)state;
+    for (r = 0; r <= 1; ++r) {
+        c.horizon_m = 10.0;
+        c.step_m = 0.2;
+        c.vehicle.wheel_radius_m = r ? 0.3 : 0.0;
+        assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+        sense(w_step, 1e9, 1000);
+        assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+        assert_int_equal((o.flags & FSA_GOV_F_KINK) != 0, r);
+        assert_true(o.n_points > 20); /* the window reaches the step */
+    }
+}
+
 static void test_plan(void **state)
 {
     fsa_governor_output o;
@@ -596,6 +644,7 @@ int main(void)
         cmocka_unit_test(test_empty_fsa_stops),   cmocka_unit_test(test_cap_honourable),
         cmocka_unit_test(test_unvouched_input),   cmocka_unit_test(test_overspeed),
         cmocka_unit_test(test_plan),              cmocka_unit_test(test_exact_model_circle),
+        cmocka_unit_test(test_wheels_on_flat),    cmocka_unit_test(test_wheels_kink_flag),
         cmocka_unit_test(test_exact_four_wheels_unknown_terrain),
         cmocka_unit_test(test_overspeed_cannot_brake),
         cmocka_unit_test(test_config_rejected),

@@ -84,8 +84,16 @@ enum {
     FSA_GOV_F_STALE_POSE = 1u << 6,
     FSA_GOV_F_PLAN = 1u << 7,      /**< a planned path was followed */
     FSA_GOV_F_REDUCED = 1u << 8,   /**< some FSA was reduced to FSA_GOV_POLY_VERTS */
-    FSA_GOV_F_INEXACT = 1u << 9    /**< the exact model stopped short of convergence at some
+    FSA_GOV_F_INEXACT = 1u << 9,   /**< the exact model stopped short of convergence at some
                                         point: its inner polygon (conservative) was used */
+    /** Some posed point of the window has a wheel within a cell of a kink
+     *  of its centre locus (vehicle wheel_radius > 0; fsa_pose.kinks): a
+     *  rigid wheel takes an impact there at any speed, which the
+     *  quasi-static FSA does not bound. The rule: the cap stays the FSA's
+     *  (every point's FSA is kept as computed, never relaxed), and this
+     *  flag says the cap does not cover the impact (README, "Finite
+     *  wheels"). Not in the CAN frame (bits 0..7); in the LCM status. */
+    FSA_GOV_F_KINK = 1u << 10
 };
 
 typedef struct fsa_governor_config {
