@@ -16,6 +16,8 @@
 #                        FSA's v_const and DSM
 #   fig20_models.png     total DSM and SSM along the hill-crater path, the
 #                        quasi-3D model against the exact 3-D one
+#   fig21_wheels.png     lift-off over the road bumps vs wheel radius, FSA
+#                        and simulation (scripts/wheels.sh)
 # and fsa-bumpsim --scene circle|slope: the exact 3-D vs quasi-3D limits.
 # It also prints the numbers quoted in docs/results.md.
 set -euo pipefail
@@ -158,4 +160,6 @@ sed 's/^/  /' "$W/sim_ablations.csv"
 echo "figures: exact 3-D vs quasi-3D, circles 8, 5, 20 m, circle 8 m mu_y 0.4, slopes 20, 10, 30 deg"
 echo "  (a slope at 30 deg fails at the range's bottom: it tips while coasting, $W/x3_slope30_coast.csv):"
 sed 's/^/  /' "$W/x3_limits.csv"
+echo "figures: finite wheels (scripts/wheels.sh):"
+scripts/wheels.sh "$B" | sed 's/^/  /'
 echo "figures: wrote $(ls "$OUT"/*.png | tr '\n' ' ')"

@@ -288,12 +288,53 @@ static fsa_status kink_along(const ball *b, const probe *c, double ex, double ey
     return st == FSA_E_UNKNOWN_TERRAIN ? FSA_OK : st;
 }
 
+/* Whether no kink can lie within reach, provably: a ball of radius r
+ * touches two points only if, on the segment between them, the terrain's
+ * second derivative along it exceeds that of the ball's lower arc, >= 1/r
+ * (the gap between arc and terrain vanishes at both ends and is positive
+ * between, so it curves down somewhere). Along any direction u,
+ * z_uu <= max(z_xx, z_yy) + |z_xy|, and on the Catmull-Rom bicubic
+ * |z_xx| <= 3.75 max|D_xx| / cell^2 (p'' = (1-t)(2 D1 - D2) + t(2 D2 - D1)
+ * in a cell, the other axis's weights summing to at most 1.25 in absolute
+ * value), |z_xy| <= 2.25 max|D_xy| / cell^2 (the derivative weights'
+ * partial sums add up to at most 1.5 per axis), over the node differences
+ * D_xx = z(i+1) - 2 z(i) + z(i-1), D_xy = the 2x2 mixed difference, of
+ * every node whose stencil the balls within reach read. 0 (search) where a
+ * node is unknown or the bound reaches 0.9 / r. Cost: (2k+5)^2 nodes, k =
+ * ceil((r + reach) / cell), 6 reads each: a fraction of one ascent. */
+static int no_kink_within(const ball *b, double reach)
+{
+    const fsa_terrain *t = b->t;
+    int32_t k = (int32_t)ceil((b->r + reach) * t->inv_cell) + 2, i, j, i0, j0;
+    double dmax = 0.0, mmax = 0.0;
+    i0 = (int32_t)floor((b->px - t->x0_m) * t->inv_cell + 0.5) - k;
+    j0 = (int32_t)floor((b->py - t->y0_m) * t->inv_cell + 0.5) - k;
+    for (j = j0; j <= j0 + 2 * k; ++j) {
+        for (i = i0; i <= i0 + 2 * k; ++i) {
+            double z = fsa_terrain_sample(t, i, j);
+            double dxx = fsa_terrain_sample(t, i + 1, j) - 2.0 * z + fsa_terrain_sample(t, i - 1, j);
+            double dyy = fsa_terrain_sample(t, i, j + 1) - 2.0 * z + fsa_terrain_sample(t, i, j - 1);
+            double dxy = fsa_terrain_sample(t, i + 1, j + 1) - fsa_terrain_sample(t, i + 1, j) -
+                         fsa_terrain_sample(t, i, j + 1) + z;
+            if (!(isfinite(dxx) && isfinite(dyy) && isfinite(dxy))) {
+                return 0;
+            }
+            dmax = fmax(dmax, fmax(fabs(dxx), fabs(dyy)));
+            mmax = fmax(mmax, fabs(dxy));
+        }
+    }
+    return (3.75 * dmax + 2.25 * mmax) * (t->inv_cell * t->inv_cell) * b->r < 0.9;
+}
+
 /* The nearest kink within reach along +-x and +-y. */
 static fsa_status find_kink(const ball *b, const probe *c, double reach, double *kink_m)
 {
     static const double dirs[4][2] = {{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}};
     int d;
     *kink_m = INFINITY;
+    if (no_kink_within(b, reach)) {
+        return FSA_OK;
+    }
     for (d = 0; d < 4; ++d) {
         double k;
         fsa_status st = kink_along(b, c, dirs[d][0], dirs[d][1], reach, &k);

@@ -255,6 +255,8 @@ typedef struct window_fig {
 } window_fig;
 
 static fsa_governor gov; /* ~450 KiB (default build): static, never on the stack */
+/* The vehicle's wheel radius in the governor runs (m; 0: point wheels). */
+static double bench_wheel_r = 0.0;
 
 static int bench_window_model(int n, double step, double cell, int map_dim, int reps,
                               const fsa_vehicle_model *model, window_fig *f)
@@ -278,6 +280,7 @@ static int bench_window_model(int n, double step, double cell, int map_dim, int 
     if (model != NULL) {
         cfg.vehicle.model = *model;
     }
+    cfg.vehicle.wheel_radius_m = bench_wheel_r;
     f->init_status = fsa_governor_init(&gov, &cfg, 0.0, 0.0);
     f->max_points = cfg.max_points;
     f->map_dim = cfg.map_nx;
@@ -1324,7 +1327,8 @@ int main(int argc, char **argv)
     const int map_dim = 256;
     point_figs pf;
     exact_figs xf;
-    window_fig wx;
+    window_fig wx, ww[2];
+    static const double wheel_r[2] = {0.1, 0.3};
     fsa_vehicle_model x3_model = exact_vehicle(1).model;
     static char small_out[16384];
     int small_ok;
@@ -1398,6 +1402,14 @@ int main(int argc, char **argv)
     if (bench_window_model(256, step, cell, map_dim, reps, &x3_model, &wx) != 0) {
         return 1;
     }
+    /* Ball wheels (fsa/wheel.h): the 256-point window again, same set-up. */
+    for (i = 0; i < 2; ++i) {
+        bench_wheel_r = wheel_r[i];
+        if (bench_window(256, step, cell, map_dim, reps, &ww[i]) != 0) {
+            return 1;
+        }
+    }
+    bench_wheel_r = 0.0;
     small_ok = run_small(json, reps, small_out, sizeof small_out) == 0;
     {
         /* Like for like. per_point_ns: the evaluation that yields what the 3
@@ -1451,6 +1463,8 @@ int main(int argc, char **argv)
             print_sizes_json();
             printf(", ");
             print_exact_json(&xf, &wx);
+            printf(", \"wheels_window_256_us\": {\"0.1\": %.6g, \"0.3\": %.6g}", ww[0].us.med,
+                   ww[1].us.med);
             printf(", \"small\": %s", small_ok ? small_out : "null");
             printf(", \"targets\": {\"window_256_le_200us\": %s, \"lp_ratio_ge_50\": %s, "
                    "\"lp_full_ratio_ge_50\": %s}}\n",
@@ -1498,6 +1512,12 @@ int main(int argc, char **argv)
         print_exact_text(&xf, pf.n_pts, &wx);
         printf("governor update, fsa_governor_update (pose -> window -> FSA -> cap)\n");
         print_window_text(wf, nwf, step, cell, map_dim);
+        for (i = 0; i < 2 && w256 >= 0; ++i) {
+            printf("  256 points, ball wheels r = %.1f m (fsa/wheel.h): median %.1f us, %.2fx point\n"
+                   "    wheels (%d kept, cap %.3f m/s, flags 0x%x)\n",
+                   wheel_r[i], ww[i].us.med, ww[i].us.med / wf[w256].us.med, ww[i].got,
+                   ww[i].cap_mps, ww[i].flags);
+        }
         print_default_text(&wdef);
         if (w256 >= 0) {
             printf("  256-point update median %.1f us (%.2f us/point), target <= 200 us: %s\n",

@@ -50,9 +50,12 @@
  * <= FSA_WHEEL_MAX_CELLS (reads of stored cells, no interpolation), then a
  * damped Newton ascent of the bicubic dilation from the best node
  * (FSA_WHEEL_MAX_ITER iterations at most, 3 height queries each; 3-6 from
- * a node); with kinks asked for, 16 more ascents and node passes (4
- * directions x 4 steps), 10 more in a direction where one jumps. No heap;
- * stack < 1 KiB.
+ * a node); with kinks asked for, first a bound on the terrain's second
+ * derivatives from node differences around the ball (the (2k+5)^2 nodes
+ * within r + reach, 6 reads each): where it proves that no concave spot is
+ * tighter than the ball, there is no kink and nothing more is done; else
+ * 16 more ascents and node passes (4 directions x 4 steps), 10 more in a
+ * direction where one jumps. No heap; stack < 1 KiB.
  */
 #ifndef FSA_WHEEL_H
 #define FSA_WHEEL_H
