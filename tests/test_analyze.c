@@ -350,6 +350,68 @@ static void flat_level_straight_matches_closed_form(void **state)
     run_free(&r);
 }
 
+/* wheel_radius = 0 is the vehicle without the key, byte for byte (both
+ * models, v_const columns); a ball wheel of 0.2 m on level ground keeps
+ * the CG h above the ground and the closed-form margins, and adds the kink
+ * column (all 0: no kink on a plane). */
+static void wheel_radius_key(void **state)
+{
+    const char *a0[] = {"--terrain", "flat.asc", "--path", "straight.csv", "--vehicle", "veh.ini",
+                        "--model", "both", "--v-const", NULL};
+    const char *a1[] = {"--terrain", "flat.asc", "--path", "straight.csv", "--vehicle",
+                        "veh_r0.ini", "--model", "both", "--v-const", NULL};
+    const char *a2[] = {"--terrain", "flat.asc", "--path", "straight.csv", "--vehicle",
+                        "veh_r2.ini", "--step", "0.5", NULL};
+    const double ssm = G0 * fmin(MU_X, fmin(A_M / H_M, B_M / H_M));
+    char want[512], *cur, *line;
+    run_result r0, r1, r2;
+    int rows = 0;
+    (void)state;
+    snprintf(want, sizeof want, "%swheel_radius = 0\n", vehicle_ini);
+    write_file("veh_r0.ini", want);
+    snprintf(want, sizeof want, "%swheel_radius = 0.2\n", vehicle_ini);
+    write_file("veh_r2.ini", want);
+    r0 = run_tool(a0);
+    r1 = run_tool(a1);
+    assert_int_equal(r0.status, 0);
+    assert_int_equal(r1.status, 0);
+    assert_string_equal(r1.out, r0.out);
+    r2 = run_tool(a2);
+    assert_int_equal(r2.status, 0);
+    assert_string_equal(r2.err, "");
+    snprintf(want, sizeof want, "%s,kink", header);
+    cur = r2.out;
+    assert_string_equal(next_line(&cur), want);
+    while ((line = next_line(&cur)) != NULL && *line != '\0') {
+        char *f[F_COUNT + 1], *p = line;
+        int k;
+        for (k = 0; k <= F_COUNT; ++k) {
+            f[k] = p;
+            p = strchr(p, ',');
+            if (p != NULL) {
+                *p++ = '\0';
+            } else {
+                break;
+            }
+        }
+        assert_int_equal(k, F_COUNT); /* the 17 columns and kink */
+        assert_string_equal(f[F_COUNT], "0");
+        assert_string_equal(f[F_STATUS], "ok");
+        assert_close_abs(num(f[F_Z]), GROUND_M + H_M, 1e-6);
+        if (rows > 0 && p == NULL && num(f[F_S]) < 9.0) {
+            assert_close_rel(num(f[F_DSM]), V_MAX, 1e-6, 1.0);
+            assert_close_rel(num(f[F_SSM]), ssm, 1e-6, 1.0);
+        }
+        rows++;
+    }
+    assert_int_equal(rows, 21);
+    unlink("veh_r0.ini");
+    unlink("veh_r2.ini");
+    run_free(&r0);
+    run_free(&r1);
+    run_free(&r2);
+}
+
 static void out_option_writes_the_file(void **state)
 {
     const char *args[] = {"--terrain", "flat.asc", "--path", "straight.csv",
@@ -730,6 +792,7 @@ int main(void)
         cmocka_unit_test(malformed_inputs_exit_2),
         cmocka_unit_test(flat_level_straight_matches_closed_form),
         cmocka_unit_test(out_option_writes_the_file),
+        cmocka_unit_test(wheel_radius_key),
         cmocka_unit_test(fsa_out_gives_the_closed_form_polygon),
         cmocka_unit_test(path_off_the_map_has_empty_margins),
         cmocka_unit_test(path_over_unknown_cells_has_empty_margins),

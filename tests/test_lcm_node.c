@@ -392,6 +392,12 @@ static void test_daemon_config_ranges(void **state)
     /* The key reaches the node's config. */
     assert_int_equal(read_config("[limits]\nplan_max_age_ms = 250\n", &c, &err), FSA_FILE_OK);
     assert_true(c.node.plan_max_age_us == 250000);
+    /* [vehicle] wheel_radius reaches the governor's vehicle (default 0). */
+    assert_true(c.node.gov.vehicle.wheel_radius_m == 0.0);
+    assert_int_equal(read_config("wheel_radius = 0.3\n", &c, &err), FSA_FILE_OK);
+    assert_true(c.node.gov.vehicle.wheel_radius_m == 0.3);
+    assert_int_equal(read_config("wheel_radius = -1\n", &c, &err), FSA_FILE_E_INPUT);
+    assert_non_null(strstr(err.msg, "wheel_radius"));
 }
 
 /* The [can] keys, one table: period_ms must be a whole multiple of the
