@@ -107,7 +107,7 @@ static fsa_status ascend(const ball *b, probe *p)
         dy = p->qy - b->py;
         room = b->r - sqrt(dx * dx + dy * dy);
         k = len > 0.5 * room ? 0.5 * room / len : 1.0;
-        for (h = 0; h < MAX_HALVINGS; ++h, k *= 0.5) {
+        for (h = 0; h < MAX_HALVINGS; ++h) {
             st = eval(b, p->qx + k * ux, p->qy + k * uy, &q);
             if (st == FSA_E_UNKNOWN_TERRAIN) {
                 return st;
@@ -117,6 +117,7 @@ static fsa_status ascend(const ball *b, probe *p)
             if (st == FSA_OK && q.phi >= p->phi - 4.0 * DBL_EPSILON * (1.0 + fabs(p->phi))) {
                 break;
             }
+            k *= 0.5;
         }
         if (h == MAX_HALVINGS) {
             /* No step raises phi: it is at its maximum to rounding. */
@@ -360,7 +361,7 @@ fsa_status fsa_wheel_locus(const fsa_terrain *t, double r_m, double x_m, double 
                            int want_kink, fsa_wheel_contact *out)
 {
     ball b;
-    probe start, p1;
+    probe start, p1 = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double kink_m = INFINITY;
     fsa_status st;
     if (t == NULL || out == NULL || !isfinite(x_m) || !isfinite(y_m) || !(r_m >= 0.0) ||
@@ -368,6 +369,7 @@ fsa_status fsa_wheel_locus(const fsa_terrain *t, double r_m, double x_m, double 
         return FSA_E_ARG;
     }
     if (r_m == 0.0) {
+        p1.z = p1.gx = p1.gy = NAN; /* stays so where the query fails */
         st = fsa_terrain_height(t, x_m, y_m, &p1.z, &p1.gx, &p1.gy);
         p1.qx = x_m;
         p1.qy = y_m;

@@ -112,9 +112,10 @@ static double brute_locus(const fsa_terrain *t, double r, double x, double y, do
  * and x1, scanned every mm: the kink of the locus. NAN if nowhere. */
 static double brute_kink(const fsa_terrain *t, double r, double x0, double x1, double y)
 {
-    double prev = NAN, x;
-    for (x = x0; x <= x1; x += 1e-3) {
-        double arg;
+    double prev = NAN;
+    int k, n = (int)((x1 - x0) / 1e-3);
+    for (k = 0; k <= n; ++k) {
+        double arg, x = x0 + 1e-3 * k;
         (void)brute_locus(t, r, x, y, &arg);
         if (fabs((x + arg) - prev) > 0.25 * r) {
             return x - 0.5e-3;
