@@ -129,16 +129,20 @@ static fsa_status ground_points(const fsa_terrain *t, fsa_terrain_memo *memo, co
  * search too: bit w set where wheel w is within fsa_wheel_kink_reach of
  * a kink. */
 static fsa_status centre_points(const fsa_terrain *t, const stance *s, const fsa_pose *p,
-                                fsa_vec3 g[FSA_WHEELS], fsa_vec3 nrm[FSA_WHEELS], int *kinks)
+                                fsa_vec3 g[FSA_WHEELS], fsa_vec3 nrm[FSA_WHEELS],
+                                fsa_vec3 near[FSA_WHEELS], int *kinks)
 {
     int w;
     for (w = 0; w < FSA_WHEELS; ++w) {
         fsa_wheel_contact wc;
-        fsa_status st = fsa_wheel_locus(t, s->r_m, p->contact[w].x, p->contact[w].y,
-                                        kinks != NULL, &wc);
+        /* near: the wheel's last contact (the solve's last iteration, or
+         * the guess's), where the ascent mostly has a step or two left. */
+        fsa_status st = fsa_wheel_locus_near(t, s->r_m, p->contact[w].x, p->contact[w].y,
+                                             kinks != NULL, &near[w], &wc);
         if (st != FSA_OK) {
             return st;
         }
+        near[w] = wc.contact;
         g[w] = fsa_v3(p->contact[w].x, p->contact[w].y, wc.z_m);
         nrm[w] = wc.normal;
         if (kinks != NULL && isfinite(wc.kink_m)) {
@@ -149,11 +153,12 @@ static fsa_status centre_points(const fsa_terrain *t, const stance *s, const fsa
 }
 
 /* The kinks at the converged centres (out->contact), into out->kinks. */
-static fsa_status find_kinks(const fsa_terrain *t, const stance *s, fsa_pose *out)
+static fsa_status find_kinks(const fsa_terrain *t, const stance *s, fsa_vec3 near[FSA_WHEELS],
+                             fsa_pose *out)
 {
     fsa_vec3 g[FSA_WHEELS], nrm[FSA_WHEELS];
     out->kinks = 0;
-    return centre_points(t, s, out, g, nrm, &out->kinks);
+    return centre_points(t, s, out, g, nrm, near, &out->kinks);
 }
 
 /* The plane through the three ground points (F, RL, RR): (RL - F) x
@@ -302,6 +307,7 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
 {
     stance s;
     fsa_vec3 g[FSA_WHEELS], prev[FSA_WHEELS], nrm[FSA_WHEELS], slope[FSA_WHEELS];
+    fsa_vec3 near[FSA_WHEELS]; /* r > 0: each wheel's last contact, the locus's hint */
     double tol2 = tol_m * tol_m, m2 = 0.0;
     fsa_status st;
     /* grad: the next query asks for gradients. With a memo and a guess the
@@ -320,6 +326,9 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
         return FSA_E_ARG;
     }
     stance_init(v, x_m, y_m, psi_rad, &s);
+    for (w = 0; w < FSA_WHEELS; ++w) { /* read before out (it may be guess) is written */
+        near[w] = guess != NULL ? guess->contact[w] : fsa_v3(NAN, NAN, NAN);
+    }
     if (warm && guess_contacts(guess, out)) {
         st = FSA_OK; /* the first iterate: guess's contacts as they are */
     } else {
@@ -329,7 +338,7 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
     for (it = 1; st == FSA_OK && it <= FSA_POSE_MAX_ITER; ++it) {
         double prev_m2;
         if (s.r_m > 0.0) {
-            st = centre_points(t, &s, out, g, nrm, NULL);
+            st = centre_points(t, &s, out, g, nrm, near, NULL);
             if (st != FSA_OK) {
                 break;
             }
@@ -360,7 +369,7 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
         if (m2 < tol2) {
             st = final_normals(t, memo, have_nrm ? nrm : NULL, out);
             if (st == FSA_OK && s.r_m > 0.0) {
-                st = find_kinks(t, &s, out);
+                st = find_kinks(t, &s, near, out);
                 centres_to_contacts(&s, out);
             }
             return st;

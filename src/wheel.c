@@ -182,9 +182,12 @@ static fsa_status best_node(const ball *b, probe *best)
 }
 
 /* Ascend from (x, y), or from below the centre when that is higher. */
-static fsa_status refine(const ball *b, const probe *start, probe *out)
+/* Ascend from the highest of: the point below the centre, the best node
+ * (start), and near (x, y) when given and within the ball's reach (a
+ * contact of a nearby query: then mostly one or two Newton steps are left). */
+static fsa_status refine(const ball *b, const probe *start, const double *near, probe *out)
 {
-    probe c;
+    probe c, h;
     fsa_status st = eval(b, b->px, b->py, &c);
     if (st != FSA_OK) {
         return st;
@@ -194,6 +197,9 @@ static fsa_status refine(const ball *b, const probe *start, probe *out)
         if (st != FSA_OK) {
             return st;
         }
+    }
+    if (near != NULL && eval(b, near[0], near[1], &h) == FSA_OK && h.phi > c.phi) {
+        c = h;
     }
     *out = c;
     return ascend(b, out);
@@ -360,7 +366,14 @@ static void write_out(const probe *p, double kink_m, fsa_wheel_contact *out)
 fsa_status fsa_wheel_locus(const fsa_terrain *t, double r_m, double x_m, double y_m,
                            int want_kink, fsa_wheel_contact *out)
 {
+    return fsa_wheel_locus_near(t, r_m, x_m, y_m, want_kink, NULL, out);
+}
+
+fsa_status fsa_wheel_locus_near(const fsa_terrain *t, double r_m, double x_m, double y_m,
+                                int want_kink, const fsa_vec3 *near, fsa_wheel_contact *out)
+{
     ball b;
+    double hint[2] = {0.0, 0.0};
     probe start, p1 = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double kink_m = INFINITY;
     fsa_status st;
@@ -385,9 +398,13 @@ fsa_status fsa_wheel_locus(const fsa_terrain *t, double r_m, double x_m, double 
     b.py = y_m;
     b.r = r_m;
     b.r2 = r_m * r_m;
+    if (near != NULL) {
+        hint[0] = near->x;
+        hint[1] = near->y;
+    }
     st = best_node(&b, &start);
     if (st == FSA_OK) {
-        st = refine(&b, &start, &p1);
+        st = refine(&b, &start, near != NULL && isfinite(near->x + near->y) ? hint : NULL, &p1);
     }
     if (st == FSA_OK && want_kink) {
         st = find_kink(&b, &p1, fsa_wheel_kink_reach(t, r_m), &kink_m);

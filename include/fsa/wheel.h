@@ -101,6 +101,18 @@ typedef struct fsa_wheel_contact {
 fsa_status fsa_wheel_locus(const fsa_terrain *t, double r_m, double x_m, double y_m,
                            int want_kink, fsa_wheel_contact *out);
 
+/**
+ * fsa_wheel_locus with a hint: near (may be NULL or non-finite: none) is a
+ * contact found by a nearby query (the same wheel in the pose solve's last
+ * iteration, or the point before on a path). The ascent starts from the
+ * highest of the point below the centre, the best node and the hint (which
+ * is taken only if higher), so the result is fsa_wheel_locus's wherever
+ * the dilation has one maximum, in fewer Newton steps (1-2 instead of
+ * 3-6). Errors and cost as fsa_wheel_locus's.
+ */
+fsa_status fsa_wheel_locus_near(const fsa_terrain *t, double r_m, double x_m, double y_m,
+                                int want_kink, const fsa_vec3 *near, fsa_wheel_contact *out);
+
 /** How far (m) from a wheel centre the kink search looks (and so the pose
  *  flags a kink, fsa_pose.kinks): one grid cell, the map's resolution, so
  *  that a path sampled at steps up to two cells flags every kink it
