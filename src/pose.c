@@ -1,8 +1,8 @@
-/* Pose on terrain: the three-contact fixed point of MODEL.md "Vehicle"
+/* Pose on terrain: the three-contact fixed point of docs/model.md §Pose
  * (the paper's inverse kinematics, eqs. 6-10). With a wheel radius r > 0
- * (MODEL.md "Finite wheels") the same fixed point runs on the wheel
- * centres over the centre locus (fsa/wheel.h), the CG h - r above their
- * plane; the contacts written are the true ones, centre - r n. */
+ * (docs/model.md §Wheels) the same fixed point runs on the wheel centres
+ * over the centre locus (fsa/wheel.h), the CG h - r above their plane;
+ * the contacts written are the true ones, centre - r n. */
 #include "fsa/pose.h"
 #include "fsa/wheel.h"
 
@@ -68,7 +68,7 @@ static fsa_status place(const stance *s, fsa_vec3 p0, fsa_vec3 n, fsa_pose *out)
 }
 
 /* The wheel centres (out->contact) become the true contacts, centre - r n
- * (MODEL.md "Finite wheels"); for r = 0 nothing changes. */
+ * (docs/model.md §Wheels); for r = 0 nothing changes. */
 static void centres_to_contacts(const stance *s, fsa_pose *out)
 {
     int w;

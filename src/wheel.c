@@ -1,5 +1,5 @@
 /* A ball wheel on the heightmap: the centre locus, its normal and contact,
- * and its kinks (see fsa/wheel.h; MODEL.md "Finite wheels"). */
+ * and its kinks (see fsa/wheel.h; docs/model.md §Wheels). */
 #include "fsa/wheel.h"
 
 #include <float.h>

@@ -1,10 +1,10 @@
 /* fsa-analyze end to end, run as a subprocess ($FSA_BUILD/fsa-analyze):
  * usage and malformed input give exit 2 and FILE:LINE on stderr; a flat,
- * level, straight scene reproduces MODEL.md closed-form case 1; a path
+ * level, straight scene reproduces docs/model.md §Closed forms, case 1; a path
  * leaving the map or crossing NODATA cells gets non-ok rows with empty
  * margins; --v-const appends
  * the constant-speed limits, and on a level circle the yaw plane's is
- * sqrt(mu_y g0 rho) (MODEL.md closed-form case 2). */
+ * sqrt(mu_y g0 rho) (docs/model.md §Closed forms, case 2). */
 #define _POSIX_C_SOURCE 200809L /* fork, execv, waitpid, mkdtemp */
 
 #include <fcntl.h>
@@ -171,7 +171,7 @@ static int teardown(void **state)
     static const char *const names[] = {
         "flat.asc", "veh.ini", "straight.csv", "offmap.csv", "circle.csv", "bad.asc", "bad.csv",
         "bad.ini", "out.csv", "fsa.csv", "stdout.txt", "stderr.txt", "veh_x3.ini", "veh_bad.ini",
-        "hole.asc"};
+        "hole.asc", "hill.asc", "zero.asc", "neg.asc", "line.csv"};
     (void)state;
     return leave_scratch(names, sizeof names / sizeof names[0], home, dir);
 }
@@ -226,7 +226,9 @@ static void help_documents_every_option(void **state)
 {
     static const char *const opts[] = {"--terrain", "--path", "--vehicle", "--step", "--out",
                                        "--fsa-at", "--fsa-out", "--v-const", "--model",
-                                       "--help", "ncols", "status_exact3d",
+                                       "--terrain-sigma", "--terrain-variance",
+                                       "--terrain-confidence", "--terrain-ici-gamma",
+                                       "unc_k,unc_w_ss_roll,unc_w_ss_pitch,unc_tilt", "--help", "ncols", "status_exact3d",
                                        "v_const_pitch,v_const_roll,v_const_yaw,v_const",
                                        "x,y", "[vehicle]", "polygon,vertex,sdd,sd2", header};
     const char *args[] = {"--help", NULL};
@@ -310,7 +312,7 @@ static void malformed_inputs_exit_2(void **state)
 }
 
 /* ------------------------------------------------------------------ */
-/* Flat scene: MODEL.md closed-form case 1                             */
+/* Flat scene: docs/model.md §Closed forms, case 1                    */
 
 static void flat_level_straight_matches_closed_form(void **state)
 {
@@ -341,7 +343,7 @@ static void flat_level_straight_matches_closed_form(void **state)
         assert_close_abs(num(rows[i][F_S]), 0.5 * i, 1e-9);
         /* v_cap: the window is the rest of the path, so the cap is what
          * lets the vehicle stop by its end at the braking limit
-         * g0 min(mu_x, a/h) (MODEL.md "The governor" closed form). */
+         * g0 min(mu_x, a/h) (docs/model.md §Governor closed form). */
         assert_close_rel(num(rows[i][F_VCAP]),
                          fmin(V_MAX, sqrt(2.0 * G0 * fmin(MU_X, A_M / H_M) * (10.0 - 0.5 * i))),
                          1e-6, 1.0);
@@ -580,7 +582,7 @@ static void path_over_unknown_cells_has_empty_margins(void **state)
     }
     assert_true(unknown >= 13);
     /* ok on both sides; before the gap the cap lets the vehicle stop in
-     * front of it (MODEL.md "The governor": unknown terrain ends the
+     * front of it (docs/model.md §Governor: unknown terrain ends the
      * window), at the last ok point itself at 0 */
     assert_string_equal(rows[0][F_STATUS], "ok");
     assert_string_equal(rows[n - 1][F_STATUS], "ok");
@@ -650,7 +652,7 @@ static void v_const_columns_on_the_straight(void **state)
     run_free(&r);
 }
 
-/* MODEL.md case 2: on a level circle the yaw plane's speed limit on the
+/* docs/model.md §Closed forms, case 2: on a level circle the yaw plane's speed limit on the
  * slice sdd = 0 is sqrt(mu_y g0 rho) (friction-limited: mu_y < T/(2h));
  * the yaw DSM lies above it (Izz > 0), and the total v_const is not above
  * the yaw plane's. The spline's natural end conditions distort the
@@ -784,6 +786,94 @@ static void model_option_errors(void **state)
     run_free(&r);
 }
 
+/* A smooth 30 x 30 m hill of 1 m cells (value v per cell if v >= 0: a
+ * variance grid of the same shape). */
+static void write_hill_asc(const char *name, double v)
+{
+    char *text = malloc(30 * 30 * 16 + 256), *p = text;
+    int r, c;
+    assert_non_null(text);
+    p += sprintf(p, "ncols 30\nnrows 30\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n");
+    for (r = 0; r < 30; ++r) {
+        for (c = 0; c < 30; ++c) {
+            double x = c + 0.5, y = 29.5 - r;
+            double z = v >= 0.0 ? v : 0.8 * exp(-((x - 15) * (x - 15) + (y - 14) * (y - 14)) / 18.0);
+            p += sprintf(p, c + 1 < 30 ? "%.6f " : "%.6f\n", z);
+        }
+    }
+    write_file(name, text);
+    free(text);
+}
+
+/* No noise declared, sigma 0, or a variance grid of zeros: the same rows
+ * to the byte (the exact map's analysis), the zero box in the unc columns;
+ * a positive sigma makes the estimate and a box that only lowers caps. */
+static void zero_noise_is_the_exact_analysis(void **state)
+{
+    const char *plain[] = {"--terrain", "hill.asc", "--path", "line.csv", "--vehicle", "veh.ini", NULL};
+    const char *zero[] = {"--terrain", "hill.asc", "--path", "line.csv", "--vehicle", "veh.ini",
+                          "--terrain-sigma", "0", NULL};
+    const char *zvar[] = {"--terrain", "hill.asc", "--path", "line.csv", "--vehicle", "veh.ini",
+                          "--terrain-variance", "zero.asc", "--terrain-confidence", "3", NULL};
+    const char *noisy[] = {"--terrain", "hill.asc", "--path", "line.csv", "--vehicle", "veh.ini",
+                           "--terrain-sigma", "0.02", NULL};
+    const char *bad[] = {"--terrain", "hill.asc", "--path", "line.csv", "--vehicle", "veh.ini",
+                         "--terrain-variance", "neg.asc", NULL};
+    run_result a, b, c, d, e;
+    char *pa, *pb, *pc, *la, *lb, *lc;
+    int rows = 0;
+    (void)state;
+    write_hill_asc("hill.asc", -1.0);
+    write_hill_asc("zero.asc", 0.0);
+    {
+        /* one negative variance: refused with its cell named */
+        char *z = slurp("zero.asc"), *first = strstr(z, "\n0.000000");
+        assert_non_null(first);
+        memcpy(first + 1, "-0.0001 ", 8);
+        write_file("neg.asc", z);
+        free(z);
+    }
+    write_file("line.csv", "x,y\n5,14\n25,14\n");
+    a = run_tool(plain);
+    b = run_tool(zero);
+    c = run_tool(zvar);
+    d = run_tool(noisy);
+    e = run_tool(bad);
+    assert_int_equal(a.status, 0);
+    assert_int_equal(b.status, 0);
+    assert_int_equal(c.status, 0);
+    assert_int_equal(d.status, 0);
+    assert_int_equal(e.status, 2);
+    assert_mentions(e.err, "a variance is >= 0");
+    pa = a.out;
+    pb = b.out;
+    pc = c.out;
+    while ((la = next_line(&pa)) != NULL) {
+        lb = next_line(&pb);
+        lc = next_line(&pc);
+        assert_non_null(lb);
+        assert_non_null(lc);
+        if (rows == 0) {
+            assert_string_equal(la, header);
+            assert_int_equal(strncmp(lb, la, strlen(la)), 0);
+            assert_string_equal(lb + strlen(la), ",unc_k,unc_w_ss_roll,unc_w_ss_pitch,unc_tilt");
+        } else {
+            assert_int_equal(strncmp(lb, la, strlen(la)), 0); /* the same bytes */
+            assert_string_equal(lb + strlen(la), ",0,0,0,0");
+            assert_string_equal(lb, lc);
+        }
+        rows++;
+    }
+    assert_true(rows > 100);
+    assert_mentions(d.out, "unc_tilt");
+    assert_true(strcmp(d.out, b.out) != 0);
+    run_free(&a);
+    run_free(&b);
+    run_free(&c);
+    run_free(&d);
+    run_free(&e);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -800,6 +890,7 @@ int main(void)
         cmocka_unit_test(v_const_yaw_on_a_level_circle),
         cmocka_unit_test(both_models_on_a_level_circle),
         cmocka_unit_test(model_option_errors),
+        cmocka_unit_test(zero_noise_is_the_exact_analysis),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

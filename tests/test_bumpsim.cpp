@@ -224,7 +224,7 @@ void smooth_bump_liftoff_matches_v_const(void **state)
     compare(0.1, 1.5);
 }
 
-// Ball wheels of radius r (MODEL.md "Finite wheels"): the simulated lift-off
+// Ball wheels of radius r (docs/model.md §Wheels): the simulated lift-off
 // on the bump's convex crest (--lift-zone W/4: not the impacts at the
 // concave toes' kinks) within 3 % of the FSA's v_const away from kinks,
 // and well above the point-wheel answer (the wheel radius matters).
@@ -325,7 +325,7 @@ const double kV0 = 3.0;                     // slope: initial speed, m/s
  * (g0 cos gamma), Y = -h tan gamma; on F-RR at D = g0 cos(gamma) (a - 2 L
  * h tan(gamma) / T) / h (test_exact3d.c, 3.34 m/s^2). Accelerating is
  * friction bound, mu_x g0 cos(gamma) (the traction shared by load).
- * Quasi-3D: v_const = sqrt(g0 rho min(mu_y, T / (2 h))) (MODEL.md case 2,
+ * Quasi-3D: v_const = sqrt(g0 rho min(mu_y, T / (2 h))) (docs/model.md §Closed forms, case 2,
  * roll and yaw planes), braking = SSM = mu_x g0 cos(gamma) (the pitch
  * plane's friction with mu_x < a/h). */
 double tip_circle_fsa_pose(const bumpsim::Vehicle &v, double rho)

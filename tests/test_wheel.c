@@ -1,15 +1,15 @@
-/* Finite wheels (MODEL.md "Finite wheels"; fsa/wheel.h): the centre locus
+/* Finite wheels (docs/model.md §Wheels; fsa/wheel.h): the centre locus
  * of a ball wheel against closed forms, the pose and FSA built on it, and
  * the kinks. Expected values come from geometry, never from the code:
  *  - level ground: the centre r above it, contact straight below, the CG h
- *    above the ground, the FSA of r = 0 (MODEL.md case 1);
+ *    above the ground, the FSA of r = 0 (docs/model.md §Closed forms, case 1);
  *  - a plane of slope alpha: the centre r / cos(alpha) above the surface
  *    point below it, contact r along the normal; the pose on a plane is
  *    the r = 0 pose;
  *  - a cylindrical crest of radius R: the centres lie on a circle of radius
  *    R + r (a trough of radius R > r: R - r); the top of the crest limits
  *    the speed to sqrt(g0 R_c), R_c = sqrt((R + r)^2 - L^2/4) + h - r
- *    (MODEL.md case 5 with R -> R + r, h -> h - r), in both models;
+ *    (docs/model.md §Closed forms, case 5 with R -> R + r, h -> h - r), in both models;
  *  - the dilation by brute force (a dense lattice of contact offsets over
  *    the interpolated terrain): the locus, and on a step (the ball touching
  *    the floor and the step's edge at once) where its maximiser jumps, the
@@ -337,7 +337,7 @@ static void test_pose_on_planes_is_r0(void **state)
     }
 }
 
-/* Level ground, straight: MODEL.md case 1 for r > 0 along a path (the
+/* Level ground, straight: docs/model.md §Closed forms, case 1 for r > 0 along a path (the
  * wheel radius changes nothing on a plane). */
 static void test_level_ground_case1(void **state)
 {
@@ -359,7 +359,7 @@ static void test_level_ground_case1(void **state)
     }
 }
 
-/* The top of a crest of radius R under wheels of radius r: MODEL.md case 5
+/* The top of a crest of radius R under wheels of radius r: docs/model.md §Closed forms, case 5
  * with R -> R + r, h -> h - r, in the quasi-3D planes and the exact model. */
 static void test_crest_is_crest_of_r_plus_R(void **state)
 {

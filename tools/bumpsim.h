@@ -5,12 +5,12 @@
 //
 // Model (docs/results.md, "Rigid-body validation"):
 //  - one rigid body: mass m and principal inertias Ixx, Iyy, Izz at the CG,
-//    body axes x forward, y left, z up (MODEL.md);
+//    body axes x forward, y left, z up (docs/model.md §Frames);
 //  - three wheels of zero radius, body-fixed points h below the CG: front
 //    a ahead of the CG on the centre line, rear left/right b = L - a behind
 //    it at +-T/2 (the FSA's contact model: "r_w ignored"); or, with
 //    wheel_radius r > 0, three rigid balls of radius r centred h - r below
-//    the CG at those places (MODEL.md "Finite wheels"), each touching the
+//    the CG at those places (docs/model.md §Wheels), each touching the
 //    analytic ground where the ball meets it: the contact found every step
 //    by maximising z(q) + sqrt(r^2 - |q - centre|^2) over the ball's reach
 //    (a dense 1-D search across the bump profile, then Newton on the
@@ -117,7 +117,7 @@ struct Options {
     // Bump runs: only a wheel whose contact lies within |x| <= lift_zone
     // (m) is watched for lift-off (n_min too): W/4 keeps to the convex
     // crest, leaving out the impacts of ball wheels at the kinks of the
-    // bump's concave toes (MODEL.md "Finite wheels"). Default: everywhere.
+    // bump's concave toes (docs/model.md §Wheels). Default: everywhere.
     double lift_zone = INFINITY;
     double slip_tol = 1e-3;  // slide: lateral contact velocity > slip_tol, m/s
 };

@@ -2,7 +2,7 @@
  * @file wheel.h
  * @brief A wheel of finite radius on the heightmap: the centre locus (the
  *        terrain dilated by the wheel), its normal, the true contact point,
- *        and the kinks of the locus (MODEL.md "Finite wheels").
+ *        and the kinks of the locus (docs/model.md §Wheels).
  *
  * The wheel is a ball of radius r. Its centre above ground-track point
  * p = (x, y) rests at the height of the centre locus
