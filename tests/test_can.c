@@ -504,6 +504,12 @@ static void test_monitor_violations_log(void **state)
     assert_true(summary_value("dlc_errors") == 1);
     assert_true(summary_value("timeouts") == 1);
     assert_true(summary_value("violations") == 6);
+    /* the same frames in AUTOSAR E2E P01's states (worked out by hand: the
+     * check widens MaxDeltaCounter per call, so 5 -> 8 after the repeat is
+     * OKSOMELOST; the DLC-4 and counter-15 frames get no E2E check) */
+    assert_int_equal(count_lines("out.txt", "  AUTOSAR E2E P01 states (receiver called once per frame): "
+                                            "OK 8, INITIAL 1, SYNC 0, OKSOMELOST 1, REPEATED 1, "
+                                            "WRONGSEQUENCE 0, WRONGCRC 1, NONEWDATA 2"), 1);
     /* without --iface the vcan1 frame counts (a CRC error) */
     assert_int_equal(run_mon("--log a.log -q"), 3);
     assert_true(summary_value("frames") == 15);
@@ -538,6 +544,24 @@ static void test_monitor_errors(void **state)
     assert_int_equal(run_mon("--help"), 0);
 }
 
+/* Without a bus (an interface that does not exist) the monitor fails with
+ * status 1 and points at --log, the way to check recorded frames. */
+static void test_monitor_no_bus_points_at_log(void **state)
+{
+    char line[1024];
+    int hint = 0;
+    FILE *f;
+    (void)state;
+    assert_int_equal(run_mon("-i fsanobus0 --summary-only"), 1);
+    f = fopen("err.txt", "r");
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        hint += strstr(line, "fsanobus0") != NULL && strstr(line, "--log F") != NULL;
+    }
+    fclose(f);
+    assert_int_equal(hint, 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -548,6 +572,7 @@ int main(void)
         cmocka_unit_test(test_monitor_clean_log), cmocka_unit_test(test_monitor_logs_caps_by_default),
         cmocka_unit_test(test_monitor_violations_log),
         cmocka_unit_test(test_monitor_errors),
+        cmocka_unit_test(test_monitor_no_bus_points_at_log),
     };
     return cmocka_run_group_tests(tests, mon_setup, mon_teardown);
 }

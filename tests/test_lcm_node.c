@@ -130,6 +130,34 @@ static void test_pose_rules(void **state)
     assert_int_equal(send_pose(&p, T0 + 1000000), 0);
 }
 
+/* Rejections are also counted per channel, with the last reason, so the
+ * tools can say which channel gets nothing through and why (the hints name
+ * the cure: --clock log, the config key). */
+static void test_rejections_by_channel(void **state)
+{
+    fsa_lcm_heightmap_tile_t m = flat_tile(0.0, 0.0, T0);
+    fsa_lcm_pose_t p = pose_at(0, 0, T0);
+    (void)state;
+    assert_int_equal(send_pose(&p, T0), 0);
+    m.resolution = 0.25;
+    assert_int_equal(send_tile(&m, T0), -1);
+    assert_int_equal(send_tile(&m, T0), -1);
+    assert_int_equal(node->rejected_kind[FSA_LCM_TILE], 2);
+    assert_int_equal(node->last_reject[FSA_LCM_TILE], FSA_REJ_RESOLUTION);
+    assert_int_equal(node->rejected_kind[FSA_LCM_POSE], 0);
+    p.utime = T0 - 10000000; /* 10 s old */
+    assert_int_equal(send_pose(&p, T0), -1);
+    assert_int_equal(node->rejected_kind[FSA_LCM_POSE], 1);
+    assert_int_equal(node->last_reject[FSA_LCM_POSE], FSA_REJ_TOO_OLD);
+    assert_int_equal(node->rejected_kind[FSA_LCM_TILE], 2);
+    assert_non_null(strstr(fsa_lcm_reject_hint(FSA_REJ_RESOLUTION), "[map] cell_m"));
+    assert_non_null(strstr(fsa_lcm_reject_hint(FSA_REJ_LATTICE), "[map] cell_m"));
+    assert_non_null(strstr(fsa_lcm_reject_hint(FSA_REJ_TOO_OLD), "--clock log"));
+    assert_non_null(strstr(fsa_lcm_reject_hint(FSA_REJ_FUTURE), "--clock log"));
+    assert_string_equal(fsa_lcm_reject_hint(FSA_REJ_COUNT), "?");
+    assert_string_equal(fsa_lcm_kind_name(FSA_LCM_TILE), "tile");
+}
+
 static void test_tile_rules(void **state)
 {
     fsa_lcm_heightmap_tile_t m = flat_tile(0.0, 0.0, T0);
@@ -378,6 +406,23 @@ static fsa_file_status read_config(const char *extra, fsa_daemon_config *c, fsa_
  * were converted to int64_t (undefined); quat_tol = 0 or a negative
  * max_jump_m passed the file check and failed later in
  * fsa_lcm_node_init. All are now errors of the config file. */
+/* The node holds a governor: a caller built with other knobs is refused
+ * before the node is written (a smaller struct than the library's would be
+ * overrun by the library's memset and map). */
+static void test_node_abi_refused(void **state)
+{
+    fsa_lcm_node_config c = fsa_lcm_node_config_default();
+    (void)state;
+    node->map_ready = 7; /* a marker the refused calls must not touch */
+    assert_int_equal(fsa_lcm_node_init_abi(node, sizeof *node - 8, FSA_BUILD_SIGNATURE, &c),
+                     FSA_E_ABI);
+    assert_int_equal(fsa_lcm_node_init_abi(node, sizeof *node, FSA_BUILD_SIGNATURE ^ 4u, &c),
+                     FSA_E_ABI);
+    assert_int_equal(node->map_ready, 7);
+    assert_int_equal(fsa_lcm_node_init(node, &c), FSA_OK);
+    assert_int_equal(node->map_ready, 0);
+}
+
 static void test_daemon_config_ranges(void **state)
 {
     static const char *const bad[] = {
@@ -481,12 +526,14 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_pose_rules, setup, teardown),
         cmocka_unit_test_setup_teardown(test_tile_rules, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_rejections_by_channel, setup, teardown),
         cmocka_unit_test_setup_teardown(test_path_rules, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_pose_stops, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_plan_dropped, setup, teardown),
         cmocka_unit_test_setup_teardown(test_first_tile_off_lattice_changes_nothing, setup, teardown),
         cmocka_unit_test_setup_teardown(test_rejected_path_keeps_plan, setup, teardown),
         cmocka_unit_test_setup_teardown(test_extreme_stamps, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_node_abi_refused, setup, teardown),
         cmocka_unit_test(test_daemon_config_ranges),
         cmocka_unit_test(test_daemon_config_can_keys),
         cmocka_unit_test_setup_teardown(test_daemon_config_model, setup, teardown),

@@ -64,6 +64,10 @@
 #include "fsa/terrain.h"
 #include "fsa/vecmath.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Largest wheel radius in grid cells (the node search's half-width). */
 #ifndef FSA_WHEEL_MAX_CELLS
 #define FSA_WHEEL_MAX_CELLS 16
@@ -120,5 +124,9 @@ fsa_status fsa_wheel_locus_near(const fsa_terrain *t, double r_m, double x_m, do
  *  straddle it at steps up to one cell (r_m is for a future rule; the
  *  result does not depend on it now). */
 double fsa_wheel_kink_reach(const fsa_terrain *t, double r_m);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_WHEEL_H */

@@ -12,12 +12,19 @@
  * identifier as 3 upper-case hex digits, an extended one (29-bit) as 8;
  * data as 2 upper-case hex digits per byte, nothing for DLC 0. Pure C99
  * (no allocation, no I/O).
+ *
+ * Return values: README "Error conventions" (the ports' conventions in
+ * one place).
  */
 #ifndef FSA_CANDUMP_H
 #define FSA_CANDUMP_H
 
 #include <stddef.h>
 #include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /** Enough for any line this module writes (with the newline and NUL). */
 #define FSA_CANDUMP_LINE_MAX 96
@@ -54,5 +61,9 @@ enum {
  */
 int fsa_candump_parse(const char *line, int64_t *t_us, char *ifname, size_t ifn, uint32_t *id,
                       uint8_t data[8], int *dlc);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_CANDUMP_H */
