@@ -309,6 +309,28 @@ static void box_union(int32_t acc[4], const int32_t b[4])
     acc[3] = b[3] > acc[3] ? b[3] : acc[3];
 }
 
+/* Ball wheels (fsa/wheel.h, r > 0) read the terrain around each centre
+ * through the locus search, not through the memos: load the stencils at
+ * the corners of the square that search covers (the centre, contact +
+ * r n, +- (r + one cell)) into the wheel's memo, so that the read box --
+ * the blocks whose age and changes decide the point -- holds every block
+ * those reads can touch. */
+static void ball_reads(sweep *w, const fsa_pose *pose)
+{
+    const fsa_terrain *map = &w->g->map;
+    double r = w->g->cfg.vehicle.wheel_radius_m, d = r + map->cell_m;
+    int64_t stamp;
+    int c, i;
+    for (c = 0; c < FSA_WHEELS; ++c) {
+        double cx = pose->contact[c].x + r * pose->normal[c].x;
+        double cy = pose->contact[c].y + r * pose->normal[c].y;
+        for (i = 0; i < 4; ++i) {
+            (void)fsa_terrain_oldest_memo(map, &w->memo[c], cx + ((i & 1) ? d : -d),
+                                          cy + ((i & 2) ? d : -d), &stamp);
+        }
+    }
+}
+
 /* Pose at (x, y, psi) into q: a cold solve (level ground under the CG),
  * memos reset first, so that the result and the blocks it read are a
  * function of the place and the terrain alone, whatever was posed before
@@ -331,6 +353,12 @@ static void pose_at(sweep *w, posed *q, double x, double y, double psi)
                              &q->p.pose);
     q->p.status = st;
     q->why = reason_of(st, 0);
+    if (st == FSA_OK && w->g->cfg.vehicle.wheel_radius_m > 0.0) {
+        ball_reads(w, &q->p.pose);
+        if (q->p.pose.kinks != 0) {
+            w->flags |= FSA_GOV_F_KINK; /* an impact the FSA does not bound */
+        }
+    }
     read_box(w, q->box);
 }
 
@@ -487,9 +515,12 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     }
 #if FSA_GOV_INCREMENTAL
     /* Kept unless the model reads the map itself (the exact model's
-     * fourth wheel): those reads are not in the box. */
+     * fourth wheel) or the wheels are balls: those reads are not all in
+     * the box (ball_reads bounds them, for the ages, but a cold solve's
+     * intermediate reads can lie outside it). */
     if ((g->cfg.vehicle.model.kind != FSA_MODEL_EXACT3D ||
          g->cfg.vehicle.model.contacts != FSA_CONTACTS_FOUR) &&
+        !(g->cfg.vehicle.wheel_radius_m > 0.0) && /* ball wheels: a box, not every read */
         box[2] - box[0] <= UINT8_MAX && box[3] - box[1] <= UINT8_MAX) {
         nd->j = j;
         nd->bx0 = box[0];

@@ -36,7 +36,8 @@ typedef enum fsa_status {
     FSA_E_LATTICE = -8,      /**< a tile's origin or cell size is not on the map's lattice
                                   (fsa_terrain_ingest, fsa_governor_init) */
     FSA_E_VEH_MASS = -10,    /**< mass not finite and > 0 */
-    FSA_E_VEH_GEOMETRY = -11,/**< wheelbase, track or CG height not finite and > 0 */
+    FSA_E_VEH_GEOMETRY = -11,/**< wheelbase, track or CG height not finite and > 0,
+                                  or wheel radius not in [0, CG height) */
     FSA_E_VEH_CG = -12,      /**< CG not strictly between front and rear axles */
     FSA_E_VEH_INERTIA = -13, /**< an inertia negative or not finite */
     FSA_E_VEH_FRICTION = -14,/**< a friction coefficient negative or not finite */
