@@ -1,11 +1,11 @@
 /**
  * @file path.h
- * @brief Path geometry: spline through the ground track, resampling, poses,
- *        and the differential geometry the planes need (MODEL.md "Path and
- *        grid conventions").
+ * @brief Path geometry: resampling the spline through the ground track
+ *        (fsa/spline.h), poses, and the differential geometry the planes
+ *        need (MODEL.md "Path and grid conventions").
  *
- * 1. fsa_spline_fit: natural C2 cubic spline x(u), y(u) through the polyline
- *    vertices, u = cumulative chord length. Knot storage is the caller's.
+ * 1. fsa_spline_fit (spline.h): natural C2 cubic spline x(u), y(u) through
+ *    the polyline vertices, u = cumulative chord length.
  * 2. fsa_path_sample: points every step_m of *horizontal* arc length (the
  *    spline's, integrated by 5-point Gauss-Legendre per span), heading =
  *    the spline's horizontal tangent.
@@ -18,27 +18,13 @@
  *    (skew part, MODEL.md eq. 5), W_ss = dW_s/ds. A point whose stencil
  *    touches a point without a pose gets FSA_E_NO_NEIGHBOUR (its pose stays
  *    valid, its derivatives do not).
- * Cost: O(n) in points, O(n_vertices) for the fit. Stack < 2 KiB.
+ * Cost: O(n) in points. Stack < 2 KiB.
  */
 #ifndef FSA_PATH_H
 #define FSA_PATH_H
 
 #include "fsa/pose.h"
-
-/** One span of the spline: x(u) = x[0] + x[1] du + x[2] du^2 + x[3] du^3. */
-typedef struct fsa_spline_knot {
-    double u;        /**< chord-length parameter at the span start, m */
-    double s0_m;     /**< horizontal arc length at the span start, m */
-    double x[4], y[4];
-    double len_m;    /**< horizontal arc length of the span, m */
-} fsa_spline_knot;
-
-typedef struct fsa_spline {
-    fsa_spline_knot *knots; /**< caller storage, >= number of vertices */
-    int capacity;
-    int n;                  /**< vertices fitted (spans = n - 1) */
-    double length_m;        /**< total horizontal arc length, m */
-} fsa_spline;
+#include "fsa/spline.h"
 
 /** Geometry of one path point: everything the planes need. */
 typedef struct fsa_path_point {
@@ -51,21 +37,6 @@ typedef struct fsa_path_point {
     fsa_vec3 w_ss;            /**< dW_s/ds, body, rad/m^2 */
     fsa_status status;        /**< FSA_OK when all of the above is valid */
 } fsa_path_point;
-
-/**
- * Fit the spline through n >= 2 vertices xy[2*i], xy[2*i+1] (m). Consecutive
- * duplicate vertices are an error (FSA_E_ARG); knots must hold n entries
- * (FSA_E_CAPACITY). Workspace for the tridiagonal solve lives in the knots.
- */
-fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
-                          const double *xy, int n);
-
-/** Position (m) and heading of the horizontal tangent (*psi, rad) at
- *  horizontal arc length s_h_m, clamped to [0, length].
- *  @return FSA_OK; FSA_E_ARG for NULL arguments, an unfitted spline or a
- *          non-finite s_h_m. O(log knots). */
-fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
-                           double *y, double *psi_rad);
 
 /**
  * Sample the spline every step_m (> 0) of horizontal arc length, starting at

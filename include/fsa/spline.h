@@ -1,0 +1,51 @@
+/**
+ * @file spline.h
+ * @brief The ground track's spline: a natural C2 cubic x(u), y(u) through
+ *        the polyline vertices, u = cumulative chord length, with its
+ *        horizontal arc length (MODEL.md "Path and grid conventions").
+ *
+ * fsa_spline_fit fits it (knot storage is the caller's); fsa_spline_eval
+ * gives position and heading at a horizontal arc length, which
+ * fsa_path_sample (path.h) uses to resample the track.
+ * Cost: O(n_vertices) for the fit (a tridiagonal solve and a 5-point
+ * Gauss-Legendre length per span), O(log knots) plus a bounded Newton
+ * inversion (<= 30 steps) per evaluation. No heap; stack under 200 B.
+ */
+#ifndef FSA_SPLINE_H
+#define FSA_SPLINE_H
+
+#include "fsa/status.h"
+
+/** One span of the spline: x(u) = x[0] + x[1] du + x[2] du^2 + x[3] du^3. */
+typedef struct fsa_spline_knot {
+    double u;        /**< chord-length parameter at the span start, m */
+    double s0_m;     /**< horizontal arc length at the span start, m */
+    double x[4], y[4];
+    double len_m;    /**< horizontal arc length of the span, m */
+} fsa_spline_knot;
+
+typedef struct fsa_spline {
+    fsa_spline_knot *knots; /**< caller storage, >= number of vertices */
+    int capacity;
+    int n;                  /**< vertices fitted (spans = n - 1) */
+    double length_m;        /**< total horizontal arc length, m */
+} fsa_spline;
+
+/**
+ * Fit the spline through n >= 2 vertices xy[2*i], xy[2*i+1] (m). Consecutive
+ * duplicate vertices are an error (FSA_E_ARG); knots must hold n entries
+ * (FSA_E_CAPACITY). Workspace for the tridiagonal solve lives in the knots.
+ * @return FSA_OK; FSA_E_ARG for NULL arguments, n < 2, a non-finite or a
+ *         duplicate consecutive vertex; FSA_E_CAPACITY if n > capacity. O(n).
+ */
+fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
+                          const double *xy, int n);
+
+/** Position (m) and heading of the horizontal tangent (*psi, rad) at
+ *  horizontal arc length s_h_m, clamped to [0, length].
+ *  @return FSA_OK; FSA_E_ARG for NULL arguments, an unfitted spline or a
+ *          non-finite s_h_m. O(log knots). */
+fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
+                           double *y, double *psi_rad);
+
+#endif /* FSA_SPLINE_H */
