@@ -10,7 +10,12 @@
 #   make fuzz-smoke the same, about 10 s each (CI)
 #   make coverage   line and branch coverage of src/ from the cmocka suite (gcovr)
 #   make bench      fsa-bench (and fsa-bench-small): timing and size figures
-#   make cross      Cortex-M7 build of src/: section sizes, worst stack depths
+#   make cross      Cortex-M7 and Cortex-M33 builds of src/: section sizes, worst
+#                   stack depths, RAM budgets (a budget FAIL fails the build)
+#   make target-test  the closed-form, governor and cap-frame tests, a governor
+#                   scene and examples/ on a Cortex-M7 under QEMU (mps2-an500),
+#                   compared with the host's run; instructions per update
+#   make examples   examples/: a bare-metal-style control loop (host build)
 #   make figures    docs/figures/*.png (gnuplot; installs gnuplot-nox)
 #
 # Build products go to build/rel or build/san (SANITIZE=1), so both can
@@ -92,7 +97,7 @@ TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
 .PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check \
-        fuzz fuzz-smoke fuzz-build coverage
+        fuzz fuzz-smoke fuzz-build coverage examples target-test
 
 all: lib tools
 
@@ -260,7 +265,7 @@ check-core: $(LIB)
 	@scripts/check-core-symbols.sh $(LIB)
 
 test: test-deps
-	$(MAKE) --no-print-directory all tests
+	$(MAKE) --no-print-directory all tests examples
 	$(MAKE) --no-print-directory check-core
 	@scripts/test-all.sh $(B) "$(MAKE)" $(TEST_BIN)
 
@@ -276,6 +281,21 @@ bench: deps
 cross:
 	@FSA_EXTRA_PKGS="gcc-arm-none-eabi libnewlib-arm-none-eabi" scripts/install-deps.sh
 	@scripts/cross.sh
+
+# examples/: each a program of its own over the core alone (no LCM, no OS);
+# scripts/target-test.sh runs them on the host and on the Cortex-M7.
+EXAMPLE_SRC = $(wildcard examples/*.c)
+EXAMPLE_BIN = $(EXAMPLE_SRC:examples/%.c=$(B)/examples/%)
+examples: $(EXAMPLE_BIN)
+$(B)/examples/%: examples/%.c $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LIB) $(LDFLAGS) -lm -o $@
+
+# The core on the target under QEMU (scripts/target-test.sh); its last line
+# is "target: N passed, N failed".
+target-test: $(LIB)
+	@FSA_EXTRA_PKGS="gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm" scripts/install-deps.sh
+	@scripts/target-test.sh $(B)
 
 lint: deps
 	@scripts/lint.sh

@@ -14,6 +14,12 @@
 #include <stdio.h>
 #include <cmocka.h>
 
+/* Hook for every value assert_close_rel/abs compares: nothing under cmocka;
+ * the target's harness (tests/target/cmocka.h) prints it. */
+#ifndef FSA_TEST_VALUE
+#define FSA_TEST_VALUE(name, v) ((void)0)
+#endif
+
 /* Deterministic generator (xorshift64*), uniform in [0, 1); *s != 0. */
 static inline double test_uniform(uint64_t *s)
 {
@@ -27,6 +33,7 @@ static inline double test_uniform(uint64_t *s)
 #define assert_close_rel(got, want, rel, floor_)                                  \
     do {                                                                          \
         double g_ = (got), w_ = (want), s_ = fabs(w_) > (floor_) ? fabs(w_) : (floor_); \
+        FSA_TEST_VALUE(#got, g_);                                                 \
         if (!(fabs(g_ - w_) <= (rel) * s_)) {                                     \
             print_error("%s = %.12g, expected %.12g (rel tol %g)\n", #got, g_, w_,  \
                         (double)(rel));                                           \
@@ -38,6 +45,7 @@ static inline double test_uniform(uint64_t *s)
 #define assert_close_abs(got, want, tol)                                          \
     do {                                                                          \
         double g_ = (got), w_ = (want);                                           \
+        FSA_TEST_VALUE(#got, g_);                                                 \
         if (!(fabs(g_ - w_) <= (tol))) {                                          \
             print_error("%s = %.12g, expected %.12g (abs tol %g)\n", #got, g_, w_,  \
                         (double)(tol));                                           \

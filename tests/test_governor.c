@@ -493,7 +493,7 @@ static void test_exact_model_circle(void **state)
     (void)state;
     o = circle_update(FSA_MODEL_EXACT3D, rho, &lo, &hi);
     print_message("exact3d: cap %.4f m/s, v_const %.4f..%.4f (closed form %.4f), %d points, "
-                  "reason %d at %.2f m\n", o.cap_mps, lo, hi, v_tip, o.n_points, (int)o.reason,
+                  "reason %d at %.2f m\n", o.cap_mps, lo, hi, v_tip, (int)o.n_points, (int)o.reason,
                   o.binding_s_m);
     assert_int_equal(o.n_points, 141);
     assert_close_rel(lo, v_tip, 0.01, 1.0);
