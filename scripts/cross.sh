@@ -1,13 +1,19 @@
 #!/usr/bin/env bash
 # Cross-compile the core (src/*.c) for a Cortex-M7 with double-precision FPU
-# and report, for the default and the small configuration:
+# and for a Cortex-M33 (single-precision FPU only: every double operation a
+# libgcc call) and report, for the default and the small configuration:
 #   - .text/.data/.bss per object and in total (arm-none-eabi-size);
 #   - sizeof of every state struct on the target (a TU of char arrays whose
 #     symbol sizes arm-none-eabi-nm reads: nothing runs on the target);
 #   - each public function's own stack frame (-fstack-usage) and its worst
 #     stack depth through the call graph (-fcallgraph-info=su), with any
-#     recursion, dynamic frame, indirect call or external callee flagged.
-# Exits non-zero if any compilation fails. Products go to build/cross/.
+#     recursion, dynamic frame, indirect call or external callee flagged;
+#   - the RAM budget: sizeof(fsa_governor) plus the worst stack of
+#     fsa_governor_update within 512 KiB (default) / 64 KiB (small).
+# The Cortex-M7's report in full, then the two targets beside each other.
+# Exits non-zero if any compilation fails or a Cortex-M7 RAM budget FAILs
+# (the budgets are the Cortex-M7's; the Cortex-M33's verdicts are printed,
+# not enforced). Products go to build/cross/ (Cortex-M7) and build/cross/m33/.
 #
 # Usage: scripts/cross.sh            (make cross installs the toolchain first)
 set -euo pipefail
@@ -18,7 +24,11 @@ for t in arm-none-eabi-gcc arm-none-eabi-ar arm-none-eabi-size arm-none-eabi-nm;
   command -v "$t" >/dev/null || { echo "cross: $t not found (make cross installs gcc-arm-none-eabi)" >&2; exit 1; }
 done
 ARCH="-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb"
-FLAGS="$ARCH -std=c99 -Wall -Wextra -Werror -pedantic -O2 -ffunction-sections -fdata-sections -fstack-usage -Iinclude"
+# The second target: ARMv8-M Mainline, FPv5 single precision (Debian's
+# newlib has its thumb/v8-m.main+fp/hard multilib).
+ARCH_M33="-mcpu=cortex-m33 -mfpu=fpv5-sp-d16 -mfloat-abi=hard -mthumb"
+COMMON="-std=c99 -Wall -Wextra -Werror -pedantic -O2 -ffunction-sections -fdata-sections -fstack-usage -Iinclude"
+FLAGS="$ARCH $COMMON"
 # As SMALL_DEFS in the Makefile (fsa-bench-small): keep the two the same.
 SMALL_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_GOV_EXACT3D=0"
 OUT=build/cross
@@ -131,15 +141,15 @@ END {
 }
 AWK
 
-build_cfg() { # name, extra defines
-  local name=$1 defs=$2 dir=$OUT/$1 f o ok=1
+build_cfg() { # name, extra defines, RAM budget (B), arch flags, output dir
+  local name=$1 defs=$2 budget=$3 flags="$4 $COMMON" dir=$5 f o ok=1
   mkdir -p "$dir/src"
   rm -f "$dir"/src/*.o "$dir"/src/*.su "$dir"/src/*.ci "$dir/libfsa.a"
   for f in src/*.c; do
     o=$dir/src/$(basename "${f%.c}").o
     # shellcheck disable=SC2086
-    if ! $CC $FLAGS $defs -fcallgraph-info=su -c "$f" -o "$o"; then
-      echo "cross: compiling $f failed ($name configuration)" >&2
+    if ! $CC $flags $defs -fcallgraph-info=su -c "$f" -o "$o"; then
+      echo "cross: compiling $f failed ($name configuration, $4)" >&2
       ok=0
     fi
   done
@@ -147,7 +157,7 @@ build_cfg() { # name, extra defines
   arm-none-eabi-ar rcs "$dir/libfsa.a" "$dir"/src/*.o
 
   echo "sections (arm-none-eabi-size, bytes):"
-  arm-none-eabi-size -t "$dir"/src/*.o | sed -e "s|$dir/src/||" -e 's/^/  /'
+  arm-none-eabi-size -t "$dir"/src/*.o | sed -e "s|$dir/src/||" -e 's/^/  /' | tee "$dir/size.txt"
 
   # sizeof on the target.
   {
@@ -156,7 +166,7 @@ build_cfg() { # name, extra defines
     for s in $STRUCTS; do echo "char fsa_sizeof__$s[sizeof($s)];"; done
   } > "$dir/sizeof.c"
   # shellcheck disable=SC2086
-  $CC $FLAGS $defs -c "$dir/sizeof.c" -o "$dir/sizeof.o" || { echo "cross: sizeof.c failed" >&2; return 1; }
+  $CC $flags $defs -c "$dir/sizeof.c" -o "$dir/sizeof.o" || { echo "cross: sizeof.c failed" >&2; return 1; }
   rm -f "$dir/sizeof.su"
   echo "sizeof on the target (bytes):"
   arm-none-eabi-nm -S "$dir/sizeof.o" | awk '$4 ~ /^fsa_sizeof__/ { n = $4; sub(/^fsa_sizeof__/, "", n); printf "  %-22s %8d\n", n, strtonum_hex($2) }
@@ -164,22 +174,62 @@ build_cfg() { # name, extra defines
     | tee "$dir/sizeof.txt"
 
   echo "stack (bytes; own frame from -fstack-usage, worst = deepest chain through -fcallgraph-info):"
-  awk -v public="$PUBLIC" -v indirect="$INDIRECT_TARGETS" "$STACK_AWK" "$dir"/src/*.ci 2>"$dir/gov_depth.txt"
-  local gov depth budget
+  awk -v public="$PUBLIC" -v indirect="$INDIRECT_TARGETS" "$STACK_AWK" "$dir"/src/*.ci 2>"$dir/gov_depth.txt" \
+    | tee "$dir/stack.txt"
+  local gov depth verdict
   gov=$(awk '$1 == "fsa_governor" { print $2 }' "$dir/sizeof.txt")
   depth=$(awk '$1 == "GOV_DEPTH" { print $2 }' "$dir/gov_depth.txt")
-  budget=$3
+  verdict=$([ $((gov + depth)) -le "$budget" ] && echo PASS || echo FAIL)
+  echo "$gov $depth $budget $verdict" > "$dir/ram.txt"
   echo "RAM: sizeof(fsa_governor) $gov + worst stack of fsa_governor_update $depth = $((gov + depth)) B" \
-       "= $(awk -v b=$((gov + depth)) 'BEGIN { printf "%.1f", b / 1024 }') KiB <= $((budget / 1024)) KiB:" \
-       "$([ $((gov + depth)) -le "$budget" ] && echo PASS || echo FAIL)"
+       "= $(awk -v b=$((gov + depth)) 'BEGIN { printf "%.1f", b / 1024 }') KiB <= $((budget / 1024)) KiB: $verdict"
   echo "  (libm/libc frames of the +ext callees are not included: newlib ships no stack data)"
+}
+
+# The two targets' figures of one configuration, side by side: section
+# totals, sizeof, worst stack of every public function, the RAM budget.
+beside() { # dir M7, dir M33
+  local a=$1 b=$2
+  printf '  %-30s %12s %12s\n' "" "Cortex-M7" "Cortex-M33"
+  paste <(awk '/TOTALS/ { print $1, $2, $3 }' "$a/size.txt") <(awk '/TOTALS/ { print $1, $2, $3 }' "$b/size.txt") |
+    awk '{ printf "  %-30s %12d %12d\n  %-30s %12d %12d\n  %-30s %12d %12d\n", ".text (core)", $1, $4, ".data", $2, $5, ".bss", $3, $6 }'
+  join <(awk '{ print $1, $2 }' "$a/sizeof.txt" | sort) <(awk '{ print $1, $2 }' "$b/sizeof.txt" | sort) |
+    awk '{ printf "  %-30s %12d %12d\n", "sizeof " $1, $2, $3 }'
+  join <(awk '$1 ~ /^fsa_/ && $3 ~ /^[0-9]+$/ { print $1, $3 }' "$a/stack.txt" | sort) \
+       <(awk '$1 ~ /^fsa_/ && $3 ~ /^[0-9]+$/ { print $1, $3 }' "$b/stack.txt" | sort) |
+    awk '{ printf "  %-30s %12d %12d\n", "stack " $1, $2, $3 }'
+  paste "$a/ram.txt" "$b/ram.txt" |
+    awk '{ printf "  %-30s %7.1f %4s %7.1f %4s   (<= %d KiB)\n", "RAM governor + update stack", ($1 + $2) / 1024, $4, ($5 + $6) / 1024, $8, $3 / 1024 }'
 }
 
 echo "cross: $($CC --version | head -1)"
 echo "flags: $FLAGS -fcallgraph-info=su"
 echo
 echo "== default configuration =="
-build_cfg default "" $((512 * 1024))
+build_cfg default "" $((512 * 1024)) "$ARCH" $OUT/default
 echo
 echo "== small configuration ($SMALL_DEFS) =="
-build_cfg small "$SMALL_DEFS" $((64 * 1024))
+build_cfg small "$SMALL_DEFS" $((64 * 1024)) "$ARCH" $OUT/small
+# The Cortex-M33: its full reports in build/cross/m33/{default,small}.report.txt.
+mkdir -p $OUT/m33
+build_cfg default "" $((512 * 1024)) "$ARCH_M33" $OUT/m33/default > $OUT/m33/default.report.txt 2>&1 ||
+  { cat $OUT/m33/default.report.txt; exit 1; }
+build_cfg small "$SMALL_DEFS" $((64 * 1024)) "$ARCH_M33" $OUT/m33/small > $OUT/m33/small.report.txt 2>&1 ||
+  { cat $OUT/m33/small.report.txt; exit 1; }
+echo
+echo "== Cortex-M7 ($ARCH) beside Cortex-M33 ($ARCH_M33; doubles in libgcc, whose frames are not counted) =="
+for cfg in default small; do
+  echo "$cfg configuration (bytes):"
+  beside $OUT/$cfg $OUT/m33/$cfg
+done
+
+fail=""
+for r in $OUT/default $OUT/small; do
+  [ "$(awk '{ print $4 }' "$r/ram.txt")" = PASS ] || fail="$fail ${r#"$OUT"/}"
+done
+if [ -n "$fail" ]; then
+  echo "cross: Cortex-M7 RAM budget FAIL:$fail" >&2
+  exit 1
+fi
+echo "cross: Cortex-M7 RAM budgets PASS (default and small); Cortex-M33 (not enforced):" \
+     "default $(awk '{ print $4 }' $OUT/m33/default/ram.txt), small $(awk '{ print $4 }' $OUT/m33/small/ram.txt)"

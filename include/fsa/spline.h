@@ -9,7 +9,8 @@
  * fsa_path_sample (path.h) uses to resample the track.
  * Cost: O(n_vertices) for the fit (a tridiagonal solve and a 5-point
  * Gauss-Legendre length per span), O(log knots) plus a bounded Newton
- * inversion (<= 30 steps) per evaluation. No heap; stack under 200 B.
+ * inversion (<= 30 steps) per evaluation. No heap; worst stack 208 B on
+ * Cortex-M7 (make cross), plus libm's sqrt/hypot/atan2.
  */
 #ifndef FSA_SPLINE_H
 #define FSA_SPLINE_H
