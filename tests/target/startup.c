@@ -7,6 +7,7 @@
  * which QEMU provides with -semihosting-config enable=on,target=native.
  * Not part of the library: a board brings its own start-up and linker
  * script (examples/README.md). */
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -61,17 +62,26 @@ void _fini(void) {}
 
 static char stdout_buf[256];
 
+/* Words between two linker symbols (as integers: they are different
+ * objects to C, whose pointers must not be compared). */
+static size_t words(const uint32_t *from, const uint32_t *to)
+{
+    return (size_t)((uintptr_t)to - (uintptr_t)from) / sizeof(uint32_t);
+}
+
 void fsa_reset_handler(void)
 {
-    uint32_t *src = __data_load__, *dst = __data_start__;
+    size_t i, n;
     /* The FPU first: the code below may already use it (-mfloat-abi=hard). */
     SCB_CPACR |= 0xFu << 20;
     __asm__ volatile("dsb\n\tisb" ::: "memory");
-    while (dst < __data_end__) {
-        *dst++ = *src++;
+    n = words(__data_start__, __data_end__);
+    for (i = 0; i < n; ++i) {
+        __data_start__[i] = __data_load__[i];
     }
-    for (dst = __bss_start__; dst < __bss_end__; ++dst) {
-        *dst = 0;
+    n = words(__bss_start__, __bss_end__);
+    for (i = 0; i < n; ++i) {
+        __bss_start__[i] = 0;
     }
     initialise_monitor_handles();
     /* Line-buffered from a static buffer: what was printed before a fault
