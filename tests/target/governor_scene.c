@@ -1,8 +1,9 @@
 /* A governor scene for the target and its host twin (scripts/target-test.sh):
  * fsa-bench's 256-point window (rolling terrain, a 256 x 256 map of 0.5 m,
  * points every 0.05 m, a left arc of curvature 0.02 1/m at 5 m/s), then a
- * 2 s drive at 20 Hz whose every update is checked, encoded as the cap
- * frame and decoded back, and an input the governor cannot vouch for.
+ * the same window with the exact 3-D model, a 2 s drive at 20 Hz whose
+ * every update is checked, encoded as the cap frame and decoded back, and
+ * input the governor cannot vouch for.
  *
  * Printed for the comparison (scripts/target-compare.awk): every output
  * value as "VAL name value" (%.17g), the integers as "INT" lines and each
@@ -48,11 +49,15 @@ static fsa_status scene_init(const fsa_governor_config *c)
     return fsa_governor_init(&gov, c, 0.0, 0.0);
 }
 
-/* The 256-point configuration, the whole map sensed at stamp_us. */
-static void setup(int64_t stamp_us)
+/* The 256-point configuration, the whole map sensed at stamp_us; the
+ * vehicle's model as model says (NULL: the default, quasi-3D). */
+static void setup(int64_t stamp_us, const fsa_vehicle_model *model)
 {
     fsa_governor_config c = fsa_governor_config_default();
     int ti, tj, i, j;
+    if (model != NULL) {
+        c.vehicle.model = *model;
+    }
     c.max_points = POINTS;
     c.step_m = STEP_M;
     c.horizon_m = (POINTS - 1) * STEP_M;
@@ -175,7 +180,7 @@ static void test_update_256(void **state)
     fsa_governor_output o;
     int r;
     (void)state;
-    setup(now);
+    setup(now, NULL);
     for (r = 0; r < 3; ++r) { /* as fsa-bench: warm, then measured */
         assert_int_equal(fsa_governor_update(&gov, &s, now, &o), FSA_OK);
     }
@@ -191,6 +196,32 @@ static void test_update_256(void **state)
     check_frame(&o, 0);
 }
 
+/* The same window with the exact 3-D model (fsa-bench's: tricycle,
+ * inscribed 8-sided friction pyramids): one update. */
+static void test_update_256_exact(void **state)
+{
+    const int64_t now = 1000000;
+    fsa_vehicle_state s = bench_state(now);
+    fsa_governor_output o;
+    fsa_vehicle_model m = fsa_vehicle_default().model;
+    uint32_t t0;
+    (void)state;
+    m.kind = FSA_MODEL_EXACT3D;
+    m.contacts = FSA_CONTACTS_TRICYCLE;
+    m.friction = FSA_X3_INSCRIBED;
+    m.friction_sides = 8;
+    setup(now, &m);
+    assert_int_equal(fsa_governor_update(&gov, &s, now, &o), FSA_OK); /* warm */
+    t0 = insn_start();
+    assert_int_equal(fsa_governor_update(&gov, &s, now, &o), FSA_OK);
+    insn_report("256-point update, exact 3-D model", insn_stop(t0), 1);
+    print_output(&o);
+    assert_int_equal(o.n_points, POINTS);
+    assert_true(o.cap_mps > 1.0);
+    check_output(&o);
+    check_frame(&o, 1);
+}
+
 /* A 2 s drive: the vehicle follows the arc at min(cap, 5 m/s); every
  * update checked and framed, counters in sequence. */
 static void test_drive(void **state)
@@ -202,7 +233,7 @@ static void test_drive(void **state)
     uint32_t total = 0;
     int k;
     (void)state;
-    setup(t0_us);
+    setup(t0_us, NULL);
     for (k = 0; k < DRIVE_TICKS; ++k) {
         int64_t now = t0_us + (int64_t)k * TICK_US;
         double dt = TICK_US * 1e-6;
@@ -232,7 +263,7 @@ static void test_unvouched(void **state)
     fsa_vehicle_state s = bench_state(now);
     fsa_governor_output o;
     (void)state;
-    setup(now);
+    setup(now, NULL);
     s.x_m = NAN;
     assert_int_equal(fsa_governor_update(&gov, &s, now, &o), FSA_OK);
     print_output(&o);
@@ -251,6 +282,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_update_256),
+        cmocka_unit_test(test_update_256_exact),
         cmocka_unit_test(test_drive),
         cmocka_unit_test(test_unvouched),
     };
