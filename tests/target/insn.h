@@ -16,7 +16,12 @@
 
 #if defined(__arm__)
 
-#define INSN_TIMER ((volatile uint32_t *)0x40000000u) /* CTRL, VALUE, RELOAD */
+/* CMSDK APB timer 0: 0x40000000 on mps2-an500; its secure alias
+ * 0x50000000 on mps2-an505 (the program runs in the secure state). */
+#ifndef FSA_INSN_TIMER_BASE
+#define FSA_INSN_TIMER_BASE 0x40000000u
+#endif
+#define INSN_TIMER ((volatile uint32_t *)FSA_INSN_TIMER_BASE) /* CTRL, VALUE, RELOAD */
 #define INSN_CAL_TURNS 1000000u
 
 static double insn_per_tick = 0.0;
