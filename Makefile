@@ -13,8 +13,9 @@
 #   make cross      Cortex-M7 and Cortex-M33 builds of src/: section sizes, worst
 #                   stack depths, RAM budgets (a budget FAIL fails the build)
 #   make target-test  the closed-form, governor and cap-frame tests, a governor
-#                   scene and examples/ on a Cortex-M7 under QEMU (mps2-an500),
-#                   compared with the host's run; instructions per update
+#                   scene and examples/ on a Cortex-M7 under QEMU (mps2-an500;
+#                   single-precision FPU and Cortex-M33 runs too), compared with
+#                   the host's run; instructions per update
 #   make examples   examples/: a bare-metal-style control loop (host build)
 #   make figures    docs/figures/*.png (gnuplot; installs gnuplot-nox)
 #
