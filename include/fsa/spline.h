@@ -17,6 +17,10 @@
 
 #include "fsa/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** One span of the spline: x(u) = x[0] + x[1] du + x[2] du^2 + x[3] du^3. */
 typedef struct fsa_spline_knot {
     double u;        /**< chord-length parameter at the span start, m */
@@ -48,5 +52,9 @@ fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
  *          non-finite s_h_m. O(log knots). */
 fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
                            double *y, double *psi_rad);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_SPLINE_H */
