@@ -3,7 +3,7 @@
  *   1. hands the governor a new terrain tile when the sensor has one,
  *   2. reads the vehicle state,
  *   3. runs fsa_governor_update (the speed cap and the accelerations
- *      allowed now, MODEL.md "The governor"),
+ *      allowed now, docs/model.md §Governor),
  *   4. encodes the cap as the E2E-protected CAN frame (fsa/capframe.h)
  *      and sends it with the next alive counter,
  *   5. lets the speed controller honour the cap.
@@ -114,9 +114,9 @@ static void board_drive(const fsa_governor_output *o)
 
 /* ---- The integration ------------------------------------------------------ */
 
-/* The one call of fsa_governor_init: the default configuration (MODEL.md
- * vehicle, 30 m horizon, 256 x 256 map of 0.25 m), map centred on the
- * vehicle's start. */
+/* The one call of fsa_governor_init: the default configuration (the
+ * default vehicle of docs/model.md §Vehicle, 30 m horizon, 256 x 256 map
+ * of 0.25 m), map centred on the vehicle's start. */
 static fsa_status governor_start(double x0_m, double y0_m)
 {
     fsa_governor_config cfg = fsa_governor_config_default();

@@ -1,5 +1,5 @@
 /* Natural C2 cubic spline through the ground track's vertices, arc length
- * and evaluation (see fsa/spline.h; MODEL.md "Path and grid conventions"). */
+ * and evaluation (see fsa/spline.h; docs/model.md §Path). */
 #include "fsa/spline.h"
 
 #include <math.h>

@@ -2,7 +2,7 @@
  * @file spline.h
  * @brief The ground track's spline: a natural C2 cubic x(u), y(u) through
  *        the polyline vertices, u = cumulative chord length, with its
- *        horizontal arc length (MODEL.md "Path and grid conventions").
+ *        horizontal arc length (docs/model.md §Path).
  *
  * fsa_spline_fit fits it (knot storage is the caller's); fsa_spline_eval
  * gives position and heading at a horizontal arc length, which
