@@ -16,14 +16,18 @@
 # single-precision FPU (every double operation in software): on the same
 # Cortex-M7 (-mfpu=fpv5-sp-d16) and on a Cortex-M33 (mps2-an505), for its cost.
 #
-# Prints, per program and target, the test counts and the comparison, then
+# Prints, per program and target, the test counts and the comparison, the
+# instructions per update, and last
 #   host: N passed, N failed
+#   compare: N difference(s) ...
 #   target: N passed, N failed       (every target run; control_loop counts one)
-# and the instructions per update. Exits non-zero on any failure, any
-# difference beyond TOL, a fault or a QEMU timeout.
+# Exits non-zero on any failure, any difference beyond TOL, a missing count, a
+# fault or a QEMU timeout.
 #
 # Usage: scripts/target-test.sh [BUILD]    (make target-test: BUILD = build/rel,
 #                                           whose libfsa.a is the host's core)
+# Environment: FSA_TARGET_TOL (default 1e-9), FSA_TARGET_TIMEOUT (seconds per
+# QEMU run, default 900).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${1:-build/rel}
