@@ -37,11 +37,14 @@ typedef struct fsa_spline {
 } fsa_spline;
 
 /**
- * Fit the spline through n >= 2 vertices xy[2*i], xy[2*i+1] (m). Consecutive
- * duplicate vertices are an error (FSA_E_ARG); knots must hold n entries
- * (FSA_E_CAPACITY). Workspace for the tridiagonal solve lives in the knots.
- * @return FSA_OK; FSA_E_ARG for NULL arguments, n < 2, a non-finite or a
- *         duplicate consecutive vertex; FSA_E_CAPACITY if n > capacity. O(n).
+ * Fit the spline through n >= 2 vertices xy[2*i], xy[2*i+1] (world, m).
+ * Workspace for the tridiagonal solve lives in the knots.
+ * @return FSA_OK; FSA_E_ARG for NULL sp, knots or xy, n < 2, a non-finite
+ *         vertex or consecutive duplicate vertices; FSA_E_CAPACITY when
+ *         n > capacity (knots must hold n entries). On an error sp is not
+ *         a usable spline.
+ * Cost: O(n): one tridiagonal solve per coordinate and a 5-point
+ * Gauss-Legendre length per span.
  */
 fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
                           const double *xy, int n);
