@@ -18,6 +18,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h> /* the summary after the loop only */
+#include <string.h>
 
 #include "fsa/capframe.h"
 #include "fsa/governor.h"
@@ -63,6 +64,7 @@ static void board_sense(fsa_tile *t, const fsa_terrain *map, int64_t stamp_us)
 {
     int32_t i, j;
     double c = map->cell_m;
+    memset(t, 0, sizeof *t); /* what is not set below stays 0: no variance */
     t->nx = t->ny = TILE_CELLS;
     t->cell_m = c;
     t->x0_m = map->x0_m + c * floor((sim.x_m - 4.0 - map->x0_m) / c);

@@ -67,6 +67,7 @@ static void setup(int64_t stamp_us, const fsa_vehicle_model *model)
     for (tj = 0; tj < gov.map.ny; tj += TILE) {
         for (ti = 0; ti < gov.map.nx; ti += TILE) {
             fsa_tile t;
+            memset(&t, 0, sizeof t); /* fields not set here stay 0 (no variance) */
             t.nx = t.ny = TILE;
             t.cell_m = gov.map.cell_m;
             t.x0_m = gov.map.x0_m + ti * t.cell_m; /* on the map's lattice */
