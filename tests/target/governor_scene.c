@@ -173,54 +173,49 @@ static fsa_vehicle_state bench_state(int64_t t)
     return s;
 }
 
-/* fsa-bench's window: 256 points; the instructions of one update. */
-static void test_update_256(void **state)
+/* fsa-bench's window (256 points) with the vehicle's model as model says:
+ * `warm` updates, then `measured` ones whose instructions are reported as
+ * `what`; the last output checked and framed with counter c. */
+static void update_256(const fsa_vehicle_model *model, int warm, int measured, const char *what,
+                       uint8_t c)
 {
     const int64_t now = 1000000;
     fsa_vehicle_state s = bench_state(now);
     fsa_governor_output o;
     int r;
-    (void)state;
-    setup(now, NULL);
-    for (r = 0; r < 3; ++r) { /* as fsa-bench: warm, then measured */
-        assert_int_equal(fsa_governor_update(&gov, &s, now, &o), FSA_OK);
-    }
-    for (r = 0; r < 3; ++r) {
+    setup(now, model);
+    for (r = 0; r < warm + measured; ++r) {
         uint32_t t0 = insn_start();
         assert_int_equal(fsa_governor_update(&gov, &s, now, &o), FSA_OK);
-        insn_report("256-point update", insn_stop(t0), 1);
+        if (r >= warm) {
+            insn_report(what, insn_stop(t0), 1);
+        }
     }
     print_output(&o);
     assert_int_equal(o.n_points, POINTS);
     assert_true(o.cap_mps > 1.0); /* gentle waves: a 12.75 m window lets the vehicle move */
     check_output(&o);
-    check_frame(&o, 0);
+    check_frame(&o, c);
 }
 
-/* The same window with the exact 3-D model (fsa-bench's: tricycle,
- * inscribed 8-sided friction pyramids): one update. */
+/* The quasi-3D model, as fsa-bench times it: 3 updates to warm, 3 measured. */
+static void test_update_256(void **state)
+{
+    (void)state;
+    update_256(NULL, 3, 3, "256-point update", 0);
+}
+
+/* The exact 3-D model (fsa-bench's: tricycle, inscribed 8-sided friction
+ * pyramids): one update to warm, one measured. */
 static void test_update_256_exact(void **state)
 {
-    const int64_t now = 1000000;
-    fsa_vehicle_state s = bench_state(now);
-    fsa_governor_output o;
     fsa_vehicle_model m = fsa_vehicle_default().model;
-    uint32_t t0;
     (void)state;
     m.kind = FSA_MODEL_EXACT3D;
     m.contacts = FSA_CONTACTS_TRICYCLE;
     m.friction = FSA_X3_INSCRIBED;
     m.friction_sides = 8;
-    setup(now, &m);
-    assert_int_equal(fsa_governor_update(&gov, &s, now, &o), FSA_OK); /* warm */
-    t0 = insn_start();
-    assert_int_equal(fsa_governor_update(&gov, &s, now, &o), FSA_OK);
-    insn_report("256-point update, exact 3-D model", insn_stop(t0), 1);
-    print_output(&o);
-    assert_int_equal(o.n_points, POINTS);
-    assert_true(o.cap_mps > 1.0);
-    check_output(&o);
-    check_frame(&o, 1);
+    update_256(&m, 1, 1, "256-point update, exact 3-D model", 1);
 }
 
 /* A 2 s drive: the vehicle follows the arc at min(cap, 5 m/s); every
