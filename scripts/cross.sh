@@ -27,7 +27,7 @@ ARCH="-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb"
 # The second target: ARMv8-M Mainline, FPv5 single precision (Debian's
 # newlib has its thumb/v8-m.main+fp/hard multilib).
 ARCH_M33="-mcpu=cortex-m33 -mfpu=fpv5-sp-d16 -mfloat-abi=hard -mthumb"
-COMMON="-std=c99 -Wall -Wextra -Werror -pedantic -O2 -ffunction-sections -fdata-sections -fstack-usage -Iinclude"
+COMMON="-std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -Wsign-conversion -Wshadow -Wmissing-prototypes -O2 -ffunction-sections -fdata-sections -fstack-usage -Iinclude"
 FLAGS="$ARCH $COMMON"
 # As SMALL_DEFS in the Makefile (fsa-bench-small): keep the two the same.
 SMALL_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_GOV_EXACT3D=0 -DFSA_PLANE_BOUNDS=0"
@@ -39,8 +39,10 @@ OUT=build/cross
 # frames to the figures below.
 INDIRECT_TARGETS="src/governor.c:window_polygon src/governor.c:window_s"
 
-# Public functions: every fsa_* name declared with a parameter list in the headers.
-PUBLIC=$(grep -oh 'fsa_[a-z0-9_]*[[:space:]]*(' include/fsa/*.h | tr -d ' (' | sort -u | tr '\n' ' ')
+# Public functions: every fsa_* name declared with a parameter list in the
+# headers (not the function-like macros: fsa_governor_init is one, over
+# fsa_governor_init_abi).
+PUBLIC=$(grep -hv '^#define' include/fsa/*.h | grep -o 'fsa_[a-z0-9_]*[[:space:]]*(' | tr -d ' (' | sort -u | tr '\n' ' ')
 
 # Struct sizes on the target, read back as symbol sizes.
 STRUCTS="fsa_terrain fsa_vehicle fsa_pose fsa_path_point fsa_spline_knot fsa_polygon
@@ -163,6 +165,7 @@ build_cfg() { # name, extra defines, RAM budget (B), arch flags, output dir
   {
     echo '#include "fsa/fsa.h"'
     echo '#include "fsa/governor.h"'
+    echo '#include "fsa/internal/window.h"'
     for s in $STRUCTS; do echo "char fsa_sizeof__$s[sizeof($s)];"; done
   } > "$dir/sizeof.c"
   # shellcheck disable=SC2086

@@ -26,6 +26,10 @@
 #include "fsa/pose.h"
 #include "fsa/spline.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Geometry of one path point: everything the planes need. */
 typedef struct fsa_path_point {
     double x_m, y_m, psi_rad; /**< ground track and heading */
@@ -76,5 +80,9 @@ fsa_status fsa_path_differentiate_at(const fsa_path_point *p0, const fsa_path_po
  *  @return FSA_OK (per-point verdicts in pts[].status); FSA_E_ARG for a NULL
  *          pts or n < 3. O(n). */
 fsa_status fsa_path_differentiate(fsa_path_point *pts, int n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_PATH_H */
