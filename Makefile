@@ -3,7 +3,8 @@
 #   make            core library build/<cfg>/libfsa.a and the tools
 #   make test       install missing packages, build, run every test
 #   make test SANITIZE=1   the same under AddressSanitizer + UBSan
-#   make demo       fsa-analyze on the bundled scene, with a summary
+#   make demo       fsa-analyze and fsa-replay on the bundled scene: a summary and
+#                   one picture, build/<cfg>/demo/demo.png
 #   make install PREFIX=/usr/local DESTDIR=
 #   make lint       cppcheck and clang-tidy over src/, ports/, tools/
 #   make fuzz       libFuzzer targets (clang-14, ASan + UBSan), FUZZ_SECONDS each
@@ -18,6 +19,7 @@
 #                   the host's run; instructions per update
 #   make examples   examples/: a bare-metal-style control loop (host build)
 #   make figures    docs/figures/*.png (gnuplot; installs gnuplot-nox)
+#   make spy        lcm-spy with the fsa LCM types (builds build/<cfg>/fsa_lcm.jar)
 #   make noise-study  the FSA on noisy heightmaps, raw vs conditioned
 #                   (docs/results.md "Noisy maps"; NOISE_SEEDS, default 5)
 #
@@ -101,6 +103,16 @@ LCM_LIB    = $(B)/libfsa_lcm.a
 LCM_CFLAGS = -I$(LCMGEN) -Iports/lcm
 LCM_LIBS   = -llcm
 
+# The same types for Python and Java users: lcm-gen --python (decoding
+# needs only struct) and --java, compiled into fsa_lcm.jar against Debian's
+# liblcm-java (for lcm-spy: make spy; a test decodes a status with both).
+LCMPY      = $(B)/lcmpy
+LCMJAVA    = $(B)/lcmjava
+LCM_JAR    = /usr/share/java/lcm.jar
+JCHART_JAR = /usr/share/java/jchart2d.jar
+SPY_JAR    = $(B)/fsa_lcm.jar
+JAVAC      = javac -nowarn -encoding UTF-8
+
 # SocketCAN port (Linux): the cap frame sender, candump lines, receive helpers.
 CAN_SRC  = $(wildcard ports/can/*.c)
 CAN_OBJ  = $(CAN_SRC:ports/can/%.c=$(B)/ports/can/%.o)
@@ -116,7 +128,7 @@ TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install install-core deps test-deps lint clean check-core bench cross figures hil dbc-check noise-study \
+.PHONY: all lib tools tests test demo install install-core deps test-deps lint clean check-core bench cross figures hil dbc-check spy noise-study \
         fuzz fuzz-smoke fuzz-build coverage examples target-test
 
 all: lib tools
@@ -144,6 +156,18 @@ $(LCMGEN)/.stamp: $(LCM_TYPES)
 	lcm-gen -c --c-cpath $(LCMGEN) --c-hpath $(LCMGEN) $(LCM_TYPES)
 	touch $@
 $(LCMGEN_SRC): $(LCMGEN)/.stamp
+$(LCMPY)/.stamp: $(LCM_TYPES)
+	rm -rf $(LCMPY) && mkdir -p $(LCMPY)
+	lcm-gen --python --ppath $(LCMPY) $(LCM_TYPES)
+	touch $@
+$(SPY_JAR): $(LCM_TYPES)
+	rm -rf $(LCMJAVA) && mkdir -p $(LCMJAVA)/src $(LCMJAVA)/classes
+	lcm-gen --java --jpath $(LCMJAVA)/src $(LCM_TYPES)
+	$(JAVAC) -cp $(LCM_JAR) -d $(LCMJAVA)/classes $$(find $(LCMJAVA)/src -name '*.java')
+	jar cf $@ -C $(LCMJAVA)/classes .
+$(B)/tests/java/DecodeStatus.class: tests/java/DecodeStatus.java $(SPY_JAR) | $(B)/tests
+	mkdir -p $(B)/tests/java
+	$(JAVAC) -cp $(SPY_JAR):$(LCM_JAR) -d $(B)/tests/java $<
 $(LCMGEN)/%.o: $(LCMGEN)/%.c
 	$(CC) -std=gnu99 -Wall -Wextra -Werror -Wno-unused-parameter $(OPT) $(SANFL) -I$(LCMGEN) -c $< -o $@
 $(B)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(CORE_HDR) $(wildcard ports/lcm/*.h ports/file/*.h) | $(B)/ports/lcm
@@ -218,6 +242,10 @@ dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 $(B)/tests/test_analyze: $(B)/fsa-analyze
 $(B)/tests/test_scene: $(B)/fsa-scene $(B)/fsa-analyze
 $(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
+# test_lcm_interop: third-party clients (an E2E P01 checker, the Python and
+# Java LCM types) against the daemon's and the replay's outputs.
+$(B)/tests/test_lcm_interop: $(B)/fsa-governor $(B)/fsa-replay $(LCMPY)/.stamp \
+    $(B)/tests/java/DecodeStatus.class tests/check_e2e_p01.py tests/decode_status.py
 # test_version runs make install B=$(B) into a scratch DESTDIR (the library as
 # built) and compares its fsa.pc, version.h and CHANGELOG.md's newest release.
 $(B)/tests/test_version: include/fsa/version.h
@@ -235,6 +263,16 @@ $(B)/fsa-bumpsim: tools/fsa_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(B
 $(B)/tests/test_bumpsim: tests/test_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(B)/fsa-scene $(B)/fsa-analyze | $(B)/tests
 	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lcmocka -lode -linih -lm -o $@
 
+# lcm-spy with the fsa types: Debian's wrapper passes -Xincgc, which
+# OpenJDK 17 refuses, so java is started here with the class path (the
+# types' jar, lcm.jar, jchart2d.jar). SPY_URL: the LCM URL to watch
+# (default LCM's; e.g. udpm://239.255.76.67:7667?ttl=0).
+SPY_URL ?=
+spy:
+	@FSA_EXTRA_PKGS="liblcm-java libjchart2d-java default-jdk-headless default-jre" scripts/install-deps.sh
+	$(MAKE) --no-print-directory $(SPY_JAR)
+	java -Djava.net.preferIPv4Stack=true -Xmx256m -cp $(SPY_JAR):$(LCM_JAR):$(JCHART_JAR) lcm.spy.Spy \
+	    $(if $(SPY_URL),--lcm-url=$(SPY_URL))
 # The noisy-map study (docs/results.md "Noisy maps"): tables on stdout,
 # docs/figures/noise_study.png.
 NOISE_SEEDS ?= 5
@@ -300,7 +338,8 @@ test: test-deps
 	@scripts/test-all.sh $(B) "$(MAKE)" $(TEST_BIN)
 
 demo: deps
-	$(MAKE) --no-print-directory all
+	@FSA_EXTRA_PKGS="gnuplot-nox" scripts/install-deps.sh
+	$(MAKE) --no-print-directory all $(LCMPY)/.stamp
 	@scripts/demo.sh $(B)
 
 bench: deps
