@@ -1,10 +1,11 @@
 /**
  * @file path.h
- * @brief Path geometry: spline through the ground track, resampling, poses,
- *        and the differential geometry the planes need (docs/model.md §Path).
+ * @brief Path geometry: resampling the spline through the ground track
+ *        (fsa/spline.h), poses, and the differential geometry the planes
+ *        need (docs/model.md §Path).
  *
- * 1. fsa_spline_fit: natural C2 cubic spline x(u), y(u) through the polyline
- *    vertices, u = cumulative chord length. Knot storage is the caller's.
+ * 1. fsa_spline_fit (spline.h): natural C2 cubic spline x(u), y(u) through
+ *    the polyline vertices, u = cumulative chord length.
  * 2. fsa_path_sample: points every step_m of *horizontal* arc length (the
  *    spline's, integrated by 5-point Gauss-Legendre per span), heading =
  *    the spline's horizontal tangent.
@@ -17,31 +18,17 @@
  *    (skew part, docs/model.md §Frames), W_ss = dW_s/ds. A point whose stencil
  *    touches a point without a pose gets FSA_E_NO_NEIGHBOUR (its pose stays
  *    valid, its derivatives do not).
- * Cost: O(n) in points, O(n_vertices) for the fit. Stack < 2 KiB.
+ * Cost: O(n) in points. Stack < 2 KiB.
  */
 #ifndef FSA_PATH_H
 #define FSA_PATH_H
 
 #include "fsa/pose.h"
+#include "fsa/spline.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/** One span of the spline: x(u) = x[0] + x[1] du + x[2] du^2 + x[3] du^3. */
-typedef struct fsa_spline_knot {
-    double u;        /**< chord-length parameter at the span start, m */
-    double s0_m;     /**< horizontal arc length at the span start, m */
-    double x[4], y[4];
-    double len_m;    /**< horizontal arc length of the span, m */
-} fsa_spline_knot;
-
-typedef struct fsa_spline {
-    fsa_spline_knot *knots; /**< caller storage, >= number of vertices */
-    int capacity;
-    int n;                  /**< vertices fitted (spans = n - 1) */
-    double length_m;        /**< total horizontal arc length, m */
-} fsa_spline;
 
 /** Geometry of one path point: everything the planes need. */
 typedef struct fsa_path_point {
@@ -54,36 +41,6 @@ typedef struct fsa_path_point {
     fsa_vec3 w_ss;            /**< dW_s/ds, body, rad/m^2 */
     fsa_status status;        /**< FSA_OK when all of the above is valid */
 } fsa_path_point;
-
-/**
- * Fit the spline through n >= 2 vertices xy[2*i], xy[2*i+1] (world, m).
- * Workspace for the tridiagonal solve lives in the knots.
- * @return FSA_OK; FSA_E_ARG for NULL sp, knots or xy, n < 2, a non-finite
- *         vertex or consecutive duplicate vertices; FSA_E_CAPACITY when
- *         n > capacity (knots must hold n entries). On an error sp is not
- *         a usable spline.
- * Cost: O(n): one tridiagonal solve per coordinate and a 5-point
- * Gauss-Legendre length per span.
- */
-fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
-                          const double *xy, int n);
-
-/** Position (m) and heading of the horizontal tangent (*psi, rad) at
- *  horizontal arc length s_h_m, clamped to [0, length].
- *  @return FSA_OK; FSA_E_ARG for NULL arguments, an unfitted spline or a
- *          non-finite s_h_m. O(log knots). */
-fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
-                           double *y, double *psi_rad);
-
-/** The point of fsa_spline_eval alone (no heading: no atan2), the same
- *  bits. Errors as fsa_spline_eval. O(log knots). */
-fsa_status fsa_spline_eval_xy(const fsa_spline *sp, double s_h_m, double *x, double *y);
-
-/** Horizontal arc length (m) of span k (0 .. n-2) from its start to local
- *  parameter du (0 .. the span's chord parameter): the Gauss-Legendre
- *  length the fit measures spans with; 0 for a bad k. O(1). The position
- *  at du is the knot's cubic: x[0] + du (x[1] + du (x[2] + du x[3])). */
-double fsa_spline_span_length(const fsa_spline *sp, int k, double du);
 
 /**
  * Sample the spline every step_m (> 0) of horizontal arc length, starting at
