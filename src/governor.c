@@ -32,6 +32,7 @@ fsa_governor_config fsa_governor_config_default(void)
     c.map_nx = DEFAULT_MAP_CELLS < FSA_GOV_MAP_DIM ? DEFAULT_MAP_CELLS : FSA_GOV_MAP_DIM; // NOLINT(bugprone-branch-clone)
     c.map_ny = c.map_nx;
     c.cell_m = 0.25;
+    c.actuation_latency_us = 0;
     return c;
 }
 
@@ -48,7 +49,8 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
     if (!(c->step_m > 0.0) || !isfinite(c->step_m) || !(c->horizon_m >= 2.0 * c->step_m) ||
         !isfinite(c->horizon_m) || c->max_points < 3 || c->max_points > FSA_WINDOW_MAX_POINTS ||
         !(c->x_end_m2ps2 >= 0.0) || !isfinite(c->x_end_m2ps2) || c->pose_max_age_us <= 0 ||
-        c->terrain_max_age_us <= 0 || !(c->options.sdd_box_mps2 > 0.0) ||
+        c->terrain_max_age_us <= 0 || c->actuation_latency_us < 0 ||
+        c->actuation_latency_us > FSA_GOV_MAX_LATENCY_US || !(c->options.sdd_box_mps2 > 0.0) ||
         !(c->options.sdd_box_mps2 <= FSA_SDD_BOX_MAX)) {
         return FSA_E_ARG;
     }
@@ -402,16 +404,19 @@ static void binding(const fsa_governor *g, int n, fsa_reason end_reason, fsa_gov
     out->reason = end_reason;
 }
 
-/* The accelerations allowed now, and the overspeed case. */
-static void accel_now(const fsa_governor *g, int n, double v_now, fsa_governor_output *out)
+/* The accelerations allowed at window point k with sd^2 x0, ds before
+ * point k + 1 (now: k = 0, x0 = v^2, the whole first segment), and the
+ * overspeed case (forced by over: the state left a K on its way there). */
+static void accel_at(const fsa_governor *g, int n, int k, double x0, double ds, int over,
+                     fsa_governor_output *out)
 {
     fsa_polygon om;
     fsa_interval next;
-    double x0 = v_now * v_now, lo, hi, top;
-    window_polygon(g, 0, &om);
-    next = g->K[1 < n ? 1 : 0];
-    if (x0 <= g->K[0].hi && n > 1 &&
-        fsa_reach_accel_range(&om, x0, g->win[1].s_m - g->win[0].s_m, next, &lo, &hi)) {
+    double lo, hi, top;
+    window_polygon(g, k, &om);
+    next = g->K[k + 1 < n ? k + 1 : k];
+    if (!over && x0 <= g->K[k].hi && n > 1 &&
+        fsa_reach_accel_range(&om, x0, ds, next, &lo, &hi)) {
         out->sdd_min_mps2 = lo;
         out->sdd_max_mps2 = hi;
         return;
@@ -431,6 +436,101 @@ static void accel_now(const fsa_governor *g, int n, double v_now, fsa_governor_o
     out->sdd_max_mps2 = hi < 0.0 ? hi : (lo > 0.0 ? lo : 0.0);
 }
 
+/* ---- Actuation latency (governor.h, fsa_governor_update) --------------- */
+
+/* The worst state at the time the vehicle obeys. */
+typedef struct predicted {
+    int k;         /* last window point at or behind it */
+    double s_m;    /* its arc length, m */
+    double x;      /* its sd^2 */
+    double cap2;   /* least K_j.hi over the points j <= k + 1 */
+    int over;      /* 1: a point passed with sd^2 above K_j.hi, or past the window */
+} predicted;
+
+/* The largest sdd point k's FSA allows at sd^2 x (at its top beyond it; the
+ * outer box bound if the slice is empty): the worst a vehicle that has not
+ * reacted yet can do there. */
+static double worst_sdd(const fsa_governor *g, int k, double x)
+{
+    fsa_polygon p;
+    double lo, hi, top;
+    window_polygon(g, k, &p);
+    top = fsa_polygon_max_x(&p, NULL, NULL);
+    if (!fsa_polygon_u_range_at(&p, x < top ? x : top, 1e-9 * (1.0 + x), &lo, &hi)) {
+        return g->cfg.options.sdd_box_mps2;
+    }
+    return hi;
+}
+
+static void take_point(const fsa_governor *g, int j, predicted *p)
+{
+    p->cap2 = g->K[j].hi < p->cap2 ? g->K[j].hi : p->cap2;
+}
+
+/* Advance (s, sd^2) from point 0 for t_s seconds with the worst sdd of each
+ * segment's first point, held over the segment (constant u: the segment
+ * takes 2 ds / (v_k + v_k+1)). Bounded by the window's n points. */
+static void predict(const fsa_governor *g, int n, double v0, double t_s, predicted *p)
+{
+    double x = v0 * v0, t = t_s;
+    int k = 0;
+    p->cap2 = g->K[0].hi;
+    p->over = x > g->K[0].hi;
+    p->s_m = 0.0;
+    while (t > 0.0 && k < n - 1) {
+        double ds = g->win[k + 1].s_m - g->win[k].s_m, u = worst_sdd(g, k, x), v = sqrt(x);
+        double x1 = x + 2.0 * ds * u;
+        double dt = x1 > 0.0 ? 2.0 * ds / (v + sqrt(x1)) : INFINITY; /* else stops within */
+        if (dt > t) {
+            double vt = v + u * t, w;
+            if (vt < 0.0) { /* u < 0: stopped at t = v / -u, and stays */
+                t = -v / u;
+                vt = 0.0;
+            }
+            p->s_m += v * t + 0.5 * u * t * t;
+            x = vt * vt;
+            take_point(g, k + 1, p);
+            /* Against K.hi interpolated between the two points. */
+            w = (p->s_m - g->win[k].s_m) / ds;
+            p->over |= x > (1.0 - w) * g->K[k].hi + w * g->K[k + 1].hi;
+            t = 0.0;
+            break;
+        }
+        t -= dt;
+        x = x1;
+        ++k;
+        p->s_m = g->win[k].s_m;
+        take_point(g, k, p);
+        p->over |= x > g->K[k].hi;
+    }
+    /* Still moving at the window's end: beyond what is vouched for. */
+    p->over |= t > 0.0 && x > 0.0;
+    p->k = k;
+    p->x = x;
+}
+
+/* The cap and accelerations for the predicted state (latency > 0). */
+static void latency_output(const fsa_governor *g, int n, const fsa_vehicle_state *st,
+                           int64_t now_us, fsa_governor_output *out)
+{
+    predicted p;
+    /* |now - stamp| is bounded by the age checks, so no overflow. */
+    double t = ((double)(now_us - st->stamp_us) + (double)g->cfg.actuation_latency_us) * 1e-6;
+    double ds;
+    predict(g, n, st->speed_mps, t > 0.0 ? t : 0.0, &p);
+    out->cap_mps = sqrt(p.cap2 > 0.0 ? p.cap2 : 0.0);
+    if (out->cap_mps > g->cfg.vehicle.v_max_mps) {
+        out->cap_mps = g->cfg.vehicle.v_max_mps;
+    }
+    out->predicted_s_m = p.s_m;
+    out->predicted_speed_mps = sqrt(p.x);
+    ds = p.k + 1 < n ? g->win[p.k + 1].s_m - p.s_m : 0.0;
+    if (!(ds > 1e-9)) {
+        ds = p.k + 1 < n ? g->win[p.k + 1].s_m - g->win[p.k].s_m : 1.0;
+    }
+    accel_at(g, n, p.k, p.x, ds, p.over, out);
+}
+
 static int state_valid(const fsa_vehicle_state *st)
 {
     return isfinite(st->x_m) && isfinite(st->y_m) && isfinite(st->psi_rad) &&
@@ -439,7 +539,7 @@ static int state_valid(const fsa_vehicle_state *st)
 
 /* What the sweep leaves for the rest of the update: a few numbers, so the
  * sweep's ring of path points is out of scope (its stack reused) by the
- * time the backward pass and the polygon of accel_now need theirs. */
+ * time the backward pass and the polygon of accel_at need theirs. */
 typedef struct sweep_result {
     int n_track;          /* window points asked */
     int n_eval;           /* points evaluated into g->win */
@@ -524,6 +624,11 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
         out->cap_mps = g->cfg.vehicle.v_max_mps;
     }
     binding(g, n, w.end_reason, out);
-    accel_now(g, n, st->speed_mps, out);
+    out->predicted_speed_mps = st->speed_mps;
+    if (g->cfg.actuation_latency_us > 0) {
+        latency_output(g, n, st, now_us, out);
+        return FSA_OK;
+    }
+    accel_at(g, n, 0, st->speed_mps * st->speed_mps, g->win[1].s_m - g->win[0].s_m, 0, out);
     return FSA_OK;
 }

@@ -2,6 +2,7 @@
  * terrain and empty FSA, honourability of the cap, unvouched input. */
 #include "support.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "fsa/governor.h"
@@ -585,6 +586,144 @@ static void test_config_rejected(void **state)
     c = fsa_governor_config_default();
     c.vehicle.model.contacts = FSA_CONTACTS_FOUR; /* quasi-3D is the tricycle's */
     assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_VEH_MODEL);
+    c = fsa_governor_config_default();
+    assert_true(c.actuation_latency_us == 0); /* the library's default: no prediction */
+    c.actuation_latency_us = -1;
+    assert_int_equal(fsa_governor_config_check(&c), FSA_E_ARG);
+    c.actuation_latency_us = FSA_GOV_MAX_LATENCY_US + 1;
+    assert_int_equal(fsa_governor_config_check(&c), FSA_E_ARG);
+}
+
+
+/* ---- Actuation latency ------------------------------------------------- */
+
+static void setup_latency(double horizon, int64_t latency_us)
+{
+    fsa_governor_config c;
+    setup(horizon);
+    c = g.cfg;
+    c.actuation_latency_us = latency_us;
+    assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+}
+
+/* Flat and straight: every point's FSA is |sdd| <= mu_x g0 = a at any
+ * speed (below v_max), K_k.hi = 2 a (H - s_k). A pose 50 ms old and a
+ * latency of 100 ms: the worst case is full acceleration for T = 0.15 s,
+ * v = v0 + a T, s = v0 T + a T^2 / 2, and the cap is the least K.hi up to
+ * the point ahead of s: 2 a (H - s_{k+1}). */
+static void test_latency_closed_form(void **state)
+{
+    fsa_governor_output o;
+    const double a = 0.8 * G0, v0 = 2.0, T = 0.15, H = 5.0, step = 0.2;
+    const int64_t now = 1000000;
+    fsa_vehicle_state s = state_at(0, 0, 0, v0, 0.0, now - 50000);
+    double s_pred = v0 * T + 0.5 * a * T * T, v_pred = v0 + a * T;
+    int k_ahead = (int)floor(s_pred / step) + 1;
+    (void)state;
+    setup_latency(H, 100000);
+    sense(w_flat, 1e9, now);
+    assert_int_equal(fsa_governor_update(&g, &s, now, &o), FSA_OK);
+    printf("predicted s %.12f (closed form %.12f), v %.12f (%.12f)\n", o.predicted_s_m, s_pred,
+           o.predicted_speed_mps, v_pred);
+    assert_close_rel(o.predicted_s_m, s_pred, 1e-6, 1.0); /* FSA vertices are floats */
+    assert_close_rel(o.predicted_speed_mps, v_pred, 1e-6, 1.0);
+    assert_close_rel(o.cap_mps, sqrt(2.0 * a * (H - k_ahead * step)), 1e-6, 1.0);
+    assert_true(o.cap_mps < sqrt(2.0 * a * H) - 0.1); /* lower than without latency */
+    assert_int_equal(o.flags & (FSA_GOV_F_OVERSPEED | FSA_GOV_F_STOP), 0);
+    assert_close_rel(o.sdd_min_mps2, -a, 1e-6, 1.0);
+    assert_true(o.sdd_max_mps2 <= a * (1.0 + 1e-6));
+    /* At 8.5 m/s the pose is inside K_0 (72.25 < 2 a H = 78.5) but 100 ms
+     * of full acceleration is not: brake now, as hard as allowed. */
+    s = state_at(0, 0, 0, 8.5, 0.0, now);
+    assert_int_equal(fsa_governor_update(&g, &s, now, &o), FSA_OK);
+    assert_true(o.flags & FSA_GOV_F_OVERSPEED);
+    assert_close_rel(o.sdd_min_mps2, -a, 1e-6, 1.0);
+    assert_true(o.sdd_max_mps2 <= 0.0);
+    setup_latency(H, 0);
+    sense(w_flat, 1e9, now);
+    assert_int_equal(fsa_governor_update(&g, &s, now, &o), FSA_OK);
+    assert_int_equal(o.flags & FSA_GOV_F_OVERSPEED, 0);
+    assert_true(o.predicted_s_m == 0.0 && o.predicted_speed_mps == 8.5);
+}
+
+/* A latency that takes the vehicle past the known window (1 s at 9 m/s,
+ * 5 m known) is overspeed, with the cap of the window's end. */
+static void test_latency_past_window(void **state)
+{
+    fsa_governor_output o;
+    const int64_t now = 1000000;
+    fsa_vehicle_state s = state_at(0, 0, 0, 9.0, 0.0, now);
+    (void)state;
+    setup_latency(30.0, 1000000);
+    sense(w_flat, 5.0, now);
+    assert_int_equal(fsa_governor_update(&g, &s, now, &o), FSA_OK);
+    assert_true(o.flags & FSA_GOV_F_OVERSPEED);
+    assert_true(o.cap_mps >= 0.0 && o.cap_mps < 1e-6); /* the window's end K is [0, 0] */
+    assert_true(isfinite(o.sdd_min_mps2) && o.sdd_min_mps2 < 0.0);
+}
+
+/* Closed loop: a point vehicle on the flat with the sensor's reach at 8 m
+ * accelerates from rest towards 20 m/s and obeys each output L = 200 ms
+ * after it was computed (it tracks the cap with accelerations inside the
+ * allowed interval; until its first output arrives it holds still), and
+ * holds each for the 20 ms period. With the governor's latency set to L
+ * plus that period (governor.h: the latency includes the frame period) it
+ * stops within the known window (its end, window_end_s_m); with latency 0
+ * it overshoots by about v L. */
+static double drive_to_edge(int64_t gov_latency_us)
+{
+    enum { L_TICKS = 10, TICKS = 400 };
+    const double dt = 0.02;
+    fsa_governor_output q[L_TICKS + 1], o;
+    double x = 0.0, v = 0.0, x_max = 0.0, end_s = -1.0;
+    int i;
+    setup_latency(30.0, gov_latency_us);
+    sense(w_flat, 8.0, 0);
+    for (i = 0; i < TICKS; ++i) {
+        int64_t now = (int64_t)i * 20000;
+        fsa_vehicle_state s = state_at(x, 0, 0, v, 0.0, now);
+        double u = 0.0;
+        sense(w_flat, 8.0, now); /* keep the terrain fresh */
+        assert_int_equal(fsa_governor_update(&g, &s, now, &o), FSA_OK);
+        if (end_s < 0.0) {
+            end_s = o.window_end_s_m;
+        }
+        q[i % (L_TICKS + 1)] = o;
+        if (i >= L_TICKS) {
+            const fsa_governor_output *f = &q[(i - L_TICKS) % (L_TICKS + 1)];
+            double want = f->cap_mps < 20.0 ? f->cap_mps : 20.0;
+            u = (want - v) / dt;
+            u = u < f->sdd_min_mps2 ? f->sdd_min_mps2 : (u > f->sdd_max_mps2 ? f->sdd_max_mps2 : u);
+            if (f->flags & FSA_GOV_F_STOP) {
+                u = -0.8 * G0; /* no interval to keep: full brakes */
+            }
+        }
+        if (v + u * dt < 0.0) { /* stops within the step, and stays */
+            x += v * v / (2.0 * -u);
+            v = 0.0;
+        } else {
+            x += v * dt + 0.5 * u * dt * dt;
+            v += u * dt;
+        }
+        x_max = x > x_max ? x : x_max;
+        if (getenv("FSA_DEBUG_LOOP")) {
+            printf("%d x %.3f v %.3f cap %.3f sdd [%.2f %.2f] fl %x u %.2f\n", i, x, v, o.cap_mps,
+                   o.sdd_min_mps2, o.sdd_max_mps2, o.flags, u);
+        }
+    }
+    printf("latency %lld us: window end %.3f m, farthest %.3f m, final speed %.4f m/s\n",
+           (long long)gov_latency_us, end_s, x_max, v);
+    assert_true(end_s > 5.0);
+    assert_true(v < 1e-3); /* stopped */
+    return x_max - end_s;
+}
+
+static void test_latency_closed_loop(void **state)
+{
+    double with = drive_to_edge(220000), without = drive_to_edge(0);
+    (void)state;
+    assert_true(with <= 0.0);
+    assert_true(without > 0.5);
 }
 
 int main(void)
@@ -599,6 +738,9 @@ int main(void)
         cmocka_unit_test(test_exact_four_wheels_unknown_terrain),
         cmocka_unit_test(test_overspeed_cannot_brake),
         cmocka_unit_test(test_config_rejected),
+        cmocka_unit_test(test_latency_closed_form),
+        cmocka_unit_test(test_latency_past_window),
+        cmocka_unit_test(test_latency_closed_loop),
     };
     return cmocka_run_group_tests_name("governor", tests, NULL, NULL);
 }

@@ -99,7 +99,17 @@ typedef struct fsa_governor_config {
     int64_t terrain_max_age_us; /**< default 2 000 000 */
     int32_t map_nx, map_ny;   /**< <= FSA_GOV_MAP_DIM; default 256 x 256 (fewer if the build's bound is) */
     double cell_m;            /**< map resolution, m; default 0.25 */
+    /** Actuation latency, us, in [0, FSA_GOV_MAX_LATENCY_US]: the time from
+     *  an update to the vehicle obeying its output (bus, brake actuation)
+     *  plus the frame period over which the vehicle holds one output. > 0: the cap is for the state predicted at now + this from
+     *  the pose's stamp, the vehicle accelerating as hard as its FSA allows
+     *  until then (fsa_governor_update). Default 0: no prediction, the cap is
+     *  for the pose as received (the daemon's default is 100 ms). */
+    int64_t actuation_latency_us;
 } fsa_governor_config;
+
+/** Largest actuation latency accepted, us (1 s: 20 m at 20 m/s). */
+#define FSA_GOV_MAX_LATENCY_US 1000000
 
 /** What the governor keeps per window point. */
 typedef struct fsa_window_point {
@@ -120,6 +130,9 @@ typedef struct fsa_governor_output {
     uint32_t flags;           /**< FSA_GOV_F_* */
     int32_t n_points;         /**< window points in the profile */
     double window_end_s_m;    /**< where the window ends, m */
+    double predicted_s_m;     /**< where the vehicle may be when it obeys, m along the window
+                                   (0 with no latency) */
+    double predicted_speed_mps; /**< its speed there, worst case (the pose's with no latency) */
 } fsa_governor_output;
 
 typedef struct fsa_governor {
@@ -176,6 +189,22 @@ fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n);
 /**
  * One control cycle at time now_us. Always fills out (cap 0 + reason on
  * any problem); returns FSA_OK unless an argument is NULL (FSA_E_ARG).
+ *
+ * Actuation latency L = cfg.actuation_latency_us > 0 (MODEL.md "The
+ * governor", latency): the output is obeyed at now + L, and until then the
+ * vehicle is assumed to do the worst its FSA admits: from the pose's state
+ * at st->stamp_us it accelerates along the window at the largest sdd of
+ * each point's FSA at its sd^2 for T = now + L - stamp (>= 0), which puts
+ * it farthest and fastest at every s (any admissible motion is behind and
+ * slower). The cap is then sqrt of the least K_j.hi over the points j it
+ * may have reached (the point ahead of the predicted position included),
+ * so whatever it did in between, obeying the cap from now + L keeps it in
+ * a controllable set; the accelerations are the ones allowed at the
+ * predicted state; if the prediction leaves a K_j on the way (or runs past
+ * the window) FSA_GOV_F_OVERSPEED is set and they are the hardest braking
+ * its FSA allows there. The lower bounds K_j.lo (a minimum speed) are not
+ * propagated: the worst case is taken as the fastest one. Cost: one
+ * polygon slice per point passed.
  */
 fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int64_t now_us,
                                fsa_governor_output *out);

@@ -18,12 +18,15 @@ fsa_daemon_config fsa_daemon_config_default(void)
     c.can_id = 0x3A0;
     c.can_data_id = 0x0FA5;
     c.can_period_ms = 20.0;
+    /* A controller obeys a frame after its period, the bus and the brake's
+     * actuation: 50 to 300 ms (issue 16); the governor predicts over it. */
+    c.node.gov.actuation_latency_us = 100000;
     return c;
 }
 
 /* Millisecond keys are read as doubles and converted after parsing. */
 typedef struct ms_fields {
-    double pose_age, terrain_age, plan_age, future;
+    double pose_age, terrain_age, plan_age, future, latency;
 } ms_fields;
 
 #define KEY(sec, nm, ty, ptr, sz) {sec, nm, ty, ptr, sz, 0}
@@ -46,6 +49,7 @@ static int config_keys(fsa_daemon_config *c, fsa_ini_vehicle *iv, ms_fields *ms,
         DKEY("limits", "future_tolerance_ms", &ms->future),
         DKEY("limits", "max_jump_m", &c->node.max_jump_m),
         DKEY("limits", "quat_tol", &c->node.quat_tol), DKEY("control", "rate_hz", &c->rate_hz),
+        DKEY("control", "actuation_latency_ms", &ms->latency),
         SKEY("lcm", "url", c->lcm_url), SKEY("lcm", "pose_channel", c->pose_channel),
         SKEY("lcm", "tile_channel", c->tile_channel), SKEY("lcm", "path_channel", c->path_channel),
         SKEY("lcm", "status_channel", c->status_channel),
@@ -84,6 +88,7 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     ms.terrain_age = (double)g->terrain_max_age_us / 1000.0;
     ms.plan_age = (double)c.node.plan_max_age_us / 1000.0;
     ms.future = (double)c.node.future_tol_us / 1000.0;
+    ms.latency = (double)g->actuation_latency_us / 1000.0;
     n = config_keys(&c, &iv, &ms, &nx, &ny, &pts, keys, 64);
     st = fsa_read_ini(path, keys, n, lines, err);
     if (st == FSA_FILE_OK) {
@@ -99,6 +104,9 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
         !(ms.future >= 0.0 && ms.future <= 1e9)) {
         return range_error(err, "[limits] ages must be in (0, 1e9] ms, future_tolerance_ms in [0, 1e9]");
     }
+    if (!(ms.latency >= 0.0 && ms.latency <= FSA_GOV_MAX_LATENCY_US / 1000.0)) {
+        return range_error(err, "[control] actuation_latency_ms must be in [0, 1000]");
+    }
     if (!(c.node.quat_tol > 0.0) || !(c.node.max_jump_m >= 0.0) || !isfinite(c.node.max_jump_m)) {
         return range_error(err, "[limits] quat_tol must be > 0 and max_jump_m finite, >= 0");
     }
@@ -109,6 +117,7 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     g->terrain_max_age_us = (int64_t)(ms.terrain_age * 1000.0);
     c.node.plan_max_age_us = (int64_t)(ms.plan_age * 1000.0);
     c.node.future_tol_us = (int64_t)(ms.future * 1000.0);
+    g->actuation_latency_us = (int64_t)llround(ms.latency * 1000.0);
     if (!(c.rate_hz >= 1.0 && c.rate_hz <= 1000.0)) {
         return range_error(err, "[control] rate_hz must be in 1..1000");
     }
@@ -171,7 +180,10 @@ void fsa_daemon_config_help(void)
            "             future_tolerance_ms = %g (stamps later than now + this are\n"
            "             rejected), max_jump_m = %g (a pose may move 1.5 v_max dt + this),\n"
            "             quat_tol = %g (| |q| - 1 | allowed)\n"
-           "  [control]  rate_hz = %g: the control loop (one governor update and status per tick)\n"
+           "  [control]  rate_hz = %g: the control loop (one governor update and status per tick),\n"
+           "             actuation_latency_ms = %g (0..1000): from a frame to the vehicle obeying\n"
+           "             it; the cap is for the state predicted then, the vehicle accelerating\n"
+           "             as hard as its FSA allows until it obeys (0: the pose as received)\n"
            "  [lcm]      url = (LCM default), pose_channel = %s, tile_channel = %s,\n"
            "             path_channel = %s, status_channel = %s\n"
            "  [can]      interface = (none: no CAN socket), id = 0x%X (0..0x7FF: an 11-bit\n"
@@ -183,6 +195,6 @@ void fsa_daemon_config_help(void)
            g->max_points, FSA_WINDOW_MAX_POINTS, g->x_end_m2ps2, g->pose_max_age_us / 1000.0,
            g->terrain_max_age_us / 1000.0, c.node.plan_max_age_us / 1000.0,
            c.node.future_tol_us / 1000.0, c.node.max_jump_m,
-           c.node.quat_tol, c.rate_hz, c.pose_channel, c.tile_channel, c.path_channel,
+           c.node.quat_tol, c.rate_hz, g->actuation_latency_us / 1000.0, c.pose_channel, c.tile_channel, c.path_channel,
            c.status_channel, (unsigned)c.can_id, (unsigned)c.can_data_id, c.can_period_ms);
 }

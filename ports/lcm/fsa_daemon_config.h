@@ -12,7 +12,7 @@
  *   [window]   step_m horizon_m max_points x_end_m2ps2
  *   [limits]   pose_max_age_ms terrain_max_age_ms plan_max_age_ms
  *              future_tolerance_ms max_jump_m quat_tol
- *   [control]  rate_hz
+ *   [control]  rate_hz actuation_latency_ms
  *   [lcm]      url pose_channel tile_channel path_channel status_channel
  *   [can]      interface id data_id period_ms candump
  */
