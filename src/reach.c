@@ -141,3 +141,37 @@ int fsa_reach_accel_range(const fsa_polygon *omega, double x0, double ds, fsa_in
     *u_hi = hi;
     return 1;
 }
+
+fsa_status fsa_reach_forward(const fsa_reach_input *in, int n, double x0, const fsa_interval *K,
+                             double *x, int *n_done, double *t_s)
+{
+    fsa_polygon p;
+    int k;
+    double t = 0.0;
+    if (in == NULL || in->polygon == NULL || in->s == NULL || K == NULL || x == NULL ||
+        n_done == NULL || t_s == NULL || n < 1 || !(x0 >= 0.0) || !isfinite(x0)) {
+        return FSA_E_ARG;
+    }
+    *n_done = 0;
+    *t_s = 0.0;
+    if (!(K[0].lo <= K[0].hi) || x0 < K[0].lo - EPS * (1.0 + x0)) {
+        return FSA_OK; /* no admissible start */
+    }
+    x[0] = x0 < K[0].hi ? x0 : K[0].hi;
+    for (k = 0; k + 1 < n; ++k) {
+        double ds = in->s(in->ctx, k + 1) - in->s(in->ctx, k), lo, hi, v0, v1;
+        in->polygon(in->ctx, k, &p);
+        if (!(K[k + 1].lo <= K[k + 1].hi) || !fsa_reach_accel_range(&p, x[k], ds, K[k + 1], &lo, &hi)) {
+            break;
+        }
+        x[k + 1] = x[k] + 2.0 * ds * hi;
+        /* Rounding at the top of K: never above it, never below 0. */
+        x[k + 1] = x[k + 1] > K[k + 1].hi ? K[k + 1].hi : (x[k + 1] < 0.0 ? 0.0 : x[k + 1]);
+        v0 = sqrt(x[k]);
+        v1 = sqrt(x[k + 1]);
+        t += v0 + v1 > 0.0 ? 2.0 * ds / (v0 + v1) : INFINITY;
+    }
+    *n_done = k + 1;
+    *t_s = t;
+    return FSA_OK;
+}

@@ -59,6 +59,58 @@ static void test_closed_form_cap(void **state)
     check_closed_form(2.0, 1.0, 10.0, 0.0, 10.0, 200.0);  /* stop zone ahead */
 }
 
+/* ---- The forward pass: the time-optimal profile ---------------------- */
+
+/* Box FSAs |sdd| in [-D, A], sd <= V over [0, S] from rest to rest: the
+ * optimum is bang-bang, v^2 = min(2 A s, V^2, 2 D (S - s)) at every point,
+ * and its time V/A + V/D + (S - V^2/2A - V^2/2D)/V when V is reached,
+ * else sqrt(2 s* / A) + sqrt(2 (S - s*) / D) with the switch at
+ * s* = D S / (A + D). The per-segment constant sdd differs from it
+ * only on the segment where the bang switches: rel 1e-3 at 5 cm. */
+static void check_forward(double D, double A, double V, double S)
+{
+    static fsa_interval K[4001];
+    static double x[4001];
+    box_window w;
+    fsa_reach_input in;
+    int first_empty, n, done, k;
+    double t, want;
+    w.D = D; w.A = A; w.V = V; w.vb = V; w.sb = 2.0 * S; w.ds = 0.05;
+    in.ctx = &w;
+    in.polygon = box_polygon;
+    in.s = box_s;
+    n = (int)lround(S / w.ds) + 1;
+    assert_int_equal(fsa_reach_backward(&in, n, 0.0, K, &first_empty), FSA_OK);
+    assert_int_equal(fsa_reach_forward(&in, n, 0.0, K, x, &done, &t), FSA_OK);
+    assert_int_equal(done, n);
+    for (k = 0; k < n; ++k) {
+        double s = k * w.ds, e = 2.0 * A * s;
+        e = e < V * V ? e : V * V;
+        e = e < 2.0 * D * (S - s) ? e : 2.0 * D * (S - s);
+        assert_close_abs(x[k], e, 1e-9 * (1.0 + e));
+    }
+    if (V * V / (2.0 * A) + V * V / (2.0 * D) <= S) {
+        want = V / A + V / D + (S - V * V / (2.0 * A) - V * V / (2.0 * D)) / V;
+    } else {
+        double s_star = D * S / (A + D);
+        want = sqrt(2.0 * s_star / A) + sqrt(2.0 * (S - s_star) / D);
+    }
+    assert_close_rel(t, want, 1e-3, 1.0);
+    /* Starting above K_0 is lowered to it; a start below an empty K stops. */
+    assert_int_equal(fsa_reach_forward(&in, n, 1e6, K, x, &done, &t), FSA_OK);
+    assert_close_abs(x[0], K[0].hi, 0.0);
+    assert_int_equal(fsa_reach_forward(&in, 0, 0.0, K, x, &done, &t), FSA_E_ARG);
+    assert_int_equal(fsa_reach_forward(&in, n, NAN, K, x, &done, &t), FSA_E_ARG);
+}
+
+static void test_forward_closed_form(void **state)
+{
+    (void)state;
+    check_forward(5.0, 3.0, 10.0, 100.0); /* accelerate, cruise, brake */
+    check_forward(5.0, 3.0, 20.0, 40.0);  /* V not reached */
+    check_forward(2.0, 6.0, 4.0, 20.0);
+}
+
 /* ---- The band cut of the backward pass against clipping ------------- */
 
 typedef struct two_points {
@@ -739,6 +791,7 @@ int main(void)
         cmocka_unit_test(test_overspeed_cannot_brake),
         cmocka_unit_test(test_config_rejected),
         cmocka_unit_test(test_latency_closed_form),
+        cmocka_unit_test(test_forward_closed_form),
         cmocka_unit_test(test_latency_past_window),
         cmocka_unit_test(test_latency_closed_loop),
     };

@@ -62,4 +62,22 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
 int fsa_reach_accel_range(const fsa_polygon *omega, double x0, double ds, fsa_interval k_next,
                           double *u_lo, double *u_hi);
 
+/**
+ * The time-optimal profile through controllable sets K (fsa_reach_backward
+ * or fsa_reach_profile over the same input): TOPP-RA's forward pass. From
+ * sd^2 x0 at point 0 (lowered to K_0.hi if above), each segment takes the
+ * largest sdd of Omega_k at x_k that keeps x_{k+1} in K_{k+1}
+ * (fsa_reach_accel_range). Over a whole path, with no horizon, it is the
+ * offline optimum a receding-horizon governor is measured against.
+ * Writes x[0..*n_done-1] (sd^2, m^2/s^2) and *t_s, the time from point 0
+ * to point *n_done - 1 at constant sdd per segment (2 ds / (v_k + v_k+1);
+ * INFINITY if a segment starts and ends at rest).
+ * @param n_done  points the profile reaches: n, or fewer where a K is
+ *                empty or no sdd keeps the next point in its K.
+ * @return FSA_E_ARG for NULL pointers, n < 1 or x0 not finite and >= 0.
+ * Cost: O(n * vertices).
+ */
+fsa_status fsa_reach_forward(const fsa_reach_input *in, int n, double x0, const fsa_interval *K,
+                             double *x, int *n_done, double *t_s);
+
 #endif /* FSA_REACH_H */
