@@ -84,7 +84,7 @@ CAN_LIB  = $(B)/libfsa_can.a
 TOOLS    = $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log $(B)/fsa-analyze $(B)/fsa-scene $(B)/fsa-bench $(B)/fsa-bench-small
 # Rigid-body (ODE) road-bump validation: the simulator, its tool and test.
 BUMPSIM_OBJ = $(B)/tools/bumpsim.o
-TOOLS   += $(B)/fsa-bumpsim
+TOOLS   += $(B)/fsa-bumpsim $(B)/fsa-drive
 TOOLS   += $(B)/fsa-can-monitor
 TEST_C   = $(wildcard tests/test_*.c)
 TEST_CXX = $(wildcard tests/test_*.cpp)
@@ -203,6 +203,9 @@ $(SCENE_MODELS_OBJ): tools/scene_models.cpp tools/scene_models.h tools/bumpsim.h
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
 $(B)/fsa-bumpsim: tools/fsa_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) | $(B)/tools
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lode -linih -lm -o $@
+# The closed loop (issue 16): the simulator's Plant, the governor, the cap frame.
+$(B)/fsa-drive: tools/fsa_drive.cpp tools/bumpsim.h $(BUMPSIM_OBJ) $(FILE_LIB) $(LIB) | $(B)/tools
+	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(FILE_LIB) $(LIB) $(LDFLAGS) -lode -linih -lm -o $@
 # test_bumpsim links the simulator and the models, and runs fsa-scene and fsa-analyze.
 $(B)/tests/test_bumpsim: tests/test_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(B)/fsa-scene $(B)/fsa-analyze | $(B)/tests
 	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lcmocka -lode -linih -lm -o $@

@@ -475,6 +475,9 @@ void observe(const Sim &sim, const Vehicle &veh, const Options &opt, double forc
     }
 }
 
+
+}  // namespace
+
 Outcome fresh_outcome()
 {
     Outcome o;
@@ -483,6 +486,8 @@ Outcome fresh_outcome()
     }
     return o;
 }
+
+namespace {
 
 // The scene's limit by bisection; `at` keeps the last failing run (the
 // final hi), or the run at hi when none fails.
@@ -566,6 +571,54 @@ Limit slope_limit(const Vehicle &veh, double slope, double v0, bool braking, con
     return limit_of([&](double a) { return slope_run(veh, slope, v0, sign * a, opt); }, lo, hi,
                     rel_tol);
 }
+
+// ------------------------------------------------------------------
+// Plant: the Sim behind a header without ODE.
+
+struct Plant::Impl {
+    const Vehicle veh;
+    const Options opt;
+    Sim sim;
+    Impl(const Vehicle &v, const Ground &g, const Options &o)
+        : veh(v), opt(o), sim(veh, g, opt, Lateral::PreviousLoad) {}
+};
+
+Plant::Plant(const Vehicle &veh, const Ground &ground, const Options &opt)
+    : impl_(new Impl(veh, ground, opt)) {}
+
+Plant::~Plant() { delete impl_; }
+
+void Plant::place(double x, double y, double psi, double v)
+{
+    impl_->sim.place(x, y, psi, {v * std::cos(psi), v * std::sin(psi), 0.0}, {0.0, 0.0, 0.0});
+}
+
+void Plant::step(double force, double steer) { impl_->sim.step(force, steer); }
+
+void Plant::observe(double force, Outcome *out) const
+{
+    bumpsim::observe(impl_->sim, impl_->veh, impl_->opt, force, out);
+}
+
+Vec3 Plant::cg() const
+{
+    const dReal *p = dBodyGetPosition(impl_->sim.body());
+    return {p[0], p[1], p[2]};
+}
+
+Vec3 Plant::velocity() const
+{
+    const dReal *v = dBodyGetLinearVel(impl_->sim.body());
+    return {v[0], v[1], v[2]};
+}
+
+Vec3 Plant::forward() const { return body_axis(impl_->sim.body(), 0); }
+
+double Plant::yaw_rate() const { return dBodyGetAngularVel(impl_->sim.body())[2]; }
+
+double Plant::speed() const { return impl_->sim.speed(); }
+
+double Plant::normal(int wheel) const { return impl_->sim.normal(wheel); }
 
 // ------------------------------------------------------------------
 // Vehicle INI

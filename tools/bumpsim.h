@@ -84,11 +84,17 @@ struct Bump {
 
 // The analytic ground: the bump (uniform across y) on a plane rising
 // towards +y at the side slope angle: z = bump.z(x) + y tan(side_slope).
+// Virtual so that a closed-loop tool can put the vehicle on any terrain
+// (fsa-drive: a heightmap); every scene here uses this analytic one.
 struct Ground {
     Bump bump;
     double side_slope = 0.0;     // rad, in (-pi/2, pi/2)
-    double z(double x, double y) const;       // m
-    Vec3 normal(double x, double y) const;    // upward unit normal
+    Ground() = default;
+    Ground(const Ground &) = default;
+    Ground &operator=(const Ground &) = default;
+    virtual ~Ground() = default;
+    virtual double z(double x, double y) const;       // m
+    virtual Vec3 normal(double x, double y) const;    // upward unit normal
 };
 
 enum class Drive { Contacts, Cg };
@@ -185,6 +191,42 @@ Limit circle_limit(const Vehicle &veh, double rho, const Options &opt, double lo
 // braking: the limit of -sdd (slope_run with sdd = -value), else of sdd.
 Limit slope_limit(const Vehicle &veh, double slope, double v0, bool braking, const Options &opt,
                   double lo, double hi, double rel_tol = 1e-4);
+
+// A fresh Outcome: n_min at +infinity, nothing lifted or slid.
+Outcome fresh_outcome();
+
+// ------------------------------------------------------------------
+// The same rigid tricycle for a caller's own loop (fsa-drive, the closed
+// loop with the governor): any Ground, a force and a steering angle per
+// step, the lateral rows from the step before's loads (as circle and
+// slope, where lateral forces move load). Not copyable.
+class Plant {
+public:
+    Plant(const Vehicle &veh, const Ground &ground, const Options &opt);
+    ~Plant();
+    Plant(const Plant &) = delete;
+    Plant &operator=(const Plant &) = delete;
+    // On the ground at CG track (x, y), heading psi (rad), speed v (m/s)
+    // along the heading, no rotation.
+    void place(double x, double y, double psi, double v);
+    // One step of opt.dt: force (N, + forward) along the wheels' rolling
+    // directions shared by load (Options::drive), front wheel steered by
+    // steer (rad, + left).
+    void step(double force, double steer);
+    // Fold this step into out (lift-off, lateral slip, friction use of
+    // force): the scenes' observer.
+    void observe(double force, Outcome *out) const;
+    Vec3 cg() const;               // CG position, world, m
+    Vec3 velocity() const;         // CG velocity, world, m/s
+    Vec3 forward() const;          // body x axis, world (unit)
+    double yaw_rate() const;       // about world z, rad/s
+    double speed() const;          // the held speed (Options::hold), m/s
+    double normal(int wheel) const;  // last step's normal force, N
+
+private:
+    struct Impl;
+    Impl *impl_;
+};
 
 // Read the [vehicle] section (keys as data/vehicle.ini). Returns false and
 // sets err ("FILE:LINE: problem" or "FILE: problem") on failure.

@@ -1,0 +1,749 @@
+// fsa-drive: the governor with a vehicle in the loop (issue 16). The rigid
+// tricycle of bumpsim (ODE, bumpsim::Plant) drives along a path over a
+// terrain; a simulated sensor feeds the governor tiles of the terrain
+// around it; each control tick the governor's output is encoded as the
+// real CAN frame (fsa_capframe_encode), delayed by the actuation latency,
+// checked by the receiver (CRC, data ID, alive counter) and obeyed by a
+// longitudinal controller tracking min(v_desired, cap) with accelerations
+// inside the frame's interval (a lost or bad frame: hold the last good one,
+// then stop on timeout). In process: the governor library directly, no
+// daemon (the LCM / candump wiring is the next step, see docs/results.md).
+//
+// Metrics (docs/results.md "Closed loop"): FSA violations at the vehicle's
+// own position for the vehicle's model and the exact one, lift-off and
+// sliding in the plant, STOPs and their reasons, lap time and its ratio to
+// the offline time-optimal lap (fsa_reach_profile + fsa_reach_forward over
+// the whole path, same FSAs, no horizon). One summary line on stdout, one
+// CSV row per control tick with --csv. Deterministic from --seed.
+#include "bumpsim.h"
+
+extern "C" {
+#include "fsa/capframe.h"
+#include "fsa/governor.h"
+#include "fsa/model.h"
+#include "fsa/path.h"
+#include "fsa/reach.h"
+#include "fsa_files.h"
+}
+
+#if __has_include("noise.h")
+extern "C" {
+#include "noise.h"  // the noise branch's seeded per-cell sensor noise
+}
+#define FSA_DRIVE_HAVE_NOISE 1
+#else
+#define FSA_DRIVE_HAVE_NOISE 0
+#endif
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+constexpr double kG0 = FSA_G0;
+constexpr int64_t kTickUs = 20000;   // control rate 50 Hz, one frame a tick
+constexpr double kTick = kTickUs * 1e-6;
+
+struct Args {
+    const char *asc = nullptr, *path = nullptr, *vehicle = nullptr, *csv = nullptr;
+    const char *name = "drive";
+    double v_desired = -1.0;     // m/s; default the vehicle's v_max
+    double latency_ms = 100.0;   // plant: frame to obeying it
+    double gov_latency_ms = -1.0;// governor's actuation_latency (default latency + frame period)
+    double sensor_range = 20.0;  // m
+    double sensor_period_ms = 100.0;
+    double noise = 0.0;          // sensor sigma, m
+    double drop = 0.0;           // frame loss probability
+    double timeout_ms = 100.0;   // no good frame for this long: stop
+    double dt = 2e-4;            // plant step, s
+    double tol_u = 0.3;          // violation tolerance in sdd, m/s^2
+    double tol_x = 0.02;         // ... and relative in sd^2
+    double t_max = 0.0;          // s; default 3 x optimum + 10
+    double actuator_ms = 30.0;   // force lag (first order) of the plant's actuator
+    // ODE contact CFM: at bumpsim's 1e-9 the LCP fails under full braking
+    // (841 "LCP internal error" steps and phantom lift-offs on flat ground,
+    // 0 at 1e-5); softer normals, the lateral rows keep their own CFM.
+    double cfm = 1e-5;
+    uint64_t seed = 1;
+    bool plan = true, ignore_cap = false;
+};
+
+void usage(FILE *f)
+{
+    std::fprintf(f,
+        "usage: fsa-drive --asc TERRAIN.asc --path PATH.csv [--vehicle V.ini] [--name NAME]\n"
+        "                 [--v-desired M/S] [--latency-ms MS] [--gov-latency-ms MS]\n"
+        "                 [--no-plan] [--ignore-cap] [--noise SIGMA_M] [--seed N]\n"
+        "                 [--sensor-range M] [--sensor-period-ms MS] [--drop P]\n"
+        "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
+        "                 [--t-max S] [--actuator-ms MS] [--csv FILE]\n\n"
+        "Closed loop: the ODE tricycle (bumpsim) along PATH over TERRAIN, the governor\n"
+        "at 50 Hz fed by a simulated sensor (tiles within --sensor-range [20] m every\n"
+        "--sensor-period-ms [100], --noise sigma per cell, seeded), its output encoded\n"
+        "as the CAN cap frame, obeyed --latency-ms [100] later (frames lost with\n"
+        "probability --drop, seeded; no good frame for --timeout-ms [100]: stop);\n"
+        "the force follows the command with a first-order lag of --actuator-ms [30].\n"
+        "The governor predicts over --gov-latency-ms (default latency + the 20 ms\n"
+        "frame period; 0: no compensation). --ignore-cap drives v_desired regardless.\n"
+        "--no-plan: the governor follows the extrapolated arc, not the path.\n"
+        "Violation: (sdd, sd^2) outside the vehicle's own point's FSA by more than\n"
+        "--tol-sdd [0.3] m/s^2 at sd^2 (1 - --tol-x [0.02]) (vehicle's model and exact).\n"
+        "Prints one summary line; --csv writes one row per control tick.\n"
+        "Exit status: 0 ran, 1 input error, 2 usage error.\n");
+}
+
+bool parse(int argc, char **argv, Args *a)
+{
+    for (int i = 1; i < argc; ++i) {
+        const std::string k = argv[i];
+        auto val = [&](void) -> const char * { return i + 1 < argc ? argv[++i] : nullptr; };
+        auto num = [&](double *d) {
+            const char *v = val();
+            char *end = nullptr;
+            if (v == nullptr) return false;
+            *d = std::strtod(v, &end);
+            return end != v && *end == '\0' && std::isfinite(*d);
+        };
+        double d = 0.0;
+        bool ok = true;
+        if (k == "--asc") ok = (a->asc = val()) != nullptr;
+        else if (k == "--path") ok = (a->path = val()) != nullptr;
+        else if (k == "--vehicle") ok = (a->vehicle = val()) != nullptr;
+        else if (k == "--csv") ok = (a->csv = val()) != nullptr;
+        else if (k == "--name") ok = (a->name = val()) != nullptr;
+        else if (k == "--v-desired") ok = num(&a->v_desired) && a->v_desired > 0.0;
+        else if (k == "--latency-ms") ok = num(&a->latency_ms) && a->latency_ms >= 0.0;
+        else if (k == "--gov-latency-ms") ok = num(&a->gov_latency_ms) && a->gov_latency_ms >= 0.0;
+        else if (k == "--sensor-range") ok = num(&a->sensor_range) && a->sensor_range > 1.0;
+        else if (k == "--sensor-period-ms") ok = num(&a->sensor_period_ms) && a->sensor_period_ms >= 20.0;
+        else if (k == "--noise") ok = num(&a->noise) && a->noise >= 0.0;
+        else if (k == "--drop") ok = num(&a->drop) && a->drop >= 0.0 && a->drop <= 1.0;
+        else if (k == "--timeout-ms") ok = num(&a->timeout_ms) && a->timeout_ms > 0.0;
+        else if (k == "--dt") ok = num(&a->dt) && a->dt > 0.0 && a->dt <= 1e-3;
+        else if (k == "--tol-sdd") ok = num(&a->tol_u) && a->tol_u >= 0.0;
+        else if (k == "--tol-x") ok = num(&a->tol_x) && a->tol_x >= 0.0 && a->tol_x < 1.0;
+        else if (k == "--t-max") ok = num(&a->t_max) && a->t_max > 0.0;
+        else if (k == "--cfm") ok = num(&a->cfm) && a->cfm > 0.0;
+        else if (k == "--actuator-ms") ok = num(&a->actuator_ms) && a->actuator_ms >= 0.0;
+        else if (k == "--seed") ok = num(&d) && d >= 0.0, a->seed = (uint64_t)d;
+        else if (k == "--no-plan") a->plan = false;
+        else if (k == "--ignore-cap") a->ignore_cap = true;
+        else if (k == "--help") { usage(stdout); std::exit(0); }
+        else ok = false;
+        if (!ok) {
+            std::fprintf(stderr, "fsa-drive: bad or missing value for %s\n", k.c_str());
+            return false;
+        }
+    }
+    if (a->asc == nullptr || a->path == nullptr) {
+        std::fprintf(stderr, "fsa-drive: --asc and --path are required\n");
+        return false;
+    }
+    if (a->noise > 0.0 && !FSA_DRIVE_HAVE_NOISE) {
+        // Seam: tools/noise.h (the noise branch) brings the shared sensor noise.
+        std::fprintf(stderr, "fsa-drive: --noise needs tools/noise.h (not in this build)\n");
+        return false;
+    }
+    return true;
+}
+
+// splitmix64: the frame-loss draws (deterministic from the seed).
+struct Rng {
+    uint64_t s;
+    double uniform()
+    {
+        uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+        z ^= z >> 31;
+        return (double)(z >> 11) * (1.0 / 9007199254740992.0);
+    }
+};
+
+// The plant's ground: the terrain file through the core's height query
+// (the same surface the governor's exact oracle sees).
+struct TerrainGround : bumpsim::Ground {
+    const fsa_terrain *t;
+    explicit TerrainGround(const fsa_terrain *terrain) : t(terrain) {}
+    double z(double x, double y) const override
+    {
+        double h = 0.0;
+        fsa_vec3 n;
+        return fsa_terrain_height_normal(t, x, y, &h, &n) == FSA_OK ? h : 0.0;
+    }
+    bumpsim::Vec3 normal(double x, double y) const override
+    {
+        double h;
+        fsa_vec3 n;
+        if (fsa_terrain_height_normal(t, x, y, &h, &n) != FSA_OK) {
+            return {0.0, 0.0, 1.0};
+        }
+        return {n.x, n.y, n.z};
+    }
+};
+
+bumpsim::Vehicle plant_vehicle(const fsa_vehicle &v)
+{
+    bumpsim::Vehicle p;
+    p.mass = v.mass_kg;
+    p.wheelbase = v.wheelbase_m;
+    p.track = v.track_m;
+    p.cg_behind_front = v.cg_behind_front_m;
+    p.cg_height = v.cg_height_m;
+    p.ixx = v.ixx_kgm2;
+    p.iyy = v.iyy_kgm2;
+    p.izz = v.izz_kgm2;
+    p.mu_x = v.mu_x;
+    p.mu_y = v.mu_y;
+    p.v_max = v.v_max_mps;
+    return p;
+}
+
+// ---- The offline optimum over the whole path -------------------------
+
+struct Offline {
+    std::vector<fsa_polygon> poly;
+    std::vector<double> s, s_h, x;  // 3-D and horizontal arc length, sd^2
+    std::vector<fsa_interval> K;
+    int n_done = 0;
+};
+
+void off_polygon(const void *ctx, int k, fsa_polygon *out)
+{
+    *out = static_cast<const Offline *>(ctx)->poly[(size_t)k];
+}
+double off_s(const void *ctx, int k) { return static_cast<const Offline *>(ctx)->s[(size_t)k]; }
+
+// FSAs along the whole path (the spline the governor's plan uses, poses
+// on the true terrain), then the backward and forward passes.
+bool offline_optimum(const fsa_spline &sp, const fsa_terrain &t, const fsa_vehicle &veh,
+                     double step, Offline *o)
+{
+    const int cap = (int)(sp.length_m / step) + 3;
+    std::vector<fsa_path_point> pts((size_t)cap);
+    int n = 0;
+    if (fsa_path_sample(&sp, step, pts.data(), cap, &n) != FSA_OK || n < 3) {
+        return false;
+    }
+    (void)fsa_path_solve_poses(&t, &veh, pts.data(), n, nullptr);
+    (void)fsa_path_differentiate(pts.data(), n);
+    const fsa_options opt = fsa_options_default();
+    std::unique_ptr<fsa_x3_work> work(new fsa_x3_work);
+    int m = 0;
+    for (int k = 0; k < n && pts[(size_t)k].status == FSA_OK; ++k, ++m) {
+        fsa_polygon p;
+        if (fsa_model_eval_total(&veh, &pts[(size_t)k], &t, &opt, work.get(), &p, nullptr,
+                                 nullptr) != FSA_OK || p.n == 0) {
+            break;
+        }
+        o->poly.push_back(p);
+        o->s.push_back(pts[(size_t)k].s_m);
+        o->s_h.push_back(k * step);
+    }
+    if (m < 2) {
+        return false;
+    }
+    m = (int)o->poly.size();
+    o->K.resize((size_t)m);
+    o->x.resize((size_t)m);
+    fsa_reach_input in;
+    in.ctx = o;
+    in.polygon = off_polygon;
+    in.s = off_s;
+    int kept = 0;
+    double t_s = 0.0;
+    if (fsa_reach_profile(&in, m, 0.0, o->K.data(), &kept) != FSA_OK ||
+        fsa_reach_forward(&in, kept, 0.0, o->K.data(), o->x.data(), &o->n_done, &t_s) != FSA_OK) {
+        return false;
+    }
+    return true;
+}
+
+// Time of the optimum from its start to horizontal arc length s_h.
+double offline_time_to(const Offline &o, double s_h)
+{
+    double t = 0.0;
+    for (int k = 0; k + 1 < o.n_done && o.s_h[(size_t)k + 1] <= s_h + 1e-9; ++k) {
+        const double v0 = std::sqrt(o.x[(size_t)k]), v1 = std::sqrt(o.x[(size_t)k + 1]);
+        t += v0 + v1 > 0.0 ? 2.0 * (o.s[(size_t)k + 1] - o.s[(size_t)k]) / (v0 + v1) : INFINITY;
+    }
+    return t;
+}
+
+double offline_speed_at(const Offline &o, double s_h)
+{
+    if (o.n_done < 1) return 0.0;
+    int k = (int)std::floor(s_h / (o.s_h.size() > 1 ? o.s_h[1] : 1.0));
+    k = k < 0 ? 0 : (k >= o.n_done ? o.n_done - 1 : k);
+    return std::sqrt(o.x[(size_t)k]);
+}
+
+// ---- The simulated sensor --------------------------------------------
+
+// A tile of the true terrain within range of (x, y) on the governor's
+// lattice, stamped now, with per-cell noise when asked.
+void sense(fsa_governor *g, const fsa_terrain &truth, double x, double y, double range,
+           double sigma, uint64_t seed, int64_t now, std::vector<float> *buf)
+{
+    const fsa_terrain &m = g->map;
+    const double c = m.cell_m;
+    const int32_t i0 = (int32_t)std::floor((x - range - m.x0_m) / c);
+    const int32_t j0 = (int32_t)std::floor((y - range - m.y0_m) / c);
+    const int32_t nx = (int32_t)std::ceil(2.0 * range / c) + 1, ny = nx;
+    buf->assign((size_t)nx * (size_t)ny, NAN);
+    fsa_tile tile;
+    std::memset(&tile, 0, sizeof tile);
+    tile.nx = nx;
+    tile.ny = ny;
+    tile.cell_m = c;
+    tile.x0_m = m.x0_m + i0 * c;
+    tile.y0_m = m.y0_m + j0 * c;
+    tile.stamp_us = now;
+    for (int32_t j = 0; j < ny; ++j) {
+        for (int32_t i = 0; i < nx; ++i) {
+            const double px = tile.x0_m + i * c, py = tile.y0_m + j * c;
+            double z;
+            fsa_vec3 n;
+            if ((px - x) * (px - x) + (py - y) * (py - y) > range * range ||
+                fsa_terrain_height_normal(&truth, px, py, &z, &n) != FSA_OK) {
+                continue;
+            }
+#if FSA_DRIVE_HAVE_NOISE
+            if (sigma > 0.0) {
+                z += sigma * fsa_noise_gauss(seed, fsa_noise_index(px, c), fsa_noise_index(py, c));
+            }
+#else
+            (void)sigma;
+            (void)seed;
+#endif
+            (*buf)[(size_t)(i + nx * j)] = (float)z;
+        }
+    }
+    tile.h = buf->data();
+    int32_t w = 0;
+    (void)fsa_governor_ingest(g, &tile, &w);
+}
+
+// ---- The receiver (the controller's side of the bus) -----------------
+
+// Seam: once fsa_capframe_rx_* (the interop branch, P01's receiver) is in
+// main, this is fsa_capframe_rx_frame / _rx_none / _rx_usable.
+struct Receiver {
+    uint16_t data_id = FSA_CAPFRAME_DEFAULT_DATA_ID;
+    bool have = false;
+    uint8_t last_counter = 0;
+    int64_t last_good_us = 0;
+    fsa_cap_msg msg{};
+    long bad = 0, repeats = 0;
+    // A frame on the bus at t_us: decode and check; keep it if good and new.
+    void frame(const uint8_t data[8], int64_t t_us)
+    {
+        fsa_cap_msg m;
+        uint8_t c;
+        if (fsa_capframe_decode(data, data_id, &m, &c) != FSA_CAPFRAME_OK) {
+            ++bad;
+            return;
+        }
+        if (have && c == last_counter) {
+            ++repeats;  // a repeated frame is stale: not taken
+            return;
+        }
+        have = true;
+        last_counter = c;
+        last_good_us = t_us;
+        msg = m;
+    }
+    bool fresh(int64_t now_us, int64_t timeout_us) const
+    {
+        return have && now_us - last_good_us <= timeout_us;
+    }
+};
+
+struct InFlight {
+    int64_t due_us;
+    uint8_t data[8];
+};
+
+// ---- The vehicle's own point's FSA (the check) -----------------------
+
+// The FSA at the vehicle's own state on the TRUE terrain (the terrain
+// file itself, not the governor's map): three points 0.1 m apart along the
+// arc of its yaw rate from where it is, posed on the truth, point 0
+// differentiated one-sided (fsa_path_differentiate_at), its total FSA
+// under the model of v. A violation is (sdd, sd^2) outside it by more
+// than tol_u at sd^2 (1 - tol_x).
+struct Oracle {
+    fsa_vehicle v;
+    std::unique_ptr<fsa_x3_work> work{new fsa_x3_work};
+    // 1: checked, *viol set; 0: the pose or derivatives failed (unchecked).
+    int check(const fsa_terrain &truth, const fsa_vehicle_state &st, double u, double x,
+              double tol_u, double tol_x, int *viol)
+    {
+        fsa_path_point p[3];
+        const double ds = 0.1;
+        double k = st.speed_mps > 0.5 ? st.yaw_rate_rps / st.speed_mps : 0.0;
+        k = std::fmax(-1.0, std::fmin(1.0, k));
+        double px = st.x_m, py = st.y_m, psi = st.psi_rad;
+        for (int i = 0; i < 3; ++i) {
+            std::memset(&p[i], 0, sizeof p[i]);
+            p[i].x_m = px;
+            p[i].y_m = py;
+            p[i].psi_rad = psi;
+            if (fsa_pose_solve_from(&truth, &v, px, py, psi, 1e-10, i > 0 ? &p[i - 1].pose : nullptr,
+                                    &p[i].pose) != FSA_OK) {
+                return 0;
+            }
+            p[i].s_m = i == 0 ? 0.0 : p[i - 1].s_m + fsa_v3_norm(fsa_v3_sub(p[i].pose.c, p[i - 1].pose.c));
+            p[i].status = FSA_OK;
+            px += ds * std::cos(psi + 0.5 * k * ds);
+            py += ds * std::sin(psi + 0.5 * k * ds);
+            psi += k * ds;
+        }
+        if (fsa_path_differentiate_at(&p[0], &p[1], &p[2], &p[0]) != FSA_OK) {
+            return 0;
+        }
+        p[0].status = FSA_OK;
+        fsa_polygon poly;
+        const fsa_options opt = fsa_options_default();
+        if (fsa_model_eval_total(&v, &p[0], &truth, &opt, work.get(), &poly, nullptr, nullptr) !=
+            FSA_OK) {
+            return 0;
+        }
+        double lo, hi;
+        const double xs = x * (1.0 - tol_x);
+        if (poly.n == 0 || !fsa_polygon_u_range_at(&poly, xs, 1e-9 * (1.0 + xs), &lo, &hi)) {
+            *viol = 1;
+            return 1;
+        }
+        *viol = u < lo - tol_u || u > hi + tol_u;
+        return 1;
+    }
+};
+
+// ---- Path following ---------------------------------------------------
+
+struct Follower {
+    const fsa_spline *sp;
+    double s_h = 0.0;  // progress, horizontal arc length of the nearest point
+    void project(double x, double y)
+    {
+        double best = INFINITY, at = s_h;
+        for (double s = s_h - 0.5; s <= s_h + 2.0; s += 0.01) {
+            double px, py, psi;
+            if (fsa_spline_eval(sp, s, &px, &py, &psi) != FSA_OK) continue;
+            const double d = (px - x) * (px - x) + (py - y) * (py - y);
+            if (d < best) {
+                best = d;
+                at = s < 0.0 ? 0.0 : (s > sp->length_m ? sp->length_m : s);
+            }
+        }
+        s_h = at;
+    }
+    // Pure pursuit from the rear axle of the kinematic tricycle.
+    double steer(const fsa_vehicle &v, double x, double y, double psi, double speed) const
+    {
+        const double b = v.wheelbase_m - v.cg_behind_front_m;
+        const double rx = x - b * std::cos(psi), ry = y - b * std::sin(psi);
+        const double ld = std::fmax(2.0, 0.6 * speed);
+        double px, py, ppsi;
+        (void)fsa_spline_eval(sp, s_h + ld, &px, &py, &ppsi);
+        if (s_h + ld > sp->length_m) {  // beyond the end: along the end tangent
+            const double extra = s_h + ld - sp->length_m;
+            px += extra * std::cos(ppsi);
+            py += extra * std::sin(ppsi);
+        }
+        const double alpha = std::atan2(py - ry, px - rx) - psi;
+        const double d = std::hypot(px - rx, py - ry);
+        return std::atan2(2.0 * v.wheelbase_m * std::sin(alpha), std::fmax(d, 0.5));
+    }
+};
+
+// Plan vertices ahead of the vehicle (every 1 m, the governor's bound of
+// 64), as a planner would send them.
+int plan_ahead(const fsa_spline &sp, double s_h, double *xy)
+{
+    int n = 0;
+    for (int k = 0; k < FSA_GOV_PLAN_MAX_VERTICES; ++k) {
+        const double s = s_h - 1.0 + k;
+        if (s > sp.length_m) break;
+        double psi;
+        (void)fsa_spline_eval(&sp, s < 0.0 ? 0.0 : s, &xy[2 * n], &xy[2 * n + 1], &psi);
+        if (n > 0 && xy[2 * n] == xy[2 * n - 2] && xy[2 * n + 1] == xy[2 * n - 1]) continue;
+        ++n;
+    }
+    return n;
+}
+
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    Args a;
+    if (!parse(argc, argv, &a)) {
+        usage(stderr);
+        return 2;
+    }
+    fsa_file_error err;
+    fsa_terrain truth;
+    fsa_cell *cells = nullptr;
+    double *xy = nullptr;
+    int n_xy = 0;
+    fsa_vehicle veh = fsa_vehicle_default();
+    if (fsa_read_asc(a.asc, &truth, &cells, &err) != FSA_FILE_OK ||
+        fsa_read_path_csv(a.path, &xy, &n_xy, &err) != FSA_FILE_OK ||
+        (a.vehicle != nullptr && fsa_read_vehicle_ini(a.vehicle, &veh, &err) != FSA_FILE_OK)) {
+        std::fprintf(stderr, "fsa-drive: %s\n", err.msg);
+        return 1;
+    }
+    if (a.v_desired > 0.0) {
+        veh.v_max_mps = a.v_desired;  // the vehicle's set speed is its top speed here
+    }
+    const double v_des = veh.v_max_mps;
+    std::vector<fsa_spline_knot> knots((size_t)n_xy);
+    fsa_spline sp;
+    if (fsa_spline_fit(&sp, knots.data(), n_xy, xy, n_xy) != FSA_OK) {
+        std::fprintf(stderr, "fsa-drive: cannot fit the path\n");
+        return 1;
+    }
+
+    // The offline optimum: same vehicle, same FSAs, the whole path.
+    Offline off;
+    if (!offline_optimum(sp, truth, veh, 0.25, &off)) {
+        std::fprintf(stderr, "fsa-drive: no FSA at the path's start (offline pass)\n");
+        return 1;
+    }
+    const double s_lap = sp.length_m - 1.0;  // the lap ends 1 m before the path's end
+    const double t_opt = offline_time_to(off, s_lap);
+    const double t_max = a.t_max > 0.0 ? a.t_max : (std::isfinite(t_opt) ? 3.0 * t_opt : 60.0) + 10.0;
+
+    // The governor in the loop.
+    std::unique_ptr<fsa_governor> gov(new fsa_governor);
+    fsa_governor_config gc = fsa_governor_config_default();
+    gc.vehicle = veh;
+    const double gov_lat_ms = a.gov_latency_ms >= 0.0 ? a.gov_latency_ms : a.latency_ms + kTick * 1e3;
+    gc.actuation_latency_us = (int64_t)std::llround(gov_lat_ms * 1000.0);
+    double x0, y0, psi0;
+    (void)fsa_spline_eval(&sp, 0.0, &x0, &y0, &psi0);
+    if (fsa_governor_init(gov.get(), &gc, x0, y0) != FSA_OK) {
+        std::fprintf(stderr, "fsa-drive: governor configuration rejected\n");
+        return 1;
+    }
+    Oracle ora_model, ora_exact;
+    ora_model.v = veh;
+    ora_model.v.v_max_mps = 100.0;  // the check is the FSA's, not the set speed
+    ora_exact.v = ora_model.v;
+    ora_exact.v.model.kind = FSA_MODEL_EXACT3D;
+    ora_exact.v.model.contacts = FSA_CONTACTS_TRICYCLE;
+
+    // The plant.
+    TerrainGround ground(&truth);
+    bumpsim::Options po;
+    po.dt = a.dt;
+    po.cfm = a.cfm;
+    const bumpsim::Vehicle pv = plant_vehicle(veh);
+    bumpsim::Plant plant(pv, ground, po);
+    plant.place(x0, y0, psi0, 0.0);
+    bumpsim::Outcome outcome = bumpsim::fresh_outcome();
+
+    FILE *csv = nullptr;
+    if (a.csv != nullptr && (csv = std::fopen(a.csv, "w")) == nullptr) {
+        std::fprintf(stderr, "fsa-drive: cannot write %s\n", a.csv);
+        return 1;
+    }
+    if (csv != nullptr) {
+        std::fprintf(csv, "t_s,s_h_m,x_m,y_m,speed_mps,sdd_mps2,cap_mps,frame_cap_mps,sdd_min_mps2,"
+                          "sdd_max_mps2,flags,reason,v_opt_mps,viol_model,viol_exact,n_min,mode\n");
+    }
+
+    Follower fol{&sp};
+    Receiver rx;
+    Rng rng{a.seed};
+    std::vector<InFlight> bus;
+    std::vector<float> tile_buf;
+    std::vector<double> plan_xy(2 * FSA_GOV_PLAN_MAX_VERTICES);
+    const int64_t lat_us = (int64_t)std::llround(a.latency_ms * 1000.0);
+    const int64_t timeout_us = (int64_t)std::llround(a.timeout_ms * 1000.0);
+    const int64_t sensor_us = (int64_t)std::llround(a.sensor_period_ms * 1000.0);
+    const long steps_per_tick = std::lround(kTick / a.dt);
+    long viol_model = 0, viol_exact = 0, unchecked = 0, ticks = 0, stop_ticks = 0, stops = 0;
+    long timeouts = 0, lost = 0, reasons[FSA_REASON_LAST + 2] = {0};
+    double lap = INFINITY, v_prev = 0.0, a_cmd = 0.0, force = 0.0, steer = 0.0, worst_x = 0.0;
+    bool was_stop = false, in_timeout = false;
+    uint8_t counter = 0;
+    int64_t now = 0;
+    const double a_lim = 0.5 * veh.mu_x * kG0;  // the cap-ignoring driver's limit
+    const double a_stop = -0.5 * veh.mu_x * kG0;
+
+    for (; now * 1e-6 <= t_max; now += kTickUs) {
+        const bumpsim::Vec3 c = plant.cg(), f = plant.forward();
+        // Signed speed along the heading for the controller (a braking
+        // force must never push a vehicle at rest backwards), >= 0 for the
+        // governor.
+        const bumpsim::Vec3 vel = plant.velocity();
+        const double v_fwd = vel.x * f.x + vel.y * f.y + vel.z * f.z;
+        const double psi = std::atan2(f.y, f.x), v = std::fmax(0.0, v_fwd);
+        fol.project(c.x, c.y);
+        fsa_vehicle_state st;
+        st.stamp_us = now;
+        st.x_m = c.x;
+        st.y_m = c.y;
+        st.psi_rad = psi;
+        st.speed_mps = v;
+        st.yaw_rate_rps = plant.yaw_rate();
+
+        // Sensor and planner, then the governor and its frame.
+        if (now % sensor_us == 0) {
+            (void)fsa_terrain_recenter(&gov->map, c.x, c.y);
+            sense(gov.get(), truth, c.x, c.y, a.sensor_range, a.noise, a.seed, now, &tile_buf);
+        }
+        if (a.plan && now % 200000 == 0) {
+            (void)fsa_governor_set_plan(gov.get(), plan_xy.data(), plan_ahead(sp, fol.s_h, plan_xy.data()));
+        }
+        fsa_governor_output go;
+        (void)fsa_governor_update(gov.get(), &st, now, &go);
+        fsa_cap_msg m;
+        m.cap_mps = go.cap_mps;
+        m.sdd_min_mps2 = go.sdd_min_mps2;
+        m.sdd_max_mps2 = go.sdd_max_mps2;
+        m.flags = go.flags;
+        m.reason = (uint8_t)go.reason;
+        InFlight fr;
+        fr.due_us = now + lat_us;
+        (void)fsa_capframe_encode(&m, counter, FSA_CAPFRAME_DEFAULT_DATA_ID, fr.data);
+        counter = fsa_capframe_next_counter(counter);
+        if (rng.uniform() >= a.drop) {
+            bus.push_back(fr);
+        } else {
+            ++lost;
+        }
+        const bool stop_now = (go.flags & FSA_GOV_F_STOP) != 0;
+        stop_ticks += stop_now;
+        stops += stop_now && !was_stop;
+        if (stop_now && !was_stop) {
+            ++reasons[go.reason <= FSA_REASON_LAST ? go.reason : FSA_REASON_LAST + 1];
+        }
+        was_stop = stop_now;
+
+        // Frames due by now reach the controller.
+        size_t kept = 0;
+        for (size_t i = 0; i < bus.size(); ++i) {
+            if (bus[i].due_us <= now) {
+                rx.frame(bus[i].data, now);
+            } else {
+                bus[kept++] = bus[i];
+            }
+        }
+        bus.resize(kept);
+
+        // The controller: min(v_desired, cap) inside the frame's interval.
+        const char *mode = "track";
+        if (a.ignore_cap) {
+            a_cmd = std::fmax(-a_lim, std::fmin(a_lim, (v_des - v) / 0.5));
+            mode = "ignore";
+        } else if (!rx.have) {
+            a_cmd = v > 0.0 ? a_stop : 0.0;  // no frame yet: stand
+            mode = "wait";
+        } else if (!rx.fresh(now, timeout_us)) {
+            a_cmd = v > 0.0 ? a_stop : 0.0;
+            timeouts += !in_timeout;
+            mode = "timeout";
+        } else if (rx.msg.flags & FSA_GOV_F_STOP) {
+            a_cmd = v > 0.0 ? a_stop : 0.0;
+            mode = "stop";
+        } else {
+            // Towards the cap with a 0.1 s time constant, clamped to the
+            // frame's interval (whose upper end is the braking the profile
+            // needs when the cap falls): the governor's promise assumes the
+            // vehicle brakes as the frame demands.
+            const double want = std::fmin(v_des, rx.msg.cap_mps);
+            a_cmd = std::fmax(rx.msg.sdd_min_mps2, std::fmin(rx.msg.sdd_max_mps2, (want - v) / 0.1));
+        }
+        in_timeout = !a.ignore_cap && rx.have && !rx.fresh(now, timeout_us);
+
+        // The check at the vehicle's own point: the last tick's mean sdd
+        // at this tick's sd^2.
+        const double sdd = ticks > 0 ? (v - v_prev) / kTick : 0.0;
+        int vm = 0, ve = 0;
+        if (ticks > 2 && v > 0.05) {
+            if (ora_model.check(truth, st, sdd, v * v, a.tol_u, a.tol_x, &vm)) viol_model += vm;
+            else ++unchecked;
+            if (ora_exact.check(truth, st, sdd, v * v, a.tol_u, a.tol_x, &ve)) viol_exact += ve;
+            else ++unchecked;
+        }
+        if (csv != nullptr) {
+            double nmin = INFINITY;
+            for (int w = 0; w < bumpsim::WHEELS; ++w) {
+                nmin = std::fmin(nmin, plant.normal(w) / bumpsim::static_normal(pv, w));
+            }
+            std::fprintf(csv, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%u,%d,%.4f,%d,%d,%.4f,%s\n",
+                         now * 1e-6, fol.s_h, c.x, c.y, v, sdd, go.cap_mps,
+                         rx.have ? rx.msg.cap_mps : 0.0, rx.msg.sdd_min_mps2, rx.msg.sdd_max_mps2,
+                         (unsigned)go.flags, (int)go.reason, offline_speed_at(off, fol.s_h), vm, ve,
+                         nmin, mode);
+        }
+        if (std::getenv("FSA_DRIVE_DEBUG")) {
+            std::fprintf(stderr, "t %.2f v %.3f a_cmd %.2f F %.0f N %.0f %.0f %.0f z %.4f fz %.4f\n", now * 1e-6, v, a_cmd, force,
+                         plant.normal(0), plant.normal(1), plant.normal(2), c.z, f.z);
+        }
+        v_prev = v;
+        ++ticks;
+        if (fol.s_h >= s_lap) {  // the lap is over (the optimum's time is to the same s)
+            lap = now * 1e-6;
+            break;
+        }
+
+        // The plant over one tick: force for a_cmd along the path (gravity's
+        // share along the heading compensated), steering by pure pursuit.
+        steer = fol.steer(veh, c.x, c.y, psi, v);
+        if (a_cmd < 0.0) {  // braking ends at rest: never below -v / tick
+            a_cmd = std::fmax(a_cmd, -std::fmax(0.0, v_fwd) / kTick);
+        }
+        const double force_cmd = pv.mass * (a_cmd + kG0 * f.z);
+        for (long k = 0; k < steps_per_tick; ++k) {
+            // The actuator: first order, time constant --actuator-ms (part of
+            // the latency the governor must cover).
+            force += (force_cmd - force) * (a.actuator_ms > 0.0 ? std::fmin(1.0, a.dt / (a.actuator_ms * 1e-3)) : 1.0);
+            plant.step(force, steer);
+            if (now > 50000) {
+                plant.observe(force, &outcome);
+            }
+        }
+        worst_x = std::fmax(worst_x, fol.s_h);
+    }
+    if (csv != nullptr) {
+        std::fclose(csv);
+    }
+    int lifted = 0;
+    double n_min = INFINITY;
+    for (int w = 0; w < bumpsim::WHEELS; ++w) {
+        lifted += outcome.lifted[w];
+        n_min = std::fmin(n_min, outcome.n_min[w]);
+    }
+    const bool slid = outcome.slid_lateral || outcome.slid_long;
+    std::string why;
+    for (int r = 0; r <= FSA_REASON_LAST + 1; ++r) {
+        if (reasons[r] > 0) {
+            char b[32];
+            std::snprintf(b, sizeof b, "%s%d:%ld", why.empty() ? "" : "/", r, reasons[r]);
+            why += b;
+        }
+    }
+    std::printf("drive=%s mode=%s plan=%d noise=%g seed=%llu latency_ms=%g gov_latency_ms=%g "
+                "viol_model=%ld viol_exact=%ld unchecked=%ld lifted_wheels=%d n_min=%.3f "
+                "slid=%d friction_use=%.3f stops=%ld stop_ticks=%ld stop_reasons=%s timeouts=%ld "
+                "frames_lost=%ld bad_frames=%ld lap_s=%.3f opt_s=%.3f ratio=%.3f ticks=%ld\n",
+                a.name, a.ignore_cap ? "ignore" : "obey", a.plan ? 1 : 0, a.noise,
+                (unsigned long long)a.seed, a.latency_ms, gov_lat_ms, viol_model, viol_exact,
+                unchecked, lifted, n_min, slid ? 1 : 0, outcome.friction_use, stops, stop_ticks,
+                why.empty() ? "none" : why.c_str(), timeouts, lost, rx.bad, lap, t_opt,
+                lap / t_opt, ticks);
+    std::free(cells);
+    std::free(xy);
+    return 0;
+}
