@@ -193,6 +193,7 @@ dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 $(B)/tests/test_analyze: $(B)/fsa-analyze
 $(B)/tests/test_scene: $(B)/fsa-scene $(B)/fsa-analyze
 $(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
+$(B)/tests/test_drive: $(B)/fsa-drive $(B)/fsa-scene
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@

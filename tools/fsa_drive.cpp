@@ -70,6 +70,9 @@ struct Args {
     // (841 "LCP internal error" steps and phantom lift-offs on flat ground,
     // 0 at 1e-5); softer normals, the lateral rows keep their own CFM.
     double cfm = 1e-5;
+    double slip_tol = 0.02;      // m/s
+    double tau = kTick;          // controller time constant, s
+    double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
     uint64_t seed = 1;
     bool plan = true, ignore_cap = false;
 };
@@ -82,7 +85,8 @@ void usage(FILE *f)
         "                 [--no-plan] [--ignore-cap] [--noise SIGMA_M] [--seed N]\n"
         "                 [--sensor-range M] [--sensor-period-ms MS] [--drop P]\n"
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
-        "                 [--t-max S] [--actuator-ms MS] [--csv FILE]\n\n"
+        "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
+        "                 [--cell M] [--horizon M] [--tau S] [--csv FILE]\n\n"
         "Closed loop: the ODE tricycle (bumpsim) along PATH over TERRAIN, the governor\n"
         "at 50 Hz fed by a simulated sensor (tiles within --sensor-range [20] m every\n"
         "--sensor-period-ms [100], --noise sigma per cell, seeded), its output encoded\n"
@@ -90,8 +94,13 @@ void usage(FILE *f)
         "probability --drop, seeded; no good frame for --timeout-ms [100]: stop);\n"
         "the force follows the command with a first-order lag of --actuator-ms [30].\n"
         "The governor predicts over --gov-latency-ms (default latency + the 20 ms\n"
-        "frame period; 0: no compensation). --ignore-cap drives v_desired regardless.\n"
+        "frame period + --actuator-ms; 0: no compensation). The controller tracks\n"
+        "the cap with time constant --tau [0.02] s. --ignore-cap drives v_desired.\n"
         "--no-plan: the governor follows the extrapolated arc, not the path.\n"
+        "--cell [0.25] and --horizon [30]: the governor's map cell and look-ahead (its\n"
+        "window step is the cell; 256 points at most).\n"
+        "Plant: ODE step --dt [2e-4] s, contact --cfm [1e-5], a slide is a sideways\n"
+        "contact speed above --slip-tol [0.02] m/s or traction above mu_x N.\n"
         "Violation: (sdd, sd^2) outside the vehicle's own point's FSA by more than\n"
         "--tol-sdd [0.3] m/s^2 at sd^2 (1 - --tol-x [0.02]) (vehicle's model and exact).\n"
         "Prints one summary line; --csv writes one row per control tick.\n"
@@ -130,6 +139,10 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--tol-x") ok = num(&a->tol_x) && a->tol_x >= 0.0 && a->tol_x < 1.0;
         else if (k == "--t-max") ok = num(&a->t_max) && a->t_max > 0.0;
         else if (k == "--cfm") ok = num(&a->cfm) && a->cfm > 0.0;
+        else if (k == "--tau") ok = num(&a->tau) && a->tau >= kTick;
+        else if (k == "--slip-tol") ok = num(&a->slip_tol) && a->slip_tol > 0.0;
+        else if (k == "--cell") ok = num(&a->cell) && a->cell >= 0.01;
+        else if (k == "--horizon") ok = num(&a->horizon) && a->horizon > 1.0;
         else if (k == "--actuator-ms") ok = num(&a->actuator_ms) && a->actuator_ms >= 0.0;
         else if (k == "--seed") ok = num(&d) && d >= 0.0, a->seed = (uint64_t)d;
         else if (k == "--no-plan") a->plan = false;
@@ -526,7 +539,19 @@ int main(int argc, char **argv)
     std::unique_ptr<fsa_governor> gov(new fsa_governor);
     fsa_governor_config gc = fsa_governor_config_default();
     gc.vehicle = veh;
-    const double gov_lat_ms = a.gov_latency_ms >= 0.0 ? a.gov_latency_ms : a.latency_ms + kTick * 1e3;
+    gc.cell_m = a.cell;
+    gc.step_m = a.cell;
+    gc.horizon_m = a.horizon;
+    if (gc.horizon_m > 0.45 * gc.map_nx * gc.cell_m) {  // inside the map around the vehicle
+        gc.horizon_m = 0.45 * gc.map_nx * gc.cell_m;
+    }
+    if (gc.horizon_m / gc.step_m + 1 > gc.max_points) {
+        gc.step_m = gc.horizon_m / (gc.max_points - 1);
+    }
+    // The governor's latency: the frame's delay, the period it is held, the
+    // actuator's lag.
+    const double gov_lat_ms =
+        a.gov_latency_ms >= 0.0 ? a.gov_latency_ms : a.latency_ms + kTick * 1e3 + a.actuator_ms;
     gc.actuation_latency_us = (int64_t)std::llround(gov_lat_ms * 1000.0);
     double x0, y0, psi0;
     (void)fsa_spline_eval(&sp, 0.0, &x0, &y0, &psi0);
@@ -546,6 +571,10 @@ int main(int argc, char **argv)
     bumpsim::Options po;
     po.dt = a.dt;
     po.cfm = a.cfm;
+    // A slide is a contact moving sideways faster than 2 cm/s: the scenes'
+    // 1 mm/s is for steady runs, a path follower's steering transients
+    // creep a few mm/s without sliding.
+    po.slip_tol = a.slip_tol;
     const bumpsim::Vehicle pv = plant_vehicle(veh);
     bumpsim::Plant plant(pv, ground, po);
     plant.place(x0, y0, psi0, 0.0);
@@ -578,7 +607,8 @@ int main(int argc, char **argv)
     uint8_t counter = 0;
     int64_t now = 0;
     const double a_lim = 0.5 * veh.mu_x * kG0;  // the cap-ignoring driver's limit
-    const double a_stop = -0.5 * veh.mu_x * kG0;
+    // A STOP frame (or none, or a stale one) promises nothing: full brakes.
+    const double a_stop = -veh.mu_x * kG0;
 
     for (; now * 1e-6 <= t_max; now += kTickUs) {
         const bumpsim::Vec3 c = plant.cg(), f = plant.forward();
@@ -657,12 +687,14 @@ int main(int argc, char **argv)
             a_cmd = v > 0.0 ? a_stop : 0.0;
             mode = "stop";
         } else {
-            // Towards the cap with a 0.1 s time constant, clamped to the
-            // frame's interval (whose upper end is the braking the profile
-            // needs when the cap falls): the governor's promise assumes the
-            // vehicle brakes as the frame demands.
+            // Towards the cap with time constant --tau (default one tick:
+            // at the cap by the next frame), clamped to the frame's
+            // interval: the governor's promise assumes the vehicle is at or
+            // below each cap and brakes as the frame demands; a slower
+            // tracker lags a falling cap (the braking curve falls at the
+            // full deceleration) and leaves the controllable set.
             const double want = std::fmin(v_des, rx.msg.cap_mps);
-            a_cmd = std::fmax(rx.msg.sdd_min_mps2, std::fmin(rx.msg.sdd_max_mps2, (want - v) / 0.1));
+            a_cmd = std::fmax(rx.msg.sdd_min_mps2, std::fmin(rx.msg.sdd_max_mps2, (want - v) / a.tau));
         }
         in_timeout = !a.ignore_cap && rx.have && !rx.fresh(now, timeout_us);
 
@@ -686,10 +718,6 @@ int main(int argc, char **argv)
                          rx.have ? rx.msg.cap_mps : 0.0, rx.msg.sdd_min_mps2, rx.msg.sdd_max_mps2,
                          (unsigned)go.flags, (int)go.reason, offline_speed_at(off, fol.s_h), vm, ve,
                          nmin, mode);
-        }
-        if (std::getenv("FSA_DRIVE_DEBUG")) {
-            std::fprintf(stderr, "t %.2f v %.3f a_cmd %.2f F %.0f N %.0f %.0f %.0f z %.4f fz %.4f\n", now * 1e-6, v, a_cmd, force,
-                         plant.normal(0), plant.normal(1), plant.normal(2), c.z, f.z);
         }
         v_prev = v;
         ++ticks;
@@ -737,11 +765,11 @@ int main(int argc, char **argv)
     std::printf("drive=%s mode=%s plan=%d noise=%g seed=%llu latency_ms=%g gov_latency_ms=%g "
                 "viol_model=%ld viol_exact=%ld unchecked=%ld lifted_wheels=%d n_min=%.3f "
                 "slid=%d friction_use=%.3f stops=%ld stop_ticks=%ld stop_reasons=%s timeouts=%ld "
-                "frames_lost=%ld bad_frames=%ld lap_s=%.3f opt_s=%.3f ratio=%.3f ticks=%ld\n",
+                "frames_lost=%ld bad_frames=%ld dist_m=%.3f lap_s=%.3f opt_s=%.3f ratio=%.3f ticks=%ld\n",
                 a.name, a.ignore_cap ? "ignore" : "obey", a.plan ? 1 : 0, a.noise,
                 (unsigned long long)a.seed, a.latency_ms, gov_lat_ms, viol_model, viol_exact,
                 unchecked, lifted, n_min, slid ? 1 : 0, outcome.friction_use, stops, stop_ticks,
-                why.empty() ? "none" : why.c_str(), timeouts, lost, rx.bad, lap, t_opt,
+                why.empty() ? "none" : why.c_str(), timeouts, lost, rx.bad, worst_x, lap, t_opt,
                 lap / t_opt, ticks);
     std::free(cells);
     std::free(xy);

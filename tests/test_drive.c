@@ -1,0 +1,134 @@
+/* fsa-drive end to end (the closed loop, issue 16), run as a subprocess on
+ * scenes written by fsa-scene: on level straight ground the vehicle obeying
+ * the cap stays inside its FSA (both models), never lifts a wheel or
+ * slides, and its lap is within 1.15 of the offline optimum, which itself
+ * matches the bang-bang closed form; ignoring the cap over the road bump
+ * lifts wheels and leaves the FSA; without frames the vehicle never moves;
+ * a run is a function of its seed. */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp */
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "support.h"
+#include "scratch.h"
+
+#define G0 9.80665
+
+static char dir[64];
+static char home[1024];
+static char drive[1100], scene[1100];
+
+static int setup(void **state)
+{
+    size_t n;
+    char cmd[4096];
+    (void)state;
+    strcpy(dir, "/tmp/fsa_test_drive_XXXXXX");
+    if (enter_scratch("fsa-drive", drive, sizeof drive, home, sizeof home, dir) != 0) {
+        return -1;
+    }
+    n = strlen(drive) - strlen("fsa-drive");
+    snprintf(scene, sizeof scene, "%.*sfsa-scene", (int)n, drive);
+    snprintf(cmd, sizeof cmd, "'%s' flat-straight --asc flat.asc --path flat.csv && "
+                              "'%s' road-bump --asc bump.asc --path bump.csv", scene, scene);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    static const char *const names[] = {"flat.asc", "flat.csv", "bump.asc", "bump.csv",
+                                        "a.csv", "b.csv", "c.csv"};
+    (void)state;
+    return leave_scratch(names, sizeof names / sizeof names[0], home, dir);
+}
+
+/* The summary line of fsa-drive ARGS. */
+static void run(const char *args, char *line, size_t size)
+{
+    char cmd[4096];
+    FILE *p;
+    snprintf(cmd, sizeof cmd, "'%s' %s 2>/dev/null", drive, args);
+    p = popen(cmd, "r");
+    assert_non_null(p);
+    assert_non_null(fgets(line, (int)size, p));
+    assert_int_equal(pclose(p), 0);
+}
+
+/* The value of key=... in a summary line. */
+static double field(const char *line, const char *key)
+{
+    char pat[64];
+    const char *at;
+    snprintf(pat, sizeof pat, " %s=", key);
+    at = strstr(line, pat);
+    assert_non_null(at);
+    return strtod(at + strlen(pat), NULL);
+}
+
+static void test_flat_obeys(void **state)
+{
+    char line[2048];
+    /* From rest to rest over S = 24 m at |sdd| <= mu_x g0 = A, v <= V =
+     * 10 m/s; the lap ends 1 m before the end: V/A to reach V, cruise to
+     * S - V^2/2A, then brake down to sqrt(2 A 1 m). */
+    const double A = 0.8 * G0, V = 10.0, S = 24.0;
+    const double t_opt = V / A + (S - V * V / A) / V + (V - sqrt(2.0 * A * 1.0)) / A;
+    (void)state;
+    run("--asc flat.asc --path flat.csv --name flat", line, sizeof line);
+    printf("%s", line);
+    assert_close_rel(field(line, "opt_s"), t_opt, 1e-2, 1.0);
+    assert_true(field(line, "viol_model") == 0 && field(line, "viol_exact") == 0);
+    assert_true(field(line, "unchecked") == 0);
+    assert_true(field(line, "lifted_wheels") == 0 && field(line, "slid") == 0);
+    assert_true(field(line, "ratio") >= 1.0 && field(line, "ratio") <= 1.15);
+    assert_true(field(line, "bad_frames") == 0 && field(line, "timeouts") == 0);
+}
+
+static void test_bump_ignored(void **state)
+{
+    char line[2048];
+    (void)state;
+    run("--asc bump.asc --path bump.csv --name bump --ignore-cap", line, sizeof line);
+    printf("%s", line);
+    assert_true(field(line, "viol_exact") > 0);
+    assert_true(field(line, "lifted_wheels") > 0);
+}
+
+static void test_no_frames_no_motion(void **state)
+{
+    char line[2048];
+    (void)state;
+    run("--asc flat.asc --path flat.csv --drop 1 --t-max 3", line, sizeof line);
+    printf("%s", line);
+    assert_true(field(line, "frames_lost") == field(line, "ticks"));
+    assert_true(field(line, "dist_m") < 0.05);
+    assert_true(isinf(field(line, "lap_s")));
+}
+
+static void test_seeded(void **state)
+{
+    char a[2048], b[2048], c[2048];
+    (void)state;
+    run("--asc flat.asc --path flat.csv --drop 0.3 --seed 7 --csv a.csv", a, sizeof a);
+    run("--asc flat.asc --path flat.csv --drop 0.3 --seed 7 --csv b.csv", b, sizeof b);
+    run("--asc flat.asc --path flat.csv --drop 0.3 --seed 8 --csv c.csv", c, sizeof c);
+    printf("%s%s", a, c);
+    assert_string_equal(a, b);
+    assert_int_equal(system("cmp -s a.csv b.csv"), 0);
+    assert_true(field(a, "frames_lost") > 0);
+    assert_true(field(a, "frames_lost") != field(c, "frames_lost") ||
+                system("cmp -s a.csv c.csv") != 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_flat_obeys),
+        cmocka_unit_test(test_bump_ignored),
+        cmocka_unit_test(test_no_frames_no_motion),
+        cmocka_unit_test(test_seeded),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
