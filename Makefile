@@ -91,7 +91,7 @@ TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures hil dbc-check \
+.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures closedloop hil dbc-check \
         fuzz fuzz-smoke fuzz-build coverage
 
 all: lib tools
@@ -210,6 +210,12 @@ $(B)/fsa-drive: tools/fsa_drive.cpp tools/bumpsim.h $(BUMPSIM_OBJ) $(FILE_LIB) $
 # test_bumpsim links the simulator and the models, and runs fsa-scene and fsa-analyze.
 $(B)/tests/test_bumpsim: tests/test_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(B)/fsa-scene $(B)/fsa-analyze | $(B)/tests
 	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lcmocka -lode -linih -lm -o $@
+
+# The closed-loop sweep of fsa-drive (issue 16; docs/results.md "Closed loop").
+closedloop:
+	@FSA_EXTRA_PKGS="gnuplot-nox" scripts/install-deps.sh
+	$(MAKE) --no-print-directory $(B)/fsa-drive $(B)/fsa-scene
+	@scripts/closedloop.sh $(B)
 
 # The paper's figures and the simulation plots (docs/results.md).
 figures:

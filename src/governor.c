@@ -449,13 +449,15 @@ typedef struct predicted {
 
 /* The largest sdd point k's FSA allows at sd^2 x (at its top beyond it; the
  * outer box bound if the slice is empty): the worst a vehicle that has not
- * reacted yet can do there. */
-static double worst_sdd(const fsa_governor *g, int k, double x)
+ * reacted yet can do there. *top_x gets the FSA's top: an admissible
+ * motion does not accelerate past it. */
+static double worst_sdd(const fsa_governor *g, int k, double x, double *top_x)
 {
     fsa_polygon p;
     double lo, hi, top;
     window_polygon(g, k, &p);
     top = fsa_polygon_max_x(&p, NULL, NULL);
+    *top_x = top;
     if (!fsa_polygon_u_range_at(&p, x < top ? x : top, 1e-9 * (1.0 + x), &lo, &hi)) {
         return g->cfg.options.sdd_box_mps2;
     }
@@ -478,8 +480,12 @@ static void predict(const fsa_governor *g, int n, double v0, double t_s, predict
     p->over = x > g->K[0].hi;
     p->s_m = 0.0;
     while (t > 0.0 && k < n - 1) {
-        double ds = g->win[k + 1].s_m - g->win[k].s_m, u = worst_sdd(g, k, x), v = sqrt(x);
-        double x1 = x + 2.0 * ds * u;
+        double top, ds = g->win[k + 1].s_m - g->win[k].s_m, u = worst_sdd(g, k, x, &top);
+        double v = sqrt(x), x1 = x + 2.0 * ds * u;
+        if (x <= top && x1 > top) { /* inside its FSA it stops accelerating at the top */
+            x1 = top;
+            u = (x1 - x) / (2.0 * ds);
+        }
         double dt = x1 > 0.0 ? 2.0 * ds / (v + sqrt(x1)) : INFINITY; /* else stops within */
         if (dt > t) {
             double vt = v + u * t, w;

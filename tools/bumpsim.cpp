@@ -578,9 +578,10 @@ Limit slope_limit(const Vehicle &veh, double slope, double v0, bool braking, con
 struct Plant::Impl {
     const Vehicle veh;
     const Options opt;
+    const Ground &ground;
     Sim sim;
     Impl(const Vehicle &v, const Ground &g, const Options &o)
-        : veh(v), opt(o), sim(veh, g, opt, Lateral::PreviousLoad) {}
+        : veh(v), opt(o), ground(g), sim(veh, g, opt, Lateral::PreviousLoad) {}
 };
 
 Plant::Plant(const Vehicle &veh, const Ground &ground, const Options &opt)
@@ -591,6 +592,19 @@ Plant::~Plant() { delete impl_; }
 void Plant::place(double x, double y, double psi, double v)
 {
     impl_->sim.place(x, y, psi, {v * std::cos(psi), v * std::sin(psi), 0.0}, {0.0, 0.0, 0.0});
+    // On curved ground the plane of the CG's normal puts a wheel below the
+    // surface (centimetres over a wheelbase), which the contact's Baumgarte
+    // term would correct at erp / dt: a launch. Raise the body until no
+    // wheel is below the ground; it then settles onto its contacts.
+    Vec3 r[WHEELS];
+    wheel_offsets(impl_->veh, r);
+    double lift = 0.0;
+    for (int i = 0; i < WHEELS; ++i) {
+        const Vec3 p = body_point(impl_->sim.body(), r[i]);
+        lift = std::fmax(lift, impl_->ground.z(p.x, p.y) - p.z);
+    }
+    const dReal *c = dBodyGetPosition(impl_->sim.body());
+    dBodySetPosition(impl_->sim.body(), c[0], c[1], c[2] + lift);
 }
 
 void Plant::step(double force, double steer) { impl_->sim.step(force, steer); }

@@ -677,14 +677,14 @@ int main(int argc, char **argv)
             a_cmd = std::fmax(-a_lim, std::fmin(a_lim, (v_des - v) / 0.5));
             mode = "ignore";
         } else if (!rx.have) {
-            a_cmd = v > 0.0 ? a_stop : 0.0;  // no frame yet: stand
+            a_cmd = a_stop;  // no frame yet: stand (the brakes hold it)
             mode = "wait";
         } else if (!rx.fresh(now, timeout_us)) {
-            a_cmd = v > 0.0 ? a_stop : 0.0;
+            a_cmd = a_stop;
             timeouts += !in_timeout;
             mode = "timeout";
         } else if (rx.msg.flags & FSA_GOV_F_STOP) {
-            a_cmd = v > 0.0 ? a_stop : 0.0;
+            a_cmd = a_stop;
             mode = "stop";
         } else {
             // Towards the cap with time constant --tau (default one tick:
@@ -729,8 +729,8 @@ int main(int argc, char **argv)
         // The plant over one tick: force for a_cmd along the path (gravity's
         // share along the heading compensated), steering by pure pursuit.
         steer = fol.steer(veh, c.x, c.y, psi, v);
-        if (a_cmd < 0.0) {  // braking ends at rest: never below -v / tick
-            a_cmd = std::fmax(a_cmd, -std::fmax(0.0, v_fwd) / kTick);
+        if (a_cmd < 0.0) {  // braking ends at rest (and holds there: never pushes backwards)
+            a_cmd = std::fmax(a_cmd, -v_fwd / kTick);
         }
         const double force_cmd = pv.mass * (a_cmd + kG0 * f.z);
         for (long k = 0; k < steps_per_tick; ++k) {

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# make closedloop: the closed-loop sweep of fsa-drive (issue 16,
+# docs/results.md "Closed loop").
+#
+#   scripts/closedloop.sh BUILD_DIR [--quick]
+#
+# Scenes from fsa-scene (flat-straight, road-bump, side-slope, flat-circle)
+# and the bundled data/hill-crater drive; per scene the governor obeyed
+# (quasi-3D vehicle, and the exact 3-D model), obeyed without a planned path,
+# with the latency compensation off (--gov-latency-ms 0), and ignored
+# (--ignore-cap). Sensor noise sigma = 2 cm when tools/noise.h is in the
+# build (fsa-drive rejects --noise otherwise: the row says so). One summary
+# line per run in BUILD_DIR/closedloop/summary.txt, a markdown table on
+# stdout, per-tick CSVs next to it, and docs/figures/closedloop_flat.png
+# (speed, cap and offline optimum along s; gnuplot).
+set -euo pipefail
+B="${1:?usage: scripts/closedloop.sh BUILD_DIR [--quick]}"
+quick="${2:-}"
+root="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$root"
+W="$B/closedloop"
+mkdir -p "$W"
+: > "$W/summary.txt"
+scenes="flat-straight road-bump side-slope flat-circle"
+[ "$quick" = "--quick" ] && scenes="flat-straight road-bump"
+for s in $scenes; do
+    "$B/fsa-scene" "$s" --asc "$W/$s.asc" --path "$W/$s.csv"
+done
+cp data/hill-crater/terrain.asc "$W/hill-crater.asc"
+cp data/hill-crater/path.csv "$W/hill-crater.csv"
+[ "$quick" = "--quick" ] || scenes="$scenes hill-crater"
+printf '[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\ncg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\nv_max = 10\nmodel = exact3d\n' > "$W/exact.ini"
+
+run() {  # scene variant args...
+    local s="$1" v="$2"
+    shift 2
+    if out=$("$B/fsa-drive" --asc "$W/$s.asc" --path "$W/$s.csv" --name "$s" \
+             --csv "$W/$s.$v.csv" "$@" 2>/dev/null); then
+        echo "variant=$v $out" >> "$W/summary.txt"
+    else
+        echo "variant=$v drive=$s failed: fsa-drive $* (exit $?)" >> "$W/summary.txt"
+    fi
+}
+for s in $scenes; do
+    run "$s" obey
+    run "$s" exact --vehicle "$W/exact.ini"
+    run "$s" noplan --no-plan
+    run "$s" nolatency --gov-latency-ms 0
+    run "$s" ignore --ignore-cap
+    run "$s" noise2cm --noise 0.02 --seed 1
+done
+
+# The table: scene, variant, sigma, violations (model / exact), lift-offs,
+# slides, stops, lap / optimum.
+val() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<< "$2"; }
+echo "| scene | run | sigma (m) | violations (model / exact) | wheels lifted | slid | stops (reasons) | lap (s) | optimum (s) | lap / optimum |"
+echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+while read -r line; do
+    v=$(sed -n 's/^variant=\([^ ]*\).*/\1/p' <<< "$line")
+    s=$(sed -n 's/.*drive=\([^ ]*\).*/\1/p' <<< "$line")
+    if grep -q failed <<< "$line"; then
+        echo "| $s | $v | | not run: ${line#* failed: } | | | | | | |"
+        continue
+    fi
+    echo "| $s | $v | $(val noise "$line") | $(val viol_model "$line") / $(val viol_exact "$line") | $(val lifted_wheels "$line") | $(val slid "$line") | $(val stops "$line") ($(val stop_reasons "$line")) | $(val lap_s "$line") | $(val opt_s "$line") | $(val ratio "$line") |"
+done < "$W/summary.txt"
+
+if command -v gnuplot > /dev/null && [ -f "$W/flat-straight.obey.csv" ]; then
+    mkdir -p docs/figures
+    gnuplot <<GP
+set terminal pngcairo size 900,500
+set output 'docs/figures/closedloop_flat.png'
+set datafile separator ','
+set key top left
+set xlabel 's (m, along the path)'
+set ylabel 'm/s'
+set title 'fsa-drive, flat-straight: speed, cap (frame, as obeyed) and the offline optimum'
+plot '$W/flat-straight.obey.csv' every ::1 using 2:5 with lines lw 2 title 'speed', \
+     '' every ::1 using 2:8 with lines title 'cap (frame obeyed)', \
+     '' every ::1 using 2:13 with lines dt 2 title 'offline optimum'
+GP
+fi
