@@ -310,8 +310,7 @@ void sense(fsa_governor *g, const fsa_terrain &truth, double x, double y, double
     const int32_t j0 = (int32_t)std::floor((y - range - m.y0_m) / c);
     const int32_t nx = (int32_t)std::ceil(2.0 * range / c) + 1, ny = nx;
     buf->assign((size_t)nx * (size_t)ny, NAN);
-    fsa_tile tile;
-    std::memset(&tile, 0, sizeof tile);
+    fsa_tile tile{};
     tile.nx = nx;
     tile.ny = ny;
     tile.cell_m = c;
@@ -335,7 +334,7 @@ void sense(fsa_governor *g, const fsa_terrain &truth, double x, double y, double
             (void)sigma;
             (void)seed;
 #endif
-            (*buf)[(size_t)(i + nx * j)] = (float)z;
+            (*buf)[(size_t)i + (size_t)nx * (size_t)j] = (float)z;
         }
     }
     tile.h = buf->data();
@@ -447,7 +446,8 @@ struct Follower {
     void project(double x, double y)
     {
         double best = INFINITY, at = s_h;
-        for (double s = s_h - 0.5; s <= s_h + 2.0; s += 0.01) {
+        for (int k = 0; k <= 250; ++k) {  // s_h - 0.5 .. s_h + 2 every 1 cm
+            const double s = s_h - 0.5 + 0.01 * k;
             double px, py, psi;
             if (fsa_spline_eval(sp, s, &px, &py, &psi) != FSA_OK) continue;
             const double d = (px - x) * (px - x) + (py - y) * (py - y);
