@@ -194,6 +194,9 @@ $(B)/tests/test_analyze: $(B)/fsa-analyze
 $(B)/tests/test_scene: $(B)/fsa-scene $(B)/fsa-analyze
 $(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
 $(B)/tests/test_drive: $(B)/fsa-drive $(B)/fsa-scene
+# test_version runs make install B=$(B) into a scratch DESTDIR (the library as
+# built) and compares its fsa.pc, version.h and CHANGELOG.md's newest release.
+$(B)/tests/test_version: include/fsa/version.h
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@
