@@ -12,6 +12,8 @@
 #   make bench      fsa-bench (and fsa-bench-small): timing and size figures
 #   make cross      Cortex-M7 build of src/: section sizes, worst stack depths
 #   make figures    docs/figures/*.png (gnuplot; installs gnuplot-nox)
+#   make noise-study  the FSA on noisy heightmaps, raw vs conditioned
+#                   (docs/results.md "Noisy maps"; NOISE_SEEDS, default 5)
 #
 # Build products go to build/rel or build/san (SANITIZE=1), so both can
 # coexist. The core (src/) is C99 with no heap, no globals, no I/O.
@@ -59,7 +61,7 @@ FILE_LIB = $(B)/libfsa_file.a
 # Window FSAs keep 10 vertices (an inner approximation beyond: conservative;
 # the governor's totals have about 5), which makes room for the stack; and
 # no exact 3-D model (its 8.9 KiB workspace would not fit: governor.h).
-SMALL_DEFS = -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 \
+SMALL_DEFS = -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_PLANE_BOUNDS=0 \
              -DFSA_GOV_EXACT3D=0
 SMALL_OBJ  = $(CORE_SRC:src/%.c=$(B)/small/src/%.o)
 SMALL_LIB  = $(B)/small/libfsa.a
@@ -91,7 +93,7 @@ TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures closedloop hil dbc-check \
+.PHONY: all lib tools tests test demo install deps test-deps lint clean check-core bench cross figures closedloop hil dbc-check noise-study \
         fuzz fuzz-smoke fuzz-build coverage
 
 all: lib tools
@@ -219,6 +221,13 @@ closedloop:
 	@FSA_EXTRA_PKGS="gnuplot-nox" scripts/install-deps.sh
 	$(MAKE) --no-print-directory $(B)/fsa-drive $(B)/fsa-scene
 	@scripts/closedloop.sh $(B)
+
+# The noisy-map study (docs/results.md "Noisy maps"): tables on stdout,
+# docs/figures/noise_study.png.
+NOISE_SEEDS ?= 5
+noise-study: $(B)/fsa-analyze $(B)/fsa-scene $(B)/fsa-scene-log $(B)/fsa-replay
+	@FSA_EXTRA_PKGS="gnuplot-nox" scripts/install-deps.sh
+	python3 scripts/noise-study.py $(B) --seeds $(NOISE_SEEDS)
 
 # The paper's figures and the simulation plots (docs/results.md).
 figures:
