@@ -13,7 +13,7 @@
 #include "fsa/pose.h"
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
-#include "fsa/window.h"
+#include "fsa/internal/window.h"
 #include "world.h"
 
 #define T0 1700000000000000LL
@@ -271,7 +271,7 @@ static void test_argument_rules(void **state)
                                   FSA_E_NO_CONVERGENCE, FSA_E_DEGENERATE, FSA_E_NO_NEIGHBOUR,
                                   FSA_E_VEH_MASS, FSA_E_VEH_GEOMETRY, FSA_E_VEH_CG,
                                   FSA_E_VEH_INERTIA, FSA_E_VEH_FRICTION, FSA_E_VEH_SPEED,
-                                  FSA_E_VEH_MODEL};
+                                  FSA_E_VEH_MODEL, FSA_E_ABI, FSA_E_LATTICE};
         size_t i;
         for (i = 0; i < sizeof all / sizeof all[0]; ++i) {
             assert_string_not_equal(fsa_status_str(all[i]), "unknown status");
@@ -608,7 +608,9 @@ static void test_terrain_argument_rules(void **state)
         case 11: b.x0_m = 1.1; break; /* off the lattice */
         default: b.y0_m = 0.9; break;
         }
-        assert_int_equal(fsa_terrain_ingest(&t, &b, &written), FSA_E_ARG);
+        /* another cell size or an origin off the lattice: FSA_E_LATTICE */
+        assert_int_equal(fsa_terrain_ingest(&t, &b, &written),
+                         k == 5 || k >= 11 ? FSA_E_LATTICE : FSA_E_ARG);
     }
 }
 

@@ -17,6 +17,10 @@
 
 #include "fsa/polygon.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** One interval of sd^2; empty when lo > hi. */
 typedef struct fsa_interval {
     double lo, hi;
@@ -86,5 +90,9 @@ int fsa_reach_accel_range(const fsa_polygon *omega, double x0, double ds, fsa_in
  */
 fsa_status fsa_reach_forward(const fsa_reach_input *in, int n, double x0, const fsa_interval *K,
                              double *x, int *n_done, double *t_s);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_REACH_H */

@@ -61,13 +61,15 @@
 #define FSA_SURFACE_H
 
 #include <stdint.h>
+#include "fsa/config.h"
 #include "fsa/fsa.h"
 #include "fsa/terrain.h"
 
-/** Largest kernel half-size, cells (window 2R+1). */
-#ifndef FSA_SURFACE_MAX_RADIUS
-#define FSA_SURFACE_MAX_RADIUS 32
+#ifdef __cplusplus
+extern "C" {
 #endif
+
+/* FSA_SURFACE_MAX_RADIUS (the largest kernel half-size): config.h. */
 /** Kernels in the bank: the square family's 9 and 4 more per axis family. */
 #define FSA_SURFACE_KERNELS 17
 /** Families: square, long along x, long along y. */
@@ -197,5 +199,9 @@ fsa_status fsa_surface_bounds(const fsa_terrain *t, const fsa_vehicle *v, const 
 /** Attach nodes to t: from then on t's height queries (fsa_terrain_height*,
  *  with or without a memo) answer from fsa_surface_height; NULL detaches. */
 void fsa_surface_attach(fsa_terrain *t, const fsa_surface_node *nodes);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* FSA_SURFACE_H */
