@@ -122,14 +122,14 @@ CAN_LIB  = $(B)/libfsa_can.a
 TOOLS    = $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log $(B)/fsa-analyze $(B)/fsa-scene $(B)/fsa-bench $(B)/fsa-bench-small
 # Rigid-body (ODE) road-bump validation: the simulator, its tool and test.
 BUMPSIM_OBJ = $(B)/tools/bumpsim.o
-TOOLS   += $(B)/fsa-bumpsim
+TOOLS   += $(B)/fsa-bumpsim $(B)/fsa-drive
 TOOLS   += $(B)/fsa-can-monitor
 TEST_C   = $(wildcard tests/test_*.c)
 TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install install-core deps test-deps lint clean check-core bench cross figures hil dbc-check spy noise-study \
+.PHONY: all lib tools tests test demo install install-core deps test-deps lint clean check-core bench cross figures closedloop hil dbc-check spy noise-study \
         fuzz fuzz-smoke fuzz-build coverage examples target-test
 
 all: lib tools
@@ -247,6 +247,7 @@ dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 $(B)/tests/test_analyze: $(B)/fsa-analyze
 $(B)/tests/test_scene: $(B)/fsa-scene $(B)/fsa-analyze
 $(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
+$(B)/tests/test_drive: $(B)/fsa-drive $(B)/fsa-scene
 # test_lcm_interop: third-party clients (an E2E P01 checker, the Python and
 # Java LCM types) against the daemon's and the replay's outputs.
 $(B)/tests/test_lcm_interop: $(B)/fsa-governor $(B)/fsa-replay $(LCMPY)/.stamp \
@@ -264,9 +265,18 @@ $(SCENE_MODELS_OBJ): tools/scene_models.cpp tools/scene_models.h tools/bumpsim.h
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
 $(B)/fsa-bumpsim: tools/fsa_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) | $(B)/tools
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lode -linih -lm -o $@
+# The closed loop (issue 16): the simulator's Plant, the governor, the cap frame.
+$(B)/fsa-drive: tools/fsa_drive.cpp tools/bumpsim.h $(BUMPSIM_OBJ) $(FILE_LIB) $(LIB) | $(B)/tools
+	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(FILE_LIB) $(LIB) $(LDFLAGS) -lode -linih -lm -o $@
 # test_bumpsim links the simulator and the models, and runs fsa-scene and fsa-analyze.
 $(B)/tests/test_bumpsim: tests/test_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(B)/fsa-scene $(B)/fsa-analyze | $(B)/tests
 	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lcmocka -lode -linih -lm -o $@
+
+# The closed-loop sweep of fsa-drive (issue 16; docs/results.md "Closed loop").
+closedloop:
+	@FSA_EXTRA_PKGS="gnuplot-nox" scripts/install-deps.sh
+	$(MAKE) --no-print-directory $(B)/fsa-drive $(B)/fsa-scene
+	@scripts/closedloop.sh $(B)
 
 # lcm-spy with the fsa types: Debian's wrapper passes -Xincgc, which
 # OpenJDK 17 refuses, so java is started here with the class path (the

@@ -550,6 +550,9 @@ void observe(const Sim &sim, const Vehicle &veh, const Options &opt, double forc
     }
 }
 
+
+}  // namespace
+
 Outcome fresh_outcome()
 {
     Outcome o;
@@ -558,6 +561,8 @@ Outcome fresh_outcome()
     }
     return o;
 }
+
+namespace {
 
 // The scene's limit by bisection; `at` keeps the last failing run (the
 // final hi), or the run at hi when none fails.
@@ -641,6 +646,68 @@ Limit slope_limit(const Vehicle &veh, double slope, double v0, bool braking, con
     return limit_of([&](double a) { return slope_run(veh, slope, v0, sign * a, opt); }, lo, hi,
                     rel_tol);
 }
+
+// ------------------------------------------------------------------
+// Plant: the Sim behind a header without ODE.
+
+struct Plant::Impl {
+    const Vehicle veh;
+    const Options opt;
+    const Ground &ground;
+    Sim sim;
+    Impl(const Vehicle &v, const Ground &g, const Options &o)
+        : veh(v), opt(o), ground(g), sim(veh, g, opt, Lateral::PreviousLoad) {}
+};
+
+Plant::Plant(const Vehicle &veh, const Ground &ground, const Options &opt)
+    : impl_(new Impl(veh, ground, opt)) {}
+
+Plant::~Plant() { delete impl_; }
+
+void Plant::place(double x, double y, double psi, double v)
+{
+    impl_->sim.place(x, y, psi, {v * std::cos(psi), v * std::sin(psi), 0.0}, {0.0, 0.0, 0.0});
+    // On curved ground the plane of the CG's normal puts a wheel below the
+    // surface (centimetres over a wheelbase), which the contact's Baumgarte
+    // term would correct at erp / dt: a launch. Raise the body until no
+    // wheel is below the ground; it then settles onto its contacts.
+    Vec3 r[WHEELS];
+    wheel_offsets(impl_->veh, r);
+    double lift = 0.0;
+    for (int i = 0; i < WHEELS; ++i) {
+        const Vec3 p = body_point(impl_->sim.body(), r[i]);
+        lift = std::fmax(lift, impl_->ground.z(p.x, p.y) - p.z);
+    }
+    const dReal *c = dBodyGetPosition(impl_->sim.body());
+    dBodySetPosition(impl_->sim.body(), c[0], c[1], c[2] + lift);
+}
+
+void Plant::step(double force, double steer) { impl_->sim.step(force, steer); }
+
+void Plant::observe(double force, Outcome *out) const
+{
+    bumpsim::observe(impl_->sim, impl_->veh, impl_->opt, force, out);
+}
+
+Vec3 Plant::cg() const
+{
+    const dReal *p = dBodyGetPosition(impl_->sim.body());
+    return {p[0], p[1], p[2]};
+}
+
+Vec3 Plant::velocity() const
+{
+    const dReal *v = dBodyGetLinearVel(impl_->sim.body());
+    return {v[0], v[1], v[2]};
+}
+
+Vec3 Plant::forward() const { return body_axis(impl_->sim.body(), 0); }
+
+double Plant::yaw_rate() const { return dBodyGetAngularVel(impl_->sim.body())[2]; }
+
+double Plant::speed() const { return impl_->sim.speed(); }
+
+double Plant::normal(int wheel) const { return impl_->sim.normal(wheel); }
 
 // ------------------------------------------------------------------
 // Vehicle INI
