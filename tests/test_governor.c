@@ -812,7 +812,7 @@ static double drive_to_edge(int64_t gov_latency_us)
         x_max = x > x_max ? x : x_max;
         if (getenv("FSA_DEBUG_LOOP")) {
             printf("%d x %.3f v %.3f cap %.3f sdd [%.2f %.2f] fl %x u %.2f\n", i, x, v, o.cap_mps,
-                   o.sdd_min_mps2, o.sdd_max_mps2, o.flags, u);
+                   o.sdd_min_mps2, o.sdd_max_mps2, (unsigned)o.flags, u);
         }
     }
     printf("latency %lld us: window end %.3f m, farthest %.3f m, final speed %.4f m/s\n",
