@@ -110,18 +110,20 @@ static void check_output(const fsa_governor_output *o)
     }
     for (k = 0; k < gov.n; ++k) {
         FSA_TEST_VALUE("profile_cap", fsa_governor_profile_cap(&gov, k));
-        assert_true(fsa_governor_profile_cap(&gov, k) <= gov.win[k].dsm_mps * (1.0 + 1e-6) + 1e-6);
+        assert_true(fsa_governor_profile_cap(&gov, k) <=
+                    fsa_governor_point(&gov, k)->dsm_mps * (1.0 + 1e-6) + 1e-6);
     }
     for (brake = 0; brake <= 1; ++brake) {
         x = gov.K[0].hi;
         for (k = 0; k + 1 < gov.n; ++k) {
             fsa_polygon om;
-            double ds = gov.win[k + 1].s_m - gov.win[k].s_m, lo, hi;
+            const fsa_window_point *wk = fsa_governor_point(&gov, k);
+            double ds = fsa_governor_point(&gov, k + 1)->s_m - wk->s_m, lo, hi;
             int i;
-            om.n = gov.win[k].n;
+            om.n = wk->n;
             for (i = 0; i < om.n; ++i) {
-                om.u[i] = gov.win[k].u[i];
-                om.x[i] = gov.win[k].x[i];
+                om.u[i] = wk->u[i];
+                om.x[i] = wk->x[i];
                 om.label[i] = 0;
             }
             assert_true(fsa_reach_accel_range(&om, x, ds, gov.K[k + 1], &lo, &hi));
