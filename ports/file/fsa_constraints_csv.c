@@ -11,13 +11,15 @@
 #include <string.h>
 
 #include "fsa/polygon.h"
+#include "fsa_lines.h"
 
+/* The port's error record (fsa_lines.h) with status st: an allocation
+ * failure here names its line too, as it always did. */
 static fsa_file_status fail(fsa_file_error *err, const char *file, int line, fsa_file_status st,
                             const char *msg)
 {
-    snprintf(err->file, sizeof err->file, "%s", file);
-    err->line = line;
-    snprintf(err->msg, sizeof err->msg, "%s", msg);
+    fsa_file_err_begin(err, file);
+    (void)fsa_file_bad(err, line, "%s", msg);
     return st;
 }
 

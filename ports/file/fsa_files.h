@@ -11,6 +11,11 @@
  *
  * Units are SI throughout: metres, kilograms, seconds.
  *
+ * One source file per format: fsa_asc.c, fsa_path_csv.c, fsa_ini.c (the
+ * table-driven INI reader), fsa_vehicle_ini.c, and fsa_constraints_csv.c
+ * (fsa_constraints_csv.h), all over the shared line reader and error
+ * reporting of fsa_lines.h.
+ *
  * Return values: README "Error conventions" (the ports' conventions in
  * one place).
  */
