@@ -98,7 +98,7 @@ static int setup(void **state)
              "PKG_CONFIG_LIBDIR='%s/usr/lib/pkgconfig'",
              stage, stage, stage);
     snprintf(cmd, sizeof cmd,
-             "rm -rf '%s' && make -C '%s' --no-print-directory install DESTDIR='%s' PREFIX=/usr "
+             "rm -rf '%s' && make -C '%s' --no-print-directory SANITIZE=0 install DESTDIR='%s' PREFIX=/usr "
              ">'%s.log' 2>&1",
              stage, repo, stage, stage);
     rc = run(cmd, out, sizeof out);
@@ -195,7 +195,7 @@ static void test_configured_install(void **state)
              "PKG_CONFIG_LIBDIR='%s/usr/lib/pkgconfig'",
              stage, stage, stage);
     snprintf(cmd, sizeof cmd,
-             "rm -rf '%s' && make -C '%s' --no-print-directory install-core FSA_DEFS='%s' "
+             "rm -rf '%s' && make -C '%s' --no-print-directory SANITIZE=0 install-core FSA_DEFS='%s' "
              "DESTDIR='%s' PREFIX=/usr >'%s.log' 2>&1",
              stage, repo, defs, stage, stage);
     rc = run(cmd, out, sizeof out);
