@@ -139,7 +139,7 @@ static fsa_cap_msg cap_msg(const fsa_governor_output *o)
 
 /* What the loop leaves for the summary (a board would not keep these). */
 static double cap_min = INFINITY, cap_max = 0.0, cap_sum = 0.0;
-static int stopped, ingest_errors, encoded[3]; /* OK, SATURATED, STOPPED */
+static int stopped, ingest_errors, encoded[3]; /* EXACT, SATURATED, STOPPED */
 
 static void control_loop(void)
 {
@@ -150,7 +150,7 @@ static void control_loop(void)
         fsa_governor_output out;
         fsa_cap_msg m;
         uint8_t frame[FSA_CAPFRAME_DLC];
-        fsa_capframe_result r;
+        fsa_capframe_encoding how = FSA_CAPFRAME_EXACT;
         int64_t now = board_time_us();
         if (tick % SENSOR_EVERY == 0) {
             fsa_tile t;
@@ -165,10 +165,13 @@ static void control_loop(void)
         (void)fsa_governor_update(&governor, &st, now, &out);
         m = cap_msg(&out);
         /* For anything the frame cannot represent the encoder writes a
-         * STOP frame: with a valid counter a frame is always produced. */
-        r = fsa_capframe_encode(&m, counter, FSA_CAPFRAME_DEFAULT_DATA_ID, frame);
-        encoded[r >= 0 && r <= 2 ? r : 2]++;
-        board_can_send(frame);
+         * STOP frame (how says so): with a valid counter (0..14, as
+         * fsa_capframe_next_counter gives) a frame is always produced; a
+         * refused call (FSA_E_ARG) writes none, and none is sent. */
+        if (fsa_capframe_encode(&m, counter, FSA_CAPFRAME_DEFAULT_DATA_ID, frame, &how) == FSA_OK) {
+            encoded[how]++;
+            board_can_send(frame);
+        }
         counter = fsa_capframe_next_counter(counter);
         board_drive(&out);
         cap_min = out.cap_mps < cap_min ? out.cap_mps : cap_min;
@@ -188,7 +191,7 @@ static int check_bus(double *cap_hill_mps)
     for (k = 0; k < bus_frames; ++k) {
         fsa_cap_msg d;
         uint8_t c;
-        if (fsa_capframe_decode(bus[k], FSA_CAPFRAME_DEFAULT_DATA_ID, &d, &c) != FSA_CAPFRAME_OK ||
+        if (fsa_capframe_decode(bus[k], FSA_CAPFRAME_DEFAULT_DATA_ID, &d, &c) != FSA_OK ||
             c != expect || !(d.cap_mps >= 0.0 && d.cap_mps <= FSA_CAPFRAME_CAP_MAX_MPS)) {
             bad++;
         }

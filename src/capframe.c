@@ -112,13 +112,14 @@ static void pack(uint8_t data[8], uint8_t counter, uint8_t reason, int32_t cap, 
     (void)fsa_e2e_p01_protect(&e2e, &counter, data);
 }
 
-fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, uint16_t data_id,
-                                        uint8_t data[8])
+fsa_status fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, uint16_t data_id,
+                               uint8_t data[8], fsa_capframe_encoding *how)
 {
     int sat = 0, ok;
     int32_t cap = 0, kmin = 0, kmax = 0;
+    fsa_capframe_encoding e;
     if (m == NULL || data == NULL || counter > FSA_CAPFRAME_COUNTER_MAX) {
-        return FSA_CAPFRAME_E_ARG;
+        return FSA_E_ARG;
     }
     ok = isfinite(m->cap_mps) && isfinite(m->sdd_min_mps2) && isfinite(m->sdd_max_mps2) &&
          m->cap_mps >= 0.0 && m->sdd_min_mps2 <= m->sdd_max_mps2 &&
@@ -131,10 +132,15 @@ fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, u
     if (!ok) {
         pack(data, counter, (uint8_t)FSA_CAPFRAME_REASON_INVALID, 0, 0, 0,
              m->flags | FSA_GOV_F_STOP, data_id);
-        return FSA_CAPFRAME_STOPPED;
+        e = FSA_CAPFRAME_STOPPED;
+    } else {
+        pack(data, counter, m->reason, cap, kmin, kmax, m->flags, data_id);
+        e = sat ? FSA_CAPFRAME_SATURATED : FSA_CAPFRAME_EXACT;
     }
-    pack(data, counter, m->reason, cap, kmin, kmax, m->flags, data_id);
-    return sat ? FSA_CAPFRAME_SATURATED : FSA_CAPFRAME_OK;
+    if (how != NULL) {
+        *how = e;
+    }
+    return FSA_OK;
 }
 
 static int32_t sext12(uint32_t u)
@@ -143,21 +149,21 @@ static int32_t sext12(uint32_t u)
     return (v & 0x800) ? v - 0x1000 : v;
 }
 
-fsa_capframe_result fsa_capframe_decode(const uint8_t data[8], uint16_t data_id, fsa_cap_msg *out,
-                                        uint8_t *counter)
+fsa_status fsa_capframe_decode(const uint8_t data[8], uint16_t data_id, fsa_cap_msg *out,
+                               uint8_t *counter)
 {
     uint8_t c, reason;
     uint32_t cap, flags;
     int32_t kmin, kmax;
     if (data == NULL || out == NULL || counter == NULL) {
-        return FSA_CAPFRAME_E_ARG;
+        return FSA_E_ARG;
     }
     if (fsa_capframe_crc(data, data_id) != data[0]) {
-        return FSA_CAPFRAME_E_CRC;
+        return FSA_E_CRC;
     }
     c = (uint8_t)(data[1] & 0x0Fu);
     if (c > FSA_CAPFRAME_COUNTER_MAX) {
-        return FSA_CAPFRAME_E_COUNTER;
+        return FSA_E_COUNTER;
     }
     reason = (uint8_t)(data[1] >> 4);
     cap = (uint32_t)data[2] | (uint32_t)data[3] << 8;
@@ -166,7 +172,7 @@ fsa_capframe_result fsa_capframe_decode(const uint8_t data[8], uint16_t data_id,
     flags = data[7];
     if (kmin > kmax || ((flags & FSA_GOV_F_STOP) && cap != 0) ||
         (reason == FSA_CAPFRAME_REASON_INVALID && !(flags & FSA_GOV_F_STOP))) {
-        return FSA_CAPFRAME_E_CONTENT;
+        return FSA_E_CONTENT;
     }
     out->cap_mps = (double)cap / 1000.0;
     out->sdd_min_mps2 = (double)kmin / 100.0;
@@ -174,7 +180,7 @@ fsa_capframe_result fsa_capframe_decode(const uint8_t data[8], uint16_t data_id,
     out->flags = flags;
     out->reason = reason;
     *counter = c;
-    return FSA_CAPFRAME_OK;
+    return FSA_OK;
 }
 
 fsa_status fsa_capframe_rx_init(fsa_capframe_rx *rx, uint16_t data_id, int64_t timeout_us)
@@ -209,12 +215,12 @@ fsa_status fsa_capframe_rx_frame(fsa_capframe_rx *rx, int64_t t_us, const uint8_
     rx->last_t_us = t_us;
     res->e2e = FSA_E2E_P01_NONEWDATA;
     if (dlc != FSA_CAPFRAME_DLC) {
-        res->decode = FSA_CAPFRAME_E_DLC; /* not a cap frame: no E2E check */
+        res->decode = FSA_E_DLC; /* not a cap frame: no E2E check */
         return FSA_OK;
     }
     st = fsa_e2e_p01_check(&rx->e2e, &rx->state, data);
     if (st != FSA_OK) {
-        res->decode = FSA_CAPFRAME_E_COUNTER; /* counter 15: P01 refuses the input */
+        res->decode = FSA_E_COUNTER; /* counter 15: P01 refuses the input */
         return FSA_OK;
     }
     res->e2e = rx->state.status;
@@ -233,27 +239,22 @@ fsa_status fsa_capframe_rx_none(fsa_capframe_rx *rx, int64_t t_us, fsa_capframe_
     rx_gap(rx, t_us, res);
     (void)fsa_e2e_p01_check(&rx->e2e, &rx->state, NULL);
     res->e2e = rx->state.status;
-    res->decode = FSA_CAPFRAME_OK;
+    res->decode = FSA_OK;
     return FSA_OK;
 }
 
 int fsa_capframe_rx_usable(const fsa_capframe_rx_result *res)
 {
-    return res != NULL && !res->timeout && res->decode == FSA_CAPFRAME_OK &&
+    return res != NULL && !res->timeout && res->decode == FSA_OK &&
            (res->e2e == FSA_E2E_P01_OK || res->e2e == FSA_E2E_P01_OKSOMELOST);
 }
 
-const char *fsa_capframe_result_str(fsa_capframe_result r)
+const char *fsa_capframe_encoding_str(fsa_capframe_encoding e)
 {
-    switch (r) {
-    case FSA_CAPFRAME_OK: return "ok";
+    switch (e) {
+    case FSA_CAPFRAME_EXACT: return "exact";
     case FSA_CAPFRAME_SATURATED: return "saturated";
     case FSA_CAPFRAME_STOPPED: return "not representable, stop frame sent";
-    case FSA_CAPFRAME_E_ARG: return "invalid argument";
-    case FSA_CAPFRAME_E_CRC: return "crc mismatch";
-    case FSA_CAPFRAME_E_COUNTER: return "counter 15 (never sent)";
-    case FSA_CAPFRAME_E_CONTENT: return "inconsistent contents";
-    case FSA_CAPFRAME_E_DLC: return "DLC is not 8";
     }
-    return "unknown result";
+    return "unknown encoding";
 }

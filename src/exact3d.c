@@ -252,7 +252,7 @@ fsa_status fsa_x3_lp_setup(const fsa_x3_problem *p, const fsa_x3_options *opt, f
         return FSA_E_ARG;
     }
     n = LAMBDA0 + p->n_contacts * opt->sides;
-    if (fsa_lp_setup(lp, n, ROWS, 0) != FSA_LP_OPTIMAL) {
+    if (fsa_lp_setup(lp, n, ROWS, 0) != FSA_OK) {
         return FSA_E_CAPACITY;
     }
     put_motion(p, opt->gyroscopic, lp);
@@ -278,17 +278,23 @@ typedef struct support_pt {
 } support_pt;
 
 /* The support point in direction d: the first LP solves from scratch,
- * later ones start from the previous basis. */
-static fsa_lp_status support(fsa_x3_work *w, fsa_vec2 d, int first, fsa_x3_result *out,
+ * later ones start from the previous basis. What the LP found; a refused
+ * call (the problem's data were checked by fsa_x3_lp_setup, so none is
+ * expected) counts as ITER_LIMIT: no support point, no convergence. */
+static fsa_lp_result support(fsa_x3_work *w, fsa_vec2 d, int first, fsa_x3_result *out,
                              support_pt *sp)
 {
     double d0[2];
-    fsa_lp_status st;
+    fsa_lp_result st = FSA_LP_ITER_LIMIT;
+    fsa_status called;
     w->lp.c[U] = d0[0] = d.a;
     w->lp.c[X] = d0[1] = d.b;
-    st = first ? fsa_lp_solve(&w->lp) : fsa_lp_reoptimize(&w->lp, NULL);
+    called = first ? fsa_lp_solve(&w->lp, &st) : fsa_lp_reoptimize(&w->lp, NULL, &st);
     ++out->n_lp;
     out->pivots += w->lp.iterations;
+    if (called != FSA_OK) {
+        return FSA_LP_ITER_LIMIT;
+    }
     if (st == FSA_LP_OPTIMAL) {
         double cw[2], ccw[2];
         (void)fsa_lp_objective_arc(&w->lp, U, X, d0, cw, ccw);
@@ -358,7 +364,7 @@ static fsa_status initial_polygon(fsa_x3_work *w, const fsa_x3_options *o, fsa_x
     for (k = 0; k < 4; ++k) {
         support_pt sp;
         fsa_vec2 d = dir[k];
-        fsa_lp_status st;
+        fsa_lp_result st;
         if (w->n > 0 && (on_arc(w, w->n - 1, d) || on_arc(w, 0, d))) {
             continue;
         }

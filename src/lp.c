@@ -25,12 +25,12 @@ static int n_rows(const fsa_lp *lp) { return lp->m_eq + lp->m_in; }
  * compiler vectorises; the padding columns are zero throughout. */
 static int padded_cols(const fsa_lp *lp) { return (n_cols(lp) + 3) & ~3; }
 
-fsa_lp_status fsa_lp_setup(fsa_lp *lp, int n, int m_eq, int m_in)
+fsa_status fsa_lp_setup(fsa_lp *lp, int n, int m_eq, int m_in)
 {
     int i, j;
     if (lp == NULL || n < 1 || n > FSA_LP_MAX_VARS || m_eq < 0 || m_in < 0 ||
         m_eq + m_in > FSA_LP_MAX_ROWS) {
-        return FSA_LP_E_ARG;
+        return FSA_E_ARG;
     }
     lp->n = n;
     lp->m_eq = m_eq;
@@ -54,7 +54,7 @@ fsa_lp_status fsa_lp_setup(fsa_lp *lp, int n, int m_eq, int m_in)
     lp->tol_opt = FSA_LP_TOL_OPT;
     lp->tol_pivot = FSA_LP_TOL_PIVOT;
     lp->feasible = 0;
-    return FSA_LP_OPTIMAL;
+    return FSA_OK;
 }
 
 /* Finite data, lo <= hi, and neither bound infinite on its wrong side. */
@@ -339,7 +339,7 @@ static void step(fsa_lp *lp, int q, int dir, int r, double t)
 }
 
 /* Simplex steps of one phase until optimal, unbounded or out of steps. */
-static fsa_lp_status run(fsa_lp *lp, int phase)
+static fsa_lp_result run(fsa_lp *lp, int phase)
 {
     int degenerate = 0;
     while (lp->iterations < lp->max_iter) {
@@ -410,9 +410,9 @@ static void finish(fsa_lp *lp)
     }
 }
 
-static fsa_lp_status phase2(fsa_lp *lp)
+static fsa_lp_result phase2(fsa_lp *lp)
 {
-    fsa_lp_status st;
+    fsa_lp_result st;
     reduced_costs(lp, 2);
     st = run(lp, 2);
     finish(lp);
@@ -441,12 +441,12 @@ static double rhs_scale(const fsa_lp *lp)
     return s;
 }
 
-fsa_lp_status fsa_lp_solve(fsa_lp *lp)
+fsa_status fsa_lp_solve(fsa_lp *lp, fsa_lp_result *result)
 {
-    fsa_lp_status st;
+    fsa_lp_result st;
     double scale;
-    if (lp == NULL || !data_ok(lp)) {
-        return FSA_LP_E_ARG;
+    if (lp == NULL || result == NULL || !data_ok(lp)) {
+        return FSA_E_ARG;
     }
     scale = rhs_scale(lp);
     lp->feasible = 0;
@@ -454,33 +454,34 @@ fsa_lp_status fsa_lp_solve(fsa_lp *lp)
     init_basis(lp);
     reduced_costs(lp, 1);
     st = run(lp, 1);
-    if (st != FSA_LP_OPTIMAL) {
-        finish(lp);
-        return FSA_LP_ITER_LIMIT; /* phase 1 is bounded: only the step limit stops it */
-    }
     finish(lp);
-    if (infeasibility(lp) > lp->tol_feas * scale) {
-        return FSA_LP_INFEASIBLE;
+    if (st != FSA_LP_OPTIMAL) {
+        *result = FSA_LP_ITER_LIMIT; /* phase 1 is bounded: only the step limit stops it */
+    } else if (infeasibility(lp) > lp->tol_feas * scale) {
+        *result = FSA_LP_INFEASIBLE;
+    } else {
+        drive_out_artificials(lp);
+        lp->feasible = 1;
+        *result = phase2(lp);
     }
-    drive_out_artificials(lp);
-    lp->feasible = 1;
-    return phase2(lp);
+    return FSA_OK;
 }
 
-fsa_lp_status fsa_lp_reoptimize(fsa_lp *lp, const double *c)
+fsa_status fsa_lp_reoptimize(fsa_lp *lp, const double *c, fsa_lp_result *result)
 {
     int j;
-    if (lp == NULL || !lp->feasible) {
-        return FSA_LP_E_ARG;
+    if (lp == NULL || result == NULL || !lp->feasible) {
+        return FSA_E_ARG;
     }
     for (j = 0; j < lp->n; ++j) {
         lp->c[j] = c != NULL ? c[j] : lp->c[j];
         if (!isfinite(lp->c[j])) {
-            return FSA_LP_E_ARG;
+            return FSA_E_ARG;
         }
     }
     lp->iterations = 0;
-    return phase2(lp);
+    *result = phase2(lp);
+    return FSA_OK;
 }
 
 /* Row in which column j is basic, or -1. */
@@ -527,13 +528,13 @@ static void narrow_arc(const double d0[2], double ga, double gb, double cw[2], d
     }
 }
 
-fsa_lp_status fsa_lp_objective_arc(const fsa_lp *lp, int j0, int j1, const double d0[2],
-                                   double cw[2], double ccw[2])
+fsa_status fsa_lp_objective_arc(const fsa_lp *lp, int j0, int j1, const double d0[2],
+                                double cw[2], double ccw[2])
 {
     int j, r0, r1;
     if (lp == NULL || d0 == NULL || cw == NULL || ccw == NULL || !lp->feasible || j0 < 0 ||
         j1 < 0 || j0 >= lp->n || j1 >= lp->n || j0 == j1) {
-        return FSA_LP_E_ARG;
+        return FSA_E_ARG;
     }
     r0 = basic_row(lp, j0);
     r1 = basic_row(lp, j1);
@@ -552,5 +553,5 @@ fsa_lp_status fsa_lp_objective_arc(const fsa_lp *lp, int j0, int j1, const doubl
             narrow_arc(d0, -ga, -gb, cw, ccw);
         }
     }
-    return FSA_LP_OPTIMAL;
+    return FSA_OK;
 }

@@ -591,23 +591,25 @@ fsa_status fsa_plane_clip_bounded(const fsa_plane_problem *pp, const fsa_plane_b
     return st;
 }
 
-int fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd, double x, double tol_n)
+fsa_status fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd, double x,
+                                    double tol_n, int *feasible)
 {
     row rows[MAX_ROWS];
     double lo = -INFINITY, hi = INFINITY;
     int n, j;
-    if (pp == NULL) {
-        return -1;
+    if (pp == NULL || feasible == NULL) {
+        return FSA_E_ARG;
     }
     n = reduce_rows(pp, rows);
     if (n < 0) {
-        return -1;
+        return FSA_E_DEGENERATE;
     }
     for (j = 0; j < n; ++j) {
         double val = rows[j].alpha * sdd + rows[j].beta * x + rows[j].gamma;
         int s = h_sign(rows[j].h);
         if (s == 0 && val > tol_n) {
-            return 0;
+            *feasible = 0;
+            return FSA_OK;
         }
         if (s > 0 && -(val - tol_n) / rows[j].h < hi) {
             hi = -(val - tol_n) / rows[j].h;
@@ -616,5 +618,6 @@ int fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd, double x, 
             lo = -(val - tol_n) / rows[j].h;
         }
     }
-    return lo <= hi;
+    *feasible = lo <= hi;
+    return FSA_OK;
 }

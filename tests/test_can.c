@@ -304,9 +304,11 @@ typedef struct logw {
 static void frame_k(int k, uint8_t d[8])
 {
     fsa_cap_msg m = cap_msg();
+    fsa_capframe_encoding how = FSA_CAPFRAME_STOPPED;
     m.cap_mps = 2.0 + 0.01 * k;
-    assert_int_equal(fsa_capframe_encode(&m, (uint8_t)(k % 15), FSA_CAPFRAME_DEFAULT_DATA_ID, d),
-                     FSA_CAPFRAME_OK);
+    assert_int_equal(fsa_capframe_encode(&m, (uint8_t)(k % 15), FSA_CAPFRAME_DEFAULT_DATA_ID, d, &how),
+                     FSA_OK);
+    assert_int_equal(how, FSA_CAPFRAME_EXACT);
 }
 
 static void put(logw *w, const char *ifn, uint32_t id, const uint8_t *d, int dlc, int64_t dt_us)
@@ -485,7 +487,9 @@ static void test_monitor_violations_log(void **state)
     put(&w, "vcan1", 0x3A0, d, 8, 5000); /* another bus: ignored with --iface */
     frame_k(10, d);
     put(&w, "vcan0", 0x3A0, d, 8, 15000);
-    fsa_capframe_encode(&(fsa_cap_msg){1.0, -1.0, 1.0, 0, 0}, 14, FSA_CAPFRAME_DEFAULT_DATA_ID, d);
+    assert_int_equal(fsa_capframe_encode(&(fsa_cap_msg){1.0, -1.0, 1.0, 0, 0}, 14,
+                                         FSA_CAPFRAME_DEFAULT_DATA_ID, d, NULL),
+                     FSA_OK);
     d[1] = (uint8_t)((d[1] & 0xF0) | 0x0F); /* counter 15, good CRC */
     d[0] = fsa_capframe_crc(d, FSA_CAPFRAME_DEFAULT_DATA_ID);
     put(&w, "vcan0", 0x3A0, d, 8, 20000);

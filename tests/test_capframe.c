@@ -12,6 +12,15 @@
 
 #define DID FSA_CAPFRAME_DEFAULT_DATA_ID
 
+/* fsa_capframe_encode that must accept its input: how it encoded. */
+static fsa_capframe_encoding encode(const fsa_cap_msg *m, uint8_t counter, uint16_t data_id,
+                                    uint8_t f[8])
+{
+    fsa_capframe_encoding how = (fsa_capframe_encoding)99;
+    assert_int_equal(fsa_capframe_encode(m, counter, data_id, f, &how), FSA_OK);
+    return how;
+}
+
 static fsa_cap_msg msg(double cap, double lo, double hi, uint32_t flags, uint8_t reason)
 {
     fsa_cap_msg m;
@@ -136,7 +145,7 @@ static void test_p01_crc_definition(void **state)
         fsa_e2e_p01_config c = fsa_e2e_p01_config_default(FSA_CAPFRAME_DEFAULT_DATA_ID);
         fsa_cap_msg m = msg(3.25, -2.0, 1.0, FSA_GOV_F_PLAN, 1);
         uint8_t ctr = 9;
-        assert_int_equal(fsa_capframe_encode(&m, 9, FSA_CAPFRAME_DEFAULT_DATA_ID, a), FSA_CAPFRAME_OK);
+        assert_int_equal(encode(&m, 9, FSA_CAPFRAME_DEFAULT_DATA_ID, a), FSA_CAPFRAME_EXACT);
         memcpy(b, a, 8);
         b[0] = 0;
         b[1] &= 0xF0;
@@ -158,9 +167,9 @@ static void test_layout_golden(void **state)
     fsa_cap_msg m = msg(5.0, -3.0, 1.5, FSA_GOV_F_TRUNCATED | FSA_GOV_F_PLAN, 2), d;
     uint8_t f[8], c = 99;
     (void)state;
-    assert_int_equal(fsa_capframe_encode(&m, 7, 0x0FA5, f), FSA_CAPFRAME_OK);
+    assert_int_equal(encode(&m, 7, 0x0FA5, f), FSA_CAPFRAME_EXACT);
     assert_memory_equal(f, want, 8);
-    assert_int_equal(fsa_capframe_decode(f, 0x0FA5, &d, &c), FSA_CAPFRAME_OK);
+    assert_int_equal(fsa_capframe_decode(f, 0x0FA5, &d, &c), FSA_OK);
     assert_int_equal(c, 7);
     assert_true(d.cap_mps == 5.0 && d.sdd_min_mps2 == -3.0 && d.sdd_max_mps2 == 1.5);
     assert_int_equal(d.flags, FSA_GOV_F_TRUNCATED | FSA_GOV_F_PLAN);
@@ -176,8 +185,8 @@ static void test_roundtrip_grid(void **state)
     (void)state;
     for (raw = 0; raw <= 65535; ++raw) {
         m = msg(raw / 1000.0, -1.0, 1.0, 0, 0);
-        assert_int_equal(fsa_capframe_encode(&m, (uint8_t)(raw % 15), DID, f), FSA_CAPFRAME_OK);
-        assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_OK);
+        assert_int_equal(encode(&m, (uint8_t)(raw % 15), DID, f), FSA_CAPFRAME_EXACT);
+        assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_OK);
         if (d.cap_mps != m.cap_mps || c != raw % 15) {
             print_error("cap raw %d: got %.17g counter %d\n", (int)raw, d.cap_mps, c);
             fail();
@@ -188,8 +197,8 @@ static void test_roundtrip_grid(void **state)
         for (k = 0; k <= 37; k += 37) {
             int32_t hi = raw + k > 2047 ? 2047 : raw + k;
             m = msg(1.0, raw / 100.0, hi / 100.0, FSA_GOV_F_OVERSPEED, 1);
-            assert_int_equal(fsa_capframe_encode(&m, 3, DID, f), FSA_CAPFRAME_OK);
-            assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_OK);
+            assert_int_equal(encode(&m, 3, DID, f), FSA_CAPFRAME_EXACT);
+            assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_OK);
             if (d.sdd_min_mps2 != m.sdd_min_mps2 || d.sdd_max_mps2 != m.sdd_max_mps2) {
                 print_error("sdd raw %d..%d: got %.17g %.17g\n", (int)raw, (int)hi,
                             d.sdd_min_mps2, d.sdd_max_mps2);
@@ -210,18 +219,18 @@ static void test_rounding_direction(void **state)
     (void)state;
     for (i = 0; i < 200000; ++i) {
         double cap = test_uniform(&s) * 70.0, lo = -20.0 * test_uniform(&s), hi = lo + 0.02 + 19.0 * test_uniform(&s);
-        fsa_capframe_result r;
+        fsa_capframe_encoding r;
         if (i % 7 == 0) {
             hi = fabs(hi) + 0.02; /* symmetric */
             lo = -hi;
         }
         m = msg(cap, lo, hi, 0, 1);
-        r = fsa_capframe_encode(&m, 0, DID, f);
-        if (!(r == FSA_CAPFRAME_OK || (r == FSA_CAPFRAME_SATURATED && cap > 65.535))) {
-            print_error("in %.17g [%.17g, %.17g]: %s\n", cap, lo, hi, fsa_capframe_result_str(r));
+        r = encode(&m, 0, DID, f);
+        if (!(r == FSA_CAPFRAME_EXACT || (r == FSA_CAPFRAME_SATURATED && cap > 65.535))) {
+            print_error("in %.17g [%.17g, %.17g]: %s\n", cap, lo, hi, fsa_capframe_encoding_str(r));
             fail();
         }
-        assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_OK);
+        assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_OK);
         if (!(d.cap_mps <= cap && (cap > 65.535 || cap - d.cap_mps < 0.001 + 1e-12) &&
               d.sdd_max_mps2 <= hi && hi - d.sdd_max_mps2 < 0.01 + 1e-12 && d.sdd_min_mps2 >= lo &&
               d.sdd_min_mps2 - lo < 0.01 + 1e-12)) {
@@ -232,25 +241,25 @@ static void test_rounding_direction(void **state)
     }
     /* Just below a grid point: never rounds up to it. */
     m = msg(nextafter(1.234, 0.0), nextafter(-2.5, 0.0), nextafter(2.5, 0.0), 0, 0);
-    assert_int_equal(fsa_capframe_encode(&m, 0, DID, f), FSA_CAPFRAME_OK);
-    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_OK);
+    assert_int_equal(encode(&m, 0, DID, f), FSA_CAPFRAME_EXACT);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_OK);
     assert_true(d.cap_mps == 1.233);
     assert_true(d.sdd_min_mps2 == -2.49);
     assert_true(d.sdd_max_mps2 == 2.49);
     /* Negative zero is a zero cap. */
     m = msg(-0.0, -0.0, 0.0, 0, 0);
-    assert_int_equal(fsa_capframe_encode(&m, 0, DID, f), FSA_CAPFRAME_OK);
-    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_OK);
+    assert_int_equal(encode(&m, 0, DID, f), FSA_CAPFRAME_EXACT);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_OK);
     assert_true(d.cap_mps == 0.0 && d.sdd_min_mps2 == 0.0 && d.sdd_max_mps2 == 0.0);
 }
 
-static void expect_decoded(const fsa_cap_msg *m, fsa_capframe_result want_r, double cap, double lo,
+static void expect_decoded(const fsa_cap_msg *m, fsa_capframe_encoding want_r, double cap, double lo,
                            double hi)
 {
     uint8_t f[8], c;
     fsa_cap_msg d;
-    assert_int_equal(fsa_capframe_encode(m, 0, DID, f), want_r);
-    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_OK);
+    assert_int_equal(encode(m, 0, DID, f), want_r);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_OK);
     if (d.cap_mps != cap || d.sdd_min_mps2 != lo || d.sdd_max_mps2 != hi) {
         print_error("got %.17g [%.17g, %.17g], want %.17g [%.17g, %.17g]\n", d.cap_mps,
                     d.sdd_min_mps2, d.sdd_max_mps2, cap, lo, hi);
@@ -263,7 +272,7 @@ static void test_saturation(void **state)
     fsa_cap_msg m;
     (void)state;
     m = msg(65.535, -20.48, 20.47, 0, 0); /* the range edges: exact */
-    expect_decoded(&m, FSA_CAPFRAME_OK, 65.535, -20.48, 20.47);
+    expect_decoded(&m, FSA_CAPFRAME_EXACT, 65.535, -20.48, 20.47);
     m = msg(1e9, -1e9, 1e9, 0, 0); /* all clamped inwards */
     expect_decoded(&m, FSA_CAPFRAME_SATURATED, 65.535, -20.48, 20.47);
     m = msg(70.0, -1.0, 1.0, 0, 0);
@@ -278,8 +287,8 @@ static void expect_stop(const fsa_cap_msg *m)
 {
     uint8_t f[8], c;
     fsa_cap_msg d;
-    assert_int_equal(fsa_capframe_encode(m, 5, DID, f), FSA_CAPFRAME_STOPPED);
-    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_OK);
+    assert_int_equal(encode(m, 5, DID, f), FSA_CAPFRAME_STOPPED);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_OK);
     assert_int_equal(c, 5);
     assert_true(d.cap_mps == 0.0 && d.sdd_min_mps2 == 0.0 && d.sdd_max_mps2 == 0.0);
     assert_true(d.flags & FSA_GOV_F_STOP);
@@ -323,8 +332,8 @@ static void test_stop_flag_forces_zero_cap(void **state)
     uint8_t f[8], c;
     fsa_cap_msg d;
     (void)state;
-    assert_int_equal(fsa_capframe_encode(&m, 1, DID, f), FSA_CAPFRAME_OK);
-    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_OK);
+    assert_int_equal(encode(&m, 1, DID, f), FSA_CAPFRAME_EXACT);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_OK);
     assert_true(d.cap_mps == 0.0);
     assert_int_equal(d.flags, FSA_GOV_F_STOP | FSA_GOV_F_STALE_POSE);
     assert_int_equal(d.reason, FSA_REASON_STALE_POSE);
@@ -339,8 +348,8 @@ static void test_flags_and_reasons(void **state)
     for (fl = 0; fl < 0x200u; ++fl) {
         for (r = 0; r < 15; ++r) {
             m = msg((fl & FSA_GOV_F_STOP) ? 0.0 : 2.5, -1.0, 0.5, fl, r);
-            assert_int_equal(fsa_capframe_encode(&m, r, DID, f), FSA_CAPFRAME_OK);
-            assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_OK);
+            assert_int_equal(encode(&m, r, DID, f), FSA_CAPFRAME_EXACT);
+            assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_OK);
             assert_int_equal(d.flags, fl & 0xFFu); /* FSA_GOV_F_REDUCED is dropped */
             assert_int_equal(d.reason, r);
         }
@@ -354,8 +363,7 @@ static void make_frames(uint8_t frames[][8], int n)
     for (i = 0; i < n; ++i) {
         fsa_cap_msg m = msg(test_uniform(&s) * 12.0, -6.0 * test_uniform(&s), 3.0 * test_uniform(&s), (uint32_t)(i * 37) & 0x7Eu,
                             (uint8_t)(i % 11));
-        assert_int_equal(fsa_capframe_encode(&m, (uint8_t)(i % 15), DID, frames[i]),
-                         FSA_CAPFRAME_OK);
+        assert_int_equal(encode(&m, (uint8_t)(i % 15), DID, frames[i]), FSA_CAPFRAME_EXACT);
     }
 }
 
@@ -368,14 +376,14 @@ static void test_bit_flips_detected(void **state)
     (void)state;
     make_frames(frames, 30);
     for (i = 0; i < 30; ++i) {
-        assert_int_equal(fsa_capframe_decode(frames[i], DID, &d, &c), FSA_CAPFRAME_OK);
+        assert_int_equal(fsa_capframe_decode(frames[i], DID, &d, &c), FSA_OK);
         for (a = 0; a < 64; ++a) {
             memcpy(f, frames[i], 8);
             f[a / 8] ^= (uint8_t)(1u << (a % 8));
-            assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_E_CRC);
+            assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_E_CRC);
             for (b = a + 1; b < 64; ++b) {
                 f[b / 8] ^= (uint8_t)(1u << (b % 8));
-                if (fsa_capframe_decode(f, DID, &d, &c) != FSA_CAPFRAME_E_CRC) {
+                if (fsa_capframe_decode(f, DID, &d, &c) != FSA_E_CRC) {
                     print_error("frame %d: bits %d and %d flipped undetected\n", i, a, b);
                     fail();
                 }
@@ -397,7 +405,7 @@ static void test_wrong_data_id(void **state)
         for (b = 0; b < 16; ++b) { /* every data ID one bit away: always */
             c = 77;
             assert_int_equal(fsa_capframe_decode(frames[i], (uint16_t)(DID ^ (1u << b)), &d, &c),
-                             FSA_CAPFRAME_E_CRC);
+                             FSA_E_CRC);
             assert_int_equal(c, 77); /* untouched on error */
         }
         for (id = 0; id <= 0xFFFFu; id += 7) { /* arbitrary others: all but ~1/256 */
@@ -405,7 +413,7 @@ static void test_wrong_data_id(void **state)
                 continue;
             }
             ++total;
-            caught += fsa_capframe_decode(frames[i], (uint16_t)id, &d, &c) != FSA_CAPFRAME_OK;
+            caught += fsa_capframe_decode(frames[i], (uint16_t)id, &d, &c) != FSA_OK;
         }
     }
     assert_true(caught > total - total / 100);
@@ -423,16 +431,16 @@ static void test_counter(void **state)
     assert_int_equal(fsa_capframe_next_counter(15), 0);
     /* 0..14 round-trip; a wrap after 14 gives 0 again. */
     for (n = 0, c = 0; n < 40; ++n, c = fsa_capframe_next_counter(c)) {
-        assert_int_equal(fsa_capframe_encode(&m, c, DID, f), FSA_CAPFRAME_OK);
-        assert_int_equal(fsa_capframe_decode(f, DID, &d, &got), FSA_CAPFRAME_OK);
+        assert_int_equal(encode(&m, c, DID, f), FSA_CAPFRAME_EXACT);
+        assert_int_equal(fsa_capframe_decode(f, DID, &d, &got), FSA_OK);
         assert_int_equal(got, n % 15);
     }
-    assert_int_equal(fsa_capframe_encode(&m, 15, DID, f), FSA_CAPFRAME_E_ARG);
+    assert_int_equal(fsa_capframe_encode(&m, 15, DID, f, NULL), FSA_E_ARG);
     /* Counter 15 with a good CRC is still refused. */
-    assert_int_equal(fsa_capframe_encode(&m, 14, DID, f), FSA_CAPFRAME_OK);
+    assert_int_equal(encode(&m, 14, DID, f), FSA_CAPFRAME_EXACT);
     f[1] = (uint8_t)(f[1] | 0x0F);
     f[0] = fsa_capframe_crc(f, DID);
-    assert_int_equal(fsa_capframe_decode(f, DID, &d, &got), FSA_CAPFRAME_E_COUNTER);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &got), FSA_E_COUNTER);
 }
 
 static void test_decode_content(void **state)
@@ -441,35 +449,126 @@ static void test_decode_content(void **state)
     fsa_cap_msg m = msg(1.0, -1.0, 1.0, 0, 0), d;
     (void)state;
     /* sdd_min > sdd_max with a good CRC. */
-    assert_int_equal(fsa_capframe_encode(&m, 0, DID, f), FSA_CAPFRAME_OK);
+    assert_int_equal(encode(&m, 0, DID, f), FSA_CAPFRAME_EXACT);
     f[4] = 0xFF;
     f[5] = (uint8_t)((f[5] & 0xF0) | 0x07); /* sdd_min = 2047 */
     f[0] = fsa_capframe_crc(f, DID);
-    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_E_CONTENT);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_E_CONTENT);
     /* STOP with a cap > 0. */
-    assert_int_equal(fsa_capframe_encode(&m, 0, DID, f), FSA_CAPFRAME_OK);
+    assert_int_equal(encode(&m, 0, DID, f), FSA_CAPFRAME_EXACT);
     f[7] |= FSA_GOV_F_STOP;
     f[0] = fsa_capframe_crc(f, DID);
-    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_E_CONTENT);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_E_CONTENT);
     /* Reason 15 without STOP. */
-    assert_int_equal(fsa_capframe_encode(&m, 0, DID, f), FSA_CAPFRAME_OK);
+    assert_int_equal(encode(&m, 0, DID, f), FSA_CAPFRAME_EXACT);
     f[1] |= 0xF0;
     f[0] = fsa_capframe_crc(f, DID);
-    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_E_CONTENT);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_E_CONTENT);
 }
 
 static void test_null_args(void **state)
 {
     uint8_t f[8] = {0}, c;
     fsa_cap_msg m = msg(1.0, -1.0, 1.0, 0, 0), d;
+    fsa_capframe_encoding how = (fsa_capframe_encoding)99;
     (void)state;
-    assert_int_equal(fsa_capframe_encode(NULL, 0, DID, f), FSA_CAPFRAME_E_ARG);
-    assert_int_equal(fsa_capframe_encode(&m, 0, DID, NULL), FSA_CAPFRAME_E_ARG);
-    assert_int_equal(fsa_capframe_decode(NULL, DID, &d, &c), FSA_CAPFRAME_E_ARG);
-    assert_int_equal(fsa_capframe_decode(f, DID, NULL, &c), FSA_CAPFRAME_E_ARG);
-    assert_int_equal(fsa_capframe_decode(f, DID, &d, NULL), FSA_CAPFRAME_E_ARG);
-    assert_string_equal(fsa_capframe_result_str(FSA_CAPFRAME_E_CRC), "crc mismatch");
-    assert_string_equal(fsa_capframe_result_str((fsa_capframe_result)42), "unknown result");
+    assert_int_equal(fsa_capframe_encode(NULL, 0, DID, f, &how), FSA_E_ARG);
+    assert_int_equal(fsa_capframe_encode(&m, 0, DID, NULL, &how), FSA_E_ARG);
+    assert_int_equal(how, 99); /* untouched on an error */
+    assert_int_equal(fsa_capframe_decode(NULL, DID, &d, &c), FSA_E_ARG);
+    assert_int_equal(fsa_capframe_decode(f, DID, NULL, &c), FSA_E_ARG);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, NULL), FSA_E_ARG);
+    assert_string_equal(fsa_status_str(FSA_E_CRC), "crc mismatch");
+    assert_string_equal(fsa_capframe_encoding_str(FSA_CAPFRAME_EXACT), "exact");
+    assert_string_equal(fsa_capframe_encoding_str(FSA_CAPFRAME_SATURATED), "saturated");
+    assert_string_equal(fsa_capframe_encoding_str(FSA_CAPFRAME_STOPPED),
+                        "not representable, stop frame sent");
+    assert_string_equal(fsa_capframe_encoding_str((fsa_capframe_encoding)42), "unknown encoding");
+}
+
+/* Each error of capframe.h returns the code its header documents, leaves
+ * the outputs as they were, and the decode's checks come in the documented
+ * order (CRC, counter, contents); a written frame is the same whether or
+ * not the caller asks how it was encoded. */
+static void test_error_paths_documented(void **state)
+{
+    static const uint8_t sentinel[8] = {0xA1, 0xB2, 0xC3, 0xD4, 0xE5, 0xF6, 0x07, 0x18};
+    const fsa_cap_msg m = msg(2.0, -1.0, 1.0, FSA_GOV_F_PLAN, 1);
+    fsa_cap_msg d = msg(-7.0, -7.0, -7.0, 7, 7);
+    uint8_t f[8], g[8], c = 77;
+    unsigned counter;
+    fsa_capframe_encoding how;
+    (void)state;
+    /* encode: counter > 14 is FSA_E_ARG; data and *how untouched. */
+    for (counter = 15; counter <= 255; ++counter) {
+        memcpy(f, sentinel, 8);
+        how = (fsa_capframe_encoding)99;
+        assert_int_equal(fsa_capframe_encode(&m, (uint8_t)counter, DID, f, &how), FSA_E_ARG);
+        assert_memory_equal(f, sentinel, 8);
+        assert_int_equal(how, 99);
+    }
+    /* how = NULL: the same frame, FSA_OK; a STOP frame too. */
+    assert_int_equal(fsa_capframe_encode(&m, 4, DID, f, NULL), FSA_OK);
+    assert_int_equal(encode(&m, 4, DID, g), FSA_CAPFRAME_EXACT);
+    assert_memory_equal(f, g, 8);
+    {
+        fsa_cap_msg bad = msg(NAN, -1.0, 1.0, 0, 0);
+        assert_int_equal(fsa_capframe_encode(&bad, 4, DID, f, NULL), FSA_OK);
+        assert_int_equal(encode(&bad, 4, DID, g), FSA_CAPFRAME_STOPPED);
+        assert_memory_equal(f, g, 8);
+    }
+    /* decode: FSA_E_CRC, FSA_E_COUNTER, FSA_E_CONTENT, outputs untouched. */
+    assert_int_equal(encode(&m, 4, DID, f), FSA_CAPFRAME_EXACT);
+    f[2] ^= 0x01; /* corrupted */
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_E_CRC);
+    f[1] |= 0x0F; /* and counter 15 under a bad CRC: the CRC is checked first */
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_E_CRC);
+    f[0] = fsa_capframe_crc(f, DID); /* good CRC, counter 15 */
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_E_COUNTER);
+    f[7] |= FSA_GOV_F_STOP; /* counter 15 and STOP with a cap: the counter first */
+    f[0] = fsa_capframe_crc(f, DID);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_E_COUNTER);
+    f[1] = (uint8_t)((f[1] & 0xF0) | 0x04); /* counter 4 again: STOP with a cap */
+    f[0] = fsa_capframe_crc(f, DID);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_E_CONTENT);
+    assert_int_equal(c, 77);
+    assert_true(d.cap_mps == -7.0 && d.sdd_min_mps2 == -7.0 && d.sdd_max_mps2 == -7.0);
+    assert_int_equal(d.flags, 7);
+    assert_int_equal(d.reason, 7);
+    /* The receiver: the frame's verdict in res.decode, the call FSA_OK. */
+    {
+        fsa_capframe_rx rx;
+        fsa_capframe_rx_result r;
+        assert_int_equal(fsa_capframe_rx_init(NULL, DID, 1000), FSA_E_ARG);
+        assert_int_equal(fsa_capframe_rx_init(&rx, DID, -1), FSA_E_ARG);
+        assert_int_equal(fsa_capframe_rx_init(&rx, DID, 60000), FSA_OK);
+        assert_int_equal(fsa_capframe_rx_frame(&rx, 0, f, 8, &r), FSA_OK);
+        assert_int_equal(r.decode, FSA_E_CONTENT);
+        assert_false(fsa_capframe_rx_usable(&r));
+        assert_int_equal(encode(&m, 5, DID, f), FSA_CAPFRAME_EXACT);
+        assert_int_equal(fsa_capframe_rx_frame(&rx, 20000, f, 7, &r), FSA_OK);
+        assert_int_equal(r.decode, FSA_E_DLC);
+        assert_int_equal(r.e2e, FSA_E2E_P01_NONEWDATA);
+        assert_int_equal(fsa_capframe_rx_frame(&rx, 40000, f, 9, &r), FSA_OK);
+        assert_int_equal(r.decode, FSA_E_DLC);
+        f[3] ^= 0x80;
+        assert_int_equal(fsa_capframe_rx_frame(&rx, 60000, f, 8, &r), FSA_OK);
+        assert_int_equal(r.decode, FSA_E_CRC);
+        assert_int_equal(r.e2e, FSA_E2E_P01_WRONGCRC);
+        assert_false(fsa_capframe_rx_usable(&r));
+        f[3] ^= 0x80;
+        f[1] |= 0x0F;
+        f[0] = fsa_capframe_crc(f, DID);
+        assert_int_equal(fsa_capframe_rx_frame(&rx, 80000, f, 8, &r), FSA_OK);
+        assert_int_equal(r.decode, FSA_E_COUNTER);
+        assert_int_equal(r.e2e, FSA_E2E_P01_NONEWDATA);
+        assert_int_equal(fsa_capframe_rx_none(&rx, 100000, &r), FSA_OK);
+        assert_int_equal(r.decode, FSA_OK);
+        assert_int_equal(fsa_capframe_rx_frame(&rx, 0, NULL, 8, &r), FSA_E_ARG);
+        assert_int_equal(fsa_capframe_rx_frame(&rx, 0, f, 8, NULL), FSA_E_ARG);
+        assert_int_equal(fsa_capframe_rx_none(&rx, 0, NULL), FSA_E_ARG);
+        assert_false(fsa_capframe_rx_usable(NULL));
+    }
 }
 
 int main(void)
@@ -489,6 +588,7 @@ int main(void)
         cmocka_unit_test(test_counter),
         cmocka_unit_test(test_decode_content),
         cmocka_unit_test(test_null_args),
+        cmocka_unit_test(test_error_paths_documented),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

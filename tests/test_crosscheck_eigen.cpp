@@ -709,8 +709,8 @@ void core_point_test_vs_eigen(void **state)
                 continue;
             }
             ++checked;
-            const int core = fsa_plane_point_feasible(&k.pp, u, x, 0.0);
-            if (core < 0) {
+            int core = -1;
+            if (fsa_plane_point_feasible(&k.pp, u, x, 0.0, &core) != FSA_OK) {
                 ++errors;
                 continue;
             }

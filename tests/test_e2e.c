@@ -16,12 +16,14 @@
 static void frame(uint8_t counter, uint16_t did, uint8_t f[8])
 {
     fsa_cap_msg m;
+    fsa_capframe_encoding how = FSA_CAPFRAME_STOPPED;
     m.cap_mps = 2.0 + 0.1 * counter;
     m.sdd_min_mps2 = -1.0;
     m.sdd_max_mps2 = 1.0;
     m.flags = 0;
     m.reason = 2;
-    assert_int_equal(fsa_capframe_encode(&m, counter, did, f), FSA_CAPFRAME_OK);
+    assert_int_equal(fsa_capframe_encode(&m, counter, did, f, &how), FSA_OK);
+    assert_int_equal(how, FSA_CAPFRAME_EXACT);
 }
 
 /* One check of counter c (or of no data with c < 0): the state after. */
@@ -154,7 +156,7 @@ static void test_capframe_rx(void **state)
     frame(3, DID, f);
     assert_int_equal(fsa_capframe_rx_frame(&rx, 1000000, f, 8, &r), FSA_OK);
     assert_int_equal(r.e2e, FSA_E2E_P01_INITIAL);
-    assert_int_equal(r.decode, FSA_CAPFRAME_OK);
+    assert_int_equal(r.decode, FSA_OK);
     assert_int_equal(r.gap_us, -1);
     assert_false(fsa_capframe_rx_usable(&r)); /* continuity not known yet */
     frame(4, DID, f);
@@ -170,7 +172,7 @@ static void test_capframe_rx(void **state)
     assert_false(fsa_capframe_rx_usable(&r));
     /* a short frame: no E2E check */
     assert_int_equal(fsa_capframe_rx_frame(&rx, 1110000, f, 4, &r), FSA_OK);
-    assert_int_equal(r.decode, FSA_CAPFRAME_E_DLC);
+    assert_int_equal(r.decode, FSA_E_DLC);
     assert_int_equal(r.e2e, FSA_E2E_P01_NONEWDATA);
     /* good CRC, inconsistent contents (STOP with a cap): E2E OK, not usable */
     frame(6, DID, f);
@@ -178,7 +180,7 @@ static void test_capframe_rx(void **state)
     f[0] = fsa_capframe_crc(f, DID);
     assert_int_equal(fsa_capframe_rx_frame(&rx, 1130000, f, 8, &r), FSA_OK);
     assert_int_equal(r.e2e, FSA_E2E_P01_OK);
-    assert_int_equal(r.decode, FSA_CAPFRAME_E_CONTENT);
+    assert_int_equal(r.decode, FSA_E_CONTENT);
     assert_false(fsa_capframe_rx_usable(&r));
     /* nothing for a while: no new data, timed out */
     assert_int_equal(fsa_capframe_rx_none(&rx, 1150000, &r), FSA_OK);

@@ -35,6 +35,22 @@
 
 static double dmin(double a, double b) { return a < b ? a : b; }
 
+/* fsa_lp_solve / fsa_lp_reoptimize that must accept their input: what
+ * the LP found. */
+static fsa_lp_result solve(fsa_lp *lp)
+{
+    fsa_lp_result r = (fsa_lp_result)99;
+    assert_int_equal(fsa_lp_solve(lp, &r), FSA_OK);
+    return r;
+}
+
+static fsa_lp_result reopt(fsa_lp *lp, const double *c)
+{
+    fsa_lp_result r = (fsa_lp_result)99;
+    assert_int_equal(fsa_lp_reoptimize(lp, c, &r), FSA_OK);
+    return r;
+}
+
 /* ---- LP ---------------------------------------------------------------- */
 
 static void test_lp_inequalities(void **state)
@@ -42,20 +58,20 @@ static void test_lp_inequalities(void **state)
     /* max x + y, x + 2y <= 4, 3x + y <= 6, x, y >= 0: (1.6, 1.2), 2.8. */
     fsa_lp lp;
     (void)state;
-    assert_int_equal(fsa_lp_setup(&lp, 2, 0, 2), FSA_LP_OPTIMAL);
+    assert_int_equal(fsa_lp_setup(&lp, 2, 0, 2), FSA_OK);
     lp.a[0][0] = 1; lp.a[0][1] = 2; lp.b[0] = 4;
     lp.a[1][0] = 3; lp.a[1][1] = 1; lp.b[1] = 6;
     lp.c[0] = lp.c[1] = 1;
-    assert_int_equal(fsa_lp_solve(&lp), FSA_LP_OPTIMAL);
+    assert_int_equal(solve(&lp), FSA_LP_OPTIMAL);
     assert_close_abs(lp.z[0], 1.6, 1e-12);
     assert_close_abs(lp.z[1], 1.2, 1e-12);
     assert_close_abs(lp.obj, 2.8, 1e-12);
     /* Warm start: max x alone, then min y (max -y). */
     {
         double c1[2] = {1, 0}, c2[2] = {0, -1};
-        assert_int_equal(fsa_lp_reoptimize(&lp, c1), FSA_LP_OPTIMAL);
+        assert_int_equal(reopt(&lp, c1), FSA_LP_OPTIMAL);
         assert_close_abs(lp.obj, 2.0, 1e-12);
-        assert_int_equal(fsa_lp_reoptimize(&lp, c2), FSA_LP_OPTIMAL);
+        assert_int_equal(reopt(&lp, c2), FSA_LP_OPTIMAL);
         assert_close_abs(lp.obj, 0.0, 1e-12);
     }
 }
@@ -67,18 +83,18 @@ static void test_lp_equalities_free_bounded(void **state)
     fsa_lp lp;
     double c[3] = {-1, 0, 0};
     (void)state;
-    assert_int_equal(fsa_lp_setup(&lp, 3, 2, 0), FSA_LP_OPTIMAL);
+    assert_int_equal(fsa_lp_setup(&lp, 3, 2, 0), FSA_OK);
     lp.a[0][0] = 1; lp.a[0][1] = 1; lp.b[0] = 3;
     lp.a[1][1] = 1; lp.a[1][2] = -1; lp.b[1] = 1;
     lp.lo[0] = -INFINITY; lp.hi[0] = 10;
     lp.lo[1] = -INFINITY; lp.hi[1] = INFINITY;
     lp.hi[2] = 5;
     lp.c[0] = 1;
-    assert_int_equal(fsa_lp_solve(&lp), FSA_LP_OPTIMAL);
+    assert_int_equal(solve(&lp), FSA_LP_OPTIMAL);
     assert_close_abs(lp.z[0], 2.0, 1e-12);
     assert_close_abs(lp.z[1], 1.0, 1e-12);
     assert_close_abs(lp.z[2], 0.0, 1e-12);
-    assert_int_equal(fsa_lp_reoptimize(&lp, c), FSA_LP_OPTIMAL);
+    assert_int_equal(reopt(&lp, c), FSA_LP_OPTIMAL);
     assert_close_abs(lp.z[0], -3.0, 1e-12);
     assert_close_abs(lp.z[2], 5.0, 1e-12);
 }
@@ -88,22 +104,26 @@ static void test_lp_infeasible_unbounded(void **state)
     fsa_lp lp;
     (void)state;
     /* z0 + z1 = -1, z >= 0. */
-    assert_int_equal(fsa_lp_setup(&lp, 2, 1, 0), FSA_LP_OPTIMAL);
+    assert_int_equal(fsa_lp_setup(&lp, 2, 1, 0), FSA_OK);
     lp.a[0][0] = lp.a[0][1] = 1;
     lp.b[0] = -1;
-    assert_int_equal(fsa_lp_solve(&lp), FSA_LP_INFEASIBLE);
-    assert_int_equal(fsa_lp_reoptimize(&lp, NULL), FSA_LP_E_ARG);
+    assert_int_equal(solve(&lp), FSA_LP_INFEASIBLE);
+    {
+        fsa_lp_result r = (fsa_lp_result)99;
+        assert_int_equal(fsa_lp_reoptimize(&lp, NULL, &r), FSA_E_ARG); /* no feasible basis */
+        assert_int_equal(r, 99);
+    }
     /* max z0: z0 - z1 <= 1, z >= 0. */
-    assert_int_equal(fsa_lp_setup(&lp, 2, 0, 1), FSA_LP_OPTIMAL);
+    assert_int_equal(fsa_lp_setup(&lp, 2, 0, 1), FSA_OK);
     lp.a[0][0] = 1; lp.a[0][1] = -1; lp.b[0] = 1;
     lp.c[0] = 1;
-    assert_int_equal(fsa_lp_solve(&lp), FSA_LP_UNBOUNDED);
+    assert_int_equal(solve(&lp), FSA_LP_UNBOUNDED);
     /* Redundant equalities: z0 + z1 = 1 twice, max z0 = 1. */
-    assert_int_equal(fsa_lp_setup(&lp, 2, 2, 0), FSA_LP_OPTIMAL);
+    assert_int_equal(fsa_lp_setup(&lp, 2, 2, 0), FSA_OK);
     lp.a[0][0] = lp.a[0][1] = lp.a[1][0] = lp.a[1][1] = 1;
     lp.b[0] = lp.b[1] = 1;
     lp.c[0] = 1;
-    assert_int_equal(fsa_lp_solve(&lp), FSA_LP_OPTIMAL);
+    assert_int_equal(solve(&lp), FSA_LP_OPTIMAL);
     assert_close_abs(lp.obj, 1.0, 1e-12);
 }
 
@@ -118,7 +138,7 @@ static void test_lp_beale_cycling(void **state)
     fsa_lp lp;
     int i, j;
     (void)state;
-    assert_int_equal(fsa_lp_setup(&lp, 4, 0, 3), FSA_LP_OPTIMAL);
+    assert_int_equal(fsa_lp_setup(&lp, 4, 0, 3), FSA_OK);
     for (i = 0; i < 3; ++i) {
         for (j = 0; j < 4; ++j) {
             lp.a[i][j] = a[i][j];
@@ -128,30 +148,117 @@ static void test_lp_beale_cycling(void **state)
     for (j = 0; j < 4; ++j) {
         lp.c[j] = c[j];
     }
-    assert_int_equal(fsa_lp_solve(&lp), FSA_LP_OPTIMAL);
+    assert_int_equal(solve(&lp), FSA_LP_OPTIMAL);
     assert_close_abs(lp.obj, 1.25, 1e-12);
     assert_close_abs(lp.z[0], 1.0, 1e-12);
     assert_close_abs(lp.z[2], 1.0, 1e-12);
     print_message("LP | Beale's example | optimum 1.25 in %d steps\n", lp.iterations);
 }
 
+/* The inequality problem of test_lp_inequalities, set up afresh. */
+static void lp_small(fsa_lp *lp)
+{
+    assert_int_equal(fsa_lp_setup(lp, 2, 0, 2), FSA_OK);
+    lp->a[0][0] = 1; lp->a[0][1] = 2; lp->b[0] = 4;
+    lp->a[1][0] = 3; lp->a[1][1] = 1; lp->b[1] = 6;
+    lp->c[0] = lp->c[1] = 1;
+}
+
+/* fsa_lp_solve refuses lp as it stands: FSA_E_ARG, *result untouched. */
+static void expect_solve_refused(fsa_lp *lp)
+{
+    fsa_lp_result r = (fsa_lp_result)99;
+    assert_int_equal(fsa_lp_solve(lp, &r), FSA_E_ARG);
+    assert_int_equal(r, 99);
+}
+
+/* Every error path of lp.h returns the code its header documents (always
+ * FSA_E_ARG, with *result and the arc untouched), and the results are
+ * results: an LP out of steps is FSA_OK with FSA_LP_ITER_LIMIT. */
 static void test_lp_args(void **state)
 {
     fsa_lp lp;
+    fsa_lp_result r;
+    double d0[2] = {1.0, 0.0}, cw[2] = {7.0, 7.0}, ccw[2] = {7.0, 7.0};
     (void)state;
-    assert_int_equal(fsa_lp_setup(NULL, 2, 0, 0), FSA_LP_E_ARG);
-    assert_int_equal(fsa_lp_setup(&lp, 0, 0, 0), FSA_LP_E_ARG);
-    assert_int_equal(fsa_lp_setup(&lp, FSA_LP_MAX_VARS + 1, 0, 0), FSA_LP_E_ARG);
-    assert_int_equal(fsa_lp_setup(&lp, 2, FSA_LP_MAX_ROWS, 1), FSA_LP_E_ARG);
-    assert_int_equal(fsa_lp_setup(&lp, 2, 1, 0), FSA_LP_OPTIMAL);
+    assert_int_equal(fsa_lp_setup(NULL, 2, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_lp_setup(&lp, 0, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_lp_setup(&lp, FSA_LP_MAX_VARS + 1, 0, 0), FSA_E_ARG);
+    assert_int_equal(fsa_lp_setup(&lp, 2, FSA_LP_MAX_ROWS, 1), FSA_E_ARG);
+    assert_int_equal(fsa_lp_setup(&lp, 2, -1, 0), FSA_E_ARG);
+    assert_int_equal(fsa_lp_setup(&lp, 2, 0, -1), FSA_E_ARG);
+    assert_int_equal(fsa_lp_setup(&lp, 2, 1, 0), FSA_OK);
     lp.lo[0] = 2;
     lp.hi[0] = 1;
-    assert_int_equal(fsa_lp_solve(&lp), FSA_LP_E_ARG);
+    expect_solve_refused(&lp); /* lo > hi */
     lp.lo[0] = 0;
     lp.a[0][1] = NAN;
-    assert_int_equal(fsa_lp_solve(&lp), FSA_LP_E_ARG);
-    assert_int_equal(fsa_lp_solve(NULL), FSA_LP_E_ARG);
-    assert_int_equal(fsa_lp_reoptimize(NULL, NULL), FSA_LP_E_ARG);
+    expect_solve_refused(&lp); /* non-finite data */
+    lp.a[0][1] = 0;
+    lp.b[0] = INFINITY;
+    expect_solve_refused(&lp);
+    lp.b[0] = 0;
+    lp.c[1] = NAN;
+    expect_solve_refused(&lp);
+    lp.c[1] = 0;
+    lp.lo[1] = INFINITY; /* a bound infinite on its wrong side */
+    lp.hi[1] = INFINITY;
+    expect_solve_refused(&lp);
+    lp.lo[1] = 0;
+    lp.max_iter = -1;
+    expect_solve_refused(&lp);
+    lp.max_iter = FSA_LP_DEFAULT_MAX_ITER;
+    lp.tol_pivot = 0.0;
+    expect_solve_refused(&lp);
+    assert_int_equal(fsa_lp_solve(NULL, &r), FSA_E_ARG);
+    lp_small(&lp);
+    assert_int_equal(fsa_lp_solve(&lp, NULL), FSA_E_ARG);
+    /* Refused calls consumed nothing: the same lp still solves. */
+    assert_int_equal(solve(&lp), FSA_LP_OPTIMAL);
+    assert_close_abs(lp.obj, 2.8, 1e-12);
+    assert_int_equal(fsa_lp_reoptimize(NULL, NULL, &r), FSA_E_ARG);
+    assert_int_equal(fsa_lp_reoptimize(&lp, NULL, NULL), FSA_E_ARG);
+    {
+        double bad[2] = {1.0, NAN};
+        r = (fsa_lp_result)99;
+        assert_int_equal(fsa_lp_reoptimize(&lp, bad, &r), FSA_E_ARG);
+        assert_int_equal(r, 99);
+    }
+    /* fsa_lp_objective_arc: NULLs, indices outside 0..n-1 or equal. */
+    assert_int_equal(fsa_lp_objective_arc(NULL, 0, 1, d0, cw, ccw), FSA_E_ARG);
+    assert_int_equal(fsa_lp_objective_arc(&lp, 0, 1, NULL, cw, ccw), FSA_E_ARG);
+    assert_int_equal(fsa_lp_objective_arc(&lp, 0, 1, d0, NULL, ccw), FSA_E_ARG);
+    assert_int_equal(fsa_lp_objective_arc(&lp, 0, 1, d0, cw, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_lp_objective_arc(&lp, -1, 1, d0, cw, ccw), FSA_E_ARG);
+    assert_int_equal(fsa_lp_objective_arc(&lp, 0, 2, d0, cw, ccw), FSA_E_ARG);
+    assert_int_equal(fsa_lp_objective_arc(&lp, 1, 1, d0, cw, ccw), FSA_E_ARG);
+    assert_true(cw[0] == 7.0 && cw[1] == 7.0 && ccw[0] == 7.0 && ccw[1] == 7.0);
+    /* With the optimum of max x + y at (1.6, 1.2): the arc is OK. */
+    assert_int_equal(reopt(&lp, (const double[2]){1.0, 1.0}), FSA_LP_OPTIMAL);
+    d0[0] = d0[1] = sqrt(0.5);
+    assert_int_equal(fsa_lp_objective_arc(&lp, 0, 1, d0, cw, ccw), FSA_OK);
+    /* The vertex (1.6, 1.2) is optimal between the normals of its two
+     * edges: (3, 1) and (1, 2), normalised; the arc runs cw -> ccw. */
+    assert_close_abs(cw[0], 3.0 / sqrt(10.0), 1e-9);
+    assert_close_abs(cw[1], 1.0 / sqrt(10.0), 1e-9);
+    assert_close_abs(ccw[0], 1.0 / sqrt(5.0), 1e-9);
+    assert_close_abs(ccw[1], 2.0 / sqrt(5.0), 1e-9);
+    /* Out of steps is a result: max_iter = 0 from scratch. */
+    lp_small(&lp);
+    lp.max_iter = 0;
+    assert_int_equal(solve(&lp), FSA_LP_ITER_LIMIT);
+    assert_int_equal(lp.iterations, 0);
+    /* No feasible basis after it (phase 1 did not finish): arc and
+     * reoptimize refuse. */
+    r = (fsa_lp_result)99;
+    assert_int_equal(fsa_lp_reoptimize(&lp, NULL, &r), FSA_E_ARG);
+    assert_int_equal(r, 99);
+    assert_int_equal(fsa_lp_objective_arc(&lp, 0, 1, d0, cw, ccw), FSA_E_ARG);
+    /* One step short of the optimum (it takes 2 pivots from the slacks). */
+    lp_small(&lp);
+    lp.max_iter = 1;
+    assert_int_equal(solve(&lp), FSA_LP_ITER_LIMIT);
+    assert_int_equal(lp.iterations, 1);
 }
 
 /* ---- Scenes ------------------------------------------------------------ */

@@ -306,13 +306,17 @@ void check_problem(const fsa_x3_problem &p, const fsa_x3_options &o, Tally &t)
     }
     assert_int_equal(fsa_x3_lp_setup(&p, &o, &g_lp), FSA_OK);
     g_lp.c[0] = 1.0;
-    assert_int_equal(fsa_lp_solve(&g_lp), FSA_LP_OPTIMAL);
+    fsa_lp_result lr = FSA_LP_ITER_LIMIT;
+    assert_int_equal(fsa_lp_solve(&g_lp, &lr), FSA_OK);
+    assert_int_equal(lr, FSA_LP_OPTIMAL);
     for (int d = 0; d < DIRS; ++d) {
         const double th = 2.0 * kPi * d / DIRS, du = std::cos(th), dx = std::sin(th);
         double c[FSA_LP_MAX_VARS] = {0};
         c[0] = du;
         c[1] = dx;
-        assert_int_equal(fsa_lp_reoptimize(&g_lp, c), FSA_LP_OPTIMAL);
+        lr = FSA_LP_ITER_LIMIT;
+        assert_int_equal(fsa_lp_reoptimize(&g_lp, c, &lr), FSA_OK);
+        assert_int_equal(lr, FSA_LP_OPTIMAL);
         const double hb = br.support(du, dx);
         t.max_dev_poly = std::max(t.max_dev_poly, std::fabs(poly_support(res.poly, du, dx) - hb));
         t.max_dev_lp = std::max(t.max_dev_lp, std::fabs(g_lp.obj - hb));

@@ -142,11 +142,12 @@ typedef struct bus {
     int n, calls;
 } bus;
 
-static int flaky_send(void *ctx, const uint8_t frame[8], fsa_capframe_result r)
+static int flaky_send(void *ctx, const uint8_t frame[8], fsa_capframe_encoding r)
 {
     bus *b = ctx;
     int k = b->calls++;
-    assert_true(r >= 0); /* the tick's encoding wrote a frame */
+    /* the tick's encoding wrote a frame: one of the three ways */
+    assert_true(r == FSA_CAPFRAME_EXACT || r == FSA_CAPFRAME_SATURATED || r == FSA_CAPFRAME_STOPPED);
     if (k % 3 == 1 || (k >= 10 && k < 18)) {
         return -105; /* ENOBUFS on Linux; any non-zero is a drop */
     }
@@ -187,7 +188,7 @@ static void test_dropped_sends(void **state)
     for (k = 0; k < b.n; ++k) {
         assert_memory_equal(log[k], b.frame[k], 8);
         assert_int_equal(fsa_capframe_decode(b.frame[k], (uint16_t)cfg.can_data_id, &m, &c),
-                         FSA_CAPFRAME_OK);
+                         FSA_OK);
         assert_int_equal(c, k % 15);
     }
     /* No bus (fsa-replay, a log-only daemon): every frame, no gap. */
@@ -197,7 +198,7 @@ static void test_dropped_sends(void **state)
         assert_int_equal(o.counter, k % 15);
         assert_int_equal(fsa_loop_deliver(&loop, &o, NULL, NULL), 1);
         assert_int_equal(fsa_capframe_decode(o.frame, (uint16_t)cfg.can_data_id, &m, &c),
-                         FSA_CAPFRAME_OK);
+                         FSA_OK);
         assert_int_equal(c, k % 15);
     }
     assert_int_equal((int)loop.frames_dropped, 0);

@@ -283,9 +283,11 @@ static void test_box_holds_inside(void **state)
                 fsa_plane_problem pp;
                 assert_int_equal(fsa_plane_build(&v, &q, (fsa_plane_id)p, &pp), FSA_OK);
                 for (k = 0; k < rb.total.n; ++k) {
+                    int feasible = -1;
                     assert_int_equal(fsa_plane_point_feasible(&pp, rb.total.u[k], rb.total.x[k],
-                                                              1e-6 * v.mass_kg * FSA_G0),
-                                     1);
+                                                              1e-6 * v.mass_kg * FSA_G0, &feasible),
+                                     FSA_OK);
+                    assert_int_equal(feasible, 1);
                     checked++;
                 }
             }

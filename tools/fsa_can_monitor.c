@@ -295,18 +295,18 @@ static void on_frame(stats *s, int64_t t_us, const uint8_t data[8], int dlc)
     }
     s->have_t = 1;
     s->last_t = t_us;
-    if (r.decode == FSA_CAPFRAME_E_DLC) {
+    if (r.decode == FSA_E_DLC) {
         s->dlc++;
-        report(s, t_us, "%s", "DLC is not 8");
+        report(s, t_us, "%s", fsa_status_str(r.decode));
         add_ev(ev, "dlc");
-    } else if (r.decode == FSA_CAPFRAME_E_COUNTER) {
+    } else if (r.decode == FSA_E_COUNTER) {
         s->counter15++;
         add_ev(ev, "counter15");
-        report(s, t_us, "%s", fsa_capframe_result_str(r.decode));
+        report(s, t_us, "%s", fsa_status_str(r.decode));
     } else if (r.e2e == FSA_E2E_P01_WRONGCRC) {
         s->crc++;
         add_ev(ev, "crc");
-        report(s, t_us, "%s", fsa_capframe_result_str(FSA_CAPFRAME_E_CRC));
+        report(s, t_us, "%s", fsa_status_str(FSA_E_CRC));
     } else {
         if (r.e2e == FSA_E2E_P01_REPEATED) {
             s->repeats++;
@@ -322,13 +322,13 @@ static void on_frame(stats *s, int64_t t_us, const uint8_t data[8], int dlc)
             report(s, t_us, "counter jump %s", msg);
             add_ev(ev, "jump");
         }
-        if (r.decode == FSA_CAPFRAME_OK) {
+        if (r.decode == FSA_OK) {
             ok = 1;
             s->valid++;
         } else {
             s->content++;
             add_ev(ev, "content");
-            report(s, t_us, "%s", fsa_capframe_result_str(r.decode));
+            report(s, t_us, "%s", fsa_status_str(r.decode));
         }
     }
     if (s->csv != NULL) {

@@ -358,7 +358,7 @@ struct Receiver {
     {
         fsa_cap_msg m;
         uint8_t c;
-        if (fsa_capframe_decode(data, data_id, &m, &c) != FSA_CAPFRAME_OK) {
+        if (fsa_capframe_decode(data, data_id, &m, &c) != FSA_OK) {
             ++bad;
             return;
         }
@@ -645,7 +645,7 @@ int main(int argc, char **argv)
         m.reason = (uint8_t)go.reason;
         InFlight fr;
         fr.due_us = now + lat_us;
-        (void)fsa_capframe_encode(&m, counter, FSA_CAPFRAME_DEFAULT_DATA_ID, fr.data);
+        (void)fsa_capframe_encode(&m, counter, FSA_CAPFRAME_DEFAULT_DATA_ID, fr.data, nullptr);
         counter = fsa_capframe_next_counter(counter);
         if (rng.uniform() >= a.drop) {
             bus.push_back(fr);

@@ -285,7 +285,7 @@ static void can_report(daemon *d)
 
 /* fsa_loop_send_fn of the CAN port: the loop's payload as it is; never
  * blocks (see fsa_can.h). */
-static int send_on_can(void *ctx, const uint8_t frame[8], fsa_capframe_result r)
+static int send_on_can(void *ctx, const uint8_t frame[8], fsa_capframe_encoding r)
 {
     return fsa_can_port_send_frame(ctx, frame, r, clock_us(CLOCK_MONOTONIC));
 }

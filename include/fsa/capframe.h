@@ -57,9 +57,16 @@
  * (sdd_max < -20.48 or sdd_min > 20.47), an interval too narrow to hold a
  * grid point, or a reason > 14 -- encode() writes a STOP frame instead
  * (cap 0, sdd_min = sdd_max = 0, flags = the input's | FSA_GOV_F_STOP,
- * reason FSA_CAPFRAME_REASON_INVALID) and returns FSA_CAPFRAME_STOPPED. A
+ * reason FSA_CAPFRAME_REASON_INVALID) and reports FSA_CAPFRAME_STOPPED. A
  * non-finite value is never encoded as a number. Input flags with
  * FSA_GOV_F_STOP set always encode cap 0.
+ *
+ * Errors and results: every fallible function returns an fsa_status
+ * (status.h). How a written frame was encoded (exactly, saturated, a STOP
+ * frame instead) is a result, not an error: encode returns FSA_OK and
+ * reports it in an fsa_capframe_encoding. A received frame that is not
+ * what a sender writes is an error of its input: FSA_E_CRC, FSA_E_COUNTER,
+ * FSA_E_CONTENT, and for the receiver FSA_E_DLC.
  */
 #ifndef FSA_CAPFRAME_H
 #define FSA_CAPFRAME_H
@@ -102,18 +109,13 @@ typedef struct fsa_cap_msg {
     uint8_t reason;                    /**< fsa_reason of reason.h, or FSA_CAPFRAME_REASON_INVALID */
 } fsa_cap_msg;
 
-/** Results of the codec: >= 0 a frame was written / decoded, < 0 an error. */
-typedef enum fsa_capframe_result {
-    FSA_CAPFRAME_OK = 0,        /**< encoded / decoded exactly as documented */
-    FSA_CAPFRAME_SATURATED = 1, /**< encode: a value was clamped (inwards) to its range */
-    FSA_CAPFRAME_STOPPED = 2,   /**< encode: input not representable, STOP frame written */
-    FSA_CAPFRAME_E_ARG = -1,    /**< NULL pointer, or encode counter > 14 (nothing written) */
-    FSA_CAPFRAME_E_CRC = -2,    /**< decode: CRC mismatch (corruption or wrong data ID) */
-    FSA_CAPFRAME_E_COUNTER = -3,/**< decode: counter 15, never sent */
-    FSA_CAPFRAME_E_CONTENT = -4,/**< decode: CRC good but contents inconsistent (a STOP
-                                     frame with cap > 0, or sdd_min > sdd_max) */
-    FSA_CAPFRAME_E_DLC = -5     /**< receiver: the frame's length is not 8 */
-} fsa_capframe_result;
+/** How fsa_capframe_encode wrote a frame (a result: the call returned
+ *  FSA_OK and the frame is valid in every case). */
+typedef enum fsa_capframe_encoding {
+    FSA_CAPFRAME_EXACT = 0,     /**< encoded as documented, nothing clamped */
+    FSA_CAPFRAME_SATURATED = 1, /**< a value was clamped (inwards) to its range */
+    FSA_CAPFRAME_STOPPED = 2    /**< input not representable: a STOP frame written instead */
+} fsa_capframe_encoding;
 
 /** The frame CRC, AUTOSAR E2E P01 (see above): over data_id (low byte,
  *  high byte) then data[1..7], start 0x00, XOR 0x00 (fsa_e2e_p01_crc). data
@@ -121,26 +123,30 @@ typedef enum fsa_capframe_result {
 uint8_t fsa_capframe_crc(const uint8_t data[8], uint16_t data_id);
 
 /**
- * Encode m with alive counter counter (0..14) into data[8].
- * @return FSA_CAPFRAME_OK, _SATURATED (clamped inwards), _STOPPED (a STOP
- *         frame was written instead, see above), or _E_ARG (NULL, counter
- *         > 14; data untouched).
+ * Encode m with alive counter counter (0..14) into data[8]. *how (may be
+ * NULL: not reported) says how: FSA_CAPFRAME_EXACT, _SATURATED (clamped
+ * inwards) or _STOPPED (a STOP frame was written instead, see above).
+ * @return FSA_OK (data and *how written), or FSA_E_ARG (NULL m or data,
+ *         counter > 14: data and *how untouched).
  * Cost: O(1): a few double operations and the CRC; callable from an
  * interrupt with the FPU context saved (docs/threads.md).
  */
-fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, uint16_t data_id,
-                                        uint8_t data[8]);
+fsa_status fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, uint16_t data_id,
+                               uint8_t data[8], fsa_capframe_encoding *how);
 
 /**
  * Decode data[8] checked against data_id. On success fills *out and
  * *counter (both required). The decoded values are raw * scale exactly
  * (raw / 1000.0, raw / 100.0); flags holds bits 0..7 only.
- * @return FSA_CAPFRAME_OK, or _E_ARG (NULL), _E_CRC, _E_COUNTER, _E_CONTENT;
- *         on an error *out and *counter are left untouched.
+ * @return FSA_OK, or FSA_E_ARG (a NULL argument), FSA_E_CRC (the CRC does
+ *         not match: corruption or another data ID), FSA_E_COUNTER
+ *         (counter 15), FSA_E_CONTENT (a STOP frame with cap > 0,
+ *         sdd_min > sdd_max, or reason 15 without STOP), checked in that
+ *         order; on an error *out and *counter are left untouched.
  * Cost: O(1): the CRC and a few conversions (as fsa_capframe_encode).
  */
-fsa_capframe_result fsa_capframe_decode(const uint8_t data[8], uint16_t data_id, fsa_cap_msg *out,
-                                        uint8_t *counter);
+fsa_status fsa_capframe_decode(const uint8_t data[8], uint16_t data_id, fsa_cap_msg *out,
+                               uint8_t *counter);
 
 /** Next alive counter after c: (c + 1) mod 15; any c >= 14 gives 0. No
  *  errors; O(1). */
@@ -165,13 +171,15 @@ typedef struct fsa_capframe_rx_result {
     fsa_e2e_p01_status e2e;     /**< P01's state: OK, INITIAL, SYNC, REPEATED, OKSOMELOST,
                                      WRONGSEQUENCE, WRONGCRC, or NONEWDATA (no E2E check:
                                      a DLC or counter-15 error, or an empty cycle) */
-    fsa_capframe_result decode; /**< FSA_CAPFRAME_OK (msg valid), _E_CRC, _E_COUNTER
-                                     (15), _E_CONTENT, _E_DLC */
+    fsa_status decode;          /**< the frame's verdict: FSA_OK (msg valid), or what was
+                                     wrong with it: FSA_E_DLC (not 8 bytes), FSA_E_COUNTER
+                                     (15), FSA_E_CRC, FSA_E_CONTENT (fsa_capframe_decode's);
+                                     FSA_OK for an empty cycle */
     int timeout;                /**< 1: more than timeout_us since the previous frame */
     int64_t gap_us;             /**< since the previous frame, us; -1 before the first */
     uint8_t counter;            /**< the frame's counter (with a valid E2E check) */
     uint8_t delta;              /**< its step from the last valid counter (P01's) */
-    fsa_cap_msg msg;            /**< the decoded cap, if decode == FSA_CAPFRAME_OK */
+    fsa_cap_msg msg;            /**< the decoded cap, if decode == FSA_OK after a frame */
 } fsa_capframe_rx_result;
 
 /** Start a receiver for data_id with a timeout (> 0 us).
@@ -180,9 +188,11 @@ fsa_status fsa_capframe_rx_init(fsa_capframe_rx *rx, uint16_t data_id, int64_t t
 
 /**
  * A frame of dlc bytes received at t_us: the gap and timeout, then (DLC 8
- * only) the P01 check, then the decode; *res filled. Cost: two CRCs.
- * @return FSA_OK, or FSA_E_ARG (NULL rx or res, or data NULL with dlc > 0:
- *         nothing changed).
+ * only) the P01 check, then the decode; *res filled. A frame that fails a
+ * check is not an error of the call: its verdict is res->decode (and
+ * res->e2e). Cost: two CRCs.
+ * @return FSA_OK (*res filled), or FSA_E_ARG (NULL rx or res, or data NULL
+ *         with dlc > 0: nothing changed).
  */
 fsa_status fsa_capframe_rx_frame(fsa_capframe_rx *rx, int64_t t_us, const uint8_t *data, int dlc,
                                  fsa_capframe_rx_result *res);
@@ -197,9 +207,10 @@ fsa_status fsa_capframe_rx_none(fsa_capframe_rx *rx, int64_t t_us, fsa_capframe_
  *  resynchronisation or a wrong sequence); 0 otherwise and for NULL. O(1). */
 int fsa_capframe_rx_usable(const fsa_capframe_rx_result *res);
 
-/** Short English name of a result ("ok", "crc mismatch", ...). Never NULL:
- *  a value outside the enum gives "unknown result". O(1). */
-const char *fsa_capframe_result_str(fsa_capframe_result r);
+/** Short English name of an encoding ("exact", "saturated", ...). Never
+ *  NULL: a value outside the enum gives "unknown encoding". O(1). (The
+ *  decode's errors are fsa_status: fsa_status_str.) */
+const char *fsa_capframe_encoding_str(fsa_capframe_encoding e);
 
 #ifdef __cplusplus
 }

@@ -39,8 +39,14 @@
  *     fsa_lp_setup(lp, n, m_eq, m_in);            zeroes A, b, c; bounds [0, inf)
  *     lp->a[i][j] = ...; lp->b[i] = ...;          j < n
  *     lp->lo[j] = ...; lp->hi[j] = ...; lp->c[j] = ...;
- *     st = fsa_lp_solve(lp);                      lp->z[], lp->obj
- *     st = fsa_lp_reoptimize(lp, c2);             same constraints, objective c2
+ *     st = fsa_lp_solve(lp, &res);                lp->z[], lp->obj if res is OPTIMAL
+ *     st = fsa_lp_reoptimize(lp, c2, &res);       same constraints, objective c2
+ *
+ * Errors and results: every function returns an fsa_status (status.h):
+ * FSA_OK, or FSA_E_ARG for input it cannot take (nothing solved). What a
+ * solve found -- an optimum, or that the problem is infeasible, unbounded
+ * or took more than max_iter steps -- is not an error: it goes to the
+ * caller's fsa_lp_result, written whenever the call returns FSA_OK.
  *
  * Scaling: the tolerances are absolute (FSA_LP_TOL_* or lp->tol_*), so the
  * data should be of order 1 (exact3d writes forces per unit mass).
@@ -57,6 +63,7 @@
 #define FSA_LP_H
 
 #include "fsa/config.h"
+#include "fsa/status.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -77,14 +84,13 @@ extern "C" {
 #define FSA_LP_TOL_OPT 1e-9   /**< reduced cost counted as zero */
 #define FSA_LP_TOL_PIVOT 1e-9 /**< tableau entry counted as zero in a ratio test */
 
-typedef enum fsa_lp_status {
-    FSA_LP_OPTIMAL = 0,
+/** What a solve found (a result, not an error: the call returned FSA_OK). */
+typedef enum fsa_lp_result {
+    FSA_LP_OPTIMAL = 0,     /**< z maximises c . z (z, obj set) */
     FSA_LP_INFEASIBLE = 1,  /**< phase 1 minimum > tol_feas: no z satisfies the rows and bounds */
     FSA_LP_UNBOUNDED = 2,   /**< c . z grows without bound (z: the last feasible vertex) */
-    FSA_LP_ITER_LIMIT = 3,  /**< max_iter steps: z is feasible only if phase 2 was reached */
-    FSA_LP_E_ARG = -1       /**< NULL, sizes beyond the maxima, lo > hi, non-finite data,
-                                 or reoptimize without a feasible basis */
-} fsa_lp_status;
+    FSA_LP_ITER_LIMIT = 3   /**< max_iter steps: z is feasible only if phase 2 was reached */
+} fsa_lp_result;
 
 /** Caller-owned problem and solver state (fill between setup and solve). */
 typedef struct fsa_lp {
@@ -110,34 +116,40 @@ typedef struct fsa_lp {
 /**
  * Start a problem: sizes, A = 0, b = 0, c = 0, bounds 0 <= z < +inf,
  * max_iter and tolerances at their defaults.
- * @return FSA_LP_OPTIMAL (0) on success, FSA_LP_E_ARG for NULL, n < 1,
- *         m_eq or m_in < 0, or sizes beyond FSA_LP_MAX_VARS / FSA_LP_MAX_ROWS
- *         (lp untouched). O(m x FSA_LP_MAX_COLS) writes.
+ * @return FSA_OK, or FSA_E_ARG for NULL, n < 1, m_eq or m_in < 0, or sizes
+ *         beyond FSA_LP_MAX_VARS / FSA_LP_MAX_ROWS (lp untouched).
+ *         O(m x FSA_LP_MAX_COLS) writes.
  */
-fsa_lp_status fsa_lp_setup(fsa_lp *lp, int n, int m_eq, int m_in);
+fsa_status fsa_lp_setup(fsa_lp *lp, int n, int m_eq, int m_in);
 
 /**
  * Solve from scratch (two phases). Consumes a and b (see the file comment).
- * @return FSA_LP_OPTIMAL (z, obj set), FSA_LP_INFEASIBLE, FSA_LP_UNBOUNDED,
- *         FSA_LP_ITER_LIMIT, FSA_LP_E_ARG (NULL, lo > hi, non-finite
- *         data; nothing consumed).
+ * *result (required): FSA_LP_OPTIMAL (z, obj set), FSA_LP_INFEASIBLE,
+ * FSA_LP_UNBOUNDED or FSA_LP_ITER_LIMIT.
+ * @return FSA_OK (*result written), or FSA_E_ARG (NULL lp or result, sizes
+ *         out of range, max_iter < 0, tol_pivot not > 0, lo > hi, a bound
+ *         infinite on its wrong side, non-finite data: nothing consumed,
+ *         *result untouched).
  * Cost: at most max_iter steps of O(m (n + m_in)) flops each, about
  * 0.15 us a step for 6 rows and 26 columns (file comment).
  */
-fsa_lp_status fsa_lp_solve(fsa_lp *lp);
+fsa_status fsa_lp_solve(fsa_lp *lp, fsa_lp_result *result);
 
 /**
  * Maximise a new objective c (n entries, copied into lp->c; NULL: lp->c as
  * the caller has just written it) over the same constraints, by phase 2
  * from the basis the previous call ended with (which must have reached
  * phase 2: lp->feasible). O(m n) to price, then the pivots.
- * @return as fsa_lp_solve; FSA_LP_E_ARG without a feasible basis.
+ * *result (required): as fsa_lp_solve's (INFEASIBLE does not occur).
+ * @return FSA_OK (*result written), or FSA_E_ARG (NULL lp or result, no
+ *         feasible basis, a non-finite objective coefficient: *result
+ *         untouched, the basis kept; lp->c holds c up to that entry).
  */
-fsa_lp_status fsa_lp_reoptimize(fsa_lp *lp, const double *c);
+fsa_status fsa_lp_reoptimize(fsa_lp *lp, const double *c, fsa_lp_result *result);
 
 /**
  * Objective sensitivity in a plane of two variables: for an objective
- * c = d0[0] e_j0 + d0[1] e_j1 (unit d0; the last call's, which ended
+ * c = d0[0] e_j0 + d0[1] e_j1 (unit d0; the last call's, whose result was
  * FSA_LP_OPTIMAL), the arc of unit directions d for which the current
  * basis stays optimal -- every reduced cost keeps its optimal sign, so the
  * current z maximises d . (z_j0, z_j1) for every d on it. The arc runs
@@ -145,11 +157,11 @@ fsa_lp_status fsa_lp_reoptimize(fsa_lp *lp, const double *c);
  * side of it (a full circle when nothing limits it). Iterative projection
  * uses it as the vertex's known normal cone: adjacent vertices whose arcs
  * meet span an edge with no further LP. O(m + n + m_in); stack < 100 bytes.
- * @return FSA_LP_OPTIMAL, or FSA_LP_E_ARG for NULL, bad indices or no
- *         feasible basis.
+ * @return FSA_OK, or FSA_E_ARG for NULL, bad indices (outside 0..n-1, or
+ *         j0 == j1) or no feasible basis (cw, ccw untouched).
  */
-fsa_lp_status fsa_lp_objective_arc(const fsa_lp *lp, int j0, int j1, const double d0[2],
-                                   double cw[2], double ccw[2]);
+fsa_status fsa_lp_objective_arc(const fsa_lp *lp, int j0, int j1, const double d0[2],
+                                double cw[2], double ccw[2]);
 
 #ifdef __cplusplus
 }

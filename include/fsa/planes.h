@@ -129,14 +129,17 @@ fsa_status fsa_plane_clip_bounded(const fsa_plane_problem *pp, const fsa_plane_b
                                   double eps, fsa_polygon *p);
 
 /**
- * Direct feasibility test of one point (sdd, x = sd^2) of a planar problem,
- * with tolerance tol_n (newton) on the friction rows: solves for the
- * one-parameter family of forces and intersects the lambda intervals.
- * Used by tests as a second route; 1 feasible, 0 not, -1 for a NULL pp or
- * a rank-deficient E. O(1): at most 8 rows.
+ * Direct feasibility test of one point (sdd in m/s^2, x = sd^2 in m^2/s^2)
+ * of a planar problem, with tolerance tol_n (newton) on the friction rows:
+ * solves for the one-parameter family of forces and intersects the lambda
+ * intervals. Used by tests as a second route. *feasible: 1 if the point is
+ * feasible, 0 if not.
+ * @return FSA_OK (*feasible written), FSA_E_ARG (NULL pp or feasible) or
+ *         FSA_E_DEGENERATE (a rank-deficient E, as fsa_plane_halfplanes);
+ *         *feasible untouched on an error. O(1): at most 8 rows.
  */
-int fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd,
-                             double x, double tol_n);
+fsa_status fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd, double x,
+                                    double tol_n, int *feasible);
 
 #ifdef __cplusplus
 }

@@ -42,7 +42,14 @@ typedef enum fsa_status {
     FSA_E_VEH_INERTIA = -13, /**< an inertia negative or not finite */
     FSA_E_VEH_FRICTION = -14,/**< a friction coefficient negative or not finite */
     FSA_E_VEH_SPEED = -15,   /**< v_max not finite and > 0 */
-    FSA_E_VEH_MODEL = -16    /**< model choice unknown or out of range (vehicle.h) */
+    FSA_E_VEH_MODEL = -16,   /**< model choice unknown or out of range (vehicle.h) */
+    /* A received cap frame that is not what a sender writes (capframe.h,
+     * e2e.h): fsa_capframe_decode's and the receiver's verdicts. */
+    FSA_E_CRC = -20,         /**< frame CRC mismatch (corruption or another data ID) */
+    FSA_E_COUNTER = -21,     /**< alive counter 15, which no sender writes */
+    FSA_E_CONTENT = -22,     /**< CRC good but the contents inconsistent (a STOP frame
+                                  with cap > 0, sdd_min > sdd_max, reason 15 without STOP) */
+    FSA_E_DLC = -23          /**< a frame of another length than the cap frame's 8 bytes */
 } fsa_status;
 
 /** Short English name of a status ("ok", "unknown terrain", ...). Never

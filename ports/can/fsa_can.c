@@ -176,13 +176,12 @@ static int write_frame(int fd, const struct can_frame *fr)
 int fsa_can_port_send(fsa_can_port *p, const fsa_cap_msg *m, int64_t now_us)
 {
     uint8_t data[FSA_CAPFRAME_DLC];
-    fsa_capframe_result r;
+    fsa_capframe_encoding r = FSA_CAPFRAME_EXACT;
     int rc;
     if (p == NULL || m == NULL || !p->valid) {
         return -EINVAL;
     }
-    r = fsa_capframe_encode(m, p->counter, p->data_id, data);
-    if (r < 0) {
+    if (fsa_capframe_encode(m, p->counter, p->data_id, data, &r) != FSA_OK) {
         p->c.tx_errors++;
         p->c.last_errno = EINVAL;
         return -EINVAL;
@@ -195,7 +194,7 @@ int fsa_can_port_send(fsa_can_port *p, const fsa_cap_msg *m, int64_t now_us)
 }
 
 int fsa_can_port_send_frame(fsa_can_port *p, const uint8_t data[FSA_CAPFRAME_DLC],
-                            fsa_capframe_result r, int64_t now_us)
+                            fsa_capframe_encoding r, int64_t now_us)
 {
     struct can_frame fr;
     int rc, e;

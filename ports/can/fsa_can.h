@@ -112,14 +112,15 @@ int fsa_can_port_send(fsa_can_port *p, const fsa_cap_msg *m, int64_t now_us);
 /**
  * Send a payload encoded elsewhere (fsa_capframe_encode, with the caller's
  * alive counter: the port's is neither used nor advanced), now, without
- * blocking, with the same error handling as fsa_can_port_send(). r is its
- * encode result (counted in stop_frames / saturated). The daemon sends the
+ * blocking, with the same error handling as fsa_can_port_send(). r is how
+ * it was encoded (fsa_capframe_encode's *how; counted in stop_frames /
+ * saturated). The daemon sends the
  * loop's frame this way, so that the frame in its candump log is the frame
  * on the bus (fsa_loop_deliver).
  * @return as fsa_can_port_send() (-EINVAL: p or data NULL, p not opened).
  */
 int fsa_can_port_send_frame(fsa_can_port *p, const uint8_t data[FSA_CAPFRAME_DLC],
-                            fsa_capframe_result r, int64_t now_us);
+                            fsa_capframe_encoding r, int64_t now_us);
 
 /**
  * Send schedule: returns 1 when a frame is due at now_us (the first call

@@ -49,8 +49,10 @@ void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out)
     l->next_tick_us += l->period_us;
     if (t >= l->next_can_us) {
         fsa_loop_cap_msg(&out->gov, &m);
-        /* A non-finite value is encoded as a stop frame by the codec. */
-        out->frame_result = fsa_capframe_encode(&m, l->counter, (uint16_t)l->cfg->can_data_id, out->frame);
+        /* A non-finite value is encoded as a stop frame by the codec. It
+         * cannot refuse: m is this function's and the counter <= 14. */
+        (void)fsa_capframe_encode(&m, l->counter, (uint16_t)l->cfg->can_data_id, out->frame,
+                                  &out->frame_encoding);
         out->counter = l->counter;
         out->frame_due = 1;
         l->counter = fsa_capframe_next_counter(l->counter);
@@ -67,7 +69,7 @@ int fsa_loop_deliver(fsa_loop *l, const fsa_loop_tick_out *o, fsa_loop_send_fn s
     if (l == NULL || o == NULL || !o->frame_due) {
         return 0;
     }
-    if (send != NULL && send(ctx, o->frame, o->frame_result) != 0) {
+    if (send != NULL && send(ctx, o->frame, o->frame_encoding) != 0) {
         l->frames_dropped++;
         l->counter = o->counter; /* the next frame takes the dropped one's counter */
         return 0;

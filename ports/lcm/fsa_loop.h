@@ -45,12 +45,12 @@ typedef struct fsa_loop_tick_out {
     int frame_due;                  /**< 1 if a CAN frame goes out this tick */
     uint8_t frame[8];               /**< its payload (classic CAN, DLC 8) */
     uint8_t counter;                /**< its alive counter */
-    fsa_capframe_result frame_result; /**< its encoding's result (fsa_capframe_encode) */
+    fsa_capframe_encoding frame_encoding; /**< how it was encoded (fsa_capframe_encode) */
 } fsa_loop_tick_out;
 
-/** Sends a frame's payload (r: its encode result); 0 if it went out, else
+/** Sends a frame's payload (r: how it was encoded); 0 if it went out, else
  *  non-zero (a negative errno for the CAN port: fsa_can_port_send_frame). */
-typedef int (*fsa_loop_send_fn)(void *ctx, const uint8_t frame[8], fsa_capframe_result r);
+typedef int (*fsa_loop_send_fn)(void *ctx, const uint8_t frame[8], fsa_capframe_encoding r);
 
 /** Start the loop with the first tick at t0_us. */
 void fsa_loop_init(fsa_loop *l, const fsa_daemon_config *cfg, fsa_lcm_node *node, int64_t t0_us);

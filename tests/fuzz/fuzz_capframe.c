@@ -19,14 +19,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     uint8_t frame[8], counter, c2;
     uint16_t id;
     fsa_cap_msg m, d;
-    fsa_capframe_result r;
+    fsa_status r;
+    fsa_capframe_encoding how = (fsa_capframe_encoding)99;
     fuzz_bytes(&f, frame, sizeof frame);
     fuzz_bytes(&f, &id, sizeof id);
     counter = 0xAA;
     memset(&d, 0x5A, sizeof d);
     r = fsa_capframe_decode(frame, id, &d, &counter);
-    FUZZ_CHECK(fsa_capframe_result_str(r) != NULL);
-    if (r == FSA_CAPFRAME_OK) {
+    FUZZ_CHECK(r == FSA_OK || r == FSA_E_CRC || r == FSA_E_COUNTER || r == FSA_E_CONTENT);
+    FUZZ_CHECK(strcmp(fsa_status_str(r), "unknown status") != 0);
+    if (r == FSA_OK) {
         FUZZ_CHECK(counter <= FSA_CAPFRAME_COUNTER_MAX);
         FUZZ_CHECK(isfinite(d.cap_mps) && d.cap_mps >= 0.0 && d.cap_mps <= FSA_CAPFRAME_CAP_MAX_MPS);
         FUZZ_CHECK(isfinite(d.sdd_min_mps2) && isfinite(d.sdd_max_mps2));
@@ -34,7 +36,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_CHECK(d.flags <= FSA_CAPFRAME_FLAGS_MASK);
         FUZZ_CHECK(!(d.flags & FSA_GOV_F_STOP) || d.cap_mps == 0.0);
     } else {
-        FUZZ_CHECK(r < 0 && counter == 0xAA); /* untouched on error */
+        FUZZ_CHECK(counter == 0xAA); /* untouched on error */
     }
 
     /* The receiver over up to 4 more frames of the input, at fuzzed gaps. */
@@ -56,7 +58,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                        e == FSA_E2E_P01_OKSOMELOST || e == FSA_E2E_P01_WRONGSEQUENCE);
             FUZZ_CHECK(res.delta <= FSA_CAPFRAME_COUNTER_MAX && res.counter <= 15);
             FUZZ_CHECK(!fsa_capframe_rx_usable(&res) ||
-                       (res.decode == FSA_CAPFRAME_OK && !res.timeout &&
+                       (res.decode == FSA_OK && !res.timeout &&
                         (e == FSA_E2E_P01_OK || e == FSA_E2E_P01_OKSOMELOST)));
             FUZZ_CHECK(res.timeout == (k > 0 && res.gap_us > 60000));
         }
@@ -76,23 +78,25 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     m.reason = fuzz_u8(&f);
     counter = fuzz_u8(&f);
     memset(frame, 0xEE, sizeof frame);
-    r = fsa_capframe_encode(&m, counter, id, frame);
+    r = fsa_capframe_encode(&m, counter, id, frame, &how);
     if (counter > FSA_CAPFRAME_COUNTER_MAX) {
         uint8_t k;
-        FUZZ_CHECK(r == FSA_CAPFRAME_E_ARG);
+        FUZZ_CHECK(r == FSA_E_ARG && how == (fsa_capframe_encoding)99);
         for (k = 0; k < 8; ++k) {
             FUZZ_CHECK(frame[k] == 0xEE);
         }
         return 0;
     }
-    FUZZ_CHECK(r == FSA_CAPFRAME_OK || r == FSA_CAPFRAME_SATURATED || r == FSA_CAPFRAME_STOPPED);
+    FUZZ_CHECK(r == FSA_OK);
+    FUZZ_CHECK(how == FSA_CAPFRAME_EXACT || how == FSA_CAPFRAME_SATURATED ||
+               how == FSA_CAPFRAME_STOPPED);
     if (!isfinite(m.cap_mps) || !isfinite(m.sdd_min_mps2) || !isfinite(m.sdd_max_mps2) ||
         m.cap_mps < 0.0) {
-        FUZZ_CHECK(r == FSA_CAPFRAME_STOPPED); /* a NaN never becomes a number */
+        FUZZ_CHECK(how == FSA_CAPFRAME_STOPPED); /* a NaN never becomes a number */
     }
-    FUZZ_CHECK(fsa_capframe_decode(frame, id, &d, &c2) == FSA_CAPFRAME_OK);
+    FUZZ_CHECK(fsa_capframe_decode(frame, id, &d, &c2) == FSA_OK);
     FUZZ_CHECK(c2 == counter);
-    if (r == FSA_CAPFRAME_STOPPED) {
+    if (how == FSA_CAPFRAME_STOPPED) {
         FUZZ_CHECK(d.cap_mps == 0.0 && d.sdd_min_mps2 == 0.0 && d.sdd_max_mps2 == 0.0);
         FUZZ_CHECK((d.flags & FSA_GOV_F_STOP) != 0);
     } else {

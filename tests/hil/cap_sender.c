@@ -163,7 +163,7 @@ int main(int argc, char **argv)
             uint8_t d[8];
             fsa_cap_msg m = message(k);
             int j;
-            if (fsa_capframe_encode(&m, (uint8_t)(k % 15), (uint16_t)did, d) < 0) {
+            if (fsa_capframe_encode(&m, (uint8_t)(k % 15), (uint16_t)did, d, NULL) != FSA_OK) {
                 return 1;
             }
             printf("%03lX#", (unsigned long)id);
@@ -218,7 +218,7 @@ int main(int argc, char **argv)
             if (log != NULL) {
                 char line[FSA_CANDUMP_LINE_MAX];
                 uint8_t d[8];
-                fsa_capframe_encode(&m, cnt, (uint16_t)did, d);
+                (void)fsa_capframe_encode(&m, cnt, (uint16_t)did, d, NULL);
                 if (fsa_candump_format(line, sizeof line, real_us(), iface, (uint32_t)id, d, 8) >
                     0) {
                     fputs(line, log);

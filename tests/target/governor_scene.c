@@ -142,21 +142,22 @@ static void check_frame(const fsa_governor_output *o, uint8_t c)
 {
     fsa_cap_msg m, d;
     uint8_t data[FSA_CAPFRAME_DLC], back;
-    fsa_capframe_result r;
+    fsa_capframe_encoding how = (fsa_capframe_encoding)99;
     int i;
     m.cap_mps = o->cap_mps;
     m.sdd_min_mps2 = o->sdd_min_mps2;
     m.sdd_max_mps2 = o->sdd_max_mps2;
     m.flags = o->flags;
     m.reason = (uint8_t)o->reason;
-    r = fsa_capframe_encode(&m, c, FSA_CAPFRAME_DEFAULT_DATA_ID, data);
-    assert_true(r >= 0);
+    assert_int_equal(fsa_capframe_encode(&m, c, FSA_CAPFRAME_DEFAULT_DATA_ID, data, &how), FSA_OK);
+    assert_true(how == FSA_CAPFRAME_EXACT || how == FSA_CAPFRAME_SATURATED ||
+                how == FSA_CAPFRAME_STOPPED);
     print_message("FRAME");
     for (i = 0; i < FSA_CAPFRAME_DLC; ++i) {
         print_message(" %02x", data[i]);
     }
-    print_message(" (%s)\n", fsa_capframe_result_str(r));
-    assert_int_equal(fsa_capframe_decode(data, FSA_CAPFRAME_DEFAULT_DATA_ID, &d, &back), FSA_CAPFRAME_OK);
+    print_message(" (%s)\n", fsa_capframe_encoding_str(how));
+    assert_int_equal(fsa_capframe_decode(data, FSA_CAPFRAME_DEFAULT_DATA_ID, &d, &back), FSA_OK);
     assert_int_equal(back, c);
     assert_true(d.cap_mps <= o->cap_mps);
     assert_true(d.sdd_max_mps2 <= o->sdd_max_mps2 && d.sdd_min_mps2 >= o->sdd_min_mps2);
