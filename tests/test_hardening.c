@@ -265,17 +265,35 @@ static void test_argument_rules(void **state)
         assert_int_equal(fsa_track_init(&tr, &b, NULL, step, hor, mp), FSA_E_ARG);
     }
     assert_true(fsa_spline_nearest(NULL, 0.0, 0.0) == 0.0);
-    /* Every status has its own English name. */
+    /* Every status has its own English name: not "unknown status", no two
+     * alike, FSA_OK the only one >= 0; and no value outside this list has
+     * a name (the list is every enumerator: -Wswitch in status.c makes an
+     * enumerator without a name a build error). */
     {
         const fsa_status all[] = {FSA_OK, FSA_E_ARG, FSA_E_CAPACITY, FSA_E_UNKNOWN_TERRAIN,
                                   FSA_E_NO_CONVERGENCE, FSA_E_DEGENERATE, FSA_E_NO_NEIGHBOUR,
                                   FSA_E_VEH_MASS, FSA_E_VEH_GEOMETRY, FSA_E_VEH_CG,
                                   FSA_E_VEH_INERTIA, FSA_E_VEH_FRICTION, FSA_E_VEH_SPEED,
-                                  FSA_E_VEH_MODEL, FSA_E_ABI, FSA_E_LATTICE};
-        size_t i;
-        for (i = 0; i < sizeof all / sizeof all[0]; ++i) {
+                                  FSA_E_VEH_MODEL, FSA_E_ABI, FSA_E_LATTICE, FSA_E_CRC,
+                                  FSA_E_COUNTER, FSA_E_CONTENT, FSA_E_DLC};
+        const size_t n = sizeof all / sizeof all[0];
+        size_t i, j, named = 0;
+        int v;
+        for (i = 0; i < n; ++i) {
             assert_string_not_equal(fsa_status_str(all[i]), "unknown status");
+            assert_true(all[i] == FSA_OK || all[i] < 0);
+            for (j = 0; j < i; ++j) {
+                assert_int_not_equal(all[i], all[j]);
+                if (strcmp(fsa_status_str(all[i]), fsa_status_str(all[j])) == 0) {
+                    fail_msg("statuses %d and %d share the name \"%s\"", (int)all[i],
+                             (int)all[j], fsa_status_str(all[i]));
+                }
+            }
         }
+        for (v = -256; v <= 256; ++v) {
+            named += strcmp(fsa_status_str((fsa_status)v), "unknown status") != 0;
+        }
+        assert_int_equal(named, n);
         assert_string_equal(fsa_status_str((fsa_status)-99), "unknown status");
     }
 }

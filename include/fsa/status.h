@@ -3,7 +3,11 @@
  * @brief Return codes shared by every fsa function.
  *
  * Every fallible function returns an fsa_status: FSA_OK (0) or a negative
- * code saying what was wrong. Nothing in the core aborts or prints.
+ * code saying what was wrong. Nothing in the core aborts or prints. What a
+ * successful call found is a result, not an error: it goes to an output
+ * with its own non-negative enum (an LP infeasible or out of steps:
+ * fsa_lp_result, lp.h; a cap frame saturated or replaced by a STOP frame:
+ * fsa_capframe_encoding, capframe.h). Predicates return 1 or 0 and say so.
  *
  * How the headers document a function: its arguments' units and ranges;
  * its errors (the codes it returns, or for a function without a status
