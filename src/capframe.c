@@ -220,7 +220,7 @@ fsa_status fsa_capframe_rx_frame(fsa_capframe_rx *rx, int64_t t_us, const uint8_
     }
     st = fsa_e2e_p01_check(&rx->e2e, &rx->state, data);
     if (st != FSA_OK) {
-        res->decode = FSA_E_COUNTER; /* counter 15: P01 refuses the input */
+        res->decode = st; /* FSA_E_COUNTER (15): P01 refuses the input */
         return FSA_OK;
     }
     res->e2e = rx->state.status;

@@ -126,7 +126,7 @@ fsa_status fsa_e2e_p01_check(const fsa_e2e_p01_config *cfg, fsa_e2e_p01_check_st
     }
     counter = (uint8_t)(data[1] & 0x0Fu);
     if (counter > FSA_E2E_P01_COUNTER_MAX) {
-        return FSA_E_ARG;
+        return FSA_E_COUNTER; /* AUTOSAR's E2E_E_INPUTERR_WRONG */
     }
     if (fsa_e2e_p01_crc(cfg, data) != data[0]) {
         st->status = FSA_E2E_P01_WRONGCRC;

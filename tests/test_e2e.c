@@ -79,7 +79,10 @@ static void test_p01_sequence(void **state)
     frame(14, DID, f);
     f[1] = (uint8_t)(f[1] | 0x0F);
     f[0] = fsa_capframe_crc(f, DID);
-    assert_int_equal(fsa_e2e_p01_check(&cfg, &st, f), FSA_E_ARG);
+    assert_int_equal(fsa_e2e_p01_check(&cfg, &st, f), FSA_E_COUNTER);
+    assert_int_equal(st.status, FSA_E2E_P01_OKSOMELOST);
+    f[2] ^= 0x01; /* and with a bad CRC: the counter is checked first */
+    assert_int_equal(fsa_e2e_p01_check(&cfg, &st, f), FSA_E_COUNTER);
     assert_int_equal(st.status, FSA_E2E_P01_OKSOMELOST);
     /* another producer's data ID: a CRC error */
     frame(4, (uint16_t)(DID ^ 0x0100), f);

@@ -112,9 +112,10 @@ void fsa_e2e_p01_check_init(fsa_e2e_p01_check_state *st);
 /**
  * Receiver (E2E_P01Check): check data (cfg->data_length bytes), or, with
  * data == NULL, a cycle without new data; the verdict in st->status.
- * @return FSA_OK (st->status set), or FSA_E_ARG: NULL cfg or st, a bad
- *         config, or a received counter of 15 (AUTOSAR's
- *         E2E_E_INPUTERR_WRONG; st->status is left as it was).
+ * @return FSA_OK (st->status set), FSA_E_ARG (NULL cfg or st, a bad
+ *         config) or FSA_E_COUNTER (a received counter of 15, checked
+ *         before the CRC: AUTOSAR's E2E_E_INPUTERR_WRONG); on an error
+ *         st->status is left as it was.
  * Cost: one fsa_e2e_p01_crc.
  */
 fsa_status fsa_e2e_p01_check(const fsa_e2e_p01_config *cfg, fsa_e2e_p01_check_state *st,
