@@ -537,6 +537,55 @@ static void test_file_provider(void **state)
     (void)run_cmd(cmd);
 }
 
+static long stop_line_skipped(const char *err_path);
+
+/* The same with the daemon stopped (SIGSTOP) for 100 ms every 250 ms of
+ * the drive, as a loaded machine or a VM's stalled vCPU does: LCM's file://
+ * provider is a thread of the daemon, stalled with it, and its stalls are
+ * not the stream's silence (fsa-governor.c wait_input). The frames are
+ * still fsa-replay's, byte for byte, and no tick is skipped. (The HIL
+ * daemon_replay failed this way: after a stall a tick ran on the timer
+ * before the messages due before it, on other inputs, and skipped ticks;
+ * a message handled after a stall was aged by it and rejected too_old.) */
+static void test_file_provider_stalled(void **state)
+{
+    char log[700], cfg[700], file_url[800], dump[128], rdump[128], cmd[4096];
+    int st = 0, stalls = 0;
+    long skipped;
+    (void)state;
+    repo_file(log, sizeof log, "data/hill-crater/drive.lcmlog");
+    repo_file(cfg, sizeof cfg, "data/governor.ini");
+    snprintf(file_url, sizeof file_url, "file://%s?speed=4", log);
+    snprintf(dump, sizeof dump, "/tmp/fsa-stall-%d.log", (int)getpid());
+    snprintf(rdump, sizeof rdump, "/tmp/fsa-stall-replay-%d.log", (int)getpid());
+    snprintf(daemon_stderr, sizeof daemon_stderr, "/tmp/fsa-stall-%d.err", (int)getpid());
+    snprintf(cfg_path, sizeof cfg_path, "%s", cfg); /* the bundled config */
+    start_daemon_args(file_url, "log", dump);
+    for (;;) {
+        nap_ms(150);
+        if (waitpid(daemon_pid, &st, WNOHANG) == daemon_pid || kill(daemon_pid, SIGSTOP) != 0) {
+            break;
+        }
+        nap_ms(100);
+        assert_int_equal(kill(daemon_pid, SIGCONT), 0);
+        stalls++;
+    }
+    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    skipped = stop_line_skipped(daemon_stderr);
+    snprintf(cmd, sizeof cmd, "%s/fsa-replay %s --config %s --status-csv /dev/null --candump %s 2>/dev/null",
+             build, log, cfg, rdump);
+    assert_int_equal(run_cmd(cmd), 0);
+    snprintf(cmd, sizeof cmd, "cmp -s %s %s", dump, rdump);
+    st = run_cmd(cmd);
+    print_message("file:// provider, daemon stopped %d times for 100 ms: %ld ticks skipped, frames %s fsa-replay's\n",
+                  stalls, skipped, st == 0 ? "byte-identical to" : "DIFFERENT from");
+    assert_true(stalls >= 10);
+    assert_int_equal(skipped, 0);
+    assert_int_equal(st, 0);
+    snprintf(cmd, sizeof cmd, "rm -f %s %s %s", dump, rdump, daemon_stderr);
+    (void)run_cmd(cmd);
+}
+
 /* A candump log of cap frames (fsa_candump_parse): times (us), payloads. */
 #define MAX_FRAMES 4096
 typedef struct frames {
@@ -598,16 +647,20 @@ static long stop_line_skipped(const char *err_path)
     return n;
 }
 
-/* The daemon falls behind: lcm-logplayer plays the drive into it (log
- * clock) and is stopped for 0.6 s 1.5 s in; while the stream is paused
- * the daemon itself is stopped for 200 ms (SIGSTOP), so that its next
- * tick is ten periods late. It skips whole periods only: every frame it
- * sends is at the time of one of fsa-replay's frames, and once the stream
- * is back its frames are fsa-replay's again, value for value (bytes 2-7;
- * the alive counter runs on from the frames sent). (The HIL daemon_replay
- * failed on this once: a late tick rescheduled the loop a period after
- * the late call, off the grid, and every later frame differed from the
- * replay's.) */
+/* The daemon stalls: lcm-logplayer plays the drive into it (log clock)
+ * and is stopped for 0.6 s 1.5 s in; while the stream is paused the daemon
+ * itself is stopped for 200 ms (SIGSTOP). On the log clock the stream's
+ * silence counts only while the daemon waits awake (fsa-governor.c
+ * wait_input): its own stall is not silence, so it skips no tick; every
+ * frame it sends is at the time of one of fsa-replay's frames, and once
+ * the stream is back its frames are fsa-replay's again, value for value
+ * (bytes 2-7; the alive counter runs on from the frames sent). (The HIL
+ * daemon_replay failed on this twice: a late tick rescheduled the loop a
+ * period after the late call, off the grid; and a whole-VM stall, which
+ * stalled LCM's file:// provider thread with the daemon, was taken for
+ * the stream's silence, so a tick ran on the timer before the messages
+ * due before it, skipping ticks.) The late loop's skipping of whole
+ * periods (the wall clock) is test_lcm_loop's. */
 static void test_late_daemon_stays_on_grid(void **state)
 {
     static frames own, ref;
@@ -666,16 +719,14 @@ static void test_late_daemon_stays_on_grid(void **state)
                   "%d off fsa-replay's times, %d differing in value; of the %d frames from 3 s on, %d differ\n",
                   own.n, skipped, missing, runs, off_grid, differ, after, after_differ);
     assert_int_equal(off_grid, 0); /* every frame on the grid */
-    assert_true(skipped >= 5);     /* it did fall ten periods behind */
+    assert_int_equal(skipped, 0); /* its own 200 ms stop was not the stream's silence */
     assert_true(missing == skipped);
     assert_true(status_seen.n > 100 && status_seen.last.ticks_skipped == skipped); /* and in the status */
-    /* The skipped ticks are those of the stop (and of at most one more
-     * delay of a loaded machine): the paused stream alone skips none, for
-     * the timer's wait for a message is grace, not lateness. */
-    assert_true(runs <= 2);
+    assert_int_equal(runs, 0);
     /* Stale verdicts while the stream paused (0.6 s: 30 ticks) and around
-     * the stop; once it is back, fsa-replay's frames (a tick the loaded
-     * test machine delays past a whole period may differ: 10 %). */
+     * the stop; once it is back, fsa-replay's frames (a loaded test machine
+     * that delays lcm-logplayer, a process apart, past the daemon's grace
+     * gives a timer tick on stale inputs: 10 %). */
     assert_true(differ <= 60);
     assert_true(after >= 50);
     assert_true(after_differ * 10 <= after);
@@ -917,6 +968,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_extended_can_id, setup, teardown),
         cmocka_unit_test_setup_teardown(test_logplayer_into_daemon, setup, teardown),
         cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_file_provider_stalled, setup, teardown),
         cmocka_unit_test_setup_teardown(test_late_daemon_stays_on_grid, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_terrain_stops, setup, teardown),
         cmocka_unit_test_setup_teardown(test_can_missing_reported, setup, teardown),

@@ -32,14 +32,21 @@ static void on_signal(int sig)
 
 typedef enum clock_mode { CLOCK_WALL, CLOCK_LOG } clock_mode;
 
+/* A wait that returns later than asked by more than this is taken for a
+ * stall of the process or the machine (select's own overshoot is well
+ * under it). */
+#define LATE_WAKE_US 2000
+
 typedef struct daemon {
     fsa_daemon_config cfg;
     fsa_lcm_node *node;
     fsa_loop loop;
     lcm_t *lcm;
     clock_mode clock;
-    int64_t log_utime;  /* log clock: newest pose utime ... */
-    int64_t log_mono;   /* ... and the monotonic time it arrived */
+    int64_t log_utime;  /* log clock: newest message utime ... */
+    int64_t log_silent_us; /* ... and the silence since, counted only in
+                              waits that were not stalled (wait_input) */
+    int log_advanced;   /* log_utime advanced in the message being handled */
     FILE *candump;
     fsa_can_port can;
     int can_open;
@@ -69,14 +76,19 @@ static int64_t clock_us(clockid_t id)
 }
 
 /* Wall clock, or the log clock: the newest message's own utime advanced by
- * the monotonic time since it arrived (LCM's file:// provider gives
- * recv_utime in its playback clock, so the message's own time is used). */
+ * the time the stream has been silent since (LCM's file:// provider gives
+ * recv_utime in its playback clock, so the message's own time is used).
+ * The silence counts only time spent waiting for input, awake
+ * (wait_input): a stalled process or VM stalls the stream's source too
+ * (file://'s provider thread, lcm-logplayer), so a stall is not the
+ * stream's silence, and a timer tick after one would run on inputs that
+ * fsa-replay does not have at that tick. */
 static int64_t now_us(const daemon *d)
 {
     if (d->clock == CLOCK_WALL) {
         return clock_us(CLOCK_REALTIME);
     }
-    return d->log_utime + (clock_us(CLOCK_MONOTONIC) - d->log_mono);
+    return d->log_utime + d->log_silent_us;
 }
 
 static void emit(daemon *d, fsa_loop_tick_out *o);
@@ -90,7 +102,7 @@ static void log_clock_advance(daemon *d, const lcm_recv_buf_t *rbuf)
     int64_t t = fsa_loop_peek_utime(rbuf->data, (int)rbuf->data_size);
     if (t > d->log_utime) {
         d->log_utime = t;
-        d->log_mono = clock_us(CLOCK_MONOTONIC);
+        d->log_advanced = 1;
     }
     if (d->log_utime <= 0) {
         return;
@@ -113,7 +125,11 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     if (d->clock == CLOCK_LOG) {
         log_clock_advance(d, rbuf);
     }
-    (void)fsa_lcm_node_handle(d->node, s->kind, rbuf->data, (int)rbuf->data_size, now_us(d));
+    /* On the log clock a message is judged at its arrival in log time,
+     * the newest utime so far (as fsa-replay does): the time spent running
+     * the ticks it drove, or a stall meanwhile, does not age it. */
+    (void)fsa_lcm_node_handle(d->node, s->kind, rbuf->data, (int)rbuf->data_size,
+                              d->clock == CLOCK_LOG && d->log_utime > 0 ? d->log_utime : now_us(d));
 }
 
 static void usage(FILE *f)
@@ -397,6 +413,29 @@ static int subscribe_all(daemon *d, sub_ctx subs[3])
     return 0;
 }
 
+/* One wait for LCM input of at most wait_ms: lcm_handle_timeout's result.
+ * On the log clock it counts the stream's silence (now_us): a message that
+ * advanced the log time restarts it; otherwise the wait adds its length,
+ * at most wait_ms, unless it came back later than asked by more than
+ * LATE_WAKE_US: then the process was stalled somewhere in it, the source
+ * with it, and none of the wait counts (the stream gets a new one). */
+static int wait_input(daemon *d, int wait_ms)
+{
+    int64_t t0 = clock_us(CLOCK_MONOTONIC), dt, asked = (int64_t)wait_ms * 1000;
+    int rc = lcm_handle_timeout(d->lcm, wait_ms);
+    if (d->clock != CLOCK_LOG) {
+        return rc;
+    }
+    dt = clock_us(CLOCK_MONOTONIC) - t0;
+    if (rc > 0 && d->log_advanced) {
+        d->log_silent_us = 0;
+        d->log_advanced = 0;
+    } else if (rc >= 0 && dt <= asked + LATE_WAKE_US) {
+        d->log_silent_us += dt < asked ? dt : asked;
+    }
+    return rc;
+}
+
 /* The loop: handle LCM until the next tick is due, tick, repeat. On the
  * log clock, messages drive the ticks (log_clock_advance); the timer only
  * fires once the stream has paused for a whole period, so that a cut
@@ -422,12 +461,24 @@ static int run(daemon *d, double duration_s)
         }
         watch_channels(d);
         if (d->started && now >= due) {
+            /* On the log clock, messages already waiting drive the ticks
+             * first (a tick on the timer is for a stream that stopped). */
+            rc = d->clock == CLOCK_LOG ? wait_input(d, 0) : 0;
+            if (rc > 0) {
+                continue;
+            }
+            if (rc < 0) {
+                if (!stop_requested) {
+                    fprintf(stderr, "fsa-governor: lcm_handle_timeout: end of input\n");
+                }
+                break;
+            }
             fsa_loop_tick(&d->loop, now - grace, &out);
             emit(d, &out);
             continue;
         }
         wait_ms = d->started ? (due - now + 999) / 1000 : 100;
-        rc = lcm_handle_timeout(d->lcm, (int)(wait_ms > 1000 ? 1000 : wait_ms));
+        rc = wait_input(d, (int)(wait_ms > 1000 ? 1000 : wait_ms));
         if (rc < 0) {
             /* The end of a file:// log (or an LCM failure): stop cleanly. */
             if (!stop_requested) {
