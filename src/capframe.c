@@ -125,8 +125,16 @@ fsa_capframe_result fsa_capframe_encode(const fsa_cap_msg *m, uint8_t counter, u
          m->reason < FSA_CAPFRAME_REASON_INVALID;
     if (ok) {
         cap = (m->flags & FSA_GOV_F_STOP) ? 0 : cap_down(m->cap_mps, &sat);
-        ok = sdd_up(m->sdd_min_mps2, &kmin, &sat) && sdd_down(m->sdd_max_mps2, &kmax, &sat) &&
-             kmin <= kmax;
+        ok = sdd_up(m->sdd_min_mps2, &kmin, &sat) && sdd_down(m->sdd_max_mps2, &kmax, &sat);
+        if (ok && kmin == kmax + 1) {
+            /* Narrower than the grid, between two neighbours (a one-point
+             * slice: the FSA's apex, hold this acceleration): the nearer
+             * neighbour, at most half a step (0.005 m/s^2) outside. A STOP
+             * here would mean full brakes where only this one is allowed. */
+            kmin = kmax = (m->sdd_min_mps2 + m->sdd_max_mps2) * 50.0 - (double)kmax < 0.5
+                              ? kmax : kmin;
+        }
+        ok = ok && kmin <= kmax;
     }
     if (!ok) {
         pack(data, counter, (uint8_t)FSA_CAPFRAME_REASON_INVALID, 0, 0, 0,

@@ -706,11 +706,30 @@ static void accel_at(const fsa_governor *g, int n, int k, double x0, double ds, 
      * accelerate more than needed. Where the FSA allows no braking at all
      * (its whole slice is sdd > 0: a downhill steeper than the friction
      * angle, found by fuzz_lcm) the least acceleration it allows is both
-     * ends: an inverted interval would promise nothing. */
+     * ends: an inverted interval would promise nothing.
+     * At or beyond the FSA's top no sdd but the apex's is admissible (the
+     * slice at the top is that one point) (closed loop, docs/results.md section 9: in a turn
+     * that one-point interval was a frame no grid point fits, sent as a
+     * STOP: full brakes in the turn, which lifted the tricycle's wheels).
+     * There the slice is taken at the cap K_k.hi (<= top), the speed to
+     * brake to. Where the slice is accelerations only but the FSA holds
+     * sdd = 0 at lower speeds (near the top of a turn's FSA the tricycle's
+     * slice is sdd > 0: accelerating loads the rear pair), every admissible
+     * motion runs on to the top and past it: the vehicle holds its speed
+     * instead (flat circle: [1.2, 2.5] m/s^2 intervals took it from 6.1 to
+     * 6.5 m/s, past the exact top 6.26, and tipped it). */
     out->flags |= FSA_GOV_F_OVERSPEED;
     top = fsa_polygon_max_x(&om, NULL, NULL);
-    if (!fsa_polygon_u_range_at(&om, x0 < top ? x0 : top, 1e-9 * (1.0 + x0), &lo, &hi)) {
+    if (x0 >= top - 1e-9 * (1.0 + top)) { /* at it too: the prediction stops there */
+        x0 = g->K[k].hi < top ? g->K[k].hi : top;
+        x0 = x0 > 0.0 ? x0 : 0.0;
+    }
+    if (!fsa_polygon_u_range_at(&om, x0, 1e-9 * (1.0 + x0), &lo, &hi)) {
         lo = hi = 0.0;
+    }
+    /* (next only takes the x-range: it is not used past this point) */
+    if (lo > 0.0 && fsa_polygon_x_range_at(&om, 0.0, 1e-9, &next.lo, &next.hi)) {
+        lo = 0.0;
     }
     out->sdd_min_mps2 = lo;
     out->sdd_max_mps2 = hi < 0.0 ? hi : (lo > 0.0 ? lo : 0.0);

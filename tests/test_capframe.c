@@ -309,12 +309,28 @@ static void test_nonfinite_and_unrepresentable_stop(void **state)
     expect_stop(&m);
     m = msg(1.0, 21.0, 22.0, 0, 0); /* all above the range */
     expect_stop(&m);
-    m = msg(1.0, 0.001, 0.009, 0, 0); /* no grid point inside */
-    expect_stop(&m);
     m = msg(1.0, -1.0, 1.0, 0, 15); /* reason out of range */
     expect_stop(&m);
     m = msg(1.0, -1.0, 1.0, 0, 200);
     expect_stop(&m);
+}
+
+/* An interval narrower than the 0.01 m/s^2 grid between two grid points
+ * (the governor at its FSA's apex: one acceleration allowed) is the grid
+ * point nearer to its middle, not a STOP (full brakes): at most half a step
+ * outside it. */
+static void test_narrow_interval_nearest_grid_point(void **state)
+{
+    const double lo[] = {0.001, 0.007, -0.5031, -0.5031, 7.3641, -7.8458};
+    const double hi[] = {0.003, 0.009, -0.5031, -0.5029, 7.3643, -7.8449};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof lo / sizeof lo[0]; ++i) {
+        const double g = round((lo[i] + hi[i]) * 50.0) / 100.0; /* nearest of the 0.01 grid */
+        fsa_cap_msg m = msg(2.0, lo[i], hi[i], FSA_GOV_F_OVERSPEED, FSA_REASON_DSM);
+        expect_decoded(&m, FSA_CAPFRAME_OK, 2.0, g, g);
+        assert_true(g >= lo[i] - 0.005 - 1e-12 && g <= hi[i] + 0.005 + 1e-12);
+    }
 }
 
 static void test_stop_flag_forces_zero_cap(void **state)
@@ -482,6 +498,7 @@ int main(void)
         cmocka_unit_test(test_rounding_direction),
         cmocka_unit_test(test_saturation),
         cmocka_unit_test(test_nonfinite_and_unrepresentable_stop),
+        cmocka_unit_test(test_narrow_interval_nearest_grid_point),
         cmocka_unit_test(test_stop_flag_forces_zero_cap),
         cmocka_unit_test(test_flags_and_reasons),
         cmocka_unit_test(test_bit_flips_detected),

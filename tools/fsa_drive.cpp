@@ -75,6 +75,12 @@ struct Args {
     double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
     uint64_t seed = 1;
     bool plan = true, ignore_cap = false;
+    // The plant is bumpsim's tricycle: the governor (and the offline
+    // optimum, and the "model" check) use the vehicle it is, the exact 3-D
+    // model with tricycle contacts, unless --gov-model quasi3d asks for the
+    // configured model (the quasi-3D track model tips the tricycle: on the
+    // rho = 8 m circle its cap is 7.35 m/s, the tricycle tips at ~6.1).
+    bool gov_quasi3d = false;
 };
 
 void usage(FILE *f)
@@ -86,7 +92,8 @@ void usage(FILE *f)
         "                 [--sensor-range M] [--sensor-period-ms MS] [--drop P]\n"
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
-        "                 [--cell M] [--horizon M] [--tau S] [--csv FILE]\n\n"
+        "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
+        "                 [--csv FILE]\n\n"
         "Closed loop: the ODE tricycle (bumpsim) along PATH over TERRAIN, the governor\n"
         "at 50 Hz fed by a simulated sensor (tiles within --sensor-range [20] m every\n"
         "--sensor-period-ms [100], --noise sigma per cell, seeded), its output encoded\n"
@@ -97,6 +104,9 @@ void usage(FILE *f)
         "frame period + --actuator-ms; 0: no compensation). The controller tracks\n"
         "the cap with time constant --tau [0.02] s. --ignore-cap drives v_desired.\n"
         "--no-plan: the governor follows the extrapolated arc, not the path.\n"
+        "--gov-model [exact3d]: the governor's model; the plant is a tricycle, so by\n"
+        "default the vehicle's model is the exact 3-D one with tricycle contacts;\n"
+        "quasi3d keeps the vehicle file's model (a mismatch: the plant is not it).\n"
         "--cell [0.25] and --horizon [30]: the governor's map cell and look-ahead (its\n"
         "window step is the cell; 256 points at most).\n"
         "Plant: ODE step --dt [2e-4] s, contact --cfm [1e-5], a slide is a sideways\n"
@@ -145,6 +155,11 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--horizon") ok = num(&a->horizon) && a->horizon > 1.0;
         else if (k == "--actuator-ms") ok = num(&a->actuator_ms) && a->actuator_ms >= 0.0;
         else if (k == "--seed") ok = num(&d) && d >= 0.0, a->seed = (uint64_t)d;
+        else if (k == "--gov-model") {
+            const char *m = val();
+            ok = m != nullptr && (std::strcmp(m, "exact3d") == 0 || std::strcmp(m, "quasi3d") == 0);
+            a->gov_quasi3d = ok && std::strcmp(m, "quasi3d") == 0;
+        }
         else if (k == "--no-plan") a->plan = false;
         else if (k == "--ignore-cap") a->ignore_cap = true;
         else if (k == "--help") { usage(stdout); std::exit(0); }
@@ -514,6 +529,10 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "fsa-drive: %s\n", err.msg);
         return 1;
     }
+    if (!a.gov_quasi3d) {  // the vehicle the plant is (Args::gov_quasi3d)
+        veh.model.kind = FSA_MODEL_EXACT3D;
+        veh.model.contacts = FSA_CONTACTS_TRICYCLE;
+    }
     if (a.v_desired > 0.0) {
         veh.v_max_mps = a.v_desired;  // the vehicle's set speed is its top speed here
     }
@@ -693,8 +712,17 @@ int main(int argc, char **argv)
             // below each cap and brakes as the frame demands; a slower
             // tracker lags a falling cap (the braking curve falls at the
             // full deceleration) and leaves the controllable set.
+            // An OVERSPEED frame's interval is the braking the FSA allows
+            // (governor.h): the vehicle is, or will be when it obeys,
+            // outside the controllable set, so it brakes at sdd_min, not in
+            // proportion to its excess (0.1 m/s over the cap is only
+            // 5 m/s^2 at tau = 20 ms: on the turn after a straight the
+            // proportional brake entered the turn 0.6 m/s over its cap).
             const double want = std::fmin(v_des, rx.msg.cap_mps);
-            a_cmd = std::fmax(rx.msg.sdd_min_mps2, std::fmin(rx.msg.sdd_max_mps2, (want - v) / a.tau));
+            a_cmd = (rx.msg.flags & FSA_GOV_F_OVERSPEED)
+                        ? rx.msg.sdd_min_mps2
+                        : std::fmax(rx.msg.sdd_min_mps2,
+                                    std::fmin(rx.msg.sdd_max_mps2, (want - v) / a.tau));
         }
         in_timeout = !a.ignore_cap && rx.have && !rx.fresh(now, timeout_us);
 

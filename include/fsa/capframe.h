@@ -51,11 +51,16 @@
  * [sdd_min, sdd_max] is rounded INWARDS: sdd_max down, sdd_min up, each to
  * the 0.01 m/s^2 grid; sdd_max above 20.47 saturates to 20.47 and sdd_min
  * below -20.48 to -20.48 (both inwards). Guaranteed (in doubles):
- * decode(encode(m)).cap <= m.cap, .sdd_max <= m.sdd_max, .sdd_min >= m.sdd_min.
- * When that cannot be honoured -- a NaN or infinite cap or acceleration, a
- * negative cap, sdd_min > sdd_max, an interval lying outside the range
- * (sdd_max < -20.48 or sdd_min > 20.47), an interval too narrow to hold a
- * grid point, or a reason > 14 -- encode() writes a STOP frame instead
+ * decode(encode(m)).cap <= m.cap, .sdd_max <= m.sdd_max, .sdd_min >= m.sdd_min,
+ * except for an interval narrower than the grid that holds no grid point (a
+ * one-point interval: the governor at its FSA's apex, where the only
+ * acceleration allowed is one value): it encodes as the one grid point
+ * nearer to its middle, sdd_min = sdd_max, at most 0.005 m/s^2 outside it
+ * (a STOP would mean full brakes where only that acceleration is allowed).
+ * When the interval cannot be honoured -- a NaN or infinite cap or
+ * acceleration, a negative cap, sdd_min > sdd_max, an interval lying
+ * outside the range (sdd_max < -20.48 or sdd_min > 20.47), or a reason >
+ * 14 -- encode() writes a STOP frame instead
  * (cap 0, sdd_min = sdd_max = 0, flags = the input's | FSA_GOV_F_STOP,
  * reason FSA_CAPFRAME_REASON_INVALID) and returns FSA_CAPFRAME_STOPPED. A
  * non-finite value is never encoded as a number. Input flags with

@@ -5,7 +5,8 @@
  * sdd_min <= sdd_max, counter <= 14, cap 0 if STOP; encode of anything
  * non-finite (or negative cap) is a STOP frame (decodes with cap 0 and the
  * STOP flag), never a number; a frame the encoder wrote always decodes and
- * never promises more than the input (cap down, interval inwards). The
+ * never promises more than the input (cap down, interval inwards; one
+ * narrower than the grid with no grid point inside: the nearer one). The
  * receiver (fsa_capframe_rx_*, AUTOSAR E2E P01): any frame sequence gives
  * one of P01's states, a usable cap only when decoded and in sequence. */
 #include "fuzz_util.h"
@@ -97,7 +98,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_CHECK((d.flags & FSA_GOV_F_STOP) != 0);
     } else {
         FUZZ_CHECK(d.cap_mps <= m.cap_mps);
-        FUZZ_CHECK(d.sdd_max_mps2 <= m.sdd_max_mps2 && d.sdd_min_mps2 >= m.sdd_min_mps2);
+        if (m.sdd_max_mps2 - m.sdd_min_mps2 < 0.01 && d.sdd_min_mps2 == d.sdd_max_mps2 &&
+            (d.sdd_max_mps2 > m.sdd_max_mps2 || d.sdd_min_mps2 < m.sdd_min_mps2)) {
+            /* narrower than the grid, no grid point inside: the nearer one */
+            FUZZ_CHECK(d.sdd_min_mps2 >= m.sdd_min_mps2 - 0.005 - 1e-9 &&
+                       d.sdd_max_mps2 <= m.sdd_max_mps2 + 0.005 + 1e-9);
+        } else {
+            FUZZ_CHECK(d.sdd_max_mps2 <= m.sdd_max_mps2 && d.sdd_min_mps2 >= m.sdd_min_mps2);
+        }
         FUZZ_CHECK(d.flags == (m.flags & FSA_CAPFRAME_FLAGS_MASK));
         if (m.flags & FSA_GOV_F_STOP) {
             FUZZ_CHECK(d.cap_mps == 0.0);
