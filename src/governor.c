@@ -707,25 +707,28 @@ static void accel_at(const fsa_governor *g, int n, int k, double x0, double ds, 
      * (its whole slice is sdd > 0: a downhill steeper than the friction
      * angle, found by fuzz_lcm) the least acceleration it allows is both
      * ends: an inverted interval would promise nothing.
-     * At or beyond the FSA's top no sdd but the apex's is admissible (the
-     * slice at the top is that one point) (closed loop, docs/results.md section 9: in a turn
-     * that one-point interval was a frame no grid point fits, sent as a
-     * STOP: full brakes in the turn, which lifted the tricycle's wheels).
-     * There the slice is taken at the cap K_k.hi (<= top), the speed to
-     * brake to. Where the slice is accelerations only but the FSA holds
-     * sdd = 0 at lower speeds (near the top of a turn's FSA the tricycle's
-     * slice is sdd > 0: accelerating loads the rear pair), every admissible
-     * motion runs on to the top and past it: the vehicle holds its speed
-     * instead (flat circle: [1.2, 2.5] m/s^2 intervals took it from 6.1 to
-     * 6.5 m/s, past the exact top 6.26, and tipped it). */
+     * Where the top is an apex (one point, not an edge as the v_max box's
+     * is) the slice there allows one sdd only: that one-point interval is a
+     * frame no grid point fits (sent as a STOP: full brakes in a turn, which
+     * lifted the tricycle on flat-circle, docs/results.md section 9), so the
+     * slice is taken at the cap K_k.hi (< top), the speed to brake to.
+     * Where the slice is accelerations only but the FSA holds sdd = 0 at
+     * lower speeds (the tricycle's near the top of a turn's FSA:
+     * accelerating loads the rear pair), every admissible motion runs on to
+     * the top and past it: the vehicle holds its speed instead (flat-circle:
+     * intervals of [1.2, 2.5] m/s^2 took it from 6.1 to 6.5 m/s, past the
+     * exact top 6.26, and tipped it). */
     out->flags |= FSA_GOV_F_OVERSPEED;
     top = fsa_polygon_max_x(&om, NULL, NULL);
-    if (x0 >= top - 1e-9 * (1.0 + top)) { /* at it too: the prediction stops there */
-        x0 = g->K[k].hi < top ? g->K[k].hi : top;
-        x0 = x0 > 0.0 ? x0 : 0.0;
-    }
+    x0 = x0 < top ? x0 : top;
     if (!fsa_polygon_u_range_at(&om, x0, 1e-9 * (1.0 + x0), &lo, &hi)) {
         lo = hi = 0.0;
+    } else if (hi - lo < 1e-6 * (1.0 + fabs(lo)) && g->K[k].hi < top) {
+        /* the top is an apex, not an edge (the v_max box's is one) */
+        x0 = g->K[k].hi > 0.0 ? g->K[k].hi : 0.0;
+        if (!fsa_polygon_u_range_at(&om, x0, 1e-9 * (1.0 + x0), &lo, &hi)) {
+            lo = hi = 0.0;
+        }
     }
     /* (next only takes the x-range: it is not used past this point) */
     if (lo > 0.0 && fsa_polygon_x_range_at(&om, 0.0, 1e-9, &next.lo, &next.hi)) {
@@ -814,6 +817,30 @@ static void predict(const fsa_governor *g, int n, double v0, double t_s, predict
     p->x = x;
 }
 
+/* Narrow [sdd_min, sdd_max] to what point 0's FSA allows at the pose's own
+ * sd^2 x0, unless that leaves nothing. The predicted state is the fastest
+ * and farthest the vehicle can be when it obeys; a vehicle that did not
+ * accelerate flat out is behind it, nearer the pose, so the interval must
+ * hold there too (hill-crater: the predicted point 1.5 m up the path
+ * allowed 7.2 m/s^2 where the vehicle's own point allowed under 7.0). */
+static void within_point0(const fsa_governor *g, double x0, fsa_governor_output *out)
+{
+    fsa_polygon p;
+    double lo, hi, top;
+    window_polygon(g, 0, &p);
+    top = fsa_polygon_max_x(&p, NULL, NULL);
+    x0 = x0 < top ? x0 : top;
+    if (!fsa_polygon_u_range_at(&p, x0, 1e-9 * (1.0 + x0), &lo, &hi)) {
+        return;
+    }
+    lo = lo > out->sdd_min_mps2 ? lo : out->sdd_min_mps2;
+    hi = hi < out->sdd_max_mps2 ? hi : out->sdd_max_mps2;
+    if (lo <= hi) {
+        out->sdd_min_mps2 = lo;
+        out->sdd_max_mps2 = hi;
+    }
+}
+
 /* The cap and accelerations for the predicted state (latency > 0). */
 static void latency_output(const fsa_governor *g, int n, const fsa_vehicle_state *st,
                            int64_t now_us, fsa_governor_output *out)
@@ -834,6 +861,7 @@ static void latency_output(const fsa_governor *g, int n, const fsa_vehicle_state
         ds = p.k + 1 < n ? win_at(g, p.k + 1)->s_m - win_at(g, p.k)->s_m : 1.0;
     }
     accel_at(g, n, p.k, p.x, ds, p.over, out);
+    within_point0(g, st->speed_mps * st->speed_mps, out);
 }
 
 static int state_valid(const fsa_vehicle_state *st)

@@ -81,6 +81,10 @@ struct Args {
     // configured model (the quasi-3D track model tips the tricycle: on the
     // rho = 8 m circle its cap is 7.35 m/s, the tricycle tips at ~6.1).
     bool gov_quasi3d = false;
+    // Controller margin (fraction): tracks (1 - margin) x the cap and uses
+    // the frame's interval shrunk by that fraction towards 0. 0: rides the
+    // FSA's edge, as a time-optimal tracker does.
+    double margin = 0.0;
 };
 
 void usage(FILE *f)
@@ -93,7 +97,7 @@ void usage(FILE *f)
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
-        "                 [--csv FILE]\n\n"
+        "                 [--margin FRAC] [--csv FILE]\n\n"
         "Closed loop: the ODE tricycle (bumpsim) along PATH over TERRAIN, the governor\n"
         "at 50 Hz fed by a simulated sensor (tiles within --sensor-range [20] m every\n"
         "--sensor-period-ms [100], --noise sigma per cell, seeded), its output encoded\n"
@@ -107,6 +111,8 @@ void usage(FILE *f)
         "--gov-model [exact3d]: the governor's model; the plant is a tricycle, so by\n"
         "default the vehicle's model is the exact 3-D one with tricycle contacts;\n"
         "quasi3d keeps the vehicle file's model (a mismatch: the plant is not it).\n"
+        "--margin [0]: the controller tracks (1 - FRAC) x the cap and uses the frame's\n"
+        "interval shrunk by FRAC towards 0 (0: it rides the FSA's edge).\n"
         "--cell [0.25] and --horizon [30]: the governor's map cell and look-ahead (its\n"
         "window step is the cell; 256 points at most).\n"
         "Plant: ODE step --dt [2e-4] s, contact --cfm [1e-5], a slide is a sideways\n"
@@ -160,6 +166,7 @@ bool parse(int argc, char **argv, Args *a)
             ok = m != nullptr && (std::strcmp(m, "exact3d") == 0 || std::strcmp(m, "quasi3d") == 0);
             a->gov_quasi3d = ok && std::strcmp(m, "quasi3d") == 0;
         }
+        else if (k == "--margin") ok = num(&a->margin) && a->margin >= 0.0 && a->margin < 0.5;
         else if (k == "--no-plan") a->plan = false;
         else if (k == "--ignore-cap") a->ignore_cap = true;
         else if (k == "--help") { usage(stdout); std::exit(0); }
@@ -544,9 +551,13 @@ int main(int argc, char **argv)
         return 1;
     }
 
-    // The offline optimum: same vehicle, same FSAs, the whole path.
+    // The offline optimum: same vehicle, same FSAs, the whole path, at the
+    // terrain file's own resolution (0.02 .. 0.25 m): at a fixed 0.25 m the
+    // road bump's 0.5 m cosine fell between the points and the "optimum"
+    // crossed it at 4.5 m/s where the FSA allows 1.35 (laps below 1.0).
     Offline off;
-    if (!offline_optimum(sp, truth, veh, 0.25, &off)) {
+    const double off_step = std::fmin(0.25, std::fmax(0.02, truth.cell_m));
+    if (!offline_optimum(sp, truth, veh, off_step, &off)) {
         std::fprintf(stderr, "fsa-drive: no FSA at the path's start (offline pass)\n");
         return 1;
     }
@@ -718,11 +729,14 @@ int main(int argc, char **argv)
             // proportion to its excess (0.1 m/s over the cap is only
             // 5 m/s^2 at tau = 20 ms: on the turn after a straight the
             // proportional brake entered the turn 0.6 m/s over its cap).
-            const double want = std::fmin(v_des, rx.msg.cap_mps);
-            a_cmd = (rx.msg.flags & FSA_GOV_F_OVERSPEED)
-                        ? rx.msg.sdd_min_mps2
-                        : std::fmax(rx.msg.sdd_min_mps2,
-                                    std::fmin(rx.msg.sdd_max_mps2, (want - v) / a.tau));
+            // --margin: the frame's bounds shrunk towards 0, never past
+            // each other.
+            const double want = std::fmin(v_des, rx.msg.cap_mps) * (1.0 - a.margin);
+            double lo = rx.msg.sdd_min_mps2, hi = rx.msg.sdd_max_mps2;
+            lo = lo < 0.0 ? std::fmin(lo * (1.0 - a.margin), hi) : lo;
+            hi = hi > 0.0 ? std::fmax(hi * (1.0 - a.margin), lo) : hi;
+            a_cmd = (rx.msg.flags & FSA_GOV_F_OVERSPEED) ? lo
+                                                         : std::fmax(lo, std::fmin(hi, (want - v) / a.tau));
         }
         in_timeout = !a.ignore_cap && rx.have && !rx.fresh(now, timeout_us);
 
