@@ -3,7 +3,9 @@
  * the cap stays inside its FSA (both models), never lifts a wheel or
  * slides, and its lap is within 1.15 of the offline optimum, which itself
  * matches the bang-bang closed form; ignoring the cap over the road bump
- * lifts wheels and leaves the FSA; without frames the vehicle never moves;
+ * lifts wheels and leaves the FSA; over a crest the actuation latency
+ * binds: violations without the governor's compensation, none with it;
+ * without frames the vehicle never moves;
  * a run is a function of its seed. */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
 
@@ -32,14 +34,16 @@ static int setup(void **state)
     n = strlen(drive) - strlen("fsa-drive");
     snprintf(scene, sizeof scene, "%.*sfsa-scene", (int)n, drive);
     snprintf(cmd, sizeof cmd, "'%s' flat-straight --asc flat.asc --path flat.csv && "
-                              "'%s' road-bump --asc bump.asc --path bump.csv", scene, scene);
+                              "'%s' road-bump --asc bump.asc --path bump.csv && "
+                              "'%s' crest --radius 8 --angle 12 --asc crest.asc --path crest.csv",
+             scene, scene, scene);
     return system(cmd) == 0 ? 0 : -1;
 }
 
 static int teardown(void **state)
 {
     static const char *const names[] = {"flat.asc", "flat.csv", "bump.asc", "bump.csv",
-                                        "a.csv", "b.csv", "c.csv"};
+                                        "crest.asc", "crest.csv", "a.csv", "b.csv", "c.csv"};
     (void)state;
     return leave_scratch(names, sizeof names / sizeof names[0], home, dir);
 }
@@ -96,6 +100,29 @@ static void test_bump_ignored(void **state)
     assert_true(field(line, "lifted_wheels") > 0);
 }
 
+/* The actuation latency (issue 16 item 3) with the ODE plant: a 12 deg
+ * ramp up to a crest of radius R = 8 m, where the vertical curvature lets
+ * the CG stay on the ground only below sqrt(g0 R cos 12 deg) = 8.77 m/s,
+ * after 9 m of climbing at the traction limit (the vehicle gets to about
+ * 9.2 m/s: the crest binds). The plant obeys each frame 100 ms after it
+ * was sent through a 30 ms actuator: with the governor's latency at 150 ms
+ * (frame delay + period + actuator) the vehicle never leaves its FSA (the
+ * exact model on the true terrain, at its own state); without the
+ * compensation it brakes 150 ms late and reaches the crest outside it. */
+static void test_latency_binds(void **state)
+{
+    char with[2048], without[2048];
+    (void)state;
+    run("--asc crest.asc --path crest.csv --name crest", with, sizeof with);
+    run("--asc crest.asc --path crest.csv --name crest --gov-latency-ms 0", without,
+        sizeof without);
+    printf("%s%s", with, without);
+    assert_true(field(with, "gov_latency_ms") == 150.0 && field(without, "gov_latency_ms") == 0.0);
+    assert_true(field(with, "viol_exact") == 0 && field(with, "viol_model") == 0);
+    assert_true(field(with, "unchecked") == 0);
+    assert_true(field(without, "viol_exact") >= 5);
+}
+
 static void test_no_frames_no_motion(void **state)
 {
     char line[2048];
@@ -127,6 +154,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_flat_obeys),
         cmocka_unit_test(test_bump_ignored),
+        cmocka_unit_test(test_latency_binds),
         cmocka_unit_test(test_no_frames_no_motion),
         cmocka_unit_test(test_seeded),
     };
