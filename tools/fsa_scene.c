@@ -108,6 +108,17 @@
  *     tangent planes beyond (C1). Path: y = 0 over the top, heading east,
  *     x from -size_x/2 + 3 to size_x/2 - 3.
  *
+ *   random       seeded by --seed N (default 1; the layout, apart from the
+ *                --noise draws), res 0.05, size 40 x 16, centred on (0, 0)
+ *       --height 0.06  bump height scale (m)
+ *     z = six Gaussian hills (centres anywhere on the map, heights
+ *     uniform in -1..1 m, sigma 3..6 m) + three cosine bumps across x
+ *     (height --height x 0.5..1.5, length 0.6..1.2 m; one in each third of
+ *     the path after a 6 m run-up). Path: x from -size_x/2 + 3 to
+ *     size_x/2 - 3 every 0.5 m, y = A sin(2 pi x / lambda + phi) - y(start)
+ *     with A 0.5..1.5 m, lambda 20..30 m, phi 0..2 pi (heading within 25
+ *     deg of east, curvature radius >= 6.7 m).
+ *
  * Exit status: 0 success; 1 I/O error; 2 usage error (unknown scene or
  * option, bad value, grid too small or large, path too close to an edge).
  *
@@ -144,7 +155,8 @@ typedef enum {
     SC_FLAT_CIRCLE,
     SC_SLOPE_FALL_LINE,
     SC_SIDE_SLOPE,
-    SC_CREST
+    SC_CREST,
+    SC_RANDOM
 } scene_id;
 
 typedef struct scene_def {
@@ -170,6 +182,8 @@ static const scene_def SCENES[] = {
      0.1, 30.0, 10.0, 0.0, 0.0, 0.0, 20.0},
     {"crest", SC_CREST, O_RADIUS | O_ANGLE,
      0.05, 30.0, 10.0, 0.0, 0.0, 5.0, 30.0},
+    {"random", SC_RANDOM, O_HEIGHT,
+     0.05, 40.0, 16.0, 0.06, 0.0, 0.0, 0.0},
 };
 #define N_SCENES (sizeof SCENES / sizeof SCENES[0])
 
@@ -211,6 +225,10 @@ static void usage(FILE *f)
 "                   planes beyond; path over the top along y = 0\n"
 "                   --res [0.05] --size-x [30] --size-y [10]\n"
 "                   --radius R [5]  --angle theta [30]\n"
+"  random           seeded (--seed [1]): 6 Gaussian hills (-1..1 m, sigma 3..6),\n"
+"                   3 cosine bumps across the path (--height [0.06] x 0.5..1.5,\n"
+"                   0.6..1.2 m long), path y = A sin(2 pi x/lambda + phi)\n"
+"                   --res [0.05] --size-x [40] --size-y [16]\n"
 "All scenes but hill-crater are centred on (0,0); straight paths run from\n"
 "3 m inside the west edge to 3 m inside the east edge, heading east.\n"
 "Exit status: 0 ok, 1 I/O error, 2 usage error.\n", f);
@@ -225,6 +243,15 @@ typedef struct params {
     unsigned given; /* O_* bits given on the command line */
     int size_x_given, size_y_given;
 } params;
+
+/* The random scene's layout, drawn from --seed (build_random). */
+#define RND_HILLS 6
+#define RND_BUMPS 3
+typedef struct random_scene {
+    double hx[RND_HILLS], hy[RND_HILLS], hh[RND_HILLS], hs[RND_HILLS]; /* m */
+    double bx[RND_BUMPS], bh[RND_BUMPS], bw[RND_BUMPS];                 /* m */
+    double amp, wavelength, phase; /* path y = amp sin(2 pi x / wavelength + phase) */
+} random_scene;
 
 static int parse_num(const char *opt, const char *s, double *out)
 {
@@ -436,6 +463,11 @@ static int validate(const params *p)
     case SC_CREST:
         ok &= check_range("--radius", p->radius, 0.0, 1e4, 1);
         ok &= check_range("--angle", p->angle_deg, 0.0, 89.0, 1);
+        break;
+    case SC_RANDOM:
+        ok &= check_range("--height", p->height, 0.0, 0.5, 0);
+        ok &= check_range("--size-x", p->size_x, 20.0, 1e5, 0);
+        ok &= check_range("--size-y", p->size_y, 10.0, 1e5, 0);
         break;
     case SC_FLAT_STRAIGHT:
         break;
@@ -688,10 +720,72 @@ static double z_hill_crater(const hill_crater *hc, double x, double y)
     return z;
 }
 
-static double z_scene(const params *p, const hill_crater *hc, double x,
-                      double y)
+/* ---- the random scene ---------------------------------------------- */
+
+/* Uniform deviate in [lo, hi) number k of the scene's draws under seed
+ * (noise.h's mixer on a stream apart from the height noise's cells). */
+static double rnd_uniform(unsigned long seed, int k, double lo, double hi)
+{
+    uint64_t h = fsa_noise_mix(fsa_noise_mix((uint64_t)seed ^ 0x52414E44ULL) ^ (uint64_t)k);
+    return lo + (hi - lo) * (double)(h >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* Six Gaussian hills anywhere on the map (heights -1..1 m, sigma 3..6 m:
+ * slopes under about 0.2), three cosine bumps across the path after a 6 m
+ * run-up, one in each third of the rest (height --height x 0.5..1.5,
+ * length 0.6..1.2 m), and a path y = A sin(2 pi x / lambda + phi) with A
+ * 0.5..1.5 m and lambda 20..30 m (radius of curvature >= 6.8 m). */
+static int build_random(const params *p, random_scene *r, path *pa, double xll, double yll,
+                        double xa, double xb)
+{
+    int k, q = 0;
+    double x, len = xb - xa - 9.0;
+    for (k = 0; k < RND_HILLS; ++k) {
+        r->hx[k] = rnd_uniform(p->seed, q++, xll, xll + p->size_x);
+        r->hy[k] = rnd_uniform(p->seed, q++, yll, yll + p->size_y);
+        r->hh[k] = rnd_uniform(p->seed, q++, -1.0, 1.0);
+        r->hs[k] = rnd_uniform(p->seed, q++, 3.0, 6.0);
+    }
+    for (k = 0; k < RND_BUMPS; ++k) {
+        r->bw[k] = rnd_uniform(p->seed, q++, 0.6, 1.2);
+        r->bh[k] = p->height * rnd_uniform(p->seed, q++, 0.5, 1.5);
+        r->bx[k] = xa + 6.0 + len * (k + rnd_uniform(p->seed, q++, 0.1, 0.9)) / RND_BUMPS;
+    }
+    r->amp = rnd_uniform(p->seed, q++, 0.5, 1.5);
+    r->wavelength = rnd_uniform(p->seed, q++, 20.0, 30.0);
+    r->phase = rnd_uniform(p->seed, q++, 0.0, 2.0 * PI);
+    for (x = xa; x < xb + 1e-9; x += 0.5) {
+        double y0 = r->amp * sin(2.0 * PI * xa / r->wavelength + r->phase);
+        if (!path_push(pa, x, r->amp * sin(2.0 * PI * x / r->wavelength + r->phase) - y0)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static double z_random(const random_scene *r, double x, double y)
+{
+    double z = 0.0;
+    int k;
+    for (k = 0; k < RND_HILLS; ++k) {
+        double dx = x - r->hx[k], dy = y - r->hy[k];
+        z += r->hh[k] * exp(-0.5 * (dx * dx + dy * dy) / (r->hs[k] * r->hs[k]));
+    }
+    for (k = 0; k < RND_BUMPS; ++k) {
+        double u = x - r->bx[k];
+        if (fabs(u) < 0.5 * r->bw[k]) {
+            z += 0.5 * r->bh[k] * (1.0 + cos(2.0 * PI * u / r->bw[k]));
+        }
+    }
+    return z;
+}
+
+static double z_scene(const params *p, const hill_crater *hc,
+                      const random_scene *rs, double x, double y)
 {
     switch (p->scene->id) {
+    case SC_RANDOM:
+        return z_random(rs, x, y);
     case SC_HILL_CRATER:
         return z_hill_crater(hc, x, y);
     case SC_ROAD_BUMP:
@@ -745,6 +839,7 @@ int main(int argc, char **argv)
 {
     params p;
     hill_crater hc;
+    random_scene rs;
     path pa = {NULL, 0, 0};
     int done, rc, i, j;
     long nc, nr;
@@ -775,6 +870,7 @@ int main(int argc, char **argv)
 
     /* path */
     memset(&hc, 0, sizeof hc);
+    memset(&rs, 0, sizeof rs);
     step = 0.5;
     {
         double xa = xll + EDGE_MARGIN, xb = xll + (double)nc * res - EDGE_MARGIN;
@@ -782,6 +878,9 @@ int main(int argc, char **argv)
         switch (p.scene->id) {
         case SC_HILL_CRATER:
             ok = build_hill_crater(&p, &hc, &pa);
+            break;
+        case SC_RANDOM:
+            ok = build_random(&p, &rs, &pa, xll, yll, xa, xb);
             break;
         case SC_FLAT_CIRCLE:
             for (i = 0; i <= 180 && ok; ++i) {
@@ -832,7 +931,7 @@ int main(int argc, char **argv)
         double y = yll + res * (j + 0.5);
         for (i = 0; i < (int)nc; ++i) {
             double x = xll + res * (i + 0.5);
-            double z = z_scene(&p, &hc, x, y);
+            double z = z_scene(&p, &hc, &rs, x, y);
             if (p.noise > 0.0) {
                 z += p.noise * fsa_noise_gauss(p.seed, fsa_noise_index(x, res),
                                                fsa_noise_index(y, res));
