@@ -4,15 +4,17 @@
 #
 #   scripts/closedloop.sh BUILD_DIR [--quick]
 #
-# Scenes from fsa-scene (flat-straight, road-bump, side-slope, flat-circle)
-# and the bundled data/hill-crater drive; per scene the governor obeyed
-# (quasi-3D vehicle, and the exact 3-D model), obeyed without a planned path,
-# with the latency compensation off (--gov-latency-ms 0), and ignored
-# (--ignore-cap). Sensor noise sigma = 2 cm when tools/noise.h is in the
-# build (fsa-drive rejects --noise otherwise: the row says so). One summary
-# line per run in BUILD_DIR/closedloop/summary.txt, a markdown table on
-# stdout, per-tick CSVs next to it, and docs/figures/closedloop_flat.png
-# (speed, cap and offline optimum along s; gnuplot).
+# Scenes from fsa-scene (flat-straight, road-bump, side-slope, flat-circle,
+# a crest of R 8 m at 12 deg, and seeded random terrains: smooth hills plus
+# bumps, seeds 1..3) and the bundled data/hill-crater drive; per scene the
+# governor obeyed (the plant's own model: exact 3-D, tricycle contacts),
+# obeyed with the quasi-3D model (--gov-model quasi3d), obeyed with a 5 %
+# controller margin (--margin 0.05), obeyed without a planned path, with the
+# latency compensation off (--gov-latency-ms 0), ignored (--ignore-cap), and
+# obeyed with sensor noise sigma = 2 cm. One summary line per run in
+# BUILD_DIR/closedloop/summary.txt, a markdown table on stdout, per-tick CSVs
+# next to it, and docs/figures/closedloop_flat.png (speed, cap and offline
+# optimum along s; gnuplot).
 set -euo pipefail
 B="${1:?usage: scripts/closedloop.sh BUILD_DIR [--quick]}"
 quick="${2:-}"
@@ -26,10 +28,15 @@ scenes="flat-straight road-bump side-slope flat-circle"
 for s in $scenes; do
     "$B/fsa-scene" "$s" --asc "$W/$s.asc" --path "$W/$s.csv"
 done
-cp data/hill-crater/terrain.asc "$W/hill-crater.asc"
-cp data/hill-crater/path.csv "$W/hill-crater.csv"
-[ "$quick" = "--quick" ] || scenes="$scenes hill-crater"
-printf '[vehicle]\nmass = 300\nwheelbase = 1.6\ntrack = 1.2\ncg_behind_front = 0.8\ncg_height = 0.6\nixx = 50\niyy = 80\nizz = 90\nmu_x = 0.8\nmu_y = 0.7\nv_max = 10\nmodel = exact3d\n' > "$W/exact.ini"
+if [ "$quick" != "--quick" ]; then
+    "$B/fsa-scene" crest --radius 8 --angle 12 --asc "$W/crest.asc" --path "$W/crest.csv"
+    for seed in 1 2 3; do
+        "$B/fsa-scene" random --seed "$seed" --asc "$W/random-$seed.asc" --path "$W/random-$seed.csv"
+    done
+    cp data/hill-crater/terrain.asc "$W/hill-crater.asc"
+    cp data/hill-crater/path.csv "$W/hill-crater.csv"
+    scenes="$scenes crest random-1 random-2 random-3 hill-crater"
+fi
 
 run() {  # scene variant args...
     local s="$1" v="$2"
@@ -43,7 +50,8 @@ run() {  # scene variant args...
 }
 for s in $scenes; do
     run "$s" obey
-    run "$s" exact --vehicle "$W/exact.ini"
+    run "$s" quasi3d --gov-model quasi3d
+    run "$s" margin5 --margin 0.05
     run "$s" noplan --no-plan
     run "$s" nolatency --gov-latency-ms 0
     run "$s" ignore --ignore-cap

@@ -633,7 +633,7 @@ int main(int argc, char **argv)
     long viol_model = 0, viol_exact = 0, unchecked = 0, ticks = 0, stop_ticks = 0, stops = 0;
     long timeouts = 0, lost = 0, reasons[FSA_REASON_LAST + 2] = {0};
     double lap = INFINITY, v_prev = 0.0, a_cmd = 0.0, force = 0.0, steer = 0.0, worst_x = 0.0;
-    bool was_stop = false, in_timeout = false;
+    bool was_stop = false, in_timeout = false, settled = false;
     uint8_t counter = 0;
     int64_t now = 0;
     const double a_lim = 0.5 * veh.mu_x * kG0;  // the cap-ignoring driver's limit
@@ -780,9 +780,18 @@ int main(int argc, char **argv)
             // the latency the governor must cover).
             force += (force_cmd - force) * (a.actuator_ms > 0.0 ? std::fmin(1.0, a.dt / (a.actuator_ms * 1e-3)) : 1.0);
             plant.step(force, steer);
-            if (now > 50000) {
+            if (settled) {
                 plant.observe(force, &outcome);
             }
+        }
+        // Observed from the first tick at which every wheel carries 5 % of
+        // its static load: the plant is placed at the path's start and
+        // drops onto its contacts (on a random scene's hill the last wheel
+        // touched down at 80 ms, after the 50 ms this used to wait, and the
+        // drop counted as a lift-off at rest).
+        for (int w = 0; !settled && w < bumpsim::WHEELS; ++w) {
+            if (plant.normal(w) < 0.05 * bumpsim::static_normal(pv, w)) break;
+            settled = w == bumpsim::WHEELS - 1;
         }
         worst_x = std::fmax(worst_x, fol.s_h);
     }
