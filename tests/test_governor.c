@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fsa/capframe.h"
 #include "fsa/governor.h"
 #include "fsa/internal/window.h"
 #include "world.h"
@@ -442,6 +443,53 @@ static void test_overspeed(void **state)
     assert_true(o.flags & FSA_GOV_F_OVERSPEED);
     assert_close_rel(o.sdd_min_mps2, -0.8 * G0, 1e-6, 1.0);
     assert_true(o.sdd_max_mps2 <= 0.0);
+}
+
+/* Overspeed at the top of a turn's FSA (the closed loop's flat circle,
+ * docs/results.md section 9): the exact tricycle on level ground turning on
+ * R = 8 m tips about the front-to-outer-rear edge at about 6.26 m/s, where
+ * its FSA narrows to one point; braking there moves load onto the single
+ * front wheel, accelerating onto the rear pair. At 6.5 m/s, beyond that
+ * top, with or without the latency's prediction, the output must not ask
+ * for acceleration (that ran the plant from 6.1 to 6.5 m/s and tipped it)
+ * nor be a one-point interval off the frame's 0.01 m/s^2 grid (the frame
+ * encoder sent it as a STOP: full brakes in the turn), nor full braking. */
+static void test_overspeed_apex_turn(void **state)
+{
+    const double R = 8.0, v = 6.5;
+    const int64_t lat[] = {0, 150000};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof lat / sizeof lat[0]; ++i) {
+        fsa_governor_config c = fsa_governor_config_default();
+        fsa_governor_output o;
+        fsa_vehicle_state s = state_at(0, 0, 0, v, v / R, 1000);
+        fsa_cap_msg m;
+        uint8_t f[8], cnt;
+        c.vehicle.model.kind = FSA_MODEL_EXACT3D;
+        c.vehicle.model.contacts = FSA_CONTACTS_TRICYCLE;
+        c.horizon_m = 12.0;
+        c.actuation_latency_us = lat[i];
+        assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+        sense(w_flat, 1e9, 1000);
+        assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+        print_message("R %.0f m at %.2f m/s, latency %lld us: cap %.3f, sdd [%.4f, %.4f], flags %x\n",
+                      R, v, (long long)lat[i], o.cap_mps, o.sdd_min_mps2, o.sdd_max_mps2,
+                      (unsigned)o.flags);
+        assert_true(o.cap_mps > 5.5 && o.cap_mps < v); /* the tricycle's tip, below the quasi-3D 7.35 */
+        assert_true(o.flags & FSA_GOV_F_OVERSPEED);
+        assert_true(o.sdd_min_mps2 <= o.sdd_max_mps2 && o.sdd_max_mps2 <= 0.0);
+        assert_true(o.sdd_min_mps2 > -0.5 * 0.8 * G0);
+        m.cap_mps = o.cap_mps;
+        m.sdd_min_mps2 = o.sdd_min_mps2;
+        m.sdd_max_mps2 = o.sdd_max_mps2;
+        m.flags = o.flags;
+        m.reason = (uint8_t)o.reason;
+        assert_int_not_equal(fsa_capframe_encode(&m, 0, FSA_CAPFRAME_DEFAULT_DATA_ID, f),
+                             FSA_CAPFRAME_STOPPED);
+        assert_int_equal(fsa_capframe_decode(f, FSA_CAPFRAME_DEFAULT_DATA_ID, &m, &cnt), FSA_CAPFRAME_OK);
+        assert_int_equal(m.flags & FSA_GOV_F_STOP, 0);
+    }
 }
 
 /* Overspeed where the FSA allows no braking: a 40 deg downhill, steeper
@@ -1034,6 +1082,7 @@ int main(void)
         cmocka_unit_test(test_wheels_on_flat),    cmocka_unit_test(test_wheels_kink_flag),
         cmocka_unit_test(test_exact_four_wheels_unknown_terrain),
         cmocka_unit_test(test_overspeed_cannot_brake),
+        cmocka_unit_test(test_overspeed_apex_turn),
         cmocka_unit_test(test_config_rejected),
         cmocka_unit_test(test_latency_closed_form),
         cmocka_unit_test(test_forward_closed_form),

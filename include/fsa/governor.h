@@ -220,10 +220,16 @@ fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n);
  * the least K_j.hi over the points j it may have reached (the point ahead
  * of the predicted position included), so whatever it did in between,
  * obeying the cap from now + L keeps it in a controllable set; the
- * accelerations are the ones allowed at the predicted state; if the
- * prediction leaves a K_j on the way (or runs past the window)
- * FSA_GOV_F_OVERSPEED is set and they are the hardest braking its FSA
- * allows there. The lower bounds K_j.lo (a minimum speed) are not
+ * accelerations are the ones allowed at the predicted state, narrowed to
+ * what the pose's own point allows at its own speed when that leaves an
+ * interval (a vehicle that did not accelerate flat out is behind the
+ * prediction); if the prediction leaves a K_j on the way (or runs past the
+ * window) FSA_GOV_F_OVERSPEED is set and they are the hardest braking its
+ * FSA allows there. Overspeed at or beyond an FSA's top where the top is
+ * one point (its apex: a turn's tipping limit) takes the slice at the cap
+ * K_j.hi instead, and where that slice is accelerations only but the FSA
+ * holds sdd = 0 at lower speeds the interval is [0, 0]: hold the speed,
+ * never accelerate past the top. The lower bounds K_j.lo (a minimum speed) are not
  * propagated: the worst case is taken as the fastest one. Cost: one
  * polygon slice per point passed.
  */
