@@ -738,7 +738,7 @@ static double rnd_uniform(unsigned long seed, int k, double lo, double hi)
 static int build_random(const params *p, random_scene *r, path *pa, double xll, double yll,
                         double xa, double xb)
 {
-    int k, q = 0;
+    int k, n, q = 0;
     double x, len = xb - xa - 9.0;
     for (k = 0; k < RND_HILLS; ++k) {
         r->hx[k] = rnd_uniform(p->seed, q++, xll, xll + p->size_x);
@@ -754,8 +754,10 @@ static int build_random(const params *p, random_scene *r, path *pa, double xll, 
     r->amp = rnd_uniform(p->seed, q++, 0.5, 1.5);
     r->wavelength = rnd_uniform(p->seed, q++, 20.0, 30.0);
     r->phase = rnd_uniform(p->seed, q++, 0.0, 2.0 * PI);
-    for (x = xa; x < xb + 1e-9; x += 0.5) {
+    n = (int)floor((xb - xa) / 0.5 + 1e-9);
+    for (k = 0; k <= n; ++k) {
         double y0 = r->amp * sin(2.0 * PI * xa / r->wavelength + r->phase);
+        x = xa + 0.5 * k;
         if (!path_push(pa, x, r->amp * sin(2.0 * PI * x / r->wavelength + r->phase) - y0)) {
             return 0;
         }
