@@ -337,7 +337,7 @@ static void test_narrow_interval_nearest_grid_point(void **state)
     for (i = 0; i < sizeof lo / sizeof lo[0]; ++i) {
         const double g = round((lo[i] + hi[i]) * 50.0) / 100.0; /* nearest of the 0.01 grid */
         fsa_cap_msg m = msg(2.0, lo[i], hi[i], FSA_GOV_F_OVERSPEED, FSA_REASON_DSM);
-        expect_decoded(&m, FSA_CAPFRAME_OK, 2.0, g, g);
+        expect_decoded(&m, FSA_CAPFRAME_EXACT, 2.0, g, g);
         assert_true(g >= lo[i] - 0.005 - 1e-12 && g <= hi[i] + 0.005 + 1e-12);
     }
 }

@@ -466,6 +466,7 @@ static void test_overspeed_apex_turn(void **state)
         fsa_vehicle_state s = state_at(0, 0, 0, v, v / R, 1000);
         fsa_cap_msg m;
         uint8_t f[8], cnt;
+        fsa_capframe_encoding how;
         c.vehicle.model.kind = FSA_MODEL_EXACT3D;
         c.vehicle.model.contacts = FSA_CONTACTS_TRICYCLE;
         c.horizon_m = 12.0;
@@ -485,9 +486,10 @@ static void test_overspeed_apex_turn(void **state)
         m.sdd_max_mps2 = o.sdd_max_mps2;
         m.flags = o.flags;
         m.reason = (uint8_t)o.reason;
-        assert_int_not_equal(fsa_capframe_encode(&m, 0, FSA_CAPFRAME_DEFAULT_DATA_ID, f),
-                             FSA_CAPFRAME_STOPPED);
-        assert_int_equal(fsa_capframe_decode(f, FSA_CAPFRAME_DEFAULT_DATA_ID, &m, &cnt), FSA_CAPFRAME_OK);
+        how = FSA_CAPFRAME_STOPPED;
+        assert_int_equal(fsa_capframe_encode(&m, 0, FSA_CAPFRAME_DEFAULT_DATA_ID, f, &how), FSA_OK);
+        assert_int_not_equal(how, FSA_CAPFRAME_STOPPED);
+        assert_int_equal(fsa_capframe_decode(f, FSA_CAPFRAME_DEFAULT_DATA_ID, &m, &cnt), FSA_OK);
         assert_int_equal(m.flags & FSA_GOV_F_STOP, 0);
     }
 }
