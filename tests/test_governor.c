@@ -488,7 +488,7 @@ static void test_overspeed_apex_turn(void **state)
         m.reason = (uint8_t)o.reason;
         how = FSA_CAPFRAME_STOPPED;
         assert_int_equal(fsa_capframe_encode(&m, 0, FSA_CAPFRAME_DEFAULT_DATA_ID, f, &how), FSA_OK);
-        assert_int_not_equal(how, FSA_CAPFRAME_STOPPED);
+        assert_true(how != FSA_CAPFRAME_STOPPED);
         assert_int_equal(fsa_capframe_decode(f, FSA_CAPFRAME_DEFAULT_DATA_ID, &m, &cnt), FSA_OK);
         assert_int_equal(m.flags & FSA_GOV_F_STOP, 0);
     }
