@@ -125,18 +125,6 @@ static fsa_status governor_start(double x0_m, double y0_m)
     return fsa_governor_init(&governor, &cfg, x0_m, y0_m);
 }
 
-/* The cap frame's fields from the governor's output. */
-static fsa_cap_msg cap_msg(const fsa_governor_output *o)
-{
-    fsa_cap_msg m;
-    m.cap_mps = o->cap_mps;
-    m.sdd_min_mps2 = o->sdd_min_mps2;
-    m.sdd_max_mps2 = o->sdd_max_mps2;
-    m.flags = o->flags;
-    m.reason = (uint8_t)o->reason;
-    return m;
-}
-
 /* What the loop leaves for the summary (a board would not keep these). */
 static double cap_min = INFINITY, cap_max = 0.0, cap_sum = 0.0;
 static int stopped, ingest_errors, encoded[3]; /* OK, SATURATED, STOPPED */
@@ -163,7 +151,7 @@ static void control_loop(void)
         /* Always fills out: a cap of 0 with FSA_GOV_F_STOP and a reason
          * for anything it cannot vouch for. */
         (void)fsa_governor_update(&governor, &st, now, &out);
-        m = cap_msg(&out);
+        m = fsa_governor_cap_msg(&out);
         /* For anything the frame cannot represent the encoder writes a
          * STOP frame: with a valid counter a frame is always produced. */
         r = fsa_capframe_encode(&m, counter, FSA_CAPFRAME_DEFAULT_DATA_ID, frame);

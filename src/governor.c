@@ -158,6 +158,25 @@ double fsa_governor_profile_cap(const fsa_governor *g, int k)
     return sqrt(g->K[k].hi > 0.0 ? g->K[k].hi : 0.0);
 }
 
+fsa_cap_msg fsa_governor_cap_msg(const fsa_governor_output *out)
+{
+    fsa_cap_msg m;
+    if (out == NULL) {
+        /* Nothing to vouch for: the safe outcome, never a guess. */
+        m.cap_mps = 0.0;
+        m.sdd_min_mps2 = m.sdd_max_mps2 = 0.0;
+        m.flags = FSA_GOV_F_STOP;
+        m.reason = FSA_CAPFRAME_REASON_INVALID;
+        return m;
+    }
+    m.cap_mps = out->cap_mps;
+    m.sdd_min_mps2 = out->sdd_min_mps2;
+    m.sdd_max_mps2 = out->sdd_max_mps2;
+    m.flags = out->flags;
+    m.reason = (uint8_t)out->reason;
+    return m;
+}
+
 /* now - stamp > max_age (max_age >= 0), without the overflow of the
  * subtraction for stamps far from now (any int64 may arrive, and
  * FSA_STAMP_NEVER is INT64_MIN). */

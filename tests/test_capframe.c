@@ -8,6 +8,7 @@
 
 #include "fsa/capframe.h"
 #include "fsa/e2e.h"
+#include "fsa/governor.h"
 #include "fsa/reason.h"
 
 #define DID FSA_CAPFRAME_DEFAULT_DATA_ID
@@ -360,6 +361,38 @@ static void make_frames(uint8_t frames[][8], int n)
 }
 
 /* CRC-8 0x1D detects every 1- and 2-bit error in the 64-bit frame. */
+/* The governor's output as the frame's message (fsa_governor_cap_msg): the
+ * frame carries its cap, accelerations, flags (bits 0..7) and reason, never
+ * promising more (cap down, interval inwards, capframe.h); no output at
+ * all (NULL) is a STOP frame. */
+static void test_from_governor_output(void **state)
+{
+    fsa_governor_output o;
+    fsa_cap_msg m, d;
+    uint8_t f[8], c;
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.cap_mps = 4.2371;
+    o.sdd_min_mps2 = -3.456;
+    o.sdd_max_mps2 = 1.238;
+    o.binding_s_m = 7.5;
+    o.flags = FSA_GOV_F_OVERSPEED | FSA_GOV_F_PLAN | FSA_GOV_F_REDUCED;
+    o.reason = FSA_REASON_HORIZON;
+    m = fsa_governor_cap_msg(&o);
+    assert_true(m.cap_mps == o.cap_mps && m.sdd_min_mps2 == o.sdd_min_mps2 &&
+                m.sdd_max_mps2 == o.sdd_max_mps2);
+    assert_int_equal(m.flags, o.flags);
+    assert_int_equal(m.reason, FSA_REASON_HORIZON);
+    assert_int_equal(fsa_capframe_encode(&m, 3, DID, f), FSA_CAPFRAME_OK);
+    assert_int_equal(fsa_capframe_decode(f, DID, &d, &c), FSA_CAPFRAME_OK);
+    assert_true(d.cap_mps == 4.237 && d.sdd_min_mps2 == -3.45 && d.sdd_max_mps2 == 1.23);
+    assert_int_equal(d.flags, FSA_GOV_F_OVERSPEED | FSA_GOV_F_PLAN); /* REDUCED is bit 8 */
+    assert_int_equal(d.reason, FSA_REASON_HORIZON);
+    m = fsa_governor_cap_msg(NULL);
+    assert_true(m.cap_mps == 0.0 && (m.flags & FSA_GOV_F_STOP));
+    expect_stop(&m);
+}
+
 static void test_bit_flips_detected(void **state)
 {
     uint8_t frames[30][8], f[8], c;
@@ -484,6 +517,7 @@ int main(void)
         cmocka_unit_test(test_nonfinite_and_unrepresentable_stop),
         cmocka_unit_test(test_stop_flag_forces_zero_cap),
         cmocka_unit_test(test_flags_and_reasons),
+        cmocka_unit_test(test_from_governor_output),
         cmocka_unit_test(test_bit_flips_detected),
         cmocka_unit_test(test_wrong_data_id),
         cmocka_unit_test(test_counter),

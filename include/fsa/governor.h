@@ -37,6 +37,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "fsa/capframe.h"
 #include "fsa/config.h"
 #include "fsa/fsa.h"
 #include "fsa/model.h"
@@ -240,6 +241,14 @@ void fsa_governor_invalidate(fsa_governor *g);
 /** Cap profile: sqrt(K_k.hi) at window point k of the last update, m/s
  *  (0 outside the window, for an empty K_k and for a NULL g). O(1). */
 double fsa_governor_profile_cap(const fsa_governor *g, int k);
+
+/** The cap frame's message (fsa/capframe.h) of an output: its cap_mps,
+ *  sdd_min_mps2, sdd_max_mps2, flags and reason, as they are (the
+ *  encoder, fsa_capframe_encode, rounds them inwards and turns what it
+ *  cannot represent into a STOP frame). A NULL out gives a STOP message
+ *  (cap 0, sdd 0, FSA_GOV_F_STOP, reason FSA_CAPFRAME_REASON_INVALID),
+ *  which encodes as a STOP frame. No errors; O(1). */
+fsa_cap_msg fsa_governor_cap_msg(const fsa_governor_output *out);
 
 #ifdef __cplusplus
 }

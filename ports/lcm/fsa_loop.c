@@ -15,15 +15,6 @@ void fsa_loop_init(fsa_loop *l, const fsa_daemon_config *cfg, fsa_lcm_node *node
     l->next_can_us = t0_us;
 }
 
-void fsa_loop_cap_msg(const fsa_governor_output *g, fsa_cap_msg *m)
-{
-    m->cap_mps = g->cap_mps;
-    m->sdd_min_mps2 = g->sdd_min_mps2;
-    m->sdd_max_mps2 = g->sdd_max_mps2;
-    m->flags = g->flags;
-    m->reason = (uint8_t)g->reason;
-}
-
 void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out)
 {
     int64_t t;
@@ -48,7 +39,7 @@ void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out)
     l->ticks++;
     l->next_tick_us += l->period_us;
     if (t >= l->next_can_us) {
-        fsa_loop_cap_msg(&out->gov, &m);
+        m = fsa_governor_cap_msg(&out->gov);
         /* A non-finite value is encoded as a stop frame by the codec. */
         out->frame_result = fsa_capframe_encode(&m, l->counter, (uint16_t)l->cfg->can_data_id, out->frame);
         out->counter = l->counter;

@@ -82,9 +82,6 @@ void fsa_loop_tick(fsa_loop *l, int64_t now_us, fsa_loop_tick_out *out);
  */
 int fsa_loop_deliver(fsa_loop *l, const fsa_loop_tick_out *o, fsa_loop_send_fn send, void *ctx);
 
-/** The fields of a verdict the CAN frame carries. */
-void fsa_loop_cap_msg(const fsa_governor_output *g, fsa_cap_msg *m);
-
 /** Big-endian utime of an LCM message of ours (it follows the 8-byte
  *  fingerprint), or -1 if too short. */
 int64_t fsa_loop_peek_utime(const void *data, int len);

@@ -144,11 +144,7 @@ static void check_frame(const fsa_governor_output *o, uint8_t c)
     uint8_t data[FSA_CAPFRAME_DLC], back;
     fsa_capframe_result r;
     int i;
-    m.cap_mps = o->cap_mps;
-    m.sdd_min_mps2 = o->sdd_min_mps2;
-    m.sdd_max_mps2 = o->sdd_max_mps2;
-    m.flags = o->flags;
-    m.reason = (uint8_t)o->reason;
+    m = fsa_governor_cap_msg(o);
     r = fsa_capframe_encode(&m, c, FSA_CAPFRAME_DEFAULT_DATA_ID, data);
     assert_true(r >= 0);
     print_message("FRAME");
