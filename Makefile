@@ -255,6 +255,8 @@ $(B)/tests/test_lcm_interop: $(B)/fsa-governor $(B)/fsa-replay $(LCMPY)/.stamp \
 # test_version runs make install B=$(B) into a scratch DESTDIR (the library as
 # built) and compares its fsa.pc, version.h and CHANGELOG.md's newest release.
 $(B)/tests/test_version: include/fsa/version.h
+# test_install runs tests/install/scenario.h itself (its reference run).
+$(B)/tests/test_install: $(wildcard tests/install/*.h)
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@

@@ -27,6 +27,7 @@
 
 #include "support.h"
 #include "fsa/governor.h"
+#include "install/scenario.h"
 
 static char repo[512], stage[600], pkg[2048];
 static fsa_governor gov;
@@ -48,43 +49,49 @@ static int run(const char *cmd, char *out, size_t size)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-/* The installed outside.c's scenario, here with the tree's library. */
+/* The outside programs' scenario (install/scenario.h), here with the
+ * tree's library. */
 static void reference(char *line, size_t size)
 {
     fsa_governor_config cfg = fsa_governor_config_default();
-    fsa_vehicle_state st;
     fsa_governor_output out;
-    fsa_tile tile;
-    int32_t i, written = 0;
+    char all[64];
+    /* The grid rule as the header writes it places the map where the
+     * library does (before the update recentres it), so the scenario's
+     * one tile covers the map: every cell written. */
     assert_int_equal(fsa_governor_init(&gov, &cfg, 0.0, 0.0), FSA_OK);
-    for (i = 0; i < cfg.map_nx * cfg.map_ny; ++i) {
-        heights[i] = 0.0f;
-    }
-    memset(&tile, 0, sizeof tile);
-    tile.nx = cfg.map_nx;
-    tile.ny = cfg.map_ny;
-    tile.cell_m = cfg.cell_m;
-    tile.x0_m = gov.map.x0_m;
-    tile.y0_m = gov.map.y0_m;
-    tile.h = heights;
-    assert_int_equal(fsa_governor_ingest(&gov, &tile, &written), FSA_OK);
-    memset(&st, 0, sizeof st);
-    st.speed_mps = 5.0; /* on a 10 m circle */
-    st.yaw_rate_rps = 0.5;
-    assert_int_equal(fsa_governor_update(&gov, &st, 0, &out), FSA_OK);
+    assert_true(gov.map.x0_m == scenario_origin(cfg.map_nx, cfg.cell_m));
+    assert_true(gov.map.y0_m == scenario_origin(cfg.map_ny, cfg.cell_m));
+    assert_int_equal(scenario_run(&gov, heights, &out, line, size), 0);
+    snprintf(all, sizeof all, "written %d cap ", (int)(cfg.map_nx * cfg.map_ny));
+    assert_true(strncmp(line, all, strlen(all)) == 0);
     /* On flat known ground, on a 10 m circle: the FSA binds (friction or
      * roll-over on the circle) below v_max, nothing forced to 0. */
     assert_true(out.cap_mps > 0.0 && out.cap_mps < cfg.vehicle.v_max_mps);
     assert_int_equal(out.reason, FSA_REASON_DSM);
     assert_false(out.flags & FSA_GOV_F_STOP);
-    snprintf(line, size, "written %d cap %.17g reason %d flags %u n %d\n", (int)written,
-             out.cap_mps, (int)out.reason, (unsigned)out.flags, (int)out.n_points);
+}
+
+/* Stage `make <what> DESTDIR=stage PREFIX=/usr` (the release build: the
+ * outside programs are built without the sanitizers) into stage, its log
+ * in stage.log, and point pkg at it. Returns make's status. */
+static int make_stage(const char *what)
+{
+    char cmd[8192], out[8192];
+    snprintf(pkg, sizeof pkg,
+             "PKG_CONFIG_SYSROOT_DIR='%s' PKG_CONFIG_PATH='%s/usr/lib/pkgconfig' "
+             "PKG_CONFIG_LIBDIR='%s/usr/lib/pkgconfig'",
+             stage, stage, stage);
+    snprintf(cmd, sizeof cmd,
+             "rm -rf '%s' && make -C '%s' --no-print-directory SANITIZE=0 %s DESTDIR='%s' PREFIX=/usr "
+             ">'%s.log' 2>&1",
+             stage, repo, what, stage, stage);
+    return run(cmd, out, sizeof out);
 }
 
 static int setup(void **state)
 {
     const char *r = getenv("FSA_REPO"), *b = getenv("FSA_BUILD");
-    char cmd[8192], out[8192];
     int rc;
     (void)state;
     if (r == NULL || b == NULL) {
@@ -93,15 +100,7 @@ static int setup(void **state)
     }
     snprintf(repo, sizeof repo, "%s", r);
     snprintf(stage, sizeof stage, "%s/install-stage", b);
-    snprintf(pkg, sizeof pkg,
-             "PKG_CONFIG_SYSROOT_DIR='%s' PKG_CONFIG_PATH='%s/usr/lib/pkgconfig' "
-             "PKG_CONFIG_LIBDIR='%s/usr/lib/pkgconfig'",
-             stage, stage, stage);
-    snprintf(cmd, sizeof cmd,
-             "rm -rf '%s' && make -C '%s' --no-print-directory SANITIZE=0 install DESTDIR='%s' PREFIX=/usr "
-             ">'%s.log' 2>&1",
-             stage, repo, stage, stage);
-    rc = run(cmd, out, sizeof out);
+    rc = make_stage("install");
     if (rc != 0) {
         fprintf(stderr, "make install failed (%d), see %s.log\n", rc, stage);
         return -1;
@@ -183,22 +182,15 @@ static void test_other_sizes_refused(void **state)
 static void test_configured_install(void **state)
 {
     static const char defs[] = "-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128";
-    char cmd[8192], out[8192], main_stage[sizeof stage], main_pkg[sizeof pkg];
+    char cmd[8192], out[8192], what[256], main_stage[sizeof stage], main_pkg[sizeof pkg];
     int rc = -1;
     (void)state;
     memcpy(main_stage, stage, sizeof stage);
     memcpy(main_pkg, pkg, sizeof pkg);
     /* A stage of its own for the configured core (this test only). */
     assert_true(snprintf(stage, sizeof stage, "%s-small", main_stage) < (int)sizeof stage);
-    snprintf(pkg, sizeof pkg,
-             "PKG_CONFIG_SYSROOT_DIR='%s' PKG_CONFIG_PATH='%s/usr/lib/pkgconfig' "
-             "PKG_CONFIG_LIBDIR='%s/usr/lib/pkgconfig'",
-             stage, stage, stage);
-    snprintf(cmd, sizeof cmd,
-             "rm -rf '%s' && make -C '%s' --no-print-directory SANITIZE=0 install-core FSA_DEFS='%s' "
-             "DESTDIR='%s' PREFIX=/usr >'%s.log' 2>&1",
-             stage, repo, defs, stage, stage);
-    rc = run(cmd, out, sizeof out);
+    snprintf(what, sizeof what, "install-core FSA_DEFS='%s'", defs);
+    rc = make_stage(what);
     if (rc == 0) {
         snprintf(cmd, sizeof cmd, "%s pkg-config --cflags fsa", pkg);
         rc = run(cmd, out, sizeof out);
