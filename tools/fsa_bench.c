@@ -124,6 +124,29 @@ static stats stats_scaled(stats s, double k)
     return s;
 }
 
+typedef void (*bench_fn)(void *ctx);
+
+/* Time run(ctx) reps times (1..MAX_REPS), each run on its own clock
+ * readings: the stats of the runs' times in ns, each divided by per (the
+ * items a run does, e.g. the points it evaluates: ns per item). check(ctx),
+ * if not NULL, runs after each run, untimed (deviations from a reference).
+ * run keeps its results live through sink. */
+static stats time_median(bench_fn run, bench_fn check, void *ctx, int reps, int per)
+{
+    static double t[MAX_REPS];
+    int r;
+    reps = reps > MAX_REPS ? MAX_REPS : reps;
+    for (r = 0; r < reps; ++r) {
+        double t0 = now_ns();
+        run(ctx);
+        t[r] = (now_ns() - t0) / per;
+        if (check != NULL) {
+            check(ctx);
+        }
+    }
+    return stats_of(t, reps);
+}
+
 static void json_stats(const char *key, stats s, double scale)
 {
     printf("\"%s\": {\"median\": %.6g, \"min\": %.6g, \"p90\": %.6g, \"p99\": %.6g, \"max\": %.6g}",
@@ -292,15 +315,28 @@ static fsa_governor gov; /* ~450 KiB (default build): static, never on the stack
 /* The vehicle's wheel radius in the governor runs (m; 0: point wheels). */
 static double bench_wheel_r = 0.0;
 
+/* One governor update of a bench_window_model run. */
+typedef struct window_run {
+    fsa_vehicle_state st;
+    int64_t now_us;
+    fsa_governor_output out;
+} window_run;
+
+static void window_update(void *ctx)
+{
+    window_run *w = (window_run *)ctx;
+    (void)fsa_governor_update(&gov, &w->st, w->now_us, &w->out);
+    sink += w->out.cap_mps;
+}
+
 static int bench_window_model(int n, double step, double cell, int map_dim, int reps,
                               const fsa_vehicle_model *model, window_fig *f)
 {
     fsa_governor_config cfg = fsa_governor_config_default();
-    fsa_vehicle_state st;
-    fsa_governor_output out;
-    double t[MAX_REPS];
+    window_run w;
     const int64_t now = 1000000;
     int r, as_default = n <= 0; /* n <= 0: fsa_governor_config_default() as it is */
+    memset(&w, 0, sizeof w);
     if (!as_default) {
         cfg.max_points = n;
         cfg.step_m = step;
@@ -329,29 +365,24 @@ static int bench_window_model(int n, double step, double cell, int map_dim, int 
         return -1;
     }
     /* Along a gentle left arc (curvature 0.1/5 = 0.02 1/m) over the waves. */
-    st.stamp_us = now;
-    st.x_m = 0.0;
-    st.y_m = 0.0;
-    st.psi_rad = 0.3;
-    st.speed_mps = 5.0;
-    st.yaw_rate_rps = 0.1;
+    w.st.stamp_us = now;
+    w.st.x_m = 0.0;
+    w.st.y_m = 0.0;
+    w.st.psi_rad = 0.3;
+    w.st.speed_mps = 5.0;
+    w.st.yaw_rate_rps = 0.1;
+    w.now_us = now;
     for (r = 0; r < 3; ++r) {
-        (void)fsa_governor_update(&gov, &st, now, &out);
+        window_update(&w);
     }
-    for (r = 0; r < reps; ++r) {
-        double t0 = now_ns();
-        (void)fsa_governor_update(&gov, &st, now, &out);
-        t[r] = now_ns() - t0;
-        sink += out.cap_mps;
-    }
+    f->us = stats_scaled(time_median(window_update, NULL, &w, reps, 1), 1e-3);
     f->n = n;
-    f->got = out.n_points;
+    f->got = w.out.n_points;
     f->horizon_m = cfg.horizon_m;
-    f->end_m = out.window_end_s_m;
-    f->us = stats_scaled(stats_of(t, reps), 1e-3);
-    f->cap_mps = out.cap_mps;
-    f->reason = (int)out.reason;
-    f->flags = out.flags;
+    f->end_m = w.out.window_end_s_m;
+    f->cap_mps = w.out.cap_mps;
+    f->reason = (int)w.out.reason;
+    f->flags = w.out.flags;
     return 0;
 }
 
@@ -756,124 +787,166 @@ typedef struct point_figs {
     double mean_verts;                   /* vertices of the total FSA, mean */
 } point_figs;
 
-static int bench_points(int reps, point_figs *f)
-{
-    fsa_vehicle v = fsa_vehicle_default();
-    fsa_options opt = fsa_options_default();
-    static double fsa_dsm[MAX_PTS], fsa_ssm[MAX_PTS], fsa_pdsm[MAX_PTS][FSA_PLANES],
+/* Per point: the core's results (fsa_*: the reference) and a run's. */
+typedef struct points_data {
+    double fsa_dsm[MAX_PTS], fsa_ssm[MAX_PTS], fsa_pdsm[MAX_PTS][FSA_PLANES],
         fsa_pssm[MAX_PTS][FSA_PLANES];
-    static double dsm[MAX_PTS], ssm[MAX_PTS], pdsm[MAX_PTS][FSA_PLANES], pssm[MAX_PTS][FSA_PLANES];
-    double t[MAX_REPS], box = opt.sdd_box_mps2;
+    double dsm[MAX_PTS], ssm[MAX_PTS], pdsm[MAX_PTS][FSA_PLANES], pssm[MAX_PTS][FSA_PLANES];
+} points_data;
+
+/* What bench_points' timed runs share: the scene's n points, their data,
+ * the GLPK mode, the figures. */
+typedef struct points_run {
+    fsa_vehicle v;
+    fsa_options opt;
+    int n, mode;
     glp_smcp parm;
     glp_prob *shared;
-    int n, r, i, p, mode;
-    if (build_scene(&v, &n) != 0 || n < 10) {
+    point_figs *f;
+    points_data *d;
+} points_run;
+
+/* fsa_eval_point over the scene. */
+static void points_eval(void *ctx)
+{
+    const points_run *w = (const points_run *)ctx;
+    double acc = 0.0;
+    int i;
+    for (i = 0; i < w->n; ++i) {
+        fsa_point_result res;
+        (void)fsa_eval_point(&w->v, &pts[i], &w->opt, &res);
+        acc += res.m.dsm_mps + res.m.ssm_mps2;
+    }
+    sink += acc;
+}
+
+/* The total alone, from public pieces, over the scene. */
+static void points_total_only(void *ctx)
+{
+    points_run *w = (points_run *)ctx;
+    double acc = 0.0;
+    int i;
+    for (i = 0; i < w->n; ++i) {
+        fsa_margins m = total_only(&w->v, &pts[i], &w->opt);
+        acc += m.dsm_mps + m.ssm_mps2;
+        w->d->dsm[i] = m.dsm_mps;
+        w->d->ssm[i] = m.ssm_mps2;
+    }
+    sink += acc;
+}
+
+static void points_total_only_dev(void *ctx)
+{
+    points_run *w = (points_run *)ctx;
+    int i;
+    for (i = 0; i < w->n; ++i) {
+        w->f->dev_total_only = max_dev(w->f->dev_total_only, rel_dev(w->d->dsm[i], w->d->fsa_dsm[i]));
+        w->f->dev_total_only = max_dev(w->f->dev_total_only, rel_dev(w->d->ssm[i], w->d->fsa_ssm[i]));
+    }
+}
+
+/* GLPK in mode w->mode (LP_TOTAL, LP_REUSE, LP_FULL) over the scene. */
+static void points_glpk(void *ctx)
+{
+    points_run *w = (points_run *)ctx;
+    double acc = 0.0, box = w->opt.sdd_box_mps2;
+    int i, p;
+    for (i = 0; i < w->n; ++i) {
+        fsa_plane_problem pp[FSA_PLANES];
+        int rc = build_planes(&w->v, &pts[i], pp);
+        if (rc == 0 && w->mode == LP_REUSE) {
+            /* One problem object for every point: this point's
+             * coefficients replace the last one's; the last optimal
+             * basis is the warm start. */
+            lp_data d;
+            lp_build(&w->v, pp, box, MASK_ALL, &d);
+            lp_load(w->shared, &d);
+            rc = lp_margins(w->shared, &w->parm, box, &w->d->dsm[i], &w->d->ssm[i]);
+        } else if (rc == 0) {
+            rc = lp_fresh(&w->v, pp, box, MASK_ALL, &w->parm, &w->d->dsm[i], &w->d->ssm[i]);
+            for (p = 0; w->mode == LP_FULL && rc >= 0 && p < FSA_PLANES; ++p) {
+                rc = lp_fresh(&w->v, pp, box, 1u << p, &w->parm, &w->d->pdsm[i][p], &w->d->pssm[i][p]);
+                acc += w->d->pdsm[i][p];
+            }
+        }
+        if (rc < 0) {
+            w->f->lp_errors++;
+            w->d->dsm[i] = w->d->ssm[i] = NAN;
+        }
+        acc += w->d->dsm[i] + w->d->ssm[i];
+    }
+    sink += acc;
+}
+
+static void points_glpk_dev(void *ctx)
+{
+    points_run *w = (points_run *)ctx;
+    point_figs *f = w->f;
+    int i, p;
+    for (i = 0; i < w->n; ++i) {
+        f->dev_dsm = max_dev(f->dev_dsm, rel_dev(w->d->dsm[i], w->d->fsa_dsm[i]));
+        f->dev_ssm = max_dev(f->dev_ssm, rel_dev(w->d->ssm[i], w->d->fsa_ssm[i]));
+        for (p = 0; w->mode == LP_FULL && p < FSA_PLANES; ++p) {
+            f->dev_plane_dsm = max_dev(f->dev_plane_dsm, rel_dev(w->d->pdsm[i][p], w->d->fsa_pdsm[i][p]));
+            f->dev_plane_ssm = max_dev(f->dev_plane_ssm, rel_dev(w->d->pssm[i][p], w->d->fsa_pssm[i][p]));
+        }
+    }
+}
+
+static int bench_points(int reps, point_figs *f)
+{
+    static points_data d; /* 128 KiB: static, never on the stack */
+    points_run w;
+    int n, i, p;
+    memset(&w, 0, sizeof w);
+    w.d = &d;
+    w.v = fsa_vehicle_default();
+    w.opt = fsa_options_default();
+    w.f = f;
+    if (build_scene(&w.v, &n) != 0 || n < 10) {
         fprintf(stderr, "fsa-bench: could not build the per-point scene\n");
         return -1;
     }
     memset(f, 0, sizeof *f);
     f->n_pts = n;
+    w.n = n;
     f->dsm_min = f->ssm_min = INFINITY;
     f->dsm_max = f->ssm_max = -INFINITY;
     for (i = 0; i < n; ++i) {
         fsa_point_result res;
-        if (fsa_eval_point(&v, &pts[i], &opt, &res) != FSA_OK) {
+        if (fsa_eval_point(&w.v, &pts[i], &w.opt, &res) != FSA_OK) {
             fprintf(stderr, "fsa-bench: point %d: fsa_eval_point failed\n", i);
             return -1;
         }
-        fsa_dsm[i] = res.m.dsm_mps;
-        fsa_ssm[i] = res.m.ssm_mps2;
+        w.d->fsa_dsm[i] = res.m.dsm_mps;
+        w.d->fsa_ssm[i] = res.m.ssm_mps2;
         for (p = 0; p < FSA_PLANES; ++p) {
-            fsa_pdsm[i][p] = res.plane[p].m.dsm_mps;
-            fsa_pssm[i][p] = res.plane[p].m.ssm_mps2;
+            w.d->fsa_pdsm[i][p] = res.plane[p].m.dsm_mps;
+            w.d->fsa_pssm[i][p] = res.plane[p].m.ssm_mps2;
             f->mean_hp[p] += (double)res.plane[p].n_hp / n;
         }
         f->mean_verts += (double)res.total.n / n;
-        f->n_limited += res.m.dsm_mps < v.v_max_mps * (1.0 - 1e-9);
+        f->n_limited += res.m.dsm_mps < w.v.v_max_mps * (1.0 - 1e-9);
         f->n_empty += res.m.empty;
         f->dsm_min = fmin(f->dsm_min, res.m.dsm_mps);
         f->dsm_max = fmax(f->dsm_max, res.m.dsm_mps);
         f->ssm_min = fmin(f->ssm_min, res.m.ssm_mps2);
         f->ssm_max = fmax(f->ssm_max, res.m.ssm_mps2);
     }
-    /* fsa_eval_point */
-    for (r = 0; r < reps; ++r) {
-        double t0 = now_ns(), acc = 0.0;
-        for (i = 0; i < n; ++i) {
-            fsa_point_result res;
-            (void)fsa_eval_point(&v, &pts[i], &opt, &res);
-            acc += res.m.dsm_mps + res.m.ssm_mps2;
-        }
-        t[r] = (now_ns() - t0) / n;
-        sink += acc;
-    }
-    f->fsa_ns = stats_of(t, reps);
-    /* the total alone, from public pieces */
-    for (r = 0; r < reps; ++r) {
-        double t0 = now_ns(), acc = 0.0;
-        for (i = 0; i < n; ++i) {
-            fsa_margins m = total_only(&v, &pts[i], &opt);
-            acc += m.dsm_mps + m.ssm_mps2;
-            dsm[i] = m.dsm_mps;
-            ssm[i] = m.ssm_mps2;
-        }
-        t[r] = (now_ns() - t0) / n;
-        sink += acc;
-        for (i = 0; i < n; ++i) {
-            f->dev_total_only = max_dev(f->dev_total_only, rel_dev(dsm[i], fsa_dsm[i]));
-            f->dev_total_only = max_dev(f->dev_total_only, rel_dev(ssm[i], fsa_ssm[i]));
-        }
-    }
-    f->total_only_ns = stats_of(t, reps);
+    f->fsa_ns = time_median(points_eval, NULL, &w, reps, n);
+    f->total_only_ns = time_median(points_total_only, points_total_only_dev, &w, reps, n);
     /* GLPK */
-    glp_init_smcp(&parm);
-    parm.msg_lev = GLP_MSG_OFF;
-    parm.presolve = GLP_OFF;
+    glp_init_smcp(&w.parm);
+    w.parm.msg_lev = GLP_MSG_OFF;
+    w.parm.presolve = GLP_OFF;
     glp_term_out(GLP_OFF);
-    shared = glp_create_prob();
-    glp_add_rows(shared, LP_MAX_ROWS);
-    glp_add_cols(shared, LP_MAX_COLS);
-    for (mode = 0; mode < LP_MODES; ++mode) {
-        for (r = 0; r < reps; ++r) {
-            double t0 = now_ns(), acc = 0.0;
-            for (i = 0; i < n; ++i) {
-                fsa_plane_problem pp[FSA_PLANES];
-                int rc = build_planes(&v, &pts[i], pp);
-                if (rc == 0 && mode == LP_REUSE) {
-                    /* One problem object for every point: this point's
-                     * coefficients replace the last one's; the last optimal
-                     * basis is the warm start. */
-                    lp_data d;
-                    lp_build(&v, pp, box, MASK_ALL, &d);
-                    lp_load(shared, &d);
-                    rc = lp_margins(shared, &parm, box, &dsm[i], &ssm[i]);
-                } else if (rc == 0) {
-                    rc = lp_fresh(&v, pp, box, MASK_ALL, &parm, &dsm[i], &ssm[i]);
-                    for (p = 0; mode == LP_FULL && rc >= 0 && p < FSA_PLANES; ++p) {
-                        rc = lp_fresh(&v, pp, box, 1u << p, &parm, &pdsm[i][p], &pssm[i][p]);
-                        acc += pdsm[i][p];
-                    }
-                }
-                if (rc < 0) {
-                    f->lp_errors++;
-                    dsm[i] = ssm[i] = NAN;
-                }
-                acc += dsm[i] + ssm[i];
-            }
-            t[r] = (now_ns() - t0) / n;
-            sink += acc;
-            for (i = 0; i < n; ++i) {
-                f->dev_dsm = max_dev(f->dev_dsm, rel_dev(dsm[i], fsa_dsm[i]));
-                f->dev_ssm = max_dev(f->dev_ssm, rel_dev(ssm[i], fsa_ssm[i]));
-                for (p = 0; mode == LP_FULL && p < FSA_PLANES; ++p) {
-                    f->dev_plane_dsm = max_dev(f->dev_plane_dsm, rel_dev(pdsm[i][p], fsa_pdsm[i][p]));
-                    f->dev_plane_ssm = max_dev(f->dev_plane_ssm, rel_dev(pssm[i][p], fsa_pssm[i][p]));
-                }
-            }
-        }
-        f->lp_ns[mode] = stats_of(t, reps);
+    w.shared = glp_create_prob();
+    glp_add_rows(w.shared, LP_MAX_ROWS);
+    glp_add_cols(w.shared, LP_MAX_COLS);
+    for (w.mode = 0; w.mode < LP_MODES; ++w.mode) {
+        f->lp_ns[w.mode] = time_median(points_glpk, points_glpk_dev, &w, reps, n);
     }
-    glp_delete_prob(shared);
+    glp_delete_prob(w.shared);
     return 0;
 }
 
@@ -1148,23 +1221,34 @@ static fsa_vehicle exact_vehicle(int c)
 
 static fsa_x3_work x3_work;
 
+/* One run of time_model: fsa_model_eval_total over the first n points. */
+typedef struct model_run {
+    const fsa_vehicle *v;
+    fsa_options opt;
+    int n;
+} model_run;
+
+static void model_eval(void *ctx)
+{
+    const model_run *w = (const model_run *)ctx;
+    double acc = 0.0;
+    int i;
+    for (i = 0; i < w->n; ++i) {
+        fsa_polygon poly;
+        (void)fsa_model_eval_total(w->v, &pts[i], &sc_terrain, &w->opt, &x3_work, &poly, NULL, NULL);
+        acc += poly.n;
+    }
+    sink += acc;
+}
+
 /* Time fsa_model_eval_total over the per-point scene for vehicle v. */
 static stats time_model(const fsa_vehicle *v, int n, int reps)
 {
-    fsa_options opt = fsa_options_default();
-    double t[MAX_REPS];
-    int r, i;
-    for (r = 0; r < reps; ++r) {
-        double t0 = now_ns(), acc = 0.0;
-        for (i = 0; i < n; ++i) {
-            fsa_polygon poly;
-            (void)fsa_model_eval_total(v, &pts[i], &sc_terrain, &opt, &x3_work, &poly, NULL, NULL);
-            acc += poly.n;
-        }
-        t[r] = (now_ns() - t0) / n;
-        sink += acc;
-    }
-    return stats_of(t, reps);
+    model_run w;
+    w.v = v;
+    w.opt = fsa_options_default();
+    w.n = n;
+    return time_median(model_eval, NULL, &w, reps, n);
 }
 
 /* LPs and pivots per point and the points that did not converge. */
