@@ -156,6 +156,10 @@ $(LCMGEN)/.stamp: $(LCM_TYPES)
 	mkdir -p $(LCMGEN) && rm -f $(LCMGEN)/*.[ch]
 	lcm-gen -c --c-cpath $(LCMGEN) --c-hpath $(LCMGEN) $(LCM_TYPES)
 	touch $@
+# The generated sources have no recipe of their own (the stamp's writes
+# them), so make keeps the times it read before the stamp ran: their
+# objects depend on the stamp itself, or a changed .lcm file would leave
+# the old objects in libfsa_lcm.a.
 $(LCMGEN_SRC): $(LCMGEN)/.stamp
 $(LCMPY)/.stamp: $(LCM_TYPES)
 	rm -rf $(LCMPY) && mkdir -p $(LCMPY)
@@ -169,7 +173,7 @@ $(SPY_JAR): $(LCM_TYPES)
 $(B)/tests/java/DecodeStatus.class: tests/java/DecodeStatus.java $(SPY_JAR) | $(B)/tests
 	mkdir -p $(B)/tests/java
 	$(JAVAC) -cp $(SPY_JAR):$(LCM_JAR) -d $(B)/tests/java $<
-$(LCMGEN)/%.o: $(LCMGEN)/%.c
+$(LCMGEN)/%.o: $(LCMGEN)/%.c $(LCMGEN)/.stamp
 	$(CC) -std=gnu99 -Wall -Wextra -Werror -Wno-unused-parameter $(OPT) $(SANFL) -I$(LCMGEN) -c $< -o $@
 $(B)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(CORE_HDR) $(wildcard ports/lcm/*.h ports/file/*.h) | $(B)/ports/lcm
 	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) $(CFLAGS) -c $< -o $@
