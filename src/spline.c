@@ -55,6 +55,20 @@ static double span_length(const fsa_spline_knot *k, double du)
     return 0.5 * du * s;
 }
 
+/* Whether span k's coefficients and length are finite: vertices a
+ * denormal apart (1 / h overflows) or near the double range (the chord
+ * overflows) give infinite ones, and a NaN arc length after them. */
+static int span_finite(const fsa_spline_knot *k)
+{
+    int c;
+    for (c = 1; c < 4; ++c) {
+        if (!isfinite(k->x[c]) || !isfinite(k->y[c])) {
+            return 0;
+        }
+    }
+    return isfinite(k->len_m);
+}
+
 fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
                           const double *xy, int n)
 {
@@ -94,6 +108,9 @@ fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
         knots[i].y[3] = (my1 - my0) / (6.0 * h);
         knots[i].s0_m = s0;
         knots[i].len_m = span_length(&knots[i], h);
+        if (!span_finite(&knots[i])) {
+            return FSA_E_ARG;
+        }
         s0 += knots[i].len_m;
     }
     knots[n - 1].s0_m = s0;

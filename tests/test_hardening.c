@@ -720,6 +720,41 @@ static void test_impassable_reason(void **state)
     assert_close_abs(o.cap_mps, 0.0, 0.0);
 }
 
+static double w_level(double x, double y)
+{
+    (void)x;
+    (void)y;
+    return 0.0;
+}
+
+/* fuzz_governor: a plan whose first two vertices lie a denormal apart
+ * (4.9e-324 m: distinct, as the fit asked) was fitted with infinite span
+ * coefficients (1 / h) and a NaN length, and the window's node indices
+ * came from that NaN (a NaN to int conversion, undefined: INT32_MIN on
+ * x86-64, then j1 - 1 overflowed). Now the fit refuses a plan whose spans
+ * are not finite, and the governor follows the arc. The vertices are the
+ * fuzzer's. */
+static void test_denormal_plan_step(void **state)
+{
+    static const double tiny[6] = {-3.1570794769255654e-321, -9.2390275772313104e-322,
+                                   -3.1620201333839779e-321, -9.2390275772313104e-322,
+                                   -1.4224221645980939,      -0.72356642031899709};
+    /* Coordinates at the double range: the chord overflows to infinity. */
+    static const double huge[6] = {0.0, 0.0, 1e308, 0.0, -1e308, 1.0};
+    fsa_spline sp;
+    fsa_spline_knot kn[3];
+    fsa_governor_output o;
+    (void)state;
+    assert_int_equal(fsa_spline_fit(&sp, kn, 3, tiny, 3), FSA_E_ARG);
+    assert_int_equal(fsa_spline_fit(&sp, kn, 3, huge, 3), FSA_E_ARG);
+    world_setup(w_level, 1e9);
+    assert_int_equal(fsa_governor_set_plan(&g_world, tiny, 3), FSA_E_ARG);
+    o = world_update(0.0, 2.0);
+    assert_false(o.flags & (FSA_GOV_F_PLAN | FSA_GOV_F_STOP));
+    assert_true(o.cap_mps > 0.0 && o.cap_mps <= 20.0);
+    assert_true(o.n_points >= 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -738,6 +773,7 @@ int main(void)
         cmocka_unit_test(test_track_point_argument_rules),
         cmocka_unit_test(test_pose_solve_reason),
         cmocka_unit_test(test_impassable_reason),
+        cmocka_unit_test(test_denormal_plan_step),
     };
     return cmocka_run_group_tests_name("hardening", tests, NULL, NULL);
 }

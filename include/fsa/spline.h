@@ -40,7 +40,10 @@ typedef struct fsa_spline {
  * Fit the spline through n >= 2 vertices xy[2*i], xy[2*i+1] (world, m).
  * Workspace for the tridiagonal solve lives in the knots.
  * @return FSA_OK; FSA_E_ARG for NULL sp, knots or xy, n < 2, a non-finite
- *         vertex or consecutive duplicate vertices; FSA_E_CAPACITY when
+ *         vertex, consecutive duplicate vertices, or vertices the fit cannot
+ *         represent (a span with a non-finite coefficient or length: vertices
+ *         a denormal distance apart, coordinates near the double range);
+ *         FSA_E_CAPACITY when
  *         n > capacity (knots must hold n entries). On an error sp is not
  *         a usable spline.
  * Cost: O(n): one tridiagonal solve per coordinate and a 5-point
