@@ -336,6 +336,9 @@ $(FZ)/lcmgen/%.o: $(LCMGEN)/%.c $(LCMGEN)/.stamp
 $(FZ)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(FUZZ_OBJ)
 	$(FUZZ_CC) $(CPPFLAGS) $(LCM_CFLAGS) -Itests/fuzz $(CSTD) $(WARN) \
 	    $(FUZZ_FL) -fsanitize=fuzzer $< $(FUZZ_OBJ) -llcm -linih -lm -o $@
+# Kept between runs (pattern-rule prerequisites only: make would delete them
+# as intermediate files after every build, and rebuild them all next time).
+.SECONDARY: $(FUZZ_OBJ)
 fuzz-build:
 	@FSA_EXTRA_PKGS="clang-14 libclang-rt-14-dev" scripts/install-deps.sh
 	$(MAKE) --no-print-directory $(FUZZ_BIN)
