@@ -480,11 +480,7 @@ static void test_overspeed_apex_turn(void **state)
         assert_true(o.flags & FSA_GOV_F_OVERSPEED);
         assert_true(o.sdd_min_mps2 <= o.sdd_max_mps2 && o.sdd_max_mps2 <= 0.0);
         assert_true(o.sdd_min_mps2 > -0.5 * 0.8 * G0);
-        m.cap_mps = o.cap_mps;
-        m.sdd_min_mps2 = o.sdd_min_mps2;
-        m.sdd_max_mps2 = o.sdd_max_mps2;
-        m.flags = o.flags;
-        m.reason = (uint8_t)o.reason;
+        m = fsa_governor_cap_msg(&o);
         assert_int_not_equal(fsa_capframe_encode(&m, 0, FSA_CAPFRAME_DEFAULT_DATA_ID, f),
                              FSA_CAPFRAME_STOPPED);
         assert_int_equal(fsa_capframe_decode(f, FSA_CAPFRAME_DEFAULT_DATA_ID, &m, &cnt), FSA_CAPFRAME_OK);

@@ -667,12 +667,7 @@ int main(int argc, char **argv)
         }
         fsa_governor_output go;
         (void)fsa_governor_update(gov.get(), &st, now, &go);
-        fsa_cap_msg m;
-        m.cap_mps = go.cap_mps;
-        m.sdd_min_mps2 = go.sdd_min_mps2;
-        m.sdd_max_mps2 = go.sdd_max_mps2;
-        m.flags = go.flags;
-        m.reason = (uint8_t)go.reason;
+        fsa_cap_msg m = fsa_governor_cap_msg(&go);
         InFlight fr;
         fr.due_us = now + lat_us;
         (void)fsa_capframe_encode(&m, counter, FSA_CAPFRAME_DEFAULT_DATA_ID, fr.data);
