@@ -3,7 +3,7 @@
  * as their twin for comparison, on the host (scripts/target-test.sh puts
  * this directory first on the include path). It covers the subset the
  * tests that run on the target use: assert_true/false, assert_int_equal,
- * assert_memory_equal, assert_string_equal, fail, print_message/error and
+ * assert_int_not_equal, assert_memory_equal, assert_string_equal, fail, print_message/error and
  * the group runners. A failed assertion prints where and longjmps out of
  * the test, as cmocka does; each group ends with a line
  * "<group>: N passed, N failed".
@@ -89,6 +89,7 @@ static inline void fsa_tt_int_equal(intmax_t a, intmax_t b, const char *file, in
 }
 #define assert_int_equal(a, b) \
     fsa_tt_int_equal((intmax_t)(a), (intmax_t)(b), __FILE__, __LINE__, #a " == " #b)
+#define assert_int_not_equal(a, b) assert_true((intmax_t)(a) != (intmax_t)(b))
 #define assert_memory_equal(a, b, n) \
     assert_true(memcmp((const void *)(a), (const void *)(b), (n)) == 0)
 #define assert_string_equal(a, b) assert_true(strcmp((a), (b)) == 0)
