@@ -355,7 +355,7 @@ static void test_noisy_scenes_not_optimistic(void **state)
 {
     fsa_vehicle v = fsa_vehicle_default();
     uint64_t s = 99;
-    int scene;
+    int scene, bad = 0;
     (void)state;
     for (scene = 0; scene < 12; ++scene) {
         fsa_terrain t;
@@ -392,11 +392,11 @@ static void test_noisy_scenes_not_optimistic(void **state)
                          FSA_OK);
         fsa_surface_attach(&t, scene_nodes);
         assert_true(path_minima(&t, &v, 2.0, &d1, &c1) > 90);
-        print_message("scene %2d: min DSM %.3f -> %.3f, min v_const %.3f -> %.3f\n", scene, d0, d1, c0, c1);
-        assert_true(d1 <= 1.05 * d0);
-        assert_true(c1 <= 1.05 * c0);
-        assert_true(d1 >= 0.4 * d0);
+        print_message("scene %2d: min DSM %.3f -> %.3f, min v_const %.3f -> %.3f%s\n", scene, d0, d1, c0,
+                      c1, d1 <= 1.05 * d0 && c1 <= 1.05 * c0 && d1 >= 0.4 * d0 ? "" : "  FAILS");
+        bad += !(d1 <= 1.05 * d0 && c1 <= 1.05 * c0 && d1 >= 0.4 * d0);
     }
+    assert_int_equal(bad, 0); /* every scene printed first, then judged */
 }
 
 int main(void)
