@@ -259,7 +259,9 @@ static void horizontal_pass(const block *bk, double sigma2, double quant2)
 }
 
 /* The fit of kernel k at node (i, j): parameters b, standard errors se.
- * Returns 0 if the window leaves the map or meets an unknown cell. */
+ * Returns 0 if the window leaves the map or meets an unknown cell. The
+ * moment rows are read through one pointer per row kind, stepped by the
+ * map's width (the same sums, in the same order, as indexing each row). */
 static int fit_at(const block *bk, const fsa_surface_kernel *k, int32_t i, int32_t j,
                   double b[FSA_SF_N], double se[FSA_SF_N])
 {
@@ -267,23 +269,31 @@ static int fit_at(const block *bk, const fsa_surface_kernel *k, int32_t i, int32
     int32_t d;
     double s[3][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}, vmax = 0.0, rhs[FSA_SF_N];
     double cell = bk->t->cell_m;
+    const double *h[3], *hv;
+    ptrdiff_t step = (ptrdiff_t)bk->nx, o;
     if (j - k->ry < 0 || j + k->ry >= bk->t->ny) {
         return 0;
     }
+    h[0] = hrow(bk, slot, 0, j) + i;
+    h[1] = hrow(bk, slot, 1, j) + i;
+    h[2] = hrow(bk, slot, 2, j) + i;
+    hv = hrow(bk, slot, 3, j) + i;
     for (d = -k->ry; d <= k->ry; ++d) {
-        double w = epan(d, k->ry), y = (double)d * cell, wy[3];
+        double w = epan(d, k->ry), y = (double)d * cell, wy[3], v;
         int a;
+        o = (ptrdiff_t)d * step;
         wy[0] = w;
         wy[1] = w * y;
         wy[2] = w * y * y;
         for (a = 0; a < 3; ++a) {
-            double h = hrow(bk, slot, a, j + d)[i];
-            s[a][0] += wy[0] * h;
-            s[a][1] += wy[1] * h;
-            s[a][2] += wy[2] * h;
+            double hh = h[a][o];
+            s[a][0] += wy[0] * hh;
+            s[a][1] += wy[1] * hh;
+            s[a][2] += wy[2] * hh;
         }
-        vmax = hrow(bk, slot, 3, j + d)[i] > vmax ? hrow(bk, slot, 3, j + d)[i] : vmax;
-        if (isnan(hrow(bk, slot, 3, j + d)[i])) {
+        v = hv[o];
+        vmax = v > vmax ? v : vmax;
+        if (isnan(v)) {
             return 0;
         }
     }
@@ -310,6 +320,41 @@ static double curvature_crit(const double se[FSA_SF_N])
     return m + se[FSA_SF_HXY];
 }
 
+/* The smallest criterion kernel k can reach at a node whose own cell has
+ * noise SD sd: every window holds that cell, so its largest variance is at
+ * least sd^2 and each SE at least sd se_unit (computed as fit_at does, so
+ * the floor holds in floating point too: sqrt, products, max and sums are
+ * monotone). */
+static double crit_floor(const fsa_surface_kernel *k, double sd)
+{
+    double se[FSA_SF_N];
+    int p;
+    for (p = 0; p < FSA_SF_N; ++p) {
+        se[p] = sd * k->se_unit[p];
+    }
+    return curvature_crit(se);
+}
+
+/* Whether a kernel from position n of family f on could still be kept:
+ * once the node's best criterion is at or below every remaining kernel's
+ * floor, the rest of the walk can change nothing (a survivor is kept only
+ * with a strictly smaller criterion), so it is skipped. On smooth ground
+ * the square family reaches its large windows first and the two long
+ * families, whose across-size stays 2 cells, are skipped whole. */
+static int family_can_win(const fsa_surface_bank *b, int f, int n, double sd,
+                          const fsa_surface_node *best)
+{
+    if (best->kernel < 0 || !(sd > 0.0)) {
+        return 1;
+    }
+    for (; n < FSA_SURFACE_FAMILY_MAX && b->family[f][n] >= 0; ++n) {
+        if (crit_floor(&b->k[b->family[f][n]], sd) < (double)best->crit) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* Parameters whose intervals ICI intersects: height and slopes. Adding the
  * Hessian's was measured worse (fsa-noise-study, hill-crater 0.05 m, 2 cm):
  * twice the comparisons, twice the false stops, and on the bump the
@@ -317,11 +362,39 @@ static double curvature_crit(const double se[FSA_SF_N])
  * nothing the slopes do not. */
 #define ICI_PARAMS 3
 
+/* Every family starts with the square kernels 1 and 2 (bank indices 0 and
+ * 1, fsa_surface_bank_init): their fits at a node are made once and shared
+ * by the three families' walks (a kernel's fit at a node is the same in
+ * whichever family it appears, so this holds for any bank). */
+#define SHARED_FITS 2
+typedef struct fit_memo {
+    double sd_centre;       /* the node's own cell's noise SD, m (a floor of every window's) */
+    int state[SHARED_FITS]; /* 0 not yet fitted, 1 fitted, -1 no fit */
+    double b[SHARED_FITS][FSA_SF_N], se[SHARED_FITS][FSA_SF_N];
+} fit_memo;
+
+static int fit_shared(const block *bk, const fsa_surface_kernel *kern, int k, int32_t i, int32_t j,
+                      fit_memo *memo, double beta[FSA_SF_N], double se[FSA_SF_N])
+{
+    int p;
+    if (k < 0 || k >= SHARED_FITS) {
+        return fit_at(bk, kern, i, j, beta, se);
+    }
+    if (memo->state[k] == 0) {
+        memo->state[k] = fit_at(bk, kern, i, j, memo->b[k], memo->se[k]) ? 1 : -1;
+    }
+    for (p = 0; p < FSA_SF_N; ++p) {
+        beta[p] = memo->b[k][p];
+        se[p] = memo->se[k][p];
+    }
+    return memo->state[k] > 0;
+}
+
 /* ICI along one family at node (i, j): walk the kernels from small to
  * large, intersect the intervals b +- gamma se of height and slopes, and
  * offer every survivor to *best (kept if its criterion is smaller). */
 static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_t i, int32_t j,
-                       fsa_surface_node *best)
+                       fit_memo *memo, fsa_surface_node *best)
 {
     double lo[FSA_SF_N], hi[FSA_SF_N];
     double prev_b[FSA_SURFACE_FAMILY_MAX][FSA_SF_N], prev_se[FSA_SURFACE_FAMILY_MAX][FSA_SF_N];
@@ -334,7 +407,10 @@ static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_
         int k = b->family[f][n];
         double beta[FSA_SF_N], se[FSA_SF_N], crit;
         int dead = 0;
-        if (!fit_at(bk, &b->k[k], i, j, beta, se)) {
+        if (!family_can_win(b, f, n, memo->sd_centre, best)) {
+            return;
+        }
+        if (!fit_shared(bk, &b->k[k], k, i, j, memo, beta, se)) {
             return; /* larger windows hold the same unknown cell or edge */
         }
         for (p = 0; p < ICI_PARAMS; ++p) {
@@ -424,9 +500,11 @@ fsa_status fsa_surface_estimate(const fsa_terrain *t, const fsa_surface_bank *b,
         for (j = jb; j <= je; ++j) {
             for (i = i0; i <= i1; ++i) {
                 fsa_surface_node *nd = &nodes[fsa_terrain_index(t, i, j)];
+                fit_memo memo = {0.0, {0, 0}, {{0.0}}, {{0.0}}};
+                memo.sd_centre = sqrt(cell_var(t, i, j, sigma_m * sigma_m, quant2));
                 node_unknown(nd);
                 for (f = 0; f < FSA_SURFACE_FAMILIES; ++f) {
-                    family_ici(&bk, b, f, i, j, nd);
+                    family_ici(&bk, b, f, i, j, &memo, nd);
                 }
             }
         }

@@ -39,7 +39,13 @@
  * Cost: kernels are products w(dx) w(dy) of Epanechnikov weights, so the
  * six weighted moments of a kernel come from one pass along x and one along
  * y: O((2 Rx + 1) * 3 + (2 Ry + 1) * 6) per node and kernel, 17 kernels
- * (about 7 s for the 0.96 M nodes of hill-crater at 0.05 m). Done when
+ * at most: the two kernels every family starts with are fitted once per
+ * node, and a family's walk stops once none of its remaining kernels can
+ * reach a smaller curvature SE than the node's best (a floor from the
+ * node's own cell variance: exact, the result is the same bit for bit),
+ * which on smooth ground skips both long families (hill-crater at 0.05 m,
+ * sigma 2 cm: 0.51 x the full walk's time, about 3.9 s for its 0.96 M
+ * nodes; docs/results.md "Noisy maps"). Done when
  * terrain arrives, over a rectangle of nodes, not per query; a query
  * blends the nodes within its reach (up to 17 x 17).
  *
