@@ -158,7 +158,9 @@ fsa_status fsa_surface_bank_init(fsa_surface_bank *b, double cell_m, double gamm
  * FSA_SURFACE_WORK_DOUBLES(nx, 1)).
  * @return FSA_OK; FSA_E_ARG for NULL, a bank of another cell size, a bad
  *         range or sigma; FSA_E_CAPACITY for too small a workspace.
- * Cost: see the file comment; no heap, stack < 1 KiB.
+ * Cost: see the file comment; no heap, stack 1.8 KiB on the Cortex-M7
+ * (make cross: 1,592 B here + 200 B in the fit; 1.45 KiB before the shared
+ * fits).
  */
 fsa_status fsa_surface_estimate(const fsa_terrain *t, const fsa_surface_bank *b, double sigma_m,
                                 int32_t i0, int32_t i1, int32_t j0, int32_t j1,
