@@ -416,9 +416,13 @@ static int subscribe_all(daemon *d, sub_ctx subs[3])
 /* One wait for LCM input of at most wait_ms: lcm_handle_timeout's result.
  * On the log clock it counts the stream's silence (now_us): a message that
  * advanced the log time restarts it; otherwise the wait adds its length,
- * at most wait_ms, unless it came back later than asked by more than
- * LATE_WAKE_US: then the process was stalled somewhere in it, the source
- * with it, and none of the wait counts (the stream gets a new one). */
+ * at most wait_ms. A wait that came back later than asked by more than
+ * LATE_WAKE_US was stalled somewhere in it, the source with it; a source
+ * that was asleep until its next message then sleeps out what it had
+ * left after the stall (LCM's file:// timer thread takes a relative
+ * select() timeout), at most one gap between messages, a period: so such
+ * a wait counts a period (and LATE_WAKE_US) less, and the stream has that
+ * long awake to deliver before a tick runs on the timer. */
 static int wait_input(daemon *d, int wait_ms)
 {
     int64_t t0 = clock_us(CLOCK_MONOTONIC), dt, asked = (int64_t)wait_ms * 1000;
@@ -430,8 +434,12 @@ static int wait_input(daemon *d, int wait_ms)
     if (rc > 0 && d->log_advanced) {
         d->log_silent_us = 0;
         d->log_advanced = 0;
-    } else if (rc >= 0 && dt <= asked + LATE_WAKE_US) {
-        d->log_silent_us += dt < asked ? dt : asked;
+    } else if (rc >= 0) {
+        int64_t counted = dt < asked ? dt : asked;
+        if (dt > asked + LATE_WAKE_US) {
+            counted -= d->loop.period_us + LATE_WAKE_US;
+        }
+        d->log_silent_us += counted > 0 ? counted : 0;
     }
     return rc;
 }
