@@ -247,7 +247,7 @@ dbc-check: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender
 $(B)/tests/test_analyze: $(B)/fsa-analyze
 $(B)/tests/test_scene: $(B)/fsa-scene $(B)/fsa-analyze
 $(B)/tests/test_lcm_daemon: $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
-$(B)/tests/test_drive: $(B)/fsa-drive $(B)/fsa-scene
+$(B)/tests/test_drive: $(B)/fsa-drive $(B)/fsa-scene $(B)/fsa-governor
 # test_lcm_interop: third-party clients (an E2E P01 checker, the Python and
 # Java LCM types) against the daemon's and the replay's outputs.
 $(B)/tests/test_lcm_interop: $(B)/fsa-governor $(B)/fsa-replay $(LCMPY)/.stamp \
@@ -265,9 +265,14 @@ $(SCENE_MODELS_OBJ): tools/scene_models.cpp tools/scene_models.h tools/bumpsim.h
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
 $(B)/fsa-bumpsim: tools/fsa_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) | $(B)/tools
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lode -linih -lm -o $@
-# The closed loop (issue 16): the simulator's Plant, the governor, the cap frame.
-$(B)/fsa-drive: tools/fsa_drive.cpp tools/bumpsim.h $(BUMPSIM_OBJ) $(FILE_LIB) $(LIB) | $(B)/tools
-	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(FILE_LIB) $(LIB) $(LDFLAGS) -lode -linih -lm -o $@
+# The closed loop (issue 16): the simulator's Plant, the governor, the cap
+# frame; the link to the governor (in process, or the daemon over LCM with
+# its frames over candump or SocketCAN: tools/drive_link.h).
+DRIVE_LINK_OBJ = $(B)/tools/drive_link.o
+$(DRIVE_LINK_OBJ): tools/drive_link.cpp tools/drive_link.h $(LCMGEN)/.stamp $(CORE_HDR) $(wildcard ports/can/*.h) | $(B)/tools
+	$(CXX) $(CPPFLAGS) $(LCM_CFLAGS) -Iports/can $(CXXFLAGS) -c $< -o $@
+$(B)/fsa-drive: tools/fsa_drive.cpp tools/bumpsim.h tools/drive_link.h $(BUMPSIM_OBJ) $(DRIVE_LINK_OBJ) $(LCM_LIB) $(CAN_LIB) $(FILE_LIB) $(LIB) | $(B)/tools
+	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(DRIVE_LINK_OBJ) $(LCM_LIB) $(CAN_LIB) $(FILE_LIB) $(LIB) $(LDFLAGS) $(LCM_LIBS) -lode -linih -lm -o $@
 # test_bumpsim links the simulator and the models, and runs fsa-scene and fsa-analyze.
 $(B)/tests/test_bumpsim: tests/test_bumpsim.cpp tools/bumpsim.h tools/scene_models.h $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(B)/fsa-scene $(B)/fsa-analyze | $(B)/tests
 	$(CXX) $(CPPFLAGS) -Itools $(CXXFLAGS) $< $(BUMPSIM_OBJ) $(SCENE_MODELS_OBJ) $(LIB) $(LDFLAGS) -lcmocka -lode -linih -lm -o $@

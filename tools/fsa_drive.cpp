@@ -6,8 +6,10 @@
 // checked by the receiver (CRC, data ID, alive counter) and obeyed by a
 // longitudinal controller tracking min(v_desired, cap) with accelerations
 // inside the frame's interval (a lost or bad frame: hold the last good one,
-// then stop on timeout). In process: the governor library directly, no
-// daemon (the LCM / candump wiring is the next step, see docs/results.md).
+// then stop on timeout). The governor: the library in process, or the
+// daemon (--daemon fsa-governor: poses, tiles and the plan over LCM, frames
+// back over candump or SocketCAN, lock-step on its sim clock); the link is
+// tools/drive_link.h, the receiver the library's (fsa_capframe_rx_*).
 //
 // Metrics (docs/results.md "Closed loop"): FSA violations at the vehicle's
 // own position for the vehicle's model and the exact one, lift-off and
@@ -16,6 +18,7 @@
 // the whole path, same FSAs, no horizon). One summary line on stdout, one
 // CSV row per control tick with --csv. Deterministic from --seed.
 #include "bumpsim.h"
+#include "drive_link.h"
 
 extern "C" {
 #include "fsa/capframe.h"
@@ -75,6 +78,8 @@ struct Args {
     double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
     uint64_t seed = 1;
     bool plan = true, ignore_cap = false;
+    // The link (tools/drive_link.h): in process unless --daemon.
+    drive::DaemonOptions link;
 };
 
 void usage(FILE *f)
@@ -86,7 +91,9 @@ void usage(FILE *f)
         "                 [--sensor-range M] [--sensor-period-ms MS] [--drop P]\n"
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
-        "                 [--cell M] [--horizon M] [--tau S] [--csv FILE]\n\n"
+        "                 [--cell M] [--horizon M] [--tau S] [--csv FILE]\n"
+        "                 [--daemon FSA_GOVERNOR --lcm-url URL [--can-if IF]\n"
+        "                  [--daemon-log FILE] [--wait-s S]]\n\n"
         "Closed loop: the ODE tricycle (bumpsim) along PATH over TERRAIN, the governor\n"
         "at 50 Hz fed by a simulated sensor (tiles within --sensor-range [20] m every\n"
         "--sensor-period-ms [100], --noise sigma per cell, seeded), its output encoded\n"
@@ -103,6 +110,11 @@ void usage(FILE *f)
         "contact speed above --slip-tol [0.02] m/s or traction above mu_x N.\n"
         "Violation: (sdd, sd^2) outside the vehicle's own point's FSA by more than\n"
         "--tol-sdd [0.3] m/s^2 at sd^2 (1 - --tol-x [0.02]) (vehicle's model and exact).\n"
+        "--daemon: the governor is that fsa-governor, started with this run's\n"
+        "configuration on --clock sim (lock-step): poses, tiles (with their\n"
+        "variance) and the plan published on --lcm-url, its status read there, its\n"
+        "frames read from its candump output (a FIFO), or from SocketCAN interface\n"
+        "--can-if; --daemon-log: its stderr; --wait-s [10]: longest wait for a tick.\n"
         "Prints one summary line; --csv writes one row per control tick.\n"
         "Exit status: 0 ran, 1 input error, 2 usage error.\n");
 }
@@ -145,6 +157,11 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--horizon") ok = num(&a->horizon) && a->horizon > 1.0;
         else if (k == "--actuator-ms") ok = num(&a->actuator_ms) && a->actuator_ms >= 0.0;
         else if (k == "--seed") ok = num(&d) && d >= 0.0, a->seed = (uint64_t)d;
+        else if (k == "--daemon") ok = (a->link.exe = val()) != nullptr;
+        else if (k == "--lcm-url") ok = (a->link.lcm_url = val()) != nullptr;
+        else if (k == "--can-if") ok = (a->link.can_if = val()) != nullptr;
+        else if (k == "--daemon-log") ok = (a->link.log = val()) != nullptr;
+        else if (k == "--wait-s") ok = num(&a->link.wait_s) && a->link.wait_s >= 1.0;
         else if (k == "--no-plan") a->plan = false;
         else if (k == "--ignore-cap") a->ignore_cap = true;
         else if (k == "--help") { usage(stdout); std::exit(0); }
@@ -156,6 +173,11 @@ bool parse(int argc, char **argv, Args *a)
     }
     if (a->asc == nullptr || a->path == nullptr) {
         std::fprintf(stderr, "fsa-drive: --asc and --path are required\n");
+        return false;
+    }
+    if ((a->link.exe != nullptr) != (a->link.lcm_url != nullptr) ||
+        (a->link.exe == nullptr && (a->link.can_if != nullptr || a->link.log != nullptr))) {
+        std::fprintf(stderr, "fsa-drive: --daemon and --lcm-url go together (--can-if, --daemon-log need them)\n");
         return false;
     }
     if (a->noise > 0.0 && !FSA_DRIVE_HAVE_NOISE) {
@@ -300,26 +322,27 @@ double offline_speed_at(const Offline &o, double s_h)
 // ---- The simulated sensor --------------------------------------------
 
 // A tile of the true terrain within range of (x, y) on the governor's
-// lattice, stamped now, with per-cell noise when asked.
-void sense(fsa_governor *g, const fsa_terrain &truth, double x, double y, double range,
-           double sigma, uint64_t seed, int64_t now, std::vector<float> *buf)
+// (world) lattice of cell c, stamped now, with per-cell noise when asked,
+// and its variance (sigma^2 where measured, NaN elsewhere).
+void sense(const fsa_terrain &truth, double c, double x, double y, double range, double sigma,
+           uint64_t seed, int64_t now, drive::Tile *tile)
 {
-    const fsa_terrain &m = g->map;
-    const double c = m.cell_m;
-    const int32_t i0 = (int32_t)std::floor((x - range - m.x0_m) / c);
-    const int32_t j0 = (int32_t)std::floor((y - range - m.y0_m) / c);
+    const int32_t i0 = (int32_t)std::floor((x - range) / c);
+    const int32_t j0 = (int32_t)std::floor((y - range) / c);
     const int32_t nx = (int32_t)std::ceil(2.0 * range / c) + 1, ny = nx;
-    buf->assign((size_t)nx * (size_t)ny, NAN);
-    fsa_tile tile{};
-    tile.nx = nx;
-    tile.ny = ny;
-    tile.cell_m = c;
-    tile.x0_m = m.x0_m + i0 * c;
-    tile.y0_m = m.y0_m + j0 * c;
-    tile.stamp_us = now;
+    tile->h.assign((size_t)nx * (size_t)ny, NAN);
+    tile->var.assign((size_t)nx * (size_t)ny, NAN);
+    tile->nx = nx;
+    tile->ny = ny;
+    tile->cell_m = c;
+    tile->x0_m = i0 * c;
+    tile->y0_m = j0 * c;
+    tile->cx = x;
+    tile->cy = y;
+    tile->stamp_us = now;
     for (int32_t j = 0; j < ny; ++j) {
         for (int32_t i = 0; i < nx; ++i) {
-            const double px = tile.x0_m + i * c, py = tile.y0_m + j * c;
+            const double px = tile->x0_m + i * c, py = tile->y0_m + j * c;
             double z;
             fsa_vec3 n;
             if ((px - x) * (px - x) + (py - y) * (py - y) > range * range ||
@@ -331,45 +354,54 @@ void sense(fsa_governor *g, const fsa_terrain &truth, double x, double y, double
                 z += sigma * fsa_noise_gauss(seed, fsa_noise_index(px, c), fsa_noise_index(py, c));
             }
 #else
-            (void)sigma;
             (void)seed;
 #endif
-            (*buf)[(size_t)i + (size_t)nx * (size_t)j] = (float)z;
+            tile->h[(size_t)i + (size_t)nx * (size_t)j] = (float)z;
+            tile->var[(size_t)i + (size_t)nx * (size_t)j] = (float)(sigma * sigma);
         }
     }
-    tile.h = buf->data();
-    int32_t w = 0;
-    (void)fsa_governor_ingest(g, &tile, &w);
 }
 
 // ---- The receiver (the controller's side of the bus) -----------------
 
-// Seam: once fsa_capframe_rx_* (the interop branch, P01's receiver) is in
-// main, this is fsa_capframe_rx_frame / _rx_none / _rx_usable.
+// The library's receiver (fsa_capframe_rx_*: AUTOSAR E2E P01's check and
+// the gap timeout), as a controller runs it: a frame is taken when the
+// receiver calls it usable (decoded, in sequence, no timeout); the last
+// one taken is held until the controller's own timeout.
 struct Receiver {
-    uint16_t data_id = FSA_CAPFRAME_DEFAULT_DATA_ID;
+    fsa_capframe_rx rx{};
     bool have = false;
-    uint8_t last_counter = 0;
     int64_t last_good_us = 0;
     fsa_cap_msg msg{};
-    long bad = 0, repeats = 0;
-    // A frame on the bus at t_us: decode and check; keep it if good and new.
+    long bad = 0, repeats = 0, unusable = 0, rx_timeouts = 0;
+    explicit Receiver(int64_t timeout_us)
+    {
+        (void)fsa_capframe_rx_init(&rx, FSA_CAPFRAME_DEFAULT_DATA_ID, timeout_us);
+    }
+    void take(const fsa_capframe_rx_result &r, int64_t t_us)
+    {
+        rx_timeouts += r.timeout;
+        if (fsa_capframe_rx_usable(&r)) {
+            have = true;
+            last_good_us = t_us;
+            msg = r.msg;
+            return;
+        }
+        bad += r.decode != FSA_CAPFRAME_OK && r.decode != FSA_CAPFRAME_E_ARG;
+        repeats += r.e2e == FSA_E2E_P01_REPEATED;
+        ++unusable;
+    }
+    // A frame on the bus at t_us.
     void frame(const uint8_t data[8], int64_t t_us)
     {
-        fsa_cap_msg m;
-        uint8_t c;
-        if (fsa_capframe_decode(data, data_id, &m, &c) != FSA_CAPFRAME_OK) {
-            ++bad;
-            return;
-        }
-        if (have && c == last_counter) {
-            ++repeats;  // a repeated frame is stale: not taken
-            return;
-        }
-        have = true;
-        last_counter = c;
-        last_good_us = t_us;
-        msg = m;
+        fsa_capframe_rx_result r;
+        if (fsa_capframe_rx_frame(&rx, t_us, data, FSA_CAPFRAME_DLC, &r) == FSA_OK) take(r, t_us);
+    }
+    // A receive cycle at t_us without a frame (the receiver's timeout).
+    void none(int64_t t_us)
+    {
+        fsa_capframe_rx_result r;
+        if (fsa_capframe_rx_none(&rx, t_us, &r) == FSA_OK) rx_timeouts += r.timeout;
     }
     bool fresh(int64_t now_us, int64_t timeout_us) const
     {
@@ -536,7 +568,6 @@ int main(int argc, char **argv)
     const double t_max = a.t_max > 0.0 ? a.t_max : (std::isfinite(t_opt) ? 3.0 * t_opt : 60.0) + 10.0;
 
     // The governor in the loop.
-    std::unique_ptr<fsa_governor> gov(new fsa_governor);
     fsa_governor_config gc = fsa_governor_config_default();
     gc.vehicle = veh;
     gc.cell_m = a.cell;
@@ -555,8 +586,11 @@ int main(int argc, char **argv)
     gc.actuation_latency_us = (int64_t)std::llround(gov_lat_ms * 1000.0);
     double x0, y0, psi0;
     (void)fsa_spline_eval(&sp, 0.0, &x0, &y0, &psi0);
-    if (fsa_governor_init(gov.get(), &gc, x0, y0) != FSA_OK) {
-        std::fprintf(stderr, "fsa-drive: governor configuration rejected\n");
+    std::string link_err;
+    std::unique_ptr<drive::CapSource> link =
+        a.link.exe != nullptr ? drive::daemon(gc, a.link, &link_err) : drive::in_process(gc, x0, y0, &link_err);
+    if (link == nullptr) {
+        std::fprintf(stderr, "fsa-drive: %s\n", link_err.c_str());
         return 1;
     }
     Oracle ora_model, ora_exact;
@@ -591,20 +625,20 @@ int main(int argc, char **argv)
     }
 
     Follower fol{&sp};
-    Receiver rx;
     Rng rng{a.seed};
     std::vector<InFlight> bus;
-    std::vector<float> tile_buf;
+    drive::Tile tile;
+    drive::Tick tk;
     std::vector<double> plan_xy(2 * FSA_GOV_PLAN_MAX_VERTICES);
     const int64_t lat_us = (int64_t)std::llround(a.latency_ms * 1000.0);
     const int64_t timeout_us = (int64_t)std::llround(a.timeout_ms * 1000.0);
+    Receiver rx(timeout_us);
     const int64_t sensor_us = (int64_t)std::llround(a.sensor_period_ms * 1000.0);
     const long steps_per_tick = std::lround(kTick / a.dt);
     long viol_model = 0, viol_exact = 0, unchecked = 0, ticks = 0, stop_ticks = 0, stops = 0;
     long timeouts = 0, lost = 0, reasons[FSA_REASON_LAST + 2] = {0};
     double lap = INFINITY, v_prev = 0.0, a_cmd = 0.0, force = 0.0, steer = 0.0, worst_x = 0.0;
     bool was_stop = false, in_timeout = false;
-    uint8_t counter = 0;
     int64_t now = 0;
     const double a_lim = 0.5 * veh.mu_x * kG0;  // the cap-ignoring driver's limit
     // A STOP frame (or none, or a stale one) promises nothing: full brakes.
@@ -627,30 +661,42 @@ int main(int argc, char **argv)
         st.speed_mps = v;
         st.yaw_rate_rps = plant.yaw_rate();
 
-        // Sensor and planner, then the governor and its frame.
+        // Sensor and planner, then the governor and its frame(s).
         if (now % sensor_us == 0) {
-            (void)fsa_terrain_recenter(&gov->map, c.x, c.y);
-            sense(gov.get(), truth, c.x, c.y, a.sensor_range, a.noise, a.seed, now, &tile_buf);
+            sense(truth, gc.cell_m, c.x, c.y, a.sensor_range, a.noise, a.seed, now, &tile);
+            (void)link->tile(tile);
         }
         if (a.plan && now % 200000 == 0) {
-            (void)fsa_governor_set_plan(gov.get(), plan_xy.data(), plan_ahead(sp, fol.s_h, plan_xy.data()));
+            (void)link->plan(plan_xy.data(), plan_ahead(sp, fol.s_h, plan_xy.data()), now);
         }
-        fsa_governor_output go;
-        (void)fsa_governor_update(gov.get(), &st, now, &go);
-        fsa_cap_msg m;
-        m.cap_mps = go.cap_mps;
-        m.sdd_min_mps2 = go.sdd_min_mps2;
-        m.sdd_max_mps2 = go.sdd_max_mps2;
-        m.flags = go.flags;
-        m.reason = (uint8_t)go.reason;
-        InFlight fr;
-        fr.due_us = now + lat_us;
-        (void)fsa_capframe_encode(&m, counter, FSA_CAPFRAME_DEFAULT_DATA_ID, fr.data);
-        counter = fsa_capframe_next_counter(counter);
-        if (rng.uniform() >= a.drop) {
-            bus.push_back(fr);
-        } else {
-            ++lost;
+        drive::Pose pose;
+        pose.stamp_us = now;
+        pose.x = c.x;
+        pose.y = c.y;
+        pose.z = c.z;
+        pose.psi = psi;
+        pose.pitch = -std::asin(std::fmax(-1.0, std::fmin(1.0, f.z)));
+        pose.speed = v;
+        pose.yaw_rate = st.yaw_rate_rps;
+        if (!link->tick(pose, now, &tk)) {
+            std::fprintf(stderr, "fsa-drive: %s\n", link->error().c_str());
+            return 1;
+        }
+        const fsa_cap_msg &go = tk.verdict;
+        for (const drive::Frame &fb : tk.frames) {
+            // Obeyed --latency-ms after the governor's tick that sent it.
+            // In process the tick's pose is its own; the daemon's tick sees
+            // the pose of the tick before (a pose reaches it after its tick
+            // at the same time), which its prediction covers: it predicts
+            // from the pose's stamp to its tick + actuation latency.
+            InFlight fr;
+            fr.due_us = fb.t_us + lat_us;
+            std::memcpy(fr.data, fb.data, sizeof fr.data);
+            if (rng.uniform() >= a.drop) {
+                bus.push_back(fr);
+            } else {
+                ++lost;
+            }
         }
         const bool stop_now = (go.flags & FSA_GOV_F_STOP) != 0;
         stop_ticks += stop_now;
@@ -662,14 +708,19 @@ int main(int argc, char **argv)
 
         // Frames due by now reach the controller.
         size_t kept = 0;
+        bool received = false;
         for (size_t i = 0; i < bus.size(); ++i) {
             if (bus[i].due_us <= now) {
                 rx.frame(bus[i].data, now);
+                received = true;
             } else {
                 bus[kept++] = bus[i];
             }
         }
         bus.resize(kept);
+        if (!received) {
+            rx.none(now);
+        }
 
         // The controller: min(v_desired, cap) inside the frame's interval.
         const char *mode = "track";
@@ -765,12 +816,15 @@ int main(int argc, char **argv)
     std::printf("drive=%s mode=%s plan=%d noise=%g seed=%llu latency_ms=%g gov_latency_ms=%g "
                 "viol_model=%ld viol_exact=%ld unchecked=%ld lifted_wheels=%d n_min=%.3f "
                 "slid=%d friction_use=%.3f stops=%ld stop_ticks=%ld stop_reasons=%s timeouts=%ld "
-                "frames_lost=%ld bad_frames=%ld dist_m=%.3f lap_s=%.3f opt_s=%.3f ratio=%.3f ticks=%ld\n",
+                "frames_lost=%ld bad_frames=%ld dist_m=%.3f lap_s=%.3f opt_s=%.3f ratio=%.3f ticks=%ld",
                 a.name, a.ignore_cap ? "ignore" : "obey", a.plan ? 1 : 0, a.noise,
                 (unsigned long long)a.seed, a.latency_ms, gov_lat_ms, viol_model, viol_exact,
                 unchecked, lifted, n_min, slid ? 1 : 0, outcome.friction_use, stops, stop_ticks,
                 why.empty() ? "none" : why.c_str(), timeouts, lost, rx.bad, worst_x, lap, t_opt,
                 lap / t_opt, ticks);
+    // The receiver's view (frames it would not use: the first, repeats,
+    // out of sequence, bad) and the link's.
+    std::printf(" unusable_frames=%ld%s\n", rx.unusable, link->summary().c_str());
     std::free(cells);
     std::free(xy);
     return 0;

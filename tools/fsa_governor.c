@@ -30,7 +30,11 @@ static void on_signal(int sig)
     stop_requested = 1;
 }
 
-typedef enum clock_mode { CLOCK_WALL, CLOCK_LOG } clock_mode;
+/* CLOCK_SIM: a simulator's time (fsa-drive): the newest message's own
+ * utime and nothing else, so that a simulator slower or faster than real
+ * time gets the same ticks (lock-step; the ticks run only when a message
+ * brings a later time, never on the timer). */
+typedef enum clock_mode { CLOCK_WALL, CLOCK_LOG, CLOCK_SIM } clock_mode;
 
 typedef struct daemon {
     fsa_daemon_config cfg;
@@ -76,6 +80,9 @@ static int64_t now_us(const daemon *d)
     if (d->clock == CLOCK_WALL) {
         return clock_us(CLOCK_REALTIME);
     }
+    if (d->clock == CLOCK_SIM) {
+        return d->log_utime;
+    }
     return d->log_utime + (clock_us(CLOCK_MONOTONIC) - d->log_mono);
 }
 
@@ -110,7 +117,7 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     sub_ctx *s = user;
     daemon *d = s->d;
     (void)channel;
-    if (d->clock == CLOCK_LOG) {
+    if (d->clock != CLOCK_WALL) {
         log_clock_advance(d, rbuf);
     }
     (void)fsa_lcm_node_handle(d->node, s->kind, rbuf->data, (int)rbuf->data_size, now_us(d));
@@ -129,8 +136,11 @@ static void usage(FILE *f)
             "  --lcm-url URL     LCM provider, overrides [lcm] url; e.g.\n"
             "                    udpm://239.255.76.67:7667?ttl=0, or file:///path/log.lcm\n"
             "                    (a log drives the daemon directly; implies --clock log)\n"
-            "  --clock wall|log  time base: wall clock (default), or the newest pose's own\n"
-            "                    timestamp (for logs and lcm-logplayer; trusts the log)\n"
+            "  --clock wall|log|sim  time base: wall clock (default); log: the newest\n"
+            "                    message's own timestamp, advanced by the time since it\n"
+            "                    arrived (for logs and lcm-logplayer; trusts the log); sim:\n"
+            "                    that timestamp alone, ticks only when a message brings a\n"
+            "                    later time (lock-step with a simulator, fsa-drive --daemon)\n"
             "  --can-if NAME     CAN interface, overrides [can] interface; one that is down\n"
             "                    or missing is retried every 500 ms while the loop runs on,\n"
             "                    reported on stderr and in the status (can_state 2)\n"
@@ -212,8 +222,9 @@ static int parse_args(int argc, char **argv, args *a)
         fprintf(stderr, "fsa-governor: --config FILE is required (see --help)\n");
         return -1;
     }
-    if (a->clock != NULL && strcmp(a->clock, "wall") != 0 && strcmp(a->clock, "log") != 0) {
-        fprintf(stderr, "fsa-governor: --clock takes wall or log\n");
+    if (a->clock != NULL && strcmp(a->clock, "wall") != 0 && strcmp(a->clock, "log") != 0 &&
+        strcmp(a->clock, "sim") != 0) {
+        fprintf(stderr, "fsa-governor: --clock takes wall, log or sim\n");
         return -1;
     }
     return 0;
@@ -241,7 +252,9 @@ static int apply_args(daemon *d, const args *a)
     }
     d->clock = strncmp(d->cfg.lcm_url, "file://", 7) == 0 ? CLOCK_LOG : CLOCK_WALL;
     if (a->clock != NULL) {
-        d->clock = strcmp(a->clock, "log") == 0 ? CLOCK_LOG : CLOCK_WALL;
+        d->clock = strcmp(a->clock, "log") == 0 ? CLOCK_LOG
+                   : strcmp(a->clock, "sim") == 0 ? CLOCK_SIM
+                                                  : CLOCK_WALL;
     }
     d->verbose = a->verbose;
     return 0;
@@ -400,7 +413,9 @@ static int subscribe_all(daemon *d, sub_ctx subs[3])
 /* The loop: handle LCM until the next tick is due, tick, repeat. On the
  * log clock, messages drive the ticks (log_clock_advance); the timer only
  * fires once the stream has paused for a whole period, so that a cut
- * stream still reaches its staleness limits. */
+ * stream still reaches its staleness limits. On the sim clock the time
+ * stands still between messages, so the timer never fires: a simulator
+ * that pauses pauses the daemon. */
 static int run(daemon *d, double duration_s)
 {
     int64_t start = clock_us(CLOCK_MONOTONIC);
