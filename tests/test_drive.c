@@ -4,7 +4,12 @@
  * slides, and its lap is within 1.15 of the offline optimum, which itself
  * matches the bang-bang closed form; ignoring the cap over the road bump
  * lifts wheels and leaves the FSA; without frames the vehicle never moves;
- * a run is a function of its seed. */
+ * a run is a function of its seed. Through the real daemon (--daemon
+ * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;
+ * frames back over its candump FIFO) the loop gives the in-process results
+ * within the tolerances the daemon's one-period pose pickup explains, with
+ * every frame received, no message lost, no timeout; and it is lock-step:
+ * two daemon runs give the same per-tick CSV, byte for byte. */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
 
 #include <math.h>
@@ -18,7 +23,7 @@
 
 static char dir[64];
 static char home[1024];
-static char drive[1100], scene[1100];
+static char drive[1100], scene[1100], governor[1100];
 
 static int setup(void **state)
 {
@@ -31,6 +36,7 @@ static int setup(void **state)
     }
     n = strlen(drive) - strlen("fsa-drive");
     snprintf(scene, sizeof scene, "%.*sfsa-scene", (int)n, drive);
+    snprintf(governor, sizeof governor, "%.*sfsa-governor", (int)n, drive);
     snprintf(cmd, sizeof cmd, "'%s' flat-straight --asc flat.asc --path flat.csv && "
                               "'%s' road-bump --asc bump.asc --path bump.csv", scene, scene);
     return system(cmd) == 0 ? 0 : -1;
@@ -39,7 +45,8 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     static const char *const names[] = {"flat.asc", "flat.csv", "bump.asc", "bump.csv",
-                                        "a.csv", "b.csv", "c.csv"};
+                                        "a.csv", "b.csv", "c.csv", "d1.csv", "d2.csv",
+                                        "daemon.log"};
     (void)state;
     return leave_scratch(names, sizeof names / sizeof names[0], home, dir);
 }
@@ -122,6 +129,85 @@ static void test_seeded(void **state)
                 system("cmp -s a.csv c.csv") != 0);
 }
 
+/* fsa-drive ARGS through the daemon on a private LCM port: its summary. */
+static void run_daemon(const char *args, char *line, size_t size)
+{
+    static int k;
+    char a[2048];
+    snprintf(a, sizeof a, "%s --daemon '%s' --lcm-url 'udpm://239.255.76.67:%d?ttl=0' --daemon-log daemon.log",
+             args, governor, 40000 + (int)(getpid() % 20000) + k++);
+    run(a, line, size);
+}
+
+/* The link worked: every tick's frame read back, no LCM message lost or
+ * rejected, the receiver never timed out nor saw a bad frame. */
+static void link_clean(const char *d)
+{
+    assert_true(field(d, "frames_in") == field(d, "ticks"));
+    assert_true(field(d, "lcm_lost") == 0 && field(d, "lcm_rejected") == 0);
+    assert_true(field(d, "timeouts") == 0 && field(d, "bad_frames") == 0);
+    assert_true(field(d, "frames_lost") == 0);
+}
+
+/* Flat and straight: the daemon's loop obeys as the in-process one (0
+ * violations, lift-offs, slides) and laps within 3 ticks (60 ms) of it:
+ * its tick sees the pose of the tick before and predicts 20 ms further,
+ * which can move each cap step by a tick. */
+static void test_daemon_flat(void **state)
+{
+    char in[2048], d[2048];
+    (void)state;
+    run("--asc flat.asc --path flat.csv --name flat", in, sizeof in);
+    run_daemon("--asc flat.asc --path flat.csv --name flat", d, sizeof d);
+    printf("%s%s", in, d);
+    assert_non_null(strstr(d, " link=daemon-candump "));
+    link_clean(d);
+    assert_true(field(d, "viol_model") == 0 && field(d, "viol_exact") == 0);
+    assert_true(field(d, "unchecked") == 0);
+    assert_true(field(d, "lifted_wheels") == 0 && field(d, "slid") == 0);
+    assert_true(fabs(field(d, "lap_s") - field(in, "lap_s")) <= 0.06 + 1e-9);
+    assert_true(field(d, "ratio") >= 1.0 && field(d, "ratio") <= 1.15);
+}
+
+/* The road bump, obeying: what the in-process loop achieves there (it
+ * lifts wheels and leaves the FSA: docs/results.md section 9), the daemon's
+ * loop achieves within its tolerance: the same wheels lifted, exact-model
+ * violations within max(3, 30 %), the lap within 10 % (the impacts amplify
+ * the one-tick differences of the caps). */
+static void test_daemon_bump(void **state)
+{
+    char in[2048], d[2048];
+    double vi, vd;
+    (void)state;
+    run("--asc bump.asc --path bump.csv --name bump", in, sizeof in);
+    run_daemon("--asc bump.asc --path bump.csv --name bump", d, sizeof d);
+    printf("%s%s", in, d);
+    link_clean(d);
+    vi = field(in, "viol_exact");
+    vd = field(d, "viol_exact");
+    assert_true(field(d, "lifted_wheels") == field(in, "lifted_wheels"));
+    assert_true(fabs(vd - vi) <= fmax(3.0, 0.3 * vi));
+    assert_true(fabs(field(d, "lap_s") / field(in, "lap_s") - 1.0) <= 0.10);
+}
+
+/* Lock-step: two daemon runs with frame loss from the same seed write the
+ * same per-tick CSV and the same summary but for the wall-clock figure. */
+static void test_daemon_deterministic(void **state)
+{
+    char a[2048], b[2048], *cut;
+    (void)state;
+    run_daemon("--asc bump.asc --path bump.csv --drop 0.2 --seed 5 --csv d1.csv", a, sizeof a);
+    run_daemon("--asc bump.asc --path bump.csv --drop 0.2 --seed 5 --csv d2.csv", b, sizeof b);
+    printf("%s%s", a, b);
+    assert_true(field(a, "frames_lost") > 0);
+    assert_int_equal(system("cmp -s d1.csv d2.csv"), 0);
+    assert_non_null(cut = strstr(a, " slowest_tick_ms="));
+    *cut = '\0';
+    assert_non_null(cut = strstr(b, " slowest_tick_ms="));
+    *cut = '\0';
+    assert_string_equal(a, b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -129,6 +215,9 @@ int main(void)
         cmocka_unit_test(test_bump_ignored),
         cmocka_unit_test(test_no_frames_no_motion),
         cmocka_unit_test(test_seeded),
+        cmocka_unit_test(test_daemon_flat),
+        cmocka_unit_test(test_daemon_bump),
+        cmocka_unit_test(test_daemon_deterministic),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

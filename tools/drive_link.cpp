@@ -234,14 +234,20 @@ public:
         sa.sa_handler = on_alarm;  // no SA_RESTART: open() returns EINTR
         sigemptyset(&sa.sa_mask);
         sigaction(SIGALRM, &sa, &old);
-        alarm((unsigned)std::ceil(o.wait_s));
-        fd = open(fifo.c_str(), O_RDONLY);
-        const int e = errno;
-        alarm(0);
+        int e = 0;
+        for (int waited = 0; fd < 0 && waited < (int)std::ceil(o.wait_s); ++waited) {
+            alarm(1);
+            fd = open(fifo.c_str(), O_RDONLY);
+            e = errno;
+            alarm(0);
+            if (fd < 0 && (e != EINTR || !alive())) break;  // an error, or the daemon exited
+        }
         sigaction(SIGALRM, &old, nullptr);
         if (fd < 0) {
-            return fail(e == EINTR ? "the daemon did not start within " + std::to_string(o.wait_s) + " s (see --daemon-log)"
-                                   : "open " + fifo + ": " + std::strerror(e));
+            return fail(e != EINTR ? "open " + fifo + ": " + std::strerror(e)
+                        : pid < 0 ? std::string("the daemon exited at start-up (see --daemon-log)")
+                                  : "the daemon did not start within " + std::to_string(o.wait_s) +
+                                        " s (see --daemon-log)");
         }
         (void)fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
         return true;
