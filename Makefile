@@ -235,7 +235,7 @@ $(B)/tests/test_can: tests/test_can.c tests/support.h $(CAN_LIB) $(LIB) $(B)/fsa
 
 # Hardware-in-loop: SocketCAN on vcan0 (host, or a small VM when the host
 # kernel has no CAN): tests/hil/run.sh. Never skips: fails if it cannot run.
-hil: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log
+hil: $(B)/fsa-can-monitor $(B)/hil/fsa-cap-sender $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log $(B)/fsa-drive
 	@tests/hil/run.sh $(B)
 # ports/can/fsa_cap.dbc checked against the codec with canmatrix (Debian's
 # python3-canmatrix, installed by make test-deps).

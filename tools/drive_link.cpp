@@ -132,7 +132,7 @@ bool write_config(const char *path, const fsa_governor_config &gc, const char *c
 class Daemon : public CapSource {
 public:
     DaemonOptions o;
-    std::string dir, cfg, fifo;
+    std::string dir, cfg, fifo, url;
     pid_t pid = -1;
     lcm_t *lcm = nullptr;
     fsa_lcm_governor_status_t_subscription_t *sub = nullptr;
@@ -202,7 +202,16 @@ public:
         dir = tmpl;
         cfg = dir + "/governor.ini";
         if (!write_config(cfg.c_str(), gc, o.can_if)) return fail("cannot write " + cfg);
-        lcm = lcm_create(o.lcm_url);
+        // A sensor tick's tiles are one burst of up to 36 messages of 8 kB
+        // (300 kB) to a daemon busy with its tick: beyond the kernel's
+        // default socket buffer (rmem_default, 208 kB here), so udpm gets a
+        // 4 MB one unless the URL says otherwise (lcm_lost counts losses).
+        url = o.lcm_url;
+        if (url.compare(0, 7, "udpm://") == 0 && url.find("recv_buf_size") == std::string::npos) {
+            url += url.find('?') == std::string::npos ? "?" : "&";
+            url += "recv_buf_size=4194304";
+        }
+        lcm = lcm_create(url.c_str());
         if (lcm == nullptr) return fail(std::string("cannot create LCM for ") + o.lcm_url);
         sub = fsa_lcm_governor_status_t_subscribe(lcm, "FSA_STATUS", on_status, this);
         if (o.can_if != nullptr) {
@@ -221,7 +230,7 @@ public:
             if (std::freopen(log, "w", stderr) == nullptr || std::freopen("/dev/null", "w", stdout) == nullptr) {
                 _exit(126);
             }
-            execl(o.exe, o.exe, "--config", cfg.c_str(), "--lcm-url", o.lcm_url, "--clock", "sim",
+            execl(o.exe, o.exe, "--config", cfg.c_str(), "--lcm-url", url.c_str(), "--clock", "sim",
                   "--candump", fifo.c_str(), (char *)nullptr);
             _exit(127);
         }
@@ -417,7 +426,11 @@ public:
         // tick) answers with its status, then its frame.
         bool got_status = false;
         while (!got_status) {
-            if (mono_us() > deadline) return fail("the daemon did not answer the tick at " + std::to_string(now_us) + " us");
+            if (mono_us() > deadline) {
+                return fail("no status from the daemon for the tick at " + std::to_string(now_us) +
+                            " us within --wait-s (its messages or ours lost by LCM? a udpm socket "
+                            "buffer too small: net.core.rmem_max, README)");
+            }
             if (!alive()) return fail("the daemon exited (see --daemon-log)");
             lcm_handle_timeout(lcm, 10);
             while (!status.empty() && status.front().utime < want) status.pop_front();

@@ -16,6 +16,12 @@
 #   {drive,cut}.ref.csv     the monitor's decoding of the .candump
 #                           (fsa-can-monitor --log ... --out)
 #   {drive,cut}.ref.mon     the monitor's summary of it
+#   loop.ref.txt, .csv      fsa-drive's closed loop on the bundled drive's
+#                           terrain and path, its first LOOP_T_S (3) s,
+#                           through the daemon over LCM (udpm on loopback,
+#                           ttl=0) and its candump FIFO: the summary line and
+#                           the per-tick CSV (hil-tests.sh daemon_drive)
+#   loop.inproc.txt         the same loop with the governor in process
 #   fixtures.ok             written last: all of the above are complete
 # Exit 0 if all were made, 1 otherwise (with the reason on stderr).
 set -euo pipefail
@@ -29,7 +35,7 @@ cfg=$root/data/governor.ini
 scene=$root/data/hill-crater
 mkdir -p "$out"
 rm -f "$out/fixtures.ok"
-for exe in fsa-scene-log fsa-replay fsa-can-monitor; do
+for exe in fsa-scene-log fsa-replay fsa-can-monitor fsa-drive; do
     [ -x "$B/$exe" ] || { echo "fixtures: $B/$exe not built (make all)" >&2; exit 1; }
 done
 
@@ -48,4 +54,12 @@ for name in drive cut; do
         --out "$out/$name.ref.csv" >"$out/$name.ref.mon" 2>&1 ||
         { echo "fixtures: the monitor rejects fsa-replay's frames of $log:" >&2; cat "$out/$name.ref.mon" >&2; exit 1; }
 done
+loop_t=${LOOP_T_S:-3}
+loop=(--asc "$scene/terrain.asc" --path "$scene/path.csv" --name hill-crater --t-max "$loop_t")
+"$B/fsa-drive" "${loop[@]}" >"$out/loop.inproc.txt" 2>"$out/loop.inproc.err" ||
+    { echo "fixtures: fsa-drive (in process) failed:" >&2; cat "$out/loop.inproc.err" >&2; exit 1; }
+"$B/fsa-drive" "${loop[@]}" --daemon "$B/fsa-governor" \
+    --lcm-url "udpm://239.255.76.67:$((20000 + $$ % 20000))?ttl=0" --daemon-log "$out/loop.ref.gov" \
+    --csv "$out/loop.ref.csv" >"$out/loop.ref.txt" 2>"$out/loop.ref.err" ||
+    { echo "fixtures: fsa-drive --daemon failed:" >&2; cat "$out/loop.ref.err" "$out/loop.ref.gov" >&2; exit 1; }
 echo "fixtures: $(tr '\n' ' ' <"$out/cut.scene.txt")" >"$out/fixtures.ok"

@@ -44,6 +44,14 @@
 #     daemon_ext_id       [can] id = 0x18FEF1A0: 29-bit extended frames on
 #                         the bus (candump), each valid for the stand-in on
 #                         that ID; one on the standard 0x1A0 receives none
+#     daemon_drive        the closed loop (fsa-drive --daemon, issue 16) on
+#                         the bundled drive's terrain and path, its first
+#                         3 s: poses and tiles over LCM (udpm on loopback),
+#                         the cap frames back over vcan0: every tick's frame
+#                         received and equal to the daemon's own log, seen
+#                         by candump -L, no message lost, no timeout; the
+#                         per-tick CSV is the host's run over the daemon's
+#                         candump FIFO (fixtures.sh), byte for byte
 # The last line is "hil: N passed, N failed"; exit 0 only if none failed.
 set -uo pipefail
 export LC_ALL=C # "." in $EPOCHREALTIME and in the tools' numbers
@@ -1238,6 +1246,82 @@ t_rx_filter() {
     expect "frames they received (all of ID $WITNESS_ID)" "$frames" == 0
 }
 
+# The closed loop through the daemon (fsa-drive --daemon, lock-step on the
+# daemon's sim clock; fixtures.sh made the host's reference run over the
+# daemon's candump FIFO). LCM's udpm needs a multicast route: the VM has no
+# network but lo, so one is added to lo (and removed) if none exists; and a
+# sensor tick's burst of tiles (~20 messages of 8 kB) needs more than the
+# VM kernel's 208 kB socket buffers: net.core.rmem_max is raised to the
+# 4 MB fsa-drive asks for (LCM's multicast setup), and restored.
+declare -A DR DRR
+load_drive() { # FILE ARRAY: the key=value pairs of fsa-drive's summary line
+    local -n arr=$2
+    local l="" w
+    arr=()
+    [ -f "$1" ] && IFS= read -r l <"$1"
+    for w in $l; do
+        [[ $w == *=* ]] && arr[${w%%=*}]=${w#*=}
+    done
+}
+t_daemon_drive() {
+    local scene=$ROOT/data/hill-crater route_added=0 rmem_old="" url rc t0 nk f
+    local -a loop caps
+    ip link set lo up 2>/dev/null
+    if ! ip route get 239.255.76.67 >/dev/null 2>&1; then
+        ip route add 224.0.0.0/4 dev lo && route_added=1 || bad "no multicast route and none can be added on lo"
+    fi
+    read -r rmem_old </proc/sys/net/core/rmem_max
+    if [ "$rmem_old" -lt 4194304 ]; then
+        echo 4194304 >/proc/sys/net/core/rmem_max || bad "cannot raise net.core.rmem_max"
+    else
+        rmem_old=""
+    fi
+    url="udpm://239.255.76.67:$((20000 + $$ % 20000))?ttl=0"
+    loop=(--asc "$scene/terrain.asc" --path "$scene/path.csv" --name hill-crater --t-max "${LOOP_T_S:-3}"
+        --daemon "$GOV" --lcm-url "$url")
+    log "reference (host, the daemon's frames over its candump FIFO): $(cat "$FIX/loop.ref.txt")"
+    log "in process (host): $(cat "$FIX/loop.inproc.txt")"
+    start_candump drive
+    t0=$(now)
+    timeout -k 5 90 "$B/fsa-drive" "${loop[@]}" --can-if "$IF" --daemon-log "$T/drive.gov" \
+        --csv "$T/drive.can.csv" >"$T/drive.can.txt" 2>"$T/drive.can.err"
+    rc=$?
+    log "fsa-drive --daemon fsa-governor --lcm-url '$url' --can-if $IF --t-max ${LOOP_T_S:-3}: ran $(elapsed "$t0") s, exit $rc"
+    stop_candump drive
+    [ $route_added = 1 ] && ip route del 224.0.0.0/4 dev lo 2>/dev/null
+    [ -n "$rmem_old" ] && echo "$rmem_old" >/proc/sys/net/core/rmem_max
+    indent "$T/drive.can.txt"
+    indent "$T/drive.can.err"
+    indent "$T/drive.gov"
+    cp "$T/drive.can.txt" "$T/drive.can.csv" "$T/drive.gov" "$RES/" 2>/dev/null
+    load_drive "$T/drive.can.txt" DR
+    load_drive "$FIX/loop.ref.txt" DRR
+    expect "fsa-drive exit status" "$rc" == 0
+    [ "${DR[link]:-}" = daemon-can ] || bad "link = ${DR[link]:-none}, expected daemon-can"
+    expect "frames received on $IF (= ticks)" "${DR[frames_in]:-}" == "${DR[ticks]:-x}"
+    expect "frames on $IF whose payload differs from the daemon's own candump log" "${DR[bus_mismatch]:-}" == 0
+    mapfile -t caps <"$T/drive.cap"
+    nk=${#caps[@]}
+    log "candump -L $IF, first 3 of $nk cap frames: ${caps[*]:0:3}"
+    expect "candump -L $IF: cap frames (= ticks)" "$nk" == "${DR[ticks]:-x}"
+    expect "LCM messages lost" "${DR[lcm_lost]:-}" == 0
+    expect "LCM messages rejected (the host's run: ${DRR[lcm_rejected]:-?})" "${DR[lcm_rejected]:-}" == "${DRR[lcm_rejected]:-x}"
+    expect "receiver timeouts" "${DR[timeouts]:-}" == 0
+    expect "bad frames" "${DR[bad_frames]:-}" == 0
+    # Lock-step: the loop over the bus in the VM is the host's loop over the
+    # FIFO, tick for tick (the same binaries; the VM's CPU model gives the
+    # same floating point here: a libm picking other code on another host
+    # would show as a difference).
+    if [ -s "$T/drive.can.csv" ] && cmp -s "$T/drive.can.csv" "$FIX/loop.ref.csv"; then
+        log "ok: the per-tick CSV is the host's reference run's, byte for byte ($(($(wc -l <"$T/drive.can.csv") - 1)) ticks)"
+    else
+        bad "the per-tick CSV differs from the host's reference run's: $(cmp "$T/drive.can.csv" "$FIX/loop.ref.csv" 2>&1)"
+    fi
+    for f in viol_model viol_exact lifted_wheels slid stops dist_m; do
+        expect "$f (the host's reference run)" "${DR[$f]:-}" == "${DRR[$f]:-x}"
+    done
+}
+
 run_daemon_checks() {
     local exe
     for exe in "$B/fsa-replay" "$B/fsa-scene-log"; do
@@ -1266,6 +1350,7 @@ run_daemon_checks() {
     check daemon_link_bounce
     check daemon_inject
     check daemon_ext_id
+    check daemon_drive
 }
 
 # ---- main ---------------------------------------------------------------
