@@ -266,8 +266,7 @@ public:
 
     void publish_pose(const Pose &p)
     {
-        fsa_lcm_pose_t m;
-        std::memset(&m, 0, sizeof m);
+        fsa_lcm_pose_t m = fsa_lcm_pose_t();
         m.utime = o.epoch_us + p.stamp_us;
         m.position[0] = p.x;
         m.position[1] = p.y;
@@ -290,6 +289,7 @@ public:
     // that the first message places the daemon's map at the vehicle (as
     // the in-process governor's), not at a tile's corner.
     std::vector<Tile> pending_tiles;
+    fsa_lcm_heightmap_tile_t tile_msg = fsa_lcm_heightmap_tile_t();  // 8 kB: not on the stack
     std::vector<double> pending_plan;
     int64_t pending_plan_us = -1;
 
@@ -304,10 +304,10 @@ public:
         // The message carries 32 x 32 cells at most: the tile in pieces,
         // each with its cells' variance; pieces without a measured cell
         // are not sent.
-        static fsa_lcm_heightmap_tile_t m;
+        fsa_lcm_heightmap_tile_t &m = tile_msg;
         for (int32_t j0 = 0; j0 < t.ny; j0 += 32) {
             for (int32_t i0 = 0; i0 < t.nx; i0 += 32) {
-                std::memset(&m, 0, sizeof m);
+                m = fsa_lcm_heightmap_tile_t();
                 m.utime = o.epoch_us + t.stamp_us;
                 m.resolution = t.cell_m;
                 m.origin[0] = t.x0_m + i0 * t.cell_m;
@@ -344,8 +344,7 @@ public:
 
     void publish_plan(const double *xy, int n, int64_t now_us)
     {
-        fsa_lcm_planned_path_t m;
-        std::memset(&m, 0, sizeof m);
+        fsa_lcm_planned_path_t m = fsa_lcm_planned_path_t();
         m.utime = o.epoch_us + now_us;
         m.n = (int16_t)n;
         for (int k = 0; k < n && k < 64; ++k) {
