@@ -280,7 +280,7 @@ $(B)/tests/test_bumpsim: tests/test_bumpsim.cpp tools/bumpsim.h tools/scene_mode
 # The closed-loop sweep of fsa-drive (issue 16; docs/results.md "Closed loop").
 closedloop:
 	@FSA_EXTRA_PKGS="gnuplot-nox" scripts/install-deps.sh
-	$(MAKE) --no-print-directory $(B)/fsa-drive $(B)/fsa-scene
+	$(MAKE) --no-print-directory $(B)/fsa-drive $(B)/fsa-scene $(B)/fsa-governor
 	@scripts/closedloop.sh $(B)
 
 # lcm-spy with the fsa types: Debian's wrapper passes -Xincgc, which

@@ -8,7 +8,9 @@
 # and the bundled data/hill-crater drive; per scene the governor obeyed
 # (quasi-3D vehicle, and the exact 3-D model), obeyed without a planned path,
 # with the latency compensation off (--gov-latency-ms 0), and ignored
-# (--ignore-cap). Sensor noise sigma = 2 cm when tools/noise.h is in the
+# (--ignore-cap), and obeyed through the daemon (*daemon*: fsa-drive --daemon
+# fsa-governor over LCM udpm on loopback, ttl=0, its frames over its candump
+# FIFO; lock-step). Sensor noise sigma = 2 cm when tools/noise.h is in the
 # build (fsa-drive rejects --noise otherwise: the row says so). One summary
 # line per run in BUILD_DIR/closedloop/summary.txt, a markdown table on
 # stdout, per-tick CSVs next to it, and docs/figures/closedloop_flat.png
@@ -48,6 +50,7 @@ for s in $scenes; do
     run "$s" nolatency --gov-latency-ms 0
     run "$s" ignore --ignore-cap
     run "$s" noise2cm --noise 0.02 --seed 1
+    run "$s" daemon --daemon "$B/fsa-governor" --lcm-url "udpm://239.255.76.67:$((20000 + $$ % 20000))?ttl=0"
 done
 
 # The table: scene, variant, sigma, violations (model / exact), lift-offs,
