@@ -10,7 +10,9 @@
  * status while the loop runs on; a planned path that is not renewed is
  * dropped for the extrapolated arc once older than plan_max_age; an
  * extended [can] id reaches the frames; a daemon stopped for ten periods
- * skips whole periods only, and its frames stay at fsa-replay's times. */
+ * skips whole periods only, and its frames stay at fsa-replay's times; on
+ * --clock sim the messages' stamps are the only time: no tick before the
+ * first message nor while they pause, and every tick a later stamp brings. */
 #define _POSIX_C_SOURCE 200809L
 #include "support.h"
 
@@ -511,6 +513,44 @@ static void test_logplayer_into_daemon(void **state)
     assert_int_equal(stop_daemon(), 0);
 }
 
+/* A pose at stamp t on --clock sim (the stamps are the simulator's, here
+ * far in the past: never too old on this clock). */
+static void publish_sim_pose(int64_t t)
+{
+    fsa_lcm_pose_t p;
+    memset(&p, 0, sizeof p);
+    p.utime = t;
+    p.orientation[0] = 1.0;
+    fsa_lcm_pose_t_publish(lcm, "FSA_POSE", &p);
+}
+
+/* --clock sim (fsa-drive --daemon's lock-step): the daemon ticks only when
+ * a message brings a later stamp, each tick before that message is
+ * handled, and never on its timer however long the stream pauses. */
+static void test_sim_clock_lock_step(void **state)
+{
+    const int64_t t0 = 1000000000000LL; /* 1970 + 11.6 days: a simulation's epoch */
+    (void)state;
+    start_daemon_args(url, "sim", NULL);
+    pump(500);
+    assert_int_equal(status_seen.n, 0); /* no message: no time, no tick */
+    publish_sim_pose(t0);
+    pump(500); /* 25 periods of wall time */
+    assert_int_equal(status_seen.n, 1); /* the tick at t0 only */
+    assert_true(status_seen.last.utime == t0);
+    assert_true(status_seen.last.pose_utime == 0); /* it ran before the pose was handled */
+    publish_sim_pose(t0 + 5 * PERIOD_US);
+    pump(500);
+    /* The ticks at t0 + 1..5 periods, all with the pose of t0 (that of
+     * t0 + 5 periods is handled after its tick), none skipped. */
+    assert_int_equal(status_seen.n, 6);
+    assert_true(status_seen.last.utime == t0 + 5 * PERIOD_US);
+    assert_true(status_seen.last.pose_utime == t0);
+    assert_true(status_seen.last.ticks_skipped == 0);
+    assert_true(status_seen.last.accepted[FSA_ACC_POSES] == 1);
+    assert_int_equal(stop_daemon(), 0);
+}
+
 /* LCM's file:// provider drives the daemon directly from the log; on the
  * log clock its frames are byte-identical to fsa-replay's. */
 static void test_file_provider(void **state)
@@ -917,6 +957,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_extended_can_id, setup, teardown),
         cmocka_unit_test_setup_teardown(test_logplayer_into_daemon, setup, teardown),
         cmocka_unit_test_setup_teardown(test_file_provider, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_sim_clock_lock_step, setup, teardown),
         cmocka_unit_test_setup_teardown(test_late_daemon_stays_on_grid, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_terrain_stops, setup, teardown),
         cmocka_unit_test_setup_teardown(test_can_missing_reported, setup, teardown),
