@@ -116,7 +116,7 @@ void usage(FILE *f)
         "frames read from its candump output (a FIFO), or from SocketCAN interface\n"
         "--can-if; --daemon-log: its stderr; --wait-s [10]: longest wait for a tick.\n"
         "Prints one summary line; --csv writes one row per control tick.\n"
-        "Exit status: 0 ran, 1 input error, 2 usage error.\n");
+        "Exit status: 0 ran, 1 input error or a failed link to the daemon, 2 usage error.\n");
 }
 
 bool parse(int argc, char **argv, Args *a)
