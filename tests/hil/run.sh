@@ -16,7 +16,8 @@
 # channel.
 #
 # Never skips: anything missing (not root, no kernel, no QEMU, the VM not
-# reporting within FSA_HIL_VM_TIMEOUT s, default 240: a run takes 80-125 s)
+# reporting within FSA_HIL_VM_TIMEOUT s, default 300: a run takes 110-155 s,
+# of which daemon_drive 25-30 s)
 # is a failure.
 # FSA_HIL_FORCE_VM=1 uses the VM even when the host has vcan;
 # FSA_HIL_CHECKS="NAME ..." runs only those checks (for development: a
@@ -150,7 +151,7 @@ printf "ROOT='%s'\nBUILD='%s'\nRESULTS='%s'\nFIXTURES='%s'\nCHECKS='%s'\n" "$roo
     "${FSA_HIL_CHECKS:-}" >"$ird/hil.conf"
 (cd "$ird" && find . | cpio -o -H newc --quiet | gzip -1) >"$out/initramfs.cpio.gz"
 
-timeout_s=${FSA_HIL_VM_TIMEOUT:-240}
+timeout_s=${FSA_HIL_VM_TIMEOUT:-300}
 console="$out/console.log"
 echo "hil: kernel $kernel, $(wc -l <"$ird/mods/order") modules, TCG, timeout ${timeout_s} s"
 echo "hil: ---- VM console ----"
