@@ -78,6 +78,16 @@ struct Args {
     double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
     uint64_t seed = 1;
     bool plan = true, ignore_cap = false;
+    // The plant is bumpsim's tricycle: the governor (and the offline
+    // optimum, and the "model" check) use the vehicle it is, the exact 3-D
+    // model with tricycle contacts, unless --gov-model quasi3d asks for the
+    // configured model (the quasi-3D track model tips the tricycle: on the
+    // rho = 8 m circle its cap is 7.35 m/s, the tricycle tips at ~6.1).
+    bool gov_quasi3d = false;
+    // Controller margin (fraction): tracks (1 - margin) x the cap and uses
+    // the frame's interval shrunk by that fraction towards 0. 0: rides the
+    // FSA's edge, as a time-optimal tracker does.
+    double margin = 0.0;
     // The link (tools/drive_link.h): in process unless --daemon.
     drive::DaemonOptions link;
 };
@@ -91,7 +101,8 @@ void usage(FILE *f)
         "                 [--sensor-range M] [--sensor-period-ms MS] [--drop P]\n"
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
-        "                 [--cell M] [--horizon M] [--tau S] [--csv FILE]\n"
+        "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
+        "                 [--margin FRAC] [--csv FILE]\n"
         "                 [--daemon FSA_GOVERNOR --lcm-url URL [--can-if IF]\n"
         "                  [--daemon-log FILE] [--wait-s S]]\n\n"
         "Closed loop: the ODE tricycle (bumpsim) along PATH over TERRAIN, the governor\n"
@@ -104,6 +115,11 @@ void usage(FILE *f)
         "frame period + --actuator-ms; 0: no compensation). The controller tracks\n"
         "the cap with time constant --tau [0.02] s. --ignore-cap drives v_desired.\n"
         "--no-plan: the governor follows the extrapolated arc, not the path.\n"
+        "--gov-model [exact3d]: the governor's model; the plant is a tricycle, so by\n"
+        "default the vehicle's model is the exact 3-D one with tricycle contacts;\n"
+        "quasi3d keeps the vehicle file's model (a mismatch: the plant is not it).\n"
+        "--margin [0]: the controller tracks (1 - FRAC) x the cap and uses the frame's\n"
+        "interval shrunk by FRAC towards 0 (0: it rides the FSA's edge).\n"
         "--cell [0.25] and --horizon [30]: the governor's map cell and look-ahead (its\n"
         "window step is the cell; 256 points at most).\n"
         "Plant: ODE step --dt [2e-4] s, contact --cfm [1e-5], a slide is a sideways\n"
@@ -157,6 +173,12 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--horizon") ok = num(&a->horizon) && a->horizon > 1.0;
         else if (k == "--actuator-ms") ok = num(&a->actuator_ms) && a->actuator_ms >= 0.0;
         else if (k == "--seed") ok = num(&d) && d >= 0.0, a->seed = (uint64_t)d;
+        else if (k == "--gov-model") {
+            const char *m = val();
+            ok = m != nullptr && (std::strcmp(m, "exact3d") == 0 || std::strcmp(m, "quasi3d") == 0);
+            a->gov_quasi3d = ok && std::strcmp(m, "quasi3d") == 0;
+        }
+        else if (k == "--margin") ok = num(&a->margin) && a->margin >= 0.0 && a->margin < 0.5;
         else if (k == "--daemon") ok = (a->link.exe = val()) != nullptr;
         else if (k == "--lcm-url") ok = (a->link.lcm_url = val()) != nullptr;
         else if (k == "--can-if") ok = (a->link.can_if = val()) != nullptr;
@@ -546,6 +568,10 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "fsa-drive: %s\n", err.msg);
         return 1;
     }
+    if (!a.gov_quasi3d) {  // the vehicle the plant is (Args::gov_quasi3d)
+        veh.model.kind = FSA_MODEL_EXACT3D;
+        veh.model.contacts = FSA_CONTACTS_TRICYCLE;
+    }
     if (a.v_desired > 0.0) {
         veh.v_max_mps = a.v_desired;  // the vehicle's set speed is its top speed here
     }
@@ -557,9 +583,13 @@ int main(int argc, char **argv)
         return 1;
     }
 
-    // The offline optimum: same vehicle, same FSAs, the whole path.
+    // The offline optimum: same vehicle, same FSAs, the whole path, at the
+    // terrain file's own resolution (0.02 .. 0.25 m): at a fixed 0.25 m the
+    // road bump's 0.5 m cosine fell between the points and the "optimum"
+    // crossed it at 4.5 m/s where the FSA allows 1.35 (laps below 1.0).
     Offline off;
-    if (!offline_optimum(sp, truth, veh, 0.25, &off)) {
+    const double off_step = std::fmin(0.25, std::fmax(0.02, truth.cell_m));
+    if (!offline_optimum(sp, truth, veh, off_step, &off)) {
         std::fprintf(stderr, "fsa-drive: no FSA at the path's start (offline pass)\n");
         return 1;
     }
@@ -638,7 +668,7 @@ int main(int argc, char **argv)
     long viol_model = 0, viol_exact = 0, unchecked = 0, ticks = 0, stop_ticks = 0, stops = 0;
     long timeouts = 0, lost = 0, reasons[FSA_REASON_LAST + 2] = {0};
     double lap = INFINITY, v_prev = 0.0, a_cmd = 0.0, force = 0.0, steer = 0.0, worst_x = 0.0;
-    bool was_stop = false, in_timeout = false;
+    bool was_stop = false, in_timeout = false, settled = false;
     int64_t now = 0;
     const double a_lim = 0.5 * veh.mu_x * kG0;  // the cap-ignoring driver's limit
     // A STOP frame (or none, or a stale one) promises nothing: full brakes.
@@ -744,8 +774,20 @@ int main(int argc, char **argv)
             // below each cap and brakes as the frame demands; a slower
             // tracker lags a falling cap (the braking curve falls at the
             // full deceleration) and leaves the controllable set.
-            const double want = std::fmin(v_des, rx.msg.cap_mps);
-            a_cmd = std::fmax(rx.msg.sdd_min_mps2, std::fmin(rx.msg.sdd_max_mps2, (want - v) / a.tau));
+            // An OVERSPEED frame's interval is the braking the FSA allows
+            // (governor.h): the vehicle is, or will be when it obeys,
+            // outside the controllable set, so it brakes at sdd_min, not in
+            // proportion to its excess (0.1 m/s over the cap is only
+            // 5 m/s^2 at tau = 20 ms: on the turn after a straight the
+            // proportional brake entered the turn 0.6 m/s over its cap).
+            // --margin: the frame's bounds shrunk towards 0, never past
+            // each other.
+            const double want = std::fmin(v_des, rx.msg.cap_mps) * (1.0 - a.margin);
+            double lo = rx.msg.sdd_min_mps2, hi = rx.msg.sdd_max_mps2;
+            lo = lo < 0.0 ? std::fmin(lo * (1.0 - a.margin), hi) : lo;
+            hi = hi > 0.0 ? std::fmax(hi * (1.0 - a.margin), lo) : hi;
+            a_cmd = (rx.msg.flags & FSA_GOV_F_OVERSPEED) ? lo
+                                                         : std::fmax(lo, std::fmin(hi, (want - v) / a.tau));
         }
         in_timeout = !a.ignore_cap && rx.have && !rx.fresh(now, timeout_us);
 
@@ -789,9 +831,18 @@ int main(int argc, char **argv)
             // the latency the governor must cover).
             force += (force_cmd - force) * (a.actuator_ms > 0.0 ? std::fmin(1.0, a.dt / (a.actuator_ms * 1e-3)) : 1.0);
             plant.step(force, steer);
-            if (now > 50000) {
+            if (settled) {
                 plant.observe(force, &outcome);
             }
+        }
+        // Observed from the first tick at which every wheel carries 5 % of
+        // its static load: the plant is placed at the path's start and
+        // drops onto its contacts (on a random scene's hill the last wheel
+        // touched down at 80 ms, after the 50 ms this used to wait, and the
+        // drop counted as a lift-off at rest).
+        for (int w = 0; !settled && w < bumpsim::WHEELS; ++w) {
+            if (plant.normal(w) < 0.05 * bumpsim::static_normal(pv, w)) break;
+            settled = w == bumpsim::WHEELS - 1;
         }
         worst_x = std::fmax(worst_x, fol.s_h);
     }
