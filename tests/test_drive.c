@@ -8,10 +8,10 @@
  * without frames the vehicle never moves;
  * a run is a function of its seed. Through the real daemon (--daemon
  * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;
- * frames back over its candump FIFO) the loop gives the in-process results
- * within the tolerances the daemon's one-period pose pickup explains, with
- * every frame received, no message lost, no timeout; and it is lock-step:
- * two daemon runs give the same per-tick CSV, byte for byte. */
+ * frames back over its candump FIFO) the loop is the in-process loop with
+ * the daemon's one-period pose pickup, figure for figure, with every frame
+ * received, no message lost, no timeout; and it is lock-step: two daemon
+ * runs give the same per-tick CSV, byte for byte. */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
 
 #include <math.h>
@@ -176,15 +176,34 @@ static void link_clean(const char *d)
     assert_true(field(d, "frames_lost") == 0);
 }
 
-/* Flat and straight: the daemon's loop obeys as the in-process one (0
- * violations, lift-offs, slides) and laps within 3 ticks (60 ms) of it:
- * its tick sees the pose of the tick before and predicts 20 ms further,
- * which can move each cap step by a tick. */
+/* The daemon's tick at t sees the pose of t - 20 ms (a pose reaches it
+ * after its tick at the same time) and predicts from that pose's stamp:
+ * its loop is the in-process loop with one period more between the pose
+ * and the frame, i.e. --latency-ms 120 and the governor's latency 170 ms
+ * (120 + the 20 ms frame period + the 30 ms actuator). The two must give
+ * the same run: every figure of the summary equal (stops aside: the
+ * daemon's first frame is a STOP, no pose yet). */
+static void same_run(const char *in, const char *d)
+{
+    static const char *const keys[] = {"viol_model", "viol_exact", "unchecked", "lifted_wheels",
+                                       "slid", "n_min", "friction_use", "dist_m", "lap_s",
+                                       "ticks", "timeouts", "bad_frames"};
+    size_t k;
+    for (k = 0; k < sizeof keys / sizeof keys[0]; ++k) {
+        if (field(in, keys[k]) != field(d, keys[k]) && !(isinf(field(in, keys[k])) && isinf(field(d, keys[k])))) {
+            print_error("%s: in process %g, daemon %g\n", keys[k], field(in, keys[k]), field(d, keys[k]));
+            fail();
+        }
+    }
+}
+
+/* Flat and straight through the daemon: 0 violations, lift-offs, slides,
+ * and the in-process run with the daemon's pose pickup, figure for figure. */
 static void test_daemon_flat(void **state)
 {
     char in[2048], d[2048];
     (void)state;
-    run("--asc flat.asc --path flat.csv --name flat", in, sizeof in);
+    run("--asc flat.asc --path flat.csv --name flat --latency-ms 120 --gov-latency-ms 170", in, sizeof in);
     run_daemon("--asc flat.asc --path flat.csv --name flat", d, sizeof d);
     printf("%s%s", in, d);
     assert_non_null(strstr(d, " link=daemon-candump "));
@@ -192,29 +211,21 @@ static void test_daemon_flat(void **state)
     assert_true(field(d, "viol_model") == 0 && field(d, "viol_exact") == 0);
     assert_true(field(d, "unchecked") == 0);
     assert_true(field(d, "lifted_wheels") == 0 && field(d, "slid") == 0);
-    assert_true(fabs(field(d, "lap_s") - field(in, "lap_s")) <= 0.06 + 1e-9);
-    assert_true(field(d, "ratio") >= 1.0 && field(d, "ratio") <= 1.15);
+    same_run(in, d);
 }
 
-/* The road bump, obeying: what the in-process loop achieves there (it
+/* The road bump, obeying: whatever the in-process loop achieves there (it
  * lifts wheels and leaves the FSA: docs/results.md section 9), the daemon's
- * loop achieves within its tolerance: the same wheels lifted, exact-model
- * violations within max(3, 30 %), the lap within 10 % (the impacts amplify
- * the one-tick differences of the caps). */
+ * loop achieves too, figure for figure. */
 static void test_daemon_bump(void **state)
 {
     char in[2048], d[2048];
-    double vi, vd;
     (void)state;
-    run("--asc bump.asc --path bump.csv --name bump", in, sizeof in);
+    run("--asc bump.asc --path bump.csv --name bump --latency-ms 120 --gov-latency-ms 170", in, sizeof in);
     run_daemon("--asc bump.asc --path bump.csv --name bump", d, sizeof d);
     printf("%s%s", in, d);
     link_clean(d);
-    vi = field(in, "viol_exact");
-    vd = field(d, "viol_exact");
-    assert_true(field(d, "lifted_wheels") == field(in, "lifted_wheels"));
-    assert_true(fabs(vd - vi) <= fmax(3.0, 0.3 * vi));
-    assert_true(fabs(field(d, "lap_s") / field(in, "lap_s") - 1.0) <= 0.10);
+    same_run(in, d);
 }
 
 /* Lock-step: two daemon runs with frame loss from the same seed write the

@@ -388,8 +388,12 @@ void sense(const fsa_terrain &truth, double c, double x, double y, double range,
 
 // The library's receiver (fsa_capframe_rx_*: AUTOSAR E2E P01's check and
 // the gap timeout), as a controller runs it: a frame is taken when the
-// receiver calls it usable (decoded, in sequence, no timeout); the last
-// one taken is held until the controller's own timeout.
+// receiver calls it usable (decoded, in sequence, no timeout), and so is
+// the very first one (P01 INITIAL: decoded, CRC and data ID right, only its
+// sequence unknown, as fsa-drive's own check took it): a strict P01
+// controller starts one frame (20 ms) later, and the loop's figures move
+// with that (flat-straight's lap 3.56 -> 3.96 s: docs/results.md 9.1). The
+// last frame taken is held until the controller's own timeout.
 struct Receiver {
     fsa_capframe_rx rx{};
     bool have = false;
@@ -403,7 +407,8 @@ struct Receiver {
     void take(const fsa_capframe_rx_result &r, int64_t t_us)
     {
         rx_timeouts += r.timeout;
-        if (fsa_capframe_rx_usable(&r)) {
+        const bool first = !have && r.e2e == FSA_E2E_P01_INITIAL && r.decode == FSA_CAPFRAME_OK && !r.timeout;
+        if (fsa_capframe_rx_usable(&r) || first) {
             have = true;
             last_good_us = t_us;
             msg = r.msg;
