@@ -6,7 +6,12 @@
  * lifts wheels and leaves the FSA; over a crest the actuation latency
  * binds: violations without the governor's compensation, none with it;
  * without frames the vehicle never moves;
- * a run is a function of its seed. */
+ * a run is a function of its seed. Through the real daemon (--daemon
+ * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;
+ * frames back over its candump FIFO) the loop is the in-process loop with
+ * the daemon's one-period pose pickup, figure for figure, with every frame
+ * received, no message lost, no timeout; and it is lock-step: two daemon
+ * runs give the same per-tick CSV, byte for byte. */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
 
 #include <math.h>
@@ -20,7 +25,7 @@
 
 static char dir[64];
 static char home[1024];
-static char drive[1100], scene[1100];
+static char drive[1100], scene[1100], governor[1100];
 
 static int setup(void **state)
 {
@@ -33,6 +38,7 @@ static int setup(void **state)
     }
     n = strlen(drive) - strlen("fsa-drive");
     snprintf(scene, sizeof scene, "%.*sfsa-scene", (int)n, drive);
+    snprintf(governor, sizeof governor, "%.*sfsa-governor", (int)n, drive);
     snprintf(cmd, sizeof cmd, "'%s' flat-straight --asc flat.asc --path flat.csv && "
                               "'%s' road-bump --asc bump.asc --path bump.csv && "
                               "'%s' crest --radius 8 --angle 12 --asc crest.asc --path crest.csv",
@@ -43,7 +49,8 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     static const char *const names[] = {"flat.asc", "flat.csv", "bump.asc", "bump.csv",
-                                        "crest.asc", "crest.csv", "a.csv", "b.csv", "c.csv"};
+                                        "crest.asc", "crest.csv", "a.csv", "b.csv", "c.csv",
+                                        "d1.csv", "d2.csv", "daemon.log"};
     (void)state;
     return leave_scratch(names, sizeof names / sizeof names[0], home, dir);
 }
@@ -149,6 +156,96 @@ static void test_seeded(void **state)
                 system("cmp -s a.csv c.csv") != 0);
 }
 
+/* fsa-drive ARGS through the daemon on a private LCM port: its summary. */
+static void run_daemon(const char *args, char *line, size_t size)
+{
+    static int k;
+    char a[2048];
+    snprintf(a, sizeof a, "%s --daemon '%s' --lcm-url 'udpm://239.255.76.67:%d?ttl=0' --daemon-log daemon.log",
+             args, governor, 40000 + (int)(getpid() % 20000) + k++);
+    run(a, line, size);
+}
+
+/* The link worked: every tick's frame read back, no LCM message lost or
+ * rejected, the receiver never timed out nor saw a bad frame. */
+static void link_clean(const char *d)
+{
+    assert_true(field(d, "frames_in") == field(d, "ticks"));
+    assert_true(field(d, "lcm_lost") == 0 && field(d, "lcm_rejected") == 0);
+    assert_true(field(d, "timeouts") == 0 && field(d, "bad_frames") == 0);
+    assert_true(field(d, "frames_lost") == 0);
+}
+
+/* The daemon's tick at t sees the pose of t - 20 ms (a pose reaches it
+ * after its tick at the same time) and predicts from that pose's stamp:
+ * its loop is the in-process loop with one period more between the pose
+ * and the frame, i.e. --latency-ms 120 and the governor's latency 170 ms
+ * (120 + the 20 ms frame period + the 30 ms actuator). The two must give
+ * the same run: every figure of the summary equal (stops aside: the
+ * daemon's first frame is a STOP, no pose yet). */
+static void same_run(const char *in, const char *d)
+{
+    static const char *const keys[] = {"viol_model", "viol_exact", "unchecked", "lifted_wheels",
+                                       "slid", "n_min", "friction_use", "dist_m", "lap_s",
+                                       "ticks", "timeouts", "bad_frames"};
+    size_t k;
+    for (k = 0; k < sizeof keys / sizeof keys[0]; ++k) {
+        if (field(in, keys[k]) != field(d, keys[k]) && !(isinf(field(in, keys[k])) && isinf(field(d, keys[k])))) {
+            print_error("%s: in process %g, daemon %g\n", keys[k], field(in, keys[k]), field(d, keys[k]));
+            fail();
+        }
+    }
+}
+
+/* Flat and straight through the daemon: 0 violations, lift-offs, slides,
+ * and the in-process run with the daemon's pose pickup, figure for figure. */
+static void test_daemon_flat(void **state)
+{
+    char in[2048], d[2048];
+    (void)state;
+    run("--asc flat.asc --path flat.csv --name flat --latency-ms 120 --gov-latency-ms 170", in, sizeof in);
+    run_daemon("--asc flat.asc --path flat.csv --name flat", d, sizeof d);
+    printf("%s%s", in, d);
+    assert_non_null(strstr(d, " link=daemon-candump "));
+    link_clean(d);
+    assert_true(field(d, "viol_model") == 0 && field(d, "viol_exact") == 0);
+    assert_true(field(d, "unchecked") == 0);
+    assert_true(field(d, "lifted_wheels") == 0 && field(d, "slid") == 0);
+    same_run(in, d);
+}
+
+/* The road bump, obeying: whatever the in-process loop achieves there (it
+ * lifts wheels and leaves the FSA: docs/results.md section 9), the daemon's
+ * loop achieves too, figure for figure. */
+static void test_daemon_bump(void **state)
+{
+    char in[2048], d[2048];
+    (void)state;
+    run("--asc bump.asc --path bump.csv --name bump --latency-ms 120 --gov-latency-ms 170", in, sizeof in);
+    run_daemon("--asc bump.asc --path bump.csv --name bump", d, sizeof d);
+    printf("%s%s", in, d);
+    link_clean(d);
+    same_run(in, d);
+}
+
+/* Lock-step: two daemon runs with frame loss from the same seed write the
+ * same per-tick CSV and the same summary but for the wall-clock figure. */
+static void test_daemon_deterministic(void **state)
+{
+    char a[2048], b[2048], *cut;
+    (void)state;
+    run_daemon("--asc bump.asc --path bump.csv --drop 0.2 --seed 5 --csv d1.csv", a, sizeof a);
+    run_daemon("--asc bump.asc --path bump.csv --drop 0.2 --seed 5 --csv d2.csv", b, sizeof b);
+    printf("%s%s", a, b);
+    assert_true(field(a, "frames_lost") > 0);
+    assert_int_equal(system("cmp -s d1.csv d2.csv"), 0);
+    assert_non_null(cut = strstr(a, " slowest_tick_ms="));
+    *cut = '\0';
+    assert_non_null(cut = strstr(b, " slowest_tick_ms="));
+    *cut = '\0';
+    assert_string_equal(a, b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -157,6 +254,9 @@ int main(void)
         cmocka_unit_test(test_latency_binds),
         cmocka_unit_test(test_no_frames_no_motion),
         cmocka_unit_test(test_seeded),
+        cmocka_unit_test(test_daemon_flat),
+        cmocka_unit_test(test_daemon_bump),
+        cmocka_unit_test(test_daemon_deterministic),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
