@@ -34,6 +34,10 @@ fsa_governor_config fsa_governor_config_default(void)
     c.map_ny = c.map_nx;
     c.cell_m = 0.25;
     c.actuation_latency_us = 0;
+#if FSA_GOV_CONDITION
+    c.terrain_confidence_k = 2.0;
+    c.terrain_sigma_m = 0.0;
+#endif
     return c;
 }
 
@@ -55,6 +59,12 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
         !(c->options.sdd_box_mps2 <= FSA_SDD_BOX_MAX)) {
         return FSA_E_ARG;
     }
+#if FSA_GOV_CONDITION
+    if (!(c->terrain_confidence_k >= 0.0 && c->terrain_confidence_k <= 10.0) ||
+        !(c->terrain_sigma_m >= 0.0 && c->terrain_sigma_m <= FSA_COND_SIGMA_MAX_M)) {
+        return FSA_E_ARG;
+    }
+#endif
     if (c->map_nx > FSA_GOV_MAP_DIM || c->map_ny > FSA_GOV_MAP_DIM ||
         (c->vehicle.model.kind == FSA_MODEL_EXACT3D && !FSA_GOV_EXACT3D)) {
         return FSA_E_CAPACITY;
@@ -98,6 +108,9 @@ fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signatur
         st = fsa_terrain_attach_stamps(&g->map, g->blocks,
                                        (int32_t)(sizeof g->blocks / sizeof g->blocks[0]));
     }
+#if FSA_GOV_CONDITION
+    memset(g->cond, 0, sizeof g->cond);
+#endif
     g->has_plan = 0;
     g->n = 0;
     g->j1 = 1;
@@ -111,7 +124,11 @@ fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *w
     if (g == NULL) {
         return FSA_E_ARG;
     }
+#if FSA_GOV_CONDITION
+    return fsa_cond_ingest(&g->map, g->cond, tile, g->cfg.terrain_sigma_m, written);
+#else
     return fsa_terrain_ingest(&g->map, tile, written);
+#endif
 }
 
 /* Whether the plan was fitted through exactly these vertices (the fit is
@@ -425,12 +442,23 @@ static uint32_t keep_point(fsa_window_point *wp, const fsa_path_point *p, fsa_po
 static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, fsa_polygon *total,
                              int *dsm_plane, int *exact)
 {
+    const fsa_options *opt = &g->cfg.options;
+#if FSA_GOV_CONDITION
+    /* the contacts' standard errors as the planes' interval box (zero on
+     * exact terrain: the exact code path, bit for bit) */
+    fsa_options o = g->cfg.options;
+    fsa_status bs = fsa_cond_bounds(&g->map, g->cond, &g->cfg.vehicle, p,
+                                    g->cfg.terrain_confidence_k, &o.bounds);
+    if (bs != FSA_OK) {
+        return bs;
+    }
+    opt = &o;
+#endif
 #if FSA_GOV_EXACT3D
-    return fsa_model_eval_total(&g->cfg.vehicle, p, &g->map, &g->cfg.options, &g->x3, total,
-                                dsm_plane, exact);
+    return fsa_model_eval_total(&g->cfg.vehicle, p, &g->map, opt, &g->x3, total, dsm_plane, exact);
 #else
     *exact = 1;
-    return fsa_eval_point_total(&g->cfg.vehicle, p, &g->cfg.options, total, dsm_plane);
+    return fsa_eval_point_total(&g->cfg.vehicle, p, opt, total, dsm_plane);
 #endif
 }
 

@@ -624,7 +624,7 @@ fsa_status fsa_surface_se(const fsa_terrain *t, double x, double y, double ux, d
 fsa_status fsa_surface_bounds(const fsa_terrain *t, const fsa_vehicle *v, const fsa_path_point *pt,
                               double k_conf, fsa_geom_bounds *out)
 {
-    double ux, uy, sz[FSA_WHEELS], sc[FSA_WHEELS], a_l, rear_z, rear_c, bz, bc;
+    double ux, uy, sz[FSA_WHEELS], sc[FSA_WHEELS], bz, bc;
     int w;
     if (t == NULL || t->fit == NULL || v == NULL || pt == NULL || out == NULL ||
         !(k_conf >= 0.0) || !isfinite(k_conf) || !isfinite(pt->psi_rad)) {
@@ -642,14 +642,20 @@ fsa_status fsa_surface_bounds(const fsa_terrain *t, const fsa_vehicle *v, const 
         sz[w] = k_conf * sz[w] + bz;
         sc[w] = k_conf * sc[w] + bc;
     }
-    a_l = v->cg_behind_front_m / v->wheelbase_m;
-    rear_z = sz[FSA_WHEEL_RL] + sz[FSA_WHEEL_RR];
-    rear_c = sc[FSA_WHEEL_RL] + sc[FSA_WHEEL_RR];
-    out->w_ss[0] = rear_c / v->track_m;
-    out->w_ss[1] = (sc[FSA_WHEEL_F] + 0.5 * rear_c) / v->wheelbase_m;
-    out->w_ss[2] = 0.0;
-    out->k_m1 = ((1.0 - a_l) * sc[FSA_WHEEL_F] + 0.5 * a_l * rear_c) +
-                v->cg_height_m * (out->w_ss[0] > out->w_ss[1] ? out->w_ss[0] : out->w_ss[1]);
-    out->tilt_rad = (sz[FSA_WHEEL_F] + 0.5 * rear_z) / v->wheelbase_m + rear_z / v->track_m;
+    fsa_surface_box(v, sz, sc, out);
     return FSA_OK;
+}
+
+void fsa_surface_box(const fsa_vehicle *v, const double dz_m[FSA_WHEELS],
+                     const double dc_m1[FSA_WHEELS], fsa_geom_bounds *out)
+{
+    double a_l = v->cg_behind_front_m / v->wheelbase_m;
+    double rear_z = dz_m[FSA_WHEEL_RL] + dz_m[FSA_WHEEL_RR];
+    double rear_c = dc_m1[FSA_WHEEL_RL] + dc_m1[FSA_WHEEL_RR];
+    out->w_ss[0] = rear_c / v->track_m;
+    out->w_ss[1] = (dc_m1[FSA_WHEEL_F] + 0.5 * rear_c) / v->wheelbase_m;
+    out->w_ss[2] = 0.0;
+    out->k_m1 = ((1.0 - a_l) * dc_m1[FSA_WHEEL_F] + 0.5 * a_l * rear_c) +
+                v->cg_height_m * (out->w_ss[0] > out->w_ss[1] ? out->w_ss[0] : out->w_ss[1]);
+    out->tilt_rad = (dz_m[FSA_WHEEL_F] + 0.5 * rear_z) / v->wheelbase_m + rear_z / v->track_m;
 }

@@ -155,6 +155,23 @@ extern "C" {
 #define FSA_GOV_INCREMENTAL 1
 #endif
 
+/** 1: the governor conditions each tile with a declared noise (its
+ *  per-cell variance, or fsa_governor_config.terrain_sigma_m) when it
+ *  arrives: the heights are replaced in place by a local quadratic fit
+ *  (fsa/condition.h) and each stamp block keeps one byte of its noise
+ *  (1 B a block), whose standard errors enter the planes as the interval
+ *  box of fsa_options.bounds (k = terrain_confidence_k); 0 (the default
+ *  where FSA_PLANE_BOUNDS is 0: the small build): tiles' variances are
+ *  validated and dropped, as before. Needs FSA_PLANE_BOUNDS. */
+#ifndef FSA_GOV_CONDITION
+#define FSA_GOV_CONDITION FSA_PLANE_BOUNDS
+#endif
+/** Half-size, cells, of the conditioning fit's window (2R + 1 cells a
+ *  side), 1 .. 8 (docs/results.md §8.1: 5 at 0.25 m cells). */
+#ifndef FSA_GOV_COND_RADIUS
+#define FSA_GOV_COND_RADIUS 5
+#endif
+
 /* ---- Range checks ------------------------------------------------------- */
 
 #if FSA_TERRAIN_MAX_DIM < 4 || FSA_TERRAIN_MAX_DIM > 32768
@@ -205,6 +222,15 @@ extern "C" {
 #if FSA_GOV_INCREMENTAL != 0 && FSA_GOV_INCREMENTAL != 1
 #error "FSA_GOV_INCREMENTAL must be 0 or 1"
 #endif
+#if FSA_GOV_CONDITION != 0 && FSA_GOV_CONDITION != 1
+#error "FSA_GOV_CONDITION must be 0 or 1"
+#endif
+#if FSA_GOV_CONDITION && !FSA_PLANE_BOUNDS
+#error "FSA_GOV_CONDITION needs FSA_PLANE_BOUNDS (the planes' interval box)"
+#endif
+#if FSA_GOV_COND_RADIUS < 1 || FSA_GOV_COND_RADIUS > 8
+#error "FSA_GOV_COND_RADIUS must be 1 .. 8"
+#endif
 #if FSA_GOV_INCREMENTAL && !FSA_TERRAIN_CHANGES
 #error "FSA_GOV_INCREMENTAL needs FSA_TERRAIN_CHANGES (the map's record of changed blocks)"
 #endif
@@ -245,7 +271,9 @@ extern "C" {
 #define FSA_SIG_19_ FSA_SIG_MIX_(FSA_SIG_18_, FSA_SURFACE_MAX_RADIUS)
 #define FSA_SIG_20_ FSA_SIG_MIX_(FSA_SIG_19_, FSA_TERRAIN_CHANGES)
 #define FSA_SIG_21_ FSA_SIG_MIX_(FSA_SIG_20_, FSA_GOV_INCREMENTAL)
-#define FSA_BUILD_SIGNATURE FSA_SIG_21_
+#define FSA_SIG_22_ FSA_SIG_MIX_(FSA_SIG_21_, FSA_GOV_CONDITION)
+#define FSA_SIG_23_ FSA_SIG_MIX_(FSA_SIG_22_, FSA_GOV_COND_RADIUS)
+#define FSA_BUILD_SIGNATURE FSA_SIG_23_
 
 /** The library's own FSA_BUILD_SIGNATURE (as it was compiled). O(1). */
 uint32_t fsa_build_signature(void);

@@ -37,6 +37,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "fsa/condition.h"
 #include "fsa/config.h"
 #include "fsa/fsa.h"
 #include "fsa/model.h"
@@ -76,6 +77,16 @@ typedef struct fsa_governor_config {
      *  until then (fsa_governor_update). Default 0: no prediction, the cap is
      *  for the pose as received (the daemon's default is 100 ms). */
     int64_t actuation_latency_us;
+#if FSA_GOV_CONDITION
+    /** Tiles with a declared noise are conditioned when they arrive
+     *  (fsa/condition.h) and each point's FSA holds for every terrain
+     *  within terrain_confidence_k standard errors of the fit, in [0, 10];
+     *  default 2. Absent in a build with FSA_GOV_CONDITION 0. */
+    double terrain_confidence_k;
+    /** Noise sigma, m, of tile cells without a variance (NaN or none), in
+     *  [0, FSA_COND_SIGMA_MAX_M]; default 0: such cells are exact. */
+    double terrain_sigma_m;
+#endif
 } fsa_governor_config;
 
 /** Largest actuation latency accepted, us (1 s: 20 m at 20 m/s). */
@@ -132,6 +143,9 @@ typedef struct fsa_governor {
     fsa_interval K[FSA_WINDOW_MAX_POINTS]; /**< controllable sets, sd^2 */
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node node[FSA_GOV_NODES]; /**< beside win[1 + j mod FSA_GOV_NODES] */
+#endif
+#if FSA_GOV_CONDITION
+    fsa_cond_code cond[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)]; /**< per block */
 #endif
 #if FSA_GOV_EXACT3D
     fsa_x3_work x3;           /**< the exact model's LP and projection (scratch) */

@@ -203,6 +203,14 @@ fsa_status fsa_surface_se(const fsa_terrain *t, double x, double y, double ux, d
 fsa_status fsa_surface_bounds(const fsa_terrain *t, const fsa_vehicle *v, const fsa_path_point *pt,
                               double k_conf, fsa_geom_bounds *out);
 
+/** The interval box of fsa_surface_bounds from the contacts' half-widths
+ *  already formed: dz_m[w] of each contact's height (m) and dc_m1[w] of its
+ *  curvature along the heading (1/m), each >= 0 (the formulas of
+ *  fsa_surface_bounds; what the governor's conditioned map, fsa/condition.h,
+ *  uses with its own standard errors). v valid (not checked). O(1). */
+void fsa_surface_box(const fsa_vehicle *v, const double dz_m[FSA_WHEELS],
+                     const double dc_m1[FSA_WHEELS], fsa_geom_bounds *out);
+
 /** Attach nodes to t: from then on t's height queries (fsa_terrain_height*,
  *  with or without a memo) answer from fsa_surface_height; NULL detaches. */
 void fsa_surface_attach(fsa_terrain *t, const fsa_surface_node *nodes);

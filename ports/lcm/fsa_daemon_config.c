@@ -41,6 +41,10 @@ static int config_keys(fsa_daemon_config *c, fsa_ini_vehicle *iv, ms_fields *ms,
     int n = fsa_ini_vehicle_keys(iv, k, cap);
     const fsa_ini_key rest[] = {
         IKEY("map", "nx", nx), IKEY("map", "ny", ny), DKEY("map", "cell_m", &g->cell_m),
+#if FSA_GOV_CONDITION
+        DKEY("map", "terrain_confidence_k", &g->terrain_confidence_k),
+        DKEY("map", "terrain_sigma", &g->terrain_sigma_m),
+#endif
         DKEY("window", "step_m", &g->step_m), DKEY("window", "horizon_m", &g->horizon_m),
         IKEY("window", "max_points", pts), DKEY("window", "x_end_m2ps2", &g->x_end_m2ps2),
         DKEY("limits", "pose_max_age_ms", &ms->pose_age),
@@ -143,6 +147,13 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
             return FSA_FILE_E_INPUT;
         }
     }
+#if FSA_GOV_CONDITION
+    if (!(g->terrain_confidence_k >= 0.0 && g->terrain_confidence_k <= 10.0) ||
+        !(g->terrain_sigma_m >= 0.0 && g->terrain_sigma_m <= FSA_COND_SIGMA_MAX_M)) {
+        return range_error(err, "[map] terrain_confidence_k must be in [0, 10], terrain_sigma "
+                                "in [0, 1] m");
+    }
+#endif
     {
         /* The governor's own checks decide the rest (one place for them). */
         fsa_status gs = fsa_governor_config_check(g);
@@ -161,6 +172,11 @@ void fsa_daemon_config_help(void)
 {
     fsa_daemon_config c = fsa_daemon_config_default();
     const fsa_governor_config *g = &c.node.gov;
+#if FSA_GOV_CONDITION
+    double help_k = g->terrain_confidence_k, help_sigma = g->terrain_sigma_m;
+#else
+    double help_k = 0.0, help_sigma = 0.0; /* refused in this build: no conditioning */
+#endif
     printf("Config file (INI; every section but [vehicle] optional):\n"
            "  [vehicle]  mass wheelbase track cg_behind_front cg_height ixx iyy izz mu_x mu_y v_max\n"
            "             (SI units, all required; as the fsa-analyze vehicle file)\n"
@@ -168,7 +184,12 @@ void fsa_daemon_config_help(void)
            "             contacts = tricycle | four, friction = inscribed | circumscribed,\n"
            "             friction_sides = 3..8 (default 8), gyroscopic = 0 | 1 (default 0)\n"
            "  [map]      nx = %d, ny = %d (cells, <= %d), cell_m = %g: the rolling local\n"
-           "             heightmap; tiles must have cell_m as their resolution\n"
+           "             heightmap; tiles must have cell_m as their resolution;\n"
+           "             terrain_confidence_k = %g (0..10): tiles that declare their noise (a\n"
+           "             per-cell variance, or terrain_sigma) are conditioned when they arrive\n"
+           "             (a local quadratic fit of the heights) and each cap holds for any\n"
+           "             terrain within k standard errors of the fit; terrain_sigma = %g (m,\n"
+           "             0..1): the noise of tile cells without a variance (0: exact)\n"
            "  [window]   step_m = %g, horizon_m = %g, max_points = %d (<= %d), x_end_m2ps2 = %g:\n"
            "             look-ahead spacing and length, its point budget, and the sd^2 allowed\n"
            "             at its end (0: able to stop within the horizon)\n"
@@ -191,7 +212,8 @@ void fsa_daemon_config_help(void)
            "             data_id = 0x%04X (E2E data ID in the CRC), period_ms = %g (frame period:\n"
            "             a whole multiple of the control period, 1000 / rate_hz ms),\n"
            "             candump = (none: path of a candump-format log of the frames)\n",
-           g->map_nx, g->map_ny, FSA_GOV_MAP_DIM, g->cell_m, g->step_m, g->horizon_m,
+           g->map_nx, g->map_ny, FSA_GOV_MAP_DIM, g->cell_m, help_k, help_sigma, g->step_m,
+           g->horizon_m,
            g->max_points, FSA_WINDOW_MAX_POINTS, g->x_end_m2ps2, g->pose_max_age_us / 1000.0,
            g->terrain_max_age_us / 1000.0, c.node.plan_max_age_us / 1000.0,
            c.node.future_tol_us / 1000.0, c.node.max_jump_m,

@@ -1,0 +1,252 @@
+/* The governor's conditioned map (fsa/condition.h): exact data unchanged
+ * bit for bit, the standard errors covering a known quadratic's heights and
+ * curvatures at about the nominal rate, and the governor's caps on noisy
+ * tiles against the same scene noise-free. */
+#include "support.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fsa/condition.h"
+#include "fsa/governor.h"
+
+#define N 64
+#define CELL 0.25
+
+static fsa_cell cells_a[N * N], cells_b[N * N];
+static fsa_terrain_block blocks_a[FSA_TERRAIN_STAMP_SLOTS(N, N)], blocks_b[FSA_TERRAIN_STAMP_SLOTS(N, N)];
+static fsa_cond_code codes[FSA_TERRAIN_STAMP_SLOTS(N, N)];
+static float th[N * N], tv[N * N];
+
+/* A seeded standard normal (xorshift + Box-Muller): the test's own noise. */
+static double gauss(uint64_t *s)
+{
+    double u1, u2;
+    *s ^= *s << 13; *s ^= *s >> 7; *s ^= *s << 17;
+    u1 = ((double)(*s >> 11) + 0.5) / 9007199254740992.0;
+    *s ^= *s << 13; *s ^= *s >> 7; *s ^= *s << 17;
+    u2 = ((double)(*s >> 11) + 0.5) / 9007199254740992.0;
+    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+}
+
+static void terrain(fsa_terrain *t, fsa_cell *c, fsa_terrain_block *b)
+{
+    assert_int_equal(fsa_terrain_init(t, c, N * N, N, N, CELL, 0.0, 0.0), FSA_OK);
+    assert_int_equal(fsa_terrain_attach_stamps(t, b, FSA_TERRAIN_STAMP_SLOTS(N, N)), FSA_OK);
+}
+
+static fsa_tile tile_of(const float *var)
+{
+    fsa_tile tl;
+    memset(&tl, 0, sizeof tl);
+    tl.nx = tl.ny = N;
+    tl.cell_m = CELL;
+    tl.stamp_us = 1000;
+    tl.h = th;
+    tl.var = var;
+    return tl;
+}
+
+/* No noise declared (no variance, NaN variances, or zeros; sigma 0): the
+ * map holds exactly what fsa_terrain_ingest writes and every code is 0. */
+static void test_no_noise_identical(void **state)
+{
+    fsa_terrain a, b;
+    uint64_t s = 7;
+    int k, pass;
+    (void)state;
+    for (k = 0; k < N * N; ++k) {
+        th[k] = (float)(0.3 * gauss(&s));
+    }
+    for (pass = 0; pass < 3; ++pass) {
+        fsa_tile tl;
+        for (k = 0; k < N * N; ++k) {
+            tv[k] = pass == 1 ? NAN : 0.0f;
+        }
+        tl = tile_of(pass == 0 ? NULL : tv);
+        terrain(&a, cells_a, blocks_a);
+        terrain(&b, cells_b, blocks_b);
+        memset(codes, 0, sizeof codes);
+        assert_int_equal(fsa_terrain_ingest(&a, &tl, NULL), FSA_OK);
+        assert_int_equal(fsa_cond_ingest(&b, codes, &tl, 0.0, NULL), FSA_OK);
+        assert_memory_equal(cells_a, cells_b, sizeof cells_a);
+        for (k = 0; k < FSA_TERRAIN_STAMP_SLOTS(N, N); ++k) {
+            assert_int_equal(codes[k], 0);
+        }
+    }
+}
+
+/* The code's sigma is never below what it encodes, and at most 2^(1/4)
+ * above (0.02 m is exact). */
+static void test_sigma_code(void **state)
+{
+    double sg;
+    (void)state;
+    assert_true(fabs(fsa_cond_sigma(fsa_cond_encode(0.02, FSA_COND_FIT)) - 0.02) < 1e-12);
+    assert_int_equal(fsa_cond_encode(0.0, FSA_COND_EXACT), 0);
+    for (sg = 1e-4; sg <= 1.0; sg *= 1.07) {
+        double q = fsa_cond_sigma(fsa_cond_encode(sg, FSA_COND_FIT));
+        assert_true(q >= sg && q <= sg * 1.1893);
+    }
+}
+
+static double quad(double x, double y) { return 0.05 * x * x - 0.03 * x * y + 0.08 * y * y + 0.1 * x; }
+/* its second derivative along (ux, uy) */
+static double quad_curv(double ux, double uy) { return 0.1 * ux * ux - 0.06 * ux * uy + 0.16 * uy * uy; }
+
+/* A quadratic surface under declared noise (sigma 2 cm on 0.25 m cells):
+ * the fit is exact for quadratics, so the conditioned map's errors are the
+ * noise's alone, and the +-2 SE intervals of the height and of the
+ * directional curvature (from the bicubic's heights by central differences
+ * within a cell) must hold the truth at about 95 % or more, and not be
+ * wildly conservative (RMS error over SE at least 0.25). */
+static void test_quadratic_coverage(void **state)
+{
+    const double sigma = 0.02;
+    int seed, in_z = 0, in_c = 0, n = 0;
+    double ssz = 0.0, ssc = 0.0, sez = 0.0, sec = 0.0;
+    (void)state;
+    for (seed = 1; seed <= 40; ++seed) {
+        fsa_terrain t;
+        fsa_tile tl;
+        uint64_t s = 1000u + (uint64_t)seed, r = 77u * (uint64_t)seed;
+        int k, p;
+        terrain(&t, cells_a, blocks_a);
+        memset(codes, 0, sizeof codes);
+        for (k = 0; k < N * N; ++k) {
+            double x = (k % N) * CELL, y = (k / N) * CELL;
+            th[k] = (float)(quad(x, y) + sigma * gauss(&s));
+            tv[k] = (float)(sigma * sigma);
+        }
+        tl = tile_of(tv);
+        assert_int_equal(fsa_cond_ingest(&t, codes, &tl, 0.0, NULL), FSA_OK);
+        for (p = 0; p < 12; ++p) {
+            /* interior points, 0.2 .. 0.8 of a cell in, away from the map's
+             * edge by two blocks: the edge block is RAW, its SE the triangle bound) */
+            double lo = 2.0 * FSA_STAMP_BLOCK * CELL, span = (N - 1) * CELL - 2.0 * lo;
+            double x = lo + span * (0.5 + 0.5 * tanh(gauss(&r))), y = lo + span * (0.5 + 0.5 * tanh(gauss(&r)));
+            double ang = 6.283185307179586 * (0.5 + gauss(&r) / 8.0), ux = cos(ang), uy = sin(ang);
+            double d = 0.01, z, zp, zm, se_z, se_c, c;
+            x = (floor(x / CELL) + 0.5) * CELL + 0.3 * CELL * tanh(gauss(&r));
+            y = (floor(y / CELL) + 0.5) * CELL + 0.3 * CELL * tanh(gauss(&r));
+            assert_int_equal(fsa_terrain_height(&t, x, y, &z, NULL, NULL), FSA_OK);
+            assert_int_equal(fsa_terrain_height(&t, x + d * ux, y + d * uy, &zp, NULL, NULL), FSA_OK);
+            assert_int_equal(fsa_terrain_height(&t, x - d * ux, y - d * uy, &zm, NULL, NULL), FSA_OK);
+            assert_int_equal(fsa_cond_se(&t, codes, x, y, ux, uy, &se_z, &se_c), FSA_OK);
+            assert_true(se_z > 0.0 && se_c > 0.0);
+            c = (zp - 2.0 * z + zm) / (d * d);
+            in_z += fabs(z - quad(x, y)) <= 2.0 * se_z;
+            in_c += fabs(c - quad_curv(ux, uy)) <= 2.0 * se_c;
+            ssz += (z - quad(x, y)) * (z - quad(x, y));
+            ssc += (c - quad_curv(ux, uy)) * (c - quad_curv(ux, uy));
+            sez += se_z * se_z;
+            sec += se_c * se_c;
+            n++;
+        }
+    }
+    print_message("coverage +-2 SE: height %d / %d, curvature %d / %d; RMS/SE height %.3f, curvature %.3f\n",
+                  in_z, n, in_c, n, sqrt(ssz / sez), sqrt(ssc / sec));
+    assert_true(in_z >= (int)(0.93 * n));
+    assert_true(in_c >= (int)(0.93 * n));
+    assert_true(sqrt(ssz / sez) >= 0.25 && sqrt(ssz / sez) <= 1.0);
+    assert_true(sqrt(ssc / sec) >= 0.25 && sqrt(ssc / sec) <= 1.0);
+}
+
+/* ---- The governor on noisy tiles ---------------------------------------- */
+
+typedef double (*world_fn)(double x, double y);
+
+static fsa_governor gov;
+static float gov_h[256 * 256], gov_v[256 * 256];
+
+/* The world over the whole map as one tile, with seeded noise of sigma
+ * (m) declared as each cell's variance (0: no noise, no variance). */
+static void sense_noisy(world_fn f, double sigma, uint64_t seed)
+{
+    fsa_tile t;
+    int32_t i, j;
+    uint64_t s = seed;
+    memset(&t, 0, sizeof t);
+    t.nx = gov.map.nx;
+    t.ny = gov.map.ny;
+    t.cell_m = gov.map.cell_m;
+    t.x0_m = gov.map.x0_m;
+    t.y0_m = gov.map.y0_m;
+    t.stamp_us = 1000;
+    t.h = gov_h;
+    t.var = sigma > 0.0 ? gov_v : NULL;
+    for (j = 0; j < t.ny; ++j) {
+        for (i = 0; i < t.nx; ++i) {
+            double x = t.x0_m + i * t.cell_m, y = t.y0_m + j * t.cell_m;
+            gov_h[i + t.nx * j] = (float)(f(x, y) + (sigma > 0.0 ? sigma * gauss(&s) : 0.0));
+            gov_v[i + t.nx * j] = (float)(sigma * sigma);
+        }
+    }
+    assert_int_equal(fsa_governor_ingest(&gov, &t, NULL), FSA_OK);
+}
+
+/* Mean of the cap profile over the window, and the update's output. */
+static double drive_cap(world_fn f, double sigma, uint64_t seed, double k, fsa_governor_output *o)
+{
+    fsa_governor_config c = fsa_governor_config_default();
+    fsa_vehicle_state st;
+    double sum = 0.0;
+    int i;
+    c.horizon_m = 20.0;
+    c.vehicle.v_max_mps = 20.0;
+    c.terrain_confidence_k = k;
+    assert_int_equal(fsa_governor_init(&gov, &c, 0.0, 0.0), FSA_OK);
+    sense_noisy(f, sigma, seed);
+    memset(&st, 0, sizeof st);
+    st.stamp_us = 2000;
+    st.x_m = -10.0;
+    st.speed_mps = 5.0;
+    assert_int_equal(fsa_governor_update(&gov, &st, 2000, o), FSA_OK);
+    for (i = 0; i < o->n_points; ++i) {
+        sum += fsa_governor_profile_cap(&gov, i);
+    }
+    return o->n_points > 0 ? sum / o->n_points : 0.0;
+}
+
+static double w_flat(double x, double y) { (void)x; (void)y; return 0.0; }
+static double w_swell(double x, double y) { return 0.3 * sin(0.25 * x) * cos(0.2 * y); }
+
+/* Flat and gently rolling ground under 2 cm of declared noise. With k = 0
+ * (the fit alone) the cap profile is within 5 % of the noise-free one and
+ * never STOPs where the noise-free governor does not; with k = 2 it is
+ * never above the noise-free profile by more than 2 % (the box only
+ * removes). Issue 12's >= 0.9 with k = 2 is NOT met by this design
+ * (docs/results.md §8.1: 0.40 on flat ground); the figures are printed. */
+static void test_governor_smooth_noisy(void **state)
+{
+    world_fn fs[2] = {w_flat, w_swell};
+    int w;
+    uint64_t seed;
+    (void)state;
+    for (w = 0; w < 2; ++w) {
+        fsa_governor_output o0, o;
+        double c0 = drive_cap(fs[w], 0.0, 1, 2.0, &o0);
+        for (seed = 1; seed <= 3; ++seed) {
+            double c = drive_cap(fs[w], 0.02, seed, 2.0, &o), ck;
+            print_message("world %d seed %d: k=2 mean profile cap %.3f vs %.3f noise-free (%.3f)\n",
+                          w, (int)seed, c, c0, c / c0);
+            assert_true(c <= 1.02 * c0);
+            ck = drive_cap(fs[w], 0.02, seed, 0.0, &o);
+            print_message("world %d seed %d: k=0 %.3f (%.3f)\n", w, (int)seed, ck, ck / c0);
+            assert_true(fabs(ck / c0 - 1.0) <= 0.05);
+            assert_true(!(o.flags & FSA_GOV_F_STOP) || (o0.flags & FSA_GOV_F_STOP));
+        }
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_no_noise_identical),
+        cmocka_unit_test(test_sigma_code),
+        cmocka_unit_test(test_quadratic_coverage),
+        cmocka_unit_test(test_governor_smooth_noisy),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
