@@ -10,6 +10,12 @@
 #define R FSA_GOV_COND_RADIUS
 #define W (2 * R + 1)
 #define SIGMA_BITS 0x3Fu
+/* The bias test's small window (half-size, cells) and threshold: a node
+ * whose two fits part by more than BIAS_GAMMA SE of their difference (at
+ * 5, a false alarm on pure noise has P < 6e-7 a node) */
+#define BIAS_R 2
+#define BIAS_GAMMA 5.0
+#define FSA_COND_DROP 7 /* a cell too noisy to keep (internal) */
 #define STATE_SHIFT 6
 
 /* Largest 2-norm, over the query's place in its cell (a 65 x 65 grid of
@@ -19,13 +25,34 @@
  * query of the fitted map. Computed by the independent program of
  * test_condition (test_se_table), which also checks them against a Monte
  * Carlo of the map itself. SE_MARGIN covers the grid's step. */
-static const double SE_Z[9] = {1.0, 0.75604, 0.40750, 0.28946, 0.22627,
-                               0.18629, 0.15854, 0.13809, 0.12236};
-static const double SE_XX[9] = {6.78233, 4.03688, 0.91743, 0.37446, 0.19539,
-                                0.11718, 0.07687, 0.05369, 0.03928};
-static const double SE_XY[9] = {3.81250, 1.45493, 0.29393, 0.10804, 0.05139,
-                                0.02841, 0.01734, 0.01136, 0.00784};
-#define SE_MARGIN 1.01
+static const double SE_Z[17] = {1.0, 0.75604, 0.40750, 0.28946, 0.22627, 0.18629, 0.15854,
+                                0.13809, 0.12236, 0.10988, 0.09973, 0.09130, 0.08420, 0.07813,
+                                0.07287, 0.06828, 0.06424};
+static const double SE_XX[17] = {6.78233, 4.03688, 0.91743, 0.37446, 0.19539, 0.11718,
+                                 0.07687, 0.05369, 0.03928, 0.02977, 0.02321, 0.01852,
+                                 0.01506, 0.01244, 0.01042, 0.00884, 0.00757};
+static const double SE_XY[17] = {3.81250, 1.45493, 0.29393, 0.10804, 0.05139, 0.02841,
+                                 0.01734, 0.01136, 0.00784, 0.00564, 0.00419, 0.00320,
+                                 0.00250, 0.00199, 0.00161, 0.00132, 0.00110};
+/* The largest 2-norm, over the direction of the line and the place of the
+ * middle point in its cell (9 directions x 8 x 8 places), of the central
+ * second difference (z(p + D u) - 2 z(p) + z(p - D u)) / D^2 of the fitted
+ * map's bicubic, for D = 0.5, 1 and 2 cells (index R - 1): the standard
+ * error of the curvature the governor differentiates from three poses D
+ * apart (fsa_path_differentiate_at). A second difference is the second
+ * derivative averaged over a triangle of half-width D, so it is far
+ * smoother than the bicubic's pointwise second derivative (SE_XX); with
+ * unequal spacings D1, D2 >= D it is smaller still (checked numerically,
+ * test_condition). */
+static const double FD_STEP[3] = {0.5, 1.0, 2.0};
+static const double SE_FD[3][16] = {
+    {2.69021, 0.62087, 0.25804, 0.13607, 0.08207, 0.05400, 0.03777, 0.02765, 0.02096, 0.01634,
+     0.01303, 0.01059, 0.00874, 0.00732, 0.00620, 0.00531},
+    {1.53219, 0.41296, 0.17768, 0.09430, 0.05672, 0.03734, 0.02612, 0.01910, 0.01445, 0.01124,
+     0.00894, 0.00725, 0.00598, 0.00499, 0.00422, 0.00361},
+    {0.47434, 0.21418, 0.10902, 0.06209, 0.03867, 0.02576, 0.01807, 0.01324, 0.01002, 0.00778,
+     0.00618, 0.00500, 0.00411, 0.00342, 0.00289, 0.00246}};
+#define SE_MARGIN 1.02
 /* Any mix of fitted and raw cells of SE <= sigma (||f|| <= 1): the triangle
  * bound sum_c |w_c| sigma. Catmull-Rom: sum |w| <= 1.25, sum |w'| <= 3.0,
  * sum |w''| <= 12 (per cell, at f = 0 or 1). */
@@ -59,8 +86,11 @@ static int code_state(fsa_cond_code c) { return (int)((unsigned)c >> STATE_SHIFT
 static fsa_cond_code code_max(fsa_cond_code a, fsa_cond_code b)
 {
     unsigned qa = (unsigned)a & SIGMA_BITS, qb = (unsigned)b & SIGMA_BITS;
-    int sa = code_state(a), sb = code_state(b);
-    return (fsa_cond_code)((qa > qb ? qa : qb) | ((unsigned)(sa > sb ? sa : sb) << STATE_SHIFT));
+    int sa = code_state(a), sb = code_state(b), s = sa > sb ? sa : sb;
+    if ((sa == FSA_COND_FIT && sb == FSA_COND_SMALL) || (sa == FSA_COND_SMALL && sb == FSA_COND_FIT)) {
+        s = FSA_COND_RAW; /* two fits side by side: no table for the mix */
+    }
+    return (fsa_cond_code)((qa > qb ? qa : qb) | ((unsigned)s << STATE_SHIFT));
 }
 
 static int32_t block_index(const fsa_terrain *t, int32_t bx, int32_t by)
@@ -94,17 +124,19 @@ static fsa_cond_code cell_code(const fsa_terrain *t, const fsa_cond_code *codes,
  * under product weights, where the odd moments vanish and only (1, x^2/2,
  * y^2/2) couple with the height (Fan & Gijbels 1996, §3.2.2). */
 typedef struct kernel {
+    int r;                  /* half-size, cells */
     double p[W], q[W], r0, r1;
 } kernel;
 
-static void kernel_init(kernel *k)
+static void kernel_init(kernel *k, int r)
 {
     double s0 = 0.0, s2 = 0.0, s4 = 0.0, a, b, c, det;
     int d;
-    for (d = -R; d <= R; ++d) {
-        double u = (double)d / (R + 1.0), w = 1.0 - u * u;
-        k->p[d + R] = w;
-        k->q[d + R] = 0.5 * w * d * d;
+    k->r = r;
+    for (d = -r; d <= r; ++d) {
+        double u = (double)d / (r + 1.0), w = 1.0 - u * u;
+        k->p[d + r] = w;
+        k->q[d + r] = 0.5 * w * d * d;
         s0 += w;
         s2 += w * d * d;
         s4 += w * d * d * d * d;
@@ -117,6 +149,38 @@ static void kernel_init(kernel *k)
     det = a * c - 2.0 * b * b;
     k->r0 = c / det;
     k->r1 = -b / det;
+}
+
+/* Weight of cell (a, b) in kernel k's height (0 outside it). */
+static double kernel_weight(const kernel *k, int a, int b)
+{
+    if (a < -k->r || a > k->r || b < -k->r || b > k->r) {
+        return 0.0;
+    }
+    return k->r0 * k->p[a + k->r] * k->p[b + k->r] +
+           k->r1 * (k->q[a + k->r] * k->p[b + k->r] + k->p[a + k->r] * k->q[b + k->r]);
+}
+
+/* The two fits of a tile: the window of half-size R and the small one of
+ * BIAS_R, whose difference tests the large fit's bias (below). */
+typedef struct kernels {
+    kernel big, small;
+    double diff_norm;       /* || f_big - f_small ||: the difference's SE for unit noise */
+} kernels;
+
+static void kernels_init(kernels *k)
+{
+    double ss = 0.0;
+    int a, b;
+    kernel_init(&k->big, R);
+    kernel_init(&k->small, BIAS_R);
+    for (b = -R; b <= R; ++b) {
+        for (a = -R; a <= R; ++a) {
+            double d = kernel_weight(&k->big, a, b) - kernel_weight(&k->small, a, b);
+            ss += d * d;
+        }
+    }
+    k->diff_norm = sqrt(ss);
 }
 
 /* One tap: the tile's raw cell where it has one, else the map's (fitted or
@@ -157,25 +221,37 @@ static int tap(const ctx *c, int32_t i, int32_t j, double *z, double *var)
     return 1;
 }
 
-/* Fit logical cell (i, j) (written by the tile): *z the fitted height,
- * *var the largest tap variance; returns the node's state. */
-static int fit_node(const ctx *c, const kernel *k, int32_t i, int32_t j, double *z, double *var)
+/* Fit logical cell (i, j) (written by the tile) with both windows: *zb,
+ * *zs the large and small fits' heights, *var the largest tap variance;
+ * returns EXACT (no noise in the window), RAW (a tap unknown: no fit) or
+ * FIT. */
+static int fit_node(const ctx *c, const kernels *k, int32_t i, int32_t j, double *zb, double *zs,
+                    double *var)
 {
-    double zs = 0.0, vmax = 0.0;
+    const kernel *g = &k->big, *h = &k->small;
+    double big = 0.0, sml = 0.0, vmax = 0.0;
     int a, b, ok = 1;
     for (b = -R; b <= R; ++b) {
-        double sp = 0.0, sq = 0.0;
+        double sp = 0.0, sq = 0.0, tp = 0.0, tq = 0.0;
         for (a = -R; a <= R; ++a) {
-            double h, v;
-            if (!tap(c, i + a, j + b, &h, &v)) {
+            double z, v;
+            if (!tap(c, i + a, j + b, &z, &v)) {
                 ok = 0;
                 continue;
             }
             vmax = v > vmax ? v : vmax;
-            sp += k->p[a + R] * h;
-            sq += k->q[a + R] * h;
+            sp += g->p[a + R] * z;
+            sq += g->q[a + R] * z;
+            if (a >= -BIAS_R && a <= BIAS_R) {
+                tp += h->p[a + BIAS_R] * z;
+                tq += h->q[a + BIAS_R] * z;
+            }
         }
-        zs += k->r0 * k->p[b + R] * sp + k->r1 * (k->q[b + R] * sp + k->p[b + R] * sq);
+        big += g->r0 * g->p[b + R] * sp + g->r1 * (g->q[b + R] * sp + g->p[b + R] * sq);
+        if (b >= -BIAS_R && b <= BIAS_R) {
+            sml += h->r0 * h->p[b + BIAS_R] * tp +
+                   h->r1 * (h->q[b + BIAS_R] * tp + h->p[b + BIAS_R] * tq);
+        }
     }
     *var = vmax;
     if (!(vmax > 0.0)) {
@@ -184,7 +260,8 @@ static int fit_node(const ctx *c, const kernel *k, int32_t i, int32_t j, double 
     if (!ok) {
         return FSA_COND_RAW;
     }
-    *z = zs;
+    *zb = big;
+    *zs = sml;
     return FSA_COND_FIT;
 }
 
@@ -205,9 +282,23 @@ static int tile_noisy(const fsa_tile *tile, double sigma2)
 static int32_t imax(int32_t a, int32_t b) { return a > b ? a : b; }
 static int32_t imin(int32_t a, int32_t b) { return a < b ? a : b; }
 
+static void put(fsa_terrain *t, int32_t i, int32_t j, double z)
+{
+    fsa_cell *cell = &t->cells[storage_index(t, i, j)], e = encode(t, z);
+    if (!(*cell == e)) {
+        *cell = e;
+        mark_cell(t, i, j);
+    }
+}
+
 /* Condition the cells of block (bx, by) the tile wrote; returns the
- * block's new code. */
-static fsa_cond_code condition_block(const ctx *c, const kernel *k, int32_t bx, int32_t by)
+ * block's new code. Bias (Lepski's comparison of scales; Lepski, Mammen &
+ * Spokoiny 1997): where at one node of the block the large fit parts from
+ * the small one by more than BIAS_GAMMA standard errors of their
+ * difference, a feature narrower than the large window is there, and the
+ * whole block takes the small fit (state SMALL: its own, larger, standard
+ * errors) so that the feature is not flattened. k NULL: exact data. */
+static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx, int32_t by)
 {
     fsa_terrain *t = c->t;
     int32_t B = FSA_STAMP_BLOCK, bi0 = bx * B - t->gx0, bj0 = by * B - t->gy0, i, j;
@@ -216,14 +307,16 @@ static fsa_cond_code condition_block(const ctx *c, const kernel *k, int32_t bx, 
     int32_t in_map = (imin(bi0 + B - 1, t->nx - 1) - imax(bi0, 0) + 1) *
                      (imin(bj0 + B - 1, t->ny - 1) - imax(bj0, 0) + 1);
     int32_t n = 0, slot = block_index(t, bx, by);
-    double vmax = 0.0;
-    int st = FSA_COND_EXACT;
+    double vmax = 0.0, zb[FSA_STAMP_BLOCK * FSA_STAMP_BLOCK], zs[FSA_STAMP_BLOCK * FSA_STAMP_BLOCK];
+    int8_t sn[FSA_STAMP_BLOCK * FSA_STAMP_BLOCK];
+    int st = FSA_COND_EXACT, biased = 0, any_fit = 0;
     fsa_cond_code now;
     for (j = j0; j <= j1; ++j) {
         for (i = i0; i <= i1; ++i) {
-            int32_t kt = (i - c->di) + c->tile->nx * (j - c->dj);
-            double z = NAN, v = 0.0;
-            int s = FSA_COND_EXACT, drop = 0;
+            int32_t kt = (i - c->di) + c->tile->nx * (j - c->dj), m = (i - i0) + B * (j - j0);
+            double v = 0.0;
+            int s = FSA_COND_EXACT;
+            sn[m] = -1;
             if (!isfinite(c->tile->h[kt])) {
                 continue;
             }
@@ -231,20 +324,31 @@ static fsa_cond_code condition_block(const ctx *c, const kernel *k, int32_t bx, 
             if (k == NULL) {
                 /* exact data: nothing to fit */
             } else if (tile_var(c, kt) > FSA_COND_SIGMA_MAX_M * FSA_COND_SIGMA_MAX_M) {
-                drop = 1; /* not terrain to vouch for: unknown */
+                s = FSA_COND_DROP; /* not terrain to vouch for: unknown */
             } else {
-                s = fit_node(c, k, i, j, &z, &v);
-            }
-            vmax = v > vmax ? v : vmax;
-            st = s > st ? s : st;
-            if (s == FSA_COND_FIT || drop) {
-                fsa_cell *cell = &t->cells[storage_index(t, i, j)], e = encode(t, z);
-                if (!(*cell == e)) {
-                    *cell = e;
-                    mark_cell(t, i, j);
+                s = fit_node(c, k, i, j, &zb[m], &zs[m], &v);
+                if (s == FSA_COND_FIT) {
+                    any_fit = 1;
+                    biased |= fabs(zb[m] - zs[m]) > BIAS_GAMMA * sqrt(v) * k->diff_norm;
                 }
             }
+            sn[m] = (int8_t)s;
+            vmax = v > vmax ? v : vmax;
+            st = s > st && s != FSA_COND_DROP ? s : st;
         }
+    }
+    for (j = j0; j <= j1; ++j) {
+        for (i = i0; i <= i1; ++i) {
+            int32_t m = (i - i0) + B * (j - j0);
+            if (sn[m] == FSA_COND_FIT) {
+                put(t, i, j, biased ? zs[m] : zb[m]);
+            } else if (sn[m] == FSA_COND_DROP) {
+                put(t, i, j, NAN);
+            }
+        }
+    }
+    if (any_fit && biased && st == FSA_COND_FIT) {
+        st = FSA_COND_SMALL;
     }
     now = fsa_cond_encode(sqrt(vmax), st);
     return n >= in_map ? now : code_max(now, c->codes[slot]);
@@ -255,7 +359,7 @@ fsa_status fsa_cond_ingest(fsa_terrain *t, fsa_cond_code *codes, const fsa_tile 
 {
     fsa_status st;
     ctx c;
-    kernel k;
+    kernels k;
     int32_t bx, by, B = FSA_STAMP_BLOCK, i0, i1, j0, j1;
     if (t == NULL || codes == NULL || t->blocks == NULL || !(sigma_m >= 0.0) ||
         !(sigma_m <= FSA_COND_SIGMA_MAX_M)) {
@@ -296,7 +400,7 @@ fsa_status fsa_cond_ingest(fsa_terrain *t, fsa_cond_code *codes, const fsa_tile 
         }
         return FSA_OK;
     }
-    kernel_init(&k);
+    kernels_init(&k);
     for (by = floor_div(t->gy0 + j0, B); by <= floor_div(t->gy0 + j1, B); ++by) {
         for (bx = floor_div(t->gx0 + i0, B); bx <= floor_div(t->gx0 + i1, B); ++bx) {
             int32_t slot = block_index(t, bx, by);
@@ -311,10 +415,11 @@ fsa_status fsa_cond_ingest(fsa_terrain *t, fsa_cond_code *codes, const fsa_tile 
 }
 
 fsa_status fsa_cond_se(const fsa_terrain *t, const fsa_cond_code *codes, double x, double y,
-                       double ux, double uy, double *se_z_m, double *se_curv_m1)
+                       double ux, double uy, double step_m, double *se_z_m, double *se_curv_m1)
 {
     int32_t B = FSA_STAMP_BLOCK, i, j, bx, by;
     double gx, gy, sig, cz, cxx, cxy, h2;
+    int r = 0; /* the fit's half-size where all the stencil's blocks share one */
     fsa_cond_code worst = 0;
     if (t == NULL || codes == NULL || se_z_m == NULL || se_curv_m1 == NULL || !isfinite(x) ||
         !isfinite(y) || !isfinite(ux) || !isfinite(uy)) {
@@ -339,10 +444,11 @@ fsa_status fsa_cond_se(const fsa_terrain *t, const fsa_cond_code *codes, double 
         *se_curv_m1 = 0.0;
         return FSA_OK;
     }
-    if (code_state(worst) == FSA_COND_FIT) {
-        cz = SE_MARGIN * SE_Z[R];
-        cxx = SE_MARGIN * SE_XX[R];
-        cxy = SE_MARGIN * SE_XY[R];
+    if (code_state(worst) == FSA_COND_FIT || code_state(worst) == FSA_COND_SMALL) {
+        r = code_state(worst) == FSA_COND_FIT ? R : BIAS_R;
+        cz = SE_MARGIN * SE_Z[r];
+        cxx = SE_MARGIN * SE_XX[r];
+        cxy = SE_MARGIN * SE_XY[r];
     } else {
         cz = TRI_Z;
         cxx = TRI_XX;
@@ -354,24 +460,32 @@ fsa_status fsa_cond_se(const fsa_terrain *t, const fsa_cond_code *codes, double 
      * its SE at most the sum of the parts' (zyy's table is zxx's: f is
      * symmetric in x and y) */
     *se_curv_m1 = sig * h2 * ((ux * ux + uy * uy) * cxx + 2.0 * fabs(ux * uy) * cxy);
+    if (r > 0 && step_m * t->inv_cell >= FD_STEP[0]) {
+        /* a second difference over poses step_m apart: the tighter table
+         * at the largest tabulated spacing not above it */
+        double d = step_m * t->inv_cell, fd;
+        int m = d >= FD_STEP[2] ? 2 : (d >= FD_STEP[1] ? 1 : 0);
+        fd = sig * h2 * SE_MARGIN * SE_FD[m][r - 1];
+        *se_curv_m1 = fd < *se_curv_m1 ? fd : *se_curv_m1;
+    }
     return FSA_OK;
 }
 
 fsa_status fsa_cond_bounds(const fsa_terrain *t, const fsa_cond_code *codes,
-                           const fsa_vehicle *v, const fsa_path_point *pt, double k_conf,
-                           fsa_geom_bounds *out)
+                           const fsa_vehicle *v, const fsa_path_point *pt, double step_m,
+                           double k_conf, fsa_geom_bounds *out)
 {
     double ux, uy, dz[FSA_WHEELS], dc[FSA_WHEELS];
     int w;
     if (t == NULL || codes == NULL || v == NULL || pt == NULL || out == NULL ||
-        !(k_conf >= 0.0) || !isfinite(k_conf) || !isfinite(pt->psi_rad)) {
+        !(k_conf >= 0.0) || !isfinite(k_conf) || !isfinite(pt->psi_rad) || !(step_m >= 0.0)) {
         return FSA_E_ARG;
     }
     ux = cos(pt->psi_rad);
     uy = sin(pt->psi_rad);
     for (w = 0; w < FSA_WHEELS; ++w) {
         fsa_status st = fsa_cond_se(t, codes, pt->pose.contact[w].x, pt->pose.contact[w].y, ux,
-                                    uy, &dz[w], &dc[w]);
+                                    uy, step_m, &dz[w], &dc[w]);
         if (st != FSA_OK) {
             return st;
         }

@@ -439,15 +439,17 @@ static uint32_t keep_point(fsa_window_point *wp, const fsa_path_point *p, fsa_po
  * exact model (the config check refuses EXACT3D there) calls the quasi-3D
  * evaluation directly, so that neither the exact model's code nor its
  * stack is on its call graph (the small build's 64 KiB, make cross). */
-static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, fsa_polygon *total,
-                             int *dsm_plane, int *exact)
+static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, double step_m,
+                             fsa_polygon *total, int *dsm_plane, int *exact)
 {
     const fsa_options *opt = &g->cfg.options;
-#if FSA_GOV_CONDITION
+#if !FSA_GOV_CONDITION
+    (void)step_m; /* no conditioning: no box */
+#else
     /* the contacts' standard errors as the planes' interval box (zero on
      * exact terrain: the exact code path, bit for bit) */
     fsa_options o = g->cfg.options;
-    fsa_status bs = fsa_cond_bounds(&g->map, g->cond, &g->cfg.vehicle, p,
+    fsa_status bs = fsa_cond_bounds(&g->map, g->cond, &g->cfg.vehicle, p, step_m,
                                     g->cfg.terrain_confidence_k, &o.bounds);
     if (bs != FSA_OK) {
         return bs;
@@ -460,6 +462,15 @@ static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, fsa_polyg
     *exact = 1;
     return fsa_eval_point_total(&g->cfg.vehicle, p, opt, total, dsm_plane);
 #endif
+}
+
+/* The smaller horizontal spacing of the stencil's ground-track points, m:
+ * what its second differences are taken over (fsa_cond_se). */
+static double track_spacing(const posed *a, const posed *b, const posed *c)
+{
+    double d1 = hypot(b->p.x_m - a->p.x_m, b->p.y_m - a->p.y_m);
+    double d2 = hypot(c->p.x_m - b->p.x_m, c->p.y_m - b->p.y_m);
+    return d1 < d2 ? d1 : d2;
 }
 
 /* Differentiate the stencil (a, b, c) at point `at` (one of them) with
@@ -484,7 +495,7 @@ static fsa_reason eval_stencil(sweep *w, posed *a, posed *b, posed *c, posed *at
     }
     at->p.status = FSA_OK;
     w->g->n_evaluated++;
-    st = eval_total(w->g, &at->p, &total, &dsm_plane, &exact);
+    st = eval_total(w->g, &at->p, track_spacing(a, b, c), &total, &dsm_plane, &exact);
     if (st != FSA_OK || total.n == 0) {
         return st != FSA_OK ? reason_of(st, 1) : FSA_REASON_EMPTY_FSA;
     }

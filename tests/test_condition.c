@@ -104,8 +104,8 @@ static double quad_curv(double ux, double uy) { return 0.1 * ux * ux - 0.06 * ux
 static void test_quadratic_coverage(void **state)
 {
     const double sigma = 0.02;
-    int seed, in_z = 0, in_c = 0, n = 0;
-    double ssz = 0.0, ssc = 0.0, sez = 0.0, sec = 0.0;
+    int seed, in_z = 0, in_c = 0, in_f = 0, n = 0;
+    double ssz = 0.0, ssc = 0.0, sez = 0.0, sec = 0.0, ssf = 0.0, sef = 0.0;
     (void)state;
     for (seed = 1; seed <= 40; ++seed) {
         fsa_terrain t;
@@ -133,9 +133,21 @@ static void test_quadratic_coverage(void **state)
             assert_int_equal(fsa_terrain_height(&t, x, y, &z, NULL, NULL), FSA_OK);
             assert_int_equal(fsa_terrain_height(&t, x + d * ux, y + d * uy, &zp, NULL, NULL), FSA_OK);
             assert_int_equal(fsa_terrain_height(&t, x - d * ux, y - d * uy, &zm, NULL, NULL), FSA_OK);
-            assert_int_equal(fsa_cond_se(&t, codes, x, y, ux, uy, &se_z, &se_c), FSA_OK);
+            assert_int_equal(fsa_cond_se(&t, codes, x, y, ux, uy, 0.0, &se_z, &se_c), FSA_OK);
             assert_true(se_z > 0.0 && se_c > 0.0);
             c = (zp - 2.0 * z + zm) / (d * d);
+            {
+                /* the governor's second difference over poses one cell apart */
+                double zf, zb, se_f, cf;
+                assert_int_equal(fsa_terrain_height(&t, x + CELL * ux, y + CELL * uy, &zf, NULL, NULL), FSA_OK);
+                assert_int_equal(fsa_terrain_height(&t, x - CELL * ux, y - CELL * uy, &zb, NULL, NULL), FSA_OK);
+                assert_int_equal(fsa_cond_se(&t, codes, x, y, ux, uy, CELL, &se_z, &se_f), FSA_OK);
+                assert_true(se_f > 0.0 && se_f <= se_c);
+                cf = (zf - 2.0 * z + zb) / (CELL * CELL);
+                in_f += fabs(cf - quad_curv(ux, uy)) <= 2.0 * se_f;
+                ssf += (cf - quad_curv(ux, uy)) * (cf - quad_curv(ux, uy));
+                sef += se_f * se_f;
+            }
             in_z += fabs(z - quad(x, y)) <= 2.0 * se_z;
             in_c += fabs(c - quad_curv(ux, uy)) <= 2.0 * se_c;
             ssz += (z - quad(x, y)) * (z - quad(x, y));
@@ -145,8 +157,11 @@ static void test_quadratic_coverage(void **state)
             n++;
         }
     }
-    print_message("coverage +-2 SE: height %d / %d, curvature %d / %d; RMS/SE height %.3f, curvature %.3f\n",
-                  in_z, n, in_c, n, sqrt(ssz / sez), sqrt(ssc / sec));
+    print_message("coverage +-2 SE: height %d / %d, curvature %d / %d, second difference %d / %d; "
+                  "RMS/SE height %.3f, curvature %.3f, second difference %.3f\n",
+                  in_z, n, in_c, n, in_f, n, sqrt(ssz / sez), sqrt(ssc / sec), sqrt(ssf / sef));
+    assert_true(in_f >= (int)(0.93 * n));
+    assert_true(sqrt(ssf / sef) >= 0.4 && sqrt(ssf / sef) <= 1.0);
     assert_true(in_z >= (int)(0.93 * n));
     assert_true(in_c >= (int)(0.93 * n));
     assert_true(sqrt(ssz / sez) >= 0.25 && sqrt(ssz / sez) <= 1.0);
@@ -240,6 +255,49 @@ static void test_governor_smooth_noisy(void **state)
     }
 }
 
+/* A cosine bump 10 cm high and 1.5 m long across the path at x = 0 (issue
+ * 12's second bump), sampled on the governor's 0.25 m lattice. */
+static double w_bump(double x, double y)
+{
+    (void)y;
+    return fabs(x) < 0.75 ? 0.05 * (1.0 + cos(6.283185307179586 * x / 1.5)) : 0.0;
+}
+
+/* Least cap of the profile within 2 m of the bump. */
+static double bump_min(world_fn f, double sigma, uint64_t seed)
+{
+    fsa_governor_output o;
+    double m = INFINITY;
+    int i;
+    (void)drive_cap(f, sigma, seed, 2.0, &o);
+    for (i = 0; i < o.n_points; ++i) {
+        const fsa_window_point *p = fsa_governor_point(&gov, i);
+        if (fabs(p->x_m) < 2.0) {
+            double c = fsa_governor_profile_cap(&gov, i);
+            m = c < m ? c : m;
+        }
+    }
+    return m;
+}
+
+/* On the sharp bump the fit must not flatten the feature into a higher
+ * cap: the least cap near it, noisy (2 cm, k = 2), is never more than 5 %
+ * above the noise-free one, for every seed (the bias test hands the
+ * bump's blocks to the small fit). */
+static void test_governor_sharp_feature(void **state)
+{
+    double m0 = bump_min(w_bump, 0.0, 1);
+    uint64_t seed;
+    (void)state;
+    assert_true(m0 < 20.0);
+    for (seed = 1; seed <= 5; ++seed) {
+        double m = bump_min(w_bump, 0.02, seed);
+        print_message("bump seed %d: least cap near it %.3f vs %.3f noise-free (%.3f)\n", (int)seed, m, m0,
+                      m / m0);
+        assert_true(m <= 1.05 * m0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -247,6 +305,7 @@ int main(void)
         cmocka_unit_test(test_sigma_code),
         cmocka_unit_test(test_quadratic_coverage),
         cmocka_unit_test(test_governor_smooth_noisy),
+        cmocka_unit_test(test_governor_sharp_feature),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -243,13 +243,27 @@ static double rolling(double x, double y)
 }
 
 #define TILE 64
-static float tile_h[TILE * TILE];
+static float tile_h[TILE * TILE], tile_v[TILE * TILE];
+/* Declared tile noise of the governor runs, m (0: exact tiles, no variance),
+ * and the time fill_map spent per tile, ns (mean over the map's tiles). */
+static double bench_sigma = 0.0, bench_tile_ns = 0.0;
+
+/* A deterministic deviate in [-sqrt 3, sqrt 3] (unit variance) per cell. */
+static double cell_noise(int i, int j)
+{
+    uint32_t h = (uint32_t)i * 2654435761u ^ ((uint32_t)j * 40503u + 0x9E3779B9u);
+    h ^= h >> 15;
+    h *= 2246822519u;
+    h ^= h >> 13;
+    return ((double)(h & 0xFFFFFFu) / 16777215.0 - 0.5) * 3.4641016151377544;
+}
 
 /* Fill the whole map with tiles on its lattice, stamped `stamp`. */
 static int fill_map(fsa_governor *g, int64_t stamp)
 {
-    int ti, tj, i, j;
+    int ti, tj, i, j, n_tiles = 0;
     double cell = g->map.cell_m;
+    bench_tile_ns = 0.0;
     for (tj = 0; tj < g->map.ny; tj += TILE) {
         for (ti = 0; ti < g->map.nx; ti += TILE) {
             fsa_tile t;
@@ -260,17 +274,25 @@ static int fill_map(fsa_governor *g, int64_t stamp)
             t.y0_m = g->map.y0_m + tj * cell;
             t.stamp_us = stamp;
             t.h = tile_h;
-            t.var = NULL;
+            t.var = bench_sigma > 0.0 ? tile_v : NULL;
             for (j = 0; j < TILE; ++j) {
                 for (i = 0; i < TILE; ++i) {
-                    tile_h[i + TILE * j] = (float)rolling(t.x0_m + i * cell, t.y0_m + j * cell);
+                    tile_h[i + TILE * j] = (float)(rolling(t.x0_m + i * cell, t.y0_m + j * cell) +
+                                                   bench_sigma * cell_noise(ti + i, tj + j));
+                    tile_v[i + TILE * j] = (float)(bench_sigma * bench_sigma);
                 }
             }
-            if (fsa_governor_ingest(g, &t, NULL) != FSA_OK) {
-                return -1;
+            {
+                double t0 = now_ns();
+                if (fsa_governor_ingest(g, &t, NULL) != FSA_OK) {
+                    return -1;
+                }
+                bench_tile_ns += now_ns() - t0;
+                n_tiles++;
             }
         }
     }
+    bench_tile_ns /= n_tiles > 0 ? n_tiles : 1;
     return 0;
 }
 
@@ -1503,6 +1525,25 @@ int main(int argc, char **argv)
             print_drive_json(dv);
             printf(", ");
             print_toppra_json(tp);
+            if (w256 >= 0) {
+                /* issue 12: the same 256-point update on tiles of declared
+                 * 2 cm noise (conditioned when they arrive), and a 64 x 64
+                 * tile's ingest with and without conditioning */
+                window_fig wc;
+                double plain_tile = 0.0;
+                bench_sigma = 0.0;
+                (void)bench_window(256, step, cell, map_dim, 1, &wc);
+                plain_tile = bench_tile_ns;
+                bench_sigma = 0.02;
+                if (bench_window(256, step, cell, map_dim, reps, &wc) == 0) {
+                    printf(", \"conditioned_256\": {\"sigma_m\": 0.02, \"plain_us\": %.6g, "
+                           "\"conditioned_us\": %.6g, \"ratio\": %.6g, \"tile_64_plain_us\": %.6g, "
+                           "\"tile_64_conditioned_us\": %.6g, \"cap_mps\": %.6g, \"plain_cap_mps\": %.6g}",
+                           wf[w256].us.med, wc.us.med, wc.us.med / wf[w256].us.med,
+                           plain_tile * 1e-3, bench_tile_ns * 1e-3, wc.cap_mps, wf[w256].cap_mps);
+                }
+                bench_sigma = 0.0;
+            }
             printf(", \"wheels_window_256_us\": {\"0.1\": %.6g, \"0.3\": %.6g}", ww[0].us.med,
                    ww[1].us.med);
             printf(", \"small\": %s", small_ok ? small_out : "null");

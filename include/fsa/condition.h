@@ -27,19 +27,23 @@
  * keeps the largest sigma of the cells its fits read (6 bits, rounded up on
  * a 2^(1/4) scale through 0.02 m) and a state: EXACT (no noise declared:
  * no box, today's result bit for bit), FIT (every cell fitted with the full
- * window) or RAW (noise declared but some cell left unfitted: its window
- * met an unknown cell; the triangle bound sum |w| sigma of the bicubic's
- * weights, valid for any mix of fitted and raw cells). A query takes the
- * worst state and sigma of the blocks its stencil can touch.
+ * window), SMALL (a feature narrower than the window found in the block: a
+ * node's large and small (half-size 2) fits part by more than 5 SE of
+ * their difference, Lepski's comparison of scales; every cell of the
+ * block takes the small fit and its standard errors) or RAW (noise
+ * declared but some cell left unfitted: its window met an unknown cell, or
+ * FIT and SMALL cells meet; the triangle bound sum |w| sigma of the
+ * bicubic's weights, valid for any mix of fitted and raw cells). A query
+ * takes the worst state and sigma of the blocks its stencil can touch.
  * A path point's contacts' half-widths k SE enter the planes as the interval
  * box of fsa_surface_box (the analyzer's, fsa_options.bounds): the FSA then
  * holds for every terrain whose heights and curvatures lie within k SE of
  * the fit's.
  *
- * Not covered (docs/results.md §8.1): the fit's bias (a feature narrower
- * than the window is flattened: the box holds the noise, not the
- * smoothing), and a seam between a tile and fits of earlier, independent
- * measurements (the interior SE is used there).
+ * Not covered (docs/results.md §8.1): the bias of a feature too low for
+ * the test (under about 5 SE of the fits' difference, 4 cm at sigma 2 cm)
+ * is not in the box, and a seam between a tile and fits of earlier,
+ * independent measurements (the interior SE is used there).
  */
 #ifndef FSA_CONDITION_H
 #define FSA_CONDITION_H
@@ -59,7 +63,7 @@ extern "C" {
 typedef uint8_t fsa_cond_code;
 
 /** Block states (bits 6-7 of fsa_cond_code), in increasing uncertainty. */
-enum { FSA_COND_EXACT = 0, FSA_COND_FIT = 1, FSA_COND_RAW = 2 };
+enum { FSA_COND_EXACT = 0, FSA_COND_FIT = 1, FSA_COND_SMALL = 2, FSA_COND_RAW = 3 };
 
 /** Largest per-cell sigma a block can carry, m (code 63): a noisier cell is
  *  not terrain the governor can vouch for and is stored unknown. */
@@ -92,22 +96,27 @@ fsa_status fsa_cond_ingest(fsa_terrain *t, fsa_cond_code *codes, const fsa_tile 
 /**
  * Standard errors at world (x, y) of the height (m) and of the curvature
  * along the unit horizontal direction (ux, uy) (1/m) of t's bicubic query,
- * from the codes of the blocks its stencil can touch (above). 0 and 0
- * where every one of them is EXACT.
+ * from the codes of the blocks its stencil can touch (above). The
+ * curvature's: that of a second difference over points step_m (m, >= 0)
+ * apart along the line (the governor differentiates three poses; the
+ * smaller spacing where they differ), from the tabulated 0.5, 1 and 2 cell
+ * spacings, never above the pointwise second derivative's (the bound for
+ * step_m below half a cell or 0). 0 and 0 where every block is EXACT.
  * @return FSA_OK; FSA_E_ARG for NULL or non-finite input. O(1).
  */
 fsa_status fsa_cond_se(const fsa_terrain *t, const fsa_cond_code *codes, double x, double y,
-                       double ux, double uy, double *se_z_m, double *se_curv_m1);
+                       double ux, double uy, double step_m, double *se_z_m, double *se_curv_m1);
 
 /**
  * The interval box of one posed path point for k_conf standard errors
  * (fsa_surface_box with dz = k SE_z, dc = k SE_curv along the heading at
- * each contact). All zero where the contacts' blocks are EXACT.
- * @return FSA_OK; FSA_E_ARG for NULL, a bad k_conf. O(1).
+ * each contact, for poses step_m apart: fsa_cond_se). All zero where the
+ * contacts' blocks are EXACT.
+ * @return FSA_OK; FSA_E_ARG for NULL, a bad k_conf or step_m. O(1).
  */
 fsa_status fsa_cond_bounds(const fsa_terrain *t, const fsa_cond_code *codes,
-                           const fsa_vehicle *v, const fsa_path_point *pt, double k_conf,
-                           fsa_geom_bounds *out);
+                           const fsa_vehicle *v, const fsa_path_point *pt, double step_m,
+                           double k_conf, fsa_geom_bounds *out);
 
 #ifdef __cplusplus
 }

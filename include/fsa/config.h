@@ -167,9 +167,9 @@ extern "C" {
 #define FSA_GOV_CONDITION FSA_PLANE_BOUNDS
 #endif
 /** Half-size, cells, of the conditioning fit's window (2R + 1 cells a
- *  side), 1 .. 8 (docs/results.md §8.1: 5 at 0.25 m cells). */
+ *  side), 1 .. 16 (docs/results.md §8.1: 8 at 0.25 m cells, 4.25 m). */
 #ifndef FSA_GOV_COND_RADIUS
-#define FSA_GOV_COND_RADIUS 5
+#define FSA_GOV_COND_RADIUS 8
 #endif
 
 /* ---- Range checks ------------------------------------------------------- */
@@ -228,8 +228,8 @@ extern "C" {
 #if FSA_GOV_CONDITION && !FSA_PLANE_BOUNDS
 #error "FSA_GOV_CONDITION needs FSA_PLANE_BOUNDS (the planes' interval box)"
 #endif
-#if FSA_GOV_COND_RADIUS < 1 || FSA_GOV_COND_RADIUS > 8
-#error "FSA_GOV_COND_RADIUS must be 1 .. 8"
+#if FSA_GOV_COND_RADIUS < 1 || FSA_GOV_COND_RADIUS > 16
+#error "FSA_GOV_COND_RADIUS must be 1 .. 16"
 #endif
 #if FSA_GOV_INCREMENTAL && !FSA_TERRAIN_CHANGES
 #error "FSA_GOV_INCREMENTAL needs FSA_TERRAIN_CHANGES (the map's record of changed blocks)"
