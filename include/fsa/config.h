@@ -167,9 +167,9 @@ extern "C" {
 #define FSA_GOV_CONDITION FSA_PLANE_BOUNDS
 #endif
 /** Half-size, cells, of the conditioning fit's window (2R + 1 cells a
- *  side), 1 .. 16 (docs/results.md §8.1: 8 at 0.25 m cells, 4.25 m). */
+ *  side), 1 .. 16 (docs/results.md §8.1: 4, 2.25 m at 0.25 m cells, measured best of 4 .. 8). */
 #ifndef FSA_GOV_COND_RADIUS
-#define FSA_GOV_COND_RADIUS 8
+#define FSA_GOV_COND_RADIUS 4
 #endif
 
 /* ---- Range checks ------------------------------------------------------- */
