@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #define R FSA_GOV_COND_RADIUS
 #define W (2 * R + 1)
@@ -155,14 +156,11 @@ static void kernel_init(kernel *k, int r)
     k->r1 = -b / det;
 }
 
-/* Weight of cell (a, b) in kernel k's height (0 outside it). */
+/* Weight of cell (a, b) in kernel k's height, |a|, |b| <= k->r. */
 static double kernel_weight(const kernel *k, int a, int b)
 {
-    if (a < -k->r || a > k->r || b < -k->r || b > k->r) {
-        return 0.0;
-    }
-    return k->r0 * k->p[a + k->r] * k->p[b + k->r] +
-           k->r1 * (k->q[a + k->r] * k->p[b + k->r] + k->p[a + k->r] * k->q[b + k->r]);
+    int ia = a + k->r, ib = b + k->r;
+    return k->r0 * k->p[ia] * k->p[ib] + k->r1 * (k->q[ia] * k->p[ib] + k->p[ia] * k->q[ib]);
 }
 
 /* The two fits of a tile: the window of half-size R and the small one of
@@ -180,7 +178,10 @@ static void kernels_init(kernels *k)
     kernel_init(&k->small, BIAS_R);
     for (b = -R; b <= R; ++b) {
         for (a = -R; a <= R; ++a) {
-            double d = kernel_weight(&k->big, a, b) - kernel_weight(&k->small, a, b);
+            double d = kernel_weight(&k->big, a, b);
+            if (a >= -BIAS_R && a <= BIAS_R && b >= -BIAS_R && b <= BIAS_R) {
+                d -= kernel_weight(&k->small, a, b);
+            }
             ss += d * d;
         }
     }
@@ -315,6 +316,7 @@ static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx,
     int8_t sn[FSA_STAMP_BLOCK * FSA_STAMP_BLOCK];
     int st = FSA_COND_EXACT, biased = 0, any_fit = 0;
     fsa_cond_code now;
+    memset(sn, -1, sizeof sn);
     for (j = j0; j <= j1; ++j) {
         for (i = i0; i <= i1; ++i) {
             int32_t kt = (i - c->di) + c->tile->nx * (j - c->dj), m = (i - i0) + B * (j - j0);

@@ -442,19 +442,19 @@ static uint32_t keep_point(fsa_window_point *wp, const fsa_path_point *p, fsa_po
 static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, double step_m,
                              fsa_polygon *total, int *dsm_plane, int *exact)
 {
-    const fsa_options *opt = &g->cfg.options;
-#if !FSA_GOV_CONDITION
-    (void)step_m; /* no conditioning: no box */
-#else
+#if FSA_GOV_CONDITION
     /* the contacts' standard errors as the planes' interval box (zero on
      * exact terrain: the exact code path, bit for bit) */
     fsa_options o = g->cfg.options;
+    const fsa_options *opt = &o;
     fsa_status bs = fsa_cond_bounds(&g->map, g->cond, &g->cfg.vehicle, p, step_m,
                                     g->cfg.terrain_confidence_k, &o.bounds);
     if (bs != FSA_OK) {
         return bs;
     }
-    opt = &o;
+#else
+    const fsa_options *opt = &g->cfg.options;
+    (void)step_m; /* no conditioning: no box */
 #endif
 #if FSA_GOV_EXACT3D
     return fsa_model_eval_total(&g->cfg.vehicle, p, &g->map, opt, &g->x3, total, dsm_plane, exact);

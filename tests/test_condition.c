@@ -81,12 +81,12 @@ static void test_no_noise_identical(void **state)
  * above (0.02 m is exact). */
 static void test_sigma_code(void **state)
 {
-    double sg;
+    int e;
     (void)state;
     assert_true(fabs(fsa_cond_sigma(fsa_cond_encode(0.02, FSA_COND_FIT)) - 0.02) < 1e-12);
     assert_int_equal(fsa_cond_encode(0.0, FSA_COND_EXACT), 0);
-    for (sg = 1e-4; sg <= 1.0; sg *= 1.07) {
-        double q = fsa_cond_sigma(fsa_cond_encode(sg, FSA_COND_FIT));
+    for (e = 0; e <= 136; ++e) {
+        double sg = 1e-4 * pow(1.07, e), q = fsa_cond_sigma(fsa_cond_encode(sg, FSA_COND_FIT));
         assert_true(q >= sg && q <= sg * 1.1893);
     }
 }
@@ -115,7 +115,7 @@ static void test_quadratic_coverage(void **state)
         terrain(&t, cells_a, blocks_a);
         memset(codes, 0, sizeof codes);
         for (k = 0; k < N * N; ++k) {
-            double x = (k % N) * CELL, y = (k / N) * CELL;
+            double x = (double)(k % N) * CELL, y = (double)(k / N) * CELL;
             th[k] = (float)(quad(x, y) + sigma * gauss(&s));
             tv[k] = (float)(sigma * sigma);
         }
