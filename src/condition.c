@@ -235,13 +235,14 @@ static int fit_node(const ctx *c, const kernels *k, int32_t i, int32_t j, double
 {
     const kernel *g = &k->big, *h = &k->small;
     double big = 0.0, sml = 0.0, vmax = 0.0;
-    int a, b, ok = 1;
+    int a, b, ok = 1, ok_small = 1;
     for (b = -R; b <= R; ++b) {
         double sp = 0.0, sq = 0.0, tp = 0.0, tq = 0.0;
         for (a = -R; a <= R; ++a) {
             double z, v;
             if (!tap(c, i + a, j + b, &z, &v)) {
                 ok = 0;
+                ok_small &= !(a >= -BIAS_R && a <= BIAS_R && b >= -BIAS_R && b <= BIAS_R);
                 continue;
             }
             vmax = v > vmax ? v : vmax;
@@ -262,11 +263,11 @@ static int fit_node(const ctx *c, const kernels *k, int32_t i, int32_t j, double
     if (!(vmax > 0.0)) {
         return FSA_COND_EXACT;
     }
+    *zs = sml;
     if (!ok) {
-        return FSA_COND_RAW;
+        return ok_small ? FSA_COND_SMALL : FSA_COND_RAW;
     }
     *zb = big;
-    *zs = sml;
     return FSA_COND_FIT;
 }
 
@@ -314,7 +315,7 @@ static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx,
     int32_t n = 0, slot = block_index(t, bx, by);
     double vmax = 0.0, zb[FSA_STAMP_BLOCK * FSA_STAMP_BLOCK], zs[FSA_STAMP_BLOCK * FSA_STAMP_BLOCK];
     int8_t sn[FSA_STAMP_BLOCK * FSA_STAMP_BLOCK];
-    int st = FSA_COND_EXACT, biased = 0, any_fit = 0;
+    int st = FSA_COND_EXACT, biased = 0, small = 0;
     fsa_cond_code now;
     memset(sn, -1, sizeof sn);
     for (j = j0; j <= j1; ++j) {
@@ -334,9 +335,11 @@ static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx,
             } else {
                 s = fit_node(c, k, i, j, &zb[m], &zs[m], &v);
                 if (s == FSA_COND_FIT) {
-                    any_fit = 1;
                     biased |= fabs(zb[m] - zs[m]) > BIAS_GAMMA * sqrt(v) * k->diff_norm;
                 }
+                /* a window cut by unknown cells (the sensor's frontier) that
+                 * the small one is not: the block takes the small fit */
+                small |= s == FSA_COND_SMALL;
             }
             sn[m] = (int8_t)s;
             vmax = v > vmax ? v : vmax;
@@ -346,14 +349,14 @@ static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx,
     for (j = j0; j <= j1; ++j) {
         for (i = i0; i <= i1; ++i) {
             int32_t m = (i - i0) + B * (j - j0);
-            if (sn[m] == FSA_COND_FIT) {
-                put(t, i, j, biased ? zs[m] : zb[m]);
+            if (sn[m] == FSA_COND_FIT || sn[m] == FSA_COND_SMALL) {
+                put(t, i, j, biased || small ? zs[m] : zb[m]);
             } else if (sn[m] == FSA_COND_DROP) {
                 put(t, i, j, NAN);
             }
         }
     }
-    if (any_fit && biased && st == FSA_COND_FIT) {
+    if ((biased || small) && st == FSA_COND_FIT) {
         st = FSA_COND_SMALL;
     }
     now = fsa_cond_encode(sqrt(vmax), st);
@@ -420,12 +423,107 @@ fsa_status fsa_cond_ingest(fsa_terrain *t, fsa_cond_code *codes, const fsa_tile 
     return FSA_OK;
 }
 
+/* Exact standard errors where the stencil's blocks mix the two fits (FIT
+ * and SMALL, nothing RAW): the query's weights on the raw cells, composed
+ * of the Catmull-Rom weights and each node's own kernel, summed on a grid
+ * around the point, and their 2-norm (the largest sigma of the blocks
+ * bounds every cell's: Var = sum sigma_n^2 K_n^2). For the second
+ * difference the three points x - D u, x, x + D u with D = min(step, 1
+ * cell) (the SE falls with the spacing: the tables above). Only for R <=
+ * MIX_R_MAX (the grid is on the stack: 1.3 KiB); returns 0 (use the
+ * triangle bound) otherwise or where a node's block is neither fit. */
+#define MIX_R_MAX 5
+#define MIX_G (2 * (1 + 2 + MIX_R_MAX) + 2)
+
+static void catmull_rom_w(double f, double w[4])
+{
+    double f2 = f * f, f3 = f2 * f;
+    w[0] = 0.5 * (-f3 + 2.0 * f2 - f);
+    w[1] = 0.5 * (3.0 * f3 - 5.0 * f2 + 2.0);
+    w[2] = 0.5 * (-3.0 * f3 + 4.0 * f2 + f);
+    w[3] = 0.5 * (f3 - f2);
+}
+
+/* Add c times the fitted map's height query at logical (gx, gy) to grid K
+ * (origin logical (oi, oj)). 0 if a node's block is not FIT or SMALL or a
+ * tap falls off the grid. */
+static int add_query(const fsa_terrain *t, const fsa_cond_code *codes, const kernels *k,
+                     double gx, double gy, double c, int32_t oi, int32_t oj, float *K)
+{
+    int32_t i0 = (int32_t)floor(gx), j0 = (int32_t)floor(gy);
+    double wx[4], wy[4];
+    int a, b, u, v;
+    catmull_rom_w(gx - i0, wx);
+    catmull_rom_w(gy - j0, wy);
+    for (b = 0; b < 4; ++b) {
+        for (a = 0; a < 4; ++a) {
+            int32_t ni = i0 - 1 + a, nj = j0 - 1 + b;
+            int st = code_state(cell_code(t, codes, ni, nj));
+            const kernel *kn = st == FSA_COND_FIT ? &k->big : (st == FSA_COND_SMALL ? &k->small : NULL);
+            double w = c * wx[a] * wy[b];
+            if (kn == NULL) {
+                return 0;
+            }
+            if (ni - kn->r - oi < 0 || nj - kn->r - oj < 0 || ni + kn->r - oi >= MIX_G ||
+                nj + kn->r - oj >= MIX_G) {
+                return 0;
+            }
+            for (v = -kn->r; v <= kn->r; ++v) {
+                for (u = -kn->r; u <= kn->r; ++u) {
+                    K[(ni + u - oi) + MIX_G * (nj + v - oj)] += (float)(w * kernel_weight(kn, u, v));
+                }
+            }
+        }
+    }
+    return 1;
+}
+
+static double grid_norm(const float *K)
+{
+    double ss = 0.0;
+    int n;
+    for (n = 0; n < MIX_G * MIX_G; ++n) {
+        ss += (double)K[n] * (double)K[n];
+    }
+    return sqrt(ss);
+}
+
+static int mixed_se(const fsa_terrain *t, const fsa_cond_code *codes, double gx, double gy,
+                    double ux, double uy, double d, double sig, double *se_z, double *se_c)
+{
+    float K[MIX_G * MIX_G];
+    kernels k;
+    int32_t oi = (int32_t)floor(gx) - MIX_G / 2, oj = (int32_t)floor(gy) - MIX_G / 2;
+    if (R > MIX_R_MAX) {
+        return 0;
+    }
+    kernel_init(&k.big, R);
+    kernel_init(&k.small, BIAS_R);
+    memset(K, 0, sizeof K);
+    if (!add_query(t, codes, &k, gx, gy, 1.0, oi, oj, K)) {
+        return 0;
+    }
+    *se_z = SE_MARGIN * sig * grid_norm(K);
+    if (!(d >= 0.5)) {
+        return 0; /* pointwise: no tabulated mix; the triangle bound */
+    }
+    d = d > 1.0 ? 1.0 : d;
+    memset(K, 0, sizeof K);
+    if (!add_query(t, codes, &k, gx - d * ux, gy - d * uy, 1.0, oi, oj, K) ||
+        !add_query(t, codes, &k, gx, gy, -2.0, oi, oj, K) ||
+        !add_query(t, codes, &k, gx + d * ux, gy + d * uy, 1.0, oi, oj, K)) {
+        return 0;
+    }
+    *se_c = SE_MARGIN * sig * grid_norm(K) / (d * d) * (t->inv_cell * t->inv_cell);
+    return 1;
+}
+
 fsa_status fsa_cond_se(const fsa_terrain *t, const fsa_cond_code *codes, double x, double y,
                        double ux, double uy, double step_m, double *se_z_m, double *se_curv_m1)
 {
     int32_t B = FSA_STAMP_BLOCK, i, j, bx, by;
     double gx, gy, sig, cz, cxx, cxy, h2;
-    int r = 0; /* the fit's half-size where all the stencil's blocks share one */
+    int r = 0, raw = 0; /* r: the fit's half-size where all the stencil's blocks share one */
     fsa_cond_code worst = 0;
     if (t == NULL || codes == NULL || se_z_m == NULL || se_curv_m1 == NULL || !isfinite(x) ||
         !isfinite(y) || !isfinite(ux) || !isfinite(uy)) {
@@ -441,7 +539,9 @@ fsa_status fsa_cond_se(const fsa_terrain *t, const fsa_cond_code *codes, double 
     /* the stencil i-1 .. i+2, one cell wider for the rounding of gx */
     for (by = floor_div(t->gy0 + j - 2, B); by <= floor_div(t->gy0 + j + 3, B); ++by) {
         for (bx = floor_div(t->gx0 + i - 2, B); bx <= floor_div(t->gx0 + i + 3, B); ++bx) {
-            worst = code_max(worst, codes[block_index(t, bx, by)]);
+            fsa_cond_code cb = codes[block_index(t, bx, by)];
+            worst = code_max(worst, cb);
+            raw |= code_state(cb) == FSA_COND_RAW;
         }
     }
     sig = fsa_cond_sigma(worst);
@@ -461,6 +561,10 @@ fsa_status fsa_cond_se(const fsa_terrain *t, const fsa_cond_code *codes, double 
         cxy = TRI_XY;
     }
     h2 = t->inv_cell * t->inv_cell;
+    if (code_state(worst) == FSA_COND_RAW && !raw &&
+        mixed_se(t, codes, gx, gy, ux, uy, step_m * t->inv_cell, sig, se_z_m, se_curv_m1)) {
+        return FSA_OK; /* FIT beside SMALL: the exact SE of the mix */
+    }
     *se_z_m = sig * cz;
     /* the directional second derivative ux^2 zxx + 2 ux uy zxy + uy^2 zyy:
      * its SE at most the sum of the parts' (zyy's table is zxx's: f is

@@ -168,6 +168,60 @@ static void test_quadratic_coverage(void **state)
     assert_true(sqrt(ssc / sec) >= 0.25 && sqrt(ssc / sec) <= 1.0);
 }
 
+/* Where a block of the large fit meets one of the small fit (here: the
+ * sensor's frontier cuts the large windows of block 4 (cells 32..39) but
+ * not the small ones; NaN beyond x = 42 cells), a query's stencil mixes
+ * the two kernels and its SE is computed exactly for the mix (far below
+ * the triangle bound), and +-2 SE covers flat noisy ground's second
+ * difference at about the nominal rate (RMS/SE near 1). */
+static void test_mixed_stencil_coverage(void **state)
+{
+    const double sigma = 0.02;
+    int seed, in_f = 0, n = 0;
+    double ssf = 0.0, sef = 0.0, lo_se = INFINITY, hi_se = 0.0;
+    (void)state;
+    for (seed = 1; seed <= 60; ++seed) {
+        fsa_terrain t;
+        fsa_tile tl;
+        uint64_t s = 5000u + (uint64_t)seed, r = 91u * (uint64_t)seed;
+        int k, p;
+        terrain(&t, cells_a, blocks_a);
+        memset(codes, 0, sizeof codes);
+        for (k = 0; k < N * N; ++k) {
+            th[k] = k % N > 42 ? NAN : (float)(sigma * gauss(&s));
+            tv[k] = (float)(sigma * sigma);
+        }
+        tl = tile_of(tv);
+        assert_int_equal(fsa_cond_ingest(&t, codes, &tl, 0.0, NULL), FSA_OK);
+        for (p = 0; p < 8; ++p) {
+            /* x about the FIT / SMALL block boundary nearest the frontier
+             * (the frontier cuts large windows from cell 43 - R on: block 4
+             * (cells 32..39) is SMALL, block 3 FIT), y in the interior */
+            double x = (31.2 + 1.6 * (0.5 + 0.5 * tanh(gauss(&r)))) * CELL;
+            double y = (16.0 + 32.0 * (0.5 + 0.5 * tanh(gauss(&r)))) * CELL;
+            double z, zf, zb, se_z, se_f, cf;
+            assert_int_equal(fsa_terrain_height(&t, x, y, &z, NULL, NULL), FSA_OK);
+            assert_int_equal(fsa_terrain_height(&t, x + CELL, y, &zf, NULL, NULL), FSA_OK);
+            assert_int_equal(fsa_terrain_height(&t, x - CELL, y, &zb, NULL, NULL), FSA_OK);
+            assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, CELL, &se_z, &se_f), FSA_OK);
+            cf = (zf - 2.0 * z + zb) / (CELL * CELL);
+            in_f += fabs(cf) <= 2.0 * se_f;
+            ssf += cf * cf;
+            sef += se_f * se_f;
+            lo_se = se_f < lo_se ? se_f : lo_se;
+            hi_se = se_f > hi_se ? se_f : hi_se;
+            n++;
+        }
+    }
+    print_message("mixed stencils: +-2 SE covers %d / %d, RMS/SE %.3f, SE %.4f .. %.4f 1/m\n", in_f, n,
+                  sqrt(ssf / sef), lo_se, hi_se);
+    assert_true(in_f >= (int)(0.93 * n));
+    assert_true(sqrt(ssf / sef) >= 0.4 && sqrt(ssf / sef) <= 1.0);
+    /* the mix's own SE, far below the triangle bound (15 sigma / cell^2 =
+     * 4.8 1/m) that a RAW stencil takes */
+    assert_true(hi_se < 0.5);
+}
+
 /* ---- The governor on noisy tiles ---------------------------------------- */
 
 typedef double (*world_fn)(double x, double y);
@@ -304,6 +358,7 @@ int main(void)
         cmocka_unit_test(test_no_noise_identical),
         cmocka_unit_test(test_sigma_code),
         cmocka_unit_test(test_quadratic_coverage),
+        cmocka_unit_test(test_mixed_stencil_coverage),
         cmocka_unit_test(test_governor_smooth_noisy),
         cmocka_unit_test(test_governor_sharp_feature),
     };
