@@ -14,11 +14,7 @@
 /* The bias test's small window (half-size, cells) and threshold: a node
  * whose two fits part by more than BIAS_GAMMA SE of their difference (at
  * 5, a false alarm on pure noise has P < 6e-7 a node) */
-#ifndef FSA_COND_BIAS_R_
 #define BIAS_R 2
-#else
-#define BIAS_R FSA_COND_BIAS_R_
-#endif
 #define BIAS_GAMMA 5.0
 #define FSA_COND_DROP 7 /* a cell too noisy to keep (internal) */
 #define STATE_SHIFT 6
