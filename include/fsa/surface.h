@@ -39,7 +39,13 @@
  * Cost: kernels are products w(dx) w(dy) of Epanechnikov weights, so the
  * six weighted moments of a kernel come from one pass along x and one along
  * y: O((2 Rx + 1) * 3 + (2 Ry + 1) * 6) per node and kernel, 17 kernels
- * (about 7 s for the 0.96 M nodes of hill-crater at 0.05 m). Done when
+ * at most: the two kernels every family starts with are fitted once per
+ * node, and a family's walk stops once none of its remaining kernels can
+ * reach a smaller curvature SE than the node's best (a floor from the
+ * node's own cell variance: exact, the result is the same bit for bit),
+ * which on smooth ground skips both long families (hill-crater at 0.05 m,
+ * sigma 2 cm: 0.51 x the full walk's time, about 3.9 s for its 0.96 M
+ * nodes; docs/results.md "Noisy maps"). Done when
  * terrain arrives, over a rectangle of nodes, not per query; a query
  * blends the nodes within its reach (up to 17 x 17).
  *
@@ -152,7 +158,9 @@ fsa_status fsa_surface_bank_init(fsa_surface_bank *b, double cell_m, double gamm
  * FSA_SURFACE_WORK_DOUBLES(nx, 1)).
  * @return FSA_OK; FSA_E_ARG for NULL, a bank of another cell size, a bad
  *         range or sigma; FSA_E_CAPACITY for too small a workspace.
- * Cost: see the file comment; no heap, stack < 1 KiB.
+ * Cost: see the file comment; no heap, stack 1.8 KiB on the Cortex-M7
+ * (make cross: 1,592 B here + 200 B in the fit; 1.45 KiB before the shared
+ * fits).
  */
 fsa_status fsa_surface_estimate(const fsa_terrain *t, const fsa_surface_bank *b, double sigma_m,
                                 int32_t i0, int32_t i1, int32_t j0, int32_t j1,
