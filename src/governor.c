@@ -249,7 +249,11 @@ void fsa_governor_invalidate(fsa_governor *g)
 typedef struct posed {
     int32_t j;            /* lattice index (INT32_MIN: none) */
     fsa_reason why;       /* NONE, or why its pose failed */
-    int32_t box[4];       /* blocks its solve read: bx0, by0, bx1, by1 (empty: bx0 > bx1) */
+    int32_t box[4];       /* blocks its solve read, with a plan also those of the chain's
+                           * nodes before it (pose_chained): bx0, by0, bx1, by1 (empty: bx0 > bx1) */
+#if FSA_GOV_INCREMENTAL
+    int tainted;          /* its pose depends on a failed one's failure: not kept */
+#endif
     fsa_path_point p;
 } posed;
 
@@ -261,6 +265,7 @@ typedef struct sweep {
     int64_t now_us;
     fsa_track track;
     int32_t j_end;        /* the lattice's last node */
+    int32_t j1;           /* the window's first node */
     posed ring[3];
     fsa_terrain_memo memo[FSA_WHEELS];
     fsa_reason end_reason;/* why the window ends (NONE while it does not) */
@@ -333,11 +338,12 @@ static void ball_reads(sweep *w, const fsa_pose *pose)
     }
 }
 
-/* Pose at (x, y, psi) into q: a cold solve (level ground under the CG),
- * memos reset first, so that the result and the blocks it read are a
- * function of the place and the terrain alone, whatever was posed before
- * (what lets a kept node equal a fresh one, bit for bit). */
-static void pose_at(sweep *w, posed *q, double x, double y, double psi)
+/* Pose at (x, y, psi) into q, memos reset first, so that the blocks it
+ * read are its own: a cold solve (level ground under the CG) without a
+ * guess, else started from guess (fsa_pose_solve_memo: three height
+ * queries along a path). The result is a function of the place, the
+ * terrain and the guess alone, whatever was posed before. */
+static void pose_at(sweep *w, posed *q, double x, double y, double psi, const fsa_pose *guess)
 {
     int c;
     int64_t stamp;
@@ -348,10 +354,12 @@ static void pose_at(sweep *w, posed *q, double x, double y, double psi)
     q->p.x_m = x;
     q->p.y_m = y;
     q->p.psi_rad = psi;
-    /* The cold solve's first query, at the CG, does not go through a memo:
-     * load its stencil into one, so that the box holds it too. */
-    (void)fsa_terrain_oldest_memo(&w->g->map, &w->memo[0], x, y, &stamp);
-    st = fsa_pose_solve_memo(&w->g->map, w->memo, &w->g->cfg.vehicle, x, y, psi, POSE_TOL_M, NULL,
+    if (guess == NULL) {
+        /* The cold solve's first query, at the CG, does not go through a
+         * memo: load its stencil into one, so that the box holds it too. */
+        (void)fsa_terrain_oldest_memo(&w->g->map, &w->memo[0], x, y, &stamp);
+    }
+    st = fsa_pose_solve_memo(&w->g->map, w->memo, &w->g->cfg.vehicle, x, y, psi, POSE_TOL_M, guess,
                              &q->p.pose);
     q->p.status = st;
     q->why = reason_of(st, 0);
@@ -370,21 +378,114 @@ static int ring_slot(int32_t j)
     return (int)(((j % 3) + 3) % 3);
 }
 
+/* Pose chains. A warm solve (started from the poses before it,
+ * fsa_pose_extrapolate) takes about a third of a cold one's height
+ * queries, but its result depends on where it started. So with a plan
+ * the lattice is cut into chains of FSA_GOV_POSE_CHAIN nodes, the first
+ * of each (j a multiple of it) posed cold and every other one warm from
+ * the up to three nodes of its chain before it: node j's pose is a
+ * function of its lattice index and the terrain its chain read (its box
+ * holds the chain's blocks before it), the same in an incremental and a
+ * full update. On the arc (nothing kept) the window is one chain from
+ * its first node. */
+static int32_t chain_start(const sweep *w, int32_t j)
+{
+    if (!w->g->has_plan) {
+        return j < w->j1 ? j : w->j1;
+    }
+    return j - j % FSA_GOV_POSE_CHAIN; /* j >= 0 */
+}
+
+/* How many nodes before j (in its chain, at most 3) its solve starts from. */
+static int chain_depth(const sweep *w, int32_t j)
+{
+    int32_t d = j - chain_start(w, j);
+    return d < 3 ? (int)d : 3;
+}
+
+/* Whether the ring holds every node node j's solve starts from. */
+static int ring_ready(const sweep *w, int32_t j)
+{
+    int d, n = chain_depth(w, j);
+    for (d = 1; d <= n; ++d) {
+        if (w->ring[ring_slot(j - d)].j != j - d) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Pose node j (0 <= j <= j_end) into its ring slot from the n nodes before
+ * it there (cold if one of them failed: then it is tainted by that
+ * failure). Its guess goes into its own slot, which holds node j - 3
+ * (fsa_pose_extrapolate reads every pose before it writes). */
+static void pose_chained(sweep *w, int32_t j, double x, double y, double psi)
+{
+    posed *q = &w->ring[ring_slot(j)];
+    const fsa_pose *prev[3];
+    int32_t prior[4] = {0, 0, -1, -1};
+    int d, n = chain_depth(w, j), failed = 0, tainted = 0;
+    for (d = 1; d <= n; ++d) {
+        const posed *b = &w->ring[ring_slot(j - d)];
+        prev[n - d] = &b->p.pose;
+        failed |= b->why != FSA_REASON_NONE;
+#if FSA_GOV_INCREMENTAL
+        tainted |= b->tainted;
+#endif
+    }
+    if (n > 0 && !failed) {
+        const posed *b = &w->ring[ring_slot(j - 1)];
+        prior[0] = b->box[0]; prior[1] = b->box[1]; prior[2] = b->box[2]; prior[3] = b->box[3];
+        fsa_pose_extrapolate(prev, n, &q->p.pose);
+    }
+    q->j = j;
+    pose_at(w, q, x, y, psi, n > 0 && !failed ? &q->p.pose : NULL);
+    if (w->g->has_plan) {
+        box_union(q->box, prior); /* what the start read */
+    }
+#if FSA_GOV_INCREMENTAL
+    q->tainted = tainted || failed;
+#else
+    (void)tainted;
+#endif
+}
+
 static posed *pose_node(sweep *w, int32_t j)
 {
     posed *q = &w->ring[ring_slot(j)];
     double x, y, psi, s;
+    int32_t i, i0;
     if (q->j == j) {
         return q;
     }
-    q->j = j;
-    if (j < 0 || j > w->j_end || fsa_track_node(&w->track, j, &x, &y, &psi, &s) != FSA_OK) {
+    if (j < 0 || j > w->j_end) {
+        q->j = j;
         q->why = FSA_REASON_POSE_SOLVE;
         q->box[0] = q->box[1] = 0;
         q->box[2] = q->box[3] = -1;
+#if FSA_GOV_INCREMENTAL
+        q->tainted = 0;
+#endif
         return q;
     }
-    pose_at(w, q, x, y, psi);
+    /* Pose the chain from the first node whose start the ring holds
+     * (bounded: its first node needs none). */
+    for (i0 = j; i0 > chain_start(w, j) && !ring_ready(w, i0); --i0) {
+    }
+    for (i = i0; i <= j; ++i) {
+        posed *b = &w->ring[ring_slot(i)];
+        if (fsa_track_node(&w->track, i, &x, &y, &psi, &s) != FSA_OK) {
+            b->j = i;
+            b->why = FSA_REASON_POSE_SOLVE;
+            b->box[0] = b->box[1] = 0;
+            b->box[2] = b->box[3] = -1;
+#if FSA_GOV_INCREMENTAL
+            b->tainted = 0;
+#endif
+            continue;
+        }
+        pose_chained(w, i, x, y, psi);
+    }
     return q;
 }
 
@@ -467,7 +568,8 @@ static fsa_reason eval_stencil(sweep *w, posed *a, posed *b, posed *c, posed *at
 /* Evaluate lattice node j into its slot: central stencil (j-1, j, j+1),
  * one-sided (j-2, j-1, j) at the plan's end. *seg = CG distance from node
  * j-1, *box = the blocks the three solves read. */
-static fsa_reason eval_node(sweep *w, int32_t j, double *seg, int32_t box[4], uint32_t *flags)
+static fsa_reason eval_node(sweep *w, int32_t j, double *seg, int32_t box[4], uint32_t *flags,
+                            int *tainted)
 {
     int last = j == w->j_end;
     posed *a = pose_node(w, last ? j - 2 : j - 1);
@@ -479,6 +581,11 @@ static fsa_reason eval_node(sweep *w, int32_t j, double *seg, int32_t box[4], ui
     box_union(box, a->box);
     box_union(box, b->box);
     box_union(box, c->box);
+#if FSA_GOV_INCREMENTAL
+    *tainted = a->tainted || b->tainted || c->tainted;
+#else
+    *tainted = 0;
+#endif
     *flags = 0u;
     why = eval_stencil(w, a, b, c, last ? c : b, &w->g->win[node_slot(j)], flags);
     *seg = last ? cg_distance(b, c) : cg_distance(a, b);
@@ -494,6 +601,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     int32_t box[4];
     uint32_t flags;
     int64_t oldest;
+    int tainted;
     fsa_reason why;
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node *nd = &g->node[node_slot(j) - 1];
@@ -506,7 +614,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     }
     nd->j = INT32_MIN;
 #endif
-    why = eval_node(w, j, seg, box, &flags);
+    why = eval_node(w, j, seg, box, &flags, &tainted);
     if (why != FSA_REASON_NONE) {
         return why;
     }
@@ -523,6 +631,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     if ((g->cfg.vehicle.model.kind != FSA_MODEL_EXACT3D ||
          g->cfg.vehicle.model.contacts != FSA_CONTACTS_FOUR) &&
         !(g->cfg.vehicle.wheel_radius_m > 0.0) && /* ball wheels: a box, not every read */
+        !tainted && /* a failed pose's failure is not in the box */
         box[2] - box[0] <= UINT8_MAX && box[3] - box[1] <= UINT8_MAX) {
         nd->j = j;
         nd->bx0 = box[0];
@@ -539,8 +648,10 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
 }
 
 /* The vehicle's own point, window point 0, stencil (vehicle, j1, j1 + 1);
- * *d1 = its CG distance to node j1. Posed into the ring slot of node
- * j1 - 1, which node j1's evaluation (after it) overwrites. */
+ * *d1 = its CG distance to node j1. Nodes j1 and j1 + 1 are posed first
+ * (their chains may pass through the ring slot of j1 - 1); the vehicle is
+ * posed cold into that slot, which node j1's evaluation (after it)
+ * overwrites. */
 static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
 {
     posed *v = &w->ring[ring_slot(j1 - 1)], *a, *b;
@@ -548,12 +659,17 @@ static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
     uint32_t flags = 0u;
     int64_t oldest;
     fsa_reason why;
+    uint32_t flags0 = w->flags;
     if (fsa_track_point(&w->track, 0, &x, &y, &psi, NULL) != FSA_OK) {
         return FSA_REASON_INVALID_POSE;
     }
+    if (j1 + 1 <= w->j_end) {
+        (void)pose_node(w, j1 + 1);
+    }
     v->j = INT32_MIN;
-    pose_at(w, v, x, y, psi);
+    pose_at(w, v, x, y, psi, NULL);
     if (v->why != FSA_REASON_NONE) {
+        w->flags = flags0; /* no window: the nodes' flags are not raised */
         return v->why;
     }
     if (!fsa_terrain_blocks_unchanged(&w->g->map, v->box[0], v->box[1], v->box[2], v->box[3],
@@ -589,6 +705,7 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
     for (i = 0; i < 3; ++i) {
         w->ring[i].j = INT32_MIN;
     }
+    w->j1 = j1;
     w->end_reason = FSA_REASON_NONE;
     w->n_eval = 0;
     g->j1 = j1;

@@ -155,6 +155,16 @@ extern "C" {
 #define FSA_GOV_INCREMENTAL 1
 #endif
 
+/* Nodes per pose chain of the governor's plan lattice (governor.c,
+ * chain_start): the first node of each chain is posed cold, the others
+ * warm from the nodes before them, so a node's pose is a function of its
+ * lattice index and its chain's terrain. Longer: fewer cold solves, but a
+ * changed block re-poses (and a window start reaches back over) more
+ * nodes. */
+#ifndef FSA_GOV_POSE_CHAIN
+#define FSA_GOV_POSE_CHAIN 4
+#endif
+
 /* ---- Range checks ------------------------------------------------------- */
 
 #if FSA_TERRAIN_MAX_DIM < 4 || FSA_TERRAIN_MAX_DIM > 32768
@@ -201,6 +211,9 @@ extern "C" {
 #endif
 #if FSA_TERRAIN_CHANGES != 0 && FSA_TERRAIN_CHANGES != 1
 #error "FSA_TERRAIN_CHANGES must be 0 or 1"
+#endif
+#if FSA_GOV_POSE_CHAIN < 1 || FSA_GOV_POSE_CHAIN > 64
+#error "FSA_GOV_POSE_CHAIN must be 1 .. 64"
 #endif
 #if FSA_GOV_INCREMENTAL != 0 && FSA_GOV_INCREMENTAL != 1
 #error "FSA_GOV_INCREMENTAL must be 0 or 1"
