@@ -338,18 +338,26 @@ static void ball_reads(sweep *w, const fsa_pose *pose)
     }
 }
 
-/* Pose at (x, y, psi) into q, memos reset first, so that the blocks it
- * read are its own: a cold solve (level ground under the CG) without a
- * guess, else started from guess (fsa_pose_solve_memo: three height
- * queries along a path). The result is a function of the place, the
- * terrain and the guess alone, whatever was posed before. */
+/* Pose at (x, y, psi) into q: a cold solve (level ground under the CG)
+ * without a guess, else started from guess (fsa_pose_solve_memo: three
+ * height queries along a path). The result is a function of the place,
+ * the terrain and the guess alone, whatever was posed before. With a plan
+ * (nodes kept with their box) the memos are reset first, so that the
+ * blocks in the box are the solve's own; a warm solve on the arc (nothing
+ * kept) restarts them instead, keeping each wheel's stencil from the point
+ * before (a contact mostly stays in its cell over a step): its box then
+ * also holds those stencils, which that point's age check covered. */
 static void pose_at(sweep *w, posed *q, double x, double y, double psi, const fsa_pose *guess)
 {
     int c;
     int64_t stamp;
     fsa_status st;
     for (c = 0; c < FSA_WHEELS; ++c) {
-        fsa_terrain_memo_reset(&w->memo[c]);
+        if (guess != NULL && !w->g->has_plan) {
+            fsa_terrain_memo_restart(&w->g->map, &w->memo[c]);
+        } else {
+            fsa_terrain_memo_reset(&w->memo[c]);
+        }
     }
     q->p.x_m = x;
     q->p.y_m = y;
@@ -650,8 +658,10 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
 /* The vehicle's own point, window point 0, stencil (vehicle, j1, j1 + 1);
  * *d1 = its CG distance to node j1. Nodes j1 and j1 + 1 are posed first
  * (their chains may pass through the ring slot of j1 - 1); the vehicle is
- * posed cold into that slot, which node j1's evaluation (after it)
- * overwrites. */
+ * posed into that slot, which node j1's evaluation (after it) overwrites,
+ * warm from node j1's pose (a step ahead at most; nothing of the
+ * vehicle's point is kept, and node j1's pose is the same in a full
+ * update), cold if there is none. */
 static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
 {
     posed *v = &w->ring[ring_slot(j1 - 1)], *a, *b;
@@ -660,14 +670,17 @@ static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
     int64_t oldest;
     fsa_reason why;
     uint32_t flags0 = w->flags;
+    const posed *near = NULL;
     if (fsa_track_point(&w->track, 0, &x, &y, &psi, NULL) != FSA_OK) {
         return FSA_REASON_INVALID_POSE;
     }
     if (j1 + 1 <= w->j_end) {
-        (void)pose_node(w, j1 + 1);
+        (void)pose_node(w, j1 + 1); /* j1 too: the ring holds the chain's last three */
+        near = &w->ring[ring_slot(j1)];
+        near = near->j == j1 && near->why == FSA_REASON_NONE ? near : NULL;
     }
     v->j = INT32_MIN;
-    pose_at(w, v, x, y, psi, NULL);
+    pose_at(w, v, x, y, psi, near != NULL ? &near->p.pose : NULL);
     if (v->why != FSA_REASON_NONE) {
         w->flags = flags0; /* no window: the nodes' flags are not raised */
         return v->why;

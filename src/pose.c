@@ -402,6 +402,7 @@ void fsa_pose_extrapolate(const fsa_pose *const prev[], int n, fsa_pose *out)
         }
         nz = fsa_v3_add(nz, fsa_v3_scale(fsa_m3_col(&prev[i]->R, 2), k));
     }
+    /* Only now is out written: it may be one of prev (pose.h). */
     for (w = 0; w < FSA_WHEELS; ++w) {
         out->contact[w] = p[w];
     }

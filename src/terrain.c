@@ -279,6 +279,28 @@ void fsa_terrain_memo_reset(fsa_terrain_memo *m)
     }
 }
 
+/* The lattice cells of the stencil based at (i0, j0), i0 - 1 .. i0 + 2
+ * (fetch), into m's read ranges. */
+static void memo_note_read(const fsa_terrain *t, fsa_terrain_memo *m, int32_t i0, int32_t j0)
+{
+    int32_t gi = t->gx0 + i0, gj = t->gy0 + j0;
+    m->read_lo[0] = gi - 1 < m->read_lo[0] ? gi - 1 : m->read_lo[0];
+    m->read_hi[0] = gi + 2 > m->read_hi[0] ? gi + 2 : m->read_hi[0];
+    m->read_lo[1] = gj - 1 < m->read_lo[1] ? gj - 1 : m->read_lo[1];
+    m->read_hi[1] = gj + 2 > m->read_hi[1] ? gj + 2 : m->read_hi[1];
+}
+
+void fsa_terrain_memo_restart(const fsa_terrain *t, fsa_terrain_memo *m)
+{
+    if (m == NULL || t == NULL || m->i0 == INT32_MIN) {
+        fsa_terrain_memo_reset(m);
+        return;
+    }
+    m->read_lo[0] = m->read_lo[1] = INT32_MAX;
+    m->read_hi[0] = m->read_hi[1] = INT32_MIN;
+    memo_note_read(t, m, m->i0, m->j0);
+}
+
 /* max - min of a stencil's stored values, m; NaN if one is unknown (a NaN
  * cell of the float build shows in the sum). */
 static double stencil_range(const fsa_memo_value cells[16], int unknown)
@@ -299,12 +321,7 @@ static double stencil_range(const fsa_memo_value cells[16], int unknown)
 static void memo_load(const fsa_terrain *t, fsa_terrain_memo *m, int32_t i0, int32_t j0)
 {
     if (m->i0 != i0 || m->j0 != j0) {
-        /* The stencil's lattice cells, i0 - 1 .. i0 + 2 (fetch). */
-        int32_t gi = t->gx0 + i0, gj = t->gy0 + j0;
-        m->read_lo[0] = gi - 1 < m->read_lo[0] ? gi - 1 : m->read_lo[0];
-        m->read_hi[0] = gi + 2 > m->read_hi[0] ? gi + 2 : m->read_hi[0];
-        m->read_lo[1] = gj - 1 < m->read_lo[1] ? gj - 1 : m->read_lo[1];
-        m->read_hi[1] = gj + 2 > m->read_hi[1] ? gj + 2 : m->read_hi[1];
+        memo_note_read(t, m, i0, j0);
         m->i0 = i0;
         m->j0 = j0;
         m->unknown = 0;

@@ -158,11 +158,15 @@ extern "C" {
 /* Nodes per pose chain of the governor's plan lattice (governor.c,
  * chain_start): the first node of each chain is posed cold, the others
  * warm from the nodes before them, so a node's pose is a function of its
- * lattice index and its chain's terrain. Longer: fewer cold solves, but a
- * changed block re-poses (and a window start reaches back over) more
- * nodes. */
+ * lattice index and its chain's terrain. 1: every node cold. On the
+ * bundled drive (0.25 m lattice over a noisy map) a warm start saves
+ * little (14 height queries a pose instead of 15.6), while the window's
+ * first nodes and every new one re-pose their chain: chains of 2 / 4 / 8
+ * cost the incremental update +9 / +25 / +50 % of its instructions and
+ * the full one -1 ... +2 %, so the default is 1. The arc window (nothing
+ * kept) is one warm chain whatever this is. */
 #ifndef FSA_GOV_POSE_CHAIN
-#define FSA_GOV_POSE_CHAIN 4
+#define FSA_GOV_POSE_CHAIN 1
 #endif
 
 /* ---- Range checks ------------------------------------------------------- */

@@ -118,7 +118,9 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
  * fsa_pose_solve_memo starts from); the rest of out is left as it was.
  * The error falls as step^n along a smooth path, so each pose before
  * saves about one fixed-point iteration. out may be the pose about to be
- * solved (pass it as both guess and out), not one of prev.
+ * solved (pass it as both guess and out), or one of prev (every pose
+ * in prev is read before out is written: the governor extrapolates into
+ * the ring slot of the oldest).
  * No status: a NULL prev or out, or n < 1, leaves out as it was; n > 3 is
  * taken as 3 (the three newest poses are not chosen: prev[0..2] are used).
  * The poses in prev are not checked. O(1).

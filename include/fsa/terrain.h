@@ -184,6 +184,13 @@ typedef struct fsa_terrain_memo {
  *  O(1). */
 void fsa_terrain_memo_reset(fsa_terrain_memo *m);
 
+/** Keep the stencil m holds (its values stay valid while t does not
+ *  change) but restart its read ranges at that stencil's cells: from now
+ *  on they cover the stencil held and those loaded after, as after a
+ *  reset and a reload of it, without the reload. A memo holding none is
+ *  reset. m may be NULL. No errors; O(1). */
+void fsa_terrain_memo_restart(const fsa_terrain *t, fsa_terrain_memo *m);
+
 /** fsa_terrain_height through a memo (NULL: the plain query). Returns,
  *  errors and outputs as fsa_terrain_height. Cost: O(1); the 16 cells are
  *  read only when the stencil moves (otherwise the weights alone). */
