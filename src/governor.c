@@ -265,7 +265,6 @@ typedef struct sweep {
     int64_t now_us;
     fsa_track track;
     int32_t j_end;        /* the lattice's last node */
-    int32_t j1;           /* the window's first node */
     posed ring[3];
     fsa_terrain_memo memo[FSA_WHEELS];
     fsa_reason end_reason;/* why the window ends (NONE while it does not) */
@@ -347,11 +346,12 @@ static void ball_reads(sweep *w, const fsa_pose *pose)
  * kept) restarts them instead, keeping each wheel's stencil from the point
  * before (a contact mostly stays in its cell over a step): its box then
  * also holds those stencils, which that point's age check covered. */
-static void pose_at(sweep *w, posed *q, double x, double y, double psi, const fsa_pose *guess)
+static void pose_at(sweep *w, posed *q, const fsa_pose *guess)
 {
     int c;
     int64_t stamp;
     fsa_status st;
+    double x = q->p.x_m, y = q->p.y_m, psi = q->p.psi_rad;
     for (c = 0; c < FSA_WHEELS; ++c) {
         if (guess != NULL && !w->g->has_plan) {
             fsa_terrain_memo_restart(&w->g->map, &w->memo[c]);
@@ -359,9 +359,6 @@ static void pose_at(sweep *w, posed *q, double x, double y, double psi, const fs
             fsa_terrain_memo_reset(&w->memo[c]);
         }
     }
-    q->p.x_m = x;
-    q->p.y_m = y;
-    q->p.psi_rad = psi;
     if (guess == NULL) {
         /* The cold solve's first query, at the CG, does not go through a
          * memo: load its stencil into one, so that the box holds it too. */
@@ -399,7 +396,7 @@ static int ring_slot(int32_t j)
 static int32_t chain_start(const sweep *w, int32_t j)
 {
     if (!w->g->has_plan) {
-        return j < w->j1 ? j : w->j1;
+        return j < w->g->j1 ? j : w->g->j1; /* run_sweep set j1 */
     }
     return j - j % FSA_GOV_POSE_CHAIN; /* j >= 0 */
 }
@@ -423,36 +420,57 @@ static int ring_ready(const sweep *w, int32_t j)
     return 1;
 }
 
-/* Pose node j (0 <= j <= j_end) into its ring slot from the n nodes before
- * it there (cold if one of them failed: then it is tainted by that
- * failure). Its guess goes into its own slot, which holds node j - 3
- * (fsa_pose_extrapolate reads every pose before it writes). */
-static void pose_chained(sweep *w, int32_t j, double x, double y, double psi)
+/* Node j's start, extrapolated into its own ring slot (which holds node
+ * j - 3: fsa_pose_extrapolate reads every pose before it writes) from the
+ * nodes of its chain before it, or NULL (cold: the first of its chain, or
+ * one before it failed, which then taints it). */
+static const fsa_pose *chain_guess(sweep *w, int32_t j, int *tainted)
 {
     posed *q = &w->ring[ring_slot(j)];
     const fsa_pose *prev[3];
-    int32_t prior[4] = {0, 0, -1, -1};
-    int d, n = chain_depth(w, j), failed = 0, tainted = 0;
+    int d, n = chain_depth(w, j), failed = 0;
+    *tainted = 0;
     for (d = 1; d <= n; ++d) {
         const posed *b = &w->ring[ring_slot(j - d)];
         prev[n - d] = &b->p.pose;
         failed |= b->why != FSA_REASON_NONE;
 #if FSA_GOV_INCREMENTAL
-        tainted |= b->tainted;
+        *tainted |= b->tainted;
 #endif
     }
-    if (n > 0 && !failed) {
-        const posed *b = &w->ring[ring_slot(j - 1)];
-        prior[0] = b->box[0]; prior[1] = b->box[1]; prior[2] = b->box[2]; prior[3] = b->box[3];
-        fsa_pose_extrapolate(prev, n, &q->p.pose);
+    *tainted |= failed;
+    if (n == 0 || failed) {
+        return NULL;
     }
+    fsa_pose_extrapolate(prev, n, &q->p.pose);
+    return &q->p.pose;
+}
+
+/* Pose node j (0 <= j <= j_end) into its ring slot, the ring holding the
+ * nodes of its chain before it; with a plan its box takes theirs too (the
+ * box of node j - 1 holds those before it). */
+static void pose_chained(sweep *w, int32_t j)
+{
+    posed *q = &w->ring[ring_slot(j)];
+    const fsa_pose *guess;
+    int tainted;
     q->j = j;
-    pose_at(w, q, x, y, psi, n > 0 && !failed ? &q->p.pose : NULL);
-    if (w->g->has_plan) {
-        box_union(q->box, prior); /* what the start read */
+    if (fsa_track_node(&w->track, j, &q->p.x_m, &q->p.y_m, &q->p.psi_rad, &q->p.s_m) != FSA_OK) {
+        q->why = FSA_REASON_POSE_SOLVE;
+        q->box[0] = q->box[1] = 0;
+        q->box[2] = q->box[3] = -1;
+#if FSA_GOV_INCREMENTAL
+        q->tainted = 0;
+#endif
+        return;
+    }
+    guess = chain_guess(w, j, &tainted);
+    pose_at(w, q, guess);
+    if (guess != NULL && w->g->has_plan) {
+        box_union(q->box, w->ring[ring_slot(j - 1)].box); /* what the start read */
     }
 #if FSA_GOV_INCREMENTAL
-    q->tainted = tainted || failed;
+    q->tainted = tainted;
 #else
     (void)tainted;
 #endif
@@ -461,7 +479,6 @@ static void pose_chained(sweep *w, int32_t j, double x, double y, double psi)
 static posed *pose_node(sweep *w, int32_t j)
 {
     posed *q = &w->ring[ring_slot(j)];
-    double x, y, psi, s;
     int32_t i, i0;
     if (q->j == j) {
         return q;
@@ -481,18 +498,7 @@ static posed *pose_node(sweep *w, int32_t j)
     for (i0 = j; i0 > chain_start(w, j) && !ring_ready(w, i0); --i0) {
     }
     for (i = i0; i <= j; ++i) {
-        posed *b = &w->ring[ring_slot(i)];
-        if (fsa_track_node(&w->track, i, &x, &y, &psi, &s) != FSA_OK) {
-            b->j = i;
-            b->why = FSA_REASON_POSE_SOLVE;
-            b->box[0] = b->box[1] = 0;
-            b->box[2] = b->box[3] = -1;
-#if FSA_GOV_INCREMENTAL
-            b->tainted = 0;
-#endif
-            continue;
-        }
-        pose_chained(w, i, x, y, psi);
+        pose_chained(w, i);
     }
     return q;
 }
@@ -671,16 +677,20 @@ static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
     fsa_reason why;
     uint32_t flags0 = w->flags;
     const posed *near = NULL;
-    if (fsa_track_point(&w->track, 0, &x, &y, &psi, NULL) != FSA_OK) {
-        return FSA_REASON_INVALID_POSE;
-    }
     if (j1 + 1 <= w->j_end) {
         (void)pose_node(w, j1 + 1); /* j1 too: the ring holds the chain's last three */
         near = &w->ring[ring_slot(j1)];
         near = near->j == j1 && near->why == FSA_REASON_NONE ? near : NULL;
     }
+    if (fsa_track_point(&w->track, 0, &x, &y, &psi, NULL) != FSA_OK) {
+        w->flags = flags0;
+        return FSA_REASON_INVALID_POSE;
+    }
     v->j = INT32_MIN;
-    pose_at(w, v, x, y, psi, near != NULL ? &near->p.pose : NULL);
+    v->p.x_m = x;
+    v->p.y_m = y;
+    v->p.psi_rad = psi;
+    pose_at(w, v, near != NULL ? &near->p.pose : NULL);
     if (v->why != FSA_REASON_NONE) {
         w->flags = flags0; /* no window: the nodes' flags are not raised */
         return v->why;
@@ -718,7 +728,6 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
     for (i = 0; i < 3; ++i) {
         w->ring[i].j = INT32_MIN;
     }
-    w->j1 = j1;
     w->end_reason = FSA_REASON_NONE;
     w->n_eval = 0;
     g->j1 = j1;

@@ -306,8 +306,13 @@ fsa_status fsa_pose_solve_memo(const fsa_terrain *t, fsa_terrain_memo memo[FSA_W
                                double tol_m, const fsa_pose *guess, fsa_pose *out)
 {
     stance s;
-    fsa_vec3 g[FSA_WHEELS], prev[FSA_WHEELS], nrm[FSA_WHEELS], slope[FSA_WHEELS];
-    fsa_vec3 near[FSA_WHEELS]; /* r > 0: each wheel's last contact, the locus's hint */
+    fsa_vec3 g[FSA_WHEELS], prev[FSA_WHEELS], nrm[FSA_WHEELS];
+    /* One array for two uses that never meet (the small build's stack,
+     * make cross): with r > 0 each wheel's last contact, the locus's hint
+     * (near); with r = 0 the last query's gradients (slope), written by
+     * ground_points before first_order_ground reads them. */
+    fsa_vec3 aux[FSA_WHEELS];
+    fsa_vec3 *const near = aux, *const slope = aux;
     double tol2 = tol_m * tol_m, m2 = 0.0;
     fsa_status st;
     /* grad: the next query asks for gradients. With a memo and a guess the
