@@ -262,7 +262,8 @@ extern "C" {
 #define FSA_SIG_19_ FSA_SIG_MIX_(FSA_SIG_18_, FSA_SURFACE_MAX_RADIUS)
 #define FSA_SIG_20_ FSA_SIG_MIX_(FSA_SIG_19_, FSA_TERRAIN_CHANGES)
 #define FSA_SIG_21_ FSA_SIG_MIX_(FSA_SIG_20_, FSA_GOV_INCREMENTAL)
-#define FSA_BUILD_SIGNATURE FSA_SIG_21_
+#define FSA_SIG_22_ FSA_SIG_MIX_(FSA_SIG_21_, FSA_GOV_POSE_CHAIN)
+#define FSA_BUILD_SIGNATURE FSA_SIG_22_
 
 /** The library's own FSA_BUILD_SIGNATURE (as it was compiled). O(1). */
 uint32_t fsa_build_signature(void);
