@@ -10,11 +10,13 @@
 # governor obeyed (the plant's own model: exact 3-D, tricycle contacts),
 # obeyed with the quasi-3D model (--gov-model quasi3d), obeyed with a 5 %
 # controller margin (--margin 0.05), obeyed without a planned path, with the
-# latency compensation off (--gov-latency-ms 0), ignored (--ignore-cap), and
-# obeyed with sensor noise sigma = 2 cm. One summary line per run in
-# BUILD_DIR/closedloop/summary.txt, a markdown table on stdout, per-tick CSVs
-# next to it, and docs/figures/closedloop_flat.png (speed, cap and offline
-# optimum along s; gnuplot).
+# latency compensation off (--gov-latency-ms 0), ignored (--ignore-cap),
+# obeyed with sensor noise sigma = 2 cm, and obeyed through the daemon
+# (*daemon*: fsa-drive --daemon fsa-governor over LCM udpm on loopback,
+# ttl=0, its frames over its candump FIFO; lock-step). One summary line per
+# run in BUILD_DIR/closedloop/summary.txt, a markdown table on stdout,
+# per-tick CSVs next to it, and docs/figures/closedloop_flat.png (speed, cap
+# and offline optimum along s; gnuplot).
 set -euo pipefail
 B="${1:?usage: scripts/closedloop.sh BUILD_DIR [--quick]}"
 quick="${2:-}"
@@ -56,6 +58,7 @@ for s in $scenes; do
     run "$s" nolatency --gov-latency-ms 0
     run "$s" ignore --ignore-cap
     run "$s" noise2cm --noise 0.02 --seed 1
+    run "$s" daemon --daemon "$B/fsa-governor" --lcm-url "udpm://239.255.76.67:$((20000 + $$ % 20000))?ttl=0"
 done
 
 # The table: scene, variant, sigma, violations (model / exact), lift-offs,

@@ -30,7 +30,11 @@ static void on_signal(int sig)
     stop_requested = 1;
 }
 
-typedef enum clock_mode { CLOCK_WALL, CLOCK_LOG } clock_mode;
+/* CLOCK_SIM: a simulator's time (fsa-drive): the newest message's own
+ * utime and nothing else, so that a simulator slower or faster than real
+ * time gets the same ticks (lock-step; the ticks run only when a message
+ * brings a later time, never on the timer). */
+typedef enum clock_mode { CLOCK_WALL, CLOCK_LOG, CLOCK_SIM } clock_mode;
 
 /* A wait that returns later than asked by more than this is taken for a
  * stall of the process or the machine (select's own overshoot is well
@@ -88,6 +92,9 @@ static int64_t now_us(const daemon *d)
     if (d->clock == CLOCK_WALL) {
         return clock_us(CLOCK_REALTIME);
     }
+    if (d->clock == CLOCK_SIM) {
+        return d->log_utime;
+    }
     return d->log_utime + d->log_silent_us;
 }
 
@@ -122,7 +129,7 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     sub_ctx *s = user;
     daemon *d = s->d;
     (void)channel;
-    if (d->clock == CLOCK_LOG) {
+    if (d->clock != CLOCK_WALL) {
         log_clock_advance(d, rbuf);
     }
     /* On the log clock a message is judged at its arrival in log time,
@@ -145,8 +152,11 @@ static void usage(FILE *f)
             "  --lcm-url URL     LCM provider, overrides [lcm] url; e.g.\n"
             "                    udpm://239.255.76.67:7667?ttl=0, or file:///path/log.lcm\n"
             "                    (a log drives the daemon directly; implies --clock log)\n"
-            "  --clock wall|log  time base: wall clock (default), or the newest pose's own\n"
-            "                    timestamp (for logs and lcm-logplayer; trusts the log)\n"
+            "  --clock wall|log|sim  time base: wall clock (default); log: the newest\n"
+            "                    message's own timestamp, advanced by the stream's silence\n"
+            "                    since (for logs and lcm-logplayer; trusts the log); sim:\n"
+            "                    that timestamp alone, ticks only when a message brings a\n"
+            "                    later time (lock-step with a simulator, fsa-drive --daemon)\n"
             "  --can-if NAME     CAN interface, overrides [can] interface; one that is down\n"
             "                    or missing is retried every 500 ms while the loop runs on,\n"
             "                    reported on stderr and in the status (can_state 2)\n"
@@ -228,8 +238,9 @@ static int parse_args(int argc, char **argv, args *a)
         fprintf(stderr, "fsa-governor: --config FILE is required (see --help)\n");
         return -1;
     }
-    if (a->clock != NULL && strcmp(a->clock, "wall") != 0 && strcmp(a->clock, "log") != 0) {
-        fprintf(stderr, "fsa-governor: --clock takes wall or log\n");
+    if (a->clock != NULL && strcmp(a->clock, "wall") != 0 && strcmp(a->clock, "log") != 0 &&
+        strcmp(a->clock, "sim") != 0) {
+        fprintf(stderr, "fsa-governor: --clock takes wall, log or sim\n");
         return -1;
     }
     return 0;
@@ -257,7 +268,9 @@ static int apply_args(daemon *d, const args *a)
     }
     d->clock = strncmp(d->cfg.lcm_url, "file://", 7) == 0 ? CLOCK_LOG : CLOCK_WALL;
     if (a->clock != NULL) {
-        d->clock = strcmp(a->clock, "log") == 0 ? CLOCK_LOG : CLOCK_WALL;
+        d->clock = strcmp(a->clock, "log") == 0 ? CLOCK_LOG
+                   : strcmp(a->clock, "sim") == 0 ? CLOCK_SIM
+                                                  : CLOCK_WALL;
     }
     d->verbose = a->verbose;
     return 0;
@@ -416,9 +429,13 @@ static int subscribe_all(daemon *d, sub_ctx subs[3])
 /* One wait for LCM input of at most wait_ms: lcm_handle_timeout's result.
  * On the log clock it counts the stream's silence (now_us): a message that
  * advanced the log time restarts it; otherwise the wait adds its length,
- * at most wait_ms, unless it came back later than asked by more than
- * LATE_WAKE_US: then the process was stalled somewhere in it, the source
- * with it, and none of the wait counts (the stream gets a new one). */
+ * at most wait_ms. A wait that came back later than asked by more than
+ * LATE_WAKE_US was stalled somewhere in it, the source with it; a source
+ * that was asleep until its next message then sleeps out what it had
+ * left after the stall (LCM's file:// timer thread takes a relative
+ * select() timeout), at most one gap between messages, a period: so such
+ * a wait counts a period (and LATE_WAKE_US) less, and the stream has that
+ * long awake to deliver before a tick runs on the timer. */
 static int wait_input(daemon *d, int wait_ms)
 {
     int64_t t0 = clock_us(CLOCK_MONOTONIC), dt, asked = (int64_t)wait_ms * 1000;
@@ -430,8 +447,12 @@ static int wait_input(daemon *d, int wait_ms)
     if (rc > 0 && d->log_advanced) {
         d->log_silent_us = 0;
         d->log_advanced = 0;
-    } else if (rc >= 0 && dt <= asked + LATE_WAKE_US) {
-        d->log_silent_us += dt < asked ? dt : asked;
+    } else if (rc >= 0) {
+        int64_t counted = dt < asked ? dt : asked;
+        if (dt > asked + LATE_WAKE_US) {
+            counted -= d->loop.period_us + LATE_WAKE_US;
+        }
+        d->log_silent_us += counted > 0 ? counted : 0;
     }
     return rc;
 }
@@ -439,7 +460,9 @@ static int wait_input(daemon *d, int wait_ms)
 /* The loop: handle LCM until the next tick is due, tick, repeat. On the
  * log clock, messages drive the ticks (log_clock_advance); the timer only
  * fires once the stream has paused for a whole period, so that a cut
- * stream still reaches its staleness limits. */
+ * stream still reaches its staleness limits. On the sim clock the time
+ * stands still between messages, so the timer never fires: a simulator
+ * that pauses pauses the daemon. */
 static int run(daemon *d, double duration_s)
 {
     int64_t start = clock_us(CLOCK_MONOTONIC);
