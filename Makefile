@@ -156,6 +156,10 @@ $(LCMGEN)/.stamp: $(LCM_TYPES)
 	mkdir -p $(LCMGEN) && rm -f $(LCMGEN)/*.[ch]
 	lcm-gen -c --c-cpath $(LCMGEN) --c-hpath $(LCMGEN) $(LCM_TYPES)
 	touch $@
+# The generated sources have no recipe of their own (the stamp's writes
+# them), so make keeps the times it read before the stamp ran: their
+# objects depend on the stamp itself, or a changed .lcm file would leave
+# the old objects in libfsa_lcm.a.
 $(LCMGEN_SRC): $(LCMGEN)/.stamp
 $(LCMPY)/.stamp: $(LCM_TYPES)
 	rm -rf $(LCMPY) && mkdir -p $(LCMPY)
@@ -169,7 +173,7 @@ $(SPY_JAR): $(LCM_TYPES)
 $(B)/tests/java/DecodeStatus.class: tests/java/DecodeStatus.java $(SPY_JAR) | $(B)/tests
 	mkdir -p $(B)/tests/java
 	$(JAVAC) -cp $(SPY_JAR):$(LCM_JAR) -d $(B)/tests/java $<
-$(LCMGEN)/%.o: $(LCMGEN)/%.c
+$(LCMGEN)/%.o: $(LCMGEN)/%.c $(LCMGEN)/.stamp
 	$(CC) -std=gnu99 -Wall -Wextra -Werror -Wno-unused-parameter $(OPT) $(SANFL) -I$(LCMGEN) -c $< -o $@
 $(B)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(CORE_HDR) $(wildcard ports/lcm/*.h ports/file/*.h) | $(B)/ports/lcm
 	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) $(CFLAGS) -c $< -o $@
@@ -255,6 +259,8 @@ $(B)/tests/test_lcm_interop: $(B)/fsa-governor $(B)/fsa-replay $(LCMPY)/.stamp \
 # test_version runs make install B=$(B) into a scratch DESTDIR (the library as
 # built) and compares its fsa.pc, version.h and CHANGELOG.md's newest release.
 $(B)/tests/test_version: include/fsa/version.h
+# test_install runs tests/install/scenario.h itself (its reference run).
+$(B)/tests/test_install: $(wildcard tests/install/*.h)
 
 $(BUMPSIM_OBJ): tools/bumpsim.cpp tools/bumpsim.h | $(B)/tools
 	$(CXX) $(CXXFLAGS) -c $< -o $@
@@ -335,6 +341,9 @@ $(FZ)/lcmgen/%.o: $(LCMGEN)/%.c $(LCMGEN)/.stamp
 $(FZ)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(FUZZ_OBJ)
 	$(FUZZ_CC) $(CPPFLAGS) $(LCM_CFLAGS) -Itests/fuzz $(CSTD) $(WARN) \
 	    $(FUZZ_FL) -fsanitize=fuzzer $< $(FUZZ_OBJ) -llcm -linih -lm -o $@
+# Kept between runs (pattern-rule prerequisites only: make would delete them
+# as intermediate files after every build, and rebuild them all next time).
+.SECONDARY: $(FUZZ_OBJ)
 fuzz-build:
 	@FSA_EXTRA_PKGS="clang-14 libclang-rt-14-dev" scripts/install-deps.sh
 	$(MAKE) --no-print-directory $(FUZZ_BIN)

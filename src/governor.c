@@ -34,6 +34,10 @@ fsa_governor_config fsa_governor_config_default(void)
     c.map_ny = c.map_nx;
     c.cell_m = 0.25;
     c.actuation_latency_us = 0;
+#if FSA_GOV_CONDITION
+    c.terrain_confidence_k = 2.0;
+    c.terrain_sigma_m = 0.0;
+#endif
     return c;
 }
 
@@ -55,6 +59,12 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
         !(c->options.sdd_box_mps2 <= FSA_SDD_BOX_MAX)) {
         return FSA_E_ARG;
     }
+#if FSA_GOV_CONDITION
+    if (!(c->terrain_confidence_k >= 0.0 && c->terrain_confidence_k <= 10.0) ||
+        !(c->terrain_sigma_m >= 0.0 && c->terrain_sigma_m <= FSA_COND_SIGMA_MAX_M)) {
+        return FSA_E_ARG;
+    }
+#endif
     if (c->map_nx > FSA_GOV_MAP_DIM || c->map_ny > FSA_GOV_MAP_DIM ||
         (c->vehicle.model.kind == FSA_MODEL_EXACT3D && !FSA_GOV_EXACT3D)) {
         return FSA_E_CAPACITY;
@@ -98,6 +108,9 @@ fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signatur
         st = fsa_terrain_attach_stamps(&g->map, g->blocks,
                                        (int32_t)(sizeof g->blocks / sizeof g->blocks[0]));
     }
+#if FSA_GOV_CONDITION
+    memset(g->cond, 0, sizeof g->cond);
+#endif
     g->has_plan = 0;
     g->n = 0;
     g->j1 = 1;
@@ -111,7 +124,11 @@ fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *w
     if (g == NULL) {
         return FSA_E_ARG;
     }
+#if FSA_GOV_CONDITION
+    return fsa_cond_ingest(&g->map, g->cond, tile, g->cfg.terrain_sigma_m, written);
+#else
     return fsa_terrain_ingest(&g->map, tile, written);
+#endif
 }
 
 /* Whether the plan was fitted through exactly these vertices (the fit is
@@ -156,6 +173,25 @@ double fsa_governor_profile_cap(const fsa_governor *g, int k)
         return 0.0;
     }
     return sqrt(g->K[k].hi > 0.0 ? g->K[k].hi : 0.0);
+}
+
+fsa_cap_msg fsa_governor_cap_msg(const fsa_governor_output *out)
+{
+    fsa_cap_msg m;
+    if (out == NULL) {
+        /* Nothing to vouch for: the safe outcome, never a guess. */
+        m.cap_mps = 0.0;
+        m.sdd_min_mps2 = m.sdd_max_mps2 = 0.0;
+        m.flags = FSA_GOV_F_STOP;
+        m.reason = FSA_CAPFRAME_REASON_INVALID;
+        return m;
+    }
+    m.cap_mps = out->cap_mps;
+    m.sdd_min_mps2 = out->sdd_min_mps2;
+    m.sdd_max_mps2 = out->sdd_max_mps2;
+    m.flags = out->flags;
+    m.reason = (uint8_t)out->reason;
+    return m;
 }
 
 /* now - stamp > max_age (max_age >= 0), without the overflow of the
@@ -537,16 +573,38 @@ static uint32_t keep_point(fsa_window_point *wp, const fsa_path_point *p, fsa_po
  * exact model (the config check refuses EXACT3D there) calls the quasi-3D
  * evaluation directly, so that neither the exact model's code nor its
  * stack is on its call graph (the small build's 64 KiB, make cross). */
-static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, fsa_polygon *total,
-                             int *dsm_plane, int *exact)
+static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, double step_m,
+                             fsa_polygon *total, int *dsm_plane, int *exact)
 {
+#if FSA_GOV_CONDITION
+    /* the contacts' standard errors as the planes' interval box (zero on
+     * exact terrain: the exact code path, bit for bit) */
+    fsa_options o = g->cfg.options;
+    const fsa_options *opt = &o;
+    fsa_status bs = fsa_cond_bounds(&g->map, g->cond, &g->cfg.vehicle, p, step_m,
+                                    g->cfg.terrain_confidence_k, &o.bounds);
+    if (bs != FSA_OK) {
+        return bs;
+    }
+#else
+    const fsa_options *opt = &g->cfg.options;
+    (void)step_m; /* no conditioning: no box */
+#endif
 #if FSA_GOV_EXACT3D
-    return fsa_model_eval_total(&g->cfg.vehicle, p, &g->map, &g->cfg.options, &g->x3, total,
-                                dsm_plane, exact);
+    return fsa_model_eval_total(&g->cfg.vehicle, p, &g->map, opt, &g->x3, total, dsm_plane, exact);
 #else
     *exact = 1;
-    return fsa_eval_point_total(&g->cfg.vehicle, p, &g->cfg.options, total, dsm_plane);
+    return fsa_eval_point_total(&g->cfg.vehicle, p, opt, total, dsm_plane);
 #endif
+}
+
+/* The smaller horizontal spacing of the stencil's ground-track points, m:
+ * what its second differences are taken over (fsa_cond_se). */
+static double track_spacing(const posed *a, const posed *b, const posed *c)
+{
+    double d1 = hypot(b->p.x_m - a->p.x_m, b->p.y_m - a->p.y_m);
+    double d2 = hypot(c->p.x_m - b->p.x_m, c->p.y_m - b->p.y_m);
+    return d1 < d2 ? d1 : d2;
 }
 
 /* Differentiate the stencil (a, b, c) at point `at` (one of them) with
@@ -571,7 +629,7 @@ static fsa_reason eval_stencil(sweep *w, posed *a, posed *b, posed *c, posed *at
     }
     at->p.status = FSA_OK;
     w->g->n_evaluated++;
-    st = eval_total(w->g, &at->p, &total, &dsm_plane, &exact);
+    st = eval_total(w->g, &at->p, track_spacing(a, b, c), &total, &dsm_plane, &exact);
     if (st != FSA_OK || total.n == 0) {
         return st != FSA_OK ? reason_of(st, 1) : FSA_REASON_EMPTY_FSA;
     }

@@ -70,11 +70,7 @@ public:
         fsa_governor_output go;
         (void)fsa_governor_update(gov.get(), &st, now_us, &go);
         fsa_cap_msg &m = out->verdict;
-        m.cap_mps = go.cap_mps;
-        m.sdd_min_mps2 = go.sdd_min_mps2;
-        m.sdd_max_mps2 = go.sdd_max_mps2;
-        m.flags = go.flags;
-        m.reason = (uint8_t)go.reason;
+        m = fsa_governor_cap_msg(&go);
         Frame f;
         f.t_us = now_us;
         f.pose_us = p.stamp_us;

@@ -37,6 +37,8 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "fsa/capframe.h"
+#include "fsa/condition.h"
 #include "fsa/config.h"
 #include "fsa/fsa.h"
 #include "fsa/model.h"
@@ -76,6 +78,16 @@ typedef struct fsa_governor_config {
      *  until then (fsa_governor_update). Default 0: no prediction, the cap is
      *  for the pose as received (the daemon's default is 100 ms). */
     int64_t actuation_latency_us;
+#if FSA_GOV_CONDITION
+    /** Tiles with a declared noise are conditioned when they arrive
+     *  (fsa/condition.h) and each point's FSA holds for every terrain
+     *  within terrain_confidence_k standard errors of the fit, in [0, 10];
+     *  default 2. Absent in a build with FSA_GOV_CONDITION 0. */
+    double terrain_confidence_k;
+    /** Noise sigma, m, of tile cells without a variance (NaN or none), in
+     *  [0, FSA_COND_SIGMA_MAX_M]; default 0: such cells are exact. */
+    double terrain_sigma_m;
+#endif
 } fsa_governor_config;
 
 /** Largest actuation latency accepted, us (1 s: 20 m at 20 m/s). */
@@ -132,6 +144,9 @@ typedef struct fsa_governor {
     fsa_interval K[FSA_WINDOW_MAX_POINTS]; /**< controllable sets, sd^2 */
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node node[FSA_GOV_NODES]; /**< beside win[1 + j mod FSA_GOV_NODES] */
+#endif
+#if FSA_GOV_CONDITION
+    fsa_cond_code cond[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)]; /**< per block */
 #endif
 #if FSA_GOV_EXACT3D
     fsa_x3_work x3;           /**< the exact model's LP and projection (scratch) */
@@ -246,6 +261,14 @@ void fsa_governor_invalidate(fsa_governor *g);
 /** Cap profile: sqrt(K_k.hi) at window point k of the last update, m/s
  *  (0 outside the window, for an empty K_k and for a NULL g). O(1). */
 double fsa_governor_profile_cap(const fsa_governor *g, int k);
+
+/** The cap frame's message (fsa/capframe.h) of an output: its cap_mps,
+ *  sdd_min_mps2, sdd_max_mps2, flags and reason, as they are (the
+ *  encoder, fsa_capframe_encode, rounds them inwards and turns what it
+ *  cannot represent into a STOP frame). A NULL out gives a STOP message
+ *  (cap 0, sdd 0, FSA_GOV_F_STOP, reason FSA_CAPFRAME_REASON_INVALID),
+ *  which encodes as a STOP frame. No errors; O(1). */
+fsa_cap_msg fsa_governor_cap_msg(const fsa_governor_output *out);
 
 #ifdef __cplusplus
 }
