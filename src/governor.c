@@ -285,7 +285,11 @@ void fsa_governor_invalidate(fsa_governor *g)
 typedef struct posed {
     int32_t j;            /* lattice index (INT32_MIN: none) */
     fsa_reason why;       /* NONE, or why its pose failed */
-    int32_t box[4];       /* blocks its solve read: bx0, by0, bx1, by1 (empty: bx0 > bx1) */
+    int32_t box[4];       /* blocks its solve read, with a plan also those of the chain's
+                           * nodes before it (pose_chained): bx0, by0, bx1, by1 (empty: bx0 > bx1) */
+#if FSA_GOV_INCREMENTAL
+    int tainted;          /* its pose depends on a failed one's failure: not kept */
+#endif
     fsa_path_point p;
 } posed;
 
@@ -369,25 +373,34 @@ static void ball_reads(sweep *w, const fsa_pose *pose)
     }
 }
 
-/* Pose at (x, y, psi) into q: a cold solve (level ground under the CG),
- * memos reset first, so that the result and the blocks it read are a
- * function of the place and the terrain alone, whatever was posed before
- * (what lets a kept node equal a fresh one, bit for bit). */
-static void pose_at(sweep *w, posed *q, double x, double y, double psi)
+/* Pose at (x, y, psi) into q: a cold solve (level ground under the CG)
+ * without a guess, else started from guess (fsa_pose_solve_memo: three
+ * height queries along a path). The result is a function of the place,
+ * the terrain and the guess alone, whatever was posed before. With a plan
+ * (nodes kept with their box) the memos are reset first, so that the
+ * blocks in the box are the solve's own; a warm solve on the arc (nothing
+ * kept) restarts them instead, keeping each wheel's stencil from the point
+ * before (a contact mostly stays in its cell over a step): its box then
+ * also holds those stencils, which that point's age check covered. */
+static void pose_at(sweep *w, posed *q, const fsa_pose *guess)
 {
     int c;
     int64_t stamp;
     fsa_status st;
+    double x = q->p.x_m, y = q->p.y_m, psi = q->p.psi_rad;
     for (c = 0; c < FSA_WHEELS; ++c) {
-        fsa_terrain_memo_reset(&w->memo[c]);
+        if (guess != NULL && !w->g->has_plan) {
+            fsa_terrain_memo_restart(&w->g->map, &w->memo[c]);
+        } else {
+            fsa_terrain_memo_reset(&w->memo[c]);
+        }
     }
-    q->p.x_m = x;
-    q->p.y_m = y;
-    q->p.psi_rad = psi;
-    /* The cold solve's first query, at the CG, does not go through a memo:
-     * load its stencil into one, so that the box holds it too. */
-    (void)fsa_terrain_oldest_memo(&w->g->map, &w->memo[0], x, y, &stamp);
-    st = fsa_pose_solve_memo(&w->g->map, w->memo, &w->g->cfg.vehicle, x, y, psi, POSE_TOL_M, NULL,
+    if (guess == NULL) {
+        /* The cold solve's first query, at the CG, does not go through a
+         * memo: load its stencil into one, so that the box holds it too. */
+        (void)fsa_terrain_oldest_memo(&w->g->map, &w->memo[0], x, y, &stamp);
+    }
+    st = fsa_pose_solve_memo(&w->g->map, w->memo, &w->g->cfg.vehicle, x, y, psi, POSE_TOL_M, guess,
                              &q->p.pose);
     q->p.status = st;
     q->why = reason_of(st, 0);
@@ -406,21 +419,123 @@ static int ring_slot(int32_t j)
     return (int)(((j % 3) + 3) % 3);
 }
 
-static posed *pose_node(sweep *w, int32_t j)
+/* Pose chains. A warm solve (started from the poses before it,
+ * fsa_pose_extrapolate) takes about a third of a cold one's height
+ * queries, but its result depends on where it started. So with a plan
+ * the lattice is cut into chains of FSA_GOV_POSE_CHAIN nodes, the first
+ * of each (j a multiple of it) posed cold and every other one warm from
+ * the up to three nodes of its chain before it: node j's pose is a
+ * function of its lattice index and the terrain its chain read (its box
+ * holds the chain's blocks before it), the same in an incremental and a
+ * full update. On the arc (nothing kept) the window is one chain from
+ * its first node. */
+static int32_t chain_start(const sweep *w, int32_t j)
+{
+    if (!w->g->has_plan) {
+        return j < w->g->j1 ? j : w->g->j1; /* run_sweep set j1 */
+    }
+    return j - j % FSA_GOV_POSE_CHAIN; /* j >= 0 */
+}
+
+/* How many nodes before j (in its chain, at most 3) its solve starts from. */
+static int chain_depth(const sweep *w, int32_t j)
+{
+    int32_t d = j - chain_start(w, j);
+    return d < 3 ? (int)d : 3;
+}
+
+/* Whether the ring holds every node node j's solve starts from. */
+static int ring_ready(const sweep *w, int32_t j)
+{
+    int d, n = chain_depth(w, j);
+    for (d = 1; d <= n; ++d) {
+        if (w->ring[ring_slot(j - d)].j != j - d) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Node j's start, extrapolated into its own ring slot (which holds node
+ * j - 3: fsa_pose_extrapolate reads every pose before it writes) from the
+ * nodes of its chain before it, or NULL (cold: the first of its chain, or
+ * one before it failed, which then taints it). */
+static const fsa_pose *chain_guess(sweep *w, int32_t j, int *tainted)
 {
     posed *q = &w->ring[ring_slot(j)];
-    double x, y, psi, s;
-    if (q->j == j) {
-        return q;
+    const fsa_pose *prev[3];
+    int d, n = chain_depth(w, j), failed = 0;
+    *tainted = 0;
+    for (d = 1; d <= n; ++d) {
+        const posed *b = &w->ring[ring_slot(j - d)];
+        prev[n - d] = &b->p.pose;
+        failed |= b->why != FSA_REASON_NONE;
+#if FSA_GOV_INCREMENTAL
+        *tainted |= b->tainted;
+#endif
     }
+    *tainted |= failed;
+    if (n == 0 || failed) {
+        return NULL;
+    }
+    fsa_pose_extrapolate(prev, n, &q->p.pose);
+    return &q->p.pose;
+}
+
+/* Pose node j (0 <= j <= j_end) into its ring slot, the ring holding the
+ * nodes of its chain before it; with a plan its box takes theirs too (the
+ * box of node j - 1 holds those before it). */
+static void pose_chained(sweep *w, int32_t j)
+{
+    posed *q = &w->ring[ring_slot(j)];
+    const fsa_pose *guess;
+    int tainted;
     q->j = j;
-    if (j < 0 || j > w->j_end || fsa_track_node(&w->track, j, &x, &y, &psi, &s) != FSA_OK) {
+    if (fsa_track_node(&w->track, j, &q->p.x_m, &q->p.y_m, &q->p.psi_rad, &q->p.s_m) != FSA_OK) {
         q->why = FSA_REASON_POSE_SOLVE;
         q->box[0] = q->box[1] = 0;
         q->box[2] = q->box[3] = -1;
+#if FSA_GOV_INCREMENTAL
+        q->tainted = 0;
+#endif
+        return;
+    }
+    guess = chain_guess(w, j, &tainted);
+    pose_at(w, q, guess);
+    if (guess != NULL && w->g->has_plan) {
+        box_union(q->box, w->ring[ring_slot(j - 1)].box); /* what the start read */
+    }
+#if FSA_GOV_INCREMENTAL
+    q->tainted = tainted;
+#else
+    (void)tainted;
+#endif
+}
+
+static posed *pose_node(sweep *w, int32_t j)
+{
+    posed *q = &w->ring[ring_slot(j)];
+    int32_t i, i0;
+    if (q->j == j) {
         return q;
     }
-    pose_at(w, q, x, y, psi);
+    if (j < 0 || j > w->j_end) {
+        q->j = j;
+        q->why = FSA_REASON_POSE_SOLVE;
+        q->box[0] = q->box[1] = 0;
+        q->box[2] = q->box[3] = -1;
+#if FSA_GOV_INCREMENTAL
+        q->tainted = 0;
+#endif
+        return q;
+    }
+    /* Pose the chain from the first node whose start the ring holds
+     * (bounded: its first node needs none). */
+    for (i0 = j; i0 > chain_start(w, j) && !ring_ready(w, i0); --i0) {
+    }
+    for (i = i0; i <= j; ++i) {
+        pose_chained(w, i);
+    }
     return q;
 }
 
@@ -525,7 +640,8 @@ static fsa_reason eval_stencil(sweep *w, posed *a, posed *b, posed *c, posed *at
 /* Evaluate lattice node j into its slot: central stencil (j-1, j, j+1),
  * one-sided (j-2, j-1, j) at the plan's end. *seg = CG distance from node
  * j-1, *box = the blocks the three solves read. */
-static fsa_reason eval_node(sweep *w, int32_t j, double *seg, int32_t box[4], uint32_t *flags)
+static fsa_reason eval_node(sweep *w, int32_t j, double *seg, int32_t box[4], uint32_t *flags,
+                            int *tainted)
 {
     int last = j == w->j_end;
     posed *a = pose_node(w, last ? j - 2 : j - 1);
@@ -537,6 +653,11 @@ static fsa_reason eval_node(sweep *w, int32_t j, double *seg, int32_t box[4], ui
     box_union(box, a->box);
     box_union(box, b->box);
     box_union(box, c->box);
+#if FSA_GOV_INCREMENTAL
+    *tainted = a->tainted || b->tainted || c->tainted;
+#else
+    *tainted = 0;
+#endif
     *flags = 0u;
     why = eval_stencil(w, a, b, c, last ? c : b, &w->g->win[node_slot(j)], flags);
     *seg = last ? cg_distance(b, c) : cg_distance(a, b);
@@ -552,6 +673,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     int32_t box[4];
     uint32_t flags;
     int64_t oldest;
+    int tainted;
     fsa_reason why;
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node *nd = &g->node[node_slot(j) - 1];
@@ -564,7 +686,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     }
     nd->j = INT32_MIN;
 #endif
-    why = eval_node(w, j, seg, box, &flags);
+    why = eval_node(w, j, seg, box, &flags, &tainted);
     if (why != FSA_REASON_NONE) {
         return why;
     }
@@ -581,6 +703,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     if ((g->cfg.vehicle.model.kind != FSA_MODEL_EXACT3D ||
          g->cfg.vehicle.model.contacts != FSA_CONTACTS_FOUR) &&
         !(g->cfg.vehicle.wheel_radius_m > 0.0) && /* ball wheels: a box, not every read */
+        !tainted && /* a failed pose's failure is not in the box */
         box[2] - box[0] <= UINT8_MAX && box[3] - box[1] <= UINT8_MAX) {
         nd->j = j;
         nd->bx0 = box[0];
@@ -597,8 +720,12 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
 }
 
 /* The vehicle's own point, window point 0, stencil (vehicle, j1, j1 + 1);
- * *d1 = its CG distance to node j1. Posed into the ring slot of node
- * j1 - 1, which node j1's evaluation (after it) overwrites. */
+ * *d1 = its CG distance to node j1. Nodes j1 and j1 + 1 are posed first
+ * (their chains may pass through the ring slot of j1 - 1); the vehicle is
+ * posed into that slot, which node j1's evaluation (after it) overwrites,
+ * warm from node j1's pose (a step ahead at most; nothing of the
+ * vehicle's point is kept, and node j1's pose is the same in a full
+ * update), cold if there is none. */
 static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
 {
     posed *v = &w->ring[ring_slot(j1 - 1)], *a, *b;
@@ -606,12 +733,24 @@ static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
     uint32_t flags = 0u;
     int64_t oldest;
     fsa_reason why;
+    uint32_t flags0 = w->flags;
+    const posed *near = NULL;
+    if (j1 + 1 <= w->j_end) {
+        (void)pose_node(w, j1 + 1); /* j1 too: the ring holds the chain's last three */
+        near = &w->ring[ring_slot(j1)];
+        near = near->j == j1 && near->why == FSA_REASON_NONE ? near : NULL;
+    }
     if (fsa_track_point(&w->track, 0, &x, &y, &psi, NULL) != FSA_OK) {
+        w->flags = flags0;
         return FSA_REASON_INVALID_POSE;
     }
     v->j = INT32_MIN;
-    pose_at(w, v, x, y, psi);
+    v->p.x_m = x;
+    v->p.y_m = y;
+    v->p.psi_rad = psi;
+    pose_at(w, v, near != NULL ? &near->p.pose : NULL);
     if (v->why != FSA_REASON_NONE) {
+        w->flags = flags0; /* no window: the nodes' flags are not raised */
         return v->why;
     }
     if (!fsa_terrain_blocks_unchanged(&w->g->map, v->box[0], v->box[1], v->box[2], v->box[3],

@@ -155,6 +155,20 @@ extern "C" {
 #define FSA_GOV_INCREMENTAL 1
 #endif
 
+/* Nodes per pose chain of the governor's plan lattice (governor.c,
+ * chain_start): the first node of each chain is posed cold, the others
+ * warm from the nodes before them, so a node's pose is a function of its
+ * lattice index and its chain's terrain. 1: every node cold. On the
+ * bundled drive (0.25 m lattice over a noisy map) a warm start saves
+ * little (14 height queries a pose instead of 15.6), while the window's
+ * first nodes and every new one re-pose their chain: chains of 2 / 4 / 8
+ * cost the incremental update +9 / +25 / +50 % of its instructions and
+ * the full one -1 ... +2 %, so the default is 1. The arc window (nothing
+ * kept) is one warm chain whatever this is. */
+#ifndef FSA_GOV_POSE_CHAIN
+#define FSA_GOV_POSE_CHAIN 1
+#endif
+
 /** 1: the governor conditions each tile with a declared noise (its
  *  per-cell variance, or fsa_governor_config.terrain_sigma_m) when it
  *  arrives: the heights are replaced in place by a local quadratic fit
@@ -219,6 +233,9 @@ extern "C" {
 #if FSA_TERRAIN_CHANGES != 0 && FSA_TERRAIN_CHANGES != 1
 #error "FSA_TERRAIN_CHANGES must be 0 or 1"
 #endif
+#if FSA_GOV_POSE_CHAIN < 1 || FSA_GOV_POSE_CHAIN > 64
+#error "FSA_GOV_POSE_CHAIN must be 1 .. 64"
+#endif
 #if FSA_GOV_INCREMENTAL != 0 && FSA_GOV_INCREMENTAL != 1
 #error "FSA_GOV_INCREMENTAL must be 0 or 1"
 #endif
@@ -273,7 +290,8 @@ extern "C" {
 #define FSA_SIG_21_ FSA_SIG_MIX_(FSA_SIG_20_, FSA_GOV_INCREMENTAL)
 #define FSA_SIG_22_ FSA_SIG_MIX_(FSA_SIG_21_, FSA_GOV_CONDITION)
 #define FSA_SIG_23_ FSA_SIG_MIX_(FSA_SIG_22_, FSA_GOV_COND_RADIUS)
-#define FSA_BUILD_SIGNATURE FSA_SIG_23_
+#define FSA_SIG_24_ FSA_SIG_MIX_(FSA_SIG_23_, FSA_GOV_POSE_CHAIN)
+#define FSA_BUILD_SIGNATURE FSA_SIG_24_
 
 /** The library's own FSA_BUILD_SIGNATURE (as it was compiled). O(1). */
 uint32_t fsa_build_signature(void);
