@@ -36,11 +36,6 @@ static void on_signal(int sig)
  * brings a later time, never on the timer). */
 typedef enum clock_mode { CLOCK_WALL, CLOCK_LOG, CLOCK_SIM } clock_mode;
 
-/* A wait that returns later than asked by more than this is taken for a
- * stall of the process or the machine (select's own overshoot is well
- * under it). */
-#define LATE_WAKE_US 2000
-
 typedef struct daemon {
     fsa_daemon_config cfg;
     fsa_lcm_node *node;
@@ -429,13 +424,17 @@ static int subscribe_all(daemon *d, sub_ctx subs[3])
 /* One wait for LCM input of at most wait_ms: lcm_handle_timeout's result.
  * On the log clock it counts the stream's silence (now_us): a message that
  * advanced the log time restarts it; otherwise the wait adds its length,
- * at most wait_ms. A wait that came back later than asked by more than
- * LATE_WAKE_US was stalled somewhere in it, the source with it; a source
- * that was asleep until its next message then sleeps out what it had
- * left after the stall (LCM's file:// timer thread takes a relative
- * select() timeout), at most one gap between messages, a period: so such
- * a wait counts a period (and LATE_WAKE_US) less, and the stream has that
- * long awake to deliver before a tick runs on the timer. */
+ * at most wait_ms. A wait that came back later than asked by more than a
+ * period was stalled somewhere in it, the source with it; a source that
+ * was asleep until its next message then sleeps out what it had left
+ * after the stall (LCM's file:// timer thread takes a relative select()
+ * timeout), at most one gap between messages, a period: so such a wait
+ * counts a period less, and the stream has that long awake to deliver
+ * before a tick runs on the timer. A shorter overshoot is not taken for a
+ * stall: the source it delays stays within the timer's grace of a period,
+ * and a VM's timers overshoot by several milliseconds routinely (the HIL's
+ * cut stream ran its timer ticks at 36 ms instead of 20 when overshoots of
+ * 2 ms counted as stalls). */
 static int wait_input(daemon *d, int wait_ms)
 {
     int64_t t0 = clock_us(CLOCK_MONOTONIC), dt, asked = (int64_t)wait_ms * 1000;
@@ -449,8 +448,8 @@ static int wait_input(daemon *d, int wait_ms)
         d->log_advanced = 0;
     } else if (rc >= 0) {
         int64_t counted = dt < asked ? dt : asked;
-        if (dt > asked + LATE_WAKE_US) {
-            counted -= d->loop.period_us + LATE_WAKE_US;
+        if (dt > asked + d->loop.period_us) {
+            counted -= d->loop.period_us;
         }
         d->log_silent_us += counted > 0 ? counted : 0;
     }
