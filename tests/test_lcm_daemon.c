@@ -689,8 +689,8 @@ static long stop_line_skipped(const char *err_path)
 
 /* The daemon stalls: lcm-logplayer plays the drive into it (log clock)
  * and is stopped for 0.6 s 1.5 s in; while the stream is paused the daemon
- * itself is stopped for 200 ms (SIGSTOP). On the log clock the stream's
- * silence counts only while the daemon waits awake (fsa-governor.c
+ * itself is stopped for 200 ms (SIGSTOP). On the log clock a stall seen
+ * in a wait is taken out of the stream's silence (fsa-governor.c
  * wait_input): its own stall is not silence, so it skips no tick; every
  * frame it sends is at the time of one of fsa-replay's frames, and once
  * the stream is back its frames are fsa-replay's again, value for value

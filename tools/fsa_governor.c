@@ -43,8 +43,8 @@ typedef struct daemon {
     lcm_t *lcm;
     clock_mode clock;
     int64_t log_utime;  /* log clock: newest message utime ... */
-    int64_t log_silent_us; /* ... and the silence since, counted only in
-                              waits that were not stalled (wait_input) */
+    int64_t log_mono;   /* ... and the monotonic time the daemon finished
+                           handling it, moved on past stalls (wait_input) */
     int log_advanced;   /* log_utime advanced in the message being handled */
     FILE *candump;
     fsa_can_port can;
@@ -75,13 +75,14 @@ static int64_t clock_us(clockid_t id)
 }
 
 /* Wall clock, or the log clock: the newest message's own utime advanced by
- * the time the stream has been silent since (LCM's file:// provider gives
- * recv_utime in its playback clock, so the message's own time is used).
- * The silence counts only time spent waiting for input, awake
- * (wait_input): a stalled process or VM stalls the stream's source too
- * (file://'s provider thread, lcm-logplayer), so a stall is not the
- * stream's silence, and a timer tick after one would run on inputs that
- * fsa-replay does not have at that tick. */
+ * the monotonic time the stream has been silent since (LCM's file://
+ * provider gives recv_utime in its playback clock, so the message's own
+ * time is used). The silence starts when the daemon has finished handling
+ * the message, and a stall seen in a wait is taken out of it (wait_input):
+ * a stalled process or VM stalls the stream's source too (file://'s
+ * provider thread, lcm-logplayer), so a stall is not the stream's silence,
+ * and a timer tick after one would run on inputs that fsa-replay does not
+ * have at that tick. */
 static int64_t now_us(const daemon *d)
 {
     if (d->clock == CLOCK_WALL) {
@@ -90,7 +91,7 @@ static int64_t now_us(const daemon *d)
     if (d->clock == CLOCK_SIM) {
         return d->log_utime;
     }
-    return d->log_utime + d->log_silent_us;
+    return d->log_utime + (clock_us(CLOCK_MONOTONIC) - d->log_mono);
 }
 
 static void emit(daemon *d, fsa_loop_tick_out *o);
@@ -422,19 +423,18 @@ static int subscribe_all(daemon *d, sub_ctx subs[3])
 }
 
 /* One wait for LCM input of at most wait_ms: lcm_handle_timeout's result.
- * On the log clock it counts the stream's silence (now_us): a message that
- * advanced the log time restarts it; otherwise the wait adds its length,
- * at most wait_ms. A wait that came back later than asked by more than a
- * period was stalled somewhere in it, the source with it; a source that
- * was asleep until its next message then sleeps out what it had left
- * after the stall (LCM's file:// timer thread takes a relative select()
- * timeout), at most one gap between messages, a period: so such a wait
- * counts a period less, and the stream has that long awake to deliver
- * before a tick runs on the timer. A shorter overshoot is not taken for a
- * stall: the source it delays stays within the timer's grace of a period,
- * and a VM's timers overshoot by several milliseconds routinely (the HIL's
- * cut stream ran its timer ticks at 36 ms instead of 20 when overshoots of
- * 2 ms counted as stalls). */
+ * On the log clock it keeps the stream's silence (now_us): a message that
+ * advanced the log time restarts it, from the end of its handling. A wait
+ * that came back later than asked by more than a period was stalled
+ * somewhere in it, the source with it; a source that was asleep until its
+ * next message then sleeps out what it had left after the stall (LCM's
+ * file:// timer thread takes a relative select() timeout), at most one gap
+ * between messages, a period: so the excess and a period are taken out of
+ * the silence, and the stream has that long awake to deliver before a tick
+ * runs on the timer. A shorter overshoot is not taken for a stall (a VM's
+ * timers overshoot by several milliseconds routinely); the time spent
+ * handling messages and ticking counts as silence, as it should: the
+ * ticks' grid is the log's, not the daemon's speed. */
 static int wait_input(daemon *d, int wait_ms)
 {
     int64_t t0 = clock_us(CLOCK_MONOTONIC), dt, asked = (int64_t)wait_ms * 1000;
@@ -444,14 +444,10 @@ static int wait_input(daemon *d, int wait_ms)
     }
     dt = clock_us(CLOCK_MONOTONIC) - t0;
     if (rc > 0 && d->log_advanced) {
-        d->log_silent_us = 0;
+        d->log_mono = t0 + dt;
         d->log_advanced = 0;
-    } else if (rc >= 0) {
-        int64_t counted = dt < asked ? dt : asked;
-        if (dt > asked + d->loop.period_us) {
-            counted -= d->loop.period_us;
-        }
-        d->log_silent_us += counted > 0 ? counted : 0;
+    } else if (rc >= 0 && dt > asked + d->loop.period_us) {
+        d->log_mono += dt - asked + d->loop.period_us;
     }
     return rc;
 }
