@@ -482,6 +482,18 @@ static const fsa_pose *chain_guess(sweep *w, int32_t j, int *tainted)
     return &q->p.pose;
 }
 
+/* A node with no pose (off the track, or the track cannot place it): a
+ * pose-solve verdict, an empty terrain box, nothing tainted. */
+static void mark_unposed(posed *q)
+{
+    q->why = FSA_REASON_POSE_SOLVE;
+    q->box[0] = q->box[1] = 0;
+    q->box[2] = q->box[3] = -1;
+#if FSA_GOV_INCREMENTAL
+    q->tainted = 0;
+#endif
+}
+
 /* Pose node j (0 <= j <= j_end) into its ring slot, the ring holding the
  * nodes of its chain before it; with a plan its box takes theirs too (the
  * box of node j - 1 holds those before it). */
@@ -492,12 +504,7 @@ static void pose_chained(sweep *w, int32_t j)
     int tainted;
     q->j = j;
     if (fsa_track_node(&w->track, j, &q->p.x_m, &q->p.y_m, &q->p.psi_rad, &q->p.s_m) != FSA_OK) {
-        q->why = FSA_REASON_POSE_SOLVE;
-        q->box[0] = q->box[1] = 0;
-        q->box[2] = q->box[3] = -1;
-#if FSA_GOV_INCREMENTAL
-        q->tainted = 0;
-#endif
+        mark_unposed(q);
         return;
     }
     guess = chain_guess(w, j, &tainted);
@@ -521,12 +528,7 @@ static posed *pose_node(sweep *w, int32_t j)
     }
     if (j < 0 || j > w->j_end) {
         q->j = j;
-        q->why = FSA_REASON_POSE_SOLVE;
-        q->box[0] = q->box[1] = 0;
-        q->box[2] = q->box[3] = -1;
-#if FSA_GOV_INCREMENTAL
-        q->tainted = 0;
-#endif
+        mark_unposed(q);
         return q;
     }
     /* Pose the chain from the first node whose start the ring holds
