@@ -276,22 +276,18 @@ void fsa_governor_invalidate(fsa_governor *g)
     for (i = 0; g != NULL && i < FSA_GOV_NODES; ++i) {
         g->node[i].j = INT32_MIN;
     }
+    for (i = 0; g != NULL && i < 3; ++i) {
+        g->ring[i].j = INT32_MIN;
+    }
 #else
     (void)g;
 #endif
 }
 
-/* One posed lattice node (or the vehicle's point) of the sweep. */
-typedef struct posed {
-    int32_t j;            /* lattice index (INT32_MIN: none) */
-    fsa_reason why;       /* NONE, or why its pose failed */
-    int32_t box[4];       /* blocks its solve read, with a plan also those of the chain's
-                           * nodes before it (pose_chained): bx0, by0, bx1, by1 (empty: bx0 > bx1) */
-#if FSA_GOV_INCREMENTAL
-    int tainted;          /* its pose depends on a failed one's failure: not kept */
-#endif
-    fsa_path_point p;
-} posed;
+/* One posed lattice node (or the vehicle's point) of the sweep (its box:
+ * with a plan also the blocks of its chain's nodes before it,
+ * pose_chained). */
+typedef fsa_gov_posed posed;
 
 /* Streaming state: the last three posed nodes (ring by lattice index:
  * node j's stencil is j-1, j, j+1 -- or j-2, j-1, j at the plan's end --
@@ -301,7 +297,9 @@ typedef struct sweep {
     int64_t now_us;
     fsa_track track;
     int32_t j_end;        /* the lattice's last node */
-    posed ring[3];
+#if !FSA_GOV_INCREMENTAL
+    posed ring[3];        /* in the governor when it keeps them (g->ring) */
+#endif
     fsa_terrain_memo memo[FSA_WHEELS];
     fsa_reason end_reason;/* why the window ends (NONE while it does not) */
     int n_eval;           /* window points evaluated, in order */
@@ -411,12 +409,35 @@ static void pose_at(sweep *w, posed *q, const fsa_pose *guess)
         }
     }
     read_box(w, q->box);
+#if FSA_GOV_INCREMENTAL
+    q->seq = w->g->map.seq;
+#endif
 }
 
 /* Lattice node j posed (from the ring, or solved into it). */
 static int ring_slot(int32_t j)
 {
     return (int)(((j % 3) + 3) % 3);
+}
+
+/* The ring entry of node j (the governor's, kept between updates, in the
+ * incremental build; the sweep's own otherwise). */
+static posed *ring_at(sweep *w, int32_t j)
+{
+#if FSA_GOV_INCREMENTAL
+    return &w->g->ring[ring_slot(j)];
+#else
+    return &w->ring[ring_slot(j)];
+#endif
+}
+
+static const posed *ring_at_c(const sweep *w, int32_t j)
+{
+#if FSA_GOV_INCREMENTAL
+    return &w->g->ring[ring_slot(j)];
+#else
+    return &w->ring[ring_slot(j)];
+#endif
 }
 
 /* Pose chains. A warm solve (started from the poses before it,
@@ -449,7 +470,7 @@ static int ring_ready(const sweep *w, int32_t j)
 {
     int d, n = chain_depth(w, j);
     for (d = 1; d <= n; ++d) {
-        if (w->ring[ring_slot(j - d)].j != j - d) {
+        if (ring_at_c(w, j - d)->j != j - d) {
             return 0;
         }
     }
@@ -462,12 +483,12 @@ static int ring_ready(const sweep *w, int32_t j)
  * one before it failed, which then taints it). */
 static const fsa_pose *chain_guess(sweep *w, int32_t j, int *tainted)
 {
-    posed *q = &w->ring[ring_slot(j)];
+    posed *q = ring_at(w, j);
     const fsa_pose *prev[3];
     int d, n = chain_depth(w, j), failed = 0;
     *tainted = 0;
     for (d = 1; d <= n; ++d) {
-        const posed *b = &w->ring[ring_slot(j - d)];
+        const posed *b = ring_at_c(w, j - d);
         prev[n - d] = &b->p.pose;
         failed |= b->why != FSA_REASON_NONE;
 #if FSA_GOV_INCREMENTAL
@@ -499,7 +520,7 @@ static void mark_unposed(posed *q)
  * box of node j - 1 holds those before it). */
 static void pose_chained(sweep *w, int32_t j)
 {
-    posed *q = &w->ring[ring_slot(j)];
+    posed *q = ring_at(w, j);
     const fsa_pose *guess;
     int tainted;
     q->j = j;
@@ -510,7 +531,7 @@ static void pose_chained(sweep *w, int32_t j)
     guess = chain_guess(w, j, &tainted);
     pose_at(w, q, guess);
     if (guess != NULL && w->g->has_plan) {
-        box_union(q->box, w->ring[ring_slot(j - 1)].box); /* what the start read */
+        box_union(q->box, ring_at_c(w, j - 1)->box); /* what the start read */
     }
 #if FSA_GOV_INCREMENTAL
     q->tainted = tainted;
@@ -521,7 +542,7 @@ static void pose_chained(sweep *w, int32_t j)
 
 static posed *pose_node(sweep *w, int32_t j)
 {
-    posed *q = &w->ring[ring_slot(j)];
+    posed *q = ring_at(w, j);
     int32_t i, i0;
     if (q->j == j) {
         return q;
@@ -730,7 +751,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
  * update), cold if there is none. */
 static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
 {
-    posed *v = &w->ring[ring_slot(j1 - 1)], *a, *b;
+    posed *v = ring_at(w, j1 - 1), *a, *b;
     double x, y, psi;
     uint32_t flags = 0u;
     int64_t oldest;
@@ -738,9 +759,15 @@ static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
     uint32_t flags0 = w->flags;
     const posed *near = NULL;
     if (j1 + 1 <= w->j_end) {
-        (void)pose_node(w, j1 + 1); /* j1 too: the ring holds the chain's last three */
-        near = &w->ring[ring_slot(j1)];
-        near = near->j == j1 && near->why == FSA_REASON_NONE ? near : NULL;
+        (void)pose_node(w, j1 + 1); /* j1 too if in its chain: the ring holds the chain's last three */
+        /* Warm from node j1 only where posing node j1 + 1 from an empty
+         * ring poses node j1 too (it is in j1 + 1's chain): what a full
+         * update does, whatever the kept ring holds (with a plan and
+         * chains of one node the vehicle is posed cold). */
+        near = ring_at(w, j1);
+        near = chain_start(w, j1 + 1) <= j1 && near->j == j1 && near->why == FSA_REASON_NONE
+                   ? near
+                   : NULL;
     }
     if (fsa_track_point(&w->track, 0, &x, &y, &psi, NULL) != FSA_OK) {
         w->flags = flags0;
@@ -773,6 +800,53 @@ static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
     return why;
 }
 
+/* The ring at the start of a sweep: in the incremental build the posed
+ * nodes of the last update are kept while the blocks their solves read are
+ * unchanged since (a pose is a function of its lattice index and that
+ * terrain, pose_at; a failed or tainted one is posed again), else emptied. */
+static void ring_refresh(sweep *w)
+{
+    int i;
+    for (i = 0; i < 3; ++i) {
+#if FSA_GOV_INCREMENTAL
+        posed *q = &w->g->ring[i];
+        int64_t oldest;
+        if (q->j != INT32_MIN &&
+            (q->why != FSA_REASON_NONE || q->tainted ||
+             w->g->cfg.vehicle.wheel_radius_m > 0.0 || /* ball wheels: a box, not every read */
+             !fsa_terrain_blocks_unchanged(&w->g->map, q->box[0], q->box[1], q->box[2], q->box[3],
+                                           q->seq, &oldest))) {
+            q->j = INT32_MIN;
+        }
+#else
+        w->ring[i].j = INT32_MIN;
+#endif
+    }
+}
+
+/* After the nodes (whose new ones, posed at the window's end, take the
+ * ring): pose nodes j1 and j1 + 1 again into it, so that the next update
+ * -- mostly at the same j1 -- finds the vehicle's stencil there (the
+ * vehicle_point just posed both, so no flag is new). Costs two solves in
+ * an update that evaluated a new node, saves them in the next ones. */
+static void ring_prime(sweep *w, int32_t j1)
+{
+#if FSA_GOV_INCREMENTAL
+    if (!w->g->has_plan || j1 + 1 > w->j_end || w->g->cfg.vehicle.wheel_radius_m > 0.0) {
+        return; /* nothing kept (ring_refresh) */
+    }
+    if (ring_at_c(w, j1 + 1)->j != j1 + 1) {
+        (void)pose_node(w, j1 + 1);
+    }
+    if (ring_at_c(w, j1)->j != j1) {
+        (void)pose_node(w, j1);
+    }
+#else
+    (void)w;
+    (void)j1;
+#endif
+}
+
 /* Evaluate the window in order, up to the first point that ends it; the
  * arc lengths from the vehicle summed from the kept distances (the same
  * additions whether a node was kept or evaluated). */
@@ -784,10 +858,7 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
     fsa_governor *g = w->g;
     double s, seg;
     int32_t j;
-    int i;
-    for (i = 0; i < 3; ++i) {
-        w->ring[i].j = INT32_MIN;
-    }
+    ring_refresh(w);
     w->end_reason = FSA_REASON_NONE;
     w->n_eval = 0;
     g->j1 = j1;
@@ -802,7 +873,7 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
         fsa_reason why = window_node(w, j, &seg);
         if (why != FSA_REASON_NONE) {
             w->end_reason = why;
-            return;
+            break;
         }
         if (j > j1) {
             s += seg;
@@ -810,6 +881,7 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
         g->win[node_slot(j)].s_m = s;
         w->n_eval++;
     }
+    ring_prime(w, j1);
 }
 
 /* ---- The backward pass and the cap ------------------------------------- */

@@ -42,6 +42,7 @@
 #include "fsa/config.h"
 #include "fsa/fsa.h"
 #include "fsa/model.h"
+#include "fsa/path.h"
 #include "fsa/reason.h"
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
@@ -127,6 +128,20 @@ typedef struct fsa_gov_node {
     double seg_m;             /**< 3-D distance from node j-1's reference point, m */
 } fsa_gov_node;
 
+/** A posed lattice node (or the vehicle's point) of the update's sweep:
+ *  the governor's own bookkeeping, not an interface (src/governor.c). */
+typedef struct fsa_gov_posed {
+    int32_t j;                /**< lattice index (INT32_MIN: none) */
+    fsa_reason why;           /**< FSA_REASON_NONE, or why its pose failed */
+    int32_t box[4];           /**< blocks its solve read (with a plan also those of its
+                                   chain's nodes before it): bx0, by0, bx1, by1; empty: bx0 > bx1 */
+#if FSA_GOV_INCREMENTAL
+    int tainted;              /**< its pose depends on a failed one's failure: not kept */
+    uint64_t seq;             /**< the map's seq when it was posed */
+#endif
+    fsa_path_point p;
+} fsa_gov_posed;
+
 typedef struct fsa_governor {
     fsa_governor_config cfg;
     fsa_terrain map;
@@ -144,6 +159,10 @@ typedef struct fsa_governor {
     fsa_interval K[FSA_WINDOW_MAX_POINTS]; /**< controllable sets, sd^2 */
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node node[FSA_GOV_NODES]; /**< beside win[1 + j mod FSA_GOV_NODES] */
+    /** The sweep's last three posed nodes (node j in ring[j mod 3]), kept
+     *  from one update to the next while the blocks their solves read are
+     *  unchanged: the vehicle's stencil nodes are then not posed again. */
+    fsa_gov_posed ring[3];
 #endif
 #if FSA_GOV_CONDITION
     fsa_cond_code cond[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)]; /**< per block */
