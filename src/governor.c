@@ -112,6 +112,9 @@ fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signatur
     memset(g->cond, 0, sizeof g->cond);
 #endif
     g->has_plan = 0;
+#if FSA_GOV_INCREMENTAL
+    g->moved_seq = g->map.seq;
+#endif
     g->n = 0;
     g->j1 = 1;
     g->n_evaluated = 0;
@@ -279,6 +282,9 @@ void fsa_governor_invalidate(fsa_governor *g)
     for (i = 0; g != NULL && i < 3; ++i) {
         g->ring[i].j = INT32_MIN;
     }
+    if (g != NULL) {
+        g->pass_j1 = INT32_MIN;
+    }
 #else
     (void)g;
 #endif
@@ -303,6 +309,7 @@ typedef struct sweep {
     fsa_terrain_memo memo[FSA_WHEELS];
     fsa_reason end_reason;/* why the window ends (NONE while it does not) */
     int n_eval;           /* window points evaluated, in order */
+    int32_t dirty_lo, dirty_hi; /* nodes evaluated, not kept, this update (lo > hi: none) */
     uint32_t flags;
 } sweep;
 
@@ -687,6 +694,36 @@ static fsa_reason eval_node(sweep *w, int32_t j, double *seg, int32_t box[4], ui
     return why;
 }
 
+#if FSA_GOV_INCREMENTAL
+/* Keep node j's record (its FSA is in its window slot; or, why != NONE,
+ * the reason its evaluation failed) with the blocks its poses read.
+ * Kept unless the model reads the map itself (the exact model's fourth
+ * wheel) or the wheels are balls: those reads are not all in the box
+ * (ball_reads bounds them, for the ages, but a cold solve's intermediate
+ * reads can lie outside it). A failure is kept only while the map has not
+ * moved (window_node): a query off the map fails without a read in the
+ * box. */
+static void keep_node(fsa_governor *g, fsa_gov_node *nd, int32_t j, const int32_t box[4],
+                      int tainted, uint32_t flags, fsa_reason why)
+{
+    if ((g->cfg.vehicle.model.kind != FSA_MODEL_EXACT3D ||
+         g->cfg.vehicle.model.contacts != FSA_CONTACTS_FOUR) &&
+        !(g->cfg.vehicle.wheel_radius_m > 0.0) && /* ball wheels: a box, not every read */
+        !tainted && /* a failed pose's failure is not in the box */
+        box[0] <= box[2] && box[1] <= box[3] && /* a failure may have read nothing */
+        box[2] - box[0] <= UINT8_MAX && box[3] - box[1] <= UINT8_MAX) {
+        nd->j = j;
+        nd->bx0 = box[0];
+        nd->by0 = box[1];
+        nd->wx = (uint8_t)(box[2] - box[0]);
+        nd->wy = (uint8_t)(box[3] - box[1]);
+        nd->flags = (uint8_t)(flags >> 8); /* REDUCED and INEXACT are bits 8, 9 */
+        nd->why = (uint8_t)why;
+        nd->seq = g->map.seq;
+    }
+}
+#endif
+
 /* Node j of the window: kept (incremental build, terrain unchanged) or
  * evaluated; then its terrain's age. The reason it ends the window, or
  * NONE; *seg as eval_node. */
@@ -700,8 +737,12 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     fsa_reason why;
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node *nd = &g->node[node_slot(j) - 1];
-    if (nd->j == j && fsa_terrain_blocks_unchanged(&g->map, nd->bx0, nd->by0, nd->bx0 + nd->wx,
-                                                   nd->by0 + nd->wy, nd->seq, &oldest)) {
+    if (nd->j == j && (nd->why == FSA_REASON_NONE || nd->seq >= g->moved_seq) &&
+        fsa_terrain_blocks_unchanged(&g->map, nd->bx0, nd->by0, nd->bx0 + nd->wx,
+                                     nd->by0 + nd->wy, nd->seq, &oldest)) {
+        if (nd->why != FSA_REASON_NONE) {
+            return (fsa_reason)nd->why; /* failed as before: it ends the window */
+        }
         *seg = nd->seg_m;
         w->flags |= (uint32_t)nd->flags << 8;
         return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
@@ -709,34 +750,25 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     }
     nd->j = INT32_MIN;
 #endif
+    w->dirty_lo = j < w->dirty_lo ? j : w->dirty_lo;
+    w->dirty_hi = j > w->dirty_hi ? j : w->dirty_hi;
     why = eval_node(w, j, seg, box, &flags, &tainted);
     if (why != FSA_REASON_NONE) {
+#if FSA_GOV_INCREMENTAL
+        keep_node(g, nd, j, box, tainted, 0u, why);
+#endif
         return why;
     }
+#if FSA_GOV_INCREMENTAL
+    nd->seg_m = *seg; /* the pass's step from node j - 1 (pass_ds), kept or not */
+#endif
     w->flags |= flags;
     if (!fsa_terrain_blocks_unchanged(&g->map, box[0], box[1], box[2], box[3], g->map.seq,
                                       &oldest)) {
         return FSA_REASON_UNKNOWN_TERRAIN; /* no stamps: cannot vouch */
     }
 #if FSA_GOV_INCREMENTAL
-    /* Kept unless the model reads the map itself (the exact model's
-     * fourth wheel) or the wheels are balls: those reads are not all in
-     * the box (ball_reads bounds them, for the ages, but a cold solve's
-     * intermediate reads can lie outside it). */
-    if ((g->cfg.vehicle.model.kind != FSA_MODEL_EXACT3D ||
-         g->cfg.vehicle.model.contacts != FSA_CONTACTS_FOUR) &&
-        !(g->cfg.vehicle.wheel_radius_m > 0.0) && /* ball wheels: a box, not every read */
-        !tainted && /* a failed pose's failure is not in the box */
-        box[2] - box[0] <= UINT8_MAX && box[3] - box[1] <= UINT8_MAX) {
-        nd->j = j;
-        nd->bx0 = box[0];
-        nd->by0 = box[1];
-        nd->wx = (uint8_t)(box[2] - box[0]);
-        nd->wy = (uint8_t)(box[3] - box[1]);
-        nd->flags = (uint8_t)(flags >> 8); /* REDUCED and INEXACT are bits 8, 9 */
-        nd->seq = g->map.seq;
-        nd->seg_m = *seg;
-    }
+    keep_node(g, nd, j, box, tainted, flags, FSA_REASON_NONE);
 #endif
     return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
                                                                     : FSA_REASON_NONE;
@@ -859,6 +891,8 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
     double s, seg;
     int32_t j;
     ring_refresh(w);
+    w->dirty_lo = INT32_MAX;
+    w->dirty_hi = INT32_MIN;
     w->end_reason = FSA_REASON_NONE;
     w->n_eval = 0;
     g->j1 = j1;
@@ -898,26 +932,124 @@ static void window_polygon(const void *ctx, int k, fsa_polygon *out)
     }
 }
 
-static double window_s(const void *ctx, int k)
+/* The pass's ds from window point k to k + 1, m. With kept nodes the CG
+ * distance seg of node j1 + k (k >= 1), not the difference of the summed
+ * arc lengths: those move in their last bits with the vehicle (s_1 = its
+ * distance to node j1), seg does not, so K of a node is a function of the
+ * nodes from it to the window's end alone and can be kept. Point 0's ds is
+ * s_1 - s_0 in both. */
+static double pass_ds(const fsa_governor *g, int k)
 {
-    return win_at((const fsa_governor *)ctx, k)->s_m;
+#if FSA_GOV_INCREMENTAL
+    if (k >= 1) {
+        return g->node[node_slot(g->j1 + k) - 1].seg_m;
+    }
+#endif
+    return win_at(g, k + 1)->s_m - win_at(g, k)->s_m;
 }
 
-/* Backward pass over win_at(g, 0..n-1)-> into g->K; returns the points kept
- * (an impassable point ends the window before it). */
-static int backward(fsa_governor *g, int n, double x_end, int *impassable)
+static int same_interval(fsa_interval a, fsa_interval b)
 {
-    fsa_reach_input in;
-    int kept = 0;
-    in.ctx = g;
-    in.polygon = window_polygon;
-    in.s = window_s;
-    *impassable = 0;
-    if (n < 1 || fsa_reach_profile(&in, n, x_end, g->K, &kept) != FSA_OK) {
+    return memcmp(&a.lo, &b.lo, sizeof a.lo) == 0 && memcmp(&a.hi, &b.hi, sizeof a.hi) == 0;
+}
+
+/* K[k] from point k's FSA and K[k + 1] (the terminal [0, xe] at k = n - 1),
+ * as fsa_reach_backward; 0 if it comes out empty (then (1, 0)). */
+static int pass_step(fsa_governor *g, int n, int k, double xe)
+{
+    fsa_polygon p;
+    fsa_interval next;
+    int ok;
+    window_polygon(g, k, &p);
+    if (k == n - 1) {
+        next.lo = 0.0;
+        next.hi = xe;
+        ok = fsa_reach_step(&p, 0.0, next, &g->K[k]);
+    } else {
+        ok = fsa_reach_step(&p, pass_ds(g, k), g->K[k + 1], &g->K[k]);
+    }
+    if (!ok) {
+        g->K[k].lo = 1.0;
+        g->K[k].hi = 0.0;
+    }
+    return ok;
+}
+
+/* Move the last pass's K of nodes j1 .. to their window points now (node
+ * j at point 1 + j - j1); returns the window point below which they may be
+ * reused (the nodes there unchanged, below both passes' ends), 0 if none. */
+static int pass_reuse(fsa_governor *g, int n, int32_t pass_j1, int32_t dirty_lo)
+{
+#if FSA_GOV_INCREMENTAL
+    int32_t j_end = g->j1 + n - 2, j_top, j_prev_end;
+    if (pass_j1 == INT32_MIN || g->j1 < pass_j1) {
         return 0;
     }
-    *impassable = kept < n;
-    return kept;
+    j_prev_end = pass_j1 + g->pass_n - 2;
+    /* Reusable: nodes below the first evaluated one, and below both ends
+     * (the terminal point's K is the terminal set's). */
+    j_top = j_end < j_prev_end ? j_end : j_prev_end;
+    j_top = dirty_lo - 1 < j_top - 1 ? dirty_lo - 1 : j_top - 1;
+    if (j_top < g->j1) {
+        return 0;
+    }
+    if (g->j1 > pass_j1) {
+        memmove(&g->K[1], &g->K[1 + (g->j1 - pass_j1)],
+                (size_t)(j_top - g->j1 + 1) * sizeof g->K[0]);
+    }
+    return 1 + (int)(j_top - g->j1) + 1;
+#else
+    (void)g;
+    (void)n;
+    (void)pass_j1;
+    (void)dirty_lo;
+    return 0;
+#endif
+}
+
+/* Backward pass over window points 0..n-1 into g->K (fsa_reach_profile's
+ * restarts before each impassable point, with the ds of pass_ds); returns
+ * the points kept (an impassable point ends the window before it). With
+ * kept K (pass_reuse) it runs from the end down to the first reusable
+ * point whose K comes out bit for bit as kept: every K below is then the
+ * same function of the same inputs. */
+static int backward(fsa_governor *g, int n, double x_end, int32_t pass_j1, int32_t dirty_lo,
+                    int *impassable)
+{
+    int k, end = n, reuse_below;
+    double xe = x_end;
+    *impassable = 0;
+    if (n < 1) {
+        return 0;
+    }
+    for (k = 0; k + 1 < n; ++k) {
+        if (!(win_at(g, k + 1)->s_m > win_at(g, k)->s_m)) {
+            return 0; /* as fsa_reach_backward's FSA_E_ARG */
+        }
+    }
+    reuse_below = n > 1 ? pass_reuse(g, n, pass_j1, dirty_lo) : 0;
+    for (k = end - 1; k >= 0; --k) {
+        fsa_interval kept = g->K[k];
+        if (!pass_step(g, end, k, xe)) {
+            /* restart before it, terminal 0 (fsa_reach_profile); nothing
+             * below is reused: its terminal changed */
+            *impassable = 1;
+            end = k;
+            xe = 0.0;
+            reuse_below = 0;
+            continue;
+        }
+        if (k >= 1 && k < reuse_below && same_interval(kept, g->K[k])) {
+            k = 1; /* K[1..k] as kept: only point 0 is left */
+        }
+    }
+#if FSA_GOV_INCREMENTAL
+    if (!*impassable && g->has_plan) {
+        g->pass_j1 = g->j1;
+        g->pass_n = n;
+    }
+#endif
+    return end;
 }
 
 /* The sd^2 at which point k's own FSA binds the cap profile: its top
@@ -1147,6 +1279,7 @@ static int state_valid(const fsa_vehicle_state *st)
 typedef struct sweep_result {
     int n_track;          /* window points asked */
     int n_eval;           /* points evaluated into g->win */
+    int32_t dirty_lo, dirty_hi; /* nodes evaluated this update (sweep) */
     fsa_reason end_reason;/* why the window ends (HORIZON if it does not) */
     uint32_t flags;
 } sweep_result;
@@ -1179,6 +1312,8 @@ static int sweep_window(fsa_governor *g, const fsa_vehicle_state *st, int64_t no
                            ? FSA_REASON_PLAN_END : FSA_REASON_HORIZON;
     }
     res->n_eval = w.n_eval;
+    res->dirty_lo = w.dirty_lo;
+    res->dirty_hi = w.dirty_hi;
     res->end_reason = w.end_reason;
     res->flags = w.flags;
     return 1;
@@ -1189,9 +1324,16 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
 {
     sweep_result w;
     int n, impassable, full;
+    int32_t pass_j1 = INT32_MIN;
     if (g == NULL || st == NULL || out == NULL) {
         return FSA_E_ARG;
     }
+#if FSA_GOV_INCREMENTAL
+    /* The last pass's K are reusable only by the pass that follows its
+     * sweep: an update that ends before its pass drops them. */
+    pass_j1 = g->pass_j1;
+    g->pass_j1 = INT32_MIN;
+#endif
     memset(out, 0, sizeof *out);
     out->binding_plane = FSA_LIMIT_NONE;
     g->n = 0;
@@ -1205,14 +1347,25 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
         stop(out, FSA_REASON_STALE_POSE, FSA_GOV_F_STALE_POSE, 0.0);
         return FSA_OK;
     }
-    (void)fsa_terrain_recenter(&g->map, st->x_m, st->y_m);
+    {
+        int32_t gx0 = g->map.gx0, gy0 = g->map.gy0;
+        (void)fsa_terrain_recenter(&g->map, st->x_m, st->y_m);
+#if FSA_GOV_INCREMENTAL
+        if (g->map.gx0 != gx0 || g->map.gy0 != gy0) {
+            g->moved_seq = g->map.seq;
+        }
+#else
+        (void)gx0;
+        (void)gy0;
+#endif
+    }
     if (!sweep_window(g, st, now_us, &w)) {
         stop(out, FSA_REASON_INVALID_POSE, 0u, 0.0);
         return FSA_OK;
     }
     out->flags |= w.flags;
     full = w.end_reason == FSA_REASON_HORIZON && w.n_eval == w.n_track;
-    n = backward(g, w.n_eval, full ? g->cfg.x_end_m2ps2 : 0.0, &impassable);
+    n = backward(g, w.n_eval, full ? g->cfg.x_end_m2ps2 : 0.0, pass_j1, w.dirty_lo, &impassable);
     if (impassable) {
         w.end_reason = FSA_REASON_IMPASSABLE;
     }

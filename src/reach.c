@@ -51,6 +51,14 @@ static int band_extent(const fsa_polygon *p, double ds, fsa_interval next, fsa_i
     return out->lo <= out->hi;
 }
 
+int fsa_reach_step(const fsa_polygon *p, double ds, fsa_interval next, fsa_interval *out)
+{
+    if (p == NULL || out == NULL) {
+        return 0;
+    }
+    return band_extent(p, ds, next, out);
+}
+
 fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,
                               int *first_empty)
 {

@@ -124,6 +124,8 @@ typedef struct fsa_gov_node {
     int32_t bx0, by0;         /**< first terrain block the poses of nodes j-1..j+1 read */
     uint8_t wx, wy;           /**< blocks beyond it read, per axis (a wider box is not kept) */
     uint8_t flags;            /**< FSA_GOV_F_REDUCED / _INEXACT (>> 8) of its evaluation */
+    uint8_t why;              /**< FSA_REASON_NONE, or the reason its evaluation failed (a
+                                   failure is kept only while the map has not moved) */
     uint64_t seq;             /**< the map's seq when it was evaluated */
     double seg_m;             /**< 3-D distance from node j-1's reference point, m */
 } fsa_gov_node;
@@ -163,6 +165,11 @@ typedef struct fsa_governor {
      *  from one update to the next while the blocks their solves read are
      *  unchanged: the vehicle's stencil nodes are then not posed again. */
     fsa_gov_posed ring[3];
+    /** Node of K[1] in the last backward pass and its points (INT32_MIN:
+     *  nothing kept): a pass re-runs from the window's end only down to
+     *  the first unchanged node whose K comes out as before. */
+    int32_t pass_j1, pass_n;
+    uint64_t moved_seq;       /**< the map's seq when it last moved (recentred by a cell or more) */
 #endif
 #if FSA_GOV_CONDITION
     fsa_cond_code cond[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)]; /**< per block */
