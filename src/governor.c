@@ -407,6 +407,9 @@ static void pose_at(sweep *w, posed *q, const fsa_pose *guess)
     }
     st = fsa_pose_solve_memo(&w->g->map, w->memo, &w->g->cfg.vehicle, x, y, psi, POSE_TOL_M, guess,
                              &q->p.pose);
+#if FSA_GOV_INCREMENTAL
+    w->g->n_posed++;
+#endif
     q->p.status = st;
     q->why = reason_of(st, 0);
     if (st == FSA_OK && w->g->cfg.vehicle.wheel_radius_m > 0.0) {
@@ -960,6 +963,9 @@ static int pass_step(fsa_governor *g, int n, int k, double xe)
     fsa_polygon p;
     fsa_interval next;
     int ok;
+#if FSA_GOV_INCREMENTAL
+    g->n_pass_steps++;
+#endif
     window_polygon(g, k, &p);
     if (k == n - 1) {
         next.lo = 0.0;
@@ -1333,6 +1339,8 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
      * sweep: an update that ends before its pass drops them. */
     pass_j1 = g->pass_j1;
     g->pass_j1 = INT32_MIN;
+    g->n_posed = 0;
+    g->n_pass_steps = 0;
 #endif
     memset(out, 0, sizeof *out);
     out->binding_plane = FSA_LIMIT_NONE;

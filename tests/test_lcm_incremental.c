@@ -5,8 +5,11 @@
  * bit, over the bundled drive with its plan (quasi-3D and the exact
  * model's inscribed-8 tricycle) and over random drives (terrain re-sent,
  * changed, lost and aged under a moving vehicle, plans re-sent and
- * replaced). And the cache must be used: a steady-state update evaluates
- * a few points, not the window. */
+ * replaced, a vehicle that backs up). And the caches must be used: a
+ * steady-state update evaluates a few points, not the window, poses only
+ * the vehicle's own point (the nodes of its stencil are kept) and runs a
+ * few steps of the backward pass (the controllable sets of the nodes
+ * below the changes are kept). */
 #define _POSIX_C_SOURCE 200809L
 
 #include "support.h"
@@ -76,11 +79,11 @@ static int cmp_int(const void *x, const void *y)
 static void drive_pair(int model_exact, long max_steps, int max_median_evaluated)
 {
     static drive_replay a, b;
-    static int evaluated[4000];
+    static int evaluated[4000], posed[4000], steps[4000];
     fsa_governor_output oa, ob;
     int64_t ta, tb;
     long step = 0, full_windows = 0, compared = 0;
-    int ne = 0;
+    int ne = 0, min_full_posed = 1 << 30;
     assert_int_equal(drive_open(&a, repo(), 1, model_exact), 0);
     assert_int_equal(drive_open(&b, repo(), 1, model_exact), 0);
     while (step < max_steps && drive_step(&a, &ta)) {
@@ -97,7 +100,14 @@ static void drive_pair(int model_exact, long max_steps, int max_median_evaluated
          * and each node up to the first failure, which evaluates at most
          * one more), the kept one fewer. */
         assert_true(b.node->gov.n_evaluated >= oa.n_points);
+        /* A full update solves at least the vehicle's pose and its two
+         * stencil nodes, and runs a pass step per point. */
+        assert_true(b.node->gov.n_pass_steps >= oa.n_points);
         if (oa.n_points > 50 && ne < (int)(sizeof evaluated / sizeof evaluated[0])) {
+            min_full_posed = b.node->gov.n_posed < min_full_posed ? b.node->gov.n_posed
+                                                                   : min_full_posed;
+            posed[ne] = a.node->gov.n_posed;
+            steps[ne] = a.node->gov.n_pass_steps;
             evaluated[ne++] = a.node->gov.n_evaluated;
             full_windows++;
         }
@@ -109,12 +119,20 @@ static void drive_pair(int model_exact, long max_steps, int max_median_evaluated
     assert_true(compared > 100);
     assert_true(ne > 0);
     qsort(evaluated, (size_t)ne, sizeof evaluated[0], cmp_int);
+    qsort(posed, (size_t)ne, sizeof posed[0], cmp_int);
+    qsort(steps, (size_t)ne, sizeof steps[0], cmp_int);
     print_message("drive (%s): %ld updates equal bit for bit; over %ld windows of > 50 points the "
-                  "kept governor evaluated a median of %d FSAs per update (max %d)\n",
+                  "kept governor evaluated a median of %d FSAs per update (max %d), solved a "
+                  "median of %d poses (max %d; a full update at least %d) and ran a median of %d "
+                  "pass steps (max %d)\n",
                   model_exact ? "exact inscribed-8 tricycle" : "quasi-3D", compared, full_windows,
-                  evaluated[ne / 2], evaluated[ne - 1]);
+                  evaluated[ne / 2], evaluated[ne - 1], posed[ne / 2], posed[ne - 1],
+                  min_full_posed, steps[ne / 2], steps[ne - 1]);
     assert_true(full_windows > 50); /* the drive gives long windows */
     assert_true(evaluated[ne / 2] <= max_median_evaluated);
+    assert_true(min_full_posed >= 3);
+    assert_true(posed[ne / 2] <= 1);  /* the vehicle's own point */
+    assert_true(steps[ne / 2] <= 10); /* of windows of more than 50 points */
 }
 
 static void test_drive_quasi3d(void **state)
@@ -170,9 +188,9 @@ static void test_random_drives(void **state)
     static fsa_governor a, b;
     uint64_t rng = 0x9e3779b97f4a7c15ull;
     int drive;
-    long compared = 0, kept_updates = 0;
+    long compared = 0, kept_updates = 0, kept_poses = 0, kept_pass = 0, backed = 0;
     (void)state;
-    for (drive = 0; drive < 6; ++drive) {
+    for (drive = 0; drive < 7; ++drive) {
         fsa_governor_config c = fsa_governor_config_default();
         fsa_governor_output oa, ob;
         double plan[2 * 8], x = 0.0, y = 0.0, bump[2] = {0.0, 0.0};
@@ -199,6 +217,10 @@ static void test_random_drives(void **state)
             int r = (int)(test_uniform(&rng) * 100.0);
             t += 20000;
             x += 0.02 + 0.1 * test_uniform(&rng);
+            if (drive == 6 && r % 7 == 0) {
+                x -= 0.4; /* drive 6 backs up now and then: its window starts behind the last */
+                backed++;
+            }
             y = 0.6 * sin(0.9 * (x + 1.0) / 2.5 + drive) + 0.05 * (test_uniform(&rng) - 0.5);
             /* The same world event for both: tiles (the same heights again,
              * changed ones, holes), plans (again, or new). */
@@ -261,11 +283,17 @@ static void test_random_drives(void **state)
             }
             compared++;
             kept_updates += a.n > 3 && a.n_evaluated < b.n_evaluated;
+            kept_poses += a.n > 3 && a.n_posed < b.n_posed;
+            kept_pass += a.n > 3 && a.n_pass_steps < b.n_pass_steps;
         }
     }
-    print_message("random drives: %ld updates equal bit for bit, %ld of them kept some FSAs\n",
-                  compared, kept_updates);
-    assert_true(kept_updates > compared / 10); /* the cache was exercised */
+    print_message("random drives: %ld updates equal bit for bit, %ld of them kept some FSAs, %ld "
+                  "some poses, %ld some controllable sets (%ld steps back)\n",
+                  compared, kept_updates, kept_poses, kept_pass, backed);
+    assert_true(kept_updates > compared / 10); /* the caches were exercised */
+    assert_true(kept_poses > compared / 10);
+    assert_true(kept_pass > compared / 10);
+    assert_true(backed > 5);
 }
 
 int main(void)

@@ -170,6 +170,8 @@ typedef struct fsa_governor {
      *  the first unchanged node whose K comes out as before. */
     int32_t pass_j1, pass_n;
     uint64_t moved_seq;       /**< the map's seq when it last moved (recentred by a cell or more) */
+    int32_t n_posed;          /**< pose solves the last update made (the rest were kept) */
+    int32_t n_pass_steps;     /**< backward-pass steps it ran (the rest of K was kept) */
 #endif
 #if FSA_GOV_CONDITION
     fsa_cond_code cond[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)]; /**< per block */
