@@ -951,9 +951,12 @@ static double pass_ds(const fsa_governor *g, int k)
     return win_at(g, k + 1)->s_m - win_at(g, k)->s_m;
 }
 
+/* The bits, not the values: the kept K must be the one a full pass
+ * computes (a -0 for a +0 would not be). */
 static int same_interval(fsa_interval a, fsa_interval b)
 {
-    return memcmp(&a.lo, &b.lo, sizeof a.lo) == 0 && memcmp(&a.hi, &b.hi, sizeof a.hi) == 0;
+    return memcmp(&a.lo, &b.lo, sizeof a.lo) == 0 && // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+           memcmp(&a.hi, &b.hi, sizeof a.hi) == 0;   // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
 }
 
 /* K[k] from point k's FSA and K[k + 1] (the terminal [0, xe] at k = n - 1),

@@ -25,10 +25,12 @@
  * (fsa-bench prints the figures: about 0.74 us a point with the quasi-3D
  * model, 5 to 17 us with the exact one, fsa_vehicle.model). With a plan and
  * FSA_GOV_INCREMENTAL, the window's nodes are kept (README "The
- * incremental window"): an update then poses the vehicle's point and two
- * nodes, evaluates one FSA and those of nodes new or on changed terrain,
- * checks O(points) block records and runs the O(points) backward pass;
- * the results equal a full update's bit for bit. sizeof(fsa_governor) is
+ * incremental window"): an update then poses the vehicle's point (the
+ * nodes of its stencil kept in the ring), evaluates one FSA and those of
+ * nodes new or on changed terrain, checks O(points) block records and
+ * re-runs the backward pass only from the window's end down to where its
+ * K come out as kept (a few steps on the bundled drive); the results
+ * equal a full update's bit for bit. sizeof(fsa_governor) is
  * set by FSA_GOV_MAP_DIM and FSA_WINDOW_MAX_POINTS (fsa-bench prints it).
  * Threads: one owner per governor (docs/threads.md).
  */
