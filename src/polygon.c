@@ -33,12 +33,6 @@ static int same_point(double u0, double x0, double u1, double x1)
     return fabs(u0 - u1) <= 1e-12 * scale && fabs(x0 - x1) <= 1e-12 * scale;
 }
 
-/* Signed distance of vertex i from h's line (> 0 outside). */
-static double side(const fsa_polygon *p, const fsa_halfplane *h, int i)
-{
-    return fsa_halfplane_side(h, p->u[i], p->x[i]);
-}
-
 /* A vertex on the line, where the edge from vertex i to vertex j (one
  * inside, one outside; di, dj their sides) crosses it. */
 typedef struct crossing {
@@ -93,7 +87,8 @@ static void move_vertices(fsa_polygon *p, int from, int to, int count)
  * (which then takes the label of the edge that leaves it): up to `last`
  * (the clip's new vertices and the old ones beside them; older neighbours
  * were merged when they were made), and on while the last step merged.
- * Returns the new vertex count. */
+ * Returns the new vertex count. The clip calls it only once one of the
+ * scan's first tests has merged (splice): it then makes them again. */
 static int merge_run(fsa_polygon *p, int n, int i, int last)
 {
     int merged = 0;
@@ -111,6 +106,18 @@ static int merge_run(fsa_polygon *p, int n, int i, int last)
     return n;
 }
 
+/* same_point of vertex i of p and c (the scale is the first point's: the
+ * one a scan keeps), in either order. */
+static int vertex_then(const fsa_polygon *p, int i, const crossing *c)
+{
+    return same_point(p->u[i], p->x[i], c->u, c->x);
+}
+
+static int then_vertex(const crossing *c, const fsa_polygon *p, int i)
+{
+    return same_point(c->u, c->x, p->u[i], p->x[i]);
+}
+
 static int prev_index(int i, int n) { return i == 0 ? n - 1 : i - 1; }
 static int next_index(int i, int n) { return i == n - 1 ? 0 : i + 1; }
 
@@ -123,18 +130,20 @@ typedef struct out_run {
  * vertex (d > eps); 0 if none. For a convex p it is the only one; were p
  * not convex, only that run would be cut (for the core's polygons any
  * other lies within rounding of the line). The sides are computed once
- * (the crossings reuse them). */
+ * (the crossings reuse them); the deepest vertex is chosen without a
+ * branch (the first of the largest sides, as an if would), so that the
+ * loop has none to mispredict. */
 static int find_run(const fsa_polygon *p, const fsa_halfplane *h, double eps, double d[],
                     out_run *r)
 {
     int i, k = -1, n = p->n;
     double deepest = eps;
     for (i = 0; i < n; ++i) {
-        d[i] = side(p, h, i);
-        if (d[i] > deepest) {
-            deepest = d[i];
-            k = i;
-        }
+        double di = fsa_halfplane_side(h, p->u[i], p->x[i]);
+        int deeper = di > deepest;
+        d[i] = di;
+        k = deeper ? i : k;
+        deepest = deeper ? di : deepest;
     }
     if (k < 0) {
         return 0;
@@ -152,23 +161,51 @@ static int find_run(const fsa_polygon *p, const fsa_halfplane *h, double eps, do
 /* Replace the run by the two crossings, in place, in the vertex order a
  * scan from vertex 0 produces (so the result matches a copying clip
  * exactly): with vertex 0 inside, v0..v(r0-1), X_exit, X_entry, v(r1+1)..;
- * with it outside, X_entry, v(r1+1)..v(r0-1), X_exit. Returns the count. */
+ * with it outside, X_entry, v(r1+1)..v(r0-1), X_exit. Then the merges of
+ * merge_run over the new vertices and their neighbours; their first tests
+ * are made here on the crossings, and merge_run runs only when one of them
+ * merges (rare: a line through a vertex, or an edge shorter than 1e-12
+ * relative): the same tests in the same order, so the same polygon, without
+ * the scan's loop for the clips that merge nothing. Returns the count. */
 static int splice(fsa_polygon *p, const out_run *r, const crossing *x_exit,
                   const crossing *x_entry)
 {
     int n = p->n, m = n - r->n_out + 2;
     if (r->r0 > 0 && r->r0 <= r->r1) {
-        /* Vertex 0 inside: the run does not wrap. */
-        move_vertices(p, r->r1 + 1, r->r0 + 2, n - 1 - r->r1);
+        /* Vertex 0 inside: the run does not wrap. The scan from v(r0-1)
+         * tests it against X_exit, X_exit against X_entry, and X_entry
+         * against v(r1+1) if there is one (it is then vertex r0 + 2). */
+        int last = r->r0 + 2 < m ? r->r0 + 2 : m - 1;
+        int merges = vertex_then(p, r->r0 - 1, x_exit) ||
+                     same_point(x_exit->u, x_exit->x, x_entry->u, x_entry->x) ||
+                     (r->r0 + 2 < m && then_vertex(x_entry, p, r->r1 + 1));
+        if (r->n_out != 2) {
+            move_vertices(p, r->r1 + 1, r->r0 + 2, n - 1 - r->r1);
+        }
         put(p, r->r0, x_exit);
         put(p, r->r0 + 1, x_entry);
-        return merge_run(p, m, r->r0 - 1, r->r0 + 2 < m ? r->r0 + 2 : m - 1);
+        return merges ? merge_run(p, m, r->r0 - 1, last) : m;
     }
-    move_vertices(p, r->r1 + 1, 1, n - r->n_out);
+    /* Vertex 0 outside: X_entry, the n - n_out inside vertices (m >= 3),
+     * X_exit. The scans test X_entry against v(r1+1), and the vertex
+     * before X_exit against it (the last vertex: a merge moves nothing). */
+    if (then_vertex(x_entry, p, r->r1 + 1)) { /* r1 < n - 1: v0 is outside */
+        move_vertices(p, r->r1 + 1, 1, n - r->n_out);
+        put(p, 0, x_entry);
+        put(p, m - 1, x_exit);
+        m = merge_run(p, m, 0, 1);
+        return merge_run(p, m, m > 1 ? m - 2 : 0, m - 1);
+    }
+    if (r->r1 != 0) {
+        move_vertices(p, r->r1 + 1, 1, n - r->n_out);
+    }
     put(p, 0, x_entry);
     put(p, m - 1, x_exit);
-    m = merge_run(p, m, 0, 1);
-    return merge_run(p, m, m > 1 ? m - 2 : 0, m - 1);
+    if (vertex_then(p, m - 2, x_exit)) {
+        p->label[m - 2] = x_exit->label;
+        return m - 1;
+    }
+    return m;
 }
 
 /* Sutherland-Hodgman for a convex polygon, in place: the vertices outside

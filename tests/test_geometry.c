@@ -5,6 +5,7 @@
 
 #include "fsa/fsa.h"
 #include "points.h"
+#include "polygon_ref.h"
 
 static fsa_halfplane hp(double a, double b, double c)
 {
@@ -425,6 +426,96 @@ static void test_pose_vertical(void **state)
     assert_int_equal(fsa_pose_on_plane(&v, fsa_v3(0, 0, 0), fsa_v3(0, 0, -1), 0, 0, 0, &p), FSA_E_DEGENERATE);
 }
 
+/* Property: the fast clip makes the reference clip's polygon (the clip as
+ * it was, tests/polygon_ref.h), every byte of the struct, and the same
+ * status, on random polygons cut by random lines, with the cases where
+ * the merges and the ring closing act made common on purpose: lines
+ * through a vertex or within 1e-13 / eps of one, duplicates of the last
+ * line, axis-parallel lines, lines that cut nothing or everything, and
+ * boxes of zero width. A reference clip that disagrees fails here. */
+static unsigned long long geo_rng = 88172645463325252ULL;
+
+static double geo_uniform(void)
+{
+    geo_rng ^= geo_rng << 13;
+    geo_rng ^= geo_rng >> 7;
+    geo_rng ^= geo_rng << 17;
+    return (double)(geo_rng >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* A line for polygon p (kind 0..7, see above); returns its (a, b, c). */
+static fsa_halfplane random_line(const fsa_polygon *p, const fsa_halfplane *last, int kind)
+{
+    fsa_halfplane h;
+    double t = 2.0 * M_PI * geo_uniform(), a = cos(t), b = sin(t), c;
+    int i = p->n > 0 ? (int)(geo_uniform() * p->n) % p->n : 0;
+    double u0 = p->n > 0 ? p->u[i] : 0.0, x0 = p->n > 0 ? p->x[i] : 0.0;
+    if (kind == 6) {
+        a = geo_uniform() < 0.5 ? 1.0 : -1.0;
+        b = 0.0;
+    } else if (kind == 7) {
+        a = 0.0;
+        b = geo_uniform() < 0.5 ? 1.0 : -1.0;
+    }
+    c = -(a * u0 + b * x0); /* through vertex i */
+    switch (kind) {
+    case 1: c += (geo_uniform() - 0.5) * 2e-13 * (1.0 + fabs(u0) + fabs(x0)); break;
+    case 2: c += (geo_uniform() < 0.5 ? -1.0 : 1.0) * 1e-9 * (1.0 + geo_uniform()); break;
+    case 3: c -= geo_uniform() * 20.0; break;
+    case 4: c += (geo_uniform() - 0.95) * 400.0; break;
+    case 5:
+        if (last != NULL) {
+            return *last;
+        }
+        break;
+    default:
+        break;
+    }
+    h.a = a;
+    h.b = b;
+    h.c = c;
+    h.label = (int)(geo_uniform() * 1000.0);
+    return h;
+}
+
+static void test_polygon_clip_matches_reference(void **state)
+{
+    int trial, step, differ = 0, cuts = 0, merges = 0, calls = 0;
+    (void)state;
+    for (trial = 0; trial < 3000; ++trial) {
+        fsa_polygon p, q;
+        fsa_halfplane last;
+        double w = trial % 10 == 0 ? 0.0 : 1.0 + 50.0 * geo_uniform();
+        int has_last = 0;
+        memset(&p, 0xA5, sizeof p);
+        assert_int_equal(fsa_polygon_box(&p, -w, w * geo_uniform(), 0.0, 1.0 + 100.0 * geo_uniform()),
+                         FSA_OK);
+        q = p;
+        for (step = 0; step < 40 && p.n > 0; ++step) {
+            fsa_halfplane h = random_line(&p, has_last ? &last : NULL, (int)(geo_uniform() * 8.0));
+            double eps = geo_uniform() < 0.5 ? 1e-9 : 1e-12;
+            int n0 = p.n;
+            fsa_status s1 = ref_polygon_clip(&p, &h, eps);
+            fsa_status s2 = fsa_polygon_clip(&q, &h, eps);
+            assert_int_equal(s1, s2);
+            calls++;
+            differ += memcmp(&p, &q, sizeof p) != 0;
+            cuts += p.n != n0 || memcmp(&p, &q, sizeof p) != 0;
+            merges += s1 == FSA_OK && p.n < n0 && p.n > 0;
+            q = p; /* go on from the reference's polygon either way */
+            last = h;
+            has_last = 1;
+        }
+    }
+    print_message("clips %d: changed %d, lost vertices %d, differ %d\n", calls, cuts, merges, differ);
+    assert_int_equal(differ, 0);
+    /* The cases are exercised: polygons that lose vertices (merges, or
+     * runs of two and more) and many that change. */
+    assert_true(calls > 20000);
+    assert_true(cuts > 5000);
+    assert_true(merges > 2000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -432,6 +523,7 @@ int main(void)
         cmocka_unit_test(test_polygon_degenerate_segment),
         cmocka_unit_test(test_polygon_reduce_inner),
         cmocka_unit_test(test_polygon_clip_full),
+        cmocka_unit_test(test_polygon_clip_matches_reference),
         cmocka_unit_test(test_vehicle_validation),
         cmocka_unit_test(test_degenerate_planes),
         cmocka_unit_test(test_infeasible_row),
