@@ -211,20 +211,18 @@ static int splice(fsa_polygon *p, const out_run *r, const crossing *x_exit,
 /* Sutherland-Hodgman for a convex polygon, in place: the vertices outside
  * (d > eps) form one cyclic run, replaced by the crossings of the edges
  * leaving and entering it. */
-fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps)
+static fsa_status clip(fsa_polygon *p, const fsa_halfplane *h, double eps, int *cut)
 {
     crossing x_exit, x_entry;
     out_run r;
     double d[FSA_POLY_MAX_VERTS];
     int m, in0, in1;
-    if (p == NULL || h == NULL || p->n < 0 || p->n > FSA_POLY_MAX_VERTS) {
-        return FSA_E_ARG;
-    }
     if (!find_run(p, h, eps, d, &r)) {
         return FSA_OK; /* nothing outside: p is untouched */
     }
     if (r.n_out == p->n) {
         p->n = 0;
+        *cut = 1;
         return FSA_OK;
     }
     if (p->n - r.n_out + 2 > FSA_POLY_MAX_VERTS) {
@@ -242,7 +240,87 @@ fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps)
         m--;
     }
     p->n = m;
+    *cut = 1;
     return FSA_OK;
+}
+
+fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps)
+{
+    int cut = 0;
+    if (p == NULL || h == NULL || p->n < 0 || p->n > FSA_POLY_MAX_VERTS) {
+        return FSA_E_ARG;
+    }
+    return clip(p, h, eps, &cut);
+}
+
+/* The bounding box of p's vertices, lo/hi of u and x. */
+typedef struct bbox {
+    double u_lo, u_hi, x_lo, x_hi;
+} bbox;
+
+static bbox bbox_of(const fsa_polygon *p)
+{
+    bbox b;
+    int i;
+    b.u_lo = b.u_hi = p->u[0];
+    b.x_lo = b.x_hi = p->x[0];
+    for (i = 1; i < p->n; ++i) {
+        b.u_lo = p->u[i] < b.u_lo ? p->u[i] : b.u_lo;
+        b.u_hi = p->u[i] > b.u_hi ? p->u[i] : b.u_hi;
+        b.x_lo = p->x[i] < b.x_lo ? p->x[i] : b.x_lo;
+        b.x_hi = p->x[i] > b.x_hi ? p->x[i] : b.x_hi;
+    }
+    return b;
+}
+
+/* 1 if no vertex inside box b can lie more than eps outside h: h's side
+ * at the box corner furthest out, computed as fsa_halfplane_side computes
+ * a vertex's. Rounding is monotone (a*u rounds to at most a*u_hi's rounding
+ * for a >= 0 and u <= u_hi; so for the sums), so every vertex's computed
+ * side is at most the corner's: the test is conclusive, never a guess.
+ * NaN coefficients give 0 (no reject). */
+static int box_inside(const bbox *b, const fsa_halfplane *h, double eps)
+{
+    double u = h->a >= 0.0 ? b->u_hi : b->u_lo, x = h->b >= 0.0 ? b->x_hi : b->x_lo;
+    return fsa_halfplane_side(h, u, x) <= eps;
+}
+
+/* Batches shorter than this are clipped without the box: its O(vertices)
+ * refresh after each cut would cost more than the few rejects can save. */
+#define CLIP_ALL_BOX_MIN 8
+
+fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m, double eps,
+                                int *done)
+{
+    bbox b;
+    int i, boxed = 0, use_box = m >= CLIP_ALL_BOX_MIN;
+    fsa_status st = FSA_OK;
+    if (p == NULL || (hp == NULL && m > 0) || m < 0 || p->n < 0 || p->n > FSA_POLY_MAX_VERTS) {
+        if (done != NULL) {
+            *done = 0;
+        }
+        return FSA_E_ARG;
+    }
+    for (i = 0; i < m && p->n > 0 && st == FSA_OK; ++i) {
+        int cut = 0;
+        if (use_box) {
+            if (!boxed) {
+                b = bbox_of(p);
+                boxed = 1;
+            }
+            if (box_inside(&b, &hp[i], eps)) {
+                continue; /* what fsa_polygon_clip would do: nothing */
+            }
+        }
+        st = clip(p, &hp[i], eps, &cut);
+        /* The box is remade only after a clip that cut (one that cut
+         * nothing leaves every vertex in place). */
+        boxed = boxed && !cut;
+    }
+    if (done != NULL) {
+        *done = st == FSA_OK ? m : i - 1;
+    }
+    return st;
 }
 
 int fsa_polygon_inside(const fsa_polygon *p, double a, double b, double c)

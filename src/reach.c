@@ -31,53 +31,87 @@ static void take_crossing(double x_i, double l_i, double x_j, double l_j, double
  * inside the band and the crossings of Omega's edges with the band's two
  * (parallel) lines, so no clip is needed (one pass over the edges). A
  * vertex within EPS of a line, measured along the band's unit normal,
- * counts as inside: the on-line tolerance of a clip. */
-static int band_extent(const fsa_polygon *p, double ds, fsa_interval next, fsa_interval *out)
+ * counts as inside: the on-line tolerance of a clip, tol = EPS * sqrt(1 +
+ * slope^2) for slope = 2 ds (the caller's, computed once per slope). Each
+ * vertex's l = x + slope u is computed once (the edge from it and the edge
+ * into it read the same number). */
+static int band_extent(const fsa_polygon *p, double slope, double tol, fsa_interval next,
+                       fsa_interval *out)
 {
-    double slope = 2.0 * ds, tol = EPS * sqrt(1.0 + slope * slope);
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = INFINITY, hi = -INFINITY, l_0 = 0.0, l_i;
     int i;
+    if (p->n > 0) {
+        l_0 = p->x[0] + slope * p->u[0];
+    }
+    l_i = l_0;
     for (i = 0; i < p->n; ++i) {
         int j = i + 1 < p->n ? i + 1 : 0;
-        double l_i = p->x[i] + slope * p->u[i], l_j = p->x[j] + slope * p->u[j];
+        double l_j = j == 0 ? l_0 : p->x[j] + slope * p->u[j];
         if (l_i >= next.lo - tol && l_i <= next.hi + tol) {
             take(p->x[i], &lo, &hi);
         }
         take_crossing(p->x[i], l_i, p->x[j], l_j, next.lo, &lo, &hi);
         take_crossing(p->x[i], l_i, p->x[j], l_j, next.hi, &lo, &hi);
+        l_i = l_j;
     }
     out->lo = lo < 0.0 ? 0.0 : lo;
     out->hi = hi;
     return out->lo <= out->hi;
 }
 
-fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,
-                              int *first_empty)
+/* Where the pass reads the window: the caller's callbacks (in), or arrays
+ * omega[k], s[k] read in place (in == NULL). */
+typedef struct window_src {
+    const fsa_reach_input *in;
+    const fsa_polygon *omega;
+    const double *s;
+} window_src;
+
+static double src_s(const window_src *w, int k)
 {
-    fsa_polygon p;
-    int k, i;
-    double s_next = 0.0;
-    if (in == NULL || in->polygon == NULL || in->s == NULL || K == NULL || first_empty == NULL ||
-        n < 1 || !(x_end >= 0.0) || !isfinite(x_end)) {
-        return FSA_E_ARG;
+    return w->in != NULL ? w->in->s(w->in->ctx, k) : w->s[k];
+}
+
+/* Omega_k: in place from the arrays, or copied by the callback into *buf. */
+static const fsa_polygon *src_polygon(const window_src *w, int k, fsa_polygon *buf)
+{
+    if (w->in == NULL) {
+        return &w->omega[k];
     }
+    w->in->polygon(w->in->ctx, k, buf);
+    return buf;
+}
+
+static fsa_status backward(const window_src *w, int n, double x_end, fsa_interval *K,
+                           int *first_empty)
+{
+    fsa_polygon buf;
+    int k, i;
+    double s_next = 0.0, slope_tol = NAN, tol = 0.0;
     *first_empty = -1;
     for (k = n - 1; k >= 0; --k) {
         fsa_interval next;
-        double s_k = in->s(in->ctx, k);
+        double s_k = src_s(w, k), slope;
+        const fsa_polygon *p;
         if (k < n - 1 && !(s_next > s_k)) {
             return FSA_E_ARG;
         }
-        in->polygon(in->ctx, k, &p);
+        p = src_polygon(w, k, &buf);
         if (k == n - 1) {
             /* The terminal set, cut by Omega's own x-extent: a band of
              * slope 0 through [0, x_end]. */
             next.lo = 0.0;
             next.hi = x_end;
-            i = band_extent(&p, 0.0, next, &K[k]);
+            slope = 2.0 * 0.0;
         } else {
-            i = band_extent(&p, s_next - s_k, K[k + 1], &K[k]);
+            next = K[k + 1];
+            slope = 2.0 * (s_next - s_k);
         }
+        if (!(slope == slope_tol)) { /* a uniform grid: once */
+            slope_tol = slope;
+            tol = EPS * sqrt(1.0 + slope * slope);
+        }
+        i = band_extent(p, slope, tol, next, &K[k]);
         s_next = s_k;
         if (!i) {
             K[k].lo = 1.0;
@@ -89,8 +123,22 @@ fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fs
     return FSA_OK;
 }
 
-fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,
-                             int *n_kept)
+fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,
+                              int *first_empty)
+{
+    window_src w;
+    if (in == NULL || in->polygon == NULL || in->s == NULL || K == NULL || first_empty == NULL ||
+        n < 1 || !(x_end >= 0.0) || !isfinite(x_end)) {
+        return FSA_E_ARG;
+    }
+    w.in = in;
+    w.omega = NULL;
+    w.s = NULL;
+    return backward(&w, n, x_end, K, first_empty);
+}
+
+/* fsa_reach_profile over a window source (arguments checked by the caller). */
+static fsa_status profile(const window_src *w, int n, double x_end, fsa_interval *K, int *n_kept)
 {
     int end = n, first_empty = -1;
     double xe = x_end;
@@ -98,7 +146,7 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
         *n_kept = n;
     }
     while (end > 0) {
-        fsa_status st = fsa_reach_backward(in, end, xe, K, &first_empty);
+        fsa_status st = backward(w, end, xe, K, &first_empty);
         if (st != FSA_OK) {
             return st;
         }
@@ -112,6 +160,39 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
         }
     }
     return FSA_OK;
+}
+
+fsa_status fsa_reach_profile_arrays(const fsa_polygon *omega, const double *s, int n,
+                                    double x_end, fsa_interval *K, int *n_kept)
+{
+    window_src w;
+    if (n_kept != NULL) {
+        *n_kept = n;
+    }
+    if (omega == NULL || s == NULL || K == NULL || n < 1 || !(x_end >= 0.0) || !isfinite(x_end)) {
+        return FSA_E_ARG;
+    }
+    w.in = NULL;
+    w.omega = omega;
+    w.s = s;
+    return profile(&w, n, x_end, K, n_kept);
+}
+
+fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,
+                             int *n_kept)
+{
+    window_src w;
+    if (n_kept != NULL) {
+        *n_kept = n;
+    }
+    if (in == NULL || in->polygon == NULL || in->s == NULL || K == NULL || n < 1 ||
+        !(x_end >= 0.0) || !isfinite(x_end)) {
+        return n > 0 ? FSA_E_ARG : FSA_OK;
+    }
+    w.in = in;
+    w.omega = NULL;
+    w.s = NULL;
+    return profile(&w, n, x_end, K, n_kept);
 }
 
 int fsa_reach_accel_range(const fsa_polygon *omega, double x0, double ds, fsa_interval k_next,

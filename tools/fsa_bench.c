@@ -510,49 +510,44 @@ static double csv_s(const void *ctx, int k)
 /* Half-planes normalised at a time (fsa_polygon_clip_all's batch). */
 #define CSV_CHUNK 64
 
-/* The core's clip, row by row in order, stopping at the first error. */
-static fsa_status core_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m)
+/* Normalise rows [r, r + m) of c into hp (fsa_halfplane_make); returns how
+ * many normalised. A row with (a, b) = 0 is c <= 0: with c > 0 nothing is
+ * feasible (*infeasible = 1); a non-finite one is skipped. */
+static int csv_rows(const fsa_constraints *c, int r, int m, fsa_halfplane *hp, int *infeasible)
 {
-    int i;
+    int i, nh = 0;
     for (i = 0; i < m; ++i) {
-        fsa_status st = fsa_polygon_clip(p, &hp[i], CSV_EPS);
-        if (st != FSA_OK) {
-            return st;
+        const double *row = &c->abc[3 * (r + i)];
+        if (fsa_halfplane_make(row[0], row[1], row[2], 0, &hp[nh]) == FSA_OK) {
+            nh++;
+        } else if (row[2] > 0.0) {
+            *infeasible = 1;
         }
     }
-    return FSA_OK;
+    return nh;
 }
 
 /* Omega_k of every point: the box cut by the point's rows in order (each
- * row normalised by fsa_halfplane_make, clipped a chunk at a time). A row
- * with (a, b) = 0 is c <= 0: with c > 0 nothing is feasible. Returns -1 - k
- * if point k's polygon would exceed FSA_POLY_MAX_VERTS, else 0. */
+ * row normalised by fsa_halfplane_make, clipped a chunk at a time by
+ * fsa_polygon_clip_all). Returns -1 - k if point k's polygon would exceed
+ * FSA_POLY_MAX_VERTS, else 0. */
 static int csv_build(const fsa_constraints *c, fsa_polygon *poly)
 {
     int k;
     for (k = 0; k < c->n_points; ++k) {
         fsa_halfplane hp[CSV_CHUNK];
         fsa_polygon *p = &poly[k];
-        int r, m = 0;
-        fsa_status st = FSA_OK;
+        int r, infeasible = 0;
         (void)fsa_polygon_box(p, -CSV_BOX_U, CSV_BOX_U, 0.0, CSV_BOX_X);
-        for (r = c->first[k]; r <= c->first[k + 1] && st == FSA_OK; ++r) {
-            if (r < c->first[k + 1]) {
-                const double *row = &c->abc[3 * r];
-                fsa_status mk = fsa_halfplane_make(row[0], row[1], row[2], 0, &hp[m]);
-                if (mk == FSA_OK) {
-                    m++;
-                } else if (row[2] > 0.0) {
-                    p->n = 0; /* 0 a + 0 b + c <= 0 with c > 0 */
-                }
-            }
-            if (m == CSV_CHUNK || (r == c->first[k + 1] && m > 0)) {
-                st = core_clip_all(p, hp, m);
-                m = 0;
+        for (r = c->first[k]; r < c->first[k + 1] && !infeasible; r += CSV_CHUNK) {
+            int m = c->first[k + 1] - r < CSV_CHUNK ? c->first[k + 1] - r : CSV_CHUNK;
+            int nh = csv_rows(c, r, m, hp, &infeasible);
+            if (!infeasible && fsa_polygon_clip_all(p, hp, nh, CSV_EPS, NULL) != FSA_OK) {
+                return -1 - k;
             }
         }
-        if (st != FSA_OK) {
-            return -1 - k;
+        if (infeasible) {
+            p->n = 0; /* 0 a + 0 b + c <= 0 with c > 0 */
         }
     }
     return 0;
@@ -585,13 +580,30 @@ static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K
     if (rc != 0) {
         return rc;
     }
+    /* The timed pass reads the arrays in place; the callbacks' pass (the
+     * governor's) must give the same sets, bit for bit. */
+    {
+        fsa_interval *K2 = malloc((size_t)c->n_points * sizeof *K2);
+        int kept2 = -1, same;
+        if (K2 == NULL) {
+            return -1 - c->n_points;
+        }
+        (void)fsa_reach_profile(&in, c->n_points, 0.0, K2, &kept2);
+        (void)fsa_reach_profile_arrays(poly, c->s, c->n_points, 0.0, K, &f->kept);
+        same = kept2 == f->kept && memcmp(K, K2, (size_t)c->n_points * sizeof *K) == 0;
+        free(K2);
+        if (!same) {
+            fprintf(stderr, "fsa-bench: fsa_reach_profile_arrays and fsa_reach_profile disagree\n");
+            return -1 - c->n_points;
+        }
+    }
     for (r = 0; r < reps; ++r) {
         double t0 = now_ns(), t1, t2, t3;
-        (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
+        (void)fsa_reach_profile_arrays(poly, c->s, c->n_points, 0.0, K, &f->kept);
         t1 = now_ns();
         (void)csv_build(c, poly);
         t2 = now_ns();
-        (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
+        (void)fsa_reach_profile_arrays(poly, c->s, c->n_points, 0.0, K, &f->kept);
         t3 = now_ns();
         t[0][r] = t1 - t0;
         t[1][r] = t3 - t1;
@@ -668,7 +680,7 @@ static int run_constraints(const char *file, const char *profile, int json, int 
                f.clip_pass.med * 1e-3, f.clip_pass.p99 * 1e-3, f.clip_pass.max * 1e-3);
         printf("  backward pass alone    %9.2f %8.2f %8.2f   (fsa_reach_profile, %.1f ns/point)\n",
                f.pass.med * 1e-3, f.pass.p99 * 1e-3, f.pass.max * 1e-3, f.pass.med / c.n_points);
-        printf("  clip: %.1f ns per half-plane (fsa_halfplane_make + fsa_polygon_clip)\n",
+        printf("  clip: %.1f ns per half-plane (fsa_halfplane_make + fsa_polygon_clip_all)\n",
                f.clip.med / c.n_rows);
     }
     if (profile != NULL) {

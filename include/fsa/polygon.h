@@ -104,6 +104,26 @@ fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
  */
 fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps);
 
+/**
+ * Clip p in place by hp[0], hp[1], ..., hp[m-1] in order: exactly what m
+ * calls of fsa_polygon_clip make, bit for bit (tests/test_geometry.c), and
+ * faster where many half-planes cut nothing. It keeps the bounding box of
+ * p's vertices (remade after each clip that cut) and skips a half-plane
+ * whose side at the box's outermost corner is <= eps: rounding is monotone,
+ * so no vertex's side can then exceed eps and the clip would cut nothing
+ * (an exact test, not an estimate; inconclusive boxes fall through to the
+ * clip). Stops once p is empty (further clips cut nothing).
+ * @param done  (may be NULL) the number of half-planes applied: m, or the
+ *        index of the one whose clip failed.
+ * @return FSA_OK; the first error of fsa_polygon_clip (p as that clip left
+ *         it, i.e. clipped by hp[0..*done)); FSA_E_ARG for a NULL p, a NULL
+ *         hp with m > 0, m < 0 or a bad vertex count.
+ * Cost: O(vertices) per half-plane that cuts, O(1) per one the box
+ * rejects; stack about 350 bytes.
+ */
+fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m, double eps,
+                                int *done);
+
 /** 1 if some vertex of p lies more than eps outside h: exactly when
  *  fsa_polygon_clip(p, h, eps) would cut anything (the same test). p and h
  *  are not checked. No errors; O(vertices). */

@@ -63,6 +63,17 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
                              int *n_kept);
 
 /**
+ * fsa_reach_profile over a window held in arrays: Omega_k = omega[k] and
+ * s_k = s[k] (m, strictly increasing) for k = 0..n-1, read in place (no
+ * callback, no copy of each polygon): the same K and *n_kept, bit for bit
+ * (tests/test_governor.c). @return as fsa_reach_profile; FSA_E_ARG also
+ * for a NULL omega or s (n >= 1 is required here).
+ * Cost: O(n * vertices); stack < 200 bytes.
+ */
+fsa_status fsa_reach_profile_arrays(const fsa_polygon *omega, const double *s, int n,
+                                    double x_end, fsa_interval *K, int *n_kept);
+
+/**
  * The sdd range at point k for current sd^2 x0 that keeps x_{k+1} inside
  * K_next: { u : (u, x0) in Omega_k, x0 + 2 ds u in K_next }. x0 and K_next
  * in m^2/s^2, ds = s_{k+1} - s_k in m (> 0), u in m/s^2.
