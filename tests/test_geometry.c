@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "fsa/fsa.h"
+#include "fsa/reach.h"
 #include "points.h"
 #include "polygon_ref.h"
 
@@ -516,6 +517,196 @@ static void test_polygon_clip_matches_reference(void **state)
     assert_true(merges > 2000);
 }
 
+/* A line for the batch test: mostly ones that cut nothing, as most of a
+ * point's rows in the governor do, with the box reject's edge cases on
+ * purpose: lines (half of them axis-parallel, where the box corner is as
+ * far out as the polygon) through the polygon's outermost vertex at side 0,
+ * eps, eps (1 + 1e-6) and 2 eps, lines far outside, and the cutting lines of
+ * random_line. */
+static fsa_halfplane batch_line(const fsa_polygon *p, const fsa_halfplane *last, double eps)
+{
+    int kind = (int)(geo_uniform() * 6.0);
+    if (kind < 3 && p->n > 0) {
+        fsa_halfplane h;
+        double t = geo_uniform() < 0.5 ? 0.5 * M_PI * (int)(geo_uniform() * 4.0)
+                                       : 2.0 * M_PI * geo_uniform();
+        static const double at[4] = {0.0, 1.0, 1.000001, 2.0};
+        int i, v = 0;
+        h.a = cos(t);
+        h.b = sin(t);
+        if (fabs(h.a) < 1e-15) {
+            h.a = 0.0;
+        }
+        if (fabs(h.b) < 1e-15) {
+            h.b = 0.0;
+        }
+        for (i = 1; i < p->n; ++i) { /* the vertex furthest along (a, b) */
+            if (h.a * p->u[i] + h.b * p->x[i] > h.a * p->u[v] + h.b * p->x[v]) {
+                v = i;
+            }
+        }
+        h.c = -(h.a * p->u[v] + h.b * p->x[v]);
+        if (kind == 0) {
+            h.c += eps * at[(int)(geo_uniform() * 4.0) & 3];
+        } else if (kind == 1) {
+            h.c -= 1e3 * geo_uniform(); /* far outside: rejected */
+        } else {
+            h.c += 1e-13 * (geo_uniform() - 0.5) * (1.0 + fabs(p->u[v]) + fabs(p->x[v]));
+        }
+        h.label = 1000 + kind;
+        return h;
+    }
+    return random_line(p, last, (int)(geo_uniform() * 8.0));
+}
+
+/* Property: fsa_polygon_clip_all makes what the clips one by one make,
+ * every byte, status and count, over random batches of 1..40 lines; and
+ * its box reject skips only lines that cut nothing (fsa_polygon_cuts of
+ * each line against the polygon it meets is 0 whenever the batch's
+ * result equals a batch without that line... checked directly: the
+ * sequential clips cut with some of the box-corner lines, so a reject
+ * that dropped one would change the polygon). */
+static void test_polygon_clip_all_matches_clips(void **state)
+{
+    int trial, corner_cuts = 0, batches = 0, trials_cut = 0;
+    (void)state;
+    for (trial = 0; trial < 4000; ++trial) {
+        fsa_polygon p, q, start;
+        fsa_halfplane h[40];
+        double w = 1.0 + 50.0 * geo_uniform(), eps = geo_uniform() < 0.5 ? 1e-9 : 1e-12;
+        int m = 1 + (int)(geo_uniform() * 40.0), i, done = -1, done_ref = m;
+        fsa_status st = FSA_OK, st_ref = FSA_OK;
+        memset(&p, 0x5A, sizeof p);
+        assert_int_equal(fsa_polygon_box(&p, -w, w * geo_uniform(), 0.0, 1.0 + 100.0 * geo_uniform()),
+                         FSA_OK);
+        /* A few cuts first, so that the polygons are not all boxes. */
+        for (i = 0; i < 3; ++i) {
+            fsa_halfplane c = random_line(&p, NULL, 3);
+            (void)fsa_polygon_clip(&p, &c, eps);
+        }
+        start = q = p;
+        for (i = 0; i < m; ++i) {
+            h[i] = batch_line(&q, i > 0 ? &h[i - 1] : NULL, eps);
+            if (st_ref == FSA_OK) {
+                int cuts = fsa_polygon_cuts(&q, &h[i], eps);
+                corner_cuts += cuts && h[i].label == 1000;
+                st_ref = fsa_polygon_clip(&q, &h[i], eps);
+                done_ref = st_ref == FSA_OK ? m : i;
+            }
+        }
+        st = fsa_polygon_clip_all(&p, h, m, eps, &done);
+        assert_int_equal(st, st_ref);
+        assert_int_equal(done, done_ref);
+        if (q.n == 0) {
+            assert_int_equal(p.n, 0); /* clip_all stops once empty */
+        } else {
+            assert_memory_equal(&p, &q, sizeof p);
+        }
+        batches += memcmp(&start, &q, sizeof q) != 0;
+        trials_cut += st_ref == FSA_OK && q.n > 0;
+    }
+    print_message("batches %d changed (%d non-empty), box-corner lines that cut %d\n", batches, trials_cut, corner_cuts);
+    assert_true(batches > 1000);
+    assert_true(corner_cuts > 100);
+    {
+        /* Errors: a full polygon that would gain a vertex stops the batch
+         * at that line (done = its index), the earlier ones applied. */
+        fsa_polygon f, g;
+        fsa_halfplane hs[2] = {{0.0, 1.0, -1e3, 1}, {1.0, 0.0, -0.999, 3}};
+        int k, done = -1;
+        f.n = FSA_POLY_MAX_VERTS;
+        for (k = 0; k < f.n; ++k) {
+            f.u[k] = cos(2.0 * M_PI * k / f.n);
+            f.x[k] = 10.0 + sin(2.0 * M_PI * k / f.n);
+            f.label[k] = FSA_LABEL_BOX;
+        }
+        g = f;
+        assert_int_equal(fsa_polygon_clip_all(&f, hs, 2, 1e-9, &done), FSA_E_CAPACITY);
+        assert_int_equal(done, 1);
+        assert_memory_equal(&f, &g, sizeof f);
+        assert_int_equal(fsa_polygon_clip_all(NULL, hs, 2, 1e-9, &done), FSA_E_ARG);
+        assert_int_equal(done, 0);
+        assert_int_equal(fsa_polygon_clip_all(&f, NULL, 2, 1e-9, &done), FSA_E_ARG);
+        assert_int_equal(fsa_polygon_clip_all(&f, hs, -1, 1e-9, &done), FSA_E_ARG);
+        assert_int_equal(fsa_polygon_clip_all(&f, NULL, 0, 1e-9, &done), FSA_OK);
+        assert_int_equal(done, 0);
+    }
+}
+
+/* The pass over arrays (fsa_reach_profile_arrays) gives the callbacks'
+ * pass's sets bit for bit, with restarts at impassable points, on random
+ * polygons; and the closed form of a box window with a slow zone:
+ * min(V, sqrt(vb^2 + 2 D sb), sqrt(2 D S)). */
+typedef struct arr_window {
+    const fsa_polygon *omega;
+    const double *s;
+} arr_window;
+
+static void arr_polygon(const void *ctx, int k, fsa_polygon *out)
+{
+    *out = ((const arr_window *)ctx)->omega[k];
+}
+
+static double arr_s(const void *ctx, int k) { return ((const arr_window *)ctx)->s[k]; }
+
+static void test_reach_arrays_match_callbacks(void **state)
+{
+    static fsa_polygon omega[300];
+    static double s[300];
+    static fsa_interval K1[300], K2[300];
+    fsa_reach_input in;
+    arr_window w;
+    int trial, k, restarts = 0;
+    (void)state;
+    w.omega = omega;
+    w.s = s;
+    in.ctx = &w;
+    in.polygon = arr_polygon;
+    in.s = arr_s;
+    for (trial = 0; trial < 60; ++trial) {
+        int n = 1 + (int)(geo_uniform() * 300.0), kept1 = -5, kept2 = -7;
+        double ds = trial % 2 ? 0.05 : 0.0; /* 0: a non-uniform grid */
+        for (k = 0; k < n; ++k) {
+            fsa_polygon *p = &omega[k];
+            int c;
+            s[k] = k == 0 ? 0.0 : s[k - 1] + (ds > 0.0 ? ds : 0.01 + 0.2 * geo_uniform());
+            (void)fsa_polygon_box(p, -3.0 - geo_uniform(), 1.0 + geo_uniform(), 0.0,
+                                  100.0 * geo_uniform());
+            for (c = 0; c < 6; ++c) {
+                fsa_halfplane h = random_line(p, NULL, 4);
+                (void)fsa_polygon_clip(p, &h, 1e-9);
+            }
+        }
+        assert_int_equal(fsa_reach_profile(&in, n, 0.0, K1, &kept1), FSA_OK);
+        assert_int_equal(fsa_reach_profile_arrays(omega, s, n, 0.0, K2, &kept2), FSA_OK);
+        assert_int_equal(kept1, kept2);
+        assert_memory_equal(K1, K2, (size_t)n * sizeof K1[0]);
+        restarts += kept1 < n;
+    }
+    assert_true(restarts > 5);
+    /* Closed form: |sdd| in [-2, 1.5], sd <= 8, a slow zone sd <= 3 from
+     * s = 10 m, window S = 40 m, grid 0.05 m: cap min(8, 7, 12.6) = 7. */
+    for (k = 0; k < 300; ++k) {
+        double v = k * 0.05 >= 10.0 - 1e-12 ? 3.0 : 8.0;
+        s[k] = k * 0.05;
+        (void)fsa_polygon_box(&omega[k], -2.0, 1.5, 0.0, v * v);
+    }
+    {
+        int kept = 0;
+        /* 300 points: S = 14.95 m; cap min(8, sqrt(9 + 40), sqrt(4 S)). */
+        double want = fmin(8.0, fmin(sqrt(9.0 + 2.0 * 2.0 * 10.0), sqrt(2.0 * 2.0 * 14.95)));
+        assert_int_equal(fsa_reach_profile_arrays(omega, s, 300, 0.0, K2, &kept), FSA_OK);
+        assert_int_equal(kept, 300);
+        assert_close_rel(sqrt(K2[0].hi), want, 1e-9, 1.0);
+    }
+    assert_int_equal(fsa_reach_profile_arrays(NULL, s, 3, 0.0, K2, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_profile_arrays(omega, NULL, 3, 0.0, K2, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_profile_arrays(omega, s, 0, 0.0, K2, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_profile_arrays(omega, s, 3, NAN, K2, NULL), FSA_E_ARG);
+    s[1] = s[0]; /* not strictly increasing */
+    assert_int_equal(fsa_reach_profile_arrays(omega, s, 3, 0.0, K2, NULL), FSA_E_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -524,6 +715,8 @@ int main(void)
         cmocka_unit_test(test_polygon_reduce_inner),
         cmocka_unit_test(test_polygon_clip_full),
         cmocka_unit_test(test_polygon_clip_matches_reference),
+        cmocka_unit_test(test_polygon_clip_all_matches_clips),
+        cmocka_unit_test(test_reach_arrays_match_callbacks),
         cmocka_unit_test(test_vehicle_validation),
         cmocka_unit_test(test_degenerate_planes),
         cmocka_unit_test(test_infeasible_row),
