@@ -22,6 +22,8 @@
  *       sizeof            every state struct; 512 KiB / 64 KiB budgets
  *   fsa-bench --constraints FILE [--profile F] [--json] [--reps N]
  *       clips + backward pass, and the pass alone, on half-planes from a CSV
+ *   fsa-bench --write-cases DIR
+ *       the six constraints_vs_toppra problems as such CSV files
  *
  * Built a second time as fsa-bench-small (-DFSA_BENCH_SMALL with the small
  * configuration -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128
