@@ -564,8 +564,9 @@ typedef struct csv_figs {
     double cap;           /* sqrt(K_0.hi) */
 } csv_figs;
 
-/* Time the problem c (polygons into poly, sets into K). 0, or -1 - k when
- * point k's polygon overflows. */
+/* Time the problem c (polygons into poly, sets into K). 0; -1 - k when
+ * point k's polygon overflows; 1 (message printed) when memory runs out or
+ * the pass over arrays disagrees with the callbacks' pass. */
 static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K, int reps,
                     csv_figs *f)
 {
@@ -588,7 +589,8 @@ static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K
         fsa_interval *K2 = malloc((size_t)c->n_points * sizeof *K2);
         int kept2 = -1, same;
         if (K2 == NULL) {
-            return -1 - c->n_points;
+            fprintf(stderr, "fsa-bench: out of memory\n");
+            return 1;
         }
         (void)fsa_reach_profile(&in, c->n_points, 0.0, K2, &kept2);
         (void)fsa_reach_profile_arrays(poly, c->s, c->n_points, 0.0, K, &f->kept);
@@ -596,7 +598,7 @@ static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K
         free(K2);
         if (!same) {
             fprintf(stderr, "fsa-bench: fsa_reach_profile_arrays and fsa_reach_profile disagree\n");
-            return -1 - c->n_points;
+            return 1;
         }
     }
     for (r = 0; r < reps; ++r) {
@@ -647,7 +649,14 @@ static int run_constraints(const char *file, const char *profile, int json, int 
         fsa_constraints_free(&c);
         return 1;
     }
+    memset(&f, 0, sizeof f);
     rc = csv_time(&c, poly, K, reps, &f);
+    if (rc > 0) {
+        free(poly);
+        free(K);
+        fsa_constraints_free(&c);
+        return 1;
+    }
     if (rc != 0) {
         fprintf(stderr, "fsa-bench: %s: point k = %d: the polygon would exceed FSA_POLY_MAX_VERTS "
                         "vertices\n", file, -1 - rc);
