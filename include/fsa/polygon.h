@@ -107,8 +107,9 @@ fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps);
 /**
  * Clip p in place by hp[0], hp[1], ..., hp[m-1] in order: exactly what m
  * calls of fsa_polygon_clip make, bit for bit (tests/test_geometry.c), and
- * faster where many half-planes cut nothing. It keeps the bounding box of
- * p's vertices (remade after each clip that cut) and skips a half-plane
+ * faster where many half-planes cut nothing. For m >= 8 it keeps the
+ * bounding box of p's vertices (remade after each clip that cut; shorter
+ * batches are clipped without it) and skips a half-plane
  * whose side at the box's outermost corner is <= eps: rounding is monotone,
  * so no vertex's side can then exceed eps and the clip would cut nothing
  * (an exact test, not an estimate; inconclusive boxes fall through to the
