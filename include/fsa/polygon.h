@@ -120,7 +120,7 @@ fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps);
  *         it, i.e. clipped by hp[0..*done)); FSA_E_ARG for a NULL p, a NULL
  *         hp with m > 0, m < 0 or a bad vertex count.
  * Cost: O(vertices) per half-plane that cuts, O(1) per one the box
- * rejects; stack about 350 bytes.
+ * rejects; stack about 430 bytes (Cortex-M7).
  */
 fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m, double eps,
                                 int *done);

@@ -68,7 +68,7 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
  * callback, no copy of each polygon): the same K and *n_kept, bit for bit
  * (tests/test_governor.c). @return as fsa_reach_profile; FSA_E_ARG also
  * for a NULL omega or s (n >= 1 is required here).
- * Cost: O(n * vertices); stack < 200 bytes.
+ * Cost: O(n * vertices); stack about 820 bytes (Cortex-M7, as fsa_reach_profile).
  */
 fsa_status fsa_reach_profile_arrays(const fsa_polygon *omega, const double *s, int n,
                                     double x_end, fsa_interval *K, int *n_kept);
