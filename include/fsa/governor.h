@@ -252,7 +252,7 @@ fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n);
  * Cost (fsa-bench medians, README "Figures and sizes", quasi-3D, 0.05 m
  * step): 49.5 / 189 / 791 us for 64 / 256 / 1024 points, 118 us for the
  * default config (121 points); 3.6 ms for 256 points with the exact model
- * (tricycle, inscribed-8). Worst stack 5,192 B on Cortex-M7 (4,384 B in
+ * (tricycle, inscribed-8). Worst stack 4,884 B on Cortex-M7 (4,428 B in
  * the small build; make cross).
  *
  * Actuation latency L = cfg.actuation_latency_us > 0 (docs/model.md
