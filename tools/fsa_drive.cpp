@@ -45,6 +45,7 @@ extern "C" {
 #include <cstring>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace {
@@ -62,6 +63,8 @@ struct Args {
     double sensor_range = 20.0;  // m
     double sensor_period_ms = 100.0;
     double noise = 0.0;          // sensor sigma, m
+    // How the sensor's noise behaves from scan to scan (SensorNoise).
+    int noise_model = 0;
     double drop = 0.0;           // frame loss probability
     double timeout_ms = 100.0;   // no good frame for this long: stop
     double dt = 2e-4;            // plant step, s
@@ -98,6 +101,7 @@ void usage(FILE *f)
         "usage: fsa-drive --asc TERRAIN.asc --path PATH.csv [--vehicle V.ini] [--name NAME]\n"
         "                 [--v-desired M/S] [--latency-ms MS] [--gov-latency-ms MS]\n"
         "                 [--no-plan] [--ignore-cap] [--noise SIGMA_M] [--seed N]\n"
+        "                 [--noise-model map|fused|undeclared]\n"
         "                 [--sensor-range M] [--sensor-period-ms MS] [--drop P]\n"
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
@@ -115,6 +119,10 @@ void usage(FILE *f)
         "frame period + --actuator-ms; 0: no compensation). The controller tracks\n"
         "the cap with time constant --tau [0.02] s. --ignore-cap drives v_desired.\n"
         "--no-plan: the governor follows the extrapolated arc, not the path.\n"
+        "--noise-model [map]: map: each cell's error is the same in every scan (a\n"
+        "map's fixed error), its variance sigma^2 in the tile; fused: each scan measures\n"
+        "every cell afresh and the sensor's map fuses the n scans of a cell (their mean,\n"
+        "variance sigma^2 / n); undeclared: as map, but the tiles declare no variance.\n"
         "--gov-model [exact3d]: the governor's model; the plant is a tricycle, so by\n"
         "default the vehicle's model is the exact 3-D one with tricycle contacts;\n"
         "quasi3d keeps the vehicle file's model (a mismatch: the plant is not it).\n"
@@ -160,6 +168,12 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--sensor-range") ok = num(&a->sensor_range) && a->sensor_range > 1.0;
         else if (k == "--sensor-period-ms") ok = num(&a->sensor_period_ms) && a->sensor_period_ms >= 20.0;
         else if (k == "--noise") ok = num(&a->noise) && a->noise >= 0.0;
+        else if (k == "--noise-model") {
+            const char *m = val();
+            ok = m != nullptr && (std::strcmp(m, "map") == 0 || std::strcmp(m, "fused") == 0 ||
+                                  std::strcmp(m, "undeclared") == 0);
+            a->noise_model = !ok ? 0 : std::strcmp(m, "fused") == 0 ? 1 : std::strcmp(m, "undeclared") == 0 ? 2 : 0;
+        }
         else if (k == "--drop") ok = num(&a->drop) && a->drop >= 0.0 && a->drop <= 1.0;
         else if (k == "--timeout-ms") ok = num(&a->timeout_ms) && a->timeout_ms > 0.0;
         else if (k == "--dt") ok = num(&a->dt) && a->dt > 0.0 && a->dt <= 1e-3;
@@ -343,46 +357,90 @@ double offline_speed_at(const Offline &o, double s_h)
 
 // ---- The simulated sensor --------------------------------------------
 
-// A tile of the true terrain within range of (x, y) on the governor's
-// (world) lattice of cell c, stamped now, with per-cell noise when asked,
-// and its variance (sigma^2 where measured, NaN elsewhere).
-void sense(const fsa_terrain &truth, double c, double x, double y, double range, double sigma,
-           uint64_t seed, int64_t now, drive::Tile *tile)
-{
-    const int32_t i0 = (int32_t)std::floor((x - range) / c);
-    const int32_t j0 = (int32_t)std::floor((y - range) / c);
-    const int32_t nx = (int32_t)std::ceil(2.0 * range / c) + 1, ny = nx;
-    tile->h.assign((size_t)nx * (size_t)ny, NAN);
-    tile->var.assign((size_t)nx * (size_t)ny, NAN);
-    tile->nx = nx;
-    tile->ny = ny;
-    tile->cell_m = c;
-    tile->x0_m = i0 * c;
-    tile->y0_m = j0 * c;
-    tile->cx = x;
-    tile->cy = y;
-    tile->stamp_us = now;
-    for (int32_t j = 0; j < ny; ++j) {
-        for (int32_t i = 0; i < nx; ++i) {
-            const double px = tile->x0_m + i * c, py = tile->y0_m + j * c;
-            double z;
-            fsa_vec3 n;
-            if ((px - x) * (px - x) + (py - y) * (py - y) > range * range ||
-                fsa_terrain_height_normal(&truth, px, py, &z, &n) != FSA_OK) {
-                continue;
-            }
+// How the sensor's error behaves from scan to scan (--noise-model).
+//  MAP: each world cell carries one deviate, the same in every scan (the
+//   error of a map that has already fused its measurements: tools/noise.h,
+//   as fsa-scene-log writes), declared as sigma^2.
+//  FUSED: each scan measures every cell in range afresh (an independent
+//   deviate per scan and cell), and the sensor's own map keeps the mean of
+//   the n scans that saw the cell and declares sigma^2 / n. Assumed: the
+//   terrain is static, the scans are independent (no error shared between
+//   them: no pose or registration error, no bias), every scan samples the
+//   governor's lattice nodes themselves (no interpolation between scans),
+//   and sigma is the same at every range. Under those assumptions the mean
+//   is the least-variance unbiased estimate and sigma^2 / n its variance.
+//  UNDECLARED: as MAP, but the tiles declare no variance (NaN): the
+//   governor reads the heights raw (the old loop; an ablation).
+enum SensorNoise { NOISE_MAP = 0, NOISE_FUSED = 1, NOISE_UNDECLARED = 2 };
+
+// The sensor: its scans so far (FUSED: the running sum and count per world
+// lattice cell) and how many scans it has made.
+struct Sensor {
+    int model = NOISE_MAP;
+    uint64_t scans = 0;
+    struct Cell {
+        double sum = 0.0;
+        uint32_t n = 0;
+    };
+    std::unordered_map<uint64_t, Cell> fused;
+    static uint64_t key(int64_t i, int64_t j) { return ((uint64_t)(uint32_t)i << 32) | (uint32_t)j; }
+
+    // A tile of the true terrain within range of (x, y) on the governor's
+    // (world) lattice of cell c, stamped now, with per-cell noise when
+    // asked, and its variance (NaN where not measured, or not declared).
+    void sense(const fsa_terrain &truth, double c, double x, double y, double range, double sigma,
+               uint64_t seed, int64_t now, drive::Tile *tile)
+    {
+        const int32_t i0 = (int32_t)std::floor((x - range) / c);
+        const int32_t j0 = (int32_t)std::floor((y - range) / c);
+        const int32_t nx = (int32_t)std::ceil(2.0 * range / c) + 1, ny = nx;
+        tile->h.assign((size_t)nx * (size_t)ny, NAN);
+        tile->var.assign((size_t)nx * (size_t)ny, NAN);
+        tile->nx = nx;
+        tile->ny = ny;
+        tile->cell_m = c;
+        tile->x0_m = i0 * c;
+        tile->y0_m = j0 * c;
+        tile->cx = x;
+        tile->cy = y;
+        tile->stamp_us = now;
+        // FUSED: this scan's deviates, independent of every other scan's
+        // (the scan number mixed into the seed).
+        const uint64_t scan_seed = model == NOISE_FUSED ? seed ^ (0xD1B54A32D192ED03ULL * (scans + 1)) : seed;
+        ++scans;
+        for (int32_t j = 0; j < ny; ++j) {
+            for (int32_t i = 0; i < nx; ++i) {
+                const double px = tile->x0_m + i * c, py = tile->y0_m + j * c;
+                double z;
+                fsa_vec3 n;
+                if ((px - x) * (px - x) + (py - y) * (py - y) > range * range ||
+                    fsa_terrain_height_normal(&truth, px, py, &z, &n) != FSA_OK) {
+                    continue;
+                }
+                double var = sigma * sigma;
 #if FSA_DRIVE_HAVE_NOISE
-            if (sigma > 0.0) {
-                z += sigma * fsa_noise_gauss(seed, fsa_noise_index(px, c), fsa_noise_index(py, c));
-            }
+                if (sigma > 0.0) {
+                    const int64_t gi = fsa_noise_index(px, c), gj = fsa_noise_index(py, c);
+                    z += sigma * fsa_noise_gauss(scan_seed, gi, gj);
+                    if (model == NOISE_FUSED) {
+                        Cell &f = fused[key(gi, gj)];
+                        f.sum += z;
+                        ++f.n;
+                        z = f.sum / f.n;
+                        var /= f.n;
+                    }
+                }
 #else
-            (void)seed;
+                (void)seed;
+                (void)scan_seed;
 #endif
-            tile->h[(size_t)i + (size_t)nx * (size_t)j] = (float)z;
-            tile->var[(size_t)i + (size_t)nx * (size_t)j] = (float)(sigma * sigma);
+                tile->h[(size_t)i + (size_t)nx * (size_t)j] = (float)z;
+                tile->var[(size_t)i + (size_t)nx * (size_t)j] =
+                    model == NOISE_UNDECLARED ? NAN : (float)var;
+            }
         }
     }
-}
+};
 
 // ---- The receiver (the controller's side of the bus) -----------------
 
@@ -663,6 +721,8 @@ int main(int argc, char **argv)
     Rng rng{a.seed};
     std::vector<InFlight> bus;
     drive::Tile tile;
+    Sensor sensor;
+    sensor.model = a.noise_model;
     drive::Tick tk;
     std::vector<double> plan_xy(2 * FSA_GOV_PLAN_MAX_VERTICES);
     const int64_t lat_us = (int64_t)std::llround(a.latency_ms * 1000.0);
@@ -698,7 +758,7 @@ int main(int argc, char **argv)
 
         // Sensor and planner, then the governor and its frame(s).
         if (now % sensor_us == 0) {
-            sense(truth, gc.cell_m, c.x, c.y, a.sensor_range, a.noise, a.seed, now, &tile);
+            sensor.sense(truth, gc.cell_m, c.x, c.y, a.sensor_range, a.noise, a.seed, now, &tile);
             (void)link->tile(tile);
         }
         if (a.plan && now % 200000 == 0) {
@@ -869,11 +929,12 @@ int main(int argc, char **argv)
             why += b;
         }
     }
-    std::printf("drive=%s mode=%s plan=%d noise=%g seed=%llu latency_ms=%g gov_latency_ms=%g "
+    std::printf("drive=%s mode=%s plan=%d noise=%g noise_model=%s seed=%llu latency_ms=%g gov_latency_ms=%g "
                 "viol_model=%ld viol_exact=%ld unchecked=%ld lifted_wheels=%d n_min=%.3f "
                 "slid=%d friction_use=%.3f stops=%ld stop_ticks=%ld stop_reasons=%s timeouts=%ld "
                 "frames_lost=%ld bad_frames=%ld dist_m=%.3f lap_s=%.3f opt_s=%.3f ratio=%.3f ticks=%ld",
                 a.name, a.ignore_cap ? "ignore" : "obey", a.plan ? 1 : 0, a.noise,
+                a.noise_model == NOISE_FUSED ? "fused" : a.noise_model == NOISE_UNDECLARED ? "undeclared" : "map",
                 (unsigned long long)a.seed, a.latency_ms, gov_lat_ms, viol_model, viol_exact,
                 unchecked, lifted, n_min, slid ? 1 : 0, outcome.friction_use, stops, stop_ticks,
                 why.empty() ? "none" : why.c_str(), timeouts, lost, rx.bad, worst_x, lap, t_opt,
