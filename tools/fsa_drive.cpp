@@ -510,10 +510,16 @@ struct InFlight {
 struct Oracle {
     fsa_vehicle v;
     std::unique_ptr<fsa_x3_work> work{new fsa_x3_work};
+    // The last check's slice at sd^2 (1 - tol_x), m/s^2 (NaN: empty), and
+    // the FSA's top speed sqrt(max sd^2), m/s (0: empty): the CSV's view of
+    // what a violation was against.
+    double lo = NAN, hi = NAN, v_top = 0.0;
     // 1: checked, *viol set; 0: the pose or derivatives failed (unchecked).
     int check(const fsa_terrain &truth, const fsa_vehicle_state &st, double u, double x,
               double tol_u, double tol_x, int *viol)
     {
+        lo = hi = NAN;
+        v_top = 0.0;
         fsa_path_point p[3];
         const double ds = 0.1;
         double k = st.speed_mps > 0.5 ? st.yaw_rate_rps / st.speed_mps : 0.0;
@@ -544,9 +550,10 @@ struct Oracle {
             FSA_OK) {
             return 0;
         }
-        double lo, hi;
+        for (int i = 0; i < poly.n; ++i) v_top = std::fmax(v_top, std::sqrt(std::fmax(0.0, poly.x[i])));
         const double xs = x * (1.0 - tol_x);
         if (poly.n == 0 || !fsa_polygon_u_range_at(&poly, xs, 1e-9 * (1.0 + xs), &lo, &hi)) {
+            lo = hi = NAN;
             *viol = 1;
             return 1;
         }
@@ -714,7 +721,8 @@ int main(int argc, char **argv)
     }
     if (csv != nullptr) {
         std::fprintf(csv, "t_s,s_h_m,x_m,y_m,speed_mps,sdd_mps2,cap_mps,frame_cap_mps,sdd_min_mps2,"
-                          "sdd_max_mps2,flags,reason,v_opt_mps,viol_model,viol_exact,n_min,mode\n");
+                          "sdd_max_mps2,flags,reason,v_opt_mps,viol_model,viol_exact,n_min,mode,"
+                          "exact_lo_mps2,exact_hi_mps2,exact_vtop_mps\n");
     }
 
     Follower fol{&sp};
@@ -860,6 +868,8 @@ int main(int argc, char **argv)
         // at this tick's sd^2.
         const double sdd = ticks > 0 ? (v - v_prev) / kTick : 0.0;
         int vm = 0, ve = 0;
+        ora_exact.lo = ora_exact.hi = NAN;
+        ora_exact.v_top = 0.0;
         if (ticks > 2 && v > 0.05) {
             if (ora_model.check(truth, st, sdd, v * v, a.tol_u, a.tol_x, &vm)) viol_model += vm;
             else ++unchecked;
@@ -871,11 +881,11 @@ int main(int argc, char **argv)
             for (int w = 0; w < bumpsim::WHEELS; ++w) {
                 nmin = std::fmin(nmin, plant.normal(w) / bumpsim::static_normal(pv, w));
             }
-            std::fprintf(csv, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%u,%d,%.4f,%d,%d,%.4f,%s\n",
+            std::fprintf(csv, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%u,%d,%.4f,%d,%d,%.4f,%s,%.3f,%.3f,%.4f\n",
                          now * 1e-6, fol.s_h, c.x, c.y, v, sdd, go.cap_mps,
                          rx.have ? rx.msg.cap_mps : 0.0, rx.msg.sdd_min_mps2, rx.msg.sdd_max_mps2,
                          (unsigned)go.flags, (int)go.reason, offline_speed_at(off, fol.s_h), vm, ve,
-                         nmin, mode);
+                         nmin, mode, ora_exact.lo, ora_exact.hi, ora_exact.v_top);
         }
         v_prev = v;
         ++ticks;
