@@ -11,9 +11,14 @@
 # obeyed with the quasi-3D model (--gov-model quasi3d), obeyed with a 5 %
 # controller margin (--margin 0.05), obeyed without a planned path, with the
 # latency compensation off (--gov-latency-ms 0), ignored (--ignore-cap),
-# obeyed with sensor noise sigma = 2 cm, and obeyed through the daemon
+# obeyed with sensor noise sigma = 2 cm (its variance declared in the tiles:
+# noise2cm, one deviate per cell; noise2cm-fused, fresh deviates each scan
+# fused by the sensor's map, sigma^2 / n declared; noise2cm-raw, no variance
+# declared; noise2cm-q3, declared, with the quasi-3D model, whose planes take
+# the conditioned map's standard errors), and obeyed through the daemon
 # (*daemon*: fsa-drive --daemon fsa-governor over LCM udpm on loopback,
-# ttl=0, its frames over its candump FIFO; lock-step). One summary line per
+# ttl=0, its frames over its candump FIFO; lock-step; *daemon-noise2cm*:
+# with the noise). One summary line per
 # run in BUILD_DIR/closedloop/summary.txt, a markdown table on stdout,
 # per-tick CSVs next to it, and docs/figures/closedloop_flat.png (speed, cap
 # and offline optimum along s; gnuplot).
@@ -58,7 +63,12 @@ for s in $scenes; do
     run "$s" nolatency --gov-latency-ms 0
     run "$s" ignore --ignore-cap
     run "$s" noise2cm --noise 0.02 --seed 1
+    run "$s" noise2cm-fused --noise 0.02 --seed 1 --noise-model fused
+    run "$s" noise2cm-raw --noise 0.02 --seed 1 --noise-model undeclared
+    run "$s" noise2cm-q3 --noise 0.02 --seed 1 --gov-model quasi3d
     run "$s" daemon --daemon "$B/fsa-governor" --lcm-url "udpm://239.255.76.67:$((20000 + $$ % 20000))?ttl=0"
+    run "$s" daemon-noise2cm --noise 0.02 --seed 1 --daemon "$B/fsa-governor" \
+        --lcm-url "udpm://239.255.76.67:$((20000 + $$ % 20000))?ttl=0"
 done
 
 # The table: scene, variant, sigma, violations (model / exact), lift-offs,
@@ -75,6 +85,11 @@ while read -r line; do
     fi
     echo "| $s | $v | $(val noise "$line") | $(val viol_model "$line") / $(val viol_exact "$line") | $(val lifted_wheels "$line") | $(val slid "$line") | $(val stops "$line") ($(val stop_reasons "$line")) | $(val lap_s "$line") | $(val opt_s "$line") | $(val ratio "$line") |"
 done < "$W/summary.txt"
+
+# The obeying runs' violations by cause (scripts/closedloop-classify.py).
+echo
+scripts/closedloop-classify.py $(for s in $scenes; do echo "$W/$s.obey.csv"; done) \
+    $(for s in $scenes; do echo "$W/$s.noise2cm.csv"; done) | sed "s|$W/||"
 
 if command -v gnuplot > /dev/null && [ -f "$W/flat-straight.obey.csv" ]; then
     mkdir -p docs/figures

@@ -5,7 +5,9 @@
  * matches the bang-bang closed form; ignoring the cap over the road bump
  * lifts wheels and leaves the FSA; over a crest the actuation latency
  * binds: violations without the governor's compensation, none with it;
- * without frames the vehicle never moves;
+ * with 2 cm of sensor noise declared in the tiles the governor conditions
+ * them and the vehicle stays inside its FSA on level ground (read raw, it
+ * does not); without frames the vehicle never moves;
  * a run is a function of its seed. Through the real daemon (--daemon
  * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;
  * frames back over its candump FIFO) the loop is the in-process loop with
@@ -130,6 +132,33 @@ static void test_latency_binds(void **state)
     assert_true(field(without, "viol_exact") >= 5);
 }
 
+/* Sensor noise on level ground (sigma = 2 cm, seeded): nothing binds on a
+ * flat straight, so the noise must not make the governor take the vehicle
+ * out of its FSA. With the tiles' variance declared the governor conditions
+ * them (fsa/condition.h: the local quadratic fit); read raw, the noise's
+ * false curvature gives it braking intervals and caps the true flat ground
+ * does not have. The fused sensor (a fresh deviate per scan, the mean of n
+ * scans declared as sigma^2 / n: a cell 10 m ahead has been seen about ten
+ * times at 10 m/s) keeps the vehicle inside its FSA with no wheel lifted. */
+static void test_flat_noise(void **state)
+{
+    char raw[2048], map[2048], fused[2048];
+    (void)state;
+    run("--asc flat.asc --path flat.csv --noise 0.02 --seed 1 --noise-model undeclared", raw,
+        sizeof raw);
+    run("--asc flat.asc --path flat.csv --noise 0.02 --seed 1", map, sizeof map);
+    run("--asc flat.asc --path flat.csv --noise 0.02 --seed 1 --noise-model fused", fused,
+        sizeof fused);
+    printf("%s%s%s", raw, map, fused);
+    assert_true(field(raw, "viol_exact") > 0 && field(raw, "lifted_wheels") > 0);
+    assert_true(field(map, "viol_exact") < field(raw, "viol_exact"));
+    assert_true(field(map, "lifted_wheels") == 0);
+    assert_true(field(fused, "viol_exact") == 0 && field(fused, "viol_model") == 0);
+    assert_true(field(fused, "lifted_wheels") == 0 && field(fused, "unchecked") == 0);
+    /* the lap ends: the noise does not stop the vehicle */
+    assert_true(isfinite(field(fused, "lap_s")) && isfinite(field(map, "lap_s")));
+}
+
 static void test_no_frames_no_motion(void **state)
 {
     char line[2048];
@@ -252,6 +281,7 @@ int main(void)
         cmocka_unit_test(test_flat_obeys),
         cmocka_unit_test(test_bump_ignored),
         cmocka_unit_test(test_latency_binds),
+        cmocka_unit_test(test_flat_noise),
         cmocka_unit_test(test_no_frames_no_motion),
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_daemon_flat),
