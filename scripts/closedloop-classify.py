@@ -84,9 +84,10 @@ def main(paths):
             eps[k] += 1
             ticks[k] += n
             total[k] += n
-        # (moving: the plant is placed above its contacts and drops at the start)
-        first = next((r for r in rows if num(r, "n_min") <= 1e-3 and num(r, "speed_mps") > 0.5),
-                     None)
+        # after every wheel first carried 5 % of its load (the plant is placed
+        # above its contacts and drops at the start, as fsa-drive's observer)
+        settled = next((k for k, r in enumerate(rows) if num(r, "n_min") >= 0.05), len(rows))
+        first = next((r for r in rows[settled:] if num(r, "n_min") <= 1e-3), None)
         where = ("t %s s, s %s m, %s m/s" % (first["t_s"], first["s_h_m"], first["speed_mps"])
                  if first else "none")
         print("%s: %d ticks, %d episodes; %s; first wheel at zero load: %s" % (

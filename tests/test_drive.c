@@ -257,6 +257,28 @@ static void test_daemon_bump(void **state)
     same_run(in, d);
 }
 
+/* Sensor noise through the daemon (sigma = 2 cm, the variance in each
+ * heightmap_tile_t): the daemon's governor conditions the tiles as the
+ * library does in process. It receives each tile as 32 x 32 pieces, and a
+ * piece's fit reads the cells around it as the map holds them then, so its
+ * map is the in-process one fed the same pieces in the same order
+ * (--tile-piece 32), with the daemon's pose pickup: figure for figure. */
+static void test_daemon_noise(void **state)
+{
+    char in[2048], d[2048], whole[2048];
+    (void)state;
+    run("--asc flat.asc --path flat.csv --name flat --noise 0.02 --seed 1 --latency-ms 120 "
+        "--gov-latency-ms 170 --tile-piece 32", in, sizeof in);
+    run_daemon("--asc flat.asc --path flat.csv --name flat --noise 0.02 --seed 1", d, sizeof d);
+    /* the whole tile at once: a different map (here the lap differs) */
+    run("--asc flat.asc --path flat.csv --name flat --noise 0.02 --seed 1 --latency-ms 120 "
+        "--gov-latency-ms 170", whole, sizeof whole);
+    printf("%s%s%s", in, d, whole);
+    link_clean(d);
+    same_run(in, d);
+    assert_true(field(whole, "lap_s") != field(d, "lap_s"));
+}
+
 /* Lock-step: two daemon runs with frame loss from the same seed write the
  * same per-tick CSV and the same summary but for the wall-clock figure. */
 static void test_daemon_deterministic(void **state)
@@ -286,6 +308,7 @@ int main(void)
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_daemon_flat),
         cmocka_unit_test(test_daemon_bump),
+        cmocka_unit_test(test_daemon_noise),
         cmocka_unit_test(test_daemon_deterministic),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -13,6 +13,7 @@ extern "C" {
 #include "fsa_lcm_pose_t.h"
 }
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -37,20 +38,42 @@ public:
     std::unique_ptr<fsa_governor> gov{new fsa_governor};
     uint8_t counter = 0;
 
+    int32_t piece = 0;  // > 0: the tile ingested in pieces of piece x piece cells
+    std::vector<float> ph, pv;
+
     bool tile(const Tile &t) override
     {
-        fsa_tile tile{};
-        tile.nx = t.nx;
-        tile.ny = t.ny;
-        tile.cell_m = t.cell_m;
-        tile.x0_m = t.x0_m;
-        tile.y0_m = t.y0_m;
-        tile.stamp_us = t.stamp_us;
-        tile.h = t.h.data();
-        tile.var = t.var.data();
         (void)fsa_terrain_recenter(&gov->map, t.cx, t.cy);
-        int32_t w = 0;
-        (void)fsa_governor_ingest(gov.get(), &tile, &w);
+        const int32_t P = piece > 0 ? piece : std::max(t.nx, t.ny);
+        // In pieces as the daemon receives them (drive_link's publish_tile:
+        // row by row of pieces, a piece without a measured cell skipped).
+        for (int32_t j0 = 0; j0 < t.ny; j0 += P) {
+            for (int32_t i0 = 0; i0 < t.nx; i0 += P) {
+                fsa_tile tile{};
+                tile.nx = std::min(P, t.nx - i0);
+                tile.ny = std::min(P, t.ny - j0);
+                tile.cell_m = t.cell_m;
+                tile.x0_m = t.x0_m + i0 * t.cell_m;
+                tile.y0_m = t.y0_m + j0 * t.cell_m;
+                tile.stamp_us = t.stamp_us;
+                ph.resize((size_t)tile.nx * (size_t)tile.ny);
+                pv.resize(ph.size());
+                int known = 0;
+                for (int32_t j = 0; j < tile.ny; ++j) {
+                    for (int32_t i = 0; i < tile.nx; ++i) {
+                        const size_t s = (size_t)(i0 + i) + (size_t)t.nx * (size_t)(j0 + j);
+                        ph[(size_t)i + (size_t)tile.nx * (size_t)j] = t.h[s];
+                        pv[(size_t)i + (size_t)tile.nx * (size_t)j] = t.var[s];
+                        known += !std::isnan(t.h[s]);
+                    }
+                }
+                if (known == 0) continue;
+                tile.h = ph.data();
+                tile.var = pv.data();
+                int32_t w = 0;
+                (void)fsa_governor_ingest(gov.get(), &tile, &w);
+            }
+        }
         return true;
     }
     bool plan(const double *xy, int n, int64_t) override
@@ -506,13 +529,14 @@ public:
 }  // namespace
 
 std::unique_ptr<CapSource> in_process(const fsa_governor_config &gc, double x0, double y0,
-                                      std::string *err)
+                                      std::string *err, int32_t piece)
 {
     std::unique_ptr<InProcess> s(new InProcess);
     if (fsa_governor_init(s->gov.get(), &gc, x0, y0) != FSA_OK) {
         *err = "governor configuration rejected";
         return nullptr;
     }
+    s->piece = piece;
     return s;
 }
 

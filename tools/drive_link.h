@@ -81,9 +81,13 @@ protected:
 };
 
 // The governor library in this process, configured by gc, its map placed
-// at (x0, y0). nullptr with *err set if the configuration is refused.
+// at (x0, y0); piece > 0: each tile ingested in pieces of piece x piece
+// cells, as the daemon receives them over LCM (32: the conditioning of a
+// piece reads its neighbours' cells as the map holds them, so the order of
+// pieces matters where tiles declare noise). nullptr with *err set if the
+// configuration is refused.
 std::unique_ptr<CapSource> in_process(const fsa_governor_config &gc, double x0, double y0,
-                                      std::string *err);
+                                      std::string *err, int32_t piece = 0);
 
 struct DaemonOptions {
     const char *exe = nullptr;     // fsa-governor

@@ -79,6 +79,7 @@ struct Args {
     double slip_tol = 0.02;      // m/s
     double tau = kTick;          // controller time constant, s
     double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
+    double tile_piece = 0.0;     // in process: tiles ingested in pieces of this many cells (0: whole)
     uint64_t seed = 1;
     bool plan = true, ignore_cap = false;
     // The plant is bumpsim's tricycle: the governor (and the offline
@@ -106,7 +107,7 @@ void usage(FILE *f)
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
-        "                 [--margin FRAC] [--csv FILE]\n"
+        "                 [--margin FRAC] [--tile-piece CELLS] [--csv FILE]\n"
         "                 [--daemon FSA_GOVERNOR --lcm-url URL [--can-if IF]\n"
         "                  [--daemon-log FILE] [--wait-s S]]\n\n"
         "Closed loop: the ODE tricycle (bumpsim) along PATH over TERRAIN, the governor\n"
@@ -128,6 +129,8 @@ void usage(FILE *f)
         "quasi3d keeps the vehicle file's model (a mismatch: the plant is not it).\n"
         "--margin [0]: the controller tracks (1 - FRAC) x the cap and uses the frame's\n"
         "interval shrunk by FRAC towards 0 (0: it rides the FSA's edge).\n"
+        "--tile-piece [0]: in process, each tile is ingested in pieces of CELLS x CELLS\n"
+        "(32: as the daemon receives them over LCM; 0: whole).\n"
         "--cell [0.25] and --horizon [30]: the governor's map cell and look-ahead (its\n"
         "window step is the cell; 256 points at most).\n"
         "Plant: ODE step --dt [2e-4] s, contact --cfm [1e-5], a slide is a sideways\n"
@@ -185,6 +188,7 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--slip-tol") ok = num(&a->slip_tol) && a->slip_tol > 0.0;
         else if (k == "--cell") ok = num(&a->cell) && a->cell >= 0.01;
         else if (k == "--horizon") ok = num(&a->horizon) && a->horizon > 1.0;
+        else if (k == "--tile-piece") ok = num(&a->tile_piece) && a->tile_piece >= 0.0 && a->tile_piece <= 4096.0;
         else if (k == "--actuator-ms") ok = num(&a->actuator_ms) && a->actuator_ms >= 0.0;
         else if (k == "--seed") ok = num(&d) && d >= 0.0, a->seed = (uint64_t)d;
         else if (k == "--gov-model") {
@@ -688,7 +692,7 @@ int main(int argc, char **argv)
     (void)fsa_spline_eval(&sp, 0.0, &x0, &y0, &psi0);
     std::string link_err;
     std::unique_ptr<drive::CapSource> link =
-        a.link.exe != nullptr ? drive::daemon(gc, a.link, &link_err) : drive::in_process(gc, x0, y0, &link_err);
+        a.link.exe != nullptr ? drive::daemon(gc, a.link, &link_err) : drive::in_process(gc, x0, y0, &link_err, (int32_t)a.tile_piece);
     if (link == nullptr) {
         std::fprintf(stderr, "fsa-drive: %s\n", link_err.c_str());
         return 1;
