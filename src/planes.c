@@ -464,18 +464,50 @@ static inline void emit(hp_sink *s, double a, double b, double c)
  * Fourier-Motzkin multipliers (-h_k, h_j >= 0), do not depend on V and Q,
  * so the rows of the box's worst cases cut exactly the set of (sdd, sd^2)
  * feasible for every V, Q in the box: robust, not merely conservative. */
-static void emit_row(hp_sink *s, const row *r)
+static inline void emit_bounded(hp_sink *s, double alpha, double beta, double gamma, const double a[3])
 {
 #if FSA_PLANE_BOUNDS
     const fsa_plane_bounds *b = s->bounds;
     if (b != NULL) {
-        emit(s, r->alpha,
-             r->beta + fabs(r->a[0]) * b->dv[0] + fabs(r->a[1]) * b->dv[1] + fabs(r->a[2]) * b->dv[2],
-             r->gamma + fabs(r->a[0]) * b->dq[0] + fabs(r->a[1]) * b->dq[1] + fabs(r->a[2]) * b->dq[2]);
+        emit(s, alpha, beta + fabs(a[0]) * b->dv[0] + fabs(a[1]) * b->dv[1] + fabs(a[2]) * b->dv[2],
+             gamma + fabs(a[0]) * b->dq[0] + fabs(a[1]) * b->dq[1] + fabs(a[2]) * b->dq[2]);
+        return;
+    }
+#else
+    (void)a;
+#endif
+    emit(s, alpha, beta, gamma);
+}
+
+static void emit_row(hp_sink *s, const row *r)
+{
+#if FSA_PLANE_BOUNDS
+    emit_bounded(s, r->alpha, r->beta, r->gamma, r->a);
+#else
+    emit_bounded(s, r->alpha, r->beta, r->gamma, NULL);
+#endif
+}
+
+/* Emit the Fourier-Motzkin row (-h_k) p + h_j q of a pair (p with h_j > 0,
+ * q with h_k < 0), which eliminates lambda: combine(p, -h_k, q, h_j, 0.0)
+ * term for term, without its lambda term (never read) and without the
+ * weights a where no box needs them. */
+static inline void emit_pair(hp_sink *s, const row *p, const row *q)
+{
+    double a = -q->h, b = p->h;
+    double alpha = a * p->alpha + b * q->alpha, beta = a * p->beta + b * q->beta;
+    double gamma = a * p->gamma + b * q->gamma;
+#if FSA_PLANE_BOUNDS
+    if (s->bounds != NULL) {
+        double w[3];
+        w[0] = a * p->a[0] + b * q->a[0];
+        w[1] = a * p->a[1] + b * q->a[1];
+        w[2] = a * p->a[2] + b * q->a[2];
+        emit_bounded(s, alpha, beta, gamma, w);
         return;
     }
 #endif
-    emit(s, r->alpha, r->beta, r->gamma);
+    emit(s, alpha, beta, gamma);
 }
 
 /* A box this build cannot hold (FSA_PLANE_BOUNDS 0) and that is not
@@ -515,9 +547,7 @@ static fsa_status emit_halfplanes(const fsa_plane_problem *pp, hp_sink *s)
         }
         for (k = 0; sign[j] > 0 && k < n_neg; ++k) {
             /* Fourier-Motzkin: (-h_k) row_j + h_j row_k <= 0 eliminates lambda. */
-            const row *rk = &rows[neg[k]];
-            row c = combine(rj, -rk->h, rk, rj->h, 0.0);
-            emit_row(s, &c);
+            emit_pair(s, rj, &rows[neg[k]]);
         }
     }
     flush(s);
