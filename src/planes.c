@@ -9,25 +9,6 @@
 /* Friction rows of one plane: at most 4 per contact (box). */
 #define MAX_ROWS 8
 
-/* One friction row A phi <= b reduced to
- * alpha sdd + beta sd^2 + gamma + lambda h <= 0 (docs/model.md §Half-planes). */
-/* A row alpha sdd + beta x + gamma + lambda h (<= 0), and a: the weights
- * of the equations of motion in it, alpha = a . U, beta = a . V, gamma =
- * a . Q + constants (what a box on U, V, Q moves it by: fsa_plane_bounds). */
-typedef struct row {
-    double alpha, beta, gamma, h;
-#if FSA_PLANE_BOUNDS
-    double a[3];
-#endif
-} row;
-
-/* Each row's weights a, where the build keeps them (FSA_PLANE_BOUNDS). */
-#if FSA_PLANE_BOUNDS
-#define ROW_A(stmt) stmt
-#else
-#define ROW_A(stmt)
-#endif
-
 const char *fsa_plane_name(fsa_plane_id id)
 {
     switch (id) {
@@ -206,153 +187,6 @@ static int full_rank(const fsa_vec3 col[4], double vn2)
     return vn2 > FSA_RANK_TOL * FSA_RANK_TOL * (r0 * r1 * r2) && isfinite(vn2);
 }
 
-/* a p + b q, each of alpha, beta, gamma and h, with c taken off gamma:
- * friction rows from force coordinates, and Fourier-Motzkin pairs. */
-static inline row combine(const row *p, double a, const row *q, double b, double c)
-{
-    row r;
-    r.alpha = a * p->alpha + b * q->alpha;
-    r.beta = a * p->beta + b * q->beta;
-    r.gamma = a * p->gamma + b * q->gamma - c;
-    r.h = a * p->h + b * q->h;
-    ROW_A(r.a[0] = a * p->a[0] + b * q->a[0]);
-    ROW_A(r.a[1] = a * p->a[1] + b * q->a[1]);
-    ROW_A(r.a[2] = a * p->a[2] + b * q->a[2]);
-    return r;
-}
-
-/* sgn p - c: a force coordinate's row with a sign and a bound (a box side,
- * or no lift-off). */
-static inline row signed_row(const row *p, double sgn, double c)
-{
-    row r;
-    r.alpha = sgn * p->alpha;
-    r.beta = sgn * p->beta;
-    r.gamma = sgn * p->gamma - c;
-    r.h = sgn * p->h;
-    ROW_A(r.a[0] = sgn * p->a[0]);
-    ROW_A(r.a[1] = sgn * p->a[1]);
-    ROW_A(r.a[2] = sgn * p->a[2]);
-    return r;
-}
-
-/* Each force coordinate phi_k reduced as a row: phi_k = alpha sdd +
- * beta x + gamma + lambda h, from one particular solution of E phi = U sdd
- * + V x + Q (alpha, beta, gamma) and the unit null vector (h).
- * The particular solution has phi_j = 0 for the column j of largest |v_j|,
- * whose complement S = (s1 s2 s3) has det S = (-1)^j v_j (already known,
- * and the best conditioned of the four); S^-1 has the rows s2 x s3,
- * s3 x s1, s1 x s2 over det S. Any particular solution serves: the
- * half-planes do not depend on which (the difference is a multiple of v,
- * absorbed by each row's lambda h term and cancelled by Fourier-Motzkin),
- * so no pseudo-inverse is needed. */
-static void reduce_coordinates(const fsa_plane_problem *pp, const fsa_vec3 col[4],
-                               const double v[4], double inv_vn, row red[4])
-{
-    fsa_vec3 w[3], u, vv, q;
-    int c[3], j = 0, k, n = 0;
-    double inv_det;
-    for (k = 1; k < 4; ++k) {
-        j = fabs(v[k]) > fabs(v[j]) ? k : j;
-    }
-    for (k = 0; k < 4; ++k) {
-        red[k].h = v[k] * inv_vn;
-        if (k != j) {
-            c[n++] = k;
-        }
-    }
-    inv_det = (j % 2 ? -1.0 : 1.0) / v[j];
-    w[0] = fsa_v3_cross(col[c[1]], col[c[2]]);
-    w[1] = fsa_v3_cross(col[c[2]], col[c[0]]);
-    w[2] = fsa_v3_cross(col[c[0]], col[c[1]]);
-    /* E phi = U sdd + V x + Q (docs/model.md §Planes). */
-    u = fsa_v3(pp->mass_kg * pp->t.a, pp->mass_kg * pp->t.b, pp->inertia_kgm2 * pp->w_s);
-    vv = fsa_v3(pp->mass_kg * pp->k.a, pp->mass_kg * pp->k.b, pp->inertia_kgm2 * pp->w_ss);
-    q = fsa_v3(-pp->mass_kg * pp->g.a, -pp->mass_kg * pp->g.b, 0.0);
-    red[j].alpha = red[j].beta = red[j].gamma = 0.0;
-    ROW_A(red[j].a[0] = red[j].a[1] = red[j].a[2] = 0.0);
-    for (k = 0; k < 3; ++k) {
-        ROW_A(red[c[k]].a[0] = w[k].x * inv_det);
-        ROW_A(red[c[k]].a[1] = w[k].y * inv_det);
-        ROW_A(red[c[k]].a[2] = w[k].z * inv_det);
-        red[c[k]].alpha = fsa_v3_dot(w[k], u) * inv_det;
-        red[c[k]].beta = fsa_v3_dot(w[k], vv) * inv_det;
-        red[c[k]].gamma = fsa_v3_dot(w[k], q) * inv_det;
-    }
-}
-
-/* Friction rows A phi <= b of the problem reduced (docs/model.md
- * §Half-planes): each row
- * has one or two non-zeros, so it is a combination of two reduced force
- * coordinates, scaled to |A| = 1 so that values are newtons. Cone: per
- * contact the two edges, then (frictionless) the no-lift-off row. */
-static int cone_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
-{
-    int i, n = 0;
-    double inv_an = 0.0, mu_an = 0.0;
-    for (i = 0; i < 2; ++i) {
-        const fsa_plane_contact *c = &pp->contact[i];
-        const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
-        /* 1 / |A| of a cone edge row, |A| = sqrt(1 + mu^2): one division
-         * for both edges ((+-1) * inv_an is exact), and one per plane when
-         * both contacts have the same mu (as the pitch and roll planes do). */
-        if (i == 0 || c->mu2 != pp->contact[0].mu2) {
-            inv_an = 1.0 / sqrt(1.0 + c->mu2 * c->mu2);
-            mu_an = -c->mu2 * inv_an;
-        }
-        /* +-phi_t - mu phi_n <= 0: the two edges of the cone. */
-        rows[n++] = combine(p2, -1.0 * inv_an, p1, mu_an, 0.0);
-        rows[n++] = combine(p2, 1.0 * inv_an, p1, mu_an, 0.0);
-        if (!(c->mu2 > 0.0)) {
-            /* Without friction the edges only pin phi_t = 0: keep the
-             * no-lift-off row phi_n >= 0 explicitly. */
-            rows[n++] = signed_row(p1, -1.0, 0.0);
-        }
-    }
-    return n;
-}
-
-/* Box: per contact and side, |phi_1| <= mu1 N and |phi_2| <= mu2 N (unit
- * rows already). */
-static int box_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
-{
-    int i, side, n = 0;
-    for (i = 0; i < 2; ++i) {
-        const fsa_plane_contact *c = &pp->contact[i];
-        const row *p1 = &red[2 * i], *p2 = &red[2 * i + 1];
-        for (side = 0; side < 2; ++side) {
-            double sgn = side ? 1.0 : -1.0;
-            rows[n++] = signed_row(p1, sgn, c->mu1 * c->load_n); /* |phi_1| <= mu1 N */
-            rows[n++] = signed_row(p2, sgn, c->mu2 * c->load_n); /* |phi_2| <= mu2 N */
-        }
-    }
-    return n;
-}
-
-/* The friction rows of either kind; returns their number. */
-static int friction_rows(const fsa_plane_problem *pp, const row red[4], row rows[MAX_ROWS])
-{
-    return pp->friction == FSA_FRICTION_CONE ? cone_rows(pp, red, rows) : box_rows(pp, red, rows);
-}
-
-/* Reduce every friction row to alpha sdd + beta x + gamma + lambda h <= 0,
- * each row of unit |A| and v of unit length so that values are newtons.
- * Returns the row count, or -1 if E is rank-deficient. */
-static int reduce_rows(const fsa_plane_problem *pp, row rows[MAX_ROWS])
-{
-    fsa_vec3 col[4];
-    double v[4], vn2;
-    row red[4];
-    build_e(pp, col);
-    null_vector(col, v);
-    vn2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3];
-    if (!full_rank(col, vn2)) {
-        return -1;
-    }
-    reduce_coordinates(pp, col, v, 1.0 / sqrt(vn2), red);
-    return friction_rows(pp, red, rows);
-}
-
 /* |h| below this (rows and v are unit) counts as h = 0. */
 #define H_ZERO_TOL 1e-12
 
@@ -458,56 +292,31 @@ static inline void emit(hp_sink *s, double a, double b, double c)
     }
 }
 
-/* Emit a final row; with bounds, its worst case over the box
- * |dV_i| <= dv_i, |dQ_i| <= dq_i (docs/results.md "Noisy maps"): beta + sum |a_i|
- * dv_i (x = sd^2 >= 0) and gamma + sum |a_i| dq_i. E, and so v, h and the
- * Fourier-Motzkin multipliers (-h_k, h_j >= 0), do not depend on V and Q,
- * so the rows of the box's worst cases cut exactly the set of (sdd, sd^2)
- * feasible for every V, Q in the box: robust, not merely conservative. */
-static inline void emit_bounded(hp_sink *s, double alpha, double beta, double gamma, const double a[3])
-{
+/* The reduction and emission twice (fsa/internal/planes_rows.h): with
+ * the rows' weights a for a plane with an interval box, without them for
+ * the exact route (and the build without boxes, FSA_PLANE_BOUNDS 0). */
+#define PR(name) name##_exact
+#define PR_WITH_A 0
+#include "fsa/internal/planes_rows.h"
+#undef PR
+#undef PR_WITH_A
 #if FSA_PLANE_BOUNDS
-    const fsa_plane_bounds *b = s->bounds;
-    if (b != NULL) {
-        emit(s, alpha, beta + fabs(a[0]) * b->dv[0] + fabs(a[1]) * b->dv[1] + fabs(a[2]) * b->dv[2],
-             gamma + fabs(a[0]) * b->dq[0] + fabs(a[1]) * b->dq[1] + fabs(a[2]) * b->dq[2]);
-        return;
-    }
-#else
-    (void)a;
+#define PR(name) name##_boxed
+#define PR_WITH_A 1
+#include "fsa/internal/planes_rows.h"
+#undef PR
+#undef PR_WITH_A
 #endif
-    emit(s, alpha, beta, gamma);
-}
 
-static void emit_row(hp_sink *s, const row *r)
+/* The plane's half-planes to s, by the route its box asks for. */
+static fsa_status emit_halfplanes(const fsa_plane_problem *pp, hp_sink *s)
 {
-#if FSA_PLANE_BOUNDS
-    emit_bounded(s, r->alpha, r->beta, r->gamma, r->a);
-#else
-    emit_bounded(s, r->alpha, r->beta, r->gamma, NULL);
-#endif
-}
-
-/* Emit the Fourier-Motzkin row (-h_k) p + h_j q of a pair (p with h_j > 0,
- * q with h_k < 0), which eliminates lambda: combine(p, -h_k, q, h_j, 0.0)
- * term for term, without its lambda term (never read) and without the
- * weights a where no box needs them. */
-static inline void emit_pair(hp_sink *s, const row *p, const row *q)
-{
-    double a = -q->h, b = p->h;
-    double alpha = a * p->alpha + b * q->alpha, beta = a * p->beta + b * q->beta;
-    double gamma = a * p->gamma + b * q->gamma;
 #if FSA_PLANE_BOUNDS
     if (s->bounds != NULL) {
-        double w[3];
-        w[0] = a * p->a[0] + b * q->a[0];
-        w[1] = a * p->a[1] + b * q->a[1];
-        w[2] = a * p->a[2] + b * q->a[2];
-        emit_bounded(s, alpha, beta, gamma, w);
-        return;
+        return emit_halfplanes_boxed(pp, s);
     }
 #endif
-    emit(s, alpha, beta, gamma);
+    return emit_halfplanes_exact(pp, s);
 }
 
 /* A box this build cannot hold (FSA_PLANE_BOUNDS 0) and that is not
@@ -521,37 +330,6 @@ static int bounds_refused(const fsa_plane_bounds *b)
     return b != NULL && (b->dv[0] != 0.0 || b->dv[1] != 0.0 || b->dv[2] != 0.0 ||
                          b->dq[0] != 0.0 || b->dq[1] != 0.0 || b->dq[2] != 0.0);
 #endif
-}
-
-/* Reduce the problem and emit its half-planes (Fourier-Motzkin) to s. */
-static fsa_status emit_halfplanes(const fsa_plane_problem *pp, hp_sink *s)
-{
-    row rows[MAX_ROWS];
-    int neg[MAX_ROWS], sign[MAX_ROWS], n, n_neg = 0, j, k;
-    n = reduce_rows(pp, rows);
-    if (n < 0) {
-        return FSA_E_DEGENERATE;
-    }
-    s->force_scale = pp->mass_kg * FSA_G0;
-    /* The rows with h < 0, in order: the partners of each h > 0 row. */
-    for (j = 0; j < n; ++j) {
-        sign[j] = h_sign(rows[j].h);
-        if (sign[j] < 0) {
-            neg[n_neg++] = j;
-        }
-    }
-    for (j = 0; j < n; ++j) {
-        const row *rj = &rows[j];
-        if (sign[j] == 0) {
-            emit_row(s, rj);
-        }
-        for (k = 0; sign[j] > 0 && k < n_neg; ++k) {
-            /* Fourier-Motzkin: (-h_k) row_j + h_j row_k <= 0 eliminates lambda. */
-            emit_pair(s, rj, &rows[neg[k]]);
-        }
-    }
-    flush(s);
-    return s->full ? FSA_E_CAPACITY : FSA_OK;
 }
 
 static void sink_init(hp_sink *s, int label, fsa_halfplane *hp, fsa_polygon *poly, double eps)
@@ -624,13 +402,13 @@ fsa_status fsa_plane_clip_bounded(const fsa_plane_problem *pp, const fsa_plane_b
 fsa_status fsa_plane_point_feasible(const fsa_plane_problem *pp, double sdd, double x,
                                     double tol_n, int *feasible)
 {
-    row rows[MAX_ROWS];
+    row_exact rows[MAX_ROWS];
     double lo = -INFINITY, hi = INFINITY;
     int n, j;
     if (pp == NULL || feasible == NULL) {
         return FSA_E_ARG;
     }
-    n = reduce_rows(pp, rows);
+    n = reduce_rows_exact(pp, rows);
     if (n < 0) {
         return FSA_E_DEGENERATE;
     }
