@@ -171,25 +171,26 @@ static int PR(reduce_rows)(const fsa_plane_problem *pp, PR(row) rows[MAX_ROWS])
     return pp->friction == FSA_FRICTION_CONE ? PR(cone_rows)(pp, red, rows) : PR(box_rows)(pp, red, rows);
 }
 
-/* Emit a final row a sdd + b x + c <= 0 given by alpha, beta, gamma; with
- * PR_WITH_A (w: its weights) its worst case over the box
- * |dV_i| <= dv_i, |dQ_i| <= dq_i (docs/results.md "Noisy maps"): beta + sum |a_i|
- * dv_i (x = sd^2 >= 0) and gamma + sum |a_i| dq_i. E, and so v, h and the
- * Fourier-Motzkin multipliers (-h_k, h_j >= 0), do not depend on V and Q,
- * so the rows of the box's worst cases cut exactly the set of (sdd, sd^2)
- * feasible for every V, Q in the box: robust, not merely conservative. */
-static inline void PR(emit_row)(hp_sink *s, double alpha, double beta, double gamma,
-                                const double *w)
-{
+/* Emit a final row a sdd + b x + c <= 0 given by alpha, beta, gamma: as
+ * it is on the exact route; with PR_WITH_A (w: its weights) its worst case
+ * over the box |dV_i| <= dv_i, |dQ_i| <= dq_i (docs/results.md "Noisy
+ * maps"): beta + sum |a_i| dv_i (x = sd^2 >= 0) and gamma + sum |a_i|
+ * dq_i. E, and so v, h and the Fourier-Motzkin multipliers (-h_k,
+ * h_j >= 0), do not depend on V and Q, so the rows of the box's worst
+ * cases cut exactly the set of (sdd, sd^2) feasible for every V, Q in the
+ * box: robust, not merely conservative. */
 #if PR_WITH_A
+static inline void PR(emit_row)(hp_sink *s, double alpha, double beta, double gamma,
+                                const double w[3])
+{
     const fsa_plane_bounds *b = s->bounds;
     emit(s, alpha, beta + fabs(w[0]) * b->dv[0] + fabs(w[1]) * b->dv[1] + fabs(w[2]) * b->dv[2],
          gamma + fabs(w[0]) * b->dq[0] + fabs(w[1]) * b->dq[1] + fabs(w[2]) * b->dq[2]);
-#else
-    (void)w;
-    emit(s, alpha, beta, gamma);
-#endif
 }
+#define PR_EMIT(s, alpha, beta, gamma, w) PR(emit_row)(s, alpha, beta, gamma, w)
+#else
+#define PR_EMIT(s, alpha, beta, gamma, w) emit(s, alpha, beta, gamma)
+#endif
 
 /* Emit the Fourier-Motzkin row (-h_k) p + h_j q of a pair (p with h_j > 0,
  * q with h_k < 0), which eliminates lambda: combine(p, -h_k, q, h_j, 0.0)
@@ -204,10 +205,8 @@ static inline void PR(emit_pair)(hp_sink *s, const PR(row) *p, const PR(row) *q)
     w[0] = a * p->a[0] + b * q->a[0];
     w[1] = a * p->a[1] + b * q->a[1];
     w[2] = a * p->a[2] + b * q->a[2];
-    PR(emit_row)(s, alpha, beta, gamma, w);
-#else
-    PR(emit_row)(s, alpha, beta, gamma, NULL);
 #endif
+    PR_EMIT(s, alpha, beta, gamma, w);
 }
 
 /* Reduce the problem and emit its half-planes (Fourier-Motzkin) to s. */
@@ -230,11 +229,7 @@ static fsa_status PR(emit_halfplanes)(const fsa_plane_problem *pp, hp_sink *s)
     for (j = 0; j < n; ++j) {
         const PR(row) *rj = &rows[j];
         if (sign[j] == 0) {
-#if PR_WITH_A
-            PR(emit_row)(s, rj->alpha, rj->beta, rj->gamma, rj->a);
-#else
-            PR(emit_row)(s, rj->alpha, rj->beta, rj->gamma, NULL);
-#endif
+            PR_EMIT(s, rj->alpha, rj->beta, rj->gamma, rj->a);
         }
         for (k = 0; sign[j] > 0 && k < n_neg; ++k) {
             /* Fourier-Motzkin: (-h_k) row_j + h_j row_k <= 0 eliminates lambda. */
@@ -244,3 +239,5 @@ static fsa_status PR(emit_halfplanes)(const fsa_plane_problem *pp, hp_sink *s)
     flush(s);
     return s->full ? FSA_E_CAPACITY : FSA_OK;
 }
+
+#undef PR_EMIT
