@@ -22,6 +22,8 @@
  *       sizeof            every state struct; 512 KiB / 64 KiB budgets
  *   fsa-bench --constraints FILE [--profile F] [--json] [--reps N]
  *       clips + backward pass, and the pass alone, on half-planes from a CSV
+ *   fsa-bench --write-cases DIR
+ *       the six constraints_vs_toppra problems as such CSV files
  *
  * Built a second time as fsa-bench-small (-DFSA_BENCH_SMALL with the small
  * configuration -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128
@@ -510,49 +512,44 @@ static double csv_s(const void *ctx, int k)
 /* Half-planes normalised at a time (fsa_polygon_clip_all's batch). */
 #define CSV_CHUNK 64
 
-/* The core's clip, row by row in order, stopping at the first error. */
-static fsa_status core_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m)
+/* Normalise rows [r, r + m) of c into hp (fsa_halfplane_make); returns how
+ * many normalised. A row with (a, b) = 0 is c <= 0: with c > 0 nothing is
+ * feasible (*infeasible = 1); a non-finite one is skipped. */
+static int csv_rows(const fsa_constraints *c, int r, int m, fsa_halfplane *hp, int *infeasible)
 {
-    int i;
+    int i, nh = 0;
     for (i = 0; i < m; ++i) {
-        fsa_status st = fsa_polygon_clip(p, &hp[i], CSV_EPS);
-        if (st != FSA_OK) {
-            return st;
+        const double *row = &c->abc[3 * (r + i)];
+        if (fsa_halfplane_make(row[0], row[1], row[2], 0, &hp[nh]) == FSA_OK) {
+            nh++;
+        } else if (row[2] > 0.0) {
+            *infeasible = 1;
         }
     }
-    return FSA_OK;
+    return nh;
 }
 
 /* Omega_k of every point: the box cut by the point's rows in order (each
- * row normalised by fsa_halfplane_make, clipped a chunk at a time). A row
- * with (a, b) = 0 is c <= 0: with c > 0 nothing is feasible. Returns -1 - k
- * if point k's polygon would exceed FSA_POLY_MAX_VERTS, else 0. */
+ * row normalised by fsa_halfplane_make, clipped a chunk at a time by
+ * fsa_polygon_clip_all). Returns -1 - k if point k's polygon would exceed
+ * FSA_POLY_MAX_VERTS, else 0. */
 static int csv_build(const fsa_constraints *c, fsa_polygon *poly)
 {
     int k;
     for (k = 0; k < c->n_points; ++k) {
         fsa_halfplane hp[CSV_CHUNK];
         fsa_polygon *p = &poly[k];
-        int r, m = 0;
-        fsa_status st = FSA_OK;
+        int r, infeasible = 0;
         (void)fsa_polygon_box(p, -CSV_BOX_U, CSV_BOX_U, 0.0, CSV_BOX_X);
-        for (r = c->first[k]; r <= c->first[k + 1] && st == FSA_OK; ++r) {
-            if (r < c->first[k + 1]) {
-                const double *row = &c->abc[3 * r];
-                fsa_status mk = fsa_halfplane_make(row[0], row[1], row[2], 0, &hp[m]);
-                if (mk == FSA_OK) {
-                    m++;
-                } else if (row[2] > 0.0) {
-                    p->n = 0; /* 0 a + 0 b + c <= 0 with c > 0 */
-                }
-            }
-            if (m == CSV_CHUNK || (r == c->first[k + 1] && m > 0)) {
-                st = core_clip_all(p, hp, m);
-                m = 0;
+        for (r = c->first[k]; r < c->first[k + 1] && !infeasible; r += CSV_CHUNK) {
+            int m = c->first[k + 1] - r < CSV_CHUNK ? c->first[k + 1] - r : CSV_CHUNK;
+            int nh = csv_rows(c, r, m, hp, &infeasible);
+            if (!infeasible && fsa_polygon_clip_all(p, hp, nh, CSV_EPS, NULL) != FSA_OK) {
+                return -1 - k;
             }
         }
-        if (st != FSA_OK) {
-            return -1 - k;
+        if (infeasible) {
+            p->n = 0; /* 0 a + 0 b + c <= 0 with c > 0 */
         }
     }
     return 0;
@@ -567,8 +564,9 @@ typedef struct csv_figs {
     double cap;           /* sqrt(K_0.hi) */
 } csv_figs;
 
-/* Time the problem c (polygons into poly, sets into K). 0, or -1 - k when
- * point k's polygon overflows. */
+/* Time the problem c (polygons into poly, sets into K). 0; -1 - k when
+ * point k's polygon overflows; 1 (message printed) when memory runs out or
+ * the pass over arrays disagrees with the callbacks' pass. */
 static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K, int reps,
                     csv_figs *f)
 {
@@ -585,13 +583,31 @@ static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K
     if (rc != 0) {
         return rc;
     }
+    /* The timed pass reads the arrays in place; the callbacks' pass (the
+     * governor's) must give the same sets, bit for bit. */
+    {
+        fsa_interval *K2 = malloc((size_t)c->n_points * sizeof *K2);
+        int kept2 = -1, same;
+        if (K2 == NULL) {
+            fprintf(stderr, "fsa-bench: out of memory\n");
+            return 1;
+        }
+        (void)fsa_reach_profile(&in, c->n_points, 0.0, K2, &kept2);
+        (void)fsa_reach_profile_arrays(poly, c->s, c->n_points, 0.0, K, &f->kept);
+        same = kept2 == f->kept && memcmp(K, K2, (size_t)c->n_points * sizeof *K) == 0;
+        free(K2);
+        if (!same) {
+            fprintf(stderr, "fsa-bench: fsa_reach_profile_arrays and fsa_reach_profile disagree\n");
+            return 1;
+        }
+    }
     for (r = 0; r < reps; ++r) {
         double t0 = now_ns(), t1, t2, t3;
-        (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
+        (void)fsa_reach_profile_arrays(poly, c->s, c->n_points, 0.0, K, &f->kept);
         t1 = now_ns();
         (void)csv_build(c, poly);
         t2 = now_ns();
-        (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
+        (void)fsa_reach_profile_arrays(poly, c->s, c->n_points, 0.0, K, &f->kept);
         t3 = now_ns();
         t[0][r] = t1 - t0;
         t[1][r] = t3 - t1;
@@ -633,7 +649,14 @@ static int run_constraints(const char *file, const char *profile, int json, int 
         fsa_constraints_free(&c);
         return 1;
     }
+    memset(&f, 0, sizeof f);
     rc = csv_time(&c, poly, K, reps, &f);
+    if (rc > 0) {
+        free(poly);
+        free(K);
+        fsa_constraints_free(&c);
+        return 1;
+    }
     if (rc != 0) {
         fprintf(stderr, "fsa-bench: %s: point k = %d: the polygon would exceed FSA_POLY_MAX_VERTS "
                         "vertices\n", file, -1 - rc);
@@ -668,7 +691,7 @@ static int run_constraints(const char *file, const char *profile, int json, int 
                f.clip_pass.med * 1e-3, f.clip_pass.p99 * 1e-3, f.clip_pass.max * 1e-3);
         printf("  backward pass alone    %9.2f %8.2f %8.2f   (fsa_reach_profile, %.1f ns/point)\n",
                f.pass.med * 1e-3, f.pass.p99 * 1e-3, f.pass.max * 1e-3, f.pass.med / c.n_points);
-        printf("  clip: %.1f ns per half-plane (fsa_halfplane_make + fsa_polygon_clip)\n",
+        printf("  clip: %.1f ns per half-plane (fsa_halfplane_make + fsa_polygon_clip_all)\n",
                f.clip.med / c.n_rows);
     }
     if (profile != NULL) {
@@ -1074,6 +1097,52 @@ static int bench_toppra(int n_pts, int reps, toppra_fig out[6])
     return 0;
 }
 
+/* Write the six problems as the CSV files --constraints reads (DIR/
+ * toppra-<points>x<hp>.csv, %.17g: read back bit for bit), so that another
+ * solver (TOPP-RA) and `fsa-bench --constraints` time the same rows. 0 or
+ * -1 (message printed). */
+static int write_toppra_cases(const char *dir, int n_pts)
+{
+    int a, b;
+    for (a = 0; a < 2; ++a) {
+        for (b = 0; b < 3; ++b) {
+            fsa_constraints c;
+            char name[4096];
+            FILE *f;
+            int k, r, ok;
+            memset(&c, 0, sizeof c);
+            (void)snprintf(name, sizeof name, "%s/toppra-%dx%d.csv", dir, TOPPRA_POINTS[b],
+                           TOPPRA_HP[a]);
+            if (toppra_problem(TOPPRA_POINTS[b], TOPPRA_HP[a], n_pts, &c) != 0) {
+                fsa_constraints_free(&c);
+                fprintf(stderr, "fsa-bench: out of memory\n");
+                return -1;
+            }
+            f = fopen(name, "w");
+            ok = f != NULL;
+            if (ok) {
+                fprintf(f, "# fsa-bench's TOPP-RA case: %d points x %d half-planes "
+                           "a*sdd + b*sd^2 + c <= 0\nk,s,a,b,c\n",
+                        TOPPRA_POINTS[b], TOPPRA_HP[a]);
+                for (k = 0; k < c.n_points; ++k) {
+                    for (r = c.first[k]; r < c.first[k + 1]; ++r) {
+                        fprintf(f, "%d,%.17g,%.17g,%.17g,%.17g\n", k, c.s[k], c.abc[3 * r],
+                                c.abc[3 * r + 1], c.abc[3 * r + 2]);
+                    }
+                }
+                ok = fclose(f) == 0;
+            }
+            fsa_constraints_free(&c);
+            if (!ok) {
+                fprintf(stderr, "fsa-bench: %s: %s\n", name, strerror(errno));
+                return -1;
+            }
+            printf("%s\n", name);
+        }
+    }
+    return 0;
+}
+
 /* Whether every case is at least twice as fast as TOPP-RA's. */
 static int toppra_all(const toppra_fig t[6])
 {
@@ -1410,6 +1479,7 @@ static void usage(FILE *f)
 #else
             "usage: fsa-bench [--json] [--reps N]\n"
             "       fsa-bench --constraints FILE [--profile F] [--json] [--reps N]\n"
+            "       fsa-bench --write-cases DIR\n"
             "       fsa-bench --help\n"
             "\n"
             "Without --constraints: per-point time of the total FSA's DSM and SSM\n"
@@ -1434,6 +1504,9 @@ static void usage(FILE *f)
             "    clip_ns_per_halfplane).\n"
             "    A malformed file: FILE:LINE: message, exit status 2.\n"
             "--profile F  with --constraints: write the CSV k,s,cap of sqrt(max K_k).\n"
+            "--write-cases DIR  write the six TOPP-RA comparison problems (64, 256, 1024\n"
+            "    points x 3, 24 half-planes) as DIR/toppra-<points>x<hp>.csv, the files\n"
+            "    --constraints reads (%%.17g: the same rows bit for bit), and exit.\n"
             "--json       one JSON object instead of the tables.\n"
             "--reps N     repetitions per figure (1..%d, default %d).\n",
             DEFAULT_REPS, CSV_BOX_U, CSV_BOX_X, MAX_REPS, DEFAULT_REPS
@@ -1461,6 +1534,7 @@ int main(int argc, char **argv)
     window_fig wx, ww[2];
     static const double wheel_r[2] = {0.1, 0.3};
     toppra_fig tp[6];
+    const char *cases_dir = NULL;
     drive_fig dv[2];
     fsa_vehicle_model x3_model = exact_vehicle(1).model;
     static char small_out[16384];
@@ -1485,6 +1559,8 @@ int main(int argc, char **argv)
             constraints = argv[++i];
         } else if (strcmp(argv[i], "--profile") == 0 && i + 1 < argc) {
             profile = argv[++i];
+        } else if (strcmp(argv[i], "--write-cases") == 0 && i + 1 < argc) {
+            cases_dir = argv[++i];
 #endif
         } else {
             fprintf(stderr, "fsa-bench: unknown or incomplete option '%s' (see --help)\n", argv[i]);
@@ -1528,6 +1604,15 @@ int main(int argc, char **argv)
     }
     return 0;
 #else
+    if (cases_dir != NULL) {
+        fsa_vehicle v = fsa_vehicle_default();
+        int n_pts = 0;
+        if (build_scene(&v, &n_pts) != 0 || n_pts < 10) {
+            fprintf(stderr, "fsa-bench: could not build the per-point scene\n");
+            return 1;
+        }
+        return write_toppra_cases(cases_dir, n_pts) == 0 ? 0 : 1;
+    }
     if (bench_points(reps, &pf) != 0) {
         return 1;
     }
