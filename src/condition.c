@@ -16,6 +16,23 @@
  * 5, a false alarm on pure noise has P < 6e-7 a node) */
 #define BIAS_R 2
 #define BIAS_GAMMA 5.0
+/* The same comparison over a whole block: the sum T of the n squared
+ * standardised differences t = (z_R - z_2) / SE of its fitted nodes. On a
+ * quadratic under white noise E T = n and Var T = 2 sum_{n,m} rho_nm^2 <=
+ * 2 n RHO2[R] (rho the correlation of two nodes' differences, which share
+ * cells; RHO2 = sum over all offsets of rho^2, from the difference kernel's
+ * autocorrelation, recomputed by test_condition), so T is taken as a scaled
+ * chi-square g chi2_h, g = RHO2, h = n / RHO2 (Satterthwaite), and its
+ * normal score by Wilson-Hilferty's cube root; above BLOCK_Z the block
+ * takes the small fit. At 4 its nominal false alarm, 3e-5 a block, is the
+ * per-node test's (64 nodes x 6e-7). A feature whose difference stays
+ * under 5 SE at every node but spans many (the 10 cm x 1.5 m bump across
+ * the path: 2.2 cm at its crest against the nodes' 3.0 cm at sigma 2 cm)
+ * is caught this way (test_block_bias_test; docs/results.md §8.1). */
+#define BLOCK_Z 4.0
+static const double RHO2[17] = {0.0,     0.0,     0.0,     3.07543, 4.12840, 4.42388,
+                                4.41214, 4.36205, 4.31449, 4.27554, 4.24464, 4.22016,
+                                4.20062, 4.18485, 4.17199, 4.16137, 4.15252};
 #define FSA_COND_DROP 7 /* a cell too noisy to keep (internal) */
 #define STATE_SHIFT 6
 
@@ -293,6 +310,19 @@ static void put(fsa_terrain *t, int32_t i, int32_t j, double z)
     }
 }
 
+/* Whether a block's n fitted nodes, whose squared standardised differences
+ * sum to tsum, show a feature (BLOCK_Z above). */
+static int block_biased(double tsum, int n)
+{
+    double q, z;
+    if (n <= 0 || !(RHO2[R] > 0.0)) { /* R <= BIAS_R: no smaller fit to compare */
+        return 0;
+    }
+    q = 2.0 * RHO2[R] / (9.0 * (double)n); /* 2 / (9 h) */
+    z = (cbrt(tsum / (double)n) - (1.0 - q)) / sqrt(q);
+    return z > BLOCK_Z;
+}
+
 /* Condition the cells of block (bx, by) the tile wrote; returns the
  * block's new code. Bias (Lepski's comparison of scales; Lepski, Mammen &
  * Spokoiny 1997): where at one node of the block the large fit parts from
@@ -311,7 +341,8 @@ static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx,
     int32_t n = 0, slot = block_index(t, bx, by);
     double vmax = 0.0, zb[FSA_STAMP_BLOCK * FSA_STAMP_BLOCK], zs[FSA_STAMP_BLOCK * FSA_STAMP_BLOCK];
     int8_t sn[FSA_STAMP_BLOCK * FSA_STAMP_BLOCK];
-    int st = FSA_COND_EXACT, biased = 0, small = 0;
+    int st = FSA_COND_EXACT, biased = 0, small = 0, tn = 0;
+    double tsum = 0.0;
     fsa_cond_code now;
     memset(sn, -1, sizeof sn);
     for (j = j0; j <= j1; ++j) {
@@ -331,7 +362,10 @@ static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx,
             } else {
                 s = fit_node(c, k, i, j, &zb[m], &zs[m], &v);
                 if (s == FSA_COND_FIT) {
-                    biased |= fabs(zb[m] - zs[m]) > BIAS_GAMMA * sqrt(v) * k->diff_norm;
+                    double tz = (zb[m] - zs[m]) / (sqrt(v) * k->diff_norm);
+                    biased |= fabs(tz) > BIAS_GAMMA;
+                    tsum += tz * tz;
+                    tn++;
                 }
                 /* a window cut by unknown cells (the sensor's frontier) that
                  * the small one is not: the block takes the small fit */
@@ -342,6 +376,7 @@ static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx,
             st = s > st && s != FSA_COND_DROP ? s : st;
         }
     }
+    biased |= block_biased(tsum, tn);
     for (j = j0; j <= j1; ++j) {
         for (i = i0; i <= i1; ++i) {
             int32_t m = (i - i0) + B * (j - j0);

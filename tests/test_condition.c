@@ -222,6 +222,71 @@ static void test_mixed_stencil_coverage(void **state)
     assert_true(hi_se < 0.5);
 }
 
+/* SMALL blocks of codes[] (t: N x N at 0, 0, unrolled) among the
+ * interior ones (whose R windows stay in the map), and of those in column
+ * bx_c (*in_col). */
+static int small_blocks(const fsa_terrain *t, int bx_c, int *in_col)
+{
+    int nb = N / FSA_STAMP_BLOCK, bx, by, n = 0;
+    *in_col = 0;
+    for (by = 1; by < nb - 1; ++by) {
+        for (bx = 1; bx < nb - 1; ++bx) {
+            int small = (codes[bx + t->nbx * by] >> 6) == FSA_COND_SMALL; /* gx0 = gy0 = 0 */
+            n += small;
+            *in_col += small && bx == bx_c;
+        }
+    }
+    return n;
+}
+
+/* The bias test over a block (condition.c, BLOCK_Z). On a quadratic under
+ * 2 cm of noise no interior block of 40 maps takes the small fit (its
+ * false alarm rate is set at the per-node test's, about 4e-5 a block). On
+ * the 10 cm x 1.5 m cosine bump across the map (crest at 8 m: the first
+ * column of block 4) the two fits part by 2.2, 1.2 and 1.2 cm at the crest
+ * and 1 and 2 cells beside it (-0.82, 1.17 cm the other way), 0.6 cm the
+ * difference's SE: the crest block's expected sum is 64 + 8 x 23.5 over
+ * its 64 nodes, a normal score of about 5.3 against BLOCK_Z = 4, so it
+ * must take the small fit in at least two thirds of the rows and seeds
+ * (nominal power about 90 %). The per-node test alone (crest 3.6 SE
+ * against 5) catches it in fewer than half (docs/results.md §8.1). */
+static void test_block_bias_test(void **state)
+{
+    const double sigma = 0.02;
+    int seed, false_alarms = 0, crest = 0, rows = 0;
+    (void)state;
+    for (seed = 1; seed <= 40; ++seed) {
+        fsa_terrain t;
+        fsa_tile tl;
+        uint64_t s = 3000u + (uint64_t)seed;
+        int k, bump, col;
+        for (bump = 0; bump < 2; ++bump) {
+            terrain(&t, cells_a, blocks_a);
+            memset(codes, 0, sizeof codes);
+            for (k = 0; k < N * N; ++k) {
+                double x = (double)(k % N) * CELL, y = (double)(k / N) * CELL, u = x - 8.0;
+                double z = bump ? (fabs(u) < 0.75 ? 0.05 * (1.0 + cos(6.283185307179586 * u / 1.5)) : 0.0)
+                                : quad(x, y);
+                th[k] = (float)(z + sigma * gauss(&s));
+                tv[k] = (float)(sigma * sigma);
+            }
+            tl = tile_of(tv);
+            assert_int_equal(fsa_cond_ingest(&t, codes, &tl, 0.0, NULL), FSA_OK);
+            k = small_blocks(&t, 4, &col);
+            if (bump) {
+                crest += col;
+                rows += N / FSA_STAMP_BLOCK - 2;
+            } else {
+                false_alarms += k;
+            }
+        }
+    }
+    print_message("block bias test: %d false alarms in 40 x 36 blocks; the bump's crest block small in %d "
+                  "of %d\n", false_alarms, crest, rows);
+    assert_int_equal(false_alarms, 0);
+    assert_true(3 * crest >= 2 * rows);
+}
+
 /* ---- The governor on noisy tiles ---------------------------------------- */
 
 typedef double (*world_fn)(double x, double y);
@@ -352,6 +417,91 @@ static void test_governor_sharp_feature(void **state)
     }
 }
 
+/* ---- Random bumps under the governor ------------------------------------ */
+
+static double rb_a[4], rb_x[4], rb_y[4], rb_s[4], rb_sy[4];
+static int rb_cos; /* the sharp one a raised cosine, else a Gaussian */
+
+static double w_random_bumps(double x, double y)
+{
+    double z = 0.0;
+    int k;
+    for (k = 0; k < 4; ++k) {
+        double dx = (x - rb_x[k]) / rb_s[k], dy = (y - rb_y[k]) / rb_sy[k];
+        if (k == 0 && rb_cos) {
+            /* a raised cosine 4 sigma long (its curvature jumps at the
+             * ends, as the sharp feature's does) */
+            z += fabs(dx) < 2.0 ? 0.5 * rb_a[k] * (1.0 + cos(1.5707963267948966 * dx)) * exp(-0.5 * dy * dy)
+                                : 0.0;
+        } else {
+            z += rb_a[k] * exp(-0.5 * (dx * dx + dy * dy));
+        }
+    }
+    return z;
+}
+
+/* Least cap of the profile within 2 m (along x) of x_c, after the last
+ * drive_cap. */
+static double least_cap_near(const fsa_governor_output *o, double x_c)
+{
+    double m = INFINITY;
+    int i;
+    for (i = 0; i < o->n_points; ++i) {
+        const fsa_window_point *p = fsa_governor_point(&gov, i);
+        if (fabs(p->x_m - x_c) < 2.0) {
+            double c = fsa_governor_profile_cap(&gov, i);
+            m = c < m ? c : m;
+        }
+    }
+    return m;
+}
+
+/* Twelve seeded scenes on the governor's 0.25 m lattice, each three smooth
+ * hills (sigma 1.5 .. 4 m, up to +-0.3 m) and one sharp bump or dip across
+ * the wheels' tracks (sigma 0.25 .. 0.6 m along the path, 0.3 .. 3 m
+ * across it: from a knoll to a ridge; a Gaussian in even scenes, a raised
+ * cosine 4 sigma long in odd ones; 5 .. 15 cm: 2.5 .. 7.5 noise SDs,
+ * which the data can tell from noise), under 2 cm of declared noise (k = 2,
+ * 3 seeds each): the conditioned least cap near the bump is never more
+ * than 5 % above the noise-free one (a fit that flattened the bump beyond
+ * what its box holds would be). The ratios are printed, then judged. */
+static void test_governor_random_bumps(void **state)
+{
+    uint64_t s = 4242;
+    int scene, bad = 0;
+    (void)state;
+    for (scene = 0; scene < 12; ++scene) {
+        fsa_governor_output o;
+        double m0;
+        uint64_t seed;
+        int k;
+        for (k = 0; k < 4; ++k) {
+            rb_a[k] = 0.6 * (test_uniform(&s) - 0.5);
+            rb_x[k] = 10.0 * (test_uniform(&s) - 0.5);
+            rb_y[k] = (k == 0 ? 1.6 : 8.0) * (test_uniform(&s) - 0.5);
+            rb_s[k] = k == 0 ? 0.25 + 0.35 * test_uniform(&s) : 1.5 + 2.5 * test_uniform(&s);
+            rb_sy[k] = k == 0 ? 0.3 + 2.7 * test_uniform(&s) : rb_s[k];
+        }
+        rb_a[0] = (rb_a[0] < 0.0 ? -1.0 : 1.0) * (0.05 + 0.10 * test_uniform(&s));
+        rb_cos = scene % 2;
+        (void)drive_cap(w_random_bumps, 0.0, 1, 2.0, &o);
+        m0 = least_cap_near(&o, rb_x[0]);
+        assert_true(m0 > 0.0 && m0 < 20.0);
+        for (seed = 1; seed <= 3; ++seed) {
+            double m;
+            (void)drive_cap(w_random_bumps, 0.02, 100u * (uint64_t)scene + seed, 2.0, &o);
+            m = least_cap_near(&o, rb_x[0]);
+            print_message("scene %2d (%s %+.3f m, sigma %.2f x %.2f m at x %+.2f) seed %d: least cap "
+                          "%.3f vs %.3f noise-free (%.3f)%s\n",
+                          scene, rb_cos ? "cosine" : "gauss", rb_a[0], rb_s[0], rb_sy[0], rb_x[0], (int)seed,
+                          m, m0, m / m0,
+                          m <= 1.05 * m0 ? "" : "  FAILS");
+            bad += !(m <= 1.05 * m0);
+        }
+    }
+    assert_int_equal(bad, 0); /* every scene printed first, then judged */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -359,8 +509,10 @@ int main(void)
         cmocka_unit_test(test_sigma_code),
         cmocka_unit_test(test_quadratic_coverage),
         cmocka_unit_test(test_mixed_stencil_coverage),
+        cmocka_unit_test(test_block_bias_test),
         cmocka_unit_test(test_governor_smooth_noisy),
         cmocka_unit_test(test_governor_sharp_feature),
+        cmocka_unit_test(test_governor_random_bumps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
