@@ -21,7 +21,7 @@
  * quadratic under white noise E T = n and Var T = 2 sum_{n,m} rho_nm^2 <=
  * 2 n RHO2[R] (rho the correlation of two nodes' differences, which share
  * cells; RHO2 = sum over all offsets of rho^2, from the difference kernel's
- * autocorrelation, recomputed by test_condition), so T is taken as a scaled
+ * autocorrelation, recomputed by test_block_constants), so T is taken as a scaled
  * chi-square g chi2_h, g = RHO2, h = n / RHO2 (Satterthwaite), and its
  * normal score by Wilson-Hilferty's cube root; above BLOCK_Z the block
  * takes the small fit. At 4 its nominal false alarm, 3e-5 a block, is the

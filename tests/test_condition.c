@@ -239,6 +239,103 @@ static int small_blocks(const fsa_terrain *t, int bx_c, int *in_col)
     return n;
 }
 
+/* The LPA height kernel of half-size r by brute force: the weighted normal
+ * equations of the basis (1, x, y, x^2/2, xy, y^2/2) over the (2r+1)^2
+ * cells, product Epanechnikov weights 1 - (d / (r + 1))^2, solved by
+ * Gauss-Jordan; f[(a + r) + (2r + 1)(b + r)] = the height row applied to
+ * cell (a, b). Independent of condition.c's closed form. */
+#define KMAX 9
+static void lpa_kernel(int r, double *f)
+{
+    double M[6][7];
+    int a, b, i, j, c, n = 2 * r + 1;
+    memset(M, 0, sizeof M);
+    for (b = -r; b <= r; ++b) {
+        for (a = -r; a <= r; ++a) {
+            double w = (1.0 - (a / (r + 1.0)) * (a / (r + 1.0))) * (1.0 - (b / (r + 1.0)) * (b / (r + 1.0)));
+            double x[6] = {1.0, a, b, 0.5 * a * a, (double)a * b, 0.5 * b * b};
+            for (i = 0; i < 6; ++i) {
+                for (j = 0; j < 6; ++j) {
+                    M[i][j] += w * x[i] * x[j];
+                }
+            }
+        }
+    }
+    for (i = 0; i < 6; ++i) {
+        M[i][6] = i == 0 ? 1.0 : 0.0; /* solve M g = e0: g is the height row of M^-1 */
+    }
+    for (c = 0; c < 6; ++c) {
+        double piv = M[c][c];
+        for (j = c; j < 7; ++j) {
+            M[c][j] /= piv;
+        }
+        for (i = 0; i < 6; ++i) {
+            double m = M[i][c];
+            if (i != c) {
+                for (j = c; j < 7; ++j) {
+                    M[i][j] -= m * M[c][j];
+                }
+            }
+        }
+    }
+    for (b = -r; b <= r; ++b) {
+        for (a = -r; a <= r; ++a) {
+            double w = (1.0 - (a / (r + 1.0)) * (a / (r + 1.0))) * (1.0 - (b / (r + 1.0)) * (b / (r + 1.0)));
+            double x[6] = {1.0, a, b, 0.5 * a * a, (double)a * b, 0.5 * b * b};
+            double v = 0.0;
+            for (i = 0; i < 6; ++i) {
+                v += M[i][6] * x[i];
+            }
+            f[(a + r) + n * (b + r)] = w * v;
+        }
+    }
+}
+
+/* The block test's constants (condition.c: diff_norm and RHO2[R]) from the
+ * brute-force kernels: the 2-norm of f_R - f_2 (the SE of the two fits'
+ * difference for unit noise) and the sum over offsets of its squared
+ * autocorrelation, for R = 4 (the default) and 8. */
+static void test_block_constants(void **state)
+{
+    static const int rs[2] = {4, 8};
+    static const double want_norm[2] = {0.299926, 0.377239}, want_rho2[2] = {4.12840, 4.31449};
+    static double fb[(2 * KMAX + 1) * (2 * KMAX + 1)], fs[25], d[(2 * KMAX + 1) * (2 * KMAX + 1)];
+    int q;
+    (void)state;
+    for (q = 0; q < 2; ++q) {
+        int r = rs[q], n = 2 * r + 1, a, b, da, db;
+        double ss = 0.0, rho2 = 0.0;
+        lpa_kernel(r, fb);
+        lpa_kernel(2, fs);
+        for (b = -r; b <= r; ++b) {
+            for (a = -r; a <= r; ++a) {
+                double v = fb[(a + r) + n * (b + r)];
+                if (abs(a) <= 2 && abs(b) <= 2) {
+                    v -= fs[(a + 2) + 5 * (b + 2)];
+                }
+                d[(a + r) + n * (b + r)] = v;
+                ss += v * v;
+            }
+        }
+        for (db = -2 * r; db <= 2 * r; ++db) {
+            for (da = -2 * r; da <= 2 * r; ++da) {
+                double c = 0.0;
+                for (b = -r; b <= r; ++b) {
+                    for (a = -r; a <= r; ++a) {
+                        if (abs(a + da) <= r && abs(b + db) <= r) {
+                            c += d[(a + r) + n * (b + r)] * d[(a + da + r) + n * (b + db + r)];
+                        }
+                    }
+                }
+                rho2 += (c / ss) * (c / ss);
+            }
+        }
+        print_message("R = %d: ||f_R - f_2|| %.6f, sum rho^2 %.5f\n", r, sqrt(ss), rho2);
+        assert_true(fabs(sqrt(ss) - want_norm[q]) < 2e-6);
+        assert_true(fabs(rho2 - want_rho2[q]) < 2e-5);
+    }
+}
+
 /* The bias test over a block (condition.c, BLOCK_Z). On a quadratic under
  * 2 cm of noise no interior block of 40 maps takes the small fit (its
  * false alarm rate is set at the per-node test's, about 4e-5 a block). On
@@ -509,6 +606,7 @@ int main(void)
         cmocka_unit_test(test_sigma_code),
         cmocka_unit_test(test_quadratic_coverage),
         cmocka_unit_test(test_mixed_stencil_coverage),
+        cmocka_unit_test(test_block_constants),
         cmocka_unit_test(test_block_bias_test),
         cmocka_unit_test(test_governor_smooth_noisy),
         cmocka_unit_test(test_governor_sharp_feature),

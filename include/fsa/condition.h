@@ -29,8 +29,10 @@
  * no box, today's result bit for bit), FIT (every cell fitted with the full
  * window), SMALL (a feature narrower than the window found in the block: a
  * node's large and small (half-size 2) fits part by more than 5 SE of
- * their difference, Lepski's comparison of scales; every cell of the
- * block takes the small fit and its standard errors) or RAW (noise
+ * their difference, Lepski's comparison of scales, or the block's nodes
+ * do together: the sum of their squared standardised differences, as a
+ * scaled chi-square, above a normal score of 4; every cell of the block
+ * takes the small fit and its standard errors) or RAW (noise
  * declared but some cell left unfitted: its window met an unknown cell, or
  * FIT and SMALL cells meet; the triangle bound sum |w| sigma of the
  * bicubic's weights, valid for any mix of fitted and raw cells). A query
@@ -41,8 +43,10 @@
  * the fit's.
  *
  * Not covered (docs/results.md §8.1): the bias of a feature too low for
- * the test (under about 5 SE of the fits' difference, 4 cm at sigma 2 cm)
- * is not in the box, and a seam between a tile and fits of earlier,
+ * the tests (under about 5 SE of the fits' difference at a node, 3 cm at
+ * sigma 2 cm, and too small or narrow for the block's sum) is not in the
+ * box (the slack of fsa_surface_box's sum, not a bound, holds such
+ * features today: a tighter per-axis box is optimistic at some), and a seam between a tile and fits of earlier,
  * independent measurements (the interior SE is used there).
  */
 #ifndef FSA_CONDITION_H
