@@ -4,7 +4,9 @@
 #include <string.h>
 
 #include "fsa/fsa.h"
+#include "fsa/reach.h"
 #include "points.h"
+#include "polygon_ref.h"
 
 static fsa_halfplane hp(double a, double b, double c)
 {
@@ -425,6 +427,286 @@ static void test_pose_vertical(void **state)
     assert_int_equal(fsa_pose_on_plane(&v, fsa_v3(0, 0, 0), fsa_v3(0, 0, -1), 0, 0, 0, &p), FSA_E_DEGENERATE);
 }
 
+/* Property: the fast clip makes the reference clip's polygon (the clip as
+ * it was, tests/polygon_ref.h), every byte of the struct, and the same
+ * status, on random polygons cut by random lines, with the cases where
+ * the merges and the ring closing act made common on purpose: lines
+ * through a vertex or within 1e-13 / eps of one, duplicates of the last
+ * line, axis-parallel lines, lines that cut nothing or everything, and
+ * boxes of zero width. A reference clip that disagrees fails here. */
+static unsigned long long geo_rng = 88172645463325252ULL;
+
+static double geo_uniform(void)
+{
+    geo_rng ^= geo_rng << 13;
+    geo_rng ^= geo_rng >> 7;
+    geo_rng ^= geo_rng << 17;
+    return (double)(geo_rng >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* A line for polygon p (kind 0..7, see above); returns its (a, b, c). */
+static fsa_halfplane random_line(const fsa_polygon *p, const fsa_halfplane *last, int kind)
+{
+    fsa_halfplane h;
+    double t = 2.0 * M_PI * geo_uniform(), a = cos(t), b = sin(t), c;
+    int i = p->n > 0 ? (int)(geo_uniform() * p->n) % p->n : 0;
+    double u0 = p->n > 0 ? p->u[i] : 0.0, x0 = p->n > 0 ? p->x[i] : 0.0;
+    if (kind == 6) {
+        a = geo_uniform() < 0.5 ? 1.0 : -1.0;
+        b = 0.0;
+    } else if (kind == 7) {
+        a = 0.0;
+        b = geo_uniform() < 0.5 ? 1.0 : -1.0;
+    }
+    c = -(a * u0 + b * x0); /* through vertex i */
+    switch (kind) {
+    case 1: c += (geo_uniform() - 0.5) * 2e-13 * (1.0 + fabs(u0) + fabs(x0)); break;
+    case 2: c += (geo_uniform() < 0.5 ? -1.0 : 1.0) * 1e-9 * (1.0 + geo_uniform()); break;
+    case 3: c -= geo_uniform() * 20.0; break;
+    case 4: c += (geo_uniform() - 0.95) * 400.0; break;
+    case 5:
+        if (last != NULL) {
+            return *last;
+        }
+        break;
+    default:
+        break;
+    }
+    h.a = a;
+    h.b = b;
+    h.c = c;
+    h.label = (int)(geo_uniform() * 1000.0);
+    return h;
+}
+
+static void test_polygon_clip_matches_reference(void **state)
+{
+    int trial, step, differ = 0, cuts = 0, merges = 0, calls = 0;
+    (void)state;
+    for (trial = 0; trial < 3000; ++trial) {
+        fsa_polygon p, q;
+        fsa_halfplane last;
+        double w = trial % 10 == 0 ? 0.0 : 1.0 + 50.0 * geo_uniform();
+        int has_last = 0;
+        memset(&p, 0xA5, sizeof p);
+        assert_int_equal(fsa_polygon_box(&p, -w, w * geo_uniform(), 0.0, 1.0 + 100.0 * geo_uniform()),
+                         FSA_OK);
+        q = p;
+        for (step = 0; step < 40 && p.n > 0; ++step) {
+            fsa_halfplane h = random_line(&p, has_last ? &last : NULL, (int)(geo_uniform() * 8.0));
+            double eps = geo_uniform() < 0.5 ? 1e-9 : 1e-12;
+            int n0 = p.n;
+            fsa_status s1 = ref_polygon_clip(&p, &h, eps);
+            fsa_status s2 = fsa_polygon_clip(&q, &h, eps);
+            assert_int_equal(s1, s2);
+            calls++;
+            differ += memcmp(&p, &q, sizeof p) != 0;
+            cuts += p.n != n0 || memcmp(&p, &q, sizeof p) != 0;
+            merges += s1 == FSA_OK && p.n < n0 && p.n > 0;
+            q = p; /* go on from the reference's polygon either way */
+            last = h;
+            has_last = 1;
+        }
+    }
+    print_message("clips %d: changed %d, lost vertices %d, differ %d\n", calls, cuts, merges, differ);
+    assert_int_equal(differ, 0);
+    /* The cases are exercised: polygons that lose vertices (merges, or
+     * runs of two and more) and many that change. */
+    assert_true(calls > 20000);
+    assert_true(cuts > 5000);
+    assert_true(merges > 2000);
+}
+
+/* A line for the batch test: mostly ones that cut nothing, as most of a
+ * point's rows in the governor do, with the box reject's edge cases on
+ * purpose: lines (half of them axis-parallel, where the box corner is as
+ * far out as the polygon) through the polygon's outermost vertex at side 0,
+ * eps, eps (1 + 1e-6) and 2 eps, lines far outside, and the cutting lines of
+ * random_line. */
+static fsa_halfplane batch_line(const fsa_polygon *p, const fsa_halfplane *last, double eps)
+{
+    int kind = (int)(geo_uniform() * 6.0);
+    if (kind < 3 && p->n > 0) {
+        fsa_halfplane h;
+        double t = geo_uniform() < 0.5 ? 0.5 * M_PI * (int)(geo_uniform() * 4.0)
+                                       : 2.0 * M_PI * geo_uniform();
+        static const double at[4] = {0.0, 1.0, 1.000001, 2.0};
+        int i, v = 0;
+        h.a = cos(t);
+        h.b = sin(t);
+        if (fabs(h.a) < 1e-15) {
+            h.a = 0.0;
+        }
+        if (fabs(h.b) < 1e-15) {
+            h.b = 0.0;
+        }
+        for (i = 1; i < p->n; ++i) { /* the vertex furthest along (a, b) */
+            if (h.a * p->u[i] + h.b * p->x[i] > h.a * p->u[v] + h.b * p->x[v]) {
+                v = i;
+            }
+        }
+        h.c = -(h.a * p->u[v] + h.b * p->x[v]);
+        if (kind == 0) {
+            h.c += eps * at[(int)(geo_uniform() * 4.0) & 3];
+        } else if (kind == 1) {
+            h.c -= 1e3 * geo_uniform(); /* far outside: rejected */
+        } else {
+            h.c += 1e-13 * (geo_uniform() - 0.5) * (1.0 + fabs(p->u[v]) + fabs(p->x[v]));
+        }
+        h.label = 1000 + kind;
+        return h;
+    }
+    return random_line(p, last, (int)(geo_uniform() * 8.0));
+}
+
+/* Property: fsa_polygon_clip_all makes what the clips one by one make,
+ * every byte, status and count, over random batches of 1..40 lines; and
+ * its box reject skips only lines that cut nothing (fsa_polygon_cuts of
+ * each line against the polygon it meets is 0 whenever the batch's
+ * result equals a batch without that line... checked directly: the
+ * sequential clips cut with some of the box-corner lines, so a reject
+ * that dropped one would change the polygon). */
+static void test_polygon_clip_all_matches_clips(void **state)
+{
+    int trial, corner_cuts = 0, batches = 0, trials_cut = 0;
+    (void)state;
+    for (trial = 0; trial < 4000; ++trial) {
+        fsa_polygon p, q, start;
+        fsa_halfplane h[40];
+        double w = 1.0 + 50.0 * geo_uniform(), eps = geo_uniform() < 0.5 ? 1e-9 : 1e-12;
+        int m = 1 + (int)(geo_uniform() * 40.0), i, done = -1, done_ref = m;
+        fsa_status st = FSA_OK, st_ref = FSA_OK;
+        memset(&p, 0x5A, sizeof p);
+        assert_int_equal(fsa_polygon_box(&p, -w, w * geo_uniform(), 0.0, 1.0 + 100.0 * geo_uniform()),
+                         FSA_OK);
+        /* A few cuts first, so that the polygons are not all boxes. */
+        for (i = 0; i < 3; ++i) {
+            fsa_halfplane c = random_line(&p, NULL, 3);
+            (void)fsa_polygon_clip(&p, &c, eps);
+        }
+        start = q = p;
+        for (i = 0; i < m; ++i) {
+            h[i] = batch_line(&q, i > 0 ? &h[i - 1] : NULL, eps);
+            if (st_ref == FSA_OK) {
+                int cuts = fsa_polygon_cuts(&q, &h[i], eps);
+                corner_cuts += cuts && h[i].label == 1000;
+                st_ref = fsa_polygon_clip(&q, &h[i], eps);
+                done_ref = st_ref == FSA_OK ? m : i;
+            }
+        }
+        st = fsa_polygon_clip_all(&p, h, m, eps, &done);
+        assert_int_equal(st, st_ref);
+        assert_int_equal(done, done_ref);
+        if (q.n == 0) {
+            assert_int_equal(p.n, 0); /* clip_all stops once empty */
+        } else {
+            assert_memory_equal(&p, &q, sizeof p);
+        }
+        batches += memcmp(&start, &q, sizeof q) != 0;
+        trials_cut += st_ref == FSA_OK && q.n > 0;
+    }
+    print_message("batches %d changed (%d non-empty), box-corner lines that cut %d\n", batches, trials_cut, corner_cuts);
+    assert_true(batches > 1000);
+    assert_true(corner_cuts > 100);
+    {
+        /* Errors: a full polygon that would gain a vertex stops the batch
+         * at that line (done = its index), the earlier ones applied. */
+        fsa_polygon f, g;
+        fsa_halfplane hs[2] = {{0.0, 1.0, -1e3, 1}, {1.0, 0.0, -0.999, 3}};
+        int k, done = -1;
+        f.n = FSA_POLY_MAX_VERTS;
+        for (k = 0; k < f.n; ++k) {
+            f.u[k] = cos(2.0 * M_PI * k / f.n);
+            f.x[k] = 10.0 + sin(2.0 * M_PI * k / f.n);
+            f.label[k] = FSA_LABEL_BOX;
+        }
+        g = f;
+        assert_int_equal(fsa_polygon_clip_all(&f, hs, 2, 1e-9, &done), FSA_E_CAPACITY);
+        assert_int_equal(done, 1);
+        assert_memory_equal(&f, &g, sizeof f);
+        assert_int_equal(fsa_polygon_clip_all(NULL, hs, 2, 1e-9, &done), FSA_E_ARG);
+        assert_int_equal(done, 0);
+        assert_int_equal(fsa_polygon_clip_all(&f, NULL, 2, 1e-9, &done), FSA_E_ARG);
+        assert_int_equal(fsa_polygon_clip_all(&f, hs, -1, 1e-9, &done), FSA_E_ARG);
+        assert_int_equal(fsa_polygon_clip_all(&f, NULL, 0, 1e-9, &done), FSA_OK);
+        assert_int_equal(done, 0);
+    }
+}
+
+/* The pass over arrays (fsa_reach_profile_arrays) gives the callbacks'
+ * pass's sets bit for bit, with restarts at impassable points, on random
+ * polygons; and the closed form of a box window with a slow zone:
+ * min(V, sqrt(vb^2 + 2 D sb), sqrt(2 D S)). */
+typedef struct arr_window {
+    const fsa_polygon *omega;
+    const double *s;
+} arr_window;
+
+static void arr_polygon(const void *ctx, int k, fsa_polygon *out)
+{
+    *out = ((const arr_window *)ctx)->omega[k];
+}
+
+static double arr_s(const void *ctx, int k) { return ((const arr_window *)ctx)->s[k]; }
+
+static void test_reach_arrays_match_callbacks(void **state)
+{
+    static fsa_polygon omega[300];
+    static double s[300];
+    static fsa_interval K1[300], K2[300];
+    fsa_reach_input in;
+    arr_window w;
+    int trial, k, restarts = 0;
+    (void)state;
+    w.omega = omega;
+    w.s = s;
+    in.ctx = &w;
+    in.polygon = arr_polygon;
+    in.s = arr_s;
+    for (trial = 0; trial < 60; ++trial) {
+        int n = 1 + (int)(geo_uniform() * 300.0), kept1 = -5, kept2 = -7;
+        double ds = trial % 2 ? 0.05 : 0.0; /* 0: a non-uniform grid */
+        for (k = 0; k < n; ++k) {
+            fsa_polygon *p = &omega[k];
+            int c;
+            s[k] = k == 0 ? 0.0 : s[k - 1] + (ds > 0.0 ? ds : 0.01 + 0.2 * geo_uniform());
+            (void)fsa_polygon_box(p, -3.0 - geo_uniform(), 1.0 + geo_uniform(), 0.0,
+                                  100.0 * geo_uniform());
+            for (c = 0; c < 6; ++c) {
+                fsa_halfplane h = random_line(p, NULL, 4);
+                (void)fsa_polygon_clip(p, &h, 1e-9);
+            }
+        }
+        assert_int_equal(fsa_reach_profile(&in, n, 0.0, K1, &kept1), FSA_OK);
+        assert_int_equal(fsa_reach_profile_arrays(omega, s, n, 0.0, K2, &kept2), FSA_OK);
+        assert_int_equal(kept1, kept2);
+        assert_memory_equal(K1, K2, (size_t)n * sizeof K1[0]);
+        restarts += kept1 < n;
+    }
+    assert_true(restarts > 5);
+    /* Closed form: |sdd| in [-2, 1.5], sd <= 8, a slow zone sd <= 3 from
+     * s = 10 m, window S = 40 m, grid 0.05 m: cap min(8, 7, 12.6) = 7. */
+    for (k = 0; k < 300; ++k) {
+        double v = k * 0.05 >= 10.0 - 1e-12 ? 3.0 : 8.0;
+        s[k] = k * 0.05;
+        (void)fsa_polygon_box(&omega[k], -2.0, 1.5, 0.0, v * v);
+    }
+    {
+        int kept = 0;
+        /* 300 points: S = 14.95 m; cap min(8, sqrt(9 + 40), sqrt(4 S)). */
+        double want = fmin(8.0, fmin(sqrt(9.0 + 2.0 * 2.0 * 10.0), sqrt(2.0 * 2.0 * 14.95)));
+        assert_int_equal(fsa_reach_profile_arrays(omega, s, 300, 0.0, K2, &kept), FSA_OK);
+        assert_int_equal(kept, 300);
+        assert_close_rel(sqrt(K2[0].hi), want, 1e-9, 1.0);
+    }
+    assert_int_equal(fsa_reach_profile_arrays(NULL, s, 3, 0.0, K2, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_profile_arrays(omega, NULL, 3, 0.0, K2, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_profile_arrays(omega, s, 0, 0.0, K2, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_profile_arrays(omega, s, 3, NAN, K2, NULL), FSA_E_ARG);
+    s[1] = s[0]; /* not strictly increasing */
+    assert_int_equal(fsa_reach_profile_arrays(omega, s, 3, 0.0, K2, NULL), FSA_E_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -432,6 +714,9 @@ int main(void)
         cmocka_unit_test(test_polygon_degenerate_segment),
         cmocka_unit_test(test_polygon_reduce_inner),
         cmocka_unit_test(test_polygon_clip_full),
+        cmocka_unit_test(test_polygon_clip_matches_reference),
+        cmocka_unit_test(test_polygon_clip_all_matches_clips),
+        cmocka_unit_test(test_reach_arrays_match_callbacks),
         cmocka_unit_test(test_vehicle_validation),
         cmocka_unit_test(test_degenerate_planes),
         cmocka_unit_test(test_infeasible_row),
