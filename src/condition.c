@@ -24,12 +24,13 @@
  * autocorrelation, recomputed by test_block_constants), so T is taken as a scaled
  * chi-square g chi2_h, g = RHO2, h = n / RHO2 (Satterthwaite), and its
  * normal score by Wilson-Hilferty's cube root; above BLOCK_Z the block
- * takes the small fit. At 4 its nominal false alarm, 3e-5 a block, is the
- * per-node test's (64 nodes x 6e-7). A feature whose difference stays
+ * takes the small fit (nominal false alarm 3e-7 a block; at 4, the per-node
+ * test's 64 x 6e-7, a closed-loop scene got worse: docs/results.md §9.2).
+ * A feature whose difference stays
  * under 5 SE at every node but spans many (the 10 cm x 1.5 m bump across
  * the path: 2.2 cm at its crest against the nodes' 3.0 cm at sigma 2 cm)
  * is caught this way (test_block_bias_test; docs/results.md §8.1). */
-#define BLOCK_Z 4.0
+#define BLOCK_Z 5.0
 static const double RHO2[17] = {0.0,     0.0,     0.0,     3.07543, 4.12840, 4.42388,
                                 4.41214, 4.36205, 4.31449, 4.27554, 4.24464, 4.22016,
                                 4.20062, 4.18485, 4.17199, 4.16137, 4.15252};

@@ -337,16 +337,16 @@ static void test_block_constants(void **state)
 }
 
 /* The bias test over a block (condition.c, BLOCK_Z). On a quadratic under
- * 2 cm of noise no interior block of 40 maps takes the small fit (its
- * false alarm rate is set at the per-node test's, about 4e-5 a block). On
+ * 2 cm of noise no interior block of 40 maps takes the small fit (nominal
+ * false alarm 3e-7 a block). On
  * the 10 cm x 1.5 m cosine bump across the map (crest at 8 m: the first
  * column of block 4) the two fits part by 2.2, 1.2 and 1.2 cm at the crest
  * and 1 and 2 cells beside it (-0.82, 1.17 cm the other way), 0.6 cm the
  * difference's SE: the crest block's expected sum is 64 + 8 x 23.5 over
- * its 64 nodes, a normal score of about 5.3 against BLOCK_Z = 4, so it
- * must take the small fit in at least two thirds of the rows and seeds
- * (nominal power about 90 %). The per-node test alone (crest 3.6 SE
- * against 5) catches it in fewer than half (docs/results.md §8.1). */
+ * its 64 nodes, a normal score of about 5.3 against BLOCK_Z = 5, so it
+ * must take the small fit in at least half of the rows and seeds (nominal
+ * power about 60 %). The per-node test alone (crest 3.6 SE against 5)
+ * catches it in 100 of 240 (docs/results.md §8.1). */
 static void test_block_bias_test(void **state)
 {
     const double sigma = 0.02;
@@ -381,7 +381,7 @@ static void test_block_bias_test(void **state)
     print_message("block bias test: %d false alarms in 40 x 36 blocks; the bump's crest block small in %d "
                   "of %d\n", false_alarms, crest, rows);
     assert_int_equal(false_alarms, 0);
-    assert_true(3 * crest >= 2 * rows);
+    assert_true(2 * crest >= rows);
 }
 
 /* ---- The governor on noisy tiles ---------------------------------------- */

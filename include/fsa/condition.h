@@ -31,7 +31,7 @@
  * node's large and small (half-size 2) fits part by more than 5 SE of
  * their difference, Lepski's comparison of scales, or the block's nodes
  * do together: the sum of their squared standardised differences, as a
- * scaled chi-square, above a normal score of 4; every cell of the block
+ * scaled chi-square, above a normal score of 5; every cell of the block
  * takes the small fit and its standard errors) or RAW (noise
  * declared but some cell left unfitted: its window met an unknown cell, or
  * FIT and SMALL cells meet; the triangle bound sum |w| sigma of the
