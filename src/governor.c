@@ -112,6 +112,9 @@ fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signatur
     memset(g->cond, 0, sizeof g->cond);
 #endif
     g->has_plan = 0;
+#if FSA_GOV_INCREMENTAL
+    g->moved_seq = g->map.seq;
+#endif
     g->n = 0;
     g->j1 = 1;
     g->n_evaluated = 0;
@@ -276,22 +279,21 @@ void fsa_governor_invalidate(fsa_governor *g)
     for (i = 0; g != NULL && i < FSA_GOV_NODES; ++i) {
         g->node[i].j = INT32_MIN;
     }
+    for (i = 0; g != NULL && i < 3; ++i) {
+        g->ring[i].j = INT32_MIN;
+    }
+    if (g != NULL) {
+        g->pass_j1 = INT32_MIN;
+    }
 #else
     (void)g;
 #endif
 }
 
-/* One posed lattice node (or the vehicle's point) of the sweep. */
-typedef struct posed {
-    int32_t j;            /* lattice index (INT32_MIN: none) */
-    fsa_reason why;       /* NONE, or why its pose failed */
-    int32_t box[4];       /* blocks its solve read, with a plan also those of the chain's
-                           * nodes before it (pose_chained): bx0, by0, bx1, by1 (empty: bx0 > bx1) */
-#if FSA_GOV_INCREMENTAL
-    int tainted;          /* its pose depends on a failed one's failure: not kept */
-#endif
-    fsa_path_point p;
-} posed;
+/* One posed lattice node (or the vehicle's point) of the sweep (its box:
+ * with a plan also the blocks of its chain's nodes before it,
+ * pose_chained). */
+typedef fsa_gov_posed posed;
 
 /* Streaming state: the last three posed nodes (ring by lattice index:
  * node j's stencil is j-1, j, j+1 -- or j-2, j-1, j at the plan's end --
@@ -301,10 +303,13 @@ typedef struct sweep {
     int64_t now_us;
     fsa_track track;
     int32_t j_end;        /* the lattice's last node */
-    posed ring[3];
+#if !FSA_GOV_INCREMENTAL
+    posed ring[3];        /* in the governor when it keeps them (g->ring) */
+#endif
     fsa_terrain_memo memo[FSA_WHEELS];
     fsa_reason end_reason;/* why the window ends (NONE while it does not) */
     int n_eval;           /* window points evaluated, in order */
+    int32_t dirty_lo, dirty_hi; /* nodes evaluated, not kept, this update (lo > hi: none) */
     uint32_t flags;
 } sweep;
 
@@ -402,6 +407,9 @@ static void pose_at(sweep *w, posed *q, const fsa_pose *guess)
     }
     st = fsa_pose_solve_memo(&w->g->map, w->memo, &w->g->cfg.vehicle, x, y, psi, POSE_TOL_M, guess,
                              &q->p.pose);
+#if FSA_GOV_INCREMENTAL
+    w->g->n_posed++;
+#endif
     q->p.status = st;
     q->why = reason_of(st, 0);
     if (st == FSA_OK && w->g->cfg.vehicle.wheel_radius_m > 0.0) {
@@ -411,12 +419,35 @@ static void pose_at(sweep *w, posed *q, const fsa_pose *guess)
         }
     }
     read_box(w, q->box);
+#if FSA_GOV_INCREMENTAL
+    q->seq = w->g->map.seq;
+#endif
 }
 
 /* Lattice node j posed (from the ring, or solved into it). */
 static int ring_slot(int32_t j)
 {
     return (int)(((j % 3) + 3) % 3);
+}
+
+/* The ring entry of node j (the governor's, kept between updates, in the
+ * incremental build; the sweep's own otherwise). */
+static posed *ring_at(sweep *w, int32_t j)
+{
+#if FSA_GOV_INCREMENTAL
+    return &w->g->ring[ring_slot(j)];
+#else
+    return &w->ring[ring_slot(j)];
+#endif
+}
+
+static const posed *ring_at_c(const sweep *w, int32_t j)
+{
+#if FSA_GOV_INCREMENTAL
+    return &w->g->ring[ring_slot(j)];
+#else
+    return &w->ring[ring_slot(j)];
+#endif
 }
 
 /* Pose chains. A warm solve (started from the poses before it,
@@ -449,7 +480,7 @@ static int ring_ready(const sweep *w, int32_t j)
 {
     int d, n = chain_depth(w, j);
     for (d = 1; d <= n; ++d) {
-        if (w->ring[ring_slot(j - d)].j != j - d) {
+        if (ring_at_c(w, j - d)->j != j - d) {
             return 0;
         }
     }
@@ -462,12 +493,12 @@ static int ring_ready(const sweep *w, int32_t j)
  * one before it failed, which then taints it). */
 static const fsa_pose *chain_guess(sweep *w, int32_t j, int *tainted)
 {
-    posed *q = &w->ring[ring_slot(j)];
+    posed *q = ring_at(w, j);
     const fsa_pose *prev[3];
     int d, n = chain_depth(w, j), failed = 0;
     *tainted = 0;
     for (d = 1; d <= n; ++d) {
-        const posed *b = &w->ring[ring_slot(j - d)];
+        const posed *b = ring_at_c(w, j - d);
         prev[n - d] = &b->p.pose;
         failed |= b->why != FSA_REASON_NONE;
 #if FSA_GOV_INCREMENTAL
@@ -499,7 +530,7 @@ static void mark_unposed(posed *q)
  * box of node j - 1 holds those before it). */
 static void pose_chained(sweep *w, int32_t j)
 {
-    posed *q = &w->ring[ring_slot(j)];
+    posed *q = ring_at(w, j);
     const fsa_pose *guess;
     int tainted;
     q->j = j;
@@ -510,7 +541,7 @@ static void pose_chained(sweep *w, int32_t j)
     guess = chain_guess(w, j, &tainted);
     pose_at(w, q, guess);
     if (guess != NULL && w->g->has_plan) {
-        box_union(q->box, w->ring[ring_slot(j - 1)].box); /* what the start read */
+        box_union(q->box, ring_at_c(w, j - 1)->box); /* what the start read */
     }
 #if FSA_GOV_INCREMENTAL
     q->tainted = tainted;
@@ -521,7 +552,7 @@ static void pose_chained(sweep *w, int32_t j)
 
 static posed *pose_node(sweep *w, int32_t j)
 {
-    posed *q = &w->ring[ring_slot(j)];
+    posed *q = ring_at(w, j);
     int32_t i, i0;
     if (q->j == j) {
         return q;
@@ -666,6 +697,36 @@ static fsa_reason eval_node(sweep *w, int32_t j, double *seg, int32_t box[4], ui
     return why;
 }
 
+#if FSA_GOV_INCREMENTAL
+/* Keep node j's record (its FSA is in its window slot; or, why != NONE,
+ * the reason its evaluation failed) with the blocks its poses read.
+ * Kept unless the model reads the map itself (the exact model's fourth
+ * wheel) or the wheels are balls: those reads are not all in the box
+ * (ball_reads bounds them, for the ages, but a cold solve's intermediate
+ * reads can lie outside it). A failure is kept only while the map has not
+ * moved (window_node): a query off the map fails without a read in the
+ * box. */
+static void keep_node(fsa_governor *g, fsa_gov_node *nd, int32_t j, const int32_t box[4],
+                      int tainted, uint32_t flags, fsa_reason why)
+{
+    if ((g->cfg.vehicle.model.kind != FSA_MODEL_EXACT3D ||
+         g->cfg.vehicle.model.contacts != FSA_CONTACTS_FOUR) &&
+        !(g->cfg.vehicle.wheel_radius_m > 0.0) && /* ball wheels: a box, not every read */
+        !tainted && /* a failed pose's failure is not in the box */
+        box[0] <= box[2] && box[1] <= box[3] && /* a failure may have read nothing */
+        box[2] - box[0] <= UINT8_MAX && box[3] - box[1] <= UINT8_MAX) {
+        nd->j = j;
+        nd->bx0 = box[0];
+        nd->by0 = box[1];
+        nd->wx = (uint8_t)(box[2] - box[0]);
+        nd->wy = (uint8_t)(box[3] - box[1]);
+        nd->flags = (uint8_t)(flags >> 8); /* REDUCED and INEXACT are bits 8, 9 */
+        nd->why = (uint8_t)why;
+        nd->seq = g->map.seq;
+    }
+}
+#endif
+
 /* Node j of the window: kept (incremental build, terrain unchanged) or
  * evaluated; then its terrain's age. The reason it ends the window, or
  * NONE; *seg as eval_node. */
@@ -679,8 +740,12 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     fsa_reason why;
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node *nd = &g->node[node_slot(j) - 1];
-    if (nd->j == j && fsa_terrain_blocks_unchanged(&g->map, nd->bx0, nd->by0, nd->bx0 + nd->wx,
-                                                   nd->by0 + nd->wy, nd->seq, &oldest)) {
+    if (nd->j == j && (nd->why == FSA_REASON_NONE || nd->seq >= g->moved_seq) &&
+        fsa_terrain_blocks_unchanged(&g->map, nd->bx0, nd->by0, nd->bx0 + nd->wx,
+                                     nd->by0 + nd->wy, nd->seq, &oldest)) {
+        if (nd->why != FSA_REASON_NONE) {
+            return (fsa_reason)nd->why; /* failed as before: it ends the window */
+        }
         *seg = nd->seg_m;
         w->flags |= (uint32_t)nd->flags << 8;
         return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
@@ -688,34 +753,25 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     }
     nd->j = INT32_MIN;
 #endif
+    w->dirty_lo = j < w->dirty_lo ? j : w->dirty_lo;
+    w->dirty_hi = j > w->dirty_hi ? j : w->dirty_hi;
     why = eval_node(w, j, seg, box, &flags, &tainted);
     if (why != FSA_REASON_NONE) {
+#if FSA_GOV_INCREMENTAL
+        keep_node(g, nd, j, box, tainted, 0u, why);
+#endif
         return why;
     }
+#if FSA_GOV_INCREMENTAL
+    nd->seg_m = *seg; /* the pass's step from node j - 1 (pass_ds), kept or not */
+#endif
     w->flags |= flags;
     if (!fsa_terrain_blocks_unchanged(&g->map, box[0], box[1], box[2], box[3], g->map.seq,
                                       &oldest)) {
         return FSA_REASON_UNKNOWN_TERRAIN; /* no stamps: cannot vouch */
     }
 #if FSA_GOV_INCREMENTAL
-    /* Kept unless the model reads the map itself (the exact model's
-     * fourth wheel) or the wheels are balls: those reads are not all in
-     * the box (ball_reads bounds them, for the ages, but a cold solve's
-     * intermediate reads can lie outside it). */
-    if ((g->cfg.vehicle.model.kind != FSA_MODEL_EXACT3D ||
-         g->cfg.vehicle.model.contacts != FSA_CONTACTS_FOUR) &&
-        !(g->cfg.vehicle.wheel_radius_m > 0.0) && /* ball wheels: a box, not every read */
-        !tainted && /* a failed pose's failure is not in the box */
-        box[2] - box[0] <= UINT8_MAX && box[3] - box[1] <= UINT8_MAX) {
-        nd->j = j;
-        nd->bx0 = box[0];
-        nd->by0 = box[1];
-        nd->wx = (uint8_t)(box[2] - box[0]);
-        nd->wy = (uint8_t)(box[3] - box[1]);
-        nd->flags = (uint8_t)(flags >> 8); /* REDUCED and INEXACT are bits 8, 9 */
-        nd->seq = g->map.seq;
-        nd->seg_m = *seg;
-    }
+    keep_node(g, nd, j, box, tainted, flags, FSA_REASON_NONE);
 #endif
     return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
                                                                     : FSA_REASON_NONE;
@@ -730,7 +786,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
  * update), cold if there is none. */
 static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
 {
-    posed *v = &w->ring[ring_slot(j1 - 1)], *a, *b;
+    posed *v = ring_at(w, j1 - 1), *a, *b;
     double x, y, psi;
     uint32_t flags = 0u;
     int64_t oldest;
@@ -738,9 +794,15 @@ static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
     uint32_t flags0 = w->flags;
     const posed *near = NULL;
     if (j1 + 1 <= w->j_end) {
-        (void)pose_node(w, j1 + 1); /* j1 too: the ring holds the chain's last three */
-        near = &w->ring[ring_slot(j1)];
-        near = near->j == j1 && near->why == FSA_REASON_NONE ? near : NULL;
+        (void)pose_node(w, j1 + 1); /* j1 too if in its chain: the ring holds the chain's last three */
+        /* Warm from node j1 only where posing node j1 + 1 from an empty
+         * ring poses node j1 too (it is in j1 + 1's chain): what a full
+         * update does, whatever the kept ring holds (with a plan and
+         * chains of one node the vehicle is posed cold). */
+        near = ring_at(w, j1);
+        near = chain_start(w, j1 + 1) <= j1 && near->j == j1 && near->why == FSA_REASON_NONE
+                   ? near
+                   : NULL;
     }
     if (fsa_track_point(&w->track, 0, &x, &y, &psi, NULL) != FSA_OK) {
         w->flags = flags0;
@@ -773,6 +835,53 @@ static fsa_reason vehicle_point(sweep *w, int32_t j1, double *d1)
     return why;
 }
 
+/* The ring at the start of a sweep: in the incremental build the posed
+ * nodes of the last update are kept while the blocks their solves read are
+ * unchanged since (a pose is a function of its lattice index and that
+ * terrain, pose_at; a failed or tainted one is posed again), else emptied. */
+static void ring_refresh(sweep *w)
+{
+    int i;
+    for (i = 0; i < 3; ++i) {
+#if FSA_GOV_INCREMENTAL
+        posed *q = &w->g->ring[i];
+        int64_t oldest;
+        if (q->j != INT32_MIN &&
+            (q->why != FSA_REASON_NONE || q->tainted ||
+             w->g->cfg.vehicle.wheel_radius_m > 0.0 || /* ball wheels: a box, not every read */
+             !fsa_terrain_blocks_unchanged(&w->g->map, q->box[0], q->box[1], q->box[2], q->box[3],
+                                           q->seq, &oldest))) {
+            q->j = INT32_MIN;
+        }
+#else
+        w->ring[i].j = INT32_MIN;
+#endif
+    }
+}
+
+/* After the nodes (whose new ones, posed at the window's end, take the
+ * ring): pose nodes j1 and j1 + 1 again into it, so that the next update
+ * -- mostly at the same j1 -- finds the vehicle's stencil there (the
+ * vehicle_point just posed both, so no flag is new). Costs two solves in
+ * an update that evaluated a new node, saves them in the next ones. */
+static void ring_prime(sweep *w, int32_t j1)
+{
+#if FSA_GOV_INCREMENTAL
+    if (!w->g->has_plan || j1 + 1 > w->j_end || w->g->cfg.vehicle.wheel_radius_m > 0.0) {
+        return; /* nothing kept (ring_refresh) */
+    }
+    if (ring_at_c(w, j1 + 1)->j != j1 + 1) {
+        (void)pose_node(w, j1 + 1);
+    }
+    if (ring_at_c(w, j1)->j != j1) {
+        (void)pose_node(w, j1);
+    }
+#else
+    (void)w;
+    (void)j1;
+#endif
+}
+
 /* Evaluate the window in order, up to the first point that ends it; the
  * arc lengths from the vehicle summed from the kept distances (the same
  * additions whether a node was kept or evaluated). */
@@ -784,10 +893,9 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
     fsa_governor *g = w->g;
     double s, seg;
     int32_t j;
-    int i;
-    for (i = 0; i < 3; ++i) {
-        w->ring[i].j = INT32_MIN;
-    }
+    ring_refresh(w);
+    w->dirty_lo = INT32_MAX;
+    w->dirty_hi = INT32_MIN;
     w->end_reason = FSA_REASON_NONE;
     w->n_eval = 0;
     g->j1 = j1;
@@ -802,7 +910,7 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
         fsa_reason why = window_node(w, j, &seg);
         if (why != FSA_REASON_NONE) {
             w->end_reason = why;
-            return;
+            break;
         }
         if (j > j1) {
             s += seg;
@@ -810,6 +918,7 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
         g->win[node_slot(j)].s_m = s;
         w->n_eval++;
     }
+    ring_prime(w, j1);
 }
 
 /* ---- The backward pass and the cap ------------------------------------- */
@@ -826,26 +935,130 @@ static void window_polygon(const void *ctx, int k, fsa_polygon *out)
     }
 }
 
-static double window_s(const void *ctx, int k)
+/* The pass's ds from window point k to k + 1, m. With kept nodes the CG
+ * distance seg of node j1 + k (k >= 1), not the difference of the summed
+ * arc lengths: those move in their last bits with the vehicle (s_1 = its
+ * distance to node j1), seg does not, so K of a node is a function of the
+ * nodes from it to the window's end alone and can be kept. Point 0's ds is
+ * s_1 - s_0 in both. */
+static double pass_ds(const fsa_governor *g, int k)
 {
-    return win_at((const fsa_governor *)ctx, k)->s_m;
+#if FSA_GOV_INCREMENTAL
+    if (k >= 1) {
+        return g->node[node_slot(g->j1 + k) - 1].seg_m;
+    }
+#endif
+    return win_at(g, k + 1)->s_m - win_at(g, k)->s_m;
 }
 
-/* Backward pass over win_at(g, 0..n-1)-> into g->K; returns the points kept
- * (an impassable point ends the window before it). */
-static int backward(fsa_governor *g, int n, double x_end, int *impassable)
+/* The bits, not the values: the kept K must be the one a full pass
+ * computes (a -0 for a +0 would not be). */
+static int same_interval(fsa_interval a, fsa_interval b)
 {
-    fsa_reach_input in;
-    int kept = 0;
-    in.ctx = g;
-    in.polygon = window_polygon;
-    in.s = window_s;
-    *impassable = 0;
-    if (n < 1 || fsa_reach_profile(&in, n, x_end, g->K, &kept) != FSA_OK) {
+    return memcmp(&a.lo, &b.lo, sizeof a.lo) == 0 && // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+           memcmp(&a.hi, &b.hi, sizeof a.hi) == 0;   // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+}
+
+/* K[k] from point k's FSA and K[k + 1] (the terminal [0, xe] at k = n - 1),
+ * as fsa_reach_backward; 0 if it comes out empty (then (1, 0)). */
+static int pass_step(fsa_governor *g, int n, int k, double xe)
+{
+    fsa_polygon p;
+    fsa_interval next;
+    int ok;
+#if FSA_GOV_INCREMENTAL
+    g->n_pass_steps++;
+#endif
+    window_polygon(g, k, &p);
+    if (k == n - 1) {
+        next.lo = 0.0;
+        next.hi = xe;
+        ok = fsa_reach_step(&p, 0.0, next, &g->K[k]);
+    } else {
+        ok = fsa_reach_step(&p, pass_ds(g, k), g->K[k + 1], &g->K[k]);
+    }
+    if (!ok) {
+        g->K[k].lo = 1.0;
+        g->K[k].hi = 0.0;
+    }
+    return ok;
+}
+
+/* Move the last pass's K of nodes j1 .. to their window points now (node
+ * j at point 1 + j - j1); returns the window point below which they may be
+ * reused (the nodes there unchanged, below both passes' ends), 0 if none. */
+static int pass_reuse(fsa_governor *g, int n, int32_t pass_j1, int32_t dirty_lo)
+{
+#if FSA_GOV_INCREMENTAL
+    int32_t j_end = g->j1 + n - 2, j_top, j_prev_end;
+    if (pass_j1 == INT32_MIN || g->j1 < pass_j1) {
         return 0;
     }
-    *impassable = kept < n;
-    return kept;
+    j_prev_end = pass_j1 + g->pass_n - 2;
+    /* Reusable: nodes below the first evaluated one, and below both ends
+     * (the terminal point's K is the terminal set's). */
+    j_top = j_end < j_prev_end ? j_end : j_prev_end;
+    j_top = dirty_lo - 1 < j_top - 1 ? dirty_lo - 1 : j_top - 1;
+    if (j_top < g->j1) {
+        return 0;
+    }
+    if (g->j1 > pass_j1) {
+        memmove(&g->K[1], &g->K[1 + (g->j1 - pass_j1)],
+                (size_t)(j_top - g->j1 + 1) * sizeof g->K[0]);
+    }
+    return 1 + (int)(j_top - g->j1) + 1;
+#else
+    (void)g;
+    (void)n;
+    (void)pass_j1;
+    (void)dirty_lo;
+    return 0;
+#endif
+}
+
+/* Backward pass over window points 0..n-1 into g->K (fsa_reach_profile's
+ * restarts before each impassable point, with the ds of pass_ds); returns
+ * the points kept (an impassable point ends the window before it). With
+ * kept K (pass_reuse) it runs from the end down to the first reusable
+ * point whose K comes out bit for bit as kept: every K below is then the
+ * same function of the same inputs. */
+static int backward(fsa_governor *g, int n, double x_end, int32_t pass_j1, int32_t dirty_lo,
+                    int *impassable)
+{
+    int k, end = n, reuse_below;
+    double xe = x_end;
+    *impassable = 0;
+    if (n < 1) {
+        return 0;
+    }
+    for (k = 0; k + 1 < n; ++k) {
+        if (!(win_at(g, k + 1)->s_m > win_at(g, k)->s_m)) {
+            return 0; /* as fsa_reach_backward's FSA_E_ARG */
+        }
+    }
+    reuse_below = n > 1 ? pass_reuse(g, n, pass_j1, dirty_lo) : 0;
+    for (k = end - 1; k >= 0; --k) {
+        fsa_interval kept = g->K[k];
+        if (!pass_step(g, end, k, xe)) {
+            /* restart before it, terminal 0 (fsa_reach_profile); nothing
+             * below is reused: its terminal changed */
+            *impassable = 1;
+            end = k;
+            xe = 0.0;
+            reuse_below = 0;
+            continue;
+        }
+        if (k >= 1 && k < reuse_below && same_interval(kept, g->K[k])) {
+            k = 1; /* K[1..k] as kept: only point 0 is left */
+        }
+    }
+#if FSA_GOV_INCREMENTAL
+    if (!*impassable && g->has_plan) {
+        g->pass_j1 = g->j1;
+        g->pass_n = n;
+    }
+#endif
+    return end;
 }
 
 /* The sd^2 at which point k's own FSA binds the cap profile: its top
@@ -1075,6 +1288,7 @@ static int state_valid(const fsa_vehicle_state *st)
 typedef struct sweep_result {
     int n_track;          /* window points asked */
     int n_eval;           /* points evaluated into g->win */
+    int32_t dirty_lo, dirty_hi; /* nodes evaluated this update (sweep) */
     fsa_reason end_reason;/* why the window ends (HORIZON if it does not) */
     uint32_t flags;
 } sweep_result;
@@ -1107,6 +1321,8 @@ static int sweep_window(fsa_governor *g, const fsa_vehicle_state *st, int64_t no
                            ? FSA_REASON_PLAN_END : FSA_REASON_HORIZON;
     }
     res->n_eval = w.n_eval;
+    res->dirty_lo = w.dirty_lo;
+    res->dirty_hi = w.dirty_hi;
     res->end_reason = w.end_reason;
     res->flags = w.flags;
     return 1;
@@ -1117,9 +1333,18 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
 {
     sweep_result w;
     int n, impassable, full;
+    int32_t pass_j1 = INT32_MIN;
     if (g == NULL || st == NULL || out == NULL) {
         return FSA_E_ARG;
     }
+#if FSA_GOV_INCREMENTAL
+    /* The last pass's K are reusable only by the pass that follows its
+     * sweep: an update that ends before its pass drops them. */
+    pass_j1 = g->pass_j1;
+    g->pass_j1 = INT32_MIN;
+    g->n_posed = 0;
+    g->n_pass_steps = 0;
+#endif
     memset(out, 0, sizeof *out);
     out->binding_plane = FSA_LIMIT_NONE;
     g->n = 0;
@@ -1133,14 +1358,25 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
         stop(out, FSA_REASON_STALE_POSE, FSA_GOV_F_STALE_POSE, 0.0);
         return FSA_OK;
     }
-    (void)fsa_terrain_recenter(&g->map, st->x_m, st->y_m);
+    {
+        int32_t gx0 = g->map.gx0, gy0 = g->map.gy0;
+        (void)fsa_terrain_recenter(&g->map, st->x_m, st->y_m);
+#if FSA_GOV_INCREMENTAL
+        if (g->map.gx0 != gx0 || g->map.gy0 != gy0) {
+            g->moved_seq = g->map.seq;
+        }
+#else
+        (void)gx0;
+        (void)gy0;
+#endif
+    }
     if (!sweep_window(g, st, now_us, &w)) {
         stop(out, FSA_REASON_INVALID_POSE, 0u, 0.0);
         return FSA_OK;
     }
     out->flags |= w.flags;
     full = w.end_reason == FSA_REASON_HORIZON && w.n_eval == w.n_track;
-    n = backward(g, w.n_eval, full ? g->cfg.x_end_m2ps2 : 0.0, &impassable);
+    n = backward(g, w.n_eval, full ? g->cfg.x_end_m2ps2 : 0.0, pass_j1, w.dirty_lo, &impassable);
     if (impassable) {
         w.end_reason = FSA_REASON_IMPASSABLE;
     }

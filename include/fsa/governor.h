@@ -25,10 +25,12 @@
  * (fsa-bench prints the figures: about 0.74 us a point with the quasi-3D
  * model, 5 to 17 us with the exact one, fsa_vehicle.model). With a plan and
  * FSA_GOV_INCREMENTAL, the window's nodes are kept (README "The
- * incremental window"): an update then poses the vehicle's point and two
- * nodes, evaluates one FSA and those of nodes new or on changed terrain,
- * checks O(points) block records and runs the O(points) backward pass;
- * the results equal a full update's bit for bit. sizeof(fsa_governor) is
+ * incremental window"): an update then poses the vehicle's point (the
+ * nodes of its stencil kept in the ring), evaluates one FSA and those of
+ * nodes new or on changed terrain, checks O(points) block records and
+ * re-runs the backward pass only from the window's end down to where its
+ * K come out as kept (a few steps on the bundled drive); the results
+ * equal a full update's bit for bit. sizeof(fsa_governor) is
  * set by FSA_GOV_MAP_DIM and FSA_WINDOW_MAX_POINTS (fsa-bench prints it).
  * Threads: one owner per governor (docs/threads.md).
  */
@@ -42,6 +44,7 @@
 #include "fsa/config.h"
 #include "fsa/fsa.h"
 #include "fsa/model.h"
+#include "fsa/path.h"
 #include "fsa/reason.h"
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
@@ -123,9 +126,25 @@ typedef struct fsa_gov_node {
     int32_t bx0, by0;         /**< first terrain block the poses of nodes j-1..j+1 read */
     uint8_t wx, wy;           /**< blocks beyond it read, per axis (a wider box is not kept) */
     uint8_t flags;            /**< FSA_GOV_F_REDUCED / _INEXACT (>> 8) of its evaluation */
+    uint8_t why;              /**< FSA_REASON_NONE, or the reason its evaluation failed (a
+                                   failure is kept only while the map has not moved) */
     uint64_t seq;             /**< the map's seq when it was evaluated */
     double seg_m;             /**< 3-D distance from node j-1's reference point, m */
 } fsa_gov_node;
+
+/** A posed lattice node (or the vehicle's point) of the update's sweep:
+ *  the governor's own bookkeeping, not an interface (src/governor.c). */
+typedef struct fsa_gov_posed {
+    int32_t j;                /**< lattice index (INT32_MIN: none) */
+    fsa_reason why;           /**< FSA_REASON_NONE, or why its pose failed */
+    int32_t box[4];           /**< blocks its solve read (with a plan also those of its
+                                   chain's nodes before it): bx0, by0, bx1, by1; empty: bx0 > bx1 */
+#if FSA_GOV_INCREMENTAL
+    int tainted;              /**< its pose depends on a failed one's failure: not kept */
+    uint64_t seq;             /**< the map's seq when it was posed */
+#endif
+    fsa_path_point p;
+} fsa_gov_posed;
 
 typedef struct fsa_governor {
     fsa_governor_config cfg;
@@ -144,6 +163,17 @@ typedef struct fsa_governor {
     fsa_interval K[FSA_WINDOW_MAX_POINTS]; /**< controllable sets, sd^2 */
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node node[FSA_GOV_NODES]; /**< beside win[1 + j mod FSA_GOV_NODES] */
+    /** The sweep's last three posed nodes (node j in ring[j mod 3]), kept
+     *  from one update to the next while the blocks their solves read are
+     *  unchanged: the vehicle's stencil nodes are then not posed again. */
+    fsa_gov_posed ring[3];
+    /** Node of K[1] in the last backward pass and its points (INT32_MIN:
+     *  nothing kept): a pass re-runs from the window's end only down to
+     *  the first unchanged node whose K comes out as before. */
+    int32_t pass_j1, pass_n;
+    uint64_t moved_seq;       /**< the map's seq when it last moved (recentred by a cell or more) */
+    int32_t n_posed;          /**< pose solves the last update made (the rest were kept) */
+    int32_t n_pass_steps;     /**< backward-pass steps it ran (the rest of K was kept) */
 #endif
 #if FSA_GOV_CONDITION
     fsa_cond_code cond[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)]; /**< per block */
@@ -222,7 +252,7 @@ fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n);
  * Cost (fsa-bench medians, README "Figures and sizes", quasi-3D, 0.05 m
  * step): 49.5 / 189 / 791 us for 64 / 256 / 1024 points, 118 us for the
  * default config (121 points); 3.6 ms for 256 points with the exact model
- * (tricycle, inscribed-8). Worst stack 5,192 B on Cortex-M7 (4,384 B in
+ * (tricycle, inscribed-8). Worst stack 4,884 B on Cortex-M7 (4,428 B in
  * the small build; make cross).
  *
  * Actuation latency L = cfg.actuation_latency_us > 0 (docs/model.md
