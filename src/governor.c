@@ -110,6 +110,7 @@ fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signatur
     }
 #if FSA_GOV_CONDITION
     memset(g->cond, 0, sizeof g->cond);
+    g->cond_any = 0;
 #endif
     g->has_plan = 0;
 #if FSA_GOV_INCREMENTAL
@@ -122,13 +123,30 @@ fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signatur
     return st;
 }
 
+#if FSA_GOV_CONDITION
+/* Whether any block's code is not EXACT (0): O(blocks), once per tile. */
+static uint8_t any_code(const fsa_cond_code *codes, int32_t n)
+{
+    int32_t i;
+    fsa_cond_code acc = 0;
+    for (i = 0; i < n; ++i) {
+        acc |= codes[i];
+    }
+    return acc != 0;
+}
+#endif
+
 fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *written)
 {
     if (g == NULL) {
         return FSA_E_ARG;
     }
 #if FSA_GOV_CONDITION
-    return fsa_cond_ingest(&g->map, g->cond, tile, g->cfg.terrain_sigma_m, written);
+    {
+        fsa_status st = fsa_cond_ingest(&g->map, g->cond, tile, g->cfg.terrain_sigma_m, written);
+        g->cond_any = any_code(g->cond, (int32_t)(sizeof g->cond / sizeof g->cond[0]));
+        return st;
+    }
 #else
     return fsa_terrain_ingest(&g->map, tile, written);
 #endif
@@ -614,10 +632,17 @@ static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, double st
      * exact terrain: the exact code path, bit for bit) */
     fsa_options o = g->cfg.options;
     const fsa_options *opt = &o;
-    fsa_status bs = fsa_cond_bounds(&g->map, g->cond, &g->cfg.vehicle, p, step_m,
-                                    g->cfg.terrain_confidence_k, &o.bounds);
-    if (bs != FSA_OK) {
-        return bs;
+    if (g->cond_any) {
+        fsa_status bs = fsa_cond_bounds(&g->map, g->cond, &g->cfg.vehicle, p, step_m,
+                                        g->cfg.terrain_confidence_k, &o.bounds);
+        if (bs != FSA_OK) {
+            return bs;
+        }
+    } else {
+        /* every block EXACT: the box fsa_cond_bounds would give, +0 in
+         * every field, without its 4 block look-ups (8 % of a 256-point
+         * update on an exact map, callgrind) */
+        memset(&o.bounds, 0, sizeof o.bounds);
     }
 #else
     const fsa_options *opt = &g->cfg.options;

@@ -177,6 +177,10 @@ typedef struct fsa_governor {
 #endif
 #if FSA_GOV_CONDITION
     fsa_cond_code cond[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)]; /**< per block */
+    /** Some block's code is not EXACT (refreshed by every ingest): 0 means
+     *  no noise is declared anywhere on the map, so every point's interval
+     *  box is zero and the update need not look it up. */
+    uint8_t cond_any;
 #endif
 #if FSA_GOV_EXACT3D
     fsa_x3_work x3;           /**< the exact model's LP and projection (scratch) */
