@@ -336,6 +336,161 @@ static void test_block_constants(void **state)
     }
 }
 
+/* ---- The SE tables (condition.c: SE_Z, SE_XX, SE_XY, SE_FD) ----
+ * Recomputed here on their own: the brute-force height kernel f of
+ * lpa_kernel composed with Catmull-Rom weights derived from the cubic
+ * Hermite basis (tangents (p[k+1] - p[k-1]) / 2), not terrain.c's
+ * polynomials. A query at logical (gx, gy) adds c times its weights on the
+ * raw cells (the node weights, or their derivatives per cell, times each
+ * node's kernel) to a grid of offsets about cell (0, 0). */
+#define SE_G (2 * (KMAX + 6) + 1) /* offsets -(KMAX + 6) .. KMAX + 6 */
+#define SMALL_R 2                  /* the small fit's half-size (fsa/condition.h) */
+
+/* Catmull-Rom weights of samples -1, 0, 1, 2 at fraction t, or their
+ * first (deriv 1) or second (deriv 2) derivatives in t. */
+static void cr_weights(double t, int deriv, double w[4])
+{
+    double h00, h10, h01, h11;
+    if (deriv == 0) {
+        h00 = 2 * t * t * t - 3 * t * t + 1; h10 = t * t * t - 2 * t * t + t;
+        h01 = -2 * t * t * t + 3 * t * t;    h11 = t * t * t - t * t;
+    } else if (deriv == 1) {
+        h00 = 6 * t * t - 6 * t; h10 = 3 * t * t - 4 * t + 1;
+        h01 = -6 * t * t + 6 * t; h11 = 3 * t * t - 2 * t;
+    } else {
+        h00 = 12 * t - 6; h10 = 6 * t - 4; h01 = -12 * t + 6; h11 = 6 * t - 2;
+    }
+    /* p(t) = h00 p0 + h10 (p1 - p_-1) / 2 + h01 p1 + h11 (p2 - p0) / 2 */
+    w[0] = -0.5 * h10;
+    w[1] = h00 - 0.5 * h11;
+    w[2] = h01 + 0.5 * h10;
+    w[3] = 0.5 * h11;
+}
+
+static void se_add(const double *f, int r, double gx, double gy, int dx, int dy, double c, double *G)
+{
+    int i0 = (int)floor(gx), j0 = (int)floor(gy), n = 2 * r + 1, a, b, u, v;
+    double wx[4], wy[4];
+    cr_weights(gx - i0, dx, wx);
+    cr_weights(gy - j0, dy, wy);
+    for (b = 0; b < 4; ++b) {
+        for (a = 0; a < 4; ++a) {
+            double w = c * wx[a] * wy[b];
+            for (v = -r; v <= r; ++v) {
+                for (u = -r; u <= r; ++u) {
+                    int gi = i0 - 1 + a + u + KMAX + 6, gj = j0 - 1 + b + v + KMAX + 6;
+                    G[gi + SE_G * gj] += w * f[(u + r) + n * (v + r)];
+                }
+            }
+        }
+    }
+}
+
+static double se_norm(const double *G)
+{
+    double ss = 0.0;
+    int k;
+    for (k = 0; k < SE_G * SE_G; ++k) {
+        ss += G[k] * G[k];
+    }
+    return sqrt(ss);
+}
+
+/* Largest norms over a 97 x 97 grid of places in the cell (not the
+ * table's 65 x 65: 1/96 steps fall between its 1/64 ones): height,
+ * d2/dx2 and d2/dxdy per cell^2, and the second difference over D cells
+ * along 19 directions 0 .. 90 deg (the others by the kernel's symmetry)
+ * at 33 x 33 places (the table's: 9 x 8 x 8). */
+static void se_maxima(int r, double D, double *mz, double *mxx, double *mxy, double *mfd)
+{
+    static double f[(2 * KMAX + 1) * (2 * KMAX + 1)], G[SE_G * SE_G];
+    int i, j, d;
+    lpa_kernel(r, f);
+    *mz = *mxx = *mxy = *mfd = 0.0;
+    for (j = 0; j <= 96; ++j) {
+        for (i = 0; i <= 96; ++i) {
+            double fx = i / 96.0, fy = j / 96.0, nz, nxx, nxy;
+            memset(G, 0, sizeof G);
+            se_add(f, r, fx, fy, 0, 0, 1.0, G);
+            nz = se_norm(G);
+            memset(G, 0, sizeof G);
+            se_add(f, r, fx, fy, 2, 0, 1.0, G);
+            nxx = se_norm(G);
+            memset(G, 0, sizeof G);
+            se_add(f, r, fx, fy, 1, 1, 1.0, G);
+            nxy = se_norm(G);
+            *mz = nz > *mz ? nz : *mz;
+            *mxx = nxx > *mxx ? nxx : *mxx;
+            *mxy = nxy > *mxy ? nxy : *mxy;
+        }
+    }
+    for (d = 0; d <= 18; ++d) {
+        double ux = cos(d * M_PI / 36.0), uy = sin(d * M_PI / 36.0);
+        for (j = 0; j <= 32; ++j) {
+            for (i = 0; i <= 32; ++i) {
+                double fx = i / 32.0, fy = j / 32.0, nfd;
+                memset(G, 0, sizeof G);
+                se_add(f, r, fx + D * ux, fy + D * uy, 0, 0, 1.0, G);
+                se_add(f, r, fx, fy, 0, 0, -2.0, G);
+                se_add(f, r, fx - D * ux, fy - D * uy, 0, 0, 1.0, G);
+                nfd = se_norm(G) / (D * D);
+                *mfd = nfd > *mfd ? nfd : *mfd;
+            }
+        }
+    }
+}
+
+/* fsa_cond_se on a map whose every block is code (sigma 2 cm, state st)
+ * at an interior point, for unit sigma and cells: the table entries times
+ * the margin. *cz height, *cxx along x pointwise (step 0), *cxy from the
+ * diagonal's (cxx + cxy: the sum of the parts), *cfd along x at step D. */
+static void se_public(int st, double D, double *cz, double *cxx, double *cxy, double *cfd)
+{
+    const double sigma = 0.02, h2 = 1.0 / (CELL * CELL), x = 30.3 * CELL, y = 29.6 * CELL;
+    fsa_terrain t;
+    double se_z, se_c, s = sqrt(0.5);
+    int k;
+    terrain(&t, cells_a, blocks_a);
+    for (k = 0; k < FSA_TERRAIN_STAMP_SLOTS(N, N); ++k) {
+        codes[k] = fsa_cond_encode(sigma, st);
+    }
+    assert_true(fabs(fsa_cond_sigma(codes[0]) - sigma) < 1e-12);
+    assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, 0.0, &se_z, &se_c), FSA_OK);
+    *cz = se_z / sigma;
+    *cxx = se_c / (sigma * h2);
+    assert_int_equal(fsa_cond_se(&t, codes, x, y, s, s, 0.0, &se_z, &se_c), FSA_OK);
+    *cxy = se_c / (sigma * h2) - *cxx;
+    assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, D * CELL, &se_z, &se_c), FSA_OK);
+    *cfd = se_c / (sigma * h2);
+}
+
+/* Each tabulated SE (times condition.c's 2 % margin) covers the largest
+ * norm found on a finer grid of places and directions, and is not more
+ * than 3 % above it: for the fit (R = FSA_GOV_COND_RADIUS, state FIT) and
+ * the small one (R = 2, SMALL), the second difference over 0.5, 1 and 2
+ * cells. */
+static void test_se_table(void **state)
+{
+    static const int st[2] = {FSA_COND_FIT, FSA_COND_SMALL}, rs[2] = {FSA_GOV_COND_RADIUS, SMALL_R};
+    static const double Ds[3] = {0.5, 1.0, 2.0};
+    int q, m;
+    (void)state;
+    for (q = 0; q < 2; ++q) {
+        for (m = 0; m < 3; ++m) {
+            double mz, mxx, mxy, mfd, cz, cxx, cxy, cfd;
+            se_maxima(rs[q], Ds[m], &mz, &mxx, &mxy, &mfd);
+            se_public(st[q], Ds[m], &cz, &cxx, &cxy, &cfd);
+            print_message("R = %d D = %.1f: table x margin / recomputed max: height %.5f / %.5f, "
+                          "d2/dx2 %.5f / %.5f, d2/dxdy %.5f / %.5f, second difference %.5f / %.5f\n",
+                          rs[q], Ds[m], cz, mz, cxx, mxx, cxy, mxy, cfd, mfd);
+            assert_true(cz >= mz && cz <= 1.03 * mz);
+            assert_true(cxx >= mxx && cxx <= 1.03 * mxx);
+            assert_true(cxy >= mxy && cxy <= 1.03 * mxy);
+            assert_true(cfd >= mfd && cfd <= 1.03 * mfd);
+        }
+    }
+}
+
 /* The bias test over a block (condition.c, BLOCK_Z). On a quadratic under
  * 2 cm of noise no interior block of 40 maps takes the small fit (nominal
  * false alarm 3e-7 a block). On
@@ -607,6 +762,7 @@ int main(void)
         cmocka_unit_test(test_quadratic_coverage),
         cmocka_unit_test(test_mixed_stencil_coverage),
         cmocka_unit_test(test_block_constants),
+        cmocka_unit_test(test_se_table),
         cmocka_unit_test(test_block_bias_test),
         cmocka_unit_test(test_governor_smooth_noisy),
         cmocka_unit_test(test_governor_sharp_feature),
