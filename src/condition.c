@@ -41,9 +41,13 @@ static const double RHO2[17] = {0.0,     0.0,     0.0,     3.07543, 4.12840, 4.4
  * fractions), of the Catmull-Rom weights of the height, of d2/dx2 and of
  * d2/dxdy (per cell^2) composed with the fit's height kernel f of half-size
  * R (index R; 0: no fit), for unit noise: the standard errors of a bicubic
- * query of the fitted map. Computed by the independent program of
- * test_condition (test_se_table), which also checks them against a Monte
- * Carlo of the map itself. SE_MARGIN covers the grid's step. */
+ * query of the fitted map. SE_MARGIN covers the grid's step.
+ * test_condition recomputes the entries fsa_cond_se reads (R =
+ * FSA_GOV_COND_RADIUS and the small fit's 2, with SE_FD) on finer grids
+ * from brute-force kernels and checks margin x table covers each maximum
+ * by at most 3 % (test_se_table), and checks the height's and the one-cell
+ * second difference's tabulated SE against a Monte Carlo of the fitted
+ * map itself (test_se_monte_carlo). */
 static const double SE_Z[17] = {1.0, 0.75604, 0.40750, 0.28946, 0.22627, 0.18629, 0.15854,
                                 0.13809, 0.12236, 0.10988, 0.09973, 0.09130, 0.08420, 0.07813,
                                 0.07287, 0.06828, 0.06424};

@@ -491,6 +491,97 @@ static void test_se_table(void **state)
     }
 }
 
+/* The place (*px, *py) in the cell, on a 33 x 33 grid, of the largest norm
+ * of the height (D = 0) or of the second difference along x over D cells
+ * of kernel r's bicubic; returns that norm. */
+static double se_argmax(int r, double D, double *px, double *py)
+{
+    static double f[(2 * KMAX + 1) * (2 * KMAX + 1)], G[SE_G * SE_G];
+    double best = 0.0;
+    int i, j;
+    lpa_kernel(r, f);
+    for (j = 0; j <= 32; ++j) {
+        for (i = 0; i <= 32; ++i) {
+            double fx = i / 32.0, fy = j / 32.0, nv;
+            memset(G, 0, sizeof G);
+            if (D > 0.0) {
+                se_add(f, r, fx + D, fy, 0, 0, 1.0 / (D * D), G);
+                se_add(f, r, fx, fy, 0, 0, -2.0 / (D * D), G);
+                se_add(f, r, fx - D, fy, 0, 0, 1.0 / (D * D), G);
+            } else {
+                se_add(f, r, fx, fy, 0, 0, 1.0, G);
+            }
+            nv = se_norm(G);
+            if (nv > best) {
+                best = nv;
+                *px = fx;
+                *py = fy;
+            }
+        }
+    }
+    return best;
+}
+
+/* Monte Carlo of the map itself: flat ground under 2 cm of declared noise
+ * (the tile's variance layer) fitted by fsa_cond_ingest over 300 seeds;
+ * at the place in the cell where the height's SE peaks (and, for the
+ * second difference along x over one cell, where that one's does), every
+ * interior cell's query. The empirical RMS over what fsa_cond_se reports
+ * must be <= 1 (the table bounds the error) and, for the height, >= 0.8
+ * (the table is its maximum, not a loose bound: expected 1 / 1.02). */
+static void test_se_monte_carlo(void **state)
+{
+    const double sigma = 0.02;
+    double zx = 0.0, zy = 0.0, cx = 0.0, cy = 0.0, nz, nc, ssz = 0.0, ssc = 0.0, sez = 0.0, sec = 0.0;
+    int seed, n = 0;
+    (void)state;
+    nz = se_argmax(FSA_GOV_COND_RADIUS, 0.0, &zx, &zy);
+    nc = se_argmax(FSA_GOV_COND_RADIUS, 1.0, &cx, &cy);
+    for (seed = 1; seed <= 300; ++seed) {
+        fsa_terrain t;
+        fsa_tile tl;
+        uint64_t s = 9000u + (uint64_t)seed;
+        int k, i, j;
+        terrain(&t, cells_a, blocks_a);
+        memset(codes, 0, sizeof codes);
+        for (k = 0; k < N * N; ++k) {
+            th[k] = (float)(sigma * gauss(&s));
+            tv[k] = (float)(sigma * sigma);
+        }
+        tl = tile_of(tv);
+        assert_int_equal(fsa_cond_ingest(&t, codes, &tl, 0.0, NULL), FSA_OK);
+        for (j = 16; j <= 46; ++j) {
+            for (i = 16; i <= 46; ++i) {
+                double x = (i + zx) * CELL, y = (j + zy) * CELL, z, zf, zb, se_z, se_c, cf;
+                assert_int_equal(fsa_terrain_height(&t, x, y, &z, NULL, NULL), FSA_OK);
+                assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, 0.0, &se_z, &se_c), FSA_OK);
+                ssz += z * z;
+                sez += se_z * se_z;
+                x = (i + cx) * CELL;
+                y = (j + cy) * CELL;
+                assert_int_equal(fsa_terrain_height(&t, x, y, &z, NULL, NULL), FSA_OK);
+                assert_int_equal(fsa_terrain_height(&t, x + CELL, y, &zf, NULL, NULL), FSA_OK);
+                assert_int_equal(fsa_terrain_height(&t, x - CELL, y, &zb, NULL, NULL), FSA_OK);
+                assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, CELL, &se_z, &se_c), FSA_OK);
+                cf = (zf - 2.0 * z + zb) / (CELL * CELL);
+                ssc += cf * cf;
+                sec += se_c * se_c;
+                n++;
+            }
+        }
+    }
+    print_message("Monte Carlo R = %d, %d queries: height at (%.3f, %.3f) RMS/SE %.4f (RMS/(sigma x "
+                  "recomputed norm) %.4f); second difference along x over 1 cell at (%.3f, %.3f) RMS/SE "
+                  "%.4f (RMS/(sigma x norm) %.4f)\n",
+                  FSA_GOV_COND_RADIUS, n, zx, zy, sqrt(ssz / sez), sqrt(ssz / n) / (sigma * nz), cx, cy,
+                  sqrt(ssc / sec), sqrt(ssc / n) / (sigma * nc / (CELL * CELL)));
+    assert_true(sqrt(ssz / sez) <= 1.0 && sqrt(ssz / sez) >= 0.8);
+    assert_true(sqrt(ssc / sec) <= 1.0 && sqrt(ssc / sec) >= 0.5);
+    /* the map's own error against the recomputed norm: the kernel is the fit's */
+    assert_true(fabs(sqrt(ssz / n) / (sigma * nz) - 1.0) < 0.03);
+    assert_true(fabs(sqrt(ssc / n) / (sigma * nc / (CELL * CELL)) - 1.0) < 0.03);
+}
+
 /* The bias test over a block (condition.c, BLOCK_Z). On a quadratic under
  * 2 cm of noise no interior block of 40 maps takes the small fit (nominal
  * false alarm 3e-7 a block). On
@@ -763,6 +854,7 @@ int main(void)
         cmocka_unit_test(test_mixed_stencil_coverage),
         cmocka_unit_test(test_block_constants),
         cmocka_unit_test(test_se_table),
+        cmocka_unit_test(test_se_monte_carlo),
         cmocka_unit_test(test_block_bias_test),
         cmocka_unit_test(test_governor_smooth_noisy),
         cmocka_unit_test(test_governor_sharp_feature),
