@@ -65,8 +65,8 @@ static const double SE_XY[17] = {3.81250, 1.45493, 0.29393, 0.10804, 0.05139, 0.
  * apart (fsa_path_differentiate_at). A second difference is the second
  * derivative averaged over a triangle of half-width D, so it is far
  * smoother than the bicubic's pointwise second derivative (SE_XX); with
- * unequal spacings D1, D2 >= D it is smaller still (checked numerically,
- * test_condition). */
+ * unequal spacings D1, D2 >= D it is smaller still (the Lagrange second
+ * difference's norm: test_condition's test_se_unequal_spacing). */
 static const double FD_STEP[3] = {0.5, 1.0, 2.0};
 static const double SE_FD[3][16] = {
     {2.69021, 0.62087, 0.25804, 0.13607, 0.08207, 0.05400, 0.03777, 0.02765, 0.02096, 0.01634,

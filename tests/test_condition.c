@@ -491,6 +491,42 @@ static void test_se_table(void **state)
     }
 }
 
+/* Unequal spacings (condition.c, SE_FD): the governor's second difference
+ * over three poses h1 and h2 apart is the Lagrange one, 2 (z0 / (h1 (h1 +
+ * h2)) - z1 / (h1 h2) + z2 / (h2 (h1 + h2))); its largest norm over 10
+ * directions 0 .. 90 deg and 17 x 17 places is at most what fsa_cond_se
+ * reports for the smaller spacing (R = FSA_GOV_COND_RADIUS). */
+static void test_se_unequal_spacing(void **state)
+{
+    static const double hs[6][2] = {{1.0, 1.5}, {1.5, 1.0}, {1.0, 2.0}, {1.0, 3.0}, {0.5, 0.75}, {0.6, 1.0}};
+    static double f[(2 * KMAX + 1) * (2 * KMAX + 1)], G[SE_G * SE_G];
+    int p;
+    (void)state;
+    lpa_kernel(FSA_GOV_COND_RADIUS, f);
+    for (p = 0; p < 6; ++p) {
+        double h1 = hs[p][0], h2 = hs[p][1], lo = h1 < h2 ? h1 : h2, worst = 0.0, cz, cxx, cxy, cfd;
+        int d, i, j;
+        for (d = 0; d <= 9; ++d) {
+            double ux = cos(d * M_PI / 18.0), uy = sin(d * M_PI / 18.0);
+            for (j = 0; j <= 16; ++j) {
+                for (i = 0; i <= 16; ++i) {
+                    double fx = i / 16.0, fy = j / 16.0, nv;
+                    memset(G, 0, sizeof G);
+                    se_add(f, FSA_GOV_COND_RADIUS, fx - h1 * ux, fy - h1 * uy, 0, 0, 2.0 / (h1 * (h1 + h2)), G);
+                    se_add(f, FSA_GOV_COND_RADIUS, fx, fy, 0, 0, -2.0 / (h1 * h2), G);
+                    se_add(f, FSA_GOV_COND_RADIUS, fx + h2 * ux, fy + h2 * uy, 0, 0, 2.0 / (h2 * (h1 + h2)), G);
+                    nv = se_norm(G);
+                    worst = nv > worst ? nv : worst;
+                }
+            }
+        }
+        se_public(FSA_COND_FIT, lo, &cz, &cxx, &cxy, &cfd);
+        print_message("spacings %.2f, %.2f cells: largest norm %.5f, fsa_cond_se at %.2f %.5f\n", h1, h2,
+                      worst, lo, cfd);
+        assert_true(worst <= cfd);
+    }
+}
+
 /* The place (*px, *py) in the cell, on a 33 x 33 grid, of the largest norm
  * of the height (D = 0) or of the second difference along x over D cells
  * of kernel r's bicubic; returns that norm. */
@@ -855,6 +891,7 @@ int main(void)
         cmocka_unit_test(test_block_constants),
         cmocka_unit_test(test_se_table),
         cmocka_unit_test(test_se_monte_carlo),
+        cmocka_unit_test(test_se_unequal_spacing),
         cmocka_unit_test(test_block_bias_test),
         cmocka_unit_test(test_governor_smooth_noisy),
         cmocka_unit_test(test_governor_sharp_feature),
