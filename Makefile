@@ -11,6 +11,9 @@
 #   make fuzz-smoke the same, about 10 s each (CI)
 #   make coverage   line and branch coverage of src/ from the cmocka suite (gcovr)
 #   make bench      fsa-bench (and fsa-bench-small): timing and size figures
+#   make bench-toppra TOPPRA_SRC=DIR  fsa against TOPP-RA's C++ backward pass on
+#                   fsa-bench's half-plane cases, one process (DIR: a TOPP-RA
+#                   source tree, not in this repository; not part of make test)
 #   make cross      Cortex-M7 and Cortex-M33 builds of src/: section sizes, worst
 #                   stack depths, RAM budgets (a budget FAIL fails the build)
 #   make target-test  the closed-form, governor and cap-frame tests, a governor
@@ -129,7 +132,7 @@ TEST_CXX = $(wildcard tests/test_*.cpp)
 TEST_BIN = $(TEST_C:tests/%.c=$(B)/tests/%) $(TEST_CXX:tests/%.cpp=$(B)/tests/%)
 TEST_LIBS = -lcmocka -linih -lm
 
-.PHONY: all lib tools tests test demo install install-core deps test-deps lint clean check-core bench cross figures closedloop hil dbc-check spy noise-study \
+.PHONY: all lib tools tests test demo install install-core deps test-deps lint clean check-core bench bench-toppra cross figures closedloop hil dbc-check spy noise-study \
         fuzz fuzz-smoke fuzz-build coverage examples target-test
 
 all: lib tools
@@ -205,12 +208,12 @@ $(B)/fsa-scene: tools/fsa_scene.c include/fsa/config.h | $(B)/tools
 # fsa-bench: the GLPK baseline in its own file; the bundled drive through the
 # LCM and file ports (tools/drive_replay.h: the incremental update's figures).
 $(B)/fsa-bench: tools/fsa_bench.c tools/bench_glpk.c tools/bench_glpk.h tools/drive_replay.h \
-                $(LCM_LIB) $(FILE_LIB) $(LIB) | $(B)/tools
-	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) $(CFLAGS) tools/fsa_bench.c tools/bench_glpk.c $(LCM_LIB) \
+                tools/csv_clip.c tools/csv_clip.h $(LCM_LIB) $(FILE_LIB) $(LIB) | $(B)/tools
+	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) $(CFLAGS) tools/fsa_bench.c tools/bench_glpk.c tools/csv_clip.c $(LCM_LIB) \
 	    $(FILE_LIB) $(LIB) $(LDFLAGS) $(LCM_LIBS) -lglpk -linih -lm -o $@
 
-$(B)/fsa-bench-small: tools/fsa_bench.c $(FILE_LIB) $(SMALL_LIB) | $(B)/tools
-	$(CC) $(BASE_CPPFLAGS) $(SMALL_DEFS) -DFSA_BENCH_SMALL $(CFLAGS) $< $(FILE_LIB) $(SMALL_LIB) $(LDFLAGS) -linih -lm -o $@
+$(B)/fsa-bench-small: tools/fsa_bench.c tools/csv_clip.c tools/csv_clip.h $(FILE_LIB) $(SMALL_LIB) | $(B)/tools
+	$(CC) $(BASE_CPPFLAGS) $(SMALL_DEFS) -DFSA_BENCH_SMALL $(CFLAGS) $< tools/csv_clip.c $(FILE_LIB) $(SMALL_LIB) $(LDFLAGS) -linih -lm -o $@
 
 # (with the CAN port: test_lcm_daemon reads the daemon's candump logs)
 $(B)/tests/test_lcm_%: tests/test_lcm_%.c tests/support.h $(LCM_LIB) $(CAN_LIB) $(FILE_LIB) $(LIB) | $(B)/tests
@@ -374,6 +377,34 @@ demo: deps
 bench: deps
 	$(MAKE) --no-print-directory $(B)/fsa-bench $(B)/fsa-bench-small
 	$(B)/fsa-bench
+
+# fsa against TOPP-RA (github hungpham2511/toppra, its C++ library under cpp/,
+# CMake + Eigen) on the six half-plane cases of fsa-bench's
+# constraints_vs_toppra, in one process (tools/bench/toppra_peer.cpp). TOPP-RA
+# is not vendored: TOPPRA_SRC is its source tree (the repository's root or
+# its cpp/). Its library is built out of tree under $(B)/toppra (Release,
+# static, Seidel only: no qpOASES, GLPK, Pinocchio, tests or Python); the
+# figures go to $(B)/toppra-peer.json. Not part of make test or CI.
+TOPPRA_SRC ?=
+TOPPRA_CPP  = $(if $(wildcard $(TOPPRA_SRC)/cpp/CMakeLists.txt),$(TOPPRA_SRC)/cpp,$(TOPPRA_SRC))
+TOPPRA_B    = $(B)/toppra
+TOPPRA_REPS ?= 201
+bench-toppra: deps
+	@test -n "$(TOPPRA_SRC)" && test -f "$(TOPPRA_CPP)/src/toppra/algorithm.cpp" || \
+	    { echo "make bench-toppra: TOPPRA_SRC=DIR, a TOPP-RA source tree (git clone https://github.com/hungpham2511/toppra)" >&2; exit 2; }
+	@FSA_EXTRA_PKGS="cmake libeigen3-dev" scripts/install-deps.sh
+	$(MAKE) --no-print-directory $(B)/fsa-bench $(LIB) $(FILE_LIB)
+	cmake -S $(TOPPRA_CPP) -B $(TOPPRA_B) -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTS=OFF \
+	    -DPYTHON_BINDINGS=OFF -DBUILD_SHARED_LIBS=OFF -DTOPPRA_WARN_ON=OFF >$(TOPPRA_B).cmake.log
+	cmake --build $(TOPPRA_B) -j2 >$(TOPPRA_B).build.log
+	$(CC) $(CPPFLAGS) -Itools $(CFLAGS) -c tools/csv_clip.c -o $(B)/tools/csv_clip.o
+	$(CXX) $(CPPFLAGS) -Itools -isystem $(TOPPRA_CPP)/src -isystem $(TOPPRA_B)/src $(EIGEN_CFLAGS:-I%=-isystem %) \
+	    $(CXXFLAGS) -DNDEBUG tools/bench/toppra_peer.cpp $(B)/tools/csv_clip.o $(TOPPRA_B)/src/libtoppra.a \
+	    $(FILE_LIB) $(LIB) $(LDFLAGS) -linih -lm -o $(B)/toppra_peer
+	mkdir -p $(B)/toppra-cases
+	$(B)/fsa-bench --write-cases $(B)/toppra-cases
+	$(B)/toppra_peer --reps $(TOPPRA_REPS) --json $(B)/toppra-peer.json \
+	    $(foreach h,3 24,$(foreach n,64 256 1024,$(B)/toppra-cases/toppra-$(n)x$(h).csv))
 
 # The Cortex-M7 toolchain is needed here only, not by make test.
 cross:

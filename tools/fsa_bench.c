@@ -50,6 +50,7 @@
 #include "fsa/terrain.h"
 #include "fsa/internal/window.h"
 #include "fsa_constraints_csv.h"
+#include "csv_clip.h"
 
 #ifndef FSA_BENCH_SMALL
 #include "bench_glpk.h"
@@ -478,86 +479,6 @@ static void print_default_json(const window_fig *d)
 
 /* ---- --constraints: half-planes -> controllable sets -------------------- */
 
-/* The box every point's polygon is cut from (docs/model.md §FSA: sdd_box plays no
- * role here: the file's half-planes are all there is). */
-#define CSV_BOX_U 1e3   /* |sdd| <= 1000 m/s^2 */
-#define CSV_BOX_X 1e4   /* sd^2 <= 10000 m^2/s^2 (sd <= 100 m/s) */
-#define CSV_EPS 1e-9    /* the clips' on-line tolerance */
-
-typedef struct csv_window {
-    const fsa_constraints *c;
-    fsa_polygon *poly;    /* Omega_k */
-} csv_window;
-
-/* Omega_k's vertices (what the pass reads; not the 648-byte struct). */
-static void csv_polygon(const void *ctx, int k, fsa_polygon *out)
-{
-    const fsa_polygon *p = &((const csv_window *)ctx)->poly[k];
-    int i;
-    out->n = p->n;
-    for (i = 0; i < p->n; ++i) {
-        out->u[i] = p->u[i];
-        out->x[i] = p->x[i];
-        out->label[i] = p->label[i];
-    }
-}
-
-static double csv_s(const void *ctx, int k)
-{
-    return ((const csv_window *)ctx)->c->s[k];
-}
-
-/* Half-planes normalised at a time (fsa_polygon_clip_all's batch). */
-#define CSV_CHUNK 64
-
-/* The core's clip, row by row in order, stopping at the first error. */
-static fsa_status core_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m)
-{
-    int i;
-    for (i = 0; i < m; ++i) {
-        fsa_status st = fsa_polygon_clip(p, &hp[i], CSV_EPS);
-        if (st != FSA_OK) {
-            return st;
-        }
-    }
-    return FSA_OK;
-}
-
-/* Omega_k of every point: the box cut by the point's rows in order (each
- * row normalised by fsa_halfplane_make, clipped a chunk at a time). A row
- * with (a, b) = 0 is c <= 0: with c > 0 nothing is feasible. Returns -1 - k
- * if point k's polygon would exceed FSA_POLY_MAX_VERTS, else 0. */
-static int csv_build(const fsa_constraints *c, fsa_polygon *poly)
-{
-    int k;
-    for (k = 0; k < c->n_points; ++k) {
-        fsa_halfplane hp[CSV_CHUNK];
-        fsa_polygon *p = &poly[k];
-        int r, m = 0;
-        fsa_status st = FSA_OK;
-        (void)fsa_polygon_box(p, -CSV_BOX_U, CSV_BOX_U, 0.0, CSV_BOX_X);
-        for (r = c->first[k]; r <= c->first[k + 1] && st == FSA_OK; ++r) {
-            if (r < c->first[k + 1]) {
-                const double *row = &c->abc[3 * r];
-                fsa_status mk = fsa_halfplane_make(row[0], row[1], row[2], 0, &hp[m]);
-                if (mk == FSA_OK) {
-                    m++;
-                } else if (row[2] > 0.0) {
-                    p->n = 0; /* 0 a + 0 b + c <= 0 with c > 0 */
-                }
-            }
-            if (m == CSV_CHUNK || (r == c->first[k + 1] && m > 0)) {
-                st = core_clip_all(p, hp, m);
-                m = 0;
-            }
-        }
-        if (st != FSA_OK) {
-            return -1 - k;
-        }
-    }
-    return 0;
-}
-
 /* The figures of one half-plane problem. */
 typedef struct csv_figs {
     stats pass;           /* the backward pass alone (fsa_reach_profile), ns */
@@ -574,24 +495,19 @@ static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K
 {
     static double t[3][MAX_REPS];
     csv_window w;
-    fsa_reach_input in;
     int r, rc;
-    w.c = c;
-    w.poly = poly;
-    in.ctx = &w;
-    in.polygon = csv_polygon;
-    in.s = csv_s;
-    rc = csv_build(c, poly);
+    csv_window_init(&w, c, poly);
+    rc = csv_build(&w);
     if (rc != 0) {
         return rc;
     }
     for (r = 0; r < reps; ++r) {
         double t0 = now_ns(), t1, t2, t3;
-        (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
+        (void)csv_pass(&w, K, &f->kept);
         t1 = now_ns();
-        (void)csv_build(c, poly);
+        (void)csv_build(&w);
         t2 = now_ns();
-        (void)fsa_reach_profile(&in, c->n_points, 0.0, K, &f->kept);
+        (void)csv_pass(&w, K, &f->kept);
         t3 = now_ns();
         t[0][r] = t1 - t0;
         t[1][r] = t3 - t1;
@@ -1074,6 +990,43 @@ static int bench_toppra(int n_pts, int reps, toppra_fig out[6])
     return 0;
 }
 
+/* Write the six problems as the files --constraints reads,
+ * DIR/toppra-<points>x<hp>.csv, every number %.17g (read back bit for bit),
+ * so that another solver (tools/bench/toppra_peer.cpp: TOPP-RA) solves the
+ * very rows timed here. 0, or -1 with a message. */
+static int write_toppra_cases(const char *dir, int n_pts)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        const int n = TOPPRA_POINTS[i % 3], h = TOPPRA_HP[i / 3];
+        fsa_constraints c;
+        char name[4096];
+        FILE *f;
+        int k, r, ok;
+        memset(&c, 0, sizeof c);
+        (void)snprintf(name, sizeof name, "%s/toppra-%dx%d.csv", dir, n, h);
+        ok = toppra_problem(n, h, n_pts, &c) == 0 && (f = fopen(name, "w")) != NULL;
+        if (ok) {
+            fprintf(f, "# fsa-bench constraints_vs_toppra: %d points x %d half-planes,\n"
+                       "# a*sdd + b*sd^2 + c <= 0 (box |sdd| <= %g, 0 <= sd^2 <= %g, x_end = 0)\n"
+                       "k,s,a,b,c\n", n, h, CSV_BOX_U, CSV_BOX_X);
+            for (k = 0; k < c.n_points; ++k) {
+                for (r = c.first[k]; r < c.first[k + 1]; ++r) {
+                    fprintf(f, "%d,%.17g,%.17g,%.17g,%.17g\n", k, c.s[k], c.abc[3 * r],
+                            c.abc[3 * r + 1], c.abc[3 * r + 2]);
+                }
+            }
+            ok = fclose(f) == 0;
+        }
+        fsa_constraints_free(&c);
+        if (!ok) {
+            fprintf(stderr, "fsa-bench: %s: cannot write (%s)\n", name, strerror(errno));
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* Whether every case is at least twice as fast as TOPP-RA's. */
 static int toppra_all(const toppra_fig t[6])
 {
@@ -1410,6 +1363,7 @@ static void usage(FILE *f)
 #else
             "usage: fsa-bench [--json] [--reps N]\n"
             "       fsa-bench --constraints FILE [--profile F] [--json] [--reps N]\n"
+            "       fsa-bench --write-cases DIR\n"
             "       fsa-bench --help\n"
             "\n"
             "Without --constraints: per-point time of the total FSA's DSM and SSM\n"
@@ -1434,6 +1388,10 @@ static void usage(FILE *f)
             "    clip_ns_per_halfplane).\n"
             "    A malformed file: FILE:LINE: message, exit status 2.\n"
             "--profile F  with --constraints: write the CSV k,s,cap of sqrt(max K_k).\n"
+            "--write-cases DIR  write the six constraints_vs_toppra problems (64, 256,\n"
+            "    1024 points x 3, 24 half-planes) as DIR/toppra-<points>x<hp>.csv, the\n"
+            "    files --constraints reads (%%.17g: the same rows bit for bit), and exit\n"
+            "    (make bench-toppra feeds them to TOPP-RA).\n"
             "--json       one JSON object instead of the tables.\n"
             "--reps N     repetitions per figure (1..%d, default %d).\n",
             DEFAULT_REPS, CSV_BOX_U, CSV_BOX_X, MAX_REPS, DEFAULT_REPS
@@ -1461,6 +1419,7 @@ int main(int argc, char **argv)
     window_fig wx, ww[2];
     static const double wheel_r[2] = {0.1, 0.3};
     toppra_fig tp[6];
+    const char *cases_dir = NULL;
     drive_fig dv[2];
     fsa_vehicle_model x3_model = exact_vehicle(1).model;
     static char small_out[16384];
@@ -1485,6 +1444,8 @@ int main(int argc, char **argv)
             constraints = argv[++i];
         } else if (strcmp(argv[i], "--profile") == 0 && i + 1 < argc) {
             profile = argv[++i];
+        } else if (strcmp(argv[i], "--write-cases") == 0 && i + 1 < argc) {
+            cases_dir = argv[++i];
 #endif
         } else {
             fprintf(stderr, "fsa-bench: unknown or incomplete option '%s' (see --help)\n", argv[i]);
@@ -1528,6 +1489,15 @@ int main(int argc, char **argv)
     }
     return 0;
 #else
+    if (cases_dir != NULL) {
+        fsa_vehicle v = fsa_vehicle_default();
+        int n_pts = 0;
+        if (build_scene(&v, &n_pts) != 0 || n_pts < 10) {
+            fprintf(stderr, "fsa-bench: could not build the per-point scene\n");
+            return 1;
+        }
+        return write_toppra_cases(cases_dir, n_pts) == 0 ? 0 : 1;
+    }
     if (bench_points(reps, &pf) != 0) {
         return 1;
     }
