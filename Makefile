@@ -384,11 +384,14 @@ bench: deps
 # is not vendored: TOPPRA_SRC is its source tree (the repository's root or
 # its cpp/). Its library is built out of tree under $(B)/toppra (Release,
 # static, Seidel only: no qpOASES, GLPK, Pinocchio, tests or Python); the
-# figures go to $(B)/toppra-peer.json. Not part of make test or CI.
+# figures go to $(B)/toppra-peer.json (fsa-bench --toppra-json reads it), then
+# instructions per call under callgrind (tools/bench/toppra_callgrind.sh, if
+# valgrind is there). Not part of make test or CI.
 TOPPRA_SRC ?=
 TOPPRA_CPP  = $(if $(wildcard $(TOPPRA_SRC)/cpp/CMakeLists.txt),$(TOPPRA_SRC)/cpp,$(TOPPRA_SRC))
 TOPPRA_B    = $(B)/toppra
 TOPPRA_REPS ?= 201
+TOPPRA_CASES = $(foreach h,3 24,$(foreach n,64 256 1024,$(B)/toppra-cases/toppra-$(n)x$(h).csv))
 bench-toppra: deps
 	@test -n "$(TOPPRA_SRC)" && test -f "$(TOPPRA_CPP)/src/toppra/algorithm.cpp" || \
 	    { echo "make bench-toppra: TOPPRA_SRC=DIR, a TOPP-RA source tree (git clone https://github.com/hungpham2511/toppra)" >&2; exit 2; }
@@ -403,8 +406,9 @@ bench-toppra: deps
 	    $(FILE_LIB) $(LIB) $(LDFLAGS) -linih -lm -o $(B)/toppra_peer
 	mkdir -p $(B)/toppra-cases
 	$(B)/fsa-bench --write-cases $(B)/toppra-cases
-	$(B)/toppra_peer --reps $(TOPPRA_REPS) --json $(B)/toppra-peer.json \
-	    $(foreach h,3 24,$(foreach n,64 256 1024,$(B)/toppra-cases/toppra-$(n)x$(h).csv))
+	$(B)/toppra_peer --reps $(TOPPRA_REPS) --json $(B)/toppra-peer.json $(TOPPRA_CASES)
+	@if command -v valgrind >/dev/null; then tools/bench/toppra_callgrind.sh $(B)/toppra_peer $(TOPPRA_CASES); \
+	 else echo "bench-toppra: no valgrind, no instruction counts"; fi
 
 # The Cortex-M7 toolchain is needed here only, not by make test.
 cross:

@@ -891,19 +891,67 @@ static int bench_points(int reps, point_figs *f)
 /* ---- Half-planes -> controllable sets, against TOPP-RA ------------------ */
 
 /* TOPP-RA's C++ library (Seidel LPs), its backward pass on the same kind
- * of raw half-plane problems on this machine, as issue 13 measured it: us
- * for 64, 256, 1024 points at 3 and at 24 half-planes a point. A figure of
- * another process (TOPP-RA is not built here), so a ratio of sessions, not
- * of one run. */
+ * of raw half-plane problems, as issue 13 measured it on ANOTHER MACHINE
+ * (an Intel Xeon, an earlier session): us for 64, 256, 1024 points at 3 and
+ * at 24 half-planes a point. TOPP-RA is not built here, so by default the
+ * ratio is one of machines and sessions, not of one run; --toppra-json
+ * takes the medians toppra_peer measured instead (make bench-toppra: this
+ * machine, on these very rows; its own ratios are the same-process ones). */
 static const int TOPPRA_POINTS[3] = {64, 256, 1024};
 static const int TOPPRA_HP[2] = {3, 24};
-static const double TOPPRA_US[2][3] = {{9.4, 39.0, 162.0}, {31.0, 241.0, 1040.0}};
+static const double TOPPRA_US_ISSUE13[2][3] = {{9.4, 39.0, 162.0}, {31.0, 241.0, 1040.0}};
 
 typedef struct toppra_fig {
     int points, hp_per_point;
     csv_figs f;
+    double toppra_us;     /* TOPP-RA's backward pass, us (toppra_peers's or issue 13's) */
     double ratio;         /* TOPP-RA us / clip + pass median */
 } toppra_fig;
+
+/* Where the TOPP-RA figures come from: issue 13's (NULL) or a toppra_peer
+ * JSON file. */
+typedef struct toppra_peer {
+    const char *file;
+    double us[2][3];      /* toppra_pass_us medians, [hp 3, 24][64, 256, 1024 points] */
+} toppra_peer;
+
+/* The six toppra_pass_us medians of toppra_peer's JSON (tools/bench/
+ * toppra_peer.cpp writes one case a line: "case": "toppra-<n>x<h>", ...
+ * "toppra_pass_us": {"median": X, ...}). 0, or -1 with a message. */
+static int read_toppra_peer(const char *file, toppra_peer *p)
+{
+    static char buf[1 << 16];
+    FILE *f = fopen(file, "r");
+    size_t len;
+    int i;
+    if (f == NULL) {
+        fprintf(stderr, "fsa-bench: %s: %s\n", file, strerror(errno));
+        return -1;
+    }
+    len = fread(buf, 1, sizeof buf - 1, f);
+    buf[len] = '\0';
+    fclose(f);
+    p->file = file;
+    for (i = 0; i < 6; ++i) {
+        char key[64];
+        const char *at, *m;
+        char *end;
+        double us;
+        (void)snprintf(key, sizeof key, "\"case\": \"toppra-%dx%d\"", TOPPRA_POINTS[i % 3],
+                       TOPPRA_HP[i / 3]);
+        at = strstr(buf, key);
+        m = at != NULL ? strstr(at, "\"toppra_pass_us\": {\"median\": ") : NULL;
+        us = m != NULL ? strtod(m + strlen("\"toppra_pass_us\": {\"median\": "), &end) : -1.0;
+        if (m == NULL || !(us > 0.0 && us < 1e9)) {
+            fprintf(stderr, "fsa-bench: %s: no toppra_pass_us median for %d points x %d "
+                            "half-planes (a JSON of make bench-toppra wanted)\n",
+                    file, TOPPRA_POINTS[i % 3], TOPPRA_HP[i / 3]);
+            return -1;
+        }
+        p->us[i / 3][i % 3] = us;
+    }
+    return 0;
+}
 
 /* Problem of n points at h half-planes a point, grid 0.1 m. h = 24: the
  * governor's own rows -- the three planes' half-planes of the per-point
@@ -959,7 +1007,7 @@ static int toppra_problem(int n, int h, int n_pts, fsa_constraints *c)
 }
 
 /* All six cases; 0 or -1. */
-static int bench_toppra(int n_pts, int reps, toppra_fig out[6])
+static int bench_toppra(int n_pts, int reps, const toppra_peer *peer, toppra_fig out[6])
 {
     int a, b;
     for (a = 0; a < 2; ++a) {
@@ -977,7 +1025,8 @@ static int bench_toppra(int n_pts, int reps, toppra_fig out[6])
                      : -1;
             t->points = TOPPRA_POINTS[b];
             t->hp_per_point = TOPPRA_HP[a];
-            t->ratio = TOPPRA_US[a][b] / (t->f.clip_pass.med * 1e-3);
+            t->toppra_us = peer->file != NULL ? peer->us[a][b] : TOPPRA_US_ISSUE13[a][b];
+            t->ratio = t->toppra_us / (t->f.clip_pass.med * 1e-3);
             free(poly);
             free(K);
             fsa_constraints_free(&c);
@@ -1039,11 +1088,18 @@ static int toppra_all(const toppra_fig t[6])
     return 1;
 }
 
-static void print_toppra_text(const toppra_fig t[6])
+static void print_toppra_text(const toppra_fig t[6], const toppra_peer *peer)
 {
     int i;
-    printf("half-planes -> controllable sets (clip + backward pass), against TOPP-RA's C++\n"
-           "  backward pass (Seidel LPs; issue 13's figures on this machine, another process)\n");
+    printf("half-planes -> controllable sets (clip + backward pass), against TOPP-RA's C++\n");
+    if (peer->file != NULL) {
+        printf("  backward pass (Seidel LPs; measured on this machine by toppra_peer, %s:\n"
+               "  another process; its own same-process ratios are the ones to quote)\n",
+               peer->file);
+    } else {
+        printf("  backward pass (Seidel LPs; issue 13's figures from ANOTHER MACHINE, an Intel\n"
+               "  Xeon: not comparable here; make bench-toppra measures TOPP-RA on this one)\n");
+    }
     printf("  %6s %4s %9s %8s %8s %9s %9s %8s %8s\n", "points", "hp", "clip+pass", "p99", "max",
            "pass", "clip_ns", "TOPP-RA", "ratio");
     for (i = 0; i < 6; ++i) {
@@ -1051,12 +1107,12 @@ static void print_toppra_text(const toppra_fig t[6])
         printf("  %6d %4d %9.2f %8.2f %8.2f %9.2f %9.1f %8.1f %7.2fx\n", t[i].points,
                t[i].hp_per_point, f->clip_pass.med * 1e-3, f->clip_pass.p99 * 1e-3,
                f->clip_pass.max * 1e-3, f->pass.med * 1e-3,
-               f->clip.med / (t[i].points * t[i].hp_per_point), TOPPRA_US[i / 3][i % 3], t[i].ratio);
+               f->clip.med / (t[i].points * t[i].hp_per_point), t[i].toppra_us, t[i].ratio);
     }
     printf("  (us; clip_ns per half-plane; ratio = TOPP-RA / clip+pass)\n\n");
 }
 
-static void print_toppra_json(const toppra_fig t[6])
+static void print_toppra_json(const toppra_fig t[6], const toppra_peer *peer)
 {
     int i;
     printf("\"constraints_vs_toppra\": [");
@@ -1067,8 +1123,15 @@ static void print_toppra_json(const toppra_fig t[6])
         json_stats("clip_pass_us", f->clip_pass, 1e-3);
         printf(", ");
         json_stats("pass_us", f->pass, 1e-3);
-        printf(", \"clip_ns_per_halfplane\": %.6g, \"toppra_us\": %.6g, \"ratio_vs_toppra\": %.6g}",
-               f->clip.med / (t[i].points * t[i].hp_per_point), TOPPRA_US[i / 3][i % 3], t[i].ratio);
+        printf(", \"clip_ns_per_halfplane\": %.6g, \"toppra_us\": %.6g, \"ratio_vs_toppra\": %.6g, "
+               "\"toppra_source\": ",
+               f->clip.med / (t[i].points * t[i].hp_per_point), t[i].toppra_us, t[i].ratio);
+        if (peer->file != NULL) {
+            json_str(peer->file);
+        } else {
+            printf("\"issue13_other_machine\"");
+        }
+        printf("}");
     }
     printf("]");
 }
@@ -1363,6 +1426,7 @@ static void usage(FILE *f)
 #else
             "usage: fsa-bench [--json] [--reps N]\n"
             "       fsa-bench --constraints FILE [--profile F] [--json] [--reps N]\n"
+            "       fsa-bench [--json] [--reps N] --toppra-json FILE\n"
             "       fsa-bench --write-cases DIR\n"
             "       fsa-bench --help\n"
             "\n"
@@ -1392,6 +1456,10 @@ static void usage(FILE *f)
             "    1024 points x 3, 24 half-planes) as DIR/toppra-<points>x<hp>.csv, the\n"
             "    files --constraints reads (%%.17g: the same rows bit for bit), and exit\n"
             "    (make bench-toppra feeds them to TOPP-RA).\n"
+            "--toppra-json FILE  constraints_vs_toppra against the TOPP-RA medians of\n"
+            "    make bench-toppra's JSON (toppra_pass_us; this machine, another process)\n"
+            "    instead of issue 13's figures from another machine (toppra_source says\n"
+            "    which).\n"
             "--json       one JSON object instead of the tables.\n"
             "--reps N     repetitions per figure (1..%d, default %d).\n",
             DEFAULT_REPS, CSV_BOX_U, CSV_BOX_X, MAX_REPS, DEFAULT_REPS
@@ -1420,6 +1488,7 @@ int main(int argc, char **argv)
     static const double wheel_r[2] = {0.1, 0.3};
     toppra_fig tp[6];
     const char *cases_dir = NULL;
+    toppra_peer peer = {NULL, {{0.0}}};
     drive_fig dv[2];
     fsa_vehicle_model x3_model = exact_vehicle(1).model;
     static char small_out[16384];
@@ -1446,6 +1515,10 @@ int main(int argc, char **argv)
             profile = argv[++i];
         } else if (strcmp(argv[i], "--write-cases") == 0 && i + 1 < argc) {
             cases_dir = argv[++i];
+        } else if (strcmp(argv[i], "--toppra-json") == 0 && i + 1 < argc) {
+            if (read_toppra_peer(argv[++i], &peer) != 0) {
+                return 2;
+            }
 #endif
         } else {
             fprintf(stderr, "fsa-bench: unknown or incomplete option '%s' (see --help)\n", argv[i]);
@@ -1505,7 +1578,7 @@ int main(int argc, char **argv)
     if (bench_window_model(256, step, cell, map_dim, reps, &x3_model, &wx) != 0) {
         return 1;
     }
-    if (bench_toppra(pf.n_pts, reps, tp) != 0) {
+    if (bench_toppra(pf.n_pts, reps, &peer, tp) != 0) {
         return 1;
     }
     bench_drive(0, &dv[0]);
@@ -1578,7 +1651,7 @@ int main(int argc, char **argv)
             }
             print_drive_json(dv);
             printf(", ");
-            print_toppra_json(tp);
+            print_toppra_json(tp, &peer);
             if (w256 >= 0) {
                 /* issue 12: the same 256-point update on tiles of declared
                  * noise (conditioned when they arrive), and a 64 x 64
@@ -1656,7 +1729,7 @@ int main(int argc, char **argv)
         printf("  (3 LPs / per_point_full_ns, outputs not alike: %.1f)\n\n", ratio_mixed);
         print_exact_text(&xf, pf.n_pts, &wx);
         print_drive_text(dv);
-        print_toppra_text(tp);
+        print_toppra_text(tp, &peer);
         printf("  targets: incremental quasi-3D <= 10 us %s, exact <= 60 us %s; >= 2x TOPP-RA on "
                "every case %s\n\n",
                dv[0].ok && dv[0].inc.med <= 10.0 ? "PASS" : "FAIL",

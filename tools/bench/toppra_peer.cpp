@@ -388,9 +388,11 @@ void write_json(FILE *f, const std::vector<CaseFig> &figs, int reps, const char 
         std::fprintf(f, ", ");
         json_stats(f, "toppra_setup_us", c.toppra_setup);
         std::fprintf(f, ", \"toppra_u_box_rows\": %s", c.u_rows ? "true" : "false");
-        std::fprintf(f, ", \"ratio\": %.6g, \"ratio_p99\": %.6g, \"cap_mps\": %.12g, "
+        std::fprintf(f, ", \"ratio\": %.6g, \"ratio_p99\": %.6g, \"ratio_with_setup\": %.6g, "
+                        "\"cap_mps\": %.12g, "
                         "\"cap_toppra_mps\": %.12g, \"max_abs_dev\": %.3g, \"max_rel_dev\": %.3g}",
-                     c.toppra.med / c.fsa.med, c.toppra.p99 / c.fsa.p99, c.cap_fsa, c.cap_toppra,
+                     c.toppra.med / c.fsa.med, c.toppra.p99 / c.fsa.p99,
+                     (c.toppra.med + c.toppra_setup.med) / c.fsa.med, c.cap_fsa, c.cap_toppra,
                      c.dev_abs, c.dev_rel);
     }
     std::fprintf(f, "\n]}\n");
