@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <memory>
@@ -363,18 +364,19 @@ std::string case_name(const std::string &file)
 
 void write_json(FILE *f, const std::vector<CaseFig> &figs, int reps, const char *cpu)
 {
-    double la[3] = {0, 0, 0};
+    double load1 = 0.0; /* the 1-minute load average, 0 if unknown */
     FILE *lf = std::fopen("/proc/loadavg", "r");
     if (lf != nullptr) {
-        if (std::fscanf(lf, "%lf %lf %lf", &la[0], &la[1], &la[2]) != 3) {
-            la[0] = la[1] = la[2] = 0;
+        char line[128];
+        if (std::fgets(line, sizeof line, lf) != nullptr) {
+            load1 = std::strtod(line, nullptr);
         }
         std::fclose(lf);
     }
     std::fprintf(f, "{\"cpu\": \"%s\", \"loadavg_1min\": %.2f, \"reps\": %d, "
                     "\"toppra_solver\": \"Seidel\", \"tolerance\": {\"abs\": %g, \"rel\": %g}, "
                     "\"cases\": [",
-                 cpu, la[0], reps, TOL_ABS, TOL_REL);
+                 cpu, load1, reps, TOL_ABS, TOL_REL);
     for (size_t i = 0; i < figs.size(); ++i) {
         const CaseFig &c = figs[i];
         std::fprintf(f, "%s\n  {\"case\": \"%s\", \"points\": %d, \"halfplanes_per_point\": %d, "
@@ -407,8 +409,10 @@ int main(int argc, char **argv)
     std::vector<const char *> files;
     for (int i = 1; i < argc; ++i) {
         if (std::strcmp(argv[i], "--reps") == 0 && i + 1 < argc) {
-            reps = std::atoi(argv[++i]);
-            if (reps < 1 || reps > 100000) {
+            char *end = nullptr;
+            const long r = std::strtol(argv[++i], &end, 10);
+            reps = *end == '\0' && r >= 1 && r <= 100000 ? (int)r : 0;
+            if (reps < 1) {
                 std::fprintf(stderr, "toppra_peer: --reps wants 1..100000\n");
                 return 2;
             }
