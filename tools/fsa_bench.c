@@ -1039,43 +1039,6 @@ static int bench_toppra(int n_pts, int reps, const toppra_peer *peer, toppra_fig
     return 0;
 }
 
-/* Write the six problems as the files --constraints reads,
- * DIR/toppra-<points>x<hp>.csv, every number %.17g (read back bit for bit),
- * so that another solver (tools/bench/toppra_peer.cpp: TOPP-RA) solves the
- * very rows timed here. 0, or -1 with a message. */
-static int write_toppra_cases(const char *dir, int n_pts)
-{
-    int i;
-    for (i = 0; i < 6; ++i) {
-        const int n = TOPPRA_POINTS[i % 3], h = TOPPRA_HP[i / 3];
-        fsa_constraints c;
-        char name[4096];
-        FILE *f;
-        int k, r, ok;
-        memset(&c, 0, sizeof c);
-        (void)snprintf(name, sizeof name, "%s/toppra-%dx%d.csv", dir, n, h);
-        ok = toppra_problem(n, h, n_pts, &c) == 0 && (f = fopen(name, "w")) != NULL;
-        if (ok) {
-            fprintf(f, "# fsa-bench constraints_vs_toppra: %d points x %d half-planes,\n"
-                       "# a*sdd + b*sd^2 + c <= 0 (box |sdd| <= %g, 0 <= sd^2 <= %g, x_end = 0)\n"
-                       "k,s,a,b,c\n", n, h, CSV_BOX_U, CSV_BOX_X);
-            for (k = 0; k < c.n_points; ++k) {
-                for (r = c.first[k]; r < c.first[k + 1]; ++r) {
-                    fprintf(f, "%d,%.17g,%.17g,%.17g,%.17g\n", k, c.s[k], c.abc[3 * r],
-                            c.abc[3 * r + 1], c.abc[3 * r + 2]);
-                }
-            }
-            ok = fclose(f) == 0;
-        }
-        fsa_constraints_free(&c);
-        if (!ok) {
-            fprintf(stderr, "fsa-bench: %s: cannot write (%s)\n", name, strerror(errno));
-            return -1;
-        }
-    }
-    return 0;
-}
-
 /* Whether every case is at least twice as fast as TOPP-RA's. */
 static int toppra_all(const toppra_fig t[6])
 {
@@ -1427,7 +1390,6 @@ static void usage(FILE *f)
             "usage: fsa-bench [--json] [--reps N]\n"
             "       fsa-bench --constraints FILE [--profile F] [--json] [--reps N]\n"
             "       fsa-bench [--json] [--reps N] --toppra-json FILE\n"
-            "       fsa-bench --write-cases DIR\n"
             "       fsa-bench --help\n"
             "\n"
             "Without --constraints: per-point time of the total FSA's DSM and SSM\n"
@@ -1452,10 +1414,6 @@ static void usage(FILE *f)
             "    clip_ns_per_halfplane).\n"
             "    A malformed file: FILE:LINE: message, exit status 2.\n"
             "--profile F  with --constraints: write the CSV k,s,cap of sqrt(max K_k).\n"
-            "--write-cases DIR  write the six constraints_vs_toppra problems (64, 256,\n"
-            "    1024 points x 3, 24 half-planes) as DIR/toppra-<points>x<hp>.csv, the\n"
-            "    files --constraints reads (%%.17g: the same rows bit for bit), and exit\n"
-            "    (make bench-toppra feeds them to TOPP-RA).\n"
             "--toppra-json FILE  constraints_vs_toppra against the TOPP-RA medians of\n"
             "    make bench-toppra's JSON (toppra_pass_us; this machine, another process)\n"
             "    instead of issue 13's figures from another machine (toppra_source says\n"
@@ -1487,7 +1445,6 @@ int main(int argc, char **argv)
     window_fig wx, ww[2];
     static const double wheel_r[2] = {0.1, 0.3};
     toppra_fig tp[6];
-    const char *cases_dir = NULL;
     toppra_peer peer = {NULL, {{0.0}}};
     drive_fig dv[2];
     fsa_vehicle_model x3_model = exact_vehicle(1).model;
@@ -1513,8 +1470,6 @@ int main(int argc, char **argv)
             constraints = argv[++i];
         } else if (strcmp(argv[i], "--profile") == 0 && i + 1 < argc) {
             profile = argv[++i];
-        } else if (strcmp(argv[i], "--write-cases") == 0 && i + 1 < argc) {
-            cases_dir = argv[++i];
         } else if (strcmp(argv[i], "--toppra-json") == 0 && i + 1 < argc) {
             if (read_toppra_peer(argv[++i], &peer) != 0) {
                 return 2;
@@ -1562,15 +1517,6 @@ int main(int argc, char **argv)
     }
     return 0;
 #else
-    if (cases_dir != NULL) {
-        fsa_vehicle v = fsa_vehicle_default();
-        int n_pts = 0;
-        if (build_scene(&v, &n_pts) != 0 || n_pts < 10) {
-            fprintf(stderr, "fsa-bench: could not build the per-point scene\n");
-            return 1;
-        }
-        return write_toppra_cases(cases_dir, n_pts) == 0 ? 0 : 1;
-    }
     if (bench_points(reps, &pf) != 0) {
         return 1;
     }
