@@ -1039,6 +1039,52 @@ static int bench_toppra(int n_pts, int reps, const toppra_peer *peer, toppra_fig
     return 0;
 }
 
+/* Write the six problems as the CSV files --constraints reads (DIR/
+ * toppra-<points>x<hp>.csv, %.17g: read back bit for bit), so that another
+ * solver (TOPP-RA) and `fsa-bench --constraints` time the same rows. 0 or
+ * -1 (message printed). */
+static int write_toppra_cases(const char *dir, int n_pts)
+{
+    int a, b;
+    for (a = 0; a < 2; ++a) {
+        for (b = 0; b < 3; ++b) {
+            fsa_constraints c;
+            char name[4096];
+            FILE *f;
+            int k, r, ok;
+            memset(&c, 0, sizeof c);
+            (void)snprintf(name, sizeof name, "%s/toppra-%dx%d.csv", dir, TOPPRA_POINTS[b],
+                           TOPPRA_HP[a]);
+            if (toppra_problem(TOPPRA_POINTS[b], TOPPRA_HP[a], n_pts, &c) != 0) {
+                fsa_constraints_free(&c);
+                fprintf(stderr, "fsa-bench: out of memory\n");
+                return -1;
+            }
+            f = fopen(name, "w");
+            ok = f != NULL;
+            if (ok) {
+                fprintf(f, "# fsa-bench's TOPP-RA case: %d points x %d half-planes "
+                           "a*sdd + b*sd^2 + c <= 0\nk,s,a,b,c\n",
+                        TOPPRA_POINTS[b], TOPPRA_HP[a]);
+                for (k = 0; k < c.n_points; ++k) {
+                    for (r = c.first[k]; r < c.first[k + 1]; ++r) {
+                        fprintf(f, "%d,%.17g,%.17g,%.17g,%.17g\n", k, c.s[k], c.abc[3 * r],
+                                c.abc[3 * r + 1], c.abc[3 * r + 2]);
+                    }
+                }
+                ok = fclose(f) == 0;
+            }
+            fsa_constraints_free(&c);
+            if (!ok) {
+                fprintf(stderr, "fsa-bench: %s: %s\n", name, strerror(errno));
+                return -1;
+            }
+            printf("%s\n", name);
+        }
+    }
+    return 0;
+}
+
 /* Whether every case is at least twice as fast as TOPP-RA's. */
 static int toppra_all(const toppra_fig t[6])
 {
@@ -1389,6 +1435,7 @@ static void usage(FILE *f)
 #else
             "usage: fsa-bench [--json] [--reps N]\n"
             "       fsa-bench --constraints FILE [--profile F] [--json] [--reps N]\n"
+            "       fsa-bench --write-cases DIR\n"
             "       fsa-bench [--json] [--reps N] --toppra-json FILE\n"
             "       fsa-bench --help\n"
             "\n"
@@ -1414,6 +1461,9 @@ static void usage(FILE *f)
             "    clip_ns_per_halfplane).\n"
             "    A malformed file: FILE:LINE: message, exit status 2.\n"
             "--profile F  with --constraints: write the CSV k,s,cap of sqrt(max K_k).\n"
+            "--write-cases DIR  write the six TOPP-RA comparison problems (64, 256, 1024\n"
+            "    points x 3, 24 half-planes) as DIR/toppra-<points>x<hp>.csv, the files\n"
+            "    --constraints reads (%%.17g: the same rows bit for bit), and exit.\n"
             "--toppra-json FILE  constraints_vs_toppra against the TOPP-RA medians of\n"
             "    make bench-toppra's JSON (toppra_pass_us; this machine, another process)\n"
             "    instead of issue 13's figures from another machine (toppra_source says\n"
@@ -1445,6 +1495,7 @@ int main(int argc, char **argv)
     window_fig wx, ww[2];
     static const double wheel_r[2] = {0.1, 0.3};
     toppra_fig tp[6];
+    const char *cases_dir = NULL;
     toppra_peer peer = {NULL, {{0.0}}};
     drive_fig dv[2];
     fsa_vehicle_model x3_model = exact_vehicle(1).model;
@@ -1470,6 +1521,8 @@ int main(int argc, char **argv)
             constraints = argv[++i];
         } else if (strcmp(argv[i], "--profile") == 0 && i + 1 < argc) {
             profile = argv[++i];
+        } else if (strcmp(argv[i], "--write-cases") == 0 && i + 1 < argc) {
+            cases_dir = argv[++i];
         } else if (strcmp(argv[i], "--toppra-json") == 0 && i + 1 < argc) {
             if (read_toppra_peer(argv[++i], &peer) != 0) {
                 return 2;
@@ -1517,6 +1570,15 @@ int main(int argc, char **argv)
     }
     return 0;
 #else
+    if (cases_dir != NULL) {
+        fsa_vehicle v = fsa_vehicle_default();
+        int n_pts = 0;
+        if (build_scene(&v, &n_pts) != 0 || n_pts < 10) {
+            fprintf(stderr, "fsa-bench: could not build the per-point scene\n");
+            return 1;
+        }
+        return write_toppra_cases(cases_dir, n_pts) == 0 ? 0 : 1;
+    }
     if (bench_points(reps, &pf) != 0) {
         return 1;
     }
