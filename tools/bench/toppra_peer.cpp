@@ -10,9 +10,9 @@
  * Both sides solve the same problem: each point's set is the box
  * |sdd| <= 1000, 0 <= sd^2 <= 10000 cut by its rows, x_end = 0, the file's
  * grid.
- *   fsa:     csv_build + csv_pass (tools/csv_clip.h: the calls fsa-bench
- *            times; fsa_halfplane_make + fsa_polygon_clip per row, then
- *            fsa_reach_profile), timed together;
+ *   fsa:     csv_build + csv_pass (tools/csv_clip.h: the very calls
+ *            fsa-bench times, the rows' normalisation, the clips and the
+ *            backward pass of the core's public API), timed together;
  *   TOPP-RA: PathParametrizationAlgorithm::computeControllableSets, its
  *            backward pass (two Seidel 2-D LPs per stage), after the setup
  *            (Solver::initialize: the per-stage LP rows), which is timed
