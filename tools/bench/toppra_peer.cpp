@@ -397,7 +397,11 @@ void write_json(FILE *f, const std::vector<CaseFig> &figs, int reps, const char 
                      (c.toppra.med + c.toppra_setup.med) / c.fsa.med, c.cap_fsa, c.cap_toppra,
                      c.dev_abs, c.dev_rel);
     }
-    std::fprintf(f, "\n]}\n");
+    bool all = !figs.empty();
+    for (const CaseFig &c : figs) {
+        all = all && c.toppra.med >= 2.0 * c.fsa.med;
+    }
+    std::fprintf(f, "\n], \"ratio_ge_2x_every_case\": %s}\n", all ? "true" : "false");
 }
 
 } // namespace
@@ -452,6 +456,11 @@ int main(int argc, char **argv)
                     c.toppra.max * 1e-3, c.toppra_setup.med * 1e-3, c.toppra.med / c.fsa.med,
                     c.dev_rel);
     }
+    bool all = true;
+    for (const CaseFig &c : figs) {
+        all = all && c.toppra.med >= 2.0 * c.fsa.med;
+    }
+    std::printf("  target (issue 13): >= 2x TOPP-RA on every case %s\n", all ? "PASS" : "FAIL");
     std::printf("  (us, medians; ratio = TOPP-RA backward pass / fsa clip + pass; setup: TOPP-RA's\n"
                 "   per-stage LP rows, not in its figure; max_dev: largest |K difference| /\n"
                 "   max(1, |K|), m^2/s^2, every point's lo and hi)\n");
