@@ -31,17 +31,21 @@ void csv_window_init(csv_window *w, const fsa_constraints *c, fsa_polygon *poly)
 /* Half-planes normalised at a time (fsa_polygon_clip_all's batch). */
 #define CSV_CHUNK 64
 
-/* The core's clip, row by row in order, stopping at the first error. */
-static fsa_status core_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m)
+/* Normalise rows [r, r + m) of c into hp (fsa_halfplane_make); returns how
+ * many normalised. A row with (a, b) = 0 is c <= 0: with c > 0 nothing is
+ * feasible (*infeasible = 1); a non-finite one is skipped. */
+static int csv_rows(const fsa_constraints *c, int r, int m, fsa_halfplane *hp, int *infeasible)
 {
-    int i;
+    int i, nh = 0;
     for (i = 0; i < m; ++i) {
-        fsa_status st = fsa_polygon_clip(p, &hp[i], CSV_EPS);
-        if (st != FSA_OK) {
-            return st;
+        const double *row = &c->abc[3 * (r + i)];
+        if (fsa_halfplane_make(row[0], row[1], row[2], 0, &hp[nh]) == FSA_OK) {
+            nh++;
+        } else if (row[2] > 0.0) {
+            *infeasible = 1;
         }
     }
-    return FSA_OK;
+    return nh;
 }
 
 int csv_build(const csv_window *w)
@@ -51,32 +55,28 @@ int csv_build(const csv_window *w)
     for (k = 0; k < c->n_points; ++k) {
         fsa_halfplane hp[CSV_CHUNK];
         fsa_polygon *p = &w->poly[k];
-        int r, m = 0;
-        fsa_status st = FSA_OK;
+        int r, infeasible = 0;
         (void)fsa_polygon_box(p, -CSV_BOX_U, CSV_BOX_U, 0.0, CSV_BOX_X);
-        for (r = c->first[k]; r <= c->first[k + 1] && st == FSA_OK; ++r) {
-            if (r < c->first[k + 1]) {
-                const double *row = &c->abc[3 * r];
-                fsa_status mk = fsa_halfplane_make(row[0], row[1], row[2], 0, &hp[m]);
-                if (mk == FSA_OK) {
-                    m++;
-                } else if (row[2] > 0.0) {
-                    p->n = 0; /* 0 a + 0 b + c <= 0 with c > 0 */
-                }
-            }
-            if (m == CSV_CHUNK || (r == c->first[k + 1] && m > 0)) {
-                st = core_clip_all(p, hp, m);
-                m = 0;
+        for (r = c->first[k]; r < c->first[k + 1] && !infeasible; r += CSV_CHUNK) {
+            int m = c->first[k + 1] - r < CSV_CHUNK ? c->first[k + 1] - r : CSV_CHUNK;
+            int nh = csv_rows(c, r, m, hp, &infeasible);
+            if (!infeasible && fsa_polygon_clip_all(p, hp, nh, CSV_EPS, NULL) != FSA_OK) {
+                return -1 - k;
             }
         }
-        if (st != FSA_OK) {
-            return -1 - k;
+        if (infeasible) {
+            p->n = 0; /* 0 a + 0 b + c <= 0 with c > 0 */
         }
     }
     return 0;
 }
 
 fsa_status csv_pass(const csv_window *w, fsa_interval *K, int *kept)
+{
+    return fsa_reach_profile_arrays(w->poly, w->c->s, w->c->n_points, 0.0, K, kept);
+}
+
+fsa_status csv_pass_callbacks(const csv_window *w, fsa_interval *K, int *kept)
 {
     return fsa_reach_profile(&w->in, w->c->n_points, 0.0, K, kept);
 }

@@ -1,8 +1,8 @@
 /* csv_clip: a raw half-plane problem (ports/file/fsa_constraints_csv.h,
  * rows a*sdd + b*sd^2 + c <= 0) to controllable sets with the core's public
  * calls: every point's polygon Omega_k = the box cut by its rows
- * (fsa_halfplane_make + fsa_polygon_clip), then the backward pass
- * (fsa_reach_profile, x_end = 0). The work fsa-bench --constraints and its
+ * (fsa_halfplane_make + fsa_polygon_clip_all), then the backward pass
+ * (fsa_reach_profile_arrays, x_end = 0). The work fsa-bench --constraints and its
  * constraints_vs_toppra cases time, and tools/bench/toppra_peer.cpp times
  * against TOPP-RA's backward pass: one piece of code, so both measure the
  * same calls of whatever the library is. Tool code (stdio-free, no heap:
@@ -41,9 +41,14 @@ void csv_window_init(csv_window *w, const fsa_constraints *c, fsa_polygon *poly)
 int csv_build(const csv_window *w);
 
 /* The controllable sets K[0..n_points-1] of the polygons csv_build made:
- * fsa_reach_profile with x_end = 0 (restarted before impassable points);
- * *kept: points before the first impassable one. */
+ * fsa_reach_profile_arrays with x_end = 0 (the polygons read in place;
+ * restarted before impassable points); *kept: points before the first
+ * impassable one. */
 fsa_status csv_pass(const csv_window *w, fsa_interval *K, int *kept);
+
+/* The same through the callbacks (fsa_reach_profile, the governor's way):
+ * the same sets bit for bit (fsa-bench checks). */
+fsa_status csv_pass_callbacks(const csv_window *w, fsa_interval *K, int *kept);
 
 #ifdef __cplusplus
 }

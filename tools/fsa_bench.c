@@ -22,6 +22,8 @@
  *       sizeof            every state struct; 512 KiB / 64 KiB budgets
  *   fsa-bench --constraints FILE [--profile F] [--json] [--reps N]
  *       clips + backward pass, and the pass alone, on half-planes from a CSV
+ *   fsa-bench --write-cases DIR
+ *       the six constraints_vs_toppra problems as such CSV files
  *
  * Built a second time as fsa-bench-small (-DFSA_BENCH_SMALL with the small
  * configuration -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128
@@ -488,8 +490,9 @@ typedef struct csv_figs {
     double cap;           /* sqrt(K_0.hi) */
 } csv_figs;
 
-/* Time the problem c (polygons into poly, sets into K). 0, or -1 - k when
- * point k's polygon overflows. */
+/* Time the problem c (polygons into poly, sets into K). 0; -1 - k when
+ * point k's polygon overflows; 1 (message printed) when memory runs out or
+ * the pass over arrays disagrees with the callbacks' pass. */
 static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K, int reps,
                     csv_figs *f)
 {
@@ -500,6 +503,24 @@ static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K
     rc = csv_build(&w);
     if (rc != 0) {
         return rc;
+    }
+    /* The timed pass reads the arrays in place; the callbacks' pass (the
+     * governor's) must give the same sets, bit for bit. */
+    {
+        fsa_interval *K2 = malloc((size_t)c->n_points * sizeof *K2);
+        int kept2 = -1, same;
+        if (K2 == NULL) {
+            fprintf(stderr, "fsa-bench: out of memory\n");
+            return 1;
+        }
+        (void)csv_pass_callbacks(&w, K2, &kept2);
+        (void)csv_pass(&w, K, &f->kept);
+        same = kept2 == f->kept && memcmp(K, K2, (size_t)c->n_points * sizeof *K) == 0;
+        free(K2);
+        if (!same) {
+            fprintf(stderr, "fsa-bench: fsa_reach_profile_arrays and fsa_reach_profile disagree\n");
+            return 1;
+        }
     }
     for (r = 0; r < reps; ++r) {
         double t0 = now_ns(), t1, t2, t3;
@@ -549,7 +570,14 @@ static int run_constraints(const char *file, const char *profile, int json, int 
         fsa_constraints_free(&c);
         return 1;
     }
+    memset(&f, 0, sizeof f);
     rc = csv_time(&c, poly, K, reps, &f);
+    if (rc > 0) {
+        free(poly);
+        free(K);
+        fsa_constraints_free(&c);
+        return 1;
+    }
     if (rc != 0) {
         fprintf(stderr, "fsa-bench: %s: point k = %d: the polygon would exceed FSA_POLY_MAX_VERTS "
                         "vertices\n", file, -1 - rc);
@@ -584,7 +612,7 @@ static int run_constraints(const char *file, const char *profile, int json, int 
                f.clip_pass.med * 1e-3, f.clip_pass.p99 * 1e-3, f.clip_pass.max * 1e-3);
         printf("  backward pass alone    %9.2f %8.2f %8.2f   (fsa_reach_profile, %.1f ns/point)\n",
                f.pass.med * 1e-3, f.pass.p99 * 1e-3, f.pass.max * 1e-3, f.pass.med / c.n_points);
-        printf("  clip: %.1f ns per half-plane (fsa_halfplane_make + fsa_polygon_clip)\n",
+        printf("  clip: %.1f ns per half-plane (fsa_halfplane_make + fsa_polygon_clip_all)\n",
                f.clip.med / c.n_rows);
     }
     if (profile != NULL) {
