@@ -336,6 +336,288 @@ static void test_block_constants(void **state)
     }
 }
 
+/* ---- The SE tables (condition.c: SE_Z, SE_XX, SE_XY, SE_FD) ----
+ * Recomputed here on their own: the brute-force height kernel f of
+ * lpa_kernel composed with Catmull-Rom weights derived from the cubic
+ * Hermite basis (tangents (p[k+1] - p[k-1]) / 2), not terrain.c's
+ * polynomials. A query at logical (gx, gy) adds c times its weights on the
+ * raw cells (the node weights, or their derivatives per cell, times each
+ * node's kernel) to a grid of offsets about cell (0, 0). */
+#define SE_G (2 * (KMAX + 6) + 1) /* offsets -(KMAX + 6) .. KMAX + 6 */
+#define SMALL_R 2                  /* the small fit's half-size (fsa/condition.h) */
+
+/* Catmull-Rom weights of samples -1, 0, 1, 2 at fraction t, or their
+ * first (deriv 1) or second (deriv 2) derivatives in t. */
+static void cr_weights(double t, int deriv, double w[4])
+{
+    double h00, h10, h01, h11;
+    if (deriv == 0) {
+        h00 = 2 * t * t * t - 3 * t * t + 1; h10 = t * t * t - 2 * t * t + t;
+        h01 = -2 * t * t * t + 3 * t * t;    h11 = t * t * t - t * t;
+    } else if (deriv == 1) {
+        h00 = 6 * t * t - 6 * t; h10 = 3 * t * t - 4 * t + 1;
+        h01 = -6 * t * t + 6 * t; h11 = 3 * t * t - 2 * t;
+    } else {
+        h00 = 12 * t - 6; h10 = 6 * t - 4; h01 = -12 * t + 6; h11 = 6 * t - 2;
+    }
+    /* p(t) = h00 p0 + h10 (p1 - p_-1) / 2 + h01 p1 + h11 (p2 - p0) / 2 */
+    w[0] = -0.5 * h10;
+    w[1] = h00 - 0.5 * h11;
+    w[2] = h01 + 0.5 * h10;
+    w[3] = 0.5 * h11;
+}
+
+static void se_add(const double *f, int r, double gx, double gy, int dx, int dy, double c, double *G)
+{
+    int i0 = (int)floor(gx), j0 = (int)floor(gy), n = 2 * r + 1, a, b, u, v;
+    double wx[4], wy[4];
+    cr_weights(gx - i0, dx, wx);
+    cr_weights(gy - j0, dy, wy);
+    for (b = 0; b < 4; ++b) {
+        for (a = 0; a < 4; ++a) {
+            double w = c * wx[a] * wy[b];
+            for (v = -r; v <= r; ++v) {
+                for (u = -r; u <= r; ++u) {
+                    int gi = i0 - 1 + a + u + KMAX + 6, gj = j0 - 1 + b + v + KMAX + 6;
+                    G[gi + SE_G * gj] += w * f[(u + r) + n * (v + r)];
+                }
+            }
+        }
+    }
+}
+
+static double se_norm(const double *G)
+{
+    double ss = 0.0;
+    int k;
+    for (k = 0; k < SE_G * SE_G; ++k) {
+        ss += G[k] * G[k];
+    }
+    return sqrt(ss);
+}
+
+/* Largest norms over a 97 x 97 grid of places in the cell (not the
+ * table's 65 x 65: 1/96 steps fall between its 1/64 ones): height,
+ * d2/dx2 and d2/dxdy per cell^2, and the second difference over D cells
+ * along 19 directions 0 .. 90 deg (the others by the kernel's symmetry)
+ * at 33 x 33 places (the table's: 9 x 8 x 8). */
+static void se_maxima(int r, double D, double *mz, double *mxx, double *mxy, double *mfd)
+{
+    static double f[(2 * KMAX + 1) * (2 * KMAX + 1)], G[SE_G * SE_G];
+    int i, j, d;
+    lpa_kernel(r, f);
+    *mz = *mxx = *mxy = *mfd = 0.0;
+    for (j = 0; j <= 96; ++j) {
+        for (i = 0; i <= 96; ++i) {
+            double fx = i / 96.0, fy = j / 96.0, nz, nxx, nxy;
+            memset(G, 0, sizeof G);
+            se_add(f, r, fx, fy, 0, 0, 1.0, G);
+            nz = se_norm(G);
+            memset(G, 0, sizeof G);
+            se_add(f, r, fx, fy, 2, 0, 1.0, G);
+            nxx = se_norm(G);
+            memset(G, 0, sizeof G);
+            se_add(f, r, fx, fy, 1, 1, 1.0, G);
+            nxy = se_norm(G);
+            *mz = nz > *mz ? nz : *mz;
+            *mxx = nxx > *mxx ? nxx : *mxx;
+            *mxy = nxy > *mxy ? nxy : *mxy;
+        }
+    }
+    for (d = 0; d <= 18; ++d) {
+        double ux = cos(d * M_PI / 36.0), uy = sin(d * M_PI / 36.0);
+        for (j = 0; j <= 32; ++j) {
+            for (i = 0; i <= 32; ++i) {
+                double fx = i / 32.0, fy = j / 32.0, nfd;
+                memset(G, 0, sizeof G);
+                se_add(f, r, fx + D * ux, fy + D * uy, 0, 0, 1.0, G);
+                se_add(f, r, fx, fy, 0, 0, -2.0, G);
+                se_add(f, r, fx - D * ux, fy - D * uy, 0, 0, 1.0, G);
+                nfd = se_norm(G) / (D * D);
+                *mfd = nfd > *mfd ? nfd : *mfd;
+            }
+        }
+    }
+}
+
+/* fsa_cond_se on a map whose every block is code (sigma 2 cm, state st)
+ * at an interior point, for unit sigma and cells: the table entries times
+ * the margin. *cz height, *cxx along x pointwise (step 0), *cxy from the
+ * diagonal's (cxx + cxy: the sum of the parts), *cfd along x at step D. */
+static void se_public(int st, double D, double *cz, double *cxx, double *cxy, double *cfd)
+{
+    const double sigma = 0.02, h2 = 1.0 / (CELL * CELL), x = 30.3 * CELL, y = 29.6 * CELL;
+    fsa_terrain t;
+    double se_z, se_c, s = sqrt(0.5);
+    int k;
+    terrain(&t, cells_a, blocks_a);
+    for (k = 0; k < FSA_TERRAIN_STAMP_SLOTS(N, N); ++k) {
+        codes[k] = fsa_cond_encode(sigma, st);
+    }
+    assert_true(fabs(fsa_cond_sigma(codes[0]) - sigma) < 1e-12);
+    assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, 0.0, &se_z, &se_c), FSA_OK);
+    *cz = se_z / sigma;
+    *cxx = se_c / (sigma * h2);
+    assert_int_equal(fsa_cond_se(&t, codes, x, y, s, s, 0.0, &se_z, &se_c), FSA_OK);
+    *cxy = se_c / (sigma * h2) - *cxx;
+    assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, D * CELL, &se_z, &se_c), FSA_OK);
+    *cfd = se_c / (sigma * h2);
+}
+
+/* Each tabulated SE (times condition.c's 2 % margin) covers the largest
+ * norm found on a finer grid of places and directions, and is not more
+ * than 3 % above it: for the fit (R = FSA_GOV_COND_RADIUS, state FIT) and
+ * the small one (R = 2, SMALL), the second difference over 0.5, 1 and 2
+ * cells. */
+static void test_se_table(void **state)
+{
+    static const int st[2] = {FSA_COND_FIT, FSA_COND_SMALL}, rs[2] = {FSA_GOV_COND_RADIUS, SMALL_R};
+    static const double Ds[3] = {0.5, 1.0, 2.0};
+    int q, m;
+    (void)state;
+    for (q = 0; q < 2; ++q) {
+        for (m = 0; m < 3; ++m) {
+            double mz, mxx, mxy, mfd, cz, cxx, cxy, cfd;
+            se_maxima(rs[q], Ds[m], &mz, &mxx, &mxy, &mfd);
+            se_public(st[q], Ds[m], &cz, &cxx, &cxy, &cfd);
+            print_message("R = %d D = %.1f: table x margin / recomputed max: height %.5f / %.5f, "
+                          "d2/dx2 %.5f / %.5f, d2/dxdy %.5f / %.5f, second difference %.5f / %.5f\n",
+                          rs[q], Ds[m], cz, mz, cxx, mxx, cxy, mxy, cfd, mfd);
+            assert_true(cz >= mz && cz <= 1.03 * mz);
+            assert_true(cxx >= mxx && cxx <= 1.03 * mxx);
+            assert_true(cxy >= mxy && cxy <= 1.03 * mxy);
+            assert_true(cfd >= mfd && cfd <= 1.03 * mfd);
+        }
+    }
+}
+
+/* Unequal spacings (condition.c, SE_FD): the governor's second difference
+ * over three poses h1 and h2 apart is the Lagrange one, 2 (z0 / (h1 (h1 +
+ * h2)) - z1 / (h1 h2) + z2 / (h2 (h1 + h2))); its largest norm over 10
+ * directions 0 .. 90 deg and 17 x 17 places is at most what fsa_cond_se
+ * reports for the smaller spacing (R = FSA_GOV_COND_RADIUS). */
+static void test_se_unequal_spacing(void **state)
+{
+    static const double hs[6][2] = {{1.0, 1.5}, {1.5, 1.0}, {1.0, 2.0}, {1.0, 3.0}, {0.5, 0.75}, {0.6, 1.0}};
+    static double f[(2 * KMAX + 1) * (2 * KMAX + 1)], G[SE_G * SE_G];
+    int p;
+    (void)state;
+    lpa_kernel(FSA_GOV_COND_RADIUS, f);
+    for (p = 0; p < 6; ++p) {
+        double h1 = hs[p][0], h2 = hs[p][1], lo = h1 < h2 ? h1 : h2, worst = 0.0, cz, cxx, cxy, cfd;
+        int d, i, j;
+        for (d = 0; d <= 9; ++d) {
+            double ux = cos(d * M_PI / 18.0), uy = sin(d * M_PI / 18.0);
+            for (j = 0; j <= 16; ++j) {
+                for (i = 0; i <= 16; ++i) {
+                    double fx = i / 16.0, fy = j / 16.0, nv;
+                    memset(G, 0, sizeof G);
+                    se_add(f, FSA_GOV_COND_RADIUS, fx - h1 * ux, fy - h1 * uy, 0, 0, 2.0 / (h1 * (h1 + h2)), G);
+                    se_add(f, FSA_GOV_COND_RADIUS, fx, fy, 0, 0, -2.0 / (h1 * h2), G);
+                    se_add(f, FSA_GOV_COND_RADIUS, fx + h2 * ux, fy + h2 * uy, 0, 0, 2.0 / (h2 * (h1 + h2)), G);
+                    nv = se_norm(G);
+                    worst = nv > worst ? nv : worst;
+                }
+            }
+        }
+        se_public(FSA_COND_FIT, lo, &cz, &cxx, &cxy, &cfd);
+        print_message("spacings %.2f, %.2f cells: largest norm %.5f, fsa_cond_se at %.2f %.5f\n", h1, h2,
+                      worst, lo, cfd);
+        assert_true(worst <= cfd);
+    }
+}
+
+/* The place (*px, *py) in the cell, on a 33 x 33 grid, of the largest norm
+ * of the height (D = 0) or of the second difference along x over D cells
+ * of kernel r's bicubic; returns that norm. */
+static double se_argmax(int r, double D, double *px, double *py)
+{
+    static double f[(2 * KMAX + 1) * (2 * KMAX + 1)], G[SE_G * SE_G];
+    double best = 0.0;
+    int i, j;
+    lpa_kernel(r, f);
+    for (j = 0; j <= 32; ++j) {
+        for (i = 0; i <= 32; ++i) {
+            double fx = i / 32.0, fy = j / 32.0, nv;
+            memset(G, 0, sizeof G);
+            if (D > 0.0) {
+                se_add(f, r, fx + D, fy, 0, 0, 1.0 / (D * D), G);
+                se_add(f, r, fx, fy, 0, 0, -2.0 / (D * D), G);
+                se_add(f, r, fx - D, fy, 0, 0, 1.0 / (D * D), G);
+            } else {
+                se_add(f, r, fx, fy, 0, 0, 1.0, G);
+            }
+            nv = se_norm(G);
+            if (nv > best) {
+                best = nv;
+                *px = fx;
+                *py = fy;
+            }
+        }
+    }
+    return best;
+}
+
+/* Monte Carlo of the map itself: flat ground under 2 cm of declared noise
+ * (the tile's variance layer) fitted by fsa_cond_ingest over 300 seeds;
+ * at the place in the cell where the height's SE peaks (and, for the
+ * second difference along x over one cell, where that one's does), every
+ * interior cell's query. The empirical RMS over what fsa_cond_se reports
+ * must be <= 1 (the table bounds the error) and, for the height, >= 0.8
+ * (the table is its maximum, not a loose bound: expected 1 / 1.02). */
+static void test_se_monte_carlo(void **state)
+{
+    const double sigma = 0.02;
+    double zx = 0.0, zy = 0.0, cx = 0.0, cy = 0.0, nz, nc, ssz = 0.0, ssc = 0.0, sez = 0.0, sec = 0.0;
+    int seed, n = 0;
+    (void)state;
+    nz = se_argmax(FSA_GOV_COND_RADIUS, 0.0, &zx, &zy);
+    nc = se_argmax(FSA_GOV_COND_RADIUS, 1.0, &cx, &cy);
+    for (seed = 1; seed <= 300; ++seed) {
+        fsa_terrain t;
+        fsa_tile tl;
+        uint64_t s = 9000u + (uint64_t)seed;
+        int k, i, j;
+        terrain(&t, cells_a, blocks_a);
+        memset(codes, 0, sizeof codes);
+        for (k = 0; k < N * N; ++k) {
+            th[k] = (float)(sigma * gauss(&s));
+            tv[k] = (float)(sigma * sigma);
+        }
+        tl = tile_of(tv);
+        assert_int_equal(fsa_cond_ingest(&t, codes, &tl, 0.0, NULL), FSA_OK);
+        for (j = 16; j <= 46; ++j) {
+            for (i = 16; i <= 46; ++i) {
+                double x = (i + zx) * CELL, y = (j + zy) * CELL, z, zf, zb, se_z, se_c, cf;
+                assert_int_equal(fsa_terrain_height(&t, x, y, &z, NULL, NULL), FSA_OK);
+                assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, 0.0, &se_z, &se_c), FSA_OK);
+                ssz += z * z;
+                sez += se_z * se_z;
+                x = (i + cx) * CELL;
+                y = (j + cy) * CELL;
+                assert_int_equal(fsa_terrain_height(&t, x, y, &z, NULL, NULL), FSA_OK);
+                assert_int_equal(fsa_terrain_height(&t, x + CELL, y, &zf, NULL, NULL), FSA_OK);
+                assert_int_equal(fsa_terrain_height(&t, x - CELL, y, &zb, NULL, NULL), FSA_OK);
+                assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, CELL, &se_z, &se_c), FSA_OK);
+                cf = (zf - 2.0 * z + zb) / (CELL * CELL);
+                ssc += cf * cf;
+                sec += se_c * se_c;
+                n++;
+            }
+        }
+    }
+    print_message("Monte Carlo R = %d, %d queries: height at (%.3f, %.3f) RMS/SE %.4f (RMS/(sigma x "
+                  "recomputed norm) %.4f); second difference along x over 1 cell at (%.3f, %.3f) RMS/SE "
+                  "%.4f (RMS/(sigma x norm) %.4f)\n",
+                  FSA_GOV_COND_RADIUS, n, zx, zy, sqrt(ssz / sez), sqrt(ssz / n) / (sigma * nz), cx, cy,
+                  sqrt(ssc / sec), sqrt(ssc / n) / (sigma * nc / (CELL * CELL)));
+    assert_true(sqrt(ssz / sez) <= 1.0 && sqrt(ssz / sez) >= 0.8);
+    assert_true(sqrt(ssc / sec) <= 1.0 && sqrt(ssc / sec) >= 0.5);
+    /* the map's own error against the recomputed norm: the kernel is the fit's */
+    assert_true(fabs(sqrt(ssz / n) / (sigma * nz) - 1.0) < 0.03);
+    assert_true(fabs(sqrt(ssc / n) / (sigma * nc / (CELL * CELL)) - 1.0) < 0.03);
+}
+
 /* The bias test over a block (condition.c, BLOCK_Z). On a quadratic under
  * 2 cm of noise no interior block of 40 maps takes the small fit (nominal
  * false alarm 3e-7 a block). On
@@ -607,6 +889,9 @@ int main(void)
         cmocka_unit_test(test_quadratic_coverage),
         cmocka_unit_test(test_mixed_stencil_coverage),
         cmocka_unit_test(test_block_constants),
+        cmocka_unit_test(test_se_table),
+        cmocka_unit_test(test_se_monte_carlo),
+        cmocka_unit_test(test_se_unequal_spacing),
         cmocka_unit_test(test_block_bias_test),
         cmocka_unit_test(test_governor_smooth_noisy),
         cmocka_unit_test(test_governor_sharp_feature),
