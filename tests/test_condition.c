@@ -396,6 +396,22 @@ static double se_norm(const double *G)
     return sqrt(ss);
 }
 
+/* The norm, for unit noise, of the Lagrange second difference of kernel
+ * f's bicubic over the places p - h1 u, p, p + h2 u (cells from the cell's
+ * corner; u a unit direction): weights 2 / (h2 (h1 + h2)), -2 / (h1 h2),
+ * 2 / (h1 (h1 + h2)), i.e. (1, -2, 1) / D^2 for h1 = h2 = D (the
+ * governor's second difference, fsa_path_differentiate_at). G is the
+ * caller's workspace. */
+static double second_difference_norm(const double *f, int r, double fx, double fy, double ux,
+                                     double uy, double h1, double h2, double *G)
+{
+    memset(G, 0, SE_G * SE_G * sizeof G[0]);
+    se_add(f, r, fx + h2 * ux, fy + h2 * uy, 0, 0, 2.0 / (h2 * (h1 + h2)), G);
+    se_add(f, r, fx, fy, 0, 0, -2.0 / (h1 * h2), G);
+    se_add(f, r, fx - h1 * ux, fy - h1 * uy, 0, 0, 2.0 / (h1 * (h1 + h2)), G);
+    return se_norm(G);
+}
+
 /* Largest norms over a 97 x 97 grid of places in the cell (not the
  * table's 65 x 65: 1/96 steps fall between its 1/64 ones): height,
  * d2/dx2 and d2/dxdy per cell^2, and the second difference over D cells
@@ -428,12 +444,7 @@ static void se_maxima(int r, double D, double *mz, double *mxx, double *mxy, dou
         double ux = cos(d * M_PI / 36.0), uy = sin(d * M_PI / 36.0);
         for (j = 0; j <= 32; ++j) {
             for (i = 0; i <= 32; ++i) {
-                double fx = i / 32.0, fy = j / 32.0, nfd;
-                memset(G, 0, sizeof G);
-                se_add(f, r, fx + D * ux, fy + D * uy, 0, 0, 1.0, G);
-                se_add(f, r, fx, fy, 0, 0, -2.0, G);
-                se_add(f, r, fx - D * ux, fy - D * uy, 0, 0, 1.0, G);
-                nfd = se_norm(G) / (D * D);
+                double nfd = second_difference_norm(f, r, i / 32.0, j / 32.0, ux, uy, D, D, G);
                 *mfd = nfd > *mfd ? nfd : *mfd;
             }
         }
@@ -510,12 +521,8 @@ static void test_se_unequal_spacing(void **state)
             double ux = cos(d * M_PI / 18.0), uy = sin(d * M_PI / 18.0);
             for (j = 0; j <= 16; ++j) {
                 for (i = 0; i <= 16; ++i) {
-                    double fx = i / 16.0, fy = j / 16.0, nv;
-                    memset(G, 0, sizeof G);
-                    se_add(f, FSA_GOV_COND_RADIUS, fx - h1 * ux, fy - h1 * uy, 0, 0, 2.0 / (h1 * (h1 + h2)), G);
-                    se_add(f, FSA_GOV_COND_RADIUS, fx, fy, 0, 0, -2.0 / (h1 * h2), G);
-                    se_add(f, FSA_GOV_COND_RADIUS, fx + h2 * ux, fy + h2 * uy, 0, 0, 2.0 / (h2 * (h1 + h2)), G);
-                    nv = se_norm(G);
+                    double nv = second_difference_norm(f, FSA_GOV_COND_RADIUS, i / 16.0, j / 16.0,
+                                                       ux, uy, h1, h2, G);
                     worst = nv > worst ? nv : worst;
                 }
             }
@@ -539,15 +546,13 @@ static double se_argmax(int r, double D, double *px, double *py)
     for (j = 0; j <= 32; ++j) {
         for (i = 0; i <= 32; ++i) {
             double fx = i / 32.0, fy = j / 32.0, nv;
-            memset(G, 0, sizeof G);
             if (D > 0.0) {
-                se_add(f, r, fx + D, fy, 0, 0, 1.0 / (D * D), G);
-                se_add(f, r, fx, fy, 0, 0, -2.0 / (D * D), G);
-                se_add(f, r, fx - D, fy, 0, 0, 1.0 / (D * D), G);
+                nv = second_difference_norm(f, r, fx, fy, 1.0, 0.0, D, D, G);
             } else {
+                memset(G, 0, sizeof G);
                 se_add(f, r, fx, fy, 0, 0, 1.0, G);
+                nv = se_norm(G);
             }
-            nv = se_norm(G);
             if (nv > best) {
                 best = nv;
                 *px = fx;
