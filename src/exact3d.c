@@ -45,7 +45,8 @@ fsa_status fsa_x3_build(const fsa_vehicle *v, const fsa_path_point *pt, int n_co
     int i;
     if (v == NULL || pt == NULL || contact_w == NULL || normal_w == NULL || out == NULL ||
         fsa_vehicle_validate(v) != FSA_OK || pt->status != FSA_OK || n_contacts < 1 ||
-        n_contacts > FSA_X3_MAX_CONTACTS) {
+        n_contacts > FSA_X3_MAX_CONTACTS ||
+        (n_contacts < FSA_WHEELS && v->load_reserve != 0.0)) { /* no static shares */
         return FSA_E_ARG;
     }
     R = &pt->pose.R;
@@ -63,6 +64,13 @@ fsa_status fsa_x3_build(const fsa_vehicle *v, const fsa_path_point *pt, int n_co
     for (i = 0; i < n_contacts; ++i) {
         out->contact[i].r = fsa_m3_tmul_v(R, fsa_v3_sub(contact_w[i], pt->pose.c));
         out->contact[i].n = fsa_m3_tmul_v(R, normal_w[i]);
+        /* The load reserve: each wheel's static share on level ground
+         * (docs/model.md §Load reserve; vehicle.h), for the tricycle's
+         * three contacts or the four wheels. */
+        out->contact[i].reserve_n =
+            n_contacts >= FSA_WHEELS
+                ? fsa_vehicle_reserve_n(v, fsa_vehicle_static_share(v, n_contacts, i))
+                : 0.0;
         if (!finite3(out->contact[i].r) || !finite3(out->contact[i].n)) {
             return FSA_E_ARG;
         }
@@ -166,7 +174,8 @@ static int problem_ok(const fsa_x3_problem *p)
         return 0;
     }
     for (i = 0; i < p->n_contacts; ++i) {
-        if (!finite3(p->contact[i].r) || !finite3(p->contact[i].n)) {
+        if (!finite3(p->contact[i].r) || !finite3(p->contact[i].n) ||
+            !nonneg(p->contact[i].reserve_n)) {
             return 0;
         }
     }
@@ -214,6 +223,31 @@ static void put_motion(const fsa_x3_problem *p, int gyroscopic, fsa_lp *lp)
     lp->b[3] = lp->b[4] = lp->b[5] = 0.0;
 }
 
+/* The load reserve (docs/model.md §Load reserve): f_i = R_i n_i + f_i'
+ * with f_i' in the pyramid, so the contacts' columns supply the motion's
+ * wrench less the reserve forces' wrench about the CG (per unit mass, as
+ * the right-hand side). A contact without a reserve leaves b as it is,
+ * bit for bit. */
+static void put_reserve(const fsa_x3_problem *p, fsa_lp *lp)
+{
+    double inv_m = 1.0 / p->mass_kg;
+    int i;
+    for (i = 0; i < p->n_contacts; ++i) {
+        fsa_vec3 f, m;
+        if (p->contact[i].reserve_n == 0.0) {
+            continue;
+        }
+        f = fsa_v3_scale(fsa_v3_unit(p->contact[i].n), p->contact[i].reserve_n * inv_m);
+        m = fsa_v3_cross(p->contact[i].r, f);
+        lp->b[0] -= f.x;
+        lp->b[1] -= f.y;
+        lp->b[2] -= f.z;
+        lp->b[3] -= m.x;
+        lp->b[4] -= m.y;
+        lp->b[5] -= m.z;
+    }
+}
+
 /* The edge rays of contact i's pyramid (exact3d.h): sides columns. */
 static fsa_status put_contact(const fsa_x3_problem *p, const fsa_x3_options *o, int i,
                               fsa_lp *lp)
@@ -256,6 +290,7 @@ fsa_status fsa_x3_lp_setup(const fsa_x3_problem *p, const fsa_x3_options *opt, f
         return FSA_E_CAPACITY;
     }
     put_motion(p, opt->gyroscopic, lp);
+    put_reserve(p, lp);
     for (i = 0; i < p->n_contacts; ++i) {
         fsa_status st = put_contact(p, opt, i, lp);
         if (st != FSA_OK) {

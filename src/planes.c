@@ -55,9 +55,11 @@ static int project_normal(const frame2 *f, fsa_vec3 n, fsa_vec2 *out)
     return 1;
 }
 
-/* A cone contact at world point p with world normal n. */
+/* A cone contact at world point p with world normal n, keeping
+ * reserve_n newton of normal force in reserve (docs/model.md §Load
+ * reserve). */
 static int cone_contact(const frame2 *f, fsa_vec3 c, fsa_vec3 p, fsa_vec3 n, double mu,
-                        fsa_plane_contact *out)
+                        double reserve_n, fsa_plane_contact *out)
 {
     fsa_vec2 nn;
     if (!project_normal(f, n, &nn)) {
@@ -69,6 +71,7 @@ static int cone_contact(const frame2 *f, fsa_vec3 c, fsa_vec3 p, fsa_vec3 n, dou
     out->mu1 = 0.0;
     out->mu2 = mu;
     out->load_n = 0.0;
+    out->reserve_n = reserve_n;
     return 1;
 }
 
@@ -82,6 +85,7 @@ static void box_contact(const frame2 *f, fsa_vec3 c, fsa_vec3 p, double cos_beta
     out->mu1 = v->mu_x;
     out->mu2 = v->mu_y;
     out->load_n = load_n;
+    out->reserve_n = 0.0;
 }
 
 static void plane_axes(const fsa_mat3 *r, fsa_plane_id id, frame2 *f)
@@ -98,31 +102,46 @@ static fsa_status build_contacts(const fsa_vehicle *v, const fsa_pose *ps, fsa_p
                                  const frame2 *f, double w_s_z, fsa_plane_problem *out)
 {
     fsa_plane_contact *c0 = &out->contact[0], *c1 = &out->contact[1];
+    /* The load reserve of each contact: the plane's own static share of
+     * m g0 on level ground (docs/model.md §Load reserve): roll and yaw
+     * half each (the roll plane's rear wheels carry the whole weight, the
+     * yaw plane's axles m g_k / 2 each), pitch b/L front and a/L rear. */
+    double half = fsa_vehicle_reserve_n(v, 0.5);
     fsa_vec3 rear;
     if (id == FSA_PLANE_ROLL) {
         out->friction = FSA_FRICTION_CONE;
-        return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RL], v->mu_y, c0) &&
-                       cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RR], ps->normal[FSA_WHEEL_RR], v->mu_y, c1)
+        return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RL], v->mu_y,
+                            half, c0) &&
+                       cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RR], ps->normal[FSA_WHEEL_RR],
+                                    v->mu_y, half, c1)
                    ? FSA_OK : FSA_E_DEGENERATE;
     }
     rear = fsa_v3_scale(fsa_v3_add(ps->contact[FSA_WHEEL_RL], ps->contact[FSA_WHEEL_RR]), 0.5);
     if (id == FSA_PLANE_YAW) {
-        /* Normal load m g_k / 2 per wheel, g_k = -g . e_z (paper eq. 21);
+        /* Normal load m g_k / 2 per wheel, g_k = -g . e_z (paper eq. 21),
+         * less the reserve, which carries no friction (at least 0);
          * the front wheel steered by the kinematic bicycle's beta,
          * tan(beta) = L W_s.z: cos and sin of atan(t) without trigonometry. */
         double g_k = FSA_G0 * ps->R.m[2][2], t = v->wheelbase_m * w_s_z;
-        double cos_beta = 1.0 / sqrt(1.0 + t * t);
-        box_contact(f, ps->c, ps->contact[FSA_WHEEL_F], cos_beta, t * cos_beta, v,
-                    0.5 * v->mass_kg * g_k, c0);
-        box_contact(f, ps->c, rear, 1.0, 0.0, v, 0.5 * v->mass_kg * g_k, c1);
+        double cos_beta = 1.0 / sqrt(1.0 + t * t), load = 0.5 * v->mass_kg * g_k;
+        if (half > 0.0) {
+            load = load > half ? load - half : 0.0;
+        }
+        box_contact(f, ps->c, ps->contact[FSA_WHEEL_F], cos_beta, t * cos_beta, v, load, c0);
+        box_contact(f, ps->c, rear, 1.0, 0.0, v, load, c1);
         out->friction = FSA_FRICTION_BOX;
         return FSA_OK;
     }
     out->friction = FSA_FRICTION_CONE;
-    return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_F], ps->normal[FSA_WHEEL_F], v->mu_x, c0) &&
+    return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_F], ps->normal[FSA_WHEEL_F], v->mu_x,
+                        fsa_vehicle_reserve_n(v, fsa_vehicle_static_share(v, FSA_WHEELS, FSA_WHEEL_F)),
+                        c0) &&
                    cone_contact(f, ps->c, rear,
                                 fsa_v3_unit(fsa_v3_add(ps->normal[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RR])),
-                                v->mu_x, c1)
+                                v->mu_x,
+                                2.0 * fsa_vehicle_reserve_n(
+                                          v, fsa_vehicle_static_share(v, FSA_WHEELS, FSA_WHEEL_RL)),
+                                c1)
                ? FSA_OK : FSA_E_DEGENERATE;
 }
 

@@ -19,6 +19,7 @@ fsa_vehicle fsa_vehicle_default(void)
     v.mu_y = 0.7;
     v.v_max_mps = 10.0;
     v.wheel_radius_m = 0.0;
+    v.load_reserve = 0.0;
     v.model.kind = FSA_MODEL_QUASI3D;
     v.model.contacts = FSA_CONTACTS_TRICYCLE;
     v.model.friction = FSA_X3_INSCRIBED;
@@ -49,7 +50,8 @@ fsa_status fsa_vehicle_validate(const fsa_vehicle *v)
     if (v == NULL) {
         return FSA_E_ARG;
     }
-    if (!positive(v->mass_kg)) {
+    if (!positive(v->mass_kg) ||
+        !(v->load_reserve >= 0.0 && v->load_reserve <= FSA_LOAD_RESERVE_MAX)) {
         return FSA_E_VEH_MASS;
     }
     if (!positive(v->wheelbase_m) || !positive(v->track_m) || !positive(v->cg_height_m)) {
@@ -92,4 +94,18 @@ fsa_vec3 fsa_vehicle_centre_body(const fsa_vehicle *v, int w)
     fsa_vec3 p = fsa_vehicle_contact_body(v, w);
     p.z += v->wheel_radius_m;
     return p;
+}
+
+double fsa_vehicle_reserve_n(const fsa_vehicle *v, double share)
+{
+    return v->load_reserve * share * v->mass_kg * FSA_G0;
+}
+
+double fsa_vehicle_static_share(const fsa_vehicle *v, int n_contacts, int w)
+{
+    double front = (v->wheelbase_m - v->cg_behind_front_m) / v->wheelbase_m;
+    if (n_contacts == FSA_WHEELS) {
+        return w == FSA_WHEEL_F ? front : 0.5 * (1.0 - front);
+    }
+    return w < 2 ? 0.5 * front : 0.5 * (1.0 - front); /* FL, FR, RL, RR (exact3d.h) */
 }

@@ -120,6 +120,9 @@ enum { FSA_X3_FL = 0, FSA_X3_FR = 1, FSA_X3_RL = 2, FSA_X3_RR = 3, FSA_X3_WHEELS
 typedef struct fsa_x3_contact {
     fsa_vec3 r;  /**< contact - CG, body frame, m */
     fsa_vec3 n;  /**< upward terrain normal, body frame (normalised by fsa_x3_eval) */
+    double reserve_n; /**< normal force kept in reserve, N, >= 0 (docs/model.md
+                       *   §Load reserve): f = reserve_n n + a force in the
+                       *   pyramid; 0: none */
 } fsa_x3_contact;
 
 /** One path point of the exact model: everything in the body frame. */

@@ -45,7 +45,12 @@ typedef struct fsa_plane_contact {
     fsa_vec2 r;      /**< offset from the CG, plane coords, m */
     fsa_vec2 d1, d2; /**< force basis (unit vectors, plane coords) */
     double mu1, mu2; /**< cone: mu2 only; box: along d1 and d2 */
-    double load_n;   /**< box: normal load N, newton; unused for a cone */
+    double load_n;   /**< box: normal load N, newton, net of the load
+                      *   reserve; unused for a cone */
+    double reserve_n;/**< cone: normal force kept in reserve along d1,
+                      *   newton, >= 0 (docs/model.md §Load reserve: the
+                      *   contact's force is reserve_n d1 plus a force in
+                      *   the cone); 0: none; unused for a box */
 } fsa_plane_contact;
 
 typedef struct fsa_plane_problem {

@@ -74,6 +74,11 @@ typedef struct fsa_vehicle {
      *  by r, so the CG is h - r above the centres' plane (h above level
      *  ground, as for r = 0). */
     double wheel_radius_m;
+    /** Load reserve eta, in [0, FSA_LOAD_RESERVE_MAX] (0: none, the
+     *  paper's model): every contact keeps the normal force eta times its
+     *  static share of m g0 on level ground (fsa_vehicle_reserve_n) and
+     *  only the rest carries friction (docs/model.md §Load reserve). */
+    double load_reserve;
     fsa_vehicle_model model; /**< the FSA model (zeroed: quasi-3D) */
 } fsa_vehicle;
 
@@ -85,6 +90,9 @@ enum { FSA_WHEEL_F = 0, FSA_WHEEL_RL = 1, FSA_WHEEL_RR = 2, FSA_WHEELS = 3 };
  *  (tricycle, inscribed 8-sided pyramids, no gyroscopic term). Valid
  *  (fsa_vehicle_validate); no errors; O(1). */
 fsa_vehicle fsa_vehicle_default(void);
+
+/** Largest load reserve (fsa_vehicle.load_reserve). */
+#define FSA_LOAD_RESERVE_MAX 0.5
 
 /** Bounds of every parameter (SI): positive ones (mass, geometry,
  *  inertias, v_max) lie in [FSA_VEH_PARAM_MIN, FSA_VEH_PARAM_MAX] (a point
@@ -99,7 +107,8 @@ fsa_vehicle fsa_vehicle_default(void);
 /**
  * Check that every parameter is finite, within the bounds above, and
  * physically meaningful (the wheel radius: 0 <= r < h, else
- * FSA_E_VEH_GEOMETRY), and that the model choice is one the core has
+ * FSA_E_VEH_GEOMETRY; the load reserve in [0, FSA_LOAD_RESERVE_MAX], else
+ * FSA_E_VEH_MASS: it is a fraction of the weight), and that the model choice is one the core has
  * (FSA_E_VEH_MODEL: an unknown kind, QUASI3D with four contacts, or an
  * EXACT3D field out of range).
  * @return FSA_OK or the first failing FSA_E_VEH_* code (FSA_E_ARG for NULL).
@@ -118,6 +127,20 @@ fsa_vec3 fsa_vehicle_contact_body(const fsa_vehicle *v, int w);
  *  raised by the wheel radius, (., ., -(h - r)) (for r = 0 the contact's,
  *  bit for bit). */
 fsa_vec3 fsa_vehicle_centre_body(const fsa_vehicle *v, int w);
+
+/** The reserved normal force of one contact, N (docs/model.md §Load
+ *  reserve): load_reserve * share * m * g0, share the contact's static
+ *  fraction of the weight on level ground (b/L front and a/L rear for the
+ *  tricycle's axles; a rear wheel a/(2L); MODEL.md §3). v is not checked
+ *  (must be valid); share in [0, 1]. 0 when load_reserve is 0. No
+ *  errors; O(1). */
+double fsa_vehicle_reserve_n(const fsa_vehicle *v, double share);
+
+/** Static fraction of the weight on level ground of contact w of a set of
+ *  n_contacts (FSA_WHEELS: F b/L, RL and RR a/(2L); FSA_X3_WHEELS4 = 4:
+ *  FL and FR b/(2L), RL and RR a/(2L)), the shares bumpsim's
+ *  static_normal uses. v valid; no errors; O(1). */
+double fsa_vehicle_static_share(const fsa_vehicle *v, int n_contacts, int w);
 
 #ifdef __cplusplus
 }

@@ -97,7 +97,9 @@ fsa_file_status fsa_read_path_csv(const char *path, double **xy, int *n,
  *   mass (kg), wheelbase (m), track (m), cg_behind_front (m), cg_height (m),
  *   ixx, iyy, izz (kg m^2), mu_x, mu_y (-), v_max (m/s);
  * optionally wheel_radius (m, 0 <= r < cg_height; default 0: point
- * contacts, fsa/wheel.h);
+ * contacts, fsa/wheel.h) and load_reserve (fraction in [0, 0.5] of each
+ * wheel's static load kept as normal force, default 0; docs/model.md
+ * §Load reserve);
  * and, optionally, the model choice (vehicle.h fsa_vehicle_model, model.h):
  *   model = quasi3d | exact3d          (default quasi3d: the paper's planes)
  *   contacts = tricycle | four         (exact3d; default tricycle)
@@ -145,9 +147,9 @@ typedef struct fsa_ini_key {
 fsa_file_status fsa_read_ini(const char *path, const fsa_ini_key *keys, int n_keys,
                              int *key_line, fsa_file_error *err);
 
-/** Keys of the [vehicle] section: 12 numbers (11 required, wheel_radius
- *  optional), then the 5 model keys. */
-#define FSA_INI_VEHICLE_KEYS 17
+/** Keys of the [vehicle] section: 13 numbers (11 required, wheel_radius
+ *  and load_reserve optional), then the 5 model keys. */
+#define FSA_INI_VEHICLE_KEYS 18
 
 /** What the [vehicle] keys are read into (fsa_ini_vehicle_keys). */
 typedef struct fsa_ini_vehicle {

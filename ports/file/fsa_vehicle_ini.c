@@ -25,6 +25,7 @@ static const struct veh_key {
     {"mu_y", offsetof(fsa_vehicle, mu_y)},
     {"v_max", offsetof(fsa_vehicle, v_max_mps)},
     {"wheel_radius", offsetof(fsa_vehicle, wheel_radius_m)}, /* optional, default 0 */
+    {"load_reserve", offsetof(fsa_vehicle, load_reserve)},   /* optional, default 0 */
 };
 #define VEH_KEYS ((int)(sizeof veh_keys / sizeof veh_keys[0]))
 /* The first VEH_REQUIRED numbers are required; the rest default to 0. */

@@ -89,6 +89,15 @@ static void PR(reduce_coordinates)(const fsa_plane_problem *pp, const fsa_vec3 c
     u = fsa_v3(pp->mass_kg * pp->t.a, pp->mass_kg * pp->t.b, pp->inertia_kgm2 * pp->w_s);
     vv = fsa_v3(pp->mass_kg * pp->k.a, pp->mass_kg * pp->k.b, pp->inertia_kgm2 * pp->w_ss);
     q = fsa_v3(-pp->mass_kg * pp->g.a, -pp->mass_kg * pp->g.b, 0.0);
+    if (pp->friction == FSA_FRICTION_CONE &&
+        (pp->contact[0].reserve_n != 0.0 || pp->contact[1].reserve_n != 0.0)) {
+        /* The load reserve (docs/model.md §Load reserve): phi = phi_R +
+         * phi' with phi_R = reserve_n on each d1, so E phi' = U sdd + V x
+         * + Q - E phi_R; E phi_R is the d1 columns weighted. Skipped
+         * without a reserve: today's arithmetic, bit for bit. */
+        q = fsa_v3_sub(q, fsa_v3_add(fsa_v3_scale(col[0], pp->contact[0].reserve_n),
+                                     fsa_v3_scale(col[2], pp->contact[1].reserve_n)));
+    }
     red[j].alpha = red[j].beta = red[j].gamma = 0.0;
 #if PR_WITH_A
     red[j].a[0] = red[j].a[1] = red[j].a[2] = 0.0;
