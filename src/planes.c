@@ -56,8 +56,8 @@ static int project_normal(const frame2 *f, fsa_vec3 n, fsa_vec2 *out)
 }
 
 /* A cone contact at world point p with world normal n, keeping
- * reserve_n newton of normal force in reserve (docs/model.md §Load
- * reserve). */
+ * reserve_n newton of normal force in reserve
+ * (docs/model.md §Load reserve). */
 static int cone_contact(const frame2 *f, fsa_vec3 c, fsa_vec3 p, fsa_vec3 n, double mu,
                         double reserve_n, fsa_plane_contact *out)
 {

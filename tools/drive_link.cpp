@@ -124,9 +124,10 @@ bool write_config(const char *path, const fsa_governor_config &gc, const char *c
     std::fprintf(f, "; written by fsa-drive --daemon\n[vehicle]\nmass = %.17g\nwheelbase = %.17g\n"
                     "track = %.17g\ncg_behind_front = %.17g\ncg_height = %.17g\nixx = %.17g\n"
                     "iyy = %.17g\nizz = %.17g\nmu_x = %.17g\nmu_y = %.17g\nv_max = %.17g\n"
-                    "wheel_radius = %.17g\n",
+                    "wheel_radius = %.17g\nload_reserve = %.17g\n",
                  v.mass_kg, v.wheelbase_m, v.track_m, v.cg_behind_front_m, v.cg_height_m, v.ixx_kgm2,
-                 v.iyy_kgm2, v.izz_kgm2, v.mu_x, v.mu_y, v.v_max_mps, v.wheel_radius_m);
+                 v.iyy_kgm2, v.izz_kgm2, v.mu_x, v.mu_y, v.v_max_mps, v.wheel_radius_m,
+                 v.load_reserve);
     if (m.kind == FSA_MODEL_EXACT3D) {
         std::fprintf(f, "model = exact3d\ncontacts = %s\nfriction = %s\nfriction_sides = %d\ngyroscopic = %d\n",
                      m.contacts == FSA_CONTACTS_FOUR ? "four" : "tricycle",

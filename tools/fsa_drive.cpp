@@ -92,6 +92,12 @@ struct Args {
     // the frame's interval shrunk by that fraction towards 0. 0: rides the
     // FSA's edge, as a time-optimal tracker does.
     double margin = 0.0;
+    // The governor's load reserve (fsa_vehicle.load_reserve): each wheel
+    // keeps this fraction of its static load in the governor's FSAs. The
+    // plant, the offline optimum and the violation checks keep the
+    // vehicle file's (the physics): the reserve's price shows in the lap
+    // ratio, its benefit in the lift-offs.
+    double load_reserve = -1.0;  // < 0: the vehicle file's
     // The link (tools/drive_link.h): in process unless --daemon.
     drive::DaemonOptions link;
 };
@@ -107,7 +113,7 @@ void usage(FILE *f)
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
-        "                 [--margin FRAC] [--tile-piece CELLS] [--csv FILE]\n"
+        "                 [--margin FRAC] [--load-reserve F] [--tile-piece CELLS] [--csv FILE]\n"
         "                 [--daemon FSA_GOVERNOR --lcm-url URL [--can-if IF]\n"
         "                  [--daemon-log FILE] [--wait-s S]]\n\n"
         "Closed loop: the ODE tricycle (bumpsim) along PATH over TERRAIN, the governor\n"
@@ -129,6 +135,9 @@ void usage(FILE *f)
         "quasi3d keeps the vehicle file's model (a mismatch: the plant is not it).\n"
         "--margin [0]: the controller tracks (1 - FRAC) x the cap and uses the frame's\n"
         "interval shrunk by FRAC towards 0 (0: it rides the FSA's edge).\n"
+        "--load-reserve [the vehicle's]: the governor's vehicle keeps F (0 .. 0.5) of each\n"
+        "wheel's static load as normal force (docs/model.md, Load reserve); the plant, the\n"
+        "offline optimum and the violation checks keep the vehicle file's.\n"
         "--tile-piece [0]: in process, each tile is ingested in pieces of CELLS x CELLS\n"
         "(32: as the daemon receives them over LCM; 0: whole).\n"
         "--cell [0.25] and --horizon [30]: the governor's map cell and look-ahead (its\n"
@@ -196,6 +205,7 @@ bool parse(int argc, char **argv, Args *a)
             ok = m != nullptr && (std::strcmp(m, "exact3d") == 0 || std::strcmp(m, "quasi3d") == 0);
             a->gov_quasi3d = ok && std::strcmp(m, "quasi3d") == 0;
         }
+        else if (k == "--load-reserve") ok = num(&a->load_reserve) && a->load_reserve >= 0.0 && a->load_reserve <= FSA_LOAD_RESERVE_MAX;
         else if (k == "--margin") ok = num(&a->margin) && a->margin >= 0.0 && a->margin < 0.5;
         else if (k == "--daemon") ok = (a->link.exe = val()) != nullptr;
         else if (k == "--lcm-url") ok = (a->link.lcm_url = val()) != nullptr;
@@ -674,6 +684,9 @@ int main(int argc, char **argv)
     // The governor in the loop.
     fsa_governor_config gc = fsa_governor_config_default();
     gc.vehicle = veh;
+    if (a.load_reserve >= 0.0) {
+        gc.vehicle.load_reserve = a.load_reserve;  // the governor's only (Args::load_reserve)
+    }
     gc.cell_m = a.cell;
     gc.step_m = a.cell;
     gc.horizon_m = a.horizon;

@@ -128,10 +128,10 @@ fsa_vec3 fsa_vehicle_contact_body(const fsa_vehicle *v, int w);
  *  bit for bit). */
 fsa_vec3 fsa_vehicle_centre_body(const fsa_vehicle *v, int w);
 
-/** The reserved normal force of one contact, N (docs/model.md §Load
- *  reserve): load_reserve * share * m * g0, share the contact's static
+/** The reserved normal force of one contact, N
+ *  (docs/model.md §Load reserve): load_reserve * share * m * g0, share the contact's static
  *  fraction of the weight on level ground (b/L front and a/L rear for the
- *  tricycle's axles; a rear wheel a/(2L); MODEL.md §3). v is not checked
+ *  tricycle's axles; a rear wheel a/(2L); docs/model.md §Vehicle). v is not checked
  *  (must be valid); share in [0, 1]. 0 when load_reserve is 0. No
  *  errors; O(1). */
 double fsa_vehicle_reserve_n(const fsa_vehicle *v, double share);
