@@ -22,6 +22,7 @@ const char *fsa_status_str(fsa_status st)
     case FSA_E_VEH_SPEED: return "v_max must be finite and > 0";
     case FSA_E_VEH_MODEL:
         return "model must be quasi3d (tricycle contacts) or exact3d with 3..8 friction sides";
+    case FSA_E_VEH_RESERVE: return "load reserve must be in [0, 0.5]";
     case FSA_E_CRC: return "crc mismatch";
     case FSA_E_COUNTER: return "counter 15 (never sent)";
     case FSA_E_CONTENT: return "inconsistent contents";

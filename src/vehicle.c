@@ -50,9 +50,11 @@ fsa_status fsa_vehicle_validate(const fsa_vehicle *v)
     if (v == NULL) {
         return FSA_E_ARG;
     }
-    if (!positive(v->mass_kg) ||
-        !(v->load_reserve >= 0.0 && v->load_reserve <= FSA_LOAD_RESERVE_MAX)) {
+    if (!positive(v->mass_kg)) {
         return FSA_E_VEH_MASS;
+    }
+    if (!(v->load_reserve >= 0.0 && v->load_reserve <= FSA_LOAD_RESERVE_MAX)) {
+        return FSA_E_VEH_RESERVE;
     }
     if (!positive(v->wheelbase_m) || !positive(v->track_m) || !positive(v->cg_height_m)) {
         return FSA_E_VEH_GEOMETRY;

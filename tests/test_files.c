@@ -400,10 +400,10 @@ static void assert_vehicle_equal(const fsa_vehicle *a, const fsa_vehicle *b)
 {
     const double fa[] = {a->mass_kg, a->wheelbase_m, a->track_m, a->cg_behind_front_m,
                          a->cg_height_m, a->ixx_kgm2, a->iyy_kgm2, a->izz_kgm2, a->mu_x, a->mu_y,
-                         a->v_max_mps, a->wheel_radius_m};
+                         a->v_max_mps, a->wheel_radius_m, a->load_reserve};
     const double fb[] = {b->mass_kg, b->wheelbase_m, b->track_m, b->cg_behind_front_m,
                          b->cg_height_m, b->ixx_kgm2, b->iyy_kgm2, b->izz_kgm2, b->mu_x, b->mu_y,
-                         b->v_max_mps, b->wheel_radius_m};
+                         b->v_max_mps, b->wheel_radius_m, b->load_reserve};
     assert_memory_equal(fa, fb, sizeof fa);
     assert_int_equal(a->model.kind, b->model.kind);
     assert_int_equal(a->model.contacts, b->model.contacts);
@@ -478,6 +478,23 @@ static void ini_wheel_radius(void **state)
     expect_vehicle_error(0, "", "wheel_radius = -0.1\n", 13, fsa_status_str(FSA_E_VEH_GEOMETRY));
     expect_vehicle_error(0, "", "wheel_radius = 0.7\n", 13, "wheel_radius = 0.7");
     expect_vehicle_error(0, "", "wheel_radius = nan\n", 13, "is not a finite number");
+}
+
+/* load_reserve: optional (default 0), a fraction; outside [0, 0.5] or
+ * not finite is rejected at its line with the core's message. */
+static void ini_load_reserve(void **state)
+{
+    veh_read r;
+    (void)state;
+    read_vehicle(0, "", "load_reserve = 0.05\n", &r);
+    assert_int_equal(r.st, FSA_FILE_OK);
+    assert_true(r.v.load_reserve == 0.05);
+    read_vehicle(0, "", "", &r);
+    assert_int_equal(r.st, FSA_FILE_OK);
+    assert_true(r.v.load_reserve == 0.0);
+    expect_vehicle_error(0, "", "load_reserve = -0.01\n", 13, fsa_status_str(FSA_E_VEH_RESERVE));
+    expect_vehicle_error(0, "", "load_reserve = 0.6\n", 13, "load_reserve = 0.6");
+    expect_vehicle_error(0, "", "load_reserve = inf\n", 13, "is not a finite number");
 }
 
 /* The model keys: every choice lands in v.model; exact3d-only keys with
@@ -620,6 +637,7 @@ int main(void)
         cmocka_unit_test(ini_invalid_physics),
         cmocka_unit_test(ini_model_keys),
         cmocka_unit_test(ini_wheel_radius),
+        cmocka_unit_test(ini_load_reserve),
         cmocka_unit_test(ini_long_line_is_an_error),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -274,7 +274,7 @@ static void test_argument_rules(void **state)
                                   FSA_E_NO_CONVERGENCE, FSA_E_DEGENERATE, FSA_E_NO_NEIGHBOUR,
                                   FSA_E_VEH_MASS, FSA_E_VEH_GEOMETRY, FSA_E_VEH_CG,
                                   FSA_E_VEH_INERTIA, FSA_E_VEH_FRICTION, FSA_E_VEH_SPEED,
-                                  FSA_E_VEH_MODEL, FSA_E_ABI, FSA_E_LATTICE, FSA_E_CRC,
+                                  FSA_E_VEH_MODEL, FSA_E_VEH_RESERVE, FSA_E_ABI, FSA_E_LATTICE, FSA_E_CRC,
                                   FSA_E_COUNTER, FSA_E_CONTENT, FSA_E_DLC};
         const size_t n = sizeof all / sizeof all[0];
         size_t i, j, named = 0;

@@ -502,7 +502,7 @@ static void test_bad_reserve(void **state)
     (void)state;
     for (i = 0; i < 5; ++i) {
         v.load_reserve = bad[i];
-        assert_int_not_equal(fsa_vehicle_validate(&v), FSA_OK);
+        assert_int_equal(fsa_vehicle_validate(&v), FSA_E_VEH_RESERVE);
         assert_int_not_equal(fsa_eval_point(&v, &pt, NULL, &r), FSA_OK);
         assert_int_equal(fsa_x3_build_tricycle(&v, &pt, &p), FSA_E_ARG);
     }

@@ -47,6 +47,7 @@ typedef enum fsa_status {
     FSA_E_VEH_FRICTION = -14,/**< a friction coefficient negative or not finite */
     FSA_E_VEH_SPEED = -15,   /**< v_max not finite and > 0 */
     FSA_E_VEH_MODEL = -16,   /**< model choice unknown or out of range (vehicle.h) */
+    FSA_E_VEH_RESERVE = -17, /**< load reserve not in [0, 0.5] (vehicle.h) */
     /* A received cap frame that is not what a sender writes (capframe.h,
      * e2e.h): fsa_capframe_decode's and the receiver's verdicts. */
     FSA_E_CRC = -20,         /**< frame CRC mismatch (corruption or another data ID) */

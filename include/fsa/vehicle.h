@@ -108,7 +108,7 @@ fsa_vehicle fsa_vehicle_default(void);
  * Check that every parameter is finite, within the bounds above, and
  * physically meaningful (the wheel radius: 0 <= r < h, else
  * FSA_E_VEH_GEOMETRY; the load reserve in [0, FSA_LOAD_RESERVE_MAX], else
- * FSA_E_VEH_MASS: it is a fraction of the weight), and that the model choice is one the core has
+ * FSA_E_VEH_RESERVE), and that the model choice is one the core has
  * (FSA_E_VEH_MODEL: an unknown kind, QUASI3D with four contacts, or an
  * EXACT3D field out of range).
  * @return FSA_OK or the first failing FSA_E_VEH_* code (FSA_E_ARG for NULL).
