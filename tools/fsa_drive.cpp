@@ -6,7 +6,8 @@
 // checked by the receiver (CRC, data ID, alive counter) and obeyed by a
 // longitudinal controller tracking min(v_desired, cap) with accelerations
 // inside the frame's interval (a lost or bad frame: hold the last good one,
-// then stop on timeout). The governor: the library in process, or the
+// then stop on timeout), its force closed on the measured acceleration by a
+// disturbance observer and commanded ahead of the actuator's lag. The governor: the library in process, or the
 // daemon (--daemon fsa-governor: poses, tiles and the plan over LCM, frames
 // back over candump or SocketCAN, lock-step on its sim clock); the link is
 // tools/drive_link.h, the receiver the library's (fsa_capframe_rx_*).
@@ -53,6 +54,7 @@ namespace {
 constexpr double kG0 = FSA_G0;
 constexpr int64_t kTickUs = 20000;   // control rate 50 Hz, one frame a tick
 constexpr double kTick = kTickUs * 1e-6;
+constexpr double kPi = 3.14159265358979323846;
 
 struct Args {
     const char *asc = nullptr, *path = nullptr, *vehicle = nullptr, *csv = nullptr;
@@ -78,6 +80,13 @@ struct Args {
     double cfm = 1e-5;
     double slip_tol = 0.02;      // m/s
     double tau = kTick;          // controller time constant, s
+    // The longitudinal controller's disturbance observer (ForceObserver):
+    // bandwidth, Hz (0: off, the force open loop as before).
+    double dob_hz = 1.0;
+    double resist_n = 0.0;       // a known resistive force added to the plant (a test), N
+    // --tracker cg: the CG path tracker instead of pure pursuit (Follower).
+    bool cg_tracker = false;
+    bool lead = true;            // --no-lead: command the target force itself (lagged)
     double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
     double tile_piece = 0.0;     // in process: tiles ingested in pieces of this many cells (0: whole)
     uint64_t seed = 1;
@@ -108,6 +117,7 @@ void usage(FILE *f)
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
         "                 [--margin FRAC] [--tile-piece CELLS] [--csv FILE]\n"
+        "                 [--dob-hz HZ] [--no-lead] [--resist-n N] [--tracker pursuit|cg]\n"
         "                 [--daemon FSA_GOVERNOR --lcm-url URL [--can-if IF]\n"
         "                  [--daemon-log FILE] [--wait-s S]]\n\n"
         "Closed loop: the ODE tricycle (bumpsim) along PATH over TERRAIN, the governor\n"
@@ -119,6 +129,15 @@ void usage(FILE *f)
         "The governor predicts over --gov-latency-ms (default latency + the 20 ms\n"
         "frame period + --actuator-ms; 0: no compensation). The controller tracks\n"
         "the cap with time constant --tau [0.02] s. --ignore-cap drives v_desired.\n"
+        "Its force is m (a + g0 sin(pitch)) plus the resistive force a disturbance\n"
+        "observer estimates from the measured acceleration and its actuator model\n"
+        "(bandwidth --dob-hz [1] Hz, |estimate| <= 0.1 m g0; 0: open loop), commanded\n"
+        "so that the lagged actuator reaches it by the end of the tick (--no-lead:\n"
+        "the force itself). --resist-n [0]: a constant force against the motion\n"
+        "added to the plant (the observer's test).\n"
+        "--tracker [pursuit]: pure pursuit from the rear axle (look-ahead\n"
+        "max(2, 0.6 v) m); cg: the CG path tracker (the path's curvature and the\n"
+        "tricycle's crab as feed-forward, lateral and course error feedback).\n"
         "--no-plan: the governor follows the extrapolated arc, not the path.\n"
         "--noise-model [map]: map: each cell's error is the same in every scan (a\n"
         "map's fixed error), its variance sigma^2 in the tile; fused: each scan measures\n"
@@ -189,6 +208,13 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--cell") ok = num(&a->cell) && a->cell >= 0.01;
         else if (k == "--horizon") ok = num(&a->horizon) && a->horizon > 1.0;
         else if (k == "--tile-piece") ok = num(&a->tile_piece) && a->tile_piece >= 0.0 && a->tile_piece <= 4096.0;
+        else if (k == "--dob-hz") ok = num(&a->dob_hz) && a->dob_hz >= 0.0 && a->dob_hz <= 10.0;
+        else if (k == "--resist-n") ok = num(&a->resist_n) && a->resist_n >= 0.0;
+        else if (k == "--tracker") {
+            const char *m = val();
+            ok = m != nullptr && (std::strcmp(m, "cg") == 0 || std::strcmp(m, "pursuit") == 0);
+            a->cg_tracker = ok && std::strcmp(m, "cg") == 0;
+        }
         else if (k == "--actuator-ms") ok = num(&a->actuator_ms) && a->actuator_ms >= 0.0;
         else if (k == "--seed") ok = num(&d) && d >= 0.0, a->seed = (uint64_t)d;
         else if (k == "--gov-model") {
@@ -203,6 +229,7 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--daemon-log") ok = (a->link.log = val()) != nullptr;
         else if (k == "--wait-s") ok = num(&a->link.wait_s) && a->link.wait_s >= 1.0;
         else if (k == "--no-plan") a->plan = false;
+        else if (k == "--no-lead") a->lead = false;
         else if (k == "--ignore-cap") a->ignore_cap = true;
         else if (k == "--help") { usage(stdout); std::exit(0); }
         else ok = false;
@@ -566,11 +593,46 @@ struct Oracle {
     }
 };
 
+// ---- The longitudinal controller's disturbance observer ---------------
+
+// The resistive force along the heading that the force command does not
+// model (the rigid wheels' scrub in a turn, their lateral rows' share
+// along the motion, a resistance like --resist-n, a gravity error), N:
+// from one tick's measured mean acceleration a (the change of the speed
+// along the heading over the tick, m/s^2), the actuator's mean force over
+// that tick from the controller's own model of its actuator (first order,
+// --actuator-ms: here the plant's actuator itself) and gravity's share
+// along the heading (g0 f_z, the mean of the tick's two ends),
+//   d = F_act - m g0 f_z - m a,
+// low-passed with bandwidth hz (first order, discrete at the tick), and
+// bounded by 0.1 m g0 (a rolling-resistance coefficient of 0.1, soft
+// ground; what exceeds it is not a resistance but an impact or a tip,
+// which the force must not chase). Updated only while its inputs mean
+// what they say: moving (above 0.5 m/s at both ends of the tick), tracking
+// (not stopping on full brakes, whose force at rest is the brakes' hold,
+// not the command), the plant settled on its wheels. The force command
+// adds the estimate: m (a_cmd + g0 f_z) + d.
+struct ForceObserver {
+    double alpha = 0.0;  // per-tick gain 1 - exp(-2 pi hz T)
+    double lim = 0.0;    // |d| bound, N
+    double m = 0.0;      // kg
+    double d = 0.0;      // the estimate, N
+    ForceObserver(double hz, double mass)
+        : alpha(1.0 - std::exp(-2.0 * kPi * hz * kTick)), lim(0.1 * mass * kG0), m(mass) {}
+    void update(double a_meas, double f_act_mean, double g_along)
+    {
+        const double raw = f_act_mean - m * g_along - m * a_meas;
+        d += alpha * (raw - d);
+        d = std::fmax(-lim, std::fmin(lim, d));
+    }
+};
+
 // ---- Path following ---------------------------------------------------
 
 struct Follower {
     const fsa_spline *sp;
     double s_h = 0.0;  // progress, horizontal arc length of the nearest point
+    double lat_m = 0.0;  // signed lateral error from the path at s_h (+ left of it), m
     void project(double x, double y)
     {
         double best = INFINITY, at = s_h;
@@ -585,9 +647,31 @@ struct Follower {
             }
         }
         s_h = at;
+        double px, py, ppsi;
+        lat_m = fsa_spline_eval(sp, s_h, &px, &py, &ppsi) == FSA_OK
+                    ? -(x - px) * std::sin(ppsi) + (y - py) * std::cos(ppsi)
+                    : 0.0;
     }
-    // Pure pursuit from the rear axle of the kinematic tricycle.
-    double steer(const fsa_vehicle &v, double x, double y, double psi, double speed) const
+    // The path's curvature at s (central difference of its heading over
+    // 0.2 m), 1/m.
+    double curvature() const { return curvature_at(s_h); }
+    double curvature_at(double s) const
+    {
+        double px, py, p0, p1;
+        const double s0 = std::fmax(0.0, s - 0.1), s1 = std::fmin(sp->length_m, s + 0.1);
+        if (s1 <= s0 || fsa_spline_eval(sp, s0, &px, &py, &p0) != FSA_OK ||
+            fsa_spline_eval(sp, s1, &px, &py, &p1) != FSA_OK) {
+            return 0.0;
+        }
+        return std::remainder(p1 - p0, 2.0 * kPi) / (s1 - s0);
+    }
+    // Pure pursuit from the rear axle of the kinematic tricycle (default).
+    // Its look-ahead of max(2 m, 0.6 v) cuts corners: the plant turns before
+    // a turn of the path and runs inside it (0.37 m on random-3 at 7.9 m/s),
+    // so its curvature is not quite the path's, for which the governor's
+    // FSAs hold; the CG tracker (track) follows the curvature, but measured
+    // over the sweep it did not do better (docs/results.md section 9.3).
+    double pursuit(const fsa_vehicle &v, double x, double y, double psi, double speed) const
     {
         const double b = v.wheelbase_m - v.cg_behind_front_m;
         const double rx = x - b * std::cos(psi), ry = y - b * std::sin(psi);
@@ -602,6 +686,39 @@ struct Follower {
         const double alpha = std::atan2(py - ry, px - rx) - psi;
         const double d = std::hypot(px - rx, py - ry);
         return std::atan2(2.0 * v.wheelbase_m * std::sin(alpha), std::fmax(d, 0.5));
+    }
+    // The CG path tracker (--tracker cg): the path's curvature as feed-forward,
+    // converted for the tricycle's geometry, plus feedback on the CG's
+    // lateral error and course error. The path is the CG's (the governor
+    // poses the CG on it). Rear wheels fixed at b = L - a behind the CG: a
+    // CG circle of curvature k has the rear axle on radius sqrt(1/k^2 - b^2),
+    // so the steering angle is atan(L k / sqrt(1 - (b k)^2)), and the CG's
+    // velocity is asin(b k) off the heading (the crab of docs/results.md
+    // section 7), which the course error uses (the CG's velocity direction,
+    // measured). Feedback: the course error relaxes towards the course that
+    // closes the lateral error at rate kLat (e' = -kLat e), with rate
+    // kCourse (kCourse > kLat: the inner loop faster, a cascade); both
+    // 1/s, independent of speed above kVSoft; below it the gains fall with
+    // the speed (as Stanley's softening constant: at rest a 0.2 m error
+    // must not turn the wheel to its lock). Feed-forward curvature is read
+    // half a tick ahead (the steering is held for the tick). The steering
+    // angle is limited to kLock (the paths' tightest turn, hill-crater's
+    // 8 m, needs 0.20 rad).
+    static constexpr double kLat = 1.5, kCourse = 6.0, kVSoft = 2.0, kLock = 0.6;
+    double track(const fsa_vehicle &v, double course, double speed) const
+    {
+        const double b = v.wheelbase_m - v.cg_behind_front_m;
+        double px, py, ppsi;
+        (void)fsa_spline_eval(sp, s_h, &px, &py, &ppsi);
+        const double vs = std::fmax(speed, kVSoft);
+        const double k_ff = curvature_at(s_h + 0.5 * speed * kTick);
+        const double want = -std::atan(kLat * lat_m / vs);  // course error closing e
+        const double err = std::remainder(course - ppsi, 2.0 * kPi);
+        double k = k_ff - kCourse * (err - want) / vs;
+        const double k_lim = 0.9 / std::fmax(b, 1e-3);  // keep b k < 1 (the rear axle's radius)
+        k = std::fmax(-k_lim, std::fmin(k_lim, k));
+        const double delta = std::atan(v.wheelbase_m * k / std::sqrt(1.0 - b * b * k * k));
+        return std::fmax(-kLock, std::fmin(kLock, delta));
     }
 };
 
@@ -715,7 +832,16 @@ int main(int argc, char **argv)
     po.slip_tol = a.slip_tol;
     const bumpsim::Vehicle pv = plant_vehicle(veh);
     bumpsim::Plant plant(pv, ground, po);
-    plant.place(x0, y0, psi0, 0.0);
+    // The core poses the CG straight above the path's point (MODEL.md, "Pose
+    // on terrain"); bumpsim places it h along the ground's normal from the
+    // point it is given: place it from the point h n below the path's start
+    // (the horizontal part), so that its CG starts on the path (the 20 deg
+    // side slope put it 0.205 m downhill, which the path tracker then had to
+    // close at the start).
+    {
+        const bumpsim::Vec3 n0 = ground.normal(x0, y0);
+        plant.place(x0 - pv.cg_height * n0.x, y0 - pv.cg_height * n0.y, psi0, 0.0);
+    }
     bumpsim::Outcome outcome = bumpsim::fresh_outcome();
 
     FILE *csv = nullptr;
@@ -726,7 +852,8 @@ int main(int argc, char **argv)
     if (csv != nullptr) {
         std::fprintf(csv, "t_s,s_h_m,x_m,y_m,speed_mps,sdd_mps2,cap_mps,frame_cap_mps,sdd_min_mps2,"
                           "sdd_max_mps2,flags,reason,v_opt_mps,viol_model,viol_exact,n_min,mode,"
-                          "exact_lo_mps2,exact_hi_mps2,exact_vtop_mps\n");
+                          "exact_lo_mps2,exact_hi_mps2,exact_vtop_mps,a_cmd_mps2,lat_err_m,kappa_path_1pm,"
+                          "kappa_plant_1pm,dob_n\n");
     }
 
     Follower fol{&sp};
@@ -746,6 +873,20 @@ int main(int argc, char **argv)
     long timeouts = 0, lost = 0, reasons[FSA_REASON_LAST + 2] = {0};
     double lap = INFINITY, v_prev = 0.0, a_cmd = 0.0, force = 0.0, steer = 0.0, worst_x = 0.0;
     bool was_stop = false, in_timeout = false, settled = false;
+    ForceObserver dob(a.dob_hz, pv.mass);
+    // The last tick's inputs to the observer: its mean actuator force, its
+    // start's speed along the heading and gravity share, whether it was
+    // observable (see ForceObserver).
+    double f_mean_prev = 0.0, vf_prev = 0.0, gz_prev = 0.0;
+    bool obs_prev = false;
+    // The controller's realisation of the frames (acc_out): ticks, with
+    // the frame's interval unchanged for kSettleTicks (100 ms, over 3 x the
+    // 30 ms actuator lag), at which the plant's mean acceleration left it
+    // by more than --tol-sdd.
+    constexpr int kSettleTicks = 5;
+    double fr_lo = NAN, fr_hi = NAN, iv_lo = NAN, iv_hi = NAN;
+    int iv_age = 0;
+    long acc_out = 0, acc_ticks = 0;
     int64_t now = 0;
     const double a_lim = 0.5 * veh.mu_x * kG0;  // the cap-ignoring driver's limit
     // A STOP frame (or none, or a stale one) promises nothing: full brakes.
@@ -760,6 +901,9 @@ int main(int argc, char **argv)
         const double v_fwd = vel.x * f.x + vel.y * f.y + vel.z * f.z;
         const double psi = std::atan2(f.y, f.x), v = std::fmax(0.0, v_fwd);
         fol.project(c.x, c.y);
+        if (obs_prev && settled && v_fwd > 0.5 && a.dob_hz > 0.0) {
+            dob.update((v_fwd - vf_prev) / kTick, f_mean_prev, 0.5 * kG0 * (gz_prev + f.z));
+        }
         fsa_vehicle_state st;
         st.stamp_us = now;
         st.x_m = c.x;
@@ -871,6 +1015,12 @@ int main(int argc, char **argv)
         // The check at the vehicle's own point: the last tick's mean sdd
         // at this tick's sd^2.
         const double sdd = ticks > 0 ? (v - v_prev) / kTick : 0.0;
+        // acc_out: this tick's sdd came from the interval obeyed over the
+        // last tick (iv_*), unchanged for iv_age ticks by then.
+        if (iv_age >= kSettleTicks && settled && v > 0.5) {
+            ++acc_ticks;
+            acc_out += sdd < iv_lo - a.tol_u || sdd > iv_hi + a.tol_u;
+        }
         int vm = 0, ve = 0;
         ora_exact.lo = ora_exact.hi = NAN;
         ora_exact.v_top = 0.0;
@@ -885,11 +1035,13 @@ int main(int argc, char **argv)
             for (int w = 0; w < bumpsim::WHEELS; ++w) {
                 nmin = std::fmin(nmin, plant.normal(w) / bumpsim::static_normal(pv, w));
             }
-            std::fprintf(csv, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%u,%d,%.4f,%d,%d,%.4f,%s,%.3f,%.3f,%.4f\n",
+            std::fprintf(csv, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%u,%d,%.4f,%d,%d,%.4f,%s,%.3f,%.3f,%.4f,"
+                              "%.4f,%.4f,%.5f,%.5f,%.2f\n",
                          now * 1e-6, fol.s_h, c.x, c.y, v, sdd, go.cap_mps,
                          rx.have ? rx.msg.cap_mps : 0.0, rx.msg.sdd_min_mps2, rx.msg.sdd_max_mps2,
                          (unsigned)go.flags, (int)go.reason, offline_speed_at(off, fol.s_h), vm, ve,
-                         nmin, mode, ora_exact.lo, ora_exact.hi, ora_exact.v_top);
+                         nmin, mode, ora_exact.lo, ora_exact.hi, ora_exact.v_top, a_cmd, fol.lat_m,
+                         fol.curvature(), v > 0.5 ? st.yaw_rate_rps / v : 0.0, dob.d);
         }
         v_prev = v;
         ++ticks;
@@ -899,21 +1051,70 @@ int main(int argc, char **argv)
         }
 
         // The plant over one tick: force for a_cmd along the path (gravity's
-        // share along the heading compensated), steering by pure pursuit.
-        steer = fol.steer(veh, c.x, c.y, psi, v);
+        // share along the heading and the observed resistance compensated),
+        // steering by pure pursuit (or the CG path tracker).
+        {
+            const double sp_h = std::hypot(vel.x, vel.y);
+            const double b = veh.wheelbase_m - veh.cg_behind_front_m;
+            // The CG's course: its velocity's direction when moving, else
+            // the heading plus the crab the path's curvature implies.
+            const double course = sp_h > 0.5 ? std::atan2(vel.y, vel.x)
+                                             : psi + std::asin(std::fmax(-0.9, std::fmin(0.9, b * fol.curvature())));
+            steer = a.cg_tracker ? fol.track(veh, course, v) : fol.pursuit(veh, c.x, c.y, psi, v);
+        }
+        // The interval this tick obeys (acc_out), and how long it has held.
+        {
+            const bool tracking = std::strcmp(mode, "track") == 0;
+            const double lo = tracking ? rx.msg.sdd_min_mps2 : NAN, hi = tracking ? rx.msg.sdd_max_mps2 : NAN;
+            const bool same = tracking && std::fabs(lo - fr_lo) <= 0.01 && std::fabs(hi - fr_hi) <= 0.01;
+            iv_age = same ? iv_age + 1 : (tracking ? 1 : 0);
+            fr_lo = iv_lo = lo;
+            fr_hi = iv_hi = hi;
+            // An OVERSPEED frame is obeyed at sdd_min (the controller's
+            // rule): its target is that point, not the interval.
+            if (tracking && (rx.msg.flags & FSA_GOV_F_OVERSPEED)) iv_hi = iv_lo;
+        }
         if (a_cmd < 0.0) {  // braking ends at rest (and holds there: never pushes backwards)
             a_cmd = std::fmax(a_cmd, -v_fwd / kTick);
         }
-        const double force_cmd = pv.mass * (a_cmd + kG0 * f.z);
+        const double force_target = pv.mass * (a_cmd + kG0 * f.z) + dob.d;
+        // Actuator-lag compensation (--no-lead: off): the command that takes
+        // the first-order actuator (the controller's model of it, time
+        // constant --actuator-ms, known output `force`) to the target force
+        // by the end of the tick, F + (F_t - F) / (1 - exp(-T / tau)) (2.05 x
+        // the step at 30 ms), bounded by the actuator's range m g0 (mu_x +
+        // |f_z|); the output moves monotonically from F to F_t and does not
+        // overshoot. Without it the lag leaves 51 % of a step after one tick,
+        // 26 % after two: an interval that steps from braking at -7.4 to
+        // -0.7 m/s^2 was missed by 3 - 6 m/s^2 for 40 ms, while the terrain's
+        // FSA had narrowed to what the new frame said (random-1, the crest).
+        double force_cmd = force_target;
+        if (a.lead && a.actuator_ms > 0.0) {
+            const double gain = 1.0 / (1.0 - std::exp(-kTick / (a.actuator_ms * 1e-3)));
+            const double range = pv.mass * kG0 * (veh.mu_x + std::fabs(f.z));
+            force_cmd = std::fmax(-range, std::fmin(range, force + (force_target - force) * gain));
+        }
+        const bool observable = v_fwd > 0.5 && (std::strcmp(mode, "track") == 0 || std::strcmp(mode, "ignore") == 0);
+        double f_sum = 0.0;
         for (long k = 0; k < steps_per_tick; ++k) {
             // The actuator: first order, time constant --actuator-ms (part of
             // the latency the governor must cover).
             force += (force_cmd - force) * (a.actuator_ms > 0.0 ? std::fmin(1.0, a.dt / (a.actuator_ms * 1e-3)) : 1.0);
-            plant.step(force, steer);
+            f_sum += force;
+            // --resist-n: a resistance at the wheels against forward motion.
+            const double net = force - (plant.velocity().x * f.x + plant.velocity().y * f.y +
+                                                plant.velocity().z * f.z > 0.05
+                                            ? a.resist_n
+                                            : 0.0);
+            plant.step(net, steer);
             if (settled) {
-                plant.observe(force, &outcome);
+                plant.observe(net, &outcome);
             }
         }
+        f_mean_prev = f_sum / (double)steps_per_tick;
+        vf_prev = v_fwd;
+        gz_prev = f.z;
+        obs_prev = observable;
         // Observed from the first tick at which every wheel carries 5 % of
         // its static load: the plant is placed at the path's start and
         // drops onto its contacts (on a random scene's hill the last wheel
@@ -955,7 +1156,10 @@ int main(int argc, char **argv)
                 lap / t_opt, ticks);
     // The receiver's view (frames it would not use: the first, repeats,
     // out of sequence, bad) and the link's.
-    std::printf(" unusable_frames=%ld%s\n", rx.unusable, link->summary().c_str());
+    // The controller: the observer's last estimate (N), and how often the
+    // plant's acceleration missed a frame's interval that had held 100 ms.
+    std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s%s\n", rx.unusable, dob.d,
+                acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", link->summary().c_str());
     std::free(cells);
     std::free(xy);
     return 0;
