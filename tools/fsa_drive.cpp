@@ -975,6 +975,7 @@ int main(int argc, char **argv)
 
         // The controller: min(v_desired, cap) inside the frame's interval.
         const char *mode = "track";
+        bool over = false;  // braking at an OVERSPEED frame's sdd_min
         if (a.ignore_cap) {
             a_cmd = std::fmax(-a_lim, std::fmin(a_lim, (v_des - v) / 0.5));
             mode = "ignore";
@@ -1007,8 +1008,17 @@ int main(int argc, char **argv)
             double lo = rx.msg.sdd_min_mps2, hi = rx.msg.sdd_max_mps2;
             lo = lo < 0.0 ? std::fmin(lo * (1.0 - a.margin), hi) : lo;
             hi = hi > 0.0 ? std::fmax(hi * (1.0 - a.margin), lo) : hi;
-            a_cmd = (rx.msg.flags & FSA_GOV_F_OVERSPEED) ? lo
-                                                         : std::fmax(lo, std::fmin(hi, (want - v) / a.tau));
+            // OVERSPEED is the governor's prediction leaving the
+            // controllable set (the worst the FSA admits over the
+            // latency): brake at sdd_min while the vehicle itself is over
+            // the frame's cap; once at or under it, the interval's braking
+            // nearest the cap (its sdd_max), still inside the interval.
+            // Braking at sdd_min while under the cap stopped flat-straight's
+            // vehicle 0.23 m short of the lap's end once the actuator's lag
+            // was compensated (the old rule, every OVERSPEED frame at
+            // sdd_min: lap 3.96 s against 3.46).
+            over = (rx.msg.flags & FSA_GOV_F_OVERSPEED) && v > want;
+            a_cmd = over ? lo : std::fmax(lo, std::fmin(hi, (want - v) / a.tau));
         }
         in_timeout = !a.ignore_cap && rx.have && !rx.fresh(now, timeout_us);
 
@@ -1070,9 +1080,9 @@ int main(int argc, char **argv)
             iv_age = same ? iv_age + 1 : (tracking ? 1 : 0);
             fr_lo = iv_lo = lo;
             fr_hi = iv_hi = hi;
-            // An OVERSPEED frame is obeyed at sdd_min (the controller's
-            // rule): its target is that point, not the interval.
-            if (tracking && (rx.msg.flags & FSA_GOV_F_OVERSPEED)) iv_hi = iv_lo;
+            // Over an OVERSPEED frame's cap the controller brakes at its
+            // sdd_min: its target is that point, not the interval.
+            if (tracking && over) iv_hi = iv_lo;
         }
         if (a_cmd < 0.0) {  // braking ends at rest (and holds there: never pushes backwards)
             a_cmd = std::fmax(a_cmd, -v_fwd / kTick);
