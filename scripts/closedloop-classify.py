@@ -26,6 +26,32 @@ check used, NaN above the FSA's top; exact_vtop_mps: the top speed):
 
 Prints one line per CSV (ticks, episodes, per class episodes/ticks, and
 where a wheel first reached zero load), then the totals.
+
+The first lift-off (the first tick, after every wheel carried 5 % of its
+load, with a wheel at zero load: what the violations after it follow
+from) is classified too, by the ticks up to it (each tick's sdd is the
+mean over the tick before, under the frame obeyed then):
+
+  STEP  the plant had not yet realised a new frame: in the 3 ticks before,
+        the obeyed interval stepped and the plant's sdd was outside it by
+        more than the check's 0.3 m/s^2 while its command was changing
+        (the actuator's transient: 3 - 4 ticks through the bare 30 ms lag,
+        the tick of the step with the lag compensated; needs a_cmd_mps2).
+  PLANT as STEP, but under a command steady for two ticks: the plant does
+        not follow a steady force (a bump's impact, a tipping body).
+  OVER  the governor's overspeed braking (O above) in the 0.3 s before.
+  GOV   the frame beyond the truth (G above) at the lift or the 3 ticks
+        before.
+  EDGE  the plant inside its frame, at the true FSA's boundary (its sdd
+        within 0.3 m/s^2 of the true slice's bound, or the slice empty):
+        riding the edge, where a quasi-static FSA's bound is a zero
+        normal force.
+  IN    inside the frame and the truth, away from the edge: the plant is
+        not the model (its dynamics, the side slip).
+
+with the path tracker's lateral error and the plant's curvature against
+the path's there (fsa-drive's lat_err_m, kappa_plant_1pm, kappa_path_1pm,
+when the CSV has them), and the violation ticks before the lift.
 """
 import collections
 import csv
@@ -64,7 +90,42 @@ def classify(rows, i):
     return "P"
 
 
+def first_lift(rows, settled):
+    """(index, class) of the first lift-off after settled, or None."""
+    k = next((j for j in range(settled, len(rows)) if num(rows[j], "n_min") <= 1e-3), None)
+    if k is None:
+        return None
+    tol = 0.3
+    for j in range(max(1, k - 2), k + 1):  # the frame stepped, the plant did not follow
+        p, q = rows[j - 1], rows[max(0, j - 2)]
+        stepped = (abs(num(p, "sdd_min_mps2") - num(q, "sdd_min_mps2")) > tol or
+                   abs(num(p, "sdd_max_mps2") - num(q, "sdd_max_mps2")) > tol)
+        lo, hi = num(p, "sdd_min_mps2"), num(p, "sdd_max_mps2")
+        if (int(p["flags"]) & 2) and num(p, "speed_mps") > num(p, "frame_cap_mps"):
+            hi = lo  # obeyed at its sdd_min
+        sdd = num(rows[j], "sdd_mps2")
+        if stepped and p["mode"] == "track" and (sdd < lo - tol or sdd > hi + tol):
+            if "a_cmd_mps2" not in p:
+                return k, "STEP"
+            steady = (abs(num(p, "a_cmd_mps2") - num(q, "a_cmd_mps2")) <= tol and
+                      abs(num(q, "a_cmd_mps2") - num(rows[max(0, j - 3)], "a_cmd_mps2")) <= tol)
+            return k, "PLANT" if steady else "STEP"
+    for j in range(max(1, k - 3), k + 1):
+        if rows[j]["viol_exact"] == "1" or j == k:
+            c = classify(rows, j)
+            if c == "O":
+                return k, "OVER"
+            if c in ("G", "Gs") and (rows[j]["viol_exact"] == "1"):
+                return k, "GOV"
+    r = rows[k]
+    lo, hi, sdd = num(r, "exact_lo_mps2"), num(r, "exact_hi_mps2"), num(r, "sdd_mps2")
+    if math.isnan(lo) or sdd < lo + tol or sdd > hi - tol:
+        return k, "EDGE"
+    return k, "IN"
+
+
 def main(paths):
+    lifts = collections.Counter()
     total = collections.Counter()
     for path in paths:
         with open(path, newline="") as f:
@@ -93,7 +154,22 @@ def main(paths):
         print("%s: %d ticks, %d episodes; %s; first wheel at zero load: %s" % (
             path, sum(n for _, n in episodes), len(episodes),
             " ".join("%s %d/%d" % (k, eps[k], ticks[k]) for k in CLASSES if eps[k]) or "-", where))
+        fl = first_lift(rows, settled)
+        if fl is not None:
+            k, c = fl
+            r = rows[k]
+            lifts[c] += 1
+            track = (", lateral error %s m, curvature plant %s / path %s 1/m" % (
+                r["lat_err_m"], r["kappa_plant_1pm"], r["kappa_path_1pm"]) if "lat_err_m" in r else "")
+            before = sum(1 for q in rows[:k] if q["viol_exact"] == "1")
+            print("  first lift-off: %s (t %s s, sdd %s, frame [%s, %s], truth [%s, %s]%s); "
+                  "violation ticks before it %d" % (
+                      c, r["t_s"], r["sdd_mps2"], rows[k - 1]["sdd_min_mps2"],
+                      rows[k - 1]["sdd_max_mps2"], r["exact_lo_mps2"], r["exact_hi_mps2"], track,
+                      before))
     print("total ticks by class: " + " ".join("%s %d" % (k, total[k]) for k in CLASSES if total[k]))
+    print("first lift-offs by class: " + (" ".join("%s %d" % (k, lifts[k]) for k in
+                                                   ("STEP", "PLANT", "OVER", "GOV", "EDGE", "IN") if lifts[k]) or "none"))
 
 
 if __name__ == "__main__":
