@@ -832,8 +832,8 @@ int main(int argc, char **argv)
     po.slip_tol = a.slip_tol;
     const bumpsim::Vehicle pv = plant_vehicle(veh);
     bumpsim::Plant plant(pv, ground, po);
-    // The core poses the CG straight above the path's point (MODEL.md, "Pose
-    // on terrain"); bumpsim places it h along the ground's normal from the
+    // The core poses the CG straight above the path's point (docs/model.md §Pose);
+    // bumpsim places it h along the ground's normal from the
     // point it is given: place it from the point h n below the path's start
     // (the horizontal part), so that its CG starts on the path (the 20 deg
     // side slope put it 0.205 m downhill, which the path tracker then had to
