@@ -1259,7 +1259,9 @@ static void predict(const fsa_governor *g, int n, double v0, double t_s, predict
  * and farthest the vehicle can be when it obeys; a vehicle that did not
  * accelerate flat out is behind it, nearer the pose, so the interval must
  * hold there too (hill-crater: the predicted point 1.5 m up the path
- * allowed 7.2 m/s^2 where the vehicle's own point allowed under 7.0). */
+ * allowed 7.2 m/s^2 where the vehicle's own point allowed under 7.0).
+ * One exception widens instead: an overspeed that the predicted state
+ * leaves without braking, where the vehicle's own point allows some. */
 static void within_point0(const fsa_governor *g, double x0, fsa_governor_output *out)
 {
     fsa_polygon p;
@@ -1268,6 +1270,19 @@ static void within_point0(const fsa_governor *g, double x0, fsa_governor_output 
     top = fsa_polygon_max_x(&p, NULL, NULL);
     x0 = x0 < top ? x0 : top;
     if (!fsa_polygon_u_range_at(&p, x0, 1e-9 * (1.0 + x0), &lo, &hi)) {
+        return;
+    }
+    if ((out->flags & FSA_GOV_F_OVERSPEED) && out->sdd_min_mps2 >= 0.0 && lo < 0.0) {
+        /* Overspeed, and the predicted state's rule gave no braking (its
+         * slice is accelerations only: an apex's hold, or accelerating
+         * loads the rear pair), while the vehicle's own point allows
+         * braking: brake as that point allows. Holding instead keeps the
+         * vehicle over caps that fall to a stop ahead until only braking
+         * harder than the FSA allows is left (flat-circle, docs/results.md
+         * section 9.3: 30 hold frames over caps falling 5.98 -> 2.77 m/s,
+         * then -6.01 m/s^2 and a wheel off). */
+        out->sdd_min_mps2 = lo;
+        out->sdd_max_mps2 = hi < 0.0 ? hi : 0.0;
         return;
     }
     lo = lo > out->sdd_min_mps2 ? lo : out->sdd_min_mps2;

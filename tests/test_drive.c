@@ -10,8 +10,8 @@
  * inside its FSA on level ground (read raw, the false caps halve its speed,
  * and the lagged controller leaves the FSA); without frames the vehicle
  * never moves; the controller's disturbance observer recovers a known
- * resistance added to the plant, and on the level circle the plant's
- * acceleration stays inside every frame's interval that has held 100 ms;
+ * resistance added to the plant, and on the level circle the vehicle
+ * brakes to the plan's end inside its FSA where the open-loop force does not;
  * a run is a function of its seed. Through the real daemon (--daemon
  * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;
  * frames back over its candump FIFO) the loop is the in-process loop with
@@ -229,24 +229,26 @@ static void test_observer_resistance(void **state)
     assert_true(field(open, "viol_exact") > 0 && field(open, "slid") == 1);
 }
 
-/* Acceleration tracking on the level circle (rho = 8 m, where the cap
- * holds the turn's tipping limit, ~6.2 m/s, for 7 s): the plant's mean
- * acceleration over a tick stays within the check's 0.3 m/s^2 of the
- * interval of every frame that has held for 100 ms (over 3 x the 30 ms
- * actuator lag), on more than 300 such ticks (acc_out / acc_ticks). The
- * old open-loop force through the lag (--no-lead --dob-hz 0) misses them:
- * the turn-in's +5.7 m/s^2 carried on into a [0, 0] frame, took the
- * vehicle 0.04 m/s past its tipping speed, and the tipping plant then
- * decelerated at 0.3 - 2.3 m/s^2 under "hold" frames. */
-static void test_circle_tracks(void **state)
+/* Round the level circle to the plan's end inside the FSA: where the caps
+ * fall towards the stop ahead, the predicted state (the top of the turn's
+ * FSA, whose slice is accelerations only) must not turn an overspeed into
+ * a hold while the vehicle's own point allows braking (governor.c,
+ * within_point0): held at 6 m/s over caps falling to 2.8 m/s, the vehicle
+ * was left only braking harder than the FSA allows, left it on one tick
+ * and lifted a wheel (docs/results.md section 9.3). Now the lap completes
+ * and no tick leaves the exact model's FSA; the open-loop force through
+ * the actuator lag (--no-lead --dob-hz 0) does not realise those braking
+ * frames and leaves it on many. */
+static void test_circle_brakes_to_plan_end(void **state)
 {
     char on[2048], off[2048];
     (void)state;
     run("--asc circle.asc --path circle.csv --name circle", on, sizeof on);
     run("--asc circle.asc --path circle.csv --name circle --no-lead --dob-hz 0", off, sizeof off);
     printf("%s%s", on, off);
-    assert_true(field(on, "acc_ticks") > 300 && field(on, "acc_out") == 0);
-    assert_true(field(off, "acc_out") > 0.1 * field(off, "acc_ticks"));
+    assert_true(isfinite(field(on, "lap_s")));
+    assert_true(field(on, "viol_exact") == 0 && field(on, "viol_model") == 0);
+    assert_true(field(off, "viol_exact") >= 10);
 }
 
 /* fsa-drive ARGS through the daemon on a private LCM port: its summary. */
@@ -370,7 +372,7 @@ int main(void)
         cmocka_unit_test(test_flat_noise),
         cmocka_unit_test(test_no_frames_no_motion),
         cmocka_unit_test(test_observer_resistance),
-        cmocka_unit_test(test_circle_tracks),
+        cmocka_unit_test(test_circle_brakes_to_plan_end),
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_daemon_flat),
         cmocka_unit_test(test_daemon_bump),
