@@ -522,12 +522,25 @@ static int between_neighbours(const fsa_x3_work *w, int i, double tol)
            fabs(fsa_v2_cross(chord, off)) <= tol * sqrt(len2);
 }
 
+/* Label poly's edges: FSA_LABEL_BOX where both ends lie on one box side,
+ * FSA_X3_LABEL elsewhere. */
+static void label_edges(const fsa_x3_problem *p, const fsa_x3_options *o, fsa_polygon *poly)
+{
+    double x_max = p->v_max_mps * p->v_max_mps;
+    int i, n = poly->n;
+    for (i = 0; i < n; ++i) {
+        int j = (i + 1) % n;
+        int common = box_sides(poly->u[i], poly->x[i], o->sdd_box_mps2, x_max) &
+                     box_sides(poly->u[j], poly->x[j], o->sdd_box_mps2, x_max);
+        poly->label[i] = common != 0 && n > 1 ? FSA_LABEL_BOX : FSA_X3_LABEL;
+    }
+}
+
 /* The inner polygon as an fsa_polygon: box edges labelled FSA_LABEL_BOX,
  * the others FSA_X3_LABEL. */
 static void output_polygon(const fsa_x3_work *w, const fsa_x3_problem *p,
                            const fsa_x3_options *o, fsa_polygon *poly)
 {
-    double x_max = p->v_max_mps * p->v_max_mps;
     int i, n = 0;
     for (i = 0; i < w->n; ++i) {
         if (!between_neighbours(w, i, o->tol)) {
@@ -537,12 +550,17 @@ static void output_polygon(const fsa_x3_work *w, const fsa_x3_problem *p,
         }
     }
     poly->n = n;
-    for (i = 0; i < n; ++i) {
-        int j = (i + 1) % n;
-        int common = box_sides(poly->u[i], poly->x[i], o->sdd_box_mps2, x_max) &
-                     box_sides(poly->u[j], poly->x[j], o->sdd_box_mps2, x_max);
-        poly->label[i] = common != 0 && n > 1 ? FSA_LABEL_BOX : FSA_X3_LABEL;
-    }
+    label_edges(p, o, poly);
+}
+
+/* out's counters and polygon cleared. */
+static void result_clear(fsa_x3_result *out)
+{
+    out->poly.n = 0;
+    out->gap = 0.0;
+    out->converged = 0;
+    out->n_lp = 0;
+    out->pivots = 0;
 }
 
 fsa_status fsa_x3_eval(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_x3_work *w,
@@ -552,15 +570,175 @@ fsa_status fsa_x3_eval(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_x
     if (out == NULL) {
         return FSA_E_ARG;
     }
-    out->poly.n = 0;
-    out->gap = 0.0;
-    out->converged = 0;
-    out->n_lp = 0;
-    out->pivots = 0;
+    result_clear(out);
     out->status = w == NULL ? FSA_E_ARG : fsa_x3_lp_setup(p, &o, &w->lp);
     if (out->status == FSA_OK) {
         out->status = project(w, &o, out);
         output_polygon(w, p, &o, &out->poly);
+    }
+    out->m = fsa_margins_of(&out->poly, o.sdd_box_mps2, 1);
+    return out->status;
+}
+
+/* ---- An interval box on the geometry (docs/model.md §Exact3D, "Map
+ * uncertainty") ---------------------------------------------------------- */
+
+/* On-line tolerance of the corner clips (fsa.c's CLIP_EPS: normalised
+ * half-plane units, m/s^2 along the normal). */
+#define BOX_CLIP_EPS 1e-9
+
+static int box_ok(const fsa_geom_bounds *b)
+{
+    return nonneg(b->k_m1) && nonneg(b->tilt_rad) && nonneg(b->w_ss[0]) && nonneg(b->w_ss[1]) &&
+           nonneg(b->w_ss[2]);
+}
+
+/* The interval hull [lo, hi] of component gi of every vector at an angle
+ * <= tilt (0 .. pi) from g (|g| = g0): the angle alpha between g and the
+ * component's axis moves by at most tilt, so the component lies in
+ * [g0 cos(min(pi, alpha + tilt)), g0 cos(max(0, alpha - tilt))], both
+ * ends reached on the great circle through g and the axis. */
+static void tilt_interval(double gi, double g0, double tilt, double *lo, double *hi)
+{
+    double c = g0 > 0.0 ? gi / g0 : 0.0, s, ct = cos(tilt), st = sin(tilt);
+    if (!(tilt > 0.0)) {
+        *lo = *hi = gi;
+        return;
+    }
+    c = c > 1.0 ? 1.0 : c < -1.0 ? -1.0 : c;
+    s = sqrt(1.0 - c * c);
+    *hi = c >= ct ? g0 : g0 * (c * ct + s * st);
+    *lo = c <= -ct ? -g0 : g0 * (c * ct - s * st);
+}
+
+/* Corner `corner` of the box written into the LP fsa_x3_lp_setup made of
+ * p (put_motion: force row i reads ... - k_i x + sum G lambda = -g_i,
+ * moment row 3+i ... - (I W_ss)_i x / m + ... = 0). Bit i set: force row
+ * i's required force -g_i' + k_i' x at the top of its interval, i.e.
+ * k_i' = k_i + dk and g_i' at the bottom of its tilt interval (x >= 0, so
+ * the two ends go together); clear: k_i - dk and the top. Bit 3+i: W_ss_i
+ * + or - its half-width. */
+static void put_corner(const fsa_x3_problem *p, const fsa_geom_bounds *b, int corner, fsa_lp *lp)
+{
+    double g0 = fsa_v3_norm(p->g), tilt = b->tilt_rad < PI ? b->tilt_rad : PI;
+    double gc[3] = {p->g.x, p->g.y, p->g.z};
+    double in[3] = {p->inertia_kgm2.x, p->inertia_kgm2.y, p->inertia_kgm2.z};
+    int i;
+    for (i = 0; i < 3; ++i) {
+        double lo, hi;
+        int up = (corner >> i) & 1;
+        tilt_interval(gc[i], g0, tilt, &lo, &hi);
+        lp->a[i][X] -= up ? b->k_m1 : -b->k_m1;
+        lp->b[i] = -(up ? lo : hi);
+        lp->a[3 + i][X] -= ((corner >> (3 + i)) & 1 ? 1.0 : -1.0) * in[i] * b->w_ss[i] / p->mass_kg;
+    }
+}
+
+/* Bit mask of the rows whose interval is not a point: a corner's bit
+ * there matters; elsewhere it is held at 0 (the corner loop skips it). */
+static int box_rows(const fsa_geom_bounds *b, fsa_vec3 inertia)
+{
+    double in[3] = {inertia.x, inertia.y, inertia.z};
+    int i, rows = b->k_m1 > 0.0 || b->tilt_rad > 0.0 ? 7 : 0;
+    for (i = 0; i < 3; ++i) {
+        rows |= in[i] * b->w_ss[i] > 0.0 ? 1 << (3 + i) : 0;
+    }
+    return rows;
+}
+
+/* Clip poly by h; where the clip would pass the vertex capacity, first
+ * drop the vertex whose removal loses least area (fsa_polygon_reduce: an
+ * inner approximation, so still conservative; *exact = 0). */
+static fsa_status clip_inner(fsa_polygon *poly, const fsa_halfplane *h, int *exact)
+{
+    fsa_status st = fsa_polygon_clip(poly, h, BOX_CLIP_EPS);
+    if (st == FSA_E_CAPACITY) {
+        fsa_polygon_reduce(poly, FSA_POLY_MAX_VERTS - 1);
+        *exact = 0;
+        st = fsa_polygon_clip(poly, h, BOX_CLIP_EPS);
+    }
+    return st;
+}
+
+/* Clip poly by every edge of the work's inner polygon (counter-clockwise):
+ * the half-planes n.(z - z_i) <= 0, n the edge's outward normal. A corner
+ * FSA of fewer than three vertices has no area: poly empties (a segment
+ * the clips could not hold is never vouched for). */
+static fsa_status clip_by_inner(const fsa_x3_work *w, fsa_polygon *poly, int *exact)
+{
+    int i;
+    if (w->n < 3) {
+        poly->n = 0;
+        return FSA_OK;
+    }
+    for (i = 0; i < w->n && poly->n > 0; ++i) {
+        int j = (i + 1) % w->n;
+        double a = w->x[j] - w->x[i], b = w->u[i] - w->u[j];
+        fsa_halfplane h;
+        if (fsa_halfplane_make(a, b, -(a * w->u[i] + b * w->x[i]), FSA_X3_LABEL, &h) == FSA_OK &&
+            fsa_polygon_cuts(poly, &h, BOX_CLIP_EPS)) {
+            fsa_status st = clip_inner(poly, &h, exact);
+            if (st != FSA_OK) {
+                return st;
+            }
+        }
+    }
+    return FSA_OK;
+}
+
+/* One corner's FSA (in w), clipped into out->poly; its LPs, pivots, gap
+ * and convergence added to out's (the LP budget max_lp is per corner). */
+static fsa_status eval_corner(const fsa_x3_problem *p, const fsa_geom_bounds *b, int corner,
+                              const fsa_x3_options *o, fsa_x3_work *w, fsa_x3_result *out)
+{
+    int n_lp = out->n_lp, pivots = out->pivots, conv = out->converged;
+    double gap = out->gap;
+    fsa_status st = fsa_x3_lp_setup(p, o, &w->lp);
+    if (st != FSA_OK) {
+        return st;
+    }
+    put_corner(p, b, corner, &w->lp);
+    out->n_lp = out->pivots = out->converged = 0;
+    out->gap = 0.0;
+    st = project(w, o, out);
+    out->n_lp += n_lp;
+    out->pivots += pivots;
+    out->converged &= conv;
+    out->gap = gap > out->gap ? gap : out->gap;
+    return st == FSA_OK ? clip_by_inner(w, &out->poly, &out->converged) : st;
+}
+
+fsa_status fsa_x3_eval_boxed(const fsa_x3_problem *p, const fsa_geom_bounds *b,
+                             const fsa_x3_options *opt, fsa_x3_work *w, fsa_x3_result *out)
+{
+    fsa_x3_options o = opt != NULL ? *opt : fsa_x3_options_default();
+    int rows, corner;
+    if (fsa_geom_bounds_empty(b)) {
+        return fsa_x3_eval(p, opt, w, out);
+    }
+    if (out == NULL) {
+        return FSA_E_ARG;
+    }
+    result_clear(out);
+    out->status = FSA_E_ARG;
+    if (w != NULL && p != NULL && problem_ok(p) && options_ok(&o) && box_ok(b)) {
+        out->status = fsa_polygon_box(&out->poly, -o.sdd_box_mps2, o.sdd_box_mps2, 0.0,
+                                      p->v_max_mps * p->v_max_mps);
+    }
+    if (out->status == FSA_OK) {
+        out->converged = 1;
+        rows = box_rows(b, p->inertia_kgm2);
+        /* every corner of the active rows, at most 2^6, until one empties it */
+        for (corner = 0; out->status == FSA_OK && out->poly.n > 0 && corner <= rows; ++corner) {
+            if ((corner & ~rows) == 0) {
+                out->status = eval_corner(p, b, corner, &o, w, out);
+            }
+        }
+        label_edges(p, &o, &out->poly);
+    }
+    if (out->status != FSA_OK) {
+        out->poly.n = 0;
+        out->converged = 0;
     }
     out->m = fsa_margins_of(&out->poly, o.sdd_box_mps2, 1);
     return out->status;

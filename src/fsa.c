@@ -21,15 +21,16 @@ fsa_options fsa_options_default(void)
     return o;
 }
 
-/* The options' geometry box, or NULL when it is empty (exact inputs: the
- * unbounded route, bit for bit) or not given. */
-static const fsa_geom_bounds *geom_bounds(const fsa_options *opt)
+int fsa_geom_bounds_empty(const fsa_geom_bounds *b)
+{
+    return b == NULL || !(b->k_m1 > 0.0 || b->w_ss[0] > 0.0 || b->w_ss[1] > 0.0 ||
+                          b->w_ss[2] > 0.0 || b->tilt_rad > 0.0);
+}
+
+const fsa_geom_bounds *fsa_options_bounds(const fsa_options *opt)
 {
 #if FSA_PLANE_BOUNDS
-    const fsa_geom_bounds *g = opt != NULL ? &opt->bounds : NULL;
-    return g != NULL && (g->k_m1 > 0.0 || g->w_ss[0] > 0.0 || g->w_ss[1] > 0.0 || g->w_ss[2] > 0.0 ||
-                         g->tilt_rad > 0.0)
-               ? g : NULL;
+    return opt != NULL && !fsa_geom_bounds_empty(&opt->bounds) ? &opt->bounds : NULL;
 #else
     (void)opt; /* no box in this build (fsa/config.h) */
     return NULL;
@@ -167,7 +168,7 @@ fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt, const 
     out->status = FSA_OK;
     out->ssm_plane = FSA_LIMIT_NONE;
     for (p = 0; p < FSA_PLANES; ++p) {
-        eval_plane(v, pt, (fsa_plane_id)p, sdd_box, geom_bounds(opt), &out->plane[p]);
+        eval_plane(v, pt, (fsa_plane_id)p, sdd_box, fsa_options_bounds(opt), &out->plane[p]);
         if (out->status == FSA_OK) {
             out->status = out->plane[p].status;
         }
@@ -274,9 +275,9 @@ fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
         return FSA_E_ARG;
     }
     /* Plane by plane in fsa_eval_point's order, so the totals agree. */
-    st = clip_planes(v, pt, sdd_box, geom_bounds(opt), 0, FSA_PLANES - 1, total);
+    st = clip_planes(v, pt, sdd_box, fsa_options_bounds(opt), 0, FSA_PLANES - 1, total);
     if (st == FSA_OK) {
-        st = apply_plane_rule(v, pt, sdd_box, geom_bounds(opt), total);
+        st = apply_plane_rule(v, pt, sdd_box, fsa_options_bounds(opt), total);
     }
     if (dsm_plane != NULL) {
         *dsm_plane = fsa_dsm_label(total, v->v_max_mps * v->v_max_mps);

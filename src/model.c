@@ -42,7 +42,8 @@ static fsa_status eval_exact(const fsa_vehicle *v, const fsa_path_point *pt,
         return st;
     }
     o = fsa_model_x3_options(v, opt);
-    st = fsa_x3_eval(&prob, &o, work, &res);
+    /* the map's interval box, as the planes take it (NULL: exact, bit for bit) */
+    st = fsa_x3_eval_boxed(&prob, fsa_options_bounds(opt), &o, work, &res);
     if (st == FSA_OK) {
         *total = res.poly;
         *exact = res.converged;

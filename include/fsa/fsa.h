@@ -100,6 +100,15 @@ typedef struct fsa_options {
  *  O(1). */
 fsa_options fsa_options_default(void);
 
+/** 1 when b is NULL or every half-width is zero (or NaN: not > 0), i.e.
+ *  the exact geometry; 0 otherwise. No errors; O(1). */
+int fsa_geom_bounds_empty(const fsa_geom_bounds *b);
+
+/** opt's geometry box, or NULL when it is empty (fsa_geom_bounds_empty:
+ *  the unboxed route, bit for bit), opt is NULL, or the build has no box
+ *  (FSA_PLANE_BOUNDS 0). No errors; O(1). */
+const fsa_geom_bounds *fsa_options_bounds(const fsa_options *opt);
+
 /**
  * Evaluate one path point (pt->status must be FSA_OK); opt NULL: the
  * defaults (sdd_box in (0, FSA_SDD_BOX_MAX], m/s^2).
