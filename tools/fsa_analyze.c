@@ -80,7 +80,7 @@ static const char usage_text[] =
     "                   (0 without it); implies the noisy-map analysis\n"
     "  --terrain-confidence K  the multiple of the standard error the caps hold\n"
     "                   for (default 2, >= 0); only with one of the two above\n"
-    "                   (the exact3d columns use the estimate, not the box)\n"
+    "                   (both models, the exact3d columns too: fsa_x3_eval_boxed)\n"
     "  --terrain-ici-gamma G  the ICI threshold of the estimate's scale choice\n"
     "                   (default 3; larger smooths more: fewer early stops on\n"
     "                   smooth ground, sharp features smoothed away)\n"
@@ -555,6 +555,20 @@ static void row_margins(const fsa_point_result *res, row *r)
     r->v[C_VC + FSA_PLANES] = res->m.v_const_mps;
 }
 
+/* The map is a measurement: both models hold for the box of k standard
+ * errors (zero for an exact map, into opt and r->unc). */
+static fsa_status sample_box(const scene *sc, const fsa_path_point *pt, fsa_options *opt, row *r)
+{
+    fsa_status st = FSA_OK;
+    if (sc->nodes != NULL) {
+        st = fsa_surface_bounds(&sc->terrain, &sc->vehicle, pt, sc->k_conf, &opt->bounds);
+    }
+    if (st == FSA_OK) {
+        r->unc = opt->bounds;
+    }
+    return st;
+}
+
 /* Evaluate sample i into r (and res). Returns the core's status;
  * *evaluated is 1 when res holds a result. */
 static fsa_status eval_sample(const scene *sc, const track *tr, int i,
@@ -564,12 +578,8 @@ static fsa_status eval_sample(const scene *sc, const track *tr, int i,
     fsa_status st = tr->pose_st[i] != FSA_OK ? tr->pose_st[i] : pt->status;
     fsa_options opt = fsa_options_default();
     *evaluated = 0;
-    if (st == FSA_OK && sc->nodes != NULL) {
-        /* the map is a measurement: hold for the box of k standard errors */
-        st = fsa_surface_bounds(&sc->terrain, &sc->vehicle, pt, sc->k_conf, &opt.bounds);
-    }
     if (st == FSA_OK) {
-        r->unc = opt.bounds; /* zero for an exact map */
+        st = sample_box(sc, pt, &opt, r);
     }
     if (st == FSA_OK) {
         st = fsa_eval_point(&sc->vehicle, pt, &opt, res);
@@ -596,6 +606,9 @@ static fsa_status eval_exact_sample(const scene *sc, const track *tr, int i, fsa
     *usable = 0;
     total->n = 0;
     r->x3_status = NULL;
+    if (st == FSA_OK) {
+        st = sample_box(sc, pt, &opt, r); /* the exact model takes the box too */
+    }
     if (st == FSA_OK) {
         vx.model.kind = FSA_MODEL_EXACT3D; /* the file's contacts and friction */
         st = fsa_model_eval_total(&vx, pt, &sc->terrain, &opt, work, total, NULL, &exact);
