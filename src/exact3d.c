@@ -31,6 +31,7 @@ fsa_x3_options fsa_x3_options_default(void)
     o.sdd_box_mps2 = FSA_SDD_BOX_DEFAULT;
     o.tol = 1e-6;
     o.max_lp = 4 + 2 * FSA_X3_MAX_VERTS;
+    o.box = FSA_X3_BOX_RESERVE;
     return o;
 }
 
@@ -178,7 +179,8 @@ static int options_ok(const fsa_x3_options *o)
     return o->sides >= 3 && o->sides <= FSA_X3_MAX_SIDES &&
            (o->pyramid == FSA_X3_CIRCUMSCRIBED || o->pyramid == FSA_X3_INSCRIBED) &&
            isfinite(o->sdd_box_mps2) && o->sdd_box_mps2 > 0.0 && isfinite(o->tol) &&
-           o->tol > 0.0 && o->max_lp >= 4;
+           o->tol > 0.0 && o->max_lp >= 4 &&
+           (o->box == FSA_X3_BOX_RESERVE || o->box == FSA_X3_BOX_CORNERS);
 }
 
 /* Column j of the six rows: force part f, moment part m. */
@@ -708,6 +710,155 @@ static fsa_status eval_corner(const fsa_x3_problem *p, const fsa_geom_bounds *b,
     return st == FSA_OK ? clip_by_inner(w, &out->poly, &out->converged) : st;
 }
 
+/* Half-width of row i's required force over the box at sd^2 = x:
+ * alpha_i x + beta_i, and the middle of its right-hand side, for the
+ * reserve LP. Force rows: k_i +- dk (alpha = dk), gravity over its tilt
+ * interval (beta and the middle from tilt_interval); moment rows: W_ss_i
+ * +- its half-width (alpha = I_i dW_i / m), no beta. */
+static void row_interval(const fsa_x3_problem *p, const fsa_geom_bounds *b, int i, double *alpha,
+                         double *beta, double *mid)
+{
+    double gc[3] = {p->g.x, p->g.y, p->g.z};
+    double in[3] = {p->inertia_kgm2.x, p->inertia_kgm2.y, p->inertia_kgm2.z};
+    if (i < 3) {
+        double lo, hi, tilt = b->tilt_rad < PI ? b->tilt_rad : PI;
+        tilt_interval(gc[i], fsa_v3_norm(p->g), tilt, &lo, &hi);
+        *alpha = b->k_m1;
+        *beta = 0.5 * (hi - lo);
+        *mid = -0.5 * (hi + lo); /* b_i = -g_i */
+    } else {
+        *alpha = in[i - 3] * b->w_ss[i - 3] / p->mass_kg;
+        *beta = 0.0;
+        *mid = 0.0;
+    }
+}
+
+/* Cholesky factor of the 6 x 6 m in place (lower triangle); 0 when m is
+ * not positive definite well enough (rank of the contact forces < 6). */
+static int cholesky6(double m[ROWS][ROWS])
+{
+    int i, j, k;
+    double scale = 0.0;
+    for (i = 0; i < ROWS; ++i) {
+        scale = m[i][i] > scale ? m[i][i] : scale;
+    }
+    for (j = 0; j < ROWS; ++j) {
+        double d = m[j][j];
+        for (k = 0; k < j; ++k) {
+            d -= m[j][k] * m[j][k];
+        }
+        if (!(d > 1e-12 * scale)) {
+            return 0;
+        }
+        m[j][j] = sqrt(d);
+        for (i = j + 1; i < ROWS; ++i) {
+            double v = m[i][j];
+            for (k = 0; k < j; ++k) {
+                v -= m[i][k] * m[j][k];
+            }
+            m[i][j] = v / m[j][j];
+        }
+    }
+    return 1;
+}
+
+/* y = m^-1 e_r from the Cholesky factor. */
+static void cholesky6_unit(double m[ROWS][ROWS], int r, double y[ROWS])
+{
+    int i, k;
+    for (i = 0; i < ROWS; ++i) {
+        double v = i == r ? 1.0 : 0.0;
+        for (k = 0; k < i; ++k) {
+            v -= m[i][k] * y[k];
+        }
+        y[i] = v / m[i][i];
+    }
+    for (i = ROWS - 1; i >= 0; --i) {
+        double v = y[i];
+        for (k = i + 1; k < ROWS; ++k) {
+            v -= m[k][i] * y[k];
+        }
+        y[i] = v / m[i][i];
+    }
+}
+
+/* The reserve LP (docs/model.md §Exact3D "Map uncertainty"): row i's
+ * required force varies over the box by e_i, |e_i| <= alpha_i x + beta_i,
+ * about its middle. The contacts answer e_i with the fixed weights nu_i =
+ * G^T (G G^T)^-1 e_i (G the edge rays' columns: the least-norm forces
+ * making a unit force on row i), so lambda = mu + sum_i (alpha_i x +
+ * beta_i) |nu_i| + sum_i e_i nu_i >= 0 for every e when mu >= 0, and
+ * G lambda = G mu + sum_i (alpha_i x + beta_i) G |nu_i| + e. The LP in
+ * (u, x, mu) is the nominal one with x's column + sum alpha_i G|nu_i| and
+ * the right-hand side middle - sum beta_i G|nu_i|: every (u, x) it allows
+ * holds for the whole box. 0 when G G^T is singular (mu = 0, say): the
+ * caller takes the corners. */
+static int put_reserve(const fsa_x3_problem *p, const fsa_geom_bounds *b, fsa_lp *lp)
+{
+    double m[ROWS][ROWS], y[ROWS];
+    int i, r, j, n = lp->n;
+    for (i = 0; i < ROWS; ++i) {
+        for (r = 0; r <= i; ++r) {
+            double v = 0.0;
+            for (j = LAMBDA0; j < n; ++j) {
+                v += lp->a[i][j] * lp->a[r][j];
+            }
+            m[i][r] = m[r][i] = v;
+        }
+    }
+    if (!cholesky6(m)) {
+        return 0;
+    }
+    for (r = 0; r < 3; ++r) { /* the force rows' middles first */
+        double alpha, beta;
+        row_interval(p, b, r, &alpha, &beta, &lp->b[r]);
+    }
+    for (r = 0; r < ROWS; ++r) {
+        double alpha, beta, mid, q[ROWS] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        row_interval(p, b, r, &alpha, &beta, &mid);
+        if (!(alpha > 0.0 || beta > 0.0)) {
+            continue;
+        }
+        cholesky6_unit(m, r, y);
+        for (j = LAMBDA0; j < n; ++j) { /* q = G |nu_r|, nu_r,j = G_j . y */
+            double nu = 0.0;
+            for (i = 0; i < ROWS; ++i) {
+                nu += lp->a[i][j] * y[i];
+            }
+            for (i = 0; i < ROWS; ++i) {
+                q[i] += fabs(nu) * lp->a[i][j];
+            }
+        }
+        for (i = 0; i < ROWS; ++i) {
+            lp->a[i][X] += alpha * q[i];
+            lp->b[i] -= beta * q[i];
+        }
+    }
+    return 1;
+}
+
+/* The reserve method: one projection. *singular: G G^T was singular
+ * (nothing done). */
+static fsa_status eval_reserve(const fsa_x3_problem *p, const fsa_geom_bounds *b,
+                               const fsa_x3_options *o, fsa_x3_work *w, fsa_x3_result *out,
+                               int *singular)
+{
+    fsa_status st = fsa_x3_lp_setup(p, o, &w->lp);
+    *singular = 0;
+    if (st != FSA_OK) {
+        return st;
+    }
+    if (!put_reserve(p, b, &w->lp)) {
+        *singular = 1;
+        return FSA_OK;
+    }
+    st = project(w, o, out);
+    if (st == FSA_OK) {
+        output_polygon(w, p, o, &out->poly);
+    }
+    return st;
+}
+
 fsa_status fsa_x3_eval_boxed(const fsa_x3_problem *p, const fsa_geom_bounds *b,
                              const fsa_x3_options *opt, fsa_x3_work *w, fsa_x3_result *out)
 {
@@ -724,6 +875,18 @@ fsa_status fsa_x3_eval_boxed(const fsa_x3_problem *p, const fsa_geom_bounds *b,
     if (w != NULL && p != NULL && problem_ok(p) && options_ok(&o) && box_ok(b)) {
         out->status = fsa_polygon_box(&out->poly, -o.sdd_box_mps2, o.sdd_box_mps2, 0.0,
                                       p->v_max_mps * p->v_max_mps);
+    }
+    if (out->status == FSA_OK && o.box == FSA_X3_BOX_RESERVE) {
+        int singular;
+        out->status = eval_reserve(p, b, &o, w, out, &singular);
+        if (!singular || out->status != FSA_OK) {
+            if (out->status != FSA_OK) {
+                out->poly.n = 0;
+            }
+            out->m = fsa_margins_of(&out->poly, o.sdd_box_mps2, 1);
+            return out->status;
+        }
+        out->n_lp = out->pivots = 0; /* G G^T singular: the corners */
     }
     if (out->status == FSA_OK) {
         out->converged = 1;

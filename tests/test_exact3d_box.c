@@ -167,10 +167,11 @@ static void test_circle_curvature_box(void **state)
     double L = v.wheelbase_m, a = v.cg_behind_front_m, T = v.track_m, h = v.cg_height_m;
     fsa_path_point pt = circle_point(&v, rho);
     fsa_x3_problem p;
-    fsa_x3_options o = fsa_x3_options_default();
+    fsa_x3_options o = fsa_x3_options_default(), orsv = o;
     static const double d[4] = {0.002, 0.01, 0.03, 0.06};
     int i;
     (void)state;
+    o.box = FSA_X3_BOX_CORNERS;
     assert_int_equal(fsa_x3_build_tricycle(&v, &pt, &p), FSA_OK);
     for (i = 0; i < 4; ++i) {
         fsa_geom_bounds b = box_of(d[i], 0, 0, 0, 0);
@@ -179,11 +180,16 @@ static void test_circle_curvature_box(void **state)
                            (h * (1.0 / rho + d[i]) + (T / (2.0 * L)) * (a + h) * d[i]));
         assert_true(r.converged);
         assert_int_equal(r.n_lp >= 8, 1); /* 8 corners (three force rows) */
+        fsa_x3_result rr = eval_box(&p, &b, &orsv);
         assert_close_abs(r.m.v_const_mps, want, 1e-6);
+        assert_true(rr.m.v_const_mps <= want + 1e-9);
         print_message("X3BOX | tricycle circle rho 8 | |dk| %.3f 1/m | v_const expected %.9f "
-                      "computed %.9f (err %.1e) | unboxed %.6f | %d LPs\n",
-                      d[i], want, r.m.v_const_mps, r.m.v_const_mps - want,
-                      sqrt(rho * G0 * a * T / (2.0 * h * L)), r.n_lp);
+                      "corners %.9f (err %.1e) | reserve %.6f (%.2f %% below) | unboxed %.6f | "
+                      "%d / %d LPs\n",
+                      d[i], want, r.m.v_const_mps, r.m.v_const_mps - want, rr.m.v_const_mps,
+                      100.0 * (1.0 - rr.m.v_const_mps / want),
+                      sqrt(rho * G0 * a * T / (2.0 * h * L)), r.n_lp, rr.n_lp);
+        assert_true(rr.m.v_const_mps >= 0.85 * want); /* the reserve's price: 10 % at 0.06 */
     }
 }
 
@@ -194,10 +200,11 @@ static void test_circle_tilt_box(void **state)
     double L = v.wheelbase_m, a = v.cg_behind_front_m, T = v.track_m, h = v.cg_height_m;
     fsa_path_point pt = circle_point(&v, rho);
     fsa_x3_problem p;
-    fsa_x3_options o = fsa_x3_options_default();
+    fsa_x3_options o = fsa_x3_options_default(), orsv = o;
     static const double tau[3] = {0.005, 0.02, 0.05};
     int i;
     (void)state;
+    o.box = FSA_X3_BOX_CORNERS;
     assert_int_equal(fsa_x3_build_tricycle(&v, &pt, &p), FSA_OK);
     for (i = 0; i < 3; ++i) {
         fsa_geom_bounds b = box_of(0, 0, 0, 0, tau[i]);
@@ -208,16 +215,20 @@ static void test_circle_tilt_box(void **state)
         /* the physical worst tilt: gravity rotated by tau about the body x
          * axis, to the outside of the turn (-y): a rotation, inside the box */
         fsa_x3_problem q = p;
-        fsa_x3_result rq;
+        fsa_x3_result rq, rr = eval_box(&p, &b, &orsv);
         q.g = fsa_v3(0.0, -G0 * sin(tau[i]), -G0 * cos(tau[i]));
         rq = eval_plain(&q, &o);
         assert_true(r.converged);
         assert_close_abs(r.m.v_const_mps, want, 1e-6);
         assert_true(r.m.v_const_mps <= rq.m.v_const_mps + 1e-9);
+        assert_true(rr.m.v_const_mps <= want + 1e-9);
         print_message("X3BOX | tricycle circle rho 8 | tilt %.3f rad | v_const expected %.9f "
-                      "computed %.9f (err %.1e) | rolled by tilt (a rotation) %.6f | %d LPs\n",
-                      tau[i], want, r.m.v_const_mps, r.m.v_const_mps - want, rq.m.v_const_mps,
-                      r.n_lp);
+                      "corners %.9f (err %.1e) | reserve %.6f (%.2f %% below) | rolled by tilt "
+                      "(a rotation) %.6f | %d / %d LPs\n",
+                      tau[i], want, r.m.v_const_mps, r.m.v_const_mps - want, rr.m.v_const_mps,
+                      100.0 * (1.0 - rr.m.v_const_mps / want), rq.m.v_const_mps, r.n_lp,
+                      rr.n_lp);
+        assert_true(rr.m.v_const_mps >= 0.9 * want);
     }
 }
 
@@ -309,9 +320,12 @@ static int point_feasible(const fsa_x3_problem *q, const fsa_x3_options *o, doub
 static void test_random_inside_samples_and_corners(void **state)
 {
     uint64_t seed = 0x5eed0b0cULL;
-    fsa_x3_options o = fsa_x3_options_default();
-    int trial, tested = 0, nonempty = 0, lps = 0, corners_tested = 0;
+    fsa_x3_options o = fsa_x3_options_default(), orsv = o;
+    int trial, tested = 0, nonempty = 0, lps = 0, lps_rsv = 0, corners_tested = 0;
+    double worst_dsm = 1.0, sum_dsm = 0.0;
+    int n_dsm = 0;
     (void)state;
+    o.box = FSA_X3_BOX_CORNERS;
     for (trial = 0; trial < 60; ++trial) {
         fsa_vehicle v;
         fsa_x3_problem p;
@@ -326,6 +340,17 @@ static void test_random_inside_samples_and_corners(void **state)
         r0 = eval_plain(&p, &o);
         lps += rb.n_lp;
         assert_inside(&rb.poly, &r0.poly, TOL);
+        {   /* the reserve method: inside the exact answer */
+            fsa_x3_result rr = eval_box(&p, &b, &orsv);
+            lps_rsv += rr.n_lp;
+            assert_inside(&rr.poly, &rb.poly, TOL);
+            if (rb.m.dsm_mps > 0.5) {
+                double q = rr.m.dsm_mps / rb.m.dsm_mps;
+                worst_dsm = q < worst_dsm ? q : worst_dsm;
+                sum_dsm += q;
+                ++n_dsm;
+            }
+        }
         nonempty += rb.poly.n > 0;
         /* random geometries inside the box */
         for (s = 0; s < 10; ++s) {
@@ -376,10 +401,14 @@ static void test_random_inside_samples_and_corners(void **state)
         }
     }
     print_message("X3BOX | random: %d problems (%d non-empty boxed FSAs), %d corner checks, "
-                  "mean %.1f LPs a boxed point\n",
-                  tested, nonempty, corners_tested, (double)lps / (tested > 0 ? tested : 1));
+                  "mean %.1f LPs a boxed point (corners), %.1f (reserve) | reserve DSM / "
+                  "corners DSM: mean %.4f, worst %.4f (%d points)\n",
+                  tested, nonempty, corners_tested, (double)lps / (tested > 0 ? tested : 1),
+                  (double)lps_rsv / (tested > 0 ? tested : 1), sum_dsm / (n_dsm > 0 ? n_dsm : 1),
+                  worst_dsm, n_dsm);
     assert_true(tested >= 40);
     assert_true(nonempty >= 20);
+    assert_true(sum_dsm / (n_dsm > 0 ? n_dsm : 1) >= 0.85);
 }
 
 /* The model route with a box: fsa_model_eval_total is fsa_x3_eval_boxed

@@ -136,13 +136,25 @@ typedef struct fsa_x3_problem {
     fsa_x3_contact contact[FSA_X3_MAX_CONTACTS];
 } fsa_x3_problem;
 
+/** How fsa_x3_eval_boxed makes the FSA hold for a whole interval box. */
+typedef enum fsa_x3_box_method {
+    /** One projection of the LP with a force reserve for the box (an
+     *  affine rule for the contacts' extra forces): inside the exact
+     *  answer (conservative), the cost of one point. */
+    FSA_X3_BOX_RESERVE = 0,
+    /** The intersection of the FSAs at the box's 2^r corners: exact for
+     *  the box, 2^r projections. */
+    FSA_X3_BOX_CORNERS = 1
+} fsa_x3_box_method;
+
 typedef struct fsa_x3_options {
     int sides;               /**< pyramid sides, 3 .. FSA_X3_MAX_SIDES (4 or 8 usual) */
     fsa_x3_pyramid pyramid;
     int gyroscopic;          /**< 1: the x W_s x I W_s term in the moment equation */
     double sdd_box_mps2;     /**< |sdd| bound of the box, > 0 */
     double tol;              /**< stop at inner-outer gap <= tol, (u, x) units, > 0 */
-    int max_lp;              /**< LP budget of one point, >= 4 */
+    int max_lp;              /**< LP budget of one point (of one corner), >= 4 */
+    fsa_x3_box_method box;   /**< fsa_x3_eval_boxed's method (default RESERVE) */
 } fsa_x3_options;
 
 /** Caller-owned workspace of fsa_x3_eval (the LP and the projection). */
