@@ -262,36 +262,41 @@ fsa_status fsa_x3_eval(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_x
                        fsa_x3_result *out);
 
 /**
- * The exact FSA that holds for every geometry in the interval box b
- * (fsa_geom_bounds, fsa.h: the map known within k standard errors; the
- * same box the quasi-3D planes take, docs/model.md §Exact3D "Map
+ * The exact model's FSA made to hold for every geometry in the interval
+ * box b (fsa_geom_bounds, fsa.h: the map known within k standard errors;
+ * the box the quasi-3D planes take; docs/model.md §Exact3D "Map
  * uncertainty"): each body component of the curvature k within b->k_m1,
  * each of W_ss within b->w_ss[i], the gravity direction within
  * b->tilt_rad of p->g's (t, W_s, the contacts and normals as given). For
  * fixed (u, x) the force the contacts must supply is affine in k, W_ss
- * and g, each entering one row of the Newton-Euler equations, and the set
- * of forces they can supply is a convex cone; so (u, x) is feasible for
- * the whole box exactly when it is at each of the box's 2^r corners (r <=
- * 6 rows with a non-zero half-width; k and g share a row and go to its
- * ends together since x >= 0). The result is the intersection of the
- * corners' FSAs (each by iterative projection, as fsa_x3_eval, clipped
- * into the box polygon edge by edge). Exact for the box in k and W_ss;
- * for the tilt the box holds each gravity component's exact interval over
- * the cone of directions within tilt (tilt_interval in exact3d.c), so it
- * contains every tilted gravity: conservative there, and tighter than the
- * planes' g0 tilt per component. b NULL or all zero: fsa_x3_eval, bit for
- * bit.
- * @return FSA_OK (out->poly may be empty; converged 0 when a corner
- *         stopped early, or the intersection passed FSA_POLY_MAX_VERTS and
- *         lost a vertex: still an inner polygon, conservative);
+ * and g, each entering one row of the Newton-Euler equations; the forces
+ * they can supply form a convex cone. opt->box chooses:
+ *  - FSA_X3_BOX_RESERVE (default): one projection of the LP with a force
+ *    reserve (the contacts answer each row's deviation with its least-norm
+ *    forces, charged in advance for the whole box): every point holds for
+ *    the whole box, conservative (measured: DSM 0.91 x the exact answer on
+ *    average on random problems, 0.80 at worst).
+ *  - FSA_X3_BOX_CORNERS: the intersection of the FSAs at the box's 2^r
+ *    corners (r <= 6 rows with a non-zero half-width; k and g share a row
+ *    and go to its ends together since x >= 0): exact for the box.
+ * Tilt: the box holds each gravity component's exact interval over the
+ * cone of directions within tilt, so it contains every tilted gravity
+ * (conservative for the cone, tighter than the planes' g0 tilt). b NULL
+ * or all zero: fsa_x3_eval, bit for bit.
+ * @return FSA_OK (out->poly may be empty; converged 0 when a projection
+ *         stopped early, or the corners' intersection passed
+ *         FSA_POLY_MAX_VERTS and lost a vertex: still inside, conservative);
  *         FSA_E_ARG (NULL, bad problem, options or a negative / non-finite
  *         half-width), FSA_E_DEGENERATE, FSA_E_NO_CONVERGENCE as
  *         fsa_x3_eval: out->poly empty on every error.
- * Cost: one fsa_x3_eval per corner, 2^r of them (32 with a conditioned
- * map's box: W_ss yaw is 0), at most 2^6 max_lp LPs in all; n_lp and
- * pivots are the sums, gap the largest corner's. Stops at the first
- * corner that empties the intersection. Stack: fsa_x3_eval's plus under
- * 100 bytes (the intersection is out->poly itself).
+ * Cost: RESERVE: fsa_x3_eval's plus a 6 x 6 Cholesky and O(36 columns)
+ * per row of the box (8.6 LPs a point on random problems, against 6.5
+ * unboxed); CORNERS: one fsa_x3_eval per corner (32 with the governor's
+ * box, whose yaw W_ss is 0; at most 2^6 max_lp LPs in all; 414 LPs a
+ * point on random problems with six rows), stopping at the first corner
+ * that empties it; n_lp and pivots are the sums, gap the largest. Stack:
+ * fsa_x3_eval's plus about 450 bytes (the 6 x 6 factor); the corners'
+ * intersection is out->poly itself.
  */
 fsa_status fsa_x3_eval_boxed(const fsa_x3_problem *p, const fsa_geom_bounds *b,
                              const fsa_x3_options *opt, fsa_x3_work *w, fsa_x3_result *out);
