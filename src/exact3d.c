@@ -859,11 +859,28 @@ static fsa_status eval_reserve(const fsa_x3_problem *p, const fsa_geom_bounds *b
     return st;
 }
 
+/* The corners' method: out->poly (the box polygon) clipped by every
+ * corner's FSA, 2^r of them at most (r active rows), until one empties it. */
+static fsa_status eval_corners(const fsa_x3_problem *p, const fsa_geom_bounds *b,
+                               const fsa_x3_options *o, fsa_x3_work *w, fsa_x3_result *out)
+{
+    fsa_status st = FSA_OK;
+    int rows = box_rows(b, p->inertia_kgm2), corner;
+    out->converged = 1;
+    for (corner = 0; st == FSA_OK && out->poly.n > 0 && corner <= rows; ++corner) {
+        if ((corner & ~rows) == 0) {
+            st = eval_corner(p, b, corner, o, w, out);
+        }
+    }
+    label_edges(p, o, &out->poly);
+    return st;
+}
+
 fsa_status fsa_x3_eval_boxed(const fsa_x3_problem *p, const fsa_geom_bounds *b,
                              const fsa_x3_options *opt, fsa_x3_work *w, fsa_x3_result *out)
 {
     fsa_x3_options o = opt != NULL ? *opt : fsa_x3_options_default();
-    int rows, corner;
+    int singular = 1;
     if (fsa_geom_bounds_empty(b)) {
         return fsa_x3_eval(p, opt, w, out);
     }
@@ -877,27 +894,13 @@ fsa_status fsa_x3_eval_boxed(const fsa_x3_problem *p, const fsa_geom_bounds *b,
                                       p->v_max_mps * p->v_max_mps);
     }
     if (out->status == FSA_OK && o.box == FSA_X3_BOX_RESERVE) {
-        int singular;
         out->status = eval_reserve(p, b, &o, w, out, &singular);
-        if (!singular || out->status != FSA_OK) {
-            if (out->status != FSA_OK) {
-                out->poly.n = 0;
-            }
-            out->m = fsa_margins_of(&out->poly, o.sdd_box_mps2, 1);
-            return out->status;
+        if (singular) { /* G G^T singular: the corners, counted afresh */
+            out->n_lp = out->pivots = 0;
         }
-        out->n_lp = out->pivots = 0; /* G G^T singular: the corners */
     }
-    if (out->status == FSA_OK) {
-        out->converged = 1;
-        rows = box_rows(b, p->inertia_kgm2);
-        /* every corner of the active rows, at most 2^6, until one empties it */
-        for (corner = 0; out->status == FSA_OK && out->poly.n > 0 && corner <= rows; ++corner) {
-            if ((corner & ~rows) == 0) {
-                out->status = eval_corner(p, b, corner, &o, w, out);
-            }
-        }
-        label_edges(p, &o, &out->poly);
+    if (out->status == FSA_OK && singular) {
+        out->status = eval_corners(p, b, &o, w, out);
     }
     if (out->status != FSA_OK) {
         out->poly.n = 0;
