@@ -150,9 +150,11 @@ static void test_latency_binds(void **state)
  * out of its FSA. With the tiles' variance declared the governor conditions
  * them (fsa/condition.h: the local quadratic fit); read raw, the noise's
  * false curvature gives it braking intervals and caps the true flat ground
- * does not have: they halve its speed (a lap over 1.5 x the declared run's),
- * and a controller that realises the intervals late (--no-lead: the force
- * through the 30 ms actuator lag, open loop) leaves its FSA over them. The
+ * does not have, and a controller that realises the intervals late
+ * (--no-lead: the force through the 30 ms actuator lag, open loop) leaves
+ * its FSA over them. Declared, the exact model holds for the fit's whole
+ * interval box (fsa_x3_eval_boxed): no violation at all, at a price in lap
+ * time (2.8 x the optimum against raw's 2.2 x: docs/results.md 9.2). The
  * fused sensor (a fresh deviate per scan, the mean of n
  * scans declared as sigma^2 / n: a cell 10 m ahead has been seen about ten
  * times at 10 m/s) keeps the vehicle inside its FSA with no wheel lifted. */
@@ -169,8 +171,7 @@ static void test_flat_noise(void **state)
         sizeof fused);
     printf("%s%s%s%s", raw, raw_lag, map, fused);
     assert_true(field(raw_lag, "viol_exact") > 0 && field(raw_lag, "lifted_wheels") > 0);
-    assert_true(field(raw, "lap_s") > 1.5 * field(map, "lap_s"));
-    assert_true(field(map, "viol_exact") <= field(raw_lag, "viol_exact") / 2);
+    assert_true(field(map, "viol_exact") == 0 && field(map, "viol_model") == 0);
     assert_true(field(map, "lifted_wheels") == 0);
     assert_true(field(fused, "viol_exact") == 0 && field(fused, "viol_model") == 0);
     assert_true(field(fused, "lifted_wheels") == 0 && field(fused, "unchecked") == 0);
