@@ -139,13 +139,25 @@ typedef struct fsa_x3_problem {
     fsa_x3_contact contact[FSA_X3_MAX_CONTACTS];
 } fsa_x3_problem;
 
+/** How fsa_x3_eval_boxed makes the FSA hold for a whole interval box. */
+typedef enum fsa_x3_box_method {
+    /** One projection of the LP with a force reserve for the box (an
+     *  affine rule for the contacts' extra forces): inside the exact
+     *  answer (conservative), the cost of one point. */
+    FSA_X3_BOX_RESERVE = 0,
+    /** The intersection of the FSAs at the box's 2^r corners: exact for
+     *  the box, 2^r projections. */
+    FSA_X3_BOX_CORNERS = 1
+} fsa_x3_box_method;
+
 typedef struct fsa_x3_options {
     int sides;               /**< pyramid sides, 3 .. FSA_X3_MAX_SIDES (4 or 8 usual) */
     fsa_x3_pyramid pyramid;
     int gyroscopic;          /**< 1: the x W_s x I W_s term in the moment equation */
     double sdd_box_mps2;     /**< |sdd| bound of the box, > 0 */
     double tol;              /**< stop at inner-outer gap <= tol, (u, x) units, > 0 */
-    int max_lp;              /**< LP budget of one point, >= 4 */
+    int max_lp;              /**< LP budget of one point (of one corner), >= 4 */
+    fsa_x3_box_method box;   /**< fsa_x3_eval_boxed's method (default RESERVE) */
 } fsa_x3_options;
 
 /** Caller-owned workspace of fsa_x3_eval (the LP and the projection). */
@@ -251,6 +263,46 @@ fsa_status fsa_x3_lp_setup(const fsa_x3_problem *p, const fsa_x3_options *opt, f
  */
 fsa_status fsa_x3_eval(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_x3_work *w,
                        fsa_x3_result *out);
+
+/**
+ * The exact model's FSA made to hold for every geometry in the interval
+ * box b (fsa_geom_bounds, fsa.h: the map known within k standard errors;
+ * the box the quasi-3D planes take; docs/model.md §Exact3D "Map
+ * uncertainty"): each body component of the curvature k within b->k_m1,
+ * each of W_ss within b->w_ss[i], the gravity direction within
+ * b->tilt_rad of p->g's (t, W_s, the contacts and normals as given). For
+ * fixed (u, x) the force the contacts must supply is affine in k, W_ss
+ * and g, each entering one row of the Newton-Euler equations; the forces
+ * they can supply form a convex cone. opt->box chooses:
+ *  - FSA_X3_BOX_RESERVE (default): one projection of the LP with a force
+ *    reserve (the contacts answer each row's deviation with its least-norm
+ *    forces, charged in advance for the whole box): every point holds for
+ *    the whole box, conservative (measured: DSM 0.91 x the exact answer on
+ *    average on random problems, 0.80 at worst).
+ *  - FSA_X3_BOX_CORNERS: the intersection of the FSAs at the box's 2^r
+ *    corners (r <= 6 rows with a non-zero half-width; k and g share a row
+ *    and go to its ends together since x >= 0): exact for the box.
+ * Tilt: the box holds each gravity component's exact interval over the
+ * cone of directions within tilt, so it contains every tilted gravity
+ * (conservative for the cone, tighter than the planes' g0 tilt). b NULL
+ * or all zero: fsa_x3_eval, bit for bit.
+ * @return FSA_OK (out->poly may be empty; converged 0 when a projection
+ *         stopped early, or the corners' intersection passed
+ *         FSA_POLY_MAX_VERTS and lost a vertex: still inside, conservative);
+ *         FSA_E_ARG (NULL, bad problem, options or a negative / non-finite
+ *         half-width), FSA_E_DEGENERATE, FSA_E_NO_CONVERGENCE as
+ *         fsa_x3_eval: out->poly empty on every error.
+ * Cost: RESERVE: fsa_x3_eval's plus a 6 x 6 Cholesky and O(36 columns)
+ * per row of the box (8.6 LPs a point on random problems, against 6.5
+ * unboxed); CORNERS: one fsa_x3_eval per corner (32 with the governor's
+ * box, whose yaw W_ss is 0; at most 2^6 max_lp LPs in all; 414 LPs a
+ * point on random problems with six rows), stopping at the first corner
+ * that empties it; n_lp and pivots are the sums, gap the largest. Stack:
+ * fsa_x3_eval's plus about 450 bytes (the 6 x 6 factor); the corners'
+ * intersection is out->poly itself.
+ */
+fsa_status fsa_x3_eval_boxed(const fsa_x3_problem *p, const fsa_geom_bounds *b,
+                             const fsa_x3_options *opt, fsa_x3_work *w, fsa_x3_result *out);
 
 #ifdef __cplusplus
 }
