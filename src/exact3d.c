@@ -228,9 +228,10 @@ static void put_motion(const fsa_x3_problem *p, int gyroscopic, fsa_lp *lp)
 /* The load reserve (docs/model.md §Load reserve): f_i = R_i n_i + f_i'
  * with f_i' in the pyramid, so the contacts' columns supply the motion's
  * wrench less the reserve forces' wrench about the CG (per unit mass, as
- * the right-hand side). A contact without a reserve leaves b as it is,
- * bit for bit. */
-static void put_reserve(const fsa_x3_problem *p, fsa_lp *lp)
+ * the right-hand side): its first `rows` rows (3: the force rows only, for
+ * a caller that rewrote them; ROWS: all). A contact without a reserve
+ * leaves b as it is, bit for bit. */
+static void put_load_reserve(const fsa_x3_problem *p, int rows, fsa_lp *lp)
 {
     double inv_m = 1.0 / p->mass_kg;
     int i;
@@ -244,9 +245,11 @@ static void put_reserve(const fsa_x3_problem *p, fsa_lp *lp)
         lp->b[0] -= f.x;
         lp->b[1] -= f.y;
         lp->b[2] -= f.z;
-        lp->b[3] -= m.x;
-        lp->b[4] -= m.y;
-        lp->b[5] -= m.z;
+        if (rows == ROWS) {
+            lp->b[3] -= m.x;
+            lp->b[4] -= m.y;
+            lp->b[5] -= m.z;
+        }
     }
 }
 
@@ -292,7 +295,7 @@ fsa_status fsa_x3_lp_setup(const fsa_x3_problem *p, const fsa_x3_options *opt, f
         return FSA_E_CAPACITY;
     }
     put_motion(p, opt->gyroscopic, lp);
-    put_reserve(p, lp);
+    put_load_reserve(p, ROWS, lp);
     for (i = 0; i < p->n_contacts; ++i) {
         fsa_status st = put_contact(p, opt, i, lp);
         if (st != FSA_OK) {
@@ -669,6 +672,7 @@ static void put_corner(const fsa_x3_problem *p, const fsa_geom_bounds *b, int co
         lp->b[i] = -(up ? lo : hi);
         lp->a[3 + i][X] -= ((corner >> (3 + i)) & 1 ? 1.0 : -1.0) * in[i] * b->w_ss[i] / p->mass_kg;
     }
+    put_load_reserve(p, 3, lp); /* the force rows were rewritten */
 }
 
 /* Bit mask of the rows whose interval is not a point: a corner's bit
@@ -848,6 +852,7 @@ static int put_reserve(const fsa_x3_problem *p, const fsa_geom_bounds *b, fsa_lp
         double alpha, beta;
         row_interval(p, b, r, &alpha, &beta, &lp->b[r]);
     }
+    put_load_reserve(p, 3, lp); /* ... less the load reserve's forces */
     for (r = 0; r < ROWS; ++r) {
         double alpha, beta, mid, q[ROWS] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
         row_interval(p, b, r, &alpha, &beta, &mid);

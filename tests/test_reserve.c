@@ -491,6 +491,46 @@ static void test_reserve_shrinks(void **state)
     assert_true(qb.m.dsm_mps < qa.m.dsm_mps);
 }
 
+/* The map's interval box (fsa_x3_eval_boxed) rewrites the LP's force
+ * rows: the load reserve must survive it. Level straight, mu_x 2: the
+ * box of a small tilt and curvature error keeps the reserve's braking
+ * limit (1 - eta) g0 a/h within the box's own effect (measured at
+ * eta = 0 against its closed form), by both methods. */
+static void test_boxed_keeps_reserve(void **state)
+{
+    static const fsa_x3_box_method method[2] = {FSA_X3_BOX_RESERVE, FSA_X3_BOX_CORNERS};
+    fsa_geom_bounds b;
+    int k, e;
+    (void)state;
+    memset(&b, 0, sizeof b);
+    b.tilt_rad = 1e-4;
+    b.k_m1 = 1e-4;
+    for (k = 0; k < 2; ++k) {
+        double shift0 = 0.0;
+        for (e = 0; e < 2; ++e) {
+            fsa_vehicle v = with_reserve(e ? 0.1 : 0.0);
+            fsa_path_point pt;
+            fsa_x3_options o = fsa_x3_options_default();
+            fsa_x3_problem p;
+            fsa_x3_result r;
+            double lo, hi, want;
+            v.mu_x = v.mu_y = 2.0;
+            pt = straight_point(&v);
+            o.box = method[k];
+            want = -(1.0 - v.load_reserve) * G0 * v.cg_behind_front_m / v.cg_height_m;
+            assert_int_equal(fsa_x3_build_tricycle(&v, &pt, &p), FSA_OK);
+            assert_int_equal(fsa_x3_eval_boxed(&p, &b, &o, &g_work, &r), FSA_OK);
+            assert_true(fsa_polygon_u_range_at(&r.poly, 1.0, 1e-9, &lo, &hi));
+            if (e == 0) {
+                shift0 = lo - want; /* the box's own narrowing, >= 0 */
+                assert_true(shift0 >= -X3_EXACT && shift0 < 0.05);
+            } else {
+                assert_close_abs(lo - want, shift0 * (1.0 - v.load_reserve), 0.02);
+            }
+        }
+    }
+}
+
 static void test_bad_reserve(void **state)
 {
     static const double bad[] = {-1e-9, 0.5000001, 1.0, NAN, INFINITY};
@@ -519,6 +559,7 @@ int main(void)
         cmocka_unit_test(test_zero_is_today),
         cmocka_unit_test(test_vertices_keep_reserve),
         cmocka_unit_test(test_reserve_shrinks),
+        cmocka_unit_test(test_boxed_keeps_reserve),
         cmocka_unit_test(test_bad_reserve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
