@@ -106,7 +106,8 @@ static fsa_status build_contacts(const fsa_vehicle *v, const fsa_pose *ps, fsa_p
      * m g0 on level ground (docs/model.md §Load reserve): roll and yaw
      * half each (the roll plane's rear wheels carry the whole weight, the
      * yaw plane's axles m g_k / 2 each), pitch b/L front and a/L rear. */
-    double half = fsa_vehicle_reserve_n(v, 0.5);
+    int reserve = v->load_reserve > 0.0; /* none: no arithmetic (the default's cost) */
+    double half = reserve ? fsa_vehicle_reserve_n(v, 0.5) : 0.0, rf = 0.0, rr = 0.0;
     fsa_vec3 rear;
     if (id == FSA_PLANE_ROLL) {
         out->friction = FSA_FRICTION_CONE;
@@ -133,15 +134,14 @@ static fsa_status build_contacts(const fsa_vehicle *v, const fsa_pose *ps, fsa_p
         return FSA_OK;
     }
     out->friction = FSA_FRICTION_CONE;
-    return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_F], ps->normal[FSA_WHEEL_F], v->mu_x,
-                        fsa_vehicle_reserve_n(v, fsa_vehicle_static_share(v, FSA_WHEELS, FSA_WHEEL_F)),
-                        c0) &&
+    if (reserve) {
+        rf = fsa_vehicle_reserve_n(v, fsa_vehicle_static_share(v, FSA_WHEELS, FSA_WHEEL_F));
+        rr = 2.0 * fsa_vehicle_reserve_n(v, fsa_vehicle_static_share(v, FSA_WHEELS, FSA_WHEEL_RL));
+    }
+    return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_F], ps->normal[FSA_WHEEL_F], v->mu_x, rf, c0) &&
                    cone_contact(f, ps->c, rear,
                                 fsa_v3_unit(fsa_v3_add(ps->normal[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RR])),
-                                v->mu_x,
-                                2.0 * fsa_vehicle_reserve_n(
-                                          v, fsa_vehicle_static_share(v, FSA_WHEELS, FSA_WHEEL_RL)),
-                                c1)
+                                v->mu_x, rr, c1)
                ? FSA_OK : FSA_E_DEGENERATE;
 }
 
