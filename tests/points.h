@@ -5,11 +5,12 @@
 #include <string.h>
 
 #include "fsa/path.h"
+#include "fsa/polygon.h"
 #include "fsa/pose.h"
 
 /* A point standing on flat ground at the origin, heading east, with no
  * curvature or rotation: the starting point of the plane tests. */
-static fsa_path_point flat_point(const fsa_vehicle *v)
+static inline fsa_path_point flat_point(const fsa_vehicle *v)
 {
     fsa_path_point pt;
     memset(&pt, 0, sizeof pt);
@@ -17,6 +18,41 @@ static fsa_path_point flat_point(const fsa_vehicle *v)
     pt.t = fsa_v3(1, 0, 0);
     pt.status = FSA_OK;
     return pt;
+}
+
+/* A point standing on the plane through the origin with normal n, ground
+ * track (x, y), heading psi, path tangent t, curvature k, rates w_s, w_ss
+ * (every input written down analytically; s_m unused). */
+static inline fsa_path_point point_on_plane(const fsa_vehicle *v, fsa_vec3 n, double x, double y,
+                                            double psi, fsa_vec3 t, fsa_vec3 k, fsa_vec3 w_s,
+                                            fsa_vec3 w_ss)
+{
+    fsa_path_point pt;
+    memset(&pt, 0, sizeof pt);
+    assert_int_equal(fsa_pose_on_plane(v, fsa_v3(0, 0, 0), n, x, y, psi, &pt.pose), FSA_OK);
+    pt.x_m = x;
+    pt.y_m = y;
+    pt.psi_rad = psi;
+    pt.t = t;
+    pt.k = k;
+    pt.w_s = w_s;
+    pt.w_ss = w_ss;
+    pt.status = FSA_OK;
+    return pt;
+}
+
+/* The support value max over p's vertices of du u + dx x (-inf when p is
+ * empty): one polygon lies inside another when its support is nowhere
+ * larger. */
+static inline double polygon_support(const fsa_polygon *p, double du, double dx)
+{
+    double best = -INFINITY;
+    int i;
+    for (i = 0; i < p->n; ++i) {
+        double h = du * p->u[i] + dx * p->x[i];
+        best = h > best ? h : best;
+    }
+    return best;
 }
 
 #endif

@@ -6,6 +6,7 @@
  *    solve and the finite differences, agreement within 1 % relative.
  * Expected values come from the formulas of docs/model.md, never from the code. */
 #include "support.h"
+#include "points.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -30,25 +31,6 @@ static double dmin(double a, double b) { return a < b ? a : b; }
 
 /* ---- Exact planar inputs -------------------------------------------- */
 
-/* A point standing on the plane through the origin with normal n, ground
- * track (x, y), heading psi, path tangent t, curvature k, rates w_s, w_ss. */
-static fsa_path_point exact_point(const fsa_vehicle *v, fsa_vec3 n, double x, double y,
-                                  double psi, fsa_vec3 t, fsa_vec3 k, fsa_vec3 w_s, fsa_vec3 w_ss)
-{
-    fsa_path_point pt;
-    memset(&pt, 0, sizeof pt);
-    assert_int_equal(fsa_pose_on_plane(v, fsa_v3(0, 0, 0), n, x, y, psi, &pt.pose), FSA_OK);
-    pt.x_m = x;
-    pt.y_m = y;
-    pt.psi_rad = psi;
-    pt.t = t;
-    pt.k = k;
-    pt.w_s = w_s;
-    pt.w_ss = w_ss;
-    pt.status = FSA_OK;
-    return pt;
-}
-
 static fsa_point_result eval(const fsa_vehicle *v, const fsa_path_point *pt)
 {
     fsa_point_result r;
@@ -64,7 +46,7 @@ static const fsa_vec3 UP = {0.0, 0.0, 1.0};
 static void check_level_straight(const fsa_vehicle *v)
 {
     double a = v->cg_behind_front_m, b = v->wheelbase_m - a, h = v->cg_height_m, lo, hi;
-    fsa_path_point pt = exact_point(v, UP, 0, 0, 0, fsa_v3(1, 0, 0), ZERO, ZERO, ZERO);
+    fsa_path_point pt = point_on_plane(v, UP, 0, 0, 0, fsa_v3(1, 0, 0), ZERO, ZERO, ZERO);
     fsa_point_result r = eval(v, &pt);
     assert_true(fsa_polygon_u_range_at(&r.plane[FSA_PLANE_PITCH].poly, 0.0, 1e-9, &lo, &hi));
     CF("1 level straight", "exact", "pitch sdd_min", lo, -G0 * dmin(v->mu_x, a / h), EXACT);
@@ -89,7 +71,7 @@ static void test_case1_level_straight_exact(void **state)
 /* Level circle of CG radius rho, turning left, at (rho, 0) heading north. */
 static fsa_path_point circle_point(const fsa_vehicle *v, double rho)
 {
-    return exact_point(v, UP, rho, 0, M_PI / 2, fsa_v3(0, 1, 0), fsa_v3(-1.0 / rho, 0, 0),
+    return point_on_plane(v, UP, rho, 0, M_PI / 2, fsa_v3(0, 1, 0), fsa_v3(-1.0 / rho, 0, 0),
                        fsa_v3(0, 0, 1.0 / rho), ZERO);
 }
 
@@ -129,7 +111,7 @@ static fsa_path_point slope_point(const fsa_vehicle *v, double alpha, int down)
 {
     fsa_vec3 n = fsa_v3(-sin(alpha), 0, cos(alpha));
     double sg = down ? -1.0 : 1.0;
-    return exact_point(v, n, 0, 0, down ? M_PI : 0.0,
+    return point_on_plane(v, n, 0, 0, down ? M_PI : 0.0,
                        fsa_v3(sg * cos(alpha), 0, sg * sin(alpha)), ZERO, ZERO, ZERO);
 }
 
@@ -156,7 +138,7 @@ static void test_case3_fall_line_exact(void **state)
 /* Along the contour of a side slope gamma (rising to the left, +y). */
 static fsa_path_point side_point(const fsa_vehicle *v, double gamma)
 {
-    return exact_point(v, fsa_v3(0, -sin(gamma), cos(gamma)), 0, 0, 0, fsa_v3(1, 0, 0), ZERO,
+    return point_on_plane(v, fsa_v3(0, -sin(gamma), cos(gamma)), 0, 0, 0, fsa_v3(1, 0, 0), ZERO,
                        ZERO, ZERO);
 }
 
@@ -218,7 +200,7 @@ static void test_case5_crest_exact(void **state)
     fsa_vehicle v = fsa_vehicle_default();
     const double radius = 5.0, rc = crest_rc(&v, radius);
     double th = asin(v.wheelbase_m / 2.0 / radius);
-    fsa_path_point pt = exact_point(&v, UP, 0, 0, 0, fsa_v3(1, 0, 0), fsa_v3(0, 0, -1.0 / rc),
+    fsa_path_point pt = point_on_plane(&v, UP, 0, 0, 0, fsa_v3(1, 0, 0), fsa_v3(0, 0, -1.0 / rc),
                                     fsa_v3(0, 1.0 / rc, 0), ZERO);
     fsa_point_result r;
     (void)state;

@@ -22,6 +22,7 @@
  * The brute-force comparison is tests/test_exact3d_brute.cpp. */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include "support.h"
+#include "points.h"
 
 #include <time.h>
 
@@ -266,35 +267,24 @@ static void test_lp_args(void **state)
 static const fsa_vec3 ZERO = {0.0, 0.0, 0.0};
 static const fsa_vec3 UP = {0.0, 0.0, 1.0};
 
-/* A point standing on the plane through the origin with normal n, every
- * input written down analytically (W_ss = 0; s_m unused). */
-static fsa_path_point exact_point(const fsa_vehicle *v, fsa_vec3 n, double x, double y,
-                                  double psi, fsa_vec3 t, fsa_vec3 k, fsa_vec3 w_s)
-{
-    fsa_path_point pt = {.x_m = x, .y_m = y, .psi_rad = psi, .t = t, .k = k, .w_s = w_s,
-                         .status = FSA_OK};
-    assert_int_equal(fsa_pose_on_plane(v, fsa_v3(0, 0, 0), n, x, y, psi, &pt.pose), FSA_OK);
-    return pt;
-}
-
 /* Level circle of CG radius rho, turning left, at (rho, 0) heading north. */
 static fsa_path_point circle_point(const fsa_vehicle *v, double rho)
 {
-    return exact_point(v, UP, rho, 0, M_PI / 2, fsa_v3(0, 1, 0), fsa_v3(-1.0 / rho, 0, 0),
-                       fsa_v3(0, 0, 1.0 / rho));
+    return point_on_plane(v, UP, rho, 0, M_PI / 2, fsa_v3(0, 1, 0), fsa_v3(-1.0 / rho, 0, 0),
+                       fsa_v3(0, 0, 1.0 / rho), ZERO);
 }
 
 /* Along the contour of a side slope gamma, heading east, ground rising to
  * the north (the vehicle's left): it falls to the right. */
 static fsa_path_point side_slope_point(const fsa_vehicle *v, double gamma)
 {
-    return exact_point(v, fsa_v3(0, -sin(gamma), cos(gamma)), 0, 0, 0, fsa_v3(1, 0, 0), ZERO,
-                       ZERO);
+    return point_on_plane(v, fsa_v3(0, -sin(gamma), cos(gamma)), 0, 0, 0, fsa_v3(1, 0, 0), ZERO,
+                       ZERO, ZERO);
 }
 
 static fsa_path_point straight_point(const fsa_vehicle *v)
 {
-    return exact_point(v, UP, 0, 0, 0, fsa_v3(1, 0, 0), ZERO, ZERO);
+    return point_on_plane(v, UP, 0, 0, 0, fsa_v3(1, 0, 0), ZERO, ZERO, ZERO);
 }
 
 static fsa_x3_options opts(fsa_x3_pyramid pyr, int sides)
@@ -487,17 +477,6 @@ static void test_side_slope_ssm(void **state)
 
 /* ---- Orderings --------------------------------------------------------- */
 
-static double support_of(const fsa_polygon *p, double du, double dx)
-{
-    double best = -INFINITY;
-    int i;
-    for (i = 0; i < p->n; ++i) {
-        double h = du * p->u[i] + dx * p->x[i];
-        best = h > best ? h : best;
-    }
-    return best;
-}
-
 /* inner polygon a inside b: support values, DSM and SSM. */
 static void check_nested(const fsa_x3_result *a, const fsa_x3_result *b, double tol)
 {
@@ -508,8 +487,8 @@ static void check_nested(const fsa_x3_result *a, const fsa_x3_result *b, double 
     assert_true(b->poly.n > 0);
     for (k = 0; k < DIRS; ++k) {
         double th = 2.0 * M_PI * k / DIRS;
-        assert_true(support_of(&a->poly, cos(th), sin(th)) <=
-                    support_of(&b->poly, cos(th), sin(th)) + tol);
+        assert_true(polygon_support(&a->poly, cos(th), sin(th)) <=
+                    polygon_support(&b->poly, cos(th), sin(th)) + tol);
     }
     assert_true(a->m.dsm_mps <= b->m.dsm_mps + tol);
     assert_true(a->m.ssm_mps2 <= b->m.ssm_mps2 + tol);
@@ -540,9 +519,9 @@ static void check_ordering(const char *name, const fsa_vehicle *v, const fsa_pat
  * special, everything active. */
 static fsa_path_point general_point(const fsa_vehicle *v)
 {
-    fsa_path_point pt = exact_point(v, fsa_v3_unit(fsa_v3(0.15, -0.2, 1.0)), 0, 0, 0.3,
+    fsa_path_point pt = point_on_plane(v, fsa_v3_unit(fsa_v3(0.15, -0.2, 1.0)), 0, 0, 0.3,
                                     fsa_v3_unit(fsa_v3(cos(0.3), sin(0.3), 0.05)),
-                                    fsa_v3(-0.04, 0.09, 0.02), fsa_v3(0.02, -0.03, 0.1));
+                                    fsa_v3(-0.04, 0.09, 0.02), fsa_v3(0.02, -0.03, 0.1), ZERO);
     pt.w_ss = fsa_v3(0.01, 0.005, -0.02);
     return pt;
 }
@@ -624,8 +603,8 @@ static void test_budget(void **state)
     assert_true(part.poly.n >= 3);
     for (k = 0; k < DIRS; ++k) {
         double th = 2.0 * M_PI * k / DIRS;
-        assert_true(support_of(&part.poly, cos(th), sin(th)) <=
-                    support_of(&full.poly, cos(th), sin(th)) + 1e-9);
+        assert_true(polygon_support(&part.poly, cos(th), sin(th)) <=
+                    polygon_support(&full.poly, cos(th), sin(th)) + 1e-9);
     }
 }
 
@@ -639,8 +618,8 @@ static void test_four_wheel_terrain(void **state)
     fsa_x3_problem a, b;
     int i, j;
     (void)state;
-    pt = exact_point(&v, UP, 4.0, 4.0, M_PI / 2, fsa_v3(0, 1, 0), fsa_v3(-1.0 / 8.0, 0, 0),
-                     fsa_v3(0, 0, 1.0 / 8.0));
+    pt = point_on_plane(&v, UP, 4.0, 4.0, M_PI / 2, fsa_v3(0, 1, 0), fsa_v3(-1.0 / 8.0, 0, 0),
+                     fsa_v3(0, 0, 1.0 / 8.0), ZERO);
     assert_int_equal(fsa_terrain_init(&t, cells, 32 * 32, 32, 32, 0.25, 0.0, 0.0), FSA_OK);
     for (i = 0; i < 32; ++i) {
         for (j = 0; j < 32; ++j) {

@@ -23,6 +23,7 @@
  *    from acos / cos, not the code's sum formulas.
  *  - Cost: LPs per point, printed. */
 #include "support.h"
+#include "points.h"
 
 #include "fsa/exact3d.h"
 #include "fsa/fsa.h"
@@ -35,20 +36,11 @@
 
 static fsa_x3_work work;
 
-static fsa_path_point plane_point(const fsa_vehicle *v, fsa_vec3 n, double psi, fsa_vec3 t,
-                                  fsa_vec3 k, fsa_vec3 w_s, fsa_vec3 w_ss)
-{
-    fsa_path_point pt = {.x_m = 0.0, .y_m = 0.0, .psi_rad = psi, .t = t, .k = k, .w_s = w_s,
-                         .w_ss = w_ss, .status = FSA_OK};
-    assert_int_equal(fsa_pose_on_plane(v, fsa_v3(0, 0, 0), n, 0.0, 0.0, psi, &pt.pose), FSA_OK);
-    return pt;
-}
-
 /* Level circle of CG radius rho turning left, heading north at (rho, 0):
  * body curvature (0, 1/rho, 0). */
 static fsa_path_point circle_point(const fsa_vehicle *v, double rho)
 {
-    fsa_path_point pt = plane_point(v, fsa_v3(0, 0, 1), M_PI / 2, fsa_v3(0, 1, 0),
+    fsa_path_point pt = point_on_plane(v, fsa_v3(0, 0, 1), 0, 0, M_PI / 2, fsa_v3(0, 1, 0),
                                     fsa_v3(-1.0 / rho, 0, 0), fsa_v3(0, 0, 1.0 / rho),
                                     fsa_v3(0, 0, 0));
     pt.x_m = rho;
@@ -66,17 +58,6 @@ static fsa_geom_bounds box_of(double k, double wx, double wy, double wz, double 
     return b;
 }
 
-static double support_of(const fsa_polygon *p, double du, double dx)
-{
-    double best = -INFINITY;
-    int i;
-    for (i = 0; i < p->n; ++i) {
-        double h = du * p->u[i] + dx * p->x[i];
-        best = h > best ? h : best;
-    }
-    return best;
-}
-
 /* Polygon a inside polygon b (support values in DIRS directions). */
 static void assert_inside(const fsa_polygon *a, const fsa_polygon *b, double tol)
 {
@@ -87,7 +68,7 @@ static void assert_inside(const fsa_polygon *a, const fsa_polygon *b, double tol
     assert_true(b->n > 0);
     for (k = 0; k < DIRS; ++k) {
         double th = 2.0 * M_PI * k / DIRS;
-        assert_true(support_of(a, cos(th), sin(th)) <= support_of(b, cos(th), sin(th)) + tol);
+        assert_true(polygon_support(a, cos(th), sin(th)) <= polygon_support(b, cos(th), sin(th)) + tol);
     }
 }
 
@@ -126,7 +107,7 @@ static void assert_same_result(const fsa_x3_result *a, const fsa_x3_result *b)
 static void test_zero_box_bit_identical(void **state)
 {
     fsa_vehicle v = fsa_vehicle_default();
-    fsa_path_point pt = plane_point(&v, fsa_v3_unit(fsa_v3(0.15, -0.2, 1.0)), 0.3,
+    fsa_path_point pt = point_on_plane(&v, fsa_v3_unit(fsa_v3(0.15, -0.2, 1.0)), 0, 0, 0.3,
                                     fsa_v3_unit(fsa_v3(cos(0.3), sin(0.3), 0.05)),
                                     fsa_v3(-0.04, 0.09, 0.02), fsa_v3(0.02, -0.03, 0.1),
                                     fsa_v3(0.01, 0.005, -0.02));
@@ -251,7 +232,7 @@ static int random_problem(uint64_t *seed, fsa_vehicle *v, fsa_x3_problem *p)
                 0.15 * (2 * test_uniform(seed) - 1));
     wss = fsa_v3(0.05 * (2 * test_uniform(seed) - 1), 0.05 * (2 * test_uniform(seed) - 1),
                  0.05 * (2 * test_uniform(seed) - 1));
-    pt = plane_point(v, n, psi, t, k, ws, wss);
+    pt = point_on_plane(v, n, 0, 0, psi, t, k, ws, wss);
     return four ? fsa_x3_build_four(v, &pt, NULL, p) == FSA_OK
                 : fsa_x3_build_tricycle(v, &pt, p) == FSA_OK;
 }

@@ -27,6 +27,7 @@
  *    Newton-Euler equations written out here.
  *  - Bad input: eta outside [0, 0.5] or not finite is refused. */
 #include "support.h"
+#include "points.h"
 
 #include <string.h>
 
@@ -44,33 +45,14 @@ static double dmin(double a, double b) { return a < b ? a : b; }
 static const fsa_vec3 ZERO = {0.0, 0.0, 0.0};
 static const fsa_vec3 UP = {0.0, 0.0, 1.0};
 
-/* A point on the plane through the origin with normal n (see
- * tests/test_closed_form.c). */
-static fsa_path_point plane_point(const fsa_vehicle *v, fsa_vec3 n, double x, double y, double psi,
-                                  fsa_vec3 t, fsa_vec3 k, fsa_vec3 w_s, fsa_vec3 w_ss)
-{
-    fsa_path_point pt;
-    memset(&pt, 0, sizeof pt);
-    assert_int_equal(fsa_pose_on_plane(v, fsa_v3(0, 0, 0), n, x, y, psi, &pt.pose), FSA_OK);
-    pt.x_m = x;
-    pt.y_m = y;
-    pt.psi_rad = psi;
-    pt.t = t;
-    pt.k = k;
-    pt.w_s = w_s;
-    pt.w_ss = w_ss;
-    pt.status = FSA_OK;
-    return pt;
-}
-
 static fsa_path_point straight_point(const fsa_vehicle *v)
 {
-    return plane_point(v, UP, 0, 0, 0, fsa_v3(1, 0, 0), ZERO, ZERO, ZERO);
+    return point_on_plane(v, UP, 0, 0, 0, fsa_v3(1, 0, 0), ZERO, ZERO, ZERO);
 }
 
 static fsa_path_point circle_point(const fsa_vehicle *v, double rho)
 {
-    return plane_point(v, UP, rho, 0, M_PI / 2, fsa_v3(0, 1, 0), fsa_v3(-1.0 / rho, 0, 0),
+    return point_on_plane(v, UP, rho, 0, M_PI / 2, fsa_v3(0, 1, 0), fsa_v3(-1.0 / rho, 0, 0),
                        fsa_v3(0, 0, 1.0 / rho), ZERO);
 }
 
@@ -78,7 +60,7 @@ static fsa_path_point circle_point(const fsa_vehicle *v, double rho)
  * gently left and pitching (a general point: every plane loaded). */
 static fsa_path_point general_point(const fsa_vehicle *v, double gamma)
 {
-    return plane_point(v, fsa_v3(0, -sin(gamma), cos(gamma)), 0, 0, 0, fsa_v3(1, 0, 0),
+    return point_on_plane(v, fsa_v3(0, -sin(gamma), cos(gamma)), 0, 0, 0, fsa_v3(1, 0, 0),
                        fsa_v3(0, 0.05, 0.02), fsa_v3(0.01, 0.02, 0.05), fsa_v3(0.0, 0.001, 0.002));
 }
 
