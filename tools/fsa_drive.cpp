@@ -58,6 +58,11 @@ constexpr double kPi = 3.14159265358979323846;
 
 struct Args {
     const char *asc = nullptr, *path = nullptr, *vehicle = nullptr, *csv = nullptr;
+    // --step-csv: one row per ODE step (the plant's normal forces, the
+    // actuator's command and output, the steering) from --step-from s on:
+    // what happens between the 20 ms ticks (a lift-off's cause).
+    const char *step_csv = nullptr;
+    double step_from = 0.0;
     const char *name = "drive";
     double v_desired = -1.0;     // m/s; default the vehicle's v_max
     double latency_ms = 100.0;   // plant: frame to obeying it
@@ -87,6 +92,7 @@ struct Args {
     // --tracker cg: the CG path tracker instead of pure pursuit (Follower).
     bool cg_tracker = false;
     bool lead = true;            // --no-lead: command the target force itself (lagged)
+    bool steer_hold = false;     // --steer-hold: the steering angle a step at each tick (ablation)
     double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
     double tile_piece = 0.0;     // in process: tiles ingested in pieces of this many cells (0: whole)
     uint64_t seed = 1;
@@ -123,6 +129,7 @@ void usage(FILE *f)
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
         "                 [--margin FRAC] [--load-reserve F] [--tile-piece CELLS] [--csv FILE]\n"
+        "                 [--step-csv FILE [--step-from S]]\n"
         "                 [--dob-hz HZ] [--no-lead] [--resist-n N] [--tracker pursuit|cg]\n"
         "                 [--daemon FSA_GOVERNOR --lcm-url URL [--can-if IF]\n"
         "                  [--daemon-log FILE] [--wait-s S]]\n\n"
@@ -170,7 +177,9 @@ void usage(FILE *f)
         "variance) and the plan published on --lcm-url, its status read there, its\n"
         "frames read from its candump output (a FIFO), or from SocketCAN interface\n"
         "--can-if; --daemon-log: its stderr; --wait-s [10]: longest wait for a tick.\n"
-        "Prints one summary line; --csv writes one row per control tick.\n"
+        "Prints one summary line; --csv writes one row per control tick; --step-csv one\n"
+        "row per ODE step from --step-from [0] s on (normal forces / static, the\n"
+        "actuator's command and output, steering, speed: what happens between ticks).\n"
         "Exit status: 0 ran, 1 input error or a failed link to the daemon, 2 usage error.\n");
 }
 
@@ -192,6 +201,8 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--path") ok = (a->path = val()) != nullptr;
         else if (k == "--vehicle") ok = (a->vehicle = val()) != nullptr;
         else if (k == "--csv") ok = (a->csv = val()) != nullptr;
+        else if (k == "--step-csv") ok = (a->step_csv = val()) != nullptr;
+        else if (k == "--step-from") ok = num(&a->step_from) && a->step_from >= 0.0;
         else if (k == "--name") ok = (a->name = val()) != nullptr;
         else if (k == "--v-desired") ok = num(&a->v_desired) && a->v_desired > 0.0;
         else if (k == "--latency-ms") ok = num(&a->latency_ms) && a->latency_ms >= 0.0;
@@ -240,6 +251,7 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--wait-s") ok = num(&a->link.wait_s) && a->link.wait_s >= 1.0;
         else if (k == "--no-plan") a->plan = false;
         else if (k == "--no-lead") a->lead = false;
+        else if (k == "--steer-hold") a->steer_hold = true;
         else if (k == "--ignore-cap") a->ignore_cap = true;
         else if (k == "--help") { usage(stdout); std::exit(0); }
         else ok = false;
@@ -869,6 +881,18 @@ int main(int argc, char **argv)
                           "kappa_plant_1pm,dob_n\n");
     }
 
+    FILE *step_csv = nullptr;
+    if (a.step_csv != nullptr && (step_csv = std::fopen(a.step_csv, "w")) == nullptr) {
+        std::fprintf(stderr, "fsa-drive: cannot write %s\n", a.step_csv);
+        return 1;
+    }
+    if (step_csv != nullptr) {
+        std::fprintf(step_csv, "t_s,force_cmd_n,force_n,steer_rad,v_fwd_mps,n_front,n_rl,n_rr,lifted\n");
+    }
+    // The first step at which the observer saw a wheel lift: when, which.
+    double first_lift_s = NAN;
+    int first_lift_wheel = -1;
+
     Follower fol{&sp};
     Rng rng{a.seed};
     std::vector<InFlight> bus;
@@ -885,6 +909,7 @@ int main(int argc, char **argv)
     long viol_model = 0, viol_exact = 0, unchecked = 0, ticks = 0, stop_ticks = 0, stops = 0;
     long timeouts = 0, lost = 0, reasons[FSA_REASON_LAST + 2] = {0};
     double lap = INFINITY, v_prev = 0.0, a_cmd = 0.0, force = 0.0, steer = 0.0, worst_x = 0.0;
+    double steer_wheel = 0.0;  // the front wheel's angle at the end of the last step, rad
     bool was_stop = false, in_timeout = false, settled = false;
     ForceObserver dob(a.dob_hz, pv.mass);
     // The last tick's inputs to the observer: its mean actuator force, its
@@ -1119,7 +1144,10 @@ int main(int argc, char **argv)
         }
         const bool observable = v_fwd > 0.5 && (std::strcmp(mode, "track") == 0 || std::strcmp(mode, "ignore") == 0);
         double f_sum = 0.0;
+        const double steer_from = steer_wheel;
         for (long k = 0; k < steps_per_tick; ++k) {
+            steer_wheel = a.steer_hold ? steer
+                                       : steer_from + (steer - steer_from) * (double)(k + 1) / (double)steps_per_tick;
             // The actuator: first order, time constant --actuator-ms (part of
             // the latency the governor must cover).
             force += (force_cmd - force) * (a.actuator_ms > 0.0 ? std::fmin(1.0, a.dt / (a.actuator_ms * 1e-3)) : 1.0);
@@ -1129,9 +1157,25 @@ int main(int argc, char **argv)
                                                 plant.velocity().z * f.z > 0.05
                                             ? a.resist_n
                                             : 0.0);
-            plant.step(net, steer);
+            plant.step(net, steer_wheel);
             if (settled) {
                 plant.observe(net, &outcome);
+                for (int w = 0; first_lift_wheel < 0 && w < bumpsim::WHEELS; ++w) {
+                    if (outcome.lifted[w]) {
+                        first_lift_wheel = w;
+                        first_lift_s = now * 1e-6 + (double)(k + 1) * a.dt;
+                    }
+                }
+            }
+            if (step_csv != nullptr && now * 1e-6 + (double)k * a.dt >= a.step_from) {
+                const bumpsim::Vec3 sv = plant.velocity(), sf = plant.forward();
+                std::fprintf(step_csv, "%.5f,%.2f,%.2f,%.5f,%.5f,%.5f,%.5f,%.5f,%d\n",
+                             now * 1e-6 + (double)(k + 1) * a.dt, force_cmd, net, steer_wheel,
+                             sv.x * sf.x + sv.y * sf.y + sv.z * sf.z,
+                             plant.normal(0) / bumpsim::static_normal(pv, 0),
+                             plant.normal(1) / bumpsim::static_normal(pv, 1),
+                             plant.normal(2) / bumpsim::static_normal(pv, 2),
+                             (outcome.lifted[0] ? 1 : 0) | (outcome.lifted[1] ? 2 : 0) | (outcome.lifted[2] ? 4 : 0));
             }
         }
         f_mean_prev = f_sum / (double)steps_per_tick;
@@ -1151,6 +1195,9 @@ int main(int argc, char **argv)
     }
     if (csv != nullptr) {
         std::fclose(csv);
+    }
+    if (step_csv != nullptr) {
+        std::fclose(step_csv);
     }
     int lifted = 0;
     double n_min = INFINITY;
@@ -1181,8 +1228,9 @@ int main(int argc, char **argv)
     // out of sequence, bad) and the link's.
     // The controller: the observer's last estimate (N), and how often the
     // plant's acceleration missed a frame's interval that had held 100 ms.
-    std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s%s\n", rx.unusable, dob.d,
-                acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", link->summary().c_str());
+    std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s first_lift_s=%.4f first_lift_wheel=%d%s\n",
+                rx.unusable, dob.d, acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", first_lift_s,
+                first_lift_wheel, link->summary().c_str());
     std::free(cells);
     std::free(xy);
     return 0;
