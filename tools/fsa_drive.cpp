@@ -1144,13 +1144,19 @@ int main(int argc, char **argv)
         }
         const bool observable = v_fwd > 0.5 && (std::strcmp(mode, "track") == 0 || std::strcmp(mode, "ignore") == 0);
         double f_sum = 0.0;
+        const double act_alpha = a.actuator_ms > 0.0 ? 1.0 - std::exp(-a.dt / (a.actuator_ms * 1e-3)) : 1.0;
         const double steer_from = steer_wheel;
         for (long k = 0; k < steps_per_tick; ++k) {
             steer_wheel = a.steer_hold ? steer
                                        : steer_from + (steer - steer_from) * (double)(k + 1) / (double)steps_per_tick;
             // The actuator: first order, time constant --actuator-ms (part of
             // the latency the governor must cover).
-            force += (force_cmd - force) * (a.actuator_ms > 0.0 ? std::fmin(1.0, a.dt / (a.actuator_ms * 1e-3)) : 1.0);
+            // Discretised exactly (1 - exp(-dt / tau) a step), the model the
+            // lag compensation inverts: Euler's dt / tau moved the output 0.2 %
+            // further per tick than exp(-T / tau) says (e^-0.6689 against
+            // e^-0.6667), so the compensated force overshot its target by 0.23 %
+            // of a step (2.3 N on the side slope, past the FSA's edge).
+            force += (force_cmd - force) * act_alpha;
             f_sum += force;
             // --resist-n: a resistance at the wheels against forward motion.
             const double net = force - (plant.velocity().x * f.x + plant.velocity().y * f.y +
