@@ -93,6 +93,9 @@ struct Args {
     bool cg_tracker = false;
     bool lead = true;            // --no-lead: command the target force itself (lagged)
     bool steer_hold = false;     // --steer-hold: the steering angle a step at each tick (ablation)
+    // --heading-state: the state's speed along the body's heading and its
+    // tangent the heading (before: the crab unseen; main's speed, Oracle::check).
+    bool heading_state = false;
     double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
     double tile_piece = 0.0;     // in process: tiles ingested in pieces of this many cells (0: whole)
     uint64_t seed = 1;
@@ -252,6 +255,7 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--no-plan") a->plan = false;
         else if (k == "--no-lead") a->lead = false;
         else if (k == "--steer-hold") a->steer_hold = true;
+        else if (k == "--heading-state") a->heading_state = true;
         else if (k == "--ignore-cap") a->ignore_cap = true;
         else if (k == "--help") { usage(stdout); std::exit(0); }
         else ok = false;
@@ -568,8 +572,19 @@ struct Oracle {
     // what a violation was against.
     double lo = NAN, hi = NAN, v_top = 0.0;
     // 1: checked, *viol set; 0: the pose or derivatives failed (unchecked).
-    int check(const fsa_terrain &truth, const fsa_vehicle_state &st, double u, double x,
-              double tol_u, double tol_x, int *viol)
+    // course: the direction (rad) of the CG's horizontal velocity, along
+    // which the three points go; each is posed with the body's heading
+    // (st.psi_rad, turning with k): the state's path tangent is the CG's
+    // velocity, its orientation the body's. A tricycle with fixed rear
+    // wheels crabs, its CG velocity asin(b k) left of its heading in a
+    // left turn (docs/results.md section 7), so its centripetal
+    // acceleration has a rearward component v^2 b k^2 in the body (0.45
+    // m/s^2 at 6 m/s on rho = 8 m) that the FSA at heading = tangent does
+    // not have: there braking at -1.02 m/s^2 is inside, where the plant
+    // tips at -0.86 (closed form, section 9.7). course = st.psi_rad: the
+    // heading-is-tangent check of before (--heading-state).
+    int check(const fsa_terrain &truth, const fsa_vehicle_state &st, double course, double u,
+              double x, double tol_u, double tol_x, int *viol)
     {
         lo = hi = NAN;
         v_top = 0.0;
@@ -577,7 +592,7 @@ struct Oracle {
         const double ds = 0.1;
         double k = st.speed_mps > 0.5 ? st.yaw_rate_rps / st.speed_mps : 0.0;
         k = std::fmax(-1.0, std::fmin(1.0, k));
-        double px = st.x_m, py = st.y_m, psi = st.psi_rad;
+        double px = st.x_m, py = st.y_m, psi = st.psi_rad, chi = course;
         for (int i = 0; i < 3; ++i) {
             std::memset(&p[i], 0, sizeof p[i]);
             p[i].x_m = px;
@@ -589,8 +604,9 @@ struct Oracle {
             }
             p[i].s_m = i == 0 ? 0.0 : p[i - 1].s_m + fsa_v3_norm(fsa_v3_sub(p[i].pose.c, p[i - 1].pose.c));
             p[i].status = FSA_OK;
-            px += ds * std::cos(psi + 0.5 * k * ds);
-            py += ds * std::sin(psi + 0.5 * k * ds);
+            px += ds * std::cos(chi + 0.5 * k * ds);
+            py += ds * std::sin(chi + 0.5 * k * ds);
+            chi += k * ds;
             psi += k * ds;
         }
         if (fsa_path_differentiate_at(&p[0], &p[1], &p[2], &p[0]) != FSA_OK) {
@@ -937,7 +953,16 @@ int main(int argc, char **argv)
         // governor.
         const bumpsim::Vec3 vel = plant.velocity();
         const double v_fwd = vel.x * f.x + vel.y * f.y + vel.z * f.z;
-        const double psi = std::atan2(f.y, f.x), v = std::fmax(0.0, v_fwd);
+        // The speed the governor, the controller and the check take: the
+        // CG's own speed along its velocity (the FSA's sd, the 3-D arc
+        // length rate of the CG path), while it moves forward. Not the
+        // speed along the heading: a tricycle with fixed rear wheels crabs
+        // in a turn, its CG velocity asin(b k) off the heading, and
+        // v_fwd = cos(crab) sd (0.5 % low on rho = 8 m: 1 % in sd^2, which
+        // the cap then let the plant exceed). --heading-state: v_fwd.
+        const double v_cg = std::sqrt(vel.x * vel.x + vel.y * vel.y + vel.z * vel.z);
+        const double psi = std::atan2(f.y, f.x),
+                     v = v_fwd <= 0.0 ? 0.0 : a.heading_state ? v_fwd : v_cg;
         fol.project(c.x, c.y);
         if (obs_prev && settled && v_fwd > 0.5 && a.dob_hz > 0.0) {
             dob.update((v_fwd - vf_prev) / kTick, f_mean_prev, 0.5 * kG0 * (gz_prev + f.z));
@@ -1063,6 +1088,9 @@ int main(int argc, char **argv)
         // The check at the vehicle's own point: the last tick's mean sdd
         // at this tick's sd^2.
         const double sdd = ticks > 0 ? (v - v_prev) / kTick : 0.0;
+        // The check's state: the CG's speed (v) and its course
+        // (Oracle::check); --heading-state: the heading, as before.
+        const double course_chk = a.heading_state || std::hypot(vel.x, vel.y) < 0.5 ? psi : std::atan2(vel.y, vel.x);
         // acc_out: this tick's sdd came from the interval obeyed over the
         // last tick (iv_*), unchanged for iv_age ticks by then.
         if (iv_age >= kSettleTicks && settled && v > 0.5) {
@@ -1073,9 +1101,9 @@ int main(int argc, char **argv)
         ora_exact.lo = ora_exact.hi = NAN;
         ora_exact.v_top = 0.0;
         if (ticks > 2 && v > 0.05) {
-            if (ora_model.check(truth, st, sdd, v * v, a.tol_u, a.tol_x, &vm)) viol_model += vm;
+            if (ora_model.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &vm)) viol_model += vm;
             else ++unchecked;
-            if (ora_exact.check(truth, st, sdd, v * v, a.tol_u, a.tol_x, &ve)) viol_exact += ve;
+            if (ora_exact.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &ve)) viol_exact += ve;
             else ++unchecked;
         }
         if (csv != nullptr) {
