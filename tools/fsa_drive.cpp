@@ -62,7 +62,7 @@ struct Args {
     // actuator's command and output, the steering) from --step-from s on:
     // what happens between the 20 ms ticks (a lift-off's cause).
     const char *step_csv = nullptr;
-    double step_from = 0.0;
+    double step_from = 0.0, step_to = INFINITY;
     const char *name = "drive";
     double v_desired = -1.0;     // m/s; default the vehicle's v_max
     double latency_ms = 100.0;   // plant: frame to obeying it
@@ -132,7 +132,7 @@ void usage(FILE *f)
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
         "                 [--margin FRAC] [--load-reserve F] [--tile-piece CELLS] [--csv FILE]\n"
-        "                 [--step-csv FILE [--step-from S]]\n"
+        "                 [--step-csv FILE [--step-from S] [--step-to S]]\n"
         "                 [--dob-hz HZ] [--no-lead] [--resist-n N] [--tracker pursuit|cg]\n"
         "                 [--daemon FSA_GOVERNOR --lcm-url URL [--can-if IF]\n"
         "                  [--daemon-log FILE] [--wait-s S]]\n\n"
@@ -181,8 +181,9 @@ void usage(FILE *f)
         "frames read from its candump output (a FIFO), or from SocketCAN interface\n"
         "--can-if; --daemon-log: its stderr; --wait-s [10]: longest wait for a tick.\n"
         "Prints one summary line; --csv writes one row per control tick; --step-csv one\n"
-        "row per ODE step from --step-from [0] s on (normal forces / static, the\n"
-        "actuator's command and output, steering, speed: what happens between ticks).\n"
+        "row per ODE step from --step-from [0] to --step-to [end] s (normal forces /\n"
+        "static, the actuator's command and output, steering, speed, and the exact\n"
+        "model's slice at the step's own state, on the true terrain: between ticks).\n"
         "Exit status: 0 ran, 1 input error or a failed link to the daemon, 2 usage error.\n");
 }
 
@@ -206,6 +207,7 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--csv") ok = (a->csv = val()) != nullptr;
         else if (k == "--step-csv") ok = (a->step_csv = val()) != nullptr;
         else if (k == "--step-from") ok = num(&a->step_from) && a->step_from >= 0.0;
+        else if (k == "--step-to") ok = num(&a->step_to) && a->step_to > 0.0;
         else if (k == "--name") ok = (a->name = val()) != nullptr;
         else if (k == "--v-desired") ok = num(&a->v_desired) && a->v_desired > 0.0;
         else if (k == "--latency-ms") ok = num(&a->latency_ms) && a->latency_ms >= 0.0;
@@ -903,7 +905,8 @@ int main(int argc, char **argv)
         return 1;
     }
     if (step_csv != nullptr) {
-        std::fprintf(step_csv, "t_s,force_cmd_n,force_n,steer_rad,v_fwd_mps,n_front,n_rl,n_rr,lifted\n");
+        std::fprintf(step_csv, "t_s,force_cmd_n,force_n,steer_rad,v_fwd_mps,n_front,n_rl,n_rr,lifted,"
+                               "exact_lo_mps2,exact_hi_mps2\n");
     }
     // The first step at which the observer saw a wheel lift: when, which.
     double first_lift_s = NAN;
@@ -1201,15 +1204,31 @@ int main(int argc, char **argv)
                     }
                 }
             }
-            if (step_csv != nullptr && now * 1e-6 + (double)k * a.dt >= a.step_from) {
-                const bumpsim::Vec3 sv = plant.velocity(), sf = plant.forward();
-                std::fprintf(step_csv, "%.5f,%.2f,%.2f,%.5f,%.5f,%.5f,%.5f,%.5f,%d\n",
-                             now * 1e-6 + (double)(k + 1) * a.dt, force_cmd, net, steer_wheel,
+            const double t_step = now * 1e-6 + (double)(k + 1) * a.dt;
+            if (step_csv != nullptr && t_step >= a.step_from && t_step <= a.step_to) {
+                const bumpsim::Vec3 sv = plant.velocity(), sf = plant.forward(), sc = plant.cg();
+                // The exact model's slice at this step's state (the tick's
+                // check, Oracle::check, at sd^2 itself: tol_x 0).
+                fsa_vehicle_state ss;
+                ss.stamp_us = now;
+                ss.x_m = sc.x;
+                ss.y_m = sc.y;
+                ss.psi_rad = std::atan2(sf.y, sf.x);
+                ss.speed_mps = std::sqrt(sv.x * sv.x + sv.y * sv.y + sv.z * sv.z);
+                ss.yaw_rate_rps = plant.yaw_rate();
+                const double chi = a.heading_state || std::hypot(sv.x, sv.y) < 0.5 ? ss.psi_rad : std::atan2(sv.y, sv.x);
+                int dummy = 0;
+                if (ora_exact.check(truth, ss, chi, 0.0, ss.speed_mps * ss.speed_mps, 0.0, 0.0, &dummy) != 1) {
+                    ora_exact.lo = ora_exact.hi = NAN;
+                }
+                std::fprintf(step_csv, "%.5f,%.2f,%.2f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.3f,%.3f\n",
+                             t_step, force_cmd, net, steer_wheel,
                              sv.x * sf.x + sv.y * sf.y + sv.z * sf.z,
                              plant.normal(0) / bumpsim::static_normal(pv, 0),
                              plant.normal(1) / bumpsim::static_normal(pv, 1),
                              plant.normal(2) / bumpsim::static_normal(pv, 2),
-                             (outcome.lifted[0] ? 1 : 0) | (outcome.lifted[1] ? 2 : 0) | (outcome.lifted[2] ? 4 : 0));
+                             (outcome.lifted[0] ? 1 : 0) | (outcome.lifted[1] ? 2 : 0) | (outcome.lifted[2] ? 4 : 0),
+                             ora_exact.lo, ora_exact.hi);
             }
         }
         f_mean_prev = f_sum / (double)steps_per_tick;
