@@ -911,6 +911,9 @@ int main(int argc, char **argv)
     // The first step at which the observer saw a wheel lift: when, which.
     double first_lift_s = NAN;
     int first_lift_wheel = -1;
+    // ... and a slide: when, which (0 lateral, 1 longitudinal).
+    double first_slide_s = NAN;
+    int first_slide = -1;
 
     Follower fol{&sp};
     Rng rng{a.seed};
@@ -1197,6 +1200,10 @@ int main(int argc, char **argv)
             plant.step(net, steer_wheel);
             if (settled) {
                 plant.observe(net, &outcome);
+                if (first_slide < 0 && (outcome.slid_lateral || outcome.slid_long)) {
+                    first_slide = outcome.slid_long ? 1 : 0;
+                    first_slide_s = now * 1e-6 + (double)(k + 1) * a.dt;
+                }
                 for (int w = 0; first_lift_wheel < 0 && w < bumpsim::WHEELS; ++w) {
                     if (outcome.lifted[w]) {
                         first_lift_wheel = w;
@@ -1281,9 +1288,11 @@ int main(int argc, char **argv)
     // out of sequence, bad) and the link's.
     // The controller: the observer's last estimate (N), and how often the
     // plant's acceleration missed a frame's interval that had held 100 ms.
-    std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s first_lift_s=%.4f first_lift_wheel=%d%s\n",
+    std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s first_lift_s=%.4f first_lift_wheel=%d "
+                "first_slide_s=%.4f first_slide=%s%s\n",
                 rx.unusable, dob.d, acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", first_lift_s,
-                first_lift_wheel, link->summary().c_str());
+                first_lift_wheel, first_slide_s, first_slide < 0 ? "none" : first_slide ? "long" : "lateral",
+                link->summary().c_str());
     std::free(cells);
     std::free(xy);
     return 0;
