@@ -11,7 +11,9 @@
  * and the lagged controller leaves the FSA); without frames the vehicle
  * never moves; the controller's disturbance observer recovers a known
  * resistance added to the plant, and on the level circle the vehicle
- * brakes to the plan's end inside its FSA where the open-loop force does not;
+ * brakes to the plan's end inside its FSA where the open-loop force does not,
+ * its steering continuous within a tick (a step every tick lifts a wheel
+ * at any load reserve);
  * a run is a function of its seed. Through the real daemon (--daemon
  * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;
  * frames back over its candump FIFO) the loop is the in-process loop with
@@ -252,6 +254,74 @@ static void test_circle_brakes_to_plan_end(void **state)
     assert_true(field(off, "viol_exact") >= 10);
 }
 
+/* The largest swing (max - min) of any wheel's load / static within one
+ * 20 ms control tick, over the rows of a --step-csv file. */
+static double worst_tick_swing(const char *path)
+{
+    char row[512];
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    double worst = 0.0;
+    long tick = -1, rows = 0;
+    int w;
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(row, sizeof row, f)); /* header */
+    while (fgets(row, sizeof row, f) != NULL) {
+        double t, fc, fo, st, v, n[3];
+        long k;
+        assert_int_equal(sscanf(row, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, &fc, &fo, &st, &v, &n[0],
+                                &n[1], &n[2]),
+                         8);
+        k = (long)floor((t - 1e-7) / 0.02); /* the tick this step belongs to */
+        if (k != tick) {
+            for (w = 0; w < 3 && tick >= 0; ++w) {
+                worst = fmax(worst, hi[w] - lo[w]);
+            }
+            for (w = 0; w < 3; ++w) {
+                lo[w] = INFINITY;
+                hi[w] = -INFINITY;
+            }
+            tick = k;
+        }
+        for (w = 0; w < 3; ++w) {
+            lo[w] = fmin(lo[w], n[w]);
+            hi[w] = fmax(hi[w], n[w]);
+        }
+        ++rows;
+    }
+    fclose(f);
+    assert_true(rows > 1000);
+    return worst;
+}
+
+/* The front wheel's steering moves to each tick's command over the tick,
+ * as a steering servo does. Held as a step every 20 ms instead, the rigid
+ * wheel's lateral row must turn the vehicle's yaw rate within one ODE
+ * step: an impulse that took the inner rear wheel on the steady circle
+ * from 0.5 to 0.1 - 0.2 of its static load in the first milliseconds of
+ * every tick, and lifted it at any load reserve (docs/results.md 9.7).
+ * Steady turning between 1 and 7 s: no wheel's load swings by 0.1 of
+ * static within a tick (measured 0.04; held: 0.39); with the governor's
+ * reserve of 5 % no wheel lifts and the least load stays above 1 % of
+ * static (measured 2.0 %; held: 1 wheel lifted, 0). */
+static void test_circle_steering_continuous(void **state)
+{
+    char on[2048], off[2048];
+    (void)state;
+    run("--asc circle.asc --path circle.csv --step-csv c.csv --step-from 1 --step-to 7", on, sizeof on);
+    assert_true(worst_tick_swing("c.csv") < 0.1);
+    run("--asc circle.asc --path circle.csv --step-csv c.csv --step-from 1 --step-to 7 --steer-hold",
+        off, sizeof off);
+    assert_true(worst_tick_swing("c.csv") > 0.2);
+    run("--asc circle.asc --path circle.csv --load-reserve 0.05", on, sizeof on);
+    run("--asc circle.asc --path circle.csv --load-reserve 0.05 --steer-hold", off, sizeof off);
+    printf("%s%s", on, off);
+    assert_true(field(on, "lifted_wheels") == 0 && field(on, "n_min") >= 0.01);
+    assert_true(field(on, "viol_exact") == 0 && field(on, "slid") == 0);
+    assert_true(isfinite(field(on, "lap_s")));
+    assert_true(field(off, "lifted_wheels") >= 1);
+}
+
 /* fsa-drive ARGS through the daemon on a private LCM port: its summary. */
 static void run_daemon(const char *args, char *line, size_t size)
 {
@@ -374,6 +444,7 @@ int main(void)
         cmocka_unit_test(test_no_frames_no_motion),
         cmocka_unit_test(test_observer_resistance),
         cmocka_unit_test(test_circle_brakes_to_plan_end),
+        cmocka_unit_test(test_circle_steering_continuous),
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_daemon_flat),
         cmocka_unit_test(test_daemon_bump),

@@ -682,6 +682,16 @@ void Plant::place(double x, double y, double psi, double v)
     dBodySetPosition(impl_->sim.body(), c[0], c[1], c[2] + lift);
 }
 
+void Plant::place_pose(const double R[3][3], const Vec3 &c)
+{
+    const dMatrix3 m = {R[0][0], R[0][1], R[0][2], 0.0, R[1][0], R[1][1], R[1][2], 0.0,
+                        R[2][0], R[2][1], R[2][2], 0.0};
+    dBodySetRotation(impl_->sim.body(), m);
+    dBodySetPosition(impl_->sim.body(), c.x, c.y, c.z);
+    dBodySetLinearVel(impl_->sim.body(), 0.0, 0.0, 0.0);
+    dBodySetAngularVel(impl_->sim.body(), 0.0, 0.0, 0.0);
+}
+
 void Plant::step(double force, double steer) { impl_->sim.step(force, steer); }
 
 void Plant::observe(double force, Outcome *out) const
@@ -702,6 +712,8 @@ Vec3 Plant::velocity() const
 }
 
 Vec3 Plant::forward() const { return body_axis(impl_->sim.body(), 0); }
+
+Vec3 Plant::up() const { return body_axis(impl_->sim.body(), 2); }
 
 double Plant::yaw_rate() const { return dBodyGetAngularVel(impl_->sim.body())[2]; }
 

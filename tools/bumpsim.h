@@ -225,6 +225,11 @@ public:
     // On the ground at CG track (x, y), heading psi (rad), speed v (m/s)
     // along the heading, no rotation.
     void place(double x, double y, double psi, double v);
+    // At rest in the pose R (body -> world, R[i][j]: row i, column j; the
+    // columns the body axes) with the CG at c, world: a caller's own
+    // three-contact pose (fsa-drive: the core's, so that every wheel
+    // touches at once and none drops onto the ground).
+    void place_pose(const double R[3][3], const Vec3 &c);
     // One step of opt.dt: force (N, + forward) along the wheels' rolling
     // directions shared by load (Options::drive), front wheel steered by
     // steer (rad, + left).
@@ -235,6 +240,7 @@ public:
     Vec3 cg() const;               // CG position, world, m
     Vec3 velocity() const;         // CG velocity, world, m/s
     Vec3 forward() const;          // body x axis, world (unit)
+    Vec3 up() const;               // body z axis, world (unit)
     double yaw_rate() const;       // about world z, rad/s
     double speed() const;          // the held speed (Options::hold), m/s
     double normal(int wheel) const;  // last step's normal force, N

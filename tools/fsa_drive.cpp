@@ -93,6 +93,7 @@ struct Args {
     bool cg_tracker = false;
     bool lead = true;            // --no-lead: command the target force itself (lagged)
     bool steer_hold = false;     // --steer-hold: the steering angle a step at each tick (ablation)
+    bool place_normal = false;   // --place-normal: placed by the ground's normal under the CG (ablation)
     // --heading-state: the state's speed along the body's heading and its
     // tangent the heading (before: the crab unseen; main's speed, Oracle::check).
     bool heading_state = false;
@@ -257,6 +258,7 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--no-plan") a->plan = false;
         else if (k == "--no-lead") a->lead = false;
         else if (k == "--steer-hold") a->steer_hold = true;
+        else if (k == "--place-normal") a->place_normal = true;
         else if (k == "--heading-state") a->heading_state = true;
         else if (k == "--ignore-cap") a->ignore_cap = true;
         else if (k == "--help") { usage(stdout); std::exit(0); }
@@ -762,6 +764,14 @@ struct Follower {
     }
 };
 
+// The CG's speed in the body's ground plane: its velocity vel less the
+// component along the body's z axis up (m/s).
+double ground_plane_speed(const bumpsim::Vec3 &vel, const bumpsim::Vec3 &up)
+{
+    const double v_up = vel.x * up.x + vel.y * up.y + vel.z * up.z;
+    return std::sqrt(std::fmax(0.0, vel.x * vel.x + vel.y * vel.y + vel.z * vel.z - v_up * v_up));
+}
+
 // Plan vertices ahead of the vehicle (every 1 m, the governor's bound of
 // 64), as a planner would send them.
 int plan_ahead(const fsa_spline &sp, double s_h, double *xy)
@@ -881,9 +891,20 @@ int main(int argc, char **argv)
     // (the horizontal part), so that its CG starts on the path (the 20 deg
     // side slope put it 0.205 m downhill, which the path tracker then had to
     // close at the start).
+    // It starts in the core's three-contact pose at that point (every wheel
+    // on the ground at once): placed by the normal under the CG and raised
+    // until no wheel was below the ground, on hill-crater's slope it hung a
+    // rear wheel for 0.1 s, which then dropped, and the rear wheels bounced
+    // (0 to 10 x static) after the observer had started: a lift-off at
+    // 0.16 s before anything was driven (--place-normal keeps that).
     {
-        const bumpsim::Vec3 n0 = ground.normal(x0, y0);
-        plant.place(x0 - pv.cg_height * n0.x, y0 - pv.cg_height * n0.y, psi0, 0.0);
+        fsa_pose p0;
+        if (!a.place_normal && fsa_pose_solve_from(&truth, &veh, x0, y0, psi0, 1e-10, nullptr, &p0) == FSA_OK) {
+            plant.place_pose(p0.R.m, {p0.c.x, p0.c.y, p0.c.z});
+        } else {
+            const bumpsim::Vec3 n0 = ground.normal(x0, y0);
+            plant.place(x0 - pv.cg_height * n0.x, y0 - pv.cg_height * n0.y, psi0, 0.0);
+        }
     }
     bumpsim::Outcome outcome = bumpsim::fresh_outcome();
 
@@ -928,6 +949,7 @@ int main(int argc, char **argv)
     Receiver rx(timeout_us);
     const int64_t sensor_us = (int64_t)std::llround(a.sensor_period_ms * 1000.0);
     const long steps_per_tick = std::lround(kTick / a.dt);
+    long viol_pre_lift = 0;  // exact-model violations before the first lift-off
     long viol_model = 0, viol_exact = 0, unchecked = 0, ticks = 0, stop_ticks = 0, stops = 0;
     long timeouts = 0, lost = 0, reasons[FSA_REASON_LAST + 2] = {0};
     double lap = INFINITY, v_prev = 0.0, a_cmd = 0.0, force = 0.0, steer = 0.0, worst_x = 0.0;
@@ -960,13 +982,15 @@ int main(int argc, char **argv)
         const bumpsim::Vec3 vel = plant.velocity();
         const double v_fwd = vel.x * f.x + vel.y * f.y + vel.z * f.z;
         // The speed the governor, the controller and the check take: the
-        // CG's own speed along its velocity (the FSA's sd, the 3-D arc
-        // length rate of the CG path), while it moves forward. Not the
-        // speed along the heading: a tricycle with fixed rear wheels crabs
-        // in a turn, its CG velocity asin(b k) off the heading, and
-        // v_fwd = cos(crab) sd (0.5 % low on rho = 8 m: 1 % in sd^2, which
-        // the cap then let the plant exceed). --heading-state: v_fwd.
-        const double v_cg = std::sqrt(vel.x * vel.x + vel.y * vel.y + vel.z * vel.z);
+        // CG's speed in the body's ground plane (its velocity less the
+        // component along the body's z axis: the FSA's sd where the CG
+        // follows the ground, without the bounce of an impact), while it
+        // moves forward. Not the speed along the heading: a tricycle with
+        // fixed rear wheels crabs in a turn, its CG velocity asin(b k) off
+        // the heading, and v_fwd = cos(crab) sd (0.5 % low on rho = 8 m:
+        // 1 % in sd^2, which the cap then let the plant exceed).
+        // --heading-state: v_fwd.
+        const double v_cg = ground_plane_speed(vel, plant.up());
         const double psi = std::atan2(f.y, f.x),
                      v = v_fwd <= 0.0 ? 0.0 : a.heading_state ? v_fwd : v_cg;
         fol.project(c.x, c.y);
@@ -1109,7 +1133,10 @@ int main(int argc, char **argv)
         if (ticks > 2 && v > 0.05) {
             if (ora_model.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &vm)) viol_model += vm;
             else ++unchecked;
-            if (ora_exact.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &ve)) viol_exact += ve;
+            if (ora_exact.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &ve)) {
+                viol_exact += ve;
+                viol_pre_lift += first_lift_wheel < 0 ? ve : 0;
+            }
             else ++unchecked;
         }
         if (csv != nullptr) {
@@ -1221,7 +1248,8 @@ int main(int argc, char **argv)
                 ss.x_m = sc.x;
                 ss.y_m = sc.y;
                 ss.psi_rad = std::atan2(sf.y, sf.x);
-                ss.speed_mps = std::sqrt(sv.x * sv.x + sv.y * sv.y + sv.z * sv.z);
+                ss.speed_mps = a.heading_state ? sv.x * sf.x + sv.y * sf.y + sv.z * sf.z
+                                               : ground_plane_speed(sv, plant.up());
                 ss.yaw_rate_rps = plant.yaw_rate();
                 const double chi = a.heading_state || std::hypot(sv.x, sv.y) < 0.5 ? ss.psi_rad : std::atan2(sv.y, sv.x);
                 int dummy = 0;
@@ -1289,10 +1317,10 @@ int main(int argc, char **argv)
     // The controller: the observer's last estimate (N), and how often the
     // plant's acceleration missed a frame's interval that had held 100 ms.
     std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s first_lift_s=%.4f first_lift_wheel=%d "
-                "first_slide_s=%.4f first_slide=%s%s\n",
+                "first_slide_s=%.4f first_slide=%s viol_pre_lift=%ld%s\n",
                 rx.unusable, dob.d, acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", first_lift_s,
                 first_lift_wheel, first_slide_s, first_slide < 0 ? "none" : first_slide ? "long" : "lateral",
-                link->summary().c_str());
+                viol_pre_lift, link->summary().c_str());
     std::free(cells);
     std::free(xy);
     return 0;
