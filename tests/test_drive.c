@@ -8,7 +8,7 @@
  * but the one tick where the crest's FSA steps; with 2 cm of sensor noise
  * declared in the tiles the governor conditions them and the vehicle stays
  * inside its FSA on level ground (read raw, the false caps halve its speed,
- * and the lagged controller leaves the FSA); without frames the vehicle
+ * and the lagged controller leaves the FSA or slides); without frames the vehicle
  * never moves; the controller's disturbance observer recovers a known
  * resistance added to the plant, and on the level circle the vehicle
  * brakes to the plan's end inside its FSA where the open-loop force does not,
@@ -130,7 +130,13 @@ static void test_bump_ignored(void **state)
  * [-4.8, 2.0] to [-1.65, -0.45] m/s^2 within one tick (18 cm); the frame
  * steps in the same tick, the actuator reaches it by the tick's end, and
  * the check compares that tick's mean deceleration (-2.05, half-way) with
- * the FSA at its end (docs/results.md section 9.3). Without the
+ * the FSA at its end (docs/results.md section 9.3); and, since the
+ * plant's actuator is discretised exactly (section 9.7), a second one at
+ * 2.32 s on the crest's top, where the CG is at its limit and the wheels
+ * carry next to nothing: both after the front wheel has left the ground
+ * where it crosses the tangent line at 9.8 m/s (1.97 s: a pitch
+ * acceleration no admissible braking supplies there, at the governor's
+ * 0.25 m lattice not seen; section 9.7), none before it. Without the
  * compensation it brakes 150 ms late and reaches the crest outside it, on
  * many ticks. */
 static void test_latency_binds(void **state)
@@ -142,7 +148,8 @@ static void test_latency_binds(void **state)
         sizeof without);
     printf("%s%s", with, without);
     assert_true(field(with, "gov_latency_ms") == 150.0 && field(without, "gov_latency_ms") == 0.0);
-    assert_true(field(with, "viol_exact") <= 1 && field(with, "viol_model") <= 1);
+    assert_true(field(with, "viol_exact") <= 2 && field(with, "viol_model") <= 2);
+    assert_true(field(with, "viol_pre_lift") == 0);
     assert_true(field(with, "unchecked") == 0);
     assert_true(field(without, "viol_exact") >= 5);
 }
@@ -172,7 +179,12 @@ static void test_flat_noise(void **state)
     run("--asc flat.asc --path flat.csv --noise 0.02 --seed 1 --noise-model fused", fused,
         sizeof fused);
     printf("%s%s%s%s", raw, raw_lag, map, fused);
-    assert_true(field(raw_lag, "viol_exact") > 0 && field(raw_lag, "lifted_wheels") > 0);
+    /* The lagged controller loses the plant: out of its FSA with wheels
+     * lifted, or sliding (seed 1 since the actuator's exact discretisation,
+     * docs/results.md 9.7: traction at 1.02 mu_x N at 2.79 s; seeds 2 and 3
+     * 7 and 8 violations, 3 wheels). */
+    assert_true((field(raw_lag, "viol_exact") > 0 && field(raw_lag, "lifted_wheels") > 0) ||
+                (field(raw_lag, "slid") == 1 && field(raw_lag, "friction_use") > 0.8));
     assert_true(field(map, "viol_exact") == 0 && field(map, "viol_model") == 0);
     assert_true(field(map, "lifted_wheels") == 0);
     assert_true(field(fused, "viol_exact") == 0 && field(fused, "viol_model") == 0);
