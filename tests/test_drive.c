@@ -13,7 +13,7 @@
  * resistance added to the plant, and on the level circle the vehicle
  * brakes to the plan's end inside its FSA where the open-loop force does not,
  * its steering continuous within a tick (a step every tick lifts a wheel
- * at any load reserve);
+ * at any load reserve); the plant starts on its three contacts;
  * a run is a function of its seed. Through the real daemon (--daemon
  * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;
  * frames back over its candump FIFO) the loop is the in-process loop with
@@ -334,6 +334,31 @@ static void test_circle_steering_continuous(void **state)
     assert_true(field(off, "lifted_wheels") >= 1);
 }
 
+/* The plant starts on its three contacts: in the core's pose at the path's
+ * first point every wheel touches at once, so on the bundled drive's
+ * hillside (data/hill-crater) no wheel lifts in the first 0.6 s, the load
+ * at least 0.3 of static (measured 0.389: the launch's load transfer).
+ * Placed by the ground's normal under the CG and raised until no wheel is
+ * below the ground (--place-normal, before), a rear wheel hung for 0.1 s,
+ * dropped and bounced, and the observer, started once every wheel carried
+ * 5 % at a tick, saw it lift at 0.16 s (docs/results.md 9.7). */
+static void test_start_on_contacts(void **state)
+{
+    char on[2048], off[2048], args[3072];
+    const char *repo = getenv("FSA_REPO");
+    char root[1100];
+    (void)state;
+    snprintf(root, sizeof root, "%s", repo != NULL && repo[0] == '/' ? repo : home);
+    snprintf(args, sizeof args, "--asc '%s/data/hill-crater/terrain.asc' --path '%s/data/hill-crater/path.csv' "
+             "--t-max 0.6", root, root);
+    run(args, on, sizeof on);
+    strcat(args, " --place-normal");
+    run(args, off, sizeof off);
+    printf("%s%s", on, off);
+    assert_true(field(on, "lifted_wheels") == 0 && field(on, "n_min") >= 0.3);
+    assert_true(field(off, "lifted_wheels") >= 1);
+}
+
 /* fsa-drive ARGS through the daemon on a private LCM port: its summary. */
 static void run_daemon(const char *args, char *line, size_t size)
 {
@@ -457,6 +482,7 @@ int main(void)
         cmocka_unit_test(test_observer_resistance),
         cmocka_unit_test(test_circle_brakes_to_plan_end),
         cmocka_unit_test(test_circle_steering_continuous),
+        cmocka_unit_test(test_start_on_contacts),
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_daemon_flat),
         cmocka_unit_test(test_daemon_bump),
