@@ -72,7 +72,7 @@ for s in $scenes; do
 done
 
 # The table: scene, variant, sigma, violations (model / exact), lift-offs,
-# slides, stops, lap / optimum.
+# slides, stops (and a rollover), lap / optimum.
 val() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<< "$2"; }
 echo "| scene | run | sigma (m) | violations (model / exact) | wheels lifted | slid | stops (reasons) | lap (s) | optimum (s) | lap / optimum |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
@@ -83,7 +83,10 @@ while read -r line; do
         echo "| $s | $v | | not run: ${line#* failed: } | | | | | | |"
         continue
     fi
-    echo "| $s | $v | $(val noise "$line") | $(val viol_model "$line") / $(val viol_exact "$line") | $(val lifted_wheels "$line") | $(val slid "$line") | $(val stops "$line") ($(val stop_reasons "$line")) | $(val lap_s "$line") | $(val opt_s "$line") | $(val ratio "$line") |"
+    # rolled=1: the plant rolled over and the run ended there (fsa-drive).
+    rolled=""
+    [ "$(val rolled "$line")" = 1 ] && rolled=", rolled at $(val rolled_t_s "$line") s"
+    echo "| $s | $v | $(val noise "$line") | $(val viol_model "$line") / $(val viol_exact "$line") | $(val lifted_wheels "$line") | $(val slid "$line") | $(val stops "$line") ($(val stop_reasons "$line"))$rolled | $(val lap_s "$line") | $(val opt_s "$line") | $(val ratio "$line") |"
 done < "$W/summary.txt"
 
 # The obeying runs' violations by cause (scripts/closedloop-classify.py).

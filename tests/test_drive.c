@@ -239,7 +239,9 @@ static void test_observer_resistance(void **state)
  * and lifted a wheel (docs/results.md section 9.3). Now the lap completes
  * and no tick leaves the exact model's FSA; the open-loop force through
  * the actuator lag (--no-lead --dob-hz 0) does not realise those braking
- * frames and leaves it on many. */
+ * frames: it lifts a wheel and rolls over, which ends its run (the 60
+ * violation ticks this test used to count in that run were all the rolled
+ * plant's, from 3.3 s, after it tipped at 2.98 s: docs/results.md 9.8). */
 static void test_circle_brakes_to_plan_end(void **state)
 {
     char on[2048], off[2048];
@@ -249,7 +251,34 @@ static void test_circle_brakes_to_plan_end(void **state)
     printf("%s%s", on, off);
     assert_true(isfinite(field(on, "lap_s")));
     assert_true(field(on, "viol_exact") == 0 && field(on, "viol_model") == 0);
-    assert_true(field(off, "viol_exact") >= 10);
+    assert_true(field(on, "rolled") == 0);
+    assert_true(field(off, "rolled") == 1 && field(off, "lifted_wheels") > 0);
+}
+
+/* A rollover ends the run (docs/results.md 9.8): the tricycle's static
+ * tip angle about its front-rear wheel line is atan(d / h), d = 0.48 /
+ * hypot(1.6, 0.6) = 0.281 m from the CG to that line, h = 0.6 m
+ * (data/vehicle.ini), so on the rho = 8 m circle it tips above v =
+ * sqrt(g0 rho d / h) = 6.06 m/s. Ignoring the cap it accelerates from rest
+ * at 0.5 mu_x g0 = 3.92 m/s^2 towards 10 m/s: it rolls over, not before
+ * it reaches 6.06 m/s (1.55 s), and the run ends there (its ticks stop at
+ * the rollover, the lap is not finished). Obeying the cap it does not. */
+static void test_circle_rollover_ends_run(void **state)
+{
+    char line[2048];
+    const double rho = 8.0, d = 0.48 / hypot(1.6, 0.6), h = 0.6;
+    const double t_tip = sqrt(G0 * rho * d / h) / (0.5 * 0.8 * G0);
+    (void)state;
+    run("--asc circle.asc --path circle.csv --name circle --ignore-cap", line, sizeof line);
+    printf("%s", line);
+    assert_true(field(line, "rolled") == 1);
+    assert_true(field(line, "rolled_t_s") > t_tip);
+    assert_true(isinf(field(line, "lap_s")));
+    assert_true(fabs(field(line, "ticks") * 0.02 - field(line, "rolled_t_s")) < 0.03);
+    run("--asc circle.asc --path circle.csv --name circle", line, sizeof line);
+    printf("%s", line);
+    assert_true(field(line, "rolled") == 0);
+    assert_true(isfinite(field(line, "lap_s")));
 }
 
 /* fsa-drive ARGS through the daemon on a private LCM port: its summary. */
@@ -374,6 +403,7 @@ int main(void)
         cmocka_unit_test(test_no_frames_no_motion),
         cmocka_unit_test(test_observer_resistance),
         cmocka_unit_test(test_circle_brakes_to_plan_end),
+        cmocka_unit_test(test_circle_rollover_ends_run),
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_daemon_flat),
         cmocka_unit_test(test_daemon_bump),

@@ -703,6 +703,8 @@ Vec3 Plant::velocity() const
 
 Vec3 Plant::forward() const { return body_axis(impl_->sim.body(), 0); }
 
+Vec3 Plant::up() const { return body_axis(impl_->sim.body(), 2); }
+
 double Plant::yaw_rate() const { return dBodyGetAngularVel(impl_->sim.body())[2]; }
 
 double Plant::speed() const { return impl_->sim.speed(); }

@@ -235,6 +235,7 @@ public:
     Vec3 cg() const;               // CG position, world, m
     Vec3 velocity() const;         // CG velocity, world, m/s
     Vec3 forward() const;          // body x axis, world (unit)
+    Vec3 up() const;               // body z axis, world (unit)
     double yaw_rate() const;       // about world z, rad/s
     double speed() const;          // the held speed (Options::hold), m/s
     double normal(int wheel) const;  // last step's normal force, N

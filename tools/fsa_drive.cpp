@@ -886,6 +886,10 @@ int main(int argc, char **argv)
     long timeouts = 0, lost = 0, reasons[FSA_REASON_LAST + 2] = {0};
     double lap = INFINITY, v_prev = 0.0, a_cmd = 0.0, force = 0.0, steer = 0.0, worst_x = 0.0;
     bool was_stop = false, in_timeout = false, settled = false;
+    // The plant rolled over (its body's up axis more than 60 deg from the
+    // ground's normal under the CG): the run ends there (kRollCos).
+    bool rolled = false;
+    double rolled_t = NAN, rolled_s = NAN;
     ForceObserver dob(a.dob_hz, pv.mass);
     // The last tick's inputs to the observer: its mean actuator force, its
     // start's speed along the heading and gravity share, whether it was
@@ -914,6 +918,27 @@ int main(int argc, char **argv)
         const double v_fwd = vel.x * f.x + vel.y * f.y + vel.z * f.z;
         const double psi = std::atan2(f.y, f.x), v = std::fmax(0.0, v_fwd);
         fol.project(c.x, c.y);
+        // A rolled plant is not a vehicle any more: bumpsim's body has no
+        // collision shape, only its wheels touch the ground, so a tricycle
+        // that tips over (its static tip angle is atan(0.28 m / 0.6 m) = 25
+        // deg about the front-rear wheel line, data/vehicle.ini) ends
+        // upside down with its CG under the terrain's surface and drives on
+        // at speed on two wheel points (hill-crater and random-2 obeying on
+        // main: up . n = -1 from 5.6 s and 3.5 s), off its path and off the
+        // terrain, where the sensor has nothing to measure and the governor
+        // stops it on stale terrain. Past 60 deg it does not come back:
+        // the run ends, its metrics are those up to here, the lap is inf
+        // and the summary says rolled=1 (docs/results.md 9.8).
+        {
+            constexpr double kRollCos = 0.5;  // cos 60 deg
+            const bumpsim::Vec3 up = plant.up(), n = ground.normal(c.x, c.y);
+            if (up.x * n.x + up.y * n.y + up.z * n.z < kRollCos) {
+                rolled = true;
+                rolled_t = now * 1e-6;
+                rolled_s = fol.s_h;
+                break;
+            }
+        }
         if (obs_prev && settled && v_fwd > 0.5 && a.dob_hz > 0.0) {
             dob.update((v_fwd - vf_prev) / kTick, f_mean_prev, 0.5 * kG0 * (gz_prev + f.z));
         }
@@ -1181,8 +1206,10 @@ int main(int argc, char **argv)
     // out of sequence, bad) and the link's.
     // The controller: the observer's last estimate (N), and how often the
     // plant's acceleration missed a frame's interval that had held 100 ms.
-    std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s%s\n", rx.unusable, dob.d,
-                acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", link->summary().c_str());
+    // rolled: the plant rolled over at t = rolled_t_s, s = rolled_s_m (the run ended there).
+    std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s rolled=%d rolled_t_s=%.3f rolled_s_m=%.3f%s\n",
+                rx.unusable, dob.d, acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", rolled ? 1 : 0, rolled_t,
+                rolled_s, link->summary().c_str());
     std::free(cells);
     std::free(xy);
     return 0;
