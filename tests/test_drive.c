@@ -11,8 +11,10 @@
  * and the lagged controller leaves the FSA); without frames the vehicle
  * never moves; the controller's disturbance observer recovers a known
  * resistance added to the plant, and on the level circle the vehicle
- * brakes to the plan's end inside its FSA where the open-loop force does not;
- * a run is a function of its seed. Through the real daemon (--daemon
+ * brakes to the plan's end inside its FSA where the open-loop force does not
+ * (it rolls over, which ends its run, as ignoring the cap there does); a
+ * silent sensor's stale terrain stops the vehicle and its tiles, once they
+ * come again, let it finish; a run is a function of its seed. Through the real daemon (--daemon
  * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;
  * frames back over its candump FIFO) the loop is the in-process loop with
  * the daemon's one-period pose pickup, figure for figure, with every frame
@@ -281,6 +283,27 @@ static void test_circle_rollover_ends_run(void **state)
     assert_true(isfinite(field(line, "lap_s")));
 }
 
+/* Stale terrain stops the vehicle; a sensor that publishes again lets it
+ * go on (docs/results.md 9.8). The sensor falls silent at 0.5 s on level
+ * ground: its last tile (0.4 s) is older than terrain_max_age (2 s) from
+ * 2.4 s, and the governor STOPs for stale terrain (reason 5); the vehicle
+ * brakes to rest short of the lap's end. Tiles again from 5 s: it drives
+ * on and finishes, after 5 s, inside its FSA; never again: it stays. */
+static void test_stale_terrain_stops_and_restarts(void **state)
+{
+    char line[2048];
+    (void)state;
+    run("--asc flat.asc --path flat.csv --name flat --sensor-gap 0.5,5", line, sizeof line);
+    printf("%s", line);
+    assert_true(field(line, "stop_reasons") == 5 && field(line, "stops") == 1);
+    assert_true(isfinite(field(line, "lap_s")) && field(line, "lap_s") > 5.0);
+    assert_true(field(line, "viol_exact") == 0 && field(line, "lifted_wheels") == 0);
+    run("--asc flat.asc --path flat.csv --name flat --sensor-gap 0.5,1000", line, sizeof line);
+    printf("%s", line);
+    assert_true(field(line, "stop_reasons") == 5);
+    assert_true(isinf(field(line, "lap_s")) && field(line, "dist_m") < 22.0);
+}
+
 /* fsa-drive ARGS through the daemon on a private LCM port: its summary. */
 static void run_daemon(const char *args, char *line, size_t size)
 {
@@ -404,6 +427,7 @@ int main(void)
         cmocka_unit_test(test_observer_resistance),
         cmocka_unit_test(test_circle_brakes_to_plan_end),
         cmocka_unit_test(test_circle_rollover_ends_run),
+        cmocka_unit_test(test_stale_terrain_stops_and_restarts),
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_daemon_flat),
         cmocka_unit_test(test_daemon_bump),

@@ -64,6 +64,9 @@ struct Args {
     double gov_latency_ms = -1.0;// governor's actuation_latency (default latency + frame period)
     double sensor_range = 20.0;  // m
     double sensor_period_ms = 100.0;
+    // --sensor-gap T0,T1: the sensor publishes nothing for t in [T0, T1) s (a test of
+    // the stale-terrain STOP and of the restart once tiles come again).
+    double gap_from = -1.0, gap_to = -1.0;
     double noise = 0.0;          // sensor sigma, m
     // How the sensor's noise behaves from scan to scan (SensorNoise).
     int noise_model = 0;
@@ -118,7 +121,7 @@ void usage(FILE *f)
         "                 [--v-desired M/S] [--latency-ms MS] [--gov-latency-ms MS]\n"
         "                 [--no-plan] [--ignore-cap] [--noise SIGMA_M] [--seed N]\n"
         "                 [--noise-model map|fused|undeclared]\n"
-        "                 [--sensor-range M] [--sensor-period-ms MS] [--drop P]\n"
+        "                 [--sensor-range M] [--sensor-period-ms MS] [--sensor-gap T0,T1] [--drop P]\n"
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
@@ -198,6 +201,13 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--gov-latency-ms") ok = num(&a->gov_latency_ms) && a->gov_latency_ms >= 0.0;
         else if (k == "--sensor-range") ok = num(&a->sensor_range) && a->sensor_range > 1.0;
         else if (k == "--sensor-period-ms") ok = num(&a->sensor_period_ms) && a->sensor_period_ms >= 20.0;
+        else if (k == "--sensor-gap") {
+            const char *v = val();
+            char tail = 0;
+            ok = v != nullptr && std::sscanf(v, "%lf,%lf%c", &a->gap_from, &a->gap_to, &tail) == 2 &&
+                 std::isfinite(a->gap_from) && std::isfinite(a->gap_to) && a->gap_from >= 0.0 &&
+                 a->gap_to > a->gap_from;
+        }
         else if (k == "--noise") ok = num(&a->noise) && a->noise >= 0.0;
         else if (k == "--noise-model") {
             const char *m = val();
@@ -951,7 +961,7 @@ int main(int argc, char **argv)
         st.yaw_rate_rps = plant.yaw_rate();
 
         // Sensor and planner, then the governor and its frame(s).
-        if (now % sensor_us == 0) {
+        if (now % sensor_us == 0 && !(now * 1e-6 >= a.gap_from && now * 1e-6 < a.gap_to)) {
             sensor.sense(truth, gc.cell_m, c.x, c.y, a.sensor_range, a.noise, a.seed, now, &tile);
             (void)link->tile(tile);
         }
