@@ -1333,7 +1333,25 @@ typedef struct sweep_result {
     uint32_t flags;
 } sweep_result;
 
-/* Pose and evaluate the window of state st; 0 if no track can be made. */
+/* Whether the vehicle of st has left the plan of track tr (its start
+ * there, s0_m): its CG farther than FSA_GOV_PLAN_MAX_OFFSET_M from it, or
+ * heading the other way (more than 90 deg off the plan's heading). */
+static int off_plan(const fsa_track *tr, const fsa_vehicle_state *st)
+{
+    double x, y, psi;
+    if (fsa_spline_eval(tr->plan, tr->s0_m, &x, &y, &psi) != FSA_OK) {
+        return 1;
+    }
+    return hypot(st->x_m - x, st->y_m - y) > FSA_GOV_PLAN_MAX_OFFSET_M ||
+           cos(st->psi_rad - psi) < 0.0;
+}
+
+/* Pose and evaluate the window of state st; 0 if no track can be made.
+ * A plan the vehicle has left (off_plan) is dropped: the window's FSAs
+ * would be those of terrain it is not on (a rolled-over plant drove 25 m
+ * beside its plan under caps for the plan's terrain: docs/results.md 9.8);
+ * the update follows the vehicle's arc instead, as without a plan, until
+ * fsa_governor_set_plan sets one again. */
 static int sweep_window(fsa_governor *g, const fsa_vehicle_state *st, int64_t now_us,
                         sweep_result *res)
 {
@@ -1341,10 +1359,19 @@ static int sweep_window(fsa_governor *g, const fsa_vehicle_state *st, int64_t no
     int32_t j1, j_last;
     w.g = g;
     w.now_us = now_us;
-    w.flags = g->has_plan ? FSA_GOV_F_PLAN : 0u;
     if (fsa_track_init(&w.track, st, g->has_plan ? &g->plan : NULL, g->cfg.step_m,
-                       g->cfg.horizon_m, g->cfg.max_points) != FSA_OK ||
-        fsa_track_nodes(&w.track, g->cfg.horizon_m, g->cfg.max_points, &j1, &j_last,
+                       g->cfg.horizon_m, g->cfg.max_points) != FSA_OK) {
+        return 0;
+    }
+    if (g->has_plan && off_plan(&w.track, st)) {
+        g->has_plan = 0;
+        if (fsa_track_init(&w.track, st, NULL, g->cfg.step_m, g->cfg.horizon_m,
+                           g->cfg.max_points) != FSA_OK) {
+            return 0;
+        }
+    }
+    w.flags = g->has_plan ? FSA_GOV_F_PLAN : 0u;
+    if (fsa_track_nodes(&w.track, g->cfg.horizon_m, g->cfg.max_points, &j1, &j_last,
                         &w.j_end) != FSA_OK) {
         return 0;
     }
@@ -1415,6 +1442,9 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
         return FSA_OK;
     }
     out->flags |= w.flags;
+    if (!g->has_plan) {
+        pass_j1 = INT32_MIN; /* a plan dropped by the sweep (off_plan): its pass is not the arc's */
+    }
     full = w.end_reason == FSA_REASON_HORIZON && w.n_eval == w.n_track;
     n = backward(g, w.n_eval, full ? g->cfg.x_end_m2ps2 : 0.0, pass_j1, w.dirty_lo, &impassable);
     if (impassable) {

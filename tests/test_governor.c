@@ -599,6 +599,45 @@ static void test_plan(void **state)
     assert_int_equal(o.flags & FSA_GOV_F_PLAN, 0);
 }
 
+/* A plan the vehicle has left is dropped (FSA_GOV_PLAN_MAX_OFFSET_M, 1 m,
+ * or heading against it): the window is the vehicle's own arc, posed
+ * where it is, not the plan's terrain beside it, until a plan is set
+ * again. Inside the offset the plan is followed (its end binds). */
+static void test_plan_left(void **state)
+{
+    fsa_governor_output o;
+    const double plan[6] = {-1.0, 0.0, 3.0, 0.0, 6.0, 0.0};
+    const double off = FSA_GOV_PLAN_MAX_OFFSET_M;
+    fsa_vehicle_state near = state_at(0.0, 0.9 * off, 0, 2.0, 0.0, 1000);
+    fsa_vehicle_state beside = state_at(0.0, 1.1 * off, 0, 2.0, 0.0, 1000);
+    fsa_vehicle_state back = state_at(0.0, 0.1, 3.14159265358979, 2.0, 0.0, 1000);
+    (void)state;
+    setup(30.0);
+    sense(w_flat, 1e9, 1000);
+    assert_int_equal(fsa_governor_set_plan(&g, plan, 3), FSA_OK);
+    assert_int_equal(fsa_governor_update(&g, &near, 1000, &o), FSA_OK);
+    assert_true(o.flags & FSA_GOV_F_PLAN);
+    assert_int_equal(o.reason, FSA_REASON_PLAN_END);
+    assert_close_abs(fsa_governor_point(&g, g.n - 1)->y_m, 0.0, 1e-4);
+    /* 1.1 m beside it: the arc (straight, heading 0) from the vehicle. */
+    assert_int_equal(fsa_governor_update(&g, &beside, 1000, &o), FSA_OK);
+    assert_int_equal(o.flags & FSA_GOV_F_PLAN, 0);
+    assert_true(o.reason != FSA_REASON_PLAN_END && g.n >= 2);
+    assert_close_abs(fsa_governor_point(&g, 0)->y_m, 1.1 * off, 1e-6);
+    assert_close_abs(fsa_governor_point(&g, g.n - 1)->y_m, 1.1 * off, 1e-6);
+    assert_true(fsa_governor_point(&g, g.n - 1)->x_m > 6.0);
+    /* Dropped: back on it, still the arc, until the plan comes again. */
+    assert_int_equal(fsa_governor_update(&g, &near, 1000, &o), FSA_OK);
+    assert_int_equal(o.flags & FSA_GOV_F_PLAN, 0);
+    assert_int_equal(fsa_governor_set_plan(&g, plan, 3), FSA_OK);
+    assert_int_equal(fsa_governor_update(&g, &near, 1000, &o), FSA_OK);
+    assert_true(o.flags & FSA_GOV_F_PLAN);
+    /* On it but heading the other way: dropped, the arc runs to -x. */
+    assert_int_equal(fsa_governor_update(&g, &back, 1000, &o), FSA_OK);
+    assert_int_equal(o.flags & FSA_GOV_F_PLAN, 0);
+    assert_true(fsa_governor_point(&g, g.n - 1)->x_m < -6.0);
+}
+
 /* Update on flat ground driving a level circle of radius rho (left turn,
  * the current arc from the yaw rate) with the given model; the
  * constant-speed limit v_const of every window point's kept FSA in vc. */
@@ -1076,7 +1115,8 @@ int main(void)
         cmocka_unit_test(test_unknown_truncates), cmocka_unit_test(test_stale_truncates),
         cmocka_unit_test(test_empty_fsa_stops),   cmocka_unit_test(test_cap_honourable),
         cmocka_unit_test(test_unvouched_input),   cmocka_unit_test(test_overspeed),
-        cmocka_unit_test(test_plan),              cmocka_unit_test(test_exact_model_circle),
+        cmocka_unit_test(test_plan),
+        cmocka_unit_test(test_plan_left),              cmocka_unit_test(test_exact_model_circle),
         cmocka_unit_test(test_wheels_on_flat),    cmocka_unit_test(test_wheels_kink_flag),
         cmocka_unit_test(test_exact_four_wheels_unknown_terrain),
         cmocka_unit_test(test_overspeed_cannot_brake),

@@ -126,6 +126,15 @@ extern "C" {
 #ifndef FSA_GOV_PLAN_MAX_VERTICES
 #define FSA_GOV_PLAN_MAX_VERTICES 64
 #endif
+/** A plan the vehicle has left is dropped (fsa_governor_update): its CG
+ *  farther than this from the plan's nearest point, m, or heading more
+ *  than 90 deg from the plan's there. The window's FSAs are posed on the
+ *  plan; a vehicle 1 m beside it stands on other terrain (more than a
+ *  wheel's width, less than the path trackers' 0.45 m corner cutting
+ *  twice over: docs/results.md 9.8). */
+#ifndef FSA_GOV_PLAN_MAX_OFFSET_M
+#define FSA_GOV_PLAN_MAX_OFFSET_M 1.0
+#endif
 /** Vertices kept of each window point's FSA (inner approximation beyond),
  *  3 .. min(FSA_POLY_MAX_VERTS, 127): fsa_polygon_reduce keeps at least a
  *  triangle, and the count is stored in an int8. */

@@ -243,7 +243,11 @@ fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signatur
 fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *written);
 
 /** Set the planned path (n >= 2 vertices, <= FSA_GOV_PLAN_MAX_VERTICES), or
- *  clear it with n = 0. On error the previous plan is cleared.
+ *  clear it with n = 0. On error the previous plan is cleared. An update
+ *  whose vehicle has left the plan (its CG farther than
+ *  FSA_GOV_PLAN_MAX_OFFSET_M from the plan's nearest point, or heading
+ *  more than 90 deg from it) clears it too and follows the vehicle's arc
+ *  (no FSA_GOV_F_PLAN) until a plan is set again.
  *  @return FSA_OK; FSA_E_ARG for a NULL g or as fsa_spline_fit (NULL xy,
  *          n = 1, non-finite or repeated vertices); FSA_E_CAPACITY for more
  *          than FSA_GOV_PLAN_MAX_VERTICES vertices. O(n). */
