@@ -173,6 +173,9 @@ void usage(FILE *f)
         "variance) and the plan published on --lcm-url, its status read there, its\n"
         "frames read from its candump output (a FIFO), or from SocketCAN interface\n"
         "--can-if; --daemon-log: its stderr; --wait-s [10]: longest wait for a tick.\n"
+        "--sensor-gap T0,T1: the sensor publishes nothing for T0 <= t < T1 s.\n"
+        "A plant that rolls over (its up axis over 60 deg from the ground's normal)\n"
+        "ends the run there: rolled=1 in the summary.\n"
         "Prints one summary line; --csv writes one row per control tick.\n"
         "Exit status: 0 ran, 1 input error or a failed link to the daemon, 2 usage error.\n");
 }
@@ -203,10 +206,17 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--sensor-period-ms") ok = num(&a->sensor_period_ms) && a->sensor_period_ms >= 20.0;
         else if (k == "--sensor-gap") {
             const char *v = val();
-            char tail = 0;
-            ok = v != nullptr && std::sscanf(v, "%lf,%lf%c", &a->gap_from, &a->gap_to, &tail) == 2 &&
-                 std::isfinite(a->gap_from) && std::isfinite(a->gap_to) && a->gap_from >= 0.0 &&
-                 a->gap_to > a->gap_from;
+            char *end = nullptr, *end2 = nullptr;
+            ok = v != nullptr;
+            if (ok) {
+                a->gap_from = std::strtod(v, &end);
+                ok = end != v && *end == ',';
+            }
+            if (ok) {
+                a->gap_to = std::strtod(end + 1, &end2);
+                ok = end2 != end + 1 && *end2 == '\0' && std::isfinite(a->gap_from) &&
+                     std::isfinite(a->gap_to) && a->gap_from >= 0.0 && a->gap_to > a->gap_from;
+            }
         }
         else if (k == "--noise") ok = num(&a->noise) && a->noise >= 0.0;
         else if (k == "--noise-model") {
