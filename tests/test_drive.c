@@ -285,8 +285,8 @@ static void test_circle_rollover_ends_run(void **state)
 
 /* Stale terrain stops the vehicle; a sensor that publishes again lets it
  * go on (docs/results.md 9.8). The sensor falls silent at 0.5 s on level
- * ground: its last tile (0.4 s) is older than terrain_max_age (2 s) from
- * 2.4 s, and the governor STOPs for stale terrain (reason 5); the vehicle
+ * ground: its last tile (0.4 s) becomes older than terrain_max_age (2 s),
+ * and the governor STOPs for stale terrain (reason 5, at 2.52 s); the vehicle
  * brakes to rest short of the lap's end. Tiles again from 5 s: it drives
  * on and finishes, after 5 s, inside its FSA; never again: it stays. */
 static void test_stale_terrain_stops_and_restarts(void **state)
