@@ -11,10 +11,12 @@
  * and the lagged controller leaves the FSA or slides); without frames the vehicle
  * never moves; the controller's disturbance observer recovers a known
  * resistance added to the plant, and on the level circle the vehicle
- * brakes to the plan's end inside its FSA where the open-loop force does not,
- * its steering continuous within a tick (a step every tick lifts a wheel
- * at any load reserve); the plant starts on its three contacts;
- * a run is a function of its seed. Through the real daemon (--daemon
+ * brakes to the plan's end inside its FSA where the open-loop force does not
+ * (it rolls over, which ends its run, as ignoring the cap there does), its
+ * steering continuous within a tick (a step every tick lifts a wheel at any
+ * load reserve); the plant starts on its three contacts; a silent sensor's
+ * stale terrain stops the vehicle and its tiles, once they come again, let
+ * it finish; a run is a function of its seed. Through the real daemon (--daemon
  * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;
  * frames back over its candump FIFO) the loop is the in-process loop with
  * the daemon's one-period pose pickup, figure for figure, with every frame
@@ -253,7 +255,9 @@ static void test_observer_resistance(void **state)
  * and lifted a wheel (docs/results.md section 9.3). Now the lap completes
  * and no tick leaves the exact model's FSA; the open-loop force through
  * the actuator lag (--no-lead --dob-hz 0) does not realise those braking
- * frames and leaves it on many. */
+ * frames: it lifts a wheel and rolls over, which ends its run (the 60
+ * violation ticks this test used to count in that run were all the rolled
+ * plant's, from 3.3 s, after it tipped at 2.98 s: docs/results.md 9.8). */
 static void test_circle_brakes_to_plan_end(void **state)
 {
     char on[2048], off[2048];
@@ -263,7 +267,55 @@ static void test_circle_brakes_to_plan_end(void **state)
     printf("%s%s", on, off);
     assert_true(isfinite(field(on, "lap_s")));
     assert_true(field(on, "viol_exact") == 0 && field(on, "viol_model") == 0);
-    assert_true(field(off, "viol_exact") >= 10);
+    assert_true(field(on, "rolled") == 0);
+    assert_true(field(off, "rolled") == 1 && field(off, "lifted_wheels") > 0);
+}
+
+/* A rollover ends the run (docs/results.md 9.8): the tricycle's static
+ * tip angle about its front-rear wheel line is atan(d / h), d = 0.48 /
+ * hypot(1.6, 0.6) = 0.281 m from the CG to that line, h = 0.6 m
+ * (data/vehicle.ini), so on the rho = 8 m circle it tips above v =
+ * sqrt(g0 rho d / h) = 6.06 m/s. Ignoring the cap it accelerates from rest
+ * at 0.5 mu_x g0 = 3.92 m/s^2 towards 10 m/s: it rolls over, not before
+ * it reaches 6.06 m/s (1.55 s), and the run ends there (its ticks stop at
+ * the rollover, the lap is not finished). Obeying the cap it does not. */
+static void test_circle_rollover_ends_run(void **state)
+{
+    char line[2048];
+    const double rho = 8.0, d = 0.48 / hypot(1.6, 0.6), h = 0.6;
+    const double t_tip = sqrt(G0 * rho * d / h) / (0.5 * 0.8 * G0);
+    (void)state;
+    run("--asc circle.asc --path circle.csv --name circle --ignore-cap", line, sizeof line);
+    printf("%s", line);
+    assert_true(field(line, "rolled") == 1);
+    assert_true(field(line, "rolled_t_s") > t_tip);
+    assert_true(isinf(field(line, "lap_s")));
+    assert_true(fabs(field(line, "ticks") * 0.02 - field(line, "rolled_t_s")) < 0.03);
+    run("--asc circle.asc --path circle.csv --name circle", line, sizeof line);
+    printf("%s", line);
+    assert_true(field(line, "rolled") == 0);
+    assert_true(isfinite(field(line, "lap_s")));
+}
+
+/* Stale terrain stops the vehicle; a sensor that publishes again lets it
+ * go on (docs/results.md 9.8). The sensor falls silent at 0.5 s on level
+ * ground: its last tile (0.4 s) becomes older than terrain_max_age (2 s),
+ * and the governor STOPs for stale terrain (reason 5, at 2.52 s); the vehicle
+ * brakes to rest short of the lap's end. Tiles again from 5 s: it drives
+ * on and finishes, after 5 s, inside its FSA; never again: it stays. */
+static void test_stale_terrain_stops_and_restarts(void **state)
+{
+    char line[2048];
+    (void)state;
+    run("--asc flat.asc --path flat.csv --name flat --sensor-gap 0.5,5", line, sizeof line);
+    printf("%s", line);
+    assert_true(field(line, "stop_reasons") == 5 && field(line, "stops") == 1);
+    assert_true(isfinite(field(line, "lap_s")) && field(line, "lap_s") > 5.0);
+    assert_true(field(line, "viol_exact") == 0 && field(line, "lifted_wheels") == 0);
+    run("--asc flat.asc --path flat.csv --name flat --sensor-gap 0.5,1000", line, sizeof line);
+    printf("%s", line);
+    assert_true(field(line, "stop_reasons") == 5);
+    assert_true(isinf(field(line, "lap_s")) && field(line, "dist_m") < 22.0);
 }
 
 /* The largest swing (max - min) of any wheel's load / static within one
@@ -483,6 +535,8 @@ int main(void)
         cmocka_unit_test(test_circle_brakes_to_plan_end),
         cmocka_unit_test(test_circle_steering_continuous),
         cmocka_unit_test(test_start_on_contacts),
+        cmocka_unit_test(test_circle_rollover_ends_run),
+        cmocka_unit_test(test_stale_terrain_stops_and_restarts),
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_daemon_flat),
         cmocka_unit_test(test_daemon_bump),

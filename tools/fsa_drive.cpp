@@ -69,6 +69,9 @@ struct Args {
     double gov_latency_ms = -1.0;// governor's actuation_latency (default latency + frame period)
     double sensor_range = 20.0;  // m
     double sensor_period_ms = 100.0;
+    // --sensor-gap T0,T1: the sensor publishes nothing for t in [T0, T1) s (a test of
+    // the stale-terrain STOP and of the restart once tiles come again).
+    double gap_from = -1.0, gap_to = -1.0;
     double noise = 0.0;          // sensor sigma, m
     // How the sensor's noise behaves from scan to scan (SensorNoise).
     int noise_model = 0;
@@ -128,7 +131,7 @@ void usage(FILE *f)
         "                 [--v-desired M/S] [--latency-ms MS] [--gov-latency-ms MS]\n"
         "                 [--no-plan] [--ignore-cap] [--noise SIGMA_M] [--seed N]\n"
         "                 [--noise-model map|fused|undeclared]\n"
-        "                 [--sensor-range M] [--sensor-period-ms MS] [--drop P]\n"
+        "                 [--sensor-range M] [--sensor-period-ms MS] [--sensor-gap T0,T1] [--drop P]\n"
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
@@ -188,6 +191,9 @@ void usage(FILE *f)
         "variance) and the plan published on --lcm-url, its status read there, its\n"
         "frames read from its candump output (a FIFO), or from SocketCAN interface\n"
         "--can-if; --daemon-log: its stderr; --wait-s [10]: longest wait for a tick.\n"
+        "--sensor-gap T0,T1: the sensor publishes nothing for T0 <= t < T1 s.\n"
+        "A plant that rolls over (its up axis over 60 deg from the ground's normal)\n"
+        "ends the run there: rolled=1 in the summary.\n"
         "Prints one summary line; --csv writes one row per control tick; --step-csv one\n"
         "row per ODE step from --step-from [0] to --step-to [end] s (normal forces /\n"
         "static, the actuator's command and output, steering, speed, and the exact\n"
@@ -222,6 +228,20 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--gov-latency-ms") ok = num(&a->gov_latency_ms) && a->gov_latency_ms >= 0.0;
         else if (k == "--sensor-range") ok = num(&a->sensor_range) && a->sensor_range > 1.0;
         else if (k == "--sensor-period-ms") ok = num(&a->sensor_period_ms) && a->sensor_period_ms >= 20.0;
+        else if (k == "--sensor-gap") {
+            const char *v = val();
+            char *end = nullptr, *end2 = nullptr;
+            ok = v != nullptr;
+            if (ok) {
+                a->gap_from = std::strtod(v, &end);
+                ok = end != v && *end == ',';
+            }
+            if (ok) {
+                a->gap_to = std::strtod(end + 1, &end2);
+                ok = end2 != end + 1 && *end2 == '\0' && std::isfinite(a->gap_from) &&
+                     std::isfinite(a->gap_to) && a->gap_from >= 0.0 && a->gap_to > a->gap_from;
+            }
+        }
         else if (k == "--noise") ok = num(&a->noise) && a->noise >= 0.0;
         else if (k == "--noise-model") {
             const char *m = val();
@@ -962,6 +982,10 @@ int main(int argc, char **argv)
     double lap = INFINITY, v_prev = 0.0, a_cmd = 0.0, force = 0.0, steer = 0.0, worst_x = 0.0;
     double steer_wheel = 0.0;  // the front wheel's angle at the end of the last step, rad
     bool was_stop = false, in_timeout = false, settled = false;
+    // The plant rolled over (its body's up axis more than 60 deg from the
+    // ground's normal under the CG): the run ends there (kRollCos).
+    bool rolled = false;
+    double rolled_t = NAN, rolled_s = NAN;
     ForceObserver dob(a.dob_hz, pv.mass);
     // The last tick's inputs to the observer: its mean actuator force, its
     // start's speed along the heading and gravity share, whether it was
@@ -1001,6 +1025,27 @@ int main(int argc, char **argv)
         const double psi = std::atan2(f.y, f.x),
                      v = v_fwd <= 0.0 ? 0.0 : a.heading_state ? v_fwd : v_cg;
         fol.project(c.x, c.y);
+        // A rolled plant is not a vehicle any more: bumpsim's body has no
+        // collision shape, only its wheels touch the ground, so a tricycle
+        // that tips over (its static tip angle is atan(0.28 m / 0.6 m) = 25
+        // deg about the front-rear wheel line, data/vehicle.ini) ends
+        // upside down with its CG under the terrain's surface and drives on
+        // at speed on two wheel points (hill-crater and random-2 obeying on
+        // main: up . n = -1 from 5.6 s and 3.5 s), off its path and off the
+        // terrain, where the sensor has nothing to measure and the governor
+        // stops it on stale terrain. Past 60 deg it does not come back:
+        // the run ends, its metrics are those up to here, the lap is inf
+        // and the summary says rolled=1 (docs/results.md 9.8).
+        {
+            constexpr double kRollCos = 0.5;  // cos 60 deg
+            const bumpsim::Vec3 up = plant.up(), n = ground.normal(c.x, c.y);
+            if (up.x * n.x + up.y * n.y + up.z * n.z < kRollCos) {
+                rolled = true;
+                rolled_t = now * 1e-6;
+                rolled_s = fol.s_h;
+                break;
+            }
+        }
         if (obs_prev && settled && v_fwd > 0.5 && a.dob_hz > 0.0) {
             dob.update((v_fwd - vf_prev) / kTick, f_mean_prev, 0.5 * kG0 * (gz_prev + f.z));
         }
@@ -1013,7 +1058,7 @@ int main(int argc, char **argv)
         st.yaw_rate_rps = plant.yaw_rate();
 
         // Sensor and planner, then the governor and its frame(s).
-        if (now % sensor_us == 0) {
+        if (now % sensor_us == 0 && !(now * 1e-6 >= a.gap_from && now * 1e-6 < a.gap_to)) {
             sensor.sense(truth, gc.cell_m, c.x, c.y, a.sensor_range, a.noise, a.seed, now, &tile);
             (void)link->tile(tile);
         }
@@ -1323,11 +1368,12 @@ int main(int argc, char **argv)
     // out of sequence, bad) and the link's.
     // The controller: the observer's last estimate (N), and how often the
     // plant's acceleration missed a frame's interval that had held 100 ms.
+    // rolled: the plant rolled over at t = rolled_t_s, s = rolled_s_m (the run ended there).
     std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s first_lift_s=%.4f first_lift_wheel=%d "
-                "first_slide_s=%.4f first_slide=%s viol_pre_lift=%ld%s\n",
+                "first_slide_s=%.4f first_slide=%s viol_pre_lift=%ld rolled=%d rolled_t_s=%.3f rolled_s_m=%.3f%s\n",
                 rx.unusable, dob.d, acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", first_lift_s,
                 first_lift_wheel, first_slide_s, first_slide < 0 ? "none" : first_slide ? "long" : "lateral",
-                viol_pre_lift, link->summary().c_str());
+                viol_pre_lift, rolled ? 1 : 0, rolled_t, rolled_s, link->summary().c_str());
     std::free(cells);
     std::free(xy);
     return 0;
