@@ -129,6 +129,9 @@ public:
     // The wheel's contact point at the last step (r = 0: its body point).
     Vec3 contact(int i) const { return veh_.wheel_radius > 0.0 ? q_[i] : p_[i]; }
     double load_sum() const { return n_sum_; }        // loads that shared the force, N
+    Vec3 ground_normal(int i) const { return n_[i]; }
+    Vec3 rolling(int i) const { return l_[i]; }
+    double share(int i) const { return share_[i]; }
     double lateral_slip(int i) const;                 // contact velocity along w_i, m/s
     double speed() const;                             // the held speed (Options::hold), m/s
 
@@ -151,6 +154,7 @@ private:
     Vec3 l_[WHEELS] = {};                   // rolling direction on the ground, world
     bool touching_[WHEELS] = {false, false, false};
     double n_prev_[WHEELS], n_now_[WHEELS] = {0, 0, 0}, n_sum_ = 0.0;
+    double share_[WHEELS] = {0, 0, 0};
 };
 
 Sim::Sim(const Vehicle &veh, const Ground &ground, const Options &opt, Lateral lateral)
@@ -309,6 +313,9 @@ void Sim::apply(double force)
     n_sum_ = 0.0;
     for (int i = 0; i < WHEELS; ++i) {
         n_sum_ += touching_[i] ? n_prev_[i] : 0.0;
+    }
+    for (int i = 0; i < WHEELS; ++i) {
+        share_[i] = touching_[i] && n_prev_[i] > 0.0 && n_sum_ > 0.0 ? n_prev_[i] / n_sum_ : 0.0;
     }
     if (opt_.drive == Drive::Contacts) {
         for (int i = 0; i < WHEELS && n_sum_ > 0.0; ++i) {
@@ -720,6 +727,22 @@ double Plant::yaw_rate() const { return dBodyGetAngularVel(impl_->sim.body())[2]
 double Plant::speed() const { return impl_->sim.speed(); }
 
 double Plant::normal(int wheel) const { return impl_->sim.normal(wheel); }
+
+Vec3 Plant::omega() const
+{
+    const dReal *w = dBodyGetAngularVel(impl_->sim.body());
+    return {w[0], w[1], w[2]};
+}
+
+Vec3 Plant::axis(int j) const { return body_axis(impl_->sim.body(), j); }
+
+Vec3 Plant::contact(int wheel) const { return impl_->sim.contact(wheel); }
+
+Vec3 Plant::contact_normal(int wheel) const { return impl_->sim.ground_normal(wheel); }
+
+Vec3 Plant::rolling(int wheel) const { return impl_->sim.rolling(wheel); }
+
+double Plant::share(int wheel) const { return impl_->sim.share(wheel); }
 
 // ------------------------------------------------------------------
 // Vehicle INI

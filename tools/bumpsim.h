@@ -244,6 +244,13 @@ public:
     double yaw_rate() const;       // about world z, rad/s
     double speed() const;          // the held speed (Options::hold), m/s
     double normal(int wheel) const;  // last step's normal force, N
+    // The diagnostics of fsa-drive --step-csv (docs/results.md 9.9):
+    Vec3 omega() const;                 // angular velocity, world, rad/s
+    Vec3 axis(int j) const;             // body axis j (0 x, 1 y, 2 z), world (unit)
+    Vec3 contact(int wheel) const;      // last step's contact point (start of the step), world, m
+    Vec3 contact_normal(int wheel) const;  // the ground's normal there, world (unit)
+    Vec3 rolling(int wheel) const;      // last step's rolling direction l, world (unit)
+    double share(int wheel) const;      // last step's share of the force (load before / sum), 0 .. 1
 
 private:
     struct Impl;

@@ -62,6 +62,7 @@ struct Args {
     // actuator's command and output, the steering) from --step-from s on:
     // what happens between the 20 ms ticks (a lift-off's cause).
     const char *step_csv = nullptr;
+    bool step_course = false;  // --step-course: the step rows' slice along the CG's own course curvature
     double step_from = 0.0, step_to = INFINITY;
     const char *name = "drive";
     double v_desired = -1.0;     // m/s; default the vehicle's v_max
@@ -220,6 +221,7 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--vehicle") ok = (a->vehicle = val()) != nullptr;
         else if (k == "--csv") ok = (a->csv = val()) != nullptr;
         else if (k == "--step-csv") ok = (a->step_csv = val()) != nullptr;
+        else if (k == "--step-course") a->step_course = true;
         else if (k == "--step-from") ok = num(&a->step_from) && a->step_from >= 0.0;
         else if (k == "--step-to") ok = num(&a->step_to) && a->step_to > 0.0;
         else if (k == "--name") ok = (a->name = val()) != nullptr;
@@ -602,6 +604,9 @@ struct Oracle {
     // the FSA's top speed sqrt(max sd^2), m/s (0: empty): the CSV's view of
     // what a violation was against.
     double lo = NAN, hi = NAN, v_top = 0.0;
+    // The last check's point: its pose and path derivatives (--step-csv's
+    // loads of the model at the plant's state, LoadProbe).
+    fsa_path_point pt{};
     // 1: checked, *viol set; 0: the pose or derivatives failed (unchecked).
     // course: the direction (rad) of the CG's horizontal velocity, along
     // which the three points go; each is posed with the body's heading
@@ -614,8 +619,10 @@ struct Oracle {
     // not have: there braking at -1.02 m/s^2 is inside, where the plant
     // tips at -0.86 (closed form, section 9.7). course = st.psi_rad: the
     // heading-is-tangent check of before (--heading-state).
+    // k_course: the curvature of the CG's horizontal course, 1/m (NaN: the
+    // heading's, yaw rate / speed: a constant crab).
     int check(const fsa_terrain &truth, const fsa_vehicle_state &st, double course, double u,
-              double x, double tol_u, double tol_x, int *viol)
+              double x, double tol_u, double tol_x, int *viol, double k_course = NAN)
     {
         lo = hi = NAN;
         v_top = 0.0;
@@ -635,15 +642,17 @@ struct Oracle {
             }
             p[i].s_m = i == 0 ? 0.0 : p[i - 1].s_m + fsa_v3_norm(fsa_v3_sub(p[i].pose.c, p[i - 1].pose.c));
             p[i].status = FSA_OK;
-            px += ds * std::cos(chi + 0.5 * k * ds);
-            py += ds * std::sin(chi + 0.5 * k * ds);
-            chi += k * ds;
+            const double kc = std::isnan(k_course) ? k : std::fmax(-1.0, std::fmin(1.0, k_course));
+            px += ds * std::cos(chi + 0.5 * kc * ds);
+            py += ds * std::sin(chi + 0.5 * kc * ds);
+            chi += kc * ds;
             psi += k * ds;
         }
         if (fsa_path_differentiate_at(&p[0], &p[1], &p[2], &p[0]) != FSA_OK) {
             return 0;
         }
         p[0].status = FSA_OK;
+        pt = p[0];
         fsa_polygon poly;
         const fsa_options opt = fsa_options_default();
         if (fsa_model_eval_total(&v, &p[0], &truth, &opt, work.get(), &poly, nullptr, nullptr) !=
@@ -661,6 +670,88 @@ struct Oracle {
         return 1;
     }
 };
+
+
+// ---- --step-csv: the loads the rigid body needs (docs/results.md 9.9) --
+
+// The normal forces N_i of the three contacts from the six Newton-Euler
+// equations of the rigid body (world frame, about the CG):
+//   sum_i f_i + m g = m a,   sum_i r_i x f_i = I_w alpha + omega x I_w omega,
+// f_i = N_i n_i + W_i (n_i x l_i) + P_i: a lateral row W_i and the applied
+// force P_i (the plant's: the traction or braking force shared by the
+// loads of the step before, along the rolling direction l_i), so that with the plant's own
+// contacts and accelerations it gives the plant's loads back, and with the
+// model's (pose, W_s, W_ss) the loads the model's motion needs. 6 x 6,
+// Gaussian elimination with partial pivoting; false if singular.
+struct LoadGeom {
+    fsa_vec3 r[3], n[3], l[3];  // contact - CG, normal, rolling direction, world
+};
+bool solve_loads(const fsa_vehicle &veh, const fsa_mat3 &R, const LoadGeom &g, const fsa_vec3 P[3],
+                 const fsa_vec3 &a, const fsa_vec3 &alpha, const fsa_vec3 &w, double N[3])
+{
+    double M[6][7];
+    const double I[3] = {veh.ixx_kgm2, veh.iyy_kgm2, veh.izz_kgm2};
+    // I_w = R diag(I) R^T
+    double Iw[3][3];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            Iw[i][j] = 0.0;
+            for (int k = 0; k < 3; ++k) Iw[i][j] += R.m[i][k] * I[k] * R.m[j][k];
+        }
+    const double wv[3] = {w.x, w.y, w.z}, av[3] = {alpha.x, alpha.y, alpha.z};
+    double Iw_w[3], Iw_a[3];
+    for (int i = 0; i < 3; ++i) {
+        Iw_w[i] = Iw_a[i] = 0.0;
+        for (int j = 0; j < 3; ++j) {
+            Iw_w[i] += Iw[i][j] * wv[j];
+            Iw_a[i] += Iw[i][j] * av[j];
+        }
+    }
+    const fsa_vec3 gyr = fsa_v3_cross(w, fsa_vec3{Iw_w[0], Iw_w[1], Iw_w[2]});
+    const double m = veh.mass_kg;
+    double rhs[6] = {m * a.x, m * a.y, m * (a.z + kG0), Iw_a[0] + gyr.x, Iw_a[1] + gyr.y,
+                     Iw_a[2] + gyr.z};
+    for (int i = 0; i < 3; ++i) {  // the applied forces are known
+        const fsa_vec3 mp = fsa_v3_cross(g.r[i], P[i]);
+        rhs[0] -= P[i].x;
+        rhs[1] -= P[i].y;
+        rhs[2] -= P[i].z;
+        rhs[3] -= mp.x;
+        rhs[4] -= mp.y;
+        rhs[5] -= mp.z;
+    }
+    for (int i = 0; i < 3; ++i) {
+        const fsa_vec3 fn = g.n[i], fw = fsa_v3_cross(g.n[i], g.l[i]);
+        const fsa_vec3 mn = fsa_v3_cross(g.r[i], fn), mw = fsa_v3_cross(g.r[i], fw);
+        const double cn[6] = {fn.x, fn.y, fn.z, mn.x, mn.y, mn.z}, cw[6] = {fw.x, fw.y, fw.z, mw.x, mw.y, mw.z};
+        for (int k = 0; k < 6; ++k) {
+            M[k][i] = cn[k];
+            M[k][3 + i] = cw[k];
+        }
+    }
+    for (int k = 0; k < 6; ++k) M[k][6] = rhs[k];
+    for (int col = 0; col < 6; ++col) {
+        int piv = col;
+        for (int k = col + 1; k < 6; ++k)
+            if (std::fabs(M[k][col]) > std::fabs(M[piv][col])) piv = k;
+        if (std::fabs(M[piv][col]) < 1e-12) return false;
+        for (int j = 0; j < 7; ++j) std::swap(M[col][j], M[piv][j]);
+        for (int k = 0; k < 6; ++k) {
+            if (k == col) continue;
+            const double f = M[k][col] / M[col][col];
+            for (int j = col; j < 7; ++j) M[k][j] -= f * M[col][j];
+        }
+    }
+    for (int i = 0; i < 3; ++i) N[i] = M[i][6] / M[i][i];
+    return true;
+}
+
+fsa_vec3 v3(const bumpsim::Vec3 &v) { return {v.x, v.y, v.z}; }
+fsa_vec3 mat_vec(const fsa_mat3 &R, const fsa_vec3 &v)
+{
+    return {R.m[0][0] * v.x + R.m[0][1] * v.y + R.m[0][2] * v.z, R.m[1][0] * v.x + R.m[1][1] * v.y + R.m[1][2] * v.z,
+            R.m[2][0] * v.x + R.m[2][1] * v.y + R.m[2][2] * v.z};
+}
 
 // ---- The longitudinal controller's disturbance observer ---------------
 
@@ -948,13 +1039,19 @@ int main(int argc, char **argv)
     }
 
     FILE *step_csv = nullptr;
+    constexpr long kHist = 51;  // --step-course: 10 ms of velocities at dt 0.2 ms
+    std::vector<bumpsim::Vec3> vel_hist((size_t)kHist, bumpsim::Vec3{0.0, 0.0, 0.0});
+    long step_no = 0;
     if (a.step_csv != nullptr && (step_csv = std::fopen(a.step_csv, "w")) == nullptr) {
         std::fprintf(stderr, "fsa-drive: cannot write %s\n", a.step_csv);
         return 1;
     }
     if (step_csv != nullptr) {
         std::fprintf(step_csv, "t_s,force_cmd_n,force_n,steer_rad,v_fwd_mps,n_front,n_rl,n_rr,lifted,"
-                               "exact_lo_mps2,exact_hi_mps2\n");
+                               "exact_lo_mps2,exact_hi_mps2,"
+                               "roll_p,pitch_p,roll_m,pitch_m,wx_p,wy_p,wz_p,wx_m,wy_m,wz_m,ax_p,ay_p,az_p,ax_m,ay_m,az_m,dz_cg,"
+                               "nA_f,nB_f,nC_f,nD_f,gap_f,dq_f,nA_rl,nB_rl,nC_rl,nD_rl,gap_rl,dq_rl,nA_rr,nB_rr,nC_rr,nD_rr,gap_rr,dq_rr,u_mps2,sd_mps,"
+                               "nE_f,nE_rl,nE_rr,nF_f,nF_rl,nF_rr,lx_p,ly_p,lz_p,lx_m,ly_m,lz_m,k_chk,lat_m,k_path,crab_rad\n");
     }
     // The first step at which the observer saw a wheel lift: when, which.
     double first_lift_s = NAN;
@@ -1276,6 +1373,15 @@ int main(int argc, char **argv)
                                                 plant.velocity().z * f.z > 0.05
                                             ? a.resist_n
                                             : 0.0);
+            const bumpsim::Vec3 pre_v = plant.velocity(), pre_w = plant.omega(), pre_c = plant.cg();
+            vel_hist[(size_t)(step_no++ % kHist)] = pre_v;
+            fsa_mat3 pre_R;
+            for (int j = 0; j < 3; ++j) {
+                const bumpsim::Vec3 e = plant.axis(j);
+                pre_R.m[0][j] = e.x;
+                pre_R.m[1][j] = e.y;
+                pre_R.m[2][j] = e.z;
+            }
             plant.step(net, steer_wheel);
             if (settled) {
                 plant.observe(net, &outcome);
@@ -1305,10 +1411,20 @@ int main(int argc, char **argv)
                 ss.yaw_rate_rps = plant.yaw_rate();
                 const double chi = a.heading_state || std::hypot(sv.x, sv.y) < 0.5 ? ss.psi_rad : std::atan2(sv.y, sv.x);
                 int dummy = 0;
-                if (ora_exact.check(truth, ss, chi, 0.0, ss.speed_mps * ss.speed_mps, 0.0, 0.0, &dummy) != 1) {
+                // --step-course: the stencil along the CG's own course
+                // curvature, from its horizontal acceleration over the last
+                // kHist steps.
+                double kcs = NAN;
+                if (a.step_course && step_no > kHist) {
+                    const bumpsim::Vec3 v0 = vel_hist[(size_t)(step_no % kHist)];
+                    const double T = (double)(kHist - 1) * a.dt, axh = (sv.x - v0.x) / T, ayh = (sv.y - v0.y) / T;
+                    const double vh = std::hypot(sv.x, sv.y);
+                    kcs = vh > 0.5 ? (sv.x * ayh - sv.y * axh) / (vh * vh * vh) : NAN;
+                }
+                if (ora_exact.check(truth, ss, chi, 0.0, ss.speed_mps * ss.speed_mps, 0.0, 0.0, &dummy, kcs) != 1) {
                     ora_exact.lo = ora_exact.hi = NAN;
                 }
-                std::fprintf(step_csv, "%.5f,%.2f,%.2f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.3f,%.3f\n",
+                std::fprintf(step_csv, "%.5f,%.2f,%.2f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.3f,%.3f",
                              t_step, force_cmd, net, steer_wheel,
                              sv.x * sf.x + sv.y * sf.y + sv.z * sf.z,
                              plant.normal(0) / bumpsim::static_normal(pv, 0),
@@ -1316,6 +1432,70 @@ int main(int argc, char **argv)
                              plant.normal(2) / bumpsim::static_normal(pv, 2),
                              (outcome.lifted[0] ? 1 : 0) | (outcome.lifted[1] ? 2 : 0) | (outcome.lifted[2] ? 4 : 0),
                              ora_exact.lo, ora_exact.hi);
+                // The loads the rigid body's motion needs (solve_loads):
+                // A the plant's contacts and accelerations (gives the
+                // plant's loads back), B the model's pose and motion at the
+                // plant's state (pose, t u + k x, W_s u + W_ss x, W_s sd),
+                // C the model's pose with the plant's accelerations, D the
+                // plant's contacts with the model's motion.
+                const fsa_path_point &mp = ora_exact.pt;
+                const double inv_dt = 1.0 / a.dt;
+                const fsa_vec3 ap = fsa_v3_scale(fsa_v3_sub(v3(sv), v3(pre_v)), inv_dt);
+                const fsa_vec3 alp = fsa_v3_scale(fsa_v3_sub(v3(plant.omega()), v3(pre_w)), inv_dt);
+                const double u = fsa_v3_dot(ap, mp.t), xx = ss.speed_mps * ss.speed_mps;
+                const fsa_vec3 am = fsa_v3_add(fsa_v3_scale(mp.t, u), fsa_v3_scale(mp.k, xx));
+                const fsa_vec3 alm = mat_vec(mp.pose.R, fsa_v3_add(fsa_v3_scale(mp.w_s, u), fsa_v3_scale(mp.w_ss, xx)));
+                const fsa_vec3 wm = mat_vec(mp.pose.R, fsa_v3_scale(mp.w_s, ss.speed_mps));
+                LoadGeom gp, gm;
+                fsa_vec3 P[3];
+                for (int w = 0; w < 3; ++w) {
+                    gp.r[w] = fsa_v3_sub(v3(plant.contact(w)), v3(pre_c));
+                    gp.n[w] = v3(plant.contact_normal(w));
+                    gp.l[w] = v3(plant.rolling(w));
+                    P[w] = fsa_v3_scale(gp.l[w], net * plant.share(w));
+                    gm.r[w] = fsa_v3_sub(mp.pose.contact[w], mp.pose.c);
+                    gm.n[w] = mp.pose.normal[w];
+                    gm.l[w] = gp.l[w];
+                }
+                double NA[3] = {NAN, NAN, NAN}, NB[3] = {NAN, NAN, NAN}, NC[3] = {NAN, NAN, NAN}, ND[3] = {NAN, NAN, NAN};
+                solve_loads(veh, pre_R, gp, P, ap, alp, v3(pre_w), NA);
+                solve_loads(veh, mp.pose.R, gm, P, am, alm, wm, NB);
+                solve_loads(veh, mp.pose.R, gm, P, ap, alp, v3(pre_w), NC);
+                solve_loads(veh, pre_R, gp, P, am, alm, wm, ND);
+                double NE[3] = {NAN, NAN, NAN}, NF[3] = {NAN, NAN, NAN};
+                solve_loads(veh, mp.pose.R, gm, P, ap, alm, wm, NE);  // plant's linear, model's angular
+                solve_loads(veh, mp.pose.R, gm, P, am, alp, v3(pre_w), NF);  // model's linear, plant's angular
+                const double roll_p = std::atan2(pre_R.m[2][1], pre_R.m[2][2]), pitch_p = -std::asin(pre_R.m[2][0]);
+                const double roll_m = std::atan2(mp.pose.R.m[2][1], mp.pose.R.m[2][2]),
+                             pitch_m = -std::asin(mp.pose.R.m[2][0]);
+                // body rates: plant R^T w, model W_s sd
+                const fsa_vec3 wpb = {pre_R.m[0][0] * pre_w.x + pre_R.m[1][0] * pre_w.y + pre_R.m[2][0] * pre_w.z,
+                                      pre_R.m[0][1] * pre_w.x + pre_R.m[1][1] * pre_w.y + pre_R.m[2][1] * pre_w.z,
+                                      pre_R.m[0][2] * pre_w.x + pre_R.m[1][2] * pre_w.y + pre_R.m[2][2] * pre_w.z};
+                const fsa_vec3 wmb = fsa_v3_scale(mp.w_s, ss.speed_mps);
+                std::fprintf(step_csv, ",%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.5f",
+                             roll_p, pitch_p, roll_m, pitch_m, wpb.x, wpb.y, wpb.z, wmb.x, wmb.y, wmb.z,
+                             alp.x, alp.y, alp.z, alm.x, alm.y, alm.z, pre_c.z - mp.pose.c.z);
+                for (int w = 0; w < 3; ++w) {
+                    const double sn = bumpsim::static_normal(pv, w);
+                    const bumpsim::Vec3 q = plant.contact(w);
+                    std::fprintf(step_csv, ",%.4f,%.4f,%.4f,%.4f,%.5f,%.4f", NA[w] / sn, NB[w] / sn, NC[w] / sn, ND[w] / sn,
+                                 q.z - ground.z(q.x, q.y),
+                                 fsa_v3_norm(fsa_v3_sub(v3(q), mp.pose.contact[w])));
+                }
+                const fsa_mat3 &Rm = mp.pose.R;
+                auto body = [&](const fsa_vec3 &v) {
+                    return fsa_vec3{Rm.m[0][0] * v.x + Rm.m[1][0] * v.y + Rm.m[2][0] * v.z,
+                                    Rm.m[0][1] * v.x + Rm.m[1][1] * v.y + Rm.m[2][1] * v.z,
+                                    Rm.m[0][2] * v.x + Rm.m[1][2] * v.y + Rm.m[2][2] * v.z};
+                };
+                const fsa_vec3 apb = body(ap), amb = body(am);
+                std::fprintf(step_csv, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                             u, ss.speed_mps, NE[0] / bumpsim::static_normal(pv, 0), NE[1] / bumpsim::static_normal(pv, 1),
+                             NE[2] / bumpsim::static_normal(pv, 2), NF[0] / bumpsim::static_normal(pv, 0),
+                             NF[1] / bumpsim::static_normal(pv, 1), NF[2] / bumpsim::static_normal(pv, 2),
+                             apb.x, apb.y, apb.z, amb.x, amb.y, amb.z, ss.yaw_rate_rps / std::fmax(0.5, ss.speed_mps),
+                             fol.lat_m, fol.curvature(), chi - ss.psi_rad);
             }
         }
         f_mean_prev = f_sum / (double)steps_per_tick;
