@@ -744,6 +744,8 @@ Vec3 Plant::rolling(int wheel) const { return impl_->sim.rolling(wheel); }
 
 double Plant::share(int wheel) const { return impl_->sim.share(wheel); }
 
+double Plant::lateral_slip(int wheel) const { return impl_->sim.lateral_slip(wheel); }
+
 // ------------------------------------------------------------------
 // Vehicle INI
 

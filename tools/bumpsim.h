@@ -251,6 +251,7 @@ public:
     Vec3 contact_normal(int wheel) const;  // the ground's normal there, world (unit)
     Vec3 rolling(int wheel) const;      // last step's rolling direction l, world (unit)
     double share(int wheel) const;      // last step's share of the force (load before / sum), 0 .. 1
+    double lateral_slip(int wheel) const;  // the contact's velocity across its rolling direction, m/s
 
 private:
     struct Impl;

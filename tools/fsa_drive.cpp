@@ -101,6 +101,10 @@ struct Args {
     // --heading-state: the state's speed along the body's heading and its
     // tangent the heading (before: the crab unseen; main's speed, Oracle::check).
     bool heading_state = false;
+    // --crab-const: the check's three points turn their course at the
+    // heading's rate (yaw rate / speed: a constant crab; before 9.9), not at
+    // the CG's measured course curvature.
+    bool crab_const = false;
     double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
     double tile_piece = 0.0;     // in process: tiles ingested in pieces of this many cells (0: whole)
     uint64_t seed = 1;
@@ -138,7 +142,8 @@ void usage(FILE *f)
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
         "                 [--margin FRAC] [--load-reserve F] [--tile-piece CELLS] [--csv FILE]\n"
         "                 [--step-csv FILE [--step-from S] [--step-to S]]\n"
-        "                 [--steer-hold] [--heading-state] [--place-normal]\n"
+        "                 [--steer-hold] [--heading-state] [--crab-const] [--place-normal]\n"
+        "                 [--step-course]\n"
         "                 [--dob-hz HZ] [--no-lead] [--resist-n N] [--tracker pursuit|cg]\n"
         "                 [--daemon FSA_GOVERNOR --lcm-url URL [--can-if IF]\n"
         "                  [--daemon-log FILE] [--wait-s S]]\n\n"
@@ -165,7 +170,11 @@ void usage(FILE *f)
         "(--steer-hold: a step each tick). The speed the governor, the controller\n"
         "and the check take is the CG's in the body's ground plane, the check's\n"
         "tangent the CG's course (--heading-state: the speed along the heading, the\n"
-        "heading). The plant starts at rest in the core's three-contact pose at the\n"
+        "heading), its three points turning with the course's own curvature over the\n"
+        "last tick (--crab-const: at the heading's rate, a constant crab). --step-csv\n"
+        "adds the loads the rigid body's motion needs with the plant's or the model's\n"
+        "contacts and accelerations; --step-course: its slice along the CG's course\n"
+        "curvature (10 ms). The plant starts at rest in the core's three-contact pose at the\n"
         "path's start (--place-normal: by the ground's normal under the CG, raised).\n"
         "--noise-model [map]: map: each cell's error is the same in every scan (a\n"
         "map's fixed error), its variance sigma^2 in the tile; fused: each scan measures\n"
@@ -289,6 +298,7 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--steer-hold") a->steer_hold = true;
         else if (k == "--place-normal") a->place_normal = true;
         else if (k == "--heading-state") a->heading_state = true;
+        else if (k == "--crab-const") a->crab_const = true;
         else if (k == "--ignore-cap") a->ignore_cap = true;
         else if (k == "--help") { usage(stdout); std::exit(0); }
         else ok = false;
@@ -687,7 +697,8 @@ struct LoadGeom {
     fsa_vec3 r[3], n[3], l[3];  // contact - CG, normal, rolling direction, world
 };
 bool solve_loads(const fsa_vehicle &veh, const fsa_mat3 &R, const LoadGeom &g, const fsa_vec3 P[3],
-                 const fsa_vec3 &a, const fsa_vec3 &alpha, const fsa_vec3 &w, double N[3])
+                 const fsa_vec3 &a, const fsa_vec3 &alpha, const fsa_vec3 &w, double N[3],
+                 double W[3] = nullptr)
 {
     double M[6][7];
     const double I[3] = {veh.ixx_kgm2, veh.iyy_kgm2, veh.izz_kgm2};
@@ -742,7 +753,10 @@ bool solve_loads(const fsa_vehicle &veh, const fsa_mat3 &R, const LoadGeom &g, c
             for (int j = col; j < 7; ++j) M[k][j] -= f * M[col][j];
         }
     }
-    for (int i = 0; i < 3; ++i) N[i] = M[i][6] / M[i][i];
+    for (int i = 0; i < 3; ++i) {
+        N[i] = M[i][6] / M[i][i];
+        if (W != nullptr) W[i] = M[3 + i][6] / M[3 + i][3 + i];
+    }
     return true;
 }
 
@@ -1051,7 +1065,8 @@ int main(int argc, char **argv)
                                "exact_lo_mps2,exact_hi_mps2,"
                                "roll_p,pitch_p,roll_m,pitch_m,wx_p,wy_p,wz_p,wx_m,wy_m,wz_m,ax_p,ay_p,az_p,ax_m,ay_m,az_m,dz_cg,"
                                "nA_f,nB_f,nC_f,nD_f,gap_f,dq_f,nA_rl,nB_rl,nC_rl,nD_rl,gap_rl,dq_rl,nA_rr,nB_rr,nC_rr,nD_rr,gap_rr,dq_rr,u_mps2,sd_mps,"
-                               "nE_f,nE_rl,nE_rr,nF_f,nF_rl,nF_rr,lx_p,ly_p,lz_p,lx_m,ly_m,lz_m,k_chk,lat_m,k_path,crab_rad\n");
+                               "nE_f,nE_rl,nE_rr,nF_f,nF_rl,nF_rr,lx_p,ly_p,lz_p,lx_m,ly_m,lz_m,k_chk,lat_m,k_path,crab_rad,"
+                               "wuse_f,wuse_rl,wuse_rr,slip_f_mps,slip_rl_mps,slip_rr_mps\n");
     }
     // The first step at which the observer saw a wheel lift: when, which.
     double first_lift_s = NAN;
@@ -1102,6 +1117,7 @@ int main(int argc, char **argv)
     // A STOP frame (or none, or a stale one) promises nothing: full brakes.
     const double a_stop = -veh.mu_x * kG0;
 
+    bumpsim::Vec3 vel_tick_prev{0.0, 0.0, 0.0};  // the CG's velocity at the tick before (k_course)
     for (; now * 1e-6 <= t_max; now += kTickUs) {
         const bumpsim::Vec3 c = plant.cg(), f = plant.forward();
         // Signed speed along the heading for the controller (a braking
@@ -1270,6 +1286,23 @@ int main(int argc, char **argv)
         // The check's state: the CG's speed (v) and its course
         // (Oracle::check); --heading-state: the heading, as before.
         const double course_chk = a.heading_state || std::hypot(vel.x, vel.y) < 0.5 ? psi : std::atan2(vel.y, vel.x);
+        // The course's own curvature over the last tick (the turn of the
+        // CG's horizontal velocity per metre), 1/m: on a warped rim the
+        // no-slip wheels turn the CG's course at 0.065 1/m on a straight
+        // path while the heading turns at 0.007 (hill-crater at 4 m/s), a
+        // lateral acceleration of 1 m/s^2 that a stencil turning at the
+        // heading's rate (a constant crab) does not have (docs/results.md
+        // 9.9). --heading-state or --crab-const: NaN, the heading's.
+        double k_course = NAN;
+        {
+            const double vh = std::hypot(vel.x, vel.y), vh0 = std::hypot(vel_tick_prev.x, vel_tick_prev.y);
+            if (!a.heading_state && !a.crab_const && ticks > 0 && vh > 0.5 && vh0 > 0.5) {
+                const double turn = std::atan2(vel_tick_prev.x * vel.y - vel_tick_prev.y * vel.x,
+                                               vel_tick_prev.x * vel.x + vel_tick_prev.y * vel.y);
+                k_course = turn / (0.5 * (vh + vh0) * kTick);
+            }
+        }
+        vel_tick_prev = vel;
         // acc_out: this tick's sdd came from the interval obeyed over the
         // last tick (iv_*), unchanged for iv_age ticks by then.
         if (iv_age >= kSettleTicks && settled && v > 0.5) {
@@ -1280,9 +1313,9 @@ int main(int argc, char **argv)
         ora_exact.lo = ora_exact.hi = NAN;
         ora_exact.v_top = 0.0;
         if (ticks > 2 && v > 0.05) {
-            if (ora_model.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &vm)) viol_model += vm;
+            if (ora_model.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &vm, k_course)) viol_model += vm;
             else ++unchecked;
-            if (ora_exact.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &ve)) {
+            if (ora_exact.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &ve, k_course)) {
                 viol_exact += ve;
                 viol_pre_lift += first_lift_wheel < 0 ? ve : 0;
             }
@@ -1458,7 +1491,8 @@ int main(int argc, char **argv)
                     gm.l[w] = gp.l[w];
                 }
                 double NA[3] = {NAN, NAN, NAN}, NB[3] = {NAN, NAN, NAN}, NC[3] = {NAN, NAN, NAN}, ND[3] = {NAN, NAN, NAN};
-                solve_loads(veh, pre_R, gp, P, ap, alp, v3(pre_w), NA);
+                double WA[3] = {NAN, NAN, NAN};
+                solve_loads(veh, pre_R, gp, P, ap, alp, v3(pre_w), NA, WA);
                 solve_loads(veh, mp.pose.R, gm, P, am, alm, wm, NB);
                 solve_loads(veh, mp.pose.R, gm, P, ap, alp, v3(pre_w), NC);
                 solve_loads(veh, pre_R, gp, P, am, alm, wm, ND);
@@ -1490,12 +1524,17 @@ int main(int argc, char **argv)
                                     Rm.m[0][2] * v.x + Rm.m[1][2] * v.y + Rm.m[2][2] * v.z};
                 };
                 const fsa_vec3 apb = body(ap), amb = body(am);
-                std::fprintf(step_csv, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                std::fprintf(step_csv, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f",
                              u, ss.speed_mps, NE[0] / bumpsim::static_normal(pv, 0), NE[1] / bumpsim::static_normal(pv, 1),
                              NE[2] / bumpsim::static_normal(pv, 2), NF[0] / bumpsim::static_normal(pv, 0),
                              NF[1] / bumpsim::static_normal(pv, 1), NF[2] / bumpsim::static_normal(pv, 2),
                              apb.x, apb.y, apb.z, amb.x, amb.y, amb.z, ss.yaw_rate_rps / std::fmax(0.5, ss.speed_mps),
                              fol.lat_m, fol.curvature(), chi - ss.psi_rad);
+                for (int w = 0; w < 3; ++w) {  // the plant's lateral rows: W / (mu_y N), |.| 1 at the limit
+                    std::fprintf(step_csv, ",%.4f", NA[w] > 1.0 ? WA[w] / (veh.mu_y * NA[w]) : NAN);
+                }
+                for (int w = 0; w < 3; ++w) std::fprintf(step_csv, ",%.5f", plant.lateral_slip(w));
+                std::fprintf(step_csv, "\n");
             }
         }
         f_mean_prev = f_sum / (double)steps_per_tick;
