@@ -322,7 +322,7 @@ static void test_stale_terrain_stops_and_restarts(void **state)
  * 20 ms control tick, over the rows of a --step-csv file. */
 static double worst_tick_swing(const char *path)
 {
-    char row[512];
+    char row[4096];
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     double worst = 0.0;
     long tick = -1, rows = 0;
@@ -409,6 +409,103 @@ static void test_start_on_contacts(void **state)
     printf("%s%s", on, off);
     assert_true(field(on, "lifted_wheels") == 0 && field(on, "n_min") >= 0.3);
     assert_true(field(off, "lifted_wheels") >= 1);
+}
+
+/* Column col of a --step-csv file's rows in [t0, t1]: n values into out
+ * (at most cap), the step times into t. */
+static int step_column(const char *path, const char *col, double t0, double t1, double *t, double *out,
+                       int cap)
+{
+    static char row[8192];
+    char *tok, *save = NULL;
+    int idx = -1, k = 0, n = 0;
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(row, sizeof row, f));
+    row[strcspn(row, "\r\n")] = '\0';
+    for (tok = strtok_r(row, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save), ++k) {
+        if (strcmp(tok, col) == 0) idx = k;
+    }
+    assert_true(idx >= 0);
+    while (n < cap && fgets(row, sizeof row, f) != NULL) {
+        double ts = strtod(row, NULL), v = NAN;
+        save = NULL;
+        k = 0;
+        for (tok = strtok_r(row, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save), ++k) {
+            if (k == idx) {
+                v = strtod(tok, NULL);
+                break;
+            }
+        }
+        if (ts >= t0 && ts <= t1) {
+            t[n] = ts;
+            out[n++] = v;
+        }
+    }
+    fclose(f);
+    return n;
+}
+
+/* The crater's rim (data/hill-crater, --v-desired 4: the governor's caps
+ * never bind): the rear-right wheel unloads at 9.51 s and the plant rolls
+ * over at 10.72 s (docs/results.md 9.9). The rigid body's own equations
+ * give its loads back: with the plant's contacts and accelerations the
+ * six Newton-Euler equations (--step-csv nA_*) reproduce its normal forces
+ * within 0.01 of static while all three touch (an independent
+ * cross-check of the trace). The plant's CG course turns at about -0.065
+ * 1/m there (a lateral acceleration of 1 m/s^2 on a straight path) while
+ * its heading turns at 0.007: a check whose three points turn with the
+ * heading (a constant crab, --crab-const) has the state inside the exact
+ * FSA all the way to the rollover (0 violations); along the course's own
+ * curvature the state leaves it within a tick of the lift-off
+ * (measured: 16 violation ticks, the first at 9.54 s), and the step
+ * trace's slice along the course (--step-course) excludes the plant's own
+ * sdd within 20 ms of the lift (lower bound above it). */
+static void test_rim_unload_seen(void **state)
+{
+    enum { CAP = 4000 };
+    static double t[CAP], n[CAP], na[CAP], lo[CAP], u[CAP];
+    char on[2048], off[2048], args[3072];
+    const char *repo = getenv("FSA_REPO");
+    char root[1100];
+    const char *const wn[3] = {"n_front", "n_rl", "n_rr"}, *const wa[3] = {"nA_f", "nA_rl", "nA_rr"};
+    double worst = 0.0, t_out = INFINITY, t_lift = INFINITY;
+    int k, w, m;
+    (void)state;
+    snprintf(root, sizeof root, "%s", repo != NULL && repo[0] == '/' ? repo : home);
+    snprintf(args, sizeof args, "--asc '%s/data/hill-crater/terrain.asc' --path '%s/data/hill-crater/path.csv' "
+             "--v-desired 4 --t-max 11", root, root);
+    strcat(args, " --crab-const");
+    run(args, off, sizeof off);
+    args[strlen(args) - strlen(" --crab-const")] = '\0';
+    strcat(args, " --step-csv c.csv --step-course --step-from 9.3 --step-to 9.6");
+    run(args, on, sizeof on);
+    printf("%s%s", on, off);
+    assert_true(field(on, "rolled") == 1 && field(off, "rolled") == 1);
+    assert_true(field(off, "viol_exact") == 0);
+    assert_true(field(on, "viol_exact") >= 5);
+    assert_true(fabs(field(on, "first_lift_s") - 9.51) < 0.05 && field(on, "first_lift_wheel") == 2);
+    for (w = 0; w < 3; ++w) {
+        int touching = 1;
+        m = step_column("c.csv", wn[w], 9.3, 9.6, t, n, CAP);
+        assert_int_equal(step_column("c.csv", wa[w], 9.3, 9.6, t, na, CAP), m);
+        assert_true(m > 1000);
+        for (k = 0; k < m; ++k) {
+            touching = touching && n[k] > 0.0;
+            if (w == 2 && !(n[k] > 0.0) && t[k] < t_lift) t_lift = t[k];
+            if (touching) worst = fmax(worst, fabs(n[k] - na[k]));
+        }
+    }
+    assert_true(worst < 0.01);
+    m = step_column("c.csv", "exact_lo_mps2", 9.3, 9.6, t, lo, CAP);
+    assert_int_equal(step_column("c.csv", "u_mps2", 9.3, 9.6, t, u, CAP), m);
+    for (k = 0; k < m; ++k) {
+        if (t[k] < 9.45) assert_true(lo[k] < u[k]);  /* inside before the unload */
+        if (lo[k] > u[k] && t[k] < t_out) t_out = t[k];
+    }
+    printf("loads reproduced within %.4f of static; RR at 0 from %.4f s; slice excludes sdd from %.4f s\n",
+           worst, t_lift, t_out);
+    assert_true(isfinite(t_lift) && isfinite(t_out) && fabs(t_out - t_lift) < 0.02);
 }
 
 /* fsa-drive ARGS through the daemon on a private LCM port: its summary. */
@@ -535,6 +632,7 @@ int main(void)
         cmocka_unit_test(test_circle_brakes_to_plan_end),
         cmocka_unit_test(test_circle_steering_continuous),
         cmocka_unit_test(test_start_on_contacts),
+        cmocka_unit_test(test_rim_unload_seen),
         cmocka_unit_test(test_circle_rollover_ends_run),
         cmocka_unit_test(test_stale_terrain_stops_and_restarts),
         cmocka_unit_test(test_seeded),
