@@ -1066,7 +1066,7 @@ int main(int argc, char **argv)
                                "roll_p,pitch_p,roll_m,pitch_m,wx_p,wy_p,wz_p,wx_m,wy_m,wz_m,ax_p,ay_p,az_p,ax_m,ay_m,az_m,dz_cg,"
                                "nA_f,nB_f,nC_f,nD_f,gap_f,dq_f,nA_rl,nB_rl,nC_rl,nD_rl,gap_rl,dq_rl,nA_rr,nB_rr,nC_rr,nD_rr,gap_rr,dq_rr,u_mps2,sd_mps,"
                                "nE_f,nE_rl,nE_rr,nF_f,nF_rl,nF_rr,lx_p,ly_p,lz_p,lx_m,ly_m,lz_m,k_chk,lat_m,k_path,crab_rad,"
-                               "wuse_f,wuse_rl,wuse_rr,slip_f_mps,slip_rl_mps,slip_rr_mps\n");
+                               "wuse_f,wuse_rl,wuse_rr,slip_f_mps,slip_rl_mps,slip_rr_mps,rear_rows_rad\n");
     }
     // The first step at which the observer saw a wheel lift: when, which.
     double first_lift_s = NAN;
@@ -1534,6 +1534,14 @@ int main(int argc, char **argv)
                     std::fprintf(step_csv, ",%.4f", NA[w] > 1.0 ? WA[w] / (veh.mu_y * NA[w]) : NAN);
                 }
                 for (int w = 0; w < 3; ++w) std::fprintf(step_csv, ",%.5f", plant.lateral_slip(w));
+                // The rear lateral rows' angle, rad: 0 on a plane (the fixed
+                // rear axle's two rows redundant), > 0 where the ground twists
+                // between the rear contacts (the rows conflict: a rear wheel
+                // must slip sideways for the body to move).
+                {
+                    const fsa_vec3 wl = fsa_v3_cross(gp.n[1], gp.l[1]), wr = fsa_v3_cross(gp.n[2], gp.l[2]);
+                    std::fprintf(step_csv, ",%.5f", std::acos(std::fmax(-1.0, std::fmin(1.0, fsa_v3_dot(wl, wr)))));
+                }
                 std::fprintf(step_csv, "\n");
             }
         }
