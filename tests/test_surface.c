@@ -62,9 +62,6 @@ static void fill_noisy(fsa_terrain *t, double (*f)(double, double), double sigma
 static int setup(void **state)
 {
     (void)state;
-    if (getenv("FSA_EXPT")) fsa_expt = atoi(getenv("FSA_EXPT")); /* EXPT */
-    if (getenv("FSA_TAU")) fsa_expt_tau = atof(getenv("FSA_TAU")); /* EXPT */
-    if (getenv("FSA_TAU2")) fsa_expt_tau2 = atof(getenv("FSA_TAU2")); /* EXPT */
     return fsa_surface_bank_init(&bank, CELL, FSA_SURFACE_GAMMA_DEFAULT) == FSA_OK ? 0 : -1;
 }
 
@@ -362,9 +359,7 @@ static void test_noisy_scenes_not_optimistic(void **state)
     uint64_t s = 99;
     int scene, bad = 0;
     (void)state;
-    int nsc = getenv("FSA_SCENES") ? atoi(getenv("FSA_SCENES")) : 12; /* EXPT */
-    if (getenv("FSA_SEED")) s = (uint64_t)atoll(getenv("FSA_SEED")); /* EXPT */
-    for (scene = 0; scene < nsc; ++scene) {
+    for (scene = 0; scene < 12; ++scene) {
         fsa_terrain t;
         double d0, c0, d1, c1;
         int32_t i, j, k;
