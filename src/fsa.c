@@ -9,7 +9,6 @@
  * (m/s^2 along the half-plane's normal). */
 #define CLIP_EPS 1e-9
 
-int fsa_expt = 0; /* EXPT */
 fsa_options fsa_options_default(void)
 {
     fsa_options o;
@@ -18,7 +17,6 @@ fsa_options fsa_options_default(void)
     o.bounds.k_m1 = 0.0;
     o.bounds.w_ss[0] = o.bounds.w_ss[1] = o.bounds.w_ss[2] = 0.0;
     o.bounds.tilt_rad = 0.0;
-    o.bounds.k_axis[0] = o.bounds.k_axis[1] = o.bounds.k_axis[2] = 0.0;
 #endif
     return o;
 }
@@ -51,12 +49,6 @@ static const fsa_plane_bounds *plane_bounds(const fsa_geom_bounds *g, const fsa_
         return NULL;
     }
     b->dv[0] = b->dv[1] = pp->mass_kg * g->k_m1;
-    if (fsa_expt & 1) { /* EXPT per axis: pitch (z, x), roll (y, z), yaw (x, y) */
-        int a0 = id == FSA_PLANE_PITCH ? 2 : id == FSA_PLANE_ROLL ? 1 : 0;
-        int a1 = id == FSA_PLANE_PITCH ? 0 : id == FSA_PLANE_ROLL ? 2 : 1;
-        b->dv[0] = pp->mass_kg * g->k_axis[a0];
-        b->dv[1] = pp->mass_kg * g->k_axis[a1];
-    }
     b->dv[2] = pp->inertia_kgm2 * g->w_ss[axis];
     b->dq[0] = b->dq[1] = pp->mass_kg * FSA_G0 * g->tilt_rad;
     b->dq[2] = 0.0;

@@ -6,17 +6,6 @@
 #include <stddef.h>
 
 #define R_MAX FSA_SURFACE_MAX_RADIUS
-double fsa_expt_tau = 4.0; /* EXPT */
-double fsa_expt_tau2 = 4.5; /* EXPT */
-#include <stdio.h>
-int fsa_expt_dbg_i = -1, fsa_expt_dbg_j = -1; /* EXPT */
-double fsa_expt_tau3 = 5.0; /* EXPT */
-int fsa_expt_bgk = 6; /* EXPT */
-#define EXPT_MAXN 2600000
-static unsigned char expt_flag[EXPT_MAXN];
-static int32_t expt_sat[EXPT_MAXN];
-static int32_t expt_nx;
-long fsa_expt_fired = 0;   /* EXPT */
 
 /* The distinct x half-sizes of the bank: each gets one set of moment rows. */
 #define N_RX FSA_SURFACE_RX
@@ -52,24 +41,6 @@ static void moments_1d(int32_t r, double cell, int pw, double m[5])
         double w = epan(d, r), x = (double)d * cell, xa = 1.0;
         w = pw == 2 ? w * w : w;
         for (a = 0; a < 5; ++a) {
-            m[a] += w * xa;
-            xa *= x;
-        }
-    }
-}
-
-/* 1-D moments sum_d w(d)^pw (d cell)^a, a = 0..8 (the quartic test). */
-static void moments_1d_8(int32_t r, double cell, int pw, double m[9])
-{
-    int32_t d;
-    int a;
-    for (a = 0; a < 9; ++a) {
-        m[a] = 0.0;
-    }
-    for (d = -r; d <= r; ++d) {
-        double w = epan(d, r), x = (double)d * cell, xa = 1.0;
-        w = pw == 2 ? w * w : w;
-        for (a = 0; a < 9; ++a) {
             m[a] += w * xa;
             xa *= x;
         }
@@ -131,56 +102,6 @@ static int invert6(double a[FSA_SF_N][FSA_SF_N], double inv[FSA_SF_N][FSA_SF_N])
     return 1;
 }
 
-/* The quartic test of a kernel (EXPT): on the even moments e = (1, X^2,
- * Y^2, X^4, X^2 Y^2, Y^4) the even-quartic fit's curvature minus the
- * quadratic's (whose even part is (1, X^2, Y^2): the odd monomials decouple
- * on a symmetric kernel), a linear functional a^T (sum w z e) with
- * variance a^T (sum w^2 e e^T) a. */
-static const int qx[6] = {0, 2, 0, 4, 2, 0};
-static const int qy[6] = {0, 0, 2, 0, 2, 4};
-static void quartic_init(fsa_surface_kernel *k, double cell)
-{
-    double mx[9], my[9], mx2[9], my2[9], g[6][6], gi[6][6], g2[6][6], g2i[6][6], v[6][6];
-    int p, q, c;
-    moments_1d_8(k->rx, cell, 1, mx);
-    moments_1d_8(k->ry, cell, 1, my);
-    moments_1d_8(k->rx, cell, 2, mx2);
-    moments_1d_8(k->ry, cell, 2, my2);
-    k->q_se_unit[0] = k->q_se_unit[1] = 0.0;
-    for (c = 0; c < 2; ++c) {
-        for (p = 0; p < 6; ++p) {
-            k->q_a[c][p] = 0.0;
-        }
-    }
-    if (k->rx < 3 || k->ry < 2) {
-        return;
-    }
-    for (p = 0; p < 6; ++p) {
-        for (q = 0; q < 6; ++q) {
-            g[p][q] = mx[qx[p] + qx[q]] * my[qy[p] + qy[q]];
-            v[p][q] = mx2[qx[p] + qx[q]] * my2[qy[p] + qy[q]];
-            /* the quadratic's 3x3 block, padded with the identity to invert */
-            g2[p][q] = p < 3 && q < 3 ? g[p][q] : (p == q ? 1.0 : 0.0);
-        }
-    }
-    if (!invert6(g, gi) || !invert6(g2, g2i)) {
-        return;
-    }
-    for (c = 0; c < 2; ++c) {
-        double var = 0.0;
-        for (p = 0; p < 6; ++p) {
-            /* hxx = 2 * coefficient of X^2 (index 1), hyy of Y^2 (index 2) */
-            k->q_a[c][p] = 2.0 * gi[1 + c][p] - (p < 3 ? 2.0 * g2i[1 + c][p] : 0.0);
-        }
-        for (p = 0; p < 6; ++p) {
-            for (q = 0; q < 6; ++q) {
-                var += k->q_a[c][p] * v[p][q] * k->q_a[c][q];
-            }
-        }
-        k->q_se_unit[c] = sqrt(var > 0.0 ? var : 0.0);
-    }
-}
-
 /* One kernel: its inverse moment matrix and, for unit noise, the standard
  * error of each parameter, sqrt(diag(Minv M2 Minv)) with M2 = sum w^2 x x^T
  * (the covariance of a fixed linear estimator). */
@@ -208,18 +129,6 @@ static int kernel_init(fsa_surface_kernel *k, int32_t rx, int32_t ry, double cel
         }
         k->se_unit[p] = sqrt(v > 0.0 ? v : 0.0);
     }
-    for (p = 0; p < FSA_SF_N; ++p) { /* EXPT */
-        int c2;
-        for (c2 = 0; c2 < FSA_SF_N; ++c2) {
-            double v = 0.0;
-            for (q = 0; q < FSA_SF_N; ++q) {
-                for (r = 0; r < FSA_SF_N; ++r) {
-                    v += k->minv[p][q] * m2[q][r] * k->minv[r][c2];
-                }
-            }
-            k->cov_unit[p][c2] = v;
-        }
-    }
     {
         double c = 0.0, d = k->se_unit[FSA_SF_HXX] * k->se_unit[FSA_SF_HYY];
         for (q = 0; q < FSA_SF_N; ++q) {
@@ -229,7 +138,6 @@ static int kernel_init(fsa_surface_kernel *k, int32_t rx, int32_t ry, double cel
         }
         k->rho_hh = d > 0.0 ? c / d : 0.0;
     }
-    quartic_init(k, cell);
     return 1;
 }
 
@@ -284,7 +192,7 @@ typedef struct block {
 static double *hrow(const block *bk, int slot, int a, int32_t j)
 {
     /* a = 3 is the variance row */
-    return bk->work + (((size_t)slot * 5 + (size_t)a) * (size_t)bk->rows +
+    return bk->work + (((size_t)slot * 4 + (size_t)a) * (size_t)bk->rows +
                        (size_t)(j - (bk->jb - R_MAX))) * (size_t)bk->nx;
 }
 
@@ -305,14 +213,14 @@ static void horizontal_row(const block *bk, int slot, int32_t j, const double *z
     double w[2 * R_MAX + 1];
     double cell = t->cell_m;
     double *h0 = hrow(bk, slot, 0, j), *h1 = hrow(bk, slot, 1, j), *h2 = hrow(bk, slot, 2, j);
-    double *hv = hrow(bk, slot, 3, j), *h4 = hrow(bk, slot, 4, j);
+    double *hv = hrow(bk, slot, 3, j);
     for (d = -rx; d <= rx; ++d) {
         w[d + rx] = epan(d, rx);
     }
     for (i = 0; i < bk->nx; ++i) {
-        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s4 = 0.0, vm = 0.0;
+        double s0 = 0.0, s1 = 0.0, s2 = 0.0, vm = 0.0;
         if (j < 0 || j >= t->ny || i - rx < 0 || i + rx >= t->nx) {
-            h0[i] = h1[i] = h2[i] = hv[i] = h4[i] = NAN;
+            h0[i] = h1[i] = h2[i] = hv[i] = NAN;
             continue;
         }
         for (d = -rx; d <= rx; ++d) {
@@ -320,10 +228,8 @@ static void horizontal_row(const block *bk, int slot, int32_t j, const double *z
             s0 += wz;
             s1 += wz * x;
             s2 += wz * x * x;
-            s4 += wz * x * x * x * x;
             vm = v_row[i + d] > vm ? v_row[i + d] : vm;
         }
-        h4[i] = s4;
         h0[i] = s0;
         h1[i] = s1;
         h2[i] = s2;
@@ -337,7 +243,7 @@ static void horizontal_pass(const block *bk, double sigma2, double quant2)
 {
     const fsa_terrain *t = bk->t;
     /* The row's cells, after the moment rows in the workspace. */
-    double *z_row = bk->work + (size_t)5 * N_RX * (size_t)bk->rows * (size_t)bk->nx;
+    double *z_row = bk->work + (size_t)4 * N_RX * (size_t)bk->rows * (size_t)bk->nx;
     double *v_row = z_row + bk->nx;
     int32_t j, i;
     int s;
@@ -350,79 +256,6 @@ static void horizontal_pass(const block *bk, double sigma2, double quant2)
             horizontal_row(bk, s, j, z_row, v_row);
         }
     }
-}
-
-/* EXPT: the blob map, the r = 3 product-kernel local mean of the heights,
- * for every row of the block (NaN where the kernel leaves the rows). */
-#define BLOB_R 3
-static double *blob_row(const block *bk, int32_t j)
-{
-    double *base = bk->work + (size_t)5 * N_RX * (size_t)bk->rows * (size_t)bk->nx + (size_t)2 * (size_t)bk->nx;
-    return base + (size_t)(j - (bk->jb - R_MAX)) * (size_t)bk->nx;
-}
-static void blob_pass(const block *bk)
-{
-    int slot = rx_slot(BLOB_R);
-    int32_t j, i, d;
-    double ws = 0.0;
-    for (d = -BLOB_R; d <= BLOB_R; ++d) {
-        ws += epan(d, BLOB_R);
-    }
-    for (j = bk->jb - R_MAX; j < bk->jb - R_MAX + bk->rows; ++j) {
-        double *b = blob_row(bk, j);
-        for (i = 0; i < bk->nx; ++i) {
-            double v = 0.0;
-            if (j - BLOB_R < bk->jb - R_MAX || j + BLOB_R >= bk->jb - R_MAX + bk->rows) {
-                b[i] = NAN;
-                continue;
-            }
-            for (d = -BLOB_R; d <= BLOB_R; ++d) {
-                v += epan(d, BLOB_R) * hrow(bk, slot, 0, j + d)[i];
-            }
-            b[i] = v / (ws * ws);
-        }
-    }
-}
-
-/* EXPT: the largest standardised difference, over cells p of the inner
- * window, between the blob map and the fit's quadratic smoothed by the
- * blob kernel. */
-static double blob_z(const block *bk, const fsa_surface_kernel *k, const double beta[FSA_SF_N],
-                     int32_t i, int32_t j, double sd)
-{
-    double ws = 0.0, ws2 = 0.0, m2 = 0.0, cell = bk->t->cell_m, seb, zmax = 0.0;
-    int32_t d, dx, dy, hx = (k->rx * 3) / 4, hy = (k->ry * 3) / 4;
-    for (d = -BLOB_R; d <= BLOB_R; ++d) {
-        double w = epan(d, BLOB_R);
-        ws += w;
-        ws2 += w * w;
-        m2 += w * (double)d * (double)d * cell * cell;
-    }
-    m2 /= ws;
-    seb = ws2 / (ws * ws);
-    for (dy = -hy; dy <= hy; dy += 2) {
-        const double *b = blob_row(bk, j + dy);
-        for (dx = -hx; dx <= hx; dx += 2) {
-            double x[FSA_SF_N], q = 0.0, vq = 0.0, e, z;
-            int p, r;
-            double X = (double)dx * cell, Y = (double)dy * cell;
-            if (i + dx < 0 || i + dx >= bk->nx || isnan(b[i + dx])) {
-                continue;
-            }
-            x[0] = 1.0; x[1] = X; x[2] = Y; x[3] = 0.5 * X * X; x[4] = X * Y; x[5] = 0.5 * Y * Y;
-            for (p = 0; p < FSA_SF_N; ++p) {
-                q += beta[p] * x[p];
-                for (r = 0; r < FSA_SF_N; ++r) {
-                    vq += x[p] * k->cov_unit[p][r] * x[r];
-                }
-            }
-            q += 0.5 * (beta[FSA_SF_HXX] + beta[FSA_SF_HYY]) * m2;
-            e = b[i + dx] - q;
-            z = fabs(e) / (sd * sqrt(seb * seb + (vq > 0.0 ? vq : 0.0)));
-            zmax = z > zmax ? z : zmax;
-        }
-    }
-    return zmax;
 }
 
 /* The fit of kernel k at node (i, j): parameters b, standard errors se.
@@ -477,43 +310,6 @@ static int fit_at(const block *bk, const fsa_surface_kernel *k, int32_t i, int32
     }
     return isfinite(b[0]) && isfinite(b[1]) && isfinite(b[2]) && isfinite(b[3]) &&
            isfinite(b[4]) && isfinite(b[5]);
-}
-
-/* The quartic test at node (i, j) for kernel k (EXPT): the even-quartic
- * fit's curvature minus the quadratic's, in units of its SE, for xx and
- * yy (0 where the kernel has no test). The window is known to be inside
- * the map and free of unknown cells (fit_at succeeded). */
-static void quartic_z(const block *bk, const fsa_surface_kernel *k, int32_t i, int32_t j,
-                      double qz[2])
-{
-    int slot = rx_slot(k->rx), c, p;
-    int32_t d;
-    double r[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, vmax = 0.0, cell = bk->t->cell_m;
-    const double *h0 = hrow(bk, slot, 0, j) + i, *h2 = hrow(bk, slot, 2, j) + i;
-    const double *h4 = hrow(bk, slot, 4, j) + i, *hv = hrow(bk, slot, 3, j) + i;
-    ptrdiff_t step = (ptrdiff_t)bk->nx;
-    qz[0] = qz[1] = 0.0;
-    if (!(k->q_se_unit[0] > 0.0)) {
-        return;
-    }
-    for (d = -k->ry; d <= k->ry; ++d) {
-        double w = epan(d, k->ry), y = (double)d * cell, y2 = y * y;
-        ptrdiff_t o = (ptrdiff_t)d * step;
-        r[0] += w * h0[o];
-        r[1] += w * h2[o];
-        r[2] += w * y2 * h0[o];
-        r[3] += w * h4[o];
-        r[4] += w * y2 * h2[o];
-        r[5] += w * y2 * y2 * h0[o];
-        vmax = hv[o] > vmax ? hv[o] : vmax;
-    }
-    for (c = 0; c < 2; ++c) {
-        double v = 0.0;
-        for (p = 0; p < 6; ++p) {
-            v += k->q_a[c][p] * r[p];
-        }
-        qz[c] = v / (sqrt(vmax) * k->q_se_unit[c]);
-    }
 }
 
 /* The selection criterion: a bound on the SE of the curvature along any
@@ -602,7 +398,6 @@ static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_
 {
     double lo[FSA_SF_N], hi[FSA_SF_N];
     double prev_b[FSA_SURFACE_FAMILY_MAX][FSA_SF_N], prev_se[FSA_SURFACE_FAMILY_MAX][FSA_SF_N];
-    fsa_surface_node snap[FSA_SURFACE_FAMILY_MAX]; /* EXPT: best before step n's offer */
     int n, p, m;
     for (p = 0; p < FSA_SF_N; ++p) {
         lo[p] = -INFINITY;
@@ -625,46 +420,8 @@ static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_
             dead |= lo[p] > hi[p];
         }
         if (dead && n > 0) {
-            if ((fsa_expt & 64) && n > 1) { /* EXPT: two steps back on an ICI stop */
-                *best = snap[n - 1];
-            }
             return; /* bias shows: the last survivor stands */
         }
-        if ((fsa_expt & 256) && n > 0 && (b->k[k].rx > 3 || b->k[k].ry > 3)) { /* EXPT blob map */
-            int32_t xa = i - b->k[k].rx, xb = i + b->k[k].rx, ya = j - b->k[k].ry, yb = j + b->k[k].ry, W = expt_nx + 1, cnt;
-            xa = xa < 0 ? 0 : xa; ya = ya < 0 ? 0 : ya;
-            xb = xb >= bk->t->nx ? bk->t->nx - 1 : xb; yb = yb >= bk->t->ny ? bk->t->ny - 1 : yb;
-            cnt = expt_sat[(yb + 1) * W + xb + 1] - expt_sat[ya * W + xb + 1] - expt_sat[(yb + 1) * W + xa] + expt_sat[ya * W + xa];
-            if (cnt > 0) {
-                fsa_expt_fired++;
-                return;
-            }
-        }
-        if ((fsa_expt & 4) && n > 0) { /* EXPT quartic test */
-            double qz[2];
-            quartic_z(bk, &b->k[k], i, j, qz);
-            if (fabs(qz[0]) > fsa_expt_tau || fabs(qz[1]) > fsa_expt_tau) {
-                fsa_expt_fired++;
-                if ((fsa_expt & 8) && n > 1) {
-                    *best = snap[n - 1];
-                }
-                return;
-            }
-        }
-        if (i == fsa_expt_dbg_i && j == fsa_expt_dbg_j) {
-            double qz[2], sd = se[FSA_SF_Z] / b->k[k].se_unit[FSA_SF_Z];
-            quartic_z(bk, &b->k[k], i, j, qz);
-            printf("DBG f %d kern %d (%d,%d) dead %d z %.4f gx %.3f hxx %.3f se %.3f | quartic z %.2f %.2f | blob z %.2f\n", f, k, b->k[k].rx, b->k[k].ry, dead, beta[0], beta[1], beta[3], se[3], qz[0], qz[1],
-                   b->k[k].rx >= 3 && b->k[k].ry >= 3 ? blob_z(bk, &b->k[k], beta, i, j, sd) : -1.0);
-        }
-        if ((fsa_expt & 32) && n > 0 && b->k[k].rx >= 5 && b->k[k].ry >= 5) { /* EXPT blob test */
-            double sd = se[FSA_SF_Z] / b->k[k].se_unit[FSA_SF_Z];
-            if (blob_z(bk, &b->k[k], beta, i, j, sd) > fsa_expt_tau2) {
-                fsa_expt_fired++;
-                return;
-            }
-        }
-        snap[n] = *best;
         crit = curvature_crit(se);
         if (best->kernel < 0 || crit < (double)best->crit) {
             for (p = 0; p < FSA_SF_N; ++p) {
@@ -730,55 +487,16 @@ fsa_status fsa_surface_estimate(const fsa_terrain *t, const fsa_surface_bank *b,
     quant2 = FSA_CELL_QUANTUM_M * FSA_CELL_QUANTUM_M / 12.0; /* rounding to the quantum */
 #endif
     /* Rows per block from the workspace: 4 N_RX rows of nx per map row. */
-    nb = (int32_t)((work_doubles - (size_t)2 * (size_t)t->nx) / ((size_t)(5 * N_RX + 1) * (size_t)t->nx)) -
+    nb = (int32_t)((work_doubles - (size_t)2 * (size_t)t->nx) / ((size_t)4 * N_RX * (size_t)t->nx)) -
          2 * R_MAX;
     bk.t = t;
     bk.work = work;
     bk.nx = t->nx;
-    if ((fsa_expt & 256) && (size_t)(t->nx + 1) * (size_t)(t->ny + 1) <= EXPT_MAXN) { /* EXPT pass 1: blob map */
-        double ws = 0.0, ws2 = 0.0, m2 = 0.0, seb;
-        int32_t d, W = t->nx + 1;
-        const fsa_surface_kernel *kb = &b->k[fsa_expt_bgk];
-        expt_nx = t->nx;
-        for (d = -BLOB_R; d <= BLOB_R; ++d) {
-            double w = epan(d, BLOB_R);
-            ws += w; ws2 += w * w; m2 += w * (double)d * (double)d * t->cell_m * t->cell_m;
-        }
-        m2 /= ws;
-        seb = ws2 / (ws * ws);
-        for (j = 0; j < t->ny; ++j) for (i = 0; i < t->nx; ++i) expt_flag[j * t->nx + i] = 0;
-        for (jb = j0; jb <= j1; jb += nb) {
-            int32_t je = jb + nb - 1 < j1 ? jb + nb - 1 : j1;
-            bk.jb = jb;
-            bk.rows = je - jb + 1 + 2 * R_MAX;
-            horizontal_pass(&bk, sigma_m * sigma_m, quant2);
-            blob_pass(&bk);
-            for (j = jb; j <= je; ++j) {
-                const double *brow = blob_row(&bk, j);
-                for (i = i0; i <= i1; ++i) {
-                    double beta[FSA_SF_N], se[FSA_SF_N], sd, e, z;
-                    if (!fit_at(&bk, kb, i, j, beta, se) || isnan(brow[i])) continue;
-                    sd = se[FSA_SF_Z] / kb->se_unit[FSA_SF_Z];
-                    e = brow[i] - (beta[0] + 0.5 * (beta[FSA_SF_HXX] + beta[FSA_SF_HYY]) * m2);
-                    z = fabs(e) / (sd * sqrt(seb * seb + kb->se_unit[FSA_SF_Z] * kb->se_unit[FSA_SF_Z]));
-                    expt_flag[j * t->nx + i] = z > fsa_expt_tau3;
-                }
-            }
-        }
-        for (i = 0; i < W; ++i) expt_sat[i] = 0;
-        for (j = 0; j < t->ny; ++j) {
-            expt_sat[(j + 1) * W] = 0;
-            for (i = 0; i < t->nx; ++i)
-                expt_sat[(j + 1) * W + i + 1] = expt_flag[j * t->nx + i] + expt_sat[j * W + i + 1] + expt_sat[(j + 1) * W + i] - expt_sat[j * W + i];
-        }
-        fsa_expt_fired = expt_sat[t->ny * W + t->nx]; /* flagged nodes */
-    }
     for (jb = j0; jb <= j1; jb += nb) {
         int32_t je = jb + nb - 1 < j1 ? jb + nb - 1 : j1;
         bk.jb = jb;
         bk.rows = je - jb + 1 + 2 * R_MAX;
         horizontal_pass(&bk, sigma_m * sigma_m, quant2);
-        blob_pass(&bk);
         for (j = jb; j <= je; ++j) {
             for (i = i0; i <= i1; ++i) {
                 fsa_surface_node *nd = &nodes[fsa_terrain_index(t, i, j)];
@@ -850,7 +568,6 @@ typedef struct blend_sums {
     double w, wq, wqx, wqy, gw[2];          /* sum w, w Q, w dQ, Q dw, dw */
     double sz, sg, sh;                       /* sum w se */
     double bz, bh;                           /* sum w bias (height, curvature) */
-    double shmax; /* EXPT */
 } blend_sums;
 
 /* The exact SE of a node's curvature along unit (ux, uy): the variance of
@@ -881,7 +598,6 @@ static int blend(const fsa_terrain *t, double x, double y, double ux, double uy,
     }
     bs->w = bs->wq = bs->wqx = bs->wqy = bs->gw[0] = bs->gw[1] = 0.0;
     bs->sz = bs->sg = bs->sh = bs->bz = bs->bh = 0.0;
-    bs->shmax = 0.0;
     for (j = jlo; j <= jhi; ++j) {
         for (i = ilo; i <= ihi; ++i) {
             double ddx = gx - (double)i, ddy = gy - (double)j, dwx, dwy, w;
@@ -912,10 +628,6 @@ static int blend(const fsa_terrain *t, double x, double y, double ux, double uy,
             bs->gw[1] += dwy * t->inv_cell;
             bs->sz += w * s[FSA_SF_Z];
             bs->sg += w * (fabs(ux) * s[FSA_SF_GX] + fabs(uy) * s[FSA_SF_GY]);
-            if (fsa_expt & 128) { /* EXPT: the largest SE in reach, times the weight sum later */
-                double cs = curvature_se(n, ux, uy);
-                bs->shmax = cs > bs->shmax ? cs : bs->shmax;
-            }
             bs->sh += w * curvature_se(n, ux, uy);
             bs->bz += w * n->bias[FSA_SF_Z];
             bs->bh += w * (ux * ux * n->bias[FSA_SF_HXX] + 2.0 * fabs(ux * uy) * n->bias[FSA_SF_HXY] +
@@ -976,7 +688,7 @@ fsa_status fsa_surface_se(const fsa_terrain *t, double x, double y, double ux, d
         *se_slope = bs.sg * inv;
     }
     if (se_curv_m1 != NULL) {
-        *se_curv_m1 = (fsa_expt & 128) ? bs.shmax : bs.sh * inv;
+        *se_curv_m1 = bs.sh * inv;
     }
     if (bias_z_m != NULL) {
         *bias_z_m = bs.bz * inv;
@@ -1005,23 +717,10 @@ fsa_status fsa_surface_bounds(const fsa_terrain *t, const fsa_vehicle *v, const 
             return st;
         }
         /* half-widths: k standard errors plus the bias allowance */
-        if (fsa_expt & 2) { bz = bc = 0.0; } /* EXPT no allowance */
         sz[w] = k_conf * sz[w] + bz;
         sc[w] = k_conf * sc[w] + bc;
     }
     fsa_surface_box(v, sz, sc, out);
-    { /* EXPT per-axis */
-        double a_l = v->cg_behind_front_m / v->wheelbase_m;
-        double dc = (1.0 - a_l) * sc[FSA_WHEEL_F] + 0.5 * a_l * (sc[FSA_WHEEL_RL] + sc[FSA_WHEEL_RR]);
-        const fsa_mat3 *R = &pt->pose.R;
-        out->k_axis[0] = fabs(R->m[2][0]) * dc + v->cg_height_m * out->w_ss[1];
-        out->k_axis[1] = fabs(R->m[2][1]) * dc + v->cg_height_m * out->w_ss[0];
-        out->k_axis[2] = fabs(R->m[2][2]) * dc;
-        if (fsa_expt & 16) { /* EXPT the scalar box = the largest per-axis bound */
-            double m = out->k_axis[0] > out->k_axis[1] ? out->k_axis[0] : out->k_axis[1];
-            out->k_m1 = m > out->k_axis[2] ? m : out->k_axis[2];
-        }
-    }
     return FSA_OK;
 }
 

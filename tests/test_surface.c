@@ -62,11 +62,6 @@ static void fill_noisy(fsa_terrain *t, double (*f)(double, double), double sigma
 static int setup(void **state)
 {
     (void)state;
-    if (getenv("FSA_EXPT")) fsa_expt = atoi(getenv("FSA_EXPT")); /* EXPT */
-    if (getenv("FSA_TAU")) fsa_expt_tau = atof(getenv("FSA_TAU")); /* EXPT */
-    if (getenv("FSA_TAU2")) fsa_expt_tau2 = atof(getenv("FSA_TAU2")); /* EXPT */
-    if (getenv("FSA_TAU3")) fsa_expt_tau3 = atof(getenv("FSA_TAU3")); /* EXPT */
-    if (getenv("FSA_BGK")) fsa_expt_bgk = atoi(getenv("FSA_BGK")); /* EXPT */
     return fsa_surface_bank_init(&bank, CELL, FSA_SURFACE_GAMMA_DEFAULT) == FSA_OK ? 0 : -1;
 }
 
@@ -354,22 +349,21 @@ static int path_minima(const fsa_terrain *t, const fsa_vehicle *v, double k_conf
     return used;
 }
 
-/* Twelve random scenes of hills (0.05 m cells, sigma 2 cm, one sharp: a
- * hill of sigma 0.15..0.25 m, 5..10 cm high): the conditioned minima (box
- * of 2 SE) are never more than 5 % above the noise-free ones, and stay
- * useful (above 40 %). */
-static void test_noisy_scenes_not_optimistic(void **state)
+/* Random scenes of hills (0.05 m cells, sigma 2 cm, one sharp: a hill of
+ * sigma 0.15..0.25 m, 5..10 cm high) drawn from seed: prints each scene's
+ * minima and returns how many fail. A scene fails when the conditioned
+ * minimum DSM or v_const (box of 2 SE) is more than 5 % above the
+ * noise-free one, or, with useful set, when the DSM falls below 40 % of it.
+ * Noise seeds 5000 + scene, as the first draw has always had. */
+static int noisy_scenes(uint64_t s, int n_scenes, int useful)
 {
     fsa_vehicle v = fsa_vehicle_default();
-    uint64_t s = 99;
     int scene, bad = 0;
-    (void)state;
-    int nsc = getenv("FSA_SCENES") ? atoi(getenv("FSA_SCENES")) : 12; /* EXPT */
-    if (getenv("FSA_SEED")) s = (uint64_t)atoll(getenv("FSA_SEED")); /* EXPT */
-    for (scene = 0; scene < nsc; ++scene) {
+    for (scene = 0; scene < n_scenes; ++scene) {
         fsa_terrain t;
         double d0, c0, d1, c1;
         int32_t i, j, k;
+        int fails;
         uint64_t ns = 5000u + (uint64_t)scene;
         for (k = 0; k < 4; ++k) {
             hill_a[k] = 0.6 * (test_uniform(&s) - 0.5);
@@ -401,11 +395,34 @@ static void test_noisy_scenes_not_optimistic(void **state)
                          FSA_OK);
         fsa_surface_attach(&t, scene_nodes);
         assert_true(path_minima(&t, &v, 2.0, &d1, &c1) > 90);
+        fails = !(d1 <= 1.05 * d0 && c1 <= 1.05 * c0) || (useful && !(d1 >= 0.4 * d0));
         print_message("scene %2d: min DSM %.3f -> %.3f, min v_const %.3f -> %.3f%s\n", scene, d0, d1, c0,
-                      c1, d1 <= 1.05 * d0 && c1 <= 1.05 * c0 && d1 >= 0.4 * d0 ? "" : "  FAILS");
-        bad += !(d1 <= 1.05 * d0 && c1 <= 1.05 * c0 && d1 >= 0.4 * d0);
+                      c1, fails ? "  FAILS" : "");
+        bad += fails;
     }
-    assert_int_equal(bad, 0); /* every scene printed first, then judged */
+    return bad;
+}
+
+/* Twelve random scenes: the conditioned minima are never more than 5 %
+ * above the noise-free ones, and stay useful (above 40 %). */
+static void test_noisy_scenes_not_optimistic(void **state)
+{
+    (void)state;
+    assert_int_equal(noisy_scenes(99, 12, 1), 0); /* every scene printed first, then judged */
+}
+
+/* Forty-eight more scenes from another seed, judged for safety only (never
+ * more than 5 % above the noise-free minima). Twelve scenes are too few to
+ * judge a bias rule by: the per-axis curvature box with a quartic bias test
+ * passed all twelve above and was up to 24 % optimistic on 9 of these
+ * (docs/results.md §8 "Third ablation"). The usefulness floor is not
+ * asserted here: on one of these scenes (22) the default's least DSM is
+ * 0.38 of the noise-free one (2.77 m/s at x = 1.5 m, 3.5 m from the
+ * noise-free minimum: conservative on the smooth hills there). */
+static void test_noisy_scenes_fresh_draw(void **state)
+{
+    (void)state;
+    assert_int_equal(noisy_scenes(424242, 48, 0), 0);
 }
 
 int main(void)
@@ -415,6 +432,7 @@ int main(void)
         cmocka_unit_test(test_blend_exact_on_quadratic),
         cmocka_unit_test(test_variance_sets_se),     cmocka_unit_test(test_zero_box_is_exact),
         cmocka_unit_test(test_box_holds_inside),     cmocka_unit_test(test_noisy_scenes_not_optimistic),
+        cmocka_unit_test(test_noisy_scenes_fresh_draw),
     };
     return cmocka_run_group_tests_name("surface", tests, setup, NULL);
 }

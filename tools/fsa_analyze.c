@@ -1014,11 +1014,6 @@ static int analyze(const options *o, const scene *sc, const track *tr)
 
 int main(int argc, char **argv)
 {
-    if (getenv("FSA_EXPT")) fsa_expt = atoi(getenv("FSA_EXPT")); /* EXPT */
-    if (getenv("FSA_TAU")) fsa_expt_tau = atof(getenv("FSA_TAU")); /* EXPT */
-    if (getenv("FSA_TAU2")) fsa_expt_tau2 = atof(getenv("FSA_TAU2")); /* EXPT */
-    if (getenv("FSA_TAU3")) fsa_expt_tau3 = atof(getenv("FSA_TAU3")); /* EXPT */
-    if (getenv("FSA_BGK")) fsa_expt_bgk = atoi(getenv("FSA_BGK")); /* EXPT */
     options o;
     scene sc;
     track tr;

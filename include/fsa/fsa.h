@@ -85,14 +85,7 @@ typedef struct fsa_geom_bounds {
     double k_m1;     /**< |dk| of each projected curvature component, 1/m, >= 0 */
     double w_ss[3];  /**< |dW_ss| about body x (roll), y (pitch), z (yaw), rad/m^2, >= 0 */
     double tilt_rad; /**< tilt error of the contact plane, rad, >= 0 */
-    double k_axis[3]; /* EXPT */
 } fsa_geom_bounds;
-extern int fsa_expt; /* EXPT */
-extern double fsa_expt_tau; /* EXPT */
-extern double fsa_expt_tau2; /* EXPT */
-extern double fsa_expt_tau3; /* EXPT */
-extern int fsa_expt_bgk; /* EXPT */
-extern long fsa_expt_fired; /* EXPT */
 
 /** Evaluation options. */
 typedef struct fsa_options {

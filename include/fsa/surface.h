@@ -106,10 +106,6 @@ typedef struct fsa_surface_kernel {
     double minv[FSA_SF_N][FSA_SF_N]; /**< inverse of sum w x x^T (x = 1, dx, dy, dx^2/2, dx dy, dy^2/2) */
     double se_unit[FSA_SF_N];     /**< each parameter's standard error for unit noise (sigma = 1 m) */
     double rho_hh;                /**< correlation of the d2z/dx2 and d2z/dy2 estimates */
-    double q_a[2][6];             /**< quartic-minus-quadratic curvature (xx, yy) on the even
-                                       moments (1, X^2, Y^2, X^4, X^2 Y^2, Y^4) */
-    double q_se_unit[2];          /**< its SE for unit noise; 0 = no test at this kernel */
-    double cov_unit[FSA_SF_N][FSA_SF_N]; /**< EXPT covariance of the parameters, unit noise */
 } fsa_surface_kernel;
 
 /** The kernels and the families they form (caller-owned, built once per
@@ -148,7 +144,7 @@ fsa_status fsa_surface_bank_init(fsa_surface_bank *b, double cell_m, double gamm
  *  of nodes rows high, doubles: per x half-size three moment rows and a
  *  variance row for each map row the block reads, and two rows of cells. */
 #define FSA_SURFACE_WORK_DOUBLES(nx, rows)                                                  \
-    ((size_t)(5 * FSA_SURFACE_RX + 1) * (size_t)(nx) * ((size_t)(rows) + 2 * FSA_SURFACE_MAX_RADIUS) + \
+    ((size_t)4 * FSA_SURFACE_RX * (size_t)(nx) * ((size_t)(rows) + 2 * FSA_SURFACE_MAX_RADIUS) + \
      (size_t)2 * (size_t)(nx))
 
 /**
