@@ -8,10 +8,12 @@
  * but the one tick where the crest's FSA steps; with 2 cm of sensor noise
  * declared in the tiles the governor conditions them and the vehicle stays
  * inside its FSA on level ground (read raw, the false caps halve its speed,
- * and the lagged controller leaves the FSA); without frames the vehicle
+ * and the lagged controller leaves the FSA or slides); without frames the vehicle
  * never moves; the controller's disturbance observer recovers a known
  * resistance added to the plant, and on the level circle the vehicle
- * brakes to the plan's end inside its FSA where the open-loop force does not;
+ * brakes to the plan's end inside its FSA where the open-loop force does not,
+ * its steering continuous within a tick (a step every tick lifts a wheel
+ * at any load reserve); the plant starts on its three contacts;
  * a run is a function of its seed. Through the real daemon (--daemon
  * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;
  * frames back over its candump FIFO) the loop is the in-process loop with
@@ -128,7 +130,13 @@ static void test_bump_ignored(void **state)
  * [-4.8, 2.0] to [-1.65, -0.45] m/s^2 within one tick (18 cm); the frame
  * steps in the same tick, the actuator reaches it by the tick's end, and
  * the check compares that tick's mean deceleration (-2.05, half-way) with
- * the FSA at its end (docs/results.md section 9.3). Without the
+ * the FSA at its end (docs/results.md section 9.3); and, since the
+ * plant's actuator is discretised exactly (section 9.7), a second one at
+ * 2.32 s on the crest's top, where the CG is at its limit and the wheels
+ * carry next to nothing: both after the front wheel has left the ground
+ * where it crosses the tangent line at 9.8 m/s (1.97 s: a pitch
+ * acceleration no admissible braking supplies there, at the governor's
+ * 0.25 m lattice not seen; section 9.7), none before it. Without the
  * compensation it brakes 150 ms late and reaches the crest outside it, on
  * many ticks. */
 static void test_latency_binds(void **state)
@@ -140,7 +148,8 @@ static void test_latency_binds(void **state)
         sizeof without);
     printf("%s%s", with, without);
     assert_true(field(with, "gov_latency_ms") == 150.0 && field(without, "gov_latency_ms") == 0.0);
-    assert_true(field(with, "viol_exact") <= 1 && field(with, "viol_model") <= 1);
+    assert_true(field(with, "viol_exact") <= 2 && field(with, "viol_model") <= 2);
+    assert_true(field(with, "viol_pre_lift") == 0);
     assert_true(field(with, "unchecked") == 0);
     assert_true(field(without, "viol_exact") >= 5);
 }
@@ -170,7 +179,12 @@ static void test_flat_noise(void **state)
     run("--asc flat.asc --path flat.csv --noise 0.02 --seed 1 --noise-model fused", fused,
         sizeof fused);
     printf("%s%s%s%s", raw, raw_lag, map, fused);
-    assert_true(field(raw_lag, "viol_exact") > 0 && field(raw_lag, "lifted_wheels") > 0);
+    /* The lagged controller loses the plant: out of its FSA with wheels
+     * lifted, or sliding (seed 1 since the actuator's exact discretisation,
+     * docs/results.md 9.7: traction at 1.02 mu_x N at 2.79 s; seeds 2 and 3
+     * 7 and 8 violations, 3 wheels). */
+    assert_true((field(raw_lag, "viol_exact") > 0 && field(raw_lag, "lifted_wheels") > 0) ||
+                (field(raw_lag, "slid") == 1 && field(raw_lag, "friction_use") > 0.8));
     assert_true(field(map, "viol_exact") == 0 && field(map, "viol_model") == 0);
     assert_true(field(map, "lifted_wheels") == 0);
     assert_true(field(fused, "viol_exact") == 0 && field(fused, "viol_model") == 0);
@@ -250,6 +264,99 @@ static void test_circle_brakes_to_plan_end(void **state)
     assert_true(isfinite(field(on, "lap_s")));
     assert_true(field(on, "viol_exact") == 0 && field(on, "viol_model") == 0);
     assert_true(field(off, "viol_exact") >= 10);
+}
+
+/* The largest swing (max - min) of any wheel's load / static within one
+ * 20 ms control tick, over the rows of a --step-csv file. */
+static double worst_tick_swing(const char *path)
+{
+    char row[512];
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    double worst = 0.0;
+    long tick = -1, rows = 0;
+    int w;
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(row, sizeof row, f)); /* header */
+    while (fgets(row, sizeof row, f) != NULL) {
+        double t, fc, fo, st, v, n[3];
+        long k;
+        assert_int_equal(sscanf(row, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, &fc, &fo, &st, &v, &n[0],
+                                &n[1], &n[2]),
+                         8);
+        k = (long)floor((t - 1e-7) / 0.02); /* the tick this step belongs to */
+        if (k != tick) {
+            for (w = 0; w < 3 && tick >= 0; ++w) {
+                worst = fmax(worst, hi[w] - lo[w]);
+            }
+            for (w = 0; w < 3; ++w) {
+                lo[w] = INFINITY;
+                hi[w] = -INFINITY;
+            }
+            tick = k;
+        }
+        for (w = 0; w < 3; ++w) {
+            lo[w] = fmin(lo[w], n[w]);
+            hi[w] = fmax(hi[w], n[w]);
+        }
+        ++rows;
+    }
+    fclose(f);
+    assert_true(rows > 1000);
+    return worst;
+}
+
+/* The front wheel's steering moves to each tick's command over the tick,
+ * as a steering servo does. Held as a step every 20 ms instead, the rigid
+ * wheel's lateral row must turn the vehicle's yaw rate within one ODE
+ * step: an impulse that took the inner rear wheel on the steady circle
+ * from 0.5 to 0.1 - 0.2 of its static load in the first milliseconds of
+ * every tick, and lifted it at any load reserve (docs/results.md 9.7).
+ * Steady turning between 1 and 7 s: no wheel's load swings by 0.1 of
+ * static within a tick (measured 0.04; held: 0.39); with the governor's
+ * reserve of 5 % no wheel lifts and the least load stays above 1 % of
+ * static (measured 2.0 %; held: 1 wheel lifted, 0). */
+static void test_circle_steering_continuous(void **state)
+{
+    char on[2048], off[2048];
+    (void)state;
+    run("--asc circle.asc --path circle.csv --step-csv c.csv --step-from 1 --step-to 7", on, sizeof on);
+    assert_true(worst_tick_swing("c.csv") < 0.1);
+    run("--asc circle.asc --path circle.csv --step-csv c.csv --step-from 1 --step-to 7 --steer-hold",
+        off, sizeof off);
+    assert_true(worst_tick_swing("c.csv") > 0.2);
+    run("--asc circle.asc --path circle.csv --load-reserve 0.05", on, sizeof on);
+    run("--asc circle.asc --path circle.csv --load-reserve 0.05 --steer-hold", off, sizeof off);
+    printf("%s%s", on, off);
+    assert_true(field(on, "lifted_wheels") == 0 && field(on, "n_min") >= 0.01);
+    assert_true(field(on, "viol_exact") == 0 && field(on, "slid") == 0);
+    assert_true(isfinite(field(on, "lap_s")));
+    assert_true(field(off, "lifted_wheels") >= 1);
+}
+
+/* The plant starts on its three contacts: in the core's pose at the path's
+ * first point every wheel touches at once, so on the bundled drive's
+ * hillside (data/hill-crater) no wheel lifts in the first 0.6 s, the load
+ * at least 0.3 of static (measured 0.389: the launch's load transfer).
+ * Placed by the ground's normal under the CG and raised until no wheel is
+ * below the ground (--place-normal, before), a rear wheel hung for 0.1 s,
+ * dropped and bounced, and the observer, started once every wheel carried
+ * 5 % at a tick, saw it lift at 0.16 s (docs/results.md 9.7). */
+static void test_start_on_contacts(void **state)
+{
+    char on[2048], off[2048], args[3072];
+    const char *repo = getenv("FSA_REPO");
+    char root[1100];
+    (void)state;
+    snprintf(root, sizeof root, "%s", repo != NULL && repo[0] == '/' ? repo : home);
+    snprintf(args, sizeof args, "--asc '%s/data/hill-crater/terrain.asc' --path '%s/data/hill-crater/path.csv' "
+             "--t-max 0.6", root, root);
+    run(args, on, sizeof on);
+    strcat(args, " --place-normal");
+    run(args, off, sizeof off);
+    printf("%s%s", on, off);
+    assert_true(field(on, "lifted_wheels") == 0 && field(on, "n_min") >= 0.3);
+    assert_true(field(off, "lifted_wheels") >= 1);
 }
 
 /* fsa-drive ARGS through the daemon on a private LCM port: its summary. */
@@ -374,6 +481,8 @@ int main(void)
         cmocka_unit_test(test_no_frames_no_motion),
         cmocka_unit_test(test_observer_resistance),
         cmocka_unit_test(test_circle_brakes_to_plan_end),
+        cmocka_unit_test(test_circle_steering_continuous),
+        cmocka_unit_test(test_start_on_contacts),
         cmocka_unit_test(test_seeded),
         cmocka_unit_test(test_daemon_flat),
         cmocka_unit_test(test_daemon_bump),
