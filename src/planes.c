@@ -2,6 +2,7 @@
  * limits to half-planes in (sdd, sd^2) (see fsa/planes.h; docs/model.md
  * §Planes and §Half-planes). */
 #include "fsa/planes.h"
+#include "fsa/internal/planes_reserve.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -55,11 +56,9 @@ static int project_normal(const frame2 *f, fsa_vec3 n, fsa_vec2 *out)
     return 1;
 }
 
-/* A cone contact at world point p with world normal n, keeping
- * reserve_n newton of normal force in reserve
- * (docs/model.md §Load reserve). */
+/* A cone contact at world point p with world normal n. */
 static int cone_contact(const frame2 *f, fsa_vec3 c, fsa_vec3 p, fsa_vec3 n, double mu,
-                        double reserve_n, fsa_plane_contact *out)
+                        fsa_plane_contact *out)
 {
     fsa_vec2 nn;
     if (!project_normal(f, n, &nn)) {
@@ -71,7 +70,6 @@ static int cone_contact(const frame2 *f, fsa_vec3 c, fsa_vec3 p, fsa_vec3 n, dou
     out->mu1 = 0.0;
     out->mu2 = mu;
     out->load_n = 0.0;
-    out->reserve_n = reserve_n;
     return 1;
 }
 
@@ -85,7 +83,6 @@ static void box_contact(const frame2 *f, fsa_vec3 c, fsa_vec3 p, double cos_beta
     out->mu1 = v->mu_x;
     out->mu2 = v->mu_y;
     out->load_n = load_n;
-    out->reserve_n = 0.0;
 }
 
 static void plane_axes(const fsa_mat3 *r, fsa_plane_id id, frame2 *f)
@@ -102,56 +99,41 @@ static fsa_status build_contacts(const fsa_vehicle *v, const fsa_pose *ps, fsa_p
                                  const frame2 *f, double w_s_z, fsa_plane_problem *out)
 {
     fsa_plane_contact *c0 = &out->contact[0], *c1 = &out->contact[1];
-    /* The load reserve of each contact: the plane's own static share of
-     * m g0 on level ground (docs/model.md §Load reserve): roll and yaw
-     * half each (the roll plane's rear wheels carry the whole weight, the
-     * yaw plane's axles m g_k / 2 each), pitch b/L front and a/L rear. */
-    int reserve = v->load_reserve > 0.0; /* none: no arithmetic (the default's cost) */
-    double half = reserve ? fsa_vehicle_reserve_n(v, 0.5) : 0.0, rf = 0.0, rr = 0.0;
     fsa_vec3 rear;
     if (id == FSA_PLANE_ROLL) {
         out->friction = FSA_FRICTION_CONE;
-        return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RL], v->mu_y,
-                            half, c0) &&
-                       cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RR], ps->normal[FSA_WHEEL_RR],
-                                    v->mu_y, half, c1)
+        return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RL], v->mu_y, c0) &&
+                       cone_contact(f, ps->c, ps->contact[FSA_WHEEL_RR], ps->normal[FSA_WHEEL_RR], v->mu_y, c1)
                    ? FSA_OK : FSA_E_DEGENERATE;
     }
     rear = fsa_v3_scale(fsa_v3_add(ps->contact[FSA_WHEEL_RL], ps->contact[FSA_WHEEL_RR]), 0.5);
     if (id == FSA_PLANE_YAW) {
-        /* Normal load m g_k / 2 per wheel, g_k = -g . e_z (paper eq. 21),
-         * less the reserve, which carries no friction (at least 0);
-         * the front wheel steered by the kinematic bicycle's beta,
-         * tan(beta) = L W_s.z: cos and sin of atan(t) without trigonometry. */
+        /* Normal load m g_k / 2 per wheel, g_k = -g . e_z (paper eq. 21;
+         * less a load reserve: fsa_plane_build_reserved); the front wheel
+         * steered by the kinematic bicycle's beta, tan(beta) = L W_s.z:
+         * cos and sin of atan(t) without trigonometry. */
         double g_k = FSA_G0 * ps->R.m[2][2], t = v->wheelbase_m * w_s_z;
-        double cos_beta = 1.0 / sqrt(1.0 + t * t), load = 0.5 * v->mass_kg * g_k;
-        if (half > 0.0) {
-            load = load > half ? load - half : 0.0;
-        }
-        box_contact(f, ps->c, ps->contact[FSA_WHEEL_F], cos_beta, t * cos_beta, v, load, c0);
-        box_contact(f, ps->c, rear, 1.0, 0.0, v, load, c1);
+        double cos_beta = 1.0 / sqrt(1.0 + t * t);
+        box_contact(f, ps->c, ps->contact[FSA_WHEEL_F], cos_beta, t * cos_beta, v,
+                    0.5 * v->mass_kg * g_k, c0);
+        box_contact(f, ps->c, rear, 1.0, 0.0, v, 0.5 * v->mass_kg * g_k, c1);
         out->friction = FSA_FRICTION_BOX;
         return FSA_OK;
     }
     out->friction = FSA_FRICTION_CONE;
-    if (reserve) {
-        rf = fsa_vehicle_reserve_n(v, fsa_vehicle_static_share(v, FSA_WHEELS, FSA_WHEEL_F));
-        rr = 2.0 * fsa_vehicle_reserve_n(v, fsa_vehicle_static_share(v, FSA_WHEELS, FSA_WHEEL_RL));
-    }
-    return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_F], ps->normal[FSA_WHEEL_F], v->mu_x, rf, c0) &&
+    return cone_contact(f, ps->c, ps->contact[FSA_WHEEL_F], ps->normal[FSA_WHEEL_F], v->mu_x, c0) &&
                    cone_contact(f, ps->c, rear,
                                 fsa_v3_unit(fsa_v3_add(ps->normal[FSA_WHEEL_RL], ps->normal[FSA_WHEEL_RR])),
-                                v->mu_x, rr, c1)
+                                v->mu_x, c1)
                ? FSA_OK : FSA_E_DEGENERATE;
 }
 
-fsa_status fsa_plane_build(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane_id id,
-                           fsa_plane_problem *out)
+/* The problem without a load reserve (fsa_plane_build_plain): inline, so
+ * that fsa_plane_build's own copy costs no call. */
+static inline fsa_status build_plain(const fsa_vehicle *v, const fsa_path_point *pt,
+                                     fsa_plane_id id, fsa_plane_problem *out)
 {
     frame2 f;
-    if (v == NULL || pt == NULL || out == NULL || (unsigned)id >= (unsigned)FSA_PLANES) {
-        return FSA_E_ARG;
-    }
     plane_axes(&pt->pose.R, id, &f);
     out->mass_kg = v->mass_kg;
     out->inertia_kgm2 = id == FSA_PLANE_PITCH ? v->iyy_kgm2
@@ -162,20 +144,38 @@ fsa_status fsa_plane_build(const fsa_vehicle *v, const fsa_path_point *pt, fsa_p
     /* The rate about the plane's rotation axis: pitch e_y, roll e_x, yaw e_z. */
     out->w_s = id == FSA_PLANE_PITCH ? pt->w_s.y : id == FSA_PLANE_ROLL ? pt->w_s.x : pt->w_s.z;
     out->w_ss = id == FSA_PLANE_PITCH ? pt->w_ss.y : id == FSA_PLANE_ROLL ? pt->w_ss.x : pt->w_ss.z;
+    out->q_reserve = fsa_v3(0.0, 0.0, 0.0);
     return build_contacts(v, &pt->pose, id, &f, pt->w_s.z, out);
+}
+
+fsa_status fsa_plane_build_plain(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane_id id,
+                                 fsa_plane_problem *out)
+{
+    return build_plain(v, pt, id, out);
+}
+
+fsa_status fsa_plane_build(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane_id id,
+                           fsa_plane_problem *out)
+{
+    if (v == NULL || pt == NULL || out == NULL || (unsigned)id >= (unsigned)FSA_PLANES) {
+        return FSA_E_ARG;
+    }
+    /* A load reserve is folded in by its own unit, so that none of it
+     * costs the build without one. */
+    return v->load_reserve > 0.0 ? fsa_plane_build_reserved(v, pt, id, out)
+                                 : build_plain(v, pt, id, out);
 }
 
 /* ---- Reduction to half-planes (docs/model.md §Half-planes) ----------- */
 
-/* E (3x4) by columns: each contact force-basis vector with its moment
- * r x d (2-D cross, the moment about the plane's axis). */
+/* E (3x4) by columns: each contact's force-basis vectors. */
 static void build_e(const fsa_plane_problem *pp, fsa_vec3 col[4])
 {
     int i;
     for (i = 0; i < 2; ++i) {
         const fsa_plane_contact *c = &pp->contact[i];
-        col[2 * i] = fsa_v3(c->d1.a, c->d1.b, fsa_v2_cross(c->r, c->d1));
-        col[2 * i + 1] = fsa_v3(c->d2.a, c->d2.b, fsa_v2_cross(c->r, c->d2));
+        col[2 * i] = fsa_plane_e_column(c, c->d1);
+        col[2 * i + 1] = fsa_plane_e_column(c, c->d2);
     }
 }
 

@@ -47,10 +47,6 @@ typedef struct fsa_plane_contact {
     double mu1, mu2; /**< cone: mu2 only; box: along d1 and d2 */
     double load_n;   /**< box: normal load N, newton, net of the load
                       *   reserve; unused for a cone */
-    double reserve_n;/**< cone: normal force kept in reserve along d1,
-                      *   newton, >= 0 (docs/model.md §Load reserve: the
-                      *   contact's force is reserve_n d1 plus a force in
-                      *   the cone); 0: none; unused for a box */
 } fsa_plane_contact;
 
 typedef struct fsa_plane_problem {
@@ -62,6 +58,12 @@ typedef struct fsa_plane_problem {
     double w_s, w_ss;        /**< rate about the axis per s (rad/m), rad/m^2 */
     fsa_friction friction;
     fsa_plane_contact contact[2];
+    /** The load reserve folded in (docs/model.md §Load reserve): E phi_R,
+     *  the wrench of the reserved normal forces phi_R (R_i along each cone
+     *  contact's d1), newton (a, b) and newton metre (about the axis),
+     *  which the reduction takes off Q. fsa_plane_build fills it once;
+     *  zero: no reserve (and for a box, whose loads are net of it). */
+    fsa_vec3 q_reserve;
 } fsa_plane_problem;
 
 /**

@@ -88,16 +88,10 @@ static void PR(reduce_coordinates)(const fsa_plane_problem *pp, const fsa_vec3 c
     /* E phi = U sdd + V x + Q (docs/model.md §Planes). */
     u = fsa_v3(pp->mass_kg * pp->t.a, pp->mass_kg * pp->t.b, pp->inertia_kgm2 * pp->w_s);
     vv = fsa_v3(pp->mass_kg * pp->k.a, pp->mass_kg * pp->k.b, pp->inertia_kgm2 * pp->w_ss);
-    q = fsa_v3(-pp->mass_kg * pp->g.a, -pp->mass_kg * pp->g.b, 0.0);
-    if (pp->friction == FSA_FRICTION_CONE &&
-        (pp->contact[0].reserve_n != 0.0 || pp->contact[1].reserve_n != 0.0)) {
-        /* The load reserve (docs/model.md §Load reserve): phi = phi_R +
-         * phi' with phi_R = reserve_n on each d1, so E phi' = U sdd + V x
-         * + Q - E phi_R; E phi_R is the d1 columns weighted. Skipped
-         * without a reserve: today's arithmetic, bit for bit. */
-        q = fsa_v3_sub(q, fsa_v3_add(fsa_v3_scale(col[0], pp->contact[0].reserve_n),
-                                     fsa_v3_scale(col[2], pp->contact[1].reserve_n)));
-    }
+    /* Less the load reserve's E phi_R, folded in by fsa_plane_build
+     * (docs/model.md §Load reserve); x - 0 is x, so without a reserve this
+     * is the arithmetic of Q alone, bit for bit. */
+    q = fsa_v3_sub(fsa_v3(-pp->mass_kg * pp->g.a, -pp->mass_kg * pp->g.b, 0.0), pp->q_reserve);
     red[j].alpha = red[j].beta = red[j].gamma = 0.0;
 #if PR_WITH_A
     red[j].a[0] = red[j].a[1] = red[j].a[2] = 0.0;
