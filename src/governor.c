@@ -966,47 +966,15 @@ static void window_polygon(const void *ctx, int k, fsa_polygon *out)
  * distance to node j1), seg does not, so K of a node is a function of the
  * nodes from it to the window's end alone and can be kept. Point 0's ds is
  * s_1 - s_0 in both. */
-static double pass_ds(const fsa_governor *g, int k)
+static double pass_ds(const void *ctx, int k)
 {
+    const fsa_governor *g = (const fsa_governor *)ctx;
 #if FSA_GOV_INCREMENTAL
     if (k >= 1) {
         return g->node[node_slot(g->j1 + k) - 1].seg_m;
     }
 #endif
     return win_at(g, k + 1)->s_m - win_at(g, k)->s_m;
-}
-
-/* The bits, not the values: the kept K must be the one a full pass
- * computes (a -0 for a +0 would not be). */
-static int same_interval(fsa_interval a, fsa_interval b)
-{
-    return memcmp(&a.lo, &b.lo, sizeof a.lo) == 0 && // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
-           memcmp(&a.hi, &b.hi, sizeof a.hi) == 0;   // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
-}
-
-/* K[k] from point k's FSA and K[k + 1] (the terminal [0, xe] at k = n - 1),
- * as fsa_reach_backward; 0 if it comes out empty (then (1, 0)). */
-static int pass_step(fsa_governor *g, int n, int k, double xe)
-{
-    fsa_polygon p;
-    fsa_interval next;
-    int ok;
-#if FSA_GOV_INCREMENTAL
-    g->n_pass_steps++;
-#endif
-    window_polygon(g, k, &p);
-    if (k == n - 1) {
-        next.lo = 0.0;
-        next.hi = xe;
-        ok = fsa_reach_step(&p, 0.0, next, &g->K[k]);
-    } else {
-        ok = fsa_reach_step(&p, pass_ds(g, k), g->K[k + 1], &g->K[k]);
-    }
-    if (!ok) {
-        g->K[k].lo = 1.0;
-        g->K[k].hi = 0.0;
-    }
-    return ok;
 }
 
 /* Move the last pass's K of nodes j1 .. to their window points now (node
@@ -1041,17 +1009,17 @@ static int pass_reuse(fsa_governor *g, int n, int32_t pass_j1, int32_t dirty_lo)
 #endif
 }
 
-/* Backward pass over window points 0..n-1 into g->K (fsa_reach_profile's
- * restarts before each impassable point, with the ds of pass_ds); returns
- * the points kept (an impassable point ends the window before it). With
- * kept K (pass_reuse) it runs from the end down to the first reusable
- * point whose K comes out bit for bit as kept: every K below is then the
- * same function of the same inputs. */
+/* Backward pass over window points 0..n-1 into g->K (fsa_reach_pass:
+ * fsa_reach_profile's restarts before each impassable point, with the ds
+ * of pass_ds); returns the points kept (an impassable point ends the
+ * window before it). With kept K (pass_reuse) it runs from the end down
+ * to the first reusable point whose K comes out bit for bit as kept:
+ * every K below is then the same function of the same inputs. */
 static int backward(fsa_governor *g, int n, double x_end, int32_t pass_j1, int32_t dirty_lo,
                     int *impassable)
 {
-    int k, end = n, reuse_below;
-    double xe = x_end;
+    fsa_reach_steps w;
+    int k, end = 0, steps = 0;
     *impassable = 0;
     if (n < 1) {
         return 0;
@@ -1061,22 +1029,18 @@ static int backward(fsa_governor *g, int n, double x_end, int32_t pass_j1, int32
             return 0; /* as fsa_reach_backward's FSA_E_ARG */
         }
     }
-    reuse_below = n > 1 ? pass_reuse(g, n, pass_j1, dirty_lo) : 0;
-    for (k = end - 1; k >= 0; --k) {
-        fsa_interval kept = g->K[k];
-        if (!pass_step(g, end, k, xe)) {
-            /* restart before it, terminal 0 (fsa_reach_profile); nothing
-             * below is reused: its terminal changed */
-            *impassable = 1;
-            end = k;
-            xe = 0.0;
-            reuse_below = 0;
-            continue;
-        }
-        if (k >= 1 && k < reuse_below && same_interval(kept, g->K[k])) {
-            k = 1; /* K[1..k] as kept: only point 0 is left */
-        }
+    w.ctx = g;
+    w.polygon = window_polygon;
+    w.ds = pass_ds;
+    w.kept_lo = 1;
+    w.kept_hi = n > 1 ? pass_reuse(g, n, pass_j1, dirty_lo) : 0;
+    if (fsa_reach_pass(&w, n, x_end, g->K, &end, &steps) != FSA_OK) {
+        return 0;
     }
+#if FSA_GOV_INCREMENTAL
+    g->n_pass_steps += steps;
+#endif
+    *impassable = end < n;
 #if FSA_GOV_INCREMENTAL
     if (!*impassable && g->has_plan) {
         g->pass_j1 = g->j1;

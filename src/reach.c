@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #define EPS 1e-9
 
@@ -70,22 +71,23 @@ int fsa_reach_step(const fsa_polygon *p, double ds, fsa_interval next, fsa_inter
     return band_extent(p, slope, EPS * sqrt(1.0 + slope * slope), next, out);
 }
 
-/* Where the pass reads the window: the caller's callbacks (in), or arrays
- * omega[k], s[k] read in place (in == NULL). */
+/* Where the pass reads the window: the caller's callbacks with arc
+ * lengths (in) or with steps (steps), or arrays omega[k], s[k] read in
+ * place (both NULL). */
 typedef struct window_src {
     const fsa_reach_input *in;
+    const fsa_reach_steps *steps;
     const fsa_polygon *omega;
     const double *s;
 } window_src;
 
-static double src_s(const window_src *w, int k)
-{
-    return w->in != NULL ? w->in->s(w->in->ctx, k) : w->s[k];
-}
-
 /* Omega_k: in place from the arrays, or copied by the callback into *buf. */
 static const fsa_polygon *src_polygon(const window_src *w, int k, fsa_polygon *buf)
 {
+    if (w->steps != NULL) {
+        w->steps->polygon(w->steps->ctx, k, buf);
+        return buf;
+    }
     if (w->in == NULL) {
         return &w->omega[k];
     }
@@ -93,42 +95,86 @@ static const fsa_polygon *src_polygon(const window_src *w, int k, fsa_polygon *b
     return buf;
 }
 
-static fsa_status backward(const window_src *w, int n, double x_end, fsa_interval *K,
-                           int *first_empty)
+/* Arc length s_k (sources with arc lengths). */
+static double src_s(const window_src *w, int k)
+{
+    return w->in != NULL ? w->in->s(w->in->ctx, k) : w->s[k];
+}
+
+/* The bits, not the values: a kept K must be the one the step computes
+ * (a -0 for a +0 would not be). */
+static int same_interval(fsa_interval a, fsa_interval b)
+{
+    return memcmp(&a.lo, &b.lo, sizeof a.lo) == 0 && // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+           memcmp(&a.hi, &b.hi, sizeof a.hi) == 0;   // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+}
+
+/* What one pass did. */
+typedef struct pass_out {
+    int end;         /* points before the lowest restart (n if none) */
+    int first_empty; /* without restarts: the point whose K came out empty, or -1 */
+    int steps;       /* steps run */
+} pass_out;
+
+/* The backward pass over points n-1 .. 0 (fsa/reach.h): K_k from Omega_k
+ * and K_{k+1}, the terminal set [0, xe] at the window's end, a band of
+ * slope 0. An empty K_k (then (1, 0)) ends the pass there (restart 0:
+ * fsa_reach_backward) or restarts it before k with xe = 0 (restart 1:
+ * fsa_reach_profile: K[k..] already final), and nothing below is kept
+ * then (its terminal changed). The one loop of every pass. */
+static fsa_status pass(const window_src *w, int n, double x_end, int restart, fsa_interval *K,
+                       pass_out *o)
 {
     fsa_polygon buf;
-    int k, i;
-    double s_next = 0.0, slope_tol = NAN, tol = 0.0;
-    *first_empty = -1;
+    int k, end = n, kept_lo = 0, kept_hi = 0;
+    double xe = x_end, s_next = 0.0, s_k = 0.0, slope_tol = NAN, tol = 0.0;
+    if (w->steps != NULL) {
+        kept_lo = w->steps->kept_lo;
+        kept_hi = w->steps->kept_hi;
+    }
+    o->end = n;
+    o->first_empty = -1;
+    o->steps = 0;
     for (k = n - 1; k >= 0; --k) {
-        fsa_interval next;
-        double s_k = src_s(w, k), slope;
+        fsa_interval next, kept = {0.0, 0.0};
+        double slope = 2.0 * 0.0, ds = 0.0;
         const fsa_polygon *p;
-        if (k < n - 1 && !(s_next > s_k)) {
-            return FSA_E_ARG;
+        if (w->steps == NULL) {
+            s_k = src_s(w, k);
+        }
+        if (k < end - 1) {
+            ds = w->steps != NULL ? w->steps->ds(w->steps->ctx, k) : s_next - s_k;
+            if (!(ds > 0.0)) {
+                return FSA_E_ARG;
+            }
+            next = K[k + 1];
+            slope = 2.0 * ds;
+        } else {
+            next.lo = 0.0;
+            next.hi = xe;
+        }
+        if (k >= kept_lo && k < kept_hi) {
+            kept = K[k];
         }
         p = src_polygon(w, k, &buf);
-        if (k == n - 1) {
-            /* The terminal set, cut by Omega's own x-extent: a band of
-             * slope 0 through [0, x_end]. */
-            next.lo = 0.0;
-            next.hi = x_end;
-            slope = 2.0 * 0.0;
-        } else {
-            next = K[k + 1];
-            slope = 2.0 * (s_next - s_k);
-        }
         if (!(slope == slope_tol)) { /* a uniform grid: once */
             slope_tol = slope;
             tol = EPS * sqrt(1.0 + slope * slope);
         }
-        i = band_extent(p, slope, tol, next, &K[k]);
+        o->steps++;
         s_next = s_k;
-        if (!i) {
+        if (!band_extent(p, slope, tol, next, &K[k])) {
             K[k].lo = 1.0;
             K[k].hi = 0.0;
-            *first_empty = k;
-            return FSA_OK;
+            if (!restart) {
+                o->first_empty = k;
+                return FSA_OK;
+            }
+            o->end = end = k;
+            xe = 0.0;
+            kept_hi = 0;
+        } else if (k >= kept_lo && k < kept_hi && same_interval(kept, K[k])) {
+            k = kept_lo; /* K[kept_lo..k] as kept */
         }
     }
     return FSA_OK;
@@ -138,41 +184,31 @@ fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fs
                               int *first_empty)
 {
     window_src w;
+    pass_out o;
+    fsa_status st;
     if (in == NULL || in->polygon == NULL || in->s == NULL || K == NULL || first_empty == NULL ||
         n < 1 || !(x_end >= 0.0) || !isfinite(x_end)) {
         return FSA_E_ARG;
     }
     w.in = in;
+    w.steps = NULL;
     w.omega = NULL;
     w.s = NULL;
-    return backward(&w, n, x_end, K, first_empty);
+    st = pass(&w, n, x_end, 0, K, &o);
+    *first_empty = o.first_empty;
+    return st;
 }
 
 /* fsa_reach_profile over a window source (arguments checked by the caller). */
 static fsa_status profile(const window_src *w, int n, double x_end, fsa_interval *K, int *n_kept)
 {
-    int end = n, first_empty = -1;
-    double xe = x_end;
+    pass_out o;
+    fsa_status st = pass(w, n, x_end, 1, K, &o);
     if (n_kept != NULL) {
-        *n_kept = n;
+        *n_kept = o.end;
     }
-    while (end > 0) {
-        fsa_status st = backward(w, end, xe, K, &first_empty);
-        if (st != FSA_OK) {
-            return st;
-        }
-        if (first_empty < 0) {
-            break;
-        }
-        end = first_empty; /* K[first_empty..] already final */
-        xe = 0.0;
-        if (n_kept != NULL) {
-            *n_kept = end;
-        }
-    }
-    return FSA_OK;
+    return st;
 }
-
 fsa_status fsa_reach_profile_arrays(const fsa_polygon *omega, const double *s, int n,
                                     double x_end, fsa_interval *K, int *n_kept)
 {
@@ -184,6 +220,7 @@ fsa_status fsa_reach_profile_arrays(const fsa_polygon *omega, const double *s, i
         return FSA_E_ARG;
     }
     w.in = NULL;
+    w.steps = NULL;
     w.omega = omega;
     w.s = s;
     return profile(&w, n, x_end, K, n_kept);
@@ -201,9 +238,35 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
         return n > 0 ? FSA_E_ARG : FSA_OK;
     }
     w.in = in;
+    w.steps = NULL;
     w.omega = NULL;
     w.s = NULL;
     return profile(&w, n, x_end, K, n_kept);
+}
+
+fsa_status fsa_reach_pass(const fsa_reach_steps *w, int n, double x_end, fsa_interval *K,
+                          int *n_kept, int *n_steps)
+{
+    window_src src;
+    pass_out o;
+    fsa_status st;
+    if (n_steps != NULL) {
+        *n_steps = 0;
+    }
+    if (w == NULL || w->polygon == NULL || w->ds == NULL || K == NULL || n_kept == NULL || n < 1 ||
+        !(x_end >= 0.0) || !isfinite(x_end) || (w->kept_hi > w->kept_lo && w->kept_lo < 1)) {
+        return FSA_E_ARG;
+    }
+    src.in = NULL;
+    src.steps = w;
+    src.omega = NULL;
+    src.s = NULL;
+    st = pass(&src, n, x_end, 1, K, &o);
+    *n_kept = o.end;
+    if (n_steps != NULL) {
+        *n_steps = o.steps;
+    }
+    return st;
 }
 
 int fsa_reach_accel_range(const fsa_polygon *omega, double x0, double ds, fsa_interval k_next,

@@ -84,6 +84,40 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
 fsa_status fsa_reach_profile_arrays(const fsa_polygon *omega, const double *s, int n,
                                     double x_end, fsa_interval *K, int *n_kept);
 
+/** A window for fsa_reach_pass: Omega_k and the steps by callbacks, and
+ *  controllable sets an earlier pass left in K that may be kept. */
+typedef struct fsa_reach_steps {
+    const void *ctx;
+    /** FSA polygon Omega_k of point k. */
+    void (*polygon)(const void *ctx, int k, fsa_polygon *out);
+    /** The step ds_k = s_{k+1} - s_k from point k, m (> 0), k <= n - 2:
+     *  the caller's own (a governor's kept segment lengths, not
+     *  differences of arc lengths that move in their last bits). */
+    double (*ds)(const void *ctx, int k);
+    /** K[kept_lo .. kept_hi - 1] on entry were computed by an earlier pass
+     *  from the same Omega and ds at and above each of them, save that the
+     *  points above may differ: when a step there reproduces its entry
+     *  bit for bit, every K from it down to kept_lo is the same function
+     *  of the same inputs, and the pass goes on at kept_lo - 1.
+     *  kept_hi <= kept_lo: none (K is then write-only). 1 <= kept_lo. */
+    int kept_lo, kept_hi;
+} fsa_reach_steps;
+
+/**
+ * fsa_reach_profile over a window of steps (fsa_reach_steps): the same
+ * restarts before each impassable point, the same K bit for bit for ds_k
+ * equal to the s differences, with K kept where the caller says it may be
+ * (fsa_governor_update: the steps whose inputs did not change are not
+ * run). *n_kept: as fsa_reach_profile's (n when no point is impassable);
+ * *n_steps (may be NULL): steps run.
+ * @return FSA_OK; FSA_E_ARG for a NULL w, callback, K or n_kept, n < 1,
+ *         x_end not finite and >= 0, kept_lo < 1 with kept_hi > kept_lo,
+ *         or a ds not > 0 (K[k..] written so far).
+ * Cost: O(steps run * vertices); no restart runs a step twice.
+ */
+fsa_status fsa_reach_pass(const fsa_reach_steps *w, int n, double x_end, fsa_interval *K,
+                          int *n_kept, int *n_steps);
+
 /**
  * The sdd range at point k for current sd^2 x0 that keeps x_{k+1} inside
  * K_next: { u : (u, x0) in Omega_k, x0 + 2 ds u in K_next }. x0 and K_next
