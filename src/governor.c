@@ -450,7 +450,7 @@ static int ring_slot(int32_t j)
 
 /* The ring entry of node j (the governor's, kept between updates, in the
  * incremental build; the sweep's own otherwise). */
-static posed *ring_at(sweep *w, int32_t j)
+static const posed *ring_at_c(const sweep *w, int32_t j)
 {
 #if FSA_GOV_INCREMENTAL
     return &w->g->ring[ring_slot(j)];
@@ -459,13 +459,11 @@ static posed *ring_at(sweep *w, int32_t j)
 #endif
 }
 
-static const posed *ring_at_c(const sweep *w, int32_t j)
+/* The same slot, writable: the const the reader adds is dropped again
+ * only for a writable sweep (as strchr does for its string). */
+static posed *ring_at(sweep *w, int32_t j)
 {
-#if FSA_GOV_INCREMENTAL
-    return &w->g->ring[ring_slot(j)];
-#else
-    return &w->ring[ring_slot(j)];
-#endif
+    return (posed *)ring_at_c(w, j);
 }
 
 /* Pose chains. A warm solve (started from the poses before it,
