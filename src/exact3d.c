@@ -651,26 +651,47 @@ static void tilt_interval(double gi, double g0, double tilt, double *lo, double 
     *lo = c <= -ct ? -g0 : g0 * (c * ct - s * st);
 }
 
+/* Half-width of row i's required force over the box at sd^2 = x:
+ * alpha_i x + beta_i, and the middle of its right-hand side, for the
+ * reserve LP. Force rows: k_i +- dk (alpha = dk), gravity over its tilt
+ * interval (beta and the middle from tilt_interval); moment rows: W_ss_i
+ * +- its half-width (alpha = I_i dW_i / m), no beta. */
+static void row_interval(const fsa_x3_problem *p, const fsa_geom_bounds *b, int i, double *alpha,
+                         double *beta, double *mid)
+{
+    double gc[3] = {p->g.x, p->g.y, p->g.z};
+    double in[3] = {p->inertia_kgm2.x, p->inertia_kgm2.y, p->inertia_kgm2.z};
+    if (i < 3) {
+        double lo, hi, tilt = b->tilt_rad < PI ? b->tilt_rad : PI;
+        tilt_interval(gc[i], fsa_v3_norm(p->g), tilt, &lo, &hi);
+        *alpha = b->k_m1;
+        *beta = 0.5 * (hi - lo);
+        *mid = -0.5 * (hi + lo); /* b_i = -g_i */
+    } else {
+        *alpha = in[i - 3] * b->w_ss[i - 3] / p->mass_kg;
+        *beta = 0.0;
+        *mid = 0.0;
+    }
+}
+
 /* Corner `corner` of the box written into the LP fsa_x3_lp_setup made of
  * p (put_motion: force row i reads ... - k_i x + sum G lambda = -g_i,
- * moment row 3+i ... - (I W_ss)_i x / m + ... = 0). Bit i set: force row
+ * moment row 3+i ... - (I W_ss)_i x / m + ... = 0), each row's ends from
+ * its interval (row_interval: middle +- half-width). Bit i set: force row
  * i's required force -g_i' + k_i' x at the top of its interval, i.e.
  * k_i' = k_i + dk and g_i' at the bottom of its tilt interval (x >= 0, so
  * the two ends go together); clear: k_i - dk and the top. Bit 3+i: W_ss_i
- * + or - its half-width. */
+ * + or - its half-width (the moment rows' right-hand side stays 0). */
 static void put_corner(const fsa_x3_problem *p, const fsa_geom_bounds *b, int corner, fsa_lp *lp)
 {
-    double g0 = fsa_v3_norm(p->g), tilt = b->tilt_rad < PI ? b->tilt_rad : PI;
-    double gc[3] = {p->g.x, p->g.y, p->g.z};
-    double in[3] = {p->inertia_kgm2.x, p->inertia_kgm2.y, p->inertia_kgm2.z};
     int i;
-    for (i = 0; i < 3; ++i) {
-        double lo, hi;
-        int up = (corner >> i) & 1;
-        tilt_interval(gc[i], g0, tilt, &lo, &hi);
-        lp->a[i][X] -= up ? b->k_m1 : -b->k_m1;
-        lp->b[i] = -(up ? lo : hi);
-        lp->a[3 + i][X] -= ((corner >> (3 + i)) & 1 ? 1.0 : -1.0) * in[i] * b->w_ss[i] / p->mass_kg;
+    for (i = 0; i < ROWS; ++i) {
+        double alpha, beta, mid, sgn = (corner >> i) & 1 ? 1.0 : -1.0;
+        row_interval(p, b, i, &alpha, &beta, &mid);
+        lp->a[i][X] -= sgn * alpha;
+        if (i < 3) {
+            lp->b[i] = mid + sgn * beta;
+        }
     }
     put_load_reserve(p, 3, lp); /* the force rows were rewritten */
 }
@@ -747,29 +768,6 @@ static fsa_status eval_corner(const fsa_x3_problem *p, const fsa_geom_bounds *b,
     out->converged &= conv;
     out->gap = gap > out->gap ? gap : out->gap;
     return st == FSA_OK ? clip_by_inner(w, &out->poly, &out->converged) : st;
-}
-
-/* Half-width of row i's required force over the box at sd^2 = x:
- * alpha_i x + beta_i, and the middle of its right-hand side, for the
- * reserve LP. Force rows: k_i +- dk (alpha = dk), gravity over its tilt
- * interval (beta and the middle from tilt_interval); moment rows: W_ss_i
- * +- its half-width (alpha = I_i dW_i / m), no beta. */
-static void row_interval(const fsa_x3_problem *p, const fsa_geom_bounds *b, int i, double *alpha,
-                         double *beta, double *mid)
-{
-    double gc[3] = {p->g.x, p->g.y, p->g.z};
-    double in[3] = {p->inertia_kgm2.x, p->inertia_kgm2.y, p->inertia_kgm2.z};
-    if (i < 3) {
-        double lo, hi, tilt = b->tilt_rad < PI ? b->tilt_rad : PI;
-        tilt_interval(gc[i], fsa_v3_norm(p->g), tilt, &lo, &hi);
-        *alpha = b->k_m1;
-        *beta = 0.5 * (hi - lo);
-        *mid = -0.5 * (hi + lo); /* b_i = -g_i */
-    } else {
-        *alpha = in[i - 3] * b->w_ss[i - 3] / p->mass_kg;
-        *beta = 0.0;
-        *mid = 0.0;
-    }
 }
 
 /* Cholesky factor of the 6 x 6 m in place (lower triangle); 0 when m is
