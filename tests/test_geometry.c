@@ -707,6 +707,106 @@ static void test_reach_arrays_match_callbacks(void **state)
     assert_int_equal(fsa_reach_profile_arrays(omega, s, 3, 0.0, K2, NULL), FSA_E_ARG);
 }
 
+/* fsa_reach_pass: with ds_k = s_{k+1} - s_k, fsa_reach_profile's sets and
+ * kept count bit for bit, one step per point; with an earlier pass's sets
+ * kept below changed top points, the sets of a fresh pass over the changed
+ * window bit for bit, in fewer steps. */
+static double arr_ds(const void *ctx, int k)
+{
+    const arr_window *w = (const arr_window *)ctx;
+    return w->s[k + 1] - w->s[k];
+}
+
+static void test_reach_pass_steps_and_kept(void **state)
+{
+    static fsa_polygon omega[300];
+    static double s[300];
+    static fsa_interval K1[300], K2[300], K3[300];
+    fsa_reach_input in;
+    fsa_reach_steps st;
+    arr_window w;
+    int trial, k, restarts = 0, kept_runs = 0, saved = 0;
+    (void)state;
+    w.omega = omega;
+    w.s = s;
+    in.ctx = &w;
+    in.polygon = arr_polygon;
+    in.s = arr_s;
+    st.ctx = &w;
+    st.polygon = arr_polygon;
+    st.ds = arr_ds;
+    for (trial = 0; trial < 60; ++trial) {
+        int n = 2 + (int)(geo_uniform() * 298.0), kept1 = -5, kept2 = -7, kept3 = -9, steps = -1;
+        int top = n - 1 - (int)(geo_uniform() * 0.3 * n);
+        for (k = 0; k < n; ++k) {
+            fsa_polygon *p = &omega[k];
+            int c;
+            s[k] = k == 0 ? 0.0 : s[k - 1] + 0.01 + 0.2 * geo_uniform();
+            (void)fsa_polygon_box(p, -3.0 - geo_uniform(), 1.0 + geo_uniform(), 0.0,
+                                  100.0 * geo_uniform());
+            for (c = 0; c < 6; ++c) {
+                /* Two trials in three: lines x + a u <= c, c > 0, which keep
+                 * (0, 0) and so every point passable. */
+                fsa_halfplane h = random_line(p, NULL, 4);
+                if (trial % 3 &&
+                    fsa_halfplane_make(2.0 * geo_uniform() - 1.0, 1.0, -(5.0 + 60.0 * geo_uniform()),
+                                       0, &h) != FSA_OK) {
+                    continue;
+                }
+                (void)fsa_polygon_clip(p, &h, 1e-9);
+            }
+        }
+        st.kept_lo = st.kept_hi = 0;
+        assert_int_equal(fsa_reach_profile(&in, n, 0.0, K1, &kept1), FSA_OK);
+        assert_int_equal(fsa_reach_pass(&st, n, 0.0, K2, &kept2, &steps), FSA_OK);
+        assert_int_equal(kept1, kept2);
+        assert_int_equal(steps, n);
+        assert_memory_equal(K1, K2, (size_t)n * sizeof K1[0]);
+        restarts += kept1 < n;
+        if (kept1 < n || top < 2) {
+            continue; /* kept sets come from a pass without impassable points */
+        }
+        /* The points from top up change (their speed bound lowered); K2
+         * keeps the earlier pass's sets below. */
+        for (k = top; k < n; ++k) {
+            fsa_halfplane h;
+            int found = 0, vertex = 0;
+            double top_x = fsa_polygon_max_x(&omega[k], &found, &vertex);
+            assert_int_equal(fsa_halfplane_make(0.0, 1.0, -0.9 * top_x, 0, &h),
+                             FSA_OK);
+            (void)fsa_polygon_clip(&omega[k], &h, 1e-9);
+        }
+        st.kept_lo = 1;
+        st.kept_hi = top;
+        assert_int_equal(fsa_reach_pass(&st, n, 0.0, K2, &kept2, &steps), FSA_OK);
+        assert_int_equal(fsa_reach_profile(&in, n, 0.0, K3, &kept3), FSA_OK);
+        assert_int_equal(kept2, kept3);
+        assert_memory_equal(K2, K3, (size_t)n * sizeof K2[0]);
+        assert_true(steps <= n);
+        saved += n - steps;
+        ++kept_runs;
+    }
+    print_message("reach_pass: %d restarting windows, %d kept runs, %d steps saved\n", restarts,
+                  kept_runs, saved);
+    assert_true(restarts > 5);
+    assert_true(kept_runs > 5);
+    assert_true(saved > 0);
+    st.kept_lo = st.kept_hi = 0;
+    assert_int_equal(fsa_reach_pass(NULL, 3, 0.0, K2, &k, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_pass(&st, 3, 0.0, NULL, &k, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_pass(&st, 3, 0.0, K2, NULL, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_pass(&st, 0, 0.0, K2, &k, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_reach_pass(&st, 3, INFINITY, K2, &k, NULL), FSA_E_ARG);
+    st.kept_hi = 2; /* kept_lo 0 with a range */
+    assert_int_equal(fsa_reach_pass(&st, 3, 0.0, K2, &k, NULL), FSA_E_ARG);
+    st.kept_hi = 0;
+    st.ds = NULL;
+    assert_int_equal(fsa_reach_pass(&st, 3, 0.0, K2, &k, NULL), FSA_E_ARG);
+    st.ds = arr_ds;
+    s[1] = s[0]; /* a step of 0 */
+    assert_int_equal(fsa_reach_pass(&st, 3, 0.0, K2, &k, NULL), FSA_E_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -717,6 +817,7 @@ int main(void)
         cmocka_unit_test(test_polygon_clip_matches_reference),
         cmocka_unit_test(test_polygon_clip_all_matches_clips),
         cmocka_unit_test(test_reach_arrays_match_callbacks),
+        cmocka_unit_test(test_reach_pass_steps_and_kept),
         cmocka_unit_test(test_vehicle_validation),
         cmocka_unit_test(test_degenerate_planes),
         cmocka_unit_test(test_infeasible_row),

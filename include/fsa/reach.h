@@ -94,12 +94,13 @@ typedef struct fsa_reach_steps {
      *  the caller's own (a governor's kept segment lengths, not
      *  differences of arc lengths that move in their last bits). */
     double (*ds)(const void *ctx, int k);
-    /** K[kept_lo .. kept_hi - 1] on entry were computed by an earlier pass
-     *  from the same Omega and ds at and above each of them, save that the
-     *  points above may differ: when a step there reproduces its entry
-     *  bit for bit, every K from it down to kept_lo is the same function
-     *  of the same inputs, and the pass goes on at kept_lo - 1.
-     *  kept_hi <= kept_lo: none (K is then write-only). 1 <= kept_lo. */
+    /** K[kept_lo .. kept_hi - 1] on entry are an earlier pass's sets, none
+     *  of them empty, with Omega_k and ds_k there unchanged since (the
+     *  points at and above kept_hi may have changed): when a step there
+     *  reproduces its entry bit for bit, every K below it down to kept_lo
+     *  would too (the same function of the same inputs), so the pass goes
+     *  on at kept_lo - 1. kept_hi <= kept_lo: none (K is then write-only);
+     *  otherwise 1 <= kept_lo. */
     int kept_lo, kept_hi;
 } fsa_reach_steps;
 
