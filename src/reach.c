@@ -81,6 +81,17 @@ typedef struct window_src {
     const double *s;
 } window_src;
 
+static window_src source(const fsa_reach_input *in, const fsa_reach_steps *steps,
+                         const fsa_polygon *omega, const double *s)
+{
+    window_src w;
+    w.in = in;
+    w.steps = steps;
+    w.omega = omega;
+    w.s = s;
+    return w;
+}
+
 /* Omega_k: in place from the arrays, or copied by the callback into *buf. */
 static const fsa_polygon *src_polygon(const window_src *w, int k, fsa_polygon *buf)
 {
@@ -183,17 +194,13 @@ static fsa_status pass(const window_src *w, int n, double x_end, int restart, fs
 fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fsa_interval *K,
                               int *first_empty)
 {
-    window_src w;
+    window_src w = source(in, NULL, NULL, NULL);
     pass_out o;
     fsa_status st;
     if (in == NULL || in->polygon == NULL || in->s == NULL || K == NULL || first_empty == NULL ||
         n < 1 || !(x_end >= 0.0) || !isfinite(x_end)) {
         return FSA_E_ARG;
     }
-    w.in = in;
-    w.steps = NULL;
-    w.omega = NULL;
-    w.s = NULL;
     st = pass(&w, n, x_end, 0, K, &o);
     *first_empty = o.first_empty;
     return st;
@@ -209,6 +216,7 @@ static fsa_status profile(const window_src *w, int n, double x_end, fsa_interval
     }
     return st;
 }
+
 fsa_status fsa_reach_profile_arrays(const fsa_polygon *omega, const double *s, int n,
                                     double x_end, fsa_interval *K, int *n_kept)
 {
@@ -219,10 +227,7 @@ fsa_status fsa_reach_profile_arrays(const fsa_polygon *omega, const double *s, i
     if (omega == NULL || s == NULL || K == NULL || n < 1 || !(x_end >= 0.0) || !isfinite(x_end)) {
         return FSA_E_ARG;
     }
-    w.in = NULL;
-    w.steps = NULL;
-    w.omega = omega;
-    w.s = s;
+    w = source(NULL, NULL, omega, s);
     return profile(&w, n, x_end, K, n_kept);
 }
 
@@ -237,17 +242,14 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
         !(x_end >= 0.0) || !isfinite(x_end)) {
         return n > 0 ? FSA_E_ARG : FSA_OK;
     }
-    w.in = in;
-    w.steps = NULL;
-    w.omega = NULL;
-    w.s = NULL;
+    w = source(in, NULL, NULL, NULL);
     return profile(&w, n, x_end, K, n_kept);
 }
 
 fsa_status fsa_reach_pass(const fsa_reach_steps *w, int n, double x_end, fsa_interval *K,
                           int *n_kept, int *n_steps)
 {
-    window_src src;
+    window_src src = source(NULL, w, NULL, NULL);
     pass_out o;
     fsa_status st;
     if (n_steps != NULL) {
@@ -257,10 +259,6 @@ fsa_status fsa_reach_pass(const fsa_reach_steps *w, int n, double x_end, fsa_int
         !(x_end >= 0.0) || !isfinite(x_end) || (w->kept_hi > w->kept_lo && w->kept_lo < 1)) {
         return FSA_E_ARG;
     }
-    src.in = NULL;
-    src.steps = w;
-    src.omega = NULL;
-    src.s = NULL;
     st = pass(&src, n, x_end, 1, K, &o);
     *n_kept = o.end;
     if (n_steps != NULL) {

@@ -649,6 +649,16 @@ static void arr_polygon(const void *ctx, int k, fsa_polygon *out)
 
 static double arr_s(const void *ctx, int k) { return ((const arr_window *)ctx)->s[k]; }
 
+/* *in reading omega and s through *w. */
+static void arr_input(arr_window *w, const fsa_polygon *omega, const double *s, fsa_reach_input *in)
+{
+    w->omega = omega;
+    w->s = s;
+    in->ctx = w;
+    in->polygon = arr_polygon;
+    in->s = arr_s;
+}
+
 static void test_reach_arrays_match_callbacks(void **state)
 {
     static fsa_polygon omega[300];
@@ -658,11 +668,7 @@ static void test_reach_arrays_match_callbacks(void **state)
     arr_window w;
     int trial, k, restarts = 0;
     (void)state;
-    w.omega = omega;
-    w.s = s;
-    in.ctx = &w;
-    in.polygon = arr_polygon;
-    in.s = arr_s;
+    arr_input(&w, omega, s, &in);
     for (trial = 0; trial < 60; ++trial) {
         int n = 1 + (int)(geo_uniform() * 300.0), kept1 = -5, kept2 = -7;
         double ds = trial % 2 ? 0.05 : 0.0; /* 0: a non-uniform grid */
@@ -727,11 +733,7 @@ static void test_reach_pass_steps_and_kept(void **state)
     arr_window w;
     int trial, k, restarts = 0, kept_runs = 0, saved = 0;
     (void)state;
-    w.omega = omega;
-    w.s = s;
-    in.ctx = &w;
-    in.polygon = arr_polygon;
-    in.s = arr_s;
+    arr_input(&w, omega, s, &in);
     st.ctx = &w;
     st.polygon = arr_polygon;
     st.ds = arr_ds;
