@@ -58,12 +58,20 @@ constexpr double kPi = 3.14159265358979323846;
 
 struct Args {
     const char *asc = nullptr, *path = nullptr, *vehicle = nullptr, *csv = nullptr;
+    // --step-csv: one row per ODE step (the plant's normal forces, the
+    // actuator's command and output, the steering) from --step-from s on:
+    // what happens between the 20 ms ticks (a lift-off's cause).
+    const char *step_csv = nullptr;
+    double step_from = 0.0, step_to = INFINITY;
     const char *name = "drive";
     double v_desired = -1.0;     // m/s; default the vehicle's v_max
     double latency_ms = 100.0;   // plant: frame to obeying it
     double gov_latency_ms = -1.0;// governor's actuation_latency (default latency + frame period)
     double sensor_range = 20.0;  // m
     double sensor_period_ms = 100.0;
+    // --sensor-gap T0,T1: the sensor publishes nothing for t in [T0, T1) s (a test of
+    // the stale-terrain STOP and of the restart once tiles come again).
+    double gap_from = -1.0, gap_to = -1.0;
     double noise = 0.0;          // sensor sigma, m
     // How the sensor's noise behaves from scan to scan (SensorNoise).
     int noise_model = 0;
@@ -87,6 +95,11 @@ struct Args {
     // --tracker cg: the CG path tracker instead of pure pursuit (Follower).
     bool cg_tracker = false;
     bool lead = true;            // --no-lead: command the target force itself (lagged)
+    bool steer_hold = false;     // --steer-hold: the steering angle a step at each tick (ablation)
+    bool place_normal = false;   // --place-normal: placed by the ground's normal under the CG (ablation)
+    // --heading-state: the state's speed along the body's heading and its
+    // tangent the heading (before: the crab unseen; main's speed, Oracle::check).
+    bool heading_state = false;
     double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
     double tile_piece = 0.0;     // in process: tiles ingested in pieces of this many cells (0: whole)
     uint64_t seed = 1;
@@ -118,11 +131,13 @@ void usage(FILE *f)
         "                 [--v-desired M/S] [--latency-ms MS] [--gov-latency-ms MS]\n"
         "                 [--no-plan] [--ignore-cap] [--noise SIGMA_M] [--seed N]\n"
         "                 [--noise-model map|fused|undeclared]\n"
-        "                 [--sensor-range M] [--sensor-period-ms MS] [--drop P]\n"
+        "                 [--sensor-range M] [--sensor-period-ms MS] [--sensor-gap T0,T1] [--drop P]\n"
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
         "                 [--margin FRAC] [--load-reserve F] [--tile-piece CELLS] [--csv FILE]\n"
+        "                 [--step-csv FILE [--step-from S] [--step-to S]]\n"
+        "                 [--steer-hold] [--heading-state] [--place-normal]\n"
         "                 [--dob-hz HZ] [--no-lead] [--resist-n N] [--tracker pursuit|cg]\n"
         "                 [--daemon FSA_GOVERNOR --lcm-url URL [--can-if IF]\n"
         "                  [--daemon-log FILE] [--wait-s S]]\n\n"
@@ -145,6 +160,12 @@ void usage(FILE *f)
         "max(2, 0.6 v) m); cg: the CG path tracker (the path's curvature and the\n"
         "tricycle's crab as feed-forward, lateral and course error feedback).\n"
         "--no-plan: the governor follows the extrapolated arc, not the path.\n"
+        "The front wheel's steering moves to each tick's command over the tick\n"
+        "(--steer-hold: a step each tick). The speed the governor, the controller\n"
+        "and the check take is the CG's in the body's ground plane, the check's\n"
+        "tangent the CG's course (--heading-state: the speed along the heading, the\n"
+        "heading). The plant starts at rest in the core's three-contact pose at the\n"
+        "path's start (--place-normal: by the ground's normal under the CG, raised).\n"
         "--noise-model [map]: map: each cell's error is the same in every scan (a\n"
         "map's fixed error), its variance sigma^2 in the tile; fused: each scan measures\n"
         "every cell afresh and the sensor's map fuses the n scans of a cell (their mean,\n"
@@ -170,7 +191,13 @@ void usage(FILE *f)
         "variance) and the plan published on --lcm-url, its status read there, its\n"
         "frames read from its candump output (a FIFO), or from SocketCAN interface\n"
         "--can-if; --daemon-log: its stderr; --wait-s [10]: longest wait for a tick.\n"
-        "Prints one summary line; --csv writes one row per control tick.\n"
+        "--sensor-gap T0,T1: the sensor publishes nothing for T0 <= t < T1 s.\n"
+        "A plant that rolls over (its up axis over 60 deg from the ground's normal)\n"
+        "ends the run there: rolled=1 in the summary.\n"
+        "Prints one summary line; --csv writes one row per control tick; --step-csv one\n"
+        "row per ODE step from --step-from [0] to --step-to [end] s (normal forces /\n"
+        "static, the actuator's command and output, steering, speed, and the exact\n"
+        "model's slice at the step's own state, on the true terrain: between ticks).\n"
         "Exit status: 0 ran, 1 input error or a failed link to the daemon, 2 usage error.\n");
 }
 
@@ -192,12 +219,29 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--path") ok = (a->path = val()) != nullptr;
         else if (k == "--vehicle") ok = (a->vehicle = val()) != nullptr;
         else if (k == "--csv") ok = (a->csv = val()) != nullptr;
+        else if (k == "--step-csv") ok = (a->step_csv = val()) != nullptr;
+        else if (k == "--step-from") ok = num(&a->step_from) && a->step_from >= 0.0;
+        else if (k == "--step-to") ok = num(&a->step_to) && a->step_to > 0.0;
         else if (k == "--name") ok = (a->name = val()) != nullptr;
         else if (k == "--v-desired") ok = num(&a->v_desired) && a->v_desired > 0.0;
         else if (k == "--latency-ms") ok = num(&a->latency_ms) && a->latency_ms >= 0.0;
         else if (k == "--gov-latency-ms") ok = num(&a->gov_latency_ms) && a->gov_latency_ms >= 0.0;
         else if (k == "--sensor-range") ok = num(&a->sensor_range) && a->sensor_range > 1.0;
         else if (k == "--sensor-period-ms") ok = num(&a->sensor_period_ms) && a->sensor_period_ms >= 20.0;
+        else if (k == "--sensor-gap") {
+            const char *v = val();
+            char *end = nullptr, *end2 = nullptr;
+            ok = v != nullptr;
+            if (ok) {
+                a->gap_from = std::strtod(v, &end);
+                ok = end != v && *end == ',';
+            }
+            if (ok) {
+                a->gap_to = std::strtod(end + 1, &end2);
+                ok = end2 != end + 1 && *end2 == '\0' && std::isfinite(a->gap_from) &&
+                     std::isfinite(a->gap_to) && a->gap_from >= 0.0 && a->gap_to > a->gap_from;
+            }
+        }
         else if (k == "--noise") ok = num(&a->noise) && a->noise >= 0.0;
         else if (k == "--noise-model") {
             const char *m = val();
@@ -240,6 +284,9 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--wait-s") ok = num(&a->link.wait_s) && a->link.wait_s >= 1.0;
         else if (k == "--no-plan") a->plan = false;
         else if (k == "--no-lead") a->lead = false;
+        else if (k == "--steer-hold") a->steer_hold = true;
+        else if (k == "--place-normal") a->place_normal = true;
+        else if (k == "--heading-state") a->heading_state = true;
         else if (k == "--ignore-cap") a->ignore_cap = true;
         else if (k == "--help") { usage(stdout); std::exit(0); }
         else ok = false;
@@ -556,8 +603,19 @@ struct Oracle {
     // what a violation was against.
     double lo = NAN, hi = NAN, v_top = 0.0;
     // 1: checked, *viol set; 0: the pose or derivatives failed (unchecked).
-    int check(const fsa_terrain &truth, const fsa_vehicle_state &st, double u, double x,
-              double tol_u, double tol_x, int *viol)
+    // course: the direction (rad) of the CG's horizontal velocity, along
+    // which the three points go; each is posed with the body's heading
+    // (st.psi_rad, turning with k): the state's path tangent is the CG's
+    // velocity, its orientation the body's. A tricycle with fixed rear
+    // wheels crabs, its CG velocity asin(b k) left of its heading in a
+    // left turn (docs/results.md section 7), so its centripetal
+    // acceleration has a rearward component v^2 b k^2 in the body (0.45
+    // m/s^2 at 6 m/s on rho = 8 m) that the FSA at heading = tangent does
+    // not have: there braking at -1.02 m/s^2 is inside, where the plant
+    // tips at -0.86 (closed form, section 9.7). course = st.psi_rad: the
+    // heading-is-tangent check of before (--heading-state).
+    int check(const fsa_terrain &truth, const fsa_vehicle_state &st, double course, double u,
+              double x, double tol_u, double tol_x, int *viol)
     {
         lo = hi = NAN;
         v_top = 0.0;
@@ -565,7 +623,7 @@ struct Oracle {
         const double ds = 0.1;
         double k = st.speed_mps > 0.5 ? st.yaw_rate_rps / st.speed_mps : 0.0;
         k = std::fmax(-1.0, std::fmin(1.0, k));
-        double px = st.x_m, py = st.y_m, psi = st.psi_rad;
+        double px = st.x_m, py = st.y_m, psi = st.psi_rad, chi = course;
         for (int i = 0; i < 3; ++i) {
             std::memset(&p[i], 0, sizeof p[i]);
             p[i].x_m = px;
@@ -577,8 +635,9 @@ struct Oracle {
             }
             p[i].s_m = i == 0 ? 0.0 : p[i - 1].s_m + fsa_v3_norm(fsa_v3_sub(p[i].pose.c, p[i - 1].pose.c));
             p[i].status = FSA_OK;
-            px += ds * std::cos(psi + 0.5 * k * ds);
-            py += ds * std::sin(psi + 0.5 * k * ds);
+            px += ds * std::cos(chi + 0.5 * k * ds);
+            py += ds * std::sin(chi + 0.5 * k * ds);
+            chi += k * ds;
             psi += k * ds;
         }
         if (fsa_path_differentiate_at(&p[0], &p[1], &p[2], &p[0]) != FSA_OK) {
@@ -732,6 +791,14 @@ struct Follower {
     }
 };
 
+// The CG's speed in the body's ground plane: its velocity vel less the
+// component along the body's z axis up (m/s).
+double ground_plane_speed(const bumpsim::Vec3 &vel, const bumpsim::Vec3 &up)
+{
+    const double v_up = vel.x * up.x + vel.y * up.y + vel.z * up.z;
+    return std::sqrt(std::fmax(0.0, vel.x * vel.x + vel.y * vel.y + vel.z * vel.z - v_up * v_up));
+}
+
 // Plan vertices ahead of the vehicle (every 1 m, the governor's bound of
 // 64), as a planner would send them.
 int plan_ahead(const fsa_spline &sp, double s_h, double *xy)
@@ -851,9 +918,20 @@ int main(int argc, char **argv)
     // (the horizontal part), so that its CG starts on the path (the 20 deg
     // side slope put it 0.205 m downhill, which the path tracker then had to
     // close at the start).
+    // It starts in the core's three-contact pose at that point (every wheel
+    // on the ground at once): placed by the normal under the CG and raised
+    // until no wheel was below the ground, on hill-crater's slope it hung a
+    // rear wheel for 0.1 s, which then dropped, and the rear wheels bounced
+    // (0 to 10 x static) after the observer had started: a lift-off at
+    // 0.16 s before anything was driven (--place-normal keeps that).
     {
-        const bumpsim::Vec3 n0 = ground.normal(x0, y0);
-        plant.place(x0 - pv.cg_height * n0.x, y0 - pv.cg_height * n0.y, psi0, 0.0);
+        fsa_pose p0;
+        if (!a.place_normal && fsa_pose_solve_from(&truth, &veh, x0, y0, psi0, 1e-10, nullptr, &p0) == FSA_OK) {
+            plant.place_pose(p0.R.m, {p0.c.x, p0.c.y, p0.c.z});
+        } else {
+            const bumpsim::Vec3 n0 = ground.normal(x0, y0);
+            plant.place(x0 - pv.cg_height * n0.x, y0 - pv.cg_height * n0.y, psi0, 0.0);
+        }
     }
     bumpsim::Outcome outcome = bumpsim::fresh_outcome();
 
@@ -869,6 +947,22 @@ int main(int argc, char **argv)
                           "kappa_plant_1pm,dob_n\n");
     }
 
+    FILE *step_csv = nullptr;
+    if (a.step_csv != nullptr && (step_csv = std::fopen(a.step_csv, "w")) == nullptr) {
+        std::fprintf(stderr, "fsa-drive: cannot write %s\n", a.step_csv);
+        return 1;
+    }
+    if (step_csv != nullptr) {
+        std::fprintf(step_csv, "t_s,force_cmd_n,force_n,steer_rad,v_fwd_mps,n_front,n_rl,n_rr,lifted,"
+                               "exact_lo_mps2,exact_hi_mps2\n");
+    }
+    // The first step at which the observer saw a wheel lift: when, which.
+    double first_lift_s = NAN;
+    int first_lift_wheel = -1;
+    // ... and a slide: when, which (0 lateral, 1 longitudinal).
+    double first_slide_s = NAN;
+    int first_slide = -1;
+
     Follower fol{&sp};
     Rng rng{a.seed};
     std::vector<InFlight> bus;
@@ -882,10 +976,16 @@ int main(int argc, char **argv)
     Receiver rx(timeout_us);
     const int64_t sensor_us = (int64_t)std::llround(a.sensor_period_ms * 1000.0);
     const long steps_per_tick = std::lround(kTick / a.dt);
+    long viol_pre_lift = 0;  // exact-model violations before the first lift-off
     long viol_model = 0, viol_exact = 0, unchecked = 0, ticks = 0, stop_ticks = 0, stops = 0;
     long timeouts = 0, lost = 0, reasons[FSA_REASON_LAST + 2] = {0};
     double lap = INFINITY, v_prev = 0.0, a_cmd = 0.0, force = 0.0, steer = 0.0, worst_x = 0.0;
+    double steer_wheel = 0.0;  // the front wheel's angle at the end of the last step, rad
     bool was_stop = false, in_timeout = false, settled = false;
+    // The plant rolled over (its body's up axis more than 60 deg from the
+    // ground's normal under the CG): the run ends there (kRollCos).
+    bool rolled = false;
+    double rolled_t = NAN, rolled_s = NAN;
     ForceObserver dob(a.dob_hz, pv.mass);
     // The last tick's inputs to the observer: its mean actuator force, its
     // start's speed along the heading and gravity share, whether it was
@@ -912,8 +1012,40 @@ int main(int argc, char **argv)
         // governor.
         const bumpsim::Vec3 vel = plant.velocity();
         const double v_fwd = vel.x * f.x + vel.y * f.y + vel.z * f.z;
-        const double psi = std::atan2(f.y, f.x), v = std::fmax(0.0, v_fwd);
+        // The speed the governor, the controller and the check take: the
+        // CG's speed in the body's ground plane (its velocity less the
+        // component along the body's z axis: the FSA's sd where the CG
+        // follows the ground, without the bounce of an impact), while it
+        // moves forward. Not the speed along the heading: a tricycle with
+        // fixed rear wheels crabs in a turn, its CG velocity asin(b k) off
+        // the heading, and v_fwd = cos(crab) sd (0.5 % low on rho = 8 m:
+        // 1 % in sd^2, which the cap then let the plant exceed).
+        // --heading-state: v_fwd.
+        const double v_cg = ground_plane_speed(vel, plant.up());
+        const double psi = std::atan2(f.y, f.x),
+                     v = v_fwd <= 0.0 ? 0.0 : a.heading_state ? v_fwd : v_cg;
         fol.project(c.x, c.y);
+        // A rolled plant is not a vehicle any more: bumpsim's body has no
+        // collision shape, only its wheels touch the ground, so a tricycle
+        // that tips over (its static tip angle is atan(0.28 m / 0.6 m) = 25
+        // deg about the front-rear wheel line, data/vehicle.ini) ends
+        // upside down with its CG under the terrain's surface and drives on
+        // at speed on two wheel points (hill-crater and random-2 obeying on
+        // main: up . n = -1 from 5.6 s and 3.5 s), off its path and off the
+        // terrain, where the sensor has nothing to measure and the governor
+        // stops it on stale terrain. Past 60 deg it does not come back:
+        // the run ends, its metrics are those up to here, the lap is inf
+        // and the summary says rolled=1 (docs/results.md 9.8).
+        {
+            constexpr double kRollCos = 0.5;  // cos 60 deg
+            const bumpsim::Vec3 up = plant.up(), n = ground.normal(c.x, c.y);
+            if (up.x * n.x + up.y * n.y + up.z * n.z < kRollCos) {
+                rolled = true;
+                rolled_t = now * 1e-6;
+                rolled_s = fol.s_h;
+                break;
+            }
+        }
         if (obs_prev && settled && v_fwd > 0.5 && a.dob_hz > 0.0) {
             dob.update((v_fwd - vf_prev) / kTick, f_mean_prev, 0.5 * kG0 * (gz_prev + f.z));
         }
@@ -926,7 +1058,7 @@ int main(int argc, char **argv)
         st.yaw_rate_rps = plant.yaw_rate();
 
         // Sensor and planner, then the governor and its frame(s).
-        if (now % sensor_us == 0) {
+        if (now % sensor_us == 0 && !(now * 1e-6 >= a.gap_from && now * 1e-6 < a.gap_to)) {
             sensor.sense(truth, gc.cell_m, c.x, c.y, a.sensor_range, a.noise, a.seed, now, &tile);
             (void)link->tile(tile);
         }
@@ -1038,6 +1170,9 @@ int main(int argc, char **argv)
         // The check at the vehicle's own point: the last tick's mean sdd
         // at this tick's sd^2.
         const double sdd = ticks > 0 ? (v - v_prev) / kTick : 0.0;
+        // The check's state: the CG's speed (v) and its course
+        // (Oracle::check); --heading-state: the heading, as before.
+        const double course_chk = a.heading_state || std::hypot(vel.x, vel.y) < 0.5 ? psi : std::atan2(vel.y, vel.x);
         // acc_out: this tick's sdd came from the interval obeyed over the
         // last tick (iv_*), unchanged for iv_age ticks by then.
         if (iv_age >= kSettleTicks && settled && v > 0.5) {
@@ -1048,9 +1183,12 @@ int main(int argc, char **argv)
         ora_exact.lo = ora_exact.hi = NAN;
         ora_exact.v_top = 0.0;
         if (ticks > 2 && v > 0.05) {
-            if (ora_model.check(truth, st, sdd, v * v, a.tol_u, a.tol_x, &vm)) viol_model += vm;
+            if (ora_model.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &vm)) viol_model += vm;
             else ++unchecked;
-            if (ora_exact.check(truth, st, sdd, v * v, a.tol_u, a.tol_x, &ve)) viol_exact += ve;
+            if (ora_exact.check(truth, st, course_chk, sdd, v * v, a.tol_u, a.tol_x, &ve)) {
+                viol_exact += ve;
+                viol_pre_lift += first_lift_wheel < 0 ? ve : 0;
+            }
             else ++unchecked;
         }
         if (csv != nullptr) {
@@ -1119,19 +1257,65 @@ int main(int argc, char **argv)
         }
         const bool observable = v_fwd > 0.5 && (std::strcmp(mode, "track") == 0 || std::strcmp(mode, "ignore") == 0);
         double f_sum = 0.0;
+        const double act_alpha = a.actuator_ms > 0.0 ? 1.0 - std::exp(-a.dt / (a.actuator_ms * 1e-3)) : 1.0;
+        const double steer_from = steer_wheel;
         for (long k = 0; k < steps_per_tick; ++k) {
+            steer_wheel = a.steer_hold ? steer
+                                       : steer_from + (steer - steer_from) * (double)(k + 1) / (double)steps_per_tick;
             // The actuator: first order, time constant --actuator-ms (part of
             // the latency the governor must cover).
-            force += (force_cmd - force) * (a.actuator_ms > 0.0 ? std::fmin(1.0, a.dt / (a.actuator_ms * 1e-3)) : 1.0);
+            // Discretised exactly (1 - exp(-dt / tau) a step), the model the
+            // lag compensation inverts: Euler's dt / tau moved the output 0.2 %
+            // further per tick than exp(-T / tau) says (e^-0.6689 against
+            // e^-0.6667), so the compensated force overshot its target by 0.23 %
+            // of a step (2.3 N on the side slope, past the FSA's edge).
+            force += (force_cmd - force) * act_alpha;
             f_sum += force;
             // --resist-n: a resistance at the wheels against forward motion.
             const double net = force - (plant.velocity().x * f.x + plant.velocity().y * f.y +
                                                 plant.velocity().z * f.z > 0.05
                                             ? a.resist_n
                                             : 0.0);
-            plant.step(net, steer);
+            plant.step(net, steer_wheel);
             if (settled) {
                 plant.observe(net, &outcome);
+                if (first_slide < 0 && (outcome.slid_lateral || outcome.slid_long)) {
+                    first_slide = outcome.slid_long ? 1 : 0;
+                    first_slide_s = now * 1e-6 + (double)(k + 1) * a.dt;
+                }
+                for (int w = 0; first_lift_wheel < 0 && w < bumpsim::WHEELS; ++w) {
+                    if (outcome.lifted[w]) {
+                        first_lift_wheel = w;
+                        first_lift_s = now * 1e-6 + (double)(k + 1) * a.dt;
+                    }
+                }
+            }
+            const double t_step = now * 1e-6 + (double)(k + 1) * a.dt;
+            if (step_csv != nullptr && t_step >= a.step_from && t_step <= a.step_to) {
+                const bumpsim::Vec3 sv = plant.velocity(), sf = plant.forward(), sc = plant.cg();
+                // The exact model's slice at this step's state (the tick's
+                // check, Oracle::check, at sd^2 itself: tol_x 0).
+                fsa_vehicle_state ss;
+                ss.stamp_us = now;
+                ss.x_m = sc.x;
+                ss.y_m = sc.y;
+                ss.psi_rad = std::atan2(sf.y, sf.x);
+                ss.speed_mps = a.heading_state ? sv.x * sf.x + sv.y * sf.y + sv.z * sf.z
+                                               : ground_plane_speed(sv, plant.up());
+                ss.yaw_rate_rps = plant.yaw_rate();
+                const double chi = a.heading_state || std::hypot(sv.x, sv.y) < 0.5 ? ss.psi_rad : std::atan2(sv.y, sv.x);
+                int dummy = 0;
+                if (ora_exact.check(truth, ss, chi, 0.0, ss.speed_mps * ss.speed_mps, 0.0, 0.0, &dummy) != 1) {
+                    ora_exact.lo = ora_exact.hi = NAN;
+                }
+                std::fprintf(step_csv, "%.5f,%.2f,%.2f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.3f,%.3f\n",
+                             t_step, force_cmd, net, steer_wheel,
+                             sv.x * sf.x + sv.y * sf.y + sv.z * sf.z,
+                             plant.normal(0) / bumpsim::static_normal(pv, 0),
+                             plant.normal(1) / bumpsim::static_normal(pv, 1),
+                             plant.normal(2) / bumpsim::static_normal(pv, 2),
+                             (outcome.lifted[0] ? 1 : 0) | (outcome.lifted[1] ? 2 : 0) | (outcome.lifted[2] ? 4 : 0),
+                             ora_exact.lo, ora_exact.hi);
             }
         }
         f_mean_prev = f_sum / (double)steps_per_tick;
@@ -1151,6 +1335,9 @@ int main(int argc, char **argv)
     }
     if (csv != nullptr) {
         std::fclose(csv);
+    }
+    if (step_csv != nullptr) {
+        std::fclose(step_csv);
     }
     int lifted = 0;
     double n_min = INFINITY;
@@ -1181,8 +1368,12 @@ int main(int argc, char **argv)
     // out of sequence, bad) and the link's.
     // The controller: the observer's last estimate (N), and how often the
     // plant's acceleration missed a frame's interval that had held 100 ms.
-    std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s%s\n", rx.unusable, dob.d,
-                acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", link->summary().c_str());
+    // rolled: the plant rolled over at t = rolled_t_s, s = rolled_s_m (the run ended there).
+    std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s first_lift_s=%.4f first_lift_wheel=%d "
+                "first_slide_s=%.4f first_slide=%s viol_pre_lift=%ld rolled=%d rolled_t_s=%.3f rolled_s_m=%.3f%s\n",
+                rx.unusable, dob.d, acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", first_lift_s,
+                first_lift_wheel, first_slide_s, first_slide < 0 ? "none" : first_slide ? "long" : "lateral",
+                viol_pre_lift, rolled ? 1 : 0, rolled_t, rolled_s, link->summary().c_str());
     std::free(cells);
     std::free(xy);
     return 0;
