@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """make noise-study: the FSA on noisy heightmaps (docs/results.md "Noisy maps").
 
-    scripts/noise-study.py BUILD_DIR [--seeds N]
+    scripts/noise-study.py BUILD_DIR [--seeds N] [--class] [--scenes A,B]
 
 Every noisy result is compared with the same binaries' noise-free result on
 the same scene, pointwise along the path:
@@ -9,6 +9,10 @@ the same scene, pointwise along the path:
                declared)
   conditioned  fsa-analyze --terrain-sigma S (the surface estimate and the
                interval box of --terrain-confidence 2 standard errors)
+  declared class  (--class) the same with --terrain-curvature-rate 1.2 x
+               the scene's own largest third derivative (max_third, from
+               the noise-free grid): the class the scene satisfies
+--scenes runs only the named scenes (and skips the governor and figure).
 Scenes, 0.05 m cells, sigma = 2 cm Gaussian per cell (tools/noise.h seeds):
   hill-crater       fsa-scene hill-crater --res 0.05 (path step 0.1 m)
   hills             random smooth hills, 30 x 12 m (this script writes them)
@@ -103,6 +107,34 @@ def hills_scene(d, seed):
     return asc, path, z
 
 
+def max_third(path):
+    """The largest directional third derivative of a noise-free grid, 1/m^2:
+    the four third partials by central differences at every interior cell,
+    then max over 72 headings of |T(u,u,u)| = |zxxx c^3 + 3 zxxy c^2 s +
+    3 zxyy c s^2 + zyyy s^3| (the trilinear form's norm is its largest
+    directional value). Where z'' jumps (a cosine bump's toes) the grid's
+    value is J / cell and grows as the cell shrinks: no finite class holds."""
+    hdr, z = read_asc(path)
+    h = float(hdr["cellsize"])
+    ny, nx = len(z), len(z[0])
+    cs = [(math.cos(a * math.pi / 72), math.sin(a * math.pi / 72)) for a in range(72)]
+    best = 0.0
+    for j in range(2, ny - 2):
+        zm2, zm1, z0, zp1, zp2 = z[j - 2], z[j - 1], z[j], z[j + 1], z[j + 2]
+        for i in range(2, nx - 2):
+            a = (z0[i + 2] - 2 * z0[i + 1] + 2 * z0[i - 1] - z0[i - 2]) / (2 * h ** 3)
+            d = (zp2[i] - 2 * zp1[i] + 2 * zm1[i] - zm2[i]) / (2 * h ** 3)
+            b = ((zp1[i + 1] - 2 * zp1[i] + zp1[i - 1]) - (zm1[i + 1] - 2 * zm1[i] + zm1[i - 1])) / (2 * h ** 3)
+            c = ((zp1[i + 1] - 2 * z0[i + 1] + zm1[i + 1]) -
+             (zp1[i - 1] - 2 * z0[i - 1] + zm1[i - 1])) / (2 * h ** 3)
+            if abs(a) + 3 * abs(b) + 3 * abs(c) + abs(d) <= best:
+                continue
+            for co, si in cs:
+                v = abs(a * co ** 3 + 3 * b * co * co * si + 3 * c * co * si * si + d * si ** 3)
+                best = v if v > best else best
+    return best
+
+
 def add_noise(src, dst, sigma, seed):
     """Gaussian noise per cell (a Python generator: the hills scene; the
     other scenes take fsa-scene's --noise)."""
@@ -172,6 +204,9 @@ def main():
         sys.exit(__doc__)
     B = os.path.abspath(sys.argv[1])
     seeds = int(sys.argv[sys.argv.index("--seeds") + 1]) if "--seeds" in sys.argv else 5
+    klass = "--class" in sys.argv
+    only = sys.argv[sys.argv.index("--scenes") + 1].split(",") if "--scenes" in sys.argv else None
+    m3s = {}
     d = os.path.join(B, "noise-study")
     os.makedirs(d, exist_ok=True)
     scene = os.path.join(B, "fsa-scene")
@@ -185,6 +220,8 @@ def main():
              ("bump-on-node", ["road-bump", "--res", "0.05", "--size-x", "12.05"], 0.05, bump_region, None),
              ("hill-crater-q5mm", ["hill-crater", "--res", "0.05"], 0.1, None, 0.005)]
     for name, sc, step, region, quant in specs:
+        if only is not None and name not in only:
+            continue
         for seed in range(1, seeds + 1):
             if sc is None:
                 asc0, path, _ = hills_scene(d, seed)
@@ -205,7 +242,22 @@ def main():
             raw = analyze(B, ascn, path, step, os.path.join(d, "%s_raw%d.csv" % (name, seed)))
             cond = analyze(B, ascn, path, step, os.path.join(d, "%s_cond%d.csv" % (name, seed)),
                            ["--terrain-sigma", "%.6f" % s_decl])
-            results.setdefault(name, []).append((compare(ref, raw, region), compare(ref, cond, region)))
+            cmp = [compare(ref, raw, region), compare(ref, cond, region)]
+            if klass:
+                # the declared class: the scene's own largest third derivative
+                # (noise-free grid) with a 20 % margin for what the grid misses
+                if sc is None or seed == 1:
+                    m3s[name] = max_third(asc0)
+                cls = analyze(B, ascn, path, step, os.path.join(d, "%s_class%d.csv" % (name, seed)),
+                              ["--terrain-sigma", "%.6f" % s_decl,
+                               "--terrain-curvature-rate", "%.4f" % (1.2 * m3s[name])])
+                cmp.append(compare(ref, cls, region))
+                print("%-16s seed %d  scene max |d3z/dl3| %.3f 1/m^2, declared %.3f: class median %.3f "
+                      "within10 %.1f%%  min v_cap %.3f v_const %.3f dsm %.3f at-min %.3f"
+                      % (name, seed, m3s[name], 1.2 * m3s[name], cmp[2]["median"], cmp[2]["within"],
+                         cmp[2]["min_cap"], cmp[2]["min_vc"], cmp[2]["min_dsm"], cmp[2]["at_min"]),
+                      flush=True)
+            results.setdefault(name, []).append(tuple(cmp))
             if seed == 1:
                 fig[name] = (ref, raw, cond)
             print("%-16s seed %d  raw median %.3f  cond median %.3f within10 %.1f%%  min v_const %.3f dsm %.3f at-min %.3f"
@@ -217,7 +269,9 @@ def main():
           "min v_cap ratio (max) | min v_const ratio (max) | min DSM ratio (max) | at noise-free minima (max) |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for name, rs in results.items():
-        for k, route in ((0, "raw"), (1, "conditioned")):
+        for k, route in ((0, "raw"), (1, "conditioned"), (2, "declared class")):
+            if k >= len(rs[0]):
+                continue
             c = [r[k] for r in rs]
             med = statistics.median([x["median"] for x in c])
 
@@ -227,6 +281,8 @@ def main():
             print("| %s | %s | %.3f (%.3f) | %.1f %% (%.1f %%) | %s | %s | %s | %s |" % (
                 name, route, med, min(x["median"] for x in c), statistics.median([x["within"] for x in c]),
                 min(x["within"] for x in c), mx("min_cap"), mx("min_vc"), mx("min_dsm"), mx("at_min")))
+    if only is not None:
+        return
     gov = []
     m0, s0 = governor(B, d, 0.0, 0)
     for seed in range(1, min(seeds, 3) + 1):

@@ -7,6 +7,11 @@
 
 #define R_MAX FSA_SURFACE_MAX_RADIUS
 
+/* The blend's largest node reach, cells (see the blend below). */
+#ifndef FSA_SURFACE_BLEND_RADIUS
+#define FSA_SURFACE_BLEND_RADIUS 8
+#endif
+
 /* The distinct x half-sizes of the bank: each gets one set of moment rows. */
 #define N_RX FSA_SURFACE_RX
 static const int32_t rx_list[N_RX] = {1, 2, 3, 4, 5, 8, 12, 16, 24, 32};
@@ -102,6 +107,39 @@ static int invert6(double a[FSA_SF_N][FSA_SF_N], double inv[FSA_SF_N][FSA_SF_N])
     return 1;
 }
 
+/* Each parameter's bias bound for a unit third-derivative rate: the
+ * estimator of parameter p is sum_i l_i z_i with l_i = w_i (Minv x_i)_p,
+ * exact on quadratics, so its bias on z = quadratic + R3, |R3(d)| <=
+ * |d|^3 / 6, is at most sum_i |l_i| |d_i|^3 / 6 (fsa/surface.h,
+ * fsa_surface_bank_class). |l_i| is not separable: one pass over the taps,
+ * once per kernel. */
+static void kernel_cubic(fsa_surface_kernel *k, double cell)
+{
+    int32_t dx, dy;
+    int p, q;
+    for (p = 0; p < FSA_SF_N; ++p) {
+        k->bias_unit[p] = 0.0;
+    }
+    for (dy = -k->ry; dy <= k->ry; ++dy) {
+        for (dx = -k->rx; dx <= k->rx; ++dx) {
+            double X = (double)dx * cell, Y = (double)dy * cell, w = epan(dx, k->rx) * epan(dy, k->ry);
+            double x[FSA_SF_N] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0}, r = sqrt(X * X + Y * Y);
+            x[1] = X;
+            x[2] = Y;
+            x[3] = 0.5 * X * X;
+            x[4] = X * Y;
+            x[5] = 0.5 * Y * Y;
+            for (p = 0; p < FSA_SF_N; ++p) {
+                double l = 0.0;
+                for (q = 0; q < FSA_SF_N; ++q) {
+                    l += k->minv[p][q] * x[q];
+                }
+                k->bias_unit[p] += fabs(w * l) * r * r * r / 6.0;
+            }
+        }
+    }
+}
+
 /* One kernel: its inverse moment matrix and, for unit noise, the standard
  * error of each parameter, sqrt(diag(Minv M2 Minv)) with M2 = sum w^2 x x^T
  * (the covariance of a fixed linear estimator). */
@@ -138,6 +176,7 @@ static int kernel_init(fsa_surface_kernel *k, int32_t rx, int32_t ry, double cel
         }
         k->rho_hh = d > 0.0 ? c / d : 0.0;
     }
+    kernel_cubic(k, cell);
     return 1;
 }
 
@@ -156,6 +195,8 @@ fsa_status fsa_surface_bank_init(fsa_surface_bank *b, double cell_m, double gamm
     }
     b->cell_m = cell_m;
     b->gamma = gamma;
+    b->m3 = 0.0;
+    b->k_conf = 0.0;
     for (k = 0; k < FSA_SURFACE_KERNELS; ++k) {
         if (!kernel_init(&b->k[k], size[k][0], size[k][1], cell_m)) {
             return FSA_E_ARG; /* a cell so small the moments underflow */
@@ -166,6 +207,17 @@ fsa_status fsa_surface_bank_init(fsa_surface_bank *b, double cell_m, double gamm
             b->family[f][k] = fam[f][k];
         }
     }
+    return FSA_OK;
+}
+
+fsa_status fsa_surface_bank_class(fsa_surface_bank *b, double m3_per_m2, double k_conf)
+{
+    if (b == NULL || !(m3_per_m2 >= 0.0) || !isfinite(m3_per_m2) || !(k_conf >= 0.0) ||
+        !isfinite(k_conf)) {
+        return FSA_E_ARG;
+    }
+    b->m3 = m3_per_m2;
+    b->k_conf = k_conf;
     return FSA_OK;
 }
 
@@ -325,14 +377,59 @@ static double curvature_crit(const double se[FSA_SF_N])
  * least sd^2 and each SE at least sd se_unit (computed as fit_at does, so
  * the floor holds in floating point too: sqrt, products, max and sums are
  * monotone). */
-static double crit_floor(const fsa_surface_kernel *k, double sd)
+/* The blend reach of a node that keeps kernel k, cells: half the smaller
+ * half-size (the node's reach field), as the blend reads it (node_reach). */
+static int32_t kernel_reach(const fsa_surface_kernel *k)
+{
+    int32_t r = (k->rx < k->ry ? k->rx : k->ry) / 2;
+    r = r > 1 ? r : 1;
+    return r < FSA_SURFACE_BLEND_RADIUS ? r : FSA_SURFACE_BLEND_RADIUS;
+}
+
+/* The declared class's bias bounds of a node keeping kernel k, valid at any
+ * point within its blend reach rho (fsa_surface_bank_class): the node's
+ * quadratic read at an offset d, |d| < rho, errs by the parameters' biases
+ * carried by d (Cauchy-Schwarz per Taylor term) plus the terrain's own
+ * remainder past the quadratic. */
+static void class_bias(const fsa_surface_bank *b, const fsa_surface_kernel *k,
+                       double out[FSA_SF_N])
+{
+    const double *u = k->bias_unit, m3 = b->m3;
+    double rho = (double)kernel_reach(k) * b->cell_m;
+    double bh = (u[FSA_SF_HXX] > u[FSA_SF_HYY] ? u[FSA_SF_HXX] : u[FSA_SF_HYY]) + u[FSA_SF_HXY];
+    out[FSA_SF_Z] = m3 * (u[FSA_SF_Z] + sqrt(u[FSA_SF_GX] * u[FSA_SF_GX] + u[FSA_SF_GY] * u[FSA_SF_GY]) * rho +
+                          0.5 * bh * rho * rho + rho * rho * rho / 6.0);
+    out[FSA_SF_GX] = m3 * (u[FSA_SF_GX] + sqrt(u[FSA_SF_HXX] * u[FSA_SF_HXX] + u[FSA_SF_HXY] * u[FSA_SF_HXY]) * rho +
+                           0.5 * rho * rho);
+    out[FSA_SF_GY] = m3 * (u[FSA_SF_GY] + sqrt(u[FSA_SF_HYY] * u[FSA_SF_HYY] + u[FSA_SF_HXY] * u[FSA_SF_HXY]) * rho +
+                           0.5 * rho * rho);
+    out[FSA_SF_HXX] = m3 * (u[FSA_SF_HXX] + rho);
+    out[FSA_SF_HXY] = m3 * (u[FSA_SF_HXY] + rho);
+    out[FSA_SF_HYY] = m3 * (u[FSA_SF_HYY] + rho);
+}
+
+/* With a declared class the criterion is the curvature box itself, k SE +
+ * bias bound (both bounds of the directional curvature's, curvature_crit);
+ * without, the curvature SE alone. */
+static double select_crit(const fsa_surface_bank *b, const fsa_surface_kernel *k,
+                          const double se[FSA_SF_N])
+{
+    double cb[FSA_SF_N];
+    if (!(b->m3 > 0.0)) {
+        return curvature_crit(se);
+    }
+    class_bias(b, k, cb);
+    return b->k_conf * curvature_crit(se) + curvature_crit(cb);
+}
+
+static double crit_floor(const fsa_surface_bank *b, const fsa_surface_kernel *k, double sd)
 {
     double se[FSA_SF_N];
     int p;
     for (p = 0; p < FSA_SF_N; ++p) {
         se[p] = sd * k->se_unit[p];
     }
-    return curvature_crit(se);
+    return select_crit(b, k, se);
 }
 
 /* Whether a kernel from position n of family f on could still be kept:
@@ -348,7 +445,7 @@ static int family_can_win(const fsa_surface_bank *b, int f, int n, double sd,
         return 1;
     }
     for (; n < FSA_SURFACE_FAMILY_MAX && b->family[f][n] >= 0; ++n) {
-        if (crit_floor(&b->k[b->family[f][n]], sd) < (double)best->crit) {
+        if (crit_floor(b, &b->k[b->family[f][n]], sd) < (double)best->crit) {
             return 1;
         }
     }
@@ -422,8 +519,12 @@ static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_
         if (dead && n > 0) {
             return; /* bias shows: the last survivor stands */
         }
-        crit = curvature_crit(se);
+        crit = select_crit(b, &b->k[k], se);
         if (best->kernel < 0 || crit < (double)best->crit) {
+            double cb[FSA_SF_N];
+            if (b->m3 > 0.0) {
+                class_bias(b, &b->k[k], cb);
+            }
             for (p = 0; p < FSA_SF_N; ++p) {
                 /* Bias allowance (Lepski's comparison of scales): the most
                  * this window's estimate lies outside the gamma SE band of
@@ -441,7 +542,7 @@ static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_
                 }
                 best->p[p] = (float)beta[p];
                 best->se[p] = (float)se[p];
-                best->bias[p] = (float)bias;
+                best->bias[p] = (float)(b->m3 > 0.0 ? cb[p] : bias);
             }
             best->rho_hh = (float)b->k[k].rho_hh;
             best->crit = (float)crit;
@@ -532,9 +633,6 @@ void fsa_surface_attach(fsa_terrain *t, const fsa_surface_node *nodes)
  * cap 78 % with the 4-node blend, 99 % with reach up to 8 cells, without
  * the interval box). A node with a small window (a sharp feature) keeps a
  * short reach, so the blend smooths no more than its fit did. */
-#ifndef FSA_SURFACE_BLEND_RADIUS
-#define FSA_SURFACE_BLEND_RADIUS 8
-#endif
 #define BLEND_R FSA_SURFACE_BLEND_RADIUS
 
 /* One node's weight and its gradient (per cell) at offset (dx, dy) cells;

@@ -142,10 +142,11 @@ enum { RUN_QUASI = 1, RUN_EXACT = 2, RUN_BOTH = RUN_QUASI | RUN_EXACT };
 typedef struct options {
     const char *terrain, *path, *vehicle, *out, *fsa_out;
     const char *step_arg, *fsa_at_arg, *model_arg;
-    const char *sigma_arg, *variance, *confidence_arg, *gamma_arg;
+    const char *sigma_arg, *variance, *confidence_arg, *gamma_arg, *m3_arg;
     double step_m, fsa_at_m;
     double sigma_m, k_conf; /* --terrain-sigma, --terrain-confidence */
     double gamma;           /* --terrain-ici-gamma */
+    double m3;              /* --terrain-curvature-rate, 1/m^2 */
     int noisy;              /* a noise level was declared */
     int v_const; /* --v-const: append the v_const columns */
     int run;     /* RUN_*; 0 until the vehicle's model decides it */
@@ -201,8 +202,9 @@ static const char **option_slot(options *o, const char *name)
     static const char *const names[] = {"--terrain", "--path", "--vehicle", "--out",
                                         "--fsa-out", "--step", "--fsa-at", "--model",
                                         "--terrain-sigma", "--terrain-variance",
-                                        "--terrain-confidence", "--terrain-ici-gamma"};
-    const char **slots[12];
+                                        "--terrain-confidence", "--terrain-ici-gamma",
+                                        "--terrain-curvature-rate"};
+    const char **slots[13];
     size_t k;
     slots[0] = &o->terrain;
     slots[1] = &o->path;
@@ -216,6 +218,7 @@ static const char **option_slot(options *o, const char *name)
     slots[9] = &o->variance;
     slots[10] = &o->confidence_arg;
     slots[11] = &o->gamma_arg;
+    slots[12] = &o->m3_arg;
     for (k = 0; k < sizeof names / sizeof names[0]; ++k) {
         if (strcmp(name, names[k]) == 0) {
             return slots[k];
@@ -270,6 +273,13 @@ static int check_options(options *o)
     }
     if (o->gamma_arg != NULL && (!parse_number(o->gamma_arg, &o->gamma) || !(o->gamma > 0.0))) {
         return usage_error("--terrain-ici-gamma: '%s' is not a number > 0", o->gamma_arg);
+    }
+    o->m3 = 0.0;
+    if (o->m3_arg != NULL && !o->noisy) {
+        return usage_error("%s", "--terrain-curvature-rate needs --terrain-sigma or --terrain-variance");
+    }
+    if (o->m3_arg != NULL && (!parse_number(o->m3_arg, &o->m3) || !(o->m3 >= 0.0))) {
+        return usage_error("--terrain-curvature-rate: '%s' is not a number >= 0 (1/m^2)", o->m3_arg);
     }
     if (o->model_arg != NULL) {
         o->run = strcmp(o->model_arg, "quasi3d") == 0   ? RUN_QUASI
@@ -394,7 +404,8 @@ static int estimate_surface(const options *o, scene *sc)
     fsa_status st = FSA_E_ARG;
     sc->nodes = malloc((size_t)t->nx * (size_t)t->ny * sizeof *sc->nodes);
     if (bank != NULL && work != NULL && sc->nodes != NULL &&
-        (st = fsa_surface_bank_init(bank, t->cell_m, o->gamma)) == FSA_OK) {
+        (st = fsa_surface_bank_init(bank, t->cell_m, o->gamma)) == FSA_OK &&
+        (st = fsa_surface_bank_class(bank, o->m3, o->k_conf)) == FSA_OK) {
         st = fsa_surface_estimate(t, bank, o->sigma_m, 0, t->nx - 1, 0, t->ny - 1, sc->nodes, work,
                                   nwork);
     }

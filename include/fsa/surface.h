@@ -106,6 +106,10 @@ typedef struct fsa_surface_kernel {
     double minv[FSA_SF_N][FSA_SF_N]; /**< inverse of sum w x x^T (x = 1, dx, dy, dx^2/2, dx dy, dy^2/2) */
     double se_unit[FSA_SF_N];     /**< each parameter's standard error for unit noise (sigma = 1 m) */
     double rho_hh;                /**< correlation of the d2z/dx2 and d2z/dy2 estimates */
+    double bias_unit[FSA_SF_N];   /**< each parameter's bias bound for a unit third-derivative
+                                       rate (M3 = 1 1/m^2): sum_i |l_i| |p_i - p0|^3 / 6 over the
+                                       estimator's weights l_i (fsa_surface_bank_class), m^3 x
+                                       the parameter's units per metre of height */
 } fsa_surface_kernel;
 
 /** The kernels and the families they form (caller-owned, built once per
@@ -113,6 +117,9 @@ typedef struct fsa_surface_kernel {
 typedef struct fsa_surface_bank {
     double cell_m;   /**< the terrain's cell, m */
     double gamma;    /**< ICI threshold (confidence multiple of se), > 0 */
+    double m3;       /**< declared third-derivative rate, 1/m^2; 0 = no class declared
+                          (the data-driven bias allowance: fsa_surface_bank_class) */
+    double k_conf;   /**< the box's SE multiple the window choice minimises with m3 > 0 */
     fsa_surface_kernel k[FSA_SURFACE_KERNELS];
     int8_t family[FSA_SURFACE_FAMILIES][FSA_SURFACE_FAMILY_MAX]; /**< bank indices, -1 ends */
 } fsa_surface_bank;
@@ -137,6 +144,29 @@ typedef struct fsa_surface_bank {
  * @return FSA_E_ARG for NULL, a non-positive cell or gamma. O(kernels * R).
  */
 fsa_status fsa_surface_bank_init(fsa_surface_bank *b, double cell_m, double gamma);
+
+/**
+ * Declare a smoothness class (docs/results.md "A declared smoothness
+ * class"): the terrain's third derivatives are bounded, |d^3 z / dl^3| <=
+ * m3_per_m2 along every horizontal direction. By Taylor's theorem with
+ * remainder along the segment from the node p0 to a cell p, z(p) = (the
+ * terrain's quadratic at p0)(p) + R3(p), |R3(p)| <= m3 |p - p0|^3 / 6, so
+ * every fit parameter (a linear estimator sum_i l_i z_i exact on
+ * quadratics) has |bias| <= m3 sum_i |l_i| |p_i - p0|^3 / 6 = m3 bias_unit:
+ * exact and non-asymptotic (a bound, not an estimate; no test can make it
+ * honest without the class: Low, Ann. Statist. 25, 1997; Cai & Low, Ann.
+ * Statist. 32, 2004). With m3 > 0 a node's bias allowance is this bound
+ * carried to any point of its blend reach rho (the height's Taylor terms
+ * of the parameters' bounds up to rho, plus m3 rho^3 / 6; the slopes' plus
+ * m3 rho^2 / 2; each curvature's plus m3 rho: the third-derivative tensor's
+ * norm is its largest directional value, Banach 1938), instead of Lepski's
+ * comparison, and the node keeps, of the windows ICI keeps, the one whose
+ * curvature box k_conf SE + bias bound is smallest (ICI stays as what
+ * detects terrain outside the class). m3 = 0: no class, today's estimate
+ * bit for bit. m3_per_m2 >= 0, k_conf >= 0, both finite.
+ * @return FSA_OK; FSA_E_ARG for NULL or a bad value. O(1).
+ */
+fsa_status fsa_surface_bank_class(fsa_surface_bank *b, double m3_per_m2, double k_conf);
 
 /** Distinct x half-sizes of the bank (one set of moment rows each). */
 #define FSA_SURFACE_RX 10
