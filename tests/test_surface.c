@@ -8,7 +8,11 @@
  *    makes an FSA every geometry in the box can follow (each vertex checked
  *    by the planes' direct feasibility test on perturbed geometry);
  *  - random noisy scenes: the conditioned analysis is never more than 5 %
- *    above the noise-free minimum DSM / v_const.
+ *    above the noise-free minimum DSM / v_const;
+ *  - a declared smoothness class (|z'''| <= M3): the Taylor bias bound holds
+ *    the closed-form bias of a pure cubic within a factor 2, the box covers
+ *    in-class noisy terrain at least at the nominal rate, and M3 = 0 is
+ *    today's estimate bit for bit.
  * Expectations come from the quadratic, the noise and the equations of
  * motion, never from the code's own output. */
 #include "support.h"
@@ -425,6 +429,237 @@ static void test_noisy_scenes_fresh_draw(void **state)
     assert_int_equal(noisy_scenes(424242, 48, 0), 0);
 }
 
+/* ---- A declared smoothness class (fsa_surface_bank_class) ------------- */
+
+static fsa_surface_bank class_bank;
+
+/* The 1-D moment sum_d w(d) (d cell)^a of the Epanechnikov taps of
+ * half-size r, w = 1 - (d / (r + 1))^2 (the bank's kernels, fsa/surface.h). */
+static double epan_moment(int32_t r, int a)
+{
+    double m = 0.0;
+    int32_t d;
+    for (d = -r; d <= r; ++d) {
+        double u = (double)d / (double)(r + 1);
+        m += (1.0 - u * u) * pow((double)d * CELL, a);
+    }
+    return m;
+}
+
+#define CUBIC_C 0.5 /* z = c x^3: |z'''| = 6 c = 3 1/m^2 */
+static double cubic(double x, double y)
+{
+    (void)y;
+    return CUBIC_C * x * x * x;
+}
+static double cubic_abs_x0; /* z = c |x - x0|^3 */
+static double cubic_abs(double x, double y)
+{
+    double d = fabs(x - cubic_abs_x0);
+    (void)y;
+    return CUBIC_C * d * d * d;
+}
+
+/* The bound's closed form on a pure cubic. On z = c x^3 about a node x0 the
+ * quadratic part is exact, so the fit's error is its estimate of c d^3
+ * (d = x - x0): the height and curvatures' estimators are even in d and see
+ * nothing of it, the slope's, l = w X / sum w X^2 for a separable even
+ * kernel (X is W-orthogonal to every other monomial of the quadratic), sees
+ * c sum w X^4 / sum w X^2 = c m4 / m2 of the kernel's x taps: the bias in
+ * closed form. The bound (M3 / 6) sum |l| |p|^3 with M3 = 6c must hold it
+ * and, on this 1-D cubic, exceed it only by what |p|^3 >= |X|^3 adds (ratio
+ * printed). On z = c |x - x0|^3 (z'' 6c-Lipschitz: in the class, z''' = +-6c)
+ * the curvature's bias is sum l c |X|^3: nonzero, within the bound. */
+static void test_class_bound_on_cubic(void **state)
+{
+    fsa_terrain t;
+    const double m3 = 6.0 * CUBIC_C;
+    int32_t c = N / 2, i;
+    (void)state;
+    class_bank = bank;
+    assert_int_equal(fsa_surface_bank_class(&class_bank, m3, 2.0), FSA_OK);
+    fill_noisy(&t, cubic, 0.0, 1);
+    for (i = c - 6; i <= c + 6; i += 3) {
+        const fsa_surface_node *nd;
+        const fsa_surface_kernel *k;
+        double x0 = t.x0_m + i * CELL, want, got, bound;
+        int p;
+        assert_int_equal(fsa_surface_estimate(&t, &class_bank, 0.02, i, i, c, c, nodes, work,
+                                              sizeof work / sizeof work[0]),
+                         FSA_OK);
+        nd = &nodes[fsa_terrain_index(&t, i, c)];
+        assert_true(nd->kernel >= 0);
+        k = &class_bank.k[nd->kernel];
+        want = CUBIC_C * epan_moment(k->rx, 4) / epan_moment(k->rx, 2);
+        got = nd->p[FSA_SF_GX] - 3.0 * CUBIC_C * x0 * x0;
+        bound = m3 * k->bias_unit[FSA_SF_GX];
+        print_message("cubic at x0 %.2f: kernel %dx%d, slope bias %.6f (closed form %.6f), bound %.6f "
+                      "(ratio %.3f), node allowance %.6f\n",
+                      x0, k->rx, k->ry, got, want, bound, want / bound, (double)nd->bias[FSA_SF_GX]);
+        assert_true(fabs(got - want) <= 1e-5 + 1e-4 * fabs(want));
+        assert_true(want > 0.0 && want <= bound && want >= 0.3 * bound);
+        assert_true(bound <= nd->bias[FSA_SF_GX]);
+        /* the even parameters: unbiased on a cubic, and the bound holds */
+        assert_true(fabs(nd->p[FSA_SF_Z] + t.z_ref_m - cubic(x0, 0.0)) <= 1e-5);
+        assert_true(fabs(nd->p[FSA_SF_HXX] - 6.0 * CUBIC_C * x0) <= 1e-3);
+        for (p = 0; p < FSA_SF_N; ++p) {
+            assert_true(k->bias_unit[p] > 0.0);
+        }
+    }
+    /* |x - x0|^3: the curvature bias sum l_hxx c |X|^3 inside the bound */
+    cubic_abs_x0 = 0.0;
+    fill_noisy(&t, cubic_abs, 0.0, 1);
+    assert_int_equal(fsa_surface_estimate(&t, &class_bank, 0.02, c, c, c, c, nodes, work,
+                                          sizeof work / sizeof work[0]),
+                     FSA_OK);
+    {
+        const fsa_surface_node *nd = &nodes[fsa_terrain_index(&t, c, c)];
+        const fsa_surface_kernel *k = &class_bank.k[nd->kernel];
+        double bias = nd->p[FSA_SF_HXX], bound = m3 * k->bias_unit[FSA_SF_HXX];
+        print_message("|x|^3: kernel %dx%d, curvature bias %.4f 1/m, bound %.4f (ratio %.3f)\n", k->rx,
+                      k->ry, bias, bound, fabs(bias) / bound);
+        assert_true(fabs(bias) > 0.1 * bound && fabs(bias) <= bound);
+        assert_true(fabs(nd->p[FSA_SF_Z] + t.z_ref_m) <= m3 * k->bias_unit[FSA_SF_Z]);
+    }
+}
+
+/* M3 = 0 (declared "no class") is today's estimate bit for bit. */
+static void test_class_zero_is_today(void **state)
+{
+    static fsa_surface_node other[N * N];
+    fsa_terrain t;
+    (void)state;
+    class_bank = bank;
+    assert_int_equal(fsa_surface_bank_class(&class_bank, 5.0, 2.0), FSA_OK);
+    assert_int_equal(fsa_surface_bank_class(&class_bank, 0.0, 2.0), FSA_OK);
+    fill_noisy(&t, quad, 0.02, 77);
+    memset(nodes, 0, sizeof nodes);
+    memset(other, 0, sizeof other);
+    assert_int_equal(fsa_surface_estimate(&t, &bank, 0.02, 30, 50, 30, 50, nodes, work,
+                                          sizeof work / sizeof work[0]),
+                     FSA_OK);
+    assert_int_equal(fsa_surface_estimate(&t, &class_bank, 0.02, 30, 50, 30, 50, other, work,
+                                          sizeof work / sizeof work[0]),
+                     FSA_OK);
+    assert_memory_equal(nodes, other, sizeof nodes);
+    assert_int_equal(fsa_surface_bank_class(&class_bank, -1.0, 2.0), FSA_E_ARG);
+    assert_int_equal(fsa_surface_bank_class(&class_bank, NAN, 2.0), FSA_E_ARG);
+    assert_int_equal(fsa_surface_bank_class(&class_bank, 1.0, -1.0), FSA_E_ARG);
+    assert_int_equal(fsa_surface_bank_class(NULL, 1.0, 2.0), FSA_E_ARG);
+}
+
+/* max over u of |(u^3 - 3u) exp(-u^2/2)|: a unit Gaussian's largest third
+ * derivative, by a fine search (about 1.3802 at u = 0.742). Along any line
+ * a radial Gaussian hill a exp(-r^2 / 2 s^2) has third derivative at most
+ * |a| / s^3 times this (the line through the centre is the largest). */
+static double gauss3_max(void)
+{
+    double m = 0.0, u;
+    for (u = 0.0; u < 4.0; u += 1e-4) {
+        double v = fabs((u * u * u - 3.0 * u) * exp(-0.5 * u * u));
+        m = v > m ? v : m;
+    }
+    return m;
+}
+
+/* The hills' truth: height, gradient and Hessian at (x, y). */
+static void hills_truth(double x, double y, double *z, double g[2], double h[3])
+{
+    int k;
+    *z = g[0] = g[1] = h[0] = h[1] = h[2] = 0.0;
+    for (k = 0; k < 4; ++k) {
+        double dx = x - hill_x[k], dy = y - hill_y[k], s2 = hill_s[k] * hill_s[k];
+        double e = hill_a[k] * exp(-(dx * dx + dy * dy) / (2.0 * s2));
+        *z += e;
+        g[0] += -dx / s2 * e;
+        g[1] += -dy / s2 * e;
+        h[0] += (dx * dx / s2 - 1.0) / s2 * e;
+        h[1] += dx * dy / (s2 * s2) * e;
+        h[2] += (dy * dy / s2 - 1.0) / s2 * e;
+    }
+}
+
+/* Random noisy terrains inside the declared class: four hills (a bump of
+ * sigma 0.3..0.4 m, 2..5 cm high, and three of 0.6..1.6 m up to 0.15 m),
+ * M3 declared = sum |a| 1.3802 / s^3 >= the scene's largest third
+ * derivative. At random points the blended surface's height and curvature
+ * along a random heading lie within 2 SE + the class's bias bound of the
+ * truth at least at the nominal rate (95.4 %; the bound is a worst case,
+ * so more), and along y = 0 the FSA's minima (box of 2 SE + bound) are
+ * never more than 5 % above the noise-free ones. */
+static void test_class_coverage_in_class(void **state)
+{
+    fsa_vehicle v = fsa_vehicle_default();
+    uint64_t s = 31337;
+    const double g3 = gauss3_max();
+    int scene, n = 0, cover_z = 0, cover_c = 0, bad = 0;
+    (void)state;
+    for (scene = 0; scene < 8; ++scene) {
+        fsa_terrain t;
+        double m3 = 0.0, d0, c0, d1, c1;
+        int32_t i, j, k, q;
+        uint64_t ns = 7000u + (uint64_t)scene;
+        for (k = 0; k < 4; ++k) {
+            hill_a[k] = 0.3 * (test_uniform(&s) - 0.5);
+            hill_x[k] = 4.0 * (test_uniform(&s) - 0.5);
+            hill_y[k] = 1.5 * (test_uniform(&s) - 0.5);
+            hill_s[k] = k == 0 ? 0.3 + 0.1 * test_uniform(&s) : 0.6 + 1.0 * test_uniform(&s);
+        }
+        hill_a[0] = (hill_a[0] < 0.0 ? -1.0 : 1.0) * (0.02 + 0.03 * test_uniform(&s));
+        for (k = 0; k < 4; ++k) {
+            m3 += fabs(hill_a[k]) * g3 / (hill_s[k] * hill_s[k] * hill_s[k]);
+        }
+        assert_int_equal(fsa_terrain_init(&t, scene_cells, SN_X * SN_Y, SN_X, SN_Y, CELL, -5.0, -3.0),
+                         FSA_OK);
+        for (j = 0; j < SN_Y; ++j) {
+            for (i = 0; i < SN_X; ++i) {
+                assert_int_equal(fsa_terrain_set(&t, i, j, hills(-5.0 + i * CELL, -3.0 + j * CELL)), FSA_OK);
+            }
+        }
+        assert_true(path_minima(&t, &v, 0.0, &d0, &c0) > 90);
+        for (j = 0; j < SN_Y; ++j) {
+            for (i = 0; i < SN_X; ++i) {
+                assert_int_equal(fsa_terrain_set(&t, i, j, hills(-5.0 + i * CELL, -3.0 + j * CELL) +
+                                                               0.02 * gauss(&ns)),
+                                 FSA_OK);
+            }
+        }
+        class_bank = bank;
+        assert_int_equal(fsa_surface_bank_class(&class_bank, m3, 2.0), FSA_OK);
+        assert_int_equal(fsa_surface_estimate(&t, &class_bank, 0.02, 0, SN_X - 1, 0, SN_Y - 1,
+                                              scene_nodes, scene_work,
+                                              sizeof scene_work / sizeof scene_work[0]),
+                         FSA_OK);
+        fsa_surface_attach(&t, scene_nodes);
+        for (q = 0; q < 100; ++q) {
+            double x = 3.0 * (test_uniform(&s) - 0.5), y = 1.5 * (test_uniform(&s) - 0.5);
+            double a = 2.0 * M_PI * test_uniform(&s), ux = cos(a), uy = sin(a), eps = 1e-4;
+            double z, gp[2], gm[2], zt, gt[2], ht[3], sz, sc, bz, bc, curv, curv_t;
+            assert_int_equal(fsa_surface_height(&t, x, y, &z, NULL, NULL), FSA_OK);
+            assert_int_equal(fsa_surface_height(&t, x + eps * ux, y + eps * uy, NULL, &gp[0], &gp[1]),
+                             FSA_OK);
+            assert_int_equal(fsa_surface_height(&t, x - eps * ux, y - eps * uy, NULL, &gm[0], &gm[1]),
+                             FSA_OK);
+            assert_int_equal(fsa_surface_se(&t, x, y, ux, uy, &sz, NULL, &sc, &bz, &bc), FSA_OK);
+            hills_truth(x, y, &zt, gt, ht);
+            curv = ((gp[0] - gm[0]) * ux + (gp[1] - gm[1]) * uy) / (2.0 * eps);
+            curv_t = ux * ux * ht[0] + 2.0 * ux * uy * ht[1] + uy * uy * ht[2];
+            cover_z += fabs(z - zt) <= 2.0 * sz + bz;
+            cover_c += fabs(curv - curv_t) <= 2.0 * sc + bc;
+            n++;
+        }
+        assert_true(path_minima(&t, &v, 2.0, &d1, &c1) > 90);
+        print_message("class scene %d: M3 %.3f 1/m^2; min DSM %.3f -> %.3f, min v_const %.3f -> %.3f%s\n",
+                      scene, m3, d0, d1, c0, c1, d1 <= 1.05 * d0 && c1 <= 1.05 * c0 ? "" : "  FAILS");
+        bad += !(d1 <= 1.05 * d0 && c1 <= 1.05 * c0);
+    }
+    print_message("in-class coverage of 2 SE + bound over %d points: height %d, curvature %d\n", n, cover_z,
+                  cover_c);
+    assert_int_equal(bad, 0);
+    assert_true(cover_z >= 0.954 * n);
+    assert_true(cover_c >= 0.954 * n);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -433,6 +668,8 @@ int main(void)
         cmocka_unit_test(test_variance_sets_se),     cmocka_unit_test(test_zero_box_is_exact),
         cmocka_unit_test(test_box_holds_inside),     cmocka_unit_test(test_noisy_scenes_not_optimistic),
         cmocka_unit_test(test_noisy_scenes_fresh_draw),
+        cmocka_unit_test(test_class_bound_on_cubic), cmocka_unit_test(test_class_zero_is_today),
+        cmocka_unit_test(test_class_coverage_in_class),
     };
     return cmocka_run_group_tests_name("surface", tests, setup, NULL);
 }
