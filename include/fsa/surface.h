@@ -55,7 +55,10 @@
  * |estimate - the next smaller surviving window's| per parameter (the
  * comparison of scales behind Lepski's method: Lepski, Mammen & Spokoiny,
  * Ann. Statist. 25(3), 1997), which the interval box adds to its k
- * standard errors (fsa_surface_bounds).
+ * standard errors (fsa_surface_bounds). With a smoothness class declared
+ * (fsa_surface_bank_class: third derivatives at most M3) the allowance is
+ * instead the exact Taylor bound of each fit's bias, and the window the one
+ * with the smallest box k SE + bound of those ICI keeps.
  *
  * The standard errors are those of the fits at the nodes, for the declared
  * noise: where the variance changes within a window the largest one in it
