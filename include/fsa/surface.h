@@ -192,7 +192,8 @@ fsa_status fsa_surface_bank_class(fsa_surface_bank *b, double m3_per_m2, double 
  * @return FSA_OK; FSA_E_ARG for NULL, a bank of another cell size, a bad
  *         range or sigma; FSA_E_CAPACITY for too small a workspace.
  * Cost: see the file comment; no heap, stack 1.8 KiB on the Cortex-M7
- * (make cross: 1,592 B here + 200 B in the fit; 1.45 KiB before the shared
+ * (make cross: 1,648 B here + 200 B in the fit, 56 B more for the declared
+ * class; 1.45 KiB before the shared
  * fits).
  */
 fsa_status fsa_surface_estimate(const fsa_terrain *t, const fsa_surface_bank *b, double sigma_m,
