@@ -521,7 +521,7 @@ static void family_ici(const block *bk, const fsa_surface_bank *b, int f, int32_
         }
         crit = select_crit(b, &b->k[k], se);
         if (best->kernel < 0 || crit < (double)best->crit) {
-            double cb[FSA_SF_N];
+            double cb[FSA_SF_N] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
             if (b->m3 > 0.0) {
                 class_bias(b, &b->k[k], cb);
             }
