@@ -55,7 +55,10 @@
  * |estimate - the next smaller surviving window's| per parameter (the
  * comparison of scales behind Lepski's method: Lepski, Mammen & Spokoiny,
  * Ann. Statist. 25(3), 1997), which the interval box adds to its k
- * standard errors (fsa_surface_bounds).
+ * standard errors (fsa_surface_bounds). With a smoothness class declared
+ * (fsa_surface_bank_class: third derivatives at most M3) the allowance is
+ * instead the exact Taylor bound of each fit's bias, and the window the one
+ * with the smallest box k SE + bound of those ICI keeps.
  *
  * The standard errors are those of the fits at the nodes, for the declared
  * noise: where the variance changes within a window the largest one in it
@@ -106,6 +109,10 @@ typedef struct fsa_surface_kernel {
     double minv[FSA_SF_N][FSA_SF_N]; /**< inverse of sum w x x^T (x = 1, dx, dy, dx^2/2, dx dy, dy^2/2) */
     double se_unit[FSA_SF_N];     /**< each parameter's standard error for unit noise (sigma = 1 m) */
     double rho_hh;                /**< correlation of the d2z/dx2 and d2z/dy2 estimates */
+    double bias_unit[FSA_SF_N];   /**< each parameter's bias bound for a unit third-derivative
+                                       rate (M3 = 1 1/m^2): sum_i |l_i| |p_i - p0|^3 / 6 over the
+                                       estimator's weights l_i (fsa_surface_bank_class), m^3 x
+                                       the parameter's units per metre of height */
 } fsa_surface_kernel;
 
 /** The kernels and the families they form (caller-owned, built once per
@@ -113,6 +120,9 @@ typedef struct fsa_surface_kernel {
 typedef struct fsa_surface_bank {
     double cell_m;   /**< the terrain's cell, m */
     double gamma;    /**< ICI threshold (confidence multiple of se), > 0 */
+    double m3;       /**< declared third-derivative rate, 1/m^2; 0 = no class declared
+                          (the data-driven bias allowance: fsa_surface_bank_class) */
+    double k_conf;   /**< the box's SE multiple the window choice minimises with m3 > 0 */
     fsa_surface_kernel k[FSA_SURFACE_KERNELS];
     int8_t family[FSA_SURFACE_FAMILIES][FSA_SURFACE_FAMILY_MAX]; /**< bank indices, -1 ends */
 } fsa_surface_bank;
@@ -138,6 +148,29 @@ typedef struct fsa_surface_bank {
  */
 fsa_status fsa_surface_bank_init(fsa_surface_bank *b, double cell_m, double gamma);
 
+/**
+ * Declare a smoothness class (docs/results.md "A declared smoothness
+ * class"): the terrain's third derivatives are bounded, |d^3 z / dl^3| <=
+ * m3_per_m2 along every horizontal direction. By Taylor's theorem with
+ * remainder along the segment from the node p0 to a cell p, z(p) = (the
+ * terrain's quadratic at p0)(p) + R3(p), |R3(p)| <= m3 |p - p0|^3 / 6, so
+ * every fit parameter (a linear estimator sum_i l_i z_i exact on
+ * quadratics) has |bias| <= m3 sum_i |l_i| |p_i - p0|^3 / 6 = m3 bias_unit:
+ * exact and non-asymptotic (a bound, not an estimate; no test can make it
+ * honest without the class: Low, Ann. Statist. 25, 1997; Cai & Low, Ann.
+ * Statist. 32, 2004). With m3 > 0 a node's bias allowance is this bound
+ * carried to any point of its blend reach rho (the height's Taylor terms
+ * of the parameters' bounds up to rho, plus m3 rho^3 / 6; the slopes' plus
+ * m3 rho^2 / 2; each curvature's plus m3 rho: the third-derivative tensor's
+ * norm is its largest directional value, Banach 1938), instead of Lepski's
+ * comparison, and the node keeps, of the windows ICI keeps, the one whose
+ * curvature box k_conf SE + bias bound is smallest (ICI stays as what
+ * detects terrain outside the class). m3 = 0: no class, today's estimate
+ * bit for bit. m3_per_m2 >= 0, k_conf >= 0, both finite.
+ * @return FSA_OK; FSA_E_ARG for NULL or a bad value. O(1).
+ */
+fsa_status fsa_surface_bank_class(fsa_surface_bank *b, double m3_per_m2, double k_conf);
+
 /** Distinct x half-sizes of the bank (one set of moment rows each). */
 #define FSA_SURFACE_RX 10
 /** Workspace of fsa_surface_estimate for a map nx cells wide and a block
@@ -159,7 +192,8 @@ fsa_status fsa_surface_bank_init(fsa_surface_bank *b, double cell_m, double gamm
  * @return FSA_OK; FSA_E_ARG for NULL, a bank of another cell size, a bad
  *         range or sigma; FSA_E_CAPACITY for too small a workspace.
  * Cost: see the file comment; no heap, stack 1.8 KiB on the Cortex-M7
- * (make cross: 1,592 B here + 200 B in the fit; 1.45 KiB before the shared
+ * (make cross: 1,648 B here + 200 B in the fit, 56 B more for the declared
+ * class; 1.45 KiB before the shared
  * fits).
  */
 fsa_status fsa_surface_estimate(const fsa_terrain *t, const fsa_surface_bank *b, double sigma_m,
