@@ -629,7 +629,7 @@ fsa_status fsa_x3_eval(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_x
 
 static int box_ok(const fsa_geom_bounds *b)
 {
-    return nonneg(b->k_m1) && nonneg(b->tilt_rad) && nonneg(b->w_ss[0]) && nonneg(b->w_ss[1]) &&
+    return nonneg(b->k_m1) && nonneg(b->k_course_m1) && nonneg(b->tilt_rad) && nonneg(b->w_ss[0]) && nonneg(b->w_ss[1]) &&
            nonneg(b->w_ss[2]);
 }
 
@@ -653,7 +653,8 @@ static void tilt_interval(double gi, double g0, double tilt, double *lo, double 
 
 /* Half-width of row i's required force over the box at sd^2 = x:
  * alpha_i x + beta_i, and the middle of its right-hand side, for the
- * reserve LP. Force rows: k_i +- dk (alpha = dk), gravity over its tilt
+ * reserve LP. Force rows: k_i +- dk (alpha = dk, plus the course
+ * tolerance's share along body axis i, fsa_geom_k_half), gravity over its tilt
  * interval (beta and the middle from tilt_interval); moment rows: W_ss_i
  * +- its half-width (alpha = I_i dW_i / m), no beta. */
 static void row_interval(const fsa_x3_problem *p, const fsa_geom_bounds *b, int i, double *alpha,
@@ -663,8 +664,12 @@ static void row_interval(const fsa_x3_problem *p, const fsa_geom_bounds *b, int 
     double in[3] = {p->inertia_kgm2.x, p->inertia_kgm2.y, p->inertia_kgm2.z};
     if (i < 3) {
         double lo, hi, tilt = b->tilt_rad < PI ? b->tilt_rad : PI;
+        fsa_vec3 e = {0.0, 0.0, 0.0};
+        e.x = i == 0 ? 1.0 : 0.0;
+        e.y = i == 1 ? 1.0 : 0.0;
+        e.z = i == 2 ? 1.0 : 0.0;
         tilt_interval(gc[i], fsa_v3_norm(p->g), tilt, &lo, &hi);
-        *alpha = b->k_m1;
+        *alpha = fsa_geom_k_half(b, e, p->t, p->g); /* p->g: the vertical, body frame */
         *beta = 0.5 * (hi - lo);
         *mid = -0.5 * (hi + lo); /* b_i = -g_i */
     } else {
@@ -701,7 +706,7 @@ static void put_corner(const fsa_x3_problem *p, const fsa_geom_bounds *b, int co
 static int box_rows(const fsa_geom_bounds *b, fsa_vec3 inertia)
 {
     double in[3] = {inertia.x, inertia.y, inertia.z};
-    int i, rows = b->k_m1 > 0.0 || b->tilt_rad > 0.0 ? 7 : 0;
+    int i, rows = b->k_m1 > 0.0 || b->tilt_rad > 0.0 || b->k_course_m1 > 0.0 ? 7 : 0;
     for (i = 0; i < 3; ++i) {
         rows |= in[i] * b->w_ss[i] > 0.0 ? 1 << (3 + i) : 0;
     }

@@ -17,6 +17,7 @@ fsa_options fsa_options_default(void)
     o.bounds.k_m1 = 0.0;
     o.bounds.w_ss[0] = o.bounds.w_ss[1] = o.bounds.w_ss[2] = 0.0;
     o.bounds.tilt_rad = 0.0;
+    o.bounds.k_course_m1 = 0.0;
 #endif
     return o;
 }
@@ -24,7 +25,18 @@ fsa_options fsa_options_default(void)
 int fsa_geom_bounds_empty(const fsa_geom_bounds *b)
 {
     return b == NULL || !(b->k_m1 > 0.0 || b->w_ss[0] > 0.0 || b->w_ss[1] > 0.0 ||
-                          b->w_ss[2] > 0.0 || b->tilt_rad > 0.0);
+                          b->w_ss[2] > 0.0 || b->tilt_rad > 0.0 || b->k_course_m1 > 0.0);
+}
+
+double fsa_geom_k_half(const fsa_geom_bounds *b, fsa_vec3 e, fsa_vec3 t, fsa_vec3 up)
+{
+    fsa_vec3 n = fsa_v3_cross(up, t);
+    double len = fsa_v3_norm(n), along;
+    if (!(b->k_course_m1 > 0.0)) {
+        return b->k_m1; /* no tolerance: the map's box alone, bit for bit */
+    }
+    along = len > 1e-9 * fsa_v3_norm(up) * fsa_v3_norm(t) ? fabs(fsa_v3_dot(e, n)) / len : 1.0;
+    return b->k_m1 + b->k_course_m1 * along;
 }
 
 const fsa_geom_bounds *fsa_options_bounds(const fsa_options *opt)
@@ -38,17 +50,23 @@ const fsa_geom_bounds *fsa_options_bounds(const fsa_options *opt)
 }
 
 /* The plane's box on V and Q from the geometry's (docs/results.md "Noisy maps"):
- * a projected curvature component moves by at most |dk| (unit axes), the
+ * a projected curvature component moves by at most |dk| (unit axes) plus
+ * the course tolerance's share along that axis (fsa_geom_k_half), the
  * rotation acceleration about the plane's axis by its bound, a projected
  * gravity component by at most g0 sin(tilt) <= g0 tilt. */
-static const fsa_plane_bounds *plane_bounds(const fsa_geom_bounds *g, const fsa_plane_problem *pp,
-                                            fsa_plane_id id, fsa_plane_bounds *b)
+static const fsa_plane_bounds *plane_bounds(const fsa_geom_bounds *g, const fsa_path_point *pt,
+                                            const fsa_plane_problem *pp, fsa_plane_id id,
+                                            fsa_plane_bounds *b)
 {
+    /* the plane's axes (a, b) as body columns, planes.c plane_axes */
+    static const int col_a[FSA_PLANES] = {2, 1, 0}, col_b[FSA_PLANES] = {0, 2, 1};
+    const fsa_vec3 up = {0.0, 0.0, 1.0};
     int axis = id == FSA_PLANE_PITCH ? 1 : id == FSA_PLANE_ROLL ? 0 : 2;
     if (g == NULL) {
         return NULL;
     }
-    b->dv[0] = b->dv[1] = pp->mass_kg * g->k_m1;
+    b->dv[0] = pp->mass_kg * fsa_geom_k_half(g, fsa_m3_col(&pt->pose.R, col_a[id]), pt->t, up);
+    b->dv[1] = pp->mass_kg * fsa_geom_k_half(g, fsa_m3_col(&pt->pose.R, col_b[id]), pt->t, up);
     b->dv[2] = pp->inertia_kgm2 * g->w_ss[axis];
     b->dq[0] = b->dq[1] = pp->mass_kg * FSA_G0 * g->tilt_rad;
     b->dq[2] = 0.0;
@@ -108,7 +126,7 @@ static void eval_plane(const fsa_vehicle *v, const fsa_path_point *pt, fsa_plane
     (void)fsa_polygon_box(&r->poly, -sdd_box, sdd_box, 0.0, v2);
     r->status = fsa_plane_build(v, pt, id, &pp);
     if (r->status == FSA_OK) {
-        r->status = fsa_plane_halfplanes_bounded(&pp, plane_bounds(g, &pp, id, &pb), (int)id, r->hp,
+        r->status = fsa_plane_halfplanes_bounded(&pp, plane_bounds(g, pt, &pp, id, &pb), (int)id, r->hp,
                                                  &r->n_hp, &infeasible);
     }
     if (r->status != FSA_OK || infeasible) {
@@ -199,7 +217,7 @@ static fsa_status clip_planes(const fsa_vehicle *v, const fsa_path_point *pt, do
         fsa_plane_bounds pb;
         fsa_status sp = fsa_plane_build(v, pt, (fsa_plane_id)p, &pp);
         if (sp == FSA_OK) {
-            sp = fsa_plane_clip_bounded(&pp, plane_bounds(g, &pp, (fsa_plane_id)p, &pb), p, CLIP_EPS,
+            sp = fsa_plane_clip_bounded(&pp, plane_bounds(g, pt, &pp, (fsa_plane_id)p, &pb), p, CLIP_EPS,
                                         total);
         }
         if (sp != FSA_OK) {

@@ -37,6 +37,7 @@ fsa_governor_config fsa_governor_config_default(void)
 #if FSA_GOV_CONDITION
     c.terrain_confidence_k = 2.0;
     c.terrain_sigma_m = 0.0;
+    c.path_curvature_tol_m1 = 0.0;
 #endif
     return c;
 }
@@ -61,7 +62,8 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
     }
 #if FSA_GOV_CONDITION
     if (!(c->terrain_confidence_k >= 0.0 && c->terrain_confidence_k <= 10.0) ||
-        !(c->terrain_sigma_m >= 0.0 && c->terrain_sigma_m <= FSA_COND_SIGMA_MAX_M)) {
+        !(c->terrain_sigma_m >= 0.0 && c->terrain_sigma_m <= FSA_COND_SIGMA_MAX_M) ||
+        !(c->path_curvature_tol_m1 >= 0.0 && c->path_curvature_tol_m1 <= FSA_GOV_MAX_PATH_KAPPA_TOL)) {
         return FSA_E_ARG;
     }
 #endif
@@ -642,6 +644,10 @@ static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, double st
          * update on an exact map, callgrind) */
         memset(&o.bounds, 0, sizeof o.bounds);
     }
+    /* the course may curve off the path's by the declared tolerance: on
+     * top of the map's box, and a box even on an exact map (0: none, the
+     * route above bit for bit) */
+    o.bounds.k_course_m1 = g->cfg.path_curvature_tol_m1;
 #else
     const fsa_options *opt = &g->cfg.options;
     (void)step_m; /* no conditioning: no box */

@@ -834,4 +834,5 @@ void fsa_surface_box(const fsa_vehicle *v, const double dz_m[FSA_WHEELS],
     out->k_m1 = ((1.0 - a_l) * dc_m1[FSA_WHEEL_F] + 0.5 * a_l * rear_c) +
                 v->cg_height_m * (out->w_ss[0] > out->w_ss[1] ? out->w_ss[0] : out->w_ss[1]);
     out->tilt_rad = (dz_m[FSA_WHEEL_F] + 0.5 * rear_z) / v->wheelbase_m + rear_z / v->track_m;
+    out->k_course_m1 = 0.0; /* the map's box: no tracking tolerance (the governor adds it) */
 }

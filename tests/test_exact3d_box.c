@@ -55,6 +55,7 @@ static fsa_geom_bounds box_of(double k, double wx, double wy, double wz, double 
     b.w_ss[1] = wy;
     b.w_ss[2] = wz;
     b.tilt_rad = tilt;
+    b.k_course_m1 = 0.0;
     return b;
 }
 

@@ -449,6 +449,20 @@ static void test_daemon_config_ranges(void **state)
     assert_true(c.node.gov.vehicle.wheel_radius_m == 0.3);
     assert_int_equal(read_config("wheel_radius = -1\n", &c, &err), FSA_FILE_E_INPUT);
     assert_non_null(strstr(err.msg, "wheel_radius"));
+#if FSA_GOV_CONDITION
+    /* [window] path_curvature_tol reaches the governor (default 0), in
+     * [0, 0.5] 1/m; NaN and negatives are errors naming the key. */
+    assert_int_equal(read_config("", &c, &err), FSA_FILE_OK);
+    assert_true(c.node.gov.path_curvature_tol_m1 == 0.0);
+    assert_int_equal(read_config("[window]\npath_curvature_tol = 0.065\n", &c, &err), FSA_FILE_OK);
+    assert_true(c.node.gov.path_curvature_tol_m1 == 0.065);
+    assert_int_equal(read_config("[window]\npath_curvature_tol = 0.5\n", &c, &err), FSA_FILE_OK);
+    assert_int_equal(read_config("[window]\npath_curvature_tol = -0.01\n", &c, &err), FSA_FILE_E_INPUT);
+    assert_non_null(strstr(err.msg, "path_curvature_tol"));
+    assert_int_equal(read_config("[window]\npath_curvature_tol = 0.6\n", &c, &err), FSA_FILE_E_INPUT);
+    assert_non_null(strstr(err.msg, "path_curvature_tol"));
+    assert_int_equal(read_config("[window]\npath_curvature_tol = nan\n", &c, &err), FSA_FILE_E_INPUT);
+#endif
 }
 
 /* The [can] keys, one table: period_ms must be a whole multiple of the

@@ -146,6 +146,9 @@ bool write_config(const char *path, const fsa_governor_config &gc, const char *c
     if (can_if != nullptr) {
         std::fprintf(f, "interface = %s\n", can_if);
     }
+#if FSA_GOV_CONDITION
+    std::fprintf(f, "[window]\npath_curvature_tol = %.17g\n", gc.path_curvature_tol_m1);
+#endif
     return std::fclose(f) == 0;
 }
 

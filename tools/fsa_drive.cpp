@@ -125,6 +125,10 @@ struct Args {
     // vehicle file's (the physics): the reserve's price shows in the lap
     // ratio, its benefit in the lift-offs.
     double load_reserve = -1.0;  // < 0: the vehicle file's
+    // The governor's tracking tolerance (path_curvature_tol, 1/m): its
+    // FSAs hold for any course curving within this of the path's. The
+    // plant, the offline optimum and the checks keep the path's own.
+    double path_kappa_tol = 0.0;
     // The link (tools/drive_link.h): in process unless --daemon.
     drive::DaemonOptions link;
 };
@@ -140,7 +144,7 @@ void usage(FILE *f)
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
-        "                 [--margin FRAC] [--load-reserve F] [--tile-piece CELLS] [--csv FILE]\n"
+        "                 [--margin FRAC] [--load-reserve F] [--path-kappa-tol K] [--tile-piece CELLS] [--csv FILE]\n"
         "                 [--step-csv FILE [--step-from S] [--step-to S]]\n"
         "                 [--steer-hold] [--heading-state] [--crab-const] [--place-normal]\n"
         "                 [--step-course]\n"
@@ -188,6 +192,9 @@ void usage(FILE *f)
         "--load-reserve [the vehicle's]: the governor's vehicle keeps F (0 .. 0.5) of each\n"
         "wheel's static load as normal force (docs/model.md, Load reserve); the plant, the\n"
         "offline optimum and the violation checks keep the vehicle file's.\n"
+        "--path-kappa-tol [0]: the governor's tracking tolerance K (1/m, 0 .. 0.5,\n"
+        "path_curvature_tol): its caps hold for any course curving within K of the\n"
+        "path's; the plant, the offline optimum and the checks keep the path's.\n"
         "--tile-piece [0]: in process, each tile is ingested in pieces of CELLS x CELLS\n"
         "(32: as the daemon receives them over LCM; 0: whole).\n"
         "--cell [0.25] and --horizon [30]: the governor's map cell and look-ahead (its\n"
@@ -287,6 +294,7 @@ bool parse(int argc, char **argv, Args *a)
             a->gov_quasi3d = ok && std::strcmp(m, "quasi3d") == 0;
         }
         else if (k == "--load-reserve") ok = num(&a->load_reserve) && a->load_reserve >= 0.0 && a->load_reserve <= FSA_LOAD_RESERVE_MAX;
+        else if (k == "--path-kappa-tol") ok = num(&a->path_kappa_tol) && a->path_kappa_tol >= 0.0 && a->path_kappa_tol <= FSA_GOV_MAX_PATH_KAPPA_TOL;
         else if (k == "--margin") ok = num(&a->margin) && a->margin >= 0.0 && a->margin < 0.5;
         else if (k == "--daemon") ok = (a->link.exe = val()) != nullptr;
         else if (k == "--lcm-url") ok = (a->link.lcm_url = val()) != nullptr;
@@ -976,6 +984,7 @@ int main(int argc, char **argv)
     if (a.load_reserve >= 0.0) {
         gc.vehicle.load_reserve = a.load_reserve;  // the governor's only (Args::load_reserve)
     }
+    gc.path_curvature_tol_m1 = a.path_kappa_tol;  // the governor's only (Args::path_kappa_tol)
     gc.cell_m = a.cell;
     gc.step_m = a.cell;
     gc.horizon_m = a.horizon;

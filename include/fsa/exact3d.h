@@ -268,8 +268,9 @@ fsa_status fsa_x3_eval(const fsa_x3_problem *p, const fsa_x3_options *opt, fsa_x
  * The exact model's FSA made to hold for every geometry in the interval
  * box b (fsa_geom_bounds, fsa.h: the map known within k standard errors;
  * the box the quasi-3D planes take; docs/model.md §Exact3D "Map
- * uncertainty"): each body component of the curvature k within b->k_m1,
- * each of W_ss within b->w_ss[i], the gravity direction within
+ * uncertainty"): each body component k_i of the curvature within
+ * fsa_geom_k_half(b, e_i, t, g) (b->k_m1 plus the course tolerance
+ * b->k_course_m1's share along e_i), each of W_ss within b->w_ss[i], the gravity direction within
  * b->tilt_rad of p->g's (t, W_s, the contacts and normals as given). For
  * fixed (u, x) the force the contacts must supply is affine in k, W_ss
  * and g, each entering one row of the Newton-Euler equations; the forces

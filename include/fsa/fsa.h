@@ -85,6 +85,13 @@ typedef struct fsa_geom_bounds {
     double k_m1;     /**< |dk| of each projected curvature component, 1/m, >= 0 */
     double w_ss[3];  /**< |dW_ss| about body x (roll), y (pitch), z (yaw), rad/m^2, >= 0 */
     double tilt_rad; /**< tilt error of the contact plane, rad, >= 0 */
+    /** |dk| of the path's horizontal curvature, 1/m, >= 0: the CG's course
+     *  may curve by up to this more or less than the path's (a tracking
+     *  tolerance, docs/model.md §Tracking tolerance). The curvature vector
+     *  moves along the horizontal normal n_h = unit(up x t), so a
+     *  component along unit axis e moves by |e . n_h| of it more
+     *  (fsa_geom_k_half); 0: none. */
+    double k_course_m1;
 } fsa_geom_bounds;
 
 /** Evaluation options. */
@@ -103,6 +110,14 @@ fsa_options fsa_options_default(void);
 /** 1 when b is NULL or every half-width is zero (or NaN: not > 0), i.e.
  *  the exact geometry; 0 otherwise. No errors; O(1). */
 int fsa_geom_bounds_empty(const fsa_geom_bounds *b);
+
+/** Half-width, 1/m, of the curvature's component along the unit axis e
+ *  over box b: b->k_m1 + b->k_course_m1 |e . n_h|, n_h = unit(up x t) the
+ *  horizontal normal of the tangent t (up: any vector along the vertical;
+ *  e, t, up in one frame). Where t is within 1e-9 of vertical, n_h is
+ *  undefined and the whole k_course_m1 is taken (conservative). No
+ *  errors (b valid); O(1). */
+double fsa_geom_k_half(const fsa_geom_bounds *b, fsa_vec3 e, fsa_vec3 t, fsa_vec3 up);
 
 /** opt's geometry box, or NULL when it is empty (fsa_geom_bounds_empty:
  *  the unboxed route, bit for bit), opt is NULL, or the build has no box

@@ -90,8 +90,18 @@ typedef struct fsa_governor_config {
     /** Noise sigma, m, of tile cells without a variance (NaN or none), in
      *  [0, FSA_COND_SIGMA_MAX_M]; default 0: such cells are exact. */
     double terrain_sigma_m;
+    /** Tracking tolerance, 1/m, in [0, FSA_GOV_MAX_PATH_KAPPA_TOL]: the
+     *  CG's course may curve by up to this more or less than the path's
+     *  horizontal curvature (tracker corrections, sliding wheels), and every
+     *  point's FSA holds for all of them (the box's k_course_m1, fsa.h;
+     *  docs/model.md §Tracking tolerance). Default 0: the path's curvature
+     *  as planned, bit for bit. Absent with FSA_GOV_CONDITION 0 (no box). */
+    double path_curvature_tol_m1;
 #endif
 } fsa_governor_config;
+
+/** Largest tracking tolerance accepted, 1/m (a 2 m radius). */
+#define FSA_GOV_MAX_PATH_KAPPA_TOL 0.5
 
 /** Largest actuation latency accepted, us (1 s: 20 m at 20 m/s). */
 #define FSA_GOV_MAX_LATENCY_US 1000000

@@ -44,6 +44,7 @@ static int config_keys(fsa_daemon_config *c, fsa_ini_vehicle *iv, ms_fields *ms,
 #if FSA_GOV_CONDITION
         DKEY("map", "terrain_confidence_k", &g->terrain_confidence_k),
         DKEY("map", "terrain_sigma", &g->terrain_sigma_m),
+        DKEY("window", "path_curvature_tol", &g->path_curvature_tol_m1),
 #endif
         DKEY("window", "step_m", &g->step_m), DKEY("window", "horizon_m", &g->horizon_m),
         IKEY("window", "max_points", pts), DKEY("window", "x_end_m2ps2", &g->x_end_m2ps2),
@@ -153,6 +154,9 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
         return range_error(err, "[map] terrain_confidence_k must be in [0, 10], terrain_sigma "
                                 "in [0, 1] m");
     }
+    if (!(g->path_curvature_tol_m1 >= 0.0 && g->path_curvature_tol_m1 <= FSA_GOV_MAX_PATH_KAPPA_TOL)) {
+        return range_error(err, "[window] path_curvature_tol must be in [0, 0.5] 1/m");
+    }
 #endif
     {
         /* The governor's own checks decide the rest (one place for them). */
@@ -174,8 +178,10 @@ void fsa_daemon_config_help(void)
     const fsa_governor_config *g = &c.node.gov;
 #if FSA_GOV_CONDITION
     double help_k = g->terrain_confidence_k, help_sigma = g->terrain_sigma_m;
+    double help_tol = g->path_curvature_tol_m1;
 #else
     double help_k = 0.0, help_sigma = 0.0; /* refused in this build: no conditioning */
+    double help_tol = 0.0;
 #endif
     printf("Config file (INI; every section but [vehicle] optional):\n"
            "  [vehicle]  mass wheelbase track cg_behind_front cg_height ixx iyy izz mu_x mu_y v_max\n"
@@ -192,7 +198,10 @@ void fsa_daemon_config_help(void)
            "             0..1): the noise of tile cells without a variance (0: exact)\n"
            "  [window]   step_m = %g, horizon_m = %g, max_points = %d (<= %d), x_end_m2ps2 = %g:\n"
            "             look-ahead spacing and length, its point budget, and the sd^2 allowed\n"
-           "             at its end (0: able to stop within the horizon)\n"
+           "             at its end (0: able to stop within the horizon);\n"
+           "             path_curvature_tol = %g (1/m, 0..0.5): the tracking tolerance, each\n"
+           "             cap holds for any course curving within this of the path's (0: none;\n"
+           "             not in a build without the map box)\n"
            "  [limits]   pose_max_age_ms = %g, terrain_max_age_ms = %g (older is not trusted:\n"
            "             a stale pose, or stale terrain under the vehicle, caps at 0 with the\n"
            "             reason), plan_max_age_ms = %g (an older planned path is rejected, and\n"
@@ -214,7 +223,8 @@ void fsa_daemon_config_help(void)
            "             candump = (none: path of a candump-format log of the frames)\n",
            g->map_nx, g->map_ny, FSA_GOV_MAP_DIM, g->cell_m, help_k, help_sigma, g->step_m,
            g->horizon_m,
-           g->max_points, FSA_WINDOW_MAX_POINTS, g->x_end_m2ps2, g->pose_max_age_us / 1000.0,
+           g->max_points, FSA_WINDOW_MAX_POINTS, g->x_end_m2ps2, help_tol,
+           g->pose_max_age_us / 1000.0,
            g->terrain_max_age_us / 1000.0, c.node.plan_max_age_us / 1000.0,
            c.node.future_tol_us / 1000.0, c.node.max_jump_m,
            c.node.quat_tol, c.rate_hz, g->actuation_latency_us / 1000.0, c.pose_channel, c.tile_channel, c.path_channel,
