@@ -641,8 +641,8 @@ static void test_plan_left(void **state)
 /* Update on flat ground driving a level circle of radius rho (left turn,
  * the current arc from the yaw rate) with the given model; the
  * constant-speed limit v_const of every window point's kept FSA in vc. */
-static fsa_governor_output circle_update(fsa_model_kind kind, double rho, double *vc_min,
-                                         double *vc_max)
+static fsa_governor_output circle_update_tol(fsa_model_kind kind, double rho, double tol,
+                                             double *vc_min, double *vc_max)
 {
     fsa_governor_config c = fsa_governor_config_default();
     fsa_governor_output o;
@@ -654,6 +654,11 @@ static fsa_governor_output circle_update(fsa_model_kind kind, double rho, double
     c.vehicle.model.kind = kind;
     c.vehicle.model.friction = FSA_X3_CIRCUMSCRIBED; /* the paper's pyramid */
     c.vehicle.model.friction_sides = 4;
+#if FSA_GOV_CONDITION
+    c.path_curvature_tol_m1 = tol;
+#else
+    assert_true(tol == 0.0);
+#endif
     assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
     sense(w_flat, 1e9, 1000);
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
@@ -667,6 +672,12 @@ static fsa_governor_output circle_update(fsa_model_kind kind, double rho, double
         *vc_max = fmax(*vc_max, sqrt(hi));
     }
     return o;
+}
+
+static fsa_governor_output circle_update(fsa_model_kind kind, double rho, double *vc_min,
+                                         double *vc_max)
+{
+    return circle_update_tol(kind, rho, 0.0, vc_min, vc_max);
 }
 
 /* The exact model in the governor, on a level 8 m circle: the tricycle
@@ -699,6 +710,53 @@ static void test_exact_model_circle(void **state)
     assert_true(lo_q > 1.1 * hi);
     assert_true(q.cap_mps > 1.1 * o.cap_mps);
 }
+
+#if FSA_GOV_CONDITION
+/* The tracking tolerance (path_curvature_tol, docs/model.md §Tracking
+ * tolerance) on an exact map, where the governor otherwise takes no box:
+ * on the level 8 m circle every window point's constant-speed limit is
+ * that of curvature 1/rho + tol, for the exact tricycle (tip about F-RR)
+ * and the quasi-3D model (sliding, mu_y < T/2h); tol 0 keeps the window
+ * bit for bit (the same config, built twice). */
+static void test_path_kappa_tol_circle(void **state)
+{
+    const double rho = 8.0, a = 0.8, T = 1.2, h = 0.6, L = 1.6, mu_y = 0.7, tol = 0.065;
+    double lo, hi, lo0, hi0;
+    fsa_window_point w0[3];
+    fsa_governor_output o;
+    int k;
+    (void)state;
+    o = circle_update_tol(FSA_MODEL_EXACT3D, rho, 0.0, &lo0, &hi0);
+    for (k = 0; k < 3; ++k) {
+        w0[k] = *fsa_governor_point(&g, 40 * k);
+    }
+    o = circle_update_tol(FSA_MODEL_EXACT3D, rho, tol, &lo, &hi);
+    print_message("exact3d, tol %.3f: cap %.4f, v_const %.4f..%.4f (closed form %.4f; tol 0 "
+                  "%.4f..%.4f)\n", tol, o.cap_mps, lo, hi,
+                  sqrt((a * T * G0 / (2.0 * L)) / (h * (1.0 / rho + tol))), lo0, hi0);
+    assert_close_rel(lo, sqrt((a * T * G0 / (2.0 * L)) / (h * (1.0 / rho + tol))), 0.01, 1.0);
+    assert_close_rel(hi, sqrt((a * T * G0 / (2.0 * L)) / (h * (1.0 / rho + tol))), 0.01, 1.0);
+    assert_true(o.cap_mps <= hi * (1.0 + 1e-6));
+    o = circle_update_tol(FSA_MODEL_QUASI3D, rho, tol, &lo, &hi);
+    assert_close_rel(lo, sqrt(mu_y * G0 / (1.0 / rho + tol)), 0.01, 1.0);
+    assert_close_rel(hi, sqrt(mu_y * G0 / (1.0 / rho + tol)), 0.01, 1.0);
+    o = circle_update_tol(FSA_MODEL_EXACT3D, rho, 0.0, &lo, &hi);
+    assert_true(lo == lo0 && hi == hi0);
+    for (k = 0; k < 3; ++k) {
+        assert_memory_equal(fsa_governor_point(&g, 40 * k), &w0[k], sizeof w0[k]);
+    }
+    /* out of range: refused */
+    {
+        fsa_governor_config c = fsa_governor_config_default();
+        c.path_curvature_tol_m1 = -1e-3;
+        assert_int_equal(fsa_governor_config_check(&c), FSA_E_ARG);
+        c.path_curvature_tol_m1 = FSA_GOV_MAX_PATH_KAPPA_TOL * 1.01;
+        assert_int_equal(fsa_governor_config_check(&c), FSA_E_ARG);
+        c.path_curvature_tol_m1 = NAN;
+        assert_int_equal(fsa_governor_config_check(&c), FSA_E_ARG);
+    }
+}
+#endif
 
 /* The four-wheel exact model places its front wheels at +-T/2 (exact3d.h):
  * with the terrain unknown for x > 6 m, y > 0.55 m, the left front wheel
@@ -1117,6 +1175,9 @@ int main(void)
         cmocka_unit_test(test_unvouched_input),   cmocka_unit_test(test_overspeed),
         cmocka_unit_test(test_plan),
         cmocka_unit_test(test_plan_left),              cmocka_unit_test(test_exact_model_circle),
+#if FSA_GOV_CONDITION
+        cmocka_unit_test(test_path_kappa_tol_circle),
+#endif
         cmocka_unit_test(test_wheels_on_flat),    cmocka_unit_test(test_wheels_kink_flag),
         cmocka_unit_test(test_exact_four_wheels_unknown_terrain),
         cmocka_unit_test(test_overspeed_cannot_brake),
