@@ -712,12 +712,13 @@ static void test_exact_model_circle(void **state)
 }
 
 #if FSA_GOV_CONDITION
-/* The tracking tolerance (path_curvature_tol, docs/model.md §Tracking
- * tolerance) on an exact map, where the governor otherwise takes no box:
+/* The tracking tolerance (path_curvature_tol; docs/model.md
+ * §Tracking tolerance) on an exact map, where the governor otherwise takes no box:
  * on the level 8 m circle every window point's constant-speed limit is
  * that of curvature 1/rho + tol, for the exact tricycle (tip about F-RR)
- * and the quasi-3D model (sliding, mu_y < T/2h); tol 0 keeps the window
- * bit for bit (the same config, built twice). */
+ * and the quasi-3D model (sliding, mu_y < T/2h); back at tol 0 the
+ * window is the one before, bit for bit (the box is off again: nothing of
+ * the tolerant run is left in the governor). */
 static void test_path_kappa_tol_circle(void **state)
 {
     const double rho = 8.0, a = 0.8, T = 1.2, h = 0.6, L = 1.6, mu_y = 0.7, tol = 0.065;
@@ -743,7 +744,13 @@ static void test_path_kappa_tol_circle(void **state)
     o = circle_update_tol(FSA_MODEL_EXACT3D, rho, 0.0, &lo, &hi);
     assert_true(lo == lo0 && hi == hi0);
     for (k = 0; k < 3; ++k) {
-        assert_memory_equal(fsa_governor_point(&g, 40 * k), &w0[k], sizeof w0[k]);
+        /* the kept fields (vertices past n are not written: not compared) */
+        const fsa_window_point *p = fsa_governor_point(&g, 40 * k);
+        assert_int_equal(p->n, w0[k].n);
+        assert_memory_equal(&p->s_m, &w0[k].s_m, sizeof p->s_m);
+        assert_memory_equal(&p->dsm_mps, &w0[k].dsm_mps, sizeof p->dsm_mps);
+        assert_memory_equal(p->u, w0[k].u, sizeof p->u[0] * (size_t)p->n);
+        assert_memory_equal(p->x, w0[k].x, sizeof p->x[0] * (size_t)p->n);
     }
     /* out of range: refused */
     {
