@@ -55,4 +55,19 @@ static inline double polygon_support(const fsa_polygon *p, double du, double dx)
     return best;
 }
 
+/* Polygon a inside polygon b within tol: support values in 64 directions
+ * (an empty a is inside anything; a non-empty a needs a non-empty b). */
+static inline void assert_polygon_inside(const fsa_polygon *a, const fsa_polygon *b, double tol)
+{
+    int k;
+    if (a->n == 0) {
+        return;
+    }
+    assert_true(b->n > 0);
+    for (k = 0; k < 64; ++k) {
+        double th = 2.0 * M_PI * k / 64;
+        assert_true(polygon_support(a, cos(th), sin(th)) <= polygon_support(b, cos(th), sin(th)) + tol);
+    }
+}
+
 #endif

@@ -31,7 +31,6 @@
 #include "fsa/model.h"
 
 #define G0 FSA_G0
-#define DIRS 64
 #define TOL 1e-6
 
 static fsa_x3_work work;
@@ -59,19 +58,6 @@ static fsa_geom_bounds box_of(double k, double wx, double wy, double wz, double 
     return b;
 }
 
-/* Polygon a inside polygon b (support values in DIRS directions). */
-static void assert_inside(const fsa_polygon *a, const fsa_polygon *b, double tol)
-{
-    int k;
-    if (a->n == 0) {
-        return;
-    }
-    assert_true(b->n > 0);
-    for (k = 0; k < DIRS; ++k) {
-        double th = 2.0 * M_PI * k / DIRS;
-        assert_true(polygon_support(a, cos(th), sin(th)) <= polygon_support(b, cos(th), sin(th)) + tol);
-    }
-}
 
 static fsa_x3_result eval_plain(const fsa_x3_problem *p, const fsa_x3_options *o)
 {
@@ -321,11 +307,11 @@ static void test_random_inside_samples_and_corners(void **state)
         rb = eval_box(&p, &b, &o);
         r0 = eval_plain(&p, &o);
         lps += rb.n_lp;
-        assert_inside(&rb.poly, &r0.poly, TOL);
+        assert_polygon_inside(&rb.poly, &r0.poly, TOL);
         {   /* the reserve method: inside the exact answer */
             fsa_x3_result rr = eval_box(&p, &b, &orsv);
             lps_rsv += rr.n_lp;
-            assert_inside(&rr.poly, &rb.poly, TOL);
+            assert_polygon_inside(&rr.poly, &rb.poly, TOL);
             if (rb.m.dsm_mps > 0.5) {
                 double q = rr.m.dsm_mps / rb.m.dsm_mps;
                 worst_dsm = q < worst_dsm ? q : worst_dsm;
@@ -349,14 +335,14 @@ static void test_random_inside_samples_and_corners(void **state)
                                                b.w_ss[2] * (2 * test_uniform(&seed) - 1)));
             q.g = rotate(p.g, e, b.tilt_rad * test_uniform(&seed));
             rq = eval_plain(&q, &o);
-            assert_inside(&rb.poly, &rq.poly, TOL);
+            assert_polygon_inside(&rb.poly, &rq.poly, TOL);
         }
         /* every corner: inside its FSA; each vertex feasible for its LP */
         for (c = 0; c < 64; ++c) {
             fsa_x3_problem q = corner_problem(&p, &b, c);
             fsa_x3_result rq = eval_plain(&q, &o);
             int i;
-            assert_inside(&rb.poly, &rq.poly, TOL);
+            assert_polygon_inside(&rb.poly, &rq.poly, TOL);
             for (i = 0; i < rb.poly.n; ++i) {
                 assert_true(point_feasible(&q, &o, rb.poly.u[i], rb.poly.x[i]));
             }

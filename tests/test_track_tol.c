@@ -29,7 +29,6 @@
 #include "fsa/fsa.h"
 
 #define G0 FSA_G0
-#define DIRS 64
 #define TOL 1e-6
 
 static fsa_x3_work work;
@@ -53,18 +52,6 @@ static fsa_path_point circle_point(const fsa_vehicle *v, double kappa)
                           fsa_v3(-kappa, 0, 0), fsa_v3(0, 0, kappa), ZERO);
 }
 
-static void assert_inside(const fsa_polygon *a, const fsa_polygon *b, double tol)
-{
-    int k;
-    if (a->n == 0) {
-        return;
-    }
-    assert_true(b->n > 0);
-    for (k = 0; k < DIRS; ++k) {
-        double th = 2.0 * M_PI * k / DIRS;
-        assert_true(polygon_support(a, cos(th), sin(th)) <= polygon_support(b, cos(th), sin(th)) + tol);
-    }
-}
 
 static fsa_point_result eval_q3(const fsa_vehicle *v, const fsa_path_point *pt,
                                 const fsa_geom_bounds *b)
@@ -246,13 +233,13 @@ static void test_worst_case_inside(void **state)
         fsa_x3_problem p;
         fsa_x3_result xc, xr, x0;
         int s;
-        assert_inside(&tol, &none, TOL);
+        assert_polygon_inside(&tol, &none, TOL);
         assert_int_equal(fsa_x3_build_tricycle(&v, &pt, &p), FSA_OK);
         xc = eval_x3(&p, &b, FSA_X3_BOX_CORNERS);
         xr = eval_x3(&p, &b, FSA_X3_BOX_RESERVE);
         x0 = eval_x3(&p, &bmap, FSA_X3_BOX_CORNERS);
-        assert_inside(&xc.poly, &x0.poly, TOL);
-        assert_inside(&xr.poly, &xc.poly, TOL);
+        assert_polygon_inside(&xc.poly, &x0.poly, TOL);
+        assert_polygon_inside(&xr.poly, &xc.poly, TOL);
         nonempty_q3 += tol.n > 0;
         nonempty_x3 += xc.poly.n > 0;
         for (s = 0; s < 5; ++s) {
@@ -264,10 +251,10 @@ static void test_worst_case_inside(void **state)
             fsa_x3_result rq;
             q.k = fsa_v3_add(pt.k, fsa_v3_scale(nh, S[s] * dk));
             tq = total_q3(&v, &q, &bmap);
-            assert_inside(&tol, &tq, TOL);
+            assert_polygon_inside(&tol, &tq, TOL);
             qx.k = fsa_m3_tmul_v(&pt.pose.R, q.k);
             rq = eval_x3(&qx, &bmap, FSA_X3_BOX_CORNERS);
-            assert_inside(&xc.poly, &rq.poly, TOL);
+            assert_polygon_inside(&xc.poly, &rq.poly, TOL);
         }
     }
     print_message("TRACK | random tilted points: %d / 40 quasi-3D, %d / 40 exact non-empty\n",
