@@ -320,6 +320,19 @@ static double hills(double x, double y)
     return z;
 }
 
+/* Sample hills() onto t's SN_X x SN_Y nodes (-5, -3 m at CELL), plus
+ * sigma_m of Gaussian noise from *ns when sigma_m > 0. */
+static void set_hills(fsa_terrain *t, double sigma_m, uint64_t *ns)
+{
+    int32_t i, j;
+    for (j = 0; j < SN_Y; ++j) {
+        for (i = 0; i < SN_X; ++i) {
+            double z = hills(-5.0 + i * CELL, -3.0 + j * CELL);
+            assert_int_equal(fsa_terrain_set(t, i, j, sigma_m > 0.0 ? z + sigma_m * gauss(ns) : z), FSA_OK);
+        }
+    }
+}
+
 /* Minimum DSM and v_const along the straight path y = 0, x in [-2.5, 2.5],
  * sampled every 0.05 m, over t (with the box of k_conf SE if the surface
  * is attached). Returns the points evaluated. */
@@ -366,7 +379,7 @@ static int noisy_scenes(uint64_t s, int n_scenes, int useful)
     for (scene = 0; scene < n_scenes; ++scene) {
         fsa_terrain t;
         double d0, c0, d1, c1;
-        int32_t i, j, k;
+        int32_t k;
         int fails;
         uint64_t ns = 5000u + (uint64_t)scene;
         for (k = 0; k < 4; ++k) {
@@ -381,19 +394,9 @@ static int noisy_scenes(uint64_t s, int n_scenes, int useful)
         hill_a[0] = (hill_a[0] < 0.0 ? -1.0 : 1.0) * (0.05 + 0.05 * test_uniform(&s));
         assert_int_equal(fsa_terrain_init(&t, scene_cells, SN_X * SN_Y, SN_X, SN_Y, CELL, -5.0, -3.0),
                          FSA_OK);
-        for (j = 0; j < SN_Y; ++j) {
-            for (i = 0; i < SN_X; ++i) {
-                assert_int_equal(fsa_terrain_set(&t, i, j, hills(-5.0 + i * CELL, -3.0 + j * CELL)), FSA_OK);
-            }
-        }
+        set_hills(&t, 0.0, &ns);
         assert_true(path_minima(&t, &v, 0.0, &d0, &c0) > 90);
-        for (j = 0; j < SN_Y; ++j) {
-            for (i = 0; i < SN_X; ++i) {
-                assert_int_equal(fsa_terrain_set(&t, i, j, hills(-5.0 + i * CELL, -3.0 + j * CELL) +
-                                                               0.02 * gauss(&ns)),
-                                 FSA_OK);
-            }
-        }
+        set_hills(&t, 0.02, &ns);
         assert_int_equal(fsa_surface_estimate(&t, &bank, 0.02, 0, SN_X - 1, 0, SN_Y - 1, scene_nodes,
                                               scene_work, sizeof scene_work / sizeof scene_work[0]),
                          FSA_OK);
@@ -597,7 +600,7 @@ static void test_class_coverage_in_class(void **state)
     for (scene = 0; scene < 8; ++scene) {
         fsa_terrain t;
         double m3 = 0.0, d0, c0, d1, c1;
-        int32_t i, j, k, q;
+        int32_t k, q;
         uint64_t ns = 7000u + (uint64_t)scene;
         for (k = 0; k < 4; ++k) {
             hill_a[k] = 0.3 * (test_uniform(&s) - 0.5);
@@ -611,19 +614,9 @@ static void test_class_coverage_in_class(void **state)
         }
         assert_int_equal(fsa_terrain_init(&t, scene_cells, SN_X * SN_Y, SN_X, SN_Y, CELL, -5.0, -3.0),
                          FSA_OK);
-        for (j = 0; j < SN_Y; ++j) {
-            for (i = 0; i < SN_X; ++i) {
-                assert_int_equal(fsa_terrain_set(&t, i, j, hills(-5.0 + i * CELL, -3.0 + j * CELL)), FSA_OK);
-            }
-        }
+        set_hills(&t, 0.0, &ns);
         assert_true(path_minima(&t, &v, 0.0, &d0, &c0) > 90);
-        for (j = 0; j < SN_Y; ++j) {
-            for (i = 0; i < SN_X; ++i) {
-                assert_int_equal(fsa_terrain_set(&t, i, j, hills(-5.0 + i * CELL, -3.0 + j * CELL) +
-                                                               0.02 * gauss(&ns)),
-                                 FSA_OK);
-            }
-        }
+        set_hills(&t, 0.02, &ns);
         class_bank = bank;
         assert_int_equal(fsa_surface_bank_class(&class_bank, m3, 2.0), FSA_OK);
         assert_int_equal(fsa_surface_estimate(&t, &class_bank, 0.02, 0, SN_X - 1, 0, SN_Y - 1,
