@@ -928,6 +928,18 @@ int plan_ahead(const fsa_spline &sp, double s_h, double *xy)
     return n;
 }
 
+// Open path for writing into *f (left NULL when path is NULL); false, with
+// a message, when it cannot be opened.
+bool open_output(const char *path, FILE **f)
+{
+    *f = nullptr;
+    if (path != nullptr && (*f = std::fopen(path, "w")) == nullptr) {
+        std::fprintf(stderr, "fsa-drive: cannot write %s\n", path);
+        return false;
+    }
+    return true;
+}
+
 }  // namespace
 
 int main(int argc, char **argv)
@@ -1050,8 +1062,7 @@ int main(int argc, char **argv)
     bumpsim::Outcome outcome = bumpsim::fresh_outcome();
 
     FILE *csv = nullptr;
-    if (a.csv != nullptr && (csv = std::fopen(a.csv, "w")) == nullptr) {
-        std::fprintf(stderr, "fsa-drive: cannot write %s\n", a.csv);
+    if (!open_output(a.csv, &csv)) {
         return 1;
     }
     if (csv != nullptr) {
@@ -1065,8 +1076,7 @@ int main(int argc, char **argv)
     constexpr long kHist = 51;  // --step-course: 10 ms of velocities at dt 0.2 ms
     std::vector<bumpsim::Vec3> vel_hist((size_t)kHist, bumpsim::Vec3{0.0, 0.0, 0.0});
     long step_no = 0;
-    if (a.step_csv != nullptr && (step_csv = std::fopen(a.step_csv, "w")) == nullptr) {
-        std::fprintf(stderr, "fsa-drive: cannot write %s\n", a.step_csv);
+    if (!open_output(a.step_csv, &step_csv)) {
         return 1;
     }
     if (step_csv != nullptr) {
