@@ -1302,16 +1302,13 @@ typedef struct sweep_result {
 } sweep_result;
 
 /* Whether the vehicle of st has left the plan of track tr (its start
- * there, s0_m): its CG farther than FSA_GOV_PLAN_MAX_OFFSET_M from it, or
- * heading the other way (more than 90 deg off the plan's heading). */
+ * there, x0_m y0_m psi0_rad, the plan's point nearest it): its CG farther
+ * than FSA_GOV_PLAN_MAX_OFFSET_M from it, or heading the other way (more
+ * than 90 deg off the plan's heading). */
 static int off_plan(const fsa_track *tr, const fsa_vehicle_state *st)
 {
-    double x, y, psi;
-    if (fsa_spline_eval(tr->plan, tr->s0_m, &x, &y, &psi) != FSA_OK) {
-        return 1;
-    }
-    return hypot(st->x_m - x, st->y_m - y) > FSA_GOV_PLAN_MAX_OFFSET_M ||
-           cos(st->psi_rad - psi) < 0.0;
+    return hypot(st->x_m - tr->x0_m, st->y_m - tr->y0_m) > FSA_GOV_PLAN_MAX_OFFSET_M ||
+           cos(st->psi_rad - tr->psi0_rad) < 0.0;
 }
 
 /* Pose and evaluate the window of state st; 0 if no track can be made.
@@ -1325,13 +1322,18 @@ static int sweep_window(fsa_governor *g, const fsa_vehicle_state *st, int64_t no
 {
     sweep w;
     int32_t j1, j_last;
+    fsa_status ts;
     w.g = g;
     w.now_us = now_us;
-    if (fsa_track_init(&w.track, st, g->has_plan ? &g->plan : NULL, g->cfg.step_m,
-                       g->cfg.horizon_m, g->cfg.max_points) != FSA_OK) {
+    ts = fsa_track_init(&w.track, st, g->has_plan ? &g->plan : NULL, g->cfg.step_m,
+                        g->cfg.horizon_m, g->cfg.max_points);
+    if (!g->has_plan && ts != FSA_OK) {
         return 0;
     }
-    if (g->has_plan && off_plan(&w.track, st)) {
+    /* With the state (state_valid) and the config (fsa_governor_config_check)
+     * checked, a plan's track fails only where the plan cannot be evaluated
+     * at the vehicle: left, as a plan the vehicle is off. */
+    if (g->has_plan && (ts != FSA_OK || off_plan(&w.track, st))) {
         g->has_plan = 0;
         if (fsa_track_init(&w.track, st, NULL, g->cfg.step_m, g->cfg.horizon_m,
                            g->cfg.max_points) != FSA_OK) {

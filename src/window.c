@@ -153,21 +153,30 @@ fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_
     }
     tr->plan = plan;
     tr->step_m = step_m;
-    tr->x0_m = st->x_m;
-    tr->y0_m = st->y_m;
-    tr->psi0_rad = st->psi_rad;
-    tr->cos0 = cos(st->psi_rad);
-    tr->sin0 = sin(st->psi_rad);
     tr->curvature = 0.0;
     tr->s0_m = 0.0;
     avail = horizon_m;
     if (plan != NULL) {
+        /* The start point is evaluated once, here: the window's point 0
+         * (fsa_track_point) and the caller's check of it read it. */
         tr->s0_m = fsa_spline_nearest(plan, st->x_m, st->y_m);
+        if (fsa_spline_eval(plan, tr->s0_m, &tr->x0_m, &tr->y0_m, &tr->psi0_rad) != FSA_OK) {
+            return FSA_E_ARG;
+        }
+        tr->cos0 = 0.0; /* arc only */
+        tr->sin0 = 0.0;
         avail = plan->length_m - tr->s0_m < horizon_m ? plan->length_m - tr->s0_m : horizon_m;
-    } else if (fabs(st->speed_mps) >= FSA_WINDOW_MIN_ARC_SPEED) {
-        double c = st->yaw_rate_rps / st->speed_mps;
-        tr->curvature = c > FSA_WINDOW_MAX_CURVATURE ? FSA_WINDOW_MAX_CURVATURE
-                        : (c < -FSA_WINDOW_MAX_CURVATURE ? -FSA_WINDOW_MAX_CURVATURE : c);
+    } else {
+        tr->x0_m = st->x_m;
+        tr->y0_m = st->y_m;
+        tr->psi0_rad = st->psi_rad;
+        tr->cos0 = cos(st->psi_rad);
+        tr->sin0 = sin(st->psi_rad);
+        if (fabs(st->speed_mps) >= FSA_WINDOW_MIN_ARC_SPEED) {
+            double c = st->yaw_rate_rps / st->speed_mps;
+            tr->curvature = c > FSA_WINDOW_MAX_CURVATURE ? FSA_WINDOW_MAX_CURVATURE
+                            : (c < -FSA_WINDOW_MAX_CURVATURE ? -FSA_WINDOW_MAX_CURVATURE : c);
+        }
     }
     /* In doubles first: avail / step_m may exceed int's range (a tiny step
      * over a long horizon) and converting such a value is undefined. */
@@ -218,6 +227,12 @@ fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m,
         double s = tr->s0_m + d > end ? end : tr->s0_m + d;
         if (dist_m != NULL) {
             *dist_m = s - tr->s0_m;
+        }
+        if (k == 0) {
+            *x_m = tr->x0_m; /* fsa_spline_eval at s0_m, fsa_track_init's */
+            *y_m = tr->y0_m;
+            *psi_rad = tr->psi0_rad;
+            return FSA_OK;
         }
         return fsa_spline_eval(tr->plan, s, x_m, y_m, psi_rad);
     }

@@ -35,8 +35,11 @@ extern "C" {
 typedef struct fsa_track {
     const fsa_spline *plan; /**< NULL: follow the arc */
     double s0_m;            /**< plan: arc length of the start point */
-    double x0_m, y0_m, psi0_rad, curvature; /**< arc: start and curvature, 1/m */
-    double cos0, sin0;      /**< arc: cos and sin of psi0_rad (once, not per point) */
+    /** Start point (point 0), m, and heading there, rad: the vehicle's on
+     *  the arc; with a plan its point at s0_m (fsa_spline_eval, once) */
+    double x0_m, y0_m, psi0_rad;
+    double curvature;       /**< arc: curvature, 1/m (0 with a plan) */
+    double cos0, sin0;      /**< arc: cos and sin of psi0_rad (once, not per point); 0 with a plan */
     double step_m;          /**< horizontal spacing, m */
     int n;                  /**< points in the window */
 } fsa_track;
@@ -48,17 +51,20 @@ typedef struct fsa_track {
  * and horizon_m: horizontal arc length, m.
  * @return FSA_OK; FSA_E_ARG for a NULL tr or st, non-finite state, step or
  *         horizon not finite and > 0, max_points outside
- *         2..FSA_WINDOW_MAX_POINTS.
- * Cost: O(1) on the arc; with a plan, fsa_spline_nearest (O(spans)).
+ *         2..FSA_WINDOW_MAX_POINTS, or a plan the spline cannot evaluate
+ *         (fsa_spline_eval) at its point nearest the vehicle.
+ * Cost: O(1) on the arc; with a plan, fsa_spline_nearest (O(spans)) and
+ * one fsa_spline_eval (the start point, x0_m y0_m psi0_rad).
  */
 fsa_status fsa_track_init(fsa_track *tr, const fsa_vehicle_state *st, const fsa_spline *plan,
                           double step_m, double horizon_m, int max_points);
 
 /** Ground track (m) and heading (rad) of point k (0 <= k < n) and its
- *  horizontal distance from the start, m (dist_m may be NULL).
+ *  horizontal distance from the start, m (dist_m may be NULL); point 0 of
+ *  a plan is the one fsa_track_init evaluated.
  *  @return FSA_OK; FSA_E_ARG for a NULL tr or output, k outside 0 .. n-1,
  *          or a plan the spline cannot evaluate (fsa_spline_eval). O(log
- *          knots) with a plan, O(1) on the arc. */
+ *          knots) with a plan (O(1) at k = 0), O(1) on the arc. */
 fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m, double *psi_rad,
                            double *dist_m);
 
