@@ -60,17 +60,6 @@ static int band_extent(const fsa_polygon *p, double slope, double tol, fsa_inter
     return out->lo <= out->hi;
 }
 
-/* One step of the pass (fsa/reach.h): band_extent with the slope and
- * tolerance the pass computes for this ds, so the same bits. */
-int fsa_reach_step(const fsa_polygon *p, double ds, fsa_interval next, fsa_interval *out)
-{
-    double slope = 2.0 * ds;
-    if (p == NULL || out == NULL) {
-        return 0;
-    }
-    return band_extent(p, slope, EPS * sqrt(1.0 + slope * slope), next, out);
-}
-
 /* Where the pass reads the window: the caller's callbacks with arc
  * lengths (in) or with steps (steps), or arrays omega[k], s[k] read in
  * place (both NULL). */

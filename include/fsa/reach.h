@@ -50,17 +50,6 @@ fsa_status fsa_reach_backward(const fsa_reach_input *in, int n, double x_end, fs
                               int *first_empty);
 
 /**
- * One step of the backward pass: K_k from Omega_k (p), ds = s_{k+1} - s_k
- * (m, >= 0; 0 with next = [0, x_end] for the terminal point) and K_{k+1}
- * (next), exactly as fsa_reach_backward computes it (a caller that keeps
- * controllable sets between updates re-runs only the steps whose inputs
- * changed: fsa_governor_update). Writes *out (lo clamped at 0).
- * @return 1 if K_k is not empty, 0 if it is (or p or out is NULL).
- * Cost: one pass over p's edges.
- */
-int fsa_reach_step(const fsa_polygon *p, double ds, fsa_interval next, fsa_interval *out);
-
-/**
  * Controllable sets where every point's window runs to the next impassable
  * point: the backward pass, restarted with x_end = 0 just before each point
  * whose K comes out empty (docs/model.md §Governor: "point k is impassable ... end the
