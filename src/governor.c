@@ -1091,9 +1091,13 @@ static void binding(const fsa_governor *g, int n, fsa_reason end_reason, fsa_gov
 
 /* The accelerations allowed at window point k with sd^2 x0, ds before
  * point k + 1 (now: k = 0, x0 = v^2, the whole first segment), and the
- * overspeed case (forced by over: the state left a K on its way there). */
+ * overspeed case (forced by over: the state left a K on its way there).
+ * own: the slice of the vehicle's own point at its own speed (own_slice)
+ * where (k, x0) is another state (the predicted one, latency_output); NULL
+ * where it is that state (its slice is the one taken here) or the slice
+ * is empty. */
 static void accel_at(const fsa_governor *g, int n, int k, double x0, double ds, int over,
-                     fsa_governor_output *out)
+                     const fsa_interval *own, fsa_governor_output *out)
 {
     fsa_polygon om;
     fsa_interval next;
@@ -1122,7 +1126,14 @@ static void accel_at(const fsa_governor *g, int n, int k, double x0, double ds, 
      * accelerating loads the rear pair), every admissible motion runs on to
      * the top and past it: the vehicle holds its speed instead (flat-circle:
      * intervals of [1.2, 2.5] m/s^2 took it from 6.1 to 6.5 m/s, past the
-     * exact top 6.26, and tipped it). */
+     * exact top 6.26, and tipped it).
+     * Where these leave no braking at the state taken here (the predicted
+     * one) but the vehicle's own point allows some at its own speed (own),
+     * the range is that point's braking [lo, min(hi, 0)]: a hold keeps the
+     * vehicle over caps that fall to a stop ahead until only braking
+     * harder than the FSA allows is left (flat-circle, docs/results.md
+     * section 9.5: 30 hold frames over caps falling 5.98 -> 2.77 m/s, then
+     * -6.01 m/s^2 and a wheel off). */
     out->flags |= FSA_GOV_F_OVERSPEED;
     top = fsa_polygon_max_x(&om, NULL, NULL);
     x0 = x0 < top ? x0 : top;
@@ -1134,6 +1145,11 @@ static void accel_at(const fsa_governor *g, int n, int k, double x0, double ds, 
         if (!fsa_polygon_u_range_at(&om, x0, 1e-9 * (1.0 + x0), &lo, &hi)) {
             lo = hi = 0.0;
         }
+    }
+    if (lo >= 0.0 && own != NULL && own->lo < 0.0) {
+        out->sdd_min_mps2 = own->lo;
+        out->sdd_max_mps2 = own->hi < 0.0 ? own->hi : 0.0;
+        return;
     }
     /* (next only takes the x-range: it is not used past this point) */
     if (lo > 0.0 && fsa_polygon_x_range_at(&om, 0.0, 1e-9, &next.lo, &next.hi)) {
@@ -1222,39 +1238,29 @@ static void predict(const fsa_governor *g, int n, double v0, double t_s, predict
     p->x = x;
 }
 
-/* Narrow [sdd_min, sdd_max] to what point 0's FSA allows at the pose's own
- * sd^2 x0, unless that leaves nothing. The predicted state is the fastest
- * and farthest the vehicle can be when it obeys; a vehicle that did not
- * accelerate flat out is behind it, nearer the pose, so the interval must
- * hold there too (hill-crater: the predicted point 1.5 m up the path
- * allowed 7.2 m/s^2 where the vehicle's own point allowed under 7.0).
- * One exception widens instead: an overspeed that the predicted state
- * leaves without braking, where the vehicle's own point allows some. */
-static void within_point0(const fsa_governor *g, double x0, fsa_governor_output *out)
+/* The slice of point 0's FSA at the pose's own sd^2 x0 (at its top beyond
+ * it): what the vehicle's own point allows at its own speed; 0 if empty. */
+static int own_slice(const fsa_governor *g, double x0, fsa_interval *own)
 {
     fsa_polygon p;
-    double lo, hi, top;
+    double top;
     window_polygon(g, 0, &p);
     top = fsa_polygon_max_x(&p, NULL, NULL);
     x0 = x0 < top ? x0 : top;
-    if (!fsa_polygon_u_range_at(&p, x0, 1e-9 * (1.0 + x0), &lo, &hi)) {
-        return;
-    }
-    if ((out->flags & FSA_GOV_F_OVERSPEED) && out->sdd_min_mps2 >= 0.0 && lo < 0.0) {
-        /* Overspeed, and the predicted state's rule gave no braking (its
-         * slice is accelerations only: an apex's hold, or accelerating
-         * loads the rear pair), while the vehicle's own point allows
-         * braking: brake as that point allows. Holding instead keeps the
-         * vehicle over caps that fall to a stop ahead until only braking
-         * harder than the FSA allows is left (flat-circle, docs/results.md
-         * section 9.3: 30 hold frames over caps falling 5.98 -> 2.77 m/s,
-         * then -6.01 m/s^2 and a wheel off). */
-        out->sdd_min_mps2 = lo;
-        out->sdd_max_mps2 = hi < 0.0 ? hi : 0.0;
-        return;
-    }
-    lo = lo > out->sdd_min_mps2 ? lo : out->sdd_min_mps2;
-    hi = hi < out->sdd_max_mps2 ? hi : out->sdd_max_mps2;
+    return fsa_polygon_u_range_at(&p, x0, 1e-9 * (1.0 + x0), &own->lo, &own->hi);
+}
+
+/* Narrow [sdd_min, sdd_max] to the vehicle's own point's slice own, unless
+ * that leaves nothing. The predicted state is the fastest and farthest the
+ * vehicle can be when it obeys; a vehicle that did not accelerate flat out
+ * is behind it, nearer the pose, so the interval must hold there too
+ * (hill-crater: the predicted point 1.5 m up the path allowed 7.2 m/s^2
+ * where the vehicle's own point allowed under 7.0). An overspeed braking
+ * range accel_at took from own is inside own already. */
+static void within_point0(const fsa_interval *own, fsa_governor_output *out)
+{
+    double lo = own->lo > out->sdd_min_mps2 ? own->lo : out->sdd_min_mps2;
+    double hi = own->hi < out->sdd_max_mps2 ? own->hi : out->sdd_max_mps2;
     if (lo <= hi) {
         out->sdd_min_mps2 = lo;
         out->sdd_max_mps2 = hi;
@@ -1266,6 +1272,8 @@ static void latency_output(const fsa_governor *g, int n, const fsa_vehicle_state
                            int64_t now_us, fsa_governor_output *out)
 {
     predicted p;
+    fsa_interval own;
+    int has_own;
     /* |now - stamp| is bounded by the age checks, so no overflow. */
     double t = ((double)(now_us - st->stamp_us) + (double)g->cfg.actuation_latency_us) * 1e-6;
     double ds;
@@ -1280,8 +1288,11 @@ static void latency_output(const fsa_governor *g, int n, const fsa_vehicle_state
     if (!(ds > 1e-9)) {
         ds = p.k + 1 < n ? win_at(g, p.k + 1)->s_m - win_at(g, p.k)->s_m : 1.0;
     }
-    accel_at(g, n, p.k, p.x, ds, p.over, out);
-    within_point0(g, st->speed_mps * st->speed_mps, out);
+    has_own = own_slice(g, st->speed_mps * st->speed_mps, &own);
+    accel_at(g, n, p.k, p.x, ds, p.over, has_own ? &own : NULL, out);
+    if (has_own) {
+        within_point0(&own, out);
+    }
 }
 
 static int state_valid(const fsa_vehicle_state *st)
@@ -1442,6 +1453,6 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
         return FSA_OK;
     }
     accel_at(g, n, 0, st->speed_mps * st->speed_mps, win_at(g, 1)->s_m - win_at(g, 0)->s_m, 0,
-             out);
+             NULL, out);
     return FSA_OK;
 }

@@ -250,7 +250,7 @@ static void test_observer_resistance(void **state)
  * fall towards the stop ahead, the predicted state (the top of the turn's
  * FSA, whose slice is accelerations only) must not turn an overspeed into
  * a hold while the vehicle's own point allows braking (governor.c,
- * within_point0): held at 6 m/s over caps falling to 2.8 m/s, the vehicle
+ * accel_at's overspeed rule): held at 6 m/s over caps falling to 2.8 m/s, the vehicle
  * was left only braking harder than the FSA allows, left it on one tick
  * and lifted a wheel (docs/results.md section 9.3). Now the lap completes
  * and no tick leaves the exact model's FSA; the open-loop force through
