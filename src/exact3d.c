@@ -4,6 +4,7 @@
  * 2008, section IV: inner and outer polygons, refine the edge with the
  * largest gap). */
 #include "fsa/exact3d.h"
+#include "fsa/internal/valid_vehicle.h"
 #include "fsa/wheel.h"
 
 #include <math.h>
@@ -39,13 +40,14 @@ static int finite3(fsa_vec3 p) { return isfinite(p.x) && isfinite(p.y) && isfini
 
 /* ---- The problem in the body frame ------------------------------------ */
 
-fsa_status fsa_x3_build(const fsa_vehicle *v, const fsa_path_point *pt, int n_contacts,
-                        const fsa_vec3 *contact_w, const fsa_vec3 *normal_w, fsa_x3_problem *out)
+fsa_status fsa_x3_build_valid(const fsa_vehicle *v, const fsa_path_point *pt, int n_contacts,
+                              const fsa_vec3 *contact_w, const fsa_vec3 *normal_w,
+                              fsa_x3_problem *out)
 {
     const fsa_mat3 *R;
     int i;
     if (v == NULL || pt == NULL || contact_w == NULL || normal_w == NULL || out == NULL ||
-        fsa_vehicle_validate(v) != FSA_OK || pt->status != FSA_OK || n_contacts < 1 ||
+        pt->status != FSA_OK || n_contacts < 1 ||
         n_contacts > FSA_X3_MAX_CONTACTS ||
         (n_contacts < FSA_WHEELS && v->load_reserve != 0.0)) { /* no static shares */
         return FSA_E_ARG;
@@ -81,13 +83,33 @@ fsa_status fsa_x3_build(const fsa_vehicle *v, const fsa_path_point *pt, int n_co
                : FSA_E_ARG;
 }
 
-fsa_status fsa_x3_build_tricycle(const fsa_vehicle *v, const fsa_path_point *pt,
-                                 fsa_x3_problem *out)
+fsa_status fsa_x3_build(const fsa_vehicle *v, const fsa_path_point *pt, int n_contacts,
+                        const fsa_vec3 *contact_w, const fsa_vec3 *normal_w, fsa_x3_problem *out)
+{
+    /* A caller's vehicle, validated at every call (the governor's once:
+     * fsa/internal/valid_vehicle.h). */
+    if (v == NULL || fsa_vehicle_validate(v) != FSA_OK) {
+        return FSA_E_ARG;
+    }
+    return fsa_x3_build_valid(v, pt, n_contacts, contact_w, normal_w, out);
+}
+
+fsa_status fsa_x3_build_tricycle_valid(const fsa_vehicle *v, const fsa_path_point *pt,
+                                       fsa_x3_problem *out)
 {
     if (pt == NULL) {
         return FSA_E_ARG;
     }
-    return fsa_x3_build(v, pt, FSA_WHEELS, pt->pose.contact, pt->pose.normal, out);
+    return fsa_x3_build_valid(v, pt, FSA_WHEELS, pt->pose.contact, pt->pose.normal, out);
+}
+
+fsa_status fsa_x3_build_tricycle(const fsa_vehicle *v, const fsa_path_point *pt,
+                                 fsa_x3_problem *out)
+{
+    if (v == NULL || fsa_vehicle_validate(v) != FSA_OK) {
+        return FSA_E_ARG;
+    }
+    return fsa_x3_build_tricycle_valid(v, pt, out);
 }
 
 /* A ball wheel of radius r centred at centre: its contact and normal on
@@ -147,8 +169,8 @@ fsa_status fsa_x3_wheels4(const fsa_vehicle *v, const fsa_pose *pose, const fsa_
     return FSA_OK;
 }
 
-fsa_status fsa_x3_build_four(const fsa_vehicle *v, const fsa_path_point *pt,
-                             const fsa_terrain *terrain, fsa_x3_problem *out)
+fsa_status fsa_x3_build_four_valid(const fsa_vehicle *v, const fsa_path_point *pt,
+                                   const fsa_terrain *terrain, fsa_x3_problem *out)
 {
     fsa_vec3 c[FSA_X3_WHEELS4], n[FSA_X3_WHEELS4];
     fsa_status st;
@@ -156,7 +178,18 @@ fsa_status fsa_x3_build_four(const fsa_vehicle *v, const fsa_path_point *pt,
         return FSA_E_ARG;
     }
     st = fsa_x3_wheels4(v, &pt->pose, terrain, c, n);
-    return st == FSA_OK ? fsa_x3_build(v, pt, FSA_X3_WHEELS4, c, n, out) : st;
+    return st == FSA_OK ? fsa_x3_build_valid(v, pt, FSA_X3_WHEELS4, c, n, out) : st;
+}
+
+fsa_status fsa_x3_build_four(const fsa_vehicle *v, const fsa_path_point *pt,
+                             const fsa_terrain *terrain, fsa_x3_problem *out)
+{
+    /* Validated before its wheels are placed: an invalid vehicle is
+     * FSA_E_ARG whatever terrain its wheels would land on. */
+    if (v == NULL || fsa_vehicle_validate(v) != FSA_OK) {
+        return FSA_E_ARG;
+    }
+    return fsa_x3_build_four_valid(v, pt, terrain, out);
 }
 
 /* ---- The LP ------------------------------------------------------------ */

@@ -1,6 +1,7 @@
 /* Per-point FSA and stability margins (see fsa/fsa.h; paper section VII,
  * docs/model.md §Half-planes). */
 #include "fsa/fsa.h"
+#include "fsa/internal/valid_vehicle.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -164,11 +165,12 @@ static void eval_total(double sdd_box, fsa_point_result *out)
     out->m = fsa_margins_of(&out->total, sdd_box, 1);
 }
 
-/* Arguments common to both evaluations; the sdd box in *sdd_box. */
+/* Arguments common to both evaluations, for a validated v; the sdd box in
+ * *sdd_box. */
 static fsa_status check_point(const fsa_vehicle *v, const fsa_path_point *pt,
                               const fsa_options *opt, double *sdd_box)
 {
-    if (v == NULL || pt == NULL || fsa_vehicle_validate(v) != FSA_OK || pt->status != FSA_OK) {
+    if (v == NULL || pt == NULL || pt->status != FSA_OK) {
         return FSA_E_ARG;
     }
     *sdd_box = opt != NULL ? opt->sdd_box_mps2 : FSA_SDD_BOX_DEFAULT;
@@ -180,7 +182,8 @@ fsa_status fsa_eval_point(const fsa_vehicle *v, const fsa_path_point *pt, const 
 {
     double sdd_box;
     int p;
-    if (out == NULL || check_point(v, pt, opt, &sdd_box) != FSA_OK) {
+    if (out == NULL || v == NULL || fsa_vehicle_validate(v) != FSA_OK ||
+        check_point(v, pt, opt, &sdd_box) != FSA_OK) {
         return FSA_E_ARG;
     }
     out->status = FSA_OK;
@@ -284,8 +287,9 @@ static fsa_status apply_plane_rule(const fsa_vehicle *v, const fsa_path_point *p
     return clip_planes(v, pt, sdd_box, g, 0, FSA_PLANES - 1, total);
 }
 
-fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
-                                const fsa_options *opt, fsa_polygon *total, int *dsm_plane)
+fsa_status fsa_eval_point_total_valid(const fsa_vehicle *v, const fsa_path_point *pt,
+                                      const fsa_options *opt, fsa_polygon *total,
+                                      int *dsm_plane)
 {
     double sdd_box;
     fsa_status st;
@@ -301,4 +305,15 @@ fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
         *dsm_plane = fsa_dsm_label(total, v->v_max_mps * v->v_max_mps);
     }
     return st;
+}
+
+fsa_status fsa_eval_point_total(const fsa_vehicle *v, const fsa_path_point *pt,
+                                const fsa_options *opt, fsa_polygon *total, int *dsm_plane)
+{
+    /* A caller's vehicle, validated at every call (the governor's once:
+     * fsa/internal/valid_vehicle.h). */
+    if (v != NULL && fsa_vehicle_validate(v) != FSA_OK) {
+        return FSA_E_ARG;
+    }
+    return fsa_eval_point_total_valid(v, pt, opt, total, dsm_plane);
 }

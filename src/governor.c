@@ -1,6 +1,7 @@
 /* The onboard speed governor (see fsa/governor.h; docs/model.md
  * §Governor). */
 #include "fsa/governor.h"
+#include "fsa/internal/valid_vehicle.h"
 #include "fsa/internal/window.h"
 
 #include <math.h>
@@ -652,11 +653,14 @@ static fsa_status eval_total(fsa_governor *g, const fsa_path_point *p, double st
     const fsa_options *opt = &g->cfg.options;
     (void)step_m; /* no conditioning: no box */
 #endif
+    /* g->cfg.vehicle passed fsa_governor_config_check (fsa_governor_init)
+     * and is not changed after: not validated again per point. */
 #if FSA_GOV_EXACT3D
-    return fsa_model_eval_total(&g->cfg.vehicle, p, &g->map, opt, &g->x3, total, dsm_plane, exact);
+    return fsa_model_eval_total_valid(&g->cfg.vehicle, p, &g->map, opt, &g->x3, total, dsm_plane,
+                                      exact);
 #else
     *exact = 1;
-    return fsa_eval_point_total(&g->cfg.vehicle, p, opt, total, dsm_plane);
+    return fsa_eval_point_total_valid(&g->cfg.vehicle, p, opt, total, dsm_plane);
 #endif
 }
 

@@ -1,5 +1,6 @@
 /* The total FSA under a vehicle's model choice (see fsa/model.h). */
 #include "fsa/model.h"
+#include "fsa/internal/valid_vehicle.h"
 
 #include <stddef.h>
 
@@ -25,7 +26,7 @@ fsa_status fsa_model_x3_problem(const fsa_vehicle *v, const fsa_path_point *pt,
                                                   : fsa_x3_build_tricycle(v, pt, out);
 }
 
-/* The exact model's FSA into total; its status. */
+/* The exact model's FSA into total for a validated v; its status. */
 static fsa_status eval_exact(const fsa_vehicle *v, const fsa_path_point *pt,
                              const fsa_terrain *terrain, const fsa_options *opt, fsa_x3_work *work,
                              fsa_polygon *total, int *exact)
@@ -37,7 +38,8 @@ static fsa_status eval_exact(const fsa_vehicle *v, const fsa_path_point *pt,
     if (work == NULL) {
         return FSA_E_ARG;
     }
-    st = fsa_model_x3_problem(v, pt, terrain, &prob);
+    st = v->model.contacts == FSA_CONTACTS_FOUR ? fsa_x3_build_four_valid(v, pt, terrain, &prob)
+                                                : fsa_x3_build_tricycle_valid(v, pt, &prob);
     if (st != FSA_OK) {
         return st;
     }
@@ -51,25 +53,11 @@ static fsa_status eval_exact(const fsa_vehicle *v, const fsa_path_point *pt,
     return st;
 }
 
-fsa_status fsa_model_eval_total(const fsa_vehicle *v, const fsa_path_point *pt,
-                                const fsa_terrain *terrain, const fsa_options *opt,
-                                fsa_x3_work *work, fsa_polygon *total, int *limit, int *exact)
+/* The outputs of fsa_model_eval_total for status st: on an error the FSA
+ * emptied and unlabelled. */
+static fsa_status finish(fsa_status st, int lim, int conv, fsa_polygon *total, int *limit,
+                         int *exact)
 {
-    int lim = FSA_LIMIT_NONE, conv = 1;
-    fsa_status st;
-    if (v == NULL || total == NULL) {
-        return FSA_E_ARG;
-    }
-    total->n = 0;
-    if (v->model.kind == FSA_MODEL_EXACT3D) {
-        st = fsa_vehicle_validate(v) == FSA_OK ? eval_exact(v, pt, terrain, opt, work, total, &conv)
-                                               : FSA_E_ARG;
-        if (st == FSA_OK) {
-            lim = fsa_dsm_label(total, v->v_max_mps * v->v_max_mps);
-        }
-    } else {
-        st = fsa_eval_point_total(v, pt, opt, total, &lim);
-    }
     if (st != FSA_OK) {
         total->n = 0;
         lim = FSA_LIMIT_NONE;
@@ -81,4 +69,38 @@ fsa_status fsa_model_eval_total(const fsa_vehicle *v, const fsa_path_point *pt,
         *exact = conv;
     }
     return st;
+}
+
+fsa_status fsa_model_eval_total_valid(const fsa_vehicle *v, const fsa_path_point *pt,
+                                      const fsa_terrain *terrain, const fsa_options *opt,
+                                      fsa_x3_work *work, fsa_polygon *total, int *limit,
+                                      int *exact)
+{
+    int lim = FSA_LIMIT_NONE, conv = 1;
+    fsa_status st;
+    if (v == NULL || total == NULL) {
+        return FSA_E_ARG;
+    }
+    total->n = 0;
+    if (v->model.kind == FSA_MODEL_EXACT3D) {
+        st = eval_exact(v, pt, terrain, opt, work, total, &conv);
+        if (st == FSA_OK) {
+            lim = fsa_dsm_label(total, v->v_max_mps * v->v_max_mps);
+        }
+    } else {
+        st = fsa_eval_point_total_valid(v, pt, opt, total, &lim);
+    }
+    return finish(st, lim, conv, total, limit, exact);
+}
+
+fsa_status fsa_model_eval_total(const fsa_vehicle *v, const fsa_path_point *pt,
+                                const fsa_terrain *terrain, const fsa_options *opt,
+                                fsa_x3_work *work, fsa_polygon *total, int *limit, int *exact)
+{
+    /* A caller's vehicle, validated at every call (the governor's once:
+     * fsa/internal/valid_vehicle.h). */
+    if (v != NULL && total != NULL && fsa_vehicle_validate(v) != FSA_OK) {
+        return finish(FSA_E_ARG, FSA_LIMIT_NONE, 1, total, limit, exact);
+    }
+    return fsa_model_eval_total_valid(v, pt, terrain, opt, work, total, limit, exact);
 }

@@ -27,6 +27,7 @@
 #include <time.h>
 
 #include "fsa/exact3d.h"
+#include "fsa/model.h"
 #include "fsa/fsa.h"
 #include "fsa/lp.h"
 
@@ -636,6 +637,12 @@ static void test_four_wheel_terrain(void **state)
     assert_close_abs(b.contact[FSA_X3_FR].r.x, v.cg_behind_front_m, 1e-12);
     pt.pose.c.x = 100.0; /* off the map */
     assert_int_equal(fsa_x3_build_four(&v, &pt, &t, &a), FSA_E_UNKNOWN_TERRAIN);
+    /* An invalid vehicle is refused before its wheels are placed: the
+     * argument error, not the terrain's (which its geometry would decide:
+     * a wheelbase past the bounds puts the rear pair anywhere). */
+    v.mass_kg = 0.0;
+    assert_int_equal(fsa_x3_build_four(&v, &pt, &t, &a), FSA_E_ARG);
+    assert_int_equal(fsa_model_x3_problem(&v, &pt, &t, &a), FSA_E_ARG);
 }
 
 /* ---- Cost per point (printed, not asserted) ------------------------------ */

@@ -13,6 +13,7 @@
 #include "fsa/pose.h"
 #include "fsa/reach.h"
 #include "fsa/terrain.h"
+#include "fsa/internal/valid_vehicle.h"
 #include "fsa/internal/window.h"
 #include "world.h"
 
@@ -183,6 +184,67 @@ static void test_vehicle_bounds(void **state)
     v.mu_y = 0.0;
     v.v_max_mps = 1e9;
     assert_int_equal(fsa_vehicle_validate(&v), FSA_OK);
+}
+
+/* A caller's vehicle is validated at every public evaluation (the case
+ * above, v_max 1e200: its v_max^2 overflows the FSA's box), the
+ * governor's once, at configuration (fsa/internal/valid_vehicle.h: its
+ * per-point route does not validate again). For a valid vehicle the two
+ * routes give the same polygon bit for bit under each model (quasi-3D,
+ * exact tricycle, exact four wheels); the invalid one is refused by every
+ * public entry, the FSA emptied and unlabelled. */
+static fsa_x3_work g_work;
+
+static void assert_same_polygon(const fsa_polygon *a, const fsa_polygon *b)
+{
+    assert_true(a->n >= 3);
+    assert_int_equal(a->n, b->n);
+    assert_memory_equal(a->u, b->u, (size_t)a->n * sizeof a->u[0]);
+    assert_memory_equal(a->x, b->x, (size_t)a->n * sizeof a->x[0]);
+}
+
+static void test_vehicle_checked_per_call(void **state)
+{
+    int m;
+    (void)state;
+    for (m = 0; m < 3; ++m) {
+        fsa_vehicle v = fsa_vehicle_default(), bad;
+        fsa_path_point pt = flat_point(&v);
+        fsa_polygon a, b;
+        fsa_x3_problem p;
+        int la = -2, lb = -3, ea = -2, eb = -3;
+        if (m > 0) {
+            v.model.kind = FSA_MODEL_EXACT3D;
+            v.model.contacts = m == 1 ? FSA_CONTACTS_TRICYCLE : FSA_CONTACTS_FOUR;
+        }
+        assert_int_equal(fsa_vehicle_validate(&v), FSA_OK);
+        assert_int_equal(fsa_model_eval_total(&v, &pt, NULL, NULL, &g_work, &a, &la, &ea), FSA_OK);
+        assert_int_equal(fsa_model_eval_total_valid(&v, &pt, NULL, NULL, &g_work, &b, &lb, &eb),
+                         FSA_OK);
+        assert_same_polygon(&a, &b);
+        assert_int_equal(la, lb);
+        assert_int_equal(ea, eb);
+        if (m == 0) {
+            assert_int_equal(fsa_eval_point_total(&v, &pt, NULL, &a, &la), FSA_OK);
+            assert_int_equal(fsa_eval_point_total_valid(&v, &pt, NULL, &b, &lb), FSA_OK);
+            assert_same_polygon(&a, &b);
+            assert_int_equal(la, lb);
+        } else {
+            assert_int_equal(fsa_model_x3_problem(&v, &pt, NULL, &p), FSA_OK);
+        }
+        bad = v;
+        bad.v_max_mps = 1e200;
+        b.n = 5;
+        assert_int_equal(fsa_model_eval_total(&bad, &pt, NULL, NULL, &g_work, &b, &lb, NULL),
+                         FSA_E_ARG);
+        assert_int_equal(b.n, 0);
+        assert_int_equal(lb, FSA_LIMIT_NONE);
+        assert_int_equal(fsa_eval_point_total(&bad, &pt, NULL, &b, NULL), FSA_E_ARG);
+        assert_int_equal(fsa_model_x3_problem(&bad, &pt, NULL, &p), FSA_E_ARG);
+        assert_int_equal(m == 2 ? fsa_x3_build_four(&bad, &pt, NULL, &p)
+                                : fsa_x3_build_tricycle(&bad, &pt, &p),
+                         FSA_E_ARG);
+    }
 }
 
 /* fuzz_eval: an sdd box of 1e308 passed (finite) and clipping it made
@@ -781,6 +843,7 @@ int main(void)
         cmocka_unit_test(test_governor_extreme_stamps),
         cmocka_unit_test(test_tiny_step_window),
         cmocka_unit_test(test_vehicle_bounds),
+        cmocka_unit_test(test_vehicle_checked_per_call),
         cmocka_unit_test(test_argument_rules),
         cmocka_unit_test(test_sdd_box_bound),
         cmocka_unit_test(test_reach_profile_restart),

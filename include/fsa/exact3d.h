@@ -222,9 +222,11 @@ fsa_status fsa_x3_build_tricycle(const fsa_vehicle *v, const fsa_path_point *pt,
 fsa_status fsa_x3_wheels4(const fsa_vehicle *v, const fsa_pose *pose, const fsa_terrain *terrain,
                           fsa_vec3 contact_w[FSA_X3_WHEELS4], fsa_vec3 normal_w[FSA_X3_WHEELS4]);
 
-/** fsa_x3_wheels4 then fsa_x3_build: the four-wheeler at pt.
- *  @return FSA_OK; FSA_E_ARG (NULL, as fsa_x3_build); FSA_E_UNKNOWN_TERRAIN
- *          when a wheel stands on unknown terrain. O(1), as
+/** fsa_x3_wheels4 then fsa_x3_build: the four-wheeler at pt (the vehicle
+ *  validated first).
+ *  @return FSA_OK; FSA_E_ARG (NULL or an invalid vehicle, whatever the
+ *          terrain; as fsa_x3_build); FSA_E_UNKNOWN_TERRAIN when a wheel
+ *          of a valid vehicle stands on unknown terrain. O(1), as
  *          fsa_x3_wheels4. */
 fsa_status fsa_x3_build_four(const fsa_vehicle *v, const fsa_path_point *pt,
                              const fsa_terrain *terrain, fsa_x3_problem *out);
