@@ -399,13 +399,33 @@ static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx,
     return n >= in_map ? now : code_max(now, c->codes[slot]);
 }
 
+/* The code of every block a tile's map cells i0..i1 x j0..j1 touch, from
+ * c with kernels k (NULL: exact data), into codes; a block whose code
+ * changes is marked changed. */
+static void code_blocks(const ctx *c, const kernels *k, fsa_cond_code *codes, int32_t i0,
+                        int32_t i1, int32_t j0, int32_t j1)
+{
+    fsa_terrain *t = c->t;
+    int32_t bx, by, B = FSA_STAMP_BLOCK;
+    for (by = floor_div(t->gy0 + j0, B); by <= floor_div(t->gy0 + j1, B); ++by) {
+        for (bx = floor_div(t->gx0 + i0, B); bx <= floor_div(t->gx0 + i1, B); ++bx) {
+            int32_t slot = block_index(t, bx, by);
+            fsa_cond_code now = condition_block(c, k, bx, by);
+            if (now != codes[slot]) {
+                codes[slot] = now;
+                block_changed(t, bx, by);
+            }
+        }
+    }
+}
+
 fsa_status fsa_cond_ingest(fsa_terrain *t, fsa_cond_code *codes, const fsa_tile *tile,
                            double sigma_m, int32_t *written)
 {
     fsa_status st;
     ctx c;
     kernels k;
-    int32_t bx, by, B = FSA_STAMP_BLOCK, i0, i1, j0, j1;
+    int32_t i0, i1, j0, j1;
     if (t == NULL || codes == NULL || t->blocks == NULL || !(sigma_m >= 0.0) ||
         !(sigma_m <= FSA_COND_SIGMA_MAX_M)) {
         if (written != NULL) {
@@ -433,29 +453,11 @@ fsa_status fsa_cond_ingest(fsa_terrain *t, fsa_cond_code *codes, const fsa_tile 
     }
     if (!tile_noisy(tile, c.sigma2)) {
         /* exact data: the heights as written; the blocks it fills become exact */
-        for (by = floor_div(t->gy0 + j0, B); by <= floor_div(t->gy0 + j1, B); ++by) {
-            for (bx = floor_div(t->gx0 + i0, B); bx <= floor_div(t->gx0 + i1, B); ++bx) {
-                int32_t slot = block_index(t, bx, by);
-                fsa_cond_code now = condition_block(&c, NULL, bx, by);
-                if (now != codes[slot]) {
-                    codes[slot] = now;
-                    block_changed(t, bx, by);
-                }
-            }
-        }
+        code_blocks(&c, NULL, codes, i0, i1, j0, j1);
         return FSA_OK;
     }
     kernels_init(&k);
-    for (by = floor_div(t->gy0 + j0, B); by <= floor_div(t->gy0 + j1, B); ++by) {
-        for (bx = floor_div(t->gx0 + i0, B); bx <= floor_div(t->gx0 + i1, B); ++bx) {
-            int32_t slot = block_index(t, bx, by);
-            fsa_cond_code now = condition_block(&c, &k, bx, by);
-            if (now != codes[slot]) {
-                codes[slot] = now;
-                block_changed(t, bx, by);
-            }
-        }
-    }
+    code_blocks(&c, &k, codes, i0, i1, j0, j1);
     return FSA_OK;
 }
 
