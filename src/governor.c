@@ -26,6 +26,7 @@ fsa_governor_config fsa_governor_config_default(void)
     c.step_m = 0.25;
     c.horizon_m = 30.0;
     c.max_points = DEFAULT_POINTS < FSA_WINDOW_MAX_POINTS ? DEFAULT_POINTS : FSA_WINDOW_MAX_POINTS;
+    c.plan_spline = FSA_SPLINE_NATURAL;
     c.x_end_m2ps2 = 0.0;
     c.pose_max_age_us = 200000;
     c.terrain_max_age_us = 2000000;
@@ -57,7 +58,8 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
         !(c->x_end_m2ps2 >= 0.0) || !isfinite(c->x_end_m2ps2) || c->pose_max_age_us <= 0 ||
         c->terrain_max_age_us <= 0 || c->actuation_latency_us < 0 ||
         c->actuation_latency_us > FSA_GOV_MAX_LATENCY_US || !(c->options.sdd_box_mps2 > 0.0) ||
-        !(c->options.sdd_box_mps2 <= FSA_SDD_BOX_MAX)) {
+        !(c->options.sdd_box_mps2 <= FSA_SDD_BOX_MAX) ||
+        (c->plan_spline != FSA_SPLINE_NATURAL && c->plan_spline != FSA_SPLINE_LOCAL)) {
         return FSA_E_ARG;
     }
 #if FSA_GOV_CONDITION
@@ -169,6 +171,191 @@ static int same_vertices(const fsa_spline *sp, const double *xy, int n)
     return 1;
 }
 
+#if FSA_GOV_INCREMENTAL
+/* ---- A new local plan over the old one -------------------------------- */
+
+/* Whether vertex i of an n-vertex plan equals vertex j of the old plan,
+ * bit for bit. */
+static int same_vertex(const fsa_spline *old, int j, const double *xy, int i)
+{
+    return memcmp(&old->knots[j].x[0], &xy[2 * i], sizeof xy[0]) == 0 && // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+           memcmp(&old->knots[j].y[0], &xy[2 * i + 1], sizeof xy[0]) == 0; // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+}
+
+/* The first vertex of vertex v's shape stencil in an n-vertex local
+ * spline (fsa_spline_fit_local: v-1 .. v+1, one-sided at the ends, both
+ * vertices for n = 2) and its last, *hi. */
+static int shape_lo(int v, int n, int *hi)
+{
+    int lo = n == 2 ? 0 : (v == 0 ? 0 : (v == n - 1 ? n - 3 : v - 1));
+    *hi = lo + (n == 2 ? 1 : 2);
+    return lo;
+}
+
+/* Whether new vertex v's shape (tangent, curvature) is old vertex v + m's:
+ * the same stencil, shifted by m, inside the run r0 .. r1 of equal vertices. */
+static int same_shape(int v, int n, int n_old, int m, int r0, int r1)
+{
+    int hi, hi_old, lo = shape_lo(v, n, &hi), lo_old = shape_lo(v + m, n_old, &hi_old);
+    return lo >= r0 && hi <= r1 && lo + m == lo_old && hi + m == hi_old;
+}
+
+/* The longest run of new vertices equal to old ones at a shift m (new
+ * vertex i = old vertex i + m for i in *r0 .. *r1); 0 if none. O(n n_old). */
+static int vertex_run(const fsa_spline *old, const double *xy, int n, int *m, int *r0, int *r1)
+{
+    int best = 0, sh, i;
+    for (sh = -(n - 1); sh <= old->n - 1; ++sh) {
+        int run = 0;
+        for (i = 0; i < n; ++i) {
+            int j = i + sh;
+            run = (j >= 0 && j < old->n && same_vertex(old, j, xy, i)) ? run + 1 : 0;
+            if (run > best) {
+                best = run;
+                *m = sh;
+                *r1 = i;
+                *r0 = i - run + 1;
+            }
+        }
+    }
+    return best > 0;
+}
+
+/* The spans the new plan shares with the old (k_lo .. k_hi: their ends'
+ * shapes the same), the longest such run; 0 if none. */
+static int shared_spans(const fsa_spline *old, const double *xy, int n, int *m, int *k_lo,
+                        int *k_hi)
+{
+    int r0 = 0, r1 = -1, k, run = 0, best = 0;
+    if (!vertex_run(old, xy, n, m, &r0, &r1)) {
+        return 0;
+    }
+    for (k = r0; k < r1; ++k) {
+        run = same_shape(k, n, old->n, *m, r0, r1) && same_shape(k + 1, n, old->n, *m, r0, r1)
+                  ? run + 1 : 0;
+        if (run > best) {
+            best = run;
+            *k_hi = k;
+            *k_lo = k - run + 1;
+        }
+    }
+    return best > 0;
+}
+
+/* Whether lattice node j evaluates the same under both plans: strictly
+ * between either plan's first and last nodes (those sit at the plans' own
+ * ends), and at j * step inside the shared arc lengths [s_lo, s_hi) (on a
+ * shared span, with the same span boundaries around it). */
+typedef struct replan {
+    int32_t lo, hi;   /* nodes strictly inside both plans */
+    double s_lo, s_hi;
+    double step_m;
+} replan;
+
+static int node_same(const replan *r, int32_t j)
+{
+    double d = (double)j * r->step_m; /* as fsa_track_node */
+    return j > r->lo && j < r->hi && d >= r->s_lo && d < r->s_hi;
+}
+
+/* Whether nodes a .. b all evaluate the same. */
+static int nodes_same(const replan *r, int32_t a, int32_t b)
+{
+    int32_t j;
+    for (j = a; j <= b; ++j) {
+        if (!node_same(r, j)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Drop what the new plan changes: a kept node whose stencil (j-1 .. j+1,
+ * central in both plans: j is below both last nodes) or the pose chain of
+ * its first node is not the same, and a ring pose whose chain is not.
+ * K needs nothing here: a changed node in the window is evaluated again,
+ * and the pass re-runs from the window's end down past it (pass_reuse). */
+static int32_t keep_shared(fsa_governor *g, const replan *r)
+{
+    int32_t dropped = 0;
+    int i;
+    for (i = 0; i < FSA_GOV_NODES; ++i) {
+        int32_t j = g->node[i].j;
+        if (j != INT32_MIN &&
+            !nodes_same(r, (j - 1) - (j - 1) % FSA_GOV_POSE_CHAIN, j + 1)) {
+            g->node[i].j = INT32_MIN;
+            dropped++;
+        }
+    }
+    for (i = 0; i < 3; ++i) {
+        int32_t j = g->ring[i].j;
+        if (j != INT32_MIN && !nodes_same(r, j - j % FSA_GOV_POSE_CHAIN, j)) {
+            g->ring[i].j = INT32_MIN;
+            dropped++;
+        }
+    }
+    return dropped;
+}
+
+/* Nodes and ring poses kept now. */
+static int32_t kept_count(const fsa_governor *g)
+{
+    int32_t n = 0;
+    int i;
+    for (i = 0; i < FSA_GOV_NODES; ++i) {
+        n += g->node[i].j != INT32_MIN;
+    }
+    for (i = 0; i < 3; ++i) {
+        n += g->ring[i].j != INT32_MIN;
+    }
+    return n;
+}
+#endif
+
+/* Fit a local plan, carrying the old local plan's arc-length coordinates
+ * over the spans the two share and keeping the nodes on them (with
+ * FSA_GOV_INCREMENTAL; otherwise a fresh origin). */
+static fsa_status set_local_plan(fsa_governor *g, const double *xy, int n)
+{
+    fsa_status st;
+#if FSA_GOV_INCREMENTAL
+    double keep_s[FSA_GOV_PLAN_MAX_VERTICES];
+    int m = 0, k_lo = 0, k_hi = -1, v;
+    replan r;
+    int shared = g->has_plan && g->plan.kind == FSA_SPLINE_LOCAL && xy != NULL && n >= 2 &&
+                 n <= FSA_GOV_PLAN_MAX_VERTICES && shared_spans(&g->plan, xy, n, &m, &k_lo, &k_hi);
+    g->n_replan_dropped = kept_count(g);
+    if (shared) {
+        r.step_m = g->cfg.step_m;
+        r.lo = fsa_plan_begin_node(&g->plan, r.step_m);
+        r.hi = fsa_plan_end_node(&g->plan, r.step_m);
+        for (v = k_lo; v <= k_hi + 1; ++v) {
+            keep_s[v - k_lo] = g->plan.knots[v + m].s0_m;
+        }
+        st = fsa_spline_fit_local(&g->plan, g->knots, FSA_GOV_PLAN_MAX_VERTICES, xy, n, k_lo,
+                                  k_hi + 1, keep_s);
+        shared = st == FSA_OK && g->plan.knots[0].s0_m >= 0.0;
+        if (shared) {
+            int32_t lo = fsa_plan_begin_node(&g->plan, r.step_m);
+            int32_t hi = fsa_plan_end_node(&g->plan, r.step_m);
+            r.lo = lo > r.lo ? lo : r.lo;
+            r.hi = hi < r.hi ? hi : r.hi;
+            r.s_lo = keep_s[0];
+            r.s_hi = keep_s[k_hi + 1 - k_lo];
+            g->n_replan_dropped = keep_shared(g, &r);
+            g->has_plan = 1;
+            return FSA_OK;
+        }
+    }
+#endif
+    /* No run shared (or one that would start before the origin): a new one. */
+    g->has_plan = 0;
+    fsa_governor_invalidate(g);
+    st = fsa_spline_fit_local(&g->plan, g->knots, FSA_GOV_PLAN_MAX_VERTICES, xy, n, 0, 0, NULL);
+    g->has_plan = st == FSA_OK;
+    return st;
+}
+
 fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n)
 {
     fsa_status st;
@@ -176,10 +363,21 @@ fsa_status fsa_governor_set_plan(fsa_governor *g, const double *xy, int n)
         return FSA_E_ARG;
     }
     /* The same vertices again (a planner republishing its path) keep the
-     * lattice and so every kept node; any other plan moves the nodes. */
+     * lattice and so every kept node; any other natural plan moves the
+     * nodes (a global fit: every span moves), a local one only those on
+     * the spans it changes (set_local_plan). */
     if (g->has_plan && xy != NULL && n == g->plan.n && same_vertices(&g->plan, xy, n)) {
+#if FSA_GOV_INCREMENTAL
+        g->n_replan_dropped = 0;
+#endif
         return FSA_OK;
     }
+    if (g->cfg.plan_spline == FSA_SPLINE_LOCAL && n != 0) {
+        return set_local_plan(g, xy, n);
+    }
+#if FSA_GOV_INCREMENTAL
+    g->n_replan_dropped = kept_count(g);
+#endif
     g->has_plan = 0;
     fsa_governor_invalidate(g);
     if (n == 0) {
@@ -480,10 +678,13 @@ static posed *ring_at(sweep *w, int32_t j)
  * its first node. */
 static int32_t chain_start(const sweep *w, int32_t j)
 {
+    int32_t c, b;
     if (!w->g->has_plan) {
         return j < w->g->j1 ? j : w->g->j1; /* run_sweep set j1 */
     }
-    return j - j % FSA_GOV_POSE_CHAIN; /* j >= 0 */
+    c = j - j % FSA_GOV_POSE_CHAIN; /* j >= the plan's first node >= 0 */
+    b = fsa_plan_begin_node(&w->g->plan, w->g->cfg.step_m);
+    return c < b ? b : c; /* a local plan's first node (fsa_track_node) */
 }
 
 /* How many nodes before j (in its chain, at most 3) its solve starts from. */
@@ -575,7 +776,8 @@ static posed *pose_node(sweep *w, int32_t j)
     if (q->j == j) {
         return q;
     }
-    if (j < 0 || j > w->j_end) {
+    if (j < 0 || j > w->j_end ||
+        (w->g->has_plan && j < fsa_plan_begin_node(&w->g->plan, w->g->cfg.step_m))) {
         q->j = j;
         mark_unposed(q);
         return q;

@@ -5,12 +5,39 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Span k's cubic at local parameter du, and its squared distance from
- * (x, y): no arc-length inversion (the search runs in du). */
-static double span_d2(const fsa_spline_knot *kn, double du, double x, double y)
+/* A span's polynomials (fsa_spline_span_poly): the natural kind's cubic
+ * is read from its knot as it is, bit for bit. */
+typedef struct span_fn {
+    const fsa_spline_knot *kn; /* natural */
+    double cx[6], cy[6], h;    /* local: the quintic */
+    int local;
+} span_fn;
+
+static void span_fn_of(const fsa_spline *sp, int k, span_fn *f)
 {
-    double px = kn->x[0] + du * (kn->x[1] + du * (kn->x[2] + du * kn->x[3]));
-    double py = kn->y[0] + du * (kn->y[1] + du * (kn->y[2] + du * kn->y[3]));
+    f->kn = &sp->knots[k];
+    f->local = sp->kind == FSA_SPLINE_LOCAL;
+    if (f->local) {
+        (void)fsa_spline_span_poly(sp, k, f->cx, f->cy, &f->h);
+    } else {
+        f->h = sp->knots[k + 1].u - f->kn->u;
+    }
+}
+
+/* Span k's polynomial at local parameter du, and its squared distance from
+ * (x, y): no arc-length inversion (the search runs in du). */
+static double span_d2(const span_fn *f, double du, double x, double y)
+{
+    double px, py;
+    if (f->local) {
+        const double *a = f->cx, *b = f->cy;
+        px = a[0] + du * (a[1] + du * (a[2] + du * (a[3] + du * (a[4] + du * a[5]))));
+        py = b[0] + du * (b[1] + du * (b[2] + du * (b[3] + du * (b[4] + du * b[5]))));
+    } else {
+        const fsa_spline_knot *kn = f->kn;
+        px = kn->x[0] + du * (kn->x[1] + du * (kn->x[2] + du * kn->x[3]));
+        py = kn->y[0] + du * (kn->y[1] + du * (kn->y[2] + du * kn->y[3]));
+    }
     return (px - x) * (px - x) + (py - y) * (py - y);
 }
 
@@ -20,13 +47,15 @@ static double span_d2(const fsa_spline_knot *kn, double du, double x, double y)
 static double span_samples(const fsa_spline *sp, int k, double x, double y, double *best_d2,
                            double *gap)
 {
-    const fsa_spline_knot *kn = &sp->knots[k];
-    double h = sp->knots[k + 1].u - kn->u, best_u = 0.0, prev = 0.0;
+    span_fn f;
+    double h, best_u = 0.0, prev = 0.0;
     int i;
+    span_fn_of(sp, k, &f);
+    h = f.h;
     *best_d2 = INFINITY;
     *gap = 0.0;
     for (i = 0; i <= 8; ++i) {
-        double du = h * i / 8.0, d2 = span_d2(kn, du, x, y);
+        double du = h * i / 8.0, d2 = span_d2(&f, du, x, y);
         if (i > 0) {
             double len = fsa_spline_span_length(sp, k, du);
             *gap = len - prev > *gap ? len - prev : *gap;
@@ -46,21 +75,25 @@ static double span_samples(const fsa_spline *sp, int k, double x, double y, doub
 static double span_refine(const fsa_spline *sp, int k, double best_u, double x, double y,
                           double *best_d2)
 {
-    const fsa_spline_knot *kn = &sp->knots[k];
-    double h = sp->knots[k + 1].u - kn->u, a = best_u - h / 8.0, b = best_u + h / 8.0, u, d2;
+    span_fn f;
+    double h, a, b, u, d2;
     int it;
+    span_fn_of(sp, k, &f);
+    h = f.h;
+    a = best_u - h / 8.0;
+    b = best_u + h / 8.0;
     a = a < 0.0 ? 0.0 : a;
     b = b > h ? h : b;
     for (it = 0; it < 40; ++it) {
         double m1 = b - 0.618033988749895 * (b - a), m2 = a + 0.618033988749895 * (b - a);
-        if (span_d2(kn, m1, x, y) < span_d2(kn, m2, x, y)) {
+        if (span_d2(&f, m1, x, y) < span_d2(&f, m2, x, y)) {
             b = m2;
         } else {
             a = m1;
         }
     }
     u = 0.5 * (a + b);
-    d2 = span_d2(kn, u, x, y);
+    d2 = span_d2(&f, u, x, y);
     if (d2 < *best_d2) {
         *best_d2 = d2;
         best_u = u;
@@ -134,7 +167,7 @@ double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
         }
     }
     if (best_k < 0) {
-        return 0.0;
+        return sp->knots[0].s0_m;
     }
     best = sp->knots[best_k].s0_m + fsa_spline_span_length(sp, best_k, best);
     return best > sp->length_m ? sp->length_m : best;
@@ -239,6 +272,27 @@ static int32_t plan_end_node(const fsa_track *tr)
     return nd > (double)(INT32_MAX / 2) ? INT32_MAX / 2 : (int32_t)nd;
 }
 
+int32_t fsa_plan_begin_node(const fsa_spline *sp, double step_m)
+{
+    double nd;
+    if (sp == NULL || sp->n < 2 || !(sp->knots[0].s0_m > 0.0) || !(step_m > 0.0)) {
+        return 0; /* the natural kind: node 0 at the plan's start, 0 */
+    }
+    nd = floor((sp->knots[0].s0_m + FSA_LATTICE_GAP * step_m) / step_m + 1e-9);
+    return nd > (double)(INT32_MAX / 4) ? INT32_MAX / 4 : (int32_t)nd;
+}
+
+int32_t fsa_plan_end_node(const fsa_spline *sp, double step_m)
+{
+    fsa_track tr;
+    if (sp == NULL || sp->n < 2 || !(step_m > 0.0)) {
+        return 1;
+    }
+    tr.plan = sp;
+    tr.step_m = step_m;
+    return plan_end_node(&tr);
+}
+
 fsa_status fsa_track_nodes(const fsa_track *tr, double horizon_m, int max_points, int32_t *j1,
                            int32_t *j_last, int32_t *j_end)
 {
@@ -259,6 +313,10 @@ fsa_status fsa_track_nodes(const fsa_track *tr, double horizon_m, int max_points
     first = floor((tr->s0_m + FSA_LATTICE_GAP * tr->step_m) / tr->step_m) + 1.0;
     last = floor((tr->s0_m + horizon_m) / tr->step_m + 1e-9);
     first = first < 1.0 ? 1.0 : first;
+    if (tr->plan->knots[0].s0_m > 0.0) {
+        double b = (double)fsa_plan_begin_node(tr->plan, tr->step_m) + 1.0;
+        first = first < b ? b : first; /* a local plan whose start is past 0 */
+    }
     if (first > (double)*j_end) {
         *j1 = *j_end + 1;
         *j_last = *j_end;
@@ -286,10 +344,11 @@ fsa_status fsa_track_node(const fsa_track *tr, int32_t j, double *x_m, double *y
     d = (double)j * tr->step_m;
     if (tr->plan != NULL) {
         int32_t e = plan_end_node(tr);
-        if (j > e) {
+        int32_t b = tr->plan->knots[0].s0_m > 0.0 ? fsa_plan_begin_node(tr->plan, tr->step_m) : 0;
+        if (j > e || j < b) {
             return FSA_E_ARG;
         }
-        *s_m = j == e ? tr->plan->length_m : d;
+        *s_m = j == e ? tr->plan->length_m : (j == b && b > 0 ? tr->plan->knots[0].s0_m : d);
         return fsa_spline_eval(tr->plan, *s_m, x_m, y_m, psi_rad);
     }
     *s_m = d;

@@ -69,6 +69,13 @@ typedef struct fsa_governor_config {
     double step_m;            /**< window spacing (horizontal), m; default 0.25 */
     double horizon_m;         /**< look-ahead, m; default 30 */
     int32_t max_points;       /**< <= FSA_WINDOW_MAX_POINTS; default 256 (fewer if the build's bound is) */
+    /** The plan's spline (spline.h): FSA_SPLINE_NATURAL (default: a global
+     *  fit, any other plan re-evaluates every node) or FSA_SPLINE_LOCAL
+     *  (spans from their neighbouring vertices alone, arc lengths from an
+     *  origin a re-plan keeps: a new plan that shares a run of vertices,
+     *  bit for bit, with the old keeps the nodes on the spans that come out
+     *  the same, fsa_governor_set_plan). */
+    int32_t plan_spline;
     double x_end_m2ps2;       /**< sd^2 allowed at the horizon; default 0 */
     int64_t pose_max_age_us;  /**< default 200 000 */
     int64_t terrain_max_age_us; /**< default 2 000 000 */
@@ -184,6 +191,8 @@ typedef struct fsa_governor {
     uint64_t moved_seq;       /**< the map's seq when it last moved (recentred by a cell or more) */
     int32_t n_posed;          /**< pose solves the last update made (the rest were kept) */
     int32_t n_pass_steps;     /**< backward-pass steps it ran (the rest of K was kept) */
+    int32_t n_replan_dropped; /**< kept nodes and ring poses the last fsa_governor_set_plan
+                                   dropped (local spline; every one with the natural) */
 #endif
 #if FSA_GOV_CONDITION
     fsa_cond_code cond[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)]; /**< per block */
@@ -253,7 +262,20 @@ fsa_status fsa_governor_init_abi(fsa_governor *g, size_t size, uint32_t signatur
 fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *written);
 
 /** Set the planned path (n >= 2 vertices, <= FSA_GOV_PLAN_MAX_VERTICES), or
- *  clear it with n = 0. On error the previous plan is cleared. An update
+ *  clear it with n = 0. On error the previous plan is cleared. The spline
+ *  is cfg.plan_spline's. The same vertices again keep every node; with the
+ *  natural spline any other plan re-evaluates every node. With the local
+ *  one (FSA_GOV_INCREMENTAL) a new plan whose vertices share a run, bit
+ *  for bit, with the old plan's (the planner dropped vertices behind and
+ *  appended some ahead) keeps the old arc-length coordinates on the spans
+ *  whose vertices k-1 .. k+2 are in the run (they fit the same spans), so
+ *  their lattice nodes stay where they were and keep their poses, FSAs,
+ *  block records and controllable sets; the nodes whose stencil (j-1 ..
+ *  j+1, and the chain before it) touches another span, either plan's
+ *  first or last node, are evaluated again. Cost O(n + n_old n) for the
+ *  run, O(FSA_GOV_NODES) for the nodes. A local plan that would start
+ *  before the origin (vertices prepended) starts a new origin (every node
+ *  re-evaluated). An update
  *  whose vehicle has left the plan (its CG farther than
  *  FSA_GOV_PLAN_MAX_OFFSET_M from the plan's nearest point, or heading
  *  more than 90 deg from it) clears it too and follows the vehicle's arc

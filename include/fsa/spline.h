@@ -1,16 +1,26 @@
 /**
  * @file spline.h
- * @brief The ground track's spline: a natural C2 cubic x(u), y(u) through
- *        the polyline vertices, u = cumulative chord length, with its
- *        horizontal arc length (docs/model.md §Path).
+ * @brief The ground track's spline through the polyline vertices, with its
+ *        horizontal arc length (docs/model.md §Path). Two kinds:
+ *        - natural (fsa_spline_fit): a natural C2 cubic x(u), y(u), u =
+ *          cumulative chord length: a global fit, every span depends on
+ *          every vertex;
+ *        - local (fsa_spline_fit_local): C2 quintic Hermite spans, span k
+ *          over its own chord 0 <= du <= |P_k+1 - P_k|, whose end tangent
+ *          and curvature are those of the circle through the vertex and its
+ *          two neighbours (one-sided at the ends): span k is a function of
+ *          vertices k-1 .. k+2 alone, and its arc length coordinate can be
+ *          carried over from an earlier plan with the same vertices there.
  *
- * fsa_spline_fit fits it (knot storage is the caller's); fsa_spline_eval
- * gives position and heading at a horizontal arc length, which
- * fsa_path_sample (path.h) uses to resample the track.
- * Cost: O(n_vertices) for the fit (a tridiagonal solve and a 5-point
- * Gauss-Legendre length per span), O(log knots) plus a bounded Newton
- * inversion (<= 30 steps) per evaluation. No heap; worst stack 208 B on
- * Cortex-M7 (make cross), plus libm's sqrt/hypot/atan2.
+ * fsa_spline_eval gives position and heading at a horizontal arc length,
+ * which fsa_path_sample (path.h) uses to resample the track. Arc lengths
+ * run from knots[0].s0_m (0 for the natural kind; the local kind's may be
+ * an earlier plan's coordinate) to length_m.
+ * Cost: O(n_vertices) for the fit (a tridiagonal solve, natural, or three
+ * vertices per vertex, local, and a 5-point Gauss-Legendre length per
+ * span), O(log knots) plus a bounded Newton inversion (<= 30 steps) per
+ * evaluation. No heap; worst stack 208 B on Cortex-M7 (make cross), plus
+ * libm's sqrt/hypot/atan2.
  */
 #ifndef FSA_SPLINE_H
 #define FSA_SPLINE_H
@@ -21,9 +31,18 @@
 extern "C" {
 #endif
 
-/** One span of the spline: x(u) = x[0] + x[1] du + x[2] du^2 + x[3] du^3. */
+/** Spline kinds (fsa_spline.kind). */
+#define FSA_SPLINE_NATURAL 0
+#define FSA_SPLINE_LOCAL 1
+
+/** One span of the spline. Natural: x(u) = x[0] + x[1] du + x[2] du^2 +
+ *  x[3] du^3, du = u - knot u. Local: x[0], x[1], x[2] = the vertex's
+ *  position, tangent (unit) and half its second derivative in du (the
+ *  span's quintic's first three coefficients; the other three follow from
+ *  the next knot's, fsa_spline_span_poly), x[3] = 0. */
 typedef struct fsa_spline_knot {
-    double u;        /**< chord-length parameter at the span start, m */
+    double u;        /**< natural: chord-length parameter at the span start, m;
+                          local: the span's chord (its du range), m */
     double s0_m;     /**< horizontal arc length at the span start, m */
     double x[4], y[4];
     double len_m;    /**< horizontal arc length of the span, m */
@@ -33,7 +52,9 @@ typedef struct fsa_spline {
     fsa_spline_knot *knots; /**< caller storage, >= number of vertices */
     int capacity;
     int n;                  /**< vertices fitted (spans = n - 1) */
-    double length_m;        /**< total horizontal arc length, m */
+    int kind;               /**< FSA_SPLINE_NATURAL or FSA_SPLINE_LOCAL */
+    double length_m;        /**< arc length coordinate of the end, m (the total
+                                 length when knots[0].s0_m is 0: always natural) */
 } fsa_spline;
 
 /**
@@ -52,8 +73,42 @@ typedef struct fsa_spline {
 fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
                           const double *xy, int n);
 
+/**
+ * Fit the local kind through n >= 2 vertices xy (world, m): span k a
+ * quintic Hermite in du over [0, h_k], h_k = |P_k+1 - P_k|, matching at
+ * both ends the vertex's position, unit tangent T and second derivative
+ * kappa J T (J: +90 deg), T and kappa those of the circle through the
+ * vertex and its neighbours (vertices 0, 1, 2 at the start, n-3 .. n-1 at
+ * the end; a straight line for n = 2): C2 in du and in arc length, exact on
+ * a circle at the vertices, a line on collinear vertices; span k depends on
+ * vertices k-1 .. k+2 only (docs/model.md §Path).
+ * Arc length coordinates: vertices keep_lo .. keep_hi (0 <= keep_lo <=
+ * keep_hi < n) get keep_s[0 .. keep_hi - keep_lo] (m, strictly
+ * increasing: an earlier plan's coordinates of the same vertices, so that
+ * the spans between keep their arc lengths bit for bit), those after are
+ * the sums of the span lengths forward from keep_hi, those before the
+ * differences backward from keep_lo; with keep_s NULL vertex 0 is at 0.
+ * @return FSA_OK; FSA_E_ARG as fsa_spline_fit, for three consecutive
+ *         vertices without a circle through them (a reversal: the first and
+ *         the third equal, or the middle one outside on the same line), a
+ *         bad keep range or non-finite / non-increasing keep_s or
+ *         coordinates; FSA_E_CAPACITY as fsa_spline_fit. On an error sp is
+ *         not a usable spline.
+ * Cost: O(n): per vertex one circle, per span a 5-point Gauss-Legendre
+ * length.
+ */
+fsa_status fsa_spline_fit_local(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
+                                const double *xy, int n, int keep_lo, int keep_hi,
+                                const double *keep_s);
+
+/** Span k's polynomials in its local parameter du in [0, *h_m]: x(du) =
+ *  sum cx[i] du^i, likewise y; returns the degree (3 natural: cx[4] =
+ *  cx[5] = 0; 5 local), 0 (nothing written) for a NULL argument or a bad k.
+ *  O(1). */
+int fsa_spline_span_poly(const fsa_spline *sp, int k, double cx[6], double cy[6], double *h_m);
+
 /** Position (m) and heading of the horizontal tangent (*psi, rad) at
- *  horizontal arc length s_h_m, clamped to [0, length].
+ *  horizontal arc length s_h_m, clamped to [knots[0].s0_m, length_m].
  *  @return FSA_OK; FSA_E_ARG for NULL arguments, an unfitted spline or a
  *          non-finite s_h_m. O(log knots). */
 fsa_status fsa_spline_eval(const fsa_spline *sp, double s_h_m, double *x,
@@ -66,7 +121,8 @@ fsa_status fsa_spline_eval_xy(const fsa_spline *sp, double s_h_m, double *x, dou
 /** Horizontal arc length (m) of span k (0 .. n-2) from its start to local
  *  parameter du (0 .. the span's chord parameter): the Gauss-Legendre
  *  length the fit measures spans with; 0 for a bad k. O(1). The position
- *  at du is the knot's cubic: x[0] + du (x[1] + du (x[2] + du x[3])). */
+ *  at du is the span's polynomial (fsa_spline_span_poly; natural: the
+ *  knot's cubic x[0] + du (x[1] + du (x[2] + du x[3]))). */
 double fsa_spline_span_length(const fsa_spline *sp, int k, double du);
 
 #ifdef __cplusplus

@@ -64,7 +64,9 @@ fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m,
 
 /**
  * The track's lattice: node j at horizontal arc length j * step_m from the
- * plan's start (the last node, j_end, at the plan's end, where the lattice
+ * plan's origin (its start; a local plan's may lie before it, an earlier
+ * plan's, fsa_spline_fit_local; its first node then at its start,
+ * fsa_plan_begin_node) (the last node, j_end, at the plan's end, where the lattice
  * would put a node within FSA_LATTICE_GAP * step_m of it or past it), or
  * from the vehicle along the arc. Nodes of a plan stay where they are
  * from one update to the next (what lets the governor keep their FSAs).
@@ -88,6 +90,17 @@ fsa_status fsa_track_nodes(const fsa_track *tr, double horizon_m, int max_points
  *          fsa_spline_eval. O(log knots) with a plan, O(1) on the arc. */
 fsa_status fsa_track_node(const fsa_track *tr, int32_t j, double *x_m, double *y_m,
                           double *psi_rad, double *s_m);
+
+/** A plan's first lattice node: 0 where its start coordinate
+ *  (knots[0].s0_m) is 0 (always the natural kind), else the last node
+ *  within FSA_LATTICE_GAP * step_m past the start or before it, placed at
+ *  the start (fsa_track_node); nodes before it are off the plan. 0 for a
+ *  NULL or unfitted spline or a step not > 0. O(1). */
+int32_t fsa_plan_begin_node(const fsa_spline *sp, double step_m);
+
+/** A plan's last lattice node, j_end of fsa_track_nodes (1 for a NULL or
+ *  unfitted spline or a step not > 0). O(1). */
+int32_t fsa_plan_end_node(const fsa_spline *sp, double step_m);
 
 /** Horizontal arc length of the plan point nearest (x, y), m; 0 for a NULL
  *  or unfitted spline. O(spans) knot tests; per span near enough 9 samples
