@@ -75,20 +75,119 @@ static int cmp_int(const void *x, const void *y)
     return *(const int *)x - *(const int *)y;
 }
 
-/* The bundled drive twice in step: a kept, b recomputed in full. */
-static void drive_pair(int model_exact, long max_steps, int max_median_evaluated)
+/* ---- Re-plans that overlap the old plan (local spline) ----------------- */
+
+/* How a drive's planner re-publishes: never (the bundled plan once), or
+ * every REPLAN_TICKS poses a window of the bundled plan's vertices from two
+ * behind the vehicle: sliding (vertices dropped behind, appended ahead),
+ * dropping only (to the plan's end) or appending only (from its start). */
+enum { REPLAN_NONE, REPLAN_SLIDE, REPLAN_DROP, REPLAN_APPEND };
+#define REPLAN_TICKS 10
+#define REPLAN_VERTICES 28 /* about 40 m of the bundled plan: past the 30 m horizon */
+
+/* The bundled plan's vertex nearest (x, y). */
+static int nearest_vertex(const drive_replay *d, double x, double y)
+{
+    int i, best = 0;
+    double bd = INFINITY;
+    for (i = 0; i < d->plan_n; ++i) {
+        double dd = hypot(d->plan_xy[2 * i] - x, d->plan_xy[2 * i + 1] - y);
+        if (dd < bd) {
+            bd = dd;
+            best = i;
+        }
+    }
+    return best;
+}
+
+/* The planner's window of the bundled plan at the vehicle: *first and
+ * the count. */
+static int replan_window(const drive_replay *d, int mode, int *first)
+{
+    int v = nearest_vertex(d, d->node->state.x_m, d->node->state.y_m);
+    int lo = v - 2 < 0 ? 0 : v - 2, hi = v + REPLAN_VERTICES;
+    hi = hi > d->plan_n ? d->plan_n : hi;
+    if (mode == REPLAN_DROP) {
+        hi = d->plan_n;
+        lo = lo > d->plan_n - 3 ? d->plan_n - 3 : lo;
+    } else if (mode == REPLAN_APPEND) {
+        lo = 0;
+        hi = hi > FSA_GOV_PLAN_MAX_VERTICES ? FSA_GOV_PLAN_MAX_VERTICES : hi;
+    }
+    *first = lo;
+    return hi - lo;
+}
+
+/* Window nodes of the last update (j1 .. j1 + n - 2) the governor keeps. */
+static int kept_window_nodes(const fsa_governor *g)
+{
+    int32_t j;
+    int kept = 0;
+    for (j = g->j1; g->n > 1 && j <= g->j1 + g->n - 2; ++j) {
+        kept += g->node[j % FSA_GOV_NODES].j == j;
+    }
+    return kept;
+}
+
+/* The most nodes a re-plan of the local spline can take from a window:
+ * the spans it changes are the new plan's first and last and the old
+ * plan's first and last (its end vertices' shapes were one-sided, now
+ * central); the nodes on one (at most ceil(len / step) + 1) and those
+ * whose stencil or either plan's end node reaches it (2 more each side)
+ * go, so at most 4 (ceil(L / step) + 5), L the longest span. A window
+ * starts two vertices past the plan's start and so sees at most the two
+ * last: half of that. */
+static int replan_bound(const fsa_governor *g)
+{
+    double longest = 0.0;
+    int k;
+    for (k = 0; k + 1 < g->plan.n; ++k) {
+        longest = fmax(longest, g->plan.knots[k].len_m);
+    }
+    return 2 * ((int)ceil(longest / g->cfg.step_m) + 5);
+}
+
+/* The bundled drive twice in step: a kept, b recomputed in full. With
+ * local = 1 both use the local spline; replan: the planner (above). */
+static void drive_pair_plans(int model_exact, long max_steps, int max_median_evaluated, int local,
+                             int replan)
 {
     static drive_replay a, b;
     static int evaluated[4000], posed[4000], steps[4000];
     fsa_governor_output oa, ob;
     int64_t ta, tb;
-    long step = 0, full_windows = 0, compared = 0;
-    int ne = 0, min_full_posed = 1 << 30;
+    long step = 0, full_windows = 0, compared = 0, replans = 0, lost_total = 0, kept_total = 0;
+    int ne = 0, min_full_posed = 1 << 30, lost_max = 0, bound = 0;
     assert_int_equal(drive_open(&a, repo(), 1, model_exact), 0);
     assert_int_equal(drive_open(&b, repo(), 1, model_exact), 0);
+    if (local) {
+        a.node->gov.cfg.plan_spline = FSA_SPLINE_LOCAL;
+        a.node->cfg.gov.plan_spline = FSA_SPLINE_LOCAL;
+        b.node->cfg.gov.plan_spline = FSA_SPLINE_LOCAL;
+        b.node->gov.cfg.plan_spline = FSA_SPLINE_LOCAL;
+    }
     while (step < max_steps && drive_step(&a, &ta)) {
         assert_true(drive_step(&b, &tb));
         assert_true(ta == tb);
+        if (replan != REPLAN_NONE && step % REPLAN_TICKS == 0) {
+            int first, nv = replan_window(&a, replan, &first), before = kept_window_nodes(&a.node->gov), lost;
+            assert_int_equal(fsa_governor_set_plan(&a.node->gov, a.plan_xy + 2 * first, nv), FSA_OK);
+            assert_int_equal(fsa_governor_set_plan(&b.node->gov, b.plan_xy + 2 * first, nv), FSA_OK);
+            lost = before - kept_window_nodes(&a.node->gov);
+            bound = replan_bound(&a.node->gov);
+            if (step > 0 && local) {
+                /* Only the nodes on the spans the re-plan changed go. */
+                if (lost > bound) {
+                    print_error("step %ld: a re-plan dropped %d of %d window nodes (bound %d)\n",
+                                step, lost, before, bound);
+                    fail();
+                }
+                lost_max = lost > lost_max ? lost : lost_max;
+                lost_total += lost;
+                kept_total += before - lost;
+                replans++;
+            }
+        }
         assert_int_equal(fsa_governor_update(&a.node->gov, &a.node->state, ta, &oa), FSA_OK);
         fsa_governor_invalidate(&b.node->gov);
         assert_int_equal(fsa_governor_update(&b.node->gov, &b.node->state, tb, &ob), FSA_OK);
@@ -116,6 +215,13 @@ static void drive_pair(int model_exact, long max_steps, int max_median_evaluated
     }
     drive_close(&a);
     drive_close(&b);
+    if (replan != REPLAN_NONE && local) {
+        print_message("re-plans (mode %d): %ld, window nodes kept across them %ld, dropped %ld "
+                      "(max %d a re-plan, bound %d)\n",
+                      replan, replans, kept_total, lost_total, lost_max, bound);
+        assert_true(replans > 50);
+        assert_true(kept_total > 20 * lost_total); /* the overlap is kept */
+    }
     assert_true(compared > 100);
     assert_true(ne > 0);
     qsort(evaluated, (size_t)ne, sizeof evaluated[0], cmp_int);
@@ -133,6 +239,35 @@ static void drive_pair(int model_exact, long max_steps, int max_median_evaluated
     assert_true(min_full_posed >= 3);
     assert_true(posed[ne / 2] <= 1);  /* the vehicle's own point */
     assert_true(steps[ne / 2] <= 10); /* of windows of more than 50 points */
+}
+
+static void drive_pair(int model_exact, long max_steps, int max_median_evaluated)
+{
+    drive_pair_plans(model_exact, max_steps, max_median_evaluated, 0, REPLAN_NONE);
+}
+
+static void test_drive_local_once(void **state)
+{
+    (void)state;
+    drive_pair_plans(0, 100000, 3, 1, REPLAN_NONE);
+}
+
+static void test_drive_local_slide(void **state)
+{
+    (void)state;
+    drive_pair_plans(0, 100000, 3, 1, REPLAN_SLIDE);
+}
+
+static void test_drive_local_drop(void **state)
+{
+    (void)state;
+    drive_pair_plans(0, 100000, 3, 1, REPLAN_DROP);
+}
+
+static void test_drive_local_append(void **state)
+{
+    (void)state;
+    drive_pair_plans(0, 100000, 3, 1, REPLAN_APPEND);
 }
 
 static void test_drive_quasi3d(void **state)
@@ -183,23 +318,54 @@ static void rd_tile(fsa_governor *g, int32_t i0, int32_t j0, const double bump[2
     (void)fsa_governor_ingest(g, &t, NULL);
 }
 
-static void test_random_drives(void **state)
+/* Vertex v of random drive d's road (the vehicle follows it). */
+static void rd_vertex(int v, int drive, double *xy)
+{
+    xy[0] = -1.0 + 2.5 * v;
+    xy[1] = 0.6 * sin(0.9 * v + drive);
+}
+
+/* The local spline's planner events (random drives): the plan slid to the
+ * vehicle (from the vertex behind it: dropped and appended), a vertex
+ * appended, the first dropped. The others (the same plan again, its last
+ * vertex moved, the arc) are both kinds'. */
+static void rd_local_plan(int r, int drive, double x, double *plan, int *v0, int *nv)
+{
+    int v;
+    if (r >= 60 && r < 66) {
+        *v0 = (int)floor((x + 1.0) / 2.5) - 1; /* below 0 at the start: prepended */
+        *nv = 8;
+        for (v = 0; v < *nv; ++v) {
+            rd_vertex(*v0 + v, drive, &plan[2 * v]);
+        }
+    } else if (r >= 66 && r < 69 && *nv < 12) {
+        rd_vertex(*v0 + *nv, drive, &plan[2 * *nv]);
+        (*nv)++;
+    } else if (r >= 69 && r < 72 && *nv > 4) {
+        memmove(plan, plan + 2, sizeof(double) * 2 * (size_t)(*nv - 1));
+        (*v0)++;
+        (*nv)--;
+    }
+}
+
+static void random_drives(int local)
 {
     static fsa_governor a, b;
     uint64_t rng = 0x9e3779b97f4a7c15ull;
     int drive;
     long compared = 0, kept_updates = 0, kept_poses = 0, kept_pass = 0, backed = 0;
-    (void)state;
+    long replans = 0, replans_kept = 0;
     for (drive = 0; drive < 7; ++drive) {
         fsa_governor_config c = fsa_governor_config_default();
         fsa_governor_output oa, ob;
-        double plan[2 * 8], x = 0.0, y = 0.0, bump[2] = {0.0, 0.0};
+        double plan[2 * 12], x = 0.0, y = 0.0, bump[2] = {0.0, 0.0};
         int64_t t = 1000000;
-        int step, nv = 8, v;
+        int step, nv = 8, v, v0 = 0;
         c.map_nx = c.map_ny = RD_CELLS;
         c.cell_m = 0.25;
         c.horizon_m = 6.0 + 2.0 * drive;
         c.terrain_max_age_us = drive == 1 ? 400000 : 3000000; /* drive 1: terrain ages */
+        c.plan_spline = local ? FSA_SPLINE_LOCAL : FSA_SPLINE_NATURAL;
         if (drive == 5) {
             c.vehicle.model.kind = FSA_MODEL_EXACT3D;
             c.vehicle.model.contacts = FSA_CONTACTS_TRICYCLE;
@@ -209,8 +375,7 @@ static void test_random_drives(void **state)
         assert_int_equal(fsa_governor_init(&a, &c, 0.0, 0.0), FSA_OK);
         assert_int_equal(fsa_governor_init(&b, &c, 0.0, 0.0), FSA_OK);
         for (v = 0; v < nv; ++v) {
-            plan[2 * v] = -1.0 + 2.5 * v;
-            plan[2 * v + 1] = 0.6 * sin(0.9 * v + drive);
+            rd_vertex(v, drive, &plan[2 * v]);
         }
         for (step = 0; step < 150; ++step) {
             fsa_vehicle_state st;
@@ -267,6 +432,16 @@ static void test_random_drives(void **state)
             } else if (step == 2 || (r >= 54 && r < 60)) {
                 assert_int_equal(fsa_governor_set_plan(&a, plan, nv), FSA_OK);
                 assert_int_equal(fsa_governor_set_plan(&b, plan, nv), FSA_OK);
+            } else if (local && r >= 60 && r < 72) {
+                int kept_before = 0, i;
+                for (i = 0; i < FSA_GOV_NODES; ++i) {
+                    kept_before += a.node[i].j != INT32_MIN;
+                }
+                rd_local_plan(r, drive, x, plan, &v0, &nv);
+                assert_int_equal(fsa_governor_set_plan(&a, plan, nv), FSA_OK);
+                assert_int_equal(fsa_governor_set_plan(&b, plan, nv), FSA_OK);
+                replans++;
+                replans_kept += kept_before > 0 && a.n_replan_dropped < kept_before;
             }
             st.stamp_us = t;
             st.x_m = x;
@@ -287,21 +462,44 @@ static void test_random_drives(void **state)
             kept_pass += a.n > 3 && a.n_pass_steps < b.n_pass_steps;
         }
     }
-    print_message("random drives: %ld updates equal bit for bit, %ld of them kept some FSAs, %ld "
-                  "some poses, %ld some controllable sets (%ld steps back)\n",
-                  compared, kept_updates, kept_poses, kept_pass, backed);
+    print_message("random drives (%s spline): %ld updates equal bit for bit, %ld of them kept "
+                  "some FSAs, %ld some poses, %ld some controllable sets (%ld steps back); %ld "
+                  "overlapping re-plans, %ld of them kept nodes\n",
+                  local ? "local" : "natural", compared, kept_updates, kept_poses, kept_pass,
+                  backed, replans, replans_kept);
+    if (local) {
+        assert_true(replans > 50);
+        assert_true(replans_kept > replans / 3);
+    }
     assert_true(kept_updates > compared / 10); /* the caches were exercised */
     assert_true(kept_poses > compared / 10);
     assert_true(kept_pass > compared / 10);
     assert_true(backed > 5);
 }
 
+static void test_random_drives(void **state)
+{
+    (void)state;
+    random_drives(0);
+}
+
+static void test_random_drives_local(void **state)
+{
+    (void)state;
+    random_drives(1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_drives),
+        cmocka_unit_test(test_random_drives_local),
         cmocka_unit_test(test_drive_quasi3d),
         cmocka_unit_test(test_drive_exact),
+        cmocka_unit_test(test_drive_local_once),
+        cmocka_unit_test(test_drive_local_slide),
+        cmocka_unit_test(test_drive_local_drop),
+        cmocka_unit_test(test_drive_local_append),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -463,6 +463,16 @@ static void test_daemon_config_ranges(void **state)
     assert_non_null(strstr(err.msg, "path_curvature_tol"));
     assert_int_equal(read_config("[window]\npath_curvature_tol = nan\n", &c, &err), FSA_FILE_E_INPUT);
 #endif
+    /* [window] plan_spline reaches the governor: natural by default, local
+     * when asked; anything else is an error naming the key. */
+    assert_int_equal(read_config("", &c, &err), FSA_FILE_OK);
+    assert_int_equal(c.node.gov.plan_spline, FSA_SPLINE_NATURAL);
+    assert_int_equal(read_config("[window]\nplan_spline = local\n", &c, &err), FSA_FILE_OK);
+    assert_int_equal(c.node.gov.plan_spline, FSA_SPLINE_LOCAL);
+    assert_int_equal(read_config("[window]\nplan_spline = natural\n", &c, &err), FSA_FILE_OK);
+    assert_int_equal(c.node.gov.plan_spline, FSA_SPLINE_NATURAL);
+    assert_int_equal(read_config("[window]\nplan_spline = cubic\n", &c, &err), FSA_FILE_E_INPUT);
+    assert_non_null(strstr(err.msg, "plan_spline"));
 }
 
 /* The [can] keys, one table: period_ms must be a whole multiple of the

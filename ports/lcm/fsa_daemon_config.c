@@ -15,6 +15,7 @@ fsa_daemon_config fsa_daemon_config_default(void)
     strcpy(c.tile_channel, "FSA_TILE");
     strcpy(c.path_channel, "FSA_PATH");
     strcpy(c.status_channel, "FSA_STATUS");
+    strcpy(c.plan_spline, "natural");
     c.can_id = 0x3A0;
     c.can_data_id = 0x0FA5;
     c.can_period_ms = 20.0;
@@ -48,6 +49,7 @@ static int config_keys(fsa_daemon_config *c, fsa_ini_vehicle *iv, ms_fields *ms,
 #endif
         DKEY("window", "step_m", &g->step_m), DKEY("window", "horizon_m", &g->horizon_m),
         IKEY("window", "max_points", pts), DKEY("window", "x_end_m2ps2", &g->x_end_m2ps2),
+        SKEY("window", "plan_spline", c->plan_spline),
         DKEY("limits", "pose_max_age_ms", &ms->pose_age),
         DKEY("limits", "terrain_max_age_ms", &ms->terrain_age),
         DKEY("limits", "plan_max_age_ms", &ms->plan_age),
@@ -148,6 +150,13 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
             return FSA_FILE_E_INPUT;
         }
     }
+    if (strcmp(c.plan_spline, "natural") == 0) {
+        g->plan_spline = FSA_SPLINE_NATURAL;
+    } else if (strcmp(c.plan_spline, "local") == 0) {
+        g->plan_spline = FSA_SPLINE_LOCAL;
+    } else {
+        return range_error(err, "[window] plan_spline must be natural or local");
+    }
 #if FSA_GOV_CONDITION
     if (!(g->terrain_confidence_k >= 0.0 && g->terrain_confidence_k <= 10.0) ||
         !(g->terrain_sigma_m >= 0.0 && g->terrain_sigma_m <= FSA_COND_SIGMA_MAX_M)) {
@@ -201,7 +210,11 @@ void fsa_daemon_config_help(void)
            "             at its end (0: able to stop within the horizon);\n"
            "             path_curvature_tol = %g (1/m, 0..0.5): the tracking tolerance, each\n"
            "             cap holds for any course curving within this of the path's (0: none;\n"
-           "             not in a build without the map box)\n"
+           "             not in a build without the map box);\n"
+           "             plan_spline = %s | local: the planned path's spline, natural (a\n"
+           "             global cubic: a new plan re-evaluates every node) or local (C2\n"
+           "             quintic spans from their neighbouring vertices: a new plan sharing\n"
+           "             a run of vertices keeps the nodes on the spans it shares)\n"
            "  [limits]   pose_max_age_ms = %g, terrain_max_age_ms = %g (older is not trusted:\n"
            "             a stale pose, or stale terrain under the vehicle, caps at 0 with the\n"
            "             reason), plan_max_age_ms = %g (an older planned path is rejected, and\n"
@@ -223,7 +236,7 @@ void fsa_daemon_config_help(void)
            "             candump = (none: path of a candump-format log of the frames)\n",
            g->map_nx, g->map_ny, FSA_GOV_MAP_DIM, g->cell_m, help_k, help_sigma, g->step_m,
            g->horizon_m,
-           g->max_points, FSA_WINDOW_MAX_POINTS, g->x_end_m2ps2, help_tol,
+           g->max_points, FSA_WINDOW_MAX_POINTS, g->x_end_m2ps2, help_tol, c.plan_spline,
            g->pose_max_age_us / 1000.0,
            g->terrain_max_age_us / 1000.0, c.node.plan_max_age_us / 1000.0,
            c.node.future_tol_us / 1000.0, c.node.max_jump_m,

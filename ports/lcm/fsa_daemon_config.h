@@ -40,6 +40,9 @@ typedef struct fsa_daemon_config {
     int can_data_id;           /**< E2E data ID (default 0x0FA5) */
     double can_period_ms;      /**< frame period (default 20) */
     char candump_path[256];    /**< "" = no candump log */
+    /** [window] plan_spline: "natural" (default) or "local", read into
+     *  node.gov.plan_spline (FSA_SPLINE_NATURAL / FSA_SPLINE_LOCAL). */
+    char plan_spline[16];
 } fsa_daemon_config;
 
 /** Defaults for every key but [vehicle] (which gets the default vehicle,

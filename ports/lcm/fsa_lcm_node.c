@@ -331,8 +331,11 @@ static int handle_path(fsa_lcm_node *n, const void *data, int len, int64_t now_u
          * error, and a rejected message must change nothing. */
         fsa_spline sp;
         fsa_spline_knot knots[64];
-        if (fsa_spline_fit(&sp, knots, 64, xy, p->n) != FSA_OK) {
-            return reject(n, FSA_LCM_PATH, FSA_REJ_PATH); /* repeated vertices */
+        fsa_status fit = n->cfg.gov.plan_spline == FSA_SPLINE_LOCAL
+                             ? fsa_spline_fit_local(&sp, knots, 64, xy, p->n, 0, 0, NULL)
+                             : fsa_spline_fit(&sp, knots, 64, xy, p->n);
+        if (fit != FSA_OK) {
+            return reject(n, FSA_LCM_PATH, FSA_REJ_PATH); /* repeated vertices, a reversal (local) */
         }
     }
     if (fsa_governor_set_plan(&n->gov, xy, p->n) != FSA_OK) {
