@@ -123,6 +123,7 @@ CAN_OBJ  = $(CAN_SRC:ports/can/%.c=$(B)/ports/can/%.o)
 CAN_LIB  = $(B)/libfsa_can.a
 
 TOOLS    = $(B)/fsa-governor $(B)/fsa-replay $(B)/fsa-scene-log $(B)/fsa-analyze $(B)/fsa-scene $(B)/fsa-bench $(B)/fsa-bench-small
+TOOLS   += $(B)/replan-drive
 # Rigid-body (ODE) road-bump validation: the simulator, its tool and test.
 BUMPSIM_OBJ = $(B)/tools/bumpsim.o
 TOOLS   += $(B)/fsa-bumpsim $(B)/fsa-drive
@@ -204,6 +205,12 @@ $(B)/fsa-analyze: tools/fsa_analyze.c $(FILE_LIB) $(LIB) | $(B)/tools
 
 $(B)/fsa-scene: tools/fsa_scene.c include/fsa/config.h | $(B)/tools
 	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LDFLAGS) -lm -o $@
+
+# replan-drive: the bundled drive with a planner re-publishing an overlapping
+# plan (docs/results.md 10.4; run under callgrind).
+$(B)/replan-drive: tools/bench/replan_drive.c tools/drive_replay.h $(LCM_LIB) $(FILE_LIB) $(LIB) | $(B)/tools
+	$(CC) $(CPPFLAGS) $(LCM_CFLAGS) $(CFLAGS) tools/bench/replan_drive.c $(LCM_LIB) \
+	    $(FILE_LIB) $(LIB) $(LDFLAGS) $(LCM_LIBS) -linih -lm -o $@
 
 # fsa-bench: the GLPK baseline in its own file; the bundled drive through the
 # LCM and file ports (tools/drive_replay.h: the incremental update's figures).

@@ -40,13 +40,15 @@ static double span_speed(const fsa_spline_knot *k, double du)
     return sqrt(dx * dx + dy * dy);
 }
 
+/* 5-point Gauss-Legendre nodes and weights on [-1, 1]. */
+static const double xg[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640,
+                             0.9061798459386640};
+static const double wg[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
+                             0.2369268850561891, 0.2369268850561891};
+
 /* Horizontal arc length of span k from 0 to du: 5-point Gauss-Legendre. */
 static double span_length(const fsa_spline_knot *k, double du)
 {
-    static const double xg[5] = {0.0, -0.5384693101056831, 0.5384693101056831,
-                                 -0.9061798459386640, 0.9061798459386640};
-    static const double wg[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
-                                 0.2369268850561891, 0.2369268850561891};
     double s = 0.0;
     int i;
     for (i = 0; i < 5; ++i) {
@@ -169,25 +171,34 @@ static double quintic_slope(const double *a, double du)
     return a[1] + du * (2.0 * a[2] + du * (3.0 * a[3] + du * (4.0 * a[4] + du * 5.0 * a[5])));
 }
 
+static double poly_speed(const double *x, const double *y, double du)
+{
+    double dx = quintic_slope(x, du), dy = quintic_slope(y, du);
+    return sqrt(dx * dx + dy * dy);
+}
+
 static double quintic_speed(const quintic *q, double du)
 {
-    double dx = quintic_slope(q->x, du), dy = quintic_slope(q->y, du);
-    return sqrt(dx * dx + dy * dy);
+    return poly_speed(q->x, q->y, du);
+}
+
+double fsa_spline_poly_length(const double cx[6], const double cy[6], double du)
+{
+    double s = 0.0;
+    int i;
+    if (cx == NULL || cy == NULL) {
+        return 0.0;
+    }
+    for (i = 0; i < 5; ++i) {
+        s += wg[i] * poly_speed(cx, cy, 0.5 * du * (xg[i] + 1.0));
+    }
+    return 0.5 * du * s;
 }
 
 /* 5-point Gauss-Legendre length from 0 to du, as span_length. */
 static double quintic_length(const quintic *q, double du)
 {
-    static const double xg[5] = {0.0, -0.5384693101056831, 0.5384693101056831,
-                                 -0.9061798459386640, 0.9061798459386640};
-    static const double wg[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
-                                 0.2369268850561891, 0.2369268850561891};
-    double s = 0.0;
-    int i;
-    for (i = 0; i < 5; ++i) {
-        s += wg[i] * quintic_speed(q, 0.5 * du * (xg[i] + 1.0));
-    }
-    return 0.5 * du * s;
+    return fsa_spline_poly_length(q->x, q->y, du);
 }
 
 /* The circle through vertices i0, i0 + 1, i0 + 2: its unit tangent at

@@ -57,7 +57,8 @@ static double span_samples(const fsa_spline *sp, int k, double x, double y, doub
     for (i = 0; i <= 8; ++i) {
         double du = h * i / 8.0, d2 = span_d2(&f, du, x, y);
         if (i > 0) {
-            double len = fsa_spline_span_length(sp, k, du);
+            double len = f.local ? fsa_spline_poly_length(f.cx, f.cy, du)
+                                 : fsa_spline_span_length(sp, k, du);
             *gap = len - prev > *gap ? len - prev : *gap;
             prev = len;
         }

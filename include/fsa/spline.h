@@ -107,6 +107,12 @@ fsa_status fsa_spline_fit_local(fsa_spline *sp, fsa_spline_knot *knots, int capa
  *  O(1). */
 int fsa_spline_span_poly(const fsa_spline *sp, int k, double cx[6], double cy[6], double *h_m);
 
+/** Horizontal arc length (m) from du = 0 to du of a local span's
+ *  polynomials (fsa_spline_span_poly's cx, cy of degree 5): the
+ *  Gauss-Legendre length fsa_spline_span_length gives, without finding
+ *  the coefficients again; 0 for NULL arrays. O(1). */
+double fsa_spline_poly_length(const double cx[6], const double cy[6], double du);
+
 /** Position (m) and heading of the horizontal tangent (*psi, rad) at
  *  horizontal arc length s_h_m, clamped to [knots[0].s0_m, length_m].
  *  @return FSA_OK; FSA_E_ARG for NULL arguments, an unfitted spline or a

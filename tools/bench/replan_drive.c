@@ -1,0 +1,111 @@
+/* The bundled drive with a planner that re-publishes an overlapping plan
+ * every N poses (a window of the bundled plan's vertices from two behind
+ * the vehicle to 28 ahead, sliding forward with it), for callgrind
+ * (docs/results.md 10.4):
+ *
+ *   replan-drive [--spline natural|local] [--every N] [--throw]
+ *
+ * --every 0: no planner, the bundled plan once (drive_replay.h).
+ * --throw: invalidate the governor after every re-plan that changed the
+ * vertices (the overlap thrown away: that update recomputes every node, as
+ * the natural spline's does), else keep what set_plan keeps.
+ * Prints the updates, the re-plans, the FSAs evaluated and a hash of every
+ * output (caps, accelerations, reasons, profile) so that runs can be
+ * compared. Run under
+ *   valgrind --tool=callgrind --toggle-collect=fsa_governor_update
+ * for the update's instructions. A tool, not the core: stdio, LCM. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "../drive_replay.h"
+
+static uint64_t mix(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *c = (const unsigned char *)p;
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        h = (h ^ c[i]) * 1099511628211ull; /* FNV-1a */
+    }
+    return h;
+}
+
+static int nearest_vertex(const drive_replay *d, double x, double y)
+{
+    int i, best = 0;
+    double bd = INFINITY;
+    for (i = 0; i < d->plan_n; ++i) {
+        double dd = hypot(d->plan_xy[2 * i] - x, d->plan_xy[2 * i + 1] - y);
+        if (dd < bd) {
+            bd = dd;
+            best = i;
+        }
+    }
+    return best;
+}
+
+int main(int argc, char **argv)
+{
+    static drive_replay d;
+    const char *repo = getenv("FSA_REPO");
+    int every = 10, local = 0, throw_away = 0, i, last_lo = -1, last_hi = -1;
+    long step = 0, replans = 0, evaluated = 0;
+    uint64_t h = 1469598103934665603ull;
+    int64_t t;
+    for (i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--spline") == 0 && i + 1 < argc) {
+            local = strcmp(argv[++i], "local") == 0;
+        } else if (strcmp(argv[i], "--every") == 0 && i + 1 < argc) {
+            every = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--throw") == 0) {
+            throw_away = 1;
+        } else {
+            fprintf(stderr, "usage: %s [--spline natural|local] [--every N] [--throw]\n", argv[0]);
+            return 2;
+        }
+    }
+    if (every < 0 || drive_open(&d, repo != NULL ? repo : ".", 1, 0) != 0) {
+        return 1;
+    }
+    d.node->cfg.gov.plan_spline = local ? FSA_SPLINE_LOCAL : FSA_SPLINE_NATURAL;
+    d.node->gov.cfg.plan_spline = d.node->cfg.gov.plan_spline;
+    while (drive_step(&d, &t)) {
+        fsa_governor_output out;
+        int k;
+        if (every > 0 && step % every == 0) {
+            int v = nearest_vertex(&d, d.node->state.x_m, d.node->state.y_m);
+            int lo = v - 2 < 0 ? 0 : v - 2, hi = v + 28 > d.plan_n ? d.plan_n : v + 28;
+            if (fsa_governor_set_plan(&d.node->gov, d.plan_xy + 2 * lo, hi - lo) != FSA_OK) {
+                fprintf(stderr, "step %ld: plan refused\n", step);
+                return 1;
+            }
+            if (lo != last_lo || hi != last_hi) {
+                if (throw_away) {
+                    fsa_governor_invalidate(&d.node->gov); /* only when the plan changed */
+                }
+                replans++;
+            }
+            last_lo = lo;
+            last_hi = hi;
+        }
+        (void)fsa_governor_update(&d.node->gov, &d.node->state, t, &out);
+        evaluated += d.node->gov.n_evaluated;
+        h = mix(h, &out.cap_mps, sizeof out.cap_mps);
+        h = mix(h, &out.sdd_min_mps2, sizeof out.sdd_min_mps2);
+        h = mix(h, &out.sdd_max_mps2, sizeof out.sdd_max_mps2);
+        h = mix(h, &out.reason, sizeof out.reason);
+        h = mix(h, &out.flags, sizeof out.flags);
+        for (k = 0; k < out.n_points; ++k) {
+            double c = fsa_governor_profile_cap(&d.node->gov, k);
+            h = mix(h, &c, sizeof c);
+        }
+        step++;
+    }
+    drive_close(&d);
+    printf("updates %ld new plans %ld (every %d) spline %s %s: FSAs evaluated %ld, output hash "
+           "%016llx\n",
+           step, replans, every, local ? "local" : "natural", throw_away ? "thrown" : "kept",
+           evaluated, (unsigned long long)h);
+    return 0;
+}
