@@ -340,8 +340,8 @@ static fsa_status set_local_plan(fsa_governor *g, const double *xy, int n)
             int32_t hi = fsa_plan_end_node(&g->plan, r.step_m);
             r.lo = lo > r.lo ? lo : r.lo;
             r.hi = hi < r.hi ? hi : r.hi;
-            r.s_lo = keep_s[0];
-            r.s_hi = keep_s[k_hi + 1 - k_lo];
+            r.s_lo = g->plan.knots[k_lo].s0_m; /* keep_s[0], carried over */
+            r.s_hi = g->plan.knots[k_hi + 1].s0_m;
             g->n_replan_dropped = keep_shared(g, &r);
             g->has_plan = 1;
             return FSA_OK;
@@ -676,6 +676,13 @@ static posed *ring_at(sweep *w, int32_t j)
  * holds the chain's blocks before it), the same in an incremental and a
  * full update. On the arc (nothing kept) the window is one chain from
  * its first node. */
+/* The plan's first lattice node: 0 unless a local plan starts past its
+ * origin (the test first: the natural kind's start is 0). */
+static int32_t first_node(const fsa_governor *g)
+{
+    return g->plan.knots[0].s0_m > 0.0 ? fsa_plan_begin_node(&g->plan, g->cfg.step_m) : 0;
+}
+
 static int32_t chain_start(const sweep *w, int32_t j)
 {
     int32_t c, b;
@@ -683,7 +690,7 @@ static int32_t chain_start(const sweep *w, int32_t j)
         return j < w->g->j1 ? j : w->g->j1; /* run_sweep set j1 */
     }
     c = j - j % FSA_GOV_POSE_CHAIN; /* j >= the plan's first node >= 0 */
-    b = fsa_plan_begin_node(&w->g->plan, w->g->cfg.step_m);
+    b = first_node(w->g);
     return c < b ? b : c; /* a local plan's first node (fsa_track_node) */
 }
 
@@ -777,7 +784,7 @@ static posed *pose_node(sweep *w, int32_t j)
         return q;
     }
     if (j < 0 || j > w->j_end ||
-        (w->g->has_plan && j < fsa_plan_begin_node(&w->g->plan, w->g->cfg.step_m))) {
+        (w->g->has_plan && j < first_node(w->g))) {
         q->j = j;
         mark_unposed(q);
         return q;

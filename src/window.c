@@ -264,13 +264,18 @@ fsa_status fsa_track_point(const fsa_track *tr, int k, double *x_m, double *y_m,
 
 /* The plan's last node: the first whose lattice place j * step is within
  * the gap of the plan's end (or past it). */
-static int32_t plan_end_node(const fsa_track *tr)
+static int32_t end_node(const fsa_spline *sp, double step_m)
 {
-    double nd = ceil((tr->plan->length_m - FSA_LATTICE_GAP * tr->step_m) / tr->step_m - 1e-9);
+    double nd = ceil((sp->length_m - FSA_LATTICE_GAP * step_m) / step_m - 1e-9);
     if (!(nd >= 1.0)) {
         return 1;
     }
     return nd > (double)(INT32_MAX / 2) ? INT32_MAX / 2 : (int32_t)nd;
+}
+
+static int32_t plan_end_node(const fsa_track *tr)
+{
+    return end_node(tr->plan, tr->step_m);
 }
 
 int32_t fsa_plan_begin_node(const fsa_spline *sp, double step_m)
@@ -285,13 +290,10 @@ int32_t fsa_plan_begin_node(const fsa_spline *sp, double step_m)
 
 int32_t fsa_plan_end_node(const fsa_spline *sp, double step_m)
 {
-    fsa_track tr;
     if (sp == NULL || sp->n < 2 || !(step_m > 0.0)) {
         return 1;
     }
-    tr.plan = sp;
-    tr.step_m = step_m;
-    return plan_end_node(&tr);
+    return end_node(sp, step_m);
 }
 
 fsa_status fsa_track_nodes(const fsa_track *tr, double horizon_m, int max_points, int32_t *j1,

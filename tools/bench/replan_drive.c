@@ -57,7 +57,7 @@ int main(int argc, char **argv)
         if (strcmp(argv[i], "--spline") == 0 && i + 1 < argc) {
             local = strcmp(argv[++i], "local") == 0;
         } else if (strcmp(argv[i], "--every") == 0 && i + 1 < argc) {
-            every = atoi(argv[++i]);
+            every = (int)strtol(argv[++i], NULL, 10);
         } else if (strcmp(argv[i], "--throw") == 0) {
             throw_away = 1;
         } else {
