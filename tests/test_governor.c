@@ -599,6 +599,71 @@ static void test_plan(void **state)
     assert_int_equal(o.flags & FSA_GOV_F_PLAN, 0);
 }
 
+/* The local plan spline (plan_spline = FSA_SPLINE_LOCAL): on flat ground
+ * along a straight plan the cap is the stop at the plan's end, sqrt(2 mu_x
+ * g0 d) (docs/model.md §Closed forms, case 1), as with the natural one; a
+ * re-plan that drops the first vertex and appends one keeps the origin of
+ * the arc lengths (node j stays at x = -1 + j step) and the nodes on the
+ * span it shares; one that would start before the origin starts a new one;
+ * a reversal is refused and leaves no plan. */
+static void test_plan_local(void **state)
+{
+    fsa_governor_output o;
+    fsa_governor_config c;
+    const double p1[10] = {-1.0, 0.0, 1.0, 0.0, 3.0, 0.0, 5.0, 0.0, 7.0, 0.0};
+    const double p2[10] = {1.0, 0.0, 3.0, 0.0, 5.0, 0.0, 7.0, 0.0, 9.0, 0.0};
+    const double p3[14] = {-3.0, 0.0, -1.0, 0.0, 1.0, 0.0, 3.0, 0.0, 5.0, 0.0, 7.0, 0.0, 9.0, 0.0};
+    const double rev[6] = {0.0, 0.0, 4.0, 0.0, 2.0, 0.0};
+    fsa_vehicle_state s = state_at(0.0, 0.1, 0, 2.0, 0.0, 1000);
+    int32_t kept = 0;
+    int i;
+    (void)state;
+    setup(30.0);
+    c = g.cfg;
+    c.plan_spline = FSA_SPLINE_LOCAL;
+    assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+    sense(w_flat, 1e9, 1000);
+    assert_int_equal(fsa_governor_set_plan(&g, p1, 5), FSA_OK);
+    assert_int_equal(g.plan.kind, FSA_SPLINE_LOCAL);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_true(o.flags & FSA_GOV_F_PLAN);
+    assert_int_equal(o.reason, FSA_REASON_PLAN_END);
+    assert_close_abs(fsa_governor_point(&g, g.n - 1)->x_m, 7.0, 1e-6);
+    assert_close_abs(fsa_governor_point(&g, 1)->x_m, -1.0 + 0.2 * g.j1, 1e-6); /* float storage */
+    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * fsa_governor_point(&g, g.n - 1)->s_m), 1e-6, 1.0);
+#if FSA_GOV_INCREMENTAL
+    for (i = 0; i < FSA_GOV_NODES; ++i) {
+        kept += g.node[i].j != INT32_MIN;
+    }
+#endif
+    /* Drop -1, append 9: only span 1 -> 3 .. 3 -> 5 of the new plan (old
+     * 3 -> 5) has both ends' shapes from the same vertices. */
+    assert_int_equal(fsa_governor_set_plan(&g, p2, 5), FSA_OK);
+    assert_close_abs(g.plan.knots[0].s0_m, 2.0, 1e-9); /* x = 1 is 2 m past x = -1 */
+#if FSA_GOV_INCREMENTAL
+    assert_true(kept > 30 && g.n_replan_dropped < kept && g.n_replan_dropped > kept - 15);
+#endif
+    s = state_at(2.0, 0.1, 0, 2.0, 0.0, 1000);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_int_equal(o.reason, FSA_REASON_PLAN_END);
+    assert_close_abs(fsa_governor_point(&g, 1)->x_m, -1.0 + 0.2 * g.j1, 1e-6); /* float storage */
+    assert_close_abs(fsa_governor_point(&g, g.n - 1)->x_m, 9.0, 1e-6);
+    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * fsa_governor_point(&g, g.n - 1)->s_m), 1e-6, 1.0);
+#if FSA_GOV_INCREMENTAL
+    assert_true(g.n_evaluated < o.n_points - 5); /* the shared span's nodes were kept */
+#endif
+    /* Two vertices prepended: the start would be 2 m before the origin. */
+    assert_int_equal(fsa_governor_set_plan(&g, p3, 7), FSA_OK);
+    assert_true(g.plan.knots[0].s0_m == 0.0);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_close_abs(fsa_governor_point(&g, 1)->x_m, -3.0 + 0.2 * g.j1, 1e-6); /* float storage */
+    assert_int_equal(g.n_evaluated, o.n_points);
+    /* A reversal: no circle through its vertices, refused, no plan. */
+    assert_int_equal(fsa_governor_set_plan(&g, rev, 3), FSA_E_ARG);
+    assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
+    assert_int_equal(o.flags & FSA_GOV_F_PLAN, 0);
+}
+
 /* A plan the vehicle has left is dropped (FSA_GOV_PLAN_MAX_OFFSET_M, 1 m,
  * or heading against it): the window is the vehicle's own arc, posed
  * where it is, not the plan's terrain beside it, until a plan is set
@@ -846,6 +911,15 @@ static void test_config_rejected(void **state)
     assert_int_equal(fsa_governor_config_check(&c), FSA_E_ARG);
     c.actuation_latency_us = FSA_GOV_MAX_LATENCY_US + 1;
     assert_int_equal(fsa_governor_config_check(&c), FSA_E_ARG);
+    /* The plan's spline: natural by default, local, nothing else. */
+    c = fsa_governor_config_default();
+    assert_int_equal(c.plan_spline, FSA_SPLINE_NATURAL);
+    c.plan_spline = FSA_SPLINE_LOCAL;
+    assert_int_equal(fsa_governor_config_check(&c), FSA_OK);
+    c.plan_spline = 2;
+    assert_int_equal(fsa_governor_config_check(&c), FSA_E_ARG);
+    c.plan_spline = -1;
+    assert_int_equal(fsa_governor_init(&g, &c, 0, 0), FSA_E_ARG);
 }
 
 
@@ -1190,6 +1264,7 @@ int main(void)
         cmocka_unit_test(test_overspeed_cannot_brake),
         cmocka_unit_test(test_overspeed_apex_turn),
         cmocka_unit_test(test_config_rejected),
+        cmocka_unit_test(test_plan_local),
         cmocka_unit_test(test_latency_closed_form),
         cmocka_unit_test(test_forward_closed_form),
         cmocka_unit_test(test_latency_past_window),
