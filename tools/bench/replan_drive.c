@@ -5,7 +5,8 @@
  *
  *   replan-drive [--spline natural|local] [--every N] [--throw]
  *
- * --every 0: no planner, the bundled plan once (drive_replay.h).
+ * --every 0: no planner, the bundled plan once (drive_replay.h). --caps
+ * FILE: each update's cap, one a line.
  * --throw: invalidate the governor after every re-plan that changed the
  * vertices (the overlap thrown away: that update recomputes every node, as
  * the natural spline's does), else keep what set_plan keeps.
@@ -50,7 +51,9 @@ int main(int argc, char **argv)
     static drive_replay d;
     const char *repo = getenv("FSA_REPO");
     int every = 10, local = 0, throw_away = 0, i, last_lo = -1, last_hi = -1;
-    long step = 0, replans = 0, evaluated = 0;
+    long step = 0, replans = 0, evaluated = 0, after_sum = 0;
+    int after_max = 0, fresh = 0;
+    FILE *caps = NULL;
     uint64_t h = 1469598103934665603ull;
     int64_t t;
     for (i = 1; i < argc; ++i) {
@@ -60,8 +63,14 @@ int main(int argc, char **argv)
             every = (int)strtol(argv[++i], NULL, 10);
         } else if (strcmp(argv[i], "--throw") == 0) {
             throw_away = 1;
+        } else if (strcmp(argv[i], "--caps") == 0 && i + 1 < argc) {
+            caps = fopen(argv[++i], "w");
+            if (caps == NULL) {
+                perror(argv[i]);
+                return 1;
+            }
         } else {
-            fprintf(stderr, "usage: %s [--spline natural|local] [--every N] [--throw]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--spline natural|local] [--every N] [--throw] [--caps FILE]\n", argv[0]);
             return 2;
         }
     }
@@ -85,12 +94,22 @@ int main(int argc, char **argv)
                     fsa_governor_invalidate(&d.node->gov); /* only when the plan changed */
                 }
                 replans++;
+                fresh = 1;
             }
             last_lo = lo;
             last_hi = hi;
         }
         (void)fsa_governor_update(&d.node->gov, &d.node->state, t, &out);
         evaluated += d.node->gov.n_evaluated;
+        if (fresh) {
+            /* the update after a new plan */
+            after_sum += d.node->gov.n_evaluated;
+            after_max = d.node->gov.n_evaluated > after_max ? d.node->gov.n_evaluated : after_max;
+            fresh = 0;
+        }
+        if (caps != NULL) {
+            fprintf(caps, "%.17g\n", out.cap_mps);
+        }
         h = mix(h, &out.cap_mps, sizeof out.cap_mps);
         h = mix(h, &out.sdd_min_mps2, sizeof out.sdd_min_mps2);
         h = mix(h, &out.sdd_max_mps2, sizeof out.sdd_max_mps2);
@@ -103,9 +122,13 @@ int main(int argc, char **argv)
         step++;
     }
     drive_close(&d);
-    printf("updates %ld new plans %ld (every %d) spline %s %s: FSAs evaluated %ld, output hash "
-           "%016llx\n",
+    if (caps != NULL) {
+        fclose(caps);
+    }
+    printf("updates %ld new plans %ld (every %d) spline %s %s: FSAs evaluated %ld (after a new "
+           "plan: mean %.1f, max %d), output hash %016llx\n",
            step, replans, every, local ? "local" : "natural", throw_away ? "thrown" : "kept",
-           evaluated, (unsigned long long)h);
+           evaluated, replans > 0 ? (double)after_sum / (double)replans : 0.0, after_max,
+           (unsigned long long)h);
     return 0;
 }
