@@ -182,21 +182,13 @@ static int same_vertex(const fsa_spline *old, int j, const double *xy, int i)
            memcmp(&old->knots[j].y[0], &xy[2 * i + 1], sizeof xy[0]) == 0; // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
 }
 
-/* The first vertex of vertex v's shape stencil in an n-vertex local
- * spline (fsa_spline_fit_local: v-1 .. v+1, one-sided at the ends, both
- * vertices for n = 2) and its last, *hi. */
-static int shape_lo(int v, int n, int *hi)
-{
-    int lo = n == 2 ? 0 : (v == 0 ? 0 : (v == n - 1 ? n - 3 : v - 1));
-    *hi = lo + (n == 2 ? 1 : 2);
-    return lo;
-}
-
 /* Whether new vertex v's shape (tangent, curvature) is old vertex v + m's:
- * the same stencil, shifted by m, inside the run r0 .. r1 of equal vertices. */
+ * the same stencil (fsa_spline_local_stencil), shifted by m, inside the
+ * run r0 .. r1 of equal vertices. */
 static int same_shape(int v, int n, int n_old, int m, int r0, int r1)
 {
-    int hi, hi_old, lo = shape_lo(v, n, &hi), lo_old = shape_lo(v + m, n_old, &hi_old);
+    int hi, hi_old, lo = fsa_spline_local_stencil(v, n, &hi);
+    int lo_old = fsa_spline_local_stencil(v + m, n_old, &hi_old);
     return lo >= r0 && hi <= r1 && lo + m == lo_old && hi + m == hi_old;
 }
 

@@ -260,8 +260,113 @@ static int circle_at(const double *xy, int i0, int v, fsa_spline_knot *kn)
 /* Vertex v's tangent and curvature (knot x[1..3], y[1..3]) from its
  * neighbours only: central inside, one-sided at the ends, the chord for a
  * two-vertex spline. 0 when undefined. */
+/* Vertex v's tangent and curvature from the quartic through vertices i0
+ * .. i0 + 4 in their chord parameter (u = 0 at v): the derivatives of the
+ * Lagrange basis at 0 (l_j' = sum_a prod_{m != j, a} (0 - u_m) / D_j, l_j''
+ * likewise over pairs), P' and P'' their sums, T = P' / |P'|, kappa = P' x
+ * P'' / |P'|^3. Fourth order: the tangents and curvatures of two
+ * neighbouring vertices then agree with the curve between them (the
+ * circle through three vertices does only to second order, which made
+ * each quintic span wiggle where the curvature changes). 0 when undefined. */
+/* The arc length between stencil vertices i0 + j and i0 + j + 1 (j 0 ..
+ * 3) on the circle through them and their neighbour inside the stencil
+ * (the one before, or after for the first): c asin(c kappa / 2) /
+ * (c kappa / 2), the chord c where the circle is (nearly) a line. Exact on
+ * a circle, so the quartic below is in its arc length there. */
+static double arc_estimate(const double *xy, int i0, int j)
+{
+    const double *p = &xy[2 * (i0 + (j == 0 ? 0 : j - 1))];
+    double ax = p[2] - p[0], ay = p[3] - p[1], bx = p[4] - p[2], by = p[5] - p[3];
+    double cx = p[4] - p[0], cy = p[5] - p[1];
+    double kap = 2.0 * (ax * by - ay * bx) / (hypot(ax, ay) * hypot(bx, by) * hypot(cx, cy));
+    const double *q = &xy[2 * (i0 + j)];
+    double c = hypot(q[2] - q[0], q[3] - q[1]), z = 0.5 * c * fabs(kap);
+    if (!(z > 1e-8) || !(z < 1.0)) {
+        return c;
+    }
+    return c * asin(z) / z;
+}
+
+static int quartic_at(const double *xy, int i0, int v, fsa_spline_knot *kn)
+{
+    double u[5], d1x = 0.0, d1y = 0.0, d2x = 0.0, d2y = 0.0, sp, kap;
+    int j, a, b, m;
+    u[v - i0] = 0.0;
+    for (j = v - i0 + 1; j < 5; ++j) {
+        u[j] = u[j - 1] + arc_estimate(xy, i0, j - 1);
+    }
+    for (j = v - i0 - 1; j >= 0; --j) {
+        u[j] = u[j + 1] - arc_estimate(xy, i0, j);
+    }
+    for (j = 0; j < 5; ++j) {
+        double den = 1.0, l1 = 0.0, l2 = 0.0;
+        for (m = 0; m < 5; ++m) {
+            den *= m == j ? 1.0 : u[j] - u[m];
+        }
+        for (a = 0; a < 5; ++a) {
+            double p1 = 1.0;
+            if (a == j) {
+                continue;
+            }
+            for (m = 0; m < 5; ++m) {
+                p1 *= (m == j || m == a) ? 1.0 : -u[m];
+            }
+            l1 += p1;
+            for (b = 0; b < 5; ++b) {
+                double p2 = 1.0;
+                if (b == j || b == a) {
+                    continue;
+                }
+                for (m = 0; m < 5; ++m) {
+                    p2 *= (m == j || m == a || m == b) ? 1.0 : -u[m];
+                }
+                l2 += p2;
+            }
+        }
+        d1x += l1 / den * xy[2 * (i0 + j)];
+        d1y += l1 / den * xy[2 * (i0 + j) + 1];
+        d2x += l2 / den * xy[2 * (i0 + j)];
+        d2y += l2 / den * xy[2 * (i0 + j) + 1];
+    }
+    sp = hypot(d1x, d1y);
+    kap = (d1x * d2y - d1y * d2x) / (sp * sp * sp);
+    if (!(sp > 0.0) || !isfinite(sp) || !isfinite(kap)) {
+        return 0;
+    }
+    kn->x[1] = d1x / sp;
+    kn->y[1] = d1y / sp;
+    kn->x[2] = -0.5 * kap * kn->y[1];
+    kn->y[2] = 0.5 * kap * kn->x[1];
+    kn->x[3] = kn->y[3] = 0.0;
+    return 1;
+}
+
+int fsa_spline_local_stencil(int v, int n, int *hi)
+{
+    int lo;
+    if (n >= 5) {
+        lo = v < 2 ? 0 : (v > n - 3 ? n - 5 : v - 2);
+        *hi = lo + 4;
+    } else if (n >= 3) {
+        lo = v == 0 ? 0 : (v == n - 1 ? n - 3 : v - 1);
+        *hi = lo + 2;
+    } else {
+        lo = 0;
+        *hi = n - 1;
+    }
+    return lo;
+}
+
+/* Vertex v's tangent and curvature (knot x[1..3], y[1..3]) from its
+ * stencil only (fsa_spline_local_stencil): the quartic through five
+ * vertices, the circle through three (n = 3, 4), the chord for two. 0 when
+ * undefined. */
 static int vertex_shape(const double *xy, int n, int v, fsa_spline_knot *kn)
 {
+    int hi, lo = fsa_spline_local_stencil(v, n, &hi);
+    if (n >= 5) {
+        return quartic_at(xy, lo, v, kn);
+    }
     if (n == 2) {
         double dx = xy[2] - xy[0], dy = xy[3] - xy[1], h = hypot(dx, dy);
         kn->x[1] = dx / h;
@@ -269,7 +374,7 @@ static int vertex_shape(const double *xy, int n, int v, fsa_spline_knot *kn)
         kn->x[2] = kn->y[2] = kn->x[3] = kn->y[3] = 0.0;
         return h > 0.0 && isfinite(kn->x[1]) && isfinite(kn->y[1]);
     }
-    return circle_at(xy, v == 0 ? 0 : (v == n - 1 ? n - 3 : v - 1), v, kn);
+    return circle_at(xy, lo, v, kn);
 }
 
 /* The local fit's arc length coordinates (see fsa_spline_fit_local). */

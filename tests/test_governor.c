@@ -610,25 +610,32 @@ static void test_plan_local(void **state)
 {
     fsa_governor_output o;
     fsa_governor_config c;
-    const double p1[10] = {-1.0, 0.0, 1.0, 0.0, 3.0, 0.0, 5.0, 0.0, 7.0, 0.0};
-    const double p2[10] = {1.0, 0.0, 3.0, 0.0, 5.0, 0.0, 7.0, 0.0, 9.0, 0.0};
-    const double p3[14] = {-3.0, 0.0, -1.0, 0.0, 1.0, 0.0, 3.0, 0.0, 5.0, 0.0, 7.0, 0.0, 9.0, 0.0};
+    double p1[18], p2[18], p3[22]; /* x = -1, 1 .. 15; 1 .. 17; -3 .. 17 */
     const double rev[6] = {0.0, 0.0, 4.0, 0.0, 2.0, 0.0};
     fsa_vehicle_state s = state_at(0.0, 0.1, 0, 2.0, 0.0, 1000);
     int32_t kept = 0;
     int i;
     (void)state;
+    for (i = 0; i < 11; ++i) {
+        if (i < 9) {
+            p1[2 * i] = -1.0 + 2.0 * i;
+            p2[2 * i] = 1.0 + 2.0 * i;
+            p1[2 * i + 1] = p2[2 * i + 1] = 0.0;
+        }
+        p3[2 * i] = -3.0 + 2.0 * i;
+        p3[2 * i + 1] = 0.0;
+    }
     setup(30.0);
     c = g.cfg;
     c.plan_spline = FSA_SPLINE_LOCAL;
     assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
     sense(w_flat, 1e9, 1000);
-    assert_int_equal(fsa_governor_set_plan(&g, p1, 5), FSA_OK);
+    assert_int_equal(fsa_governor_set_plan(&g, p1, 9), FSA_OK);
     assert_int_equal(g.plan.kind, FSA_SPLINE_LOCAL);
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
     assert_true(o.flags & FSA_GOV_F_PLAN);
     assert_int_equal(o.reason, FSA_REASON_PLAN_END);
-    assert_close_abs(fsa_governor_point(&g, g.n - 1)->x_m, 7.0, 1e-6);
+    assert_close_abs(fsa_governor_point(&g, g.n - 1)->x_m, 15.0, 1e-5);
     assert_close_abs(fsa_governor_point(&g, 1)->x_m, -1.0 + 0.2 * g.j1, 1e-6); /* float storage */
     assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * fsa_governor_point(&g, g.n - 1)->s_m), 1e-6, 1.0);
 #if FSA_GOV_INCREMENTAL
@@ -636,24 +643,26 @@ static void test_plan_local(void **state)
         kept += g.node[i].j != INT32_MIN;
     }
 #endif
-    /* Drop -1, append 9: only span 1 -> 3 .. 3 -> 5 of the new plan (old
-     * 3 -> 5) has both ends' shapes from the same vertices. */
-    assert_int_equal(fsa_governor_set_plan(&g, p2, 5), FSA_OK);
+    /* Drop -1, append 17: the spans from x = 5 to 11 (new vertices 2 .. 5,
+     * whose stencils are central in both plans) are the old ones. */
+    assert_int_equal(fsa_governor_set_plan(&g, p2, 9), FSA_OK);
     assert_close_abs(g.plan.knots[0].s0_m, 2.0, 1e-9); /* x = 1 is 2 m past x = -1 */
 #if FSA_GOV_INCREMENTAL
-    assert_true(kept > 30 && g.n_replan_dropped < kept && g.n_replan_dropped > kept - 15);
+    /* nodes at x in [5, 11) but the two at each end of it whose stencils
+     * reach out: 26 kept of the 80 or so */
+    assert_true(kept > 60 && g.n_replan_dropped < kept - 20 && g.n_replan_dropped > kept - 32);
 #endif
     s = state_at(2.0, 0.1, 0, 2.0, 0.0, 1000);
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
     assert_int_equal(o.reason, FSA_REASON_PLAN_END);
     assert_close_abs(fsa_governor_point(&g, 1)->x_m, -1.0 + 0.2 * g.j1, 1e-6); /* float storage */
-    assert_close_abs(fsa_governor_point(&g, g.n - 1)->x_m, 9.0, 1e-6);
+    assert_close_abs(fsa_governor_point(&g, g.n - 1)->x_m, 17.0, 1e-5);
     assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * fsa_governor_point(&g, g.n - 1)->s_m), 1e-6, 1.0);
 #if FSA_GOV_INCREMENTAL
-    assert_true(g.n_evaluated < o.n_points - 5); /* the shared span's nodes were kept */
+    assert_true(g.n_evaluated < o.n_points - 20); /* the shared spans' nodes were kept */
 #endif
     /* Two vertices prepended: the start would be 2 m before the origin. */
-    assert_int_equal(fsa_governor_set_plan(&g, p3, 7), FSA_OK);
+    assert_int_equal(fsa_governor_set_plan(&g, p3, 11), FSA_OK);
     assert_true(g.plan.knots[0].s0_m == 0.0);
     assert_int_equal(fsa_governor_update(&g, &s, 1000, &o), FSA_OK);
     assert_close_abs(fsa_governor_point(&g, 1)->x_m, -3.0 + 0.2 * g.j1, 1e-6); /* float storage */

@@ -129,14 +129,18 @@ static int kept_window_nodes(const fsa_governor *g)
     return kept;
 }
 
-/* The most nodes a re-plan of the local spline can take from a window:
- * the spans it changes are the new plan's first and last and the old
- * plan's first and last (its end vertices' shapes were one-sided, now
- * central); the nodes on one (at most ceil(len / step) + 1) and those
- * whose stencil or either plan's end node reaches it (2 more each side)
- * go, so at most 4 (ceil(L / step) + 5), L the longest span. A window
- * starts two vertices past the plan's start and so sees at most the two
- * last: half of that. */
+/* The most nodes a re-plan of the local spline can take from a window.
+ * A vertex's shape reads two vertices each side (fsa_spline_local_stencil),
+ * one-sided within two of an end, so the spans a re-plan changes are the
+ * new plan's first two and last two and the old plan's last two (their
+ * end vertices' shapes were one-sided, now central). The planner's window
+ * starts two vertices behind the vehicle, so the window (from the vehicle
+ * on, its first stencil a node behind) meets at most span 1 at the start
+ * and the old plan's last two (the new plan's last two lie past the old
+ * end: nothing kept there). A span holds at most ceil(L / step) + 1 nodes
+ * (L the longest span); the nodes whose stencil reaches one (one each
+ * side) and either plan's end node go too: at most 3 (ceil(L / step) + 1)
+ * + 2 * 3 + 2. */
 static int replan_bound(const fsa_governor *g)
 {
     double longest = 0.0;
@@ -144,7 +148,7 @@ static int replan_bound(const fsa_governor *g)
     for (k = 0; k + 1 < g->plan.n; ++k) {
         longest = fmax(longest, g->plan.knots[k].len_m);
     }
-    return 2 * ((int)ceil(longest / g->cfg.step_m) + 5);
+    return 3 * ((int)ceil(longest / g->cfg.step_m) + 1) + 8;
 }
 
 /* The bundled drive twice in step: a kept, b recomputed in full. With

@@ -3,15 +3,16 @@
  *  - collinear vertices, unevenly spaced: every point on the line, the
  *    heading the line's, the arc length the distance along it;
  *  - vertices on a circle of radius R at uneven angles: tangent and
- *    curvature 1/R at every vertex (the circle through three vertices is
- *    the circle), the points between within a stated distance of it and the
- *    length within a stated fraction of the arc;
+ *    curvature 1/R at every vertex within the stated tolerances (the
+ *    quartic through five vertices in their arc length on the circles
+ *    through three), the points between within a stated distance of it
+ *    and the length within a stated fraction of the arc;
  *  - C2: at every inner vertex of a noisy polyline the two spans' first and
  *    second derivatives agree (the polynomials), and the curvature seen by
  *    finite differences of the evaluated points on either side agrees to
  *    O(eps) while a C1 joint (the same spans with the vertex's curvature
  *    halved on one side) shows its jump;
- *  - locality: moving one vertex leaves every span but the four around it
+ *  - locality: moving one vertex leaves every span but the six around it
  *    bit for bit, and arc lengths carried over keep the spans' coordinates;
  *  - bad input: reversals, duplicates, bad keep ranges. */
 #include "support.h"
@@ -86,7 +87,7 @@ static void test_circle(void **state)
 {
     const double R = 10.0, cx = 4.0, cy = -7.0;
     double xy[2 * NV], ang[NV], a = 0.1;
-    double max_r = 0.0, arc;
+    double max_r = 0.0, arc, worst_k = 0.0, worst_t = 0.0;
     fsa_spline sp;
     uint64_t seed = 7;
     int i, k, n = 16;
@@ -99,17 +100,17 @@ static void test_circle(void **state)
     }
     arc = R * (ang[n - 1] - ang[0]);
     assert_int_equal(fsa_spline_fit_local(&sp, g_kn, NV, xy, n, 0, 0, NULL), FSA_OK);
-    /* At every vertex, both spans: curvature 1/R (left turn), unit tangent
-     * along the circle: the circle through three of its points is itself. */
+    /* At every vertex, both spans: curvature 1/R (left turn) within 0.3 %
+     * and the unit tangent along the circle within 3e-4 (a quartic in the
+     * arc length through five points of a circle; chords 0.1 - 0.25 R). */
     for (k = 0; k < n - 1; ++k) {
         double d[3][2];
         int e;
         for (e = 0; e < 2; ++e) {
             int v = k + e;
             span_derivs(&sp, k, e ? span_h(&sp, k) : 0.0, d);
-            assert_close_rel(curvature_of(d), 1.0 / R, 1e-9, 0.0);
-            assert_close_abs(d[1][0], -sin(ang[v]), 1e-9);
-            assert_close_abs(d[1][1], cos(ang[v]), 1e-9);
+            worst_k = fmax(worst_k, fabs(curvature_of(d) * R - 1.0));
+            worst_t = fmax(worst_t, hypot(d[1][0] + sin(ang[v]), d[1][1] - cos(ang[v])));
         }
     }
     /* Between the vertices the quintic leaves the circle by under 2e-5 R
@@ -121,8 +122,11 @@ static void test_circle(void **state)
         assert_int_equal(fsa_spline_eval_xy(&sp, sp.length_m * i / 1000.0, &x, &y), FSA_OK);
         max_r = fmax(max_r, fabs(hypot(x - cx, y - cy) - R));
     }
-    printf("local spline on a circle: max radial error %.3g m, length %.12g vs arc %.12g\n",
-                     max_r, sp.length_m, arc);
+    printf("local spline on a circle: curvature at the vertices within %.3g of 1/R, tangents "
+           "%.3g; max radial error %.3g m, length %.12g vs arc %.12g\n",
+           worst_k, worst_t, max_r, sp.length_m, arc);
+    assert_true(worst_k < 3e-3);
+    assert_true(worst_t < 3e-4);
     assert_true(max_r < 2e-5 * R);
     assert_close_rel(sp.length_m, arc, 1e-5, 0.0);
 }
@@ -214,28 +218,31 @@ static void test_line_to_circle(void **state)
     /* A straight line joined to a circle of radius 5 at their common
      * tangent (a C1 joint with a curvature jump of 0.2 1/m): the local
      * spline through their vertices ramps its curvature over the spans
-     * around the joint instead, continuous at the joint vertex (3), exact
-     * on the line's and the circle's inner vertices. */
-    double xy[2 * 9], d[3][2];
+     * around the joint instead, continuous at the joint vertex (5), a line
+     * where a vertex's stencil is on the line and the circle's curvature
+     * where it is on the circle. */
+    double xy[2 * 11], d[3][2];
     fsa_spline a;
     int i;
     (void)state;
-    for (i = 0; i < 4; ++i) {
-        xy[2 * i] = -4.0 + i; /* the line y = 0 up to x = -1 */
+    for (i = 0; i < 6; ++i) {
+        xy[2 * i] = -6.0 + i; /* the line y = 0 up to x = -1 */
         xy[2 * i + 1] = 0.0;
     }
     for (i = 0; i < 5; ++i) {
         double t = 0.2 * (i + 1);
-        xy[2 * (i + 4)] = -1.0 + 5.0 * sin(t);
-        xy[2 * (i + 4) + 1] = 5.0 - 5.0 * cos(t);
+        xy[2 * (i + 6)] = -1.0 + 5.0 * sin(t);
+        xy[2 * (i + 6) + 1] = 5.0 - 5.0 * cos(t);
     }
-    assert_int_equal(fsa_spline_fit_local(&a, g_kn, NV, xy, 9, 0, 0, NULL), FSA_OK);
-    assert_true(fabs(side_curvature(&a, a.knots[3].s0_m, 1e-3, -1) -
-                     side_curvature(&a, a.knots[3].s0_m, 1e-3, 1)) < 1e-4);
-    span_derivs(&a, 1, 0.0, d);
-    assert_close_abs(curvature_of(d), 0.0, 1e-12);
-    span_derivs(&a, 5, 0.0, d);
-    assert_close_rel(curvature_of(d), 0.2, 1e-9, 0.0);
+    assert_int_equal(fsa_spline_fit_local(&a, g_kn, NV, xy, 11, 0, 0, NULL), FSA_OK);
+    assert_true(fabs(side_curvature(&a, a.knots[5].s0_m, 1e-3, -1) -
+                     side_curvature(&a, a.knots[5].s0_m, 1e-3, 1)) < 1e-4);
+    for (i = 0; i <= 3; ++i) { /* stencils 0 .. 4, 1 .. 5 */
+        span_derivs(&a, i, 0.0, d);
+        assert_close_abs(curvature_of(d), 0.0, 1e-12);
+    }
+    span_derivs(&a, 8, 0.0, d); /* stencil 6 .. 10: on the circle */
+    assert_close_rel(curvature_of(d), 0.2, 3e-3, 0.0);
 }
 
 static int same_span(const fsa_spline *a, int ka, const fsa_spline *b, int kb)
@@ -255,36 +262,38 @@ static void test_locality_and_carry(void **state)
     int n = meander(xy, &seed), k, v, drop = 3, add = 2;
     (void)state;
     assert_int_equal(fsa_spline_fit_local(&a, g_kn, NV, xy, n, 0, 0, NULL), FSA_OK);
-    /* Move vertex 10: spans 8 .. 11 (their end shapes read it) change, the
+    /* Move vertex 10: spans 7 .. 12 (their end shapes read it) change, the
      * others are the same bit for bit. */
     memcpy(xy2, xy, sizeof xy);
     xy2[2 * 10 + 1] += 0.25;
     assert_int_equal(fsa_spline_fit_local(&b, g_kn2, NV, xy2, n, 0, 0, NULL), FSA_OK);
     for (k = 0; k < n - 1; ++k) {
-        assert_int_equal(same_span(&a, k, &b, k), k < 8 || k > 11);
+        assert_int_equal(same_span(&a, k, &b, k), k < 7 || k > 12);
     }
     /* Drop 3 vertices at the start, append 2 (a planner sliding forward),
-     * carrying the old coordinates of vertices 1 .. n-5 (new indices, old
-     * 4 .. n-2: the spans between have their shapes from vertices inside
-     * the run): those spans keep their coordinates bit for bit. */
+     * carrying the old coordinates of vertices 2 .. n-6 (new indices, old
+     * 5 .. n-3: the vertices whose stencils are central in both plans, so
+     * the spans between have their shapes from the same vertices): those
+     * spans keep their coordinates bit for bit. */
     memcpy(xy2, xy + 2 * drop, sizeof(double) * 2 * (size_t)(n - drop));
     for (v = 0; v < add; ++v) {
         xy2[2 * (n - drop + v)] = xy[2 * (n - 1)] + 1.2 * (v + 1);
         xy2[2 * (n - drop + v) + 1] = xy[2 * (n - 1) + 1] + 0.4 * (v + 1);
     }
-    for (v = 1; v <= n - drop - 2; ++v) {
-        keep[v - 1] = a.knots[v + drop].s0_m;
+    for (v = 2; v <= n - drop - 3; ++v) {
+        keep[v - 2] = a.knots[v + drop].s0_m;
     }
-    assert_int_equal(fsa_spline_fit_local(&b, g_kn2, NV, xy2, n - drop + add, 1, n - drop - 2,
+    assert_int_equal(fsa_spline_fit_local(&b, g_kn2, NV, xy2, n - drop + add, 2, n - drop - 3,
                                           keep),
                      FSA_OK);
-    for (k = 1; k < n - drop - 2; ++k) {
+    for (k = 2; k < n - drop - 3; ++k) {
         assert_true(same_span(&a, k + drop, &b, k));
         assert_true(memcmp(&a.knots[k + drop].s0_m, &b.knots[k].s0_m, sizeof(double)) == 0);
     }
-    /* the new first span (one-sided now) is another, its start near the
-     * old vertex's */
+    /* the new first two spans (one-sided shapes now) are others, the
+     * start near the old vertex's */
     assert_false(same_span(&a, drop, &b, 0));
+    assert_false(same_span(&a, drop + 1, &b, 1));
     assert_close_abs(b.knots[0].s0_m, a.knots[drop].s0_m, 0.1);
     assert_true(b.knots[0].s0_m > 0.0);
     {

@@ -7,10 +7,11 @@
  *          every vertex;
  *        - local (fsa_spline_fit_local): C2 quintic Hermite spans, span k
  *          over its own chord 0 <= du <= |P_k+1 - P_k|, whose end tangent
- *          and curvature are those of the circle through the vertex and its
- *          two neighbours (one-sided at the ends): span k is a function of
- *          vertices k-1 .. k+2 alone, and its arc length coordinate can be
- *          carried over from an earlier plan with the same vertices there.
+ *          and curvature are those of the quartic through the vertex and
+ *          its two neighbours each side (one-sided at the ends): span k is
+ *          a function of vertices k-2 .. k+3 alone, and its arc length
+ *          coordinate can be carried over from an earlier plan with the
+ *          same vertices there.
  *
  * fsa_spline_eval gives position and heading at a horizontal arc length,
  * which fsa_path_sample (path.h) uses to resample the track. Arc lengths
@@ -77,11 +78,13 @@ fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
  * Fit the local kind through n >= 2 vertices xy (world, m): span k a
  * quintic Hermite in du over [0, h_k], h_k = |P_k+1 - P_k|, matching at
  * both ends the vertex's position, unit tangent T and second derivative
- * kappa J T (J: +90 deg), T and kappa those of the circle through the
- * vertex and its neighbours (vertices 0, 1, 2 at the start, n-3 .. n-1 at
- * the end; a straight line for n = 2): C2 in du and in arc length, exact on
- * a circle at the vertices, a line on collinear vertices; span k depends on
- * vertices k-1 .. k+2 only (docs/model.md §Path).
+ * kappa J T (J: +90 deg), T and kappa those of the quartic through the
+ * vertex's stencil (fsa_spline_local_stencil: five vertices, in their arc
+ * length on the circles through three; for n = 3, 4 the circle through
+ * three, for n = 2 the chord): C2 in du and in arc length, a line on
+ * collinear vertices, a circle's curvature at its vertices within 0.3 %
+ * for vertices 0.1 - 0.25 R apart; span k depends on vertices k-2 .. k+3
+ * only (docs/model.md §Path).
  * Arc length coordinates: vertices keep_lo .. keep_hi (0 <= keep_lo <=
  * keep_hi < n) get keep_s[0 .. keep_hi - keep_lo] (m, strictly
  * increasing: an earlier plan's coordinates of the same vertices, so that
@@ -100,6 +103,15 @@ fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
 fsa_status fsa_spline_fit_local(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
                                 const double *xy, int n, int keep_lo, int keep_hi,
                                 const double *keep_s);
+
+/** The vertices vertex v's tangent and curvature are estimated from in an
+ *  n-vertex local spline: returns the first, *hi the last (v-2 .. v+2,
+ *  shifted inside at the ends, for n >= 5; v-1 .. v+1 likewise for n = 3,
+ *  4; both for n = 2). Span k reads the stencils of vertices k and k + 1
+ *  (and their chord): a new plan's span is an old one's, bit for bit, where
+ *  both stencils are the old ones' shifted and hold the same vertices.
+ *  O(1). */
+int fsa_spline_local_stencil(int v, int n, int *hi);
 
 /** Span k's polynomials in its local parameter du in [0, *h_m]: x(du) =
  *  sum cx[i] du^i, likewise y; returns the degree (3 natural: cx[4] =
