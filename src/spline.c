@@ -365,7 +365,16 @@ static int vertex_shape(const double *xy, int n, int v, fsa_spline_knot *kn)
 {
     int hi, lo = fsa_spline_local_stencil(v, n, &hi);
     if (n >= 5) {
-        return quartic_at(xy, lo, v, kn);
+        /* The circle through the vertex and its neighbours first: it refuses
+         * a reversal, and its tangent must agree with the quartic's (a
+         * quartic through a hairpin may point backwards). */
+        double tx, ty;
+        if (!circle_at(xy, v == 0 ? 0 : (v == n - 1 ? n - 3 : v - 1), v, kn)) {
+            return 0;
+        }
+        tx = kn->x[1];
+        ty = kn->y[1];
+        return quartic_at(xy, lo, v, kn) && tx * kn->x[1] + ty * kn->y[1] > 0.0;
     }
     if (n == 2) {
         double dx = xy[2] - xy[0], dy = xy[3] - xy[1], h = hypot(dx, dy);

@@ -310,12 +310,14 @@ static void test_bad_input(void **state)
     double rev[6] = {0.0, 0.0, 1.0, 0.0, 0.0, 0.0}; /* back onto the first */
     double back[6] = {0.0, 0.0, 2.0, 0.0, 1.0, 0.0}; /* a reversal on one line */
     double dup[6] = {0.0, 0.0, 1.0, 1.0, 1.0, 1.0};
+    double back5[10] = {0.0, 0.0, 1.0, 0.0, 2.0, 0.0, 1.5, 0.0, 3.0, 0.0}; /* back and on */
     double ok[6] = {0.0, 0.0, 1.0, 0.2, 2.0, 0.0}, s_bad[2] = {1.0, 0.5}, s_nan[2] = {0.0, NAN};
     fsa_spline sp;
     (void)state;
     assert_int_equal(fsa_spline_fit_local(&sp, g_kn, NV, rev, 3, 0, 0, NULL), FSA_E_ARG);
     assert_int_equal(fsa_spline_fit_local(&sp, g_kn, NV, back, 3, 0, 0, NULL), FSA_E_ARG);
     assert_int_equal(fsa_spline_fit_local(&sp, g_kn, NV, dup, 3, 0, 0, NULL), FSA_E_ARG);
+    assert_int_equal(fsa_spline_fit_local(&sp, g_kn, NV, back5, 5, 0, 0, NULL), FSA_E_ARG);
     assert_int_equal(fsa_spline_fit_local(&sp, g_kn, 2, ok, 3, 0, 0, NULL), FSA_E_CAPACITY);
     assert_int_equal(fsa_spline_fit_local(&sp, g_kn, NV, ok, 3, 0, 1, s_bad), FSA_E_ARG);
     assert_int_equal(fsa_spline_fit_local(&sp, g_kn, NV, ok, 3, 0, 1, s_nan), FSA_E_ARG);
