@@ -268,7 +268,8 @@ fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *w
  *  one (FSA_GOV_INCREMENTAL) a new plan whose vertices share a run, bit
  *  for bit, with the old plan's (the planner dropped vertices behind and
  *  appended some ahead) keeps the old arc-length coordinates on the spans
- *  whose vertices k-1 .. k+2 are in the run (they fit the same spans), so
+ *  whose vertices k-2 .. k+3 are in the run with the same stencils
+ *  (fsa_spline_local_stencil: they fit the same spans), so
  *  their lattice nodes stay where they were and keep their poses, FSAs,
  *  block records and controllable sets; the nodes whose stencil (j-1 ..
  *  j+1, and the chain before it) touches another span, either plan's

@@ -1,9 +1,9 @@
 /* The bundled drive with a planner that re-publishes an overlapping plan
- * every N poses (a window of the bundled plan's vertices from two behind
- * the vehicle to 28 ahead, sliding forward with it), for callgrind
+ * every N poses (a window of the bundled plan's vertices from K (default
+ * 2) behind the vehicle to 28 ahead, sliding forward with it), for callgrind
  * (docs/results.md 10.4):
  *
- *   replan-drive [--spline natural|local] [--every N] [--throw]
+ *   replan-drive [--spline natural|local] [--every N] [--behind K] [--throw]
  *
  * --every 0: no planner, the bundled plan once (drive_replay.h). --caps
  * FILE: each update's cap, one a line.
@@ -50,7 +50,7 @@ int main(int argc, char **argv)
 {
     static drive_replay d;
     const char *repo = getenv("FSA_REPO");
-    int every = 10, local = 0, throw_away = 0, i, last_lo = -1, last_hi = -1;
+    int every = 10, local = 0, throw_away = 0, i, last_lo = -1, last_hi = -1, behind = 2;
     long step = 0, replans = 0, evaluated = 0, after_sum = 0;
     int after_max = 0, fresh = 0;
     FILE *caps = NULL;
@@ -61,6 +61,8 @@ int main(int argc, char **argv)
             local = strcmp(argv[++i], "local") == 0;
         } else if (strcmp(argv[i], "--every") == 0 && i + 1 < argc) {
             every = (int)strtol(argv[++i], NULL, 10);
+        } else if (strcmp(argv[i], "--behind") == 0 && i + 1 < argc) {
+            behind = (int)strtol(argv[++i], NULL, 10);
         } else if (strcmp(argv[i], "--throw") == 0) {
             throw_away = 1;
         } else if (strcmp(argv[i], "--caps") == 0 && i + 1 < argc) {
@@ -70,7 +72,7 @@ int main(int argc, char **argv)
                 return 1;
             }
         } else {
-            fprintf(stderr, "usage: %s [--spline natural|local] [--every N] [--throw] [--caps FILE]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--spline natural|local] [--every N] [--behind K] [--throw] [--caps FILE]\n", argv[0]);
             return 2;
         }
     }
@@ -84,7 +86,7 @@ int main(int argc, char **argv)
         int k;
         if (every > 0 && step % every == 0) {
             int v = nearest_vertex(&d, d.node->state.x_m, d.node->state.y_m);
-            int lo = v - 2 < 0 ? 0 : v - 2, hi = v + 28 > d.plan_n ? d.plan_n : v + 28;
+            int lo = v - behind < 0 ? 0 : v - behind, hi = v + 28 > d.plan_n ? d.plan_n : v + 28;
             if (fsa_governor_set_plan(&d.node->gov, d.plan_xy + 2 * lo, hi - lo) != FSA_OK) {
                 fprintf(stderr, "step %ld: plan refused\n", step);
                 return 1;
