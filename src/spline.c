@@ -71,14 +71,11 @@ static int span_finite(const fsa_spline_knot *k)
     return isfinite(k->len_m);
 }
 
-fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
-                          const double *xy, int n)
+/* The vertices into the knots' x[0], y[0]: FSA_E_CAPACITY for more than
+ * capacity, FSA_E_ARG for a non-finite one (both fits' first checks). */
+static fsa_status load_vertices(fsa_spline_knot *knots, int capacity, const double *xy, int n)
 {
     int i;
-    double s0 = 0.0;
-    if (sp == NULL || knots == NULL || xy == NULL || n < 2) {
-        return FSA_E_ARG;
-    }
     if (n > capacity) {
         return FSA_E_CAPACITY;
     }
@@ -88,6 +85,24 @@ fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
         }
         knots[i].x[0] = xy[2 * i];
         knots[i].y[0] = xy[2 * i + 1];
+    }
+    return FSA_OK;
+}
+
+fsa_status fsa_spline_fit(fsa_spline *sp, fsa_spline_knot *knots, int capacity,
+                          const double *xy, int n)
+{
+    int i;
+    double s0 = 0.0;
+    fsa_status st;
+    if (sp == NULL || knots == NULL || xy == NULL || n < 2) {
+        return FSA_E_ARG;
+    }
+    st = load_vertices(knots, capacity, xy, n);
+    if (st != FSA_OK) {
+        return st;
+    }
+    for (i = 0; i < n; ++i) {
         knots[i].u = i == 0 ? 0.0
                             : knots[i - 1].u + hypot(xy[2 * i] - xy[2 * i - 2],
                                                      xy[2 * i + 1] - xy[2 * i - 1]);
@@ -420,24 +435,19 @@ fsa_status fsa_spline_fit_local(fsa_spline *sp, fsa_spline_knot *knots, int capa
                                 const double *keep_s)
 {
     int i;
+    fsa_status st;
     if (sp == NULL || knots == NULL || xy == NULL || n < 2 ||
         (keep_s != NULL && (keep_lo < 0 || keep_hi < keep_lo || keep_hi >= n))) {
         return FSA_E_ARG;
     }
-    if (n > capacity) {
-        return FSA_E_CAPACITY;
+    st = load_vertices(knots, capacity, xy, n);
+    if (st != FSA_OK) {
+        return st;
     }
-    for (i = 0; i < n; ++i) {
-        if (!isfinite(xy[2 * i]) || !isfinite(xy[2 * i + 1])) {
-            return FSA_E_ARG;
-        }
-        knots[i].x[0] = xy[2 * i];
-        knots[i].y[0] = xy[2 * i + 1];
-        if (i > 0) {
-            knots[i - 1].u = hypot(xy[2 * i] - xy[2 * i - 2], xy[2 * i + 1] - xy[2 * i - 1]);
-            if (!(knots[i - 1].u > 0.0) || !isfinite(knots[i - 1].u)) {
-                return FSA_E_ARG; /* duplicate consecutive vertex, or overflow */
-            }
+    for (i = 1; i < n; ++i) {
+        knots[i - 1].u = hypot(xy[2 * i] - xy[2 * i - 2], xy[2 * i + 1] - xy[2 * i - 1]);
+        if (!(knots[i - 1].u > 0.0) || !isfinite(knots[i - 1].u)) {
+            return FSA_E_ARG; /* duplicate consecutive vertex, or overflow */
         }
     }
     knots[n - 1].u = 0.0;
@@ -511,14 +521,32 @@ static int find_span(const fsa_spline *sp, double s)
     return lo;
 }
 
-/* Local parameter du in span k with arc length `target` from its start:
- * Newton on the Gauss-Legendre length, kept inside [0, h] by bisection. */
-static double invert_length(const fsa_spline_knot *k, double h, double target)
+/* A span of either kind for the inversion: the natural kind's knot (q
+ * NULL) or a local span's quintic. */
+typedef struct span_ref {
+    const fsa_spline_knot *k;
+    const quintic *q;
+} span_ref;
+
+static double ref_length(const span_ref *r, double du)
 {
-    double lo = 0.0, hi = h, du = k->len_m > 0.0 ? h * target / k->len_m : 0.0;
+    return r->q != NULL ? quintic_length(r->q, du) : span_length(r->k, du);
+}
+
+static double ref_speed(const span_ref *r, double du)
+{
+    return r->q != NULL ? quintic_speed(r->q, du) : span_speed(r->k, du);
+}
+
+/* Local parameter du in a span (parameter range h, length len) with arc
+ * length `target` from its start: Newton on the Gauss-Legendre length,
+ * kept inside [0, h] by bisection. */
+static double invert_length(const span_ref *r, double h, double len, double target)
+{
+    double lo = 0.0, hi = h, du = len > 0.0 ? h * target / len : 0.0;
     int it;
     for (it = 0; it < 30; ++it) {
-        double f = span_length(k, du) - target, sp = span_speed(k, du), next;
+        double f = ref_length(r, du) - target, sp = ref_speed(r, du), next;
         if (fabs(f) < 1e-12 * (1.0 + h)) {
             break;
         }
@@ -546,27 +574,6 @@ double fsa_spline_span_length(const fsa_spline *sp, int k, double du)
     return span_length(&sp->knots[k], du);
 }
 
-/* invert_length for a local span. */
-static double quintic_invert(const quintic *q, double len, double target)
-{
-    double lo = 0.0, hi = q->h, du = len > 0.0 ? q->h * target / len : 0.0;
-    int it;
-    for (it = 0; it < 30; ++it) {
-        double f = quintic_length(q, du) - target, sp = quintic_speed(q, du), next;
-        if (fabs(f) < 1e-12 * (1.0 + q->h)) {
-            break;
-        }
-        if (f > 0.0) {
-            hi = du;
-        } else {
-            lo = du;
-        }
-        next = sp > 0.0 ? du - f / sp : 0.5 * (lo + hi);
-        du = (next > lo && next < hi) ? next : 0.5 * (lo + hi);
-    }
-    return du;
-}
-
 /* A local spline's point (and its tangent, dx/dy may be NULL) at s. */
 static void local_eval(const fsa_spline *sp, double s, double *x, double *y, double *dx,
                        double *dy)
@@ -577,7 +584,12 @@ static void local_eval(const fsa_spline *sp, double s, double *x, double *y, dou
     s = s < sp->knots[0].s0_m ? sp->knots[0].s0_m : (s > sp->length_m ? sp->length_m : s);
     i = find_span(sp, s);
     quintic_of(&sp->knots[i], &q);
-    du = quintic_invert(&q, sp->knots[i].len_m, s - sp->knots[i].s0_m);
+    {
+        span_ref r;
+        r.k = &sp->knots[i];
+        r.q = &q;
+        du = invert_length(&r, q.h, sp->knots[i].len_m, s - sp->knots[i].s0_m);
+    }
     *x = quintic_at(q.x, du);
     *y = quintic_at(q.y, du);
     if (dx != NULL && dy != NULL) {
@@ -594,7 +606,12 @@ static const fsa_spline_knot *locate_s(const fsa_spline *sp, double s_h_m, doubl
     s_h_m = s_h_m < 0.0 ? 0.0 : (s_h_m > sp->length_m ? sp->length_m : s_h_m);
     i = find_span(sp, s_h_m);
     k = &sp->knots[i];
-    *du = invert_length(k, sp->knots[i + 1].u - k->u, s_h_m - k->s0_m);
+    {
+        span_ref r;
+        r.k = k;
+        r.q = NULL;
+        *du = invert_length(&r, sp->knots[i + 1].u - k->u, k->len_m, s_h_m - k->s0_m);
+    }
     return k;
 }
 

@@ -85,26 +85,11 @@ enum { REPLAN_NONE, REPLAN_SLIDE, REPLAN_DROP, REPLAN_APPEND };
 #define REPLAN_TICKS 10
 #define REPLAN_VERTICES 28 /* about 40 m of the bundled plan: past the 30 m horizon */
 
-/* The bundled plan's vertex nearest (x, y). */
-static int nearest_vertex(const drive_replay *d, double x, double y)
-{
-    int i, best = 0;
-    double bd = INFINITY;
-    for (i = 0; i < d->plan_n; ++i) {
-        double dd = hypot(d->plan_xy[2 * i] - x, d->plan_xy[2 * i + 1] - y);
-        if (dd < bd) {
-            bd = dd;
-            best = i;
-        }
-    }
-    return best;
-}
-
 /* The planner's window of the bundled plan at the vehicle: *first and
  * the count. */
 static int replan_window(const drive_replay *d, int mode, int *first)
 {
-    int v = nearest_vertex(d, d->node->state.x_m, d->node->state.y_m);
+    int v = drive_nearest_vertex(d, d->node->state.x_m, d->node->state.y_m);
     int lo = v - 2 < 0 ? 0 : v - 2, hi = v + REPLAN_VERTICES;
     hi = hi > d->plan_n ? d->plan_n : hi;
     if (mode == REPLAN_DROP) {

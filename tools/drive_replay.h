@@ -53,6 +53,22 @@ static int drive_plan(const char *path_csv, double *out)
     return m + 1;
 }
 
+/* The plan's vertex nearest (x, y) (a planner's window around the vehicle:
+ * test_lcm_incremental, replan-drive). */
+static inline int drive_nearest_vertex(const drive_replay *d, double x, double y)
+{
+    int i, best = 0;
+    double bd = 1e300;
+    for (i = 0; i < d->plan_n; ++i) {
+        double dx = d->plan_xy[2 * i] - x, dy = d->plan_xy[2 * i + 1] - y, dd = dx * dx + dy * dy;
+        if (dd < bd) {
+            bd = dd;
+            best = i;
+        }
+    }
+    return best;
+}
+
 /* Open the drive under the repository root repo; with_plan 0 follows the
  * arc. model_exact: the exact model's inscribed-8 tricycle instead of the
  * config's. Returns 0, or -1 after a message on stderr. */

@@ -32,20 +32,6 @@ static uint64_t mix(uint64_t h, const void *p, size_t n)
     return h;
 }
 
-static int nearest_vertex(const drive_replay *d, double x, double y)
-{
-    int i, best = 0;
-    double bd = INFINITY;
-    for (i = 0; i < d->plan_n; ++i) {
-        double dd = hypot(d->plan_xy[2 * i] - x, d->plan_xy[2 * i + 1] - y);
-        if (dd < bd) {
-            bd = dd;
-            best = i;
-        }
-    }
-    return best;
-}
-
 int main(int argc, char **argv)
 {
     static drive_replay d;
@@ -85,7 +71,7 @@ int main(int argc, char **argv)
         fsa_governor_output out;
         int k;
         if (every > 0 && step % every == 0) {
-            int v = nearest_vertex(&d, d.node->state.x_m, d.node->state.y_m);
+            int v = drive_nearest_vertex(&d, d.node->state.x_m, d.node->state.y_m);
             int lo = v - behind < 0 ? 0 : v - behind, hi = v + 28 > d.plan_n ? d.plan_n : v + 28;
             if (fsa_governor_set_plan(&d.node->gov, d.plan_xy + 2 * lo, hi - lo) != FSA_OK) {
                 fprintf(stderr, "step %ld: plan refused\n", step);
