@@ -304,14 +304,18 @@ static double arc_estimate(const double *xy, int i0, int j)
 
 static int quartic_at(const double *xy, int i0, int v, fsa_spline_knot *kn)
 {
-    double u[5], d1x = 0.0, d1y = 0.0, d2x = 0.0, d2y = 0.0, sp, kap;
+    double u[5], d1x = 0.0, d1y = 0.0, d2x = 0.0, d2y = 0.0, sp, kap, o;
     int j, a, b, m;
-    u[v - i0] = 0.0;
-    for (j = v - i0 + 1; j < 5; ++j) {
+    if (v < i0 || v > i0 + 4) {
+        return 0;
+    }
+    u[0] = 0.0;
+    for (j = 1; j < 5; ++j) {
         u[j] = u[j - 1] + arc_estimate(xy, i0, j - 1);
     }
-    for (j = v - i0 - 1; j >= 0; --j) {
-        u[j] = u[j + 1] - arc_estimate(xy, i0, j);
+    o = u[v - i0];
+    for (j = 0; j < 5; ++j) {
+        u[j] -= o; /* from the vertex: u = 0 there */
     }
     for (j = 0; j < 5; ++j) {
         double den = 1.0, l1 = 0.0, l2 = 0.0;
