@@ -39,6 +39,7 @@ extern "C" {
 #define FSA_DRIVE_HAVE_NOISE 0
 #endif
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -55,6 +56,10 @@ constexpr double kG0 = FSA_G0;
 constexpr int64_t kTickUs = 20000;   // control rate 50 Hz, one frame a tick
 constexpr double kTick = kTickUs * 1e-6;
 constexpr double kPi = 3.14159265358979323846;
+
+// The path trackers (--tracker).
+enum { TRACK_PURSUIT = 0, TRACK_CG = 1, TRACK_COURSE = 2 };
+const char *const kTrackerName[] = {"pursuit", "cg", "course"};
 
 struct Args {
     const char *asc = nullptr, *path = nullptr, *vehicle = nullptr, *csv = nullptr;
@@ -93,8 +98,12 @@ struct Args {
     // bandwidth, Hz (0: off, the force open loop as before).
     double dob_hz = 1.0;
     double resist_n = 0.0;       // a known resistive force added to the plant (a test), N
-    // --tracker cg: the CG path tracker instead of pure pursuit (Follower).
-    bool cg_tracker = false;
+    // --tracker: pure pursuit (default), cg (the CG path tracker) or
+    // course (the course-curvature tracker; Follower).
+    int tracker = TRACK_PURSUIT;
+    // --tracker course: its feedback's spatial bandwidth (1/m) and the bound
+    // on the curvature the feedback adds to the path's (1/m).
+    double track_w = 0.5, track_band = 0.01;
     bool lead = true;            // --no-lead: command the target force itself (lagged)
     bool steer_hold = false;     // --steer-hold: the steering angle a step at each tick (ablation)
     bool place_normal = false;   // --place-normal: placed by the ground's normal under the CG (ablation)
@@ -283,9 +292,16 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--resist-n") ok = num(&a->resist_n) && a->resist_n >= 0.0;
         else if (k == "--tracker") {
             const char *m = val();
-            ok = m != nullptr && (std::strcmp(m, "cg") == 0 || std::strcmp(m, "pursuit") == 0);
-            a->cg_tracker = ok && std::strcmp(m, "cg") == 0;
+            ok = false;
+            for (int t = TRACK_PURSUIT; m != nullptr && t <= TRACK_COURSE; ++t) {
+                if (std::strcmp(m, kTrackerName[t]) == 0) {
+                    a->tracker = t;
+                    ok = true;
+                }
+            }
         }
+        else if (k == "--track-w") ok = num(&a->track_w) && a->track_w > 0.0 && a->track_w <= 10.0;
+        else if (k == "--track-band") ok = num(&a->track_band) && a->track_band >= 0.0 && a->track_band <= 1.0;
         else if (k == "--actuator-ms") ok = num(&a->actuator_ms) && a->actuator_ms >= 0.0;
         else if (k == "--seed") ok = num(&d) && d >= 0.0, a->seed = (uint64_t)d;
         else if (k == "--gov-model") {
@@ -902,6 +918,63 @@ struct Follower {
         const double delta = std::atan(v.wheelbase_m * k / std::sqrt(1.0 - b * b * k * k));
         return std::fmax(-kLock, std::fmin(kLock, delta));
     }
+    // The course-curvature tracker (--tracker course). What the governor's
+    // FSAs assume is the CG's course curving as the path does (its
+    // curvature at the CG; docs/model.md §Tracking tolerance bounds the
+    // difference by path_curvature_tol), so this tracker commands that
+    // curvature itself, by inverting the kinematic tricycle exactly:
+    // with the CG b = L - a ahead of the fixed rear axle and the front
+    // wheel at delta, the CG's velocity is beta = atan(b tan(delta) / L)
+    // off the heading (the crab) and the heading turns at sin(beta) / b per
+    // metre of the CG's travel (the rear axle's yaw rate v_r tan(delta) / L
+    // with v_r = v cos(beta)), so the course chi = psi + beta turns by
+    //   d chi = d beta + sin(beta) ds / b            (1)
+    // over a distance ds. The crab is a function of the wheel's angle, so
+    // a tick's steering (the wheel moves linearly from its angle delta0 to
+    // the command over the tick, beta about so too) that turns the course
+    // by k_d ds solves beta1 - beta0 + ds sin((beta0 + beta1) / 2) / b =
+    // k_d ds for beta1 (Newton; exact for a constant k_d up to the
+    // midpoint rule): the course curves at k_d from the tick's start, the
+    // crab following behind (it relaxes to asin(b k_d) over ~ b). Steering
+    // for the path's curvature alone (pursuit, the cg tracker's atan(L k /
+    // sqrt(1 - (b k)^2))) turns the course by the crab's change on top,
+    // d beta / ds = b dk / ds, where the path's curvature changes.
+    // The desired course curvature is the path's (mean over the tick's
+    // travel, ahead of the projection) plus a feedback on the lateral error
+    // e (m, + left) and the course error c = chi - psi_path (rad) that
+    // makes the error a critically damped second-order system in distance
+    // (e' = c, c' = k_d - k_path):
+    //   k_d = k_path + sat_band(-w^2 e - 2 w c),
+    // w (1/m, --track-w) its spatial bandwidth, the saturation band (1/m,
+    // --track-band) the most the feedback adds to the path's curvature. A
+    // saturated linear feedback of a double integrator stays globally
+    // stable (Sussmann, Sontag & Yang 1994, IEEE TAC 39(12)), and the
+    // commanded course curvature is within band of the path's at every
+    // tick: with no slip the course's curvature error is that, plus what
+    // the midpoint rule and the plant's speed change over the tick leave.
+    // The pose is the measured one (CG position, velocity direction, the
+    // wheel's angle); the plan is the path: no map, no cap.
+    double course_track(const fsa_vehicle &v, double course, double speed, double delta0, double w,
+                        double band) const
+    {
+        const double L = v.wheelbase_m, b = std::fmax(v.wheelbase_m - v.cg_behind_front_m, 1e-3);
+        double px, py, ppsi;
+        (void)fsa_spline_eval(sp, s_h, &px, &py, &ppsi);
+        const double ds = speed * kTick;
+        const double c = std::remainder(course - ppsi, 2.0 * kPi);
+        const double fb = std::fmax(-band, std::fmin(band, -w * w * lat_m - 2.0 * w * c));
+        const double k_d = curvature_at(s_h + 0.5 * ds) + fb;
+        const double beta0 = std::atan(b * std::tan(delta0) / L);
+        double beta1 = beta0;
+        for (int it = 0; it < 4; ++it) {  // g(beta1) = 0, g' >= 1 - ds / 2b > 0 below 40 m/s
+            const double mid = 0.5 * (beta0 + beta1);
+            const double g = beta1 - beta0 + ds * std::sin(mid) / b - k_d * ds;
+            beta1 -= g / (1.0 + 0.5 * ds * std::cos(mid) / b);
+        }
+        const double beta_lim = std::atan(b * std::tan(kLock) / L);
+        beta1 = std::fmax(-beta_lim, std::fmin(beta_lim, beta1));
+        return std::atan(L * std::tan(beta1) / b);
+    }
 };
 
 // The CG's speed in the body's ground plane: its velocity vel less the
@@ -1137,6 +1210,11 @@ int main(int argc, char **argv)
     const double a_stop = -veh.mu_x * kG0;
 
     bumpsim::Vec3 vel_tick_prev{0.0, 0.0, 0.0};  // the CG's velocity at the tick before (k_course)
+    // The tracking's curvature error |k_course - k_path| per tick (1/m;
+    // k_path at the tick's mid-progress), while settled and moving; and its
+    // largest before the first lift-off.
+    std::vector<double> kerr;
+    double kerr_pre_max = 0.0, s_tick_prev = 0.0;
     for (; now * 1e-6 <= t_max; now += kTickUs) {
         const bumpsim::Vec3 c = plant.cg(), f = plant.forward();
         // Signed speed along the heading for the controller (a braking
@@ -1322,6 +1400,12 @@ int main(int argc, char **argv)
             }
         }
         vel_tick_prev = vel;
+        if (settled && std::isfinite(k_course)) {
+            const double e = std::fabs(k_course - fol.curvature_at(0.5 * (s_tick_prev + fol.s_h)));
+            kerr.push_back(e);
+            if (first_lift_wheel < 0) kerr_pre_max = std::fmax(kerr_pre_max, e);
+        }
+        s_tick_prev = fol.s_h;
         // acc_out: this tick's sdd came from the interval obeyed over the
         // last tick (iv_*), unchanged for iv_age ticks by then.
         if (iv_age >= kSettleTicks && settled && v > 0.5) {
@@ -1370,7 +1454,9 @@ int main(int argc, char **argv)
             // the heading plus the crab the path's curvature implies.
             const double course = sp_h > 0.5 ? std::atan2(vel.y, vel.x)
                                              : psi + std::asin(std::fmax(-0.9, std::fmin(0.9, b * fol.curvature())));
-            steer = a.cg_tracker ? fol.track(veh, course, v) : fol.pursuit(veh, c.x, c.y, psi, v);
+            steer = a.tracker == TRACK_CG       ? fol.track(veh, course, v)
+                    : a.tracker == TRACK_COURSE ? fol.course_track(veh, course, v, steer_wheel, a.track_w, a.track_band)
+                                                : fol.pursuit(veh, c.x, c.y, psi, v);
         }
         // The interval this tick obeys (acc_out), and how long it has held.
         {
@@ -1592,6 +1678,11 @@ int main(int argc, char **argv)
         n_min = std::fmin(n_min, outcome.n_min[w]);
     }
     const bool slid = outcome.slid_lateral || outcome.slid_long;
+    // The curvature error's median, 99th percentile (nearest rank) and max.
+    std::sort(kerr.begin(), kerr.end());
+    auto rank = [&](double q) {
+        return kerr.empty() ? NAN : kerr[(size_t)std::fmin((double)kerr.size() - 1.0, std::ceil(q * (double)kerr.size()) - 1.0)];
+    };
     std::string why;
     for (int r = 0; r <= FSA_REASON_LAST + 1; ++r) {
         if (reasons[r] > 0) {
@@ -1616,10 +1707,15 @@ int main(int argc, char **argv)
     // plant's acceleration missed a frame's interval that had held 100 ms.
     // rolled: the plant rolled over at t = rolled_t_s, s = rolled_s_m (the run ended there).
     std::printf(" unusable_frames=%ld dob_n=%.2f acc_out=%ld acc_ticks=%ld tracker=%s first_lift_s=%.4f first_lift_wheel=%d "
-                "first_slide_s=%.4f first_slide=%s viol_pre_lift=%ld rolled=%d rolled_t_s=%.3f rolled_s_m=%.3f%s\n",
-                rx.unusable, dob.d, acc_out, acc_ticks, a.cg_tracker ? "cg" : "pursuit", first_lift_s,
+                "first_slide_s=%.4f first_slide=%s viol_pre_lift=%ld rolled=%d rolled_t_s=%.3f rolled_s_m=%.3f%s",
+                rx.unusable, dob.d, acc_out, acc_ticks, kTrackerName[a.tracker], first_lift_s,
                 first_lift_wheel, first_slide_s, first_slide < 0 ? "none" : first_slide ? "long" : "lateral",
                 viol_pre_lift, rolled ? 1 : 0, rolled_t, rolled_s, link->summary().c_str());
+    // The tracking's course-curvature error |k_course - k_path| (1/m) over
+    // the settled, moving ticks: median, p99, max, and max before the
+    // first lift-off.
+    std::printf(" kerr_med=%.4f kerr_p99=%.4f kerr_max=%.4f kerr_pre_lift_max=%.4f kerr_n=%zu\n", rank(0.5), rank(0.99),
+                kerr.empty() ? NAN : kerr.back(), kerr_pre_max, kerr.size());
     std::free(cells);
     std::free(xy);
     return 0;
