@@ -386,6 +386,76 @@ static void test_circle_steering_continuous(void **state)
     assert_true(field(off, "lifted_wheels") >= 1);
 }
 
+/* The mean and the extremes of the lateral error (lat_err_m, + left of the
+ * path, m) over a --csv file's rows with s_h in [s0, s1] m. */
+static void lateral_error(const char *path, double s0, double s1, double *mean, double *lo, double *hi)
+{
+    char row[4096];
+    double sum = 0.0;
+    long n = 0;
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(row, sizeof row, f)); /* header */
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    while (fgets(row, sizeof row, f) != NULL) {
+        double sh = NAN, lat = NAN;
+        char *tok = strtok(row, ",");
+        int col = 0;
+        for (; tok != NULL; tok = strtok(NULL, ","), ++col) {
+            if (col == 1) sh = strtod(tok, NULL);
+            if (col == 21) lat = strtod(tok, NULL); /* lat_err_m */
+        }
+        assert_true(col == 25);
+        if (sh >= s0 && sh <= s1) {
+            sum += lat;
+            *lo = fmin(*lo, lat);
+            *hi = fmax(*hi, lat);
+            ++n;
+        }
+    }
+    fclose(f);
+    assert_true(n > 50);
+    *mean = sum / (double)n;
+}
+
+/* The path trackers on the level rho = 8 m circle (docs/results.md 9.11),
+ * with the governor's tracking tolerance at 0.005 1/m, where neither lifts
+ * a wheel (kerr_* count the ticks before the first lift-off). Pure pursuit
+ * steers the rear axle's circle through a point of the path: in the steady
+ * turn that point is on the rear axle's circle, so the rear axle runs on
+ * the path (radius rho) and the CG, b = 0.8 m ahead of it, on radius
+ * sqrt(rho^2 + b^2): 0.0399 m outside the path (lat -0.0399), its course
+ * curving at 1/sqrt(rho^2 + b^2), 0.00062 1/m less than the path (measured
+ * -0.0403 m: the steering's tick); its start from rest, with a 2 m
+ * look-ahead, turns the course by up to 0.067 1/m away from the path's
+ * (p99 0.050). The course tracker (--tracker course) commands the CG's
+ * course curvature through the tricycle's kinematics (the path's plus a
+ * feedback bounded by --track-band, 0.01 1/m): in the steady turn its CG is
+ * on the path (the feed-forward's circle is the path's: |lat| < 2 mm;
+ * measured 0.3 mm) and every tick's course curvature within the band of
+ * the path's (measured max 0.0027, p99 0.0011); pursuit's p99 is not. */
+static void test_circle_course_tracker(void **state)
+{
+    char pp[2048], ct[2048];
+    const double rho = 8.0, b = 1.6 - 0.8, band = 0.01;
+    double mean, lo, hi;
+    (void)state;
+    run("--asc circle.asc --path circle.csv --path-kappa-tol 0.005 --csv a.csv", pp, sizeof pp);
+    run("--asc circle.asc --path circle.csv --path-kappa-tol 0.005 --csv b.csv --tracker course", ct, sizeof ct);
+    printf("%s%s", pp, ct);
+    assert_true(field(pp, "lifted_wheels") == 0 && field(ct, "lifted_wheels") == 0);
+    assert_true(field(pp, "viol_exact") == 0 && field(ct, "viol_exact") == 0);
+    lateral_error("a.csv", 20.0, 40.0, &mean, &lo, &hi);
+    assert_close_abs(mean, rho - sqrt(rho * rho + b * b), 0.002);
+    assert_true(field(pp, "kerr_med") > 0.5 * (1.0 / rho - 1.0 / sqrt(rho * rho + b * b)));
+    assert_true(field(pp, "kerr_p99") > band);
+    lateral_error("b.csv", 20.0, 40.0, &mean, &lo, &hi);
+    assert_true(fabs(mean) < 0.002 && lo > -0.002 && hi < 0.002);
+    assert_true(field(ct, "kerr_max") <= band && field(ct, "kerr_n") > 300);
+    assert_true(isfinite(field(ct, "lap_s")));
+}
+
 /* The plant starts on its three contacts: in the core's pose at the path's
  * first point every wheel touches at once, so on the bundled drive's
  * hillside (data/hill-crater) no wheel lifts in the first 0.6 s, the load
@@ -631,6 +701,7 @@ int main(void)
         cmocka_unit_test(test_observer_resistance),
         cmocka_unit_test(test_circle_brakes_to_plan_end),
         cmocka_unit_test(test_circle_steering_continuous),
+        cmocka_unit_test(test_circle_course_tracker),
         cmocka_unit_test(test_start_on_contacts),
         cmocka_unit_test(test_rim_unload_seen),
         cmocka_unit_test(test_circle_rollover_ends_run),

@@ -104,6 +104,8 @@ struct Args {
     // --tracker course: its feedback's spatial bandwidth (1/m) and the bound
     // on the curvature the feedback adds to the path's (1/m).
     double track_w = 0.5, track_band = 0.01;
+    // ... and its course-curvature observer's gain per tick (0: off).
+    double track_dob = 0.0;
     bool lead = true;            // --no-lead: command the target force itself (lagged)
     bool steer_hold = false;     // --steer-hold: the steering angle a step at each tick (ablation)
     bool place_normal = false;   // --place-normal: placed by the ground's normal under the CG (ablation)
@@ -302,6 +304,7 @@ bool parse(int argc, char **argv, Args *a)
         }
         else if (k == "--track-w") ok = num(&a->track_w) && a->track_w > 0.0 && a->track_w <= 10.0;
         else if (k == "--track-band") ok = num(&a->track_band) && a->track_band >= 0.0 && a->track_band <= 1.0;
+        else if (k == "--track-dob") ok = num(&a->track_dob) && a->track_dob >= 0.0 && a->track_dob <= 1.0;
         else if (k == "--actuator-ms") ok = num(&a->actuator_ms) && a->actuator_ms >= 0.0;
         else if (k == "--seed") ok = num(&d) && d >= 0.0, a->seed = (uint64_t)d;
         else if (k == "--gov-model") {
@@ -954,16 +957,32 @@ struct Follower {
     // the midpoint rule and the plant's speed change over the tick leave.
     // The pose is the measured one (CG position, velocity direction, the
     // wheel's angle); the plan is the path: no map, no cap.
-    double course_track(const fsa_vehicle &v, double course, double speed, double delta0, double w,
-                        double band) const
+    double k_cmd_prev = NAN;  // course_track: the course curvature its last tick's steering makes, 1/m
+    double k_dist = 0.0;      // course_track: the observed course curvature the kinematics does not make, 1/m
+    double course_track(const fsa_vehicle &v, double course, double speed, double accel, double delta0, double w,
+                        double band, double k_meas, double dob)
     {
         const double L = v.wheelbase_m, b = std::fmax(v.wheelbase_m - v.cg_behind_front_m, 1e-3);
         double px, py, ppsi;
         (void)fsa_spline_eval(sp, s_h, &px, &py, &ppsi);
-        const double ds = speed * kTick;
+        // The tick's travel at the longitudinal controller's commanded
+        // acceleration (accel, m/s^2): from rest at 7.8 m/s^2 the speed at the
+        // tick's start alone is 8 % short at 1 m/s, and the heading's share
+        // of (1) with it.
+        const double ds = std::fmax(0.0, (speed + 0.5 * accel * kTick) * kTick);
         const double c = std::remainder(course - ppsi, 2.0 * kPi);
         const double fb = std::fmax(-band, std::fmin(band, -w * w * lat_m - 2.0 * w * c));
-        const double k_d = curvature_at(s_h + 0.5 * ds) + fb;
+        const double k_want = curvature_at(s_h + 0.5 * ds) + fb;
+        // The observer (--track-dob g): what the last tick's course turned by
+        // beyond the kinematics (a rear wheel sliding sideways where the
+        // ground twists between the rear contacts, docs/results.md 9.9),
+        // low-passed with g a tick and bounded (0.2 1/m: an impact's turn is
+        // not a slide the steering can answer), steered against.
+        if (dob > 0.0 && std::isfinite(k_meas) && std::isfinite(k_cmd_prev)) {
+            k_dist += dob * ((k_meas - k_cmd_prev) - k_dist);
+            k_dist = std::fmax(-0.2, std::fmin(0.2, k_dist));
+        }
+        const double k_d = k_want - k_dist;
         const double beta0 = std::atan(b * std::tan(delta0) / L);
         double beta1 = beta0;
         for (int it = 0; it < 4; ++it) {  // g(beta1) = 0, g' >= 1 - ds / 2b > 0 below 40 m/s
@@ -973,6 +992,7 @@ struct Follower {
         }
         const double beta_lim = std::atan(b * std::tan(kLock) / L);
         beta1 = std::fmax(-beta_lim, std::fmin(beta_lim, beta1));
+        k_cmd_prev = ds > 1e-3 ? (beta1 - beta0 + ds * std::sin(0.5 * (beta0 + beta1)) / b) / ds : NAN;
         return std::atan(L * std::tan(beta1) / b);
     }
 };
@@ -1211,10 +1231,11 @@ int main(int argc, char **argv)
 
     bumpsim::Vec3 vel_tick_prev{0.0, 0.0, 0.0};  // the CG's velocity at the tick before (k_course)
     // The tracking's curvature error |k_course - k_path| per tick (1/m;
-    // k_path at the tick's mid-progress), while settled and moving; and its
-    // largest before the first lift-off.
+    // k_path at the tick's mid-progress) while settled, moving and before
+    // the first lift-off (after it the plant is on two wheels: no tracker's
+    // doing); and its largest over every tick.
     std::vector<double> kerr;
-    double kerr_pre_max = 0.0, s_tick_prev = 0.0;
+    double kerr_all_max = 0.0, s_tick_prev = 0.0;
     for (; now * 1e-6 <= t_max; now += kTickUs) {
         const bumpsim::Vec3 c = plant.cg(), f = plant.forward();
         // Signed speed along the heading for the controller (a braking
@@ -1390,20 +1411,23 @@ int main(int argc, char **argv)
         // lateral acceleration of 1 m/s^2 that a stencil turning at the
         // heading's rate (a constant crab) does not have (docs/results.md
         // 9.9). --heading-state or --crab-const: NaN, the heading's.
-        double k_course = NAN;
+        // k_turn: the same whatever the check's flags (the course tracker's
+        // observer and the kerr_* statistics).
+        double k_course = NAN, k_turn = NAN;
         {
             const double vh = std::hypot(vel.x, vel.y), vh0 = std::hypot(vel_tick_prev.x, vel_tick_prev.y);
-            if (!a.heading_state && !a.crab_const && ticks > 0 && vh > 0.5 && vh0 > 0.5) {
+            if (ticks > 0 && vh > 0.5 && vh0 > 0.5) {
                 const double turn = std::atan2(vel_tick_prev.x * vel.y - vel_tick_prev.y * vel.x,
                                                vel_tick_prev.x * vel.x + vel_tick_prev.y * vel.y);
-                k_course = turn / (0.5 * (vh + vh0) * kTick);
+                k_turn = turn / (0.5 * (vh + vh0) * kTick);
             }
+            if (!a.heading_state && !a.crab_const) k_course = k_turn;
         }
         vel_tick_prev = vel;
-        if (settled && std::isfinite(k_course)) {
-            const double e = std::fabs(k_course - fol.curvature_at(0.5 * (s_tick_prev + fol.s_h)));
-            kerr.push_back(e);
-            if (first_lift_wheel < 0) kerr_pre_max = std::fmax(kerr_pre_max, e);
+        if (settled && std::isfinite(k_turn)) {
+            const double e = std::fabs(k_turn - fol.curvature_at(0.5 * (s_tick_prev + fol.s_h)));
+            if (first_lift_wheel < 0) kerr.push_back(e);
+            kerr_all_max = std::fmax(kerr_all_max, e);
         }
         s_tick_prev = fol.s_h;
         // acc_out: this tick's sdd came from the interval obeyed over the
@@ -1455,7 +1479,8 @@ int main(int argc, char **argv)
             const double course = sp_h > 0.5 ? std::atan2(vel.y, vel.x)
                                              : psi + std::asin(std::fmax(-0.9, std::fmin(0.9, b * fol.curvature())));
             steer = a.tracker == TRACK_CG       ? fol.track(veh, course, v)
-                    : a.tracker == TRACK_COURSE ? fol.course_track(veh, course, v, steer_wheel, a.track_w, a.track_band)
+                    : a.tracker == TRACK_COURSE ? fol.course_track(veh, course, v, a_cmd, steer_wheel, a.track_w, a.track_band,
+                                                                   k_turn, a.track_dob)
                                                 : fol.pursuit(veh, c.x, c.y, psi, v);
         }
         // The interval this tick obeys (acc_out), and how long it has held.
@@ -1712,10 +1737,10 @@ int main(int argc, char **argv)
                 first_lift_wheel, first_slide_s, first_slide < 0 ? "none" : first_slide ? "long" : "lateral",
                 viol_pre_lift, rolled ? 1 : 0, rolled_t, rolled_s, link->summary().c_str());
     // The tracking's course-curvature error |k_course - k_path| (1/m) over
-    // the settled, moving ticks: median, p99, max, and max before the
-    // first lift-off.
-    std::printf(" kerr_med=%.4f kerr_p99=%.4f kerr_max=%.4f kerr_pre_lift_max=%.4f kerr_n=%zu\n", rank(0.5), rank(0.99),
-                kerr.empty() ? NAN : kerr.back(), kerr_pre_max, kerr.size());
+    // the settled, moving ticks before the first lift-off: median, p99,
+    // max, their number; and the max over every tick.
+    std::printf(" kerr_med=%.4f kerr_p99=%.4f kerr_max=%.4f kerr_n=%zu kerr_all_max=%.4f\n", rank(0.5), rank(0.99),
+                kerr.empty() ? NAN : kerr.back(), kerr.size(), kerr_all_max);
     std::free(cells);
     std::free(xy);
     return 0;
