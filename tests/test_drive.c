@@ -448,7 +448,7 @@ static void test_circle_course_tracker(void **state)
     assert_true(field(pp, "viol_exact") == 0 && field(ct, "viol_exact") == 0);
     lateral_error("a.csv", 20.0, 40.0, &mean, &lo, &hi);
     assert_close_abs(mean, rho - sqrt(rho * rho + b * b), 0.002);
-    assert_true(field(pp, "kerr_med") > 0.5 * (1.0 / rho - 1.0 / sqrt(rho * rho + b * b)));
+    assert_close_abs(field(pp, "kerr_med"), 1.0 / rho - 1.0 / sqrt(rho * rho + b * b), 0.0002);
     assert_true(field(pp, "kerr_p99") > band);
     lateral_error("b.csv", 20.0, 40.0, &mean, &lo, &hi);
     assert_true(fabs(mean) < 0.002 && lo > -0.002 && hi < 0.002);
