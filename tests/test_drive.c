@@ -14,7 +14,9 @@
  * brakes to the plan's end inside its FSA where the open-loop force does not
  * (it rolls over, which ends its run, as ignoring the cap there does), its
  * steering continuous within a tick (a step every tick lifts a wheel at any
- * load reserve); the plant starts on its three contacts; a silent sensor's
+ * load reserve), pure pursuit's CG runs sqrt(rho^2 + b^2) - rho outside it
+ * while the course tracker's stays on it, its course curving within the
+ * feedback's band of the path's; the plant starts on its three contacts; a silent sensor's
  * stale terrain stops the vehicle and its tiles, once they come again, let
  * it finish; a run is a function of its seed. Through the real daemon (--daemon
  * fsa-governor: LCM udpm on loopback, ttl=0, a private port per run;

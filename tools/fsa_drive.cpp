@@ -931,8 +931,9 @@ struct Follower {
     // FSAs assume is the CG's course curving as the path does (its
     // curvature at the CG; docs/model.md §Tracking tolerance bounds the
     // difference by path_curvature_tol), so this tracker commands that
-    // curvature itself, by inverting the kinematic tricycle exactly:
-    // with the CG b = L - a ahead of the fixed rear axle and the front
+    // curvature itself, by inverting the kinematic tricycle exactly (the
+    // kinematic bicycle referred to the CG: Rajamani, Vehicle Dynamics and
+    // Control, 2nd ed. 2012, section 2.2): with the CG b = L - a ahead of the fixed rear axle and the front
     // wheel at delta, the CG's velocity is beta = atan(b tan(delta) / L)
     // off the heading (the crab) and the heading turns at sin(beta) / b per
     // metre of the CG's travel (the rear axle's yaw rate v_r tan(delta) / L
@@ -948,8 +949,8 @@ struct Follower {
     // for the path's curvature alone (pursuit, the cg tracker's atan(L k /
     // sqrt(1 - (b k)^2))) turns the course by the crab's change on top,
     // d beta / ds = b dk / ds, where the path's curvature changes.
-    // The desired course curvature is the path's (mean over the tick's
-    // travel, ahead of the projection) plus a feedback on the lateral error
+    // The desired course curvature is the path's (at the middle of the
+    // tick's travel ahead of the projection) plus a feedback on the lateral error
     // e (m, + left) and the course error c = chi - psi_path (rad) that
     // makes the error a critically damped second-order system in distance
     // (e' = c, c' = k_d - k_path):
