@@ -227,7 +227,8 @@ void usage(FILE *f)
         "--sensor-gap T0,T1: the sensor publishes nothing for T0 <= t < T1 s.\n"
         "A plant that rolls over (its up axis over 60 deg from the ground's normal)\n"
         "ends the run there: rolled=1 in the summary.\n"
-        "The summary's kerr_*: |k_course - k_path| (1/m) before the first lift-off.\n"
+        "The summary's kerr_*: |k_course - k_path| (1/m) before the first lift-off;\n"
+        "aerr_*: v^2 |k_course - k_path| (m/s^2) on the same ticks.\n"
         "Prints one summary line; --csv writes one row per control tick; --step-csv one\n"
         "row per ODE step from --step-from [0] to --step-to [end] s (normal forces /\n"
         "static, the actuator's command and output, steering, speed, and the exact\n"
@@ -1241,7 +1242,9 @@ int main(int argc, char **argv)
     // k_path at the tick's mid-progress) while settled, moving and before
     // the first lift-off (after it the plant is on two wheels: no tracker's
     // doing); and its largest over every tick.
-    std::vector<double> kerr;
+    // aerr: the same error as a lateral acceleration, v^2 |k_course - k_path|
+    // (m/s^2; v the tick's mean horizontal speed): what the FSA leaves out.
+    std::vector<double> kerr, aerr;
     double kerr_all_max = 0.0, s_tick_prev = 0.0;
     for (; now * 1e-6 <= t_max; now += kTickUs) {
         const bumpsim::Vec3 c = plant.cg(), f = plant.forward();
@@ -1430,10 +1433,15 @@ int main(int argc, char **argv)
             }
             if (!a.heading_state && !a.crab_const) k_course = k_turn;
         }
+        const bumpsim::Vec3 vel_prev_k = vel_tick_prev;
         vel_tick_prev = vel;
         if (settled && std::isfinite(k_turn)) {
             const double e = std::fabs(k_turn - fol.curvature_at(0.5 * (s_tick_prev + fol.s_h)));
-            if (first_lift_wheel < 0) kerr.push_back(e);
+            if (first_lift_wheel < 0) {
+                const double vm = 0.5 * (std::hypot(vel.x, vel.y) + std::hypot(vel_prev_k.x, vel_prev_k.y));
+                kerr.push_back(e);
+                aerr.push_back(vm * vm * e);
+            }
             kerr_all_max = std::fmax(kerr_all_max, e);
         }
         s_tick_prev = fol.s_h;
@@ -1712,8 +1720,9 @@ int main(int argc, char **argv)
     const bool slid = outcome.slid_lateral || outcome.slid_long;
     // The curvature error's median, 99th percentile (nearest rank) and max.
     std::sort(kerr.begin(), kerr.end());
-    auto rank = [&](double q) {
-        return kerr.empty() ? NAN : kerr[(size_t)std::fmin((double)kerr.size() - 1.0, std::ceil(q * (double)kerr.size()) - 1.0)];
+    std::sort(aerr.begin(), aerr.end());
+    auto rank = [](const std::vector<double> &x, double q) {
+        return x.empty() ? NAN : x[(size_t)std::fmin((double)x.size() - 1.0, std::ceil(q * (double)x.size()) - 1.0)];
     };
     std::string why;
     for (int r = 0; r <= FSA_REASON_LAST + 1; ++r) {
@@ -1745,9 +1754,11 @@ int main(int argc, char **argv)
                 viol_pre_lift, rolled ? 1 : 0, rolled_t, rolled_s, link->summary().c_str());
     // The tracking's course-curvature error |k_course - k_path| (1/m) over
     // the settled, moving ticks before the first lift-off: median, p99,
-    // max, their number; and the max over every tick.
-    std::printf(" kerr_med=%.4f kerr_p99=%.4f kerr_max=%.4f kerr_n=%zu kerr_all_max=%.4f\n", rank(0.5), rank(0.99),
-                kerr.empty() ? NAN : kerr.back(), kerr.size(), kerr_all_max);
+    // max, their number; and the max over every tick. aerr_*: the same
+    // ticks' v^2 |k_course - k_path| (m/s^2), p99 and max.
+    std::printf(" kerr_med=%.4f kerr_p99=%.4f kerr_max=%.4f kerr_n=%zu kerr_all_max=%.4f aerr_p99=%.3f aerr_max=%.3f\n",
+                rank(kerr, 0.5), rank(kerr, 0.99), kerr.empty() ? NAN : kerr.back(), kerr.size(), kerr_all_max,
+                rank(aerr, 0.99), aerr.empty() ? NAN : aerr.back());
     std::free(cells);
     std::free(xy);
     return 0;
