@@ -228,7 +228,8 @@ void usage(FILE *f)
         "A plant that rolls over (its up axis over 60 deg from the ground's normal)\n"
         "ends the run there: rolled=1 in the summary.\n"
         "The summary's kerr_*: |k_course - k_path| (1/m) before the first lift-off;\n"
-        "aerr_*: v^2 |k_course - k_path| (m/s^2) on the same ticks.\n"
+        "aerr_*: v^2 |k_course - k_path| (m/s^2) on the same ticks; kexc_*: the course's\n"
+        "excess curvature in the path's turning direction (1/m).\n"
         "Prints one summary line; --csv writes one row per control tick; --step-csv one\n"
         "row per ODE step from --step-from [0] to --step-to [end] s (normal forces /\n"
         "static, the actuator's command and output, steering, speed, and the exact\n"
@@ -1244,7 +1245,11 @@ int main(int argc, char **argv)
     // doing); and its largest over every tick.
     // aerr: the same error as a lateral acceleration, v^2 |k_course - k_path|
     // (m/s^2; v the tick's mean horizontal speed): what the FSA leaves out.
-    std::vector<double> kerr, aerr;
+    // kexc: the course's excess curvature in the path's turning direction,
+    // max(0, sgn(k_path) (k_course - k_path)) (|k_path| >= 1e-3 1/m, else
+    // the whole |k_course - k_path|): the side that adds lateral load; a
+    // tracker that turns less than the path keeps the rest as a margin.
+    std::vector<double> kerr, aerr, kexc;
     double kerr_all_max = 0.0, s_tick_prev = 0.0;
     for (; now * 1e-6 <= t_max; now += kTickUs) {
         const bumpsim::Vec3 c = plant.cg(), f = plant.forward();
@@ -1436,11 +1441,13 @@ int main(int argc, char **argv)
         const bumpsim::Vec3 vel_prev_k = vel_tick_prev;
         vel_tick_prev = vel;
         if (settled && std::isfinite(k_turn)) {
-            const double e = std::fabs(k_turn - fol.curvature_at(0.5 * (s_tick_prev + fol.s_h)));
+            const double kp = fol.curvature_at(0.5 * (s_tick_prev + fol.s_h));
+            const double e = std::fabs(k_turn - kp);
             if (first_lift_wheel < 0) {
                 const double vm = 0.5 * (std::hypot(vel.x, vel.y) + std::hypot(vel_prev_k.x, vel_prev_k.y));
                 kerr.push_back(e);
                 aerr.push_back(vm * vm * e);
+                kexc.push_back(std::fabs(kp) >= 1e-3 ? std::fmax(0.0, (kp > 0.0 ? 1.0 : -1.0) * (k_turn - kp)) : e);
             }
             kerr_all_max = std::fmax(kerr_all_max, e);
         }
@@ -1721,6 +1728,7 @@ int main(int argc, char **argv)
     // The curvature error's median, 99th percentile (nearest rank) and max.
     std::sort(kerr.begin(), kerr.end());
     std::sort(aerr.begin(), aerr.end());
+    std::sort(kexc.begin(), kexc.end());
     auto rank = [](const std::vector<double> &x, double q) {
         return x.empty() ? NAN : x[(size_t)std::fmin((double)x.size() - 1.0, std::ceil(q * (double)x.size()) - 1.0)];
     };
@@ -1755,10 +1763,12 @@ int main(int argc, char **argv)
     // The tracking's course-curvature error |k_course - k_path| (1/m) over
     // the settled, moving ticks before the first lift-off: median, p99,
     // max, their number; and the max over every tick. aerr_*: the same
-    // ticks' v^2 |k_course - k_path| (m/s^2), p99 and max.
-    std::printf(" kerr_med=%.4f kerr_p99=%.4f kerr_max=%.4f kerr_n=%zu kerr_all_max=%.4f aerr_p99=%.3f aerr_max=%.3f\n",
+    // ticks' v^2 |k_course - k_path| (m/s^2), p99 and max; kexc_*: the
+    // excess curvature in the turn's direction (1/m), p99 and max.
+    std::printf(" kerr_med=%.4f kerr_p99=%.4f kerr_max=%.4f kerr_n=%zu kerr_all_max=%.4f aerr_p99=%.3f aerr_max=%.3f"
+                " kexc_p99=%.4f kexc_max=%.4f\n",
                 rank(kerr, 0.5), rank(kerr, 0.99), kerr.empty() ? NAN : kerr.back(), kerr.size(), kerr_all_max,
-                rank(aerr, 0.99), aerr.empty() ? NAN : aerr.back());
+                rank(aerr, 0.99), aerr.empty() ? NAN : aerr.back(), rank(kexc, 0.99), kexc.empty() ? NAN : kexc.back());
     std::free(cells);
     std::free(xy);
     return 0;
