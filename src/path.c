@@ -13,13 +13,20 @@ fsa_status fsa_path_sample(const fsa_spline *sp, double step_m, fsa_path_point *
                            int capacity, int *n_out)
 {
     int n, i;
+    double s0, len;
     if (sp == NULL || pts == NULL || n_out == NULL || !(step_m > 0.0) || !isfinite(step_m)) {
         return FSA_E_ARG;
     }
-    /* Samples at 0, step, 2 step, ... and the end point (unless the last
-     * regular sample already sits on it). */
-    n = (int)floor(sp->length_m / step_m + 1e-9) + 1;
-    if ((double)(n - 1) * step_m < sp->length_m - 1e-9 * (1.0 + sp->length_m)) {
+    /* Samples at the start, step, 2 step, ... past it and the end point
+     * (unless the last regular sample already sits on it). The start is 0
+     * but for a local spline with carried arc lengths (spline.h). */
+    if (sp->n < 2) {
+        return FSA_E_ARG;
+    }
+    s0 = sp->knots[0].s0_m;
+    len = sp->length_m - s0;
+    n = (int)floor(len / step_m + 1e-9) + 1;
+    if ((double)(n - 1) * step_m < len - 1e-9 * (1.0 + len)) {
         n++;
     }
     *n_out = 0;
@@ -27,7 +34,7 @@ fsa_status fsa_path_sample(const fsa_spline *sp, double step_m, fsa_path_point *
         return FSA_E_CAPACITY;
     }
     for (i = 0; i < n; ++i) {
-        double s = i == n - 1 ? sp->length_m : (double)i * step_m;
+        double s = i == n - 1 ? sp->length_m : s0 + (double)i * step_m;
         fsa_status st = fsa_spline_eval(sp, s, &pts[i].x_m, &pts[i].y_m, &pts[i].psi_rad);
         if (st != FSA_OK) {
             return st;

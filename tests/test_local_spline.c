@@ -19,6 +19,7 @@
 
 #include <string.h>
 
+#include "fsa/path.h"
 #include "fsa/spline.h"
 
 #define NV 24
@@ -305,6 +306,31 @@ static void test_locality_and_carry(void **state)
     }
 }
 
+/* fsa_path_sample on a local spline whose arc lengths start past 0 (carried
+ * from an earlier plan): from its first vertex to its last, step apart. */
+static void test_sample_carried(void **state)
+{
+    static fsa_path_point pts[64];
+    double xy[2 * 6], keep[2] = {100.0, 102.0};
+    fsa_spline sp;
+    int i, n;
+    (void)state;
+    for (i = 0; i < 6; ++i) {
+        xy[2 * i] = 2.0 * i; /* a line along x, 2 m apart */
+        xy[2 * i + 1] = 1.0;
+    }
+    assert_int_equal(fsa_spline_fit_local(&sp, g_kn, NV, xy, 6, 2, 3, keep), FSA_OK);
+    assert_close_abs(sp.knots[0].s0_m, 96.0, 1e-9);
+    assert_close_abs(sp.length_m, 106.0, 1e-9);
+    assert_int_equal(fsa_path_sample(&sp, 0.5, pts, 64, &n), FSA_OK);
+    assert_int_equal(n, 21); /* 10 m at 0.5 m, both ends */
+    for (i = 0; i < n; ++i) {
+        assert_close_abs(pts[i].x_m, 0.5 * i, 1e-9);
+        assert_close_abs(pts[i].y_m, 1.0, 1e-12);
+        assert_close_abs(pts[i].s_m, 96.0 + 0.5 * i, 1e-9);
+    }
+}
+
 static void test_bad_input(void **state)
 {
     double rev[6] = {0.0, 0.0, 1.0, 0.0, 0.0, 0.0}; /* back onto the first */
@@ -339,6 +365,7 @@ int main(void)
         cmocka_unit_test(test_c2),
         cmocka_unit_test(test_line_to_circle),
         cmocka_unit_test(test_locality_and_carry),
+        cmocka_unit_test(test_sample_carried),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -44,10 +44,11 @@ typedef struct fsa_path_point {
 
 /**
  * Sample the spline every step_m (> 0) of horizontal arc length, starting at
- * 0 and including the end point. Fills x_m, y_m, psi_rad; status is set to
+ * its start (0; a local spline's carried start, spline.h) and including
+ * the end point (s_m: the spline's arc length coordinate). Fills x_m, y_m, psi_rad; status is set to
  * FSA_E_ARG until poses are solved.
- * @return FSA_OK; FSA_E_ARG for NULL sp, pts or n_out, or step_m not
- *         finite and > 0; FSA_E_CAPACITY if more than capacity points would
+ * @return FSA_OK; FSA_E_ARG for NULL sp, pts or n_out, an unfitted sp, or
+ *         step_m not finite and > 0; FSA_E_CAPACITY if more than capacity points would
  *         be needed (none are written past capacity).
  * Cost: O(points), each point one arc-length inversion on its span (a few
  * Newton steps on the Gauss-Legendre length) and one fsa_spline_eval.
