@@ -574,10 +574,17 @@ t_tx_full() {
 #                      rel    ASan
 #   DTIMEOUT_MS         60     100  the controller's timeout: 3 periods
 #                                   (the monitor's default); 5 for ASan
-#   JITTER_MS           35      80  max |period - 20 ms| over the drive
+#   JITTER_MS           40      80  max |period - 20 ms| over the drive
 #                                   (whole-VM stalls left out): every
-#                                   period <= 55 ms, 5 ms inside the
-#                                   timeout (ASan: <= the timeout)
+#                                   period <= the controller's timeout.
+#                                   (It was 35, 5 ms inside the timeout:
+#                                   a margin of no contract's, which TCG's
+#                                   scheduling on a shared 2-core host
+#                                   broke in 1 of 8 recorded rel runs,
+#                                   35.49 ms, one late tick the witness
+#                                   did not share; the other seven read
+#                                   8 - 30 ms. The distribution is held by
+#                                   P99_MS and STD_MS.)
 #   P99_MS              35      40  99th percentile period (the same set)
 #   STD_MS               6       8  standard deviation of the period
 #   MEAN_TOL_MS        0.5     0.5  |mean period - 20 ms|: the log's
@@ -608,7 +615,7 @@ set_bounds() {
         DTIMEOUT_MS=100 JITTER_MS=80 P99_MS=40 STD_MS=8
     else
         BUILD_KIND=rel
-        DTIMEOUT_MS=60 JITTER_MS=35 P99_MS=35 STD_MS=6
+        DTIMEOUT_MS=60 JITTER_MS=40 P99_MS=35 STD_MS=6
     fi
 }
 
