@@ -206,7 +206,7 @@ expect() {
 # with fsa-replay) is asserted as in the rel run.
 expect_rt() {
     if [ "$BUILD_KIND" = ASan ]; then
-        log "reported (ASan: no real-time build): $1 = ${2:-none} (rel bound: $3 $4)"
+        log "reported (ASan: no real-time build): $1 = ${2:-none} (its bound: $3 $4)"
     else
         expect "$@"
     fi
