@@ -216,6 +216,23 @@ static double quintic_length(const quintic *q, double du)
     return fsa_spline_poly_length(q->x, q->y, du);
 }
 
+/* A vertex's knot terms from its tangent (dx, dy) of length norm and its
+ * curvature kap (1/m): the unit tangent T, the second derivative kap J T / 2
+ * and no third term. 0, knot untouched, if norm is not positive and finite
+ * or kap is not finite. */
+static int put_vertex(fsa_spline_knot *kn, double dx, double dy, double norm, double kap)
+{
+    if (!(norm > 0.0) || !isfinite(norm) || !isfinite(kap)) {
+        return 0;
+    }
+    kn->x[1] = dx / norm;
+    kn->y[1] = dy / norm;
+    kn->x[2] = -0.5 * kap * kn->y[1];
+    kn->y[2] = 0.5 * kap * kn->x[1];
+    kn->x[3] = kn->y[3] = 0.0;
+    return 1;
+}
+
 /* The circle through vertices i0, i0 + 1, i0 + 2: its unit tangent at
  * vertex v (one of them) in the direction of travel and its signed
  * curvature kappa (left turns positive) into the knot: x[1], y[1] = T,
@@ -261,15 +278,7 @@ static int circle_at(const double *xy, int i0, int v, fsa_spline_knot *kn)
         t1 = -t1;
     }
     nt = hypot(t0, t1);
-    if (!(nt > 0.0) || !isfinite(nt) || !isfinite(kap) || sgn == 0.0) {
-        return 0;
-    }
-    kn->x[1] = t0 / nt;
-    kn->y[1] = t1 / nt;
-    kn->x[2] = -0.5 * kap * kn->y[1];
-    kn->y[2] = 0.5 * kap * kn->x[1];
-    kn->x[3] = kn->y[3] = 0.0;
-    return 1;
+    return sgn != 0.0 && put_vertex(kn, t0, t1, nt, kap);
 }
 
 /* Vertex v's tangent and curvature (knot x[1..3], y[1..3]) from its
@@ -349,15 +358,7 @@ static int quartic_at(const double *xy, int i0, int v, fsa_spline_knot *kn)
     }
     sp = hypot(d1x, d1y);
     kap = (d1x * d2y - d1y * d2x) / (sp * sp * sp);
-    if (!(sp > 0.0) || !isfinite(sp) || !isfinite(kap)) {
-        return 0;
-    }
-    kn->x[1] = d1x / sp;
-    kn->y[1] = d1y / sp;
-    kn->x[2] = -0.5 * kap * kn->y[1];
-    kn->y[2] = 0.5 * kap * kn->x[1];
-    kn->x[3] = kn->y[3] = 0.0;
-    return 1;
+    return put_vertex(kn, d1x, d1y, sp, kap);
 }
 
 int fsa_spline_local_stencil(int v, int n, int *hi)
