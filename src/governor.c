@@ -157,15 +157,22 @@ fsa_status fsa_governor_ingest(fsa_governor *g, const fsa_tile *tile, int32_t *w
 #endif
 }
 
+/* Whether vertex i of a new plan xy equals vertex j of the fitted plan
+ * old, bit for bit: the bits, not the values (a -0 vertex fits other bits
+ * than a +0). */
+static int same_vertex(const fsa_spline *old, int j, const double *xy, int i)
+{
+    return memcmp(&old->knots[j].x[0], &xy[2 * i], sizeof xy[0]) == 0 && // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+           memcmp(&old->knots[j].y[0], &xy[2 * i + 1], sizeof xy[0]) == 0; // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+}
+
 /* Whether the plan was fitted through exactly these vertices (the fit is
  * deterministic, so the same vertices give the same spline, bit for bit). */
 static int same_vertices(const fsa_spline *sp, const double *xy, int n)
 {
     int i;
     for (i = 0; i < n; ++i) {
-        /* The bits, not the values: a -0 vertex fits other bits than a +0. */
-        if (memcmp(&sp->knots[i].x[0], &xy[2 * i], sizeof xy[0]) != 0 || // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
-            memcmp(&sp->knots[i].y[0], &xy[2 * i + 1], sizeof xy[0]) != 0) { // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
+        if (!same_vertex(sp, i, xy, i)) {
             return 0;
         }
     }
@@ -174,14 +181,6 @@ static int same_vertices(const fsa_spline *sp, const double *xy, int n)
 
 #if FSA_GOV_INCREMENTAL
 /* ---- A new local plan over the old one -------------------------------- */
-
-/* Whether vertex i of an n-vertex plan equals vertex j of the old plan,
- * bit for bit. */
-static int same_vertex(const fsa_spline *old, int j, const double *xy, int i)
-{
-    return memcmp(&old->knots[j].x[0], &xy[2 * i], sizeof xy[0]) == 0 && // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
-           memcmp(&old->knots[j].y[0], &xy[2 * i + 1], sizeof xy[0]) == 0; // NOLINT(bugprone-suspicious-memory-comparison,cert-exp42-c,cert-flp37-c)
-}
 
 /* Whether new vertex v's shape (tangent, curvature) is old vertex v + m's:
  * the same stencil (fsa_spline_local_stencil), shifted by m, inside the
@@ -659,6 +658,13 @@ static posed *ring_at(sweep *w, int32_t j)
     return (posed *)ring_at_c(w, j);
 }
 
+/* The plan's first lattice node: 0 unless a local plan starts past its
+ * origin (the test first: the natural kind's start is 0). */
+static int32_t first_node(const fsa_governor *g)
+{
+    return g->plan.knots[0].s0_m > 0.0 ? fsa_plan_begin_node(&g->plan, g->cfg.step_m) : 0;
+}
+
 /* Pose chains. A warm solve (started from the poses before it,
  * fsa_pose_extrapolate) takes about a third of a cold one's height
  * queries, but its result depends on where it started. So with a plan
@@ -669,13 +675,6 @@ static posed *ring_at(sweep *w, int32_t j)
  * holds the chain's blocks before it), the same in an incremental and a
  * full update. On the arc (nothing kept) the window is one chain from
  * its first node. */
-/* The plan's first lattice node: 0 unless a local plan starts past its
- * origin (the test first: the natural kind's start is 0). */
-static int32_t first_node(const fsa_governor *g)
-{
-    return g->plan.knots[0].s0_m > 0.0 ? fsa_plan_begin_node(&g->plan, g->cfg.step_m) : 0;
-}
-
 static int32_t chain_start(const sweep *w, int32_t j)
 {
     int32_t c, b;
