@@ -494,6 +494,9 @@ void fsa_governor_invalidate(fsa_governor *g)
     }
     if (g != NULL) {
         g->pass_j1 = INT32_MIN;
+        g->chk_lo = 0;
+        g->chk_hi = INT32_MIN;
+        g->chk_oldest_us = INT64_MAX;
     }
 #else
     (void)g;
@@ -762,7 +765,7 @@ static void pose_chained(sweep *w, int32_t j)
         box_union(q->box, ring_at_c(w, j - 1)->box); /* what the start read */
     }
 #if FSA_GOV_INCREMENTAL
-    q->tainted = tainted;
+    q->tainted = (uint8_t)(tainted != 0);
 #else
     (void)tainted;
 #endif
@@ -960,6 +963,18 @@ static void keep_node(fsa_governor *g, fsa_gov_node *nd, int32_t j, const int32_
 }
 #endif
 
+#if FSA_GOV_INCREMENTAL
+/* Whether kept node j passed the check in the last sweep that reached it
+ * (chk_lo .. chk_hi) and the map has not changed since (its seq, raised
+ * then): the same blocks, the same stamps, so the same answer; its oldest
+ * stamp is >= the bound, which is fresh (run_sweep). */
+static int checked(const fsa_governor *g, const fsa_gov_node *nd, int32_t j)
+{
+    return nd->j == j && nd->why == FSA_REASON_NONE && nd->seq == g->map.seq && j >= g->chk_lo &&
+           j <= g->chk_hi;
+}
+#endif
+
 /* Node j of the window: kept (incremental build, terrain unchanged) or
  * evaluated; then its terrain's age. The reason it ends the window, or
  * NONE; *seg as eval_node. */
@@ -973,6 +988,11 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     fsa_reason why;
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node *nd = &g->node[node_slot(j) - 1];
+    if (checked(g, nd, j)) {
+        *seg = nd->seg_m;
+        w->flags |= (uint32_t)nd->flags << 8;
+        return FSA_REASON_NONE;
+    }
     if (nd->j == j && (nd->why == FSA_REASON_NONE || nd->seq >= g->moved_seq) &&
         fsa_terrain_blocks_unchanged(&g->map, nd->bx0, nd->by0, nd->bx0 + nd->wx,
                                      nd->by0 + nd->wy, nd->seq, &oldest)) {
@@ -981,8 +1001,14 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
         }
         *seg = nd->seg_m;
         w->flags |= (uint32_t)nd->flags << 8;
-        return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
-                                                                        : FSA_REASON_NONE;
+        if (older_than(w->now_us, oldest, g->cfg.terrain_max_age_us)) {
+            return FSA_REASON_STALE_TERRAIN;
+        }
+        /* No block changed after nd->seq, so none after the map's seq now:
+         * a check from either gives the same answer from here on. */
+        nd->seq = g->map.seq;
+        g->chk_oldest_us = oldest < g->chk_oldest_us ? oldest : g->chk_oldest_us;
+        return FSA_REASON_NONE;
     }
     nd->j = INT32_MIN;
 #endif
@@ -1006,8 +1032,13 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
 #if FSA_GOV_INCREMENTAL
     keep_node(g, nd, j, box, tainted, flags, FSA_REASON_NONE);
 #endif
-    return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
-                                                                    : FSA_REASON_NONE;
+    if (older_than(w->now_us, oldest, g->cfg.terrain_max_age_us)) {
+        return FSA_REASON_STALE_TERRAIN;
+    }
+#if FSA_GOV_INCREMENTAL
+    g->chk_oldest_us = oldest < g->chk_oldest_us ? oldest : g->chk_oldest_us;
+#endif
+    return FSA_REASON_NONE;
 }
 
 /* The vehicle's own point, window point 0, stencil (vehicle, j1, j1 + 1);
@@ -1133,6 +1164,17 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
     w->n_eval = 0;
     g->j1 = j1;
     g->n_evaluated = 0;
+#if FSA_GOV_INCREMENTAL
+    /* The checked nodes skip their check (window_node) while the bound is
+     * fresh: a node whose seq is still the map's has the stamps it had
+     * then, its oldest >= the bound, and older_than is monotone in the
+     * stamp. The bound only falls (every check of this sweep goes into
+     * it): once stale, it restarts with the checks of this sweep. */
+    if (older_than(w->now_us, g->chk_oldest_us, g->cfg.terrain_max_age_us)) {
+        g->chk_hi = INT32_MIN;
+        g->chk_oldest_us = INT64_MAX;
+    }
+#endif
     w->end_reason = vehicle_point(w, j1, &s);
     if (w->end_reason != FSA_REASON_NONE) {
         return;
@@ -1151,6 +1193,13 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
         g->win[node_slot(j)].s_m = s;
         w->n_eval++;
     }
+#if FSA_GOV_INCREMENTAL
+    /* nodes j1 .. j - 1 passed (those that skipped their check are >= the
+     * bound as it was, the others went into it); a sweep that ended at the
+     * vehicle's point (above) changed no node: the range holds */
+    g->chk_lo = j1;
+    g->chk_hi = j - 1;
+#endif
     ring_prime(w, j1);
 }
 

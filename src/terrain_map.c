@@ -355,27 +355,37 @@ fsa_status fsa_terrain_ingest(fsa_terrain *t, const fsa_tile *tile, int32_t *wri
 int fsa_terrain_blocks_unchanged(const fsa_terrain *t, int32_t bx0, int32_t by0, int32_t bx1,
                                  int32_t by1, uint64_t seq, int64_t *oldest_us)
 {
-    int32_t bx, by, B = FSA_STAMP_BLOCK;
+    int32_t bx, by, sx0, sy, B = FSA_STAMP_BLOCK;
     int64_t oldest = INT64_MAX;
     if (t == NULL || oldest_us == NULL || t->blocks == NULL || bx0 > bx1 || by0 > by1 ||
         bx0 < floor_div(t->gx0, B) || bx1 > floor_div(t->gx0 + t->nx - 1, B) ||
         by0 < floor_div(t->gy0, B) || by1 > floor_div(t->gy0 + t->ny - 1, B)) {
         return 0;
     }
+#if !FSA_TERRAIN_CHANGES
+    if (seq != t->seq) {
+        return 0;
+    }
+#endif
+    /* The ring's slots walked with a wrap, not block_slot's two modulos a
+     * block (the same blocks, in the same order): the incremental update
+     * checks every kept node's box, every update. */
+    sx0 = pos_mod(bx0, t->nbx);
+    sy = pos_mod(by0, t->nby);
     for (by = by0; by <= by1; ++by) {
+        const fsa_terrain_block *row = &t->blocks[t->nbx * sy];
+        int32_t sx = sx0;
         for (bx = bx0; bx <= bx1; ++bx) {
-            const fsa_terrain_block *b = block_slot(t, bx, by);
+            const fsa_terrain_block *b = &row[sx];
 #if FSA_TERRAIN_CHANGES
             if (b->changed > seq) {
                 return 0;
             }
-#else
-            if (seq != t->seq) {
-                return 0;
-            }
 #endif
             oldest = b->stamp < oldest ? b->stamp : oldest;
+            sx = sx + 1 == t->nbx ? 0 : sx + 1;
         }
+        sy = sy + 1 == t->nby ? 0 : sy + 1;
     }
     *oldest_us = oldest;
     return 1;

@@ -466,6 +466,89 @@ static void random_drives(int local)
     assert_true(backed > 5);
 }
 
+/* Terrain ageing with no new tile: a steady update skips the kept nodes'
+ * terrain checks while the map is unchanged (their oldest stamp bounded
+ * by the last sweep's), so the window must still end where a full
+ * recompute's does as the stamps age past terrain_max_age, the far
+ * blocks first (sensed earlier), then all; re-sent tiles (the same
+ * heights, a newer stamp) make them fresh again. The vehicle creeps: the
+ * map moves at the first update only. */
+static void test_terrain_ages_unchanged(void **state)
+{
+    static fsa_governor a, b;
+    fsa_governor_config c = fsa_governor_config_default();
+    fsa_governor_output oa, ob;
+    double plan[2 * 8], bump[2] = {0.0, 0.0};
+    uint64_t rng = 7, r2;
+    int64_t t0 = 5000000, t = t0;
+    int step, v, stale = 0, stopped = 0, fresh_again = 0, skipped = 0;
+    int32_t ti, tj;
+    (void)state;
+    c.map_nx = c.map_ny = RD_CELLS;
+    c.cell_m = 0.25;
+    c.horizon_m = 10.0;
+    c.terrain_max_age_us = 600000;
+    assert_int_equal(fsa_governor_init(&a, &c, 0.0, 0.0), FSA_OK);
+    assert_int_equal(fsa_governor_init(&b, &c, 0.0, 0.0), FSA_OK);
+    for (v = 0; v < 8; ++v) {
+        rd_vertex(v, 0, &plan[2 * v]);
+    }
+    assert_int_equal(fsa_governor_set_plan(&a, plan, 8), FSA_OK);
+    assert_int_equal(fsa_governor_set_plan(&b, plan, 8), FSA_OK);
+    for (tj = 0; tj < RD_CELLS; tj += RD_TILE) {
+        for (ti = 0; ti < RD_CELLS; ti += RD_TILE) {
+            /* the blocks from x = 4 m on (lattice 16 +, the map's origin
+             * at -8 m) sensed 200 ms before the rest */
+            int64_t stamp = a.map.x0_m + ti * a.map.cell_m >= 4.0 ? t0 - 200000 : t0;
+            r2 = rng;
+            rd_tile(&a, ti, tj, bump, stamp, &rng, 0.0);
+            rd_tile(&b, ti, tj, bump, stamp, &r2, 0.0);
+        }
+    }
+    for (step = 0; step < 60; ++step) {
+        fsa_vehicle_state st;
+        double x = 0.5 + 0.001 * step;
+        uint64_t seq;
+        t += 20000;
+        if (step == 40 || step == 41) {
+            /* everything re-sent, the same heights: fresh again (twice: a
+             * block the map's move left partly written keeps the oldest
+             * write's stamp until it is written whole again) */
+            for (tj = 0; tj < RD_CELLS; tj += RD_TILE) {
+                for (ti = 0; ti < RD_CELLS; ti += RD_TILE) {
+                    r2 = rng;
+                    rd_tile(&a, ti, tj, bump, t, &rng, 0.0);
+                    rd_tile(&b, ti, tj, bump, t, &r2, 0.0);
+                }
+            }
+        }
+        st.stamp_us = t;
+        st.x_m = x;
+        st.y_m = 0.6 * sin(0.9 * (x + 1.0) / 2.5);
+        st.psi_rad = 0.3 * cos(0.9 * (x + 1.0) / 2.5);
+        st.speed_mps = 0.05;
+        st.yaw_rate_rps = 0.0;
+        seq = a.map.seq;
+        assert_int_equal(fsa_governor_update(&a, &st, t, &oa), FSA_OK);
+        skipped += a.map.seq == seq && a.chk_hi >= a.chk_lo && oa.reason != FSA_REASON_STALE_TERRAIN;
+        fsa_governor_invalidate(&b);
+        assert_int_equal(fsa_governor_update(&b, &st, t, &ob), FSA_OK);
+        if (!same_update(&a, &oa, &b, &ob, step)) {
+            fail();
+        }
+        stale += oa.reason == FSA_REASON_STALE_TERRAIN && oa.n_points > 1;
+        stopped += oa.reason == FSA_REASON_STALE_TERRAIN && oa.n_points <= 1;
+        fresh_again += step > 40 && oa.reason != FSA_REASON_STALE_TERRAIN;
+    }
+    print_message("ageing terrain: %d updates with the far part stale, %d all stale, %d fresh "
+                  "again after the re-send; %d skipped the kept nodes' checks\n",
+                  stale, stopped, fresh_again, skipped);
+    assert_true(stale > 0);   /* the far blocks aged first ... */
+    assert_true(stopped > 0); /* ... then everything */
+    assert_true(fresh_again > 0);
+    assert_true(skipped > 10); /* the skip was exercised */
+}
+
 static void test_random_drives(void **state)
 {
     (void)state;
@@ -483,6 +566,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_drives),
         cmocka_unit_test(test_random_drives_local),
+        cmocka_unit_test(test_terrain_ages_unchanged),
         cmocka_unit_test(test_drive_quasi3d),
         cmocka_unit_test(test_drive_exact),
         cmocka_unit_test(test_drive_local_once),

@@ -145,7 +145,8 @@ typedef struct fsa_gov_node {
     uint8_t flags;            /**< FSA_GOV_F_REDUCED / _INEXACT (>> 8) of its evaluation */
     uint8_t why;              /**< FSA_REASON_NONE, or the reason its evaluation failed (a
                                    failure is kept only while the map has not moved) */
-    uint64_t seq;             /**< the map's seq when it was evaluated */
+    uint64_t seq;             /**< the map's seq when it was evaluated, or when it last passed
+                                   the terrain check since (why NONE: the same check) */
     double seg_m;             /**< 3-D distance from node j-1's reference point, m */
 } fsa_gov_node;
 
@@ -154,10 +155,13 @@ typedef struct fsa_gov_node {
 typedef struct fsa_gov_posed {
     int32_t j;                /**< lattice index (INT32_MIN: none) */
     fsa_reason why;           /**< FSA_REASON_NONE, or why its pose failed */
+#if FSA_GOV_INCREMENTAL
+    uint8_t tainted;          /**< 1: its pose depends on a failed one's failure: not kept
+                                   (beside why: no padding where enums are a byte) */
+#endif
     int32_t box[4];           /**< blocks its solve read (with a plan also those of its
                                    chain's nodes before it): bx0, by0, bx1, by1; empty: bx0 > bx1 */
 #if FSA_GOV_INCREMENTAL
-    int tainted;              /**< its pose depends on a failed one's failure: not kept */
     uint64_t seq;             /**< the map's seq when it was posed */
 #endif
     fsa_path_point p;
@@ -193,6 +197,12 @@ typedef struct fsa_governor {
     int32_t n_pass_steps;     /**< backward-pass steps it ran (the rest of K was kept) */
     int32_t n_replan_dropped; /**< kept nodes and ring poses the last fsa_governor_set_plan
                                    dropped (local spline; every one with the natural) */
+    /** Kept nodes chk_lo..chk_hi passed the last sweep that reached them
+     *  (lo > hi: none), their seq raised to the map's then, and the oldest
+     *  stamp of their blocks is >= chk_oldest_us: while a node's seq is the
+     *  map's, its terrain check gives that answer again without its blocks. */
+    int32_t chk_lo, chk_hi;
+    int64_t chk_oldest_us;
 #endif
 #if FSA_GOV_CONDITION
     fsa_cond_code cond[FSA_TERRAIN_STAMP_SLOTS(FSA_GOV_MAP_DIM, FSA_GOV_MAP_DIM)]; /**< per block */
