@@ -42,32 +42,42 @@ static double span_d2(const span_fn *f, double du, double x, double y)
 }
 
 /* Span k's 9 samples du = h i / 8: the best one's du and squared
- * distance, and the largest arc length between two neighbouring samples
- * (every point of the span lies within half of it of a sample). */
-static double span_samples(const fsa_spline *sp, int k, double x, double y, double *best_d2,
-                           double *gap)
+ * distance. */
+static double span_samples(const fsa_spline *sp, int k, double x, double y, double *best_d2)
 {
     span_fn f;
-    double h, best_u = 0.0, prev = 0.0;
+    double h, best_u = 0.0;
     int i;
     span_fn_of(sp, k, &f);
     h = f.h;
     *best_d2 = INFINITY;
-    *gap = 0.0;
     for (i = 0; i <= 8; ++i) {
         double du = h * i / 8.0, d2 = span_d2(&f, du, x, y);
-        if (i > 0) {
-            double len = f.local ? fsa_spline_poly_length(f.cx, f.cy, du)
-                                 : fsa_spline_span_length(sp, k, du);
-            *gap = len - prev > *gap ? len - prev : *gap;
-            prev = len;
-        }
         if (d2 < *best_d2) {
             *best_d2 = d2;
             best_u = du;
         }
     }
     return best_u;
+}
+
+/* The largest arc length between two neighbouring samples of span k
+ * (every point of the span lies within half of it of a sample): >= 0. */
+static double span_gap(const fsa_spline *sp, int k)
+{
+    span_fn f;
+    double h, gap = 0.0, prev = 0.0;
+    int i;
+    span_fn_of(sp, k, &f);
+    h = f.h;
+    for (i = 1; i <= 8; ++i) {
+        double du = h * i / 8.0;
+        double len = f.local ? fsa_spline_poly_length(f.cx, f.cy, du)
+                             : fsa_spline_span_length(sp, k, du);
+        gap = len - prev > gap ? len - prev : gap;
+        prev = len;
+    }
+    return gap;
 }
 
 /* Nearest point of span k to (x, y) from its best sample: golden-section
@@ -109,7 +119,7 @@ static double span_refine(const fsa_spline *sp, int k, double best_u, double x, 
 double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
 {
     double best = 0.0, best_d2 = INFINITY, cut = INFINITY, ub = INFINITY;
-    double u_at[NEAREST_MAX_SPANS], d2_at[NEAREST_MAX_SPANS], gap_at[NEAREST_MAX_SPANS];
+    double u_at[NEAREST_MAX_SPANS], d2_at[NEAREST_MAX_SPANS];
     int k, spans, best_k = -1;
     if (sp == NULL || sp->n < 2) {
         return 0.0;
@@ -122,28 +132,28 @@ double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
      * than the best sample of all by more than half its sample gap is not
      * refined: neither can hold the nearest point (the distance changes by
      * at most the horizontal arc length moved). Margins of 1e-9 only ever
-     * search more. */
+     * search more. A span whose best sample is within the cut refines
+     * whatever its gap (>= 0): the gap's 8 arc lengths are computed only
+     * where they decide. */
     for (k = 0; k <= spans; ++k) {
         double dx = sp->knots[k].x[0] - x_m, dy = sp->knots[k].y[0] - y_m;
         ub = dx * dx + dy * dy < ub ? dx * dx + dy * dy : ub;
     }
     ub = sqrt(ub);
     for (k = 0; k < spans; ++k) {
-        double dx = sp->knots[k].x[0] - x_m, dy = sp->knots[k].y[0] - y_m, d2, g, u;
+        double dx = sp->knots[k].x[0] - x_m, dy = sp->knots[k].y[0] - y_m, d2, u;
         if (!(sqrt(dx * dx + dy * dy) - sp->knots[k].len_m <= ub * (1.0 + 1e-9) + 1e-9)) {
             if (k < NEAREST_MAX_SPANS) {
                 d2_at[k] = INFINITY;
-                gap_at[k] = 0.0;
                 u_at[k] = 0.0;
             }
             continue;
         }
-        u = span_samples(sp, k, x_m, y_m, &d2, &g);
+        u = span_samples(sp, k, x_m, y_m, &d2);
         cut = d2 < cut ? d2 : cut;
         if (k < NEAREST_MAX_SPANS) {
             u_at[k] = u;
             d2_at[k] = d2;
-            gap_at[k] = g;
         } else {
             /* Beyond the arrays: refined at once (no sample pruning). */
             u = span_refine(sp, k, u, x_m, y_m, &d2);
@@ -156,8 +166,11 @@ double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
     }
     cut = sqrt(cut);
     for (k = 0; k < spans && k < NEAREST_MAX_SPANS; ++k) {
-        double d2 = d2_at[k], u;
-        if (d2 == INFINITY || !(sqrt(d2) - 0.5 * gap_at[k] <= cut * (1.0 + 1e-9) + 1e-9)) {
+        double d2 = d2_at[k], u, lim = cut * (1.0 + 1e-9) + 1e-9;
+        /* sqrt(d2) - gap / 2 <= sqrt(d2) for any gap >= 0 (rounding is
+         * monotone): within the cut, the gap cannot skip the span */
+        if (d2 == INFINITY ||
+            (!(sqrt(d2) <= lim) && !(sqrt(d2) - 0.5 * span_gap(sp, k) <= lim))) {
             continue;
         }
         u = span_refine(sp, k, u_at[k], x_m, y_m, &d2);
