@@ -494,6 +494,7 @@ void fsa_governor_invalidate(fsa_governor *g)
     }
     if (g != NULL) {
         g->pass_j1 = INT32_MIN;
+        g->bind_j = INT32_MIN;
         g->chk_lo = 0;
         g->chk_hi = INT32_MIN;
         g->chk_oldest_us = INT64_MAX;
@@ -1324,22 +1325,53 @@ static double limit_x(const fsa_governor *g, int k, double top)
 /* Walk forward while each K_k is held below the limits of the point's own
  * FSA (limit_x) by the need to reach K_k+1: the first point whose own FSA
  * binds is the binding constraint; if none, the window's end binds. */
-static void binding(const fsa_governor *g, int n, fsa_reason end_reason, fsa_governor_output *out)
+static void binding(fsa_governor *g, int n, fsa_reason end_reason, int k_from,
+                    fsa_governor_output *out)
 {
     int k;
     double v2 = g->cfg.vehicle.v_max_mps * g->cfg.vehicle.v_max_mps;
-    for (k = 0; k < n; ++k) {
+    for (k = 0; k < n; k = k == 0 ? k_from : k + 1) {
         double top = (double)win_at(g, k)->dsm_mps * (double)win_at(g, k)->dsm_mps;
         if (g->K[k].hi >= limit_x(g, k, top) * (1.0 - 1e-5) - 1e-9) {
             out->binding_s_m = win_at(g, k)->s_m;
             out->binding_plane = win_at(g, k)->dsm_plane;
             out->reason = top >= v2 * (1.0 - 1e-6) ? FSA_REASON_NONE : FSA_REASON_DSM;
-            return;
+            break;
         }
     }
-    out->binding_s_m = out->window_end_s_m;
-    out->binding_plane = FSA_LIMIT_NONE;
-    out->reason = end_reason;
+#if FSA_GOV_INCREMENTAL
+    g->bind_j = g->j1 + (int32_t)k - 1;
+#endif
+    if (k >= n) {
+        out->binding_s_m = out->window_end_s_m;
+        out->binding_plane = FSA_LIMIT_NONE;
+        out->reason = end_reason;
+    }
+}
+
+/* Where the binding walk goes on after point 0: past the points whose
+ * test is the last update's. K[1 .. n - steps] are the last pass's, of
+ * nodes not evaluated since (pass_reuse; the pass stops at a kept K that
+ * comes out the same and jumps to point 0), so their FSAs and K are those
+ * that update's walk found not binding from its first node up to bind_j:
+ * the same test, the same answer. */
+static int walk_from(const fsa_governor *g, int n, int32_t pass_j1, int32_t bind_j)
+{
+#if FSA_GOV_INCREMENTAL
+    int32_t k_hi;
+    if (pass_j1 == INT32_MIN || bind_j == INT32_MIN || g->j1 < pass_j1) {
+        return 1;
+    }
+    k_hi = (int32_t)n - g->n_pass_steps;
+    k_hi = bind_j - g->j1 < k_hi ? bind_j - g->j1 : k_hi;
+    return k_hi >= 1 ? (int)k_hi + 1 : 1;
+#else
+    (void)g;
+    (void)n;
+    (void)pass_j1;
+    (void)bind_j;
+    return 1;
+#endif
 }
 
 /* The accelerations allowed at window point k with sd^2 x0, ds before
@@ -1634,15 +1666,17 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
 {
     sweep_result w;
     int n, impassable, full;
-    int32_t pass_j1 = INT32_MIN;
+    int32_t pass_j1 = INT32_MIN, bind_j = INT32_MIN;
     if (g == NULL || st == NULL || out == NULL) {
         return FSA_E_ARG;
     }
 #if FSA_GOV_INCREMENTAL
-    /* The last pass's K are reusable only by the pass that follows its
-     * sweep: an update that ends before its pass drops them. */
+    /* The last pass's K (and its walk's answers) are reusable only by the
+     * pass that follows its sweep: an update that ends before drops them. */
     pass_j1 = g->pass_j1;
     g->pass_j1 = INT32_MIN;
+    bind_j = g->bind_j;
+    g->bind_j = INT32_MIN;
     g->n_posed = 0;
     g->n_pass_steps = 0;
 #endif
@@ -1699,7 +1733,7 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
     if (out->cap_mps > g->cfg.vehicle.v_max_mps) {
         out->cap_mps = g->cfg.vehicle.v_max_mps;
     }
-    binding(g, n, w.end_reason, out);
+    binding(g, n, w.end_reason, walk_from(g, n, pass_j1, bind_j), out);
     out->predicted_speed_mps = st->speed_mps;
     if (g->cfg.actuation_latency_us > 0) {
         latency_output(g, n, st, now_us, out);

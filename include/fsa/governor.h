@@ -202,6 +202,10 @@ typedef struct fsa_governor {
      *  stamp of their blocks is >= chk_oldest_us: while a node's seq is the
      *  map's, its terrain check gives that answer again without its blocks. */
     int32_t chk_lo, chk_hi;
+    /** The node where the last update's binding walk stopped (its binding
+     *  point's, or one past its window; INT32_MIN: no walk): from that
+     *  update's first node up to it none was binding. */
+    int32_t bind_j;
     int64_t chk_oldest_us;
 #endif
 #if FSA_GOV_CONDITION
