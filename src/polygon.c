@@ -1,6 +1,7 @@
 /* Convex polygon clipping in the (sdd, sd^2) plane (see fsa/polygon.h). */
 #include "fsa/polygon.h"
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 
@@ -482,4 +483,332 @@ void fsa_polygon_reduce(fsa_polygon *p, int max_verts)
         }
         p->n--;
     }
+}
+
+/* ---- The polygon of all its rows at once (fsa_polygon_from_rows) -------- */
+
+/* A row solved for u: u <= alpha + beta x (an upper line) or, stored
+ * negated, -u <= alpha + beta x (a lower one). Both bounds are then the
+ * least of their lines, and one walk serves both envelopes. */
+typedef struct env_line {
+    double alpha; /* m/s^2 */
+    double beta;  /* (m/s^2) per (m^2/s^2) */
+    int label;
+} env_line;
+
+/* An envelope min_k line[seg[k]] over [bx[0], bx[n]]: line seg[k] on
+ * [bx[k], bx[k + 1]]. */
+typedef struct env_chain {
+    const env_line *line;
+    double bx[FSA_POLY_ROWS_MAX + 2];
+    short seg[FSA_POLY_ROWS_MAX + 1];
+    int n;
+} env_chain;
+
+/* The rows sorted into lines and x bounds, the box's edges included. */
+typedef struct env_rows {
+    env_line up[FSA_POLY_ROWS_MAX + 2];  /* u <= alpha + beta x (+1: sort_row's spare) */
+    env_line lo[FSA_POLY_ROWS_MAX + 2];  /* -u <= alpha + beta x */
+    int n_up, n_lo;
+    double x_lo, x_hi;                   /* x bounds, m^2/s^2 */
+    int label_x_lo, label_x_hi;          /* their rows' labels */
+    int empty;                           /* a degenerate row c <= 0 with c > 0 */
+} env_rows;
+
+static double line_at(const env_line *l, double x)
+{
+    return l->alpha + l->beta * x;
+}
+
+/* The value of two lines where they meet, read off the flatter one (the
+ * steeper one's beta x would carry more rounding). */
+static double meet_value(const env_line *i, const env_line *j, double x)
+{
+    return fabs(i->beta) <= fabs(j->beta) ? line_at(i, x) : line_at(j, x);
+}
+
+/* The lowest line at x; of equal ones the smallest slope (the one that
+ * stays lowest above x). */
+static int lowest_at(const env_line *l, int n, double x)
+{
+    int i, best = 0;
+    double v = line_at(&l[0], x);
+    for (i = 1; i < n; ++i) {
+        double vi = line_at(&l[i], x);
+        if (vi < v || (vi == v && l[i].beta < l[best].beta)) {
+            best = i;
+            v = vi;
+        }
+    }
+    return best;
+}
+
+/* The envelope min_i l[i] over [x_lo, x_hi], walked up in x: from the
+ * current line the next is the flatter one that meets it first (of equal
+ * meetings the flattest). A line no flatter than the new one, or meeting
+ * the old one at or beyond x_hi, lies above the envelope from there on and
+ * leaves the candidates, so every step scans fewer. A meeting rounded
+ * below the last breakpoint is held at it (a zero-length segment, which
+ * emit_polygon's merges drop). */
+static void walk_envelope(const env_line *l, int n, double x_lo, double x_hi, env_chain *ch)
+{
+    short cand[FSA_POLY_ROWS_MAX + 1];
+    double meet[FSA_POLY_ROWS_MAX + 1];
+    int cur = lowest_at(l, n, x_lo), n_cand = 0, k = 0, i;
+    for (i = 0; i < n; ++i) {
+        if (l[i].beta < l[cur].beta) {
+            cand[n_cand++] = (short)i;
+        }
+    }
+    ch->line = l;
+    ch->bx[0] = x_lo;
+    ch->seg[0] = (short)cur;
+    while (n_cand > 0) {
+        int best = -1, kept = 0;
+        double x_next = x_hi;
+        for (i = 0; i < n_cand; ++i) {
+            const env_line *c = &l[cand[i]];
+            meet[i] = (c->alpha - l[cur].alpha) / (l[cur].beta - c->beta);
+            if (meet[i] < x_next || (meet[i] == x_next && best >= 0 && c->beta < l[best].beta)) {
+                x_next = meet[i];
+                best = cand[i];
+            }
+        }
+        if (best < 0) {
+            break; /* every candidate meets the envelope at or beyond x_hi */
+        }
+        ++k;
+        ch->bx[k] = x_next > ch->bx[k - 1] ? x_next : ch->bx[k - 1];
+        ch->seg[k] = (short)best;
+        for (i = 0; i < n_cand; ++i) {
+            if (l[cand[i]].beta < l[best].beta && meet[i] < x_hi) {
+                cand[kept++] = cand[i];
+            }
+        }
+        n_cand = kept;
+        cur = best;
+    }
+    ch->n = k + 1;
+    ch->bx[k + 1] = x_hi;
+}
+
+/* The envelope's line over the segment that holds x (the lower one where
+ * x is a breakpoint: both give the same value there). */
+static const env_line *chain_line(const env_chain *ch, int k)
+{
+    return &ch->line[ch->seg[k]];
+}
+
+/* b x + c <= 0 into r's x bounds (b != 0). */
+static void bound_x(env_rows *r, double b, double c, int label)
+{
+    double x = -c / b;
+    if (b > 0.0 && x < r->x_hi) {
+        r->x_hi = x;
+        r->label_x_hi = label;
+    } else if (b < 0.0 && x > r->x_lo) {
+        r->x_lo = x;
+        r->label_x_lo = label;
+    }
+}
+
+/* U(x) - L(x) on segment a of the upper envelope and b of the lower
+ * (stored negated: the sum of the two lines). Concave in x. */
+static double gap_at(const env_chain *up, int a, const env_chain *lo, int b, double x)
+{
+    return line_at(chain_line(up, a), x) + line_at(chain_line(lo, b), x);
+}
+
+/* One end of the feasible x range: where gap_at >= 0 starts. */
+typedef struct env_end {
+    double x;     /* m^2/s^2 */
+    int up, lo;   /* the envelopes' segments there */
+} env_end;
+
+/* Where the upper and the lower envelope's lines of segments a, b meet,
+ * held in [x0, x1] (rounding, or a parallel pair: x1). */
+static double gap_zero(const env_chain *up, int a, const env_chain *lo, int b, double x0,
+                       double x1)
+{
+    const env_line *u = chain_line(up, a), *l = chain_line(lo, b);
+    double den = u->beta + l->beta, x = den != 0.0 ? -(u->alpha + l->alpha) / den : x1;
+    return x < x0 ? x0 : (x > x1 ? x1 : x);
+}
+
+/* The feasible range's end on side dir (+1: its lowest x, scanning up from
+ * x_lo; -1: its highest, scanning down from x_hi) over the breakpoints of
+ * both envelopes; the gap is concave, so the first breakpoint where it is
+ * >= 0 ends the scan and the end lies on the last interval crossed.
+ * Returns 0 if the gap is < 0 everywhere (p empty). */
+static int feasible_end(const env_chain *up, const env_chain *lo, int dir, env_end *e)
+{
+    int a = dir > 0 ? 0 : up->n - 1, b = dir > 0 ? 0 : lo->n - 1;
+    double x = dir > 0 ? up->bx[0] : up->bx[up->n];
+    if (gap_at(up, a, lo, b, x) >= 0.0) {
+        e->x = x;
+        e->up = a;
+        e->lo = b;
+        return 1;
+    }
+    for (;;) {
+        double xu = up->bx[dir > 0 ? a + 1 : a], xl = lo->bx[dir > 0 ? b + 1 : b];
+        double xn = dir > 0 ? (xu < xl ? xu : xl) : (xu > xl ? xu : xl);
+        int up_end = dir > 0 ? a + 1 >= up->n : a == 0, lo_end = dir > 0 ? b + 1 >= lo->n : b == 0;
+        if (gap_at(up, a, lo, b, xn) >= 0.0) {
+            e->x = dir > 0 ? gap_zero(up, a, lo, b, x, xn) : gap_zero(up, a, lo, b, xn, x);
+            e->up = a;
+            e->lo = b;
+            return 1;
+        }
+        if (up_end && lo_end) {
+            return 0;
+        }
+        a += xu == xn && !up_end ? dir : 0;
+        b += xl == xn && !lo_end ? dir : 0;
+        x = xn;
+    }
+}
+
+/* Append vertex (u, x) whose edge to the next carries label, merging it
+ * into the last one kept if within 1e-12 of it (which then takes its
+ * label: the edge that leaves the two), as the clip merges. */
+static void put_vertex(fsa_polygon *p, double u, double x, int label)
+{
+    if (p->n > 0 && same_point(p->u[p->n - 1], p->x[p->n - 1], u, x)) {
+        p->label[p->n - 1] = label;
+        return;
+    }
+    p->u[p->n] = u;
+    p->x[p->n] = x;
+    p->label[p->n] = label;
+    p->n++;
+}
+
+/* p from the two envelopes between ends a (bottom) and b (top):
+ * counter-clockwise, the bottom edge, up the upper envelope (u's right
+ * bound), the top edge, down the lower one. */
+static void emit_polygon(const env_rows *r, const env_chain *up, const env_chain *lo,
+                         const env_end *a, const env_end *b, fsa_polygon *p)
+{
+    int k;
+    p->n = 0;
+    put_vertex(p, -line_at(chain_line(lo, a->lo), a->x), a->x, r->label_x_lo);
+    put_vertex(p, line_at(chain_line(up, a->up), a->x), a->x, chain_line(up, a->up)->label);
+    for (k = a->up + 1; k <= b->up; ++k) {
+        if (up->bx[k] > a->x && up->bx[k] < b->x) {
+            put_vertex(p, meet_value(chain_line(up, k - 1), chain_line(up, k), up->bx[k]),
+                       up->bx[k], chain_line(up, k)->label);
+        }
+    }
+    put_vertex(p, line_at(chain_line(up, b->up), b->x), b->x, r->label_x_hi);
+    put_vertex(p, -line_at(chain_line(lo, b->lo), b->x), b->x, chain_line(lo, b->lo)->label);
+    for (k = b->lo; k > a->lo; --k) {
+        if (lo->bx[k] > a->x && lo->bx[k] < b->x) {
+            put_vertex(p, -meet_value(chain_line(lo, k - 1), chain_line(lo, k), lo->bx[k]),
+                       lo->bx[k], chain_line(lo, k - 1)->label);
+        }
+    }
+    /* Close the ring: a last vertex on the first is dropped. */
+    while (p->n > 1 && same_point(p->u[0], p->x[0], p->u[p->n - 1], p->x[p->n - 1])) {
+        p->n--;
+    }
+}
+
+/* A row that is not a line into r: degenerate (|(a, b)| = n <= 1e-12
+ * (1 + |c|)) it is c <= 0; else it bounds x (b x + cr <= 0: its a*u term
+ * is under eps/2 over the box, or its line so steep that it is one in x). */
+static void sort_bound(env_rows *r, double n, double b, double c, double cr, int label)
+{
+    if (n <= 1e-12 * (1.0 + fabs(c))) {
+        r->empty |= c > 0.0;
+    } else {
+        bound_x(r, b, cr, label);
+    }
+}
+
+/* Row (a, b, c) into r, relaxed by eps (cr = c - eps n: within eps of
+ * its line counts as on it) and solved for u: u <= -(cr + b x) / a for
+ * a > 0, -u <= (cr + b x) / a for a < 0; unless sort_bound takes it.
+ * a_min: the least |a| / |(a, b)| of a line (below eps / (2 max |u|) its
+ * a*u term is under eps/2 over the box; below 1e-250 its slope b/a could
+ * overflow). FSA_E_ARG for a non-finite row. */
+static fsa_status sort_row(env_rows *r, double a, double b, double c, int label, double eps,
+                           double a_min)
+{
+    double n = sqrt(a * a + b * b), cr = c - eps * n;
+    if (!(n <= DBL_MAX) || !(fabs(c) <= DBL_MAX)) {
+        return FSA_E_ARG;
+    }
+    if (fabs(a) > a_min * n && fabs(cr) <= 1e250 * fabs(a) && n > 1e-12 * (1.0 + fabs(c))) {
+        double s = a > 0.0 ? -1.0 / a : 1.0 / a;
+        env_line *l = a > 0.0 ? &r->up[r->n_up++] : &r->lo[r->n_lo++];
+        l->alpha = cr * s;
+        l->beta = b * s;
+        l->label = label;
+    } else {
+        sort_bound(r, n, b, c, cr, label);
+    }
+    return FSA_OK;
+}
+
+/* The box and the rows into r; FSA_E_ARG at a non-finite row. */
+static fsa_status sort_rows(env_rows *r, double u_min, double u_max, double x_min, double x_max,
+                            const double *abc, const int *label, int m, double eps)
+{
+    double u_abs = fabs(u_min) > fabs(u_max) ? fabs(u_min) : fabs(u_max);
+    double a_min = u_abs > 0.0 ? 0.5 * eps / u_abs : DBL_MAX;
+    int i;
+    a_min = a_min > 1e-250 ? a_min : 1e-250;
+    r->up[0].alpha = u_max;
+    r->up[0].beta = 0.0;
+    r->up[0].label = FSA_LABEL_BOX;
+    r->lo[0].alpha = -u_min;
+    r->lo[0].beta = 0.0;
+    r->lo[0].label = FSA_LABEL_BOX;
+    r->n_up = r->n_lo = 1;
+    r->x_lo = x_min;
+    r->x_hi = x_max;
+    r->label_x_lo = r->label_x_hi = FSA_LABEL_BOX;
+    r->empty = 0;
+    for (i = 0; i < m; ++i) {
+        if (sort_row(r, abc[3 * i], abc[3 * i + 1], abc[3 * i + 2], label != NULL ? label[i] : 0,
+                     eps, a_min) != FSA_OK) {
+            return FSA_E_ARG;
+        }
+    }
+    return FSA_OK;
+}
+
+fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, double x_min,
+                                 double x_max, const double *abc, const int *label, int m,
+                                 double eps)
+{
+    env_rows r;
+    env_chain up, lo;
+    env_end a, b;
+    fsa_polygon box;
+    if (p == NULL || (abc == NULL && m > 0) || m < 0 || m > FSA_POLY_ROWS_MAX ||
+        !(eps >= 0.0) || !isfinite(eps) ||
+        fsa_polygon_box(&box, u_min, u_max, x_min, x_max) != FSA_OK ||
+        sort_rows(&r, u_min, u_max, x_min, x_max, abc, label, m, eps) != FSA_OK) {
+        return FSA_E_ARG;
+    }
+    if (r.empty || !(r.x_lo <= r.x_hi)) {
+        p->n = 0;
+        return FSA_OK;
+    }
+    walk_envelope(r.up, r.n_up, r.x_lo, r.x_hi, &up);
+    walk_envelope(r.lo, r.n_lo, r.x_lo, r.x_hi, &lo);
+    if (!feasible_end(&up, &lo, 1, &a) || !feasible_end(&up, &lo, -1, &b)) {
+        p->n = 0;
+        return FSA_OK;
+    }
+    if (b.x < a.x) {
+        b = a; /* concave gap, rounding: the range is one x */
+    }
+    if (4 + (b.up - a.up) + (b.lo - a.lo) > FSA_POLY_MAX_VERTS) {
+        return FSA_E_CAPACITY;
+    }
+    emit_polygon(&r, &up, &lo, &a, &b, p);
+    return FSA_OK;
 }

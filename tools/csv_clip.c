@@ -48,7 +48,7 @@ static int csv_rows(const fsa_constraints *c, int r, int m, fsa_halfplane *hp, i
     return nh;
 }
 
-int csv_build(const csv_window *w)
+int csv_build_clips(const csv_window *w)
 {
     const fsa_constraints *c = w->c;
     int k;
@@ -66,6 +66,39 @@ int csv_build(const csv_window *w)
         }
         if (infeasible) {
             p->n = 0; /* 0 a + 0 b + c <= 0 with c > 0 */
+        }
+    }
+    return 0;
+}
+
+/* Rows past the first FSA_POLY_ROWS_MAX of a point: clipped one batch at a
+ * time, as csv_build_clips does (a file may give a point any number). */
+static int csv_clip_rest(const fsa_constraints *c, int r, int end, fsa_polygon *p)
+{
+    for (; r < end && p->n > 0; r += CSV_CHUNK) {
+        fsa_halfplane hp[CSV_CHUNK];
+        int m = end - r < CSV_CHUNK ? end - r : CSV_CHUNK, infeasible = 0;
+        int nh = csv_rows(c, r, m, hp, &infeasible);
+        if (infeasible) {
+            p->n = 0;
+        } else if (fsa_polygon_clip_all(p, hp, nh, CSV_EPS, NULL) != FSA_OK) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+int csv_build(const csv_window *w)
+{
+    const fsa_constraints *c = w->c;
+    int k;
+    for (k = 0; k < c->n_points; ++k) {
+        int r = c->first[k], n = c->first[k + 1] - r;
+        int m = n < FSA_POLY_ROWS_MAX ? n : FSA_POLY_ROWS_MAX;
+        if (fsa_polygon_from_rows(&w->poly[k], -CSV_BOX_U, CSV_BOX_U, 0.0, CSV_BOX_X,
+                                  &c->abc[3 * r], NULL, m, CSV_EPS) != FSA_OK ||
+            csv_clip_rest(c, r + m, r + n, &w->poly[k]) != 0) {
+            return -1 - k;
         }
     }
     return 0;

@@ -34,11 +34,18 @@ typedef struct csv_window {
 /* w over problem c and caller storage poly[c->n_points]. */
 void csv_window_init(csv_window *w, const fsa_constraints *c, fsa_polygon *poly);
 
-/* Omega_k of every point: the box cut by the point's rows in order (each
- * row normalised by fsa_halfplane_make, clipped a chunk at a time). A row
+/* Omega_k of every point: the box cut by the point's rows, all at once
+ * (fsa_polygon_from_rows: the two envelopes of its rows, eps CSV_EPS; rows
+ * past FSA_POLY_ROWS_MAX then clipped as csv_build_clips clips). A row
  * with (a, b) = 0 is c <= 0: with c > 0 nothing is feasible. Returns -1 - k
  * if point k's polygon would exceed FSA_POLY_MAX_VERTS, else 0. */
 int csv_build(const csv_window *w);
+
+/* The same polygons the way the core clipped them before (the baseline
+ * fsa-bench times csv_build against): each row normalised by
+ * fsa_halfplane_make, clipped a chunk at a time by fsa_polygon_clip_all.
+ * The same sets within CSV_EPS per row, not the same bytes. */
+int csv_build_clips(const csv_window *w);
 
 /* The controllable sets K[0..n_points-1] of the polygons csv_build made:
  * fsa_reach_profile_arrays with x_end = 0 (the polygons read in place;

@@ -485,59 +485,109 @@ static void print_default_json(const window_fig *d)
 typedef struct csv_figs {
     stats pass;           /* the backward pass alone (fsa_reach_profile), ns */
     stats clip_pass;      /* half-planes -> polygons (clips) -> pass, ns */
-    stats clip;           /* the clips alone (with the rows' normalisation), ns */
+    stats clip;           /* the polygons alone (csv_build: fsa_polygon_from_rows), ns */
+    stats clip_base;      /* the same polygons clipped row by row (csv_build_clips), ns */
+    double set_diff;      /* largest |K - K_base| / (1 + |K|) over both ends, every point */
     int kept;
     double cap;           /* sqrt(K_0.hi) */
 } csv_figs;
 
-/* Time the problem c (polygons into poly, sets into K). 0; -1 - k when
- * point k's polygon overflows; 1 (message printed) when memory runs out or
- * the pass over arrays disagrees with the callbacks' pass. */
+/* The largest difference of two runs' sets, relative to 1 + |K|, or 1e300
+ * when one has a set the other has not. */
+static double sets_diff(const fsa_interval *K, int kept, const fsa_interval *K2, int kept2)
+{
+    double worst = 0.0;
+    int k;
+    if (kept != kept2) {
+        return 1e300;
+    }
+    for (k = 0; k < kept; ++k) {
+        double lo = fabs(K[k].lo - K2[k].lo) / (1.0 + fabs(K[k].lo));
+        double hi = fabs(K[k].hi - K2[k].hi) / (1.0 + fabs(K[k].hi));
+        worst = lo > worst ? lo : worst;
+        worst = hi > worst ? hi : worst;
+    }
+    return worst;
+}
+
+/* The sets of the polygons in w three ways: the pass over arrays, the
+ * callbacks' pass (the governor's; bit for bit the same, checked), and
+ * over the baseline's polygons base (within CSV_EPS: f->set_diff). 0, or 1
+ * with a message. */
+static int csv_check(const csv_window *w, const csv_window *base, fsa_interval *K, csv_figs *f)
+{
+    int n = w->c->n_points, kept2 = -1, kept3 = -1, same;
+    fsa_interval *K2 = malloc((size_t)n * sizeof *K2), *K3 = malloc((size_t)n * sizeof *K3);
+    if (K2 == NULL || K3 == NULL) {
+        fprintf(stderr, "fsa-bench: out of memory\n");
+        free(K2);
+        free(K3);
+        return 1;
+    }
+    (void)csv_pass_callbacks(w, K2, &kept2);
+    (void)csv_pass(w, K, &f->kept);
+    (void)csv_pass(base, K3, &kept3);
+    same = kept2 == f->kept && memcmp(K, K2, (size_t)n * sizeof *K) == 0;
+    f->set_diff = sets_diff(K, f->kept, K3, kept3);
+    free(K2);
+    free(K3);
+    if (!same) {
+        fprintf(stderr, "fsa-bench: fsa_reach_profile_arrays and fsa_reach_profile disagree\n");
+        return 1;
+    }
+    if (!(f->set_diff <= 1e-6)) {
+        fprintf(stderr, "fsa-bench: the envelopes' sets and the clips' differ by %g (relative)\n",
+                f->set_diff);
+        return 1;
+    }
+    return 0;
+}
+
+/* Time the problem c (polygons into poly, sets into K): the pass alone,
+ * the polygons + pass, the polygons alone, and the baseline's polygons
+ * (csv_build_clips) alone, in turn each repetition. 0; -1 - k when point
+ * k's polygon overflows; 1 (message printed) when memory runs out or a
+ * check of csv_check fails. */
 static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K, int reps,
                     csv_figs *f)
 {
-    static double t[3][MAX_REPS];
-    csv_window w;
+    static double t[4][MAX_REPS];
+    csv_window w, base;
+    fsa_polygon *poly_base = malloc((size_t)c->n_points * sizeof *poly_base);
     int r, rc;
+    if (poly_base == NULL) {
+        fprintf(stderr, "fsa-bench: out of memory\n");
+        return 1;
+    }
     csv_window_init(&w, c, poly);
+    csv_window_init(&base, c, poly_base);
     rc = csv_build(&w);
-    if (rc != 0) {
-        return rc;
-    }
-    /* The timed pass reads the arrays in place; the callbacks' pass (the
-     * governor's) must give the same sets, bit for bit. */
-    {
-        fsa_interval *K2 = malloc((size_t)c->n_points * sizeof *K2);
-        int kept2 = -1, same;
-        if (K2 == NULL) {
-            fprintf(stderr, "fsa-bench: out of memory\n");
-            return 1;
-        }
-        (void)csv_pass_callbacks(&w, K2, &kept2);
-        (void)csv_pass(&w, K, &f->kept);
-        same = kept2 == f->kept && memcmp(K, K2, (size_t)c->n_points * sizeof *K) == 0;
-        free(K2);
-        if (!same) {
-            fprintf(stderr, "fsa-bench: fsa_reach_profile_arrays and fsa_reach_profile disagree\n");
-            return 1;
-        }
-    }
-    for (r = 0; r < reps; ++r) {
-        double t0 = now_ns(), t1, t2, t3;
+    rc = rc != 0 ? rc : csv_build_clips(&base);
+    rc = rc != 0 ? rc : csv_check(&w, &base, K, f);
+    for (r = 0; r < reps && rc == 0; ++r) {
+        double t0 = now_ns(), t1, t2, t3, t4;
         (void)csv_pass(&w, K, &f->kept);
         t1 = now_ns();
         (void)csv_build(&w);
         t2 = now_ns();
         (void)csv_pass(&w, K, &f->kept);
         t3 = now_ns();
+        (void)csv_build_clips(&base);
+        t4 = now_ns();
         t[0][r] = t1 - t0;
         t[1][r] = t3 - t1;
         t[2][r] = t2 - t1;
-        sink += K[0].hi;
+        t[3][r] = t4 - t3;
+        sink += K[0].hi + poly_base[0].u[0];
+    }
+    free(poly_base);
+    if (rc != 0) {
+        return rc;
     }
     f->pass = stats_of(t[0], reps);
     f->clip_pass = stats_of(t[1], reps);
     f->clip = stats_of(t[2], reps);
+    f->clip_base = stats_of(t[3], reps);
     f->cap = K[0].lo <= K[0].hi && K[0].hi > 0.0 ? sqrt(K[0].hi) : 0.0;
     return 0;
 }
@@ -595,7 +645,10 @@ static int run_constraints(const char *file, const char *profile, int json, int 
         json_stats("pass_us", f.pass, 1e-3);
         printf(", ");
         json_stats("clip_pass_us", f.clip_pass, 1e-3);
-        printf(", \"clip_ns_per_halfplane\": %.6g}\n", f.clip.med / c.n_rows);
+        printf(", \"clip_ns_per_halfplane\": %.6g, \"clip_baseline_ns_per_halfplane\": %.6g, "
+               "\"clip_speedup\": %.6g, \"sets_vs_baseline\": %.3g}\n",
+               f.clip.med / c.n_rows, f.clip_base.med / c.n_rows, f.clip_base.med / f.clip.med,
+               f.set_diff);
     } else {
         printf("constraints: %s: %d points (s %.6g .. %.6g m), %d half-planes\n", file, c.n_points,
                c.s[0], c.s[c.n_points - 1], c.n_rows);
@@ -612,8 +665,11 @@ static int run_constraints(const char *file, const char *profile, int json, int 
                f.clip_pass.med * 1e-3, f.clip_pass.p99 * 1e-3, f.clip_pass.max * 1e-3);
         printf("  backward pass alone    %9.2f %8.2f %8.2f   (fsa_reach_profile, %.1f ns/point)\n",
                f.pass.med * 1e-3, f.pass.p99 * 1e-3, f.pass.max * 1e-3, f.pass.med / c.n_points);
-        printf("  clip: %.1f ns per half-plane (fsa_halfplane_make + fsa_polygon_clip_all)\n",
-               f.clip.med / c.n_rows);
+        printf("  polygons: %.1f ns per half-plane (fsa_polygon_from_rows), against %.1f clipped\n"
+               "    row by row (fsa_halfplane_make + fsa_polygon_clip_all, the baseline): %.2fx;\n"
+               "    the two routes' sets differ by at most %.2g (relative)\n",
+               f.clip.med / c.n_rows, f.clip_base.med / c.n_rows, f.clip_base.med / f.clip.med,
+               f.set_diff);
     }
     if (profile != NULL) {
         FILE *pf = fopen(profile, "w");
@@ -1137,16 +1193,19 @@ static void print_toppra_text(const toppra_fig t[6], const toppra_peer *peer)
         printf("  backward pass (Seidel LPs; issue 13's figures from ANOTHER MACHINE, an Intel\n"
                "  Xeon: not comparable here; make bench-toppra measures TOPP-RA on this one)\n");
     }
-    printf("  %6s %4s %9s %8s %8s %9s %9s %8s %8s\n", "points", "hp", "clip+pass", "p99", "max",
-           "pass", "clip_ns", "TOPP-RA", "ratio");
+    printf("  %6s %4s %9s %8s %8s %9s %9s %9s %7s %8s %8s\n", "points", "hp", "clip+pass", "p99",
+           "max", "pass", "clip_ns", "base_ns", "speedup", "TOPP-RA", "ratio");
     for (i = 0; i < 6; ++i) {
         const csv_figs *f = &t[i].f;
-        printf("  %6d %4d %9.2f %8.2f %8.2f %9.2f %9.1f %8.1f %7.2fx\n", t[i].points,
+        int rows = t[i].points * t[i].hp_per_point;
+        printf("  %6d %4d %9.2f %8.2f %8.2f %9.2f %9.1f %9.1f %6.2fx %8.1f %7.2fx\n", t[i].points,
                t[i].hp_per_point, f->clip_pass.med * 1e-3, f->clip_pass.p99 * 1e-3,
-               f->clip_pass.max * 1e-3, f->pass.med * 1e-3,
-               f->clip.med / (t[i].points * t[i].hp_per_point), t[i].toppra_us, t[i].ratio);
+               f->clip_pass.max * 1e-3, f->pass.med * 1e-3, f->clip.med / rows,
+               f->clip_base.med / rows, f->clip_base.med / f->clip.med, t[i].toppra_us,
+               t[i].ratio);
     }
-    printf("  (us; clip_ns per half-plane; ratio = TOPP-RA / clip+pass)\n\n");
+    printf("  (us; clip_ns: ns per half-plane of fsa_polygon_from_rows, base_ns of the row-by-row\n"
+           "  clip it replaces, speedup their ratio, same process; ratio = TOPP-RA / clip+pass)\n\n");
 }
 
 static void print_toppra_json(const toppra_fig t[6], const toppra_peer *peer)
@@ -1160,9 +1219,12 @@ static void print_toppra_json(const toppra_fig t[6], const toppra_peer *peer)
         json_stats("clip_pass_us", f->clip_pass, 1e-3);
         printf(", ");
         json_stats("pass_us", f->pass, 1e-3);
-        printf(", \"clip_ns_per_halfplane\": %.6g, \"toppra_us\": %.6g, \"ratio_vs_toppra\": %.6g, "
+        printf(", \"clip_ns_per_halfplane\": %.6g, \"clip_baseline_ns_per_halfplane\": %.6g, "
+               "\"clip_speedup\": %.6g, \"toppra_us\": %.6g, \"ratio_vs_toppra\": %.6g, "
                "\"toppra_source\": ",
-               f->clip.med / (t[i].points * t[i].hp_per_point), t[i].toppra_us, t[i].ratio);
+               f->clip.med / (t[i].points * t[i].hp_per_point),
+               f->clip_base.med / (t[i].points * t[i].hp_per_point), f->clip_base.med / f->clip.med,
+               t[i].toppra_us, t[i].ratio);
         if (peer->file != NULL) {
             json_str(peer->file);
         } else {

@@ -68,6 +68,16 @@ extern "C" {
 #define FSA_POLY_MAX_VERTS 32
 #endif
 
+/** Rows fsa_polygon_from_rows takes in one call, 1 .. 4096: its two
+ *  envelopes keep a line and a crossing per row on the stack (about 40 B a
+ *  row). A point of the governor's planes has at most 4 + 4 + 20. */
+#ifndef FSA_POLY_ROWS_MAX
+#define FSA_POLY_ROWS_MAX 64
+#endif
+#if FSA_POLY_ROWS_MAX < 1 || FSA_POLY_ROWS_MAX > 4096
+#error "FSA_POLY_ROWS_MAX must be 1 .. 4096"
+#endif
+
 /** Half-planes one plane may produce, 1 .. 4096: Fourier-Motzkin over 8
  *  friction rows gives at most 4 x 4 = 16 pairs (yaw), plus rows with h = 0. */
 #ifndef FSA_PLANE_MAX_HP

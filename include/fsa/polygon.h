@@ -125,6 +125,45 @@ fsa_status fsa_polygon_clip(fsa_polygon *p, const fsa_halfplane *h, double eps);
 fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m, double eps,
                                 int *done);
 
+/**
+ * The polygon of m raw rows at once: p = the box u_min <= u <= u_max,
+ * x_min <= x <= x_max cut by every row a*u + b*x + c <= eps*|(a, b)|, each
+ * row the triple abc[3i .. 3i+2] (any scale) and label[i] its edges' label
+ * (label NULL: 0 for every row). Not a sequence of clips but the two
+ * envelopes of the rows solved for u: the rows with a > 0 bound u from
+ * above by min_i (alpha_i + beta_i x), those with a < 0 from below by a max
+ * of the same form, those with a = 0 (or an a*u term under eps/2 over the
+ * box) bound x; each envelope is walked in x from its lowest line (the next
+ * line is the one whose crossing comes first), and p is where the lower
+ * lies below the upper. Every vertex is a crossing of two lines computed
+ * from their own coefficients, never interpolated along an edge.
+ *
+ * Against fsa_polygon_clip_all on the same rows, normalised (whose
+ * polygon lies between the exact intersection and this one, as a clip
+ * keeps a vertex within eps of its line): the same set within eps per row,
+ * not the same bytes (other vertex order and rounding; tests/test_geometry.c
+ * holds the two together and each edge to its row's line). Vertices within
+ * 1e-12 (relative) of the one before are merged as the clip merges them;
+ * p may be a segment (2 vertices), a point (1) or empty (0). A row with
+ * |(a, b)| <= 1e-12 (1 + |c|) is the constraint c <= 0 (as
+ * fsa_halfplane_make calls it degenerate): with c > 0 p is empty, else the
+ * row says nothing.
+ * Vertices counter-clockwise from the lowest-x one with the smallest u;
+ * u in m/s^2, x in m^2/s^2, eps >= 0 in the rows' normalised units.
+ * @return FSA_OK (p written, possibly empty); FSA_E_ARG for a NULL p, a NULL
+ *         abc with m > 0, m < 0, m > FSA_POLY_ROWS_MAX, a bad box (as
+ *         fsa_polygon_box), eps negative or not finite, or a non-finite
+ *         row (p then untouched); FSA_E_CAPACITY if p would have more than
+ *         FSA_POLY_MAX_VERTS vertices (p untouched).
+ * Cost: O(m h) for h lines on the envelopes (each walk step drops every
+ * line it has passed), one square root and one division a row, one
+ * division a crossing tried; no clip. Stack: about 40 bytes a row of
+ * FSA_POLY_ROWS_MAX (2.8 KiB at 64) plus the polygon's own.
+ */
+fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, double x_min,
+                                 double x_max, const double *abc, const int *label, int m,
+                                 double eps);
+
 /** 1 if some vertex of p lies more than eps outside h: exactly when
  *  fsa_polygon_clip(p, h, eps) would cut anything (the same test). p and h
  *  are not checked. No errors; O(vertices). */

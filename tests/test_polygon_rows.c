@@ -1,0 +1,392 @@
+/* fsa_polygon_from_rows: a point's polygon from all its rows at once (the
+ * two envelopes of the rows solved for u). Closed forms first, then the
+ * property that holds it to the row-by-row clip (fsa_polygon_clip_all,
+ * itself held to the frozen reference clip by test_geometry): the same set
+ * within eps per row, every edge on its own row's line, every vertex
+ * feasible, convex and counter-clockwise, and the same controllable sets. */
+#include "support.h"
+
+#include <string.h>
+
+#include "fsa/polygon.h"
+#include "fsa/reach.h"
+
+#define EPS 1e-9
+
+static void assert_vertex(const fsa_polygon *p, int i, double u, double x, int label)
+{
+    assert_true(i < p->n);
+    assert_true(fabs(p->u[i] - u) <= 1e-12 * (1.0 + fabs(u)));
+    assert_true(fabs(p->x[i] - x) <= 1e-12 * (1.0 + fabs(x)));
+    assert_int_equal(p->label[i], label);
+}
+
+/* No rows: the box, counter-clockwise from its lowest-x, least-u corner. */
+static void test_rows_box_only(void **state)
+{
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, -3.0, 4.0, 1.0, 9.0, NULL, NULL, 0, EPS), FSA_OK);
+    assert_int_equal(p.n, 4);
+    assert_vertex(&p, 0, -3.0, 1.0, FSA_LABEL_BOX);
+    assert_vertex(&p, 1, 4.0, 1.0, FSA_LABEL_BOX);
+    assert_vertex(&p, 2, 4.0, 9.0, FSA_LABEL_BOX);
+    assert_vertex(&p, 3, -3.0, 9.0, FSA_LABEL_BOX);
+}
+
+/* u <= 5 - x/20 and u >= -5 + x/20 in |u| <= 10, 0 <= x <= 100: the
+ * triangle (-5, 0), (5, 0), (0, 100); its slanted edges carry their rows'
+ * labels. Rows at any scale (x 3 and x 1e-4) make the same polygon. */
+static void test_rows_triangle(void **state)
+{
+    const double abc[6] = {3.0, 0.15, -15.0, -1e-4, 5e-6, -5e-4};
+    const int label[2] = {10, 11};
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, -10.0, 10.0, 0.0, 100.0, abc, label, 2, 0.0),
+                     FSA_OK);
+    assert_int_equal(p.n, 3);
+    assert_vertex(&p, 0, -5.0, 0.0, FSA_LABEL_BOX);
+    assert_vertex(&p, 1, 5.0, 0.0, 10);
+    assert_vertex(&p, 2, 0.0, 100.0, 11);
+    assert_true(fabs(fsa_polygon_area(&p) - 500.0) <= 1e-9);
+}
+
+/* Rows with a = 0 bound x; a row so steep (a = 1e-20) that it is one bound
+ * x too: the rectangle |u| <= 10, 10 <= x <= 30. */
+static void test_rows_x_bounds_and_steep(void **state)
+{
+    const double abc[9] = {0.0, 1.0, -50.0, 0.0, -1.0, 10.0, 1e-20, 1.0, -30.0};
+    const int label[3] = {20, 21, 22};
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, -10.0, 10.0, 0.0, 100.0, abc, label, 3, EPS),
+                     FSA_OK);
+    assert_int_equal(p.n, 4);
+    assert_vertex(&p, 0, -10.0, 10.0 - EPS, 21);
+    assert_vertex(&p, 1, 10.0, 10.0 - EPS, FSA_LABEL_BOX);
+    assert_vertex(&p, 2, 10.0, 30.0 + EPS, 22);
+    assert_vertex(&p, 3, -10.0, 30.0 + EPS, FSA_LABEL_BOX);
+}
+
+/* A point, a segment, empty; the eps that keeps a row missed by less than
+ * eps from emptying the polygon; degenerate rows c <= 0. */
+static void test_rows_degenerate(void **state)
+{
+    const double point[12] = {1.0, 0.0, -1.0, -1.0, 0.0, 1.0, 0.0, 1.0, -2.0, 0.0, -1.0, 2.0};
+    const double apart[6] = {1.0, 0.0, 0.0, -1.0, 0.0, 0.5e-9};
+    const double never[3] = {1e-14, 0.0, 1.0}, always[3] = {0.0, 0.0, -1.0};
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, -5.0, 5.0, 0.0, 3.0, point, NULL, 4, 0.0), FSA_OK);
+    assert_int_equal(p.n, 1);
+    assert_vertex(&p, 0, 1.0, 2.0, 0);
+    assert_int_equal(fsa_polygon_from_rows(&p, -5.0, 5.0, 0.0, 3.0, point, NULL, 2, 0.0), FSA_OK);
+    assert_int_equal(p.n, 2);
+    assert_vertex(&p, 0, 1.0, 0.0, 0);
+    assert_vertex(&p, 1, 1.0, 3.0, 0);
+    /* u <= 0 and u >= 0.5e-9: empty exactly, a sliver within eps = 1e-9 */
+    assert_int_equal(fsa_polygon_from_rows(&p, -5.0, 5.0, 0.0, 3.0, apart, NULL, 2, 0.0), FSA_OK);
+    assert_int_equal(p.n, 0);
+    assert_int_equal(fsa_polygon_from_rows(&p, -5.0, 5.0, 0.0, 3.0, apart, NULL, 2, EPS), FSA_OK);
+    assert_int_equal(p.n, 4); /* -0.5e-9 <= u <= 1e-9: each row moved out by eps */
+    assert_true(fabs(p.u[1] - p.u[0] - 1.5e-9) <= 1e-15);
+    assert_int_equal(fsa_polygon_from_rows(&p, -5.0, 5.0, 0.0, 3.0, never, NULL, 1, EPS), FSA_OK);
+    assert_int_equal(p.n, 0);
+    assert_int_equal(fsa_polygon_from_rows(&p, -5.0, 5.0, 0.0, 3.0, always, NULL, 1, EPS), FSA_OK);
+    assert_int_equal(p.n, 4);
+}
+
+/* Bad input: FSA_E_ARG and p untouched. */
+static void test_rows_errors(void **state)
+{
+    double abc[6] = {1.0, 0.0, -1.0, 1.0, 0.0, -1.0};
+    fsa_polygon p;
+    (void)state;
+    p.n = 3;
+    abc[4] = NAN;
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, 1.0, abc, NULL, 2, EPS), FSA_E_ARG);
+    abc[4] = INFINITY;
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, 1.0, abc, NULL, 2, EPS), FSA_E_ARG);
+    abc[4] = 0.0;
+    abc[2] = -INFINITY;
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, 1.0, abc, NULL, 2, EPS), FSA_E_ARG);
+    abc[2] = -1.0;
+    assert_int_equal(fsa_polygon_from_rows(NULL, -1.0, 1.0, 0.0, 1.0, abc, NULL, 2, EPS), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, 1.0, NULL, NULL, 2, EPS), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, 1.0, abc, NULL, -1, EPS), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, 1.0, abc, NULL,
+                                           FSA_POLY_ROWS_MAX + 1, EPS), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_from_rows(&p, 1.0, -1.0, 0.0, 1.0, abc, NULL, 2, EPS), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, NAN, abc, NULL, 2, EPS), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, 1.0, abc, NULL, 2, -1e-9), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, 1.0, abc, NULL, 2, NAN), FSA_E_ARG);
+    assert_int_equal(p.n, 3);
+}
+
+/* The n tangents of a circle of radius R about (0, 50): the regular n-gon
+ * around it, every vertex at R / cos(pi / n), area n R^2 tan(pi / n), each
+ * edge on its own tangent; more vertices than FSA_POLY_MAX_VERTS:
+ * FSA_E_CAPACITY, p untouched. */
+static int circle_rows(int n, double R, double *abc, int *label)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        double t = 2.0 * M_PI * (i + 0.5) / n;
+        abc[3 * i] = cos(t);
+        abc[3 * i + 1] = sin(t);
+        abc[3 * i + 2] = -sin(t) * 50.0 - R;
+        label[i] = i;
+    }
+    return n;
+}
+
+static void test_rows_circle_and_capacity(void **state)
+{
+    double abc[3 * 40];
+    int label[40], i, n = circle_rows(24, 10.0, abc, label);
+    double r_vertex = 10.0 / cos(M_PI / n);
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, -100.0, 100.0, 0.0, 1000.0, abc, label, n, 0.0),
+                     FSA_OK);
+    assert_int_equal(p.n, n);
+    for (i = 0; i < p.n; ++i) {
+        int j = (i + 1) % p.n, k = p.label[i];
+        assert_true(fabs(hypot(p.u[i], p.x[i] - 50.0) - r_vertex) <= 1e-9);
+        /* edge i -> j lies on tangent k */
+        assert_true(k >= 0 && k < n);
+        assert_true(fabs(abc[3 * k] * p.u[i] + abc[3 * k + 1] * p.x[i] + abc[3 * k + 2]) <= 1e-9);
+        assert_true(fabs(abc[3 * k] * p.u[j] + abc[3 * k + 1] * p.x[j] + abc[3 * k + 2]) <= 1e-9);
+    }
+    assert_true(fabs(fsa_polygon_area(&p) - n * 100.0 * tan(M_PI / n)) <= 1e-9);
+    n = circle_rows(40, 10.0, abc, label);
+    p.n = 3;
+    assert_int_equal(fsa_polygon_from_rows(&p, -100.0, 100.0, 0.0, 1000.0, abc, label, n, 0.0),
+                     FSA_E_CAPACITY);
+    assert_int_equal(p.n, 3);
+}
+
+/* ---- Property: the envelopes against the row-by-row clip ------------------ */
+
+static unsigned long long rows_rng = 0x9E3779B97F4A7C15ULL;
+
+static double rows_uniform(void)
+{
+    rows_rng ^= rows_rng << 13;
+    rows_rng ^= rows_rng >> 7;
+    rows_rng ^= rows_rng << 17;
+    return (double)(rows_rng >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* A random problem in box b = (u_min, u_max, x_min, x_max): rows in
+ * random directions, at any scale, most of them keeping a point q of the
+ * box's middle inside (at a random distance from their line, so that the
+ * polygon is seldom empty), the rest through a random point; with
+ * duplicates, parallel pairs, axis-parallel rows and rows that cut nothing
+ * or everything mixed in. Returns the row count. */
+static int random_rows(const double b[4], double *abc)
+{
+    int m = (int)(rows_uniform() * 41.0), i;
+    double uq = b[0] + (0.3 + 0.4 * rows_uniform()) * (b[1] - b[0]);
+    double xq = b[2] + (0.3 + 0.4 * rows_uniform()) * (b[3] - b[2]);
+    double spread = 0.3 * hypot(b[1] - b[0], b[3] - b[2]);
+    for (i = 0; i < m; ++i) {
+        double t = 2.0 * M_PI * rows_uniform(), a = cos(t), bb = sin(t);
+        double u0 = b[0] + (0.2 + 0.6 * rows_uniform()) * (b[1] - b[0]);
+        double x0 = b[2] + (0.2 + 0.6 * rows_uniform()) * (b[3] - b[2]);
+        double scale = pow(10.0, 12.0 * rows_uniform() - 6.0), kind = rows_uniform();
+        double c;
+        if (kind < 0.08) {
+            a = 0.0;
+            bb = rows_uniform() < 0.5 ? 1.0 : -1.0;
+        } else if (kind < 0.16) {
+            a = rows_uniform() < 0.5 ? 1.0 : -1.0;
+            bb = 0.0;
+        }
+        c = rows_uniform() < 0.9 ? -(a * uq + bb * xq) - spread * pow(rows_uniform(), 3.0)
+                                 : -(a * u0 + bb * x0);
+        abc[3 * i] = a * scale;
+        abc[3 * i + 1] = bb * scale;
+        abc[3 * i + 2] = c * scale;
+        if (kind > 0.92 && i > 0) { /* a duplicate, or the previous row's parallel */
+            abc[3 * i] = abc[3 * i - 3];
+            abc[3 * i + 1] = abc[3 * i - 2];
+            abc[3 * i + 2] = abc[3 * i - 1] * (kind > 0.96 ? 1.0 : -1.0);
+        } else if (kind > 0.88) { /* far outside (cuts nothing) or beyond (cuts all) */
+            abc[3 * i + 2] += (rows_uniform() < 0.9 ? -1.0 : 1.0) * 1e6 * scale;
+        }
+    }
+    return m;
+}
+
+/* The reference: the box clipped row by row, each row normalised (a
+ * degenerate one is c <= 0, as fsa_polygon_from_rows reads it). */
+static void clip_rows(const double b[4], const double *abc, int m, fsa_polygon *p)
+{
+    int i;
+    assert_int_equal(fsa_polygon_box(p, b[0], b[1], b[2], b[3]), FSA_OK);
+    for (i = 0; i < m; ++i) {
+        fsa_halfplane h;
+        fsa_status st = fsa_halfplane_make(abc[3 * i], abc[3 * i + 1], abc[3 * i + 2], i, &h);
+        if (st == FSA_E_DEGENERATE) {
+            p->n = abc[3 * i + 2] > 0.0 ? 0 : p->n;
+        } else {
+            assert_int_equal(st, FSA_OK);
+            assert_int_equal(fsa_polygon_clip_all(p, &h, 1, EPS, NULL), FSA_OK);
+        }
+    }
+}
+
+static double support(const fsa_polygon *p, double du, double dx)
+{
+    double best = -INFINITY;
+    int i;
+    for (i = 0; i < p->n; ++i) {
+        double v = du * p->u[i] + dx * p->x[i];
+        best = v > best ? v : best;
+    }
+    return best;
+}
+
+static double diameter(const fsa_polygon *p)
+{
+    double d = 0.0;
+    int i, j;
+    for (i = 0; i < p->n; ++i) {
+        for (j = i + 1; j < p->n; ++j) {
+            double e = hypot(p->u[i] - p->u[j], p->x[i] - p->x[j]);
+            d = e > d ? e : d;
+        }
+    }
+    return d;
+}
+
+/* Side of (u, x) of row i in its normalised units. */
+static double row_side(const double *abc, int i, double u, double x)
+{
+    double n = hypot(abc[3 * i], abc[3 * i + 1]);
+    return (abc[3 * i] * u + abc[3 * i + 1] * x + abc[3 * i + 2]) / n;
+}
+
+/* 1 if edge i of p lies on the box's side or its row's relaxed line. */
+static int edge_on_its_line(const fsa_polygon *p, int i, const double b[4], const double *abc,
+                            double tol)
+{
+    int j = (i + 1) % p->n, k = p->label[i];
+    if (k == FSA_LABEL_BOX) {
+        int on_u = (fabs(p->u[i] - b[0]) <= tol && fabs(p->u[j] - b[0]) <= tol) ||
+                   (fabs(p->u[i] - b[1]) <= tol && fabs(p->u[j] - b[1]) <= tol);
+        int on_x = (fabs(p->x[i] - b[2]) <= tol && fabs(p->x[j] - b[2]) <= tol) ||
+                   (fabs(p->x[i] - b[3]) <= tol && fabs(p->x[j] - b[3]) <= tol);
+        return on_u || on_x;
+    }
+    return fabs(row_side(abc, k, p->u[i], p->x[i]) - EPS) <= tol &&
+           fabs(row_side(abc, k, p->u[j], p->x[j]) - EPS) <= tol;
+}
+
+/* The checks of one problem; returns the number that failed. */
+static int check_problem(const double b[4], const double *abc, int m, const fsa_polygon *p,
+                         const fsa_polygon *ref)
+{
+    double scale = 1.0 + fabs(b[0]) + fabs(b[1]) + fabs(b[3]), tol = 1e-7 * scale;
+    int fails = 0, i, j, d;
+    if (p->n == 0 || ref->n == 0) {
+        /* only a sliver under eps may be empty on one side */
+        return (p->n == 0 ? diameter(ref) : diameter(p)) > 1e-6 * scale;
+    }
+    for (d = 0; d < 32; ++d) {
+        double t = 2.0 * M_PI * d / 32.0;
+        fails += fabs(support(p, cos(t), sin(t)) - support(ref, cos(t), sin(t))) > tol;
+    }
+    for (i = 0; i < p->n; ++i) {
+        const int k = (i + 1) % p->n, l = (i + 2) % p->n;
+        double cross = (p->u[k] - p->u[i]) * (p->x[l] - p->x[k]) -
+                       (p->x[k] - p->x[i]) * (p->u[l] - p->u[k]);
+        fails += !edge_on_its_line(p, i, b, abc, tol);
+        fails += p->n >= 3 && cross < -tol * scale; /* convex, counter-clockwise */
+        fails += p->u[i] < b[0] - tol || p->u[i] > b[1] + tol || p->x[i] < b[2] - tol ||
+                 p->x[i] > b[3] + tol;
+        for (j = 0; j < m; ++j) {
+            if (hypot(abc[3 * j], abc[3 * j + 1]) > 1e-12 * (1.0 + fabs(abc[3 * j + 2]))) {
+                fails += row_side(abc, j, p->u[i], p->x[i]) > EPS + tol;
+            }
+        }
+    }
+    return fails;
+}
+
+static void test_rows_match_clips(void **state)
+{
+    int trial, fails = 0, nonempty = 0, worst = 0;
+    (void)state;
+    for (trial = 0; trial < 3000; ++trial) {
+        double b[4], abc[3 * 40];
+        fsa_polygon p, ref;
+        int m, f;
+        b[0] = -(1.0 + 999.0 * rows_uniform());
+        b[1] = -b[0] * (0.2 + rows_uniform());
+        b[2] = 0.0;
+        b[3] = 1.0 + 1e4 * rows_uniform();
+        int lab[40], i;
+        m = random_rows(b, abc);
+        for (i = 0; i < m; ++i) {
+            lab[i] = i; /* edge_on_its_line reads the row back from its label */
+        }
+        assert_int_equal(fsa_polygon_from_rows(&p, b[0], b[1], b[2], b[3], abc, lab, m, EPS),
+                         FSA_OK);
+        clip_rows(b, abc, m, &ref);
+        f = check_problem(b, abc, m, &p, &ref);
+        fails += f;
+        worst = f > worst ? f : worst;
+        nonempty += p.n > 0;
+    }
+    print_message("from_rows vs clips: 3000 problems, %d non-empty, %d failed checks\n", nonempty,
+                  fails);
+    assert_true(nonempty > 1000); /* the draw is not all empty polygons */
+    assert_int_equal(fails, 0);
+}
+
+/* The controllable sets of a window built both ways agree (the pass reads
+ * vertices, not bytes): random windows of 60 points, 0 .. 40 rows each. */
+static void test_rows_same_sets(void **state)
+{
+    static fsa_polygon a[60], c[60];
+    double s[60];
+    int w, k, kept_a, kept_c;
+    (void)state;
+    for (w = 0; w < 40; ++w) {
+        fsa_interval Ka[60], Kc[60];
+        const double b[4] = {-20.0, 20.0, 0.0, 400.0};
+        for (k = 0; k < 60; ++k) {
+            double abc[3 * 40];
+            int m = random_rows(b, abc);
+            s[k] = 0.25 * k;
+            assert_int_equal(fsa_polygon_from_rows(&a[k], b[0], b[1], b[2], b[3], abc, NULL, m,
+                                                   EPS), FSA_OK);
+            clip_rows(b, abc, m, &c[k]);
+        }
+        assert_int_equal(fsa_reach_profile_arrays(a, s, 60, 0.0, Ka, &kept_a), FSA_OK);
+        assert_int_equal(fsa_reach_profile_arrays(c, s, 60, 0.0, Kc, &kept_c), FSA_OK);
+        assert_int_equal(kept_a, kept_c);
+        for (k = 0; k < kept_a; ++k) {
+            assert_true(fabs(Ka[k].lo - Kc[k].lo) <= 1e-6 * (1.0 + fabs(Kc[k].lo)));
+            assert_true(fabs(Ka[k].hi - Kc[k].hi) <= 1e-6 * (1.0 + fabs(Kc[k].hi)));
+        }
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rows_box_only),
+        cmocka_unit_test(test_rows_triangle),
+        cmocka_unit_test(test_rows_x_bounds_and_steep),
+        cmocka_unit_test(test_rows_degenerate),
+        cmocka_unit_test(test_rows_errors),
+        cmocka_unit_test(test_rows_circle_and_capacity),
+        cmocka_unit_test(test_rows_match_clips),
+        cmocka_unit_test(test_rows_same_sets),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
