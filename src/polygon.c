@@ -12,11 +12,18 @@ extern fsa_status fsa_halfplane_make(double a, double b, double c, int label, fs
 extern double fsa_halfplane_side(const fsa_halfplane *h, double u, double x);
 extern int fsa_polygon_cuts(const fsa_polygon *p, const fsa_halfplane *h, double eps);
 
+/* 1 if the box's bounds are finite and ordered (fsa_polygon_box,
+ * fsa_polygon_from_rows). */
+static int box_ok(double u_min, double u_max, double x_min, double x_max)
+{
+    return u_min <= u_max && x_min <= x_max && isfinite(u_min) && isfinite(u_max) &&
+           isfinite(x_min) && isfinite(x_max);
+}
+
 fsa_status fsa_polygon_box(fsa_polygon *p, double u_min, double u_max,
                            double x_min, double x_max)
 {
-    if (p == NULL || !(u_min <= u_max) || !(x_min <= x_max) || !isfinite(u_min) ||
-        !isfinite(u_max) || !isfinite(x_min) || !isfinite(x_max)) {
+    if (p == NULL || !box_ok(u_min, u_max, x_min, x_max)) {
         return FSA_E_ARG;
     }
     p->n = 4;
@@ -497,23 +504,31 @@ typedef struct env_line {
 } env_line;
 
 /* An envelope min_k line[seg[k]] over [bx[0], bx[n]]: line seg[k] on
- * [bx[k], bx[k + 1]]. */
+ * [bx[k], bx[k + 1]]; bx and seg point into fsa_polygon_from_rows' arrays,
+ * which hold both envelopes (each has at most as many segments as lines). */
 typedef struct env_chain {
     const env_line *line;
-    double bx[FSA_POLY_ROWS_MAX + 2];
-    short seg[FSA_POLY_ROWS_MAX + 1];
+    double *bx;
+    short *seg;
     int n;
 } env_chain;
 
-/* The rows sorted into lines and x bounds, the box's edges included. */
+/* The rows sorted into lines and x bounds, the box's edges included: the
+ * upper lines fill line[] from the front, the lower ones from the back
+ * (together at most m + 2: one array for both). */
 typedef struct env_rows {
-    env_line up[FSA_POLY_ROWS_MAX + 2];  /* u <= alpha + beta x (+1: sort_row's spare) */
-    env_line lo[FSA_POLY_ROWS_MAX + 2];  /* -u <= alpha + beta x */
-    int n_up, n_lo;
-    double x_lo, x_hi;                   /* x bounds, m^2/s^2 */
-    int label_x_lo, label_x_hi;          /* their rows' labels */
-    int empty;                           /* a degenerate row c <= 0 with c > 0 */
+    env_line line[FSA_POLY_ROWS_MAX + 2];
+    int n_up, n_lo;             /* upper lines line[0 .. n_up), lower the last n_lo */
+    double x_lo, x_hi;          /* x bounds, m^2/s^2 */
+    int label_x_lo, label_x_hi; /* their rows' labels */
+    int empty;                  /* a degenerate row c <= 0 with c > 0 */
 } env_rows;
+
+/* The lower lines: the last n_lo of line[]. */
+static const env_line *lower_lines(const env_rows *r)
+{
+    return &r->line[FSA_POLY_ROWS_MAX + 2 - r->n_lo];
+}
 
 static double line_at(const env_line *l, double x)
 {
@@ -741,7 +756,7 @@ static fsa_status sort_row(env_rows *r, double a, double b, double c, int label,
     }
     if (fabs(a) > a_min * n && fabs(cr) <= 1e250 * fabs(a) && n > 1e-12 * (1.0 + fabs(c))) {
         double s = a > 0.0 ? -1.0 / a : 1.0 / a;
-        env_line *l = a > 0.0 ? &r->up[r->n_up++] : &r->lo[r->n_lo++];
+        env_line *l = a > 0.0 ? &r->line[r->n_up++] : &r->line[FSA_POLY_ROWS_MAX + 1 - r->n_lo++];
         l->alpha = cr * s;
         l->beta = b * s;
         l->label = label;
@@ -759,12 +774,12 @@ static fsa_status sort_rows(env_rows *r, double u_min, double u_max, double x_mi
     double a_min = u_abs > 0.0 ? 0.5 * eps / u_abs : DBL_MAX;
     int i;
     a_min = a_min > 1e-250 ? a_min : 1e-250;
-    r->up[0].alpha = u_max;
-    r->up[0].beta = 0.0;
-    r->up[0].label = FSA_LABEL_BOX;
-    r->lo[0].alpha = -u_min;
-    r->lo[0].beta = 0.0;
-    r->lo[0].label = FSA_LABEL_BOX;
+    r->line[0].alpha = u_max;
+    r->line[0].beta = 0.0;
+    r->line[0].label = FSA_LABEL_BOX;
+    r->line[FSA_POLY_ROWS_MAX + 1].alpha = -u_min;
+    r->line[FSA_POLY_ROWS_MAX + 1].beta = 0.0;
+    r->line[FSA_POLY_ROWS_MAX + 1].label = FSA_LABEL_BOX;
     r->n_up = r->n_lo = 1;
     r->x_lo = x_min;
     r->x_hi = x_max;
@@ -786,10 +801,10 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
     env_rows r;
     env_chain up, lo;
     env_end a, b;
-    fsa_polygon box;
+    double bx[FSA_POLY_ROWS_MAX + 4];
+    short seg[FSA_POLY_ROWS_MAX + 4];
     if (p == NULL || (abc == NULL && m > 0) || m < 0 || m > FSA_POLY_ROWS_MAX ||
-        !(eps >= 0.0) || !isfinite(eps) ||
-        fsa_polygon_box(&box, u_min, u_max, x_min, x_max) != FSA_OK ||
+        !(eps >= 0.0) || !isfinite(eps) || !box_ok(u_min, u_max, x_min, x_max) ||
         sort_rows(&r, u_min, u_max, x_min, x_max, abc, label, m, eps) != FSA_OK) {
         return FSA_E_ARG;
     }
@@ -797,8 +812,12 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
         p->n = 0;
         return FSA_OK;
     }
-    walk_envelope(r.up, r.n_up, r.x_lo, r.x_hi, &up);
-    walk_envelope(r.lo, r.n_lo, r.x_lo, r.x_hi, &lo);
+    up.bx = bx;
+    up.seg = seg;
+    walk_envelope(r.line, r.n_up, r.x_lo, r.x_hi, &up);
+    lo.bx = &bx[r.n_up + 1]; /* up used bx[0 .. n_up] at most */
+    lo.seg = &seg[r.n_up + 1];
+    walk_envelope(lower_lines(&r), r.n_lo, r.x_lo, r.x_hi, &lo);
     if (!feasible_end(&up, &lo, 1, &a) || !feasible_end(&up, &lo, -1, &b)) {
         p->n = 0;
         return FSA_OK;

@@ -69,8 +69,9 @@ extern "C" {
 #endif
 
 /** Rows fsa_polygon_from_rows takes in one call, 1 .. 4096: its two
- *  envelopes keep a line and a crossing per row on the stack (about 40 B a
- *  row). A point of the governor's planes has at most 4 + 4 + 20. */
+ *  envelopes keep a line, a breakpoint and a candidate per row on the
+ *  stack (about 48 B a row). A point of the governor's planes has at most
+ *  4 + 4 + 20. */
 #ifndef FSA_POLY_ROWS_MAX
 #define FSA_POLY_ROWS_MAX 64
 #endif

@@ -157,8 +157,10 @@ fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m, 
  *         FSA_POLY_MAX_VERTS vertices (p untouched).
  * Cost: O(m h) for h lines on the envelopes (each walk step drops every
  * line it has passed), one square root and one division a row, one
- * division a crossing tried; no clip. Stack: about 40 bytes a row of
- * FSA_POLY_ROWS_MAX (2.8 KiB at 64) plus the polygon's own.
+ * division a crossing tried; no clip. On fsa-bench's rows of the governor's
+ * planes (24 a point, 5.1 vertices) about 3.3 k x86 instructions a point,
+ * 0.67 x the row-by-row clip's (docs/results.md §10.5). Stack: about 48
+ * bytes a row of FSA_POLY_ROWS_MAX (3.1 KiB at 64, x86-64 gcc -O3).
  */
 fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, double x_min,
                                  double x_max, const double *abc, const int *label, int m,
