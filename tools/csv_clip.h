@@ -1,7 +1,8 @@
 /* csv_clip: a raw half-plane problem (ports/file/fsa_constraints_csv.h,
  * rows a*sdd + b*sd^2 + c <= 0) to controllable sets with the core's public
  * calls: every point's polygon Omega_k = the box cut by its rows
- * (fsa_halfplane_make + fsa_polygon_clip_all), then the backward pass
+ * (fsa_polygon_from_rows; the row-by-row clip, fsa_halfplane_make +
+ * fsa_polygon_clip_all, as the baseline), then the backward pass
  * (fsa_reach_profile_arrays, x_end = 0). The work fsa-bench --constraints and its
  * constraints_vs_toppra cases time, and tools/bench/toppra_peer.cpp times
  * against TOPP-RA's backward pass: one piece of code, so both measure the
