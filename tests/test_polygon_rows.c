@@ -10,6 +10,7 @@
 
 #include "fsa/polygon.h"
 #include "fsa/reach.h"
+#include "points.h"
 
 #define EPS 1e-9
 
@@ -169,14 +170,11 @@ static void test_rows_circle_and_capacity(void **state)
 
 /* ---- Property: the envelopes against the row-by-row clip ------------------ */
 
-static unsigned long long rows_rng = 0x9E3779B97F4A7C15ULL;
+static uint64_t rows_rng = 0x9E3779B97F4A7C15ULL;
 
 static double rows_uniform(void)
 {
-    rows_rng ^= rows_rng << 13;
-    rows_rng ^= rows_rng >> 7;
-    rows_rng ^= rows_rng << 17;
-    return (double)(rows_rng >> 11) * (1.0 / 9007199254740992.0);
+    return test_uniform(&rows_rng);
 }
 
 /* A random problem in box b = (u_min, u_max, x_min, x_max): rows in
@@ -238,17 +236,6 @@ static void clip_rows(const double b[4], const double *abc, int m, fsa_polygon *
     }
 }
 
-static double support(const fsa_polygon *p, double du, double dx)
-{
-    double best = -INFINITY;
-    int i;
-    for (i = 0; i < p->n; ++i) {
-        double v = du * p->u[i] + dx * p->x[i];
-        best = v > best ? v : best;
-    }
-    return best;
-}
-
 static double diameter(const fsa_polygon *p)
 {
     double d = 0.0;
@@ -297,7 +284,7 @@ static int check_problem(const double b[4], const double *abc, int m, const fsa_
     }
     for (d = 0; d < 32; ++d) {
         double t = 2.0 * M_PI * d / 32.0;
-        fails += fabs(support(p, cos(t), sin(t)) - support(ref, cos(t), sin(t))) > tol;
+        fails += fabs(polygon_support(p, cos(t), sin(t)) - polygon_support(ref, cos(t), sin(t))) > tol;
     }
     for (i = 0; i < p->n; ++i) {
         const int k = (i + 1) % p->n, l = (i + 2) % p->n;
