@@ -356,6 +356,7 @@ static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx,
             double v = 0.0;
             int s = FSA_COND_EXACT;
             sn[m] = -1;
+            zb[m] = zs[m] = 0.0; /* what gcc cannot prove unread */
             if (!isfinite(c->tile->h[kt])) {
                 continue;
             }
@@ -382,6 +383,13 @@ static fsa_cond_code condition_block(const ctx *c, const kernels *k, int32_t bx,
         }
     }
     biased |= block_biased(tsum, tn);
+    /* a tile that rewrites part of a SMALL block: its nodes take the small
+     * fit too, so that the block stays one fit (SMALL and its table) and
+     * not a mix of both within it, which only the triangle bound covers
+     * (code_max: RAW, 15x SMALL's curvature SE; docs/results.md §8.2) */
+    if (n < in_map && code_state(c->codes[slot]) == FSA_COND_SMALL) {
+        small = 1;
+    }
     for (j = j0; j <= j1; ++j) {
         for (i = i0; i <= i1; ++i) {
             int32_t m = (i - i0) + B * (j - j0);

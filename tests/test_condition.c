@@ -222,6 +222,70 @@ static void test_mixed_stencil_coverage(void **state)
     assert_true(hi_se < 0.5);
 }
 
+/* A later tile that rewrites only part of a SMALL block (the bundled
+ * drive's tiles overlap by a few cells: docs/results.md §8.2). Tile 1 as
+ * in test_mixed_stencil_coverage (NaN beyond x = 42 cells: block 4, cells
+ * 32..39, SMALL, block 3 FIT); tile 2 the same cells (one deviate per
+ * cell, a fused map) over x <= 35 only, whose nodes' large windows are
+ * complete (they read the map beyond the tile). Block 4 then holds
+ * 2-cell fits and, unless its new nodes take the small fit too, large
+ * ones: a mix within one block that only the triangle bound covers (15
+ * sigma / cell^2 for a second difference, 4.8 1/m here, where SMALL's own
+ * SE is 0.13 1/m). The SE of queries in the rewritten part covers flat
+ * ground's second difference at about the nominal rate, RMS/SE near 1. */
+static void test_partial_rewrite_of_small(void **state)
+{
+    const double sigma = 0.02;
+    static float th2[36 * N], tv2[36 * N];
+    int seed, in_f = 0, n = 0;
+    double ssf = 0.0, sef = 0.0, hi_se = 0.0;
+    (void)state;
+    for (seed = 1; seed <= 60; ++seed) {
+        fsa_terrain t;
+        fsa_tile tl, t2;
+        uint64_t s = 7000u + (uint64_t)seed, r = 37u * (uint64_t)seed;
+        int k, p;
+        terrain(&t, cells_a, blocks_a);
+        memset(codes, 0, sizeof codes);
+        for (k = 0; k < N * N; ++k) {
+            th[k] = k % N > 42 ? NAN : (float)(sigma * gauss(&s));
+            tv[k] = (float)(sigma * sigma);
+        }
+        tl = tile_of(tv);
+        assert_int_equal(fsa_cond_ingest(&t, codes, &tl, 0.0, NULL), FSA_OK);
+        for (k = 0; k < 36 * N; ++k) {
+            th2[k] = th[k % 36 + N * (k / 36)];
+            tv2[k] = tv[k % 36 + N * (k / 36)];
+        }
+        t2 = tile_of(tv2);
+        t2.nx = 36;
+        t2.h = th2;
+        t2.stamp_us = 2000;
+        assert_int_equal(fsa_cond_ingest(&t, codes, &t2, 0.0, NULL), FSA_OK);
+        for (p = 0; p < 8; ++p) {
+            /* x in block 4's rewritten cells 32..35, y in the interior */
+            double x = (32.1 + 2.8 * (0.5 + 0.5 * tanh(gauss(&r)))) * CELL;
+            double y = (16.0 + 32.0 * (0.5 + 0.5 * tanh(gauss(&r)))) * CELL;
+            double z, zf, zb, se_z, se_f, cf;
+            assert_int_equal(fsa_terrain_height(&t, x, y, &z, NULL, NULL), FSA_OK);
+            assert_int_equal(fsa_terrain_height(&t, x + CELL, y, &zf, NULL, NULL), FSA_OK);
+            assert_int_equal(fsa_terrain_height(&t, x - CELL, y, &zb, NULL, NULL), FSA_OK);
+            assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, CELL, &se_z, &se_f), FSA_OK);
+            cf = (zf - 2.0 * z + zb) / (CELL * CELL);
+            in_f += fabs(cf) <= 2.0 * se_f;
+            ssf += cf * cf;
+            sef += se_f * se_f;
+            hi_se = se_f > hi_se ? se_f : hi_se;
+            n++;
+        }
+    }
+    print_message("partial rewrite of a SMALL block: +-2 SE covers %d / %d, RMS/SE %.3f, SE <= %.4f 1/m\n",
+                  in_f, n, sqrt(ssf / sef), hi_se);
+    assert_true(in_f >= (int)(0.93 * n));
+    assert_true(sqrt(ssf / sef) >= 0.4 && sqrt(ssf / sef) <= 1.0);
+    assert_true(hi_se < 0.5); /* not the triangle bound */
+}
+
 /* SMALL blocks of codes[] (t: N x N at 0, 0, unrolled) among the
  * interior ones (whose R windows stay in the map), and of those in column
  * bx_c (*in_col). */
@@ -893,6 +957,7 @@ int main(void)
         cmocka_unit_test(test_sigma_code),
         cmocka_unit_test(test_quadratic_coverage),
         cmocka_unit_test(test_mixed_stencil_coverage),
+        cmocka_unit_test(test_partial_rewrite_of_small),
         cmocka_unit_test(test_block_constants),
         cmocka_unit_test(test_se_table),
         cmocka_unit_test(test_se_monte_carlo),
