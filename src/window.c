@@ -120,7 +120,7 @@ double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
 {
     double best = 0.0, best_d2 = INFINITY, cut = INFINITY, ub = INFINITY;
     double u_at[NEAREST_MAX_SPANS], d2_at[NEAREST_MAX_SPANS];
-    int k, spans, best_k = -1;
+    int k, spans, best_k = -1, k_lo = NEAREST_MAX_SPANS, k_hi = -1;
     if (sp == NULL || sp->n < 2) {
         return 0.0;
     }
@@ -154,6 +154,8 @@ double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
         if (k < NEAREST_MAX_SPANS) {
             u_at[k] = u;
             d2_at[k] = d2;
+            k_lo = k < k_lo ? k : k_lo;
+            k_hi = k;
         } else {
             /* Beyond the arrays: refined at once (no sample pruning). */
             u = span_refine(sp, k, u, x_m, y_m, &d2);
@@ -165,7 +167,8 @@ double fsa_spline_nearest(const fsa_spline *sp, double x_m, double y_m)
         }
     }
     cut = sqrt(cut);
-    for (k = 0; k < spans && k < NEAREST_MAX_SPANS; ++k) {
+    /* the sampled spans' range (outside it every d2_at is INFINITY) */
+    for (k = k_lo; k <= k_hi; ++k) {
         double d2 = d2_at[k], u, lim = cut * (1.0 + 1e-9) + 1e-9;
         /* sqrt(d2) - gap / 2 <= sqrt(d2) for any gap >= 0 (rounding is
          * monotone): within the cut, the gap cannot skip the span */
