@@ -614,11 +614,15 @@ static const env_line *chain_line(const env_chain *ch, int k)
     return &ch->line[ch->seg[k]];
 }
 
-/* b x + c <= 0 into r's x bounds (b != 0). */
+/* b x + c <= 0 into r's x bounds; with b = 0 it is c <= 0 (a row read as
+ * an x bound in a box thinner in u than eps: u <= -1 in u_min = u_max = 0
+ * empties p). */
 static void bound_x(env_rows *r, double b, double c, int label)
 {
     double x = -c / b;
-    if (b > 0.0 && x < r->x_hi) {
+    if (b == 0.0) {
+        r->empty |= c > 0.0;
+    } else if (b > 0.0 && x < r->x_hi) {
         r->x_hi = x;
         r->label_x_hi = label;
     } else if (b < 0.0 && x > r->x_lo) {
@@ -730,14 +734,18 @@ static void emit_polygon(const env_rows *r, const env_chain *up, const env_chain
 }
 
 /* A row that is not a line into r: degenerate (|(a, b)| = n <= 1e-12
- * (1 + |c|)) it is c <= 0; else it bounds x (b x + cr <= 0: its a*u term
- * is under eps/2 over the box, or its line so steep that it is one in x). */
-static void sort_bound(env_rows *r, double n, double b, double c, double cr, int label)
+ * (1 + |c|)) it is c <= 0; else it bounds x (its a*u term is under eps/2
+ * over the box, or its line so steep that it is one in x): b x + cr +
+ * |a| u_abs <= 0, the a*u term taken at its worst over the box, so that
+ * every point kept is within eps of the row (and, the term being under
+ * eps/2, every point of the row's own half-plane is kept). */
+static void sort_bound(env_rows *r, double n, double a, double b, double c, double cr,
+                       double u_abs, int label)
 {
     if (n <= 1e-12 * (1.0 + fabs(c))) {
         r->empty |= c > 0.0;
     } else {
-        bound_x(r, b, cr, label);
+        bound_x(r, b, cr + fabs(a) * u_abs, label);
     }
 }
 
@@ -748,7 +756,7 @@ static void sort_bound(env_rows *r, double n, double b, double c, double cr, int
  * a*u term is under eps/2 over the box; below 1e-250 its slope b/a could
  * overflow). FSA_E_ARG for a non-finite row. */
 static fsa_status sort_row(env_rows *r, double a, double b, double c, int label, double eps,
-                           double a_min)
+                           double a_min, double u_abs)
 {
     double n = sqrt(a * a + b * b), cr = c - eps * n;
     if (!(n <= DBL_MAX) || !(fabs(c) <= DBL_MAX)) {
@@ -761,7 +769,7 @@ static fsa_status sort_row(env_rows *r, double a, double b, double c, int label,
         l->beta = b * s;
         l->label = label;
     } else {
-        sort_bound(r, n, b, c, cr, label);
+        sort_bound(r, n, a, b, c, cr, u_abs, label);
     }
     return FSA_OK;
 }
@@ -787,7 +795,7 @@ static fsa_status sort_rows(env_rows *r, double u_min, double u_max, double x_mi
     r->empty = 0;
     for (i = 0; i < m; ++i) {
         if (sort_row(r, abc[3 * i], abc[3 * i + 1], abc[3 * i + 2], label != NULL ? label[i] : 0,
-                     eps, a_min) != FSA_OK) {
+                     eps, a_min, u_abs) != FSA_OK) {
             return FSA_E_ARG;
         }
     }

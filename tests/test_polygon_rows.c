@@ -363,6 +363,26 @@ static void test_rows_same_sets(void **state)
     }
 }
 
+/* ---- Regressions (tests/fuzz/fuzz_rows.c and the review of s7-rowsfuzz) -- */
+
+/* A box thinner in u than eps/2 (u_min == u_max included) reads every row
+ * as an x bound; one with b = 0 is then c <= 0 over the box (u <= -1 here:
+ * empty), not dropped. */
+static void test_rows_thin_box_u_rows(void **state)
+{
+    const double never[3] = {1.0, 0.0, 1.0}, ok[3] = {1.0, 0.0, -1.0};
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, 0.0, 0.0, 0.0, 10.0, never, NULL, 1, EPS), FSA_OK);
+    assert_int_equal(p.n, 0);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1e-10, 1e-10, 0.0, 10.0, never, NULL, 1, EPS),
+                     FSA_OK);
+    assert_int_equal(p.n, 0);
+    assert_int_equal(fsa_polygon_from_rows(&p, 0.0, 0.0, 0.0, 10.0, ok, NULL, 1, EPS), FSA_OK);
+    assert_int_equal(p.n, 2); /* the segment u = 0, 0 <= x <= 10 */
+    assert_true(fabs(p.x[1] - p.x[0]) == 10.0 && p.u[0] == 0.0 && p.u[1] == 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -374,6 +394,7 @@ int main(void)
         cmocka_unit_test(test_rows_circle_and_capacity),
         cmocka_unit_test(test_rows_match_clips),
         cmocka_unit_test(test_rows_same_sets),
+        cmocka_unit_test(test_rows_thin_box_u_rows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
