@@ -758,10 +758,19 @@ static void sort_bound(env_rows *r, double n, double a, double b, double c, doub
 static fsa_status sort_row(env_rows *r, double a, double b, double c, int label, double eps,
                            double a_min, double u_abs)
 {
-    double n = sqrt(a * a + b * b), cr = c - eps * n;
+    double n = sqrt(a * a + b * b), cr;
+    if (!(n <= DBL_MAX) && fabs(a) <= DBL_MAX && fabs(b) <= DBL_MAX) {
+        /* A finite row beyond 1.3e154, whose a*a + b*b overflows: the same
+         * row scaled by 2^-600 (exact), as any scale is the same row. */
+        a *= 0x1p-600;
+        b *= 0x1p-600;
+        c *= 0x1p-600;
+        n = sqrt(a * a + b * b);
+    }
     if (!(n <= DBL_MAX) || !(fabs(c) <= DBL_MAX)) {
         return FSA_E_ARG;
     }
+    cr = c - eps * n;
     if (fabs(a) > a_min * n && fabs(cr) <= 1e250 * fabs(a) && n > 1e-12 * (1.0 + fabs(c))) {
         double s = a > 0.0 ? -1.0 / a : 1.0 / a;
         env_line *l = a > 0.0 ? &r->line[r->n_up++] : &r->line[FSA_POLY_ROWS_MAX + 1 - r->n_lo++];

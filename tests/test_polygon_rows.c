@@ -383,6 +383,23 @@ static void test_rows_thin_box_u_rows(void **state)
     assert_true(fabs(p.x[1] - p.x[0]) == 10.0 && p.u[0] == 0.0 && p.u[1] == 0.0);
 }
 
+/* Finite rows whose |(a, b)| overflows a*a + b*b (any scale is any
+ * scale): u <= 1 at 1e200, u + x <= 10 at 1e300; not FSA_E_ARG. */
+static void test_rows_huge_scale(void **state)
+{
+    const double r1[3] = {1e200, 0.0, -1e200}, r2[3] = {1e300, 1e300, -1e301};
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, -10.0, 10.0, 0.0, 10.0, r1, NULL, 1, 0.0), FSA_OK);
+    assert_int_equal(p.n, 4);
+    assert_vertex(&p, 1, 1.0, 0.0, 0);
+    assert_vertex(&p, 2, 1.0, 10.0, FSA_LABEL_BOX);
+    assert_int_equal(fsa_polygon_from_rows(&p, -10.0, 10.0, 0.0, 10.0, r2, NULL, 1, 0.0), FSA_OK);
+    assert_int_equal(p.n, 4);
+    assert_vertex(&p, 1, 10.0, 0.0, 0);
+    assert_vertex(&p, 2, 0.0, 10.0, FSA_LABEL_BOX);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -395,6 +412,7 @@ int main(void)
         cmocka_unit_test(test_rows_match_clips),
         cmocka_unit_test(test_rows_same_sets),
         cmocka_unit_test(test_rows_thin_box_u_rows),
+        cmocka_unit_test(test_rows_huge_scale),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
