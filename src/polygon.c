@@ -688,6 +688,20 @@ static int feasible_end(const env_chain *up, const env_chain *lo, int dir, env_e
     }
 }
 
+/* Ends at a breakpoint: the bottom end's upper segment becomes the one
+ * beyond it, the top end's lower segment the one below it (the edges that
+ * leave the ends counter-clockwise lie on those, and carry their labels;
+ * the vertices are the same, where both segments meet). */
+static void settle_ends(const env_chain *up, const env_chain *lo, env_end *a, env_end *b)
+{
+    while (a->up < b->up && up->bx[a->up + 1] <= a->x) {
+        ++a->up;
+    }
+    while (b->lo > a->lo && lo->bx[b->lo] >= b->x) {
+        --b->lo;
+    }
+}
+
 /* Append vertex (u, x) whose edge to the next carries label, merging it
  * into the last one kept if within 1e-12 of it (which then takes its
  * label: the edge that leaves the two), as the clip merges. */
@@ -842,6 +856,7 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
     if (b.x < a.x) {
         b = a; /* concave gap, rounding: the range is one x */
     }
+    settle_ends(&up, &lo, &a, &b);
     if (4 + (b.up - a.up) + (b.lo - a.lo) > FSA_POLY_MAX_VERTS) {
         return FSA_E_CAPACITY;
     }

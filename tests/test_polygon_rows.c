@@ -400,6 +400,24 @@ static void test_rows_huge_scale(void **state)
     assert_vertex(&p, 2, 0.0, 10.0, FSA_LABEL_BOX);
 }
 
+/* The polygon's lowest point exactly at a kink of the upper envelope
+ * (u <= x, u <= 4 - x, u >= 6 - 2x: the bottom (2, 2)): the edge that
+ * leaves it upwards lies on u <= 4 - x, and carries its label. */
+static void test_rows_end_at_kink(void **state)
+{
+    const double abc[9] = {1.0, -1.0, 0.0, 1.0, 1.0, -4.0, -1.0, -2.0, 6.0};
+    const int label[3] = {10, 11, 12};
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, -10.0, 10.0, 0.0, 10.0, abc, label, 3, 0.0),
+                     FSA_OK);
+    assert_int_equal(p.n, 4);
+    assert_vertex(&p, 0, 2.0, 2.0, 11);
+    assert_vertex(&p, 1, -6.0, 10.0, FSA_LABEL_BOX);
+    assert_vertex(&p, 2, -10.0, 10.0, FSA_LABEL_BOX);
+    assert_vertex(&p, 3, -10.0, 8.0, 12);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -413,6 +431,7 @@ int main(void)
         cmocka_unit_test(test_rows_same_sets),
         cmocka_unit_test(test_rows_thin_box_u_rows),
         cmocka_unit_test(test_rows_huge_scale),
+        cmocka_unit_test(test_rows_end_at_kink),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
