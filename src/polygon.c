@@ -702,49 +702,89 @@ static void settle_ends(const env_chain *up, const env_chain *lo, env_end *a, en
     }
 }
 
+/* Where emit_polygon puts its vertices: p, or (p NULL) nowhere, only
+ * counting them, for FSA_E_CAPACITY's test before p is touched. */
+typedef struct vertex_sink {
+    fsa_polygon *p;
+    int n;                 /* vertices kept so far */
+    double u0, x0, ul, xl; /* the first and the last one kept */
+} vertex_sink;
+
 /* Append vertex (u, x) whose edge to the next carries label, merging it
  * into the last one kept if within 1e-12 of it (which then takes its
- * label: the edge that leaves the two), as the clip merges. */
-static void put_vertex(fsa_polygon *p, double u, double x, int label)
+ * label: the edge that leaves the two), as the clip merges. Only the
+ * first FSA_POLY_MAX_VERTS are written (the count goes on). */
+static void put_vertex(vertex_sink *s, double u, double x, int label)
 {
-    if (p->n > 0 && same_point(p->u[p->n - 1], p->x[p->n - 1], u, x)) {
-        p->label[p->n - 1] = label;
+    if (s->n > 0 && same_point(s->ul, s->xl, u, x)) {
+        if (s->p != NULL && s->n <= FSA_POLY_MAX_VERTS) {
+            s->p->label[s->n - 1] = label;
+        }
         return;
     }
-    p->u[p->n] = u;
-    p->x[p->n] = x;
-    p->label[p->n] = label;
-    p->n++;
+    if (s->p != NULL && s->n < FSA_POLY_MAX_VERTS) {
+        s->p->u[s->n] = u;
+        s->p->x[s->n] = x;
+        s->p->label[s->n] = label;
+    }
+    if (s->n == 0) {
+        s->u0 = u;
+        s->x0 = x;
+    }
+    s->ul = u;
+    s->xl = x;
+    s->n++;
+}
+
+/* Close the ring: a last vertex on the first is dropped (while counting,
+ * only one: the count is then an upper bound, exact unless two last
+ * vertices lie within 1e-12 of the first, never seen). */
+static void close_ring(vertex_sink *s)
+{
+    while (s->n > 1 && same_point(s->u0, s->x0, s->ul, s->xl)) {
+        s->n--;
+        if (s->p == NULL) {
+            return;
+        }
+        s->ul = s->p->u[s->n - 1];
+        s->xl = s->p->x[s->n - 1];
+    }
 }
 
 /* p from the two envelopes between ends a (bottom) and b (top):
  * counter-clockwise, the bottom edge, up the upper envelope (u's right
- * bound), the top edge, down the lower one. */
-static void emit_polygon(const env_rows *r, const env_chain *up, const env_chain *lo,
-                         const env_end *a, const env_end *b, fsa_polygon *p)
+ * bound), the top edge, down the lower one. p NULL: only counted. Returns
+ * the vertex count (written to p only if it is at most
+ * FSA_POLY_MAX_VERTS, which the caller makes sure of). */
+static int emit_polygon(const env_rows *r, const env_chain *up, const env_chain *lo,
+                        const env_end *a, const env_end *b, fsa_polygon *p)
 {
+    vertex_sink s;
     int k;
-    p->n = 0;
-    put_vertex(p, -line_at(chain_line(lo, a->lo), a->x), a->x, r->label_x_lo);
-    put_vertex(p, line_at(chain_line(up, a->up), a->x), a->x, chain_line(up, a->up)->label);
+    s.p = p;
+    s.n = 0;
+    s.u0 = s.x0 = s.ul = s.xl = 0.0;
+    put_vertex(&s, -line_at(chain_line(lo, a->lo), a->x), a->x, r->label_x_lo);
+    put_vertex(&s, line_at(chain_line(up, a->up), a->x), a->x, chain_line(up, a->up)->label);
     for (k = a->up + 1; k <= b->up; ++k) {
         if (up->bx[k] > a->x && up->bx[k] < b->x) {
-            put_vertex(p, meet_value(chain_line(up, k - 1), chain_line(up, k), up->bx[k]),
+            put_vertex(&s, meet_value(chain_line(up, k - 1), chain_line(up, k), up->bx[k]),
                        up->bx[k], chain_line(up, k)->label);
         }
     }
-    put_vertex(p, line_at(chain_line(up, b->up), b->x), b->x, r->label_x_hi);
-    put_vertex(p, -line_at(chain_line(lo, b->lo), b->x), b->x, chain_line(lo, b->lo)->label);
+    put_vertex(&s, line_at(chain_line(up, b->up), b->x), b->x, r->label_x_hi);
+    put_vertex(&s, -line_at(chain_line(lo, b->lo), b->x), b->x, chain_line(lo, b->lo)->label);
     for (k = b->lo; k > a->lo; --k) {
         if (lo->bx[k] > a->x && lo->bx[k] < b->x) {
-            put_vertex(p, -meet_value(chain_line(lo, k - 1), chain_line(lo, k), lo->bx[k]),
+            put_vertex(&s, -meet_value(chain_line(lo, k - 1), chain_line(lo, k), lo->bx[k]),
                        lo->bx[k], chain_line(lo, k - 1)->label);
         }
     }
-    /* Close the ring: a last vertex on the first is dropped. */
-    while (p->n > 1 && same_point(p->u[0], p->x[0], p->u[p->n - 1], p->x[p->n - 1])) {
-        p->n--;
+    close_ring(&s);
+    if (p != NULL) {
+        p->n = s.n;
     }
+    return s.n;
 }
 
 /* A row that is not a line into r: degenerate (|(a, b)| = n <= 1e-12
@@ -857,9 +897,12 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
         b = a; /* concave gap, rounding: the range is one x */
     }
     settle_ends(&up, &lo, &a, &b);
-    if (4 + (b.up - a.up) + (b.lo - a.lo) > FSA_POLY_MAX_VERTS) {
+    /* At most 4 + the breakpoints between the ends; counted exactly (the
+     * merges made) only when that could be too many, p still untouched. */
+    if (4 + (b.up - a.up) + (b.lo - a.lo) > FSA_POLY_MAX_VERTS &&
+        emit_polygon(&r, &up, &lo, &a, &b, NULL) > FSA_POLY_MAX_VERTS) {
         return FSA_E_CAPACITY;
     }
-    emit_polygon(&r, &up, &lo, &a, &b, p);
+    (void)emit_polygon(&r, &up, &lo, &a, &b, p);
     return FSA_OK;
 }

@@ -400,6 +400,31 @@ static void test_rows_huge_scale(void **state)
     assert_vertex(&p, 2, 0.0, 10.0, FSA_LABEL_BOX);
 }
 
+/* FSA_POLY_MAX_VERTS vertices fit: the 32-gon of 32 tangents (pointed at
+ * both ends, where the walk's count over-estimates by two); 33 do not. */
+static void test_rows_capacity_exact(void **state)
+{
+    double abc[3 * 40];
+    int label[40], n;
+    fsa_polygon p;
+    (void)state;
+    for (n = FSA_POLY_MAX_VERTS - 1; n <= FSA_POLY_MAX_VERTS; ++n) {
+        int i;
+        circle_rows(n, 10.0, abc, label);
+        for (i = 0; i < n; ++i) {
+            assert_true(fabs(abc[3 * i]) > 1e-3); /* no horizontal tangent: pointed ends */
+        }
+        assert_int_equal(fsa_polygon_from_rows(&p, -100.0, 100.0, 0.0, 1000.0, abc, label, n,
+                                               0.0), FSA_OK);
+        assert_int_equal(p.n, n);
+    }
+    circle_rows(FSA_POLY_MAX_VERTS + 1, 10.0, abc, label);
+    p.n = 3;
+    assert_int_equal(fsa_polygon_from_rows(&p, -100.0, 100.0, 0.0, 1000.0, abc, label,
+                                           FSA_POLY_MAX_VERTS + 1, 0.0), FSA_E_CAPACITY);
+    assert_int_equal(p.n, 3);
+}
+
 /* The polygon's lowest point exactly at a kink of the upper envelope
  * (u <= x, u <= 4 - x, u >= 6 - 2x: the bottom (2, 2)): the edge that
  * leaves it upwards lies on u <= 4 - x, and carries its label. */
@@ -431,6 +456,7 @@ int main(void)
         cmocka_unit_test(test_rows_same_sets),
         cmocka_unit_test(test_rows_thin_box_u_rows),
         cmocka_unit_test(test_rows_huge_scale),
+        cmocka_unit_test(test_rows_capacity_exact),
         cmocka_unit_test(test_rows_end_at_kink),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
