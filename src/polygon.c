@@ -558,6 +558,29 @@ static int lowest_at(const env_line *l, int n, double x)
     return best;
 }
 
+/* Of the candidates meeting the envelope before x_hi, the lowest at x
+ * (the first to meet it; of equal ones the flattest): best, the first
+ * meeting, unless rounding made another's meeting come first. That happens
+ * where the envelope's line is steep (|beta| of 1e12 and more: an ulp of x
+ * is then a large step in u), and the meetings of several lines with it
+ * round to one x or out of order although their values there are far
+ * apart: picking by meeting alone would then skip the lines between. */
+static int lowest_candidate(const env_line *l, const short *cand, int n_cand,
+                            const double *meet, double x_hi, double x, int best)
+{
+    int i;
+    double v = line_at(&l[best], x);
+    for (i = 0; i < n_cand; ++i) {
+        const env_line *c = &l[cand[i]];
+        double vi = line_at(c, x);
+        if (meet[i] < x_hi && (vi < v || (vi == v && c->beta < l[best].beta))) {
+            best = cand[i];
+            v = vi;
+        }
+    }
+    return best;
+}
+
 /* The envelope min_i l[i] over [x_lo, x_hi], walked up in x: from the
  * current line the next is the flatter one that meets it first (of equal
  * meetings the flattest). A line no flatter than the new one, or meeting
@@ -592,6 +615,7 @@ static void walk_envelope(const env_line *l, int n, double x_lo, double x_hi, en
         if (best < 0) {
             break; /* every candidate meets the envelope at or beyond x_hi */
         }
+        best = lowest_candidate(l, cand, n_cand, meet, x_hi, x_next, best);
         ++k;
         ch->bx[k] = x_next > ch->bx[k - 1] ? x_next : ch->bx[k - 1];
         ch->seg[k] = (short)best;
@@ -792,7 +816,8 @@ static int emit_polygon(const env_rows *r, const env_chain *up, const env_chain 
  * over the box, or its line so steep that it is one in x): b x + cr +
  * |a| u_abs <= 0, the a*u term taken at its worst over the box, so that
  * every point kept is within eps of the row (and, the term being under
- * eps/2, every point of the row's own half-plane is kept). */
+ * eps/2, every point of the row's own half-plane is kept; under 64 ulps of
+ * x, all but a sliver that thin). */
 static void sort_bound(env_rows *r, double n, double a, double b, double c, double cr,
                        double u_abs, int label)
 {
@@ -806,9 +831,12 @@ static void sort_bound(env_rows *r, double n, double a, double b, double c, doub
 /* Row (a, b, c) into r, relaxed by eps (cr = c - eps n: within eps of
  * its line counts as on it) and solved for u: u <= -(cr + b x) / a for
  * a > 0, -u <= (cr + b x) / a for a < 0; unless sort_bound takes it.
- * a_min: the least |a| / |(a, b)| of a line (below eps / (2 max |u|) its
- * a*u term is under eps/2 over the box; below 1e-250 its slope b/a could
- * overflow). FSA_E_ARG for a non-finite row. */
+ * a_min: the least |a| / |(a, b)| of a line: below max(eps/2, 64 ulps of
+ * max |x|) / max |u| its a*u term is under eps/2 over the box, or so small
+ * that the line crosses the box within 64 ulps of one x (as a line in u(x)
+ * its values would carry more rounding than its whole u range: cos() makes
+ * a = 1.8e-16 of a horizontal row); below 1e-250 its slope b/a could
+ * overflow. FSA_E_ARG for a non-finite row. */
 static fsa_status sort_row(env_rows *r, double a, double b, double c, int label, double eps,
                            double a_min, double u_abs)
 {
@@ -842,7 +870,9 @@ static fsa_status sort_rows(env_rows *r, double u_min, double u_max, double x_mi
                             const double *abc, const int *label, int m, double eps)
 {
     double u_abs = fabs(u_min) > fabs(u_max) ? fabs(u_min) : fabs(u_max);
-    double a_min = u_abs > 0.0 ? 0.5 * eps / u_abs : DBL_MAX;
+    double x_abs = fabs(x_min) > fabs(x_max) ? fabs(x_min) : fabs(x_max);
+    double a_tol = 0.5 * eps > 64.0 * DBL_EPSILON * x_abs ? 0.5 * eps : 64.0 * DBL_EPSILON * x_abs;
+    double a_min = u_abs > 0.0 ? a_tol / u_abs : DBL_MAX;
     int i;
     a_min = a_min > 1e-250 ? a_min : 1e-250;
     r->line[0].alpha = u_max;

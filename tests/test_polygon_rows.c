@@ -400,6 +400,26 @@ static void test_rows_huge_scale(void **state)
     assert_vertex(&p, 2, 0.0, 10.0, FSA_LABEL_BOX);
 }
 
+/* The tangents of a circle whose horizontal ones come out of cos() as
+ * a = +-1.8e-16, not 0, at eps = 0: rows so steep in u(x) that an ulp of
+ * x is a metre per second squared of u along them. Every one of the n
+ * vertices at R / cos(pi / n) (not a chain lost at a rounded tie). */
+static void test_rows_subulp_steep(void **state)
+{
+    double abc[3 * 40];
+    int label[40], i, n = circle_rows(30, 10.0, abc, label);
+    fsa_polygon p;
+    (void)state;
+    assert_true(fabs(abc[3 * 22]) > 0.0 && fabs(abc[3 * 22]) < 1e-15); /* the premise */
+    assert_int_equal(fsa_polygon_from_rows(&p, -100.0, 100.0, 0.0, 1000.0, abc, label, n, 0.0),
+                     FSA_OK);
+    assert_int_equal(p.n, n);
+    for (i = 0; i < p.n; ++i) {
+        assert_true(fabs(hypot(p.u[i], p.x[i] - 50.0) - 10.0 / cos(M_PI / n)) <= 1e-9);
+    }
+    assert_true(fabs(fsa_polygon_area(&p) - n * 100.0 * tan(M_PI / n)) <= 1e-9);
+}
+
 /* FSA_POLY_MAX_VERTS vertices fit: the 32-gon of 32 tangents (pointed at
  * both ends, where the walk's count over-estimates by two); 33 do not. */
 static void test_rows_capacity_exact(void **state)
@@ -456,6 +476,7 @@ int main(void)
         cmocka_unit_test(test_rows_same_sets),
         cmocka_unit_test(test_rows_thin_box_u_rows),
         cmocka_unit_test(test_rows_huge_scale),
+        cmocka_unit_test(test_rows_subulp_steep),
         cmocka_unit_test(test_rows_capacity_exact),
         cmocka_unit_test(test_rows_end_at_kink),
     };
