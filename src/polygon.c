@@ -615,9 +615,12 @@ static void walk_envelope(const env_line *l, int n, double x_lo, double x_hi, en
         if (best < 0) {
             break; /* every candidate meets the envelope at or beyond x_hi */
         }
-        best = lowest_candidate(l, cand, n_cand, meet, x_hi, x_next, best);
         ++k;
-        ch->bx[k] = x_next > ch->bx[k - 1] ? x_next : ch->bx[k - 1];
+        /* a meeting rounded below the last breakpoint (nearly parallel
+         * lines: even -inf) is held at it */
+        x_next = x_next > ch->bx[k - 1] ? x_next : ch->bx[k - 1];
+        best = lowest_candidate(l, cand, n_cand, meet, x_hi, x_next, best);
+        ch->bx[k] = x_next;
         ch->seg[k] = (short)best;
         for (i = 0; i < n_cand; ++i) {
             if (l[cand[i]].beta < l[best].beta && meet[i] < x_hi) {
@@ -865,6 +868,13 @@ static fsa_status sort_row(env_rows *r, double a, double b, double c, int label,
     return FSA_OK;
 }
 
+/* The largest |bound| of the box and eps fsa_polygon_from_rows takes:
+ * with it every line value alpha + beta x stays under 1e251 (|alpha| <=
+ * 1e250 and, the lines being no steeper than 1 / (64 ulps of max |x|) a
+ * u range, |beta x| <= max |u| / (64 DBL_EPSILON)) and eps |(a, b)| is
+ * finite, so no sum of them overflows; a box of 1e300 made inf - inf. */
+#define ROWS_BOUND_MAX 1e100
+
 /* The box and the rows into r; FSA_E_ARG at a non-finite row. */
 static fsa_status sort_rows(env_rows *r, double u_min, double u_max, double x_min, double x_max,
                             const double *abc, const int *label, int m, double eps)
@@ -905,7 +915,9 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
     double bx[FSA_POLY_ROWS_MAX + 4];
     short seg[FSA_POLY_ROWS_MAX + 4];
     if (p == NULL || (abc == NULL && m > 0) || m < 0 || m > FSA_POLY_ROWS_MAX ||
-        !(eps >= 0.0) || !isfinite(eps) || !box_ok(u_min, u_max, x_min, x_max) ||
+        !(eps >= 0.0 && eps <= ROWS_BOUND_MAX) || !box_ok(u_min, u_max, x_min, x_max) ||
+        !(fabs(u_min) <= ROWS_BOUND_MAX && fabs(u_max) <= ROWS_BOUND_MAX &&
+          fabs(x_min) <= ROWS_BOUND_MAX && fabs(x_max) <= ROWS_BOUND_MAX) ||
         sort_rows(&r, u_min, u_max, x_min, x_max, abc, label, m, eps) != FSA_OK) {
         return FSA_E_ARG;
     }

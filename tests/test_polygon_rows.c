@@ -463,6 +463,26 @@ static void test_rows_end_at_kink(void **state)
     assert_vertex(&p, 3, -10.0, 8.0, 12);
 }
 
+/* A box or eps beyond 1e100 is FSA_E_ARG, p untouched (a box of 1e308
+ * and a row (1, 1, 0) made inf - inf: a vertex 1.4e308 outside it); rows
+ * of any magnitude are taken, and a box of 1e100 is. */
+static void test_rows_bound_limit(void **state)
+{
+    const double abc[3] = {1e308, 1e308, 0.0};
+    fsa_polygon p;
+    (void)state;
+    p.n = 3;
+    assert_int_equal(fsa_polygon_from_rows(&p, -5e216, 1e308, 1e308, 1e308, abc, NULL, 1, 0.0),
+                     FSA_E_ARG);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, 1.0, abc, NULL, 1, 1e300),
+                     FSA_E_ARG);
+    assert_int_equal(p.n, 3);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1e100, 1e100, -1e100, 1e100, abc, NULL, 1, 1e100),
+                     FSA_OK);
+    assert_true(p.n >= 3);
+    assert_true(fabs(p.u[0]) <= 1e100 && fabs(p.x[0]) <= 1e100);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -479,6 +499,7 @@ int main(void)
         cmocka_unit_test(test_rows_subulp_steep),
         cmocka_unit_test(test_rows_capacity_exact),
         cmocka_unit_test(test_rows_end_at_kink),
+        cmocka_unit_test(test_rows_bound_limit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

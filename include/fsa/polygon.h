@@ -152,8 +152,9 @@ fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m, 
  * u in m/s^2, x in m^2/s^2, eps >= 0 in the rows' normalised units.
  * @return FSA_OK (p written, possibly empty); FSA_E_ARG for a NULL p, a NULL
  *         abc with m > 0, m < 0, m > FSA_POLY_ROWS_MAX, a bad box (as
- *         fsa_polygon_box), eps negative or not finite, or a non-finite
- *         row (p then untouched); FSA_E_CAPACITY if p would have more than
+ *         fsa_polygon_box) or one with a |bound| beyond 1e100, eps
+ *         negative or beyond 1e100 (or NaN), or a non-finite row (p then
+ *         untouched: the rows' own magnitude is free); FSA_E_CAPACITY if p would have more than
  *         FSA_POLY_MAX_VERTS vertices (p untouched).
  * Cost: O(m h) for h lines on the envelopes (each walk step drops every
  * line it has passed), one square root and one division a row, one
