@@ -331,7 +331,7 @@ FUZZ_SECONDS ?= 60
 FZ           = build/fuzz
 FUZZ_FL      = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all \
                -fno-omit-frame-pointer -g -O1
-FUZZ_TARGETS = asc csv ini lcm capframe eval governor
+FUZZ_TARGETS = asc csv ini lcm capframe eval governor rows
 FUZZ_BIN     = $(FUZZ_TARGETS:%=$(FZ)/fuzz_%)
 FUZZ_OBJ     = $(CORE_SRC:src/%.c=$(FZ)/src/%.o) $(FILE_SRC:ports/file/%.c=$(FZ)/ports/file/%.o) \
                $(FZ)/ports/lcm/fsa_lcm_node.o $(FZ)/ports/lcm/fsa_daemon_config.o \
