@@ -669,6 +669,9 @@ static double gap_at(const env_chain *up, int a, const env_chain *lo, int b, dou
 typedef struct env_end {
     double x;     /* m^2/s^2 */
     int up, lo;   /* the envelopes' segments there */
+    int meet;     /* 1: x is where the two segments' lines meet */
+    double u_lo, u_up; /* the u bounds there (settle_end), m/s^2 */
+    int edge;          /* the label of the edge between them */
 } env_end;
 
 /* Where the upper and the lower envelope's lines of segments a, b meet,
@@ -694,6 +697,7 @@ static int feasible_end(const env_chain *up, const env_chain *lo, int dir, env_e
         e->x = x;
         e->up = a;
         e->lo = b;
+        e->meet = 0;
         return 1;
     }
     for (;;) {
@@ -704,6 +708,7 @@ static int feasible_end(const env_chain *up, const env_chain *lo, int dir, env_e
             e->x = dir > 0 ? gap_zero(up, a, lo, b, x, xn) : gap_zero(up, a, lo, b, xn, x);
             e->up = a;
             e->lo = b;
+            e->meet = 1;
             return 1;
         }
         if (up_end && lo_end) {
@@ -715,17 +720,36 @@ static int feasible_end(const env_chain *up, const env_chain *lo, int dir, env_e
     }
 }
 
-/* Ends at a breakpoint: the bottom end's upper segment becomes the one
- * beyond it, the top end's lower segment the one below it (the edges that
- * leave the ends counter-clockwise lie on those, and carry their labels;
- * the vertices are the same, where both segments meet). */
-static void settle_ends(const env_chain *up, const env_chain *lo, env_end *a, env_end *b)
+/* End e's two vertices (u_lo, x) and (u_up, x) and the label of the edge
+ * between them: bottom (a, the other end b) or top. The box's x bound's
+ * label, or where the two lines meet (one point), read off the flatter
+ * line (a steep one's value carries |beta| times x's rounding: beta =
+ * 4.5e13 put the top vertex 0.8 m/s^2 beside the meeting). An end at a
+ * breakpoint moves to the segment beyond it (upper at the bottom, lower at
+ * the top: the edges that leave the ends counter-clockwise lie on those,
+ * and carry their labels), the vertex there read off the flatter of the
+ * two lines; if the end was a meeting, the edge between the two vertices
+ * lies on the line left behind (a steep one: its edge spans less than an
+ * ulp of x, and the meeting and the breakpoint round to one x). */
+static void settle_end(const env_rows *r, const env_chain *up, const env_chain *lo, env_end *e,
+                       const env_end *other, int bottom)
 {
-    while (a->up < b->up && up->bx[a->up + 1] <= a->x) {
-        ++a->up;
+    const env_line *lu = chain_line(up, e->up), *ll = chain_line(lo, e->lo);
+    e->u_up = line_at(lu, e->x);
+    e->u_lo = -line_at(ll, e->x);
+    e->edge = bottom ? r->label_x_lo : r->label_x_hi;
+    if (e->meet) {
+        e->u_lo = e->u_up = fabs(lu->beta) <= fabs(ll->beta) ? e->u_up : e->u_lo;
     }
-    while (b->lo > a->lo && lo->bx[b->lo] >= b->x) {
-        --b->lo;
+    while (bottom && e->up < other->up && up->bx[e->up + 1] <= e->x) {
+        ++e->up;
+        e->u_up = meet_value(chain_line(up, e->up - 1), chain_line(up, e->up), e->x);
+        e->edge = e->meet ? lu->label : e->edge;
+    }
+    while (!bottom && e->lo > other->lo && lo->bx[e->lo] >= e->x) {
+        --e->lo;
+        e->u_lo = -meet_value(chain_line(lo, e->lo), chain_line(lo, e->lo + 1), e->x);
+        e->edge = e->meet ? ll->label : e->edge;
     }
 }
 
@@ -783,24 +807,24 @@ static void close_ring(vertex_sink *s)
  * bound), the top edge, down the lower one. p NULL: only counted. Returns
  * the vertex count (written to p only if it is at most
  * FSA_POLY_MAX_VERTS, which the caller makes sure of). */
-static int emit_polygon(const env_rows *r, const env_chain *up, const env_chain *lo,
-                        const env_end *a, const env_end *b, fsa_polygon *p)
+static int emit_polygon(const env_chain *up, const env_chain *lo, const env_end *a,
+                        const env_end *b, fsa_polygon *p)
 {
     vertex_sink s;
     int k;
     s.p = p;
     s.n = 0;
     s.u0 = s.x0 = s.ul = s.xl = 0.0;
-    put_vertex(&s, -line_at(chain_line(lo, a->lo), a->x), a->x, r->label_x_lo);
-    put_vertex(&s, line_at(chain_line(up, a->up), a->x), a->x, chain_line(up, a->up)->label);
+    put_vertex(&s, a->u_lo, a->x, a->edge);
+    put_vertex(&s, a->u_up, a->x, chain_line(up, a->up)->label);
     for (k = a->up + 1; k <= b->up; ++k) {
         if (up->bx[k] > a->x && up->bx[k] < b->x) {
             put_vertex(&s, meet_value(chain_line(up, k - 1), chain_line(up, k), up->bx[k]),
                        up->bx[k], chain_line(up, k)->label);
         }
     }
-    put_vertex(&s, line_at(chain_line(up, b->up), b->x), b->x, r->label_x_hi);
-    put_vertex(&s, -line_at(chain_line(lo, b->lo), b->x), b->x, chain_line(lo, b->lo)->label);
+    put_vertex(&s, b->u_up, b->x, b->edge);
+    put_vertex(&s, b->u_lo, b->x, chain_line(lo, b->lo)->label);
     for (k = b->lo; k > a->lo; --k) {
         if (lo->bx[k] > a->x && lo->bx[k] < b->x) {
             put_vertex(&s, -meet_value(chain_line(lo, k - 1), chain_line(lo, k), lo->bx[k]),
@@ -819,8 +843,8 @@ static int emit_polygon(const env_rows *r, const env_chain *up, const env_chain 
  * over the box, or its line so steep that it is one in x): b x + cr +
  * |a| u_abs <= 0, the a*u term taken at its worst over the box, so that
  * every point kept is within eps of the row (and, the term being under
- * eps/2, every point of the row's own half-plane is kept; under 64 ulps of
- * x, all but a sliver that thin). */
+ * eps/2, every point of the row's own half-plane is kept; under ROWS_STEEP
+ * max |x|, all but a sliver that thin). */
 static void sort_bound(env_rows *r, double n, double a, double b, double c, double cr,
                        double u_abs, int label)
 {
@@ -834,11 +858,10 @@ static void sort_bound(env_rows *r, double n, double a, double b, double c, doub
 /* Row (a, b, c) into r, relaxed by eps (cr = c - eps n: within eps of
  * its line counts as on it) and solved for u: u <= -(cr + b x) / a for
  * a > 0, -u <= (cr + b x) / a for a < 0; unless sort_bound takes it.
- * a_min: the least |a| / |(a, b)| of a line: below max(eps/2, 64 ulps of
- * max |x|) / max |u| its a*u term is under eps/2 over the box, or so small
- * that the line crosses the box within 64 ulps of one x (as a line in u(x)
- * its values would carry more rounding than its whole u range: cos() makes
- * a = 1.8e-16 of a horizontal row); below 1e-250 its slope b/a could
+ * a_min: the least |a| / |(a, b)| of a line: below max(eps/2, ROWS_STEEP
+ * max |x|) / max |u| its a*u term is under eps/2 over the box, or the line
+ * so steep that its values carry more rounding than an x bound loses (cos()
+ * makes a = 1.8e-16 of a horizontal row); below 1e-250 its slope b/a could
  * overflow. FSA_E_ARG for a non-finite row. */
 static fsa_status sort_row(env_rows *r, double a, double b, double c, int label, double eps,
                            double a_min, double u_abs)
@@ -875,13 +898,25 @@ static fsa_status sort_row(env_rows *r, double a, double b, double c, int label,
  * finite, so no sum of them overflows; a box of 1e300 made inf - inf. */
 #define ROWS_BOUND_MAX 1e100
 
+/* Rows whose line u(x) is steeper than max |u| / (ROWS_STEEP max |x|) are
+ * read as x bounds. A steep line's value at an x carries |beta| times x's
+ * rounding (u = -(c + b x) / a: the cancellation in c + b x, over a small
+ * a), which an envelope read at breakpoints cannot avoid (the clip, which
+ * evaluates sides, does); an x bound instead loses a sliver up to
+ * ROWS_STEEP max |x| thick. 2^26 DBL_EPSILON (1.5e-8) balances the two:
+ * lines keep under 2^-25 max |u| of rounding, x bounds lose under 1.5e-8
+ * max |x| (the clip's own error is about DBL_EPSILON). At 64 ulps a line
+ * of beta = 5e13 read its value 0.9 m/s^2 off and made a vertex 0.4
+ * m/s^2 outside a row. */
+#define ROWS_STEEP (0x1p26 * DBL_EPSILON)
+
 /* The box and the rows into r; FSA_E_ARG at a non-finite row. */
 static fsa_status sort_rows(env_rows *r, double u_min, double u_max, double x_min, double x_max,
                             const double *abc, const int *label, int m, double eps)
 {
     double u_abs = fabs(u_min) > fabs(u_max) ? fabs(u_min) : fabs(u_max);
     double x_abs = fabs(x_min) > fabs(x_max) ? fabs(x_min) : fabs(x_max);
-    double a_tol = 0.5 * eps > 64.0 * DBL_EPSILON * x_abs ? 0.5 * eps : 64.0 * DBL_EPSILON * x_abs;
+    double a_tol = 0.5 * eps > ROWS_STEEP * x_abs ? 0.5 * eps : ROWS_STEEP * x_abs;
     double a_min = u_abs > 0.0 ? a_tol / u_abs : DBL_MAX;
     int i;
     a_min = a_min > 1e-250 ? a_min : 1e-250;
@@ -938,13 +973,14 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
     if (b.x < a.x) {
         b = a; /* concave gap, rounding: the range is one x */
     }
-    settle_ends(&up, &lo, &a, &b);
+    settle_end(&r, &up, &lo, &a, &b, 1);
+    settle_end(&r, &up, &lo, &b, &a, 0);
     /* At most 4 + the breakpoints between the ends; counted exactly (the
      * merges made) only when that could be too many, p still untouched. */
     if (4 + (b.up - a.up) + (b.lo - a.lo) > FSA_POLY_MAX_VERTS &&
-        emit_polygon(&r, &up, &lo, &a, &b, NULL) > FSA_POLY_MAX_VERTS) {
+        emit_polygon(&up, &lo, &a, &b, NULL) > FSA_POLY_MAX_VERTS) {
         return FSA_E_CAPACITY;
     }
-    (void)emit_polygon(&r, &up, &lo, &a, &b, p);
+    (void)emit_polygon(&up, &lo, &a, &b, p);
     return FSA_OK;
 }

@@ -483,6 +483,65 @@ static void test_rows_bound_limit(void **state)
     assert_true(fabs(p.u[0]) <= 1e100 && fabs(p.x[0]) <= 1e100);
 }
 
+/* Rows nearly parallel to the u axis (|a| / |b| from 1e-16 to 1e-6, two
+ * a problem, with random others), eps 0 and 1e-9, against the clip: every
+ * vertex within eps (+ rounding) of every row, and the support functions
+ * within 1e-6 of the box's scale (an x bound read from a row of |a| under
+ * 1.5e-8 loses a sliver that thin, which a narrow wedge widens). Reading
+ * u(x) off such a line at 64 ulps put vertices 0.4 m/s^2 outside a row. */
+static void test_rows_steep_rows(void **state)
+{
+    int trial, fails = 0;
+    double worst_side = 0.0, worst_support = 0.0;
+    (void)state;
+    for (trial = 0; trial < 4000; ++trial) {
+        const double b[4] = {-100.0, 100.0, 0.0, 100.0}, scale = 201.0;
+        double abc[3 * 20], eps = trial % 2 ? EPS : 0.0;
+        double uq = -2.0 + 4.0 * rows_uniform(), xq = 20.0 + 60.0 * rows_uniform();
+        int m = 3 + (int)(rows_uniform() * 15.0), i, j, d;
+        fsa_polygon p, ref;
+        for (i = 0; i < m; ++i) {
+            double t = 2.0 * M_PI * rows_uniform(), a = cos(t), bb = sin(t);
+            if (i < 2) {
+                a = (rows_uniform() < 0.5 ? -1.0 : 1.0) * pow(10.0, -16.0 + 10.0 * rows_uniform());
+                bb = rows_uniform() < 0.5 ? -1.0 : 1.0;
+            }
+            abc[3 * i] = a;
+            abc[3 * i + 1] = bb;
+            abc[3 * i + 2] = -(a * uq + bb * xq) - 5.0 * pow(rows_uniform(), 2.0);
+        }
+        assert_int_equal(fsa_polygon_from_rows(&p, b[0], b[1], b[2], b[3], abc, NULL, m, eps),
+                         FSA_OK);
+        assert_int_equal(fsa_polygon_box(&ref, b[0], b[1], b[2], b[3]), FSA_OK);
+        for (i = 0; i < m; ++i) {
+            fsa_halfplane h;
+            assert_int_equal(fsa_halfplane_make(abc[3 * i], abc[3 * i + 1], abc[3 * i + 2], i, &h),
+                             FSA_OK);
+            assert_int_equal(fsa_polygon_clip_all(&ref, &h, 1, eps, NULL), FSA_OK);
+        }
+        for (i = 0; i < p.n; ++i) {
+            for (j = 0; j < m; ++j) {
+                double e = row_side(abc, j, p.u[i], p.x[i]) - eps;
+                worst_side = e > worst_side ? e : worst_side;
+            }
+        }
+        if (p.n == 0 || ref.n == 0) {
+            fails += (p.n == 0 ? diameter(&ref) : diameter(&p)) > 1e-6 * scale;
+            continue;
+        }
+        for (d = 0; d < 64; ++d) {
+            double t = 2.0 * M_PI * d / 64.0;
+            double e = fabs(polygon_support(&p, cos(t), sin(t)) - polygon_support(&ref, cos(t), sin(t)));
+            worst_support = e > worst_support ? e : worst_support;
+        }
+    }
+    print_message("steep rows: worst side beyond eps %.3g, worst support difference %.3g, %d "
+                  "emptiness mismatches\n", worst_side, worst_support, fails);
+    assert_true(worst_side <= 1e-12 * 201.0);
+    assert_true(worst_support <= 1e-6 * 201.0);
+    assert_int_equal(fails, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -500,6 +559,7 @@ int main(void)
         cmocka_unit_test(test_rows_capacity_exact),
         cmocka_unit_test(test_rows_end_at_kink),
         cmocka_unit_test(test_rows_bound_limit),
+        cmocka_unit_test(test_rows_steep_rows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
