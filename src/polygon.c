@@ -558,29 +558,6 @@ static int lowest_at(const env_line *l, int n, double x)
     return best;
 }
 
-/* Of the candidates meeting the envelope before x_hi, the lowest at x
- * (the first to meet it; of equal ones the flattest): best, the first
- * meeting, unless rounding made another's meeting come first. That happens
- * where the envelope's line is steep (|beta| of 1e12 and more: an ulp of x
- * is then a large step in u), and the meetings of several lines with it
- * round to one x or out of order although their values there are far
- * apart: picking by meeting alone would then skip the lines between. */
-static int lowest_candidate(const env_line *l, const short *cand, int n_cand,
-                            const double *meet, double x_hi, double x, int best)
-{
-    int i;
-    double v = line_at(&l[best], x);
-    for (i = 0; i < n_cand; ++i) {
-        const env_line *c = &l[cand[i]];
-        double vi = line_at(c, x);
-        if (meet[i] < x_hi && (vi < v || (vi == v && c->beta < l[best].beta))) {
-            best = cand[i];
-            v = vi;
-        }
-    }
-    return best;
-}
-
 /* The envelope min_i l[i] over [x_lo, x_hi], walked up in x: from the
  * current line the next is the flatter one that meets it first (of equal
  * meetings the flattest). A line no flatter than the new one, or meeting
@@ -619,7 +596,6 @@ static void walk_envelope(const env_line *l, int n, double x_lo, double x_hi, en
         /* a meeting rounded below the last breakpoint (nearly parallel
          * lines: even -inf) is held at it */
         x_next = x_next > ch->bx[k - 1] ? x_next : ch->bx[k - 1];
-        best = lowest_candidate(l, cand, n_cand, meet, x_hi, x_next, best);
         ch->bx[k] = x_next;
         ch->seg[k] = (short)best;
         for (i = 0; i < n_cand; ++i) {
@@ -765,7 +741,7 @@ typedef struct vertex_sink {
  * into the last one kept if within 1e-12 of it (which then takes its
  * label: the edge that leaves the two), as the clip merges. Only the
  * first FSA_POLY_MAX_VERTS are written (the count goes on). */
-static void put_vertex(vertex_sink *s, double u, double x, int label)
+static inline void put_vertex(vertex_sink *s, double u, double x, int label)
 {
     if (s->n > 0 && same_point(s->ul, s->xl, u, x)) {
         if (s->p != NULL && s->n <= FSA_POLY_MAX_VERTS) {
@@ -949,6 +925,7 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
     env_end a, b;
     double bx[FSA_POLY_ROWS_MAX + 4];
     short seg[FSA_POLY_ROWS_MAX + 4];
+    int count;
     if (p == NULL || (abc == NULL && m > 0) || m < 0 || m > FSA_POLY_ROWS_MAX ||
         !(eps >= 0.0 && eps <= ROWS_BOUND_MAX) || !box_ok(u_min, u_max, x_min, x_max) ||
         !(fabs(u_min) <= ROWS_BOUND_MAX && fabs(u_max) <= ROWS_BOUND_MAX &&
@@ -976,11 +953,18 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
     settle_end(&r, &up, &lo, &a, &b, 1);
     settle_end(&r, &up, &lo, &b, &a, 0);
     /* At most 4 + the breakpoints between the ends; counted exactly (the
-     * merges made) only when that could be too many, p still untouched. */
-    if (4 + (b.up - a.up) + (b.lo - a.lo) > FSA_POLY_MAX_VERTS &&
-        emit_polygon(&up, &lo, &a, &b, NULL) > FSA_POLY_MAX_VERTS) {
-        return FSA_E_CAPACITY;
+     * merges made) only when that could be too many, p still untouched:
+     * a first pass into no polygon (one call site, which the compiler
+     * inlines as it did the single emit). */
+    count = 4 + (b.up - a.up) + (b.lo - a.lo) > FSA_POLY_MAX_VERTS;
+    for (;;) {
+        int n = emit_polygon(&up, &lo, &a, &b, count ? NULL : p);
+        if (!count) {
+            return FSA_OK;
+        }
+        if (n > FSA_POLY_MAX_VERTS) {
+            return FSA_E_CAPACITY;
+        }
+        count = 0;
     }
-    (void)emit_polygon(&up, &lo, &a, &b, p);
-    return FSA_OK;
 }
