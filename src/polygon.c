@@ -651,12 +651,19 @@ typedef struct env_end {
 } env_end;
 
 /* Where the upper and the lower envelope's lines of segments a, b meet,
- * held in [x0, x1] (rounding, or a parallel pair: x1). */
+ * held in [x0, x1] (rounding); a parallel pair, whose gap is the same
+ * (>= 0) over the whole interval, starts it at the breakpoint the scan came
+ * from (x0 scanning up, x1 down: a box of u_min = u_max, whose two lines
+ * are parallel, put the end at x1 and lost the segment between). */
 static double gap_zero(const env_chain *up, int a, const env_chain *lo, int b, double x0,
-                       double x1)
+                       double x1, int dir)
 {
     const env_line *u = chain_line(up, a), *l = chain_line(lo, b);
-    double den = u->beta + l->beta, x = den != 0.0 ? -(u->alpha + l->alpha) / den : x1;
+    double den = u->beta + l->beta, x;
+    if (den == 0.0) {
+        return dir > 0 ? x0 : x1;
+    }
+    x = -(u->alpha + l->alpha) / den;
     return x < x0 ? x0 : (x > x1 ? x1 : x);
 }
 
@@ -681,7 +688,7 @@ static int feasible_end(const env_chain *up, const env_chain *lo, int dir, env_e
         double xn = dir > 0 ? (xu < xl ? xu : xl) : (xu > xl ? xu : xl);
         int up_end = dir > 0 ? a + 1 >= up->n : a == 0, lo_end = dir > 0 ? b + 1 >= lo->n : b == 0;
         if (gap_at(up, a, lo, b, xn) >= 0.0) {
-            e->x = dir > 0 ? gap_zero(up, a, lo, b, x, xn) : gap_zero(up, a, lo, b, xn, x);
+            e->x = dir > 0 ? gap_zero(up, a, lo, b, x, xn, dir) : gap_zero(up, a, lo, b, xn, x, dir);
             e->up = a;
             e->lo = b;
             e->meet = 1;

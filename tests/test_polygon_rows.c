@@ -542,6 +542,27 @@ static void test_rows_steep_rows(void **state)
     assert_int_equal(fails, 0);
 }
 
+/* A box of u_min = u_max = -1 (its two lines parallel) and a row that
+ * bounds x there from below, eps 1e-12: the segment u = -1, 9.94 <= x <= 10
+ * (the scan up, meeting the parallel pair past a breakpoint where rounding
+ * left the gap just under 0, put the end at x_max: one point). */
+static void test_rows_parallel_end(void **state)
+{
+    const double abc[3] = {837.20684866722172, -589.62758801187351, 6697.6547893377738};
+    const double x0 = (abc[2] - abc[0]) / -abc[1];
+    const double epss[3] = {0.0, 1e-12, 1e-9};
+    fsa_polygon p;
+    int k;
+    (void)state;
+    for (k = 0; k < 3; ++k) {
+        assert_int_equal(fsa_polygon_from_rows(&p, -1.0, -1.0, 0.0, 10.0, abc, NULL, 1, epss[k]),
+                         FSA_OK);
+        assert_int_equal(p.n, 2);
+        assert_true(p.u[0] == -1.0 && p.u[1] == -1.0);
+        assert_true(fabs(p.x[0] - x0) <= 1e-8 && p.x[1] == 10.0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -560,6 +581,7 @@ int main(void)
         cmocka_unit_test(test_rows_end_at_kink),
         cmocka_unit_test(test_rows_bound_limit),
         cmocka_unit_test(test_rows_steep_rows),
+        cmocka_unit_test(test_rows_parallel_end),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
