@@ -23,7 +23,10 @@
  *   degenerate (|(a, b)| > 1e-12 (1 + |c|)), convex and counter-clockwise
  *   (every turn's cross product >= -TOL S times the two edges' lengths),
  *   and each labelled edge on its row's line (its ends' sides within
- *   [-TOL S, 2 eps + TOL S]: an x-bound row's edge lies up to eps inside).
+ *   [-TOL S - 2 ROWS_STEEP max|x|, 2 eps + TOL S]: a row read as an x
+ *   bound, its a*u term at its worst over the box, has its edge up to
+ *   max(eps, 2 ROWS_STEEP max|x|) inside its line; ROWS_STEEP = 2^26
+ *   DBL_EPSILON, polygon.c).
  * Sane mode, the same rows clipped row by row (fsa_polygon_box +
  * fsa_halfplane_make + fsa_polygon_clip_all, the same eps) as the
  * reference: the support functions in 32 directions agree within
@@ -133,6 +136,11 @@ static double row_side(int i, double u, double x, double *err)
 static void check_ok_polygon(void)
 {
     double S = scale_of_box(), tol = TOL * S;
+    /* a row steeper in u(x) than max|u| / (2^26 DBL_EPSILON max|x|) is read
+     * as an x bound taken at its worst over the box: its edge lies up to
+     * twice that inside its line (polygon.c, ROWS_STEEP) */
+    double x_abs = fabs(box[2]) > fabs(box[3]) ? fabs(box[2]) : fabs(box[3]);
+    double inside = 2.0 * 0x1p26 * DBL_EPSILON * x_abs;
     int i, j;
     FUZZ_CHECK(poly.n >= 0 && poly.n <= FSA_POLY_MAX_VERTS);
     for (i = 0; i < poly.n; ++i) {
@@ -164,8 +172,8 @@ static void check_ok_polygon(void)
         }
         s0 = row_side(r, poly.u[i], poly.x[i], &e0);
         s1 = row_side(r, poly.u[k], poly.x[k], &e1);
-        FUZZ_CHECK(s0 >= -tol - e0 && s0 <= 2.0 * eps + tol + e0);
-        FUZZ_CHECK(s1 >= -tol - e1 && s1 <= 2.0 * eps + tol + e1);
+        FUZZ_CHECK(s0 >= -tol - e0 - inside && s0 <= 2.0 * eps + tol + e0);
+        FUZZ_CHECK(s1 >= -tol - e1 - inside && s1 <= 2.0 * eps + tol + e1);
     }
 }
 
