@@ -138,29 +138,39 @@ fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m, 
  * lies below the upper. Every vertex is a crossing of two lines computed
  * from their own coefficients, never interpolated along an edge.
  *
+ * Guarantees (tests/test_polygon_rows.c, tests/fuzz/fuzz_rows.c): every
+ * vertex finite, in the box and within eps (+ rounding) of every row that
+ * is not degenerate; convex and counter-clockwise; each edge on its
+ * label's row (or the box). p holds the exact intersection but for one
+ * case: a row so nearly parallel to the u axis that its line u(x) would
+ * carry more rounding than that (|a| under max(eps/2, S max|x|) |(a, b)| /
+ * max|u|, S = 2^26 DBL_EPSILON = 1.5e-8; cos() gives a = 1.8e-16 for a
+ * horizontal row) is read as an x bound, its a*u term taken at its worst
+ * over the box, and p may lose a sliver up to 2 S max|x| thick along it.
  * Against fsa_polygon_clip_all on the same rows, normalised (whose
- * polygon lies between the exact intersection and this one, as a clip
- * keeps a vertex within eps of its line): the same set within eps per row,
- * not the same bytes (other vertex order and rounding; tests/test_geometry.c
- * holds the two together and each edge to its row's line). Vertices within
- * 1e-12 (relative) of the one before are merged as the clip merges them;
- * p may be a segment (2 vertices), a point (1) or empty (0). A row with
- * |(a, b)| <= 1e-12 (1 + |c|) is the constraint c <= 0 (as
- * fsa_halfplane_make calls it degenerate): with c > 0 p is empty, else the
- * row says nothing.
+ * polygon lies between the exact intersection and the eps-relaxed one):
+ * the same set to that sliver and rounding, not the same bytes (other
+ * vertex order and rounding). Vertices within 1e-12 (relative) of the one
+ * before are merged as the clip merges them; p may be a segment (2
+ * vertices), a point (1) or empty (0). A row with |(a, b)| <= 1e-12 (1 +
+ * |c|) is the constraint c <= 0 (as fsa_halfplane_make calls it
+ * degenerate): with c > 0 p is empty, else the row says nothing; a row
+ * beyond 1.3e154 is scaled by 2^-600 first (exact), so that this rule and
+ * the arithmetic see a finite |(a, b)|.
  * Vertices counter-clockwise from the lowest-x one with the smallest u;
  * u in m/s^2, x in m^2/s^2, eps >= 0 in the rows' normalised units.
  * @return FSA_OK (p written, possibly empty); FSA_E_ARG for a NULL p, a NULL
  *         abc with m > 0, m < 0, m > FSA_POLY_ROWS_MAX, a bad box (as
  *         fsa_polygon_box) or one with a |bound| beyond 1e100, eps
  *         negative or beyond 1e100 (or NaN), or a non-finite row (p then
- *         untouched: the rows' own magnitude is free); FSA_E_CAPACITY if p would have more than
- *         FSA_POLY_MAX_VERTS vertices (p untouched).
+ *         untouched: the rows' own magnitude is free); FSA_E_CAPACITY if p
+ *         would have more than FSA_POLY_MAX_VERTS vertices, counted with
+ *         the merges (p untouched).
  * Cost: O(m h) for h lines on the envelopes (each walk step drops every
  * line it has passed), one square root and one division a row, one
  * division a crossing tried; no clip. On fsa-bench's rows of the governor's
- * planes (24 a point, 5.1 vertices) about 3.3 k x86 instructions a point,
- * 0.67 x the row-by-row clip's (docs/results.md §10.5). Stack: about 48
+ * planes (24 a point, 5.1 vertices) about 3.4 k x86 instructions a point,
+ * 0.70 x the row-by-row clip's (docs/results.md §10.5). Stack: about 48
  * bytes a row of FSA_POLY_ROWS_MAX (3.1 KiB at 64, x86-64 gcc -O3).
  */
 fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, double x_min,
