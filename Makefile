@@ -348,7 +348,7 @@ $(FZ)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(CORE_HDR) $(wildcard ports
 $(FZ)/lcmgen/%.o: $(LCMGEN)/%.c $(LCMGEN)/.stamp
 	@mkdir -p $(@D)
 	$(FUZZ_CC) -std=gnu99 -Wall -Wextra -Werror -Wno-unused-parameter $(FUZZ_FL) -I$(LCMGEN) -c $< -o $@
-$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(FUZZ_OBJ)
+$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h tests/polygon_props.h $(FUZZ_OBJ)
 	$(FUZZ_CC) $(CPPFLAGS) $(LCM_CFLAGS) -Itests/fuzz $(CSTD) $(WARN) \
 	    $(FUZZ_FL) -fsanitize=fuzzer $< $(FUZZ_OBJ) -llcm -linih -lm -o $@
 # Kept between runs (pattern-rule prerequisites only: make would delete them

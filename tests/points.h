@@ -7,6 +7,7 @@
 #include "fsa/path.h"
 #include "fsa/polygon.h"
 #include "fsa/pose.h"
+#include "polygon_props.h"
 
 /* A point standing on flat ground at the origin, heading east, with no
  * curvature or rotation: the starting point of the plane tests. */
@@ -39,20 +40,6 @@ static inline fsa_path_point point_on_plane(const fsa_vehicle *v, fsa_vec3 n, do
     pt.w_ss = w_ss;
     pt.status = FSA_OK;
     return pt;
-}
-
-/* The support value max over p's vertices of du u + dx x (-inf when p is
- * empty): one polygon lies inside another when its support is nowhere
- * larger. */
-static inline double polygon_support(const fsa_polygon *p, double du, double dx)
-{
-    double best = -INFINITY;
-    int i;
-    for (i = 0; i < p->n; ++i) {
-        double h = du * p->u[i] + dx * p->x[i];
-        best = h > best ? h : best;
-    }
-    return best;
 }
 
 /* Polygon a inside polygon b within tol: support values in 64 directions

@@ -236,19 +236,6 @@ static void clip_rows(const double b[4], const double *abc, int m, fsa_polygon *
     }
 }
 
-static double diameter(const fsa_polygon *p)
-{
-    double d = 0.0;
-    int i, j;
-    for (i = 0; i < p->n; ++i) {
-        for (j = i + 1; j < p->n; ++j) {
-            double e = hypot(p->u[i] - p->u[j], p->x[i] - p->x[j]);
-            d = e > d ? e : d;
-        }
-    }
-    return d;
-}
-
 /* Side of (u, x) of row i in its normalised units. */
 static double row_side(const double *abc, int i, double u, double x)
 {
@@ -280,7 +267,7 @@ static int check_problem(const double b[4], const double *abc, int m, const fsa_
     int fails = 0, i, j, d;
     if (p->n == 0 || ref->n == 0) {
         /* only a sliver under eps may be empty on one side */
-        return (p->n == 0 ? diameter(ref) : diameter(p)) > 1e-6 * scale;
+        return (p->n == 0 ? polygon_diameter(ref) : polygon_diameter(p)) > 1e-6 * scale;
     }
     for (d = 0; d < 32; ++d) {
         double t = 2.0 * M_PI * d / 32.0;
@@ -526,7 +513,7 @@ static void test_rows_steep_rows(void **state)
             }
         }
         if (p.n == 0 || ref.n == 0) {
-            fails += (p.n == 0 ? diameter(&ref) : diameter(&p)) > 1e-6 * scale;
+            fails += (p.n == 0 ? polygon_diameter(&ref) : polygon_diameter(&p)) > 1e-6 * scale;
             continue;
         }
         for (d = 0; d < 64; ++d) {

@@ -42,6 +42,7 @@ static void report(void);
 #include <float.h>
 
 #include "fsa/polygon.h"
+#include "../polygon_props.h"
 
 #define TOL 1e-9   /* relative: rounding over the box's scale */
 #define AGREE 1e-9 /* relative: the two routes' support functions */
@@ -177,29 +178,11 @@ static void check_ok_polygon(void)
     }
 }
 
-static double support(const fsa_polygon *p, double du, double dx)
-{
-    double h = -INFINITY;
-    int i;
-    for (i = 0; i < p->n; ++i) {
-        double v = du * p->u[i] + dx * p->x[i];
-        h = v > h ? v : h;
-    }
-    return h;
-}
-
 /* About the polygon's least width: 2 area / diameter (0 for a segment or
  * a point; exact for a thin rectangle, within 2x of it for any convex one). */
 static double width(const fsa_polygon *p)
 {
-    double d = 0.0;
-    int i, j;
-    for (i = 0; i < p->n; ++i) {
-        for (j = i + 1; j < p->n; ++j) {
-            double e = hypot(p->u[i] - p->u[j], p->x[i] - p->x[j]);
-            d = e > d ? e : d;
-        }
-    }
+    double d = polygon_diameter(p);
     return p->n >= 3 && d > 0.0 ? 2.0 * fabs(fsa_polygon_area(p)) / d : 0.0;
 }
 
@@ -240,7 +223,7 @@ static void check_agreement(void)
     }
     for (d = 0; d < 32; ++d) {
         double t = 2.0 * M_PI * d / 32.0, du = cos(t), dx = sin(t);
-        FUZZ_CHECK(fabs(support(&poly, du, dx) - support(&ref, du, dx)) <= tol);
+        FUZZ_CHECK(fabs(polygon_support(&poly, du, dx) - polygon_support(&ref, du, dx)) <= tol);
     }
 }
 
