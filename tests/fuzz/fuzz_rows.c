@@ -222,8 +222,8 @@ static void check_agreement(void)
                    keep any part of it (a point of it, or none), and rows
                    that are each other's negatives up to an ulp make a
                    wedge whose apex rounding moves anywhere along it (one
-                   way is not held either: the clip kept 3.6 of a segment
-                   the exact rows end at x = 32) */
+                   way is not held either: the clip kept 3.5 of x past
+                   x = 32, where the exact rows end) */
     }
     for (d = 0; d < 32; ++d) {
         double t = 2.0 * M_PI * d / 32.0, du = cos(t), dx = sin(t);
