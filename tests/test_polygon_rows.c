@@ -236,19 +236,6 @@ static void clip_rows(const double b[4], const double *abc, int m, fsa_polygon *
     }
 }
 
-static double diameter(const fsa_polygon *p)
-{
-    double d = 0.0;
-    int i, j;
-    for (i = 0; i < p->n; ++i) {
-        for (j = i + 1; j < p->n; ++j) {
-            double e = hypot(p->u[i] - p->u[j], p->x[i] - p->x[j]);
-            d = e > d ? e : d;
-        }
-    }
-    return d;
-}
-
 /* Side of (u, x) of row i in its normalised units. */
 static double row_side(const double *abc, int i, double u, double x)
 {
@@ -280,7 +267,7 @@ static int check_problem(const double b[4], const double *abc, int m, const fsa_
     int fails = 0, i, j, d;
     if (p->n == 0 || ref->n == 0) {
         /* only a sliver under eps may be empty on one side */
-        return (p->n == 0 ? diameter(ref) : diameter(p)) > 1e-6 * scale;
+        return (p->n == 0 ? polygon_diameter(ref) : polygon_diameter(p)) > 1e-6 * scale;
     }
     for (d = 0; d < 32; ++d) {
         double t = 2.0 * M_PI * d / 32.0;
@@ -363,6 +350,206 @@ static void test_rows_same_sets(void **state)
     }
 }
 
+/* ---- Regressions (tests/fuzz/fuzz_rows.c and the review of s7-rowsfuzz) -- */
+
+/* A box thinner in u than eps/2 (u_min == u_max included) reads every row
+ * as an x bound; one with b = 0 is then c <= 0 over the box (u <= -1 here:
+ * empty), not dropped. */
+static void test_rows_thin_box_u_rows(void **state)
+{
+    const double never[3] = {1.0, 0.0, 1.0}, ok[3] = {1.0, 0.0, -1.0};
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, 0.0, 0.0, 0.0, 10.0, never, NULL, 1, EPS), FSA_OK);
+    assert_int_equal(p.n, 0);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1e-10, 1e-10, 0.0, 10.0, never, NULL, 1, EPS),
+                     FSA_OK);
+    assert_int_equal(p.n, 0);
+    assert_int_equal(fsa_polygon_from_rows(&p, 0.0, 0.0, 0.0, 10.0, ok, NULL, 1, EPS), FSA_OK);
+    assert_int_equal(p.n, 2); /* the segment u = 0, 0 <= x <= 10 */
+    assert_true(fabs(p.x[1] - p.x[0]) == 10.0 && p.u[0] == 0.0 && p.u[1] == 0.0);
+}
+
+/* Finite rows whose |(a, b)| overflows a*a + b*b (any scale is any
+ * scale): u <= 1 at 1e200, u + x <= 10 at 1e300; not FSA_E_ARG. */
+static void test_rows_huge_scale(void **state)
+{
+    const double r1[3] = {1e200, 0.0, -1e200}, r2[3] = {1e300, 1e300, -1e301};
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, -10.0, 10.0, 0.0, 10.0, r1, NULL, 1, 0.0), FSA_OK);
+    assert_int_equal(p.n, 4);
+    assert_vertex(&p, 1, 1.0, 0.0, 0);
+    assert_vertex(&p, 2, 1.0, 10.0, FSA_LABEL_BOX);
+    assert_int_equal(fsa_polygon_from_rows(&p, -10.0, 10.0, 0.0, 10.0, r2, NULL, 1, 0.0), FSA_OK);
+    assert_int_equal(p.n, 4);
+    assert_vertex(&p, 1, 10.0, 0.0, 0);
+    assert_vertex(&p, 2, 0.0, 10.0, FSA_LABEL_BOX);
+}
+
+/* The tangents of a circle whose horizontal ones come out of cos() as
+ * a = +-1.8e-16, not 0, at eps = 0: rows so steep in u(x) that an ulp of
+ * x is a metre per second squared of u along them. Every one of the n
+ * vertices at R / cos(pi / n) (not a chain lost at a rounded tie). */
+static void test_rows_subulp_steep(void **state)
+{
+    double abc[3 * 40];
+    int label[40], i, n = circle_rows(30, 10.0, abc, label);
+    fsa_polygon p;
+    (void)state;
+    assert_true(fabs(abc[3 * 22]) > 0.0 && fabs(abc[3 * 22]) < 1e-15); /* the premise */
+    assert_int_equal(fsa_polygon_from_rows(&p, -100.0, 100.0, 0.0, 1000.0, abc, label, n, 0.0),
+                     FSA_OK);
+    assert_int_equal(p.n, n);
+    for (i = 0; i < p.n; ++i) {
+        assert_true(fabs(hypot(p.u[i], p.x[i] - 50.0) - 10.0 / cos(M_PI / n)) <= 1e-9);
+    }
+    assert_true(fabs(fsa_polygon_area(&p) - n * 100.0 * tan(M_PI / n)) <= 1e-9);
+}
+
+/* FSA_POLY_MAX_VERTS vertices fit: the 32-gon of 32 tangents (pointed at
+ * both ends, where the walk's count over-estimates by two); 33 do not. */
+static void test_rows_capacity_exact(void **state)
+{
+    double abc[3 * 40];
+    int label[40], n;
+    fsa_polygon p;
+    (void)state;
+    for (n = FSA_POLY_MAX_VERTS - 1; n <= FSA_POLY_MAX_VERTS; ++n) {
+        int i;
+        circle_rows(n, 10.0, abc, label);
+        for (i = 0; i < n; ++i) {
+            assert_true(fabs(abc[3 * i]) > 1e-3); /* no horizontal tangent: pointed ends */
+        }
+        assert_int_equal(fsa_polygon_from_rows(&p, -100.0, 100.0, 0.0, 1000.0, abc, label, n,
+                                               0.0), FSA_OK);
+        assert_int_equal(p.n, n);
+    }
+    circle_rows(FSA_POLY_MAX_VERTS + 1, 10.0, abc, label);
+    p.n = 3;
+    assert_int_equal(fsa_polygon_from_rows(&p, -100.0, 100.0, 0.0, 1000.0, abc, label,
+                                           FSA_POLY_MAX_VERTS + 1, 0.0), FSA_E_CAPACITY);
+    assert_int_equal(p.n, 3);
+}
+
+/* The polygon's lowest point exactly at a kink of the upper envelope
+ * (u <= x, u <= 4 - x, u >= 6 - 2x: the bottom (2, 2)): the edge that
+ * leaves it upwards lies on u <= 4 - x, and carries its label. */
+static void test_rows_end_at_kink(void **state)
+{
+    const double abc[9] = {1.0, -1.0, 0.0, 1.0, 1.0, -4.0, -1.0, -2.0, 6.0};
+    const int label[3] = {10, 11, 12};
+    fsa_polygon p;
+    (void)state;
+    assert_int_equal(fsa_polygon_from_rows(&p, -10.0, 10.0, 0.0, 10.0, abc, label, 3, 0.0),
+                     FSA_OK);
+    assert_int_equal(p.n, 4);
+    assert_vertex(&p, 0, 2.0, 2.0, 11);
+    assert_vertex(&p, 1, -6.0, 10.0, FSA_LABEL_BOX);
+    assert_vertex(&p, 2, -10.0, 10.0, FSA_LABEL_BOX);
+    assert_vertex(&p, 3, -10.0, 8.0, 12);
+}
+
+/* A box or eps beyond 1e100 is FSA_E_ARG, p untouched (a box of 1e308
+ * and a row (1, 1, 0) made inf - inf: a vertex 1.4e308 outside it); rows
+ * of any magnitude are taken, and a box of 1e100 is. */
+static void test_rows_bound_limit(void **state)
+{
+    const double abc[3] = {1e308, 1e308, 0.0};
+    fsa_polygon p;
+    (void)state;
+    p.n = 3;
+    assert_int_equal(fsa_polygon_from_rows(&p, -5e216, 1e308, 1e308, 1e308, abc, NULL, 1, 0.0),
+                     FSA_E_ARG);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1.0, 1.0, 0.0, 1.0, abc, NULL, 1, 1e300),
+                     FSA_E_ARG);
+    assert_int_equal(p.n, 3);
+    assert_int_equal(fsa_polygon_from_rows(&p, -1e100, 1e100, -1e100, 1e100, abc, NULL, 1, 1e100),
+                     FSA_OK);
+    assert_true(p.n >= 3);
+    assert_true(fabs(p.u[0]) <= 1e100 && fabs(p.x[0]) <= 1e100);
+}
+
+/* Rows nearly parallel to the u axis (|a| / |b| from 1e-16 to 1e-6, two
+ * a problem, with random others), eps 0 and 1e-9, against the clip: every
+ * vertex within eps (+ rounding) of every row, and the support functions
+ * within 1e-6 of the box's scale (an x bound read from a row of |a| under
+ * 1.5e-8 loses a sliver that thin, which a narrow wedge widens). Reading
+ * u(x) off such a line at 64 ulps put vertices 0.4 m/s^2 outside a row. */
+static void test_rows_steep_rows(void **state)
+{
+    int trial, fails = 0;
+    double worst_side = 0.0, worst_support = 0.0;
+    (void)state;
+    for (trial = 0; trial < 4000; ++trial) {
+        const double b[4] = {-100.0, 100.0, 0.0, 100.0}, scale = 201.0;
+        double abc[3 * 20], eps = trial % 2 ? EPS : 0.0;
+        double uq = -2.0 + 4.0 * rows_uniform(), xq = 20.0 + 60.0 * rows_uniform();
+        int m = 3 + (int)(rows_uniform() * 15.0), i, j, d;
+        fsa_polygon p, ref;
+        for (i = 0; i < m; ++i) {
+            double t = 2.0 * M_PI * rows_uniform(), a = cos(t), bb = sin(t);
+            if (i < 2) {
+                a = (rows_uniform() < 0.5 ? -1.0 : 1.0) * pow(10.0, -16.0 + 10.0 * rows_uniform());
+                bb = rows_uniform() < 0.5 ? -1.0 : 1.0;
+            }
+            abc[3 * i] = a;
+            abc[3 * i + 1] = bb;
+            abc[3 * i + 2] = -(a * uq + bb * xq) - 5.0 * pow(rows_uniform(), 2.0);
+        }
+        assert_int_equal(fsa_polygon_from_rows(&p, b[0], b[1], b[2], b[3], abc, NULL, m, eps),
+                         FSA_OK);
+        assert_int_equal(fsa_polygon_box(&ref, b[0], b[1], b[2], b[3]), FSA_OK);
+        for (i = 0; i < m; ++i) {
+            fsa_halfplane h;
+            assert_int_equal(fsa_halfplane_make(abc[3 * i], abc[3 * i + 1], abc[3 * i + 2], i, &h),
+                             FSA_OK);
+            assert_int_equal(fsa_polygon_clip_all(&ref, &h, 1, eps, NULL), FSA_OK);
+        }
+        for (i = 0; i < p.n; ++i) {
+            for (j = 0; j < m; ++j) {
+                double e = row_side(abc, j, p.u[i], p.x[i]) - eps;
+                worst_side = e > worst_side ? e : worst_side;
+            }
+        }
+        if (p.n == 0 || ref.n == 0) {
+            fails += (p.n == 0 ? polygon_diameter(&ref) : polygon_diameter(&p)) > 1e-6 * scale;
+            continue;
+        }
+        for (d = 0; d < 64; ++d) {
+            double t = 2.0 * M_PI * d / 64.0;
+            double e = fabs(polygon_support(&p, cos(t), sin(t)) - polygon_support(&ref, cos(t), sin(t)));
+            worst_support = e > worst_support ? e : worst_support;
+        }
+    }
+    print_message("steep rows: worst side beyond eps %.3g, worst support difference %.3g, %d "
+                  "emptiness mismatches\n", worst_side, worst_support, fails);
+    assert_true(worst_side <= 1e-12 * 201.0);
+    assert_true(worst_support <= 1e-6 * 201.0);
+    assert_int_equal(fails, 0);
+}
+
+/* A box of u_min = u_max = -1 (its two lines parallel) and a row that
+ * bounds x there from below, eps 1e-12: the segment u = -1, 9.94 <= x <= 10
+ * (the scan up, meeting the parallel pair past a breakpoint where rounding
+ * left the gap just under 0, put the end at x_max: one point). */
+static void test_rows_parallel_end(void **state)
+{
+    const double abc[3] = {837.20684866722172, -589.62758801187351, 6697.6547893377738};
+    const double x0 = (abc[2] - abc[0]) / -abc[1];
+    const double epss[3] = {0.0, 1e-12, 1e-9};
+    fsa_polygon p;
+    int k;
+    (void)state;
+    for (k = 0; k < 3; ++k) {
+        assert_int_equal(fsa_polygon_from_rows(&p, -1.0, -1.0, 0.0, 10.0, abc, NULL, 1, epss[k]),
+                         FSA_OK);
+        assert_int_equal(p.n, 2);
+        assert_true(p.u[0] == -1.0 && p.u[1] == -1.0);
+        assert_true(fabs(p.x[0] - x0) <= 1e-8 && p.x[1] == 10.0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -374,6 +561,14 @@ int main(void)
         cmocka_unit_test(test_rows_circle_and_capacity),
         cmocka_unit_test(test_rows_match_clips),
         cmocka_unit_test(test_rows_same_sets),
+        cmocka_unit_test(test_rows_thin_box_u_rows),
+        cmocka_unit_test(test_rows_huge_scale),
+        cmocka_unit_test(test_rows_subulp_steep),
+        cmocka_unit_test(test_rows_capacity_exact),
+        cmocka_unit_test(test_rows_end_at_kink),
+        cmocka_unit_test(test_rows_bound_limit),
+        cmocka_unit_test(test_rows_steep_rows),
+        cmocka_unit_test(test_rows_parallel_end),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
