@@ -331,7 +331,7 @@ FUZZ_SECONDS ?= 60
 FZ           = build/fuzz
 FUZZ_FL      = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all \
                -fno-omit-frame-pointer -g -O1
-FUZZ_TARGETS = asc csv ini lcm capframe eval governor
+FUZZ_TARGETS = asc csv ini lcm capframe eval governor rows
 FUZZ_BIN     = $(FUZZ_TARGETS:%=$(FZ)/fuzz_%)
 FUZZ_OBJ     = $(CORE_SRC:src/%.c=$(FZ)/src/%.o) $(FILE_SRC:ports/file/%.c=$(FZ)/ports/file/%.o) \
                $(FZ)/ports/lcm/fsa_lcm_node.o $(FZ)/ports/lcm/fsa_daemon_config.o \
@@ -348,7 +348,7 @@ $(FZ)/ports/lcm/%.o: ports/lcm/%.c $(LCMGEN)/.stamp $(CORE_HDR) $(wildcard ports
 $(FZ)/lcmgen/%.o: $(LCMGEN)/%.c $(LCMGEN)/.stamp
 	@mkdir -p $(@D)
 	$(FUZZ_CC) -std=gnu99 -Wall -Wextra -Werror -Wno-unused-parameter $(FUZZ_FL) -I$(LCMGEN) -c $< -o $@
-$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(FUZZ_OBJ)
+$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h tests/polygon_props.h $(FUZZ_OBJ)
 	$(FUZZ_CC) $(CPPFLAGS) $(LCM_CFLAGS) -Itests/fuzz $(CSTD) $(WARN) \
 	    $(FUZZ_FL) -fsanitize=fuzzer $< $(FUZZ_OBJ) -llcm -linih -lm -o $@
 # Kept between runs (pattern-rule prerequisites only: make would delete them

@@ -593,7 +593,10 @@ static void walk_envelope(const env_line *l, int n, double x_lo, double x_hi, en
             break; /* every candidate meets the envelope at or beyond x_hi */
         }
         ++k;
-        ch->bx[k] = x_next > ch->bx[k - 1] ? x_next : ch->bx[k - 1];
+        /* a meeting rounded below the last breakpoint (nearly parallel
+         * lines: even -inf) is held at it */
+        x_next = x_next > ch->bx[k - 1] ? x_next : ch->bx[k - 1];
+        ch->bx[k] = x_next;
         ch->seg[k] = (short)best;
         for (i = 0; i < n_cand; ++i) {
             if (l[cand[i]].beta < l[best].beta && meet[i] < x_hi) {
@@ -614,11 +617,15 @@ static const env_line *chain_line(const env_chain *ch, int k)
     return &ch->line[ch->seg[k]];
 }
 
-/* b x + c <= 0 into r's x bounds (b != 0). */
+/* b x + c <= 0 into r's x bounds; with b = 0 it is c <= 0 (a row read as
+ * an x bound in a box thinner in u than eps: u <= -1 in u_min = u_max = 0
+ * empties p). */
 static void bound_x(env_rows *r, double b, double c, int label)
 {
     double x = -c / b;
-    if (b > 0.0 && x < r->x_hi) {
+    if (b == 0.0) {
+        r->empty |= c > 0.0;
+    } else if (b > 0.0 && x < r->x_hi) {
         r->x_hi = x;
         r->label_x_hi = label;
     } else if (b < 0.0 && x > r->x_lo) {
@@ -638,15 +645,25 @@ static double gap_at(const env_chain *up, int a, const env_chain *lo, int b, dou
 typedef struct env_end {
     double x;     /* m^2/s^2 */
     int up, lo;   /* the envelopes' segments there */
+    int meet;     /* 1: x is where the two segments' lines meet */
+    double u_lo, u_up; /* the u bounds there (settle_end), m/s^2 */
+    int edge;          /* the label of the edge between them */
 } env_end;
 
 /* Where the upper and the lower envelope's lines of segments a, b meet,
- * held in [x0, x1] (rounding, or a parallel pair: x1). */
+ * held in [x0, x1] (rounding); a parallel pair, whose gap is the same
+ * (>= 0) over the whole interval, starts it at the breakpoint the scan came
+ * from (x0 scanning up, x1 down: a box of u_min = u_max, whose two lines
+ * are parallel, put the end at x1 and lost the segment between). */
 static double gap_zero(const env_chain *up, int a, const env_chain *lo, int b, double x0,
-                       double x1)
+                       double x1, int dir)
 {
     const env_line *u = chain_line(up, a), *l = chain_line(lo, b);
-    double den = u->beta + l->beta, x = den != 0.0 ? -(u->alpha + l->alpha) / den : x1;
+    double den = u->beta + l->beta, x;
+    if (den == 0.0) {
+        return dir > 0 ? x0 : x1;
+    }
+    x = -(u->alpha + l->alpha) / den;
     return x < x0 ? x0 : (x > x1 ? x1 : x);
 }
 
@@ -663,6 +680,7 @@ static int feasible_end(const env_chain *up, const env_chain *lo, int dir, env_e
         e->x = x;
         e->up = a;
         e->lo = b;
+        e->meet = 0;
         return 1;
     }
     for (;;) {
@@ -670,9 +688,10 @@ static int feasible_end(const env_chain *up, const env_chain *lo, int dir, env_e
         double xn = dir > 0 ? (xu < xl ? xu : xl) : (xu > xl ? xu : xl);
         int up_end = dir > 0 ? a + 1 >= up->n : a == 0, lo_end = dir > 0 ? b + 1 >= lo->n : b == 0;
         if (gap_at(up, a, lo, b, xn) >= 0.0) {
-            e->x = dir > 0 ? gap_zero(up, a, lo, b, x, xn) : gap_zero(up, a, lo, b, xn, x);
+            e->x = dir > 0 ? gap_zero(up, a, lo, b, x, xn, dir) : gap_zero(up, a, lo, b, xn, x, dir);
             e->up = a;
             e->lo = b;
+            e->meet = 1;
             return 1;
         }
         if (up_end && lo_end) {
@@ -684,76 +703,165 @@ static int feasible_end(const env_chain *up, const env_chain *lo, int dir, env_e
     }
 }
 
+/* End e's two vertices (u_lo, x) and (u_up, x) and the label of the edge
+ * between them: bottom (a, the other end b) or top. The box's x bound's
+ * label, or where the two lines meet (one point), read off the flatter
+ * line (a steep one's value carries |beta| times x's rounding: beta =
+ * 4.5e13 put the top vertex 0.8 m/s^2 beside the meeting). An end at a
+ * breakpoint moves to the segment beyond it (upper at the bottom, lower at
+ * the top: the edges that leave the ends counter-clockwise lie on those,
+ * and carry their labels), the vertex there read off the flatter of the
+ * two lines; if the end was a meeting, the edge between the two vertices
+ * lies on the line left behind (a steep one: its edge spans less than an
+ * ulp of x, and the meeting and the breakpoint round to one x). */
+static void settle_end(const env_rows *r, const env_chain *up, const env_chain *lo, env_end *e,
+                       const env_end *other, int bottom)
+{
+    const env_line *lu = chain_line(up, e->up), *ll = chain_line(lo, e->lo);
+    e->u_up = line_at(lu, e->x);
+    e->u_lo = -line_at(ll, e->x);
+    e->edge = bottom ? r->label_x_lo : r->label_x_hi;
+    if (e->meet) {
+        e->u_lo = e->u_up = fabs(lu->beta) <= fabs(ll->beta) ? e->u_up : e->u_lo;
+    }
+    while (bottom && e->up < other->up && up->bx[e->up + 1] <= e->x) {
+        ++e->up;
+        e->u_up = meet_value(chain_line(up, e->up - 1), chain_line(up, e->up), e->x);
+        e->edge = e->meet ? lu->label : e->edge;
+    }
+    while (!bottom && e->lo > other->lo && lo->bx[e->lo] >= e->x) {
+        --e->lo;
+        e->u_lo = -meet_value(chain_line(lo, e->lo), chain_line(lo, e->lo + 1), e->x);
+        e->edge = e->meet ? ll->label : e->edge;
+    }
+}
+
+/* Where emit_polygon puts its vertices: p, or (p NULL) nowhere, only
+ * counting them, for FSA_E_CAPACITY's test before p is touched. */
+typedef struct vertex_sink {
+    fsa_polygon *p;
+    int n;                 /* vertices kept so far */
+    double u0, x0, ul, xl; /* the first and the last one kept */
+} vertex_sink;
+
 /* Append vertex (u, x) whose edge to the next carries label, merging it
  * into the last one kept if within 1e-12 of it (which then takes its
- * label: the edge that leaves the two), as the clip merges. */
-static void put_vertex(fsa_polygon *p, double u, double x, int label)
+ * label: the edge that leaves the two), as the clip merges. Only the
+ * first FSA_POLY_MAX_VERTS are written (the count goes on). */
+static inline void put_vertex(vertex_sink *s, double u, double x, int label)
 {
-    if (p->n > 0 && same_point(p->u[p->n - 1], p->x[p->n - 1], u, x)) {
-        p->label[p->n - 1] = label;
+    if (s->n > 0 && same_point(s->ul, s->xl, u, x)) {
+        if (s->p != NULL && s->n <= FSA_POLY_MAX_VERTS) {
+            s->p->label[s->n - 1] = label;
+        }
         return;
     }
-    p->u[p->n] = u;
-    p->x[p->n] = x;
-    p->label[p->n] = label;
-    p->n++;
+    if (s->p != NULL && s->n < FSA_POLY_MAX_VERTS) {
+        s->p->u[s->n] = u;
+        s->p->x[s->n] = x;
+        s->p->label[s->n] = label;
+    }
+    if (s->n == 0) {
+        s->u0 = u;
+        s->x0 = x;
+    }
+    s->ul = u;
+    s->xl = x;
+    s->n++;
+}
+
+/* Close the ring: a last vertex on the first is dropped (while counting,
+ * only one: the count is then an upper bound, exact unless two last
+ * vertices lie within 1e-12 of the first, never seen). */
+static void close_ring(vertex_sink *s)
+{
+    while (s->n > 1 && same_point(s->u0, s->x0, s->ul, s->xl)) {
+        s->n--;
+        if (s->p == NULL) {
+            return;
+        }
+        s->ul = s->p->u[s->n - 1];
+        s->xl = s->p->x[s->n - 1];
+    }
 }
 
 /* p from the two envelopes between ends a (bottom) and b (top):
  * counter-clockwise, the bottom edge, up the upper envelope (u's right
- * bound), the top edge, down the lower one. */
-static void emit_polygon(const env_rows *r, const env_chain *up, const env_chain *lo,
-                         const env_end *a, const env_end *b, fsa_polygon *p)
+ * bound), the top edge, down the lower one. p NULL: only counted. Returns
+ * the vertex count (written to p only if it is at most
+ * FSA_POLY_MAX_VERTS, which the caller makes sure of). */
+static int emit_polygon(const env_chain *up, const env_chain *lo, const env_end *a,
+                        const env_end *b, fsa_polygon *p)
 {
+    vertex_sink s;
     int k;
-    p->n = 0;
-    put_vertex(p, -line_at(chain_line(lo, a->lo), a->x), a->x, r->label_x_lo);
-    put_vertex(p, line_at(chain_line(up, a->up), a->x), a->x, chain_line(up, a->up)->label);
+    s.p = p;
+    s.n = 0;
+    s.u0 = s.x0 = s.ul = s.xl = 0.0;
+    put_vertex(&s, a->u_lo, a->x, a->edge);
+    put_vertex(&s, a->u_up, a->x, chain_line(up, a->up)->label);
     for (k = a->up + 1; k <= b->up; ++k) {
         if (up->bx[k] > a->x && up->bx[k] < b->x) {
-            put_vertex(p, meet_value(chain_line(up, k - 1), chain_line(up, k), up->bx[k]),
+            put_vertex(&s, meet_value(chain_line(up, k - 1), chain_line(up, k), up->bx[k]),
                        up->bx[k], chain_line(up, k)->label);
         }
     }
-    put_vertex(p, line_at(chain_line(up, b->up), b->x), b->x, r->label_x_hi);
-    put_vertex(p, -line_at(chain_line(lo, b->lo), b->x), b->x, chain_line(lo, b->lo)->label);
+    put_vertex(&s, b->u_up, b->x, b->edge);
+    put_vertex(&s, b->u_lo, b->x, chain_line(lo, b->lo)->label);
     for (k = b->lo; k > a->lo; --k) {
         if (lo->bx[k] > a->x && lo->bx[k] < b->x) {
-            put_vertex(p, -meet_value(chain_line(lo, k - 1), chain_line(lo, k), lo->bx[k]),
+            put_vertex(&s, -meet_value(chain_line(lo, k - 1), chain_line(lo, k), lo->bx[k]),
                        lo->bx[k], chain_line(lo, k - 1)->label);
         }
     }
-    /* Close the ring: a last vertex on the first is dropped. */
-    while (p->n > 1 && same_point(p->u[0], p->x[0], p->u[p->n - 1], p->x[p->n - 1])) {
-        p->n--;
+    close_ring(&s);
+    if (p != NULL) {
+        p->n = s.n;
     }
+    return s.n;
 }
 
 /* A row that is not a line into r: degenerate (|(a, b)| = n <= 1e-12
- * (1 + |c|)) it is c <= 0; else it bounds x (b x + cr <= 0: its a*u term
- * is under eps/2 over the box, or its line so steep that it is one in x). */
-static void sort_bound(env_rows *r, double n, double b, double c, double cr, int label)
+ * (1 + |c|)) it is c <= 0; else it bounds x (its a*u term is under eps/2
+ * over the box, or its line so steep that it is one in x): b x + cr +
+ * |a| u_abs <= 0, the a*u term taken at its worst over the box, so that
+ * every point kept is within eps of the row (and, the term being under
+ * eps/2, every point of the row's own half-plane is kept; under ROWS_STEEP
+ * max |x|, all but a sliver that thin). */
+static void sort_bound(env_rows *r, double n, double a, double b, double c, double cr,
+                       double u_abs, int label)
 {
     if (n <= 1e-12 * (1.0 + fabs(c))) {
         r->empty |= c > 0.0;
     } else {
-        bound_x(r, b, cr, label);
+        bound_x(r, b, cr + fabs(a) * u_abs, label);
     }
 }
 
 /* Row (a, b, c) into r, relaxed by eps (cr = c - eps n: within eps of
  * its line counts as on it) and solved for u: u <= -(cr + b x) / a for
  * a > 0, -u <= (cr + b x) / a for a < 0; unless sort_bound takes it.
- * a_min: the least |a| / |(a, b)| of a line (below eps / (2 max |u|) its
- * a*u term is under eps/2 over the box; below 1e-250 its slope b/a could
- * overflow). FSA_E_ARG for a non-finite row. */
+ * a_min: the least |a| / |(a, b)| of a line: below max(eps/2, ROWS_STEEP
+ * max |x|) / max |u| its a*u term is under eps/2 over the box, or the line
+ * so steep that its values carry more rounding than an x bound loses (cos()
+ * makes a = 1.8e-16 of a horizontal row); below 1e-250 its slope b/a could
+ * overflow. FSA_E_ARG for a non-finite row. */
 static fsa_status sort_row(env_rows *r, double a, double b, double c, int label, double eps,
-                           double a_min)
+                           double a_min, double u_abs)
 {
-    double n = sqrt(a * a + b * b), cr = c - eps * n;
+    double n = sqrt(a * a + b * b), cr;
+    if (!(n <= DBL_MAX) && fabs(a) <= DBL_MAX && fabs(b) <= DBL_MAX) {
+        /* A finite row beyond 1.3e154, whose a*a + b*b overflows: the same
+         * row scaled by 2^-600 (exact), as any scale is the same row. */
+        a *= 0x1p-600;
+        b *= 0x1p-600;
+        c *= 0x1p-600;
+        n = sqrt(a * a + b * b);
+    }
     if (!(n <= DBL_MAX) || !(fabs(c) <= DBL_MAX)) {
         return FSA_E_ARG;
     }
+    cr = c - eps * n;
     if (fabs(a) > a_min * n && fabs(cr) <= 1e250 * fabs(a) && n > 1e-12 * (1.0 + fabs(c))) {
         double s = a > 0.0 ? -1.0 / a : 1.0 / a;
         env_line *l = a > 0.0 ? &r->line[r->n_up++] : &r->line[FSA_POLY_ROWS_MAX + 1 - r->n_lo++];
@@ -761,17 +869,38 @@ static fsa_status sort_row(env_rows *r, double a, double b, double c, int label,
         l->beta = b * s;
         l->label = label;
     } else {
-        sort_bound(r, n, b, c, cr, label);
+        sort_bound(r, n, a, b, c, cr, u_abs, label);
     }
     return FSA_OK;
 }
+
+/* The largest |bound| of the box and eps fsa_polygon_from_rows takes:
+ * with it every line value alpha + beta x stays under 1e251 (|alpha| <=
+ * 1e250 and, the lines being no steeper than 1 / (64 ulps of max |x|) a
+ * u range, |beta x| <= max |u| / (64 DBL_EPSILON)) and eps |(a, b)| is
+ * finite, so no sum of them overflows; a box of 1e300 made inf - inf. */
+#define ROWS_BOUND_MAX 1e100
+
+/* Rows whose line u(x) is steeper than max |u| / (ROWS_STEEP max |x|) are
+ * read as x bounds. A steep line's value at an x carries |beta| times x's
+ * rounding (u = -(c + b x) / a: the cancellation in c + b x, over a small
+ * a), which an envelope read at breakpoints cannot avoid (the clip, which
+ * evaluates sides, does); an x bound instead loses a sliver up to
+ * ROWS_STEEP max |x| thick. 2^26 DBL_EPSILON (1.5e-8) balances the two:
+ * lines keep under 2^-25 max |u| of rounding, x bounds lose under 1.5e-8
+ * max |x| (the clip's own error is about DBL_EPSILON). At 64 ulps a line
+ * of beta = 5e13 read its value 0.9 m/s^2 off and made a vertex 0.4
+ * m/s^2 outside a row. */
+#define ROWS_STEEP (0x1p26 * DBL_EPSILON)
 
 /* The box and the rows into r; FSA_E_ARG at a non-finite row. */
 static fsa_status sort_rows(env_rows *r, double u_min, double u_max, double x_min, double x_max,
                             const double *abc, const int *label, int m, double eps)
 {
     double u_abs = fabs(u_min) > fabs(u_max) ? fabs(u_min) : fabs(u_max);
-    double a_min = u_abs > 0.0 ? 0.5 * eps / u_abs : DBL_MAX;
+    double x_abs = fabs(x_min) > fabs(x_max) ? fabs(x_min) : fabs(x_max);
+    double a_tol = 0.5 * eps > ROWS_STEEP * x_abs ? 0.5 * eps : ROWS_STEEP * x_abs;
+    double a_min = u_abs > 0.0 ? a_tol / u_abs : DBL_MAX;
     int i;
     a_min = a_min > 1e-250 ? a_min : 1e-250;
     r->line[0].alpha = u_max;
@@ -787,7 +916,7 @@ static fsa_status sort_rows(env_rows *r, double u_min, double u_max, double x_mi
     r->empty = 0;
     for (i = 0; i < m; ++i) {
         if (sort_row(r, abc[3 * i], abc[3 * i + 1], abc[3 * i + 2], label != NULL ? label[i] : 0,
-                     eps, a_min) != FSA_OK) {
+                     eps, a_min, u_abs) != FSA_OK) {
             return FSA_E_ARG;
         }
     }
@@ -803,8 +932,11 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
     env_end a, b;
     double bx[FSA_POLY_ROWS_MAX + 4];
     short seg[FSA_POLY_ROWS_MAX + 4];
+    int count;
     if (p == NULL || (abc == NULL && m > 0) || m < 0 || m > FSA_POLY_ROWS_MAX ||
-        !(eps >= 0.0) || !isfinite(eps) || !box_ok(u_min, u_max, x_min, x_max) ||
+        !(eps >= 0.0 && eps <= ROWS_BOUND_MAX) || !box_ok(u_min, u_max, x_min, x_max) ||
+        !(fabs(u_min) <= ROWS_BOUND_MAX && fabs(u_max) <= ROWS_BOUND_MAX &&
+          fabs(x_min) <= ROWS_BOUND_MAX && fabs(x_max) <= ROWS_BOUND_MAX) ||
         sort_rows(&r, u_min, u_max, x_min, x_max, abc, label, m, eps) != FSA_OK) {
         return FSA_E_ARG;
     }
@@ -825,9 +957,21 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
     if (b.x < a.x) {
         b = a; /* concave gap, rounding: the range is one x */
     }
-    if (4 + (b.up - a.up) + (b.lo - a.lo) > FSA_POLY_MAX_VERTS) {
-        return FSA_E_CAPACITY;
+    settle_end(&r, &up, &lo, &a, &b, 1);
+    settle_end(&r, &up, &lo, &b, &a, 0);
+    /* At most 4 + the breakpoints between the ends; counted exactly (the
+     * merges made) only when that could be too many, p still untouched:
+     * a first pass into no polygon (one call site, which the compiler
+     * inlines as it did the single emit). */
+    count = 4 + (b.up - a.up) + (b.lo - a.lo) > FSA_POLY_MAX_VERTS;
+    for (;;) {
+        int n = emit_polygon(&up, &lo, &a, &b, count ? NULL : p);
+        if (!count) {
+            return FSA_OK;
+        }
+        if (n > FSA_POLY_MAX_VERTS) {
+            return FSA_E_CAPACITY;
+        }
+        count = 0;
     }
-    emit_polygon(&r, &up, &lo, &a, &b, p);
-    return FSA_OK;
 }
