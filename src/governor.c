@@ -494,6 +494,10 @@ void fsa_governor_invalidate(fsa_governor *g)
     }
     if (g != NULL) {
         g->pass_j1 = INT32_MIN;
+        g->bind_j = INT32_MIN;
+        g->chk_lo = 0;
+        g->chk_hi = INT32_MIN;
+        g->chk_oldest_us = INT64_MAX;
     }
 #else
     (void)g;
@@ -762,7 +766,7 @@ static void pose_chained(sweep *w, int32_t j)
         box_union(q->box, ring_at_c(w, j - 1)->box); /* what the start read */
     }
 #if FSA_GOV_INCREMENTAL
-    q->tainted = tainted;
+    q->tainted = (uint8_t)(tainted != 0);
 #else
     (void)tainted;
 #endif
@@ -960,6 +964,18 @@ static void keep_node(fsa_governor *g, fsa_gov_node *nd, int32_t j, const int32_
 }
 #endif
 
+#if FSA_GOV_INCREMENTAL
+/* Whether kept node j passed the check in the last sweep that reached it
+ * (chk_lo .. chk_hi) and the map has not changed since (its seq, raised
+ * then): the same blocks, the same stamps, so the same answer; its oldest
+ * stamp is >= the bound, which is fresh (run_sweep). */
+static int checked(const fsa_governor *g, const fsa_gov_node *nd, int32_t j)
+{
+    return nd->j == j && nd->why == FSA_REASON_NONE && nd->seq == g->map.seq && j >= g->chk_lo &&
+           j <= g->chk_hi;
+}
+#endif
+
 /* Node j of the window: kept (incremental build, terrain unchanged) or
  * evaluated; then its terrain's age. The reason it ends the window, or
  * NONE; *seg as eval_node. */
@@ -973,6 +989,11 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
     fsa_reason why;
 #if FSA_GOV_INCREMENTAL
     fsa_gov_node *nd = &g->node[node_slot(j) - 1];
+    if (checked(g, nd, j)) {
+        *seg = nd->seg_m;
+        w->flags |= (uint32_t)nd->flags << 8;
+        return FSA_REASON_NONE;
+    }
     if (nd->j == j && (nd->why == FSA_REASON_NONE || nd->seq >= g->moved_seq) &&
         fsa_terrain_blocks_unchanged(&g->map, nd->bx0, nd->by0, nd->bx0 + nd->wx,
                                      nd->by0 + nd->wy, nd->seq, &oldest)) {
@@ -981,8 +1002,14 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
         }
         *seg = nd->seg_m;
         w->flags |= (uint32_t)nd->flags << 8;
-        return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
-                                                                        : FSA_REASON_NONE;
+        if (older_than(w->now_us, oldest, g->cfg.terrain_max_age_us)) {
+            return FSA_REASON_STALE_TERRAIN;
+        }
+        /* No block changed after nd->seq, so none after the map's seq now:
+         * a check from either gives the same answer from here on. */
+        nd->seq = g->map.seq;
+        g->chk_oldest_us = oldest < g->chk_oldest_us ? oldest : g->chk_oldest_us;
+        return FSA_REASON_NONE;
     }
     nd->j = INT32_MIN;
 #endif
@@ -1006,8 +1033,13 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
 #if FSA_GOV_INCREMENTAL
     keep_node(g, nd, j, box, tainted, flags, FSA_REASON_NONE);
 #endif
-    return older_than(w->now_us, oldest, g->cfg.terrain_max_age_us) ? FSA_REASON_STALE_TERRAIN
-                                                                    : FSA_REASON_NONE;
+    if (older_than(w->now_us, oldest, g->cfg.terrain_max_age_us)) {
+        return FSA_REASON_STALE_TERRAIN;
+    }
+#if FSA_GOV_INCREMENTAL
+    g->chk_oldest_us = oldest < g->chk_oldest_us ? oldest : g->chk_oldest_us;
+#endif
+    return FSA_REASON_NONE;
 }
 
 /* The vehicle's own point, window point 0, stencil (vehicle, j1, j1 + 1);
@@ -1133,6 +1165,17 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
     w->n_eval = 0;
     g->j1 = j1;
     g->n_evaluated = 0;
+#if FSA_GOV_INCREMENTAL
+    /* The checked nodes skip their check (window_node) while the bound is
+     * fresh: a node whose seq is still the map's has the stamps it had
+     * then, its oldest >= the bound, and older_than is monotone in the
+     * stamp. The bound only falls (every check of this sweep goes into
+     * it): once stale, it restarts with the checks of this sweep. */
+    if (older_than(w->now_us, g->chk_oldest_us, g->cfg.terrain_max_age_us)) {
+        g->chk_hi = INT32_MIN;
+        g->chk_oldest_us = INT64_MAX;
+    }
+#endif
     w->end_reason = vehicle_point(w, j1, &s);
     if (w->end_reason != FSA_REASON_NONE) {
         return;
@@ -1151,6 +1194,13 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
         g->win[node_slot(j)].s_m = s;
         w->n_eval++;
     }
+#if FSA_GOV_INCREMENTAL
+    /* nodes j1 .. j - 1 passed (those that skipped their check are >= the
+     * bound as it was, the others went into it); a sweep that ended at the
+     * vehicle's point (above) changed no node: the range holds */
+    g->chk_lo = j1;
+    g->chk_hi = j - 1;
+#endif
     ring_prime(w, j1);
 }
 
@@ -1275,22 +1325,53 @@ static double limit_x(const fsa_governor *g, int k, double top)
 /* Walk forward while each K_k is held below the limits of the point's own
  * FSA (limit_x) by the need to reach K_k+1: the first point whose own FSA
  * binds is the binding constraint; if none, the window's end binds. */
-static void binding(const fsa_governor *g, int n, fsa_reason end_reason, fsa_governor_output *out)
+static void binding(fsa_governor *g, int n, fsa_reason end_reason, int k_from,
+                    fsa_governor_output *out)
 {
     int k;
     double v2 = g->cfg.vehicle.v_max_mps * g->cfg.vehicle.v_max_mps;
-    for (k = 0; k < n; ++k) {
+    for (k = 0; k < n; k = k == 0 ? k_from : k + 1) {
         double top = (double)win_at(g, k)->dsm_mps * (double)win_at(g, k)->dsm_mps;
         if (g->K[k].hi >= limit_x(g, k, top) * (1.0 - 1e-5) - 1e-9) {
             out->binding_s_m = win_at(g, k)->s_m;
             out->binding_plane = win_at(g, k)->dsm_plane;
             out->reason = top >= v2 * (1.0 - 1e-6) ? FSA_REASON_NONE : FSA_REASON_DSM;
-            return;
+            break;
         }
     }
-    out->binding_s_m = out->window_end_s_m;
-    out->binding_plane = FSA_LIMIT_NONE;
-    out->reason = end_reason;
+#if FSA_GOV_INCREMENTAL
+    g->bind_j = g->j1 + (int32_t)k - 1;
+#endif
+    if (k >= n) {
+        out->binding_s_m = out->window_end_s_m;
+        out->binding_plane = FSA_LIMIT_NONE;
+        out->reason = end_reason;
+    }
+}
+
+/* Where the binding walk goes on after point 0: past the points whose
+ * test is the last update's. K[1 .. n - steps] are the last pass's, of
+ * nodes not evaluated since (pass_reuse; the pass stops at a kept K that
+ * comes out the same and jumps to point 0), so their FSAs and K are those
+ * that update's walk found not binding from its first node up to bind_j:
+ * the same test, the same answer. */
+static int walk_from(const fsa_governor *g, int n, int32_t pass_j1, int32_t bind_j)
+{
+#if FSA_GOV_INCREMENTAL
+    int32_t k_hi;
+    if (pass_j1 == INT32_MIN || bind_j == INT32_MIN || g->j1 < pass_j1) {
+        return 1;
+    }
+    k_hi = (int32_t)n - g->n_pass_steps;
+    k_hi = bind_j - g->j1 < k_hi ? bind_j - g->j1 : k_hi;
+    return k_hi >= 1 ? (int)k_hi + 1 : 1;
+#else
+    (void)g;
+    (void)n;
+    (void)pass_j1;
+    (void)bind_j;
+    return 1;
+#endif
 }
 
 /* The accelerations allowed at window point k with sd^2 x0, ds before
@@ -1585,15 +1666,17 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
 {
     sweep_result w;
     int n, impassable, full;
-    int32_t pass_j1 = INT32_MIN;
+    int32_t pass_j1 = INT32_MIN, bind_j = INT32_MIN;
     if (g == NULL || st == NULL || out == NULL) {
         return FSA_E_ARG;
     }
 #if FSA_GOV_INCREMENTAL
-    /* The last pass's K are reusable only by the pass that follows its
-     * sweep: an update that ends before its pass drops them. */
+    /* The last pass's K (and its walk's answers) are reusable only by the
+     * pass that follows its sweep: an update that ends before drops them. */
     pass_j1 = g->pass_j1;
     g->pass_j1 = INT32_MIN;
+    bind_j = g->bind_j;
+    g->bind_j = INT32_MIN;
     g->n_posed = 0;
     g->n_pass_steps = 0;
 #endif
@@ -1650,7 +1733,7 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
     if (out->cap_mps > g->cfg.vehicle.v_max_mps) {
         out->cap_mps = g->cfg.vehicle.v_max_mps;
     }
-    binding(g, n, w.end_reason, out);
+    binding(g, n, w.end_reason, walk_from(g, n, pass_j1, bind_j), out);
     out->predicted_speed_mps = st->speed_mps;
     if (g->cfg.actuation_latency_us > 0) {
         latency_output(g, n, st, now_us, out);
