@@ -168,6 +168,47 @@ static void test_quadratic_coverage(void **state)
     assert_true(sqrt(ssc / sec) >= 0.25 && sqrt(ssc / sec) <= 1.0);
 }
 
+/* Tile 1 of the mixed-stencil tests, into a fresh t (codes[] cleared):
+ * flat ground of noise sigma (deviates from *s into th[]), unknown beyond
+ * x = 42 cells, so that the frontier cuts the large windows of block 4
+ * (cells 32..39, SMALL) but not block 3's (FIT). */
+static void ingest_frontier_tile(fsa_terrain *t, double sigma, uint64_t *s)
+{
+    fsa_tile tl;
+    int k;
+    terrain(t, cells_a, blocks_a);
+    memset(codes, 0, sizeof codes);
+    for (k = 0; k < N * N; ++k) {
+        th[k] = k % N > 42 ? NAN : (float)(sigma * gauss(s));
+        tv[k] = (float)(sigma * sigma);
+    }
+    tl = tile_of(tv);
+    assert_int_equal(fsa_cond_ingest(t, codes, &tl, 0.0, NULL), FSA_OK);
+}
+
+/* Flat ground's one-cell second difference along x against its SE. */
+typedef struct sd_coverage {
+    int in, n;          /* |second difference| <= 2 SE, of n queries */
+    double ss, se2;     /* sums of its squares and of the SE's squares */
+    double lo_se, hi_se; /* the SE's range, 1/m */
+} sd_coverage;
+
+static void sd_sample(const fsa_terrain *t, double x, double y, sd_coverage *c)
+{
+    double z, zf, zb, se_z, se_f, cf;
+    assert_int_equal(fsa_terrain_height(t, x, y, &z, NULL, NULL), FSA_OK);
+    assert_int_equal(fsa_terrain_height(t, x + CELL, y, &zf, NULL, NULL), FSA_OK);
+    assert_int_equal(fsa_terrain_height(t, x - CELL, y, &zb, NULL, NULL), FSA_OK);
+    assert_int_equal(fsa_cond_se(t, codes, x, y, 1.0, 0.0, CELL, &se_z, &se_f), FSA_OK);
+    cf = (zf - 2.0 * z + zb) / (CELL * CELL);
+    c->in += fabs(cf) <= 2.0 * se_f;
+    c->ss += cf * cf;
+    c->se2 += se_f * se_f;
+    c->lo_se = se_f < c->lo_se ? se_f : c->lo_se;
+    c->hi_se = se_f > c->hi_se ? se_f : c->hi_se;
+    c->n++;
+}
+
 /* Where a block of the large fit meets one of the small fit (here: the
  * sensor's frontier cuts the large windows of block 4 (cells 32..39) but
  * not the small ones; NaN beyond x = 42 cells), a query's stencil mixes
@@ -177,49 +218,30 @@ static void test_quadratic_coverage(void **state)
 static void test_mixed_stencil_coverage(void **state)
 {
     const double sigma = 0.02;
-    int seed, in_f = 0, n = 0;
-    double ssf = 0.0, sef = 0.0, lo_se = INFINITY, hi_se = 0.0;
+    sd_coverage c = {0, 0, 0.0, 0.0, INFINITY, 0.0};
+    int seed;
     (void)state;
     for (seed = 1; seed <= 60; ++seed) {
         fsa_terrain t;
-        fsa_tile tl;
         uint64_t s = 5000u + (uint64_t)seed, r = 91u * (uint64_t)seed;
-        int k, p;
-        terrain(&t, cells_a, blocks_a);
-        memset(codes, 0, sizeof codes);
-        for (k = 0; k < N * N; ++k) {
-            th[k] = k % N > 42 ? NAN : (float)(sigma * gauss(&s));
-            tv[k] = (float)(sigma * sigma);
-        }
-        tl = tile_of(tv);
-        assert_int_equal(fsa_cond_ingest(&t, codes, &tl, 0.0, NULL), FSA_OK);
+        int p;
+        ingest_frontier_tile(&t, sigma, &s);
         for (p = 0; p < 8; ++p) {
             /* x about the FIT / SMALL block boundary nearest the frontier
              * (the frontier cuts large windows from cell 43 - R on: block 4
              * (cells 32..39) is SMALL, block 3 FIT), y in the interior */
             double x = (31.2 + 1.6 * (0.5 + 0.5 * tanh(gauss(&r)))) * CELL;
             double y = (16.0 + 32.0 * (0.5 + 0.5 * tanh(gauss(&r)))) * CELL;
-            double z, zf, zb, se_z, se_f, cf;
-            assert_int_equal(fsa_terrain_height(&t, x, y, &z, NULL, NULL), FSA_OK);
-            assert_int_equal(fsa_terrain_height(&t, x + CELL, y, &zf, NULL, NULL), FSA_OK);
-            assert_int_equal(fsa_terrain_height(&t, x - CELL, y, &zb, NULL, NULL), FSA_OK);
-            assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, CELL, &se_z, &se_f), FSA_OK);
-            cf = (zf - 2.0 * z + zb) / (CELL * CELL);
-            in_f += fabs(cf) <= 2.0 * se_f;
-            ssf += cf * cf;
-            sef += se_f * se_f;
-            lo_se = se_f < lo_se ? se_f : lo_se;
-            hi_se = se_f > hi_se ? se_f : hi_se;
-            n++;
+            sd_sample(&t, x, y, &c);
         }
     }
-    print_message("mixed stencils: +-2 SE covers %d / %d, RMS/SE %.3f, SE %.4f .. %.4f 1/m\n", in_f, n,
-                  sqrt(ssf / sef), lo_se, hi_se);
-    assert_true(in_f >= (int)(0.93 * n));
-    assert_true(sqrt(ssf / sef) >= 0.4 && sqrt(ssf / sef) <= 1.0);
+    print_message("mixed stencils: +-2 SE covers %d / %d, RMS/SE %.3f, SE %.4f .. %.4f 1/m\n", c.in,
+                  c.n, sqrt(c.ss / c.se2), c.lo_se, c.hi_se);
+    assert_true(c.in >= (int)(0.93 * c.n));
+    assert_true(sqrt(c.ss / c.se2) >= 0.4 && sqrt(c.ss / c.se2) <= 1.0);
     /* the mix's own SE, far below the triangle bound (15 sigma / cell^2 =
      * 4.8 1/m) that a RAW stencil takes */
-    assert_true(hi_se < 0.5);
+    assert_true(c.hi_se < 0.5);
 }
 
 /* A later tile that rewrites only part of a SMALL block (the bundled
@@ -237,22 +259,15 @@ static void test_partial_rewrite_of_small(void **state)
 {
     const double sigma = 0.02;
     static float th2[36 * N], tv2[36 * N];
-    int seed, in_f = 0, n = 0;
-    double ssf = 0.0, sef = 0.0, hi_se = 0.0;
+    sd_coverage c = {0, 0, 0.0, 0.0, INFINITY, 0.0};
+    int seed;
     (void)state;
     for (seed = 1; seed <= 60; ++seed) {
         fsa_terrain t;
-        fsa_tile tl, t2;
+        fsa_tile t2;
         uint64_t s = 7000u + (uint64_t)seed, r = 37u * (uint64_t)seed;
         int k, p;
-        terrain(&t, cells_a, blocks_a);
-        memset(codes, 0, sizeof codes);
-        for (k = 0; k < N * N; ++k) {
-            th[k] = k % N > 42 ? NAN : (float)(sigma * gauss(&s));
-            tv[k] = (float)(sigma * sigma);
-        }
-        tl = tile_of(tv);
-        assert_int_equal(fsa_cond_ingest(&t, codes, &tl, 0.0, NULL), FSA_OK);
+        ingest_frontier_tile(&t, sigma, &s);
         for (k = 0; k < 36 * N; ++k) {
             th2[k] = th[k % 36 + N * (k / 36)];
             tv2[k] = tv[k % 36 + N * (k / 36)];
@@ -266,24 +281,14 @@ static void test_partial_rewrite_of_small(void **state)
             /* x in block 4's rewritten cells 32..35, y in the interior */
             double x = (32.1 + 2.8 * (0.5 + 0.5 * tanh(gauss(&r)))) * CELL;
             double y = (16.0 + 32.0 * (0.5 + 0.5 * tanh(gauss(&r)))) * CELL;
-            double z, zf, zb, se_z, se_f, cf;
-            assert_int_equal(fsa_terrain_height(&t, x, y, &z, NULL, NULL), FSA_OK);
-            assert_int_equal(fsa_terrain_height(&t, x + CELL, y, &zf, NULL, NULL), FSA_OK);
-            assert_int_equal(fsa_terrain_height(&t, x - CELL, y, &zb, NULL, NULL), FSA_OK);
-            assert_int_equal(fsa_cond_se(&t, codes, x, y, 1.0, 0.0, CELL, &se_z, &se_f), FSA_OK);
-            cf = (zf - 2.0 * z + zb) / (CELL * CELL);
-            in_f += fabs(cf) <= 2.0 * se_f;
-            ssf += cf * cf;
-            sef += se_f * se_f;
-            hi_se = se_f > hi_se ? se_f : hi_se;
-            n++;
+            sd_sample(&t, x, y, &c);
         }
     }
     print_message("partial rewrite of a SMALL block: +-2 SE covers %d / %d, RMS/SE %.3f, SE <= %.4f 1/m\n",
-                  in_f, n, sqrt(ssf / sef), hi_se);
-    assert_true(in_f >= (int)(0.93 * n));
-    assert_true(sqrt(ssf / sef) >= 0.4 && sqrt(ssf / sef) <= 1.0);
-    assert_true(hi_se < 0.5); /* not the triangle bound */
+                  c.in, c.n, sqrt(c.ss / c.se2), c.hi_se);
+    assert_true(c.in >= (int)(0.93 * c.n));
+    assert_true(sqrt(c.ss / c.se2) >= 0.4 && sqrt(c.ss / c.se2) <= 1.0);
+    assert_true(c.hi_se < 0.5); /* not the triangle bound */
 }
 
 /* SMALL blocks of codes[] (t: N x N at 0, 0, unrolled) among the
