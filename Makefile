@@ -43,7 +43,27 @@ OPT      = -O2 -g
 # no errno from libm (the core never reads errno; sqrt is one instruction).
 # Neither changes a result: ISO C99 mode contracts no a*b+c, and -O3
 # reassociates no floating point.
-CORE_OPT = -O3 -g -fno-math-errno
+CORE_OPT = -O3 -g -fno-math-errno $(CORE_LTO)
+# Link-time optimisation of the core on the host (GCC, release build): each
+# object carries GCC's IR beside its code (-ffat-lto-objects), so that a
+# program linked with GCC inlines across the core's units (the plane build
+# into the total's plane loop, the clip into the row sink, ...):
+# docs/results.md §10.7 (the bundled drive's governor updates 5.3 % fewer
+# x86 instructions, the same outputs bit for bit). The code in the objects
+# serves any other linker; scripts/check-core-symbols.sh reads it, and
+# make install installs it alone (no IR: a compiler of another version
+# could not read it). Off with LTO=0 (make clean first: objects do not
+# record their flags), with SANITIZE=1, in make coverage (its own CORE_OPT)
+# and on the targets (make cross builds with its own flags).
+LTO ?= 1
+CC_IS_GCC := $(shell $(CC) --version 2>/dev/null | grep -q 'Free Software Foundation' && echo 1)
+ifeq ($(LTO)$(SANITIZE)$(CC_IS_GCC),101)
+  CORE_LTO = -flto=auto -ffat-lto-objects
+  CORE_AR  = gcc-ar
+else
+  CORE_LTO =
+  CORE_AR  = ar
+endif
 ifeq ($(SANITIZE),1)
   CFG    = san
   SANFL  = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -194,11 +214,11 @@ $(CAN_LIB): $(CAN_OBJ)
 	rm -f $@; ar rcs $@ $^
 
 $(LIB): $(CORE_OBJ)
-	rm -f $@; ar rcs $@ $^
+	rm -f $@; $(CORE_AR) rcs $@ $^
 $(FILE_LIB): $(FILE_OBJ)
 	rm -f $@; ar rcs $@ $^
 $(SMALL_LIB): $(SMALL_OBJ)
-	rm -f $@; ar rcs $@ $^
+	rm -f $@; $(CORE_AR) rcs $@ $^
 
 $(B)/fsa-analyze: tools/fsa_analyze.c $(FILE_LIB) $(LIB) | $(B)/tools
 	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(FILE_LIB) $(LIB) $(LDFLAGS) -linih -lm -o $@
@@ -454,7 +474,8 @@ INST      = $(DESTDIR)$(PREFIX)
 install-core: $(LIB)
 	install -d $(INST)/include/fsa $(INST)/lib/pkgconfig
 	install -m 644 include/fsa/*.h $(INST)/include/fsa/
-	install -m 644 $(LIB) $(INST)/lib/
+	objcopy --wildcard -R '.gnu.lto_*' -R '.gnu.debuglto_*' $(LIB) $(INST)/lib/libfsa.a
+	chmod 644 $(INST)/lib/libfsa.a
 	sed $(PC_SED) fsa.pc.in > $(INST)/lib/pkgconfig/fsa.pc
 install: install-core all $(FILE_LIB) $(CAN_LIB) $(LCM_LIB)
 	install -d $(INST)/include/fsa/ports $(INST)/bin $(INST)/share/fsa/lcm

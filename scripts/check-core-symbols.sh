@@ -11,6 +11,12 @@
 # _FORTIFY_SOURCE printf becomes __printf_chk) and the rest of stdio.
 set -euo pipefail
 lib="$1"
+# The objects' own code, not GCC's IR beside it (a release build's objects
+# carry both, Makefile CORE_LTO): nm reads an IR object through the LTO
+# plugin, whose symbol table lists no local statics, so the object format
+# of the code is named.
+fmt=$(objdump -f "$lib" | awk '/file format/ { print $NF; exit }')
+nm() { command nm --target="$fmt" "$@"; }
 defined=$(nm --defined-only "$lib" | awk 'NF == 3 { print $3 }' | sort -u)
 undefined=$(nm -u "$lib" | awk 'NF == 2 { print $2 }' | sort -u)
 external=$(comm -23 <(printf '%s\n' "$undefined") <(printf '%s\n' "$defined") | sed '/^$/d')

@@ -370,7 +370,14 @@ static fsa_lp_result support(fsa_x3_work *w, fsa_vec2 d, int first, fsa_x3_resul
     }
     if (st == FSA_LP_OPTIMAL) {
         double cw[2], ccw[2];
-        (void)fsa_lp_objective_arc(&w->lp, U, X, d0, cw, ccw);
+        if (fsa_lp_objective_arc(&w->lp, U, X, d0, cw, ccw) != FSA_OK) {
+            /* Not expected (the LP was just solved, its columns are the
+             * problem's): an arc of d alone, the one direction known to be
+             * supported there (and no arc read uninitialised, which the
+             * link-time optimised build's inlining lets GCC see). */
+            cw[0] = ccw[0] = d0[0];
+            cw[1] = ccw[1] = d0[1];
+        }
         sp->p = (fsa_vec2){w->lp.z[U], w->lp.z[X]};
         sp->cw = (fsa_vec2){cw[0], cw[1]};
         sp->ccw = (fsa_vec2){ccw[0], ccw[1]};
