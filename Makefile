@@ -167,6 +167,12 @@ deps:
 test-deps:
 	@scripts/install-deps.sh test
 
+# The planes' reduction and row sink without GCC's straight-line
+# vectoriser: its packing of the scalar arithmetic costs more shuffles than
+# it saves (the same operations either way, so the same results; bundled
+# drive's updates 0.7 % and a point's total FSA 1.1 % fewer x86
+# instructions, docs/results.md §10.7).
+$(B)/src/planes.o $(B)/small/src/planes.o: CORE_OPT += -fno-tree-slp-vectorize
 $(B)/src/%.o: src/%.c $(CORE_HDR) | $(B)/src
 	$(CC) $(CPPFLAGS) $(CORE_CFLAGS) -c $< -o $@
 $(B)/ports/file/%.o: ports/file/%.c $(CORE_HDR) $(wildcard ports/file/*.h) | $(B)/ports/file

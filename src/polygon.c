@@ -359,33 +359,39 @@ double fsa_polygon_max_x(const fsa_polygon *p, int *found, int *vertex)
     return best >= 0 ? p->x[best] : 0.0;
 }
 
+/* A candidate w of a slice: the range so far widened to it (hit: one
+ * before it), in the order the slice meets them. */
+static void slice_take(double c, int *hit, double *mn, double *mx)
+{
+    if (!*hit || c < *mn) {
+        *mn = c;
+    }
+    if (!*hit || c > *mx) {
+        *mx = c;
+    }
+    *hit = 1;
+}
+
 /* Range of coordinate `w` over the polygon's intersection with the line
- * {v = v0}, where (v, w) is (x, u) or (u, x). Shared by the two slices. */
+ * {v = v0}, where (v, w) is (x, u) or (u, x). Shared by the two slices.
+ * Each vertex's offset v - v0 is computed once (as the edge's end, then
+ * as the next edge's start: the same value). */
 static int slice(const int n, const double *v, const double *w, double v0, double eps,
                  double *lo, double *hi)
 {
     int i, hit = 0;
-    double mn = 0.0, mx = 0.0;
+    double mn = 0.0, mx = 0.0, di = v[0] - v0;
     for (i = 0; i < n; ++i) {
-        int j = (i + 1) % n;
-        double cand[2];
-        int nc = 0, c;
-        if (fabs(v[i] - v0) <= eps) {
-            cand[nc++] = w[i];
+        int j = i + 1 < n ? i + 1 : 0;
+        double dj = v[j] - v0;
+        if (fabs(di) <= eps) {
+            slice_take(w[i], &hit, &mn, &mx);
         }
-        if ((v[i] - v0 > eps && v[j] - v0 < -eps) || (v[i] - v0 < -eps && v[j] - v0 > eps)) {
+        if ((di > eps && dj < -eps) || (di < -eps && dj > eps)) {
             double f = (v0 - v[i]) / (v[j] - v[i]);
-            cand[nc++] = w[i] + f * (w[j] - w[i]);
+            slice_take(w[i] + f * (w[j] - w[i]), &hit, &mn, &mx);
         }
-        for (c = 0; c < nc; ++c) {
-            if (!hit || cand[c] < mn) {
-                mn = cand[c];
-            }
-            if (!hit || cand[c] > mx) {
-                mx = cand[c];
-            }
-            hit = 1;
-        }
+        di = dj;
     }
     if (hit) {
         *lo = mn;
