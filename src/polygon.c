@@ -893,9 +893,42 @@ static fsa_status sort_row(env_rows *r, double a, double b, double c, int label,
  * m/s^2 outside a row. */
 #define ROWS_STEEP (0x1p26 * DBL_EPSILON)
 
-/* The box and the rows into r; FSA_E_ARG at a non-finite row. */
+/* The band's rows (slope, 1, -hi) and (-slope, -1, lo) into r as sort_row
+ * sorts them, bit for bit, with their one norm: where both are lines
+ * (slope > 0 not steep, |lo|, |hi| <= 1e11 so that neither is degenerate
+ * nor its cr beyond 1e250 slope) straight away, else by sort_row. */
+static fsa_status sort_band(env_rows *r, const fsa_rows_band *b, double eps, double a_min,
+                            double u_abs)
+{
+    double n = sqrt(1.0 + b->slope * b->slope), t, inv;
+    env_line *up, *lo;
+    if (!(b->slope >= 1e-40 && b->slope <= 1e100 && b->slope > a_min * n &&
+          fabs(b->lo) <= 1e11 && fabs(b->hi) <= 1e11)) {
+        return sort_row(r, b->slope, 1.0, -b->hi, FSA_LABEL_BOX, eps, a_min, u_abs) != FSA_OK ||
+                       sort_row(r, -b->slope, -1.0, b->lo, FSA_LABEL_BOX, eps, a_min, u_abs) !=
+                           FSA_OK
+                   ? FSA_E_ARG
+                   : FSA_OK;
+    }
+    t = eps * n;
+    inv = 1.0 / b->slope;
+    up = &r->line[r->n_up++];
+    lo = &r->line[FSA_POLY_ROWS_MAX + 1 - r->n_lo++];
+    up->alpha = (b->hi + t) * inv; /* sort_row's (-hi - t) (-1 / slope) */
+    up->beta = -inv;
+    up->label = FSA_LABEL_BOX;
+    lo->alpha = (t - b->lo) * inv; /* (lo - t) (1 / -slope) */
+    lo->beta = inv;
+    lo->label = FSA_LABEL_BOX;
+    return FSA_OK;
+}
+
+/* The box and the rows into r, and the band's two rows lo <= x + slope u
+ * <= hi if band is not NULL (fsa_polygon_rows_x_range: at most
+ * FSA_POLY_ROWS_MAX - 2 rows then); FSA_E_ARG at a non-finite row. */
 static fsa_status sort_rows(env_rows *r, double u_min, double u_max, double x_min, double x_max,
-                            const double *abc, const int *label, int m, double eps)
+                            const double *abc, const int *label, int m, double eps,
+                            const fsa_rows_band *band)
 {
     double u_abs = fabs(u_min) > fabs(u_max) ? fabs(u_min) : fabs(u_max);
     double x_abs = fabs(x_min) > fabs(x_max) ? fabs(x_min) : fabs(x_max);
@@ -920,6 +953,9 @@ static fsa_status sort_rows(env_rows *r, double u_min, double u_max, double x_mi
             return FSA_E_ARG;
         }
     }
+    if (band != NULL) {
+        return sort_band(r, band, eps, a_min, u_abs);
+    }
     return FSA_OK;
 }
 
@@ -937,7 +973,7 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
         !(eps >= 0.0 && eps <= ROWS_BOUND_MAX) || !box_ok(u_min, u_max, x_min, x_max) ||
         !(fabs(u_min) <= ROWS_BOUND_MAX && fabs(u_max) <= ROWS_BOUND_MAX &&
           fabs(x_min) <= ROWS_BOUND_MAX && fabs(x_max) <= ROWS_BOUND_MAX) ||
-        sort_rows(&r, u_min, u_max, x_min, x_max, abc, label, m, eps) != FSA_OK) {
+        sort_rows(&r, u_min, u_max, x_min, x_max, abc, label, m, eps, NULL) != FSA_OK) {
         return FSA_E_ARG;
     }
     if (r.empty || !(r.x_lo <= r.x_hi)) {
@@ -974,4 +1010,130 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
         }
         count = 0;
     }
+}
+
+/* ---- The x range of rows, no polygon (fsa_polygon_rows_x_range) -------- */
+
+/* The least of lines l[0 .. n) at x (of equal ones the first, or the first
+ * of the odd ones: gap_of takes any). Two running minima, over the even
+ * and the odd lines: two lines a step, and two chains of comparisons that
+ * do not wait on each other. */
+static inline const env_line *least_at(const env_line *l, int n, double x)
+{
+    int i, b0 = 0, b1 = 0;
+    double v0 = line_at(&l[0], x), v1 = v0;
+    for (i = 1; i + 1 < n; i += 2) {
+        double vi = line_at(&l[i], x), vj = line_at(&l[i + 1], x);
+        b1 = vi < v1 ? i : b1;
+        v1 = vi < v1 ? vi : v1;
+        b0 = vj < v0 ? i + 1 : b0;
+        v0 = vj < v0 ? vj : v0;
+    }
+    if (i < n) {
+        double vi = line_at(&l[i], x);
+        b1 = vi < v1 ? i : b1;
+        v1 = vi < v1 ? vi : v1;
+    }
+    return &l[v1 < v0 ? b1 : b0];
+}
+
+/* The gap G(x) = U(x) - L(x) of r's lines (U the least upper line, L the
+ * greatest lower one: the lower lines stored negated, G is the sum of the
+ * two sets' least lines) and the slope of a line that supports G at x
+ * (the sum of the two least lines there: concave G lies below it
+ * everywhere, whichever of equal lines a tie takes). */
+static double gap_of(const env_rows *r, double x, double *slope)
+{
+    const env_line *a = least_at(r->line, r->n_up, x);
+    const env_line *b = least_at(lower_lines(r), r->n_lo, x);
+    *slope = a->beta + b->beta;
+    return line_at(a, x) + line_at(b, x);
+}
+
+/* Where to start the search for the end on side dir from a guess x (a
+ * neighbour's end): outside the range (G < 0, rising inward) it is a
+ * start; inside (G >= 0) one Newton step outward goes past the end (the
+ * supporting line lies above G), unless that line does not fall outward.
+ * Otherwise the bound, r->x_lo or r->x_hi. */
+static double gap_start(const env_rows *r, int dir, double x)
+{
+    double bound = dir > 0 ? r->x_lo : r->x_hi, slope, g, y;
+    if (!(x > r->x_lo && x < r->x_hi)) {
+        return bound;
+    }
+    g = gap_of(r, x, &slope);
+    if (g < 0.0) {
+        return dir * slope > 0.0 ? x : bound;
+    }
+    if (!(dir * slope > 0.0)) {
+        return bound;
+    }
+    y = x - g / slope;
+    return dir > 0 ? (y > r->x_lo ? y : bound) : (y < r->x_hi ? y : bound);
+}
+
+/* One end of the x range where G >= 0 on side dir (+1: the lowest x,
+ * searched up from x; -1: the highest, down from it), x at or outside the
+ * end (gap_start). Newton's steps on G: each goes to the root of the
+ * line supporting G at x (gap_of), which lies above G, so the root is at
+ * or before the end; the steps are monotone, and each leaves the pieces
+ * of G it started on (at most one a line of either set, and one more
+ * where a tie at a breakpoint took the other side's line). Where that
+ * line does not rise inward, G < 0 all the way in (G lies below it). A
+ * step that does not move is the end within rounding. Returns 0 where G <
+ * 0 from x over the whole range (or, never in exact arithmetic, the steps
+ * run out: no range is then the safe answer). */
+static int gap_end(const env_rows *r, int dir, double x, double *x_end)
+{
+    int it;
+    for (it = 0; it <= 2 * (r->n_up + r->n_lo); ++it) {
+        double slope, g = gap_of(r, x, &slope), y;
+        if (g >= 0.0) {
+            *x_end = x;
+            return 1;
+        }
+        if (!(dir * slope > 0.0)) {
+            return 0; /* G falls toward the range: < 0 all over it */
+        }
+        y = x - g / slope;
+        if (dir > 0 ? !(y > x) : !(y < x)) {
+            *x_end = x; /* the end within x's rounding */
+            return 1;
+        }
+        if (dir > 0 ? y > r->x_hi : y < r->x_lo) {
+            return 0;
+        }
+        x = y;
+    }
+    return 0;
+}
+
+fsa_status fsa_polygon_rows_x_range(double u_min, double u_max, double x_min, double x_max,
+                                    const double *abc, int m, double eps,
+                                    const fsa_rows_band *band, double *x_lo, double *x_hi)
+{
+    env_rows r;
+    double lo, hi, lo_guess, hi_guess;
+    if (x_lo == NULL || x_hi == NULL || (abc == NULL && m > 0) || m < 0 ||
+        m > FSA_POLY_ROWS_MAX - (band != NULL ? 2 : 0) || !(eps >= 0.0 && eps <= ROWS_BOUND_MAX) ||
+        !box_ok(u_min, u_max, x_min, x_max) ||
+        !(fabs(u_min) <= ROWS_BOUND_MAX && fabs(u_max) <= ROWS_BOUND_MAX &&
+          fabs(x_min) <= ROWS_BOUND_MAX && fabs(x_max) <= ROWS_BOUND_MAX) ||
+        sort_rows(&r, u_min, u_max, x_min, x_max, abc, NULL, m, eps, band) != FSA_OK) {
+        return FSA_E_ARG;
+    }
+    lo_guess = *x_lo;
+    hi_guess = *x_hi;
+    *x_lo = 1.0;
+    *x_hi = 0.0;
+    if (r.empty || !(r.x_lo <= r.x_hi)) {
+        return FSA_OK;
+    }
+    if (!gap_end(&r, 1, gap_start(&r, 1, lo_guess), &lo) ||
+        !gap_end(&r, -1, gap_start(&r, -1, hi_guess), &hi)) {
+        return FSA_OK;
+    }
+    *x_lo = lo;
+    *x_hi = hi > lo ? hi : lo; /* concave gap, rounding: the range is one x */
+    return FSA_OK;
 }

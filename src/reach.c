@@ -61,13 +61,14 @@ static int band_extent(const fsa_polygon *p, double slope, double tol, fsa_inter
 }
 
 /* Where the pass reads the window: the caller's callbacks with arc
- * lengths (in) or with steps (steps), or arrays omega[k], s[k] read in
- * place (both NULL). */
+ * lengths (in) or with steps (steps), arrays omega[k], s[k] read in place
+ * (both NULL), or raw rows (rows: no polygon at all). */
 typedef struct window_src {
     const fsa_reach_input *in;
     const fsa_reach_steps *steps;
     const fsa_polygon *omega;
     const double *s;
+    const fsa_reach_rows *rows;
 } window_src;
 
 static window_src source(const fsa_reach_input *in, const fsa_reach_steps *steps,
@@ -78,6 +79,7 @@ static window_src source(const fsa_reach_input *in, const fsa_reach_steps *steps
     w.steps = steps;
     w.omega = omega;
     w.s = s;
+    w.rows = NULL;
     return w;
 }
 
@@ -98,8 +100,44 @@ static const fsa_polygon *src_polygon(const window_src *w, int k, fsa_polygon *b
 /* Arc length s_k (sources with arc lengths). */
 static double src_s(const window_src *w, int k)
 {
-    return w->in != NULL ? w->in->s(w->in->ctx, k) : w->s[k];
+    return w->in != NULL ? w->in->s(w->in->ctx, k) : (w->rows != NULL ? w->rows->s[k] : w->s[k]);
 }
+
+/* K_k of point k's raw rows: the x range of its rows and the band's two
+ * (next.lo <= x + slope u <= next.hi as rows relaxed by the rows' eps,
+ * which is band_extent's tol for eps = EPS), sd^2 >= 0 as band_extent
+ * clamps it. 1, or 0 if empty; -1 for rows fsa_polygon_rows_x_range does
+ * not take (a non-finite one, a bad box or eps; at most FSA_POLY_ROWS_MAX
+ * - 2 rows a point: fsa_reach_profile_rows checks). */
+static int rows_extent(const fsa_reach_rows *r, int k, double slope, fsa_interval next,
+                       fsa_interval *out)
+{
+    fsa_rows_band band;
+    band.slope = slope;
+    band.lo = next.lo;
+    band.hi = next.hi;
+    out->lo = next.lo; /* the guesses: K_{k+1}'s ends */
+    out->hi = next.hi;
+    if (fsa_polygon_rows_x_range(r->u_min, r->u_max, r->x_min, r->x_max, &r->abc[3 * r->first[k]],
+                                 r->first[k + 1] - r->first[k], r->eps, &band, &out->lo,
+                                 &out->hi) != FSA_OK) {
+        return -1;
+    }
+    out->lo = out->lo < 0.0 ? 0.0 : out->lo;
+    return out->lo <= out->hi;
+}
+
+/* K_k from the source's point k and K_{k+1} (the band): 1, 0 if empty, -1
+ * for rows that cannot be taken. */
+static int step_extent(const window_src *w, int k, fsa_polygon *buf, double slope, double tol,
+                       fsa_interval next, fsa_interval *out)
+{
+    if (w->rows != NULL) {
+        return rows_extent(w->rows, k, slope, next, out);
+    }
+    return band_extent(src_polygon(w, k, buf), slope, tol, next, out);
+}
+
 
 /* The bits, not the values: a kept K must be the one the step computes
  * (a -0 for a +0 would not be). */
@@ -138,7 +176,6 @@ static fsa_status pass(const window_src *w, int n, double x_end, int restart, fs
     for (k = n - 1; k >= 0; --k) {
         fsa_interval next, kept = {0.0, 0.0};
         double slope = 2.0 * 0.0, ds = 0.0;
-        const fsa_polygon *p;
         if (w->steps == NULL) {
             s_k = src_s(w, k);
         }
@@ -156,14 +193,17 @@ static fsa_status pass(const window_src *w, int n, double x_end, int restart, fs
         if (k >= kept_lo && k < kept_hi) {
             kept = K[k];
         }
-        p = src_polygon(w, k, &buf);
         if (!(slope == slope_tol)) { /* a uniform grid: once */
             slope_tol = slope;
             tol = EPS * sqrt(1.0 + slope * slope);
         }
         o->steps++;
         s_next = s_k;
-        if (!band_extent(p, slope, tol, next, &K[k])) {
+        int in = step_extent(w, k, &buf, slope, tol, next, &K[k]);
+        if (in < 0) {
+            return FSA_E_ARG;
+        }
+        if (!in) {
             K[k].lo = 1.0;
             K[k].hi = 0.0;
             if (!restart) {
@@ -217,6 +257,29 @@ fsa_status fsa_reach_profile_arrays(const fsa_polygon *omega, const double *s, i
         return FSA_E_ARG;
     }
     w = source(NULL, NULL, omega, s);
+    return profile(&w, n, x_end, K, n_kept);
+}
+
+fsa_status fsa_reach_profile_rows(const fsa_reach_rows *rows, int n, double x_end,
+                                  fsa_interval *K, int *n_kept)
+{
+    window_src w;
+    int k;
+    if (n_kept != NULL) {
+        *n_kept = n;
+    }
+    if (rows == NULL || rows->abc == NULL || rows->first == NULL || rows->s == NULL ||
+        K == NULL || n < 1 || !(x_end >= 0.0) || !isfinite(x_end)) {
+        return FSA_E_ARG;
+    }
+    for (k = 0; k < n; ++k) {
+        int m = rows->first[k + 1] - rows->first[k];
+        if (m < 0 || m > FSA_POLY_ROWS_MAX - 2) {
+            return FSA_E_ARG;
+        }
+    }
+    w = source(NULL, NULL, NULL, NULL);
+    w.rows = rows;
     return profile(&w, n, x_end, K, n_kept);
 }
 

@@ -3,7 +3,10 @@
  * property that holds it to the row-by-row clip (fsa_polygon_clip_all,
  * itself held to the frozen reference clip by test_geometry): the same set
  * within eps per row, every edge on its own row's line, every vertex
- * feasible, convex and counter-clockwise, and the same controllable sets. */
+ * feasible, convex and counter-clockwise, and the same controllable sets.
+ * Then the rows' x range without the polygon (fsa_polygon_rows_x_range)
+ * and the controllable sets straight from rows (fsa_reach_profile_rows):
+ * closed forms, and both held to the polygons' x extent and pass. */
 #include "support.h"
 
 #include <string.h>
@@ -550,6 +553,303 @@ static void test_rows_parallel_end(void **state)
     }
 }
 
+/* ---- The x range of rows, no polygon (fsa_polygon_rows_x_range) -------- */
+
+/* range of rows with no guess; asserts FSA_OK */
+static void x_range(const double b[4], const double *abc, int m, double *lo, double *hi)
+{
+    *lo = NAN;
+    *hi = NAN;
+    assert_int_equal(fsa_polygon_rows_x_range(b[0], b[1], b[2], b[3], abc, m, EPS, NULL, lo, hi), FSA_OK);
+}
+
+/* Closed forms: the box; u <= 4 - x / 2 against u >= -2 + x / 4 (their
+ * gap 6 - 3x/4 closes at x = 8); x bounds; rows that leave nothing; every
+ * guess (none, inside, outside, at an end) the same range. */
+static void test_rows_x_range_closed_forms(void **state)
+{
+    const double b[4] = {-100.0, 100.0, 0.0, 100.0};
+    /* u + x/2 - 4 <= 0 and -u + x/4 - 2 <= 0 */
+    const double wedge[6] = {1.0, 0.5, -4.0, -1.0, 0.25, -2.0};
+    /* x <= 5 and x >= 1 */
+    const double xb[6] = {0.0, 1.0, -5.0, 0.0, -1.0, 1.0};
+    /* u <= -1 and u >= 1 */
+    const double none[6] = {1.0, 0.0, 1.0, -1.0, 0.0, 1.0};
+    const double guesses[6] = {NAN, -5.0, 0.0, 3.0, 8.0, 50.0};
+    double lo, hi;
+    int g, h;
+    (void)state;
+    x_range(b, NULL, 0, &lo, &hi);
+    assert_true(lo == 0.0 && hi == 100.0);
+    for (g = 0; g < 6; ++g) {
+        for (h = 0; h < 6; ++h) {
+            double tol = 1e-8; /* eps relaxes each line by eps |(a, b)| / |a| */
+            lo = guesses[g];
+            hi = guesses[h];
+            assert_int_equal(fsa_polygon_rows_x_range(b[0], b[1], b[2], b[3], wedge, 2, EPS, NULL,
+                                                      &lo, &hi), FSA_OK);
+            assert_true(lo == 0.0);
+            assert_true(fabs(hi - 8.0) <= tol);
+        }
+    }
+    x_range(b, xb, 2, &lo, &hi);
+    assert_true(fabs(lo - 1.0) <= 1e-8 && fabs(hi - 5.0) <= 1e-8);
+    x_range(b, none, 2, &lo, &hi);
+    assert_true(lo > hi);
+    /* a band 2 <= x + 4 u <= 6 (u <= 3/2 - x/4, u >= 1/2 - x/4): at x = 0
+     * 3/2 >= 1/2, and from x = 5 on the gap 3/2 - x/4 - (-2 + x/4) closes
+     * at x = 7: [0, 7], the same as with the two rows appended */
+    {
+        const fsa_rows_band band = {4.0, 2.0, 6.0};
+        const double rows[12] = {1.0, 0.5, -4.0, -1.0, 0.25, -2.0, 4.0, 1.0, -6.0, -4.0, -1.0, 2.0};
+        double lo2, hi2;
+        lo = hi = NAN;
+        assert_int_equal(fsa_polygon_rows_x_range(b[0], b[1], b[2], b[3], wedge, 2, EPS, &band,
+                                                  &lo, &hi), FSA_OK);
+        x_range(b, rows, 4, &lo2, &hi2);
+        assert_true(lo == 0.0 && fabs(hi - 7.0) <= 1e-7);
+        assert_true(lo == lo2 && hi == hi2);
+    }
+    /* and the wedge beyond the box: x >= 10 leaves nothing */
+    {
+        const double more[9] = {1.0, 0.5, -4.0, -1.0, 0.25, -2.0, 0.0, -1.0, 10.0};
+        x_range(b, more, 3, &lo, &hi);
+        assert_true(lo > hi);
+    }
+}
+
+static void test_rows_x_range_errors(void **state)
+{
+    const double row[3 * FSA_POLY_ROWS_MAX] = {1.0, 0.0, -1.0}, bad[3] = {NAN, 0.0, 0.0};
+    const fsa_rows_band band = {1.0, 0.0, 1.0}, nan_band = {NAN, 0.0, 1.0};
+    double lo = 7.0, hi = 9.0;
+    (void)state;
+    assert_int_equal(fsa_polygon_rows_x_range(-1, 1, 0, 1, row, 1, EPS, NULL, NULL, &hi), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_rows_x_range(-1, 1, 0, 1, NULL, 1, EPS, NULL, &lo, &hi), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_rows_x_range(-1, 1, 0, 1, row, -1, EPS, NULL, &lo, &hi), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_rows_x_range(-1, 1, 0, 1, row, FSA_POLY_ROWS_MAX + 1, EPS, NULL,
+                                              &lo, &hi), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_rows_x_range(-1, 1, 0, 1, row, FSA_POLY_ROWS_MAX - 1, EPS, &band,
+                                              &lo, &hi), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_rows_x_range(-1, 1, 0, 1, row, 1, EPS, &nan_band, &lo, &hi),
+                     FSA_E_ARG);
+    assert_int_equal(fsa_polygon_rows_x_range(1, -1, 0, 1, row, 1, EPS, NULL, &lo, &hi), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_rows_x_range(-1, 1, 0, 1, row, 1, -1.0, NULL, &lo, &hi), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_rows_x_range(-1, 1, 0, 1, bad, 1, EPS, NULL, &lo, &hi), FSA_E_ARG);
+    assert_true(lo == 7.0 && hi == 9.0); /* untouched */
+}
+
+/* Held to the polygon: on random problems the range is the x extent of
+ * fsa_polygon_from_rows' polygon (empty where it is, but for slivers under
+ * eps), from any guess. */
+static void test_rows_x_range_matches_polygon(void **state)
+{
+    int trial, nonempty = 0, fails = 0, guessed = 0;
+    (void)state;
+    for (trial = 0; trial < 3000; ++trial) {
+        double b[4], abc[3 * 40], lo, hi, plo = INFINITY, phi = -INFINITY, tol;
+        fsa_polygon p;
+        int m, i, g;
+        b[0] = -(1.0 + 999.0 * rows_uniform());
+        b[1] = -b[0] * (0.2 + rows_uniform());
+        b[2] = 0.0;
+        b[3] = 1.0 + 1e4 * rows_uniform();
+        tol = 1e-9 * (1.0 + b[3]);
+        m = random_rows(b, abc);
+        assert_int_equal(fsa_polygon_from_rows(&p, b[0], b[1], b[2], b[3], abc, NULL, m, EPS),
+                         FSA_OK);
+        for (i = 0; i < p.n; ++i) {
+            plo = p.x[i] < plo ? p.x[i] : plo;
+            phi = p.x[i] > phi ? p.x[i] : phi;
+        }
+        x_range(b, abc, m, &lo, &hi);
+        if (p.n == 0 || lo > hi) {
+            /* only a sliver under eps may be empty on one side */
+            fails += p.n > 0 ? polygon_diameter(&p) > 1e-6 * (1.0 + b[3] - b[0]) : (lo <= hi && hi - lo > tol);
+            continue;
+        }
+        nonempty++;
+        fails += fabs(lo - plo) > tol || fabs(hi - phi) > tol;
+        for (g = 0; g < 4; ++g) { /* guesses anywhere give the same ends */
+            double glo = b[3] * (1.2 * rows_uniform() - 0.1), ghi = b[3] * (1.2 * rows_uniform() - 0.1);
+            assert_int_equal(fsa_polygon_rows_x_range(b[0], b[1], b[2], b[3], abc, m, EPS, NULL,
+                                                      &glo, &ghi), FSA_OK);
+            fails += !(fabs(glo - lo) <= tol && fabs(ghi - hi) <= tol);
+            guessed++;
+        }
+    }
+    print_message("rows x range vs polygons: 3000 problems, %d non-empty, %d guesses, %d failed\n",
+                  nonempty, guessed, fails);
+    assert_true(nonempty > 1000);
+    assert_int_equal(fails, 0);
+}
+
+/* ---- Controllable sets straight from rows (fsa_reach_profile_rows) ------ */
+
+/* Braking D, accelerating A, top speed V on a uniform grid, rest at the
+ * end: K_k = [0, min(V^2, 2 D (s_end - s_k))], exactly as the bang-bang
+ * closed form; an impassable point (0 u + 0 x + 1 <= 0) restarts the pass
+ * before it with rest there. */
+static void test_reach_rows_braking(void **state)
+{
+    enum { N = 41 };
+    const double D = 3.0, A = 2.0, V = 5.0, ds = 0.25;
+    double abc[3 * 3 * N], s[N];
+    int first[N + 1], k, kept = -1;
+    fsa_interval K[N];
+    fsa_reach_rows r;
+    (void)state;
+    for (k = 0; k < N; ++k) {
+        double *row = &abc[9 * k];
+        row[0] = -1.0; row[1] = 0.0; row[2] = -D;     /* -u - D <= 0 */
+        row[3] = 1.0;  row[4] = 0.0; row[5] = -A;     /* u - A <= 0 */
+        row[6] = 0.0;  row[7] = 1.0; row[8] = -V * V; /* x - V^2 <= 0 */
+        first[k] = 3 * k;
+        s[k] = ds * k;
+    }
+    first[N] = 3 * N;
+    r.abc = abc;
+    r.first = first;
+    r.s = s;
+    r.u_min = -100.0;
+    r.u_max = 100.0;
+    r.x_min = 0.0;
+    r.x_max = 1e4;
+    r.eps = EPS;
+    assert_int_equal(fsa_reach_profile_rows(&r, N, 0.0, K, &kept), FSA_OK);
+    assert_int_equal(kept, N);
+    for (k = 0; k < N; ++k) {
+        double want = 2.0 * D * (s[N - 1] - s[k]);
+        want = want < V * V ? want : V * V;
+        assert_true(K[k].lo == 0.0);
+        assert_true(fabs(K[k].hi - want) <= 1e-7 * (1.0 + want));
+    }
+    /* point 30 impassable: the window the vehicle sees ends before it */
+    abc[9 * 30 + 6] = 0.0;
+    abc[9 * 30 + 7] = 0.0;
+    abc[9 * 30 + 8] = 1.0;
+    assert_int_equal(fsa_reach_profile_rows(&r, N, 0.0, K, &kept), FSA_OK);
+    assert_int_equal(kept, 30);
+    assert_true(K[30].lo > K[30].hi);
+    for (k = 0; k < 30; ++k) {
+        double want = 2.0 * D * (s[29] - s[k]);
+        want = want < V * V ? want : V * V;
+        assert_true(fabs(K[k].hi - want) <= 1e-7 * (1.0 + want));
+    }
+}
+
+static void test_reach_rows_errors(void **state)
+{
+    double abc[3 * FSA_POLY_ROWS_MAX] = {0}, s[2] = {0.0, 1.0};
+    int first[3] = {0, 1, 2}, kept = 5;
+    fsa_interval K[2];
+    fsa_reach_rows r;
+    (void)state;
+    abc[0] = 1.0;
+    abc[3] = 1.0;
+    r.abc = abc;
+    r.first = first;
+    r.s = s;
+    r.u_min = -1.0;
+    r.u_max = 1.0;
+    r.x_min = 0.0;
+    r.x_max = 10.0;
+    r.eps = EPS;
+    assert_int_equal(fsa_reach_profile_rows(NULL, 2, 0.0, K, &kept), FSA_E_ARG);
+    assert_int_equal(fsa_reach_profile_rows(&r, 0, 0.0, K, &kept), FSA_E_ARG);
+    assert_int_equal(fsa_reach_profile_rows(&r, 2, -1.0, K, &kept), FSA_E_ARG);
+    assert_int_equal(fsa_reach_profile_rows(&r, 2, 0.0, NULL, &kept), FSA_E_ARG);
+    first[2] = 1 + FSA_POLY_ROWS_MAX - 1; /* point 1: more than FSA_POLY_ROWS_MAX - 2 rows */
+    assert_int_equal(fsa_reach_profile_rows(&r, 2, 0.0, K, &kept), FSA_E_ARG);
+    first[2] = 2;
+    s[1] = 0.0; /* not increasing */
+    assert_int_equal(fsa_reach_profile_rows(&r, 2, 0.0, K, &kept), FSA_E_ARG);
+    s[1] = 1.0;
+    abc[4] = INFINITY; /* a non-finite row */
+    assert_int_equal(fsa_reach_profile_rows(&r, 2, 0.0, K, &kept), FSA_E_ARG);
+    abc[4] = 0.0;
+    assert_int_equal(fsa_reach_profile_rows(&r, 2, 0.0, K, &kept), FSA_OK);
+    assert_int_equal(kept, 2);
+}
+
+/* Rows of a point a vehicle can stand at and drive through: 0 .. 24 rows
+ * in random directions at any scale, each keeping the segment u = 0, 0 <=
+ * x <= X (X random, up to b's x bound) inside, at a random distance; one
+ * point in fifty also gets 0 u + 0 x + 1 <= 0 (impassable). */
+static int window_rows(const double b[4], double *abc)
+{
+    int m = (int)(rows_uniform() * 25.0), i;
+    double X = b[3] * rows_uniform(), spread = 0.3 * hypot(b[1] - b[0], b[3] - b[2]);
+    for (i = 0; i < m; ++i) {
+        double t = 2.0 * M_PI * rows_uniform(), a = cos(t), bb = sin(t);
+        double scale = pow(10.0, 12.0 * rows_uniform() - 6.0);
+        double c = -(bb > 0.0 ? bb * X : 0.0) - spread * pow(rows_uniform(), 3.0);
+        abc[3 * i] = a * scale;
+        abc[3 * i + 1] = bb * scale;
+        abc[3 * i + 2] = c * scale;
+    }
+    if (rows_uniform() < 0.02) {
+        abc[3 * m] = 0.0;
+        abc[3 * m + 1] = 0.0;
+        abc[3 * m + 2] = 1.0;
+        m++;
+    }
+    return m;
+}
+
+/* Held to the polygons' pass: random windows of 60 points (random_rows'
+ * problems, and window_rows', mostly passable), give the same restarts and
+ * the same sets (fsa_reach_profile_arrays over fsa_polygon_from_rows'
+ * polygons). */
+static void test_reach_rows_same_sets(void **state)
+{
+    static fsa_polygon a[60];
+    static double abc[60 * 3 * 40];
+    double s[60];
+    int first[61], w, k, kept_a, kept_r, restarts = 0, sets = 0, open = 0;
+    (void)state;
+    for (w = 0; w < 60; ++w) {
+        fsa_interval Ka[60], Kr[60];
+        const double b[4] = {-20.0, 20.0, 0.0, 400.0};
+        fsa_reach_rows r;
+        first[0] = 0;
+        for (k = 0; k < 60; ++k) {
+            int m = w % 2 == 0 ? random_rows(b, &abc[3 * first[k]])
+                               : window_rows(b, &abc[3 * first[k]]);
+            assert_int_equal(fsa_polygon_from_rows(&a[k], b[0], b[1], b[2], b[3],
+                                                   &abc[3 * first[k]], NULL, m, EPS), FSA_OK);
+            first[k + 1] = first[k] + m;
+            s[k] = 0.25 * k + (w % 3 == 2 ? 0.1 * rows_uniform() : 0.0);
+            sets += a[k].n > 0;
+        }
+        r.abc = abc;
+        r.first = first;
+        r.s = s;
+        r.u_min = b[0];
+        r.u_max = b[1];
+        r.x_min = b[2];
+        r.x_max = b[3];
+        r.eps = EPS;
+        assert_int_equal(fsa_reach_profile_arrays(a, s, 60, 0.0, Ka, &kept_a), FSA_OK);
+        assert_int_equal(fsa_reach_profile_rows(&r, 60, 0.0, Kr, &kept_r), FSA_OK);
+        assert_int_equal(kept_a, kept_r);
+        restarts += kept_a < 60;
+        for (k = 0; k < 60; ++k) {
+            int ea = Ka[k].lo > Ka[k].hi, er = Kr[k].lo > Kr[k].hi;
+            assert_int_equal(ea, er);
+            if (!ea) {
+                open += Ka[k].hi > 1e-3;
+                assert_true(fabs(Ka[k].lo - Kr[k].lo) <= 1e-6 * (1.0 + fabs(Ka[k].lo)));
+                assert_true(fabs(Ka[k].hi - Kr[k].hi) <= 1e-6 * (1.0 + fabs(Ka[k].hi)));
+            }
+        }
+    }
+    print_message("rows pass vs polygons' pass: 60 windows of 60 points (%d non-empty polygons), "
+                  "%d with restarts, %d sets above sd^2 = 1e-3\n", sets, restarts, open);
+    assert_true(restarts > 30 && restarts < 58); /* the draw exercises the restarts */
+    assert_true(open > 1000);                  /* and sets that are not rest alone */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -569,6 +869,12 @@ int main(void)
         cmocka_unit_test(test_rows_bound_limit),
         cmocka_unit_test(test_rows_steep_rows),
         cmocka_unit_test(test_rows_parallel_end),
+        cmocka_unit_test(test_rows_x_range_closed_forms),
+        cmocka_unit_test(test_rows_x_range_errors),
+        cmocka_unit_test(test_rows_x_range_matches_polygon),
+        cmocka_unit_test(test_reach_rows_braking),
+        cmocka_unit_test(test_reach_rows_errors),
+        cmocka_unit_test(test_reach_rows_same_sets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -113,3 +113,17 @@ fsa_status csv_pass_callbacks(const csv_window *w, fsa_interval *K, int *kept)
 {
     return fsa_reach_profile(&w->in, w->c->n_points, 0.0, K, kept);
 }
+
+fsa_status csv_pass_rows(const fsa_constraints *c, fsa_interval *K, int *kept)
+{
+    fsa_reach_rows r;
+    r.abc = c->abc;
+    r.first = c->first;
+    r.s = c->s;
+    r.u_min = -CSV_BOX_U;
+    r.u_max = CSV_BOX_U;
+    r.x_min = 0.0;
+    r.x_max = CSV_BOX_X;
+    r.eps = CSV_EPS;
+    return fsa_reach_profile_rows(&r, c->n_points, 0.0, K, kept);
+}

@@ -54,6 +54,14 @@ int csv_build_clips(const csv_window *w);
  * impassable one. */
 fsa_status csv_pass(const csv_window *w, fsa_interval *K, int *kept);
 
+/* The same sets straight from the rows, no polygon built
+ * (fsa_reach_profile_rows: each K_k the x range of its rows and K_{k+1}'s
+ * band, by Newton's steps on the envelopes' gap): within rounding of
+ * csv_pass's after csv_build (fsa-bench checks). FSA_E_ARG where a point
+ * has more than FSA_POLY_ROWS_MAX - 2 rows (then use csv_build +
+ * csv_pass). */
+fsa_status csv_pass_rows(const fsa_constraints *c, fsa_interval *K, int *kept);
+
 /* The same through the callbacks (fsa_reach_profile, the governor's way):
  * the same sets bit for bit (fsa-bench checks). */
 fsa_status csv_pass_callbacks(const csv_window *w, fsa_interval *K, int *kept);

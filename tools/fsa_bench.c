@@ -487,7 +487,11 @@ typedef struct csv_figs {
     stats clip_pass;      /* half-planes -> polygons (clips) -> pass, ns */
     stats clip;           /* the polygons alone (csv_build: fsa_polygon_from_rows), ns */
     stats clip_base;      /* the same polygons clipped row by row (csv_build_clips), ns */
+    stats rows_pass;      /* half-planes -> sets straight from the rows (csv_pass_rows), ns;
+                             all 0 when a point has too many rows for it (rows_ok 0) */
+    int rows_ok;
     double set_diff;      /* largest |K - K_base| / (1 + |K|) over both ends, every point */
+    double rows_diff;     /* the same for the rows route's sets against the polygons' */
     int kept;
     double cap;           /* sqrt(K_0.hi) */
 } csv_figs;
@@ -510,13 +514,14 @@ static double sets_diff(const fsa_interval *K, int kept, const fsa_interval *K2,
     return worst;
 }
 
-/* The sets of the polygons in w three ways: the pass over arrays, the
- * callbacks' pass (the governor's; bit for bit the same, checked), and
- * over the baseline's polygons base (within CSV_EPS: f->set_diff). 0, or 1
- * with a message. */
+/* The sets of the polygons in w four ways: the pass over arrays, the
+ * callbacks' pass (the governor's; bit for bit the same, checked), over
+ * the baseline's polygons base (within CSV_EPS: f->set_diff) and straight
+ * from the rows (f->rows_diff; f->rows_ok 0 where a point has more rows
+ * than csv_pass_rows takes). 0, or 1 with a message. */
 static int csv_check(const csv_window *w, const csv_window *base, fsa_interval *K, csv_figs *f)
 {
-    int n = w->c->n_points, kept2 = -1, kept3 = -1, same;
+    int n = w->c->n_points, kept2 = -1, kept3 = -1, kept4 = -1, same;
     fsa_interval *K2 = malloc((size_t)n * sizeof *K2), *K3 = malloc((size_t)n * sizeof *K3);
     if (K2 == NULL || K3 == NULL) {
         fprintf(stderr, "fsa-bench: out of memory\n");
@@ -529,6 +534,8 @@ static int csv_check(const csv_window *w, const csv_window *base, fsa_interval *
     (void)csv_pass(base, K3, &kept3);
     same = kept2 == f->kept && memcmp(K, K2, (size_t)n * sizeof *K) == 0;
     f->set_diff = sets_diff(K, f->kept, K3, kept3);
+    f->rows_ok = csv_pass_rows(w->c, K3, &kept4) == FSA_OK;
+    f->rows_diff = f->rows_ok ? sets_diff(K, f->kept, K3, kept4) : 0.0;
     free(K2);
     free(K3);
     if (!same) {
@@ -538,6 +545,11 @@ static int csv_check(const csv_window *w, const csv_window *base, fsa_interval *
     if (!(f->set_diff <= 1e-6)) {
         fprintf(stderr, "fsa-bench: the envelopes' sets and the clips' differ by %g (relative)\n",
                 f->set_diff);
+        return 1;
+    }
+    if (!(f->rows_diff <= 1e-6)) {
+        fprintf(stderr, "fsa-bench: the sets from the rows and the polygons' differ by %g "
+                        "(relative)\n", f->rows_diff);
         return 1;
     }
     return 0;
@@ -551,7 +563,7 @@ static int csv_check(const csv_window *w, const csv_window *base, fsa_interval *
 static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K, int reps,
                     csv_figs *f)
 {
-    static double t[4][MAX_REPS];
+    static double t[5][MAX_REPS];
     csv_window w, base;
     fsa_polygon *poly_base = malloc((size_t)c->n_points * sizeof *poly_base);
     int r, rc;
@@ -565,7 +577,7 @@ static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K
     rc = rc != 0 ? rc : csv_build_clips(&base);
     rc = rc != 0 ? rc : csv_check(&w, &base, K, f);
     for (r = 0; r < reps && rc == 0; ++r) {
-        double t0 = now_ns(), t1, t2, t3, t4;
+        double t0 = now_ns(), t1, t2, t3, t4, t5;
         (void)csv_pass(&w, K, &f->kept);
         t1 = now_ns();
         (void)csv_build(&w);
@@ -574,10 +586,16 @@ static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K
         t3 = now_ns();
         (void)csv_build_clips(&base);
         t4 = now_ns();
+        if (f->rows_ok) {
+            int kept_rows;
+            (void)csv_pass_rows(c, K, &kept_rows);
+        }
+        t5 = now_ns();
         t[0][r] = t1 - t0;
         t[1][r] = t3 - t1;
         t[2][r] = t2 - t1;
         t[3][r] = t4 - t3;
+        t[4][r] = t5 - t4;
         sink += K[0].hi + poly_base[0].u[0];
     }
     free(poly_base);
@@ -588,6 +606,7 @@ static int csv_time(const fsa_constraints *c, fsa_polygon *poly, fsa_interval *K
     f->clip_pass = stats_of(t[1], reps);
     f->clip = stats_of(t[2], reps);
     f->clip_base = stats_of(t[3], reps);
+    f->rows_pass = stats_of(t[4], reps);
     f->cap = K[0].lo <= K[0].hi && K[0].hi > 0.0 ? sqrt(K[0].hi) : 0.0;
     return 0;
 }
@@ -645,10 +664,17 @@ static int run_constraints(const char *file, const char *profile, int json, int 
         json_stats("pass_us", f.pass, 1e-3);
         printf(", ");
         json_stats("clip_pass_us", f.clip_pass, 1e-3);
+        printf(", ");
+        if (f.rows_ok) {
+            json_stats("rows_pass_us", f.rows_pass, 1e-3);
+        } else {
+            printf("\"rows_pass_us\": null");
+        }
         printf(", \"clip_ns_per_halfplane\": %.6g, \"clip_baseline_ns_per_halfplane\": %.6g, "
-               "\"clip_speedup\": %.6g, \"sets_vs_baseline\": %.3g}\n",
+               "\"clip_speedup\": %.6g, \"sets_vs_baseline\": %.3g, \"sets_rows_vs_polygons\": "
+               "%.3g}\n",
                f.clip.med / c.n_rows, f.clip_base.med / c.n_rows, f.clip_base.med / f.clip.med,
-               f.set_diff);
+               f.set_diff, f.rows_diff);
     } else {
         printf("constraints: %s: %d points (s %.6g .. %.6g m), %d half-planes\n", file, c.n_points,
                c.s[0], c.s[c.n_points - 1], c.n_rows);
@@ -665,11 +691,19 @@ static int run_constraints(const char *file, const char *profile, int json, int 
                f.clip_pass.med * 1e-3, f.clip_pass.p99 * 1e-3, f.clip_pass.max * 1e-3);
         printf("  backward pass alone    %9.2f %8.2f %8.2f   (fsa_reach_profile, %.1f ns/point)\n",
                f.pass.med * 1e-3, f.pass.p99 * 1e-3, f.pass.max * 1e-3, f.pass.med / c.n_points);
+        if (f.rows_ok) {
+            printf("  sets from the rows     %9.2f %8.2f %8.2f   (fsa_reach_profile_rows: no polygon)\n",
+                   f.rows_pass.med * 1e-3, f.rows_pass.p99 * 1e-3, f.rows_pass.max * 1e-3);
+        } else {
+            printf("  sets from the rows     (a point has more than %d rows: not taken)\n",
+                   FSA_POLY_ROWS_MAX - 2);
+        }
         printf("  polygons: %.1f ns per half-plane (fsa_polygon_from_rows), against %.1f clipped\n"
                "    row by row (fsa_halfplane_make + fsa_polygon_clip_all, the baseline): %.2fx;\n"
-               "    the two routes' sets differ by at most %.2g (relative)\n",
+               "    the two routes' sets differ by at most %.2g (relative); the rows' sets and\n"
+               "    the polygons' by %.2g\n",
                f.clip.med / c.n_rows, f.clip_base.med / c.n_rows, f.clip_base.med / f.clip.med,
-               f.set_diff);
+               f.set_diff, f.rows_diff);
     }
     if (profile != NULL) {
         FILE *pf = fopen(profile, "w");
@@ -989,7 +1023,8 @@ typedef struct toppra_fig {
     int points, hp_per_point;
     csv_figs f;
     double toppra_us;     /* TOPP-RA's backward pass, us (toppra_peers's or issue 13's) */
-    double ratio;         /* TOPP-RA us / clip + pass median */
+    double ratio;         /* TOPP-RA us / the rows route's median (csv_pass_rows) */
+    double ratio_clip;    /* TOPP-RA us / polygons + pass median */
 } toppra_fig;
 
 /* Where the TOPP-RA figures come from: issue 13's (NULL) or a toppra_peer
@@ -1110,7 +1145,8 @@ static int bench_toppra(int n_pts, int reps, const toppra_peer *peer, toppra_fig
             t->points = TOPPRA_POINTS[b];
             t->hp_per_point = TOPPRA_HP[a];
             t->toppra_us = peer->file != NULL ? peer->us[a][b] : TOPPRA_US_ISSUE13[a][b];
-            t->ratio = t->toppra_us / (t->f.clip_pass.med * 1e-3);
+            t->ratio = t->toppra_us / (t->f.rows_pass.med * 1e-3);
+            t->ratio_clip = t->toppra_us / (t->f.clip_pass.med * 1e-3);
             free(poly);
             free(K);
             fsa_constraints_free(&c);
@@ -1193,19 +1229,22 @@ static void print_toppra_text(const toppra_fig t[6], const toppra_peer *peer)
         printf("  backward pass (Seidel LPs; issue 13's figures from ANOTHER MACHINE, an Intel\n"
                "  Xeon: not comparable here; make bench-toppra measures TOPP-RA on this one)\n");
     }
-    printf("  %6s %4s %9s %8s %8s %9s %9s %9s %7s %8s %8s\n", "points", "hp", "clip+pass", "p99",
-           "max", "pass", "clip_ns", "base_ns", "speedup", "TOPP-RA", "ratio");
+    printf("  %6s %4s %9s %9s %8s %8s %9s %9s %9s %7s %8s %8s %8s\n", "points", "hp", "clip+pass",
+           "rows", "p99", "max", "pass", "clip_ns", "base_ns", "speedup", "TOPP-RA", "ratio",
+           "r.clip");
     for (i = 0; i < 6; ++i) {
         const csv_figs *f = &t[i].f;
         int rows = t[i].points * t[i].hp_per_point;
-        printf("  %6d %4d %9.2f %8.2f %8.2f %9.2f %9.1f %9.1f %6.2fx %8.1f %7.2fx\n", t[i].points,
-               t[i].hp_per_point, f->clip_pass.med * 1e-3, f->clip_pass.p99 * 1e-3,
-               f->clip_pass.max * 1e-3, f->pass.med * 1e-3, f->clip.med / rows,
-               f->clip_base.med / rows, f->clip_base.med / f->clip.med, t[i].toppra_us,
-               t[i].ratio);
+        printf("  %6d %4d %9.2f %9.2f %8.2f %8.2f %9.2f %9.1f %9.1f %6.2fx %8.1f %7.2fx %7.2fx\n",
+               t[i].points, t[i].hp_per_point, f->clip_pass.med * 1e-3, f->rows_pass.med * 1e-3,
+               f->rows_pass.p99 * 1e-3, f->rows_pass.max * 1e-3, f->pass.med * 1e-3,
+               f->clip.med / rows, f->clip_base.med / rows, f->clip_base.med / f->clip.med,
+               t[i].toppra_us, t[i].ratio, t[i].ratio_clip);
     }
-    printf("  (us; clip_ns: ns per half-plane of fsa_polygon_from_rows, base_ns of the row-by-row\n"
-           "  clip it replaces, speedup their ratio, same process; ratio = TOPP-RA / clip+pass)\n\n");
+    printf("  (us; rows: the sets straight from the rows (fsa_reach_profile_rows), its p99, max;\n"
+           "  clip_ns: ns per half-plane of fsa_polygon_from_rows, base_ns of the row-by-row\n"
+           "  clip it replaces, speedup their ratio, same process; ratio = TOPP-RA / rows,\n"
+           "  r.clip = TOPP-RA / clip+pass)\n\n");
 }
 
 static void print_toppra_json(const toppra_fig t[6], const toppra_peer *peer)
@@ -1218,13 +1257,15 @@ static void print_toppra_json(const toppra_fig t[6], const toppra_peer *peer)
                t[i].hp_per_point);
         json_stats("clip_pass_us", f->clip_pass, 1e-3);
         printf(", ");
+        json_stats("rows_pass_us", f->rows_pass, 1e-3);
+        printf(", ");
         json_stats("pass_us", f->pass, 1e-3);
         printf(", \"clip_ns_per_halfplane\": %.6g, \"clip_baseline_ns_per_halfplane\": %.6g, "
                "\"clip_speedup\": %.6g, \"toppra_us\": %.6g, \"ratio_vs_toppra\": %.6g, "
-               "\"toppra_source\": ",
+               "\"ratio_vs_toppra_clip_pass\": %.6g, \"toppra_source\": ",
                f->clip.med / (t[i].points * t[i].hp_per_point),
                f->clip_base.med / (t[i].points * t[i].hp_per_point), f->clip_base.med / f->clip.med,
-               t[i].toppra_us, t[i].ratio);
+               t[i].toppra_us, t[i].ratio, t[i].ratio_clip);
         if (peer->file != NULL) {
             json_str(peer->file);
         } else {
@@ -1547,7 +1588,9 @@ static void usage(FILE *f)
             "    implied; each point's polygon is the box |sdd| <= %g, 0 <= sd^2 <= %g\n"
             "    clipped by its half-planes. Blank lines and lines starting with # are\n"
             "    skipped. Prints the cap at s = 0, sqrt(max K_0), both times (median, p99,\n"
-            "    max) and the clip's ns per half-plane (JSON: pass_us, clip_pass_us,\n"
+            "    max), the time of the same sets straight from the rows, no polygon built\n"
+            "    (fsa_reach_profile_rows; points of at most %d rows) and the clip's ns per\n"
+            "    half-plane (JSON: pass_us, clip_pass_us, rows_pass_us,\n"
             "    clip_ns_per_halfplane).\n"
             "    A malformed file: FILE:LINE: message, exit status 2.\n"
             "--profile F  with --constraints: write the CSV k,s,cap of sqrt(max K_k).\n"
@@ -1560,7 +1603,7 @@ static void usage(FILE *f)
             "    which).\n"
             "--json       one JSON object instead of the tables.\n"
             "--reps N     repetitions per figure (1..%d, default %d).\n",
-            DEFAULT_REPS, CSV_BOX_U, CSV_BOX_X, MAX_REPS, DEFAULT_REPS
+            DEFAULT_REPS, CSV_BOX_U, CSV_BOX_X, FSA_POLY_ROWS_MAX - 2, MAX_REPS, DEFAULT_REPS
 #endif
     );
 }

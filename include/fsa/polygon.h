@@ -177,6 +177,47 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
                                  double x_max, const double *abc, const int *label, int m,
                                  double eps);
 
+/** Two more rows for fsa_polygon_rows_x_range: lo <= x + slope u <= hi,
+ *  i.e. (slope, 1, -hi) and (-slope, -1, lo), relaxed by eps as the others
+ *  (eps sqrt(1 + slope^2) in x + slope u). A controllable-set step's band
+ *  x_{k+1} = x + 2 ds u in K_{k+1}: slope = 2 ds. */
+typedef struct fsa_rows_band {
+    double slope; /**< (m^2/s^2) per (m/s^2) */
+    double lo, hi; /**< m^2/s^2 */
+} fsa_rows_band;
+
+/**
+ * The x range of the polygon fsa_polygon_from_rows(p, u_min, u_max, x_min,
+ * x_max, abc, NULL, m, eps) would build (with band's two rows after abc's,
+ * if band is not NULL), without building it: where the least of the rows'
+ * upper lines u(x) lies at or above the greatest of their lower ones (the
+ * same rows, relaxed by eps, the same x bounds and steep rows, the same
+ * degenerate ones). The ends come from Newton's steps on that concave,
+ * piecewise-linear gap, inward from the x bounds or from a guess: each
+ * step lands on the root of a line that supports the gap, which is at or
+ * before the range's end, so they are monotone and pass a breakpoint
+ * each. What a controllable-set step needs of a point's rows
+ * (fsa_reach_profile_rows: the band is K_{k+1}).
+ * @param band  NULL, or two more rows (at most FSA_POLY_ROWS_MAX - 2 in
+ *        abc then).
+ * @param x_lo, x_hi  on entry a guess of each end (a neighbouring point's;
+ *        NaN or outside the x bounds: none), which changes no result but
+ *        the steps taken; on return the range, m^2/s^2, *x_lo > *x_hi (1,
+ *        0) if empty. Within rounding of the x extent of the polygon
+ *        fsa_polygon_from_rows builds (tests/test_polygon_rows.c).
+ * @return FSA_OK; FSA_E_ARG as fsa_polygon_from_rows (a NULL output
+ *         instead of a NULL p; a non-finite band; outputs then untouched).
+ * Cost: O(m) to sort the rows into lines (one square root and one
+ * division a row) plus O(m) a Newton step, a few steps an end (at most
+ * 2 m + 8); no polygon. On fsa-bench's TOPP-RA cases of 24 rows a point
+ * about 3.1 k x86 instructions with the band, 0.8 x fsa_polygon_from_rows
+ * and the pass's step over its polygon (docs/results.md §10.7). Stack:
+ * about 24 bytes a row of FSA_POLY_ROWS_MAX (1.6 KiB at 64).
+ */
+fsa_status fsa_polygon_rows_x_range(double u_min, double u_max, double x_min, double x_max,
+                                    const double *abc, int m, double eps,
+                                    const fsa_rows_band *band, double *x_lo, double *x_hi);
+
 /** 1 if some vertex of p lies more than eps outside h: exactly when
  *  fsa_polygon_clip(p, h, eps) would cut anything (the same test). p and h
  *  are not checked. No errors; O(vertices). */

@@ -73,6 +73,38 @@ fsa_status fsa_reach_profile(const fsa_reach_input *in, int n, double x_end, fsa
 fsa_status fsa_reach_profile_arrays(const fsa_polygon *omega, const double *s, int n,
                                     double x_end, fsa_interval *K, int *n_kept);
 
+/** A window of raw half-plane rows for fsa_reach_profile_rows: point k's
+ *  rows a u + b x + c <= 0 (u = sdd in m/s^2, x = sd^2 in m^2/s^2) are
+ *  abc[3 first[k] ..] to abc[3 first[k + 1]), at most FSA_POLY_ROWS_MAX - 2
+ *  of them, cut from the box u_min <= u <= u_max, x_min <= x <= x_max. */
+typedef struct fsa_reach_rows {
+    const double *abc;  /**< a, b, c of every row, 3 doubles a row */
+    const int *first;   /**< n + 1 offsets into the rows, non-decreasing */
+    const double *s;    /**< n arc lengths, m, strictly increasing */
+    double u_min, u_max, x_min, x_max; /**< the box, as fsa_polygon_from_rows' */
+    double eps;         /**< the rows' tolerance (fsa_polygon_from_rows'): the band's too */
+} fsa_reach_rows;
+
+/**
+ * fsa_reach_profile straight from raw rows, no polygon built: K_k is the
+ * x range of point k's rows and the band K_{k+1}.lo <= x + 2 ds u <=
+ * K_{k+1}.hi, taken as two more rows (fsa_polygon_rows_x_range, all
+ * relaxed by eps: for eps = 1e-9 the band's tolerance is the polygon
+ * pass's). The same restarts before impassable points. The same sets as
+ * fsa_reach_profile_arrays over the polygons fsa_polygon_from_rows builds
+ * from the same rows, within rounding (tests/test_reach_rows.c), where
+ * every point's rows fit FSA_POLY_ROWS_MAX - 2.
+ * @return FSA_OK; FSA_E_ARG for a NULL rows, abc, first, s or K, n < 1,
+ *         x_end not finite and >= 0, a point with more than
+ *         FSA_POLY_ROWS_MAX - 2 rows (nothing written then), or rows,
+ *         box or eps fsa_polygon_rows_x_range does not take, or s not
+ *         strictly increasing (K[k..] written so far).
+ * Cost: O(rows) a point and Newton step (a few steps a point); no
+ *   polygon, no clip. Stack: about 2.3 KiB at FSA_POLY_ROWS_MAX = 64.
+ */
+fsa_status fsa_reach_profile_rows(const fsa_reach_rows *rows, int n, double x_end,
+                                  fsa_interval *K, int *n_kept);
+
 /** A window for fsa_reach_pass: Omega_k and the steps by callbacks, and
  *  controllable sets an earlier pass left in K that may be kept. */
 typedef struct fsa_reach_steps {

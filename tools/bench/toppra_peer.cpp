@@ -11,16 +11,18 @@
  * |sdd| <= 1000, 0 <= sd^2 <= 10000 cut by its rows, x_end = 0, the file's
  * grid.
  *   fsa:     csv_build + csv_pass (tools/csv_clip.h: the very calls
- *            fsa-bench times, the rows' normalisation, the clips and the
- *            backward pass of the core's public API), timed together;
+ *            fsa-bench times, each point's polygon from its rows and the
+ *            backward pass of the core's public API), timed together; and
+ *            csv_pass_rows (fsa_reach_profile_rows: the sets straight from
+ *            the rows, no polygon), the route the ratio is taken on;
  *   TOPP-RA: PathParametrizationAlgorithm::computeControllableSets, its
  *            backward pass (two Seidel 2-D LPs per stage), after the setup
  *            (Solver::initialize: the per-stage LP rows), which is timed
  *            apart. The rows reach TOPP-RA as one LinearConstraint with
  *            collocation discretisation (the stage's rows only, as fsa's
  *            Omega_k), F = I, g = 0, and the box as its u and x bounds.
- * The two are timed alternately (which goes first swaps every repetition),
- * so load hits both alike; medians, p99 and max over N repetitions.
+ * The three are timed in turn (which goes first rotates every repetition),
+ * so load hits them alike; medians, p99 and max over N repetitions.
  * The sets are checked to agree before anything is timed (exit status 1
  * if not). TOPP-RA's source is not part of this repository: make
  * bench-toppra TOPPRA_SRC=DIR builds its library and this driver. */
@@ -180,7 +182,7 @@ public:
 struct CaseFig {
     std::string file;
     int points = 0, rows = 0, max_rows = 0;
-    Stats fsa, fsa_pass, toppra, toppra_setup;
+    Stats fsa, fsa_pass, fsa_rows, toppra, toppra_setup;
     double dev_abs = 0, dev_rel = 0, cap_fsa = 0, cap_toppra = 0;
     int kept = 0;
     bool u_rows = false; /* TOPP-RA needed the u box as rows */
@@ -252,8 +254,15 @@ int run_case(const char *file, int reps, CaseFig &out)
     std::vector<fsa_interval> K((size_t)n);
     csv_window w;
     csv_window_init(&w, &c, poly.data());
+    std::vector<fsa_interval> KR((size_t)n);
+    int kept_rows = -1;
     if (csv_build(&w) != 0 || csv_pass(&w, K.data(), &out.kept) != FSA_OK) {
         std::fprintf(stderr, "toppra_peer: %s: fsa failed (polygon overflow)\n", file);
+        return 2;
+    }
+    if (csv_pass_rows(&c, KR.data(), &kept_rows) != FSA_OK || kept_rows != out.kept) {
+        std::fprintf(stderr, "toppra_peer: %s: fsa's rows route failed (more than %d rows a "
+                             "point?)\n", file, FSA_POLY_ROWS_MAX - 2);
         return 2;
     }
 
@@ -281,6 +290,12 @@ int run_case(const char *file, int reps, CaseFig &out)
             return 1;
         }
         if (agree(K, peer->sets(), n, out, attempt == 1 ? file : nullptr)) {
+            CaseFig rows_dev;
+            if (!agree(KR, peer->sets(), n, rows_dev, file)) {
+                return 1; /* the rows route must give TOPP-RA's sets too */
+            }
+            out.dev_abs = std::max(out.dev_abs, rows_dev.dev_abs);
+            out.dev_rel = std::max(out.dev_rel, rows_dev.dev_rel);
             break;
         }
         if (attempt == 1) {
@@ -291,10 +306,17 @@ int run_case(const char *file, int reps, CaseFig &out)
     out.cap_toppra = std::sqrt(std::max(0.0, peer->sets()(0, 1)));
 
     /* Timing, alternating */
-    std::vector<double> tf, tp, tt, ts;
+    std::vector<double> tf, tp, tr, tt, ts;
     for (int r = 0; r < reps; ++r) {
-        for (int side = 0; side < 2; ++side) {
-            if ((side ^ (r & 1)) == 0) {
+        for (int turn = 0; turn < 3; ++turn) {
+            const int side = (turn + r) % 3;
+            if (side == 2) {
+                double t0 = now_ns();
+                (void)csv_pass_rows(&c, KR.data(), &kept_rows);
+                double t1 = now_ns();
+                tr.push_back(t1 - t0);
+                sink = sink + KR[0].hi;
+            } else if (side == 0) {
                 double t0 = now_ns();
                 (void)csv_build(&w);
                 (void)csv_pass(&w, K.data(), &out.kept);
@@ -322,6 +344,7 @@ int run_case(const char *file, int reps, CaseFig &out)
     }
     out.fsa = stats_of(tf);
     out.fsa_pass = stats_of(tp);
+    out.fsa_rows = stats_of(tr);
     out.toppra = stats_of(tt);
     out.toppra_setup = stats_of(ts);
     return 0;
@@ -386,20 +409,22 @@ void write_json(FILE *f, const std::vector<CaseFig> &figs, int reps, const char 
         std::fprintf(f, ", ");
         json_stats(f, "fsa_pass_us", c.fsa_pass);
         std::fprintf(f, ", ");
+        json_stats(f, "fsa_rows_pass_us", c.fsa_rows);
+        std::fprintf(f, ", ");
         json_stats(f, "toppra_pass_us", c.toppra);
         std::fprintf(f, ", ");
         json_stats(f, "toppra_setup_us", c.toppra_setup);
         std::fprintf(f, ", \"toppra_u_box_rows\": %s", c.u_rows ? "true" : "false");
         std::fprintf(f, ", \"ratio\": %.6g, \"ratio_p99\": %.6g, \"ratio_with_setup\": %.6g, "
-                        "\"cap_mps\": %.12g, "
+                        "\"ratio_clip_pass\": %.6g, \"cap_mps\": %.12g, "
                         "\"cap_toppra_mps\": %.12g, \"max_abs_dev\": %.3g, \"max_rel_dev\": %.3g}",
-                     c.toppra.med / c.fsa.med, c.toppra.p99 / c.fsa.p99,
-                     (c.toppra.med + c.toppra_setup.med) / c.fsa.med, c.cap_fsa, c.cap_toppra,
-                     c.dev_abs, c.dev_rel);
+                     c.toppra.med / c.fsa_rows.med, c.toppra.p99 / c.fsa_rows.p99,
+                     (c.toppra.med + c.toppra_setup.med) / c.fsa_rows.med, c.toppra.med / c.fsa.med,
+                     c.cap_fsa, c.cap_toppra, c.dev_abs, c.dev_rel);
     }
     bool all = !figs.empty();
     for (const CaseFig &c : figs) {
-        all = all && c.toppra.med >= 2.0 * c.fsa.med;
+        all = all && c.toppra.med >= 2.0 * c.fsa_rows.med;
     }
     std::fprintf(f, "\n], \"ratio_ge_2x_every_case\": %s}\n", all ? "true" : "false");
 }
@@ -444,26 +469,31 @@ int main(int argc, char **argv)
         }
         figs.push_back(f);
     }
-    std::printf("half-planes -> controllable sets: fsa (clip + backward pass) against TOPP-RA's\n"
-                "C++ backward pass (Seidel), same rows, one process, alternating; %s, %d reps\n",
+    std::printf("half-planes -> controllable sets: fsa (polygons + backward pass, and the sets\n"
+                "straight from the rows) against TOPP-RA's C++ backward pass (Seidel), same rows,\n"
+                "one process, in turn; %s, %d reps\n",
                 cpu, reps);
-    std::printf("  %-16s %6s %4s %9s %8s %8s %9s %8s %8s %8s %7s %9s\n", "case", "points", "hp",
-                "fsa", "p99", "max", "TOPP-RA", "p99", "max", "setup", "ratio", "max_dev");
+    std::printf("  %-16s %6s %4s %9s %9s %8s %8s %9s %8s %8s %8s %7s %7s %9s\n", "case", "points",
+                "hp", "fsa poly", "fsa rows", "p99", "max", "TOPP-RA", "p99", "max", "setup",
+                "ratio", "r.poly", "max_dev");
     for (const CaseFig &c : figs) {
-        std::printf("  %-16s %6d %4d %9.2f %8.2f %8.2f %9.2f %8.2f %8.2f %8.2f %6.2fx %9.2g\n",
+        std::printf("  %-16s %6d %4d %9.2f %9.2f %8.2f %8.2f %9.2f %8.2f %8.2f %8.2f %6.2fx %6.2fx "
+                    "%9.2g\n",
                     case_name(c.file).c_str(), c.points, c.max_rows, c.fsa.med * 1e-3,
-                    c.fsa.p99 * 1e-3, c.fsa.max * 1e-3, c.toppra.med * 1e-3, c.toppra.p99 * 1e-3,
-                    c.toppra.max * 1e-3, c.toppra_setup.med * 1e-3, c.toppra.med / c.fsa.med,
-                    c.dev_rel);
+                    c.fsa_rows.med * 1e-3, c.fsa_rows.p99 * 1e-3, c.fsa_rows.max * 1e-3,
+                    c.toppra.med * 1e-3, c.toppra.p99 * 1e-3, c.toppra.max * 1e-3,
+                    c.toppra_setup.med * 1e-3, c.toppra.med / c.fsa_rows.med,
+                    c.toppra.med / c.fsa.med, c.dev_rel);
     }
     bool all = true;
     for (const CaseFig &c : figs) {
-        all = all && c.toppra.med >= 2.0 * c.fsa.med;
+        all = all && c.toppra.med >= 2.0 * c.fsa_rows.med;
     }
     std::printf("  target (issue 13): >= 2x TOPP-RA on every case %s\n", all ? "PASS" : "FAIL");
-    std::printf("  (us, medians; ratio = TOPP-RA backward pass / fsa clip + pass; setup: TOPP-RA's\n"
-                "   per-stage LP rows, not in its figure; max_dev: largest |K difference| /\n"
-                "   max(1, |K|), m^2/s^2, every point's lo and hi)\n");
+    std::printf("  (us, medians; p99 and max of the rows route; ratio = TOPP-RA backward pass /\n"
+                "   fsa rows route (csv_pass_rows), r.poly = / fsa polygons + pass; setup:\n"
+                "   TOPP-RA's per-stage LP rows, not in its figure; max_dev: largest |K\n"
+                "   difference| / max(1, |K|), m^2/s^2, every point's lo and hi, both routes)\n");
     if (json != nullptr) {
         FILE *f = std::fopen(json, "w");
         if (f == nullptr) {
