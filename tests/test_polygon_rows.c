@@ -686,6 +686,23 @@ static void test_rows_x_range_matches_polygon(void **state)
 
 /* ---- Controllable sets straight from rows (fsa_reach_profile_rows) ------ */
 
+/* A window of rows abc (point k's from first[k]) at arc lengths s in box
+ * b = (u_min, u_max, x_min, x_max), tolerance EPS. */
+static fsa_reach_rows rows_window(const double *abc, const int *first, const double *s,
+                                  const double b[4])
+{
+    fsa_reach_rows r;
+    r.abc = abc;
+    r.first = first;
+    r.s = s;
+    r.u_min = b[0];
+    r.u_max = b[1];
+    r.x_min = b[2];
+    r.x_max = b[3];
+    r.eps = EPS;
+    return r;
+}
+
 /* Braking D, accelerating A, top speed V on a uniform grid, rest at the
  * end: K_k = [0, min(V^2, 2 D (s_end - s_k))], exactly as the bang-bang
  * closed form; an impassable point (0 u + 0 x + 1 <= 0) restarts the pass
@@ -694,6 +711,7 @@ static void test_reach_rows_braking(void **state)
 {
     enum { N = 41 };
     const double D = 3.0, A = 2.0, V = 5.0, ds = 0.25;
+    const double box[4] = {-100.0, 100.0, 0.0, 1e4};
     double abc[3 * 3 * N], s[N];
     int first[N + 1], k, kept = -1;
     fsa_interval K[N];
@@ -708,14 +726,7 @@ static void test_reach_rows_braking(void **state)
         s[k] = ds * k;
     }
     first[N] = 3 * N;
-    r.abc = abc;
-    r.first = first;
-    r.s = s;
-    r.u_min = -100.0;
-    r.u_max = 100.0;
-    r.x_min = 0.0;
-    r.x_max = 1e4;
-    r.eps = EPS;
+    r = rows_window(abc, first, s, box);
     assert_int_equal(fsa_reach_profile_rows(&r, N, 0.0, K, &kept), FSA_OK);
     assert_int_equal(kept, N);
     for (k = 0; k < N; ++k) {
@@ -740,6 +751,7 @@ static void test_reach_rows_braking(void **state)
 
 static void test_reach_rows_errors(void **state)
 {
+    const double box[4] = {-1.0, 1.0, 0.0, 10.0};
     double abc[3 * FSA_POLY_ROWS_MAX] = {0}, s[2] = {0.0, 1.0};
     int first[3] = {0, 1, 2}, kept = 5;
     fsa_interval K[2];
@@ -747,14 +759,7 @@ static void test_reach_rows_errors(void **state)
     (void)state;
     abc[0] = 1.0;
     abc[3] = 1.0;
-    r.abc = abc;
-    r.first = first;
-    r.s = s;
-    r.u_min = -1.0;
-    r.u_max = 1.0;
-    r.x_min = 0.0;
-    r.x_max = 10.0;
-    r.eps = EPS;
+    r = rows_window(abc, first, s, box);
     assert_int_equal(fsa_reach_profile_rows(NULL, 2, 0.0, K, &kept), FSA_E_ARG);
     assert_int_equal(fsa_reach_profile_rows(&r, 0, 0.0, K, &kept), FSA_E_ARG);
     assert_int_equal(fsa_reach_profile_rows(&r, 2, -1.0, K, &kept), FSA_E_ARG);
@@ -822,14 +827,7 @@ static void test_reach_rows_same_sets(void **state)
             s[k] = 0.25 * k + (w % 3 == 2 ? 0.1 * rows_uniform() : 0.0);
             sets += a[k].n > 0;
         }
-        r.abc = abc;
-        r.first = first;
-        r.s = s;
-        r.u_min = b[0];
-        r.u_max = b[1];
-        r.x_min = b[2];
-        r.x_max = b[3];
-        r.eps = EPS;
+        r = rows_window(abc, first, s, b);
         assert_int_equal(fsa_reach_profile_arrays(a, s, 60, 0.0, Ka, &kept_a), FSA_OK);
         assert_int_equal(fsa_reach_profile_rows(&r, 60, 0.0, Kr, &kept_r), FSA_OK);
         assert_int_equal(kept_a, kept_r);
