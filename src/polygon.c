@@ -1014,27 +1014,25 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
 
 /* ---- The x range of rows, no polygon (fsa_polygon_rows_x_range) -------- */
 
-/* The least of lines l[0 .. n) at x (of equal ones the first, or the first
- * of the odd ones: gap_of takes any). Two running minima, over the even
- * and the odd lines: two lines a step, and two chains of comparisons that
- * do not wait on each other. */
+/* The least of lines l[0 .. n) at x (the first of equal ones); two lines
+ * a step (the loop's own instructions are a third of a one-line step;
+ * two running minima, one a chain, took as long and 4 % more
+ * instructions). */
 static inline const env_line *least_at(const env_line *l, int n, double x)
 {
-    int i, b0 = 0, b1 = 0;
-    double v0 = line_at(&l[0], x), v1 = v0;
+    int i, best = 0;
+    double v = line_at(&l[0], x);
     for (i = 1; i + 1 < n; i += 2) {
         double vi = line_at(&l[i], x), vj = line_at(&l[i + 1], x);
-        b1 = vi < v1 ? i : b1;
-        v1 = vi < v1 ? vi : v1;
-        b0 = vj < v0 ? i + 1 : b0;
-        v0 = vj < v0 ? vj : v0;
+        best = vi < v ? i : best;
+        v = vi < v ? vi : v;
+        best = vj < v ? i + 1 : best;
+        v = vj < v ? vj : v;
     }
-    if (i < n) {
-        double vi = line_at(&l[i], x);
-        b1 = vi < v1 ? i : b1;
-        v1 = vi < v1 ? vi : v1;
+    if (i < n && line_at(&l[i], x) < v) {
+        best = i;
     }
-    return &l[v1 < v0 ? b1 : b0];
+    return &l[best];
 }
 
 /* The gap G(x) = U(x) - L(x) of r's lines (U the least upper line, L the

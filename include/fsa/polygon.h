@@ -209,9 +209,9 @@ typedef struct fsa_rows_band {
  *         instead of a NULL p; a non-finite band; outputs then untouched).
  * Cost: O(m) to sort the rows into lines (one square root and one
  * division a row) plus O(m) a Newton step, a few steps an end (at most
- * 2 m + 8); no polygon. On fsa-bench's TOPP-RA cases of 24 rows a point
- * about 3.1 k x86 instructions with the band, 0.8 x fsa_polygon_from_rows
- * and the pass's step over its polygon (docs/results.md §10.7). Stack:
+ * 2 m + 9); no polygon. On fsa-bench's TOPP-RA cases of 24 rows a point
+ * about 2.7 k x86 instructions with the band, 0.73 x fsa_polygon_from_rows
+ * and the pass's step over its polygon (docs/results.md §10.8). Stack:
  * about 24 bytes a row of FSA_POLY_ROWS_MAX (1.6 KiB at 64).
  */
 fsa_status fsa_polygon_rows_x_range(double u_min, double u_max, double x_min, double x_max,
