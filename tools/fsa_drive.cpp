@@ -116,6 +116,13 @@ struct Args {
     // heading's rate (yaw rate / speed: a constant crab; before 9.9), not at
     // the CG's measured course curvature.
     bool crab_const = false;
+    // --check-ds, --check-central: the check's stencil, its points ds apart
+    // (m) from the vehicle forward (one-sided, point 0 differentiated), or
+    // centred on it. The default 0.1 m forward reads a 0.5 m bump's pitch
+    // curvature smoothed: 2.55 m/s top speed where the FSA's is 1.28
+    // (docs/results.md 9.13); 0.01 m centred is within 0.3 % of it.
+    double check_ds = 0.1;
+    int check_central = 0;
     double cell = 0.25, horizon = 30.0;  // governor map cell and look-ahead, m
     double tile_piece = 0.0;     // in process: tiles ingested in pieces of this many cells (0: whole)
     uint64_t seed = 1;
@@ -158,7 +165,7 @@ void usage(FILE *f)
         "                 [--margin FRAC] [--load-reserve F] [--path-kappa-tol K] [--tile-piece CELLS] [--csv FILE]\n"
         "                 [--step-csv FILE [--step-from S] [--step-to S]]\n"
         "                 [--steer-hold] [--heading-state] [--crab-const] [--place-normal]\n"
-        "                 [--step-course]\n"
+        "                 [--step-course] [--check-ds M] [--check-central]\n"
         "                 [--dob-hz HZ] [--no-lead] [--resist-n N] [--tracker pursuit|cg|course]\n"
         "                 [--track-w W] [--track-band K] [--track-dob G]\n"
         "                 [--daemon FSA_GOVERNOR --lcm-url URL [--can-if IF]\n"
@@ -191,7 +198,8 @@ void usage(FILE *f)
         "and the check take is the CG's in the body's ground plane, the check's\n"
         "tangent the CG's course (--heading-state: the speed along the heading, the\n"
         "heading), its three points turning with the course's own curvature over the\n"
-        "last tick (--crab-const: at the heading's rate, a constant crab). --step-csv\n"
+        "last tick (--crab-const: at the heading's rate, a constant crab), --check-ds\n"
+        "[0.1] m apart from the vehicle on (--check-central: centred on it). --step-csv\n"
         "adds the loads the rigid body's motion needs with the plant's or the model's\n"
         "contacts and accelerations; --step-course: its slice along the CG's course\n"
         "curvature (10 ms). The plant starts at rest in the core's three-contact pose at the\n"
@@ -334,6 +342,8 @@ bool parse(int argc, char **argv, Args *a)
         else if (k == "--place-normal") a->place_normal = true;
         else if (k == "--heading-state") a->heading_state = true;
         else if (k == "--crab-const") a->crab_const = true;
+        else if (k == "--check-ds") ok = num(&a->check_ds) && a->check_ds >= 0.001 && a->check_ds <= 1.0;
+        else if (k == "--check-central") a->check_central = 1;
         else if (k == "--ignore-cap") a->ignore_cap = true;
         else if (k == "--help") { usage(stdout); std::exit(0); }
         else ok = false;
@@ -639,11 +649,16 @@ struct InFlight {
 // The FSA at the vehicle's own state on the TRUE terrain (the terrain
 // file itself, not the governor's map): three points 0.1 m apart along the
 // arc of its yaw rate from where it is, posed on the truth, point 0
-// differentiated one-sided (fsa_path_differentiate_at), its total FSA
-// under the model of v. A violation is (sdd, sd^2) outside it by more
+// differentiated one-sided (fsa_path_differentiate_at; --check-ds,
+// --check-central: other spacings, or the points centred on the vehicle),
+// its total FSA under the model of v. A violation is (sdd, sd^2) outside it by more
 // than tol_u at sd^2 (1 - tol_x).
 struct Oracle {
     fsa_vehicle v;
+    // The stencil (Args::check_ds, check_central): ds apart, point 0 the
+    // vehicle's (one-sided) or the middle one (centred).
+    double check_ds = 0.1;
+    int check_central = 0;
     std::unique_ptr<fsa_x3_work> work{new fsa_x3_work};
     // The last check's slice at sd^2 (1 - tol_x), m/s^2 (NaN: empty), and
     // the FSA's top speed sqrt(max sd^2), m/s (0: empty): the CSV's view of
@@ -672,10 +687,17 @@ struct Oracle {
         lo = hi = NAN;
         v_top = 0.0;
         fsa_path_point p[3];
-        const double ds = 0.1;
+        const double ds = check_ds;
         double k = st.speed_mps > 0.5 ? st.yaw_rate_rps / st.speed_mps : 0.0;
         k = std::fmax(-1.0, std::fmin(1.0, k));
+        const double kc0 = std::isnan(k_course) ? k : std::fmax(-1.0, std::fmin(1.0, k_course));
         double px = st.x_m, py = st.y_m, psi = st.psi_rad, chi = course;
+        if (check_central) { /* start one step behind: the stencil centred on the vehicle */
+            chi -= kc0 * ds;
+            psi -= k * ds;
+            px -= ds * std::cos(chi + 0.5 * kc0 * ds);
+            py -= ds * std::sin(chi + 0.5 * kc0 * ds);
+        }
         for (int i = 0; i < 3; ++i) {
             std::memset(&p[i], 0, sizeof p[i]);
             p[i].x_m = px;
@@ -693,11 +715,15 @@ struct Oracle {
             chi += kc * ds;
             psi += k * ds;
         }
-        if (fsa_path_differentiate_at(&p[0], &p[1], &p[2], &p[0]) != FSA_OK) {
+        const int c = check_central ? 1 : 0;
+        if (fsa_path_differentiate_at(&p[0], &p[1], &p[2], &p[c]) != FSA_OK) {
             return 0;
         }
-        p[0].status = FSA_OK;
-        pt = p[0];
+        p[c].status = FSA_OK;
+        pt = p[c];
+        if (c) {
+            p[0] = p[1];
+        }
         fsa_polygon poly;
         const fsa_options opt = fsa_options_default();
         if (fsa_model_eval_total(&v, &p[0], &truth, &opt, work.get(), &poly, nullptr, nullptr) !=
@@ -1128,6 +1154,8 @@ int main(int argc, char **argv)
     ora_exact.v = ora_model.v;
     ora_exact.v.model.kind = FSA_MODEL_EXACT3D;
     ora_exact.v.model.contacts = FSA_CONTACTS_TRICYCLE;
+    ora_model.check_ds = ora_exact.check_ds = a.check_ds;
+    ora_model.check_central = ora_exact.check_central = a.check_central;
 
     // The plant.
     TerrainGround ground(&truth);
