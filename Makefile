@@ -91,7 +91,7 @@ FILE_LIB = $(B)/libfsa_file.a
 # no exact 3-D model (its 8.9 KiB workspace would not fit: governor.h), nor the
 # incremental window's node records (5 KiB: every update evaluates every point).
 SMALL_DEFS = -DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_PLANE_BOUNDS=0 \
-             -DFSA_GOV_EXACT3D=0 -DFSA_GOV_INCREMENTAL=0 -DFSA_TERRAIN_CHANGES=0
+             -DFSA_GOV_EXACT3D=0 -DFSA_GOV_INCREMENTAL=0 -DFSA_TERRAIN_CHANGES=0 -DFSA_GOV_HOLD_ROBUST=0
 SMALL_OBJ  = $(CORE_SRC:src/%.c=$(B)/small/src/%.o)
 SMALL_LIB  = $(B)/small/libfsa.a
 

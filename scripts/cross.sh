@@ -30,7 +30,7 @@ ARCH_M33="-mcpu=cortex-m33 -mfpu=fpv5-sp-d16 -mfloat-abi=hard -mthumb"
 COMMON="-std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -Wsign-conversion -Wshadow -Wmissing-prototypes -O2 -ffunction-sections -fdata-sections -fstack-usage -Iinclude"
 FLAGS="$ARCH $COMMON"
 # As SMALL_DEFS in the Makefile (fsa-bench-small): keep the two the same.
-SMALL_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_GOV_EXACT3D=0 -DFSA_PLANE_BOUNDS=0 -DFSA_GOV_INCREMENTAL=0 -DFSA_TERRAIN_CHANGES=0"
+SMALL_DEFS="-DFSA_GOV_MAP_DIM=128 -DFSA_WINDOW_MAX_POINTS=128 -DFSA_CELL_INT16 -DFSA_GOV_POLY_VERTS=10 -DFSA_GOV_EXACT3D=0 -DFSA_PLANE_BOUNDS=0 -DFSA_GOV_INCREMENTAL=0 -DFSA_TERRAIN_CHANGES=0 -DFSA_GOV_HOLD_ROBUST=0"
 OUT=build/cross
 
 # Indirect calls: the only function pointers in the core are the callbacks of

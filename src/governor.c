@@ -36,6 +36,9 @@ fsa_governor_config fsa_governor_config_default(void)
     c.map_ny = c.map_nx;
     c.cell_m = 0.25;
     c.actuation_latency_us = 0;
+#if FSA_GOV_HOLD_ROBUST
+    c.hold_us = 0;
+#endif
 #if FSA_GOV_CONDITION
     c.terrain_confidence_k = 2.0;
     c.terrain_sigma_m = 0.0;
@@ -63,6 +66,11 @@ fsa_status fsa_governor_config_check(const fsa_governor_config *c)
         (c->plan_spline != FSA_SPLINE_NATURAL && c->plan_spline != FSA_SPLINE_LOCAL)) {
         return FSA_E_ARG;
     }
+#if FSA_GOV_HOLD_ROBUST
+    if (c->hold_us < 0 || c->hold_us > FSA_GOV_MAX_HOLD_US) {
+        return FSA_E_ARG;
+    }
+#endif
 #if FSA_GOV_CONDITION
     if (!(c->terrain_confidence_k >= 0.0 && c->terrain_confidence_k <= 10.0) ||
         !(c->terrain_sigma_m >= 0.0 && c->terrain_sigma_m <= FSA_COND_SIGMA_MAX_M) ||
@@ -1206,9 +1214,9 @@ static void run_sweep(sweep *w, int32_t j1, int32_t j_last)
 
 /* ---- The backward pass and the cap ------------------------------------- */
 
-static void window_polygon(const void *ctx, int k, fsa_polygon *out)
+/* Window point wp's kept FSA as a polygon (its float vertices widened). */
+static void stored_polygon(const fsa_window_point *wp, fsa_polygon *out)
 {
-    const fsa_window_point *wp = win_at((const fsa_governor *)ctx, k);
     int i;
     out->n = wp->n;
     for (i = 0; i < wp->n; ++i) {
@@ -1216,6 +1224,75 @@ static void window_polygon(const void *ctx, int k, fsa_polygon *out)
         out->x[i] = wp->x[i];
         out->label[i] = FSA_LABEL_BOX;
     }
+}
+
+static double pass_ds(const void *ctx, int k);
+
+#if FSA_GOV_HOLD_ROBUST
+/* The on-line tolerance of the hold-robust cut (the FSA clip's, fsa.c). */
+#define HOLD_EPS 1e-9
+
+/* The longest path any point's hold covers, m: v_max T + sdd_box T^2 / 2
+ * (every FSA lies in the box |sdd| <= sdd_box, sd^2 <= v_max^2). */
+static double hold_reach_max(const fsa_governor *g)
+{
+    double t = (double)g->cfg.hold_us * 1e-6;
+    return g->cfg.vehicle.v_max_mps * t + 0.5 * g->cfg.options.sdd_box_mps2 * t * t;
+}
+
+/* D_k: the path a state of point k's FSA covers in the hold T with its sdd
+ * held, m. Such a state has sd <= the FSA's top speed (the DSM, kept with
+ * the point) and sdd <= the FSA's largest, so it moves at most v T + u T^2
+ * / 2 (less if it brakes to a stop). From the point's own kept FSA alone:
+ * the K of a kept node stays a function of the nodes ahead of it. */
+static double hold_reach(const fsa_governor *g, const fsa_window_point *wp)
+{
+    double t = (double)g->cfg.hold_us * 1e-6, u = 0.0, d, d_max = hold_reach_max(g);
+    int i;
+    for (i = 0; i < wp->n; ++i) {
+        u = wp->u[i] > u ? wp->u[i] : u;
+    }
+    d = (double)wp->dsm_mps * t + 0.5 * u * t * t;
+    return d < d_max ? d : d_max;
+}
+
+/* Cut out (point k's FSA) to the hold-robust FSA (docs/model.md
+ * §Hold-robust FSA): the states whose sdd, held from k, lands inside the
+ * FSA of every window point j up to D_k ahead (j = k + 1 always: TOPP-RA's
+ * first-order interpolation), x_j = x + 2 (s_j - s_k) u. The distances are
+ * the pass's own steps (pass_ds), summed from k, so that a kept node's
+ * polygon comes out the same bit for bit. A clip that would overflow the
+ * polygon empties it (the point is then impassable: conservative). */
+static void hold_cut(const fsa_governor *g, int k, fsa_polygon *out)
+{
+    fsa_polygon ahead;
+    double reach = hold_reach(g, win_at(g, k)), d = 0.0;
+    int j;
+    for (j = k + 1; j < g->n && out->n > 0; ++j) {
+        d += pass_ds(g, j - 1);
+        if (j > k + 1 && d > reach) {
+            break;
+        }
+        stored_polygon(win_at(g, j), &ahead);
+        if (fsa_polygon_clip_held(out, &ahead, d, HOLD_EPS) != FSA_OK) {
+            out->n = 0;
+        }
+    }
+}
+#endif
+
+/* The polygon of window point k the pass, the cap and the accelerations
+ * use: its kept FSA, hold-robust with hold_us > 0 (over the window's
+ * points 0 .. g->n - 1). */
+static void window_polygon(const void *ctx, int k, fsa_polygon *out)
+{
+    const fsa_governor *g = (const fsa_governor *)ctx;
+    stored_polygon(win_at(g, k), out);
+#if FSA_GOV_HOLD_ROBUST
+    if (g->cfg.hold_us > 0) {
+        hold_cut(g, k, out);
+    }
+#endif
 }
 
 /* The pass's ds from window point k to k + 1, m. With kept nodes the CG
@@ -1235,6 +1312,26 @@ static double pass_ds(const void *ctx, int k)
     return win_at(g, k + 1)->s_m - win_at(g, k)->s_m;
 }
 
+#if FSA_GOV_HOLD_ROBUST && FSA_GOV_INCREMENTAL
+/* The highest node whose hold-robust polygon (hold_cut) reads only nodes
+ * up to lim (the last node unchanged and in both passes' windows): node k
+ * reads k + 1 and every node within D_k <= hold_reach_max of it, so k
+ * qualifies once nodes k + 1 .. lim span more than that (1 um over, for
+ * the other order of the sum here); INT32_MIN if none from j1 does. */
+static int32_t hold_top(const fsa_governor *g, int32_t lim)
+{
+    double d = 0.0, d_max = hold_reach_max(g) + 1e-6;
+    int32_t k;
+    for (k = lim - 1; k >= g->j1; --k) {
+        d += g->node[node_slot(k + 1) - 1].seg_m;
+        if (d > d_max) {
+            return k;
+        }
+    }
+    return INT32_MIN;
+}
+#endif
+
 /* Move the last pass's K of nodes j1 .. to their window points now (node
  * j at point 1 + j - j1); returns the window point below which they may be
  * reused (the nodes there unchanged, below both passes' ends), 0 if none. */
@@ -1249,7 +1346,14 @@ static int pass_reuse(fsa_governor *g, int n, int32_t pass_j1, int32_t dirty_lo)
     /* Reusable: nodes below the first evaluated one, and below both ends
      * (the terminal point's K is the terminal set's). */
     j_top = j_end < j_prev_end ? j_end : j_prev_end;
-    j_top = dirty_lo - 1 < j_top - 1 ? dirty_lo - 1 : j_top - 1;
+#if FSA_GOV_HOLD_ROBUST
+    if (g->cfg.hold_us > 0) {
+        j_top = hold_top(g, dirty_lo - 1 < j_top ? dirty_lo - 1 : j_top);
+    } else
+#endif
+    {
+        j_top = dirty_lo - 1 < j_top - 1 ? dirty_lo - 1 : j_top - 1;
+    }
     if (j_top < g->j1) {
         return 0;
     }
@@ -1714,6 +1818,7 @@ fsa_status fsa_governor_update(fsa_governor *g, const fsa_vehicle_state *st, int
         pass_j1 = INT32_MIN; /* a plan dropped by the sweep (off_plan): its pass is not the arc's */
     }
     full = w.end_reason == FSA_REASON_HORIZON && w.n_eval == w.n_track;
+    g->n = w.n_eval; /* the points the pass's polygons may read (hold_cut) */
     n = backward(g, w.n_eval, full ? g->cfg.x_end_m2ps2 : 0.0, pass_j1, w.dirty_lo, &impassable);
     if (impassable) {
         w.end_reason = FSA_REASON_IMPASSABLE;

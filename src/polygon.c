@@ -331,6 +331,71 @@ fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m, 
     return st;
 }
 
+/* Row r of convex polygon q (counter-clockwise) as a*u + b*x + c <= 0,
+ * unnormalised: edge r's outward normal for n >= 3 (edge from vertex r to
+ * r + 1, direction (du, dx): normal (dx, -du)); a segment (n = 2) is its
+ * line from both sides and a cap at each end; a point (n = 1) four rows
+ * u = u0, x = x0. Rows: n for n >= 3, else 4. */
+static void held_row(const fsa_polygon *q, int r, double *a, double *b, double *c)
+{
+    if (q->n >= 3 || (q->n == 2 && r < 2)) {
+        int i = r, j = r + 1 < q->n ? r + 1 : 0;
+        *a = q->x[j] - q->x[i];
+        *b = -(q->u[j] - q->u[i]);
+        *c = -(*a * q->u[i] + *b * q->x[i]);
+    } else if (q->n == 2) {
+        /* caps: (p - p1) . dir <= 0 and (p0 - p) . dir <= 0, dir = p1 - p0 */
+        double du = q->u[1] - q->u[0], dx = q->x[1] - q->x[0], s = r == 2 ? 1.0 : -1.0;
+        int e = r == 2 ? 1 : 0;
+        *a = s * du;
+        *b = s * dx;
+        *c = -(*a * q->u[e] + *b * q->x[e]);
+    } else {
+        *a = (r == 0) ? 1.0 : (r == 1 ? -1.0 : 0.0);
+        *b = (r == 2) ? 1.0 : (r == 3 ? -1.0 : 0.0);
+        *c = -(*a * q->u[0] + *b * q->x[0]);
+    }
+}
+
+fsa_status fsa_polygon_clip_held(fsa_polygon *p, const fsa_polygon *ahead, double d_m,
+                                 double eps)
+{
+    int r, m;
+    if (p == NULL || ahead == NULL || p->n < 0 || p->n > FSA_POLY_MAX_VERTS || ahead->n < 0 ||
+        ahead->n > FSA_POLY_MAX_VERTS || !(d_m >= 0.0) || !isfinite(d_m)) {
+        return FSA_E_ARG;
+    }
+    if (ahead->n == 0) {
+        p->n = 0; /* nothing ahead admits the state: nothing here may hold */
+        return FSA_OK;
+    }
+    m = ahead->n >= 3 ? ahead->n : 4;
+    for (r = 0; r < m && p->n > 0; ++r) {
+        double a, b, c;
+        fsa_halfplane h;
+        fsa_status st;
+        held_row(ahead, r, &a, &b, &c);
+        /* x_ahead = x + 2 d u: a u + b (x + 2 d u) + c = (a + 2 b d) u + b x + c */
+        st = fsa_halfplane_make(a + 2.0 * b * d_m, b, c, FSA_LABEL_BOX, &h);
+        if (st == FSA_E_DEGENERATE) {
+            /* a zero-length edge (a repeated vertex) says nothing; a row
+             * that cannot be normalised otherwise is c <= 0 */
+            if (c > eps) {
+                p->n = 0;
+            }
+            continue;
+        }
+        if (st != FSA_OK) {
+            return st;
+        }
+        st = fsa_polygon_clip(p, &h, eps);
+        if (st != FSA_OK) {
+            return st;
+        }
+    }
+    return FSA_OK;
+}
+
 int fsa_polygon_inside(const fsa_polygon *p, double a, double b, double c)
 {
     int i;

@@ -149,6 +149,9 @@ bool write_config(const char *path, const fsa_governor_config &gc, const char *c
 #if FSA_GOV_CONDITION
     std::fprintf(f, "[window]\npath_curvature_tol = %.17g\n", gc.path_curvature_tol_m1);
 #endif
+#if FSA_GOV_HOLD_ROBUST
+    std::fprintf(f, "[control]\nhold_ms = %.17g\n", gc.hold_us / 1000.0);
+#endif
     return std::fclose(f) == 0;
 }
 

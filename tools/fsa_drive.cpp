@@ -140,6 +140,7 @@ struct Args {
     // FSAs hold for any course curving within this of the path's. The
     // plant, the offline optimum and the checks keep the path's own.
     double path_kappa_tol = 0.0;
+    double hold_ms = 0.0;       // --hold-ms: the governor's hold_us (hold-robust FSAs; 0: none)
     // The link (tools/drive_link.h): in process unless --daemon.
     drive::DaemonOptions link;
 };
@@ -155,7 +156,8 @@ void usage(FILE *f)
         "                 [--timeout-ms MS] [--dt S] [--tol-sdd M/S2] [--tol-x REL]\n"
         "                 [--t-max S] [--actuator-ms MS] [--cfm CFM] [--slip-tol M/S]\n"
         "                 [--cell M] [--horizon M] [--tau S] [--gov-model exact3d|quasi3d]\n"
-        "                 [--margin FRAC] [--load-reserve F] [--path-kappa-tol K] [--tile-piece CELLS] [--csv FILE]\n"
+        "                 [--margin FRAC] [--load-reserve F] [--path-kappa-tol K] [--hold-ms MS]\n"
+        "                 [--tile-piece CELLS] [--csv FILE]\n"
         "                 [--step-csv FILE [--step-from S] [--step-to S]]\n"
         "                 [--steer-hold] [--heading-state] [--crab-const] [--place-normal]\n"
         "                 [--step-course]\n"
@@ -211,6 +213,10 @@ void usage(FILE *f)
         "--path-kappa-tol [0]: the governor's tracking tolerance K (1/m, 0 .. 0.5,\n"
         "path_curvature_tol): its caps hold for any course curving within K of the\n"
         "path's; the plant, the offline optimum and the checks keep the path's.\n"
+        "--hold-ms [0]: the governor's hold time T (ms, 0 .. 1000, [control] hold_ms):\n"
+        "every FSA cut to the sdd that, held T, stays inside each FSA it reaches\n"
+        "(docs/model.md, Hold-robust FSA); the offline optimum and the checks keep the\n"
+        "points' own FSAs.\n"
         "--tile-piece [0]: in process, each tile is ingested in pieces of CELLS x CELLS\n"
         "(32: as the daemon receives them over LCM; 0: whole).\n"
         "--cell [0.25] and --horizon [30]: the governor's map cell and look-ahead (its\n"
@@ -321,6 +327,7 @@ bool parse(int argc, char **argv, Args *a)
             a->gov_quasi3d = ok && std::strcmp(m, "quasi3d") == 0;
         }
         else if (k == "--load-reserve") ok = num(&a->load_reserve) && a->load_reserve >= 0.0 && a->load_reserve <= FSA_LOAD_RESERVE_MAX;
+        else if (k == "--hold-ms") ok = num(&a->hold_ms) && a->hold_ms >= 0.0 && a->hold_ms <= FSA_GOV_MAX_HOLD_US / 1000.0;
         else if (k == "--path-kappa-tol") ok = num(&a->path_kappa_tol) && a->path_kappa_tol >= 0.0 && a->path_kappa_tol <= FSA_GOV_MAX_PATH_KAPPA_TOL;
         else if (k == "--margin") ok = num(&a->margin) && a->margin >= 0.0 && a->margin < 0.5;
         else if (k == "--daemon") ok = (a->link.exe = val()) != nullptr;
@@ -1099,6 +1106,7 @@ int main(int argc, char **argv)
         gc.vehicle.load_reserve = a.load_reserve;  // the governor's only (Args::load_reserve)
     }
     gc.path_curvature_tol_m1 = a.path_kappa_tol;  // the governor's only (Args::path_kappa_tol)
+    gc.hold_us = (int64_t)std::llround(a.hold_ms * 1000.0);  // hold-robust FSAs (0: none)
     gc.cell_m = a.cell;
     gc.step_m = a.cell;
     gc.horizon_m = a.horizon;

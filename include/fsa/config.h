@@ -175,6 +175,16 @@ extern "C" {
 #define FSA_GOV_INCREMENTAL 1
 #endif
 
+/** 1: the governor can make its FSAs hold-robust (fsa_governor_config
+ *  .hold_us > 0: each point's polygon cut to the sdd that, held constant,
+ *  stays inside every FSA it reaches over the hold, docs/model.md
+ *  §Hold-robust FSA); 0 (the small build, whose 12 spare bytes of its
+ *  64 KiB would not take the key and the scratch polygon): the key is
+ *  absent. */
+#ifndef FSA_GOV_HOLD_ROBUST
+#define FSA_GOV_HOLD_ROBUST 1
+#endif
+
 /* Nodes per pose chain of the governor's plan lattice (governor.c,
  * chain_start): the first node of each chain is posed cold, the others
  * warm from the nodes before them, so a node's pose is a function of its
@@ -268,6 +278,9 @@ extern "C" {
 #if FSA_GOV_COND_RADIUS < 1 || FSA_GOV_COND_RADIUS > 16
 #error "FSA_GOV_COND_RADIUS must be 1 .. 16"
 #endif
+#if FSA_GOV_HOLD_ROBUST != 0 && FSA_GOV_HOLD_ROBUST != 1
+#error "FSA_GOV_HOLD_ROBUST must be 0 or 1"
+#endif
 #if FSA_GOV_INCREMENTAL && !FSA_TERRAIN_CHANGES
 #error "FSA_GOV_INCREMENTAL needs FSA_TERRAIN_CHANGES (the map's record of changed blocks)"
 #endif
@@ -311,7 +324,8 @@ extern "C" {
 #define FSA_SIG_22_ FSA_SIG_MIX_(FSA_SIG_21_, FSA_GOV_CONDITION)
 #define FSA_SIG_23_ FSA_SIG_MIX_(FSA_SIG_22_, FSA_GOV_COND_RADIUS)
 #define FSA_SIG_24_ FSA_SIG_MIX_(FSA_SIG_23_, FSA_GOV_POSE_CHAIN)
-#define FSA_BUILD_SIGNATURE FSA_SIG_24_
+#define FSA_SIG_25_ FSA_SIG_MIX_(FSA_SIG_24_, FSA_GOV_HOLD_ROBUST)
+#define FSA_BUILD_SIGNATURE FSA_SIG_25_
 
 /** The library's own FSA_BUILD_SIGNATURE (as it was compiled). O(1). */
 uint32_t fsa_build_signature(void);

@@ -88,6 +88,18 @@ typedef struct fsa_governor_config {
      *  until then (fsa_governor_update). Default 0: no prediction, the cap is
      *  for the pose as received (the daemon's default is 100 ms). */
     int64_t actuation_latency_us;
+#if FSA_GOV_HOLD_ROBUST
+    /** Hold time T, us, in [0, FSA_GOV_MAX_HOLD_US]: how long the vehicle
+     *  may hold one sdd (a frame period plus its actuator's lag). > 0: every
+     *  point k's FSA the pass, the cap and the accelerations use is cut to
+     *  the sdd that, held constant from k, stays inside the FSA of every
+     *  point j within D_k = v_k T + u_k T^2 / 2 of path ahead (v_k, u_k: the
+     *  point's own top speed and largest sdd; always j = k + 1): TOPP-RA's
+     *  first-order discretisation, widened to the hold (docs/model.md
+     *  §Hold-robust FSA). Default 0: each point's own FSA, bit for bit.
+     *  Absent with FSA_GOV_HOLD_ROBUST 0 (the small build). */
+    int64_t hold_us;
+#endif
 #if FSA_GOV_CONDITION
     /** Tiles with a declared noise are conditioned when they arrive
      *  (fsa/condition.h) and each point's FSA holds for every terrain
@@ -109,6 +121,9 @@ typedef struct fsa_governor_config {
 
 /** Largest tracking tolerance accepted, 1/m (a 2 m radius). */
 #define FSA_GOV_MAX_PATH_KAPPA_TOL 0.5
+
+/** Largest hold time accepted, us (hold_us). */
+#define FSA_GOV_MAX_HOLD_US 1000000
 
 /** Largest actuation latency accepted, us (1 s: 20 m at 20 m/s). */
 #define FSA_GOV_MAX_LATENCY_US 1000000

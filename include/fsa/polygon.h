@@ -177,6 +177,24 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
                                  double x_max, const double *abc, const int *label, int m,
                                  double eps);
 
+/**
+ * Clip convex p in place to the states whose sdd, held constant over the
+ * next d_m metres of path, lands inside convex polygon ahead (counter-
+ * clockwise, FSA plane): with x_ahead = x + 2 d_m u (the segment dynamics
+ * of docs/model.md §Governor), every row a*u + b*x + c <= 0 of ahead
+ * becomes (a + 2 b d_m) u + b x + c <= 0 on p (docs/model.md §Hold-robust
+ * FSA). The rows are ahead's edges from its vertices (a segment: its line
+ * and end caps; a point: its four bounds), each clipped with
+ * fsa_polygon_clip at tolerance eps (normalised units). An empty ahead
+ * empties p. d_m = 0 clips p by ahead itself.
+ * @return FSA_OK; FSA_E_ARG for a NULL p or ahead, a bad vertex count, or
+ *         d_m not finite and >= 0; FSA_E_CAPACITY as fsa_polygon_clip (p
+ *         clipped by the rows before). Cost: O(rows x vertices), rows = ahead's
+ *         vertices (4 for a segment or point); stack about 150 bytes.
+ */
+fsa_status fsa_polygon_clip_held(fsa_polygon *p, const fsa_polygon *ahead, double d_m,
+                                 double eps);
+
 /** 1 if some vertex of p lies more than eps outside h: exactly when
  *  fsa_polygon_clip(p, h, eps) would cut anything (the same test). p and h
  *  are not checked. No errors; O(vertices). */

@@ -27,7 +27,7 @@ fsa_daemon_config fsa_daemon_config_default(void)
 
 /* Millisecond keys are read as doubles and converted after parsing. */
 typedef struct ms_fields {
-    double pose_age, terrain_age, plan_age, future, latency;
+    double pose_age, terrain_age, plan_age, future, latency, hold;
 } ms_fields;
 
 #define KEY(sec, nm, ty, ptr, sz) {sec, nm, ty, ptr, sz, 0}
@@ -57,6 +57,9 @@ static int config_keys(fsa_daemon_config *c, fsa_ini_vehicle *iv, ms_fields *ms,
         DKEY("limits", "max_jump_m", &c->node.max_jump_m),
         DKEY("limits", "quat_tol", &c->node.quat_tol), DKEY("control", "rate_hz", &c->rate_hz),
         DKEY("control", "actuation_latency_ms", &ms->latency),
+#if FSA_GOV_HOLD_ROBUST
+        DKEY("control", "hold_ms", &ms->hold),
+#endif
         SKEY("lcm", "url", c->lcm_url), SKEY("lcm", "pose_channel", c->pose_channel),
         SKEY("lcm", "tile_channel", c->tile_channel), SKEY("lcm", "path_channel", c->path_channel),
         SKEY("lcm", "status_channel", c->status_channel),
@@ -96,6 +99,11 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     ms.plan_age = (double)c.node.plan_max_age_us / 1000.0;
     ms.future = (double)c.node.future_tol_us / 1000.0;
     ms.latency = (double)g->actuation_latency_us / 1000.0;
+#if FSA_GOV_HOLD_ROBUST
+    ms.hold = (double)g->hold_us / 1000.0;
+#else
+    ms.hold = 0.0;
+#endif
     n = config_keys(&c, &iv, &ms, &nx, &ny, &pts, keys, 64);
     st = fsa_read_ini(path, keys, n, lines, err);
     if (st == FSA_FILE_OK) {
@@ -114,6 +122,9 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     if (!(ms.latency >= 0.0 && ms.latency <= FSA_GOV_MAX_LATENCY_US / 1000.0)) {
         return range_error(err, "[control] actuation_latency_ms must be in [0, 1000]");
     }
+    if (!(ms.hold >= 0.0 && ms.hold <= FSA_GOV_MAX_HOLD_US / 1000.0)) {
+        return range_error(err, "[control] hold_ms must be in [0, 1000]");
+    }
     if (!(c.node.quat_tol > 0.0) || !(c.node.max_jump_m >= 0.0) || !isfinite(c.node.max_jump_m)) {
         return range_error(err, "[limits] quat_tol must be > 0 and max_jump_m finite, >= 0");
     }
@@ -125,6 +136,9 @@ fsa_file_status fsa_daemon_config_read(const char *path, fsa_daemon_config *cfg,
     c.node.plan_max_age_us = (int64_t)(ms.plan_age * 1000.0);
     c.node.future_tol_us = (int64_t)(ms.future * 1000.0);
     g->actuation_latency_us = (int64_t)llround(ms.latency * 1000.0);
+#if FSA_GOV_HOLD_ROBUST
+    g->hold_us = (int64_t)llround(ms.hold * 1000.0);
+#endif
     if (!(c.rate_hz >= 1.0 && c.rate_hz <= 1000.0)) {
         return range_error(err, "[control] rate_hz must be in 1..1000");
     }
@@ -226,7 +240,10 @@ void fsa_daemon_config_help(void)
            "  [control]  rate_hz = %g: the control loop (one governor update and status per tick),\n"
            "             actuation_latency_ms = %g (0..1000): from a frame to the vehicle obeying\n"
            "             it; the cap is for the state predicted then, the vehicle accelerating\n"
-           "             as hard as its FSA allows until it obeys (0: the pose as received)\n"
+           "             as hard as its FSA allows until it obeys (0: the pose as received),\n"
+           "             hold_ms = 0 (0..1000): how long the vehicle holds one sdd (a frame\n"
+           "             period plus its actuator's lag); > 0: every FSA is cut to the sdd\n"
+           "             that, held that long, stays inside each FSA it reaches (0: none)\n"
            "  [lcm]      url = (LCM default), pose_channel = %s, tile_channel = %s,\n"
            "             path_channel = %s, status_channel = %s\n"
            "  [can]      interface = (none: no CAN socket), id = 0x%X (0..0x7FF: an 11-bit\n"
