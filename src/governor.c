@@ -1240,33 +1240,45 @@ static double hold_reach_max(const fsa_governor *g)
     return g->cfg.vehicle.v_max_mps * t + 0.5 * g->cfg.options.sdd_box_mps2 * t * t;
 }
 
-/* D_k: the path a state of point k's FSA covers in the hold T with its sdd
- * held, m. Such a state has sd <= the FSA's top speed (the DSM, kept with
- * the point) and sdd <= the FSA's largest, so it moves at most v T + u T^2
- * / 2 (less if it brakes to a stop). From the point's own kept FSA alone:
- * the K of a kept node stays a function of the nodes ahead of it. */
-static double hold_reach(const fsa_governor *g, const fsa_window_point *wp)
+/* D_k: the path a state at point k covers in the hold T with its sdd
+ * held, m: at most v T + u T^2 / 2 for its speed v and sdd u <= the
+ * largest of point k's FSA. v is bounded by the FSA's top speed (the DSM,
+ * kept with the point) and, once K_k+1 is known (the pass runs from the
+ * window's end down), by what K_k can hold: x + 2 ds_k u <= K_k+1.hi with
+ * u >= -sdd_box, so x <= K_k+1.hi + 2 ds_k sdd_box (a state faster than
+ * that is outside K_k, and nothing is promised for it: OVERSPEED). From
+ * point k's own FSA, ds_k and K_k+1 alone: the K of a kept node stays a
+ * function of the nodes from it to the window's end. */
+static double hold_reach(const fsa_governor *g, int k)
 {
+    const fsa_window_point *wp = win_at(g, k);
     double t = (double)g->cfg.hold_us * 1e-6, u = 0.0, d, d_max = hold_reach_max(g);
+    double x = (double)wp->dsm_mps * (double)wp->dsm_mps;
     int i;
     for (i = 0; i < wp->n; ++i) {
         u = wp->u[i] > u ? wp->u[i] : u;
     }
-    d = (double)wp->dsm_mps * t + 0.5 * u * t * t;
+    if (k + 1 < g->n && g->K[k + 1].lo <= g->K[k + 1].hi) {
+        double xk = g->K[k + 1].hi + 2.0 * pass_ds(g, k) * g->cfg.options.sdd_box_mps2;
+        x = xk < x ? xk : x;
+    }
+    d = sqrt(x > 0.0 ? x : 0.0) * t + 0.5 * u * t * t;
     return d < d_max ? d : d_max;
 }
 
 /* Cut out (point k's FSA) to the hold-robust FSA (docs/model.md
  * §Hold-robust FSA): the states whose sdd, held from k, lands inside the
- * FSA of every window point j up to D_k ahead (j = k + 1 always: TOPP-RA's
- * first-order interpolation), x_j = x + 2 (s_j - s_k) u. The distances are
- * the pass's own steps (pass_ds), summed from k, so that a kept node's
+ * FSA of every window point j up to D_k ahead that it reaches (j = k + 1
+ * always, which it must reach: TOPP-RA's first-order interpolation),
+ * x_j = x + 2 (s_j - s_k) u; one that stops short of j >= k + 2 is not
+ * held to j (fsa_polygon_clip_held's reached). The distances are the
+ * pass's own steps (pass_ds), summed from k, so that a kept node's
  * polygon comes out the same bit for bit. A clip that would overflow the
  * polygon empties it (the point is then impassable: conservative). */
 static void hold_cut(const fsa_governor *g, int k, fsa_polygon *out)
 {
     fsa_polygon ahead;
-    double reach = hold_reach(g, win_at(g, k)), d = 0.0;
+    double reach = hold_reach(g, k), d = 0.0;
     int j;
     for (j = k + 1; j < g->n && out->n > 0; ++j) {
         d += pass_ds(g, j - 1);
@@ -1274,7 +1286,7 @@ static void hold_cut(const fsa_governor *g, int k, fsa_polygon *out)
             break;
         }
         stored_polygon(win_at(g, j), &ahead);
-        if (fsa_polygon_clip_held(out, &ahead, d, HOLD_EPS) != FSA_OK) {
+        if (fsa_polygon_clip_held(out, &ahead, d, j > k + 1, HOLD_EPS) != FSA_OK) {
             out->n = 0;
         }
     }

@@ -357,10 +357,43 @@ static void held_row(const fsa_polygon *q, int r, double *a, double *b, double *
     }
 }
 
-fsa_status fsa_polygon_clip_held(fsa_polygon *p, const fsa_polygon *ahead, double d_m,
-                                 double eps)
+/* Whether ahead's rows may be taken for a state that reaches it only
+ * (reached): its lowest vertex at sd^2 <= FLOOR_X (ahead holds sd^2 = 0)
+ * and its slice there, [*ua, *ub]. */
+#define FLOOR_X 1e-9
+static int reached_floor(const fsa_polygon *q, double *ua, double *ub)
 {
-    int r, m;
+    double x_min = q->x[0];
+    int i;
+    for (i = 1; i < q->n; ++i) {
+        x_min = q->x[i] < x_min ? q->x[i] : x_min;
+    }
+    return q->n >= 3 && x_min <= FLOOR_X && fsa_polygon_u_range_at(q, x_min, FLOOR_X, ua, ub);
+}
+
+/* Clip p by one row a u + b x_ahead + c <= 0 of ahead, x_ahead = x + 2 d u. */
+static fsa_status clip_row(fsa_polygon *p, double a, double b, double c, double d_m, double eps)
+{
+    fsa_halfplane h;
+    /* a u + b (x + 2 d u) + c = (a + 2 b d) u + b x + c */
+    fsa_status st = fsa_halfplane_make(a + 2.0 * b * d_m, b, c, FSA_LABEL_BOX, &h);
+    if (st == FSA_E_DEGENERATE) {
+        /* a zero-length edge (a repeated vertex) says nothing; a row that
+         * cannot be normalised otherwise is c <= 0 */
+        if (c > eps) {
+            p->n = 0;
+        }
+        return FSA_OK;
+    }
+    return st != FSA_OK ? st : fsa_polygon_clip(p, &h, eps);
+}
+
+fsa_status fsa_polygon_clip_held(fsa_polygon *p, const fsa_polygon *ahead, double d_m,
+                                 int reached, double eps)
+{
+    double ua = 0.0, ub = 0.0;
+    fsa_status st = FSA_OK;
+    int r, m, floor_rows;
     if (p == NULL || ahead == NULL || p->n < 0 || p->n > FSA_POLY_MAX_VERTS || ahead->n < 0 ||
         ahead->n > FSA_POLY_MAX_VERTS || !(d_m >= 0.0) || !isfinite(d_m)) {
         return FSA_E_ARG;
@@ -369,31 +402,27 @@ fsa_status fsa_polygon_clip_held(fsa_polygon *p, const fsa_polygon *ahead, doubl
         p->n = 0; /* nothing ahead admits the state: nothing here may hold */
         return FSA_OK;
     }
+    /* A state that stops short of ahead (x + 2 d u < 0) is not held to it:
+     * over ahead's slice at rest [ua, ub] its lower boundary is sd^2 = 0
+     * (convex, x >= 0 and holding both ends), so there its upper edges
+     * alone decide (docs/model.md §Hold-robust FSA). */
+    floor_rows = reached && reached_floor(ahead, &ua, &ub);
     m = ahead->n >= 3 ? ahead->n : 4;
-    for (r = 0; r < m && p->n > 0; ++r) {
+    for (r = 0; r < m && p->n > 0 && st == FSA_OK; ++r) {
         double a, b, c;
-        fsa_halfplane h;
-        fsa_status st;
         held_row(ahead, r, &a, &b, &c);
-        /* x_ahead = x + 2 d u: a u + b (x + 2 d u) + c = (a + 2 b d) u + b x + c */
-        st = fsa_halfplane_make(a + 2.0 * b * d_m, b, c, FSA_LABEL_BOX, &h);
-        if (st == FSA_E_DEGENERATE) {
-            /* a zero-length edge (a repeated vertex) says nothing; a row
-             * that cannot be normalised otherwise is c <= 0 */
-            if (c > eps) {
-                p->n = 0;
-            }
-            continue;
+        if (floor_rows && b < 0.0) {
+            continue; /* a lower edge: the slice at rest bounds u instead */
         }
-        if (st != FSA_OK) {
-            return st;
-        }
-        st = fsa_polygon_clip(p, &h, eps);
-        if (st != FSA_OK) {
-            return st;
+        st = clip_row(p, a, b, c, d_m, eps);
+    }
+    if (floor_rows && st == FSA_OK && p->n > 0) {
+        st = clip_row(p, 1.0, 0.0, -ub, d_m, eps);
+        if (st == FSA_OK && p->n > 0) {
+            st = clip_row(p, -1.0, 0.0, ua, d_m, eps);
         }
     }
-    return FSA_OK;
+    return st;
 }
 
 int fsa_polygon_inside(const fsa_polygon *p, double a, double b, double c)

@@ -137,6 +137,173 @@ static void test_polygon_clip_full(void **state)
     assert_false(fsa_polygon_inside(&q, 1, 0, -0.5));
 }
 
+/* ---- fsa_polygon_clip_held: the hold-robust cut ---------------------- */
+
+/* A polygon from n vertices (counter-clockwise). */
+static fsa_polygon poly_of(const double *u, const double *x, int n)
+{
+    fsa_polygon p;
+    int i;
+    p.n = n;
+    for (i = 0; i < n; ++i) {
+        p.u[i] = u[i];
+        p.x[i] = x[i];
+        p.label[i] = FSA_LABEL_BOX;
+    }
+    return p;
+}
+
+/* Box FSA ahead, |u| <= A, 0 <= x <= X: held over d, the slice at x is
+ * u in [max(-A, -x / 2d), min(A, (X - x) / 2d)] (x + 2 d u in [0, X]);
+ * with reached (a state stopping short is not held to it) [-A, min(A,
+ * (X - x) / 2d)]: the box's floor is its slice at rest, [-A, A]. */
+static void test_held_box_closed_form(void **state)
+{
+    const double A = 7.845, X = 25.0, d = 0.4;
+    fsa_polygon p, ahead;
+    double xs[] = {0.0, 1.0, 3.0, 10.0, 20.0, 24.0, 25.0}, lo, hi;
+    int i, reached;
+    (void)state;
+    assert_int_equal(fsa_polygon_box(&ahead, -A, A, 0.0, X), FSA_OK);
+    for (reached = 0; reached <= 1; ++reached) {
+        p = ahead;
+        assert_int_equal(fsa_polygon_clip_held(&p, &ahead, d, reached, 1e-9), FSA_OK);
+        for (i = 0; i < (int)(sizeof xs / sizeof xs[0]); ++i) {
+            double want_lo = reached ? -A : fmax(-A, -xs[i] / (2.0 * d));
+            double want_hi = fmin(A, (X - xs[i]) / (2.0 * d));
+            assert_true(fsa_polygon_u_range_at(&p, xs[i], 1e-9, &lo, &hi));
+            assert_close_abs(lo, want_lo, 1e-9);
+            assert_close_abs(hi, want_hi, 1e-9);
+        }
+        /* d = 0: the polygon's own rows cut nothing, bit for bit. */
+        p = ahead;
+        assert_int_equal(fsa_polygon_clip_held(&p, &ahead, 0.0, reached, 1e-9), FSA_OK);
+        assert_true(memcmp(&p, &ahead, sizeof p) == 0);
+    }
+    /* A polygon ahead without a floor (a minimum speed: sd^2 >= 1) takes
+     * every row with reached too: nothing that stops short may pass. */
+    assert_int_equal(fsa_polygon_box(&ahead, -A, A, 1.0, X), FSA_OK);
+    assert_int_equal(fsa_polygon_box(&p, -A, A, 0.0, X), FSA_OK);
+    assert_int_equal(fsa_polygon_clip_held(&p, &ahead, d, 1, 1e-9), FSA_OK);
+    assert_true(fsa_polygon_u_range_at(&p, 3.0, 1e-9, &lo, &hi));
+    assert_close_abs(lo, (1.0 - 3.0) / (2.0 * d), 1e-9);
+    /* Errors; an empty polygon ahead admits nothing. */
+    assert_int_equal(fsa_polygon_clip_held(&p, &ahead, -1.0, 0, 1e-9), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_clip_held(&p, &ahead, NAN, 0, 1e-9), FSA_E_ARG);
+    assert_int_equal(fsa_polygon_clip_held(NULL, &ahead, 0.1, 0, 1e-9), FSA_E_ARG);
+    ahead.n = 0;
+    assert_int_equal(fsa_polygon_clip_held(&p, &ahead, 0.1, 1, 1e-9), FSA_OK);
+    assert_int_equal(p.n, 0);
+}
+
+/* The road bump's foot and crest (docs/results.md 9.12): the foot's FSA
+ * brakes at up to -19.6 m/s^2 for sd^2 in [2, 4] (the concave foot loads
+ * the wheels), the crest 0.1 and 0.15 m on allows |sdd| <= 3.6 below sd^2
+ * 1.8. Held from the foot, (u, x) must land inside the foot's FSA 5 cm on
+ * (the next point: reached or not) and inside the crest's FSA at
+ * x + 2 d u where it gets there: the robust top is x = 1.8 + 2 (0.1) 3.6 =
+ * 2.52 at u = -3.6 (the nearer crest point binds), the slice at x = 2 is
+ * [-3.6, (1.8 - 2) / 0.2 = -1], and point by point on a grid every u of
+ * the foot's slice is kept exactly when it lands inside every FSA it
+ * reaches (the cut is exact here, not only conservative: the crest's
+ * lower boundary is its floor). d -> 0 over the foot's own FSA gives the
+ * foot's FSA. */
+static void test_held_narrow_band(void **state)
+{
+    const double fu[] = {-7.84, 7.84, 7.84, -19.6, -19.6}, fx[] = {0.0, 0.0, 4.0, 4.0, 2.0};
+    fsa_polygon foot = poly_of(fu, fx, 5), crest, r, ahead[3];
+    double d[3] = {0.05, 0.1, 0.15}, lo, hi, x, u, top;
+    int j, vtx, kept = 0, cut = 0;
+    (void)state;
+    assert_int_equal(fsa_polygon_box(&crest, -3.6, 3.6, 0.0, 1.8), FSA_OK);
+    ahead[0] = foot; /* still on the foot 5 cm on */
+    ahead[1] = ahead[2] = crest;
+    r = foot;
+    for (j = 0; j < 3; ++j) {
+        assert_int_equal(fsa_polygon_clip_held(&r, &ahead[j], d[j], j > 0, 1e-9), FSA_OK);
+    }
+    top = fsa_polygon_max_x(&r, NULL, &vtx);
+    assert_close_abs(top, 1.8 + 2.0 * 0.1 * 3.6, 1e-9);
+    assert_close_abs(r.u[vtx], -3.6, 1e-9);
+    assert_true(fsa_polygon_u_range_at(&r, 2.0, 1e-9, &lo, &hi));
+    assert_close_abs(lo, -3.6, 1e-9);
+    assert_close_abs(hi, -1.0, 1e-9);
+    /* The foot alone brakes at -19.6 there: what the pass used to take. */
+    assert_true(fsa_polygon_u_range_at(&foot, 3.0, 1e-9, &lo, &hi));
+    assert_close_abs(lo, -19.6, 1e-9);
+    for (x = 0.0; x <= 4.0; x += 0.05) {
+        if (!fsa_polygon_u_range_at(&foot, x, 1e-9, &lo, &hi)) {
+            continue;
+        }
+        for (u = lo; u <= hi; u += 0.1) {
+            int inside = 1, out = 0, in_r = fsa_polygon_contains(&r, u, x, 1e-9);
+            const double margin = 1e-6;
+            for (j = 0; j < 3; ++j) {
+                double xj = x + 2.0 * d[j] * u;
+                int skip = j > 0 && xj < 0.0; /* stopped short of the crest */
+                inside = inside && (skip || fsa_polygon_contains(&ahead[j], u, xj, 1e-9));
+                /* outside by more than rounding: nudged inwards, still out;
+                 * or stopping short of the crest with an sdd outside the
+                 * crest's slice at rest (the convex cut's one loss) */
+                out = out || (!(j > 0 && xj < -margin) &&
+                              !fsa_polygon_contains(&ahead[j], u, xj, margin)) ||
+                      (j > 0 && xj < 0.0 && fabs(u) > 3.6 + margin);
+            }
+            if (in_r) {
+                assert_true(inside); /* sound: held, it stays inside */
+                kept++;
+            } else {
+                assert_true(out); /* exact but for that: what it drops leaves an FSA */
+                cut++;
+            }
+        }
+    }
+    assert_true(kept > 200 && cut > 200); /* both sides exercised */
+    /* d -> 0 over the point's own FSA: the point's FSA, to O(d). */
+    for (j = 0; j < 4; ++j) {
+        double dd = j == 0 ? 0.0 : pow(10.0, -2.0 * j);
+        fsa_polygon q = foot;
+        assert_int_equal(fsa_polygon_clip_held(&q, &foot, dd, 0, 1e-9), FSA_OK);
+        if (dd == 0.0) {
+            assert_true(memcmp(&q, &foot, sizeof q) == 0);
+        }
+        /* lost area: the slopes 2 d u tilt each edge by O(d) */
+        assert_true(fsa_polygon_area(&q) <= fsa_polygon_area(&foot) + 1e-9);
+        assert_true(fsa_polygon_area(&q) >= fsa_polygon_area(&foot) * (1.0 - 50.0 * dd) - 1e-9);
+    }
+}
+
+/* A segment and a point ahead: their rows are the line with its end caps
+ * and the point's four bounds. Held over d onto the point (u0, x0), only
+ * (u0, x0 - 2 d u0) is left. */
+static void test_held_degenerate_ahead(void **state)
+{
+    const double su[] = {-2.0, 2.0}, sx[] = {5.0, 5.0}, pu[] = {-1.0}, px[] = {4.0};
+    fsa_polygon seg = poly_of(su, sx, 2), pt = poly_of(pu, px, 1), r;
+    double lo, hi;
+    (void)state;
+    /* the segment u in [-2, 2] at x = 5, d = 0.5: x + u = 5, |u| <= 2 */
+    assert_int_equal(fsa_polygon_box(&r, -7.0, 7.0, 0.0, 25.0), FSA_OK);
+    assert_int_equal(fsa_polygon_clip_held(&r, &seg, 0.5, 0, 1e-9), FSA_OK);
+    assert_true(r.n >= 1 && r.n <= 2);
+    assert_true(fsa_polygon_contains(&r, 1.0, 4.0, 1e-7));
+    assert_true(fsa_polygon_contains(&r, -2.0, 7.0, 1e-7));
+    assert_false(fsa_polygon_contains(&r, 3.0, 2.0, 1e-7)); /* past the cap */
+    assert_false(fsa_polygon_contains(&r, 0.0, 4.0, 1e-7));
+    assert_true(fsa_polygon_x_range_at(&r, 1.0, 1e-7, &lo, &hi));
+    assert_close_abs(lo, 4.0, 1e-7);
+    assert_close_abs(hi, 4.0, 1e-7);
+    /* the point (-1, 4) over d = 0.25: (-1, 4.5) */
+    assert_int_equal(fsa_polygon_box(&r, -7.0, 7.0, 0.0, 25.0), FSA_OK);
+    assert_int_equal(fsa_polygon_clip_held(&r, &pt, 0.25, 1, 1e-9), FSA_OK);
+    assert_true(r.n >= 1);
+    assert_true(fsa_polygon_contains(&r, -1.0, 4.5, 1e-7));
+    assert_close_abs(fsa_polygon_max_x(&r, NULL, NULL), 4.5, 1e-7);
+    assert_true(fsa_polygon_u_range_at(&r, 4.5, 1e-7, &lo, &hi));
+    assert_close_abs(lo, -1.0, 1e-7);
+    assert_close_abs(hi, -1.0, 1e-7);
+}
+
 static void test_vehicle_validation(void **state)
 {
     fsa_vehicle v = fsa_vehicle_default(), b;
@@ -820,6 +987,9 @@ int main(void)
         cmocka_unit_test(test_polygon_clip_all_matches_clips),
         cmocka_unit_test(test_reach_arrays_match_callbacks),
         cmocka_unit_test(test_reach_pass_steps_and_kept),
+        cmocka_unit_test(test_held_box_closed_form),
+        cmocka_unit_test(test_held_narrow_band),
+        cmocka_unit_test(test_held_degenerate_ahead),
         cmocka_unit_test(test_vehicle_validation),
         cmocka_unit_test(test_degenerate_planes),
         cmocka_unit_test(test_infeasible_row),

@@ -1063,6 +1063,112 @@ static void test_latency_closed_loop(void **state)
     assert_true(without > 0.5);
 }
 
+/* ---- Hold-robust FSAs (hold_us, docs/model.md §Hold-robust FSA) ------ */
+
+/* The road bump of docs/results.md §3 (10 cm, 0.5 m cosine) from x = 2 m. */
+static double w_road_bump(double x, double y)
+{
+    (void)y;
+    return x >= 2.0 && x <= 2.5 ? 0.05 * (1.0 - cos(2.0 * M_PI * (x - 2.0) / 0.5)) : 0.0;
+}
+
+static void setup_hold(int64_t hold_us)
+{
+    fsa_governor_config c = fsa_governor_config_default();
+    c.horizon_m = 5.0;
+    c.step_m = 0.05;
+    c.cell_m = 0.05;
+    c.max_points = 512;
+    c.hold_us = hold_us;
+    assert_int_equal(fsa_governor_init(&g, &c, 0.0, 0.0), FSA_OK);
+}
+
+/* Hold each end and the middle of the interval an update allows from the
+ * vehicle's own state (sd^2 = v^2, no latency), as a sampled controller
+ * does for its tick and its actuator's lag, for T: the vehicle covers
+ * v T + u T^2 / 2 (or stops before, at v^2 / 2|u|) and reaches each window
+ * point j on the way at sd^2 v^2 + 2 s_j u. Counts the points it reaches
+ * outside their own FSA (by more than 1e-6); *checked: the intervals
+ * held. Ticks where the vehicle is over its cap (OVERSPEED: nothing it
+ * can do is promised) or stops are not held. */
+static int held_escapes(double x_veh, double v, double hold_s, int *checked)
+{
+    fsa_governor_output o;
+    fsa_vehicle_state st = state_at(x_veh, 0.0, 0.0, v, 0.0, 1000);
+    double us[3];
+    int escapes = 0, i, j;
+    assert_int_equal(fsa_governor_update(&g, &st, 1000, &o), FSA_OK);
+    if (o.flags & (FSA_GOV_F_OVERSPEED | FSA_GOV_F_STOP)) {
+        return 0;
+    }
+    us[0] = o.sdd_min_mps2;
+    us[1] = o.sdd_max_mps2;
+    us[2] = 0.5 * (o.sdd_min_mps2 + o.sdd_max_mps2);
+    for (i = 0; i < 3; ++i) {
+        double travel = v * hold_s + 0.5 * us[i] * hold_s * hold_s;
+        for (j = 1; j < o.n_points; ++j) {
+            double s = fsa_governor_point(&g, j)->s_m, x = v * v + 2.0 * s * us[i];
+            fsa_polygon p = window_poly(j);
+            if (s > travel || x < 0.0) {
+                break; /* not reached within the hold, or stopped before */
+            }
+            escapes += !fsa_polygon_contains(&p, us[i], x, 1e-6);
+        }
+    }
+    (*checked)++;
+    return escapes;
+}
+
+/* On the road bump (0.05 m map and window), every speed from 0.5 to 4 m/s
+ * at every 5 cm from 0.5 to 2.45 m: without the hold (hold_us 0) some
+ * allowed sdd, held 150 ms, reaches points ahead outside their FSA (the
+ * foot's strong braking into the crest, the crest's slow top after the
+ * approach: docs/results.md 9.12); with hold_us = 150 ms none does. The
+ * flat closed form is the same with and without it: braking at mu_x g0
+ * to a stop at the window's end holds at every point (sqrt(2 D S)). */
+static void test_hold_robust_bump(void **state)
+{
+    fsa_governor_output o;
+    fsa_vehicle_state st = state_at(0, 0, 0, 2.0, 0.0, 1000);
+    int checked_off = 0, checked_on = 0, off = 0, on = 0, xi, vi;
+    (void)state;
+    for (xi = 0; xi < 40; ++xi) {
+        for (vi = 0; vi < 8; ++vi) {
+            double x = 0.5 + 0.05 * xi, v = 0.5 + 0.5 * vi;
+            setup_hold(0);
+            sense(w_road_bump, 1e9, 1000);
+            off += held_escapes(x, v, 0.15, &checked_off);
+            setup_hold(150000);
+            sense(w_road_bump, 1e9, 1000);
+            on += held_escapes(x, v, 0.15, &checked_on);
+        }
+    }
+    printf("hold-robust on the road bump: held intervals reaching outside an FSA ahead: %d "
+           "(of %d updates) without the hold, %d (of %d) with 150 ms\n",
+           off, checked_off, on, checked_on);
+    assert_true(checked_on > 100 && checked_off > 100);
+    assert_true(off > 0);
+    assert_int_equal(on, 0);
+    /* Flat: the closed form of test_flat_window_end with the hold. */
+    setup_hold(150000);
+    sense(w_flat, 1e9, 1000);
+    assert_int_equal(fsa_governor_update(&g, &st, 1000, &o), FSA_OK);
+    printf("flat: cap %.9f (closed form %.9f), sdd [%.6f, %.6f], n %d end %.4f reason %d\n", o.cap_mps, sqrt(2.0 * 0.8 * G0 * 5.0), o.sdd_min_mps2, o.sdd_max_mps2, o.n_points, o.window_end_s_m, o.reason);
+    assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * 5.0), 1e-6, 1.0);
+    assert_close_rel(o.sdd_min_mps2, -0.8 * G0, 1e-6, 1.0);
+    assert_close_rel(o.sdd_max_mps2, 0.8 * G0, 1e-6, 1.0);
+    /* The key's range. */
+    {
+        fsa_governor_config c = fsa_governor_config_default();
+        c.hold_us = -1;
+        assert_int_equal(fsa_governor_config_check(&c), FSA_E_ARG);
+        c.hold_us = FSA_GOV_MAX_HOLD_US + 1;
+        assert_int_equal(fsa_governor_config_check(&c), FSA_E_ARG);
+        c.hold_us = FSA_GOV_MAX_HOLD_US;
+        assert_int_equal(fsa_governor_config_check(&c), FSA_OK);
+    }
+}
+
 /* ---- fsa_spline_nearest: the pruned search = every span refined ------- */
 
 /* The search before the pruning (every span sampled and refined), kept
@@ -1278,6 +1384,7 @@ int main(void)
         cmocka_unit_test(test_forward_closed_form),
         cmocka_unit_test(test_latency_past_window),
         cmocka_unit_test(test_latency_closed_loop),
+        cmocka_unit_test(test_hold_robust_bump),
         cmocka_unit_test(test_map_on_world_lattice), cmocka_unit_test(test_abi_refused),
     };
     return cmocka_run_group_tests_name("governor", tests, NULL, NULL);

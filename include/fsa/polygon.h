@@ -187,13 +187,24 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
  * and end caps; a point: its four bounds), each clipped with
  * fsa_polygon_clip at tolerance eps (normalised units). An empty ahead
  * empties p. d_m = 0 clips p by ahead itself.
+ * reached = 1: a state that stops before ahead (x_ahead < 0) need not
+ * hold there. Where ahead holds sd^2 = 0 (its lowest vertex at sd^2 <=
+ * 1e-9) its lower edges are replaced by its slice there, ua <= u <= ub:
+ * for u in that slice ahead's lower boundary is sd^2 = 0, so a state that
+ * arrives (x_ahead >= 0) with u there is inside ahead exactly when its
+ * upper edges hold, and one that stops before it is not cut. The cut is
+ * then inside the exact set {x_ahead < 0 or (u, x_ahead) in ahead} and
+ * loses the sdd ahead allows only at speed (outside [ua, ub]). Ahead
+ * without such a floor (or of 1 or 2 vertices) takes every row.
+ * reached = 0: every row (a state must arrive: x_ahead >= 0).
  * @return FSA_OK; FSA_E_ARG for a NULL p or ahead, a bad vertex count, or
  *         d_m not finite and >= 0; FSA_E_CAPACITY as fsa_polygon_clip (p
- *         clipped by the rows before). Cost: O(rows x vertices), rows = ahead's
- *         vertices (4 for a segment or point); stack about 150 bytes.
+ *         clipped by the rows before). Cost: O(rows x vertices), rows =
+ *         ahead's vertices (+ 2 with reached; 4 for a segment or point);
+ *         stack about 150 bytes.
  */
 fsa_status fsa_polygon_clip_held(fsa_polygon *p, const fsa_polygon *ahead, double d_m,
-                                 double eps);
+                                 int reached, double eps);
 
 /** 1 if some vertex of p lies more than eps outside h: exactly when
  *  fsa_polygon_clip(p, h, eps) would cut anything (the same test). p and h
