@@ -139,7 +139,7 @@ static int replan_bound(const fsa_governor *g)
 /* The bundled drive twice in step: a kept, b recomputed in full. With
  * local = 1 both use the local spline; replan: the planner (above). */
 static void drive_pair_plans(int model_exact, long max_steps, int max_median_evaluated, int local,
-                             int replan)
+                             int replan, int64_t hold_us)
 {
     static drive_replay a, b;
     static int evaluated[4000], posed[4000], steps[4000];
@@ -149,6 +149,10 @@ static void drive_pair_plans(int model_exact, long max_steps, int max_median_eva
     int ne = 0, min_full_posed = 1 << 30, lost_max = 0, bound = 0;
     assert_int_equal(drive_open(&a, repo(), 1, model_exact), 0);
     assert_int_equal(drive_open(&b, repo(), 1, model_exact), 0);
+    /* hold-robust FSAs (hold_us): a node's K then reads the nodes its
+     * hold reaches too, and the kept pass must know it (pass_reuse) */
+    a.node->gov.cfg.hold_us = a.node->cfg.gov.hold_us = hold_us;
+    b.node->gov.cfg.hold_us = b.node->cfg.gov.hold_us = hold_us;
     if (local) {
         a.node->gov.cfg.plan_spline = FSA_SPLINE_LOCAL;
         a.node->cfg.gov.plan_spline = FSA_SPLINE_LOCAL;
@@ -216,53 +220,65 @@ static void drive_pair_plans(int model_exact, long max_steps, int max_median_eva
     qsort(evaluated, (size_t)ne, sizeof evaluated[0], cmp_int);
     qsort(posed, (size_t)ne, sizeof posed[0], cmp_int);
     qsort(steps, (size_t)ne, sizeof steps[0], cmp_int);
-    print_message("drive (%s): %ld updates equal bit for bit; over %ld windows of > 50 points the "
+    print_message("drive (%s, hold %lld us): %ld updates equal bit for bit; over %ld windows of > 50 points the "
                   "kept governor evaluated a median of %d FSAs per update (max %d), solved a "
                   "median of %d poses (max %d; a full update at least %d) and ran a median of %d "
                   "pass steps (max %d)\n",
-                  model_exact ? "exact inscribed-8 tricycle" : "quasi-3D", compared, full_windows,
+                  model_exact ? "exact inscribed-8 tricycle" : "quasi-3D", (long long)hold_us, compared, full_windows,
                   evaluated[ne / 2], evaluated[ne - 1], posed[ne / 2], posed[ne - 1],
                   min_full_posed, steps[ne / 2], steps[ne - 1]);
     assert_true(full_windows > 50); /* the drive gives long windows */
     assert_true(evaluated[ne / 2] <= max_median_evaluated);
     assert_true(min_full_posed >= 3);
     assert_true(posed[ne / 2] <= 1);  /* the vehicle's own point */
-    assert_true(steps[ne / 2] <= 10); /* of windows of more than 50 points */
+    /* of windows of more than 50 points; with the hold, K is kept only
+     * below the nodes the hold reaches from a change (v_max T + sdd_box
+     * T^2 / 2 of path: 7 nodes of 0.25 m at 150 ms) */
+    assert_true(steps[ne / 2] <= 10 + (hold_us > 0 ? 8 : 0));
 }
 
 static void drive_pair(int model_exact, long max_steps, int max_median_evaluated)
 {
-    drive_pair_plans(model_exact, max_steps, max_median_evaluated, 0, REPLAN_NONE);
+    drive_pair_plans(model_exact, max_steps, max_median_evaluated, 0, REPLAN_NONE, 0);
 }
 
 static void test_drive_local_once(void **state)
 {
     (void)state;
-    drive_pair_plans(0, 100000, 3, 1, REPLAN_NONE);
+    drive_pair_plans(0, 100000, 3, 1, REPLAN_NONE, 0);
 }
 
 static void test_drive_local_slide(void **state)
 {
     (void)state;
-    drive_pair_plans(0, 100000, 3, 1, REPLAN_SLIDE);
+    drive_pair_plans(0, 100000, 3, 1, REPLAN_SLIDE, 0);
 }
 
 static void test_drive_local_drop(void **state)
 {
     (void)state;
-    drive_pair_plans(0, 100000, 3, 1, REPLAN_DROP);
+    drive_pair_plans(0, 100000, 3, 1, REPLAN_DROP, 0);
 }
 
 static void test_drive_local_append(void **state)
 {
     (void)state;
-    drive_pair_plans(0, 100000, 3, 1, REPLAN_APPEND);
+    drive_pair_plans(0, 100000, 3, 1, REPLAN_APPEND, 0);
 }
 
 static void test_drive_quasi3d(void **state)
 {
     (void)state;
     drive_pair(0, 100000, 3);
+}
+
+/* The same with hold-robust FSAs (hold_us = 150 ms): the natural and the
+ * local spline, the planner sliding its plan. */
+static void test_drive_hold(void **state)
+{
+    (void)state;
+    drive_pair_plans(0, 100000, 3, 0, REPLAN_NONE, 150000);
+    drive_pair_plans(0, 100000, 3, 1, REPLAN_SLIDE, 150000);
 }
 
 static void test_drive_exact(void **state)
@@ -337,7 +353,7 @@ static void rd_local_plan(int r, int drive, double x, double *plan, int *v0, int
     }
 }
 
-static void random_drives(int local)
+static void random_drives(int local, int64_t hold_us)
 {
     static fsa_governor a, b;
     uint64_t rng = 0x9e3779b97f4a7c15ull;
@@ -355,6 +371,7 @@ static void random_drives(int local)
         c.horizon_m = 6.0 + 2.0 * drive;
         c.terrain_max_age_us = drive == 1 ? 400000 : 3000000; /* drive 1: terrain ages */
         c.plan_spline = local ? FSA_SPLINE_LOCAL : FSA_SPLINE_NATURAL;
+        c.hold_us = hold_us;
         if (drive == 5) {
             c.vehicle.model.kind = FSA_MODEL_EXACT3D;
             c.vehicle.model.contacts = FSA_CONTACTS_TRICYCLE;
@@ -451,10 +468,10 @@ static void random_drives(int local)
             kept_pass += a.n > 3 && a.n_pass_steps < b.n_pass_steps;
         }
     }
-    print_message("random drives (%s spline): %ld updates equal bit for bit, %ld of them kept "
+    print_message("random drives (%s spline, hold %lld us): %ld updates equal bit for bit, %ld of them kept "
                   "some FSAs, %ld some poses, %ld some controllable sets (%ld steps back); %ld "
                   "overlapping re-plans, %ld of them kept nodes\n",
-                  local ? "local" : "natural", compared, kept_updates, kept_poses, kept_pass,
+                  local ? "local" : "natural", (long long)hold_us, compared, kept_updates, kept_poses, kept_pass,
                   backed, replans, replans_kept);
     if (local) {
         assert_true(replans > 50);
@@ -552,13 +569,22 @@ static void test_terrain_ages_unchanged(void **state)
 static void test_random_drives(void **state)
 {
     (void)state;
-    random_drives(0);
+    random_drives(0, 0);
+}
+
+/* With hold-robust FSAs (hold_us = 150 ms; the drives' 2 - 3 m/s over a
+ * window of 0.25 m nodes whose terrain changes ahead). */
+static void test_random_drives_hold(void **state)
+{
+    (void)state;
+    random_drives(0, 150000);
+    random_drives(1, 150000);
 }
 
 static void test_random_drives_local(void **state)
 {
     (void)state;
-    random_drives(1);
+    random_drives(1, 0);
 }
 
 int main(void)
@@ -566,6 +592,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_drives),
         cmocka_unit_test(test_random_drives_local),
+        cmocka_unit_test(test_random_drives_hold),
+        cmocka_unit_test(test_drive_hold),
         cmocka_unit_test(test_terrain_ages_unchanged),
         cmocka_unit_test(test_drive_quasi3d),
         cmocka_unit_test(test_drive_exact),
