@@ -1424,6 +1424,25 @@ static int backward(fsa_governor *g, int n, double x_end, int32_t pass_j1, int32
     return end;
 }
 
+/* The polygon of window point k for a state at sd^2 x that may be over
+ * it (the accelerations allowed, the worst ones, the vehicle's own
+ * slice): the hold-robust one where it holds x, the point's own FSA above
+ * its top. A state faster than any held motion allows is past every
+ * promise (OVERSPEED): it brakes as hard as its point allows, not as the
+ * weakest point within its hold does (which would keep it faster for
+ * longer: docs/results.md 9.12). Without the hold, window_polygon's. */
+static void polygon_for(const fsa_governor *g, int k, double x, fsa_polygon *out)
+{
+    window_polygon(g, k, out);
+#if FSA_GOV_HOLD_ROBUST
+    if (g->cfg.hold_us > 0 && !(x <= fsa_polygon_max_x(out, NULL, NULL))) {
+        stored_polygon(win_at(g, k), out);
+    }
+#else
+    (void)x;
+#endif
+}
+
 /* The sd^2 at which point k's own FSA binds the cap profile: its top
  * (the DSM^2, top) or, if lower, its highest sd^2 at sdd = 0 (the
  * constant-speed limit): a profile that reaches either is held there by the
@@ -1503,7 +1522,7 @@ static void accel_at(const fsa_governor *g, int n, int k, double x0, double ds, 
     fsa_polygon om;
     fsa_interval next;
     double lo, hi, top;
-    window_polygon(g, k, &om);
+    polygon_for(g, k, x0, &om);
     next = g->K[k + 1 < n ? k + 1 : k];
     if (!over && x0 <= g->K[k].hi && n > 1 &&
         fsa_reach_accel_range(&om, x0, ds, next, &lo, &hi)) {
@@ -1579,7 +1598,7 @@ static double worst_sdd(const fsa_governor *g, int k, double x, double *top_x)
 {
     fsa_polygon p;
     double lo, hi, top;
-    window_polygon(g, k, &p);
+    polygon_for(g, k, x, &p);
     top = fsa_polygon_max_x(&p, NULL, NULL);
     *top_x = top;
     if (!fsa_polygon_u_range_at(&p, x < top ? x : top, 1e-9 * (1.0 + x), &lo, &hi)) {
@@ -1645,7 +1664,7 @@ static int own_slice(const fsa_governor *g, double x0, fsa_interval *own)
 {
     fsa_polygon p;
     double top;
-    window_polygon(g, 0, &p);
+    polygon_for(g, 0, x0, &p);
     top = fsa_polygon_max_x(&p, NULL, NULL);
     x0 = x0 < top ? x0 : top;
     return fsa_polygon_u_range_at(&p, x0, 1e-9 * (1.0 + x0), &own->lo, &own->hi);

@@ -4,9 +4,11 @@
  * (docs/results.md 10.4):
  *
  *   replan-drive [--spline natural|local] [--every N] [--behind K] [--throw]
+ *                [--hold-ms T]
  *
  * --every 0: no planner, the bundled plan once (drive_replay.h). --caps
  * FILE: each update's cap, one a line.
+ * --hold-ms T: the governor's hold_us (hold-robust FSAs; default 0).
  * --throw: invalidate the governor after every re-plan that changed the
  * vertices (the overlap thrown away: that update recomputes every node, as
  * the natural spline's does), else keep what set_plan keeps.
@@ -37,6 +39,7 @@ int main(int argc, char **argv)
     static drive_replay d;
     const char *repo = getenv("FSA_REPO");
     int every = 10, local = 0, throw_away = 0, i, last_lo = -1, last_hi = -1, behind = 2;
+    double hold_ms = 0.0;
     long step = 0, replans = 0, evaluated = 0, after_sum = 0;
     int after_max = 0, fresh = 0;
     FILE *caps = NULL;
@@ -49,6 +52,8 @@ int main(int argc, char **argv)
             every = (int)strtol(argv[++i], NULL, 10);
         } else if (strcmp(argv[i], "--behind") == 0 && i + 1 < argc) {
             behind = (int)strtol(argv[++i], NULL, 10);
+        } else if (strcmp(argv[i], "--hold-ms") == 0 && i + 1 < argc) {
+            hold_ms = strtod(argv[++i], NULL);
         } else if (strcmp(argv[i], "--throw") == 0) {
             throw_away = 1;
         } else if (strcmp(argv[i], "--caps") == 0 && i + 1 < argc) {
@@ -58,7 +63,7 @@ int main(int argc, char **argv)
                 return 1;
             }
         } else {
-            fprintf(stderr, "usage: %s [--spline natural|local] [--every N] [--behind K] [--throw] [--caps FILE]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--spline natural|local] [--every N] [--behind K] [--throw] [--caps FILE] [--hold-ms T]\n", argv[0]);
             return 2;
         }
     }
@@ -67,6 +72,12 @@ int main(int argc, char **argv)
     }
     d.node->cfg.gov.plan_spline = local ? FSA_SPLINE_LOCAL : FSA_SPLINE_NATURAL;
     d.node->gov.cfg.plan_spline = d.node->cfg.gov.plan_spline;
+#if FSA_GOV_HOLD_ROBUST
+    d.node->cfg.gov.hold_us = (int64_t)llround(hold_ms * 1000.0);
+    d.node->gov.cfg.hold_us = d.node->cfg.gov.hold_us;
+#else
+    (void)hold_ms;
+#endif
     while (drive_step(&d, &t)) {
         fsa_governor_output out;
         int k;
