@@ -1428,9 +1428,12 @@ static int backward(fsa_governor *g, int n, double x_end, int32_t pass_j1, int32
  * it (the accelerations allowed, the worst ones, the vehicle's own
  * slice): the hold-robust one where it holds x, the point's own FSA above
  * its top. A state faster than any held motion allows is past every
- * promise (OVERSPEED): it brakes as hard as its point allows, not as the
- * weakest point within its hold does (which would keep it faster for
- * longer: docs/results.md 9.12). Without the hold, window_polygon's. */
+ * promise (OVERSPEED): it brakes as hard as its own point allows, not as
+ * the weakest point within its hold does (the hold-robust polygon's top:
+ * on the road bump that kept the vehicle faster for longer, 4 violations
+ * at 150 ms against 0; braking no harder than every point within the hold
+ * allows at rest was worse too, 5: docs/results.md 9.12). Without the
+ * hold, window_polygon's. */
 static void polygon_for(const fsa_governor *g, int k, double x, fsa_polygon *out)
 {
     window_polygon(g, k, out);

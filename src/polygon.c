@@ -357,18 +357,21 @@ static void held_row(const fsa_polygon *q, int r, double *a, double *b, double *
     }
 }
 
-/* Whether ahead's rows may be taken for a state that reaches it only
- * (reached): its lowest vertex at sd^2 <= FLOOR_X (ahead holds sd^2 = 0)
- * and its slice there, [*ua, *ub]. */
+/* The lowest sd^2 counted as rest (fsa_polygon_floor). */
 #define FLOOR_X 1e-9
-static int reached_floor(const fsa_polygon *q, double *ua, double *ub)
+
+int fsa_polygon_floor(const fsa_polygon *p, double *u_lo, double *u_hi)
 {
-    double x_min = q->x[0];
+    double x_min;
     int i;
-    for (i = 1; i < q->n; ++i) {
-        x_min = q->x[i] < x_min ? q->x[i] : x_min;
+    if (p == NULL || u_lo == NULL || u_hi == NULL || p->n < 3 || p->n > FSA_POLY_MAX_VERTS) {
+        return 0;
     }
-    return q->n >= 3 && x_min <= FLOOR_X && fsa_polygon_u_range_at(q, x_min, FLOOR_X, ua, ub);
+    x_min = p->x[0];
+    for (i = 1; i < p->n; ++i) {
+        x_min = p->x[i] < x_min ? p->x[i] : x_min;
+    }
+    return x_min <= FLOOR_X && fsa_polygon_u_range_at(p, x_min, FLOOR_X, u_lo, u_hi);
 }
 
 /* Clip p by one row a u + b x_ahead + c <= 0 of ahead, x_ahead = x + 2 d u. */
@@ -406,7 +409,7 @@ fsa_status fsa_polygon_clip_held(fsa_polygon *p, const fsa_polygon *ahead, doubl
      * over ahead's slice at rest [ua, ub] its lower boundary is sd^2 = 0
      * (convex, x >= 0 and holding both ends), so there its upper edges
      * alone decide (docs/model.md §Hold-robust FSA). */
-    floor_rows = reached && reached_floor(ahead, &ua, &ub);
+    floor_rows = reached && fsa_polygon_floor(ahead, &ua, &ub);
     m = ahead->n >= 3 ? ahead->n : 4;
     for (r = 0; r < m && p->n > 0 && st == FSA_OK; ++r) {
         double a, b, c;

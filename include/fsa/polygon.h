@@ -177,13 +177,19 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
                                  double x_max, const double *abc, const int *label, int m,
                                  double eps);
 
+/** The slice at rest of p: where p's lowest vertex lies at sd^2 <= 1e-9
+ *  (p holds sd^2 = 0), its u-range there, m/s^2; 1 and [*u_lo, *u_hi],
+ *  else 0 (also for NULL arguments or fewer than 3 vertices; outputs then
+ *  untouched). O(vertices). */
+int fsa_polygon_floor(const fsa_polygon *p, double *u_lo, double *u_hi);
+
 /**
  * Clip convex p in place to the states whose sdd, held constant over the
  * next d_m metres of path, lands inside convex polygon ahead (counter-
  * clockwise, FSA plane): with x_ahead = x + 2 d_m u (the segment dynamics
  * of docs/model.md §Governor), every row a*u + b*x + c <= 0 of ahead
- * becomes (a + 2 b d_m) u + b x + c <= 0 on p (docs/model.md §Hold-robust
- * FSA). The rows are ahead's edges from its vertices (a segment: its line
+ * becomes (a + 2 b d_m) u + b x + c <= 0 on p (docs/model.md
+ * §Hold-robust FSA). The rows are ahead's edges from its vertices (a segment: its line
  * and end caps; a point: its four bounds), each clipped with
  * fsa_polygon_clip at tolerance eps (normalised units). An empty ahead
  * empties p. d_m = 0 clips p by ahead itself.
