@@ -158,6 +158,31 @@ static void test_latency_binds(void **state)
     assert_true(field(without, "viol_exact") >= 5);
 }
 
+/* Hold-robust FSAs (--hold-ms, docs/model.md §Hold-robust FSA) on the road
+ * bump, the governor's map at 0.05 m (its 0.5 m cosine resolved): without
+ * the hold the vehicle follows the offline optimum's braking into the
+ * bump's concave foot, where the true FSA allows -17 ... -19.6 m/s^2 over
+ * about 0.1 m, and leaves the true FSA at the crest (violations before and
+ * at the first lift-off, at 0.90 s); with the hold at 150 ms (the frame
+ * delay + period + actuator of the plant) its intervals, held, stay inside
+ * every FSA they reach: no violation of the true FSA on the whole lap, at
+ * 1.3 - 1.4 x the optimum. The wheels still lift (inside the true FSA: the
+ * rigid body's pitch on the bump's back side, which the quasi-static FSA
+ * does not model; docs/results.md 9.12), so that is not asserted. */
+static void test_bump_hold_robust(void **state)
+{
+    char off[2048], on[2048];
+    (void)state;
+    run("--asc bump.asc --path bump.csv --name bump --cell 0.05", off, sizeof off);
+    run("--asc bump.asc --path bump.csv --name bump --cell 0.05 --hold-ms 150", on, sizeof on);
+    printf("%s%s", off, on);
+    assert_true(field(off, "viol_exact") >= 5);
+    assert_true(field(on, "viol_exact") == 0 && field(on, "viol_model") == 0);
+    assert_true(field(on, "unchecked") == 0);
+    assert_true(field(on, "first_lift_s") > field(off, "first_lift_s") + 0.2);
+    assert_true(field(on, "ratio") > 1.0 && field(on, "ratio") < 1.6);
+}
+
 /* Sensor noise on level ground (sigma = 2 cm, seeded): nothing binds on a
  * flat straight, so the noise must not make the governor take the vehicle
  * out of its FSA. With the tiles' variance declared the governor conditions
@@ -698,6 +723,7 @@ int main(void)
         cmocka_unit_test(test_flat_obeys),
         cmocka_unit_test(test_bump_ignored),
         cmocka_unit_test(test_latency_binds),
+        cmocka_unit_test(test_bump_hold_robust),
         cmocka_unit_test(test_flat_noise),
         cmocka_unit_test(test_no_frames_no_motion),
         cmocka_unit_test(test_observer_resistance),

@@ -180,9 +180,14 @@ static void test_held_box_closed_form(void **state)
         assert_int_equal(fsa_polygon_clip_held(&p, &ahead, 0.0, reached, 1e-9), FSA_OK);
         assert_true(memcmp(&p, &ahead, sizeof p) == 0);
     }
+    /* The box's slice at rest is its floor; none above sd^2 = 0. */
+    assert_true(fsa_polygon_floor(&ahead, &lo, &hi));
+    assert_close_abs(lo, -A, 1e-12);
+    assert_close_abs(hi, A, 1e-12);
     /* A polygon ahead without a floor (a minimum speed: sd^2 >= 1) takes
      * every row with reached too: nothing that stops short may pass. */
     assert_int_equal(fsa_polygon_box(&ahead, -A, A, 1.0, X), FSA_OK);
+    assert_false(fsa_polygon_floor(&ahead, &lo, &hi));
     assert_int_equal(fsa_polygon_box(&p, -A, A, 0.0, X), FSA_OK);
     assert_int_equal(fsa_polygon_clip_held(&p, &ahead, d, 1, 1e-9), FSA_OK);
     assert_true(fsa_polygon_u_range_at(&p, 3.0, 1e-9, &lo, &hi));
