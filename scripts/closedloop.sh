@@ -10,7 +10,8 @@
 # governor obeyed (the plant's own model: exact 3-D, tricycle contacts),
 # obeyed with the quasi-3D model (--gov-model quasi3d), obeyed with a 5 %
 # controller margin (--margin 0.05), obeyed without a planned path, with the
-# latency compensation off (--gov-latency-ms 0), ignored (--ignore-cap),
+# latency compensation off (--gov-latency-ms 0), with hold-robust FSAs for a
+# 150 ms hold (--hold-ms 150: hold150, docs/results.md 9.12), ignored (--ignore-cap),
 # obeyed with sensor noise sigma = 2 cm (its variance declared in the tiles:
 # noise2cm, one deviate per cell; noise2cm-fused, fresh deviates each scan
 # fused by the sensor's map, sigma^2 / n declared; noise2cm-raw, no variance
@@ -61,6 +62,7 @@ for s in $scenes; do
     run "$s" margin5 --margin 0.05
     run "$s" noplan --no-plan
     run "$s" nolatency --gov-latency-ms 0
+    run "$s" hold150 --hold-ms 150
     run "$s" ignore --ignore-cap
     run "$s" noise2cm --noise 0.02 --seed 1
     run "$s" noise2cm-fused --noise 0.02 --seed 1 --noise-model fused
