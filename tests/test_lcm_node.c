@@ -463,6 +463,18 @@ static void test_daemon_config_ranges(void **state)
     assert_non_null(strstr(err.msg, "path_curvature_tol"));
     assert_int_equal(read_config("[window]\npath_curvature_tol = nan\n", &c, &err), FSA_FILE_E_INPUT);
 #endif
+#if FSA_GOV_HOLD_ROBUST
+    /* [control] hold_ms reaches the governor as hold_us (default 0: none),
+     * in [0, 1000] ms; beyond, negative or NaN: an error naming the key. */
+    assert_int_equal(read_config("", &c, &err), FSA_FILE_OK);
+    assert_true(c.node.gov.hold_us == 0);
+    assert_int_equal(read_config("[control]\nhold_ms = 150\n", &c, &err), FSA_FILE_OK);
+    assert_true(c.node.gov.hold_us == 150000);
+    assert_int_equal(read_config("[control]\nhold_ms = 1001\n", &c, &err), FSA_FILE_E_INPUT);
+    assert_non_null(strstr(err.msg, "hold_ms"));
+    assert_int_equal(read_config("[control]\nhold_ms = -1\n", &c, &err), FSA_FILE_E_INPUT);
+    assert_int_equal(read_config("[control]\nhold_ms = nan\n", &c, &err), FSA_FILE_E_INPUT);
+#endif
     /* [window] plan_spline reaches the governor: natural by default, local
      * when asked; anything else is an error naming the key. */
     assert_int_equal(read_config("", &c, &err), FSA_FILE_OK);
