@@ -177,6 +177,41 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
                                  double x_max, const double *abc, const int *label, int m,
                                  double eps);
 
+/** The slice at rest of p: where p's lowest vertex lies at sd^2 <= 1e-9
+ *  (p holds sd^2 = 0), its u-range there, m/s^2; 1 and [*u_lo, *u_hi],
+ *  else 0 (also for NULL arguments or fewer than 3 vertices; outputs then
+ *  untouched). O(vertices). */
+int fsa_polygon_floor(const fsa_polygon *p, double *u_lo, double *u_hi);
+
+/**
+ * Clip convex p in place to the states whose sdd, held constant over the
+ * next d_m metres of path, lands inside convex polygon ahead (counter-
+ * clockwise, FSA plane): with x_ahead = x + 2 d_m u (the segment dynamics
+ * of docs/model.md §Governor), every row a*u + b*x + c <= 0 of ahead
+ * becomes (a + 2 b d_m) u + b x + c <= 0 on p (docs/model.md
+ * §Hold-robust FSA). The rows are ahead's edges from its vertices (a segment: its line
+ * and end caps; a point: its four bounds), each clipped with
+ * fsa_polygon_clip at tolerance eps (normalised units). An empty ahead
+ * empties p. d_m = 0 clips p by ahead itself.
+ * reached = 1: a state that stops before ahead (x_ahead < 0) need not
+ * hold there. Where ahead holds sd^2 = 0 (its lowest vertex at sd^2 <=
+ * 1e-9) its lower edges are replaced by its slice there, ua <= u <= ub:
+ * for u in that slice ahead's lower boundary is sd^2 = 0, so a state that
+ * arrives (x_ahead >= 0) with u there is inside ahead exactly when its
+ * upper edges hold, and one that stops before it is not cut. The cut is
+ * then inside the exact set {x_ahead < 0 or (u, x_ahead) in ahead} and
+ * loses the sdd ahead allows only at speed (outside [ua, ub]). Ahead
+ * without such a floor (or of 1 or 2 vertices) takes every row.
+ * reached = 0: every row (a state must arrive: x_ahead >= 0).
+ * @return FSA_OK; FSA_E_ARG for a NULL p or ahead, a bad vertex count, or
+ *         d_m not finite and >= 0; FSA_E_CAPACITY as fsa_polygon_clip (p
+ *         clipped by the rows before). Cost: O(rows x vertices), rows =
+ *         ahead's vertices (+ 2 with reached; 4 for a segment or point);
+ *         stack about 150 bytes.
+ */
+fsa_status fsa_polygon_clip_held(fsa_polygon *p, const fsa_polygon *ahead, double d_m,
+                                 int reached, double eps);
+
 /** Two more rows for fsa_polygon_rows_x_range: lo <= x + slope u <= hi,
  *  i.e. (slope, 1, -hi) and (-slope, -1, lo), relaxed by eps as the others
  *  (eps sqrt(1 + slope^2) in x + slope u). A controllable-set step's band
