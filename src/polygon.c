@@ -331,6 +331,103 @@ fsa_status fsa_polygon_clip_all(fsa_polygon *p, const fsa_halfplane *hp, int m, 
     return st;
 }
 
+/* Row r of convex polygon q (counter-clockwise) as a*u + b*x + c <= 0,
+ * unnormalised: edge r's outward normal for n >= 3 (edge from vertex r to
+ * r + 1, direction (du, dx): normal (dx, -du)); a segment (n = 2) is its
+ * line from both sides and a cap at each end; a point (n = 1) four rows
+ * u = u0, x = x0. Rows: n for n >= 3, else 4. */
+static void held_row(const fsa_polygon *q, int r, double *a, double *b, double *c)
+{
+    if (q->n >= 3 || (q->n == 2 && r < 2)) {
+        int i = r, j = r + 1 < q->n ? r + 1 : 0;
+        *a = q->x[j] - q->x[i];
+        *b = -(q->u[j] - q->u[i]);
+        *c = -(*a * q->u[i] + *b * q->x[i]);
+    } else if (q->n == 2) {
+        /* caps: (p - p1) . dir <= 0 and (p0 - p) . dir <= 0, dir = p1 - p0 */
+        double du = q->u[1] - q->u[0], dx = q->x[1] - q->x[0], s = r == 2 ? 1.0 : -1.0;
+        int e = r == 2 ? 1 : 0;
+        *a = s * du;
+        *b = s * dx;
+        *c = -(*a * q->u[e] + *b * q->x[e]);
+    } else {
+        *a = (r == 0) ? 1.0 : (r == 1 ? -1.0 : 0.0);
+        *b = (r == 2) ? 1.0 : (r == 3 ? -1.0 : 0.0);
+        *c = -(*a * q->u[0] + *b * q->x[0]);
+    }
+}
+
+/* The lowest sd^2 counted as rest (fsa_polygon_floor). */
+#define FLOOR_X 1e-9
+
+int fsa_polygon_floor(const fsa_polygon *p, double *u_lo, double *u_hi)
+{
+    double x_min;
+    int i;
+    if (p == NULL || u_lo == NULL || u_hi == NULL || p->n < 3 || p->n > FSA_POLY_MAX_VERTS) {
+        return 0;
+    }
+    x_min = p->x[0];
+    for (i = 1; i < p->n; ++i) {
+        x_min = p->x[i] < x_min ? p->x[i] : x_min;
+    }
+    return x_min <= FLOOR_X && fsa_polygon_u_range_at(p, x_min, FLOOR_X, u_lo, u_hi);
+}
+
+/* Clip p by one row a u + b x_ahead + c <= 0 of ahead, x_ahead = x + 2 d u. */
+static fsa_status clip_row(fsa_polygon *p, double a, double b, double c, double d_m, double eps)
+{
+    fsa_halfplane h;
+    /* a u + b (x + 2 d u) + c = (a + 2 b d) u + b x + c */
+    fsa_status st = fsa_halfplane_make(a + 2.0 * b * d_m, b, c, FSA_LABEL_BOX, &h);
+    if (st == FSA_E_DEGENERATE) {
+        /* a zero-length edge (a repeated vertex) says nothing; a row that
+         * cannot be normalised otherwise is c <= 0 */
+        if (c > eps) {
+            p->n = 0;
+        }
+        return FSA_OK;
+    }
+    return st != FSA_OK ? st : fsa_polygon_clip(p, &h, eps);
+}
+
+fsa_status fsa_polygon_clip_held(fsa_polygon *p, const fsa_polygon *ahead, double d_m,
+                                 int reached, double eps)
+{
+    double ua = 0.0, ub = 0.0;
+    fsa_status st = FSA_OK;
+    int r, m, floor_rows;
+    if (p == NULL || ahead == NULL || p->n < 0 || p->n > FSA_POLY_MAX_VERTS || ahead->n < 0 ||
+        ahead->n > FSA_POLY_MAX_VERTS || !(d_m >= 0.0) || !isfinite(d_m)) {
+        return FSA_E_ARG;
+    }
+    if (ahead->n == 0) {
+        p->n = 0; /* nothing ahead admits the state: nothing here may hold */
+        return FSA_OK;
+    }
+    /* A state that stops short of ahead (x + 2 d u < 0) is not held to it:
+     * over ahead's slice at rest [ua, ub] its lower boundary is sd^2 = 0
+     * (convex, x >= 0 and holding both ends), so there its upper edges
+     * alone decide (docs/model.md §Hold-robust FSA). */
+    floor_rows = reached && fsa_polygon_floor(ahead, &ua, &ub);
+    m = ahead->n >= 3 ? ahead->n : 4;
+    for (r = 0; r < m && p->n > 0 && st == FSA_OK; ++r) {
+        double a, b, c;
+        held_row(ahead, r, &a, &b, &c);
+        if (floor_rows && b < 0.0) {
+            continue; /* a lower edge: the slice at rest bounds u instead */
+        }
+        st = clip_row(p, a, b, c, d_m, eps);
+    }
+    if (floor_rows && st == FSA_OK && p->n > 0) {
+        st = clip_row(p, 1.0, 0.0, -ub, d_m, eps);
+        if (st == FSA_OK && p->n > 0) {
+            st = clip_row(p, -1.0, 0.0, ua, d_m, eps);
+        }
+    }
+    return st;
+}
+
 int fsa_polygon_inside(const fsa_polygon *p, double a, double b, double c)
 {
     int i;
