@@ -52,10 +52,12 @@ CORE_OPT = -O3 -g -fno-math-errno $(CORE_LTO)
 # x86 instructions, the same outputs bit for bit). The code in the objects
 # serves any other linker; scripts/check-core-symbols.sh reads it, and
 # make install installs it alone (no IR: a compiler of another version
-# could not read it). Off with LTO=0 (make clean first: objects do not
-# record their flags), with SANITIZE=1, in make coverage (its own CORE_OPT)
-# and on the targets (make cross builds with its own flags).
-LTO ?= 1
+# could not read it). Opt-in, LTO=1 (make clean first: objects do not
+# record their flags): it doubles the release build's time (a clean make
+# all tests 50 -> 107 s here), which CI's budget has no room for. Never
+# with SANITIZE=1, in make coverage (its own CORE_OPT) or on the targets
+# (make cross builds with its own flags).
+LTO ?= 0
 CC_IS_GCC := $(shell $(CC) --version 2>/dev/null | grep -q 'Free Software Foundation' && echo 1)
 ifeq ($(LTO)$(SANITIZE)$(CC_IS_GCC),101)
   CORE_LTO = -flto=auto -ffat-lto-objects
