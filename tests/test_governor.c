@@ -1153,7 +1153,9 @@ static void test_hold_robust_bump(void **state)
     setup_hold(150000);
     sense(w_flat, 1e9, 1000);
     assert_int_equal(fsa_governor_update(&g, &st, 1000, &o), FSA_OK);
-    printf("flat: cap %.9f (closed form %.9f), sdd [%.6f, %.6f], n %d end %.4f reason %d\n", o.cap_mps, sqrt(2.0 * 0.8 * G0 * 5.0), o.sdd_min_mps2, o.sdd_max_mps2, o.n_points, o.window_end_s_m, o.reason);
+    printf("flat: cap %.9f (closed form %.9f), sdd [%.6f, %.6f], n %ld end %.4f reason %d\n",
+           o.cap_mps, sqrt(2.0 * 0.8 * G0 * 5.0), o.sdd_min_mps2, o.sdd_max_mps2, (long)o.n_points,
+           o.window_end_s_m, (int)o.reason);
     assert_close_rel(o.cap_mps, sqrt(2.0 * 0.8 * G0 * 5.0), 1e-6, 1.0);
     assert_close_rel(o.sdd_min_mps2, -0.8 * G0, 1e-6, 1.0);
     assert_close_rel(o.sdd_max_mps2, 0.8 * G0, 1e-6, 1.0);
