@@ -982,6 +982,13 @@ static int checked(const fsa_governor *g, const fsa_gov_node *nd, int32_t j)
     return nd->j == j && nd->why == FSA_REASON_NONE && nd->seq == g->map.seq && j >= g->chk_lo &&
            j <= g->chk_hi;
 }
+
+/* A check's oldest stamp into the bound of the checked range
+ * (chk_oldest_us: the least of every check that went into it). */
+static void take_oldest(fsa_governor *g, int64_t oldest)
+{
+    g->chk_oldest_us = oldest < g->chk_oldest_us ? oldest : g->chk_oldest_us;
+}
 #endif
 
 /* Node j of the window: kept (incremental build, terrain unchanged) or
@@ -1016,7 +1023,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
         /* No block changed after nd->seq, so none after the map's seq now:
          * a check from either gives the same answer from here on. */
         nd->seq = g->map.seq;
-        g->chk_oldest_us = oldest < g->chk_oldest_us ? oldest : g->chk_oldest_us;
+        take_oldest(g, oldest);
         return FSA_REASON_NONE;
     }
     nd->j = INT32_MIN;
@@ -1045,7 +1052,7 @@ static fsa_reason window_node(sweep *w, int32_t j, double *seg)
         return FSA_REASON_STALE_TERRAIN;
     }
 #if FSA_GOV_INCREMENTAL
-    g->chk_oldest_us = oldest < g->chk_oldest_us ? oldest : g->chk_oldest_us;
+    take_oldest(g, oldest);
 #endif
     return FSA_REASON_NONE;
 }

@@ -1026,6 +1026,18 @@ static fsa_status sort_band(env_rows *r, const fsa_rows_band *b, double eps, dou
     return FSA_OK;
 }
 
+/* The arguments fsa_polygon_from_rows and fsa_polygon_rows_x_range take:
+ * rows abc (NULL only with m = 0), 0 <= m <= m_max, eps and the box's
+ * bounds within ROWS_BOUND_MAX, a box fsa_polygon_box takes. */
+static int rows_args_ok(double u_min, double u_max, double x_min, double x_max,
+                        const double *abc, int m, int m_max, double eps)
+{
+    return (abc != NULL || m == 0) && m >= 0 && m <= m_max &&
+           eps >= 0.0 && eps <= ROWS_BOUND_MAX && box_ok(u_min, u_max, x_min, x_max) &&
+           fabs(u_min) <= ROWS_BOUND_MAX && fabs(u_max) <= ROWS_BOUND_MAX &&
+           fabs(x_min) <= ROWS_BOUND_MAX && fabs(x_max) <= ROWS_BOUND_MAX;
+}
+
 /* The box and the rows into r, and the band's two rows lo <= x + slope u
  * <= hi if band is not NULL (fsa_polygon_rows_x_range: at most
  * FSA_POLY_ROWS_MAX - 2 rows then); FSA_E_ARG at a non-finite row. */
@@ -1072,10 +1084,7 @@ fsa_status fsa_polygon_from_rows(fsa_polygon *p, double u_min, double u_max, dou
     double bx[FSA_POLY_ROWS_MAX + 4];
     short seg[FSA_POLY_ROWS_MAX + 4];
     int count;
-    if (p == NULL || (abc == NULL && m > 0) || m < 0 || m > FSA_POLY_ROWS_MAX ||
-        !(eps >= 0.0 && eps <= ROWS_BOUND_MAX) || !box_ok(u_min, u_max, x_min, x_max) ||
-        !(fabs(u_min) <= ROWS_BOUND_MAX && fabs(u_max) <= ROWS_BOUND_MAX &&
-          fabs(x_min) <= ROWS_BOUND_MAX && fabs(x_max) <= ROWS_BOUND_MAX) ||
+    if (p == NULL || !rows_args_ok(u_min, u_max, x_min, x_max, abc, m, FSA_POLY_ROWS_MAX, eps) ||
         sort_rows(&r, u_min, u_max, x_min, x_max, abc, label, m, eps, NULL) != FSA_OK) {
         return FSA_E_ARG;
     }
@@ -1215,11 +1224,9 @@ fsa_status fsa_polygon_rows_x_range(double u_min, double u_max, double x_min, do
 {
     env_rows r;
     double lo, hi, lo_guess, hi_guess;
-    if (x_lo == NULL || x_hi == NULL || (abc == NULL && m > 0) || m < 0 ||
-        m > FSA_POLY_ROWS_MAX - (band != NULL ? 2 : 0) || !(eps >= 0.0 && eps <= ROWS_BOUND_MAX) ||
-        !box_ok(u_min, u_max, x_min, x_max) ||
-        !(fabs(u_min) <= ROWS_BOUND_MAX && fabs(u_max) <= ROWS_BOUND_MAX &&
-          fabs(x_min) <= ROWS_BOUND_MAX && fabs(x_max) <= ROWS_BOUND_MAX) ||
+    if (x_lo == NULL || x_hi == NULL ||
+        !rows_args_ok(u_min, u_max, x_min, x_max, abc, m,
+                      FSA_POLY_ROWS_MAX - (band != NULL ? 2 : 0), eps) ||
         sort_rows(&r, u_min, u_max, x_min, x_max, abc, NULL, m, eps, band) != FSA_OK) {
         return FSA_E_ARG;
     }

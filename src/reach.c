@@ -138,7 +138,6 @@ static int step_extent(const window_src *w, int k, fsa_polygon *buf, double slop
     return band_extent(src_polygon(w, k, buf), slope, tol, next, out);
 }
 
-
 /* The bits, not the values: a kept K must be the one the step computes
  * (a -0 for a +0 would not be). */
 static int same_interval(fsa_interval a, fsa_interval b)

@@ -697,13 +697,13 @@ struct Oracle {
         const double ds = check_ds;
         double k = st.speed_mps > 0.5 ? st.yaw_rate_rps / st.speed_mps : 0.0;
         k = std::fmax(-1.0, std::fmin(1.0, k));
-        const double kc0 = std::isnan(k_course) ? k : std::fmax(-1.0, std::fmin(1.0, k_course));
+        const double kc = std::isnan(k_course) ? k : std::fmax(-1.0, std::fmin(1.0, k_course));
         double px = st.x_m, py = st.y_m, psi = st.psi_rad, chi = course;
         if (check_central) { /* start one step behind: the stencil centred on the vehicle */
-            chi -= kc0 * ds;
+            chi -= kc * ds;
             psi -= k * ds;
-            px -= ds * std::cos(chi + 0.5 * kc0 * ds);
-            py -= ds * std::sin(chi + 0.5 * kc0 * ds);
+            px -= ds * std::cos(chi + 0.5 * kc * ds);
+            py -= ds * std::sin(chi + 0.5 * kc * ds);
         }
         for (int i = 0; i < 3; ++i) {
             std::memset(&p[i], 0, sizeof p[i]);
@@ -716,7 +716,6 @@ struct Oracle {
             }
             p[i].s_m = i == 0 ? 0.0 : p[i - 1].s_m + fsa_v3_norm(fsa_v3_sub(p[i].pose.c, p[i - 1].pose.c));
             p[i].status = FSA_OK;
-            const double kc = std::isnan(k_course) ? k : std::fmax(-1.0, std::fmin(1.0, k_course));
             px += ds * std::cos(chi + 0.5 * kc * ds);
             py += ds * std::sin(chi + 0.5 * kc * ds);
             chi += kc * ds;
@@ -728,12 +727,9 @@ struct Oracle {
         }
         p[c].status = FSA_OK;
         pt = p[c];
-        if (c) {
-            p[0] = p[1];
-        }
         fsa_polygon poly;
         const fsa_options opt = fsa_options_default();
-        if (fsa_model_eval_total(&v, &p[0], &truth, &opt, work.get(), &poly, nullptr, nullptr) !=
+        if (fsa_model_eval_total(&v, &p[c], &truth, &opt, work.get(), &poly, nullptr, nullptr) !=
             FSA_OK) {
             return 0;
         }

@@ -236,9 +236,9 @@ typedef struct fsa_rows_band {
  * @param band  NULL, or two more rows (at most FSA_POLY_ROWS_MAX - 2 in
  *        abc then).
  * @param x_lo, x_hi  on entry a guess of each end (a neighbouring point's;
- *        NaN or outside the x bounds: none), which changes no result but
- *        the steps taken; on return the range, m^2/s^2, *x_lo > *x_hi (1,
- *        0) if empty. Within rounding of the x extent of the polygon
+ *        NaN or outside the x bounds: none), which changes the steps
+ *        taken and the ends only within rounding; on return the range,
+ *        m^2/s^2, *x_lo > *x_hi (1, 0) if empty. Within rounding of the x extent of the polygon
  *        fsa_polygon_from_rows builds (tests/test_polygon_rows.c).
  * @return FSA_OK; FSA_E_ARG as fsa_polygon_from_rows (a NULL output
  *         instead of a NULL p; a non-finite band; outputs then untouched).

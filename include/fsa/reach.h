@@ -92,7 +92,7 @@ typedef struct fsa_reach_rows {
  * relaxed by eps: for eps = 1e-9 the band's tolerance is the polygon
  * pass's). The same restarts before impassable points. The same sets as
  * fsa_reach_profile_arrays over the polygons fsa_polygon_from_rows builds
- * from the same rows, within rounding (tests/test_reach_rows.c), where
+ * from the same rows, within rounding (tests/test_polygon_rows.c), where
  * every point's rows fit FSA_POLY_ROWS_MAX - 2.
  * @return FSA_OK; FSA_E_ARG for a NULL rows, abc, first, s or K, n < 1,
  *         x_end not finite and >= 0, a point with more than
@@ -100,7 +100,8 @@ typedef struct fsa_reach_rows {
  *         box or eps fsa_polygon_rows_x_range does not take, or s not
  *         strictly increasing (K[k..] written so far).
  * Cost: O(rows) a point and Newton step (a few steps a point); no
- *   polygon, no clip. Stack: about 2.3 KiB at FSA_POLY_ROWS_MAX = 64.
+ *   polygon, no clip. Stack: one point's lines, about 1.7 KiB at
+ *   FSA_POLY_ROWS_MAX = 64.
  */
 fsa_status fsa_reach_profile_rows(const fsa_reach_rows *rows, int n, double x_end,
                                   fsa_interval *K, int *n_kept);
